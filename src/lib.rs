@@ -1,0 +1,6 @@
+//! `cuff`: facade over the engine's library crates, so the workspace's top-level `tests/` and
+//! `benches/` exercise the whole engine through one path.
+pub use cuff_foundation as foundation;
+pub use cuff_geometry as geometry;
+pub use cuff_optimise as optimise;
+pub use cuff_strap as strap;
