@@ -1,0 +1,159 @@
+//! The cell grid on a cuff's foam surface.
+//!
+//! A cuff's rigid shell is a circular-cylindrical arc (inner radius `R_s`, curvature centre `c`
+//! in the cross-section plane) spanning the wrap angle `W` centred on the facing angle `φ_f`;
+//! its foam stack of total thickness `h` puts the foam surface on the concentric cylinder of
+//! radius `R_f = R_s − h`. The grid has `n_arc` cells around the arc and `n_axial` along the
+//! axis, each a patch of the foam surface with
+//!
+//! ```text
+//! centre  p = c + R_f (cos φ, sin φ) + z ẑ,   φ = φ_f − W/2 + (i + ½) W / n_arc
+//! normal  n = −(cos φ, sin φ, 0)              (out of the foam, towards the cavity)
+//! area    A = R_f (W / n_arc) (w / n_axial)
+//! ```
+//!
+//! and unrolled coordinates `arc = R_f (φ − φ_f)` (arc length from the centre line) and
+//! `axial = z − z_c`.
+
+use crate::error::GeometryError;
+use crate::math::{Real, Vec2, Vec3};
+
+/// Where a cuff's foam surface is and how big it is (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CuffSurface {
+    /// Curvature centre of shell and foam in the cross-section plane (m).
+    pub centre_m: Vec2,
+    /// Radius of the foam surface `R_f` (m).
+    pub foam_radius_m: Real,
+    /// Facing angle `φ_f`: direction from the curvature centre to the middle of the arc (rad).
+    pub facing_rad: Real,
+    /// Wrap angle `W` (rad), in (0, 2π).
+    pub wrap_rad: Real,
+    /// Axial position of the cuff's mid-plane (m).
+    pub z_centre_m: Real,
+    /// Axial width (m).
+    pub width_m: Real,
+}
+
+/// One cell of the foam surface.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub centre: Vec3,
+    pub normal: Vec3,
+    pub area_m2: Real,
+    /// Arc length from the cuff's centre line (m).
+    pub arc_m: Real,
+    /// Axial offset from the cuff's mid-plane (m).
+    pub axial_m: Real,
+}
+
+/// The grid: cells stored arc-fastest (`index = j * n_arc + i`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct CellGrid {
+    pub cells: Vec<Cell>,
+    pub n_arc: usize,
+    pub n_axial: usize,
+    /// Cell size around the arc and along the axis (m).
+    pub d_arc_m: Real,
+    pub d_axial_m: Real,
+}
+
+impl CuffSurface {
+    /// Angle of the arc's two edges: `(φ_f − W/2, φ_f + W/2)`.
+    pub fn edge_angles(&self) -> (Real, Real) {
+        (
+            self.facing_rad - 0.5 * self.wrap_rad,
+            self.facing_rad + 0.5 * self.wrap_rad,
+        )
+    }
+    /// Unit in-plane direction of the facing angle.
+    pub fn facing_dir(&self) -> Vec2 {
+        Vec2::new(self.facing_rad.cos(), self.facing_rad.sin())
+    }
+    /// Arc length of the foam surface, `R_f W` (m).
+    pub fn arc_length_m(&self) -> Real {
+        self.foam_radius_m * self.wrap_rad
+    }
+    /// Area of the foam surface `R_f W w` (m²).
+    pub fn area_m2(&self) -> Real {
+        self.arc_length_m() * self.width_m
+    }
+
+    /// Build the `n_arc × n_axial` grid.
+    pub fn grid(&self, n_arc: usize, n_axial: usize) -> Result<CellGrid, GeometryError> {
+        if n_arc == 0 || n_axial == 0 {
+            return Err(GeometryError::EmptyGrid { n_arc, n_axial });
+        }
+        for (what, v) in [
+            ("foam radius", self.foam_radius_m),
+            ("wrap angle", self.wrap_rad),
+            ("cuff width", self.width_m),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(GeometryError::NonPositive { what, value: v });
+            }
+        }
+        let d_phi = self.wrap_rad / n_arc as Real;
+        let d_z = self.width_m / n_axial as Real;
+        let area = self.foam_radius_m * d_phi * d_z;
+        let (phi0, _) = self.edge_angles();
+        let mut cells = Vec::with_capacity(n_arc * n_axial);
+        for j in 0..n_axial {
+            let axial = -0.5 * self.width_m + (j as Real + 0.5) * d_z;
+            for i in 0..n_arc {
+                let phi = phi0 + (i as Real + 0.5) * d_phi;
+                let (s, c) = phi.sin_cos();
+                cells.push(Cell {
+                    centre: Vec3::new(
+                        self.centre_m.x + self.foam_radius_m * c,
+                        self.centre_m.y + self.foam_radius_m * s,
+                        self.z_centre_m + axial,
+                    ),
+                    normal: Vec3::new(-c, -s, 0.0),
+                    area_m2: area,
+                    arc_m: self.foam_radius_m * (phi - self.facing_rad),
+                    axial_m: axial,
+                });
+            }
+        }
+        Ok(CellGrid {
+            cells,
+            n_arc,
+            n_axial,
+            d_arc_m: self.foam_radius_m * d_phi,
+            d_axial_m: d_z,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_area_normals_and_symmetry() {
+        let s = CuffSurface {
+            centre_m: Vec2::new(-0.01, 0.0),
+            foam_radius_m: 0.065,
+            facing_rad: std::f64::consts::PI,
+            wrap_rad: 120f64.to_radians(),
+            z_centre_m: 0.3,
+            width_m: 0.04,
+        };
+        let g = s.grid(60, 8).expect("grid");
+        let total: f64 = g.cells.iter().map(|c| c.area_m2).sum();
+        assert!((total - s.area_m2()).abs() < 1e-12 * s.area_m2());
+        for c in &g.cells {
+            assert!((c.normal.norm() - 1.0).abs() < 1e-14);
+            // the normal points at the curvature centre
+            let to_c = Vec3::new(s.centre_m.x, s.centre_m.y, c.centre.z) - c.centre;
+            assert!((to_c.normalize() - c.normal).norm() < 1e-12);
+        }
+        // arc coordinates are antisymmetric about the centre line
+        let row = &g.cells[0..60];
+        for i in 0..30 {
+            assert!((row[i].arc_m + row[59 - i].arc_m).abs() < 1e-14);
+        }
+        assert!(s.grid(0, 3).is_err());
+    }
+}

@@ -1,0 +1,358 @@
+//! The limb surface: a generalised cylinder about the segment's `z` axis.
+//!
+//! Each axial station gives an elliptical cross-section with semi-axes `a` (along `x`, anterior)
+//! and `b` (along `y`); a circle is `a = b`. Between stations the semi-axes are interpolated
+//! linearly; beyond the first and last station they are held constant.
+//!
+//! ## Gap along a ray (analytic)
+//! The cross-section at height `z` is the level set `F(x, y) = x²/a² + y²/b² = 1`. The gap of a
+//! cuff cell at `P` with inward normal `N` is the smallest root `t₁` of
+//!
+//! ```text
+//! f(t) = F(P + t N) − 1 = A t² + B t + C = 0,
+//! A = Nx²/a² + Ny²/b²,   B = 2 (Px Nx/a² + Py Ny/b²),   C = Px²/a² + Py²/b² − 1
+//! ```
+//!
+//! taken in the cross-section plane through `P` (the ray's small out-of-plane component, of the
+//! order of the limb's tilt, is neglected: exact for prismatic limbs, second order for tapered
+//! ones). `t₁ > 0` is a clearance, `t₁ < 0` an overlap of depth `−t₁` (the cell point is inside
+//! the limb and must move back along `−N` by `−t₁` to reach its surface). If the ray misses, or
+//! the limb lies entirely behind the cell, the cell cannot touch: no gap is returned.
+//!
+//! Derivatives by implicit differentiation of `f(t₁; P, N, a, b) = 0`, with `Q = P + t₁ N` the
+//! hit point and `∂f/∂t = 2 A t₁ + B = −√D`:
+//!
+//! ```text
+//! ∂t₁/∂P = ∇F(Q) / √D,   ∂t₁/∂N = t₁ ∇F(Q) / √D,
+//! ∂t₁/∂a = −2 Qx² / (a³ √D),   ∂t₁/∂b = −2 Qy² / (b³ √D)
+//! ```
+//! and `∂t₁/∂Pz = ∂t₁/∂a · a'(z) + ∂t₁/∂b · b'(z)` through the interpolation.
+
+use crate::error::GeometryError;
+use crate::math::{Real, Vec2, Vec3};
+
+/// One axial station: position along the axis and the cross-section's semi-axes (metres).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Station {
+    pub z_m: Real,
+    pub a_m: Real,
+    pub b_m: Real,
+}
+
+/// The limb's cross-section at some `z`, with the slopes of its semi-axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Section {
+    pub a_m: Real,
+    pub b_m: Real,
+    /// `da/dz`, `db/dz` (dimensionless); zero outside the stations' span.
+    pub da_dz: Real,
+    pub db_dz: Real,
+}
+
+impl Section {
+    /// Distance from the axis to the surface along the in-plane direction at angle `phi`:
+    /// `ρ(φ) = a b / √((b cos φ)² + (a sin φ)²)`.
+    pub fn radius_towards(&self, phi: Real) -> Real {
+        let (s, c) = phi.sin_cos();
+        self.a_m * self.b_m / ((self.b_m * c).powi(2) + (self.a_m * s).powi(2)).sqrt()
+    }
+    /// Radius of curvature of the outline at the surface point in direction `phi` (polar angle):
+    /// for the point `(a cos τ, b sin τ)`, `R = (a² sin² τ + b² cos² τ)^{3/2} / (a b)`.
+    pub fn curvature_radius_towards(&self, phi: Real) -> Real {
+        // eccentric anomaly τ of the surface point in polar direction φ
+        let tau = (self.a_m * phi.sin()).atan2(self.b_m * phi.cos());
+        let (s, c) = tau.sin_cos();
+        ((self.a_m * s).powi(2) + (self.b_m * c).powi(2)).powf(1.5) / (self.a_m * self.b_m)
+    }
+    /// `F(x, y) = x²/a² + y²/b²` (1 on the surface, < 1 inside).
+    pub fn level(&self, p: Vec2) -> Real {
+        (p.x / self.a_m).powi(2) + (p.y / self.b_m).powi(2)
+    }
+    /// Mean radius `(a + b) / 2`, for reporting.
+    pub fn mean_radius(&self) -> Real {
+        0.5 * (self.a_m + self.b_m)
+    }
+}
+
+/// The result of an analytic gap query with its exact derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RayGap {
+    /// Signed gap along the ray in units of `|N_xy|` (metres for a unit in-plane normal);
+    /// negative = overlap.
+    pub gap_m: Real,
+    /// `∂gap/∂P` (3D: the `z` part comes through the interpolated semi-axes).
+    pub d_point: Vec3,
+    /// `∂gap/∂N` (in-plane; `z` part zero).
+    pub d_dir: Vec3,
+}
+
+/// A limb surface built from validated stations.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimbSurface {
+    stations: Vec<Station>,
+    length_m: Real,
+}
+
+impl LimbSurface {
+    pub fn new(length_m: Real, stations: Vec<Station>) -> Result<Self, GeometryError> {
+        if !(length_m.is_finite() && length_m > 0.0) {
+            return Err(GeometryError::NonPositive {
+                what: "limb length",
+                value: length_m,
+            });
+        }
+        if stations.is_empty() {
+            return Err(GeometryError::NoStations);
+        }
+        for (i, s) in stations.iter().enumerate() {
+            for (what, v) in [("semi-axis a", s.a_m), ("semi-axis b", s.b_m)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(GeometryError::NonPositive { what, value: v });
+                }
+            }
+            if i > 0 && !(s.z_m > stations[i - 1].z_m) {
+                return Err(GeometryError::StationOrder {
+                    index: i,
+                    z_m: s.z_m,
+                });
+            }
+        }
+        Ok(LimbSurface { stations, length_m })
+    }
+
+    pub fn length_m(&self) -> Real {
+        self.length_m
+    }
+    pub fn stations(&self) -> &[Station] {
+        &self.stations
+    }
+
+    /// Cross-section at axial position `z` (linear interpolation, constant beyond the ends).
+    pub fn section_at(&self, z: Real) -> Section {
+        let st = &self.stations;
+        let first = st[0];
+        let last = st[st.len() - 1];
+        if st.len() == 1 || z <= first.z_m {
+            return Section {
+                a_m: first.a_m,
+                b_m: first.b_m,
+                da_dz: 0.0,
+                db_dz: 0.0,
+            };
+        }
+        if z >= last.z_m {
+            return Section {
+                a_m: last.a_m,
+                b_m: last.b_m,
+                da_dz: 0.0,
+                db_dz: 0.0,
+            };
+        }
+        // first station strictly above z (exists because z < last.z_m)
+        let hi = st.partition_point(|s| s.z_m <= z).min(st.len() - 1);
+        let (s0, s1) = (st[hi - 1], st[hi]);
+        let dz = s1.z_m - s0.z_m;
+        let w = (z - s0.z_m) / dz;
+        let da_dz = (s1.a_m - s0.a_m) / dz;
+        let db_dz = (s1.b_m - s0.b_m) / dz;
+        Section {
+            a_m: s0.a_m + w * (s1.a_m - s0.a_m),
+            b_m: s0.b_m + w * (s1.b_m - s0.b_m),
+            da_dz,
+            db_dz,
+        }
+    }
+
+    /// Largest distance from the axis to the surface over `z ∈ [z0, z1]` in direction `phi`:
+    /// the maximum sits at an end of the interval or at a station inside it (piecewise linear).
+    pub fn max_radius_towards(&self, z0: Real, z1: Real, phi: Real) -> Real {
+        let mut r = self
+            .section_at(z0)
+            .radius_towards(phi)
+            .max(self.section_at(z1).radius_towards(phi));
+        for s in &self.stations {
+            if s.z_m > z0 && s.z_m < z1 {
+                r = r.max(self.section_at(s.z_m).radius_towards(phi));
+            }
+        }
+        r
+    }
+
+    /// Analytic gap from the limb-frame point `p` along the limb-frame direction `n` (see the
+    /// module docs). `None` when the ray cannot reach the limb.
+    pub fn ray_gap(&self, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        let sec = self.section_at(p.z);
+        let (ia2, ib2) = (1.0 / (sec.a_m * sec.a_m), 1.0 / (sec.b_m * sec.b_m));
+        let qa = n.x * n.x * ia2 + n.y * n.y * ib2;
+        if qa <= 0.0 {
+            return None;
+        }
+        let qb = 2.0 * (p.x * n.x * ia2 + p.y * n.y * ib2);
+        let qc = p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0;
+        let disc = qb * qb - 4.0 * qa * qc;
+        if !(disc > 0.0) {
+            return None; // misses, or grazes: no finite-area contact possible
+        }
+        let sd = disc.sqrt();
+        // stable roots: q = −(B + sign(B) √D)/2, t = q/A and C/q
+        let sign_b = if qb >= 0.0 { 1.0 } else { -1.0 };
+        let qq = -0.5 * (qb + sign_b * sd);
+        let (r1, r2) = if qq != 0.0 {
+            (qq / qa, qc / qq)
+        } else {
+            (0.0, 0.0)
+        };
+        let (t1, t2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+        if t2 < 0.0 {
+            return None; // the whole limb is behind the cell
+        }
+        let hit = Vec2::new(p.x + t1 * n.x, p.y + t1 * n.y);
+        let grad = Vec2::new(2.0 * hit.x * ia2, 2.0 * hit.y * ib2);
+        let d_a = -2.0 * hit.x * hit.x * ia2 / sec.a_m / sd;
+        let d_b = -2.0 * hit.y * hit.y * ib2 / sec.b_m / sd;
+        let d_point = Vec3::new(grad.x / sd, grad.y / sd, d_a * sec.da_dz + d_b * sec.db_dz);
+        let d_dir = Vec3::new(t1 * grad.x / sd, t1 * grad.y / sd, 0.0);
+        Some(RayGap {
+            gap_m: t1,
+            d_point,
+            d_dir,
+        })
+    }
+
+    /// Translation `s ≥ …` along the in-plane unit direction `d` at which the limb surface, moved
+    /// by `s d`, passes through the point `p`: the roots `s₁ ≤ s₂` of `F(p − s d) = 1` in the
+    /// section at `p.z`. Between them `p` is inside the moved limb. `None` if the line misses.
+    pub fn entry_interval(&self, p: &Vec3, d: Vec2) -> Option<(Real, Real)> {
+        let sec = self.section_at(p.z);
+        let (ia2, ib2) = (1.0 / (sec.a_m * sec.a_m), 1.0 / (sec.b_m * sec.b_m));
+        // F(p − s d) = 1  ⇔  A s² − B s + C = 0 with the ray coefficients for direction d
+        let qa = d.x * d.x * ia2 + d.y * d.y * ib2;
+        let qb = -2.0 * (p.x * d.x * ia2 + p.y * d.y * ib2);
+        let qc = p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0;
+        let disc = qb * qb - 4.0 * qa * qc;
+        if !(qa > 0.0 && disc > 0.0) {
+            return None;
+        }
+        let sd = disc.sqrt();
+        Some(((-qb - sd) / (2.0 * qa), (-qb + sd) / (2.0 * qa)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn cone() -> LimbSurface {
+        LimbSurface::new(
+            0.4,
+            vec![
+                Station {
+                    z_m: 0.0,
+                    a_m: 0.04,
+                    b_m: 0.035,
+                },
+                Station {
+                    z_m: 0.2,
+                    a_m: 0.06,
+                    b_m: 0.05,
+                },
+                Station {
+                    z_m: 0.4,
+                    a_m: 0.05,
+                    b_m: 0.05,
+                },
+            ],
+        )
+        .expect("valid limb")
+    }
+
+    #[test]
+    fn circle_gap_is_distance_to_surface() {
+        let limb = LimbSurface::new(
+            0.1,
+            vec![Station {
+                z_m: 0.0,
+                a_m: 0.05,
+                b_m: 0.05,
+            }],
+        )
+        .expect("limb");
+        // point at radius 0.06 looking at the axis: gap 0.01
+        let g = limb
+            .ray_gap(&Vec3::new(0.06, 0.0, 0.0), &Vec3::new(-1.0, 0.0, 0.0))
+            .expect("hit");
+        assert!((g.gap_m - 0.01).abs() < 1e-15);
+        // point inside at radius 0.049: overlap 0.001
+        let g = limb
+            .ray_gap(&Vec3::new(0.0, 0.049, 0.0), &Vec3::new(0.0, -1.0, 0.0))
+            .expect("hit");
+        assert!((g.gap_m + 0.001).abs() < 1e-15);
+        // looking away from a limb that is behind: no contact
+        assert!(limb
+            .ray_gap(&Vec3::new(0.06, 0.0, 0.0), &Vec3::new(1.0, 0.0, 0.0))
+            .is_none());
+    }
+
+    #[test]
+    fn ray_gap_derivatives_match_finite_differences() {
+        let limb = cone();
+        let p = Vec3::new(0.052, 0.012, 0.13);
+        let n = Vec3::new(-0.95, -0.2, 0.0);
+        let g = limb.ray_gap(&p, &n).expect("hit");
+        let h = 1e-7;
+        for k in 0..3 {
+            let mut dp = Vec3::zeros();
+            dp[k] = h;
+            let fd = (limb.ray_gap(&(p + dp), &n).expect("hit").gap_m
+                - limb.ray_gap(&(p - dp), &n).expect("hit").gap_m)
+                / (2.0 * h);
+            assert!(
+                (fd - g.d_point[k]).abs() < 1e-6 * (1.0 + fd.abs()),
+                "dP[{k}]: fd {fd} vs {}",
+                g.d_point[k]
+            );
+            if k < 2 {
+                let fd = (limb.ray_gap(&p, &(n + dp)).expect("hit").gap_m
+                    - limb.ray_gap(&p, &(n - dp)).expect("hit").gap_m)
+                    / (2.0 * h);
+                assert!(
+                    (fd - g.d_dir[k]).abs() < 1e-6 * (1.0 + fd.abs()),
+                    "dN[{k}]: fd {fd} vs {}",
+                    g.d_dir[k]
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn entry_interval_brackets_the_surface() {
+        let limb = cone();
+        let p = Vec3::new(0.07, 0.01, 0.25);
+        let d = Vec2::new(1.0, 0.0);
+        let (s1, s2) = limb.entry_interval(&p, d).expect("line hits");
+        let sec = limb.section_at(p.z);
+        for s in [s1, s2] {
+            let q = Vec2::new(p.x - s * d.x, p.y - s * d.y);
+            assert!((sec.level(q) - 1.0).abs() < 1e-12);
+        }
+        assert!(s1 < s2);
+    }
+
+    #[test]
+    fn ellipse_radius_and_curvature() {
+        let s = Section {
+            a_m: 0.06,
+            b_m: 0.04,
+            da_dz: 0.0,
+            db_dz: 0.0,
+        };
+        assert!((s.radius_towards(0.0) - 0.06).abs() < 1e-15);
+        assert!((s.radius_towards(std::f64::consts::FRAC_PI_2) - 0.04).abs() < 1e-15);
+        // curvature radius at the end of the major axis is b²/a
+        assert!((s.curvature_radius_towards(0.0) - 0.04 * 0.04 / 0.06).abs() < 1e-15);
+        assert!(
+            (s.curvature_radius_towards(std::f64::consts::FRAC_PI_2) - 0.06 * 0.06 / 0.04).abs()
+                < 1e-14
+        );
+    }
+}
