@@ -1,1 +1,19 @@
-//! placeholder
+//! Foundation models: materials, layer stiffness, contact of the limb on a cuff's foam, and the
+//! metrics of the resulting pressure field.
+//!
+//! This crate knows surfaces (from `cuff-geometry`) and materials, but nothing of straps, scenes
+//! or files: callers hand it a limb surface, a cell grid and a pose, and get pressures and the
+//! generalised force with its Jacobian back. It never prints.
+//!
+//! * [`material`]: linear elastic materials, the constrained modulus, the named-materials table.
+//! * [`layers`]: bonded layers in series, `k = 1 / Σ h_i/M_i`.
+//! * [`winkler`]: the explicit Winkler contact of a limb on a cuff's cells.
+//! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
+
+pub mod error;
+pub mod layers;
+pub mod material;
+pub mod pressure_field;
+pub mod winkler;
+
+pub use error::FoundationError;

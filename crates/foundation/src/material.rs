@@ -1,0 +1,135 @@
+//! Linear elastic materials and the table of named cuff materials.
+//!
+//! ## Constrained modulus
+//! A thin layer bonded to a rigid shell and compressed normal to its face cannot expand
+//! sideways, so its one-dimensional stiffness is the *constrained* (P-wave, oedometric) modulus
+//!
+//! ```text
+//! M = E (1 − ν) / ((1 + ν)(1 − 2ν))
+//! ```
+//!
+//! (linear elasticity with ε_xx = ε_yy = 0: σ_zz = (λ + 2μ) ε_zz; e.g. Johnson, *Contact
+//! Mechanics*, 1985, §5.9 on thin layers; Timoshenko & Goodier, *Theory of Elasticity*, §84).
+//! It tends to `E` as ν → 0 and diverges as ν → ½ (incompressible layers do not act as springs).
+
+use crate::error::FoundationError;
+
+/// An isotropic linear elastic material (SI: Pa).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    pub youngs_modulus_pa: f64,
+    pub poisson: f64,
+}
+
+impl Material {
+    /// Checked constructor: `E > 0`, `−1 < ν < 0.5`.
+    pub fn new(youngs_modulus_pa: f64, poisson: f64) -> Result<Self, FoundationError> {
+        if !(youngs_modulus_pa.is_finite() && youngs_modulus_pa > 0.0) {
+            return Err(FoundationError::NonPositive {
+                what: "Young's modulus",
+                value: youngs_modulus_pa,
+            });
+        }
+        if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
+            return Err(FoundationError::PoissonOutOfRange { value: poisson });
+        }
+        Ok(Material {
+            youngs_modulus_pa,
+            poisson,
+        })
+    }
+
+    /// Constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` (Pa).
+    pub fn constrained_modulus_pa(&self) -> f64 {
+        let nu = self.poisson;
+        self.youngs_modulus_pa * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
+    }
+
+    /// Plane-strain modulus `E* = E / (1 − ν²)` (Pa).
+    pub fn plane_strain_modulus_pa(&self) -> f64 {
+        self.youngs_modulus_pa / (1.0 - self.poisson * self.poisson)
+    }
+}
+
+/// A named entry of the materials table with where its numbers come from.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NamedMaterial {
+    pub name: &'static str,
+    pub material: Material,
+    /// Source of each value, or the admission that there is none.
+    pub source: &'static str,
+}
+
+/// The table of named materials (see `shared/reference/domain-facts.md` §2 for the survey).
+///
+/// | name | E (kPa) | ν | source |
+/// |---|---|---|---|
+/// | `EVA` | 1000 | 0.05 | **no published E found**; 1 MPa sits in the 0.3–3 MPa band suggested (uncited) for soft EVA/PE foams; ν = 0.05 is the thesis' EVA-like validation foam (ch. 8) |
+/// | `Pelite` | 990 | 0.20 | E: Sanders & Daly 1994, POI 18(1):43, compressive tangent below 80 kPa (0.99 ± 0.11 MPa); ν: **no source**, closed-cell foam judgement (0.1–0.3) |
+/// | `PU_foam` | 150 | 0.25 | **no source**: open-cell PU comfort foam, E of order 0.05–0.5 MPa (uncited judgement); ν judgement |
+/// | `soft_tissue` | 30 | 0.45 | E: within 10–90 kPa reported for lower-limb sites (Zheng & Mak 1999, unchecked recollection); ν = 0.45 as used by Lu & Zheng 2004, Med Biol Eng Comput 42:535 |
+pub const MATERIALS: [NamedMaterial; 4] = [
+    NamedMaterial {
+        name: "EVA",
+        material: Material { youngs_modulus_pa: 1.0e6, poisson: 0.05 },
+        source: "E: no published value found, 1 MPa is inside the uncited 0.3-3 MPa band for soft EVA/PE foams; nu: thesis ch. 8 EVA-like validation foam",
+    },
+    NamedMaterial {
+        name: "Pelite",
+        material: Material { youngs_modulus_pa: 0.99e6, poisson: 0.2 },
+        source: "E: Sanders & Daly 1994, POI 18(1):43 (compressive tangent < 80 kPa); nu: no source, closed-cell foam judgement",
+    },
+    NamedMaterial {
+        name: "PU_foam",
+        material: Material { youngs_modulus_pa: 0.15e6, poisson: 0.25 },
+        source: "no source: open-cell PU comfort foam, E of order 0.05-0.5 MPa (uncited judgement)",
+    },
+    NamedMaterial {
+        name: "soft_tissue",
+        material: Material { youngs_modulus_pa: 30.0e3, poisson: 0.45 },
+        source: "E: inside 10-90 kPa for lower-limb sites (Zheng & Mak 1999, unchecked); nu: Lu & Zheng 2004, Med Biol Eng Comput 42:535",
+    },
+];
+
+/// Look a material up by name (case-insensitive; `-`, `_` and spaces are equivalent).
+pub fn named_material(name: &str) -> Result<NamedMaterial, FoundationError> {
+    let norm = |s: &str| s.to_ascii_lowercase().replace(['-', ' '], "_");
+    let key = norm(name);
+    MATERIALS
+        .iter()
+        .find(|m| norm(m.name) == key)
+        .copied()
+        .ok_or_else(|| FoundationError::UnknownMaterial {
+            name: name.to_string(),
+            known: MATERIALS
+                .iter()
+                .map(|m| m.name)
+                .collect::<Vec<_>>()
+                .join(", "),
+        })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn constrained_modulus_limits() {
+        let m = Material::new(1.0e6, 0.0).expect("valid");
+        assert!((m.constrained_modulus_pa() - 1.0e6).abs() < 1e-6);
+        // ν = 0.25: M = E·0.75/(1.25·0.5) = 1.2 E
+        let m = Material::new(1.0e6, 0.25).expect("valid");
+        assert!((m.constrained_modulus_pa() - 1.2e6).abs() < 1e-6);
+        assert!(Material::new(1.0e6, 0.5).is_err());
+        assert!(Material::new(1.0e6, -1.0).is_err());
+        assert!(Material::new(0.0, 0.2).is_err());
+    }
+
+    #[test]
+    fn lookup_is_forgiving_about_case_and_separators() {
+        assert_eq!(named_material("eva").expect("known").name, "EVA");
+        assert_eq!(named_material("pu-foam").expect("known").name, "PU_foam");
+        let err = named_material("EVB").expect_err("unknown");
+        assert!(err.to_string().contains("EVA, Pelite"));
+    }
+}
