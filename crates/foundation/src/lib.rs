@@ -9,11 +9,15 @@
 //! * [`layers`]: bonded layers in series, `k = 1 / Σ h_i/M_i`.
 //! * [`winkler`]: the explicit Winkler contact of a limb on a cuff's cells.
 //! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
+//! * [`tekscan`]: Tekscan ASCII exports (`.asf`/`.csv`) read and written as text.
+//! * [`map_metrics`]: the thesis' pressure-map metrics over a recording (sensel grids over time).
 
 pub mod error;
 pub mod layers;
+pub mod map_metrics;
 pub mod material;
 pub mod pressure_field;
+pub mod tekscan;
 pub mod winkler;
 
 pub use error::FoundationError;

@@ -1,0 +1,503 @@
+//! Pressure-map metrics over time: the five interface metrics of the thesis (ch. 4.2.4), plus peak
+//! and 95th-percentile pressure.
+//!
+//! A recording is a sequence of frames on a rectangular sensel grid (`rows × cols`, row-major).
+//! Each sensel holds `Some(p)` with `p ≥ 0` in kPa, or `None` when it is masked (outside the
+//! sensor outline, Tekscan's `B`). No NaN ever reaches the arithmetic: masked sensels are an
+//! `Option`, and [`PressureSequence::new`] rejects non-finite and negative readings.
+//!
+//! ## Definitions (issue 6; chosen to compare with the thesis' MATLAB tables)
+//!
+//! Let `t` be the active threshold (kPa, default 0). In frame `f`, the *active* sensels are the
+//! unmasked sensels with `p > t` (strictly greater); `A_f` is their set and `n_f = |A_f|`;
+//! `N` is the number of unmasked sensels. *Contact frames* are those with `n_f ≥ 1`; every
+//! per-frame quantity below is averaged over contact frames only, and every variance over time
+//! is taken over contact frames only.
+//!
+//! - mean active pressure: `mean_f ( mean_{i∈A_f} p_i )`
+//! - pressure variance: `mean_f ( var_{i∈A_f} p_i )` (kPa²)
+//! - mean active fraction: `mean_f ( n_f / N )` (a fraction in [0, 1], not a percentage)
+//! - active-fraction variance: `var_f ( n_f / N )`
+//! - CoP variance: `[var_f X_f, var_f Y_f]` (mm²), with the centre of pressure over the active
+//!   sensels `X_f = Σ p_i x_i / Σ p_i`, `Y_f = Σ p_i y_i / Σ p_i`. Column = X, row = Y; sensel
+//!   `(r, c)` sits at `x = (c + ½)·COL_SPACING`, `y = (r + ½)·ROW_SPACING` (its centre).
+//! - peak and p95 pressure: over all active sensel readings of all frames pooled.
+//!
+//! `var` is the sample variance `Σ (v − v̄)² / (n − 1)`, as MATLAB's `var`; a single value
+//! (one active sensel in a frame, or one contact frame) gives variance 0, as MATLAB does.
+//!
+//! The percentile follows MATLAB's `prctile` (Statistics Toolbox): for `n` sorted values
+//! `v_1 ≤ … ≤ v_n`, `v_k` is the `100 (k − ½) / n`-th percentile, percentiles in between are
+//! linearly interpolated, and below the first / above the last the extreme value is taken.
+//!
+//! Per-frame total force, when the sensel area is known, is `F_f = Σ_{i∈A_f} p_i · a` with
+//! `a` the sensel area: kPa · mm² = 10⁻³ N.
+//!
+//! Frames with no active sensel still appear in the per-frame series (active fraction 0, no CoP),
+//! so a user who wants the active fraction averaged over *all* frames can take it from there.
+
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// Newtons per (kPa · mm²).
+const NEWTON_PER_KPA_MM2: f64 = 1e-3;
+
+/// Errors building a pressure sequence or computing its metrics.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum MapMetricsError {
+    /// The grid has a zero dimension.
+    #[error("sensor grid must have at least one row and one column, got {rows} × {cols}")]
+    EmptyGrid { rows: usize, cols: usize },
+    /// A spacing or the sensel area is not a positive finite number.
+    #[error("{what} must be a positive finite number, got {value}")]
+    BadGeometry { what: &'static str, value: f64 },
+    /// A frame holds the wrong number of sensels.
+    #[error("frame {frame} holds {found} sensels, the {rows} × {cols} grid needs {expected}")]
+    FrameSize {
+        frame: usize,
+        rows: usize,
+        cols: usize,
+        expected: usize,
+        found: usize,
+    },
+    /// A reading is NaN, infinite or negative.
+    #[error(
+        "frame {frame}, row {row}, column {col}: pressure {value} kPa is not a finite number ≥ 0 \
+         (mask the sensel with None instead)"
+    )]
+    BadReading {
+        frame: usize,
+        row: usize,
+        col: usize,
+        value: f64,
+    },
+    /// A frame time is not finite.
+    #[error("frame {frame}: time {value} s is not finite")]
+    BadTime { frame: usize, value: f64 },
+    /// Every sensel of the grid is masked.
+    #[error("every sensel of the grid is masked in frame {frame}; nothing to measure")]
+    AllMasked { frame: usize },
+    /// The sequence has no frames.
+    #[error("the recording has no frames")]
+    NoFrames,
+    /// The active threshold is not a finite number ≥ 0.
+    #[error("active threshold must be a finite number ≥ 0 kPa, got {value}")]
+    BadThreshold { value: f64 },
+    /// No sensel of any frame exceeds the threshold, so the pressure metrics are undefined.
+    #[error(
+        "no sensel exceeds the active threshold of {threshold_kpa} kPa in any of the {frames} \
+         frames; lower the threshold or check the recording"
+    )]
+    NoActiveSensel { frames: usize, threshold_kpa: f64 },
+}
+
+/// Geometry of a rectangular sensel grid.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SensorGrid {
+    /// Number of sensel rows (Y direction).
+    pub rows: usize,
+    /// Number of sensel columns (X direction).
+    pub cols: usize,
+    /// Centre-to-centre distance between rows, mm.
+    pub row_spacing_mm: f64,
+    /// Centre-to-centre distance between columns, mm.
+    pub col_spacing_mm: f64,
+    /// Area of one sensel, mm²; `None` when unknown (then no force is reported).
+    pub sensel_area_mm2: Option<f64>,
+}
+
+impl SensorGrid {
+    /// Number of sensels, `rows × cols`.
+    pub fn len(&self) -> usize {
+        self.rows * self.cols
+    }
+
+    /// True when the grid has no sensel.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Centre of sensel `(row, col)` in mm: `[x, y] = [(col + ½)·col_spacing, (row + ½)·row_spacing]`.
+    pub fn sensel_centre_mm(&self, row: usize, col: usize) -> [f64; 2] {
+        [
+            (col as f64 + 0.5) * self.col_spacing_mm,
+            (row as f64 + 0.5) * self.row_spacing_mm,
+        ]
+    }
+
+    /// Sensor outline `[width, height]` in mm (`cols·col_spacing`, `rows·row_spacing`).
+    pub fn extent_mm(&self) -> [f64; 2] {
+        [
+            self.cols as f64 * self.col_spacing_mm,
+            self.rows as f64 * self.row_spacing_mm,
+        ]
+    }
+
+    fn validate(&self) -> Result<(), MapMetricsError> {
+        if self.rows == 0 || self.cols == 0 {
+            return Err(MapMetricsError::EmptyGrid {
+                rows: self.rows,
+                cols: self.cols,
+            });
+        }
+        positive("row spacing (mm)", self.row_spacing_mm)?;
+        positive("column spacing (mm)", self.col_spacing_mm)?;
+        if let Some(a) = self.sensel_area_mm2 {
+            positive("sensel area (mm²)", a)?;
+        }
+        Ok(())
+    }
+}
+
+fn positive(what: &'static str, value: f64) -> Result<(), MapMetricsError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(MapMetricsError::BadGeometry { what, value })
+    }
+}
+
+/// One pressure map: `rows × cols` readings in kPa, row-major; `None` = masked sensel.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct PressureFrame {
+    /// Time of the frame in seconds from the start of the recording, when known.
+    pub time_s: Option<f64>,
+    /// Readings, row-major (`index = row · cols + col`), kPa.
+    pub values_kpa: Vec<Option<f64>>,
+}
+
+/// A validated sequence of pressure frames on one grid.
+///
+/// Built only through [`PressureSequence::new`], so every frame has `rows × cols` readings,
+/// all finite and ≥ 0, and the grid geometry is positive.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PressureSequence {
+    grid: SensorGrid,
+    frames: Vec<PressureFrame>,
+}
+
+impl PressureSequence {
+    /// Validate a grid and its frames.
+    pub fn new(grid: SensorGrid, frames: Vec<PressureFrame>) -> Result<Self, MapMetricsError> {
+        grid.validate()?;
+        if frames.is_empty() {
+            return Err(MapMetricsError::NoFrames);
+        }
+        let expected = grid.len();
+        for (f, frame) in frames.iter().enumerate() {
+            if frame.values_kpa.len() != expected {
+                return Err(MapMetricsError::FrameSize {
+                    frame: f,
+                    rows: grid.rows,
+                    cols: grid.cols,
+                    expected,
+                    found: frame.values_kpa.len(),
+                });
+            }
+            if let Some(t) = frame.time_s {
+                if !t.is_finite() {
+                    return Err(MapMetricsError::BadTime { frame: f, value: t });
+                }
+            }
+            let mut unmasked = 0usize;
+            for (i, v) in frame.values_kpa.iter().enumerate() {
+                if let Some(p) = *v {
+                    if !(p.is_finite() && p >= 0.0) {
+                        return Err(MapMetricsError::BadReading {
+                            frame: f,
+                            row: i / grid.cols,
+                            col: i % grid.cols,
+                            value: p,
+                        });
+                    }
+                    unmasked += 1;
+                }
+            }
+            if unmasked == 0 {
+                return Err(MapMetricsError::AllMasked { frame: f });
+            }
+        }
+        Ok(Self { grid, frames })
+    }
+
+    /// The sensel grid.
+    pub fn grid(&self) -> &SensorGrid {
+        &self.grid
+    }
+
+    /// The frames, in recording order.
+    pub fn frames(&self) -> &[PressureFrame] {
+        &self.frames
+    }
+
+    /// Give the frames back (e.g. to build a modified sequence).
+    pub fn into_parts(self) -> (SensorGrid, Vec<PressureFrame>) {
+        (self.grid, self.frames)
+    }
+}
+
+/// Settings of the metrics computation.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct MetricsSettings {
+    /// A sensel is active when its pressure is strictly greater than this, kPa.
+    /// Default 0; valid range: finite, ≥ 0.
+    pub active_threshold_kpa: f64,
+}
+
+impl Default for MetricsSettings {
+    fn default() -> Self {
+        Self {
+            active_threshold_kpa: 0.0,
+        }
+    }
+}
+
+/// The recording-level metrics. Field names are the `cuff metrics --json` keys (issue 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapMetrics {
+    /// Number of frames in the recording (all of them, with or without contact).
+    pub frames: usize,
+    /// Mean over contact frames of the mean active-sensel pressure, kPa.
+    pub mean_active_pressure_kpa: f64,
+    /// Mean over contact frames of the sample variance of active-sensel pressures, kPa².
+    pub pressure_variance_kpa2: f64,
+    /// Mean over contact frames of the active fraction (active / unmasked sensels), in [0, 1].
+    pub mean_active_fraction: f64,
+    /// Sample variance over contact frames of the active fraction.
+    pub active_fraction_variance: f64,
+    /// Sample variances over contact frames of the CoP `[X, Y]`, mm².
+    pub cop_variance_mm2: [f64; 2],
+    /// Largest active reading of the recording, kPa.
+    pub peak_pressure_kpa: f64,
+    /// 95th percentile (MATLAB `prctile`) of all active readings pooled, kPa.
+    pub p95_pressure_kpa: f64,
+}
+
+/// Per-frame values, for plotting.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct FrameSample {
+    /// Position of the frame in the sequence (0-based).
+    pub index: usize,
+    /// Frame time, s, when the recording gives it.
+    pub time_s: Option<f64>,
+    /// Number of active sensels.
+    pub active_sensels: usize,
+    /// Active sensels / unmasked sensels.
+    pub active_fraction: f64,
+    /// Mean active pressure of this frame, kPa (`None` without contact).
+    pub mean_active_pressure_kpa: Option<f64>,
+    /// Largest reading of this frame among active sensels, kPa (`None` without contact).
+    pub peak_pressure_kpa: Option<f64>,
+    /// Σ p·a over active sensels, N (`None` without contact or without a sensel area).
+    pub total_force_n: Option<f64>,
+    /// Centre of pressure `[x, y]`, mm (`None` without contact).
+    pub cop_mm: Option<[f64; 2]>,
+}
+
+/// Metrics plus the per-frame series they came from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MapReport {
+    /// The recording-level metrics.
+    pub metrics: MapMetrics,
+    /// Number of frames with at least one active sensel (the frames the averages run over).
+    pub contact_frames: usize,
+    /// The threshold used, kPa.
+    pub active_threshold_kpa: f64,
+    /// One sample per frame, in order.
+    pub series: Vec<FrameSample>,
+}
+
+/// Compute the metrics of a sequence (definitions in the module documentation).
+pub fn compute(
+    sequence: &PressureSequence,
+    settings: &MetricsSettings,
+) -> Result<MapReport, MapMetricsError> {
+    let t = settings.active_threshold_kpa;
+    if !(t.is_finite() && t >= 0.0) {
+        return Err(MapMetricsError::BadThreshold { value: t });
+    }
+    let grid = &sequence.grid;
+    let mut series = Vec::with_capacity(sequence.frames.len());
+    let mut frame_means = Vec::new();
+    let mut frame_vars = Vec::new();
+    let mut fractions = Vec::new();
+    let mut cop_x = Vec::new();
+    let mut cop_y = Vec::new();
+    let mut pooled = Vec::new();
+    let mut active = Vec::with_capacity(grid.len());
+
+    for (index, frame) in sequence.frames.iter().enumerate() {
+        active.clear();
+        let mut unmasked = 0usize;
+        let (mut sum_p, mut sum_px, mut sum_py) = (0.0, 0.0, 0.0);
+        for (i, v) in frame.values_kpa.iter().enumerate() {
+            let Some(p) = *v else { continue };
+            unmasked += 1;
+            if p > t {
+                let [x, y] = grid.sensel_centre_mm(i / grid.cols, i % grid.cols);
+                sum_p += p;
+                sum_px += p * x;
+                sum_py += p * y;
+                active.push(p);
+            }
+        }
+        // `unmasked ≥ 1` is guaranteed by PressureSequence::new.
+        let fraction = active.len() as f64 / unmasked as f64;
+        let mut sample = FrameSample {
+            index,
+            time_s: frame.time_s,
+            active_sensels: active.len(),
+            active_fraction: fraction,
+            mean_active_pressure_kpa: None,
+            peak_pressure_kpa: None,
+            total_force_n: None,
+            cop_mm: None,
+        };
+        if !active.is_empty() {
+            let mean = mean(&active);
+            // sum_p > 0 because every active p > t ≥ 0.
+            let cop = [sum_px / sum_p, sum_py / sum_p];
+            frame_means.push(mean);
+            frame_vars.push(sample_variance(&active));
+            fractions.push(fraction);
+            cop_x.push(cop[0]);
+            cop_y.push(cop[1]);
+            pooled.extend_from_slice(&active);
+            sample.mean_active_pressure_kpa = Some(mean);
+            sample.peak_pressure_kpa = active.iter().copied().reduce(f64::max);
+            sample.total_force_n = grid.sensel_area_mm2.map(|a| sum_p * a * NEWTON_PER_KPA_MM2);
+            sample.cop_mm = Some(cop);
+        }
+        series.push(sample);
+    }
+
+    if pooled.is_empty() {
+        return Err(MapMetricsError::NoActiveSensel {
+            frames: sequence.frames.len(),
+            threshold_kpa: t,
+        });
+    }
+    pooled.sort_by(f64::total_cmp);
+    let peak = pooled[pooled.len() - 1];
+    let metrics = MapMetrics {
+        frames: sequence.frames.len(),
+        mean_active_pressure_kpa: mean(&frame_means),
+        pressure_variance_kpa2: mean(&frame_vars),
+        mean_active_fraction: mean(&fractions),
+        active_fraction_variance: sample_variance(&fractions),
+        cop_variance_mm2: [sample_variance(&cop_x), sample_variance(&cop_y)],
+        peak_pressure_kpa: peak,
+        p95_pressure_kpa: prctile_sorted(&pooled, 95.0),
+    };
+    Ok(MapReport {
+        metrics,
+        contact_frames: frame_means.len(),
+        active_threshold_kpa: t,
+        series,
+    })
+}
+
+/// Arithmetic mean; 0 for an empty slice.
+fn mean(values: &[f64]) -> f64 {
+    if values.is_empty() {
+        0.0
+    } else {
+        values.iter().sum::<f64>() / values.len() as f64
+    }
+}
+
+/// Sample variance `Σ (v − v̄)² / (n − 1)` (MATLAB `var`); 0 for fewer than two values.
+pub fn sample_variance(values: &[f64]) -> f64 {
+    let n = values.len();
+    if n < 2 {
+        return 0.0;
+    }
+    let m = mean(values);
+    values.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64
+}
+
+/// Percentile `pct` (0–100) of ascending-sorted values, MATLAB `prctile` convention: `v_k` is the
+/// `100 (k − ½) / n`-th percentile, linear in between, clamped to the extremes outside.
+/// Returns 0 for an empty slice.
+pub fn prctile_sorted(sorted: &[f64], pct: f64) -> f64 {
+    let n = sorted.len();
+    if n == 0 {
+        return 0.0;
+    }
+    // Fractional 1-based rank: pct = 100 (k − ½) / n  ⇔  k = n·pct/100 + ½.
+    let k = n as f64 * pct / 100.0 + 0.5;
+    if k <= 1.0 {
+        return sorted[0];
+    }
+    if k >= n as f64 {
+        return sorted[n - 1];
+    }
+    let lo = k.floor();
+    let frac = k - lo;
+    // 1 ≤ lo < n, so both indices are in range.
+    let i = lo as usize - 1;
+    sorted[i] + frac * (sorted[i + 1] - sorted[i])
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const TOL: f64 = 1e-12;
+
+    #[test]
+    fn variance_of_one_value_is_zero() {
+        assert_eq!(sample_variance(&[3.0]), 0.0);
+        assert_eq!(sample_variance(&[]), 0.0);
+    }
+
+    #[test]
+    fn variance_is_n_minus_one() {
+        // mean 2, squared deviations 1 + 0 + 1 = 2, / (3 − 1) = 1
+        assert!((sample_variance(&[1.0, 2.0, 3.0]) - 1.0).abs() < TOL);
+    }
+
+    #[test]
+    fn prctile_matches_matlab_convention() {
+        // MATLAB: prctile([1 2 3 4], 50) = 2.5; prctile([1 2 3 4], 95) = 4 (rank 4.3 > n);
+        // prctile(1:10, 95) = 10 (rank 10); prctile(1:20, 95): rank 19.5 → 19.5.
+        let four = [1.0, 2.0, 3.0, 4.0];
+        assert!((prctile_sorted(&four, 50.0) - 2.5).abs() < TOL);
+        assert!((prctile_sorted(&four, 95.0) - 4.0).abs() < TOL);
+        assert!((prctile_sorted(&four, 1.0) - 1.0).abs() < TOL);
+        let ten: Vec<f64> = (1..=10).map(f64::from).collect();
+        assert!((prctile_sorted(&ten, 95.0) - 10.0).abs() < TOL);
+        let twenty: Vec<f64> = (1..=20).map(f64::from).collect();
+        assert!((prctile_sorted(&twenty, 95.0) - 19.5).abs() < TOL);
+        assert!((prctile_sorted(&[7.0], 95.0) - 7.0).abs() < TOL);
+    }
+
+    #[test]
+    fn threshold_is_strict() {
+        let grid = SensorGrid {
+            rows: 1,
+            cols: 2,
+            row_spacing_mm: 1.0,
+            col_spacing_mm: 1.0,
+            sensel_area_mm2: None,
+        };
+        let seq = PressureSequence::new(
+            grid,
+            vec![PressureFrame {
+                time_s: None,
+                values_kpa: vec![Some(5.0), Some(6.0)],
+            }],
+        );
+        let Ok(seq) = seq else {
+            panic!("valid sequence rejected: {seq:?}")
+        };
+        let settings = MetricsSettings {
+            active_threshold_kpa: 5.0,
+        };
+        match compute(&seq, &settings) {
+            Ok(r) => assert_eq!(r.series[0].active_sensels, 1),
+            Err(e) => panic!("{e}"),
+        }
+    }
+}
