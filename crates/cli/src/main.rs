@@ -1,1 +1,58 @@
-fn main() {}
+//! `cuff`: the command-line front end. It owns files, units shown to people, pictures and exit
+//! codes; the physics lives in the library crates.
+//!
+//! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
+//! (nothing written); 3 an output could not be written.
+
+mod cmd_run;
+mod output;
+mod plot;
+mod summary;
+mod units;
+
+use clap::{Parser, Subcommand};
+
+#[derive(Debug, Parser)]
+#[command(
+    name = "cuff",
+    version,
+    about = "Exoskeleton and orthosis cuff design: secure a limb into its cuffs and see the pressure it feels"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Secure a limb into a scene's cuffs: pressure maps, CoP, strap loads (summary.json, CSV, PNG)
+    Run(cmd_run::RunArgs),
+}
+
+/// Why a command failed, which decides its exit code.
+#[derive(Debug)]
+pub enum Failure {
+    /// The user's input is wrong (exit 2, nothing written).
+    Input(String),
+    /// An output could not be written (exit 3).
+    Output(anyhow::Error),
+}
+
+fn main() {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => cmd_run::run(a),
+    };
+    let code = match result {
+        Ok(code) => code,
+        Err(Failure::Input(msg)) => {
+            eprintln!("error: {msg}");
+            2
+        }
+        Err(Failure::Output(e)) => {
+            eprintln!("error: {e:#}");
+            3
+        }
+    };
+    std::process::exit(code);
+}

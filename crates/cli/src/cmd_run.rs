@@ -1,0 +1,101 @@
+//! `cuff run SCENE --out DIR [--json]`: secure a limb into a scene's cuffs and write the results.
+
+use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::summary;
+use crate::Failure;
+use anyhow::{Context, Result};
+use cuff_strap::scene::Scene;
+use cuff_strap::securing::{secure, Solution};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct RunArgs {
+    /// Scene file (RON), e.g. designs/h3-shank.ron
+    pub scene: PathBuf,
+    /// Folder for summary.json, pressure_<cuff>.csv and pressure_<cuff>.png
+    #[arg(long, default_value = "out")]
+    pub out: PathBuf,
+    /// Print summary.json on stdout instead of the readable summary
+    #[arg(long)]
+    pub json: bool,
+    /// Skip the PNG pictures (faster on huge grids)
+    #[arg(long)]
+    pub no_pictures: bool,
+}
+
+/// The per-cell CSV: one row per cell, so anyone can integrate the force themselves.
+pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
+    let c = &sol.cuffs[ci];
+    let mut s = String::with_capacity(c.grid.cells.len() * 120);
+    s.push_str("arc_mm,axial_mm,x_mm,y_mm,z_mm,nx,ny,nz,area_mm2,pressure_kpa\n");
+    for (cell, p) in c.grid.cells.iter().zip(&c.pressures_pa) {
+        let _ = writeln!(
+            s,
+            "{:.6},{:.6},{:.6},{:.6},{:.6},{:.9},{:.9},{:.9},{:.9},{:.9}",
+            cell.arc_m * 1e3,
+            cell.axial_m * 1e3,
+            cell.centre.x * 1e3,
+            cell.centre.y * 1e3,
+            cell.centre.z * 1e3,
+            cell.normal.x,
+            cell.normal.y,
+            cell.normal.z,
+            cell.area_m2 * 1e6,
+            p * 1e-3
+        );
+    }
+    s
+}
+
+pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
+    let scene = Scene::from_path(&args.scene).map_err(|e| Failure::Input(e.to_string()))?;
+    let t0 = Instant::now();
+    let sol = secure(&scene);
+    let solve_seconds = t0.elapsed().as_secs_f64();
+    let sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
+    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures).map_err(Failure::Output)?;
+    if args.json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&sum).map_err(|e| Failure::Output(e.into()))?
+        );
+    } else {
+        print!("{}", summary::render_text(&sum));
+        println!("\nwrote {}", args.out.join("summary.json").display());
+    }
+    Ok(if sol.converged() { 0 } else { 1 })
+}
+
+fn write_outputs(
+    dir: &Path,
+    scene: &Scene,
+    sol: &Solution,
+    sum: &summary::Summary,
+    pictures: bool,
+) -> Result<()> {
+    ensure_dir(dir)?;
+    let json = serde_json::to_string_pretty(sum).context("serialising the summary")?;
+    for (ci, c) in sol.cuffs.iter().enumerate() {
+        let name = slug(&c.name);
+        write_atomic(
+            &dir.join(format!("pressure_{name}.csv")),
+            pressure_csv(sol, ci).as_bytes(),
+        )?;
+        if pictures {
+            let title = format!(
+                "{} — {}: peak {:.1} kPa, {:.0} % active",
+                scene.name,
+                c.name,
+                c.metrics.peak_pa * 1e-3,
+                100.0 * c.metrics.active_area_fraction
+            );
+            write_atomic_with(&dir.join(format!("pressure_{name}.png")), |tmp| {
+                crate::plot::pressure_map(tmp, c, &title)
+            })?;
+        }
+    }
+    // summary last: its presence means every other file is complete
+    write_atomic(&dir.join("summary.json"), json.as_bytes())
+}

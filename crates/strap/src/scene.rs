@@ -1,0 +1,588 @@
+//! The scene format: parse (RON via serde) → validate → SI structs.
+//!
+//! Field names carry their units (`radius_mm`, `thickness_mm`, `width_mm`, `tension_n`,
+//! `*_angle_deg`, `youngs_modulus_kpa`, `poisson`) so external tools can edit scenes. Options may
+//! be written bare (`tissue: Tissue(..)`, no `Some(..)`). Angles: the facing angle is measured in
+//! the limb cross-section from `+x` (anterior) towards `+y`; 180° puts the shell behind the limb.
+//!
+//! ```ron
+//! Scene(
+//!     name: "one cuff",
+//!     limb: Limb(length_mm: 400.0, sections: [(axial_mm: 0.0, radius_mm: 55.0)]),
+//!     cuffs: [Cuff(name: "upper", axial_mm: 300.0, width_mm: 40.0, shell_radius_mm: 70.0,
+//!                  wrap_angle_deg: 120.0, facing_angle_deg: 180.0,
+//!                  foam: [(material: "EVA", thickness_mm: 5.0)])],
+//!     straps: [Strap(cuff: "upper", width_mm: 40.0, tension_n: 39.2)],
+//!     fidelity: Balanced,
+//! )
+//! ```
+
+use crate::error::SceneError;
+use cuff_foundation::layers::{series_stiffness, Layer};
+use cuff_foundation::material::{named_material, Material};
+use cuff_geometry::cuff_grid::CuffSurface;
+use cuff_geometry::limb::{LimbSurface, Station};
+use serde::Deserialize;
+use std::path::Path;
+
+// ---------------------------------------------------------------------------------------------
+// Raw file structs (units at the edges)
+// ---------------------------------------------------------------------------------------------
+
+/// A scene as written in the file.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Scene")]
+pub struct SceneFile {
+    #[serde(default)]
+    pub name: Option<String>,
+    pub limb: LimbFile,
+    pub cuffs: Vec<CuffFile>,
+    #[serde(default)]
+    pub straps: Vec<StrapFile>,
+    #[serde(default)]
+    pub fidelity: Fidelity,
+    /// Tension ramp steps from 0 to the final tension (default 10).
+    #[serde(default)]
+    pub ramp_steps: Option<usize>,
+    /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more cuffs.
+    #[serde(default)]
+    pub free_dofs: Option<Vec<Dof>>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Limb")]
+pub struct LimbFile {
+    pub length_mm: f64,
+    pub sections: Vec<SectionFile>,
+    #[serde(default)]
+    pub tissue: Option<LayerFile>,
+}
+
+/// One cross-section: `radius_mm` (circle) or `semi_axes_mm: (x, y)` (ellipse).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Section")]
+pub struct SectionFile {
+    pub axial_mm: f64,
+    #[serde(default)]
+    pub radius_mm: Option<f64>,
+    #[serde(default)]
+    pub semi_axes_mm: Option<(f64, f64)>,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Cuff")]
+pub struct CuffFile {
+    pub name: String,
+    /// Axial position of the cuff's mid-plane along the segment.
+    pub axial_mm: f64,
+    pub width_mm: f64,
+    /// Inner radius of curvature of the rigid shell (where the foam is bonded).
+    pub shell_radius_mm: f64,
+    pub wrap_angle_deg: f64,
+    pub facing_angle_deg: f64,
+    /// Clearance of the foam apex from the nominal limb surface when mounted (default 0).
+    #[serde(default)]
+    pub standoff_mm: Option<f64>,
+    /// Shell wall thickness (default 4 mm); the strap anchors on its outer face.
+    #[serde(default)]
+    pub shell_thickness_mm: Option<f64>,
+    /// Foam layers, the one touching the limb first.
+    pub foam: Vec<LayerFile>,
+}
+
+/// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values
+/// override the named ones), and its `thickness_mm`.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Layer")]
+pub struct LayerFile {
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub youngs_modulus_kpa: Option<f64>,
+    #[serde(default)]
+    pub poisson: Option<f64>,
+    pub thickness_mm: f64,
+}
+
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Strap")]
+pub struct StrapFile {
+    #[serde(default)]
+    pub name: Option<String>,
+    /// Name of the cuff whose open side the strap closes.
+    pub cuff: String,
+    pub width_mm: f64,
+    pub tension_n: f64,
+}
+
+/// Resolution: a preset, or explicit cell counts per cuff.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+pub enum Fidelity {
+    Fast,
+    #[default]
+    Balanced,
+    Reference,
+    Cells {
+        arc: usize,
+        axial: usize,
+    },
+}
+
+/// A pose degree of freedom of the limb.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+pub enum Dof {
+    X,
+    Y,
+    Z,
+    TiltX,
+    TiltY,
+    TwistZ,
+}
+
+impl Dof {
+    pub fn index(self) -> usize {
+        match self {
+            Dof::X => 0,
+            Dof::Y => 1,
+            Dof::Z => 2,
+            Dof::TiltX => 3,
+            Dof::TiltY => 4,
+            Dof::TwistZ => 5,
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Validated scene (SI)
+// ---------------------------------------------------------------------------------------------
+
+/// Target cell size (arc, axial) in metres for each preset.
+pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
+    match f {
+        Fidelity::Fast => Some((2.0e-3, 5.0e-3)),
+        Fidelity::Balanced => Some((0.5e-3, 2.0e-3)),
+        Fidelity::Reference => Some((0.125e-3, 0.5e-3)),
+        Fidelity::Cells { .. } => None,
+    }
+}
+
+/// Most cells along one direction of one cuff.
+pub const MAX_CELLS_PER_DIRECTION: usize = 200_000;
+/// Most cells in a whole scene (memory cap: ~100 bytes per cell, so about 1 GB).
+pub const MAX_CELLS_TOTAL: usize = 10_000_000;
+
+/// A validated cuff.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CuffSpec {
+    pub name: String,
+    pub surface: CuffSurface,
+    pub shell_radius_m: f64,
+    pub shell_thickness_m: f64,
+    pub foam: Vec<Layer>,
+    /// Winkler modulus of the foam stack in series with the limb tissue (Pa/m).
+    pub k_pa_per_m: f64,
+    pub n_arc: usize,
+    pub n_axial: usize,
+}
+
+/// A validated strap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrapSpec {
+    pub name: String,
+    pub cuff: usize,
+    pub width_m: f64,
+    pub tension_n: f64,
+}
+
+/// A validated scene in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    pub name: String,
+    pub limb: LimbSurface,
+    pub tissue: Option<Layer>,
+    pub cuffs: Vec<CuffSpec>,
+    pub straps: Vec<StrapSpec>,
+    pub fidelity: Fidelity,
+    pub ramp_steps: usize,
+    /// Free pose DOFs `[x, y, z, θx, θy, θz]`.
+    pub free: [bool; 6],
+}
+
+impl Scene {
+    /// Read, parse and validate a scene file.
+    pub fn from_path(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|source| SceneError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Scene::from_str_named(&text, &path.display().to_string())
+    }
+
+    /// Parse and validate scene text; `file` names it in errors.
+    pub fn from_str_named(text: &str, file: &str) -> Result<Scene, SceneError> {
+        let raw = parse_scene(text, file)?;
+        validate(&raw, file)
+    }
+
+    /// Total cell count over all cuffs.
+    pub fn total_cells(&self) -> usize {
+        self.cuffs.iter().map(|c| c.n_arc * c.n_axial).sum()
+    }
+}
+
+/// Parse RON text into the raw scene (implicit `Some`).
+pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str::<SceneFile>(text)
+        .map_err(|e| SceneError::Parse {
+            file: file.to_string(),
+            line: e.span.start.line,
+            col: e.span.start.col,
+            message: e.code.to_string(),
+        })
+}
+
+struct Check<'a> {
+    file: &'a str,
+}
+
+impl Check<'_> {
+    fn err(
+        &self,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        expected: impl Into<String>,
+    ) -> SceneError {
+        SceneError::Invalid {
+            file: self.file.to_string(),
+            field: field.into(),
+            value: value.to_string(),
+            expected: expected.into(),
+        }
+    }
+    /// A finite, strictly positive length in mm → metres.
+    fn positive_mm(&self, field: impl Into<String>, v: f64) -> Result<f64, SceneError> {
+        if v.is_finite() && v > 0.0 {
+            Ok(v * 1e-3)
+        } else {
+            Err(self.err(field, v, "must be a positive length in mm (> 0)"))
+        }
+    }
+    fn material(&self, field: &str, l: &LayerFile) -> Result<Material, SceneError> {
+        let named = match &l.material {
+            Some(name) => Some(named_material(name).map_err(|e| {
+                self.err(
+                    format!("{field}.material"),
+                    format!("{name:?}"),
+                    e.to_string(),
+                )
+            })?),
+            None => None,
+        };
+        let e_pa = match (l.youngs_modulus_kpa, named) {
+            (Some(e), _) => {
+                if !(e.is_finite() && e > 0.0) {
+                    return Err(self.err(format!("{field}.youngs_modulus_kpa"), e, "must be a positive modulus in kPa (> 0)"));
+                }
+                e * 1e3
+            }
+            (None, Some(m)) => m.material.youngs_modulus_pa,
+            (None, None) => {
+                return Err(self.err(field, "(no material)", "give `material: \"EVA\"` (or another named material) or both `youngs_modulus_kpa` and `poisson`"))
+            }
+        };
+        let nu = match (l.poisson, named) {
+            (Some(nu), _) => nu,
+            (None, Some(m)) => m.material.poisson,
+            (None, None) => {
+                return Err(self.err(
+                    format!("{field}.poisson"),
+                    "(missing)",
+                    "give `poisson` in (-1, 0.5) with `youngs_modulus_kpa`",
+                ))
+            }
+        };
+        if !(nu.is_finite() && nu > -1.0 && nu < 0.5) {
+            return Err(self.err(format!("{field}.poisson"), nu, "Poisson's ratio must lie in (-1, 0.5): ν ≥ 0.5 is incompressible and cannot act as a foam layer"));
+        }
+        Ok(Material {
+            youngs_modulus_pa: e_pa,
+            poisson: nu,
+        })
+    }
+    fn layer(&self, field: &str, l: &LayerFile) -> Result<Layer, SceneError> {
+        let material = self.material(field, l)?;
+        let thickness_m = self.positive_mm(format!("{field}.thickness_mm"), l.thickness_mm)?;
+        Ok(Layer {
+            material,
+            thickness_m,
+        })
+    }
+}
+
+/// Validate a raw scene into SI.
+pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
+    let ck = Check { file };
+    let length_m = ck.positive_mm("limb.length_mm", raw.limb.length_mm)?;
+    if raw.limb.sections.is_empty() {
+        return Err(ck.err(
+            "limb.sections",
+            "[]",
+            "give at least one cross-section, e.g. (axial_mm: 0.0, radius_mm: 55.0)",
+        ));
+    }
+    let mut stations = Vec::with_capacity(raw.limb.sections.len());
+    for (i, s) in raw.limb.sections.iter().enumerate() {
+        let f = format!("limb.sections[{i}]");
+        if !(s.axial_mm.is_finite() && s.axial_mm >= 0.0 && s.axial_mm <= raw.limb.length_mm) {
+            return Err(ck.err(
+                format!("{f}.axial_mm"),
+                s.axial_mm,
+                format!("must lie on the segment, in [0, {}] mm", raw.limb.length_mm),
+            ));
+        }
+        if let Some(prev) = i.checked_sub(1).map(|j| &raw.limb.sections[j]) {
+            if !(s.axial_mm > prev.axial_mm) {
+                return Err(ck.err(
+                    format!("{f}.axial_mm"),
+                    s.axial_mm,
+                    format!(
+                        "sections must be in increasing axial order (previous at {} mm)",
+                        prev.axial_mm
+                    ),
+                ));
+            }
+        }
+        let (a, b) = match (s.radius_mm, s.semi_axes_mm) {
+            (Some(r), None) => {
+                let r = ck.positive_mm(format!("{f}.radius_mm"), r)?;
+                (r, r)
+            }
+            (None, Some((a, b))) => (
+                ck.positive_mm(format!("{f}.semi_axes_mm.0"), a)?,
+                ck.positive_mm(format!("{f}.semi_axes_mm.1"), b)?,
+            ),
+            _ => {
+                return Err(ck.err(
+                    f,
+                    "(radius)",
+                    "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
+                ))
+            }
+        };
+        stations.push(Station {
+            z_m: s.axial_mm * 1e-3,
+            a_m: a,
+            b_m: b,
+        });
+    }
+    let limb = LimbSurface::new(length_m, stations)
+        .map_err(|e| ck.err("limb", "(sections)", e.to_string()))?;
+    let tissue = match &raw.limb.tissue {
+        Some(t) => Some(ck.layer("limb.tissue", t)?),
+        None => None,
+    };
+
+    if raw.cuffs.is_empty() {
+        return Err(ck.err("cuffs", "[]", "give at least one cuff"));
+    }
+    let mut cuffs: Vec<CuffSpec> = Vec::with_capacity(raw.cuffs.len());
+    for (i, c) in raw.cuffs.iter().enumerate() {
+        let f = format!("cuffs[{i}]");
+        if c.name.trim().is_empty() {
+            return Err(ck.err(format!("{f}.name"), "\"\"", "give the cuff a name"));
+        }
+        if cuffs.iter().any(|o| o.name == c.name) {
+            return Err(ck.err(
+                format!("{f}.name"),
+                format!("{:?}", c.name),
+                "cuff names must be unique",
+            ));
+        }
+        let width_m = ck.positive_mm(format!("{f}.width_mm"), c.width_mm)?;
+        let shell_radius_m = ck.positive_mm(format!("{f}.shell_radius_mm"), c.shell_radius_mm)?;
+        let shell_thickness_m = ck.positive_mm(
+            format!("{f}.shell_thickness_mm"),
+            c.shell_thickness_mm.unwrap_or(4.0),
+        )?;
+        if !(c.wrap_angle_deg.is_finite() && c.wrap_angle_deg > 0.0 && c.wrap_angle_deg < 360.0) {
+            return Err(ck.err(
+                format!("{f}.wrap_angle_deg"),
+                c.wrap_angle_deg,
+                "must lie in (0, 360) degrees",
+            ));
+        }
+        if !c.facing_angle_deg.is_finite() {
+            return Err(ck.err(
+                format!("{f}.facing_angle_deg"),
+                c.facing_angle_deg,
+                "must be a finite angle in degrees",
+            ));
+        }
+        let standoff_m = match c.standoff_mm {
+            Some(s) if !s.is_finite() => {
+                return Err(ck.err(
+                    format!("{f}.standoff_mm"),
+                    s,
+                    "must be a finite length in mm",
+                ))
+            }
+            Some(s) => s * 1e-3,
+            None => 0.0,
+        };
+        let z0 = c.axial_mm - 0.5 * c.width_mm;
+        let z1 = c.axial_mm + 0.5 * c.width_mm;
+        if !(c.axial_mm.is_finite() && z0 >= 0.0 && z1 <= raw.limb.length_mm) {
+            return Err(ck.err(
+                format!("{f}.axial_mm"),
+                c.axial_mm,
+                format!(
+                    "the cuff ({z0} to {z1} mm) must lie on the limb segment [0, {}] mm",
+                    raw.limb.length_mm
+                ),
+            ));
+        }
+        if c.foam.is_empty() {
+            return Err(ck.err(
+                format!("{f}.foam"),
+                "[]",
+                "give at least one foam layer, e.g. (material: \"EVA\", thickness_mm: 5.0)",
+            ));
+        }
+        let mut foam = Vec::with_capacity(c.foam.len());
+        for (j, l) in c.foam.iter().enumerate() {
+            foam.push(ck.layer(&format!("{f}.foam[{j}]"), l)?);
+        }
+        let foam_thickness: f64 = foam.iter().map(|l| l.thickness_m).sum();
+        let foam_radius_m = shell_radius_m - foam_thickness;
+        if !(foam_radius_m > 0.0) {
+            return Err(ck.err(
+                format!("{f}.shell_radius_mm"),
+                c.shell_radius_mm,
+                format!(
+                    "must exceed the total foam thickness ({} mm)",
+                    foam_thickness * 1e3
+                ),
+            ));
+        }
+        let k_pa_per_m = series_stiffness(foam.iter().chain(tissue.iter()))
+            .map_err(|e| ck.err(format!("{f}.foam"), "(stack)", e.to_string()))?;
+        let facing_rad = c.facing_angle_deg.to_radians();
+        let wrap_rad = c.wrap_angle_deg.to_radians();
+        // Mount: the foam apex sits `standoff` outside the widest limb section under the cuff.
+        let rho = limb.max_radius_towards(z0 * 1e-3, z1 * 1e-3, facing_rad);
+        let dir = cuff_geometry::math::Vec2::new(facing_rad.cos(), facing_rad.sin());
+        let surface = CuffSurface {
+            centre_m: dir * (rho + standoff_m - foam_radius_m),
+            foam_radius_m,
+            facing_rad,
+            wrap_rad,
+            z_centre_m: c.axial_mm * 1e-3,
+            width_m,
+        };
+        let (n_arc, n_axial) = match preset_cell_size_m(raw.fidelity) {
+            Some((ds, dz)) => (
+                ((surface.arc_length_m() / ds).ceil() as usize).max(8),
+                ((width_m / dz).ceil() as usize).max(2),
+            ),
+            None => match raw.fidelity {
+                Fidelity::Cells { arc, axial } => (arc, axial),
+                _ => (1, 1),
+            },
+        };
+        for (name, n) in [("arc", n_arc), ("axial", n_axial)] {
+            if n == 0 || n > MAX_CELLS_PER_DIRECTION {
+                return Err(ck.err(
+                    format!("fidelity.Cells.{name}"),
+                    n,
+                    format!("cell counts must lie in 1..={MAX_CELLS_PER_DIRECTION}"),
+                ));
+            }
+        }
+        cuffs.push(CuffSpec {
+            name: c.name.clone(),
+            surface,
+            shell_radius_m,
+            shell_thickness_m,
+            foam,
+            k_pa_per_m,
+            n_arc,
+            n_axial,
+        });
+    }
+    let total: usize = cuffs.iter().map(|c| c.n_arc * c.n_axial).sum();
+    if total > MAX_CELLS_TOTAL {
+        return Err(ck.err("fidelity", total, format!("the scene would need {total} cells; the memory cap is {MAX_CELLS_TOTAL} (about 1 GB): use fewer cells")));
+    }
+
+    let mut straps = Vec::with_capacity(raw.straps.len());
+    for (i, s) in raw.straps.iter().enumerate() {
+        let f = format!("straps[{i}]");
+        let cuff = cuffs.iter().position(|c| c.name == s.cuff).ok_or_else(|| {
+            ck.err(
+                format!("{f}.cuff"),
+                format!("{:?}", s.cuff),
+                format!(
+                    "no cuff of that name; cuffs: {}",
+                    cuffs
+                        .iter()
+                        .map(|c| c.name.as_str())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                ),
+            )
+        })?;
+        let width_m = ck.positive_mm(format!("{f}.width_mm"), s.width_mm)?;
+        if !(s.tension_n.is_finite() && s.tension_n >= 0.0) {
+            return Err(ck.err(
+                format!("{f}.tension_n"),
+                s.tension_n,
+                "strap tension must be ≥ 0 N",
+            ));
+        }
+        straps.push(StrapSpec {
+            name: s
+                .name
+                .clone()
+                .unwrap_or_else(|| format!("strap {}", cuffs[cuff].name)),
+            cuff,
+            width_m,
+            tension_n: s.tension_n,
+        });
+    }
+
+    let ramp_steps = raw.ramp_steps.unwrap_or(10);
+    if !(1..=10_000).contains(&ramp_steps) {
+        return Err(ck.err("ramp_steps", ramp_steps, "must lie in 1..=10000"));
+    }
+    let mut free = [false; 6];
+    match &raw.free_dofs {
+        Some(list) => {
+            if list.is_empty() {
+                return Err(ck.err("free_dofs", "[]", "free at least one DOF, e.g. [X, Y]"));
+            }
+            for d in list {
+                free[d.index()] = true;
+            }
+        }
+        None => {
+            free[0] = true;
+            free[1] = true;
+            if cuffs.len() >= 2 {
+                free[3] = true;
+                free[4] = true;
+            }
+        }
+    }
+    Ok(Scene {
+        name: raw.name.clone().unwrap_or_else(|| file.to_string()),
+        limb,
+        tissue,
+        cuffs,
+        straps,
+        fidelity: raw.fidelity,
+        ramp_steps,
+        free,
+    })
+}
