@@ -38,7 +38,8 @@
 //!   else unknown.
 //! - The closing `@@`: when it is missing and the last frame is complete, the frames are kept and
 //!   [`ReadWarning::MissingEndMarker`] is recorded, unless `START_FRAME`/`END_FRAME` promise more
-//!   frames than were read, which is [`TekscanError::Truncated`]. A frame cut short is always
+//!   frames than were read ([`TekscanError::Truncated`]) or the file stops inside a line with no
+//!   line ending, which may have cut the last number short ([`TekscanError::CutOffLine`]). A frame cut short is always
 //!   [`TekscanError::TruncatedFrame`]. With the `@@` present, a frame count that disagrees with
 //!   `START_FRAME`/`END_FRAME` is a warning, not an error. Non-blank text after `@@` is a warning.
 //!
@@ -131,6 +132,9 @@ pub enum TekscanError {
         expected: usize,
         found: usize,
     },
+    /// The file ends in the middle of a line, with no closing `@@`.
+    #[error("line {line}: the file ends in the middle of this line, without the closing `@@`; the file looks truncated")]
+    CutOffLine { line: usize },
     /// The data section holds no frame.
     #[error("line {line}: the data section holds no `Frame N` block")]
     NoFrames { line: usize },
@@ -262,11 +266,13 @@ impl TekscanHeader {
         }
     }
 
-    /// Value of an unknown/other header key, looked up case-insensitively.
+    /// Value of an unknown/other header key, looked up case-insensitively and ignoring a
+    /// trailing `:` (`"COMMENTS"` finds `COMMENTS:`).
     pub fn other_value(&self, key: &str) -> Option<&str> {
+        let key = key.trim_end_matches(':');
         self.other
             .iter()
-            .find(|(k, _)| k.eq_ignore_ascii_case(key))
+            .find(|(k, _)| k.trim_end_matches(':').eq_ignore_ascii_case(key))
             .map(|(_, v)| v.as_str())
     }
 }
@@ -448,9 +454,18 @@ pub fn parse(text: &str) -> Result<TekscanRecording, TekscanError> {
     };
     let lines = &lines[..last_line];
 
+    // An unterminated, non-blank last line may have been cut short.
+    let cut_off = !text.ends_with('\n') && lines.last().is_some_and(|(_, l)| !l.trim().is_empty());
+
     let (header, data_start) = parse_header(lines, last_line)?;
     let mut warnings = Vec::new();
-    let frames = parse_frames(&header, &lines[data_start..], last_line, &mut warnings)?;
+    let frames = parse_frames(
+        &header,
+        &lines[data_start..],
+        last_line,
+        cut_off,
+        &mut warnings,
+    )?;
     Ok(TekscanRecording {
         header,
         frames,
@@ -737,6 +752,7 @@ fn parse_frames(
     header: &TekscanHeader,
     lines: &[(usize, &str)],
     last_line: usize,
+    cut_off: bool,
     warnings: &mut Vec<ReadWarning>,
 ) -> Result<Vec<TekscanFrame>, TekscanError> {
     let scale = header.units.kpa_per_unit().unwrap_or(1.0);
@@ -821,6 +837,9 @@ fn parse_frames(
             }
         }
         None => {
+            if cut_off {
+                return Err(TekscanError::CutOffLine { line: last_line });
+            }
             if let Some(expected) = promised.filter(|&p| p > frames.len()) {
                 return Err(TekscanError::Truncated {
                     line: last_line,
