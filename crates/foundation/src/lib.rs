@@ -13,6 +13,7 @@
 //! * [`map_metrics`]: the thesis' pressure-map metrics over a recording (sensel grids over time).
 
 pub mod error;
+pub mod ladder;
 pub mod layers;
 pub mod map_metrics;
 pub mod material;

@@ -1,0 +1,232 @@
+//! The model ladder for indentation: Winkler, Pasternak/Vlasov, layered elastic, half-space.
+//!
+//! Each rung is a module that opens with its equation, sign convention, units and source:
+//!
+//! * [`kernel`]: surface compliance `g(ξ) = 2K/(E*|ξ|)` in Fourier space (half-space, bonded
+//!   layer, layer stacks by a propagator derivation).
+//! * [`influence`]: real-space influence coefficients of those kernels on a plane-strain strip
+//!   grid and on an axisymmetric ring grid, and the operators that apply them (FFT, dense).
+//! * [`contact`]: projected conjugate gradient (Polonsky–Keer) for `p ≥ 0`, `gap ≥ 0`,
+//!   `p·gap = 0`, depth- or load-controlled.
+//! * [`winkler`]: `p = k δ⁺`, `k = 1/Σ h_i/M_i`.
+//! * [`pasternak`]: Vlasov `k`, `G` from `E, ν, h`, contact as a convex QP (Clarabel).
+//! * [`nonlinear`]: foam densification and strain-stiffening tissue, as sequences of convex
+//!   problems.
+//! * [`auto`]: the rung a fidelity needs, with the reason.
+//! * [`indent`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
+//! * [`validate`]: the built-in suite against Hertz and the finite-element references.
+//!
+//! Everything here is SI inside; the only unit conversions are in [`indent`].
+
+// pub mod auto;
+pub mod contact;
+pub mod elastic;
+pub mod error;
+// pub mod indent;
+pub mod influence;
+pub mod kernel;
+// pub mod nonlinear;
+// pub mod pasternak;
+pub mod special;
+// pub mod validate;
+// pub mod winkler;
+
+pub use error::LadderError;
+
+use serde::{Deserialize, Serialize};
+
+/// One linear elastic layer, SI (validated: `E > 0`, `−1 < ν < 0.5`, `h > 0`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layer {
+    /// Young's modulus [Pa].
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio [-].
+    pub poisson: f64,
+    /// Thickness [m].
+    pub thickness_m: f64,
+}
+
+/// The indented body, SI.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Body {
+    /// Layers bonded to each other and to a rigid base; top (contact side) first.
+    BondedLayers(Vec<Layer>),
+    /// An elastic half-space.
+    HalfSpace {
+        youngs_modulus_pa: f64,
+        poisson: f64,
+    },
+}
+
+impl Body {
+    /// Total thickness [m]; `+∞` for a half-space.
+    pub fn total_thickness_m(&self) -> f64 {
+        match self {
+            Body::BondedLayers(l) => l.iter().map(|x| x.thickness_m).sum(),
+            Body::HalfSpace { .. } => f64::INFINITY,
+        }
+    }
+
+    /// The top (contact-side) material `(E [Pa], ν)`.
+    pub fn top_material(&self) -> (f64, f64) {
+        match self {
+            Body::BondedLayers(l) => l
+                .first()
+                .map(|x| (x.youngs_modulus_pa, x.poisson))
+                .unwrap_or((f64::NAN, f64::NAN)),
+            Body::HalfSpace {
+                youngs_modulus_pa,
+                poisson,
+            } => (*youngs_modulus_pa, *poisson),
+        }
+    }
+
+    /// A copy with every modulus multiplied by `factor` (linear materials scale exactly).
+    pub fn scaled_modulus(&self, factor: f64) -> Body {
+        match self {
+            Body::BondedLayers(l) => Body::BondedLayers(
+                l.iter()
+                    .map(|x| Layer {
+                        youngs_modulus_pa: x.youngs_modulus_pa * factor,
+                        ..*x
+                    })
+                    .collect(),
+            ),
+            Body::HalfSpace {
+                youngs_modulus_pa,
+                poisson,
+            } => Body::HalfSpace {
+                youngs_modulus_pa: youngs_modulus_pa * factor,
+                poisson: *poisson,
+            },
+        }
+    }
+}
+
+/// The rigid indenter, SI.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Indenter {
+    /// Exact circle of radius `radius_m`, plane strain (results per unit length).
+    Cylinder { radius_m: f64 },
+    /// Exact sphere, axisymmetric.
+    Sphere { radius_m: f64 },
+    /// Flat-ended cylindrical punch of radius `radius_m`, axisymmetric.
+    FlatPunch { radius_m: f64 },
+}
+
+impl Indenter {
+    /// Height of the indenter face above its lowest point at distance `s` from the axis [m];
+    /// `None` where the face does not exist (beyond a circle's radius or a punch's rim).
+    pub fn profile(&self, s: f64) -> Option<f64> {
+        let s = s.abs();
+        match *self {
+            Indenter::Cylinder { radius_m } | Indenter::Sphere { radius_m } => {
+                if s < radius_m {
+                    // R − √(R² − s²), written without cancellation.
+                    Some(s * s / (radius_m + (radius_m * radius_m - s * s).sqrt()))
+                } else {
+                    None
+                }
+            }
+            Indenter::FlatPunch { radius_m } => (s <= radius_m).then_some(0.0),
+        }
+    }
+
+    /// The indenter radius [m].
+    pub fn radius_m(&self) -> f64 {
+        match *self {
+            Indenter::Cylinder { radius_m }
+            | Indenter::Sphere { radius_m }
+            | Indenter::FlatPunch { radius_m } => radius_m,
+        }
+    }
+
+    /// Plane strain (cylinder) or axisymmetric (sphere, punch).
+    pub fn is_plane_strain(&self) -> bool {
+        matches!(self, Indenter::Cylinder { .. })
+    }
+
+    /// Half-width of the geometric overlap at depth `δ` (the Winkler contact) [m].
+    pub fn overlap_half_width(&self, depth_m: f64) -> f64 {
+        match *self {
+            Indenter::Cylinder { radius_m } | Indenter::Sphere { radius_m } => {
+                let d = depth_m.min(radius_m);
+                (d * (2.0 * radius_m - d)).max(0.0).sqrt()
+            }
+            Indenter::FlatPunch { radius_m } => radius_m,
+        }
+    }
+}
+
+/// A rung of the ladder, or `Auto` to let [`auto`] choose.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Model {
+    Auto,
+    Winkler,
+    Pasternak,
+    LayeredElastic,
+    HalfSpace,
+}
+
+impl Model {
+    /// The name as written in case files and reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Model::Auto => "Auto",
+            Model::Winkler => "Winkler",
+            Model::Pasternak => "Pasternak",
+            Model::LayeredElastic => "LayeredElastic",
+            Model::HalfSpace => "HalfSpace",
+        }
+    }
+}
+
+/// Accuracy preset: the error against linear elasticity a model must stay within, and the
+/// grid resolution used.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Fidelity {
+    /// ≈ 10 %.
+    Fast,
+    /// ≈ 2 %.
+    Balanced,
+    /// ≈ 0.5 %.
+    Reference,
+}
+
+impl Fidelity {
+    /// Relative error target against linear elasticity.
+    pub fn tolerance(&self) -> f64 {
+        match self {
+            Fidelity::Fast => 0.10,
+            Fidelity::Balanced => 0.02,
+            Fidelity::Reference => 0.005,
+        }
+    }
+
+    /// Cells across the contact half-width (plane strain) or radius (axisymmetric).
+    pub fn cells_per_half_width(&self) -> usize {
+        match self {
+            Fidelity::Fast => 40,
+            Fidelity::Balanced => 160,
+            Fidelity::Reference => 480,
+        }
+    }
+
+    /// Relative tolerance of the iterative contact solves.
+    pub fn solver_tolerance(&self) -> f64 {
+        match self {
+            Fidelity::Fast => 1e-6,
+            Fidelity::Balanced => 1e-8,
+            Fidelity::Reference => 1e-10,
+        }
+    }
+
+    /// The name as written in case files.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Fidelity::Fast => "Fast",
+            Fidelity::Balanced => "Balanced",
+            Fidelity::Reference => "Reference",
+        }
+    }
+}
