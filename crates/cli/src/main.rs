@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
+mod cmd_metrics;
 mod cmd_run;
 mod output;
 mod plot;
@@ -27,6 +28,8 @@ struct Cli {
 enum Command {
     /// Secure a limb into a scene's cuffs: pressure maps, CoP, strap loads (summary.json, CSV, PNG)
     Run(cmd_run::RunArgs),
+    /// Thesis pressure-map metrics of a Tekscan ASCII export (.asf/.csv), with a picture over time
+    Metrics(cmd_metrics::MetricsArgs),
 }
 
 /// Why a command failed, which decides its exit code.
@@ -42,6 +45,7 @@ fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
+        Command::Metrics(a) => cmd_metrics::run(a),
     };
     let code = match result {
         Ok(code) => code,
