@@ -1,0 +1,36 @@
+//! Issue-level claims about the shipped scenes, through the facade crate.
+
+use cuff::strap::scene::Scene;
+use cuff::strap::securing::secure;
+use std::path::Path;
+
+fn load(name: &str) -> Scene {
+    Scene::from_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("designs").join(name)).expect("shipped scene validates")
+}
+
+#[test]
+fn the_custom_conforming_cuffs_beat_the_generic_ones() {
+    // Thesis ch. 4: conforming custom surfaces give more active area and lower peaks.
+    let generic = secure(&load("h3-shank.ron"));
+    let custom = secure(&load("custom-shank.ron"));
+    assert!(generic.converged() && custom.converged());
+    for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
+        assert_eq!(g.name, c.name);
+        assert!(c.metrics.active_area_fraction > 2.0 * g.metrics.active_area_fraction, "{}: active area", g.name);
+        assert!(c.metrics.peak_pa < 0.5 * g.metrics.peak_pa, "{}: peak", g.name);
+    }
+}
+
+#[test]
+fn the_generic_scene_is_the_h3_bench_setup() {
+    // issue 2: two cuffs, shell radius larger than the limb, ~120° wrap, ~40 mm wide, 39.2 N straps
+    let s = load("h3-shank.ron");
+    assert_eq!(s.cuffs.len(), 2);
+    for c in &s.cuffs {
+        let r_limb = s.limb.section_at(c.surface.z_centre_m).mean_radius();
+        assert!(c.shell_radius_m > r_limb + c.foam.iter().map(|l| l.thickness_m).sum::<f64>());
+        assert!((c.surface.wrap_rad.to_degrees() - 120.0).abs() < 1.0);
+        assert!((c.surface.width_m - 0.040).abs() < 1e-9);
+    }
+    assert!(s.straps.iter().all(|st| (st.tension_n - 39.2).abs() < 1e-12));
+}
