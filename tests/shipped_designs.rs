@@ -34,3 +34,14 @@ fn the_generic_scene_is_the_h3_bench_setup() {
     }
     assert!(s.straps.iter().all(|st| (st.tension_n - 39.2).abs() < 1e-12));
 }
+
+#[test]
+fn the_readme_scene_example_parses_and_solves() {
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).expect("README");
+    let start = readme.find("```ron\n").expect("a ron block in the README") + "```ron\n".len();
+    let end = start + readme[start..].find("```").expect("closed block");
+    let scene = Scene::from_str_named(&readme[start..end], "README.md").unwrap_or_else(|e| panic!("README example: {e}"));
+    assert!(scene.tissue.is_some());
+    let sol = secure(&scene);
+    assert!(sol.converged() && sol.held);
+}
