@@ -18,18 +18,18 @@
 //!
 //! Everything here is SI inside; the only unit conversions are in [`indent`].
 
-// pub mod auto;
+pub mod auto;
 pub mod contact;
 pub mod elastic;
 pub mod error;
-// pub mod indent;
+pub mod indent;
 pub mod influence;
 pub mod kernel;
 // pub mod nonlinear;
-// pub mod pasternak;
+pub mod pasternak;
 pub mod special;
 // pub mod validate;
-// pub mod winkler;
+pub mod winkler;
 
 pub use error::LadderError;
 
