@@ -8,10 +8,13 @@
 //! mean active      p̄ = Σ p_i A_i / Σ_active A_i
 //! active fraction  Σ_active A_i / Σ A_i
 //! CoP              (Σ p_i A_i s_i, Σ p_i A_i z_i) / Σ p_i A_i
-//! p95              95th percentile of active-cell pressures, linear interpolation between
-//!                  order statistics at rank 0.95 (n − 1) (numpy's default)
+//! p95              95th percentile of active-cell pressures, MATLAB's `prctile` convention
+//!                  (the k-th of n sorted values is the 100 (k − ½)/n-th percentile), the same
+//!                  as the sensor metrics of [`crate::map_metrics`], so simulated and measured
+//!                  maps compare like for like
 //! ```
 
+use crate::map_metrics::prctile_sorted;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::Vec3;
 
@@ -31,21 +34,6 @@ pub struct FieldMetrics {
     pub cop_m: Option<[f64; 2]>,
     /// Area fraction above a threshold pressure (the one passed to [`field_metrics`]).
     pub fraction_above_threshold: f64,
-}
-
-/// Percentile `q ∈ [0, 1]` of sorted values by linear interpolation at rank `q (n − 1)`.
-pub fn percentile_sorted(sorted: &[f64], q: f64) -> f64 {
-    match sorted.len() {
-        0 => 0.0,
-        1 => sorted[0],
-        n => {
-            let r = q.clamp(0.0, 1.0) * (n - 1) as f64;
-            let lo = r.floor() as usize;
-            let hi = (lo + 1).min(n - 1);
-            let w = r - lo as f64;
-            sorted[lo] * (1.0 - w) + sorted[hi] * w
-        }
-    }
 }
 
 /// Compute the metrics of `pressures_pa` on `grid`; `threshold_pa` sets `fraction_above_threshold`.
@@ -78,7 +66,7 @@ pub fn field_metrics(grid: &CellGrid, pressures_pa: &[f64], threshold_pa: f64) -
     active.sort_by(f64::total_cmp);
     FieldMetrics {
         peak_pa: peak,
-        p95_pa: percentile_sorted(&active, 0.95),
+        p95_pa: prctile_sorted(&active, 95.0),
         mean_active_pa: if active_area > 0.0 {
             fsum / active_area
         } else {
@@ -108,13 +96,28 @@ pub fn field_metrics(grid: &CellGrid, pressures_pa: &[f64], threshold_pa: f64) -
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cuff_geometry::cuff_grid::CuffSurface;
+    use cuff_geometry::math::Vec2;
 
     #[test]
-    fn percentile_interpolates() {
-        let v = [1.0, 2.0, 3.0, 4.0, 5.0];
-        assert_eq!(percentile_sorted(&v, 0.5), 3.0);
-        // rank 0.95·4 = 3.8 → 4 + 0.8·1
-        assert!((percentile_sorted(&v, 0.95) - 4.8).abs() < 1e-12);
-        assert_eq!(percentile_sorted(&[], 0.95), 0.0);
+    fn metrics_of_a_hand_made_field() {
+        // 4 arc × 1 axial cells of equal area A; pressures 0, 10, 30, 0 kPa
+        let s = CuffSurface { centre_m: Vec2::zeros(), foam_radius_m: 0.1, facing_rad: 0.0, wrap_rad: 0.4, z_centre_m: 0.0, width_m: 0.01 };
+        let g = s.grid(4, 1).expect("grid");
+        let a = g.cells[0].area_m2;
+        let p = [0.0, 10e3, 30e3, 0.0];
+        let m = field_metrics(&g, &p, 20e3);
+        assert_eq!(m.peak_pa, 30e3);
+        assert!((m.active_area_fraction - 0.5).abs() < 1e-15);
+        assert!((m.mean_active_pa - 20e3).abs() < 1e-9); // (10 + 30) A / 2A
+        assert!((m.normal_force_sum_n - 40e3 * a).abs() < 1e-12);
+        assert!((m.fraction_above_threshold - 0.25).abs() < 1e-15);
+        // CoP arc: (10·s1 + 30·s2)/40 with s1 = −0.1·0.05, s2 = +0.1·0.05 → +0.0025 m
+        let cop = m.cop_m.expect("contact");
+        assert!((cop[0] - 0.0025).abs() < 1e-15 && cop[1].abs() < 1e-15);
+        // prctile of [10, 30] at 95 %: ranks are 25 % and 75 %, so clamped to 30
+        assert!((m.p95_pa - 30e3).abs() < 1e-9);
+        let none = field_metrics(&g, &[0.0; 4], 20e3);
+        assert!(none.cop_m.is_none() && none.mean_active_pa == 0.0);
     }
 }

@@ -235,12 +235,26 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
         .from_str::<SceneFile>(text)
-        .map_err(|e| SceneError::Parse {
-            file: file.to_string(),
-            line: e.span.start.line,
-            col: e.span.start.col,
-            message: e.code.to_string(),
+        .map_err(|e| {
+            let (line, col) = (e.span.start.line, e.span.start.col);
+            let mut message = e.code.to_string();
+            if let Some(field) = field_near(text, line, col) {
+                if !message.contains(&format!("`{field}`")) {
+                    message = format!("{message} (in field `{field}`)");
+                }
+            }
+            SceneError::Parse { file: file.to_string(), line, col, message }
         })
+}
+
+/// The `name:` field whose value starts before `(line, col)` on that line, if any: so that
+/// "Expected float" can say which field it was reading.
+fn field_near(text: &str, line: usize, col: usize) -> Option<String> {
+    let l = text.lines().nth(line.checked_sub(1)?)?;
+    let upto: String = l.chars().take(col.saturating_sub(1)).collect();
+    let colon = upto.rfind(':')?;
+    let name: String = upto[..colon].trim_end().chars().rev().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect::<Vec<_>>().into_iter().rev().collect();
+    (!name.is_empty()).then_some(name)
 }
 
 struct Check<'a> {
