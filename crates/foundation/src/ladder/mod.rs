@@ -28,7 +28,7 @@ pub mod kernel;
 // pub mod nonlinear;
 pub mod pasternak;
 pub mod special;
-// pub mod validate;
+pub mod validate;
 pub mod winkler;
 
 pub use error::LadderError;

@@ -55,7 +55,7 @@ use super::{Body, Fidelity, Indenter, LadderError, Layer};
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
 const DECAY_LENGTHS: f64 = 12.0;
 /// Upper bound on the QP size.
-const MAX_CELLS: usize = 40_000;
+const MAX_CELLS: usize = 20_000;
 /// A multiplier below this fraction of the largest counts as "no contact" for the edge.
 const CONTACT_THRESHOLD: f64 = 1e-7;
 
