@@ -25,7 +25,7 @@ pub mod error;
 pub mod indent;
 pub mod influence;
 pub mod kernel;
-// pub mod nonlinear;
+pub mod nonlinear;
 pub mod pasternak;
 pub mod special;
 pub mod validate;

@@ -49,7 +49,7 @@ use clarabel::solver::{
 use super::contact::SolveStatus;
 use super::elastic::Solved;
 use super::kernel::{constrained_modulus, shear_modulus};
-use super::winkler::{finite_layers, grid};
+use super::winkler::{finite_layers, grid, Grid};
 use super::{Body, Fidelity, Indenter, LadderError, Layer};
 
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
@@ -98,16 +98,86 @@ pub fn solve(
     }
     let gr = grid(indenter, extent, per_length);
     let n = gr.positions.len();
+    let stiffness = vec![k; n];
+    let linear = vec![0.0; n];
+    let lower: Vec<Option<f64>> = gr.profile.iter().map(|z| z.map(|z| depth_m - z)).collect();
+    let qp = foundation_qp(
+        &gr,
+        indenter.is_plane_strain(),
+        &stiffness,
+        g_s,
+        &linear,
+        &lower,
+        depth_m,
+        k,
+    )?;
+    let status = qp.status;
+    let pressure: Vec<f64> = qp
+        .forces
+        .iter()
+        .zip(&gr.areas)
+        .map(|(f, a)| (f / a).max(0.0))
+        .collect();
+    let p_max = pressure.iter().cloned().fold(0.0, f64::max);
+    let force: f64 = gr.areas.iter().zip(&pressure).map(|(a, p)| a * p).sum();
+    let edge = (gr.centre..n)
+        .rev()
+        .find(|&i| pressure[i] > CONTACT_THRESHOLD * p_max)
+        .map_or(0.0, |i| gr.positions[i] + 0.5 * gr.spacing);
+    Ok(Solved {
+        positions_m: gr.positions,
+        pressure_pa: pressure,
+        areas: gr.areas,
+        force,
+        p_max_pa: p_max,
+        contact_half_width_m: edge,
+        approach_m: depth_m,
+        status,
+        iterations: qp.iterations,
+        residual: qp.residual,
+    })
+}
+
+/// Result of one foundation QP.
+pub(crate) struct QpSolution {
+    /// Deflection per cell [m].
+    pub w: Vec<f64>,
+    /// Contact force per cell (the constraint multiplier) [N or N/m].
+    pub forces: Vec<f64>,
+    pub status: SolveStatus,
+    pub iterations: usize,
+    pub residual: f64,
+}
+
+/// `min ½ wᵀ(diag(k_i A_i) + G L)w + cᵀw` subject to `w_i ≥ l_i` where `l_i` is given, by
+/// Clarabel, scaled by `w_scale` [m] and `k_ref` [Pa/m] (module docs).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn foundation_qp(
+    gr: &Grid,
+    plane_strain: bool,
+    stiffness: &[f64],
+    g_s: f64,
+    linear: &[f64],
+    lower: &[Option<f64>],
+    w_scale: f64,
+    k_ref: f64,
+) -> Result<QpSolution, LadderError> {
+    let n = gr.positions.len();
     let a_ref = gr.areas.iter().cloned().fold(f64::INFINITY, f64::min);
-    let scale = k * a_ref;
-    // Ĥ: diagonal k A_i plus the gradient energy, upper triangle in CSC.
-    let mut diag: Vec<f64> = gr.areas.iter().map(|a| k * a / scale).collect();
+    let scale = k_ref * a_ref;
+    let mut diag: Vec<f64> = gr
+        .areas
+        .iter()
+        .zip(stiffness)
+        .map(|(a, k)| k * a / scale)
+        .collect();
     let mut upper = vec![0.0; n.saturating_sub(1)];
     for i in 0..n.saturating_sub(1) {
-        let c = if indenter.is_plane_strain() {
+        let c = if plane_strain {
             g_s / gr.spacing
         } else {
-            g_s * 2.0 * std::f64::consts::PI * (i as f64 + 1.0) * gr.spacing / gr.spacing
+            // 2π r_{i+½} / Δr with r_{i+½} = (i+1)Δr.
+            g_s * 2.0 * std::f64::consts::PI * (i as f64 + 1.0)
         } / scale;
         diag[i] += c;
         diag[i + 1] += c;
@@ -127,9 +197,9 @@ pub fn solve(
         colptr.push(rowval.len());
     }
     let p_mat = CscMatrix::new(n, n, colptr, rowval, nzval);
-    let q = vec![0.0; n];
-    // Constraints −ŵ_i + s = −(δ − z_i)/δ, s ≥ 0, on cells under the face.
-    let rows: Vec<usize> = (0..n).filter(|&i| gr.profile[i].is_some()).collect();
+    let q: Vec<f64> = linear.iter().map(|c| c / (scale * w_scale)).collect();
+    // Constraints −ŵ_i + s = −l_i/w_scale, s ≥ 0.
+    let rows: Vec<usize> = (0..n).filter(|&i| lower[i].is_some()).collect();
     let m = rows.len();
     let mut a_col = vec![0usize; n + 1];
     let mut a_row = Vec::with_capacity(m);
@@ -140,8 +210,7 @@ pub fn solve(
         if next < m && rows[next] == j {
             a_row.push(next);
             a_val.push(-1.0);
-            let z = gr.profile[j].unwrap_or(0.0);
-            b.push(-(depth_m - z) / depth_m);
+            b.push(-lower[j].unwrap_or(0.0) / w_scale);
             next += 1;
         }
         a_col[j + 1] = a_row.len();
@@ -152,12 +221,12 @@ pub fn solve(
         .verbose(false)
         .build()
         .map_err(|e| LadderError::SolverFailed {
-            what: "Pasternak QP settings".into(),
+            what: "foundation QP settings".into(),
             status: format!("{e:?}"),
         })?;
     let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| {
         LadderError::SolverFailed {
-            what: "Pasternak QP setup".into(),
+            what: "foundation QP setup".into(),
             status: format!("{e:?}"),
         }
     })?;
@@ -169,29 +238,18 @@ pub fn solve(
         }
         other => {
             return Err(LadderError::SolverFailed {
-                what: "Pasternak QP".into(),
+                what: "foundation QP".into(),
                 status: format!("{other:?}"),
             })
         }
     };
-    let mut pressure = vec![0.0; n];
+    let mut forces = vec![0.0; n];
     for (c, &j) in rows.iter().enumerate() {
-        pressure[j] = (solver.solution.z[c] * scale * depth_m / gr.areas[j]).max(0.0);
+        forces[j] = solver.solution.z[c] * scale * w_scale;
     }
-    let p_max = pressure.iter().cloned().fold(0.0, f64::max);
-    let force: f64 = gr.areas.iter().zip(&pressure).map(|(a, p)| a * p).sum();
-    let edge = (gr.centre..n)
-        .rev()
-        .find(|&i| pressure[i] > CONTACT_THRESHOLD * p_max)
-        .map_or(0.0, |i| gr.positions[i] + 0.5 * gr.spacing);
-    Ok(Solved {
-        positions_m: gr.positions,
-        pressure_pa: pressure,
-        areas: gr.areas,
-        force,
-        p_max_pa: p_max,
-        contact_half_width_m: edge,
-        approach_m: depth_m,
+    Ok(QpSolution {
+        w: solver.solution.x.iter().map(|x| x * w_scale).collect(),
+        forces,
         status,
         iterations: solver.info.iterations as usize,
         residual: solver.info.res_primal.max(solver.info.res_dual),

@@ -1,0 +1,705 @@
+//! Nonlinear foundation materials: foam densification and strain-stiffening soft tissue,
+//! layered in series, solved as a sequence of convex problems.
+//!
+//! # Laws (compressive engineering strain `ε = w/h ≥ 0`, stress `σ ≥ 0` in compression)
+//!
+//! * **Linear**: `σ = M ε`.
+//! * **Foam densification** (a cellular solid cannot compress past its solid fraction `φ_s`;
+//!   Gibson & Ashby, *Cellular Solids*, 2nd ed. 1997, ch. 5, densification strain
+//!   `ε_d ≈ 1 − φ_s`): `σ = M ε / (1 − ε/ε_d)`. Initial tangent `M`; tangent `M/(1 − ε/ε_d)²`
+//!   rises without bound as `ε → ε_d`, so no strain ever reaches `ε_d`.
+//! * **Exponential tissue** (Fung, *Biomechanics*, 1993, §7.5; the strain-stiffening of
+//!   gluteal and limb tissue in `reference/domain-facts.md` §2.2): `σ = (E₀/β)(e^{βε} − 1)`,
+//!   initial modulus `E₀`, stiffening `β`.
+//! * **Table**: a measured stress–strain curve through `(0, 0)`, piecewise linear and strictly
+//!   increasing, extended past its last point with the last slope.
+//!
+//! Each law's strain energy density `W(ε) = ∫₀^ε σ` is convex (σ increasing).
+//!
+//! # Layers in series
+//!
+//! The same pressure `p` crosses every layer: `w(p) = Σ h_i ε_i(p)` with `ε_i = σ_i⁻¹(p)`,
+//! which is increasing in `p`; its inverse `p(w)` is the foundation's nonlinear spring, and
+//! `Ψ(w) = ∫₀^w p(s) ds` is convex. A limb soft-tissue layer in series with the foam is simply
+//! one more layer of the stack.
+//!
+//! # Contact as a sequence of convex problems
+//!
+//! Winkler: `p_i = p(δ⁺_i)`, explicit. Pasternak (`G` from [`super::pasternak`] on the
+//! initial moduli): `min Σ A_i Ψ(w_i) + ½ G ∫|∇w|²` subject to `w_i ≥ δ − z_i`, convex; each
+//! Newton step is the convex QP of the second-order model of `Ψ` at the current iterate
+//! (Clarabel), followed by a backtracking line search on the true objective that keeps every
+//! `w_i` below the densification limit. Units: SI.
+
+use super::contact::SolveStatus;
+use super::elastic::Solved;
+use super::pasternak::foundation_qp;
+use super::winkler::grid;
+use super::{Fidelity, Indenter, LadderError};
+
+/// Bisection/Newton iterations for inverting a law.
+const INVERSE_ITERATIONS: usize = 200;
+/// Newton steps of the nonlinear Pasternak solve.
+const SQP_ITERATIONS: usize = 60;
+/// Stop when the relative deflection update falls below this.
+const SQP_TOLERANCE: f64 = 1e-9;
+
+/// A compressive stress–strain law (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub enum StressStrainLaw {
+    Linear {
+        modulus_pa: f64,
+    },
+    FoamDensification {
+        modulus_pa: f64,
+        densification_strain: f64,
+    },
+    ExponentialTissue {
+        initial_modulus_pa: f64,
+        stiffening: f64,
+    },
+    Table {
+        strain: Vec<f64>,
+        stress_pa: Vec<f64>,
+    },
+}
+
+impl StressStrainLaw {
+    /// Check the law's parameters (the field names are this enum's).
+    pub fn validate(&self) -> Result<(), LadderError> {
+        let bad = |field: &str, value: f64, valid: &str| {
+            Err(LadderError::InvalidField {
+                field: field.into(),
+                value,
+                valid: valid.into(),
+            })
+        };
+        match self {
+            Self::Linear { modulus_pa } if !(*modulus_pa > 0.0 && modulus_pa.is_finite()) => {
+                bad("modulus_pa", *modulus_pa, "> 0")
+            }
+            Self::FoamDensification {
+                modulus_pa,
+                densification_strain,
+            } => {
+                if !(*modulus_pa > 0.0 && modulus_pa.is_finite()) {
+                    bad("modulus_pa", *modulus_pa, "> 0")
+                } else if !(*densification_strain > 0.0 && *densification_strain <= 1.0) {
+                    bad("densification_strain", *densification_strain, "in (0, 1]")
+                } else {
+                    Ok(())
+                }
+            }
+            Self::ExponentialTissue {
+                initial_modulus_pa,
+                stiffening,
+            } => {
+                if !(*initial_modulus_pa > 0.0 && initial_modulus_pa.is_finite()) {
+                    bad("initial_modulus_pa", *initial_modulus_pa, "> 0")
+                } else if !(*stiffening > 0.0 && *stiffening < 100.0) {
+                    bad("stiffening", *stiffening, "in (0, 100)")
+                } else {
+                    Ok(())
+                }
+            }
+            Self::Table { strain, stress_pa } => {
+                if strain.len() != stress_pa.len() || strain.is_empty() {
+                    return bad(
+                        "strain",
+                        strain.len() as f64,
+                        "as many points as stress_pa, ≥ 1",
+                    );
+                }
+                let mut prev = (0.0, 0.0);
+                for (i, (&e, &s)) in strain.iter().zip(stress_pa).enumerate() {
+                    if !(e > prev.0 && s > prev.1 && e.is_finite() && s.is_finite()) {
+                        return bad(
+                            &format!("strain[{i}]/stress_pa[{i}]"),
+                            e,
+                            "strictly increasing in both strain and stress, after (0, 0)",
+                        );
+                    }
+                    prev = (e, s);
+                }
+                Ok(())
+            }
+            _ => Ok(()),
+        }
+    }
+
+    /// Largest admissible strain (`ε_d` for foam, `+∞` otherwise).
+    pub fn strain_limit(&self) -> f64 {
+        match self {
+            Self::FoamDensification {
+                densification_strain,
+                ..
+            } => *densification_strain,
+            _ => f64::INFINITY,
+        }
+    }
+
+    /// `σ(ε)` [Pa].
+    pub fn stress(&self, strain: f64) -> f64 {
+        let e = strain.max(0.0);
+        match self {
+            Self::Linear { modulus_pa } => modulus_pa * e,
+            Self::FoamDensification {
+                modulus_pa,
+                densification_strain,
+            } => {
+                let r = e / densification_strain;
+                if r >= 1.0 {
+                    f64::INFINITY
+                } else {
+                    modulus_pa * e / (1.0 - r)
+                }
+            }
+            Self::ExponentialTissue {
+                initial_modulus_pa,
+                stiffening,
+            } => initial_modulus_pa / stiffening * (stiffening * e).exp_m1(),
+            Self::Table { strain, stress_pa } => {
+                let (e0, s0, slope) = table_segment(strain, stress_pa, e);
+                s0 + slope * (e - e0)
+            }
+        }
+    }
+
+    /// `dσ/dε` [Pa].
+    pub fn tangent(&self, strain: f64) -> f64 {
+        let e = strain.max(0.0);
+        match self {
+            Self::Linear { modulus_pa } => *modulus_pa,
+            Self::FoamDensification {
+                modulus_pa,
+                densification_strain,
+            } => {
+                let r = e / densification_strain;
+                if r >= 1.0 {
+                    f64::INFINITY
+                } else {
+                    modulus_pa / ((1.0 - r) * (1.0 - r))
+                }
+            }
+            Self::ExponentialTissue {
+                initial_modulus_pa,
+                stiffening,
+            } => initial_modulus_pa * (stiffening * e).exp(),
+            Self::Table { strain, stress_pa } => table_segment(strain, stress_pa, e).2,
+        }
+    }
+
+    /// Strain `ε` at stress `σ` (inverse of [`Self::stress`]), by safeguarded Newton.
+    pub fn strain_at(&self, stress_pa: f64) -> f64 {
+        if stress_pa <= 0.0 {
+            return 0.0;
+        }
+        let limit = self.strain_limit();
+        let mut lo = 0.0;
+        let mut hi = if limit.is_finite() {
+            limit
+        } else {
+            let mut h = stress_pa / self.tangent(0.0);
+            while self.stress(h) < stress_pa {
+                h *= 2.0;
+            }
+            h
+        };
+        let mut e = 0.5 * (lo + hi);
+        for _ in 0..INVERSE_ITERATIONS {
+            let f = self.stress(e) - stress_pa;
+            if f.abs() <= 1e-14 * stress_pa {
+                return e;
+            }
+            if f > 0.0 {
+                hi = e;
+            } else {
+                lo = e;
+            }
+            let newton = e - f / self.tangent(e);
+            e = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (hi - lo) < 1e-15 * hi {
+                break;
+            }
+        }
+        e
+    }
+}
+
+/// `(ε₀, σ₀, slope)` of the table segment containing `e` (first segment from `(0, 0)`).
+fn table_segment(strain: &[f64], stress: &[f64], e: f64) -> (f64, f64, f64) {
+    let mut prev = (0.0, 0.0);
+    for (&ei, &si) in strain.iter().zip(stress) {
+        if e <= ei {
+            return (prev.0, prev.1, (si - prev.1) / (ei - prev.0));
+        }
+        prev = (ei, si);
+    }
+    // Past the last point: the last slope.
+    let n = strain.len();
+    let (e0, s0) = if n >= 2 {
+        (strain[n - 2], stress[n - 2])
+    } else {
+        (0.0, 0.0)
+    };
+    let slope = (stress[n - 1] - s0) / (strain[n - 1] - e0);
+    (strain[n - 1], stress[n - 1], slope)
+}
+
+/// A layer of a nonlinear stack: law and thickness [m].
+#[derive(Debug, Clone, PartialEq)]
+pub struct NonlinearLayer {
+    pub law: StressStrainLaw,
+    pub thickness_m: f64,
+}
+
+/// Layers in series (module docs).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SeriesStack {
+    pub layers: Vec<NonlinearLayer>,
+}
+
+impl SeriesStack {
+    /// Total deflection `w(p)` [m] under pressure `p` [Pa].
+    pub fn deflection(&self, pressure_pa: f64) -> f64 {
+        self.layers
+            .iter()
+            .map(|l| l.thickness_m * l.law.strain_at(pressure_pa))
+            .sum()
+    }
+
+    /// `dw/dp` [m/Pa] = Σ h_i / σ_i'(ε_i).
+    pub fn compliance(&self, pressure_pa: f64) -> f64 {
+        self.layers
+            .iter()
+            .map(|l| l.thickness_m / l.law.tangent(l.law.strain_at(pressure_pa)))
+            .sum()
+    }
+
+    /// Largest deflection the stack can take (`Σ h_i ε_d,i`), `+∞` without densifying layers.
+    pub fn deflection_limit(&self) -> f64 {
+        self.layers
+            .iter()
+            .map(|l| l.thickness_m * l.law.strain_limit())
+            .sum()
+    }
+
+    /// Initial (small-strain) stiffness `1/Σ h_i/σ_i'(0)` [Pa/m].
+    pub fn initial_stiffness(&self) -> f64 {
+        1.0 / self.compliance(0.0)
+    }
+
+    /// Pressure `p(w)` at deflection `w` [m] (inverse of [`Self::deflection`]).
+    pub fn pressure_at(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 0.0;
+        }
+        if w >= self.deflection_limit() {
+            return f64::INFINITY;
+        }
+        let mut lo = 0.0;
+        let mut hi = w * self.initial_stiffness();
+        while self.deflection(hi) < w {
+            lo = hi;
+            hi *= 2.0;
+        }
+        let mut p = 0.5 * (lo + hi);
+        for _ in 0..INVERSE_ITERATIONS {
+            let f = self.deflection(p) - w;
+            if f.abs() <= 1e-15 * w {
+                return p;
+            }
+            if f > 0.0 {
+                hi = p;
+            } else {
+                lo = p;
+            }
+            let newton = p - f / self.compliance(p);
+            p = if newton > lo && newton < hi {
+                newton
+            } else {
+                0.5 * (lo + hi)
+            };
+            if (hi - lo) < 1e-14 * hi {
+                break;
+            }
+        }
+        p
+    }
+
+    /// Tangent stiffness `dp/dw` at deflection `w` [Pa/m].
+    pub fn tangent_stiffness(&self, w: f64) -> f64 {
+        1.0 / self.compliance(self.pressure_at(w))
+    }
+
+    /// Stored energy per area `Ψ(w) = ∫₀^w p(s) ds` [J/m²] (Gauss–Legendre on `[0, w]`).
+    pub fn energy(&self, w: f64) -> f64 {
+        if w <= 0.0 {
+            return 0.0;
+        }
+        // Ψ = w p − ∫₀^p w(q) dq (integration by parts) is better conditioned near
+        // densification, but the direct form is exact enough on the admissible range.
+        let gl = super::special::gauss_legendre(16);
+        gl.iter()
+            .map(|(x, wt)| 0.5 * w * wt * self.pressure_at(0.5 * w * (x + 1.0)))
+            .sum()
+    }
+}
+
+fn check_depth(stack: &SeriesStack, depth_m: f64) -> Result<(), LadderError> {
+    for l in &stack.layers {
+        l.law.validate()?;
+    }
+    let limit = stack.deflection_limit();
+    if depth_m >= limit {
+        return Err(LadderError::InvalidField {
+            field: "depth_mm".into(),
+            value: depth_m * 1e3,
+            valid: format!(
+                "< the densification limit Σ h ε_d = {} mm (foam cannot compress past its \
+                 solid fraction)",
+                limit * 1e3
+            ),
+        });
+    }
+    Ok(())
+}
+
+fn summarise(
+    positions: Vec<f64>,
+    areas: Vec<f64>,
+    pressure: Vec<f64>,
+    half_width: f64,
+    depth_m: f64,
+    status: SolveStatus,
+    iterations: usize,
+    residual: f64,
+) -> Solved {
+    let force = areas.iter().zip(&pressure).map(|(a, p)| a * p).sum();
+    let p_max = pressure.iter().cloned().fold(0.0, f64::max);
+    Solved {
+        positions_m: positions,
+        pressure_pa: pressure,
+        areas,
+        force,
+        p_max_pa: p_max,
+        contact_half_width_m: half_width,
+        approach_m: depth_m,
+        status,
+        iterations,
+        residual,
+    }
+}
+
+/// Nonlinear Winkler indentation: `p_i = p(δ⁺_i)`.
+pub fn winkler(
+    indenter: &Indenter,
+    stack: &SeriesStack,
+    depth_m: f64,
+    fidelity: Fidelity,
+) -> Result<Solved, LadderError> {
+    check_depth(stack, depth_m)?;
+    let a = indenter.overlap_half_width(depth_m);
+    let extent = match indenter {
+        Indenter::FlatPunch { radius_m } => *radius_m,
+        _ => (1.25 * a).min(indenter.radius_m() * (1.0 - 1e-9)),
+    };
+    let g = grid(
+        indenter,
+        extent,
+        fidelity.cells_per_half_width() as f64 / a.max(f64::MIN_POSITIVE),
+    );
+    let pressure: Vec<f64> = g
+        .profile
+        .iter()
+        .map(|z| z.map_or(0.0, |z| stack.pressure_at((depth_m - z).max(0.0))))
+        .collect();
+    Ok(summarise(
+        g.positions,
+        g.areas,
+        pressure,
+        a,
+        depth_m,
+        SolveStatus::Converged,
+        1,
+        0.0,
+    ))
+}
+
+/// Nonlinear Pasternak indentation: a sequence of convex QPs (module docs). `shear_stiffness`
+/// is `G` [N/m] (e.g. Vlasov's from the initial moduli).
+pub fn pasternak(
+    indenter: &Indenter,
+    stack: &SeriesStack,
+    shear_stiffness: f64,
+    depth_m: f64,
+    fidelity: Fidelity,
+) -> Result<Solved, LadderError> {
+    check_depth(stack, depth_m)?;
+    let k0 = stack.initial_stiffness();
+    let decay = (shear_stiffness / k0).sqrt();
+    let a = indenter.overlap_half_width(depth_m).max(f64::MIN_POSITIVE);
+    let extent = a + 12.0 * decay;
+    let per_length = (fidelity.cells_per_half_width() as f64 / a).max(4.0 / decay);
+    let per_length = per_length.min(20_000.0 / extent);
+    let gr = grid(indenter, extent, per_length);
+    let n = gr.positions.len();
+    let plane = indenter.is_plane_strain();
+    let lower: Vec<Option<f64>> = gr.profile.iter().map(|z| z.map(|z| depth_m - z)).collect();
+    let w_limit = stack.deflection_limit();
+    // Objective Σ A Ψ(w) + ½ G wᵀLw, evaluated exactly for the line search.
+    let laplacian_energy = |w: &[f64]| -> f64 {
+        (0..n.saturating_sub(1))
+            .map(|i| {
+                let c = if plane {
+                    shear_stiffness / gr.spacing
+                } else {
+                    shear_stiffness * 2.0 * std::f64::consts::PI * (i as f64 + 1.0)
+                };
+                0.5 * c * (w[i + 1] - w[i]).powi(2)
+            })
+            .sum()
+    };
+    let objective = |w: &[f64]| -> f64 {
+        w.iter()
+            .zip(&gr.areas)
+            .map(|(wi, ai)| ai * stack.energy(*wi))
+            .sum::<f64>()
+            + laplacian_energy(w)
+    };
+    // Start from the geometric overlap (feasible: w ≥ δ − z and below densification).
+    let mut w: Vec<f64> = lower.iter().map(|l| l.unwrap_or(0.0).max(0.0)).collect();
+    let mut status = SolveStatus::MaxIterations;
+    let mut forces = vec![0.0; n];
+    let mut iterations = 0;
+    let mut residual = f64::INFINITY;
+    for it in 0..SQP_ITERATIONS {
+        iterations = it + 1;
+        // Second-order model of Ψ at w: Ψ ≈ Ψ(w) + p (v − w) + ½ k_t (v − w)².
+        let kt: Vec<f64> = w
+            .iter()
+            .map(|&wi| stack.tangent_stiffness(wi.max(0.0)).max(k0 * 1e-12))
+            .collect();
+        let linear: Vec<f64> = (0..n)
+            .map(|i| gr.areas[i] * (stack.pressure_at(w[i].max(0.0)) - kt[i] * w[i]))
+            .collect();
+        let qp = foundation_qp(
+            &gr,
+            plane,
+            &kt,
+            shear_stiffness,
+            &linear,
+            &lower,
+            depth_m,
+            k0,
+        )?;
+        // Backtracking on the true objective, staying below densification.
+        let f0 = objective(&w);
+        let mut step = 1.0;
+        let mut accepted: Option<Vec<f64>> = None;
+        for _ in 0..40 {
+            let trial: Vec<f64> = w
+                .iter()
+                .zip(&qp.w)
+                .map(|(a, b)| a + step * (b - a))
+                .collect();
+            let admissible = trial.iter().all(|&t| t < w_limit);
+            if admissible && objective(&trial) <= f0 + 1e-14 * f0.abs() {
+                accepted = Some(trial);
+                break;
+            }
+            step *= 0.5;
+        }
+        let Some(accepted) = accepted else {
+            // No descent along the QP step: stop with the last iterate (reported as such).
+            forces = qp.forces;
+            break;
+        };
+        let change = accepted
+            .iter()
+            .zip(&w)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+            / depth_m;
+        w = accepted;
+        forces = qp.forces;
+        residual = change;
+        if change < SQP_TOLERANCE {
+            status = SolveStatus::Converged;
+            break;
+        }
+    }
+    let pressure: Vec<f64> = forces
+        .iter()
+        .zip(&gr.areas)
+        .map(|(f, a)| (f / a).max(0.0))
+        .collect();
+    let p_max = pressure.iter().cloned().fold(0.0, f64::max);
+    let edge = (gr.centre..n)
+        .rev()
+        .find(|&i| pressure[i] > 1e-7 * p_max)
+        .map_or(0.0, |i| gr.positions[i] + 0.5 * gr.spacing);
+    Ok(summarise(
+        gr.positions,
+        gr.areas,
+        pressure,
+        edge,
+        depth_m,
+        status,
+        iterations,
+        residual,
+    ))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn laws() -> Vec<StressStrainLaw> {
+        vec![
+            StressStrainLaw::Linear { modulus_pa: 2e5 },
+            StressStrainLaw::FoamDensification {
+                modulus_pa: 3e5,
+                densification_strain: 0.7,
+            },
+            StressStrainLaw::ExponentialTissue {
+                initial_modulus_pa: 3e4,
+                stiffening: 8.0,
+            },
+            StressStrainLaw::Table {
+                strain: vec![0.1, 0.3, 0.5],
+                stress_pa: vec![1e4, 5e4, 2e5],
+            },
+        ]
+    }
+
+    #[test]
+    fn tangents_match_finite_differences() {
+        for law in laws() {
+            for &e in &[0.05, 0.2, 0.45, 0.6] {
+                let h = 1e-6;
+                let fd = (law.stress(e + h) - law.stress(e - h)) / (2.0 * h);
+                let t = law.tangent(e);
+                assert!((fd - t).abs() < 1e-5 * t, "{law:?} ε {e}: {fd} vs {t}");
+            }
+        }
+    }
+
+    #[test]
+    fn inverse_round_trips() {
+        for law in laws() {
+            for &e in &[1e-4, 0.1, 0.4, 0.65] {
+                let back = law.strain_at(law.stress(e));
+                assert!(
+                    (back - e).abs() < 1e-9 * e.max(1e-3),
+                    "{law:?}: {e} → {back}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn foam_never_compresses_past_densification() {
+        let law = StressStrainLaw::FoamDensification {
+            modulus_pa: 1e5,
+            densification_strain: 0.6,
+        };
+        for &p in &[1e3, 1e6, 1e9, 1e12] {
+            assert!(law.strain_at(p) < 0.6);
+        }
+    }
+
+    #[test]
+    fn series_stack_tangent_and_energy_are_consistent() {
+        let stack = SeriesStack {
+            layers: vec![
+                NonlinearLayer {
+                    law: laws()[1].clone(),
+                    thickness_m: 0.004,
+                },
+                NonlinearLayer {
+                    law: laws()[2].clone(),
+                    thickness_m: 0.01,
+                },
+            ],
+        };
+        for &w in &[1e-4, 1e-3, 2.5e-3] {
+            let h = 1e-8;
+            let fd = (stack.pressure_at(w + h) - stack.pressure_at(w - h)) / (2.0 * h);
+            let t = stack.tangent_stiffness(w);
+            assert!((fd / t - 1.0).abs() < 1e-5, "w {w}: {fd} vs {t}");
+            let fd_e = (stack.energy(w + 1e-7) - stack.energy(w - 1e-7)) / 2e-7;
+            let p = stack.pressure_at(w);
+            assert!((fd_e / p - 1.0).abs() < 1e-5, "w {w}: {fd_e} vs {p}");
+        }
+    }
+
+    #[test]
+    fn linear_law_reproduces_linear_winkler_and_pasternak() {
+        use crate::ladder::{pasternak as lin_p, winkler as lin_w, Body, Layer};
+        let (e, nu, h) = (1e6, 0.3, 0.005);
+        let m = crate::ladder::kernel::constrained_modulus(e, nu);
+        let stack = SeriesStack {
+            layers: vec![NonlinearLayer {
+                law: StressStrainLaw::Linear { modulus_pa: m },
+                thickness_m: h,
+            }],
+        };
+        let body = Body::BondedLayers(vec![Layer {
+            youngs_modulus_pa: e,
+            poisson: nu,
+            thickness_m: h,
+        }]);
+        let ind = Indenter::Cylinder { radius_m: 0.05 };
+        let d = 5e-4;
+        let a = winkler(&ind, &stack, d, Fidelity::Fast).expect("nonlinear");
+        let b = lin_w::solve(&ind, &body, d, Fidelity::Fast).expect("linear");
+        assert!((a.force / b.force - 1.0).abs() < 1e-9);
+        let layers = [Layer {
+            youngs_modulus_pa: e,
+            poisson: nu,
+            thickness_m: h,
+        }];
+        let (_, g) = lin_p::vlasov_parameters(&layers);
+        let a = pasternak(&ind, &stack, g, d, Fidelity::Fast).expect("nonlinear");
+        let b = lin_p::solve(&ind, &body, d, Fidelity::Fast).expect("linear");
+        assert!(
+            (a.force / b.force - 1.0).abs() < 1e-3,
+            "{} vs {}",
+            a.force,
+            b.force
+        );
+    }
+
+    #[test]
+    fn densifying_foam_stiffens_the_indentation_and_rejects_impossible_depths() {
+        let foam = |ed: f64| SeriesStack {
+            layers: vec![NonlinearLayer {
+                law: StressStrainLaw::FoamDensification {
+                    modulus_pa: 1e6,
+                    densification_strain: ed,
+                },
+                thickness_m: 0.005,
+            }],
+        };
+        let ind = Indenter::Sphere { radius_m: 0.05 };
+        let d = 2e-3; // 40 % strain at the centre
+        let soft = pasternak(&ind, &foam(1.0), 500.0, d, Fidelity::Fast).expect("ε_d = 1");
+        let dense = pasternak(&ind, &foam(0.5), 500.0, d, Fidelity::Fast).expect("ε_d = 0.5");
+        assert!(
+            dense.force > 1.5 * soft.force,
+            "{} vs {}",
+            dense.force,
+            soft.force
+        );
+        assert_eq!(dense.status, SolveStatus::Converged);
+        assert!(matches!(
+            winkler(&ind, &foam(0.3), d, Fidelity::Fast),
+            Err(LadderError::InvalidField { .. })
+        ));
+    }
+}
