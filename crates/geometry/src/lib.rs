@@ -16,6 +16,7 @@ pub mod error;
 pub mod limb;
 pub mod math;
 pub mod pose;
+pub mod shell_mesh;
 pub mod tangent;
 
 pub use error::GeometryError;
