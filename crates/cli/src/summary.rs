@@ -1,7 +1,8 @@
 //! `summary.json`: the machine-readable result of `cuff run` (units in every key).
 
 use crate::units::{kpa, mm, mmhg};
-use cuff_strap::securing::{Solution, SolveStatus};
+use cuff_strap::equilibrium::SolveStatus;
+use cuff_strap::securing::Solution;
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]

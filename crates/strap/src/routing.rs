@@ -1,28 +1,61 @@
-//! A strap as a frictionless wrap over the limb's open side.
+//! A strap over the limb's open side: routing, capstan friction while tightening, and the
+//! fastened strap as an elastic band.
 //!
+//! ## Geometry
 //! The strap is anchored on the outer face of the cuff's shell at both arc edges,
-//! `A, B = c + (R_s + t_shell)(cos φ_±, sin φ_±)`, leaves each anchor on a straight line tangent
-//! to the limb's cross-section in the cuff's mid-plane and wraps the limb's open side. Without
-//! friction the tension `T` is the same everywhere, so the strap's load on the limb is the two
-//! end tensions applied at the tangent points (the wrap's distributed capstan load
-//! `dN = 2 T sin(dΦ/2)` integrates to exactly this):
+//! `A, B = c + (R_s + t_shell)(cos φ_±, sin φ_±)` (`A` at `φ_f + W/2`, `B` at `φ_f − W/2`), leaves
+//! each anchor on a straight line tangent to the limb's cross-section in the cuff's mid-plane
+//! and wraps the open side, counter-clockwise from `A` to `B`. With `t_A`, `t_B` the unit vectors
+//! from the tangent points to the anchors, the strap's turning angle over the limb is
+//! `Φ = ∠(−t_A → t_B)` measured counter-clockwise, in (0, 2π) (the total curvature of the wrapped
+//! arc, exact for any convex outline), and its path length is
+//! `L = |A − T_A| + |B − T_B| + arc(T_A → T_B)`.
+//!
+//! ## Load on the limb
+//! Whatever the tension distribution along the wrap, the wrapped part of the strap is in
+//! equilibrium under its two end tensions and the limb's reaction, so the strap loads the limb
+//! with the end tensions applied at the tangent points:
 //!
 //! ```text
-//! F_strap = T (t_A + t_B),     t = unit vector from tangent point to anchor
-//! M_strap = Σ_legs (x_T × T t)  about the segment origin
+//! F_strap = T_A t_A + T_B t_B,     M_strap = Σ_legs x_T × T t   (about the segment origin)
 //! ```
+//! (the distributed capstan load `dN = 2 T sin(dΦ/2)` integrates to exactly this).
 //!
-//! The limb's centre in the cuff plane moves with the pose as `c(q) = (t_x + θ_y z_c, t_y − θ_x z_c)`
-//! (the in-plane part of `u = t + θ × z_c ẑ`), which is how the Jacobian enters. Skin pressure
-//! under the strap: a band of width `w` wrapped on radius `R` presses `p ≈ T / (w R)` (Laplace's
-//! law for a membrane; `R` = radius of curvature of the outline at the open side's middle).
+//! * **Tightening** (Euler–Eytelwein capstan): the clinician pulls one end with `T₀`; friction
+//!   `μ` between strap and skin makes the tension fall along the wrap, `T(φ) = T₀ e^{−μφ}`, so the
+//!   far end carries `T₀ e^{−μΦ}`. μ = 0 gives the frictionless wrap `T (t_A + t_B)`; since
+//!   `−t_A` and `t_B` are the strap's directions of travel at its two tangent points, `Φ` apart,
+//!   its magnitude is exactly `2 T sin(Φ/2)` for any convex outline.
+//! * **Fastened**: the strap is an elastic band of axial stiffness `EA` (N per unit strain),
+//!   pre-tensioned to the secured end tensions `T_A⁰, T_B⁰` at the secured path length `L₀`.
+//!   When the limb moves, `T = max(0, T⁰ + EA (L − L₀)/L₀)` at both ends (the increment spreads
+//!   uniformly: the wrap re-slides under the small change; a band cannot push).
+//!
+//! The limb's centre in the cuff plane moves with the pose as `c(q) = (t_x + θ_y z_c, t_y − θ_x z_c)`.
+//! Path-length derivative (envelope theorem: the wrap slides freely over the outline):
+//! `∂L/∂c = −(t_A + t_B)`. Skin pressure under a band of width `w` on radius `R`: `p ≈ T / (w R)`
+//! (Laplace's law; `R` = radius of curvature of the outline at the middle of the open side).
 
-use crate::scene::{CuffSpec, StrapSpec};
-use cuff_geometry::limb::LimbSurface;
+use crate::scene::{CuffSpec, PulledEdge, StrapSpec};
+use cuff_geometry::limb::{LimbSurface, Section};
 use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
-use cuff_geometry::tangent::{strap_leg, WrapSense};
-use nalgebra::{Matrix2x6, Matrix3x6};
+use cuff_geometry::tangent::{strap_leg, StrapLeg, WrapSense};
+use nalgebra::{Matrix2x6, RowVector6};
+use std::f64::consts::PI;
+
+/// How the end tensions are set.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Tensioning {
+    /// Being pulled tight with tension `pulled_n` at the pulled end (capstan friction `μ`).
+    Tightening { pulled_n: f64 },
+    /// Fastened: elastic band with secured end tensions and secured path length.
+    Fastened {
+        t_a0_n: f64,
+        t_b0_n: f64,
+        length0_m: f64,
+    },
+}
 
 /// The load of one strap on the limb at a pose.
 #[derive(Debug, Clone, PartialEq)]
@@ -31,10 +64,16 @@ pub struct StrapLoad {
     pub wrench: Vec6,
     /// `∂wrench/∂q`.
     pub jacobian: Mat6,
-    /// Net force `T (t_A + t_B)` (N).
+    /// Net force `T_A t_A + T_B t_B` (N).
     pub force_n: Vec3,
-    /// Tangent points where the strap meets the limb (m, in the cuff plane).
+    /// Tangent points where the strap meets the limb (m, in the cuff plane): `[A side, B side]`.
     pub tangent_points: [Vec2; 2],
+    /// End tensions `[T_A, T_B]` (N).
+    pub end_tensions_n: [f64; 2],
+    /// Turning angle of the strap over the limb `Φ` (rad).
+    pub wrap_angle_rad: f64,
+    /// Path length anchor to anchor (m).
+    pub length_m: f64,
 }
 
 /// The two anchor points of a cuff's strap: `(A, B)` at the `+W/2` and `−W/2` edges.
@@ -58,56 +97,166 @@ fn centre_jacobian(z_c: f64) -> Matrix2x6<f64> {
     m
 }
 
-/// The strap's load for tension `tension_n` at `pose`. `None` when an anchor lies inside the
-/// limb outline (the strap cannot be routed).
+fn cross2(a: Vec2, b: Vec2) -> f64 {
+    a.x * b.y - a.y * b.x
+}
+
+/// Arc length of the outline `(a cos τ, b sin τ)` from eccentric anomaly `τ0` to `τ1 > τ0`
+/// (composite Gauss–Legendre, 8 points on each of 32 panels: exact for circles, < 1e-12
+/// relative for the ellipses of limbs).
+pub fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
+    const X: [f64; 4] = [
+        0.183_434_642_495_649_8,
+        0.525_532_409_916_329,
+        0.796_666_477_413_626_7,
+        0.960_289_856_497_536_3,
+    ];
+    const W: [f64; 4] = [
+        0.362_683_783_378_362,
+        0.313_706_645_877_887_3,
+        0.222_381_034_453_374_5,
+        0.101_228_536_290_376_3,
+    ];
+    let speed = |t: f64| ((sec.a_m * t.sin()).powi(2) + (sec.b_m * t.cos()).powi(2)).sqrt();
+    let panels = 32;
+    let h = (tau1 - tau0) / panels as f64;
+    let mut s = 0.0;
+    for p in 0..panels {
+        let mid = tau0 + (p as f64 + 0.5) * h;
+        for (x, w) in X.iter().zip(W) {
+            s += w * (speed(mid + 0.5 * h * x) + speed(mid - 0.5 * h * x));
+        }
+    }
+    0.5 * h * s
+}
+
+fn eccentric_anomaly(sec: &Section, p: Vec2) -> f64 {
+    (p.y / sec.b_m).atan2(p.x / sec.a_m)
+}
+
+struct Legs {
+    a: StrapLeg,
+    b: StrapLeg,
+    centre: Vec2,
+    dc_dq: Matrix2x6<f64>,
+    z_c: f64,
+}
+
+fn legs(limb: &LimbSurface, cuff: &CuffSpec, pose: &Pose) -> Option<(Legs, Section, Vec2, Vec2)> {
+    let z_c = cuff.surface.z_centre_m;
+    let sec = limb.section_at(z_c);
+    let u = pose.displacement_at(&Vec3::new(0.0, 0.0, z_c));
+    let centre = Vec2::new(u.x, u.y);
+    let (pa, pb) = anchors(cuff);
+    let a = strap_leg(pa, centre, sec.a_m, sec.b_m, WrapSense::CounterClockwise)?;
+    let b = strap_leg(pb, centre, sec.a_m, sec.b_m, WrapSense::Clockwise)?;
+    Some((
+        Legs {
+            a,
+            b,
+            centre,
+            dc_dq: centre_jacobian(z_c),
+            z_c,
+        },
+        sec,
+        pa,
+        pb,
+    ))
+}
+
+/// Turning angle `Φ` and its gradient with respect to `q`.
+fn wrap_angle(l: &Legs) -> (f64, RowVector6<f64>) {
+    let (ta, tb) = (l.a.pull_dir, l.b.pull_dir);
+    let from = -ta;
+    let mut phi = cross2(from, tb).atan2(from.dot(&tb));
+    if phi <= 0.0 {
+        phi += 2.0 * PI;
+    }
+    // dθ(t) = t × dt for a unit vector; θ(−t_A) moves like θ(t_A)
+    let dphi_dc = {
+        let ga = l.a.d_pull_d_centre;
+        let gb = l.b.d_pull_d_centre;
+        let row = |g: &nalgebra::Matrix2<f64>, t: Vec2| {
+            nalgebra::RowVector2::new(
+                t.x * g[(1, 0)] - t.y * g[(0, 0)],
+                t.x * g[(1, 1)] - t.y * g[(0, 1)],
+            )
+        };
+        row(&gb, tb) - row(&ga, ta)
+    };
+    (phi, dphi_dc * l.dc_dq)
+}
+
+/// The strap's path length and its gradient `∂L/∂q = −(t_A + t_B)ᵀ ∂c/∂q`.
+fn path_length(l: &Legs, sec: &Section, pa: Vec2, pb: Vec2) -> (f64, RowVector6<f64>) {
+    let ta_pt = l.a.tangent_point - l.centre;
+    let tb_pt = l.b.tangent_point - l.centre;
+    let t0 = eccentric_anomaly(sec, ta_pt);
+    let mut t1 = eccentric_anomaly(sec, tb_pt);
+    while t1 <= t0 {
+        t1 += 2.0 * PI;
+    }
+    let len = (pa - l.a.tangent_point).norm()
+        + (pb - l.b.tangent_point).norm()
+        + outline_arc_length(sec, t0, t1);
+    let g = -(l.a.pull_dir + l.b.pull_dir);
+    (len, nalgebra::RowVector2::new(g.x, g.y) * l.dc_dq)
+}
+
+/// The strap's load at `pose` under `mode`. `None` when an anchor lies inside the limb outline.
 pub fn strap_load(
     limb: &LimbSurface,
     cuff: &CuffSpec,
-    tension_n: f64,
+    strap: &StrapSpec,
+    mode: Tensioning,
     pose: &Pose,
 ) -> Option<StrapLoad> {
-    let z_c = cuff.surface.z_centre_m;
-    let sec = limb.section_at(z_c);
-    let centre = {
-        let u = pose.displacement_at(&Vec3::new(0.0, 0.0, z_c));
-        Vec2::new(u.x, u.y)
+    use Tensioning::{Fastened, Tightening};
+    let (l, sec, pa, pb) = legs(limb, cuff, pose)?;
+    let (phi, dphi) = wrap_angle(&l);
+    let (length, dlen) = path_length(&l, &sec, pa, pb);
+    // end tensions [T_A, T_B] and their gradients
+    let (ta, tb, dta, dtb) = match mode {
+        Tightening { pulled_n } => {
+            let far = pulled_n * (-strap.friction * phi).exp();
+            let dfar = dphi * (-strap.friction * far);
+            match strap.pulled_edge {
+                PulledEdge::Ccw => (pulled_n, far, RowVector6::zeros(), dfar),
+                PulledEdge::Cw => (far, pulled_n, dfar, RowVector6::zeros()),
+            }
+        }
+        Fastened {
+            t_a0_n,
+            t_b0_n,
+            length0_m,
+        } => {
+            let k = strap.axial_stiffness_n / length0_m;
+            let dt = k * (length - length0_m);
+            let (ta, tb) = (t_a0_n + dt, t_b0_n + dt);
+            let g = dlen * k;
+            (
+                ta.max(0.0),
+                tb.max(0.0),
+                if ta > 0.0 { g } else { RowVector6::zeros() },
+                if tb > 0.0 { g } else { RowVector6::zeros() },
+            )
+        }
     };
-    let (a, b) = anchors(cuff);
-    let dc_dq = centre_jacobian(z_c);
     let mut w = Vec6::zeros();
     let mut jac = Mat6::zeros();
     let mut force = Vec3::zeros();
-    let mut pts = [Vec2::zeros(); 2];
-    for (k, (anchor, sense)) in [(a, WrapSense::CounterClockwise), (b, WrapSense::Clockwise)]
-        .into_iter()
-        .enumerate()
-    {
-        let leg = strap_leg(anchor, centre, sec.a_m, sec.b_m, sense)?;
-        pts[k] = leg.tangent_point;
-        let x = Vec3::new(leg.tangent_point.x, leg.tangent_point.y, z_c);
-        let f = Vec3::new(leg.pull_dir.x, leg.pull_dir.y, 0.0) * tension_n;
+    for (leg, t, dt) in [(&l.a, ta, dta), (&l.b, tb, dtb)] {
+        let x = Vec3::new(leg.tangent_point.x, leg.tangent_point.y, l.z_c);
+        let dir = Vec3::new(leg.pull_dir.x, leg.pull_dir.y, 0.0);
+        let f = dir * t;
         force += f;
         w += wrench(&x, &f);
-        // ∂F/∂q and ∂x/∂q (both in-plane), then ∂(x × F)/∂q = ∂x × F + x × ∂F
-        let df: Matrix3x6<f64> = {
-            let d2 = leg.d_pull_d_centre * dc_dq * tension_n;
-            Matrix3x6::from_rows(&[
-                d2.row(0).into_owned(),
-                d2.row(1).into_owned(),
-                nalgebra::RowVector6::zeros(),
-            ])
-        };
-        let dx: Matrix3x6<f64> = {
-            let d2 = leg.d_point_d_centre * dc_dq;
-            Matrix3x6::from_rows(&[
-                d2.row(0).into_owned(),
-                d2.row(1).into_owned(),
-                nalgebra::RowVector6::zeros(),
-            ])
-        };
+        let ddir = leg.d_pull_d_centre * l.dc_dq; // 2×6
+        let dx = leg.d_point_d_centre * l.dc_dq; // 2×6
         for j in 0..6 {
-            let dfj = Vec3::new(df[(0, j)], df[(1, j)], df[(2, j)]);
-            let dxj = Vec3::new(dx[(0, j)], dx[(1, j)], dx[(2, j)]);
+            // F = t dir:  ∂F = dir ∂t + t ∂dir;   M = x × F:  ∂M = ∂x × F + x × ∂F
+            let dfj = dir * dt[j] + Vec3::new(ddir[(0, j)], ddir[(1, j)], 0.0) * t;
+            let dxj = Vec3::new(dx[(0, j)], dx[(1, j)], 0.0);
             let dm = dxj.cross(&f) + x.cross(&dfj);
             jac[(0, j)] += dfj.x;
             jac[(1, j)] += dfj.y;
@@ -121,19 +270,31 @@ pub fn strap_load(
         wrench: w,
         jacobian: jac,
         force_n: force,
-        tangent_points: pts,
+        tangent_points: [l.a.tangent_point, l.b.tangent_point],
+        end_tensions_n: [ta, tb],
+        wrap_angle_rad: phi,
+        length_m: length,
     })
 }
 
-/// Skin pressure under the strap `T / (w R)` (Pa), `R` = outline curvature radius at the middle
-/// of the open side.
+/// Radius of curvature of the outline at the middle of the open side (m).
+pub fn open_side_radius_m(limb: &LimbSurface, cuff: &CuffSpec) -> f64 {
+    limb.section_at(cuff.surface.z_centre_m)
+        .curvature_radius_towards(cuff.surface.facing_rad + PI)
+}
+
+/// Skin pressure under the strap, or under its pad when it has one: `T / (w R)` (Pa), with `T`
+/// the larger end tension.
 pub fn skin_pressure_pa(
     limb: &LimbSurface,
     cuff: &CuffSpec,
     strap: &StrapSpec,
     tension_n: f64,
 ) -> f64 {
-    let sec = limb.section_at(cuff.surface.z_centre_m);
-    let r = sec.curvature_radius_towards(cuff.surface.facing_rad + std::f64::consts::PI);
-    tension_n / (strap.width_m * r)
+    let w = strap
+        .pad
+        .as_ref()
+        .map(|p| p.width_m)
+        .unwrap_or(strap.width_m);
+    tension_n / (w * open_side_radius_m(limb, cuff))
 }

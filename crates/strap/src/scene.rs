@@ -47,6 +47,18 @@ pub struct SceneFile {
     /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more cuffs.
     #[serde(default)]
     pub free_dofs: Option<Vec<Dof>>,
+    /// Joint centre the limb rotates about (e.g. the ankle), `(x, y, z)`; default the segment
+    /// origin. Free translations then move the pivot.
+    #[serde(default)]
+    pub pivot_mm: Option<(f64, f64, f64)>,
+    /// Foam–skin Coulomb friction coefficient for the tangential (axial, torsion) loads;
+    /// default 0.5 (skin–textile range 0.3–0.9, Temel et al. 2022).
+    #[serde(default)]
+    pub skin_friction: Option<f64>,
+    #[serde(default)]
+    pub load_cases: Vec<LoadCaseFile>,
+    #[serde(default)]
+    pub spring_curves: Option<SpringCurvesFile>,
 }
 
 #[derive(Debug, Clone, Deserialize)]
@@ -112,7 +124,78 @@ pub struct StrapFile {
     /// Name of the cuff whose open side the strap closes.
     pub cuff: String,
     pub width_mm: f64,
+    /// Tension pulled at the buckle end when fastening.
     pub tension_n: f64,
+    /// Strap–skin friction coefficient while tightening (capstan), default 0 (frictionless).
+    #[serde(default)]
+    pub friction: Option<f64>,
+    /// Which end the clinician pulls: `Ccw` (the edge at facing + wrap/2, default) or `Cw`.
+    #[serde(default)]
+    pub pulled_edge: Option<PulledEdge>,
+    /// Axial stiffness of the fastened band `EA` (N per unit strain), default 2000 N.
+    #[serde(default)]
+    pub axial_stiffness_n: Option<f64>,
+    /// A foam pad under the strap on the skin.
+    #[serde(default)]
+    pub pad: Option<PadFile>,
+}
+
+/// Which end of a strap is pulled while fastening.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+pub enum PulledEdge {
+    /// The anchor at the cuff edge `facing + wrap/2`.
+    #[default]
+    Ccw,
+    /// The anchor at the cuff edge `facing − wrap/2`.
+    Cw,
+}
+
+/// A foam pad under a strap.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "Pad")]
+pub struct PadFile {
+    pub width_mm: f64,
+    pub thickness_mm: f64,
+    #[serde(default)]
+    pub material: Option<String>,
+    #[serde(default)]
+    pub youngs_modulus_kpa: Option<f64>,
+    #[serde(default)]
+    pub poisson: Option<f64>,
+}
+
+/// An external load on the limb segment, applied from the secured state.
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "LoadCase")]
+pub struct LoadCaseFile {
+    pub name: String,
+    /// Force on the limb `(x, y, z)`: x anterior, z along the segment (proximal).
+    #[serde(default)]
+    pub force_n: Option<(f64, f64, f64)>,
+    /// Point of application; default the segment origin. Or use `at_cuff`.
+    #[serde(default)]
+    pub at_mm: Option<(f64, f64, f64)>,
+    /// Apply the force on the axis at this cuff's mid-plane.
+    #[serde(default)]
+    pub at_cuff: Option<String>,
+    /// Moment on the limb `(x, y, z)`; a flexion moment in the sagittal plane is about `y`.
+    #[serde(default)]
+    pub moment_nm: Option<(f64, f64, f64)>,
+}
+
+/// Spring curves from the secured state (displacement sweeps per free DOF).
+#[derive(Debug, Clone, Deserialize)]
+#[serde(deny_unknown_fields, rename = "SpringCurves")]
+pub struct SpringCurvesFile {
+    /// Points per sweep (odd, so zero is one of them), default 81.
+    #[serde(default)]
+    pub points: Option<usize>,
+    /// Sweep half-range (mm for translations, degrees for rotations); default: past both
+    /// separations, 2.5× the larger of the foam preload depth and the strap's slack travel.
+    #[serde(default)]
+    pub range_mm: Option<f64>,
+    #[serde(default)]
+    pub range_deg: Option<f64>,
 }
 
 /// Resolution: a preset, or explicit cell counts per cuff.
@@ -166,6 +249,13 @@ pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
     }
 }
 
+/// Default `EA` of a fastened strap (N per unit strain). **No source**: of the order of
+/// 25–50 mm nylon webbing with hook-and-loop, engineering judgement; set it per strap.
+pub const DEFAULT_STRAP_EA_N: f64 = 2000.0;
+/// Default foam–skin friction coefficient: inside the skin–textile range 0.31–0.90 (static,
+/// Temel et al., Tribol Lett 2022 70:1).
+pub const DEFAULT_SKIN_FRICTION: f64 = 0.5;
+
 /// Most cells along one direction of one cuff.
 pub const MAX_CELLS_PER_DIRECTION: usize = 200_000;
 /// Most cells in a whole scene (memory cap: ~100 bytes per cell, so about 1 GB).
@@ -192,6 +282,50 @@ pub struct StrapSpec {
     pub cuff: usize,
     pub width_m: f64,
     pub tension_n: f64,
+    /// Strap–skin friction while tightening.
+    pub friction: f64,
+    pub pulled_edge: PulledEdge,
+    /// `EA` of the fastened band (N).
+    pub axial_stiffness_n: f64,
+    pub pad: Option<PadSpec>,
+}
+
+/// A validated strap pad.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PadSpec {
+    pub width_m: f64,
+    pub layer: Layer,
+}
+
+/// A validated load case: the generalised force `[F; x × F + M]` on the limb.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadCase {
+    pub name: String,
+    pub force_n: cuff_geometry::math::Vec3,
+    pub point_m: cuff_geometry::math::Vec3,
+    pub moment_nm: cuff_geometry::math::Vec3,
+}
+
+impl LoadCase {
+    pub fn wrench(&self) -> cuff_geometry::math::Vec6 {
+        let m = self.point_m.cross(&self.force_n) + self.moment_nm;
+        cuff_geometry::math::Vec6::new(
+            self.force_n.x,
+            self.force_n.y,
+            self.force_n.z,
+            m.x,
+            m.y,
+            m.z,
+        )
+    }
+}
+
+/// Validated spring-curve settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringCurveSpec {
+    pub points: usize,
+    pub range_m: Option<f64>,
+    pub range_rad: Option<f64>,
 }
 
 /// A validated scene in SI units.
@@ -206,6 +340,11 @@ pub struct Scene {
     pub ramp_steps: usize,
     /// Free pose DOFs `[x, y, z, θx, θy, θz]`.
     pub free: [bool; 6],
+    /// Centre the rotations act about (m).
+    pub pivot_m: cuff_geometry::math::Vec3,
+    pub skin_friction: f64,
+    pub load_cases: Vec<LoadCase>,
+    pub spring_curves: Option<SpringCurveSpec>,
 }
 
 impl Scene {
@@ -243,7 +382,12 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
                     message = format!("{message} (in field `{field}`)");
                 }
             }
-            SceneError::Parse { file: file.to_string(), line, col, message }
+            SceneError::Parse {
+                file: file.to_string(),
+                line,
+                col,
+                message,
+            }
         })
 }
 
@@ -253,7 +397,15 @@ fn field_near(text: &str, line: usize, col: usize) -> Option<String> {
     let l = text.lines().nth(line.checked_sub(1)?)?;
     let upto: String = l.chars().take(col.saturating_sub(1)).collect();
     let colon = upto.rfind(':')?;
-    let name: String = upto[..colon].trim_end().chars().rev().take_while(|c| c.is_ascii_alphanumeric() || *c == '_').collect::<Vec<_>>().into_iter().rev().collect();
+    let name: String = upto[..colon]
+        .trim_end()
+        .chars()
+        .rev()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect::<Vec<_>>()
+        .into_iter()
+        .rev()
+        .collect();
     (!name.is_empty()).then_some(name)
 }
 
@@ -555,6 +707,38 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
                 "strap tension must be ≥ 0 N",
             ));
         }
+        let friction = s.friction.unwrap_or(0.0);
+        if !(friction.is_finite() && (0.0..=3.0).contains(&friction)) {
+            return Err(ck.err(
+                format!("{f}.friction"),
+                friction,
+                "a strap friction coefficient must lie in [0, 3]",
+            ));
+        }
+        let axial_stiffness_n = s.axial_stiffness_n.unwrap_or(DEFAULT_STRAP_EA_N);
+        if !(axial_stiffness_n.is_finite() && axial_stiffness_n > 0.0) {
+            return Err(ck.err(
+                format!("{f}.axial_stiffness_n"),
+                axial_stiffness_n,
+                "the band's axial stiffness EA must be > 0 N",
+            ));
+        }
+        let pad = match &s.pad {
+            Some(p) => {
+                let width_m = ck.positive_mm(format!("{f}.pad.width_mm"), p.width_mm)?;
+                let lf = LayerFile {
+                    material: p.material.clone(),
+                    youngs_modulus_kpa: p.youngs_modulus_kpa,
+                    poisson: p.poisson,
+                    thickness_mm: p.thickness_mm,
+                };
+                Some(PadSpec {
+                    width_m,
+                    layer: ck.layer(&format!("{f}.pad"), &lf)?,
+                })
+            }
+            None => None,
+        };
         straps.push(StrapSpec {
             name: s
                 .name
@@ -563,6 +747,10 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             cuff,
             width_m,
             tension_n: s.tension_n,
+            friction,
+            pulled_edge: s.pulled_edge.unwrap_or_default(),
+            axial_stiffness_n,
+            pad,
         });
     }
 
@@ -589,6 +777,100 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             }
         }
     }
+    let pivot_m = match raw.pivot_mm {
+        Some((x, y, z)) if [x, y, z].iter().all(|v| v.is_finite()) => {
+            cuff_geometry::math::Vec3::new(x, y, z) * 1e-3
+        }
+        Some(p) => {
+            return Err(ck.err("pivot_mm", format!("{p:?}"), "must be a finite point in mm"))
+        }
+        None => cuff_geometry::math::Vec3::zeros(),
+    };
+    let skin_friction = raw.skin_friction.unwrap_or(DEFAULT_SKIN_FRICTION);
+    if !(skin_friction.is_finite() && skin_friction > 0.0 && skin_friction <= 3.0) {
+        return Err(ck.err(
+            "skin_friction",
+            skin_friction,
+            "the foam–skin friction coefficient must lie in (0, 3]",
+        ));
+    }
+    let mut load_cases: Vec<LoadCase> = Vec::with_capacity(raw.load_cases.len());
+    for (i, l) in raw.load_cases.iter().enumerate() {
+        let f = format!("load_cases[{i}]");
+        let v3 = |field: &str,
+                  v: Option<(f64, f64, f64)>,
+                  scale: f64|
+         -> Result<cuff_geometry::math::Vec3, SceneError> {
+            let (x, y, z) = v.unwrap_or((0.0, 0.0, 0.0));
+            if [x, y, z].iter().all(|c| c.is_finite()) {
+                Ok(cuff_geometry::math::Vec3::new(x, y, z) * scale)
+            } else {
+                Err(ck.err(
+                    format!("{f}.{field}"),
+                    format!("({x}, {y}, {z})"),
+                    "must be finite",
+                ))
+            }
+        };
+        if l.name.trim().is_empty() || load_cases.iter().any(|o| o.name == l.name) {
+            return Err(ck.err(
+                format!("{f}.name"),
+                format!("{:?}", l.name),
+                "give each load case a unique, non-empty name",
+            ));
+        }
+        let point_m = match (&l.at_cuff, l.at_mm) {
+            (Some(_), Some(_)) => {
+                return Err(ck.err(
+                    format!("{f}.at_cuff"),
+                    "(both)",
+                    "give `at_cuff` or `at_mm`, not both",
+                ))
+            }
+            (Some(name), None) => {
+                let c = cuffs.iter().find(|c| &c.name == name).ok_or_else(|| {
+                    ck.err(
+                        format!("{f}.at_cuff"),
+                        format!("{name:?}"),
+                        "no cuff of that name",
+                    )
+                })?;
+                cuff_geometry::math::Vec3::new(0.0, 0.0, c.surface.z_centre_m)
+            }
+            (None, p) => v3("at_mm", p, 1e-3)?,
+        };
+        load_cases.push(LoadCase {
+            name: l.name.clone(),
+            force_n: v3("force_n", l.force_n, 1.0)?,
+            point_m,
+            moment_nm: v3("moment_nm", l.moment_nm, 1.0)?,
+        });
+    }
+    let spring_curves = match &raw.spring_curves {
+        Some(sc) => {
+            let points = sc.points.unwrap_or(81);
+            if !(5..=10_001).contains(&points) {
+                return Err(ck.err("spring_curves.points", points, "must lie in 5..=10001"));
+            }
+            let range_m = match sc.range_mm {
+                Some(r) => Some(ck.positive_mm("spring_curves.range_mm", r)?),
+                None => None,
+            };
+            let range_rad = match sc.range_deg {
+                Some(r) if r.is_finite() && r > 0.0 && r < 90.0 => Some(r.to_radians()),
+                Some(r) => {
+                    return Err(ck.err("spring_curves.range_deg", r, "must lie in (0, 90) degrees"))
+                }
+                None => None,
+            };
+            Some(SpringCurveSpec {
+                points: points | 1,
+                range_m,
+                range_rad,
+            })
+        }
+        None => None,
+    };
     Ok(Scene {
         name: raw.name.clone().unwrap_or_else(|| file.to_string()),
         limb,
@@ -598,5 +880,9 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         fidelity: raw.fidelity,
         ramp_steps,
         free,
+        pivot_m,
+        skin_friction,
+        load_cases,
+        spring_curves,
     })
 }

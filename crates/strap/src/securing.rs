@@ -1,5 +1,7 @@
 //! Securing-in: place the limb at first contact, ramp the strap tension, and solve the limb pose
-//! equilibrium at every step (thesis ch. 8 steps 2–6, with the exact methods of DESIGN §2).
+//! equilibrium at every step (thesis ch. 8 steps 2–6, with the exact methods of DESIGN §2); then,
+//! with the straps fastened as elastic bands, whatever else the scene names: its load cases and
+//! spring curves.
 //!
 //! ## First contact (exact)
 //! The limb is moved rigidly along the straps' pull direction `d` (the unit net strap force at
@@ -11,50 +13,25 @@
 //! overlapping cells, or, when the shell wraps round it so that no contact-free position exists,
 //! left at `s = 0` with the initial overlap reported.
 //!
-//! ## Equilibrium
-//! For each tension `T_k = T k / n` the free components of the generalised force on the limb
+//! ## Ramp
+//! For `T_k = T k / n`, `k = 1..n`, the pose equilibrium is solved by [`Evaluator::equilibrate`],
+//! warm-started from step `k − 1`. The secured state's end tensions and strap path lengths
+//! become the fastened bands' preload (`T⁰`, `L₀`).
 //!
-//! ```text
-//! r(q) = Σ_cuffs Q_foam(q) + Σ_straps Q_strap(q; T_k) = 0
-//! ```
-//!
-//! are solved by Newton's method with the analytic Jacobian `∂r/∂q` (foam: [`winkler`], strap:
-//! [`crate::routing`]), warm-started from the previous step, with a backtracking line search on
-//! the scaled merit `½|r|²` (moments divided by a reference length) and a step cap of a fraction
-//! of the foam thickness, so cells entering and leaving contact between iterates do not throw the
-//! pose away. A free DOF with no stiffness and no load (e.g. twist of a circular limb) is
-//! indeterminate and is held at its current value.
+//! [`LimbSurface::entry_interval`]: cuff_geometry::limb::LimbSurface::entry_interval
 
-use crate::routing::{skin_pressure_pa, strap_load};
+use crate::equilibrium::{Evaluator, SolveStatus, StrapMode};
+use crate::load_cases::{solve_load_cases, LoadCaseResult};
+use crate::routing::{skin_pressure_pa, strap_load, Tensioning};
 use crate::scene::Scene;
+use crate::spring_curves::{sweep_all, SpringCurve};
 use cuff_foundation::pressure_field::{field_metrics, FieldMetrics};
-use cuff_foundation::winkler;
 use cuff_geometry::cuff_grid::CellGrid;
-use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
+use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
-use nalgebra::{DMatrix, DVector};
 
-/// Reference length that turns moments into forces in the residual norm (m).
-pub const MOMENT_ARM_M: f64 = 0.1;
-/// Relative equilibrium tolerance on the scaled residual.
-pub const RESIDUAL_REL_TOL: f64 = 1e-10;
-/// Newton iterations allowed per tension step.
-pub const MAX_NEWTON_ITERATIONS: usize = 100;
 /// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg.
 pub const CAPILLARY_PA: f64 = 4.3e3;
-
-/// How the solve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SolveStatus {
-    /// Every tension step reached equilibrium within tolerance.
-    Converged,
-    /// Newton stopped before reaching the tolerance (see the residual).
-    MaxIterations,
-    /// A strap anchor lies inside the limb outline: the strap cannot be routed.
-    StrapUnroutable,
-    /// The limb never reaches the foam along the pull direction.
-    NoContact,
-}
 
 /// One tension step of the ramp.
 #[derive(Debug, Clone, PartialEq)]
@@ -63,9 +40,12 @@ pub struct RampStep {
     pub pose: Pose,
     pub residual_n: f64,
     pub iterations: usize,
-    /// Per cuff: peak pressure (Pa) and normal-force sum (N).
+    /// Per strap: end tensions `[T_A, T_B]` (N).
+    pub strap_tensions_n: Vec<[f64; 2]>,
+    /// Per cuff: peak pressure (Pa), normal-force sum (N) and active area fraction.
     pub cuff_peak_pa: Vec<f64>,
     pub cuff_force_n: Vec<f64>,
+    pub cuff_active_fraction: Vec<f64>,
 }
 
 /// One cuff's result.
@@ -79,7 +59,9 @@ pub struct CuffResult {
     pub wrench: Vec6,
     /// Winkler modulus used (Pa/m).
     pub k_pa_per_m: f64,
-    /// Largest foam compression over the layer stack thickness (dimensionless).
+    /// Largest overlap (foam + tissue compression) over the cells (m).
+    pub max_overlap_m: f64,
+    /// Largest compression over the layer stack thickness (dimensionless).
     pub max_strain: f64,
 }
 
@@ -87,19 +69,25 @@ pub struct CuffResult {
 #[derive(Debug, Clone, PartialEq)]
 pub struct StrapResult {
     pub name: String,
+    /// Tension at the pulled end (N).
     pub tension_n: f64,
+    /// End tensions `[T_A, T_B]` (N).
+    pub end_tensions_n: [f64; 2],
     pub force_n: Vec3,
     pub wrench: Vec6,
+    pub wrap_angle_rad: f64,
+    pub length_m: f64,
+    /// Skin pressure under the strap (or its pad) `T_max / (w R)` (Pa).
     pub skin_pressure_pa: f64,
 }
 
-/// The secured state.
+/// Everything the scene asked for.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
     pub status: SolveStatus,
     /// False when nothing holds the limb (no tension, or no contact force).
     pub held: bool,
-    /// Max-norm of the free generalised-force residual, moments over [`MOMENT_ARM_M`] (N).
+    /// Max-norm of the free generalised-force residual, moments over the reference arm (N).
     pub residual_n: f64,
     /// Newton iterations summed over the ramp.
     pub iterations: usize,
@@ -109,11 +97,13 @@ pub struct Solution {
     pub placement_m: Vec3,
     /// Overlap already present at placement when the limb could not be backed out (m).
     pub initial_overlap_m: f64,
-    /// Final pose.
+    /// Secured pose.
     pub pose: Pose,
     pub cuffs: Vec<CuffResult>,
     pub straps: Vec<StrapResult>,
     pub history: Vec<RampStep>,
+    pub load_cases: Vec<LoadCaseResult>,
+    pub spring_curves: Vec<SpringCurve>,
 }
 
 impl Solution {
@@ -124,61 +114,15 @@ impl Solution {
     pub fn displacement_m(&self) -> Vec3 {
         self.pose.translation() - self.placement_m
     }
-}
-
-struct Workspace {
-    grids: Vec<CellGrid>,
-    pressures: Vec<Vec<f64>>,
-}
-
-/// Generalised force on the limb and its Jacobian at `pose` for strap tensions scaled by `frac`.
-fn residual(scene: &Scene, ws: &mut Workspace, pose: &Pose, frac: f64) -> Option<(Vec6, Mat6)> {
-    let mut r = Vec6::zeros();
-    let mut j = Mat6::zeros();
-    for (ci, cuff) in scene.cuffs.iter().enumerate() {
-        let e = winkler::evaluate(
-            &scene.limb,
-            &ws.grids[ci],
-            cuff.k_pa_per_m,
-            pose,
-            &mut ws.pressures[ci],
-        );
-        r += e.wrench;
-        j += e.jacobian;
+    /// The fastened bands' preload `(T_A⁰, T_B⁰, L₀)` per strap.
+    pub fn bands(&self) -> StrapMode {
+        StrapMode::Fastened(
+            self.straps
+                .iter()
+                .map(|s| (s.end_tensions_n[0], s.end_tensions_n[1], s.length_m))
+                .collect(),
+        )
     }
-    for s in &scene.straps {
-        let load = strap_load(&scene.limb, &scene.cuffs[s.cuff], s.tension_n * frac, pose)?;
-        r += load.wrench;
-        j += load.jacobian;
-    }
-    Some((r, j))
-}
-
-fn scale_vec() -> Vec6 {
-    Vec6::new(
-        1.0,
-        1.0,
-        1.0,
-        1.0 / MOMENT_ARM_M,
-        1.0 / MOMENT_ARM_M,
-        1.0 / MOMENT_ARM_M,
-    )
-}
-
-fn scaled_norm(r: &Vec6, free: &[bool; 6]) -> f64 {
-    let s = scale_vec();
-    (0..6)
-        .filter(|&i| free[i])
-        .map(|i| (r[i] * s[i]).abs())
-        .fold(0.0, f64::max)
-}
-
-fn merit(r: &Vec6, free: &[bool; 6]) -> f64 {
-    let s = scale_vec();
-    0.5 * (0..6)
-        .filter(|&i| free[i])
-        .map(|i| (r[i] * s[i]).powi(2))
-        .sum::<f64>()
 }
 
 /// Pull direction: unit net strap force at the nominal pose (unit tensions), else the cuffs'
@@ -186,7 +130,13 @@ fn merit(r: &Vec6, free: &[bool; 6]) -> f64 {
 fn pull_direction(scene: &Scene) -> Vec2 {
     let mut f = Vec2::zeros();
     for s in &scene.straps {
-        if let Some(load) = strap_load(&scene.limb, &scene.cuffs[s.cuff], 1.0, &Pose::default()) {
+        if let Some(load) = strap_load(
+            &scene.limb,
+            &scene.cuffs[s.cuff],
+            s,
+            Tensioning::Tightening { pulled_n: 1.0 },
+            &Pose::default(),
+        ) {
             f += Vec2::new(load.force_n.x, load.force_n.y);
         }
     }
@@ -224,7 +174,6 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
     if !overlapping {
         return s_ahead.is_finite().then_some((s_ahead, 0.0));
     }
-    // Backed out to s_back: is that position contact-free for every cell?
     let eps = 1e-12;
     let free = intervals
         .iter()
@@ -249,66 +198,46 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
     }
 }
 
-/// Solve the free DOFs of `j Δq = −r`, dropping DOFs with no stiffness and no load.
-fn newton_step(r: &Vec6, j: &Mat6, free: &[bool; 6], tol: f64) -> Option<Vec6> {
-    let jmax = j.amax().max(1e-300);
-    let s = scale_vec();
-    let idx: Vec<usize> = (0..6)
-        .filter(|&i| free[i])
-        .filter(|&i| {
-            let stiff = j.row(i).amax().max(j.column(i).amax());
-            stiff > 1e-12 * jmax || (r[i] * s[i]).abs() > tol
+/// Per-cuff results at the evaluator's current pressures.
+pub(crate) fn cuff_results(
+    ev: &Evaluator,
+    wrenches: &[Vec6],
+    max_overlaps: &[f64],
+) -> Vec<CuffResult> {
+    let scene = ev.scene;
+    scene
+        .cuffs
+        .iter()
+        .enumerate()
+        .map(|(ci, cuff)| {
+            let thickness: f64 = cuff
+                .foam
+                .iter()
+                .chain(scene.tissue.iter())
+                .map(|l| l.thickness_m)
+                .sum();
+            CuffResult {
+                name: cuff.name.clone(),
+                grid: ev.grids[ci].clone(),
+                pressures_pa: ev.pressures[ci].clone(),
+                metrics: field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA),
+                wrench: wrenches[ci],
+                k_pa_per_m: cuff.k_pa_per_m,
+                max_overlap_m: max_overlaps[ci].max(0.0),
+                max_strain: max_overlaps[ci].max(0.0) / thickness,
+            }
         })
-        .collect();
-    let n = idx.len();
-    if n == 0 {
-        return Some(Vec6::zeros());
-    }
-    let a = DMatrix::from_fn(n, n, |p, q| j[(idx[p], idx[q])]);
-    let b = DVector::from_fn(n, |p, _| -r[idx[p]]);
-    let x = a
-        .clone()
-        .lu()
-        .solve(&b)
-        .filter(|x| x.iter().all(|v| v.is_finite()))
-        .or_else(|| {
-            // singular: least-squares via SVD
-            a.svd(true, true).solve(&b, 1e-14).ok()
-        })?;
-    let mut dq = Vec6::zeros();
-    for (p, &i) in idx.iter().enumerate() {
-        dq[i] = x[p];
-    }
-    Some(dq)
+        .collect()
 }
 
-/// Secure the limb into the scene's cuffs.
+/// Secure the limb into the scene's cuffs, then solve the scene's load cases and spring curves.
 pub fn secure(scene: &Scene) -> Solution {
-    let grids: Vec<CellGrid> = scene
-        .cuffs
-        .iter()
-        .map(|c| {
-            c.surface
-                .grid(c.n_arc, c.n_axial)
-                .expect("validated scene has a non-empty grid with positive sizes")
-        })
-        .collect();
-    let pressures = grids.iter().map(|g| vec![0.0; g.cells.len()]).collect();
-    let mut ws = Workspace { grids, pressures };
-
+    let mut ev = Evaluator::new(scene);
     let pull_dir = pull_direction(scene);
     let total_tension: f64 = scene.straps.iter().map(|s| s.tension_n).sum();
-    let force_scale = (2.0 * total_tension).max(1e-6);
-    let tol = RESIDUAL_REL_TOL * force_scale;
-    let min_foam = scene
-        .cuffs
-        .iter()
-        .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
-        .fold(f64::INFINITY, f64::min);
-    let max_step_m = 0.25 * min_foam;
-    let max_step_rad = max_step_m / MOMENT_ARM_M;
+    let force_scale = 2.0 * total_tension;
 
-    let (placement, initial_overlap, mut status) = match first_contact(scene, &ws.grids, pull_dir) {
+    let (placement, initial_overlap, mut status) = match first_contact(scene, &ev.grids, pull_dir) {
         Some((s, ov)) => (
             Vec3::new(pull_dir.x * s, pull_dir.y * s, 0.0),
             ov,
@@ -319,131 +248,87 @@ pub fn secure(scene: &Scene) -> Solution {
     let mut pose = Pose::from_translation(placement);
     let mut history = Vec::with_capacity(scene.ramp_steps);
     let mut total_iters = 0;
-
+    let no_load = Vec6::zeros();
     if status == SolveStatus::Converged {
-        'ramp: for k in 1..=scene.ramp_steps {
+        for k in 1..=scene.ramp_steps {
             let frac = k as f64 / scene.ramp_steps as f64;
-            let mut iters = 0;
-            let mut last_residual;
-            loop {
-                let Some((r, j)) = residual(scene, &mut ws, &pose, frac) else {
-                    status = SolveStatus::StrapUnroutable;
-                    break 'ramp;
-                };
-                last_residual = scaled_norm(&r, &scene.free);
-                if last_residual <= tol {
-                    break;
+            let mode = StrapMode::Ramp(frac);
+            let eq = ev.equilibrate(pose, &mode, &no_load, force_scale);
+            total_iters += eq.iterations;
+            pose = eq.pose;
+            status = eq.status;
+            if let Some(e) = ev.evaluate(&pose, &mode, &no_load) {
+                let mut peaks = Vec::new();
+                let mut forces = Vec::new();
+                let mut active = Vec::new();
+                for ci in 0..scene.cuffs.len() {
+                    let m = field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA);
+                    peaks.push(m.peak_pa);
+                    forces.push(m.normal_force_sum_n);
+                    active.push(m.active_area_fraction);
                 }
-                if iters >= MAX_NEWTON_ITERATIONS {
-                    status = SolveStatus::MaxIterations;
-                    break 'ramp;
-                }
-                iters += 1;
-                let Some(mut dq) = newton_step(&r, &j, &scene.free, tol) else {
-                    status = SolveStatus::MaxIterations;
-                    break 'ramp;
-                };
-                // cap the step
-                let t_norm = (dq[0].powi(2) + dq[1].powi(2) + dq[2].powi(2)).sqrt();
-                let r_norm = (dq[3].powi(2) + dq[4].powi(2) + dq[5].powi(2)).sqrt();
-                let cap = (max_step_m / t_norm.max(1e-300))
-                    .min(max_step_rad / r_norm.max(1e-300))
-                    .min(1.0);
-                dq *= cap;
-                // backtracking line search on the merit
-                let m0 = merit(&r, &scene.free);
-                let mut alpha = 1.0;
-                let mut accepted = false;
-                for _ in 0..30 {
-                    let trial = Pose {
-                        q: pose.q + dq * alpha,
-                    };
-                    if let Some((rt, _)) = residual(scene, &mut ws, &trial, frac) {
-                        if merit(&rt, &scene.free) <= (1.0 - 1e-4 * alpha) * m0 {
-                            pose = trial;
-                            accepted = true;
-                            break;
-                        }
-                    }
-                    alpha *= 0.5;
-                }
-                if !accepted {
-                    // take a small step anyway so a kink in the merit cannot stall the iteration
-                    pose = Pose {
-                        q: pose.q + dq * alpha,
-                    };
-                }
+                history.push(RampStep {
+                    tension_fraction: frac,
+                    pose,
+                    residual_n: eq.residual_n,
+                    iterations: eq.iterations,
+                    strap_tensions_n: e.straps.iter().map(|s| s.end_tensions_n).collect(),
+                    cuff_peak_pa: peaks,
+                    cuff_force_n: forces,
+                    cuff_active_fraction: active,
+                });
             }
-            total_iters += iters;
-            let mut peaks = Vec::with_capacity(scene.cuffs.len());
-            let mut forces = Vec::with_capacity(scene.cuffs.len());
-            for (ci, g) in ws.grids.iter().enumerate() {
-                let p = &ws.pressures[ci];
-                peaks.push(p.iter().copied().fold(0.0, f64::max));
-                forces.push(g.cells.iter().zip(p).map(|(c, p)| c.area_m2 * p).sum());
+            if status != SolveStatus::Converged {
+                break;
             }
-            history.push(RampStep {
-                tension_fraction: frac,
-                pose,
-                residual_n: last_residual,
-                iterations: iters,
-                cuff_peak_pa: peaks,
-                cuff_force_n: forces,
-            });
         }
     }
 
-    // Final evaluation at the final pose (full tension, or where the ramp stopped).
+    // Final evaluation at the secured pose (full tension, or where the ramp stopped).
     let frac = history.last().map(|h| h.tension_fraction).unwrap_or(0.0);
-    let mut cuffs = Vec::with_capacity(scene.cuffs.len());
-    for (ci, cuff) in scene.cuffs.iter().enumerate() {
-        let e = winkler::evaluate(
-            &scene.limb,
-            &ws.grids[ci],
-            cuff.k_pa_per_m,
-            &pose,
-            &mut ws.pressures[ci],
-        );
-        let metrics = field_metrics(&ws.grids[ci], &ws.pressures[ci], CAPILLARY_PA);
-        let thickness: f64 = cuff
-            .foam
-            .iter()
-            .chain(scene.tissue.iter())
-            .map(|l| l.thickness_m)
-            .sum();
-        let max_strain = (e.max_overlap_m.max(0.0)) / thickness;
-        cuffs.push(CuffResult {
-            name: cuff.name.clone(),
-            grid: ws.grids[ci].clone(),
-            pressures_pa: ws.pressures[ci].clone(),
-            metrics,
-            wrench: e.wrench,
-            k_pa_per_m: cuff.k_pa_per_m,
-            max_strain,
-        });
-    }
-    let mut straps = Vec::with_capacity(scene.straps.len());
-    let mut r_total: Vec6 = cuffs.iter().map(|c| c.wrench).sum();
-    for s in &scene.straps {
-        let t = s.tension_n * frac;
-        let cuff = &scene.cuffs[s.cuff];
-        let (force, w) = match strap_load(&scene.limb, cuff, t, &pose) {
-            Some(l) => (l.force_n, l.wrench),
-            None => (Vec3::zeros(), Vec6::zeros()),
-        };
-        r_total += w;
-        straps.push(StrapResult {
-            name: s.name.clone(),
-            tension_n: t,
-            force_n: force,
-            wrench: w,
-            skin_pressure_pa: skin_pressure_pa(&scene.limb, cuff, s, t),
-        });
-    }
-    let residual_n = scaled_norm(&r_total, &scene.free);
+    let mode = StrapMode::Ramp(frac);
+    let (cuffs, straps, residual_n) = match ev.evaluate(&pose, &mode, &no_load) {
+        Some(e) => {
+            let cuffs = cuff_results(&ev, &e.cuff_wrenches, &e.max_overlaps_m);
+            let straps = scene
+                .straps
+                .iter()
+                .zip(&e.straps)
+                .map(|(s, l)| StrapResult {
+                    name: s.name.clone(),
+                    tension_n: s.tension_n * frac,
+                    end_tensions_n: l.end_tensions_n,
+                    force_n: l.force_n,
+                    wrench: l.wrench,
+                    wrap_angle_rad: l.wrap_angle_rad,
+                    length_m: l.length_m,
+                    skin_pressure_pa: skin_pressure_pa(
+                        &scene.limb,
+                        &scene.cuffs[s.cuff],
+                        s,
+                        l.end_tensions_n[0].max(l.end_tensions_n[1]),
+                    ),
+                })
+                .collect();
+            (cuffs, straps, ev.residual_norm(&e.residual))
+        }
+        None => {
+            status = SolveStatus::StrapUnroutable;
+            let zeros: Vec<Vec6> = vec![Vec6::zeros(); scene.cuffs.len()];
+            let overlaps = vec![0.0; scene.cuffs.len()];
+            for p in &mut ev.pressures {
+                p.iter_mut().for_each(|x| *x = 0.0);
+            }
+            (
+                cuff_results(&ev, &zeros, &overlaps),
+                Vec::new(),
+                f64::INFINITY,
+            )
+        }
+    };
     let contact: f64 = cuffs.iter().map(|c| c.metrics.normal_force_sum_n).sum();
     let held = status == SolveStatus::Converged && total_tension > 0.0 && contact > 0.0;
-    Solution {
+    let mut sol = Solution {
         status,
         held,
         residual_n,
@@ -455,5 +340,16 @@ pub fn secure(scene: &Scene) -> Solution {
         cuffs,
         straps,
         history,
+        load_cases: Vec::new(),
+        spring_curves: Vec::new(),
+    };
+    if sol.converged() && sol.straps.len() == scene.straps.len() {
+        if !scene.load_cases.is_empty() {
+            sol.load_cases = solve_load_cases(scene, &mut ev, &sol);
+        }
+        if let Some(spec) = scene.spring_curves {
+            sol.spring_curves = sweep_all(scene, &mut ev, &sol, &spec);
+        }
     }
+    sol
 }

@@ -172,7 +172,10 @@ fn malformed_ron_gives_file_line_and_column() {
     // a value of the wrong type names its field
     let text = GOOD.replace("width_mm: 40.0, shell", "width_mm: \"forty\", shell");
     let err = Scene::from_str_named(&text, "bad.ron").expect_err("wrong type");
-    assert!(err.to_string().starts_with("bad.ron:3:") && err.to_string().contains("width_mm"), "{err}");
+    assert!(
+        err.to_string().starts_with("bad.ron:3:") && err.to_string().contains("width_mm"),
+        "{err}"
+    );
     // unknown field
     let text = GOOD.replace("width_mm: 40.0, shell", "widht_mm: 40.0, shell");
     let err = Scene::from_str_named(&text, "bad.ron").expect_err("unknown field");

@@ -3,8 +3,9 @@
 use cuff_foundation::winkler;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
+use cuff_strap::equilibrium::{SolveStatus, MOMENT_ARM_M};
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::{secure, SolveStatus, MOMENT_ARM_M};
+use cuff_strap::securing::secure;
 
 fn designs(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -1,0 +1,313 @@
+//! The limb pose equilibrium: Newton's method on the free generalised coordinates.
+//!
+//! The generalised force on the limb is `r(q) = Σ_cuffs Q_foam(q) + Σ_straps Q_strap(q) + Q_ext`
+//! (each `[F; M]` about the segment origin). Free motions are the columns of a basis `B`
+//! (`q = q₀ + B ξ`): translations `e_i`, and rotations about the pivot `x_p`, `[x_p × e_j; e_j]`
+//! (so `u(x) = θ × (x − x_p)`). Newton solves `Bᵀ r = 0` with `Bᵀ J B Δξ = −Bᵀ r` using the
+//! analytic Jacobian `J = ∂r/∂q`, a step cap (a quarter of the thinnest foam, or that over
+//! [`MOMENT_ARM_M`] in rotation) and a backtracking line search on the scaled merit `½|S Bᵀ r|²`
+//! (`S` divides moments by [`MOMENT_ARM_M`]), so cells entering and leaving contact between
+//! iterates cannot throw the pose away. A free coordinate with neither stiffness nor load
+//! (e.g. the twist of a circular limb) is indeterminate and is held.
+
+use crate::routing::{strap_load, StrapLoad, Tensioning};
+use crate::scene::Scene;
+use cuff_foundation::winkler;
+use cuff_geometry::cuff_grid::CellGrid;
+use cuff_geometry::math::{Mat6, Vec3, Vec6};
+use cuff_geometry::pose::Pose;
+use nalgebra::{DMatrix, DVector};
+
+/// Reference length that turns moments into forces in residual norms (m).
+pub const MOMENT_ARM_M: f64 = 0.1;
+/// Relative equilibrium tolerance on the scaled residual.
+pub const RESIDUAL_REL_TOL: f64 = 1e-10;
+/// Newton iterations allowed per solve.
+pub const MAX_NEWTON_ITERATIONS: usize = 100;
+
+/// How a solve ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveStatus {
+    /// Equilibrium within tolerance.
+    Converged,
+    /// Newton stopped before reaching the tolerance (see the residual).
+    MaxIterations,
+    /// A strap anchor lies inside the limb outline: the strap cannot be routed.
+    StrapUnroutable,
+    /// The limb never reaches the foam along the pull direction.
+    NoContact,
+}
+
+/// The straps' state for an evaluation.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StrapMode {
+    /// Being tightened: every strap pulled with this fraction of its tension.
+    Ramp(f64),
+    /// Fastened bands: per strap `(T_A⁰, T_B⁰, L₀)`.
+    Fastened(Vec<(f64, f64, f64)>),
+}
+
+impl StrapMode {
+    fn tensioning(&self, scene: &Scene, i: usize) -> Tensioning {
+        match self {
+            StrapMode::Ramp(frac) => Tensioning::Tightening {
+                pulled_n: scene.straps[i].tension_n * frac,
+            },
+            StrapMode::Fastened(b) => Tensioning::Fastened {
+                t_a0_n: b[i].0,
+                t_b0_n: b[i].1,
+                length0_m: b[i].2,
+            },
+        }
+    }
+}
+
+/// The outcome of one equilibrium solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Equilibrium {
+    pub status: SolveStatus,
+    pub pose: Pose,
+    /// Max-norm of the scaled free residual (N; moments over [`MOMENT_ARM_M`]).
+    pub residual_n: f64,
+    pub iterations: usize,
+}
+
+/// Evaluates the scene's forces, owning the cell grids and pressure buffers.
+pub struct Evaluator<'a> {
+    pub scene: &'a Scene,
+    pub grids: Vec<CellGrid>,
+    pub pressures: Vec<Vec<f64>>,
+    basis: DMatrix<f64>,
+    scale: DVector<f64>,
+    max_step_m: f64,
+}
+
+/// Everything evaluated at one pose.
+pub struct Evaluation {
+    pub residual: Vec6,
+    pub jacobian: Mat6,
+    pub cuff_wrenches: Vec<Vec6>,
+    pub max_overlaps_m: Vec<f64>,
+    pub straps: Vec<StrapLoad>,
+}
+
+impl<'a> Evaluator<'a> {
+    pub fn new(scene: &'a Scene) -> Self {
+        let grids: Vec<CellGrid> = scene
+            .cuffs
+            .iter()
+            .map(|c| {
+                c.surface
+                    .grid(c.n_arc, c.n_axial)
+                    .expect("validated scene has a non-empty grid with positive sizes")
+            })
+            .collect();
+        let pressures = grids.iter().map(|g| vec![0.0; g.cells.len()]).collect();
+        let (basis, scale) = free_basis(&scene.free, &scene.pivot_m);
+        let min_foam = scene
+            .cuffs
+            .iter()
+            .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
+            .fold(f64::INFINITY, f64::min);
+        Evaluator {
+            scene,
+            grids,
+            pressures,
+            basis,
+            scale,
+            max_step_m: 0.25 * min_foam,
+        }
+    }
+
+    /// Forces at `pose`; `None` when a strap cannot be routed.
+    pub fn evaluate(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+    ) -> Option<Evaluation> {
+        let mut r = *external;
+        let mut j = Mat6::zeros();
+        let mut cuff_wrenches = Vec::with_capacity(self.scene.cuffs.len());
+        let mut max_overlaps = Vec::with_capacity(self.scene.cuffs.len());
+        for (ci, cuff) in self.scene.cuffs.iter().enumerate() {
+            let e = winkler::evaluate(
+                &self.scene.limb,
+                &self.grids[ci],
+                cuff.k_pa_per_m,
+                pose,
+                &mut self.pressures[ci],
+            );
+            r += e.wrench;
+            j += e.jacobian;
+            cuff_wrenches.push(e.wrench);
+            max_overlaps.push(e.max_overlap_m);
+        }
+        let mut straps = Vec::with_capacity(self.scene.straps.len());
+        for (si, s) in self.scene.straps.iter().enumerate() {
+            let load = strap_load(
+                &self.scene.limb,
+                &self.scene.cuffs[s.cuff],
+                s,
+                mode.tensioning(self.scene, si),
+                pose,
+            )?;
+            r += load.wrench;
+            j += load.jacobian;
+            straps.push(load);
+        }
+        Some(Evaluation {
+            residual: r,
+            jacobian: j,
+            cuff_wrenches,
+            max_overlaps_m: max_overlaps,
+            straps,
+        })
+    }
+
+    /// Scaled free residual `S Bᵀ r`.
+    pub fn reduced(&self, r: &Vec6) -> DVector<f64> {
+        let rr = self.basis.transpose() * DVector::from_column_slice(r.as_slice());
+        rr.component_mul(&self.scale)
+    }
+
+    /// Max-norm of the scaled free residual.
+    pub fn residual_norm(&self, r: &Vec6) -> f64 {
+        self.reduced(r).amax()
+    }
+
+    /// Solve the pose equilibrium from `start` (see the module docs).
+    pub fn equilibrate(
+        &mut self,
+        start: Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+        force_scale_n: f64,
+    ) -> Equilibrium {
+        let tol = RESIDUAL_REL_TOL * force_scale_n.max(1e-6);
+        let mut pose = start;
+        let mut iterations = 0;
+        loop {
+            let Some(ev) = self.evaluate(&pose, mode, external) else {
+                return Equilibrium {
+                    status: SolveStatus::StrapUnroutable,
+                    pose,
+                    residual_n: f64::INFINITY,
+                    iterations,
+                };
+            };
+            let rs = self.reduced(&ev.residual);
+            let norm = rs.amax();
+            if norm <= tol {
+                return Equilibrium {
+                    status: SolveStatus::Converged,
+                    pose,
+                    residual_n: norm,
+                    iterations,
+                };
+            }
+            if iterations >= MAX_NEWTON_ITERATIONS {
+                return Equilibrium {
+                    status: SolveStatus::MaxIterations,
+                    pose,
+                    residual_n: norm,
+                    iterations,
+                };
+            }
+            iterations += 1;
+            let Some(mut dq) = self.newton_step(&ev.residual, &ev.jacobian, tol) else {
+                return Equilibrium {
+                    status: SolveStatus::MaxIterations,
+                    pose,
+                    residual_n: norm,
+                    iterations,
+                };
+            };
+            let t_norm = Vec3::new(dq[0], dq[1], dq[2]).norm();
+            let r_norm = Vec3::new(dq[3], dq[4], dq[5]).norm();
+            let cap = (self.max_step_m / t_norm.max(1e-300))
+                .min(self.max_step_m / MOMENT_ARM_M / r_norm.max(1e-300))
+                .min(1.0);
+            dq *= cap;
+            let m0 = 0.5 * rs.norm_squared();
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..30 {
+                let trial = Pose {
+                    q: pose.q + dq * alpha,
+                };
+                if let Some(et) = self.evaluate(&trial, mode, external) {
+                    if 0.5 * self.reduced(&et.residual).norm_squared() <= (1.0 - 1e-4 * alpha) * m0
+                    {
+                        pose = trial;
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                // a tiny step anyway, so a kink in the merit cannot stall the iteration
+                pose = Pose {
+                    q: pose.q + dq * alpha,
+                };
+            }
+        }
+    }
+
+    fn newton_step(&self, r: &Vec6, j: &Mat6, tol: f64) -> Option<Vec6> {
+        let b = &self.basis;
+        let jr = b.transpose() * DMatrix::from_column_slice(6, 6, j.as_slice()) * b;
+        let rr = b.transpose() * DVector::from_column_slice(r.as_slice());
+        let jmax = jr.amax().max(1e-300);
+        let idx: Vec<usize> = (0..rr.len())
+            .filter(|&i| {
+                let stiff = jr.row(i).amax().max(jr.column(i).amax());
+                stiff > 1e-12 * jmax || (rr[i] * self.scale[i]).abs() > tol
+            })
+            .collect();
+        let n = idx.len();
+        if n == 0 {
+            return Some(Vec6::zeros());
+        }
+        let a = DMatrix::from_fn(n, n, |p, q| jr[(idx[p], idx[q])]);
+        let rhs = DVector::from_fn(n, |p, _| -rr[idx[p]]);
+        let x = a
+            .clone()
+            .lu()
+            .solve(&rhs)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+            .or_else(|| a.svd(true, true).solve(&rhs, 1e-14).ok())?;
+        let mut xi = DVector::zeros(rr.len());
+        for (p, &i) in idx.iter().enumerate() {
+            xi[i] = x[p];
+        }
+        let dq = b * xi;
+        Some(Vec6::from_column_slice(dq.as_slice()))
+    }
+}
+
+/// Basis of the free motions and the residual scale of each (1 for forces, 1/L for moments).
+pub fn free_basis(free: &[bool; 6], pivot: &Vec3) -> (DMatrix<f64>, DVector<f64>) {
+    let mut cols: Vec<Vec6> = Vec::new();
+    let mut scale = Vec::new();
+    for i in 0..3 {
+        if free[i] {
+            let mut c = Vec6::zeros();
+            c[i] = 1.0;
+            cols.push(c);
+            scale.push(1.0);
+        }
+    }
+    for j in 0..3 {
+        if free[3 + j] {
+            let mut e = Vec3::zeros();
+            e[j] = 1.0;
+            let t = pivot.cross(&e);
+            cols.push(Vec6::new(t.x, t.y, t.z, e.x, e.y, e.z));
+            scale.push(1.0 / MOMENT_ARM_M);
+        }
+    }
+    let basis = DMatrix::from_fn(6, cols.len(), |r, c| cols[c][r]);
+    (basis, DVector::from_vec(scale))
+}

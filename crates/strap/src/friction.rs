@@ -1,0 +1,200 @@
+//! Friction at the foam–skin interface under tangential loads: cuff migration.
+//!
+//! The normal contact problem is frictionless (pressures from [`crate::equilibrium`]); the
+//! tangential part of a load case — axial force `F_z` along the limb and torsion `M_z` about its
+//! axis — can only be carried by Coulomb friction at the cells in contact. Level of the model:
+//! a **stick–slip distribution over cells** (a Cattaneo–Mindlin-type partial-slip solve), with
+//! the normal pressures held fixed (decoupled normal/tangential problems; no friction in the
+//! in-plane normal solve; strap–skin friction conservatively ignored).
+//!
+//! The limb slides rigidly by `w` along `ẑ` and twists by `θ` about the segment axis, so a skin
+//! point at cell `i` moves tangentially by `s_i = P_i (w ẑ + θ ẑ × x_i)` (`P_i` projects onto the
+//! cell's tangent plane). The foam's shear spring per unit area is `k_t = 1 / Σ h/G` over the
+//! foam (and tissue) layers, `G = E / (2(1 + ν))`, capped by Coulomb:
+//!
+//! ```text
+//! τ_i = −k_t s_i                 if k_t |s_i| ≤ μ p_i     (stick)
+//! τ_i = −μ p_i s_i / |s_i|       otherwise                 (slip)
+//! ```
+//!
+//! Equilibrium `F_z + Σ A_i τ_i·ẑ = 0`, `M_z + Σ A_i (x_i × τ_i)·ẑ = 0` is the stationarity of the
+//! convex potential `Π(w, θ) = Σ A_i ψ(|s_i|) − F_z w − M_z θ` (`ψ` quadratic up to the slip
+//! limit, linear after), minimised by Newton with a line search. When the load exceeds what
+//! friction can carry, `Π` has no minimum (the limb migrates): the iteration runs away and the
+//! result is flagged `slipped`. Per cuff, the utilisation is `Σ A |τ| / (μ Σ A p)`.
+
+use cuff_geometry::cuff_grid::CellGrid;
+use cuff_geometry::math::Vec3;
+use nalgebra::{Matrix2, Vector2};
+
+/// One cuff's contact as the friction solve sees it.
+pub struct FrictionPatch<'a> {
+    pub grid: &'a CellGrid,
+    pub pressures_pa: &'a [f64],
+    /// Tangential stiffness per unit area `k_t` (Pa/m).
+    pub k_t_pa_per_m: f64,
+}
+
+/// Result of the tangential solve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FrictionResult {
+    /// False when friction cannot carry the load: the limb slips (migrates).
+    pub holds: bool,
+    pub axial_slide_m: f64,
+    pub twist_rad: f64,
+    /// Per cuff: `Σ A |τ| / (μ Σ A p)`, 1 when fully slipping.
+    pub utilisation: Vec<f64>,
+    /// Per cuff: area fraction of the contact at the slip limit.
+    pub slip_area_fraction: Vec<f64>,
+    pub iterations: usize,
+}
+
+struct CellFr {
+    x: Vec3,
+    n: Vec3,
+    a_p: f64, // A μ p
+    a_k: f64, // A k_t
+    cuff: usize,
+}
+
+/// Tangential displacement of cell `c` per unit `(w, θ)`: columns `[P ẑ, P (ẑ × x)]`.
+fn basis(c: &CellFr) -> (Vec3, Vec3) {
+    let z = Vec3::z();
+    let proj = |v: Vec3| v - c.n * c.n.dot(&v);
+    (proj(z), proj(z.cross(&c.x)))
+}
+
+/// Solve the stick–slip problem for tangential load `(f_z, m_z)` with friction `mu`.
+pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> FrictionResult {
+    let mut cells = Vec::new();
+    let mut cap = vec![0.0; patches.len()];
+    for (ci, p) in patches.iter().enumerate() {
+        for (c, &pr) in p.grid.cells.iter().zip(p.pressures_pa) {
+            if pr > 0.0 {
+                cells.push(CellFr {
+                    x: c.centre,
+                    n: c.normal,
+                    a_p: c.area_m2 * mu * pr,
+                    a_k: c.area_m2 * p.k_t_pa_per_m,
+                    cuff: ci,
+                });
+                cap[ci] += c.area_m2 * mu * pr;
+            }
+        }
+    }
+    let n_cuffs = patches.len();
+    if f_z == 0.0 && m_z == 0.0 {
+        return FrictionResult {
+            holds: true,
+            axial_slide_m: 0.0,
+            twist_rad: 0.0,
+            utilisation: vec![0.0; n_cuffs],
+            slip_area_fraction: vec![0.0; n_cuffs],
+            iterations: 0,
+        };
+    }
+    let load = Vector2::new(f_z, m_z);
+    // Π, ∇Π, ∇²Π at ξ = (w, θ)
+    let eval = |xi: &Vector2<f64>| -> (f64, Vector2<f64>, Matrix2<f64>) {
+        let mut pi = -load.dot(xi);
+        let mut g = -load;
+        let mut h = Matrix2::zeros();
+        for c in &cells {
+            let (bw, bt) = basis(c);
+            let s = bw * xi[0] + bt * xi[1];
+            let sn = s.norm();
+            let s_star = c.a_p / c.a_k; // slip onset |s| = μ p / k_t
+            let jt = nalgebra::Matrix3x2::from_columns(&[bw, bt]);
+            if sn <= s_star {
+                pi += 0.5 * c.a_k * sn * sn;
+                g += jt.transpose() * s * c.a_k;
+                h += jt.transpose() * jt * c.a_k;
+            } else {
+                pi += c.a_p * (sn - 0.5 * s_star);
+                let u = s / sn;
+                g += jt.transpose() * u * c.a_p;
+                let proj =
+                    nalgebra::Matrix3::identity() - u * u.transpose() - c.n * c.n.transpose();
+                h += jt.transpose() * proj * jt * (c.a_p / sn);
+            }
+        }
+        (pi, g, h)
+    };
+    // Regularise the Hessian so fully slipping states still give a descent direction.
+    let mut xi = Vector2::zeros();
+    let mut holds = false;
+    let mut iterations = 0;
+    let total_cap: f64 = cap.iter().sum();
+    let scale = Vector2::new(1.0, 1.0 / 0.05); // moments over a 5 cm arm
+    for it in 0..200 {
+        iterations = it + 1;
+        let (pi0, g, h) = eval(&xi);
+        if g.component_mul(&scale).amax() <= 1e-9 * (load.component_mul(&scale).amax() + 1e-12) {
+            holds = true;
+            break;
+        }
+        let reg = 1e-12 * h.amax().max(1e-300);
+        let step = (h + Matrix2::identity() * reg)
+            .lu()
+            .solve(&(-g))
+            .unwrap_or(-g);
+        let mut alpha = 1.0;
+        let mut moved = false;
+        for _ in 0..40 {
+            let trial = xi + step * alpha;
+            if eval(&trial).0 <= pi0 + 1e-4 * alpha * g.dot(&step) {
+                xi = trial;
+                moved = true;
+                break;
+            }
+            alpha *= 0.5;
+        }
+        // runaway: slid further than any foam could shear, or no descent possible
+        if !moved || xi[0].abs() > 1.0 || xi[1].abs() > 1.0 || total_cap == 0.0 {
+            break;
+        }
+    }
+    let mut used = vec![0.0; n_cuffs];
+    let mut slip_area = vec![0.0; n_cuffs];
+    let mut area = vec![0.0; n_cuffs];
+    for c in &cells {
+        let (bw, bt) = basis(c);
+        let s = (bw * xi[0] + bt * xi[1]).norm();
+        let tau_a = (c.a_k * s).min(c.a_p);
+        used[c.cuff] += tau_a;
+        area[c.cuff] += c.a_k;
+        if !holds || c.a_k * s >= c.a_p * (1.0 - 1e-9) {
+            slip_area[c.cuff] += c.a_k;
+        }
+    }
+    let utilisation = (0..n_cuffs)
+        .map(|i| {
+            if cap[i] > 0.0 {
+                if holds {
+                    used[i] / cap[i]
+                } else {
+                    1.0
+                }
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    let slip_area_fraction = (0..n_cuffs)
+        .map(|i| {
+            if area[i] > 0.0 {
+                slip_area[i] / area[i]
+            } else {
+                0.0
+            }
+        })
+        .collect();
+    FrictionResult {
+        holds,
+        axial_slide_m: xi[0],
+        twist_rad: xi[1],
+        utilisation,
+        slip_area_fraction,
+        iterations,
+    }
+}

@@ -1,0 +1,156 @@
+//! Load cases: gait forces and moments applied to the secured limb.
+//!
+//! From the secured pose, with every strap fastened as an elastic band (see
+//! [`crate::routing`]), the external wrench `[F; x × F + M]` of each load case is added and the
+//! pose equilibrium re-solved on the free DOFs; its tangential part (`F_z`, `M_z`) goes to the
+//! friction solve of [`crate::friction`]. Per cuff: the pressure-map metrics, the CoP shift from
+//! the secured state, and a separation flag when the cuff has lost contact entirely. Across load
+//! cases ([`variability`]): the sample variances (n − 1) of the CoP's arc and axial coordinates
+//! and of the active-area fraction, the thesis' ch. 4 metrics.
+
+use crate::equilibrium::{Evaluator, SolveStatus};
+use crate::friction::{self, FrictionPatch, FrictionResult};
+use crate::scene::Scene;
+use crate::securing::{cuff_results, CuffResult, Solution};
+use cuff_foundation::map_metrics::sample_variance;
+use cuff_geometry::math::{Vec3, Vec6};
+use cuff_geometry::pose::Pose;
+
+/// One cuff under one load case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadCaseCuff {
+    pub result: CuffResult,
+    /// CoP shift from the secured state `[arc, axial]` (m); `None` when either has no contact.
+    pub cop_shift_m: Option<[f64; 2]>,
+    /// The cuff lost contact entirely.
+    pub separated: bool,
+    /// Share of its friction capacity the cuff uses, `Σ A |τ| / (μ Σ A p)`.
+    pub friction_utilisation: f64,
+    pub slip_area_fraction: f64,
+    /// Friction cannot hold the tangential load: the cuff migrates.
+    pub slipped: bool,
+}
+
+/// One load case's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadCaseResult {
+    pub name: String,
+    pub status: SolveStatus,
+    pub residual_n: f64,
+    pub iterations: usize,
+    pub pose: Pose,
+    /// Limb displacement relative to the secured state (m).
+    pub displacement_m: Vec3,
+    /// Limb rotation relative to the secured state (rad).
+    pub rotation_rad: Vec3,
+    pub cuffs: Vec<LoadCaseCuff>,
+    /// End tensions per strap `[T_A, T_B]` (N).
+    pub strap_tensions_n: Vec<[f64; 2]>,
+    pub friction: FrictionResult,
+    /// The generalised force applied.
+    pub applied: Vec6,
+}
+
+/// Series shear stiffness of a cuff's foam (and the tissue) per unit area `1 / Σ h/G` (Pa/m).
+pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
+    let c: f64 = scene.cuffs[ci]
+        .foam
+        .iter()
+        .chain(scene.tissue.iter())
+        .map(|l| l.thickness_m * 2.0 * (1.0 + l.material.poisson) / l.material.youngs_modulus_pa)
+        .sum();
+    1.0 / c
+}
+
+/// Solve every load case of the scene from the secured state `sol`.
+pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Vec<LoadCaseResult> {
+    let bands = sol.bands();
+    let strap_force: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
+    let mut out = Vec::with_capacity(scene.load_cases.len());
+    for lc in &scene.load_cases {
+        let applied = lc.wrench();
+        let scale = strap_force
+            + lc.force_n.norm()
+            + lc.moment_nm.norm() / crate::equilibrium::MOMENT_ARM_M;
+        let eq = ev.equilibrate(sol.pose, &bands, &applied, scale);
+        let Some(e) = ev.evaluate(&eq.pose, &bands, &applied) else {
+            continue;
+        };
+        let results = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
+        let patches: Vec<FrictionPatch> = results
+            .iter()
+            .enumerate()
+            .map(|(ci, r)| FrictionPatch {
+                grid: &r.grid,
+                pressures_pa: &r.pressures_pa,
+                k_t_pa_per_m: shear_stiffness(scene, ci),
+            })
+            .collect();
+        let fr = friction::solve(&patches, scene.skin_friction, applied[2], applied[5]);
+        let cuffs = results
+            .iter()
+            .zip(&sol.cuffs)
+            .enumerate()
+            .map(|(ci, (r, secured))| {
+                let cop_shift_m = match (r.metrics.cop_m, secured.metrics.cop_m) {
+                    (Some(a), Some(b)) => Some([a[0] - b[0], a[1] - b[1]]),
+                    _ => None,
+                };
+                let separated = r.metrics.normal_force_sum_n <= 0.0;
+                LoadCaseCuff {
+                    result: r.clone(),
+                    cop_shift_m,
+                    separated,
+                    friction_utilisation: fr.utilisation[ci],
+                    slip_area_fraction: fr.slip_area_fraction[ci],
+                    slipped: !fr.holds && !separated,
+                }
+            })
+            .collect();
+        out.push(LoadCaseResult {
+            name: lc.name.clone(),
+            status: eq.status,
+            residual_n: eq.residual_n,
+            iterations: eq.iterations,
+            pose: eq.pose,
+            displacement_m: eq.pose.translation() - sol.pose.translation(),
+            rotation_rad: eq.pose.rotation() - sol.pose.rotation(),
+            cuffs,
+            strap_tensions_n: e.straps.iter().map(|s| s.end_tensions_n).collect(),
+            friction: fr,
+            applied,
+        });
+    }
+    out
+}
+
+/// Across-load-case variability of one cuff (thesis ch. 4 metrics over load cases).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Variability {
+    /// Sample variance of the CoP `[arc, axial]` over the load cases where the cuff has contact (m²).
+    pub cop_variance_m2: [f64; 2],
+    /// Sample variance of the active-area fraction over all load cases.
+    pub active_area_variance: f64,
+}
+
+/// Per cuff: CoP and active-area variances over the load cases.
+pub fn variability(cases: &[LoadCaseResult], n_cuffs: usize) -> Vec<Variability> {
+    (0..n_cuffs)
+        .map(|ci| {
+            let cops: Vec<[f64; 2]> = cases
+                .iter()
+                .filter_map(|c| c.cuffs[ci].result.metrics.cop_m)
+                .collect();
+            let xs: Vec<f64> = cops.iter().map(|c| c[0]).collect();
+            let zs: Vec<f64> = cops.iter().map(|c| c[1]).collect();
+            let act: Vec<f64> = cases
+                .iter()
+                .map(|c| c.cuffs[ci].result.metrics.active_area_fraction)
+                .collect();
+            Variability {
+                cop_variance_m2: [sample_variance(&xs), sample_variance(&zs)],
+                active_area_variance: sample_variance(&act),
+            }
+        })
+        .collect()
+}

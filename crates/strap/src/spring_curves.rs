@@ -1,0 +1,157 @@
+//! Depth-variable spring curves of the secured interface.
+//!
+//! From the secured pose `q_s`, with the straps fastened as elastic bands, the limb is displaced
+//! along one free motion `b_k` at a time (`q = q_s + ξ b_k`, the other coordinates held: a
+//! kinematic sweep that gives the interface's direct stiffness along that axis), carried past
+//! separation on both sides. At each point:
+//!
+//! ```text
+//! force      F(ξ) = b_kᵀ r(q)          restoring generalised force on the limb (N, or N·m)
+//! stiffness  K(ξ) = −b_kᵀ J(q) b_k     tangent stiffness (N/m, or N·m/rad), analytic
+//! ```
+//!
+//! so `F(0) = 0` at the secured state. Around zero both sides push (the foam and the preloaded
+//! band: the thesis' two-sided precompression phase, ch. 7); past the foam's preload depth the
+//! cuff separates, past the band's slack travel the strap goes slack, and one side acts alone.
+
+use crate::equilibrium::{free_basis, Evaluator, MOMENT_ARM_M};
+use crate::scene::{Scene, SpringCurveSpec};
+use crate::securing::Solution;
+use cuff_geometry::math::{Mat6, Vec6};
+use cuff_geometry::pose::{Pose, DOF_NAMES};
+
+/// One point of a curve.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurvePoint {
+    /// Displacement from the secured state (m, or rad).
+    pub displacement: f64,
+    /// Restoring force (N, or N·m).
+    pub force: f64,
+    /// Tangent stiffness (N/m, or N·m/rad).
+    pub stiffness: f64,
+    /// Per cuff: normal-force sum (N).
+    pub cuff_force_n: Vec<f64>,
+    /// Per strap: larger end tension (N).
+    pub strap_tension_n: Vec<f64>,
+}
+
+/// A displacement sweep along one free coordinate.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringCurve {
+    /// `x`, `y`, `z`, `tilt_x`, `tilt_y` or `twist_z`.
+    pub axis: &'static str,
+    pub rotational: bool,
+    pub points: Vec<CurvePoint>,
+    /// Smallest positive / largest negative displacement at which a cuff has lost all contact.
+    pub cuff_separation: [Option<f64>; 2],
+    /// Smallest positive / largest negative displacement at which a strap has gone slack.
+    pub strap_slack: [Option<f64>; 2],
+}
+
+/// Sweep every free coordinate.
+pub fn sweep_all(
+    scene: &Scene,
+    ev: &mut Evaluator,
+    sol: &Solution,
+    spec: &SpringCurveSpec,
+) -> Vec<SpringCurve> {
+    let (basis, _) = free_basis(&scene.free, &scene.pivot_m);
+    let bands = sol.bands();
+    let zero = Vec6::zeros();
+    // default range: 2.5 × the larger of the deepest foam compression and the band's slack travel
+    let depth = sol
+        .cuffs
+        .iter()
+        .map(|c| c.max_overlap_m)
+        .fold(0.0, f64::max);
+    let slack = scene
+        .straps
+        .iter()
+        .zip(&sol.straps)
+        .map(|(s, r)| {
+            r.end_tensions_n[0].min(r.end_tensions_n[1]) * r.length_m / s.axial_stiffness_n
+        })
+        .fold(0.0, f64::max);
+    let range_m = spec.range_m.unwrap_or(2.5 * depth.max(slack).max(1e-6));
+    let lever = scene
+        .cuffs
+        .iter()
+        .map(|c| (c.surface.z_centre_m - scene.pivot_m.z).abs())
+        .fold(0.0, f64::max)
+        .max(MOMENT_ARM_M * 0.1);
+    let mut names = Vec::new();
+    for i in 0..6 {
+        if scene.free[i] {
+            names.push((DOF_NAMES[i], i >= 3));
+        }
+    }
+    let mut curves = Vec::new();
+    for (k, &(axis, rotational)) in names.iter().enumerate() {
+        let b = Vec6::from_iterator(basis.column(k).iter().copied());
+        let range = if rotational {
+            spec.range_rad.unwrap_or(range_m / lever)
+        } else {
+            range_m
+        };
+        let n = spec.points;
+        let mut points = Vec::with_capacity(n);
+        for p in 0..n {
+            let xi = -range + 2.0 * range * p as f64 / (n - 1) as f64;
+            let pose = Pose {
+                q: sol.pose.q + b * xi,
+            };
+            let Some(e) = ev.evaluate(&pose, &bands, &zero) else {
+                continue;
+            };
+            let j: Mat6 = e.jacobian;
+            points.push(CurvePoint {
+                displacement: xi,
+                force: b.dot(&e.residual),
+                stiffness: -(b.transpose() * j * b)[(0, 0)],
+                cuff_force_n: e
+                    .cuff_wrenches
+                    .iter()
+                    .enumerate()
+                    .map(|(ci, _)| {
+                        ev.pressures[ci]
+                            .iter()
+                            .zip(&ev.grids[ci].cells)
+                            .map(|(p, c)| p * c.area_m2)
+                            .sum()
+                    })
+                    .collect(),
+                strap_tension_n: e
+                    .straps
+                    .iter()
+                    .map(|s| s.end_tensions_n[0].max(s.end_tensions_n[1]))
+                    .collect(),
+            });
+        }
+        let first = |pred: &dyn Fn(&CurvePoint) -> bool, positive: bool| -> Option<f64> {
+            let mut it: Vec<&CurvePoint> = points
+                .iter()
+                .filter(|p| {
+                    if positive {
+                        p.displacement > 0.0
+                    } else {
+                        p.displacement < 0.0
+                    }
+                })
+                .collect();
+            if !positive {
+                it.reverse();
+            }
+            it.into_iter().find(|p| pred(p)).map(|p| p.displacement)
+        };
+        let sep = |p: &CurvePoint| p.cuff_force_n.iter().any(|f| *f <= 0.0);
+        let slk = |p: &CurvePoint| p.strap_tension_n.iter().any(|t| *t <= 0.0);
+        curves.push(SpringCurve {
+            axis,
+            rotational,
+            cuff_separation: [first(&sep, true), first(&sep, false)],
+            strap_slack: [first(&slk, true), first(&slk, false)],
+            points,
+        });
+    }
+    curves
+}
