@@ -102,7 +102,14 @@ mod tests {
     #[test]
     fn metrics_of_a_hand_made_field() {
         // 4 arc × 1 axial cells of equal area A; pressures 0, 10, 30, 0 kPa
-        let s = CuffSurface { centre_m: Vec2::zeros(), foam_radius_m: 0.1, facing_rad: 0.0, wrap_rad: 0.4, z_centre_m: 0.0, width_m: 0.01 };
+        let s = CuffSurface {
+            centre_m: Vec2::zeros(),
+            foam_radius_m: 0.1,
+            facing_rad: 0.0,
+            wrap_rad: 0.4,
+            z_centre_m: 0.0,
+            width_m: 0.01,
+        };
         let g = s.grid(4, 1).expect("grid");
         let a = g.cells[0].area_m2;
         let p = [0.0, 10e3, 30e3, 0.0];
