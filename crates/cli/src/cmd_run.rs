@@ -23,6 +23,37 @@ pub struct RunArgs {
     /// Skip the PNG pictures (faster on huge grids)
     #[arg(long)]
     pub no_pictures: bool,
+    /// Also write printable STL in mm: shell_<cuff>.stl and foam_<cuff>.stl
+    #[arg(long)]
+    pub stl: bool,
+}
+
+/// `(file name, binary STL in mm)` of every cuff's shell and foam insert.
+fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u8>)>, String> {
+    use cuff_geometry::shell_mesh::{cuff_meshes, DEFAULT_CHORD_TOLERANCE_M};
+    let mut files = Vec::with_capacity(2 * scene.cuffs.len());
+    for c in &scene.cuffs {
+        let err =
+            |e: cuff_geometry::GeometryError| format!("cuff {:?}: cannot mesh it: {e}", c.name);
+        let (shell, foam) = cuff_meshes(
+            &c.surface,
+            c.shell_radius_m,
+            c.shell_thickness_m,
+            0.0,
+            DEFAULT_CHORD_TOLERANCE_M,
+        )
+        .map_err(err)?;
+        let name = slug(&c.name);
+        files.push((
+            format!("shell_{name}.stl"),
+            shell.to_stl_bytes_mm().map_err(err)?,
+        ));
+        files.push((
+            format!("foam_{name}.stl"),
+            foam.to_stl_bytes_mm().map_err(err)?,
+        ));
+    }
+    Ok(files)
 }
 
 /// The per-cell CSV: one row per cell, so anyone can integrate the force themselves.
@@ -51,11 +82,17 @@ pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
 
 pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     let scene = Scene::from_path(&args.scene).map_err(|e| Failure::Input(e.to_string()))?;
+    let stl = if args.stl {
+        stl_files(&scene).map_err(Failure::Input)?
+    } else {
+        Vec::new()
+    };
     let t0 = Instant::now();
     let sol = secure(&scene);
     let solve_seconds = t0.elapsed().as_secs_f64();
     let sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
-    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures).map_err(Failure::Output)?;
+    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &stl)
+        .map_err(Failure::Output)?;
     if args.json {
         println!(
             "{}",
@@ -74,8 +111,12 @@ fn write_outputs(
     sol: &Solution,
     sum: &summary::Summary,
     pictures: bool,
+    stl: &[(String, Vec<u8>)],
 ) -> Result<()> {
     ensure_dir(dir)?;
+    for (file, bytes) in stl {
+        write_atomic(&dir.join(file), bytes)?;
+    }
     let json = serde_json::to_string_pretty(sum).context("serialising the summary")?;
     for (ci, c) in sol.cuffs.iter().enumerate() {
         let name = slug(&c.name);
