@@ -118,3 +118,28 @@ fn run_without_stl_writes_no_stl() {
         .count();
     assert_eq!(stls, 0);
 }
+
+#[test]
+fn run_stl_on_an_unprintable_shell_exits_2_writing_nothing() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string(designs("h3-shank.ron"))
+        .expect("scene")
+        .replacen("shell_thickness_mm: 5.0", "shell_thickness_mm: 0.0001", 1);
+    let scene = dir.path().join("thin.ron");
+    std::fs::write(&scene, text).expect("write scene");
+    let out = dir.path().join("out");
+    let o = cuff(&[
+        "run",
+        scene.to_str().expect("utf8"),
+        "--out",
+        out.to_str().expect("utf8"),
+        "--stl",
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
+    assert!(
+        stderr.contains("distal") && stderr.contains("printable"),
+        "{stderr}"
+    );
+    assert!(!out.exists(), "nothing is written on bad input");
+}
