@@ -117,7 +117,7 @@ pub fn solve(
             extent = radius * (1.0 - 1e-9);
         }
         let solved = if indenter.is_plane_strain() {
-            let n = ((cells as f64 * extent / a_cur).ceil() as usize).max(2);
+            let n = cell_count(cells, extent / a_cur);
             let dx = extent / (n as f64 + 0.5);
             let x: Vec<f64> = (0..2 * n + 1).map(|i| (i as f64 - n as f64) * dx).collect();
             let z: Vec<f64> = x
@@ -132,7 +132,7 @@ pub fn solve(
             let n = if punch {
                 cells
             } else {
-                ((cells as f64 * extent / a_cur).ceil() as usize).max(2)
+                cell_count(cells, extent / a_cur)
             };
             let dr = extent / n as f64;
             let r: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dr).collect();
@@ -164,7 +164,7 @@ pub fn solve(
             continue;
         }
         if solved.contact_half_width_m < REFINE_BELOW * a_cur && refined < 3 {
-            a_cur = solved.contact_half_width_m;
+            a_cur = quantise_up(solved.contact_half_width_m);
             refined += 1;
             last = Some(solved);
             continue;
@@ -175,6 +175,17 @@ pub fn solve(
         what: "elastic contact".into(),
         status: "no grid pass completed".into(),
     })
+}
+
+/// Cells for `ratio` expected half-widths at `cells` per half-width, immune to rounding noise
+/// in `ratio` (so that scaling the modulus cannot change the grid).
+fn cell_count(cells: usize, ratio: f64) -> usize {
+    ((cells as f64 * ratio - 1e-6).ceil() as usize).max(2)
+}
+
+/// Round a length up to the ladder `2^{k/8}` so nearby estimates share one grid.
+fn quantise_up(length: f64) -> f64 {
+    ((8.0 * length.log2()).ceil() / 8.0).exp2()
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -199,7 +199,12 @@ pub(crate) fn foundation_qp(
     let p_mat = CscMatrix::new(n, n, colptr, rowval, nzval);
     let q: Vec<f64> = linear.iter().map(|c| c / (scale * w_scale)).collect();
     // Constraints −ŵ_i + s = −l_i/w_scale, s ≥ 0.
-    let rows: Vec<usize> = (0..n).filter(|&i| lower[i].is_some()).collect();
+    // A Pasternak deflection is never negative (maximum principle: k w − G∇²w = q ≥ 0 with
+    // w → 0 far away), so bounds below −w_scale can never be active; leaving them out keeps
+    // the interior-point problem well scaled.
+    let rows: Vec<usize> = (0..n)
+        .filter(|&i| lower[i].is_some_and(|l| l > -w_scale))
+        .collect();
     let m = rows.len();
     let mut a_col = vec![0usize; n + 1];
     let mut a_row = Vec::with_capacity(m);
@@ -233,15 +238,18 @@ pub(crate) fn foundation_qp(
     solver.solve();
     let status = match solver.solution.status {
         SolverStatus::Solved => SolveStatus::Converged,
-        SolverStatus::AlmostSolved | SolverStatus::MaxIterations | SolverStatus::MaxTime => {
-            SolveStatus::MaxIterations
-        }
-        other => {
+        SolverStatus::PrimalInfeasible
+        | SolverStatus::DualInfeasible
+        | SolverStatus::AlmostPrimalInfeasible
+        | SolverStatus::AlmostDualInfeasible => {
             return Err(LadderError::SolverFailed {
                 what: "foundation QP".into(),
-                status: format!("{other:?}"),
+                status: format!("{:?}", solver.solution.status),
             })
         }
+        // Stopped early (iteration cap, insufficient progress, reduced accuracy): a status,
+        // with the last iterate, not an error.
+        _ => SolveStatus::MaxIterations,
     };
     let mut forces = vec![0.0; n];
     for (c, &j) in rows.iter().enumerate() {
