@@ -361,6 +361,11 @@ const RESTORING_REL_TOL: f64 = 1e-9;
 const X_REL_TOL: f64 = 1e-9;
 /// Smallest eigenvalue ratio of a scaled normal matrix that still counts as full rank.
 const RANK_REL_TOL: f64 = 1e-10;
+/// Smallest relative size of a fitted spring or preload (see `positive`).
+const PARAM_REL_TOL: f64 = 1e-9;
+/// Relative distance (of the two-sided phase's width) a sample must lie beyond a breakpoint to
+/// show that the side has separated.
+const SEPARATION_REL_TOL: f64 = 1e-6;
 /// Relative RMS (of the largest |F|) under which a straight line counts as the whole curve.
 const STRAIGHT_REL_TOL: f64 = 1e-6;
 
@@ -372,7 +377,11 @@ struct Prepared {
     f_scale: f64,
 }
 
-fn prepare(curve: &[SpringPoint], model: &'static str, needed: usize) -> Result<Prepared, FitError> {
+fn prepare(
+    curve: &[SpringPoint],
+    model: &'static str,
+    needed: usize,
+) -> Result<Prepared, FitError> {
     for (index, p) in curve.iter().enumerate() {
         for (field, value) in [
             ("displacement_m", p.displacement_m),
@@ -388,7 +397,10 @@ fn prepare(curve: &[SpringPoint], model: &'static str, needed: usize) -> Result<
             }
         }
     }
-    let mut pts: Vec<(f64, f64)> = curve.iter().map(|p| (p.displacement_m, p.force_n)).collect();
+    let mut pts: Vec<(f64, f64)> = curve
+        .iter()
+        .map(|p| (p.displacement_m, p.force_n))
+        .collect();
     pts.sort_by(|a, b| a.0.total_cmp(&b.0));
     let x: Vec<f64> = pts.iter().map(|p| p.0).collect();
     let f: Vec<f64> = pts.iter().map(|p| p.1).collect();
@@ -425,12 +437,11 @@ fn count_distinct(sorted: &[f64], scale: f64) -> usize {
 }
 
 fn check_flat(p: &Prepared) -> Result<(), FitError> {
-    let (lo, hi) = p
-        .f
-        .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
-            (lo.min(v), hi.max(v))
-        });
+    let (lo, hi) =
+        p.f.iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| {
+                (lo.min(v), hi.max(v))
+            });
     let span = hi - lo;
     if span <= FLAT_REL_TOL * p.f_scale {
         return Err(FitError::Flat { force_span_n: span });
@@ -579,7 +590,13 @@ fn true_sse(theta: &Theta, xs: &[f64], ys: &[f64]) -> f64 {
 /// Least squares for the assignment left `[0, a)`, two-sided `[a, b)`, right `[b, n)`.
 /// Rows: left `(0, −X, 1)`, two-sided `(−X, −X, 0)`, right `(−X, 0, −1)`.
 /// Returns `(θ, SSE of the assignment)` when the normal matrix has full rank.
-fn solve_assignment(pre: &Prefix, yy_total: f64, a: usize, b: usize, n: usize) -> Option<(Theta, f64)> {
+fn solve_assignment(
+    pre: &Prefix,
+    yy_total: f64,
+    a: usize,
+    b: usize,
+    n: usize,
+) -> Option<(Theta, f64)> {
     let l = pre.sums(0, a);
     let m = pre.sums(a, b);
     let r = pre.sums(b, n);
@@ -596,10 +613,10 @@ fn solve_assignment(pre: &Prefix, yy_total: f64, a: usize, b: usize, n: usize) -
     );
     let rhs = Vector3::new(-m.xy - r.xy, -m.xy - l.xy, l.y - r.y);
     let eig = mat.symmetric_eigenvalues();
-    let (lo, hi) = eig
-        .iter()
-        .fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| (lo.min(e), hi.max(e.abs())));
-    if !(hi > 0.0) || lo <= RANK_REL_TOL * hi {
+    let (lo, hi) = eig.iter().fold((f64::INFINITY, 0.0_f64), |(lo, hi), &e| {
+        (lo.min(e), hi.max(e.abs()))
+    });
+    if hi.is_nan() || hi <= 0.0 || lo <= RANK_REL_TOL * hi {
         return None;
     }
     let theta = mat.cholesky()?.solve(&rhs);
@@ -607,8 +624,21 @@ fn solve_assignment(pre: &Prefix, yy_total: f64, a: usize, b: usize, n: usize) -
     theta.iter().all(|v| v.is_finite()).then_some((theta, sse))
 }
 
+/// `K₁, K₂` and `Q` clearly positive: each spring at least `PARAM_REL_TOL` of their sum, the
+/// preload at least `PARAM_REL_TOL` of the largest |F| (round-off on a straight curve is not a
+/// second spring).
 fn positive(theta: &Theta) -> bool {
-    theta.iter().all(|&v| v > 0.0)
+    let k = theta[0] + theta[1];
+    theta[0] > PARAM_REL_TOL * k && theta[1] > PARAM_REL_TOL * k && theta[2] > PARAM_REL_TOL
+}
+
+/// At least one sample lies clearly outside the two-sided phase: a separation is observed, not
+/// placed on the curve's last sample.
+fn separation_observed(theta: &Theta, xs: &[f64]) -> bool {
+    let bm = -theta[2] / theta[0];
+    let bp = theta[2] / theta[1];
+    let margin = SEPARATION_REL_TOL * (bp - bm);
+    xs.iter().any(|&x| x < bm - margin || x > bp + margin)
 }
 
 /// The phase assignment `θ` itself implies: `(a, b)` = (points left of `−Q/K₁`, points up to
@@ -626,6 +656,14 @@ pub fn fit_precompression(curve: &[SpringPoint]) -> Result<PrecompressionFit, Fi
     let p = prepare(curve, "precompression", MIN_POINTS_PRECOMPRESSION)?;
     check_flat(&p)?;
     check_two_sided(&p)?;
+    // A straight line through the secured state never separates: k₁ and k₂ cannot be told apart.
+    let line = fit_linear_elasto_gap(curve)?;
+    if line.rms_residual_n <= STRAIGHT_REL_TOL * p.f_scale {
+        return Err(FitError::NoSeparation {
+            x_min_m: p.x[0],
+            x_max_m: p.x[p.x.len() - 1],
+        });
+    }
     let xs: Vec<f64> = p.x.iter().map(|x| x / p.x_scale).collect();
     let ys: Vec<f64> = p.f.iter().map(|f| f / p.f_scale).collect();
     let n = xs.len();
@@ -644,7 +682,7 @@ pub fn fit_precompression(curve: &[SpringPoint]) -> Result<PrecompressionFit, Fi
             let Some((theta, sse)) = solve_assignment(&pre, yy_total, a, b, n) else {
                 continue;
             };
-            if !positive(&theta) {
+            if !positive(&theta) || !separation_observed(&theta, &xs) {
                 continue;
             }
             let bm = -theta[2] / theta[0];
@@ -673,18 +711,10 @@ pub fn fit_precompression(curve: &[SpringPoint]) -> Result<PrecompressionFit, Fi
         }
     }
     let Some((mut theta, _)) = best else {
-        let line = fit_linear_elasto_gap(curve)?;
-        return Err(if line.rms_residual_n <= STRAIGHT_REL_TOL * p.f_scale {
-            FitError::NoSeparation {
-                x_min_m: p.x[0],
-                x_max_m: p.x[n - 1],
-            }
-        } else {
-            FitError::NoTwoSidedPhase {
-                reason: "no stiffer phase around x = 0 with a separation on either side fits the \
-                         curve with positive k1, k2 and preload"
-                    .to_string(),
-            }
+        return Err(FitError::NoTwoSidedPhase {
+            reason: "no stiffer phase around x = 0 with a separation on either side fits the \
+                     curve with positive k1, k2 and preload"
+                .to_string(),
         });
     };
     // Reassign and resolve: settles breakpoints that sit on a sample.
@@ -694,7 +724,7 @@ pub fn fit_precompression(curve: &[SpringPoint]) -> Result<PrecompressionFit, Fi
         let Some((next, _)) = solve_assignment(&pre, yy_total, a, b, n) else {
             break;
         };
-        if !positive(&next) {
+        if !positive(&next) || !separation_observed(&next, &xs) {
             break;
         }
         let next_sse = true_sse(&next, &xs, &ys);
@@ -731,13 +761,12 @@ pub fn fit_power_law(
     }
     let s = side.sign();
     let tol_x = X_REL_TOL * p.x_scale;
-    let mut branch: Vec<(f64, f64)> = p
-        .x
-        .iter()
-        .zip(&p.f)
-        .filter(|(&x, _)| s * (x - branch_from_m) >= -tol_x)
-        .map(|(&x, &f)| (x, -s * f))
-        .collect();
+    let mut branch: Vec<(f64, f64)> =
+        p.x.iter()
+            .zip(&p.f)
+            .filter(|(&x, _)| s * (x - branch_from_m) >= -tol_x)
+            .map(|(&x, &f)| (x, -s * f))
+            .collect();
     // Nearest the secured state first.
     branch.sort_by(|a, b| (s * a.0).total_cmp(&(s * b.0)));
     let bx: Vec<f64> = branch.iter().map(|b| b.0).collect();
@@ -794,7 +823,7 @@ pub fn fit_power_law(
         }
         let m = d.len() as f64;
         let den = m * sll - sl * sl;
-        if !(den.abs() > 0.0) {
+        if den.is_nan() || den.abs() < f64::MIN_POSITIVE {
             continue;
         }
         let n_exp = (m * sly - sl * sy) / den;
@@ -836,7 +865,11 @@ pub fn fit_power_law(
                 continue;
             };
             let step = chol.solve(&(-jtr));
-            let trial = [ln_k + step[0], n_exp + step[1], (u + step[2]).clamp(-40.0, 20.0)];
+            let trial = [
+                ln_k + step[0],
+                n_exp + step[1],
+                (u + step[2]).clamp(-40.0, 20.0),
+            ];
             let trial_sse = sse_of(trial[0], trial[1], trial[2]);
             if trial_sse.is_finite() && trial_sse < sse {
                 let gain = sse - trial_sse;
@@ -855,7 +888,11 @@ pub fn fit_power_law(
     let [ln_k, n_exp, u] = params;
     let k = y_scale * ln_k.exp() / span.powf(n_exp);
     let contact_origin_m = x_near - s * u.exp() * span;
-    if !(k.is_finite() && k > 0.0 && n_exp.is_finite() && n_exp > 0.0 && contact_origin_m.is_finite())
+    if !(k.is_finite()
+        && k > 0.0
+        && n_exp.is_finite()
+        && n_exp > 0.0
+        && contact_origin_m.is_finite())
     {
         return Err(FitError::PowerLawBranch {
             side,
