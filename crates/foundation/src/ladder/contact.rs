@@ -185,7 +185,7 @@ pub fn solve(
             }
         }
         let denom = wdot(areas, &r, &t, &mask);
-        if !(denom > 0.0) {
+        if denom.is_nan() || denom <= 0.0 {
             status = SolveStatus::Converged;
             break;
         }

@@ -221,16 +221,23 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
 pub trait ComplianceOperator {
     /// Number of cells.
     fn len(&self) -> usize;
+    /// True for an operator on no cells.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
     /// `u ← C p`.
     fn apply(&mut self, p: &[f64], u: &mut [f64]);
     /// The diagonal `C_ii` (a preconditioning and starting scale).
     fn diagonal(&self, i: usize) -> f64;
 }
 
+/// Forward plan, inverse plan, and the kernel's spectrum (scaled by 1/size).
+type FftPlans = (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>, Vec<Complex<f64>>);
+
 /// Symmetric Toeplitz operator applied by a zero-padded (non-periodic) FFT convolution.
 pub struct ToeplitzOperator {
     coeffs: Vec<f64>,
-    fft: Option<(Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>, Vec<Complex<f64>>)>,
+    fft: Option<FftPlans>,
     buf: Vec<Complex<f64>>,
     scratch: Vec<Complex<f64>>,
 }

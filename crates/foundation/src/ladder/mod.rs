@@ -6,6 +6,8 @@
 //!   layer, layer stacks by a propagator derivation).
 //! * [`influence`]: real-space influence coefficients of those kernels on a plane-strain strip
 //!   grid and on an axisymmetric ring grid, and the operators that apply them (FFT, dense).
+//! * [`elastic`]: the layered-elastic and half-space rungs: adaptive grid, influence, contact.
+//! * [`special`]: Bessel, elliptic and `ln coth` integrals, Gauss–Legendre nodes.
 //! * [`contact`]: projected conjugate gradient (Polonsky–Keer) for `p ≥ 0`, `gap ≥ 0`,
 //!   `p·gap = 0`, depth- or load-controlled.
 //! * [`winkler`]: `p = k δ⁺`, `k = 1/Σ h_i/M_i`.

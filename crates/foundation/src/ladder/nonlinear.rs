@@ -369,6 +369,7 @@ fn check_depth(stack: &SeriesStack, depth_m: f64) -> Result<(), LadderError> {
     Ok(())
 }
 
+#[allow(clippy::too_many_arguments)]
 fn summarise(
     positions: Vec<f64>,
     areas: Vec<f64>,
