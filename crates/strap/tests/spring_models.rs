@@ -225,6 +225,29 @@ fn power_law_recovers_a_hertzian_branch() {
 }
 
 #[test]
+fn power_law_with_one_percent_noise() {
+    let (k, n, x0) = (1.4e5, 1.5, -0.8e-3);
+    let xs = sweep(1.2e-3, 6e-3, 49);
+    let clean = curve(&xs, |x| -k * (x - x0).powf(n));
+    let f_max = clean.iter().fold(0.0_f64, |m, p| m.max(p.force_n.abs()));
+    let amplitude = 0.01 * f_max;
+    let noisy: Vec<SpringPoint> = clean
+        .iter()
+        .enumerate()
+        .map(|(i, p)| SpringPoint {
+            force_n: p.force_n + amplitude * noise(i),
+            ..*p
+        })
+        .collect();
+    let fit = fit_power_law(&noisy, Side::Positive, 1.2e-3).expect("fit");
+    assert_rel("k", fit.k_n_per_m_pow_n, k, NOISY_REL);
+    assert_rel("n", fit.n, n, NOISY_REL);
+    // The contact origin trades off against k and n: looser (measured 3.8 %).
+    assert_rel("x0", fit.contact_origin_m, x0, 0.1);
+    assert!(fit.rms_residual_n <= amplitude / 3f64.sqrt() * 1.2);
+}
+
+#[test]
 fn power_law_on_the_negative_branch() {
     // Mirror image: F = +k (x0 − x)^2.2 for x ≤ −2 mm, x0 = 0.5 mm.
     let (k, n, x0) = (3e6, 2.2, 0.5e-3);
