@@ -137,6 +137,34 @@ fn write_outputs(
             })?;
         }
     }
+    let cuff_names: Vec<String> = sol.cuffs.iter().map(|c| c.name.clone()).collect();
+    let strap_names: Vec<String> = sol.straps.iter().map(|s| s.name.clone()).collect();
+    write_atomic(
+        &dir.join("history.csv"),
+        crate::curves::history_csv(sol, &cuff_names, &strap_names).as_bytes(),
+    )?;
+    if pictures && !sol.history.is_empty() {
+        let title = format!("{} — securing-in", scene.name);
+        write_atomic_with(&dir.join("history.png"), |tmp| {
+            crate::curves::history_png(tmp, sol, &cuff_names, &title)
+        })?;
+    }
+    if !sol.spring_curves.is_empty() {
+        write_atomic(
+            &dir.join("spring_curves.csv"),
+            crate::curves::spring_csv(&sol.spring_curves).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join("spring_curves.ron"),
+            crate::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
+        )?;
+        if pictures {
+            let title = format!("{} — spring curves from the secured state", scene.name);
+            write_atomic_with(&dir.join("spring_curves.png"), |tmp| {
+                crate::curves::spring_png(tmp, &sol.spring_curves, &title)
+            })?;
+        }
+    }
     // summary last: its presence means every other file is complete
     write_atomic(&dir.join("summary.json"), json.as_bytes())
 }

@@ -6,6 +6,7 @@
 
 mod cmd_metrics;
 mod cmd_run;
+mod curves;
 mod output;
 mod plot;
 mod summary;

@@ -2,7 +2,9 @@
 
 use crate::units::{kpa, mm, mmhg};
 use cuff_strap::equilibrium::SolveStatus;
+use cuff_strap::load_cases::{variability, LoadCaseResult};
 use cuff_strap::securing::Solution;
+use cuff_strap::spring_curves::SpringCurve;
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]
@@ -22,8 +24,72 @@ pub struct Summary {
     pub initial_overlap_mm: f64,
     pub cuffs: Vec<CuffSummary>,
     pub straps: Vec<StrapSummary>,
+    /// Gait loads on the secured limb (empty when the scene names none).
+    pub load_cases: Vec<LoadCaseSummary>,
+    /// Per cuff, across the load cases: CoP and active-area variances (thesis ch. 4).
+    pub load_case_variability: Vec<VariabilitySummary>,
+    /// Separation and slack points of each spring curve (the curves are in spring_curves.csv).
+    pub spring_curves: Vec<SpringCurveSummary>,
     pub total_cells: usize,
     pub solve_seconds: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct LoadCaseSummary {
+    pub name: String,
+    pub converged: bool,
+    pub status: &'static str,
+    pub equilibrium_residual_n: f64,
+    /// Limb displacement relative to the secured state (mm).
+    pub limb_displacement_mm: [f64; 3],
+    pub limb_rotation_deg: [f64; 3],
+    pub applied_force_n: [f64; 3],
+    pub applied_moment_nm: [f64; 3],
+    pub cuffs: Vec<LoadCaseCuffSummary>,
+    pub strap_tensions_n: Vec<[f64; 2]>,
+    /// Axial slide and twist of the limb carried by friction (stick–slip solve).
+    pub friction_holds: bool,
+    pub axial_slide_mm: f64,
+    pub twist_deg: f64,
+    /// Any cuff separated or slipped.
+    pub warnings: Vec<String>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct LoadCaseCuffSummary {
+    pub name: String,
+    pub peak_pressure_kpa: f64,
+    pub p95_pressure_kpa: f64,
+    pub mean_active_pressure_kpa: f64,
+    pub active_area_fraction: f64,
+    pub contact_force_n: f64,
+    pub cop_mm: Option<[f64; 2]>,
+    pub cop_shift_mm: Option<[f64; 2]>,
+    pub separated: bool,
+    pub friction_utilisation: f64,
+    pub slip_area_fraction: f64,
+    pub slipped: bool,
+}
+
+#[derive(Debug, Serialize)]
+pub struct VariabilitySummary {
+    pub cuff: String,
+    /// Sample variance of the CoP `[arc, axial]` over the load cases (mm²).
+    pub cop_variance_mm2: [f64; 2],
+    pub active_area_variance: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SpringCurveSummary {
+    pub axis: &'static str,
+    /// `mm` or `deg`.
+    pub unit: &'static str,
+    /// Tangent stiffness at the secured state (N/mm, or N·m/deg).
+    pub stiffness_at_zero: f64,
+    /// Where a cuff loses all contact, on the positive and negative side.
+    pub cuff_separation: [Option<f64>; 2],
+    /// Where a strap goes slack, on the positive and negative side.
+    pub strap_slack: [Option<f64>; 2],
 }
 
 #[derive(Debug, Serialize)]
@@ -68,6 +134,9 @@ pub fn status_name(s: SolveStatus) -> &'static str {
         }
         SolveStatus::NoContact => {
             "no contact: the limb never reaches the foam along the strap's pull"
+        }
+        SolveStatus::DoesNotFit => {
+            "does not fit: the limb is wider than the cuff's cavity and the shell wraps round it (see initial_overlap_mm)"
         }
     }
 }
@@ -125,8 +194,100 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                 skin_pressure_mmhg: mmhg(s.skin_pressure_pa),
             })
             .collect(),
+        load_cases: sol.load_cases.iter().map(load_case_summary).collect(),
+        load_case_variability: if sol.load_cases.is_empty() {
+            Vec::new()
+        } else {
+            variability(&sol.load_cases, sol.cuffs.len())
+                .into_iter()
+                .zip(&sol.cuffs)
+                .map(|(v, c)| VariabilitySummary {
+                    cuff: c.name.clone(),
+                    cop_variance_mm2: [v.cop_variance_m2[0] * 1e6, v.cop_variance_m2[1] * 1e6],
+                    active_area_variance: v.active_area_variance,
+                })
+                .collect()
+        },
+        spring_curves: sol.spring_curves.iter().map(spring_summary).collect(),
         total_cells,
         solve_seconds,
+    }
+}
+
+fn spring_summary(c: &SpringCurve) -> SpringCurveSummary {
+    let (unit, d, k): (&'static str, fn(f64) -> f64, f64) = if c.rotational {
+        ("deg", f64::to_degrees, 1.0f64.to_radians())
+    } else {
+        ("mm", mm, 1e-3)
+    };
+    let mid = &c.points[c.points.len() / 2];
+    SpringCurveSummary {
+        axis: c.axis,
+        unit,
+        stiffness_at_zero: mid.stiffness * k,
+        cuff_separation: [c.cuff_separation[0].map(d), c.cuff_separation[1].map(d)],
+        strap_slack: [c.strap_slack[0].map(d), c.strap_slack[1].map(d)],
+    }
+}
+
+fn load_case_summary(l: &LoadCaseResult) -> LoadCaseSummary {
+    let mut warnings = Vec::new();
+    let cuffs = l
+        .cuffs
+        .iter()
+        .map(|c| {
+            let m = &c.result.metrics;
+            if c.separated {
+                warnings.push(format!(
+                    "cuff {} SEPARATED: it lost contact entirely",
+                    c.result.name
+                ));
+            }
+            if c.slipped {
+                warnings.push(format!(
+                    "cuff {} SLIPPED: friction cannot hold the axial/torsion load (migration)",
+                    c.result.name
+                ));
+            }
+            LoadCaseCuffSummary {
+                name: c.result.name.clone(),
+                peak_pressure_kpa: kpa(m.peak_pa),
+                p95_pressure_kpa: kpa(m.p95_pa),
+                mean_active_pressure_kpa: kpa(m.mean_active_pa),
+                active_area_fraction: m.active_area_fraction,
+                contact_force_n: m.force_n.norm(),
+                cop_mm: m.cop_m.map(|[s, z]| [mm(s), mm(z)]),
+                cop_shift_mm: c.cop_shift_m.map(|[s, z]| [mm(s), mm(z)]),
+                separated: c.separated,
+                friction_utilisation: c.friction_utilisation,
+                slip_area_fraction: c.slip_area_fraction,
+                slipped: c.slipped,
+            }
+        })
+        .collect();
+    if l.status != SolveStatus::Converged {
+        warnings.push(format!(
+            "{} (residual {:.2e} N)",
+            status_name(l.status),
+            l.residual_n
+        ));
+    }
+    let a = l.applied;
+    LoadCaseSummary {
+        name: l.name.clone(),
+        converged: l.status == SolveStatus::Converged,
+        status: status_name(l.status),
+        equilibrium_residual_n: l.residual_n,
+        limb_displacement_mm: v3(l.displacement_m, mm),
+        limb_rotation_deg: v3(l.rotation_rad, f64::to_degrees),
+        applied_force_n: [a[0], a[1], a[2]],
+        applied_moment_nm: [a[3], a[4], a[5]],
+        cuffs,
+        strap_tensions_n: l.strap_tensions_n.clone(),
+        friction_holds: l.friction.holds,
+        axial_slide_mm: mm(l.friction.axial_slide_m),
+        twist_deg: l.friction.twist_rad.to_degrees(),
+        warnings,
     }
 }
 
@@ -200,6 +361,80 @@ pub fn render_text(s: &Summary) -> String {
             f[2],
             st.skin_pressure_kpa,
             st.skin_pressure_mmhg
+        );
+    }
+    if !s.load_cases.is_empty() {
+        let _ = writeln!(o);
+        let _ = writeln!(
+            o,
+            "load cases (from the secured state, straps fastened as elastic bands):"
+        );
+        let _ = writeln!(
+            o,
+            "{:<34} {:<12} {:>9} {:>8} {:>18} {:>9} {:>12}",
+            "load case", "cuff", "peak kPa", "active", "CoP shift mm", "friction", "limb mm"
+        );
+        for l in &s.load_cases {
+            for (i, c) in l.cuffs.iter().enumerate() {
+                let shift = c
+                    .cop_shift_mm
+                    .map(|[a, z]| format!("{a:+.2}, {z:+.2}"))
+                    .unwrap_or_else(|| "-".into());
+                let d = l.limb_displacement_mm;
+                let _ = writeln!(
+                    o,
+                    "{:<34} {:<12} {:>9.2} {:>7.1}% {:>18} {:>8.0}% {:>12}{}",
+                    if i == 0 { l.name.as_str() } else { "" },
+                    c.name,
+                    c.peak_pressure_kpa,
+                    100.0 * c.active_area_fraction,
+                    shift,
+                    100.0 * c.friction_utilisation,
+                    if i == 0 {
+                        format!("{:+.2},{:+.2}", d[0], d[1])
+                    } else {
+                        String::new()
+                    },
+                    if c.separated {
+                        "  << SEPARATED"
+                    } else if c.slipped {
+                        "  << SLIPPED"
+                    } else {
+                        ""
+                    }
+                );
+            }
+            for w in l
+                .warnings
+                .iter()
+                .filter(|w| !w.contains("SEPARATED") && !w.contains("SLIPPED"))
+            {
+                let _ = writeln!(o, "    warning: {w}");
+            }
+        }
+        for v in &s.load_case_variability {
+            let _ = writeln!(
+                o,
+                "{}: CoP variance over load cases {:.3} mm² (arc), {:.3} mm² (axial); active-area variance {:.2e}",
+                v.cuff, v.cop_variance_mm2[0], v.cop_variance_mm2[1], v.active_area_variance
+            );
+        }
+    }
+    for c in &s.spring_curves {
+        let f = |v: Option<f64>| {
+            v.map(|x| format!("{x:+.2} {}", c.unit))
+                .unwrap_or_else(|| "beyond the sweep".into())
+        };
+        let _ = writeln!(
+            o,
+            "spring curve {}: stiffness {:.1} {} at the secured state; a cuff separates at {} / {}, a strap goes slack at {} / {}",
+            c.axis,
+            c.stiffness_at_zero,
+            if c.unit == "deg" { "N·m/deg" } else { "N/mm" },
+            f(c.cuff_separation[0]),
+            f(c.cuff_separation[1]),
+            f(c.strap_slack[0]),
+            f(c.strap_slack[1])
         );
     }
     o

@@ -23,7 +23,10 @@ pub const MOMENT_ARM_M: f64 = 0.1;
 /// Relative equilibrium tolerance on the scaled residual.
 pub const RESIDUAL_REL_TOL: f64 = 1e-10;
 /// Newton iterations allowed per solve.
-pub const MAX_NEWTON_ITERATIONS: usize = 100;
+pub const MAX_NEWTON_ITERATIONS: usize = 200;
+/// The Newton step cap is a quarter of the thinnest foam, but never below this (m): rolling modes
+/// of a non-conforming cuff need millimetre steps even on thin foam.
+pub const MIN_STEP_CAP_M: f64 = 2e-3;
 
 /// How a solve ended.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -36,6 +39,9 @@ pub enum SolveStatus {
     StrapUnroutable,
     /// The limb never reaches the foam along the pull direction.
     NoContact,
+    /// The limb is wider than the cuff's cavity and the shell wraps round it, so it cannot be
+    /// put in without compressing the foam by more than half its thickness.
+    DoesNotFit,
 }
 
 /// The straps' state for an evaluation.
@@ -115,7 +121,7 @@ impl<'a> Evaluator<'a> {
             pressures,
             basis,
             scale,
-            max_step_m: 0.25 * min_foam,
+            max_step_m: (0.25 * min_foam).max(MIN_STEP_CAP_M),
         }
     }
 
@@ -223,12 +229,7 @@ impl<'a> Evaluator<'a> {
                     iterations,
                 };
             };
-            let t_norm = Vec3::new(dq[0], dq[1], dq[2]).norm();
-            let r_norm = Vec3::new(dq[3], dq[4], dq[5]).norm();
-            let cap = (self.max_step_m / t_norm.max(1e-300))
-                .min(self.max_step_m / MOMENT_ARM_M / r_norm.max(1e-300))
-                .min(1.0);
-            dq *= cap;
+            dq *= self.cap(&dq);
             let m0 = 0.5 * rs.norm_squared();
             let mut alpha = 1.0;
             let mut accepted = false;
@@ -237,11 +238,22 @@ impl<'a> Evaluator<'a> {
                     q: pose.q + dq * alpha,
                 };
                 if let Some(et) = self.evaluate(&trial, mode, external) {
-                    if 0.5 * self.reduced(&et.residual).norm_squared() <= (1.0 - 1e-4 * alpha) * m0
-                    {
+                    let target = (1.0 - 1e-4 * alpha) * m0;
+                    if 0.5 * self.reduced(&et.residual).norm_squared() <= target {
                         pose = trial;
                         accepted = true;
                         break;
+                    }
+                    // Second-order correction: a soft mode (the limb rolling in a
+                    // non-conforming shell) follows a curved valley that a straight step
+                    // leaves; Newton steps restricted to the stiff directions bring the trial
+                    // point back onto the valley floor before the merit is judged.
+                    if let Some((p2, m2)) = self.onto_valley(trial, mode, external) {
+                        if m2 <= target {
+                            pose = p2;
+                            accepted = true;
+                            break;
+                        }
                     }
                 }
                 alpha *= 0.5;
@@ -253,6 +265,62 @@ impl<'a> Evaluator<'a> {
                 };
             }
         }
+    }
+
+    /// Up to a few Newton corrections restricted to the stiff eigen-directions of the reduced
+    /// Jacobian (eigenvalues above 1 % of the largest); returns the corrected pose and its merit.
+    fn onto_valley(
+        &mut self,
+        start: Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+    ) -> Option<(Pose, f64)> {
+        let mut pose = start;
+        let mut merit = f64::INFINITY;
+        for _ in 0..8 {
+            let e = self.evaluate(&pose, mode, external)?;
+            let b = &self.basis;
+            let jr = b.transpose() * DMatrix::from_column_slice(6, 6, e.jacobian.as_slice()) * b;
+            let rr = b.transpose() * DVector::from_column_slice(e.residual.as_slice());
+            merit = 0.5 * rr.component_mul(&self.scale).norm_squared();
+            let sym = (&jr + jr.transpose()) * 0.5;
+            let eig = sym.clone().symmetric_eigen();
+            let lmax = eig.eigenvalues.amax();
+            if !(lmax > 0.0) {
+                break;
+            }
+            let stiff: Vec<usize> = (0..eig.eigenvalues.len())
+                .filter(|&i| eig.eigenvalues[i].abs() > 1e-2 * lmax)
+                .collect();
+            if stiff.len() == rr.len() {
+                break; // no soft mode: the plain Newton step already did this
+            }
+            let vs = DMatrix::from_fn(rr.len(), stiff.len(), |r, c| {
+                eig.eigenvectors[(r, stiff[c])]
+            });
+            let rs = vs.transpose() * &rr;
+            if rs.amax() <= 1e-3 * rr.amax() {
+                break; // on the floor already
+            }
+            let a = (vs.transpose() * &jr * &vs).lu().solve(&(-rs))?;
+            let dq_red = &vs * a;
+            let dq = Vec6::from_column_slice((b * dq_red).as_slice());
+            pose = Pose {
+                q: pose.q + dq * self.cap(&dq),
+            };
+        }
+        let e = self.evaluate(&pose, mode, external)?;
+        let m = 0.5 * self.reduced(&e.residual).norm_squared();
+        Some((pose, m.min(merit.max(m))))
+    }
+
+    /// Factor ≤ 1 that brings a pose step within the step cap.
+    fn cap(&self, dq: &Vec6) -> f64 {
+        let t_norm = Vec3::new(dq[0], dq[1], dq[2]).norm();
+        let r_norm = Vec3::new(dq[3], dq[4], dq[5]).norm();
+        (self.max_step_m / t_norm.max(1e-300))
+            .min(self.max_step_m / MOMENT_ARM_M / r_norm.max(1e-300))
+            .min(1.0)
     }
 
     fn newton_step(&self, r: &Vec6, j: &Mat6, tol: f64) -> Option<Vec6> {

@@ -245,6 +245,14 @@ pub fn secure(scene: &Scene) -> Solution {
         ),
         None => (Vec3::zeros(), 0.0, SolveStatus::NoContact),
     };
+    let thinnest = scene
+        .cuffs
+        .iter()
+        .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
+        .fold(f64::INFINITY, f64::min);
+    if initial_overlap > 0.5 * thinnest {
+        status = SolveStatus::DoesNotFit;
+    }
     let mut pose = Pose::from_translation(placement);
     let mut history = Vec::with_capacity(scene.ramp_steps);
     let mut total_iters = 0;

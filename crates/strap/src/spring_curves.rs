@@ -58,7 +58,6 @@ pub fn sweep_all(
     let (basis, _) = free_basis(&scene.free, &scene.pivot_m);
     let bands = sol.bands();
     let zero = Vec6::zeros();
-    // default range: 2.5 × the larger of the deepest foam compression and the band's slack travel
     let depth = sol
         .cuffs
         .iter()
@@ -72,7 +71,17 @@ pub fn sweep_all(
             r.end_tensions_n[0].min(r.end_tensions_n[1]) * r.length_m / s.axial_stiffness_n
         })
         .fold(0.0, f64::max);
-    let range_m = spec.range_m.unwrap_or(2.5 * depth.max(slack).max(1e-6));
+    // default: 1.5× past the later of the two phase changes, but never compressing the foam
+    // beyond 90 % of its thickness (a linear foundation means nothing past bottoming out)
+    let travel = scene
+        .cuffs
+        .iter()
+        .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
+        .fold(f64::INFINITY, f64::min)
+        - depth;
+    let range_m = spec
+        .range_m
+        .unwrap_or((1.5 * depth.max(slack)).min(0.9 * travel).max(1e-6));
     let lever = scene
         .cuffs
         .iter()
