@@ -22,7 +22,7 @@ use cuff_foundation::layers::{series_stiffness, Layer};
 use cuff_foundation::material::{named_material, Material};
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::limb::{LimbSurface, Station};
-use serde::Deserialize;
+use serde::{Deserialize, Serialize};
 use std::path::Path;
 
 // ---------------------------------------------------------------------------------------------
@@ -30,58 +30,81 @@ use std::path::Path;
 // ---------------------------------------------------------------------------------------------
 
 /// A scene as written in the file.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Scene")]
 pub struct SceneFile {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     pub limb: LimbFile,
     pub cuffs: Vec<CuffFile>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub straps: Vec<StrapFile>,
     #[serde(default)]
     pub fidelity: Fidelity,
     /// Tension ramp steps from 0 to the final tension (default 10).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ramp_steps: Option<usize>,
     /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more cuffs.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub free_dofs: Option<Vec<Dof>>,
     /// Joint centre the limb rotates about (e.g. the ankle), `(x, y, z)`; default the segment
     /// origin. Free translations then move the pivot.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pivot_mm: Option<(f64, f64, f64)>,
     /// Foam–skin Coulomb friction coefficient for the tangential (axial, torsion) loads;
     /// default 0.5 (skin–textile range 0.3–0.9, Temel et al. 2022).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub skin_friction: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub load_cases: Vec<LoadCaseFile>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spring_curves: Option<SpringCurvesFile>,
+    /// Pressure-sensor arrays placed on cuffs (e.g. a Tekscan 9811E, 16 × 6 sensels).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensors: Vec<SensorFile>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+/// A pressure-sensor array lying on a cuff's foam surface. Columns run along the arc (X) and
+/// rows along the axis (Y) when `angle_deg` is 0; the array is centred at `(arc_mm, axial_mm)`
+/// on the unrolled surface and turned by `angle_deg` (from the arc direction towards the axis).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Sensor")]
+pub struct SensorFile {
+    pub name: String,
+    pub cuff: String,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arc_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_mm: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
+    pub rows: usize,
+    pub cols: usize,
+    pub row_spacing_mm: f64,
+    pub col_spacing_mm: f64,
+}
+
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Limb")]
 pub struct LimbFile {
     pub length_mm: f64,
     pub sections: Vec<SectionFile>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub tissue: Option<LayerFile>,
 }
 
 /// One cross-section: `radius_mm` (circle) or `semi_axes_mm: (x, y)` (ellipse).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Section")]
 pub struct SectionFile {
     pub axial_mm: f64,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub radius_mm: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub semi_axes_mm: Option<(f64, f64)>,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Cuff")]
 pub struct CuffFile {
     pub name: String,
@@ -93,10 +116,10 @@ pub struct CuffFile {
     pub wrap_angle_deg: f64,
     pub facing_angle_deg: f64,
     /// Clearance of the foam apex from the nominal limb surface when mounted (default 0).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub standoff_mm: Option<f64>,
     /// Shell wall thickness (default 4 mm); the strap anchors on its outer face.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shell_thickness_mm: Option<f64>,
     /// Foam layers, the one touching the limb first.
     pub foam: Vec<LayerFile>,
@@ -104,22 +127,22 @@ pub struct CuffFile {
 
 /// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values
 /// override the named ones), and its `thickness_mm`.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Layer")]
 pub struct LayerFile {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub youngs_modulus_kpa: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poisson: Option<f64>,
     pub thickness_mm: f64,
 }
 
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Strap")]
 pub struct StrapFile {
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub name: Option<String>,
     /// Name of the cuff whose open side the strap closes.
     pub cuff: String,
@@ -127,21 +150,21 @@ pub struct StrapFile {
     /// Tension pulled at the buckle end when fastening.
     pub tension_n: f64,
     /// Strap–skin friction coefficient while tightening (capstan), default 0 (frictionless).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub friction: Option<f64>,
     /// Which end the clinician pulls: `Ccw` (the edge at facing + wrap/2, default) or `Cw`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pulled_edge: Option<PulledEdge>,
     /// Axial stiffness of the fastened band `EA` (N per unit strain), default 2000 N.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub axial_stiffness_n: Option<f64>,
     /// A foam pad under the strap on the skin.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pad: Option<PadFile>,
 }
 
 /// Which end of a strap is pulled while fastening.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 pub enum PulledEdge {
     /// The anchor at the cuff edge `facing + wrap/2`.
     #[default]
@@ -151,55 +174,55 @@ pub enum PulledEdge {
 }
 
 /// A foam pad under a strap.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Pad")]
 pub struct PadFile {
     pub width_mm: f64,
     pub thickness_mm: f64,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub material: Option<String>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub youngs_modulus_kpa: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poisson: Option<f64>,
 }
 
 /// An external load on the limb segment, applied from the secured state.
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "LoadCase")]
 pub struct LoadCaseFile {
     pub name: String,
     /// Force on the limb `(x, y, z)`: x anterior, z along the segment (proximal).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub force_n: Option<(f64, f64, f64)>,
     /// Point of application; default the segment origin. Or use `at_cuff`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub at_mm: Option<(f64, f64, f64)>,
     /// Apply the force on the axis at this cuff's mid-plane.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub at_cuff: Option<String>,
     /// Moment on the limb `(x, y, z)`; a flexion moment in the sagittal plane is about `y`.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub moment_nm: Option<(f64, f64, f64)>,
 }
 
 /// Spring curves from the secured state (displacement sweeps per free DOF).
-#[derive(Debug, Clone, Deserialize)]
+#[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "SpringCurves")]
 pub struct SpringCurvesFile {
     /// Points per sweep (odd, so zero is one of them), default 81.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub points: Option<usize>,
     /// Sweep half-range (mm for translations, degrees for rotations); default: past both
     /// separations, 2.5× the larger of the foam preload depth and the strap's slack travel.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range_mm: Option<f64>,
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range_deg: Option<f64>,
 }
 
 /// Resolution: a preset, or explicit cell counts per cuff.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
 pub enum Fidelity {
     Fast,
     #[default]
@@ -212,7 +235,7 @@ pub enum Fidelity {
 }
 
 /// A pose degree of freedom of the limb.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Dof {
     X,
     Y,
@@ -320,6 +343,20 @@ impl LoadCase {
     }
 }
 
+/// A validated sensor array on a cuff (SI; see [`SensorFile`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorSpec {
+    pub name: String,
+    pub cuff: usize,
+    /// Centre on the unrolled surface `[arc, axial]` (m).
+    pub centre_m: [f64; 2],
+    pub angle_rad: f64,
+    pub rows: usize,
+    pub cols: usize,
+    pub row_spacing_m: f64,
+    pub col_spacing_m: f64,
+}
+
 /// Validated spring-curve settings.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SpringCurveSpec {
@@ -345,6 +382,7 @@ pub struct Scene {
     pub skin_friction: f64,
     pub load_cases: Vec<LoadCase>,
     pub spring_curves: Option<SpringCurveSpec>,
+    pub sensors: Vec<SensorSpec>,
 }
 
 impl Scene {
@@ -367,6 +405,14 @@ impl Scene {
     pub fn total_cells(&self) -> usize {
         self.cuffs.iter().map(|c| c.n_arc * c.n_axial).sum()
     }
+}
+
+/// Write a raw scene back as RON (bare options, unset fields left out), e.g. an optimised design.
+pub fn to_ron(raw: &SceneFile) -> Result<String, ron::Error> {
+    let cfg = ron::ser::PrettyConfig::default()
+        .extensions(ron::extensions::Extensions::IMPLICIT_SOME)
+        .struct_names(true);
+    ron::ser::to_string_pretty(raw, cfg)
 }
 
 /// Parse RON text into the raw scene (implicit `Some`).
@@ -871,6 +917,59 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         }
         None => None,
     };
+    let mut sensors: Vec<SensorSpec> = Vec::with_capacity(raw.sensors.len());
+    for (i, se) in raw.sensors.iter().enumerate() {
+        let f = format!("sensors[{i}]");
+        let cuff = cuffs
+            .iter()
+            .position(|c| c.name == se.cuff)
+            .ok_or_else(|| {
+                ck.err(
+                    format!("{f}.cuff"),
+                    format!("{:?}", se.cuff),
+                    "no cuff of that name",
+                )
+            })?;
+        if se.name.trim().is_empty() || sensors.iter().any(|o| o.name == se.name) {
+            return Err(ck.err(
+                format!("{f}.name"),
+                format!("{:?}", se.name),
+                "give each sensor a unique, non-empty name",
+            ));
+        }
+        for (name, n) in [("rows", se.rows), ("cols", se.cols)] {
+            if !(1..=1024).contains(&n) {
+                return Err(ck.err(
+                    format!("{f}.{name}"),
+                    n,
+                    "sensel counts must lie in 1..=1024",
+                ));
+            }
+        }
+        let row_spacing_m = ck.positive_mm(format!("{f}.row_spacing_mm"), se.row_spacing_mm)?;
+        let col_spacing_m = ck.positive_mm(format!("{f}.col_spacing_mm"), se.col_spacing_mm)?;
+        let finite = |field: &str, v: Option<f64>| -> Result<f64, SceneError> {
+            let v = v.unwrap_or(0.0);
+            if v.is_finite() {
+                Ok(v)
+            } else {
+                Err(ck.err(format!("{f}.{field}"), v, "must be finite"))
+            }
+        };
+        sensors.push(SensorSpec {
+            name: se.name.clone(),
+            cuff,
+            centre_m: [
+                finite("arc_mm", se.arc_mm)? * 1e-3,
+                finite("axial_mm", se.axial_mm)? * 1e-3,
+            ],
+            angle_rad: finite("angle_deg", se.angle_deg)?.to_radians(),
+            rows: se.rows,
+            cols: se.cols,
+            row_spacing_m,
+            col_spacing_m,
+        });
+    }
     Ok(Scene {
         name: raw.name.clone().unwrap_or_else(|| file.to_string()),
         limb,
@@ -884,5 +983,6 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         skin_friction,
         load_cases,
         spring_curves,
+        sensors,
     })
 }

@@ -181,3 +181,19 @@ fn malformed_ron_gives_file_line_and_column() {
     let err = Scene::from_str_named(&text, "bad.ron").expect_err("unknown field");
     assert!(err.to_string().contains("widht_mm"), "{err}");
 }
+
+#[test]
+fn a_scene_written_back_as_ron_reads_the_same() {
+    for file in ["h3-shank.ron", "custom-shank.ron"] {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../designs")
+            .join(file);
+        let text = std::fs::read_to_string(&path).expect("read");
+        let raw = cuff_strap::scene::parse_scene(&text, file).expect("parses");
+        let again = cuff_strap::scene::to_ron(&raw).expect("serialises");
+        let a = cuff_strap::scene::validate(&raw, file).expect("valid");
+        let b = Scene::from_str_named(&again, file)
+            .unwrap_or_else(|e| panic!("round trip of {file}: {e}\n{again}"));
+        assert_eq!(a, b, "{file}");
+    }
+}
