@@ -158,6 +158,9 @@ fn write_outputs(
             &dir.join("spring_curves.ron"),
             crate::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
         )?;
+        let models = serde_json::to_string_pretty(&sum.spring_models)
+            .context("serialising spring models")?;
+        write_atomic(&dir.join("spring_models.json"), models.as_bytes())?;
         if pictures {
             let title = format!("{} — spring curves from the secured state", scene.name);
             write_atomic_with(&dir.join("spring_curves.png"), |tmp| {

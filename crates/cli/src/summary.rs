@@ -4,7 +4,8 @@ use crate::units::{kpa, mm, mmhg};
 use cuff_strap::equilibrium::SolveStatus;
 use cuff_strap::load_cases::{variability, LoadCaseResult};
 use cuff_strap::securing::Solution;
-use cuff_strap::spring_curves::SpringCurve;
+use cuff_strap::spring_curves::{fit_models, to_points, SpringCurve};
+use cuff_strap::spring_models::{PerfectlyCoupled, SpringModels};
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]
@@ -30,6 +31,8 @@ pub struct Summary {
     pub load_case_variability: Vec<VariabilitySummary>,
     /// Separation and slack points of each spring curve (the curves are in spring_curves.csv).
     pub spring_curves: Vec<SpringCurveSummary>,
+    /// Baseline models fitted to each translational spring curve, with RMS residuals in N.
+    pub spring_models: Vec<SpringModelSummary>,
     pub total_cells: usize,
     pub solve_seconds: f64,
 }
@@ -77,6 +80,25 @@ pub struct VariabilitySummary {
     /// Sample variance of the CoP `[arc, axial]` over the load cases (mm²).
     pub cop_variance_mm2: [f64; 2],
     pub active_area_variance: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct SpringModelSummary {
+    pub axis: &'static str,
+    /// The fits (SI: N/m, m, N), or why they could not be made.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub models: Option<SpringModels>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub error: Option<String>,
+    /// The perfectly coupled (rigid) model under each load case's force along this axis.
+    pub perfectly_coupled: Vec<RigidComparison>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct RigidComparison {
+    pub load_case: String,
+    #[serde(flatten)]
+    pub comparison: PerfectlyCoupled,
 }
 
 #[derive(Debug, Serialize)]
@@ -209,8 +231,52 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                 .collect()
         },
         spring_curves: sol.spring_curves.iter().map(spring_summary).collect(),
+        spring_models: sol
+            .spring_curves
+            .iter()
+            .filter(|c| !c.rotational)
+            .map(|c| spring_model_summary(c, sol))
+            .collect(),
         total_cells,
         solve_seconds,
+    }
+}
+
+fn spring_model_summary(c: &SpringCurve, sol: &Solution) -> SpringModelSummary {
+    let axis_index = cuff_geometry::pose::DOF_NAMES
+        .iter()
+        .position(|n| *n == c.axis)
+        .unwrap_or(0);
+    match fit_models(c) {
+        Ok(models) => {
+            let points = to_points(c);
+            let perfectly_coupled = sol
+                .load_cases
+                .iter()
+                .filter(|l| axis_index < 3 && l.applied[axis_index].abs() > 0.0)
+                .filter_map(|l| {
+                    models
+                        .perfectly_coupled(&points, l.applied[axis_index])
+                        .ok()
+                        .map(|comparison| RigidComparison {
+                            load_case: l.name.clone(),
+                            comparison,
+                        })
+                })
+                .collect();
+            SpringModelSummary {
+                axis: c.axis,
+                models: Some(models),
+                error: None,
+                perfectly_coupled,
+            }
+        }
+        Err(e) => SpringModelSummary {
+            axis: c.axis,
+            models: None,
+            error: Some(e.to_string()),
+            perfectly_coupled: Vec::new(),
+        },
     }
 }
 
@@ -418,6 +484,30 @@ pub fn render_text(s: &Summary) -> String {
                 "{}: CoP variance over load cases {:.3} mm² (arc), {:.3} mm² (axial); active-area variance {:.2e}",
                 v.cuff, v.cop_variance_mm2[0], v.cop_variance_mm2[1], v.active_area_variance
             );
+        }
+    }
+    for m in &s.spring_models {
+        match (&m.models, &m.error) {
+            (Some(fit), _) => {
+                let p = &fit.precompression;
+                let _ = writeln!(
+                    o,
+                    "spring models {}: linear k {:.1} N/mm (RMS {:.2} N); precompression k1 {:.1} / k2 {:.1} N/mm, preload {:.2} N, separates at {:+.2} / {:+.2} mm (RMS {:.2} N)",
+                    m.axis,
+                    fit.linear_elasto_gap.k_n_per_m * 1e-3,
+                    fit.linear_elasto_gap.rms_residual_n,
+                    p.k1_n_per_m * 1e-3,
+                    p.k2_n_per_m * 1e-3,
+                    p.preload_n,
+                    p.separation_positive_m * 1e3,
+                    p.separation_negative_m * 1e3,
+                    p.rms_residual_n
+                );
+            }
+            (None, Some(e)) => {
+                let _ = writeln!(o, "spring models {}: not fitted: {e}", m.axis);
+            }
+            _ => {}
         }
     }
     for c in &s.spring_curves {

@@ -164,3 +164,23 @@ pub fn sweep_all(
     }
     curves
 }
+
+/// The baseline models of [`crate::spring_models`] fitted to a translational curve (SI).
+pub fn fit_models(
+    curve: &SpringCurve,
+) -> Result<crate::spring_models::SpringModels, crate::spring_models::FitError> {
+    crate::spring_models::fit_all(&to_points(curve))
+}
+
+/// The curve as the fitters' points.
+pub fn to_points(curve: &SpringCurve) -> Vec<crate::spring_models::SpringPoint> {
+    curve
+        .points
+        .iter()
+        .map(|p| crate::spring_models::SpringPoint {
+            displacement_m: p.displacement,
+            force_n: p.force,
+            stiffness_n_per_m: p.stiffness,
+        })
+        .collect()
+}

@@ -292,3 +292,49 @@ fn bands_follow_the_limb_in_a_load_case() {
         "frictionless: secured tension is the pulled tension"
     );
 }
+
+#[test]
+fn the_fitted_precompression_model_reproduces_the_computed_curve() {
+    // Conforming Winkler cuff + elastic band: both sides are near-linear springs, so the thesis'
+    // two-spring precompression model must reproduce the sweep to within 2 % of its force range,
+    // find the cuff's separation where the sweep found it, and beat the plain linear spring.
+    let sc = scene(&conforming("spring_curves: SpringCurves(points: 161),"));
+    let sol = secure(&sc);
+    let x = sol
+        .spring_curves
+        .iter()
+        .find(|c| c.axis == "x")
+        .expect("x curve");
+    let models = cuff_strap::spring_curves::fit_models(x).expect("fits");
+    let fmax = x.points.iter().map(|p| p.force.abs()).fold(0.0, f64::max);
+    let pre = &models.precompression;
+    assert!(
+        pre.rms_residual_n < 0.02 * fmax,
+        "precompression RMS {} N of {fmax} N",
+        pre.rms_residual_n
+    );
+    assert!(
+        models.linear_elasto_gap.rms_residual_n > 2.0 * pre.rms_residual_n,
+        "linear {} vs precompression {}",
+        models.linear_elasto_gap.rms_residual_n,
+        pre.rms_residual_n
+    );
+    // the cuff sits on the −x side, so +x unloads it: in the fitter's convention it is side 2,
+    // which separates at +x_static2 = the foam's preload depth
+    let sep = x.cuff_separation[0].expect("separates on +x");
+    let step = x.points[1].displacement - x.points[0].displacement;
+    assert!(
+        (pre.x_static2_m - sol.cuffs[0].max_overlap_m).abs() < 2.0 * step,
+        "fitted x_s2 {} vs preload depth {} (sweep step {step})",
+        pre.x_static2_m,
+        sol.cuffs[0].max_overlap_m
+    );
+    assert!((sep - sol.cuffs[0].max_overlap_m).abs() <= step * 1.0001);
+    // preload: the foam's secured contact force along x
+    let foam_x = sol.cuffs[0].metrics.force_n.x.abs();
+    assert!(
+        (pre.preload_n - foam_x).abs() < 0.05 * foam_x,
+        "preload {} vs secured foam force {foam_x}",
+        pre.preload_n
+    );
+}
