@@ -4,8 +4,10 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
+mod cmd_indent;
 mod cmd_metrics;
 mod cmd_run;
+mod cmd_validate;
 mod curves;
 mod output;
 mod plot;
@@ -31,6 +33,10 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Thesis pressure-map metrics of a Tekscan ASCII export (.asf/.csv), with a picture over time
     Metrics(cmd_metrics::MetricsArgs),
+    /// One indentation experiment (IndentCase RON): force, peak pressure, contact size, profile
+    Indent(cmd_indent::IndentArgs),
+    /// The model ladder against Hertz, the thesis' Table 8.1 case and the finite-element cases
+    Validate(cmd_validate::ValidateArgs),
 }
 
 /// Why a command failed, which decides its exit code.
@@ -47,6 +53,8 @@ fn main() {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Metrics(a) => cmd_metrics::run(a),
+        Command::Indent(a) => cmd_indent::run(a),
+        Command::Validate(a) => cmd_validate::run(a),
     };
     let code = match result {
         Ok(code) => code,
