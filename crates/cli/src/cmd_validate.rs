@@ -376,7 +376,7 @@ fn render_text(reference: &Path, fidelity: Fidelity, rows: &[ValidationRow], sec
                 r.model,
                 r.quantity,
                 pct(r.rel_error),
-                r.tolerance.map_or("—".to_string(), |t| pct(t))
+                r.tolerance.map_or("—".to_string(), pct)
             );
         }
     }
