@@ -378,7 +378,7 @@ pub fn render_text(s: &Summary) -> String {
         "limb displacement from first contact: x {:+.3} mm, y {:+.3} mm, z {:+.3} mm",
         d[0], d[1], d[2]
     );
-    if s.initial_overlap_mm > 0.0 {
+    if s.initial_overlap_mm > 1e-3 {
         let _ = writeln!(o, "warning: the limb overlaps the foam by {:.2} mm before strapping (limb wider than the cuff)", s.initial_overlap_mm);
     }
     let _ = writeln!(o);

@@ -132,17 +132,29 @@ impl<'a> Evaluator<'a> {
         mode: &StrapMode,
         external: &Vec6,
     ) -> Option<Evaluation> {
+        self.evaluate_opts(pose, mode, external, true)
+    }
+
+    /// As [`Self::evaluate`]; `jacobian = false` skips the foam's Jacobian (line-search trials).
+    pub fn evaluate_opts(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+        jacobian: bool,
+    ) -> Option<Evaluation> {
         let mut r = *external;
         let mut j = Mat6::zeros();
         let mut cuff_wrenches = Vec::with_capacity(self.scene.cuffs.len());
         let mut max_overlaps = Vec::with_capacity(self.scene.cuffs.len());
         for (ci, cuff) in self.scene.cuffs.iter().enumerate() {
-            let e = winkler::evaluate(
+            let e = winkler::evaluate_with(
                 &self.scene.limb,
                 &self.grids[ci],
                 cuff.k_pa_per_m,
                 pose,
                 &mut self.pressures[ci],
+                jacobian,
             );
             r += e.wrench;
             j += e.jacobian;
@@ -237,7 +249,7 @@ impl<'a> Evaluator<'a> {
                 let trial = Pose {
                     q: pose.q + dq * alpha,
                 };
-                if let Some(et) = self.evaluate(&trial, mode, external) {
+                if let Some(et) = self.evaluate_opts(&trial, mode, external, false) {
                     let target = (1.0 - 1e-4 * alpha) * m0;
                     if 0.5 * self.reduced(&et.residual).norm_squared() <= target {
                         pose = trial;
