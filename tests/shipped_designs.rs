@@ -45,3 +45,27 @@ fn the_readme_scene_example_parses_and_solves() {
     let sol = secure(&scene);
     assert!(sol.converged() && sol.held);
 }
+
+#[test]
+fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
+    // Thesis ch. 3–4: conforming custom interfaces keep the limb and the exoskeleton coupled
+    // (smaller kinematic offset). In cuff's model this shows as the relative limb displacement
+    // under each in-plane load case. (The CoP shift in mm does not follow: the custom cuffs' broad,
+    // low contact moves its centroid as much or more — see the issue notes.)
+    let generic = secure(&load("h3-shank.ron"));
+    let custom = secure(&load("custom-shank.ron"));
+    assert_eq!(generic.load_cases.len(), custom.load_cases.len());
+    let mut compared = 0;
+    for (g, c) in generic.load_cases.iter().zip(&custom.load_cases) {
+        assert_eq!(g.name, c.name);
+        let in_plane = g.applied[0].abs() + g.applied[1].abs() + g.applied[3].abs() + g.applied[4].abs() > 0.0;
+        if !in_plane {
+            continue;
+        }
+        let dg = g.displacement_m.xy().norm();
+        let dc = c.displacement_m.xy().norm();
+        assert!(dc < dg, "{}: custom moves the limb {:.3} mm, generic {:.3} mm", g.name, dc * 1e3, dg * 1e3);
+        compared += 1;
+    }
+    assert!(compared >= 4);
+}
