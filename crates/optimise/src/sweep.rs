@@ -1,0 +1,369 @@
+//! Deterministic sweeps of a design space, shardable across machines.
+//!
+//! * **Grid** `n`: every combination of `n` evenly spaced levels per continuous parameter (both
+//!   bounds included; one level is the middle) and every choice of each discrete one. Design
+//!   `i` is the mixed-radix number whose first parameter varies slowest.
+//! * **Latin hypercube** `n`, seed `S`: for each parameter an independent random permutation
+//!   `π` of the `n` strata, design `i` at `(π(i) + r) / n` with `r ∈ [0, 1)`; all draws from
+//!   Xoshiro256++ seeded with `S`, generated for the whole plan in one fixed order, so a design's
+//!   coordinates do not depend on which shard asks for it.
+//! * **Shard** `K/N` (1-based): the designs `i` with `i mod N = K − 1`.
+//!
+//! A sweep writes one CSV row per design, `design_index, <parameters>, <metrics>`, with fixed
+//! float formatting ([`FLOAT_DECIMALS`] decimals), sorted by `design_index`. [`merge`] checks
+//! that the headers agree, sorts by `design_index`, rejects duplicates and gaps, and writes the
+//! same bytes: merging the shards of a sweep reproduces the unsharded CSV exactly, whatever the
+//! thread counts.
+
+use crate::error::SpaceError;
+use crate::objective::{evaluate, score, Metrics};
+use crate::space::{DesignSpace, Value};
+use rand_xoshiro::rand_core::{RngCore, SeedableRng};
+use rand_xoshiro::Xoshiro256PlusPlus;
+use rayon::prelude::*;
+use std::fmt::Write as _;
+
+/// Decimals of every float in a sweep CSV.
+pub const FLOAT_DECIMALS: usize = 6;
+/// Largest number of designs a sweep plan may hold.
+pub const MAX_DESIGNS: usize = 100_000_000;
+/// Designs evaluated between progress reports.
+pub const PROGRESS_CHUNK: usize = 64;
+
+/// How designs are sampled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sampling {
+    Grid(usize),
+    Lhs { samples: usize, seed: u64 },
+}
+
+/// Which part of the plan this run evaluates (`index` is 1-based, `index ≤ count`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    pub index: usize,
+    pub count: usize,
+}
+
+impl Shard {
+    /// The whole plan.
+    pub const ALL: Shard = Shard { index: 1, count: 1 };
+
+    /// Parse `K/N`.
+    pub fn parse(s: &str) -> Result<Shard, SpaceError> {
+        let err = || SpaceError::Sweep {
+            field: "--shard".into(),
+            value: s.to_string(),
+            expected: "K/N with 1 ≤ K ≤ N, e.g. 2/4".into(),
+        };
+        let (k, n) = s.split_once('/').ok_or_else(err)?;
+        let index: usize = k.trim().parse().map_err(|_| err())?;
+        let count: usize = n.trim().parse().map_err(|_| err())?;
+        if count == 0 || index == 0 || index > count {
+            return Err(err());
+        }
+        Ok(Shard { index, count })
+    }
+
+    pub fn contains(&self, design: usize) -> bool {
+        design % self.count == self.index - 1
+    }
+}
+
+/// A sweep plan: the unit points of every design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    pub points: Vec<Vec<f64>>,
+}
+
+/// Build the plan of a sampling over a space.
+pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError> {
+    let d = space.dimension();
+    match sampling {
+        Sampling::Grid(n) => {
+            if n == 0 {
+                return Err(SpaceError::Sweep {
+                    field: "--grid".into(),
+                    value: "0".into(),
+                    expected: "give at least 1 level per parameter".into(),
+                });
+            }
+            let levels: Vec<usize> = space.parameters.iter().map(|p| p.grid_levels(n)).collect();
+            let total = levels
+                .iter()
+                .try_fold(1usize, |acc, &l| acc.checked_mul(l))
+                .filter(|&t| t <= MAX_DESIGNS)
+                .ok_or_else(|| SpaceError::Sweep {
+                    field: "--grid".into(),
+                    value: n.to_string(),
+                    expected: format!(
+                        "{n} levels over {d} parameters is more than {MAX_DESIGNS} designs: \
+                         use fewer levels or --lhs"
+                    ),
+                })?;
+            let points = (0..total)
+                .map(|i| {
+                    let mut rest = i;
+                    let mut digits = vec![0usize; d];
+                    for j in (0..d).rev() {
+                        digits[j] = rest % levels[j];
+                        rest /= levels[j];
+                    }
+                    space
+                        .parameters
+                        .iter()
+                        .zip(&digits)
+                        .zip(&levels)
+                        .map(|((p, &k), &l)| p.grid_coordinate(k, l))
+                        .collect()
+                })
+                .collect();
+            Ok(Plan { points })
+        }
+        Sampling::Lhs { samples, seed } => {
+            if samples == 0 || samples > MAX_DESIGNS {
+                return Err(SpaceError::Sweep {
+                    field: "--lhs".into(),
+                    value: samples.to_string(),
+                    expected: format!("must lie in 1..={MAX_DESIGNS}"),
+                });
+            }
+            let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
+            let mut columns: Vec<Vec<f64>> = Vec::with_capacity(d);
+            for _ in 0..d {
+                let mut perm: Vec<usize> = (0..samples).collect();
+                // Fisher–Yates with an unbiased bounded draw
+                for i in (1..samples).rev() {
+                    let j = bounded(&mut rng, i as u64 + 1) as usize;
+                    perm.swap(i, j);
+                }
+                let col = perm
+                    .iter()
+                    .map(|&s| (s as f64 + unit(&mut rng)) / samples as f64)
+                    .collect();
+                columns.push(col);
+            }
+            let points = (0..samples)
+                .map(|i| columns.iter().map(|c| c[i]).collect())
+                .collect();
+            Ok(Plan { points })
+        }
+    }
+}
+
+fn unit(rng: &mut Xoshiro256PlusPlus) -> f64 {
+    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+}
+
+/// Uniform integer in `0..n` by rejection (no modulo bias).
+fn bounded(rng: &mut Xoshiro256PlusPlus, n: u64) -> u64 {
+    let zone = u64::MAX - (u64::MAX % n);
+    loop {
+        let x = rng.next_u64();
+        if x < zone {
+            return x % n;
+        }
+    }
+}
+
+/// Metric columns of a sweep CSV.
+pub const METRIC_COLUMNS: [&str; 11] = [
+    "status",
+    "feasible",
+    "score",
+    "worst_peak_pressure_kpa",
+    "secured_peak_pressure_kpa",
+    "worst_cop_shift_mm",
+    "max_strap_skin_pressure_kpa",
+    "max_displacement_mm",
+    "max_outer_extent_mm",
+    "separations",
+    "slips",
+];
+
+/// The CSV header of a space's sweep.
+pub fn header(space: &DesignSpace) -> String {
+    let mut h = String::from("design_index");
+    for n in space.names() {
+        h.push(',');
+        h.push_str(&n);
+    }
+    for m in METRIC_COLUMNS {
+        h.push(',');
+        h.push_str(m);
+    }
+    h
+}
+
+fn fmt_f(x: f64) -> String {
+    format!("{x:.prec$}", prec = FLOAT_DECIMALS)
+}
+
+/// One CSV row (no newline).
+pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> String {
+    let mut r = index.to_string();
+    for v in space.values(point) {
+        r.push(',');
+        match v {
+            Value::Real(x) => r.push_str(&fmt_f(x)),
+            Value::Choice(_, name) => r.push_str(&name),
+        }
+    }
+    let w = (
+        space.objective.peak_weight,
+        space.objective.cop_shift_weight,
+    );
+    let _ = write!(
+        r,
+        ",{},{},{},{},{},{},{},{},{},{},{}",
+        m.status.word(),
+        u8::from(space.constraints.met(m)),
+        fmt_f(score(m, &space.constraints, w)),
+        fmt_f(m.worst_peak_pressure_kpa),
+        fmt_f(m.secured_peak_pressure_kpa),
+        fmt_f(m.worst_cop_shift_mm),
+        fmt_f(m.max_strap_skin_pressure_kpa),
+        fmt_f(m.max_displacement_mm),
+        fmt_f(m.max_outer_extent_mm),
+        m.separations,
+        m.slips
+    );
+    r
+}
+
+/// Evaluate the shard's designs of a plan in parallel (collected in design order) and return
+/// the CSV. `progress(done, total)` is called after every chunk of designs.
+pub fn sweep_csv(
+    space: &DesignSpace,
+    plan: &Plan,
+    shard: Shard,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> String {
+    let indices: Vec<usize> = (0..plan.points.len())
+        .filter(|&i| shard.contains(i))
+        .collect();
+    let file = space.base_path.display().to_string();
+    let mut out = header(space);
+    out.push('\n');
+    let total = indices.len();
+    let mut done = 0;
+    for chunk in indices.chunks(PROGRESS_CHUNK) {
+        let rows: Vec<String> = chunk
+            .par_iter()
+            .map(|&i| {
+                let m = evaluate(&space.search_design(&plan.points[i]), &file);
+                row(space, i, &plan.points[i], &m)
+            })
+            .collect();
+        for r in rows {
+            out.push_str(&r);
+            out.push('\n');
+        }
+        done += chunk.len();
+        progress(done, total);
+    }
+    out
+}
+
+/// Merge sweep CSVs (`(file name, text)`): headers must match; rows are sorted by
+/// `design_index`; duplicates and gaps (a missing shard) are errors.
+pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
+    let Some((first_name, first)) = files.first() else {
+        return Err(SpaceError::Merge {
+            file: "(none)".into(),
+            message: "give at least one CSV file to merge".into(),
+        });
+    };
+    let head = first.lines().next().unwrap_or_default().to_string();
+    if !head.starts_with("design_index") {
+        return Err(SpaceError::Merge {
+            file: first_name.clone(),
+            message: "not a sweep CSV: its header does not start with design_index".into(),
+        });
+    }
+    let mut rows: Vec<(usize, &str, &str)> = Vec::new();
+    for (name, text) in files {
+        let mut lines = text.lines();
+        let h = lines.next().unwrap_or_default();
+        if h != head {
+            return Err(SpaceError::Merge {
+                file: name.clone(),
+                message: format!(
+                    "its header differs from {first_name}'s (another design space?):\n  {h}\n  {head}"
+                ),
+            });
+        }
+        for (ln, line) in lines.enumerate() {
+            if line.is_empty() {
+                continue;
+            }
+            let idx = line
+                .split(',')
+                .next()
+                .and_then(|s| s.parse::<usize>().ok())
+                .ok_or_else(|| SpaceError::Merge {
+                    file: name.clone(),
+                    message: format!("line {}: no design_index in {line:?}", ln + 2),
+                })?;
+            rows.push((idx, line, name));
+        }
+    }
+    rows.sort_by_key(|r| r.0);
+    for w in rows.windows(2) {
+        if w[0].0 == w[1].0 {
+            return Err(SpaceError::Merge {
+                file: w[1].2.to_string(),
+                message: format!(
+                    "design_index {} appears twice (also in {}): the same shard given twice?",
+                    w[1].0, w[0].2
+                ),
+            });
+        }
+    }
+    for (expect, r) in rows.iter().enumerate() {
+        if r.0 != expect {
+            return Err(SpaceError::Merge {
+                file: r.2.to_string(),
+                message: format!(
+                    "design_index {expect} is missing (next is {}): is a shard missing?",
+                    r.0
+                ),
+            });
+        }
+    }
+    let mut out = head;
+    out.push('\n');
+    for r in rows {
+        out.push_str(r.1);
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn shard_parse_and_membership() {
+        let s = Shard::parse("2/3").expect("valid shard");
+        assert_eq!(s, Shard { index: 2, count: 3 });
+        assert!(s.contains(1) && s.contains(4) && !s.contains(0));
+        for bad in ["0/3", "4/3", "1/0", "x/2", "3"] {
+            assert!(Shard::parse(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn merge_rejects_gaps_duplicates_and_header_mismatch() {
+        let a = ("a".to_string(), "design_index,x\n0,1\n2,3\n".to_string());
+        let b = ("b".to_string(), "design_index,x\n1,2\n".to_string());
+        assert_eq!(
+            merge(&[b.clone(), a.clone()]).expect("merges"),
+            "design_index,x\n0,1\n1,2\n2,3\n"
+        );
+        assert!(merge(&[a.clone()]).is_err()); // 1 missing
+        assert!(merge(&[a.clone(), b.clone(), b.clone()]).is_err());
+        let c = ("c".to_string(), "design_index,y\n1,2\n".to_string());
+        assert!(merge(&[a, c]).is_err());
+    }
+}
