@@ -87,11 +87,14 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     } else {
         Vec::new()
     };
+    crate::sensors::check(&scene).map_err(Failure::Input)?;
     let t0 = Instant::now();
     let sol = secure(&scene);
     let solve_seconds = t0.elapsed().as_secs_f64();
-    let sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
-    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &stl)
+    let mut sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
+    let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
+    sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
+    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &stl, &sensors)
         .map_err(Failure::Output)?;
     if args.json {
         println!(
@@ -100,6 +103,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         );
     } else {
         print!("{}", summary::render_text(&sum));
+        print!("{}", crate::sensors::render_text(&sum.sensors));
         println!("\nwrote {}", args.out.join("summary.json").display());
     }
     Ok(if sol.converged() { 0 } else { 1 })
@@ -112,10 +116,14 @@ fn write_outputs(
     sum: &summary::Summary,
     pictures: bool,
     stl: &[(String, Vec<u8>)],
+    sensors: &[crate::sensors::SensorOutput],
 ) -> Result<()> {
     ensure_dir(dir)?;
     for (file, bytes) in stl {
         write_atomic(&dir.join(file), bytes)?;
+    }
+    for s in sensors {
+        write_atomic(&dir.join(&s.file), s.asf.as_bytes())?;
     }
     let json = serde_json::to_string_pretty(sum).context("serialising the summary")?;
     for (ci, c) in sol.cuffs.iter().enumerate() {

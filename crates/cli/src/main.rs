@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
+mod cmd_compare;
 mod cmd_indent;
 mod cmd_metrics;
 mod cmd_run;
@@ -11,6 +12,7 @@ mod cmd_validate;
 mod curves;
 mod output;
 mod plot;
+mod sensors;
 mod summary;
 mod units;
 
@@ -33,6 +35,8 @@ enum Command {
     Run(cmd_run::RunArgs),
     /// Thesis pressure-map metrics of a Tekscan ASCII export (.asf/.csv), with a picture over time
     Metrics(cmd_metrics::MetricsArgs),
+    /// A scene's sensor (simulated) against a Tekscan recording: force, active area, CoP differences
+    Compare(cmd_compare::CompareArgs),
     /// One indentation experiment (IndentCase RON): force, peak pressure, contact size, profile
     Indent(cmd_indent::IndentArgs),
     /// The model ladder against Hertz, the thesis' Table 8.1 case and the finite-element cases
@@ -53,6 +57,7 @@ fn main() {
     let result = match &cli.command {
         Command::Run(a) => cmd_run::run(a),
         Command::Metrics(a) => cmd_metrics::run(a),
+        Command::Compare(a) => cmd_compare::run(a),
         Command::Indent(a) => cmd_indent::run(a),
         Command::Validate(a) => cmd_validate::run(a),
     };

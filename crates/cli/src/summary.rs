@@ -31,6 +31,8 @@ pub struct Summary {
     pub load_case_variability: Vec<VariabilitySummary>,
     /// Separation and slack points of each spring curve (the curves are in spring_curves.csv).
     pub spring_curves: Vec<SpringCurveSummary>,
+    /// The scene's sensor arrays: thesis metrics of the sampled maps (`cuff metrics --json` keys).
+    pub sensors: Vec<crate::sensors::SensorSummary>,
     /// Baseline models fitted to each translational spring curve, with RMS residuals in N.
     pub spring_models: Vec<SpringModelSummary>,
     pub total_cells: usize,
@@ -237,6 +239,8 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
             .filter(|c| !c.rotational)
             .map(|c| spring_model_summary(c, sol))
             .collect(),
+        // filled by cmd_run from crate::sensors (needs the scene's sensors)
+        sensors: Vec::new(),
         total_cells,
         solve_seconds,
     }

@@ -1,0 +1,229 @@
+//! Sensor arrays of a scene (`sensors: [Sensor(..)]`): the simulated maps sampled onto their
+//! sensels, written as synthetic Tekscan recordings, and their thesis metrics for summary.json.
+//!
+//! Frames: 1 = the secured state, then one per load case in scene order; values in kPa.
+
+use crate::output::slug;
+use cuff_foundation::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
+use cuff_foundation::sensor_sampling::{
+    sample_sequence, CuffMap, SensorFootprint, SensorPlacement,
+};
+use cuff_foundation::tekscan::{self, SyntheticOptions, TekscanRecording};
+use cuff_strap::scene::{Scene, SensorSpec};
+use cuff_strap::securing::Solution;
+use serde::Serialize;
+use std::fmt::Write as _;
+
+/// One sensor in summary.json.
+#[derive(Debug, Clone, Serialize)]
+pub struct SensorSummary {
+    pub name: String,
+    pub cuff: String,
+    /// The synthetic recording in the output folder.
+    pub file: String,
+    pub rows: usize,
+    pub cols: usize,
+    pub row_spacing_mm: f64,
+    pub col_spacing_mm: f64,
+    /// Centre `[arc, axial]` on the cuff's unrolled foam surface (mm).
+    pub centre_mm: [f64; 2],
+    pub angle_deg: f64,
+    /// Sensels off the foam (masked, `B` in the file).
+    pub masked_sensels: usize,
+    /// What each frame is: `secured`, then the load cases.
+    pub frames: Vec<String>,
+    /// The thesis metrics, keys as `cuff metrics --json`; `None` when no sensel is loaded.
+    pub metrics: Option<MapMetrics>,
+    /// Why there are no metrics.
+    pub note: Option<String>,
+}
+
+/// A sensor's synthetic recording and its summary.
+pub struct SensorOutput {
+    pub file: String,
+    pub asf: String,
+    pub summary: SensorSummary,
+}
+
+pub fn placement(s: &SensorSpec) -> SensorPlacement {
+    SensorPlacement {
+        centre_m: s.centre_m,
+        angle_rad: s.angle_rad,
+        rows: s.rows,
+        cols: s.cols,
+        row_spacing_m: s.row_spacing_m,
+        col_spacing_m: s.col_spacing_m,
+    }
+}
+
+/// `sensor_<name>.asf`
+pub fn file_name(s: &SensorSpec) -> String {
+    format!("sensor_{}.asf", slug(&s.name))
+}
+
+/// Before the solve: every sensor touches its cuff's foam (else exit 2, nothing written).
+pub fn check(scene: &Scene) -> Result<(), String> {
+    for s in &scene.sensors {
+        let c = &scene.cuffs[s.cuff];
+        let grid = c
+            .surface
+            .grid(c.n_arc, c.n_axial)
+            .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
+        SensorFootprint::new(&placement(s), &grid)
+            .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
+    }
+    Ok(())
+}
+
+/// The frame labels: `secured`, then the load cases.
+pub fn frame_names(sol: &Solution) -> Vec<String> {
+    std::iter::once("secured".to_owned())
+        .chain(sol.load_cases.iter().map(|l| l.name.clone()))
+        .collect()
+}
+
+/// The sampled sequence of one sensor: secured state, then each load case.
+pub fn sequence(s: &SensorSpec, sol: &Solution) -> Result<PressureSequence, String> {
+    let Some(c) = sol.cuffs.get(s.cuff) else {
+        return Err(format!("sensor {:?}: its cuff has no result", s.name));
+    };
+    let mut maps = vec![CuffMap {
+        grid: &c.grid,
+        pressures_pa: &c.pressures_pa,
+    }];
+    for l in &sol.load_cases {
+        let Some(lc) = l.cuffs.get(s.cuff) else {
+            return Err(format!(
+                "sensor {:?}: load case {:?} has no result for its cuff",
+                s.name, l.name
+            ));
+        };
+        maps.push(CuffMap {
+            grid: &lc.result.grid,
+            pressures_pa: &lc.result.pressures_pa,
+        });
+    }
+    sample_sequence(&placement(s), &maps).map_err(|e| format!("sensor {:?}: {e}", s.name))
+}
+
+/// The synthetic recording of a sampled sequence, with the scene, sensor and frames named in
+/// its COMMENTS line.
+pub fn recording(
+    scene: &Scene,
+    s: &SensorSpec,
+    seq: &PressureSequence,
+    frames: &[String],
+) -> Result<TekscanRecording, String> {
+    let comment = format!(
+        "synthetic recording written by cuff; scene {:?}; sensor {:?} on cuff {:?}; frames: {}",
+        scene.name,
+        s.name,
+        scene.cuffs[s.cuff].name,
+        frames
+            .iter()
+            .enumerate()
+            .map(|(k, f)| format!("{} = {f}", k + 1))
+            .collect::<Vec<_>>()
+            .join("; ")
+    )
+    // one header line: no commas (CSV field separator) and no line breaks
+    .chars()
+    .map(|ch| match ch {
+        ',' => ';',
+        c if c.is_control() => ' ',
+        c => c,
+    })
+    .collect::<String>();
+    let options = SyntheticOptions {
+        other: vec![
+            (
+                "SENSOR_TYPE".to_owned(),
+                format!("cuff-{}x{}", s.rows, s.cols),
+            ),
+            ("COMMENTS:".to_owned(), comment),
+        ],
+        ..SyntheticOptions::default()
+    };
+    TekscanRecording::from_sequence(seq, &options).map_err(|e| format!("sensor {:?}: {e}", s.name))
+}
+
+/// Every sensor's recording and summary.
+pub fn outputs(scene: &Scene, sol: &Solution) -> Result<Vec<SensorOutput>, String> {
+    let frames = frame_names(sol);
+    let mut out = Vec::with_capacity(scene.sensors.len());
+    for s in &scene.sensors {
+        let seq = sequence(s, sol)?;
+        let rec = recording(scene, s, &seq, &frames)?;
+        let (metrics, note) = match map_metrics::compute(&seq, &MetricsSettings::default()) {
+            Ok(r) => (Some(r.metrics), None),
+            Err(e) => (None, Some(e.to_string())),
+        };
+        let masked = seq.frames()[0]
+            .values_kpa
+            .iter()
+            .filter(|v| v.is_none())
+            .count();
+        let file = file_name(s);
+        out.push(SensorOutput {
+            asf: tekscan::write(&rec),
+            summary: SensorSummary {
+                name: s.name.clone(),
+                cuff: scene.cuffs[s.cuff].name.clone(),
+                file: file.clone(),
+                rows: s.rows,
+                cols: s.cols,
+                row_spacing_mm: s.row_spacing_m * 1e3,
+                col_spacing_mm: s.col_spacing_m * 1e3,
+                centre_mm: [s.centre_m[0] * 1e3, s.centre_m[1] * 1e3],
+                angle_deg: s.angle_rad.to_degrees(),
+                masked_sensels: masked,
+                frames: frames.clone(),
+                metrics,
+                note,
+            },
+            file,
+        });
+    }
+    Ok(out)
+}
+
+/// A few lines for the terminal summary of `cuff run`.
+pub fn render_text(sensors: &[SensorSummary]) -> String {
+    let mut o = String::new();
+    if sensors.is_empty() {
+        return o;
+    }
+    let _ = writeln!(o);
+    for s in sensors {
+        match &s.metrics {
+            Some(m) => {
+                let _ = writeln!(
+                    o,
+                    "sensor {} on {} ({} × {}, {} frames → {}): mean active {:.2} kPa, peak {:.2} kPa, active {:.1} %, CoP variance {:.3}, {:.3} mm²",
+                    s.name,
+                    s.cuff,
+                    s.rows,
+                    s.cols,
+                    m.frames,
+                    s.file,
+                    m.mean_active_pressure_kpa,
+                    m.peak_pressure_kpa,
+                    100.0 * m.mean_active_fraction,
+                    m.cop_variance_mm2[0],
+                    m.cop_variance_mm2[1]
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    o,
+                    "sensor {} on {} → {}: no metrics: {}",
+                    s.name,
+                    s.cuff,
+                    s.file,
+                    s.note.as_deref().unwrap_or("no contact")
+                );
+            }
+        }
+    }
+    o
+}
