@@ -27,7 +27,7 @@
 
 use super::kernel::Compliance;
 use super::pasternak::vlasov_parameters;
-use super::{Body, Fidelity, Indenter, Model};
+use super::{Body, Fidelity, Indenter, Layer, Model};
 
 /// Wavenumbers sampled per rule check.
 const BAND_SAMPLES: usize = 64;
@@ -49,7 +49,6 @@ pub fn choose(
     depth_m: f64,
     fidelity: Fidelity,
 ) -> (Model, String) {
-    let tol = fidelity.tolerance();
     let layers = match body {
         Body::HalfSpace { .. } => {
             return (
@@ -67,9 +66,33 @@ pub fn choose(
                 .into(),
         );
     }
-    let c = Compliance::of_body(body);
+    choose_for_layers(layers, indenter.overlap_half_width(depth_m), fidelity)
+}
+
+/// The rules of the module docs for a stack of bonded `layers` (top first) under a contact
+/// of half-width `half_width_m` [m] (the narrower in-plane half-dimension of the patch). A
+/// half-width that is not positive and finite selects `LayeredElastic`, which is valid for
+/// every contact.
+pub fn choose_for_layers(
+    layers: &[Layer],
+    half_width_m: f64,
+    fidelity: Fidelity,
+) -> (Model, String) {
+    let tol = fidelity.tolerance();
+    if !(half_width_m.is_finite() && half_width_m > 0.0) {
+        return (
+            Model::LayeredElastic,
+            format!(
+                "LayeredElastic: no contact half-width to judge a foundation model by \
+                 (got {half_width_m} m); the exact rung is valid for every contact"
+            ),
+        );
+    }
+    let c = Compliance::Layered {
+        layers: layers.to_vec(),
+    };
     let h = c.total_thickness();
-    let a = indenter.overlap_half_width(depth_m);
+    let a = half_width_m;
     let xi_c = std::f64::consts::PI / a;
     let edge = h / a;
     let g0 = c.static_compliance();

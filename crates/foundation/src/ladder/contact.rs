@@ -93,7 +93,24 @@ pub fn solve(
     control: Control,
     settings: PcgSettings,
 ) -> ContactSolution {
+    solve_from(op, areas, profile, control, settings, None)
+}
+
+/// [`solve`] warm-started from the pressures `initial` (e.g. the previous solve of a nearby
+/// problem). Under depth control a warm start with at least one positive, finite pressure
+/// replaces the default start `(δ − z)⁺/C_ii`; negative entries are clipped to zero. A warm
+/// start of the wrong length, or without a positive pressure, is ignored.
+pub fn solve_from(
+    op: &mut dyn ComplianceOperator,
+    areas: &[f64],
+    profile: &[f64],
+    control: Control,
+    settings: PcgSettings,
+    initial: Option<&[f64]>,
+) -> ContactSolution {
     let n = op.len();
+    let warm = initial
+        .filter(|w| w.len() == n && w.iter().all(|v| v.is_finite()) && w.iter().any(|&v| v > 0.0));
     let mut p = vec![0.0; n];
     let mut u = vec![0.0; n];
     let no_contact = |u: Vec<f64>, approach: f64| ContactSolution {
@@ -113,8 +130,17 @@ pub fn solve(
             if d <= 0.0 || !profile.iter().any(|&z| z < d) {
                 return no_contact(u, d);
             }
-            for i in 0..n {
-                p[i] = (d - profile[i]).max(0.0) / op.diagonal(i).max(f64::MIN_POSITIVE);
+            match warm {
+                Some(w) => {
+                    for (pi, &wi) in p.iter_mut().zip(w) {
+                        *pi = wi.max(0.0);
+                    }
+                }
+                None => {
+                    for i in 0..n {
+                        p[i] = (d - profile[i]).max(0.0) / op.diagonal(i).max(f64::MIN_POSITIVE);
+                    }
+                }
             }
         }
         (None, Some(w)) => {

@@ -14,6 +14,8 @@
 //! * [`pasternak`]: Vlasov `k`, `G` from `E, ν, h`, contact as a convex QP (Clarabel).
 //! * [`nonlinear`]: foam densification and strain-stiffening tissue, as sequences of convex
 //!   problems.
+//! * [`surface2d`]: the rungs on the unrolled cuff grid (arc × axial): 2D FFT compliance,
+//!   Pasternak QP, and `CuffContact`, the scene solve's entry point.
 //! * [`auto`]: the rung a fidelity needs, with the reason.
 //! * [`indent`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.
@@ -30,6 +32,7 @@ pub mod kernel;
 pub mod nonlinear;
 pub mod pasternak;
 pub mod special;
+pub mod surface2d;
 pub mod validate;
 pub mod winkler;
 
