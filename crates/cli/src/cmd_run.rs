@@ -94,8 +94,16 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     let mut sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
     let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
     sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
-    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &stl, &sensors)
-        .map_err(Failure::Output)?;
+    write_outputs(
+        &args.out,
+        &scene,
+        &sol,
+        &sum,
+        !args.no_pictures,
+        &stl,
+        &sensors,
+    )
+    .map_err(Failure::Output)?;
     if args.json {
         println!(
             "{}",
