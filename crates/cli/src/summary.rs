@@ -119,7 +119,10 @@ pub struct SpringCurveSummary {
 #[derive(Debug, Serialize)]
 pub struct CuffSummary {
     pub name: String,
-    pub model: &'static str,
+    /// The foundation rung used (`Winkler`, `Pasternak`, `LayeredElastic`, `HalfSpace`).
+    pub model: String,
+    /// Why that rung: the scene asked for it, or the validity rule `Auto` applied.
+    pub model_reason: String,
     pub peak_pressure_kpa: f64,
     pub peak_pressure_mmhg: f64,
     pub p95_pressure_kpa: f64,
@@ -162,6 +165,7 @@ pub fn status_name(s: SolveStatus) -> &'static str {
         SolveStatus::DoesNotFit => {
             "does not fit: the limb is wider than the cuff's cavity and the shell wraps round it (see initial_overlap_mm)"
         }
+        SolveStatus::ContactFailed => "foundation contact solve failed (see contact_failure)",
     }
 }
 
@@ -185,11 +189,17 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         cuffs: sol
             .cuffs
             .iter()
-            .map(|c| {
+            .enumerate()
+            .map(|(ci, c)| {
                 let m = &c.metrics;
                 CuffSummary {
                     name: c.name.clone(),
-                    model: "Winkler",
+                    model: sol
+                        .models
+                        .get(ci)
+                        .map(|m| m.0.clone())
+                        .unwrap_or_else(|| "Winkler".into()),
+                    model_reason: sol.models.get(ci).map(|m| m.1.clone()).unwrap_or_default(),
                     peak_pressure_kpa: kpa(m.peak_pa),
                     peak_pressure_mmhg: mmhg(m.peak_pa),
                     p95_pressure_kpa: kpa(m.p95_pa),

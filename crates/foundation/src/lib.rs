@@ -20,6 +20,7 @@ pub mod layers;
 pub mod map_comparison;
 pub mod map_metrics;
 pub mod material;
+pub mod overlap;
 pub mod pressure_field;
 pub mod sensor_sampling;
 pub mod tekscan;

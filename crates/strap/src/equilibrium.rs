@@ -12,16 +12,24 @@
 
 use crate::routing::{strap_load, StrapLoad, Tensioning};
 use crate::scene::Scene;
+use cuff_foundation::ladder::surface2d::{CuffContact, CuffModel, CuffSolveSettings};
+use cuff_foundation::ladder::Layer as LadderLayer;
+use cuff_foundation::overlap::overlap_field;
 use cuff_foundation::winkler;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec3, Vec6};
-use cuff_geometry::pose::Pose;
+use cuff_geometry::pose::{wrench, Pose};
 use nalgebra::{DMatrix, DVector};
 
 /// Reference length that turns moments into forces in residual norms (m).
 pub const MOMENT_ARM_M: f64 = 0.1;
 /// Relative equilibrium tolerance on the scaled residual.
 pub const RESIDUAL_REL_TOL: f64 = 1e-10;
+/// Relative tolerance of the ladder's projected CG inside the pose loop.
+pub const LADDER_PCG_TOL: f64 = 1e-12;
+/// Equilibrium tolerance when a cuff is solved iteratively (its pressures carry the CG's
+/// round-off).
+pub const LADDER_RESIDUAL_REL_TOL: f64 = 1e-9;
 /// Newton iterations allowed per solve.
 pub const MAX_NEWTON_ITERATIONS: usize = 200;
 /// The Newton step cap is a quarter of the thinnest foam, but never below this (m): rolling modes
@@ -42,6 +50,8 @@ pub enum SolveStatus {
     /// The limb is wider than the cuff's cavity and the shell wraps round it, so it cannot be
     /// put in without compressing the foam by more than half its thickness.
     DoesNotFit,
+    /// A foundation contact solve rejected its input (see the evaluator's `contact_failure`).
+    ContactFailed,
 }
 
 /// The straps' state for an evaluation.
@@ -83,9 +93,42 @@ pub struct Evaluator<'a> {
     pub scene: &'a Scene,
     pub grids: Vec<CellGrid>,
     pub pressures: Vec<Vec<f64>>,
+    /// Per cuff: the rung it is solved with and why.
+    pub models: Vec<(CuffModel, String)>,
+    solvers: Vec<Option<Box<LadderCuff>>>,
+    /// Set when a ladder contact solve rejected its input (a bug, reported as a status).
+    pub contact_failure: Option<String>,
     basis: DMatrix<f64>,
+    /// `(BᵀB)⁻¹ Bᵀ`, to spread a Jacobian known on the free motions back to `q`.
+    basis_pinv: DMatrix<f64>,
     scale: DVector<f64>,
     max_step_m: f64,
+    tol_rel: f64,
+}
+
+/// A cuff solved on a rung above Winkler, with its workspaces.
+struct LadderCuff {
+    contact: CuffContact,
+    overlap: Vec<f64>,
+    d_overlap: Vec<Vec6>,
+    areas: Vec<f64>,
+    dirs: Vec<Vec<f64>>,
+    sens: Vec<Vec<f64>>,
+}
+
+/// The ladder's stack for a cuff: its foam layers, then the limb's tissue layer (thin-layer
+/// approximation: the tissue's compliance joins the stack rather than forming a second body).
+pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<LadderLayer> {
+    scene.cuffs[ci]
+        .foam
+        .iter()
+        .chain(scene.tissue.iter())
+        .map(|l| LadderLayer {
+            youngs_modulus_pa: l.material.youngs_modulus_pa,
+            poisson: l.material.poisson,
+            thickness_m: l.thickness_m,
+        })
+        .collect()
 }
 
 /// Everything evaluated at one pose.
@@ -115,14 +158,69 @@ impl<'a> Evaluator<'a> {
             .iter()
             .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
             .fold(f64::INFINITY, f64::min);
+        let basis_pinv = {
+            let btb = basis.transpose() * &basis;
+            btb.try_inverse()
+                .map(|inv| inv * basis.transpose())
+                .unwrap_or_else(|| basis.transpose())
+        };
+        let n = scene.cuffs.len();
         Evaluator {
             scene,
             grids,
             pressures,
+            models: vec![
+                (
+                    CuffModel::Winkler,
+                    "Winkler: the explicit fast path".to_string()
+                );
+                n
+            ],
+            solvers: (0..n).map(|_| None).collect(),
+            contact_failure: None,
             basis,
+            basis_pinv,
             scale,
             max_step_m: (0.25 * min_foam).max(MIN_STEP_CAP_M),
+            tol_rel: RESIDUAL_REL_TOL,
         }
+    }
+
+    /// Solve cuff `ci` with `model` from now on (built once: influence coefficients, plans).
+    pub fn set_model(&mut self, ci: usize, model: CuffModel, reason: String) -> Result<(), String> {
+        self.models[ci] = (model, reason);
+        if model == CuffModel::Winkler {
+            self.solvers[ci] = None;
+            return Ok(());
+        }
+        let g = &self.grids[ci];
+        let settings = CuffSolveSettings {
+            tolerance: LADDER_PCG_TOL,
+            ..CuffSolveSettings::default()
+        };
+        let contact = CuffContact::with_settings(
+            model,
+            &ladder_layers(self.scene, ci),
+            g.n_arc,
+            g.n_axial,
+            g.d_arc_m,
+            g.d_axial_m,
+            settings,
+        )
+        .map_err(|e| format!("cuff {:?}: {e}", self.scene.cuffs[ci].name))?;
+        let n = g.cells.len();
+        let m = self.basis.ncols();
+        self.solvers[ci] = Some(Box::new(LadderCuff {
+            contact,
+            overlap: vec![0.0; n],
+            d_overlap: vec![Vec6::zeros(); n],
+            areas: g.cells.iter().map(|c| c.area_m2).collect(),
+            dirs: vec![vec![0.0; n]; m],
+            sens: Vec::new(),
+        }));
+        // iterative contact solves carry round-off of their own tolerance
+        self.tol_rel = LADDER_RESIDUAL_REL_TOL;
+        Ok(())
     }
 
     /// Forces at `pose`; `None` when a strap cannot be routed.
@@ -148,18 +246,71 @@ impl<'a> Evaluator<'a> {
         let mut cuff_wrenches = Vec::with_capacity(self.scene.cuffs.len());
         let mut max_overlaps = Vec::with_capacity(self.scene.cuffs.len());
         for (ci, cuff) in self.scene.cuffs.iter().enumerate() {
-            let e = winkler::evaluate_with(
+            let Some(l) = self.solvers[ci].as_deref_mut() else {
+                let e = winkler::evaluate_with(
+                    &self.scene.limb,
+                    &self.grids[ci],
+                    cuff.k_pa_per_m,
+                    pose,
+                    &mut self.pressures[ci],
+                    jacobian,
+                );
+                r += e.wrench;
+                j += e.jacobian;
+                cuff_wrenches.push(e.wrench);
+                max_overlaps.push(e.max_overlap_m);
+                continue;
+            };
+            let grid = &self.grids[ci];
+            overlap_field(
                 &self.scene.limb,
-                &self.grids[ci],
-                cuff.k_pa_per_m,
+                grid,
                 pose,
-                &mut self.pressures[ci],
-                jacobian,
+                &mut l.overlap,
+                jacobian.then_some(&mut l.d_overlap[..]),
             );
-            r += e.wrench;
-            j += e.jacobian;
-            cuff_wrenches.push(e.wrench);
-            max_overlaps.push(e.max_overlap_m);
+            if let Err(e) = l
+                .contact
+                .solve(&l.overlap, &l.areas, &mut self.pressures[ci])
+            {
+                self.contact_failure = Some(format!("cuff {:?}: {e}", cuff.name));
+                return None;
+            }
+            let p = &self.pressures[ci];
+            let mut w = Vec6::zeros();
+            for (c, &pi) in grid.cells.iter().zip(p) {
+                if pi > 0.0 {
+                    w += wrench(&c.centre, &c.normal) * (pi * c.area_m2);
+                }
+            }
+            r += w;
+            cuff_wrenches.push(w);
+            max_overlaps.push(l.overlap.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+            if jacobian {
+                // ∂p/∂ξ for every free motion, then J B = Σ A [n; x × n] ∂p/∂ξ and J = (J B) B⁺
+                let b = &self.basis;
+                for (col, dir) in l.dirs.iter_mut().enumerate() {
+                    for (i, d) in l.d_overlap.iter().enumerate() {
+                        dir[i] = (0..6).map(|k| b[(k, col)] * d[k]).sum();
+                    }
+                }
+                if let Err(e) = l.contact.pressure_sensitivity(&l.dirs, &mut l.sens) {
+                    self.contact_failure = Some(format!("cuff {:?}: {e}", cuff.name));
+                    return None;
+                }
+                let mut jb = DMatrix::<f64>::zeros(6, b.ncols());
+                for (col, dp) in l.sens.iter().enumerate() {
+                    let mut acc = Vec6::zeros();
+                    for (c, &dpi) in grid.cells.iter().zip(dp) {
+                        if dpi != 0.0 {
+                            acc += wrench(&c.centre, &c.normal) * (dpi * c.area_m2);
+                        }
+                    }
+                    jb.set_column(col, &acc);
+                }
+                let full = jb * &self.basis_pinv;
+                j += Mat6::from_iterator(full.iter().copied());
+            }
         }
         let mut straps = Vec::with_capacity(self.scene.straps.len());
         for (si, s) in self.scene.straps.iter().enumerate() {
@@ -202,13 +353,18 @@ impl<'a> Evaluator<'a> {
         external: &Vec6,
         force_scale_n: f64,
     ) -> Equilibrium {
-        let tol = RESIDUAL_REL_TOL * force_scale_n.max(1e-6);
+        let tol = self.tol_rel * force_scale_n.max(1e-6);
         let mut pose = start;
         let mut iterations = 0;
         loop {
             let Some(ev) = self.evaluate(&pose, mode, external) else {
+                let status = if self.contact_failure.is_some() {
+                    SolveStatus::ContactFailed
+                } else {
+                    SolveStatus::StrapUnroutable
+                };
                 return Equilibrium {
-                    status: SolveStatus::StrapUnroutable,
+                    status,
                     pose,
                     residual_n: f64::INFINITY,
                     iterations,

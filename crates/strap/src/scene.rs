@@ -44,6 +44,9 @@ pub struct SceneFile {
     /// Tension ramp steps from 0 to the final tension (default 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ramp_steps: Option<usize>,
+    /// Foundation model for every cuff (default `Auto`); a cuff's own `model` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelChoice>,
     /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more cuffs.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub free_dofs: Option<Vec<Dof>>,
@@ -123,6 +126,9 @@ pub struct CuffFile {
     pub shell_thickness_mm: Option<f64>,
     /// Foam layers, the one touching the limb first.
     pub foam: Vec<LayerFile>,
+    /// Foundation model for this cuff (overrides the scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<ModelChoice>,
 }
 
 /// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values
@@ -234,6 +240,18 @@ pub enum Fidelity {
     },
 }
 
+/// Which rung of the foundation ladder a cuff is solved with (DESIGN §2).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+pub enum ModelChoice {
+    /// The lowest rung that meets the fidelity, from validity rules (reported with the reason).
+    #[default]
+    Auto,
+    Winkler,
+    Pasternak,
+    LayeredElastic,
+    HalfSpace,
+}
+
 /// A pose degree of freedom of the limb.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
 pub enum Dof {
@@ -294,6 +312,8 @@ pub struct CuffSpec {
     pub foam: Vec<Layer>,
     /// Winkler modulus of the foam stack in series with the limb tissue (Pa/m).
     pub k_pa_per_m: f64,
+    /// The foundation model asked for.
+    pub model: ModelChoice,
     pub n_arc: usize,
     pub n_axial: usize,
 }
@@ -719,6 +739,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             shell_thickness_m,
             foam,
             k_pa_per_m,
+            model: c.model.or(raw.model).unwrap_or_default(),
             n_arc,
             n_axial,
         });

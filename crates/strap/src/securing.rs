@@ -20,15 +20,22 @@
 //!
 //! [`LimbSurface::entry_interval`]: cuff_geometry::limb::LimbSurface::entry_interval
 
-use crate::equilibrium::{Evaluator, SolveStatus, StrapMode};
+use crate::equilibrium::{ladder_layers, Evaluator, SolveStatus, StrapMode};
 use crate::load_cases::{solve_load_cases, LoadCaseResult};
 use crate::routing::{skin_pressure_pa, strap_load, Tensioning};
 use crate::scene::Scene;
+use crate::scene::{Fidelity, ModelChoice};
 use crate::spring_curves::{sweep_all, SpringCurve};
+use cuff_foundation::ladder::surface2d::{auto_model, CuffModel};
+use cuff_foundation::ladder::Fidelity as LadderFidelity;
 use cuff_foundation::pressure_field::{field_metrics, FieldMetrics};
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
+
+/// `Auto` uses the layered rungs only where the contact stays this many foam thicknesses inside
+/// the pad's free edges (see [`choose_model`]).
+pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
 
 /// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg.
 pub const CAPILLARY_PA: f64 = 4.3e3;
@@ -104,6 +111,10 @@ pub struct Solution {
     pub history: Vec<RampStep>,
     pub load_cases: Vec<LoadCaseResult>,
     pub spring_curves: Vec<SpringCurve>,
+    /// Per cuff: the foundation rung used and why.
+    pub models: Vec<(String, String)>,
+    /// Why a ladder contact solve failed, when the status says so.
+    pub contact_failure: Option<String>,
 }
 
 impl Solution {
@@ -230,6 +241,69 @@ pub(crate) fn cuff_results(
         .collect()
 }
 
+/// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the lowest rung whose
+/// validity rules ([`auto_model`]) hold for the Winkler contact patch's narrower dimension.
+fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String) {
+    let explicit = |m: CuffModel| (m, format!("{}: asked for in the scene", m.name()));
+    match scene.cuffs[ci].model {
+        ModelChoice::Winkler => explicit(CuffModel::Winkler),
+        ModelChoice::Pasternak => explicit(CuffModel::Pasternak),
+        ModelChoice::LayeredElastic => explicit(CuffModel::LayeredElastic),
+        ModelChoice::HalfSpace => explicit(CuffModel::HalfSpace),
+        ModelChoice::Auto => {
+            let g = &ev.grids[ci];
+            let (mut s0, mut s1, mut z0, mut z1) = (
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+            );
+            for (c, &p) in g.cells.iter().zip(&ev.pressures[ci]) {
+                if p > 0.0 {
+                    s0 = s0.min(c.arc_m);
+                    s1 = s1.max(c.arc_m);
+                    z0 = z0.min(c.axial_m);
+                    z1 = z1.max(c.axial_m);
+                }
+            }
+            if !s0.is_finite() {
+                return (
+                    CuffModel::Winkler,
+                    "Winkler: nothing touches, so there is no contact to refine".into(),
+                );
+            }
+            let width = (s1 - s0 + g.d_arc_m).min(z1 - z0 + g.d_axial_m);
+            // The layered rungs treat the foam as part of an infinite bonded layer loaded only on
+            // the cuff (zero-padded convolution): a contact that runs onto the foam's free edge
+            // sees a stiff, spiking edge where a real pad bulges and softens. Their validity
+            // rule therefore needs the contact to stay a few thicknesses inside the pad.
+            let h: f64 = scene.cuffs[ci].foam.iter().map(|l| l.thickness_m).sum();
+            let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64;
+            let half_ax = 0.5 * g.d_axial_m * g.n_axial as f64;
+            let margin = (half_arc - s1.max(-s0) - 0.5 * g.d_arc_m)
+                .min(half_ax - z1.max(-z0) - 0.5 * g.d_axial_m);
+            if margin < EDGE_MARGIN_THICKNESSES * h {
+                return (
+                    CuffModel::Winkler,
+                    format!(
+                        "Winkler: the contact reaches within {:.1} mm of the foam's free edge (< {EDGE_MARGIN_THICKNESSES} × {:.1} mm thickness), where the layered rungs' infinite-layer kernel is not valid; Winkler's edge-free springs are used, error at the edge not quantified (contact {:.1} mm wide)",
+                        margin.max(0.0) * 1e3,
+                        h * 1e3,
+                        width * 1e3
+                    ),
+                );
+            }
+            let fidelity = match scene.fidelity {
+                Fidelity::Fast => LadderFidelity::Fast,
+                Fidelity::Reference => LadderFidelity::Reference,
+                Fidelity::Balanced | Fidelity::Cells { .. } => LadderFidelity::Balanced,
+            };
+            let (m, reason) = auto_model(&ladder_layers(scene, ci), width, fidelity);
+            (m, format!("{reason} (contact {:.1} mm wide)", width * 1e3))
+        }
+    }
+}
+
 /// Secure the limb into the scene's cuffs, then solve the scene's load cases and spring curves.
 pub fn secure(scene: &Scene) -> Solution {
     let mut ev = Evaluator::new(scene);
@@ -292,6 +366,33 @@ pub fn secure(scene: &Scene) -> Solution {
         }
     }
 
+    // The ladder: per cuff, the rung asked for, or for `Auto` the lowest rung valid for the contact
+    // the Winkler ramp found; rungs above Winkler re-solve the secured state from the Winkler pose
+    // (frictionless normal contact is path-independent, so the ramp need not be repeated).
+    if status == SolveStatus::Converged {
+        let frac = history.last().map(|h| h.tension_fraction).unwrap_or(0.0);
+        let mut upgraded = false;
+        for ci in 0..scene.cuffs.len() {
+            let (model, reason) = choose_model(scene, &ev, ci);
+            if model != CuffModel::Winkler {
+                if let Err(e) = ev.set_model(ci, model, reason) {
+                    ev.contact_failure = Some(e);
+                    status = SolveStatus::ContactFailed;
+                    break;
+                }
+                upgraded = true;
+            } else {
+                ev.models[ci] = (model, reason);
+            }
+        }
+        if upgraded && status == SolveStatus::Converged {
+            let eq = ev.equilibrate(pose, &StrapMode::Ramp(frac), &no_load, force_scale);
+            total_iters += eq.iterations;
+            pose = eq.pose;
+            status = eq.status;
+        }
+    }
+
     // Final evaluation at the secured pose (full tension, or where the ramp stopped).
     let frac = history.last().map(|h| h.tension_fraction).unwrap_or(0.0);
     let mode = StrapMode::Ramp(frac);
@@ -350,6 +451,12 @@ pub fn secure(scene: &Scene) -> Solution {
         history,
         load_cases: Vec::new(),
         spring_curves: Vec::new(),
+        models: ev
+            .models
+            .iter()
+            .map(|(m, r)| (m.name().to_string(), r.clone()))
+            .collect(),
+        contact_failure: ev.contact_failure.clone(),
     };
     if sol.converged() && sol.straps.len() == scene.straps.len() {
         if !scene.load_cases.is_empty() {

@@ -1,0 +1,114 @@
+//! The foundation ladder inside the scene solve: every rung on the shipped scenes converges and
+//! balances; `Auto` applies its validity rules and says why.
+
+use cuff_geometry::math::Vec6;
+use cuff_strap::equilibrium::{SolveStatus, MOMENT_ARM_M};
+use cuff_strap::scene::{parse_scene, validate, Fidelity, ModelChoice, Scene};
+use cuff_strap::securing::{secure, Solution};
+use std::path::Path;
+
+fn shipped(name: &str, model: ModelChoice) -> Scene {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../designs")
+        .join(name);
+    let text = std::fs::read_to_string(&path).expect("shipped scene");
+    let mut raw = parse_scene(&text, name).expect("parses");
+    raw.fidelity = Fidelity::Fast;
+    raw.load_cases.clear();
+    raw.spring_curves = None;
+    raw.model = Some(model);
+    validate(&raw, name).expect("valid")
+}
+
+/// Max relative imbalance of the free generalised forces (cells recomputed from the map).
+fn imbalance(sc: &Scene, sol: &Solution) -> f64 {
+    let mut total = Vec6::zeros();
+    for c in &sol.cuffs {
+        for (cell, p) in c.grid.cells.iter().zip(&c.pressures_pa) {
+            let f = cell.normal * (p * cell.area_m2);
+            let m = cell.centre.cross(&f);
+            total += Vec6::new(f.x, f.y, f.z, m.x, m.y, m.z);
+        }
+    }
+    for s in &sol.straps {
+        total += s.wrench;
+    }
+    let scale: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
+    (0..6)
+        .filter(|&i| sc.free[i])
+        .map(|i| total[i].abs() / if i >= 3 { MOMENT_ARM_M } else { 1.0 } / scale)
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn shipped_scenes_run_with_every_model_and_still_balance() {
+    for file in ["h3-shank.ron", "custom-shank.ron"] {
+        let mut peaks = Vec::new();
+        for model in [
+            ModelChoice::Winkler,
+            ModelChoice::Pasternak,
+            ModelChoice::LayeredElastic,
+            ModelChoice::HalfSpace,
+        ] {
+            let sc = shipped(file, model);
+            let sol = secure(&sc);
+            assert_eq!(
+                sol.status,
+                SolveStatus::Converged,
+                "{file} {model:?}: {:?}",
+                sol.contact_failure
+            );
+            let name = format!("{model:?}");
+            assert!(
+                sol.models.iter().all(|(m, _)| *m == name),
+                "{file}: {:?}",
+                sol.models
+            );
+            let worst = imbalance(&sc, &sol);
+            assert!(
+                worst < 1e-6,
+                "{file} {model:?}: relative imbalance {worst:e}"
+            );
+            assert!(sol
+                .cuffs
+                .iter()
+                .all(|c| c.pressures_pa.iter().all(|p| p.is_finite() && *p >= 0.0)));
+            peaks.push((model, sol.cuffs[0].metrics.peak_pa));
+        }
+        eprintln!("{file}: distal peak by model {peaks:?}");
+    }
+}
+
+#[test]
+fn auto_keeps_winkler_where_the_contact_runs_onto_the_free_edge_and_says_so() {
+    let sc = shipped("h3-shank.ron", ModelChoice::Auto);
+    let sol = secure(&sc);
+    for (m, why) in &sol.models {
+        assert_eq!(m, "Winkler");
+        assert!(why.contains("free edge"), "{why}");
+    }
+}
+
+#[test]
+fn auto_refines_a_contact_inside_the_pad_at_reference_fidelity() {
+    // a limb that bulges under the cuff: the contact is a patch well inside the foam
+    let text = r#"Scene(
+        limb: Limb(length_mm: 300.0, sections: [(axial_mm: 100.0, radius_mm: 47.0), (axial_mm: 150.0, radius_mm: 50.0), (axial_mm: 200.0, radius_mm: 47.0)]),
+        cuffs: [Cuff(name: "c", axial_mm: 150.0, width_mm: 60.0, shell_radius_mm: 65.0, wrap_angle_deg: 120.0, facing_angle_deg: 180.0,
+                     foam: [(youngs_modulus_kpa: 800.0, poisson: 0.3, thickness_mm: 3.0)])],
+        straps: [Strap(cuff: "c", width_mm: 30.0, tension_n: 20.0)],
+        fidelity: Reference,
+    )"#;
+    let sc = Scene::from_str_named(text, "bulge.ron").expect("valid");
+    let sol = secure(&sc);
+    assert_eq!(
+        sol.status,
+        SolveStatus::Converged,
+        "{:?}",
+        sol.contact_failure
+    );
+    let (m, why) = &sol.models[0];
+    assert_ne!(m, "Winkler", "{why}");
+    assert!(why.contains("mm wide"), "{why}");
+    assert!(imbalance(&sc, &sol) < 1e-6);
+}
