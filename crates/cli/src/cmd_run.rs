@@ -29,7 +29,7 @@ pub struct RunArgs {
 }
 
 /// `(file name, binary STL in mm)` of every cuff's shell and foam insert.
-fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u8>)>, String> {
+pub(crate) fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u8>)>, String> {
     use cuff_geometry::shell_mesh::{cuff_meshes, DEFAULT_CHORD_TOLERANCE_M};
     let mut files = Vec::with_capacity(2 * scene.cuffs.len());
     for c in &scene.cuffs {

@@ -6,8 +6,11 @@
 
 mod cmd_compare;
 mod cmd_indent;
+mod cmd_merge;
 mod cmd_metrics;
+mod cmd_optimise;
 mod cmd_run;
+mod cmd_sweep;
 mod cmd_validate;
 mod curves;
 mod output;
@@ -41,6 +44,12 @@ enum Command {
     Indent(cmd_indent::IndentArgs),
     /// The model ladder against Hertz, the thesis' Table 8.1 case and the finite-element cases
     Validate(cmd_validate::ValidateArgs),
+    /// Search a design space for the best cuff: best.ron, before/after pictures, spring curves, STL
+    Optimise(cmd_optimise::OptimiseArgs),
+    /// Evaluate a grid or Latin-hypercube sample of a design space (shardable) into a CSV
+    Sweep(cmd_sweep::SweepArgs),
+    /// Merge sweep shards into the CSV of the unsharded sweep
+    Merge(cmd_merge::MergeArgs),
 }
 
 /// Why a command failed, which decides its exit code.
@@ -60,6 +69,9 @@ fn main() {
         Command::Compare(a) => cmd_compare::run(a),
         Command::Indent(a) => cmd_indent::run(a),
         Command::Validate(a) => cmd_validate::run(a),
+        Command::Optimise(a) => cmd_optimise::run(a),
+        Command::Sweep(a) => cmd_sweep::run(a),
+        Command::Merge(a) => cmd_merge::run(a),
     };
     let code = match result {
         Ok(code) => code,

@@ -296,14 +296,9 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
     }
 }
 
-fn status_word(s: SolveStatus) -> &'static str {
-    match s {
-        SolveStatus::Converged => "converged",
-        SolveStatus::MaxIterations => "max_iterations",
-        SolveStatus::StrapUnroutable => "strap_unroutable",
-        SolveStatus::NoContact => "no_contact",
-        SolveStatus::DoesNotFit => "does_not_fit",
-    }
+/// The solver status as a word (its variant name), robust to new variants.
+fn status_word(s: SolveStatus) -> String {
+    format!("{s:?}")
 }
 
 /// Largest distance from the limb axis of cuff `ci`'s shell outer face (m): the maximum of
@@ -337,7 +332,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         let why = if sol.converged() {
             "the limb is not held (no tension or no contact)".to_string()
         } else {
-            status_word(sol.status).to_string()
+            status_word(sol.status)
         };
         return Metrics::unsolved(EvalStatus::Failed(why));
     }

@@ -1,0 +1,39 @@
+//! `cuff merge FILES... --out ALL.csv`: join the shards of a sweep into the CSV an unsharded run
+//! writes, byte for byte (headers must match; rows sorted by design_index; no gaps or repeats).
+
+use crate::output::{ensure_dir, write_atomic};
+use crate::Failure;
+use std::path::PathBuf;
+
+#[derive(Debug, clap::Args)]
+pub struct MergeArgs {
+    /// Sweep CSV files (the shards, in any order)
+    #[arg(required = true)]
+    pub files: Vec<PathBuf>,
+    /// Merged CSV to write
+    #[arg(long)]
+    pub out: PathBuf,
+}
+
+pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
+    let mut files = Vec::with_capacity(args.files.len());
+    for f in &args.files {
+        let text = std::fs::read_to_string(f)
+            .map_err(|e| Failure::Input(format!("cannot read {}: {e}", f.display())))?;
+        files.push((f.display().to_string(), text));
+    }
+    let merged = cuff_optimise::merge(&files).map_err(|e| Failure::Input(e.to_string()))?;
+    if let Some(dir) = args.out.parent() {
+        if !dir.as_os_str().is_empty() {
+            ensure_dir(dir).map_err(Failure::Output)?;
+        }
+    }
+    write_atomic(&args.out, merged.as_bytes()).map_err(Failure::Output)?;
+    let rows = merged.lines().count().saturating_sub(1);
+    println!(
+        "{rows} designs from {} files; wrote {}",
+        files.len(),
+        args.out.display()
+    );
+    Ok(0)
+}

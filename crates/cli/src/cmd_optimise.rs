@@ -1,0 +1,416 @@
+//! `cuff optimise SPACE --out DIR [--max-evals N] [--threads N] [--checkpoint FILE]`: search a
+//! design space for the best cuff and write it as a scene, pictures, spring curves and STL.
+
+use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::units::kpa;
+use crate::Failure;
+use anyhow::{Context, Result};
+use cuff_optimise::objective::metrics_of;
+use cuff_optimise::solvers::resolve_solver;
+use cuff_optimise::{
+    optimise, Checkpoint, DesignSpace, Metrics, OptimiseOptions, OptimiseResult, Progress,
+    ProgressSink, Value,
+};
+use cuff_strap::scene::{to_ron, validate, Scene, SceneFile};
+use cuff_strap::securing::{secure, Solution};
+use indicatif::{ProgressBar, ProgressStyle};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct OptimiseArgs {
+    /// Design space (RON), e.g. designs/h3-shank-space.ron
+    pub space: PathBuf,
+    /// Folder for best.ron, summary.json, pictures, spring curves and STL
+    #[arg(long, default_value = "out/optimise")]
+    pub out: PathBuf,
+    /// Evaluation budget (default: the space's max_evals)
+    #[arg(long)]
+    pub max_evals: Option<usize>,
+    /// Worker threads for the evaluations (default: all cores); results do not depend on it
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Checkpoint of evaluated designs, resumed from when it exists (default DIR/checkpoint.json)
+    #[arg(long)]
+    pub checkpoint: Option<PathBuf>,
+    /// Skip the PNG pictures
+    #[arg(long)]
+    pub no_pictures: bool,
+}
+
+/// Build the rayon pool of `--threads` (none: the global pool).
+pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>, Failure> {
+    match threads {
+        None => Ok(None),
+        Some(0) => Err(Failure::Input(
+            "--threads = 0: give at least 1 thread".into(),
+        )),
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .map(Some)
+            .map_err(|e| Failure::Output(anyhow::anyhow!("cannot start {n} threads: {e}"))),
+    }
+}
+
+/// The progress bar (hidden when stderr is not a terminal) and the checkpoint writer.
+struct Sink {
+    bar: ProgressBar,
+    checkpoint: PathBuf,
+    write_error: std::sync::Mutex<Option<String>>,
+}
+
+impl ProgressSink for Sink {
+    fn progress(&self, p: &Progress) {
+        self.bar.set_length(p.max_evals as u64);
+        self.bar.set_position(p.evaluations as u64);
+        let search = if p.searches > 1 {
+            format!("search {}/{} ", p.search + 1, p.searches)
+        } else {
+            String::new()
+        };
+        let state = if p.best_feasible {
+            "feasible"
+        } else {
+            "infeasible"
+        };
+        self.bar.set_message(format!(
+            "{search}best score {:.3} ({state}, worst peak {:.1} kPa)",
+            p.best_score, p.best_peak_kpa
+        ));
+    }
+    fn checkpoint(&self, c: &Checkpoint) {
+        if let Err(e) = write_atomic(&self.checkpoint, c.to_json().as_bytes()) {
+            if let Ok(mut w) = self.write_error.lock() {
+                *w = Some(format!("{e:#}"));
+            }
+        }
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub struct DesignSummary {
+    pub worst_peak_pressure_kpa: f64,
+    pub worst_cop_shift_mm: f64,
+    pub constraints_met: bool,
+    pub status: String,
+    pub secured_peak_pressure_kpa: f64,
+    pub max_strap_skin_pressure_kpa: f64,
+    pub max_displacement_mm: f64,
+    pub max_outer_extent_mm: f64,
+    pub separations: usize,
+    pub slips: usize,
+    /// Per cuff at the secured state: peak pressure (kPa) and active area fraction.
+    pub cuffs: Vec<CuffLine>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct CuffLine {
+    pub name: String,
+    pub peak_pressure_kpa: f64,
+    pub active_area_fraction: f64,
+    pub contact_force_n: f64,
+}
+
+#[derive(Debug, Serialize)]
+pub struct ParameterLine {
+    pub name: String,
+    pub before: serde_json::Value,
+    pub after: serde_json::Value,
+}
+
+#[derive(Debug, Serialize)]
+pub struct OptimiseSummary {
+    pub space: String,
+    pub base_scene: String,
+    pub solver: String,
+    pub termination: String,
+    /// Evaluations the search asked for, designs solved in this run, designs from the checkpoint.
+    pub evaluations: usize,
+    pub solved: usize,
+    pub resumed_from_checkpoint: usize,
+    pub max_evals: usize,
+    pub search_fidelity: String,
+    /// At the base scene's own fidelity (what `cuff run best.ron` reports).
+    pub before: DesignSummary,
+    pub after: DesignSummary,
+    /// The same two designs as the search saw them (search fidelity).
+    pub search_before: DesignSummary,
+    pub search_after: DesignSummary,
+    pub best_score: f64,
+    pub parameters: Vec<ParameterLine>,
+    /// Pareto mode: the non-dominated feasible designs (worst peak kPa, worst CoP shift mm).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub pareto_front: Vec<[f64; 2]>,
+    pub wall_seconds: f64,
+}
+
+fn design_summary(m: &Metrics, space: &DesignSpace, sol: Option<&Solution>) -> DesignSummary {
+    DesignSummary {
+        worst_peak_pressure_kpa: m.worst_peak_pressure_kpa,
+        worst_cop_shift_mm: m.worst_cop_shift_mm,
+        constraints_met: space.constraints.met(m),
+        status: match &m.status {
+            cuff_optimise::EvalStatus::Solved => "solved".into(),
+            cuff_optimise::EvalStatus::Invalid(w) => format!("invalid: {w}"),
+            cuff_optimise::EvalStatus::Failed(w) => format!("failed: {w}"),
+        },
+        secured_peak_pressure_kpa: m.secured_peak_pressure_kpa,
+        max_strap_skin_pressure_kpa: m.max_strap_skin_pressure_kpa,
+        max_displacement_mm: m.max_displacement_mm,
+        max_outer_extent_mm: m.max_outer_extent_mm,
+        separations: m.separations,
+        slips: m.slips,
+        cuffs: sol
+            .map(|s| {
+                s.cuffs
+                    .iter()
+                    .map(|c| CuffLine {
+                        name: c.name.clone(),
+                        peak_pressure_kpa: kpa(c.metrics.peak_pa),
+                        active_area_fraction: c.metrics.active_area_fraction,
+                        contact_force_n: c.metrics.normal_force_sum_n,
+                    })
+                    .collect()
+            })
+            .unwrap_or_default(),
+    }
+}
+
+fn value_json(v: &Value) -> serde_json::Value {
+    match v {
+        Value::Real(x) => serde_json::json!(x),
+        Value::Choice(_, name) => serde_json::json!(name),
+    }
+}
+
+fn input(e: impl std::fmt::Display) -> Failure {
+    Failure::Input(e.to_string())
+}
+
+/// Validate and solve a scene at its own fidelity (for before/after pictures and STL).
+fn solve_raw(raw: &SceneFile, file: &str) -> Result<(Scene, Solution), Failure> {
+    let scene = validate(raw, file).map_err(input)?;
+    let sol = secure(&scene);
+    Ok((scene, sol))
+}
+
+pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
+    let t0 = Instant::now();
+    let space = DesignSpace::from_path(&args.space).map_err(input)?;
+    if args.max_evals == Some(0) {
+        return Err(Failure::Input("--max-evals = 0: give at least 1".into()));
+    }
+    let checkpoint_path = args
+        .checkpoint
+        .clone()
+        .unwrap_or_else(|| args.out.join("checkpoint.json"));
+    let resume = if checkpoint_path.exists() {
+        let text = std::fs::read_to_string(&checkpoint_path)
+            .map_err(|e| input(format!("cannot read {}: {e}", checkpoint_path.display())))?;
+        Some(
+            Checkpoint::from_json(&text, &checkpoint_path.display().to_string(), &space)
+                .map_err(input)?,
+        )
+    } else {
+        None
+    };
+    let pool = thread_pool(args.threads)?;
+    ensure_dir(&args.out).map_err(Failure::Output)?;
+    if let Some(dir) = checkpoint_path.parent() {
+        if !dir.as_os_str().is_empty() {
+            ensure_dir(dir).map_err(Failure::Output)?;
+        }
+    }
+    let max_evals = args.max_evals.unwrap_or(space.max_evals);
+    let bar = ProgressBar::new(max_evals as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let sink = Arc::new(Sink {
+        bar,
+        checkpoint: checkpoint_path.clone(),
+        write_error: std::sync::Mutex::new(None),
+    });
+    let opts = OptimiseOptions {
+        max_evals: args.max_evals,
+        resume,
+        sink: Some(sink.clone()),
+    };
+    let result = match &pool {
+        Some(p) => p.install(|| optimise(&space, &opts)),
+        None => optimise(&space, &opts),
+    }
+    .map_err(input)?;
+    sink.bar.finish_and_clear();
+    if let Some(e) = sink.write_error.lock().ok().and_then(|w| w.clone()) {
+        return Err(Failure::Output(anyhow::anyhow!("checkpoint: {e}")));
+    }
+    // the final checkpoint (the observer's last one precedes the last batch's bookkeeping)
+    write_atomic(&checkpoint_path, result.checkpoint.to_json().as_bytes())
+        .map_err(Failure::Output)?;
+
+    let base_file = space.base_path.display().to_string();
+    let solve = || -> Result<_, Failure> {
+        let before = solve_raw(&space.base, &base_file)?;
+        let after = solve_raw(&result.best_design, "best.ron")?;
+        Ok((before, after))
+    };
+    let ((scene_b, sol_b), (scene_a, sol_a)) = match &pool {
+        Some(p) => p.install(solve),
+        None => solve(),
+    }?;
+    let m_b = metrics_of(&scene_b, &sol_b);
+    let m_a = metrics_of(&scene_a, &sol_a);
+    let before_u = space.base_point();
+    let parameters = space
+        .parameters
+        .iter()
+        .zip(space.values(&before_u))
+        .zip(space.values(&result.best_point))
+        .map(|((p, b), a)| ParameterLine {
+            name: p.name.clone(),
+            before: value_json(&b),
+            after: value_json(&a),
+        })
+        .collect();
+    let pareto_front = result
+        .pareto
+        .iter()
+        .map(|&i| {
+            let m = &result.checkpoint.evaluations[i].metrics;
+            [m.worst_peak_pressure_kpa, m.worst_cop_shift_mm]
+        })
+        .collect();
+    let summary = OptimiseSummary {
+        space: args.space.display().to_string(),
+        base_scene: base_file,
+        solver: result.solver.clone(),
+        termination: result.termination.clone(),
+        evaluations: result.evaluations,
+        solved: result.solved,
+        resumed_from_checkpoint: result.resumed,
+        max_evals,
+        search_fidelity: format!("{:?}", space.search_fidelity),
+        before: design_summary(&m_b, &space, Some(&sol_b)),
+        after: design_summary(&m_a, &space, Some(&sol_a)),
+        search_before: design_summary(&result.before, &space, None),
+        search_after: design_summary(&result.best, &space, None),
+        best_score: result.best_score,
+        parameters,
+        pareto_front,
+        wall_seconds: t0.elapsed().as_secs_f64(),
+    };
+    write_outputs(
+        &args.out,
+        &space,
+        &result,
+        (&scene_b, &sol_b),
+        (&scene_a, &sol_a),
+        &summary,
+        !args.no_pictures,
+    )
+    .map_err(Failure::Output)?;
+    print_summary(&summary, &space, &result);
+    println!("\nwrote {}", args.out.join("summary.json").display());
+    Ok(if summary.after.constraints_met { 0 } else { 1 })
+}
+
+fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
+    let (choice, _) = resolve_solver(space);
+    println!(
+        "{} ({choice:?}): {} evaluations ({} solved, {} from the checkpoint), {}; {:.1} s",
+        s.solver, s.evaluations, s.solved, s.resumed_from_checkpoint, s.termination, s.wall_seconds
+    );
+    println!(
+        "{:<10} {:>16} {:>18} {:>16}",
+        "", "worst peak kPa", "worst CoP shift mm", "constraints met"
+    );
+    for (name, d) in [("before", &s.before), ("after", &s.after)] {
+        println!(
+            "{:<10} {:>16.2} {:>18.2} {:>16}",
+            name, d.worst_peak_pressure_kpa, d.worst_cop_shift_mm, d.constraints_met
+        );
+    }
+    if s.before.worst_peak_pressure_kpa > 0.0 {
+        println!(
+            "worst peak pressure {:+.1} %",
+            100.0 * (s.after.worst_peak_pressure_kpa / s.before.worst_peak_pressure_kpa - 1.0)
+        );
+    }
+    for p in &s.parameters {
+        println!("  {:<32} {} -> {}", p.name, p.before, p.after);
+    }
+    if !r.pareto.is_empty() {
+        println!(
+            "Pareto front: {} designs (summary.json pareto_front)",
+            r.pareto.len()
+        );
+    }
+}
+
+fn write_outputs(
+    dir: &Path,
+    space: &DesignSpace,
+    result: &OptimiseResult,
+    before: (&Scene, &Solution),
+    after: (&Scene, &Solution),
+    summary: &OptimiseSummary,
+    pictures: bool,
+) -> Result<()> {
+    let ron = to_ron(&result.best_design).context("serialising best.ron")?;
+    write_atomic(&dir.join("best.ron"), ron.as_bytes())?;
+    // every evaluated design, in the order the search asked for it, as sweep rows
+    let mut csv = cuff_optimise::sweep::header(space);
+    csv.push('\n');
+    for (i, e) in result.checkpoint.evaluations.iter().enumerate() {
+        csv.push_str(&cuff_optimise::sweep::row(space, i, &e.point, &e.metrics));
+        csv.push('\n');
+    }
+    write_atomic(&dir.join("evaluations.csv"), csv.as_bytes())?;
+    match crate::cmd_run::stl_files(after.0) {
+        Ok(files) => {
+            for (file, bytes) in files {
+                write_atomic(&dir.join(file), &bytes)?;
+            }
+        }
+        Err(e) => anyhow::bail!("the best design cannot be meshed: {e}"),
+    }
+    if pictures {
+        for (tag, (scene, sol)) in [("before", before), ("after", after)] {
+            for c in &sol.cuffs {
+                let title = format!(
+                    "{} {tag} — {}: peak {:.1} kPa, {:.0} % active",
+                    scene.name,
+                    c.name,
+                    kpa(c.metrics.peak_pa),
+                    100.0 * c.metrics.active_area_fraction
+                );
+                let path = dir.join(format!("pressure_{tag}_{}.png", slug(&c.name)));
+                write_atomic_with(&path, |tmp| crate::plot::pressure_map(tmp, c, &title))?;
+            }
+        }
+    }
+    let (scene, sol) = after;
+    if !sol.spring_curves.is_empty() {
+        write_atomic(
+            &dir.join("spring_curves.csv"),
+            crate::curves::spring_csv(&sol.spring_curves).as_bytes(),
+        )?;
+        write_atomic(
+            &dir.join("spring_curves.ron"),
+            crate::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
+        )?;
+        if pictures {
+            let title = format!("{} (optimised) — spring curves", scene.name);
+            write_atomic_with(&dir.join("spring_curves.png"), |tmp| {
+                crate::curves::spring_png(tmp, &sol.spring_curves, &title)
+            })?;
+        }
+    }
+    let json = serde_json::to_string_pretty(summary).context("serialising the summary")?;
+    write_atomic(&dir.join("summary.json"), json.as_bytes())
+}
