@@ -23,6 +23,7 @@ pub mod material;
 pub mod overlap;
 pub mod pressure_field;
 pub mod sensor_sampling;
+pub mod spring_law;
 pub mod tekscan;
 pub mod winkler;
 

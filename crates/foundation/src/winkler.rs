@@ -15,6 +15,7 @@
 //! the limb along `+n_i`. The Jacobian is exact except on the measure-zero set where a cell sits
 //! exactly at `δ = 0` (there `p` has a kink; the securing-in Newton's line search copes).
 
+use crate::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Mat6, Vec6};
@@ -46,14 +47,22 @@ pub fn evaluate(
     pose: &Pose,
     pressures_pa: &mut [f64],
 ) -> WinklerEval {
-    evaluate_with(limb, grid, k_pa_per_m, pose, pressures_pa, true)
+    evaluate_with(
+        limb,
+        grid,
+        &SpringLaw::Linear { k_pa_per_m },
+        pose,
+        pressures_pa,
+        true,
+    )
 }
 
-/// As [`evaluate`]; with `jacobian = false` the Jacobian is left zero (cheaper line searches).
+/// As [`evaluate`] for any spring law (`p(δ)`, with `p'(δ)` in the Jacobian); with
+/// `jacobian = false` the Jacobian is left zero (cheaper line searches).
 pub fn evaluate_with(
     limb: &LimbSurface,
     grid: &CellGrid,
-    k_pa_per_m: f64,
+    law: &SpringLaw,
     pose: &Pose,
     pressures_pa: &mut [f64],
     jacobian: bool,
@@ -78,14 +87,14 @@ pub fn evaluate_with(
                 continue;
             }
             n_active += 1;
-            let p = k_pa_per_m * overlap;
+            let (p, k_tangent) = law.eval(overlap);
             *p_out = p;
             let dir = wrench(&cell.centre, &cell.normal); // [n; p × n]
             wrench_sum += dir * (p * cell.area_m2);
             if jacobian {
                 // ∂δ/∂q = −∂gap/∂q
                 let d_gap = chain_to_pose(&cell.centre, &cell.normal, &g.d_point, &g.d_dir);
-                jac -= dir * d_gap.transpose() * (k_pa_per_m * cell.area_m2);
+                jac -= dir * d_gap.transpose() * (k_tangent * cell.area_m2);
             }
         }
         WinklerEval {

@@ -250,7 +250,7 @@ impl<'a> Evaluator<'a> {
                 let e = winkler::evaluate_with(
                     &self.scene.limb,
                     &self.grids[ci],
-                    cuff.k_pa_per_m,
+                    &cuff.spring,
                     pose,
                     &mut self.pressures[ci],
                     jacobian,

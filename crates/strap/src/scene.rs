@@ -18,8 +18,10 @@
 //! ```
 
 use crate::error::SceneError;
+use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
 use cuff_foundation::layers::{series_stiffness, Layer};
 use cuff_foundation::material::{named_material, Material};
+use cuff_foundation::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::limb::{LimbSurface, Station};
 use serde::{Deserialize, Serialize};
@@ -143,6 +145,27 @@ pub struct LayerFile {
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub poisson: Option<f64>,
     pub thickness_mm: f64,
+    /// Compression law (default `Linear`): `Densifying(densification_strain: 0.8)`,
+    /// `ExponentialTissue(stiffening: 8.0)` (initial modulus from `youngs_modulus_kpa`, `poisson`),
+    /// or `Table(strain: [..], stress_kpa: [..])` (a confined-compression curve through 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<LawFile>,
+}
+
+/// A layer's compression law as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub enum LawFile {
+    Linear,
+    Densifying {
+        densification_strain: f64,
+    },
+    ExponentialTissue {
+        stiffening: f64,
+    },
+    Table {
+        strain: Vec<f64>,
+        stress_kpa: Vec<f64>,
+    },
 }
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
@@ -314,6 +337,8 @@ pub struct CuffSpec {
     pub k_pa_per_m: f64,
     /// The foundation model asked for.
     pub model: ModelChoice,
+    /// The Winkler rung's pressure law (linear `k`, or the tabulated nonlinear stack).
+    pub spring: SpringLaw,
     pub n_arc: usize,
     pub n_axial: usize,
 }
@@ -543,6 +568,42 @@ impl Check<'_> {
             poisson: nu,
         })
     }
+    /// The layer's nonlinear law, `None` when linear. Initial moduli are the constrained modulus
+    /// `M` of the layer's `E`, `ν` (a bonded layer is laterally confined).
+    fn law(
+        &self,
+        field: &str,
+        l: &LayerFile,
+        layer: &Layer,
+    ) -> Result<Option<StressStrainLaw>, SceneError> {
+        let m = layer.material.constrained_modulus_pa();
+        let law = match &l.law {
+            None | Some(LawFile::Linear) => return Ok(None),
+            Some(LawFile::Densifying {
+                densification_strain,
+            }) => StressStrainLaw::FoamDensification {
+                modulus_pa: m,
+                densification_strain: *densification_strain,
+            },
+            Some(LawFile::ExponentialTissue { stiffening }) => StressStrainLaw::ExponentialTissue {
+                initial_modulus_pa: m,
+                stiffening: *stiffening,
+            },
+            Some(LawFile::Table { strain, stress_kpa }) => StressStrainLaw::Table {
+                strain: strain.clone(),
+                stress_pa: stress_kpa.iter().map(|s| s * 1e3).collect(),
+            },
+        };
+        law.validate().map_err(|e| {
+            self.err(
+                format!("{field}.law"),
+                format!("{:?}", l.law),
+                e.to_string(),
+            )
+        })?;
+        Ok(Some(law))
+    }
+
     fn layer(&self, field: &str, l: &LayerFile) -> Result<Layer, SceneError> {
         let material = self.material(field, l)?;
         let thickness_m = self.positive_mm(format!("{field}.thickness_mm"), l.thickness_mm)?;
@@ -614,6 +675,10 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
     let tissue = match &raw.limb.tissue {
         Some(t) => Some(ck.layer("limb.tissue", t)?),
         None => None,
+    };
+    let tissue_law = match (&raw.limb.tissue, &tissue) {
+        (Some(t), Some(layer)) => ck.law("limb.tissue", t, layer)?,
+        _ => None,
     };
 
     if raw.cuffs.is_empty() {
@@ -700,6 +765,34 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         }
         let k_pa_per_m = series_stiffness(foam.iter().chain(tissue.iter()))
             .map_err(|e| ck.err(format!("{f}.foam"), "(stack)", e.to_string()))?;
+        let mut laws = Vec::with_capacity(foam.len());
+        for (j, (lf, layer)) in c.foam.iter().zip(&foam).enumerate() {
+            laws.push(ck.law(&format!("{f}.foam[{j}]"), lf, layer)?);
+        }
+        let model = c.model.or(raw.model).unwrap_or_default();
+        let spring = if laws.iter().any(|l| l.is_some()) || tissue_law.is_some() {
+            if !matches!(model, ModelChoice::Auto | ModelChoice::Winkler) {
+                return Err(ck.err(format!("{f}.model"), format!("{model:?}"), "nonlinear layer laws are solved on the Winkler rung in scenes: use model Winkler or Auto"));
+            }
+            let as_nonlinear = |layer: &Layer, law: &Option<StressStrainLaw>| NonlinearLayer {
+                law: law.clone().unwrap_or(StressStrainLaw::Linear {
+                    modulus_pa: layer.material.constrained_modulus_pa(),
+                }),
+                thickness_m: layer.thickness_m,
+            };
+            let mut layers: Vec<NonlinearLayer> = foam
+                .iter()
+                .zip(&laws)
+                .map(|(l, law)| as_nonlinear(l, law))
+                .collect();
+            if let Some(t) = &tissue {
+                layers.push(as_nonlinear(t, &tissue_law));
+            }
+            let total: f64 = layers.iter().map(|l| l.thickness_m).sum();
+            SpringLaw::from_stack(&SeriesStack { layers }, total)
+        } else {
+            SpringLaw::Linear { k_pa_per_m }
+        };
         let facing_rad = c.facing_angle_deg.to_radians();
         let wrap_rad = c.wrap_angle_deg.to_radians();
         // Mount: the foam apex sits `standoff` outside the widest limb section under the cuff.
@@ -739,7 +832,8 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             shell_thickness_m,
             foam,
             k_pa_per_m,
-            model: c.model.or(raw.model).unwrap_or_default(),
+            model,
+            spring,
             n_arc,
             n_axial,
         });
@@ -798,6 +892,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
                     youngs_modulus_kpa: p.youngs_modulus_kpa,
                     poisson: p.poisson,
                     thickness_mm: p.thickness_mm,
+                    law: None,
                 };
                 Some(PadSpec {
                     width_m,

@@ -112,3 +112,90 @@ fn auto_refines_a_contact_inside_the_pad_at_reference_fidelity() {
     assert!(why.contains("mm wide"), "{why}");
     assert!(imbalance(&sc, &sol) < 1e-6);
 }
+
+fn nonlinear_scene(law: &str, tension: f64, tissue: &str) -> String {
+    format!(
+        r#"Scene(
+            limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]{tissue}),
+            cuffs: [Cuff(name: "c", axial_mm: 150.0, width_mm: 40.0, shell_radius_mm: 64.0, wrap_angle_deg: 120.0, facing_angle_deg: 180.0,
+                         foam: [(youngs_modulus_kpa: 300.0, poisson: 0.1, thickness_mm: 4.0{law})])],
+            straps: [Strap(cuff: "c", width_mm: 30.0, tension_n: {tension})],
+            fidelity: Fast,
+        )"#
+    )
+}
+
+#[test]
+fn densifying_foam_stiffens_and_never_compresses_past_its_limit() {
+    // At low tension the densifying foam behaves like the linear one; at high tension it carries
+    // the same strap load on a smaller compression, below its densification strain.
+    for tension in [2.0, 300.0] {
+        let lin = secure(
+            &Scene::from_str_named(&nonlinear_scene("", tension, ""), "lin.ron").expect("valid"),
+        );
+        let den = secure(
+            &Scene::from_str_named(
+                &nonlinear_scene(", law: Densifying(densification_strain: 0.6)", tension, ""),
+                "den.ron",
+            )
+            .expect("valid"),
+        );
+        assert!(lin.converged() && den.converged());
+        let (sl, sd) = (lin.cuffs[0].max_strain, den.cuffs[0].max_strain);
+        assert!(sd < 0.6, "strain {sd} past densification");
+        if tension < 10.0 {
+            assert!(
+                (sd - sl).abs() < 0.05 * sl,
+                "small strains agree: {sd} vs {sl}"
+            );
+        } else {
+            assert!(sd < 0.9 * sl, "densification must stiffen: {sd} vs {sl}");
+            assert!(
+                den.cuffs[0].metrics.peak_pa > lin.cuffs[0].metrics.peak_pa,
+                "a stiffer, narrower contact peaks higher"
+            );
+        }
+        // forces still balance
+        let f: f64 = den.cuffs[0].metrics.force_n.norm();
+        let s: f64 = den.straps[0].force_n.norm();
+        assert!((f - s).abs() < 1e-6 * s, "{f} vs {s}");
+    }
+}
+
+#[test]
+fn stiffening_tissue_in_series_compresses_less_and_a_linear_table_is_linear() {
+    let tissue = r#", tissue: (youngs_modulus_kpa: 30.0, poisson: 0.45, thickness_mm: 10.0, law: ExponentialTissue(stiffening: 6.0))"#;
+    let lin_t = tissue.replace(", law: ExponentialTissue(stiffening: 6.0)", "");
+    let a =
+        secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, &lin_t), "a.ron").expect("valid"));
+    let b =
+        secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, tissue), "b.ron").expect("valid"));
+    assert!(a.converged() && b.converged());
+    // the stiffening tissue compresses less under the same strap load
+    assert!(b.cuffs[0].max_overlap_m < a.cuffs[0].max_overlap_m);
+    // and a table law equal to the linear law reproduces the linear result
+    let m = 300.0e3 * 0.9 / (1.1 * 0.8) / 1e3; // constrained modulus in kPa
+    let table = format!(
+        ", law: Table(strain: [0.5, 1.0], stress_kpa: [{}, {}])",
+        0.5 * m,
+        m
+    ); // through (0, 0)
+    let t =
+        secure(&Scene::from_str_named(&nonlinear_scene(&table, 40.0, ""), "t.ron").expect("valid"));
+    let l = secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, ""), "l.ron").expect("valid"));
+    assert!(
+        (t.cuffs[0].metrics.peak_pa - l.cuffs[0].metrics.peak_pa).abs()
+            < 1e-6 * l.cuffs[0].metrics.peak_pa
+    );
+}
+
+#[test]
+fn nonlinear_layers_on_an_elastic_rung_are_refused_with_the_field() {
+    let text = nonlinear_scene(", law: Densifying(densification_strain: 0.6)", 40.0, "")
+        .replace("fidelity: Fast,", "fidelity: Fast, model: Pasternak,");
+    let err = Scene::from_str_named(&text, "bad.ron").expect_err("refused");
+    assert_eq!(err.field(), Some("cuffs[0].model"), "{err}");
+    let bad = nonlinear_scene(", law: Densifying(densification_strain: 1.5)", 40.0, "");
+    let err = Scene::from_str_named(&bad, "bad.ron").expect_err("refused");
+    assert_eq!(err.field(), Some("cuffs[0].foam[0].law"), "{err}");
+}

@@ -1,0 +1,163 @@
+//! The pressure–compression law of a cuff's foam stack for the Winkler rung: linear `p = k δ`,
+//! or nonlinear layers in series (foam densification, strain-stiffening tissue, a measured
+//! table; see [`crate::ladder::nonlinear`]) tabulated once per cuff.
+//!
+//! For a nonlinear stack, the exact law `p(w)` (inverse of `w(p) = Σ h_i ε_i(p)`) and its tangent
+//! `dp/dw` are evaluated at [`TABLE_POINTS`] deflections spaced more densely towards the stack's
+//! densification limit, and interpolated by cubic Hermite segments (C¹, exact values and slopes
+//! at the nodes). Past the last node (at [`TABLE_LIMIT_FRACTION`] of the limit) the law continues
+//! with the last node's tangent, so an overlap past densification gives a large, finite pressure
+//! rather than infinity. Each cell's problem stays explicit, so "a sequence of convex problems"
+//! reduces here to one monotone 1-D law per cuff, evaluated per cell.
+
+use crate::ladder::nonlinear::SeriesStack;
+
+/// Nodes of the tabulated law.
+pub const TABLE_POINTS: usize = 1024;
+/// The table ends at this fraction of the stack's densification limit (when it has one).
+pub const TABLE_LIMIT_FRACTION: f64 = 0.995;
+
+/// A Winkler spring law `p(δ)` [Pa] for compression `δ` [m].
+#[derive(Debug, Clone, PartialEq)]
+pub enum SpringLaw {
+    Linear {
+        k_pa_per_m: f64,
+    },
+    Tabulated {
+        w_m: Vec<f64>,
+        p_pa: Vec<f64>,
+        dp_pa_per_m: Vec<f64>,
+    },
+}
+
+impl SpringLaw {
+    /// Tabulate a nonlinear stack up to `w_max_m` (used when it has no densification limit).
+    pub fn from_stack(stack: &SeriesStack, w_max_m: f64) -> SpringLaw {
+        let limit = stack.deflection_limit();
+        let end = if limit.is_finite() {
+            TABLE_LIMIT_FRACTION * limit
+        } else {
+            w_max_m
+        };
+        let n = TABLE_POINTS;
+        // nodes w_j = end (1 − (1 − j/(n−1))²): dense near `end`, where the law stiffens
+        let w_m: Vec<f64> = (0..n)
+            .map(|j| {
+                let t = 1.0 - j as f64 / (n - 1) as f64;
+                end * (1.0 - t * t)
+            })
+            .collect();
+        let p_pa: Vec<f64> = w_m.iter().map(|&w| stack.pressure_at(w)).collect();
+        let dp_pa_per_m: Vec<f64> = w_m
+            .iter()
+            .zip(&p_pa)
+            .map(|(_, &p)| 1.0 / stack.compliance(p))
+            .collect();
+        SpringLaw::Tabulated {
+            w_m,
+            p_pa,
+            dp_pa_per_m,
+        }
+    }
+
+    /// Initial stiffness `dp/dδ` at zero (Pa/m).
+    pub fn initial_stiffness(&self) -> f64 {
+        match self {
+            SpringLaw::Linear { k_pa_per_m } => *k_pa_per_m,
+            SpringLaw::Tabulated { dp_pa_per_m, .. } => dp_pa_per_m[0],
+        }
+    }
+
+    /// `(p, dp/dδ)` at compression `δ > 0`.
+    pub fn eval(&self, delta_m: f64) -> (f64, f64) {
+        match self {
+            SpringLaw::Linear { k_pa_per_m } => (k_pa_per_m * delta_m, *k_pa_per_m),
+            SpringLaw::Tabulated {
+                w_m,
+                p_pa,
+                dp_pa_per_m,
+            } => {
+                let n = w_m.len();
+                let last = n - 1;
+                if delta_m >= w_m[last] {
+                    return (
+                        p_pa[last] + dp_pa_per_m[last] * (delta_m - w_m[last]),
+                        dp_pa_per_m[last],
+                    );
+                }
+                let j = w_m.partition_point(|&w| w <= delta_m).clamp(1, last);
+                let (w0, w1) = (w_m[j - 1], w_m[j]);
+                let h = w1 - w0;
+                let t = (delta_m - w0) / h;
+                let (p0, p1, m0, m1) = (
+                    p_pa[j - 1],
+                    p_pa[j],
+                    dp_pa_per_m[j - 1] * h,
+                    dp_pa_per_m[j] * h,
+                );
+                // cubic Hermite basis and its derivative
+                let (t2, t3) = (t * t, t * t * t);
+                let p = (2.0 * t3 - 3.0 * t2 + 1.0) * p0
+                    + (t3 - 2.0 * t2 + t) * m0
+                    + (-2.0 * t3 + 3.0 * t2) * p1
+                    + (t3 - t2) * m1;
+                let dpdt = (6.0 * t2 - 6.0 * t) * p0
+                    + (3.0 * t2 - 4.0 * t + 1.0) * m0
+                    + (-6.0 * t2 + 6.0 * t) * p1
+                    + (3.0 * t2 - 2.0 * t) * m1;
+                (p, dpdt / h)
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ladder::nonlinear::{NonlinearLayer, StressStrainLaw};
+
+    #[test]
+    fn tabulated_law_matches_the_exact_inverse_and_its_slope() {
+        let stack = SeriesStack {
+            layers: vec![
+                NonlinearLayer {
+                    law: StressStrainLaw::FoamDensification {
+                        modulus_pa: 1.0e6,
+                        densification_strain: 0.8,
+                    },
+                    thickness_m: 0.005,
+                },
+                NonlinearLayer {
+                    law: StressStrainLaw::ExponentialTissue {
+                        initial_modulus_pa: 50e3,
+                        stiffening: 8.0,
+                    },
+                    thickness_m: 0.01,
+                },
+            ],
+        };
+        let law = SpringLaw::from_stack(&stack, 0.02);
+        assert!(
+            (law.initial_stiffness() - stack.initial_stiffness()).abs()
+                < 1e-9 * stack.initial_stiffness()
+        );
+        for w in [1e-6, 1e-4, 1e-3, 3e-3, 6e-3, 9e-3] {
+            let (p, dp) = law.eval(w);
+            let exact = stack.pressure_at(w);
+            assert!((p - exact).abs() < 1e-6 * exact, "w {w}: {p} vs {exact}");
+            let h = 1e-9;
+            let fd = (stack.pressure_at(w + h) - stack.pressure_at(w - h)) / (2.0 * h);
+            assert!((dp - fd).abs() < 1e-4 * fd, "w {w}: slope {dp} vs {fd}");
+        }
+        // a densifying stack: past its limit the law stays finite and increasing
+        let foam = SeriesStack {
+            layers: vec![stack.layers[0].clone()],
+        };
+        let lim = foam.deflection_limit();
+        assert!((lim - 0.004).abs() < 1e-15);
+        let law = SpringLaw::from_stack(&foam, 0.02);
+        let (p1, _) = law.eval(lim);
+        let (p2, _) = law.eval(1.1 * lim);
+        assert!(p1.is_finite() && p2 > p1 && p1 > 100.0 * law.eval(0.5 * lim).0);
+    }
+}
