@@ -5,7 +5,12 @@ use cuff::strap::securing::secure;
 use std::path::Path;
 
 fn load(name: &str) -> Scene {
-    Scene::from_path(&Path::new(env!("CARGO_MANIFEST_DIR")).join("designs").join(name)).expect("shipped scene validates")
+    Scene::from_path(
+        &Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("designs")
+            .join(name),
+    )
+    .expect("shipped scene validates")
 }
 
 #[test]
@@ -16,8 +21,16 @@ fn the_custom_conforming_cuffs_beat_the_generic_ones() {
     assert!(generic.converged() && custom.converged());
     for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
         assert_eq!(g.name, c.name);
-        assert!(c.metrics.active_area_fraction > 2.0 * g.metrics.active_area_fraction, "{}: active area", g.name);
-        assert!(c.metrics.peak_pa < 0.5 * g.metrics.peak_pa, "{}: peak", g.name);
+        assert!(
+            c.metrics.active_area_fraction > 2.0 * g.metrics.active_area_fraction,
+            "{}: active area",
+            g.name
+        );
+        assert!(
+            c.metrics.peak_pa < 0.5 * g.metrics.peak_pa,
+            "{}: peak",
+            g.name
+        );
     }
 }
 
@@ -32,15 +45,20 @@ fn the_generic_scene_is_the_h3_bench_setup() {
         assert!((c.surface.wrap_rad.to_degrees() - 120.0).abs() < 1.0);
         assert!((c.surface.width_m - 0.040).abs() < 1e-9);
     }
-    assert!(s.straps.iter().all(|st| (st.tension_n - 39.2).abs() < 1e-12));
+    assert!(s
+        .straps
+        .iter()
+        .all(|st| (st.tension_n - 39.2).abs() < 1e-12));
 }
 
 #[test]
 fn the_readme_scene_example_parses_and_solves() {
-    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).expect("README");
+    let readme = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md"))
+        .expect("README");
     let start = readme.find("```ron\n").expect("a ron block in the README") + "```ron\n".len();
     let end = start + readme[start..].find("```").expect("closed block");
-    let scene = Scene::from_str_named(&readme[start..end], "README.md").unwrap_or_else(|e| panic!("README example: {e}"));
+    let scene = Scene::from_str_named(&readme[start..end], "README.md")
+        .unwrap_or_else(|e| panic!("README example: {e}"));
     assert!(scene.tissue.is_some());
     let sol = secure(&scene);
     assert!(sol.converged() && sol.held);
@@ -58,13 +76,20 @@ fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
     let mut compared = 0;
     for (g, c) in generic.load_cases.iter().zip(&custom.load_cases) {
         assert_eq!(g.name, c.name);
-        let in_plane = g.applied[0].abs() + g.applied[1].abs() + g.applied[3].abs() + g.applied[4].abs() > 0.0;
+        let in_plane =
+            g.applied[0].abs() + g.applied[1].abs() + g.applied[3].abs() + g.applied[4].abs() > 0.0;
         if !in_plane {
             continue;
         }
         let dg = g.displacement_m.xy().norm();
         let dc = c.displacement_m.xy().norm();
-        assert!(dc < dg, "{}: custom moves the limb {:.3} mm, generic {:.3} mm", g.name, dc * 1e3, dg * 1e3);
+        assert!(
+            dc < dg,
+            "{}: custom moves the limb {:.3} mm, generic {:.3} mm",
+            g.name,
+            dc * 1e3,
+            dg * 1e3
+        );
         compared += 1;
     }
     assert!(compared >= 4);
