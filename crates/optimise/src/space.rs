@@ -468,22 +468,7 @@ pub fn parse_space(text: &str, file: &str) -> Result<SpaceFile, SpaceError> {
         })
 }
 
-/// The `name:` field whose value starts before `(line, col)` on that line, if any.
-fn field_near(text: &str, line: usize, col: usize) -> Option<String> {
-    let l = text.lines().nth(line.checked_sub(1)?)?;
-    let upto: String = l.chars().take(col.saturating_sub(1)).collect();
-    let colon = upto.rfind(':')?;
-    let name: String = upto[..colon]
-        .trim_end()
-        .chars()
-        .rev()
-        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-        .collect::<Vec<_>>()
-        .into_iter()
-        .rev()
-        .collect();
-    (!name.is_empty()).then_some(name)
-}
+use cuff_strap::scene::field_near;
 
 pub(crate) struct Check<'a> {
     pub file: &'a str,

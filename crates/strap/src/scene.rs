@@ -484,7 +484,7 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
 
 /// The `name:` field whose value starts before `(line, col)` on that line, if any: so that
 /// "Expected float" can say which field it was reading.
-fn field_near(text: &str, line: usize, col: usize) -> Option<String> {
+pub fn field_near(text: &str, line: usize, col: usize) -> Option<String> {
     let l = text.lines().nth(line.checked_sub(1)?)?;
     let upto: String = l.chars().take(col.saturating_sub(1)).collect();
     let colon = upto.rfind(':')?;
