@@ -13,7 +13,11 @@ fn main() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
         let text = std::fs::read_to_string(designs.join(file)).expect("shipped scene");
         let mut rows = Vec::new();
-        for (label, fid) in [("Fast", Fidelity::Fast), ("Balanced", Fidelity::Balanced), ("Reference", Fidelity::Reference)] {
+        for (label, fid) in [
+            ("Fast", Fidelity::Fast),
+            ("Balanced", Fidelity::Balanced),
+            ("Reference", Fidelity::Reference),
+        ] {
             let mut raw = cuff::strap::scene::parse_scene(&text, file).expect("parses");
             raw.fidelity = fid;
             let scene: Scene = cuff::strap::scene::validate(&raw, file).expect("validates");
@@ -27,7 +31,11 @@ fn main() {
             }
             times.sort_by(f64::total_cmp);
             let sol = sol.expect("ran");
-            let peak = sol.cuffs.iter().map(|c| c.metrics.peak_pa).fold(0.0, f64::max);
+            let peak = sol
+                .cuffs
+                .iter()
+                .map(|c| c.metrics.peak_pa)
+                .fold(0.0, f64::max);
             let force: f64 = sol.cuffs.iter().map(|c| c.metrics.normal_force_sum_n).sum();
             rows.push((label, scene.total_cells(), times[2], peak, force));
         }

@@ -7,8 +7,10 @@
 //!   |a/a_ref − 1|)` (force, peak pressure, contact half-width).
 //! * **scenes** — each shipped scene, stripped of load cases, spring curves and sensors, × model
 //!   × resolution (the presets and explicit `Cells` grids); error `= max(|peak/peak_ref − 1|,
-//!   |F/F_ref − 1|)` against the same scene and model solved at `Reference` (at `Balanced` in a
-//!   quick run); time = median of a few repeats of `validate` + `secure`.
+//!   |F/F_ref − 1|)` against the same scene and model on the finest grid solved: `Reference`,
+//!   unless its predicted time (the previous grid's, scaled by cells^1.2) exceeds the budget
+//!   ([`Config::scene_budget_s`]; a quick run stops at `Balanced`); time = median of 3 repeats
+//!   of `validate` + `secure` (1 for the finest grid, a solve predicted over 2 s, a quick run).
 //! * **optional blocks** — the same scene with none, each one, and all of its optional blocks.
 //! * **scale** — a one-cuff Winkler scene at growing cell counts; time, peak resident memory
 //!   (`VmHWM`, reset per case through `/proc/self/clear_refs`) and the fitted exponent `t ∝ Nᵅ`.
@@ -52,6 +54,17 @@ pub struct Config {
     pub fe_reference: PathBuf,
     /// Threads for the sweep (the target is stated on 2 cores).
     pub sweep_threads: usize,
+}
+
+impl Config {
+    /// Longest predicted solve the scene study attempts (s); finer grids are skipped.
+    pub fn scene_budget_s(&self) -> f64 {
+        if self.quick {
+            2.0
+        } else {
+            10.0
+        }
+    }
 }
 
 /// One indentation solve against its reference.
@@ -422,7 +435,7 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
     Ok(rows)
 }
 
-/// The resolutions of the scene study, finest (the reference) last.
+/// The resolutions of the scene study, coarse to fine.
 fn scene_resolutions(quick: bool) -> Vec<Fidelity> {
     if quick {
         vec![
@@ -465,7 +478,7 @@ pub const SCENES: [&str; 2] = ["h3-shank.ron", "custom-shank.ron"];
 /// (b) Scenes × model × resolution against the same model's reference-resolution solve.
 pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, BenchError> {
     let resolutions = scene_resolutions(cfg.quick);
-    let reference = *resolutions.last().unwrap_or(&Fidelity::Reference);
+    let finest = *resolutions.last().unwrap_or(&Fidelity::Reference);
     let scenes: &[&str] = if cfg.quick { &SCENES[..1] } else { &SCENES };
     let models: &[ModelChoice] = if cfg.quick {
         &[ModelChoice::Winkler, ModelChoice::Auto]
@@ -476,27 +489,60 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
     for &file in scenes {
         let base = stripped(&read_scene(&cfg.designs_dir, file)?);
         for &model in models {
+            // Coarse to fine; a grid whose predicted time (the last one's, scaled by cells^1.2)
+            // exceeds the budget is skipped, and the finest grid solved is the reference.
             let mut results = Vec::new();
-            for &res in resolutions.iter().rev() {
-                progress(&format!(
-                    "scenes: {file} {} {}",
-                    model_name(model),
-                    fidelity_name(res)
-                ));
+            let mut last: Option<(f64, usize)> = None;
+            for &res in &resolutions {
                 let mut raw = base.clone();
                 raw.fidelity = res;
                 raw.model = Some(model);
-                // Reference grids are costly: time them once; the rest take a median of 3.
-                let repeats = if cfg.quick || res == reference { 1 } else { 3 };
+                let cells_next = validate(&raw, file)
+                    .map(|s| s.total_cells())
+                    .unwrap_or(usize::MAX);
+                let mut predicted = 0.0;
+                if let Some((t_last, c_last)) = last {
+                    predicted = t_last * (cells_next as f64 / c_last as f64).powf(1.2);
+                    if predicted > cfg.scene_budget_s() {
+                        progress(&format!(
+                            "scenes: {file} {} {}: skipped (predicted {predicted:.0} s)",
+                            model_name(model),
+                            fidelity_name(res)
+                        ));
+                        break;
+                    }
+                }
+                // Long solves and the finest grid are timed once; the rest take a median of 3.
+                let repeats = if cfg.quick || res == finest || predicted > 2.0 {
+                    1
+                } else {
+                    3
+                };
                 let (t, sol, cells) = timed_solve(&raw, file, repeats)?;
+                progress(&format!(
+                    "scenes: {file} {} {}: {cells} cells, {:.3} s",
+                    model_name(model),
+                    fidelity_name(res),
+                    t
+                ));
+                last = Some((t, cells));
                 let (peak, force) = peak_and_force(&sol);
                 let used: Vec<&str> = sol.models.iter().map(|(m, _)| m.as_str()).collect();
-                results.push((res, t, cells, sol.converged(), peak, force, used.join("+")));
+                results.push((
+                    res,
+                    t,
+                    cells,
+                    sol.converged(),
+                    peak,
+                    force,
+                    used.join("+"),
+                    repeats,
+                ));
             }
-            let Some(&(_, _, _, _, p_ref, f_ref, _)) = results.first() else {
+            let Some(&(ref_res, _, _, _, p_ref, f_ref, _, _)) = results.last() else {
                 continue;
             };
-            for (res, t, cells, conv, peak, force, used) in results.into_iter().rev() {
+            for (res, t, cells, conv, peak, force, used, repeats) in results {
                 let pe = rel(peak, p_ref);
                 let fe = rel(force, f_ref);
                 rows.push(SceneRow {
@@ -504,7 +550,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                     model: model_name(model).into(),
                     models_used: used,
                     resolution: fidelity_name(res),
-                    reference_resolution: fidelity_name(reference),
+                    reference_resolution: fidelity_name(ref_res),
                     cells,
                     converged: conv,
                     peak_kpa: peak * 1e-3,
@@ -513,7 +559,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                     force_error: fe,
                     error: pe.abs().max(fe.abs()),
                     time_ms: t * 1e3,
-                    repeats: if cfg.quick || res == reference { 1 } else { 3 },
+                    repeats,
                 });
             }
         }
@@ -837,22 +883,19 @@ pub fn markdown(r: &Report) -> String {
     );
     let _ = writeln!(
         s,
-        "### Scenes: error against the same model at {} \n",
-        r.scenes
-            .first()
-            .map(|x| x.reference_resolution.as_str())
-            .unwrap_or("Reference")
+        "### Scenes: error against the same model on its finest grid solved (`ref`)\n"
     );
-    let _ = writeln!(s, "| scene | model | rung | resolution | cells | solve ms | peak kPa | peak err | force err | converged |");
-    let _ = writeln!(s, "|---|---|---|---|---:|---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "| scene | model | rung | resolution | ref | cells | solve ms | peak kPa | peak err | force err | converged |");
+    let _ = writeln!(s, "|---|---|---|---|---|---:|---:|---:|---:|---:|---|");
     for x in &r.scenes {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {:.1} | {:.2} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {:.1} | {:.2} | {} | {} | {} |",
             x.scene,
             x.model,
             x.models_used,
             x.resolution,
+            x.reference_resolution,
             x.cells,
             x.time_ms,
             x.peak_kpa,

@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
+mod cmd_bench;
 mod cmd_compare;
 mod cmd_indent;
 mod cmd_merge;
@@ -50,6 +51,8 @@ enum Command {
     Sweep(cmd_sweep::SweepArgs),
     /// Merge sweep shards into the CSV of the unsharded sweep
     Merge(cmd_merge::MergeArgs),
+    /// Speed against accuracy: every model and resolution timed against its reference
+    Bench(cmd_bench::BenchArgs),
 }
 
 /// Why a command failed, which decides its exit code.
@@ -72,6 +75,7 @@ fn main() {
         Command::Optimise(a) => cmd_optimise::run(a),
         Command::Sweep(a) => cmd_sweep::run(a),
         Command::Merge(a) => cmd_merge::run(a),
+        Command::Bench(a) => cmd_bench::run_cmd(a),
     };
     let code = match result {
         Ok(code) => code,

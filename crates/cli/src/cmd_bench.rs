@@ -1,0 +1,230 @@
+//! `cuff bench [--json] [--out DIR] [--quick]`: the speed/accuracy trade (issue 7), the same
+//! cases as `cargo bench --bench tradeoff` ([`cuff::bench`]).
+//!
+//! Prints the Markdown tables (or with `--json` the whole report); with `--out DIR` also writes
+//! `bench.md`, `bench.json`, one CSV per study and `pareto.png` (error against solve time per
+//! model, log axes). Progress goes to stderr. Exit 2 when the designs or the finite-element
+//! reference cannot be found; 3 when an output cannot be written.
+
+use crate::output::{ensure_dir, write_atomic, write_atomic_with};
+use crate::plot::{init_fonts, FONT};
+use crate::Failure;
+use anyhow::{anyhow, Result};
+use cuff::bench::{csv, markdown, run, Config, Report};
+use plotters::prelude::*;
+use std::path::{Path, PathBuf};
+
+/// The finite-element reference file inside the reference folder.
+const FE_FILE: &str = "fe_thin_layer.json";
+/// The source tree's workspace root.
+const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+
+#[derive(Debug, clap::Args)]
+pub struct BenchArgs {
+    /// Print the whole report as JSON instead of the tables
+    #[arg(long)]
+    pub json: bool,
+    /// Also write bench.md, bench.json, the CSVs and pareto.png into this folder
+    #[arg(long)]
+    pub out: Option<PathBuf>,
+    /// A CI-sized run (seconds): fewer cases and resolutions, Balanced as the scene reference
+    #[arg(long)]
+    pub quick: bool,
+    /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default designs/
+    #[arg(long)]
+    pub designs: Option<PathBuf>,
+    /// Folder holding fe_thin_layer.json (or the file); default ../shared/reference
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+}
+
+fn first_existing(candidates: Vec<PathBuf>, what: &str, flag: &str) -> Result<PathBuf, Failure> {
+    if let Some(p) = candidates.iter().find(|p| p.exists()) {
+        return Ok(p.clone());
+    }
+    let looked: Vec<String> = candidates
+        .iter()
+        .map(|p| format!("  {}", p.display()))
+        .collect();
+    Err(Failure::Input(format!(
+        "cannot find {what}; looked at\n{}\npass {flag}",
+        looked.join("\n")
+    )))
+}
+
+pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
+    let designs_dir = first_existing(
+        match &a.designs {
+            Some(d) => vec![d.clone()],
+            None => vec![
+                PathBuf::from("designs"),
+                Path::new(WORKSPACE).join("designs"),
+            ],
+        },
+        "the designs folder",
+        "--designs DIR",
+    )?;
+    let fe_file = |d: &Path| {
+        if d.is_file() {
+            d.to_path_buf()
+        } else {
+            d.join(FE_FILE)
+        }
+    };
+    let fe_reference = first_existing(
+        match &a.reference {
+            Some(d) => vec![fe_file(d)],
+            None => vec![
+                fe_file(Path::new("../shared/reference")),
+                fe_file(&Path::new(WORKSPACE).join("../shared/reference")),
+            ],
+        },
+        FE_FILE,
+        "--reference DIR",
+    )?;
+    let cfg = Config {
+        quick: a.quick,
+        designs_dir,
+        fe_reference,
+        sweep_threads: 2,
+    };
+    let report =
+        run(&cfg, &|msg| eprintln!("bench: {msg}")).map_err(|e| Failure::Input(e.to_string()))?;
+    let md = markdown(&report);
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| Failure::Output(anyhow!("cannot serialise the report: {e}")))?;
+    if let Some(dir) = &a.out {
+        ensure_dir(dir).map_err(Failure::Output)?;
+        for (name, text) in csv(&report) {
+            write_atomic(&dir.join(name), text.as_bytes()).map_err(Failure::Output)?;
+        }
+        write_atomic(&dir.join("bench.md"), md.as_bytes()).map_err(Failure::Output)?;
+        write_atomic_with(&dir.join("pareto.png"), |p| pareto_png(p, &report))
+            .map_err(Failure::Output)?;
+        write_atomic(&dir.join("bench.json"), json.as_bytes()).map_err(Failure::Output)?;
+    }
+    if a.json {
+        println!("{json}");
+    } else {
+        println!("{md}");
+    }
+    Ok(0)
+}
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
+}
+
+/// Errors below this are drawn at it (a reference point has error 0 against itself).
+const ERROR_FLOOR: f64 = 1e-5;
+
+/// `pareto.png`: error against wall time per model, log axes; left the indentation study
+/// (against FE and Hertz), right the scenes (against each model's own finest solve).
+fn pareto_png(path: &Path, r: &Report) -> Result<()> {
+    init_fonts()?;
+    let root = BitMapBackend::new(path, (1300, 560)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root
+        .titled(
+            "speed against accuracy (2 shared cores, under load)",
+            (FONT, 20),
+        )
+        .map_err(err)?;
+    let panels = root.split_evenly((1, 2));
+    // (model, time ms, error)
+    let indent: Vec<(String, f64, f64)> = r
+        .indentation
+        .iter()
+        .map(|x| {
+            let m = x.model.split('→').next().unwrap_or(&x.model).to_string();
+            (m, x.time_ms, x.error)
+        })
+        .collect();
+    let scenes: Vec<(String, f64, f64)> = r
+        .scenes
+        .iter()
+        .map(|x| (x.model.clone(), x.time_ms, x.error))
+        .collect();
+    let models = [
+        "Winkler",
+        "Pasternak",
+        "LayeredElastic",
+        "HalfSpace",
+        "Auto",
+    ];
+    for (panel, (title, pts)) in panels.iter().zip([
+        ("indentation: max error vs FE / Hertz", &indent),
+        ("scenes: max(peak, force) error vs own finest grid", &scenes),
+    ]) {
+        let finite: Vec<&(String, f64, f64)> = pts
+            .iter()
+            .filter(|p| p.1.is_finite() && p.2.is_finite())
+            .collect();
+        let t_min = finite
+            .iter()
+            .map(|p| p.1)
+            .fold(f64::INFINITY, f64::min)
+            .max(1e-4);
+        let t_max = finite.iter().map(|p| p.1).fold(t_min * 10.0, f64::max);
+        let e_max = finite
+            .iter()
+            .map(|p| p.2)
+            .fold(ERROR_FLOOR * 10.0, f64::max);
+        let mut ch = ChartBuilder::on(panel)
+            .caption(title, (FONT, 15))
+            .margin(12)
+            .x_label_area_size(42)
+            .y_label_area_size(64)
+            .build_cartesian_2d(
+                (t_min * 0.5..t_max * 2.0).log_scale(),
+                (ERROR_FLOOR * 0.5..e_max * 2.0).log_scale(),
+            )
+            .map_err(err)?;
+        ch.configure_mesh()
+            .x_desc("solve time (ms)")
+            .y_desc("relative error")
+            .label_style((FONT, 12))
+            .axis_desc_style((FONT, 14))
+            .draw()
+            .map_err(err)?;
+        for (i, m) in models.iter().enumerate() {
+            let colour = Palette99::pick(i).to_rgba();
+            let mut mine: Vec<(f64, f64)> = finite
+                .iter()
+                .filter(|p| p.0 == *m)
+                .map(|p| (p.1, p.2.max(ERROR_FLOOR)))
+                .collect();
+            if mine.is_empty() {
+                continue;
+            }
+            ch.draw_series(
+                mine.iter()
+                    .map(|&(t, e)| Circle::new((t, e), 4, colour.filled())),
+            )
+            .map_err(err)?
+            .label(*m)
+            .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
+            // The front: sorted by time, keep each point more accurate than every quicker one.
+            mine.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut front = Vec::new();
+            let mut best = f64::INFINITY;
+            for (t, e) in mine {
+                if e < best {
+                    best = e;
+                    front.push((t, e));
+                }
+            }
+            ch.draw_series(LineSeries::new(front, colour.stroke_width(2)))
+                .map_err(err)?;
+        }
+        ch.configure_series_labels()
+            .label_font((FONT, 13))
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .position(SeriesLabelPosition::UpperRight)
+            .draw()
+            .map_err(err)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}

@@ -1,0 +1,158 @@
+//! `cuff bench --quick --json`: the report has every study, every error and time is finite, and
+//! `--out` writes the tables, CSVs and the Pareto picture. Never fails on wall time.
+
+use serde_json::Value;
+use std::path::Path;
+use std::process::Command;
+
+fn workspace() -> &'static Path {
+    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+}
+
+fn finite(v: &Value, key: &str, what: &str) -> f64 {
+    let x = v
+        .get(key)
+        .and_then(Value::as_f64)
+        .unwrap_or_else(|| panic!("{what}: `{key}` missing or not a number: {v}"));
+    assert!(x.is_finite(), "{what}: `{key}` = {x} is not finite");
+    x
+}
+
+fn rows<'a>(report: &'a Value, key: &str) -> &'a Vec<Value> {
+    let r = report
+        .get(key)
+        .and_then(Value::as_array)
+        .unwrap_or_else(|| panic!("report has no `{key}` array"));
+    assert!(!r.is_empty(), "`{key}` is empty");
+    r
+}
+
+#[test]
+fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
+    let out = tempfile::tempdir().expect("temp dir");
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(workspace())
+        .args(["bench", "--quick", "--json", "--out"])
+        .arg(out.path())
+        .output()
+        .expect("cuff runs");
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    assert_eq!(report["quick"], Value::Bool(true));
+
+    let indentation = rows(&report, "indentation");
+    for r in indentation {
+        for k in [
+            "force_error",
+            "peak_error",
+            "width_error",
+            "error",
+            "time_ms",
+        ] {
+            finite(r, k, "indentation row");
+        }
+        let e = finite(r, "error", "indentation row");
+        let parts = ["force_error", "peak_error", "width_error"]
+            .map(|k| finite(r, k, "indentation row").abs());
+        assert!((e - parts.iter().cloned().fold(0.0, f64::max)).abs() <= 1e-12 * (1.0 + e));
+    }
+    for model in [
+        "Winkler",
+        "Pasternak",
+        "LayeredElastic",
+        "Auto→LayeredElastic",
+    ] {
+        assert!(
+            indentation
+                .iter()
+                .any(|r| r["model"] == model && r["reference"] == "FE"),
+            "no FE row for {model}"
+        );
+    }
+    assert!(indentation.iter().any(|r| r["reference"] == "Hertz"));
+
+    let scenes = rows(&report, "scenes");
+    for r in scenes {
+        for k in [
+            "peak_kpa",
+            "force_n",
+            "peak_error",
+            "force_error",
+            "error",
+            "time_ms",
+        ] {
+            finite(r, k, "scene row");
+        }
+        assert!(r["cells"].as_u64().is_some_and(|c| c > 0));
+        // The reference row is the same solve: zero error against itself.
+        if r["resolution"] == r["reference_resolution"] {
+            assert!(finite(r, "error", "reference row") <= 1e-12);
+        }
+    }
+    assert_eq!(
+        rows(&report, "fronts").len(),
+        2,
+        "one front per scene model"
+    );
+
+    let blocks = rows(&report, "optional_blocks");
+    let names: Vec<&str> = blocks.iter().filter_map(|b| b["blocks"].as_str()).collect();
+    assert_eq!(
+        names,
+        ["none", "load_cases", "spring_curves", "sensors", "all"]
+    );
+    for b in blocks {
+        finite(b, "time_ms", "block row");
+        finite(b, "extra_ms", "block row");
+    }
+
+    for r in rows(&report, "scale") {
+        finite(r, "time_ms", "scale row");
+        finite(r, "peak_kpa", "scale row");
+    }
+    finite(&report, "scale_exponent", "report");
+    for r in rows(&report, "winkler_eval") {
+        assert!(finite(r, "ns_per_cell", "eval row") > 0.0);
+        assert!(r["cells"].as_u64().is_some_and(|c| c >= 100_000));
+    }
+    let sweep = &report["sweep"];
+    assert!(sweep["designs"].as_u64().is_some_and(|d| d > 0));
+    assert!(finite(sweep, "designs_per_second", "sweep") > 0.0);
+
+    for f in [
+        "bench.md",
+        "bench.json",
+        "bench_indentation.csv",
+        "bench_scenes.csv",
+        "bench_optional_blocks.csv",
+        "bench_scale.csv",
+        "bench_winkler_eval.csv",
+        "bench_sweep.csv",
+        "pareto.png",
+    ] {
+        let p = out.path().join(f);
+        assert!(p.metadata().is_ok_and(|m| m.len() > 0), "{f} not written");
+    }
+    let csv = std::fs::read_to_string(out.path().join("bench_scenes.csv")).expect("csv");
+    let header_cols = csv.lines().next().map(|l| l.split(',').count());
+    assert!(csv
+        .lines()
+        .skip(1)
+        .all(|l| Some(l.split(',').count()) == header_cols));
+}
+
+#[test]
+fn bench_with_a_missing_reference_exits_2() {
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(workspace())
+        .args(["bench", "--quick", "--reference", "/nonexistent/ref"])
+        .output()
+        .expect("cuff runs");
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("fe_thin_layer.json"));
+}
