@@ -131,15 +131,33 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
         )
         .map_err(err)?;
     let panels = root.split_evenly((1, 2));
-    // (model, time ms, error)
-    let indent: Vec<(String, f64, f64)> = r
-        .indentation
-        .iter()
-        .map(|x| {
-            let m = x.model.split('→').next().unwrap_or(&x.model).to_string();
-            (m, x.time_ms, x.error)
-        })
-        .collect();
+    // (model, time ms, error). Indentation: per model and fidelity, the worst error over the
+    // FE cases against the median time (one point per preset, comparable across models).
+    let mut indent: Vec<(String, f64, f64)> = Vec::new();
+    let mut keys: Vec<(String, String)> = Vec::new();
+    for x in r.indentation.iter().filter(|x| x.reference == "FE") {
+        let m = x.model.split('→').next().unwrap_or(&x.model).to_string();
+        if !keys.contains(&(m.clone(), x.fidelity.clone())) {
+            keys.push((m, x.fidelity.clone()));
+        }
+    }
+    for (m, f) in keys {
+        let sel: Vec<_> = r
+            .indentation
+            .iter()
+            .filter(|x| {
+                x.reference == "FE"
+                    && x.fidelity == f
+                    && x.model.split('→').next().unwrap_or(&x.model) == m
+            })
+            .collect();
+        let mut times: Vec<f64> = sel.iter().map(|x| x.time_ms).collect();
+        times.sort_by(f64::total_cmp);
+        let worst = sel.iter().map(|x| x.error).fold(0.0, f64::max);
+        if let Some(&t) = times.get(times.len() / 2) {
+            indent.push((m, t, worst));
+        }
+    }
     let scenes: Vec<(String, f64, f64)> = r
         .scenes
         .iter()
@@ -153,8 +171,14 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
         "Auto",
     ];
     for (panel, (title, pts)) in panels.iter().zip([
-        ("indentation: max error vs FE / Hertz", &indent),
-        ("scenes: max(peak, force) error vs own finest grid", &scenes),
+        (
+            "indentation: worst error over the FE cases, per preset",
+            &indent,
+        ),
+        (
+            "scenes: max(peak, force) error vs own finest grid (which is drawn at 1e-5)",
+            &scenes,
+        ),
     ]) {
         let finite: Vec<&(String, f64, f64)> = pts
             .iter()
@@ -177,7 +201,7 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
             .y_label_area_size(64)
             .build_cartesian_2d(
                 (t_min * 0.5..t_max * 2.0).log_scale(),
-                (ERROR_FLOOR * 0.5..e_max * 2.0).log_scale(),
+                (ERROR_FLOOR * 0.5..e_max * 30.0).log_scale(),
             )
             .map_err(err)?;
         ch.configure_mesh()
