@@ -10,6 +10,7 @@
 //! DesignSpace(
 //!     base: "h3-shank.ron",
 //!     fidelity: Fast,                  // optional: resolution of the search's evaluations
+//!     ramp_steps: 3,                   // optional: tension ramp steps of the search's evaluations
 //!     parameters: [
 //!         ConformityOffset(cuff: "distal", lower_mm: 0.0, upper_mm: 20.0),
 //!         WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: 200.0),
@@ -59,6 +60,9 @@ pub struct SpaceFile {
     /// Resolution of the search's evaluations (default: the base scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fidelity: Option<Fidelity>,
+    /// Tension ramp steps of the search's evaluations (default: the base scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_steps: Option<usize>,
     pub parameters: Vec<ParameterFile>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub objective: Option<ObjectiveFile>,
@@ -254,6 +258,8 @@ pub struct DesignSpace {
     pub base_scene: Scene,
     /// Resolution of the search's evaluations.
     pub search_fidelity: Fidelity,
+    /// Tension ramp steps of the search's evaluations (`None`: the base scene's).
+    pub search_ramp_steps: Option<usize>,
     pub parameters: Vec<Parameter>,
     pub objective: Objective,
     pub constraints: Constraints,
@@ -370,16 +376,19 @@ impl DesignSpace {
     /// The design at unit point `u` as the search evaluates it: at the search fidelity and
     /// without spring curves (they are not part of any objective or constraint).
     pub fn search_design(&self, u: &[f64]) -> SceneFile {
-        let mut raw = self.design(u);
-        raw.fidelity = self.search_fidelity;
-        raw.spring_curves = None;
-        raw
+        self.for_search(self.design(u))
     }
 
     /// The base scene as the search evaluates it.
     pub fn search_base(&self) -> SceneFile {
-        let mut raw = self.base.clone();
+        self.for_search(self.base.clone())
+    }
+
+    fn for_search(&self, mut raw: SceneFile) -> SceneFile {
         raw.fidelity = self.search_fidelity;
+        if self.search_ramp_steps.is_some() {
+            raw.ramp_steps = self.search_ramp_steps;
+        }
         raw.spring_curves = None;
         raw
     }
@@ -560,6 +569,11 @@ pub fn validate_space(
                 format!("Cells(arc: {arc}, axial: {axial})"),
                 "cell counts must be ≥ 1",
             ));
+        }
+    }
+    if let Some(n) = raw.ramp_steps {
+        if !(1..=10_000).contains(&n) {
+            return Err(ck.err("ramp_steps", n, "must lie in 1..=10000"));
         }
     }
     if raw.parameters.is_empty() {
@@ -796,6 +810,7 @@ pub fn validate_space(
         base,
         base_scene,
         search_fidelity,
+        search_ramp_steps: raw.ramp_steps,
         parameters,
         objective,
         constraints,

@@ -302,6 +302,7 @@ fn bad_design_spaces_are_errors_that_name_the_field() {
             "objective.peak_weight",
         ),
         (with(wrap, "max_evals: 0"), "max_evals"),
+        (with(wrap, "ramp_steps: 0"), "ramp_steps"),
     ];
     for (text, field) in &cases {
         let err = space_from_text(text).expect_err(field);
