@@ -762,7 +762,7 @@ pub fn validate_space(
         let name = format!("{}.{suffix}", csv_safe(cuff_name));
         if parameters.iter().any(|o| o.name == name) {
             return Err(ck.err(
-                format!("{f}"),
+                f.to_string(),
                 &name,
                 "this parameter is already varied earlier in the list",
             ));
@@ -779,7 +779,7 @@ pub fn validate_space(
                 .any(|o| o.cuff == ci && radius_kind(&o.kind))
         {
             return Err(ck.err(
-                format!("{f}"),
+                f.to_string(),
                 &name,
                 "ShellRadius and ConformityOffset both set the shell radius: vary one of them",
             ));
@@ -792,7 +792,7 @@ pub fn validate_space(
     }
     let objective = Objective::from_file(raw.objective.as_ref(), &ck)?;
     let constraints = Constraints::from_file(raw.constraints.as_ref(), &ck)?;
-    let solver = raw.solver.clone().unwrap_or_default();
+    let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         if !(2..=10_000).contains(&n) {
             return Err(ck.err("solver.particles", n, "must lie in 2..=10000"));

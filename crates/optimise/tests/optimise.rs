@@ -328,3 +328,20 @@ fn bad_design_spaces_are_errors_that_name_the_field() {
     .expect_err("unknown field");
     assert!(err.to_string().contains("upper"), "{err}");
 }
+
+#[test]
+fn the_readme_design_space_example_is_valid() {
+    let readme = std::fs::read_to_string(designs().join("../README.md")).expect("README");
+    let start = readme
+        .find("```ron\nDesignSpace(")
+        .expect("a DesignSpace block in the README")
+        + "```ron\n".len();
+    let end = start + readme[start..].find("```").expect("block end");
+    let raw = parse_space(&readme[start..end], "README.md").expect("README space parses");
+    let base_path = designs().join(&raw.base);
+    let base_text = std::fs::read_to_string(&base_path).expect("base scene");
+    let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
+    let space = validate_space(&raw, "README.md", base, base_path).expect("README space is valid");
+    assert_eq!(space.dimension(), 7);
+    assert!(space.has_discrete());
+}
