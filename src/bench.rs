@@ -62,7 +62,7 @@ impl Config {
         if self.quick {
             2.0
         } else {
-            10.0
+            30.0
         }
     }
 }
