@@ -39,7 +39,7 @@ pub(crate) fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u
             &c.surface,
             c.shell_radius_m,
             c.shell_thickness_m,
-            0.0,
+            c.edge_flare_m,
             DEFAULT_CHORD_TOLERANCE_M,
         )
         .map_err(err)?;

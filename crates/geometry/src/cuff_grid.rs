@@ -157,3 +157,53 @@ mod tests {
         assert!(s.grid(0, 3).is_err());
     }
 }
+
+/// Roll the foam surface away from the limb near both axial edges with a circular flare of
+/// radius `flare_m` (tangent to the flat surface `flare_m` from each edge): a cell at distance
+/// `e < ρ` from its nearer edge moves back along its normal by `ρ − √(ρ² − (ρ − e)²)`, so the edge
+/// itself stands `ρ` clear. Sharp edges (`ρ = 0`) are where pinch points form (thesis ch. 4).
+pub fn apply_edge_flare(grid: &mut CellGrid, flare_m: Real) {
+    if !(flare_m > 0.0) {
+        return;
+    }
+    let half = 0.5 * grid.d_axial_m * grid.n_axial as Real;
+    for c in &mut grid.cells {
+        let e = half - c.axial_m.abs();
+        if e < flare_m {
+            let s = flare_m - e;
+            let drop = flare_m - (flare_m * flare_m - s * s).max(0.0).sqrt();
+            c.centre -= c.normal * drop;
+        }
+    }
+}
+
+#[cfg(test)]
+mod flare_tests {
+    use super::*;
+
+    #[test]
+    fn flare_lifts_only_the_edge_band_by_the_circle() {
+        let s = CuffSurface {
+            centre_m: Vec2::zeros(),
+            foam_radius_m: 0.06,
+            facing_rad: 0.0,
+            wrap_rad: 1.0,
+            z_centre_m: 0.1,
+            width_m: 0.04,
+        };
+        let flat = s.grid(10, 40).expect("grid");
+        let mut g = flat.clone();
+        apply_edge_flare(&mut g, 0.005);
+        for (a, b) in flat.cells.iter().zip(&g.cells) {
+            let e = 0.02 - a.axial_m.abs();
+            let drop = (a.centre - b.centre).dot(&a.normal);
+            if e >= 0.005 {
+                assert_eq!(drop, 0.0);
+            } else {
+                let s = 0.005 - e;
+                assert!((drop - (0.005 - (0.005f64.powi(2) - s * s).sqrt())).abs() < 1e-15);
+                assert!(drop > 0.0);
+            }
+        }
+    }
+}

@@ -103,6 +103,12 @@ pub enum ParameterFile {
         lower_mm: f64,
         upper_mm: f64,
     },
+    /// Radius of the flare rolling the cuff's axial edges away from the limb.
+    EdgeFlare {
+        cuff: String,
+        lower_mm: f64,
+        upper_mm: f64,
+    },
     /// Thickness of one foam layer (0 = the layer touching the limb).
     FoamThickness {
         cuff: String,
@@ -144,6 +150,10 @@ pub enum ParamKind {
         upper_deg: f64,
     },
     Width {
+        lower_mm: f64,
+        upper_mm: f64,
+    },
+    EdgeFlare {
         lower_mm: f64,
         upper_mm: f64,
     },
@@ -193,6 +203,7 @@ impl Parameter {
             ParamKind::ShellRadius { lower_mm, upper_mm }
             | ParamKind::ConformityOffset { lower_mm, upper_mm }
             | ParamKind::Width { lower_mm, upper_mm }
+            | ParamKind::EdgeFlare { lower_mm, upper_mm }
             | ParamKind::FoamThickness {
                 lower_mm, upper_mm, ..
             } => Some((*lower_mm, *upper_mm)),
@@ -347,6 +358,7 @@ impl DesignSpace {
                 (ParamKind::ShellRadius { .. }, Value::Real(x)) => cuff.shell_radius_mm = *x,
                 (ParamKind::WrapAngle { .. }, Value::Real(x)) => cuff.wrap_angle_deg = *x,
                 (ParamKind::Width { .. }, Value::Real(x)) => cuff.width_mm = *x,
+                (ParamKind::EdgeFlare { .. }, Value::Real(x)) => cuff.edge_flare_mm = Some(*x),
                 (ParamKind::FoamThickness { layer, .. }, Value::Real(x)) => {
                     cuff.foam[*layer].thickness_mm = *x
                 }
@@ -423,6 +435,7 @@ impl DesignSpace {
                     }
                     ParamKind::WrapAngle { .. } => c.wrap_angle_deg,
                     ParamKind::Width { .. } => c.width_mm,
+                    ParamKind::EdgeFlare { .. } => c.edge_flare_mm.unwrap_or(0.0),
                     ParamKind::FoamThickness { layer, .. } => c.foam[*layer].thickness_mm,
                     ParamKind::StrapTension { straps, .. } => straps
                         .first()
@@ -465,7 +478,7 @@ pub fn parse_space(text: &str, file: &str) -> Result<SpaceFile, SpaceError> {
             if message.contains("variant") {
                 message = format!(
                     "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
-                     Width, FoamThickness, FoamMaterial, StrapTension"
+                     Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension"
                 );
             }
             SpaceError::Parse {
@@ -593,6 +606,7 @@ pub fn validate_space(
             | ParameterFile::ConformityOffset { cuff, .. }
             | ParameterFile::WrapAngle { cuff, .. }
             | ParameterFile::Width { cuff, .. }
+            | ParameterFile::EdgeFlare { cuff, .. }
             | ParameterFile::FoamThickness { cuff, .. }
             | ParameterFile::FoamMaterial { cuff, .. }
             | ParameterFile::StrapTension { cuff, .. } => cuff,
@@ -682,6 +696,19 @@ pub fn validate_space(
                         upper_mm: *upper_mm,
                     },
                     "width_mm".to_string(),
+                )
+            }
+            ParameterFile::EdgeFlare {
+                lower_mm, upper_mm, ..
+            } => {
+                let c = &base.cuffs[ci];
+                ck.bounds(&f, "mm", *lower_mm, *upper_mm, 0.0, 0.5 * c.width_mm, false)?;
+                (
+                    ParamKind::EdgeFlare {
+                        lower_mm: *lower_mm,
+                        upper_mm: *upper_mm,
+                    },
+                    "edge_flare_mm".to_string(),
                 )
             }
             ParameterFile::FoamThickness {

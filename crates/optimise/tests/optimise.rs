@@ -179,8 +179,8 @@ fn merged_shards_equal_the_unsharded_sweep_byte_for_byte_at_any_thread_count() {
 fn grid_and_lhs_plans_are_deterministic_and_cover_the_bounds() {
     let space = h3_space();
     let g = plan(&space, Sampling::Grid(2)).expect("grid");
-    // 10 continuous parameters at 2 levels, 2 materials of 3 choices
-    assert_eq!(g.points.len(), 1024 * 9);
+    // 12 continuous parameters (incl. the two edge flares) at 2 levels, 2 materials of 3 choices
+    assert_eq!(g.points.len(), 4096 * 9);
     assert!(g.points[0][..8].iter().all(|&u| u == 0.0));
     assert!(g.points.last().expect("points")[..8]
         .iter()
@@ -342,6 +342,6 @@ fn the_readme_design_space_example_is_valid() {
     let base_text = std::fs::read_to_string(&base_path).expect("base scene");
     let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
     let space = validate_space(&raw, "README.md", base, base_path).expect("README space is valid");
-    assert_eq!(space.dimension(), 7);
+    assert_eq!(space.dimension(), 8);
     assert!(space.has_discrete());
 }

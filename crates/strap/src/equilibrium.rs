@@ -151,6 +151,10 @@ impl<'a> Evaluator<'a> {
                     .expect("validated scene has a non-empty grid with positive sizes")
             })
             .collect();
+        let mut grids = grids;
+        for (g, c) in grids.iter_mut().zip(&scene.cuffs) {
+            cuff_geometry::cuff_grid::apply_edge_flare(g, c.edge_flare_m);
+        }
         let pressures = grids.iter().map(|g| vec![0.0; g.cells.len()]).collect();
         let (basis, scale) = free_basis(&scene.free, &scene.pivot_m);
         let min_foam = scene

@@ -126,6 +126,10 @@ pub struct CuffFile {
     /// Shell wall thickness (default 4 mm); the strap anchors on its outer face.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub shell_thickness_mm: Option<f64>,
+    /// Radius of the flare that rolls the shell's and foam's axial edges away from the limb
+    /// (default 0: sharp edges).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_flare_mm: Option<f64>,
     /// Foam layers, the one touching the limb first.
     pub foam: Vec<LayerFile>,
     /// Foundation model for this cuff (overrides the scene's).
@@ -339,6 +343,8 @@ pub struct CuffSpec {
     pub model: ModelChoice,
     /// The Winkler rung's pressure law (linear `k`, or the tabulated nonlinear stack).
     pub spring: SpringLaw,
+    /// Axial edge flare radius (m); 0 for sharp edges.
+    pub edge_flare_m: f64,
     pub n_arc: usize,
     pub n_axial: usize,
 }
@@ -793,6 +799,17 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         } else {
             SpringLaw::Linear { k_pa_per_m }
         };
+        let edge_flare_m = match c.edge_flare_mm {
+            None => 0.0,
+            Some(r) if r.is_finite() && r >= 0.0 && r < 0.5 * c.width_mm && r < c.shell_thickness_mm.unwrap_or(4.0) => r * 1e-3,
+            Some(r) => {
+                return Err(ck.err(
+                    format!("{f}.edge_flare_mm"),
+                    r,
+                    format!("the flare radius must lie in [0, {}) mm: under half the width and under the shell thickness (the shell's edge rolls round it)", (0.5 * c.width_mm).min(c.shell_thickness_mm.unwrap_or(4.0))),
+                ))
+            }
+        };
         let facing_rad = c.facing_angle_deg.to_radians();
         let wrap_rad = c.wrap_angle_deg.to_radians();
         // Mount: the foam apex sits `standoff` outside the widest limb section under the cuff.
@@ -834,6 +851,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             k_pa_per_m,
             model,
             spring,
+            edge_flare_m,
             n_arc,
             n_axial,
         });

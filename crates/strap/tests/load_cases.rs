@@ -338,3 +338,55 @@ fn the_fitted_precompression_model_reproduces_the_computed_curve() {
         pre.preload_n
     );
 }
+
+#[test]
+fn an_edge_flare_lifts_the_edge_pressure_under_a_tilting_load() {
+    // Two cuffs and a flexion moment tilt the limb, pressing it onto one axial edge of each cuff
+    // (the pinch point). A 6 mm flare rolls those edges away: the edge rows unload. On Winkler
+    // springs the load moves inward onto a narrower flat, so the peak itself may rise — the
+    // optimiser trades the two.
+    let two = |flare: &str| {
+        format!(
+            r#"Scene(
+            limb: Limb(length_mm: 400.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]),
+            cuffs: [Cuff(name: "a", axial_mm: 100.0, width_mm: 50.0, shell_radius_mm: 56.0, wrap_angle_deg: 160.0, facing_angle_deg: 180.0, shell_thickness_mm: 8.0 {flare},
+                         foam: [(youngs_modulus_kpa: 500.0, poisson: 0.2, thickness_mm: 6.0)]),
+                    Cuff(name: "b", axial_mm: 300.0, width_mm: 50.0, shell_radius_mm: 56.0, wrap_angle_deg: 160.0, facing_angle_deg: 180.0, shell_thickness_mm: 8.0 {flare},
+                         foam: [(youngs_modulus_kpa: 500.0, poisson: 0.2, thickness_mm: 6.0)])],
+            straps: [Strap(cuff: "a", width_mm: 30.0, tension_n: 40.0), Strap(cuff: "b", width_mm: 30.0, tension_n: 40.0)],
+            fidelity: Cells(arc: 200, axial: 25),
+            load_cases: [LoadCase(name: "flexion", moment_nm: (0.0, 8.0, 0.0))],
+        )"#
+        )
+    };
+    let sharp = secure(&scene(&two("")));
+    let flared = secure(&scene(&two(", edge_flare_mm: 6.0")));
+    assert!(sharp.converged() && flared.converged());
+    // largest pressure on the cells within 2 mm of an axial edge
+    let edge = |s: &cuff_strap::securing::Solution| {
+        s.load_cases[0]
+            .cuffs
+            .iter()
+            .flat_map(|c| {
+                c.result
+                    .grid
+                    .cells
+                    .iter()
+                    .zip(&c.result.pressures_pa)
+                    .filter(|(cell, _)| 0.025 - cell.axial_m.abs() < 0.002)
+                    .map(|(_, p)| *p)
+            })
+            .fold(0.0, f64::max)
+    };
+    assert!(edge(&sharp) > 0.0);
+    assert!(
+        edge(&flared) < 0.5 * edge(&sharp),
+        "edge rows: flared {} vs sharp {}",
+        edge(&flared),
+        edge(&sharp)
+    );
+    // and an invalid flare names its field
+    let bad =
+        Scene::from_str_named(&two(", edge_flare_mm: 30.0"), "bad.ron").expect_err("too large");
+    assert_eq!(bad.field(), Some("cuffs[0].edge_flare_mm"));
+}
