@@ -199,3 +199,41 @@ fn nonlinear_layers_on_an_elastic_rung_are_refused_with_the_field() {
     let err = Scene::from_str_named(&bad, "bad.ron").expect_err("refused");
     assert_eq!(err.field(), Some("cuffs[0].foam[0].law"), "{err}");
 }
+
+#[test]
+fn grids_from_one_cell_to_a_million_give_finite_answers() {
+    for (arc, axial) in [(1usize, 1usize), (3, 2), (1000, 1000)] {
+        for model in ["Winkler", "Pasternak", "LayeredElastic"] {
+            if arc * axial > 100_000 && model != "Winkler" {
+                continue; // the elastic rungs at 10⁶ cells are a benchmark (cuff bench), not a test
+            }
+            let text = format!(
+                r#"Scene(
+                    limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]),
+                    cuffs: [Cuff(name: "c", axial_mm: 150.0, width_mm: 40.0, shell_radius_mm: 65.0, wrap_angle_deg: 120.0, facing_angle_deg: 180.0,
+                                 foam: [(material: "EVA", thickness_mm: 5.0)])],
+                    straps: [Strap(cuff: "c", width_mm: 30.0, tension_n: 39.2)],
+                    fidelity: Cells(arc: {arc}, axial: {axial}),
+                    model: {model},
+                    ramp_steps: 2,
+                )"#
+            );
+            let sc = Scene::from_str_named(&text, "grid.ron").expect("valid");
+            let sol = secure(&sc);
+            assert!(
+                sol.cuffs[0]
+                    .pressures_pa
+                    .iter()
+                    .all(|p| p.is_finite() && *p >= 0.0),
+                "{arc}x{axial} {model}"
+            );
+            assert!(
+                sol.pose.q.iter().all(|v| v.is_finite()),
+                "{arc}x{axial} {model}"
+            );
+            if sol.status == SolveStatus::Converged {
+                assert!(imbalance(&sc, &sol) < 1e-6, "{arc}x{axial} {model}");
+            }
+        }
+    }
+}
