@@ -345,3 +345,51 @@ fn the_readme_design_space_example_is_valid() {
     assert_eq!(space.dimension(), 8);
     assert!(space.has_discrete());
 }
+
+#[test]
+fn pareto_mode_reports_only_feasible_non_dominated_designs() {
+    let mut space = h3_space();
+    space.objective.pareto_points = Some(2);
+    let r = optimise(
+        &space,
+        &OptimiseOptions {
+            max_evals: Some(60),
+            ..Default::default()
+        },
+    )
+    .expect("pareto run");
+    assert!(!r.pareto.is_empty(), "no front");
+    let ev = &r.checkpoint.evaluations;
+    let pts: Vec<(f64, f64)> = r
+        .pareto
+        .iter()
+        .map(|&i| {
+            (
+                ev[i].metrics.worst_peak_pressure_kpa,
+                ev[i].metrics.worst_cop_shift_mm,
+            )
+        })
+        .collect();
+    // sorted by peak, and along the front a lower peak costs a larger CoP shift
+    for w in pts.windows(2) {
+        assert!(w[0].0 <= w[1].0 && w[0].1 >= w[1].1, "{pts:?}");
+    }
+    // no feasible evaluated design dominates a front member
+    for &i in &r.pareto {
+        assert!(space.constraints.met(&ev[i].metrics));
+        let (p, c) = (
+            ev[i].metrics.worst_peak_pressure_kpa,
+            ev[i].metrics.worst_cop_shift_mm,
+        );
+        for e in ev.iter().filter(|e| space.constraints.met(&e.metrics)) {
+            let (q, d) = (
+                e.metrics.worst_peak_pressure_kpa,
+                e.metrics.worst_cop_shift_mm,
+            );
+            assert!(
+                !(q <= p && d <= c && (q < p || d < c)),
+                "({q}, {d}) dominates ({p}, {c})"
+            );
+        }
+    }
+}
