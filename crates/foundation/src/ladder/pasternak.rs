@@ -205,52 +205,11 @@ pub(crate) fn foundation_qp(
     let rows: Vec<usize> = (0..n)
         .filter(|&i| lower[i].is_some_and(|l| l > -w_scale))
         .collect();
-    let m = rows.len();
-    let mut a_col = vec![0usize; n + 1];
-    let mut a_row = Vec::with_capacity(m);
-    let mut a_val = Vec::with_capacity(m);
-    let mut b = Vec::with_capacity(m);
-    let mut next = 0;
-    for j in 0..n {
-        if next < m && rows[next] == j {
-            a_row.push(next);
-            a_val.push(-1.0);
-            b.push(-lower[j].unwrap_or(0.0) / w_scale);
-            next += 1;
-        }
-        a_col[j + 1] = a_row.len();
-    }
-    let a_mat = CscMatrix::new(m, n, a_col, a_row, a_val);
-    let cones = [SupportedConeT::NonnegativeConeT(m)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| LadderError::SolverFailed {
-            what: "foundation QP settings".into(),
-            status: format!("{e:?}"),
-        })?;
-    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| {
-        LadderError::SolverFailed {
-            what: "foundation QP setup".into(),
-            status: format!("{e:?}"),
-        }
-    })?;
-    solver.solve();
-    let status = match solver.solution.status {
-        SolverStatus::Solved => SolveStatus::Converged,
-        SolverStatus::PrimalInfeasible
-        | SolverStatus::DualInfeasible
-        | SolverStatus::AlmostPrimalInfeasible
-        | SolverStatus::AlmostDualInfeasible => {
-            return Err(LadderError::SolverFailed {
-                what: "foundation QP".into(),
-                status: format!("{:?}", solver.solution.status),
-            })
-        }
-        // Stopped early (iteration cap, insufficient progress, reduced accuracy): a status,
-        // with the last iterate, not an error.
-        _ => SolveStatus::MaxIterations,
-    };
+    let bounds: Vec<f64> = rows
+        .iter()
+        .map(|&j| lower[j].unwrap_or(0.0) / w_scale)
+        .collect();
+    let (solver, status) = lower_bounded_qp(&p_mat, &q, &rows, &bounds, "foundation QP")?;
     let mut forces = vec![0.0; n];
     for (c, &j) in rows.iter().enumerate() {
         forces[j] = solver.solution.z[c] * scale * w_scale;
@@ -262,6 +221,67 @@ pub(crate) fn foundation_qp(
         iterations: solver.info.iterations as usize,
         residual: solver.info.res_primal.max(solver.info.res_dual),
     })
+}
+
+/// Solve `min ½ xᵀ P x + qᵀ x` subject to `x_j ≥ b_c` for `j = rows[c]` with Clarabel (`P` upper
+/// triangle, CSC). Returns the solver (solution `x`, multipliers `z` in `rows` order) and the
+/// status: infeasibility is an error, stopping early a status with the last iterate.
+pub(crate) fn lower_bounded_qp(
+    p_mat: &CscMatrix<f64>,
+    q: &[f64],
+    rows: &[usize],
+    bounds: &[f64],
+    what: &str,
+) -> Result<(DefaultSolver<f64>, SolveStatus), LadderError> {
+    let n = q.len();
+    let m = rows.len();
+    // Constraints −x_j + s = −b, s ≥ 0.
+    let mut a_col = vec![0usize; n + 1];
+    let mut a_row = Vec::with_capacity(m);
+    let mut a_val = Vec::with_capacity(m);
+    let mut b = Vec::with_capacity(m);
+    let mut next = 0;
+    for j in 0..n {
+        if next < m && rows[next] == j {
+            a_row.push(next);
+            a_val.push(-1.0);
+            b.push(-bounds[next]);
+            next += 1;
+        }
+        a_col[j + 1] = a_row.len();
+    }
+    let a_mat = CscMatrix::new(m, n, a_col, a_row, a_val);
+    let cones = [SupportedConeT::NonnegativeConeT(m)];
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .build()
+        .map_err(|e| LadderError::SolverFailed {
+            what: format!("{what} settings"),
+            status: format!("{e:?}"),
+        })?;
+    let mut solver = DefaultSolver::new(p_mat, q, &a_mat, &b, &cones, settings).map_err(|e| {
+        LadderError::SolverFailed {
+            what: format!("{what} setup"),
+            status: format!("{e:?}"),
+        }
+    })?;
+    solver.solve();
+    let status = match solver.solution.status {
+        SolverStatus::Solved => SolveStatus::Converged,
+        SolverStatus::PrimalInfeasible
+        | SolverStatus::DualInfeasible
+        | SolverStatus::AlmostPrimalInfeasible
+        | SolverStatus::AlmostDualInfeasible => {
+            return Err(LadderError::SolverFailed {
+                what: what.into(),
+                status: format!("{:?}", solver.solution.status),
+            })
+        }
+        // Stopped early (iteration cap, insufficient progress, reduced accuracy): a status,
+        // with the last iterate, not an error.
+        _ => SolveStatus::MaxIterations,
+    };
+    Ok((solver, status))
 }
 
 #[cfg(test)]

@@ -104,16 +104,13 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
-};
 use rustfft::{num_complex::Complex, Fft, FftPlanner};
 
 use super::auto::choose_for_layers;
 use super::contact::{self, Control, PcgSettings, SolveStatus};
 use super::influence::ComplianceOperator;
 use super::kernel::{plane_strain_modulus, Compliance};
-use super::pasternak::vlasov_parameters;
+use super::pasternak::{lower_bounded_qp, vlasov_parameters};
 use super::special::{bessel_j0, gauss_legendre};
 use super::winkler::winkler_modulus;
 use super::{Fidelity, LadderError, Layer, Model};
@@ -1090,50 +1087,8 @@ fn pasternak_solve(
     let p_mat = grid.upper_csc(areas, scale);
     let q = vec![0.0; n];
     let rows: Vec<usize> = (0..n).filter(|&i| overlap[i] > 0.0).collect();
-    let m = rows.len();
-    let mut a_col = vec![0usize; n + 1];
-    let mut a_row = Vec::with_capacity(m);
-    let mut a_val = Vec::with_capacity(m);
-    let mut b = Vec::with_capacity(m);
-    let mut next = 0;
-    for j in 0..n {
-        if next < m && rows[next] == j {
-            a_row.push(next);
-            a_val.push(-1.0);
-            b.push(-overlap[j] / d_max);
-            next += 1;
-        }
-        a_col[j + 1] = a_row.len();
-    }
-    let a_mat = CscMatrix::new(m, n, a_col, a_row, a_val);
-    let cones = [SupportedConeT::NonnegativeConeT(m)];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .build()
-        .map_err(|e| LadderError::SolverFailed {
-            what: "cuff Pasternak QP settings".into(),
-            status: format!("{e:?}"),
-        })?;
-    let mut solver = DefaultSolver::new(&p_mat, &q, &a_mat, &b, &cones, settings).map_err(|e| {
-        LadderError::SolverFailed {
-            what: "cuff Pasternak QP setup".into(),
-            status: format!("{e:?}"),
-        }
-    })?;
-    solver.solve();
-    let mut status = match solver.solution.status {
-        SolverStatus::Solved => SolveStatus::Converged,
-        SolverStatus::PrimalInfeasible
-        | SolverStatus::DualInfeasible
-        | SolverStatus::AlmostPrimalInfeasible
-        | SolverStatus::AlmostDualInfeasible => {
-            return Err(LadderError::SolverFailed {
-                what: "cuff Pasternak QP".into(),
-                status: format!("{:?}", solver.solution.status),
-            })
-        }
-        _ => SolveStatus::MaxIterations,
-    };
+    let bounds: Vec<f64> = rows.iter().map(|&j| overlap[j] / d_max).collect();
+    let (solver, mut status) = lower_bounded_qp(&p_mat, &q, &rows, &bounds, "cuff Pasternak QP")?;
     let iterations = solver.info.iterations as usize;
     let mut forces = vec![0.0; n];
     for (c, &j) in rows.iter().enumerate() {
