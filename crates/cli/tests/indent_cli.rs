@@ -6,25 +6,14 @@
 //! thesis sphere against Hertz `F = 4/3 E* √R d^{3/2}` (Johnson, *Contact Mechanics*, §4.2).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+mod common;
+use common::{cuff, designs};
 
 /// Relative tolerance of the shipped cases against their references (issue 3: 1 %).
 const REFERENCE_TOLERANCE: f64 = 0.01;
 /// Relative tolerance when matching an FE case's parameters.
 const PARAMETER_MATCH: f64 = 1e-9;
-
-fn cuff(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .args(args)
-        .output()
-        .expect("the cuff binary runs")
-}
-
-fn designs(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
 
 fn fe_reference() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/fe_thin_layer.json")

@@ -1,28 +1,14 @@
 //! End-to-end: `cuff optimise`, `cuff sweep` and `cuff merge` on the shipped H3 design space.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn cuff(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .args(args)
-        .output()
-        .expect("the cuff binary runs")
-}
+mod common;
+use common::{cuff, json, s};
 
 fn space() -> String {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../designs/h3-shank-space.ron")
         .display()
         .to_string()
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf-8 path")
-}
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).expect("file exists")).expect("valid JSON")
 }
 
 fn read(p: PathBuf) -> Vec<u8> {

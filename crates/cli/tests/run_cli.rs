@@ -1,20 +1,7 @@
 //! End-to-end: run the real `cuff` binary on scenes in temporary folders.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn cuff(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .args(args)
-        .output()
-        .expect("the cuff binary runs")
-}
-
-fn designs(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
+mod common;
+use common::{cuff, designs, json};
 
 const SCENE: &str = r#"Scene(
     name: "cli test",
@@ -25,11 +12,6 @@ const SCENE: &str = r#"Scene(
     straps: [Strap(cuff: "front cuff", width_mm: 40.0, tension_n: 39.2)],
     fidelity: Fast,
 )"#;
-
-fn json(path: &Path) -> serde_json::Value {
-    serde_json::from_str(&std::fs::read_to_string(path).expect("summary.json exists"))
-        .expect("valid JSON")
-}
 
 #[test]
 fn run_writes_summary_csv_and_png_that_agree() {

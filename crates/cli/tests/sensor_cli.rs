@@ -2,25 +2,9 @@
 //! designs/h3-shank.ron into `sensor_distal_9811e.asf`, `cuff metrics` reads it back to the
 //! summary's numbers, and `cuff compare` holds recordings against the scene.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn cuff(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .args(args)
-        .output()
-        .expect("the cuff binary runs")
-}
-
-fn designs(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().expect("utf8 path")
-}
+use std::path::Path;
+mod common;
+use common::{cuff, designs, s};
 
 fn json_of(bytes: &[u8]) -> serde_json::Value {
     serde_json::from_slice(bytes)

@@ -2,21 +2,9 @@
 //! and foam insert, checked from the files alone.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn cuff(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .args(args)
-        .output()
-        .expect("the cuff binary runs")
-}
-
-fn designs(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
+use std::path::Path;
+mod common;
+use common::{cuff, designs};
 
 /// Parse an STL file, weld vertices by position, check every edge is shared by exactly two
 /// consistently oriented triangles; return (signed volume mm³, z range mm).

@@ -117,11 +117,8 @@ pub fn sweep_all(
                 displacement: xi,
                 force: b.dot(&e.residual),
                 stiffness: -(b.transpose() * j * b)[(0, 0)],
-                cuff_force_n: e
-                    .cuff_wrenches
-                    .iter()
-                    .enumerate()
-                    .map(|(ci, _)| {
+                cuff_force_n: (0..ev.grids.len())
+                    .map(|ci| {
                         ev.pressures[ci]
                             .iter()
                             .zip(&ev.grids[ci].cells)
