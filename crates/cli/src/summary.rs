@@ -141,15 +141,25 @@ pub struct CuffSummary {
     pub foundation_modulus_mpa_per_mm: f64,
     pub max_compression_strain: f64,
     pub cells: [usize; 2],
+    /// A floating clamp shell (pressed on by its strap) rather than a shell fixed to the exo.
+    pub floating: bool,
+    /// For a floating clamp: how far its strap moved it from the mounted position `[x, y]` (mm).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub clamp_offset_mm: Option<[f64; 2]>,
 }
 
 #[derive(Debug, Serialize)]
 pub struct StrapSummary {
     pub name: String,
     pub tension_n: f64,
+    /// The strap's net pull: on the limb, or on its clamp shell when `over_clamp` names one.
     pub net_force_n: [f64; 3],
+    /// Skin pressure under the strap; 0 over a clamp shell (the strap does not touch the skin).
     pub skin_pressure_kpa: f64,
     pub skin_pressure_mmhg: f64,
+    /// The floating clamp shell the strap closes over.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub over_clamp: Option<String>,
 }
 
 pub fn status_name(s: SolveStatus) -> &'static str {
@@ -214,6 +224,8 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                     foundation_modulus_mpa_per_mm: c.k_pa_per_m * 1e-9,
                     max_compression_strain: c.max_strain,
                     cells: [c.grid.n_arc, c.grid.n_axial],
+                    floating: c.clamp_offset_m.is_some(),
+                    clamp_offset_mm: c.clamp_offset_m.map(|d| [mm(d.x), mm(d.y)]),
                 }
             })
             .collect(),
@@ -226,6 +238,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                 net_force_n: v3(s.force_n, |x| x),
                 skin_pressure_kpa: kpa(s.skin_pressure_pa),
                 skin_pressure_mmhg: mmhg(s.skin_pressure_pa),
+                over_clamp: s.clamp.clone(),
             })
             .collect(),
         load_cases: sol.load_cases.iter().map(load_case_summary).collect(),
@@ -395,10 +408,17 @@ pub fn render_text(s: &Summary) -> String {
     if s.initial_overlap_mm > 1e-3 {
         let _ = writeln!(o, "warning: the limb overlaps the foam by {:.2} mm before strapping (limb wider than the cuff)", s.initial_overlap_mm);
     }
+    let w = s
+        .cuffs
+        .iter()
+        .map(|c| c.name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(12);
     let _ = writeln!(o);
     let _ = writeln!(
         o,
-        "{:<12} {:>18} {:>10} {:>10} {:>8} {:>9} {:>9} {:>16}",
+        "{:<w$} {:>18} {:>10} {:>10} {:>8} {:>9} {:>9} {:>16}",
         "cuff",
         "peak kPa (mmHg)",
         "p95 kPa",
@@ -415,7 +435,7 @@ pub fn render_text(s: &Summary) -> String {
             .unwrap_or_else(|| "-".into());
         let _ = writeln!(
             o,
-            "{:<12} {:>8.2} ({:>6.1}) {:>10.2} {:>10.2} {:>7.1}% {:>8.1}% {:>9.2} {:>16}",
+            "{:<w$} {:>8.2} ({:>6.1}) {:>10.2} {:>10.2} {:>7.1}% {:>8.1}% {:>9.2} {:>16}",
             c.name,
             c.peak_pressure_kpa,
             c.peak_pressure_mmhg,
@@ -430,6 +450,27 @@ pub fn render_text(s: &Summary) -> String {
     let _ = writeln!(o);
     for st in &s.straps {
         let f = st.net_force_n;
+        if let Some(clamp) = &st.over_clamp {
+            let d = s
+                .cuffs
+                .iter()
+                .find(|c| &c.name == clamp)
+                .and_then(|c| c.clamp_offset_mm)
+                .unwrap_or([0.0; 2]);
+            let _ = writeln!(
+                o,
+                "{}: tension {:.1} N over the clamp shell {clamp:?}, pressing it on with {:.2} N [{:+.2}, {:+.2}, {:+.2}] (no skin contact); the clamp moved {:+.3}, {:+.3} mm",
+                st.name,
+                st.tension_n,
+                (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
+                f[0],
+                f[1],
+                f[2],
+                d[0],
+                d[1]
+            );
+            continue;
+        }
         let _ = writeln!(
             o,
             "{}: tension {:.1} N, net pull {:.2} N [{:+.2}, {:+.2}, {:+.2}], skin pressure under the strap ≈ {:.2} kPa ({:.1} mmHg)",
@@ -451,7 +492,7 @@ pub fn render_text(s: &Summary) -> String {
         );
         let _ = writeln!(
             o,
-            "{:<34} {:<12} {:>9} {:>8} {:>18} {:>9} {:>12}",
+            "{:<34} {:<w$} {:>9} {:>8} {:>18} {:>9} {:>12}",
             "load case", "cuff", "peak kPa", "active", "CoP shift mm", "friction", "limb mm"
         );
         for l in &s.load_cases {
@@ -463,7 +504,7 @@ pub fn render_text(s: &Summary) -> String {
                 let d = l.limb_displacement_mm;
                 let _ = writeln!(
                     o,
-                    "{:<34} {:<12} {:>9.2} {:>7.1}% {:>18} {:>8.0}% {:>12}{}",
+                    "{:<34} {:<w$} {:>9.2} {:>7.1}% {:>18} {:>8.0}% {:>12}{}",
                     if i == 0 { l.name.as_str() } else { "" },
                     c.name,
                     c.peak_pressure_kpa,

@@ -10,6 +10,7 @@
 //! iterates cannot throw the pose away. A free coordinate with neither stiffness nor load
 //! (e.g. the twist of a circular limb) is indeterminate and is held.
 
+use crate::clamp::{solve_clamp, ClampFailure};
 use crate::routing::{strap_load, StrapLoad, Tensioning};
 use crate::scene::Scene;
 use cuff_foundation::ladder::surface2d::{CuffContact, CuffModel, CuffSolveSettings};
@@ -17,7 +18,7 @@ use cuff_foundation::ladder::Layer as LadderLayer;
 use cuff_foundation::overlap::overlap_field;
 use cuff_foundation::winkler;
 use cuff_geometry::cuff_grid::CellGrid;
-use cuff_geometry::math::{Mat6, Vec3, Vec6};
+use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
 use nalgebra::{DMatrix, DVector};
 
@@ -96,8 +97,12 @@ pub struct Evaluator<'a> {
     /// Per cuff: the rung it is solved with and why.
     pub models: Vec<(CuffModel, String)>,
     solvers: Vec<Option<Box<LadderCuff>>>,
-    /// Set when a ladder contact solve rejected its input (a bug, reported as a status).
+    /// Set when a ladder contact solve rejected its input (a bug, reported as a status), or a
+    /// floating clamp's force balance failed.
     pub contact_failure: Option<String>,
+    /// Per cuff: a floating clamp's in-plane offset from its mounted position (m); zero for
+    /// shells fixed to the exo. Warm start of the next clamp solve.
+    pub clamp_offsets: Vec<Vec2>,
     basis: DMatrix<f64>,
     /// `(BᵀB)⁻¹ Bᵀ`, to spread a Jacobian known on the free motions back to `q`.
     basis_pinv: DMatrix<f64>,
@@ -182,6 +187,7 @@ impl<'a> Evaluator<'a> {
             ],
             solvers: (0..n).map(|_| None).collect(),
             contact_failure: None,
+            clamp_offsets: vec![Vec2::zeros(); n],
             basis,
             basis_pinv,
             scale,
@@ -249,7 +255,42 @@ impl<'a> Evaluator<'a> {
         let mut j = Mat6::zeros();
         let mut cuff_wrenches = Vec::with_capacity(self.scene.cuffs.len());
         let mut max_overlaps = Vec::with_capacity(self.scene.cuffs.len());
+        let mut clamp_loads: Vec<Option<StrapLoad>> = vec![None; self.scene.straps.len()];
         for (ci, cuff) in self.scene.cuffs.iter().enumerate() {
+            if let Some(si) = cuff.clamp_strap {
+                let c = match solve_clamp(
+                    self.scene,
+                    ci,
+                    &self.grids[ci],
+                    &mut self.pressures[ci],
+                    &mut self.clamp_offsets[ci],
+                    pose,
+                    mode.tensioning(self.scene, si),
+                    jacobian,
+                ) {
+                    Ok(c) => c,
+                    Err(ClampFailure::Unroutable) => return None,
+                    Err(e) => {
+                        self.contact_failure = Some(format!("clamp {:?}: {e}", cuff.name));
+                        return None;
+                    }
+                };
+                r += c.wrench;
+                j += c.jacobian;
+                cuff_wrenches.push(c.wrench);
+                max_overlaps.push(c.max_overlap_m);
+                let s = &c.strap;
+                clamp_loads[si] = Some(StrapLoad {
+                    wrench: Vec6::zeros(),
+                    jacobian: Mat6::zeros(),
+                    force_n: Vec3::new(s.force_n.x, s.force_n.y, 0.0),
+                    tangent_points: s.contact_points,
+                    end_tensions_n: s.end_tensions_n,
+                    wrap_angle_rad: s.wrap_angle_rad,
+                    length_m: s.length_m,
+                });
+                continue;
+            }
             let Some(l) = self.solvers[ci].as_deref_mut() else {
                 let e = winkler::evaluate_with(
                     &self.scene.limb,
@@ -318,6 +359,11 @@ impl<'a> Evaluator<'a> {
         }
         let mut straps = Vec::with_capacity(self.scene.straps.len());
         for (si, s) in self.scene.straps.iter().enumerate() {
+            if let Some(load) = clamp_loads[si].take() {
+                // over a clamp: it loads the clamp, whose foam (above) passes it to the limb
+                straps.push(load);
+                continue;
+            }
             let load = strap_load(
                 &self.scene.limb,
                 &self.scene.cuffs[s.cuff],

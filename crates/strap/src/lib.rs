@@ -5,6 +5,7 @@
 //!   only place units are converted).
 //! * [`routing`]: a strap over the limb's open side — capstan friction while tightening, an
 //!   elastic band once fastened; its load `T_A t_A + T_B t_B` with the Jacobian; skin pressure.
+//! * [`clamp`]: a floating clamp shell pressed on by its strap, condensed onto the limb's pose.
 //! * [`equilibrium`]: the Newton solve of the limb pose equilibrium on the free DOFs.
 //! * [`securing`]: first-contact placement and the tension ramp; then what the scene names:
 //! * [`load_cases`]: gait loads on the secured limb, per-cuff metrics, CoP shift, separation;
@@ -14,6 +15,7 @@
 //! It knows geometry and foundations; it does not know optimisers, files or terminals, and never
 //! prints.
 
+pub mod clamp;
 pub mod equilibrium;
 pub mod error;
 pub mod friction;

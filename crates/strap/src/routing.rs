@@ -41,7 +41,7 @@ use cuff_geometry::limb::{LimbSurface, Section};
 use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
 use cuff_geometry::tangent::{strap_leg, StrapLeg, WrapSense};
-use nalgebra::{Matrix2x6, RowVector6};
+use nalgebra::{Matrix2, Matrix2x6, RowVector2};
 use std::f64::consts::PI;
 
 /// How the end tensions are set.
@@ -134,12 +134,12 @@ fn eccentric_anomaly(sec: &Section, p: Vec2) -> f64 {
     (p.y / sec.b_m).atan2(p.x / sec.a_m)
 }
 
+/// A strap's two legs round a convex outline centred at `centre`; every gradient below is with
+/// respect to that centre (`∂/∂c`), chained to the pose (the limb) or to the clamp's offset.
 struct Legs {
     a: StrapLeg,
     b: StrapLeg,
     centre: Vec2,
-    dc_dq: Matrix2x6<f64>,
-    z_c: f64,
 }
 
 fn legs(limb: &LimbSurface, cuff: &CuffSpec, pose: &Pose) -> Option<(Legs, Section, Vec2, Vec2)> {
@@ -150,22 +150,11 @@ fn legs(limb: &LimbSurface, cuff: &CuffSpec, pose: &Pose) -> Option<(Legs, Secti
     let (pa, pb) = anchors(cuff);
     let a = strap_leg(pa, centre, sec.a_m, sec.b_m, WrapSense::CounterClockwise)?;
     let b = strap_leg(pb, centre, sec.a_m, sec.b_m, WrapSense::Clockwise)?;
-    Some((
-        Legs {
-            a,
-            b,
-            centre,
-            dc_dq: centre_jacobian(z_c),
-            z_c,
-        },
-        sec,
-        pa,
-        pb,
-    ))
+    Some((Legs { a, b, centre }, sec, pa, pb))
 }
 
-/// Turning angle `Φ` and its gradient with respect to `q`.
-fn wrap_angle(l: &Legs) -> (f64, RowVector6<f64>) {
+/// Turning angle `Φ` and its gradient with respect to the centre.
+fn wrap_angle(l: &Legs) -> (f64, RowVector2<f64>) {
     let (ta, tb) = (l.a.pull_dir, l.b.pull_dir);
     let from = -ta;
     let mut phi = cross2(from, tb).atan2(from.dot(&tb));
@@ -173,56 +162,43 @@ fn wrap_angle(l: &Legs) -> (f64, RowVector6<f64>) {
         phi += 2.0 * PI;
     }
     // dθ(t) = t × dt for a unit vector; θ(−t_A) moves like θ(t_A)
-    let dphi_dc = {
-        let ga = l.a.d_pull_d_centre;
-        let gb = l.b.d_pull_d_centre;
-        let row = |g: &nalgebra::Matrix2<f64>, t: Vec2| {
-            nalgebra::RowVector2::new(
-                t.x * g[(1, 0)] - t.y * g[(0, 0)],
-                t.x * g[(1, 1)] - t.y * g[(0, 1)],
-            )
-        };
-        row(&gb, tb) - row(&ga, ta)
+    let row = |g: &Matrix2<f64>, t: Vec2| {
+        RowVector2::new(
+            t.x * g[(1, 0)] - t.y * g[(0, 0)],
+            t.x * g[(1, 1)] - t.y * g[(0, 1)],
+        )
     };
-    (phi, dphi_dc * l.dc_dq)
+    (
+        phi,
+        row(&l.b.d_pull_d_centre, tb) - row(&l.a.d_pull_d_centre, ta),
+    )
 }
 
-/// The strap's path length and its gradient `∂L/∂q = −(t_A + t_B)ᵀ ∂c/∂q`.
-fn path_length(l: &Legs, sec: &Section, pa: Vec2, pb: Vec2) -> (f64, RowVector6<f64>) {
-    let ta_pt = l.a.tangent_point - l.centre;
-    let tb_pt = l.b.tangent_point - l.centre;
-    let t0 = eccentric_anomaly(sec, ta_pt);
-    let mut t1 = eccentric_anomaly(sec, tb_pt);
-    while t1 <= t0 {
-        t1 += 2.0 * PI;
-    }
-    let len = (pa - l.a.tangent_point).norm()
-        + (pb - l.b.tangent_point).norm()
-        + outline_arc_length(sec, t0, t1);
+/// The strap's path length `|A − T_A| + |B − T_B| + arc` and its gradient
+/// `∂L/∂c = −(t_A + t_B)ᵀ` (envelope theorem; also exact at a fixed corner, where the arc's ends
+/// do not move on the outline).
+fn path_length(l: &Legs, pa: Vec2, pb: Vec2, arc_m: f64) -> (f64, RowVector2<f64>) {
+    let len = (pa - l.a.tangent_point).norm() + (pb - l.b.tangent_point).norm() + arc_m;
     let g = -(l.a.pull_dir + l.b.pull_dir);
-    (len, nalgebra::RowVector2::new(g.x, g.y) * l.dc_dq)
+    (len, RowVector2::new(g.x, g.y))
 }
 
-/// The strap's load at `pose` under `mode`. `None` when an anchor lies inside the limb outline.
-pub fn strap_load(
-    limb: &LimbSurface,
-    cuff: &CuffSpec,
+/// End tensions `[T_A, T_B]` and their gradients with respect to the centre, from the turning
+/// angle (capstan while tightening) or the path length (fastened band).
+fn end_tensions(
     strap: &StrapSpec,
     mode: Tensioning,
-    pose: &Pose,
-) -> Option<StrapLoad> {
+    (phi, dphi): (f64, RowVector2<f64>),
+    (length, dlen): (f64, RowVector2<f64>),
+) -> ([f64; 2], [RowVector2<f64>; 2]) {
     use Tensioning::{Fastened, Tightening};
-    let (l, sec, pa, pb) = legs(limb, cuff, pose)?;
-    let (phi, dphi) = wrap_angle(&l);
-    let (length, dlen) = path_length(&l, &sec, pa, pb);
-    // end tensions [T_A, T_B] and their gradients
-    let (ta, tb, dta, dtb) = match mode {
+    match mode {
         Tightening { pulled_n } => {
             let far = pulled_n * (-strap.friction * phi).exp();
             let dfar = dphi * (-strap.friction * far);
             match strap.pulled_edge {
-                PulledEdge::Ccw => (pulled_n, far, RowVector6::zeros(), dfar),
-                PulledEdge::Cw => (far, pulled_n, dfar, RowVector6::zeros()),
+                PulledEdge::Ccw => ([pulled_n, far], [RowVector2::zeros(), dfar]),
+                PulledEdge::Cw => ([far, pulled_n], [dfar, RowVector2::zeros()]),
             }
         }
         Fastened {
@@ -234,25 +210,46 @@ pub fn strap_load(
             let dt = k * (length - length0_m);
             let (ta, tb) = (t_a0_n + dt, t_b0_n + dt);
             let g = dlen * k;
-            (
-                ta.max(0.0),
-                tb.max(0.0),
-                if ta > 0.0 { g } else { RowVector6::zeros() },
-                if tb > 0.0 { g } else { RowVector6::zeros() },
-            )
+            let grad = |t: f64| if t > 0.0 { g } else { RowVector2::zeros() };
+            ([ta.max(0.0), tb.max(0.0)], [grad(ta), grad(tb)])
         }
+    }
+}
+
+/// The strap's load at `pose` under `mode`. `None` when an anchor lies inside the limb outline.
+pub fn strap_load(
+    limb: &LimbSurface,
+    cuff: &CuffSpec,
+    strap: &StrapSpec,
+    mode: Tensioning,
+    pose: &Pose,
+) -> Option<StrapLoad> {
+    let (l, sec, pa, pb) = legs(limb, cuff, pose)?;
+    let z_c = cuff.surface.z_centre_m;
+    let dc_dq = centre_jacobian(z_c);
+    let (phi, dphi) = wrap_angle(&l);
+    let arc = {
+        let t0 = eccentric_anomaly(&sec, l.a.tangent_point - l.centre);
+        let mut t1 = eccentric_anomaly(&sec, l.b.tangent_point - l.centre);
+        while t1 <= t0 {
+            t1 += 2.0 * PI;
+        }
+        outline_arc_length(&sec, t0, t1)
     };
+    let (length, dlen) = path_length(&l, pa, pb, arc);
+    let ([ta, tb], [dta, dtb]) = end_tensions(strap, mode, (phi, dphi), (length, dlen));
+    let (dta, dtb) = (dta * dc_dq, dtb * dc_dq);
     let mut w = Vec6::zeros();
     let mut jac = Mat6::zeros();
     let mut force = Vec3::zeros();
     for (leg, t, dt) in [(&l.a, ta, dta), (&l.b, tb, dtb)] {
-        let x = Vec3::new(leg.tangent_point.x, leg.tangent_point.y, l.z_c);
+        let x = Vec3::new(leg.tangent_point.x, leg.tangent_point.y, z_c);
         let dir = Vec3::new(leg.pull_dir.x, leg.pull_dir.y, 0.0);
         let f = dir * t;
         force += f;
         w += wrench(&x, &f);
-        let ddir = leg.d_pull_d_centre * l.dc_dq; // 2×6
-        let dx = leg.d_point_d_centre * l.dc_dq; // 2×6
+        let ddir = leg.d_pull_d_centre * dc_dq; // 2×6
+        let dx = leg.d_point_d_centre * dc_dq; // 2×6
         for j in 0..6 {
             // F = t dir:  ∂F = dir ∂t + t ∂dir;   M = x × F:  ∂M = ∂x × F + x × ∂F
             let dfj = dir * dt[j] + Vec3::new(ddir[(0, j)], ddir[(1, j)], 0.0) * t;
@@ -272,6 +269,140 @@ pub fn strap_load(
         force_n: force,
         tangent_points: [l.a.tangent_point, l.b.tangent_point],
         end_tensions_n: [ta, tb],
+        wrap_angle_rad: phi,
+        length_m: length,
+    })
+}
+
+/// The load of a strap that closes over a floating clamp shell, on that shell.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClampStrapLoad {
+    /// In-plane force `T_A t_A + T_B t_B` on the clamp (N).
+    pub force_n: Vec2,
+    /// `∂force/∂d`, with `d` the clamp's in-plane offset (N/m).
+    pub stiffness_n_per_m: Matrix2<f64>,
+    /// Where the strap meets the clamp's outer face: `[A side, B side]` (m, at the clamp's
+    /// offset). A point at the clamp's edge means the strap bends over the shell's corner there.
+    pub contact_points: [Vec2; 2],
+    pub end_tensions_n: [f64; 2],
+    /// Turning angle over the clamp, corners included (rad).
+    pub wrap_angle_rad: f64,
+    /// Path length anchor to anchor (m).
+    pub length_m: f64,
+}
+
+/// Outer radius of a shell: where a strap runs over it (m).
+pub fn outer_radius_m(cuff: &CuffSpec) -> f64 {
+    cuff.shell_radius_m + cuff.shell_thickness_m
+}
+
+/// The leg from `anchor` onto the clamp's outer arc (circle `(centre, R)` spanning `[lo, hi]`):
+/// the tangent when its point lies on the arc, else the arc's end `corner` (the strap bends over
+/// the shell's edge), with `∂x/∂c = I`, `∂t/∂c = −(I − t tᵀ)/|A − x|`.
+fn clamp_leg(
+    anchor: Vec2,
+    centre: Vec2,
+    radius: f64,
+    (lo, hi): (f64, f64),
+    sense: WrapSense,
+) -> Option<StrapLeg> {
+    let facing = 0.5 * (lo + hi);
+    let half = 0.5 * (hi - lo);
+    let corner_angle = match sense {
+        WrapSense::CounterClockwise => lo,
+        WrapSense::Clockwise => hi,
+    };
+    if let Some(leg) = strap_leg(anchor, centre, radius, radius, sense) {
+        let p = leg.tangent_point - centre;
+        let rel = wrap_pi(p.y.atan2(p.x) - facing);
+        let on_arc = match sense {
+            WrapSense::CounterClockwise => rel >= -half,
+            WrapSense::Clockwise => rel <= half,
+        };
+        if on_arc {
+            return Some(leg);
+        }
+    }
+    let x = centre + Vec2::new(corner_angle.cos(), corner_angle.sin()) * radius;
+    let v = anchor - x;
+    let len = v.norm();
+    if !(len > 1e-12) {
+        return None;
+    }
+    let t = v / len;
+    // the strap must turn onto the arc the way it wraps (convex corner), or it misses the shell
+    let along = match sense {
+        WrapSense::CounterClockwise => Vec2::new(-corner_angle.sin(), corner_angle.cos()),
+        WrapSense::Clockwise => Vec2::new(corner_angle.sin(), -corner_angle.cos()),
+    };
+    let turn = cross2(-t, along);
+    let convex = match sense {
+        WrapSense::CounterClockwise => turn >= -1e-12,
+        WrapSense::Clockwise => turn <= 1e-12,
+    };
+    if !convex {
+        return None;
+    }
+    Some(StrapLeg {
+        tangent_point: x,
+        pull_dir: t,
+        d_pull_d_centre: -(Matrix2::identity() - t * t.transpose()) / len,
+        d_point_d_centre: Matrix2::identity(),
+    })
+}
+
+fn wrap_pi(a: f64) -> f64 {
+    let mut a = a % (2.0 * PI);
+    if a > PI {
+        a -= 2.0 * PI;
+    }
+    if a <= -PI {
+        a += 2.0 * PI;
+    }
+    a
+}
+
+/// A strap anchored on `host` that closes over the floating `clamp` shell at in-plane offset
+/// `offset` from its mounted position: legs from the host's anchors onto the clamp's outer arc
+/// (tangent or over its corners), capstan friction over the shell while tightening, an elastic
+/// band once fastened. The force on the clamp is `F = T_A t_A + T_B t_B` and
+/// `∂F/∂d = Σ (t ∇T + T ∂t/∂c)`. `None` when the strap cannot be routed over the clamp.
+pub fn clamp_strap_load(
+    host: &CuffSpec,
+    clamp: &CuffSpec,
+    strap: &StrapSpec,
+    mode: Tensioning,
+    offset: Vec2,
+) -> Option<ClampStrapLoad> {
+    let (pa, pb) = anchors(host);
+    let centre = clamp.surface.centre_m + offset;
+    let r = outer_radius_m(clamp);
+    let edges = clamp.surface.edge_angles();
+    let a = clamp_leg(pa, centre, r, edges, WrapSense::CounterClockwise)?;
+    let b = clamp_leg(pb, centre, r, edges, WrapSense::Clockwise)?;
+    let l = Legs { a, b, centre };
+    let (phi, dphi) = wrap_angle(&l);
+    let arc = {
+        let (pa_c, pb_c) = (l.a.tangent_point - centre, l.b.tangent_point - centre);
+        let mut d = pb_c.y.atan2(pb_c.x) - pa_c.y.atan2(pa_c.x);
+        while d < 0.0 {
+            d += 2.0 * PI;
+        }
+        r * d
+    };
+    let (length, dlen) = path_length(&l, pa, pb, arc);
+    let (t, dt) = end_tensions(strap, mode, (phi, dphi), (length, dlen));
+    let mut force = Vec2::zeros();
+    let mut k = Matrix2::zeros();
+    for (leg, t, dt) in [(&l.a, t[0], dt[0]), (&l.b, t[1], dt[1])] {
+        force += leg.pull_dir * t;
+        k += leg.pull_dir * dt + leg.d_pull_d_centre * t;
+    }
+    Some(ClampStrapLoad {
+        force_n: force,
+        stiffness_n_per_m: k,
+        contact_points: [l.a.tangent_point, l.b.tangent_point],
+        end_tensions_n: t,
         wrap_angle_rad: phi,
         length_m: length,
     })

@@ -194,6 +194,11 @@ pub struct StrapFile {
     /// A foam pad under the strap on the skin.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pad: Option<PadFile>,
+    /// Name of a floating clamp shell (another cuff, facing the open side) that this strap
+    /// closes over instead of the skin: the strap presses the shell onto the limb through the
+    /// shell's own foam (the thesis' custom two-shell design).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clamp: Option<String>,
 }
 
 /// Which end of a strap is pulled while fastening.
@@ -347,6 +352,16 @@ pub struct CuffSpec {
     pub edge_flare_m: f64,
     pub n_arc: usize,
     pub n_axial: usize,
+    /// For a floating clamp shell: the strap that presses it on (index into `Scene::straps`).
+    /// `None` for a shell fixed to the exoskeleton.
+    pub clamp_strap: Option<usize>,
+}
+
+impl CuffSpec {
+    /// Whether the shell floats (a clamp pulled on by a strap) rather than being fixed to the exo.
+    pub fn is_floating(&self) -> bool {
+        self.clamp_strap.is_some()
+    }
 }
 
 /// A validated strap.
@@ -362,6 +377,8 @@ pub struct StrapSpec {
     /// `EA` of the fastened band (N).
     pub axial_stiffness_n: f64,
     pub pad: Option<PadSpec>,
+    /// The floating clamp shell the strap closes over (index into `Scene::cuffs`), if any.
+    pub clamp: Option<usize>,
 }
 
 /// A validated strap pad.
@@ -854,6 +871,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             edge_flare_m,
             n_arc,
             n_axial,
+            clamp_strap: None,
         });
     }
     let total: usize = cuffs.iter().map(|c| c.n_arc * c.n_axial).sum();
@@ -861,7 +879,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         return Err(ck.err("fidelity", total, format!("the scene would need {total} cells; the memory cap is {MAX_CELLS_TOTAL} (about 1 GB): use fewer cells")));
     }
 
-    let mut straps = Vec::with_capacity(raw.straps.len());
+    let mut straps: Vec<StrapSpec> = Vec::with_capacity(raw.straps.len());
     for (i, s) in raw.straps.iter().enumerate() {
         let f = format!("straps[{i}]");
         let cuff = cuffs.iter().position(|c| c.name == s.cuff).ok_or_else(|| {
@@ -919,6 +937,44 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             }
             None => None,
         };
+        let clamp = match &s.clamp {
+            None => None,
+            Some(name) => {
+                let field = format!("{f}.clamp");
+                let ci = cuffs.iter().position(|c| &c.name == name).ok_or_else(|| {
+                    ck.err(
+                        &field,
+                        format!("{name:?}"),
+                        "no cuff of that name: name the floating clamp shell's cuff",
+                    )
+                })?;
+                if ci == cuff {
+                    return Err(ck.err(
+                        &field,
+                        format!("{name:?}"),
+                        "the clamp must be another cuff than the one the strap is anchored on",
+                    ));
+                }
+                if let Some(other) = cuffs[ci].clamp_strap {
+                    return Err(ck.err(
+                        &field,
+                        format!("{name:?}"),
+                        format!(
+                            "that clamp is already closed by strap {:?}: one strap per clamp",
+                            straps[other].name
+                        ),
+                    ));
+                }
+                if s.pad.is_some() {
+                    return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
+                }
+                if !matches!(cuffs[ci].model, ModelChoice::Auto | ModelChoice::Winkler) {
+                    return Err(ck.err(format!("cuffs[{ci}].model"), format!("{:?}", cuffs[ci].model), "a floating clamp shell is solved on the Winkler rung: use model Winkler or Auto"));
+                }
+                cuffs[ci].clamp_strap = Some(i);
+                Some(ci)
+            }
+        };
         straps.push(StrapSpec {
             name: s
                 .name
@@ -931,7 +987,18 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             pulled_edge: s.pulled_edge.unwrap_or_default(),
             axial_stiffness_n,
             pad,
+            clamp,
         });
+    }
+
+    for (i, s) in straps.iter().enumerate() {
+        if cuffs[s.cuff].is_floating() {
+            return Err(ck.err(
+                format!("straps[{i}].cuff"),
+                format!("{:?}", cuffs[s.cuff].name),
+                "that cuff is a floating clamp shell: anchor the strap on a shell fixed to the exo",
+            ));
+        }
     }
 
     let ramp_steps = raw.ramp_steps.unwrap_or(10);

@@ -22,7 +22,7 @@
 
 use crate::equilibrium::{ladder_layers, Evaluator, SolveStatus, StrapMode};
 use crate::load_cases::{solve_load_cases, LoadCaseResult};
-use crate::routing::{skin_pressure_pa, strap_load, Tensioning};
+use crate::routing::{clamp_strap_load, skin_pressure_pa, strap_load, Tensioning};
 use crate::scene::Scene;
 use crate::scene::{Fidelity, ModelChoice};
 use crate::spring_curves::{sweep_all, SpringCurve};
@@ -70,6 +70,8 @@ pub struct CuffResult {
     pub max_overlap_m: f64,
     /// Largest compression over the layer stack thickness (dimensionless).
     pub max_strain: f64,
+    /// For a floating clamp shell: its in-plane offset from the mounted position (m).
+    pub clamp_offset_m: Option<Vec2>,
 }
 
 /// One strap's result.
@@ -84,8 +86,12 @@ pub struct StrapResult {
     pub wrench: Vec6,
     pub wrap_angle_rad: f64,
     pub length_m: f64,
-    /// Skin pressure under the strap (or its pad) `T_max / (w R)` (Pa).
+    /// Skin pressure under the strap (or its pad) `T_max / (w R)` (Pa); 0 for a strap over a
+    /// clamp shell, which does not touch the skin.
     pub skin_pressure_pa: f64,
+    /// The floating clamp shell the strap closes over (its cuff's name); `force_n` then acts on
+    /// the clamp, not the limb.
+    pub clamp: Option<String>,
 }
 
 /// Everything the scene asked for.
@@ -141,6 +147,15 @@ impl Solution {
 fn pull_direction(scene: &Scene) -> Vec2 {
     let mut f = Vec2::zeros();
     for s in &scene.straps {
+        if let Some(ci) = s.clamp {
+            // over a clamp: the clamp pushes the limb the way the strap pulls the clamp
+            let host = &scene.cuffs[s.cuff];
+            let unit = Tensioning::Tightening { pulled_n: 1.0 };
+            if let Some(load) = clamp_strap_load(host, &scene.cuffs[ci], s, unit, Vec2::zeros()) {
+                f += load.force_n;
+            }
+            continue;
+        }
         if let Some(load) = strap_load(
             &scene.limb,
             &scene.cuffs[s.cuff],
@@ -169,7 +184,15 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
     let mut s_back = f64::INFINITY; // min s₁ over cells overlapping at s = 0
     let mut overlapping = false;
     let mut intervals = Vec::new();
-    for g in grids {
+    // floating clamps are placed on the limb by their own solve
+    let fixed = || {
+        grids
+            .iter()
+            .zip(&scene.cuffs)
+            .filter(|(_, c)| !c.is_floating())
+            .map(|(g, _)| g)
+    };
+    for g in fixed() {
         for c in &g.cells {
             if let Some((s1, s2)) = scene.limb.entry_interval(&c.centre, d) {
                 intervals.push((s1, s2));
@@ -195,7 +218,7 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
         // Wrapped in: stay at the nominal pose with the overlap that is already there.
         let pose = Pose::default();
         let mut max_overlap: f64 = 0.0;
-        for g in grids {
+        for g in fixed() {
             for c in &g.cells {
                 if let Some(gap) = scene
                     .limb
@@ -236,6 +259,7 @@ pub(crate) fn cuff_results(
                 k_pa_per_m: cuff.k_pa_per_m,
                 max_overlap_m: max_overlaps[ci].max(0.0),
                 max_strain: max_overlaps[ci].max(0.0) / thickness,
+                clamp_offset_m: cuff.is_floating().then(|| ev.clamp_offsets[ci]),
             }
         })
         .collect()
@@ -245,6 +269,12 @@ pub(crate) fn cuff_results(
 /// validity rules ([`auto_model`]) hold for the Winkler contact patch's narrower dimension.
 fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String) {
     let explicit = |m: CuffModel| (m, format!("{}: asked for in the scene", m.name()));
+    if scene.cuffs[ci].is_floating() {
+        return (
+            CuffModel::Winkler,
+            "Winkler: a floating clamp shell is solved on the Winkler rung".into(),
+        );
+    }
     match scene.cuffs[ci].model {
         ModelChoice::Winkler => explicit(CuffModel::Winkler),
         ModelChoice::Pasternak => explicit(CuffModel::Pasternak),
@@ -322,6 +352,7 @@ pub fn secure(scene: &Scene) -> Solution {
     let thinnest = scene
         .cuffs
         .iter()
+        .filter(|c| !c.is_floating())
         .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
         .fold(f64::INFINITY, f64::min);
     if initial_overlap > 0.5 * thinnest {
@@ -411,12 +442,17 @@ pub fn secure(scene: &Scene) -> Solution {
                     wrench: l.wrench,
                     wrap_angle_rad: l.wrap_angle_rad,
                     length_m: l.length_m,
-                    skin_pressure_pa: skin_pressure_pa(
-                        &scene.limb,
-                        &scene.cuffs[s.cuff],
-                        s,
-                        l.end_tensions_n[0].max(l.end_tensions_n[1]),
-                    ),
+                    // over a clamp the strap does not touch the skin
+                    skin_pressure_pa: match s.clamp {
+                        Some(_) => 0.0,
+                        None => skin_pressure_pa(
+                            &scene.limb,
+                            &scene.cuffs[s.cuff],
+                            s,
+                            l.end_tensions_n[0].max(l.end_tensions_n[1]),
+                        ),
+                    },
+                    clamp: s.clamp.map(|ci| scene.cuffs[ci].name.clone()),
                 })
                 .collect();
             (cuffs, straps, ev.residual_norm(&e.residual))

@@ -1,0 +1,230 @@
+//! A floating clamp shell: a second rigid shell on the limb's open side, pressed on by the strap
+//! that closes over it and touching the limb through its own foam (the thesis' custom two-shell
+//! design, ch. 3).
+//!
+//! ## Model
+//! The clamp is a rigid body with an in-plane offset `d` from its mounted position (its axial
+//! position, tilt and roll are held by the strap wrapped round it). The limb is at pose `q`, so
+//! relative to the clamp it sits at `q − D d` (`D` embeds `d` as a translation), and the clamp's
+//! foam pushes the limb with the Winkler wrench `w(q − D d)`. The strap, anchored on the fixed
+//! host shell, runs over the clamp's outer face and pulls the clamp with `S(d)`
+//! ([`clamp_strap_load`]); it does not touch the limb. The clamp is in equilibrium when
+//!
+//! ```text
+//! R(d; q) = S(d) − w_xy(q − D d) = 0,        K = ∂R/∂d = ∂S/∂d + J_xy,xy
+//! ```
+//!
+//! (`J = ∂w/∂q`), solved for every limb pose by a damped Newton iteration on `d` (warm-started
+//! from the last solve). The limb then feels the condensed load `W(q) = w(q − D d(q))`, whose
+//! exact Jacobian follows from the implicit function theorem, `∂d/∂q = K⁻¹ J_xy,:`:
+//!
+//! ```text
+//! ∂W/∂q = J − J_:,xy K⁻¹ J_xy,:
+//! ```
+//!
+//! (the Schur complement: the limb sees the clamp foam and the strap band in series). The
+//! limb's own Newton solve therefore keeps its size, and its Jacobian stays exact.
+//!
+//! When the clamp does not touch the limb and the strap still pulls, it is first moved along the
+//! strap's pull to exact first contact (the per-cell quadratic of the limb placement). A slack
+//! strap and no contact leave the clamp loose where it is: nothing acts on it.
+//!
+//! The clamp is solved on the Winkler rung (its own spring law, nonlinear layers included).
+
+use crate::routing::{clamp_strap_load, ClampStrapLoad, Tensioning};
+use crate::scene::Scene;
+use cuff_foundation::winkler::{self, WinklerEval};
+use cuff_geometry::cuff_grid::CellGrid;
+use cuff_geometry::math::{Mat6, Vec2, Vec6};
+use cuff_geometry::pose::Pose;
+use nalgebra::{Matrix2x6, Matrix6x2};
+
+/// Relative tolerance of the clamp's force balance (on the strap's tension scale).
+pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
+/// Newton iterations allowed per clamp solve.
+pub const MAX_CLAMP_ITERATIONS: usize = 100;
+/// The clamp's Newton step is capped at this share of its foam thickness …
+const STEP_CAP_THICKNESSES: f64 = 0.25;
+/// … but never below this (m).
+const MIN_STEP_CAP_M: f64 = 0.5e-3;
+
+/// The clamp in equilibrium at a limb pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ClampEval {
+    /// The clamp foam's generalised force on the limb (N, N·m about the segment origin).
+    pub wrench: Vec6,
+    /// Its condensed Jacobian `∂W/∂q` (zero when not asked for).
+    pub jacobian: Mat6,
+    pub max_overlap_m: f64,
+    pub strap: ClampStrapLoad,
+    /// The clamp's offset from its mounted position (m).
+    pub offset_m: Vec2,
+    pub iterations: usize,
+}
+
+/// Why a clamp solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClampFailure {
+    /// The strap cannot be routed from the host's anchors over the clamp.
+    Unroutable,
+    /// The strap pulls but the clamp can never reach the limb.
+    NoContact,
+    /// Newton stopped with this force residual (N).
+    NotConverged { residual_n: f64, iterations: usize },
+}
+
+impl std::fmt::Display for ClampFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ClampFailure::Unroutable => write!(f, "the strap cannot be routed over the clamp"),
+            ClampFailure::NoContact => write!(f, "the clamp never reaches the limb"),
+            ClampFailure::NotConverged {
+                residual_n,
+                iterations,
+            } => write!(
+                f,
+                "the clamp's force balance did not converge: residual {residual_n:.3e} N after {iterations} iterations"
+            ),
+        }
+    }
+}
+
+/// The limb pose relative to a clamp at offset `d`.
+fn relative_pose(pose: &Pose, d: Vec2) -> Pose {
+    let mut q = pose.q;
+    q[0] -= d.x;
+    q[1] -= d.y;
+    Pose { q }
+}
+
+/// Solve floating cuff `ci` (its grid, pressure buffer and warm-start offset) at limb `pose`.
+pub fn solve_clamp(
+    scene: &Scene,
+    ci: usize,
+    grid: &CellGrid,
+    pressures: &mut [f64],
+    offset: &mut Vec2,
+    pose: &Pose,
+    tensioning: Tensioning,
+    jacobian: bool,
+) -> Result<ClampEval, ClampFailure> {
+    let clamp = &scene.cuffs[ci];
+    let si = clamp
+        .clamp_strap
+        .expect("solve_clamp is called for floating cuffs only");
+    let strap = &scene.straps[si];
+    let host = &scene.cuffs[strap.cuff];
+    let thickness: f64 = clamp.foam.iter().map(|l| l.thickness_m).sum();
+    let cap = (STEP_CAP_THICKNESSES * thickness).max(MIN_STEP_CAP_M);
+    let tol = CLAMP_RESIDUAL_REL_TOL * strap.tension_n.max(1.0);
+
+    let eval =
+        |d: Vec2, pressures: &mut [f64]| -> Result<(WinklerEval, ClampStrapLoad), ClampFailure> {
+            let s = clamp_strap_load(host, clamp, strap, tensioning, d)
+                .ok_or(ClampFailure::Unroutable)?;
+            let e = winkler::evaluate_with(
+                &scene.limb,
+                grid,
+                &clamp.spring,
+                &relative_pose(pose, d),
+                pressures,
+                true,
+            );
+            Ok((e, s))
+        };
+    let residual =
+        |e: &WinklerEval, s: &ClampStrapLoad| s.force_n - Vec2::new(e.wrench[0], e.wrench[1]);
+
+    let mut d = *offset;
+    let mut current = eval(d, pressures)?;
+    if current.0.max_overlap_m <= 0.0 && current.1.force_n.norm() > 0.0 {
+        // loose but pulled: move to first contact along the pull, then a hair further
+        let n = current.1.force_n.normalize();
+        let rel = relative_pose(pose, d);
+        let s = grid
+            .cells
+            .iter()
+            .filter_map(|c| scene.limb.entry_interval(&rel.point_to_limb(&c.centre), -n))
+            .filter(|&(s1, _)| s1 >= 0.0)
+            .map(|(s1, _)| s1)
+            .fold(f64::INFINITY, f64::min);
+        if !s.is_finite() {
+            return Err(ClampFailure::NoContact);
+        }
+        d += n * (s + 1e-3 * thickness);
+        current = eval(d, pressures)?;
+    }
+
+    let mut iterations = 0;
+    loop {
+        let (e, s) = &current;
+        let r = residual(e, s);
+        if r.amax() <= tol {
+            break;
+        }
+        if e.max_overlap_m <= 0.0 && s.force_n.norm() <= tol {
+            break; // slack strap, no contact: the clamp is loose and nothing acts on it
+        }
+        if iterations >= MAX_CLAMP_ITERATIONS {
+            *offset = d;
+            return Err(ClampFailure::NotConverged {
+                residual_n: r.amax(),
+                iterations,
+            });
+        }
+        iterations += 1;
+        let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
+        let mut step = match k.try_inverse() {
+            Some(ki) => -(ki * r),
+            None => Vec2::zeros(),
+        };
+        if !(step.iter().all(|v| v.is_finite()) && step.norm() > 0.0) {
+            // singular: follow the unbalanced force a little
+            step = r.normalize() * cap;
+        }
+        step *= (cap / step.norm()).min(1.0);
+        let m0 = r.norm_squared();
+        let mut alpha = 1.0;
+        let mut accepted = None;
+        for _ in 0..30 {
+            let trial = d + step * alpha;
+            let t = eval(trial, pressures)?;
+            if residual(&t.0, &t.1).norm_squared() <= (1.0 - 1e-4 * alpha) * m0 {
+                accepted = Some((trial, t));
+                break;
+            }
+            alpha *= 0.5;
+        }
+        match accepted {
+            Some((trial, t)) => {
+                d = trial;
+                current = t;
+            }
+            None => {
+                d += step * alpha;
+                current = eval(d, pressures)?;
+            }
+        }
+    }
+    *offset = d;
+    let (e, s) = current;
+    let jac = if jacobian {
+        let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
+        let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();
+        let j_cols: Matrix6x2<f64> = e.jacobian.fixed_view::<6, 2>(0, 0).into_owned();
+        match k.try_inverse() {
+            Some(ki) => e.jacobian - j_cols * ki * j_rows,
+            None => e.jacobian,
+        }
+    } else {
+        Mat6::zeros()
+    };
+    Ok(ClampEval {
+        wrench: e.wrench,
+        jacobian: jac,
+        max_overlap_m: e.max_overlap_m,
+        strap: s,
+        offset_m: d,
+        iterations,
+    })
+}
