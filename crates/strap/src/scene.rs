@@ -49,7 +49,7 @@ pub struct SceneFile {
     /// Foundation model for every cuff (default `Auto`); a cuff's own `model` overrides it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<ModelChoice>,
-    /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more cuffs.
+    /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more shells fixed to the exo.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub free_dofs: Option<Vec<Dof>>,
     /// Joint centre the limb rotates about (e.g. the ankle), `(x, y, z)`; default the segment
@@ -1018,7 +1018,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         None => {
             free[0] = true;
             free[1] = true;
-            if cuffs.len() >= 2 {
+            if cuffs.iter().filter(|c| !c.is_floating()).count() >= 2 {
                 free[3] = true;
                 free[4] = true;
             }

@@ -1,0 +1,311 @@
+//! The floating clamp shell: the strap's load on it against finite differences and independent
+//! geometry, the clamp's and the limb's force balance, the condensed Jacobian against finite
+//! differences of the re-solved clamp, a closed form for a limb squeezed between two conforming
+//! shells, and the scene checks.
+
+use cuff_geometry::math::{Vec2, Vec6};
+use cuff_geometry::pose::Pose;
+use cuff_strap::equilibrium::{Evaluator, SolveStatus, StrapMode};
+use cuff_strap::routing::{anchors, clamp_strap_load, outer_radius_m, Tensioning};
+use cuff_strap::scene::Scene;
+use cuff_strap::securing::secure;
+use std::f64::consts::PI;
+
+const LIMB_MM: f64 = 50.0;
+
+/// A rear shell (facing 180°) and a front clamp (facing 0°) on a circular limb, both conforming
+/// (shell radius = limb + foam), the strap anchored on the rear shell closing over the clamp.
+fn scene(rear_wrap: f64, clamp_wrap: f64, clamp_shell_mm: f64, strap_extra: &str) -> Scene {
+    Scene::from_str_named(
+        &format!(
+            r#"Scene(
+                limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: {LIMB_MM})]),
+                cuffs: [
+                    Cuff(name: "rear", axial_mm: 150.0, width_mm: 50.0, shell_radius_mm: 58.0,
+                         wrap_angle_deg: {rear_wrap}, facing_angle_deg: 180.0, shell_thickness_mm: 4.0,
+                         foam: [(material: "EVA", thickness_mm: 8.0)]),
+                    Cuff(name: "front", axial_mm: 150.0, width_mm: 50.0, shell_radius_mm: 58.0,
+                         wrap_angle_deg: {clamp_wrap}, facing_angle_deg: 0.0,
+                         shell_thickness_mm: {clamp_shell_mm},
+                         foam: [(material: "EVA", thickness_mm: 8.0)]),
+                ],
+                straps: [Strap(cuff: "rear", clamp: "front", width_mm: 40.0, tension_n: 40.0 {strap_extra})],
+                fidelity: Cells(arc: 180, axial: 10),
+            )"#
+        ),
+        "clamp.ron",
+    )
+    .expect("valid scene")
+}
+
+fn modes() -> Vec<(&'static str, Tensioning)> {
+    vec![
+        ("", Tensioning::Tightening { pulled_n: 40.0 }),
+        (", friction: 0.4", Tensioning::Tightening { pulled_n: 40.0 }),
+        (
+            ", friction: 0.4, pulled_edge: Cw",
+            Tensioning::Tightening { pulled_n: 40.0 },
+        ),
+        (
+            ", axial_stiffness_n: 3000.0",
+            Tensioning::Fastened {
+                t_a0_n: 30.0,
+                t_b0_n: 25.0,
+                length0_m: 0.2,
+            },
+        ),
+    ]
+}
+
+#[test]
+fn clamp_strap_stiffness_matches_finite_differences_over_corners_and_tangents() {
+    // 140° clamp: the strap bends over both corners; 230° clamp on a thin shell: tangent legs
+    let geometries = [(180.0, 140.0, 4.0, true), (120.0, 230.0, 2.0, false)];
+    for (rear, clamp, shell, corners) in geometries {
+        for (extra, mode) in modes() {
+            let sc = scene(rear, clamp, shell, extra);
+            let (host, cl, strap) = (&sc.cuffs[0], &sc.cuffs[1], &sc.straps[0]);
+            for d in [Vec2::new(-1.0e-3, 0.0), Vec2::new(-2.0e-3, 1.5e-3)] {
+                let load = clamp_strap_load(host, cl, strap, mode, d).expect("routable");
+                let r = outer_radius_m(cl);
+                let c = cl.surface.centre_m + d;
+                let (lo, hi) = cl.surface.edge_angles();
+                let corner = |a: f64| c + Vec2::new(a.cos(), a.sin()) * r;
+                let at_corners = (load.contact_points[0] - corner(lo)).norm() < 1e-12
+                    && (load.contact_points[1] - corner(hi)).norm() < 1e-12;
+                assert_eq!(at_corners, corners, "rear {rear}, clamp {clamp}");
+                let h = 1e-7;
+                let scale = load.stiffness_n_per_m.amax();
+                for i in 0..2 {
+                    let mut e = Vec2::zeros();
+                    e[i] = h;
+                    let fp = clamp_strap_load(host, cl, strap, mode, d + e)
+                        .unwrap()
+                        .force_n;
+                    let fm = clamp_strap_load(host, cl, strap, mode, d - e)
+                        .unwrap()
+                        .force_n;
+                    let fd = (fp - fm) / (2.0 * h);
+                    for k in 0..2 {
+                        let an = load.stiffness_n_per_m[(k, i)];
+                        assert!(
+                            (an - fd[k]).abs() <= 1e-6 * scale,
+                            "{extra} rear {rear} clamp {clamp} d {d:?}: ∂F{k}/∂d{i} analytic {an:.6e} vs FD {:.6e}",
+                            fd[k]
+                        );
+                    }
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn clamp_strap_obeys_the_wrap_force_the_capstan_and_the_path_geometry() {
+    // frictionless: equal ends, |F| = 2 T sin(Φ/2)
+    let sc = scene(180.0, 140.0, 4.0, "");
+    let (host, cl, strap) = (&sc.cuffs[0], &sc.cuffs[1], &sc.straps[0]);
+    let d = Vec2::new(-1.5e-3, 0.4e-3);
+    let t = 40.0;
+    let load =
+        clamp_strap_load(host, cl, strap, Tensioning::Tightening { pulled_n: t }, d).unwrap();
+    assert_eq!(load.end_tensions_n, [t, t]);
+    let expect = 2.0 * t * (0.5 * load.wrap_angle_rad).sin();
+    assert!((load.force_n.norm() - expect).abs() <= 1e-10 * expect);
+    // over both corners: L = |A − x_lo| + |B − x_hi| + R W_c, and Φ from the two leg directions
+    let (pa, pb) = anchors(host);
+    let r = outer_radius_m(cl);
+    let c = cl.surface.centre_m + d;
+    let (lo, hi) = cl.surface.edge_angles();
+    let (xa, xb) = (
+        c + Vec2::new(lo.cos(), lo.sin()) * r,
+        c + Vec2::new(hi.cos(), hi.sin()) * r,
+    );
+    let length = (pa - xa).norm() + (pb - xb).norm() + r * (hi - lo);
+    assert!((load.length_m - length).abs() <= 1e-12);
+    let (ta, tb) = ((pa - xa).normalize(), (pb - xb).normalize());
+    let turn = {
+        let from = -ta;
+        let mut a = (from.x * tb.y - from.y * tb.x).atan2(from.dot(&tb));
+        if a <= 0.0 {
+            a += 2.0 * PI;
+        }
+        a
+    };
+    assert!((load.wrap_angle_rad - turn).abs() <= 1e-12);
+    // capstan over the shell: the far end carries T e^{−μΦ}
+    let sc = scene(180.0, 140.0, 4.0, ", friction: 0.3");
+    let load = clamp_strap_load(
+        &sc.cuffs[0],
+        &sc.cuffs[1],
+        &sc.straps[0],
+        Tensioning::Tightening { pulled_n: t },
+        d,
+    )
+    .unwrap();
+    let far = t * (-0.3 * load.wrap_angle_rad).exp();
+    assert_eq!(load.end_tensions_n[0], t);
+    assert!((load.end_tensions_n[1] - far).abs() <= 1e-12 * t);
+}
+
+#[test]
+fn a_limb_squeezed_between_rear_shell_and_clamp_balances_and_matches_the_closed_form() {
+    let sc = scene(180.0, 140.0, 4.0, "");
+    let sol = secure(&sc);
+    assert!(
+        sol.converged(),
+        "{:?} residual {}",
+        sol.status,
+        sol.residual_n
+    );
+    assert!(sol.held);
+    let (rear, front) = (&sol.cuffs[0], &sol.cuffs[1]);
+    let push = sol.straps[0].force_n;
+    // the strap touches only the clamp: the clamp's foam passes its pull on to the limb …
+    let clamp_force = front.metrics.force_n;
+    assert!(
+        (clamp_force - push).norm() <= 1e-8 * push.norm(),
+        "clamp foam {clamp_force:?} vs strap {push:?}"
+    );
+    // … and the limb is squeezed between the two foams: they balance
+    let net = rear.wrench + front.wrench;
+    assert!(net.norm() <= 1e-8 * push.norm(), "net on limb {net:?}");
+    assert!(sol.straps[0].wrench.norm() == 0.0);
+    // mirror symmetry about the x axis (frictionless strap, symmetric shells)
+    assert!(push.y.abs() <= 1e-9 * push.norm());
+    let d = front.clamp_offset_m.expect("floating");
+    assert!(d.y.abs() < 1e-9 && sol.pose.q[1].abs() < 1e-9);
+    // conforming Winkler shells: p = k u cos φ, so F = k u r w (W + sin W)/2 for each shell; the
+    // limb sinks u_rear into the rear shell, the clamp follows by u_rear + u_clamp
+    let (r, w) = (LIMB_MM * 1e-3, 0.05);
+    let u = |cuff: usize| {
+        let wrap = sc.cuffs[cuff].surface.wrap_rad;
+        push.norm() / (sc.cuffs[cuff].k_pa_per_m * r * w * 0.5 * (wrap + wrap.sin()))
+    };
+    let (u_rear, u_clamp) = (u(0), u(1));
+    let limb = -sol.displacement_m().x;
+    assert!(
+        (limb - u_rear).abs() <= 5e-3 * u_rear,
+        "limb sinks {:.4} mm, closed form {:.4} mm",
+        limb * 1e3,
+        u_rear * 1e3
+    );
+    assert!(
+        (-d.x - (u_rear + u_clamp)).abs() <= 5e-3 * (u_rear + u_clamp),
+        "clamp moves {:.4} mm, closed form {:.4} mm",
+        -d.x * 1e3,
+        (u_rear + u_clamp) * 1e3
+    );
+}
+
+#[test]
+fn the_condensed_clamp_jacobian_matches_finite_differences_of_the_resolved_clamp() {
+    for extra in ["", ", friction: 0.4"] {
+        let sc = scene(180.0, 140.0, 4.0, extra);
+        let sol = secure(&sc);
+        assert!(sol.converged());
+        for mode in [StrapMode::Ramp(1.0), sol.bands()] {
+            let mut ev = Evaluator::new(&sc);
+            // a pose off the equilibrium, rolled and shifted, with every cell of the clamp in contact
+            let pose = Pose {
+                q: sol.pose.q + Vec6::new(-0.2e-3, 0.3e-3, 0.0, 0.0, 0.0, 0.0),
+            };
+            let base = ev.evaluate(&pose, &mode, &Vec6::zeros()).expect("routable");
+            let h = 1e-8;
+            let scale = base.jacobian.amax();
+            for i in 0..2 {
+                let mut dq = Vec6::zeros();
+                dq[i] = h;
+                let rp = ev
+                    .evaluate(&Pose { q: pose.q + dq }, &mode, &Vec6::zeros())
+                    .unwrap()
+                    .residual;
+                let rm = ev
+                    .evaluate(&Pose { q: pose.q - dq }, &mode, &Vec6::zeros())
+                    .unwrap()
+                    .residual;
+                let fd = (rp - rm) / (2.0 * h);
+                for k in 0..2 {
+                    let an = base.jacobian[(k, i)];
+                    assert!(
+                        (an - fd[k]).abs() <= 2e-3 * scale,
+                        "{extra} {mode:?}: J[{k},{i}] analytic {an:.6e} vs FD {:.6e} (scale {scale:.3e})",
+                        fd[k]
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn the_custom_clamp_scene_secures_and_every_load_case_balances() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../designs/custom-clamp-shank.ron"
+    );
+    let sc = Scene::from_path(std::path::Path::new(path)).expect("shipped scene");
+    let sol = secure(&sc);
+    assert!(sol.converged() && sol.held);
+    for (i, c) in sc.cuffs.iter().enumerate() {
+        if c.is_floating() {
+            let f = sol.cuffs[i].metrics.force_n;
+            let strap = &sol.straps[c.clamp_strap.unwrap()];
+            assert!((f - strap.force_n).norm() <= 1e-7 * f.norm());
+            assert!(sol.cuffs[i].metrics.active_area_fraction > 0.9);
+        }
+    }
+    assert_eq!(sol.load_cases.len(), sc.load_cases.len());
+    for lc in &sol.load_cases {
+        assert_eq!(lc.status, SolveStatus::Converged, "{}", lc.name);
+        assert!(
+            lc.residual_n <= 1e-6 * 2.0 * 39.2,
+            "{}: residual {}",
+            lc.name,
+            lc.residual_n
+        );
+    }
+}
+
+fn invalid(text_fix: &str, needle: &str) {
+    let base = r#"Scene(
+        limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]),
+        cuffs: [
+            Cuff(name: "rear", axial_mm: 150.0, width_mm: 50.0, shell_radius_mm: 58.0,
+                 wrap_angle_deg: 180.0, facing_angle_deg: 180.0, foam: [(material: "EVA", thickness_mm: 8.0)]),
+            Cuff(name: "front", axial_mm: 150.0, width_mm: 50.0, shell_radius_mm: 58.0,
+                 wrap_angle_deg: 140.0, facing_angle_deg: 0.0, MODEL foam: [(material: "EVA", thickness_mm: 8.0)]),
+        ],
+        straps: [STRAPS],
+    )"#;
+    let (model, straps) = text_fix.split_once('|').unwrap();
+    let text = base.replace("MODEL", model).replace("STRAPS", straps);
+    let err = Scene::from_str_named(&text, "bad.ron")
+        .expect_err("must be refused")
+        .to_string();
+    assert!(err.contains(needle), "expected {needle:?} in: {err}");
+    assert!(err.contains("bad.ron"), "names the file: {err}");
+}
+
+#[test]
+fn bad_clamp_scenes_name_the_field_and_the_rule() {
+    let ok = r#"Strap(cuff: "rear", clamp: "front", width_mm: 40.0, tension_n: 40.0)"#;
+    invalid(
+        r#"|Strap(cuff: "rear", clamp: "nose", width_mm: 40.0, tension_n: 40.0)"#,
+        "straps[0].clamp",
+    );
+    invalid(
+        r#"|Strap(cuff: "rear", clamp: "rear", width_mm: 40.0, tension_n: 40.0)"#,
+        "another cuff",
+    );
+    invalid(
+        r#"|Strap(cuff: "rear", clamp: "front", width_mm: 40.0, tension_n: 40.0, pad: Pad(width_mm: 40.0, thickness_mm: 5.0, material: "EVA"))"#,
+        "straps[0].pad",
+    );
+    invalid(&format!("|{ok}, {ok}"), "one strap per clamp");
+    invalid(
+        &format!(r#"|{ok}, Strap(cuff: "front", width_mm: 40.0, tension_n: 40.0)"#),
+        "straps[1].cuff",
+    );
+    invalid(&format!("model: LayeredElastic,|{ok}"), "cuffs[1].model");
+}
