@@ -71,8 +71,18 @@ fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
     // under each in-plane load case. (The CoP shift in mm does not follow: the custom cuffs' broad,
     // low contact moves its centroid as much or more — see the issue notes.)
     let generic = secure(&load("h3-shank.ron"));
-    let custom = secure(&load("custom-shank.ron"));
-    assert_eq!(generic.load_cases.len(), custom.load_cases.len());
+    for custom_name in ["custom-shank.ron", "custom-clamp-shank.ron"] {
+        let custom = secure(&load(custom_name));
+        assert_eq!(generic.load_cases.len(), custom.load_cases.len());
+        assert_custom_moves_less(&generic, &custom, custom_name);
+    }
+}
+
+fn assert_custom_moves_less(
+    generic: &cuff_strap::securing::Solution,
+    custom: &cuff_strap::securing::Solution,
+    custom_name: &str,
+) {
     let mut compared = 0;
     for (g, c) in generic.load_cases.iter().zip(&custom.load_cases) {
         assert_eq!(g.name, c.name);
@@ -85,7 +95,7 @@ fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
         let dc = c.displacement_m.xy().norm();
         assert!(
             dc < dg,
-            "{}: custom moves the limb {:.3} mm, generic {:.3} mm",
+            "{}: {custom_name} moves the limb {:.3} mm, generic {:.3} mm",
             g.name,
             dc * 1e3,
             dg * 1e3
@@ -93,4 +103,34 @@ fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
         compared += 1;
     }
     assert!(compared >= 4);
+}
+
+#[test]
+fn under_the_stance_load_the_two_shell_custom_cuff_shifts_its_cop_less() {
+    // Thesis ch. 4: CoP location varies less on the custom interface. The stance load pushes the
+    // shank back into the distal rear shell; the generic shell's narrow strip rolls under it,
+    // while the two-shell custom design (a floating clamp in front) keeps the whole arc loaded.
+    // This holds for the loaded shell under this load; it is not true of every cuff under every
+    // load case in this quasi-static model (the unloading cuff's CoP moves more on a broad
+    // contact: see the README's CoP comparison).
+    let generic = secure(&load("h3-shank.ron"));
+    let custom = secure(&load("custom-clamp-shank.ron"));
+    let name = "stance: 50 N posterior at distal";
+    let shift = |s: &cuff_strap::securing::Solution| {
+        let lc = s.load_cases.iter().find(|l| l.name == name).expect("load case");
+        let c = lc
+            .cuffs
+            .iter()
+            .find(|c| c.result.name == "distal")
+            .expect("distal cuff");
+        let [a, z] = c.cop_shift_m.expect("in contact");
+        (a * a + z * z).sqrt()
+    };
+    let (g, c) = (shift(&generic), shift(&custom));
+    assert!(
+        c < 0.75 * g,
+        "distal CoP shift: custom two-shell {:.3} mm vs generic {:.3} mm",
+        c * 1e3,
+        g * 1e3
+    );
 }
