@@ -117,7 +117,11 @@ fn under_the_stance_load_the_two_shell_custom_cuff_shifts_its_cop_less() {
     let custom = secure(&load("custom-clamp-shank.ron"));
     let name = "stance: 50 N posterior at distal";
     let shift = |s: &cuff_strap::securing::Solution| {
-        let lc = s.load_cases.iter().find(|l| l.name == name).expect("load case");
+        let lc = s
+            .load_cases
+            .iter()
+            .find(|l| l.name == name)
+            .expect("load case");
         let c = lc
             .cuffs
             .iter()

@@ -447,6 +447,19 @@ impl<'a> Evaluator<'a> {
                     iterations,
                 };
             };
+            // A stable interface makes the Newton step go with the unbalanced force
+            // (`rᵀ Δq = −rᵀ J⁻¹ r > 0` for negative-definite `J`). A step against it means the
+            // linearisation has lost its stiffness (a limb touching nothing but a strap whose
+            // capstan pull weakens as the limb leaves): move with the force instead, towards
+            // the shells that will hold it.
+            let rq = DVector::from_column_slice(ev.residual.as_slice());
+            let dqv = DVector::from_column_slice(dq.as_slice());
+            if rq.dot(&dqv) < 0.0 {
+                let along = &self.basis * (self.basis.transpose() * &rq);
+                if along.norm() > 0.0 {
+                    dq = Vec6::from_column_slice(along.as_slice()) * (1.0 / along.norm());
+                }
+            }
             dq *= self.cap(&dq);
             let m0 = 0.5 * rs.norm_squared();
             let mut alpha = 1.0;

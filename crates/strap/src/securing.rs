@@ -37,6 +37,10 @@ use cuff_geometry::pose::Pose;
 /// the pad's free edges (see [`choose_model`]).
 pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
 
+/// Distance within which a cell counts as touching the limb rather than overlapping it in the
+/// first-contact placement (m): far below any foam compression, far above round-off.
+pub const TOUCH_M: f64 = 1e-9;
+
 /// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg.
 pub const CAPILLARY_PA: f64 = 4.3e3;
 
@@ -196,9 +200,14 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
         for c in &g.cells {
             if let Some((s1, s2)) = scene.limb.entry_interval(&c.centre, d) {
                 intervals.push((s1, s2));
-                if s1 >= 0.0 {
-                    s_ahead = s_ahead.min(s1);
-                } else if s2 > 0.0 {
+                // a cell on the limb surface (a conforming shell) has a root at s = 0 that
+                // round-off may put either side: within TOUCH_M it touches, it does not overlap
+                if s2 <= TOUCH_M {
+                    continue; // the limb moves away from it
+                }
+                if s1 >= -TOUCH_M {
+                    s_ahead = s_ahead.min(s1.max(0.0));
+                } else {
                     overlapping = true;
                     s_back = s_back.min(s1);
                 }

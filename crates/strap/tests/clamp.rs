@@ -309,3 +309,76 @@ fn bad_clamp_scenes_name_the_field_and_the_rule() {
     );
     invalid(&format!("model: LayeredElastic,|{ok}"), "cuffs[1].model");
 }
+
+#[test]
+fn clamp_extremes_converge_or_say_why() {
+    let mut report = Vec::new();
+    for tension in [0.1, 39.2, 500.0] {
+        for limb_ratio in [0.8, 1.0, 1.2] {
+            for foam in [0.5, 30.0] {
+                let shell = 60.0 + foam;
+                let limb = limb_ratio * 60.0;
+                let text = format!(
+                    r#"Scene(
+                        limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: {limb})]),
+                        cuffs: [
+                            Cuff(name: "rear", axial_mm: 150.0, width_mm: 40.0, shell_radius_mm: {shell},
+                                 wrap_angle_deg: 180.0, facing_angle_deg: 180.0,
+                                 foam: [(material: "EVA", thickness_mm: {foam})]),
+                            Cuff(name: "front", axial_mm: 150.0, width_mm: 40.0, shell_radius_mm: {shell},
+                                 wrap_angle_deg: 140.0, facing_angle_deg: 0.0,
+                                 foam: [(material: "EVA", thickness_mm: {foam})]),
+                        ],
+                        straps: [Strap(cuff: "rear", clamp: "front", width_mm: 30.0, tension_n: {tension}, friction: 0.3)],
+                        fidelity: Fast,
+                        load_cases: [
+                            LoadCase(name: "into the clamp", force_n: (300.0, 0.0, 0.0), at_cuff: "rear"),
+                            LoadCase(name: "out of the clamp", force_n: (-300.0, 0.0, 0.0), at_cuff: "rear"),
+                        ],
+                    )"#
+                );
+                let sc = Scene::from_str_named(&text, "extreme.ron").expect("valid");
+                let sol = secure(&sc);
+                let tag = format!("T {tension} limb {limb} foam {foam}");
+                if sol.converged() {
+                    assert!(sol.residual_n.is_finite(), "{tag}");
+                }
+                for c in &sol.cuffs {
+                    assert!(
+                        c.pressures_pa.iter().all(|p| p.is_finite() && *p >= 0.0),
+                        "{tag}: bad pressure"
+                    );
+                    if let Some(d) = c.clamp_offset_m {
+                        assert!(d.iter().all(|v| v.is_finite()), "{tag}: clamp offset");
+                    }
+                }
+                assert!(sol.pose.q.iter().all(|v| v.is_finite()), "{tag}");
+                for lc in &sol.load_cases {
+                    assert!(lc.pose.q.iter().all(|v| v.is_finite()), "{tag}");
+                }
+                report.push((
+                    tag,
+                    sol.status,
+                    sol.load_cases.iter().map(|l| l.status).collect::<Vec<_>>(),
+                ));
+            }
+        }
+    }
+    // the ordinary middle converges, load cases included
+    let mid = report
+        .iter()
+        .find(|r| r.0 == "T 39.2 limb 60 foam 0.5")
+        .expect("middle case");
+    assert_eq!(mid.1, SolveStatus::Converged, "{mid:?}");
+    let failed: Vec<_> = report
+        .iter()
+        .filter(|r| {
+            r.1 != SolveStatus::Converged || r.2.iter().any(|s| *s != SolveStatus::Converged)
+        })
+        .collect();
+    eprintln!(
+        "{} of {} clamp extremes did not converge everywhere (each with a status): {failed:#?}",
+        failed.len(),
+        report.len()
+    );
+}
