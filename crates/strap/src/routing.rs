@@ -36,6 +36,16 @@
 //! `∂L/∂c = −(t_A + t_B)`. Skin pressure under a band of width `w` on radius `R`: `p ≈ T / (w R)`
 //! (Laplace's law; `R` = radius of curvature of the outline at the middle of the open side).
 
+//!
+//! ## Over a floating clamp shell
+//! A strap that names a `clamp` runs from the same anchors onto the clamp's outer face (a circle
+//! of radius `R_s + t_shell` about the clamp's centre `c + d`, spanning the clamp's arc) instead
+//! of the limb: each leg is the tangent to that circle when its point lies on the arc, and ends
+//! at the arc's corner otherwise (the strap bends over the shell's edge; `∂x/∂c = I` there). The
+//! turning angle `Φ` (corners included), the capstan law, the band and `∂L/∂c = −(t_A + t_B)`
+//! hold unchanged; the load `T_A t_A + T_B t_B` acts on the clamp ([`clamp_strap_load`]), which
+//! passes it to the limb through its foam (see [`crate::clamp`]).
+
 use crate::scene::{CuffSpec, PulledEdge, StrapSpec};
 use cuff_geometry::limb::{LimbSurface, Section};
 use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
