@@ -34,7 +34,7 @@ use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
 
 /// `Auto` uses the layered rungs only where the contact stays this many foam thicknesses inside
-/// the pad's free edges (see [`choose_model`]).
+/// the pad's free edges (see `choose_model`).
 pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
 
 /// Distance within which a cell counts as touching the limb rather than overlapping it in the

@@ -51,7 +51,7 @@
 //! round-off. One observed separation suffices: `k₁ + k₂` comes from the two-sided phase.
 //!
 //! **Hunt–Crossley-type power law** (elastic part of the Hunt–Crossley family, thesis §6 and
-//! ref. [173]) on a one-sided branch beyond a separation, where one side alone acts:
+//! ref. \[173\]) on a one-sided branch beyond a separation, where one side alone acts:
 //!
 //! ```text
 //! |F| = k δⁿ,   δ = s (x − x₀) > 0,   F = −s k δⁿ      (s = +1 right branch, −1 left branch)
