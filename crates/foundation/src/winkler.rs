@@ -16,7 +16,7 @@
 //! exactly at `δ = 0` (there `p` has a kink; the securing-in Newton's line search copes).
 
 use crate::spring_law::SpringLaw;
-use cuff_geometry::cuff_grid::CellGrid;
+use cuff_geometry::cuff_grid::{Cell, CellGrid};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Mat6, Vec6};
 use cuff_geometry::pose::{chain_to_pose, wrench, Pose};
@@ -28,7 +28,8 @@ pub struct WinklerEval {
     pub wrench: Vec6,
     /// `∂wrench/∂q` (N/m, N, N·m/m, N·m).
     pub jacobian: Mat6,
-    /// Largest overlap over the cells (m); negative when nothing touches.
+    /// Largest overlap over the cells (m), zero when nothing touches (a cuff out of contact does
+    /// not pay for its clearance: [`crate::overlap::overlap_field`] gives the signed field).
     pub max_overlap_m: f64,
     /// Cells in contact.
     pub n_active: usize,
@@ -37,6 +38,32 @@ pub struct WinklerEval {
 /// Cells per work chunk. Chunks are fixed by the grid, not by the thread count, and their
 /// partial sums are added in chunk order, so results are bit-identical for any number of threads.
 pub const CHUNK_CELLS: usize = 2048;
+
+/// Grids with fewer cells than this are evaluated on the calling thread: below it, waking a
+/// second rayon worker costs more than the half of the work it takes (measured on the 2-core
+/// machine with `cuff bench`: a 5 880-cell cuff ran faster serial). The choice depends on the
+/// cell count alone, and the serial path adds the same chunk sums in the same order, so it
+/// cannot change a result.
+pub const PARALLEL_MIN_CELLS: usize = 8 * CHUNK_CELLS;
+
+impl WinklerEval {
+    fn zero() -> Self {
+        WinklerEval {
+            wrench: Vec6::zeros(),
+            jacobian: Mat6::zeros(),
+            max_overlap_m: f64::NEG_INFINITY,
+            n_active: 0,
+        }
+    }
+    /// Add a later chunk's sums (chunk order fixes the floating-point sums).
+    fn add(mut self, b: &WinklerEval) -> Self {
+        self.wrench += b.wrench;
+        self.jacobian += b.jacobian;
+        self.max_overlap_m = self.max_overlap_m.max(b.max_overlap_m);
+        self.n_active += b.n_active;
+        self
+    }
+}
 
 /// Evaluate pressures (written into `pressures_pa`, one per cell) and the generalised force and
 /// its Jacobian for foundation modulus `k_pa_per_m`.
@@ -57,6 +84,52 @@ pub fn evaluate(
     )
 }
 
+/// One chunk of cells: pressures into `out`, partial sums returned.
+///
+/// A cell overlaps iff its centre lies inside the limb's section (`C = F(P) − 1 < 0`, see
+/// [`LimbSurface::point_query`]), so the root, its derivatives and the Jacobian's rank-one term
+/// `k_t A [n; p × n] (∂δ/∂q)ᵀ` are computed for cells in contact only.
+#[inline]
+fn chunk(
+    limb: &LimbSurface,
+    law: &SpringLaw,
+    pose: &Pose,
+    cells: &[Cell],
+    out: &mut [f64],
+    jacobian: bool,
+) -> WinklerEval {
+    let mut acc = WinklerEval::zero();
+    for (cell, p_out) in cells.iter().zip(out.iter_mut()) {
+        *p_out = 0.0;
+        let p_l = pose.point_to_limb(&cell.centre);
+        let pq = limb.point_query(&p_l);
+        if !(pq.qc < 0.0) {
+            continue; // outside the section: δ ≤ 0, no pressure, no Jacobian term
+        }
+        let n_l = pose.dir_to_limb(&cell.normal);
+        let Some(g) = limb.ray_gap_at(&pq, &p_l, &n_l) else {
+            continue;
+        };
+        let overlap = -g.gap_m;
+        acc.max_overlap_m = acc.max_overlap_m.max(overlap);
+        if overlap <= 0.0 {
+            continue;
+        }
+        acc.n_active += 1;
+        let (p, k_tangent) = law.eval(overlap);
+        *p_out = p;
+        let dir = wrench(&cell.centre, &cell.normal); // [n; p × n]
+        acc.wrench.axpy(p * cell.area_m2, &dir, 1.0);
+        if jacobian {
+            // ∂δ/∂q = −∂gap/∂q:  J −= k_t A dir (∂gap/∂q)ᵀ
+            let d_gap = chain_to_pose(&cell.centre, &cell.normal, &g.d_point, &g.d_dir);
+            acc.jacobian
+                .ger(-(k_tangent * cell.area_m2), &dir, &d_gap, 1.0);
+        }
+    }
+    acc
+}
+
 /// As [`evaluate`] for any spring law (`p(δ)`, with `p'(δ)` in the Jacobian); with
 /// `jacobian = false` the Jacobian is left zero (cheaper line searches).
 pub fn evaluate_with(
@@ -69,68 +142,23 @@ pub fn evaluate_with(
 ) -> WinklerEval {
     use rayon::prelude::*;
     debug_assert_eq!(pressures_pa.len(), grid.cells.len());
-    let chunk = |cells: &[cuff_geometry::cuff_grid::Cell], out: &mut [f64]| -> WinklerEval {
-        let mut wrench_sum = Vec6::zeros();
-        let mut jac = Mat6::zeros();
-        let mut max_overlap = f64::NEG_INFINITY;
-        let mut n_active = 0;
-        for (cell, p_out) in cells.iter().zip(out.iter_mut()) {
-            let p_l = pose.point_to_limb(&cell.centre);
-            let n_l = pose.dir_to_limb(&cell.normal);
-            *p_out = 0.0;
-            let Some(g) = limb.ray_gap(&p_l, &n_l) else {
-                continue;
-            };
-            let overlap = -g.gap_m;
-            max_overlap = max_overlap.max(overlap);
-            if overlap <= 0.0 {
-                continue;
-            }
-            n_active += 1;
-            let (p, k_tangent) = law.eval(overlap);
-            *p_out = p;
-            let dir = wrench(&cell.centre, &cell.normal); // [n; p × n]
-            wrench_sum += dir * (p * cell.area_m2);
-            if jacobian {
-                // ∂δ/∂q = −∂gap/∂q
-                let d_gap = chain_to_pose(&cell.centre, &cell.normal, &g.d_point, &g.d_dir);
-                jac -= dir * d_gap.transpose() * (k_tangent * cell.area_m2);
-            }
-        }
-        WinklerEval {
-            wrench: wrench_sum,
-            jacobian: jac,
-            max_overlap_m: max_overlap,
-            n_active,
-        }
-    };
-    let parts: Vec<WinklerEval> = if grid.cells.len() > 2 * CHUNK_CELLS {
-        grid.cells
+    let run = |c: &[Cell], o: &mut [f64]| chunk(limb, law, pose, c, o, jacobian);
+    let mut total = if grid.cells.len() >= PARALLEL_MIN_CELLS {
+        let parts: Vec<WinklerEval> = grid
+            .cells
             .par_chunks(CHUNK_CELLS)
             .zip(pressures_pa.par_chunks_mut(CHUNK_CELLS))
-            .map(|(c, o)| chunk(c, o))
-            .collect()
+            .map(|(c, o)| run(c, o))
+            .collect();
+        parts.iter().fold(WinklerEval::zero(), WinklerEval::add)
     } else {
         grid.cells
             .chunks(CHUNK_CELLS)
             .zip(pressures_pa.chunks_mut(CHUNK_CELLS))
-            .map(|(c, o)| chunk(c, o))
-            .collect()
+            .fold(WinklerEval::zero(), |acc, (c, o)| acc.add(&run(c, o)))
     };
-    parts.into_iter().fold(
-        WinklerEval {
-            wrench: Vec6::zeros(),
-            jacobian: Mat6::zeros(),
-            max_overlap_m: f64::NEG_INFINITY,
-            n_active: 0,
-        },
-        |a, b| WinklerEval {
-            wrench: a.wrench + b.wrench,
-            jacobian: a.jacobian + b.jacobian,
-            max_overlap_m: a.max_overlap_m.max(b.max_overlap_m),
-            n_active: a.n_active + b.n_active,
-        },
-    )
+    total.max_overlap_m = total.max_overlap_m.max(0.0);
+    total
 }
 
 #[cfg(test)]
@@ -159,7 +187,9 @@ mod tests {
             z_centre_m: 0.25,
             width_m: 0.05,
         };
-        let grid = surf.grid(400, 40).expect("grid");
+        // above PARALLEL_MIN_CELLS, so the chunks really run on the pool
+        let grid = surf.grid(500, 40).expect("grid");
+        assert!(grid.cells.len() >= PARALLEL_MIN_CELLS);
         let pose = Pose {
             q: Vec6::new(-0.0052, 0.0011, 0.0, 0.002, -0.003, 0.0),
         };

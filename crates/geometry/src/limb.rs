@@ -86,6 +86,18 @@ pub struct RayGap {
     pub d_dir: Vec3,
 }
 
+/// What a gap query needs of the point alone (see [`LimbSurface::point_query`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointQuery {
+    /// Cross-section at the point's height.
+    pub sec: Section,
+    /// `1/a²`, `1/b²` (1/m²).
+    pub ia2: Real,
+    pub ib2: Real,
+    /// `C = F(P) − 1`: negative strictly inside the section.
+    pub qc: Real,
+}
+
 /// A limb surface built from validated stations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimbSurface {
@@ -128,6 +140,7 @@ impl LimbSurface {
     }
 
     /// Cross-section at axial position `z` (linear interpolation, constant beyond the ends).
+    #[inline]
     pub fn section_at(&self, z: Real) -> Section {
         let st = &self.stations;
         let first = st[0];
@@ -181,14 +194,35 @@ impl LimbSurface {
     /// Analytic gap from the limb-frame point `p` along the limb-frame direction `n` (see the
     /// module docs). `None` when the ray cannot reach the limb.
     pub fn ray_gap(&self, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        self.ray_gap_at(&self.point_query(p), p, n)
+    }
+
+    /// The part of a gap query that depends on the point alone: its cross-section, `1/a²`, `1/b²`
+    /// and `C = F(P) − 1`. A ray from `P` overlaps the limb (`t₁ < 0`) **iff `C < 0`**, whatever
+    /// its direction: `t₁ t₂ = C / A` with `A > 0`, so the roots have opposite signs exactly when
+    /// `P` is inside the section (and then `D = B² − 4AC > 0`). The fast paths test `C` before
+    /// paying for the root and its derivatives.
+    #[inline]
+    pub fn point_query(&self, p: &Vec3) -> PointQuery {
         let sec = self.section_at(p.z);
         let (ia2, ib2) = (1.0 / (sec.a_m * sec.a_m), 1.0 / (sec.b_m * sec.b_m));
+        PointQuery {
+            qc: p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0,
+            sec,
+            ia2,
+            ib2,
+        }
+    }
+
+    /// [`Self::ray_gap`] from a [`PointQuery`] of the same `p`.
+    #[inline]
+    pub fn ray_gap_at(&self, pq: &PointQuery, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        let PointQuery { sec, ia2, ib2, qc } = *pq;
         let qa = n.x * n.x * ia2 + n.y * n.y * ib2;
         if qa <= 0.0 {
             return None;
         }
         let qb = 2.0 * (p.x * n.x * ia2 + p.y * n.y * ib2);
-        let qc = p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0;
         let disc = qb * qb - 4.0 * qa * qc;
         if !(disc > 0.0) {
             return None; // misses, or grazes: no finite-area contact possible
@@ -206,12 +240,16 @@ impl LimbSurface {
         if t2 < 0.0 {
             return None; // the whole limb is behind the cell
         }
+        // ∇F(Q)/√D with Q = P + t₁ N the hit point
+        let inv_sd = 1.0 / sd;
         let hit = Vec2::new(p.x + t1 * n.x, p.y + t1 * n.y);
-        let grad = Vec2::new(2.0 * hit.x * ia2, 2.0 * hit.y * ib2);
-        let d_a = -2.0 * hit.x * hit.x * ia2 / sec.a_m / sd;
-        let d_b = -2.0 * hit.y * hit.y * ib2 / sec.b_m / sd;
-        let d_point = Vec3::new(grad.x / sd, grad.y / sd, d_a * sec.da_dz + d_b * sec.db_dz);
-        let d_dir = Vec3::new(t1 * grad.x / sd, t1 * grad.y / sd, 0.0);
+        let gx = 2.0 * hit.x * ia2 * inv_sd;
+        let gy = 2.0 * hit.y * ib2 * inv_sd;
+        // ∂t₁/∂a = −2 Qx²/(a³ √D) = −gx Qx / a, likewise for b
+        let d_a = -gx * hit.x / sec.a_m;
+        let d_b = -gy * hit.y / sec.b_m;
+        let d_point = Vec3::new(gx, gy, d_a * sec.da_dz + d_b * sec.db_dz);
+        let d_dir = Vec3::new(t1 * gx, t1 * gy, 0.0);
         Some(RayGap {
             gap_m: t1,
             d_point,
@@ -322,6 +360,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn point_query_sign_is_the_overlap_test() {
+        // C = F(P) − 1 < 0 exactly when the ray's gap is an overlap, for any inward direction
+        let limb = cone();
+        let mut overlaps = 0;
+        for i in 0..40 {
+            for j in 0..40 {
+                let phi = 0.157 * i as f64;
+                let r = 0.03 + 0.001 * j as f64;
+                let p = Vec3::new(r * phi.cos(), r * phi.sin(), 0.005 * i as f64);
+                let psi = phi + std::f64::consts::PI + 0.6 * ((i * j) as f64).sin();
+                let n = Vec3::new(psi.cos(), psi.sin(), 0.0);
+                let inside = limb.point_query(&p).qc < 0.0;
+                let overlap = limb.ray_gap(&p, &n).is_some_and(|g| g.gap_m < 0.0);
+                assert_eq!(inside, overlap, "p {p:?}, n {n:?}");
+                overlaps += usize::from(overlap);
+            }
+        }
+        assert!(overlaps > 100 && overlaps < 1500, "{overlaps} overlaps");
     }
 
     #[test]

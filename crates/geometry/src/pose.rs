@@ -30,17 +30,21 @@ impl Pose {
             q: Vec6::new(t.x, t.y, t.z, 0.0, 0.0, 0.0),
         }
     }
+    #[inline]
     pub fn translation(&self) -> Vec3 {
         Vec3::new(self.q[0], self.q[1], self.q[2])
     }
+    #[inline]
     pub fn rotation(&self) -> Vec3 {
         Vec3::new(self.q[3], self.q[4], self.q[5])
     }
     /// A cuff point in the limb frame: `p − t − θ × p`.
+    #[inline]
     pub fn point_to_limb(&self, p: &Vec3) -> Vec3 {
         p - self.translation() - self.rotation().cross(p)
     }
     /// A cuff direction in the limb frame: `n − θ × n`.
+    #[inline]
     pub fn dir_to_limb(&self, n: &Vec3) -> Vec3 {
         n - self.rotation().cross(n)
     }
@@ -52,6 +56,7 @@ impl Pose {
 
 /// The generalised-force direction of a force `f` applied at point `p`: `[f, p × f]`.
 /// Its dot product with a pose increment `Δq` is the work `f · u(p)`.
+#[inline]
 pub fn wrench(p: &Vec3, f: &Vec3) -> Vec6 {
     let m = p.cross(f);
     Vec6::new(f.x, f.y, f.z, m.x, m.y, m.z)
@@ -62,6 +67,7 @@ pub fn wrench(p: &Vec3, f: &Vec3) -> Vec6 {
 ///
 /// From `∂p_limb/∂t = −I`, `∂p_limb/∂θ = [p]×`, `∂n_limb/∂θ = [n]×`:
 /// `∂g/∂t = −g_p`, `∂g/∂θ = g_p × p + g_n × n`.
+#[inline]
 pub fn chain_to_pose(p: &Vec3, n: &Vec3, g_p: &Vec3, g_n: &Vec3) -> Vec6 {
     let r = g_p.cross(p) + g_n.cross(n);
     Vec6::new(-g_p.x, -g_p.y, -g_p.z, r.x, r.y, r.z)
