@@ -103,6 +103,8 @@ pub struct PointQuery {
 pub struct LimbSurface {
     stations: Vec<Station>,
     length_m: Real,
+    /// Per interval between stations: `(a'(z), b'(z))`, so a section needs no division.
+    slopes: Vec<(Real, Real)>,
 }
 
 impl LimbSurface {
@@ -129,7 +131,18 @@ impl LimbSurface {
                 });
             }
         }
-        Ok(LimbSurface { stations, length_m })
+        let slopes = stations
+            .windows(2)
+            .map(|w| {
+                let dz = w[1].z_m - w[0].z_m;
+                ((w[1].a_m - w[0].a_m) / dz, (w[1].b_m - w[0].b_m) / dz)
+            })
+            .collect();
+        Ok(LimbSurface {
+            stations,
+            length_m,
+            slopes,
+        })
     }
 
     pub fn length_m(&self) -> Real {
@@ -163,14 +176,12 @@ impl LimbSurface {
         }
         // first station strictly above z (exists because z < last.z_m)
         let hi = st.partition_point(|s| s.z_m <= z).min(st.len() - 1);
-        let (s0, s1) = (st[hi - 1], st[hi]);
-        let dz = s1.z_m - s0.z_m;
-        let w = (z - s0.z_m) / dz;
-        let da_dz = (s1.a_m - s0.a_m) / dz;
-        let db_dz = (s1.b_m - s0.b_m) / dz;
+        let s0 = st[hi - 1];
+        let (da_dz, db_dz) = self.slopes[hi - 1];
+        let dz = z - s0.z_m;
         Section {
-            a_m: s0.a_m + w * (s1.a_m - s0.a_m),
-            b_m: s0.b_m + w * (s1.b_m - s0.b_m),
+            a_m: s0.a_m + dz * da_dz,
+            b_m: s0.b_m + dz * db_dz,
             da_dz,
             db_dz,
         }
@@ -205,7 +216,10 @@ impl LimbSurface {
     #[inline]
     pub fn point_query(&self, p: &Vec3) -> PointQuery {
         let sec = self.section_at(p.z);
-        let (ia2, ib2) = (1.0 / (sec.a_m * sec.a_m), 1.0 / (sec.b_m * sec.b_m));
+        // 1/a² = b² / (a² b²), 1/b² = a² / (a² b²): one division
+        let (a2, b2) = (sec.a_m * sec.a_m, sec.b_m * sec.b_m);
+        let inv = 1.0 / (a2 * b2);
+        let (ia2, ib2) = (b2 * inv, a2 * inv);
         PointQuery {
             qc: p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0,
             sec,
@@ -231,23 +245,34 @@ impl LimbSurface {
         // stable roots: q = −(B + sign(B) √D)/2, t = q/A and C/q
         let sign_b = if qb >= 0.0 { 1.0 } else { -1.0 };
         let qq = -0.5 * (qb + sign_b * sd);
-        let (r1, r2) = if qq != 0.0 {
-            (qq / qa, qc / qq)
+        let t1 = if qc < 0.0 {
+            // inside: the roots have opposite signs and t₁ is the negative one, q/A when
+            // B ≥ 0 (q < 0), else C/q (q > 0); one division
+            if qb >= 0.0 {
+                qq / qa
+            } else {
+                qc / qq
+            }
         } else {
-            (0.0, 0.0)
+            let (r1, r2) = if qq != 0.0 {
+                (qq / qa, qc / qq)
+            } else {
+                (0.0, 0.0)
+            };
+            let (t1, t2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+            if t2 < 0.0 {
+                return None; // the whole limb is behind the cell
+            }
+            t1
         };
-        let (t1, t2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
-        if t2 < 0.0 {
-            return None; // the whole limb is behind the cell
-        }
         // ∇F(Q)/√D with Q = P + t₁ N the hit point
         let inv_sd = 1.0 / sd;
         let hit = Vec2::new(p.x + t1 * n.x, p.y + t1 * n.y);
         let gx = 2.0 * hit.x * ia2 * inv_sd;
         let gy = 2.0 * hit.y * ib2 * inv_sd;
-        // ∂t₁/∂a = −2 Qx²/(a³ √D) = −gx Qx / a, likewise for b
-        let d_a = -gx * hit.x / sec.a_m;
-        let d_b = -gy * hit.y / sec.b_m;
+        // ∂t₁/∂a = −2 Qx²/(a³ √D) = −gx Qx / a with 1/a = a/a², likewise for b
+        let d_a = -gx * hit.x * (sec.a_m * ia2);
+        let d_b = -gy * hit.y * (sec.b_m * ib2);
         let d_point = Vec3::new(gx, gy, d_a * sec.da_dz + d_b * sec.db_dz);
         let d_dir = Vec3::new(t1 * gx, t1 * gy, 0.0);
         Some(RayGap {

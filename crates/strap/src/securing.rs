@@ -328,14 +328,22 @@ pub fn secure(scene: &Scene) -> Solution {
         status = SolveStatus::DoesNotFit;
     }
     let mut pose = Pose::from_translation(placement);
-    let mut history = Vec::with_capacity(scene.ramp_steps);
+    let mut history: Vec<RampStep> = Vec::with_capacity(scene.ramp_steps);
     let mut total_iters = 0;
     let no_load = Vec6::zeros();
     if status == SolveStatus::Converged {
         for k in 1..=scene.ramp_steps {
             let frac = k as f64 / scene.ramp_steps as f64;
             let mode = StrapMode::Ramp(frac);
-            let eq = ev.equilibrate(pose, &mode, &no_load, force_scale);
+            // Secant predictor: q_k⁰ = q_{k−1} + (q_{k−1} − q_{k−2}) once two steps are known
+            // (the first step starts from contact and is not on the smooth branch).
+            let start = match history.len() {
+                n if n >= 2 => Pose {
+                    q: pose.q * 2.0 - history[n - 2].pose.q,
+                },
+                _ => pose,
+            };
+            let eq = ev.equilibrate(start, &mode, &no_load, force_scale);
             total_iters += eq.iterations;
             pose = eq.pose;
             status = eq.status;
