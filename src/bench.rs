@@ -27,7 +27,10 @@ use crate::foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter
 use crate::foundation::winkler;
 use crate::optimise::space::DesignSpace;
 use crate::optimise::sweep::{plan, sweep_csv, Sampling, Shard};
-use crate::strap::scene::{parse_scene, validate, Dof, Fidelity, ModelChoice, SceneFile};
+use crate::strap::scene::{
+    cell_counts_for_size, parse_scene, preset_cell_size_m, validate, Dof, Fidelity, ModelChoice,
+    SceneFile,
+};
 use crate::strap::securing::{secure, Solution};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -259,14 +262,46 @@ fn timed_solve(
     file: &str,
     repeats: usize,
 ) -> Result<(f64, Solution, usize), BenchError> {
+    timed_solve_at(raw, file, None, repeats)
+}
+
+/// As [`timed_solve`], with every cuff's grid set from a cell size when one is given (the
+/// presets' rule, [`cell_counts_for_size`]; a preset's own size goes through the preset).
+fn timed_solve_at(
+    raw: &SceneFile,
+    file: &str,
+    size: Option<CellSize>,
+    repeats: usize,
+) -> Result<(f64, Solution, usize), BenchError> {
+    let mut raw = raw.clone();
+    let explicit = match size {
+        Some(sz) => match sz.preset() {
+            Some(f) => {
+                raw.fidelity = f;
+                None
+            }
+            None => Some(sz),
+        },
+        None => None,
+    };
     let mut times = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
         let t = Instant::now();
-        let scene = validate(raw, file).map_err(|e| BenchError::Case {
+        let mut scene = validate(&raw, file).map_err(|e| BenchError::Case {
             case: file.into(),
             reason: e.to_string(),
         })?;
+        if let Some(sz) = explicit {
+            for c in &mut scene.cuffs {
+                (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, sz.metres());
+            }
+            // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
+            scene.fidelity = Fidelity::Cells {
+                arc: scene.cuffs[0].n_arc,
+                axial: scene.cuffs[0].n_axial,
+            };
+        }
         let sol = secure(&scene);
         times.push(t.elapsed().as_secs_f64());
         last = Some((sol, scene.total_cells()));
@@ -436,30 +471,68 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
 }
 
 /// The resolutions of the scene study, coarse to fine.
-fn scene_resolutions(quick: bool) -> Vec<Fidelity> {
+/// A resolution of the scene study: a target cell size, applied to every cuff of a scene by the
+/// presets' rule (so that one size means the same on cuffs of different arc length).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSize {
+    pub arc_mm: f64,
+    pub axial_mm: f64,
+}
+
+impl CellSize {
+    pub const fn new(arc_mm: f64, axial_mm: f64) -> Self {
+        CellSize { arc_mm, axial_mm }
+    }
+    fn metres(self) -> (f64, f64) {
+        (self.arc_mm * 1e-3, self.axial_mm * 1e-3)
+    }
+    /// The preset whose cell size this is, if any.
+    pub fn preset(self) -> Option<Fidelity> {
+        let (ds, dz) = self.metres();
+        [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference]
+            .into_iter()
+            .find(|&f| {
+                preset_cell_size_m(f).is_some_and(|(a, b)| {
+                    (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b
+                })
+            })
+    }
+    /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).
+    pub fn label(self) -> String {
+        let size = format!("{}×{} mm", self.arc_mm, self.axial_mm);
+        match self.preset() {
+            Some(f) => format!("{size} ({})", fidelity_name(f)),
+            None => size,
+        }
+    }
+}
+
+/// The cell sizes (arc × axial, mm) of the scene study, coarse to fine; the finest is the
+/// reference. They span the presets (the table marks which size is which preset) so that the
+/// presets can be chosen from the measured front.
+pub const SCENE_SIZES: [CellSize; 8] = [
+    CellSize::new(8.0, 20.0),
+    CellSize::new(6.0, 15.0),
+    CellSize::new(4.0, 10.0),
+    CellSize::new(3.0, 7.5),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 2.5),
+    CellSize::new(0.5, 2.0),
+    CellSize::new(0.125, 0.5),
+];
+
+/// The quick run's sizes (its reference is the finest of them).
+pub const SCENE_SIZES_QUICK: [CellSize; 3] = [
+    CellSize::new(4.0, 10.0),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 2.5),
+];
+
+fn scene_resolutions(quick: bool) -> &'static [CellSize] {
     if quick {
-        vec![
-            Fidelity::Fast,
-            Fidelity::Cells {
-                arc: 150,
-                axial: 10,
-            },
-            Fidelity::Balanced,
-        ]
+        &SCENE_SIZES_QUICK
     } else {
-        vec![
-            Fidelity::Fast,
-            Fidelity::Cells {
-                arc: 150,
-                axial: 10,
-            },
-            Fidelity::Balanced,
-            Fidelity::Cells {
-                arc: 600,
-                axial: 40,
-            },
-            Fidelity::Reference,
-        ]
+        &SCENE_SIZES
     }
 }
 
@@ -478,7 +551,7 @@ pub const SCENES: [&str; 2] = ["h3-shank.ron", "custom-shank.ron"];
 /// (b) Scenes × model × resolution against the same model's reference-resolution solve.
 pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, BenchError> {
     let resolutions = scene_resolutions(cfg.quick);
-    let finest = *resolutions.last().unwrap_or(&Fidelity::Reference);
+    let finest = *resolutions.last().unwrap_or(&CellSize::new(0.125, 0.5));
     let scenes: &[&str] = if cfg.quick { &SCENES[..1] } else { &SCENES };
     let models: &[ModelChoice] = if cfg.quick {
         &[ModelChoice::Winkler, ModelChoice::Auto]
@@ -493,12 +566,19 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
             // exceeds the budget is skipped, and the finest grid solved is the reference.
             let mut results = Vec::new();
             let mut last: Option<(f64, usize)> = None;
-            for &res in &resolutions {
+            for &res in resolutions {
                 let mut raw = base.clone();
-                raw.fidelity = res;
                 raw.model = Some(model);
                 let cells_next = validate(&raw, file)
-                    .map(|s| s.total_cells())
+                    .map(|s| {
+                        s.cuffs
+                            .iter()
+                            .map(|c| {
+                                let (a, z) = cell_counts_for_size(&c.surface, res.metres());
+                                a * z
+                            })
+                            .sum()
+                    })
                     .unwrap_or(usize::MAX);
                 let mut predicted = 0.0;
                 if let Some((t_last, c_last)) = last {
@@ -507,7 +587,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                         progress(&format!(
                             "scenes: {file} {} {}: skipped (predicted {predicted:.0} s)",
                             model_name(model),
-                            fidelity_name(res)
+                            res.label()
                         ));
                         break;
                     }
@@ -518,11 +598,11 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                 } else {
                     3
                 };
-                let (t, sol, cells) = timed_solve(&raw, file, repeats)?;
+                let (t, sol, cells) = timed_solve_at(&raw, file, Some(res), repeats)?;
                 progress(&format!(
                     "scenes: {file} {} {}: {cells} cells, {:.3} s",
                     model_name(model),
-                    fidelity_name(res),
+                    res.label(),
                     t
                 ));
                 last = Some((t, cells));
@@ -549,8 +629,8 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                     scene: file.into(),
                     model: model_name(model).into(),
                     models_used: used,
-                    resolution: fidelity_name(res),
-                    reference_resolution: fidelity_name(ref_res),
+                    resolution: res.label(),
+                    reference_resolution: ref_res.label(),
                     cells,
                     converged: conv,
                     peak_kpa: peak * 1e-3,

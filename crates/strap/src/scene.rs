@@ -317,6 +317,15 @@ pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
     }
 }
 
+/// Cell counts `(arc, axial)` of a cuff for a target cell size `(Δs, Δz)` (m): the sizes are
+/// not exceeded, `n_arc = ⌈arc length / Δs⌉ ≥ 8`, `n_axial = ⌈width / Δz⌉ ≥ 2`.
+pub fn cell_counts_for_size(surface: &CuffSurface, (ds, dz): (f64, f64)) -> (usize, usize) {
+    (
+        ((surface.arc_length_m() / ds).ceil() as usize).max(8),
+        ((surface.width_m / dz).ceil() as usize).max(2),
+    )
+}
+
 /// Default `EA` of a fastened strap (N per unit strain). **No source**: of the order of
 /// 25–50 mm nylon webbing with hook-and-loop, engineering judgement; set it per strap.
 pub const DEFAULT_STRAP_EA_N: f64 = 2000.0;
@@ -824,10 +833,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             width_m,
         };
         let (n_arc, n_axial) = match preset_cell_size_m(raw.fidelity) {
-            Some((ds, dz)) => (
-                ((surface.arc_length_m() / ds).ceil() as usize).max(8),
-                ((width_m / dz).ceil() as usize).max(2),
-            ),
+            Some(size) => cell_counts_for_size(&surface, size),
             None => match raw.fidelity {
                 Fidelity::Cells { arc, axial } => (arc, axial),
                 _ => (1, 1),
