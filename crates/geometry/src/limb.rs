@@ -91,10 +91,10 @@ pub struct RayGap {
 pub struct PointQuery {
     /// Cross-section at the point's height.
     pub sec: Section,
-    /// `1/a²`, `1/b²` (1/m²).
-    pub ia2: Real,
-    pub ib2: Real,
-    /// `C = F(P) − 1`: negative strictly inside the section.
+    /// `a²`, `b²` (m²).
+    pub a2: Real,
+    pub b2: Real,
+    /// `C' = a² b² (F(P) − 1) = Px² b² + Py² a² − a² b²` (m⁴): negative strictly inside.
     pub qc: Real,
 }
 
@@ -208,35 +208,42 @@ impl LimbSurface {
         self.ray_gap_at(&self.point_query(p), p, n)
     }
 
-    /// The part of a gap query that depends on the point alone: its cross-section, `1/a²`, `1/b²`
-    /// and `C = F(P) − 1`. A ray from `P` overlaps the limb (`t₁ < 0`) **iff `C < 0`**, whatever
-    /// its direction: `t₁ t₂ = C / A` with `A > 0`, so the roots have opposite signs exactly when
-    /// `P` is inside the section (and then `D = B² − 4AC > 0`). The fast paths test `C` before
-    /// paying for the root and its derivatives.
+    /// The part of a gap query that depends on the point alone: its cross-section, `a²`, `b²`
+    /// and `C' = a² b² (F(P) − 1)` (see [`PointQuery`]). A ray from `P` overlaps the limb
+    /// (`t₁ < 0`) **iff `C' < 0`**, whatever its direction: `t₁ t₂ = C' / A'` with `A' > 0`, so
+    /// the roots have opposite signs exactly when `P` is inside the section (and then
+    /// `D' > 0`). The fast paths test `C'` (no division) before paying for the root and its
+    /// derivatives.
     #[inline]
     pub fn point_query(&self, p: &Vec3) -> PointQuery {
         let sec = self.section_at(p.z);
-        // 1/a² = b² / (a² b²), 1/b² = a² / (a² b²): one division
         let (a2, b2) = (sec.a_m * sec.a_m, sec.b_m * sec.b_m);
-        let inv = 1.0 / (a2 * b2);
-        let (ia2, ib2) = (b2 * inv, a2 * inv);
         PointQuery {
-            qc: p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0,
+            qc: p.x * p.x * b2 + p.y * p.y * a2 - a2 * b2,
             sec,
-            ia2,
-            ib2,
+            a2,
+            b2,
         }
     }
 
-    /// [`Self::ray_gap`] from a [`PointQuery`] of the same `p`.
+    /// [`Self::ray_gap`] from a [`PointQuery`] of the same `p`, on the quadratic scaled by
+    /// `a² b² > 0` (same roots, no division in its coefficients):
+    ///
+    /// ```text
+    /// A' = Nx² b² + Ny² a²,   B' = 2 (Px Nx b² + Py Ny a²),   C' = Px² b² + Py² a² − a² b²,
+    /// ∇G(Q) = (2 Qx b², 2 Qy a²) = a² b² ∇F(Q),   √D' = a² b² √D,
+    /// ∂t₁/∂P = ∇G(Q)/√D',   ∂t₁/∂N = t₁ ∇G(Q)/√D',
+    /// ∂t₁/∂a = 2a (Qy² − b²)/√D',   ∂t₁/∂b = 2b (Qx² − a²)/√D'
+    /// ```
+    /// (the last two are the module's `−2Qx²/(a³√D)`, `−2Qy²/(b³√D)` with `Q` on the ellipse).
     #[inline]
     pub fn ray_gap_at(&self, pq: &PointQuery, p: &Vec3, n: &Vec3) -> Option<RayGap> {
-        let PointQuery { sec, ia2, ib2, qc } = *pq;
-        let qa = n.x * n.x * ia2 + n.y * n.y * ib2;
+        let PointQuery { sec, a2, b2, qc } = *pq;
+        let qa = n.x * n.x * b2 + n.y * n.y * a2;
         if qa <= 0.0 {
             return None;
         }
-        let qb = 2.0 * (p.x * n.x * ia2 + p.y * n.y * ib2);
+        let qb = 2.0 * (p.x * n.x * b2 + p.y * n.y * a2);
         let disc = qb * qb - 4.0 * qa * qc;
         if !(disc > 0.0) {
             return None; // misses, or grazes: no finite-area contact possible
@@ -265,14 +272,12 @@ impl LimbSurface {
             }
             t1
         };
-        // ∇F(Q)/√D with Q = P + t₁ N the hit point
         let inv_sd = 1.0 / sd;
         let hit = Vec2::new(p.x + t1 * n.x, p.y + t1 * n.y);
-        let gx = 2.0 * hit.x * ia2 * inv_sd;
-        let gy = 2.0 * hit.y * ib2 * inv_sd;
-        // ∂t₁/∂a = −2 Qx²/(a³ √D) = −gx Qx / a with 1/a = a/a², likewise for b
-        let d_a = -gx * hit.x * (sec.a_m * ia2);
-        let d_b = -gy * hit.y * (sec.b_m * ib2);
+        let gx = 2.0 * hit.x * b2 * inv_sd;
+        let gy = 2.0 * hit.y * a2 * inv_sd;
+        let d_a = 2.0 * sec.a_m * (hit.y * hit.y - b2) * inv_sd;
+        let d_b = 2.0 * sec.b_m * (hit.x * hit.x - a2) * inv_sd;
         let d_point = Vec3::new(gx, gy, d_a * sec.da_dz + d_b * sec.db_dz);
         let d_dir = Vec3::new(t1 * gx, t1 * gy, 0.0);
         Some(RayGap {
