@@ -209,6 +209,22 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
     }
 }
 
+/// A ramp step's record of one cuff: peak pressure (Pa), `Σ p A` (N) and active area fraction,
+/// as [`field_metrics`] defines them, without the percentile's sort.
+fn step_summary(grid: &CellGrid, pressures_pa: &[f64]) -> (f64, f64, f64) {
+    let (mut peak, mut force, mut active, mut total) = (0.0f64, 0.0, 0.0, 0.0);
+    for (c, &p) in grid.cells.iter().zip(pressures_pa) {
+        total += c.area_m2;
+        if p > 0.0 {
+            peak = peak.max(p);
+            force += p * c.area_m2;
+            active += c.area_m2;
+        }
+    }
+    let fraction = if total > 0.0 { active / total } else { 0.0 };
+    (peak, force, fraction)
+}
+
 /// Per-cuff results at the evaluator's current pressures.
 pub(crate) fn cuff_results(
     ev: &Evaluator,
@@ -347,15 +363,16 @@ pub fn secure(scene: &Scene) -> Solution {
             total_iters += eq.iterations;
             pose = eq.pose;
             status = eq.status;
-            if let Some(e) = ev.evaluate(&pose, &mode, &no_load) {
+            // the step's record needs forces and pressures, not the Jacobian
+            if let Some(e) = ev.evaluate_opts(&pose, &mode, &no_load, false) {
                 let mut peaks = Vec::new();
                 let mut forces = Vec::new();
                 let mut active = Vec::new();
                 for ci in 0..scene.cuffs.len() {
-                    let m = field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA);
-                    peaks.push(m.peak_pa);
-                    forces.push(m.normal_force_sum_n);
-                    active.push(m.active_area_fraction);
+                    let (peak, force, fraction) = step_summary(&ev.grids[ci], &ev.pressures[ci]);
+                    peaks.push(peak);
+                    forces.push(force);
+                    active.push(fraction);
                 }
                 history.push(RampStep {
                     tension_fraction: frac,
