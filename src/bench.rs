@@ -17,6 +17,10 @@
 //! * **Winkler evaluation** — one [`cuff_foundation::winkler::evaluate`] (gaps, pressures, net
 //!   force and Jacobian) on a large grid at a secured pose, in ns per cell.
 //! * **sweep** — designs per second of the optimiser's sweep at the space's fidelity.
+//! * **presets over a design space** — the secured peak of [`SPACE_DESIGNS`] Latin-hypercube
+//!   designs of `h3-shank-space.ron` (seed [`SPACE_SEED`], the space's search ramp, no load
+//!   cases) at each of [`SPACE_SIZES`], against the same design at the finest: the two shipped
+//!   scenes alone are two points of a family whose contact patches vary much more.
 //!
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
@@ -161,6 +165,19 @@ pub struct SweepRow {
     pub designs_per_second: f64,
 }
 
+/// One cell size over the design-space sample (study g).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpaceRow {
+    pub size: String,
+    /// Designs that converged at this size and at the reference size.
+    pub designs: usize,
+    /// Largest and median `|peak / peak_ref − 1|` over them.
+    pub worst_error: f64,
+    pub median_error: f64,
+    /// Median solve time (`secure`, ms).
+    pub median_ms: f64,
+}
+
 /// Where each preset sits on a scene model's front.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrontRow {
@@ -189,6 +206,11 @@ pub struct Report {
     pub scale_exponent: f64,
     pub winkler_eval: Vec<EvalRow>,
     pub sweep: SweepRow,
+    /// Study (g): the sizes over designs of `h3-shank-space.ron`.
+    pub space_presets: Vec<SpaceRow>,
+    /// Designs of the sample and the reference size of study (g).
+    pub space_designs: usize,
+    pub space_reference: String,
     pub total_seconds: f64,
 }
 
@@ -492,9 +514,8 @@ impl CellSize {
         [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference]
             .into_iter()
             .find(|&f| {
-                preset_cell_size_m(f).is_some_and(|(a, b)| {
-                    (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b
-                })
+                preset_cell_size_m(f)
+                    .is_some_and(|(a, b)| (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b)
             })
     }
     /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).
@@ -510,7 +531,7 @@ impl CellSize {
 /// The cell sizes (arc × axial, mm) of the scene study, coarse to fine; the finest is the
 /// reference. They span the presets (the table marks which size is which preset) so that the
 /// presets can be chosen from the measured front.
-pub const SCENE_SIZES: [CellSize; 8] = [
+pub const SCENE_SIZES: [CellSize; 9] = [
     CellSize::new(8.0, 20.0),
     CellSize::new(6.0, 15.0),
     CellSize::new(4.0, 10.0),
@@ -518,6 +539,7 @@ pub const SCENE_SIZES: [CellSize; 8] = [
     CellSize::new(2.0, 5.0),
     CellSize::new(1.0, 2.5),
     CellSize::new(0.5, 2.0),
+    CellSize::new(1.0, 1.25),
     CellSize::new(0.125, 0.5),
 ];
 
@@ -525,7 +547,7 @@ pub const SCENE_SIZES: [CellSize; 8] = [
 pub const SCENE_SIZES_QUICK: [CellSize; 3] = [
     CellSize::new(4.0, 10.0),
     CellSize::new(2.0, 5.0),
-    CellSize::new(1.0, 2.5),
+    CellSize::new(1.0, 1.25),
 ];
 
 fn scene_resolutions(quick: bool) -> &'static [CellSize] {
@@ -916,6 +938,88 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, BenchErr
     })
 }
 
+/// Designs of study (g), and the seed of their Latin hypercube.
+pub const SPACE_DESIGNS: usize = 24;
+pub const SPACE_SEED: u64 = 7;
+
+/// The cell sizes of study (g), coarse to fine; the finest is its reference.
+pub const SPACE_SIZES: [CellSize; 8] = [
+    CellSize::new(4.0, 10.0),
+    CellSize::new(3.0, 7.5),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 2.5),
+    CellSize::new(0.5, 2.0),
+    CellSize::new(1.0, 1.25),
+    CellSize::new(0.5, 1.25),
+    CellSize::new(0.125, 0.5),
+];
+
+/// (g) Cell sizes over a sample of the design space (see the module docs).
+pub fn space_presets(
+    cfg: &Config,
+    progress: &dyn Fn(&str),
+) -> Result<(Vec<SpaceRow>, usize, String), BenchError> {
+    let path = cfg.designs_dir.join("h3-shank-space.ron");
+    progress("presets over h3-shank-space.ron");
+    let space = DesignSpace::from_path(&path).map_err(|e| BenchError::Input {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let (designs, sizes): (usize, &[CellSize]) = if cfg.quick {
+        (4, &SCENE_SIZES_QUICK)
+    } else {
+        (SPACE_DESIGNS, &SPACE_SIZES)
+    };
+    let p = plan(
+        &space,
+        Sampling::Lhs {
+            samples: designs,
+            seed: SPACE_SEED,
+        },
+    )
+    .map_err(|e| BenchError::Case {
+        case: "space plan".into(),
+        reason: e.to_string(),
+    })?;
+    // per size: (|error|, ms) of every design that converged there and at the reference
+    let mut per_size: Vec<Vec<(f64, f64)>> = vec![Vec::new(); sizes.len()];
+    for u in &p.points {
+        let mut raw = space.search_design(u);
+        raw.load_cases.clear();
+        raw.sensors.clear();
+        let mut solved = Vec::with_capacity(sizes.len());
+        for &sz in sizes {
+            let (t, sol, _) = match timed_solve_at(&raw, "design", Some(sz), 1) {
+                Ok(r) => r,
+                Err(_) => break, // a design the space cannot build: left out
+            };
+            let (peak, _) = peak_and_force(&sol);
+            solved.push((sol.converged(), peak, t * 1e3));
+        }
+        let Some(&(true, p_ref, _)) = solved.last().filter(|_| solved.len() == sizes.len()) else {
+            continue;
+        };
+        for (k, &(conv, peak, ms)) in solved.iter().enumerate() {
+            if conv {
+                per_size[k].push((rel(peak, p_ref).abs(), ms));
+            }
+        }
+    }
+    let rows = sizes
+        .iter()
+        .zip(per_size)
+        .map(|(sz, v)| SpaceRow {
+            size: sz.label(),
+            designs: v.len(),
+            worst_error: v.iter().map(|x| x.0).fold(0.0, f64::max),
+            median_error: median(v.iter().map(|x| x.0).collect()),
+            median_ms: median(v.iter().map(|x| x.1).collect()),
+        })
+        .collect();
+    let reference = sizes.last().map(|s| s.label()).unwrap_or_default();
+    Ok((rows, designs, reference))
+}
+
 /// Run every study.
 pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> {
     let start = Instant::now();
@@ -926,6 +1030,7 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> 
     let sweep = sweep(cfg, progress)?;
     let scenes = scenes(cfg, progress)?;
     let fronts = fronts(&scenes);
+    let (space_presets, space_designs, space_reference) = space_presets(cfg, progress)?;
     Ok(Report {
         quick: cfg.quick,
         cores: std::thread::available_parallelism()
@@ -938,6 +1043,9 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> 
         scale: scale_rows,
         scale_exponent,
         winkler_eval,
+        space_presets,
+        space_designs,
+        space_reference,
         sweep,
         total_seconds: start.elapsed().as_secs_f64(),
     })
@@ -999,6 +1107,24 @@ pub fn markdown(r: &Report) -> String {
             f.quickest_within_10pct,
             f.quickest_within_2pct,
             f.pareto.join(", ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n### Presets over {} designs of h3-shank-space.ron (|peak error| against {})\n",
+        r.space_designs, r.space_reference
+    );
+    let _ = writeln!(s, "| cell size | designs | worst | median | median ms |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    for x in &r.space_presets {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} % | {:.2} % | {:.1} |",
+            x.size,
+            x.designs,
+            100.0 * x.worst_error,
+            100.0 * x.median_error,
+            x.median_ms
         );
     }
     let _ = writeln!(s, "\n### Indentation: error against FE / Hertz\n");
@@ -1170,6 +1296,15 @@ pub fn csv(r: &Report) -> Vec<(String, String)> {
         );
     }
     out.push(("bench_winkler_eval.csv".into(), s));
+    let mut s = String::from("size,designs,worst_error,median_error,median_ms\n");
+    for x in &r.space_presets {
+        let _ = writeln!(
+            s,
+            "{},{},{:.6e},{:.6e},{:.3}",
+            x.size, x.designs, x.worst_error, x.median_error, x.median_ms
+        );
+    }
+    out.push(("bench_space_presets.csv".into(), s));
     let w = &r.sweep;
     out.push((
         "bench_sweep.csv".into(),
