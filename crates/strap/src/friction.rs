@@ -140,9 +140,23 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             .unwrap_or(-g);
         let mut alpha = 1.0;
         let mut moved = false;
+        // Π is a sum over every cell: its rounding, bounded by γ_n Σ|terms| ≈ n ε Σ|terms| for
+        // n terms, grows with the grid. Near the minimum the decrease a Newton step buys
+        // (½ g·Δξ) falls below it and the value test can no longer judge the step; there the
+        // full step is taken if it reduces the scaled gradient (Π is convex and C¹, so Newton
+        // converges on its gradient). Without this a fine grid stalls short of the tolerance
+        // and reports a holding contact as slipping.
+        let noise = (cells.len() + 2) as f64
+            * f64::EPSILON
+            * ((pi0 + load.dot(&xi)).abs() + load.dot(&xi).abs());
         for _ in 0..40 {
             let trial = xi + step * alpha;
-            if eval(&trial).0 <= pi0 + 1e-4 * alpha * g.dot(&step) {
+            let (pi_t, g_t, _) = eval(&trial);
+            let rounding_level = alpha == 1.0 && (pi_t - pi0).abs() <= noise;
+            if pi_t <= pi0 + 1e-4 * alpha * g.dot(&step)
+                || (rounding_level
+                    && g_t.component_mul(&scale).amax() < g.component_mul(&scale).amax())
+            {
                 xi = trial;
                 moved = true;
                 break;
