@@ -307,11 +307,17 @@ impl Dof {
 // Validated scene (SI)
 // ---------------------------------------------------------------------------------------------
 
-/// Target cell size (arc, axial) in metres for each preset.
+/// Target cell size (arc, axial) in metres for each preset, chosen from the measured front
+/// (`cuff bench`: the shipped scenes × every rung whose peak converges with the grid, and 24
+/// designs of `h3-shank-space.ron`): **Fast** is the quickest size within 10 % of Reference in
+/// peak pressure on all of them (2 × 5 mm: worst 7.5 % over the designs, 0.7 % on the shipped
+/// scenes; 3 × 7.5 mm misses, 13 %), **Balanced** the quickest within 2 % (1 × 1.25 mm: worst
+/// 1.2 %; 1 × 2.5 and 0.5 × 2 mm miss on the designs, 3.4 % and 2.8 %, the axial size being
+/// what the peak needs). **Reference** is the converged grid the others are measured against.
 pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
     match f {
         Fidelity::Fast => Some((2.0e-3, 5.0e-3)),
-        Fidelity::Balanced => Some((0.5e-3, 2.0e-3)),
+        Fidelity::Balanced => Some((1.0e-3, 1.25e-3)),
         Fidelity::Reference => Some((0.125e-3, 0.5e-3)),
         Fidelity::Cells { .. } => None,
     }
