@@ -212,3 +212,60 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
         iterations,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cuff_geometry::cuff_grid::CuffSurface;
+    use cuff_geometry::math::Vec2;
+
+    /// A concentric cuff of radius `R` twisted about its axis carries `M = R Σ A τ` with every
+    /// `τ` along the twist, so a holding contact has utilisation `M / (R μ Σ A p)` exactly,
+    /// whatever its stick–slip split; checked on a fine (32 000-cell) grid in partial slip.
+    /// (The grid-size regression itself is `tests/load_cases.rs`.)
+    #[test]
+    fn a_fine_grid_with_partial_slip_still_holds_with_the_exact_utilisation() {
+        let r = 0.05;
+        let surf = CuffSurface {
+            centre_m: Vec2::zeros(),
+            foam_radius_m: r,
+            facing_rad: std::f64::consts::PI,
+            wrap_rad: 2.0,
+            z_centre_m: 0.2,
+            width_m: 0.04,
+        };
+        let grid = surf.grid(1000, 32).expect("grid");
+        // a pressure falling to the arc ends, so the ends slip first (partial slip)
+        let half = 0.5 * surf.arc_length_m();
+        let p: Vec<f64> = grid
+            .cells
+            .iter()
+            .map(|c| 20e3 * (1.0 - (c.arc_m / half).powi(2)).max(0.0) + 100.0)
+            .collect();
+        let mu = 0.5;
+        let cap: f64 = grid
+            .cells
+            .iter()
+            .zip(&p)
+            .map(|(c, &pi)| c.area_m2 * mu * pi)
+            .sum();
+        let m_z = 0.6 * r * cap;
+        let patch = FrictionPatch {
+            grid: &grid,
+            pressures_pa: &p,
+            k_t_pa_per_m: 2e6,
+        };
+        let fr = solve(&[patch], mu, 0.0, m_z);
+        assert!(fr.holds, "{fr:?}");
+        assert!(
+            fr.slip_area_fraction[0] > 0.05 && fr.slip_area_fraction[0] < 0.95,
+            "partial slip expected: {}",
+            fr.slip_area_fraction[0]
+        );
+        assert!(
+            (fr.utilisation[0] - 0.6).abs() < 1e-6,
+            "utilisation {}",
+            fr.utilisation[0]
+        );
+    }
+}

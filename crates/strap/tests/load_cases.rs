@@ -4,7 +4,7 @@
 use cuff_geometry::math::Vec6;
 use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::{Evaluator, SolveStatus, StrapMode, MOMENT_ARM_M};
-use cuff_strap::scene::Scene;
+use cuff_strap::scene::{cell_counts_for_size, Scene};
 use cuff_strap::securing::secure;
 use std::path::Path;
 
@@ -389,4 +389,37 @@ fn an_edge_flare_lifts_the_edge_pressure_under_a_tilting_load() {
     let bad =
         Scene::from_str_named(&two(", edge_flare_mm: 30.0"), "bad.ron").expect_err("too large");
     assert_eq!(bad.field(), Some("cuffs[0].edge_flare_mm"));
+}
+
+/// Regression (found by the finer Balanced preset): on fine grids the friction solve stalled
+/// where Π's summation rounding exceeds a Newton step's decrease, and reported slip for a
+/// contact that holds with a third of its capacity. The fixture is the h3-space optimiser's best
+/// design; under its 1 N·m torsion case the contact must hold, with the same utilisation on a
+/// 2 × 5 mm and a 1 × 1.25 mm grid.
+#[test]
+fn friction_utilisation_converges_with_the_grid_under_torsion() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/h3_space_best.ron");
+    let util = |(ds, dz): (f64, f64)| {
+        let mut sc = Scene::from_path(&path).expect("fixture validates");
+        for c in &mut sc.cuffs {
+            (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, (ds, dz));
+        }
+        sc.load_cases.retain(|l| l.name.contains("torsion"));
+        assert_eq!(sc.load_cases.len(), 1);
+        let sol = secure(&sc);
+        assert!(sol.converged(), "{ds}×{dz}: {:?}", sol.status);
+        let lc = &sol.load_cases[0];
+        assert!(
+            lc.friction.holds,
+            "{ds}×{dz}: reported slip {:?}",
+            lc.friction
+        );
+        lc.friction.utilisation.clone()
+    };
+    let coarse = util((2e-3, 5e-3));
+    let fine = util((1e-3, 1.25e-3));
+    for (c, f) in coarse.iter().zip(&fine) {
+        assert!(*c > 0.1 && *c < 0.9, "utilisation {c}");
+        assert!((f / c - 1.0).abs() < 0.05, "coarse {c}, fine {f}");
+    }
 }
