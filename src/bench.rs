@@ -171,8 +171,9 @@ pub struct SpaceRow {
     pub size: String,
     /// Designs that converged at this size and at the reference size.
     pub designs: usize,
-    /// Largest and median `|peak / peak_ref − 1|` over them.
+    /// Largest, 90th-percentile (nearest rank) and median `|peak / peak_ref − 1|` over them.
     pub worst_error: f64,
+    pub p90_error: f64,
     pub median_error: f64,
     /// Median solve time (`secure`, ms).
     pub median_ms: f64,
@@ -225,6 +226,13 @@ fn median(mut v: Vec<f64>) -> f64 {
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
     }
+}
+
+/// The `q`-quantile by nearest rank: the `⌈q n⌉`-th smallest (NaN for no values).
+fn nearest_rank(mut v: Vec<f64>, q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1));
+    v.get(k - 1).copied().unwrap_or(f64::NAN)
 }
 
 fn rel(value: f64, reference: f64) -> f64 {
@@ -943,7 +951,8 @@ pub const SPACE_DESIGNS: usize = 24;
 pub const SPACE_SEED: u64 = 7;
 
 /// The cell sizes of study (g), coarse to fine; the finest is its reference.
-pub const SPACE_SIZES: [CellSize; 8] = [
+pub const SPACE_SIZES: [CellSize; 9] = [
+    CellSize::new(8.0, 20.0),
     CellSize::new(4.0, 10.0),
     CellSize::new(3.0, 7.5),
     CellSize::new(2.0, 5.0),
@@ -1012,6 +1021,7 @@ pub fn space_presets(
             size: sz.label(),
             designs: v.len(),
             worst_error: v.iter().map(|x| x.0).fold(0.0, f64::max),
+            p90_error: nearest_rank(v.iter().map(|x| x.0).collect(), 0.9),
             median_error: median(v.iter().map(|x| x.0).collect()),
             median_ms: median(v.iter().map(|x| x.1).collect()),
         })
@@ -1114,15 +1124,19 @@ pub fn markdown(r: &Report) -> String {
         "\n### Presets over {} designs of h3-shank-space.ron (|peak error| against {})\n",
         r.space_designs, r.space_reference
     );
-    let _ = writeln!(s, "| cell size | designs | worst | median | median ms |");
-    let _ = writeln!(s, "|---|---:|---:|---:|---:|");
+    let _ = writeln!(
+        s,
+        "| cell size | designs | worst | 90th percentile | median | median ms |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
     for x in &r.space_presets {
         let _ = writeln!(
             s,
-            "| {} | {} | {:.2} % | {:.2} % | {:.1} |",
+            "| {} | {} | {:.2} % | {:.2} % | {:.2} % | {:.1} |",
             x.size,
             x.designs,
             100.0 * x.worst_error,
+            100.0 * x.p90_error,
             100.0 * x.median_error,
             x.median_ms
         );
@@ -1296,12 +1310,12 @@ pub fn csv(r: &Report) -> Vec<(String, String)> {
         );
     }
     out.push(("bench_winkler_eval.csv".into(), s));
-    let mut s = String::from("size,designs,worst_error,median_error,median_ms\n");
+    let mut s = String::from("size,designs,worst_error,p90_error,median_error,median_ms\n");
     for x in &r.space_presets {
         let _ = writeln!(
             s,
-            "{},{},{:.6e},{:.6e},{:.3}",
-            x.size, x.designs, x.worst_error, x.median_error, x.median_ms
+            "{},{},{:.6e},{:.6e},{:.6e},{:.3}",
+            x.size, x.designs, x.worst_error, x.p90_error, x.median_error, x.median_ms
         );
     }
     out.push(("bench_space_presets.csv".into(), s));

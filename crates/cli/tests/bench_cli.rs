@@ -120,6 +120,12 @@ fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
         assert!(finite(r, "ns_per_cell", "eval row") > 0.0);
         assert!(r["cells"].as_u64().is_some_and(|c| c >= 100_000));
     }
+    let space = rows(&report, "space_presets");
+    assert!(!space.is_empty(), "presets over the design space");
+    for r in space {
+        finite(r, "worst_error", "space row");
+        finite(r, "median_ms", "space row");
+    }
     let sweep = &report["sweep"];
     assert!(sweep["designs"].as_u64().is_some_and(|d| d > 0));
     assert!(finite(sweep, "designs_per_second", "sweep") > 0.0);
@@ -133,6 +139,7 @@ fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
         "bench_scale.csv",
         "bench_winkler_eval.csv",
         "bench_sweep.csv",
+        "bench_space_presets.csv",
         "pareto.png",
     ] {
         let p = out.path().join(f);
