@@ -307,13 +307,19 @@ impl Dof {
 // Validated scene (SI)
 // ---------------------------------------------------------------------------------------------
 
-/// Target cell size (arc, axial) in metres for each preset, chosen from the measured front
-/// (`cuff bench`: the shipped scenes × every rung whose peak converges with the grid, and 24
-/// designs of `h3-shank-space.ron`): **Fast** is the quickest size within 10 % of Reference in
-/// peak pressure on all of them (2 × 5 mm: worst 7.5 % over the designs, 0.7 % on the shipped
-/// scenes; 3 × 7.5 mm misses, 13 %), **Balanced** the quickest within 2 % (1 × 1.25 mm: worst
-/// 1.2 %; 1 × 2.5 and 0.5 × 2 mm miss on the designs, 3.4 % and 2.8 %, the axial size being
-/// what the peak needs). **Reference** is the converged grid the others are measured against.
+/// Target cell size (arc, axial) in metres for each preset, chosen from the front `cuff bench`
+/// measures (peak-pressure error against the 0.125 × 0.5 mm grid): a size qualifies for a bound
+/// when it meets it on both shipped scenes for every rung whose peak converges with the grid
+/// (Winkler, Pasternak, Auto) **and** at the 90th percentile of 24 designs of
+/// `h3-shank-space.ron` (two scenes alone over-fit: 8 × 20 mm is within 7 % on them, 17 % at the
+/// percentile).
+///
+/// * **Fast** 2 × 5 mm, bound 10 %: shipped ≤ 2.3 %, percentile 9.4 %, worst design 11 %.
+///   (3 × 7.5 mm also passes, 9.6 %, but its worst design is 17 % and one other sample of 30
+///   designs put it at 13 %: too marginal to buy its 2× speed.)
+/// * **Balanced** 1 × 1.25 mm, bound 2 %: shipped ≤ 1.1 %, percentile 1.1 %, worst design 3.9 %;
+///   the axial size is what the peak needs (1 × 2.5 and 0.5 × 2 mm: 2.3 %, 2.2 %).
+/// * **Reference** 0.125 × 0.5 mm: the grid the others are measured against.
 pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
     match f {
         Fidelity::Fast => Some((2.0e-3, 5.0e-3)),
