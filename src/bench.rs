@@ -17,6 +17,10 @@
 //! * **Winkler evaluation** — one [`cuff_foundation::winkler::evaluate`] (gaps, pressures, net
 //!   force and Jacobian) on a large grid at a secured pose, in ns per cell.
 //! * **sweep** — designs per second of the optimiser's sweep at the space's fidelity.
+//! * **presets over a design space** — the secured peak of [`SPACE_DESIGNS`] Latin-hypercube
+//!   designs of `h3-shank-space.ron` (seed [`SPACE_SEED`], the space's search ramp, no load
+//!   cases) at each of [`SPACE_SIZES`], against the same design at the finest: the two shipped
+//!   scenes alone are two points of a family whose contact patches vary much more.
 //!
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
@@ -27,7 +31,10 @@ use crate::foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter
 use crate::foundation::winkler;
 use crate::optimise::space::DesignSpace;
 use crate::optimise::sweep::{plan, sweep_csv, Sampling, Shard};
-use crate::strap::scene::{parse_scene, validate, Dof, Fidelity, ModelChoice, SceneFile};
+use crate::strap::scene::{
+    cell_counts_for_size, parse_scene, preset_cell_size_m, validate, Dof, Fidelity, ModelChoice,
+    SceneFile,
+};
 use crate::strap::securing::{secure, Solution};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -158,6 +165,20 @@ pub struct SweepRow {
     pub designs_per_second: f64,
 }
 
+/// One cell size over the design-space sample (study g).
+#[derive(Debug, Clone, Serialize)]
+pub struct SpaceRow {
+    pub size: String,
+    /// Designs that converged at this size and at the reference size.
+    pub designs: usize,
+    /// Largest, 90th-percentile (nearest rank) and median `|peak / peak_ref − 1|` over them.
+    pub worst_error: f64,
+    pub p90_error: f64,
+    pub median_error: f64,
+    /// Median solve time (`secure`, ms).
+    pub median_ms: f64,
+}
+
 /// Where each preset sits on a scene model's front.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrontRow {
@@ -186,6 +207,11 @@ pub struct Report {
     pub scale_exponent: f64,
     pub winkler_eval: Vec<EvalRow>,
     pub sweep: SweepRow,
+    /// Study (g): the sizes over designs of `h3-shank-space.ron`.
+    pub space_presets: Vec<SpaceRow>,
+    /// Designs of the sample and the reference size of study (g).
+    pub space_designs: usize,
+    pub space_reference: String,
     pub total_seconds: f64,
 }
 
@@ -200,6 +226,13 @@ fn median(mut v: Vec<f64>) -> f64 {
     } else {
         0.5 * (v[n / 2 - 1] + v[n / 2])
     }
+}
+
+/// The `q`-quantile by nearest rank: the `⌈q n⌉`-th smallest (NaN for no values).
+fn nearest_rank(mut v: Vec<f64>, q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1));
+    v.get(k - 1).copied().unwrap_or(f64::NAN)
 }
 
 fn rel(value: f64, reference: f64) -> f64 {
@@ -259,14 +292,46 @@ fn timed_solve(
     file: &str,
     repeats: usize,
 ) -> Result<(f64, Solution, usize), BenchError> {
+    timed_solve_at(raw, file, None, repeats)
+}
+
+/// As [`timed_solve`], with every cuff's grid set from a cell size when one is given (the
+/// presets' rule, [`cell_counts_for_size`]; a preset's own size goes through the preset).
+fn timed_solve_at(
+    raw: &SceneFile,
+    file: &str,
+    size: Option<CellSize>,
+    repeats: usize,
+) -> Result<(f64, Solution, usize), BenchError> {
+    let mut raw = raw.clone();
+    let explicit = match size {
+        Some(sz) => match sz.preset() {
+            Some(f) => {
+                raw.fidelity = f;
+                None
+            }
+            None => Some(sz),
+        },
+        None => None,
+    };
     let mut times = Vec::with_capacity(repeats);
     let mut last = None;
     for _ in 0..repeats.max(1) {
         let t = Instant::now();
-        let scene = validate(raw, file).map_err(|e| BenchError::Case {
+        let mut scene = validate(&raw, file).map_err(|e| BenchError::Case {
             case: file.into(),
             reason: e.to_string(),
         })?;
+        if let Some(sz) = explicit {
+            for c in &mut scene.cuffs {
+                (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, sz.metres());
+            }
+            // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
+            scene.fidelity = Fidelity::Cells {
+                arc: scene.cuffs[0].n_arc,
+                axial: scene.cuffs[0].n_axial,
+            };
+        }
         let sol = secure(&scene);
         times.push(t.elapsed().as_secs_f64());
         last = Some((sol, scene.total_cells()));
@@ -436,30 +501,68 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
 }
 
 /// The resolutions of the scene study, coarse to fine.
-fn scene_resolutions(quick: bool) -> Vec<Fidelity> {
+/// A resolution of the scene study: a target cell size, applied to every cuff of a scene by the
+/// presets' rule (so that one size means the same on cuffs of different arc length).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSize {
+    pub arc_mm: f64,
+    pub axial_mm: f64,
+}
+
+impl CellSize {
+    pub const fn new(arc_mm: f64, axial_mm: f64) -> Self {
+        CellSize { arc_mm, axial_mm }
+    }
+    fn metres(self) -> (f64, f64) {
+        (self.arc_mm * 1e-3, self.axial_mm * 1e-3)
+    }
+    /// The preset whose cell size this is, if any.
+    pub fn preset(self) -> Option<Fidelity> {
+        let (ds, dz) = self.metres();
+        [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference]
+            .into_iter()
+            .find(|&f| {
+                preset_cell_size_m(f)
+                    .is_some_and(|(a, b)| (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b)
+            })
+    }
+    /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).
+    pub fn label(self) -> String {
+        let size = format!("{}×{} mm", self.arc_mm, self.axial_mm);
+        match self.preset() {
+            Some(f) => format!("{size} ({})", fidelity_name(f)),
+            None => size,
+        }
+    }
+}
+
+/// The cell sizes (arc × axial, mm) of the scene study, coarse to fine; the finest is the
+/// reference. They span the presets (the table marks which size is which preset) so that the
+/// presets can be chosen from the measured front.
+pub const SCENE_SIZES: [CellSize; 9] = [
+    CellSize::new(8.0, 20.0),
+    CellSize::new(6.0, 15.0),
+    CellSize::new(4.0, 10.0),
+    CellSize::new(3.0, 7.5),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 2.5),
+    CellSize::new(0.5, 2.0),
+    CellSize::new(1.0, 1.25),
+    CellSize::new(0.125, 0.5),
+];
+
+/// The quick run's sizes (its reference is the finest of them).
+pub const SCENE_SIZES_QUICK: [CellSize; 3] = [
+    CellSize::new(4.0, 10.0),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 1.25),
+];
+
+fn scene_resolutions(quick: bool) -> &'static [CellSize] {
     if quick {
-        vec![
-            Fidelity::Fast,
-            Fidelity::Cells {
-                arc: 150,
-                axial: 10,
-            },
-            Fidelity::Balanced,
-        ]
+        &SCENE_SIZES_QUICK
     } else {
-        vec![
-            Fidelity::Fast,
-            Fidelity::Cells {
-                arc: 150,
-                axial: 10,
-            },
-            Fidelity::Balanced,
-            Fidelity::Cells {
-                arc: 600,
-                axial: 40,
-            },
-            Fidelity::Reference,
-        ]
+        &SCENE_SIZES
     }
 }
 
@@ -478,7 +581,7 @@ pub const SCENES: [&str; 2] = ["h3-shank.ron", "custom-shank.ron"];
 /// (b) Scenes × model × resolution against the same model's reference-resolution solve.
 pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, BenchError> {
     let resolutions = scene_resolutions(cfg.quick);
-    let finest = *resolutions.last().unwrap_or(&Fidelity::Reference);
+    let finest = *resolutions.last().unwrap_or(&CellSize::new(0.125, 0.5));
     let scenes: &[&str] = if cfg.quick { &SCENES[..1] } else { &SCENES };
     let models: &[ModelChoice] = if cfg.quick {
         &[ModelChoice::Winkler, ModelChoice::Auto]
@@ -493,12 +596,19 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
             // exceeds the budget is skipped, and the finest grid solved is the reference.
             let mut results = Vec::new();
             let mut last: Option<(f64, usize)> = None;
-            for &res in &resolutions {
+            for &res in resolutions {
                 let mut raw = base.clone();
-                raw.fidelity = res;
                 raw.model = Some(model);
                 let cells_next = validate(&raw, file)
-                    .map(|s| s.total_cells())
+                    .map(|s| {
+                        s.cuffs
+                            .iter()
+                            .map(|c| {
+                                let (a, z) = cell_counts_for_size(&c.surface, res.metres());
+                                a * z
+                            })
+                            .sum()
+                    })
                     .unwrap_or(usize::MAX);
                 let mut predicted = 0.0;
                 if let Some((t_last, c_last)) = last {
@@ -507,7 +617,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                         progress(&format!(
                             "scenes: {file} {} {}: skipped (predicted {predicted:.0} s)",
                             model_name(model),
-                            fidelity_name(res)
+                            res.label()
                         ));
                         break;
                     }
@@ -518,11 +628,11 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                 } else {
                     3
                 };
-                let (t, sol, cells) = timed_solve(&raw, file, repeats)?;
+                let (t, sol, cells) = timed_solve_at(&raw, file, Some(res), repeats)?;
                 progress(&format!(
                     "scenes: {file} {} {}: {cells} cells, {:.3} s",
                     model_name(model),
-                    fidelity_name(res),
+                    res.label(),
                     t
                 ));
                 last = Some((t, cells));
@@ -549,8 +659,8 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                     scene: file.into(),
                     model: model_name(model).into(),
                     models_used: used,
-                    resolution: fidelity_name(res),
-                    reference_resolution: fidelity_name(ref_res),
+                    resolution: res.label(),
+                    reference_resolution: ref_res.label(),
                     cells,
                     converged: conv,
                     peak_kpa: peak * 1e-3,
@@ -836,6 +946,90 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, BenchErr
     })
 }
 
+/// Designs of study (g), and the seed of their Latin hypercube.
+pub const SPACE_DESIGNS: usize = 24;
+pub const SPACE_SEED: u64 = 7;
+
+/// The cell sizes of study (g), coarse to fine; the finest is its reference.
+pub const SPACE_SIZES: [CellSize; 9] = [
+    CellSize::new(8.0, 20.0),
+    CellSize::new(4.0, 10.0),
+    CellSize::new(3.0, 7.5),
+    CellSize::new(2.0, 5.0),
+    CellSize::new(1.0, 2.5),
+    CellSize::new(0.5, 2.0),
+    CellSize::new(1.0, 1.25),
+    CellSize::new(0.5, 1.25),
+    CellSize::new(0.125, 0.5),
+];
+
+/// (g) Cell sizes over a sample of the design space (see the module docs).
+pub fn space_presets(
+    cfg: &Config,
+    progress: &dyn Fn(&str),
+) -> Result<(Vec<SpaceRow>, usize, String), BenchError> {
+    let path = cfg.designs_dir.join("h3-shank-space.ron");
+    progress("presets over h3-shank-space.ron");
+    let space = DesignSpace::from_path(&path).map_err(|e| BenchError::Input {
+        path: path.display().to_string(),
+        reason: e.to_string(),
+    })?;
+    let (designs, sizes): (usize, &[CellSize]) = if cfg.quick {
+        (4, &SCENE_SIZES_QUICK)
+    } else {
+        (SPACE_DESIGNS, &SPACE_SIZES)
+    };
+    let p = plan(
+        &space,
+        Sampling::Lhs {
+            samples: designs,
+            seed: SPACE_SEED,
+        },
+    )
+    .map_err(|e| BenchError::Case {
+        case: "space plan".into(),
+        reason: e.to_string(),
+    })?;
+    // per size: (|error|, ms) of every design that converged there and at the reference
+    let mut per_size: Vec<Vec<(f64, f64)>> = vec![Vec::new(); sizes.len()];
+    for u in &p.points {
+        let mut raw = space.search_design(u);
+        raw.load_cases.clear();
+        raw.sensors.clear();
+        let mut solved = Vec::with_capacity(sizes.len());
+        for &sz in sizes {
+            let (t, sol, _) = match timed_solve_at(&raw, "design", Some(sz), 1) {
+                Ok(r) => r,
+                Err(_) => break, // a design the space cannot build: left out
+            };
+            let (peak, _) = peak_and_force(&sol);
+            solved.push((sol.converged(), peak, t * 1e3));
+        }
+        let Some(&(true, p_ref, _)) = solved.last().filter(|_| solved.len() == sizes.len()) else {
+            continue;
+        };
+        for (k, &(conv, peak, ms)) in solved.iter().enumerate() {
+            if conv {
+                per_size[k].push((rel(peak, p_ref).abs(), ms));
+            }
+        }
+    }
+    let rows = sizes
+        .iter()
+        .zip(per_size)
+        .map(|(sz, v)| SpaceRow {
+            size: sz.label(),
+            designs: v.len(),
+            worst_error: v.iter().map(|x| x.0).fold(0.0, f64::max),
+            p90_error: nearest_rank(v.iter().map(|x| x.0).collect(), 0.9),
+            median_error: median(v.iter().map(|x| x.0).collect()),
+            median_ms: median(v.iter().map(|x| x.1).collect()),
+        })
+        .collect();
+    let reference = sizes.last().map(|s| s.label()).unwrap_or_default();
+    Ok((rows, designs, reference))
+}
+
 /// Run every study.
 pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> {
     let start = Instant::now();
@@ -846,6 +1040,7 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> 
     let sweep = sweep(cfg, progress)?;
     let scenes = scenes(cfg, progress)?;
     let fronts = fronts(&scenes);
+    let (space_presets, space_designs, space_reference) = space_presets(cfg, progress)?;
     Ok(Report {
         quick: cfg.quick,
         cores: std::thread::available_parallelism()
@@ -858,6 +1053,9 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, BenchError> 
         scale: scale_rows,
         scale_exponent,
         winkler_eval,
+        space_presets,
+        space_designs,
+        space_reference,
         sweep,
         total_seconds: start.elapsed().as_secs_f64(),
     })
@@ -919,6 +1117,28 @@ pub fn markdown(r: &Report) -> String {
             f.quickest_within_10pct,
             f.quickest_within_2pct,
             f.pareto.join(", ")
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n### Presets over {} designs of h3-shank-space.ron (|peak error| against {})\n",
+        r.space_designs, r.space_reference
+    );
+    let _ = writeln!(
+        s,
+        "| cell size | designs | worst | 90th percentile | median | median ms |"
+    );
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|");
+    for x in &r.space_presets {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.2} % | {:.2} % | {:.2} % | {:.1} |",
+            x.size,
+            x.designs,
+            100.0 * x.worst_error,
+            100.0 * x.p90_error,
+            100.0 * x.median_error,
+            x.median_ms
         );
     }
     let _ = writeln!(s, "\n### Indentation: error against FE / Hertz\n");
@@ -1090,6 +1310,15 @@ pub fn csv(r: &Report) -> Vec<(String, String)> {
         );
     }
     out.push(("bench_winkler_eval.csv".into(), s));
+    let mut s = String::from("size,designs,worst_error,p90_error,median_error,median_ms\n");
+    for x in &r.space_presets {
+        let _ = writeln!(
+            s,
+            "{},{},{:.6e},{:.6e},{:.6e},{:.3}",
+            x.size, x.designs, x.worst_error, x.p90_error, x.median_error, x.median_ms
+        );
+    }
+    out.push(("bench_space_presets.csv".into(), s));
     let w = &r.sweep;
     out.push((
         "bench_sweep.csv".into(),

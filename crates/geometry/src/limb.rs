@@ -86,11 +86,25 @@ pub struct RayGap {
     pub d_dir: Vec3,
 }
 
+/// What a gap query needs of the point alone (see [`LimbSurface::point_query`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointQuery {
+    /// Cross-section at the point's height.
+    pub sec: Section,
+    /// `a²`, `b²` (m²).
+    pub a2: Real,
+    pub b2: Real,
+    /// `C' = a² b² (F(P) − 1) = Px² b² + Py² a² − a² b²` (m⁴): negative strictly inside.
+    pub qc: Real,
+}
+
 /// A limb surface built from validated stations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimbSurface {
     stations: Vec<Station>,
     length_m: Real,
+    /// Per interval between stations: `(a'(z), b'(z))`, so a section needs no division.
+    slopes: Vec<(Real, Real)>,
 }
 
 impl LimbSurface {
@@ -117,7 +131,18 @@ impl LimbSurface {
                 });
             }
         }
-        Ok(LimbSurface { stations, length_m })
+        let slopes = stations
+            .windows(2)
+            .map(|w| {
+                let dz = w[1].z_m - w[0].z_m;
+                ((w[1].a_m - w[0].a_m) / dz, (w[1].b_m - w[0].b_m) / dz)
+            })
+            .collect();
+        Ok(LimbSurface {
+            stations,
+            length_m,
+            slopes,
+        })
     }
 
     pub fn length_m(&self) -> Real {
@@ -128,6 +153,7 @@ impl LimbSurface {
     }
 
     /// Cross-section at axial position `z` (linear interpolation, constant beyond the ends).
+    #[inline]
     pub fn section_at(&self, z: Real) -> Section {
         let st = &self.stations;
         let first = st[0];
@@ -150,14 +176,12 @@ impl LimbSurface {
         }
         // first station strictly above z (exists because z < last.z_m)
         let hi = st.partition_point(|s| s.z_m <= z).min(st.len() - 1);
-        let (s0, s1) = (st[hi - 1], st[hi]);
-        let dz = s1.z_m - s0.z_m;
-        let w = (z - s0.z_m) / dz;
-        let da_dz = (s1.a_m - s0.a_m) / dz;
-        let db_dz = (s1.b_m - s0.b_m) / dz;
+        let s0 = st[hi - 1];
+        let (da_dz, db_dz) = self.slopes[hi - 1];
+        let dz = z - s0.z_m;
         Section {
-            a_m: s0.a_m + w * (s1.a_m - s0.a_m),
-            b_m: s0.b_m + w * (s1.b_m - s0.b_m),
+            a_m: s0.a_m + dz * da_dz,
+            b_m: s0.b_m + dz * db_dz,
             da_dz,
             db_dz,
         }
@@ -181,14 +205,45 @@ impl LimbSurface {
     /// Analytic gap from the limb-frame point `p` along the limb-frame direction `n` (see the
     /// module docs). `None` when the ray cannot reach the limb.
     pub fn ray_gap(&self, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        self.ray_gap_at(&self.point_query(p), p, n)
+    }
+
+    /// The part of a gap query that depends on the point alone: its cross-section, `a²`, `b²`
+    /// and `C' = a² b² (F(P) − 1)` (see [`PointQuery`]). A ray from `P` overlaps the limb
+    /// (`t₁ < 0`) **iff `C' < 0`**, whatever its direction: `t₁ t₂ = C' / A'` with `A' > 0`, so
+    /// the roots have opposite signs exactly when `P` is inside the section (and then
+    /// `D' > 0`). The fast paths test `C'` (no division) before paying for the root and its
+    /// derivatives.
+    #[inline]
+    pub fn point_query(&self, p: &Vec3) -> PointQuery {
         let sec = self.section_at(p.z);
-        let (ia2, ib2) = (1.0 / (sec.a_m * sec.a_m), 1.0 / (sec.b_m * sec.b_m));
-        let qa = n.x * n.x * ia2 + n.y * n.y * ib2;
+        let (a2, b2) = (sec.a_m * sec.a_m, sec.b_m * sec.b_m);
+        PointQuery {
+            qc: p.x * p.x * b2 + p.y * p.y * a2 - a2 * b2,
+            sec,
+            a2,
+            b2,
+        }
+    }
+
+    /// [`Self::ray_gap`] from a [`PointQuery`] of the same `p`, on the quadratic scaled by
+    /// `a² b² > 0` (same roots, no division in its coefficients):
+    ///
+    /// ```text
+    /// A' = Nx² b² + Ny² a²,   B' = 2 (Px Nx b² + Py Ny a²),   C' = Px² b² + Py² a² − a² b²,
+    /// ∇G(Q) = (2 Qx b², 2 Qy a²) = a² b² ∇F(Q),   √D' = a² b² √D,
+    /// ∂t₁/∂P = ∇G(Q)/√D',   ∂t₁/∂N = t₁ ∇G(Q)/√D',
+    /// ∂t₁/∂a = 2a (Qy² − b²)/√D',   ∂t₁/∂b = 2b (Qx² − a²)/√D'
+    /// ```
+    /// (the last two are the module's `−2Qx²/(a³√D)`, `−2Qy²/(b³√D)` with `Q` on the ellipse).
+    #[inline]
+    pub fn ray_gap_at(&self, pq: &PointQuery, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        let PointQuery { sec, a2, b2, qc } = *pq;
+        let qa = n.x * n.x * b2 + n.y * n.y * a2;
         if qa <= 0.0 {
             return None;
         }
-        let qb = 2.0 * (p.x * n.x * ia2 + p.y * n.y * ib2);
-        let qc = p.x * p.x * ia2 + p.y * p.y * ib2 - 1.0;
+        let qb = 2.0 * (p.x * n.x * b2 + p.y * n.y * a2);
         let disc = qb * qb - 4.0 * qa * qc;
         if !(disc > 0.0) {
             return None; // misses, or grazes: no finite-area contact possible
@@ -197,21 +252,34 @@ impl LimbSurface {
         // stable roots: q = −(B + sign(B) √D)/2, t = q/A and C/q
         let sign_b = if qb >= 0.0 { 1.0 } else { -1.0 };
         let qq = -0.5 * (qb + sign_b * sd);
-        let (r1, r2) = if qq != 0.0 {
-            (qq / qa, qc / qq)
+        let t1 = if qc < 0.0 {
+            // inside: the roots have opposite signs and t₁ is the negative one, q/A when
+            // B ≥ 0 (q < 0), else C/q (q > 0); one division
+            if qb >= 0.0 {
+                qq / qa
+            } else {
+                qc / qq
+            }
         } else {
-            (0.0, 0.0)
+            let (r1, r2) = if qq != 0.0 {
+                (qq / qa, qc / qq)
+            } else {
+                (0.0, 0.0)
+            };
+            let (t1, t2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
+            if t2 < 0.0 {
+                return None; // the whole limb is behind the cell
+            }
+            t1
         };
-        let (t1, t2) = if r1 <= r2 { (r1, r2) } else { (r2, r1) };
-        if t2 < 0.0 {
-            return None; // the whole limb is behind the cell
-        }
+        let inv_sd = 1.0 / sd;
         let hit = Vec2::new(p.x + t1 * n.x, p.y + t1 * n.y);
-        let grad = Vec2::new(2.0 * hit.x * ia2, 2.0 * hit.y * ib2);
-        let d_a = -2.0 * hit.x * hit.x * ia2 / sec.a_m / sd;
-        let d_b = -2.0 * hit.y * hit.y * ib2 / sec.b_m / sd;
-        let d_point = Vec3::new(grad.x / sd, grad.y / sd, d_a * sec.da_dz + d_b * sec.db_dz);
-        let d_dir = Vec3::new(t1 * grad.x / sd, t1 * grad.y / sd, 0.0);
+        let gx = 2.0 * hit.x * b2 * inv_sd;
+        let gy = 2.0 * hit.y * a2 * inv_sd;
+        let d_a = 2.0 * sec.a_m * (hit.y * hit.y - b2) * inv_sd;
+        let d_b = 2.0 * sec.b_m * (hit.x * hit.x - a2) * inv_sd;
+        let d_point = Vec3::new(gx, gy, d_a * sec.da_dz + d_b * sec.db_dz);
+        let d_dir = Vec3::new(t1 * gx, t1 * gy, 0.0);
         Some(RayGap {
             gap_m: t1,
             d_point,
@@ -322,6 +390,27 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn point_query_sign_is_the_overlap_test() {
+        // C = F(P) − 1 < 0 exactly when the ray's gap is an overlap, for any inward direction
+        let limb = cone();
+        let mut overlaps = 0;
+        for i in 0..40 {
+            for j in 0..40 {
+                let phi = 0.157 * i as f64;
+                let r = 0.03 + 0.001 * j as f64;
+                let p = Vec3::new(r * phi.cos(), r * phi.sin(), 0.005 * i as f64);
+                let psi = phi + std::f64::consts::PI + 0.6 * ((i * j) as f64).sin();
+                let n = Vec3::new(psi.cos(), psi.sin(), 0.0);
+                let inside = limb.point_query(&p).qc < 0.0;
+                let overlap = limb.ray_gap(&p, &n).is_some_and(|g| g.gap_m < 0.0);
+                assert_eq!(inside, overlap, "p {p:?}, n {n:?}");
+                overlaps += usize::from(overlap);
+            }
+        }
+        assert!(overlaps > 100 && overlaps < 1500, "{overlaps} overlaps");
     }
 
     #[test]

@@ -312,14 +312,35 @@ impl Dof {
 // Validated scene (SI)
 // ---------------------------------------------------------------------------------------------
 
-/// Target cell size (arc, axial) in metres for each preset.
+/// Target cell size (arc, axial) in metres for each preset, chosen from the front `cuff bench`
+/// measures (peak-pressure error against the 0.125 × 0.5 mm grid): a size qualifies for a bound
+/// when it meets it on both shipped scenes for every rung whose peak converges with the grid
+/// (Winkler, Pasternak, Auto) **and** at the 90th percentile of 24 designs of
+/// `h3-shank-space.ron` (two scenes alone over-fit: 8 × 20 mm is within 7 % on them, 17 % at the
+/// percentile).
+///
+/// * **Fast** 2 × 5 mm, bound 10 %: shipped ≤ 2.3 %, percentile 9.4 %, worst design 11 %.
+///   (3 × 7.5 mm also passes, 9.6 %, but its worst design is 17 % and one other sample of 30
+///   designs put it at 13 %: too marginal to buy its 2× speed.)
+/// * **Balanced** 1 × 1.25 mm, bound 2 %: shipped ≤ 1.1 %, percentile 1.1 %, worst design 3.9 %;
+///   the axial size is what the peak needs (1 × 2.5 and 0.5 × 2 mm: 2.3 %, 2.2 %).
+/// * **Reference** 0.125 × 0.5 mm: the grid the others are measured against.
 pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
     match f {
         Fidelity::Fast => Some((2.0e-3, 5.0e-3)),
-        Fidelity::Balanced => Some((0.5e-3, 2.0e-3)),
+        Fidelity::Balanced => Some((1.0e-3, 1.25e-3)),
         Fidelity::Reference => Some((0.125e-3, 0.5e-3)),
         Fidelity::Cells { .. } => None,
     }
+}
+
+/// Cell counts `(arc, axial)` of a cuff for a target cell size `(Δs, Δz)` (m): the sizes are
+/// not exceeded, `n_arc = ⌈arc length / Δs⌉ ≥ 8`, `n_axial = ⌈width / Δz⌉ ≥ 2`.
+pub fn cell_counts_for_size(surface: &CuffSurface, (ds, dz): (f64, f64)) -> (usize, usize) {
+    (
+        ((surface.arc_length_m() / ds).ceil() as usize).max(8),
+        ((surface.width_m / dz).ceil() as usize).max(2),
+    )
 }
 
 /// Default `EA` of a fastened strap (N per unit strain). **No source**: of the order of
@@ -841,10 +862,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             width_m,
         };
         let (n_arc, n_axial) = match preset_cell_size_m(raw.fidelity) {
-            Some((ds, dz)) => (
-                ((surface.arc_length_m() / ds).ceil() as usize).max(8),
-                ((width_m / dz).ceil() as usize).max(2),
-            ),
+            Some(size) => cell_counts_for_size(&surface, size),
             None => match raw.fidelity {
                 Fidelity::Cells { arc, axial } => (arc, axial),
                 _ => (1, 1),
