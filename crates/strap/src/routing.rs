@@ -127,6 +127,9 @@ pub fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
         0.222_381_034_453_374_5,
         0.101_228_536_290_376_3,
     ];
+    if sec.a_m == sec.b_m {
+        return sec.a_m * (tau1 - tau0); // a circle: constant speed
+    }
     let speed = |t: f64| ((sec.a_m * t.sin()).powi(2) + (sec.b_m * t.cos()).powi(2)).sqrt();
     let panels = 32;
     let h = (tau1 - tau0) / panels as f64;
