@@ -131,6 +131,9 @@ const MAX_SUBCELLS: usize = 16;
 pub const MAX_CELLS: usize = 4_000_000;
 /// Relative residual at which the tangent CG solves stop.
 const TANGENT_TOLERANCE: f64 = 1e-11;
+/// Link-stiffness ratio from which the Pasternak CGs use the line preconditioner (measured: at
+/// 0.125 × 0.5 mm cells, ratio 16, it cut h3's Reference solve from 18.4 to 7.7 s).
+const LINE_PRECONDITION_ANISOTROPY: f64 = 8.0;
 /// Active-set passes of the Pasternak polishing.
 const MAX_POLISH_PASSES: usize = 20;
 /// Relative slack accepted when checking the polished Pasternak solution.
@@ -522,6 +525,76 @@ impl PasternakGrid {
         self.k * areas[c] + links as f64 * self.link_arc + axial as f64 * self.link_axial
     }
 
+    /// Line preconditioner `z = T⁻¹ r` on the cells of `mask`: `T` keeps `H_FF`'s diagonal and
+    /// its couplings along the grid direction with the stiffer links (arc when
+    /// `G Δz/Δs ≥ G Δs/Δz`), so each line of free cells is a tridiagonal system solved exactly
+    /// (Thomas). Block-diagonal and SPD (`H` is a diagonally dominant M-matrix), it removes the
+    /// stiff direction from the CG's condition number: on anisotropic cells (0.125 × 0.5 mm)
+    /// that is most of it.
+    /// Below [`LINE_PRECONDITION_ANISOTROPY`] it is plain Jacobi (the line sweeps cost more
+    /// than they save: h3 Pasternak at 2 × 5 and 1 × 1.25 mm cells ran as fast or faster).
+    fn line_precondition(&self, areas: &[f64], mask: &[bool], r: &[f64], z: &mut [f64]) {
+        let (na, nz) = (self.n_arc, self.n_axial);
+        let ratio = self.link_arc.max(self.link_axial)
+            / self.link_arc.min(self.link_axial).max(f64::MIN_POSITIVE);
+        if ratio < LINE_PRECONDITION_ANISOTROPY {
+            for c in 0..r.len() {
+                z[c] = if mask[c] {
+                    r[c] / self.diag(areas, c).max(f64::MIN_POSITIVE)
+                } else {
+                    0.0
+                };
+            }
+            return;
+        }
+        let along_arc = self.link_arc >= self.link_axial;
+        let (lines, len, link) = if along_arc {
+            (nz, na, self.link_arc)
+        } else {
+            (na, nz, self.link_axial)
+        };
+        let cell = |line: usize, k: usize| {
+            if along_arc {
+                line * na + k
+            } else {
+                k * na + line
+            }
+        };
+        let mut c_prime = vec![0.0; len];
+        for line in 0..lines {
+            // forward sweep over the line; a masked-out cell breaks it into independent segments
+            let mut prev_free = false;
+            for k in 0..len {
+                let c = cell(line, k);
+                if !mask[c] {
+                    z[c] = 0.0;
+                    prev_free = false;
+                    continue;
+                }
+                let a = if prev_free { -link } else { 0.0 };
+                let b = self.diag(areas, c);
+                let next_free = k + 1 < len && mask[cell(line, k + 1)];
+                let cu = if next_free { -link } else { 0.0 };
+                let (cp_prev, zp_prev) = if prev_free {
+                    (c_prime[k - 1], z[cell(line, k - 1)])
+                } else {
+                    (0.0, 0.0)
+                };
+                let m = b - a * cp_prev;
+                c_prime[k] = cu / m;
+                z[c] = (r[c] - a * zp_prev) / m;
+                prev_free = true;
+            }
+            // back substitution
+            for k in (0..len.saturating_sub(1)).rev() {
+                let c = cell(line, k);
+                if mask[c] && mask[cell(line, k + 1)] {
+                    z[c] -= c_prime[k] * z[cell(line, k + 1)];
+                }
+            }
+        }
+    }
+
     /// Upper triangle of `H / scale` in CSC form (columns in cell order).
     fn upper_csc(&self, areas: &[f64], scale: f64) -> CscMatrix<f64> {
         let (na, n) = (self.n_arc, self.n_arc * self.n_axial);
@@ -551,8 +624,30 @@ impl PasternakGrid {
 /// elsewhere), `M` applied by `apply(x, out)`; Jacobi preconditioner `diag`. Starts from `x`.
 /// Returns (iterations, relative residual).
 fn masked_cg(
-    mut apply: impl FnMut(&[f64], &mut [f64]),
+    apply: impl FnMut(&[f64], &mut [f64]),
     diag: &dyn Fn(usize) -> f64,
+    mask: &[bool],
+    b: &[f64],
+    x: &mut [f64],
+    max_iterations: usize,
+) -> (usize, f64) {
+    let jacobi = |r: &[f64], z: &mut [f64]| {
+        for i in 0..r.len() {
+            z[i] = if mask[i] {
+                r[i] / diag(i).max(f64::MIN_POSITIVE)
+            } else {
+                0.0
+            };
+        }
+    };
+    masked_pcg(apply, jacobi, mask, b, x, max_iterations)
+}
+
+/// [`masked_cg`] with any symmetric positive definite preconditioner `precond(r, z)` (`z = 0`
+/// off the mask).
+fn masked_pcg(
+    mut apply: impl FnMut(&[f64], &mut [f64]),
+    precond: impl Fn(&[f64], &mut [f64]),
     mask: &[bool],
     b: &[f64],
     x: &mut [f64],
@@ -579,15 +674,6 @@ fn masked_cg(
         x.iter_mut().for_each(|v| *v = 0.0);
         return (0, 0.0);
     }
-    let precond = |r: &[f64], z: &mut [f64]| {
-        for i in 0..n {
-            z[i] = if mask[i] {
-                r[i] / diag(i).max(f64::MIN_POSITIVE)
-            } else {
-                0.0
-            };
-        }
-    };
     let mut z = vec![0.0; n];
     precond(&r, &mut z);
     let mut d = z.clone();
@@ -1073,9 +1159,9 @@ impl CuffContact {
                         (0..n).map(|i| if free[i] { -hw[i] } else { 0.0 }).collect();
                     // warm start: the last solve's tangent along this direction
                     let w_f = start;
-                    masked_cg(
+                    masked_pcg(
                         |x, y| grid.apply(areas, x, y),
-                        &|i| grid.diag(areas, i),
+                        |r, z| grid.line_precondition(areas, &free, r, z),
                         &free,
                         &rhs,
                         w_f,
@@ -1125,9 +1211,9 @@ fn pasternak_active_set(
         let mut w_f: Vec<f64> = (0..n)
             .map(|i| if free[i] { w_start[i] } else { 0.0 })
             .collect();
-        let (its, _) = masked_cg(
+        let (its, _) = masked_pcg(
             |x, y| grid.apply(areas, x, y),
-            &|i| grid.diag(areas, i),
+            |r, z| grid.line_precondition(areas, &free, r, z),
             &free,
             &rhs,
             &mut w_f,
@@ -1298,6 +1384,57 @@ mod tests {
             youngs_modulus_pa: e,
             poisson: nu,
             thickness_m: h,
+        }
+    }
+
+    #[test]
+    fn line_preconditioner_solves_each_masked_line_exactly() {
+        for (ds, dz) in [(0.125e-3, 0.5e-3), (0.5e-3, 0.125e-3)] {
+            let (na, nz) = (17, 9);
+            let grid = PasternakGrid {
+                n_arc: na,
+                n_axial: nz,
+                k: 2e8,
+                link_arc: 800.0 * dz / ds,
+                link_axial: 800.0 * ds / dz,
+            };
+            let n = na * nz;
+            let areas = vec![ds * dz; n];
+            let mask: Vec<bool> = (0..n).map(|c| (c * 7) % 5 != 0).collect();
+            let r: Vec<f64> = (0..n).map(|c| ((c * 13) % 11) as f64 - 4.5).collect();
+            let mut z = vec![f64::NAN; n];
+            grid.line_precondition(&areas, &mask, &r, &mut z);
+            let along_arc = grid.link_arc >= grid.link_axial;
+            let link = grid.link_arc.max(grid.link_axial);
+            for c in 0..n {
+                if !mask[c] {
+                    assert_eq!(z[c], 0.0);
+                    continue;
+                }
+                let (i, j) = (c % na, c / na);
+                let neighbours: Vec<usize> = if along_arc {
+                    [(i > 0).then(|| c - 1), (i + 1 < na).then(|| c + 1)]
+                        .into_iter()
+                        .flatten()
+                        .collect()
+                } else {
+                    [(j > 0).then(|| c - na), (j + 1 < nz).then(|| c + na)]
+                        .into_iter()
+                        .flatten()
+                        .collect()
+                };
+                let mut tz = grid.diag(&areas, c) * z[c];
+                for m in neighbours {
+                    if mask[m] {
+                        tz -= link * z[m];
+                    }
+                }
+                assert!(
+                    (tz - r[c]).abs() < 1e-12 * 5.0,
+                    "cell {c}: T z = {tz}, r = {}",
+                    r[c]
+                );
+            }
         }
     }
 
