@@ -103,6 +103,9 @@ pub struct Evaluator<'a> {
     /// Per cuff: a floating clamp's in-plane offset from its mounted position (m); zero for
     /// shells fixed to the exo. Warm start of the next clamp solve.
     pub clamp_offsets: Vec<Vec2>,
+    /// The evaluation a converged [`Self::equilibrate`] ended on, with its pose: the pressure
+    /// buffers hold it, so a caller needing it need not evaluate again.
+    pub last_converged: Option<(Pose, Evaluation)>,
     basis: DMatrix<f64>,
     /// `(BᵀB)⁻¹ Bᵀ`, to spread a Jacobian known on the free motions back to `q`.
     basis_pinv: DMatrix<f64>,
@@ -137,6 +140,7 @@ pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<LadderLayer> {
 }
 
 /// Everything evaluated at one pose.
+#[derive(Debug, Clone)]
 pub struct Evaluation {
     pub residual: Vec6,
     pub jacobian: Mat6,
@@ -188,6 +192,7 @@ impl<'a> Evaluator<'a> {
             solvers: (0..n).map(|_| None).collect(),
             contact_failure: None,
             clamp_offsets: vec![Vec2::zeros(); n],
+            last_converged: None,
             basis,
             basis_pinv,
             scale,
@@ -404,6 +409,7 @@ impl<'a> Evaluator<'a> {
         force_scale_n: f64,
     ) -> Equilibrium {
         let tol = self.tol_rel * force_scale_n.max(1e-6);
+        self.last_converged = None;
         let mut pose = start;
         let mut iterations = 0;
         loop {
@@ -423,6 +429,7 @@ impl<'a> Evaluator<'a> {
             let rs = self.reduced(&ev.residual);
             let norm = rs.amax();
             if norm <= tol {
+                self.last_converged = Some((pose, ev));
                 return Equilibrium {
                     status: SolveStatus::Converged,
                     pose,

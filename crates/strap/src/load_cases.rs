@@ -73,8 +73,13 @@ pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Ve
             + lc.force_n.norm()
             + lc.moment_nm.norm() / crate::equilibrium::MOMENT_ARM_M;
         let eq = ev.equilibrate(sol.pose, &bands, &applied, scale);
-        let Some(e) = ev.evaluate(&eq.pose, &bands, &applied) else {
-            continue;
+        // a converged solve ended on an evaluation at its pose: the buffers already hold it
+        let e = match ev.last_converged.take() {
+            Some((pose, e)) if pose == eq.pose => e,
+            _ => match ev.evaluate(&eq.pose, &bands, &applied) {
+                Some(e) => e,
+                None => continue,
+            },
         };
         let results = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
         let patches: Vec<FrictionPatch> = results
