@@ -412,8 +412,14 @@ impl<'a> Evaluator<'a> {
         self.last_converged = None;
         let mut pose = start;
         let mut iterations = 0;
+        // an accepted full step's trial evaluation (with its Jacobian) is the next iterate's
+        let mut cached: Option<Evaluation> = None;
         loop {
-            let Some(ev) = self.evaluate(&pose, mode, external) else {
+            let evaluated = match cached.take() {
+                Some(e) => Some(e),
+                None => self.evaluate(&pose, mode, external),
+            };
+            let Some(ev) = evaluated else {
                 let status = if self.contact_failure.is_some() {
                     SolveStatus::ContactFailed
                 } else {
@@ -475,11 +481,17 @@ impl<'a> Evaluator<'a> {
                 let trial = Pose {
                     q: pose.q + dq * alpha,
                 };
-                if let Some(et) = self.evaluate_opts(&trial, mode, external, false) {
+                // the full step is usually accepted: evaluate it with the Jacobian so the next
+                // iteration need not evaluate the same pose again
+                let full = alpha == 1.0;
+                if let Some(et) = self.evaluate_opts(&trial, mode, external, full) {
                     let target = (1.0 - 1e-4 * alpha) * m0;
                     if 0.5 * self.reduced(&et.residual).norm_squared() <= target {
                         pose = trial;
                         accepted = true;
+                        if full {
+                            cached = Some(et);
+                        }
                         break;
                     }
                     // Second-order correction: a soft mode (the limb rolling in a
