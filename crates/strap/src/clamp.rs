@@ -62,6 +62,16 @@ pub struct ClampEval {
     pub iterations: usize,
 }
 
+/// What a clamp solve leaves for the next one: the offset, and the pose and `∂d/∂q = K⁻¹ J_d,:`
+/// it was found at, so the next solve starts from the linear prediction
+/// `d + (∂d/∂q)(q − q_last)` (exact while the contact set holds).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct ClampWarm {
+    /// The clamp's offset from its mounted position (m).
+    pub offset_m: Vec2,
+    last: Option<(Vec6, Matrix2x6<f64>)>,
+}
+
 /// Why a clamp solve failed.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ClampFailure {
@@ -103,7 +113,7 @@ pub fn solve_clamp(
     ci: usize,
     grid: &CellGrid,
     pressures: &mut [f64],
-    offset: &mut Vec2,
+    warm: &mut ClampWarm,
     pose: &Pose,
     tensioning: Tensioning,
     jacobian: bool,
@@ -135,7 +145,10 @@ pub fn solve_clamp(
     let residual =
         |e: &WinklerEval, s: &ClampStrapLoad| s.force_n - Vec2::new(e.wrench[0], e.wrench[1]);
 
-    let mut d = *offset;
+    let mut d = warm.offset_m;
+    if let Some((q0, dd_dq)) = &warm.last {
+        d += dd_dq * (pose.q - q0);
+    }
     let mut current = eval(d, pressures)?;
     if current.0.max_overlap_m <= 0.0 && current.1.force_n.norm() > 0.0 {
         // loose but pulled: move to first contact along the pull, then a hair further
@@ -166,7 +179,8 @@ pub fn solve_clamp(
             break; // slack strap, no contact: the clamp is loose and nothing acts on it
         }
         if iterations >= MAX_CLAMP_ITERATIONS {
-            *offset = d;
+            warm.offset_m = d;
+            warm.last = None;
             return Err(ClampFailure::NotConverged {
                 residual_n: r.amax(),
                 iterations,
@@ -206,18 +220,19 @@ pub fn solve_clamp(
             }
         }
     }
-    *offset = d;
     let (e, s) = current;
-    let jac = if jacobian {
-        let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
-        let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();
-        let j_cols: Matrix6x2<f64> = e.jacobian.fixed_view::<6, 2>(0, 0).into_owned();
-        match k.try_inverse() {
-            Some(ki) => e.jacobian - j_cols * ki * j_rows,
-            None => e.jacobian,
+    let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
+    let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();
+    let k_inv = k.try_inverse();
+    warm.offset_m = d;
+    warm.last = k_inv.map(|ki| (pose.q, ki * j_rows));
+    let jac = match (jacobian, k_inv) {
+        (true, Some(ki)) => {
+            let j_cols: Matrix6x2<f64> = e.jacobian.fixed_view::<6, 2>(0, 0).into_owned();
+            e.jacobian - j_cols * ki * j_rows
         }
-    } else {
-        Mat6::zeros()
+        (true, None) => e.jacobian,
+        (false, _) => Mat6::zeros(),
     };
     Ok(ClampEval {
         wrench: e.wrench,

@@ -10,7 +10,7 @@
 //! iterates cannot throw the pose away. A free coordinate with neither stiffness nor load
 //! (e.g. the twist of a circular limb) is indeterminate and is held.
 
-use crate::clamp::{solve_clamp, ClampFailure};
+use crate::clamp::{solve_clamp, ClampFailure, ClampWarm};
 use crate::routing::{strap_load, StrapLoad, Tensioning};
 use crate::scene::Scene;
 use cuff_foundation::ladder::surface2d::{CuffContact, CuffModel, CuffSolveSettings};
@@ -18,7 +18,7 @@ use cuff_foundation::ladder::Layer as LadderLayer;
 use cuff_foundation::overlap::overlap_field;
 use cuff_foundation::winkler;
 use cuff_geometry::cuff_grid::CellGrid;
-use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
+use cuff_geometry::math::{Mat6, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
 use nalgebra::{DMatrix, DVector};
 
@@ -100,9 +100,9 @@ pub struct Evaluator<'a> {
     /// Set when a ladder contact solve rejected its input (a bug, reported as a status), or a
     /// floating clamp's force balance failed.
     pub contact_failure: Option<String>,
-    /// Per cuff: a floating clamp's in-plane offset from its mounted position (m); zero for
-    /// shells fixed to the exo. Warm start of the next clamp solve.
-    pub clamp_offsets: Vec<Vec2>,
+    /// Per cuff: a floating clamp's offset from its mounted position and the warm start of its
+    /// next solve (unused for shells fixed to the exo).
+    pub clamps: Vec<ClampWarm>,
     /// The evaluation a converged [`Self::equilibrate`] ended on, with its pose: the pressure
     /// buffers hold it, so a caller needing it need not evaluate again.
     pub last_converged: Option<(Pose, Evaluation)>,
@@ -191,7 +191,7 @@ impl<'a> Evaluator<'a> {
             ],
             solvers: (0..n).map(|_| None).collect(),
             contact_failure: None,
-            clamp_offsets: vec![Vec2::zeros(); n],
+            clamps: vec![ClampWarm::default(); n],
             last_converged: None,
             basis,
             basis_pinv,
@@ -268,7 +268,7 @@ impl<'a> Evaluator<'a> {
                     ci,
                     &self.grids[ci],
                     &mut self.pressures[ci],
-                    &mut self.clamp_offsets[ci],
+                    &mut self.clamps[ci],
                     pose,
                     mode.tensioning(self.scene, si),
                     jacobian,

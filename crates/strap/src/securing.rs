@@ -284,7 +284,7 @@ pub(crate) fn cuff_results(
                 k_pa_per_m: cuff.k_pa_per_m,
                 max_overlap_m: max_overlaps[ci].max(0.0),
                 max_strain: max_overlaps[ci].max(0.0) / thickness,
-                clamp_offset_m: cuff.is_floating().then(|| ev.clamp_offsets[ci]),
+                clamp_offset_m: cuff.is_floating().then(|| ev.clamps[ci].offset_m),
             }
         })
         .collect()
