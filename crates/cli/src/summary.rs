@@ -160,6 +160,10 @@ pub struct StrapSummary {
     /// The floating clamp shell the strap closes over.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub over_clamp: Option<String>,
+    /// Over a clamp: a leg from an anchor to the clamp crosses the limb's outline (it would press
+    /// on the skin, which the model leaves out).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub leg_on_skin: bool,
 }
 
 pub fn status_name(s: SolveStatus) -> &'static str {
@@ -239,6 +243,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                 skin_pressure_kpa: kpa(s.skin_pressure_pa),
                 skin_pressure_mmhg: mmhg(s.skin_pressure_pa),
                 over_clamp: s.clamp.clone(),
+                leg_on_skin: s.leg_on_skin,
             })
             .collect(),
         load_cases: sol.load_cases.iter().map(load_case_summary).collect(),
@@ -459,16 +464,20 @@ pub fn render_text(s: &Summary) -> String {
                 .unwrap_or([0.0; 2]);
             let _ = writeln!(
                 o,
-                "{}: tension {:.1} N over the clamp shell {clamp:?}, pressing it on with {:.2} N [{:+.2}, {:+.2}, {:+.2}] (no skin contact); the clamp moved {:+.3}, {:+.3} mm",
+                "{}: tension {:.1} N over the clamp shell {clamp:?}, pressing it on with {:.2} N [{:+.2}, {:+.2}, {:+.2}]{}; the clamp moved {:+.3}, {:+.3} mm",
                 st.name,
                 st.tension_n,
                 (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
                 f[0],
                 f[1],
                 f[2],
+                if st.leg_on_skin { "" } else { " (no skin contact)" },
                 d[0],
                 d[1]
             );
+            if st.leg_on_skin {
+                let _ = writeln!(o, "    warning: a leg of {} runs through the limb's outline between its anchor and the clamp: it would press on the skin there, which this model leaves out (make the clamp wider or thicker)", st.name);
+            }
             continue;
         }
         let _ = writeln!(

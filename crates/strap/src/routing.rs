@@ -304,6 +304,25 @@ pub struct ClampStrapLoad {
     pub length_m: f64,
 }
 
+/// Whether a straight strap leg from `anchor` to `end` (cuff plane, m) passes through the limb's
+/// section at the pose: the smallest of `F(x) = (x/a)² + (y/b)²` along the segment, relative to
+/// the limb centre, below 1. A strap over a clamp is modelled as touching only the clamp; this
+/// says when that assumption fails (the leg would press on the skin).
+pub fn leg_enters_limb(limb: &LimbSurface, z_m: f64, pose: &Pose, anchor: Vec2, end: Vec2) -> bool {
+    let sec = limb.section_at(z_m);
+    let u = pose.displacement_at(&Vec3::new(0.0, 0.0, z_m));
+    let (p0, d) = (anchor - Vec2::new(u.x, u.y), end - anchor);
+    // F(p0 + t d) is a quadratic in t: minimise it on [0, 1]
+    let w = |v: Vec2| Vec2::new(v.x / sec.a_m, v.y / sec.b_m);
+    let (q0, qd) = (w(p0), w(d));
+    let t = if qd.norm_squared() > 0.0 {
+        (-q0.dot(&qd) / qd.norm_squared()).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (q0 + qd * t).norm_squared() < 1.0
+}
+
 /// Outer radius of a shell: where a strap runs over it (m).
 pub fn outer_radius_m(cuff: &CuffSpec) -> f64 {
     cuff.shell_radius_m + cuff.shell_thickness_m

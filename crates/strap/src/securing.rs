@@ -22,7 +22,9 @@
 
 use crate::equilibrium::{ladder_layers, Evaluator, SolveStatus, StrapMode};
 use crate::load_cases::{solve_load_cases, LoadCaseResult};
-use crate::routing::{clamp_strap_load, skin_pressure_pa, strap_load, Tensioning};
+use crate::routing::{
+    anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, Tensioning,
+};
 use crate::scene::Scene;
 use crate::scene::{Fidelity, ModelChoice};
 use crate::spring_curves::{sweep_all, SpringCurve};
@@ -96,6 +98,9 @@ pub struct StrapResult {
     /// The floating clamp shell the strap closes over (its cuff's name); `force_n` then acts on
     /// the clamp, not the limb.
     pub clamp: Option<String>,
+    /// Over a clamp: whether a straight leg from an anchor to the clamp passes through the limb's
+    /// outline, i.e. the strap would press on the skin there, which the model leaves out.
+    pub leg_on_skin: bool,
 }
 
 /// Everything the scene asked for.
@@ -487,6 +492,13 @@ pub fn secure(scene: &Scene) -> Solution {
                         ),
                     },
                     clamp: s.clamp.map(|ci| scene.cuffs[ci].name.clone()),
+                    leg_on_skin: s.clamp.is_some() && {
+                        let host = &scene.cuffs[s.cuff];
+                        let (pa, pb) = anchors(host);
+                        let z = host.surface.z_centre_m;
+                        leg_enters_limb(&scene.limb, z, &pose, pa, l.tangent_points[0])
+                            || leg_enters_limb(&scene.limb, z, &pose, pb, l.tangent_points[1])
+                    },
                 })
                 .collect();
             (cuffs, straps, ev.residual_norm(&e.residual))

@@ -6,7 +6,7 @@
 use cuff_geometry::math::{Vec2, Vec6};
 use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::{Evaluator, SolveStatus, StrapMode};
-use cuff_strap::routing::{anchors, clamp_strap_load, outer_radius_m, Tensioning};
+use cuff_strap::routing::{anchors, clamp_strap_load, leg_enters_limb, outer_radius_m, Tensioning};
 use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 use std::f64::consts::PI;
@@ -380,5 +380,38 @@ fn clamp_extremes_converge_or_say_why() {
         "{} of {} clamp extremes did not converge everywhere (each with a status): {failed:#?}",
         failed.len(),
         report.len()
+    );
+}
+
+#[test]
+fn a_strap_leg_through_the_limb_outline_is_flagged() {
+    let sc = scene(180.0, 140.0, 4.0, "");
+    let z = sc.cuffs[0].surface.z_centre_m;
+    let r = LIMB_MM * 1e-3;
+    let pose = Pose::default();
+    let on = |a: (f64, f64), b: (f64, f64)| {
+        leg_enters_limb(&sc.limb, z, &pose, Vec2::new(a.0, a.1), Vec2::new(b.0, b.1))
+    };
+    // a chord through the limb, one just outside its tangent, one ending short of it
+    assert!(on((-2.0 * r, 0.1 * r), (2.0 * r, 0.1 * r)));
+    assert!(!on((-2.0 * r, 1.001 * r), (2.0 * r, 1.001 * r)));
+    assert!(!on((-3.0 * r, 0.0), (-1.01 * r, 0.0)));
+    // the limb moved onto the segment
+    let moved = Pose::from_translation(cuff_geometry::math::Vec3::new(0.0, 0.5 * r, 0.0));
+    assert!(leg_enters_limb(
+        &sc.limb,
+        z,
+        &moved,
+        Vec2::new(-2.0 * r, 1.2 * r),
+        Vec2::new(2.0 * r, 1.2 * r)
+    ));
+    // the shipped two-shell design's legs stay off the skin; a narrow clamp's do not
+    let sol = secure(&sc);
+    assert!(!sol.straps[0].leg_on_skin);
+    let narrow = secure(&scene(180.0, 20.0, 4.0, ""));
+    assert!(narrow.converged());
+    assert!(
+        narrow.straps[0].leg_on_skin,
+        "a 20° clamp leaves the legs on the skin"
     );
 }
