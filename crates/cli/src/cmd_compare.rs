@@ -99,7 +99,7 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
     let measured = tekscan::parse_bytes(&bytes)
         .and_then(|r| r.to_sequence())
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
-    let grid = sensors::placement(spec).sensor_grid();
+    let grid = spec.placement.sensor_grid();
     map_comparison::check_grids(&grid, measured.grid()).map_err(|e| {
         Failure::Input(format!(
             "sensor {:?} of {} against {shown}: {e}",

@@ -5,9 +5,7 @@
 
 use crate::output::slug;
 use cuff_foundation::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
-use cuff_foundation::sensor_sampling::{
-    sample_sequence, CuffMap, SensorFootprint, SensorPlacement,
-};
+use cuff_foundation::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint};
 use cuff_foundation::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_strap::scene::{Scene, SensorSpec};
 use cuff_strap::securing::Solution;
@@ -45,17 +43,6 @@ pub struct SensorOutput {
     pub summary: SensorSummary,
 }
 
-pub fn placement(s: &SensorSpec) -> SensorPlacement {
-    SensorPlacement {
-        centre_m: s.centre_m,
-        angle_rad: s.angle_rad,
-        rows: s.rows,
-        cols: s.cols,
-        row_spacing_m: s.row_spacing_m,
-        col_spacing_m: s.col_spacing_m,
-    }
-}
-
 /// `sensor_<name>.asf`
 pub fn file_name(s: &SensorSpec) -> String {
     format!("sensor_{}.asf", slug(&s.name))
@@ -69,7 +56,7 @@ pub fn check(scene: &Scene) -> Result<(), String> {
             .surface
             .grid(c.n_arc, c.n_axial)
             .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
-        SensorFootprint::new(&placement(s), &grid)
+        SensorFootprint::new(&s.placement, &grid)
             .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
     }
     Ok(())
@@ -103,7 +90,7 @@ pub fn sequence(s: &SensorSpec, sol: &Solution) -> Result<PressureSequence, Stri
             pressures_pa: &lc.result.pressures_pa,
         });
     }
-    sample_sequence(&placement(s), &maps).map_err(|e| format!("sensor {:?}: {e}", s.name))
+    sample_sequence(&s.placement, &maps).map_err(|e| format!("sensor {:?}: {e}", s.name))
 }
 
 /// The synthetic recording of a sampled sequence, with the scene, sensor and frames named in
@@ -138,7 +125,7 @@ pub fn recording(
         other: vec![
             (
                 "SENSOR_TYPE".to_owned(),
-                format!("cuff-{}x{}", s.rows, s.cols),
+                format!("cuff-{}x{}", s.placement.rows, s.placement.cols),
             ),
             ("COMMENTS:".to_owned(), comment),
         ],
@@ -170,12 +157,12 @@ pub fn outputs(scene: &Scene, sol: &Solution) -> Result<Vec<SensorOutput>, Strin
                 name: s.name.clone(),
                 cuff: scene.cuffs[s.cuff].name.clone(),
                 file: file.clone(),
-                rows: s.rows,
-                cols: s.cols,
-                row_spacing_mm: s.row_spacing_m * 1e3,
-                col_spacing_mm: s.col_spacing_m * 1e3,
-                centre_mm: [s.centre_m[0] * 1e3, s.centre_m[1] * 1e3],
-                angle_deg: s.angle_rad.to_degrees(),
+                rows: s.placement.rows,
+                cols: s.placement.cols,
+                row_spacing_mm: s.placement.row_spacing_m * 1e3,
+                col_spacing_mm: s.placement.col_spacing_m * 1e3,
+                centre_mm: [s.placement.centre_m[0] * 1e3, s.placement.centre_m[1] * 1e3],
+                angle_deg: s.placement.angle_rad.to_degrees(),
                 masked_sensels: masked,
                 frames: frames.clone(),
                 metrics,

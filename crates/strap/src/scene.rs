@@ -21,6 +21,7 @@ use crate::error::SceneError;
 use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
 use cuff_foundation::layers::{series_stiffness, Layer};
 use cuff_foundation::material::{named_material, Material};
+use cuff_foundation::sensor_sampling::SensorPlacement;
 use cuff_foundation::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::limb::{LimbSurface, Station};
@@ -437,13 +438,8 @@ impl LoadCase {
 pub struct SensorSpec {
     pub name: String,
     pub cuff: usize,
-    /// Centre on the unrolled surface `[arc, axial]` (m).
-    pub centre_m: [f64; 2],
-    pub angle_rad: f64,
-    pub rows: usize,
-    pub cols: usize,
-    pub row_spacing_m: f64,
-    pub col_spacing_m: f64,
+    /// Where it lies on the cuff's unrolled surface and its sensel layout.
+    pub placement: SensorPlacement,
 }
 
 /// Validated spring-curve settings.
@@ -1178,15 +1174,17 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         sensors.push(SensorSpec {
             name: se.name.clone(),
             cuff,
-            centre_m: [
-                finite("arc_mm", se.arc_mm)? * 1e-3,
-                finite("axial_mm", se.axial_mm)? * 1e-3,
-            ],
-            angle_rad: finite("angle_deg", se.angle_deg)?.to_radians(),
-            rows: se.rows,
-            cols: se.cols,
-            row_spacing_m,
-            col_spacing_m,
+            placement: SensorPlacement {
+                centre_m: [
+                    finite("arc_mm", se.arc_mm)? * 1e-3,
+                    finite("axial_mm", se.axial_mm)? * 1e-3,
+                ],
+                angle_rad: finite("angle_deg", se.angle_deg)?.to_radians(),
+                rows: se.rows,
+                cols: se.cols,
+                row_spacing_m,
+                col_spacing_m,
+            },
         });
     }
     Ok(Scene {
