@@ -455,43 +455,39 @@ pub fn render_text(s: &Summary) -> String {
     let _ = writeln!(o);
     for st in &s.straps {
         let f = st.net_force_n;
-        if let Some(clamp) = &st.over_clamp {
-            let d = s
-                .cuffs
-                .iter()
-                .find(|c| &c.name == clamp)
-                .and_then(|c| c.clamp_offset_mm)
-                .unwrap_or([0.0; 2]);
-            let _ = writeln!(
-                o,
-                "{}: tension {:.1} N over the clamp shell {clamp:?}, pressing it on with {:.2} N [{:+.2}, {:+.2}, {:+.2}]{}; the clamp moved {:+.3}, {:+.3} mm",
-                st.name,
-                st.tension_n,
-                (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
-                f[0],
-                f[1],
-                f[2],
-                if st.leg_on_skin { "" } else { " (no skin contact)" },
-                d[0],
-                d[1]
-            );
-            if st.leg_on_skin {
-                let _ = writeln!(o, "    warning: a leg of {} runs through the limb's outline between its anchor and the clamp: it would press on the skin there, which this model leaves out (make the clamp wider or thicker)", st.name);
-            }
-            continue;
-        }
-        let _ = writeln!(
-            o,
-            "{}: tension {:.1} N, net pull {:.2} N [{:+.2}, {:+.2}, {:+.2}], skin pressure under the strap ≈ {:.2} kPa ({:.1} mmHg)",
-            st.name,
-            st.tension_n,
+        let pull = format!(
+            "{:.2} N [{:+.2}, {:+.2}, {:+.2}]",
             (f[0] * f[0] + f[1] * f[1] + f[2] * f[2]).sqrt(),
             f[0],
             f[1],
-            f[2],
-            st.skin_pressure_kpa,
-            st.skin_pressure_mmhg
+            f[2]
         );
+        let Some(clamp) = &st.over_clamp else {
+            let _ = writeln!(
+                o,
+                "{}: tension {:.1} N, net pull {pull}, skin pressure under the strap ≈ {:.2} kPa ({:.1} mmHg)",
+                st.name, st.tension_n, st.skin_pressure_kpa, st.skin_pressure_mmhg
+            );
+            continue;
+        };
+        let d = s
+            .cuffs
+            .iter()
+            .find(|c| &c.name == clamp)
+            .and_then(|c| c.clamp_offset_mm)
+            .unwrap_or([0.0; 2]);
+        let _ = writeln!(
+            o,
+            "{}: tension {:.1} N over the clamp shell {clamp:?}, pressing it on with {pull}{}; the clamp moved {:+.3}, {:+.3} mm",
+            st.name,
+            st.tension_n,
+            if st.leg_on_skin { "" } else { " (no skin contact)" },
+            d[0],
+            d[1]
+        );
+        if st.leg_on_skin {
+            let _ = writeln!(o, "    warning: a leg of {} runs through the limb's outline between its anchor and the clamp: it would press on the skin there, which this model leaves out (make the clamp wider or thicker)", st.name);
+        }
     }
     if !s.load_cases.is_empty() {
         let _ = writeln!(o);
