@@ -8,7 +8,7 @@
 use std::path::{Path, PathBuf};
 use std::process::Output;
 mod common;
-use common::{cuff, designs};
+use common::{cuff, designs, s};
 
 /// Relative tolerance of the shipped cases against their references (issue 3: 1 %).
 const REFERENCE_TOLERANCE: f64 = 0.01;
@@ -24,7 +24,7 @@ fn stderr(o: &Output) -> String {
 }
 
 fn indent_json(case: &Path) -> serde_json::Value {
-    let o = cuff(&["indent", case.to_str().expect("utf8"), "--json"]);
+    let o = cuff(&["indent", s(&case), "--json"]);
     assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
     serde_json::from_slice(&o.stdout).expect("indent --json prints JSON")
 }
@@ -142,12 +142,7 @@ fn readable_summary_and_out_folder() {
     let dir = tempfile::tempdir().expect("tempdir");
     let out = dir.path().join("out");
     let case = designs("indent-cylinder-layer.ron");
-    let o = cuff(&[
-        "indent",
-        case.to_str().expect("utf8"),
-        "--out",
-        out.to_str().expect("utf8"),
-    ]);
+    let o = cuff(&["indent", s(&case), "--out", s(&out)]);
     assert!(o.status.success(), "{}", stderr(&o));
     let text = String::from_utf8_lossy(&o.stdout);
     for word in ["model:", "N/m", "kPa", "mmHg", "half-width"] {
@@ -180,12 +175,7 @@ fn rejects(replace: (&str, &str), what: &[&str]) {
     let case = dir.path().join("bad.ron");
     std::fs::write(&case, good.replacen(replace.0, replace.1, 1)).expect("write");
     let out = dir.path().join("out");
-    let o = cuff(&[
-        "indent",
-        case.to_str().expect("utf8"),
-        "--out",
-        out.to_str().expect("utf8"),
-    ]);
+    let o = cuff(&["indent", s(&case), "--out", s(&out)]);
     let err = stderr(&o);
     assert_eq!(o.status.code(), Some(2), "{replace:?}: {err}");
     assert!(
@@ -218,7 +208,7 @@ fn bad_cases_exit_2_naming_the_field_or_line() {
 fn missing_case_file_names_the_path() {
     let dir = tempfile::tempdir().expect("tempdir");
     let case = dir.path().join("no-such-case.ron");
-    let o = cuff(&["indent", case.to_str().expect("utf8")]);
+    let o = cuff(&["indent", s(&case)]);
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("no-such-case.ron"), "{}", stderr(&o));
 }
@@ -227,12 +217,7 @@ fn missing_case_file_names_the_path() {
 fn validate_json_passes_with_every_fe_case() {
     let reference = fe_reference();
     let dir = reference.parent().expect("reference folder");
-    let o = cuff(&[
-        "validate",
-        "--json",
-        "--reference",
-        dir.to_str().expect("utf8"),
-    ]);
+    let o = cuff(&["validate", "--json", "--reference", s(&dir)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("validate --json");
     assert_eq!(v["all_pass"], true);
@@ -296,11 +281,7 @@ fn validate_table_and_missing_reference() {
         "{text}"
     );
     let dir = tempfile::tempdir().expect("tempdir");
-    let o = cuff(&[
-        "validate",
-        "--reference",
-        dir.path().to_str().expect("utf8"),
-    ]);
+    let o = cuff(&["validate", "--reference", s(&dir.path())]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains(&dir.path().join("fe_thin_layer.json").display().to_string()),

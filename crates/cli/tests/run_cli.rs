@@ -1,7 +1,7 @@
 //! End-to-end: run the real `cuff` binary on scenes in temporary folders.
 
 mod common;
-use common::{cuff, designs, json};
+use common::{cuff, designs, json, s};
 
 const SCENE: &str = r#"Scene(
     name: "cli test",
@@ -19,12 +19,7 @@ fn run_writes_summary_csv_and_png_that_agree() {
     let scene = dir.path().join("s.ron");
     std::fs::write(&scene, SCENE).expect("write scene");
     let out = dir.path().join("out");
-    let o = cuff(&[
-        "run",
-        scene.to_str().expect("utf8"),
-        "--out",
-        out.to_str().expect("utf8"),
-    ]);
+    let o = cuff(&["run", s(&scene), "--out", s(&out)]);
     assert!(
         o.status.success(),
         "stderr: {}",
@@ -120,9 +115,9 @@ fn json_flag_prints_the_summary() {
     let out = dir.path().join("o");
     let o = cuff(&[
         "run",
-        designs("h3-shank.ron").to_str().expect("utf8"),
+        s(&designs("h3-shank.ron")),
         "--out",
-        out.to_str().expect("utf8"),
+        s(&out),
         "--json",
         "--no-pictures",
     ]);
@@ -139,13 +134,7 @@ fn zero_tension_is_a_result_not_an_error() {
     let scene = dir.path().join("s.ron");
     std::fs::write(&scene, SCENE.replace("tension_n: 39.2", "tension_n: 0.0")).expect("write");
     let out = dir.path().join("out");
-    let o = cuff(&[
-        "run",
-        scene.to_str().expect("utf8"),
-        "--out",
-        out.to_str().expect("utf8"),
-        "--json",
-    ]);
+    let o = cuff(&["run", s(&scene), "--out", s(&out), "--json"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let text = String::from_utf8_lossy(&o.stdout);
     assert!(!text.contains("NaN"), "{text}");
@@ -217,12 +206,7 @@ fn bad_input_exits_2_names_the_field_and_writes_nothing() {
         assert_ne!(text, SCENE, "case {i} changed nothing");
         std::fs::write(&scene, text).expect("write");
         let out = dir.path().join("out");
-        let o = cuff(&[
-            "run",
-            scene.to_str().expect("utf8"),
-            "--out",
-            out.to_str().expect("utf8"),
-        ]);
+        let o = cuff(&["run", s(&scene), "--out", s(&out)]);
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "case {i} ({to}): {stderr}");
         let expect = if expect.is_empty() {
@@ -268,13 +252,7 @@ fn every_shipped_scene_runs() {
             continue; // not a scene (design spaces, indentation cases, ...)
         }
         let dir = tempfile::tempdir().expect("tempdir");
-        let o = cuff(&[
-            "run",
-            path.to_str().expect("utf8"),
-            "--out",
-            dir.path().to_str().expect("utf8"),
-            "--json",
-        ]);
+        let o = cuff(&["run", s(&path), "--out", s(&dir.path()), "--json"]);
         assert!(
             o.status.success(),
             "{}: {}",

@@ -4,7 +4,7 @@
 use std::collections::HashMap;
 use std::path::Path;
 mod common;
-use common::{cuff, designs};
+use common::{cuff, designs, s};
 
 /// Parse an STL file, weld vertices by position, check every edge is shared by exactly two
 /// consistently oriented triangles; return (signed volume mm³, z range mm).
@@ -52,9 +52,9 @@ fn run_stl_writes_closed_shell_and_foam_for_every_cuff() {
     let out = dir.path().join("out");
     let o = cuff(&[
         "run",
-        designs("h3-shank.ron").to_str().expect("utf8"),
+        s(&designs("h3-shank.ron")),
         "--out",
-        out.to_str().expect("utf8"),
+        s(&out),
         "--no-pictures",
         "--stl",
     ]);
@@ -93,9 +93,9 @@ fn run_without_stl_writes_no_stl() {
     let out = dir.path().join("out");
     let o = cuff(&[
         "run",
-        designs("h3-shank.ron").to_str().expect("utf8"),
+        s(&designs("h3-shank.ron")),
         "--out",
-        out.to_str().expect("utf8"),
+        s(&out),
         "--no-pictures",
     ]);
     assert!(o.status.success());
@@ -116,13 +116,7 @@ fn run_stl_on_an_unprintable_shell_exits_2_writing_nothing() {
     let scene = dir.path().join("thin.ron");
     std::fs::write(&scene, text).expect("write scene");
     let out = dir.path().join("out");
-    let o = cuff(&[
-        "run",
-        scene.to_str().expect("utf8"),
-        "--out",
-        out.to_str().expect("utf8"),
-        "--stl",
-    ]);
+    let o = cuff(&["run", s(&scene), "--out", s(&out), "--stl"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
     assert!(
