@@ -538,13 +538,7 @@ impl PasternakGrid {
         let ratio = self.link_arc.max(self.link_axial)
             / self.link_arc.min(self.link_axial).max(f64::MIN_POSITIVE);
         if ratio < LINE_PRECONDITION_ANISOTROPY {
-            for c in 0..r.len() {
-                z[c] = if mask[c] {
-                    r[c] / self.diag(areas, c).max(f64::MIN_POSITIVE)
-                } else {
-                    0.0
-                };
-            }
+            jacobi(&|c| self.diag(areas, c), mask, r, z);
             return;
         }
         let along_arc = self.link_arc >= self.link_axial;
@@ -631,16 +625,25 @@ fn masked_cg(
     x: &mut [f64],
     max_iterations: usize,
 ) -> (usize, f64) {
-    let jacobi = |r: &[f64], z: &mut [f64]| {
-        for i in 0..r.len() {
-            z[i] = if mask[i] {
-                r[i] / diag(i).max(f64::MIN_POSITIVE)
-            } else {
-                0.0
-            };
-        }
-    };
-    masked_pcg(apply, jacobi, mask, b, x, max_iterations)
+    masked_pcg(
+        apply,
+        |r, z| jacobi(diag, mask, r, z),
+        mask,
+        b,
+        x,
+        max_iterations,
+    )
+}
+
+/// Jacobi preconditioner on the cells of `mask`: `z_i = r_i / M_ii`, 0 elsewhere.
+fn jacobi(diag: &dyn Fn(usize) -> f64, mask: &[bool], r: &[f64], z: &mut [f64]) {
+    for i in 0..r.len() {
+        z[i] = if mask[i] {
+            r[i] / diag(i).max(f64::MIN_POSITIVE)
+        } else {
+            0.0
+        };
+    }
 }
 
 /// [`masked_cg`] with any symmetric positive definite preconditioner `precond(r, z)` (`z = 0`
@@ -1387,17 +1390,22 @@ mod tests {
         }
     }
 
+    /// A Pasternak grid of `na × nz` cells `ds × dz` with `k = 2e8 Pa/m` and shear `g` (N/m).
+    fn pasternak_grid(na: usize, nz: usize, ds: f64, dz: f64, g: f64) -> PasternakGrid {
+        PasternakGrid {
+            n_arc: na,
+            n_axial: nz,
+            k: 2e8,
+            link_arc: g * dz / ds,
+            link_axial: g * ds / dz,
+        }
+    }
+
     #[test]
     fn line_preconditioner_solves_each_masked_line_exactly() {
         for (ds, dz) in [(0.125e-3, 0.5e-3), (0.5e-3, 0.125e-3)] {
             let (na, nz) = (17, 9);
-            let grid = PasternakGrid {
-                n_arc: na,
-                n_axial: nz,
-                k: 2e8,
-                link_arc: 800.0 * dz / ds,
-                link_axial: 800.0 * ds / dz,
-            };
+            let grid = pasternak_grid(na, nz, ds, dz, 800.0);
             let n = na * nz;
             let areas = vec![ds * dz; n];
             let mask: Vec<bool> = (0..n).map(|c| (c * 7) % 5 != 0).collect();
@@ -1442,13 +1450,7 @@ mod tests {
     fn pasternak_active_set_matches_the_interior_point_and_its_warm_start() {
         // a rolled, off-centre indentation of a 40 × 24 grid: a curved contact patch
         let (na, nz, ds, dz) = (40, 24, 1e-3, 1.25e-3);
-        let grid = PasternakGrid {
-            n_arc: na,
-            n_axial: nz,
-            k: 2e8,
-            link_arc: 40.0 * dz / ds,
-            link_axial: 40.0 * ds / dz,
-        };
+        let grid = pasternak_grid(na, nz, ds, dz, 40.0);
         let n = na * nz;
         let areas = vec![ds * dz; n];
         let overlap: Vec<f64> = (0..n)
