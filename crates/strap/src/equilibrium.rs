@@ -260,7 +260,8 @@ impl<'a> Evaluator<'a> {
         let mut j = Mat6::zeros();
         let mut cuff_wrenches = Vec::with_capacity(self.scene.cuffs.len());
         let mut max_overlaps = Vec::with_capacity(self.scene.cuffs.len());
-        let mut clamp_loads: Vec<Option<StrapLoad>> = vec![None; self.scene.straps.len()];
+        // filled only when a clamp is solved (no allocation otherwise)
+        let mut clamp_loads: Vec<Option<StrapLoad>> = Vec::new();
         for (ci, cuff) in self.scene.cuffs.iter().enumerate() {
             if let Some(si) = cuff.clamp_strap {
                 let c = match solve_clamp(
@@ -285,6 +286,9 @@ impl<'a> Evaluator<'a> {
                 cuff_wrenches.push(c.wrench);
                 max_overlaps.push(c.max_overlap_m);
                 let s = &c.strap;
+                if clamp_loads.is_empty() {
+                    clamp_loads.resize(self.scene.straps.len(), None);
+                }
                 clamp_loads[si] = Some(StrapLoad {
                     wrench: Vec6::zeros(),
                     jacobian: Mat6::zeros(),
@@ -364,7 +368,7 @@ impl<'a> Evaluator<'a> {
         }
         let mut straps = Vec::with_capacity(self.scene.straps.len());
         for (si, s) in self.scene.straps.iter().enumerate() {
-            if let Some(load) = clamp_loads[si].take() {
+            if let Some(load) = clamp_loads.get_mut(si).and_then(Option::take) {
                 // over a clamp: it loads the clamp, whose foam (above) passes it to the limb
                 straps.push(load);
                 continue;
