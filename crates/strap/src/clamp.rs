@@ -57,9 +57,6 @@ pub struct ClampEval {
     pub jacobian: Mat6,
     pub max_overlap_m: f64,
     pub strap: ClampStrapLoad,
-    /// The clamp's offset from its mounted position (m).
-    pub offset_m: Vec2,
-    pub iterations: usize,
 }
 
 /// What a clamp solve leaves for the next one: the offset, and the pose and `∂d/∂q = K⁻¹ J_d,:`
@@ -239,7 +236,5 @@ pub fn solve_clamp(
         jacobian: jac,
         max_overlap_m: e.max_overlap_m,
         strap: s,
-        offset_m: d,
-        iterations,
     })
 }
