@@ -21,6 +21,14 @@ fn scene(text: &str) -> Scene {
 
 /// One conforming cuff (shell = limb + foam), frictionless strap, odd cell count so a cell sits
 /// exactly on the facing line.
+/// The spring curve along x.
+fn x_curve(sol: &cuff_strap::securing::Solution) -> &cuff_strap::spring_curves::SpringCurve {
+    sol.spring_curves
+        .iter()
+        .find(|c| c.axis == "x")
+        .expect("x curve")
+}
+
 fn conforming(extra: &str) -> String {
     format!(
         r#"Scene(
@@ -109,11 +117,7 @@ fn spring_slope_at_zero_is_the_sum_of_the_springs_in_contact() {
         "spring_curves: SpringCurves(points: 401, range_mm: 0.02),",
     ));
     let sol = secure(&sc);
-    let curve = sol
-        .spring_curves
-        .iter()
-        .find(|c| c.axis == "x")
-        .expect("x curve");
+    let curve = x_curve(&sol);
     let mid = curve.points.len() / 2;
     let (a, b) = (&curve.points[mid - 1], &curve.points[mid + 1]);
     let slope = -(b.force - a.force) / (b.displacement - a.displacement);
@@ -145,11 +149,7 @@ fn spring_slope_at_zero_is_the_sum_of_the_springs_in_contact() {
 fn spring_curves_show_both_phases_with_the_preload() {
     let sc = scene(&conforming("spring_curves: SpringCurves(points: 201),"));
     let sol = secure(&sc);
-    let x = sol
-        .spring_curves
-        .iter()
-        .find(|c| c.axis == "x")
-        .expect("x curve");
+    let x = x_curve(&sol);
     let mid = &x.points[x.points.len() / 2];
     assert!(
         mid.displacement.abs() < 1e-15 && mid.force.abs() < 1e-6,
@@ -300,11 +300,7 @@ fn the_fitted_precompression_model_reproduces_the_computed_curve() {
     // find the cuff's separation where the sweep found it, and beat the plain linear spring.
     let sc = scene(&conforming("spring_curves: SpringCurves(points: 161),"));
     let sol = secure(&sc);
-    let x = sol
-        .spring_curves
-        .iter()
-        .find(|c| c.axis == "x")
-        .expect("x curve");
+    let x = x_curve(&sol);
     let models = cuff_strap::spring_curves::fit_models(x).expect("fits");
     let fmax = x.points.iter().map(|p| p.force.abs()).fold(0.0, f64::max);
     let pre = &models.precompression;
