@@ -10,12 +10,10 @@ use crate::output::{ensure_dir, write_atomic, write_atomic_with};
 use crate::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
-use cuff::bench::{csv, markdown, run, Config, Report};
+use cuff_verify::bench::{csv, markdown, run, Config, Report};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// The finite-element reference file inside the reference folder.
-const FE_FILE: &str = "fe_thin_layer.json";
 /// The source tree's workspace root.
 const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
 
@@ -33,7 +31,7 @@ pub struct BenchArgs {
     /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default designs/
     #[arg(long)]
     pub designs: Option<PathBuf>,
-    /// Folder holding fe_thin_layer.json (or the file); default ../shared/reference
+    /// Folder holding fe_thin_layer.json (or the file); default: the built-in reference
     #[arg(long)]
     pub reference: Option<PathBuf>,
 }
@@ -64,28 +62,13 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
         "the designs folder",
         "--designs DIR",
     )?;
-    let fe_file = |d: &Path| {
-        if d.is_file() {
-            d.to_path_buf()
-        } else {
-            d.join(FE_FILE)
-        }
-    };
-    let fe_reference = first_existing(
-        match &a.reference {
-            Some(d) => vec![fe_file(d)],
-            None => vec![
-                fe_file(Path::new("../shared/reference")),
-                fe_file(&Path::new(WORKSPACE).join("../shared/reference")),
-            ],
-        },
-        FE_FILE,
-        "--reference DIR",
-    )?;
+    let (fe_reference_name, fe_reference_json) =
+        crate::cmd_validate::fe_reference(a.reference.as_deref())?;
     let cfg = Config {
         quick: a.quick,
         designs_dir,
-        fe_reference,
+        fe_reference_json,
+        fe_reference_name,
         sweep_threads: 2,
     };
     let report =

@@ -1,15 +1,15 @@
 //! `cuff compare SCENE RECORDING --sensor NAME [--json] [--active-threshold-kpa X]`: the scene's
 //! simulated map on one of its sensors (secured state, then each load case) against a Tekscan
 //! recording: differences in total force, active area and CoP per frame and on average
-//! (simulated − measured; definitions in `cuff_foundation::map_comparison`).
+//! (simulated − measured; definitions in `cuff_sensors::map_comparison`).
 //!
 //! Everything about the input is checked before the solve (scene, sensor name, recording, grids
 //! and placement); a mismatch exits 2. A solve that does not converge still compares, exit 1.
 
 use crate::sensors;
 use crate::Failure;
-use cuff_foundation::map_comparison::{self, Comparison, Difference};
-use cuff_foundation::tekscan;
+use cuff_sensors::map_comparison::{self, Comparison, Difference};
+use cuff_sensors::tekscan;
 use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 use serde::Serialize;

@@ -9,10 +9,10 @@ use crate::plot::{init_fonts, FONT};
 use crate::units::KPA_PER_MMHG;
 use crate::Failure;
 use anyhow::{anyhow, Context, Result};
-use cuff_foundation::ladder::indent::{
-    solve, BodySpec, IndentCase, IndentResult, IndenterSpec, ValidCase,
-};
+use cuff_foundation::ladder::indentation::ValidCase;
 use cuff_foundation::ladder::LadderError;
+use cuff_verify::indent_case::{solve, BodySpec, IndentCase, IndentResult, IndenterSpec};
+use cuff_verify::VerifyError;
 use plotters::prelude::*;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -182,7 +182,7 @@ pub fn run(args: &IndentArgs) -> std::result::Result<i32, Failure> {
     let result = match solve(&valid) {
         Ok(r) => r,
         // the solver itself gave up: not the user's input
-        Err(e @ LadderError::SolverFailed { .. }) => {
+        Err(e @ VerifyError::Ladder(LadderError::SolverFailed { .. })) => {
             eprintln!("error: {}: {e}", args.case.display());
             return Ok(1);
         }

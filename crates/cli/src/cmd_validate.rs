@@ -2,25 +2,23 @@
 //! the model ladder (issue 3 item 6): Hertz closed forms, the thesis' Table 8.1 case with every
 //! model beside the published ratios, and every case of `fe_thin_layer.json`.
 //!
-//! Exit 0 when every row with a tolerance is inside it, 1 when one is not, 2 when the reference
+//! The finite-element reference is the one embedded in the binary unless `--reference` names
+//! another. Exit 0 when every row with a tolerance is inside it, 1 when one is not, 2 when the reference
 //! data cannot be found or read.
 
 use crate::units::{kpa, mm};
 use crate::Failure;
-use cuff_foundation::ladder::validate::{all_pass, run_suite, ValidationRow};
-use cuff_foundation::ladder::{Fidelity, LadderError};
+use cuff_foundation::ladder::Fidelity;
+use cuff_verify::validate::{
+    all_pass, parse_fe_cases, run_suite, ValidationRow, BUILTIN_FE_SOURCE, FE_THIN_LAYER_JSON,
+};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-/// The finite-element reference file inside the reference folder.
+/// The finite-element reference file inside a reference folder.
 const FE_FILE: &str = "fe_thin_layer.json";
-/// The reference folder relative to the current directory (the workspace root).
-const REFERENCE_FROM_CWD: &str = "../shared/reference";
-/// The reference folder relative to this crate's source tree.
-const REFERENCE_FROM_SOURCE: &str =
-    concat!(env!("CARGO_MANIFEST_DIR"), "/../../../shared/reference");
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum FidelityArg {
@@ -47,7 +45,7 @@ pub struct ValidateArgs {
     /// Print the rows as JSON instead of the tables
     #[arg(long)]
     pub json: bool,
-    /// Folder holding fe_thin_layer.json (or the file itself); default ../shared/reference
+    /// Folder holding fe_thin_layer.json (or the file itself); default: the built-in reference
     #[arg(long)]
     pub reference: Option<PathBuf>,
     /// Grid resolution and contact-solver tolerance of every model
@@ -55,35 +53,20 @@ pub struct ValidateArgs {
     pub fidelity: FidelityArg,
 }
 
-/// `DIR/fe_thin_layer.json`, or `DIR` itself when it is a file.
-fn fe_file(dir: &Path) -> PathBuf {
-    if dir.is_file() {
-        dir.to_path_buf()
-    } else {
-        dir.join(FE_FILE)
-    }
-}
-
-/// Where the finite-element reference is: the given folder, or the defaults in order.
-fn find_reference(given: Option<&Path>) -> Result<PathBuf, String> {
-    let candidates: Vec<PathBuf> = match given {
-        Some(d) => vec![fe_file(d)],
-        None => vec![
-            fe_file(Path::new(REFERENCE_FROM_CWD)),
-            fe_file(Path::new(REFERENCE_FROM_SOURCE)),
-        ],
+/// The finite-element reference as `(name, JSON text)`: the file given with `--reference`
+/// (`DIR/fe_thin_layer.json`, or the file itself), else the one embedded in the binary.
+pub(crate) fn fe_reference(given: Option<&Path>) -> Result<(String, String), Failure> {
+    let Some(given) = given else {
+        return Ok((BUILTIN_FE_SOURCE.to_string(), FE_THIN_LAYER_JSON.to_string()));
     };
-    if let Some(found) = candidates.iter().find(|p| p.is_file()) {
-        return Ok(found.clone());
-    }
-    let looked: Vec<String> = candidates
-        .iter()
-        .map(|p| format!("  {}", p.display()))
-        .collect();
-    Err(format!(
-        "cannot find the finite-element reference {FE_FILE}; looked at\n{}\npass --reference DIR (the folder holding {FE_FILE})",
-        looked.join("\n")
-    ))
+    let path = if given.is_dir() { given.join(FE_FILE) } else { given.to_path_buf() };
+    let text = std::fs::read_to_string(&path).map_err(|e| {
+        Failure::Input(format!(
+            "cannot read the finite-element reference {}: {e}; pass --reference DIR (the folder holding {FE_FILE}) or leave it out to use the built-in one",
+            path.display()
+        ))
+    })?;
+    Ok((path.display().to_string(), text))
 }
 
 /// The JSON printed by `--json`.
@@ -333,13 +316,13 @@ pub fn render_thesis(rows: &[ValidationRow]) -> String {
     table(&header, &right, &body)
 }
 
-fn render_text(reference: &Path, fidelity: Fidelity, rows: &[ValidationRow], secs: f64) -> String {
+fn render_text(reference: &str, fidelity: Fidelity, rows: &[ValidationRow], secs: f64) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
         "cuff validate: fidelity {}, finite-element reference {}\n",
         fidelity.name(),
-        reference.display()
+        reference
     );
     s.push_str(&render_main(rows));
     let _ = writeln!(
@@ -384,12 +367,12 @@ fn render_text(reference: &Path, fidelity: Fidelity, rows: &[ValidationRow], sec
 }
 
 pub fn run(args: &ValidateArgs) -> Result<i32, Failure> {
-    let reference = find_reference(args.reference.as_deref()).map_err(Failure::Input)?;
+    let (reference, text) = fe_reference(args.reference.as_deref())?;
+    let cases = parse_fe_cases(&text, &reference).map_err(|e| Failure::Input(e.to_string()))?;
     let fidelity: Fidelity = args.fidelity.into();
     let t0 = Instant::now();
-    let rows = match run_suite(&reference, fidelity) {
+    let rows = match run_suite(&cases, fidelity) {
         Ok(rows) => rows,
-        Err(e @ LadderError::Reference { .. }) => return Err(Failure::Input(e.to_string())),
         Err(e) => {
             eprintln!("error: the validation suite could not run: {e}");
             return Ok(1);
@@ -399,7 +382,7 @@ pub fn run(args: &ValidateArgs) -> Result<i32, Failure> {
     let pass = all_pass(&rows);
     if args.json {
         let report = Report {
-            reference: reference.display().to_string(),
+            reference: reference.clone(),
             fidelity: fidelity.name(),
             all_pass: pass,
             suite_seconds: secs,

@@ -4,9 +4,9 @@
 //! Frames: 1 = the secured state, then one per load case in scene order; values in kPa.
 
 use crate::output::slug;
-use cuff_foundation::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
-use cuff_foundation::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint};
-use cuff_foundation::tekscan::{self, SyntheticOptions, TekscanRecording};
+use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
+use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint};
+use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_strap::scene::{Scene, SensorSpec};
 use cuff_strap::securing::Solution;
 use serde::Serialize;

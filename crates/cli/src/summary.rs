@@ -5,7 +5,7 @@ use cuff_strap::equilibrium::SolveStatus;
 use cuff_strap::load_cases::{variability, LoadCaseResult};
 use cuff_strap::securing::Solution;
 use cuff_strap::spring_curves::{fit_models, to_points, SpringCurve};
-use cuff_strap::spring_models::{PerfectlyCoupled, SpringModels};
+use cuff_fit::{PerfectlyCoupled, SpringModels};
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]

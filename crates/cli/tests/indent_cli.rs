@@ -2,7 +2,7 @@
 //! `cuff validate --json`, running the real binary.
 //!
 //! References are read or computed here, never taken from the engine: the cylinder against the
-//! finite-element case of the same parameters in `../shared/reference/fe_thin_layer.json`, the
+//! finite-element case of the same parameters in `crates/verify/reference/fe_thin_layer.json`, the
 //! thesis sphere against Hertz `F = 4/3 E* √R d^{3/2}` (Johnson, *Contact Mechanics*, §4.2).
 
 use std::path::{Path, PathBuf};
@@ -16,7 +16,7 @@ const REFERENCE_TOLERANCE: f64 = 0.01;
 const PARAMETER_MATCH: f64 = 1e-9;
 
 fn fe_reference() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/fe_thin_layer.json")
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../verify/reference/fe_thin_layer.json")
 }
 
 fn stderr(o: &Output) -> String {

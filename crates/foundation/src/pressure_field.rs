@@ -10,11 +10,11 @@
 //! CoP              (Σ p_i A_i s_i, Σ p_i A_i z_i) / Σ p_i A_i
 //! p95              95th percentile of active-cell pressures, MATLAB's `prctile` convention
 //!                  (the k-th of n sorted values is the 100 (k − ½)/n-th percentile), the same
-//!                  as the sensor metrics of [`crate::map_metrics`], so simulated and measured
+//!                  as the sensor metrics of `cuff-sensors` `map_metrics`, so simulated and measured
 //!                  maps compare like for like
 //! ```
 
-use crate::map_metrics::prctile_sorted;
+use crate::stats::prctile_sorted;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::Vec3;
 

@@ -3,7 +3,7 @@
 //! error; pressures are non-negative; force grows with depth and is linear in modulus;
 //! plane-strain profiles are mirror-symmetric.
 
-use cuff_foundation::ladder::indent::{solve_with, ValidCase};
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::{Body, Fidelity, Indenter, LadderError, Layer, Model};
 use proptest::prelude::*;
 

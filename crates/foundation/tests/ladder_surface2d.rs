@@ -4,7 +4,7 @@
 //! checks of the pressure sensitivity, determinism. Tolerances are stated per check.
 
 use cuff_foundation::ladder::contact::SolveStatus;
-use cuff_foundation::ladder::indent::{solve_with, ValidCase};
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::kernel::{constrained_modulus, plane_strain_modulus};
 use cuff_foundation::ladder::pasternak::vlasov_parameters;
 use cuff_foundation::ladder::surface2d::{auto_model, CuffContact, CuffModel, CuffSolveSettings};

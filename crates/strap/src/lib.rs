@@ -24,6 +24,5 @@ pub mod routing;
 pub mod scene;
 pub mod securing;
 pub mod spring_curves;
-pub mod spring_models;
 
 pub use error::SceneError;

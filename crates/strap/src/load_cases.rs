@@ -12,7 +12,7 @@ use crate::equilibrium::{Evaluator, SolveStatus};
 use crate::friction::{self, FrictionPatch, FrictionResult};
 use crate::scene::Scene;
 use crate::securing::{cuff_results, CuffResult, Solution};
-use cuff_foundation::map_metrics::sample_variance;
+use cuff_foundation::stats::sample_variance;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
 

@@ -21,7 +21,7 @@ use crate::error::SceneError;
 use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
 use cuff_foundation::layers::{series_stiffness, Layer};
 use cuff_foundation::material::{named_material, Material};
-use cuff_foundation::sensor_sampling::SensorPlacement;
+use cuff_sensors::sensor_sampling::SensorPlacement;
 use cuff_foundation::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::limb::{LimbSurface, Station};

@@ -165,16 +165,16 @@ pub fn sweep_all(
 /// The baseline models of [`crate::spring_models`] fitted to a translational curve (SI).
 pub fn fit_models(
     curve: &SpringCurve,
-) -> Result<crate::spring_models::SpringModels, crate::spring_models::FitError> {
-    crate::spring_models::fit_all(&to_points(curve))
+) -> Result<cuff_fit::SpringModels, cuff_fit::FitError> {
+    cuff_fit::fit_all(&to_points(curve))
 }
 
 /// The curve as the fitters' points.
-pub fn to_points(curve: &SpringCurve) -> Vec<crate::spring_models::SpringPoint> {
+pub fn to_points(curve: &SpringCurve) -> Vec<cuff_fit::SpringPoint> {
     curve
         .points
         .iter()
-        .map(|p| crate::spring_models::SpringPoint {
+        .map(|p| cuff_fit::SpringPoint {
             displacement_m: p.displacement,
             force_n: p.force,
             stiffness_n_per_m: p.stiffness,

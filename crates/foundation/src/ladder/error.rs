@@ -15,12 +15,6 @@ pub enum LadderError {
         value: f64,
         valid: String,
     },
-    /// The case file could not be parsed at all.
-    #[error("could not parse the indentation case: {0}")]
-    Parse(String),
-    /// The reference file could not be read or understood.
-    #[error("could not read the reference data `{path}`: {reason}")]
-    Reference { path: String, reason: String },
     /// A model was asked for a body or indenter it cannot represent.
     #[error("model {model} cannot solve this case: {reason}")]
     Unsupported { model: String, reason: String },

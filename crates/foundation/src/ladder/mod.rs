@@ -17,23 +17,22 @@
 //! * [`surface2d`]: the rungs on the unrolled cuff grid (arc × axial): 2D FFT compliance,
 //!   Pasternak QP, and `CuffContact`, the scene solve's entry point.
 //! * [`auto`]: the rung a fidelity needs, with the reason.
-//! * [`indent`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
-//! * [`validate`]: the built-in suite against Hertz and the finite-element references.
+//! * [`indentation`]: one indentation problem (SI) solved with a given or automatic rung.
 //!
-//! Everything here is SI inside; the only unit conversions are in [`indent`].
+//! Everything here is SI; the indentation case file and the validation suite against Hertz and
+//! the finite-element references live in `cuff-verify`.
 
 pub mod auto;
 pub mod contact;
 pub mod elastic;
 pub mod error;
-pub mod indent;
+pub mod indentation;
 pub mod influence;
 pub mod kernel;
 pub mod nonlinear;
 pub mod pasternak;
 pub mod special;
 pub mod surface2d;
-pub mod validate;
 pub mod winkler;
 
 pub use error::LadderError;

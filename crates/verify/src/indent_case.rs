@@ -21,11 +21,11 @@
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-use super::contact::{Control, SolveStatus};
-use super::elastic::{self, Solved};
-use super::kernel::Compliance;
-use super::{auto, pasternak, winkler};
-use super::{Body, Fidelity, Indenter, LadderError, Layer, Model};
+use cuff_foundation::ladder::contact::SolveStatus;
+use cuff_foundation::ladder::elastic::Solved;
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use crate::error::VerifyError;
+use cuff_foundation::ladder::{auto, Body, Fidelity, Indenter, Layer, Model};
 
 const MM: f64 = 1e-3;
 const KPA: f64 = 1e3;
@@ -78,16 +78,6 @@ pub struct IndentCase {
     pub fidelity: Fidelity,
 }
 
-/// A validated case in SI.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ValidCase {
-    pub indenter: Indenter,
-    pub body: Body,
-    pub depth_m: f64,
-    pub model: Model,
-    pub fidelity: Fidelity,
-}
-
 /// The answer, in the units of the JSON output (issue 3 item 5).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IndentResult {
@@ -119,11 +109,11 @@ pub struct IndentResult {
     pub iterations: usize,
 }
 
-fn positive(field: &str, value: f64) -> Result<f64, LadderError> {
+fn positive(field: &str, value: f64) -> Result<f64, VerifyError> {
     if value.is_finite() && value > 0.0 {
         Ok(value)
     } else {
-        Err(LadderError::InvalidField {
+        Err(VerifyError::InvalidField {
             field: field.into(),
             value,
             valid: "a finite number > 0".into(),
@@ -131,11 +121,11 @@ fn positive(field: &str, value: f64) -> Result<f64, LadderError> {
     }
 }
 
-fn poisson(field: &str, value: f64) -> Result<f64, LadderError> {
+fn poisson(field: &str, value: f64) -> Result<f64, VerifyError> {
     if value.is_finite() && value > -1.0 && value < 0.5 {
         Ok(value)
     } else {
-        Err(LadderError::InvalidField {
+        Err(VerifyError::InvalidField {
             field: field.into(),
             value,
             valid: "in (−1, 0.5) (0.5 is incompressible, outside linear compressible elasticity)"
@@ -146,12 +136,12 @@ fn poisson(field: &str, value: f64) -> Result<f64, LadderError> {
 
 impl IndentCase {
     /// Parse a case from RON text.
-    pub fn from_ron(text: &str) -> Result<Self, LadderError> {
-        ron::from_str(text).map_err(|e| LadderError::Parse(e.to_string()))
+    pub fn from_ron(text: &str) -> Result<Self, VerifyError> {
+        ron::from_str(text).map_err(|e| VerifyError::Parse(e.to_string()))
     }
 
     /// Check every field and convert to SI.
-    pub fn validate(&self) -> Result<ValidCase, LadderError> {
+    pub fn validate(&self) -> Result<ValidCase, VerifyError> {
         let indenter = match self.indenter {
             IndenterSpec::Cylinder { radius_mm } => Indenter::Cylinder {
                 radius_m: positive("indenter.radius_mm", radius_mm)? * MM,
@@ -166,7 +156,7 @@ impl IndentCase {
         let body = match &self.body {
             BodySpec::BondedLayers(layers) => {
                 if layers.is_empty() {
-                    return Err(LadderError::InvalidField {
+                    return Err(VerifyError::InvalidField {
                         field: "body.BondedLayers".into(),
                         value: 0.0,
                         valid: "at least one layer".into(),
@@ -202,14 +192,14 @@ impl IndentCase {
         let depth_m = positive("depth_mm", self.depth_mm)? * MM;
         let total = body.total_thickness_m();
         if depth_m >= total {
-            return Err(LadderError::InvalidField {
+            return Err(VerifyError::InvalidField {
                 field: "depth_mm".into(),
                 value: self.depth_mm,
                 valid: format!("< the total layer thickness {} mm", total / MM),
             });
         }
         if !matches!(indenter, Indenter::FlatPunch { .. }) && depth_m >= indenter.radius_m() {
-            return Err(LadderError::InvalidField {
+            return Err(VerifyError::InvalidField {
                 field: "depth_mm".into(),
                 value: self.depth_mm,
                 valid: format!(
@@ -228,61 +218,8 @@ impl IndentCase {
     }
 }
 
-/// Solve a validated case with a given rung (not `Auto`), returning the raw grid solution.
-pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, LadderError> {
-    let ValidCase {
-        indenter,
-        body,
-        depth_m,
-        fidelity,
-        ..
-    } = case;
-    match model {
-        Model::Winkler => winkler::solve(indenter, body, *depth_m, *fidelity),
-        Model::Pasternak => pasternak::solve(indenter, body, *depth_m, *fidelity),
-        Model::LayeredElastic | Model::HalfSpace => {
-            let compliance = match (model, body) {
-                (Model::HalfSpace, Body::BondedLayers(_)) => {
-                    let (e, nu) = body.top_material();
-                    Compliance::of_body(&Body::HalfSpace {
-                        youngs_modulus_pa: e,
-                        poisson: nu,
-                    })
-                }
-                (Model::LayeredElastic, Body::HalfSpace { .. }) => {
-                    return Err(LadderError::Unsupported {
-                        model: "LayeredElastic".into(),
-                        reason: "the body is a half-space; use model HalfSpace".into(),
-                    })
-                }
-                _ => Compliance::of_body(body),
-            };
-            let guess = match indenter {
-                Indenter::Sphere { .. } if matches!(compliance, Compliance::HalfSpace { .. }) => {
-                    // Hertz sinks in: a ≈ √(Rδ), not the overlap √(2Rδ).
-                    (indenter.radius_m() * depth_m).sqrt()
-                }
-                _ => indenter.overlap_half_width(*depth_m),
-            };
-            elastic::solve(
-                indenter,
-                &compliance,
-                Control::Depth {
-                    approach_m: *depth_m,
-                },
-                *fidelity,
-                guess,
-            )
-        }
-        Model::Auto => {
-            let (m, _) = auto::choose(indenter, body, *depth_m, *fidelity);
-            solve_with(case, m)
-        }
-    }
-}
-
 /// Solve a validated case and report it in the output units.
-pub fn solve(case: &ValidCase) -> Result<IndentResult, LadderError> {
+pub fn solve(case: &ValidCase) -> Result<IndentResult, VerifyError> {
     let start = Instant::now();
     let (model, reason) = match case.model {
         Model::Auto => auto::choose(&case.indenter, &case.body, case.depth_m, case.fidelity),
@@ -294,7 +231,7 @@ pub fn solve(case: &ValidCase) -> Result<IndentResult, LadderError> {
 }
 
 /// Parse, validate and solve RON text.
-pub fn run_ron(text: &str) -> Result<IndentResult, LadderError> {
+pub fn run_ron(text: &str) -> Result<IndentResult, VerifyError> {
     solve(&IndentCase::from_ron(text)?.validate()?)
 }
 
@@ -385,7 +322,7 @@ mod tests {
         let bad = ISSUE_EXAMPLE.replace("poisson: 0.30", "poisson: 0.5");
         let e = IndentCase::from_ron(&bad).and_then(|c| c.validate());
         match e {
-            Err(LadderError::InvalidField { field, valid, .. }) => {
+            Err(VerifyError::InvalidField { field, valid, .. }) => {
                 assert_eq!(field, "body.BondedLayers[0].poisson");
                 assert!(valid.contains("(−1, 0.5)"));
             }
@@ -394,12 +331,12 @@ mod tests {
         let bad = ISSUE_EXAMPLE.replace("depth_mm: 0.5", "depth_mm: 5.0");
         let e = IndentCase::from_ron(&bad).and_then(|c| c.validate());
         assert!(
-            matches!(e, Err(LadderError::InvalidField { ref field, .. }) if field == "depth_mm")
+            matches!(e, Err(VerifyError::InvalidField { ref field, .. }) if field == "depth_mm")
         );
         let bad = ISSUE_EXAMPLE.replace("radius_mm: 50.0", "radius_mm: -1.0");
         let e = IndentCase::from_ron(&bad).and_then(|c| c.validate());
         assert!(
-            matches!(e, Err(LadderError::InvalidField { ref field, .. }) if field == "indenter.radius_mm")
+            matches!(e, Err(VerifyError::InvalidField { ref field, .. }) if field == "indenter.radius_mm")
         );
         let bad = ISSUE_EXAMPLE.replace("thickness_mm: 5.0", "thickness_mm: 0.0");
         assert!(IndentCase::from_ron(&bad)
@@ -407,7 +344,7 @@ mod tests {
             .is_err());
         assert!(matches!(
             IndentCase::from_ron("IndentCase(nonsense)"),
-            Err(LadderError::Parse(_))
+            Err(VerifyError::Parse(_))
         ));
     }
 

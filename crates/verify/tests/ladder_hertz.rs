@@ -1,20 +1,14 @@
-//! Half-space rung against Hertz (closed forms in `hertz_closed_form.json`, read at run time),
+//! Half-space rung against Hertz (closed forms in `hertz_closed_form.json`, embedded from `crates/verify/reference/`),
 //! the thick-layer limit of the layered rung, the flat punch, and the thesis case.
 
-use cuff_foundation::ladder::indent::{run_ron, solve_with, ValidCase};
+use cuff_verify::indent_case::run_ron;
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::kernel::plane_strain_modulus;
-use cuff_foundation::ladder::validate::{half_space_cylinder_under_load, thesis_rows};
+use cuff_verify::validate::{half_space_cylinder_under_load, thesis_rows, HERTZ_CLOSED_FORM_JSON};
 use cuff_foundation::ladder::{Body, Fidelity, Indenter, Layer, Model};
 
-const HERTZ: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/reference/hertz_closed_form.json"
-);
-
 fn hertz() -> Vec<serde_json::Value> {
-    let text =
-        std::fs::read_to_string(HERTZ).expect("hertz_closed_form.json beside the repository");
-    serde_json::from_str::<serde_json::Value>(&text)
+    serde_json::from_str::<serde_json::Value>(HERTZ_CLOSED_FORM_JSON)
         .expect("json")
         .as_array()
         .cloned()

@@ -1,13 +1,13 @@
-//! Sampling a simulated cuff map onto a sensor array (`cuff_foundation::sensor_sampling`):
+//! Sampling a simulated cuff map onto a sensor array (`cuff_sensors::sensor_sampling`):
 //! the area average is exact (polygon clipping), so a uniform map reads uniform, a ramp reads
 //! its centre value, and the force over the footprint is kept; checked against closed forms and
 //! against brute-force sub-sampling of the same cell map.
 
-use cuff_foundation::map_metrics::{self, MetricsSettings};
-use cuff_foundation::sensor_sampling::{
+use cuff_sensors::map_metrics::{self, MetricsSettings};
+use cuff_sensors::sensor_sampling::{
     sample_sequence, CuffMap, SamplingError, SensorFootprint, SensorPlacement,
 };
-use cuff_foundation::tekscan::{self, SyntheticOptions, TekscanRecording};
+use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
 use cuff_geometry::math::Vec2;
 use proptest::prelude::*;

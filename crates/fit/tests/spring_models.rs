@@ -2,7 +2,7 @@
 //! recovers the parameters that generated the curve, its residual is ~0 for the generating model
 //! and clearly larger for a wrong one, and bad curves give the documented errors.
 
-use cuff_strap::spring_models::{
+use cuff_fit::{
     fit_all, fit_linear_elasto_gap, fit_power_law, fit_precompression, perfectly_coupled, FitError,
     PrecompressionFit, Side, SpringPoint,
 };

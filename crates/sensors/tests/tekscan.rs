@@ -7,10 +7,10 @@
 //! - properties: metrics invariant to mirroring rows/columns, round trip exact, no panic on
 //!   any truncation of a file.
 
-use cuff_foundation::map_metrics::{
+use cuff_sensors::map_metrics::{
     self, MapMetricsError, MetricsSettings, PressureFrame, PressureSequence, SensorGrid,
 };
-use cuff_foundation::tekscan::{
+use cuff_sensors::tekscan::{
     self, PressureUnit, ReadWarning, SyntheticOptions, TekscanError, TekscanRecording,
 };
 use proptest::prelude::*;

@@ -3,19 +3,13 @@
 //! what the physics says.
 
 use cuff_foundation::ladder::auto;
-use cuff_foundation::ladder::indent::{solve_with, ValidCase};
-use cuff_foundation::ladder::validate::{all_pass, read_fe_cases, run_suite, FeCase};
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use cuff_verify::validate::{all_pass, builtin_fe_cases, run_suite, FeCase};
 use cuff_foundation::ladder::{Body, Fidelity, Indenter, Layer, Model};
-use std::path::Path;
 use std::time::Instant;
 
-const FE: &str = concat!(
-    env!("CARGO_MANIFEST_DIR"),
-    "/../../../shared/reference/fe_thin_layer.json"
-);
-
 fn cases() -> Vec<FeCase> {
-    read_fe_cases(Path::new(FE)).expect("fe_thin_layer.json beside the repository")
+    builtin_fe_cases().expect("the embedded fe_thin_layer.json parses")
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -123,7 +117,7 @@ fn one_fe_case_takes_milliseconds_at_balanced() {
 
 #[test]
 fn validation_suite_passes() {
-    let rows = run_suite(Path::new(FE), Fidelity::Balanced).expect("suite runs");
+    let rows = run_suite(&cases(), Fidelity::Balanced).expect("suite runs");
     let failing: Vec<_> = rows.iter().filter(|r| !r.pass).collect();
     assert!(all_pass(&rows), "{failing:#?}");
     // Every model appears on every FE case, errors reported.

@@ -25,17 +25,17 @@
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
 
-use crate::foundation::ladder::indent::{solve_with, ValidCase};
-use crate::foundation::ladder::validate::read_fe_cases;
-use crate::foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter, Model};
-use crate::foundation::winkler;
-use crate::optimise::space::DesignSpace;
-use crate::optimise::sweep::{plan, sweep_csv, Sampling, Shard};
-use crate::strap::scene::{
+use crate::validate::parse_fe_cases;
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use cuff_foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter, Model};
+use cuff_foundation::winkler;
+use cuff_optimise::space::DesignSpace;
+use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
+use cuff_strap::scene::{
     cell_counts_for_size, parse_scene, preset_cell_size_m, validate, Dof, Fidelity, ModelChoice,
     SceneFile,
 };
-use crate::strap::securing::{secure, Solution};
+use cuff_strap::securing::{secure, Solution};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -57,8 +57,11 @@ pub struct Config {
     pub quick: bool,
     /// Where `h3-shank.ron`, `custom-shank.ron` and `h3-shank-space.ron` are.
     pub designs_dir: PathBuf,
-    /// `fe_thin_layer.json`.
-    pub fe_reference: PathBuf,
+    /// The text of a `fe_thin_layer.json`-shaped reference (the embedded one by default:
+    /// [`crate::validate::FE_THIN_LAYER_JSON`]).
+    pub fe_reference_json: String,
+    /// Where that text came from, for messages.
+    pub fe_reference_name: String,
     /// Threads for the sweep (the target is stated on 2 cores).
     pub sweep_threads: usize,
 }
@@ -355,14 +358,15 @@ fn peak_and_force(sol: &Solution) -> (f64, f64) {
 
 /// (a) Indentation: every rung × fidelity against FE and Hertz.
 pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRow>, BenchError> {
-    let fe_cases = read_fe_cases(&cfg.fe_reference).map_err(|e| BenchError::Input {
-        path: cfg.fe_reference.display().to_string(),
-        reason: e.to_string(),
+    let fe_cases = parse_fe_cases(&cfg.fe_reference_json, &cfg.fe_reference_name).map_err(|e| {
+        BenchError::Input {
+            path: cfg.fe_reference_name.clone(),
+            reason: e.to_string(),
+        }
     })?;
     // The FE wall times are not part of `FeCase`: read them beside it.
-    let fe_wall: Vec<Option<f64>> = std::fs::read_to_string(&cfg.fe_reference)
+    let fe_wall: Vec<Option<f64>> = serde_json::from_str::<serde_json::Value>(&cfg.fe_reference_json)
         .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
         .and_then(|v| v.get("cases").and_then(|c| c.as_array()).cloned())
         .map(|cases| {
             cases

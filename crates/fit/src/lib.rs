@@ -1,6 +1,10 @@
 //! Baseline interface models fitted to one axis of a spring curve (thesis ch. 6–7), so a
 //! multibody-simulator user can pick one and see what each one misses.
 //!
+//! This crate knows force–displacement points and nothing else: not the limb, the cuff, the
+//! strap or a file. `cuff-strap` hands it the spring curves it swept and keeps the fits in its
+//! solution, so the physics is finished before anything is formatted.
+//!
 //! ## Input and sign convention
 //! A spring curve is a displacement sweep of the secured limb along one axis:
 //! [`SpringPoint`]s `(x, F, K)` with `x` the limb displacement from the secured state (m, `x = 0`

@@ -36,6 +36,7 @@
 //! Frames with no active sensel still appear in the per-frame series (active fraction 0, no CoP),
 //! so a user who wants the active fraction averaged over *all* frames can take it from there.
 
+use cuff_foundation::stats::{mean, prctile_sorted, sample_variance};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -398,80 +399,9 @@ pub fn compute(
     })
 }
 
-/// Arithmetic mean; 0 for an empty slice.
-fn mean(values: &[f64]) -> f64 {
-    if values.is_empty() {
-        0.0
-    } else {
-        values.iter().sum::<f64>() / values.len() as f64
-    }
-}
-
-/// Sample variance `Σ (v − v̄)² / (n − 1)` (MATLAB `var`); 0 for fewer than two values.
-pub fn sample_variance(values: &[f64]) -> f64 {
-    let n = values.len();
-    if n < 2 {
-        return 0.0;
-    }
-    let m = mean(values);
-    values.iter().map(|v| (v - m) * (v - m)).sum::<f64>() / (n - 1) as f64
-}
-
-/// Percentile `pct` (0–100) of ascending-sorted values, MATLAB `prctile` convention: `v_k` is the
-/// `100 (k − ½) / n`-th percentile, linear in between, clamped to the extremes outside.
-/// Returns 0 for an empty slice.
-pub fn prctile_sorted(sorted: &[f64], pct: f64) -> f64 {
-    let n = sorted.len();
-    if n == 0 {
-        return 0.0;
-    }
-    // Fractional 1-based rank: pct = 100 (k − ½) / n  ⇔  k = n·pct/100 + ½.
-    let k = n as f64 * pct / 100.0 + 0.5;
-    if k <= 1.0 {
-        return sorted[0];
-    }
-    if k >= n as f64 {
-        return sorted[n - 1];
-    }
-    let lo = k.floor();
-    let frac = k - lo;
-    // 1 ≤ lo < n, so both indices are in range.
-    let i = lo as usize - 1;
-    sorted[i] + frac * (sorted[i + 1] - sorted[i])
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    const TOL: f64 = 1e-12;
-
-    #[test]
-    fn variance_of_one_value_is_zero() {
-        assert_eq!(sample_variance(&[3.0]), 0.0);
-        assert_eq!(sample_variance(&[]), 0.0);
-    }
-
-    #[test]
-    fn variance_is_n_minus_one() {
-        // mean 2, squared deviations 1 + 0 + 1 = 2, / (3 − 1) = 1
-        assert!((sample_variance(&[1.0, 2.0, 3.0]) - 1.0).abs() < TOL);
-    }
-
-    #[test]
-    fn prctile_matches_matlab_convention() {
-        // MATLAB: prctile([1 2 3 4], 50) = 2.5; prctile([1 2 3 4], 95) = 4 (rank 4.3 > n);
-        // prctile(1:10, 95) = 10 (rank 10); prctile(1:20, 95): rank 19.5 → 19.5.
-        let four = [1.0, 2.0, 3.0, 4.0];
-        assert!((prctile_sorted(&four, 50.0) - 2.5).abs() < TOL);
-        assert!((prctile_sorted(&four, 95.0) - 4.0).abs() < TOL);
-        assert!((prctile_sorted(&four, 1.0) - 1.0).abs() < TOL);
-        let ten: Vec<f64> = (1..=10).map(f64::from).collect();
-        assert!((prctile_sorted(&ten, 95.0) - 10.0).abs() < TOL);
-        let twenty: Vec<f64> = (1..=20).map(f64::from).collect();
-        assert!((prctile_sorted(&twenty, 95.0) - 19.5).abs() < TOL);
-        assert!((prctile_sorted(&[7.0], 95.0) - 7.0).abs() < TOL);
-    }
 
     #[test]
     fn threshold_is_strict() {

@@ -8,8 +8,9 @@
 //!   plane-strain cylinder under load `W'`: `a = √(4W'R/(πE*))`, `p₀ = 2W'/(πa)`.
 //!   cuff's indenters are exact circles, Hertz's are parabolae: the difference is of order
 //!   `(a/R)²` (0.1 % in force for the sphere cases), inside the 1 % tolerance.
-//! * **Finite elements**: `fe_thin_layer.json`, read at run time from the path the caller
-//!   passes (never copied into the code).
+//! * **Finite elements**: `fe_thin_layer.json`, embedded from `crates/verify/reference/`
+//!   ([`builtin_fe_cases`]) or parsed from text the caller read ([`parse_fe_cases`]); its
+//!   numbers are expected values only, never copied into the engine.
 //! * **The thesis case** (ch. 8, Table 8.1): sphere R = 100 mm, 1 mm into foam with ν = 0.05,
 //!   every model side by side as ratios to Hertz, next to the ratios the thesis published.
 //!   The thesis does not state its foam thickness; its foundation depth `H` "can also be
@@ -24,14 +25,21 @@
 
 use serde::Serialize;
 use std::f64::consts::PI;
-use std::path::Path;
 use std::time::Instant;
 
-use super::contact::Control;
-use super::elastic::{self, Solved};
-use super::indent::{solve_with, ValidCase};
-use super::kernel::{plane_strain_modulus, Compliance};
-use super::{auto, Body, Fidelity, Indenter, LadderError, Layer, Model};
+use crate::error::VerifyError;
+use cuff_foundation::ladder::contact::Control;
+use cuff_foundation::ladder::elastic::{self, Solved};
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use cuff_foundation::ladder::kernel::{plane_strain_modulus, Compliance};
+use cuff_foundation::ladder::{auto, Body, Fidelity, Indenter, LadderError, Layer, Model};
+
+/// The finite-element reference of bonded thin layers, embedded in the binary.
+pub const FE_THIN_LAYER_JSON: &str = include_str!("../reference/fe_thin_layer.json");
+/// The Hertz closed-form reference, embedded in the binary.
+pub const HERTZ_CLOSED_FORM_JSON: &str = include_str!("../reference/hertz_closed_form.json");
+/// The name the embedded finite-element reference is reported under.
+pub const BUILTIN_FE_SOURCE: &str = "built-in fe_thin_layer.json";
 
 /// Tolerance of the exact rungs (layered elastic, half-space).
 pub const EXACT_RUNG_TOLERANCE: f64 = 0.01;
@@ -290,21 +298,26 @@ impl FeCase {
     }
 }
 
-/// Read the finite-element cases from `path`.
-pub fn read_fe_cases(path: &Path) -> Result<Vec<FeCase>, LadderError> {
-    let err = |reason: String| LadderError::Reference {
-        path: path.display().to_string(),
+/// The embedded finite-element cases.
+pub fn builtin_fe_cases() -> Result<Vec<FeCase>, VerifyError> {
+    parse_fe_cases(FE_THIN_LAYER_JSON, BUILTIN_FE_SOURCE)
+}
+
+/// Parse finite-element cases from the text of a `fe_thin_layer.json`-shaped file;
+/// `source_name` names it in errors.
+pub fn parse_fe_cases(text: &str, source_name: &str) -> Result<Vec<FeCase>, VerifyError> {
+    let err = |reason: String| VerifyError::Reference {
+        source_name: source_name.to_string(),
         reason,
     };
-    let text = std::fs::read_to_string(path).map_err(|e| err(e.to_string()))?;
-    let v: serde_json::Value = serde_json::from_str(&text).map_err(|e| err(e.to_string()))?;
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| err(e.to_string()))?;
     let cases = v
         .get("cases")
         .and_then(|c| c.as_array())
         .ok_or_else(|| err("no `cases` array".into()))?;
     let mut out = Vec::with_capacity(cases.len());
     for (i, c) in cases.iter().enumerate() {
-        let num = |key: &str| -> Result<f64, LadderError> {
+        let num = |key: &str| -> Result<f64, VerifyError> {
             c.get(key)
                 .and_then(|x| x.as_f64())
                 .ok_or_else(|| err(format!("case {i}: missing number `{key}`")))
@@ -329,9 +342,9 @@ pub fn read_fe_cases(path: &Path) -> Result<Vec<FeCase>, LadderError> {
 }
 
 /// Every model on every finite-element case.
-pub fn fe_rows(path: &Path, fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
     let mut rows = Vec::new();
-    for fe in read_fe_cases(path)? {
+    for fe in cases {
         let reference = Reference {
             force: fe.force_per_length_n_per_m,
             p_max: fe.p_max_pa,
@@ -361,14 +374,14 @@ pub fn fe_rows(path: &Path, fidelity: Fidelity) -> Result<Vec<ValidationRow>, La
     Ok(rows)
 }
 
-/// The whole suite: Hertz, the thesis case, and every FE case (read from `fe_reference`).
+/// The whole suite: Hertz, the thesis case, and every finite-element case given.
 pub fn run_suite(
-    fe_reference: &Path,
+    fe_cases: &[FeCase],
     fidelity: Fidelity,
 ) -> Result<Vec<ValidationRow>, LadderError> {
     let mut rows = hertz_rows(fidelity)?;
     rows.extend(thesis_rows(fidelity)?);
-    rows.extend(fe_rows(fe_reference, fidelity)?);
+    rows.extend(fe_rows(fe_cases, fidelity)?);
     Ok(rows)
 }
 

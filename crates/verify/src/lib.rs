@@ -1,0 +1,18 @@
+//! Verification: the engine against independent references, and its speed against its
+//! accuracy.
+//!
+//! This crate owns the reference data (embedded from `reference/`, so the binary needs no file
+//! beside it) and the indentation case file; it runs the library crates below it and formats
+//! their answers as rows and tables. It never prints and reads no files: the CLI reads files and
+//! hands their text in.
+//!
+//! * [`indent_case`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
+//! * [`validate`]: the built-in suite against Hertz and the finite-element references.
+//! * [`bench`]: speed against accuracy, the studies `cuff bench` and `cargo bench` share.
+
+pub mod bench;
+pub mod error;
+pub mod indent_case;
+pub mod validate;
+
+pub use error::VerifyError;
