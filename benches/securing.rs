@@ -1,7 +1,7 @@
 //! `cargo bench --bench securing`: wall time of the securing-in solve of each shipped scene at
 //! each fidelity preset, with the answer's change against Reference. Prints a Markdown table.
 
-use cuff::strap::scene::{Fidelity, Scene};
+use cuff::strap::scene::{Resolution, Scene};
 use cuff::strap::securing::secure;
 use std::path::Path;
 use std::time::Instant;
@@ -14,9 +14,9 @@ fn main() {
         let text = std::fs::read_to_string(designs.join(file)).expect("shipped scene");
         let mut rows = Vec::new();
         for (label, fid) in [
-            ("Fast", Fidelity::Fast),
-            ("Balanced", Fidelity::Balanced),
-            ("Reference", Fidelity::Reference),
+            ("Fast", Resolution::Fast),
+            ("Balanced", Resolution::Balanced),
+            ("Reference", Resolution::Reference),
         ] {
             let mut raw = cuff::strap::scene::parse_scene(&text, file).expect("parses");
             raw.fidelity = fid;

@@ -11,6 +11,7 @@ use crate::Failure;
 use anyhow::{anyhow, Context, Result};
 use cuff_foundation::ladder::indentation::ValidCase;
 use cuff_foundation::ladder::LadderError;
+use cuff_foundation::SolveStatus;
 use cuff_verify::indent_case::{solve, BodySpec, IndentCase, IndentResult, IndenterSpec};
 use cuff_verify::VerifyError;
 use plotters::prelude::*;
@@ -89,7 +90,9 @@ pub fn render_text(file: &Path, case: &IndentCase, r: &IndentResult) -> String {
     let _ = writeln!(
         s,
         "status: {} ({} contact iterations, solved in {:.4} s)",
-        r.status, r.iterations, r.solve_seconds
+        r.status.name(),
+        r.iterations,
+        r.solve_seconds
     );
     if let Some(f) = r.force_per_length_n_per_m {
         let _ = writeln!(s, "force per length: {f:.4} N/m");
@@ -216,7 +219,7 @@ pub fn run(args: &IndentArgs) -> std::result::Result<i32, Failure> {
             println!("\nwrote {}", dir.join("indent.json").display());
         }
     }
-    Ok(if result.status == "MaxIterations" {
+    Ok(if result.status == SolveStatus::MaxIterations {
         1
     } else {
         0

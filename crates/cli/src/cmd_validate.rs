@@ -8,7 +8,7 @@
 
 use crate::units::{kpa, mm};
 use crate::Failure;
-use cuff_foundation::ladder::Fidelity;
+use cuff_foundation::Fidelity;
 use cuff_verify::validate::{
     all_pass, parse_fe_cases, run_suite, ValidationRow, BUILTIN_FE_SOURCE, FE_THIN_LAYER_JSON,
 };
@@ -57,9 +57,16 @@ pub struct ValidateArgs {
 /// (`DIR/fe_thin_layer.json`, or the file itself), else the one embedded in the binary.
 pub(crate) fn fe_reference(given: Option<&Path>) -> Result<(String, String), Failure> {
     let Some(given) = given else {
-        return Ok((BUILTIN_FE_SOURCE.to_string(), FE_THIN_LAYER_JSON.to_string()));
+        return Ok((
+            BUILTIN_FE_SOURCE.to_string(),
+            FE_THIN_LAYER_JSON.to_string(),
+        ));
     };
-    let path = if given.is_dir() { given.join(FE_FILE) } else { given.to_path_buf() };
+    let path = if given.is_dir() {
+        given.join(FE_FILE)
+    } else {
+        given.to_path_buf()
+    };
     let text = std::fs::read_to_string(&path).map_err(|e| {
         Failure::Input(format!(
             "cannot read the finite-element reference {}: {e}; pass --reference DIR (the folder holding {FE_FILE}) or leave it out to use the built-in one",

@@ -1,11 +1,11 @@
 //! `summary.json`: the machine-readable result of `cuff run` (units in every key).
 
 use crate::units::{kpa, mm, mmhg};
-use cuff_strap::equilibrium::SolveStatus;
+use cuff_fit::{PerfectlyCoupled, SpringModels};
+use cuff_foundation::SolveStatus;
 use cuff_strap::load_cases::{variability, LoadCaseResult};
 use cuff_strap::securing::Solution;
 use cuff_strap::spring_curves::{fit_models, to_points, SpringCurve};
-use cuff_fit::{PerfectlyCoupled, SpringModels};
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]

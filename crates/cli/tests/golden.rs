@@ -18,7 +18,6 @@ fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden")
 }
 
-
 /// A token of a text file: a number, or the text between numbers.
 #[derive(Debug, PartialEq)]
 enum Token<'a> {
@@ -52,7 +51,8 @@ fn tokens(text: &str) -> Vec<Token<'_>> {
             let c = b[i];
             let exp_sign = matches!(c, b'-' | b'+') && matches!(b[i - 1], b'e' | b'E');
             let exp = matches!(c, b'e' | b'E')
-                && (digit_at(i + 1) || (matches!(b.get(i + 1), Some(b'-' | b'+')) && digit_at(i + 2)));
+                && (digit_at(i + 1)
+                    || (matches!(b.get(i + 1), Some(b'-' | b'+')) && digit_at(i + 2)));
             if c.is_ascii_digit() || c == b'.' || exp || exp_sign {
                 i += 1;
             } else {
@@ -87,7 +87,9 @@ fn compare_text(name: &str, got: &str, want: &str) -> Result<(), String> {
             _ => tg == tw,
         };
         if !same {
-            return Err(format!("{name}: token {k} differs: got {tg:?}, recorded {tw:?}"));
+            return Err(format!(
+                "{name}: token {k} differs: got {tg:?}, recorded {tw:?}"
+            ));
         }
     }
     if g.len() != w.len() {
@@ -97,7 +99,11 @@ fn compare_text(name: &str, got: &str, want: &str) -> Result<(), String> {
 }
 
 /// Compares two JSON values, skipping timing keys.
-fn compare_json(path: &str, got: &serde_json::Value, want: &serde_json::Value) -> Result<(), String> {
+fn compare_json(
+    path: &str,
+    got: &serde_json::Value,
+    want: &serde_json::Value,
+) -> Result<(), String> {
     use serde_json::Value;
     match (got, want) {
         (Value::Object(g), Value::Object(w)) => {
@@ -108,7 +114,11 @@ fn compare_json(path: &str, got: &serde_json::Value, want: &serde_json::Value) -
                     .collect::<Vec<_>>()
             };
             if keys(g) != keys(w) {
-                return Err(format!("{path}: keys {:?}, recorded {:?}", keys(g), keys(w)));
+                return Err(format!(
+                    "{path}: keys {:?}, recorded {:?}",
+                    keys(g),
+                    keys(w)
+                ));
             }
             for k in keys(w) {
                 compare_json(&format!("{path}.{k}"), &g[&k], &w[&k])?;
@@ -125,7 +135,10 @@ fn compare_json(path: &str, got: &serde_json::Value, want: &serde_json::Value) -
             Ok(())
         }
         (Value::Number(a), Value::Number(b)) => {
-            let (x, y) = (a.as_f64().unwrap_or(f64::NAN), b.as_f64().unwrap_or(f64::NAN));
+            let (x, y) = (
+                a.as_f64().unwrap_or(f64::NAN),
+                b.as_f64().unwrap_or(f64::NAN),
+            );
             if x == y || (x - y).abs() <= REL_TOL * x.abs().max(y.abs()) {
                 Ok(())
             } else {
@@ -138,10 +151,13 @@ fn compare_json(path: &str, got: &serde_json::Value, want: &serde_json::Value) -
 }
 
 fn compare_file(name: &str, got: &Path, want: &Path) -> Result<(), String> {
-    let read = |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{name}: {}: {e}", p.display()));
+    let read =
+        |p: &Path| std::fs::read_to_string(p).map_err(|e| format!("{name}: {}: {e}", p.display()));
     let (g, w) = (read(got)?, read(want)?);
     if name.ends_with(".json") {
-        let parse = |t: &str| serde_json::from_str::<serde_json::Value>(t).map_err(|e| format!("{name}: {e}"));
+        let parse = |t: &str| {
+            serde_json::from_str::<serde_json::Value>(t).map_err(|e| format!("{name}: {e}"))
+        };
         compare_json(name, &parse(&g)?, &parse(&w)?)
     } else {
         compare_text(name, &g, &w)
@@ -166,7 +182,10 @@ fn compare_dirs(got_dir: &Path, want_dir: &Path) -> Vec<String> {
     let (g, w) = (names(got_dir), names(want_dir));
     let mut errors = Vec::new();
     if g != w {
-        errors.push(format!("{}: files {g:?}, recorded {w:?}", want_dir.display()));
+        errors.push(format!(
+            "{}: files {g:?}, recorded {w:?}",
+            want_dir.display()
+        ));
     }
     for n in &w {
         if let Err(e) = compare_file(n, &got_dir.join(n), &want_dir.join(n)) {
@@ -199,8 +218,18 @@ fn shipped_scenes_reproduce_the_recorded_outputs() {
     let mut errors = Vec::new();
     for scene in ["h3-shank", "custom-shank", "custom-clamp-shank"] {
         let out = tmp.path().join(scene);
-        let run = cuff(&["run", s(&designs(&format!("{scene}.ron"))), "--out", s(&out)]);
-        assert_eq!(run.status.code(), Some(0), "{scene}: {}", String::from_utf8_lossy(&run.stderr));
+        let run = cuff(&[
+            "run",
+            s(&designs(&format!("{scene}.ron"))),
+            "--out",
+            s(&out),
+        ]);
+        assert_eq!(
+            run.status.code(),
+            Some(0),
+            "{scene}: {}",
+            String::from_utf8_lossy(&run.stderr)
+        );
         errors.extend(compare_dirs(&out, &golden_dir().join(scene)));
     }
     assert!(errors.is_empty(), "{}", errors.join("\n"));
@@ -211,18 +240,42 @@ fn sweep_validate_indent_and_metrics_reproduce_the_recorded_outputs() {
     let tmp = tempfile::tempdir().expect("temp dir");
     let sweep = tmp.path().join("sweep.csv");
     let space = designs("h3-shank-space.ron");
-    let run = cuff(&["sweep", s(&space), "--lhs", "48", "--seed", "7", "--threads", "2", "--out", s(&sweep)]);
-    assert_eq!(run.status.code(), Some(0), "{}", String::from_utf8_lossy(&run.stderr));
+    let run = cuff(&[
+        "sweep",
+        s(&space),
+        "--lhs",
+        "48",
+        "--seed",
+        "7",
+        "--threads",
+        "2",
+        "--out",
+        s(&sweep),
+    ]);
+    assert_eq!(
+        run.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&run.stderr)
+    );
     let mut errors = Vec::new();
     errors.extend(compare_file("sweep.csv", &sweep, &golden_dir().join("sweep.csv")).err());
-    let mut json_cmds: Vec<(String, Vec<String>)> =
-        vec![("validate.json".into(), vec!["validate".into(), "--json".into()])];
+    let mut json_cmds: Vec<(String, Vec<String>)> = vec![(
+        "validate.json".into(),
+        vec!["validate".into(), "--json".into()],
+    )];
     for case in ["indent-cylinder-layer", "indent-thesis-sphere"] {
         let file = s(&designs(&format!("{case}.ron"))).to_string();
-        json_cmds.push((format!("{case}.json"), vec!["indent".into(), file, "--json".into()]));
+        json_cmds.push((
+            format!("{case}.json"),
+            vec!["indent".into(), file, "--json".into()],
+        ));
     }
     let asf = s(&designs("sample-9811e.asf")).to_string();
-    json_cmds.push(("metrics.json".into(), vec!["metrics".into(), asf, "--json".into()]));
+    json_cmds.push((
+        "metrics.json".into(),
+        vec!["metrics".into(), asf, "--json".into()],
+    ));
     for (name, args) in json_cmds {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
         let run = cuff(&args);

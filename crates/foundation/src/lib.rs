@@ -6,19 +6,23 @@
 //! generalised force with its Jacobian back. It never prints.
 //!
 //! * [`material`]: linear elastic materials, the constrained modulus, the named-materials table.
-//! * [`layers`]: bonded layers in series, `k = 1 / Σ h_i/M_i`.
+//! * [`material`] / [`stack`]: the one `Layer` with its moduli; bonded layers in series, `k = 1 / Σ h_i/M_i`.
 //! * [`winkler`]: the explicit Winkler contact of a limb on a cuff's cells.
 //! * [`stats`]: mean, sample variance and MATLAB-convention percentiles.
 //! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
 
 pub mod error;
 pub mod ladder;
-pub mod layers;
 pub mod material;
+pub mod model;
 pub mod overlap;
 pub mod pressure_field;
 pub mod spring_law;
+pub mod stack;
 pub mod stats;
+pub mod status;
 pub mod winkler;
 
 pub use error::FoundationError;
+pub use model::{Fidelity, Model};
+pub use status::SolveStatus;

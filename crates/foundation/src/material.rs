@@ -14,10 +14,27 @@
 
 use crate::error::FoundationError;
 
+/// Constrained (oedometric, P-wave) modulus `M = E(1−ν)/((1+ν)(1−2ν))` [Pa].
+pub fn constrained_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
+    youngs_modulus_pa * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson))
+}
+
+/// Plane-strain modulus `E* = E/(1−ν²)` [Pa].
+pub fn plane_strain_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
+    youngs_modulus_pa / (1.0 - poisson * poisson)
+}
+
+/// Shear modulus `G = E/(2(1+ν))` [Pa].
+pub fn shear_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
+    youngs_modulus_pa / (2.0 * (1.0 + poisson))
+}
+
 /// An isotropic linear elastic material (SI: Pa).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
+    /// Young's modulus `E` [Pa].
     pub youngs_modulus_pa: f64,
+    /// Poisson's ratio `ν` [-].
     pub poisson: f64,
 }
 
@@ -41,13 +58,75 @@ impl Material {
 
     /// Constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` (Pa).
     pub fn constrained_modulus_pa(&self) -> f64 {
-        let nu = self.poisson;
-        self.youngs_modulus_pa * (1.0 - nu) / ((1.0 + nu) * (1.0 - 2.0 * nu))
+        constrained_modulus(self.youngs_modulus_pa, self.poisson)
     }
 
     /// Plane-strain modulus `E* = E / (1 − ν²)` (Pa).
     pub fn plane_strain_modulus_pa(&self) -> f64 {
-        self.youngs_modulus_pa / (1.0 - self.poisson * self.poisson)
+        plane_strain_modulus(self.youngs_modulus_pa, self.poisson)
+    }
+
+    /// Shear modulus `G = E / (2(1 + ν))` (Pa).
+    pub fn shear_modulus_pa(&self) -> f64 {
+        shear_modulus(self.youngs_modulus_pa, self.poisson)
+    }
+}
+
+/// One bonded linear elastic layer, SI: the one layer type of the workspace (foam, tissue, a
+/// strap pad, an indented body's layer). Validated by [`Layer::new`]: `E > 0`, `−1 < ν < 0.5`,
+/// `h > 0`, all finite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Layer {
+    /// Young's modulus `E` [Pa].
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio `ν` [-].
+    pub poisson: f64,
+    /// Thickness `h` [m].
+    pub thickness_m: f64,
+}
+
+impl Layer {
+    /// Checked constructor: a thickness that is positive and finite.
+    pub fn new(material: Material, thickness_m: f64) -> Result<Self, FoundationError> {
+        if !(thickness_m.is_finite() && thickness_m > 0.0) {
+            return Err(FoundationError::NonPositive {
+                what: "layer thickness",
+                value: thickness_m,
+            });
+        }
+        Ok(Layer {
+            youngs_modulus_pa: material.youngs_modulus_pa,
+            poisson: material.poisson,
+            thickness_m,
+        })
+    }
+
+    /// The layer's material.
+    pub fn material(&self) -> Material {
+        Material {
+            youngs_modulus_pa: self.youngs_modulus_pa,
+            poisson: self.poisson,
+        }
+    }
+
+    /// Constrained modulus `M` (Pa).
+    pub fn constrained_modulus_pa(&self) -> f64 {
+        constrained_modulus(self.youngs_modulus_pa, self.poisson)
+    }
+
+    /// Shear modulus `G` (Pa).
+    pub fn shear_modulus_pa(&self) -> f64 {
+        shear_modulus(self.youngs_modulus_pa, self.poisson)
+    }
+
+    /// Normal compliance per unit area `h / M` (m/Pa).
+    pub fn compliance(&self) -> f64 {
+        self.thickness_m / self.constrained_modulus_pa()
+    }
+
+    /// Shear compliance per unit area `h / G` (m/Pa).
+    pub fn shear_compliance(&self) -> f64 {
+        self.thickness_m / self.shear_modulus_pa()
     }
 }
 

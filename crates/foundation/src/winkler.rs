@@ -1,7 +1,7 @@
 //! Winkler contact of a rigid limb on a cuff's foam: the explicit fast path of the ladder.
 //!
 //! Each cell of the foam surface is an independent spring bed of modulus `k` (Pa/m, from
-//! [`crate::layers::series_stiffness`]). With `δ_i(q)` the overlap of cell `i` along its normal
+//! [`crate::stack::series_stiffness`]). With `δ_i(q)` the overlap of cell `i` along its normal
 //! at limb pose `q` (minus the analytic gap of [`cuff_geometry::limb::LimbSurface::ray_gap`]):
 //!
 //! ```text

@@ -4,7 +4,9 @@
 //! plane-strain profiles are mirror-symmetric.
 
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::{Body, Fidelity, Indenter, LadderError, Layer, Model};
+use cuff_foundation::ladder::{Body, Indenter, LadderError};
+use cuff_foundation::material::Layer;
+use cuff_foundation::{Fidelity, Model};
 use proptest::prelude::*;
 
 fn case(e: f64, nu: f64, h: f64, r: f64, d: f64, sphere: bool) -> ValidCase {

@@ -3,12 +3,14 @@
 //! Winkler limit of a uniform overlap, Pasternak's interior and strip checks, finite-difference
 //! checks of the pressure sensitivity, determinism. Tolerances are stated per check.
 
-use cuff_foundation::ladder::contact::SolveStatus;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::kernel::{constrained_modulus, plane_strain_modulus};
 use cuff_foundation::ladder::pasternak::vlasov_parameters;
-use cuff_foundation::ladder::surface2d::{auto_model, CuffContact, CuffModel, CuffSolveSettings};
-use cuff_foundation::ladder::{Body, Fidelity, Indenter, Layer, Model};
+use cuff_foundation::ladder::surface2d::{auto_model, CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::{Body, Indenter};
+use cuff_foundation::material::Layer;
+use cuff_foundation::material::{constrained_modulus, plane_strain_modulus};
+use cuff_foundation::SolveStatus;
+use cuff_foundation::{Fidelity, Model};
 
 fn layer(e: f64, nu: f64, h: f64) -> Layer {
     Layer {
@@ -70,7 +72,7 @@ fn half_space_sphere_on_2d_grid_matches_hertz_within_1_percent() {
     let n = 101;
     let ds = 2.6 * a / n as f64;
     let mut cc = CuffContact::with_settings(
-        CuffModel::HalfSpace,
+        Model::HalfSpace,
         &[layer(e, nu, 0.01)],
         n,
         n,
@@ -112,7 +114,7 @@ fn layered_sphere_on_2d_grid_matches_axisymmetric_ladder() {
         let n = 101;
         let ds = 2.6 * axi.contact_half_width_m / n as f64;
         let mut cc = CuffContact::with_settings(
-            CuffModel::LayeredElastic,
+            Model::LayeredElastic,
             &[layer(e, nu, h)],
             n,
             n,
@@ -152,7 +154,7 @@ fn layered_cylinder_on_2d_grid_matches_plane_strain_ladder() {
     let ds = 2.6 * ps.contact_half_width_m / n_arc as f64;
     let dz = 2.0 * h; // the overlap is uniform along the axis: the axial cell size is free
     let mut cc = CuffContact::with_settings(
-        CuffModel::LayeredElastic,
+        Model::LayeredElastic,
         &[layer(e, nu, h)],
         n_arc,
         n_axial,
@@ -189,7 +191,7 @@ fn uniform_overlap_on_thin_layer_tends_to_winkler_with_edge_effects() {
     let (n_arc, n_axial, ds, dz) = (120, 40, 0.5e-3, 1.0e-3);
     for &nu in &[0.3, 0.45] {
         let mut cc = CuffContact::new(
-            CuffModel::LayeredElastic,
+            Model::LayeredElastic,
             &[layer(e, nu, h)],
             n_arc,
             n_axial,
@@ -242,8 +244,7 @@ fn pasternak_uniform_overlap_interior_is_k_delta() {
     let l = layer(2.0e5, 0.2, 4.0e-3);
     let (k, _) = vlasov_parameters(&[l]);
     let (n_arc, n_axial, ds, dz) = (150, 60, 1.0e-3, 1.0e-3);
-    let mut cc =
-        CuffContact::new(CuffModel::Pasternak, &[l], n_arc, n_axial, ds, dz).expect("grid");
+    let mut cc = CuffContact::new(Model::Pasternak, &[l], n_arc, n_axial, ds, dz).expect("grid");
     let delta = 2.0e-4;
     let areas = vec![ds * dz; n_arc * n_axial];
     let patch: Vec<f64> = (0..n_arc * n_axial)
@@ -298,8 +299,7 @@ fn pasternak_strip_matches_plane_strain_pasternak() {
     let n_arc = 2 * (extent / (a / 160.0)).ceil() as usize + 1;
     let ds = 2.0 * extent / n_arc as f64;
     let (n_axial, dz) = (3, 4.0e-3);
-    let mut cc =
-        CuffContact::new(CuffModel::Pasternak, &[l], n_arc, n_axial, ds, dz).expect("grid");
+    let mut cc = CuffContact::new(Model::Pasternak, &[l], n_arc, n_axial, ds, dz).expect("grid");
     let c = (n_arc / 2) as f64;
     let overlap: Vec<f64> = (0..n_arc * n_axial)
         .map(|kk| {
@@ -355,10 +355,10 @@ fn pressure_sensitivity_matches_finite_differences() {
             .collect(), // something smooth
     ];
     for model in [
-        CuffModel::Winkler,
-        CuffModel::Pasternak,
-        CuffModel::LayeredElastic,
-        CuffModel::HalfSpace,
+        Model::Winkler,
+        Model::Pasternak,
+        Model::LayeredElastic,
+        Model::HalfSpace,
     ] {
         let mut cc =
             CuffContact::with_settings(model, &[l], n_arc, n_axial, ds, dz, tight()).expect("grid");
@@ -425,10 +425,10 @@ fn solves_are_deterministic() {
         .collect();
     let areas = vec![ds * dz; n];
     for model in [
-        CuffModel::Winkler,
-        CuffModel::Pasternak,
-        CuffModel::LayeredElastic,
-        CuffModel::HalfSpace,
+        Model::Winkler,
+        Model::Pasternak,
+        Model::LayeredElastic,
+        Model::HalfSpace,
     ] {
         let mut a = CuffContact::new(model, &[l], n_arc, n_axial, ds, dz).expect("grid");
         let mut b = CuffContact::new(model, &[l], n_arc, n_axial, ds, dz).expect("grid");
@@ -453,14 +453,14 @@ fn solves_are_deterministic() {
 #[test]
 fn wrong_calls_are_errors_and_no_contact_is_a_status() {
     let l = layer(3.0e5, 0.3, 4.0e-3);
-    assert!(CuffContact::new(CuffModel::LayeredElastic, &[l], 0, 4, 1e-3, 1e-3).is_err());
-    assert!(CuffContact::new(CuffModel::LayeredElastic, &[l], 4, 4, -1e-3, 1e-3).is_err());
-    assert!(CuffContact::new(CuffModel::Pasternak, &[], 4, 4, 1e-3, 1e-3).is_err());
+    assert!(CuffContact::new(Model::LayeredElastic, &[l], 0, 4, 1e-3, 1e-3).is_err());
+    assert!(CuffContact::new(Model::LayeredElastic, &[l], 4, 4, -1e-3, 1e-3).is_err());
+    assert!(CuffContact::new(Model::Pasternak, &[], 4, 4, 1e-3, 1e-3).is_err());
     for model in [
-        CuffModel::Winkler,
-        CuffModel::Pasternak,
-        CuffModel::LayeredElastic,
-        CuffModel::HalfSpace,
+        Model::Winkler,
+        Model::Pasternak,
+        Model::LayeredElastic,
+        Model::HalfSpace,
     ] {
         let mut cc = CuffContact::new(model, &[l], 4, 3, 1e-3, 1e-3).expect("grid");
         let mut p = vec![0.0; 12];
@@ -489,13 +489,13 @@ fn wrong_calls_are_errors_and_no_contact_is_a_status() {
 fn auto_model_follows_the_ladder_rules() {
     let thin = [layer(1.0e6, 0.1, 1.0e-3)];
     let (m, reason) = auto_model(&thin, 0.06, Fidelity::Fast);
-    assert_eq!(m, CuffModel::Winkler, "{reason}");
+    assert_eq!(m, Model::Winkler, "{reason}");
     for f in [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference] {
         let (m, reason) = auto_model(&[layer(1.0e6, 0.49, 1.0e-3)], 0.06, f);
-        assert_eq!(m, CuffModel::LayeredElastic, "{reason}");
+        assert_eq!(m, Model::LayeredElastic, "{reason}");
     }
     let (m, _) = auto_model(&thin, 0.0, Fidelity::Fast);
-    assert_eq!(m, CuffModel::LayeredElastic);
+    assert_eq!(m, Model::LayeredElastic);
 }
 
 /// Speed (not a test: run with `--ignored --nocapture`): solve times per rung on the
@@ -520,10 +520,10 @@ fn timings() {
         let areas = vec![ds * dz; n];
         let shifted: Vec<f64> = overlap.iter().map(|d| d + 2.0e-5).collect();
         for model in [
-            CuffModel::Winkler,
-            CuffModel::Pasternak,
-            CuffModel::LayeredElastic,
-            CuffModel::HalfSpace,
+            Model::Winkler,
+            Model::Pasternak,
+            Model::LayeredElastic,
+            Model::HalfSpace,
         ] {
             let t0 = Instant::now();
             let mut cc = CuffContact::new(model, &[l], n_arc, n_axial, ds, dz).expect("grid");

@@ -20,7 +20,7 @@
 
 use crate::error::SpaceError;
 use crate::space::Check;
-use cuff_strap::equilibrium::SolveStatus;
+use cuff_foundation::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
 use cuff_strap::securing::{secure, Solution};
 use serde::{Deserialize, Serialize};

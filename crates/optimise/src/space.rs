@@ -38,7 +38,7 @@ use crate::error::SpaceError;
 use crate::objective::{Constraints, ConstraintsFile, Objective, ObjectiveFile};
 use crate::solvers::SolverChoice;
 use cuff_foundation::material::named_material;
-use cuff_strap::scene::{parse_scene, validate, Fidelity, Scene, SceneFile};
+use cuff_strap::scene::{parse_scene, validate, Resolution, Scene, SceneFile};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -59,7 +59,7 @@ pub struct SpaceFile {
     pub base: String,
     /// Resolution of the search's evaluations (default: the base scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub fidelity: Option<Fidelity>,
+    pub fidelity: Option<Resolution>,
     /// Tension ramp steps of the search's evaluations (default: the base scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ramp_steps: Option<usize>,
@@ -268,7 +268,7 @@ pub struct DesignSpace {
     /// The base scene validated at its own fidelity.
     pub base_scene: Scene,
     /// Resolution of the search's evaluations.
-    pub search_fidelity: Fidelity,
+    pub search_fidelity: Resolution,
     /// Tension ramp steps of the search's evaluations (`None`: the base scene's).
     pub search_ramp_steps: Option<usize>,
     pub parameters: Vec<Parameter>,
@@ -575,7 +575,7 @@ pub fn validate_space(
         source,
     })?;
     let search_fidelity = raw.fidelity.unwrap_or(base.fidelity);
-    if let Fidelity::Cells { arc, axial } = search_fidelity {
+    if let Resolution::Cells { arc, axial } = search_fidelity {
         if arc == 0 || axial == 0 {
             return Err(ck.err(
                 "fidelity",

@@ -3,13 +3,13 @@
 //! its centre value, and the force over the footprint is kept; checked against closed forms and
 //! against brute-force sub-sampling of the same cell map.
 
+use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
+use cuff_geometry::math::Vec2;
 use cuff_sensors::map_metrics::{self, MetricsSettings};
 use cuff_sensors::sensor_sampling::{
     sample_sequence, CuffMap, SamplingError, SensorFootprint, SensorPlacement,
 };
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
-use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
-use cuff_geometry::math::Vec2;
 use proptest::prelude::*;
 
 /// Relative tolerance of results that are exact up to rounding.

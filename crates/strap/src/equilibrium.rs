@@ -13,10 +13,12 @@
 use crate::clamp::{solve_clamp, ClampFailure, ClampWarm};
 use crate::routing::{strap_load, StrapLoad, Tensioning};
 use crate::scene::Scene;
-use cuff_foundation::ladder::surface2d::{CuffContact, CuffModel, CuffSolveSettings};
-use cuff_foundation::ladder::Layer as LadderLayer;
+use cuff_foundation::ladder::surface2d::{CuffContact, CuffSolveSettings};
+use cuff_foundation::material::Layer;
 use cuff_foundation::overlap::overlap_field;
 use cuff_foundation::winkler;
+use cuff_foundation::Model;
+use cuff_foundation::SolveStatus;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
@@ -36,24 +38,6 @@ pub const MAX_NEWTON_ITERATIONS: usize = 200;
 /// The Newton step cap is a quarter of the thinnest foam, but never below this (m): rolling modes
 /// of a non-conforming cuff need millimetre steps even on thin foam.
 pub const MIN_STEP_CAP_M: f64 = 2e-3;
-
-/// How a solve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SolveStatus {
-    /// Equilibrium within tolerance.
-    Converged,
-    /// Newton stopped before reaching the tolerance (see the residual).
-    MaxIterations,
-    /// A strap anchor lies inside the limb outline: the strap cannot be routed.
-    StrapUnroutable,
-    /// The limb never reaches the foam along the pull direction.
-    NoContact,
-    /// The limb is wider than the cuff's cavity and the shell wraps round it, so it cannot be
-    /// put in without compressing the foam by more than half its thickness.
-    DoesNotFit,
-    /// A foundation contact solve rejected its input (see the evaluator's `contact_failure`).
-    ContactFailed,
-}
 
 /// The straps' state for an evaluation.
 #[derive(Debug, Clone, PartialEq)]
@@ -95,7 +79,7 @@ pub struct Evaluator<'a> {
     pub grids: Vec<CellGrid>,
     pub pressures: Vec<Vec<f64>>,
     /// Per cuff: the rung it is solved with and why.
-    pub models: Vec<(CuffModel, String)>,
+    pub models: Vec<(Model, String)>,
     solvers: Vec<Option<Box<LadderCuff>>>,
     /// Set when a ladder contact solve rejected its input (a bug, reported as a status), or a
     /// floating clamp's force balance failed.
@@ -126,16 +110,12 @@ struct LadderCuff {
 
 /// The ladder's stack for a cuff: its foam layers, then the limb's tissue layer (thin-layer
 /// approximation: the tissue's compliance joins the stack rather than forming a second body).
-pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<LadderLayer> {
+pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<Layer> {
     scene.cuffs[ci]
         .foam
         .iter()
         .chain(scene.tissue.iter())
-        .map(|l| LadderLayer {
-            youngs_modulus_pa: l.material.youngs_modulus_pa,
-            poisson: l.material.poisson,
-            thickness_m: l.thickness_m,
-        })
+        .copied()
         .collect()
 }
 
@@ -184,7 +164,7 @@ impl<'a> Evaluator<'a> {
             pressures,
             models: vec![
                 (
-                    CuffModel::Winkler,
+                    Model::Winkler,
                     "Winkler: the explicit fast path".to_string()
                 );
                 n
@@ -202,9 +182,9 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Solve cuff `ci` with `model` from now on (built once: influence coefficients, plans).
-    pub fn set_model(&mut self, ci: usize, model: CuffModel, reason: String) -> Result<(), String> {
+    pub fn set_model(&mut self, ci: usize, model: Model, reason: String) -> Result<(), String> {
         self.models[ci] = (model, reason);
-        if model == CuffModel::Winkler {
+        if model == Model::Winkler {
             self.solvers[ci] = None;
             return Ok(());
         }

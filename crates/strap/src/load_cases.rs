@@ -8,11 +8,13 @@
 //! cases ([`variability`]): the sample variances (n − 1) of the CoP's arc and axial coordinates
 //! and of the active-area fraction, the thesis' ch. 4 metrics.
 
-use crate::equilibrium::{Evaluator, SolveStatus};
+use crate::equilibrium::Evaluator;
 use crate::friction::{self, FrictionPatch, FrictionResult};
 use crate::scene::Scene;
 use crate::securing::{cuff_results, CuffResult, Solution};
+use cuff_foundation::material::Layer;
 use cuff_foundation::stats::sample_variance;
+use cuff_foundation::SolveStatus;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
 
@@ -57,7 +59,7 @@ pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
         .foam
         .iter()
         .chain(scene.tissue.iter())
-        .map(|l| l.thickness_m * 2.0 * (1.0 + l.material.poisson) / l.material.youngs_modulus_pa)
+        .map(Layer::shear_compliance)
         .sum();
     1.0 / c
 }

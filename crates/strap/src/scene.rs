@@ -19,12 +19,14 @@
 
 use crate::error::SceneError;
 use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
-use cuff_foundation::layers::{series_stiffness, Layer};
+use cuff_foundation::material::Layer;
 use cuff_foundation::material::{named_material, Material};
-use cuff_sensors::sensor_sampling::SensorPlacement;
 use cuff_foundation::spring_law::SpringLaw;
+use cuff_foundation::stack::series_stiffness;
+use cuff_foundation::{Fidelity, Model};
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::limb::{LimbSurface, Station};
+use cuff_sensors::sensor_sampling::SensorPlacement;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 
@@ -43,13 +45,13 @@ pub struct SceneFile {
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub straps: Vec<StrapFile>,
     #[serde(default)]
-    pub fidelity: Fidelity,
+    pub fidelity: Resolution,
     /// Tension ramp steps from 0 to the final tension (default 10).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub ramp_steps: Option<usize>,
     /// Foundation model for every cuff (default `Auto`); a cuff's own `model` overrides it.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<ModelChoice>,
+    pub model: Option<Model>,
     /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more shells fixed to the exo.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub free_dofs: Option<Vec<Dof>>,
@@ -135,7 +137,7 @@ pub struct CuffFile {
     pub foam: Vec<LayerFile>,
     /// Foundation model for this cuff (overrides the scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub model: Option<ModelChoice>,
+    pub model: Option<Model>,
 }
 
 /// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values
@@ -260,29 +262,45 @@ pub struct SpringCurvesFile {
     pub range_deg: Option<f64>,
 }
 
-/// Resolution: a preset, or explicit cell counts per cuff.
+/// A scene's resolution as written in its `fidelity` field: a [`Fidelity`] preset (its cell
+/// size on the foam surface and its accuracy target), or explicit cell counts per cuff (solved
+/// with the Balanced tolerances).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
-pub enum Fidelity {
+pub enum Resolution {
+    /// [`Fidelity::Fast`].
     Fast,
+    /// [`Fidelity::Balanced`].
     #[default]
     Balanced,
+    /// [`Fidelity::Reference`].
     Reference,
+    /// `arc × axial` cells on every cuff.
     Cells {
+        /// Cells around the arc.
         arc: usize,
+        /// Cells along the axis.
         axial: usize,
     },
 }
 
-/// Which rung of the foundation ladder a cuff is solved with (DESIGN §2).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
-pub enum ModelChoice {
-    /// The lowest rung that meets the fidelity, from validity rules (reported with the reason).
-    #[default]
-    Auto,
-    Winkler,
-    Pasternak,
-    LayeredElastic,
-    HalfSpace,
+impl Resolution {
+    /// The accuracy target: the preset's, or Balanced for explicit cells.
+    pub fn fidelity(self) -> Fidelity {
+        match self {
+            Resolution::Fast => Fidelity::Fast,
+            Resolution::Reference => Fidelity::Reference,
+            Resolution::Balanced | Resolution::Cells { .. } => Fidelity::Balanced,
+        }
+    }
+
+    /// The preset's target cell size `(arc, axial)` in m ([`Fidelity::cuff_cell_size_m`]), or
+    /// `None` for explicit cells.
+    pub fn cell_size_m(self) -> Option<(f64, f64)> {
+        match self {
+            Resolution::Cells { .. } => None,
+            preset => Some(preset.fidelity().cuff_cell_size_m()),
+        }
+    }
 }
 
 /// A pose degree of freedom of the limb.
@@ -312,28 +330,6 @@ impl Dof {
 // ---------------------------------------------------------------------------------------------
 // Validated scene (SI)
 // ---------------------------------------------------------------------------------------------
-
-/// Target cell size (arc, axial) in metres for each preset, chosen from the front `cuff bench`
-/// measures (peak-pressure error against the 0.125 × 0.5 mm grid): a size qualifies for a bound
-/// when it meets it on both shipped scenes for every rung whose peak converges with the grid
-/// (Winkler, Pasternak, Auto) **and** at the 90th percentile of 24 designs of
-/// `h3-shank-space.ron` (two scenes alone over-fit: 8 × 20 mm is within 7 % on them, 17 % at the
-/// percentile).
-///
-/// * **Fast** 2 × 5 mm, bound 10 %: shipped ≤ 2.3 %, percentile 9.4 %, worst design 11 %.
-///   (3 × 7.5 mm also passes, 9.6 %, but its worst design is 17 % and one other sample of 30
-///   designs put it at 13 %: too marginal to buy its 2× speed.)
-/// * **Balanced** 1 × 1.25 mm, bound 2 %: shipped ≤ 1.1 %, percentile 1.1 %, worst design 3.9 %;
-///   the axial size is what the peak needs (1 × 2.5 and 0.5 × 2 mm: 2.3 %, 2.2 %).
-/// * **Reference** 0.125 × 0.5 mm: the grid the others are measured against.
-pub fn preset_cell_size_m(f: Fidelity) -> Option<(f64, f64)> {
-    match f {
-        Fidelity::Fast => Some((2.0e-3, 5.0e-3)),
-        Fidelity::Balanced => Some((1.0e-3, 1.25e-3)),
-        Fidelity::Reference => Some((0.125e-3, 0.5e-3)),
-        Fidelity::Cells { .. } => None,
-    }
-}
 
 /// Cell counts `(arc, axial)` of a cuff for a target cell size `(Δs, Δz)` (m): the sizes are
 /// not exceeded, `n_arc = ⌈arc length / Δs⌉ ≥ 8`, `n_axial = ⌈width / Δz⌉ ≥ 2`.
@@ -367,7 +363,7 @@ pub struct CuffSpec {
     /// Winkler modulus of the foam stack in series with the limb tissue (Pa/m).
     pub k_pa_per_m: f64,
     /// The foundation model asked for.
-    pub model: ModelChoice,
+    pub model: Model,
     /// The Winkler rung's pressure law (linear `k`, or the tabulated nonlinear stack).
     pub spring: SpringLaw,
     /// Axial edge flare radius (m); 0 for sharp edges.
@@ -616,7 +612,7 @@ impl Check<'_> {
         l: &LayerFile,
         layer: &Layer,
     ) -> Result<Option<StressStrainLaw>, SceneError> {
-        let m = layer.material.constrained_modulus_pa();
+        let m = layer.constrained_modulus_pa();
         let law = match &l.law {
             None | Some(LawFile::Linear) => return Ok(None),
             Some(LawFile::Densifying {
@@ -648,7 +644,8 @@ impl Check<'_> {
         let material = self.material(field, l)?;
         let thickness_m = self.positive_mm(format!("{field}.thickness_mm"), l.thickness_mm)?;
         Ok(Layer {
-            material,
+            youngs_modulus_pa: material.youngs_modulus_pa,
+            poisson: material.poisson,
             thickness_m,
         })
     }
@@ -811,12 +808,12 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         }
         let model = c.model.or(raw.model).unwrap_or_default();
         let spring = if laws.iter().any(|l| l.is_some()) || tissue_law.is_some() {
-            if !matches!(model, ModelChoice::Auto | ModelChoice::Winkler) {
+            if !matches!(model, Model::Auto | Model::Winkler) {
                 return Err(ck.err(format!("{f}.model"), format!("{model:?}"), "nonlinear layer laws are solved on the Winkler rung in scenes: use model Winkler or Auto"));
             }
             let as_nonlinear = |layer: &Layer, law: &Option<StressStrainLaw>| NonlinearLayer {
                 law: law.clone().unwrap_or(StressStrainLaw::Linear {
-                    modulus_pa: layer.material.constrained_modulus_pa(),
+                    modulus_pa: layer.constrained_modulus_pa(),
                 }),
                 thickness_m: layer.thickness_m,
             };
@@ -857,12 +854,9 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
             z_centre_m: c.axial_mm * 1e-3,
             width_m,
         };
-        let (n_arc, n_axial) = match preset_cell_size_m(raw.fidelity) {
-            Some(size) => cell_counts_for_size(&surface, size),
-            None => match raw.fidelity {
-                Fidelity::Cells { arc, axial } => (arc, axial),
-                _ => (1, 1),
-            },
+        let (n_arc, n_axial) = match raw.fidelity {
+            Resolution::Cells { arc, axial } => (arc, axial),
+            preset => cell_counts_for_size(&surface, preset.fidelity().cuff_cell_size_m()),
         };
         for (name, n) in [("arc", n_arc), ("axial", n_axial)] {
             if n == 0 || n > MAX_CELLS_PER_DIRECTION {
@@ -982,7 +976,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
                 if s.pad.is_some() {
                     return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
                 }
-                if !matches!(cuffs[ci].model, ModelChoice::Auto | ModelChoice::Winkler) {
+                if !matches!(cuffs[ci].model, Model::Auto | Model::Winkler) {
                     return Err(ck.err(format!("cuffs[{ci}].model"), format!("{:?}", cuffs[ci].model), "a floating clamp shell is solved on the Winkler rung: use model Winkler or Auto"));
                 }
                 cuffs[ci].clamp_strap = Some(i);
@@ -1193,7 +1187,7 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         tissue,
         cuffs,
         straps,
-        fidelity: raw.fidelity,
+        fidelity: raw.fidelity.fidelity(),
         ramp_steps,
         free,
         pivot_m,

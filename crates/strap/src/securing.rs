@@ -20,17 +20,17 @@
 //!
 //! [`LimbSurface::entry_interval`]: cuff_geometry::limb::LimbSurface::entry_interval
 
-use crate::equilibrium::{ladder_layers, Evaluator, SolveStatus, StrapMode};
+use crate::equilibrium::{ladder_layers, Evaluator, StrapMode};
 use crate::load_cases::{solve_load_cases, LoadCaseResult};
 use crate::routing::{
     anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, Tensioning,
 };
 use crate::scene::Scene;
-use crate::scene::{Fidelity, ModelChoice};
 use crate::spring_curves::{sweep_all, SpringCurve};
-use cuff_foundation::ladder::surface2d::{auto_model, CuffModel};
-use cuff_foundation::ladder::Fidelity as LadderFidelity;
+use cuff_foundation::ladder::surface2d::auto_model;
 use cuff_foundation::pressure_field::{field_metrics, FieldMetrics};
+use cuff_foundation::Model;
+use cuff_foundation::SolveStatus;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
@@ -297,20 +297,20 @@ pub(crate) fn cuff_results(
 
 /// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the lowest rung whose
 /// validity rules ([`auto_model`]) hold for the Winkler contact patch's narrower dimension.
-fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String) {
-    let explicit = |m: CuffModel| (m, format!("{}: asked for in the scene", m.name()));
+fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
+    let explicit = |m: Model| (m, format!("{}: asked for in the scene", m.name()));
     if scene.cuffs[ci].is_floating() {
         return (
-            CuffModel::Winkler,
+            Model::Winkler,
             "Winkler: a floating clamp shell is solved on the Winkler rung".into(),
         );
     }
     match scene.cuffs[ci].model {
-        ModelChoice::Winkler => explicit(CuffModel::Winkler),
-        ModelChoice::Pasternak => explicit(CuffModel::Pasternak),
-        ModelChoice::LayeredElastic => explicit(CuffModel::LayeredElastic),
-        ModelChoice::HalfSpace => explicit(CuffModel::HalfSpace),
-        ModelChoice::Auto => {
+        Model::Winkler => explicit(Model::Winkler),
+        Model::Pasternak => explicit(Model::Pasternak),
+        Model::LayeredElastic => explicit(Model::LayeredElastic),
+        Model::HalfSpace => explicit(Model::HalfSpace),
+        Model::Auto => {
             let g = &ev.grids[ci];
             let (mut s0, mut s1, mut z0, mut z1) = (
                 f64::INFINITY,
@@ -328,7 +328,7 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String)
             }
             if !s0.is_finite() {
                 return (
-                    CuffModel::Winkler,
+                    Model::Winkler,
                     "Winkler: nothing touches, so there is no contact to refine".into(),
                 );
             }
@@ -344,7 +344,7 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String)
                 .min(half_ax - z1.max(-z0) - 0.5 * g.d_axial_m);
             if margin < EDGE_MARGIN_THICKNESSES * h {
                 return (
-                    CuffModel::Winkler,
+                    Model::Winkler,
                     format!(
                         "Winkler: the contact reaches within {:.1} mm of the foam's free edge (< {EDGE_MARGIN_THICKNESSES} × {:.1} mm thickness), where the layered rungs' infinite-layer kernel is not valid; Winkler's edge-free springs are used, error at the edge not quantified (contact {:.1} mm wide)",
                         margin.max(0.0) * 1e3,
@@ -353,12 +353,7 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (CuffModel, String)
                     ),
                 );
             }
-            let fidelity = match scene.fidelity {
-                Fidelity::Fast => LadderFidelity::Fast,
-                Fidelity::Reference => LadderFidelity::Reference,
-                Fidelity::Balanced | Fidelity::Cells { .. } => LadderFidelity::Balanced,
-            };
-            let (m, reason) = auto_model(&ladder_layers(scene, ci), width, fidelity);
+            let (m, reason) = auto_model(&ladder_layers(scene, ci), width, scene.fidelity);
             (m, format!("{reason} (contact {:.1} mm wide)", width * 1e3))
         }
     }
@@ -444,7 +439,7 @@ pub fn secure(scene: &Scene) -> Solution {
         let mut upgraded = false;
         for ci in 0..scene.cuffs.len() {
             let (model, reason) = choose_model(scene, &ev, ci);
-            if model != CuffModel::Winkler {
+            if model != Model::Winkler {
                 if let Err(e) = ev.set_model(ci, model, reason) {
                     ev.contact_failure = Some(e);
                     status = SolveStatus::ContactFailed;

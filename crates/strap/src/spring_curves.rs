@@ -163,9 +163,7 @@ pub fn sweep_all(
 }
 
 /// The baseline models of [`crate::spring_models`] fitted to a translational curve (SI).
-pub fn fit_models(
-    curve: &SpringCurve,
-) -> Result<cuff_fit::SpringModels, cuff_fit::FitError> {
+pub fn fit_models(curve: &SpringCurve) -> Result<cuff_fit::SpringModels, cuff_fit::FitError> {
     cuff_fit::fit_all(&to_points(curve))
 }
 

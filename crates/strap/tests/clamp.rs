@@ -3,9 +3,10 @@
 //! differences of the re-solved clamp, a closed form for a limb squeezed between two conforming
 //! shells, and the scene checks.
 
+use cuff_foundation::SolveStatus;
 use cuff_geometry::math::{Vec2, Vec6};
 use cuff_geometry::pose::Pose;
-use cuff_strap::equilibrium::{Evaluator, SolveStatus, StrapMode};
+use cuff_strap::equilibrium::{Evaluator, StrapMode};
 use cuff_strap::routing::{anchors, clamp_strap_load, leg_enters_limb, outer_radius_m, Tensioning};
 use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;

@@ -1,9 +1,10 @@
 //! Load cases and spring curves against conservation, the precompression identity and the sum
 //! of springs; scene extremes never give NaN, a panic or a hang.
 
+use cuff_foundation::SolveStatus;
 use cuff_geometry::math::Vec6;
 use cuff_geometry::pose::Pose;
-use cuff_strap::equilibrium::{Evaluator, SolveStatus, StrapMode, MOMENT_ARM_M};
+use cuff_strap::equilibrium::{Evaluator, StrapMode, MOMENT_ARM_M};
 use cuff_strap::scene::{cell_counts_for_size, Scene};
 use cuff_strap::securing::secure;
 use std::path::Path;

@@ -1,19 +1,21 @@
 //! The foundation ladder inside the scene solve: every rung on the shipped scenes converges and
 //! balances; `Auto` applies its validity rules and says why.
 
+use cuff_foundation::Model;
+use cuff_foundation::SolveStatus;
 use cuff_geometry::math::Vec6;
-use cuff_strap::equilibrium::{SolveStatus, MOMENT_ARM_M};
-use cuff_strap::scene::{parse_scene, validate, Fidelity, ModelChoice, Scene};
+use cuff_strap::equilibrium::MOMENT_ARM_M;
+use cuff_strap::scene::{parse_scene, validate, Resolution, Scene};
 use cuff_strap::securing::{secure, Solution};
 use std::path::Path;
 
-fn shipped(name: &str, model: ModelChoice) -> Scene {
+fn shipped(name: &str, model: Model) -> Scene {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../designs")
         .join(name);
     let text = std::fs::read_to_string(&path).expect("shipped scene");
     let mut raw = parse_scene(&text, name).expect("parses");
-    raw.fidelity = Fidelity::Fast;
+    raw.fidelity = Resolution::Fast;
     raw.load_cases.clear();
     raw.spring_curves = None;
     raw.model = Some(model);
@@ -45,10 +47,10 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
         let mut peaks = Vec::new();
         for model in [
-            ModelChoice::Winkler,
-            ModelChoice::Pasternak,
-            ModelChoice::LayeredElastic,
-            ModelChoice::HalfSpace,
+            Model::Winkler,
+            Model::Pasternak,
+            Model::LayeredElastic,
+            Model::HalfSpace,
         ] {
             let sc = shipped(file, model);
             let sol = secure(&sc);
@@ -81,7 +83,7 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
 
 #[test]
 fn auto_keeps_winkler_where_the_contact_runs_onto_the_free_edge_and_says_so() {
-    let sc = shipped("h3-shank.ron", ModelChoice::Auto);
+    let sc = shipped("h3-shank.ron", Model::Auto);
     let sol = secure(&sc);
     for (m, why) in &sol.models {
         assert_eq!(m, "Winkler");

@@ -28,7 +28,7 @@ fn good_scene_converts_to_si() {
     assert!((c.shell_radius_m - 0.070).abs() < 1e-15);
     assert!((c.surface.foam_radius_m - 0.063).abs() < 1e-15);
     assert!((c.surface.width_m - 0.040).abs() < 1e-15);
-    assert!((c.foam[1].material.youngs_modulus_pa - 300.0e3).abs() < 1e-9);
+    assert!((c.foam[1].youngs_modulus_pa - 300.0e3).abs() < 1e-9);
     // series stiffness of the two layers: 1/(h1/M1 + h2/M2)
     let m1 = 1.0e6 * 0.95 / (1.05 * 0.9);
     let m2 = 300.0e3 * 0.7 / (1.3 * 0.4);

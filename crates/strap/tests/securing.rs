@@ -1,9 +1,10 @@
 //! Physics of the securing-in solve against conservation laws, symmetry and closed forms.
 
 use cuff_foundation::winkler;
+use cuff_foundation::SolveStatus;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
-use cuff_strap::equilibrium::{SolveStatus, MOMENT_ARM_M};
+use cuff_strap::equilibrium::MOMENT_ARM_M;
 use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 

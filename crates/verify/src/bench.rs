@@ -27,14 +27,12 @@
 
 use crate::validate::parse_fe_cases;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter, Model};
+use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::winkler;
+use cuff_foundation::{Fidelity as LadderFidelity, Model};
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
-use cuff_strap::scene::{
-    cell_counts_for_size, parse_scene, preset_cell_size_m, validate, Dof, Fidelity, ModelChoice,
-    SceneFile,
-};
+use cuff_strap::scene::{cell_counts_for_size, parse_scene, validate, Dof, Resolution, SceneFile};
 use cuff_strap::securing::{secure, Solution};
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -242,30 +240,26 @@ fn rel(value: f64, reference: f64) -> f64 {
     value / reference - 1.0
 }
 
-fn fidelity_name(f: Fidelity) -> String {
+fn fidelity_name(f: Resolution) -> String {
     match f {
-        Fidelity::Fast => "Fast".into(),
-        Fidelity::Balanced => "Balanced".into(),
-        Fidelity::Reference => "Reference".into(),
-        Fidelity::Cells { arc, axial } => format!("Cells({arc}x{axial})"),
+        Resolution::Fast => "Fast".into(),
+        Resolution::Balanced => "Balanced".into(),
+        Resolution::Reference => "Reference".into(),
+        Resolution::Cells { arc, axial } => format!("Cells({arc}x{axial})"),
     }
 }
 
 fn ladder_fidelity_name(f: LadderFidelity) -> &'static str {
-    match f {
-        LadderFidelity::Fast => "Fast",
-        LadderFidelity::Balanced => "Balanced",
-        LadderFidelity::Reference => "Reference",
-    }
+    f.name()
 }
 
-fn model_name(m: ModelChoice) -> &'static str {
+fn model_name(m: Model) -> &'static str {
     match m {
-        ModelChoice::Auto => "Auto",
-        ModelChoice::Winkler => "Winkler",
-        ModelChoice::Pasternak => "Pasternak",
-        ModelChoice::LayeredElastic => "LayeredElastic",
-        ModelChoice::HalfSpace => "HalfSpace",
+        Model::Auto => "Auto",
+        Model::Winkler => "Winkler",
+        Model::Pasternak => "Pasternak",
+        Model::LayeredElastic => "LayeredElastic",
+        Model::HalfSpace => "HalfSpace",
     }
 }
 
@@ -330,10 +324,7 @@ fn timed_solve_at(
                 (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, sz.metres());
             }
             // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
-            scene.fidelity = Fidelity::Cells {
-                arc: scene.cuffs[0].n_arc,
-                axial: scene.cuffs[0].n_axial,
-            };
+            scene.fidelity = LadderFidelity::Balanced;
         }
         let sol = secure(&scene);
         times.push(t.elapsed().as_secs_f64());
@@ -365,16 +356,17 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
         }
     })?;
     // The FE wall times are not part of `FeCase`: read them beside it.
-    let fe_wall: Vec<Option<f64>> = serde_json::from_str::<serde_json::Value>(&cfg.fe_reference_json)
-        .ok()
-        .and_then(|v| v.get("cases").and_then(|c| c.as_array()).cloned())
-        .map(|cases| {
-            cases
-                .iter()
-                .map(|c| c.get("fe_wall_s").and_then(|x| x.as_f64()))
-                .collect()
-        })
-        .unwrap_or_default();
+    let fe_wall: Vec<Option<f64>> =
+        serde_json::from_str::<serde_json::Value>(&cfg.fe_reference_json)
+            .ok()
+            .and_then(|v| v.get("cases").and_then(|c| c.as_array()).cloned())
+            .map(|cases| {
+                cases
+                    .iter()
+                    .map(|c| c.get("fe_wall_s").and_then(|x| x.as_f64()))
+                    .collect()
+            })
+            .unwrap_or_default();
     let fidelities: &[LadderFidelity] = if cfg.quick {
         &[LadderFidelity::Fast, LadderFidelity::Balanced]
     } else {
@@ -521,14 +513,18 @@ impl CellSize {
         (self.arc_mm * 1e-3, self.axial_mm * 1e-3)
     }
     /// The preset whose cell size this is, if any.
-    pub fn preset(self) -> Option<Fidelity> {
+    pub fn preset(self) -> Option<Resolution> {
         let (ds, dz) = self.metres();
-        [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference]
-            .into_iter()
-            .find(|&f| {
-                preset_cell_size_m(f)
-                    .is_some_and(|(a, b)| (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b)
-            })
+        [
+            Resolution::Fast,
+            Resolution::Balanced,
+            Resolution::Reference,
+        ]
+        .into_iter()
+        .find(|&f| {
+            f.cell_size_m()
+                .is_some_and(|(a, b)| (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b)
+        })
     }
     /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).
     pub fn label(self) -> String {
@@ -571,12 +567,12 @@ fn scene_resolutions(quick: bool) -> &'static [CellSize] {
 }
 
 /// The models of the scene study.
-pub const SCENE_MODELS: [ModelChoice; 5] = [
-    ModelChoice::Winkler,
-    ModelChoice::Pasternak,
-    ModelChoice::LayeredElastic,
-    ModelChoice::HalfSpace,
-    ModelChoice::Auto,
+pub const SCENE_MODELS: [Model; 5] = [
+    Model::Winkler,
+    Model::Pasternak,
+    Model::LayeredElastic,
+    Model::HalfSpace,
+    Model::Auto,
 ];
 
 /// The shipped scenes of the studies.
@@ -587,8 +583,8 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
     let resolutions = scene_resolutions(cfg.quick);
     let finest = *resolutions.last().unwrap_or(&CellSize::new(0.125, 0.5));
     let scenes: &[&str] = if cfg.quick { &SCENES[..1] } else { &SCENES };
-    let models: &[ModelChoice] = if cfg.quick {
-        &[ModelChoice::Winkler, ModelChoice::Auto]
+    let models: &[Model] = if cfg.quick {
+        &[Model::Winkler, Model::Auto]
     } else {
         &SCENE_MODELS
     };
@@ -730,9 +726,9 @@ pub fn optional_blocks(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<Bloc
     let file = SCENES[0];
     let full = read_scene(&cfg.designs_dir, file)?;
     let res = if cfg.quick {
-        Fidelity::Fast
+        Resolution::Fast
     } else {
-        Fidelity::Balanced
+        Resolution::Balanced
     };
     let repeats = if cfg.quick { 1 } else { 3 };
     let none = stripped(&full);
@@ -776,7 +772,7 @@ fn one_cuff(cfg: &Config) -> Result<SceneFile, BenchError> {
         .unwrap_or_default();
     raw.straps.retain(|s| s.cuff == keep);
     raw.free_dofs = Some(vec![Dof::X, Dof::Y]);
-    raw.model = Some(ModelChoice::Winkler);
+    raw.model = Some(Model::Winkler);
     raw.name = Some("one cuff (bench)".into());
     Ok(raw)
 }
@@ -806,7 +802,7 @@ pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f6
     for &(n_arc, n_axial) in grids {
         progress(&format!("scale: {} cells", n_arc * n_axial));
         let mut raw = base.clone();
-        raw.fidelity = Fidelity::Cells {
+        raw.fidelity = Resolution::Cells {
             arc: n_arc,
             axial: n_axial,
         };
@@ -849,7 +845,7 @@ pub fn fit_exponent(rows: &[ScaleRow]) -> f64 {
 pub fn winkler_eval(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<EvalRow>, BenchError> {
     progress("winkler evaluation");
     let mut raw = one_cuff(cfg)?;
-    raw.fidelity = Fidelity::Fast;
+    raw.fidelity = Resolution::Fast;
     let (_, sol, _) = timed_solve(&raw, "one-cuff", 1)?;
     let scene = validate(&raw, "one-cuff").map_err(|e| BenchError::Case {
         case: "one-cuff".into(),

@@ -21,11 +21,13 @@
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-use cuff_foundation::ladder::contact::SolveStatus;
+use crate::error::VerifyError;
 use cuff_foundation::ladder::elastic::Solved;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use crate::error::VerifyError;
-use cuff_foundation::ladder::{auto, Body, Fidelity, Indenter, Layer, Model};
+use cuff_foundation::ladder::{auto, Body, Indenter};
+use cuff_foundation::material::Layer;
+use cuff_foundation::SolveStatus;
+use cuff_foundation::{Fidelity, Model};
 
 const MM: f64 = 1e-3;
 const KPA: f64 = 1e3;
@@ -103,8 +105,8 @@ pub struct IndentResult {
     pub profile: Vec<[f64; 2]>,
     /// Wall time of the solve [s].
     pub solve_seconds: f64,
-    /// "Converged", "MaxIterations" or "NoContact".
-    pub status: String,
+    /// How the contact solve ended (`"Converged"`, `"MaxIterations"` or `"NoContact"` in JSON).
+    pub status: SolveStatus,
     /// Iterations of the contact solver.
     pub iterations: usize,
 }
@@ -267,12 +269,7 @@ fn report(
         contact_half_width_mm: plane.then_some(width_mm),
         profile,
         solve_seconds: seconds,
-        status: match s.status {
-            SolveStatus::Converged => "Converged",
-            SolveStatus::MaxIterations => "MaxIterations",
-            SolveStatus::NoContact => "NoContact",
-        }
-        .into(),
+        status: s.status,
         iterations: s.iterations,
     }
 }

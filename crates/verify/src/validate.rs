@@ -31,8 +31,11 @@ use crate::error::VerifyError;
 use cuff_foundation::ladder::contact::Control;
 use cuff_foundation::ladder::elastic::{self, Solved};
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::kernel::{plane_strain_modulus, Compliance};
-use cuff_foundation::ladder::{auto, Body, Fidelity, Indenter, LadderError, Layer, Model};
+use cuff_foundation::ladder::kernel::Compliance;
+use cuff_foundation::ladder::{auto, Body, Indenter, LadderError};
+use cuff_foundation::material::plane_strain_modulus;
+use cuff_foundation::material::Layer;
+use cuff_foundation::{Fidelity, Model};
 
 /// The finite-element reference of bonded thin layers, embedded in the binary.
 pub const FE_THIN_LAYER_JSON: &str = include_str!("../reference/fe_thin_layer.json");

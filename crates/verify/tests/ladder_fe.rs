@@ -4,8 +4,10 @@
 
 use cuff_foundation::ladder::auto;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use cuff_foundation::ladder::{Body, Indenter};
+use cuff_foundation::material::Layer;
+use cuff_foundation::{Fidelity, Model};
 use cuff_verify::validate::{all_pass, builtin_fe_cases, run_suite, FeCase};
-use cuff_foundation::ladder::{Body, Fidelity, Indenter, Layer, Model};
 use std::time::Instant;
 
 fn cases() -> Vec<FeCase> {

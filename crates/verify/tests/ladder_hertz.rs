@@ -1,11 +1,13 @@
 //! Half-space rung against Hertz (closed forms in `hertz_closed_form.json`, embedded from `crates/verify/reference/`),
 //! the thick-layer limit of the layered rung, the flat punch, and the thesis case.
 
-use cuff_verify::indent_case::run_ron;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::kernel::plane_strain_modulus;
+use cuff_foundation::ladder::{Body, Indenter};
+use cuff_foundation::material::plane_strain_modulus;
+use cuff_foundation::material::Layer;
+use cuff_foundation::{Fidelity, Model};
+use cuff_verify::indent_case::run_ron;
 use cuff_verify::validate::{half_space_cylinder_under_load, thesis_rows, HERTZ_CLOSED_FORM_JSON};
-use cuff_foundation::ladder::{Body, Fidelity, Indenter, Layer, Model};
 
 fn hertz() -> Vec<serde_json::Value> {
     serde_json::from_str::<serde_json::Value>(HERTZ_CLOSED_FORM_JSON)

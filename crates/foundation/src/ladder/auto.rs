@@ -27,7 +27,9 @@
 
 use super::kernel::Compliance;
 use super::pasternak::vlasov_parameters;
-use super::{Body, Fidelity, Indenter, Layer, Model};
+use super::{Body, Indenter};
+use crate::material::Layer;
+use crate::{Fidelity, Model};
 
 /// Wavenumbers sampled per rule check.
 const BAND_SAMPLES: usize = 64;

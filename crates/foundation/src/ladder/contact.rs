@@ -19,6 +19,7 @@
 //! reset the conjugacy. Units: SI (Pa, m).
 
 use super::influence::ComplianceOperator;
+use crate::SolveStatus;
 
 /// What is prescribed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,17 +46,6 @@ impl Default for PcgSettings {
             max_iterations: 5000,
         }
     }
-}
-
-/// How a solve ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SolveStatus {
-    /// The tolerance was met.
-    Converged,
-    /// The iteration cap was reached first; the result is the last iterate.
-    MaxIterations,
-    /// The indenter does not touch the surface (zero load or non-positive depth).
-    NoContact,
 }
 
 /// Result of a contact solve.

@@ -19,13 +19,15 @@
 //! the edge, so `a` is where the straight line through `p²` of the last two contact cells
 //! reaches zero. Units: SI.
 
-use super::contact::{self, Control, PcgSettings, SolveStatus};
+use super::contact::{self, Control, PcgSettings};
 use super::influence::{
     axisymmetric_matrix, plane_strain_coefficients, ComplianceOperator, DenseOperator,
     ToeplitzOperator,
 };
 use super::kernel::Compliance;
-use super::{Fidelity, Indenter, LadderError};
+use super::{Indenter, LadderError};
+use crate::Fidelity;
+use crate::SolveStatus;
 
 /// Domain half-size over the expected contact half-width.
 const DOMAIN_OVER_CONTACT: f64 = 1.25;

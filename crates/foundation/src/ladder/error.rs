@@ -1,7 +1,7 @@
 //! Errors of the model ladder: what the caller got wrong, said so they can fix it.
 //!
 //! "The call was wrong" is an `Err(LadderError)`; "the solver stopped early" is a
-//! [`crate::ladder::contact::SolveStatus`] inside an `Ok` result.
+//! [`crate::SolveStatus`] inside an `Ok` result.
 
 use thiserror::Error;
 

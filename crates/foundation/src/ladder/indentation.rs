@@ -6,7 +6,8 @@ use super::contact::Control;
 use super::elastic::{self, Solved};
 use super::kernel::Compliance;
 use super::{auto, pasternak, winkler};
-use super::{Body, Fidelity, Indenter, LadderError, Model};
+use super::{Body, Indenter, LadderError};
+use crate::{Fidelity, Model};
 
 /// A validated case in SI.
 #[derive(Debug, Clone, PartialEq)]

@@ -352,8 +352,8 @@ impl ComplianceOperator for DenseOperator {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ladder::kernel::plane_strain_modulus;
     use crate::ladder::Layer;
+    use crate::material::plane_strain_modulus;
 
     #[test]
     fn toeplitz_fft_equals_direct() {

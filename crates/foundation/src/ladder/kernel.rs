@@ -69,28 +69,14 @@
 //! closed form above; the unit tests check it, and that a stack of equal layers equals one layer
 //! of the summed thickness.
 
-use super::{Body, Layer};
+use super::Body;
+use crate::material::{constrained_modulus, plane_strain_modulus, shear_modulus, Layer};
 
 /// Beyond this `t = ξh` a layer hides everything below it (`e^{−2t}` < 1e−34).
 pub const MAX_LAYER_T: f64 = 40.0;
 /// Below this `t` the Hermite coefficient `δ = (t cosh t − sinh t)/2` is taken from its series
 /// (the direct difference loses digits).
 const SMALL_T_SERIES: f64 = 0.1;
-
-/// Plane-strain modulus `E* = E/(1−ν²)` [Pa].
-pub fn plane_strain_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa / (1.0 - poisson * poisson)
-}
-
-/// Constrained (oedometric) modulus `M = E(1−ν)/((1+ν)(1−2ν))` [Pa].
-pub fn constrained_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson))
-}
-
-/// Shear modulus `μ = E/(2(1+ν))` [Pa].
-pub fn shear_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa / (2.0 * (1.0 + poisson))
-}
 
 /// Closed-form `K(t)` of one layer bonded to a rigid base (module docs), written with
 /// `e^{−2t}` factored out so it is finite for every `t ≥ 0`.

@@ -37,18 +37,7 @@ pub mod winkler;
 
 pub use error::LadderError;
 
-use serde::{Deserialize, Serialize};
-
-/// One linear elastic layer, SI (validated: `E > 0`, `−1 < ν < 0.5`, `h > 0`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Layer {
-    /// Young's modulus [Pa].
-    pub youngs_modulus_pa: f64,
-    /// Poisson's ratio [-].
-    pub poisson: f64,
-    /// Thickness [m].
-    pub thickness_m: f64,
-}
+use crate::material::Layer;
 
 /// The indented body, SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -158,79 +147,6 @@ impl Indenter {
                 (d * (2.0 * radius_m - d)).max(0.0).sqrt()
             }
             Indenter::FlatPunch { radius_m } => radius_m,
-        }
-    }
-}
-
-/// A rung of the ladder, or `Auto` to let [`auto`] choose.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Model {
-    Auto,
-    Winkler,
-    Pasternak,
-    LayeredElastic,
-    HalfSpace,
-}
-
-impl Model {
-    /// The name as written in case files and reports.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Model::Auto => "Auto",
-            Model::Winkler => "Winkler",
-            Model::Pasternak => "Pasternak",
-            Model::LayeredElastic => "LayeredElastic",
-            Model::HalfSpace => "HalfSpace",
-        }
-    }
-}
-
-/// Accuracy preset: the error against linear elasticity a model must stay within, and the
-/// grid resolution used.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-pub enum Fidelity {
-    /// ≈ 10 %.
-    Fast,
-    /// ≈ 2 %.
-    Balanced,
-    /// ≈ 0.5 %.
-    Reference,
-}
-
-impl Fidelity {
-    /// Relative error target against linear elasticity.
-    pub fn tolerance(&self) -> f64 {
-        match self {
-            Fidelity::Fast => 0.10,
-            Fidelity::Balanced => 0.02,
-            Fidelity::Reference => 0.005,
-        }
-    }
-
-    /// Cells across the contact half-width (plane strain) or radius (axisymmetric).
-    pub fn cells_per_half_width(&self) -> usize {
-        match self {
-            Fidelity::Fast => 40,
-            Fidelity::Balanced => 160,
-            Fidelity::Reference => 480,
-        }
-    }
-
-    /// Relative tolerance of the iterative contact solves.
-    pub fn solver_tolerance(&self) -> f64 {
-        match self {
-            Fidelity::Fast => 1e-6,
-            Fidelity::Balanced => 1e-8,
-            Fidelity::Reference => 1e-10,
-        }
-    }
-
-    /// The name as written in case files.
-    pub fn name(&self) -> &'static str {
-        match self {
-            Fidelity::Fast => "Fast",
-            Fidelity::Balanced => "Balanced",
-            Fidelity::Reference => "Reference",
         }
     }
 }

@@ -31,11 +31,12 @@
 //! (Clarabel), followed by a backtracking line search on the true objective that keeps every
 //! `w_i` below the densification limit. Units: SI.
 
-use super::contact::SolveStatus;
 use super::elastic::Solved;
 use super::pasternak::foundation_qp;
 use super::winkler::grid;
-use super::{Fidelity, Indenter, LadderError};
+use super::{Indenter, LadderError};
+use crate::Fidelity;
+use crate::SolveStatus;
 
 /// Bisection/Newton iterations for inverting a law.
 const INVERSE_ITERATIONS: usize = 200;
@@ -643,7 +644,7 @@ mod tests {
     fn linear_law_reproduces_linear_winkler_and_pasternak() {
         use crate::ladder::{pasternak as lin_p, winkler as lin_w, Body, Layer};
         let (e, nu, h) = (1e6, 0.3, 0.005);
-        let m = crate::ladder::kernel::constrained_modulus(e, nu);
+        let m = crate::material::constrained_modulus(e, nu);
         let stack = SeriesStack {
             layers: vec![NonlinearLayer {
                 law: StressStrainLaw::Linear { modulus_pa: m },

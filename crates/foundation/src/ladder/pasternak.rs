@@ -46,11 +46,13 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use super::contact::SolveStatus;
 use super::elastic::Solved;
-use super::kernel::{constrained_modulus, shear_modulus};
 use super::winkler::{finite_layers, grid, Grid};
-use super::{Body, Fidelity, Indenter, LadderError, Layer};
+use super::{Body, Indenter, LadderError};
+use crate::material::Layer;
+use crate::material::{constrained_modulus, shear_modulus};
+use crate::Fidelity;
+use crate::SolveStatus;
 
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
 const DECAY_LENGTHS: f64 = 12.0;

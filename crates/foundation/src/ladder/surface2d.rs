@@ -107,13 +107,17 @@ use clarabel::algebra::CscMatrix;
 use rustfft::{num_complex::Complex, Fft, FftPlanner};
 
 use super::auto::choose_for_layers;
-use super::contact::{self, Control, PcgSettings, SolveStatus};
+use super::contact::{self, Control, PcgSettings};
 use super::influence::ComplianceOperator;
-use super::kernel::{plane_strain_modulus, Compliance};
+use super::kernel::Compliance;
 use super::pasternak::{lower_bounded_qp, vlasov_parameters};
 use super::special::{bessel_j0, gauss_legendre};
 use super::winkler::winkler_modulus;
-use super::{Fidelity, LadderError, Layer, Model};
+use super::LadderError;
+use crate::material::plane_strain_modulus;
+use crate::material::Layer;
+use crate::SolveStatus;
+use crate::{Fidelity, Model};
 
 /// Coefficients beyond this many total thicknesses are zero (module docs).
 const REMAINDER_CUTOFF_THICKNESSES: f64 = 50.0;
@@ -710,43 +714,15 @@ fn masked_pcg(
     (max_iterations, rel)
 }
 
-/// The rung a cuff is solved with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum CuffModel {
-    Winkler,
-    Pasternak,
-    LayeredElastic,
-    /// Boussinesq half-space of the top layer's material (thick foam).
-    HalfSpace,
-}
-
-impl CuffModel {
-    /// The name as written in reports.
-    pub fn name(&self) -> &'static str {
-        match self {
-            CuffModel::Winkler => "Winkler",
-            CuffModel::Pasternak => "Pasternak",
-            CuffModel::LayeredElastic => "LayeredElastic",
-            CuffModel::HalfSpace => "HalfSpace",
-        }
-    }
-}
-
 /// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
 /// patch whose narrower in-plane dimension is `contact_width_m` [m] (full width: the rules use
 /// the half-width), with the reason in words. A width that is not positive and finite selects
 /// `LayeredElastic`.
-pub fn auto_model(
-    layers: &[Layer],
-    contact_width_m: f64,
-    fidelity: Fidelity,
-) -> (CuffModel, String) {
+pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> (Model, String) {
     let (m, reason) = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
     let model = match m {
-        Model::Winkler => CuffModel::Winkler,
-        Model::Pasternak => CuffModel::Pasternak,
-        Model::HalfSpace => CuffModel::HalfSpace,
-        Model::Auto | Model::LayeredElastic => CuffModel::LayeredElastic,
+        Model::Auto => Model::LayeredElastic,
+        m => m,
     };
     (model, reason)
 }
@@ -773,7 +749,7 @@ impl Default for CuffSolveSettings {
 /// How a cuff solve went.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CuffSolveReport {
-    pub model: CuffModel,
+    pub model: Model,
     pub status: SolveStatus,
     pub iterations: usize,
     /// Complementarity residual relative to the largest overlap (elastic: max |gap| on the
@@ -797,7 +773,7 @@ enum Rung {
 /// cuff (influence coefficients, FFT plans, workspaces); [`CuffContact::solve`] is called per
 /// pose and warm-starts from the previous pressures.
 pub struct CuffContact {
-    model: CuffModel,
+    model: Model,
     n_arc: usize,
     n_axial: usize,
     rung: Rung,
@@ -853,11 +829,11 @@ fn check_layers(layers: &[Layer]) -> Result<(), LadderError> {
 }
 
 impl CuffContact {
-    /// Build the contact of `model` for foam `layers` (top first, bonded to the rigid shell)
+    /// Build the contact of `model` (a rung, not `Auto`) for foam `layers` (top first, bonded to the rigid shell)
     /// on an `n_arc × n_axial` grid of `ds × dz` cells [m]. `HalfSpace` uses the top layer's
     /// `E`, `ν` as a half-space.
     pub fn new(
-        model: CuffModel,
+        model: Model,
         layers: &[Layer],
         n_arc: usize,
         n_axial: usize,
@@ -877,7 +853,7 @@ impl CuffContact {
 
     /// [`CuffContact::new`] with explicit solver settings.
     pub fn with_settings(
-        model: CuffModel,
+        model: Model,
         layers: &[Layer],
         n_arc: usize,
         n_axial: usize,
@@ -913,10 +889,17 @@ impl CuffContact {
             return Err(invalid("max_iterations", 0.0, "at least 1"));
         }
         let rung = match model {
-            CuffModel::Winkler => Rung::Winkler {
+            Model::Auto => {
+                return Err(LadderError::Unsupported {
+                    model: "Auto".into(),
+                    reason: "a cuff contact is built for a rung; resolve Auto first (auto_model)"
+                        .into(),
+                })
+            }
+            Model::Winkler => Rung::Winkler {
                 k: winkler_modulus(layers),
             },
-            CuffModel::Pasternak => {
+            Model::Pasternak => {
                 let (k, g_s) = vlasov_parameters(layers);
                 Rung::Pasternak(PasternakGrid {
                     n_arc,
@@ -926,13 +909,13 @@ impl CuffContact {
                     link_axial: g_s * ds / dz,
                 })
             }
-            CuffModel::LayeredElastic => {
+            Model::LayeredElastic => {
                 let c = Compliance::Layered {
                     layers: layers.to_vec(),
                 };
                 Rung::Elastic(Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)))
             }
-            CuffModel::HalfSpace => {
+            Model::HalfSpace => {
                 let top = layers[0];
                 let c = Compliance::HalfSpace {
                     e_star_pa: plane_strain_modulus(top.youngs_modulus_pa, top.poisson),
@@ -955,7 +938,7 @@ impl CuffContact {
     }
 
     /// The rung this contact solves.
-    pub fn model(&self) -> CuffModel {
+    pub fn model(&self) -> Model {
         self.model
     }
 

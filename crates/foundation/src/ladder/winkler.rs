@@ -14,10 +14,12 @@
 //! `k_s` is the `ξ → 0` limit of the exact layer compliance ([`super::kernel`]), so Winkler is
 //! the thin-layer, compressible limit of the layered-elastic rung. Units: SI (Pa/m for `k_s`).
 
-use super::contact::SolveStatus;
 use super::elastic::Solved;
-use super::kernel::constrained_modulus;
-use super::{Body, Fidelity, Indenter, LadderError, Layer};
+use super::{Body, Indenter, LadderError};
+use crate::material::constrained_modulus;
+use crate::material::Layer;
+use crate::Fidelity;
+use crate::SolveStatus;
 
 /// Winkler modulus `k_s = 1/Σ h_i/M_i` [Pa/m].
 pub fn winkler_modulus(layers: &[Layer]) -> f64 {
