@@ -18,6 +18,11 @@
 use crate::error::GeometryError;
 use crate::math::{Real, Vec2, Vec3};
 
+/// The most cells one grid may have: 2²⁴ ≈ 1.7·10⁷ (about 1.3 GB of cells). Scene validation
+/// caps a whole scene below this (10⁷ cells); this bound is the last line of defence that keeps
+/// `n_arc · n_axial` from overflowing or exhausting memory whatever the caller.
+pub const MAX_CELLS: usize = 1 << 24;
+
 /// Where a cuff's foam surface is and how big it is (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CuffSurface {
@@ -38,8 +43,11 @@ pub struct CuffSurface {
 /// One cell of the foam surface.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
+    /// Centre of the patch on the foam surface (m, limb segment frame).
     pub centre: Vec3,
+    /// Unit normal out of the foam, towards the cavity.
     pub normal: Vec3,
+    /// Patch area (m²).
     pub area_m2: Real,
     /// Arc length from the cuff's centre line (m).
     pub arc_m: Real,
@@ -50,11 +58,15 @@ pub struct Cell {
 /// The grid: cells stored arc-fastest (`index = j * n_arc + i`).
 #[derive(Debug, Clone, PartialEq)]
 pub struct CellGrid {
+    /// The cells, arc-fastest.
     pub cells: Vec<Cell>,
+    /// Cells around the arc.
     pub n_arc: usize,
+    /// Cells along the axis.
     pub n_axial: usize,
-    /// Cell size around the arc and along the axis (m).
+    /// Cell size around the arc (m).
     pub d_arc_m: Real,
+    /// Cell size along the axis (m).
     pub d_axial_m: Real,
 }
 
@@ -83,6 +95,13 @@ impl CuffSurface {
     pub fn grid(&self, n_arc: usize, n_axial: usize) -> Result<CellGrid, GeometryError> {
         if n_arc == 0 || n_axial == 0 {
             return Err(GeometryError::EmptyGrid { n_arc, n_axial });
+        }
+        if n_arc.checked_mul(n_axial).is_none_or(|n| n > MAX_CELLS) {
+            return Err(GeometryError::GridTooLarge {
+                n_arc,
+                n_axial,
+                max: MAX_CELLS,
+            });
         }
         for (what, v) in [
             ("foam radius", self.foam_radius_m),
@@ -126,6 +145,25 @@ impl CuffSurface {
     }
 }
 
+/// Roll the foam surface away from the limb near both axial edges with a circular flare of
+/// radius `flare_m` (tangent to the flat surface `flare_m` from each edge): a cell at distance
+/// `e < ρ` from its nearer edge moves back along its normal by `ρ − √(ρ² − (ρ − e)²)`, so the edge
+/// itself stands `ρ` clear. Sharp edges (`ρ = 0`) are where pinch points form (thesis ch. 4).
+pub fn apply_edge_flare(grid: &mut CellGrid, flare_m: Real) {
+    if !(flare_m > 0.0) {
+        return;
+    }
+    let half = 0.5 * grid.d_axial_m * grid.n_axial as Real;
+    for c in &mut grid.cells {
+        let e = half - c.axial_m.abs();
+        if e < flare_m {
+            let s = flare_m - e;
+            let drop = flare_m - (flare_m * flare_m - s * s).max(0.0).sqrt();
+            c.centre -= c.normal * drop;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -155,25 +193,6 @@ mod tests {
             assert!((row[i].arc_m + row[59 - i].arc_m).abs() < 1e-14);
         }
         assert!(s.grid(0, 3).is_err());
-    }
-}
-
-/// Roll the foam surface away from the limb near both axial edges with a circular flare of
-/// radius `flare_m` (tangent to the flat surface `flare_m` from each edge): a cell at distance
-/// `e < ρ` from its nearer edge moves back along its normal by `ρ − √(ρ² − (ρ − e)²)`, so the edge
-/// itself stands `ρ` clear. Sharp edges (`ρ = 0`) are where pinch points form (thesis ch. 4).
-pub fn apply_edge_flare(grid: &mut CellGrid, flare_m: Real) {
-    if !(flare_m > 0.0) {
-        return;
-    }
-    let half = 0.5 * grid.d_axial_m * grid.n_axial as Real;
-    for c in &mut grid.cells {
-        let e = half - c.axial_m.abs();
-        if e < flare_m {
-            let s = flare_m - e;
-            let drop = flare_m - (flare_m * flare_m - s * s).max(0.0).sqrt();
-            c.centre -= c.normal * drop;
-        }
     }
 }
 

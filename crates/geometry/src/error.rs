@@ -1,49 +1,134 @@
 //! The geometry crate's one error type.
 
-/// What can go wrong when building geometry from (already validated) parameters.
+/// What can go wrong when building geometry from (already validated) parameters. Every variant
+/// carries the offending value and what it should have been.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GeometryError {
     /// A limb needs at least one cross-section station.
     #[error("the limb has no cross-section stations: give at least one")]
     NoStations,
-    /// Stations must be strictly increasing along the axis.
+    /// Stations must be strictly increasing along the axis, at least
+    /// [`MIN_LIMB_FEATURE_M`](crate::limb::MIN_LIMB_FEATURE_M) apart.
     #[error(
-        "limb stations must be in strictly increasing axial order (station {index} at {z_m} m)"
+        "limb stations must be in strictly increasing axial order, at least {min_spacing_m} m apart (station {index} at {z_m} m, the one before at {previous_z_m} m)"
     )]
-    StationOrder { index: usize, z_m: f64 },
+    StationOrder {
+        /// Index of the offending station.
+        index: usize,
+        /// Its axial position (m).
+        z_m: f64,
+        /// The axial position of the station before it (m).
+        previous_z_m: f64,
+        /// The smallest spacing accepted (m).
+        min_spacing_m: f64,
+    },
+    /// A limb dimension is not finite or lies outside the range a limb can have.
+    #[error("{what} of limb station {index} is {value_m} m: it must be finite and within [{min_m}, {max_m}] m")]
+    StationOutOfRange {
+        /// Which dimension (`"semi-axis a"`, `"semi-axis b"`, `"axial position"`).
+        what: &'static str,
+        /// Index of the offending station.
+        index: usize,
+        /// The value given (m).
+        value_m: f64,
+        /// Smallest accepted value (m).
+        min_m: f64,
+        /// Largest accepted value (m).
+        max_m: f64,
+    },
+    /// A length is not finite or lies outside its accepted range.
+    #[error("{what} is {value_m} m: it must be finite and within [{min_m}, {max_m}] m")]
+    LengthOutOfRange {
+        /// Which length.
+        what: &'static str,
+        /// The value given (m).
+        value_m: f64,
+        /// Smallest accepted value (m).
+        min_m: f64,
+        /// Largest accepted value (m).
+        max_m: f64,
+    },
     /// A length that must be positive was not.
     #[error("{what} must be positive and finite, got {value}")]
-    NonPositive { what: &'static str, value: f64 },
+    NonPositive {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given (SI).
+        value: f64,
+    },
     /// A grid needs at least one cell each way.
     #[error("a cell grid needs at least one cell around the arc and along the axis (got {n_arc} x {n_axial})")]
-    EmptyGrid { n_arc: usize, n_axial: usize },
+    EmptyGrid {
+        /// Cells around the arc.
+        n_arc: usize,
+        /// Cells along the axis.
+        n_axial: usize,
+    },
+    /// A grid may not have more than [`MAX_CELLS`](crate::cuff_grid::MAX_CELLS) cells.
+    #[error("a cell grid of {n_arc} x {n_axial} cells is more than the {max} allowed: use a coarser resolution")]
+    GridTooLarge {
+        /// Cells around the arc.
+        n_arc: usize,
+        /// Cells along the axis.
+        n_axial: usize,
+        /// The most cells allowed.
+        max: usize,
+    },
     /// A solid's wrap angle must lie strictly between 0 and a full turn.
     #[error("the wrap angle must lie in (0, 2π) rad, i.e. (0, 360)°, got {wrap_rad} rad")]
-    WrapOutOfRange { wrap_rad: f64 },
+    WrapOutOfRange {
+        /// The wrap angle given (rad).
+        wrap_rad: f64,
+    },
     /// A value that must be a finite number was not.
     #[error("{what} must be finite, got {value}")]
-    NotFinite { what: &'static str, value: f64 },
+    NotFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given (SI).
+        value: f64,
+    },
     /// A solid between two concentric radii needs `0 < inner < outer`.
     #[error("the inner radius ({inner_m} m) must be positive and smaller than the outer radius ({outer_m} m): check the shell radius against the foam thickness")]
-    RadiiOrder { inner_m: f64, outer_m: f64 },
+    RadiiOrder {
+        /// The inner radius given (m).
+        inner_m: f64,
+        /// The outer radius given (m).
+        outer_m: f64,
+    },
     /// The edge flare (fillet) radius must fit inside the shell's section.
     #[error("the edge flare radius must lie in [0, {max_m}) m (below the shell thickness and half the cuff width), got {flare_m} m")]
-    FlareOutOfRange { flare_m: f64, max_m: f64 },
+    FlareOutOfRange {
+        /// The flare radius given (m).
+        flare_m: f64,
+        /// The bound it must stay below (m).
+        max_m: f64,
+    },
     /// The chord tolerance asked for more segments than a mesh may have.
     #[error("a chord tolerance of {tolerance_m} m needs {segments} segments (at most {max} allowed): use a coarser tolerance")]
     MeshTooFine {
+        /// The chord tolerance given (m).
         tolerance_m: f64,
+        /// The segments (or vertices) it would need.
         segments: f64,
+        /// The most allowed.
         max: usize,
     },
     /// Encoding a mesh as STL failed.
     #[error("cannot encode the mesh as STL: {message}")]
-    StlWrite { message: String },
+    StlWrite {
+        /// The encoder's message.
+        message: String,
+    },
     /// A feature of a printable solid is below the smallest printable size.
     #[error("{what} is {value_m} m, under the smallest printable feature ({min_m} m)")]
     TooSmall {
+        /// Which feature.
         what: &'static str,
+        /// Its size (m).
         value_m: f64,
+        /// The smallest printable feature (m).
         min_m: f64,
     },
 }

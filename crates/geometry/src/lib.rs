@@ -1,15 +1,35 @@
 //! Geometry of the limb and the cuff: surfaces, cell grids, frames and exact geometric queries.
 //!
-//! This crate knows shapes and nothing of physics: no materials, no forces, no straps' tension.
+//! **What it is for.** Every other cuff crate asks this one where things are: where the limb's
+//! surface lies along a cuff cell's normal (with exact derivatives), where a cuff's foam cells
+//! sit, how a limb pose maps cuff points into the limb frame, where a strap leaves the limb, and
+//! the printable solids of a cuff. It is the bottom of the layering
+//! (`geometry → foundation → strap → optimise → cli`) and depends on no other cuff crate.
+//!
+//! **What it must not know.** Shapes only, no physics: no materials, stiffness, forces, strap
+//! tension or friction; no scene files, units other than SI, or file paths (it builds STL bytes
+//! but never writes them); no printing.
+//!
 //! Everything is in SI (metres, radians) in the limb segment frame of DESIGN §2: `z` along the
 //! segment axis (proximal), `x` anterior, `y = z × x`.
 //!
-//! * [`limb`]: the limb surface as a generalised cylinder (circle or ellipse per axial station,
-//!   linearly interpolated) and the analytic gap along a ray, with its derivatives.
+//! * [`math`]: `Real`, vector aliases and the named tolerances every crate uses.
+//! * [`limb`]: the limb surface — today a generalised cylinder (circle or ellipse per axial
+//!   station, linearly interpolated) — and the queries the solvers need of it.
 //! * [`cuff_grid`]: the cell grid on a cuff's foam surface (around the arc × along the axis).
 //! * [`pose`]: the small-displacement pose of the limb relative to the exo segment.
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
+//! * [`shell_mesh`]: closed triangle meshes (STL) of a cuff's shell and foam insert.
+//!
+//! ## Panics and loops
+//! Library code does not panic on any input: constructors reject non-finite or out-of-range
+//! values with a [`GeometryError`], and each remaining index says in a comment which check keeps
+//! it in bounds. There is no iterative (convergence) loop in this crate: every loop runs over a
+//! count fixed before it starts (stations, cells, or mesh segments, at most
+//! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle).
+
+#![warn(missing_docs)]
 
 pub mod cuff_grid;
 pub mod error;

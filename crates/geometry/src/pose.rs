@@ -13,7 +13,7 @@
 //! (the small-rotation approximation is the model, not a numerical error). Rotations of a few
 //! milliradians are what securing-in and gait loads produce.
 
-use crate::math::{Real, Vec3, Vec6};
+use crate::math::{Vec3, Vec6};
 
 /// Names of the six generalised coordinates, in order.
 pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "tilt_x", "tilt_y", "twist_z"];
@@ -21,21 +21,27 @@ pub const DOF_NAMES: [&str; 6] = ["x", "y", "z", "tilt_x", "tilt_y", "twist_z"];
 /// The limb pose `q = [t_x, t_y, t_z, θ_x, θ_y, θ_z]` (metres, radians).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Pose {
+    /// `[t_x, t_y, t_z, θ_x, θ_y, θ_z]` (m, rad).
     pub q: Vec6,
 }
 
 impl Pose {
+    /// A pure translation `t` (m), no rotation.
     pub fn from_translation(t: Vec3) -> Self {
         Pose {
             q: Vec6::new(t.x, t.y, t.z, 0.0, 0.0, 0.0),
         }
     }
+    /// The translation `t` (m).
     #[inline]
     pub fn translation(&self) -> Vec3 {
+        // constant indices < 6 into a Vec6: in bounds by the type
         Vec3::new(self.q[0], self.q[1], self.q[2])
     }
+    /// The small rotation vector `θ` (rad).
     #[inline]
     pub fn rotation(&self) -> Vec3 {
+        // constant indices < 6 into a Vec6: in bounds by the type
         Vec3::new(self.q[3], self.q[4], self.q[5])
     }
     /// A cuff point in the limb frame: `p − t − θ × p`.
@@ -71,9 +77,4 @@ pub fn wrench(p: &Vec3, f: &Vec3) -> Vec6 {
 pub fn chain_to_pose(p: &Vec3, n: &Vec3, g_p: &Vec3, g_n: &Vec3) -> Vec6 {
     let r = g_p.cross(p) + g_n.cross(n);
     Vec6::new(-g_p.x, -g_p.y, -g_p.z, r.x, r.y, r.z)
-}
-
-/// Convenience: a `Real` finite check for all components.
-pub fn is_finite6(v: &Vec6) -> bool {
-    v.iter().all(|x: &Real| x.is_finite())
 }

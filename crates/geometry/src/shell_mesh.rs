@@ -36,11 +36,11 @@
 //! ## Resolution
 //! Every circle of radius `r` (inner and outer arcs, fillets) is replaced by chords whose
 //! chord height `r (1 − cos(Δ/2))` is at most the tolerance `s` (default
-//! [`DEFAULT_CHORD_TOLERANCE_M`] = 0.01 mm), and no step exceeds [`MAX_STEP_RAD`]. The angular
+//! [`DEFAULT_CHORD_TOLERANCE_M`] = 0.01 mm), and no step exceeds `MAX_STEP_RAD` (10°). The angular
 //! step of the sweep is chosen at the outer radius, so at every radius the inscribed polygon's
 //! relative area (and volume) deficit is `1 − sin Δ / Δ ≈ Δ²/6 ≈ 4 s / (3 R_o)`:
 //! 2·10⁻⁴ (0.02 %) for `R_o` = 69 mm at `s` = 0.01 mm. Fillets use `s / 10`
-//! ([`FILLET_TOLERANCE_FACTOR`]): their deficit, about `(π/3) ρ s` of section area each, is
+//! (`FILLET_TOLERANCE_FACTOR`): their deficit, about `(π/3) ρ s` of section area each, is
 //! measured against the section `t_shell · w`, which may be small.
 //!
 //! ## Mesh
@@ -57,7 +57,7 @@ use std::f64::consts::{FRAC_PI_2, PI, TAU};
 /// Default chord-height tolerance (m): 0.01 mm, far under any printer's resolution.
 pub const DEFAULT_CHORD_TOLERANCE_M: Real = 1e-5;
 /// The largest angular step of any polygonised circle (rad), whatever the tolerance: 10°.
-pub const MAX_STEP_RAD: Real = PI / 18.0;
+pub(crate) const MAX_STEP_RAD: Real = PI / 18.0;
 /// The smallest feature a printable solid may have (m): 1 µm. Thickness, width, arc length, the
 /// gap left by the wrap, a non-zero flare and the flat left beside it must all reach it, so no
 /// two distinct vertices can meet when the STL rounds them to `f32` millimetres.
@@ -65,24 +65,38 @@ pub const MIN_FEATURE_M: Real = 1e-6;
 /// Fillets are cut with chord height `s / 10`: their chordal deficit (`≈ ⅔ · (π/2) ρ s` of section
 /// area per fillet) is relative to the small section `t_shell · w`, not to the arc, so they get a
 /// finer tolerance (they are short, so this costs a few dozen vertices).
-pub const FILLET_TOLERANCE_FACTOR: Real = 0.1;
+pub(crate) const FILLET_TOLERANCE_FACTOR: Real = 0.1;
 /// The most segments one circle (sweep or fillet) may be cut into.
-pub const MAX_SEGMENTS: usize = 1 << 20;
+pub(crate) const MAX_SEGMENTS: usize = 1 << 20;
+/// Millimetres per metre: STL files are written in millimetres.
+const MM_PER_M: Real = 1e3;
 
 /// A triangle mesh in metres (limb-segment frame); triangles index `vertices`, counter-clockwise
-/// seen from outside.
+/// seen from outside. Only [`ArcSolid::mesh`] builds a non-empty one, so every triangle's
+/// indices are in bounds (the fields are private for that reason).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TriMesh {
-    pub vertices: Vec<[f64; 3]>,
-    pub triangles: Vec<[u32; 3]>,
+    vertices: Vec<[f64; 3]>,
+    triangles: Vec<[u32; 3]>,
 }
 
 impl TriMesh {
+    /// The vertices (m).
+    pub fn vertices(&self) -> &[[f64; 3]] {
+        &self.vertices
+    }
+    /// The triangles: three indices into [`Self::vertices`] each, counter-clockwise seen from
+    /// outside.
+    pub fn triangles(&self) -> &[[u32; 3]] {
+        &self.triangles
+    }
+
     /// Signed enclosed volume `Σ a · (b × c) / 6` (m³); positive for outward normals.
     pub fn signed_volume(&self) -> Real {
         self.triangles
             .iter()
             .map(|t| {
+                // indices < vertices.len(): `mesh` builds them so (see `TriMesh`)
                 let [a, b, c] = t.map(|i| self.vertices[i as usize]);
                 triple(a, b, c) / 6.0
             })
@@ -91,11 +105,12 @@ impl TriMesh {
 
     /// Binary STL in millimetres, facet normals from the winding.
     pub fn to_stl_bytes_mm(&self) -> Result<Vec<u8>, GeometryError> {
-        let to_mm = |p: [f64; 3]| stl_io::Vertex::new(p.map(|x| (x * 1e3) as f32));
+        let to_mm = |p: [f64; 3]| stl_io::Vertex::new(p.map(|x| (x * MM_PER_M) as f32));
         let tris: Vec<stl_io::Triangle> = self
             .triangles
             .iter()
             .map(|t| {
+                // indices < vertices.len(): `mesh` builds them so (see `TriMesh`)
                 let [a, b, c] = t.map(|i| self.vertices[i as usize]);
                 let n = cross(sub(b, a), sub(c, a));
                 let len = (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt();
@@ -140,13 +155,13 @@ pub struct ArcSolid {
 }
 
 /// `W/2 (R_o² − R_i²) w` (m³): volume of the plain arc solid.
-pub fn annular_sector_volume_m3(wrap_rad: Real, r_i: Real, r_o: Real, width_m: Real) -> Real {
+pub(crate) fn annular_sector_volume_m3(wrap_rad: Real, r_i: Real, r_o: Real, width_m: Real) -> Real {
     0.5 * wrap_rad * (r_o * r_o - r_i * r_i) * width_m
 }
 
 /// `2 W [R_i ρ² (1 − π/4) + ρ³ (5/6 − π/4)]` (m³): what the two axial-end inner fillets of
 /// radius `ρ` remove from an arc solid of inner radius `R_i` over the wrap `W`.
-pub fn edge_flare_volume_removed_m3(wrap_rad: Real, r_i: Real, rho: Real) -> Real {
+pub(crate) fn edge_flare_volume_removed_m3(wrap_rad: Real, r_i: Real, rho: Real) -> Real {
     let corner_first_moment =
         r_i * rho * rho * (1.0 - PI / 4.0) + rho.powi(3) * (5.0 / 6.0 - PI / 4.0);
     2.0 * wrap_rad * corner_first_moment
@@ -284,7 +299,9 @@ impl ArcSolid {
             let a = PI + FRAC_PI_2 * k as Real / n_f as Real;
             p.push([r_i + rho + rho * a.cos(), -hw + rho + rho * a.sin()]);
         }
-        // the exact tangent points replace the rounded trig values at the joins
+        // the exact tangent points replace the rounded trig values at the joins; `p` has
+        // 3 + (n_f + 1) + n_f entries and n_f ≥ 1 (`segments` returns at least 1), so the
+        // largest index, 4 + n_f ≤ 3 + 2 n_f, is in bounds
         p[3] = [r_i + rho, hw];
         p[3 + n_f] = [r_i, hw - rho];
         p[4 + n_f] = [r_i, -hw + rho];
@@ -324,6 +341,8 @@ impl ArcSolid {
             .iter()
             .fold([0.0, 0.0], |a, p| [a[0] + p[0], a[1] + p[1]])
             .map(|x| x / n_p as Real);
+        // every vertex index is < n_vert ≤ u32::MAX / 2 (checked above): the `as u32` below
+        // and in `v` cannot truncate
         let g0 = vertices.len() as u32;
         vertices.push(point(g, phi0));
         vertices.push(point(g, phi0 + self.wrap_rad));
@@ -382,6 +401,7 @@ fn segments(angle: Real, radius: Real, tol: Real) -> Result<usize, GeometryError
             max: MAX_SEGMENTS,
         });
     }
+    // 1 ≤ n ≤ MAX_SEGMENTS and not NaN (`!(n <= MAX)` catches NaN): the cast is exact
     Ok(n as usize)
 }
 

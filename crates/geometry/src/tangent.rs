@@ -17,7 +17,7 @@
 //! ∂v/∂D  = S⁻¹ (I − ∂T'/∂A') S,        ∂t/∂v = (I − t tᵀ) / |v|,     ∂T/∂c = ∂v/∂D
 //! ```
 
-use crate::math::{perp, Real, Vec2};
+use crate::math::{perp, Real, Vec2, REL_EPS};
 use nalgebra::Matrix2;
 
 /// Which way the strap goes round the limb after leaving the anchor.
@@ -56,7 +56,8 @@ pub fn strap_leg(
     let d_vec = anchor - centre;
     let ap = s_mat * d_vec;
     let d2 = ap.norm_squared();
-    if !(d2 > 1.0 + 1e-12) {
+    // on or within round-off of the outline there is no tangent to speak of
+    if !(d2 > 1.0 + REL_EPS) {
         return None;
     }
     let s = (d2 - 1.0).sqrt();

@@ -27,25 +27,45 @@
 //! ∂t₁/∂a = −2 Qx² / (a³ √D),   ∂t₁/∂b = −2 Qy² / (b³ √D)
 //! ```
 //! and `∂t₁/∂Pz = ∂t₁/∂a · a'(z) + ∂t₁/∂b · b'(z)` through the interpolation.
+//!
+//! ## Accepted inputs
+//! [`LimbSurface::new`] is the last line of defence behind scene validation: it accepts a limb
+//! length and semi-axes in `[MIN_LIMB_FEATURE_M, MAX_LIMB_SIZE_M]` = [1 µm, 10 m], axial
+//! positions in `[−10, 10]` m and stations at least 1 µm apart. A human limb measures
+//! centimetres to decimetres, so these bounds reject only typos (a radius of 10³⁰⁵ m), and they
+//! keep every product a query forms finite: `a² b² ≤ 10⁴ m⁴`, `1/a² ≤ 10¹² m⁻²` and slopes
+//! `|da/dz| ≤ 10⁷`.
 
 use crate::error::GeometryError;
+use crate::limb::RayGap;
 use crate::math::{Real, Vec2, Vec3};
+
+/// The largest limb dimension accepted (m): length, semi-axis or `|z|` of a station.
+pub const MAX_LIMB_SIZE_M: Real = 10.0;
+/// The smallest limb dimension accepted (m): length, semi-axis, and the spacing of stations.
+pub const MIN_LIMB_FEATURE_M: Real = 1e-6;
 
 /// One axial station: position along the axis and the cross-section's semi-axes (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Station {
+    /// Axial position (m).
     pub z_m: Real,
+    /// Semi-axis along `x`, anterior (m).
     pub a_m: Real,
+    /// Semi-axis along `y` (m).
     pub b_m: Real,
 }
 
 /// The limb's cross-section at some `z`, with the slopes of its semi-axes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Section {
+    /// Semi-axis along `x` (m).
     pub a_m: Real,
+    /// Semi-axis along `y` (m).
     pub b_m: Real,
-    /// `da/dz`, `db/dz` (dimensionless); zero outside the stations' span.
+    /// `da/dz` (dimensionless); zero outside the stations' span.
     pub da_dz: Real,
+    /// `db/dz` (dimensionless); zero outside the stations' span.
     pub db_dz: Real,
 }
 
@@ -65,7 +85,8 @@ impl Section {
         ((self.a_m * s).powi(2) + (self.b_m * c).powi(2)).powf(1.5) / (self.a_m * self.b_m)
     }
     /// `F(x, y) = x²/a² + y²/b²` (1 on the surface, < 1 inside).
-    pub fn level(&self, p: Vec2) -> Real {
+    #[cfg(test)]
+    pub(crate) fn level(&self, p: Vec2) -> Real {
         (p.x / self.a_m).powi(2) + (p.y / self.b_m).powi(2)
     }
     /// Mean radius `(a + b) / 2`, for reporting.
@@ -74,25 +95,14 @@ impl Section {
     }
 }
 
-/// The result of an analytic gap query with its exact derivatives.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RayGap {
-    /// Signed gap along the ray in units of `|N_xy|` (metres for a unit in-plane normal);
-    /// negative = overlap.
-    pub gap_m: Real,
-    /// `∂gap/∂P` (3D: the `z` part comes through the interpolated semi-axes).
-    pub d_point: Vec3,
-    /// `∂gap/∂N` (in-plane; `z` part zero).
-    pub d_dir: Vec3,
-}
-
 /// What a gap query needs of the point alone (see [`LimbSurface::point_query`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PointQuery {
     /// Cross-section at the point's height.
     pub sec: Section,
-    /// `a²`, `b²` (m²).
+    /// `a²` (m²).
     pub a2: Real,
+    /// `b²` (m²).
     pub b2: Real,
     /// `C' = a² b² (F(P) − 1) = Px² b² + Py² a² − a² b²` (m⁴): negative strictly inside.
     pub qc: Real,
@@ -101,33 +111,76 @@ pub struct PointQuery {
 /// A limb surface built from validated stations.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LimbSurface {
+    /// Non-empty, strictly increasing in `z` (checked by [`LimbSurface::new`]).
     stations: Vec<Station>,
     length_m: Real,
-    /// Per interval between stations: `(a'(z), b'(z))`, so a section needs no division.
+    /// Per interval between stations: `(a'(z), b'(z))`, so a section needs no division;
+    /// `slopes.len() == stations.len() − 1`.
     slopes: Vec<(Real, Real)>,
 }
 
+/// `Ok` when `value_m` is finite and in `[min_m, max_m]`, else the error `out_of_range` builds.
+fn in_range(
+    value_m: Real,
+    min_m: Real,
+    max_m: Real,
+    out_of_range: impl FnOnce() -> GeometryError,
+) -> Result<(), GeometryError> {
+    // NaN fails both comparisons; ±∞ fails one of them
+    if value_m >= min_m && value_m <= max_m {
+        Ok(())
+    } else {
+        Err(out_of_range())
+    }
+}
+
+/// Check one station's dimensions (module docs, *Accepted inputs*).
+fn check_station(index: usize, s: &Station) -> Result<(), GeometryError> {
+    let dims = [
+        ("semi-axis a", s.a_m, MIN_LIMB_FEATURE_M),
+        ("semi-axis b", s.b_m, MIN_LIMB_FEATURE_M),
+        ("axial position", s.z_m, -MAX_LIMB_SIZE_M),
+    ];
+    for (what, value_m, min_m) in dims {
+        in_range(value_m, min_m, MAX_LIMB_SIZE_M, || {
+            GeometryError::StationOutOfRange {
+                what,
+                index,
+                value_m,
+                min_m,
+                max_m: MAX_LIMB_SIZE_M,
+            }
+        })?;
+    }
+    Ok(())
+}
+
 impl LimbSurface {
+    /// A limb of length `length_m` through `stations` (strictly increasing in `z`). Rejects, with
+    /// the value and its valid range, anything outside the module's *Accepted inputs*.
     pub fn new(length_m: Real, stations: Vec<Station>) -> Result<Self, GeometryError> {
-        if !(length_m.is_finite() && length_m > 0.0) {
-            return Err(GeometryError::NonPositive {
+        in_range(length_m, MIN_LIMB_FEATURE_M, MAX_LIMB_SIZE_M, || {
+            GeometryError::LengthOutOfRange {
                 what: "limb length",
-                value: length_m,
-            });
-        }
+                value_m: length_m,
+                min_m: MIN_LIMB_FEATURE_M,
+                max_m: MAX_LIMB_SIZE_M,
+            }
+        })?;
         if stations.is_empty() {
             return Err(GeometryError::NoStations);
         }
         for (i, s) in stations.iter().enumerate() {
-            for (what, v) in [("semi-axis a", s.a_m), ("semi-axis b", s.b_m)] {
-                if !(v.is_finite() && v > 0.0) {
-                    return Err(GeometryError::NonPositive { what, value: v });
-                }
-            }
-            if i > 0 && !(s.z_m > stations[i - 1].z_m) {
+            check_station(i, s)?;
+        }
+        for (i, w) in stations.windows(2).enumerate() {
+            // both finite (checked above), so the difference is too
+            if !(w[1].z_m - w[0].z_m >= MIN_LIMB_FEATURE_M) {
                 return Err(GeometryError::StationOrder {
-                    index: i,
-                    z_m: s.z_m,
+                    index: i + 1,
+                    z_m: w[1].z_m,
+                    previous_z_m: w[0].z_m,
+                    min_spacing_m: MIN_LIMB_FEATURE_M,
                 });
             }
         }
@@ -145,37 +198,38 @@ impl LimbSurface {
         })
     }
 
+    /// The segment's length (m).
     pub fn length_m(&self) -> Real {
         self.length_m
     }
-    pub fn stations(&self) -> &[Station] {
-        &self.stations
-    }
 
     /// Cross-section at axial position `z` (linear interpolation, constant beyond the ends).
+    /// Any `z` gives an answer: a NaN `z` gets the first station's section (the NaN stays in
+    /// the point and reaches the caller's gap), never an index out of bounds.
     #[inline]
     pub fn section_at(&self, z: Real) -> Section {
         let st = &self.stations;
+        // `stations` is non-empty: `new` rejects an empty list and nothing else builds one
         let first = st[0];
         let last = st[st.len() - 1];
-        if st.len() == 1 || z <= first.z_m {
-            return Section {
-                a_m: first.a_m,
-                b_m: first.b_m,
-                da_dz: 0.0,
-                db_dz: 0.0,
-            };
+        let constant = |s: Station| Section {
+            a_m: s.a_m,
+            b_m: s.b_m,
+            da_dz: 0.0,
+            db_dz: 0.0,
+        };
+        // `!(z > first)` (not `z <= first`) sends a NaN here (issue 12: it used to fall through
+        // to `hi = 0` below and index `st[usize::MAX]`); for every other `z` the two agree
+        if st.len() == 1 || !(z > first.z_m) {
+            return constant(first);
         }
         if z >= last.z_m {
-            return Section {
-                a_m: last.a_m,
-                b_m: last.b_m,
-                da_dz: 0.0,
-                db_dz: 0.0,
-            };
+            return constant(last);
         }
-        // first station strictly above z (exists because z < last.z_m)
-        let hi = st.partition_point(|s| s.z_m <= z).min(st.len() - 1);
+        // Here first.z < z < last.z and the stations strictly increase (`new` checks it), so
+        // `s.z_m <= z` holds at index 0 and fails at len − 1: 1 ≤ hi ≤ len − 1, and hi − 1
+        // indexes both `st` and `slopes` (len − 1 entries).
+        let hi = st.partition_point(|s| s.z_m <= z);
         let s0 = st[hi - 1];
         let (da_dz, db_dz) = self.slopes[hi - 1];
         let dz = z - s0.z_m;
