@@ -194,6 +194,26 @@ mod tests {
         }
         assert!(s.grid(0, 3).is_err());
     }
+
+    /// `n_arc · n_axial` may not overflow or ask for more than `MAX_CELLS` cells.
+    #[test]
+    fn oversized_grid_is_an_error_not_an_overflow() {
+        let s = CuffSurface {
+            centre_m: Vec2::zeros(),
+            foam_radius_m: 0.06,
+            facing_rad: 0.0,
+            wrap_rad: 1.0,
+            z_centre_m: 0.1,
+            width_m: 0.04,
+        };
+        for (n_arc, n_axial) in [(usize::MAX, 2), (MAX_CELLS, 2), (1 << 13, (1 << 11) + 1)] {
+            assert!(matches!(
+                s.grid(n_arc, n_axial),
+                Err(GeometryError::GridTooLarge { .. })
+            ));
+        }
+        assert!(s.grid(MAX_CELLS / 4096, 4).is_ok());
+    }
 }
 
 #[cfg(test)]

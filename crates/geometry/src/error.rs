@@ -24,7 +24,7 @@ pub enum GeometryError {
         min_spacing_m: f64,
     },
     /// A limb dimension is not finite or lies outside the range a limb can have.
-    #[error("{what} of limb station {index} is {value_m} m: it must be finite and within [{min_m}, {max_m}] m")]
+    #[error("{what} of limb station {index} is {} m: it must be finite and within [{}, {}] m", num(*.value_m), num(*.min_m), num(*.max_m))]
     StationOutOfRange {
         /// Which dimension (`"semi-axis a"`, `"semi-axis b"`, `"axial position"`).
         what: &'static str,
@@ -38,7 +38,7 @@ pub enum GeometryError {
         max_m: f64,
     },
     /// A length is not finite or lies outside its accepted range.
-    #[error("{what} is {value_m} m: it must be finite and within [{min_m}, {max_m}] m")]
+    #[error("{what} is {} m: it must be finite and within [{}, {}] m", num(*.value_m), num(*.min_m), num(*.max_m))]
     LengthOutOfRange {
         /// Which length.
         what: &'static str,
@@ -131,4 +131,15 @@ pub enum GeometryError {
         /// The smallest printable feature (m).
         min_m: f64,
     },
+}
+
+/// A number for a message: plain when it reads well (`0.038`, `400`), in exponent form when it
+/// is very large or very small (`1e305`, `1e-6`) so the message stays one readable line.
+fn num(x: f64) -> String {
+    let ax = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&ax) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }

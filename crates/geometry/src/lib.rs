@@ -30,6 +30,9 @@
 //! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle).
 
 #![warn(missing_docs)]
+// `!(x > 0.0)` is how this crate sends a NaN to the reject branch (a NaN fails every
+// comparison); `x <= 0.0` would let it through. Each negated comparison is such a check.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
 
 pub mod cuff_grid;
 pub mod error;

@@ -173,6 +173,7 @@ impl LimbSurface {
         for (i, s) in stations.iter().enumerate() {
             check_station(i, s)?;
         }
+        // `windows(2)` yields slices of exactly two: w[0], w[1] are in bounds
         for (i, w) in stations.windows(2).enumerate() {
             // both finite (checked above), so the difference is too
             if !(w[1].z_m - w[0].z_m >= MIN_LIMB_FEATURE_M) {
@@ -497,5 +498,126 @@ mod tests {
             (s.curvature_radius_towards(std::f64::consts::FRAC_PI_2) - 0.06 * 0.06 / 0.04).abs()
                 < 1e-14
         );
+    }
+
+    fn one_station(a_m: Real, b_m: Real, z_m: Real) -> Result<LimbSurface, GeometryError> {
+        LimbSurface::new(0.4, vec![Station { z_m, a_m, b_m }])
+    }
+
+    /// Issue 12: a station radius of 10³⁰⁸ mm used to build a limb whose queries produced NaN
+    /// points and then indexed `stations[usize::MAX]`. The constructor now names the value and
+    /// the range.
+    #[test]
+    fn absurd_station_radius_is_rejected_with_value_and_range() {
+        let absurd = 1e308 * 1e-3;
+        let err = LimbSurface::new(
+            0.4,
+            vec![
+                Station {
+                    z_m: 0.0,
+                    a_m: 0.038,
+                    b_m: 0.038,
+                },
+                Station {
+                    z_m: 0.08,
+                    a_m: absurd,
+                    b_m: absurd,
+                },
+            ],
+        )
+        .expect_err("absurd radius");
+        assert_eq!(
+            err,
+            GeometryError::StationOutOfRange {
+                what: "semi-axis a",
+                index: 1,
+                value_m: absurd,
+                min_m: MIN_LIMB_FEATURE_M,
+                max_m: MAX_LIMB_SIZE_M,
+            }
+        );
+        let msg = err.to_string();
+        assert!(msg.contains("is 1e305 m") && msg.contains("[1e-6, 10] m"), "{msg}");
+    }
+
+    #[test]
+    fn non_finite_or_out_of_range_limb_inputs_are_errors() {
+        for v in [f64::NAN, f64::INFINITY, -1.0, 0.0, 1e-7, 10.5, f64::MAX] {
+            assert!(one_station(v, 0.05, 0.0).is_err(), "a = {v}");
+            assert!(one_station(0.05, v, 0.0).is_err(), "b = {v}");
+            assert!(LimbSurface::new(v, vec![Station { z_m: 0.0, a_m: 0.05, b_m: 0.05 }]).is_err());
+        }
+        for z in [f64::NAN, f64::NEG_INFINITY, 11.0, -11.0] {
+            assert!(one_station(0.05, 0.05, z).is_err(), "z = {z}");
+        }
+        // the bounds themselves are accepted
+        assert!(one_station(MIN_LIMB_FEATURE_M, MAX_LIMB_SIZE_M, -MAX_LIMB_SIZE_M).is_ok());
+        // stations closer than the smallest feature, or out of order
+        let st = |z_m| Station {
+            z_m,
+            a_m: 0.05,
+            b_m: 0.05,
+        };
+        for dz in [0.0, -0.01, 0.5e-6] {
+            let err = LimbSurface::new(0.4, vec![st(0.1), st(0.1 + dz)]).expect_err("order");
+            assert!(matches!(err, GeometryError::StationOrder { index: 1, .. }), "{err}");
+        }
+        assert!(LimbSurface::new(0.4, vec![]).is_err());
+    }
+
+    /// The interpolation indexes `stations[hi − 1]`; the comment in `section_at` proves
+    /// `1 ≤ hi ≤ len − 1`. Every `z`, finite or not, on or between stations, gets a section.
+    #[test]
+    fn section_at_is_in_bounds_for_every_z() {
+        let limb = cone();
+        let specials = [
+            f64::NAN,
+            -f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::MAX,
+            f64::MIN,
+            f64::MIN_POSITIVE,
+            -f64::MIN_POSITIVE,
+            0.0,
+            -0.0,
+            0.2,
+            0.2 - f64::EPSILON,
+            0.2 + f64::EPSILON,
+            0.4,
+            0.4 - 1e-17,
+        ];
+        for z in specials {
+            let s = limb.section_at(z);
+            assert!(s.a_m.is_finite() && s.b_m.is_finite(), "z = {z}: {s:?}");
+            assert!((0.035..=0.06).contains(&s.a_m.min(s.b_m)), "z = {z}: {s:?}");
+        }
+        // and a query from a NaN point is an answer (None or NaN), not a panic
+        let nan = Vec3::new(f64::NAN, 0.0, f64::NAN);
+        assert!(limb.ray_gap(&nan, &Vec3::new(-1.0, 0.0, 0.0)).is_none());
+    }
+
+    proptest::proptest! {
+        /// Any limb the constructor accepts answers `section_at` for any `z` with a section
+        /// inside the stations' range of semi-axes.
+        #[test]
+        fn any_accepted_limb_interpolates_any_z(
+            raw in proptest::collection::vec((1e-6f64..=10.0, 1e-6f64..=10.0, 1e-6f64..=1.0), 1..8),
+            z in proptest::num::f64::ANY,
+        ) {
+            let mut z_m = -5.0;
+            let stations: Vec<Station> = raw
+                .iter()
+                .map(|&(a_m, b_m, dz)| {
+                    z_m += dz;
+                    Station { z_m, a_m, b_m }
+                })
+                .collect();
+            let limb = LimbSurface::new(1.0, stations.clone()).expect("accepted");
+            let s = limb.section_at(z);
+            let lo = stations.iter().map(|s| s.a_m).fold(f64::INFINITY, f64::min);
+            let hi = stations.iter().map(|s| s.a_m).fold(0.0, f64::max);
+            proptest::prop_assert!(s.a_m >= lo * (1.0 - 1e-12) && s.a_m <= hi * (1.0 + 1e-12));
+        }
     }
 }
