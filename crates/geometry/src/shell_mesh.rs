@@ -155,7 +155,12 @@ pub struct ArcSolid {
 }
 
 /// `W/2 (R_o² − R_i²) w` (m³): volume of the plain arc solid.
-pub(crate) fn annular_sector_volume_m3(wrap_rad: Real, r_i: Real, r_o: Real, width_m: Real) -> Real {
+pub(crate) fn annular_sector_volume_m3(
+    wrap_rad: Real,
+    r_i: Real,
+    r_o: Real,
+    width_m: Real,
+) -> Real {
     0.5 * wrap_rad * (r_o * r_o - r_i * r_i) * width_m
 }
 

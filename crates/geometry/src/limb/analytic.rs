@@ -364,6 +364,7 @@ impl LimbSurface {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::math::REL_EPS;
 
     fn cone() -> LimbSurface {
         LimbSurface::new(
@@ -537,7 +538,10 @@ mod tests {
             }
         );
         let msg = err.to_string();
-        assert!(msg.contains("is 1e305 m") && msg.contains("[1e-6, 10] m"), "{msg}");
+        assert!(
+            msg.contains("is 1e305 m") && msg.contains("[1e-6, 10] m"),
+            "{msg}"
+        );
     }
 
     #[test]
@@ -545,7 +549,15 @@ mod tests {
         for v in [f64::NAN, f64::INFINITY, -1.0, 0.0, 1e-7, 10.5, f64::MAX] {
             assert!(one_station(v, 0.05, 0.0).is_err(), "a = {v}");
             assert!(one_station(0.05, v, 0.0).is_err(), "b = {v}");
-            assert!(LimbSurface::new(v, vec![Station { z_m: 0.0, a_m: 0.05, b_m: 0.05 }]).is_err());
+            assert!(LimbSurface::new(
+                v,
+                vec![Station {
+                    z_m: 0.0,
+                    a_m: 0.05,
+                    b_m: 0.05
+                }]
+            )
+            .is_err());
         }
         for z in [f64::NAN, f64::NEG_INFINITY, 11.0, -11.0] {
             assert!(one_station(0.05, 0.05, z).is_err(), "z = {z}");
@@ -560,7 +572,10 @@ mod tests {
         };
         for dz in [0.0, -0.01, 0.5e-6] {
             let err = LimbSurface::new(0.4, vec![st(0.1), st(0.1 + dz)]).expect_err("order");
-            assert!(matches!(err, GeometryError::StationOrder { index: 1, .. }), "{err}");
+            assert!(
+                matches!(err, GeometryError::StationOrder { index: 1, .. }),
+                "{err}"
+            );
         }
         assert!(LimbSurface::new(0.4, vec![]).is_err());
     }
@@ -617,7 +632,7 @@ mod tests {
             let s = limb.section_at(z);
             let lo = stations.iter().map(|s| s.a_m).fold(f64::INFINITY, f64::min);
             let hi = stations.iter().map(|s| s.a_m).fold(0.0, f64::max);
-            proptest::prop_assert!(s.a_m >= lo * (1.0 - 1e-12) && s.a_m <= hi * (1.0 + 1e-12));
+            proptest::prop_assert!(s.a_m >= lo * (1.0 - REL_EPS) && s.a_m <= hi * (1.0 + REL_EPS));
         }
     }
 }

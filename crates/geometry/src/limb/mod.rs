@@ -30,7 +30,9 @@
 
 mod analytic;
 
-pub use analytic::{LimbSurface, PointQuery, Section, Station, MAX_LIMB_SIZE_M, MIN_LIMB_FEATURE_M};
+pub use analytic::{
+    LimbSurface, PointQuery, Section, Station, MAX_LIMB_SIZE_M, MIN_LIMB_FEATURE_M,
+};
 
 use crate::math::{Real, Vec3};
 
