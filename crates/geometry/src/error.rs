@@ -11,7 +11,7 @@ pub enum GeometryError {
     /// Stations must be strictly increasing along the axis, at least
     /// [`MIN_LIMB_FEATURE_M`](crate::limb::MIN_LIMB_FEATURE_M) apart.
     #[error(
-        "limb stations must be in strictly increasing axial order, at least {min_spacing_m} m apart (station {index} at {z_m} m, the one before at {previous_z_m} m)"
+        "limb stations must be in strictly increasing axial order, at least {} m apart (station {index} at {} m, the one before at {} m)", num(*.min_spacing_m), num(*.z_m), num(*.previous_z_m)
     )]
     StationOrder {
         /// Index of the offending station.
@@ -50,7 +50,7 @@ pub enum GeometryError {
         max_m: f64,
     },
     /// A length that must be positive was not.
-    #[error("{what} must be positive and finite, got {value}")]
+    #[error("{what} must be positive and finite, got {}", num(*.value))]
     NonPositive {
         /// Which quantity.
         what: &'static str,
@@ -76,13 +76,13 @@ pub enum GeometryError {
         max: usize,
     },
     /// A solid's wrap angle must lie strictly between 0 and a full turn.
-    #[error("the wrap angle must lie in (0, 2π) rad, i.e. (0, 360)°, got {wrap_rad} rad")]
+    #[error("the wrap angle must lie in (0, 2π) rad, i.e. (0, 360)°, got {} rad", num(*.wrap_rad))]
     WrapOutOfRange {
         /// The wrap angle given (rad).
         wrap_rad: f64,
     },
     /// A value that must be a finite number was not.
-    #[error("{what} must be finite, got {value}")]
+    #[error("{what} must be finite, got {}", num(*.value))]
     NotFinite {
         /// Which quantity.
         what: &'static str,
@@ -90,7 +90,7 @@ pub enum GeometryError {
         value: f64,
     },
     /// A solid between two concentric radii needs `0 < inner < outer`.
-    #[error("the inner radius ({inner_m} m) must be positive and smaller than the outer radius ({outer_m} m): check the shell radius against the foam thickness")]
+    #[error("the inner radius ({} m) must be positive and smaller than the outer radius ({} m): check the shell radius against the foam thickness", num(*.inner_m), num(*.outer_m))]
     RadiiOrder {
         /// The inner radius given (m).
         inner_m: f64,
@@ -98,7 +98,7 @@ pub enum GeometryError {
         outer_m: f64,
     },
     /// The edge flare (fillet) radius must fit inside the shell's section.
-    #[error("the edge flare radius must lie in [0, {max_m}) m (below the shell thickness and half the cuff width), got {flare_m} m")]
+    #[error("the edge flare radius must lie in [0, {}) m (below the shell thickness and half the cuff width), got {} m", num(*.max_m), num(*.flare_m))]
     FlareOutOfRange {
         /// The flare radius given (m).
         flare_m: f64,
@@ -106,7 +106,7 @@ pub enum GeometryError {
         max_m: f64,
     },
     /// The chord tolerance asked for more segments than a mesh may have.
-    #[error("a chord tolerance of {tolerance_m} m needs {segments} segments (at most {max} allowed): use a coarser tolerance")]
+    #[error("a chord tolerance of {} m needs {} segments (at most {max} allowed): use a coarser tolerance", num(*.tolerance_m), num(*.segments))]
     MeshTooFine {
         /// The chord tolerance given (m).
         tolerance_m: f64,
@@ -122,7 +122,7 @@ pub enum GeometryError {
         message: String,
     },
     /// A feature of a printable solid is below the smallest printable size.
-    #[error("{what} is {value_m} m, under the smallest printable feature ({min_m} m)")]
+    #[error("{what} is {} m, under the smallest printable feature ({} m)", num(*.value_m), num(*.min_m))]
     TooSmall {
         /// Which feature.
         what: &'static str,
