@@ -1,4 +1,5 @@
-//! The limb surface: a generalised cylinder about the segment's `z` axis.
+//! The analytic limb: a generalised cylinder about the segment's `z` axis (used through the
+//! re-exports in [`crate::limb`]).
 //!
 //! Each axial station gives an elliptical cross-section with semi-axes `a` (along `x`, anterior)
 //! and `b` (along `y`); a circle is `a = b`. Between stations the semi-axes are interpolated

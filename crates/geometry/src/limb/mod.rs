@@ -1,6 +1,6 @@
 //! The limb surface, in the limb segment frame (`z` along the segment axis, metres).
 //!
-//! Today the limb is analytic (`analytic.rs`): a generalised cylinder of elliptical stations,
+//! Today the limb is analytic ([`analytic`], which holds its equations and accepted ranges): a generalised cylinder of elliptical stations,
 //! linearly interpolated. A scanned limb (a mesh from a 3-D scan) comes next; it will live in
 //! its own file beside `analytic.rs` and answer the same queries.
 //!
@@ -28,7 +28,7 @@
 //! represented except through [`Section`] (strap routing wraps the strap round it), which a scan
 //! must also provide, e.g. as the best-fit ellipse of its slice.
 
-mod analytic;
+pub mod analytic;
 
 pub use analytic::{
     LimbSurface, PointQuery, Section, Station, MAX_LIMB_SIZE_M, MIN_LIMB_FEATURE_M,
