@@ -1,49 +1,145 @@
 //! The geometry crate's one error type.
 
-/// What can go wrong when building geometry from (already validated) parameters.
+/// What can go wrong when building geometry from (already validated) parameters. Every variant
+/// carries the offending value and what it should have been.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum GeometryError {
     /// A limb needs at least one cross-section station.
     #[error("the limb has no cross-section stations: give at least one")]
     NoStations,
-    /// Stations must be strictly increasing along the axis.
+    /// Stations must be strictly increasing along the axis, at least
+    /// [`MIN_LIMB_FEATURE_M`](crate::limb::MIN_LIMB_FEATURE_M) apart.
     #[error(
-        "limb stations must be in strictly increasing axial order (station {index} at {z_m} m)"
+        "limb stations must be in strictly increasing axial order, at least {} m apart (station {index} at {} m, the one before at {} m)", num(*.min_spacing_m), num(*.z_m), num(*.previous_z_m)
     )]
-    StationOrder { index: usize, z_m: f64 },
+    StationOrder {
+        /// Index of the offending station.
+        index: usize,
+        /// Its axial position (m).
+        z_m: f64,
+        /// The axial position of the station before it (m).
+        previous_z_m: f64,
+        /// The smallest spacing accepted (m).
+        min_spacing_m: f64,
+    },
+    /// A limb dimension is not finite or lies outside the range a limb can have.
+    #[error("{what} of limb station {index} is {} m: it must be finite and within [{}, {}] m", num(*.value_m), num(*.min_m), num(*.max_m))]
+    StationOutOfRange {
+        /// Which dimension (`"semi-axis a"`, `"semi-axis b"`, `"axial position"`).
+        what: &'static str,
+        /// Index of the offending station.
+        index: usize,
+        /// The value given (m).
+        value_m: f64,
+        /// Smallest accepted value (m).
+        min_m: f64,
+        /// Largest accepted value (m).
+        max_m: f64,
+    },
+    /// A length is not finite or lies outside its accepted range.
+    #[error("{what} is {} m: it must be finite and within [{}, {}] m", num(*.value_m), num(*.min_m), num(*.max_m))]
+    LengthOutOfRange {
+        /// Which length.
+        what: &'static str,
+        /// The value given (m).
+        value_m: f64,
+        /// Smallest accepted value (m).
+        min_m: f64,
+        /// Largest accepted value (m).
+        max_m: f64,
+    },
     /// A length that must be positive was not.
-    #[error("{what} must be positive and finite, got {value}")]
-    NonPositive { what: &'static str, value: f64 },
+    #[error("{what} must be positive and finite, got {}", num(*.value))]
+    NonPositive {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given (SI).
+        value: f64,
+    },
     /// A grid needs at least one cell each way.
     #[error("a cell grid needs at least one cell around the arc and along the axis (got {n_arc} x {n_axial})")]
-    EmptyGrid { n_arc: usize, n_axial: usize },
+    EmptyGrid {
+        /// Cells around the arc.
+        n_arc: usize,
+        /// Cells along the axis.
+        n_axial: usize,
+    },
+    /// A grid may not have more than [`MAX_CELLS`](crate::cuff_grid::MAX_CELLS) cells.
+    #[error("a cell grid of {n_arc} x {n_axial} cells is more than the {max} allowed: use a coarser resolution")]
+    GridTooLarge {
+        /// Cells around the arc.
+        n_arc: usize,
+        /// Cells along the axis.
+        n_axial: usize,
+        /// The most cells allowed.
+        max: usize,
+    },
     /// A solid's wrap angle must lie strictly between 0 and a full turn.
-    #[error("the wrap angle must lie in (0, 2π) rad, i.e. (0, 360)°, got {wrap_rad} rad")]
-    WrapOutOfRange { wrap_rad: f64 },
+    #[error("the wrap angle must lie in (0, 2π) rad, i.e. (0, 360)°, got {} rad", num(*.wrap_rad))]
+    WrapOutOfRange {
+        /// The wrap angle given (rad).
+        wrap_rad: f64,
+    },
     /// A value that must be a finite number was not.
-    #[error("{what} must be finite, got {value}")]
-    NotFinite { what: &'static str, value: f64 },
+    #[error("{what} must be finite, got {}", num(*.value))]
+    NotFinite {
+        /// Which quantity.
+        what: &'static str,
+        /// The value given (SI).
+        value: f64,
+    },
     /// A solid between two concentric radii needs `0 < inner < outer`.
-    #[error("the inner radius ({inner_m} m) must be positive and smaller than the outer radius ({outer_m} m): check the shell radius against the foam thickness")]
-    RadiiOrder { inner_m: f64, outer_m: f64 },
+    #[error("the inner radius ({} m) must be positive and smaller than the outer radius ({} m): check the shell radius against the foam thickness", num(*.inner_m), num(*.outer_m))]
+    RadiiOrder {
+        /// The inner radius given (m).
+        inner_m: f64,
+        /// The outer radius given (m).
+        outer_m: f64,
+    },
     /// The edge flare (fillet) radius must fit inside the shell's section.
-    #[error("the edge flare radius must lie in [0, {max_m}) m (below the shell thickness and half the cuff width), got {flare_m} m")]
-    FlareOutOfRange { flare_m: f64, max_m: f64 },
+    #[error("the edge flare radius must lie in [0, {}) m (below the shell thickness and half the cuff width), got {} m", num(*.max_m), num(*.flare_m))]
+    FlareOutOfRange {
+        /// The flare radius given (m).
+        flare_m: f64,
+        /// The bound it must stay below (m).
+        max_m: f64,
+    },
     /// The chord tolerance asked for more segments than a mesh may have.
-    #[error("a chord tolerance of {tolerance_m} m needs {segments} segments (at most {max} allowed): use a coarser tolerance")]
+    #[error("a chord tolerance of {} m needs {} segments (at most {max} allowed): use a coarser tolerance", num(*.tolerance_m), num(*.segments))]
     MeshTooFine {
+        /// The chord tolerance given (m).
         tolerance_m: f64,
+        /// The segments (or vertices) it would need.
         segments: f64,
+        /// The most allowed.
         max: usize,
     },
     /// Encoding a mesh as STL failed.
     #[error("cannot encode the mesh as STL: {message}")]
-    StlWrite { message: String },
+    StlWrite {
+        /// The encoder's message.
+        message: String,
+    },
     /// A feature of a printable solid is below the smallest printable size.
-    #[error("{what} is {value_m} m, under the smallest printable feature ({min_m} m)")]
+    #[error("{what} is {} m, under the smallest printable feature ({} m)", num(*.value_m), num(*.min_m))]
     TooSmall {
+        /// Which feature.
         what: &'static str,
+        /// Its size (m).
         value_m: f64,
+        /// The smallest printable feature (m).
         min_m: f64,
     },
+}
+
+/// A number for a message: plain when it reads well (`0.038`, `400`), in exponent form when it
+/// is very large or very small (`1e305`, `1e-6`) so the message stays one readable line.
+fn num(x: f64) -> String {
+    let ax = x.abs();
+    if x == 0.0 || !x.is_finite() || (1e-4..1e6).contains(&ax) {
+        format!("{x}")
+    } else {
+        format!("{x:e}")
+    }
 }
