@@ -29,6 +29,7 @@ use crate::foundation::ladder::indent::{solve_with, ValidCase};
 use crate::foundation::ladder::validate::read_fe_cases;
 use crate::foundation::ladder::{auto, Body, Fidelity as LadderFidelity, Indenter, Model};
 use crate::foundation::winkler;
+use crate::optimise::config;
 use crate::optimise::space::DesignSpace;
 use crate::optimise::sweep::{plan, sweep_csv, Sampling, Shard};
 use crate::strap::scene::{
@@ -276,6 +277,22 @@ fn read_scene(dir: &Path, file: &str) -> Result<SceneFile, BenchError> {
         case: file.into(),
         reason: e.to_string(),
     })
+}
+
+/// Read, parse and validate a design space and the base scene it names.
+fn read_space(path: &Path) -> Result<DesignSpace, BenchError> {
+    let fail = |reason: String| BenchError::Input {
+        path: path.display().to_string(),
+        reason,
+    };
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| fail(format!("cannot read {}: {e}", p.display())))
+    };
+    let file = path.display().to_string();
+    let raw = config::parse(&read(path)?, &file).map_err(|e| fail(e.to_string()))?;
+    let base_path = raw.base_path(path);
+    let base_text = read(&base_path)?;
+    config::validate(&raw, &file, &base_text, base_path).map_err(|e| fail(e.to_string()))
 }
 
 fn stripped(raw: &SceneFile) -> SceneFile {
@@ -909,10 +926,7 @@ pub fn winkler_eval(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<EvalRow
 pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, BenchError> {
     let path = cfg.designs_dir.join("h3-shank-space.ron");
     progress("sweep: h3-shank-space.ron");
-    let space = DesignSpace::from_path(&path).map_err(|e| BenchError::Input {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
+    let space = read_space(&path)?;
     let designs = if cfg.quick { 16 } else { 256 };
     let p = plan(
         &space,
@@ -970,10 +984,7 @@ pub fn space_presets(
 ) -> Result<(Vec<SpaceRow>, usize, String), BenchError> {
     let path = cfg.designs_dir.join("h3-shank-space.ron");
     progress("presets over h3-shank-space.ron");
-    let space = DesignSpace::from_path(&path).map_err(|e| BenchError::Input {
-        path: path.display().to_string(),
-        reason: e.to_string(),
-    })?;
+    let space = read_space(&path)?;
     let (designs, sizes): (usize, &[CellSize]) = if cfg.quick {
         (4, &SCENE_SIZES_QUICK)
     } else {

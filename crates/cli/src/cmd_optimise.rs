@@ -40,6 +40,18 @@ pub struct OptimiseArgs {
     pub no_pictures: bool,
 }
 
+/// Read, parse and validate a design space and the base scene it names.
+pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| input(format!("cannot read {}: {e}", p.display())))
+    };
+    let file = path.display().to_string();
+    let raw = cuff_optimise::config::parse(&read(path)?, &file).map_err(input)?;
+    let base_path = raw.base_path(path);
+    let base_text = read(&base_path)?;
+    cuff_optimise::config::validate(&raw, &file, &base_text, base_path).map_err(input)
+}
+
 /// Build the rayon pool of `--threads` (none: the global pool).
 pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>, Failure> {
     match threads {
@@ -199,7 +211,7 @@ fn solve_raw(raw: &SceneFile, file: &str) -> Result<(Scene, Solution), Failure> 
 
 pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let space = DesignSpace::from_path(&args.space).map_err(input)?;
+    let space = load_space(&args.space)?;
     if args.max_evals == Some(0) {
         return Err(Failure::Input("--max-evals = 0: give at least 1".into()));
     }
@@ -289,7 +301,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         space: args.space.display().to_string(),
         base_scene: base_file,
         solver: result.solver.clone(),
-        termination: result.termination.clone(),
+        termination: result.termination.to_string(),
         evaluations: result.evaluations,
         solved: result.solved,
         resumed_from_checkpoint: result.resumed,

@@ -3,7 +3,7 @@
 
 use crate::output::{ensure_dir, write_atomic};
 use crate::Failure;
-use cuff_optimise::{plan, sweep_csv, DesignSpace, Sampling, Shard};
+use cuff_optimise::{plan, sweep_csv, Sampling, Shard};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::path::PathBuf;
 use std::time::Instant;
@@ -35,7 +35,7 @@ pub struct SweepArgs {
 
 pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let space = DesignSpace::from_path(&args.space).map_err(|e| Failure::Input(e.to_string()))?;
+    let space = crate::cmd_optimise::load_space(&args.space)?;
     let sampling = match (args.grid, args.lhs, args.seed) {
         (Some(n), None, _) => Sampling::Grid(n),
         (None, Some(n), Some(seed)) => Sampling::Lhs { samples: n, seed },

@@ -1,30 +1,50 @@
 //! Design optimisation of cuffs: the outer loop over a scene.
 //!
-//! * [`space`]: design spaces — which scene parameters vary (shell radius of curvature or its
-//!   conformity offset from the limb, wrap angle, axial width, foam layer thicknesses and
-//!   materials, strap tension) and their bounds; parse → validate, errors naming the field.
+//! * [`config`]: design-space files — which scene parameters vary (shell radius of curvature or
+//!   its conformity offset from the limb, wrap angle, axial width, edge flare, foam layer
+//!   thicknesses and materials, strap tension) and their bounds; parse → validate, errors
+//!   naming the field, every number inside a physical range.
+//! * [`space`]: the validated space, and how a design (a point of the unit cube) becomes a
+//!   scene.
 //! * [`objective`]: worst peak pressure and CoP shift over cuffs and load cases, weighted or as
 //!   a Pareto front; constraints (no separation or slip, displacement, peak and strap skin
 //!   pressure, an envelope) compared feasibility first.
 //! * [`solvers`]: argmin's Nelder–Mead and particle swarm, evaluations in parallel on rayon,
-//!   deterministic for any thread count, with a progress hook and a resumable checkpoint.
+//!   deterministic for any thread count, within an evaluation budget, with a progress hook and
+//!   a resumable checkpoint.
 //! * [`sweep`]: grid and Latin-hypercube sweeps, sharded across machines, merged byte for byte.
 //!
+//! Imports inside the crate run one way (an arrow: "uses"), with no circle:
+//!
+//! ```text
+//!   config ──► space ──► objective ◄── solvers, sweep
+//!     │          ▲                          │
+//!     └──────────┴──────────────────────────┘   (solvers and sweep use space too)
+//!   error ◄── every module
+//! ```
+//!
+//! that is: `objective` uses nothing of the crate; `space` uses `objective`; `config` uses
+//! `space` and `objective`; `solvers` and `sweep` use `space` and `objective`; none of them
+//! uses `config` but through the [`DesignSpace`] it builds.
+//!
 //! It sees only "parameters in, scores out": it calls `cuff-strap` to evaluate a scene and knows
-//! nothing of terminals; it reads the space and base scene it is pointed at and writes no files.
-//! Not yet a parameter: a foam thickness profile around the arc (the scene model has one
-//! thickness per layer) and the shell's edge flare (scenes do not carry one yet).
+//! nothing of terminals; it reads no files and writes none (the caller reads the space and its
+//! base scene and hands over their texts). Not yet a parameter: a foam thickness profile around
+//! the arc (the scene model has one thickness per layer).
 
+#![warn(missing_docs)]
+
+pub mod config;
 pub mod error;
 pub mod objective;
 pub mod solvers;
 pub mod space;
 pub mod sweep;
 
-pub use error::SpaceError;
-pub use objective::{evaluate, Constraints, EvalStatus, Metrics, Objective};
+pub use error::OptimiseError;
+pub use objective::{evaluate, Constraints, EvalStatus, Failure, Metrics, Objective};
 pub use solvers::{
-    optimise, Checkpoint, OptimiseOptions, OptimiseResult, Progress, ProgressSink, SolverChoice,
+    optimise, Checkpoint, OptimiseOptions, OptimiseResult, Progress, ProgressSink, Termination,
 };
-pub use space::{DesignSpace, Parameter, Value};
+pub use space::{DesignSpace, Parameter, SolverChoice, Value};
 pub use sweep::{merge, plan, sweep_csv, Plan, Sampling, Shard};

@@ -18,8 +18,6 @@
 //! `INFEASIBLE_OFFSET + V`. A design whose scene is invalid or whose solve fails scores
 //! `FAILED_SCORE`, worse than any infeasible design.
 
-use crate::error::SpaceError;
-use crate::space::Check;
 use cuff_strap::equilibrium::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
 use cuff_strap::securing::{secure, Solution};
@@ -43,66 +41,18 @@ pub const INFEASIBLE_OFFSET: f64 = 1.0e6;
 /// Score of a design whose scene is invalid or whose solve failed.
 pub const FAILED_SCORE: f64 = 1.0e9;
 
-/// The objective block as written.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Objective")]
-pub struct ObjectiveFile {
-    /// Weight of the worst peak pressure (per kPa), default 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub peak_weight: Option<f64>,
-    /// Weight of the worst CoP shift (per mm), default 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cop_shift_weight: Option<f64>,
-    /// Pareto mode: this many weighted searches from pure peak to pure CoP shift, and the
-    /// non-dominated set of everything evaluated.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pareto_points: Option<usize>,
-}
-
 /// The validated objective.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Objective {
+    /// `w_P`: weight of the worst peak pressure, per kPa (`0..=MAX_WEIGHT`).
     pub peak_weight: f64,
+    /// `w_C`: weight of the worst CoP shift, per mm (`0..=MAX_WEIGHT`).
     pub cop_shift_weight: f64,
     /// `Some(n)`: Pareto mode with `n` weighted searches.
     pub pareto_points: Option<usize>,
 }
 
 impl Objective {
-    pub(crate) fn from_file(
-        f: Option<&ObjectiveFile>,
-        ck: &Check,
-    ) -> Result<Objective, SpaceError> {
-        let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
-        let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
-        for (name, w) in [
-            ("objective.peak_weight", peak_weight),
-            ("objective.cop_shift_weight", cop_shift_weight),
-        ] {
-            if !(w.is_finite() && w >= 0.0) {
-                return Err(ck.err(name, w, "a weight must be finite and ≥ 0"));
-            }
-        }
-        if peak_weight == 0.0 && cop_shift_weight == 0.0 {
-            return Err(ck.err(
-                "objective.peak_weight",
-                0,
-                "both weights are 0: nothing to minimise",
-            ));
-        }
-        let pareto_points = f.and_then(|f| f.pareto_points);
-        if let Some(n) = pareto_points {
-            if !(2..=100).contains(&n) {
-                return Err(ck.err("objective.pareto_points", n, "must lie in 2..=100"));
-            }
-        }
-        Ok(Objective {
-            peak_weight,
-            cop_shift_weight,
-            pareto_points,
-        })
-    }
-
     /// Weights `(w_P, w_C)` of the searches: the file's, or in Pareto mode `n` evenly spaced
     /// from `(1, 0)` to `(0, 1)` (CoP weight per mm against peak per kPa).
     pub fn search_weights(&self) -> Vec<(f64, f64)> {
@@ -118,83 +68,24 @@ impl Objective {
     }
 }
 
-/// The constraints block as written; every limit is optional.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Constraints")]
-pub struct ConstraintsFile {
-    /// Default [`DEFAULT_MAX_PEAK_PRESSURE_KPA`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_peak_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_strap_skin_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_DISPLACEMENT_MM`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_displacement_mm: Option<f64>,
-    /// Largest distance of the shell's outer face from the limb axis (mm); default no envelope.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_outer_extent_mm: Option<f64>,
-    /// Allow a cuff to separate fully under a load case (default false).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub allow_separation: Option<bool>,
-    /// Allow a cuff to slip under a load case (default false).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub allow_slip: Option<bool>,
-}
-
 /// Validated constraints (display units, as in the file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constraints {
+    /// Limit on the worst peak cell pressure (kPa).
     pub max_peak_pressure_kpa: f64,
+    /// Limit on the largest strap skin pressure (kPa).
     pub max_strap_skin_pressure_kpa: f64,
+    /// Limit on the limb's displacement under a load case (mm).
     pub max_displacement_mm: f64,
+    /// Envelope: limit on the shell's outer face's distance from the limb axis (mm), if any.
     pub max_outer_extent_mm: Option<f64>,
+    /// A cuff may separate fully under a load case.
     pub allow_separation: bool,
+    /// A cuff may slip under a load case.
     pub allow_slip: bool,
 }
 
 impl Constraints {
-    pub(crate) fn from_file(
-        f: Option<&ConstraintsFile>,
-        ck: &Check,
-    ) -> Result<Constraints, SpaceError> {
-        let d = ConstraintsFile::default();
-        let f = f.unwrap_or(&d);
-        let positive = |name: &str, v: f64| -> Result<f64, SpaceError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(ck.err(
-                    format!("constraints.{name}"),
-                    v,
-                    "a limit must be finite and > 0",
-                ))
-            }
-        };
-        Ok(Constraints {
-            max_peak_pressure_kpa: positive(
-                "max_peak_pressure_kpa",
-                f.max_peak_pressure_kpa
-                    .unwrap_or(DEFAULT_MAX_PEAK_PRESSURE_KPA),
-            )?,
-            max_strap_skin_pressure_kpa: positive(
-                "max_strap_skin_pressure_kpa",
-                f.max_strap_skin_pressure_kpa
-                    .unwrap_or(DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA),
-            )?,
-            max_displacement_mm: positive(
-                "max_displacement_mm",
-                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
-            )?,
-            max_outer_extent_mm: match f.max_outer_extent_mm {
-                Some(v) => Some(positive("max_outer_extent_mm", v)?),
-                None => None,
-            },
-            allow_separation: f.allow_separation.unwrap_or(false),
-            allow_slip: f.allow_slip.unwrap_or(false),
-        })
-    }
-
     /// Total normalised violation `V ≥ 0` of solved metrics (0: every constraint met).
     pub fn violation(&self, m: &Metrics) -> f64 {
         let excess = |g: f64, limit: f64| (g / limit - 1.0).max(0.0);
@@ -227,10 +118,11 @@ impl Constraints {
 pub enum EvalStatus {
     /// Secured, every load case converged.
     Solved,
-    /// The scene of the design is invalid (e.g. the foam is thicker than the shell radius).
+    /// The scene of the design is invalid (e.g. the foam is thicker than the shell radius): the
+    /// scene validation's message.
     Invalid(String),
-    /// The securing-in or a load case did not converge (the solver's status).
-    Failed(String),
+    /// The securing-in or a load case did not converge, or the limb is not held.
+    Failed(Failure),
 }
 
 impl EvalStatus {
@@ -244,9 +136,87 @@ impl EvalStatus {
     }
 }
 
+/// Why a valid design could not be solved. `Display` gives the sentence the CLI reports.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Failure {
+    /// Securing the limb into the cuffs ended with this solver status.
+    Securing(#[serde(with = "status_serde")] SolveStatus),
+    /// Securing converged but the limb is not held (no tension or no contact).
+    NotHeld,
+    /// Some load cases could not be evaluated at all.
+    LoadCasesMissing {
+        /// Load cases evaluated.
+        evaluated: usize,
+        /// Load cases in the scene.
+        total: usize,
+    },
+    /// A load case ended with this solver status.
+    LoadCase {
+        /// The load case's name.
+        name: String,
+        /// How its solve ended.
+        #[serde(with = "status_serde")]
+        status: SolveStatus,
+    },
+}
+
+impl Failure {
+    /// The solver status behind the failure, when a solve ended early.
+    pub fn status(&self) -> Option<SolveStatus> {
+        match self {
+            Failure::Securing(s) | Failure::LoadCase { status: s, .. } => Some(*s),
+            Failure::NotHeld | Failure::LoadCasesMissing { .. } => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Securing(s) => write!(f, "{s:?}"),
+            Failure::NotHeld => f.write_str("the limb is not held (no tension or no contact)"),
+            Failure::LoadCasesMissing { evaluated, total } => write!(
+                f,
+                "{} of {total} load cases could not be evaluated",
+                total.saturating_sub(*evaluated)
+            ),
+            Failure::LoadCase { name, status } => write!(f, "load case {name:?}: {status:?}"),
+        }
+    }
+}
+
+/// A solver status in a checkpoint: its variant name (`"MaxIterations"`), parsed back from
+/// the list of every variant. `SolveStatus` itself carries no serde (it lives in `cuff-strap`).
+mod status_serde {
+    use cuff_strap::equilibrium::SolveStatus;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    /// Every status, for parsing a name back.
+    const ALL: [SolveStatus; 6] = [
+        SolveStatus::Converged,
+        SolveStatus::MaxIterations,
+        SolveStatus::StrapUnroutable,
+        SolveStatus::NoContact,
+        SolveStatus::DoesNotFit,
+        SolveStatus::ContactFailed,
+    ];
+
+    pub(super) fn serialize<S: Serializer>(s: &SolveStatus, ser: S) -> Result<S::Ok, S::Error> {
+        ser.serialize_str(&format!("{s:?}"))
+    }
+
+    pub(super) fn deserialize<'de, D: Deserializer<'de>>(de: D) -> Result<SolveStatus, D::Error> {
+        let name = String::deserialize(de)?;
+        ALL.into_iter()
+            .find(|s| format!("{s:?}") == name)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown solver status {name:?}")))
+    }
+}
+
 /// What an evaluation measured (display units; zeros when not solved).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
+    /// Whether the design was solved.
     pub status: EvalStatus,
     /// Worst peak cell pressure over cuffs, the secured state and every load case.
     pub worst_peak_pressure_kpa: f64,
@@ -296,11 +266,6 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
     }
 }
 
-/// The solver status as a word (its variant name), robust to new variants.
-fn status_word(s: SolveStatus) -> String {
-    format!("{s:?}")
-}
-
 /// Largest distance from the limb axis of cuff `ci`'s shell outer face (m): the maximum of
 /// `|c + R_o u(θ)|` over the arc `θ ∈ [φ − W/2, φ + W/2]`, reached at an arc end or where
 /// `u(θ)` points along the shell centre `c`.
@@ -328,31 +293,27 @@ pub fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
 
 /// Metrics of a solved scene.
 pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
-    if !sol.converged() || !sol.held {
-        let why = if sol.converged() {
-            "the limb is not held (no tension or no contact)".to_string()
-        } else {
-            status_word(sol.status)
-        };
-        return Metrics::unsolved(EvalStatus::Failed(why));
+    if !sol.converged() {
+        return Metrics::unsolved(EvalStatus::Failed(Failure::Securing(sol.status)));
+    }
+    if !sol.held {
+        return Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
     }
     if sol.load_cases.len() != scene.load_cases.len() {
-        return Metrics::unsolved(EvalStatus::Failed(format!(
-            "{} of {} load cases could not be evaluated",
-            scene.load_cases.len() - sol.load_cases.len(),
-            scene.load_cases.len()
-        )));
+        return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCasesMissing {
+            evaluated: sol.load_cases.len(),
+            total: scene.load_cases.len(),
+        }));
     }
     if let Some(lc) = sol
         .load_cases
         .iter()
         .find(|l| l.status != SolveStatus::Converged)
     {
-        return Metrics::unsolved(EvalStatus::Failed(format!(
-            "load case {:?}: {}",
-            lc.name,
-            status_word(lc.status)
-        )));
+        return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCase {
+            name: lc.name.clone(),
+            status: lc.status,
+        }));
     }
     let secured_peak = sol
         .cuffs
@@ -452,7 +413,7 @@ mod tests {
         m.worst_peak_pressure_kpa = 40.0;
         m.separations = 1;
         assert_eq!(score(&m, &c, (1.0, 0.0)), INFEASIBLE_OFFSET + 1.0);
-        let failed = Metrics::unsolved(EvalStatus::Failed("x".into()));
+        let failed = Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
         assert_eq!(score(&failed, &c, (1.0, 0.0)), FAILED_SCORE);
         assert!(feasible < over && over < FAILED_SCORE);
     }

@@ -15,7 +15,7 @@
 //! same bytes: merging the shards of a sweep reproduces the unsharded CSV exactly, whatever the
 //! thread counts.
 
-use crate::error::SpaceError;
+use crate::error::OptimiseError;
 use crate::objective::{evaluate, score, Metrics};
 use crate::space::{DesignSpace, Value};
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
@@ -33,14 +33,23 @@ pub const PROGRESS_CHUNK: usize = 64;
 /// How designs are sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Sampling {
+    /// Every combination of this many levels per continuous parameter.
     Grid(usize),
-    Lhs { samples: usize, seed: u64 },
+    /// A Latin hypercube.
+    Lhs {
+        /// Designs (`1..=MAX_DESIGNS`).
+        samples: usize,
+        /// Seed of its draws.
+        seed: u64,
+    },
 }
 
 /// Which part of the plan this run evaluates (`index` is 1-based, `index ≤ count`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Shard {
+    /// Which shard, from 1.
     pub index: usize,
+    /// How many shards.
     pub count: usize,
 }
 
@@ -49,8 +58,8 @@ impl Shard {
     pub const ALL: Shard = Shard { index: 1, count: 1 };
 
     /// Parse `K/N`.
-    pub fn parse(s: &str) -> Result<Shard, SpaceError> {
-        let err = || SpaceError::Sweep {
+    pub fn parse(s: &str) -> Result<Shard, OptimiseError> {
+        let err = || OptimiseError::Sweep {
             field: "--shard".into(),
             value: s.to_string(),
             expected: "K/N with 1 ≤ K ≤ N, e.g. 2/4".into(),
@@ -64,24 +73,27 @@ impl Shard {
         Ok(Shard { index, count })
     }
 
+    /// True when design `design` belongs to this shard.
     pub fn contains(&self, design: usize) -> bool {
-        design % self.count == self.index - 1
+        // the fields are public: a hand-built `Shard { count: 0, .. }` holds nothing
+        self.count > 0 && design % self.count == self.index.wrapping_sub(1)
     }
 }
 
 /// A sweep plan: the unit points of every design.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
+    /// One unit point per design, by design index.
     pub points: Vec<Vec<f64>>,
 }
 
 /// Build the plan of a sampling over a space.
-pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError> {
+pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, OptimiseError> {
     let d = space.dimension();
     match sampling {
         Sampling::Grid(n) => {
             if n == 0 {
-                return Err(SpaceError::Sweep {
+                return Err(OptimiseError::Sweep {
                     field: "--grid".into(),
                     value: "0".into(),
                     expected: "give at least 1 level per parameter".into(),
@@ -92,7 +104,7 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError>
                 .iter()
                 .try_fold(1usize, |acc, &l| acc.checked_mul(l))
                 .filter(|&t| t <= MAX_DESIGNS)
-                .ok_or_else(|| SpaceError::Sweep {
+                .ok_or_else(|| OptimiseError::Sweep {
                     field: "--grid".into(),
                     value: n.to_string(),
                     expected: format!(
@@ -103,6 +115,8 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError>
             let points = (0..total)
                 .map(|i| {
                     let mut rest = i;
+                    // `levels` has one entry per parameter, each ≥ 1 (`n ≥ 1`, and config
+                    // rejects an empty choice list), so the indexing and `%` cannot panic
                     let mut digits = vec![0usize; d];
                     for j in (0..d).rev() {
                         digits[j] = rest % levels[j];
@@ -121,7 +135,7 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError>
         }
         Sampling::Lhs { samples, seed } => {
             if samples == 0 || samples > MAX_DESIGNS {
-                return Err(SpaceError::Sweep {
+                return Err(OptimiseError::Sweep {
                     field: "--lhs".into(),
                     value: samples.to_string(),
                     expected: format!("must lie in 1..={MAX_DESIGNS}"),
@@ -142,6 +156,7 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError>
                     .collect();
                 columns.push(col);
             }
+            // every column holds `samples` strata
             let points = (0..samples)
                 .map(|i| columns.iter().map(|c| c[i]).collect())
                 .collect();
@@ -150,19 +165,29 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, SpaceError>
     }
 }
 
+/// A uniform draw in `[0, 1)` (the swarm's draw).
 fn unit(rng: &mut Xoshiro256PlusPlus) -> f64 {
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    crate::solvers::particle_swarm::uniform(rng)
 }
 
-/// Uniform integer in `0..n` by rejection (no modulo bias).
+/// Draws [`bounded`] makes before it gives up rejecting. A draw is rejected with probability
+/// `(2⁶⁴ mod n) / 2⁶⁴ < n / 2⁶⁴ ≤ 6·10⁻¹² ` for `n ≤ MAX_DESIGNS`, so 16 rejections in a row
+/// (probability below 10⁻¹⁸⁰) never happen in practice; the budget only bounds the loop.
+const BOUNDED_DRAW_BUDGET: usize = 16;
+
+/// Uniform integer in `0..n` (`n ≥ 1`) by rejection (no modulo bias), within
+/// [`BOUNDED_DRAW_BUDGET`] draws (then the last draw's remainder, biased by at most `n / 2⁶⁴`).
 fn bounded(rng: &mut Xoshiro256PlusPlus, n: u64) -> u64 {
+    let n = n.max(1);
     let zone = u64::MAX - (u64::MAX % n);
-    loop {
-        let x = rng.next_u64();
+    let mut x = rng.next_u64();
+    for _ in 1..BOUNDED_DRAW_BUDGET {
         if x < zone {
-            return x % n;
+            break;
         }
+        x = rng.next_u64();
     }
+    x % n
 }
 
 /// Metric columns of a sweep CSV.
@@ -266,16 +291,16 @@ pub fn sweep_csv(
 
 /// Merge sweep CSVs (`(file name, text)`): headers must match; rows are sorted by
 /// `design_index`; duplicates and gaps (a missing shard) are errors.
-pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
+pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
     let Some((first_name, first)) = files.first() else {
-        return Err(SpaceError::Merge {
+        return Err(OptimiseError::Merge {
             file: "(none)".into(),
             message: "give at least one CSV file to merge".into(),
         });
     };
     let head = first.lines().next().unwrap_or_default().to_string();
     if !head.starts_with("design_index") {
-        return Err(SpaceError::Merge {
+        return Err(OptimiseError::Merge {
             file: first_name.clone(),
             message: "not a sweep CSV: its header does not start with design_index".into(),
         });
@@ -285,7 +310,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
         let mut lines = text.lines();
         let h = lines.next().unwrap_or_default();
         if h != head {
-            return Err(SpaceError::Merge {
+            return Err(OptimiseError::Merge {
                 file: name.clone(),
                 message: format!(
                     "its header differs from {first_name}'s (another design space?):\n  {h}\n  {head}"
@@ -300,7 +325,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
                 .split(',')
                 .next()
                 .and_then(|s| s.parse::<usize>().ok())
-                .ok_or_else(|| SpaceError::Merge {
+                .ok_or_else(|| OptimiseError::Merge {
                     file: name.clone(),
                     message: format!("line {}: no design_index in {line:?}", ln + 2),
                 })?;
@@ -310,7 +335,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
     rows.sort_by_key(|r| r.0);
     for w in rows.windows(2) {
         if w[0].0 == w[1].0 {
-            return Err(SpaceError::Merge {
+            return Err(OptimiseError::Merge {
                 file: w[1].2.to_string(),
                 message: format!(
                     "design_index {} appears twice (also in {}): the same shard given twice?",
@@ -321,7 +346,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, SpaceError> {
     }
     for (expect, r) in rows.iter().enumerate() {
         if r.0 != expect {
-            return Err(SpaceError::Merge {
+            return Err(OptimiseError::Merge {
                 file: r.2.to_string(),
                 message: format!(
                     "design_index {expect} is missing (next is {}): is a shard missing?",

@@ -2,10 +2,10 @@
 //! resume, shard/merge byte equality, and bad design spaces.
 
 use cuff_optimise::objective::evaluate;
-use cuff_optimise::space::{parse_space, validate_space};
+use cuff_optimise::config::{parse, validate};
 use cuff_optimise::{
-    merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseOptions, Sampling, Shard,
-    SolverChoice, SpaceError,
+    merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseError, OptimiseOptions,
+    Sampling, Shard, SolverChoice,
 };
 use cuff_strap::scene::{parse_scene, to_ron};
 use std::path::{Path, PathBuf};
@@ -14,8 +14,17 @@ fn designs() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
 }
 
+/// Read a space file and its base scene (the library reads no files).
+fn load(path: &Path) -> Result<DesignSpace, OptimiseError> {
+    let file = path.display().to_string();
+    let raw = parse(&std::fs::read_to_string(path).expect("space file"), &file)?;
+    let base_path = raw.base_path(path);
+    let base_text = std::fs::read_to_string(&base_path).expect("base scene");
+    validate(&raw, &file, &base_text, base_path)
+}
+
 fn h3_space() -> DesignSpace {
-    DesignSpace::from_path(&designs().join("h3-shank-space.ron")).expect("shipped space is valid")
+    load(&designs().join("h3-shank-space.ron")).expect("shipped space is valid")
 }
 
 fn pool(n: usize) -> rayon::ThreadPool {
@@ -221,12 +230,11 @@ fn grid_and_lhs_plans_are_deterministic_and_cover_the_bounds() {
     }
 }
 
-fn space_from_text(text: &str) -> Result<DesignSpace, SpaceError> {
-    let raw = parse_space(text, "test-space.ron")?;
+fn space_from_text(text: &str) -> Result<DesignSpace, OptimiseError> {
+    let raw = parse(text, "test-space.ron")?;
     let base_path = PathBuf::from(&raw.base);
     let base_text = std::fs::read_to_string(&base_path).expect("base scene");
-    let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
-    validate_space(&raw, "test-space.ron", base, base_path)
+    validate(&raw, "test-space.ron", &base_text, base_path)
 }
 
 #[test]
@@ -337,11 +345,10 @@ fn the_readme_design_space_example_is_valid() {
         .expect("a DesignSpace block in the README")
         + "```ron\n".len();
     let end = start + readme[start..].find("```").expect("block end");
-    let raw = parse_space(&readme[start..end], "README.md").expect("README space parses");
+    let raw = parse(&readme[start..end], "README.md").expect("README space parses");
     let base_path = designs().join(&raw.base);
     let base_text = std::fs::read_to_string(&base_path).expect("base scene");
-    let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
-    let space = validate_space(&raw, "README.md", base, base_path).expect("README space is valid");
+    let space = validate(&raw, "README.md", &base_text, base_path).expect("README space is valid");
     assert_eq!(space.dimension(), 8);
     assert!(space.has_discrete());
 }

@@ -1,14 +1,12 @@
-//! The search: argmin's Nelder–Mead and particle swarm over a design space's unit cube.
+//! The search: argmin's Nelder–Mead and particle swarm over a design space's unit cube, and the
+//! driver they share (evaluation log, budget, progress, checkpoint).
 //!
-//! The optimisers minimise [`score`](crate::objective::score) (feasibility first) of the design
-//! at `u ∈ [0, 1]^d`. A point outside the cube is evaluated at its clamp, plus
+//! The optimisers minimise [`score`] (feasibility first) of the design at `u ∈ [0, 1]^d`. A
+//! point outside the cube is evaluated at its clamp, plus
 //! `OUT_OF_BOX_PENALTY · Σ |u − clamp(u)|`, so Nelder–Mead is drawn back inside.
 //!
-//! * **Nelder–Mead** (`argmin::solver::neldermead`) for continuous spaces: the simplex starts
-//!   at the base scene's values with steps of `SIMPLEX_STEP` of each range (inwards at a bound).
-//! * **Particle swarm** (`argmin::solver::particleswarm`) when a parameter is discrete (the
-//!   default `Auto` choice), or when asked: particle 0 is the base design, the others and the
-//!   swarm's random draws come from a Xoshiro256++ generator seeded with the space's `seed`.
+//! * [`nelder_mead`] for continuous spaces, from the base scene's values.
+//! * [`particle_swarm`] when a parameter is discrete (the default `Auto` choice), or when asked.
 //!
 //! **Determinism.** Evaluations of a batch (the swarm's particles, the initial simplex) run in
 //! parallel on the current rayon pool and are collected in index order, never in completion
@@ -16,7 +14,10 @@
 //! scores and the answer are the same for any thread count.
 //!
 //! **Budget.** The run stops before an iteration that could exceed `max_evals` evaluations
-//! (a swarm iteration costs one per particle, a Nelder–Mead step at most `d + 2`).
+//! (a swarm iteration costs one per particle, a Nelder–Mead step at most `d + 2`), and argmin's
+//! own iteration cap is `max_evals` too (every iteration evaluates at least one design), so a
+//! search ends after at most `max_evals` evaluations and says so in [`Termination`]. In Pareto
+//! mode the budget is shared evenly between the weighted searches.
 //!
 //! **Checkpoint and resume.** Every distinct design evaluated is logged with its metrics, in the
 //! order first asked for ([`Checkpoint`]). A run given a checkpoint answers the designs it holds
@@ -25,49 +26,30 @@
 //! run would have. The library hands checkpoints to a [`ProgressSink`]; writing them is the
 //! caller's business.
 
-use crate::error::SpaceError;
-use crate::objective::{evaluate, pareto_front, score, Metrics};
-use crate::space::DesignSpace;
-use argmin::core::observers::{Observe, ObserverMode};
+pub mod nelder_mead;
+pub mod particle_swarm;
+
+use crate::error::OptimiseError;
+use crate::objective::{evaluate, pareto_front, score, Constraints, Metrics};
+use crate::space::{DesignSpace, SolverChoice};
+use argmin::core::observers::Observe;
 use argmin::core::{
-    CostFunction, Error, Executor, IterState, PopulationState, Problem, Solver, State,
-    TerminationReason, TerminationStatus, KV,
+    CostFunction, Error, Problem, Solver, State, TerminationReason, TerminationStatus, KV,
 };
-use argmin::solver::neldermead::NelderMead;
-use argmin::solver::particleswarm::{Particle, ParticleSwarm};
-use rand_xoshiro::rand_core::{RngCore, SeedableRng};
-use rand_xoshiro::Xoshiro256PlusPlus;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
+use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Penalty per unit of distance outside the unit cube.
 pub const OUT_OF_BOX_PENALTY: f64 = 1.0e7;
-/// Initial simplex step, as a fraction of each parameter's range.
-pub const SIMPLEX_STEP: f64 = 0.25;
-/// Nelder–Mead stops when the standard deviation of the simplex's scores falls below this.
-pub const SIMPLEX_SD_TOLERANCE: f64 = 1.0e-6;
-
-/// Which optimiser to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
-pub enum SolverChoice {
-    /// Nelder–Mead when every parameter is continuous, particle swarm otherwise.
-    #[default]
-    Auto,
-    NelderMead,
-    /// Particle swarm; `particles` defaults to `max(8, 2 d)`.
-    ParticleSwarm {
-        #[serde(default, skip_serializing_if = "Option::is_none")]
-        particles: Option<usize>,
-    },
-}
 
 /// One evaluated design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Evaluated {
     /// Unit coordinates (inside the cube).
     pub point: Vec<f64>,
+    /// What the evaluation measured.
     pub metrics: Metrics,
 }
 
@@ -76,6 +58,7 @@ pub struct Evaluated {
 pub struct Checkpoint {
     /// The design space's fingerprint: a checkpoint only resumes the space it came from.
     pub fingerprint: String,
+    /// The designs, in the order first asked for.
     pub evaluations: Vec<Evaluated>,
 }
 
@@ -85,34 +68,30 @@ impl Checkpoint {
         text: &str,
         file: &str,
         space: &DesignSpace,
-    ) -> Result<Checkpoint, SpaceError> {
-        let c: Checkpoint = serde_json::from_str(text).map_err(|e| SpaceError::Checkpoint {
+    ) -> Result<Checkpoint, OptimiseError> {
+        let err = |message: String| OptimiseError::Checkpoint {
             file: file.to_string(),
-            message: format!("does not parse: {e}"),
-        })?;
+            message,
+        };
+        let c: Checkpoint =
+            serde_json::from_str(text).map_err(|e| err(format!("does not parse: {e}")))?;
         if c.fingerprint != space.fingerprint {
-            return Err(SpaceError::Checkpoint {
-                file: file.to_string(),
-                message: format!(
-                    "was written for another design space or base scene (fingerprint {} ≠ {}): \
-                     delete it or point --checkpoint elsewhere",
-                    c.fingerprint, space.fingerprint
-                ),
-            });
+            return Err(err(format!(
+                "was written for another design space or base scene (fingerprint {} ≠ {}): \
+                 delete it or point --checkpoint elsewhere",
+                c.fingerprint, space.fingerprint
+            )));
         }
         if let Some(e) = c
             .evaluations
             .iter()
             .find(|e| e.point.len() != space.dimension())
         {
-            return Err(SpaceError::Checkpoint {
-                file: file.to_string(),
-                message: format!(
-                    "holds a design of {} coordinates; the space has {}",
-                    e.point.len(),
-                    space.dimension()
-                ),
-            });
+            return Err(err(format!(
+                "holds a design of {} coordinates; the space has {}",
+                e.point.len(),
+                space.dimension()
+            )));
         }
         Ok(c)
     }
@@ -128,19 +107,23 @@ impl Checkpoint {
 pub struct Progress {
     /// Evaluations asked for so far (resumed ones included).
     pub evaluations: usize,
+    /// The evaluation budget.
     pub max_evals: usize,
-    /// Best score so far and whether that design meets every constraint.
+    /// Best score so far.
     pub best_score: f64,
+    /// Whether the best design so far meets every constraint.
     pub best_feasible: bool,
     /// Worst peak pressure of the best design so far (kPa).
     pub best_peak_kpa: f64,
-    /// Which weighted search (Pareto mode runs several) and how many.
+    /// Which weighted search this is (Pareto mode runs several), from 0.
     pub search: usize,
+    /// How many weighted searches there are.
     pub searches: usize,
 }
 
 /// Where progress and checkpoints go (the CLI draws a bar and writes the file).
 pub trait ProgressSink: Send + Sync {
+    /// Called after every iteration.
     fn progress(&self, p: &Progress);
     /// Called after every iteration with everything evaluated so far.
     fn checkpoint(&self, _c: &Checkpoint) {}
@@ -153,7 +136,37 @@ pub struct OptimiseOptions {
     pub max_evals: Option<usize>,
     /// Designs already evaluated (from a checkpoint).
     pub resume: Option<Checkpoint>,
+    /// Where progress and checkpoints go.
     pub sink: Option<Arc<dyn ProgressSink>>,
+}
+
+/// Why a search stopped. `Display` gives argmin's wording.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Termination {
+    /// The solver's own criterion was met (Nelder–Mead: the simplex's score spread).
+    Converged,
+    /// The evaluation budget ran out before the criterion was met.
+    Budget {
+        /// The budget of this search (evaluations).
+        max_evals: usize,
+    },
+    /// argmin's iteration cap (`max_evals` iterations) was reached.
+    MaxIterations,
+    /// Any other reason argmin gives, in its words.
+    Other(String),
+}
+
+impl std::fmt::Display for Termination {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Termination::Converged => f.write_str(TerminationReason::SolverConverged.text()),
+            Termination::Budget { max_evals } => {
+                write!(f, "evaluation budget ({max_evals} evaluations)")
+            }
+            Termination::MaxIterations => f.write_str(TerminationReason::MaxItersReached.text()),
+            Termination::Other(s) => f.write_str(s),
+        }
+    }
 }
 
 /// The outcome of [`optimise`].
@@ -162,33 +175,63 @@ pub struct OptimiseResult {
     /// "Nelder-Mead method" or "Particle Swarm Optimization" (argmin's names).
     pub solver: String,
     /// Why the (last) search stopped.
-    pub termination: String,
-    /// Unit point, parameter values and scene of the best design (base fidelity).
+    pub termination: Termination,
+    /// Unit point of the best design.
     pub best_point: Vec<f64>,
+    /// Scene of the best design (the base scene's fidelity).
     pub best_design: cuff_strap::scene::SceneFile,
-    /// The best design's metrics and score at the search fidelity.
+    /// The best design's metrics at the search fidelity.
     pub best: Metrics,
+    /// The best design's score under the file's weights.
     pub best_score: f64,
+    /// Whether the best design meets every constraint.
     pub best_feasible: bool,
     /// The base scene's metrics at the search fidelity.
     pub before: Metrics,
+    /// Whether the base scene meets every constraint.
     pub before_feasible: bool,
-    /// Evaluations asked for (≤ the budget), distinct designs solved in this run, and designs
-    /// answered from the resumed checkpoint.
+    /// Evaluations asked for (≤ the budget).
     pub evaluations: usize,
+    /// Distinct designs solved in this run.
     pub solved: usize,
+    /// Designs answered from the resumed checkpoint.
     pub resumed: usize,
     /// Pareto mode: indices into `checkpoint.evaluations` of the feasible non-dominated designs
     /// in (worst peak, worst CoP shift), sorted by peak.
     pub pareto: Vec<usize>,
+    /// Everything evaluated.
     pub checkpoint: Checkpoint,
 }
 
+/// How one search ended: the solver's name and why.
+pub(crate) struct SearchEnd {
+    solver: &'static str,
+    termination: Termination,
+}
+
+impl SearchEnd {
+    /// From argmin's termination reason (the budget is a `SolverExit` of [`Budgeted`]).
+    fn of(solver: &'static str, reason: Option<&TerminationReason>) -> SearchEnd {
+        let termination = match reason {
+            Some(TerminationReason::SolverConverged) => Termination::Converged,
+            Some(TerminationReason::MaxItersReached) => Termination::MaxIterations,
+            Some(r) => Termination::Other(r.text().to_string()),
+            None => Termination::Other(String::new()),
+        };
+        SearchEnd {
+            solver,
+            termination,
+        }
+    }
+}
+
+/// The bit pattern of a unit point: equal points, equal keys.
 fn key(u: &[f64]) -> Vec<u64> {
     u.iter().map(|x| x.to_bits()).collect()
 }
 
-struct Log {
+/// Every design asked for, and the bookkeeping of the budget and the best design.
+pub(crate) struct Log {
     /// Designs known (from the checkpoint or solved here), by key.
     known: HashMap<Vec<u64>, Metrics>,
     /// Index in `order` of each design asked for in this run.
@@ -200,14 +243,18 @@ struct Log {
     /// Best `(score, index into order)` of the current search.
     best: Option<(f64, usize)>,
     weights: (f64, f64),
+    /// The budget of the current search, once [`Budgeted`] stopped it.
+    budget_hit: Option<usize>,
 }
 
-/// The cost function argmin sees: the design space, shared evaluation log and weights.
-struct Cost<'a> {
+/// The cost function argmin sees: the design space and the shared evaluation log.
+pub(crate) struct Cost<'a> {
     space: &'a DesignSpace,
     log: Arc<Mutex<Log>>,
 }
 
+/// The log, even after a panicking evaluation poisoned the lock (the log stays consistent:
+/// every update is made under one lock after the evaluations).
 fn lock(log: &Mutex<Log>) -> MutexGuard<'_, Log> {
     log.lock().unwrap_or_else(|p| p.into_inner())
 }
@@ -233,7 +280,7 @@ impl Cost<'_> {
         let keys: Vec<Vec<u64>> = clamped.iter().map(|c| key(c)).collect();
         let missing: Vec<usize> = {
             let log = lock(&self.log);
-            let mut seen = std::collections::HashSet::new();
+            let mut seen = HashSet::new();
             (0..keys.len())
                 .filter(|&i| !log.known.contains_key(&keys[i]) && seen.insert(keys[i].clone()))
                 .collect()
@@ -251,10 +298,12 @@ impl Cost<'_> {
         log.requested += points.len();
         let weights = log.weights;
         let mut scores = Vec::with_capacity(points.len());
+        // `keys`, `clamped` and `penalty` are all one per point
         for (i, k) in keys.iter().enumerate() {
             let idx = match log.index.get(k) {
                 Some(&idx) => idx,
                 None => {
+                    // every key is known by now: from the checkpoint, or solved just above
                     let metrics =
                         log.known.get(k).cloned().unwrap_or_else(|| {
                             evaluate(&self.space.search_design(&clamped[i]), &file)
@@ -286,6 +335,7 @@ impl CostFunction for Cost<'_> {
     type Output = f64;
 
     fn cost(&self, u: &Vec<f64>) -> Result<f64, Error> {
+        // a batch of one point gives one score
         Ok(self.batch(std::slice::from_ref(u))[0])
     }
 
@@ -301,7 +351,7 @@ impl CostFunction for Cost<'_> {
 }
 
 /// Stops a solver before an iteration that could overrun the evaluation budget.
-struct Budgeted<S> {
+pub(crate) struct Budgeted<S> {
     inner: S,
     log: Arc<Mutex<Log>>,
     max_evals: usize,
@@ -323,33 +373,38 @@ impl<O, I: State, S: Solver<O, I>> Solver<O, I> for Budgeted<S> {
         if inner.terminated() {
             return inner;
         }
-        if lock(&self.log).requested + self.per_iteration > self.max_evals {
-            return TerminationStatus::Terminated(TerminationReason::SolverExit(format!(
-                "evaluation budget ({} evaluations)",
-                self.max_evals
-            )));
+        let mut log = lock(&self.log);
+        if log.requested + self.per_iteration > self.max_evals {
+            log.budget_hit = Some(self.max_evals);
+            return TerminationStatus::Terminated(TerminationReason::SolverExit(
+                Termination::Budget {
+                    max_evals: self.max_evals,
+                }
+                .to_string(),
+            ));
         }
         TerminationStatus::NotTerminated
     }
 }
 
 /// Forwards progress and checkpoints to the sink after every iteration.
-struct Observer {
+pub(crate) struct Observer {
     log: Arc<Mutex<Log>>,
     sink: Arc<dyn ProgressSink>,
     fingerprint: String,
     max_evals: usize,
     search: usize,
     searches: usize,
-    constraints: crate::objective::Constraints,
+    constraints: Constraints,
 }
 
 impl Observer {
     fn report(&self) {
         let (progress, checkpoint) = {
             let log = lock(&self.log);
+            // `best` indexes `order`, which only grows
             let (best_score, best) = match log.best {
-                Some((s, i)) => (s, Some(&log.order[i].metrics)),
+                Some((s, i)) => (s, log.order.get(i).map(|e| &e.metrics)),
                 None => (f64::INFINITY, None),
             };
             (
@@ -384,7 +439,8 @@ impl<I> Observe<I> for Observer {
     }
 }
 
-/// Which optimiser a space gets, and the swarm size.
+/// Which optimiser a space gets, and the evaluations of one of its iterations (the swarm size,
+/// or `d + 1` for Nelder–Mead's initial simplex).
 pub fn resolve_solver(space: &DesignSpace) -> (SolverChoice, usize) {
     let d = space.dimension();
     let particles = |p: Option<usize>| p.unwrap_or((2 * d).max(8));
@@ -400,72 +456,33 @@ pub fn resolve_solver(space: &DesignSpace) -> (SolverChoice, usize) {
     }
 }
 
-/// Initial simplex round the base point: `x0`, and `x0 ± SIMPLEX_STEP e_i` (inwards).
-fn simplex(x0: &[f64]) -> Vec<Vec<f64>> {
-    let mut s = vec![x0.to_vec()];
-    for i in 0..x0.len() {
-        let mut v = x0.to_vec();
-        v[i] = if x0[i] + SIMPLEX_STEP <= 1.0 {
-            x0[i] + SIMPLEX_STEP
-        } else {
-            x0[i] - SIMPLEX_STEP
-        };
-        s.push(v);
-    }
-    s
-}
-
-fn uniform(rng: &mut Xoshiro256PlusPlus) -> f64 {
-    // 53 random bits → [0, 1)
-    (rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-}
-
-fn argmin_error(e: Error) -> SpaceError {
-    SpaceError::Sweep {
-        field: "solver".into(),
-        value: "argmin".into(),
-        expected: format!("the optimiser failed: {e}"),
+fn argmin_error(e: Error) -> OptimiseError {
+    OptimiseError::Solver {
+        message: e.to_string(),
     }
 }
 
 /// Optimise a design space: see the module docs. Runs on the current rayon pool (wrap the call
 /// in `ThreadPool::install` to choose the thread count).
-pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseResult, SpaceError> {
+pub fn optimise(
+    space: &DesignSpace,
+    opts: &OptimiseOptions,
+) -> Result<OptimiseResult, OptimiseError> {
     let max_evals = opts.max_evals.unwrap_or(space.max_evals);
     if max_evals == 0 {
-        return Err(SpaceError::Sweep {
+        return Err(OptimiseError::Sweep {
             field: "max_evals".into(),
             value: "0".into(),
             expected: "give at least 1 evaluation".into(),
         });
     }
-    let mut known = HashMap::new();
-    if let Some(c) = &opts.resume {
-        for e in &c.evaluations {
-            known.insert(key(&e.point), e.metrics.clone());
-        }
-    }
-    let log = Arc::new(Mutex::new(Log {
-        known,
-        index: HashMap::new(),
-        order: Vec::new(),
-        requested: 0,
-        solved: 0,
-        resumed: 0,
-        best: None,
-        weights: (
-            space.objective.peak_weight,
-            space.objective.cop_shift_weight,
-        ),
-    }));
-    let x0 = space.base_point();
+    let log = Arc::new(Mutex::new(new_log(space, opts)));
     let before_file = space.base_path.display().to_string();
     let before = evaluate(&space.search_base(), &before_file);
     let (choice, per_iteration) = resolve_solver(space);
     let weights = space.objective.search_weights();
     let searches = weights.len();
-    let mut solver_name = String::new();
-    let mut termination = String::new();
+    let mut last_end: Option<SearchEnd> = None;
     let mut best_overall: Option<(f64, usize)> = None;
     for (si, w) in weights.iter().enumerate() {
         // the budget is shared evenly between the weighted searches
@@ -474,6 +491,7 @@ pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseR
             let mut l = lock(&log);
             l.weights = *w;
             l.best = None;
+            l.budget_hit = None;
         }
         let observer = opts.sink.clone().map(|sink| Observer {
             log: log.clone(),
@@ -488,119 +506,89 @@ pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseR
             space,
             log: log.clone(),
         };
-        let seed = space.seed.wrapping_add(si as u64);
-        match choice {
+        // every argmin iteration evaluates at least one design: the budget caps them too
+        let max_iters = max_evals as u64;
+        let end = match choice {
             SolverChoice::ParticleSwarm { .. } => {
+                let seed = space.seed.wrapping_add(si as u64);
+                let x0 = space.base_point();
                 let n = per_iteration;
-                if lock(&log).requested + n > budget_end {
-                    continue;
-                }
-                let mut rng = Xoshiro256PlusPlus::seed_from_u64(seed);
-                let d = space.dimension();
-                let mut positions: Vec<Vec<f64>> = vec![x0.clone()];
-                for _ in 1..n {
-                    positions.push((0..d).map(|_| uniform(&mut rng)).collect());
-                }
-                let velocities: Vec<Vec<f64>> = (0..n)
-                    .map(|_| (0..d).map(|_| 2.0 * uniform(&mut rng) - 1.0).collect())
-                    .collect();
-                let costs = cost.batch(&positions);
-                let particles: Vec<Particle<Vec<f64>, f64>> = positions
-                    .into_iter()
-                    .zip(velocities)
-                    .zip(costs)
-                    .map(|((p, v), c)| Particle::new(p, c, v))
-                    .collect();
-                let pso = ParticleSwarm::new((vec![0.0; d], vec![1.0; d]), n).with_rng_generator(
-                    Xoshiro256PlusPlus::seed_from_u64(seed ^ 0x9e37_79b9_7f4a_7c15),
-                );
-                let solver = Budgeted {
-                    inner: pso,
-                    log: log.clone(),
-                    max_evals: budget_end,
-                    per_iteration: n,
-                };
-                let mut ex = Executor::new(cost, solver).configure(|s: PopulationState<_, f64>| {
-                    s.population(particles).max_iters(max_evals as u64)
-                });
-                if let Some(o) = observer {
-                    ex = ex.add_observer(o, ObserverMode::Always);
-                }
-                let res = ex.run().map_err(argmin_error)?;
-                solver_name = "Particle Swarm Optimization".into();
-                termination = res
-                    .state()
-                    .get_termination_reason()
-                    .map(|r| r.text().to_string())
-                    .unwrap_or_default();
+                particle_swarm::run(cost, observer, &x0, n, seed, budget_end, max_iters)?
             }
             _ => {
                 let start = match best_overall {
                     Some((_, i)) => lock(&log).order[i].point.clone(),
-                    None => x0.clone(),
+                    None => space.base_point(),
                 };
-                let vertices = simplex(&start);
-                if lock(&log).requested + vertices.len() > budget_end {
-                    continue;
-                }
-                // the initial simplex in parallel: NelderMead's own init then reads the log
-                cost.batch(&vertices);
-                {
-                    let mut l = lock(&log);
-                    l.requested -= vertices.len();
-                }
-                let nm = NelderMead::new(vertices)
-                    .with_sd_tolerance(SIMPLEX_SD_TOLERANCE)
-                    .map_err(argmin_error)?;
-                let solver = Budgeted {
-                    inner: nm,
-                    log: log.clone(),
-                    max_evals: budget_end,
-                    per_iteration: space.dimension() + 2,
-                };
-                let mut ex = Executor::new(cost, solver).configure(
-                    |s: IterState<Vec<f64>, (), (), (), (), f64>| s.max_iters(max_evals as u64),
-                );
-                if let Some(o) = observer {
-                    ex = ex.add_observer(o, ObserverMode::Always);
-                }
-                let res = ex.run().map_err(argmin_error)?;
-                solver_name = "Nelder-Mead method".into();
-                termination = res
-                    .state()
-                    .get_termination_reason()
-                    .map(|r| r.text().to_string())
-                    .unwrap_or_default();
+                nelder_mead::run(cost, observer, &start, budget_end, max_iters)?
             }
+        };
+        let Some(mut end) = end else { continue };
+        if let Some(b) = lock(&log).budget_hit {
+            end.termination = Termination::Budget { max_evals: b };
         }
+        last_end = Some(end);
         // the best of this search under the file's weights joins the overall comparison
         let l = lock(&log);
-        let file_w = (
-            space.objective.peak_weight,
-            space.objective.cop_shift_weight,
-        );
         if let Some((_, i)) = l.best {
-            let s = score(&l.order[i].metrics, &space.constraints, file_w);
+            let s = score(&l.order[i].metrics, &space.constraints, file_weights(space));
             if best_overall.is_none_or(|(b, _)| s < b) {
                 best_overall = Some((s, i));
             }
         }
     }
     let l = lock(&log);
-    let file_w = (
+    finish(space, &l, before, last_end, max_evals, per_iteration)
+}
+
+/// The evaluation log of a run, seeded with the resumed checkpoint's designs.
+fn new_log(space: &DesignSpace, opts: &OptimiseOptions) -> Log {
+    let mut known = HashMap::new();
+    if let Some(c) = &opts.resume {
+        for e in &c.evaluations {
+            known.insert(key(&e.point), e.metrics.clone());
+        }
+    }
+    Log {
+        known,
+        index: HashMap::new(),
+        order: Vec::new(),
+        requested: 0,
+        solved: 0,
+        resumed: 0,
+        best: None,
+        weights: file_weights(space),
+        budget_hit: None,
+    }
+}
+
+/// The objective weights of the space file `(w_P, w_C)`.
+fn file_weights(space: &DesignSpace) -> (f64, f64) {
+    (
         space.objective.peak_weight,
         space.objective.cop_shift_weight,
-    );
-    // the best under the file's weights over everything evaluated (first one wins ties)
+    )
+}
+
+/// The result: the best design under the file's weights over everything evaluated (the first
+/// one wins ties) and, in Pareto mode, the feasible non-dominated set.
+fn finish(
+    space: &DesignSpace,
+    l: &Log,
+    before: Metrics,
+    last_end: Option<SearchEnd>,
+    max_evals: usize,
+    per_iteration: usize,
+) -> Result<OptimiseResult, OptimiseError> {
     let mut best: Option<(f64, usize)> = None;
     for (i, e) in l.order.iter().enumerate() {
-        let s = score(&e.metrics, &space.constraints, file_w);
+        let s = score(&e.metrics, &space.constraints, file_weights(space));
         if best.is_none_or(|(b, _)| s < b) {
             best = Some((s, i));
         }
     }
-    let Some((best_score, bi)) = best else {
-        return Err(SpaceError::Sweep {
+    let (Some((best_score, bi)), Some(end)) = (best, last_end) else {
+        return Err(OptimiseError::Sweep {
             field: "max_evals".into(),
             value: max_evals.to_string(),
             expected: format!(
@@ -619,6 +607,7 @@ pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseR
                 (m.worst_peak_pressure_kpa, m.worst_cop_shift_mm)
             })
             .collect();
+        // `pareto_front` returns indices into `pts`, one per feasible design
         pareto_front(&pts)
             .into_iter()
             .map(|k| feasible[k])
@@ -626,11 +615,12 @@ pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseR
     } else {
         Vec::new()
     };
+    // `bi` indexes `order` (found in it above)
     let best_point = l.order[bi].point.clone();
     let best_metrics = l.order[bi].metrics.clone();
     Ok(OptimiseResult {
-        solver: solver_name,
-        termination,
+        solver: end.solver.to_string(),
+        termination: end.termination,
         best_design: space.design(&best_point),
         best_point,
         best_feasible: space.constraints.met(&best_metrics),
@@ -647,28 +637,4 @@ pub fn optimise(space: &DesignSpace, opts: &OptimiseOptions) -> Result<OptimiseR
             evaluations: l.order.clone(),
         },
     })
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn simplex_steps_inwards_at_the_upper_bound() {
-        let s = simplex(&[0.5, 0.9]);
-        assert_eq!(s.len(), 3);
-        assert_eq!(s[1], vec![0.75, 0.9]);
-        assert!((s[2][1] - 0.65).abs() < 1e-15);
-    }
-
-    #[test]
-    fn uniform_draws_lie_in_the_unit_interval_and_repeat_with_the_seed() {
-        let mut a = Xoshiro256PlusPlus::seed_from_u64(7);
-        let mut b = Xoshiro256PlusPlus::seed_from_u64(7);
-        for _ in 0..1000 {
-            let x = uniform(&mut a);
-            assert!((0.0..1.0).contains(&x));
-            assert_eq!(x.to_bits(), uniform(&mut b).to_bits());
-        }
-    }
 }

@@ -1,0 +1,240 @@
+//! Design-space files: the RON types as written, how they parse, and (in [`validate`]) how they
+//! become a [`DesignSpace`].
+//!
+//! A design space names a base scene (a path relative to the space file) and lists the
+//! parameters to vary:
+//!
+//! ```ron
+//! DesignSpace(
+//!     base: "h3-shank.ron",
+//!     fidelity: Fast,                  // optional: resolution of the search's evaluations
+//!     ramp_steps: 3,                   // optional: tension ramp steps of the search's evaluations
+//!     parameters: [
+//!         ConformityOffset(cuff: "distal", lower_mm: 0.0, upper_mm: 20.0),
+//!         WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: 200.0),
+//!         Width(cuff: "distal", lower_mm: 30.0, upper_mm: 70.0),
+//!         FoamThickness(cuff: "distal", layer: 0, lower_mm: 3.0, upper_mm: 12.0),
+//!         FoamMaterial(cuff: "distal", layer: 0, choices: ["EVA", "Pelite", "PU_foam"]),
+//!         StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 60.0),
+//!     ],
+//!     objective: Objective(peak_weight: 1.0, cop_shift_weight: 0.5),
+//!     constraints: Constraints(max_peak_pressure_kpa: 45.0),
+//!     solver: Auto,                    // Auto | NelderMead | ParticleSwarm(particles: 16)
+//!     seed: 1,
+//!     max_evals: 200,
+//! )
+//! ```
+//!
+//! The library never reads a file: the caller reads the space's text, [`parse`]s it, reads the
+//! base scene at [`SpaceFile::base_path`] and hands both texts to [`validate`].
+//!
+//! A foam thickness profile around the arc is not a parameter: the scene model has one
+//! thickness per layer, not per arc position.
+
+mod validate;
+
+pub use validate::validate;
+pub use validate::{
+    MAX_CONFORMITY_OFFSET_MM, MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_EVALS,
+    MAX_FOAM_THICKNESS_MM, MAX_PARTICLES, MAX_RAMP_STEPS, MAX_SHELL_RADIUS_MM, MAX_STRAP_TENSION_N,
+    MAX_WEIGHT,
+};
+
+use crate::error::OptimiseError;
+use crate::space::SolverChoice;
+use cuff_strap::scene::{field_near, Fidelity};
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+
+/// Default evaluation budget of an optimisation.
+pub const DEFAULT_MAX_EVALS: usize = 200;
+/// Default seed of the stochastic parts (particle swarm, Latin hypercube).
+pub const DEFAULT_SEED: u64 = 1;
+
+/// A design space as written in the file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "DesignSpace")]
+pub struct SpaceFile {
+    /// The base scene, relative to the space file's folder.
+    pub base: String,
+    /// Resolution of the search's evaluations (default: the base scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fidelity: Option<Fidelity>,
+    /// Tension ramp steps of the search's evaluations (default: the base scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_steps: Option<usize>,
+    /// The varied parameters (at least one).
+    pub parameters: Vec<ParameterFile>,
+    /// What to minimise (default: the worst peak pressure alone).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub objective: Option<ObjectiveFile>,
+    /// The limits a design must meet (default: see [`ConstraintsFile`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub constraints: Option<ConstraintsFile>,
+    /// Which optimiser (default `Auto`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<SolverChoice>,
+    /// Seed of the stochastic parts (default [`DEFAULT_SEED`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub seed: Option<u64>,
+    /// Evaluation budget of an optimisation (default [`DEFAULT_MAX_EVALS`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_evals: Option<usize>,
+}
+
+/// One varied parameter as written in the file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub enum ParameterFile {
+    /// Inner radius of curvature of the shell.
+    ShellRadius {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Shell radius relative to a conforming shell (see the module docs).
+    ConformityOffset {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Wrap angle of the shell round the limb.
+    WrapAngle {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (degrees).
+        lower_deg: f64,
+        /// Upper bound (degrees).
+        upper_deg: f64,
+    },
+    /// Axial width of the cuff.
+    Width {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Radius of the flare rolling the cuff's axial edges away from the limb.
+    EdgeFlare {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Thickness of one foam layer (0 = the layer touching the limb).
+    FoamThickness {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// The foam layer, 0 = the one touching the limb.
+        layer: usize,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Material of one foam layer, from a list of named materials (discrete).
+    FoamMaterial {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// The foam layer, 0 = the one touching the limb.
+        layer: usize,
+        /// Named materials to choose from.
+        choices: Vec<String>,
+    },
+    /// Tension of every strap that closes this cuff.
+    StrapTension {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (N).
+        lower_n: f64,
+        /// Upper bound (N).
+        upper_n: f64,
+    },
+}
+
+/// The objective block as written.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Objective")]
+pub struct ObjectiveFile {
+    /// Weight of the worst peak pressure (per kPa), default 1.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_weight: Option<f64>,
+    /// Weight of the worst CoP shift (per mm), default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cop_shift_weight: Option<f64>,
+    /// Pareto mode: this many weighted searches from pure peak to pure CoP shift, and the
+    /// non-dominated set of everything evaluated.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pareto_points: Option<usize>,
+}
+
+/// The constraints block as written; every limit is optional.
+#[derive(Debug, Clone, Default, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Constraints")]
+pub struct ConstraintsFile {
+    /// Default [`DEFAULT_MAX_PEAK_PRESSURE_KPA`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_peak_pressure_kpa: Option<f64>,
+    /// Default [`DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_strap_skin_pressure_kpa: Option<f64>,
+    /// Default [`DEFAULT_MAX_DISPLACEMENT_MM`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_displacement_mm: Option<f64>,
+    /// Largest distance of the shell's outer face from the limb axis (mm); default no envelope.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_outer_extent_mm: Option<f64>,
+    /// Allow a cuff to separate fully under a load case (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allow_separation: Option<bool>,
+    /// Allow a cuff to slip under a load case (default false).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub allow_slip: Option<bool>,
+}
+
+impl SpaceFile {
+    /// Where the base scene of a space read from `space_path` lies: `base` relative to the
+    /// space file's folder.
+    pub fn base_path(&self, space_path: &Path) -> PathBuf {
+        let dir = space_path.parent().unwrap_or_else(|| Path::new("."));
+        dir.join(&self.base)
+    }
+}
+
+/// Parse RON text into the raw design space (implicit `Some`); `file` names it in errors.
+pub fn parse(text: &str, file: &str) -> Result<SpaceFile, OptimiseError> {
+    ron::Options::default()
+        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
+        .from_str::<SpaceFile>(text)
+        .map_err(|e| {
+            let (line, col) = (e.span.start.line, e.span.start.col);
+            let mut message = e.code.to_string();
+            if let Some(field) = field_near(text, line, col) {
+                if !message.contains(&format!("`{field}`")) {
+                    message = format!("{message} (in field `{field}`)");
+                }
+            }
+            if message.contains("variant") {
+                message = format!(
+                    "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
+                     Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension"
+                );
+            }
+            OptimiseError::Parse {
+                file: file.to_string(),
+                line,
+                col,
+                message,
+            }
+        })
+}

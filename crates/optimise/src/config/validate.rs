@@ -1,0 +1,594 @@
+//! Validation of a parsed design space against its base scene, in stages: the base scene, the
+//! search settings, each parameter, the objective, the constraints and the solver.
+//!
+//! **Ranges.** Every number is finite and inside a physical range; the message names the range.
+//! The ranges are wide enough for any cuff on a human limb and narrow enough that a typo (a
+//! factor 10³ or 10⁶, a sign) is caught here rather than deep in a solve:
+//!
+//! | value | range | why |
+//! |---|---|---|
+//! | `ShellRadius` bounds | `(0, 1000]` mm | a thigh is ~80 mm in radius; a 1 m shell is no cuff |
+//! | `ConformityOffset` bounds | `[−1000, 1000]` mm | the same scale, either side of conforming |
+//! | `WrapAngle` bounds | `(0, 359]` ° | the scene needs a gap in the shell (`< 360°`) |
+//! | `Width` bounds | `(0, limb length]` mm | a cuff lies on the limb |
+//! | `EdgeFlare` bounds | `[0, W/2]` mm | `W` the base cuff's width: the flare rolls an edge |
+//! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
+//! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
+//! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
+//! | `fidelity: Cells` | `1..=MAX_CELLS_PER_DIRECTION` | the scene's own limit |
+//! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below `INFEASIBLE_OFFSET` |
+//! | `pareto_points` | `2..=100` | each point is a whole search |
+//! | pressure limits | `(0, 1000]` kPa | 20× the pain threshold of the default |
+//! | length limits | `(0, 1000]` mm | the scale of a limb |
+//! | `solver.particles` | `2..=10000` | a swarm needs two particles |
+//! | `max_evals` | `1..=10⁷` | bounds the run: at most `max_evals` solves |
+//!
+//! Why the weight bound: a feasible design has `P ≤ 1000` kPa and a CoP shift `C` below a metre,
+//! so `J = w_P P + w_C C ≤ 100 · 1000 + 100 · 1000 = 2·10⁵ < INFEASIBLE_OFFSET = 10⁶`, and
+//! feasibility-first ordering holds.
+//!
+//! The bounds of a parameter are checked alone; a combination inside them can still give an
+//! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
+
+use super::{ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
+use crate::error::OptimiseError;
+use crate::objective::{
+    Constraints, Objective, DEFAULT_MAX_DISPLACEMENT_MM, DEFAULT_MAX_PEAK_PRESSURE_KPA,
+    DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
+};
+use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
+use cuff_foundation::material::named_material;
+use cuff_strap::scene::{parse_scene, Fidelity, SceneFile, MAX_CELLS_PER_DIRECTION};
+use std::path::PathBuf;
+
+/// Largest shell radius a space may ask for (mm).
+pub const MAX_SHELL_RADIUS_MM: f64 = 1000.0;
+/// Largest conformity offset, either sign (mm).
+pub const MAX_CONFORMITY_OFFSET_MM: f64 = 1000.0;
+/// Largest wrap angle (degrees): the shell needs a gap.
+const MAX_WRAP_ANGLE_DEG: f64 = 359.0;
+/// Largest foam layer thickness (mm).
+pub const MAX_FOAM_THICKNESS_MM: f64 = 200.0;
+/// Largest strap tension (N).
+pub const MAX_STRAP_TENSION_N: f64 = 2000.0;
+/// Largest number of tension ramp steps of the search.
+pub const MAX_RAMP_STEPS: usize = 1000;
+/// Largest objective weight (per kPa or per mm).
+pub const MAX_WEIGHT: f64 = 100.0;
+/// Largest Pareto-mode search count.
+const MAX_PARETO_POINTS: usize = 100;
+/// Largest pressure limit of a constraint (kPa).
+pub const MAX_CONSTRAINT_PRESSURE_KPA: f64 = 1000.0;
+/// Largest length limit of a constraint (mm).
+pub const MAX_CONSTRAINT_LENGTH_MM: f64 = 1000.0;
+/// Largest swarm.
+pub const MAX_PARTICLES: usize = 10_000;
+/// Largest evaluation budget.
+pub const MAX_EVALS: usize = 10_000_000;
+
+/// Builds the errors of one space file.
+pub(crate) struct Check<'a> {
+    /// The space file's name.
+    pub file: &'a str,
+}
+
+impl Check<'_> {
+    /// An `Invalid` error of `field`.
+    pub fn err(
+        &self,
+        field: impl Into<String>,
+        value: impl std::fmt::Display,
+        expected: impl Into<String>,
+    ) -> OptimiseError {
+        OptimiseError::Invalid {
+            file: self.file.to_string(),
+            field: field.into(),
+            value: value.to_string(),
+            expected: expected.into(),
+        }
+    }
+
+    /// Finite bounds `lower < upper` of `field` (`field.lower_<unit>`, `field.upper_<unit>`)
+    /// inside `range`.
+    fn bounds(
+        &self,
+        field: &str,
+        unit: &str,
+        (lower, upper): (f64, f64),
+        range: Range,
+    ) -> Result<(), OptimiseError> {
+        let lo_name = format!("{field}.lower_{unit}");
+        let hi_name = format!("{field}.upper_{unit}");
+        if !lower.is_finite() {
+            return Err(self.err(lo_name, lower, "must be a finite number"));
+        }
+        if !upper.is_finite() {
+            return Err(self.err(hi_name, upper, "must be a finite number"));
+        }
+        if lower > upper {
+            return Err(self.err(
+                lo_name,
+                lower,
+                format!("the lower bound exceeds the upper bound ({upper} {unit}): swap them"),
+            ));
+        }
+        if lower == upper {
+            return Err(self.err(
+                hi_name,
+                upper,
+                format!(
+                    "empty bounds: lower = upper = {upper} {unit}; give a range, or set the value \
+                     in the base scene and drop the parameter"
+                ),
+            ));
+        }
+        let below = if range.open_min {
+            lower <= range.min
+        } else {
+            lower < range.min
+        };
+        if below {
+            let rel = if range.open_min { ">" } else { "≥" };
+            return Err(self.err(lo_name, lower, format!("must be {rel} {} {unit}", range.min)));
+        }
+        if upper > range.max {
+            return Err(self.err(hi_name, upper, format!("must be ≤ {} {unit}", range.max)));
+        }
+        Ok(())
+    }
+
+    /// A finite `value` in `(0, max]` (`unit` for the message).
+    fn limit(&self, field: &str, value: f64, max: f64, unit: &str) -> Result<f64, OptimiseError> {
+        if value.is_finite() && value > 0.0 && value <= max {
+            Ok(value)
+        } else {
+            Err(self.err(
+                field,
+                value,
+                format!("a limit must be finite and lie in (0, {max}] {unit}"),
+            ))
+        }
+    }
+
+    /// An integer `value` in `range`.
+    fn count(
+        &self,
+        field: &str,
+        value: usize,
+        range: std::ops::RangeInclusive<usize>,
+    ) -> Result<usize, OptimiseError> {
+        if range.contains(&value) {
+            Ok(value)
+        } else {
+            Err(self.err(
+                field,
+                value,
+                format!("must lie in {}..={}", range.start(), range.end()),
+            ))
+        }
+    }
+}
+
+/// Where a parameter's bounds may lie: `[min, max]`, or `(min, max]` when `open_min`.
+#[derive(Clone, Copy)]
+struct Range {
+    min: f64,
+    max: f64,
+    open_min: bool,
+}
+
+impl Range {
+    const fn open(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            open_min: true,
+        }
+    }
+    const fn closed(min: f64, max: f64) -> Range {
+        Range {
+            min,
+            max,
+            open_min: false,
+        }
+    }
+}
+
+/// Validate a parsed design space against its base scene: `base_text` read from `base_path`
+/// (see [`SpaceFile::base_path`]); `file` names the space in errors.
+pub fn validate(
+    raw: &SpaceFile,
+    file: &str,
+    base_text: &str,
+    base_path: PathBuf,
+) -> Result<DesignSpace, OptimiseError> {
+    let base_file = base_path.display().to_string();
+    let scene_error = |source| OptimiseError::Scene {
+        space: file.to_string(),
+        source,
+    };
+    let base = parse_scene(base_text, &base_file).map_err(scene_error)?;
+    let base_scene = cuff_strap::scene::validate(&base, &base_file).map_err(scene_error)?;
+    let ck = Check { file };
+    let search_fidelity = validate_fidelity(raw.fidelity.unwrap_or(base.fidelity), &ck)?;
+    if let Some(n) = raw.ramp_steps {
+        ck.count("ramp_steps", n, 1..=MAX_RAMP_STEPS)?;
+    }
+    let parameters = validate_parameters(&raw.parameters, &base, &ck)?;
+    let objective = validate_objective(raw.objective.as_ref(), &ck)?;
+    let constraints = validate_constraints(raw.constraints.as_ref(), &ck)?;
+    let solver = raw.solver.unwrap_or_default();
+    if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
+        ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
+    }
+    let max_evals = ck.count(
+        "max_evals",
+        raw.max_evals.unwrap_or(DEFAULT_MAX_EVALS),
+        1..=MAX_EVALS,
+    )?;
+    let mut fp = serde_json::to_string(raw).unwrap_or_default();
+    fp.push_str(&serde_json::to_string(&base).unwrap_or_default());
+    Ok(DesignSpace {
+        file: file.to_string(),
+        base_path,
+        base,
+        base_scene,
+        search_fidelity,
+        search_ramp_steps: raw.ramp_steps,
+        parameters,
+        objective,
+        constraints,
+        solver,
+        seed: raw.seed.unwrap_or(DEFAULT_SEED),
+        max_evals,
+        fingerprint: fnv1a_hex(fp.as_bytes()),
+    })
+}
+
+/// Cell counts of a `Cells` fidelity within the scene's own limit.
+fn validate_fidelity(f: Fidelity, ck: &Check) -> Result<Fidelity, OptimiseError> {
+    if let Fidelity::Cells { arc, axial } = f {
+        let ok = |n: usize| (1..=MAX_CELLS_PER_DIRECTION).contains(&n);
+        if !(ok(arc) && ok(axial)) {
+            return Err(ck.err(
+                "fidelity",
+                format!("Cells(arc: {arc}, axial: {axial})"),
+                format!("cell counts must lie in 1..={MAX_CELLS_PER_DIRECTION}"),
+            ));
+        }
+    }
+    Ok(f)
+}
+
+/// Every parameter, with the checks between them: at least one, no column twice, at most one
+/// shell-radius parameter per cuff.
+fn validate_parameters(
+    raw: &[ParameterFile],
+    base: &SceneFile,
+    ck: &Check,
+) -> Result<Vec<Parameter>, OptimiseError> {
+    if raw.is_empty() {
+        return Err(ck.err(
+            "parameters",
+            "[]",
+            "empty design space: vary at least one parameter, e.g. \
+             WrapAngle(cuff: \"distal\", lower_deg: 100.0, upper_deg: 200.0)",
+        ));
+    }
+    let radius_kind = |k: &ParamKind| {
+        matches!(
+            k,
+            ParamKind::ShellRadius { .. } | ParamKind::ConformityOffset { .. }
+        )
+    };
+    let mut parameters: Vec<Parameter> = Vec::with_capacity(raw.len());
+    for (i, p) in raw.iter().enumerate() {
+        let f = format!("parameters[{i}]");
+        let parameter = validate_parameter(&f, p, base, ck)?;
+        if parameters.iter().any(|o| o.name == parameter.name) {
+            return Err(ck.err(
+                f,
+                &parameter.name,
+                "this parameter is already varied earlier in the list",
+            ));
+        }
+        if radius_kind(&parameter.kind)
+            && parameters
+                .iter()
+                .any(|o| o.cuff == parameter.cuff && radius_kind(&o.kind))
+        {
+            return Err(ck.err(
+                f,
+                &parameter.name,
+                "ShellRadius and ConformityOffset both set the shell radius: vary one of them",
+            ));
+        }
+        parameters.push(parameter);
+    }
+    Ok(parameters)
+}
+
+/// The cuff a parameter names.
+fn cuff_of(p: &ParameterFile) -> &str {
+    match p {
+        ParameterFile::ShellRadius { cuff, .. }
+        | ParameterFile::ConformityOffset { cuff, .. }
+        | ParameterFile::WrapAngle { cuff, .. }
+        | ParameterFile::Width { cuff, .. }
+        | ParameterFile::EdgeFlare { cuff, .. }
+        | ParameterFile::FoamThickness { cuff, .. }
+        | ParameterFile::FoamMaterial { cuff, .. }
+        | ParameterFile::StrapTension { cuff, .. } => cuff,
+    }
+}
+
+/// One parameter (field prefix `f`): its cuff, its bounds or choices, its column name.
+fn validate_parameter(
+    f: &str,
+    p: &ParameterFile,
+    base: &SceneFile,
+    ck: &Check,
+) -> Result<Parameter, OptimiseError> {
+    let cuff_name = cuff_of(p);
+    let ci = base
+        .cuffs
+        .iter()
+        .position(|c| c.name == cuff_name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = base.cuffs.iter().map(|c| c.name.as_str()).collect();
+            ck.err(
+                format!("{f}.cuff"),
+                format!("{cuff_name:?}"),
+                format!(
+                    "no cuff of that name in the base scene; cuffs: {}",
+                    names.join(", ")
+                ),
+            )
+        })?;
+    // `ci` was found in `base.cuffs` just above
+    let cuff = &base.cuffs[ci];
+    let check_layer = |layer: usize| -> Result<(), OptimiseError> {
+        let n = cuff.foam.len();
+        if layer < n {
+            return Ok(());
+        }
+        Err(ck.err(
+            format!("{f}.layer"),
+            layer,
+            format!(
+                "cuff {cuff_name:?} has {n} foam layer(s): use 0..={}",
+                n.saturating_sub(1)
+            ),
+        ))
+    };
+    let (kind, suffix) = match p {
+        ParameterFile::ShellRadius {
+            lower_mm, upper_mm, ..
+        } => {
+            let b = (*lower_mm, *upper_mm);
+            ck.bounds(f, "mm", b, Range::open(0.0, MAX_SHELL_RADIUS_MM))?;
+            let (lower_mm, upper_mm) = b;
+            (ParamKind::ShellRadius { lower_mm, upper_mm }, "shell_radius_mm".to_string())
+        }
+        ParameterFile::ConformityOffset {
+            lower_mm, upper_mm, ..
+        } => {
+            let b = (*lower_mm, *upper_mm);
+            let m = MAX_CONFORMITY_OFFSET_MM;
+            ck.bounds(f, "mm", b, Range::closed(-m, m))?;
+            let (lower_mm, upper_mm) = b;
+            let kind = ParamKind::ConformityOffset { lower_mm, upper_mm };
+            (kind, "conformity_offset_mm".to_string())
+        }
+        ParameterFile::WrapAngle {
+            lower_deg,
+            upper_deg,
+            ..
+        } => {
+            let b = (*lower_deg, *upper_deg);
+            ck.bounds(f, "deg", b, Range::open(0.0, MAX_WRAP_ANGLE_DEG))?;
+            let (lower_deg, upper_deg) = b;
+            (ParamKind::WrapAngle { lower_deg, upper_deg }, "wrap_angle_deg".to_string())
+        }
+        ParameterFile::Width {
+            lower_mm, upper_mm, ..
+        } => {
+            let b = (*lower_mm, *upper_mm);
+            ck.bounds(f, "mm", b, Range::open(0.0, base.limb.length_mm))?;
+            let (lower_mm, upper_mm) = b;
+            (ParamKind::Width { lower_mm, upper_mm }, "width_mm".to_string())
+        }
+        ParameterFile::EdgeFlare {
+            lower_mm, upper_mm, ..
+        } => {
+            let b = (*lower_mm, *upper_mm);
+            ck.bounds(f, "mm", b, Range::closed(0.0, 0.5 * cuff.width_mm))?;
+            let (lower_mm, upper_mm) = b;
+            (ParamKind::EdgeFlare { lower_mm, upper_mm }, "edge_flare_mm".to_string())
+        }
+        ParameterFile::FoamThickness {
+            layer,
+            lower_mm,
+            upper_mm,
+            ..
+        } => {
+            check_layer(*layer)?;
+            let b = (*lower_mm, *upper_mm);
+            ck.bounds(f, "mm", b, Range::open(0.0, MAX_FOAM_THICKNESS_MM))?;
+            let (lower_mm, upper_mm) = b;
+            let kind = ParamKind::FoamThickness {
+                layer: *layer,
+                lower_mm,
+                upper_mm,
+            };
+            (kind, format!("foam{layer}.thickness_mm"))
+        }
+        ParameterFile::FoamMaterial { layer, choices, .. } => {
+            check_layer(*layer)?;
+            validate_choices(f, choices, ck)?;
+            let kind = ParamKind::FoamMaterial {
+                layer: *layer,
+                choices: choices.clone(),
+            };
+            (kind, format!("foam{layer}.material"))
+        }
+        ParameterFile::StrapTension {
+            lower_n, upper_n, ..
+        } => {
+            let b = (*lower_n, *upper_n);
+            ck.bounds(f, "n", b, Range::closed(0.0, MAX_STRAP_TENSION_N))?;
+            let straps = straps_of(f, cuff_name, base, ck)?;
+            let (lower_n, upper_n) = b;
+            let kind = ParamKind::StrapTension {
+                straps,
+                lower_n,
+                upper_n,
+            };
+            (kind, "strap_tension_n".to_string())
+        }
+    };
+    Ok(Parameter {
+        name: format!("{}.{suffix}", csv_safe(cuff_name)),
+        cuff: ci,
+        kind,
+    })
+}
+
+/// A foam material choice list: not empty, every name known, none twice.
+fn validate_choices(f: &str, choices: &[String], ck: &Check) -> Result<(), OptimiseError> {
+    if choices.is_empty() {
+        return Err(ck.err(
+            format!("{f}.choices"),
+            "[]",
+            "empty choice list: give at least one named material, e.g. \
+             [\"EVA\", \"Pelite\", \"PU_foam\"]",
+        ));
+    }
+    for (j, m) in choices.iter().enumerate() {
+        named_material(m)
+            .map_err(|e| ck.err(format!("{f}.choices[{j}]"), format!("{m:?}"), e.to_string()))?;
+        if choices[..j].iter().any(|o| o == m) {
+            return Err(ck.err(format!("{f}.choices[{j}]"), format!("{m:?}"), "listed twice"));
+        }
+    }
+    Ok(())
+}
+
+/// The straps that close cuff `cuff_name` (at least one).
+fn straps_of(
+    f: &str,
+    cuff_name: &str,
+    base: &SceneFile,
+    ck: &Check,
+) -> Result<Vec<usize>, OptimiseError> {
+    let straps: Vec<usize> = base
+        .straps
+        .iter()
+        .enumerate()
+        .filter(|(_, s)| s.cuff == cuff_name)
+        .map(|(k, _)| k)
+        .collect();
+    if straps.is_empty() {
+        return Err(ck.err(
+            format!("{f}.cuff"),
+            format!("{cuff_name:?}"),
+            "no strap closes this cuff in the base scene",
+        ));
+    }
+    Ok(straps)
+}
+
+/// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
+fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective, OptimiseError> {
+    let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
+    let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
+    for (name, w) in [
+        ("objective.peak_weight", peak_weight),
+        ("objective.cop_shift_weight", cop_shift_weight),
+    ] {
+        if !(w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w)) {
+            return Err(ck.err(
+                name,
+                w,
+                format!("a weight must be finite and lie in [0, {MAX_WEIGHT}]"),
+            ));
+        }
+    }
+    if peak_weight == 0.0 && cop_shift_weight == 0.0 {
+        return Err(ck.err(
+            "objective.peak_weight",
+            0,
+            "both weights are 0: nothing to minimise",
+        ));
+    }
+    let pareto_points = f.and_then(|f| f.pareto_points);
+    if let Some(n) = pareto_points {
+        ck.count("objective.pareto_points", n, 2..=MAX_PARETO_POINTS)?;
+    }
+    Ok(Objective {
+        peak_weight,
+        cop_shift_weight,
+        pareto_points,
+    })
+}
+
+/// The constraints block: every limit finite and in `(0, max]`, defaults where absent.
+fn validate_constraints(
+    f: Option<&ConstraintsFile>,
+    ck: &Check,
+) -> Result<Constraints, OptimiseError> {
+    let d = ConstraintsFile::default();
+    let f = f.unwrap_or(&d);
+    let kpa = |name: &str, v: Option<f64>, default: f64| {
+        let field = format!("constraints.{name}");
+        ck.limit(&field, v.unwrap_or(default), MAX_CONSTRAINT_PRESSURE_KPA, "kPa")
+    };
+    let mm = |name: &str, v: f64| {
+        ck.limit(&format!("constraints.{name}"), v, MAX_CONSTRAINT_LENGTH_MM, "mm")
+    };
+    Ok(Constraints {
+        max_peak_pressure_kpa: kpa(
+            "max_peak_pressure_kpa",
+            f.max_peak_pressure_kpa,
+            DEFAULT_MAX_PEAK_PRESSURE_KPA,
+        )?,
+        max_strap_skin_pressure_kpa: kpa(
+            "max_strap_skin_pressure_kpa",
+            f.max_strap_skin_pressure_kpa,
+            DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
+        )?,
+        max_displacement_mm: mm(
+            "max_displacement_mm",
+            f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
+        )?,
+        max_outer_extent_mm: match f.max_outer_extent_mm {
+            Some(v) => Some(mm("max_outer_extent_mm", v)?),
+            None => None,
+        },
+        allow_separation: f.allow_separation.unwrap_or(false),
+        allow_slip: f.allow_slip.unwrap_or(false),
+    })
+}
+
+/// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms).
+fn fnv1a_hex(bytes: &[u8]) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in bytes {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
+}
+
+/// A cuff name fit for a CSV header: commas, quotes and whitespace become `_`.
+fn csv_safe(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c == ',' || c == '"' || c.is_whitespace() {
+                '_'
+            } else {
+                c
+            }
+        })
+        .collect()
+}
