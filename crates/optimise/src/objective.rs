@@ -192,7 +192,7 @@ mod status_serde {
     use serde::{Deserialize, Deserializer, Serializer};
 
     /// Every status, for parsing a name back.
-    const ALL: [SolveStatus; 6] = [
+    pub(super) const ALL: [SolveStatus; 6] = [
         SolveStatus::Converged,
         SolveStatus::MaxIterations,
         SolveStatus::StrapUnroutable,
@@ -269,7 +269,8 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
 /// Largest distance from the limb axis of cuff `ci`'s shell outer face (m): the maximum of
 /// `|c + R_o u(θ)|` over the arc `θ ∈ [φ − W/2, φ + W/2]`, reached at an arc end or where
 /// `u(θ)` points along the shell centre `c`.
-pub fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
+pub(crate) fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
+    // `ci < scene.cuffs.len()`: the one caller, `metrics_of`, iterates over the cuffs
     let cuff = &scene.cuffs[ci];
     let s = &cuff.surface;
     let r_o = cuff.shell_radius_m + cuff.shell_thickness_m;
@@ -367,9 +368,10 @@ pub fn evaluate(raw: &SceneFile, file: &str) -> Metrics {
 
 /// Indices of the non-dominated points of `points` (minimising both coordinates), sorted by
 /// the first coordinate, then the second, then the index. Equal points are all kept.
-pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+pub(crate) fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
     let dominates =
         |a: (f64, f64), b: (f64, f64)| a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1);
+    // every index below is drawn from `0..points.len()`
     let mut front: Vec<usize> = (0..points.len())
         .filter(|&i| !points.iter().any(|&q| dominates(q, points[i])))
         .collect();
@@ -416,5 +418,53 @@ mod tests {
         let failed = Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
         assert_eq!(score(&failed, &c, (1.0, 0.0)), FAILED_SCORE);
         assert!(feasible < over && over < FAILED_SCORE);
+    }
+
+    #[test]
+    fn failure_messages_read_as_the_strings_they_replace() {
+        let cases = [
+            (Failure::Securing(SolveStatus::MaxIterations), "MaxIterations"),
+            (
+                Failure::NotHeld,
+                "the limb is not held (no tension or no contact)",
+            ),
+            (
+                Failure::LoadCasesMissing {
+                    evaluated: 1,
+                    total: 3,
+                },
+                "2 of 3 load cases could not be evaluated",
+            ),
+            (
+                Failure::LoadCase {
+                    name: "sit".into(),
+                    status: SolveStatus::NoContact,
+                },
+                "load case \"sit\": NoContact",
+            ),
+        ];
+        for (f, text) in cases {
+            assert_eq!(f.to_string(), text);
+        }
+        assert_eq!(Failure::NotHeld.status(), None);
+        assert_eq!(
+            Failure::Securing(SolveStatus::DoesNotFit).status(),
+            Some(SolveStatus::DoesNotFit)
+        );
+    }
+
+    #[test]
+    fn every_failure_status_round_trips_through_a_checkpoint() {
+        for status in status_serde::ALL {
+            let m = Metrics::unsolved(EvalStatus::Failed(Failure::LoadCase {
+                name: "x".into(),
+                status,
+            }));
+            let json = serde_json::to_string(&m).expect("serialises");
+            let back: Metrics = serde_json::from_str(&json).expect("parses");
+            assert_eq!(back, m, "{json}");
+        }
+        let bad = r#"{"Securing":"Sideways"}"#;
+        assert!(serde_json::from_str::<Failure>(bad).is_err());
     }
 }

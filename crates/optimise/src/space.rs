@@ -130,7 +130,7 @@ pub enum Value {
 
 impl Parameter {
     /// True for discrete (choice) parameters.
-    pub fn is_discrete(&self) -> bool {
+    pub(crate) fn is_discrete(&self) -> bool {
         matches!(self.kind, ParamKind::FoamMaterial { .. })
     }
 
@@ -156,7 +156,7 @@ impl Parameter {
     }
 
     /// The value at unit coordinate `u` (clamped to `[0, 1]`).
-    pub fn value_at(&self, u: f64) -> Value {
+    pub(crate) fn value_at(&self, u: f64) -> Value {
         let u = clamp_unit(u);
         match &self.kind {
             ParamKind::FoamMaterial { choices, .. } => {
@@ -176,7 +176,7 @@ impl Parameter {
 
     /// Number of grid levels along this parameter for a grid of `n` points per axis: `n` for
     /// continuous parameters, every choice for discrete ones.
-    pub fn grid_levels(&self, n: usize) -> usize {
+    pub(crate) fn grid_levels(&self, n: usize) -> usize {
         match &self.kind {
             ParamKind::FoamMaterial { choices, .. } => choices.len(),
             _ => n,
@@ -185,7 +185,7 @@ impl Parameter {
 
     /// Unit coordinate of level `i` of `levels`: the ends and even steps for continuous
     /// parameters (the middle for a single level), the middle of each choice's cell for discrete.
-    pub fn grid_coordinate(&self, i: usize, levels: usize) -> f64 {
+    pub(crate) fn grid_coordinate(&self, i: usize, levels: usize) -> f64 {
         if self.is_discrete() {
             (i as f64 + 0.5) / levels as f64
         } else if levels <= 1 {
@@ -254,7 +254,7 @@ impl DesignSpace {
     }
 
     /// Column names of the parameters, in order.
-    pub fn names(&self) -> Vec<String> {
+    pub(crate) fn names(&self) -> Vec<String> {
         self.parameters.iter().map(|p| p.name.clone()).collect()
     }
 
@@ -316,7 +316,7 @@ impl DesignSpace {
     }
 
     /// The base scene as the search evaluates it.
-    pub fn search_base(&self) -> SceneFile {
+    pub(crate) fn search_base(&self) -> SceneFile {
         self.for_search(self.base.clone())
     }
 
@@ -379,5 +379,38 @@ impl DesignSpace {
                 clamp_unit((v - lo) / (hi - lo))
             })
             .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn unit_coordinates_map_to_bounds_and_choices_clamped_and_nan_safe() {
+        let choice = Parameter {
+            name: "c.foam0.material".into(),
+            cuff: 0,
+            kind: ParamKind::FoamMaterial {
+                layer: 0,
+                choices: vec!["EVA".into(), "Pelite".into()],
+            },
+        };
+        assert_eq!(choice.value_at(0.0), Value::Choice(0, "EVA".into()));
+        assert_eq!(choice.value_at(0.5), Value::Choice(1, "Pelite".into()));
+        assert_eq!(choice.value_at(1.0), Value::Choice(1, "Pelite".into()));
+        assert_eq!(choice.value_at(f64::NAN), Value::Choice(0, "EVA".into()));
+        let width = Parameter {
+            name: "c.width_mm".into(),
+            cuff: 0,
+            kind: ParamKind::Width {
+                lower_mm: 30.0,
+                upper_mm: 60.0,
+            },
+        };
+        assert_eq!(width.value_at(0.5), Value::Real(45.0));
+        assert_eq!(width.value_at(7.0), Value::Real(60.0));
+        assert_eq!(width.value_at(-1.0), Value::Real(30.0));
+        assert!(same_material("PU-foam", "pu_foam"));
     }
 }

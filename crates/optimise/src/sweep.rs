@@ -28,7 +28,7 @@ pub const FLOAT_DECIMALS: usize = 6;
 /// Largest number of designs a sweep plan may hold.
 pub const MAX_DESIGNS: usize = 100_000_000;
 /// Designs evaluated between progress reports.
-pub const PROGRESS_CHUNK: usize = 64;
+pub(crate) const PROGRESS_CHUNK: usize = 64;
 
 /// How designs are sampled.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -147,6 +147,7 @@ pub fn plan(space: &DesignSpace, sampling: Sampling) -> Result<Plan, OptimiseErr
                 let mut perm: Vec<usize> = (0..samples).collect();
                 // Fisher–Yates with an unbiased bounded draw
                 for i in (1..samples).rev() {
+                    // `j ≤ i`, a `usize` already: the cast back is exact
                     let j = bounded(&mut rng, i as u64 + 1) as usize;
                     perm.swap(i, j);
                 }
@@ -191,7 +192,7 @@ fn bounded(rng: &mut Xoshiro256PlusPlus, n: u64) -> u64 {
 }
 
 /// Metric columns of a sweep CSV.
-pub const METRIC_COLUMNS: [&str; 11] = [
+pub(crate) const METRIC_COLUMNS: [&str; 11] = [
     "status",
     "feasible",
     "score",
@@ -274,6 +275,7 @@ pub fn sweep_csv(
     for chunk in indices.chunks(PROGRESS_CHUNK) {
         let rows: Vec<String> = chunk
             .par_iter()
+            // `i` was drawn from `0..plan.points.len()`
             .map(|&i| {
                 let m = evaluate(&space.search_design(&plan.points[i]), &file);
                 row(space, i, &plan.points[i], &m)
@@ -333,6 +335,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
         }
     }
     rows.sort_by_key(|r| r.0);
+    // windows of two: `w[0]` and `w[1]` exist
     for w in rows.windows(2) {
         if w[0].0 == w[1].0 {
             return Err(OptimiseError::Merge {
@@ -386,9 +389,22 @@ mod tests {
             merge(&[b.clone(), a.clone()]).expect("merges"),
             "design_index,x\n0,1\n1,2\n2,3\n"
         );
-        assert!(merge(&[a.clone()]).is_err()); // 1 missing
+        assert!(merge(std::slice::from_ref(&a)).is_err()); // 1 missing
         assert!(merge(&[a.clone(), b.clone(), b.clone()]).is_err());
         let c = ("c".to_string(), "design_index,y\n1,2\n".to_string());
         assert!(merge(&[a, c]).is_err());
+    }
+
+    #[test]
+    fn bounded_draws_stay_below_n_and_an_empty_hand_built_shard_holds_nothing() {
+        let mut rng = Xoshiro256PlusPlus::seed_from_u64(3);
+        for n in [1, 2, 3, 7, 1000, MAX_DESIGNS as u64] {
+            for _ in 0..100 {
+                assert!(bounded(&mut rng, n) < n);
+            }
+        }
+        assert_eq!(bounded(&mut rng, 0), 0);
+        let empty = Shard { index: 0, count: 0 };
+        assert!(!(0..10).any(|i| empty.contains(i)));
     }
 }

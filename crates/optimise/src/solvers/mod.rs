@@ -277,6 +277,9 @@ impl Cost<'_> {
                         .sum::<f64>()
             })
             .collect();
+        // `clamped`, `penalty` and `keys` hold one entry per point; every index below (`i`,
+        // and the entries of `missing`) is drawn from `0..points.len()`, every `idx` from
+        // `log.index`, which only holds indices into `log.order` (it only grows)
         let keys: Vec<Vec<u64>> = clamped.iter().map(|c| key(c)).collect();
         let missing: Vec<usize> = {
             let log = lock(&self.log);
@@ -298,7 +301,6 @@ impl Cost<'_> {
         log.requested += points.len();
         let weights = log.weights;
         let mut scores = Vec::with_capacity(points.len());
-        // `keys`, `clamped` and `penalty` are all one per point
         for (i, k) in keys.iter().enumerate() {
             let idx = match log.index.get(k) {
                 Some(&idx) => idx,
@@ -516,6 +518,7 @@ pub fn optimise(
                 particle_swarm::run(cost, observer, &x0, n, seed, budget_end, max_iters)?
             }
             _ => {
+                // `best_overall` indexes `order`, which only grows
                 let start = match best_overall {
                     Some((_, i)) => lock(&log).order[i].point.clone(),
                     None => space.base_point(),
@@ -530,6 +533,7 @@ pub fn optimise(
         last_end = Some(end);
         // the best of this search under the file's weights joins the overall comparison
         let l = lock(&log);
+        // `l.best` indexes `order`
         if let Some((_, i)) = l.best {
             let s = score(&l.order[i].metrics, &space.constraints, file_weights(space));
             if best_overall.is_none_or(|(b, _)| s < b) {
@@ -596,6 +600,8 @@ fn finish(
             ),
         });
     };
+    // below, `i` runs over `0..l.order.len()` and `k` over indices into `pts`, one per
+    // entry of `feasible`
     let pareto = if space.objective.pareto_points.is_some() {
         let feasible: Vec<usize> = (0..l.order.len())
             .filter(|&i| space.constraints.met(&l.order[i].metrics))
@@ -607,7 +613,6 @@ fn finish(
                 (m.worst_peak_pressure_kpa, m.worst_cop_shift_mm)
             })
             .collect();
-        // `pareto_front` returns indices into `pts`, one per feasible design
         pareto_front(&pts)
             .into_iter()
             .map(|k| feasible[k])
