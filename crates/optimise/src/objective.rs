@@ -7,7 +7,7 @@
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
 //! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm]`, weights from the space file, or, in
-//!   Pareto mode, the non-dominated set of `(P, C)` ([`pareto_front`]).
+//!   Pareto mode, the non-dominated set of `(P, C)` (`pareto_front`).
 //!
 //! Constraints `g_i ≤ L_i`: no cuff separates and none slips under any load case, the limb's
 //! displacement under load, the peak pressure and the strap skin pressure below thresholds, and
@@ -423,7 +423,10 @@ mod tests {
     #[test]
     fn failure_messages_read_as_the_strings_they_replace() {
         let cases = [
-            (Failure::Securing(SolveStatus::MaxIterations), "MaxIterations"),
+            (
+                Failure::Securing(SolveStatus::MaxIterations),
+                "MaxIterations",
+            ),
             (
                 Failure::NotHeld,
                 "the limb is not held (no tension or no contact)",

@@ -1,8 +1,8 @@
 //! The optimiser on the shipped H3 design space, determinism across thread counts, checkpoint
 //! resume, shard/merge byte equality, and bad design spaces.
 
-use cuff_optimise::objective::evaluate;
 use cuff_optimise::config::{parse, validate};
+use cuff_optimise::objective::evaluate;
 use cuff_optimise::{
     merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseError, OptimiseOptions,
     Sampling, Shard, SolverChoice, Termination,
@@ -410,38 +410,60 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
     let wrap = r#"WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: 180.0)"#;
     let cases: Vec<(String, &str, &str)> = vec![
         (
-            with(r#"ShellRadius(cuff: "distal", lower_mm: 60.0, upper_mm: 1e6)"#, ""),
+            with(
+                r#"ShellRadius(cuff: "distal", lower_mm: 60.0, upper_mm: 1e6)"#,
+                "",
+            ),
             "parameters[0].upper_mm",
             "≤ 1000 mm",
         ),
         (
-            with(r#"ConformityOffset(cuff: "distal", lower_mm: -1e6, upper_mm: 5.0)"#, ""),
+            with(
+                r#"ConformityOffset(cuff: "distal", lower_mm: -1e6, upper_mm: 5.0)"#,
+                "",
+            ),
             "parameters[0].lower_mm",
             "≥ -1000 mm",
         ),
         (
-            with(r#"WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: inf)"#, ""),
+            with(
+                r#"WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: inf)"#,
+                "",
+            ),
             "parameters[0].upper_deg",
             "finite",
         ),
         (
-            with(r#"FoamThickness(cuff: "distal", layer: 0, lower_mm: 3.0, upper_mm: 1e4)"#, ""),
+            with(
+                r#"FoamThickness(cuff: "distal", layer: 0, lower_mm: 3.0, upper_mm: 1e4)"#,
+                "",
+            ),
             "parameters[0].upper_mm",
             "≤ 200 mm",
         ),
         (
-            with(r#"StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 1e9)"#, ""),
+            with(
+                r#"StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 1e9)"#,
+                "",
+            ),
             "parameters[0].upper_n",
             "≤ 2000 n",
         ),
-        (with(wrap, "objective: Objective(peak_weight: 1e9)"), "objective.peak_weight", "[0, 100]"),
+        (
+            with(wrap, "objective: Objective(peak_weight: 1e9)"),
+            "objective.peak_weight",
+            "[0, 100]",
+        ),
         (
             with(wrap, "constraints: Constraints(max_displacement_mm: 1e6)"),
             "constraints.max_displacement_mm",
             "(0, 1000] mm",
         ),
         (
-            with(wrap, "constraints: Constraints(max_strap_skin_pressure_kpa: 1e15)"),
+            with(
+                wrap,
+                "constraints: Constraints(max_strap_skin_pressure_kpa: 1e15)",
+            ),
             "constraints.max_strap_skin_pressure_kpa",
             "(0, 1000] kPa",
         ),
@@ -451,9 +473,21 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
             "(0, 1000] mm",
         ),
         (with(wrap, "ramp_steps: 1000000"), "ramp_steps", "1..=1000"),
-        (with(wrap, "fidelity: Cells(arc: 0, axial: 8)"), "fidelity", "1..="),
-        (with(wrap, "solver: ParticleSwarm(particles: 1)"), "solver.particles", "2..=10000"),
-        (with(wrap, "max_evals: 1000000000"), "max_evals", "1..=10000000"),
+        (
+            with(wrap, "fidelity: Cells(arc: 0, axial: 8)"),
+            "fidelity",
+            "1..=",
+        ),
+        (
+            with(wrap, "solver: ParticleSwarm(particles: 1)"),
+            "solver.particles",
+            "2..=10000",
+        ),
+        (
+            with(wrap, "max_evals: 1000000000"),
+            "max_evals",
+            "1..=10000000",
+        ),
         (
             with(wrap, "objective: Objective(pareto_points: 1)"),
             "objective.pareto_points",
@@ -478,6 +512,9 @@ fn a_budget_too_small_for_a_second_swarm_iteration_ends_with_the_budget_status()
     };
     let r = pool(2).install(|| optimise(&space, &opts)).expect("runs");
     assert_eq!(r.termination, Termination::Budget { max_evals });
-    assert_eq!(r.termination.to_string(), format!("evaluation budget ({max_evals} evaluations)"));
+    assert_eq!(
+        r.termination.to_string(),
+        format!("evaluation budget ({max_evals} evaluations)")
+    );
     assert!(r.evaluations <= max_evals, "{}", r.evaluations);
 }

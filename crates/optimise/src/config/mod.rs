@@ -1,5 +1,5 @@
 //! Design-space files: the RON types as written, how they parse, and (in [`validate`]) how they
-//! become a [`DesignSpace`].
+//! become a [`DesignSpace`](crate::DesignSpace).
 //!
 //! A design space names a base scene (a path relative to the space file) and lists the
 //! parameters to vary:
@@ -182,13 +182,13 @@ pub struct ObjectiveFile {
 #[derive(Debug, Clone, Default, Deserialize, Serialize)]
 #[serde(deny_unknown_fields, rename = "Constraints")]
 pub struct ConstraintsFile {
-    /// Default [`DEFAULT_MAX_PEAK_PRESSURE_KPA`].
+    /// Default [`DEFAULT_MAX_PEAK_PRESSURE_KPA`](crate::objective::DEFAULT_MAX_PEAK_PRESSURE_KPA).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_peak_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA`].
+    /// Default [`DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA`](crate::objective::DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_strap_skin_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_DISPLACEMENT_MM`].
+    /// Default [`DEFAULT_MAX_DISPLACEMENT_MM`](crate::objective::DEFAULT_MAX_DISPLACEMENT_MM).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_displacement_mm: Option<f64>,
     /// Largest distance of the shell's outer face from the limb axis (mm); default no envelope.

@@ -30,7 +30,9 @@
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
-use super::{ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
+use super::{
+    ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED,
+};
 use crate::error::OptimiseError;
 use crate::objective::{
     Constraints, Objective, DEFAULT_MAX_DISPLACEMENT_MM, DEFAULT_MAX_PEAK_PRESSURE_KPA,
@@ -38,7 +40,7 @@ use crate::objective::{
 };
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_foundation::material::named_material;
-use cuff_strap::scene::{parse_scene, Fidelity, SceneFile, MAX_CELLS_PER_DIRECTION};
+use cuff_strap::scene::{parse_scene, CuffFile, Fidelity, SceneFile, MAX_CELLS_PER_DIRECTION};
 use std::path::PathBuf;
 
 /// Largest shell radius a space may ask for (mm).
@@ -129,7 +131,11 @@ impl Check<'_> {
         };
         if below {
             let rel = if range.open_min { ">" } else { "≥" };
-            return Err(self.err(lo_name, lower, format!("must be {rel} {} {unit}", range.min)));
+            return Err(self.err(
+                lo_name,
+                lower,
+                format!("must be {rel} {} {unit}", range.min),
+            ));
         }
         if upper > range.max {
             return Err(self.err(hi_name, upper, format!("must be ≤ {} {unit}", range.max)));
@@ -347,6 +353,24 @@ fn validate_parameter(
         })?;
     // `ci` was found in `base.cuffs` just above
     let cuff = &base.cuffs[ci];
+    let (kind, suffix) = parameter_kind(f, p, cuff, base, ck)?;
+    Ok(Parameter {
+        name: format!("{}.{suffix}", csv_safe(cuff_name)),
+        cuff: ci,
+        kind,
+    })
+}
+
+/// What parameter `p` (field prefix `f`) of cuff `cuff` sets, with its bounds or choices
+/// checked, and the column name's suffix.
+fn parameter_kind(
+    f: &str,
+    p: &ParameterFile,
+    cuff: &CuffFile,
+    base: &SceneFile,
+    ck: &Check,
+) -> Result<(ParamKind, String), OptimiseError> {
+    let cuff_name = cuff.name.as_str();
     let check_layer = |layer: usize| -> Result<(), OptimiseError> {
         let n = cuff.foam.len();
         if layer < n {
@@ -361,14 +385,17 @@ fn validate_parameter(
             ),
         ))
     };
-    let (kind, suffix) = match p {
+    Ok(match p {
         ParameterFile::ShellRadius {
             lower_mm, upper_mm, ..
         } => {
             let b = (*lower_mm, *upper_mm);
             ck.bounds(f, "mm", b, Range::open(0.0, MAX_SHELL_RADIUS_MM))?;
             let (lower_mm, upper_mm) = b;
-            (ParamKind::ShellRadius { lower_mm, upper_mm }, "shell_radius_mm".to_string())
+            (
+                ParamKind::ShellRadius { lower_mm, upper_mm },
+                "shell_radius_mm".to_string(),
+            )
         }
         ParameterFile::ConformityOffset {
             lower_mm, upper_mm, ..
@@ -388,7 +415,13 @@ fn validate_parameter(
             let b = (*lower_deg, *upper_deg);
             ck.bounds(f, "deg", b, Range::open(0.0, MAX_WRAP_ANGLE_DEG))?;
             let (lower_deg, upper_deg) = b;
-            (ParamKind::WrapAngle { lower_deg, upper_deg }, "wrap_angle_deg".to_string())
+            (
+                ParamKind::WrapAngle {
+                    lower_deg,
+                    upper_deg,
+                },
+                "wrap_angle_deg".to_string(),
+            )
         }
         ParameterFile::Width {
             lower_mm, upper_mm, ..
@@ -396,7 +429,10 @@ fn validate_parameter(
             let b = (*lower_mm, *upper_mm);
             ck.bounds(f, "mm", b, Range::open(0.0, base.limb.length_mm))?;
             let (lower_mm, upper_mm) = b;
-            (ParamKind::Width { lower_mm, upper_mm }, "width_mm".to_string())
+            (
+                ParamKind::Width { lower_mm, upper_mm },
+                "width_mm".to_string(),
+            )
         }
         ParameterFile::EdgeFlare {
             lower_mm, upper_mm, ..
@@ -404,7 +440,10 @@ fn validate_parameter(
             let b = (*lower_mm, *upper_mm);
             ck.bounds(f, "mm", b, Range::closed(0.0, 0.5 * cuff.width_mm))?;
             let (lower_mm, upper_mm) = b;
-            (ParamKind::EdgeFlare { lower_mm, upper_mm }, "edge_flare_mm".to_string())
+            (
+                ParamKind::EdgeFlare { lower_mm, upper_mm },
+                "edge_flare_mm".to_string(),
+            )
         }
         ParameterFile::FoamThickness {
             layer,
@@ -446,11 +485,6 @@ fn validate_parameter(
             };
             (kind, "strap_tension_n".to_string())
         }
-    };
-    Ok(Parameter {
-        name: format!("{}.{suffix}", csv_safe(cuff_name)),
-        cuff: ci,
-        kind,
     })
 }
 
@@ -468,7 +502,11 @@ fn validate_choices(f: &str, choices: &[String], ck: &Check) -> Result<(), Optim
         named_material(m)
             .map_err(|e| ck.err(format!("{f}.choices[{j}]"), format!("{m:?}"), e.to_string()))?;
         if choices[..j].iter().any(|o| o == m) {
-            return Err(ck.err(format!("{f}.choices[{j}]"), format!("{m:?}"), "listed twice"));
+            return Err(ck.err(
+                format!("{f}.choices[{j}]"),
+                format!("{m:?}"),
+                "listed twice",
+            ));
         }
     }
     Ok(())
@@ -541,10 +579,20 @@ fn validate_constraints(
     let f = f.unwrap_or(&d);
     let kpa = |name: &str, v: Option<f64>, default: f64| {
         let field = format!("constraints.{name}");
-        ck.limit(&field, v.unwrap_or(default), MAX_CONSTRAINT_PRESSURE_KPA, "kPa")
+        ck.limit(
+            &field,
+            v.unwrap_or(default),
+            MAX_CONSTRAINT_PRESSURE_KPA,
+            "kPa",
+        )
     };
     let mm = |name: &str, v: f64| {
-        ck.limit(&format!("constraints.{name}"), v, MAX_CONSTRAINT_LENGTH_MM, "mm")
+        ck.limit(
+            &format!("constraints.{name}"),
+            v,
+            MAX_CONSTRAINT_LENGTH_MM,
+            "mm",
+        )
     };
     Ok(Constraints {
         max_peak_pressure_kpa: kpa(

@@ -70,7 +70,10 @@ pub(crate) fn run(
         ex = ex.add_observer(o, ObserverMode::Always);
     }
     let res = ex.run().map_err(argmin_error)?;
-    Ok(Some(SearchEnd::of(NAME, res.state().get_termination_reason())))
+    Ok(Some(SearchEnd::of(
+        NAME,
+        res.state().get_termination_reason(),
+    )))
 }
 
 #[cfg(test)]
