@@ -2,7 +2,7 @@
 //! design space for the best cuff and write it as a scene, pictures, spring curves and STL.
 
 use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
-use crate::units::kpa;
+use crate::units::{kpa, mm};
 use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_optimise::objective::metrics_of;
@@ -90,7 +90,8 @@ impl ProgressSink for Sink {
         };
         self.bar.set_message(format!(
             "{search}best score {:.3} ({state}, worst peak {:.1} kPa)",
-            p.best_score, p.best_peak_kpa
+            p.best_score,
+            kpa(p.best_peak_pa)
         ));
     }
     fn checkpoint(&self, c: &Checkpoint) {
@@ -161,18 +162,18 @@ pub struct OptimiseSummary {
 
 fn design_summary(m: &Metrics, space: &DesignSpace, sol: Option<&Solution>) -> DesignSummary {
     DesignSummary {
-        worst_peak_pressure_kpa: m.worst_peak_pressure_kpa,
-        worst_cop_shift_mm: m.worst_cop_shift_mm,
+        worst_peak_pressure_kpa: kpa(m.worst_peak_pressure_pa),
+        worst_cop_shift_mm: mm(m.worst_cop_shift_m),
         constraints_met: space.constraints.met(m),
         status: match &m.status {
             cuff_optimise::EvalStatus::Solved => "solved".into(),
             cuff_optimise::EvalStatus::Invalid(w) => format!("invalid: {w}"),
             cuff_optimise::EvalStatus::Failed(w) => format!("failed: {w}"),
         },
-        secured_peak_pressure_kpa: m.secured_peak_pressure_kpa,
-        max_strap_skin_pressure_kpa: m.max_strap_skin_pressure_kpa,
-        max_displacement_mm: m.max_displacement_mm,
-        max_outer_extent_mm: m.max_outer_extent_mm,
+        secured_peak_pressure_kpa: kpa(m.secured_peak_pressure_pa),
+        max_strap_skin_pressure_kpa: kpa(m.max_strap_skin_pressure_pa),
+        max_displacement_mm: mm(m.max_displacement_m),
+        max_outer_extent_mm: mm(m.max_outer_extent_m),
         separations: m.separations,
         slips: m.slips,
         cuffs: sol
@@ -294,7 +295,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         .iter()
         .map(|&i| {
             let m = &result.checkpoint.evaluations[i].metrics;
-            [m.worst_peak_pressure_kpa, m.worst_cop_shift_mm]
+            [kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m)]
         })
         .collect();
     let summary = OptimiseSummary {

@@ -14,18 +14,16 @@
 //!   a resumable checkpoint.
 //! * [`sweep`]: grid and Latin-hypercube sweeps, sharded across machines, merged byte for byte.
 //!
-//! Imports inside the crate run one way (an arrow: "uses"), with no circle:
+//! Imports inside the crate run one way, with no circle (`a → b`: `a` uses `b`):
 //!
 //! ```text
-//!   config ──► space ──► objective ◄── solvers, sweep
-//!     │          ▲                          │
-//!     └──────────┴──────────────────────────┘   (solvers and sweep use space too)
-//!   error ◄── every module
+//! objective                       uses nothing of the crate
+//! space    → objective
+//! config   → space, objective     builds the DesignSpace; nothing else uses config
+//! solvers  → space, objective
+//! sweep    → space, objective, solvers (the swarm's uniform draw)
+//! error    ← config, solvers, sweep
 //! ```
-//!
-//! that is: `objective` uses nothing of the crate; `space` uses `objective`; `config` uses
-//! `space` and `objective`; `solvers` and `sweep` use `space` and `objective`; none of them
-//! uses `config` but through the [`DesignSpace`] it builds.
 //!
 //! It sees only "parameters in, scores out": it calls `cuff-strap` to evaluate a scene and knows
 //! nothing of terminals; it reads no files and writes none (the caller reads the space and its

@@ -17,6 +17,10 @@
 //! `V = Σ max(0, g_i / L_i − 1)` (+ 1 per separated or slipped cuff), which [`score`] encodes as
 //! `INFEASIBLE_OFFSET + V`. A design whose scene is invalid or whose solve fails scores
 //! `FAILED_SCORE`, worse than any infeasible design.
+//!
+//! **Units.** [`Metrics`] and [`Constraints`] are SI (Pa, m); the weights keep the file's units
+//! (per kPa, per mm), so `score` converts `P` and `C` with [`kpa`] and [`mm`], the crate's only
+//! conversions on the way out (the sweep CSV uses them too).
 
 use cuff_strap::equilibrium::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
@@ -40,6 +44,16 @@ pub const DEFAULT_MAX_DISPLACEMENT_MM: f64 = 10.0;
 pub const INFEASIBLE_OFFSET: f64 = 1.0e6;
 /// Score of a design whose scene is invalid or whose solve failed.
 pub const FAILED_SCORE: f64 = 1.0e9;
+
+/// A pressure in kPa, for display and the objective's weights.
+pub fn kpa(pa: f64) -> f64 {
+    pa * 1e-3
+}
+
+/// A length in mm, for display and the objective's weights.
+pub fn mm(m: f64) -> f64 {
+    m * 1e3
+}
 
 /// The validated objective.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -71,14 +85,14 @@ impl Objective {
 /// Validated constraints (display units, as in the file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constraints {
-    /// Limit on the worst peak cell pressure (kPa).
-    pub max_peak_pressure_kpa: f64,
-    /// Limit on the largest strap skin pressure (kPa).
-    pub max_strap_skin_pressure_kpa: f64,
-    /// Limit on the limb's displacement under a load case (mm).
-    pub max_displacement_mm: f64,
-    /// Envelope: limit on the shell's outer face's distance from the limb axis (mm), if any.
-    pub max_outer_extent_mm: Option<f64>,
+    /// Limit on the worst peak cell pressure (Pa).
+    pub max_peak_pressure_pa: f64,
+    /// Limit on the largest strap skin pressure (Pa).
+    pub max_strap_skin_pressure_pa: f64,
+    /// Limit on the limb's displacement under a load case (m).
+    pub max_displacement_m: f64,
+    /// Envelope: limit on the shell's outer face's distance from the limb axis (m), if any.
+    pub max_outer_extent_m: Option<f64>,
     /// A cuff may separate fully under a load case.
     pub allow_separation: bool,
     /// A cuff may slip under a load case.
@@ -89,14 +103,14 @@ impl Constraints {
     /// Total normalised violation `V ≥ 0` of solved metrics (0: every constraint met).
     pub fn violation(&self, m: &Metrics) -> f64 {
         let excess = |g: f64, limit: f64| (g / limit - 1.0).max(0.0);
-        let mut v = excess(m.worst_peak_pressure_kpa, self.max_peak_pressure_kpa)
+        let mut v = excess(m.worst_peak_pressure_pa, self.max_peak_pressure_pa)
             + excess(
-                m.max_strap_skin_pressure_kpa,
-                self.max_strap_skin_pressure_kpa,
+                m.max_strap_skin_pressure_pa,
+                self.max_strap_skin_pressure_pa,
             )
-            + excess(m.max_displacement_mm, self.max_displacement_mm);
-        if let Some(e) = self.max_outer_extent_mm {
-            v += excess(m.max_outer_extent_mm, e);
+            + excess(m.max_displacement_m, self.max_displacement_m);
+        if let Some(e) = self.max_outer_extent_m {
+            v += excess(m.max_outer_extent_m, e);
         }
         if !self.allow_separation {
             v += m.separations as f64;
@@ -213,23 +227,23 @@ mod status_serde {
     }
 }
 
-/// What an evaluation measured (display units; zeros when not solved).
+/// What an evaluation measured (SI; zeros when not solved).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// Whether the design was solved.
     pub status: EvalStatus,
     /// Worst peak cell pressure over cuffs, the secured state and every load case.
-    pub worst_peak_pressure_kpa: f64,
+    pub worst_peak_pressure_pa: f64,
     /// Peak pressure of the secured state alone (no load).
-    pub secured_peak_pressure_kpa: f64,
+    pub secured_peak_pressure_pa: f64,
     /// Worst CoP shift over load cases and cuffs.
-    pub worst_cop_shift_mm: f64,
+    pub worst_cop_shift_m: f64,
     /// Largest strap skin pressure.
-    pub max_strap_skin_pressure_kpa: f64,
+    pub max_strap_skin_pressure_pa: f64,
     /// Largest limb displacement relative to the secured state over the load cases.
-    pub max_displacement_mm: f64,
+    pub max_displacement_m: f64,
     /// Largest distance of a shell's outer face from the limb axis.
-    pub max_outer_extent_mm: f64,
+    pub max_outer_extent_m: f64,
     /// Cuffs that separated fully, counted over load cases.
     pub separations: usize,
     /// Cuffs that slipped, counted over load cases.
@@ -240,12 +254,12 @@ impl Metrics {
     fn unsolved(status: EvalStatus) -> Metrics {
         Metrics {
             status,
-            worst_peak_pressure_kpa: 0.0,
-            secured_peak_pressure_kpa: 0.0,
-            worst_cop_shift_mm: 0.0,
-            max_strap_skin_pressure_kpa: 0.0,
-            max_displacement_mm: 0.0,
-            max_outer_extent_mm: 0.0,
+            worst_peak_pressure_pa: 0.0,
+            secured_peak_pressure_pa: 0.0,
+            worst_cop_shift_m: 0.0,
+            max_strap_skin_pressure_pa: 0.0,
+            max_displacement_m: 0.0,
+            max_outer_extent_m: 0.0,
             separations: 0,
             slips: 0,
         }
@@ -262,7 +276,7 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
     if v > 0.0 {
         INFEASIBLE_OFFSET + v
     } else {
-        weights.0 * m.worst_peak_pressure_kpa + weights.1 * m.worst_cop_shift_mm
+        weights.0 * kpa(m.worst_peak_pressure_pa) + weights.1 * mm(m.worst_cop_shift_m)
     }
 }
 
@@ -347,12 +361,12 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         .fold(0.0, f64::max);
     Metrics {
         status: EvalStatus::Solved,
-        worst_peak_pressure_kpa: peak * 1e-3,
-        secured_peak_pressure_kpa: secured_peak * 1e-3,
-        worst_cop_shift_mm: cop * 1e3,
-        max_strap_skin_pressure_kpa: strap * 1e-3,
-        max_displacement_mm: disp * 1e3,
-        max_outer_extent_mm: extent * 1e3,
+        worst_peak_pressure_pa: peak,
+        secured_peak_pressure_pa: secured_peak,
+        worst_cop_shift_m: cop,
+        max_strap_skin_pressure_pa: strap,
+        max_displacement_m: disp,
+        max_outer_extent_m: extent,
         separations,
         slips,
     }
@@ -398,21 +412,21 @@ mod tests {
     #[test]
     fn feasibility_first_ordering() {
         let c = Constraints {
-            max_peak_pressure_kpa: 45.0,
-            max_strap_skin_pressure_kpa: 45.0,
-            max_displacement_mm: 10.0,
-            max_outer_extent_mm: None,
+            max_peak_pressure_pa: 45.0e3,
+            max_strap_skin_pressure_pa: 45.0e3,
+            max_displacement_m: 10.0e-3,
+            max_outer_extent_m: None,
             allow_separation: false,
             allow_slip: false,
         };
         let mut m = Metrics::unsolved(EvalStatus::Solved);
-        m.worst_peak_pressure_kpa = 40.0;
+        m.worst_peak_pressure_pa = 40.0e3;
         let feasible = score(&m, &c, (1.0, 0.0));
         assert_eq!(feasible, 40.0);
-        m.worst_peak_pressure_kpa = 90.0; // violation 1.0
+        m.worst_peak_pressure_pa = 90.0e3; // violation 1.0
         let over = score(&m, &c, (1.0, 0.0));
         assert_eq!(over, INFEASIBLE_OFFSET + 1.0);
-        m.worst_peak_pressure_kpa = 40.0;
+        m.worst_peak_pressure_pa = 40.0e3;
         m.separations = 1;
         assert_eq!(score(&m, &c, (1.0, 0.0)), INFEASIBLE_OFFSET + 1.0);
         let failed = Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));

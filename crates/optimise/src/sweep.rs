@@ -16,7 +16,7 @@
 //! thread counts.
 
 use crate::error::OptimiseError;
-use crate::objective::{evaluate, score, Metrics};
+use crate::objective::{evaluate, kpa, mm, score, Metrics};
 use crate::space::{DesignSpace, Value};
 use rand_xoshiro::rand_core::{RngCore, SeedableRng};
 use rand_xoshiro::Xoshiro256PlusPlus;
@@ -244,12 +244,12 @@ pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> Str
         m.status.word(),
         u8::from(space.constraints.met(m)),
         fmt_f(score(m, &space.constraints, w)),
-        fmt_f(m.worst_peak_pressure_kpa),
-        fmt_f(m.secured_peak_pressure_kpa),
-        fmt_f(m.worst_cop_shift_mm),
-        fmt_f(m.max_strap_skin_pressure_kpa),
-        fmt_f(m.max_displacement_mm),
-        fmt_f(m.max_outer_extent_mm),
+        fmt_f(kpa(m.worst_peak_pressure_pa)),
+        fmt_f(kpa(m.secured_peak_pressure_pa)),
+        fmt_f(mm(m.worst_cop_shift_m)),
+        fmt_f(kpa(m.max_strap_skin_pressure_pa)),
+        fmt_f(mm(m.max_displacement_m)),
+        fmt_f(mm(m.max_outer_extent_m)),
         m.separations,
         m.slips
     );

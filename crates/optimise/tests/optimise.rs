@@ -2,7 +2,7 @@
 //! resume, shard/merge byte equality, and bad design spaces.
 
 use cuff_optimise::config::{parse, validate};
-use cuff_optimise::objective::evaluate;
+use cuff_optimise::objective::{evaluate, kpa, mm};
 use cuff_optimise::{
     merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseError, OptimiseOptions,
     Sampling, Shard, SolverChoice, Termination,
@@ -40,11 +40,13 @@ fn h3_space_optimiser_cuts_worst_peak_by_a_fifth_within_200_evaluations_meeting_
     assert!(space.dimension() >= 6);
     let r = optimise(&space, &OptimiseOptions::default()).expect("optimise runs");
     assert!(r.evaluations <= 200, "{} evaluations", r.evaluations);
-    let before = r.before.worst_peak_pressure_kpa;
-    let after = r.best.worst_peak_pressure_kpa;
+    let before = kpa(r.before.worst_peak_pressure_pa);
+    let after = kpa(r.best.worst_peak_pressure_pa);
     eprintln!(
         "search (Fast): worst peak {before:.2} -> {after:.2} kPa in {} evaluations; CoP shift {:.2} -> {:.2} mm",
-        r.evaluations, r.before.worst_cop_shift_mm, r.best.worst_cop_shift_mm
+        r.evaluations,
+        mm(r.before.worst_cop_shift_m),
+        mm(r.best.worst_cop_shift_m)
     );
     assert!(
         r.best_feasible,
@@ -58,10 +60,11 @@ fn h3_space_optimiser_cuts_worst_peak_by_a_fifth_within_200_evaluations_meeting_
     let a = evaluate(&r.best_design, "best.ron");
     eprintln!(
         "Balanced: worst peak {:.2} -> {:.2} kPa",
-        b.worst_peak_pressure_kpa, a.worst_peak_pressure_kpa
+        kpa(b.worst_peak_pressure_pa),
+        kpa(a.worst_peak_pressure_pa)
     );
     assert!(space.constraints.met(&a), "best at Balanced: {a:?}");
-    assert!(a.worst_peak_pressure_kpa <= 0.8 * b.worst_peak_pressure_kpa);
+    assert!(a.worst_peak_pressure_pa <= 0.8 * b.worst_peak_pressure_pa);
     // best.ron round-trips into the same design
     let text = to_ron(&r.best_design).expect("serialises");
     let back = parse_scene(&text, "best.ron").expect("best.ron parses");
@@ -372,8 +375,8 @@ fn pareto_mode_reports_only_feasible_non_dominated_designs() {
         .iter()
         .map(|&i| {
             (
-                ev[i].metrics.worst_peak_pressure_kpa,
-                ev[i].metrics.worst_cop_shift_mm,
+                ev[i].metrics.worst_peak_pressure_pa,
+                ev[i].metrics.worst_cop_shift_m,
             )
         })
         .collect();
@@ -385,13 +388,13 @@ fn pareto_mode_reports_only_feasible_non_dominated_designs() {
     for &i in &r.pareto {
         assert!(space.constraints.met(&ev[i].metrics));
         let (p, c) = (
-            ev[i].metrics.worst_peak_pressure_kpa,
-            ev[i].metrics.worst_cop_shift_mm,
+            ev[i].metrics.worst_peak_pressure_pa,
+            ev[i].metrics.worst_cop_shift_m,
         );
         for e in ev.iter().filter(|e| space.constraints.met(&e.metrics)) {
             let (q, d) = (
-                e.metrics.worst_peak_pressure_kpa,
-                e.metrics.worst_cop_shift_mm,
+                e.metrics.worst_peak_pressure_pa,
+                e.metrics.worst_cop_shift_m,
             );
             assert!(
                 !(q <= p && d <= c && (q < p || d < c)),

@@ -28,6 +28,32 @@
 //! The library never reads a file: the caller reads the space's text, [`parse`]s it, reads the
 //! base scene at [`SpaceFile::base_path`] and hands both texts to [`validate`].
 //!
+//! **Ranges.** Every number is finite and inside a physical range; the message names the range.
+//! The ranges are wide enough for any cuff on a human limb and narrow enough that a typo (a
+//! factor 10³ or 10⁶, a sign) is caught here rather than deep in a solve:
+//!
+//! | value | range | why |
+//! |---|---|---|
+//! | `ShellRadius` bounds | `(0, 1000]` mm | a thigh is ~80 mm in radius; a 1 m shell is no cuff |
+//! | `ConformityOffset` bounds | `[−1000, 1000]` mm | the same scale, either side of conforming |
+//! | `WrapAngle` bounds | `(0, 359]` ° | the scene needs a gap in the shell (`< 360°`) |
+//! | `Width` bounds | `(0, limb length]` mm | a cuff lies on the limb |
+//! | `EdgeFlare` bounds | `[0, W/2]` mm | `W` the base cuff's width: the flare rolls an edge |
+//! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
+//! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
+//! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
+//! | `fidelity: Cells` | `1..=200000` per direction | the scene's own `MAX_CELLS_PER_DIRECTION` |
+//! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
+//! | `pareto_points` | `2..=100` | each point is a whole search |
+//! | pressure limits | `(0, 1000]` kPa | 20× the pain threshold of the default |
+//! | length limits | `(0, 1000]` mm | the scale of a limb |
+//! | `solver.particles` | `2..=10000` | a swarm needs two particles |
+//! | `max_evals` | `1..=10⁷` | bounds the run: at most `max_evals` solves |
+//!
+//! Why the weight bound: a feasible design has `P ≤ 1000` kPa (the largest peak limit) and a CoP shift `C` below a metre,
+//! so `J = w_P P + w_C C ≤ 100 · 1000 + 100 · 1000 = 2·10⁵ < INFEASIBLE_OFFSET = 10⁶`, and
+//! feasibility-first ordering holds.
+//!
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 

@@ -1,31 +1,7 @@
 //! Validation of a parsed design space against its base scene, in stages: the base scene, the
 //! search settings, each parameter, the objective, the constraints and the solver.
 //!
-//! **Ranges.** Every number is finite and inside a physical range; the message names the range.
-//! The ranges are wide enough for any cuff on a human limb and narrow enough that a typo (a
-//! factor 10³ or 10⁶, a sign) is caught here rather than deep in a solve:
-//!
-//! | value | range | why |
-//! |---|---|---|
-//! | `ShellRadius` bounds | `(0, 1000]` mm | a thigh is ~80 mm in radius; a 1 m shell is no cuff |
-//! | `ConformityOffset` bounds | `[−1000, 1000]` mm | the same scale, either side of conforming |
-//! | `WrapAngle` bounds | `(0, 359]` ° | the scene needs a gap in the shell (`< 360°`) |
-//! | `Width` bounds | `(0, limb length]` mm | a cuff lies on the limb |
-//! | `EdgeFlare` bounds | `[0, W/2]` mm | `W` the base cuff's width: the flare rolls an edge |
-//! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
-//! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
-//! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
-//! | `fidelity: Cells` | `1..=MAX_CELLS_PER_DIRECTION` | the scene's own limit |
-//! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below `INFEASIBLE_OFFSET` |
-//! | `pareto_points` | `2..=100` | each point is a whole search |
-//! | pressure limits | `(0, 1000]` kPa | 20× the pain threshold of the default |
-//! | length limits | `(0, 1000]` mm | the scale of a limb |
-//! | `solver.particles` | `2..=10000` | a swarm needs two particles |
-//! | `max_evals` | `1..=10⁷` | bounds the run: at most `max_evals` solves |
-//!
-//! Why the weight bound: a feasible design has `P ≤ 1000` kPa and a CoP shift `C` below a metre,
-//! so `J = w_P P + w_C C ≤ 100 · 1000 + 100 · 1000 = 2·10⁵ < INFEASIBLE_OFFSET = 10⁶`, and
-//! feasibility-first ordering holds.
+//! The ranges and why: see [`crate::config`].
 //!
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
@@ -67,6 +43,11 @@ pub const MAX_CONSTRAINT_LENGTH_MM: f64 = 1000.0;
 pub const MAX_PARTICLES: usize = 10_000;
 /// Largest evaluation budget.
 pub const MAX_EVALS: usize = 10_000_000;
+
+/// Pa per kPa: the file's pressure limits become SI here.
+const PA_PER_KPA: f64 = 1e3;
+/// m per mm: the file's length limits become SI here.
+const M_PER_MM: f64 = 1e-3;
 
 /// Builds the errors of one space file.
 pub(crate) struct Check<'a> {
@@ -570,7 +551,7 @@ fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective
     })
 }
 
-/// The constraints block: every limit finite and in `(0, max]`, defaults where absent.
+/// The constraints block: every limit finite and in `(0, max]`, defaults where absent, in SI.
 fn validate_constraints(
     f: Option<&ConstraintsFile>,
     ck: &Check,
@@ -595,22 +576,25 @@ fn validate_constraints(
         )
     };
     Ok(Constraints {
-        max_peak_pressure_kpa: kpa(
-            "max_peak_pressure_kpa",
-            f.max_peak_pressure_kpa,
-            DEFAULT_MAX_PEAK_PRESSURE_KPA,
-        )?,
-        max_strap_skin_pressure_kpa: kpa(
-            "max_strap_skin_pressure_kpa",
-            f.max_strap_skin_pressure_kpa,
-            DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
-        )?,
-        max_displacement_mm: mm(
-            "max_displacement_mm",
-            f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
-        )?,
-        max_outer_extent_mm: match f.max_outer_extent_mm {
-            Some(v) => Some(mm("max_outer_extent_mm", v)?),
+        max_peak_pressure_pa: PA_PER_KPA
+            * kpa(
+                "max_peak_pressure_kpa",
+                f.max_peak_pressure_kpa,
+                DEFAULT_MAX_PEAK_PRESSURE_KPA,
+            )?,
+        max_strap_skin_pressure_pa: PA_PER_KPA
+            * kpa(
+                "max_strap_skin_pressure_kpa",
+                f.max_strap_skin_pressure_kpa,
+                DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
+            )?,
+        max_displacement_m: M_PER_MM
+            * mm(
+                "max_displacement_mm",
+                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
+            )?,
+        max_outer_extent_m: match f.max_outer_extent_mm {
+            Some(v) => Some(M_PER_MM * mm("max_outer_extent_mm", v)?),
             None => None,
         },
         allow_separation: f.allow_separation.unwrap_or(false),

@@ -30,7 +30,7 @@ pub mod nelder_mead;
 pub mod particle_swarm;
 
 use crate::error::OptimiseError;
-use crate::objective::{evaluate, pareto_front, score, Constraints, Metrics};
+use crate::objective::{evaluate, kpa, mm, pareto_front, score, Constraints, Metrics};
 use crate::space::{DesignSpace, SolverChoice};
 use argmin::core::observers::Observe;
 use argmin::core::{
@@ -113,8 +113,8 @@ pub struct Progress {
     pub best_score: f64,
     /// Whether the best design so far meets every constraint.
     pub best_feasible: bool,
-    /// Worst peak pressure of the best design so far (kPa).
-    pub best_peak_kpa: f64,
+    /// Worst peak pressure of the best design so far (Pa).
+    pub best_peak_pa: f64,
     /// Which weighted search this is (Pareto mode runs several), from 0.
     pub search: usize,
     /// How many weighted searches there are.
@@ -415,7 +415,7 @@ impl Observer {
                     max_evals: self.max_evals,
                     best_score,
                     best_feasible: best.is_some_and(|m| self.constraints.met(m)),
-                    best_peak_kpa: best.map_or(f64::NAN, |m| m.worst_peak_pressure_kpa),
+                    best_peak_pa: best.map_or(f64::NAN, |m| m.worst_peak_pressure_pa),
                     search: self.search,
                     searches: self.searches,
                 },
@@ -610,7 +610,7 @@ fn finish(
             .iter()
             .map(|&i| {
                 let m = &l.order[i].metrics;
-                (m.worst_peak_pressure_kpa, m.worst_cop_shift_mm)
+                (kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m))
             })
             .collect();
         pareto_front(&pts)
