@@ -458,6 +458,22 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
             "[0, 100]",
         ),
         (
+            with(
+                r#"EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 5.0)"#,
+                "",
+            ),
+            "parameters[0].upper_mm",
+            "shell thickness (5 mm)",
+        ),
+        (
+            with(
+                r#"Width(cuff: "distal", lower_mm: 8.0, upper_mm: 60.0), EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.5)"#,
+                "",
+            ),
+            "parameters[1].upper_mm",
+            "narrowest width (8 mm)",
+        ),
+        (
             with(wrap, "constraints: Constraints(max_displacement_mm: 1e6)"),
             "constraints.max_displacement_mm",
             "(0, 1000] mm",

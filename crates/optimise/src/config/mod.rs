@@ -38,7 +38,7 @@
 //! | `ConformityOffset` bounds | `[−1000, 1000]` mm | the same scale, either side of conforming |
 //! | `WrapAngle` bounds | `(0, 359]` ° | the scene needs a gap in the shell (`< 360°`) |
 //! | `Width` bounds | `(0, limb length]` mm | a cuff lies on the limb |
-//! | `EdgeFlare` bounds | `[0, W/2]` mm | `W` the base cuff's width: the flare rolls an edge |
+//! | `EdgeFlare` bounds | `[0, min(W/2, t))` mm | the scene's rule, `W` the narrowest width the space gives the cuff, `t` its shell thickness |
 //! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
 //! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
 //! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |

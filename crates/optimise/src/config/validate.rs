@@ -16,7 +16,9 @@ use crate::objective::{
 };
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_foundation::material::named_material;
-use cuff_strap::scene::{parse_scene, CuffFile, Fidelity, SceneFile, MAX_CELLS_PER_DIRECTION};
+use cuff_strap::scene::{
+    parse_scene, CuffFile, Fidelity, Scene, SceneFile, MAX_CELLS_PER_DIRECTION,
+};
 use std::path::PathBuf;
 
 /// Largest shell radius a space may ask for (mm).
@@ -202,6 +204,7 @@ pub fn validate(
         ck.count("ramp_steps", n, 1..=MAX_RAMP_STEPS)?;
     }
     let parameters = validate_parameters(&raw.parameters, &base, &ck)?;
+    check_flares(&parameters, &base, &base_scene, &ck)?;
     let objective = validate_objective(raw.objective.as_ref(), &ck)?;
     let constraints = validate_constraints(raw.constraints.as_ref(), &ck)?;
     let solver = raw.solver.unwrap_or_default();
@@ -293,6 +296,46 @@ fn validate_parameters(
         parameters.push(parameter);
     }
     Ok(parameters)
+}
+
+/// Every design keeps each edge flare under half its cuff's width and under the shell
+/// thickness (the scene's rule `r < min(W/2, t)`): the flare's upper bound must stay under half
+/// the narrowest width the space allows that cuff and under its shell thickness.
+fn check_flares(
+    parameters: &[Parameter],
+    base: &SceneFile,
+    base_scene: &Scene,
+    ck: &Check,
+) -> Result<(), OptimiseError> {
+    for (i, p) in parameters.iter().enumerate() {
+        let ParamKind::EdgeFlare { upper_mm, .. } = p.kind else {
+            continue;
+        };
+        let narrowest_mm = parameters
+            .iter()
+            .find_map(|o| match o.kind {
+                ParamKind::Width { lower_mm, .. } if o.cuff == p.cuff => Some(lower_mm),
+                _ => None,
+            })
+            // `p.cuff` indexes both: the validated scene keeps the file's cuffs in order
+            .unwrap_or(base.cuffs[p.cuff].width_mm);
+        let shell_m = base_scene
+            .cuffs
+            .get(p.cuff)
+            .map_or(f64::INFINITY, |c| c.shell_thickness_m);
+        if upper_mm >= 0.5 * narrowest_mm || upper_mm * M_PER_MM >= shell_m {
+            return Err(ck.err(
+                format!("parameters[{i}].upper_mm"),
+                upper_mm,
+                format!(
+                    "the flare radius must stay under half the narrowest width ({narrowest_mm} \
+                     mm) and under the shell thickness ({} mm): the shell's edge rolls round it",
+                    shell_m / M_PER_MM
+                ),
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// The cuff a parameter names.
