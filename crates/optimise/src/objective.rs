@@ -72,6 +72,7 @@ impl Objective {
     pub fn search_weights(&self) -> Vec<(f64, f64)> {
         match self.pareto_points {
             None => vec![(self.peak_weight, self.cop_shift_weight)],
+            // config keeps `n ≥ 2`, so `n − 1 ≥ 1`
             Some(n) => (0..n)
                 .map(|i| {
                     let t = i as f64 / (n - 1) as f64;
@@ -123,6 +124,7 @@ impl Constraints {
 
     /// Every constraint met by a solved design.
     pub fn met(&self, m: &Metrics) -> bool {
+        // exact: `V` is a sum of `max(0, ·)` terms and counts, exactly 0 when nothing is violated
         m.status == EvalStatus::Solved && self.violation(m) == 0.0
     }
 }
