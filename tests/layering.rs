@@ -29,7 +29,10 @@ const RANKS: [(&str, usize); 8] = [
 
 /// Format and front-end libraries, and the crates allowed to use each.
 const RESTRICTED: [(&str, &[&str]); 6] = [
-    ("ron", &["cuff-strap", "cuff-optimise", "cuff-verify", "cuff-cli"]),
+    (
+        "ron",
+        &["cuff-strap", "cuff-optimise", "cuff-verify", "cuff-cli"],
+    ),
     ("serde_json", &["cuff-optimise", "cuff-verify", "cuff-cli"]),
     ("anyhow", &["cuff-cli"]),
     ("plotters", &["cuff-cli"]),
@@ -100,7 +103,9 @@ fn only_the_crates_that_own_a_file_format_use_a_format_library() {
         let deps = normal_dependencies(&manifest_of(name));
         for (lib, allowed) in RESTRICTED {
             if deps.iter().any(|d| d == lib) && !allowed.contains(&name) {
-                wrong.push(format!("{name} depends on {lib} (allowed only in {allowed:?})"));
+                wrong.push(format!(
+                    "{name} depends on {lib} (allowed only in {allowed:?})"
+                ));
             }
         }
     }

@@ -2,7 +2,7 @@
 //! design space for the best cuff and write it as a scene, pictures, spring curves and STL.
 
 use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
-use crate::units::kpa;
+use crate::units::{kpa, mm};
 use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_optimise::objective::metrics_of;
@@ -38,6 +38,18 @@ pub struct OptimiseArgs {
     /// Skip the PNG pictures
     #[arg(long)]
     pub no_pictures: bool,
+}
+
+/// Read, parse and validate a design space and the base scene it names.
+pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
+    let read = |p: &Path| {
+        std::fs::read_to_string(p).map_err(|e| input(format!("cannot read {}: {e}", p.display())))
+    };
+    let file = path.display().to_string();
+    let raw = cuff_optimise::config::parse(&read(path)?, &file).map_err(input)?;
+    let base_path = raw.base_path(path);
+    let base_text = read(&base_path)?;
+    cuff_optimise::config::validate(&raw, &file, &base_text, base_path).map_err(input)
 }
 
 /// Build the rayon pool of `--threads` (none: the global pool).
@@ -78,7 +90,8 @@ impl ProgressSink for Sink {
         };
         self.bar.set_message(format!(
             "{search}best score {:.3} ({state}, worst peak {:.1} kPa)",
-            p.best_score, p.best_peak_kpa
+            p.best_score,
+            kpa(p.best_peak_pa)
         ));
     }
     fn checkpoint(&self, c: &Checkpoint) {
@@ -149,18 +162,18 @@ pub struct OptimiseSummary {
 
 fn design_summary(m: &Metrics, space: &DesignSpace, sol: Option<&Solution>) -> DesignSummary {
     DesignSummary {
-        worst_peak_pressure_kpa: m.worst_peak_pressure_kpa,
-        worst_cop_shift_mm: m.worst_cop_shift_mm,
+        worst_peak_pressure_kpa: kpa(m.worst_peak_pressure_pa),
+        worst_cop_shift_mm: mm(m.worst_cop_shift_m),
         constraints_met: space.constraints.met(m),
         status: match &m.status {
             cuff_optimise::EvalStatus::Solved => "solved".into(),
             cuff_optimise::EvalStatus::Invalid(w) => format!("invalid: {w}"),
             cuff_optimise::EvalStatus::Failed(w) => format!("failed: {w}"),
         },
-        secured_peak_pressure_kpa: m.secured_peak_pressure_kpa,
-        max_strap_skin_pressure_kpa: m.max_strap_skin_pressure_kpa,
-        max_displacement_mm: m.max_displacement_mm,
-        max_outer_extent_mm: m.max_outer_extent_mm,
+        secured_peak_pressure_kpa: kpa(m.secured_peak_pressure_pa),
+        max_strap_skin_pressure_kpa: kpa(m.max_strap_skin_pressure_pa),
+        max_displacement_mm: mm(m.max_displacement_m),
+        max_outer_extent_mm: mm(m.max_outer_extent_m),
         separations: m.separations,
         slips: m.slips,
         cuffs: sol
@@ -199,7 +212,7 @@ fn solve_raw(raw: &SceneFile, file: &str) -> Result<(Scene, Solution), Failure> 
 
 pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let space = DesignSpace::from_path(&args.space).map_err(input)?;
+    let space = load_space(&args.space)?;
     if args.max_evals == Some(0) {
         return Err(Failure::Input("--max-evals = 0: give at least 1".into()));
     }
@@ -282,14 +295,14 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         .iter()
         .map(|&i| {
             let m = &result.checkpoint.evaluations[i].metrics;
-            [m.worst_peak_pressure_kpa, m.worst_cop_shift_mm]
+            [kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m)]
         })
         .collect();
     let summary = OptimiseSummary {
         space: args.space.display().to_string(),
         base_scene: base_file,
         solver: result.solver.clone(),
-        termination: result.termination.clone(),
+        termination: result.termination.to_string(),
         evaluations: result.evaluations,
         solved: result.solved,
         resumed_from_checkpoint: result.resumed,

@@ -7,7 +7,7 @@
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
 //! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm]`, weights from the space file, or, in
-//!   Pareto mode, the non-dominated set of `(P, C)` ([`pareto_front`]).
+//!   Pareto mode, the non-dominated set of `(P, C)` (`pareto_front`).
 //!
 //! Constraints `g_i ≤ L_i`: no cuff separates and none slips under any load case, the limb's
 //! displacement under load, the peak pressure and the strap skin pressure below thresholds, and
@@ -17,9 +17,11 @@
 //! `V = Σ max(0, g_i / L_i − 1)` (+ 1 per separated or slipped cuff), which [`score`] encodes as
 //! `INFEASIBLE_OFFSET + V`. A design whose scene is invalid or whose solve fails scores
 //! `FAILED_SCORE`, worse than any infeasible design.
+//!
+//! **Units.** [`Metrics`] and [`Constraints`] are SI (Pa, m); the weights keep the file's units
+//! (per kPa, per mm), so `score` converts `P` and `C` with [`kpa`] and [`mm`], the crate's only
+//! conversions on the way out (the sweep CSV uses them too).
 
-use crate::error::SpaceError;
-use crate::space::Check;
 use cuff_foundation::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
 use cuff_strap::securing::{secure, Solution};
@@ -43,71 +45,34 @@ pub const INFEASIBLE_OFFSET: f64 = 1.0e6;
 /// Score of a design whose scene is invalid or whose solve failed.
 pub const FAILED_SCORE: f64 = 1.0e9;
 
-/// The objective block as written.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Objective")]
-pub struct ObjectiveFile {
-    /// Weight of the worst peak pressure (per kPa), default 1.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub peak_weight: Option<f64>,
-    /// Weight of the worst CoP shift (per mm), default 0.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub cop_shift_weight: Option<f64>,
-    /// Pareto mode: this many weighted searches from pure peak to pure CoP shift, and the
-    /// non-dominated set of everything evaluated.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub pareto_points: Option<usize>,
+/// A pressure in kPa, for display and the objective's weights.
+pub fn kpa(pa: f64) -> f64 {
+    pa * 1e-3
+}
+
+/// A length in mm, for display and the objective's weights.
+pub fn mm(m: f64) -> f64 {
+    m * 1e3
 }
 
 /// The validated objective.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Objective {
+    /// `w_P`: weight of the worst peak pressure, per kPa (`0..=MAX_WEIGHT`).
     pub peak_weight: f64,
+    /// `w_C`: weight of the worst CoP shift, per mm (`0..=MAX_WEIGHT`).
     pub cop_shift_weight: f64,
     /// `Some(n)`: Pareto mode with `n` weighted searches.
     pub pareto_points: Option<usize>,
 }
 
 impl Objective {
-    pub(crate) fn from_file(
-        f: Option<&ObjectiveFile>,
-        ck: &Check,
-    ) -> Result<Objective, SpaceError> {
-        let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
-        let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
-        for (name, w) in [
-            ("objective.peak_weight", peak_weight),
-            ("objective.cop_shift_weight", cop_shift_weight),
-        ] {
-            if !(w.is_finite() && w >= 0.0) {
-                return Err(ck.err(name, w, "a weight must be finite and ≥ 0"));
-            }
-        }
-        if peak_weight == 0.0 && cop_shift_weight == 0.0 {
-            return Err(ck.err(
-                "objective.peak_weight",
-                0,
-                "both weights are 0: nothing to minimise",
-            ));
-        }
-        let pareto_points = f.and_then(|f| f.pareto_points);
-        if let Some(n) = pareto_points {
-            if !(2..=100).contains(&n) {
-                return Err(ck.err("objective.pareto_points", n, "must lie in 2..=100"));
-            }
-        }
-        Ok(Objective {
-            peak_weight,
-            cop_shift_weight,
-            pareto_points,
-        })
-    }
-
     /// Weights `(w_P, w_C)` of the searches: the file's, or in Pareto mode `n` evenly spaced
     /// from `(1, 0)` to `(0, 1)` (CoP weight per mm against peak per kPa).
     pub fn search_weights(&self) -> Vec<(f64, f64)> {
         match self.pareto_points {
             None => vec![(self.peak_weight, self.cop_shift_weight)],
+            // config keeps `n ≥ 2`, so `n − 1 ≥ 1`
             Some(n) => (0..n)
                 .map(|i| {
                     let t = i as f64 / (n - 1) as f64;
@@ -118,94 +83,35 @@ impl Objective {
     }
 }
 
-/// The constraints block as written; every limit is optional.
-#[derive(Debug, Clone, Default, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Constraints")]
-pub struct ConstraintsFile {
-    /// Default [`DEFAULT_MAX_PEAK_PRESSURE_KPA`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_peak_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_strap_skin_pressure_kpa: Option<f64>,
-    /// Default [`DEFAULT_MAX_DISPLACEMENT_MM`].
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_displacement_mm: Option<f64>,
-    /// Largest distance of the shell's outer face from the limb axis (mm); default no envelope.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub max_outer_extent_mm: Option<f64>,
-    /// Allow a cuff to separate fully under a load case (default false).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub allow_separation: Option<bool>,
-    /// Allow a cuff to slip under a load case (default false).
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub allow_slip: Option<bool>,
-}
-
 /// Validated constraints (display units, as in the file).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Constraints {
-    pub max_peak_pressure_kpa: f64,
-    pub max_strap_skin_pressure_kpa: f64,
-    pub max_displacement_mm: f64,
-    pub max_outer_extent_mm: Option<f64>,
+    /// Limit on the worst peak cell pressure (Pa).
+    pub max_peak_pressure_pa: f64,
+    /// Limit on the largest strap skin pressure (Pa).
+    pub max_strap_skin_pressure_pa: f64,
+    /// Limit on the limb's displacement under a load case (m).
+    pub max_displacement_m: f64,
+    /// Envelope: limit on the shell's outer face's distance from the limb axis (m), if any.
+    pub max_outer_extent_m: Option<f64>,
+    /// A cuff may separate fully under a load case.
     pub allow_separation: bool,
+    /// A cuff may slip under a load case.
     pub allow_slip: bool,
 }
 
 impl Constraints {
-    pub(crate) fn from_file(
-        f: Option<&ConstraintsFile>,
-        ck: &Check,
-    ) -> Result<Constraints, SpaceError> {
-        let d = ConstraintsFile::default();
-        let f = f.unwrap_or(&d);
-        let positive = |name: &str, v: f64| -> Result<f64, SpaceError> {
-            if v.is_finite() && v > 0.0 {
-                Ok(v)
-            } else {
-                Err(ck.err(
-                    format!("constraints.{name}"),
-                    v,
-                    "a limit must be finite and > 0",
-                ))
-            }
-        };
-        Ok(Constraints {
-            max_peak_pressure_kpa: positive(
-                "max_peak_pressure_kpa",
-                f.max_peak_pressure_kpa
-                    .unwrap_or(DEFAULT_MAX_PEAK_PRESSURE_KPA),
-            )?,
-            max_strap_skin_pressure_kpa: positive(
-                "max_strap_skin_pressure_kpa",
-                f.max_strap_skin_pressure_kpa
-                    .unwrap_or(DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA),
-            )?,
-            max_displacement_mm: positive(
-                "max_displacement_mm",
-                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
-            )?,
-            max_outer_extent_mm: match f.max_outer_extent_mm {
-                Some(v) => Some(positive("max_outer_extent_mm", v)?),
-                None => None,
-            },
-            allow_separation: f.allow_separation.unwrap_or(false),
-            allow_slip: f.allow_slip.unwrap_or(false),
-        })
-    }
-
     /// Total normalised violation `V ≥ 0` of solved metrics (0: every constraint met).
     pub fn violation(&self, m: &Metrics) -> f64 {
         let excess = |g: f64, limit: f64| (g / limit - 1.0).max(0.0);
-        let mut v = excess(m.worst_peak_pressure_kpa, self.max_peak_pressure_kpa)
+        let mut v = excess(m.worst_peak_pressure_pa, self.max_peak_pressure_pa)
             + excess(
-                m.max_strap_skin_pressure_kpa,
-                self.max_strap_skin_pressure_kpa,
+                m.max_strap_skin_pressure_pa,
+                self.max_strap_skin_pressure_pa,
             )
-            + excess(m.max_displacement_mm, self.max_displacement_mm);
-        if let Some(e) = self.max_outer_extent_mm {
-            v += excess(m.max_outer_extent_mm, e);
+            + excess(m.max_displacement_m, self.max_displacement_m);
+        if let Some(e) = self.max_outer_extent_m {
+            v += excess(m.max_outer_extent_m, e);
         }
         if !self.allow_separation {
             v += m.separations as f64;
@@ -218,6 +124,7 @@ impl Constraints {
 
     /// Every constraint met by a solved design.
     pub fn met(&self, m: &Metrics) -> bool {
+        // exact: `V` is a sum of `max(0, ·)` terms and counts, exactly 0 when nothing is violated
         m.status == EvalStatus::Solved && self.violation(m) == 0.0
     }
 }
@@ -227,10 +134,11 @@ impl Constraints {
 pub enum EvalStatus {
     /// Secured, every load case converged.
     Solved,
-    /// The scene of the design is invalid (e.g. the foam is thicker than the shell radius).
+    /// The scene of the design is invalid (e.g. the foam is thicker than the shell radius): the
+    /// scene validation's message.
     Invalid(String),
-    /// The securing-in or a load case did not converge (the solver's status).
-    Failed(String),
+    /// The securing-in or a load case did not converge, or the limb is not held.
+    Failed(Failure),
 }
 
 impl EvalStatus {
@@ -244,22 +152,71 @@ impl EvalStatus {
     }
 }
 
-/// What an evaluation measured (display units; zeros when not solved).
+/// Why a valid design could not be solved. `Display` gives the sentence the CLI reports.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Failure {
+    /// Securing the limb into the cuffs ended with this solver status.
+    Securing(SolveStatus),
+    /// Securing converged but the limb is not held (no tension or no contact).
+    NotHeld,
+    /// Some load cases could not be evaluated at all.
+    LoadCasesMissing {
+        /// Load cases evaluated.
+        evaluated: usize,
+        /// Load cases in the scene.
+        total: usize,
+    },
+    /// A load case ended with this solver status.
+    LoadCase {
+        /// The load case's name.
+        name: String,
+        /// How its solve ended.
+        status: SolveStatus,
+    },
+}
+
+impl Failure {
+    /// The solver status behind the failure, when a solve ended early.
+    pub fn status(&self) -> Option<SolveStatus> {
+        match self {
+            Failure::Securing(s) | Failure::LoadCase { status: s, .. } => Some(*s),
+            Failure::NotHeld | Failure::LoadCasesMissing { .. } => None,
+        }
+    }
+}
+
+impl std::fmt::Display for Failure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Failure::Securing(s) => write!(f, "{s:?}"),
+            Failure::NotHeld => f.write_str("the limb is not held (no tension or no contact)"),
+            Failure::LoadCasesMissing { evaluated, total } => write!(
+                f,
+                "{} of {total} load cases could not be evaluated",
+                total.saturating_sub(*evaluated)
+            ),
+            Failure::LoadCase { name, status } => write!(f, "load case {name:?}: {status:?}"),
+        }
+    }
+}
+
+/// What an evaluation measured (SI; zeros when not solved).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
+    /// Whether the design was solved.
     pub status: EvalStatus,
     /// Worst peak cell pressure over cuffs, the secured state and every load case.
-    pub worst_peak_pressure_kpa: f64,
+    pub worst_peak_pressure_pa: f64,
     /// Peak pressure of the secured state alone (no load).
-    pub secured_peak_pressure_kpa: f64,
+    pub secured_peak_pressure_pa: f64,
     /// Worst CoP shift over load cases and cuffs.
-    pub worst_cop_shift_mm: f64,
+    pub worst_cop_shift_m: f64,
     /// Largest strap skin pressure.
-    pub max_strap_skin_pressure_kpa: f64,
+    pub max_strap_skin_pressure_pa: f64,
     /// Largest limb displacement relative to the secured state over the load cases.
-    pub max_displacement_mm: f64,
+    pub max_displacement_m: f64,
     /// Largest distance of a shell's outer face from the limb axis.
-    pub max_outer_extent_mm: f64,
+    pub max_outer_extent_m: f64,
     /// Cuffs that separated fully, counted over load cases.
     pub separations: usize,
     /// Cuffs that slipped, counted over load cases.
@@ -270,12 +227,12 @@ impl Metrics {
     fn unsolved(status: EvalStatus) -> Metrics {
         Metrics {
             status,
-            worst_peak_pressure_kpa: 0.0,
-            secured_peak_pressure_kpa: 0.0,
-            worst_cop_shift_mm: 0.0,
-            max_strap_skin_pressure_kpa: 0.0,
-            max_displacement_mm: 0.0,
-            max_outer_extent_mm: 0.0,
+            worst_peak_pressure_pa: 0.0,
+            secured_peak_pressure_pa: 0.0,
+            worst_cop_shift_m: 0.0,
+            max_strap_skin_pressure_pa: 0.0,
+            max_displacement_m: 0.0,
+            max_outer_extent_m: 0.0,
             separations: 0,
             slips: 0,
         }
@@ -292,19 +249,15 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
     if v > 0.0 {
         INFEASIBLE_OFFSET + v
     } else {
-        weights.0 * m.worst_peak_pressure_kpa + weights.1 * m.worst_cop_shift_mm
+        weights.0 * kpa(m.worst_peak_pressure_pa) + weights.1 * mm(m.worst_cop_shift_m)
     }
-}
-
-/// The solver status as a word (its variant name), robust to new variants.
-fn status_word(s: SolveStatus) -> String {
-    format!("{s:?}")
 }
 
 /// Largest distance from the limb axis of cuff `ci`'s shell outer face (m): the maximum of
 /// `|c + R_o u(θ)|` over the arc `θ ∈ [φ − W/2, φ + W/2]`, reached at an arc end or where
 /// `u(θ)` points along the shell centre `c`.
-pub fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
+pub(crate) fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
+    // `ci < scene.cuffs.len()`: the one caller, `metrics_of`, iterates over the cuffs
     let cuff = &scene.cuffs[ci];
     let s = &cuff.surface;
     let r_o = cuff.shell_radius_m + cuff.shell_thickness_m;
@@ -328,31 +281,27 @@ pub fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
 
 /// Metrics of a solved scene.
 pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
-    if !sol.converged() || !sol.held {
-        let why = if sol.converged() {
-            "the limb is not held (no tension or no contact)".to_string()
-        } else {
-            status_word(sol.status)
-        };
-        return Metrics::unsolved(EvalStatus::Failed(why));
+    if !sol.converged() {
+        return Metrics::unsolved(EvalStatus::Failed(Failure::Securing(sol.status)));
+    }
+    if !sol.held {
+        return Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
     }
     if sol.load_cases.len() != scene.load_cases.len() {
-        return Metrics::unsolved(EvalStatus::Failed(format!(
-            "{} of {} load cases could not be evaluated",
-            scene.load_cases.len() - sol.load_cases.len(),
-            scene.load_cases.len()
-        )));
+        return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCasesMissing {
+            evaluated: sol.load_cases.len(),
+            total: scene.load_cases.len(),
+        }));
     }
     if let Some(lc) = sol
         .load_cases
         .iter()
         .find(|l| l.status != SolveStatus::Converged)
     {
-        return Metrics::unsolved(EvalStatus::Failed(format!(
-            "load case {:?}: {}",
-            lc.name,
-            status_word(lc.status)
-        )));
+        return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCase {
+            name: lc.name.clone(),
+            status: lc.status,
+        }));
     }
     let secured_peak = sol
         .cuffs
@@ -385,12 +334,12 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         .fold(0.0, f64::max);
     Metrics {
         status: EvalStatus::Solved,
-        worst_peak_pressure_kpa: peak * 1e-3,
-        secured_peak_pressure_kpa: secured_peak * 1e-3,
-        worst_cop_shift_mm: cop * 1e3,
-        max_strap_skin_pressure_kpa: strap * 1e-3,
-        max_displacement_mm: disp * 1e3,
-        max_outer_extent_mm: extent * 1e3,
+        worst_peak_pressure_pa: peak,
+        secured_peak_pressure_pa: secured_peak,
+        worst_cop_shift_m: cop,
+        max_strap_skin_pressure_pa: strap,
+        max_displacement_m: disp,
+        max_outer_extent_m: extent,
         separations,
         slips,
     }
@@ -406,9 +355,10 @@ pub fn evaluate(raw: &SceneFile, file: &str) -> Metrics {
 
 /// Indices of the non-dominated points of `points` (minimising both coordinates), sorted by
 /// the first coordinate, then the second, then the index. Equal points are all kept.
-pub fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
+pub(crate) fn pareto_front(points: &[(f64, f64)]) -> Vec<usize> {
     let dominates =
         |a: (f64, f64), b: (f64, f64)| a.0 <= b.0 && a.1 <= b.1 && (a.0 < b.0 || a.1 < b.1);
+    // every index below is drawn from `0..points.len()`
     let mut front: Vec<usize> = (0..points.len())
         .filter(|&i| !points.iter().any(|&q| dominates(q, points[i])))
         .collect();
@@ -435,25 +385,83 @@ mod tests {
     #[test]
     fn feasibility_first_ordering() {
         let c = Constraints {
-            max_peak_pressure_kpa: 45.0,
-            max_strap_skin_pressure_kpa: 45.0,
-            max_displacement_mm: 10.0,
-            max_outer_extent_mm: None,
+            max_peak_pressure_pa: 45.0e3,
+            max_strap_skin_pressure_pa: 45.0e3,
+            max_displacement_m: 10.0e-3,
+            max_outer_extent_m: None,
             allow_separation: false,
             allow_slip: false,
         };
         let mut m = Metrics::unsolved(EvalStatus::Solved);
-        m.worst_peak_pressure_kpa = 40.0;
+        m.worst_peak_pressure_pa = 40.0e3;
         let feasible = score(&m, &c, (1.0, 0.0));
         assert_eq!(feasible, 40.0);
-        m.worst_peak_pressure_kpa = 90.0; // violation 1.0
+        m.worst_peak_pressure_pa = 90.0e3; // violation 1.0
         let over = score(&m, &c, (1.0, 0.0));
         assert_eq!(over, INFEASIBLE_OFFSET + 1.0);
-        m.worst_peak_pressure_kpa = 40.0;
+        m.worst_peak_pressure_pa = 40.0e3;
         m.separations = 1;
         assert_eq!(score(&m, &c, (1.0, 0.0)), INFEASIBLE_OFFSET + 1.0);
-        let failed = Metrics::unsolved(EvalStatus::Failed("x".into()));
+        let failed = Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
         assert_eq!(score(&failed, &c, (1.0, 0.0)), FAILED_SCORE);
         assert!(feasible < over && over < FAILED_SCORE);
+    }
+
+    #[test]
+    fn failure_messages_read_as_the_strings_they_replace() {
+        let cases = [
+            (
+                Failure::Securing(SolveStatus::MaxIterations),
+                "MaxIterations",
+            ),
+            (
+                Failure::NotHeld,
+                "the limb is not held (no tension or no contact)",
+            ),
+            (
+                Failure::LoadCasesMissing {
+                    evaluated: 1,
+                    total: 3,
+                },
+                "2 of 3 load cases could not be evaluated",
+            ),
+            (
+                Failure::LoadCase {
+                    name: "sit".into(),
+                    status: SolveStatus::NoContact,
+                },
+                "load case \"sit\": NoContact",
+            ),
+        ];
+        for (f, text) in cases {
+            assert_eq!(f.to_string(), text);
+        }
+        assert_eq!(Failure::NotHeld.status(), None);
+        assert_eq!(
+            Failure::Securing(SolveStatus::DoesNotFit).status(),
+            Some(SolveStatus::DoesNotFit)
+        );
+    }
+
+    #[test]
+    fn every_failure_status_round_trips_through_a_checkpoint() {
+        for status in [
+            SolveStatus::Converged,
+            SolveStatus::MaxIterations,
+            SolveStatus::StrapUnroutable,
+            SolveStatus::NoContact,
+            SolveStatus::DoesNotFit,
+            SolveStatus::ContactFailed,
+        ] {
+            let m = Metrics::unsolved(EvalStatus::Failed(Failure::LoadCase {
+                name: "x".into(),
+                status,
+            }));
+            let json = serde_json::to_string(&m).expect("serialises");
+            let back: Metrics = serde_json::from_str(&json).expect("parses");
+            assert_eq!(back, m, "{json}");
+        }
+        let bad = r#"{"Securing":"Sideways"}"#;
+        assert!(serde_json::from_str::<Failure>(bad).is_err());
     }
 }

@@ -1,11 +1,11 @@
 //! The optimiser on the shipped H3 design space, determinism across thread counts, checkpoint
 //! resume, shard/merge byte equality, and bad design spaces.
 
-use cuff_optimise::objective::evaluate;
-use cuff_optimise::space::{parse_space, validate_space};
+use cuff_optimise::config::{parse, validate};
+use cuff_optimise::objective::{evaluate, kpa, mm};
 use cuff_optimise::{
-    merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseOptions, Sampling, Shard,
-    SolverChoice, SpaceError,
+    merge, optimise, plan, sweep_csv, Checkpoint, DesignSpace, OptimiseError, OptimiseOptions,
+    Sampling, Shard, SolverChoice, Termination,
 };
 use cuff_strap::scene::{parse_scene, to_ron};
 use std::path::{Path, PathBuf};
@@ -14,8 +14,17 @@ fn designs() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
 }
 
+/// Read a space file and its base scene (the library reads no files).
+fn load(path: &Path) -> Result<DesignSpace, OptimiseError> {
+    let file = path.display().to_string();
+    let raw = parse(&std::fs::read_to_string(path).expect("space file"), &file)?;
+    let base_path = raw.base_path(path);
+    let base_text = std::fs::read_to_string(&base_path).expect("base scene");
+    validate(&raw, &file, &base_text, base_path)
+}
+
 fn h3_space() -> DesignSpace {
-    DesignSpace::from_path(&designs().join("h3-shank-space.ron")).expect("shipped space is valid")
+    load(&designs().join("h3-shank-space.ron")).expect("shipped space is valid")
 }
 
 fn pool(n: usize) -> rayon::ThreadPool {
@@ -31,11 +40,13 @@ fn h3_space_optimiser_cuts_worst_peak_by_a_fifth_within_200_evaluations_meeting_
     assert!(space.dimension() >= 6);
     let r = optimise(&space, &OptimiseOptions::default()).expect("optimise runs");
     assert!(r.evaluations <= 200, "{} evaluations", r.evaluations);
-    let before = r.before.worst_peak_pressure_kpa;
-    let after = r.best.worst_peak_pressure_kpa;
+    let before = kpa(r.before.worst_peak_pressure_pa);
+    let after = kpa(r.best.worst_peak_pressure_pa);
     eprintln!(
         "search (Fast): worst peak {before:.2} -> {after:.2} kPa in {} evaluations; CoP shift {:.2} -> {:.2} mm",
-        r.evaluations, r.before.worst_cop_shift_mm, r.best.worst_cop_shift_mm
+        r.evaluations,
+        mm(r.before.worst_cop_shift_m),
+        mm(r.best.worst_cop_shift_m)
     );
     assert!(
         r.best_feasible,
@@ -49,10 +60,11 @@ fn h3_space_optimiser_cuts_worst_peak_by_a_fifth_within_200_evaluations_meeting_
     let a = evaluate(&r.best_design, "best.ron");
     eprintln!(
         "Balanced: worst peak {:.2} -> {:.2} kPa",
-        b.worst_peak_pressure_kpa, a.worst_peak_pressure_kpa
+        kpa(b.worst_peak_pressure_pa),
+        kpa(a.worst_peak_pressure_pa)
     );
     assert!(space.constraints.met(&a), "best at Balanced: {a:?}");
-    assert!(a.worst_peak_pressure_kpa <= 0.8 * b.worst_peak_pressure_kpa);
+    assert!(a.worst_peak_pressure_pa <= 0.8 * b.worst_peak_pressure_pa);
     // best.ron round-trips into the same design
     let text = to_ron(&r.best_design).expect("serialises");
     let back = parse_scene(&text, "best.ron").expect("best.ron parses");
@@ -221,12 +233,11 @@ fn grid_and_lhs_plans_are_deterministic_and_cover_the_bounds() {
     }
 }
 
-fn space_from_text(text: &str) -> Result<DesignSpace, SpaceError> {
-    let raw = parse_space(text, "test-space.ron")?;
+fn space_from_text(text: &str) -> Result<DesignSpace, OptimiseError> {
+    let raw = parse(text, "test-space.ron")?;
     let base_path = PathBuf::from(&raw.base);
     let base_text = std::fs::read_to_string(&base_path).expect("base scene");
-    let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
-    validate_space(&raw, "test-space.ron", base, base_path)
+    validate(&raw, "test-space.ron", &base_text, base_path)
 }
 
 #[test]
@@ -337,11 +348,10 @@ fn the_readme_design_space_example_is_valid() {
         .expect("a DesignSpace block in the README")
         + "```ron\n".len();
     let end = start + readme[start..].find("```").expect("block end");
-    let raw = parse_space(&readme[start..end], "README.md").expect("README space parses");
+    let raw = parse(&readme[start..end], "README.md").expect("README space parses");
     let base_path = designs().join(&raw.base);
     let base_text = std::fs::read_to_string(&base_path).expect("base scene");
-    let base = parse_scene(&base_text, "h3-shank.ron").expect("base parses");
-    let space = validate_space(&raw, "README.md", base, base_path).expect("README space is valid");
+    let space = validate(&raw, "README.md", &base_text, base_path).expect("README space is valid");
     assert_eq!(space.dimension(), 8);
     assert!(space.has_discrete());
 }
@@ -365,8 +375,8 @@ fn pareto_mode_reports_only_feasible_non_dominated_designs() {
         .iter()
         .map(|&i| {
             (
-                ev[i].metrics.worst_peak_pressure_kpa,
-                ev[i].metrics.worst_cop_shift_mm,
+                ev[i].metrics.worst_peak_pressure_pa,
+                ev[i].metrics.worst_cop_shift_m,
             )
         })
         .collect();
@@ -378,13 +388,13 @@ fn pareto_mode_reports_only_feasible_non_dominated_designs() {
     for &i in &r.pareto {
         assert!(space.constraints.met(&ev[i].metrics));
         let (p, c) = (
-            ev[i].metrics.worst_peak_pressure_kpa,
-            ev[i].metrics.worst_cop_shift_mm,
+            ev[i].metrics.worst_peak_pressure_pa,
+            ev[i].metrics.worst_cop_shift_m,
         );
         for e in ev.iter().filter(|e| space.constraints.met(&e.metrics)) {
             let (q, d) = (
-                e.metrics.worst_peak_pressure_kpa,
-                e.metrics.worst_cop_shift_mm,
+                e.metrics.worst_peak_pressure_pa,
+                e.metrics.worst_cop_shift_m,
             );
             assert!(
                 !(q <= p && d <= c && (q < p || d < c)),
@@ -392,4 +402,138 @@ fn pareto_mode_reports_only_feasible_non_dominated_designs() {
             );
         }
     }
+}
+
+#[test]
+fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_message() {
+    let base = designs().join("h3-shank.ron");
+    let with = |params: &str, extra: &str| {
+        format!("DesignSpace(base: {base:?}, parameters: [{params}], {extra})")
+    };
+    let wrap = r#"WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: 180.0)"#;
+    let cases: Vec<(String, &str, &str)> = vec![
+        (
+            with(
+                r#"ShellRadius(cuff: "distal", lower_mm: 60.0, upper_mm: 1e6)"#,
+                "",
+            ),
+            "parameters[0].upper_mm",
+            "≤ 1000 mm",
+        ),
+        (
+            with(
+                r#"ConformityOffset(cuff: "distal", lower_mm: -1e6, upper_mm: 5.0)"#,
+                "",
+            ),
+            "parameters[0].lower_mm",
+            "≥ -1000 mm",
+        ),
+        (
+            with(
+                r#"WrapAngle(cuff: "distal", lower_deg: 100.0, upper_deg: inf)"#,
+                "",
+            ),
+            "parameters[0].upper_deg",
+            "finite",
+        ),
+        (
+            with(
+                r#"FoamThickness(cuff: "distal", layer: 0, lower_mm: 3.0, upper_mm: 1e4)"#,
+                "",
+            ),
+            "parameters[0].upper_mm",
+            "≤ 200 mm",
+        ),
+        (
+            with(
+                r#"StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 1e9)"#,
+                "",
+            ),
+            "parameters[0].upper_n",
+            "≤ 2000 n",
+        ),
+        (
+            with(wrap, "objective: Objective(peak_weight: 1e9)"),
+            "objective.peak_weight",
+            "[0, 100]",
+        ),
+        (
+            with(
+                r#"EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 5.0)"#,
+                "",
+            ),
+            "parameters[0].upper_mm",
+            "shell thickness (5 mm)",
+        ),
+        (
+            with(
+                r#"Width(cuff: "distal", lower_mm: 8.0, upper_mm: 60.0), EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.5)"#,
+                "",
+            ),
+            "parameters[1].upper_mm",
+            "narrowest width (8 mm)",
+        ),
+        (
+            with(wrap, "constraints: Constraints(max_displacement_mm: 1e6)"),
+            "constraints.max_displacement_mm",
+            "(0, 1000] mm",
+        ),
+        (
+            with(
+                wrap,
+                "constraints: Constraints(max_strap_skin_pressure_kpa: 1e15)",
+            ),
+            "constraints.max_strap_skin_pressure_kpa",
+            "(0, 1000] kPa",
+        ),
+        (
+            with(wrap, "constraints: Constraints(max_outer_extent_mm: -90.0)"),
+            "constraints.max_outer_extent_mm",
+            "(0, 1000] mm",
+        ),
+        (with(wrap, "ramp_steps: 1000000"), "ramp_steps", "1..=1000"),
+        (
+            with(wrap, "fidelity: Cells(arc: 0, axial: 8)"),
+            "fidelity",
+            "1..=",
+        ),
+        (
+            with(wrap, "solver: ParticleSwarm(particles: 1)"),
+            "solver.particles",
+            "2..=10000",
+        ),
+        (
+            with(wrap, "max_evals: 1000000000"),
+            "max_evals",
+            "1..=10000000",
+        ),
+        (
+            with(wrap, "objective: Objective(pareto_points: 1)"),
+            "objective.pareto_points",
+            "2..=100",
+        ),
+    ];
+    for (text, field, range) in &cases {
+        let err = space_from_text(text).expect_err(field);
+        assert_eq!(err.field(), Some(*field), "{err}");
+        assert!(err.to_string().contains(range), "{field}: {err}");
+    }
+}
+
+#[test]
+fn a_budget_too_small_for_a_second_swarm_iteration_ends_with_the_budget_status() {
+    let space = h3_space();
+    let (_, particles) = cuff_optimise::solvers::resolve_solver(&space);
+    let max_evals = particles + 1;
+    let opts = OptimiseOptions {
+        max_evals: Some(max_evals),
+        ..OptimiseOptions::default()
+    };
+    let r = pool(2).install(|| optimise(&space, &opts)).expect("runs");
+    assert_eq!(r.termination, Termination::Budget { max_evals });
+    assert_eq!(
+        r.termination.to_string(),
+        format!("evaluation budget ({max_evals} evaluations)")
+    );
+    assert!(r.evaluations <= max_evals, "{}", r.evaluations);
 }
