@@ -274,7 +274,13 @@ fn sweep_validate_indent_and_metrics_reproduce_the_recorded_outputs() {
     let asf = s(&designs("sample-9811e.asf")).to_string();
     json_cmds.push((
         "metrics.json".into(),
-        vec!["metrics".into(), asf, "--json".into()],
+        vec![
+            "metrics".into(),
+            asf,
+            "--json".into(),
+            "--out".into(),
+            s(tmp.path()).to_string(),
+        ],
     ));
     for (name, args) in json_cmds {
         let args: Vec<&str> = args.iter().map(String::as_str).collect();
