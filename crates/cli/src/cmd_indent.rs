@@ -10,7 +10,7 @@ use crate::units::KPA_PER_MMHG;
 use crate::Failure;
 use anyhow::{anyhow, Context, Result};
 use cuff_foundation::ladder::indentation::ValidCase;
-use cuff_foundation::ladder::LadderError;
+use cuff_foundation::FoundationError;
 use cuff_foundation::SolveStatus;
 use cuff_verify::indent_case::{solve, BodySpec, IndentCase, IndentResult, IndenterSpec};
 use cuff_verify::VerifyError;
@@ -185,7 +185,7 @@ pub fn run(args: &IndentArgs) -> std::result::Result<i32, Failure> {
     let result = match solve(&valid) {
         Ok(r) => r,
         // the solver itself gave up: not the user's input
-        Err(e @ VerifyError::Ladder(LadderError::SolverFailed { .. })) => {
+        Err(e @ VerifyError::Ladder(FoundationError::SolverFailed { .. })) => {
             eprintln!("error: {}: {e}", args.case.display());
             return Ok(1);
         }

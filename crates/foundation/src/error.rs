@@ -1,18 +1,68 @@
-//! The foundation crate's error type (for the skeleton's materials and Winkler contact).
+//! The foundation crate's one error type: what a caller got wrong when asking for a material,
+//! a layer stack, an indentation or a cuff contact, said so they can fix it.
+//!
+//! "The call was wrong" is an `Err(FoundationError)`; "the solver stopped early" is a
+//! [`crate::SolveStatus`] inside an `Ok` result, next to its residual.
 
-/// What a caller got wrong when asking for a material or a contact evaluation.
+/// What a caller got wrong when asking for a material, a stack, an indentation or a contact.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum FoundationError {
     /// A named material that the table does not hold.
     #[error("unknown material {name:?}; known materials: {known}")]
-    UnknownMaterial { name: String, known: String },
+    UnknownMaterial {
+        /// The name asked for.
+        name: String,
+        /// The names the table holds, comma-separated.
+        known: String,
+    },
     /// Poisson's ratio outside the range where the constrained modulus exists.
     #[error("Poisson's ratio {value} is outside (-1, 0.5): a foam layer bonded to a shell needs -1 < ν < 0.5")]
-    PoissonOutOfRange { value: f64 },
+    PoissonOutOfRange {
+        /// The ratio given.
+        value: f64,
+    },
     /// A modulus or thickness that must be positive was not.
     #[error("{what} must be positive and finite, got {value}")]
-    NonPositive { what: &'static str, value: f64 },
+    NonPositive {
+        /// The quantity (e.g. "layer thickness").
+        what: &'static str,
+        /// The value given.
+        value: f64,
+    },
     /// A layer stack with no layers has no stiffness.
     #[error("a foam stack needs at least one layer")]
     EmptyStack,
+    /// A field is outside its valid range. `field` is the name as written in the case file.
+    #[error("`{field}` = {value} is invalid: it must be {valid}")]
+    InvalidField {
+        /// The field's name.
+        field: String,
+        /// The value given.
+        value: f64,
+        /// The valid range, in words.
+        valid: String,
+    },
+    /// A model was asked for a body or indenter it cannot represent.
+    #[error("model {model} cannot solve this case: {reason}")]
+    Unsupported {
+        /// The rung asked for.
+        model: String,
+        /// Why it cannot, and what to use instead.
+        reason: String,
+    },
+    /// The contact grew past what the indenter geometry can carry (e.g. past a sphere's equator).
+    #[error("the contact reached the edge of the indenter ({reason}); use a larger radius or a smaller depth")]
+    ContactBeyondIndenter {
+        /// Where the contact went.
+        reason: String,
+    },
+    /// A convex sub-problem could not be solved (the solver's own status is quoted).
+    #[error("the {what} solve failed: {status}")]
+    SolverFailed {
+        /// The sub-problem.
+        what: String,
+        /// The solver's status, as it reports it.
+        status: String,
+    },
 }

@@ -7,7 +7,10 @@
 //!
 //! * [`material`]: linear elastic materials, the constrained modulus, the named-materials table.
 //! * [`material`] / [`stack`]: the one `Layer` with its moduli; bonded layers in series, `k = 1 / Σ h_i/M_i`.
-//! * [`winkler`]: the explicit Winkler contact of a limb on a cuff's cells.
+//! * [`ladder`]: the contact ladder (Winkler, Pasternak, elastic, nonlinear, auto) for
+//!   indentation and on a cuff's cells; [`ladder::winkler::cell_contact`] is the explicit
+//!   Winkler contact of a limb on a cuff's cells, the scene solve's hot path.
+//! * [`overlap`]: the rigid overlap field of a limb on a cuff's cells.
 //! * [`stats`]: mean, sample variance and MATLAB-convention percentiles.
 //! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
 
@@ -17,11 +20,9 @@ pub mod material;
 pub mod model;
 pub mod overlap;
 pub mod pressure_field;
-pub mod spring_law;
 pub mod stack;
 pub mod stats;
 pub mod status;
-pub mod winkler;
 
 pub use error::FoundationError;
 pub use model::{Fidelity, Model};

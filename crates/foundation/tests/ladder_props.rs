@@ -4,8 +4,9 @@
 //! plane-strain profiles are mirror-symmetric.
 
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::{Body, Indenter, LadderError};
+use cuff_foundation::ladder::{Body, Indenter};
 use cuff_foundation::material::Layer;
+use cuff_foundation::FoundationError;
 use cuff_foundation::{Fidelity, Model};
 use proptest::prelude::*;
 
@@ -32,10 +33,10 @@ fn log_range(lo: f64, hi: f64) -> impl Strategy<Value = f64> {
     (lo.ln()..hi.ln()).prop_map(f64::exp)
 }
 
-fn acceptable_error(e: &LadderError) -> bool {
+fn acceptable_error(e: &FoundationError) -> bool {
     matches!(
         e,
-        LadderError::ContactBeyondIndenter { .. } | LadderError::InvalidField { .. }
+        FoundationError::ContactBeyondIndenter { .. } | FoundationError::InvalidField { .. }
     )
 }
 

@@ -33,7 +33,7 @@
 
 use crate::routing::{clamp_strap_load, ClampStrapLoad, Tensioning};
 use crate::scene::Scene;
-use cuff_foundation::winkler::{self, WinklerEval};
+use cuff_foundation::ladder::winkler::cell_contact::{self, WinklerEval};
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec2, Vec6};
 use cuff_geometry::pose::Pose;
@@ -129,7 +129,7 @@ pub fn solve_clamp(
         |d: Vec2, pressures: &mut [f64]| -> Result<(WinklerEval, ClampStrapLoad), ClampFailure> {
             let s = clamp_strap_load(host, clamp, strap, tensioning, d)
                 .ok_or(ClampFailure::Unroutable)?;
-            let e = winkler::evaluate_with(
+            let e = cell_contact::evaluate_with(
                 &scene.limb,
                 grid,
                 &clamp.spring,

@@ -13,10 +13,10 @@
 use crate::clamp::{solve_clamp, ClampFailure, ClampWarm};
 use crate::routing::{strap_load, StrapLoad, Tensioning};
 use crate::scene::Scene;
-use cuff_foundation::ladder::surface2d::{CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
 use cuff_foundation::material::Layer;
 use cuff_foundation::overlap::overlap_field;
-use cuff_foundation::winkler;
+use cuff_foundation::ladder::winkler::cell_contact;
 use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;
 use cuff_geometry::cuff_grid::CellGrid;
@@ -281,7 +281,7 @@ impl<'a> Evaluator<'a> {
                 continue;
             }
             let Some(l) = self.solvers[ci].as_deref_mut() else {
-                let e = winkler::evaluate_with(
+                let e = cell_contact::evaluate_with(
                     &self.scene.limb,
                     &self.grids[ci],
                     &cuff.spring,

@@ -27,7 +27,7 @@ use crate::routing::{
 };
 use crate::scene::Scene;
 use crate::spring_curves::{sweep_all, SpringCurve};
-use cuff_foundation::ladder::surface2d::auto_model;
+use cuff_foundation::ladder::cuff_contact::auto_model;
 use cuff_foundation::pressure_field::{field_metrics, FieldMetrics};
 use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;

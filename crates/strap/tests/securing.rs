@@ -1,6 +1,6 @@
 //! Physics of the securing-in solve against conservation laws, symmetry and closed forms.
 
-use cuff_foundation::winkler;
+use cuff_foundation::ladder::winkler::cell_contact;
 use cuff_foundation::SolveStatus;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
@@ -164,7 +164,7 @@ fn conforming_cuff_matches_the_exact_winkler_pressure_cell_by_cell() {
         Vec3::new(-0.0005, 0.0003, 0.0),
     ] {
         let mut p = vec![0.0; grid.cells.len()];
-        winkler::evaluate(&sc.limb, &grid, k, &Pose::from_translation(u), &mut p);
+        cell_contact::evaluate(&sc.limb, &grid, k, &Pose::from_translation(u), &mut p);
         let mut max_lin_err: f64 = 0.0;
         for (cell, &pc) in grid.cells.iter().zip(&p) {
             let e_phi = -cell.normal;

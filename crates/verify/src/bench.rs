@@ -14,7 +14,7 @@
 //! * **optional blocks** — the same scene with none, each one, and all of its optional blocks.
 //! * **scale** — a one-cuff Winkler scene at growing cell counts; time, peak resident memory
 //!   (`VmHWM`, reset per case through `/proc/self/clear_refs`) and the fitted exponent `t ∝ Nᵅ`.
-//! * **Winkler evaluation** — one [`cuff_foundation::winkler::evaluate`] (gaps, pressures, net
+//! * **Winkler evaluation** — one [`cuff_foundation::ladder::winkler::cell_contact::evaluate`] (gaps, pressures, net
 //!   force and Jacobian) on a large grid at a secured pose, in ns per cell.
 //! * **sweep** — designs per second of the optimiser's sweep at the space's fidelity.
 //! * **presets over a design space** — the secured peak of [`SPACE_DESIGNS`] Latin-hypercube
@@ -28,7 +28,7 @@
 use crate::validate::parse_fe_cases;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::{auto, Body, Indenter};
-use cuff_foundation::winkler;
+use cuff_foundation::ladder::winkler::cell_contact;
 use cuff_foundation::{Fidelity as LadderFidelity, Model};
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
@@ -880,7 +880,7 @@ pub fn winkler_eval(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<EvalRow
             let mut active = 0;
             for _ in 0..repeats {
                 let t = Instant::now();
-                let e = winkler::evaluate(
+                let e = cell_contact::evaluate(
                     &scene.limb,
                     &grid,
                     cuff.k_pa_per_m,

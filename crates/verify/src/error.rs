@@ -1,7 +1,7 @@
 //! The verification crate's error type: a case file or a reference that cannot be used, or a
 //! ladder solve that refused its input.
 
-use cuff_foundation::ladder::LadderError;
+use cuff_foundation::FoundationError;
 use thiserror::Error;
 
 /// Why an indentation case, a reference set or a validation run could not be used.
@@ -31,5 +31,5 @@ pub enum VerifyError {
     },
     /// The ladder refused the case.
     #[error(transparent)]
-    Ladder(#[from] LadderError),
+    Ladder(#[from] FoundationError),
 }

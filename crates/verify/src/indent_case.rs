@@ -22,7 +22,7 @@ use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 use crate::error::VerifyError;
-use cuff_foundation::ladder::elastic::Solved;
+use cuff_foundation::ladder::indentation::Solved;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::material::Layer;

@@ -28,11 +28,12 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use crate::error::VerifyError;
-use cuff_foundation::ladder::contact::Control;
-use cuff_foundation::ladder::elastic::{self, Solved};
+use cuff_foundation::ladder::elastic::{self, Control};
+use cuff_foundation::ladder::indentation::Solved;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::kernel::Compliance;
-use cuff_foundation::ladder::{auto, Body, Indenter, LadderError};
+use cuff_foundation::ladder::elastic::kernel::Compliance;
+use cuff_foundation::ladder::{auto, Body, Indenter};
+use cuff_foundation::FoundationError;
 use cuff_foundation::material::plane_strain_modulus;
 use cuff_foundation::material::Layer;
 use cuff_foundation::{Fidelity, Model};
@@ -127,7 +128,7 @@ fn rows_for(
     out
 }
 
-fn timed<T>(f: impl FnOnce() -> Result<T, LadderError>) -> Result<(T, f64), LadderError> {
+fn timed<T>(f: impl FnOnce() -> Result<T, FoundationError>) -> Result<(T, f64), FoundationError> {
     let t = Instant::now();
     let v = f()?;
     Ok((v, t.elapsed().as_secs_f64()))
@@ -152,7 +153,7 @@ pub fn half_space_cylinder_under_load(
     youngs_modulus_pa: f64,
     poisson: f64,
     fidelity: Fidelity,
-) -> Result<Solved, LadderError> {
+) -> Result<Solved, FoundationError> {
     let e_star = plane_strain_modulus(youngs_modulus_pa, poisson);
     // Grid guess only: the Hertz width; the grid adapts to the contact it finds.
     let guess = (4.0 * force_per_length_n_per_m * radius_m / (PI * e_star)).sqrt();
@@ -168,7 +169,7 @@ pub fn half_space_cylinder_under_load(
 }
 
 /// Hertz rows: two spheres and a cylinder on half-spaces.
-pub fn hertz_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub fn hertz_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, FoundationError> {
     let mut rows = Vec::new();
     for (name, r, d, e, nu) in [
         ("hertz_sphere_R100_d1_nu0.30", 0.1, 1e-3, 1e6, 0.3),
@@ -219,7 +220,7 @@ pub fn hertz_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError>
 }
 
 /// The thesis case (module docs): every model as ratios to Hertz.
-pub fn thesis_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub fn thesis_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, FoundationError> {
     let (r, d, e, nu) = (0.1, 1e-3, 1e6, 0.05);
     let reference = hertz_sphere(r, d, plane_strain_modulus(e, nu));
     let indenter = Indenter::Sphere { radius_m: r };
@@ -345,7 +346,7 @@ pub fn parse_fe_cases(text: &str, source_name: &str) -> Result<Vec<FeCase>, Veri
 }
 
 /// Every model on every finite-element case.
-pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, FoundationError> {
     let mut rows = Vec::new();
     for fe in cases {
         let reference = Reference {
@@ -381,7 +382,7 @@ pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow
 pub fn run_suite(
     fe_cases: &[FeCase],
     fidelity: Fidelity,
-) -> Result<Vec<ValidationRow>, LadderError> {
+) -> Result<Vec<ValidationRow>, FoundationError> {
     let mut rows = hertz_rows(fidelity)?;
     rows.extend(thesis_rows(fidelity)?);
     rows.extend(fe_rows(fe_cases, fidelity)?);

@@ -1,6 +1,6 @@
 //! `model: Auto`: the lowest rung of the ladder whose validity rules meet the fidelity.
 //!
-//! # Rules (derived from the exact compliance `g(ξ)` of [`super::kernel`])
+//! # Rules (derived from the exact compliance `g(ξ)` of [`super::elastic::kernel`])
 //!
 //! A foundation model replaces the exact kernel `g(ξ)` by an approximation: Winkler by its
 //! `ξ → 0` limit `g(0) = Σh/M`; Pasternak/Vlasov by `g_P(ξ) = 1/(k + Gξ²)`. Two things decide
@@ -25,7 +25,7 @@
 //! foundation model, its measured error against the layered-elastic reference is within the
 //! fidelity.
 
-use super::kernel::Compliance;
+use super::elastic::kernel::Compliance;
 use super::pasternak::vlasov_parameters;
 use super::{Body, Indenter};
 use crate::material::Layer;

@@ -2,12 +2,35 @@
 //! picks): the shared core of `cuff indent`, the validation suite and the bench. The case file
 //! that describes it lives in `cuff-verify` (`indent_case`); this module knows no file format.
 
-use super::contact::Control;
-use super::elastic::{self, Solved};
-use super::kernel::Compliance;
+use super::elastic::kernel::Compliance;
+use super::elastic::{self, Control};
 use super::{auto, pasternak, winkler};
-use super::{Body, Indenter, LadderError};
+use super::{Body, Indenter};
+use crate::FoundationError;
+use crate::SolveStatus;
 use crate::{Fidelity, Model};
+
+/// A solved pressure distribution on a grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Solved {
+    /// Cell centres [m]: `x` from `−X` to `X` (plane strain) or ring radii `r ≥ 0`.
+    pub positions_m: Vec<f64>,
+    /// Cell pressures [Pa].
+    pub pressure_pa: Vec<f64>,
+    /// Cell widths (plane strain) or ring areas [m or m²].
+    pub areas: Vec<f64>,
+    /// Force [N/m in plane strain, N axisymmetric].
+    pub force: f64,
+    /// Largest cell pressure [Pa].
+    pub p_max_pa: f64,
+    /// Contact half-width or radius [m].
+    pub contact_half_width_m: f64,
+    /// Rigid approach [m].
+    pub approach_m: f64,
+    pub status: SolveStatus,
+    pub iterations: usize,
+    pub residual: f64,
+}
 
 /// A validated case in SI.
 #[derive(Debug, Clone, PartialEq)]
@@ -20,7 +43,7 @@ pub struct ValidCase {
 }
 
 /// Solve a validated case with a given rung (not `Auto`), returning the raw grid solution.
-pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, LadderError> {
+pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, FoundationError> {
     let ValidCase {
         indenter,
         body,
@@ -41,7 +64,7 @@ pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, LadderError>
                     })
                 }
                 (Model::LayeredElastic, Body::HalfSpace { .. }) => {
-                    return Err(LadderError::Unsupported {
+                    return Err(FoundationError::Unsupported {
                         model: "LayeredElastic".into(),
                         reason: "the body is a half-space; use model HalfSpace".into(),
                     })

@@ -1,41 +1,39 @@
-//! The model ladder for indentation: Winkler, Pasternak/Vlasov, layered elastic, half-space.
+//! The model ladder: Winkler, Pasternak/Vlasov, layered elastic, half-space, for indentation
+//! (a rigid indenter on a body, [`indentation`]) and on a cuff's foam grid ([`cuff_contact`]).
 //!
 //! Each rung is a module that opens with its equation, sign convention, units and source:
 //!
-//! * [`kernel`]: surface compliance `g(ξ) = 2K/(E*|ξ|)` in Fourier space (half-space, bonded
-//!   layer, layer stacks by a propagator derivation).
-//! * [`influence`]: real-space influence coefficients of those kernels on a plane-strain strip
-//!   grid and on an axisymmetric ring grid, and the operators that apply them (FFT, dense).
-//! * [`elastic`]: the layered-elastic and half-space rungs: adaptive grid, influence, contact.
-//! * [`special`]: Bessel, elliptic and `ln coth` integrals, Gauss–Legendre nodes.
-//! * [`contact`]: projected conjugate gradient (Polonsky–Keer) for `p ≥ 0`, `gap ≥ 0`,
-//!   `p·gap = 0`, depth- or load-controlled.
-//! * [`winkler`]: `p = k δ⁺`, `k = 1/Σ h_i/M_i`.
-//! * [`pasternak`]: Vlasov `k`, `G` from `E, ν, h`, contact as a convex QP (Clarabel).
+//! * [`winkler`]: `p = k δ⁺`, `k = 1/Σ h_i/M_i`; its [`winkler::cell_contact`] is the explicit
+//!   contact of a limb on a cuff's cells (the scene solve's hot path) and
+//!   [`winkler::spring_law`] the nonlinear stack's `p(δ)` it can use.
+//! * [`pasternak`]: Vlasov `k`, `G` from `E, ν, h`, contact as a convex QP (Clarabel); on the
+//!   cuff grid its matrix-free operator (`pasternak::grid`) and active-set solver
+//!   (`pasternak::active_set`).
+//! * [`elastic`]: the layered-elastic and half-space rungs: the surface compliance
+//!   [`elastic::kernel`] `g(ξ) = 2K/(E*|ξ|)`, its influence coefficients
+//!   ([`elastic::influence`] on strips and rings, [`elastic::grid_operator`] on the cuff grid)
+//!   and the projected conjugate gradient [`elastic::projected_cg`] (Polonsky–Keer) for
+//!   `p ≥ 0`, `gap ≥ 0`, `p·gap = 0`.
 //! * [`nonlinear`]: foam densification and strain-stiffening tissue, as sequences of convex
 //!   problems.
-//! * [`surface2d`]: the rungs on the unrolled cuff grid (arc × axial): 2D FFT compliance,
-//!   Pasternak QP, and `CuffContact`, the scene solve's entry point.
 //! * [`auto`]: the rung a fidelity needs, with the reason.
+//! * [`cuff_contact`]: any rung on a cuff's unrolled foam grid (arc × axial), the scene
+//!   solve's entry point; `cg` the masked conjugate gradients it and the Pasternak grid share.
+//! * [`special`]: Bessel, elliptic and `ln coth` integrals, Gauss–Legendre nodes.
 //! * [`indentation`]: one indentation problem (SI) solved with a given or automatic rung.
 //!
 //! Everything here is SI; the indentation case file and the validation suite against Hertz and
 //! the finite-element references live in `cuff-verify`.
 
 pub mod auto;
-pub mod contact;
+pub(crate) mod cg;
+pub mod cuff_contact;
 pub mod elastic;
-pub mod error;
 pub mod indentation;
-pub mod influence;
-pub mod kernel;
 pub mod nonlinear;
 pub mod pasternak;
 pub mod special;
-pub mod surface2d;
 pub mod winkler;
-
-pub use error::LadderError;
 
 use crate::material::Layer;
 

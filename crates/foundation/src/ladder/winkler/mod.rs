@@ -11,14 +11,18 @@
 //! `δ` is the depth at the first-contact point and `z ≥ 0` the indenter face height above its
 //! lowest point, so the contact is exactly the geometric overlap: its half-width is
 //! `√(δ(2R − δ))`, wider than elasticity's (the surface around a real contact sinks in).
-//! `k_s` is the `ξ → 0` limit of the exact layer compliance ([`super::kernel`]), so Winkler is
+//! `k_s` is the `ξ → 0` limit of the exact layer compliance ([`crate::ladder::elastic::kernel`]), so Winkler is
 //! the thin-layer, compressible limit of the layered-elastic rung. Units: SI (Pa/m for `k_s`).
 
-use super::elastic::Solved;
-use super::{Body, Indenter, LadderError};
+pub mod cell_contact;
+pub mod spring_law;
+
+use super::indentation::Solved;
+use super::{Body, Indenter};
 use crate::material::constrained_modulus;
 use crate::material::Layer;
 use crate::Fidelity;
+use crate::FoundationError;
 use crate::SolveStatus;
 
 /// Winkler modulus `k_s = 1/Σ h_i/M_i` [Pa/m].
@@ -31,10 +35,10 @@ pub fn winkler_modulus(layers: &[Layer]) -> f64 {
 
 /// The layers of a body that has a finite thickness, or the reason a foundation model cannot
 /// represent it.
-pub fn finite_layers<'a>(body: &'a Body, model: &str) -> Result<&'a [Layer], LadderError> {
+pub fn finite_layers<'a>(body: &'a Body, model: &str) -> Result<&'a [Layer], FoundationError> {
     match body {
         Body::BondedLayers(l) => Ok(l),
-        Body::HalfSpace { .. } => Err(LadderError::Unsupported {
+        Body::HalfSpace { .. } => Err(FoundationError::Unsupported {
             model: model.into(),
             reason: "a foundation model needs a finite layer thickness (k = M/h); a half-space \
                      has none. Use LayeredElastic or HalfSpace, or give BondedLayers"
@@ -92,7 +96,7 @@ pub fn solve(
     body: &Body,
     depth_m: f64,
     fidelity: Fidelity,
-) -> Result<Solved, LadderError> {
+) -> Result<Solved, FoundationError> {
     let layers = finite_layers(body, "Winkler")?;
     let k = winkler_modulus(layers);
     let a = indenter.overlap_half_width(depth_m);

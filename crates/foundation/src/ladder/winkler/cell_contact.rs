@@ -15,7 +15,7 @@
 //! the limb along `+n_i`. The Jacobian is exact except on the measure-zero set where a cell sits
 //! exactly at `δ = 0` (there `p` has a kink; the securing-in Newton's line search copes).
 
-use crate::spring_law::SpringLaw;
+use super::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::{Cell, CellGrid};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Mat6, Vec6};

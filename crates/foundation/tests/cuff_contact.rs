@@ -3,9 +3,9 @@
 //! Winkler limit of a uniform overlap, Pasternak's interior and strip checks, finite-difference
 //! checks of the pressure sensitivity, determinism. Tolerances are stated per check.
 
+use cuff_foundation::ladder::cuff_contact::{auto_model, CuffContact, CuffSolveSettings};
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::pasternak::vlasov_parameters;
-use cuff_foundation::ladder::surface2d::{auto_model, CuffContact, CuffSolveSettings};
 use cuff_foundation::ladder::{Body, Indenter};
 use cuff_foundation::material::Layer;
 use cuff_foundation::material::{constrained_modulus, plane_strain_modulus};
@@ -52,7 +52,7 @@ fn solve_field(
     areas: &[f64],
 ) -> (
     Vec<f64>,
-    cuff_foundation::ladder::surface2d::CuffSolveReport,
+    cuff_foundation::ladder::cuff_contact::CuffSolveReport,
 ) {
     let mut p = vec![0.0; overlap.len()];
     let rep = cc.solve(overlap, areas, &mut p).expect("valid call");

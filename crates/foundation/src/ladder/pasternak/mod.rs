@@ -26,7 +26,7 @@
 //! `k = Σ M_i h_i/(M_i S)² = 1/S` (exactly the Winkler modulus) and
 //! `G = Σ μ_i ∫_layer φ² dz = Σ μ_i h_i (φ_top² + φ_top φ_bot + φ_bot²)/3`; one layer gives the
 //! textbook `k = M/h`, `G = μh/3`. Nothing is tuned: `k` and `G` follow from `E, ν, h` and the
-//! assumed shape, and the error this shape makes is measured, not hidden ([`super::validate`]).
+//! assumed shape, and the error this shape makes is measured, not hidden (`cuff-verify`'s validation suite).
 //!
 //! # Contact as a QP (DESIGN §2)
 //!
@@ -46,12 +46,16 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use super::elastic::Solved;
+pub(crate) mod active_set;
+pub(crate) mod grid;
+
+use super::indentation::Solved;
 use super::winkler::{finite_layers, grid, Grid};
-use super::{Body, Indenter, LadderError};
+use super::{Body, Indenter};
 use crate::material::Layer;
 use crate::material::{constrained_modulus, shear_modulus};
 use crate::Fidelity;
+use crate::FoundationError;
 use crate::SolveStatus;
 
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
@@ -85,7 +89,7 @@ pub fn solve(
     body: &Body,
     depth_m: f64,
     fidelity: Fidelity,
-) -> Result<Solved, LadderError> {
+) -> Result<Solved, FoundationError> {
     let layers = finite_layers(body, "Pasternak")?;
     let (k, g_s) = vlasov_parameters(layers);
     let decay = (g_s / k).sqrt();
@@ -163,7 +167,7 @@ pub(crate) fn foundation_qp(
     lower: &[Option<f64>],
     w_scale: f64,
     k_ref: f64,
-) -> Result<QpSolution, LadderError> {
+) -> Result<QpSolution, FoundationError> {
     let n = gr.positions.len();
     let a_ref = gr.areas.iter().cloned().fold(f64::INFINITY, f64::min);
     let scale = k_ref * a_ref;
@@ -234,7 +238,7 @@ pub(crate) fn lower_bounded_qp(
     rows: &[usize],
     bounds: &[f64],
     what: &str,
-) -> Result<(DefaultSolver<f64>, SolveStatus), LadderError> {
+) -> Result<(DefaultSolver<f64>, SolveStatus), FoundationError> {
     let n = q.len();
     let m = rows.len();
     // Constraints −x_j + s = −b, s ≥ 0.
@@ -257,12 +261,12 @@ pub(crate) fn lower_bounded_qp(
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .build()
-        .map_err(|e| LadderError::SolverFailed {
+        .map_err(|e| FoundationError::SolverFailed {
             what: format!("{what} settings"),
             status: format!("{e:?}"),
         })?;
     let mut solver = DefaultSolver::new(p_mat, q, &a_mat, &b, &cones, settings).map_err(|e| {
-        LadderError::SolverFailed {
+        FoundationError::SolverFailed {
             what: format!("{what} setup"),
             status: format!("{e:?}"),
         }
@@ -274,7 +278,7 @@ pub(crate) fn lower_bounded_qp(
         | SolverStatus::DualInfeasible
         | SolverStatus::AlmostPrimalInfeasible
         | SolverStatus::AlmostDualInfeasible => {
-            return Err(LadderError::SolverFailed {
+            return Err(FoundationError::SolverFailed {
                 what: what.into(),
                 status: format!("{:?}", solver.solution.status),
             })

@@ -3,13 +3,13 @@
 //! # Method
 //!
 //! Cylinder (plane strain): `2n+1` strips of width `Δ` centred on the first-contact point,
-//! Toeplitz influence coefficients ([`super::influence::plane_strain_coefficients`]) applied by a
+//! Toeplitz influence coefficients ([`influence::plane_strain_coefficients`]) applied by a
 //! zero-padded FFT, so the answer does not depend on the grid's extent as long as the contact
 //! lies inside it. Sphere and flat punch (axisymmetric): `n` rings; the ring matrix is exact
 //! for axisymmetric pressure (elliptic integrals plus a Hankel integral for layers), which is
 //! why cuff uses rings rather than a 2D FFT grid: the same accuracy with `n` instead of `n²`
 //! unknowns, and no square-cell staircase at the contact edge.
-//! Contact by [`super::contact::solve`] (Polonsky–Keer).
+//! Contact by [`projected_cg::solve`] (Polonsky–Keer).
 //!
 //! The grid adapts: it starts at 1.25 × the expected half-width, grows by 1.5 when the contact
 //! reaches its last cell and is refined when the contact turns out much smaller than expected,
@@ -19,15 +19,24 @@
 //! the edge, so `a` is where the straight line through `p²` of the last two contact cells
 //! reaches zero. Units: SI.
 
-use super::contact::{self, Control, PcgSettings};
-use super::influence::{
+pub mod grid_operator;
+pub mod influence;
+pub mod kernel;
+pub mod projected_cg;
+
+pub use projected_cg::Control;
+
+use super::indentation::Solved;
+use super::Indenter;
+use crate::Fidelity;
+use crate::FoundationError;
+use crate::SolveStatus;
+use influence::{
     axisymmetric_matrix, plane_strain_coefficients, ComplianceOperator, DenseOperator,
     ToeplitzOperator,
 };
-use super::kernel::Compliance;
-use super::{Indenter, LadderError};
-use crate::Fidelity;
-use crate::SolveStatus;
+use kernel::Compliance;
+use projected_cg::PcgSettings;
 
 /// Domain half-size over the expected contact half-width.
 const DOMAIN_OVER_CONTACT: f64 = 1.25;
@@ -37,28 +46,6 @@ const DOMAIN_GROWTH: f64 = 1.5;
 const REFINE_BELOW: f64 = 0.8;
 /// Adaptation passes before giving up with the last answer.
 const MAX_PASSES: usize = 8;
-
-/// A solved pressure distribution on a grid.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solved {
-    /// Cell centres [m]: `x` from `−X` to `X` (plane strain) or ring radii `r ≥ 0`.
-    pub positions_m: Vec<f64>,
-    /// Cell pressures [Pa].
-    pub pressure_pa: Vec<f64>,
-    /// Cell widths (plane strain) or ring areas [m or m²].
-    pub areas: Vec<f64>,
-    /// Force [N/m in plane strain, N axisymmetric].
-    pub force: f64,
-    /// Largest cell pressure [Pa].
-    pub p_max_pa: f64,
-    /// Contact half-width or radius [m].
-    pub contact_half_width_m: f64,
-    /// Rigid approach [m].
-    pub approach_m: f64,
-    pub status: SolveStatus,
-    pub iterations: usize,
-    pub residual: f64,
-}
 
 /// Outermost contact cell on the positive side, as an index into `p` (`None` if no contact).
 pub(crate) fn outermost_contact(p: &[f64], start: usize) -> Option<usize> {
@@ -86,10 +73,10 @@ pub fn solve(
     control: Control,
     fidelity: Fidelity,
     expected_half_width_m: f64,
-) -> Result<Solved, LadderError> {
+) -> Result<Solved, FoundationError> {
     if indenter.is_plane_strain() {
         if let (Compliance::HalfSpace { .. }, Control::Depth { .. }) = (compliance, control) {
-            return Err(LadderError::Unsupported {
+            return Err(FoundationError::Unsupported {
                 model: "HalfSpace".into(),
                 reason: "a plane-strain half-space has no displacement datum, so a \
                          depth-controlled cylinder is undefined; give the body a finite \
@@ -155,7 +142,7 @@ pub fn solve(
         let reaches_edge = solved.pressure_pa.last().is_some_and(|&p| p > 0.0);
         if reaches_edge {
             if capped {
-                return Err(LadderError::ContactBeyondIndenter {
+                return Err(FoundationError::ContactBeyondIndenter {
                     reason: format!(
                         "the contact half-width would exceed the indenter radius {radius} m"
                     ),
@@ -173,7 +160,7 @@ pub fn solve(
         }
         return Ok(solved);
     }
-    last.ok_or_else(|| LadderError::SolverFailed {
+    last.ok_or_else(|| FoundationError::SolverFailed {
         what: "elastic contact".into(),
         status: "no grid pass completed".into(),
     })
@@ -201,7 +188,7 @@ fn finish(
     dx: f64,
     centre: usize,
 ) -> Solved {
-    let sol = contact::solve(op, &areas, z, control, settings);
+    let sol = projected_cg::solve(op, &areas, z, control, settings);
     let force: f64 = areas.iter().zip(&sol.pressure).map(|(a, p)| a * p).sum();
     let p_max = sol.pressure.iter().cloned().fold(0.0, f64::max);
     let half_width = match outermost_contact(&sol.pressure, centre) {

@@ -261,7 +261,7 @@ pub fn solve_from(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::ladder::influence::DenseOperator;
+    use crate::ladder::elastic::influence::DenseOperator;
 
     #[test]
     fn winkler_like_diagonal_operator_is_solved_exactly() {

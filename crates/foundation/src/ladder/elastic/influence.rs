@@ -38,7 +38,7 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 use super::kernel::Compliance;
-use super::special::{bessel_j0, bessel_j1, elliptic_ke, gauss_legendre, ln_coth_integral};
+use crate::ladder::special::{bessel_j0, bessel_j1, elliptic_ke, gauss_legendre, ln_coth_integral};
 
 /// Aliasing period of the remainder quadrature, in total thicknesses.
 const REMAINDER_PERIOD_THICKNESSES: f64 = 64.0;

@@ -69,7 +69,7 @@
 //! closed form above; the unit tests check it, and that a stack of equal layers equals one layer
 //! of the summed thickness.
 
-use super::Body;
+use crate::ladder::Body;
 use crate::material::{constrained_modulus, plane_strain_modulus, shear_modulus, Layer};
 
 /// Beyond this `t = ξh` a layer hides everything below it (`e^{−2t}` < 1e−34).

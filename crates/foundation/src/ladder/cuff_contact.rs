@@ -1,0 +1,504 @@
+//! [`CuffContact`]: the contact of a rigid limb on one cuff's foam grid (arc length × axial
+//! length) for any rung of the ladder, the one entry point the scene solve calls. The rungs'
+//! grid operators live with the rungs: [`super::elastic::grid_operator`] (layered elastic and
+//! half-space) and `pasternak::grid` (Pasternak/Vlasov).
+//!
+//! # Contact of a rigid limb on the foam (all rungs)
+//!
+//! Cells `i` of a regular `n_arc × n_axial` grid (arc-fastest, `i = j n_arc + i_arc`), sizes
+//! `Δs × Δz`, areas `A_i`, rigid overlap `δ_i` [m] (positive where the undeformed foam surface
+//! lies inside the limb). The foam surface deflection `u_i` (into the foam) must satisfy
+//!
+//! ```text
+//!     u_i ≥ δ_i,    p_i ≥ 0,    p_i (u_i − δ_i) = 0.
+//! ```
+//!
+//! * Winkler: `u_i = p_i/k`, so `p_i = k δ_i⁺`, `k = 1/Σ h/M` ([`super::winkler`]).
+//! * Layered elastic / half-space: `u = C p` with the influence coefficients of
+//!   [`super::elastic::grid_operator`]; solved by the projected conjugate gradient of
+//!   [`super::elastic::projected_cg`] (Polonsky & Keer 1999) with
+//!   `z_i = D − δ_i`, `D = max δ`, warm-started from the previous pressures.
+//! * Pasternak: `min ½ wᵀ H w` subject to `w_i ≥ δ_i`, `H = diag(k A_i) + G L` (DESIGN §2,
+//!   `pasternak::grid`); the multipliers are the cell forces, `p_i = λ_i / A_i`
+//!   (`pasternak::active_set`).
+//!
+//! # Tangent (pressure sensitivity)
+//!
+//! On a fixed contact set `A` (cells with `p > 0`): Winkler `dp = k 1[δ>0] v`; elastic
+//! `C_AA dp_A = v_A` (CG with the same FFT operator), `dp = 0` off `A`; Pasternak
+//! `dw_A = v_A`, `H_FF dw_F = −H_FA v_A`, `dp_A = (H dw)_A / A`. Exact except where a cell
+//! enters or leaves the contact (a kink of `p(δ)`).
+//!
+//! Units: SI (m, Pa, N).
+
+use super::auto::choose_for_layers;
+use super::cg::{masked_cg, masked_pcg};
+use super::elastic::grid_operator::GridOperator;
+use super::elastic::influence::ComplianceOperator;
+use super::elastic::kernel::Compliance;
+use super::elastic::projected_cg::{self, Control, PcgSettings};
+use super::pasternak::active_set::pasternak_solve;
+use super::pasternak::grid::PasternakGrid;
+use super::pasternak::vlasov_parameters;
+use super::winkler::winkler_modulus;
+use crate::material::plane_strain_modulus;
+use crate::material::Layer;
+use crate::FoundationError;
+use crate::SolveStatus;
+use crate::{Fidelity, Model};
+
+/// Largest grid the operator accepts (cells).
+pub const MAX_CELLS: usize = 4_000_000;
+
+/// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
+/// patch whose narrower in-plane dimension is `contact_width_m` [m] (full width: the rules use
+/// the half-width), with the reason in words. A width that is not positive and finite selects
+/// `LayeredElastic`.
+pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> (Model, String) {
+    let (m, reason) = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
+    let model = match m {
+        Model::Auto => Model::LayeredElastic,
+        m => m,
+    };
+    (model, reason)
+}
+
+/// Settings of a cuff solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CuffSolveSettings {
+    /// Relative tolerance of the elastic projected CG (`Σ A|Δp| / Σ A p`; default 1e-8, range
+    /// 1e-14..1e-2).
+    pub tolerance: f64,
+    /// Iteration cap of the elastic projected CG and the tangent CG solves (default 5000).
+    pub max_iterations: usize,
+}
+
+impl Default for CuffSolveSettings {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-8,
+            max_iterations: 5000,
+        }
+    }
+}
+
+/// How a cuff solve went.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CuffSolveReport {
+    pub model: Model,
+    pub status: SolveStatus,
+    pub iterations: usize,
+    /// Complementarity residual relative to the largest overlap (elastic: max |gap| on the
+    /// contact set and max penetration outside it; Pasternak: the same on the polished
+    /// solution, or Clarabel's primal/dual residual when polishing was not accepted;
+    /// Winkler: 0).
+    pub residual: f64,
+    /// Cells with `p > 0`.
+    pub n_active: usize,
+    /// `Σ A_i p_i` [N].
+    pub force_n: f64,
+}
+
+enum Rung {
+    Winkler { k: f64 },
+    Pasternak(PasternakGrid),
+    Elastic(Box<GridOperator>),
+}
+
+/// Contact of a rigid limb on one cuff's foam grid, for one rung of the ladder. Built once per
+/// cuff (influence coefficients, FFT plans, workspaces); [`CuffContact::solve`] is called per
+/// pose and warm-starts from the previous pressures.
+pub struct CuffContact {
+    model: Model,
+    n_arc: usize,
+    n_axial: usize,
+    rung: Rung,
+    settings: CuffSolveSettings,
+    /// Pressures of the last solve [Pa].
+    last_pressure: Vec<f64>,
+    /// Areas of the last solve [m²].
+    last_areas: Vec<f64>,
+    /// Overlap of the last solve [m].
+    last_overlap: Vec<f64>,
+    /// Pasternak: the foam surface deflection `w` of the last solve [m] and the last tangent
+    /// solutions `dw` per direction, the CG starting points of the next ones.
+    last_deflection: Vec<f64>,
+    last_tangents: Vec<Vec<f64>>,
+}
+
+fn invalid(field: &str, value: f64, valid: &str) -> FoundationError {
+    FoundationError::InvalidField {
+        field: field.into(),
+        value,
+        valid: valid.into(),
+    }
+}
+
+fn check_layers(layers: &[Layer]) -> Result<(), FoundationError> {
+    if layers.is_empty() {
+        return Err(invalid(
+            "layers",
+            0.0,
+            "at least one foam layer (top first) on the rigid shell",
+        ));
+    }
+    for l in layers {
+        if !(l.youngs_modulus_pa.is_finite() && l.youngs_modulus_pa > 0.0) {
+            return Err(invalid(
+                "layer.youngs_modulus",
+                l.youngs_modulus_pa,
+                "positive and finite [Pa]",
+            ));
+        }
+        if !(l.poisson.is_finite() && l.poisson > -1.0 && l.poisson < 0.5) {
+            return Err(invalid("layer.poisson", l.poisson, "in (−1, 0.5)"));
+        }
+        if !(l.thickness_m.is_finite() && l.thickness_m > 0.0) {
+            return Err(invalid(
+                "layer.thickness",
+                l.thickness_m,
+                "positive and finite [m]",
+            ));
+        }
+    }
+    Ok(())
+}
+
+impl CuffContact {
+    /// Build the contact of `model` (a rung, not `Auto`) for foam `layers` (top first, bonded to the rigid shell)
+    /// on an `n_arc × n_axial` grid of `ds × dz` cells [m]. `HalfSpace` uses the top layer's
+    /// `E`, `ν` as a half-space.
+    pub fn new(
+        model: Model,
+        layers: &[Layer],
+        n_arc: usize,
+        n_axial: usize,
+        ds: f64,
+        dz: f64,
+    ) -> Result<Self, FoundationError> {
+        Self::with_settings(
+            model,
+            layers,
+            n_arc,
+            n_axial,
+            ds,
+            dz,
+            CuffSolveSettings::default(),
+        )
+    }
+
+    /// [`CuffContact::new`] with explicit solver settings.
+    pub fn with_settings(
+        model: Model,
+        layers: &[Layer],
+        n_arc: usize,
+        n_axial: usize,
+        ds: f64,
+        dz: f64,
+        settings: CuffSolveSettings,
+    ) -> Result<Self, FoundationError> {
+        check_layers(layers)?;
+        if n_arc == 0 || n_axial == 0 {
+            return Err(invalid(
+                "grid cells",
+                (n_arc * n_axial) as f64,
+                "at least one cell around the arc and one along the axis",
+            ));
+        }
+        let n = n_arc.saturating_mul(n_axial);
+        if n > MAX_CELLS {
+            return Err(invalid(
+                "grid cells",
+                n as f64,
+                &format!("at most {MAX_CELLS} cells per cuff; use larger cells"),
+            ));
+        }
+        for (field, v) in [("d_arc", ds), ("d_axial", dz)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(field, v, "a positive, finite cell size [m]"));
+            }
+        }
+        if !(settings.tolerance.is_finite() && (1e-14..=1e-2).contains(&settings.tolerance)) {
+            return Err(invalid("tolerance", settings.tolerance, "in [1e-14, 1e-2]"));
+        }
+        if settings.max_iterations == 0 {
+            return Err(invalid("max_iterations", 0.0, "at least 1"));
+        }
+        let rung = match model {
+            Model::Auto => {
+                return Err(FoundationError::Unsupported {
+                    model: "Auto".into(),
+                    reason: "a cuff contact is built for a rung; resolve Auto first (auto_model)"
+                        .into(),
+                })
+            }
+            Model::Winkler => Rung::Winkler {
+                k: winkler_modulus(layers),
+            },
+            Model::Pasternak => {
+                let (k, g_s) = vlasov_parameters(layers);
+                Rung::Pasternak(PasternakGrid {
+                    n_arc,
+                    n_axial,
+                    k,
+                    link_arc: g_s * dz / ds,
+                    link_axial: g_s * ds / dz,
+                })
+            }
+            Model::LayeredElastic => {
+                let c = Compliance::Layered {
+                    layers: layers.to_vec(),
+                };
+                Rung::Elastic(Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)))
+            }
+            Model::HalfSpace => {
+                let top = layers[0];
+                let c = Compliance::HalfSpace {
+                    e_star_pa: plane_strain_modulus(top.youngs_modulus_pa, top.poisson),
+                };
+                Rung::Elastic(Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)))
+            }
+        };
+        Ok(Self {
+            model,
+            n_arc,
+            n_axial,
+            rung,
+            settings,
+            last_pressure: vec![0.0; n],
+            last_areas: vec![0.0; n],
+            last_overlap: vec![0.0; n],
+            last_deflection: vec![0.0; n],
+            last_tangents: Vec::new(),
+        })
+    }
+
+    /// The rung this contact solves.
+    pub fn model(&self) -> Model {
+        self.model
+    }
+
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.n_arc * self.n_axial
+    }
+
+    /// True for a grid without cells (never, after a successful [`CuffContact::new`]).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Forget the warm start (the next solve starts cold).
+    pub fn reset(&mut self) {
+        self.last_pressure.iter_mut().for_each(|v| *v = 0.0);
+        self.last_deflection.iter_mut().for_each(|v| *v = 0.0);
+        self.last_tangents.clear();
+    }
+
+    fn check_field(&self, what: &str, v: &[f64], positive: bool) -> Result<(), FoundationError> {
+        let n = self.len();
+        if v.len() != n {
+            return Err(invalid(
+                what,
+                v.len() as f64,
+                &format!("one value per cell ({n} cells)"),
+            ));
+        }
+        if let Some(&bad) = v
+            .iter()
+            .find(|x| !x.is_finite() || (positive && **x <= 0.0))
+        {
+            return Err(invalid(
+                what,
+                bad,
+                if positive {
+                    "positive and finite in every cell"
+                } else {
+                    "finite in every cell"
+                },
+            ));
+        }
+        Ok(())
+    }
+
+    /// Pressures [Pa] for the overlap field `overlap_m` [m] on cells of area `areas_m2` [m²]
+    /// (module docs), warm-started from the previous call. `Err` only for a wrong call
+    /// (lengths, non-finite values, non-positive areas); a solver that stops early is a status.
+    pub fn solve(
+        &mut self,
+        overlap_m: &[f64],
+        areas_m2: &[f64],
+        pressures_pa: &mut [f64],
+    ) -> Result<CuffSolveReport, FoundationError> {
+        self.check_field("overlap", overlap_m, false)?;
+        self.check_field("areas", areas_m2, true)?;
+        let n = self.len();
+        if pressures_pa.len() != n {
+            return Err(invalid(
+                "pressures",
+                pressures_pa.len() as f64,
+                &format!("one value per cell ({n} cells)"),
+            ));
+        }
+        self.last_areas.copy_from_slice(areas_m2);
+        self.last_overlap.copy_from_slice(overlap_m);
+        let d_max = overlap_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
+        let model = self.model;
+        let mut report = CuffSolveReport {
+            model,
+            status: SolveStatus::NoContact,
+            iterations: 0,
+            residual: 0.0,
+            n_active: 0,
+            force_n: 0.0,
+        };
+        if d_max <= 0.0 {
+            pressures_pa.iter_mut().for_each(|p| *p = 0.0);
+            self.last_pressure.iter_mut().for_each(|p| *p = 0.0);
+            return Ok(report);
+        }
+        match &mut self.rung {
+            Rung::Winkler { k } => {
+                for (p, &d) in pressures_pa.iter_mut().zip(overlap_m) {
+                    *p = *k * d.max(0.0);
+                }
+                report.status = SolveStatus::Converged;
+                report.iterations = 1;
+            }
+            Rung::Elastic(op) => {
+                let profile: Vec<f64> = overlap_m.iter().map(|d| d_max - d).collect();
+                let sol = projected_cg::solve_from(
+                    op.as_mut(),
+                    areas_m2,
+                    &profile,
+                    Control::Depth { approach_m: d_max },
+                    PcgSettings {
+                        tolerance: self.settings.tolerance,
+                        max_iterations: self.settings.max_iterations,
+                    },
+                    Some(&self.last_pressure),
+                );
+                pressures_pa.copy_from_slice(&sol.pressure);
+                report.status = sol.status;
+                report.iterations = sol.iterations;
+                report.residual = sol.residual;
+            }
+            Rung::Pasternak(grid) => {
+                let (status, iterations, residual) = pasternak_solve(
+                    grid,
+                    overlap_m,
+                    areas_m2,
+                    d_max,
+                    &self.last_pressure,
+                    &mut self.last_deflection,
+                    pressures_pa,
+                )?;
+                report.status = status;
+                report.iterations = iterations;
+                report.residual = residual;
+            }
+        }
+        self.last_pressure.copy_from_slice(pressures_pa);
+        report.n_active = pressures_pa.iter().filter(|&&p| p > 0.0).count();
+        report.force_n = areas_m2
+            .iter()
+            .zip(pressures_pa.iter())
+            .map(|(a, p)| a * p)
+            .sum();
+        if report.n_active == 0 {
+            report.status = SolveStatus::NoContact;
+        }
+        Ok(report)
+    }
+
+    /// Tangent of the last [`CuffContact::solve`]: for each overlap-derivative field in
+    /// `directions` (one per pose DOF, `∂δ_i/∂q_k`), the pressure response `∂p/∂q_k` [Pa per
+    /// unit of `q_k`] on the fixed contact set of that solve (module docs), written into `out`
+    /// (resized to one field per cell). The caller forms `∂F/∂q_k = Σ A_i n_i ∂p_i/∂q_k`.
+    pub fn pressure_sensitivity(
+        &mut self,
+        directions: &[Vec<f64>],
+        out: &mut Vec<Vec<f64>>,
+    ) -> Result<(), FoundationError> {
+        let n = self.len();
+        for d in directions {
+            self.check_field("direction", d, false)?;
+        }
+        out.resize(directions.len(), Vec::new());
+        if self.last_tangents.len() != directions.len() {
+            self.last_tangents = vec![vec![0.0; n]; directions.len()];
+        }
+        let active: Vec<bool> = self.last_pressure.iter().map(|&p| p > 0.0).collect();
+        let max_it = self.settings.max_iterations;
+        for ((v, dp), start) in directions
+            .iter()
+            .zip(out.iter_mut())
+            .zip(self.last_tangents.iter_mut())
+        {
+            dp.clear();
+            dp.resize(n, 0.0);
+            match &mut self.rung {
+                Rung::Winkler { k } => {
+                    for i in 0..n {
+                        if self.last_overlap[i] > 0.0 {
+                            dp[i] = *k * v[i];
+                        }
+                    }
+                }
+                Rung::Elastic(op) => {
+                    let c0 = op.diagonal(0);
+                    let mut tmp = vec![0.0; n];
+                    for i in 0..n {
+                        if active[i] {
+                            dp[i] = v[i] / c0;
+                        }
+                    }
+                    masked_cg(
+                        |x, y| {
+                            op.apply(x, &mut tmp);
+                            y.copy_from_slice(&tmp);
+                        },
+                        &|_| c0,
+                        &active,
+                        v,
+                        dp,
+                        max_it,
+                    );
+                }
+                Rung::Pasternak(grid) => {
+                    // dw_A = v_A; H_FF dw_F = −H_FA v_A; dp_A = (H dw)_A / A.
+                    let areas = &self.last_areas;
+                    let free: Vec<bool> = active.iter().map(|a| !a).collect();
+                    let mut w_a = vec![0.0; n];
+                    for i in 0..n {
+                        if active[i] {
+                            w_a[i] = v[i];
+                        }
+                    }
+                    let mut hw = vec![0.0; n];
+                    grid.apply(areas, &w_a, &mut hw);
+                    let rhs: Vec<f64> =
+                        (0..n).map(|i| if free[i] { -hw[i] } else { 0.0 }).collect();
+                    // warm start: the last solve's tangent along this direction
+                    let w_f = start;
+                    masked_pcg(
+                        |x, y| grid.apply(areas, x, y),
+                        |r, z| grid.line_precondition(areas, &free, r, z),
+                        &free,
+                        &rhs,
+                        w_f,
+                        max_it,
+                    );
+                    let dw: Vec<f64> = (0..n).map(|i| w_a[i] + w_f[i]).collect();
+                    grid.apply(areas, &dw, &mut hw);
+                    for i in 0..n {
+                        if active[i] {
+                            dp[i] = hw[i] / areas[i];
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+}
