@@ -19,9 +19,9 @@
 
 use crate::error::SceneError;
 use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
+use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
 use cuff_foundation::material::Layer;
 use cuff_foundation::material::{named_material, Material};
-use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
 use cuff_foundation::stack::series_stiffness;
 use cuff_foundation::{Fidelity, Model};
 use cuff_geometry::cuff_grid::CuffSurface;

@@ -27,8 +27,8 @@
 
 use crate::validate::parse_fe_cases;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::ladder::winkler::cell_contact;
+use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::{Fidelity as LadderFidelity, Model};
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};

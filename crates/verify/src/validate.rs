@@ -28,14 +28,14 @@ use std::f64::consts::PI;
 use std::time::Instant;
 
 use crate::error::VerifyError;
+use cuff_foundation::ladder::elastic::kernel::Compliance;
 use cuff_foundation::ladder::elastic::{self, Control};
 use cuff_foundation::ladder::indentation::Solved;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
-use cuff_foundation::ladder::elastic::kernel::Compliance;
 use cuff_foundation::ladder::{auto, Body, Indenter};
-use cuff_foundation::FoundationError;
 use cuff_foundation::material::plane_strain_modulus;
 use cuff_foundation::material::Layer;
+use cuff_foundation::FoundationError;
 use cuff_foundation::{Fidelity, Model};
 
 /// The finite-element reference of bonded thin layers, embedded in the binary.
@@ -346,7 +346,10 @@ pub fn parse_fe_cases(text: &str, source_name: &str) -> Result<Vec<FeCase>, Veri
 }
 
 /// Every model on every finite-element case.
-pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, FoundationError> {
+pub fn fe_rows(
+    cases: &[FeCase],
+    fidelity: Fidelity,
+) -> Result<Vec<ValidationRow>, FoundationError> {
     let mut rows = Vec::new();
     for fe in cases {
         let reference = Reference {
