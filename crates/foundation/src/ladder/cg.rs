@@ -6,26 +6,36 @@
 //! Stiefel 1952; Saad, *Iterative Methods for Sparse Linear Systems*, 2003, alg. 9.1), stopped
 //! when `‖r‖/‖b‖ <` [`MASKED_CG_TOLERANCE`] or after the caller's iteration budget.
 
-/// Relative residual at which the tangent CG solves stop.
-const MASKED_CG_TOLERANCE: f64 = 1e-11;
+/// Relative residual `‖r‖/‖b‖` at which the masked CG solves stop.
+pub(crate) const MASKED_CG_TOLERANCE: f64 = 1e-11;
 
+/// The vectors of one masked CG solve (residual, operator image, preconditioned residual,
+/// search direction), owned by a caller that solves repeatedly so that a solve allocates
+/// nothing once they have grown to the grid. Every entry is written before it is read.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct CgWorkspace {
+    r: Vec<f64>,
+    ap: Vec<f64>,
+    z: Vec<f64>,
+    d: Vec<f64>,
+}
+
+/// Conjugate gradient for `M x = b` restricted to the cells where `mask` is true (`x = 0`
 /// elsewhere), `M` applied by `apply(x, out)`; Jacobi preconditioner `diag`. Starts from `x`.
 /// Returns (iterations, relative residual).
 pub(crate) fn masked_cg(
     apply: impl FnMut(&[f64], &mut [f64]),
     diag: &dyn Fn(usize) -> f64,
-    mask: &[bool],
-    b: &[f64],
-    x: &mut [f64],
+    (mask, b, x): (&[bool], &[f64], &mut [f64]),
     max_iterations: usize,
+    ws: &mut CgWorkspace,
 ) -> (usize, f64) {
     masked_pcg(
         apply,
         |r, z| jacobi(diag, mask, r, z),
-        mask,
-        b,
-        x,
+        (mask, b, x),
         max_iterations,
+        ws,
     )
 }
 
@@ -41,24 +51,26 @@ pub(crate) fn jacobi(diag: &dyn Fn(usize) -> f64, mask: &[bool], r: &[f64], z: &
 }
 
 /// [`masked_cg`] with any symmetric positive definite preconditioner `precond(r, z)` (`z = 0`
-/// off the mask).
+/// off the mask). At most `max_iterations` iterations; running out returns the last
+/// iterate's relative residual, which the callers report.
 pub(crate) fn masked_pcg(
     mut apply: impl FnMut(&[f64], &mut [f64]),
-    precond: impl Fn(&[f64], &mut [f64]),
-    mask: &[bool],
-    b: &[f64],
-    x: &mut [f64],
+    mut precond: impl FnMut(&[f64], &mut [f64]),
+    (mask, b, x): (&[bool], &[f64], &mut [f64]),
     max_iterations: usize,
+    ws: &mut CgWorkspace,
 ) -> (usize, f64) {
     let n = b.len();
-    let mut r = vec![0.0; n];
-    let mut ap = vec![0.0; n];
+    for v in [&mut ws.r, &mut ws.ap, &mut ws.z, &mut ws.d] {
+        v.resize(n, 0.0);
+    }
+    let CgWorkspace { r, ap, z, d } = ws;
     for i in 0..n {
         if !mask[i] {
             x[i] = 0.0;
         }
     }
-    apply(x, &mut ap);
+    apply(x, ap);
     let mut bnorm = 0.0;
     for i in 0..n {
         r[i] = if mask[i] { b[i] - ap[i] } else { 0.0 };
@@ -71,16 +83,15 @@ pub(crate) fn masked_pcg(
         x.iter_mut().for_each(|v| *v = 0.0);
         return (0, 0.0);
     }
-    let mut z = vec![0.0; n];
-    precond(&r, &mut z);
-    let mut d = z.clone();
-    let mut rz: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+    precond(r, z);
+    d.copy_from_slice(z);
+    let mut rz: f64 = r.iter().zip(z.iter()).map(|(a, b)| a * b).sum();
     let mut rel = r.iter().map(|v| v * v).sum::<f64>().sqrt() / bnorm;
     for it in 0..max_iterations {
         if rel < MASKED_CG_TOLERANCE {
             return (it, rel);
         }
-        apply(&d, &mut ap);
+        apply(d, ap);
         let dad: f64 = (0..n).filter(|&i| mask[i]).map(|i| d[i] * ap[i]).sum();
         if dad.is_nan() || dad <= 0.0 {
             return (it, rel);
@@ -92,8 +103,8 @@ pub(crate) fn masked_pcg(
                 r[i] -= alpha * ap[i];
             }
         }
-        precond(&r, &mut z);
-        let rz_new: f64 = r.iter().zip(&z).map(|(a, b)| a * b).sum();
+        precond(r, z);
+        let rz_new: f64 = r.iter().zip(z.iter()).map(|(a, b)| a * b).sum();
         let beta = rz_new / rz;
         rz = rz_new;
         for i in 0..n {

@@ -32,12 +32,12 @@
 //! Units: SI (m, Pa, N).
 
 use super::auto::choose_for_layers;
-use super::cg::{masked_cg, masked_pcg};
+use super::cg::{masked_cg, masked_pcg, CgWorkspace};
 use super::elastic::grid_operator::GridOperator;
 use super::elastic::influence::ComplianceOperator;
 use super::elastic::kernel::Compliance;
-use super::elastic::projected_cg::{self, Control, PcgSettings};
-use super::pasternak::active_set::pasternak_solve;
+use super::elastic::projected_cg::{self, Control, PcgSettings, PcgWorkspace};
+use super::pasternak::active_set::{pasternak_solve, ActiveSetWorkspace};
 use super::pasternak::grid::PasternakGrid;
 use super::pasternak::vlasov_parameters;
 use super::winkler::winkler_modulus;
@@ -49,6 +49,9 @@ use crate::{Fidelity, Model};
 
 /// Largest grid the operator accepts (cells).
 pub const MAX_CELLS: usize = 4_000_000;
+/// The accepted range of [`CuffSolveSettings::tolerance`]: below it the projected CG chases
+/// rounding, above it the pressures are not worth having.
+pub const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
 
 /// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
 /// patch whose narrower in-plane dimension is `contact_width_m` [m] (full width: the rules use
@@ -76,8 +79,8 @@ pub struct CuffSolveSettings {
 impl Default for CuffSolveSettings {
     fn default() -> Self {
         Self {
-            tolerance: 1e-8,
-            max_iterations: 5000,
+            tolerance: projected_cg::DEFAULT_TOLERANCE,
+            max_iterations: projected_cg::DEFAULT_MAX_ITERATIONS,
         }
     }
 }
@@ -99,15 +102,43 @@ pub struct CuffSolveReport {
     pub force_n: f64,
 }
 
+/// A rung on the grid, with the workspaces its solve reuses from pose to pose.
 enum Rung {
-    Winkler { k: f64 },
-    Pasternak(PasternakGrid),
-    Elastic(Box<GridOperator>),
+    Winkler {
+        k: f64,
+    },
+    Pasternak {
+        grid: PasternakGrid,
+        active_set: Box<ActiveSetWorkspace>,
+    },
+    Elastic {
+        op: Box<GridOperator>,
+        pcg: Box<PcgWorkspace>,
+        /// `z_i = D − δ_i` of the last solve [m].
+        profile: Vec<f64>,
+    },
+}
+
+/// The vectors of the tangent solves, reused from pose to pose.
+#[derive(Debug, Clone, Default)]
+struct TangentWorkspace {
+    /// The contact set of the last solve and its complement.
+    active: Vec<bool>,
+    free: Vec<bool>,
+    /// Pasternak: `dw` on the contact set, `H dw`, the free cells' right-hand side, `dw`.
+    w_a: Vec<f64>,
+    hw: Vec<f64>,
+    rhs: Vec<f64>,
+    dw: Vec<f64>,
+    cg: CgWorkspace,
+    line: Vec<f64>,
 }
 
 /// Contact of a rigid limb on one cuff's foam grid, for one rung of the ladder. Built once per
 /// cuff (influence coefficients, FFT plans, workspaces); [`CuffContact::solve`] is called per
-/// pose and warm-starts from the previous pressures.
+/// pose and warm-starts from the previous pressures. Once built, a solve and a tangent
+/// allocate nothing (the Pasternak rung's interior-point fallback excepted: Clarabel builds
+/// its own problem).
 pub struct CuffContact {
     model: Model,
     n_arc: usize,
@@ -124,6 +155,7 @@ pub struct CuffContact {
     /// solutions `dw` per direction, the CG starting points of the next ones.
     last_deflection: Vec<f64>,
     last_tangents: Vec<Vec<f64>>,
+    tangent: TangentWorkspace,
 }
 
 fn invalid(field: &str, value: f64, valid: &str) -> FoundationError {
@@ -164,10 +196,95 @@ fn check_layers(layers: &[Layer]) -> Result<(), FoundationError> {
     Ok(())
 }
 
+/// The grid and the solver settings a cuff contact is built for, checked
+/// (module docs of [`CuffContact::with_settings`]).
+fn check_grid(
+    (n_arc, n_axial): (usize, usize),
+    (ds, dz): (f64, f64),
+    settings: &CuffSolveSettings,
+) -> Result<usize, FoundationError> {
+    if n_arc == 0 || n_axial == 0 {
+        return Err(invalid(
+            "grid cells",
+            (n_arc * n_axial) as f64,
+            "at least one cell around the arc and one along the axis",
+        ));
+    }
+    let n = n_arc.saturating_mul(n_axial);
+    if n > MAX_CELLS {
+        return Err(invalid(
+            "grid cells",
+            n as f64,
+            &format!("at most {MAX_CELLS} cells per cuff; use larger cells"),
+        ));
+    }
+    for (field, v) in [("d_arc", ds), ("d_axial", dz)] {
+        if !(v.is_finite() && v > 0.0) {
+            return Err(invalid(field, v, "a positive, finite cell size [m]"));
+        }
+    }
+    if !(settings.tolerance.is_finite() && SOLVER_TOLERANCE_RANGE.contains(&settings.tolerance)) {
+        return Err(invalid("tolerance", settings.tolerance, "in [1e-14, 1e-2]"));
+    }
+    if settings.max_iterations == 0 {
+        return Err(invalid("max_iterations", 0.0, "at least 1"));
+    }
+    Ok(n)
+}
+
+/// The rung `model` on the grid, with its operator (checked layers and grid).
+fn build_rung(
+    model: Model,
+    layers: &[Layer],
+    (n_arc, n_axial): (usize, usize),
+    (ds, dz): (f64, f64),
+) -> Result<Rung, FoundationError> {
+    let elastic = |c: Compliance| Rung::Elastic {
+        op: Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)),
+        pcg: Box::default(),
+        profile: vec![0.0; n_arc * n_axial],
+    };
+    Ok(match model {
+        Model::Auto => {
+            return Err(FoundationError::Unsupported {
+                model: "Auto".into(),
+                reason: "a cuff contact is built for a rung; resolve Auto first (auto_model)"
+                    .into(),
+            })
+        }
+        Model::Winkler => Rung::Winkler {
+            k: winkler_modulus(layers),
+        },
+        Model::Pasternak => {
+            let (k, g_s) = vlasov_parameters(layers);
+            Rung::Pasternak {
+                grid: PasternakGrid {
+                    n_arc,
+                    n_axial,
+                    k,
+                    link_arc: g_s * dz / ds,
+                    link_axial: g_s * ds / dz,
+                },
+                active_set: Box::default(),
+            }
+        }
+        Model::LayeredElastic => elastic(Compliance::Layered {
+            layers: layers.to_vec(),
+        }),
+        Model::HalfSpace => {
+            // check_layers has seen at least one layer
+            let top = layers[0];
+            elastic(Compliance::HalfSpace {
+                e_star_pa: plane_strain_modulus(top.youngs_modulus_pa, top.poisson),
+            })
+        }
+    })
+}
+
 impl CuffContact {
-    /// Build the contact of `model` (a rung, not `Auto`) for foam `layers` (top first, bonded to the rigid shell)
-    /// on an `n_arc × n_axial` grid of `ds × dz` cells [m]. `HalfSpace` uses the top layer's
-    /// `E`, `ν` as a half-space.
+    /// Build the contact of `model` (a rung, not `Auto`) for foam `layers` (top first, bonded
+    /// to the rigid shell) on an `n_arc × n_axial` grid of `ds × dz` cells [m]. `HalfSpace`
+    /// uses the top layer's `E`, `ν` as a half-space.
     pub fn new(
         model: Model,
         layers: &[Layer],
@@ -187,7 +304,9 @@ impl CuffContact {
         )
     }
 
-    /// [`CuffContact::new`] with explicit solver settings.
+    /// [`CuffContact::new`] with explicit solver settings. Refuses an empty or non-physical
+    /// stack, an empty grid or one over [`MAX_CELLS`] cells, non-positive cell sizes, and
+    /// settings outside their documented ranges.
     pub fn with_settings(
         model: Model,
         layers: &[Layer],
@@ -198,67 +317,8 @@ impl CuffContact {
         settings: CuffSolveSettings,
     ) -> Result<Self, FoundationError> {
         check_layers(layers)?;
-        if n_arc == 0 || n_axial == 0 {
-            return Err(invalid(
-                "grid cells",
-                (n_arc * n_axial) as f64,
-                "at least one cell around the arc and one along the axis",
-            ));
-        }
-        let n = n_arc.saturating_mul(n_axial);
-        if n > MAX_CELLS {
-            return Err(invalid(
-                "grid cells",
-                n as f64,
-                &format!("at most {MAX_CELLS} cells per cuff; use larger cells"),
-            ));
-        }
-        for (field, v) in [("d_arc", ds), ("d_axial", dz)] {
-            if !(v.is_finite() && v > 0.0) {
-                return Err(invalid(field, v, "a positive, finite cell size [m]"));
-            }
-        }
-        if !(settings.tolerance.is_finite() && (1e-14..=1e-2).contains(&settings.tolerance)) {
-            return Err(invalid("tolerance", settings.tolerance, "in [1e-14, 1e-2]"));
-        }
-        if settings.max_iterations == 0 {
-            return Err(invalid("max_iterations", 0.0, "at least 1"));
-        }
-        let rung = match model {
-            Model::Auto => {
-                return Err(FoundationError::Unsupported {
-                    model: "Auto".into(),
-                    reason: "a cuff contact is built for a rung; resolve Auto first (auto_model)"
-                        .into(),
-                })
-            }
-            Model::Winkler => Rung::Winkler {
-                k: winkler_modulus(layers),
-            },
-            Model::Pasternak => {
-                let (k, g_s) = vlasov_parameters(layers);
-                Rung::Pasternak(PasternakGrid {
-                    n_arc,
-                    n_axial,
-                    k,
-                    link_arc: g_s * dz / ds,
-                    link_axial: g_s * ds / dz,
-                })
-            }
-            Model::LayeredElastic => {
-                let c = Compliance::Layered {
-                    layers: layers.to_vec(),
-                };
-                Rung::Elastic(Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)))
-            }
-            Model::HalfSpace => {
-                let top = layers[0];
-                let c = Compliance::HalfSpace {
-                    e_star_pa: plane_strain_modulus(top.youngs_modulus_pa, top.poisson),
-                };
-                Rung::Elastic(Box::new(GridOperator::new(&c, ds, dz, n_arc, n_axial)))
-            }
-        };
+        let n = check_grid((n_arc, n_axial), (ds, dz), &settings)?;
+        let rung = build_rung(model, layers, (n_arc, n_axial), (ds, dz))?;
         Ok(Self {
             model,
             n_arc,
@@ -270,6 +330,7 @@ impl CuffContact {
             last_overlap: vec![0.0; n],
             last_deflection: vec![0.0; n],
             last_tangents: Vec::new(),
+            tangent: TangentWorkspace::default(),
         })
     }
 
@@ -323,7 +384,9 @@ impl CuffContact {
 
     /// Pressures [Pa] for the overlap field `overlap_m` [m] on cells of area `areas_m2` [m²]
     /// (module docs), warm-started from the previous call. `Err` only for a wrong call
-    /// (lengths, non-finite values, non-positive areas); a solver that stops early is a status.
+    /// (lengths, non-finite values, non-positive areas); a solver that stops early is a status
+    /// (the elastic projected CG after `settings.max_iterations`, the Pasternak active set after
+    /// its passes and CG budget, with the residual).
     pub fn solve(
         &mut self,
         overlap_m: &[f64],
@@ -343,9 +406,8 @@ impl CuffContact {
         self.last_areas.copy_from_slice(areas_m2);
         self.last_overlap.copy_from_slice(overlap_m);
         let d_max = overlap_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max);
-        let model = self.model;
         let mut report = CuffSolveReport {
-            model,
+            model: self.model,
             status: SolveStatus::NoContact,
             iterations: 0,
             residual: 0.0,
@@ -357,47 +419,8 @@ impl CuffContact {
             self.last_pressure.iter_mut().for_each(|p| *p = 0.0);
             return Ok(report);
         }
-        match &mut self.rung {
-            Rung::Winkler { k } => {
-                for (p, &d) in pressures_pa.iter_mut().zip(overlap_m) {
-                    *p = *k * d.max(0.0);
-                }
-                report.status = SolveStatus::Converged;
-                report.iterations = 1;
-            }
-            Rung::Elastic(op) => {
-                let profile: Vec<f64> = overlap_m.iter().map(|d| d_max - d).collect();
-                let sol = projected_cg::solve_from(
-                    op.as_mut(),
-                    areas_m2,
-                    &profile,
-                    Control::Depth { approach_m: d_max },
-                    PcgSettings {
-                        tolerance: self.settings.tolerance,
-                        max_iterations: self.settings.max_iterations,
-                    },
-                    Some(&self.last_pressure),
-                );
-                pressures_pa.copy_from_slice(&sol.pressure);
-                report.status = sol.status;
-                report.iterations = sol.iterations;
-                report.residual = sol.residual;
-            }
-            Rung::Pasternak(grid) => {
-                let (status, iterations, residual) = pasternak_solve(
-                    grid,
-                    overlap_m,
-                    areas_m2,
-                    d_max,
-                    &self.last_pressure,
-                    &mut self.last_deflection,
-                    pressures_pa,
-                )?;
-                report.status = status;
-                report.iterations = iterations;
-                report.residual = residual;
-            }
-        }
+        (report.status, report.iterations, report.residual) =
+            self.solve_rung((overlap_m, areas_m2, d_max), pressures_pa)?;
         self.last_pressure.copy_from_slice(pressures_pa);
         report.n_active = pressures_pa.iter().filter(|&&p| p > 0.0).count();
         report.force_n = areas_m2
@@ -411,10 +434,56 @@ impl CuffContact {
         Ok(report)
     }
 
+    /// The rung's solve for a checked field that touches (`d_max > 0`): (status, iterations,
+    /// residual), pressures into `pressures_pa`.
+    fn solve_rung(
+        &mut self,
+        (overlap_m, areas_m2, d_max): (&[f64], &[f64], f64),
+        pressures_pa: &mut [f64],
+    ) -> Result<(SolveStatus, usize, f64), FoundationError> {
+        match &mut self.rung {
+            Rung::Winkler { k } => {
+                for (p, &d) in pressures_pa.iter_mut().zip(overlap_m) {
+                    *p = *k * d.max(0.0);
+                }
+                Ok((SolveStatus::Converged, 1, 0.0))
+            }
+            Rung::Elastic { op, pcg, profile } => {
+                for (z, d) in profile.iter_mut().zip(overlap_m) {
+                    *z = d_max - d;
+                }
+                let sol = projected_cg::solve_in(
+                    op.as_mut(),
+                    areas_m2,
+                    profile,
+                    Control::Depth { approach_m: d_max },
+                    PcgSettings {
+                        tolerance: self.settings.tolerance,
+                        max_iterations: self.settings.max_iterations,
+                    },
+                    Some(&self.last_pressure),
+                    pcg,
+                );
+                pressures_pa.copy_from_slice(&pcg.pressure);
+                Ok((sol.status, sol.iterations, sol.residual))
+            }
+            Rung::Pasternak { grid, active_set } => pasternak_solve(
+                grid,
+                (overlap_m, areas_m2, d_max),
+                &self.last_pressure,
+                &mut self.last_deflection,
+                pressures_pa,
+                active_set,
+            ),
+        }
+    }
+
     /// Tangent of the last [`CuffContact::solve`]: for each overlap-derivative field in
     /// `directions` (one per pose DOF, `∂δ_i/∂q_k`), the pressure response `∂p/∂q_k` [Pa per
     /// unit of `q_k`] on the fixed contact set of that solve (module docs), written into `out`
     /// (resized to one field per cell). The caller forms `∂F/∂q_k = Σ A_i n_i ∂p_i/∂q_k`.
+    /// Each CG runs at most `settings.max_iterations` iterations and stops with its last
+    /// iterate.
     pub fn pressure_sensitivity(
         &mut self,
         directions: &[Vec<f64>],
@@ -428,7 +497,10 @@ impl CuffContact {
         if self.last_tangents.len() != directions.len() {
             self.last_tangents = vec![vec![0.0; n]; directions.len()];
         }
-        let active: Vec<bool> = self.last_pressure.iter().map(|&p| p > 0.0).collect();
+        let ws = &mut self.tangent;
+        ws.active.clear();
+        ws.active
+            .extend(self.last_pressure.iter().map(|&p| p > 0.0));
         let max_it = self.settings.max_iterations;
         for ((v, dp), start) in directions
             .iter()
@@ -445,60 +517,87 @@ impl CuffContact {
                         }
                     }
                 }
-                Rung::Elastic(op) => {
-                    let c0 = op.diagonal(0);
-                    let mut tmp = vec![0.0; n];
-                    for i in 0..n {
-                        if active[i] {
-                            dp[i] = v[i] / c0;
-                        }
-                    }
-                    masked_cg(
-                        |x, y| {
-                            op.apply(x, &mut tmp);
-                            y.copy_from_slice(&tmp);
-                        },
-                        &|_| c0,
-                        &active,
-                        v,
-                        dp,
-                        max_it,
-                    );
-                }
-                Rung::Pasternak(grid) => {
-                    // dw_A = v_A; H_FF dw_F = −H_FA v_A; dp_A = (H dw)_A / A.
-                    let areas = &self.last_areas;
-                    let free: Vec<bool> = active.iter().map(|a| !a).collect();
-                    let mut w_a = vec![0.0; n];
-                    for i in 0..n {
-                        if active[i] {
-                            w_a[i] = v[i];
-                        }
-                    }
-                    let mut hw = vec![0.0; n];
-                    grid.apply(areas, &w_a, &mut hw);
-                    let rhs: Vec<f64> =
-                        (0..n).map(|i| if free[i] { -hw[i] } else { 0.0 }).collect();
-                    // warm start: the last solve's tangent along this direction
-                    let w_f = start;
-                    masked_pcg(
-                        |x, y| grid.apply(areas, x, y),
-                        |r, z| grid.line_precondition(areas, &free, r, z),
-                        &free,
-                        &rhs,
-                        w_f,
-                        max_it,
-                    );
-                    let dw: Vec<f64> = (0..n).map(|i| w_a[i] + w_f[i]).collect();
-                    grid.apply(areas, &dw, &mut hw);
-                    for i in 0..n {
-                        if active[i] {
-                            dp[i] = hw[i] / areas[i];
-                        }
-                    }
+                Rung::Elastic { op, .. } => elastic_tangent(op, v, dp, max_it, ws),
+                Rung::Pasternak { grid, .. } => {
+                    pasternak_tangent(grid, &self.last_areas, (v, dp, start), max_it, ws)
                 }
             }
         }
         Ok(())
+    }
+}
+
+/// `C_AA dp_A = v_A` by Jacobi-preconditioned CG with the FFT operator, `dp = 0` off the
+/// contact set `ws.active` (module docs).
+fn elastic_tangent(
+    op: &mut GridOperator,
+    v: &[f64],
+    dp: &mut [f64],
+    max_iterations: usize,
+    ws: &mut TangentWorkspace,
+) {
+    let c0 = op.diagonal(0);
+    for i in 0..v.len() {
+        if ws.active[i] {
+            dp[i] = v[i] / c0;
+        }
+    }
+    masked_cg(
+        |x, y| op.apply(x, y),
+        &|_| c0,
+        (&ws.active, v, dp),
+        max_iterations,
+        &mut ws.cg,
+    );
+}
+
+/// `dw_A = v_A`; `H_FF dw_F = −H_FA v_A` (line-preconditioned CG from the last tangent along
+/// this direction, `start`, which it updates); `dp_A = (H dw)_A / A` (module docs).
+fn pasternak_tangent(
+    grid: &PasternakGrid,
+    areas: &[f64],
+    (v, dp, start): (&[f64], &mut [f64], &mut [f64]),
+    max_iterations: usize,
+    ws: &mut TangentWorkspace,
+) {
+    let n = v.len();
+    let TangentWorkspace {
+        active,
+        free,
+        w_a,
+        hw,
+        rhs,
+        dw,
+        cg,
+        line,
+    } = ws;
+    for vec in [&mut *w_a, &mut *hw, &mut *rhs, &mut *dw] {
+        vec.resize(n, 0.0);
+    }
+    free.clear();
+    free.extend(active.iter().map(|a| !a));
+    for i in 0..n {
+        w_a[i] = if active[i] { v[i] } else { 0.0 };
+    }
+    grid.apply(areas, w_a, hw);
+    for i in 0..n {
+        rhs[i] = if free[i] { -hw[i] } else { 0.0 };
+    }
+    let w_f = start;
+    masked_pcg(
+        |x, y| grid.apply(areas, x, y),
+        |r, z| grid.line_precondition(areas, (free, r, z), line),
+        (free, rhs, w_f),
+        max_iterations,
+        cg,
+    );
+    for i in 0..n {
+        dw[i] = w_a[i] + w_f[i];
+    }
+    grid.apply(areas, dw, hw);
+    for i in 0..n {
+        if active[i] {
+            dp[i] = hw[i] / areas[i];
+        }
     }
 }

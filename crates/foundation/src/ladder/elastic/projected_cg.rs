@@ -21,6 +21,11 @@
 use super::influence::ComplianceOperator;
 use crate::SolveStatus;
 
+/// Default relative pressure change `Σ A|Δp| / Σ A p` at which the iteration stops.
+pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+/// Default iteration budget.
+pub const DEFAULT_MAX_ITERATIONS: usize = 5000;
+
 /// What is prescribed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Control {
@@ -42,8 +47,8 @@ pub struct PcgSettings {
 impl Default for PcgSettings {
     fn default() -> Self {
         Self {
-            tolerance: 1e-8,
-            max_iterations: 5000,
+            tolerance: DEFAULT_TOLERANCE,
+            max_iterations: DEFAULT_MAX_ITERATIONS,
         }
     }
 }
@@ -74,6 +79,60 @@ fn wdot(a: &[f64], x: &[f64], y: &[f64], mask: &[bool]) -> f64 {
         .sum()
 }
 
+/// `Σ_{mask} a_i x_i` (the `A`-weighted sum of `x` over the contact set).
+fn wsum(a: &[f64], x: &[f64], mask: &[bool]) -> f64 {
+    a.iter()
+        .zip(x)
+        .zip(mask)
+        .filter(|(_, &m)| m)
+        .map(|((ai, xi), _)| ai * xi)
+        .sum()
+}
+
+/// The buffers of one projected-CG solve, owned by a caller that solves repeatedly (the cuff
+/// contact, once per pose), so a solve allocates nothing once they have grown to the grid.
+#[derive(Debug, Clone, Default)]
+pub struct PcgWorkspace {
+    /// Pressure per cell [Pa]: the answer after [`solve_in`].
+    pub pressure: Vec<f64>,
+    /// Surface displacement per cell [m] of that pressure.
+    pub displacement: Vec<f64>,
+    gap: Vec<f64>,
+    direction: Vec<f64>,
+    response: Vec<f64>,
+    mask: Vec<bool>,
+}
+
+impl PcgWorkspace {
+    fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.pressure,
+            &mut self.displacement,
+            &mut self.gap,
+            &mut self.direction,
+            &mut self.response,
+        ] {
+            v.clear();
+            v.resize(n, 0.0);
+        }
+        self.mask.clear();
+        self.mask.resize(n, false);
+    }
+}
+
+/// How a [`solve_in`] ended; the pressures and displacements are in its workspace.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PcgOutcome {
+    /// Rigid approach [m] (given, or found under load control).
+    pub approach_m: f64,
+    /// How the iteration ended.
+    pub status: SolveStatus,
+    /// Iterations taken.
+    pub iterations: usize,
+    /// Complementarity residual, as [`ContactSolution::residual`].
+    pub residual: f64,
+}
+
 /// Solve the contact problem (module docs) for cells with areas `areas` and face heights
 /// `profile` under `control`.
 pub fn solve(
@@ -98,27 +157,81 @@ pub fn solve_from(
     settings: PcgSettings,
     initial: Option<&[f64]>,
 ) -> ContactSolution {
+    let mut ws = PcgWorkspace::default();
+    let out = solve_in(op, areas, profile, control, settings, initial, &mut ws);
+    ContactSolution {
+        pressure: ws.pressure,
+        displacement: ws.displacement,
+        approach_m: out.approach_m,
+        status: out.status,
+        iterations: out.iterations,
+        residual: out.residual,
+    }
+}
+
+/// [`solve_from`] in the caller's workspace: the pressures and displacements are left in
+/// `ws.pressure` and `ws.displacement` (zero pressure when nothing touches).
+pub fn solve_in(
+    op: &mut dyn ComplianceOperator,
+    areas: &[f64],
+    profile: &[f64],
+    control: Control,
+    settings: PcgSettings,
+    initial: Option<&[f64]>,
+    ws: &mut PcgWorkspace,
+) -> PcgOutcome {
     let n = op.len();
-    let warm = initial
-        .filter(|w| w.len() == n && w.iter().all(|v| v.is_finite()) && w.iter().any(|&v| v > 0.0));
-    let mut p = vec![0.0; n];
-    let mut u = vec![0.0; n];
-    let no_contact = |u: Vec<f64>, approach: f64| ContactSolution {
-        pressure: vec![0.0; n],
-        displacement: u,
-        approach_m: approach,
+    ws.resize(n);
+    let no_contact = |approach_m: f64| PcgOutcome {
+        approach_m,
         status: SolveStatus::NoContact,
         iterations: 0,
         residual: 0.0,
     };
-    let (depth, load) = match control {
-        Control::Depth { approach_m } => (Some(approach_m), None),
-        Control::Load { force } => (None, Some(force)),
-    };
-    match (depth, load) {
-        (Some(d), _) => {
+    if let Err(approach) = start(op, areas, profile, control, initial, &mut ws.pressure) {
+        ws.pressure.iter_mut().for_each(|p| *p = 0.0);
+        return no_contact(approach);
+    }
+    let (status, iterations, approach) = iterate(op, areas, profile, control, settings, ws);
+    let p = &ws.pressure;
+    let u = &mut ws.displacement;
+    op.apply(p, u);
+    let scale = approach.abs().max(f64::MIN_POSITIVE);
+    let mut residual: f64 = 0.0;
+    for i in 0..n {
+        let g = u[i] + profile[i] - approach;
+        let v = if p[i] > 0.0 { g.abs() } else { (-g).max(0.0) };
+        residual = residual.max(v / scale);
+    }
+    if status == SolveStatus::NoContact {
+        ws.pressure.iter_mut().for_each(|p| *p = 0.0);
+        return no_contact(approach);
+    }
+    PcgOutcome {
+        approach_m: approach,
+        status,
+        iterations,
+        residual,
+    }
+}
+
+/// The starting pressures into `p` (module docs of [`solve_from`]), or `Err(approach)` when
+/// nothing can touch (a non-positive depth or load, or no cell under the indenter face).
+fn start(
+    op: &dyn ComplianceOperator,
+    areas: &[f64],
+    profile: &[f64],
+    control: Control,
+    initial: Option<&[f64]>,
+    p: &mut [f64],
+) -> Result<(), f64> {
+    let n = p.len();
+    let warm = initial
+        .filter(|w| w.len() == n && w.iter().all(|v| v.is_finite()) && w.iter().any(|&v| v > 0.0));
+    match control {
+        Control::Depth { approach_m: d } => {
             if d <= 0.0 || !profile.iter().any(|&z| z < d) {
-                return no_contact(u, d);
+                return Err(d);
             }
             match warm {
                 Some(w) => {
@@ -133,9 +246,9 @@ pub fn solve_from(
                 }
             }
         }
-        (None, Some(w)) => {
+        Control::Load { force: w } => {
             if w <= 0.0 {
-                return no_contact(u, 0.0);
+                return Err(0.0);
             }
             // Uniform start on the cells the indenter face covers.
             let covered = |z: f64| z < f64::MAX / 2.0;
@@ -146,18 +259,39 @@ pub fn solve_from(
                 .map(|(a, _)| a)
                 .sum();
             if total <= 0.0 {
-                return no_contact(u, 0.0);
+                return Err(0.0);
             }
             for (v, &z) in p.iter_mut().zip(profile) {
                 *v = if covered(z) { w / total } else { 0.0 };
             }
         }
-        (None, None) => return no_contact(u, 0.0),
     }
-    let mut gap = vec![0.0; n];
-    let mut t = vec![0.0; n];
-    let mut r = vec![0.0; n];
-    let mut mask = vec![false; n];
+    Ok(())
+}
+
+/// The projected CG iterations from the pressures in `ws.pressure` (module docs), at most
+/// `settings.max_iterations` of them. Returns (status, iterations, approach).
+fn iterate(
+    op: &mut dyn ComplianceOperator,
+    areas: &[f64],
+    profile: &[f64],
+    control: Control,
+    settings: PcgSettings,
+    ws: &mut PcgWorkspace,
+) -> (SolveStatus, usize, f64) {
+    let n = op.len();
+    let (depth, load) = match control {
+        Control::Depth { approach_m } => (Some(approach_m), None),
+        Control::Load { force } => (None, Some(force)),
+    };
+    let PcgWorkspace {
+        pressure: p,
+        displacement: u,
+        gap,
+        direction: t,
+        response: r,
+        mask,
+    } = ws;
     let mut g_old = 1.0;
     let mut reset = true;
     let mut status = SolveStatus::MaxIterations;
@@ -165,14 +299,14 @@ pub fn solve_from(
     let mut approach = depth.unwrap_or(0.0);
     for it in 0..settings.max_iterations {
         iterations = it + 1;
-        op.apply(&p, &mut u);
+        op.apply(p, u);
         for i in 0..n {
             mask[i] = p[i] > 0.0;
             gap[i] = u[i] + profile[i] - depth.unwrap_or(0.0);
         }
         let area_c: f64 = areas
             .iter()
-            .zip(&mask)
+            .zip(mask.iter())
             .filter(|(_, &m)| m)
             .map(|(a, _)| a)
             .sum();
@@ -181,31 +315,31 @@ pub fn solve_from(
             break;
         }
         if load.is_some() {
-            let mean = wdot(areas, &gap, &vec![1.0; n], &mask) / area_c;
+            let mean = wsum(areas, gap, mask) / area_c;
             approach = mean;
             for g in gap.iter_mut() {
                 *g -= mean;
             }
         }
-        let g_now = wdot(areas, &gap, &gap, &mask);
+        let g_now = wdot(areas, gap, gap, mask);
         let beta = if reset { 0.0 } else { g_now / g_old };
         for i in 0..n {
             t[i] = if mask[i] { gap[i] + beta * t[i] } else { 0.0 };
         }
         g_old = g_now.max(f64::MIN_POSITIVE);
-        op.apply(&t, &mut r);
+        op.apply(t, r);
         if load.is_some() {
-            let mean = wdot(areas, &r, &vec![1.0; n], &mask) / area_c;
+            let mean = wsum(areas, r, mask) / area_c;
             for v in r.iter_mut() {
                 *v -= mean;
             }
         }
-        let denom = wdot(areas, &r, &t, &mask);
+        let denom = wdot(areas, r, t, mask);
         if denom.is_nan() || denom <= 0.0 {
             status = SolveStatus::Converged;
             break;
         }
-        let tau = wdot(areas, &gap, &t, &mask) / denom;
+        let tau = wdot(areas, gap, t, mask) / denom;
         let mut change = 0.0;
         let mut entered = false;
         for i in 0..n {
@@ -220,14 +354,14 @@ pub fn solve_from(
         }
         reset = entered;
         if let Some(w) = load {
-            let total: f64 = areas.iter().zip(&p).map(|(a, q)| a * q).sum();
+            let total: f64 = areas.iter().zip(p.iter()).map(|(a, q)| a * q).sum();
             if total > 0.0 {
                 for v in p.iter_mut() {
                     *v *= w / total;
                 }
             }
         }
-        let total: f64 = areas.iter().zip(&p).map(|(a, q)| a * q).sum();
+        let total: f64 = areas.iter().zip(p.iter()).map(|(a, q)| a * q).sum();
         if total <= 0.0 {
             status = SolveStatus::NoContact;
             break;
@@ -237,25 +371,7 @@ pub fn solve_from(
             break;
         }
     }
-    op.apply(&p, &mut u);
-    let scale = approach.abs().max(f64::MIN_POSITIVE);
-    let mut residual: f64 = 0.0;
-    for i in 0..n {
-        let g = u[i] + profile[i] - approach;
-        let v = if p[i] > 0.0 { g.abs() } else { (-g).max(0.0) };
-        residual = residual.max(v / scale);
-    }
-    if status == SolveStatus::NoContact {
-        return no_contact(u, approach);
-    }
-    ContactSolution {
-        pressure: p,
-        displacement: u,
-        approach_m: approach,
-        status,
-        iterations,
-        residual,
-    }
+    (status, iterations, approach)
 }
 
 #[cfg(test)]

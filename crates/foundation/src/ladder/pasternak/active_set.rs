@@ -5,7 +5,7 @@
 
 use super::grid::PasternakGrid;
 use super::lower_bounded_qp;
-use crate::ladder::cg::masked_pcg;
+use crate::ladder::cg::{masked_pcg, CgWorkspace};
 use crate::FoundationError;
 use crate::SolveStatus;
 
@@ -14,43 +14,94 @@ const MAX_POLISH_PASSES: usize = 20;
 /// Relative slack accepted when checking the polished Pasternak solution.
 const POLISH_SLACK: f64 = 1e-9;
 
-/// Primal–dual active-set iteration for the Pasternak QP from the contact set `active`: per
-/// pass, `w_A = δ_A` and `H_FF w_F = −H_FA δ_A` (Jacobi-preconditioned CG, started from `w0` on
-/// the free cells), `λ = H w`; cells with `λ_i < 0` leave the set, free cells with `w_i < δ_i`
-/// join it. `H` is an M-matrix, for which this iteration converges in finitely many passes
-/// (Hintermüller, Ito & Kunisch, SIAM J. Optim. 13 (2003) 865). Returns `(w, λ, active, CG
-/// iterations)` once no cell changes, `None` after [`MAX_POLISH_PASSES`].
+/// The vectors of the active-set iteration, owned by the cuff contact so that a warm-started
+/// solve allocates nothing once they have grown to the grid. `active`, `w` and `hw` hold the
+/// answer of the last [`pasternak_active_set`]: the contact set, `w` and `λ = H w`.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct ActiveSetWorkspace {
+    active: Vec<bool>,
+    free: Vec<bool>,
+    w: Vec<f64>,
+    hw: Vec<f64>,
+    w_start: Vec<f64>,
+    rhs: Vec<f64>,
+    w_f: Vec<f64>,
+    cg: CgWorkspace,
+    line: Vec<f64>,
+}
+
+impl ActiveSetWorkspace {
+    fn resize(&mut self, n: usize) {
+        for v in [
+            &mut self.w,
+            &mut self.hw,
+            &mut self.w_start,
+            &mut self.rhs,
+            &mut self.w_f,
+        ] {
+            v.resize(n, 0.0);
+        }
+        self.active.resize(n, false);
+        self.free.resize(n, false);
+    }
+}
+
+/// How an active-set iteration that settled got there.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Settled {
+    /// CG iterations over all passes.
+    cg_iterations: usize,
+    /// The last pass's CG ran out of its budget; its relative residual.
+    cg_exhausted: Option<f64>,
+}
+
+/// Primal–dual active-set iteration for the Pasternak QP from the contact set in `ws.active`:
+/// per pass, `w_A = δ_A` and `H_FF w_F = −H_FA δ_A` (line-preconditioned CG, started from `w0`
+/// on the free cells, at most `100 n` iterations), `λ = H w`; cells with `λ_i < 0` leave the
+/// set, free cells with `w_i < δ_i` join it. `H` is an M-matrix, for which this iteration
+/// converges in finitely many passes (Hintermüller, Ito & Kunisch, SIAM J. Optim. 13 (2003)
+/// 865). Once no cell changes, `w`, `λ` and the set are in `ws`; `None` after
+/// [`MAX_POLISH_PASSES`].
 fn pasternak_active_set(
     grid: &PasternakGrid,
-    overlap: &[f64],
-    areas: &[f64],
+    (overlap, areas): (&[f64], &[f64]),
     slacks: (f64, f64),
-    mut active: Vec<bool>,
     w0: &[f64],
-) -> Option<(Vec<f64>, Vec<f64>, Vec<bool>, usize)> {
+    ws: &mut ActiveSetWorkspace,
+) -> Option<Settled> {
     let n = overlap.len();
     let (slack, f_slack) = slacks;
-    let mut w = vec![0.0; n];
-    let mut hw = vec![0.0; n];
+    ws.resize(n);
+    let budget = 100 * n.max(10);
+    let ActiveSetWorkspace {
+        active,
+        free,
+        w,
+        hw,
+        w_start,
+        rhs,
+        w_f,
+        cg,
+        line,
+    } = ws;
     let mut cg_iterations = 0;
-    let mut w_start = w0.to_vec(); // each pass starts its CG from the last pass's deflection
+    w_start.copy_from_slice(w0); // each pass starts its CG from the last pass's deflection
     for _ in 0..MAX_POLISH_PASSES {
-        let free: Vec<bool> = active.iter().map(|a| !a).collect();
         for i in 0..n {
+            free[i] = !active[i];
             w[i] = if active[i] { overlap[i] } else { 0.0 };
         }
-        grid.apply(areas, &w, &mut hw);
-        let rhs: Vec<f64> = (0..n).map(|i| if free[i] { -hw[i] } else { 0.0 }).collect();
-        let mut w_f: Vec<f64> = (0..n)
-            .map(|i| if free[i] { w_start[i] } else { 0.0 })
-            .collect();
-        let (its, _) = masked_pcg(
+        grid.apply(areas, w, hw);
+        for i in 0..n {
+            rhs[i] = if free[i] { -hw[i] } else { 0.0 };
+            w_f[i] = if free[i] { w_start[i] } else { 0.0 };
+        }
+        let (its, rel) = masked_pcg(
             |x, y| grid.apply(areas, x, y),
-            |r, z| grid.line_precondition(areas, &free, r, z),
-            &free,
-            &rhs,
-            &mut w_f,
-            100 * n.max(10),
+            |r, z| grid.line_precondition(areas, (free, r, z), line),
+            (free, rhs, w_f),
+            budget,
+            cg,
         );
         cg_iterations += its;
         for i in 0..n {
@@ -58,8 +109,8 @@ fn pasternak_active_set(
                 w[i] = w_f[i];
             }
         }
-        w_start.copy_from_slice(&w);
-        grid.apply(areas, &w, &mut hw);
+        w_start.copy_from_slice(w);
+        grid.apply(areas, w, hw);
         let mut changed = false;
         for i in 0..n {
             if active[i] && hw[i] < -f_slack {
@@ -71,7 +122,10 @@ fn pasternak_active_set(
             }
         }
         if !changed {
-            return Some((w, hw, active, cg_iterations));
+            return Some(Settled {
+                cg_iterations,
+                cg_exhausted: (its >= budget).then_some(rel),
+            });
         }
     }
     None
@@ -110,12 +164,11 @@ fn active_set_pressures(
 /// from its answer (polishing). Returns (status, iterations, residual) and writes the pressures.
 pub(crate) fn pasternak_solve(
     grid: &PasternakGrid,
-    overlap: &[f64],
-    areas: &[f64],
-    d_max: f64,
+    (overlap, areas, d_max): (&[f64], &[f64], f64),
     previous: &[f64],
     deflection: &mut [f64],
     pressures: &mut [f64],
+    ws: &mut ActiveSetWorkspace,
 ) -> Result<(SolveStatus, usize, f64), FoundationError> {
     let n = overlap.len();
     let slack = POLISH_SLACK * d_max;
@@ -127,36 +180,48 @@ pub(crate) fn pasternak_solve(
         .iter()
         .zip(overlap)
         .any(|(p, d)| *p > 0.0 && *d > 0.0);
-    let start: Vec<bool> = (0..n)
-        .map(|i| overlap[i] > 0.0 && (!warm || previous[i] > 0.0))
-        .collect();
-    if let Some((w, hw, active, its)) = pasternak_active_set(
+    ws.resize(n);
+    for i in 0..n {
+        ws.active[i] = overlap[i] > 0.0 && (!warm || previous[i] > 0.0);
+    }
+    let settled = pasternak_active_set(
         grid,
-        overlap,
-        areas,
+        (overlap, areas),
         (slack, POLISH_SLACK * f_scale.max(f64::MIN_POSITIVE)),
-        start,
         deflection,
-    ) {
-        if active.iter().any(|&a| a) {
-            let residual =
-                active_set_pressures(overlap, areas, d_max, (&w, &hw, &active), pressures);
-            deflection.copy_from_slice(&w);
-            return Ok((SolveStatus::Converged, its, residual));
+        ws,
+    );
+    if let Some(end) = settled {
+        if ws.active.iter().any(|&a| a) {
+            let residual = active_set_pressures(
+                overlap,
+                areas,
+                d_max,
+                (&ws.w, &ws.hw, &ws.active),
+                pressures,
+            );
+            deflection.copy_from_slice(&ws.w);
+            return Ok(match end.cg_exhausted {
+                None => (SolveStatus::Converged, end.cg_iterations, residual),
+                Some(rel) => (
+                    SolveStatus::MaxIterations,
+                    end.cg_iterations,
+                    residual.max(rel),
+                ),
+            });
         }
     }
     deflection.iter_mut().for_each(|v| *v = 0.0);
-    pasternak_interior_point(grid, overlap, areas, d_max, pressures)
+    pasternak_interior_point(grid, (overlap, areas, d_max), pressures, ws)
 }
 
 /// The fallback of [`pasternak_solve`]: Clarabel's interior point, polished by the active-set
 /// iteration from its answer.
 fn pasternak_interior_point(
     grid: &PasternakGrid,
-    overlap: &[f64],
-    areas: &[f64],
-    d_max: f64,
+    (overlap, areas, d_max): (&[f64], &[f64], f64),
     pressures: &mut [f64],
+    ws: &mut ActiveSetWorkspace,
 ) -> Result<(SolveStatus, usize, f64), FoundationError> {
     let n = overlap.len();
     let slack = POLISH_SLACK * d_max;
@@ -177,24 +242,26 @@ fn pasternak_interior_point(
     // Polish: pick the active set by which of the complementary pair (slack, multiplier) is
     // relatively smaller, solve it exactly, and swap violators (the active-set iteration
     // started from the interior-point answer).
-    let active: Vec<bool> = (0..n)
-        .map(|i| {
-            overlap[i] > 0.0
-                && forces[i] / f_max.max(f64::MIN_POSITIVE) > (w_ipm[i] - overlap[i]) / d_max
-        })
-        .collect();
+    ws.resize(n);
+    for i in 0..n {
+        ws.active[i] = overlap[i] > 0.0
+            && forces[i] / f_max.max(f64::MIN_POSITIVE) > (w_ipm[i] - overlap[i]) / d_max;
+    }
     let polished = pasternak_active_set(
         grid,
-        overlap,
-        areas,
+        (overlap, areas),
         (slack, POLISH_SLACK * f_max.max(f64::MIN_POSITIVE)),
-        active,
         &w_ipm,
+        ws,
     );
     let residual = match polished {
-        Some((w, hw, active, _)) if f_max > 0.0 => {
-            active_set_pressures(overlap, areas, d_max, (&w, &hw, &active), pressures)
-        }
+        Some(_) if f_max > 0.0 => active_set_pressures(
+            overlap,
+            areas,
+            d_max,
+            (&ws.w, &ws.hw, &ws.active),
+            pressures,
+        ),
         _ => {
             for i in 0..n {
                 pressures[i] = (forces[i] / areas[i]).max(0.0);
@@ -230,19 +297,23 @@ mod tests {
         let (mut fast, mut ipm) = (vec![0.0; n], vec![0.0; n]);
         let (st, _, res) = pasternak_solve(
             &grid,
-            &overlap,
-            &areas,
-            d_max,
+            (&overlap, &areas, d_max),
             &vec![0.0; n],
             &mut vec![0.0; n],
             &mut fast,
+            &mut ActiveSetWorkspace::default(),
         )
         .unwrap();
         assert_eq!(st, SolveStatus::Converged);
         assert!(res < 1e-9, "complementarity {res}");
         // the interior point with polishing (the fallback) on the same problem
-        let (st, _, _) =
-            pasternak_interior_point(&grid, &overlap, &areas, d_max, &mut ipm).unwrap();
+        let (st, _, _) = pasternak_interior_point(
+            &grid,
+            (&overlap, &areas, d_max),
+            &mut ipm,
+            &mut ActiveSetWorkspace::default(),
+        )
+        .unwrap();
         assert_eq!(st, SolveStatus::Converged);
         let p_max = fast.iter().cloned().fold(0.0, f64::max);
         for i in 0..n {
@@ -263,23 +334,29 @@ mod tests {
         let mut w_last = vec![0.0; n];
         pasternak_solve(
             &grid,
-            &overlap,
-            &areas,
-            d_max,
+            (&overlap, &areas, d_max),
             &vec![0.0; n],
             &mut w_last,
             &mut warm,
+            &mut ActiveSetWorkspace::default(),
         )
         .unwrap();
-        pasternak_solve(&grid, &moved, &areas, d2, &fast, &mut w_last, &mut warm).unwrap();
         pasternak_solve(
             &grid,
-            &moved,
-            &areas,
-            d2,
+            (&moved, &areas, d2),
+            &fast,
+            &mut w_last,
+            &mut warm,
+            &mut ActiveSetWorkspace::default(),
+        )
+        .unwrap();
+        pasternak_solve(
+            &grid,
+            (&moved, &areas, d2),
             &vec![0.0; n],
             &mut vec![0.0; n],
             &mut cold,
+            &mut ActiveSetWorkspace::default(),
         )
         .unwrap();
         for i in 0..n {

@@ -75,7 +75,14 @@ impl PasternakGrid {
     /// that is most of it.
     /// Below [`LINE_PRECONDITION_ANISOTROPY`] it is plain Jacobi (the line sweeps cost more
     /// than they save: h3 Pasternak at 2 × 5 and 1 × 1.25 mm cells ran as fast or faster).
-    pub(crate) fn line_precondition(&self, areas: &[f64], mask: &[bool], r: &[f64], z: &mut [f64]) {
+    /// `scratch` holds the Thomas sweep's coefficients (any contents; it is resized to a line,
+    /// and every entry is written before it is read).
+    pub(crate) fn line_precondition(
+        &self,
+        areas: &[f64],
+        (mask, r, z): (&[bool], &[f64], &mut [f64]),
+        scratch: &mut Vec<f64>,
+    ) {
         let (na, nz) = (self.n_arc, self.n_axial);
         let ratio = self.link_arc.max(self.link_axial)
             / self.link_arc.min(self.link_axial).max(f64::MIN_POSITIVE);
@@ -96,7 +103,8 @@ impl PasternakGrid {
                 k * na + line
             }
         };
-        let mut c_prime = vec![0.0; len];
+        scratch.resize(len, 0.0);
+        let c_prime = &mut scratch[..];
         for line in 0..lines {
             // forward sweep over the line; a masked-out cell breaks it into independent segments
             let mut prev_free = false;
@@ -183,7 +191,7 @@ pub(crate) mod tests {
             let mask: Vec<bool> = (0..n).map(|c| (c * 7) % 5 != 0).collect();
             let r: Vec<f64> = (0..n).map(|c| ((c * 13) % 11) as f64 - 4.5).collect();
             let mut z = vec![f64::NAN; n];
-            grid.line_precondition(&areas, &mask, &r, &mut z);
+            grid.line_precondition(&areas, (&mask, &r, &mut z), &mut Vec::new());
             let along_arc = grid.link_arc >= grid.link_axial;
             let link = grid.link_arc.max(grid.link_axial);
             for c in 0..n {

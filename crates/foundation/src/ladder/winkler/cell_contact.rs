@@ -131,7 +131,10 @@ fn chunk(
 }
 
 /// As [`evaluate`] for any spring law (`p(δ)`, with `p'(δ)` in the Jacobian); with
-/// `jacobian = false` the Jacobian is left zero (cheaper line searches).
+/// `jacobian = false` the Jacobian is left zero (cheaper line searches). On grids of
+/// [`PARALLEL_MIN_CELLS`] or more it collects the chunk sums into a new vector; a caller that
+/// evaluates repeatedly keeps a [`ChunkSums`] and calls [`evaluate_in`], which allocates
+/// nothing.
 pub fn evaluate_with(
     limb: &LimbSurface,
     grid: &CellGrid,
@@ -140,17 +143,41 @@ pub fn evaluate_with(
     pressures_pa: &mut [f64],
     jacobian: bool,
 ) -> WinklerEval {
+    evaluate_in(
+        limb,
+        grid,
+        (law, pose),
+        pressures_pa,
+        jacobian,
+        &mut ChunkSums::default(),
+    )
+}
+
+/// The per-chunk partial sums of a parallel evaluation, kept by a caller between evaluations
+/// so that [`evaluate_in`] allocates nothing once it has grown to the grid's chunk count.
+#[derive(Debug, Clone, Default)]
+pub struct ChunkSums(Vec<WinklerEval>);
+
+/// [`evaluate_with`] with the caller's [`ChunkSums`]: the same sums in the same order, so the
+/// same bits, without allocating.
+pub fn evaluate_in(
+    limb: &LimbSurface,
+    grid: &CellGrid,
+    (law, pose): (&SpringLaw, &Pose),
+    pressures_pa: &mut [f64],
+    jacobian: bool,
+    sums: &mut ChunkSums,
+) -> WinklerEval {
     use rayon::prelude::*;
     debug_assert_eq!(pressures_pa.len(), grid.cells.len());
     let run = |c: &[Cell], o: &mut [f64]| chunk(limb, law, pose, c, o, jacobian);
     let mut total = if grid.cells.len() >= PARALLEL_MIN_CELLS {
-        let parts: Vec<WinklerEval> = grid
-            .cells
+        grid.cells
             .par_chunks(CHUNK_CELLS)
             .zip(pressures_pa.par_chunks_mut(CHUNK_CELLS))
             .map(|(c, o)| run(c, o))
-            .collect();
-        parts.iter().fold(WinklerEval::zero(), WinklerEval::add)
+            .collect_into_vec(&mut sums.0);
+        sums.0.iter().fold(WinklerEval::zero(), WinklerEval::add)
     } else {
         grid.cells
             .chunks(CHUNK_CELLS)
