@@ -11,8 +11,13 @@
 //!   indentation and on a cuff's cells; [`ladder::winkler::cell_contact`] is the explicit
 //!   Winkler contact of a limb on a cuff's cells, the scene solve's hot path.
 //! * [`overlap`]: the rigid overlap field of a limb on a cuff's cells.
+//! * [`model`]: the rung choice [`Model`] and the accuracy preset [`Fidelity`];
+//!   [`status`]: how a solve ended, [`SolveStatus`]; [`error`]: the crate's one error,
+//!   [`FoundationError`].
 //! * [`stats`]: mean, sample variance and MATLAB-convention percentiles.
 //! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
+
+#![warn(missing_docs)]
 
 pub mod error;
 pub mod ladder;

@@ -14,17 +14,17 @@
 
 use crate::error::FoundationError;
 
-/// Constrained (oedometric, P-wave) modulus `M = E(1−ν)/((1+ν)(1−2ν))` [Pa].
+/// Constrained (oedometric, P-wave) modulus `M = E(1−ν)/((1+ν)(1−2ν))` \[Pa\].
 pub fn constrained_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
     youngs_modulus_pa * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson))
 }
 
-/// Plane-strain modulus `E* = E/(1−ν²)` [Pa].
+/// Plane-strain modulus `E* = E/(1−ν²)` \[Pa\].
 pub fn plane_strain_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
     youngs_modulus_pa / (1.0 - poisson * poisson)
 }
 
-/// Shear modulus `G = E/(2(1+ν))` [Pa].
+/// Shear modulus `G = E/(2(1+ν))` \[Pa\].
 pub fn shear_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
     youngs_modulus_pa / (2.0 * (1.0 + poisson))
 }
@@ -32,7 +32,7 @@ pub fn shear_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
 /// An isotropic linear elastic material (SI: Pa).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Material {
-    /// Young's modulus `E` [Pa].
+    /// Young's modulus `E` \[Pa\].
     pub youngs_modulus_pa: f64,
     /// Poisson's ratio `ν` [-].
     pub poisson: f64,
@@ -77,11 +77,11 @@ impl Material {
 /// `h > 0`, all finite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Layer {
-    /// Young's modulus `E` [Pa].
+    /// Young's modulus `E` \[Pa\].
     pub youngs_modulus_pa: f64,
     /// Poisson's ratio `ν` [-].
     pub poisson: f64,
-    /// Thickness `h` [m].
+    /// Thickness `h` \[m\].
     pub thickness_m: f64,
 }
 
@@ -133,7 +133,9 @@ impl Layer {
 /// A named entry of the materials table with where its numbers come from.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NamedMaterial {
+    /// The name scenes use.
     pub name: &'static str,
+    /// Its moduli.
     pub material: Material,
     /// Source of each value, or the admission that there is none.
     pub source: &'static str,

@@ -21,10 +21,15 @@ use cuff_geometry::math::Vec3;
 /// Pressure-map summary for one cuff (SI).
 #[derive(Debug, Clone, PartialEq)]
 pub struct FieldMetrics {
+    /// Largest cell pressure \[Pa\].
     pub peak_pa: f64,
+    /// 95th percentile of the active cells' pressures \[Pa\] (module docs).
     pub p95_pa: f64,
+    /// Mean pressure over the active area \[Pa\].
     pub mean_active_pa: f64,
+    /// Active area over the whole grid's area.
     pub active_area_fraction: f64,
+    /// Active area \[m²\].
     pub active_area_m2: f64,
     /// Resultant force of the foam on the limb (N).
     pub force_n: Vec3,

@@ -72,7 +72,7 @@ pub fn choose(
 }
 
 /// The rules of the module docs for a stack of bonded `layers` (top first) under a contact
-/// of half-width `half_width_m` [m] (the narrower in-plane half-dimension of the patch). A
+/// of half-width `half_width_m` \[m\] (the narrower in-plane half-dimension of the patch). A
 /// half-width that is not positive and finite selects `LayeredElastic`, which is valid for
 /// every contact.
 pub fn choose_for_layers(

@@ -6,7 +6,7 @@
 //! # Contact of a rigid limb on the foam (all rungs)
 //!
 //! Cells `i` of a regular `n_arc × n_axial` grid (arc-fastest, `i = j n_arc + i_arc`), sizes
-//! `Δs × Δz`, areas `A_i`, rigid overlap `δ_i` [m] (positive where the undeformed foam surface
+//! `Δs × Δz`, areas `A_i`, rigid overlap `δ_i` \[m\] (positive where the undeformed foam surface
 //! lies inside the limb). The foam surface deflection `u_i` (into the foam) must satisfy
 //!
 //! ```text
@@ -54,7 +54,7 @@ pub const MAX_CELLS: usize = 4_000_000;
 pub const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
 
 /// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
-/// patch whose narrower in-plane dimension is `contact_width_m` [m] (full width: the rules use
+/// patch whose narrower in-plane dimension is `contact_width_m` \[m\] (full width: the rules use
 /// the half-width), with the reason in words. A width that is not positive and finite selects
 /// `LayeredElastic`.
 pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> (Model, String) {
@@ -88,8 +88,12 @@ impl Default for CuffSolveSettings {
 /// How a cuff solve went.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CuffSolveReport {
+    /// The rung that solved it.
     pub model: Model,
+    /// How the solve ended.
     pub status: SolveStatus,
+    /// Iterations of the rung's solver (1 for Winkler; projected-CG iterations; the Pasternak
+    /// active set's CG iterations, or Clarabel's when it fell back).
     pub iterations: usize,
     /// Complementarity residual relative to the largest overlap (elastic: max |gap| on the
     /// contact set and max penetration outside it; Pasternak: the same on the polished
@@ -98,7 +102,7 @@ pub struct CuffSolveReport {
     pub residual: f64,
     /// Cells with `p > 0`.
     pub n_active: usize,
-    /// `Σ A_i p_i` [N].
+    /// `Σ A_i p_i` \[N\].
     pub force_n: f64,
 }
 
@@ -114,7 +118,7 @@ enum Rung {
     Elastic {
         op: Box<GridOperator>,
         pcg: Box<PcgWorkspace>,
-        /// `z_i = D − δ_i` of the last solve [m].
+        /// `z_i = D − δ_i` of the last solve \[m\].
         profile: Vec<f64>,
     },
 }
@@ -145,13 +149,13 @@ pub struct CuffContact {
     n_axial: usize,
     rung: Rung,
     settings: CuffSolveSettings,
-    /// Pressures of the last solve [Pa].
+    /// Pressures of the last solve \[Pa\].
     last_pressure: Vec<f64>,
-    /// Areas of the last solve [m²].
+    /// Areas of the last solve \[m²\].
     last_areas: Vec<f64>,
-    /// Overlap of the last solve [m].
+    /// Overlap of the last solve \[m\].
     last_overlap: Vec<f64>,
-    /// Pasternak: the foam surface deflection `w` of the last solve [m] and the last tangent
+    /// Pasternak: the foam surface deflection `w` of the last solve \[m\] and the last tangent
     /// solutions `dw` per direction, the CG starting points of the next ones.
     last_deflection: Vec<f64>,
     last_tangents: Vec<Vec<f64>>,
@@ -283,7 +287,7 @@ fn build_rung(
 
 impl CuffContact {
     /// Build the contact of `model` (a rung, not `Auto`) for foam `layers` (top first, bonded
-    /// to the rigid shell) on an `n_arc × n_axial` grid of `ds × dz` cells [m]. `HalfSpace`
+    /// to the rigid shell) on an `n_arc × n_axial` grid of `ds × dz` cells \[m\]. `HalfSpace`
     /// uses the top layer's `E`, `ν` as a half-space.
     pub fn new(
         model: Model,
@@ -382,7 +386,7 @@ impl CuffContact {
         Ok(())
     }
 
-    /// Pressures [Pa] for the overlap field `overlap_m` [m] on cells of area `areas_m2` [m²]
+    /// Pressures \[Pa\] for the overlap field `overlap_m` \[m\] on cells of area `areas_m2` \[m²\]
     /// (module docs), warm-started from the previous call. `Err` only for a wrong call
     /// (lengths, non-finite values, non-positive areas); a solver that stops early is a status
     /// (the elastic projected CG after `settings.max_iterations`, the Pasternak active set after

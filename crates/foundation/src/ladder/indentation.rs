@@ -13,32 +13,41 @@ use crate::{Fidelity, Model};
 /// A solved pressure distribution on a grid.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solved {
-    /// Cell centres [m]: `x` from `−X` to `X` (plane strain) or ring radii `r ≥ 0`.
+    /// Cell centres \[m\]: `x` from `−X` to `X` (plane strain) or ring radii `r ≥ 0`.
     pub positions_m: Vec<f64>,
-    /// Cell pressures [Pa].
+    /// Cell pressures \[Pa\].
     pub pressure_pa: Vec<f64>,
     /// Cell widths (plane strain) or ring areas [m or m²].
     pub areas: Vec<f64>,
     /// Force [N/m in plane strain, N axisymmetric].
     pub force: f64,
-    /// Largest cell pressure [Pa].
+    /// Largest cell pressure \[Pa\].
     pub p_max_pa: f64,
-    /// Contact half-width or radius [m].
+    /// Contact half-width or radius \[m\].
     pub contact_half_width_m: f64,
-    /// Rigid approach [m].
+    /// Rigid approach \[m\].
     pub approach_m: f64,
+    /// How the rung's solve ended.
     pub status: SolveStatus,
+    /// Iterations of the rung's solver (1 for the explicit rungs).
     pub iterations: usize,
+    /// The rung's residual: complementarity (elastic), Clarabel's primal/dual residual
+    /// (Pasternak), the last relative update (nonlinear Pasternak), 0 for the explicit rungs.
     pub residual: f64,
 }
 
 /// A validated case in SI.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ValidCase {
+    /// The rigid indenter.
     pub indenter: Indenter,
+    /// The indented body.
     pub body: Body,
+    /// Depth of the indenter's lowest point below the undeformed surface \[m\].
     pub depth_m: f64,
+    /// The rung to solve with, or `Auto`.
     pub model: Model,
+    /// The accuracy preset.
     pub fidelity: Fidelity,
 }
 

@@ -37,6 +37,13 @@ pub mod winkler;
 
 use crate::material::Layer;
 
+/// The strip and ring grids stop this fraction short of a curved indenter's radius, where its
+/// face (and the profile) ends.
+pub(crate) const RADIUS_MARGIN: f64 = 1e-9;
+/// The explicit rungs' grids extend this many overlap half-widths (the elastic rung starts
+/// there and grows).
+pub(crate) const DOMAIN_OVER_CONTACT: f64 = 1.25;
+
 /// The indented body, SI.
 #[derive(Debug, Clone, PartialEq)]
 pub enum Body {
@@ -44,13 +51,15 @@ pub enum Body {
     BondedLayers(Vec<Layer>),
     /// An elastic half-space.
     HalfSpace {
+        /// Young's modulus `E` \[Pa\].
         youngs_modulus_pa: f64,
+        /// Poisson's ratio `ν` [-].
         poisson: f64,
     },
 }
 
 impl Body {
-    /// Total thickness [m]; `+∞` for a half-space.
+    /// Total thickness \[m\]; `+∞` for a half-space.
     pub fn total_thickness_m(&self) -> f64 {
         match self {
             Body::BondedLayers(l) => l.iter().map(|x| x.thickness_m).sum(),
@@ -98,15 +107,24 @@ impl Body {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Indenter {
     /// Exact circle of radius `radius_m`, plane strain (results per unit length).
-    Cylinder { radius_m: f64 },
+    Cylinder {
+        /// Radius \[m\].
+        radius_m: f64,
+    },
     /// Exact sphere, axisymmetric.
-    Sphere { radius_m: f64 },
+    Sphere {
+        /// Radius \[m\].
+        radius_m: f64,
+    },
     /// Flat-ended cylindrical punch of radius `radius_m`, axisymmetric.
-    FlatPunch { radius_m: f64 },
+    FlatPunch {
+        /// Radius \[m\].
+        radius_m: f64,
+    },
 }
 
 impl Indenter {
-    /// Height of the indenter face above its lowest point at distance `s` from the axis [m];
+    /// Height of the indenter face above its lowest point at distance `s` from the axis \[m\];
     /// `None` where the face does not exist (beyond a circle's radius or a punch's rim).
     pub fn profile(&self, s: f64) -> Option<f64> {
         let s = s.abs();
@@ -123,7 +141,7 @@ impl Indenter {
         }
     }
 
-    /// The indenter radius [m].
+    /// The indenter radius \[m\].
     pub fn radius_m(&self) -> f64 {
         match *self {
             Indenter::Cylinder { radius_m }
@@ -137,7 +155,7 @@ impl Indenter {
         matches!(self, Indenter::Cylinder { .. })
     }
 
-    /// Half-width of the geometric overlap at depth `δ` (the Winkler contact) [m].
+    /// Half-width of the geometric overlap at depth `δ` (the Winkler contact) \[m\].
     pub fn overlap_half_width(&self, depth_m: f64) -> f64 {
         match *self {
             Indenter::Cylinder { radius_m } | Indenter::Sphere { radius_m } => {

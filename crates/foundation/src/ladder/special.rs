@@ -9,6 +9,21 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 /// Switch from the power series to the asymptotic expansion for `J₀`, `J₁`.
 const BESSEL_ASYMPTOTIC_FROM: f64 = 12.0;
+/// A series stops when its term falls below this (below `f64`'s resolution, 1.1e-16): relative
+/// to the sum (or [`TINY_SUM`]) for the power series, absolute for the asymptotic one, whose
+/// terms start at 1.
+const SERIES_REL_EPS: f64 = 1e-17;
+/// Floor of the sum in [`SERIES_REL_EPS`]'s test (a sum of zero would never stop it).
+const TINY_SUM: f64 = 1e-300;
+/// The Landen/AGM iteration of the elliptic integrals stops when `c` falls below this.
+const AGM_EPS: f64 = 1e-17;
+/// The exponential series of `Λ(z)` (`z ≥ ¼`, terms `≤ 1`) stops when a term falls below this.
+const LN_COTH_TERM_EPS: f64 = 1e-18;
+/// Most odd terms of that series: at `z = ¼` the term falls below [`LN_COTH_TERM_EPS`] by
+/// `k ≈ 70`, so the cap only stops a non-finite `z`.
+const LN_COTH_MAX_TERMS: usize = 64;
+/// Newton on a Legendre root stops when its step falls below this.
+const LEGENDRE_ROOT_EPS: f64 = 1e-16;
 
 /// Bessel function of the first kind, order 0.
 pub fn bessel_j0(x: f64) -> f64 {
@@ -34,7 +49,7 @@ fn bessel_j(n: u32, x: f64) -> f64 {
             let kf = k as f64;
             term *= q / (kf * (kf + n as f64));
             sum += term;
-            if term.abs() < 1e-17 * sum.abs().max(1e-300) {
+            if term.abs() < SERIES_REL_EPS * sum.abs().max(TINY_SUM) {
                 break;
             }
         }
@@ -56,7 +71,7 @@ fn bessel_j(n: u32, x: f64) -> f64 {
             } else {
                 q += sign * a;
             }
-            if a.abs() < 1e-17 {
+            if a.abs() < SERIES_REL_EPS {
                 break;
             }
         }
@@ -73,7 +88,7 @@ pub fn elliptic_ke(k: f64) -> (f64, f64) {
     let mut sum = 0.5 * c * c;
     let mut pow = 0.5;
     for _ in 0..60 {
-        if c.abs() < 1e-17 {
+        if c.abs() < AGM_EPS {
             break;
         }
         let an = 0.5 * (a + b);
@@ -114,10 +129,10 @@ pub fn ln_coth_integral(z: f64) -> f64 {
     } else {
         let mut s = 0.0;
         let mut k = 1.0;
-        loop {
+        for _ in 0..LN_COTH_MAX_TERMS {
             let term = (-2.0 * k * z).exp() / (k * k);
             s += term;
-            if term < 1e-18 {
+            if term < LN_COTH_TERM_EPS {
                 break;
             }
             k += 2.0;
@@ -145,7 +160,7 @@ pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
             dp = n as f64 * (x * pn - pnm1) / (x * x - 1.0);
             let dx = pn / dp;
             x -= dx;
-            if dx.abs() < 1e-16 {
+            if dx.abs() < LEGENDRE_ROOT_EPS {
                 break;
             }
         }

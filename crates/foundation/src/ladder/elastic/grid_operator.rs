@@ -283,7 +283,7 @@ pub struct GridOperator {
 }
 
 impl GridOperator {
-    /// Operator for the compliance `c` on cells `ds × dz` [m].
+    /// Operator for the compliance `c` on cells `ds × dz` \[m\].
     pub fn new(c: &Compliance, ds: f64, dz: f64, n_arc: usize, n_axial: usize) -> Self {
         let coeffs = influence_coefficients(c, ds, dz, n_arc, n_axial);
         Self::from_coefficients(coeffs, n_arc, n_axial)

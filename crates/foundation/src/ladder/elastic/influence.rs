@@ -15,7 +15,7 @@
 //!
 //! whose first part has the closed form (Gradshteyn & Ryzhik 4.116,
 //! `(1/π)∫₀^∞ tanh(ξb)/ξ cos(ξx) dξ = (1/π) ln coth(π|x|/4b)`):
-//! `F_∞(y) = (8b/(π²E*)) Λ(πy/4b)`, `Λ(z) = ∫₀^z ln coth u du` ([`super::special`]). The
+//! `F_∞(y) = (8b/(π²E*)) Λ(πy/4b)`, `Λ(z) = ∫₀^z ln coth u du` ([`crate::ladder::special`]). The
 //! remainder `r` is even, analytic and decays like `e^{−2ξh₁}`, so the trapezoid rule in `ξ` is
 //! spectrally accurate; its aliasing period `P = 2π/dξ` is taken as 64 total thicknesses, and
 //! beyond `28` thicknesses the remainder's half-line response has reached its limit `r(0)/2`.
@@ -37,7 +37,7 @@ use rustfft::{num_complex::Complex, Fft, FftPlanner};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::kernel::Compliance;
+use super::kernel::{Compliance, STATIC_LIMIT_T};
 use crate::ladder::special::{bessel_j0, bessel_j1, elliptic_ke, gauss_legendre, ln_coth_integral};
 
 /// Aliasing period of the remainder quadrature, in total thicknesses.
@@ -60,7 +60,7 @@ fn remainder_half_line(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
         Compliance::HalfSpace { .. } => b,
     };
     let r = |xi: f64| -> f64 {
-        if xi * h_top < 1e-7 {
+        if xi * h_top < STATIC_LIMIT_T {
             c.static_compliance() - 2.0 * b / e_star
         } else {
             c.g(xi) - 2.0 * (xi * b).tanh() / (e_star * xi)

@@ -77,6 +77,9 @@ pub const MAX_LAYER_T: f64 = 40.0;
 /// Below this `t` the Hermite coefficient `δ = (t cosh t − sinh t)/2` is taken from its series
 /// (the direct difference loses digits).
 const SMALL_T_SERIES: f64 = 0.1;
+/// Below this `t = ξh₁` the compliance is taken as its static limit `g(0) = Σ h/M` (the
+/// correction is `O(t²)`, of order 1e-14 times the layer's `c₂`, see [`crate::ladder::auto`]).
+pub(crate) const STATIC_LIMIT_T: f64 = 1e-7;
 
 /// Closed-form `K(t)` of one layer bonded to a rigid base (module docs), written with
 /// `e^{−2t}` factored out so it is finite for every `t ≥ 0`.
@@ -219,9 +222,15 @@ pub fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Compliance {
     /// Boussinesq half-space, `K = 1`.
-    HalfSpace { e_star_pa: f64 },
+    HalfSpace {
+        /// Plane-strain modulus `E*` \[Pa\].
+        e_star_pa: f64,
+    },
     /// Layers bonded to a rigid base (top first). One layer uses the closed form.
-    Layered { layers: Vec<Layer> },
+    Layered {
+        /// The layers, top first.
+        layers: Vec<Layer>,
+    },
 }
 
 impl Compliance {
@@ -240,7 +249,7 @@ impl Compliance {
         }
     }
 
-    /// `E*` of the surface material (top layer) [Pa].
+    /// `E*` of the surface material (top layer) \[Pa\].
     pub fn e_star_top(&self) -> f64 {
         match self {
             Compliance::HalfSpace { e_star_pa } => *e_star_pa,
@@ -272,7 +281,7 @@ impl Compliance {
             Compliance::HalfSpace { e_star_pa } => 2.0 / (e_star_pa * xi),
             Compliance::Layered { layers } => {
                 let h_top = layers.first().map(|l| l.thickness_m).unwrap_or(0.0);
-                if xi * h_top < 1e-7 {
+                if xi * h_top < STATIC_LIMIT_T {
                     self.static_compliance()
                 } else {
                     2.0 * self.k(xi) / (self.e_star_top() * xi)
@@ -292,7 +301,7 @@ impl Compliance {
         }
     }
 
-    /// Total thickness [m] (`+∞` for a half-space).
+    /// Total thickness \[m\] (`+∞` for a half-space).
     pub fn total_thickness(&self) -> f64 {
         match self {
             Compliance::HalfSpace { .. } => f64::INFINITY,

@@ -27,7 +27,7 @@ pub mod projected_cg;
 pub use projected_cg::Control;
 
 use super::indentation::Solved;
-use super::Indenter;
+use super::{Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::Fidelity;
 use crate::FoundationError;
 use crate::SolveStatus;
@@ -38,12 +38,13 @@ use influence::{
 use kernel::Compliance;
 use projected_cg::PcgSettings;
 
-/// Domain half-size over the expected contact half-width.
-const DOMAIN_OVER_CONTACT: f64 = 1.25;
 /// Growth of the domain when the contact reaches its edge.
 const DOMAIN_GROWTH: f64 = 1.5;
 /// Refine when the contact is smaller than this fraction of the expected half-width.
 const REFINE_BELOW: f64 = 0.8;
+/// Rounding guard of the cell count: a ratio a few ulps above an integer must not add a cell
+/// (so that scaling the modulus cannot change the grid).
+const CELL_COUNT_ROUNDING: f64 = 1e-6;
 /// Adaptation passes before giving up with the last answer.
 const MAX_PASSES: usize = 8;
 
@@ -103,7 +104,7 @@ pub fn solve(
         };
         let capped = !punch && extent >= radius;
         if capped {
-            extent = radius * (1.0 - 1e-9);
+            extent = radius * (1.0 - RADIUS_MARGIN);
         }
         let solved = if indenter.is_plane_strain() {
             let n = cell_count(cells, extent / a_cur);
@@ -169,7 +170,8 @@ pub fn solve(
 /// Cells for `ratio` expected half-widths at `cells` per half-width, immune to rounding noise
 /// in `ratio` (so that scaling the modulus cannot change the grid).
 fn cell_count(cells: usize, ratio: f64) -> usize {
-    ((cells as f64 * ratio - 1e-6).ceil() as usize).max(2)
+    // ratio = extent / a_cur ≤ DOMAIN_OVER_CONTACT (solve), so the count is bounded by the preset
+    ((cells as f64 * ratio - CELL_COUNT_ROUNDING).ceil() as usize).max(2)
 }
 
 /// Round a length up to the ladder `2^{k/8}` so nearby estimates share one grid.

@@ -29,10 +29,16 @@ pub const DEFAULT_MAX_ITERATIONS: usize = 5000;
 /// What is prescribed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Control {
-    /// Rigid approach `δ` [m].
-    Depth { approach_m: f64 },
+    /// Rigid approach `δ` \[m\].
+    Depth {
+        /// The approach \[m\].
+        approach_m: f64,
+    },
     /// Total force `Σ A_i p_i` [N, or N/m in plane strain].
-    Load { force: f64 },
+    Load {
+        /// The force [N, or N/m in plane strain].
+        force: f64,
+    },
 }
 
 /// Settings of the projected conjugate gradient.
@@ -56,13 +62,15 @@ impl Default for PcgSettings {
 /// Result of a contact solve.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ContactSolution {
-    /// Pressure per cell [Pa].
+    /// Pressure per cell \[Pa\].
     pub pressure: Vec<f64>,
-    /// Surface displacement per cell [m].
+    /// Surface displacement per cell \[m\].
     pub displacement: Vec<f64>,
-    /// Rigid approach [m] (given, or found under load control).
+    /// Rigid approach \[m\] (given, or found under load control).
     pub approach_m: f64,
+    /// How the iteration ended.
     pub status: SolveStatus,
+    /// Iterations taken.
     pub iterations: usize,
     /// Complementarity residual: max |gap| on the contact set and max penetration outside it,
     /// relative to the approach.
@@ -93,9 +101,9 @@ fn wsum(a: &[f64], x: &[f64], mask: &[bool]) -> f64 {
 /// contact, once per pose), so a solve allocates nothing once they have grown to the grid.
 #[derive(Debug, Clone, Default)]
 pub struct PcgWorkspace {
-    /// Pressure per cell [Pa]: the answer after [`solve_in`].
+    /// Pressure per cell \[Pa\]: the answer after [`solve_in`].
     pub pressure: Vec<f64>,
-    /// Surface displacement per cell [m] of that pressure.
+    /// Surface displacement per cell \[m\] of that pressure.
     pub displacement: Vec<f64>,
     gap: Vec<f64>,
     direction: Vec<f64>,
@@ -123,7 +131,7 @@ impl PcgWorkspace {
 /// How a [`solve_in`] ended; the pressures and displacements are in its workspace.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PcgOutcome {
-    /// Rigid approach [m] (given, or found under load control).
+    /// Rigid approach \[m\] (given, or found under load control).
     pub approach_m: f64,
     /// How the iteration ended.
     pub status: SolveStatus,
@@ -400,9 +408,9 @@ mod tests {
             PcgSettings::default(),
         );
         assert_eq!(s.status, SolveStatus::Converged);
-        for i in 0..n {
-            let want = (d - z[i]).max(0.0) / c;
-            assert!((s.pressure[i] - want).abs() < 1e-6 * want.max(1.0));
+        for (p, zi) in s.pressure.iter().zip(&z) {
+            let want = (d - zi).max(0.0) / c;
+            assert!((p - want).abs() < 1e-6 * want.max(1.0));
         }
     }
 

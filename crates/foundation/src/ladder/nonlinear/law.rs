@@ -30,23 +30,42 @@ use crate::FoundationError;
 
 /// Bisection/Newton iterations for inverting a law.
 const INVERSE_ITERATIONS: usize = 200;
+/// `ε(σ)` stops when `|σ(ε) − σ|` falls below this fraction of `σ`.
+const STRAIN_RESIDUAL_REL: f64 = 1e-14;
+/// ... or when its bracket is narrower than this fraction of its upper end.
+const STRAIN_BRACKET_REL: f64 = 1e-15;
+/// `p(w)` stops when `|w(p) − w|` falls below this fraction of `w`.
+const DEFLECTION_RESIDUAL_REL: f64 = 1e-15;
+/// ... or when its bracket is narrower than this fraction of its upper end.
+const PRESSURE_BRACKET_REL: f64 = 1e-14;
 
 /// A compressive stress–strain law (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub enum StressStrainLaw {
+    /// `σ = M ε`.
     Linear {
+        /// The (constrained) modulus `M` \[Pa\].
         modulus_pa: f64,
     },
+    /// `σ = M ε / (1 − ε/ε_d)`.
     FoamDensification {
+        /// The initial modulus `M` \[Pa\].
         modulus_pa: f64,
+        /// The densification strain `ε_d`, in (0, 1].
         densification_strain: f64,
     },
+    /// `σ = (E₀/β)(e^{βε} − 1)`.
     ExponentialTissue {
+        /// The initial modulus `E₀` \[Pa\].
         initial_modulus_pa: f64,
+        /// The stiffening exponent `β`, in (0, 100).
         stiffening: f64,
     },
+    /// A measured curve through `(0, 0)`, piecewise linear, extended with its last slope.
     Table {
+        /// Strains, strictly increasing, after 0.
         strain: Vec<f64>,
+        /// Stresses at those strains \[Pa\], strictly increasing, after 0.
         stress_pa: Vec<f64>,
     },
 }
@@ -125,7 +144,7 @@ impl StressStrainLaw {
         }
     }
 
-    /// `σ(ε)` [Pa].
+    /// `σ(ε)` \[Pa\].
     pub fn stress(&self, strain: f64) -> f64 {
         let e = strain.max(0.0);
         match self {
@@ -152,7 +171,7 @@ impl StressStrainLaw {
         }
     }
 
-    /// `dσ/dε` [Pa].
+    /// `dσ/dε` \[Pa\].
     pub fn tangent(&self, strain: f64) -> f64 {
         let e = strain.max(0.0);
         match self {
@@ -195,7 +214,7 @@ impl StressStrainLaw {
         let mut e = 0.5 * (lo + hi);
         for _ in 0..INVERSE_ITERATIONS {
             let f = self.stress(e) - stress_pa;
-            if f.abs() <= 1e-14 * stress_pa {
+            if f.abs() <= STRAIN_RESIDUAL_REL * stress_pa {
                 return e;
             }
             if f > 0.0 {
@@ -209,7 +228,7 @@ impl StressStrainLaw {
             } else {
                 0.5 * (lo + hi)
             };
-            if (hi - lo) < 1e-15 * hi {
+            if (hi - lo) < STRAIN_BRACKET_REL * hi {
                 break;
             }
         }
@@ -237,21 +256,24 @@ fn table_segment(strain: &[f64], stress: &[f64], e: f64) -> (f64, f64, f64) {
     (strain[n - 1], stress[n - 1], slope)
 }
 
-/// A layer of a nonlinear stack: law and thickness [m].
+/// A layer of a nonlinear stack: law and thickness \[m\].
 #[derive(Debug, Clone, PartialEq)]
 pub struct NonlinearLayer {
+    /// The layer's compressive law.
     pub law: StressStrainLaw,
+    /// Thickness `h` \[m\].
     pub thickness_m: f64,
 }
 
 /// Layers in series (module docs).
 #[derive(Debug, Clone, PartialEq)]
 pub struct SeriesStack {
+    /// The layers, skin side first.
     pub layers: Vec<NonlinearLayer>,
 }
 
 impl SeriesStack {
-    /// Total deflection `w(p)` [m] under pressure `p` [Pa].
+    /// Total deflection `w(p)` \[m\] under pressure `p` \[Pa\].
     pub fn deflection(&self, pressure_pa: f64) -> f64 {
         self.layers
             .iter()
@@ -280,7 +302,7 @@ impl SeriesStack {
         1.0 / self.compliance(0.0)
     }
 
-    /// Pressure `p(w)` at deflection `w` [m] (inverse of [`Self::deflection`]).
+    /// Pressure `p(w)` at deflection `w` \[m\] (inverse of [`Self::deflection`]).
     pub fn pressure_at(&self, w: f64) -> f64 {
         if w <= 0.0 {
             return 0.0;
@@ -297,7 +319,7 @@ impl SeriesStack {
         let mut p = 0.5 * (lo + hi);
         for _ in 0..INVERSE_ITERATIONS {
             let f = self.deflection(p) - w;
-            if f.abs() <= 1e-15 * w {
+            if f.abs() <= DEFLECTION_RESIDUAL_REL * w {
                 return p;
             }
             if f > 0.0 {
@@ -311,7 +333,7 @@ impl SeriesStack {
             } else {
                 0.5 * (lo + hi)
             };
-            if (hi - lo) < 1e-14 * hi {
+            if (hi - lo) < PRESSURE_BRACKET_REL * hi {
                 break;
             }
         }

@@ -16,9 +16,11 @@ pub mod law;
 pub use law::{NonlinearLayer, SeriesStack, StressStrainLaw};
 
 use super::indentation::Solved;
-use super::pasternak::foundation_qp;
+use super::pasternak::{
+    foundation_qp, CELLS_PER_DECAY_LENGTH, CONTACT_THRESHOLD, DECAY_LENGTHS, MAX_CELLS,
+};
 use super::winkler::grid;
-use super::Indenter;
+use super::{Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::Fidelity;
 use crate::FoundationError;
 use crate::SolveStatus;
@@ -27,6 +29,14 @@ use crate::SolveStatus;
 const SQP_ITERATIONS: usize = 60;
 /// Stop when the relative deflection update falls below this.
 const SQP_TOLERANCE: f64 = 1e-9;
+/// Step halvings of the backtracking line search before the step counts as no descent.
+const LINE_SEARCH_HALVINGS: usize = 40;
+/// A trial is a descent when it raises the objective by no more than this fraction of it
+/// (rounding in the energy quadrature).
+const DESCENT_SLACK: f64 = 1e-14;
+/// Floor of the tangent stiffness in the quadratic model, relative to the initial stiffness
+/// (keeps the QP strictly convex where a table's slope vanishes).
+const TANGENT_FLOOR: f64 = 1e-12;
 
 fn check_depth(stack: &SeriesStack, depth_m: f64) -> Result<(), FoundationError> {
     for l in &stack.layers {
@@ -85,13 +95,13 @@ pub fn winkler(
     let a = indenter.overlap_half_width(depth_m);
     let extent = match indenter {
         Indenter::FlatPunch { radius_m } => *radius_m,
-        _ => (1.25 * a).min(indenter.radius_m() * (1.0 - 1e-9)),
+        _ => (DOMAIN_OVER_CONTACT * a).min(indenter.radius_m() * (1.0 - RADIUS_MARGIN)),
     };
     let g = grid(
         indenter,
         extent,
         fidelity.cells_per_half_width() as f64 / a.max(f64::MIN_POSITIVE),
-    );
+    )?;
     let pressure: Vec<f64> = g
         .profile
         .iter()
@@ -109,6 +119,32 @@ pub fn winkler(
     ))
 }
 
+/// Backtracking from `w` towards the QP's answer `target` on the true `objective`, staying
+/// below the densification limit `w_limit`: the first of the steps `1, ½, ¼, …` (at most
+/// [`LINE_SEARCH_HALVINGS`]) that does not raise it, or `None` (no descent).
+fn backtrack(
+    w: &[f64],
+    target: &[f64],
+    objective: &dyn Fn(&[f64]) -> f64,
+    w_limit: f64,
+) -> Option<Vec<f64>> {
+    let f0 = objective(w);
+    let mut step = 1.0;
+    for _ in 0..LINE_SEARCH_HALVINGS {
+        let trial: Vec<f64> = w
+            .iter()
+            .zip(target)
+            .map(|(a, b)| a + step * (b - a))
+            .collect();
+        let admissible = trial.iter().all(|&t| t < w_limit);
+        if admissible && objective(&trial) <= f0 + DESCENT_SLACK * f0.abs() {
+            return Some(trial);
+        }
+        step *= 0.5;
+    }
+    None
+}
+
 /// Nonlinear Pasternak indentation: a sequence of convex QPs (module docs). `shear_stiffness`
 /// is `G` [N/m] (e.g. Vlasov's from the initial moduli).
 pub fn pasternak(
@@ -122,10 +158,11 @@ pub fn pasternak(
     let k0 = stack.initial_stiffness();
     let decay = (shear_stiffness / k0).sqrt();
     let a = indenter.overlap_half_width(depth_m).max(f64::MIN_POSITIVE);
-    let extent = a + 12.0 * decay;
-    let per_length = (fidelity.cells_per_half_width() as f64 / a).max(4.0 / decay);
-    let per_length = per_length.min(20_000.0 / extent);
-    let gr = grid(indenter, extent, per_length);
+    let extent = a + DECAY_LENGTHS * decay;
+    let per_length =
+        (fidelity.cells_per_half_width() as f64 / a).max(CELLS_PER_DECAY_LENGTH / decay);
+    let per_length = per_length.min(MAX_CELLS as f64 / extent);
+    let gr = grid(indenter, extent, per_length)?;
     let n = gr.positions.len();
     let plane = indenter.is_plane_strain();
     let lower: Vec<Option<f64>> = gr.profile.iter().map(|z| z.map(|z| depth_m - z)).collect();
@@ -161,7 +198,7 @@ pub fn pasternak(
         // Second-order model of Ψ at w: Ψ ≈ Ψ(w) + p (v − w) + ½ k_t (v − w)².
         let kt: Vec<f64> = w
             .iter()
-            .map(|&wi| stack.tangent_stiffness(wi.max(0.0)).max(k0 * 1e-12))
+            .map(|&wi| stack.tangent_stiffness(wi.max(0.0)).max(k0 * TANGENT_FLOOR))
             .collect();
         let linear: Vec<f64> = (0..n)
             .map(|i| gr.areas[i] * (stack.pressure_at(w[i].max(0.0)) - kt[i] * w[i]))
@@ -176,24 +213,7 @@ pub fn pasternak(
             depth_m,
             k0,
         )?;
-        // Backtracking on the true objective, staying below densification.
-        let f0 = objective(&w);
-        let mut step = 1.0;
-        let mut accepted: Option<Vec<f64>> = None;
-        for _ in 0..40 {
-            let trial: Vec<f64> = w
-                .iter()
-                .zip(&qp.w)
-                .map(|(a, b)| a + step * (b - a))
-                .collect();
-            let admissible = trial.iter().all(|&t| t < w_limit);
-            if admissible && objective(&trial) <= f0 + 1e-14 * f0.abs() {
-                accepted = Some(trial);
-                break;
-            }
-            step *= 0.5;
-        }
-        let Some(accepted) = accepted else {
+        let Some(accepted) = backtrack(&w, &qp.w, &objective, w_limit) else {
             // No descent along the QP step: stop with the last iterate (reported as such).
             forces = qp.forces;
             break;
@@ -220,7 +240,7 @@ pub fn pasternak(
     let p_max = pressure.iter().cloned().fold(0.0, f64::max);
     let edge = (gr.centre..n)
         .rev()
-        .find(|&i| pressure[i] > 1e-7 * p_max)
+        .find(|&i| pressure[i] > CONTACT_THRESHOLD * p_max)
         .map_or(0.0, |i| gr.positions[i] + 0.5 * gr.spacing);
     Ok(summarise(
         gr.positions,

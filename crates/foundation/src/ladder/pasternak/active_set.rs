@@ -303,7 +303,7 @@ mod tests {
             &mut fast,
             &mut ActiveSetWorkspace::default(),
         )
-        .unwrap();
+        .expect("a valid QP");
         assert_eq!(st, SolveStatus::Converged);
         assert!(res < 1e-9, "complementarity {res}");
         // the interior point with polishing (the fallback) on the same problem
@@ -313,7 +313,7 @@ mod tests {
             &mut ipm,
             &mut ActiveSetWorkspace::default(),
         )
-        .unwrap();
+        .expect("a valid QP");
         assert_eq!(st, SolveStatus::Converged);
         let p_max = fast.iter().cloned().fold(0.0, f64::max);
         for i in 0..n {
@@ -325,7 +325,7 @@ mod tests {
             );
         }
         // a real patch: some cells in contact, some not
-        assert!(fast.iter().any(|&p| p > 0.0) && fast.iter().any(|&p| p == 0.0));
+        assert!(fast.iter().any(|&p| p > 0.0) && fast.contains(&0.0));
         // a warm start from these pressures on a slightly moved overlap settles to the same
         // answer as a cold start
         let moved: Vec<f64> = overlap.iter().map(|d| d + 0.02e-3).collect();
@@ -340,7 +340,7 @@ mod tests {
             &mut warm,
             &mut ActiveSetWorkspace::default(),
         )
-        .unwrap();
+        .expect("a valid QP");
         pasternak_solve(
             &grid,
             (&moved, &areas, d2),
@@ -349,7 +349,7 @@ mod tests {
             &mut warm,
             &mut ActiveSetWorkspace::default(),
         )
-        .unwrap();
+        .expect("a valid QP");
         pasternak_solve(
             &grid,
             (&moved, &areas, d2),
@@ -358,7 +358,7 @@ mod tests {
             &mut cold,
             &mut ActiveSetWorkspace::default(),
         )
-        .unwrap();
+        .expect("a valid QP");
         for i in 0..n {
             assert!((warm[i] - cold[i]).abs() < 1e-9 * p_max);
         }

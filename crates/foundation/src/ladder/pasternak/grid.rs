@@ -164,8 +164,6 @@ impl PasternakGrid {
     }
 }
 
-/// Conjugate gradient for `M x = b` restricted to the cells where `mask` is true (`x = 0`
-
 #[cfg(test)]
 pub(crate) mod tests {
     use super::*;

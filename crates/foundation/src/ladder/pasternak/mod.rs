@@ -59,18 +59,17 @@ use crate::FoundationError;
 use crate::SolveStatus;
 
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
-const DECAY_LENGTHS: f64 = 12.0;
+pub(crate) const DECAY_LENGTHS: f64 = 12.0;
+/// Cells per decay length, at least (the grid resolves the shear layer's decay too).
+pub(crate) const CELLS_PER_DECAY_LENGTH: f64 = 4.0;
 /// Upper bound on the QP size.
-const MAX_CELLS: usize = 20_000;
+pub(crate) const MAX_CELLS: usize = 20_000;
 /// A multiplier below this fraction of the largest counts as "no contact" for the edge.
-const CONTACT_THRESHOLD: f64 = 1e-7;
+pub(crate) const CONTACT_THRESHOLD: f64 = 1e-7;
 
 /// Vlasov parameters `(k [Pa/m], G [N/m])` of a stack with the series mode shape.
 pub fn vlasov_parameters(layers: &[Layer]) -> (f64, f64) {
-    let s: f64 = layers
-        .iter()
-        .map(|l| l.thickness_m / constrained_modulus(l.youngs_modulus_pa, l.poisson))
-        .sum();
+    let s: f64 = layers.iter().map(Layer::compliance).sum();
     let mut phi_top = 1.0;
     let mut g = 0.0;
     for l in layers {
@@ -97,12 +96,12 @@ pub fn solve(
     let extent = a + DECAY_LENGTHS * decay;
     let mut per_length = fidelity.cells_per_half_width() as f64 / a;
     // Resolve the decay length too, and cap the problem size.
-    per_length = per_length.max(4.0 / decay);
+    per_length = per_length.max(CELLS_PER_DECAY_LENGTH / decay);
     let cells_est = per_length * extent * if indenter.is_plane_strain() { 2.0 } else { 1.0 };
     if cells_est > MAX_CELLS as f64 {
         per_length *= MAX_CELLS as f64 / cells_est;
     }
-    let gr = grid(indenter, extent, per_length);
+    let gr = grid(indenter, extent, per_length)?;
     let n = gr.positions.len();
     let stiffness = vec![k; n];
     let linear = vec![0.0; n];
@@ -146,7 +145,7 @@ pub fn solve(
 
 /// Result of one foundation QP.
 pub(crate) struct QpSolution {
-    /// Deflection per cell [m].
+    /// Deflection per cell \[m\].
     pub w: Vec<f64>,
     /// Contact force per cell (the constraint multiplier) [N or N/m].
     pub forces: Vec<f64>,
@@ -156,7 +155,7 @@ pub(crate) struct QpSolution {
 }
 
 /// `min ½ wᵀ(diag(k_i A_i) + G L)w + cᵀw` subject to `w_i ≥ l_i` where `l_i` is given, by
-/// Clarabel, scaled by `w_scale` [m] and `k_ref` [Pa/m] (module docs).
+/// Clarabel, scaled by `w_scale` \[m\] and `k_ref` [Pa/m] (module docs).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn foundation_qp(
     gr: &Grid,

@@ -103,7 +103,7 @@ fn chunk(
         *p_out = 0.0;
         let p_l = pose.point_to_limb(&cell.centre);
         let pq = limb.point_query(&p_l);
-        if !(pq.qc < 0.0) {
+        if pq.qc >= 0.0 || pq.qc.is_nan() {
             continue; // outside the section: δ ≤ 0, no pressure, no Jacobian term
         }
         let n_l = pose.dir_to_limb(&cell.normal);
@@ -274,14 +274,14 @@ mod tests {
             e.n_active
         );
         let h = [1e-8, 1e-8, 1e-8, 1e-7, 1e-7, 1e-7];
-        for j in 0..6 {
+        for (j, hj) in h.iter().enumerate() {
             let mut qp = pose;
             let mut qm = pose;
-            qp.q[j] += h[j];
-            qm.q[j] -= h[j];
+            qp.q[j] += hj;
+            qm.q[j] -= hj;
             let ep = evaluate(&limb, &grid, k, &qp, &mut pres);
             let em = evaluate(&limb, &grid, k, &qm, &mut pres);
-            let fd = (ep.wrench - em.wrench) / (2.0 * h[j]);
+            let fd = (ep.wrench - em.wrench) / (2.0 * hj);
             for i in 0..6 {
                 let a = e.jacobian[(i, j)];
                 let scale = e.jacobian.column(j).amax().max(1.0);

@@ -18,19 +18,16 @@ pub mod cell_contact;
 pub mod spring_law;
 
 use super::indentation::Solved;
-use super::{Body, Indenter};
-use crate::material::constrained_modulus;
+use super::{Body, Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::material::Layer;
 use crate::Fidelity;
 use crate::FoundationError;
 use crate::SolveStatus;
 
-/// Winkler modulus `k_s = 1/Σ h_i/M_i` [Pa/m].
+/// Winkler modulus `k_s = 1/Σ h_i/M_i` [Pa/m] (each term [`Layer::compliance`]; `+∞` for no
+/// layers: [`crate::stack::Stack::series_stiffness`] is the checked form).
 pub fn winkler_modulus(layers: &[Layer]) -> f64 {
-    1.0 / layers
-        .iter()
-        .map(|l| l.thickness_m / constrained_modulus(l.youngs_modulus_pa, l.poisson))
-        .sum::<f64>()
+    1.0 / layers.iter().map(Layer::compliance).sum::<f64>()
 }
 
 /// The layers of a body that has a finite thickness, or the reason a foundation model cannot
@@ -57,11 +54,37 @@ pub(crate) struct Grid {
     pub centre: usize,
 }
 
+/// Largest cell count per side of a strip or ring grid: the presets need at most
+/// `1.25 × 480` (Reference) and the Pasternak rung caps itself at 20 000, so a larger count
+/// comes from a degenerate case (a contact far narrower than the indenter), refused.
+pub(crate) const MAX_GRID_CELLS: usize = 1_000_000;
+
+/// Cells per side for `cells_per_length` over `extent`: at least 2; an error past
+/// [`MAX_GRID_CELLS`] (the float-to-count cast saturates, so a huge or infinite product is
+/// caught here rather than in an allocation; a NaN product gives 2 cells).
+fn side_cells(extent: f64, cells_per_length: f64) -> Result<usize, FoundationError> {
+    let cells = (cells_per_length * extent).ceil();
+    if cells > MAX_GRID_CELLS as f64 {
+        return Err(FoundationError::InvalidField {
+            field: "grid cells".into(),
+            value: cells,
+            valid: format!(
+                "at most {MAX_GRID_CELLS} per side: the contact is too narrow for the indenter"
+            ),
+        });
+    }
+    Ok((cells as usize).max(2))
+}
+
 /// A grid over `[−extent, extent]` (plane strain) or rings over `[0, extent]` with `cells`
 /// cells per `per_length`.
-pub(crate) fn grid(indenter: &Indenter, extent: f64, cells_per_length: f64) -> Grid {
-    if indenter.is_plane_strain() {
-        let n = ((cells_per_length * extent).ceil() as usize).max(2);
+pub(crate) fn grid(
+    indenter: &Indenter,
+    extent: f64,
+    cells_per_length: f64,
+) -> Result<Grid, FoundationError> {
+    let n = side_cells(extent, cells_per_length)?;
+    Ok(if indenter.is_plane_strain() {
         let dx = extent / (n as f64 + 0.5);
         let positions: Vec<f64> = (0..2 * n + 1).map(|i| (i as f64 - n as f64) * dx).collect();
         let profile = positions.iter().map(|&x| indenter.profile(x)).collect();
@@ -73,7 +96,6 @@ pub(crate) fn grid(indenter: &Indenter, extent: f64, cells_per_length: f64) -> G
             centre: n,
         }
     } else {
-        let n = ((cells_per_length * extent).ceil() as usize).max(2);
         let dr = extent / n as f64;
         let positions: Vec<f64> = (0..n).map(|i| (i as f64 + 0.5) * dr).collect();
         let areas = (0..n)
@@ -87,7 +109,7 @@ pub(crate) fn grid(indenter: &Indenter, extent: f64, cells_per_length: f64) -> G
             spacing: dr,
             centre: 0,
         }
-    }
+    })
 }
 
 /// Winkler indentation to depth `depth_m`.
@@ -102,13 +124,13 @@ pub fn solve(
     let a = indenter.overlap_half_width(depth_m);
     let extent = match indenter {
         Indenter::FlatPunch { radius_m } => *radius_m,
-        _ => (1.25 * a).min(indenter.radius_m() * (1.0 - 1e-9)),
+        _ => (DOMAIN_OVER_CONTACT * a).min(indenter.radius_m() * (1.0 - RADIUS_MARGIN)),
     };
     let g = grid(
         indenter,
         extent,
         fidelity.cells_per_half_width() as f64 / a.max(f64::MIN_POSITIVE),
-    );
+    )?;
     let pressure: Vec<f64> = g
         .profile
         .iter()

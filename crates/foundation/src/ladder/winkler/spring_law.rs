@@ -17,17 +17,25 @@ pub const TABLE_POINTS: usize = 1024;
 /// The table ends at this fraction of the stack's densification limit (when it has one).
 pub const TABLE_LIMIT_FRACTION: f64 = 0.995;
 
-/// A Winkler spring law `p(δ)` [Pa] for compression `δ` [m].
+/// A Winkler spring law `p(δ)` \[Pa\] for compression `δ` \[m\].
 #[derive(Debug, Clone, PartialEq)]
 pub enum SpringLaw {
+    /// `p = k δ`.
     Linear {
+        /// The foundation modulus `k` [Pa/m].
         k_pa_per_m: f64,
     },
-    Tabulated {
-        w_m: Vec<f64>,
-        p_pa: Vec<f64>,
-        dp_pa_per_m: Vec<f64>,
-    },
+    /// A nonlinear stack's law, tabulated by [`SpringLaw::from_stack`] (module docs).
+    Tabulated(SpringTable),
+}
+
+/// The nodes of a tabulated law: [`TABLE_POINTS`] deflections, ascending from 0, with the exact
+/// pressure and tangent at each. Built only by [`SpringLaw::from_stack`], so it is never empty.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpringTable {
+    w_m: Vec<f64>,
+    p_pa: Vec<f64>,
+    dp_pa_per_m: Vec<f64>,
 }
 
 impl SpringLaw {
@@ -53,18 +61,19 @@ impl SpringLaw {
             .zip(&p_pa)
             .map(|(_, &p)| 1.0 / stack.compliance(p))
             .collect();
-        SpringLaw::Tabulated {
+        SpringLaw::Tabulated(SpringTable {
             w_m,
             p_pa,
             dp_pa_per_m,
-        }
+        })
     }
 
     /// Initial stiffness `dp/dδ` at zero (Pa/m).
     pub fn initial_stiffness(&self) -> f64 {
         match self {
             SpringLaw::Linear { k_pa_per_m } => *k_pa_per_m,
-            SpringLaw::Tabulated { dp_pa_per_m, .. } => dp_pa_per_m[0],
+            // a table has TABLE_POINTS ≥ 2 nodes (from_stack)
+            SpringLaw::Tabulated(t) => t.dp_pa_per_m[0],
         }
     }
 
@@ -72,13 +81,14 @@ impl SpringLaw {
     pub fn eval(&self, delta_m: f64) -> (f64, f64) {
         match self {
             SpringLaw::Linear { k_pa_per_m } => (k_pa_per_m * delta_m, *k_pa_per_m),
-            SpringLaw::Tabulated {
+            SpringLaw::Tabulated(SpringTable {
                 w_m,
                 p_pa,
                 dp_pa_per_m,
-            } => {
-                let n = w_m.len();
-                let last = n - 1;
+            }) => {
+                // a table has TABLE_POINTS ≥ 2 nodes (from_stack), so `last ≥ 1` and the
+                // segment index `j ∈ [1, last]` below is in range
+                let last = w_m.len() - 1;
                 if delta_m >= w_m[last] {
                     return (
                         p_pa[last] + dp_pa_per_m[last] * (delta_m - w_m[last]),
