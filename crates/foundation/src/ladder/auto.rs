@@ -75,7 +75,7 @@ pub fn choose(
 /// of half-width `half_width_m` \[m\] (the narrower in-plane half-dimension of the patch). A
 /// half-width that is not positive and finite selects `LayeredElastic`, which is valid for
 /// every contact.
-pub fn choose_for_layers(
+pub(crate) fn choose_for_layers(
     layers: &[Layer],
     half_width_m: f64,
     fidelity: Fidelity,

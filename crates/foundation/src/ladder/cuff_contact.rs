@@ -1,6 +1,6 @@
 //! [`CuffContact`]: the contact of a rigid limb on one cuff's foam grid (arc length × axial
 //! length) for any rung of the ladder, the one entry point the scene solve calls. The rungs'
-//! grid operators live with the rungs: [`super::elastic::grid_operator`] (layered elastic and
+//! grid operators live with the rungs: `elastic::grid_operator` (layered elastic and
 //! half-space) and `pasternak::grid` (Pasternak/Vlasov).
 //!
 //! # Contact of a rigid limb on the foam (all rungs)
@@ -15,7 +15,7 @@
 //!
 //! * Winkler: `u_i = p_i/k`, so `p_i = k δ_i⁺`, `k = 1/Σ h/M` ([`super::winkler`]).
 //! * Layered elastic / half-space: `u = C p` with the influence coefficients of
-//!   [`super::elastic::grid_operator`]; solved by the projected conjugate gradient of
+//!   `elastic::grid_operator`; solved by the projected conjugate gradient of
 //!   [`super::elastic::projected_cg`] (Polonsky & Keer 1999) with
 //!   `z_i = D − δ_i`, `D = max δ`, warm-started from the previous pressures.
 //! * Pasternak: `min ½ wᵀ H w` subject to `w_i ≥ δ_i`, `H = diag(k A_i) + G L` (DESIGN §2,

@@ -11,7 +11,7 @@
 //!   (`pasternak::active_set`).
 //! * [`elastic`]: the layered-elastic and half-space rungs: the surface compliance
 //!   [`elastic::kernel`] `g(ξ) = 2K/(E*|ξ|)`, its influence coefficients
-//!   ([`elastic::influence`] on strips and rings, [`elastic::grid_operator`] on the cuff grid)
+//!   (`elastic::influence` on strips and rings, `elastic::grid_operator` on the cuff grid)
 //!   and the projected conjugate gradient [`elastic::projected_cg`] (Polonsky–Keer) for
 //!   `p ≥ 0`, `gap ≥ 0`, `p·gap = 0`.
 //! * [`nonlinear`]: foam densification and strain-stiffening tissue, as sequences of convex
@@ -19,7 +19,7 @@
 //! * [`auto`]: the rung a fidelity needs, with the reason.
 //! * [`cuff_contact`]: any rung on a cuff's unrolled foam grid (arc × axial), the scene
 //!   solve's entry point; `cg` the masked conjugate gradients it and the Pasternak grid share.
-//! * [`special`]: Bessel, elliptic and `ln coth` integrals, Gauss–Legendre nodes.
+//! * `special`: Bessel, elliptic and `ln coth` integrals, Gauss–Legendre nodes.
 //! * [`indentation`]: one indentation problem (SI) solved with a given or automatic rung.
 //!
 //! Everything here is SI; the indentation case file and the validation suite against Hertz and
@@ -32,7 +32,7 @@ pub mod elastic;
 pub mod indentation;
 pub mod nonlinear;
 pub mod pasternak;
-pub mod special;
+pub(crate) mod special;
 pub mod winkler;
 
 use crate::material::Layer;

@@ -353,12 +353,8 @@ impl GridOperator {
         op
     }
 
-    /// `C(Δi, Δj)` for `|Δi| < n_arc`, `|Δj| < n_axial` [m/Pa].
-    pub fn coefficient(&self, di: usize, dj: usize) -> f64 {
-        self.coeffs[dj * self.n_arc + di]
-    }
-
-    /// `u ← C p` by the direct double sum (O(n²); for checks).
+    /// `u ← C p` by the direct double sum (O(n²); the FFT's check).
+    #[cfg(test)]
     pub fn apply_direct(&self, p: &[f64], u: &mut [f64]) {
         let (na, nz) = (self.n_arc, self.n_axial);
         for j in 0..nz {

@@ -221,10 +221,6 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
 pub trait ComplianceOperator {
     /// Number of cells.
     fn len(&self) -> usize;
-    /// True for an operator on no cells.
-    fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
     /// `u ← C p`.
     fn apply(&mut self, p: &[f64], u: &mut [f64]);
     /// The diagonal `C_ii` (a preconditioning and starting scale).

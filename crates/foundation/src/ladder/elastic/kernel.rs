@@ -64,7 +64,7 @@
 //! `Y_bot,i = (μ_i/μ_{i+1}) Y_top,i+1` (displacement and traction are continuous). On the free
 //! surface `T = 0`, `S = −p`, so `ξW = −Y₂₂ p/μ₁` and `K = −Y₂₂/(1 − ν₁)`.
 //! A common factor `e^{t}` of `Q` cancels in `Y_top`, so the code uses `e^{−t}Q`, whose entries
-//! grow only like `t`: no overflow for thick layers (`t` is capped at [`MAX_LAYER_T`], beyond
+//! grow only like `t`: no overflow for thick layers (`t` is capped at `MAX_LAYER_T` = 40, beyond
 //! which the layer below is invisible to `e^{−2t}`). One layer with `Y_bot = 0` reproduces the
 //! closed form above; the unit tests check it, and that a stack of equal layers equals one layer
 //! of the summed thickness.
@@ -73,7 +73,7 @@ use crate::ladder::Body;
 use crate::material::{constrained_modulus, plane_strain_modulus, shear_modulus, Layer};
 
 /// Beyond this `t = ξh` a layer hides everything below it (`e^{−2t}` < 1e−34).
-pub const MAX_LAYER_T: f64 = 40.0;
+pub(crate) const MAX_LAYER_T: f64 = 40.0;
 /// Below this `t` the Hermite coefficient `δ = (t cosh t − sinh t)/2` is taken from its series
 /// (the direct difference loses digits).
 const SMALL_T_SERIES: f64 = 0.1;
@@ -83,7 +83,7 @@ pub(crate) const STATIC_LIMIT_T: f64 = 1e-7;
 
 /// Closed-form `K(t)` of one layer bonded to a rigid base (module docs), written with
 /// `e^{−2t}` factored out so it is finite for every `t ≥ 0`.
-pub fn single_layer_k(t: f64, poisson: f64) -> f64 {
+pub(crate) fn single_layer_k(t: f64, poisson: f64) -> f64 {
     let kappa = 3.0 - 4.0 * poisson;
     let t = t.abs();
     let e2 = (-2.0 * t).exp();
@@ -181,7 +181,7 @@ fn scaled_propagator_up(poisson: f64, t: f64) -> M4 {
 
 /// `K(ξ)` of a stack of layers (top first) bonded to a rigid base, by the propagator recursion.
 /// Returns `None` only if a 2×2 inverse is singular (not seen for physical inputs).
-pub fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
+pub(crate) fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
     let xi = xi.abs();
     let mut y: M2 = [[0.0; 2]; 2]; // rigid base
     let mut mu_below: Option<f64> = None;

@@ -3,13 +3,13 @@
 //! # Method
 //!
 //! Cylinder (plane strain): `2n+1` strips of width `Δ` centred on the first-contact point,
-//! Toeplitz influence coefficients ([`influence::plane_strain_coefficients`]) applied by a
+//! Toeplitz influence coefficients (`influence::plane_strain_coefficients`) applied by a
 //! zero-padded FFT, so the answer does not depend on the grid's extent as long as the contact
 //! lies inside it. Sphere and flat punch (axisymmetric): `n` rings; the ring matrix is exact
 //! for axisymmetric pressure (elliptic integrals plus a Hankel integral for layers), which is
 //! why cuff uses rings rather than a 2D FFT grid: the same accuracy with `n` instead of `n²`
 //! unknowns, and no square-cell staircase at the contact edge.
-//! Contact by [`projected_cg::solve`] (Polonsky–Keer).
+//! Contact by `projected_cg::solve` (Polonsky–Keer).
 //!
 //! The grid adapts: it starts at 1.25 × the expected half-width, grows by 1.5 when the contact
 //! reaches its last cell and is refined when the contact turns out much smaller than expected,
@@ -19,8 +19,8 @@
 //! the edge, so `a` is where the straight line through `p²` of the last two contact cells
 //! reaches zero. Units: SI.
 
-pub mod grid_operator;
-pub mod influence;
+pub(crate) mod grid_operator;
+pub(crate) mod influence;
 pub mod kernel;
 pub mod projected_cg;
 

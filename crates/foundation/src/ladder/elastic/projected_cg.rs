@@ -4,7 +4,7 @@
 //! # Equation
 //!
 //! Cells `i` with area (or width) `A_i`, pressure `p_i`, surface displacement `u = C p`
-//! (into the body, [`super::influence`]), indenter face height `z_i ≥ 0` above its lowest
+//! (into the body, `elastic::influence`), indenter face height `z_i ≥ 0` above its lowest
 //! point, rigid approach `δ` (the depth at the first-contact point):
 //!
 //! ```text
@@ -22,9 +22,9 @@ use super::influence::ComplianceOperator;
 use crate::SolveStatus;
 
 /// Default relative pressure change `Σ A|Δp| / Σ A p` at which the iteration stops.
-pub const DEFAULT_TOLERANCE: f64 = 1e-8;
+pub(crate) const DEFAULT_TOLERANCE: f64 = 1e-8;
 /// Default iteration budget.
-pub const DEFAULT_MAX_ITERATIONS: usize = 5000;
+pub(crate) const DEFAULT_MAX_ITERATIONS: usize = 5000;
 
 /// What is prescribed.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,7 +43,7 @@ pub enum Control {
 
 /// Settings of the projected conjugate gradient.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PcgSettings {
+pub(crate) struct PcgSettings {
     /// Stop when `Σ A|Δp| / Σ A p` falls below this (default 1e-8, range 1e-14..1e-2).
     pub tolerance: f64,
     /// Iteration cap (default 5000).
@@ -61,7 +61,7 @@ impl Default for PcgSettings {
 
 /// Result of a contact solve.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ContactSolution {
+pub(crate) struct ContactSolution {
     /// Pressure per cell \[Pa\].
     pub pressure: Vec<f64>,
     /// Surface displacement per cell \[m\].
@@ -100,7 +100,7 @@ fn wsum(a: &[f64], x: &[f64], mask: &[bool]) -> f64 {
 /// The buffers of one projected-CG solve, owned by a caller that solves repeatedly (the cuff
 /// contact, once per pose), so a solve allocates nothing once they have grown to the grid.
 #[derive(Debug, Clone, Default)]
-pub struct PcgWorkspace {
+pub(crate) struct PcgWorkspace {
     /// Pressure per cell \[Pa\]: the answer after [`solve_in`].
     pub pressure: Vec<f64>,
     /// Surface displacement per cell \[m\] of that pressure.
@@ -130,7 +130,7 @@ impl PcgWorkspace {
 
 /// How a [`solve_in`] ended; the pressures and displacements are in its workspace.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PcgOutcome {
+pub(crate) struct PcgOutcome {
     /// Rigid approach \[m\] (given, or found under load control).
     pub approach_m: f64,
     /// How the iteration ended.
@@ -143,7 +143,7 @@ pub struct PcgOutcome {
 
 /// Solve the contact problem (module docs) for cells with areas `areas` and face heights
 /// `profile` under `control`.
-pub fn solve(
+pub(crate) fn solve(
     op: &mut dyn ComplianceOperator,
     areas: &[f64],
     profile: &[f64],
@@ -157,7 +157,7 @@ pub fn solve(
 /// problem). Under depth control a warm start with at least one positive, finite pressure
 /// replaces the default start `(δ − z)⁺/C_ii`; negative entries are clipped to zero. A warm
 /// start of the wrong length, or without a positive pressure, is ignored.
-pub fn solve_from(
+pub(crate) fn solve_from(
     op: &mut dyn ComplianceOperator,
     areas: &[f64],
     profile: &[f64],
@@ -179,7 +179,7 @@ pub fn solve_from(
 
 /// [`solve_from`] in the caller's workspace: the pressures and displacements are left in
 /// `ws.pressure` and `ws.displacement` (zero pressure when nothing touches).
-pub fn solve_in(
+pub(crate) fn solve_in(
     op: &mut dyn ComplianceOperator,
     areas: &[f64],
     profile: &[f64],

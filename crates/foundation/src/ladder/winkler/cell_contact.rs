@@ -37,14 +37,14 @@ pub struct WinklerEval {
 
 /// Cells per work chunk. Chunks are fixed by the grid, not by the thread count, and their
 /// partial sums are added in chunk order, so results are bit-identical for any number of threads.
-pub const CHUNK_CELLS: usize = 2048;
+pub(crate) const CHUNK_CELLS: usize = 2048;
 
 /// Grids with fewer cells than this are evaluated on the calling thread: below it, waking a
 /// second rayon worker costs more than the half of the work it takes (measured on the 2-core
 /// machine with `cuff bench`: a 5 880-cell cuff ran faster serial). The choice depends on the
 /// cell count alone, and the serial path adds the same chunk sums in the same order, so it
 /// cannot change a result.
-pub const PARALLEL_MIN_CELLS: usize = 8 * CHUNK_CELLS;
+pub(crate) const PARALLEL_MIN_CELLS: usize = 8 * CHUNK_CELLS;
 
 impl WinklerEval {
     fn zero() -> Self {
@@ -132,7 +132,7 @@ fn chunk(
 
 /// As [`evaluate`] for any spring law (`p(δ)`, with `p'(δ)` in the Jacobian); with
 /// `jacobian = false` the Jacobian is left zero (cheaper line searches). On grids of
-/// [`PARALLEL_MIN_CELLS`] or more it collects the chunk sums into a new vector; a caller that
+/// `PARALLEL_MIN_CELLS` or more it collects the chunk sums into a new vector; a caller that
 /// evaluates repeatedly keeps a [`ChunkSums`] and calls [`evaluate_in`], which allocates
 /// nothing.
 pub fn evaluate_with(

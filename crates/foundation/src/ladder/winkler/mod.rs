@@ -26,13 +26,16 @@ use crate::SolveStatus;
 
 /// Winkler modulus `k_s = 1/Σ h_i/M_i` [Pa/m] (each term [`Layer::compliance`]; `+∞` for no
 /// layers: [`crate::stack::Stack::series_stiffness`] is the checked form).
-pub fn winkler_modulus(layers: &[Layer]) -> f64 {
+pub(crate) fn winkler_modulus(layers: &[Layer]) -> f64 {
     1.0 / layers.iter().map(Layer::compliance).sum::<f64>()
 }
 
 /// The layers of a body that has a finite thickness, or the reason a foundation model cannot
 /// represent it.
-pub fn finite_layers<'a>(body: &'a Body, model: &str) -> Result<&'a [Layer], FoundationError> {
+pub(crate) fn finite_layers<'a>(
+    body: &'a Body,
+    model: &str,
+) -> Result<&'a [Layer], FoundationError> {
     match body {
         Body::BondedLayers(l) => Ok(l),
         Body::HalfSpace { .. } => Err(FoundationError::Unsupported {
