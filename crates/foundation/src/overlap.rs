@@ -15,7 +15,8 @@ use cuff_geometry::pose::{chain_to_pose, Pose};
 /// Overlap assigned to cells that cannot touch the limb (m): a clearance of one metre.
 pub const NO_CONTACT_M: f64 = -1.0;
 
-/// Fill `overlap_m[i] = δ_i` and, when given, `d_overlap[i] = ∂δ_i/∂q`.
+/// Fill `overlap_m[i] = δ_i` and, when given, `d_overlap[i] = ∂δ_i/∂q`, for the cells that
+/// both buffers hold (the callers size them from the grid, one per cell).
 pub fn overlap_field(
     limb: &LimbSurface,
     grid: &CellGrid,
@@ -23,7 +24,10 @@ pub fn overlap_field(
     overlap_m: &mut [f64],
     mut d_overlap: Option<&mut [Vec6]>,
 ) {
-    for (i, cell) in grid.cells.iter().enumerate() {
+    let n = overlap_m
+        .len()
+        .min(d_overlap.as_deref().map_or(usize::MAX, <[Vec6]>::len));
+    for (i, cell) in grid.cells.iter().enumerate().take(n) {
         let p_l = pose.point_to_limb(&cell.centre);
         let n_l = pose.dir_to_limb(&cell.normal);
         match limb.ray_gap(&p_l, &n_l) {

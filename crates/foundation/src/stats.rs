@@ -31,7 +31,8 @@ pub fn prctile_sorted(sorted: &[f64], pct: f64) -> f64 {
     }
     // Fractional 1-based rank: pct = 100 (k − ½) / n  ⇔  k = n·pct/100 + ½.
     let k = n as f64 * pct / 100.0 + 0.5;
-    if k <= 1.0 {
+    // a NaN `pct` takes the first branch, so `lo` below is never NaN
+    if k.is_nan() || k <= 1.0 {
         return sorted[0];
     }
     if k >= n as f64 {
@@ -75,5 +76,10 @@ mod tests {
         let twenty: Vec<f64> = (1..=20).map(f64::from).collect();
         assert!((prctile_sorted(&twenty, 95.0) - 19.5).abs() < TOL);
         assert!((prctile_sorted(&[7.0], 95.0) - 7.0).abs() < TOL);
+    }
+
+    #[test]
+    fn prctile_of_a_nan_percentile_is_the_first_value_not_a_panic() {
+        assert_eq!(prctile_sorted(&[1.0, 2.0, 3.0], f64::NAN), 1.0);
     }
 }

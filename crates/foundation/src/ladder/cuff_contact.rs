@@ -407,6 +407,7 @@ impl CuffContact {
                 &format!("one value per cell ({n} cells)"),
             ));
         }
+        // every field now has one value per cell, so the rungs index them freely
         self.last_areas.copy_from_slice(areas_m2);
         self.last_overlap.copy_from_slice(overlap_m);
         let d_max = overlap_m.iter().cloned().fold(f64::NEG_INFINITY, f64::max);

@@ -227,4 +227,9 @@ mod tests {
         let s: f64 = gl.iter().map(|(_, w)| w).sum();
         assert!((s - 2.0).abs() < 1e-14);
     }
+
+    #[test]
+    fn ln_coth_integral_of_nan_ends() {
+        assert!(ln_coth_integral(f64::NAN).is_nan());
+    }
 }

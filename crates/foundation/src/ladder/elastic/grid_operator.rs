@@ -130,9 +130,12 @@ impl RemainderTable {
         let b = c.total_thickness();
         let dr = (h_top.min(r_max.max(f64::MIN_POSITIVE)) / TABLE_POINTS_PER_THICKNESS)
             .max(r_max / MAX_TABLE_POINTS as f64);
+        // dr ≥ r_max / MAX_TABLE_POINTS, so m ≤ MAX_TABLE_POINTS + 5 (and m ≥ 4, which eval
+        // relies on); r_max is finite: the grid's diagonal for checked cell sizes and counts
         let m = (r_max / dr).ceil() as usize + 4;
         let xi_max = REMAINDER_XI_H / h_top;
         let width = (PI / r_max.max(dr)).min(1.0 / b).min(1.0 / a);
+        // finite for validated layers and a checked grid (the cast saturates, never wraps)
         let panels = ((xi_max / width).ceil() as usize).max(1);
         let gl = gauss_legendre(8);
         let mut nodes = Vec::with_capacity(panels * gl.len());
@@ -160,6 +163,8 @@ impl RemainderTable {
     fn eval(&self, r: f64) -> f64 {
         let s = r / self.dr;
         let last = self.values.len() as isize - 1;
+        // the table has ≥ 4 values (new); k is clamped into it and `at` folds negative
+        // offsets (R is even) and caps the rest, so every index is in range (a NaN r gives 0)
         let k = (s.floor() as isize).clamp(0, (last - 2).max(0));
         let t = s - k as f64;
         let at = |i: isize| -> f64 {

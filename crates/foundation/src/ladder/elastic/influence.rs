@@ -70,6 +70,8 @@ fn remainder_half_line(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
     let y_cut = REMAINDER_CUTOFF_THICKNESSES * b;
     let d_xi = 2.0 * PI / (REMAINDER_PERIOD_THICKNESSES * b);
     let xi_max = REMAINDER_XI_H / h_top;
+    // xi_max / d_xi = REMAINDER_XI_H · PERIOD · b / (2π h₁): finite for validated layers
+    // (the cast saturates, never wraps)
     let m_xi = ((xi_max / d_xi).ceil() as usize).max(8);
     let n_inner = (0..n)
         .take_while(|&m| (m as f64 + 0.5) * dx < y_cut)
@@ -174,6 +176,7 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
         let xi_max = REMAINDER_XI_H / h_top;
         let reach = 2.0 * n as f64 * dr;
         let width = (2.0 * PI / reach).min(1.0 / h_tot);
+        // finite for validated layers and a grid of n ≥ 1 rings (the cast saturates)
         let panels = ((xi_max / width).ceil() as usize).max(1);
         let gl = gauss_legendre(8);
         let mut nodes = Vec::with_capacity(panels * gl.len());

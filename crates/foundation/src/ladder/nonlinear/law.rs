@@ -30,6 +30,10 @@ use crate::FoundationError;
 
 /// Bisection/Newton iterations for inverting a law.
 const INVERSE_ITERATIONS: usize = 200;
+/// Doublings that grow an inverse's upper bracket: 2100 span every positive `f64` (from the
+/// smallest subnormal to overflow), so the cap only ends a bracket that can never close
+/// (e.g. a zero start).
+const BRACKET_DOUBLINGS: usize = 2100;
 /// `ε(σ)` stops when `|σ(ε) − σ|` falls below this fraction of `σ`.
 const STRAIN_RESIDUAL_REL: f64 = 1e-14;
 /// ... or when its bracket is narrower than this fraction of its upper end.
@@ -206,7 +210,10 @@ impl StressStrainLaw {
             limit
         } else {
             let mut h = stress_pa / self.tangent(0.0);
-            while self.stress(h) < stress_pa {
+            for _ in 0..BRACKET_DOUBLINGS {
+                if self.stress(h) >= stress_pa {
+                    break;
+                }
                 h *= 2.0;
             }
             h
@@ -247,6 +254,10 @@ fn table_segment(strain: &[f64], stress: &[f64], e: f64) -> (f64, f64, f64) {
     }
     // Past the last point: the last slope.
     let n = strain.len();
+    if n == 0 {
+        // an empty table (refused by validate) carries no stress
+        return (0.0, 0.0, 0.0);
+    }
     let (e0, s0) = if n >= 2 {
         (strain[n - 2], stress[n - 2])
     } else {
@@ -312,7 +323,10 @@ impl SeriesStack {
         }
         let mut lo = 0.0;
         let mut hi = w * self.initial_stiffness();
-        while self.deflection(hi) < w {
+        for _ in 0..BRACKET_DOUBLINGS {
+            if self.deflection(hi) >= w {
+                break;
+            }
             lo = hi;
             hi *= 2.0;
         }

@@ -233,6 +233,15 @@ mod tests {
         let (b, pb) = run(2);
         assert_eq!(a, b);
         assert_eq!(pa, pb);
+        // the caller-owned chunk sums, reused across evaluations, give the same bits
+        let mut sums = ChunkSums::default();
+        let law = SpringLaw::Linear { k_pa_per_m: 2.0e8 };
+        let mut p = vec![0.0; grid.cells.len()];
+        for _ in 0..2 {
+            let c = evaluate_in(&limb, &grid, (&law, &pose), &mut p, true, &mut sums);
+            assert_eq!(c, a);
+            assert_eq!(p, pa);
+        }
     }
 
     #[test]
