@@ -1,4 +1,4 @@
-//! The ladder's rungs on the unrolled 2D cuff grid (`ladder::surface2d`): the 2D half-space
+//! The ladder's rungs on the unrolled 2D cuff grid (`ladder::cuff_contact`): the 2D half-space
 //! against Hertz, the 2D bonded layer against the axisymmetric and plane-strain ladder, the
 //! Winkler limit of a uniform overlap, Pasternak's interior and strip checks, finite-difference
 //! checks of the pressure sensitivity, determinism. Tolerances are stated per check.
