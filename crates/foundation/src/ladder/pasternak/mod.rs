@@ -64,6 +64,9 @@ pub(crate) const DECAY_LENGTHS: f64 = 12.0;
 pub(crate) const CELLS_PER_DECAY_LENGTH: f64 = 4.0;
 /// Upper bound on the QP size.
 pub(crate) const MAX_CELLS: usize = 20_000;
+/// Interior-point iterations of one Clarabel QP (its own default, stated here as the budget):
+/// running out is [`SolveStatus::MaxIterations`] with the primal/dual residual.
+pub(crate) const QP_MAX_ITERATIONS: u32 = 200;
 /// A multiplier below this fraction of the largest counts as "no contact" for the edge.
 pub(crate) const CONTACT_THRESHOLD: f64 = 1e-7;
 
@@ -259,6 +262,7 @@ pub(crate) fn lower_bounded_qp(
     let cones = [SupportedConeT::NonnegativeConeT(m)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
+        .max_iter(QP_MAX_ITERATIONS)
         .build()
         .map_err(|e| FoundationError::SolverFailed {
             what: format!("{what} settings"),
