@@ -1,6 +1,6 @@
 //! `model: Auto`: the lowest rung of the ladder whose validity rules meet the fidelity.
 //!
-//! # Rules (derived from the exact compliance `g(ξ)` of [`super::kernel`])
+//! # Rules (derived from the exact compliance `g(ξ)` of [`super::elastic::kernel`])
 //!
 //! A foundation model replaces the exact kernel `g(ξ)` by an approximation: Winkler by its
 //! `ξ → 0` limit `g(0) = Σh/M`; Pasternak/Vlasov by `g_P(ξ) = 1/(k + Gξ²)`. Two things decide
@@ -25,7 +25,7 @@
 //! foundation model, its measured error against the layered-elastic reference is within the
 //! fidelity.
 
-use super::kernel::Compliance;
+use super::elastic::kernel::Compliance;
 use super::pasternak::vlasov_parameters;
 use super::{Body, Indenter};
 use crate::material::Layer;
@@ -72,10 +72,10 @@ pub fn choose(
 }
 
 /// The rules of the module docs for a stack of bonded `layers` (top first) under a contact
-/// of half-width `half_width_m` [m] (the narrower in-plane half-dimension of the patch). A
+/// of half-width `half_width_m` \[m\] (the narrower in-plane half-dimension of the patch). A
 /// half-width that is not positive and finite selects `LayeredElastic`, which is valid for
 /// every contact.
-pub fn choose_for_layers(
+pub(crate) fn choose_for_layers(
     layers: &[Layer],
     half_width_m: f64,
     fidelity: Fidelity,

@@ -26,7 +26,7 @@
 //! `k = Σ M_i h_i/(M_i S)² = 1/S` (exactly the Winkler modulus) and
 //! `G = Σ μ_i ∫_layer φ² dz = Σ μ_i h_i (φ_top² + φ_top φ_bot + φ_bot²)/3`; one layer gives the
 //! textbook `k = M/h`, `G = μh/3`. Nothing is tuned: `k` and `G` follow from `E, ν, h` and the
-//! assumed shape, and the error this shape makes is measured, not hidden ([`super::validate`]).
+//! assumed shape, and the error this shape makes is measured, not hidden (`cuff-verify`'s validation suite).
 //!
 //! # Contact as a QP (DESIGN §2)
 //!
@@ -46,27 +46,33 @@ use clarabel::solver::{
     DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT,
 };
 
-use super::elastic::Solved;
+pub(crate) mod active_set;
+pub(crate) mod grid;
+
+use super::indentation::Solved;
 use super::winkler::{finite_layers, grid, Grid};
-use super::{Body, Indenter, LadderError};
+use super::{Body, Indenter};
 use crate::material::Layer;
 use crate::material::{constrained_modulus, shear_modulus};
 use crate::Fidelity;
+use crate::FoundationError;
 use crate::SolveStatus;
 
 /// Grid extent beyond the overlap, in decay lengths `√(G/k)`.
-const DECAY_LENGTHS: f64 = 12.0;
+pub(crate) const DECAY_LENGTHS: f64 = 12.0;
+/// Cells per decay length, at least (the grid resolves the shear layer's decay too).
+pub(crate) const CELLS_PER_DECAY_LENGTH: f64 = 4.0;
 /// Upper bound on the QP size.
-const MAX_CELLS: usize = 20_000;
+pub(crate) const MAX_CELLS: usize = 20_000;
+/// Interior-point iterations of one Clarabel QP (its own default, stated here as the budget):
+/// running out is [`SolveStatus::MaxIterations`] with the primal/dual residual.
+pub(crate) const QP_MAX_ITERATIONS: u32 = 200;
 /// A multiplier below this fraction of the largest counts as "no contact" for the edge.
-const CONTACT_THRESHOLD: f64 = 1e-7;
+pub(crate) const CONTACT_THRESHOLD: f64 = 1e-7;
 
 /// Vlasov parameters `(k [Pa/m], G [N/m])` of a stack with the series mode shape.
 pub fn vlasov_parameters(layers: &[Layer]) -> (f64, f64) {
-    let s: f64 = layers
-        .iter()
-        .map(|l| l.thickness_m / constrained_modulus(l.youngs_modulus_pa, l.poisson))
-        .sum();
+    let s: f64 = layers.iter().map(Layer::compliance).sum();
     let mut phi_top = 1.0;
     let mut g = 0.0;
     for l in layers {
@@ -85,7 +91,7 @@ pub fn solve(
     body: &Body,
     depth_m: f64,
     fidelity: Fidelity,
-) -> Result<Solved, LadderError> {
+) -> Result<Solved, FoundationError> {
     let layers = finite_layers(body, "Pasternak")?;
     let (k, g_s) = vlasov_parameters(layers);
     let decay = (g_s / k).sqrt();
@@ -93,12 +99,12 @@ pub fn solve(
     let extent = a + DECAY_LENGTHS * decay;
     let mut per_length = fidelity.cells_per_half_width() as f64 / a;
     // Resolve the decay length too, and cap the problem size.
-    per_length = per_length.max(4.0 / decay);
+    per_length = per_length.max(CELLS_PER_DECAY_LENGTH / decay);
     let cells_est = per_length * extent * if indenter.is_plane_strain() { 2.0 } else { 1.0 };
     if cells_est > MAX_CELLS as f64 {
         per_length *= MAX_CELLS as f64 / cells_est;
     }
-    let gr = grid(indenter, extent, per_length);
+    let gr = grid(indenter, extent, per_length)?;
     let n = gr.positions.len();
     let stiffness = vec![k; n];
     let linear = vec![0.0; n];
@@ -142,7 +148,7 @@ pub fn solve(
 
 /// Result of one foundation QP.
 pub(crate) struct QpSolution {
-    /// Deflection per cell [m].
+    /// Deflection per cell \[m\].
     pub w: Vec<f64>,
     /// Contact force per cell (the constraint multiplier) [N or N/m].
     pub forces: Vec<f64>,
@@ -152,7 +158,7 @@ pub(crate) struct QpSolution {
 }
 
 /// `min ½ wᵀ(diag(k_i A_i) + G L)w + cᵀw` subject to `w_i ≥ l_i` where `l_i` is given, by
-/// Clarabel, scaled by `w_scale` [m] and `k_ref` [Pa/m] (module docs).
+/// Clarabel, scaled by `w_scale` \[m\] and `k_ref` [Pa/m] (module docs).
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn foundation_qp(
     gr: &Grid,
@@ -163,7 +169,7 @@ pub(crate) fn foundation_qp(
     lower: &[Option<f64>],
     w_scale: f64,
     k_ref: f64,
-) -> Result<QpSolution, LadderError> {
+) -> Result<QpSolution, FoundationError> {
     let n = gr.positions.len();
     let a_ref = gr.areas.iter().cloned().fold(f64::INFINITY, f64::min);
     let scale = k_ref * a_ref;
@@ -234,7 +240,7 @@ pub(crate) fn lower_bounded_qp(
     rows: &[usize],
     bounds: &[f64],
     what: &str,
-) -> Result<(DefaultSolver<f64>, SolveStatus), LadderError> {
+) -> Result<(DefaultSolver<f64>, SolveStatus), FoundationError> {
     let n = q.len();
     let m = rows.len();
     // Constraints −x_j + s = −b, s ≥ 0.
@@ -256,13 +262,14 @@ pub(crate) fn lower_bounded_qp(
     let cones = [SupportedConeT::NonnegativeConeT(m)];
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
+        .max_iter(QP_MAX_ITERATIONS)
         .build()
-        .map_err(|e| LadderError::SolverFailed {
+        .map_err(|e| FoundationError::SolverFailed {
             what: format!("{what} settings"),
             status: format!("{e:?}"),
         })?;
     let mut solver = DefaultSolver::new(p_mat, q, &a_mat, &b, &cones, settings).map_err(|e| {
-        LadderError::SolverFailed {
+        FoundationError::SolverFailed {
             what: format!("{what} setup"),
             status: format!("{e:?}"),
         }
@@ -274,7 +281,7 @@ pub(crate) fn lower_bounded_qp(
         | SolverStatus::DualInfeasible
         | SolverStatus::AlmostPrimalInfeasible
         | SolverStatus::AlmostDualInfeasible => {
-            return Err(LadderError::SolverFailed {
+            return Err(FoundationError::SolverFailed {
                 what: what.into(),
                 status: format!("{:?}", solver.solution.status),
             })

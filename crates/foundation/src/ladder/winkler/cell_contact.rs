@@ -15,7 +15,7 @@
 //! the limb along `+n_i`. The Jacobian is exact except on the measure-zero set where a cell sits
 //! exactly at `δ = 0` (there `p` has a kink; the securing-in Newton's line search copes).
 
-use crate::spring_law::SpringLaw;
+use super::spring_law::SpringLaw;
 use cuff_geometry::cuff_grid::{Cell, CellGrid};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Mat6, Vec6};
@@ -37,14 +37,14 @@ pub struct WinklerEval {
 
 /// Cells per work chunk. Chunks are fixed by the grid, not by the thread count, and their
 /// partial sums are added in chunk order, so results are bit-identical for any number of threads.
-pub const CHUNK_CELLS: usize = 2048;
+pub(crate) const CHUNK_CELLS: usize = 2048;
 
 /// Grids with fewer cells than this are evaluated on the calling thread: below it, waking a
 /// second rayon worker costs more than the half of the work it takes (measured on the 2-core
 /// machine with `cuff bench`: a 5 880-cell cuff ran faster serial). The choice depends on the
 /// cell count alone, and the serial path adds the same chunk sums in the same order, so it
 /// cannot change a result.
-pub const PARALLEL_MIN_CELLS: usize = 8 * CHUNK_CELLS;
+pub(crate) const PARALLEL_MIN_CELLS: usize = 8 * CHUNK_CELLS;
 
 impl WinklerEval {
     fn zero() -> Self {
@@ -103,7 +103,7 @@ fn chunk(
         *p_out = 0.0;
         let p_l = pose.point_to_limb(&cell.centre);
         let pq = limb.point_query(&p_l);
-        if !(pq.qc < 0.0) {
+        if pq.qc >= 0.0 || pq.qc.is_nan() {
             continue; // outside the section: δ ≤ 0, no pressure, no Jacobian term
         }
         let n_l = pose.dir_to_limb(&cell.normal);
@@ -131,7 +131,10 @@ fn chunk(
 }
 
 /// As [`evaluate`] for any spring law (`p(δ)`, with `p'(δ)` in the Jacobian); with
-/// `jacobian = false` the Jacobian is left zero (cheaper line searches).
+/// `jacobian = false` the Jacobian is left zero (cheaper line searches). On grids of
+/// `PARALLEL_MIN_CELLS` or more it collects the chunk sums into a new vector; a caller that
+/// evaluates repeatedly keeps a [`ChunkSums`] and calls [`evaluate_in`], which allocates
+/// nothing.
 pub fn evaluate_with(
     limb: &LimbSurface,
     grid: &CellGrid,
@@ -140,17 +143,41 @@ pub fn evaluate_with(
     pressures_pa: &mut [f64],
     jacobian: bool,
 ) -> WinklerEval {
+    evaluate_in(
+        limb,
+        grid,
+        (law, pose),
+        pressures_pa,
+        jacobian,
+        &mut ChunkSums::default(),
+    )
+}
+
+/// The per-chunk partial sums of a parallel evaluation, kept by a caller between evaluations
+/// so that [`evaluate_in`] allocates nothing once it has grown to the grid's chunk count.
+#[derive(Debug, Clone, Default)]
+pub struct ChunkSums(Vec<WinklerEval>);
+
+/// [`evaluate_with`] with the caller's [`ChunkSums`]: the same sums in the same order, so the
+/// same bits, without allocating.
+pub fn evaluate_in(
+    limb: &LimbSurface,
+    grid: &CellGrid,
+    (law, pose): (&SpringLaw, &Pose),
+    pressures_pa: &mut [f64],
+    jacobian: bool,
+    sums: &mut ChunkSums,
+) -> WinklerEval {
     use rayon::prelude::*;
     debug_assert_eq!(pressures_pa.len(), grid.cells.len());
     let run = |c: &[Cell], o: &mut [f64]| chunk(limb, law, pose, c, o, jacobian);
     let mut total = if grid.cells.len() >= PARALLEL_MIN_CELLS {
-        let parts: Vec<WinklerEval> = grid
-            .cells
+        grid.cells
             .par_chunks(CHUNK_CELLS)
             .zip(pressures_pa.par_chunks_mut(CHUNK_CELLS))
             .map(|(c, o)| run(c, o))
-            .collect();
-        parts.iter().fold(WinklerEval::zero(), WinklerEval::add)
+            .collect_into_vec(&mut sums.0);
+        sums.0.iter().fold(WinklerEval::zero(), WinklerEval::add)
     } else {
         grid.cells
             .chunks(CHUNK_CELLS)
@@ -206,6 +233,15 @@ mod tests {
         let (b, pb) = run(2);
         assert_eq!(a, b);
         assert_eq!(pa, pb);
+        // the caller-owned chunk sums, reused across evaluations, give the same bits
+        let mut sums = ChunkSums::default();
+        let law = SpringLaw::Linear { k_pa_per_m: 2.0e8 };
+        let mut p = vec![0.0; grid.cells.len()];
+        for _ in 0..2 {
+            let c = evaluate_in(&limb, &grid, (&law, &pose), &mut p, true, &mut sums);
+            assert_eq!(c, a);
+            assert_eq!(p, pa);
+        }
     }
 
     #[test]
@@ -247,14 +283,14 @@ mod tests {
             e.n_active
         );
         let h = [1e-8, 1e-8, 1e-8, 1e-7, 1e-7, 1e-7];
-        for j in 0..6 {
+        for (j, hj) in h.iter().enumerate() {
             let mut qp = pose;
             let mut qm = pose;
-            qp.q[j] += h[j];
-            qm.q[j] -= h[j];
+            qp.q[j] += hj;
+            qm.q[j] -= hj;
             let ep = evaluate(&limb, &grid, k, &qp, &mut pres);
             let em = evaluate(&limb, &grid, k, &qm, &mut pres);
-            let fd = (ep.wrench - em.wrench) / (2.0 * h[j]);
+            let fd = (ep.wrench - em.wrench) / (2.0 * hj);
             for i in 0..6 {
                 let a = e.jacobian[(i, j)];
                 let scale = e.jacobian.column(j).amax().max(1.0);

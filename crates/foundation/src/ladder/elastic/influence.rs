@@ -15,7 +15,7 @@
 //!
 //! whose first part has the closed form (Gradshteyn & Ryzhik 4.116,
 //! `(1/π)∫₀^∞ tanh(ξb)/ξ cos(ξx) dξ = (1/π) ln coth(π|x|/4b)`):
-//! `F_∞(y) = (8b/(π²E*)) Λ(πy/4b)`, `Λ(z) = ∫₀^z ln coth u du` ([`super::special`]). The
+//! `F_∞(y) = (8b/(π²E*)) Λ(πy/4b)`, `Λ(z) = ∫₀^z ln coth u du` ([`crate::ladder::special`]). The
 //! remainder `r` is even, analytic and decays like `e^{−2ξh₁}`, so the trapezoid rule in `ξ` is
 //! spectrally accurate; its aliasing period `P = 2π/dξ` is taken as 64 total thicknesses, and
 //! beyond `28` thicknesses the remainder's half-line response has reached its limit `r(0)/2`.
@@ -37,8 +37,8 @@ use rustfft::{num_complex::Complex, Fft, FftPlanner};
 use std::f64::consts::PI;
 use std::sync::Arc;
 
-use super::kernel::Compliance;
-use super::special::{bessel_j0, bessel_j1, elliptic_ke, gauss_legendre, ln_coth_integral};
+use super::kernel::{Compliance, STATIC_LIMIT_T};
+use crate::ladder::special::{bessel_j0, bessel_j1, elliptic_ke, gauss_legendre, ln_coth_integral};
 
 /// Aliasing period of the remainder quadrature, in total thicknesses.
 const REMAINDER_PERIOD_THICKNESSES: f64 = 64.0;
@@ -60,7 +60,7 @@ fn remainder_half_line(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
         Compliance::HalfSpace { .. } => b,
     };
     let r = |xi: f64| -> f64 {
-        if xi * h_top < 1e-7 {
+        if xi * h_top < STATIC_LIMIT_T {
             c.static_compliance() - 2.0 * b / e_star
         } else {
             c.g(xi) - 2.0 * (xi * b).tanh() / (e_star * xi)
@@ -70,6 +70,8 @@ fn remainder_half_line(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
     let y_cut = REMAINDER_CUTOFF_THICKNESSES * b;
     let d_xi = 2.0 * PI / (REMAINDER_PERIOD_THICKNESSES * b);
     let xi_max = REMAINDER_XI_H / h_top;
+    // xi_max / d_xi = REMAINDER_XI_H · PERIOD · b / (2π h₁): finite for validated layers
+    // (the cast saturates, never wraps)
     let m_xi = ((xi_max / d_xi).ceil() as usize).max(8);
     let n_inner = (0..n)
         .take_while(|&m| (m as f64 + 0.5) * dx < y_cut)
@@ -174,6 +176,7 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
         let xi_max = REMAINDER_XI_H / h_top;
         let reach = 2.0 * n as f64 * dr;
         let width = (2.0 * PI / reach).min(1.0 / h_tot);
+        // finite for validated layers and a grid of n ≥ 1 rings (the cast saturates)
         let panels = ((xi_max / width).ceil() as usize).max(1);
         let gl = gauss_legendre(8);
         let mut nodes = Vec::with_capacity(panels * gl.len());
@@ -221,10 +224,6 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
 pub trait ComplianceOperator {
     /// Number of cells.
     fn len(&self) -> usize;
-    /// True for an operator on no cells.
-    fn is_empty(&self) -> bool {
-        self.len() == 0
-    }
     /// `u ← C p`.
     fn apply(&mut self, p: &[f64], u: &mut [f64]);
     /// The diagonal `C_ii` (a preconditioning and starting scale).

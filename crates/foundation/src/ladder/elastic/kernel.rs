@@ -64,23 +64,26 @@
 //! `Y_bot,i = (μ_i/μ_{i+1}) Y_top,i+1` (displacement and traction are continuous). On the free
 //! surface `T = 0`, `S = −p`, so `ξW = −Y₂₂ p/μ₁` and `K = −Y₂₂/(1 − ν₁)`.
 //! A common factor `e^{t}` of `Q` cancels in `Y_top`, so the code uses `e^{−t}Q`, whose entries
-//! grow only like `t`: no overflow for thick layers (`t` is capped at [`MAX_LAYER_T`], beyond
+//! grow only like `t`: no overflow for thick layers (`t` is capped at `MAX_LAYER_T` = 40, beyond
 //! which the layer below is invisible to `e^{−2t}`). One layer with `Y_bot = 0` reproduces the
 //! closed form above; the unit tests check it, and that a stack of equal layers equals one layer
 //! of the summed thickness.
 
-use super::Body;
+use crate::ladder::Body;
 use crate::material::{constrained_modulus, plane_strain_modulus, shear_modulus, Layer};
 
 /// Beyond this `t = ξh` a layer hides everything below it (`e^{−2t}` < 1e−34).
-pub const MAX_LAYER_T: f64 = 40.0;
+pub(crate) const MAX_LAYER_T: f64 = 40.0;
 /// Below this `t` the Hermite coefficient `δ = (t cosh t − sinh t)/2` is taken from its series
 /// (the direct difference loses digits).
 const SMALL_T_SERIES: f64 = 0.1;
+/// Below this `t = ξh₁` the compliance is taken as its static limit `g(0) = Σ h/M` (the
+/// correction is `O(t²)`, of order 1e-14 times the layer's `c₂`, see [`crate::ladder::auto`]).
+pub(crate) const STATIC_LIMIT_T: f64 = 1e-7;
 
 /// Closed-form `K(t)` of one layer bonded to a rigid base (module docs), written with
 /// `e^{−2t}` factored out so it is finite for every `t ≥ 0`.
-pub fn single_layer_k(t: f64, poisson: f64) -> f64 {
+pub(crate) fn single_layer_k(t: f64, poisson: f64) -> f64 {
     let kappa = 3.0 - 4.0 * poisson;
     let t = t.abs();
     let e2 = (-2.0 * t).exp();
@@ -178,7 +181,7 @@ fn scaled_propagator_up(poisson: f64, t: f64) -> M4 {
 
 /// `K(ξ)` of a stack of layers (top first) bonded to a rigid base, by the propagator recursion.
 /// Returns `None` only if a 2×2 inverse is singular (not seen for physical inputs).
-pub fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
+pub(crate) fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
     let xi = xi.abs();
     let mut y: M2 = [[0.0; 2]; 2]; // rigid base
     let mut mu_below: Option<f64> = None;
@@ -219,9 +222,15 @@ pub fn stack_k(layers: &[Layer], xi: f64) -> Option<f64> {
 #[derive(Debug, Clone, PartialEq)]
 pub enum Compliance {
     /// Boussinesq half-space, `K = 1`.
-    HalfSpace { e_star_pa: f64 },
+    HalfSpace {
+        /// Plane-strain modulus `E*` \[Pa\].
+        e_star_pa: f64,
+    },
     /// Layers bonded to a rigid base (top first). One layer uses the closed form.
-    Layered { layers: Vec<Layer> },
+    Layered {
+        /// The layers, top first.
+        layers: Vec<Layer>,
+    },
 }
 
 impl Compliance {
@@ -240,7 +249,7 @@ impl Compliance {
         }
     }
 
-    /// `E*` of the surface material (top layer) [Pa].
+    /// `E*` of the surface material (top layer) \[Pa\].
     pub fn e_star_top(&self) -> f64 {
         match self {
             Compliance::HalfSpace { e_star_pa } => *e_star_pa,
@@ -272,7 +281,7 @@ impl Compliance {
             Compliance::HalfSpace { e_star_pa } => 2.0 / (e_star_pa * xi),
             Compliance::Layered { layers } => {
                 let h_top = layers.first().map(|l| l.thickness_m).unwrap_or(0.0);
-                if xi * h_top < 1e-7 {
+                if xi * h_top < STATIC_LIMIT_T {
                     self.static_compliance()
                 } else {
                     2.0 * self.k(xi) / (self.e_star_top() * xi)
@@ -292,7 +301,7 @@ impl Compliance {
         }
     }
 
-    /// Total thickness [m] (`+∞` for a half-space).
+    /// Total thickness \[m\] (`+∞` for a half-space).
     pub fn total_thickness(&self) -> f64 {
         match self {
             Compliance::HalfSpace { .. } => f64::INFINITY,
