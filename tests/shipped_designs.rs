@@ -4,8 +4,14 @@ use cuff::strap::scene::Scene;
 use cuff::strap::securing::secure;
 use std::path::Path;
 
+/// Read a scene file and validate its text (the library reads no files).
+fn read_scene(path: &std::path::Path) -> Result<Scene, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Scene::from_str_named(&text, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
 fn load(name: &str) -> Scene {
-    Scene::from_path(
+    read_scene(
         &Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("designs")
             .join(name),

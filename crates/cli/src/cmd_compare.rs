@@ -10,7 +10,6 @@ use crate::sensors;
 use crate::Failure;
 use cuff_sensors::map_comparison::{self, Comparison, Difference};
 use cuff_sensors::tekscan;
-use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -46,7 +45,8 @@ struct CompareFile<'a> {
 }
 
 pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
-    let scene = Scene::from_path(&args.scene).map_err(|e| Failure::Input(e.to_string()))?;
+    // the scene validation also places every sensor on its cuff
+    let scene = crate::cmd_run::read_scene(&args.scene)?;
     let names = || {
         scene
             .sensors
@@ -107,7 +107,6 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
             args.scene.display()
         ))
     })?;
-    sensors::check(&scene).map_err(Failure::Input)?;
 
     let sol = secure(&scene);
     let simulated = sensors::sequence(spec, &sol).map_err(Failure::Input)?;

@@ -80,14 +80,23 @@ pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
     s
 }
 
+/// Read a scene file and validate its text (the library reads no files): any failure is an
+/// input error (exit 2), its sensors included.
+pub(crate) fn read_scene(path: &Path) -> std::result::Result<Scene, Failure> {
+    let text = std::fs::read_to_string(path).map_err(|e| {
+        Failure::Input(format!("cannot read scene file {}: {e}", path.display()))
+    })?;
+    Scene::from_str_named(&text, &path.display().to_string())
+        .map_err(|e| Failure::Input(e.to_string()))
+}
+
 pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
-    let scene = Scene::from_path(&args.scene).map_err(|e| Failure::Input(e.to_string()))?;
+    let scene = read_scene(&args.scene)?;
     let stl = if args.stl {
         stl_files(&scene).map_err(Failure::Input)?
     } else {
         Vec::new()
     };
-    crate::sensors::check(&scene).map_err(Failure::Input)?;
     let t0 = Instant::now();
     let sol = secure(&scene);
     let solve_seconds = t0.elapsed().as_secs_f64();

@@ -5,7 +5,7 @@
 
 use crate::output::slug;
 use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
-use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint};
+use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap};
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_strap::scene::{Scene, SensorSpec};
 use cuff_strap::securing::Solution;
@@ -46,20 +46,6 @@ pub struct SensorOutput {
 /// `sensor_<name>.asf`
 pub fn file_name(s: &SensorSpec) -> String {
     format!("sensor_{}.asf", slug(&s.name))
-}
-
-/// Before the solve: every sensor touches its cuff's foam (else exit 2, nothing written).
-pub fn check(scene: &Scene) -> Result<(), String> {
-    for s in &scene.sensors {
-        let c = &scene.cuffs[s.cuff];
-        let grid = c
-            .surface
-            .grid(c.n_arc, c.n_axial)
-            .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
-        SensorFootprint::new(&s.placement, &grid)
-            .map_err(|e| format!("sensor {:?} on cuff {:?}: {e}", s.name, c.name))?;
-    }
-    Ok(())
 }
 
 /// The frame labels: `secured`, then the load cases.

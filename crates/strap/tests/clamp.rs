@@ -12,6 +12,12 @@ use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 use std::f64::consts::PI;
 
+/// Read a scene file and validate its text (the library reads no files).
+fn read_scene(path: &std::path::Path) -> Result<Scene, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Scene::from_str_named(&text, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
 const LIMB_MM: f64 = 50.0;
 
 /// A rear shell (facing 180°) and a front clamp (facing 0°) on a circular limb, both conforming
@@ -245,7 +251,7 @@ fn the_custom_clamp_scene_secures_and_every_load_case_balances() {
         env!("CARGO_MANIFEST_DIR"),
         "/../../designs/custom-clamp-shank.ron"
     );
-    let sc = Scene::from_path(std::path::Path::new(path)).expect("shipped scene");
+    let sc = read_scene(std::path::Path::new(path)).expect("shipped scene");
     let sol = secure(&sc);
     assert!(sol.converged() && sol.held);
     for (i, c) in sc.cuffs.iter().enumerate() {

@@ -9,6 +9,12 @@ use cuff_strap::scene::{cell_counts_for_size, Scene};
 use cuff_strap::securing::secure;
 use std::path::Path;
 
+/// Read a scene file and validate its text (the library reads no files).
+fn read_scene(path: &std::path::Path) -> Result<Scene, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Scene::from_str_named(&text, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
 fn designs(name: &str) -> std::path::PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../designs")
@@ -47,7 +53,7 @@ fn conforming(extra: &str) -> String {
 #[test]
 fn every_load_case_is_in_equilibrium() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
-        let sc = Scene::from_path(&designs(file)).expect("valid");
+        let sc = read_scene(&designs(file)).expect("valid");
         let sol = secure(&sc);
         assert!(sol.converged());
         assert_eq!(sol.load_cases.len(), sc.load_cases.len());
@@ -397,7 +403,7 @@ fn an_edge_flare_lifts_the_edge_pressure_under_a_tilting_load() {
 fn friction_utilisation_converges_with_the_grid_under_torsion() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/h3_space_best.ron");
     let util = |(ds, dz): (f64, f64)| {
-        let mut sc = Scene::from_path(&path).expect("fixture validates");
+        let mut sc = read_scene(&path).expect("fixture validates");
         for c in &mut sc.cuffs {
             (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, (ds, dz));
         }

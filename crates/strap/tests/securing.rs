@@ -8,6 +8,12 @@ use cuff_strap::equilibrium::MOMENT_ARM_M;
 use cuff_strap::scene::Scene;
 use cuff_strap::securing::secure;
 
+/// Read a scene file and validate its text (the library reads no files).
+fn read_scene(path: &std::path::Path) -> Result<Scene, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    Scene::from_str_named(&text, &path.display().to_string()).map_err(|e| e.to_string())
+}
+
 fn designs(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../designs")
@@ -75,7 +81,7 @@ fn forces_balance_per_cuff_on_a_single_cuff_scene() {
 #[test]
 fn forces_and_moments_balance_on_the_two_cuff_segment() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
-        let sc = Scene::from_path(&designs(file)).expect("shipped scene validates");
+        let sc = read_scene(&designs(file)).expect("shipped scene validates");
         let sol = secure(&sc);
         assert!(sol.converged(), "{file}");
         let mut total = Vec6::zeros();
@@ -213,7 +219,7 @@ fn conforming_cuff_displacement_matches_the_integrated_closed_form() {
 #[test]
 fn doubling_the_cells_changes_peak_and_force_by_under_two_percent_at_balanced() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
-        let base = Scene::from_path(&designs(file)).expect("shipped scene validates");
+        let base = read_scene(&designs(file)).expect("shipped scene validates");
         let sol = secure(&base);
         // twice the cells in each direction of every cuff (4× the cells)
         let mut fine = base.clone();
@@ -236,8 +242,8 @@ fn doubling_the_cells_changes_peak_and_force_by_under_two_percent_at_balanced() 
 
 #[test]
 fn the_custom_conforming_scene_has_more_active_area_and_a_lower_peak() {
-    let generic = secure(&Scene::from_path(&designs("h3-shank.ron")).expect("valid"));
-    let custom = secure(&Scene::from_path(&designs("custom-shank.ron")).expect("valid"));
+    let generic = secure(&read_scene(&designs("h3-shank.ron")).expect("valid"));
+    let custom = secure(&read_scene(&designs("custom-shank.ron")).expect("valid"));
     assert!(generic.converged() && custom.converged());
     for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
         assert!(

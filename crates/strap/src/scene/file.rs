@@ -1,0 +1,360 @@
+//! The scene file as written: raw serde structs in the file's units (millimetres, kPa, degrees,
+//! newtons), before any check. [`super::validate`] turns them into the SI structs of
+//! [`super::spec`]; nothing else reads them except the optimiser, which mutates them.
+//!
+//! Field names carry their units (`radius_mm`, `thickness_mm`, `width_mm`, `tension_n`,
+//! `*_angle_deg`, `youngs_modulus_kpa`, `poisson`) so that external tools can edit scenes; they
+//! are the RON format and must not be renamed.
+
+use cuff_foundation::{Fidelity, Model};
+use serde::{Deserialize, Serialize};
+
+/// A scene as written in the file.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Scene")]
+pub struct SceneFile {
+    /// The scene's name in reports (default: the file's name).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// The limb segment the cuffs sit on.
+    pub limb: LimbFile,
+    /// The cuff shells with their foam, at least one.
+    pub cuffs: Vec<CuffFile>,
+    /// The straps that close the cuffs' open sides.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub straps: Vec<StrapFile>,
+    /// The cell resolution on the foam surfaces (default `Balanced`).
+    #[serde(default)]
+    pub fidelity: Resolution,
+    /// Tension ramp steps from 0 to the final tension (default 10).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ramp_steps: Option<usize>,
+    /// Foundation model for every cuff (default `Auto`); a cuff's own `model` overrides it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<Model>,
+    /// Which pose DOFs are free; default `[X, Y]`, plus `[TiltX, TiltY]` with two or more shells fixed to the exo.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub free_dofs: Option<Vec<Dof>>,
+    /// Joint centre the limb rotates about (e.g. the ankle), `(x, y, z)`; default the segment
+    /// origin. Free translations then move the pivot.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pivot_mm: Option<(f64, f64, f64)>,
+    /// Foam–skin Coulomb friction coefficient for the tangential (axial, torsion) loads;
+    /// default 0.5 (skin–textile range 0.3–0.9, Temel et al. 2022).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub skin_friction: Option<f64>,
+    /// External loads applied from the secured state, one solve each.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub load_cases: Vec<LoadCaseFile>,
+    /// Displacement sweeps of the secured interface, if wanted.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spring_curves: Option<SpringCurvesFile>,
+    /// Pressure-sensor arrays placed on cuffs (e.g. a Tekscan 9811E, 16 × 6 sensels).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensors: Vec<SensorFile>,
+}
+
+/// A pressure-sensor array lying on a cuff's foam surface. Columns run along the arc (X) and
+/// rows along the axis (Y) when `angle_deg` is 0; the array is centred at `(arc_mm, axial_mm)`
+/// on the unrolled surface and turned by `angle_deg` (from the arc direction towards the axis).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Sensor")]
+pub struct SensorFile {
+    /// A unique name (it names the recording `sensor_<name>.asf`).
+    pub name: String,
+    /// The cuff whose foam surface it lies on.
+    pub cuff: String,
+    /// Centre along the unrolled arc from the cuff's facing direction (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub arc_mm: Option<f64>,
+    /// Centre along the axis from the cuff's mid-plane (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_mm: Option<f64>,
+    /// Turn of the array from the arc direction towards the axis (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub angle_deg: Option<f64>,
+    /// Sensel rows.
+    pub rows: usize,
+    /// Sensel columns.
+    pub cols: usize,
+    /// Pitch between rows.
+    pub row_spacing_mm: f64,
+    /// Pitch between columns.
+    pub col_spacing_mm: f64,
+}
+
+/// The limb segment: a generalised cylinder along `z` through its cross-sections.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Limb")]
+pub struct LimbFile {
+    /// Segment length along `z` from 0.
+    pub length_mm: f64,
+    /// Cross-sections in increasing `axial_mm`, at least one.
+    pub sections: Vec<SectionFile>,
+    /// A soft-tissue layer in series with every cuff's foam.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub tissue: Option<LayerFile>,
+}
+
+/// One cross-section: `radius_mm` (circle) or `semi_axes_mm: (x, y)` (ellipse).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Section")]
+pub struct SectionFile {
+    /// Position along the segment.
+    pub axial_mm: f64,
+    /// Radius of a circular section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_mm: Option<f64>,
+    /// Semi-axes `(x, y)` of an elliptical section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub semi_axes_mm: Option<(f64, f64)>,
+}
+
+/// A rigid cuff shell with its foam lining.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Cuff")]
+pub struct CuffFile {
+    /// A unique name.
+    pub name: String,
+    /// Axial position of the cuff's mid-plane along the segment.
+    pub axial_mm: f64,
+    /// Axial width of the shell and its foam.
+    pub width_mm: f64,
+    /// Inner radius of curvature of the rigid shell (where the foam is bonded).
+    pub shell_radius_mm: f64,
+    /// Angle the shell wraps round the limb, centred on its facing direction.
+    pub wrap_angle_deg: f64,
+    /// Direction of the shell's centre in the cross-section, from `+x` towards `+y`.
+    pub facing_angle_deg: f64,
+    /// Clearance of the foam apex from the nominal limb surface when mounted (default 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub standoff_mm: Option<f64>,
+    /// Shell wall thickness (default 4 mm); the strap anchors on its outer face.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell_thickness_mm: Option<f64>,
+    /// Radius of the flare that rolls the shell's and foam's axial edges away from the limb
+    /// (default 0: sharp edges).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub edge_flare_mm: Option<f64>,
+    /// Foam layers, the one touching the limb first.
+    pub foam: Vec<LayerFile>,
+    /// Foundation model for this cuff (overrides the scene's).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub model: Option<Model>,
+}
+
+/// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values
+/// override the named ones), and its `thickness_mm`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Layer")]
+pub struct LayerFile {
+    /// A named material (`"EVA"`, `"PU_foam"`, ...: `cuff_foundation::material`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Young's modulus, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_kpa: Option<f64>,
+    /// Poisson's ratio, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// Layer thickness.
+    pub thickness_mm: f64,
+    /// Compression law (default `Linear`): `Densifying(densification_strain: 0.8)`,
+    /// `ExponentialTissue(stiffening: 8.0)` (initial modulus from `youngs_modulus_kpa`, `poisson`),
+    /// or `Table(strain: [..], stress_kpa: [..])` (a confined-compression curve through 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<LawFile>,
+}
+
+/// A layer's compression law as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub enum LawFile {
+    /// Linear elastic (the constrained modulus of `E`, `ν`).
+    Linear,
+    /// A foam that stiffens without bound as its strain nears `densification_strain`.
+    Densifying {
+        /// The strain at which the cells are fully collapsed, in (0, 1].
+        densification_strain: f64,
+    },
+    /// Soft tissue stiffening exponentially with strain.
+    ExponentialTissue {
+        /// The exponent's rate, in (0, 100).
+        stiffening: f64,
+    },
+    /// A measured confined-compression curve through the origin.
+    Table {
+        /// Compressive strains, strictly increasing.
+        strain: Vec<f64>,
+        /// The stress at each strain, strictly increasing.
+        stress_kpa: Vec<f64>,
+    },
+}
+
+/// A strap closing a cuff's open side.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Strap")]
+pub struct StrapFile {
+    /// Its name in reports (default `strap <cuff>`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// Name of the cuff whose open side the strap closes.
+    pub cuff: String,
+    /// Band width.
+    pub width_mm: f64,
+    /// Tension pulled at the buckle end when fastening.
+    pub tension_n: f64,
+    /// Strap–skin friction coefficient while tightening (capstan), default 0 (frictionless).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub friction: Option<f64>,
+    /// Which end the clinician pulls: `Ccw` (the edge at facing + wrap/2, default) or `Cw`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pulled_edge: Option<PulledEdge>,
+    /// Axial stiffness of the fastened band `EA` (N per unit strain), default 2000 N.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub axial_stiffness_n: Option<f64>,
+    /// A foam pad under the strap on the skin.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub pad: Option<PadFile>,
+    /// Name of a floating clamp shell (another cuff, facing the open side) that this strap
+    /// closes over instead of the skin: the strap presses the shell onto the limb through the
+    /// shell's own foam (the thesis' custom two-shell design).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub clamp: Option<String>,
+}
+
+/// Which end of a strap is pulled while fastening.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+pub enum PulledEdge {
+    /// The anchor at the cuff edge `facing + wrap/2`.
+    #[default]
+    Ccw,
+    /// The anchor at the cuff edge `facing − wrap/2`.
+    Cw,
+}
+
+/// A foam pad under a strap.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Pad")]
+pub struct PadFile {
+    /// Pad width across the strap.
+    pub width_mm: f64,
+    /// Pad thickness.
+    pub thickness_mm: f64,
+    /// A named material (as for a foam layer).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Young's modulus, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_kpa: Option<f64>,
+    /// Poisson's ratio, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+}
+
+/// An external load on the limb segment, applied from the secured state.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "LoadCase")]
+pub struct LoadCaseFile {
+    /// A unique, non-empty name.
+    pub name: String,
+    /// Force on the limb `(x, y, z)`: x anterior, z along the segment (proximal).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub force_n: Option<(f64, f64, f64)>,
+    /// Point of application; default the segment origin. Or use `at_cuff`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_mm: Option<(f64, f64, f64)>,
+    /// Apply the force on the axis at this cuff's mid-plane.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub at_cuff: Option<String>,
+    /// Moment on the limb `(x, y, z)`; a flexion moment in the sagittal plane is about `y`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub moment_nm: Option<(f64, f64, f64)>,
+}
+
+/// Spring curves from the secured state (displacement sweeps per free DOF).
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "SpringCurves")]
+pub struct SpringCurvesFile {
+    /// Points per sweep (odd, so zero is one of them), default 81.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub points: Option<usize>,
+    /// Sweep half-range (mm for translations, degrees for rotations); default: past both
+    /// separations, 2.5× the larger of the foam preload depth and the strap's slack travel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_mm: Option<f64>,
+    /// Half-range of the rotation sweeps (degrees).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_deg: Option<f64>,
+}
+
+/// A scene's resolution as written in its `fidelity` field: a [`Fidelity`] preset (its cell
+/// size on the foam surface and its accuracy target), or explicit cell counts per cuff (solved
+/// with the Balanced tolerances).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize, Default)]
+pub enum Resolution {
+    /// [`Fidelity::Fast`].
+    Fast,
+    /// [`Fidelity::Balanced`].
+    #[default]
+    Balanced,
+    /// [`Fidelity::Reference`].
+    Reference,
+    /// `arc × axial` cells on every cuff.
+    Cells {
+        /// Cells around the arc.
+        arc: usize,
+        /// Cells along the axis.
+        axial: usize,
+    },
+}
+
+impl Resolution {
+    /// The accuracy target: the preset's, or Balanced for explicit cells.
+    pub fn fidelity(self) -> Fidelity {
+        match self {
+            Resolution::Fast => Fidelity::Fast,
+            Resolution::Reference => Fidelity::Reference,
+            Resolution::Balanced | Resolution::Cells { .. } => Fidelity::Balanced,
+        }
+    }
+
+    /// The preset's target cell size `(arc, axial)` in m ([`Fidelity::cuff_cell_size_m`]), or
+    /// `None` for explicit cells.
+    pub fn cell_size_m(self) -> Option<(f64, f64)> {
+        match self {
+            Resolution::Cells { .. } => None,
+            preset => Some(preset.fidelity().cuff_cell_size_m()),
+        }
+    }
+}
+
+/// A pose degree of freedom of the limb.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+pub enum Dof {
+    /// Translation along `x` (anterior).
+    X,
+    /// Translation along `y`.
+    Y,
+    /// Translation along the segment axis `z`.
+    Z,
+    /// Rotation about `x`.
+    TiltX,
+    /// Rotation about `y` (flexion in the sagittal plane).
+    TiltY,
+    /// Rotation about the segment axis `z`.
+    TwistZ,
+}
+
+impl Dof {
+    /// Its index in the pose vector `[x, y, z, θx, θy, θz]`.
+    pub(crate) fn index(self) -> usize {
+        match self {
+            Dof::X => 0,
+            Dof::Y => 1,
+            Dof::Z => 2,
+            Dof::TiltX => 3,
+            Dof::TiltY => 4,
+            Dof::TwistZ => 5,
+        }
+    }
+}

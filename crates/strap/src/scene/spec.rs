@@ -1,0 +1,170 @@
+//! The validated scene in SI units (metres, pascals, radians, newtons): what the solvers read.
+//! Every value here passed [`super::validate`]'s ranges; nothing downstream re-checks or
+//! converts.
+
+use super::file::PulledEdge;
+use cuff_foundation::material::Layer;
+use cuff_foundation::spring_law::SpringLaw;
+use cuff_foundation::{Fidelity, Model};
+use cuff_geometry::cuff_grid::CuffSurface;
+use cuff_geometry::limb::LimbSurface;
+use cuff_geometry::math::{Vec3, Vec6};
+use cuff_sensors::sensor_sampling::SensorPlacement;
+
+/// A validated cuff.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CuffSpec {
+    /// Its unique name.
+    pub name: String,
+    /// The foam's contact surface, mounted on the limb (the foam apex at the standoff).
+    pub surface: CuffSurface,
+    /// Inner radius of the rigid shell (m).
+    pub shell_radius_m: f64,
+    /// Shell wall thickness (m).
+    pub shell_thickness_m: f64,
+    /// The foam layers, the one touching the limb first.
+    pub foam: Vec<Layer>,
+    /// Winkler modulus of the foam stack in series with the limb tissue (Pa/m).
+    pub k_pa_per_m: f64,
+    /// The foundation model asked for.
+    pub model: Model,
+    /// The Winkler rung's pressure law (linear `k`, or the tabulated nonlinear stack).
+    pub spring: SpringLaw,
+    /// Axial edge flare radius (m); 0 for sharp edges.
+    pub edge_flare_m: f64,
+    /// Cells around the arc (≥ 1).
+    pub n_arc: usize,
+    /// Cells along the axis (≥ 1).
+    pub n_axial: usize,
+    /// For a floating clamp shell: the strap that presses it on (index into `Scene::straps`).
+    /// `None` for a shell fixed to the exoskeleton.
+    pub clamp_strap: Option<usize>,
+}
+
+impl CuffSpec {
+    /// Whether the shell floats (a clamp pulled on by a strap) rather than being fixed to the exo.
+    pub fn is_floating(&self) -> bool {
+        self.clamp_strap.is_some()
+    }
+}
+
+/// A validated strap.
+#[derive(Debug, Clone, PartialEq)]
+pub struct StrapSpec {
+    /// Its name in reports.
+    pub name: String,
+    /// The cuff it is anchored on (index into `Scene::cuffs`; a shell fixed to the exo).
+    pub cuff: usize,
+    /// Band width (m).
+    pub width_m: f64,
+    /// Tension pulled at the buckle end when fastening (N, ≥ 0).
+    pub tension_n: f64,
+    /// Strap–skin friction while tightening.
+    pub friction: f64,
+    /// Which end is pulled.
+    pub pulled_edge: PulledEdge,
+    /// `EA` of the fastened band (N).
+    pub axial_stiffness_n: f64,
+    /// A foam pad under the strap on the skin.
+    pub pad: Option<PadSpec>,
+    /// The floating clamp shell the strap closes over (index into `Scene::cuffs`), if any.
+    pub clamp: Option<usize>,
+}
+
+/// A validated strap pad.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PadSpec {
+    /// Pad width (m).
+    pub width_m: f64,
+    /// Its material and thickness.
+    pub layer: Layer,
+}
+
+/// A validated load case: the generalised force `[F; x × F + M]` on the limb.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadCase {
+    /// Its unique name.
+    pub name: String,
+    /// Force on the limb (N).
+    pub force_n: Vec3,
+    /// Where the force acts (m, segment frame).
+    pub point_m: Vec3,
+    /// Moment on the limb (N·m).
+    pub moment_nm: Vec3,
+}
+
+impl LoadCase {
+    /// The wrench `[F; x × F + M]` about the segment origin.
+    pub fn wrench(&self) -> Vec6 {
+        let m = self.point_m.cross(&self.force_n) + self.moment_nm;
+        Vec6::new(
+            self.force_n.x,
+            self.force_n.y,
+            self.force_n.z,
+            m.x,
+            m.y,
+            m.z,
+        )
+    }
+}
+
+/// A validated sensor array on a cuff (SI; see [`super::SensorFile`]). Its footprint was
+/// checked against the cuff's cell grid: at least part of it lies on the foam.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SensorSpec {
+    /// Its unique name.
+    pub name: String,
+    /// The cuff it lies on (index into `Scene::cuffs`).
+    pub cuff: usize,
+    /// Where it lies on the cuff's unrolled surface and its sensel layout.
+    pub placement: SensorPlacement,
+}
+
+/// Validated spring-curve settings.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SpringCurveSpec {
+    /// Points per sweep (odd).
+    pub points: usize,
+    /// Translation half-range (m); `None` for the automatic range.
+    pub range_m: Option<f64>,
+    /// Rotation half-range (rad); `None` for the automatic range.
+    pub range_rad: Option<f64>,
+}
+
+/// A validated scene in SI units.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scene {
+    /// Its name in reports.
+    pub name: String,
+    /// The limb surface.
+    pub limb: LimbSurface,
+    /// The limb's soft-tissue layer, if given (in series with every cuff's foam).
+    pub tissue: Option<Layer>,
+    /// The cuffs, in file order.
+    pub cuffs: Vec<CuffSpec>,
+    /// The straps, in file order.
+    pub straps: Vec<StrapSpec>,
+    /// The accuracy target of the solves.
+    pub fidelity: Fidelity,
+    /// Tension ramp steps (≥ 1).
+    pub ramp_steps: usize,
+    /// Free pose DOFs `[x, y, z, θx, θy, θz]`.
+    pub free: [bool; 6],
+    /// Centre the rotations act about (m).
+    pub pivot_m: Vec3,
+    /// Foam–skin Coulomb friction coefficient (> 0).
+    pub skin_friction: f64,
+    /// The load cases, in file order.
+    pub load_cases: Vec<LoadCase>,
+    /// The spring-curve sweeps, if asked for.
+    pub spring_curves: Option<SpringCurveSpec>,
+    /// The sensor arrays, in file order.
+    pub sensors: Vec<SensorSpec>,
+}
+
+impl Scene {
+    /// Total cell count over all cuffs.
+    pub fn total_cells(&self) -> usize {
+        self.cuffs.iter().map(|c| c.n_arc * c.n_axial).sum()
+    }
+}

@@ -1,0 +1,240 @@
+//! A cuff: its shell (width, radius, wall, wrap, facing, standoff, edge flare), its foam stack
+//! and pressure law, where it mounts on the limb, and its cell counts.
+//!
+//! Mount: the foam apex sits `standoff` outside the widest limb section under the cuff, in the
+//! facing direction `d = (cos φ, sin φ)`: the foam circle's centre is
+//! `c = d (ρ_max + standoff − R_f)` with `R_f = R_shell − Σ h_foam`.
+
+use super::check::Check;
+use super::layer::{validate_law, validate_layer};
+use super::limb::LimbSpec;
+use super::{
+    cell_counts_for_size, ANGLE_DEG, CUFF_WIDTH_MM, MAX_CELLS_PER_DIRECTION, SHELL_RADIUS_MM,
+    SHELL_THICKNESS_MM, STANDOFF_MM, WRAP_ANGLE_DEG,
+};
+use crate::error::SceneError;
+use crate::scene::file::{CuffFile, Resolution, SceneFile};
+use crate::scene::spec::CuffSpec;
+use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
+use cuff_foundation::material::Layer;
+use cuff_foundation::spring_law::SpringLaw;
+use cuff_foundation::stack::Stack;
+use cuff_foundation::Model;
+use cuff_geometry::cuff_grid::CuffSurface;
+use cuff_geometry::math::Vec2;
+
+/// Default shell wall thickness (mm).
+const DEFAULT_SHELL_THICKNESS_MM: f64 = 4.0;
+
+/// Validate cuff `i` of `raw` against the limb and the cuffs validated before it.
+pub(crate) fn validate_cuff(
+    ck: &Check<'_>,
+    raw: &SceneFile,
+    i: usize,
+    c: &CuffFile,
+    limb: &LimbSpec,
+    earlier: &[CuffSpec],
+) -> Result<CuffSpec, SceneError> {
+    let f = format!("cuffs[{i}]");
+    if c.name.trim().is_empty() {
+        return Err(ck.err(format!("{f}.name"), "\"\"", "give the cuff a name"));
+    }
+    if earlier.iter().any(|o| o.name == c.name) {
+        return Err(ck.err(
+            format!("{f}.name"),
+            format!("{:?}", c.name),
+            "cuff names must be unique",
+        ));
+    }
+    let width_m = ck.length_mm(format!("{f}.width_mm"), c.width_mm, &CUFF_WIDTH_MM)?;
+    let shell_radius_m =
+        ck.length_mm(format!("{f}.shell_radius_mm"), c.shell_radius_mm, &SHELL_RADIUS_MM)?;
+    let shell_thickness_mm = c.shell_thickness_mm.unwrap_or(DEFAULT_SHELL_THICKNESS_MM);
+    let shell_thickness_m = ck.length_mm(
+        format!("{f}.shell_thickness_mm"),
+        shell_thickness_mm,
+        &SHELL_THICKNESS_MM,
+    )?;
+    let wrap_deg = ck.bounded(
+        format!("{f}.wrap_angle_deg"),
+        c.wrap_angle_deg,
+        &WRAP_ANGLE_DEG,
+        "must lie in (0, 360) degrees",
+    )?;
+    let facing_deg = ck.bounded(
+        format!("{f}.facing_angle_deg"),
+        c.facing_angle_deg,
+        &ANGLE_DEG,
+        "must be a finite angle in degrees",
+    )?;
+    let standoff_m = match c.standoff_mm {
+        Some(s) => {
+            ck.bounded(format!("{f}.standoff_mm"), s, &STANDOFF_MM, "must be a finite length in mm")?
+                * 1e-3
+        }
+        None => 0.0,
+    };
+    let z0 = c.axial_mm - 0.5 * c.width_mm;
+    let z1 = c.axial_mm + 0.5 * c.width_mm;
+    if !(c.axial_mm.is_finite() && z0 >= 0.0 && z1 <= limb.length_mm) {
+        return Err(ck.err(
+            format!("{f}.axial_mm"),
+            c.axial_mm,
+            format!(
+                "the cuff ({z0} to {z1} mm) must lie on the limb segment [0, {}] mm",
+                limb.length_mm
+            ),
+        ));
+    }
+    let model = c.model.or(raw.model).unwrap_or_default();
+    let foam = validate_foam(ck, &f, c, limb, model)?;
+    let foam_thickness_m = foam.layers.thickness_m();
+    let foam_radius_m = shell_radius_m - foam_thickness_m;
+    // both terms are finite and bounded (their ranges): `<=` is the negation of `>`
+    if foam_radius_m <= 0.0 {
+        return Err(ck.err(
+            format!("{f}.shell_radius_mm"),
+            c.shell_radius_mm,
+            format!(
+                "must exceed the total foam thickness ({} mm)",
+                foam_thickness_m * 1e3
+            ),
+        ));
+    }
+    let edge_flare_m = validate_edge_flare(ck, &f, c, shell_thickness_mm)?;
+    let facing_rad = facing_deg.to_radians();
+    let rho = limb
+        .surface
+        .max_radius_towards(z0 * 1e-3, z1 * 1e-3, facing_rad);
+    let dir = Vec2::new(facing_rad.cos(), facing_rad.sin());
+    let surface = CuffSurface {
+        centre_m: dir * (rho + standoff_m - foam_radius_m),
+        foam_radius_m,
+        facing_rad,
+        wrap_rad: wrap_deg.to_radians(),
+        z_centre_m: c.axial_mm * 1e-3,
+        width_m,
+    };
+    let (n_arc, n_axial) = validate_cells(ck, raw.fidelity, &surface)?;
+    Ok(CuffSpec {
+        name: c.name.clone(),
+        surface,
+        shell_radius_m,
+        shell_thickness_m,
+        foam: foam.layers,
+        k_pa_per_m: foam.k_pa_per_m,
+        model,
+        spring: foam.spring,
+        edge_flare_m,
+        n_arc,
+        n_axial,
+        clamp_strap: None,
+    })
+}
+
+/// A cuff's validated foam: its layers, their series stiffness with the tissue, its law.
+struct FoamSpec {
+    layers: Vec<Layer>,
+    k_pa_per_m: f64,
+    spring: SpringLaw,
+}
+
+/// The foam layers (≥ 1), the Winkler modulus `k = 1 / Σ h_i/M_i` of foam and tissue in series,
+/// and the Winkler rung's pressure law: linear `k`, or the tabulated nonlinear stack when a
+/// foam or tissue layer has a law (then only the Winkler rung, or `Auto`, may solve it).
+fn validate_foam(
+    ck: &Check<'_>,
+    f: &str,
+    c: &CuffFile,
+    limb: &LimbSpec,
+    model: Model,
+) -> Result<FoamSpec, SceneError> {
+    if c.foam.is_empty() {
+        return Err(ck.err(
+            format!("{f}.foam"),
+            "[]",
+            "give at least one foam layer, e.g. (material: \"EVA\", thickness_mm: 5.0)",
+        ));
+    }
+    let mut layers = Vec::with_capacity(c.foam.len());
+    for (j, l) in c.foam.iter().enumerate() {
+        layers.push(validate_layer(ck, &format!("{f}.foam[{j}]"), l)?);
+    }
+    let stack: Vec<Layer> = layers.iter().chain(limb.tissue.iter()).copied().collect();
+    let k_pa_per_m = stack
+        .series_stiffness()
+        .map_err(|e| ck.err(format!("{f}.foam"), "(stack)", e.to_string()))?;
+    let mut laws = Vec::with_capacity(layers.len());
+    for (j, (lf, layer)) in c.foam.iter().zip(&layers).enumerate() {
+        laws.push(validate_law(ck, &format!("{f}.foam[{j}]"), lf, layer)?);
+    }
+    let spring = if laws.iter().any(|l| l.is_some()) || limb.tissue_law.is_some() {
+        if !matches!(model, Model::Auto | Model::Winkler) {
+            return Err(ck.err(format!("{f}.model"), format!("{model:?}"), "nonlinear layer laws are solved on the Winkler rung in scenes: use model Winkler or Auto"));
+        }
+        let as_nonlinear = |layer: &Layer, law: &Option<StressStrainLaw>| NonlinearLayer {
+            law: law.clone().unwrap_or(StressStrainLaw::Linear {
+                modulus_pa: layer.constrained_modulus_pa(),
+            }),
+            thickness_m: layer.thickness_m,
+        };
+        let mut nonlinear: Vec<NonlinearLayer> = layers
+            .iter()
+            .zip(&laws)
+            .map(|(l, law)| as_nonlinear(l, law))
+            .collect();
+        if let Some(t) = &limb.tissue {
+            nonlinear.push(as_nonlinear(t, &limb.tissue_law));
+        }
+        SpringLaw::from_stack(&SeriesStack { layers: nonlinear }, stack.thickness_m())
+    } else {
+        SpringLaw::Linear { k_pa_per_m }
+    };
+    Ok(FoamSpec {
+        layers,
+        k_pa_per_m,
+        spring,
+    })
+}
+
+/// The edge flare radius (m): in `[0, min(width/2, shell thickness))`, 0 when not given.
+fn validate_edge_flare(
+    ck: &Check<'_>,
+    f: &str,
+    c: &CuffFile,
+    shell_thickness_mm: f64,
+) -> Result<f64, SceneError> {
+    let limit = (0.5 * c.width_mm).min(shell_thickness_mm);
+    match c.edge_flare_mm {
+        None => Ok(0.0),
+        Some(r) if r.is_finite() && r >= 0.0 && r < limit => Ok(r * 1e-3),
+        Some(r) => Err(ck.err(
+            format!("{f}.edge_flare_mm"),
+            r,
+            format!("the flare radius must lie in [0, {limit}) mm: under half the width and under the shell thickness (the shell's edge rolls round it)"),
+        )),
+    }
+}
+
+/// The cuff's cell counts: the file's explicit `Cells`, or the preset's cell size on this
+/// surface; each in `1..=MAX_CELLS_PER_DIRECTION`.
+fn validate_cells(
+    ck: &Check<'_>,
+    resolution: Resolution,
+    surface: &CuffSurface,
+) -> Result<(usize, usize), SceneError> {
+    let (n_arc, n_axial) = match resolution {
+        Resolution::Cells { arc, axial } => (arc, axial),
+        preset => cell_counts_for_size(surface, preset.fidelity().cuff_cell_size_m()),
+    };
+    for (name, n) in [("arc", n_arc), ("axial", n_axial)] {
+        if n == 0 || n > MAX_CELLS_PER_DIRECTION {
+            return Err(ck.err(
+                format!("fidelity.Cells.{name}"),
+                n,
+                format!("cell counts must lie in 1..={MAX_CELLS_PER_DIRECTION}"),
+            ));
+        }
+    }
+    Ok((n_arc, n_axial))
+}

@@ -1,0 +1,172 @@
+//! Validation: the raw file structs ([`super::file`], mm/kPa/degrees) → the SI scene
+//! ([`super::spec`]). This is the only place units convert, and the only place input is
+//! checked: every number is finite and within a physical range (below), every name resolves,
+//! every sensor lies on its cuff. Nothing downstream indexes, divides or takes a root of a value
+//! that has not passed here.
+//!
+//! The stages, in the order the data needs them, each a function of its own:
+//! [`limb::validate_limb`] → [`cuff::validate_cuff`] (its foam in [`layer`]) →
+//! [`strap::validate_strap`] → [`settings::validate_pose_settings`] →
+//! [`load_case::validate_load_case`] → [`settings::validate_spring_curves`] →
+//! [`sensor::validate_sensor`] (against the cuff's cell grid).
+//!
+//! ## Ranges
+//! Generous on purpose: a range rejects a typo (a limb radius of 1 km, a strap stiffness of
+//! 10⁹ N, a foam modulus of 10¹⁵ kPa), never a design. Every shipped design and test scene lies
+//! well inside. A message gives the field, the value and the range.
+//!
+//! | field | range | why this bound |
+//! |---|---|---|
+//! | `limb.length_mm` | (0, 3000] mm | a whole human leg is about 1 m |
+//! | `limb.sections[i].radius_mm`, `semi_axes_mm` | (0, 500] mm | the largest thighs (circumference ≈ 1 m) have r ≈ 160 mm; 10³⁰⁸ mm panicked in the limb's interpolation |
+//! | `limb.sections[i].axial_mm` | [0, length] | on the segment, increasing |
+//! | `cuffs[i].width_mm` | (0, 3000] mm, and on the segment | a cuff no longer than a limb |
+//! | `cuffs[i].axial_mm` | the cuff within [0, length] | on the segment |
+//! | `cuffs[i].shell_radius_mm` | (0, 10 000] mm, above the foam thickness | 10 m is a flat plate over any cuff width |
+//! | `cuffs[i].shell_thickness_mm` | (0, 100] mm | a shell wall, not a block |
+//! | `cuffs[i].wrap_angle_deg` | (0, 360) degrees | a shell open on one side |
+//! | `cuffs[i].facing_angle_deg` | [−720, 720] degrees | any direction, written either way round; beyond two turns is a typo |
+//! | `cuffs[i].standoff_mm` | [−100, 100] mm | a clearance or preload of the order of the foam, not of the limb |
+//! | `cuffs[i].edge_flare_mm` | [0, min(width/2, shell thickness)) mm | the shell's edge rolls round it |
+//! | layer `thickness_mm` (foam, tissue, pad) | (0, 500] mm | thicker than any limb's radius |
+//! | layer `youngs_modulus_kpa` | [0.01, 10⁸] kPa | 10 Pa (softer than fat, ≈ 1 kPa) to 100 GPa (about steel) |
+//! | layer `poisson` | [−0.99, 0.4999] | inside the stable (−1, 0.5); the ends make the constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` unbounded |
+//! | `law: Table` `strain` / `stress_kpa` | (0, 1] / (0, 10⁸] kPa, ≤ 10 000 points | a compressive strain is below 1; stress as the modulus |
+//! | `law` `densification_strain` / `stiffening` | (0, 1] / (0, 100) | the law's own check (`StressStrainLaw::validate`) |
+//! | `straps[i].width_mm`, `pad.width_mm` | (0, 1000] mm | a band round a limb |
+//! | `straps[i].tension_n` | [0, 5000] N | a hand pulls < 500 N, a ratchet a few kN |
+//! | `straps[i].friction` | [0, 3] | dry friction coefficients are below 1–2 |
+//! | `straps[i].axial_stiffness_n` | [1, 10⁵] N | textile webbing 25–50 mm wide has `EA` ≈ 10³–10⁵ N; 10⁹ N (a rigid band) kept a floating clamp's solve from finishing |
+//! | `skin_friction` | (0, 3] | skin–textile 0.3–0.9 |
+//! | `ramp_steps` | 1..=10 000 | a bounded ramp |
+//! | `pivot_mm`, load `at_mm` | each coordinate in [−10 000, 10 000] mm | within a body's reach of the segment |
+//! | load `force_n` | each component in [−10⁴, 10⁴] N | ten body weights |
+//! | load `moment_nm` | each component in [−1000, 1000] N·m | joint moments in gait peak near 200 N·m |
+//! | `spring_curves.points` | 5..=10 001 | an odd sweep through 0 |
+//! | `spring_curves.range_mm` / `range_deg` | (0, 500] mm / (0, 90) degrees | a sweep past separation, not past the limb |
+//! | `sensors[i].rows`, `cols` | 1..=1024 | larger than any Tekscan array |
+//! | `sensors[i].row_spacing_mm`, `col_spacing_mm` | (0, 100] mm | a sensel pitch, not a sheet |
+//! | `sensors[i].arc_mm`, `axial_mm` | [−10 000, 10 000] mm, and overlapping the foam | then the footprint check |
+//! | `sensors[i].angle_deg` | [−720, 720] degrees | as the facing angle |
+//! | `fidelity: Cells(arc, axial)` | 1..=200 000 each, ≤ 10⁷ cells in all | about 1 GB of memory |
+
+pub(crate) mod check;
+pub(crate) mod cuff;
+pub(crate) mod layer;
+pub(crate) mod limb;
+pub(crate) mod load_case;
+pub(crate) mod sensor;
+pub(crate) mod settings;
+pub(crate) mod strap;
+
+use super::file::SceneFile;
+use super::spec::{Scene, SensorSpec, StrapSpec};
+use crate::error::SceneError;
+use check::{Bound, Check};
+use cuff_geometry::cuff_grid::CuffSurface;
+
+/// Default `EA` of a fastened strap (N per unit strain). **No source**: of the order of
+/// 25–50 mm nylon webbing with hook-and-loop, engineering judgement; set it per strap.
+pub const DEFAULT_STRAP_EA_N: f64 = 2000.0;
+/// Default foam–skin friction coefficient: inside the skin–textile range 0.31–0.90 (static,
+/// Temel et al., Tribol Lett 2022 70:1).
+pub const DEFAULT_SKIN_FRICTION: f64 = 0.5;
+/// Most cells along one direction of one cuff.
+pub const MAX_CELLS_PER_DIRECTION: usize = 200_000;
+/// Most cells in a whole scene (memory cap: ~100 bytes per cell, so about 1 GB).
+pub const MAX_CELLS_TOTAL: usize = 10_000_000;
+
+// The ranges of the table above, in the file's units.
+pub(crate) const LIMB_LENGTH_MM: Bound = Bound::positive(3000.0, "mm");
+pub(crate) const LIMB_RADIUS_MM: Bound = Bound::positive(500.0, "mm");
+pub(crate) const CUFF_WIDTH_MM: Bound = Bound::positive(3000.0, "mm");
+pub(crate) const SHELL_RADIUS_MM: Bound = Bound::positive(10_000.0, "mm");
+pub(crate) const SHELL_THICKNESS_MM: Bound = Bound::positive(100.0, "mm");
+pub(crate) const WRAP_ANGLE_DEG: Bound = Bound::open(0.0, 360.0, "degrees");
+pub(crate) const ANGLE_DEG: Bound = Bound::closed(-720.0, 720.0, "degrees");
+pub(crate) const STANDOFF_MM: Bound = Bound::closed(-100.0, 100.0, "mm");
+pub(crate) const LAYER_THICKNESS_MM: Bound = Bound::positive(500.0, "mm");
+pub(crate) const YOUNGS_MODULUS_KPA: Bound = Bound::closed(1e-2, 1e8, "kPa");
+pub(crate) const POISSON: Bound = Bound::closed(-0.99, 0.4999, "");
+pub(crate) const TABLE_STRAIN: Bound = Bound::positive(1.0, "");
+pub(crate) const TABLE_STRESS_KPA: Bound = Bound::positive(1e8, "kPa");
+/// Most points of a tabulated law.
+pub(crate) const MAX_TABLE_POINTS: usize = 10_000;
+pub(crate) const STRAP_WIDTH_MM: Bound = Bound::positive(1000.0, "mm");
+pub(crate) const STRAP_TENSION_N: Bound = Bound::closed(0.0, 5000.0, "N");
+pub(crate) const STRAP_FRICTION: Bound = Bound::closed(0.0, 3.0, "");
+pub(crate) const STRAP_EA_N: Bound = Bound::closed(1.0, 1e5, "N");
+pub(crate) const SKIN_FRICTION: Bound = Bound::positive(3.0, "");
+pub(crate) const POSITION_MM: Bound = Bound::closed(-10_000.0, 10_000.0, "mm");
+pub(crate) const FORCE_N: Bound = Bound::closed(-1e4, 1e4, "N");
+pub(crate) const MOMENT_NM: Bound = Bound::closed(-1000.0, 1000.0, "N·m");
+pub(crate) const SWEEP_RANGE_MM: Bound = Bound::positive(500.0, "mm");
+pub(crate) const SWEEP_RANGE_DEG: Bound = Bound::open(0.0, 90.0, "degrees");
+pub(crate) const SENSEL_SPACING_MM: Bound = Bound::positive(100.0, "mm");
+
+/// Cell counts `(arc, axial)` of a cuff for a target cell size `(Δs, Δz)` (m): the sizes are
+/// not exceeded, `n_arc = ⌈arc length / Δs⌉ ≥ 8`, `n_axial = ⌈width / Δz⌉ ≥ 2`.
+///
+/// The float → count casts saturate (a NaN gives 0, so the floor of 8 or 2); the caller checks
+/// the counts against [`MAX_CELLS_PER_DIRECTION`].
+pub fn cell_counts_for_size(surface: &CuffSurface, (ds, dz): (f64, f64)) -> (usize, usize) {
+    (
+        ((surface.arc_length_m() / ds).ceil() as usize).max(8),
+        ((surface.width_m / dz).ceil() as usize).max(2),
+    )
+}
+
+/// Validate a raw scene into SI; `file` names the scene in errors (and is its name when the
+/// file gives none).
+pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
+    let ck = Check { file };
+    let limb = limb::validate_limb(&ck, &raw.limb)?;
+    if raw.cuffs.is_empty() {
+        return Err(ck.err("cuffs", "[]", "give at least one cuff"));
+    }
+    let mut cuffs = Vec::with_capacity(raw.cuffs.len());
+    for (i, c) in raw.cuffs.iter().enumerate() {
+        let spec = cuff::validate_cuff(&ck, raw, i, c, &limb, &cuffs)?;
+        cuffs.push(spec);
+    }
+    let total: usize = cuffs.iter().map(|c| c.n_arc * c.n_axial).sum();
+    if total > MAX_CELLS_TOTAL {
+        return Err(ck.err("fidelity", total, format!("the scene would need {total} cells; the memory cap is {MAX_CELLS_TOTAL} (about 1 GB): use fewer cells")));
+    }
+    let mut straps: Vec<StrapSpec> = Vec::with_capacity(raw.straps.len());
+    for (i, s) in raw.straps.iter().enumerate() {
+        let spec = strap::validate_strap(&ck, i, s, &mut cuffs, &straps)?;
+        straps.push(spec);
+    }
+    strap::check_anchors(&ck, &cuffs, &straps)?;
+    let pose = settings::validate_pose_settings(&ck, raw, &cuffs)?;
+    let mut load_cases = Vec::with_capacity(raw.load_cases.len());
+    for (i, l) in raw.load_cases.iter().enumerate() {
+        let spec = load_case::validate_load_case(&ck, i, l, &cuffs, &load_cases)?;
+        load_cases.push(spec);
+    }
+    let spring_curves = match &raw.spring_curves {
+        Some(sc) => Some(settings::validate_spring_curves(&ck, sc)?),
+        None => None,
+    };
+    let mut sensors: Vec<SensorSpec> = Vec::with_capacity(raw.sensors.len());
+    for (i, se) in raw.sensors.iter().enumerate() {
+        let spec = sensor::validate_sensor(&ck, i, se, &cuffs, &sensors)?;
+        sensors.push(spec);
+    }
+    Ok(Scene {
+        name: raw.name.clone().unwrap_or_else(|| file.to_string()),
+        limb: limb.surface,
+        tissue: limb.tissue,
+        cuffs,
+        straps,
+        fidelity: raw.fidelity.fidelity(),
+        ramp_steps: pose.ramp_steps,
+        free: pose.free,
+        pivot_m: pose.pivot_m,
+        skin_friction: pose.skin_friction,
+        load_cases,
+        spring_curves,
+        sensors,
+    })
+}

@@ -1,0 +1,163 @@
+//! A strap: the cuff it is anchored on, its band (width, tension, friction, `EA`), its pad, and
+//! the floating clamp shell it may close over.
+
+use super::check::Check;
+use super::layer::validate_layer;
+use super::{
+    DEFAULT_STRAP_EA_N, STRAP_EA_N, STRAP_FRICTION, STRAP_TENSION_N, STRAP_WIDTH_MM,
+};
+use crate::error::SceneError;
+use crate::scene::file::{LayerFile, PadFile, StrapFile};
+use crate::scene::spec::{CuffSpec, PadSpec, StrapSpec};
+use cuff_foundation::Model;
+
+/// Validate strap `i`; marks the clamp cuff it closes (`clamp_strap`) in `cuffs`. `earlier` are
+/// the straps validated before it.
+pub(crate) fn validate_strap(
+    ck: &Check<'_>,
+    i: usize,
+    s: &StrapFile,
+    cuffs: &mut [CuffSpec],
+    earlier: &[StrapSpec],
+) -> Result<StrapSpec, SceneError> {
+    let f = format!("straps[{i}]");
+    let cuff = cuffs.iter().position(|c| c.name == s.cuff).ok_or_else(|| {
+        ck.err(
+            format!("{f}.cuff"),
+            format!("{:?}", s.cuff),
+            format!(
+                "no cuff of that name; cuffs: {}",
+                cuffs
+                    .iter()
+                    .map(|c| c.name.as_str())
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        )
+    })?;
+    let width_m = ck.length_mm(format!("{f}.width_mm"), s.width_mm, &STRAP_WIDTH_MM)?;
+    let tension_n = ck.bounded(
+        format!("{f}.tension_n"),
+        s.tension_n,
+        &STRAP_TENSION_N,
+        "strap tension must be ≥ 0 N",
+    )?;
+    let friction = ck.bounded(
+        format!("{f}.friction"),
+        s.friction.unwrap_or(0.0),
+        &STRAP_FRICTION,
+        "a strap friction coefficient must lie in [0, 3]",
+    )?;
+    let axial_stiffness_n = ck.bounded(
+        format!("{f}.axial_stiffness_n"),
+        s.axial_stiffness_n.unwrap_or(DEFAULT_STRAP_EA_N),
+        &STRAP_EA_N,
+        "the band's axial stiffness EA must be > 0 N",
+    )?;
+    let pad = match &s.pad {
+        Some(p) => Some(validate_pad(ck, &f, p)?),
+        None => None,
+    };
+    let clamp = match &s.clamp {
+        None => None,
+        Some(name) => Some(validate_clamp(ck, &f, i, s, name, cuff, cuffs, earlier)?),
+    };
+    Ok(StrapSpec {
+        // `cuff` came from `position` over `cuffs`: in range
+        name: s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("strap {}", cuffs[cuff].name)),
+        cuff,
+        width_m,
+        tension_n,
+        friction,
+        pulled_edge: s.pulled_edge.unwrap_or_default(),
+        axial_stiffness_n,
+        pad,
+        clamp,
+    })
+}
+
+/// A strap's pad: its width and its layer (checked as a foam layer).
+fn validate_pad(ck: &Check<'_>, f: &str, p: &PadFile) -> Result<PadSpec, SceneError> {
+    let width_m = ck.length_mm(format!("{f}.pad.width_mm"), p.width_mm, &STRAP_WIDTH_MM)?;
+    let lf = LayerFile {
+        material: p.material.clone(),
+        youngs_modulus_kpa: p.youngs_modulus_kpa,
+        poisson: p.poisson,
+        thickness_mm: p.thickness_mm,
+        law: None,
+    };
+    Ok(PadSpec {
+        width_m,
+        layer: validate_layer(ck, &format!("{f}.pad"), &lf)?,
+    })
+}
+
+/// The floating clamp shell `name` strap `i` closes over: another cuff than its anchor, closed
+/// by no other strap, no pad under the strap, solved on the Winkler rung. Marks the clamp.
+#[allow(clippy::too_many_arguments)] // one strap's context; a struct would only rename them
+fn validate_clamp(
+    ck: &Check<'_>,
+    f: &str,
+    i: usize,
+    s: &StrapFile,
+    name: &str,
+    anchor: usize,
+    cuffs: &mut [CuffSpec],
+    earlier: &[StrapSpec],
+) -> Result<usize, SceneError> {
+    let field = format!("{f}.clamp");
+    let ci = cuffs.iter().position(|c| c.name == name).ok_or_else(|| {
+        ck.err(
+            &field,
+            format!("{name:?}"),
+            "no cuff of that name: name the floating clamp shell's cuff",
+        )
+    })?;
+    if ci == anchor {
+        return Err(ck.err(
+            &field,
+            format!("{name:?}"),
+            "the clamp must be another cuff than the one the strap is anchored on",
+        ));
+    }
+    // `ci` came from `position` over `cuffs`; `clamp_strap` indexes straps validated earlier
+    if let Some(other) = cuffs[ci].clamp_strap {
+        let by = earlier.get(other).map_or("?", |o| o.name.as_str());
+        return Err(ck.err(
+            &field,
+            format!("{name:?}"),
+            format!("that clamp is already closed by strap {by:?}: one strap per clamp"),
+        ));
+    }
+    if s.pad.is_some() {
+        return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
+    }
+    if !matches!(cuffs[ci].model, Model::Auto | Model::Winkler) {
+        return Err(ck.err(format!("cuffs[{ci}].model"), format!("{:?}", cuffs[ci].model), "a floating clamp shell is solved on the Winkler rung: use model Winkler or Auto"));
+    }
+    cuffs[ci].clamp_strap = Some(i);
+    Ok(ci)
+}
+
+/// Every strap is anchored on a shell fixed to the exo, not on a floating clamp.
+pub(crate) fn check_anchors(
+    ck: &Check<'_>,
+    cuffs: &[CuffSpec],
+    straps: &[StrapSpec],
+) -> Result<(), SceneError> {
+    for (i, s) in straps.iter().enumerate() {
+        // `s.cuff` came from `position` over `cuffs` in `validate_strap`
+        let anchor = &cuffs[s.cuff];
+        if anchor.is_floating() {
+            return Err(ck.err(
+                format!("straps[{i}].cuff"),
+                format!("{:?}", anchor.name),
+                "that cuff is a floating clamp shell: anchor the strap on a shell fixed to the exo",
+            ));
+        }
+    }
+    Ok(())
+}
