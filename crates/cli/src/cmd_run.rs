@@ -83,9 +83,8 @@ pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
 /// Read a scene file and validate its text (the library reads no files): any failure is an
 /// input error (exit 2), its sensors included.
 pub(crate) fn read_scene(path: &Path) -> std::result::Result<Scene, Failure> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        Failure::Input(format!("cannot read scene file {}: {e}", path.display()))
-    })?;
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::Input(format!("cannot read scene file {}: {e}", path.display())))?;
     Scene::from_str_named(&text, &path.display().to_string())
         .map_err(|e| Failure::Input(e.to_string()))
 }

@@ -80,12 +80,11 @@ fn optimise_writes_the_best_design_and_is_thread_count_independent_and_resumable
         .expect("kPa");
     assert!(after < before, "{before} -> {after}");
     // best.ron is a scene `cuff run` accepts, and its STL parses
-    let scene =
-        cuff_strap::scene::Scene::from_str_named(
-            &std::fs::read_to_string(a.join("best.ron")).expect("best.ron"),
-            "best.ron",
-        )
-        .expect("best.ron is valid");
+    let scene = cuff_strap::scene::Scene::from_str_named(
+        &std::fs::read_to_string(a.join("best.ron")).expect("best.ron"),
+        "best.ron",
+    )
+    .expect("best.ron is valid");
     assert_eq!(scene.cuffs.len(), 2);
     let mut f = std::fs::File::open(a.join("shell_distal.stl")).expect("stl");
     let mesh = stl_io::read_stl(&mut f).expect("binary STL");

@@ -239,41 +239,240 @@ const LONG: (&str, &str) = ("length_mm: 400.0", "length_mm: 3000.0");
 #[test]
 fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
     let cases = [
-        RangeCase { field: "limb.length_mm", range: "(0, 3000] mm", inside: &[LONG], outside: &[("length_mm: 400.0", "length_mm: 3000.5")] },
-        RangeCase { field: "limb.sections[0].radius_mm", range: "(0, 500] mm", inside: &[("radius_mm: 50.0", "radius_mm: 500.0")], outside: &[("radius_mm: 50.0", "radius_mm: 500.5")] },
-        RangeCase { field: "limb.sections[1].semi_axes_mm.1", range: "(0, 500] mm", inside: &[("(55.0, 54.0)", "(55.0, 500.0)")], outside: &[("(55.0, 54.0)", "(55.0, 500.5)")] },
-        RangeCase { field: "cuffs[0].width_mm", range: "(0, 3000] mm", inside: &[LONG, ("axial_mm: 200.0, width_mm: 40.0", "axial_mm: 1500.0, width_mm: 3000.0")], outside: &[LONG, ("axial_mm: 200.0, width_mm: 40.0", "axial_mm: 1500.0, width_mm: 3000.5")] },
-        RangeCase { field: "cuffs[0].shell_radius_mm", range: "(0, 10000] mm", inside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.0")], outside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.5")] },
-        RangeCase { field: "cuffs[0].shell_thickness_mm", range: "(0, 100] mm", inside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.0")], outside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.5")] },
-        RangeCase { field: "cuffs[0].wrap_angle_deg", range: "(0, 360) degrees", inside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 359.9")], outside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 360.0")] },
-        RangeCase { field: "cuffs[0].facing_angle_deg", range: "[-720, 720] degrees", inside: &[("facing_angle_deg: 180.0", "facing_angle_deg: 720.0")], outside: &[("facing_angle_deg: 180.0", "facing_angle_deg: 720.5")] },
-        RangeCase { field: "cuffs[0].standoff_mm", range: "[-100, 100] mm", inside: &[("standoff_mm: 0.0", "standoff_mm: -100.0")], outside: &[("standoff_mm: 0.0", "standoff_mm: -100.5")] },
-        RangeCase { field: "limb.tissue.thickness_mm", range: "(0, 500] mm", inside: &[("thickness_mm: 10.0", "thickness_mm: 500.0")], outside: &[("thickness_mm: 10.0", "thickness_mm: 500.5")] },
-        RangeCase { field: "cuffs[0].foam[1].youngs_modulus_kpa", range: "[0.01, 1e8] kPa", inside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 100000000.0")], outside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 100000001.0")] },
-        RangeCase { field: "cuffs[0].foam[1].youngs_modulus_kpa", range: "[0.01, 1e8] kPa", inside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 0.01")], outside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 0.0099")] },
-        RangeCase { field: "cuffs[0].foam[1].poisson", range: "[-0.99, 0.4999]", inside: &[("poisson: 0.3", "poisson: 0.4999")], outside: &[("poisson: 0.3", "poisson: 0.49991")] },
-        RangeCase { field: "cuffs[0].foam[1].poisson", range: "[-0.99, 0.4999]", inside: &[("poisson: 0.3", "poisson: -0.99")], outside: &[("poisson: 0.3", "poisson: -0.991")] },
-        RangeCase { field: "cuffs[0].foam[1].law.strain[1]", range: "(0, 1]", inside: &[("strain: [0.5, 1.0]", "strain: [0.5, 1.0]")], outside: &[("strain: [0.5, 1.0]", "strain: [0.5, 1.01]")] },
-        RangeCase { field: "cuffs[0].foam[1].law.stress_kpa[1]", range: "(0, 1e8] kPa", inside: &[("[100.0, 300.0]", "[100.0, 100000000.0]")], outside: &[("[100.0, 300.0]", "[100.0, 100000001.0]")] },
-        RangeCase { field: "straps[0].width_mm", range: "(0, 1000] mm", inside: &[("width_mm: 40.0, tension", "width_mm: 1000.0, tension")], outside: &[("width_mm: 40.0, tension", "width_mm: 1000.5, tension")] },
-        RangeCase { field: "straps[0].tension_n", range: "[0, 5000] N", inside: &[("tension_n: 39.2", "tension_n: 5000.0")], outside: &[("tension_n: 39.2", "tension_n: 5000.5")] },
-        RangeCase { field: "straps[0].friction", range: "[0, 3]", inside: &[("friction: 0.3", "friction: 3.0")], outside: &[("friction: 0.3", "friction: 3.01")] },
-        RangeCase { field: "straps[0].axial_stiffness_n", range: "[1, 1e5] N", inside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 100000.0")], outside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 100001.0")] },
-        RangeCase { field: "straps[0].axial_stiffness_n", range: "[1, 1e5] N", inside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1.0")], outside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 0.99")] },
-        RangeCase { field: "straps[0].pad.width_mm", range: "(0, 1000] mm", inside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.0")], outside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.5")] },
-        RangeCase { field: "skin_friction", range: "(0, 3]", inside: &[("skin_friction: 0.5", "skin_friction: 3.0")], outside: &[("skin_friction: 0.5", "skin_friction: 3.01")] },
-        RangeCase { field: "ramp_steps", range: "1..=10000", inside: &[("ramp_steps: 10", "ramp_steps: 10000")], outside: &[("ramp_steps: 10", "ramp_steps: 10001")] },
-        RangeCase { field: "pivot_mm", range: "[-10000, 10000] mm", inside: &[("pivot_mm: (0.0, 0.0, 0.0)", "pivot_mm: (10000.0, 0.0, 0.0)")], outside: &[("pivot_mm: (0.0, 0.0, 0.0)", "pivot_mm: (10000.5, 0.0, 0.0)")] },
-        RangeCase { field: "load_cases[0].force_n", range: "[-10000, 10000] N", inside: &[("force_n: (50.0, 0.0, 0.0)", "force_n: (10000.0, 0.0, 0.0)")], outside: &[("force_n: (50.0, 0.0, 0.0)", "force_n: (10000.5, 0.0, 0.0)")] },
-        RangeCase { field: "load_cases[0].at_mm", range: "[-10000, 10000] mm", inside: &[("at_mm: (0.0, 0.0, 200.0)", "at_mm: (0.0, 0.0, -10000.0)")], outside: &[("at_mm: (0.0, 0.0, 200.0)", "at_mm: (0.0, 0.0, -10000.5)")] },
-        RangeCase { field: "load_cases[0].moment_nm", range: "[-1000, 1000] N·m", inside: &[("moment_nm: (0.0, 5.0, 0.0)", "moment_nm: (0.0, 1000.0, 0.0)")], outside: &[("moment_nm: (0.0, 5.0, 0.0)", "moment_nm: (0.0, 1000.5, 0.0)")] },
-        RangeCase { field: "spring_curves.points", range: "5..=10001", inside: &[("points: 81", "points: 10001")], outside: &[("points: 81", "points: 10002")] },
-        RangeCase { field: "spring_curves.range_mm", range: "(0, 500] mm", inside: &[("range_mm: 5.0", "range_mm: 500.0")], outside: &[("range_mm: 5.0", "range_mm: 500.5")] },
-        RangeCase { field: "spring_curves.range_deg", range: "(0, 90) degrees", inside: &[("range_deg: 5.0", "range_deg: 89.9")], outside: &[("range_deg: 5.0", "range_deg: 90.0")] },
-        RangeCase { field: "sensors[0].rows", range: "1..=1024", inside: &[("rows: 16", "rows: 1024")], outside: &[("rows: 16", "rows: 1025")] },
-        RangeCase { field: "sensors[0].row_spacing_mm", range: "(0, 100] mm", inside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.0")], outside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.5")] },
-        RangeCase { field: "sensors[0].angle_deg", range: "[-720, 720] degrees", inside: &[("angle_deg: 90.0", "angle_deg: -720.0")], outside: &[("angle_deg: 90.0", "angle_deg: -720.5")] },
-        RangeCase { field: "sensors[0].arc_mm", range: "[-10000, 10000] mm", inside: &[("arc_mm: 0.0", "arc_mm: 20.0")], outside: &[("arc_mm: 0.0", "arc_mm: 10000.5")] },
+        RangeCase {
+            field: "limb.length_mm",
+            range: "(0, 3000] mm",
+            inside: &[LONG],
+            outside: &[("length_mm: 400.0", "length_mm: 3000.5")],
+        },
+        RangeCase {
+            field: "limb.sections[0].radius_mm",
+            range: "(0, 500] mm",
+            inside: &[("radius_mm: 50.0", "radius_mm: 500.0")],
+            outside: &[("radius_mm: 50.0", "radius_mm: 500.5")],
+        },
+        RangeCase {
+            field: "limb.sections[1].semi_axes_mm.1",
+            range: "(0, 500] mm",
+            inside: &[("(55.0, 54.0)", "(55.0, 500.0)")],
+            outside: &[("(55.0, 54.0)", "(55.0, 500.5)")],
+        },
+        RangeCase {
+            field: "cuffs[0].width_mm",
+            range: "(0, 3000] mm",
+            inside: &[
+                LONG,
+                (
+                    "axial_mm: 200.0, width_mm: 40.0",
+                    "axial_mm: 1500.0, width_mm: 3000.0",
+                ),
+            ],
+            outside: &[
+                LONG,
+                (
+                    "axial_mm: 200.0, width_mm: 40.0",
+                    "axial_mm: 1500.0, width_mm: 3000.5",
+                ),
+            ],
+        },
+        RangeCase {
+            field: "cuffs[0].shell_radius_mm",
+            range: "(0, 10000] mm",
+            inside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.0")],
+            outside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.5")],
+        },
+        RangeCase {
+            field: "cuffs[0].shell_thickness_mm",
+            range: "(0, 100] mm",
+            inside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.0")],
+            outside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.5")],
+        },
+        RangeCase {
+            field: "cuffs[0].wrap_angle_deg",
+            range: "(0, 360) degrees",
+            inside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 359.9")],
+            outside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 360.0")],
+        },
+        RangeCase {
+            field: "cuffs[0].facing_angle_deg",
+            range: "[-720, 720] degrees",
+            inside: &[("facing_angle_deg: 180.0", "facing_angle_deg: 720.0")],
+            outside: &[("facing_angle_deg: 180.0", "facing_angle_deg: 720.5")],
+        },
+        RangeCase {
+            field: "cuffs[0].standoff_mm",
+            range: "[-100, 100] mm",
+            inside: &[("standoff_mm: 0.0", "standoff_mm: -100.0")],
+            outside: &[("standoff_mm: 0.0", "standoff_mm: -100.5")],
+        },
+        RangeCase {
+            field: "limb.tissue.thickness_mm",
+            range: "(0, 500] mm",
+            inside: &[("thickness_mm: 10.0", "thickness_mm: 500.0")],
+            outside: &[("thickness_mm: 10.0", "thickness_mm: 500.5")],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].youngs_modulus_kpa",
+            range: "[0.01, 1e8] kPa",
+            inside: &[(
+                "youngs_modulus_kpa: 300.0",
+                "youngs_modulus_kpa: 100000000.0",
+            )],
+            outside: &[(
+                "youngs_modulus_kpa: 300.0",
+                "youngs_modulus_kpa: 100000001.0",
+            )],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].youngs_modulus_kpa",
+            range: "[0.01, 1e8] kPa",
+            inside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 0.01")],
+            outside: &[("youngs_modulus_kpa: 300.0", "youngs_modulus_kpa: 0.0099")],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].poisson",
+            range: "[-0.99, 0.4999]",
+            inside: &[("poisson: 0.3", "poisson: 0.4999")],
+            outside: &[("poisson: 0.3", "poisson: 0.49991")],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].poisson",
+            range: "[-0.99, 0.4999]",
+            inside: &[("poisson: 0.3", "poisson: -0.99")],
+            outside: &[("poisson: 0.3", "poisson: -0.991")],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].law.strain[1]",
+            range: "(0, 1]",
+            inside: &[("strain: [0.5, 1.0]", "strain: [0.5, 1.0]")],
+            outside: &[("strain: [0.5, 1.0]", "strain: [0.5, 1.01]")],
+        },
+        RangeCase {
+            field: "cuffs[0].foam[1].law.stress_kpa[1]",
+            range: "(0, 1e8] kPa",
+            inside: &[("[100.0, 300.0]", "[100.0, 100000000.0]")],
+            outside: &[("[100.0, 300.0]", "[100.0, 100000001.0]")],
+        },
+        RangeCase {
+            field: "straps[0].width_mm",
+            range: "(0, 1000] mm",
+            inside: &[("width_mm: 40.0, tension", "width_mm: 1000.0, tension")],
+            outside: &[("width_mm: 40.0, tension", "width_mm: 1000.5, tension")],
+        },
+        RangeCase {
+            field: "straps[0].tension_n",
+            range: "[0, 5000] N",
+            inside: &[("tension_n: 39.2", "tension_n: 5000.0")],
+            outside: &[("tension_n: 39.2", "tension_n: 5000.5")],
+        },
+        RangeCase {
+            field: "straps[0].friction",
+            range: "[0, 3]",
+            inside: &[("friction: 0.3", "friction: 3.0")],
+            outside: &[("friction: 0.3", "friction: 3.01")],
+        },
+        RangeCase {
+            field: "straps[0].axial_stiffness_n",
+            range: "[1, 1e5] N",
+            inside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 100000.0")],
+            outside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 100001.0")],
+        },
+        RangeCase {
+            field: "straps[0].axial_stiffness_n",
+            range: "[1, 1e5] N",
+            inside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1.0")],
+            outside: &[("axial_stiffness_n: 2000.0", "axial_stiffness_n: 0.99")],
+        },
+        RangeCase {
+            field: "straps[0].pad.width_mm",
+            range: "(0, 1000] mm",
+            inside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.0")],
+            outside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.5")],
+        },
+        RangeCase {
+            field: "skin_friction",
+            range: "(0, 3]",
+            inside: &[("skin_friction: 0.5", "skin_friction: 3.0")],
+            outside: &[("skin_friction: 0.5", "skin_friction: 3.01")],
+        },
+        RangeCase {
+            field: "ramp_steps",
+            range: "1..=10000",
+            inside: &[("ramp_steps: 10", "ramp_steps: 10000")],
+            outside: &[("ramp_steps: 10", "ramp_steps: 10001")],
+        },
+        RangeCase {
+            field: "pivot_mm",
+            range: "[-10000, 10000] mm",
+            inside: &[("pivot_mm: (0.0, 0.0, 0.0)", "pivot_mm: (10000.0, 0.0, 0.0)")],
+            outside: &[("pivot_mm: (0.0, 0.0, 0.0)", "pivot_mm: (10000.5, 0.0, 0.0)")],
+        },
+        RangeCase {
+            field: "load_cases[0].force_n",
+            range: "[-10000, 10000] N",
+            inside: &[("force_n: (50.0, 0.0, 0.0)", "force_n: (10000.0, 0.0, 0.0)")],
+            outside: &[("force_n: (50.0, 0.0, 0.0)", "force_n: (10000.5, 0.0, 0.0)")],
+        },
+        RangeCase {
+            field: "load_cases[0].at_mm",
+            range: "[-10000, 10000] mm",
+            inside: &[("at_mm: (0.0, 0.0, 200.0)", "at_mm: (0.0, 0.0, -10000.0)")],
+            outside: &[("at_mm: (0.0, 0.0, 200.0)", "at_mm: (0.0, 0.0, -10000.5)")],
+        },
+        RangeCase {
+            field: "load_cases[0].moment_nm",
+            range: "[-1000, 1000] N·m",
+            inside: &[(
+                "moment_nm: (0.0, 5.0, 0.0)",
+                "moment_nm: (0.0, 1000.0, 0.0)",
+            )],
+            outside: &[(
+                "moment_nm: (0.0, 5.0, 0.0)",
+                "moment_nm: (0.0, 1000.5, 0.0)",
+            )],
+        },
+        RangeCase {
+            field: "spring_curves.points",
+            range: "5..=10001",
+            inside: &[("points: 81", "points: 10001")],
+            outside: &[("points: 81", "points: 10002")],
+        },
+        RangeCase {
+            field: "spring_curves.range_mm",
+            range: "(0, 500] mm",
+            inside: &[("range_mm: 5.0", "range_mm: 500.0")],
+            outside: &[("range_mm: 5.0", "range_mm: 500.5")],
+        },
+        RangeCase {
+            field: "spring_curves.range_deg",
+            range: "(0, 90) degrees",
+            inside: &[("range_deg: 5.0", "range_deg: 89.9")],
+            outside: &[("range_deg: 5.0", "range_deg: 90.0")],
+        },
+        RangeCase {
+            field: "sensors[0].rows",
+            range: "1..=1024",
+            inside: &[("rows: 16", "rows: 1024")],
+            outside: &[("rows: 16", "rows: 1025")],
+        },
+        RangeCase {
+            field: "sensors[0].row_spacing_mm",
+            range: "(0, 100] mm",
+            inside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.0")],
+            outside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.5")],
+        },
+        RangeCase {
+            field: "sensors[0].angle_deg",
+            range: "[-720, 720] degrees",
+            inside: &[("angle_deg: 90.0", "angle_deg: -720.0")],
+            outside: &[("angle_deg: 90.0", "angle_deg: -720.5")],
+        },
+        RangeCase {
+            field: "sensors[0].arc_mm",
+            range: "[-10000, 10000] mm",
+            inside: &[("arc_mm: 0.0", "arc_mm: 20.0")],
+            outside: &[("arc_mm: 0.0", "arc_mm: 10000.5")],
+        },
     ];
     Scene::from_str_named(FULL, "full.ron").expect("the full scene is valid");
     for c in &cases {
@@ -283,7 +482,11 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         }
         let (field, msg) = invalid(&full_with(c.outside));
         assert_eq!(field, c.field, "{msg}");
-        assert!(msg.contains(c.range), "message must give the range {}: {msg}", c.range);
+        assert!(
+            msg.contains(c.range),
+            "message must give the range {}: {msg}",
+            c.range
+        );
         assert!(msg.starts_with("bad.ron"), "message names the file: {msg}");
     }
 }
@@ -291,10 +494,22 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
 #[test]
 fn non_finite_numbers_are_refused_with_their_field() {
     for (from, to, field) in [
-        ("radius_mm: 50.0", "radius_mm: NaN", "limb.sections[0].radius_mm"),
+        (
+            "radius_mm: 50.0",
+            "radius_mm: NaN",
+            "limb.sections[0].radius_mm",
+        ),
         ("tension_n: 39.2", "tension_n: inf", "straps[0].tension_n"),
-        ("facing_angle_deg: 180.0", "facing_angle_deg: -inf", "cuffs[0].facing_angle_deg"),
-        ("force_n: (50.0, 0.0, 0.0)", "force_n: (NaN, 0.0, 0.0)", "load_cases[0].force_n"),
+        (
+            "facing_angle_deg: 180.0",
+            "facing_angle_deg: -inf",
+            "cuffs[0].facing_angle_deg",
+        ),
+        (
+            "force_n: (50.0, 0.0, 0.0)",
+            "force_n: (NaN, 0.0, 0.0)",
+            "load_cases[0].force_n",
+        ),
         ("angle_deg: 90.0", "angle_deg: NaN", "sensors[0].angle_deg"),
     ] {
         let (f, msg) = invalid(&full_with(&[(from, to)]));
@@ -311,7 +526,8 @@ fn a_sensor_off_its_cuff_is_refused_in_validation_with_the_cli_message() {
     assert_eq!(err.field(), Some("sensors[0]"));
     let msg = err.to_string();
     assert!(
-        msg.starts_with("sensor \"s\" on cuff \"c\": ") && msg.contains("entirely off the foam surface"),
+        msg.starts_with("sensor \"s\" on cuff \"c\": ")
+            && msg.contains("entirely off the foam surface"),
         "{msg}"
     );
 }
@@ -319,8 +535,16 @@ fn a_sensor_off_its_cuff_is_refused_in_validation_with_the_cli_message() {
 #[test]
 fn regression_a_limb_radius_of_1e308_mm_is_refused_not_a_panic_in_the_limb_interpolation() {
     for (from, to, field) in [
-        ("radius_mm: 50.0", "radius_mm: 1e308", "limb.sections[0].radius_mm"),
-        ("(55.0, 54.0)", "(1.7e308, 54.0)", "limb.sections[1].semi_axes_mm.0"),
+        (
+            "radius_mm: 50.0",
+            "radius_mm: 1e308",
+            "limb.sections[0].radius_mm",
+        ),
+        (
+            "(55.0, 54.0)",
+            "(1.7e308, 54.0)",
+            "limb.sections[1].semi_axes_mm.0",
+        ),
     ] {
         let (f, msg) = invalid(&full_with(&[(from, to)]));
         assert_eq!(f, field, "{msg}");
@@ -334,7 +558,8 @@ fn regression_a_clamp_strap_of_1e9_n_is_refused_not_an_endless_clamp_solve() {
         .join("../../designs/custom-clamp-shank.ron");
     let text = std::fs::read_to_string(&path).expect("shipped clamp scene");
     assert!(text.contains("axial_stiffness_n: 2000.0"));
-    let (f, msg) = invalid(&text.replacen("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1.0e9", 1));
+    let (f, msg) =
+        invalid(&text.replacen("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1.0e9", 1));
     assert_eq!(f, "straps[0].axial_stiffness_n", "{msg}");
     assert!(msg.contains("[1, 1e5] N"), "{msg}");
 }

@@ -1,5 +1,5 @@
 //! The scene file as written: raw serde structs in the file's units (millimetres, kPa, degrees,
-//! newtons), before any check. [`super::validate`] turns them into the SI structs of
+//! newtons), before any check. [`super::validate()`] turns them into the SI structs of
 //! [`super::spec`]; nothing else reads them except the optimiser, which mutates them.
 //!
 //! Field names carry their units (`radius_mm`, `thickness_mm`, `width_mm`, `tension_n`,

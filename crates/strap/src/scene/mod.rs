@@ -1,8 +1,8 @@
 //! The scene format: RON text → raw file structs → validated SI structs.
 //!
-//! * [`file`]: the raw serde structs, as written (millimetres, kPa, degrees);
+//! * [`file`](mod@file): the raw serde structs, as written (millimetres, kPa, degrees);
 //! * [`parse`]: RON text → file structs, errors naming file:line:col and the field;
-//! * [`validate`]: file structs → [`spec`], the only place units convert and input is checked
+//! * [`validate`](mod@validate): file structs → [`spec`], the only place units convert and input is checked
 //!   (its docs hold the table of accepted ranges);
 //! * [`spec`]: the validated SI structs the solvers read.
 //!
@@ -24,6 +24,9 @@
 //!     fidelity: Balanced,
 //! )
 //! ```
+
+// The crate gets `#![warn(missing_docs)]` once its other modules are documented; the scene is.
+#![warn(missing_docs)]
 
 pub mod file;
 pub mod parse;

@@ -1,5 +1,5 @@
 //! The validated scene in SI units (metres, pascals, radians, newtons): what the solvers read.
-//! Every value here passed [`super::validate`]'s ranges; nothing downstream re-checks or
+//! Every value here passed [`super::validate()`]'s ranges; nothing downstream re-checks or
 //! converts.
 
 use super::file::PulledEdge;

@@ -51,8 +51,16 @@ impl Bound {
     }
     /// Whether `v` is finite and inside.
     pub(crate) fn contains(&self, v: f64) -> bool {
-        let above = if self.lo_open { v > self.lo } else { v >= self.lo };
-        let below = if self.hi_open { v < self.hi } else { v <= self.hi };
+        let above = if self.lo_open {
+            v > self.lo
+        } else {
+            v >= self.lo
+        };
+        let below = if self.hi_open {
+            v < self.hi
+        } else {
+            v <= self.hi
+        };
         v.is_finite() && above && below
     }
     /// The range as written in messages: `(0, 500] mm`.
@@ -79,7 +87,7 @@ fn number(x: f64) -> String {
 
 /// The validation context: the file named in every error.
 pub(crate) struct Check<'a> {
-    /// The scene's file name, as given to [`super::validate`].
+    /// The scene's file name, as given to [`super::validate()`].
     pub(crate) file: &'a str,
 }
 
@@ -162,7 +170,10 @@ mod tests {
         assert_eq!(b.describe(), "(0, 500] mm");
         let o = Bound::open(0.0, 360.0, "degrees");
         assert!(!o.contains(360.0) && o.contains(359.9));
-        assert_eq!(Bound::closed(1e-2, 1e8, "kPa").describe(), "[0.01, 1e8] kPa");
+        assert_eq!(
+            Bound::closed(1e-2, 1e8, "kPa").describe(),
+            "[0.01, 1e8] kPa"
+        );
         assert!(!Bound::closed(-1.0, 1.0, "").contains(f64::INFINITY));
     }
 

@@ -47,8 +47,11 @@ pub(crate) fn validate_cuff(
         ));
     }
     let width_m = ck.length_mm(format!("{f}.width_mm"), c.width_mm, &CUFF_WIDTH_MM)?;
-    let shell_radius_m =
-        ck.length_mm(format!("{f}.shell_radius_mm"), c.shell_radius_mm, &SHELL_RADIUS_MM)?;
+    let shell_radius_m = ck.length_mm(
+        format!("{f}.shell_radius_mm"),
+        c.shell_radius_mm,
+        &SHELL_RADIUS_MM,
+    )?;
     let shell_thickness_mm = c.shell_thickness_mm.unwrap_or(DEFAULT_SHELL_THICKNESS_MM);
     let shell_thickness_m = ck.length_mm(
         format!("{f}.shell_thickness_mm"),
@@ -69,8 +72,12 @@ pub(crate) fn validate_cuff(
     )?;
     let standoff_m = match c.standoff_mm {
         Some(s) => {
-            ck.bounded(format!("{f}.standoff_mm"), s, &STANDOFF_MM, "must be a finite length in mm")?
-                * 1e-3
+            ck.bounded(
+                format!("{f}.standoff_mm"),
+                s,
+                &STANDOFF_MM,
+                "must be a finite length in mm",
+            )? * 1e-3
         }
         None => 0.0,
     };

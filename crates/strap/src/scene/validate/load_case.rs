@@ -45,8 +45,12 @@ pub(crate) fn validate_load_case(
             Vec3::new(0.0, 0.0, c.surface.z_centre_m)
         }
         (None, p) => {
-            ck.point(format!("{f}.at_mm"), p.unwrap_or(zero), &POSITION_MM, "must be finite")?
-                * 1e-3
+            ck.point(
+                format!("{f}.at_mm"),
+                p.unwrap_or(zero),
+                &POSITION_MM,
+                "must be finite",
+            )? * 1e-3
         }
     };
     let force_n = ck.point(

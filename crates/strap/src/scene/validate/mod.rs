@@ -5,10 +5,10 @@
 //! that has not passed here.
 //!
 //! The stages, in the order the data needs them, each a function of its own:
-//! [`limb::validate_limb`] → [`cuff::validate_cuff`] (its foam in [`layer`]) →
-//! [`strap::validate_strap`] → [`settings::validate_pose_settings`] →
-//! [`load_case::validate_load_case`] → [`settings::validate_spring_curves`] →
-//! [`sensor::validate_sensor`] (against the cuff's cell grid).
+//! `limb::validate_limb` → `cuff::validate_cuff` (its foam in `layer`) →
+//! `strap::validate_strap` → `settings::validate_pose_settings` →
+//! `load_case::validate_load_case` → `settings::validate_spring_curves` →
+//! `sensor::validate_sensor` (against the cuff's cell grid).
 //!
 //! ## Ranges
 //! Generous on purpose: a range rejects a typo (a limb radius of 1 km, a strap stiffness of

@@ -47,13 +47,34 @@ pub(crate) fn validate_sensor(
             ));
         }
     }
-    let row_spacing_m =
-        ck.length_mm(format!("{f}.row_spacing_mm"), se.row_spacing_mm, &SENSEL_SPACING_MM)?;
-    let col_spacing_m =
-        ck.length_mm(format!("{f}.col_spacing_mm"), se.col_spacing_mm, &SENSEL_SPACING_MM)?;
-    let arc_mm = ck.bounded(format!("{f}.arc_mm"), se.arc_mm.unwrap_or(0.0), &POSITION_MM, "must be finite")?;
-    let axial_mm = ck.bounded(format!("{f}.axial_mm"), se.axial_mm.unwrap_or(0.0), &POSITION_MM, "must be finite")?;
-    let angle_deg = ck.bounded(format!("{f}.angle_deg"), se.angle_deg.unwrap_or(0.0), &ANGLE_DEG, "must be finite")?;
+    let row_spacing_m = ck.length_mm(
+        format!("{f}.row_spacing_mm"),
+        se.row_spacing_mm,
+        &SENSEL_SPACING_MM,
+    )?;
+    let col_spacing_m = ck.length_mm(
+        format!("{f}.col_spacing_mm"),
+        se.col_spacing_mm,
+        &SENSEL_SPACING_MM,
+    )?;
+    let arc_mm = ck.bounded(
+        format!("{f}.arc_mm"),
+        se.arc_mm.unwrap_or(0.0),
+        &POSITION_MM,
+        "must be finite",
+    )?;
+    let axial_mm = ck.bounded(
+        format!("{f}.axial_mm"),
+        se.axial_mm.unwrap_or(0.0),
+        &POSITION_MM,
+        "must be finite",
+    )?;
+    let angle_deg = ck.bounded(
+        format!("{f}.angle_deg"),
+        se.angle_deg.unwrap_or(0.0),
+        &ANGLE_DEG,
+        "must be finite",
+    )?;
     let placement = SensorPlacement {
         centre_m: [arc_mm * 1e-3, axial_mm * 1e-3],
         angle_rad: angle_deg.to_radians(),

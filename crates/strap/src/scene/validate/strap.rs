@@ -3,9 +3,7 @@
 
 use super::check::Check;
 use super::layer::validate_layer;
-use super::{
-    DEFAULT_STRAP_EA_N, STRAP_EA_N, STRAP_FRICTION, STRAP_TENSION_N, STRAP_WIDTH_MM,
-};
+use super::{DEFAULT_STRAP_EA_N, STRAP_EA_N, STRAP_FRICTION, STRAP_TENSION_N, STRAP_WIDTH_MM};
 use crate::error::SceneError;
 use crate::scene::file::{LayerFile, PadFile, StrapFile};
 use crate::scene::spec::{CuffSpec, PadSpec, StrapSpec};
@@ -109,6 +107,7 @@ fn validate_clamp(
     earlier: &[StrapSpec],
 ) -> Result<usize, SceneError> {
     let field = format!("{f}.clamp");
+    // `ci` comes from `position` over `cuffs`: every `cuffs[ci]` below is in range
     let ci = cuffs.iter().position(|c| c.name == name).ok_or_else(|| {
         ck.err(
             &field,
@@ -123,7 +122,7 @@ fn validate_clamp(
             "the clamp must be another cuff than the one the strap is anchored on",
         ));
     }
-    // `ci` came from `position` over `cuffs`; `clamp_strap` indexes straps validated earlier
+    // `clamp_strap` names a strap validated earlier, read with `get`
     if let Some(other) = cuffs[ci].clamp_strap {
         let by = earlier.get(other).map_or("?", |o| o.name.as_str());
         return Err(ck.err(
@@ -136,7 +135,11 @@ fn validate_clamp(
         return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
     }
     if !matches!(cuffs[ci].model, Model::Auto | Model::Winkler) {
-        return Err(ck.err(format!("cuffs[{ci}].model"), format!("{:?}", cuffs[ci].model), "a floating clamp shell is solved on the Winkler rung: use model Winkler or Auto"));
+        return Err(ck.err(
+            format!("cuffs[{ci}].model"),
+            format!("{:?}", cuffs[ci].model),
+            "a floating clamp shell is solved on the Winkler rung: use model Winkler or Auto",
+        ));
     }
     cuffs[ci].clamp_strap = Some(i);
     Ok(ci)
