@@ -140,6 +140,7 @@ pub(crate) fn validate_cuff(
 }
 
 /// A cuff's validated foam: its layers, their series stiffness with the tissue, its law.
+#[derive(Debug)]
 struct FoamSpec {
     layers: Vec<Layer>,
     k_pa_per_m: f64,
@@ -244,4 +245,61 @@ fn validate_cells(
         }
     }
     Ok((n_arc, n_axial))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::fixture;
+
+    #[test]
+    fn cells_come_from_the_preset_or_the_file_and_are_range_checked() {
+        let (_, scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let surface = &scene.cuffs[0].surface;
+        let (a, z) = validate_cells(&ck, Resolution::Fast, surface).expect("preset");
+        assert!(a >= 8 && z >= 2);
+        let cells = Resolution::Cells { arc: 3, axial: 1 };
+        assert_eq!(
+            validate_cells(&ck, cells, surface).expect("explicit"),
+            (3, 1)
+        );
+        let zero = Resolution::Cells { arc: 3, axial: 0 };
+        let e = validate_cells(&ck, zero, surface).expect_err("zero cells");
+        assert_eq!(e.field(), Some("fidelity.Cells.axial"));
+    }
+
+    #[test]
+    fn the_edge_flare_stays_under_half_the_width_and_the_shell_wall() {
+        let (raw, _) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let mut c = raw.cuffs[0].clone();
+        assert_eq!(
+            validate_edge_flare(&ck, "cuffs[0]", &c, 4.0).expect("none"),
+            0.0
+        );
+        c.edge_flare_mm = Some(3.9);
+        assert!(
+            (validate_edge_flare(&ck, "cuffs[0]", &c, 4.0).expect("inside") - 3.9e-3).abs() < 1e-15
+        );
+        c.edge_flare_mm = Some(4.0);
+        let e = validate_edge_flare(&ck, "cuffs[0]", &c, 4.0).expect_err("at the wall");
+        assert!(e.to_string().contains("[0, 4) mm"), "{e}");
+    }
+
+    #[test]
+    fn a_nonlinear_foam_on_an_elastic_rung_is_refused() {
+        let (raw, scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let limb = crate::scene::validate::limb::validate_limb(&ck, &raw.limb).expect("limb");
+        let mut c = raw.cuffs[0].clone();
+        c.foam[0].law = Some(crate::scene::file::LawFile::Densifying {
+            densification_strain: 0.8,
+        });
+        let foam = validate_foam(&ck, "cuffs[0]", &c, &limb, Model::Auto).expect("Auto takes it");
+        assert!(!matches!(foam.spring, SpringLaw::Linear { .. }));
+        assert!((foam.k_pa_per_m - scene.cuffs[0].k_pa_per_m).abs() < 1e-9 * foam.k_pa_per_m);
+        let e = validate_foam(&ck, "cuffs[0]", &c, &limb, Model::Pasternak).expect_err("refused");
+        assert_eq!(e.field(), Some("cuffs[0].model"));
+    }
 }

@@ -96,3 +96,50 @@ pub(crate) fn validate_limb(ck: &Check<'_>, limb: &LimbFile) -> Result<LimbSpec,
         length_mm: limb.length_mm,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::file::SectionFile;
+
+    fn section(
+        axial_mm: f64,
+        radius_mm: Option<f64>,
+        semi_axes_mm: Option<(f64, f64)>,
+    ) -> SectionFile {
+        SectionFile {
+            axial_mm,
+            radius_mm,
+            semi_axes_mm,
+        }
+    }
+
+    fn field_of(limb: &LimbFile) -> String {
+        let ck = Check { file: "t.ron" };
+        let e = validate_limb(&ck, limb).expect_err("refused");
+        e.field().unwrap_or_default().to_string()
+    }
+
+    #[test]
+    fn an_ellipse_converts_to_metres_and_sections_must_increase() {
+        let ck = Check { file: "t.ron" };
+        let mut limb = LimbFile {
+            length_mm: 300.0,
+            sections: vec![
+                section(0.0, None, Some((60.0, 50.0))),
+                section(300.0, Some(55.0), None),
+            ],
+            tissue: None,
+        };
+        let spec = validate_limb(&ck, &limb).expect("valid");
+        let st = spec.surface.stations()[0];
+        assert_eq!((st.a_m, st.b_m), (60.0 * 1e-3, 50.0 * 1e-3));
+        assert!(spec.tissue.is_none() && spec.tissue_law.is_none());
+        limb.sections[1].axial_mm = 0.0;
+        assert_eq!(field_of(&limb), "limb.sections[1].axial_mm");
+        limb.sections[1] = section(300.0, Some(55.0), Some((1.0, 1.0)));
+        assert_eq!(field_of(&limb), "limb.sections[1]");
+        limb.sections.clear();
+        assert_eq!(field_of(&limb), "limb.sections");
+    }
+}

@@ -72,3 +72,33 @@ pub(crate) fn validate_load_case(
         moment_nm,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::fixture;
+
+    #[test]
+    fn a_load_at_a_cuff_acts_on_the_axis_at_its_mid_plane() {
+        let (_, scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let mut l = LoadCaseFile {
+            name: "push".into(),
+            force_n: Some((10.0, 0.0, 0.0)),
+            at_mm: None,
+            at_cuff: Some("b".into()),
+            moment_nm: None,
+        };
+        let lc = validate_load_case(&ck, 0, &l, &scene.cuffs, &[]).expect("valid");
+        assert_eq!(
+            lc.point_m,
+            Vec3::new(0.0, 0.0, scene.cuffs[1].surface.z_centre_m)
+        );
+        assert_eq!(lc.moment_nm, Vec3::zeros());
+        let dup = validate_load_case(&ck, 1, &l, &scene.cuffs, &[lc]).expect_err("same name");
+        assert_eq!(dup.field(), Some("load_cases[1].name"));
+        l.at_mm = Some((0.0, 0.0, 1.0));
+        let both = validate_load_case(&ck, 0, &l, &scene.cuffs, &[]).expect_err("both");
+        assert_eq!(both.field(), Some("load_cases[0].at_cuff"));
+    }
+}

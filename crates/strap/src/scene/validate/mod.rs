@@ -170,3 +170,29 @@ pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
         sensors,
     })
 }
+
+/// A small valid scene for the stages' unit tests: two cuffs, one strap, one sensor.
+#[cfg(test)]
+pub(crate) mod fixture {
+    use crate::scene::{parse_scene, validate, Scene, SceneFile};
+
+    /// Its text.
+    pub(crate) const TEXT: &str = r#"Scene(
+        limb: Limb(length_mm: 400.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]),
+        cuffs: [
+            Cuff(name: "a", axial_mm: 100.0, width_mm: 40.0, shell_radius_mm: 70.0,
+                 wrap_angle_deg: 120.0, facing_angle_deg: 180.0, foam: [(material: "EVA", thickness_mm: 5.0)]),
+            Cuff(name: "b", axial_mm: 300.0, width_mm: 40.0, shell_radius_mm: 70.0,
+                 wrap_angle_deg: 120.0, facing_angle_deg: 180.0, foam: [(material: "EVA", thickness_mm: 5.0)]),
+        ],
+        straps: [Strap(cuff: "a", width_mm: 40.0, tension_n: 39.2)],
+        sensors: [Sensor(name: "s", cuff: "a", rows: 4, cols: 4, row_spacing_mm: 5.0, col_spacing_mm: 5.0)],
+    )"#;
+
+    /// The raw scene and its validated form.
+    pub(crate) fn scene() -> (SceneFile, Scene) {
+        let raw = parse_scene(TEXT, "t.ron").expect("fixture parses");
+        let scene = validate(&raw, "t.ron").expect("fixture is valid");
+        (raw, scene)
+    }
+}

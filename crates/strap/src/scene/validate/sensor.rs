@@ -115,3 +115,26 @@ fn check_footprint(
     SensorFootprint::new(placement, &grid).map_err(|e| placed(e.to_string()))?;
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::fixture;
+
+    #[test]
+    fn a_sensor_needs_a_unique_name_and_its_cuff() {
+        let (raw, scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let s = validate_sensor(&ck, 0, &raw.sensors[0], &scene.cuffs, &[]).expect("valid");
+        assert_eq!(s, scene.sensors[0]);
+        let dup = validate_sensor(&ck, 1, &raw.sensors[0], &scene.cuffs, &[s]).expect_err("dup");
+        assert_eq!(dup.field(), Some("sensors[1].name"));
+        let mut off = raw.sensors[0].clone();
+        off.axial_mm = Some(500.0);
+        let e = validate_sensor(&ck, 0, &off, &scene.cuffs, &[]).expect_err("off the foam");
+        assert!(matches!(e, SceneError::Placement { .. }), "{e}");
+        off.cuff = "z".into();
+        let e = validate_sensor(&ck, 0, &off, &scene.cuffs, &[]).expect_err("no cuff");
+        assert_eq!(e.field(), Some("sensors[0].cuff"));
+    }
+}

@@ -122,3 +122,37 @@ pub(crate) fn validate_spring_curves(
         range_rad,
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::fixture;
+
+    #[test]
+    fn two_fixed_shells_free_the_tilts_by_default() {
+        let (mut raw, scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let pose = validate_pose_settings(&ck, &raw, &scene.cuffs).expect("defaults");
+        assert_eq!(pose.free, [true, true, false, true, true, false]);
+        assert_eq!(
+            (pose.ramp_steps, pose.skin_friction),
+            (10, DEFAULT_SKIN_FRICTION)
+        );
+        raw.free_dofs = Some(vec![]);
+        let e = validate_pose_settings(&ck, &raw, &scene.cuffs).expect_err("none free");
+        assert_eq!(e.field(), Some("free_dofs"));
+    }
+
+    #[test]
+    fn sweep_points_are_made_odd() {
+        let ck = Check { file: "t.ron" };
+        let sc = SpringCurvesFile {
+            points: Some(10),
+            range_mm: None,
+            range_deg: Some(2.0),
+        };
+        let spec = validate_spring_curves(&ck, &sc).expect("valid");
+        assert_eq!(spec.points, 11);
+        assert!((spec.range_rad.expect("given") - 2f64.to_radians()).abs() < 1e-15);
+    }
+}

@@ -164,3 +164,37 @@ pub(crate) fn check_anchors(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::validate::fixture;
+
+    #[test]
+    fn a_clamp_is_marked_once_and_the_anchor_must_be_fixed() {
+        let (raw, mut scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let mut s = raw.straps[0].clone();
+        s.clamp = Some("b".into());
+        let first = validate_strap(&ck, 0, &s, &mut scene.cuffs, &[]).expect("clamp on b");
+        assert_eq!(
+            (first.clamp, scene.cuffs[1].clamp_strap),
+            (Some(1), Some(0))
+        );
+        let e = validate_strap(&ck, 1, &s, &mut scene.cuffs, &[first.clone()]).expect_err("twice");
+        assert!(e.to_string().contains("one strap per clamp"), "{e}");
+        let mut on_clamp = first.clone();
+        on_clamp.cuff = 1;
+        let e = check_anchors(&ck, &scene.cuffs, &[first, on_clamp]).expect_err("floating anchor");
+        assert_eq!(e.field(), Some("straps[1].cuff"));
+    }
+
+    #[test]
+    fn defaults_fill_the_band_and_its_name() {
+        let (raw, mut scene) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        let s = validate_strap(&ck, 0, &raw.straps[0], &mut scene.cuffs, &[]).expect("valid");
+        assert_eq!(s.name, "strap a");
+        assert_eq!((s.friction, s.axial_stiffness_n), (0.0, DEFAULT_STRAP_EA_N));
+    }
+}
