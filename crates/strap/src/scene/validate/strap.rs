@@ -181,7 +181,8 @@ mod tests {
             (first.clamp, scene.cuffs[1].clamp_strap),
             (Some(1), Some(0))
         );
-        let e = validate_strap(&ck, 1, &s, &mut scene.cuffs, &[first.clone()]).expect_err("twice");
+        let e = validate_strap(&ck, 1, &s, &mut scene.cuffs, std::slice::from_ref(&first))
+            .expect_err("twice");
         assert!(e.to_string().contains("one strap per clamp"), "{e}");
         let mut on_clamp = first.clone();
         on_clamp.cuff = 1;
