@@ -563,3 +563,16 @@ fn regression_a_clamp_strap_of_1e9_n_is_refused_not_an_endless_clamp_solve() {
     assert_eq!(f, "straps[0].axial_stiffness_n", "{msg}");
     assert!(msg.contains("[1, 1e5] N"), "{msg}");
 }
+
+#[test]
+fn regression_a_clamp_shell_overlapping_its_anchor_is_refused_not_an_endless_clamp_solve() {
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../designs/custom-clamp-shank.ron");
+    let text = std::fs::read_to_string(&path).expect("shipped clamp scene");
+    // the distal clamp (cuffs[2], facing 0°) over the 180° rear shell facing 180°: ≤ 180° fits
+    let at = |wrap: &str| text.replacen("wrap_angle_deg: 140.0", wrap, 1);
+    Scene::from_str_named(&at("wrap_angle_deg: 180.0"), "ok.ron").expect("touching shells");
+    let (f, msg) = invalid(&at("wrap_angle_deg: 200.0"));
+    assert_eq!(f, "cuffs[2].wrap_angle_deg", "{msg}");
+    assert!(msg.contains("at most 180.000 degrees"), "{msg}");
+}

@@ -33,6 +33,7 @@
 //! | layer `poisson` | [−0.99, 0.4999] | inside the stable (−1, 0.5); the ends make the constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` unbounded |
 //! | `law: Table` `strain` / `stress_kpa` | (0, 1] / (0, 10⁸] kPa, ≤ 10 000 points | a compressive strain is below 1; stress as the modulus |
 //! | `law` `densification_strain` / `stiffening` | (0, 1] / (0, 100) | the law's own check (`StressStrainLaw::validate`) |
+//! | a floating clamp's `wrap_angle_deg` | its arc clear of its anchor's: `w_clamp ≤ 2Δφ − w_anchor` | the shells must not interpenetrate; a 200° clamp over a 180° shell kept the clamp solve from finishing |
 //! | `straps[i].width_mm`, `pad.width_mm` | (0, 1000] mm | a band round a limb |
 //! | `straps[i].tension_n` | [0, 5000] N | a hand pulls < 500 N, a ratchet a few kN |
 //! | `straps[i].friction` | [0, 3] | dry friction coefficients are below 1–2 |

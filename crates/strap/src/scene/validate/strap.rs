@@ -8,6 +8,7 @@ use crate::error::SceneError;
 use crate::scene::file::{LayerFile, PadFile, StrapFile};
 use crate::scene::spec::{CuffSpec, PadSpec, StrapSpec};
 use cuff_foundation::Model;
+use cuff_geometry::math::REL_EPS;
 
 /// Validate strap `i`; marks the clamp cuff it closes (`clamp_strap`) in `cuffs`. `earlier` are
 /// the straps validated before it.
@@ -131,6 +132,7 @@ fn validate_clamp(
             format!("that clamp is already closed by strap {by:?}: one strap per clamp"),
         ));
     }
+    check_clamp_arc(ck, ci, &cuffs[anchor], &cuffs[ci])?;
     if s.pad.is_some() {
         return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
     }
@@ -143,6 +145,39 @@ fn validate_clamp(
     }
     cuffs[ci].clamp_strap = Some(i);
     Ok(ci)
+}
+
+/// A floating clamp covers its anchor's open side: where the two shells share an axial span,
+/// their arcs `[φ ± w/2]` may touch but not overlap, `Δφ ≥ (w_anchor + w_clamp)/2` with `Δφ` the
+/// angle between the facings (else the shells interpenetrate, and a 200° clamp over a 180°
+/// shell kept the clamp solve from finishing).
+fn check_clamp_arc(
+    ck: &Check<'_>,
+    ci: usize,
+    anchor: &CuffSpec,
+    clamp: &CuffSpec,
+) -> Result<(), SceneError> {
+    use std::f64::consts::{PI, TAU};
+    let (a, c) = (&anchor.surface, &clamp.surface);
+    let axial_gap = (a.z_centre_m - c.z_centre_m).abs() - 0.5 * (a.width_m + c.width_m);
+    if axial_gap >= 0.0 {
+        return Ok(());
+    }
+    // the angle between the facings, in [0, π]
+    let separation = ((a.facing_rad - c.facing_rad + PI).rem_euclid(TAU) - PI).abs();
+    let half_wraps = 0.5 * (a.wrap_rad + c.wrap_rad);
+    if half_wraps <= separation + REL_EPS {
+        return Ok(());
+    }
+    let max_deg = (2.0 * separation - a.wrap_rad).max(0.0).to_degrees();
+    Err(ck.err(
+        format!("cuffs[{ci}].wrap_angle_deg"),
+        c.wrap_rad.to_degrees(),
+        format!(
+            "the floating clamp shell's arc overlaps its anchor shell {:?} (the shells would interpenetrate): its wrap may be at most {max_deg:.3} degrees here (twice the angle between the facings, less the anchor's wrap)",
+            anchor.name
+        ),
+    ))
 }
 
 /// Every strap is anchored on a shell fixed to the exo, not on a floating clamp.
@@ -186,6 +221,17 @@ mod tests {
         assert!(e.to_string().contains("one strap per clamp"), "{e}");
         let mut on_clamp = first.clone();
         on_clamp.cuff = 1;
+        let mut wide = raw.straps[0].clone();
+        wide.clamp = Some("b".into());
+        let (_, mut fresh) = fixture::scene();
+        fresh.cuffs[1].surface.z_centre_m = fresh.cuffs[0].surface.z_centre_m;
+        fresh.cuffs[1].surface.facing_rad = 0.0;
+        fresh.cuffs[1].surface.wrap_rad = 250f64.to_radians();
+        let e = validate_strap(&ck, 0, &wide, &mut fresh.cuffs, &[]).expect_err("overlap");
+        assert_eq!(e.field(), Some("cuffs[1].wrap_angle_deg"), "{e}");
+        assert!(e.to_string().contains("at most 240.000 degrees"), "{e}");
+        fresh.cuffs[1].surface.wrap_rad = 240f64.to_radians();
+        validate_strap(&ck, 0, &wide, &mut fresh.cuffs, &[]).expect("just inside");
         let e = check_anchors(&ck, &scene.cuffs, &[first, on_clamp]).expect_err("floating anchor");
         assert_eq!(e.field(), Some("straps[1].cuff"));
     }
