@@ -76,7 +76,8 @@ impl Bound {
     }
 }
 
-/// A bound's end for a message: plain for everyday magnitudes, `1e8` for large or tiny ones.
+/// A number for a message: plain for everyday magnitudes, `1e8` for large or tiny ones (a
+/// bound's end, or a value far outside it).
 fn number(x: f64) -> String {
     if x != 0.0 && !(1e-3..1e5).contains(&x.abs()) {
         format!("{x:e}")
@@ -125,7 +126,7 @@ impl Check<'_> {
         } else {
             format!("{what}; the range is {range}")
         };
-        Err(self.err(field, v, expected))
+        Err(self.err(field, number(v), expected))
     }
 
     /// A strictly positive length in mm within `bound`, in metres.
@@ -186,10 +187,11 @@ mod tests {
             e.expect_err("outside").to_string(),
             "f.ron: w = 400: must lie in (0, 360) degrees"
         );
-        let e = ck.length_mm("r", 1e308, &Bound::positive(500.0, "mm"));
-        assert!(e
+        let e = ck
+            .length_mm("r", 1e308, &Bound::positive(500.0, "mm"))
             .expect_err("outside")
-            .to_string()
-            .ends_with("must be a positive length in mm (> 0); the range is (0, 500] mm"));
+            .to_string();
+        assert!(e.starts_with("f.ron: r = 1e308: "), "{e}");
+        assert!(e.ends_with("must be a positive length in mm (> 0); the range is (0, 500] mm"));
     }
 }

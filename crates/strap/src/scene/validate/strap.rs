@@ -51,7 +51,7 @@ pub(crate) fn validate_strap(
         format!("{f}.axial_stiffness_n"),
         s.axial_stiffness_n.unwrap_or(DEFAULT_STRAP_EA_N),
         &STRAP_EA_N,
-        "the band's axial stiffness EA must be > 0 N",
+        "the band's axial stiffness EA must be > 0 N and at most that of a textile webbing",
     )?;
     let pad = match &s.pad {
         Some(p) => Some(validate_pad(ck, &f, p)?),
