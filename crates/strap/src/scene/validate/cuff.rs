@@ -46,41 +46,15 @@ pub(crate) fn validate_cuff(
             "cuff names must be unique",
         ));
     }
-    let width_m = ck.length_mm(format!("{f}.width_mm"), c.width_mm, &CUFF_WIDTH_MM)?;
-    let shell_radius_m = ck.length_mm(
-        format!("{f}.shell_radius_mm"),
-        c.shell_radius_mm,
-        &SHELL_RADIUS_MM,
-    )?;
-    let shell_thickness_mm = c.shell_thickness_mm.unwrap_or(DEFAULT_SHELL_THICKNESS_MM);
-    let shell_thickness_m = ck.length_mm(
-        format!("{f}.shell_thickness_mm"),
+    let Shell {
+        width_m,
+        shell_radius_m,
         shell_thickness_mm,
-        &SHELL_THICKNESS_MM,
-    )?;
-    let wrap_deg = ck.bounded(
-        format!("{f}.wrap_angle_deg"),
-        c.wrap_angle_deg,
-        &WRAP_ANGLE_DEG,
-        "must lie in (0, 360) degrees",
-    )?;
-    let facing_deg = ck.bounded(
-        format!("{f}.facing_angle_deg"),
-        c.facing_angle_deg,
-        &ANGLE_DEG,
-        "must be a finite angle in degrees",
-    )?;
-    let standoff_m = match c.standoff_mm {
-        Some(s) => {
-            ck.bounded(
-                format!("{f}.standoff_mm"),
-                s,
-                &STANDOFF_MM,
-                "must be a finite length in mm",
-            )? * 1e-3
-        }
-        None => 0.0,
-    };
+        shell_thickness_m,
+        wrap_deg,
+        facing_deg,
+        standoff_m,
+    } = validate_shell(ck, &f, c)?;
     let z0 = c.axial_mm - 0.5 * c.width_mm;
     let z1 = c.axial_mm + 0.5 * c.width_mm;
     if !(c.axial_mm.is_finite() && z0 >= 0.0 && z1 <= limb.length_mm) {
@@ -136,6 +110,66 @@ pub(crate) fn validate_cuff(
         n_arc,
         n_axial,
         clamp_strap: None,
+    })
+}
+
+/// A cuff's shell, its numbers in range.
+struct Shell {
+    width_m: f64,
+    shell_radius_m: f64,
+    /// As written (or the default), for the flare's limit.
+    shell_thickness_mm: f64,
+    shell_thickness_m: f64,
+    wrap_deg: f64,
+    facing_deg: f64,
+    standoff_m: f64,
+}
+
+/// The shell's width, radius, wall, wrap, facing and standoff, each in its range.
+fn validate_shell(ck: &Check<'_>, f: &str, c: &CuffFile) -> Result<Shell, SceneError> {
+    let width_m = ck.length_mm(format!("{f}.width_mm"), c.width_mm, &CUFF_WIDTH_MM)?;
+    let shell_radius_m = ck.length_mm(
+        format!("{f}.shell_radius_mm"),
+        c.shell_radius_mm,
+        &SHELL_RADIUS_MM,
+    )?;
+    let shell_thickness_mm = c.shell_thickness_mm.unwrap_or(DEFAULT_SHELL_THICKNESS_MM);
+    let shell_thickness_m = ck.length_mm(
+        format!("{f}.shell_thickness_mm"),
+        shell_thickness_mm,
+        &SHELL_THICKNESS_MM,
+    )?;
+    let wrap_deg = ck.bounded(
+        format!("{f}.wrap_angle_deg"),
+        c.wrap_angle_deg,
+        &WRAP_ANGLE_DEG,
+        "must lie in (0, 360) degrees",
+    )?;
+    let facing_deg = ck.bounded(
+        format!("{f}.facing_angle_deg"),
+        c.facing_angle_deg,
+        &ANGLE_DEG,
+        "must be a finite angle in degrees",
+    )?;
+    let standoff_m = match c.standoff_mm {
+        Some(s) => {
+            ck.bounded(
+                format!("{f}.standoff_mm"),
+                s,
+                &STANDOFF_MM,
+                "must be a finite length in mm",
+            )? * 1e-3
+        }
+        None => 0.0,
+    };
+    Ok(Shell {
+        width_m,
+        shell_radius_m,
+        shell_thickness_mm,
+        shell_thickness_m,
+        wrap_deg,
+        facing_deg,
+        standoff_m,
     })
 }
 
