@@ -10,8 +10,14 @@
 //! * [`map_metrics`]: the thesis' pressure-map metrics over a recording (sensel grids over time).
 //! * [`sensor_sampling`]: a sensor array on a cuff: the simulated map averaged over each sensel.
 //! * [`map_comparison`]: simulated vs measured maps: force, active area and CoP differences.
+//! * [`error`]: [`SensorsError`], the one error type of the crate.
 
+#![warn(missing_docs)]
+
+pub mod error;
 pub mod map_comparison;
 pub mod map_metrics;
 pub mod sensor_sampling;
 pub mod tekscan;
+
+pub use error::SensorsError;

@@ -21,8 +21,8 @@
 //! without contact counting 0; CoP over contact frames), so they mean something when the two
 //! sequences have different lengths (a 100 Hz recording against a handful of load cases).
 
+use crate::SensorsError;
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 use crate::map_metrics::{PressureFrame, PressureSequence, SensorGrid};
 
@@ -32,20 +32,6 @@ pub const SPACING_REL_TOL: f64 = 1e-6;
 
 /// Newtons per (kPa · mm²).
 const NEWTON_PER_KPA_MM2: f64 = 1e-3;
-
-/// Errors comparing two sequences.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum ComparisonError {
-    /// The two sequences lie on different sensel grids.
-    #[error(
-        "the sensor grids differ: simulated {simulated}, measured {measured}; place a sensor in \
-         the scene with the recording's ROWS, COLS, ROW_SPACING and COL_SPACING"
-    )]
-    GridMismatch { simulated: String, measured: String },
-    /// The active threshold is not a finite number ≥ 0.
-    #[error("active threshold must be a finite number ≥ 0 kPa, got {value}")]
-    BadThreshold { value: f64 },
-}
 
 fn describe(g: &SensorGrid) -> String {
     format!(
@@ -59,7 +45,7 @@ fn close(a: f64, b: f64) -> bool {
 }
 
 /// `Ok` when two grids have the same rows, columns and pitches (the sensel area may differ).
-pub fn check_grids(simulated: &SensorGrid, measured: &SensorGrid) -> Result<(), ComparisonError> {
+pub fn check_grids(simulated: &SensorGrid, measured: &SensorGrid) -> Result<(), SensorsError> {
     if simulated.rows == measured.rows
         && simulated.cols == measured.cols
         && close(simulated.row_spacing_mm, measured.row_spacing_mm)
@@ -67,7 +53,7 @@ pub fn check_grids(simulated: &SensorGrid, measured: &SensorGrid) -> Result<(), 
     {
         Ok(())
     } else {
-        Err(ComparisonError::GridMismatch {
+        Err(SensorsError::GridMismatch {
             simulated: describe(simulated),
             measured: describe(measured),
         })
@@ -75,25 +61,32 @@ pub fn check_grids(simulated: &SensorGrid, measured: &SensorGrid) -> Result<(), 
 }
 
 /// The sensel area used for forces: `SENSEL_AREA` if known, else the pitch area (mm²).
-pub fn force_area_mm2(grid: &SensorGrid) -> f64 {
+pub(crate) fn force_area_mm2(grid: &SensorGrid) -> f64 {
     grid.sensel_area_mm2
         .unwrap_or(grid.row_spacing_mm * grid.col_spacing_mm)
 }
 
 /// Force, active area and CoP of one frame.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct FrameTotals {
+pub(crate) struct FrameTotals {
+    /// Sensels above the active threshold.
     pub active_sensels: usize,
     /// Active / unmasked sensels.
     pub active_fraction: f64,
+    /// Area of the active sensels (mm²).
     pub active_area_mm2: f64,
+    /// Force over the active sensels, `Σ p · a` (N).
     pub force_n: f64,
     /// `None` without contact.
     pub cop_mm: Option<[f64; 2]>,
 }
 
 /// The totals of one frame of a sequence on `grid`, active meaning `p > threshold_kpa`.
-pub fn frame_totals(grid: &SensorGrid, frame: &PressureFrame, threshold_kpa: f64) -> FrameTotals {
+pub(crate) fn frame_totals(
+    grid: &SensorGrid,
+    frame: &PressureFrame,
+    threshold_kpa: f64,
+) -> FrameTotals {
     let (mut n, mut unmasked) = (0usize, 0usize);
     let (mut sp, mut spx, mut spy) = (0.0, 0.0, 0.0);
     for (i, v) in frame.values_kpa.iter().enumerate() {
@@ -126,8 +119,11 @@ pub fn frame_totals(grid: &SensorGrid, frame: &PressureFrame, threshold_kpa: f64
 /// A simulated and a measured value and their difference, simulated − measured.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Difference {
+    /// The simulated value.
     pub simulated: f64,
+    /// The measured value.
     pub measured: f64,
+    /// Simulated − measured.
     pub difference: f64,
 }
 
@@ -146,8 +142,11 @@ impl Difference {
 pub struct FrameComparison {
     /// Position of the pair in both sequences (0-based).
     pub index: usize,
+    /// Total force (N).
     pub force_n: Difference,
+    /// Active fraction (active / unmasked sensels).
     pub active_fraction: Difference,
+    /// Active area (mm²).
     pub active_area_mm2: Difference,
     /// `[X, Y]` (mm); `None` when either frame has no contact.
     pub cop_mm: Option<[Difference; 2]>,
@@ -179,14 +178,19 @@ pub struct MeanComparison {
 /// Everything [`compare`] reports.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Comparison {
+    /// Frames in the simulated sequence.
     pub frames_simulated: usize,
+    /// Frames in the measured sequence.
     pub frames_measured: usize,
     /// Frames compared pair by pair: `min(frames_simulated, frames_measured)`.
     pub paired_frames: usize,
+    /// The active threshold both sequences were measured with (kPa).
     pub active_threshold_kpa: f64,
     /// Sensel area used for the forces `[simulated, measured]` (mm²).
     pub sensel_area_mm2: [f64; 2],
+    /// The paired frames, in order.
     pub per_frame: Vec<FrameComparison>,
+    /// The sequences' averages compared.
     pub mean: MeanComparison,
 }
 
@@ -210,10 +214,10 @@ pub fn compare(
     simulated: &PressureSequence,
     measured: &PressureSequence,
     active_threshold_kpa: f64,
-) -> Result<Comparison, ComparisonError> {
+) -> Result<Comparison, SensorsError> {
     let t = active_threshold_kpa;
     if !(t.is_finite() && t >= 0.0) {
-        return Err(ComparisonError::BadThreshold { value: t });
+        return Err(SensorsError::BadThreshold { value: t });
     }
     check_grids(simulated.grid(), measured.grid())?;
     let totals = |s: &PressureSequence| -> Vec<FrameTotals> {
@@ -348,7 +352,7 @@ mod tests {
         let m = seq(2, 1, vec![vec![Some(1.0), Some(0.0)]]);
         assert!(matches!(
             compare(&s, &m, 0.0),
-            Err(ComparisonError::GridMismatch { .. })
+            Err(SensorsError::GridMismatch { .. })
         ));
     }
 }

@@ -36,61 +36,12 @@
 //! Frames with no active sensel still appear in the per-frame series (active fraction 0, no CoP),
 //! so a user who wants the active fraction averaged over *all* frames can take it from there.
 
+use crate::SensorsError;
 use cuff_foundation::stats::{mean, prctile_sorted, sample_variance};
 use serde::{Deserialize, Serialize};
-use thiserror::Error;
 
 /// Newtons per (kPa · mm²).
 const NEWTON_PER_KPA_MM2: f64 = 1e-3;
-
-/// Errors building a pressure sequence or computing its metrics.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum MapMetricsError {
-    /// The grid has a zero dimension.
-    #[error("sensor grid must have at least one row and one column, got {rows} × {cols}")]
-    EmptyGrid { rows: usize, cols: usize },
-    /// A spacing or the sensel area is not a positive finite number.
-    #[error("{what} must be a positive finite number, got {value}")]
-    BadGeometry { what: &'static str, value: f64 },
-    /// A frame holds the wrong number of sensels.
-    #[error("frame {frame} holds {found} sensels, the {rows} × {cols} grid needs {expected}")]
-    FrameSize {
-        frame: usize,
-        rows: usize,
-        cols: usize,
-        expected: usize,
-        found: usize,
-    },
-    /// A reading is NaN, infinite or negative.
-    #[error(
-        "frame {frame}, row {row}, column {col}: pressure {value} kPa is not a finite number ≥ 0 \
-         (mask the sensel with None instead)"
-    )]
-    BadReading {
-        frame: usize,
-        row: usize,
-        col: usize,
-        value: f64,
-    },
-    /// A frame time is not finite.
-    #[error("frame {frame}: time {value} s is not finite")]
-    BadTime { frame: usize, value: f64 },
-    /// Every sensel of the grid is masked.
-    #[error("every sensel of the grid is masked in frame {frame}; nothing to measure")]
-    AllMasked { frame: usize },
-    /// The sequence has no frames.
-    #[error("the recording has no frames")]
-    NoFrames,
-    /// The active threshold is not a finite number ≥ 0.
-    #[error("active threshold must be a finite number ≥ 0 kPa, got {value}")]
-    BadThreshold { value: f64 },
-    /// No sensel of any frame exceeds the threshold, so the pressure metrics are undefined.
-    #[error(
-        "no sensel exceeds the active threshold of {threshold_kpa} kPa in any of the {frames} \
-         frames; lower the threshold or check the recording"
-    )]
-    NoActiveSensel { frames: usize, threshold_kpa: f64 },
-}
 
 /// Geometry of a rectangular sensel grid.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -119,7 +70,7 @@ impl SensorGrid {
     }
 
     /// Centre of sensel `(row, col)` in mm: `[x, y] = [(col + ½)·col_spacing, (row + ½)·row_spacing]`.
-    pub fn sensel_centre_mm(&self, row: usize, col: usize) -> [f64; 2] {
+    pub(crate) fn sensel_centre_mm(&self, row: usize, col: usize) -> [f64; 2] {
         [
             (col as f64 + 0.5) * self.col_spacing_mm,
             (row as f64 + 0.5) * self.row_spacing_mm,
@@ -134,9 +85,9 @@ impl SensorGrid {
         ]
     }
 
-    fn validate(&self) -> Result<(), MapMetricsError> {
+    fn validate(&self) -> Result<(), SensorsError> {
         if self.rows == 0 || self.cols == 0 {
-            return Err(MapMetricsError::EmptyGrid {
+            return Err(SensorsError::EmptyGrid {
                 rows: self.rows,
                 cols: self.cols,
             });
@@ -150,11 +101,11 @@ impl SensorGrid {
     }
 }
 
-fn positive(what: &'static str, value: f64) -> Result<(), MapMetricsError> {
+fn positive(what: &'static str, value: f64) -> Result<(), SensorsError> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(MapMetricsError::BadGeometry { what, value })
+        Err(SensorsError::BadGeometry { what, value })
     }
 }
 
@@ -179,15 +130,15 @@ pub struct PressureSequence {
 
 impl PressureSequence {
     /// Validate a grid and its frames.
-    pub fn new(grid: SensorGrid, frames: Vec<PressureFrame>) -> Result<Self, MapMetricsError> {
+    pub fn new(grid: SensorGrid, frames: Vec<PressureFrame>) -> Result<Self, SensorsError> {
         grid.validate()?;
         if frames.is_empty() {
-            return Err(MapMetricsError::NoFrames);
+            return Err(SensorsError::NoFrames);
         }
         let expected = grid.len();
         for (f, frame) in frames.iter().enumerate() {
             if frame.values_kpa.len() != expected {
-                return Err(MapMetricsError::FrameSize {
+                return Err(SensorsError::FrameSize {
                     frame: f,
                     rows: grid.rows,
                     cols: grid.cols,
@@ -197,14 +148,14 @@ impl PressureSequence {
             }
             if let Some(t) = frame.time_s {
                 if !t.is_finite() {
-                    return Err(MapMetricsError::BadTime { frame: f, value: t });
+                    return Err(SensorsError::BadTime { frame: f, value: t });
                 }
             }
             let mut unmasked = 0usize;
             for (i, v) in frame.values_kpa.iter().enumerate() {
                 if let Some(p) = *v {
                     if !(p.is_finite() && p >= 0.0) {
-                        return Err(MapMetricsError::BadReading {
+                        return Err(SensorsError::BadReading {
                             frame: f,
                             row: i / grid.cols,
                             col: i % grid.cols,
@@ -215,7 +166,7 @@ impl PressureSequence {
                 }
             }
             if unmasked == 0 {
-                return Err(MapMetricsError::AllMasked { frame: f });
+                return Err(SensorsError::AllMasked { frame: f });
             }
         }
         Ok(Self { grid, frames })
@@ -229,11 +180,6 @@ impl PressureSequence {
     /// The frames, in recording order.
     pub fn frames(&self) -> &[PressureFrame] {
         &self.frames
-    }
-
-    /// Give the frames back (e.g. to build a modified sequence).
-    pub fn into_parts(self) -> (SensorGrid, Vec<PressureFrame>) {
-        (self.grid, self.frames)
     }
 }
 
@@ -313,10 +259,10 @@ pub struct MapReport {
 pub fn compute(
     sequence: &PressureSequence,
     settings: &MetricsSettings,
-) -> Result<MapReport, MapMetricsError> {
+) -> Result<MapReport, SensorsError> {
     let t = settings.active_threshold_kpa;
     if !(t.is_finite() && t >= 0.0) {
-        return Err(MapMetricsError::BadThreshold { value: t });
+        return Err(SensorsError::BadThreshold { value: t });
     }
     let grid = &sequence.grid;
     let mut series = Vec::with_capacity(sequence.frames.len());
@@ -374,7 +320,7 @@ pub fn compute(
     }
 
     if pooled.is_empty() {
-        return Err(MapMetricsError::NoActiveSensel {
+        return Err(SensorsError::NoActiveSensel {
             frames: sequence.frames.len(),
             threshold_kpa: t,
         });

@@ -51,10 +51,10 @@
 //! [`crate::map_metrics`]); lengths come in m, and the sensor grid of the sequence is in mm with
 //! the sensel area `Δr Δc`.
 
+use crate::SensorsError;
 use cuff_geometry::cuff_grid::CellGrid;
-use thiserror::Error;
 
-use crate::map_metrics::{MapMetricsError, PressureFrame, PressureSequence, SensorGrid};
+use crate::map_metrics::{PressureFrame, PressureSequence, SensorGrid};
 
 /// A sensel whose footprint covers less than this fraction of its area on the foam surface is
 /// masked: it lies off the cuff (the fraction guards against slivers from rounding).
@@ -66,56 +66,6 @@ const GRID_REGULARITY_REL_TOL: f64 = 1e-9;
 
 const KPA_PER_PA: f64 = 1e-3;
 const MM_PER_M: f64 = 1e3;
-
-/// Errors placing a sensor on a cuff or sampling a map onto it.
-#[derive(Debug, Clone, PartialEq, Error)]
-pub enum SamplingError {
-    /// The sensor has no sensel.
-    #[error("a sensor needs at least one row and one column, got {rows} × {cols}")]
-    EmptySensor { rows: usize, cols: usize },
-    /// A placement number is not finite, or a pitch is not positive.
-    #[error("sensor {what} must be {expected}, got {value}")]
-    BadPlacement {
-        what: &'static str,
-        value: f64,
-        expected: &'static str,
-    },
-    /// The cell grid's counts disagree with its cells.
-    #[error("cell grid of {n_arc} × {n_axial} cells holds {cells} cells; build it with CuffSurface::grid")]
-    GridSize {
-        n_arc: usize,
-        n_axial: usize,
-        cells: usize,
-    },
-    /// The cell grid's cell size is not positive, or its cells are not where a regular grid puts
-    /// them.
-    #[error("the cell grid is not a regular grid ({what}); build it with CuffSurface::grid")]
-    IrregularGrid { what: &'static str },
-    /// The map has the wrong number of pressures.
-    #[error("the pressure map holds {found} values, its cell grid {expected} cells")]
-    PressureCount { expected: usize, found: usize },
-    /// A cell pressure is NaN, infinite or negative.
-    #[error("cell {cell}: pressure {value} Pa is not a finite number ≥ 0")]
-    BadPressure { cell: usize, value: f64 },
-    /// No sensel touches the foam surface.
-    #[error(
-        "the sensor centred at arc {arc_mm:.2} mm, axial {axial_mm:.2} mm lies entirely off the \
-         foam surface (arc {arc_range_mm:.2?} mm, axial {axial_range_mm:.2?} mm); move its centre \
-         onto the cuff"
-    )]
-    OffSurface {
-        arc_mm: f64,
-        axial_mm: f64,
-        arc_range_mm: [f64; 2],
-        axial_range_mm: [f64; 2],
-    },
-    /// A sequence needs at least one map.
-    #[error("no pressure map to sample: give at least one frame")]
-    NoMaps,
-    /// The sampled frames do not make a valid sequence.
-    #[error(transparent)]
-    Map(#[from] MapMetricsError),
-}
 
 /// Where a sensor array lies on a cuff's unrolled foam surface, and its sensel layout (SI).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -137,9 +87,9 @@ pub struct SensorPlacement {
 
 impl SensorPlacement {
     /// Check the numbers: at least one sensel, finite centre and angle, positive pitches.
-    pub fn validate(&self) -> Result<(), SamplingError> {
+    pub fn validate(&self) -> Result<(), SensorsError> {
         if self.rows == 0 || self.cols == 0 {
-            return Err(SamplingError::EmptySensor {
+            return Err(SensorsError::EmptySensor {
                 rows: self.rows,
                 cols: self.cols,
             });
@@ -151,7 +101,7 @@ impl SensorPlacement {
             ("angle (rad)", self.angle_rad),
         ] {
             if !value.is_finite() {
-                return Err(SamplingError::BadPlacement {
+                return Err(SensorsError::BadPlacement {
                     what,
                     value,
                     expected: finite,
@@ -163,7 +113,7 @@ impl SensorPlacement {
             ("column spacing (m)", self.col_spacing_m),
         ] {
             if !(value.is_finite() && value > 0.0) {
-                return Err(SamplingError::BadPlacement {
+                return Err(SensorsError::BadPlacement {
                     what,
                     value,
                     expected: "a positive finite number",
@@ -240,10 +190,10 @@ struct Lattice {
 }
 
 impl Lattice {
-    fn of(grid: &CellGrid) -> Result<Self, SamplingError> {
+    fn of(grid: &CellGrid) -> Result<Self, SensorsError> {
         let n = grid.n_arc * grid.n_axial;
         if n == 0 || grid.cells.len() != n {
-            return Err(SamplingError::GridSize {
+            return Err(SensorsError::GridSize {
                 n_arc: grid.n_arc,
                 n_axial: grid.n_axial,
                 cells: grid.cells.len(),
@@ -251,7 +201,7 @@ impl Lattice {
         }
         let (ds, dz) = (grid.d_arc_m, grid.d_axial_m);
         if !(ds.is_finite() && ds > 0.0 && dz.is_finite() && dz > 0.0) {
-            return Err(SamplingError::IrregularGrid {
+            return Err(SensorsError::IrregularGrid {
                 what: "cell size not positive",
             });
         }
@@ -260,7 +210,7 @@ impl Lattice {
         let s0 = first.arc_m - 0.5 * ds;
         let z0 = first.axial_m - 0.5 * dz;
         if !(s0.is_finite() && z0.is_finite()) {
-            return Err(SamplingError::IrregularGrid {
+            return Err(SensorsError::IrregularGrid {
                 what: "first cell not finite",
             });
         }
@@ -270,7 +220,7 @@ impl Lattice {
         let tol = GRID_REGULARITY_REL_TOL * span;
         // `!(a <= tol)` also catches NaN.
         if !((last.arc_m - s_last).abs() <= tol && (last.axial_m - z_last).abs() <= tol) {
-            return Err(SamplingError::IrregularGrid {
+            return Err(SensorsError::IrregularGrid {
                 what: "last cell not at first cell + (n − 1) × cell size",
             });
         }
@@ -384,9 +334,9 @@ pub struct SensorFootprint {
 }
 
 impl SensorFootprint {
-    /// The overlaps of `placement` with `grid`; [`SamplingError::OffSurface`] when no sensel
+    /// The overlaps of `placement` with `grid`; [`SensorsError::OffSurface`] when no sensel
     /// touches the foam.
-    pub fn new(placement: &SensorPlacement, grid: &CellGrid) -> Result<Self, SamplingError> {
+    pub fn new(placement: &SensorPlacement, grid: &CellGrid) -> Result<Self, SensorsError> {
         placement.validate()?;
         let lat = Lattice::of(grid)?;
         let area_s = placement.row_spacing_m * placement.col_spacing_m;
@@ -422,7 +372,7 @@ impl SensorFootprint {
             }
         }
         if covered.iter().all(|&f| f < MIN_COVERED_FRACTION) {
-            return Err(SamplingError::OffSurface {
+            return Err(SensorsError::OffSurface {
                 arc_mm: placement.centre_m[0] * MM_PER_M,
                 axial_mm: placement.centre_m[1] * MM_PER_M,
                 arc_range_mm: [
@@ -463,10 +413,10 @@ impl SensorFootprint {
 
     /// Sample one map (cell pressures in Pa, in the grid's cell order) onto the sensels:
     /// row-major readings in kPa, `None` for masked sensels.
-    pub fn sample_kpa(&self, pressures_pa: &[f64]) -> Result<Vec<Option<f64>>, SamplingError> {
+    pub fn sample_kpa(&self, pressures_pa: &[f64]) -> Result<Vec<Option<f64>>, SensorsError> {
         let expected = self.lattice.n_arc * self.lattice.n_axial;
         if pressures_pa.len() != expected {
-            return Err(SamplingError::PressureCount {
+            return Err(SensorsError::PressureCount {
                 expected,
                 found: pressures_pa.len(),
             });
@@ -476,7 +426,7 @@ impl SensorFootprint {
             .enumerate()
             .find(|(_, p)| !(p.is_finite() && **p >= 0.0))
         {
-            return Err(SamplingError::BadPressure { cell, value });
+            return Err(SensorsError::BadPressure { cell, value });
         }
         let area_s = self.placement.row_spacing_m * self.placement.col_spacing_m;
         Ok(self
@@ -496,7 +446,9 @@ impl SensorFootprint {
 /// One simulated pressure map of a cuff: its cell grid and the cell pressures (Pa).
 #[derive(Debug, Clone, Copy)]
 pub struct CuffMap<'a> {
+    /// The cuff's cell grid.
     pub grid: &'a CellGrid,
+    /// One pressure per cell of `grid` (Pa).
     pub pressures_pa: &'a [f64],
 }
 
@@ -506,9 +458,9 @@ pub struct CuffMap<'a> {
 pub fn sample_sequence(
     placement: &SensorPlacement,
     maps: &[CuffMap<'_>],
-) -> Result<PressureSequence, SamplingError> {
+) -> Result<PressureSequence, SensorsError> {
     if maps.is_empty() {
-        return Err(SamplingError::NoMaps);
+        return Err(SensorsError::NoMaps);
     }
     let mut footprint: Option<SensorFootprint> = None;
     let mut frames = Vec::with_capacity(maps.len());
@@ -524,7 +476,7 @@ pub fn sample_sequence(
         });
         footprint = Some(fp);
     }
-    Ok(PressureSequence::new(placement.sensor_grid(), frames)?)
+    PressureSequence::new(placement.sensor_grid(), frames)
 }
 
 #[cfg(test)]
@@ -570,7 +522,7 @@ mod tests {
         };
         assert!(matches!(
             bad.validate(),
-            Err(SamplingError::BadPlacement { .. })
+            Err(SensorsError::BadPlacement { .. })
         ));
     }
 }

@@ -6,10 +6,9 @@
 use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
 use cuff_geometry::math::Vec2;
 use cuff_sensors::map_metrics::{self, MetricsSettings};
-use cuff_sensors::sensor_sampling::{
-    sample_sequence, CuffMap, SamplingError, SensorFootprint, SensorPlacement,
-};
+use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint, SensorPlacement};
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
+use cuff_sensors::SensorsError;
 use proptest::prelude::*;
 
 /// Relative tolerance of results that are exact up to rounding.
@@ -269,7 +268,7 @@ fn a_sensel_half_off_the_foam_reads_half_and_one_wholly_off_is_rejected() {
     let v = sample(&fp, &pressures)[0].unwrap_or(f64::NAN);
     assert!((v - 4.0).abs() < EXACT_REL * 4.0, "{v}");
     match SensorFootprint::new(&one(0.07), &g) {
-        Err(SamplingError::OffSurface { arc_mm, .. }) => assert!((arc_mm - 70.0).abs() < 1e-9),
+        Err(SensorsError::OffSurface { arc_mm, .. }) => assert!((arc_mm - 70.0).abs() < 1e-9),
         other => panic!("expected OffSurface, got {other:?}"),
     }
     // a two-sensel array with one sensel off the foam: that one is masked
@@ -291,18 +290,18 @@ fn bad_input_is_an_error_not_a_panic() {
     let fp = footprint(&p, &g);
     assert!(matches!(
         fp.sample_kpa(&[1.0; 3]),
-        Err(SamplingError::PressureCount { found: 3, .. })
+        Err(SensorsError::PressureCount { found: 3, .. })
     ));
     let mut nan = vec![1.0; g.cells.len()];
     nan[17] = f64::NAN;
     assert!(matches!(
         fp.sample_kpa(&nan),
-        Err(SamplingError::BadPressure { cell: 17, .. })
+        Err(SensorsError::BadPressure { cell: 17, .. })
     ));
     let empty = SensorPlacement { rows: 0, ..p };
     assert!(matches!(
         SensorFootprint::new(&empty, &g),
-        Err(SamplingError::EmptySensor { .. })
+        Err(SensorsError::EmptySensor { .. })
     ));
     let turned = SensorPlacement {
         angle_rad: f64::INFINITY,
@@ -310,7 +309,7 @@ fn bad_input_is_an_error_not_a_panic() {
     };
     assert!(matches!(
         SensorFootprint::new(&turned, &g),
-        Err(SamplingError::BadPlacement { .. })
+        Err(SensorsError::BadPlacement { .. })
     ));
     let mut bent = g.clone();
     if let Some(last) = bent.cells.last_mut() {
@@ -318,17 +317,17 @@ fn bad_input_is_an_error_not_a_panic() {
     }
     assert!(matches!(
         SensorFootprint::new(&p, &bent),
-        Err(SamplingError::IrregularGrid { .. })
+        Err(SensorsError::IrregularGrid { .. })
     ));
     let mut short = g.clone();
     short.cells.pop();
     assert!(matches!(
         SensorFootprint::new(&p, &short),
-        Err(SamplingError::GridSize { .. })
+        Err(SensorsError::GridSize { .. })
     ));
     assert!(matches!(
         sample_sequence(&p, &[]),
-        Err(SamplingError::NoMaps)
+        Err(SensorsError::NoMaps)
     ));
 }
 
@@ -421,7 +420,7 @@ proptest! {
         };
         let fp = match SensorFootprint::new(&p, &g) {
             Ok(f) => f,
-            Err(SamplingError::OffSurface { .. }) => return Ok(()),
+            Err(SensorsError::OffSurface { .. }) => return Ok(()),
             Err(e) => panic!("{e}"),
         };
         let read = sample(&fp, &pressures);

@@ -8,11 +8,10 @@
 //!   any truncation of a file.
 
 use cuff_sensors::map_metrics::{
-    self, MapMetricsError, MetricsSettings, PressureFrame, PressureSequence, SensorGrid,
+    self, MetricsSettings, PressureFrame, PressureSequence, SensorGrid,
 };
-use cuff_sensors::tekscan::{
-    self, PressureUnit, ReadWarning, SyntheticOptions, TekscanError, TekscanRecording,
-};
+use cuff_sensors::tekscan::{self, PressureUnit, ReadWarning, SyntheticOptions, TekscanRecording};
+use cuff_sensors::SensorsError;
 use proptest::prelude::*;
 
 /// Tolerance for sums of a handful of O(10–100) values.
@@ -84,7 +83,7 @@ fn read_ok(text: &str) -> TekscanRecording {
     }
 }
 
-fn read_err(text: &str) -> TekscanError {
+fn read_err(text: &str) -> SensorsError {
     match tekscan::parse(text) {
         Ok(r) => panic!("defective file accepted: {:?}", r.header()),
         Err(e) => e,
@@ -246,7 +245,7 @@ fn no_contact_anywhere_is_an_error_not_nan() {
     );
     assert_eq!(
         map_metrics::compute(&seq, &MetricsSettings::default()),
-        Err(MapMetricsError::NoActiveSensel {
+        Err(SensorsError::NoActiveSensel {
             frames: 2,
             threshold_kpa: 0.0
         })
@@ -262,7 +261,7 @@ fn sequence_rejects_nan_negative_and_wrong_size() {
     };
     assert!(matches!(
         PressureSequence::new(g, vec![frame(vec![Some(f64::NAN), Some(1.0)])]),
-        Err(MapMetricsError::BadReading {
+        Err(SensorsError::BadReading {
             frame: 0,
             row: 0,
             col: 0,
@@ -271,11 +270,11 @@ fn sequence_rejects_nan_negative_and_wrong_size() {
     ));
     assert!(matches!(
         PressureSequence::new(g, vec![frame(vec![Some(1.0), Some(-1.0)])]),
-        Err(MapMetricsError::BadReading { col: 1, .. })
+        Err(SensorsError::BadReading { col: 1, .. })
     ));
     assert!(matches!(
         PressureSequence::new(g, vec![frame(vec![Some(1.0)])]),
-        Err(MapMetricsError::FrameSize {
+        Err(SensorsError::FrameSize {
             expected: 2,
             found: 1,
             ..
@@ -283,7 +282,7 @@ fn sequence_rejects_nan_negative_and_wrong_size() {
     ));
     assert!(matches!(
         PressureSequence::new(g, vec![frame(vec![None, None])]),
-        Err(MapMetricsError::AllMasked { frame: 0 })
+        Err(SensorsError::AllMasked { frame: 0 })
     ));
     let bad_threshold = MetricsSettings {
         active_threshold_kpa: -1.0,
@@ -291,7 +290,7 @@ fn sequence_rejects_nan_negative_and_wrong_size() {
     let seq = sequence(g, vec![vec![Some(1.0), Some(2.0)]]);
     assert!(matches!(
         map_metrics::compute(&seq, &bad_threshold),
-        Err(MapMetricsError::BadThreshold { .. })
+        Err(SensorsError::BadThreshold { .. })
     ));
 }
 
@@ -374,7 +373,7 @@ fn raw_counts_stay_raw_and_are_flagged() {
     assert_eq!(rec.frames()[0].values[0], Some(10.0));
     assert!(matches!(
         rec.to_sequence(),
-        Err(TekscanError::Uncalibrated { .. })
+        Err(SensorsError::Uncalibrated { .. })
     ));
     assert!(rec.to_sequence_any_unit().is_ok());
     // UNITS missing altogether: raw as well.
@@ -453,7 +452,7 @@ fn missing_rows() {
     let e = read_err(&join(&l));
     assert_eq!(
         e,
-        TekscanError::MissingKey {
+        SensorsError::MissingKey {
             line: 11,
             key: "ROWS"
         }
@@ -469,7 +468,7 @@ fn bad_number_on_line_22() {
     assert!(
         matches!(
             &e,
-            TekscanError::BadValue { line: 22, column: 2, frame: 3, text, .. } if text == "4x0"
+            SensorsError::BadValue { line: 22, column: 2, frame: 3, text, .. } if text == "4x0"
         ),
         "{e:?}"
     );
@@ -482,7 +481,7 @@ fn nan_and_negative_values_are_bad_values() {
     l[13] = "10,NaN,20".into();
     assert!(matches!(
         read_err(&join(&l)),
-        TekscanError::BadValue {
+        SensorsError::BadValue {
             line: 14,
             column: 2,
             reason: "not finite",
@@ -492,7 +491,7 @@ fn nan_and_negative_values_are_bad_values() {
     l[13] = "10,0,-2".into();
     assert!(matches!(
         read_err(&join(&l)),
-        TekscanError::BadValue {
+        SensorsError::BadValue {
             line: 14,
             column: 3,
             reason: "negative",
@@ -507,7 +506,7 @@ fn wrong_column_count() {
     l[25] = "5,5".into();
     assert_eq!(
         read_err(&join(&l)),
-        TekscanError::WrongColumnCount {
+        SensorsError::WrongColumnCount {
             line: 26,
             frame: 4,
             expected: 3,
@@ -522,7 +521,7 @@ fn truncated_frame_at_end_of_file() {
     let l = &base_lines()[..26];
     assert_eq!(
         read_err(&join(l)),
-        TekscanError::TruncatedFrame {
+        SensorsError::TruncatedFrame {
             line: 27,
             frame_line: 25,
             frame: 4,
@@ -539,7 +538,7 @@ fn blank_frame_block() {
     l.drain(17..19); // remove lines 18, 19
     assert_eq!(
         read_err(&join(&l)),
-        TekscanError::TruncatedFrame {
+        SensorsError::TruncatedFrame {
             line: 18,
             frame_line: 17,
             frame: 2,
@@ -555,7 +554,7 @@ fn extra_row_in_a_frame() {
     l.insert(15, "1,1,1".into()); // a third row in frame 1, line 16
     assert!(matches!(
         read_err(&join(&l)),
-        TekscanError::UnexpectedLine { line: 16, .. }
+        SensorsError::UnexpectedLine { line: 16, .. }
     ));
 }
 
@@ -568,7 +567,7 @@ fn missing_ascii_data() {
     // 28 lines remain; the reader reaches the end of the file looking for the marker.
     assert_eq!(
         read_err(&join(&l)),
-        TekscanError::MissingAsciiData { line: 28 }
+        SensorsError::MissingAsciiData { line: 28 }
     );
 }
 
@@ -585,7 +584,7 @@ fn missing_closing_marker_with_frames_missing_is_truncation() {
     let l = &base_lines()[..24]; // frames 1–3 of the promised 4, no `@@`
     assert_eq!(
         read_err(&join(l)),
-        TekscanError::Truncated {
+        SensorsError::Truncated {
             line: 24,
             expected: 4,
             found: 3
@@ -614,7 +613,7 @@ fn unknown_pressure_unit() {
     l[10] = "UNITS bananas".into();
     let e = read_err(&join(&l));
     assert!(
-        matches!(&e, TekscanError::UnknownUnit { line: 11, key, unit, .. } if key == "UNITS" && unit == "bananas"),
+        matches!(&e, SensorsError::UnknownUnit { line: 11, key, unit, .. } if key == "UNITS" && unit == "bananas"),
         "{e:?}"
     );
 }
@@ -625,7 +624,7 @@ fn spacing_without_unit() {
     l[4] = "ROW_SPACING 2".into();
     assert_eq!(
         read_err(&join(&l)),
-        TekscanError::MissingUnit {
+        SensorsError::MissingUnit {
             line: 5,
             key: "ROW_SPACING".into()
         }
@@ -638,13 +637,13 @@ fn bad_header_value_and_duplicate_key() {
     l[3] = "COLS three".into();
     assert!(matches!(
         read_err(&join(&l)),
-        TekscanError::BadHeaderValue { line: 4, ref key, .. } if key == "COLS"
+        SensorsError::BadHeaderValue { line: 4, ref key, .. } if key == "COLS"
     ));
     let mut l = base_lines();
     l.insert(4, "ROWS 2".into());
     assert!(matches!(
         read_err(&join(&l)),
-        TekscanError::DuplicateKey { line: 5, first_line: 3, ref key } if key == "ROWS"
+        SensorsError::DuplicateKey { line: 5, first_line: 3, ref key } if key == "ROWS"
     ));
 }
 
@@ -655,7 +654,7 @@ fn data_section_without_frames() {
         .cloned()
         .chain(["@@".to_owned()])
         .collect();
-    assert_eq!(read_err(&join(&l)), TekscanError::NoFrames { line: 13 });
+    assert_eq!(read_err(&join(&l)), SensorsError::NoFrameBlock { line: 13 });
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -928,4 +927,222 @@ proptest! {
             prop_assert_eq!(back, Ok(rec));
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Mutation campaign (issue 12): the reader never panics on a mutated or truncated file, and
+// whatever it accepts is finite and inside the documented ranges.
+
+const SAMPLE: &str = include_str!("../../../designs/sample-9811e.asf");
+
+/// Spellings a careless edit or a corrupt export puts where a number stood.
+const EXTREMES: &[&str] = &[
+    "NaN",
+    "nan",
+    "-NaN",
+    "inf",
+    "-inf",
+    "Infinity",
+    "-infinity",
+    "1e308",
+    "-1e308",
+    "1e309",
+    "1e-308",
+    "5e-324",
+    "0",
+    "-0",
+    "-1",
+    "4096",
+    "4097",
+    "1000000000",
+    "1000000001",
+    "9223372036854775807",
+    "-9223372036854775808",
+    "18446744073709551616",
+    "0x10",
+    "1,5",
+    "",
+    "B",
+    "1e",
+    "--1",
+    "+1",
+];
+
+#[derive(Debug, Clone)]
+enum Mutation {
+    DeleteLine(usize),
+    DuplicateLine(usize),
+    /// Replace the k-th number token of line l by `EXTREMES[e]`.
+    ReplaceNumber(usize, usize, usize),
+    /// Scale the k-th number token of line l by 10⁶ (true) or 10⁻⁶ (false).
+    ScaleNumber(usize, usize, bool),
+    DeleteChar(usize),
+    Truncate(usize),
+}
+
+fn arb_mutation() -> impl Strategy<Value = Mutation> {
+    prop_oneof![
+        (0usize..200).prop_map(Mutation::DeleteLine),
+        (0usize..200).prop_map(Mutation::DuplicateLine),
+        (0usize..200, 0usize..8, 0..EXTREMES.len())
+            .prop_map(|(l, k, e)| Mutation::ReplaceNumber(l, k, e)),
+        (0usize..200, 0usize..8, any::<bool>())
+            .prop_map(|(l, k, up)| Mutation::ScaleNumber(l, k, up)),
+        (0usize..4000).prop_map(Mutation::DeleteChar),
+        (0usize..4000).prop_map(Mutation::Truncate),
+    ]
+}
+
+/// Byte ranges of the number tokens of `line` (runs of digits, `.`, `e`, `-`, `+`).
+fn number_tokens(line: &str) -> Vec<(usize, usize)> {
+    let mut out = Vec::new();
+    let b = line.as_bytes();
+    let mut i = 0;
+    while i < b.len() {
+        if b[i].is_ascii_digit() {
+            let mut s = i;
+            if s > 0 && b[s - 1] == b'-' {
+                s -= 1;
+            }
+            let mut e = i;
+            while e < b.len() && (b[e].is_ascii_digit() || matches!(b[e], b'.' | b'e' | b'E')) {
+                e += 1;
+            }
+            out.push((s, e));
+            i = e;
+        } else {
+            i += 1;
+        }
+    }
+    out
+}
+
+fn mutate(text: &str, m: &Mutation) -> String {
+    let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    let n = lines.len();
+    let pick = |l: usize| l % n;
+    match *m {
+        Mutation::DeleteLine(l) => {
+            lines.remove(pick(l));
+        }
+        Mutation::DuplicateLine(l) => {
+            let l = pick(l);
+            let dup = lines[l].clone();
+            lines.insert(l, dup);
+        }
+        Mutation::ReplaceNumber(l, k, e) => {
+            let l = pick(l);
+            let toks = number_tokens(&lines[l]);
+            if let Some(&(s, t)) = toks.get(k % toks.len().max(1)) {
+                lines[l].replace_range(s..t, EXTREMES[e]);
+            }
+        }
+        Mutation::ScaleNumber(l, k, up) => {
+            let l = pick(l);
+            let toks = number_tokens(&lines[l]);
+            if let Some(&(s, t)) = toks.get(k % toks.len().max(1)) {
+                if let Ok(v) = lines[l][s..t].parse::<f64>() {
+                    let scaled = if up { v * 1e6 } else { v * 1e-6 };
+                    lines[l].replace_range(s..t, &scaled.to_string());
+                }
+            }
+        }
+        Mutation::DeleteChar(c) | Mutation::Truncate(c) => {
+            let mut joined = lines.join("\n");
+            joined.push('\n');
+            let c = c % joined.len();
+            if matches!(m, Mutation::Truncate(_)) {
+                joined.truncate(c);
+            } else {
+                joined.remove(c);
+            }
+            return joined;
+        }
+    }
+    let mut joined = lines.join("\n");
+    joined.push('\n');
+    joined
+}
+
+/// What an accepted recording must satisfy: every number finite and inside its range.
+fn check_accepted(rec: &TekscanRecording) -> Result<(), TestCaseError> {
+    let h = rec.header();
+    prop_assert!(h.rows >= 1 && h.rows <= tekscan::MAX_SENSEL_COUNT_PER_SIDE);
+    prop_assert!(h.cols >= 1 && h.cols <= tekscan::MAX_SENSEL_COUNT_PER_SIDE);
+    for s in [h.row_spacing_mm, h.col_spacing_mm] {
+        prop_assert!((tekscan::SPACING_RANGE_MM[0]..=tekscan::SPACING_RANGE_MM[1]).contains(&s));
+    }
+    if let Some(a) = h.sensel_area_mm2 {
+        prop_assert!(a > 0.0 && a <= tekscan::MAX_SENSEL_AREA_MM2);
+    }
+    for f in rec.frames() {
+        prop_assert_eq!(f.values.len(), h.rows * h.cols);
+        prop_assert!(f.number.abs() <= tekscan::MAX_FRAME_NUMBER);
+        prop_assert!(f.time_s.is_none_or(f64::is_finite));
+        for v in f.values.iter().flatten() {
+            prop_assert!(v.is_finite() && *v >= 0.0 && *v <= tekscan::MAX_VALUE_KPA);
+        }
+    }
+    // Downstream stages take it without panicking either.
+    if let Ok(seq) = rec.to_sequence_any_unit() {
+        let _ = map_metrics::compute(&seq, &MetricsSettings::default());
+    }
+    let _ = tekscan::parse(&tekscan::write(rec));
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(600))]
+
+    #[test]
+    fn mutated_sample_reads_or_fails_cleanly(m in arb_mutation()) {
+        let text = mutate(SAMPLE, &m);
+        if let Ok(rec) = tekscan::parse(&text) {
+            check_accepted(&rec)?;
+        }
+    }
+
+    #[test]
+    fn two_mutations_read_or_fail_cleanly(a in arb_mutation(), b in arb_mutation()) {
+        let text = mutate(&mutate(SAMPLE, &a), &b);
+        if let Ok(rec) = tekscan::parse(&text) {
+            check_accepted(&rec)?;
+        }
+    }
+}
+
+#[test]
+fn header_numbers_outside_their_ranges_are_refused_with_the_range() {
+    for (from, to, needle) in [
+        ("ROWS 16", "ROWS 5000", "≤ 4096"),
+        ("COLS 6", "COLS 100000000000", "≤ 4096"),
+        ("ROW_SPACING 0.508 cm", "ROW_SPACING 5e7 cm", "1000 mm"),
+        ("SENSEL_AREA 0.258 cm2", "SENSEL_AREA 1e30 cm2", "10⁶ mm²"),
+        ("SECONDS_PER_FRAME 0.01", "SECONDS_PER_FRAME 1e9", "86400"),
+        ("NOISE_THRESHOLD 2", "NOISE_THRESHOLD -2", "[0, 1e6]"),
+        (
+            "START_FRAME 1",
+            "START_FRAME -9223372036854775808",
+            "±1000000000",
+        ),
+        ("Frame 1\r\n", "Frame 9223372036854775807\r\n", "1000000000"),
+        ("0,0,1.63,1.63,0,0", "0,0,1e300,1.63,0,0", "10⁶ kPa"),
+    ] {
+        assert!(SAMPLE.contains(from), "{from}");
+        let text = SAMPLE.replacen(from, to, 1);
+        let e = read_err(&text).to_string();
+        assert!(e.contains(needle), "{to}: {e}");
+    }
+}
+
+#[test]
+fn the_range_messages_name_the_constants_values() {
+    // The messages are static text; this keeps them in step with the constants.
+    assert_eq!(tekscan::MAX_SENSEL_COUNT_PER_SIDE, 4096);
+    assert_eq!(tekscan::SPACING_RANGE_MM, [1e-3, 1e3]);
+    assert_eq!(tekscan::MAX_SENSEL_AREA_MM2, 1e6);
+    assert_eq!(tekscan::MAX_SECONDS_PER_FRAME, 86_400.0);
+    assert_eq!(tekscan::MAX_FRAME_NUMBER, 1_000_000_000);
+    assert_eq!(tekscan::MAX_NOISE_THRESHOLD, 1e6);
+    assert_eq!(tekscan::MAX_VALUE_KPA, 1e6);
 }
