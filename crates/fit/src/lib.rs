@@ -84,6 +84,9 @@
 //! precompression) or over the branch the power law describes (plus, for comparison, over the
 //! whole curve as a one-sided contact).
 
+#![warn(missing_docs)]
+
+
 use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 

@@ -236,6 +236,8 @@ impl Lattice {
 
     /// Cell index range `[lo, hi)` along one direction that `[a, b]` can reach.
     fn range(a: f64, b: f64, origin: f64, d: f64, n: usize) -> (usize, usize) {
+        // Clamped to [0, n] (NaN → 0: `max` drops it) before the cast, so the index range stays
+        // inside the grid whatever the placement.
         let clamp = |v: f64| v.max(0.0).min(n as f64) as usize;
         (
             clamp(((a - origin) / d).floor()),

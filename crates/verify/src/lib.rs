@@ -10,6 +10,8 @@
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.
 //! * [`bench`]: speed against accuracy, the studies `cuff bench` and `cargo bench` share.
 
+#![warn(missing_docs)]
+
 pub mod bench;
 pub mod error;
 pub mod indent_case;
