@@ -4,7 +4,7 @@
 
 use cuff_fit::{
     fit_all, fit_linear_elasto_gap, fit_power_law, fit_precompression, perfectly_coupled, FitError,
-    PrecompressionFit, Side, SpringPoint,
+    FitStatus, PrecompressionFit, Side, SpringPoint,
 };
 use proptest::prelude::*;
 
@@ -395,6 +395,33 @@ fn spring_models_serialise_with_unit_suffixed_fields() {
     ] {
         assert!(text.contains(field), "{field} missing from {text}");
     }
+}
+
+#[test]
+fn converged_fits_report_it_and_keep_their_json_unchanged() {
+    let xs = sweep(-5e-3, 5e-3, 101);
+    let c = curve(&xs, precompression_force(K1, K2, P));
+    let models = fit_all(&c).expect("fit_all");
+    assert_eq!(models.precompression.status, FitStatus::Converged);
+    for pl in [models.power_law_positive, models.power_law_negative]
+        .into_iter()
+        .flatten()
+    {
+        assert_eq!(pl.status, FitStatus::Converged);
+    }
+    // The status is written only when a budget ran out.
+    let text = ron::to_string(&models).expect("serialise");
+    assert!(!text.contains("status"), "{text}");
+    let exhausted = FitStatus::BudgetExhausted {
+        iterations: cuff_fit::LM_MAX_ITERATIONS,
+    };
+    let pl = cuff_fit::PowerLawFit {
+        status: exhausted,
+        ..models.power_law_positive.expect("branch")
+    };
+    assert!(ron::to_string(&pl)
+        .expect("serialise")
+        .contains("budget_exhausted"));
 }
 
 // ---- errors ----
