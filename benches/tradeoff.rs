@@ -1,17 +1,26 @@
 //! `cargo bench --bench tradeoff [-- --quick]`: the speed/accuracy bench of issue 7 (the same
 //! cases as `cuff bench`), printed as Markdown tables. Progress on stderr. The finite-element
-//! reference is the one embedded in `cuff-verify`; the scenes are this repository's `designs/`.
+//! reference is the one embedded in `cuff-verify`; the scenes are this repository's `designs/`,
+//! embedded (the design space is read from `designs/` under the current directory).
 
 use cuff::verify::bench::{markdown, run, Config};
 use cuff::verify::validate::{BUILTIN_FE_SOURCE, FE_THIN_LAYER_JSON};
-use std::path::Path;
+use std::path::PathBuf;
 
 fn main() {
-    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let quick = std::env::args().any(|a| a == "--quick");
+    let scenes = [
+        ("h3-shank.ron", include_str!("../designs/h3-shank.ron")),
+        ("custom-shank.ron", include_str!("../designs/custom-shank.ron")),
+    ];
     let cfg = Config {
         quick,
-        designs_dir: root.join("designs"),
+        scenes: scenes
+            .iter()
+            .map(|(name, text)| ((*name).to_owned(), (*text).to_owned()))
+            .collect(),
+        // `cargo bench` runs in the package root, the repository's root.
+        space_path: PathBuf::from("designs/h3-shank-space.ron"),
         fe_reference_json: FE_THIN_LAYER_JSON.to_string(),
         fe_reference_name: BUILTIN_FE_SOURCE.to_string(),
         sweep_threads: 2,

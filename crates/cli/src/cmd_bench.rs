@@ -10,12 +10,21 @@ use crate::output::{ensure_dir, write_atomic, write_atomic_with};
 use crate::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
-use cuff_verify::bench::{csv, markdown, run, Config, Report};
+use cuff_verify::bench::{csv, markdown, run, Config, Report, SCENES};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// The source tree's workspace root.
-const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+/// The shipped scenes of the studies ([`SCENES`]), embedded so that `cuff bench` runs from any
+/// directory.
+const EMBEDDED_SCENES: [(&str, &str); 2] = [
+    ("h3-shank.ron", include_str!("../../../designs/h3-shank.ron")),
+    ("custom-shank.ron", include_str!("../../../designs/custom-shank.ron")),
+];
+
+/// The design space of the sweep and space studies, relative to the current directory when no
+/// `--designs` is given (the optimise crate reads a space from a path, so it is not embedded).
+const SPACE_FILE: &str = "h3-shank-space.ron";
+const DEFAULT_DESIGNS_DIR: &str = "designs";
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -28,7 +37,8 @@ pub struct BenchArgs {
     /// A CI-sized run (seconds): fewer cases and resolutions, Balanced as the scene reference
     #[arg(long)]
     pub quick: bool,
-    /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default designs/
+    /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default: the
+    /// built-in scenes and designs/h3-shank-space.ron under the current directory
     #[arg(long)]
     pub designs: Option<PathBuf>,
     /// Folder holding fe_thin_layer.json (or the file); default: the built-in reference
@@ -36,37 +46,55 @@ pub struct BenchArgs {
     pub reference: Option<PathBuf>,
 }
 
-fn first_existing(candidates: Vec<PathBuf>, what: &str, flag: &str) -> Result<PathBuf, Failure> {
-    if let Some(p) = candidates.iter().find(|p| p.exists()) {
-        return Ok(p.clone());
-    }
-    let looked: Vec<String> = candidates
+/// The scenes of the studies: read from `--designs DIR`, else the embedded shipped ones.
+fn scene_texts(designs: Option<&Path>) -> Result<Vec<(String, String)>, Failure> {
+    let Some(dir) = designs else {
+        return Ok(EMBEDDED_SCENES
+            .iter()
+            .map(|(name, text)| ((*name).to_owned(), (*text).to_owned()))
+            .collect());
+    };
+    SCENES
         .iter()
-        .map(|p| format!("  {}", p.display()))
-        .collect();
+        .map(|name| {
+            let path = dir.join(name);
+            std::fs::read_to_string(&path)
+                .map(|text| ((*name).to_owned(), text))
+                .map_err(|e| {
+                    Failure::Input(format!(
+                        "cannot read {}: {e}; --designs DIR must hold {}",
+                        path.display(),
+                        SCENES.join(", ")
+                    ))
+                })
+        })
+        .collect()
+}
+
+/// `h3-shank-space.ron` in `--designs DIR`, else in `designs/` under the current directory.
+fn space_path(designs: Option<&Path>) -> Result<PathBuf, Failure> {
+    let path = designs
+        .unwrap_or(Path::new(DEFAULT_DESIGNS_DIR))
+        .join(SPACE_FILE);
+    if path.exists() {
+        return Ok(path);
+    }
     Err(Failure::Input(format!(
-        "cannot find {what}; looked at\n{}\npass {flag}",
-        looked.join("\n")
+        "cannot find {}: the sweep and design-space studies read {SPACE_FILE} from disk; run \
+         from the repository root (where designs/ is) or pass --designs DIR",
+        path.display()
     )))
 }
 
 pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
-    let designs_dir = first_existing(
-        match &a.designs {
-            Some(d) => vec![d.clone()],
-            None => vec![
-                PathBuf::from("designs"),
-                Path::new(WORKSPACE).join("designs"),
-            ],
-        },
-        "the designs folder",
-        "--designs DIR",
-    )?;
+    let scenes = scene_texts(a.designs.as_deref())?;
+    let space_path = space_path(a.designs.as_deref())?;
     let (fe_reference_name, fe_reference_json) =
         crate::cmd_validate::fe_reference(a.reference.as_deref())?;
     let cfg = Config {
         quick: a.quick,
-        designs_dir,
+        scenes,
+        space_path,
         fe_reference_json,
         fe_reference_name,
         sweep_threads: 2,
@@ -234,4 +262,15 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
     }
     root.present().map_err(err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_scenes_are_the_bench_scenes() {
+        let names: Vec<&str> = EMBEDDED_SCENES.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, SCENES);
+    }
 }

@@ -1,5 +1,5 @@
-//! The verification crate's error type: a case file or a reference that cannot be used, or a
-//! ladder solve that refused its input.
+//! The verification crate's one error type: a case file, a reference or a design that cannot be
+//! used, a bench case that cannot be set up, or a ladder solve that refused its input.
 
 use cuff_foundation::ladder::LadderError;
 use thiserror::Error;
@@ -27,6 +27,22 @@ pub enum VerifyError {
         /// Where the data came from (a file name, or `built-in`).
         source_name: String,
         /// What is wrong with it.
+        reason: String,
+    },
+    /// A design the bench needs is missing or cannot be read.
+    #[error("cannot read {path}: {reason}")]
+    Input {
+        /// The design's file name or path.
+        path: String,
+        /// What went wrong.
+        reason: String,
+    },
+    /// A bench case could not be set up or solved.
+    #[error("case {case}: {reason}")]
+    Case {
+        /// The case (a scene file name, or a study's name for it).
+        case: String,
+        /// What went wrong.
         reason: String,
     },
     /// The ladder refused the case.

@@ -1,0 +1,279 @@
+//! Speed against accuracy (issue 7): the cases that `cuff bench` and `cargo bench` both run.
+//!
+//! Six studies, each a list of rows with an error and a wall time:
+//!
+//! * **indentation** — every rung × {Fast, Balanced, Reference} on the finite-element cases of
+//!   `fe_thin_layer.json` and on Hertz spheres; error `= max(|F/F_ref − 1|, |p/p_ref − 1|,
+//!   |a/a_ref − 1|)` (force, peak pressure, contact half-width).
+//! * **scenes** — each shipped scene, stripped of load cases, spring curves and sensors, × model
+//!   × resolution (the presets and explicit `Cells` grids); error `= max(|peak/peak_ref − 1|,
+//!   |F/F_ref − 1|)` against the same scene and model on the finest grid solved: `Reference`,
+//!   unless its predicted time (the previous grid's, scaled by cells^1.2) exceeds the budget
+//!   ([`Config::scene_budget_s`]; a quick run stops at `Balanced`); time = median of 3 repeats
+//!   of `validate` + `secure` (1 for the finest grid, a solve predicted over 2 s, a quick run).
+//! * **optional blocks** — the same scene with none, each one, and all of its optional blocks.
+//! * **scale** — a one-cuff Winkler scene at growing cell counts; time, peak resident memory
+//!   (`VmHWM`, reset per case through `/proc/self/clear_refs`) and the fitted exponent `t ∝ Nᵅ`.
+//! * **Winkler evaluation** — one [`cuff_foundation::winkler::evaluate`] (gaps, pressures, net
+//!   force and Jacobian) on a large grid at a secured pose, in ns per cell.
+//! * **sweep** — designs per second of the optimiser's sweep at the space's fidelity.
+//! * **presets over a design space** — the secured peak of [`SPACE_DESIGNS`] Latin-hypercube
+//!   designs of `h3-shank-space.ron` (seed [`SPACE_SEED`], the space's search ramp, no load
+//!   cases) at each of [`SPACE_SIZES`], against the same design at the finest: the two shipped
+//!   scenes alone are two points of a family whose contact patches vary much more.
+//!
+//! This module measures and formats; it never prints (progress goes through a callback) and
+//! writes no files.
+
+use crate::validate::parse_fe_cases;
+use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
+use cuff_foundation::ladder::{auto, Body, Indenter};
+use cuff_foundation::winkler;
+use cuff_foundation::{Fidelity as LadderFidelity, Model};
+use cuff_optimise::space::DesignSpace;
+use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
+use cuff_strap::scene::{cell_counts_for_size, parse_scene, validate, Dof, Resolution, SceneFile};
+use cuff_strap::securing::{secure, Solution};
+use serde::Serialize;
+use std::fmt::Write as _;
+use crate::VerifyError;
+use std::path::PathBuf;
+use std::time::Instant;
+
+mod indentation;
+mod report;
+mod scale;
+mod scenes;
+mod space;
+
+pub use indentation::{indentation, IndentRow};
+pub use report::{csv, markdown};
+pub use scale::{fit_exponent, scale, winkler_eval, EvalRow, ScaleRow};
+pub use scenes::{
+    fronts, optional_blocks, scenes, BlockRow, CellSize, FrontRow, SceneRow, SCENE_MODELS,
+    SCENE_SIZES, SCENE_SIZES_QUICK, SCENES,
+};
+pub use space::{space_presets, sweep, SpaceRow, SweepRow, SPACE_DESIGNS, SPACE_SEED, SPACE_SIZES};
+
+/// What to run.
+#[derive(Debug, Clone)]
+pub struct Config {
+    /// A CI-sized run: fewer resolutions, `Balanced` as the scene reference, small scale cases.
+    pub quick: bool,
+    /// `(file name, RON text)` of the scenes of the studies, [`SCENES`] (the CLI embeds the
+    /// shipped ones, or reads them from `--designs DIR`).
+    pub scenes: Vec<(String, String)>,
+    /// Where `h3-shank-space.ron` is: the optimise crate parses a design space from a path
+    /// today ([`DesignSpace::from_path`], which resolves the space's base scene beside it), so
+    /// this one design is still read from disk, by that crate.
+    pub space_path: PathBuf,
+    /// The text of a `fe_thin_layer.json`-shaped reference (the embedded one by default:
+    /// [`crate::validate::FE_THIN_LAYER_JSON`]).
+    pub fe_reference_json: String,
+    /// Where that text came from, for messages.
+    pub fe_reference_name: String,
+    /// Threads for the sweep (the issue's target is stated on 2 cores).
+    pub sweep_threads: usize,
+}
+
+impl Config {
+    /// Longest predicted solve the scene study attempts (s); finer grids are skipped.
+    pub fn scene_budget_s(&self) -> f64 {
+        if self.quick {
+            2.0
+        } else {
+            30.0
+        }
+    }
+}
+
+/// Everything measured.
+#[derive(Debug, Clone, Serialize)]
+pub struct Report {
+    pub quick: bool,
+    /// Logical cores of the machine; timings were taken while other jobs shared them.
+    pub cores: usize,
+    pub indentation: Vec<IndentRow>,
+    pub scenes: Vec<SceneRow>,
+    pub fronts: Vec<FrontRow>,
+    pub optional_blocks: Vec<BlockRow>,
+    pub scale: Vec<ScaleRow>,
+    /// Least-squares `α` of `time ∝ cellsᵅ` over the scale rows.
+    pub scale_exponent: f64,
+    pub winkler_eval: Vec<EvalRow>,
+    pub sweep: SweepRow,
+    /// Study (g): the sizes over designs of `h3-shank-space.ron`.
+    pub space_presets: Vec<SpaceRow>,
+    /// Designs of the sample and the reference size of study (g).
+    pub space_designs: usize,
+    pub space_reference: String,
+    pub total_seconds: f64,
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// The `q`-quantile by nearest rank: the `⌈q n⌉`-th smallest (NaN for no values).
+fn nearest_rank(mut v: Vec<f64>, q: f64) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1));
+    v.get(k - 1).copied().unwrap_or(f64::NAN)
+}
+
+fn rel(value: f64, reference: f64) -> f64 {
+    value / reference - 1.0
+}
+
+fn fidelity_name(f: Resolution) -> String {
+    match f {
+        Resolution::Fast => "Fast".into(),
+        Resolution::Balanced => "Balanced".into(),
+        Resolution::Reference => "Reference".into(),
+        Resolution::Cells { arc, axial } => format!("Cells({arc}x{axial})"),
+    }
+}
+
+fn ladder_fidelity_name(f: LadderFidelity) -> &'static str {
+    f.name()
+}
+
+fn model_name(m: Model) -> &'static str {
+    match m {
+        Model::Auto => "Auto",
+        Model::Winkler => "Winkler",
+        Model::Pasternak => "Pasternak",
+        Model::LayeredElastic => "LayeredElastic",
+        Model::HalfSpace => "HalfSpace",
+    }
+}
+
+/// The scene `file` of [`Config::scenes`], parsed.
+fn read_scene(cfg: &Config, file: &str) -> Result<SceneFile, VerifyError> {
+    let text = cfg
+        .scenes
+        .iter()
+        .find(|(name, _)| name == file)
+        .map(|(_, text)| text)
+        .ok_or_else(|| VerifyError::Input {
+            path: file.to_owned(),
+            reason: "the bench was given no such scene".to_owned(),
+        })?;
+    parse_scene(text, file).map_err(|e| VerifyError::Case {
+        case: file.into(),
+        reason: e.to_string(),
+    })
+}
+
+fn stripped(raw: &SceneFile) -> SceneFile {
+    let mut s = raw.clone();
+    s.load_cases.clear();
+    s.spring_curves = None;
+    s.sensors.clear();
+    s
+}
+
+/// Validate and solve `raw` `repeats` times: (median seconds, last solution, cells).
+fn timed_solve(
+    raw: &SceneFile,
+    file: &str,
+    repeats: usize,
+) -> Result<(f64, Solution, usize), VerifyError> {
+    timed_solve_at(raw, file, None, repeats)
+}
+
+/// As [`timed_solve`], with every cuff's grid set from a cell size when one is given (the
+/// presets' rule, [`cell_counts_for_size`]; a preset's own size goes through the preset).
+fn timed_solve_at(
+    raw: &SceneFile,
+    file: &str,
+    size: Option<CellSize>,
+    repeats: usize,
+) -> Result<(f64, Solution, usize), VerifyError> {
+    let mut raw = raw.clone();
+    let explicit = match size {
+        Some(sz) => match sz.preset() {
+            Some(f) => {
+                raw.fidelity = f;
+                None
+            }
+            None => Some(sz),
+        },
+        None => None,
+    };
+    let mut times = Vec::with_capacity(repeats);
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        let mut scene = validate(&raw, file).map_err(|e| VerifyError::Case {
+            case: file.into(),
+            reason: e.to_string(),
+        })?;
+        if let Some(sz) = explicit {
+            for c in &mut scene.cuffs {
+                (c.n_arc, c.n_axial) = cell_counts_for_size(&c.surface, sz.metres());
+            }
+            // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
+            scene.fidelity = LadderFidelity::Balanced;
+        }
+        let sol = secure(&scene);
+        times.push(t.elapsed().as_secs_f64());
+        last = Some((sol, scene.total_cells()));
+    }
+    let (sol, cells) = last.ok_or_else(|| VerifyError::Case {
+        case: file.into(),
+        reason: "no repeat ran".into(),
+    })?;
+    Ok((median(times), sol, cells))
+}
+
+fn peak_and_force(sol: &Solution) -> (f64, f64) {
+    let peak = sol
+        .cuffs
+        .iter()
+        .map(|c| c.metrics.peak_pa)
+        .fold(0.0, f64::max);
+    let force = sol.cuffs.iter().map(|c| c.metrics.normal_force_sum_n).sum();
+    (peak, force)
+}
+
+/// Run every study.
+pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError> {
+    let start = Instant::now();
+    let indentation = indentation(cfg, progress)?;
+    let (scale_rows, scale_exponent) = scale(cfg, progress)?;
+    let winkler_eval = winkler_eval(cfg, progress)?;
+    let optional_blocks = optional_blocks(cfg, progress)?;
+    let sweep = sweep(cfg, progress)?;
+    let scenes = scenes(cfg, progress)?;
+    let fronts = fronts(&scenes);
+    let (space_presets, space_designs, space_reference) = space_presets(cfg, progress)?;
+    Ok(Report {
+        quick: cfg.quick,
+        cores: std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        indentation,
+        scenes,
+        fronts,
+        optional_blocks,
+        scale: scale_rows,
+        scale_exponent,
+        winkler_eval,
+        space_presets,
+        space_designs,
+        space_reference,
+        sweep,
+        total_seconds: start.elapsed().as_secs_f64(),
+    })
+}
+
