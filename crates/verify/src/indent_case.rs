@@ -17,6 +17,21 @@
 //! Cylinder = plane strain, results per unit length. Depth is measured at the first-contact
 //! point; the cylinder and sphere are exact circles. Parse → [`IndentCase::validate`] (the only
 //! place units convert) → [`solve`].
+//!
+//! ## Ranges
+//!
+//! Every number must be finite and inside a physical range, or the case is refused with the
+//! range in the message; outside these ranges the number is a typo (a unit slip of 10³ or a
+//! stray digit), not an experiment, and the solvers are not built for it:
+//!
+//! | field | range | why |
+//! |---|---|---|
+//! | `radius_mm` | [`RADIUS_RANGE_MM`]: 1 µm – 10 m | indenters from a probe tip to a limb-sized cylinder |
+//! | `youngs_modulus_kpa` | [`MODULUS_RANGE_KPA`]: 1 Pa – 1 TPa | the softest gels to diamond |
+//! | `poisson` | (−1, 0.5) | linear compressible elasticity |
+//! | `thickness_mm` | [`THICKNESS_RANGE_MM`]: 1 µm – 10 m | coatings to bulk blocks |
+//! | `depth_mm` | [`DEPTH_RANGE_MM`]: 1 nm – 10 m, and below the total thickness and the radius | |
+//! | layers | 1 to [`MAX_LAYERS`] | a bonded stack, not a mesh |
 
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
@@ -32,29 +47,59 @@ use cuff_foundation::{Fidelity, Model};
 const MM: f64 = 1e-3;
 const KPA: f64 = 1e3;
 
+/// Indenter radii accepted (mm): a 1 µm probe tip to a 10 m cylinder.
+pub const RADIUS_RANGE_MM: [f64; 2] = [1e-3, 1e4];
+/// Young's moduli accepted (kPa): 1 Pa (the softest gels) to 1 TPa (diamond).
+pub const MODULUS_RANGE_KPA: [f64; 2] = [1e-3, 1e9];
+/// Layer thicknesses accepted (mm): 1 µm to 10 m.
+pub const THICKNESS_RANGE_MM: [f64; 2] = [1e-3, 1e4];
+/// Indentation depths accepted (mm): 1 nm to 10 m (and below the thickness and the radius).
+pub const DEPTH_RANGE_MM: [f64; 2] = [1e-6, 1e4];
+/// Most layers a bonded stack may have.
+pub const MAX_LAYERS: usize = 64;
+
 /// Indenter as written in the case file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub enum IndenterSpec {
-    Cylinder { radius_mm: f64 },
-    Sphere { radius_mm: f64 },
-    FlatPunch { radius_mm: f64 },
+    /// A rigid cylinder pressed along its side (plane strain; forces per unit length).
+    Cylinder {
+        /// Radius (mm).
+        radius_mm: f64,
+    },
+    /// A rigid sphere.
+    Sphere {
+        /// Radius (mm).
+        radius_mm: f64,
+    },
+    /// A rigid flat-ended cylindrical punch.
+    FlatPunch {
+        /// Radius (mm).
+        radius_mm: f64,
+    },
 }
 
 /// One layer as written in the case file.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct LayerSpec {
+    /// Young's modulus (kPa).
     pub youngs_modulus_kpa: f64,
+    /// Poisson's ratio.
     pub poisson: f64,
+    /// Thickness (mm).
     pub thickness_mm: f64,
 }
 
 /// Body as written in the case file.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub enum BodySpec {
+    /// Layers bonded to each other and to a rigid base, top first.
     BondedLayers(Vec<LayerSpec>),
+    /// An elastic half-space.
     HalfSpace {
+        /// Young's modulus (kPa).
         youngs_modulus_kpa: f64,
+        /// Poisson's ratio.
         poisson: f64,
     },
 }
@@ -71,11 +116,16 @@ fn default_fidelity() -> Fidelity {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IndentCase {
+    /// The indenter.
     pub indenter: IndenterSpec,
+    /// The body indented.
     pub body: BodySpec,
+    /// Indentation depth (mm).
     pub depth_mm: f64,
+    /// The model rung (default `Auto`).
     #[serde(default = "default_model")]
     pub model: Model,
+    /// The fidelity (default `Balanced`).
     #[serde(default = "default_fidelity")]
     pub fidelity: Fidelity,
 }
@@ -87,23 +137,23 @@ pub struct IndentResult {
     pub model: String,
     /// Why that rung (for `Auto`), or "requested".
     pub model_reason: String,
-    /// Sphere and punch: force [N].
+    /// Sphere and punch: force (N).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_n: Option<f64>,
-    /// Cylinder: force per unit length [N/m].
+    /// Cylinder: force per unit length (N/m).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_per_length_n_per_m: Option<f64>,
-    /// Peak contact pressure [kPa].
+    /// Peak contact pressure (kPa).
     pub p_max_kpa: f64,
-    /// Sphere and punch: contact radius [mm].
+    /// Sphere and punch: contact radius (mm).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_radius_mm: Option<f64>,
-    /// Cylinder: contact half-width [mm].
+    /// Cylinder: contact half-width (mm).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub contact_half_width_mm: Option<f64>,
     /// Pressure through the centre, `[[x_mm, p_kpa], ...]`.
     pub profile: Vec<[f64; 2]>,
-    /// Wall time of the solve [s].
+    /// Wall time of the solve (s).
     pub solve_seconds: f64,
     /// How the contact solve ended (`"Converged"`, `"MaxIterations"` or `"NoContact"` in JSON).
     pub status: SolveStatus,
@@ -111,14 +161,15 @@ pub struct IndentResult {
     pub iterations: usize,
 }
 
-fn positive(field: &str, value: f64) -> Result<f64, VerifyError> {
-    if value.is_finite() && value > 0.0 {
+/// `value` finite and within `[lo, hi]`; the message gives the range and its unit.
+fn in_range(field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, VerifyError> {
+    if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
     } else {
         Err(VerifyError::InvalidField {
             field: field.into(),
             value,
-            valid: "a finite number > 0".into(),
+            valid: format!("a finite number in [{lo}, {hi}] {unit}"),
         })
     }
 }
@@ -146,35 +197,39 @@ impl IndentCase {
     pub fn validate(&self) -> Result<ValidCase, VerifyError> {
         let indenter = match self.indenter {
             IndenterSpec::Cylinder { radius_mm } => Indenter::Cylinder {
-                radius_m: positive("indenter.radius_mm", radius_mm)? * MM,
+                radius_m: in_range("indenter.radius_mm", radius_mm, RADIUS_RANGE_MM, "mm")? * MM,
             },
             IndenterSpec::Sphere { radius_mm } => Indenter::Sphere {
-                radius_m: positive("indenter.radius_mm", radius_mm)? * MM,
+                radius_m: in_range("indenter.radius_mm", radius_mm, RADIUS_RANGE_MM, "mm")? * MM,
             },
             IndenterSpec::FlatPunch { radius_mm } => Indenter::FlatPunch {
-                radius_m: positive("indenter.radius_mm", radius_mm)? * MM,
+                radius_m: in_range("indenter.radius_mm", radius_mm, RADIUS_RANGE_MM, "mm")? * MM,
             },
         };
         let body = match &self.body {
             BodySpec::BondedLayers(layers) => {
-                if layers.is_empty() {
+                if layers.is_empty() || layers.len() > MAX_LAYERS {
                     return Err(VerifyError::InvalidField {
                         field: "body.BondedLayers".into(),
-                        value: 0.0,
-                        valid: "at least one layer".into(),
+                        value: layers.len() as f64,
+                        valid: format!("1 to {MAX_LAYERS} layers"),
                     });
                 }
                 let mut out = Vec::with_capacity(layers.len());
                 for (i, l) in layers.iter().enumerate() {
                     out.push(Layer {
-                        youngs_modulus_pa: positive(
+                        youngs_modulus_pa: in_range(
                             &format!("body.BondedLayers[{i}].youngs_modulus_kpa"),
                             l.youngs_modulus_kpa,
+                            MODULUS_RANGE_KPA,
+                            "kPa",
                         )? * KPA,
                         poisson: poisson(&format!("body.BondedLayers[{i}].poisson"), l.poisson)?,
-                        thickness_m: positive(
+                        thickness_m: in_range(
                             &format!("body.BondedLayers[{i}].thickness_mm"),
                             l.thickness_mm,
+                            THICKNESS_RANGE_MM,
+                            "mm",
                         )? * MM,
                     });
                 }
@@ -184,14 +239,16 @@ impl IndentCase {
                 youngs_modulus_kpa,
                 poisson: nu,
             } => Body::HalfSpace {
-                youngs_modulus_pa: positive(
+                youngs_modulus_pa: in_range(
                     "body.HalfSpace.youngs_modulus_kpa",
                     *youngs_modulus_kpa,
+                    MODULUS_RANGE_KPA,
+                    "kPa",
                 )? * KPA,
                 poisson: poisson("body.HalfSpace.poisson", *nu)?,
             },
         };
-        let depth_m = positive("depth_mm", self.depth_mm)? * MM;
+        let depth_m = in_range("depth_mm", self.depth_mm, DEPTH_RANGE_MM, "mm")? * MM;
         let total = body.total_thickness_m();
         if depth_m >= total {
             return Err(VerifyError::InvalidField {
@@ -343,6 +400,77 @@ mod tests {
             IndentCase::from_ron("IndentCase(nonsense)"),
             Err(VerifyError::Parse(_))
         ));
+    }
+
+    #[test]
+    fn numbers_outside_their_physical_range_are_refused_with_the_range() {
+        for (from, to, field) in [
+            ("radius_mm: 50.0", "radius_mm: 1e300", "indenter.radius_mm"),
+            ("radius_mm: 50.0", "radius_mm: 1e-9", "indenter.radius_mm"),
+            (
+                "youngs_modulus_kpa: 1000.0",
+                "youngs_modulus_kpa: 1e15",
+                "body.BondedLayers[0].youngs_modulus_kpa",
+            ),
+            (
+                "thickness_mm: 5.0",
+                "thickness_mm: 1e7",
+                "body.BondedLayers[0].thickness_mm",
+            ),
+            ("depth_mm: 0.5", "depth_mm: 1e-300", "depth_mm"),
+            ("depth_mm: 0.5", "depth_mm: inf", "depth_mm"),
+            ("depth_mm: 0.5", "depth_mm: NaN", "depth_mm"),
+        ] {
+            let bad = ISSUE_EXAMPLE.replace(from, to);
+            match IndentCase::from_ron(&bad).and_then(|c| c.validate()) {
+                Err(VerifyError::InvalidField {
+                    field: f, valid, ..
+                }) => {
+                    assert_eq!(f, field, "{to}");
+                    assert!(valid.contains('['), "{to}: {valid}");
+                }
+                other => panic!("{to}: expected InvalidField, got {other:?}"),
+            }
+        }
+        let many = format!(
+            "IndentCase(indenter: Sphere(radius_mm: 10.0), body: BondedLayers([{}]), depth_mm: 0.1)",
+            vec!["(youngs_modulus_kpa: 100.0, poisson: 0.3, thickness_mm: 1.0)"; MAX_LAYERS + 1].join(",")
+        );
+        assert!(IndentCase::from_ron(&many)
+            .and_then(|c| c.validate())
+            .is_err());
+    }
+
+    #[test]
+    fn mutated_numbers_validate_or_fail_without_panicking() {
+        // Every number of the example replaced by each extreme: validation answers, never panics,
+        // and what it accepts is finite SI.
+        let extremes = [
+            "NaN",
+            "inf",
+            "-inf",
+            "1e308",
+            "-1e308",
+            "1e-308",
+            "0.0",
+            "-0.0",
+            "-1.0",
+            "1e6",
+            "1e-6",
+            "0.5",
+            "0.4999999",
+        ];
+        let numbers = ["50.0", "1000.0", "0.30", "5.0", "0.5"];
+        for n in numbers {
+            for e in extremes {
+                let text = ISSUE_EXAMPLE.replacen(n, e, 1);
+                if let Ok(v) = IndentCase::from_ron(&text).and_then(|c| c.validate()) {
+                    assert!(v.depth_m.is_finite() && v.depth_m > 0.0, "{text}");
+                    assert!(v.indenter.radius_m().is_finite(), "{text}");
+                    assert!(v.body.total_thickness_m().is_finite(), "{text}");
+                }
+            }
+        }
     }
 
     #[test]

@@ -63,17 +63,23 @@ pub const THESIS_TABLE_8_1_RATIOS: [(&str, &str, f64); 6] = [
 /// One line of the validation table.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ValidationRow {
+    /// The case's name.
     pub case: String,
+    /// The model rung.
     pub model: String,
     /// `force` [N or N/m], `p_max` / `p_mean` [Pa], `contact_half_width` [m].
     pub quantity: String,
+    /// The engine's value.
     pub value: f64,
+    /// The reference value.
     pub reference: f64,
     /// `value/reference − 1`.
     pub rel_error: f64,
     /// `None`: reported only.
     pub tolerance: Option<f64>,
+    /// Whether `|rel_error|` is within the tolerance (true when there is none).
     pub pass: bool,
+    /// Wall time of the solve (s).
     pub seconds: f64,
     /// The thesis' published ratio to Hertz for this model and quantity, where it has one.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -271,14 +277,23 @@ pub fn thesis_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError
 /// One finite-element case of `fe_thin_layer.json`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FeCase {
+    /// The case's name.
     pub name: String,
+    /// Cylinder radius (m).
     pub radius_m: f64,
+    /// Layer thickness (m).
     pub thickness_m: f64,
+    /// Layer Young's modulus (Pa).
     pub youngs_modulus_pa: f64,
+    /// Layer Poisson's ratio.
     pub poisson: f64,
+    /// Indentation depth (m).
     pub depth_m: f64,
+    /// Reference force per unit length (N/m).
     pub force_per_length_n_per_m: f64,
+    /// Reference peak pressure (Pa).
     pub p_max_pa: f64,
+    /// Reference contact half-width (m).
     pub contact_half_width_m: f64,
 }
 

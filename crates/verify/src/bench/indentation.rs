@@ -5,17 +5,23 @@ use super::*;
 /// One indentation solve against its reference.
 #[derive(Debug, Clone, Serialize)]
 pub struct IndentRow {
+    /// The case's name in its reference.
     pub case: String,
     /// `FE` or `Hertz`.
     pub reference: String,
     /// The rung; `Auto→X` names the one `Auto` picked.
     pub model: String,
+    /// The ladder fidelity (`Fast`, `Balanced`, `Reference`).
     pub fidelity: String,
+    /// `F/F_ref − 1`.
     pub force_error: f64,
+    /// `p/p_ref − 1` (peak pressure).
     pub peak_error: f64,
+    /// `a/a_ref − 1` (contact half-width).
     pub width_error: f64,
     /// Largest of the three, absolute.
     pub error: f64,
+    /// Median wall time of the solve (ms).
     pub time_ms: f64,
     /// The finite-element solve's wall time, where the reference has one.
     pub fe_wall_s: Option<f64>,
@@ -171,4 +177,3 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
     }
     Ok(rows)
 }
-

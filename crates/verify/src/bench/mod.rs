@@ -26,6 +26,7 @@
 //! writes no files.
 
 use crate::validate::parse_fe_cases;
+use crate::VerifyError;
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::winkler;
@@ -36,7 +37,6 @@ use cuff_strap::scene::{cell_counts_for_size, parse_scene, validate, Dof, Resolu
 use cuff_strap::securing::{secure, Solution};
 use serde::Serialize;
 use std::fmt::Write as _;
-use crate::VerifyError;
 use std::path::PathBuf;
 use std::time::Instant;
 
@@ -50,8 +50,8 @@ pub use indentation::{indentation, IndentRow};
 pub use report::{csv, markdown};
 pub use scale::{fit_exponent, scale, winkler_eval, EvalRow, ScaleRow};
 pub use scenes::{
-    fronts, optional_blocks, scenes, BlockRow, CellSize, FrontRow, SceneRow, SCENE_MODELS,
-    SCENE_SIZES, SCENE_SIZES_QUICK, SCENES,
+    fronts, optional_blocks, scenes, BlockRow, CellSize, FrontRow, SceneRow, SCENES, SCENE_MODELS,
+    SCENE_SIZES, SCENE_SIZES_QUICK,
 };
 pub use space::{space_presets, sweep, SpaceRow, SweepRow, SPACE_DESIGNS, SPACE_SEED, SPACE_SIZES};
 
@@ -90,23 +90,33 @@ impl Config {
 /// Everything measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct Report {
+    /// A quick (CI-sized) run.
     pub quick: bool,
     /// Logical cores of the machine; timings were taken while other jobs shared them.
     pub cores: usize,
+    /// Study (a): indentation against FE and Hertz.
     pub indentation: Vec<IndentRow>,
+    /// Study (b): scenes × model × resolution.
     pub scenes: Vec<SceneRow>,
+    /// Where the presets sit on each scene model's front.
     pub fronts: Vec<FrontRow>,
+    /// Study (c): the optional blocks.
     pub optional_blocks: Vec<BlockRow>,
+    /// Study (d): the scale cases.
     pub scale: Vec<ScaleRow>,
     /// Least-squares `α` of `time ∝ cellsᵅ` over the scale rows.
     pub scale_exponent: f64,
+    /// Study (e): one Winkler evaluation.
     pub winkler_eval: Vec<EvalRow>,
+    /// Study (f): the sweep's throughput.
     pub sweep: SweepRow,
     /// Study (g): the sizes over designs of `h3-shank-space.ron`.
     pub space_presets: Vec<SpaceRow>,
     /// Designs of the sample and the reference size of study (g).
     pub space_designs: usize,
+    /// The reference size of study (g).
     pub space_reference: String,
+    /// Wall time of the whole run (s).
     pub total_seconds: f64,
 }
 
@@ -276,4 +286,3 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError>
         total_seconds: start.elapsed().as_secs_f64(),
     })
 }
-

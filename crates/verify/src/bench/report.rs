@@ -270,4 +270,3 @@ pub fn csv(r: &Report) -> Vec<(String, String)> {
     ));
     out
 }
-

@@ -6,11 +6,17 @@ use super::*;
 /// One scale case.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScaleRow {
+    /// Cells of the cuff grid.
     pub cells: usize,
+    /// Cells around the arc.
     pub n_arc: usize,
+    /// Cells along the axis.
     pub n_axial: usize,
+    /// Whether the securing solve converged.
     pub converged: bool,
+    /// Wall time of validate + secure (ms).
     pub time_ms: f64,
+    /// Secured peak pressure (kPa).
     pub peak_kpa: f64,
     /// Peak resident memory of the process during this case (MiB), where Linux reports it.
     pub peak_rss_mib: Option<f64>,
@@ -19,12 +25,17 @@ pub struct ScaleRow {
 /// Cost of one Winkler evaluation.
 #[derive(Debug, Clone, Serialize)]
 pub struct EvalRow {
+    /// Cells of the grid.
     pub cells: usize,
+    /// Cells in contact at the secured pose.
     pub active_cells: usize,
+    /// Threads of the evaluation.
     pub threads: usize,
+    /// Evaluations timed.
     pub repeats: usize,
     /// Median wall time of one evaluation divided by the number of cells.
     pub ns_per_cell: f64,
+    /// Median wall time of one evaluation divided by the number of cells in contact.
     pub ns_per_active_cell: f64,
 }
 
@@ -172,4 +183,3 @@ pub fn winkler_eval(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<EvalRow
     }
     Ok(rows)
 }
-

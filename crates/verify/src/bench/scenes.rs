@@ -6,32 +6,46 @@ use super::*;
 /// One scene solve against the same scene and model at the reference resolution.
 #[derive(Debug, Clone, Serialize)]
 pub struct SceneRow {
+    /// The scene's file name.
     pub scene: String,
+    /// The model asked for.
     pub model: String,
     /// The rung each cuff was solved with (differs from `model` for `Auto`).
     pub models_used: String,
+    /// The resolution solved.
     pub resolution: String,
+    /// The resolution the errors are measured against.
     pub reference_resolution: String,
+    /// Cells over all cuffs.
     pub cells: usize,
+    /// Whether the securing solve converged.
     pub converged: bool,
+    /// Secured peak pressure over the cuffs (kPa).
     pub peak_kpa: f64,
+    /// Sum of the cuffs' normal forces (N).
     pub force_n: f64,
+    /// `peak/peak_ref − 1`.
     pub peak_error: f64,
+    /// `F/F_ref − 1`.
     pub force_error: f64,
     /// `max(|peak_error|, |force_error|)`.
     pub error: f64,
     /// Median over `repeats` of parse-free validate + solve.
     pub time_ms: f64,
+    /// Repeats timed.
     pub repeats: usize,
 }
 
 /// The cost of one optional block of a scene.
 #[derive(Debug, Clone, Serialize)]
 pub struct BlockRow {
+    /// The scene's file name.
     pub scene: String,
+    /// The resolution solved.
     pub resolution: String,
     /// `none`, `load_cases`, `spring_curves`, `sensors` or `all`.
     pub blocks: String,
+    /// Wall time of validate + solve (ms).
     pub time_ms: f64,
     /// `time_ms` minus the time of the scene with no optional block.
     pub extra_ms: f64,
@@ -40,7 +54,9 @@ pub struct BlockRow {
 /// Where each preset sits on a scene model's front.
 #[derive(Debug, Clone, Serialize)]
 pub struct FrontRow {
+    /// The scene's file name.
     pub scene: String,
+    /// The model.
     pub model: String,
     /// The quickest resolution within 10 % of the reference (and its time).
     pub quickest_within_10pct: String,
@@ -50,16 +66,18 @@ pub struct FrontRow {
     pub pareto: Vec<String>,
 }
 
-/// The resolutions of the scene study, coarse to fine.
 /// A resolution of the scene study: a target cell size, applied to every cuff of a scene by the
 /// presets' rule (so that one size means the same on cuffs of different arc length).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CellSize {
+    /// Cell size around the arc (mm).
     pub arc_mm: f64,
+    /// Cell size along the axis (mm).
     pub axial_mm: f64,
 }
 
 impl CellSize {
+    /// A cell size of `arc_mm × axial_mm`.
     pub const fn new(arc_mm: f64, axial_mm: f64) -> Self {
         CellSize { arc_mm, axial_mm }
     }
@@ -276,7 +294,10 @@ pub fn fronts(rows: &[SceneRow]) -> Vec<FrontRow> {
 }
 
 /// (c) The same scene with and without each optional block.
-pub fn optional_blocks(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<BlockRow>, VerifyError> {
+pub fn optional_blocks(
+    cfg: &Config,
+    progress: &dyn Fn(&str),
+) -> Result<Vec<BlockRow>, VerifyError> {
     let file = SCENES[0];
     let full = read_scene(cfg, file)?;
     let res = if cfg.quick {
@@ -313,4 +334,3 @@ pub fn optional_blocks(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<Bloc
     }
     Ok(rows)
 }
-

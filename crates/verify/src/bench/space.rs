@@ -5,23 +5,32 @@ use super::*;
 /// Sweep throughput.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepRow {
+    /// The space's file name.
     pub space: String,
+    /// The fidelity the sweep ran at.
     pub fidelity: String,
+    /// Designs evaluated.
     pub designs: usize,
+    /// Threads of the sweep.
     pub threads: usize,
+    /// Wall time of the sweep (s).
     pub seconds: f64,
+    /// `designs / seconds`.
     pub designs_per_second: f64,
 }
 
 /// One cell size over the design-space sample (study g).
 #[derive(Debug, Clone, Serialize)]
 pub struct SpaceRow {
+    /// The cell size, labelled.
     pub size: String,
     /// Designs that converged at this size and at the reference size.
     pub designs: usize,
     /// Largest, 90th-percentile (nearest rank) and median `|peak / peak_ref − 1|` over them.
     pub worst_error: f64,
+    /// 90th-percentile (nearest rank) error.
     pub p90_error: f64,
+    /// Median error.
     pub median_error: f64,
     /// Median solve time (`secure`, ms).
     pub median_ms: f64,
@@ -68,8 +77,9 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, VerifyEr
     })
 }
 
-/// Designs of study (g), and the seed of their Latin hypercube.
+/// Designs of study (g).
 pub const SPACE_DESIGNS: usize = 24;
+/// Seed of the Latin hypercube of study (g).
 pub const SPACE_SEED: u64 = 7;
 
 /// The cell sizes of study (g), coarse to fine; the finest is its reference.
@@ -151,4 +161,3 @@ pub fn space_presets(
     let reference = sizes.last().map(|s| s.label()).unwrap_or_default();
     Ok((rows, designs, reference))
 }
-
