@@ -67,7 +67,7 @@ pub struct ValidationRow {
     pub case: String,
     /// The model rung.
     pub model: String,
-    /// `force` [N or N/m], `p_max` / `p_mean` [Pa], `contact_half_width` [m].
+    /// `force` (N or N/m), `p_max` / `p_mean` (Pa), `contact_half_width` (m).
     pub quantity: String,
     /// The engine's value.
     pub value: f64,
