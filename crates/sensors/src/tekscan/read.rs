@@ -74,10 +74,27 @@ struct RawEntry {
     value: String,
 }
 
+/// The header lines up to `ASCII_DATA @@`, sorted into known keys (canonical name) and the
+/// other keys (as written).
+struct RawHeader {
+    known: Vec<(&'static str, RawEntry)>,
+    other: Vec<(String, String)>,
+    /// Index into the lines, and line number, of `ASCII_DATA @@`.
+    end_idx: usize,
+    end_line: usize,
+}
+
 fn parse_header(
     lines: &[(usize, &str)],
     last_line: usize,
 ) -> Result<(TekscanHeader, usize), SensorsError> {
+    let raw = collect_header(lines, last_line)?;
+    let end_idx = raw.end_idx;
+    Ok((header_from_entries(raw)?, end_idx + 1))
+}
+
+/// Stage 1: the header lines, each key once.
+fn collect_header(lines: &[(usize, &str)], last_line: usize) -> Result<RawHeader, SensorsError> {
     let mut known: Vec<(&'static str, RawEntry)> = Vec::new();
     let mut other = Vec::new();
     let mut end = None;
@@ -123,6 +140,22 @@ fn parse_header(
     let Some((end_idx, end_line)) = end else {
         return Err(SensorsError::MissingAsciiData { line: last_line });
     };
+    Ok(RawHeader {
+        known,
+        other,
+        end_idx,
+        end_line,
+    })
+}
+
+/// Stage 2: every known key's value parsed and range-checked.
+fn header_from_entries(raw: RawHeader) -> Result<TekscanHeader, SensorsError> {
+    let RawHeader {
+        known,
+        other,
+        end_line,
+        ..
+    } = raw;
     let get = |k: &str| known.iter().find(|(kk, _)| *kk == k).map(|(_, e)| e);
     let require = |k: &'static str| {
         get(k).ok_or(SensorsError::MissingKey {
@@ -196,24 +229,21 @@ fn parse_header(
         .transpose()?
         .unwrap_or(false);
 
-    Ok((
-        TekscanHeader {
-            rows,
-            cols,
-            row_spacing_mm,
-            col_spacing_mm,
-            sensel_area_mm2,
-            units,
-            seconds_per_frame,
-            noise_threshold,
-            start_frame,
-            end_frame,
-            mirror_row,
-            mirror_col,
-            other,
-        },
-        end_idx + 1,
-    ))
+    Ok(TekscanHeader {
+        rows,
+        cols,
+        row_spacing_mm,
+        col_spacing_mm,
+        sensel_area_mm2,
+        units,
+        seconds_per_frame,
+        noise_threshold,
+        start_frame,
+        end_frame,
+        mirror_row,
+        mirror_col,
+        other,
+    })
 }
 
 fn bad(e: &RawEntry, key: &str, expected: &'static str) -> SensorsError {
@@ -443,17 +473,32 @@ fn parse_frames(
     if let Some(&(line, _)) = lines[i..].iter().find(|(_, raw)| !raw.trim().is_empty()) {
         warnings.push(ReadWarning::TrailingContent { line });
     }
+    check_frame_count(header, frames.len(), end_line, last_line, cut_off, warnings)?;
+    set_frame_times(header, &mut frames);
+    Ok(frames)
+}
+
+/// The closing `@@` and the frame count against START_FRAME/END_FRAME: warnings, or an error
+/// when the file looks cut short (see the module docs).
+fn check_frame_count(
+    header: &TekscanHeader,
+    found: usize,
+    end_line: Option<usize>,
+    last_line: usize,
+    cut_off: bool,
+    warnings: &mut Vec<ReadWarning>,
+) -> Result<(), SensorsError> {
     let promised = match (header.start_frame, header.end_frame) {
         (Some(s), Some(e)) => usize::try_from(e - s + 1).ok(),
         _ => None,
     };
     match end_line {
         Some(line) => {
-            if let Some(expected) = promised.filter(|&p| p != frames.len()) {
+            if let Some(expected) = promised.filter(|&p| p != found) {
                 warnings.push(ReadWarning::FrameCountMismatch {
                     line,
                     expected,
-                    found: frames.len(),
+                    found,
                 });
             }
         }
@@ -461,28 +506,33 @@ fn parse_frames(
             if cut_off {
                 return Err(SensorsError::CutOffLine { line: last_line });
             }
-            if let Some(expected) = promised.filter(|&p| p > frames.len()) {
+            if let Some(expected) = promised.filter(|&p| p > found) {
                 return Err(SensorsError::Truncated {
                     line: last_line,
                     expected,
-                    found: frames.len(),
+                    found,
                 });
             }
             warnings.push(ReadWarning::MissingEndMarker { line: last_line });
-            if let Some(expected) = promised.filter(|&p| p != frames.len()) {
+            if let Some(expected) = promised.filter(|&p| p != found) {
                 warnings.push(ReadWarning::FrameCountMismatch {
                     line: last_line,
                     expected,
-                    found: frames.len(),
+                    found,
                 });
             }
         }
     }
+    Ok(())
+}
+
+/// Frame times: the elapsed-time field when numeric, else from SECONDS_PER_FRAME.
+fn set_frame_times(header: &TekscanHeader, frames: &mut [TekscanFrame]) {
     // Frame times: elapsed-time field if numeric, else from SECONDS_PER_FRAME.
     let first = header
         .start_frame
         .unwrap_or_else(|| frames.first().map_or(0, |f| f.number));
-    for f in &mut frames {
+    for f in frames.iter_mut() {
         let elapsed = f
             .extra_fields
             .first()
@@ -494,7 +544,6 @@ fn parse_frames(
                 .map(|spf| (f.number - first) as f64 * spf)
         });
     }
-    Ok(frames)
 }
 
 fn parse_frame_header(line: usize, t: &str) -> Result<(i64, Vec<String>), SensorsError> {
