@@ -29,8 +29,26 @@ pub struct IndentRow {
     pub speedup_vs_fe: Option<f64>,
 }
 
-/// (a) Indentation: every rung × fidelity against FE and Hertz.
-pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRow>, VerifyError> {
+/// One reference of the indentation study: the case and its reference `(F, p, a)`.
+struct Ref {
+    name: String,
+    label: &'static str,
+    indenter: Indenter,
+    body: Body,
+    depth_m: f64,
+    force: f64,
+    p_max: f64,
+    half_width: f64,
+    fe_wall_s: Option<f64>,
+}
+
+/// Smallest solve time a speed-up is divided by (s), so a too-quick-to-time solve gives a
+/// finite speed-up.
+const MIN_TIMED_S: f64 = 1e-9;
+
+/// The finite-element cases of the reference (every fourth in a quick run), with their FE wall
+/// times.
+fn fe_refs(cfg: &Config) -> Result<Vec<Ref>, VerifyError> {
     let fe_cases = parse_fe_cases(&cfg.fe_reference_json, &cfg.fe_reference_name).map_err(|e| {
         VerifyError::Input {
             path: cfg.fe_reference_name.clone(),
@@ -49,35 +67,6 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
                     .collect()
             })
             .unwrap_or_default();
-    let fidelities: &[LadderFidelity] = if cfg.quick {
-        &[LadderFidelity::Fast, LadderFidelity::Balanced]
-    } else {
-        &[
-            LadderFidelity::Fast,
-            LadderFidelity::Balanced,
-            LadderFidelity::Reference,
-        ]
-    };
-    let models = [
-        Model::Winkler,
-        Model::Pasternak,
-        Model::LayeredElastic,
-        Model::HalfSpace,
-        Model::Auto,
-    ];
-    let repeats = if cfg.quick { 1 } else { 3 };
-    // (case name, reference label, validated case builder input, reference (F, p, a), FE wall)
-    struct Ref {
-        name: String,
-        label: &'static str,
-        indenter: Indenter,
-        body: Body,
-        depth_m: f64,
-        force: f64,
-        p_max: f64,
-        half_width: f64,
-        fe_wall_s: Option<f64>,
-    }
     let mut refs = Vec::new();
     for (i, fe) in fe_cases.iter().enumerate() {
         if cfg.quick && i % 4 != 0 {
@@ -96,8 +85,13 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
             fe_wall_s: fe_wall.get(i).copied().flatten(),
         });
     }
-    // Hertz spheres on half-spaces (Johnson §4.2): a = √(Rδ), F = 4/3 E* √R δ^{3/2},
-    // p₀ = 3F/(2πa²), E* = E/(1 − ν²).
+    Ok(refs)
+}
+
+/// Hertz spheres on half-spaces (Johnson §4.2): `a = √(Rδ)`, `F = 4/3 E* √R δ^{3/2}`,
+/// `p₀ = 3F/(2πa²)`, `E* = E/(1 − ν²)`.
+fn hertz_refs() -> Vec<Ref> {
+    let mut refs = Vec::new();
     for (name, r, d, e, nu) in [
         (
             "hertz_sphere_R100_d1_nu0.30",
@@ -126,52 +120,80 @@ pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRo
             fe_wall_s: None,
         });
     }
+    refs
+}
+
+/// One rung at one fidelity on one reference, timed over `repeats`; `None` when the rung does
+/// not apply to the body (a layer rung on a half-space is not a point of the trade).
+fn indent_row(r: &Ref, model: Model, fid: LadderFidelity, repeats: usize) -> Option<IndentRow> {
+    let case = ValidCase {
+        indenter: r.indenter,
+        body: r.body.clone(),
+        depth_m: r.depth_m,
+        model,
+        fidelity: fid,
+    };
+    let mut times = Vec::new();
+    let mut solved = None;
+    for _ in 0..repeats {
+        let t = Instant::now();
+        let s = solve_with(&case, model);
+        times.push(t.elapsed().as_secs_f64());
+        solved = Some(s);
+    }
+    let Some(Ok(s)) = solved else { return None };
+    let label = if model == Model::Auto {
+        let (m, _) = auto::choose(&case.indenter, &case.body, case.depth_m, fid);
+        format!("Auto→{}", m.name())
+    } else {
+        model.name().to_string()
+    };
+    let fe_err = rel(s.force, r.force);
+    let pe = rel(s.p_max_pa, r.p_max);
+    let we = rel(s.contact_half_width_m, r.half_width);
+    let t = median(times);
+    Some(IndentRow {
+        case: r.name.clone(),
+        reference: r.label.into(),
+        model: label,
+        fidelity: ladder_fidelity_name(fid).into(),
+        force_error: fe_err,
+        peak_error: pe,
+        width_error: we,
+        error: fe_err.abs().max(pe.abs()).max(we.abs()),
+        time_ms: t * 1e3,
+        fe_wall_s: r.fe_wall_s,
+        speedup_vs_fe: r.fe_wall_s.map(|w| w / t.max(MIN_TIMED_S)),
+    })
+}
+
+/// (a) Indentation: every rung × fidelity against FE and Hertz.
+pub fn indentation(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<IndentRow>, VerifyError> {
+    let fidelities: &[LadderFidelity] = if cfg.quick {
+        &[LadderFidelity::Fast, LadderFidelity::Balanced]
+    } else {
+        &[
+            LadderFidelity::Fast,
+            LadderFidelity::Balanced,
+            LadderFidelity::Reference,
+        ]
+    };
+    let models = [
+        Model::Winkler,
+        Model::Pasternak,
+        Model::LayeredElastic,
+        Model::HalfSpace,
+        Model::Auto,
+    ];
+    let repeats = if cfg.quick { 1 } else { 3 };
+    let mut refs = fe_refs(cfg)?;
+    refs.extend(hertz_refs());
     let mut rows = Vec::new();
     for r in &refs {
         progress(&format!("indentation: {}", r.name));
         for &fid in fidelities {
             for &model in &models {
-                let case = ValidCase {
-                    indenter: r.indenter,
-                    body: r.body.clone(),
-                    depth_m: r.depth_m,
-                    model,
-                    fidelity: fid,
-                };
-                let mut times = Vec::new();
-                let mut solved = None;
-                for _ in 0..repeats {
-                    let t = Instant::now();
-                    let s = solve_with(&case, model);
-                    times.push(t.elapsed().as_secs_f64());
-                    solved = Some(s);
-                }
-                // A rung that does not apply to the body (a layer rung on a half-space) is not
-                // a point of the trade: skip it.
-                let Some(Ok(s)) = solved else { continue };
-                let label = if model == Model::Auto {
-                    let (m, _) = auto::choose(&case.indenter, &case.body, case.depth_m, fid);
-                    format!("Auto→{}", m.name())
-                } else {
-                    model.name().to_string()
-                };
-                let fe_err = rel(s.force, r.force);
-                let pe = rel(s.p_max_pa, r.p_max);
-                let we = rel(s.contact_half_width_m, r.half_width);
-                let t = median(times);
-                rows.push(IndentRow {
-                    case: r.name.clone(),
-                    reference: r.label.into(),
-                    model: label,
-                    fidelity: ladder_fidelity_name(fid).into(),
-                    force_error: fe_err,
-                    peak_error: pe,
-                    width_error: we,
-                    error: fe_err.abs().max(pe.abs()).max(we.abs()),
-                    time_ms: t * 1e3,
-                    fe_wall_s: r.fe_wall_s,
-                    speedup_vs_fe: r.fe_wall_s.map(|w| w / t.max(1e-9)),
-                });
+                rows.extend(indent_row(r, model, fid, repeats));
             }
         }
     }

@@ -14,6 +14,14 @@ fn opt(x: Option<f64>, digits: usize) -> String {
 /// The report as Markdown tables.
 pub fn markdown(r: &Report) -> String {
     let mut s = String::new();
+    markdown_scenes(&mut s, r);
+    markdown_space_and_indentation(&mut s, r);
+    markdown_costs(&mut s, r);
+    s
+}
+
+/// The machine line, the scene study and the presets on each front.
+fn markdown_scenes(s: &mut String, r: &Report) {
     let _ = writeln!(
         s,
         "Measured on {} cores shared with other jobs (timings under load){}.\n",
@@ -60,6 +68,10 @@ pub fn markdown(r: &Report) -> String {
             f.pareto.join(", ")
         );
     }
+}
+
+/// The presets over the design space, and the indentation study.
+fn markdown_space_and_indentation(s: &mut String, r: &Report) {
     let _ = writeln!(
         s,
         "\n### Presets over {} designs of h3-shank-space.ron (|peak error| against {})\n",
@@ -101,6 +113,10 @@ pub fn markdown(r: &Report) -> String {
             opt(x.speedup_vs_fe, 0)
         );
     }
+}
+
+/// The optional blocks, the scale study, the Winkler evaluation and the sweep.
+fn markdown_costs(s: &mut String, r: &Report) {
     let _ = writeln!(s, "\n### Pay only for what the scene names\n");
     let _ = writeln!(
         s,
@@ -167,7 +183,6 @@ pub fn markdown(r: &Report) -> String {
         w.space, w.fidelity, w.designs, w.threads, w.seconds, w.designs_per_second
     );
     let _ = writeln!(s, "\nWhole bench: {:.1} s.", r.total_seconds);
-    s
 }
 
 /// The report as CSV files `(file name, contents)`.
