@@ -174,7 +174,7 @@ pub fn half_space_cylinder_under_load(
 }
 
 /// Hertz rows: two spheres and a cylinder on half-spaces.
-pub fn hertz_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub(crate) fn hertz_rows(fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
     let mut rows = Vec::new();
     for (name, r, d, e, nu) in [
         ("hertz_sphere_R100_d1_nu0.30", 0.1, 1e-3, 1e6, 0.3),
@@ -360,7 +360,7 @@ pub fn parse_fe_cases(text: &str, source_name: &str) -> Result<Vec<FeCase>, Veri
 }
 
 /// Every model on every finite-element case.
-pub fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub(crate) fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
     let mut rows = Vec::new();
     for fe in cases {
         let reference = Reference {

@@ -9,7 +9,7 @@
 //!   × resolution (the presets and explicit `Cells` grids); error `= max(|peak/peak_ref − 1|,
 //!   |F/F_ref − 1|)` against the same scene and model on the finest grid solved: `Reference`,
 //!   unless its predicted time (the previous grid's, scaled by cells^1.2) exceeds the budget
-//!   ([`Config::scene_budget_s`]; a quick run stops at `Balanced`); time = median of 3 repeats
+//!   (30 s, 2 s in a quick run; a quick run stops at `Balanced`); time = median of 3 repeats
 //!   of `validate` + `secure` (1 for the finest grid, a solve predicted over 2 s, a quick run).
 //! * **optional blocks** — the same scene with none, each one, and all of its optional blocks.
 //! * **scale** — a one-cuff Winkler scene at growing cell counts; time, peak resident memory
@@ -48,7 +48,7 @@ mod space;
 
 pub use indentation::{indentation, IndentRow};
 pub use report::{csv, markdown};
-pub use scale::{fit_exponent, scale, winkler_eval, EvalRow, ScaleRow};
+pub use scale::{scale, winkler_eval, EvalRow, ScaleRow};
 pub use scenes::{
     fronts, optional_blocks, scenes, BlockRow, CellSize, FrontRow, SceneRow, SCENES, SCENE_MODELS,
     SCENE_SIZES, SCENE_SIZES_QUICK,
@@ -78,7 +78,7 @@ pub struct Config {
 
 impl Config {
     /// Longest predicted solve the scene study attempts (s); finer grids are skipped.
-    pub fn scene_budget_s(&self) -> f64 {
+    pub(crate) fn scene_budget_s(&self) -> f64 {
         if self.quick {
             2.0
         } else {

@@ -102,7 +102,7 @@ pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f6
 }
 
 /// Least-squares slope of `ln t` against `ln N`.
-pub fn fit_exponent(rows: &[ScaleRow]) -> f64 {
+pub(crate) fn fit_exponent(rows: &[ScaleRow]) -> f64 {
     let pts: Vec<(f64, f64)> = rows
         .iter()
         .map(|r| ((r.cells as f64).ln(), r.time_ms.max(1e-6).ln()))
