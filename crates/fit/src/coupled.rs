@@ -70,7 +70,8 @@ pub fn perfectly_coupled(
 fn balance_on_curve(p: &Prepared, load_n: f64) -> Option<f64> {
     let g: Vec<f64> = p.f.iter().map(|f| f + load_n).collect();
     let n = p.x.len();
-    // Start at the sample nearest x = 0.
+    // Start at the sample nearest x = 0. Every index below is < n: `i0` comes from 0..n and
+    // `step` only returns neighbours inside 0..n.
     let i0 = (0..n).min_by(|&i, &j| p.x[i].abs().total_cmp(&p.x[j].abs()))?;
     if g[i0] == 0.0 {
         return Some(p.x[i0]);

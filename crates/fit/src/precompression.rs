@@ -140,6 +140,7 @@ impl Prefix {
         p
     }
 
+    /// Callers pass `a ≤ b ≤ n`; the prefix vectors hold n + 1 entries.
     fn sums(&self, a: usize, b: usize) -> Sums {
         Sums {
             n: self.n[b] - self.n[a],

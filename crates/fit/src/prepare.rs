@@ -102,6 +102,9 @@ pub(crate) fn check_flat(p: &Prepared) -> Result<(), FitError> {
 }
 
 /// Both sides of the secured state must be sampled and pushed back.
+///
+/// `p` comes from [`prepare`], which refuses curves with fewer distinct displacements than the
+/// model needs (≥ 2): `p.x` is never empty, so its first and last elements exist.
 pub(crate) fn check_two_sided(p: &Prepared) -> Result<(), FitError> {
     let tol_x = X_REL_TOL * p.x_scale;
     let tol_f = RESTORING_REL_TOL * p.f_scale;

@@ -136,6 +136,8 @@ fn median(mut v: Vec<f64>) -> f64 {
 /// The `q`-quantile by nearest rank: the `⌈q n⌉`-th smallest (NaN for no values).
 fn nearest_rank(mut v: Vec<f64>, q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
+    // The cast saturates (NaN → 0) and the clamp keeps k in 1..=len; `get` answers NaN for no
+    // values.
     let k = ((q * v.len() as f64).ceil() as usize).clamp(1, v.len().max(1));
     v.get(k - 1).copied().unwrap_or(f64::NAN)
 }
