@@ -17,8 +17,14 @@ use std::path::{Path, PathBuf};
 /// The shipped scenes of the studies ([`SCENES`]), embedded so that `cuff bench` runs from any
 /// directory.
 const EMBEDDED_SCENES: [(&str, &str); 2] = [
-    ("h3-shank.ron", include_str!("../../../designs/h3-shank.ron")),
-    ("custom-shank.ron", include_str!("../../../designs/custom-shank.ron")),
+    (
+        "h3-shank.ron",
+        include_str!("../../../designs/h3-shank.ron"),
+    ),
+    (
+        "custom-shank.ron",
+        include_str!("../../../designs/custom-shank.ron"),
+    ),
 ];
 
 /// The design space of the sweep and space studies, relative to the current directory when no
@@ -142,8 +148,38 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
         )
         .map_err(err)?;
     let panels = root.split_evenly((1, 2));
-    // (model, time ms, error). Indentation: per model and fidelity, the worst error over the
-    // FE cases against the median time (one point per preset, comparable across models).
+    let indent = indentation_points(r);
+    let scenes: Vec<(String, f64, f64)> = r
+        .scenes
+        .iter()
+        .map(|x| (x.model.clone(), x.time_ms, x.error))
+        .collect();
+    let models = [
+        "Winkler",
+        "Pasternak",
+        "LayeredElastic",
+        "HalfSpace",
+        "Auto",
+    ];
+    for (panel, (title, pts)) in panels.iter().zip([
+        (
+            "indentation: worst error over the FE cases, per preset",
+            &indent,
+        ),
+        (
+            "scenes: max(peak, force) error vs own finest grid (which is drawn at 1e-5)",
+            &scenes,
+        ),
+    ]) {
+        draw_panel(panel, title, pts, &models)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// (model, time ms, error) of the indentation study: per model and fidelity, the worst error
+/// over the FE cases against the median time (one point per preset, comparable across models).
+fn indentation_points(r: &Report) -> Vec<(String, f64, f64)> {
     let mut indent: Vec<(String, f64, f64)> = Vec::new();
     let mut keys: Vec<(String, String)> = Vec::new();
     for x in r.indentation.iter().filter(|x| x.reference == "FE") {
@@ -169,98 +205,87 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
             indent.push((m, t, worst));
         }
     }
-    let scenes: Vec<(String, f64, f64)> = r
-        .scenes
+    indent
+}
+
+/// One panel of `pareto.png`: the points of each model and its front, log axes.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    pts: &[(String, f64, f64)],
+    models: &[&str],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let finite: Vec<&(String, f64, f64)> = pts
         .iter()
-        .map(|x| (x.model.clone(), x.time_ms, x.error))
+        .filter(|p| p.1.is_finite() && p.2.is_finite())
         .collect();
-    let models = [
-        "Winkler",
-        "Pasternak",
-        "LayeredElastic",
-        "HalfSpace",
-        "Auto",
-    ];
-    for (panel, (title, pts)) in panels.iter().zip([
-        (
-            "indentation: worst error over the FE cases, per preset",
-            &indent,
-        ),
-        (
-            "scenes: max(peak, force) error vs own finest grid (which is drawn at 1e-5)",
-            &scenes,
-        ),
-    ]) {
-        let finite: Vec<&(String, f64, f64)> = pts
+    let t_min = finite
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-4);
+    let t_max = finite.iter().map(|p| p.1).fold(t_min * 10.0, f64::max);
+    let e_max = finite
+        .iter()
+        .map(|p| p.2)
+        .fold(ERROR_FLOOR * 10.0, f64::max);
+    let mut ch = ChartBuilder::on(panel)
+        .caption(title, (FONT, 15))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(
+            (t_min * 0.5..t_max * 2.0).log_scale(),
+            (ERROR_FLOOR * 0.5..e_max * 30.0).log_scale(),
+        )
+        .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("solve time (ms)")
+        .y_desc("relative error")
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    for (i, m) in models.iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        let mut mine: Vec<(f64, f64)> = finite
             .iter()
-            .filter(|p| p.1.is_finite() && p.2.is_finite())
+            .filter(|p| p.0 == *m)
+            .map(|p| (p.1, p.2.max(ERROR_FLOOR)))
             .collect();
-        let t_min = finite
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::INFINITY, f64::min)
-            .max(1e-4);
-        let t_max = finite.iter().map(|p| p.1).fold(t_min * 10.0, f64::max);
-        let e_max = finite
-            .iter()
-            .map(|p| p.2)
-            .fold(ERROR_FLOOR * 10.0, f64::max);
-        let mut ch = ChartBuilder::on(panel)
-            .caption(title, (FONT, 15))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(64)
-            .build_cartesian_2d(
-                (t_min * 0.5..t_max * 2.0).log_scale(),
-                (ERROR_FLOOR * 0.5..e_max * 30.0).log_scale(),
-            )
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("solve time (ms)")
-            .y_desc("relative error")
-            .label_style((FONT, 12))
-            .axis_desc_style((FONT, 14))
-            .draw()
-            .map_err(err)?;
-        for (i, m) in models.iter().enumerate() {
-            let colour = Palette99::pick(i).to_rgba();
-            let mut mine: Vec<(f64, f64)> = finite
-                .iter()
-                .filter(|p| p.0 == *m)
-                .map(|p| (p.1, p.2.max(ERROR_FLOOR)))
-                .collect();
-            if mine.is_empty() {
-                continue;
-            }
-            ch.draw_series(
-                mine.iter()
-                    .map(|&(t, e)| Circle::new((t, e), 4, colour.filled())),
-            )
-            .map_err(err)?
-            .label(*m)
-            .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
-            // The front: sorted by time, keep each point more accurate than every quicker one.
-            mine.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut front = Vec::new();
-            let mut best = f64::INFINITY;
-            for (t, e) in mine {
-                if e < best {
-                    best = e;
-                    front.push((t, e));
-                }
-            }
-            ch.draw_series(LineSeries::new(front, colour.stroke_width(2)))
-                .map_err(err)?;
+        if mine.is_empty() {
+            continue;
         }
-        ch.configure_series_labels()
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        ch.draw_series(
+            mine.iter()
+                .map(|&(t, e)| Circle::new((t, e), 4, colour.filled())),
+        )
+        .map_err(err)?
+        .label(*m)
+        .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
+        // The front: sorted by time, keep each point more accurate than every quicker one.
+        mine.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut front = Vec::new();
+        let mut best = f64::INFINITY;
+        for (t, e) in mine {
+            if e < best {
+                best = e;
+                front.push((t, e));
+            }
+        }
+        ch.draw_series(LineSeries::new(front, colour.stroke_width(2)))
             .map_err(err)?;
     }
-    root.present().map_err(err)?;
+    ch.configure_series_labels()
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
     Ok(())
 }
 
