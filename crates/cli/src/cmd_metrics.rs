@@ -208,29 +208,61 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
     init_fonts()?;
     let series = &r.series;
     let timed = series.iter().all(|f| f.time_s.is_some());
-    let t = |i: usize| -> f64 {
-        match series[i].time_s {
+    // One abscissa per frame: its time, or its index when some frame has none.
+    let ts: Vec<f64> = series
+        .iter()
+        .enumerate()
+        .map(|(i, f)| match f.time_s {
             Some(t) if timed => t,
             _ => i as f64,
-        }
-    };
-    let (t0, t1) = (t(0), t(series.len() - 1));
+        })
+        .collect();
+    let t0 = ts.first().copied().unwrap_or(0.0);
+    let t1 = ts.last().copied().unwrap_or(t0);
     let t1 = if t1 > t0 { t1 } else { t0 + 1.0 };
-    let x_desc = if timed { "time (s)" } else { "frame" };
+    let axis = TimeAxis {
+        ts: &ts,
+        range: (t0, t1),
+        desc: if timed { "time (s)" } else { "frame" },
+    };
 
     let root = BitMapBackend::new(path, (1200, 560)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
     let (left, right) = root.split_horizontally(760);
     let (top, bottom) = left.split_vertically(265);
+    draw_pressure(&top, series, &axis, unit)?;
+    draw_active_area(&bottom, series, &axis)?;
+    draw_cop(&right, grid, series)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
 
+/// The time axis shared by the two left panels.
+struct TimeAxis<'a> {
+    ts: &'a [f64],
+    range: (f64, f64),
+    desc: &'static str,
+}
+
+type Panel<'a> = DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>;
+
+/// Mean active and peak pressure per frame.
+fn draw_pressure(
+    top: &Panel,
+    series: &[map_metrics::FrameSample],
+    axis: &TimeAxis,
+    unit: &str,
+) -> Result<()> {
+    let (t0, t1) = axis.range;
+    let (ts, x_desc) = (axis.ts, axis.desc);
     // pressure over time: mean active and peak per frame
     let pmax = series
         .iter()
         .filter_map(|f| f.peak_pressure_kpa)
         .fold(0.0f64, f64::max)
         .max(1e-9);
-    let mut chart = ChartBuilder::on(&top)
+    let mut chart = ChartBuilder::on(top)
         .margin(10)
         .x_label_area_size(34)
         .y_label_area_size(60)
@@ -246,8 +278,9 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
         .map_err(err)?;
     let line = |f: fn(&map_metrics::FrameSample) -> Option<f64>| {
         // no contact: the pressure is drawn as 0
-        (0..series.len())
-            .map(|i| (t(i), f(&series[i]).unwrap_or(0.0)))
+        ts.iter()
+            .zip(series)
+            .map(|(&t, s)| (t, f(s).unwrap_or(0.0)))
             .collect::<Vec<_>>()
     };
     chart
@@ -275,8 +308,19 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
         .draw()
         .map_err(err)?;
 
+    Ok(())
+}
+
+/// Active area per frame.
+fn draw_active_area(
+    bottom: &Panel,
+    series: &[map_metrics::FrameSample],
+    axis: &TimeAxis,
+) -> Result<()> {
+    let (t0, t1) = axis.range;
+    let (ts, x_desc) = (axis.ts, axis.desc);
     // active area over time
-    let mut chart = ChartBuilder::on(&bottom)
+    let mut chart = ChartBuilder::on(bottom)
         .margin(10)
         .x_label_area_size(40)
         .y_label_area_size(60)
@@ -292,11 +336,18 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
         .map_err(err)?;
     chart
         .draw_series(LineSeries::new(
-            (0..series.len()).map(|i| (t(i), 100.0 * series[i].active_fraction)),
+            ts.iter()
+                .zip(series)
+                .map(|(&t, s)| (t, 100.0 * s.active_fraction)),
             RGBColor(0, 130, 60).stroke_width(2),
         ))
         .map_err(err)?;
 
+    Ok(())
+}
+
+/// CoP scatter on the sensor outline.
+fn draw_cop(right: &Panel, grid: &SensorGrid, series: &[map_metrics::FrameSample]) -> Result<()> {
     // CoP scatter on the sensor outline; row 0 at the top, as the file lists the rows
     // Equal mm per pixel on both axes: pad the shorter side of the outline.
     let [w, h] = grid.extent_mm();
@@ -307,7 +358,7 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
     let mm_per_px = (1.08 * w / plot_w).max(1.08 * h / plot_h);
     let (half_x, half_y) = (0.5 * plot_w * mm_per_px, 0.5 * plot_h * mm_per_px);
     let (cx, cy) = (0.5 * w, 0.5 * h);
-    let mut chart = ChartBuilder::on(&right)
+    let mut chart = ChartBuilder::on(right)
         .caption("centre of pressure", (FONT, 16))
         .margin(margin)
         .x_label_area_size(x_area)
@@ -351,6 +402,5 @@ fn picture(path: &Path, grid: &SensorGrid, r: &MapReport, unit: &str, title: &st
                 .map(|[x, y]| Circle::new((x, y), 3, BLUE.mix(0.6).filled())),
         )
         .map_err(err)?;
-    root.present().map_err(err)?;
     Ok(())
 }
