@@ -87,13 +87,7 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
 
     let da = 2.0 * half_arc / ba as f64;
     let dz = 2.0 * half_w / bz as f64;
-    let colour = |kpa: f64| -> RGBColor {
-        if kpa <= 0.0 {
-            RGBColor(225, 225, 225)
-        } else {
-            ViridisRGB.get_color_normalized((kpa / pmax_kpa) as f32, 0.0, 1.0)
-        }
-    };
+    let colour = |kpa: f64| heat_colour(kpa, pmax_kpa);
     chart
         .draw_series((0..bz).flat_map(|j| {
             let bins = &bins;
@@ -109,29 +103,7 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
         .map_err(err)?;
 
     // 32 mmHg contour: bin edges separating above from not-above, and the domain boundary.
-    let above = |i: usize, j: usize| bins[j * ba + i] * 1e-3 > thr_kpa;
-    let mut segs: Vec<[(f64, f64); 2]> = Vec::new();
-    for j in 0..bz {
-        for i in 0..ba {
-            let x0 = -half_arc + i as f64 * da;
-            let y0 = -half_w + j as f64 * dz;
-            let a = above(i, j);
-            let right_differs = if i + 1 < ba { a != above(i + 1, j) } else { a };
-            let up_differs = if j + 1 < bz { a != above(i, j + 1) } else { a };
-            if right_differs {
-                segs.push([(x0 + da, y0), (x0 + da, y0 + dz)]);
-            }
-            if up_differs {
-                segs.push([(x0, y0 + dz), (x0 + da, y0 + dz)]);
-            }
-            if i == 0 && a {
-                segs.push([(x0, y0), (x0, y0 + dz)]);
-            }
-            if j == 0 && a {
-                segs.push([(x0, y0), (x0 + da, y0)]);
-            }
-        }
-    }
+    let segs = contour_segments(&bins, (ba, bz), (half_arc, half_w), thr_kpa);
     let contour_style = ShapeStyle {
         color: RGBColor(255, 60, 60).to_rgba(),
         filled: false,
@@ -182,9 +154,68 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
         .draw()
         .map_err(err)?;
 
-    // colour bar: kPa on the left axis, mmHg on the right
+    draw_colour_bar(&right, pmax_kpa, thr_kpa, contour_style)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The heatmap's colour of `kpa` on a scale to `pmax_kpa`; light grey where nothing presses.
+fn heat_colour(kpa: f64, pmax_kpa: f64) -> RGBColor {
+    if kpa <= 0.0 {
+        RGBColor(225, 225, 225)
+    } else {
+        ViridisRGB.get_color_normalized((kpa / pmax_kpa) as f32, 0.0, 1.0)
+    }
+}
+
+/// The contour at `thr_kpa` of the pooled bins: the edges between a bin above and one not
+/// above, and the domain boundary where a bin is above (mm).
+fn contour_segments(
+    bins: &[f64],
+    bins_dim: (usize, usize),
+    half_mm: (f64, f64),
+    thr_kpa: f64,
+) -> Vec<[(f64, f64); 2]> {
+    let (ba, bz) = bins_dim;
+    let (half_arc, half_w) = half_mm;
+    let da = 2.0 * half_arc / ba as f64;
+    let dz = 2.0 * half_w / bz as f64;
+    // Indices stay below (ba, bz): `bins` holds ba × bz values (`pool`).
+    let above = |i: usize, j: usize| bins[j * ba + i] * 1e-3 > thr_kpa;
+    let mut segs: Vec<[(f64, f64); 2]> = Vec::new();
+    for j in 0..bz {
+        for i in 0..ba {
+            let x0 = -half_arc + i as f64 * da;
+            let y0 = -half_w + j as f64 * dz;
+            let a = above(i, j);
+            let right_differs = if i + 1 < ba { a != above(i + 1, j) } else { a };
+            let up_differs = if j + 1 < bz { a != above(i, j + 1) } else { a };
+            if right_differs {
+                segs.push([(x0 + da, y0), (x0 + da, y0 + dz)]);
+            }
+            if up_differs {
+                segs.push([(x0, y0 + dz), (x0 + da, y0 + dz)]);
+            }
+            if i == 0 && a {
+                segs.push([(x0, y0), (x0, y0 + dz)]);
+            }
+            if j == 0 && a {
+                segs.push([(x0, y0), (x0 + da, y0)]);
+            }
+        }
+    }
+    segs
+}
+
+/// The colour bar: kPa on the left axis, mmHg on the right, the contour level marked.
+fn draw_colour_bar(
+    right: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    pmax_kpa: f64,
+    thr_kpa: f64,
+    contour_style: ShapeStyle,
+) -> Result<()> {
     let pmax_mmhg = pmax_kpa / KPA_PER_MMHG;
-    let mut bar = ChartBuilder::on(&right)
+    let mut bar = ChartBuilder::on(right)
         .margin_top(46)
         .margin_bottom(54)
         .margin_left(4)
@@ -212,7 +243,10 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
     bar.draw_series((0..n).map(|k| {
         let y0 = pmax_kpa * k as f64 / n as f64;
         let y1 = pmax_kpa * (k + 1) as f64 / n as f64;
-        Rectangle::new([(0.0, y0), (1.0, y1)], colour(0.5 * (y0 + y1)).filled())
+        Rectangle::new(
+            [(0.0, y0), (1.0, y1)],
+            heat_colour(0.5 * (y0 + y1), pmax_kpa).filled(),
+        )
     }))
     .map_err(err)?;
     if thr_kpa < pmax_kpa {
@@ -222,6 +256,5 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
         )))
         .map_err(err)?;
     }
-    root.present().map_err(err)?;
     Ok(())
 }
