@@ -3,6 +3,9 @@
 
 use super::*;
 
+/// Smallest time (ms) the scale fit takes the logarithm of (a case too quick to time).
+const MIN_TIME_MS: f64 = 1e-6;
+
 /// One scale case.
 #[derive(Debug, Clone, Serialize)]
 pub struct ScaleRow {
@@ -105,7 +108,7 @@ pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f6
 pub(crate) fn fit_exponent(rows: &[ScaleRow]) -> f64 {
     let pts: Vec<(f64, f64)> = rows
         .iter()
-        .map(|r| ((r.cells as f64).ln(), r.time_ms.max(1e-6).ln()))
+        .map(|r| ((r.cells as f64).ln(), r.time_ms.max(MIN_TIME_MS).ln()))
         .collect();
     let n = pts.len() as f64;
     if pts.len() < 2 {

@@ -66,6 +66,9 @@ pub struct FrontRow {
     pub pareto: Vec<String>,
 }
 
+/// Relative tolerance within which a cell size is a preset's size.
+const PRESET_SIZE_REL_TOL: f64 = 1e-9;
+
 /// A resolution of the scene study: a target cell size, applied to every cuff of a scene by the
 /// presets' rule (so that one size means the same on cuffs of different arc length).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -95,7 +98,10 @@ impl CellSize {
         .into_iter()
         .find(|&f| {
             f.cell_size_m()
-                .is_some_and(|(a, b)| (a - ds).abs() <= 1e-9 * a && (b - dz).abs() <= 1e-9 * b)
+                .is_some_and(|(a, b)| {
+                    (a - ds).abs() <= PRESET_SIZE_REL_TOL * a
+                        && (b - dz).abs() <= PRESET_SIZE_REL_TOL * b
+                })
         })
     }
     /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).

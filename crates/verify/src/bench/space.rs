@@ -2,6 +2,9 @@
 
 use super::*;
 
+/// Smallest sweep time (s) the throughput divides by.
+const MIN_SWEEP_S: f64 = 1e-9;
+
 /// Sweep throughput.
 #[derive(Debug, Clone, Serialize)]
 pub struct SweepRow {
@@ -73,7 +76,7 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, VerifyEr
         designs: evaluated,
         threads: cfg.sweep_threads.max(1),
         seconds,
-        designs_per_second: evaluated as f64 / seconds.max(1e-9),
+        designs_per_second: evaluated as f64 / seconds.max(MIN_SWEEP_S),
     })
 }
 
