@@ -205,6 +205,7 @@ impl Lattice {
                 what: "cell size not positive",
             });
         }
+        // n ≥ 1 and `cells.len() == n` (checked above).
         let first = &grid.cells[0];
         let last = &grid.cells[n - 1];
         let s0 = first.arc_m - 0.5 * ds;
@@ -437,6 +438,8 @@ impl SensorFootprint {
             .zip(&self.covered)
             .map(|(w, &f)| {
                 (f >= MIN_COVERED_FRACTION).then(|| {
+                    // Weights index cells of the lattice, < n_arc · n_axial = `pressures_pa.len()`
+                    // (checked above).
                     let force: f64 = w.iter().map(|&(i, a)| pressures_pa[i] * a).sum();
                     force / area_s * KPA_PER_PA
                 })
