@@ -1146,3 +1146,47 @@ fn the_range_messages_name_the_constants_values() {
     assert_eq!(tekscan::MAX_NOISE_THRESHOLD, 1e6);
     assert_eq!(tekscan::MAX_VALUE_KPA, 1e6);
 }
+
+/// The exhaustive, deterministic campaign on the sample: every line deleted and duplicated, every
+/// number token replaced by every extreme and scaled by 10⁶ and 10⁻⁶, every character deleted,
+/// every truncation. No panic; everything accepted is in range. Counts with `--nocapture`.
+#[test]
+fn exhaustive_mutation_campaign_on_the_sample() {
+    let n_lines = SAMPLE.lines().count();
+    let mut mutations = Vec::new();
+    for l in 0..n_lines {
+        mutations.push(Mutation::DeleteLine(l));
+        mutations.push(Mutation::DuplicateLine(l));
+        let line = SAMPLE.lines().nth(l).unwrap_or_default();
+        for k in 0..number_tokens(line).len() {
+            for e in 0..EXTREMES.len() {
+                mutations.push(Mutation::ReplaceNumber(l, k, e));
+            }
+            mutations.push(Mutation::ScaleNumber(l, k, true));
+            mutations.push(Mutation::ScaleNumber(l, k, false));
+        }
+    }
+    let n_chars: usize = SAMPLE.lines().map(|l| l.len() + 1).sum();
+    for c in 0..n_chars {
+        mutations.push(Mutation::DeleteChar(c));
+        mutations.push(Mutation::Truncate(c));
+    }
+    let (mut accepted, mut rejected) = (0usize, 0usize);
+    for m in &mutations {
+        match tekscan::parse(&mutate(SAMPLE, m)) {
+            Ok(rec) => {
+                accepted += 1;
+                if let Err(e) = check_accepted(&rec) {
+                    panic!("{m:?}: {e}");
+                }
+            }
+            Err(_) => rejected += 1,
+        }
+    }
+    println!(
+        "tekscan mutation campaign: {} mutations, {accepted} read, {rejected} refused",
+        mutations.len()
+    );
+    assert_eq!(accepted + rejected, mutations.len());
+    assert!(rejected > 0 && accepted > 0);
+}

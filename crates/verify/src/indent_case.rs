@@ -161,7 +161,8 @@ pub struct IndentResult {
     pub iterations: usize,
 }
 
-/// `value` finite and within `[lo, hi]`; the message gives the range and its unit.
+/// `value` finite and within `[lo, hi]` (every range here has `lo > 0`); the message gives the
+/// range and its unit.
 fn in_range(field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f64, VerifyError> {
     if value.is_finite() && (lo..=hi).contains(&value) {
         Ok(value)
@@ -169,7 +170,7 @@ fn in_range(field: &str, value: f64, [lo, hi]: [f64; 2], unit: &str) -> Result<f
         Err(VerifyError::InvalidField {
             field: field.into(),
             value,
-            valid: format!("a finite number in [{lo}, {hi}] {unit}"),
+            valid: format!("a finite number > 0, within [{lo}, {hi}] {unit}"),
         })
     }
 }
