@@ -3,7 +3,7 @@
 //! reference is the one embedded in `cuff-verify`; the scenes are this repository's `designs/`,
 //! embedded (the design space is read from `designs/` under the current directory).
 
-use cuff::verify::bench::{markdown, run, Config};
+use cuff::verify::bench::{markdown, run, Config, MemoryProbe};
 use cuff::verify::validate::{BUILTIN_FE_SOURCE, FE_THIN_LAYER_JSON};
 use std::path::PathBuf;
 
@@ -11,7 +11,10 @@ fn main() {
     let quick = std::env::args().any(|a| a == "--quick");
     let scenes = [
         ("h3-shank.ron", include_str!("../designs/h3-shank.ron")),
-        ("custom-shank.ron", include_str!("../designs/custom-shank.ron")),
+        (
+            "custom-shank.ron",
+            include_str!("../designs/custom-shank.ron"),
+        ),
     ];
     let cfg = Config {
         quick,
@@ -23,6 +26,10 @@ fn main() {
         space_path: PathBuf::from("designs/h3-shank-space.ron"),
         fe_reference_json: FE_THIN_LAYER_JSON.to_string(),
         fe_reference_name: BUILTIN_FE_SOURCE.to_string(),
+        memory: Some(MemoryProbe {
+            reset_peak: || std::fs::write("/proc/self/clear_refs", "5").is_ok(),
+            peak_mib: peak_rss_mib,
+        }),
         sweep_threads: 2,
     };
     match run(&cfg, &|msg| eprintln!("bench: {msg}")) {
@@ -32,4 +39,13 @@ fn main() {
             std::process::exit(1);
         }
     }
+}
+
+/// Peak resident memory (`VmHWM`) of this process in MiB, where Linux reports it (as `cuff
+/// bench` reads it).
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
 }

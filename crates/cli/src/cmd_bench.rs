@@ -10,7 +10,7 @@ use crate::output::{ensure_dir, write_atomic, write_atomic_with};
 use crate::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
-use cuff_verify::bench::{csv, markdown, run, Config, Report, SCENES};
+use cuff_verify::bench::{csv, markdown, run, Config, MemoryProbe, Report, SCENES};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -50,6 +50,25 @@ pub struct BenchArgs {
     /// Folder holding fe_thin_layer.json (or the file); default: the built-in reference
     #[arg(long)]
     pub reference: Option<PathBuf>,
+}
+
+/// Peak memory from Linux's `/proc/self` (none elsewhere).
+const PROC_SELF_MEMORY: MemoryProbe = MemoryProbe {
+    reset_peak: reset_peak_rss,
+    peak_mib: peak_rss_mib,
+};
+
+/// Peak resident memory (`VmHWM`) of this process in MiB, where Linux reports it.
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Reset the peak-RSS mark (Linux: writing 5 to `/proc/self/clear_refs`); false when it cannot.
+fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
 }
 
 /// The scenes of the studies: read from `--designs DIR`, else the embedded shipped ones.
@@ -103,6 +122,7 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
         space_path,
         fe_reference_json,
         fe_reference_name,
+        memory: Some(PROC_SELF_MEMORY),
         sweep_threads: 2,
     };
     let report =

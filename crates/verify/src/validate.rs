@@ -360,7 +360,10 @@ pub fn parse_fe_cases(text: &str, source_name: &str) -> Result<Vec<FeCase>, Veri
 }
 
 /// Every model on every finite-element case.
-pub(crate) fn fe_rows(cases: &[FeCase], fidelity: Fidelity) -> Result<Vec<ValidationRow>, LadderError> {
+pub(crate) fn fe_rows(
+    cases: &[FeCase],
+    fidelity: Fidelity,
+) -> Result<Vec<ValidationRow>, LadderError> {
     let mut rows = Vec::new();
     for fe in cases {
         let reference = Reference {

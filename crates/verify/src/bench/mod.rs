@@ -13,7 +13,8 @@
 //!   of `validate` + `secure` (1 for the finest grid, a solve predicted over 2 s, a quick run).
 //! * **optional blocks** — the same scene with none, each one, and all of its optional blocks.
 //! * **scale** — a one-cuff Winkler scene at growing cell counts; time, peak resident memory
-//!   (`VmHWM`, reset per case through `/proc/self/clear_refs`) and the fitted exponent `t ∝ Nᵅ`.
+//!   (through the caller's [`MemoryProbe`]; the CLI's reads `VmHWM`, reset per case through
+//!   `/proc/self/clear_refs`) and the fitted exponent `t ∝ Nᵅ`.
 //! * **Winkler evaluation** — one [`cuff_foundation::winkler::evaluate`] (gaps, pressures, net
 //!   force and Jacobian) on a large grid at a secured pose, in ns per cell.
 //! * **sweep** — designs per second of the optimiser's sweep at the space's fidelity.
@@ -55,6 +56,17 @@ pub use scenes::{
 };
 pub use space::{space_presets, sweep, SpaceRow, SweepRow, SPACE_DESIGNS, SPACE_SEED, SPACE_SIZES};
 
+/// The scale study's memory probe, supplied by the caller so that the library reads no file (the
+/// CLI reads Linux's `/proc/self`).
+#[derive(Debug, Clone, Copy)]
+pub struct MemoryProbe {
+    /// Reset the peak-memory mark before a case; false when it cannot (the case then reports no
+    /// peak).
+    pub reset_peak: fn() -> bool,
+    /// Peak resident memory since the reset (MiB), where the platform reports it.
+    pub peak_mib: fn() -> Option<f64>,
+}
+
 /// What to run.
 #[derive(Debug, Clone)]
 pub struct Config {
@@ -72,6 +84,8 @@ pub struct Config {
     pub fe_reference_json: String,
     /// Where that text came from, for messages.
     pub fe_reference_name: String,
+    /// How the scale study reads the process's peak memory; `None` leaves that column empty.
+    pub memory: Option<MemoryProbe>,
     /// Threads for the sweep (the target is stated on 2 cores).
     pub sweep_threads: usize,
 }

@@ -59,19 +59,6 @@ fn one_cuff(cfg: &Config) -> Result<SceneFile, VerifyError> {
     Ok(raw)
 }
 
-/// Peak resident memory (`VmHWM`) of this process in MiB, where Linux reports it.
-fn peak_rss_mib() -> Option<f64> {
-    let status = std::fs::read_to_string("/proc/self/status").ok()?;
-    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
-    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
-    Some(kb / 1024.0)
-}
-
-/// Reset the peak-RSS mark (Linux: writing 5 to `/proc/self/clear_refs`); false when it cannot.
-fn reset_peak_rss() -> bool {
-    std::fs::write("/proc/self/clear_refs", "5").is_ok()
-}
-
 /// (d) Scale: the one-cuff Winkler scene at growing cell counts.
 pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f64), VerifyError> {
     let base = one_cuff(cfg)?;
@@ -88,7 +75,7 @@ pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f6
             arc: n_arc,
             axial: n_axial,
         };
-        let reset = reset_peak_rss();
+        let reset = cfg.memory.is_some_and(|m| (m.reset_peak)());
         let (t, sol, cells) = timed_solve(&raw, "one-cuff", 1)?;
         let (peak, _) = peak_and_force(&sol);
         rows.push(ScaleRow {
@@ -98,7 +85,11 @@ pub fn scale(cfg: &Config, progress: &dyn Fn(&str)) -> Result<(Vec<ScaleRow>, f6
             converged: sol.converged(),
             time_ms: t * 1e3,
             peak_kpa: peak * 1e-3,
-            peak_rss_mib: if reset { peak_rss_mib() } else { None },
+            peak_rss_mib: if reset {
+                cfg.memory.and_then(|m| (m.peak_mib)())
+            } else {
+                None
+            },
         });
     }
     Ok((rows.clone(), fit_exponent(&rows)))

@@ -97,11 +97,10 @@ impl CellSize {
         ]
         .into_iter()
         .find(|&f| {
-            f.cell_size_m()
-                .is_some_and(|(a, b)| {
-                    (a - ds).abs() <= PRESET_SIZE_REL_TOL * a
-                        && (b - dz).abs() <= PRESET_SIZE_REL_TOL * b
-                })
+            f.cell_size_m().is_some_and(|(a, b)| {
+                (a - ds).abs() <= PRESET_SIZE_REL_TOL * a
+                    && (b - dz).abs() <= PRESET_SIZE_REL_TOL * b
+            })
         })
     }
     /// `2×5 mm`, with the preset's name when it is one (`2×5 mm (Balanced)`).
