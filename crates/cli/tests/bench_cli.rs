@@ -163,3 +163,22 @@ fn bench_with_a_missing_reference_exits_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("fe_thin_layer.json"));
 }
+
+#[test]
+fn bench_outside_the_repository_names_the_designs_flag() {
+    // The scenes are built in; the design space is read from disk, so a folder without
+    // designs/ must say what to pass, exit 2 and run nothing.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(dir.path())
+        .args(["bench", "--quick", "--json"])
+        .output()
+        .expect("cuff runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+    assert!(
+        err.contains("h3-shank-space.ron") && err.contains("--designs DIR"),
+        "{err}"
+    );
+    assert!(o.stdout.is_empty());
+}
