@@ -10,12 +10,27 @@ use crate::output::{ensure_dir, write_atomic, write_atomic_with};
 use crate::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
-use cuff_verify::bench::{csv, markdown, run, Config, Report};
+use cuff_optimise::DesignSpace;
+use cuff_verify::bench::{csv, markdown, run, Config, MemoryProbe, Report, SCENES};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
-/// The source tree's workspace root.
-const WORKSPACE: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../..");
+/// The shipped scenes of the studies ([`SCENES`]), embedded so that `cuff bench` runs from any
+/// directory.
+const EMBEDDED_SCENES: [(&str, &str); 2] = [
+    (
+        "h3-shank.ron",
+        include_str!("../../../designs/h3-shank.ron"),
+    ),
+    (
+        "custom-shank.ron",
+        include_str!("../../../designs/custom-shank.ron"),
+    ),
+];
+
+/// The design space of the sweep and space studies, embedded with the scene it is based on.
+const SPACE_FILE: &str = "h3-shank-space.ron";
+const EMBEDDED_SPACE: &str = include_str!("../../../designs/h3-shank-space.ron");
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -28,7 +43,8 @@ pub struct BenchArgs {
     /// A CI-sized run (seconds): fewer cases and resolutions, Balanced as the scene reference
     #[arg(long)]
     pub quick: bool,
-    /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default designs/
+    /// Folder holding h3-shank.ron, custom-shank.ron and h3-shank-space.ron; default: the
+    /// built-in copies of the shipped ones
     #[arg(long)]
     pub designs: Option<PathBuf>,
     /// Folder holding fe_thin_layer.json (or the file); default: the built-in reference
@@ -36,39 +52,87 @@ pub struct BenchArgs {
     pub reference: Option<PathBuf>,
 }
 
-fn first_existing(candidates: Vec<PathBuf>, what: &str, flag: &str) -> Result<PathBuf, Failure> {
-    if let Some(p) = candidates.iter().find(|p| p.exists()) {
-        return Ok(p.clone());
-    }
-    let looked: Vec<String> = candidates
+/// Peak memory from Linux's `/proc/self` (none elsewhere).
+const PROC_SELF_MEMORY: MemoryProbe = MemoryProbe {
+    reset_peak: reset_peak_rss,
+    peak_mib: peak_rss_mib,
+};
+
+/// Peak resident memory (`VmHWM`) of this process in MiB, where Linux reports it.
+fn peak_rss_mib() -> Option<f64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    let kb: f64 = line.split_whitespace().nth(1)?.parse().ok()?;
+    Some(kb / 1024.0)
+}
+
+/// Reset the peak-RSS mark (Linux: writing 5 to `/proc/self/clear_refs`); false when it cannot.
+fn reset_peak_rss() -> bool {
+    std::fs::write("/proc/self/clear_refs", "5").is_ok()
+}
+
+/// The scenes of the studies: read from `--designs DIR`, else the embedded shipped ones.
+fn scene_texts(designs: Option<&Path>) -> Result<Vec<(String, String)>, Failure> {
+    let Some(dir) = designs else {
+        return Ok(EMBEDDED_SCENES
+            .iter()
+            .map(|(name, text)| ((*name).to_owned(), (*text).to_owned()))
+            .collect());
+    };
+    SCENES
         .iter()
-        .map(|p| format!("  {}", p.display()))
-        .collect();
-    Err(Failure::Input(format!(
-        "cannot find {what}; looked at\n{}\npass {flag}",
-        looked.join("\n")
-    )))
+        .map(|name| {
+            let path = dir.join(name);
+            std::fs::read_to_string(&path)
+                .map(|text| ((*name).to_owned(), text))
+                .map_err(|e| {
+                    Failure::Input(format!(
+                        "cannot read {}: {e}; --designs DIR must hold {}",
+                        path.display(),
+                        SCENES.join(", ")
+                    ))
+                })
+        })
+        .collect()
+}
+
+/// The design space of the studies: `h3-shank-space.ron` in `--designs DIR` (with its base scene
+/// beside it), else the embedded shipped one on the embedded `h3-shank.ron`.
+fn design_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
+    if let Some(dir) = designs {
+        return crate::cmd_optimise::load_space(&dir.join(SPACE_FILE));
+    }
+    let input = |e: cuff_optimise::OptimiseError| Failure::Input(e.to_string());
+    let raw = cuff_optimise::config::parse(EMBEDDED_SPACE, SPACE_FILE).map_err(input)?;
+    let base = Path::new(SPACE_FILE).with_file_name(&raw.base);
+    let base_name = base
+        .file_name()
+        .and_then(|n| n.to_str())
+        .unwrap_or_default();
+    let base_text = EMBEDDED_SCENES
+        .iter()
+        .find(|(name, _)| *name == base_name)
+        .map(|(_, text)| *text)
+        .ok_or_else(|| {
+            Failure::Input(format!(
+                "the built-in {SPACE_FILE} names base {base_name:?}, which is not built in"
+            ))
+        })?;
+    cuff_optimise::config::validate(&raw, SPACE_FILE, base_text, base).map_err(input)
 }
 
 pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
-    let designs_dir = first_existing(
-        match &a.designs {
-            Some(d) => vec![d.clone()],
-            None => vec![
-                PathBuf::from("designs"),
-                Path::new(WORKSPACE).join("designs"),
-            ],
-        },
-        "the designs folder",
-        "--designs DIR",
-    )?;
+    let scenes = scene_texts(a.designs.as_deref())?;
+    let space = design_space(a.designs.as_deref())?;
     let (fe_reference_name, fe_reference_json) =
         crate::cmd_validate::fe_reference(a.reference.as_deref())?;
     let cfg = Config {
         quick: a.quick,
-        designs_dir,
+        scenes,
+        space,
         fe_reference_json,
         fe_reference_name,
+        memory: Some(PROC_SELF_MEMORY),
         sweep_threads: 2,
     };
     let report =
@@ -114,8 +178,38 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
         )
         .map_err(err)?;
     let panels = root.split_evenly((1, 2));
-    // (model, time ms, error). Indentation: per model and fidelity, the worst error over the
-    // FE cases against the median time (one point per preset, comparable across models).
+    let indent = indentation_points(r);
+    let scenes: Vec<(String, f64, f64)> = r
+        .scenes
+        .iter()
+        .map(|x| (x.model.clone(), x.time_ms, x.error))
+        .collect();
+    let models = [
+        "Winkler",
+        "Pasternak",
+        "LayeredElastic",
+        "HalfSpace",
+        "Auto",
+    ];
+    for (panel, (title, pts)) in panels.iter().zip([
+        (
+            "indentation: worst error over the FE cases, per preset",
+            &indent,
+        ),
+        (
+            "scenes: max(peak, force) error vs own finest grid (which is drawn at 1e-5)",
+            &scenes,
+        ),
+    ]) {
+        draw_panel(panel, title, pts, &models)?;
+    }
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// (model, time ms, error) of the indentation study: per model and fidelity, the worst error
+/// over the FE cases against the median time (one point per preset, comparable across models).
+fn indentation_points(r: &Report) -> Vec<(String, f64, f64)> {
     let mut indent: Vec<(String, f64, f64)> = Vec::new();
     let mut keys: Vec<(String, String)> = Vec::new();
     for x in r.indentation.iter().filter(|x| x.reference == "FE") {
@@ -141,97 +235,97 @@ fn pareto_png(path: &Path, r: &Report) -> Result<()> {
             indent.push((m, t, worst));
         }
     }
-    let scenes: Vec<(String, f64, f64)> = r
-        .scenes
+    indent
+}
+
+/// One panel of `pareto.png`: the points of each model and its front, log axes.
+fn draw_panel<DB: DrawingBackend>(
+    panel: &DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    pts: &[(String, f64, f64)],
+    models: &[&str],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let finite: Vec<&(String, f64, f64)> = pts
         .iter()
-        .map(|x| (x.model.clone(), x.time_ms, x.error))
+        .filter(|p| p.1.is_finite() && p.2.is_finite())
         .collect();
-    let models = [
-        "Winkler",
-        "Pasternak",
-        "LayeredElastic",
-        "HalfSpace",
-        "Auto",
-    ];
-    for (panel, (title, pts)) in panels.iter().zip([
-        (
-            "indentation: worst error over the FE cases, per preset",
-            &indent,
-        ),
-        (
-            "scenes: max(peak, force) error vs own finest grid (which is drawn at 1e-5)",
-            &scenes,
-        ),
-    ]) {
-        let finite: Vec<&(String, f64, f64)> = pts
+    let t_min = finite
+        .iter()
+        .map(|p| p.1)
+        .fold(f64::INFINITY, f64::min)
+        .max(1e-4);
+    let t_max = finite.iter().map(|p| p.1).fold(t_min * 10.0, f64::max);
+    let e_max = finite
+        .iter()
+        .map(|p| p.2)
+        .fold(ERROR_FLOOR * 10.0, f64::max);
+    let mut ch = ChartBuilder::on(panel)
+        .caption(title, (FONT, 15))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(64)
+        .build_cartesian_2d(
+            (t_min * 0.5..t_max * 2.0).log_scale(),
+            (ERROR_FLOOR * 0.5..e_max * 30.0).log_scale(),
+        )
+        .map_err(err)?;
+    ch.configure_mesh()
+        .x_desc("solve time (ms)")
+        .y_desc("relative error")
+        .label_style((FONT, 12))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    for (i, m) in models.iter().enumerate() {
+        let colour = Palette99::pick(i).to_rgba();
+        let mut mine: Vec<(f64, f64)> = finite
             .iter()
-            .filter(|p| p.1.is_finite() && p.2.is_finite())
+            .filter(|p| p.0 == *m)
+            .map(|p| (p.1, p.2.max(ERROR_FLOOR)))
             .collect();
-        let t_min = finite
-            .iter()
-            .map(|p| p.1)
-            .fold(f64::INFINITY, f64::min)
-            .max(1e-4);
-        let t_max = finite.iter().map(|p| p.1).fold(t_min * 10.0, f64::max);
-        let e_max = finite
-            .iter()
-            .map(|p| p.2)
-            .fold(ERROR_FLOOR * 10.0, f64::max);
-        let mut ch = ChartBuilder::on(panel)
-            .caption(title, (FONT, 15))
-            .margin(12)
-            .x_label_area_size(42)
-            .y_label_area_size(64)
-            .build_cartesian_2d(
-                (t_min * 0.5..t_max * 2.0).log_scale(),
-                (ERROR_FLOOR * 0.5..e_max * 30.0).log_scale(),
-            )
-            .map_err(err)?;
-        ch.configure_mesh()
-            .x_desc("solve time (ms)")
-            .y_desc("relative error")
-            .label_style((FONT, 12))
-            .axis_desc_style((FONT, 14))
-            .draw()
-            .map_err(err)?;
-        for (i, m) in models.iter().enumerate() {
-            let colour = Palette99::pick(i).to_rgba();
-            let mut mine: Vec<(f64, f64)> = finite
-                .iter()
-                .filter(|p| p.0 == *m)
-                .map(|p| (p.1, p.2.max(ERROR_FLOOR)))
-                .collect();
-            if mine.is_empty() {
-                continue;
-            }
-            ch.draw_series(
-                mine.iter()
-                    .map(|&(t, e)| Circle::new((t, e), 4, colour.filled())),
-            )
-            .map_err(err)?
-            .label(*m)
-            .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
-            // The front: sorted by time, keep each point more accurate than every quicker one.
-            mine.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let mut front = Vec::new();
-            let mut best = f64::INFINITY;
-            for (t, e) in mine {
-                if e < best {
-                    best = e;
-                    front.push((t, e));
-                }
-            }
-            ch.draw_series(LineSeries::new(front, colour.stroke_width(2)))
-                .map_err(err)?;
+        if mine.is_empty() {
+            continue;
         }
-        ch.configure_series_labels()
-            .label_font((FONT, 13))
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::UpperRight)
-            .draw()
+        ch.draw_series(
+            mine.iter()
+                .map(|&(t, e)| Circle::new((t, e), 4, colour.filled())),
+        )
+        .map_err(err)?
+        .label(*m)
+        .legend(move |(x, y)| Circle::new((x + 8, y), 4, colour.filled()));
+        // The front: sorted by time, keep each point more accurate than every quicker one.
+        mine.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut front = Vec::new();
+        let mut best = f64::INFINITY;
+        for (t, e) in mine {
+            if e < best {
+                best = e;
+                front.push((t, e));
+            }
+        }
+        ch.draw_series(LineSeries::new(front, colour.stroke_width(2)))
             .map_err(err)?;
     }
-    root.present().map_err(err)?;
+    ch.configure_series_labels()
+        .label_font((FONT, 13))
+        .background_style(WHITE.mix(0.8))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_embedded_scenes_are_the_bench_scenes() {
+        let names: Vec<&str> = EMBEDDED_SCENES.iter().map(|(n, _)| *n).collect();
+        assert_eq!(names, SCENES);
+    }
 }

@@ -163,3 +163,20 @@ fn bench_with_a_missing_reference_exits_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("fe_thin_layer.json"));
 }
+
+#[test]
+fn bench_with_designs_that_are_not_there_names_the_file_and_the_flag() {
+    // Without --designs the shipped scenes and space are built in (the quick bench above runs in
+    // crates/cli, which has no designs/); a --designs folder that lacks them must say what is
+    // missing, exit 2 and run nothing.
+    let dir = tempfile::tempdir().expect("temp dir");
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(dir.path())
+        .args(["bench", "--quick", "--json", "--designs", "."])
+        .output()
+        .expect("cuff runs");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "stderr: {err}");
+    assert!(err.contains("h3-shank.ron") && err.contains("--designs DIR"), "{err}");
+    assert!(o.stdout.is_empty());
+}
