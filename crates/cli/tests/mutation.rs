@@ -1,0 +1,819 @@
+//! The mutation campaign (issue 12 item 3): the real `cuff` binary on many slightly wrong copies
+//! of the shipped inputs, each of which must end in bounded time with an answer or a clear error.
+//!
+//! ## Inputs and commands
+//!
+//! | input | command |
+//! |---|---|
+//! | `h3-shank.ron`, `custom-shank.ron`, `custom-clamp-shank.ron` | `cuff run SCENE --out DIR` (pictures on) |
+//! | `h3-shank-space.ron` (its base scene unmutated beside it) | `cuff sweep SPACE --lhs 4 --seed 1 --threads 1 --out DIR/sweep.csv` |
+//! | `indent-cylinder-layer.ron`, `indent-thesis-sphere.ron` | `cuff indent CASE --json --out DIR` |
+//! | `sample-9811e.asf`, and the same recording as a CSV export (`KEY,value` header, `Frame N,t,sec` lines, padded rows, CRLF) | `cuff metrics FILE --json --out DIR` (pictures on) |
+//!
+//! The scenes run at `fidelity: Fast` (the base text's `fidelity: Balanced` is rewritten before
+//! mutating) so that the campaign fits in CI; `CUFF_MUTATION_FIDELITY=shipped` keeps the shipped
+//! `Balanced`. The mutations are those of `common/mutate.rs`.
+//!
+//! ## What every mutation must do
+//!
+//! - not panic (exit 101 or `panicked` on stderr), not be killed by a signal (e.g. an abort on a
+//!   failed allocation: each child has 2 GiB of address space);
+//! - finish within the time bound: 10 × the slowest unmutated scene at the campaign's fidelity,
+//!   measured at the start of the test, and at least [`BOUND_FLOOR_S`]; past it the child is
+//!   killed and the mutation fails;
+//! - either be rejected: exit 2, a message on stderr, nothing in the output folder (it is not
+//!   even created);
+//! - or be accepted: `run` exits 0 (`converged` in `summary.json`) or 1 (another status);
+//!   `sweep` exits 0 with one row and a status per design; `indent` exits 0, or 1 with status
+//!   `MaxIterations` or a solver error; `metrics` exits 0. No NaN or infinity in any JSON, CSV,
+//!   Tekscan or RON output, nor in the JSON on stdout (`common/check.rs` says how each is read).
+//! - Exit 3 (an output could not be written) fails: the output folder is a fresh, writable
+//!   temporary folder, so no output failure is genuine here.
+//!
+//! The table's columns: *converged* is a `run` that converged, a sweep whose designs all solved,
+//! an indentation that converged, a recording read without warnings; *status* is an accepted
+//! input that ended with another status (not converged, a design invalid or failed, no contact,
+//! reader warnings).
+//!
+//! ## Size
+//!
+//! By default [`DEFAULT_COUNTS`] per input on 2 threads (under two minutes on 2 cores when no
+//! mutation hangs). `CUFF_MUTATIONS=5000` runs that many per input; `CUFF_MUTATION_SEED` changes
+//! the seed; `CUFF_MUTATION_ONLY=clamp` runs the inputs whose name contains `clamp`;
+//! `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
+//!
+//! Run it with `cargo test --release -p cuff-cli --test mutation -- --nocapture`.
+
+mod common;
+#[path = "common/check.rs"]
+mod check;
+#[path = "common/mutate.rs"]
+mod mutate;
+
+use mutate::{Kind, Mutation, Rng, Syntax};
+use std::ffi::OsString;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, ExitStatus, Stdio};
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+use std::time::{Duration, Instant};
+
+/// Mutations per input by default: scenes and the space, indent cases, Tekscan files.
+const DEFAULT_COUNTS: [(&str, usize); 8] = [
+    ("h3-shank.ron", 300),
+    ("custom-shank.ron", 300),
+    ("custom-clamp-shank.ron", 300),
+    ("h3-shank-space.ron", 300),
+    ("indent-cylinder-layer.ron", 150),
+    ("indent-thesis-sphere.ron", 150),
+    ("sample-9811e.asf", 250),
+    ("sample-9811e.csv", 250),
+];
+
+/// The campaign's seed unless `CUFF_MUTATION_SEED` gives another.
+const DEFAULT_SEED: u64 = 12;
+
+/// Children run at once (CI has 2 cores); each child is single-threaded.
+const WORKERS: usize = 2;
+
+/// The time bound is 10 × the slowest unmutated scene ...
+const BOUND_FACTOR: f64 = 10.0;
+/// ... and never below this (s): a Fast scene takes a fraction of a second, and a loaded CI
+/// machine must not turn a normal run into a failure.
+const BOUND_FLOOR_S: f64 = 5.0;
+/// The unmutated inputs themselves are given this long (s).
+const BASELINE_BOUND_S: f64 = 120.0;
+
+/// Address space of each child (KiB): a shipped scene needs ~30 MB; an input that asks for
+/// terabytes must fail its allocation instead of taking the machine.
+#[cfg(unix)]
+const CHILD_MEMORY_KIB: u64 = 2 * 1024 * 1024;
+
+/// Designs per sweep.
+const SWEEP_DESIGNS: usize = 4;
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Cmd {
+    Run,
+    Sweep,
+    Indent,
+    Metrics,
+}
+
+/// One shipped input: its file name, text (the base of its mutations) and command.
+struct Input {
+    file: &'static str,
+    text: String,
+    syntax: Syntax,
+    cmd: Cmd,
+    /// Files written unmutated beside it (a design space's base scene).
+    companions: Vec<(&'static str, String)>,
+    count: usize,
+}
+
+#[derive(Clone, Copy, PartialEq, Eq, Debug)]
+enum Outcome {
+    Converged,
+    Status,
+    Rejected,
+    Failed,
+}
+
+struct CaseResult {
+    input: usize,
+    /// `None` for the unmutated input.
+    index: Option<usize>,
+    kind: Option<Kind>,
+    description: String,
+    outcome: Outcome,
+    seconds: f64,
+    problems: Vec<String>,
+    stderr: String,
+}
+
+fn designs_text(name: &str) -> String {
+    match std::fs::read_to_string(common::designs(name)) {
+        Ok(t) => t,
+        Err(e) => panic!("cannot read designs/{name}: {e}"),
+    }
+}
+
+/// The shipped recording as a Tekscan CSV export: `KEY,value` header lines, `Frame N,t,sec`
+/// frame lines with the elapsed time, data rows padded with a trailing comma, CRLF endings.
+fn tekscan_csv(asf: &str) -> String {
+    let mut out = String::new();
+    let mut in_data = false;
+    let mut spf = 0.01;
+    for line in asf.lines() {
+        let t = line.trim_end();
+        let converted = if !in_data {
+            if t.starts_with("ASCII_DATA") {
+                in_data = true;
+                "ASCII_DATA,@@".to_string()
+            } else {
+                if let Some(v) = t.strip_prefix("SECONDS_PER_FRAME ") {
+                    spf = v.trim().parse().unwrap_or(spf);
+                }
+                t.replacen(' ', ",", 1)
+            }
+        } else if let Some(n) = t.strip_prefix("Frame ") {
+            let n: f64 = n.trim().parse().unwrap_or(1.0);
+            format!("Frame {},{:.5},sec", n, (n - 1.0) * spf)
+        } else if t.is_empty() || t == "@@" {
+            t.to_string()
+        } else {
+            format!("{t},")
+        };
+        out.push_str(&converted);
+        out.push_str("\r\n");
+    }
+    out
+}
+
+fn env_usize(key: &str) -> Option<usize> {
+    std::env::var(key).ok().and_then(|v| v.trim().parse().ok())
+}
+
+fn inputs() -> Vec<Input> {
+    let shipped = std::env::var("CUFF_MUTATION_FIDELITY").is_ok_and(|v| v == "shipped");
+    let scene = |name: &str| {
+        let t = designs_text(name);
+        if shipped {
+            t
+        } else {
+            assert!(t.contains("fidelity: Balanced"), "{name} no longer says `fidelity: Balanced`");
+            t.replace("fidelity: Balanced", "fidelity: Fast")
+        }
+    };
+    let count = |file: &str| {
+        env_usize("CUFF_MUTATIONS").unwrap_or_else(|| {
+            DEFAULT_COUNTS.iter().find(|(f, _)| *f == file).map_or(100, |(_, n)| *n)
+        })
+    };
+    let asf = designs_text("sample-9811e.asf");
+    let mk = |file: &'static str, text: String, syntax, cmd, companions| Input {
+        file,
+        text,
+        syntax,
+        cmd,
+        companions,
+        count: count(file),
+    };
+    let only = std::env::var("CUFF_MUTATION_ONLY").unwrap_or_default();
+    vec![
+        mk("h3-shank.ron", scene("h3-shank.ron"), Syntax::Ron, Cmd::Run, vec![]),
+        mk("custom-shank.ron", scene("custom-shank.ron"), Syntax::Ron, Cmd::Run, vec![]),
+        mk(
+            "custom-clamp-shank.ron",
+            scene("custom-clamp-shank.ron"),
+            Syntax::Ron,
+            Cmd::Run,
+            vec![],
+        ),
+        mk(
+            "h3-shank-space.ron",
+            designs_text("h3-shank-space.ron"),
+            Syntax::Ron,
+            Cmd::Sweep,
+            vec![("h3-shank.ron", designs_text("h3-shank.ron"))],
+        ),
+        mk(
+            "indent-cylinder-layer.ron",
+            designs_text("indent-cylinder-layer.ron"),
+            Syntax::Ron,
+            Cmd::Indent,
+            vec![],
+        ),
+        mk(
+            "indent-thesis-sphere.ron",
+            designs_text("indent-thesis-sphere.ron"),
+            Syntax::Ron,
+            Cmd::Indent,
+            vec![],
+        ),
+        mk("sample-9811e.csv", tekscan_csv(&asf), Syntax::Tekscan, Cmd::Metrics, vec![]),
+        mk("sample-9811e.asf", asf, Syntax::Tekscan, Cmd::Metrics, vec![]),
+    ]
+    .into_iter()
+    .filter(|i| i.file.contains(only.as_str()))
+    .collect()
+}
+
+/// The command line of `cmd` on `file`, writing into `out`.
+fn args(cmd: Cmd, file: &Path, out: &Path) -> Vec<OsString> {
+    let mut a: Vec<OsString> = Vec::new();
+    let mut push = |s: &str| a.push(s.into());
+    match cmd {
+        Cmd::Run => push("run"),
+        Cmd::Sweep => push("sweep"),
+        Cmd::Indent => push("indent"),
+        Cmd::Metrics => push("metrics"),
+    }
+    a.push(file.into());
+    match cmd {
+        Cmd::Run => {}
+        Cmd::Sweep => {
+            let n = SWEEP_DESIGNS.to_string();
+            for s in ["--lhs", n.as_str(), "--seed", "1", "--threads", "1"] {
+                a.push(s.into());
+            }
+        }
+        Cmd::Indent | Cmd::Metrics => a.push("--json".into()),
+    }
+    a.push("--out".into());
+    a.push(if cmd == Cmd::Sweep { out.join("sweep.csv").into() } else { out.into() });
+    a
+}
+
+/// The child process: the real binary, single-threaded, no backtraces, bounded memory.
+fn command(args: &[OsString]) -> Command {
+    let bin = env!("CARGO_BIN_EXE_cuff");
+    #[cfg(unix)]
+    let mut c = {
+        let mut c = Command::new("sh");
+        c.arg("-c")
+            .arg(format!("ulimit -v {CHILD_MEMORY_KIB} 2>/dev/null; exec \"$0\" \"$@\""))
+            .arg(bin);
+        c
+    };
+    #[cfg(not(unix))]
+    let mut c = Command::new(bin);
+    c.args(args)
+        .env("RUST_BACKTRACE", "0")
+        .env("RAYON_NUM_THREADS", "1")
+        .stdin(Stdio::null());
+    c
+}
+
+/// Wait for the child until `bound`; kill it past that. `None` when it was killed.
+fn wait_bounded(child: &mut Child, bound: Duration) -> (Option<ExitStatus>, f64) {
+    let t0 = Instant::now();
+    let mut nap = Duration::from_millis(1);
+    loop {
+        match child.try_wait() {
+            Ok(Some(status)) => return (Some(status), t0.elapsed().as_secs_f64()),
+            Ok(None) => {}
+            Err(e) => panic!("cannot wait for cuff: {e}"),
+        }
+        if t0.elapsed() > bound {
+            let _ = child.kill();
+            let _ = child.wait();
+            return (None, t0.elapsed().as_secs_f64());
+        }
+        std::thread::sleep(nap);
+        nap = (nap * 2).min(Duration::from_millis(10));
+    }
+}
+
+fn read_lossy(p: &Path) -> String {
+    std::fs::read(p).map(|b| String::from_utf8_lossy(&b).into_owned()).unwrap_or_default()
+}
+
+/// The first lines of stderr worth showing: a panic's location and message, or the error.
+fn stderr_excerpt(stderr: &str) -> String {
+    let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
+    let start = lines.iter().position(|l| l.contains("panicked")).unwrap_or(0);
+    let mut s = lines[start.min(lines.len())..].iter().take(3).copied().collect::<Vec<_>>().join(" | ");
+    if s.chars().count() > 300 {
+        s = s.chars().take(297).collect::<String>() + "...";
+    }
+    s
+}
+
+/// Run one input (mutated or not) in `dir` and judge what happened.
+fn run_case(input: &Input, bytes: &[u8], dir: &Path, bound: Duration) -> (Outcome, f64, Vec<String>, String) {
+    let write = |name: &str, b: &[u8]| {
+        if let Err(e) = std::fs::write(dir.join(name), b) {
+            panic!("cannot write {name} into {}: {e}", dir.display());
+        }
+    };
+    for (name, text) in &input.companions {
+        write(name, text.as_bytes());
+    }
+    write(input.file, bytes);
+    let out = dir.join("out");
+    let (stdout_path, stderr_path) = (dir.join("stdout.txt"), dir.join("stderr.txt"));
+    let file_for = |p: &Path| match std::fs::File::create(p) {
+        Ok(f) => f,
+        Err(e) => panic!("cannot create {}: {e}", p.display()),
+    };
+    let mut child = match command(&args(input.cmd, &dir.join(input.file), &out))
+        .stdout(file_for(&stdout_path))
+        .stderr(file_for(&stderr_path))
+        .spawn()
+    {
+        Ok(c) => c,
+        Err(e) => panic!("cannot run cuff: {e}"),
+    };
+    let (status, seconds) = wait_bounded(&mut child, bound);
+    let (stdout, stderr) = (read_lossy(&stdout_path), read_lossy(&stderr_path));
+    let (outcome, problems) = judge(input.cmd, status, &stdout, &stderr, &out, bound);
+    (outcome, seconds, problems, stderr_excerpt(&stderr))
+}
+
+fn failed(problems: Vec<String>) -> (Outcome, Vec<String>) {
+    (Outcome::Failed, problems)
+}
+
+/// The outcome of a finished (or killed) child, from its exit, its streams and its outputs.
+fn judge(
+    cmd: Cmd,
+    status: Option<ExitStatus>,
+    stdout: &str,
+    stderr: &str,
+    out: &Path,
+    bound: Duration,
+) -> (Outcome, Vec<String>) {
+    let Some(status) = status else {
+        return failed(vec![format!(
+            "still running after the {:.1} s bound: killed",
+            bound.as_secs_f64()
+        )]);
+    };
+    let code = status.code();
+    if code == Some(101) || stderr.contains("panicked") {
+        return failed(vec!["panicked".into()]);
+    }
+    let Some(code) = code else {
+        #[cfg(unix)]
+        let signal = std::os::unix::process::ExitStatusExt::signal(&status).unwrap_or(0);
+        #[cfg(not(unix))]
+        let signal = 0;
+        return failed(vec![format!("killed by signal {signal} (an abort: a failed allocation?)")]);
+    };
+    match (code, cmd) {
+        (2, _) => {
+            let mut p = Vec::new();
+            if out.exists() {
+                let written = list_files(out);
+                p.push(format!("rejected (exit 2) but wrote into --out: {}", written.join(", ")));
+            }
+            if !stderr.contains("error") {
+                p.push("rejected (exit 2) without an error message on stderr".into());
+            }
+            if p.is_empty() {
+                (Outcome::Rejected, p)
+            } else {
+                failed(p)
+            }
+        }
+        (3, _) => failed(vec!["exit 3 (an output could not be written) into a writable temporary folder".into()]),
+        (0 | 1, Cmd::Run) => accepted_run(code, out),
+        (0, Cmd::Sweep) => accepted_sweep(out),
+        (0 | 1, Cmd::Indent) => accepted_indent(code, stdout, stderr, out),
+        (0, Cmd::Metrics) => accepted_metrics(stdout, out),
+        (c, _) => failed(vec![format!("exit {c}, which this command never gives")]),
+    }
+}
+
+fn list_files(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .map(|rd| rd.filter_map(Result::ok).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .unwrap_or_default();
+    names.sort();
+    names
+}
+
+/// Every output file in `out`, checked by its extension; temporary files left behind fail.
+fn check_outputs(out: &Path) -> Vec<String> {
+    let mut p = Vec::new();
+    for name in list_files(out) {
+        let text = read_lossy(&out.join(&name));
+        if name.ends_with(".tmp") || name.contains(".tmp.") {
+            p.push(format!("temporary file {name} left behind"));
+        } else if name.ends_with(".json") {
+            p.extend(check::json(&name, &text));
+        } else if name.ends_with(".csv") {
+            p.extend(check::csv(&name, &text));
+        } else if name.ends_with(".asf") {
+            p.extend(check::tekscan(&name, &text));
+        } else if name.ends_with(".ron") {
+            p.extend(check::ron(&name, &text));
+        }
+    }
+    p
+}
+
+fn read_json(path: &Path) -> Option<serde_json::Value> {
+    serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()
+}
+
+fn accepted_run(code: i32, out: &Path) -> (Outcome, Vec<String>) {
+    let mut p = check_outputs(out);
+    let Some(summary) = read_json(&out.join("summary.json")) else {
+        p.push(format!("exit {code} without a readable summary.json"));
+        return failed(p);
+    };
+    let converged = summary.get("converged").and_then(serde_json::Value::as_bool);
+    let status = summary.get("status").and_then(serde_json::Value::as_str).unwrap_or("");
+    if status.is_empty() {
+        p.push("summary.json has no status".into());
+    }
+    match (code, converged) {
+        (0, Some(true)) | (1, Some(false)) => {}
+        _ => p.push(format!("exit {code} but summary.json says converged = {converged:?} ({status})")),
+    }
+    if !p.is_empty() {
+        return failed(p);
+    }
+    (if code == 0 { Outcome::Converged } else { Outcome::Status }, p)
+}
+
+fn accepted_sweep(out: &Path) -> (Outcome, Vec<String>) {
+    let path = out.join("sweep.csv");
+    let Ok(text) = std::fs::read_to_string(&path) else {
+        return failed(vec!["exit 0 without sweep.csv".into()]);
+    };
+    let mut p = check_outputs(out);
+    let header: Vec<&str> = text.lines().next().unwrap_or_default().split(',').collect();
+    let column = header.iter().position(|h| *h == "status");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    if rows.len() != SWEEP_DESIGNS {
+        p.push(format!("sweep.csv has {} rows for {SWEEP_DESIGNS} designs", rows.len()));
+    }
+    let statuses: Vec<&str> = rows
+        .iter()
+        .map(|r| column.and_then(|c| r.split(',').nth(c)).unwrap_or(""))
+        .collect();
+    if let Some(s) = statuses.iter().find(|s| !matches!(**s, "solved" | "invalid" | "failed")) {
+        p.push(format!("sweep.csv: a design's status is `{s}`"));
+    }
+    if !p.is_empty() {
+        return failed(p);
+    }
+    let all_solved = statuses.iter().all(|s| *s == "solved");
+    (if all_solved { Outcome::Converged } else { Outcome::Status }, p)
+}
+
+fn accepted_indent(code: i32, stdout: &str, stderr: &str, out: &Path) -> (Outcome, Vec<String>) {
+    if code == 1 && stdout.trim().is_empty() {
+        // the solver gave up: a message, no outputs
+        return if stderr.contains("error") && !out.exists() {
+            (Outcome::Status, vec![])
+        } else {
+            failed(vec!["exit 1 without a result or a message, or with outputs".into()])
+        };
+    }
+    let mut p = check::json("stdout", stdout);
+    p.extend(check_outputs(out));
+    let status = serde_json::from_str::<serde_json::Value>(stdout)
+        .ok()
+        .and_then(|v| v.get("status").and_then(|s| s.as_str()).map(str::to_owned))
+        .unwrap_or_default();
+    match (code, status.as_str()) {
+        (0, "Converged" | "NoContact") | (1, "MaxIterations") => {}
+        _ => p.push(format!("exit {code} with status `{status}`")),
+    }
+    if !out.join("indent.json").exists() {
+        p.push("no indent.json".into());
+    }
+    if !p.is_empty() {
+        return failed(p);
+    }
+    (if status == "Converged" { Outcome::Converged } else { Outcome::Status }, p)
+}
+
+fn accepted_metrics(stdout: &str, out: &Path) -> (Outcome, Vec<String>) {
+    let mut p = check::json("stdout", stdout);
+    p.extend(check_outputs(out));
+    let names = list_files(out);
+    let Some(json) = names.iter().find(|n| n.starts_with("metrics_") && n.ends_with(".json")) else {
+        p.push("exit 0 without metrics_<name>.json".into());
+        return failed(p);
+    };
+    if !names.iter().any(|n| n.ends_with(".png")) {
+        p.push("exit 0 without the picture".into());
+    }
+    let warned = read_json(&out.join(json))
+        .and_then(|v| v.get("warnings").and_then(|w| w.as_array()).map(|w| !w.is_empty()))
+        .unwrap_or(false);
+    if !p.is_empty() {
+        return failed(p);
+    }
+    (if warned { Outcome::Status } else { Outcome::Converged }, p)
+}
+
+fn tempdir() -> tempfile::TempDir {
+    match tempfile::tempdir() {
+        Ok(d) => d,
+        Err(e) => panic!("cannot make a temporary folder: {e}"),
+    }
+}
+
+fn case_dir(root: &Path, input: &Input, index: Option<usize>) -> PathBuf {
+    let stem = input.file.replace('.', "_");
+    let dir = root.join(match index {
+        Some(i) => format!("{stem}-{i}"),
+        None => format!("{stem}-base"),
+    });
+    if let Err(e) = std::fs::create_dir_all(&dir) {
+        panic!("cannot create {}: {e}", dir.display());
+    }
+    dir
+}
+
+/// Run every unmutated input once; each must be accepted cleanly. Returns the time bound.
+fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
+    let mut slowest_scene: f64 = 0.0;
+    let mut times = Vec::new();
+    for (i, input) in inputs.iter().enumerate() {
+        let dir = case_dir(root, input, None);
+        let bound = Duration::from_secs_f64(BASELINE_BOUND_S);
+        let (outcome, seconds, problems, stderr) = run_case(input, input.text.as_bytes(), &dir, bound);
+        assert!(
+            outcome == Outcome::Converged,
+            "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
+            input.file
+        );
+        if input.cmd == Cmd::Run {
+            slowest_scene = slowest_scene.max(seconds);
+        }
+        times.push((i, seconds));
+        let _ = std::fs::remove_dir_all(&dir);
+    }
+    let bound = (BOUND_FACTOR * slowest_scene).max(BOUND_FLOOR_S);
+    (Duration::from_secs_f64(bound), times)
+}
+
+/// Run every mutation of every input on [`WORKERS`] threads; results in input, index order.
+fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<CaseResult> {
+    let jobs: Vec<(usize, usize)> = inputs
+        .iter()
+        .enumerate()
+        .flat_map(|(i, input)| (0..input.count).map(move |k| (i, k)))
+        .collect();
+    let next = AtomicUsize::new(0);
+    let results = Mutex::new(Vec::with_capacity(jobs.len()));
+    let keep = std::env::var_os("CUFF_MUTATION_KEEP").map(PathBuf::from);
+    std::thread::scope(|s| {
+        for _ in 0..WORKERS {
+            s.spawn(|| loop {
+                let j = next.fetch_add(1, Ordering::Relaxed);
+                let Some(&(i, k)) = jobs.get(j) else { break };
+                let input = &inputs[i];
+                let m: Mutation = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(seed, input.file, k));
+                let dir = case_dir(root, input, Some(k));
+                let (outcome, seconds, problems, stderr) = run_case(input, &m.bytes, &dir, bound);
+                if outcome == Outcome::Failed {
+                    if let Some(keep) = &keep {
+                        let _ = std::fs::create_dir_all(keep);
+                        let _ = std::fs::write(keep.join(format!("{k}-{}", input.file)), &m.bytes);
+                    }
+                }
+                let _ = std::fs::remove_dir_all(&dir);
+                let r = CaseResult {
+                    input: i,
+                    index: Some(k),
+                    kind: Some(m.kind),
+                    description: m.to_string(),
+                    outcome,
+                    seconds,
+                    problems,
+                    stderr,
+                };
+                match results.lock() {
+                    Ok(mut v) => v.push(r),
+                    Err(e) => panic!("a worker panicked: {e}"),
+                }
+            });
+        }
+    });
+    let mut v = match results.into_inner() {
+        Ok(v) => v,
+        Err(e) => panic!("a worker panicked: {e}"),
+    };
+    v.sort_by_key(|r| (r.input, r.index));
+    v
+}
+
+fn slowest_accepted<'a>(rs: &[&'a CaseResult]) -> Option<&'a CaseResult> {
+    rs.iter()
+        .copied()
+        .filter(|r| matches!(r.outcome, Outcome::Converged | Outcome::Status))
+        .max_by(|a, b| a.seconds.total_cmp(&b.seconds))
+}
+
+/// The summary table, the slowest accepted case, and every failure with its reproducer.
+fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(usize, f64)], wall: f64) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "\nmutation campaign: time bound {:.2} s (unmutated: {})",
+        bound.as_secs_f64(),
+        base.iter()
+            .map(|(i, t)| format!("{} {t:.2} s", inputs[*i].file))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let _ = writeln!(
+        s,
+        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  slowest accepted",
+        "input", "run", "converged", "status", "rejected", "failures"
+    );
+    let count = |rs: &[&CaseResult], o: Outcome| rs.iter().filter(|r| r.outcome == o).count();
+    let mut all: Vec<&CaseResult> = Vec::new();
+    for (i, input) in inputs.iter().enumerate() {
+        let rs: Vec<&CaseResult> = results.iter().filter(|r| r.input == i).collect();
+        let slow = slowest_accepted(&rs);
+        let _ = writeln!(
+            s,
+            "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  {}",
+            input.file,
+            rs.len(),
+            count(&rs, Outcome::Converged),
+            count(&rs, Outcome::Status),
+            count(&rs, Outcome::Rejected),
+            count(&rs, Outcome::Failed),
+            slow.map_or("-".into(), |r| format!("{:.2} s (#{})", r.seconds, r.index.unwrap_or(0)))
+        );
+        all.extend(rs);
+    }
+    let _ = writeln!(
+        s,
+        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  (wall {wall:.1} s)",
+        "total",
+        all.len(),
+        count(&all, Outcome::Converged),
+        count(&all, Outcome::Status),
+        count(&all, Outcome::Rejected),
+        count(&all, Outcome::Failed)
+    );
+    if let Some(r) = slowest_accepted(&all) {
+        let _ = writeln!(
+            s,
+            "slowest accepted: {} #{} in {:.2} s: {}",
+            inputs[r.input].file,
+            r.index.unwrap_or(0),
+            r.seconds,
+            r.description
+        );
+    }
+    let failures: Vec<&&CaseResult> = all.iter().filter(|r| r.outcome == Outcome::Failed).collect();
+    if !failures.is_empty() {
+        let _ = writeln!(s, "\n{} failing mutations:", failures.len());
+        for r in failures {
+            let _ = writeln!(
+                s,
+                "- {} #{} ({}, {:.2} s): {}\n    what went wrong: {}\n    stderr: {}",
+                inputs[r.input].file,
+                r.index.unwrap_or(0),
+                r.kind.map_or("?", Kind::name),
+                r.seconds,
+                r.description,
+                r.problems.join("; "),
+                r.stderr
+            );
+        }
+    }
+    s
+}
+
+#[test]
+fn every_mutation_ends_in_bounded_time_with_an_answer_or_a_clear_error() {
+    let t0 = Instant::now();
+    let inputs = inputs();
+    let seed = std::env::var("CUFF_MUTATION_SEED")
+        .ok()
+        .and_then(|v| v.trim().parse().ok())
+        .unwrap_or(DEFAULT_SEED);
+    let root = tempdir();
+    let (bound, base) = baselines(&inputs, root.path());
+    let results = campaign(&inputs, root.path(), seed, bound);
+    let text = report(&inputs, &results, bound, &base, t0.elapsed().as_secs_f64());
+    println!("{text}");
+    let failures = results.iter().filter(|r| r.outcome == Outcome::Failed).count();
+    assert!(
+        failures == 0,
+        "{failures} of {} mutations failed (seed {seed}); the list is above",
+        results.len()
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// The campaign's own machinery
+
+#[test]
+fn mutations_are_deterministic_change_the_file_and_cover_every_kind() {
+    for input in inputs() {
+        let mut kinds = std::collections::BTreeSet::new();
+        for k in 0..200 {
+            let a = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(DEFAULT_SEED, input.file, k));
+            let b = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(DEFAULT_SEED, input.file, k));
+            assert_eq!((&a.bytes, a.to_string()), (&b.bytes, b.to_string()), "{} #{k}", input.file);
+            assert_ne!(a.bytes, input.text.as_bytes(), "{} #{k} changes nothing: {a}", input.file);
+            kinds.insert(a.kind);
+        }
+        assert_eq!(kinds.len(), 7, "{}: only {kinds:?}", input.file);
+    }
+    // another seed, other mutations
+    let t = designs_text("h3-shank.ron");
+    let draw = |seed| mutate::mutate(&t, Syntax::Ron, &mut Rng::for_case(seed, "h3-shank.ron", 0)).bytes;
+    assert_ne!(draw(1), draw(2));
+}
+
+#[test]
+fn rng_below_stays_in_range_and_spreads() {
+    let mut rng = Rng::new(7);
+    let mut seen = [0usize; 10];
+    for _ in 0..10_000 {
+        seen[rng.below(10)] += 1;
+    }
+    assert!(seen.iter().all(|&n| (800..1200).contains(&n)), "{seen:?}");
+}
+
+#[test]
+fn numbers_and_names_skip_comments_strings_and_words() {
+    let ron = "Scene(name: \"a 12 b\", // 34 and \"q\"\n  x: -5.0, y: 1e-3, z: (2, +7), s: \"9811E\" /* 8 */)\n";
+    assert_eq!(mutate::number_tokens(ron, Syntax::Ron), ["-5.0", "1e-3", "2", "+7"]);
+    assert_eq!(mutate::name_tokens(ron, Syntax::Ron), ["a 12 b", "9811E"]);
+    let variants = "Case(\n  indenter: Sphere(radius_mm: 1.0), // note: Not\n  model: Auto,\n)\n";
+    assert_eq!(mutate::name_tokens(variants, Syntax::Ron), ["Sphere", "Auto"]);
+    let asf = "SENSOR_TYPE 9811E\nROWS 16\nCOMMENTS: 16 x 6 array\nASCII_DATA @@\nFrame 1\n0,1.5,B\n";
+    assert_eq!(mutate::number_tokens(asf, Syntax::Tekscan), ["16", "1", "0", "1.5"]);
+    assert_eq!(
+        mutate::name_tokens(asf, Syntax::Tekscan),
+        ["SENSOR_TYPE", "ROWS", "COMMENTS", "ASCII_DATA", "Frame", "B"]
+    );
+}
+
+#[test]
+fn checks_flag_non_finite_numbers_but_not_names() {
+    let clean = |p: Vec<String>| assert!(p.is_empty(), "{p:?}");
+    let flagged = |p: Vec<String>| assert!(!p.is_empty());
+    clean(check::json("j", r#"{"name": "NaN inf", "x": 1.5e-7, "cop_mm": null, "ok": true}"#));
+    clean(check::json("j", r#"{"series": [{"peak_pressure_kpa": null, "time_s": null}]}"#));
+    flagged(check::json("j", r#"{"x": NaN}"#));
+    flagged(check::json("j", r#"{"x": -Infinity}"#));
+    flagged(check::json("j", r#"{"peak_pressure_kpa": null}"#));
+    flagged(check::json("j", r#"{"x": [1.0, null]}"#));
+    clean(check::csv("c", "axis,NaN strap tension_n,d.foam0.material\nx,1.5,NaN\nrx,,EVA\n"));
+    flagged(check::csv("c", "a,b\n1.0,inf\n"));
+    flagged(check::csv("c", "a,b\n1.0,NaN\n"));
+    clean(check::tekscan("t", "SENSOR_TYPE NaN\nROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,B\n@@\n"));
+    flagged(check::tekscan("t", "ROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,NaN\n@@\n"));
+    flagged(check::tekscan("t", "ROW_SPACING inf mm\nASCII_DATA @@\n"));
+    clean(check::ron("r", "Curves(name: \"NaN\", x: [1.0, -2e-3]) // inf\n"));
+    flagged(check::ron("r", "Curves(x: [1.0, NaN])\n"));
+    flagged(check::ron("r", "Curves(x: -inf)\n"));
+}
+
+#[test]
+fn the_csv_export_reads_as_the_asf_does() {
+    let asf = designs_text("sample-9811e.asf");
+    let csv = tekscan_csv(&asf);
+    assert!(csv.contains("ROWS,16\r\n") && csv.contains("Frame 2,0.01000,sec\r\n"), "{csv}");
+    let dir = tempdir();
+    let mut metrics = Vec::new();
+    for (name, text) in [("a.asf", &asf), ("a.csv", &csv)] {
+        let file = dir.path().join(name);
+        let out = dir.path().join(format!("out-{name}"));
+        if let Err(e) = std::fs::write(&file, text) {
+            panic!("{e}");
+        }
+        let o = common::cuff(&["metrics", common::s(&file), "--json", "--no-pictures", "--out", common::s(&out)]);
+        assert_eq!(o.status.code(), Some(0), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        metrics.push(String::from_utf8_lossy(&o.stdout).into_owned());
+    }
+    assert_eq!(metrics[0], metrics[1]);
+}
