@@ -125,6 +125,8 @@ struct CaseResult {
     /// `None` for the unmutated input.
     index: Option<usize>,
     kind: Option<Kind>,
+    /// The field the mutation hit (see [`Mutation::field`]).
+    field: String,
     description: String,
     outcome: Outcome,
     seconds: f64,
@@ -606,6 +608,7 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
                     input: i,
                     index: Some(k),
                     kind: Some(m.kind),
+                    field: m.field.clone(),
                     description: m.to_string(),
                     outcome,
                     seconds,
@@ -625,6 +628,40 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
     };
     v.sort_by_key(|r| (r.input, r.index));
     v
+}
+
+/// What a failure is about, for grouping: the panic's location, the time bound, or the first
+/// problem with its numbers blanked (so `load_cases[3]` and `load_cases[5]` group together).
+fn cause(r: &CaseResult) -> String {
+    let first = r.problems.first().map_or("", String::as_str);
+    if first == "panicked" {
+        let at = r.stderr.split("panicked at ").nth(1).unwrap_or("");
+        let location = at.split(": |").next().unwrap_or(at);
+        let message: String = at.split(" | ").nth(1).unwrap_or("").chars().take(70).collect();
+        format!("panic at {location}: {}", blank_numbers(&message))
+    } else if first.starts_with("still running") {
+        "over the time bound".to_string()
+    } else {
+        blank_numbers(first.split(", where").next().unwrap_or(first))
+    }
+}
+
+/// Every run of digits as `#`.
+fn blank_numbers(text: &str) -> String {
+    let mut out = String::new();
+    let mut in_number = false;
+    for ch in text.chars() {
+        if ch.is_ascii_digit() {
+            if !in_number {
+                out.push('#');
+            }
+            in_number = true;
+        } else {
+            out.push(ch);
+            in_number = false;
+        }
+    }
+    out
 }
 
 fn slowest_accepted<'a>(rs: &[&'a CaseResult]) -> Option<&'a CaseResult> {
@@ -691,6 +728,28 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
     }
     let failures: Vec<&&CaseResult> = all.iter().filter(|r| r.outcome == Outcome::Failed).collect();
     if !failures.is_empty() {
+        let mut causes: Vec<(String, Vec<&CaseResult>)> = Vec::new();
+        for r in &failures {
+            let c = cause(r);
+            match causes.iter_mut().find(|(k, _)| *k == c) {
+                Some((_, v)) => v.push(r),
+                None => causes.push((c, vec![r])),
+            }
+        }
+        causes.sort_by(|a, b| b.1.len().cmp(&a.1.len()).then(a.0.cmp(&b.0)));
+        let _ = writeln!(s, "\nfailures by cause (count, cause, field hit, one reproducer):");
+        for (c, rs) in &causes {
+            let r = rs[0];
+            let _ = writeln!(
+                s,
+                "{:>4} × {c} [{}]\n       e.g. {} #{}: {}",
+                rs.len(),
+                r.field,
+                inputs[r.input].file,
+                r.index.unwrap_or(0),
+                r.description
+            );
+        }
         let _ = writeln!(s, "\n{} failing mutations:", failures.len());
         for r in failures {
             let _ = writeln!(

@@ -137,6 +137,9 @@ pub struct Mutation {
     pub kind: Kind,
     /// 1-based line of the base file the edit touches.
     pub line: usize,
+    /// The field the edit hit: the RON key before it (the line's first identifier for a line
+    /// edit), the Tekscan header key, `data` for a Tekscan data row, `cut` for a truncation.
+    pub field: String,
     /// What was done, with the line before and after.
     pub detail: String,
     pub bytes: Vec<u8>,
@@ -222,6 +225,30 @@ impl<'a> Layout<'a> {
     /// The line holding `byte`, as it reads (for messages).
     fn line_text(&self, idx: usize) -> &str {
         self.lines.get(idx).map_or("", |r| &self.text[r.clone()])
+    }
+
+    /// The field at `byte`: the key before it on its line (`whole_line`: the line's first
+    /// identifier); a Tekscan header key, or `data`.
+    fn field_at(&self, byte: usize, whole_line: bool) -> String {
+        let idx = self.line_of(byte);
+        let line = self.lines.get(idx).cloned().unwrap_or(0..0);
+        let words = |t: &str| -> Vec<String> {
+            t.split(|c: char| !(c.is_ascii_alphanumeric() || c == '_'))
+                .filter(|w| w.chars().next().is_some_and(|c| c.is_ascii_alphabetic()))
+                .map(str::to_owned)
+                .collect()
+        };
+        let text = &self.text[line.start..line.end];
+        if self.data_start > 0 {
+            return if byte >= self.data_start {
+                "data".into()
+            } else {
+                words(text).into_iter().next().unwrap_or_else(|| "-".into())
+            };
+        }
+        let upto = &self.text[line.start..byte.clamp(line.start, line.end)];
+        let key = upto.rfind(':').filter(|_| !whole_line).and_then(|c| words(&upto[..c]).pop());
+        key.or_else(|| words(text).into_iter().next()).unwrap_or_else(|| "-".into())
     }
 
     /// Lines that hold something the program reads.
@@ -457,6 +484,7 @@ fn apply(
             Some(Mutation {
                 kind,
                 line: idx + 1,
+                field: l.field_at(r.start, true),
                 detail: format!("{verb} `{}`", shown(&text[r])),
                 bytes,
             })
@@ -470,6 +498,7 @@ fn apply(
             Some(Mutation {
                 kind,
                 line: idx + 1,
+                field: "cut".into(),
                 detail: format!(
                     "cut at byte {at} of {}: the last line reads `{}`",
                     text.len(),
@@ -501,6 +530,7 @@ fn replace(l: &Layout<'_>, kind: Kind, range: Range<usize>, new: &str) -> Mutati
     Mutation {
         kind,
         line: idx + 1,
+        field: l.field_at(range.start, false),
         detail: format!("`{}` → `{}`", shown(before), shown(&after)),
         bytes,
     }
