@@ -18,9 +18,9 @@
 //!
 //! - not panic (exit 101 or `panicked` on stderr), not be killed by a signal (e.g. an abort on a
 //!   failed allocation: each child has 2 GiB of address space);
-//! - finish within the time bound: 10 × the slowest unmutated scene at the campaign's fidelity,
-//!   measured at the start of the test, and at least [`BOUND_FLOOR_S`]; past it the child is
-//!   killed and the mutation fails;
+//! - finish within the time bound: 10 × the slowest unmutated scene at the campaign's fidelity
+//!   (each run twice at the start of the test, in the same conditions as the mutations), and at
+//!   least [`BOUND_FLOOR_S`]; past it the child is killed and the mutation fails;
 //! - either be rejected: exit 2, a message on stderr, nothing in the output folder (it is not
 //!   even created);
 //! - or be accepted: `run` exits 0 (`converged` in `summary.json`) or 1 (another status);
@@ -82,6 +82,8 @@ const BOUND_FACTOR: f64 = 10.0;
 /// ... and never below this (s): a Fast scene takes a fraction of a second, and a loaded CI
 /// machine must not turn a normal run into a failure.
 const BOUND_FLOOR_S: f64 = 5.0;
+/// Each unmutated input runs this many times; the slowest run counts.
+const BASELINE_RUNS: usize = 2;
 /// The unmutated inputs themselves are given this long (s).
 const BASELINE_BOUND_S: f64 = 120.0;
 
@@ -560,19 +562,23 @@ fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
     let mut slowest_scene: f64 = 0.0;
     let mut times = Vec::new();
     for (i, input) in inputs.iter().enumerate() {
-        let dir = case_dir(root, input, None);
         let bound = Duration::from_secs_f64(BASELINE_BOUND_S);
-        let (outcome, seconds, problems, stderr) = run_case(input, input.text.as_bytes(), &dir, bound);
-        assert!(
-            outcome == Outcome::Converged,
-            "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
-            input.file
-        );
+        let mut seconds: f64 = 0.0;
+        for _ in 0..BASELINE_RUNS {
+            let dir = case_dir(root, input, None);
+            let (outcome, t, problems, stderr) = run_case(input, input.text.as_bytes(), &dir, bound);
+            assert!(
+                outcome == Outcome::Converged,
+                "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
+                input.file
+            );
+            seconds = seconds.max(t);
+            let _ = std::fs::remove_dir_all(&dir);
+        }
         if input.cmd == Cmd::Run {
             slowest_scene = slowest_scene.max(seconds);
         }
         times.push((i, seconds));
-        let _ = std::fs::remove_dir_all(&dir);
     }
     let bound = (BOUND_FACTOR * slowest_scene).max(BOUND_FLOOR_S);
     (Duration::from_secs_f64(bound), times)
@@ -728,9 +734,9 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
     }
     let failures: Vec<&&CaseResult> = all.iter().filter(|r| r.outcome == Outcome::Failed).collect();
     if !failures.is_empty() {
-        let mut causes: Vec<(String, Vec<&CaseResult>)> = Vec::new();
+        let mut causes: Vec<((String, String), Vec<&CaseResult>)> = Vec::new();
         for r in &failures {
-            let c = cause(r);
+            let c = (cause(r), r.field.clone());
             match causes.iter_mut().find(|(k, _)| *k == c) {
                 Some((_, v)) => v.push(r),
                 None => causes.push((c, vec![r])),
@@ -738,13 +744,12 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
         }
         causes.sort_by(|a, b| b.1.len().cmp(&a.1.len()).then(a.0.cmp(&b.0)));
         let _ = writeln!(s, "\nfailures by cause (count, cause, field hit, one reproducer):");
-        for (c, rs) in &causes {
+        for ((c, field), rs) in &causes {
             let r = rs[0];
             let _ = writeln!(
                 s,
-                "{:>4} × {c} [{}]\n       e.g. {} #{}: {}",
+                "{:>4} × {c} [{field}]\n       e.g. {} #{}: {}",
                 rs.len(),
-                r.field,
                 inputs[r.input].file,
                 r.index.unwrap_or(0),
                 r.description

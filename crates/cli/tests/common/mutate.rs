@@ -459,10 +459,15 @@ fn apply(
             Some(replace(l, kind, r, &new))
         }
         Kind::DeleteChar => {
+            // not in a comment, nor indentation (both readers skip it: a no-op)
+            let mut indent = true;
             let starts: Vec<usize> = text
                 .char_indices()
+                .filter(|&(i, c)| {
+                    indent = (indent || c == '\n') && c.is_whitespace();
+                    !l.comment[i] && !(indent && c != '\n')
+                })
                 .map(|(i, _)| i)
-                .filter(|&i| !l.comment[i])
                 .collect();
             let at = choose(&starts, |&i| region(&(i..i + 1)), rng)?;
             let len = text[at..].chars().next().map_or(1, char::len_utf8);
