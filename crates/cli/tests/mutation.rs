@@ -44,9 +44,9 @@
 //!
 //! Run it with `cargo test --release -p cuff-cli --test mutation -- --nocapture`.
 
-mod common;
 #[path = "common/check.rs"]
 mod check;
+mod common;
 #[path = "common/mutate.rs"]
 mod mutate;
 
@@ -186,13 +186,19 @@ fn inputs() -> Vec<Input> {
         if shipped {
             t
         } else {
-            assert!(t.contains("fidelity: Balanced"), "{name} no longer says `fidelity: Balanced`");
+            assert!(
+                t.contains("fidelity: Balanced"),
+                "{name} no longer says `fidelity: Balanced`"
+            );
             t.replace("fidelity: Balanced", "fidelity: Fast")
         }
     };
     let count = |file: &str| {
         env_usize("CUFF_MUTATIONS").unwrap_or_else(|| {
-            DEFAULT_COUNTS.iter().find(|(f, _)| *f == file).map_or(100, |(_, n)| *n)
+            DEFAULT_COUNTS
+                .iter()
+                .find(|(f, _)| *f == file)
+                .map_or(100, |(_, n)| *n)
         })
     };
     let asf = designs_text("sample-9811e.asf");
@@ -206,8 +212,20 @@ fn inputs() -> Vec<Input> {
     };
     let only = std::env::var("CUFF_MUTATION_ONLY").unwrap_or_default();
     vec![
-        mk("h3-shank.ron", scene("h3-shank.ron"), Syntax::Ron, Cmd::Run, vec![]),
-        mk("custom-shank.ron", scene("custom-shank.ron"), Syntax::Ron, Cmd::Run, vec![]),
+        mk(
+            "h3-shank.ron",
+            scene("h3-shank.ron"),
+            Syntax::Ron,
+            Cmd::Run,
+            vec![],
+        ),
+        mk(
+            "custom-shank.ron",
+            scene("custom-shank.ron"),
+            Syntax::Ron,
+            Cmd::Run,
+            vec![],
+        ),
         mk(
             "custom-clamp-shank.ron",
             scene("custom-clamp-shank.ron"),
@@ -236,8 +254,20 @@ fn inputs() -> Vec<Input> {
             Cmd::Indent,
             vec![],
         ),
-        mk("sample-9811e.csv", tekscan_csv(&asf), Syntax::Tekscan, Cmd::Metrics, vec![]),
-        mk("sample-9811e.asf", asf, Syntax::Tekscan, Cmd::Metrics, vec![]),
+        mk(
+            "sample-9811e.csv",
+            tekscan_csv(&asf),
+            Syntax::Tekscan,
+            Cmd::Metrics,
+            vec![],
+        ),
+        mk(
+            "sample-9811e.asf",
+            asf,
+            Syntax::Tekscan,
+            Cmd::Metrics,
+            vec![],
+        ),
     ]
     .into_iter()
     .filter(|i| i.file.contains(only.as_str()))
@@ -266,7 +296,11 @@ fn args(cmd: Cmd, file: &Path, out: &Path) -> Vec<OsString> {
         Cmd::Indent | Cmd::Metrics => a.push("--json".into()),
     }
     a.push("--out".into());
-    a.push(if cmd == Cmd::Sweep { out.join("sweep.csv").into() } else { out.into() });
+    a.push(if cmd == Cmd::Sweep {
+        out.join("sweep.csv").into()
+    } else {
+        out.into()
+    });
     a
 }
 
@@ -277,7 +311,9 @@ fn command(args: &[OsString]) -> Command {
     let mut c = {
         let mut c = Command::new("sh");
         c.arg("-c")
-            .arg(format!("ulimit -v {CHILD_MEMORY_KIB} 2>/dev/null; exec \"$0\" \"$@\""))
+            .arg(format!(
+                "ulimit -v {CHILD_MEMORY_KIB} 2>/dev/null; exec \"$0\" \"$@\""
+            ))
             .arg(bin);
         c
     };
@@ -311,14 +347,24 @@ fn wait_bounded(child: &mut Child, bound: Duration) -> (Option<ExitStatus>, f64)
 }
 
 fn read_lossy(p: &Path) -> String {
-    std::fs::read(p).map(|b| String::from_utf8_lossy(&b).into_owned()).unwrap_or_default()
+    std::fs::read(p)
+        .map(|b| String::from_utf8_lossy(&b).into_owned())
+        .unwrap_or_default()
 }
 
 /// The first lines of stderr worth showing: a panic's location and message, or the error.
 fn stderr_excerpt(stderr: &str) -> String {
     let lines: Vec<&str> = stderr.lines().filter(|l| !l.trim().is_empty()).collect();
-    let start = lines.iter().position(|l| l.contains("panicked")).unwrap_or(0);
-    let mut s = lines[start.min(lines.len())..].iter().take(3).copied().collect::<Vec<_>>().join(" | ");
+    let start = lines
+        .iter()
+        .position(|l| l.contains("panicked"))
+        .unwrap_or(0);
+    let mut s = lines[start.min(lines.len())..]
+        .iter()
+        .take(3)
+        .copied()
+        .collect::<Vec<_>>()
+        .join(" | ");
     if s.chars().count() > 300 {
         s = s.chars().take(297).collect::<String>() + "...";
     }
@@ -326,7 +372,12 @@ fn stderr_excerpt(stderr: &str) -> String {
 }
 
 /// Run one input (mutated or not) in `dir` and judge what happened.
-fn run_case(input: &Input, bytes: &[u8], dir: &Path, bound: Duration) -> (Outcome, f64, Vec<String>, String) {
+fn run_case(
+    input: &Input,
+    bytes: &[u8],
+    dir: &Path,
+    bound: Duration,
+) -> (Outcome, f64, Vec<String>, String) {
     let write = |name: &str, b: &[u8]| {
         if let Err(e) = std::fs::write(dir.join(name), b) {
             panic!("cannot write {name} into {}: {e}", dir.display());
@@ -384,14 +435,19 @@ fn judge(
         let signal = std::os::unix::process::ExitStatusExt::signal(&status).unwrap_or(0);
         #[cfg(not(unix))]
         let signal = 0;
-        return failed(vec![format!("killed by signal {signal} (an abort: a failed allocation?)")]);
+        return failed(vec![format!(
+            "killed by signal {signal} (an abort: a failed allocation?)"
+        )]);
     };
     match (code, cmd) {
         (2, _) => {
             let mut p = Vec::new();
             if out.exists() {
                 let written = list_files(out);
-                p.push(format!("rejected (exit 2) but wrote into --out: {}", written.join(", ")));
+                p.push(format!(
+                    "rejected (exit 2) but wrote into --out: {}",
+                    written.join(", ")
+                ));
             }
             if !stderr.contains("error") {
                 p.push("rejected (exit 2) without an error message on stderr".into());
@@ -402,7 +458,9 @@ fn judge(
                 failed(p)
             }
         }
-        (3, _) => failed(vec!["exit 3 (an output could not be written) into a writable temporary folder".into()]),
+        (3, _) => failed(vec![
+            "exit 3 (an output could not be written) into a writable temporary folder".into(),
+        ]),
         (0 | 1, Cmd::Run) => accepted_run(code, out),
         (0, Cmd::Sweep) => accepted_sweep(out),
         (0 | 1, Cmd::Indent) => accepted_indent(code, stdout, stderr, out),
@@ -413,7 +471,11 @@ fn judge(
 
 fn list_files(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)
-        .map(|rd| rd.filter_map(Result::ok).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+        .map(|rd| {
+            rd.filter_map(Result::ok)
+                .map(|e| e.file_name().to_string_lossy().into_owned())
+                .collect()
+        })
         .unwrap_or_default();
     names.sort();
     names
@@ -449,19 +511,33 @@ fn accepted_run(code: i32, out: &Path) -> (Outcome, Vec<String>) {
         p.push(format!("exit {code} without a readable summary.json"));
         return failed(p);
     };
-    let converged = summary.get("converged").and_then(serde_json::Value::as_bool);
-    let status = summary.get("status").and_then(serde_json::Value::as_str).unwrap_or("");
+    let converged = summary
+        .get("converged")
+        .and_then(serde_json::Value::as_bool);
+    let status = summary
+        .get("status")
+        .and_then(serde_json::Value::as_str)
+        .unwrap_or("");
     if status.is_empty() {
         p.push("summary.json has no status".into());
     }
     match (code, converged) {
         (0, Some(true)) | (1, Some(false)) => {}
-        _ => p.push(format!("exit {code} but summary.json says converged = {converged:?} ({status})")),
+        _ => p.push(format!(
+            "exit {code} but summary.json says converged = {converged:?} ({status})"
+        )),
     }
     if !p.is_empty() {
         return failed(p);
     }
-    (if code == 0 { Outcome::Converged } else { Outcome::Status }, p)
+    (
+        if code == 0 {
+            Outcome::Converged
+        } else {
+            Outcome::Status
+        },
+        p,
+    )
 }
 
 fn accepted_sweep(out: &Path) -> (Outcome, Vec<String>) {
@@ -474,20 +550,33 @@ fn accepted_sweep(out: &Path) -> (Outcome, Vec<String>) {
     let column = header.iter().position(|h| *h == "status");
     let rows: Vec<&str> = text.lines().skip(1).collect();
     if rows.len() != SWEEP_DESIGNS {
-        p.push(format!("sweep.csv has {} rows for {SWEEP_DESIGNS} designs", rows.len()));
+        p.push(format!(
+            "sweep.csv has {} rows for {SWEEP_DESIGNS} designs",
+            rows.len()
+        ));
     }
     let statuses: Vec<&str> = rows
         .iter()
         .map(|r| column.and_then(|c| r.split(',').nth(c)).unwrap_or(""))
         .collect();
-    if let Some(s) = statuses.iter().find(|s| !matches!(**s, "solved" | "invalid" | "failed")) {
+    if let Some(s) = statuses
+        .iter()
+        .find(|s| !matches!(**s, "solved" | "invalid" | "failed"))
+    {
         p.push(format!("sweep.csv: a design's status is `{s}`"));
     }
     if !p.is_empty() {
         return failed(p);
     }
     let all_solved = statuses.iter().all(|s| *s == "solved");
-    (if all_solved { Outcome::Converged } else { Outcome::Status }, p)
+    (
+        if all_solved {
+            Outcome::Converged
+        } else {
+            Outcome::Status
+        },
+        p,
+    )
 }
 
 fn accepted_indent(code: i32, stdout: &str, stderr: &str, out: &Path) -> (Outcome, Vec<String>) {
@@ -496,7 +585,9 @@ fn accepted_indent(code: i32, stdout: &str, stderr: &str, out: &Path) -> (Outcom
         return if stderr.contains("error") && !out.exists() {
             (Outcome::Status, vec![])
         } else {
-            failed(vec!["exit 1 without a result or a message, or with outputs".into()])
+            failed(vec![
+                "exit 1 without a result or a message, or with outputs".into(),
+            ])
         };
     }
     let mut p = check::json("stdout", stdout);
@@ -515,14 +606,24 @@ fn accepted_indent(code: i32, stdout: &str, stderr: &str, out: &Path) -> (Outcom
     if !p.is_empty() {
         return failed(p);
     }
-    (if status == "Converged" { Outcome::Converged } else { Outcome::Status }, p)
+    (
+        if status == "Converged" {
+            Outcome::Converged
+        } else {
+            Outcome::Status
+        },
+        p,
+    )
 }
 
 fn accepted_metrics(stdout: &str, out: &Path) -> (Outcome, Vec<String>) {
     let mut p = check::json("stdout", stdout);
     p.extend(check_outputs(out));
     let names = list_files(out);
-    let Some(json) = names.iter().find(|n| n.starts_with("metrics_") && n.ends_with(".json")) else {
+    let Some(json) = names
+        .iter()
+        .find(|n| n.starts_with("metrics_") && n.ends_with(".json"))
+    else {
         p.push("exit 0 without metrics_<name>.json".into());
         return failed(p);
     };
@@ -530,12 +631,23 @@ fn accepted_metrics(stdout: &str, out: &Path) -> (Outcome, Vec<String>) {
         p.push("exit 0 without the picture".into());
     }
     let warned = read_json(&out.join(json))
-        .and_then(|v| v.get("warnings").and_then(|w| w.as_array()).map(|w| !w.is_empty()))
+        .and_then(|v| {
+            v.get("warnings")
+                .and_then(|w| w.as_array())
+                .map(|w| !w.is_empty())
+        })
         .unwrap_or(false);
     if !p.is_empty() {
         return failed(p);
     }
-    (if warned { Outcome::Status } else { Outcome::Converged }, p)
+    (
+        if warned {
+            Outcome::Status
+        } else {
+            Outcome::Converged
+        },
+        p,
+    )
 }
 
 fn tempdir() -> tempfile::TempDir {
@@ -566,7 +678,8 @@ fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
         let mut seconds: f64 = 0.0;
         for _ in 0..BASELINE_RUNS {
             let dir = case_dir(root, input, None);
-            let (outcome, t, problems, stderr) = run_case(input, input.text.as_bytes(), &dir, bound);
+            let (outcome, t, problems, stderr) =
+                run_case(input, input.text.as_bytes(), &dir, bound);
             assert!(
                 outcome == Outcome::Converged,
                 "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
@@ -600,7 +713,11 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
                 let j = next.fetch_add(1, Ordering::Relaxed);
                 let Some(&(i, k)) = jobs.get(j) else { break };
                 let input = &inputs[i];
-                let m: Mutation = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(seed, input.file, k));
+                let m: Mutation = mutate::mutate(
+                    &input.text,
+                    input.syntax,
+                    &mut Rng::for_case(seed, input.file, k),
+                );
                 let dir = case_dir(root, input, Some(k));
                 let (outcome, seconds, problems, stderr) = run_case(input, &m.bytes, &dir, bound);
                 if outcome == Outcome::Failed {
@@ -643,7 +760,13 @@ fn cause(r: &CaseResult) -> String {
     if first == "panicked" {
         let at = r.stderr.split("panicked at ").nth(1).unwrap_or("");
         let location = at.split(": |").next().unwrap_or(at);
-        let message: String = at.split(" | ").nth(1).unwrap_or("").chars().take(70).collect();
+        let message: String = at
+            .split(" | ")
+            .nth(1)
+            .unwrap_or("")
+            .chars()
+            .take(70)
+            .collect();
         format!("panic at {location}: {}", blank_numbers(&message))
     } else if first.starts_with("still running") {
         "over the time bound".to_string()
@@ -678,7 +801,13 @@ fn slowest_accepted<'a>(rs: &[&'a CaseResult]) -> Option<&'a CaseResult> {
 }
 
 /// The summary table, the slowest accepted case, and every failure with its reproducer.
-fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(usize, f64)], wall: f64) -> String {
+fn report(
+    inputs: &[Input],
+    results: &[CaseResult],
+    bound: Duration,
+    base: &[(usize, f64)],
+    wall: f64,
+) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
@@ -708,7 +837,11 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
             count(&rs, Outcome::Status),
             count(&rs, Outcome::Rejected),
             count(&rs, Outcome::Failed),
-            slow.map_or("-".into(), |r| format!("{:.2} s (#{})", r.seconds, r.index.unwrap_or(0)))
+            slow.map_or("-".into(), |r| format!(
+                "{:.2} s (#{})",
+                r.seconds,
+                r.index.unwrap_or(0)
+            ))
         );
         all.extend(rs);
     }
@@ -732,7 +865,10 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
             r.description
         );
     }
-    let failures: Vec<&&CaseResult> = all.iter().filter(|r| r.outcome == Outcome::Failed).collect();
+    let failures: Vec<&&CaseResult> = all
+        .iter()
+        .filter(|r| r.outcome == Outcome::Failed)
+        .collect();
     if !failures.is_empty() {
         let mut causes: Vec<((String, String), Vec<&CaseResult>)> = Vec::new();
         for r in &failures {
@@ -743,7 +879,10 @@ fn report(inputs: &[Input], results: &[CaseResult], bound: Duration, base: &[(us
             }
         }
         causes.sort_by(|a, b| b.1.len().cmp(&a.1.len()).then(a.0.cmp(&b.0)));
-        let _ = writeln!(s, "\nfailures by cause (count, cause, field hit, one reproducer):");
+        let _ = writeln!(
+            s,
+            "\nfailures by cause (count, cause, field hit, one reproducer):"
+        );
         for ((c, field), rs) in &causes {
             let r = rs[0];
             let _ = writeln!(
@@ -786,7 +925,10 @@ fn every_mutation_ends_in_bounded_time_with_an_answer_or_a_clear_error() {
     let results = campaign(&inputs, root.path(), seed, bound);
     let text = report(&inputs, &results, bound, &base, t0.elapsed().as_secs_f64());
     println!("{text}");
-    let failures = results.iter().filter(|r| r.outcome == Outcome::Failed).count();
+    let failures = results
+        .iter()
+        .filter(|r| r.outcome == Outcome::Failed)
+        .count();
     assert!(
         failures == 0,
         "{failures} of {} mutations failed (seed {seed}); the list is above",
@@ -802,17 +944,36 @@ fn mutations_are_deterministic_change_the_file_and_cover_every_kind() {
     for input in inputs() {
         let mut kinds = std::collections::BTreeSet::new();
         for k in 0..200 {
-            let a = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(DEFAULT_SEED, input.file, k));
-            let b = mutate::mutate(&input.text, input.syntax, &mut Rng::for_case(DEFAULT_SEED, input.file, k));
-            assert_eq!((&a.bytes, a.to_string()), (&b.bytes, b.to_string()), "{} #{k}", input.file);
-            assert_ne!(a.bytes, input.text.as_bytes(), "{} #{k} changes nothing: {a}", input.file);
+            let a = mutate::mutate(
+                &input.text,
+                input.syntax,
+                &mut Rng::for_case(DEFAULT_SEED, input.file, k),
+            );
+            let b = mutate::mutate(
+                &input.text,
+                input.syntax,
+                &mut Rng::for_case(DEFAULT_SEED, input.file, k),
+            );
+            assert_eq!(
+                (&a.bytes, a.to_string()),
+                (&b.bytes, b.to_string()),
+                "{} #{k}",
+                input.file
+            );
+            assert_ne!(
+                a.bytes,
+                input.text.as_bytes(),
+                "{} #{k} changes nothing: {a}",
+                input.file
+            );
             kinds.insert(a.kind);
         }
         assert_eq!(kinds.len(), 7, "{}: only {kinds:?}", input.file);
     }
     // another seed, other mutations
     let t = designs_text("h3-shank.ron");
-    let draw = |seed| mutate::mutate(&t, Syntax::Ron, &mut Rng::for_case(seed, "h3-shank.ron", 0)).bytes;
+    let draw =
+        |seed| mutate::mutate(&t, Syntax::Ron, &mut Rng::for_case(seed, "h3-shank.ron", 0)).bytes;
     assert_ne!(draw(1), draw(2));
 }
 
@@ -829,15 +990,32 @@ fn rng_below_stays_in_range_and_spreads() {
 #[test]
 fn numbers_and_names_skip_comments_strings_and_words() {
     let ron = "Scene(name: \"a 12 b\", // 34 and \"q\"\n  x: -5.0, y: 1e-3, z: (2, +7), s: \"9811E\" /* 8 */)\n";
-    assert_eq!(mutate::number_tokens(ron, Syntax::Ron), ["-5.0", "1e-3", "2", "+7"]);
+    assert_eq!(
+        mutate::number_tokens(ron, Syntax::Ron),
+        ["-5.0", "1e-3", "2", "+7"]
+    );
     assert_eq!(mutate::name_tokens(ron, Syntax::Ron), ["a 12 b", "9811E"]);
     let variants = "Case(\n  indenter: Sphere(radius_mm: 1.0), // note: Not\n  model: Auto,\n)\n";
-    assert_eq!(mutate::name_tokens(variants, Syntax::Ron), ["Sphere", "Auto"]);
-    let asf = "SENSOR_TYPE 9811E\nROWS 16\nCOMMENTS: 16 x 6 array\nASCII_DATA @@\nFrame 1\n0,1.5,B\n";
-    assert_eq!(mutate::number_tokens(asf, Syntax::Tekscan), ["16", "1", "0", "1.5"]);
+    assert_eq!(
+        mutate::name_tokens(variants, Syntax::Ron),
+        ["Sphere", "Auto"]
+    );
+    let asf =
+        "SENSOR_TYPE 9811E\nROWS 16\nCOMMENTS: 16 x 6 array\nASCII_DATA @@\nFrame 1\n0,1.5,B\n";
+    assert_eq!(
+        mutate::number_tokens(asf, Syntax::Tekscan),
+        ["16", "1", "0", "1.5"]
+    );
     assert_eq!(
         mutate::name_tokens(asf, Syntax::Tekscan),
-        ["SENSOR_TYPE", "ROWS", "COMMENTS", "ASCII_DATA", "Frame", "B"]
+        [
+            "SENSOR_TYPE",
+            "ROWS",
+            "COMMENTS",
+            "ASCII_DATA",
+            "Frame",
+            "B"
+        ]
     );
 }
 
@@ -845,19 +1023,37 @@ fn numbers_and_names_skip_comments_strings_and_words() {
 fn checks_flag_non_finite_numbers_but_not_names() {
     let clean = |p: Vec<String>| assert!(p.is_empty(), "{p:?}");
     let flagged = |p: Vec<String>| assert!(!p.is_empty());
-    clean(check::json("j", r#"{"name": "NaN inf", "x": 1.5e-7, "cop_mm": null, "ok": true}"#));
-    clean(check::json("j", r#"{"series": [{"peak_pressure_kpa": null, "time_s": null}]}"#));
+    clean(check::json(
+        "j",
+        r#"{"name": "NaN inf", "x": 1.5e-7, "cop_mm": null, "ok": true}"#,
+    ));
+    clean(check::json(
+        "j",
+        r#"{"series": [{"peak_pressure_kpa": null, "time_s": null}]}"#,
+    ));
     flagged(check::json("j", r#"{"x": NaN}"#));
     flagged(check::json("j", r#"{"x": -Infinity}"#));
     flagged(check::json("j", r#"{"peak_pressure_kpa": null}"#));
     flagged(check::json("j", r#"{"x": [1.0, null]}"#));
-    clean(check::csv("c", "axis,NaN strap tension_n,d.foam0.material\nx,1.5,NaN\nrx,,EVA\n"));
+    clean(check::csv(
+        "c",
+        "axis,NaN strap tension_n,d.foam0.material\nx,1.5,NaN\nrx,,EVA\n",
+    ));
     flagged(check::csv("c", "a,b\n1.0,inf\n"));
     flagged(check::csv("c", "a,b\n1.0,NaN\n"));
-    clean(check::tekscan("t", "SENSOR_TYPE NaN\nROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,B\n@@\n"));
-    flagged(check::tekscan("t", "ROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,NaN\n@@\n"));
+    clean(check::tekscan(
+        "t",
+        "SENSOR_TYPE NaN\nROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,B\n@@\n",
+    ));
+    flagged(check::tekscan(
+        "t",
+        "ROWS 1\nCOLS 2\nASCII_DATA @@\nFrame 1\n0.5,NaN\n@@\n",
+    ));
     flagged(check::tekscan("t", "ROW_SPACING inf mm\nASCII_DATA @@\n"));
-    clean(check::ron("r", "Curves(name: \"NaN\", x: [1.0, -2e-3]) // inf\n"));
+    clean(check::ron(
+        "r",
+        "Curves(name: \"NaN\", x: [1.0, -2e-3]) // inf\n",
+    ));
     flagged(check::ron("r", "Curves(x: [1.0, NaN])\n"));
     flagged(check::ron("r", "Curves(x: -inf)\n"));
 }
@@ -866,7 +1062,10 @@ fn checks_flag_non_finite_numbers_but_not_names() {
 fn the_csv_export_reads_as_the_asf_does() {
     let asf = designs_text("sample-9811e.asf");
     let csv = tekscan_csv(&asf);
-    assert!(csv.contains("ROWS,16\r\n") && csv.contains("Frame 2,0.01000,sec\r\n"), "{csv}");
+    assert!(
+        csv.contains("ROWS,16\r\n") && csv.contains("Frame 2,0.01000,sec\r\n"),
+        "{csv}"
+    );
     let dir = tempdir();
     let mut metrics = Vec::new();
     for (name, text) in [("a.asf", &asf), ("a.csv", &csv)] {
@@ -875,8 +1074,20 @@ fn the_csv_export_reads_as_the_asf_does() {
         if let Err(e) = std::fs::write(&file, text) {
             panic!("{e}");
         }
-        let o = common::cuff(&["metrics", common::s(&file), "--json", "--no-pictures", "--out", common::s(&out)]);
-        assert_eq!(o.status.code(), Some(0), "{name}: {}", String::from_utf8_lossy(&o.stderr));
+        let o = common::cuff(&[
+            "metrics",
+            common::s(&file),
+            "--json",
+            "--no-pictures",
+            "--out",
+            common::s(&out),
+        ]);
+        assert_eq!(
+            o.status.code(),
+            Some(0),
+            "{name}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
         metrics.push(String::from_utf8_lossy(&o.stdout).into_owned());
     }
     assert_eq!(metrics[0], metrics[1]);

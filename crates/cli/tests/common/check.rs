@@ -92,7 +92,14 @@ fn bare_words(text: &str) -> Vec<(String, usize)> {
                 // an exponent (`1e-5`) is part of a number
                 let glued = start > 0 && (b[start - 1].is_ascii_digit() || b[start - 1] == b'.');
                 let word = &text[start..i];
-                if !(glued && (word == "e" || word == "E" || word.trim_start_matches(['e', 'E']).bytes().all(|d| d.is_ascii_digit()))) {
+                if !(glued
+                    && (word == "e"
+                        || word == "E"
+                        || word
+                            .trim_start_matches(['e', 'E'])
+                            .bytes()
+                            .all(|d| d.is_ascii_digit())))
+                {
                     out.push((word.to_string(), start));
                 }
             }
@@ -148,7 +155,9 @@ fn walk(v: &Value, path: &mut String, keys: &[&str], label: &str, problems: &mut
 /// A field that spells a non-finite number, or parses to one.
 fn non_finite(field: &str) -> bool {
     let lower = field.to_ascii_lowercase();
-    lower.contains("nan") || lower.contains("inf") || field.parse::<f64>().is_ok_and(|v| !v.is_finite())
+    lower.contains("nan")
+        || lower.contains("inf")
+        || field.parse::<f64>().is_ok_and(|v| !v.is_finite())
 }
 
 /// Problems of a CSV text (header row first).
@@ -202,7 +211,10 @@ pub fn tekscan(label: &str, text: &str) -> Vec<String> {
             if t.is_empty() || t == "@@" || t.to_ascii_lowercase().starts_with("frame") {
                 continue;
             }
-            t.split(',').map(str::trim).filter(|f| !f.eq_ignore_ascii_case("b")).collect()
+            t.split(',')
+                .map(str::trim)
+                .filter(|f| !f.eq_ignore_ascii_case("b"))
+                .collect()
         } else {
             if t.starts_with("ASCII_DATA") {
                 in_data = true;
@@ -219,7 +231,10 @@ pub fn tekscan(label: &str, text: &str) -> Vec<String> {
             if f.is_empty() || f.parse::<f64>().is_ok_and(f64::is_finite) {
                 continue;
             }
-            problems.push(format!("{label}: line {} has `{f}`, not a finite number", i + 1));
+            problems.push(format!(
+                "{label}: line {} has `{f}`, not a finite number",
+                i + 1
+            ));
         }
     }
     capped(label, problems)

@@ -147,7 +147,13 @@ pub struct Mutation {
 
 impl fmt::Display for Mutation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "{}, line {}: {}", self.kind.name(), self.line, self.detail)
+        write!(
+            f,
+            "{}, line {}: {}",
+            self.kind.name(),
+            self.line,
+            self.detail
+        )
     }
 }
 
@@ -219,7 +225,9 @@ impl<'a> Layout<'a> {
     }
 
     fn line_of(&self, byte: usize) -> usize {
-        self.lines.partition_point(|l| l.end < byte).min(self.lines.len().saturating_sub(1))
+        self.lines
+            .partition_point(|l| l.end < byte)
+            .min(self.lines.len().saturating_sub(1))
     }
 
     /// The line holding `byte`, as it reads (for messages).
@@ -247,8 +255,12 @@ impl<'a> Layout<'a> {
             };
         }
         let upto = &self.text[line.start..byte.clamp(line.start, line.end)];
-        let key = upto.rfind(':').filter(|_| !whole_line).and_then(|c| words(&upto[..c]).pop());
-        key.or_else(|| words(text).into_iter().next()).unwrap_or_else(|| "-".into())
+        let key = upto
+            .rfind(':')
+            .filter(|_| !whole_line)
+            .and_then(|c| words(&upto[..c]).pop());
+        key.or_else(|| words(text).into_iter().next())
+            .unwrap_or_else(|| "-".into())
     }
 
     /// Lines that hold something the program reads.
@@ -296,7 +308,10 @@ fn ron_comments_and_strings(text: &str) -> (Vec<bool>, Vec<Range<usize>>) {
 }
 
 /// The `COMMENTS` value is free text; every other word of letters is a name.
-fn tekscan_comments_and_words(text: &str, lines: &[Range<usize>]) -> (Vec<bool>, Vec<Range<usize>>) {
+fn tekscan_comments_and_words(
+    text: &str,
+    lines: &[Range<usize>],
+) -> (Vec<bool>, Vec<Range<usize>>) {
     let mut comment = vec![false; text.len()];
     for l in lines {
         let t = &text[l.clone()];
@@ -311,7 +326,9 @@ fn tekscan_comments_and_words(text: &str, lines: &[Range<usize>]) -> (Vec<bool>,
     while i < b.len() {
         let starts = b[i].is_ascii_alphabetic() && (i == 0 || !is_word_byte(b[i - 1]));
         if starts && !comment[i] {
-            let end = (i..b.len()).find(|&j| !is_word_byte(b[j])).unwrap_or(b.len());
+            let end = (i..b.len())
+                .find(|&j| !is_word_byte(b[j]))
+                .unwrap_or(b.len());
             words.push(i..end);
             i = end;
         } else {
@@ -329,9 +346,13 @@ fn value_identifiers(text: &str, skip: impl Fn(usize) -> bool) -> Vec<Range<usiz
         if c != b':' || skip(i) {
             continue;
         }
-        let start = (i + 1..b.len()).find(|&j| !b[j].is_ascii_whitespace()).unwrap_or(b.len());
+        let start = (i + 1..b.len())
+            .find(|&j| !b[j].is_ascii_whitespace())
+            .unwrap_or(b.len());
         if start < b.len() && b[start].is_ascii_alphabetic() && !skip(start) {
-            let end = (start..b.len()).find(|&j| !is_word_byte(b[j])).unwrap_or(b.len());
+            let end = (start..b.len())
+                .find(|&j| !is_word_byte(b[j]))
+                .unwrap_or(b.len());
             out.push(start..end);
         }
     }
@@ -385,13 +406,21 @@ fn numbers(text: &str, skip: impl Fn(usize) -> bool) -> Vec<Range<usize>> {
 
 /// The number literals a mutation may hit, in order (for the campaign's own tests).
 pub fn number_tokens(text: &str, syntax: Syntax) -> Vec<&str> {
-    Layout::new(text, syntax).numbers.into_iter().map(|r| &text[r]).collect()
+    Layout::new(text, syntax)
+        .numbers
+        .into_iter()
+        .map(|r| &text[r])
+        .collect()
 }
 
 /// The names a mutation may change, in order.
 pub fn name_tokens(text: &str, syntax: Syntax) -> Vec<&str> {
     let l = Layout::new(text, syntax);
-    l.names.into_iter().chain(l.variants).map(|r| &text[r]).collect()
+    l.names
+        .into_iter()
+        .chain(l.variants)
+        .map(|r| &text[r])
+        .collect()
 }
 
 /// Draw mutations of `base` until one changes the file (a few kinds can be no-ops, e.g. `0`
@@ -465,7 +494,7 @@ fn apply(
                 .char_indices()
                 .filter(|&(i, c)| {
                     indent = (indent || c == '\n') && c.is_whitespace();
-                    !l.comment[i] && !(indent && c != '\n')
+                    !(l.comment[i] || indent && c != '\n')
                 })
                 .map(|(i, _)| i)
                 .collect();
