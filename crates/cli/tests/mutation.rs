@@ -820,9 +820,10 @@ fn report(
     );
     let _ = writeln!(
         s,
-        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  slowest accepted",
-        "input", "run", "converged", "status", "rejected", "failures"
+        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9} {:>9}  slowest accepted",
+        "input", "run", "converged", "status", "rejected", "failures", "child s"
     );
+    let busy = |rs: &[&CaseResult]| rs.iter().map(|r| r.seconds).sum::<f64>();
     let count = |rs: &[&CaseResult], o: Outcome| rs.iter().filter(|r| r.outcome == o).count();
     let mut all: Vec<&CaseResult> = Vec::new();
     for (i, input) in inputs.iter().enumerate() {
@@ -830,13 +831,14 @@ fn report(
         let slow = slowest_accepted(&rs);
         let _ = writeln!(
             s,
-            "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  {}",
+            "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9} {:>9.1}  {}",
             input.file,
             rs.len(),
             count(&rs, Outcome::Converged),
             count(&rs, Outcome::Status),
             count(&rs, Outcome::Rejected),
             count(&rs, Outcome::Failed),
+            busy(&rs),
             slow.map_or("-".into(), |r| format!(
                 "{:.2} s (#{})",
                 r.seconds,
@@ -847,13 +849,18 @@ fn report(
     }
     let _ = writeln!(
         s,
-        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9}  (wall {wall:.1} s)",
+        "{:<27} {:>6} {:>10} {:>7} {:>9} {:>9} {:>9.1}  (wall {wall:.1} s)",
         "total",
         all.len(),
         count(&all, Outcome::Converged),
         count(&all, Outcome::Status),
         count(&all, Outcome::Rejected),
-        count(&all, Outcome::Failed)
+        count(&all, Outcome::Failed),
+        busy(&all)
+    );
+    let _ = writeln!(
+        s,
+        "(child s: the children's wall time, killed ones at the bound; converged: see the test's doc)"
     );
     if let Some(r) = slowest_accepted(&all) {
         let _ = writeln!(
