@@ -124,9 +124,9 @@ enum Outcome {
 
 struct CaseResult {
     input: usize,
-    /// `None` for the unmutated input.
-    index: Option<usize>,
-    kind: Option<Kind>,
+    /// Mutation `index` of the input (its generator's index).
+    index: usize,
+    kind: Kind,
     /// The field the mutation hit (see [`Mutation::field`]).
     field: String,
     description: String,
@@ -729,8 +729,8 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
                 let _ = std::fs::remove_dir_all(&dir);
                 let r = CaseResult {
                     input: i,
-                    index: Some(k),
-                    kind: Some(m.kind),
+                    index: k,
+                    kind: m.kind,
                     field: m.field.clone(),
                     description: m.to_string(),
                     outcome,
@@ -839,11 +839,7 @@ fn report(
             count(&rs, Outcome::Rejected),
             count(&rs, Outcome::Failed),
             busy(&rs),
-            slow.map_or("-".into(), |r| format!(
-                "{:.2} s (#{})",
-                r.seconds,
-                r.index.unwrap_or(0)
-            ))
+            slow.map_or("-".into(), |r| format!("{:.2} s (#{})", r.seconds, r.index))
         );
         all.extend(rs);
     }
@@ -866,10 +862,7 @@ fn report(
         let _ = writeln!(
             s,
             "slowest accepted: {} #{} in {:.2} s: {}",
-            inputs[r.input].file,
-            r.index.unwrap_or(0),
-            r.seconds,
-            r.description
+            inputs[r.input].file, r.index, r.seconds, r.description
         );
     }
     let failures: Vec<&&CaseResult> = all
@@ -897,7 +890,7 @@ fn report(
                 "{:>4} × {c} [{field}]\n       e.g. {} #{}: {}",
                 rs.len(),
                 inputs[r.input].file,
-                r.index.unwrap_or(0),
+                r.index,
                 r.description
             );
         }
@@ -907,8 +900,8 @@ fn report(
                 s,
                 "- {} #{} ({}, {:.2} s): {}\n    what went wrong: {}\n    stderr: {}",
                 inputs[r.input].file,
-                r.index.unwrap_or(0),
-                r.kind.map_or("?", Kind::name),
+                r.index,
+                r.kind.name(),
                 r.seconds,
                 r.description,
                 r.problems.join("; "),
