@@ -177,6 +177,9 @@ fn bench_with_designs_that_are_not_there_names_the_file_and_the_flag() {
         .expect("cuff runs");
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "stderr: {err}");
-    assert!(err.contains("h3-shank.ron") && err.contains("--designs DIR"), "{err}");
+    assert!(
+        err.contains("h3-shank.ron") && err.contains("--designs DIR"),
+        "{err}"
+    );
     assert!(o.stdout.is_empty());
 }

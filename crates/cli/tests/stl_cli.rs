@@ -119,8 +119,10 @@ fn run_stl_on_an_unprintable_shell_exits_2_writing_nothing() {
     let o = cuff(&["run", s(&scene), "--out", s(&out), "--stl"]);
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "stderr: {stderr}");
+    // 0.1 µm is below the scene's 1 µm floor for any length (the smallest printable feature
+    // too), so validation refuses it, naming the cuff's field and the range.
     assert!(
-        stderr.contains("distal") && stderr.contains("printable"),
+        stderr.contains("cuffs[0].shell_thickness_mm") && stderr.contains("[0.001, 100] mm"),
         "{stderr}"
     );
     assert!(!out.exists(), "nothing is written on bad input");

@@ -476,7 +476,7 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
         (
             with(wrap, "constraints: Constraints(max_displacement_mm: 1e6)"),
             "constraints.max_displacement_mm",
-            "(0, 1000] mm",
+            "[0.001, 1000] mm",
         ),
         (
             with(
@@ -484,12 +484,12 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
                 "constraints: Constraints(max_strap_skin_pressure_kpa: 1e15)",
             ),
             "constraints.max_strap_skin_pressure_kpa",
-            "(0, 1000] kPa",
+            "[0.001, 1000] kPa",
         ),
         (
             with(wrap, "constraints: Constraints(max_outer_extent_mm: -90.0)"),
             "constraints.max_outer_extent_mm",
-            "(0, 1000] mm",
+            "[0.001, 1000] mm",
         ),
         (with(wrap, "ramp_steps: 1000000"), "ramp_steps", "1..=1000"),
         (

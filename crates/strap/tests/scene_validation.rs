@@ -92,13 +92,13 @@ fn each_bad_value_names_its_field_and_range() {
             "wrap_angle_deg: 120.0",
             "wrap_angle_deg: 360.0",
             "cuffs[0].wrap_angle_deg",
-            "(0, 360)",
+            "[1, 360)",
         ),
         (
             "wrap_angle_deg: 120.0",
             "wrap_angle_deg: 0.0",
             "cuffs[0].wrap_angle_deg",
-            "(0, 360)",
+            "[1, 360)",
         ),
         (
             "tension_n: 39.2",
@@ -241,25 +241,25 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
     let cases = [
         RangeCase {
             field: "limb.length_mm",
-            range: "(0, 3000] mm",
+            range: "[0.001, 3000] mm",
             inside: &[LONG],
             outside: &[("length_mm: 400.0", "length_mm: 3000.5")],
         },
         RangeCase {
             field: "limb.sections[0].radius_mm",
-            range: "(0, 500] mm",
+            range: "[0.001, 500] mm",
             inside: &[("radius_mm: 50.0", "radius_mm: 500.0")],
             outside: &[("radius_mm: 50.0", "radius_mm: 500.5")],
         },
         RangeCase {
             field: "limb.sections[1].semi_axes_mm.1",
-            range: "(0, 500] mm",
+            range: "[0.001, 500] mm",
             inside: &[("(55.0, 54.0)", "(55.0, 500.0)")],
             outside: &[("(55.0, 54.0)", "(55.0, 500.5)")],
         },
         RangeCase {
             field: "cuffs[0].width_mm",
-            range: "(0, 3000] mm",
+            range: "[0.001, 3000] mm",
             inside: &[
                 LONG,
                 (
@@ -277,19 +277,19 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "cuffs[0].shell_radius_mm",
-            range: "(0, 10000] mm",
+            range: "[0.001, 10000] mm",
             inside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.0")],
             outside: &[("shell_radius_mm: 80.0", "shell_radius_mm: 10000.5")],
         },
         RangeCase {
             field: "cuffs[0].shell_thickness_mm",
-            range: "(0, 100] mm",
+            range: "[0.001, 100] mm",
             inside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.0")],
             outside: &[("shell_thickness_mm: 4.0", "shell_thickness_mm: 100.5")],
         },
         RangeCase {
             field: "cuffs[0].wrap_angle_deg",
-            range: "(0, 360) degrees",
+            range: "[1, 360) degrees",
             inside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 359.9")],
             outside: &[("wrap_angle_deg: 120.0", "wrap_angle_deg: 360.0")],
         },
@@ -307,7 +307,7 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "limb.tissue.thickness_mm",
-            range: "(0, 500] mm",
+            range: "[0.001, 500] mm",
             inside: &[("thickness_mm: 10.0", "thickness_mm: 500.0")],
             outside: &[("thickness_mm: 10.0", "thickness_mm: 500.5")],
         },
@@ -355,7 +355,7 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "straps[0].width_mm",
-            range: "(0, 1000] mm",
+            range: "[0.001, 1000] mm",
             inside: &[("width_mm: 40.0, tension", "width_mm: 1000.0, tension")],
             outside: &[("width_mm: 40.0, tension", "width_mm: 1000.5, tension")],
         },
@@ -385,7 +385,7 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "straps[0].pad.width_mm",
-            range: "(0, 1000] mm",
+            range: "[0.001, 1000] mm",
             inside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.0")],
             outside: &[("Pad(width_mm: 30.0", "Pad(width_mm: 1000.5")],
         },
@@ -439,7 +439,7 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "spring_curves.range_mm",
-            range: "(0, 500] mm",
+            range: "[0.001, 500] mm",
             inside: &[("range_mm: 5.0", "range_mm: 500.0")],
             outside: &[("range_mm: 5.0", "range_mm: 500.5")],
         },
@@ -457,7 +457,7 @@ fn every_range_class_accepts_its_ends_and_refuses_just_outside() {
         },
         RangeCase {
             field: "sensors[0].row_spacing_mm",
-            range: "(0, 100] mm",
+            range: "[0.001, 100] mm",
             inside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.0")],
             outside: &[("row_spacing_mm: 5.08", "row_spacing_mm: 100.5")],
         },
@@ -548,7 +548,7 @@ fn regression_a_limb_radius_of_1e308_mm_is_refused_not_a_panic_in_the_limb_inter
     ] {
         let (f, msg) = invalid(&full_with(&[(from, to)]));
         assert_eq!(f, field, "{msg}");
-        assert!(msg.contains("(0, 500] mm"), "{msg}");
+        assert!(msg.contains("[0.001, 500] mm"), "{msg}");
     }
 }
 

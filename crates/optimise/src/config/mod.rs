@@ -45,8 +45,8 @@
 //! | `fidelity: Cells` | `1..=200000` per direction | the scene's own `MAX_CELLS_PER_DIRECTION` |
 //! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
 //! | `pareto_points` | `2..=100` | each point is a whole search |
-//! | pressure limits | `(0, 1000]` kPa | 20× the pain threshold of the default |
-//! | length limits | `(0, 1000]` mm | the scale of a limb |
+//! | pressure limits | `[0.001, 1000]` kPa | 20× the pain threshold of the default |
+//! | length limits | `[0.001, 1000]` mm | the scale of a limb |
 //! | `solver.particles` | `2..=10000` | a swarm needs two particles |
 //! | `max_evals` | `1..=10⁷` | bounds the run: at most `max_evals` solves |
 //!

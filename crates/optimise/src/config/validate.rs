@@ -6,6 +6,10 @@
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
+/// The smallest constraint limit (kPa or mm, in the file's unit): the score divides a violation by
+/// its limit, and a limit of `1e-308` mm made it infinite.
+const MIN_LIMIT: f64 = 1e-3;
+
 use super::{
     ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED,
 };
@@ -126,15 +130,15 @@ impl Check<'_> {
         Ok(())
     }
 
-    /// A finite `value` in `(0, max]` (`unit` for the message).
+    /// A finite `value` in `[MIN_LIMIT, max]` (`unit` for the message).
     fn limit(&self, field: &str, value: f64, max: f64, unit: &str) -> Result<f64, OptimiseError> {
-        if value.is_finite() && value > 0.0 && value <= max {
+        if value.is_finite() && (MIN_LIMIT..=max).contains(&value) {
             Ok(value)
         } else {
             Err(self.err(
                 field,
                 value,
-                format!("a limit must be finite and lie in (0, {max}] {unit}"),
+                format!("a limit must be finite and lie in [{MIN_LIMIT}, {max}] {unit}"),
             ))
         }
     }

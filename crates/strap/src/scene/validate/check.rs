@@ -39,6 +39,16 @@ impl Bound {
             unit,
         }
     }
+    /// `[lo, hi)`.
+    pub(crate) const fn right_open(lo: f64, hi: f64, unit: &'static str) -> Bound {
+        Bound {
+            lo,
+            hi,
+            lo_open: false,
+            hi_open: true,
+            unit,
+        }
+    }
     /// `(lo, hi)`.
     pub(crate) const fn open(lo: f64, hi: f64, unit: &'static str) -> Bound {
         Bound {

@@ -15,26 +15,29 @@
 //! 10⁹ N, a foam modulus of 10¹⁵ kPa), never a design. Every shipped design and test scene lies
 //! well inside. A message gives the field, the value and the range.
 //!
+//! Every length has the floor 0.001 mm (1 µm): a positive length as small as `5e-324` mm becomes
+//! 0 m in SI and left a cuff with a zero-width grid.
+//!
 //! | field | range | why this bound |
 //! |---|---|---|
-//! | `limb.length_mm` | (0, 3000] mm | a whole human leg is about 1 m |
-//! | `limb.sections[i].radius_mm`, `semi_axes_mm` | (0, 500] mm | the largest thighs (circumference ≈ 1 m) have r ≈ 160 mm; 10³⁰⁸ mm panicked in the limb's interpolation |
+//! | `limb.length_mm` | [0.001, 3000] mm | a whole human leg is about 1 m |
+//! | `limb.sections[i].radius_mm`, `semi_axes_mm` | [0.001, 500] mm | the largest thighs (circumference ≈ 1 m) have r ≈ 160 mm; 10³⁰⁸ mm panicked in the limb's interpolation |
 //! | `limb.sections[i].axial_mm` | [0, length] | on the segment, increasing |
-//! | `cuffs[i].width_mm` | (0, 3000] mm, and on the segment | a cuff no longer than a limb |
+//! | `cuffs[i].width_mm` | [0.001, 3000] mm, and on the segment | a cuff no longer than a limb |
 //! | `cuffs[i].axial_mm` | the cuff within [0, length] | on the segment |
-//! | `cuffs[i].shell_radius_mm` | (0, 10 000] mm, above the foam thickness | 10 m is a flat plate over any cuff width |
-//! | `cuffs[i].shell_thickness_mm` | (0, 100] mm | a shell wall, not a block |
-//! | `cuffs[i].wrap_angle_deg` | (0, 360) degrees | a shell open on one side |
+//! | `cuffs[i].shell_radius_mm` | [0.001, 10 000] mm, above the foam thickness | 10 m is a flat plate over any cuff width |
+//! | `cuffs[i].shell_thickness_mm` | [0.001, 100] mm | a shell wall, not a block |
+//! | `cuffs[i].wrap_angle_deg` | [1, 360) degrees | a shell open on one side; 0.0002° left the residual NaN |
 //! | `cuffs[i].facing_angle_deg` | [−720, 720] degrees | any direction, written either way round; beyond two turns is a typo |
 //! | `cuffs[i].standoff_mm` | [−100, 100] mm | a clearance or preload of the order of the foam, not of the limb |
 //! | `cuffs[i].edge_flare_mm` | [0, min(width/2, shell thickness)) mm | the shell's edge rolls round it |
-//! | layer `thickness_mm` (foam, tissue, pad) | (0, 500] mm | thicker than any limb's radius |
+//! | layer `thickness_mm` (foam, tissue, pad) | [0.001, 500] mm | thicker than any limb's radius |
 //! | layer `youngs_modulus_kpa` | [0.01, 10⁸] kPa | 10 Pa (softer than fat, ≈ 1 kPa) to 100 GPa (about steel) |
 //! | layer `poisson` | [−0.99, 0.4999] | inside the stable (−1, 0.5); the ends make the constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` unbounded |
 //! | `law: Table` `strain` / `stress_kpa` | (0, 1] / (0, 10⁸] kPa, ≤ 10 000 points | a compressive strain is below 1; stress as the modulus |
 //! | `law` `densification_strain` / `stiffening` | (0, 1] / (0, 100) | the law's own check (`StressStrainLaw::validate`) |
 //! | a floating clamp's `wrap_angle_deg` | its arc clear of its anchor's: `w_clamp ≤ 2Δφ − w_anchor` | the shells must not interpenetrate; a 200° clamp over a 180° shell kept the clamp solve from finishing |
-//! | `straps[i].width_mm`, `pad.width_mm` | (0, 1000] mm | a band round a limb |
+//! | `straps[i].width_mm`, `pad.width_mm` | [0.001, 1000] mm | a band round a limb |
 //! | `straps[i].tension_n` | [0, 5000] N | a hand pulls < 500 N, a ratchet a few kN |
 //! | `straps[i].friction` | [0, 3] | dry friction coefficients are below 1–2 |
 //! | `straps[i].axial_stiffness_n` | [1, 10⁵] N | textile webbing 25–50 mm wide has `EA` ≈ 10³–10⁵ N; 10⁹ N (a rigid band) kept a floating clamp's solve from finishing |
@@ -44,9 +47,9 @@
 //! | load `force_n` | each component in [−10⁴, 10⁴] N | ten body weights |
 //! | load `moment_nm` | each component in [−1000, 1000] N·m | joint moments in gait peak near 200 N·m |
 //! | `spring_curves.points` | 5..=10 001 | an odd sweep through 0 |
-//! | `spring_curves.range_mm` / `range_deg` | (0, 500] mm / (0, 90) degrees | a sweep past separation, not past the limb |
+//! | `spring_curves.range_mm` / `range_deg` | [0.001, 500] mm / (0, 90) degrees | a sweep past separation, not past the limb |
 //! | `sensors[i].rows`, `cols` | 1..=1024 | larger than any Tekscan array |
-//! | `sensors[i].row_spacing_mm`, `col_spacing_mm` | (0, 100] mm | a sensel pitch, not a sheet |
+//! | `sensors[i].row_spacing_mm`, `col_spacing_mm` | [0.001, 100] mm | a sensel pitch, not a sheet |
 //! | `sensors[i].arc_mm`, `axial_mm` | [−10 000, 10 000] mm, and overlapping the foam | then the footprint check |
 //! | `sensors[i].angle_deg` | [−720, 720] degrees | as the facing angle |
 //! | `fidelity: Cells(arc, axial)` | 1..=200 000 each, ≤ 10⁷ cells in all | about 1 GB of memory |
@@ -78,22 +81,29 @@ pub const MAX_CELLS_PER_DIRECTION: usize = 200_000;
 pub const MAX_CELLS_TOTAL: usize = 10_000_000;
 
 // The ranges of the table above, in the file's units.
-pub(crate) const LIMB_LENGTH_MM: Bound = Bound::positive(3000.0, "mm");
-pub(crate) const LIMB_RADIUS_MM: Bound = Bound::positive(500.0, "mm");
-pub(crate) const CUFF_WIDTH_MM: Bound = Bound::positive(3000.0, "mm");
-pub(crate) const SHELL_RADIUS_MM: Bound = Bound::positive(10_000.0, "mm");
-pub(crate) const SHELL_THICKNESS_MM: Bound = Bound::positive(100.0, "mm");
-pub(crate) const WRAP_ANGLE_DEG: Bound = Bound::open(0.0, 360.0, "degrees");
+/// The shortest length any scene field may have (mm): 1 µm, the smallest limb feature the
+/// geometry accepts. A length written as `5e-324` is positive but turns into 0 m, and a cell
+/// grid of zero width, at the conversion to SI.
+pub(crate) const MIN_LENGTH_MM: f64 = 1e-3;
+/// The narrowest wrap a shell may have (degrees): a 0.0002° shell left the equilibrium residual
+/// NaN; one degree is already far narrower than any cuff.
+pub(crate) const MIN_WRAP_DEG: f64 = 1.0;
+pub(crate) const LIMB_LENGTH_MM: Bound = Bound::closed(MIN_LENGTH_MM, 3000.0, "mm");
+pub(crate) const LIMB_RADIUS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
+pub(crate) const CUFF_WIDTH_MM: Bound = Bound::closed(MIN_LENGTH_MM, 3000.0, "mm");
+pub(crate) const SHELL_RADIUS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 10_000.0, "mm");
+pub(crate) const SHELL_THICKNESS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 100.0, "mm");
+pub(crate) const WRAP_ANGLE_DEG: Bound = Bound::right_open(MIN_WRAP_DEG, 360.0, "degrees");
 pub(crate) const ANGLE_DEG: Bound = Bound::closed(-720.0, 720.0, "degrees");
 pub(crate) const STANDOFF_MM: Bound = Bound::closed(-100.0, 100.0, "mm");
-pub(crate) const LAYER_THICKNESS_MM: Bound = Bound::positive(500.0, "mm");
+pub(crate) const LAYER_THICKNESS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
 pub(crate) const YOUNGS_MODULUS_KPA: Bound = Bound::closed(1e-2, 1e8, "kPa");
 pub(crate) const POISSON: Bound = Bound::closed(-0.99, 0.4999, "");
 pub(crate) const TABLE_STRAIN: Bound = Bound::positive(1.0, "");
 pub(crate) const TABLE_STRESS_KPA: Bound = Bound::positive(1e8, "kPa");
 /// Most points of a tabulated law.
 pub(crate) const MAX_TABLE_POINTS: usize = 10_000;
-pub(crate) const STRAP_WIDTH_MM: Bound = Bound::positive(1000.0, "mm");
+pub(crate) const STRAP_WIDTH_MM: Bound = Bound::closed(MIN_LENGTH_MM, 1000.0, "mm");
 pub(crate) const STRAP_TENSION_N: Bound = Bound::closed(0.0, 5000.0, "N");
 pub(crate) const STRAP_FRICTION: Bound = Bound::closed(0.0, 3.0, "");
 pub(crate) const STRAP_EA_N: Bound = Bound::closed(1.0, 1e5, "N");
@@ -101,9 +111,9 @@ pub(crate) const SKIN_FRICTION: Bound = Bound::positive(3.0, "");
 pub(crate) const POSITION_MM: Bound = Bound::closed(-10_000.0, 10_000.0, "mm");
 pub(crate) const FORCE_N: Bound = Bound::closed(-1e4, 1e4, "N");
 pub(crate) const MOMENT_NM: Bound = Bound::closed(-1000.0, 1000.0, "N·m");
-pub(crate) const SWEEP_RANGE_MM: Bound = Bound::positive(500.0, "mm");
+pub(crate) const SWEEP_RANGE_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
 pub(crate) const SWEEP_RANGE_DEG: Bound = Bound::open(0.0, 90.0, "degrees");
-pub(crate) const SENSEL_SPACING_MM: Bound = Bound::positive(100.0, "mm");
+pub(crate) const SENSEL_SPACING_MM: Bound = Bound::closed(MIN_LENGTH_MM, 100.0, "mm");
 
 /// Cell counts `(arc, axial)` of a cuff for a target cell size `(Δs, Δz)` (m): the sizes are
 /// not exceeded, `n_arc = ⌈arc length / Δs⌉ ≥ 8`, `n_axial = ⌈width / Δz⌉ ≥ 2`.
