@@ -35,8 +35,8 @@ pub enum OptimiseError {
     Scene {
         /// The space file's name.
         space: String,
-        /// The scene's own error.
-        source: cuff_strap::SceneError,
+        /// The scene's own error (boxed: it is several times the size of the other variants).
+        source: Box<cuff_strap::SceneError>,
     },
     /// A checkpoint file does not belong to this design space or does not parse.
     #[error("checkpoint {file}: {message}")]

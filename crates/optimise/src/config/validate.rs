@@ -196,9 +196,9 @@ pub fn validate(
     base_path: PathBuf,
 ) -> Result<DesignSpace, OptimiseError> {
     let base_file = base_path.display().to_string();
-    let scene_error = |source| OptimiseError::Scene {
+    let scene_error = |source: cuff_strap::SceneError| OptimiseError::Scene {
         space: file.to_string(),
-        source,
+        source: Box::new(source),
     };
     let base = parse_scene(base_text, &base_file).map_err(scene_error)?;
     let base_scene = cuff_strap::scene::validate(&base, &base_file).map_err(scene_error)?;
