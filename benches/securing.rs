@@ -2,7 +2,7 @@
 //! each fidelity preset, with the answer's change against Reference. Prints a Markdown table.
 
 use cuff::strap::scene::{Resolution, Scene};
-use cuff::strap::securing::secure;
+use cuff::strap::solve::solve;
 use std::path::Path;
 use std::time::Instant;
 
@@ -25,7 +25,7 @@ fn main() {
             let mut sol = None;
             for _ in 0..5 {
                 let t = Instant::now();
-                let s = secure(&scene);
+                let s = solve(&scene);
                 times.push(t.elapsed().as_secs_f64() * 1e3);
                 sol = Some(s);
             }

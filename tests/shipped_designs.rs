@@ -1,7 +1,7 @@
 //! Issue-level claims about the shipped scenes, through the facade crate.
 
 use cuff::strap::scene::Scene;
-use cuff::strap::securing::secure;
+use cuff::strap::solve::solve;
 use std::path::Path;
 
 fn load(name: &str) -> Scene {
@@ -16,8 +16,8 @@ fn load(name: &str) -> Scene {
 #[test]
 fn the_custom_conforming_cuffs_beat_the_generic_ones() {
     // Thesis ch. 4: conforming custom surfaces give more active area and lower peaks.
-    let generic = secure(&load("h3-shank.ron"));
-    let custom = secure(&load("custom-shank.ron"));
+    let generic = solve(&load("h3-shank.ron"));
+    let custom = solve(&load("custom-shank.ron"));
     assert!(generic.converged() && custom.converged());
     for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
         assert_eq!(g.name, c.name);
@@ -60,7 +60,7 @@ fn the_readme_scene_example_parses_and_solves() {
     let scene = Scene::from_str_named(&readme[start..end], "README.md")
         .unwrap_or_else(|e| panic!("README example: {e}"));
     assert!(scene.tissue.is_some());
-    let sol = secure(&scene);
+    let sol = solve(&scene);
     assert!(sol.converged() && sol.held);
 }
 
@@ -70,17 +70,17 @@ fn under_the_same_in_plane_load_the_custom_cuffs_let_the_limb_move_less() {
     // (smaller kinematic offset). In cuff's model this shows as the relative limb displacement
     // under each in-plane load case. (The CoP shift in mm does not follow: the custom cuffs' broad,
     // low contact moves its centroid as much or more — see the issue notes.)
-    let generic = secure(&load("h3-shank.ron"));
+    let generic = solve(&load("h3-shank.ron"));
     for custom_name in ["custom-shank.ron", "custom-clamp-shank.ron"] {
-        let custom = secure(&load(custom_name));
+        let custom = solve(&load(custom_name));
         assert_eq!(generic.load_cases.len(), custom.load_cases.len());
         assert_custom_moves_less(&generic, &custom, custom_name);
     }
 }
 
 fn assert_custom_moves_less(
-    generic: &cuff_strap::securing::Solution,
-    custom: &cuff_strap::securing::Solution,
+    generic: &cuff_strap::solution::Solution,
+    custom: &cuff_strap::solution::Solution,
     custom_name: &str,
 ) {
     let mut compared = 0;
@@ -113,10 +113,10 @@ fn under_the_stance_load_the_two_shell_custom_cuff_shifts_its_cop_less() {
     // This holds for the loaded shell under this load; it is not true of every cuff under every
     // load case in this quasi-static model (the unloading cuff's CoP moves more on a broad
     // contact: see the README's CoP comparison).
-    let generic = secure(&load("h3-shank.ron"));
-    let custom = secure(&load("custom-clamp-shank.ron"));
+    let generic = solve(&load("h3-shank.ron"));
+    let custom = solve(&load("custom-clamp-shank.ron"));
     let name = "stance: 50 N posterior at distal";
-    let shift = |s: &cuff_strap::securing::Solution| {
+    let shift = |s: &cuff_strap::solution::Solution| {
         let lc = s
             .load_cases
             .iter()

@@ -11,7 +11,7 @@ use crate::Failure;
 use cuff_sensors::map_comparison::{self, Comparison, Difference};
 use cuff_sensors::tekscan;
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::secure;
+use cuff_strap::solve::solve as solve_scene;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -109,7 +109,7 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
     })?;
     sensors::check(&scene).map_err(Failure::Input)?;
 
-    let sol = secure(&scene);
+    let sol = solve_scene(&scene);
     let simulated = sensors::sequence(spec, &sol).map_err(Failure::Input)?;
     let frames = sensors::frame_names(&sol);
     let cmp = map_comparison::compare(&simulated, &measured, t)

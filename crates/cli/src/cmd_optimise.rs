@@ -12,7 +12,8 @@ use cuff_optimise::{
     ProgressSink, Value,
 };
 use cuff_strap::scene::{to_ron, validate, Scene, SceneFile};
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::solution::Solution;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -193,7 +194,7 @@ fn input(e: impl std::fmt::Display) -> Failure {
 /// Validate and solve a scene at its own fidelity (for before/after pictures and STL).
 fn solve_raw(raw: &SceneFile, file: &str) -> Result<(Scene, Solution), Failure> {
     let scene = validate(raw, file).map_err(input)?;
-    let sol = secure(&scene);
+    let sol = solve_scene(&scene);
     Ok((scene, sol))
 }
 

@@ -5,7 +5,8 @@ use crate::summary;
 use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::solution::Solution;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -89,7 +90,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     };
     crate::sensors::check(&scene).map_err(Failure::Input)?;
     let t0 = Instant::now();
-    let sol = secure(&scene);
+    let sol = solve_scene(&scene);
     let solve_seconds = t0.elapsed().as_secs_f64();
     let mut sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
     let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;

@@ -2,8 +2,8 @@
 
 use crate::plot::{init_fonts, FONT};
 use anyhow::{anyhow, Result};
-use cuff_strap::securing::Solution;
-use cuff_strap::spring_curves::SpringCurve;
+use cuff_strap::solution::Solution;
+use cuff_strap::solution::SpringCurve;
 use plotters::prelude::*;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -65,10 +65,10 @@ pub fn history_png(path: &Path, sol: &Solution, names: &[String], title: &str) -
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
     let panels = root.split_evenly((1, 3));
-    let x_of = |h: &cuff_strap::securing::RampStep| 100.0 * h.tension_fraction;
+    let x_of = |h: &cuff_strap::solution::RampStep| 100.0 * h.tension_fraction;
     let series: [(
         &str,
-        Box<dyn Fn(&cuff_strap::securing::RampStep, usize) -> f64>,
+        Box<dyn Fn(&cuff_strap::solution::RampStep, usize) -> f64>,
     ); 3] = [
         (
             "peak pressure (kPa)",
@@ -130,7 +130,7 @@ pub fn history_png(path: &Path, sol: &Solution, names: &[String], title: &str) -
 
 /// Units of a curve for people: `(displacement, force, stiffness)` labels and scale factors.
 fn units(c: &SpringCurve) -> (&'static str, f64, &'static str, &'static str, f64) {
-    if c.rotational {
+    if c.rotational() {
         (
             "rotation_deg",
             1.0f64.to_degrees(),
@@ -157,11 +157,11 @@ pub fn spring_csv(curves: &[SpringCurve]) -> String {
         for p in &c.points {
             let contact = p.cuff_force_n.iter().filter(|f| **f > 0.0).count();
             let taut = p.strap_tension_n.iter().filter(|t| **t > 0.0).count();
-            if c.rotational {
+            if c.rotational() {
                 let _ = writeln!(
                     s,
                     "{},,,,{:.6},{:.6},{:.6},{contact},{taut}",
-                    c.axis,
+                    c.axis_name(),
                     p.displacement.to_degrees(),
                     p.force,
                     p.stiffness * 1.0f64.to_radians()
@@ -170,7 +170,7 @@ pub fn spring_csv(curves: &[SpringCurve]) -> String {
                 let _ = writeln!(
                     s,
                     "{},{:.6},{:.6},{:.6},,,,{contact},{taut}",
-                    c.axis,
+                    c.axis_name(),
                     p.displacement * 1e3,
                     p.force,
                     p.stiffness * 1e-3
@@ -206,8 +206,8 @@ pub fn spring_ron(scene: &str, curves: &[SpringCurve]) -> Result<String> {
             .map(|c| {
                 let (_, d, _, _, k) = units(c);
                 RonCurve {
-                    axis: c.axis,
-                    unit: if c.rotational {
+                    axis: c.axis_name(),
+                    unit: if c.rotational() {
                         "deg, N*m, N*m/deg"
                     } else {
                         "mm, N, N/mm"
@@ -267,7 +267,7 @@ pub fn spring_png(path: &Path, curves: &[SpringCurve], title: &str) -> Result<()
                 .caption(
                     format!(
                         "{} — {}",
-                        c.axis,
+                        c.axis_name(),
                         if row == 0 {
                             "restoring force"
                         } else {

@@ -2,7 +2,7 @@
 //! crate (no fontconfig or freetype needed on the machine).
 
 use anyhow::{anyhow, Result};
-use cuff_strap::securing::CuffResult;
+use cuff_strap::solution::CuffResult;
 use plotters::prelude::*;
 use plotters::style::colors::colormaps::ViridisRGB;
 use std::path::Path;

@@ -8,7 +8,7 @@ use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings, PressureSeque
 use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint};
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_strap::scene::{Scene, SensorSpec};
-use cuff_strap::securing::Solution;
+use cuff_strap::solution::Solution;
 use serde::Serialize;
 use std::fmt::Write as _;
 

@@ -3,9 +3,7 @@
 use crate::units::{kpa, mm, mmhg};
 use cuff_fit::{PerfectlyCoupled, SpringModels};
 use cuff_foundation::SolveStatus;
-use cuff_strap::load_cases::{variability, LoadCaseResult};
-use cuff_strap::securing::Solution;
-use cuff_strap::spring_curves::{fit_models, to_points, SpringCurve};
+use cuff_strap::solution::{dof_name, LoadCaseResult, Solution, SpringCurve, SpringModelFit};
 use serde::Serialize;
 
 #[derive(Debug, Serialize)]
@@ -203,17 +201,13 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         cuffs: sol
             .cuffs
             .iter()
-            .enumerate()
-            .map(|(ci, c)| {
+            .zip(&sol.models)
+            .map(|(c, (model, reason))| {
                 let m = &c.metrics;
                 CuffSummary {
                     name: c.name.clone(),
-                    model: sol
-                        .models
-                        .get(ci)
-                        .map(|m| m.0.clone())
-                        .unwrap_or_else(|| "Winkler".into()),
-                    model_reason: sol.models.get(ci).map(|m| m.1.clone()).unwrap_or_default(),
+                    model: model.name().to_string(),
+                    model_reason: reason.clone(),
                     peak_pressure_kpa: kpa(m.peak_pa),
                     peak_pressure_mmhg: mmhg(m.peak_pa),
                     p95_pressure_kpa: kpa(m.p95_pa),
@@ -247,26 +241,18 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
             })
             .collect(),
         load_cases: sol.load_cases.iter().map(load_case_summary).collect(),
-        load_case_variability: if sol.load_cases.is_empty() {
-            Vec::new()
-        } else {
-            variability(&sol.load_cases, sol.cuffs.len())
-                .into_iter()
-                .zip(&sol.cuffs)
-                .map(|(v, c)| VariabilitySummary {
-                    cuff: c.name.clone(),
-                    cop_variance_mm2: [v.cop_variance_m2[0] * 1e6, v.cop_variance_m2[1] * 1e6],
-                    active_area_variance: v.active_area_variance,
-                })
-                .collect()
-        },
-        spring_curves: sol.spring_curves.iter().map(spring_summary).collect(),
-        spring_models: sol
-            .spring_curves
+        load_case_variability: sol
+            .variability
             .iter()
-            .filter(|c| !c.rotational)
-            .map(|c| spring_model_summary(c, sol))
+            .zip(&sol.cuffs)
+            .map(|(v, c)| VariabilitySummary {
+                cuff: c.name.clone(),
+                cop_variance_mm2: [v.cop_variance_m2[0] * 1e6, v.cop_variance_m2[1] * 1e6],
+                active_area_variance: v.active_area_variance,
+            })
             .collect(),
+        spring_curves: sol.spring_curves.iter().map(spring_summary).collect(),
+        spring_models: sol.spring_models.iter().map(spring_model_summary).collect(),
         // filled by cmd_run from crate::sensors (needs the scene's sensors)
         sensors: Vec::new(),
         total_cells,
@@ -274,53 +260,32 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
     }
 }
 
-fn spring_model_summary(c: &SpringCurve, sol: &Solution) -> SpringModelSummary {
-    let axis_index = cuff_geometry::pose::DOF_NAMES
-        .iter()
-        .position(|n| *n == c.axis)
-        .unwrap_or(0);
-    match fit_models(c) {
-        Ok(models) => {
-            let points = to_points(c);
-            let perfectly_coupled = sol
-                .load_cases
-                .iter()
-                .filter(|l| axis_index < 3 && l.applied[axis_index].abs() > 0.0)
-                .filter_map(|l| {
-                    models
-                        .perfectly_coupled(&points, l.applied[axis_index])
-                        .ok()
-                        .map(|comparison| RigidComparison {
-                            load_case: l.name.clone(),
-                            comparison,
-                        })
-                })
-                .collect();
-            SpringModelSummary {
-                axis: c.axis,
-                models: Some(models),
-                error: None,
-                perfectly_coupled,
-            }
-        }
-        Err(e) => SpringModelSummary {
-            axis: c.axis,
-            models: None,
-            error: Some(e.to_string()),
-            perfectly_coupled: Vec::new(),
-        },
+/// One curve's fits as the summary writes them (the fits were made by the solve).
+fn spring_model_summary(f: &SpringModelFit) -> SpringModelSummary {
+    SpringModelSummary {
+        axis: dof_name(f.axis),
+        models: f.models.as_ref().ok().copied(),
+        error: f.models.as_ref().err().map(|e| e.to_string()),
+        perfectly_coupled: f
+            .perfectly_coupled
+            .iter()
+            .map(|r| RigidComparison {
+                load_case: r.load_case.clone(),
+                comparison: r.comparison,
+            })
+            .collect(),
     }
 }
 
 fn spring_summary(c: &SpringCurve) -> SpringCurveSummary {
-    let (unit, d, k): (&'static str, fn(f64) -> f64, f64) = if c.rotational {
+    let (unit, d, k): (&'static str, fn(f64) -> f64, f64) = if c.rotational() {
         ("deg", f64::to_degrees, 1.0f64.to_radians())
     } else {
         ("mm", mm, 1e-3)
     };
     let mid = &c.points[c.points.len() / 2];
     SpringCurveSummary {
-        axis: c.axis,
+        axis: c.axis_name(),
         unit,
         stiffness_at_zero: mid.stiffness * k,
         cuff_separation: [c.cuff_separation[0].map(d), c.cuff_separation[1].map(d)],
@@ -389,10 +354,29 @@ fn load_case_summary(l: &LoadCaseResult) -> LoadCaseSummary {
     }
 }
 
-/// The human-readable summary for the terminal.
+/// The human-readable summary for the terminal: one section after another.
 pub fn render_text(s: &Summary) -> String {
-    use std::fmt::Write;
     let mut o = String::new();
+    render_header(&mut o, s);
+    // the cuff-name column is as wide as the longest name, at least 12
+    let w = s
+        .cuffs
+        .iter()
+        .map(|c| c.name.chars().count())
+        .max()
+        .unwrap_or(0)
+        .max(12);
+    render_cuffs(&mut o, s, w);
+    render_straps(&mut o, s);
+    render_load_cases(&mut o, s, w);
+    render_spring_models(&mut o, s);
+    render_spring_curves(&mut o, s);
+    o
+}
+
+/// Scene, status, displacement and the initial-overlap warning.
+fn render_header(o: &mut String, s: &Summary) {
+    use std::fmt::Write;
     let _ = writeln!(o, "scene: {}", s.scene);
     let _ = writeln!(
         o,
@@ -413,13 +397,11 @@ pub fn render_text(s: &Summary) -> String {
     if s.initial_overlap_mm > 1e-3 {
         let _ = writeln!(o, "warning: the limb overlaps the foam by {:.2} mm before strapping (limb wider than the cuff)", s.initial_overlap_mm);
     }
-    let w = s
-        .cuffs
-        .iter()
-        .map(|c| c.name.chars().count())
-        .max()
-        .unwrap_or(0)
-        .max(12);
+}
+
+/// The cuff table.
+fn render_cuffs(o: &mut String, s: &Summary, w: usize) {
+    use std::fmt::Write;
     let _ = writeln!(o);
     let _ = writeln!(
         o,
@@ -452,6 +434,11 @@ pub fn render_text(s: &Summary) -> String {
             cop
         );
     }
+}
+
+/// One line per strap (and a warning for a leg on the skin).
+fn render_straps(o: &mut String, s: &Summary) {
+    use std::fmt::Write;
     let _ = writeln!(o);
     for st in &s.straps {
         let f = st.net_force_n;
@@ -489,6 +476,11 @@ pub fn render_text(s: &Summary) -> String {
             let _ = writeln!(o, "    warning: a leg of {} runs through the limb's outline between its anchor and the clamp: it would press on the skin there, which this model leaves out (make the clamp wider or thicker)", st.name);
         }
     }
+}
+
+/// The load-case table and the variability over the load cases.
+fn render_load_cases(o: &mut String, s: &Summary, w: usize) {
+    use std::fmt::Write;
     if !s.load_cases.is_empty() {
         let _ = writeln!(o);
         let _ = writeln!(
@@ -546,6 +538,11 @@ pub fn render_text(s: &Summary) -> String {
             );
         }
     }
+}
+
+/// The models fitted to each translational spring curve.
+fn render_spring_models(o: &mut String, s: &Summary) {
+    use std::fmt::Write;
     for m in &s.spring_models {
         match (&m.models, &m.error) {
             (Some(fit), _) => {
@@ -570,6 +567,11 @@ pub fn render_text(s: &Summary) -> String {
             _ => {}
         }
     }
+}
+
+/// Stiffness, separation and slack of each spring curve.
+fn render_spring_curves(o: &mut String, s: &Summary) {
+    use std::fmt::Write;
     for c in &s.spring_curves {
         let f = |v: Option<f64>| {
             v.map(|x| format!("{x:+.2} {}", c.unit))
@@ -587,5 +589,4 @@ pub fn render_text(s: &Summary) -> String {
             f(c.strap_slack[1])
         );
     }
-    o
 }

@@ -1,7 +1,7 @@
 //! Objectives and constraints: how good a design is, and whether it is acceptable.
 //!
 //! A design is evaluated by securing the limb into it and solving its load cases
-//! ([`cuff_strap::securing::secure`]). From that:
+//! ([`cuff_strap::solve::solve`]). From that:
 //!
 //! * `P = max` over cuffs of the peak cell pressure, over the secured state and every load case;
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
@@ -22,7 +22,8 @@ use crate::error::SpaceError;
 use crate::space::Check;
 use cuff_foundation::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::solution::Solution;
 use serde::{Deserialize, Serialize};
 
 /// Default peak-pressure limit (kPa): 45 kPa, the male thigh pressure-pain threshold over a
@@ -399,7 +400,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
 /// Validate and solve a design's scene; an invalid scene is a status, not an error.
 pub fn evaluate(raw: &SceneFile, file: &str) -> Metrics {
     match validate(raw, file) {
-        Ok(scene) => metrics_of(&scene, &secure(&scene)),
+        Ok(scene) => metrics_of(&scene, &solve_scene(&scene)),
         Err(e) => Metrics::unsolved(EvalStatus::Invalid(e.to_string())),
     }
 }

@@ -31,8 +31,9 @@
 //!
 //! The clamp is solved on the Winkler rung (its own spring law, nonlinear layers included).
 
-use crate::routing::{clamp_strap_load, ClampStrapLoad, Tensioning};
+use crate::routing::{clamp_strap_load, ClampStrapLoad, Tensioning, BAND_ROUNDOFF_PER_N};
 use crate::scene::Scene;
+use cuff_foundation::stack::Stack;
 use cuff_foundation::winkler::{self, WinklerEval};
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec2, Vec6};
@@ -43,6 +44,13 @@ use nalgebra::{Matrix2x6, Matrix6x2};
 pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
 /// Newton iterations allowed per clamp solve.
 pub const MAX_CLAMP_ITERATIONS: usize = 100;
+/// Step halvings of the clamp's line search per iteration.
+pub const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;
+/// Sufficient decrease of the squared residual per unit step (Armijo).
+const ARMIJO_SLOPE: f64 = 1e-4;
+/// A loose clamp pulled onto the limb is moved this share of its foam thickness past first
+/// contact, so that it starts in contact.
+const FIRST_CONTACT_PUSH_THICKNESSES: f64 = 1e-3;
 /// The clamp's Newton step is capped at this share of its foam thickness …
 const STEP_CAP_THICKNESSES: f64 = 0.25;
 /// … but never below this (m).
@@ -104,8 +112,16 @@ fn relative_pose(pose: &Pose, d: Vec2) -> Pose {
     Pose { q }
 }
 
-/// Solve floating cuff `ci` (its grid, pressure buffer and warm-start offset) at limb `pose`.
-pub fn solve_clamp(
+/// Solve floating cuff `ci` (its grid, pressure buffer and warm-start offset) at limb `pose`;
+/// `work` counts the clamp's foundation evaluations (at most
+/// `2 + MAX_CLAMP_ITERATIONS · (MAX_CLAMP_LINE_SEARCH_HALVINGS + 1)`).
+///
+/// The force-balance tolerance is [`CLAMP_RESIDUAL_REL_TOL`] of the strap's tension, but never
+/// below the round-off of a fastened band's tension, `16 ε EA` (see
+/// [`BAND_ROUNDOFF_PER_N`]): a band of absurd stiffness cannot be balanced
+/// more finely than its tension is known.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn solve_clamp(
     scene: &Scene,
     ci: usize,
     grid: &CellGrid,
@@ -114,19 +130,26 @@ pub fn solve_clamp(
     pose: &Pose,
     tensioning: Tensioning,
     jacobian: bool,
+    work: &mut usize,
 ) -> Result<ClampEval, ClampFailure> {
     let clamp = &scene.cuffs[ci];
-    let si = clamp
-        .clamp_strap
-        .expect("solve_clamp is called for floating cuffs only");
+    // the evaluator calls this for floating cuffs only, which validation gives a clamp strap
+    let Some(si) = clamp.clamp_strap else {
+        return Err(ClampFailure::Unroutable);
+    };
     let strap = &scene.straps[si];
     let host = &scene.cuffs[strap.cuff];
-    let thickness: f64 = clamp.foam.iter().map(|l| l.thickness_m).sum();
+    let thickness: f64 = clamp.foam.thickness_m();
     let cap = (STEP_CAP_THICKNESSES * thickness).max(MIN_STEP_CAP_M);
-    let tol = CLAMP_RESIDUAL_REL_TOL * strap.tension_n.max(1.0);
+    let tol = match tensioning {
+        Tensioning::Tightening { .. } => CLAMP_RESIDUAL_REL_TOL * strap.tension_n.max(1.0),
+        Tensioning::Fastened { .. } => (CLAMP_RESIDUAL_REL_TOL * strap.tension_n.max(1.0))
+            .max(BAND_ROUNDOFF_PER_N * strap.axial_stiffness_n),
+    };
 
-    let eval =
+    let mut eval =
         |d: Vec2, pressures: &mut [f64]| -> Result<(WinklerEval, ClampStrapLoad), ClampFailure> {
+            *work += 1;
             let s = clamp_strap_load(host, clamp, strap, tensioning, d)
                 .ok_or(ClampFailure::Unroutable)?;
             let e = winkler::evaluate_with(
@@ -161,7 +184,7 @@ pub fn solve_clamp(
         if !s.is_finite() {
             return Err(ClampFailure::NoContact);
         }
-        d += n * (s + 1e-3 * thickness);
+        d += n * (s + FIRST_CONTACT_PUSH_THICKNESSES * thickness);
         current = eval(d, pressures)?;
     }
 
@@ -197,10 +220,10 @@ pub fn solve_clamp(
         let m0 = r.norm_squared();
         let mut alpha = 1.0;
         let mut accepted = None;
-        for _ in 0..30 {
+        for _ in 0..MAX_CLAMP_LINE_SEARCH_HALVINGS {
             let trial = d + step * alpha;
             let t = eval(trial, pressures)?;
-            if residual(&t.0, &t.1).norm_squared() <= (1.0 - 1e-4 * alpha) * m0 {
+            if residual(&t.0, &t.1).norm_squared() <= (1.0 - ARMIJO_SLOPE * alpha) * m0 {
                 accepted = Some((trial, t));
                 break;
             }

@@ -27,9 +27,33 @@ use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::Vec3;
 use nalgebra::{Matrix2, Vector2};
 
+/// Newton iterations of the stick–slip solve; a load friction cannot carry ends it earlier
+/// (runaway), and exhausting it reports `holds = false`.
+pub const MAX_FRICTION_ITERATIONS: usize = 200;
+/// Step halvings of its line search per iteration.
+pub const MAX_FRICTION_LINE_SEARCH_HALVINGS: usize = 40;
+/// Relative tolerance on the scaled gradient of `Π`.
+pub const FRICTION_REL_TOL: f64 = 1e-9;
+/// Reference arm that scales moments into forces in the convergence test (m).
+const FRICTION_MOMENT_ARM_M: f64 = 0.05;
+/// Absolute floor of the load scale in the convergence test (N).
+const MIN_LOAD_N: f64 = 1e-12;
+/// Hessian regularisation relative to its largest entry (a descent direction when fully slipping).
+const HESSIAN_REGULARISATION: f64 = 1e-12;
+/// Sufficient decrease of `Π` per unit step (Armijo).
+const ARMIJO_SLOPE: f64 = 1e-4;
+/// A slide (m) or twist (rad) past this is further than any foam could shear: runaway.
+const RUNAWAY: f64 = 1.0;
+/// A cell within this share of its slip limit counts as slipping.
+const SLIP_LIMIT_SHARE: f64 = 1e-9;
+/// Guard against a zero Hessian.
+const TINY: f64 = 1e-300;
+
 /// One cuff's contact as the friction solve sees it.
 pub struct FrictionPatch<'a> {
+    /// The cuff's cells.
     pub grid: &'a CellGrid,
+    /// The normal pressure per cell (Pa), held fixed.
     pub pressures_pa: &'a [f64],
     /// Tangential stiffness per unit area `k_t` (Pa/m).
     pub k_t_pa_per_m: f64,
@@ -40,12 +64,15 @@ pub struct FrictionPatch<'a> {
 pub struct FrictionResult {
     /// False when friction cannot carry the load: the limb slips (migrates).
     pub holds: bool,
+    /// Axial slide `w` of the limb (m).
     pub axial_slide_m: f64,
+    /// Twist `θ` of the limb about its axis (rad).
     pub twist_rad: f64,
     /// Per cuff: `Σ A |τ| / (μ Σ A p)`, 1 when fully slipping.
     pub utilisation: Vec<f64>,
     /// Per cuff: area fraction of the contact at the slip limit.
     pub slip_area_fraction: Vec<f64>,
+    /// Newton iterations used.
     pub iterations: usize,
 }
 
@@ -125,15 +152,17 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
     let mut holds = false;
     let mut iterations = 0;
     let total_cap: f64 = cap.iter().sum();
-    let scale = Vector2::new(1.0, 1.0 / 0.05); // moments over a 5 cm arm
-    for it in 0..200 {
+    let scale = Vector2::new(1.0, 1.0 / FRICTION_MOMENT_ARM_M);
+    for it in 0..MAX_FRICTION_ITERATIONS {
         iterations = it + 1;
         let (pi0, g, h) = eval(&xi);
-        if g.component_mul(&scale).amax() <= 1e-9 * (load.component_mul(&scale).amax() + 1e-12) {
+        if g.component_mul(&scale).amax()
+            <= FRICTION_REL_TOL * (load.component_mul(&scale).amax() + MIN_LOAD_N)
+        {
             holds = true;
             break;
         }
-        let reg = 1e-12 * h.amax().max(1e-300);
+        let reg = HESSIAN_REGULARISATION * h.amax().max(TINY);
         let step = (h + Matrix2::identity() * reg)
             .lu()
             .solve(&(-g))
@@ -149,11 +178,11 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
         let noise = (cells.len() + 2) as f64
             * f64::EPSILON
             * ((pi0 + load.dot(&xi)).abs() + load.dot(&xi).abs());
-        for _ in 0..40 {
+        for _ in 0..MAX_FRICTION_LINE_SEARCH_HALVINGS {
             let trial = xi + step * alpha;
             let (pi_t, g_t, _) = eval(&trial);
             let rounding_level = alpha == 1.0 && (pi_t - pi0).abs() <= noise;
-            if pi_t <= pi0 + 1e-4 * alpha * g.dot(&step)
+            if pi_t <= pi0 + ARMIJO_SLOPE * alpha * g.dot(&step)
                 || (rounding_level
                     && g_t.component_mul(&scale).amax() < g.component_mul(&scale).amax())
             {
@@ -164,7 +193,7 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             alpha *= 0.5;
         }
         // runaway: slid further than any foam could shear, or no descent possible
-        if !moved || xi[0].abs() > 1.0 || xi[1].abs() > 1.0 || total_cap == 0.0 {
+        if !moved || xi[0].abs() > RUNAWAY || xi[1].abs() > RUNAWAY || total_cap == 0.0 {
             break;
         }
     }
@@ -177,7 +206,7 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
         let tau_a = (c.a_k * s).min(c.a_p);
         used[c.cuff] += tau_a;
         area[c.cuff] += c.a_k;
-        if !holds || c.a_k * s >= c.a_p * (1.0 - 1e-9) {
+        if !holds || c.a_k * s >= c.a_p * (1.0 - SLIP_LIMIT_SHARE) {
             slip_area[c.cuff] += c.a_k;
         }
     }

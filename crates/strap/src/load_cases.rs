@@ -8,53 +8,16 @@
 //! cases ([`variability`]): the sample variances (n − 1) of the CoP's arc and axial coordinates
 //! and of the active-area fraction, the thesis' ch. 4 metrics.
 
-use crate::equilibrium::Evaluator;
-use crate::friction::{self, FrictionPatch, FrictionResult};
+use crate::equilibrium::{Evaluator, MOMENT_ARM_M};
+use crate::friction::{self, FrictionPatch};
+use crate::readout::cuff_results;
 use crate::scene::Scene;
-use crate::securing::{cuff_results, CuffResult, Solution};
+use crate::solution::{LoadCaseCuff, LoadCaseResult, Solution, Variability};
 use cuff_foundation::material::Layer;
 use cuff_foundation::stats::sample_variance;
-use cuff_foundation::SolveStatus;
-use cuff_geometry::math::{Vec3, Vec6};
-use cuff_geometry::pose::Pose;
-
-/// One cuff under one load case.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadCaseCuff {
-    pub result: CuffResult,
-    /// CoP shift from the secured state `[arc, axial]` (m); `None` when either has no contact.
-    pub cop_shift_m: Option<[f64; 2]>,
-    /// The cuff lost contact entirely.
-    pub separated: bool,
-    /// Share of its friction capacity the cuff uses, `Σ A |τ| / (μ Σ A p)`.
-    pub friction_utilisation: f64,
-    pub slip_area_fraction: f64,
-    /// Friction cannot hold the tangential load: the cuff migrates.
-    pub slipped: bool,
-}
-
-/// One load case's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadCaseResult {
-    pub name: String,
-    pub status: SolveStatus,
-    pub residual_n: f64,
-    pub iterations: usize,
-    pub pose: Pose,
-    /// Limb displacement relative to the secured state (m).
-    pub displacement_m: Vec3,
-    /// Limb rotation relative to the secured state (rad).
-    pub rotation_rad: Vec3,
-    pub cuffs: Vec<LoadCaseCuff>,
-    /// End tensions per strap `[T_A, T_B]` (N).
-    pub strap_tensions_n: Vec<[f64; 2]>,
-    pub friction: FrictionResult,
-    /// The generalised force applied.
-    pub applied: Vec6,
-}
 
 /// Series shear stiffness of a cuff's foam (and the tissue) per unit area `1 / Σ h/G` (Pa/m).
-pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
+pub(crate) fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
     let c: f64 = scene.cuffs[ci]
         .foam
         .iter()
@@ -65,7 +28,7 @@ pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
 }
 
 /// Solve every load case of the scene from the secured state `sol`.
-pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Vec<LoadCaseResult> {
+pub(crate) fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Vec<LoadCaseResult> {
     let bands = sol.bands();
     let strap_force: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
     let mut out = Vec::with_capacity(scene.load_cases.len());
@@ -73,7 +36,7 @@ pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Ve
         let applied = lc.wrench();
         let scale = strap_force
             + lc.force_n.norm()
-            + lc.moment_nm.norm() / crate::equilibrium::MOMENT_ARM_M;
+            + lc.moment_nm.norm() / MOMENT_ARM_M;
         let eq = ev.equilibrate(sol.pose, &bands, &applied, scale);
         // a converged solve ended on an evaluation at its pose: the buffers already hold it
         let e = match ev.last_converged.take() {
@@ -129,15 +92,6 @@ pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Ve
         });
     }
     out
-}
-
-/// Across-load-case variability of one cuff (thesis ch. 4 metrics over load cases).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Variability {
-    /// Sample variance of the CoP `[arc, axial]` over the load cases where the cuff has contact (m²).
-    pub cop_variance_m2: [f64; 2],
-    /// Sample variance of the active-area fraction over all load cases.
-    pub active_area_variance: f64,
 }
 
 /// Per cuff: CoP and active-area variances over the load cases.

@@ -54,6 +54,12 @@ use cuff_geometry::tangent::{strap_leg, StrapLeg, WrapSense};
 use nalgebra::{Matrix2, Matrix2x6, RowVector2};
 use std::f64::consts::PI;
 
+/// Round-off floor of a fastened band's tension, per newton of its axial stiffness `EA`: its
+/// tension `T⁰ + EA (L − L₀)/L₀` carries `~ε EA` of rounding from the path length, so an
+/// absurdly stiff band makes a relative force tolerance unreachable. Solves that balance a
+/// band never ask for less than this share of its `EA` (16 ε; shipped bands are far from it).
+pub const BAND_ROUNDOFF_PER_N: f64 = 16.0 * f64::EPSILON;
+
 /// How the end tensions are set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Tensioning {

@@ -1,7 +1,7 @@
 //! Securing-in: place the limb at first contact, ramp the strap tension, and solve the limb pose
-//! equilibrium at every step (thesis ch. 8 steps 2–6, with the exact methods of DESIGN §2); then,
-//! with the straps fastened as elastic bands, whatever else the scene names: its load cases and
-//! spring curves.
+//! equilibrium at every step (thesis ch. 8 steps 2–6, with the exact methods of DESIGN §2); then
+//! climb the foundation ladder where the scene asks for it and read the secured state off. The
+//! load cases and spring curves that start from it are [`crate::solve`]'s next stages.
 //!
 //! ## First contact (exact)
 //! The limb is moved rigidly along the straps' pull direction `d` (the unit net strap force at
@@ -16,24 +16,29 @@
 //! ## Ramp
 //! For `T_k = T k / n`, `k = 1..n`, the pose equilibrium is solved by [`Evaluator::equilibrate`],
 //! warm-started from step `k − 1`. The secured state's end tensions and strap path lengths
-//! become the fastened bands' preload (`T⁰`, `L₀`).
+//! become the fastened bands' preload (`T⁰`, `L₀`). The ramp has `ramp_steps` steps (bounded
+//! by validation), each an equilibrium solve with its own budget; it stops at the first step
+//! that does not converge and reports that step's status.
 //!
 //! [`LimbSurface::entry_interval`]: cuff_geometry::limb::LimbSurface::entry_interval
 
 use crate::equilibrium::{ladder_layers, Evaluator, StrapMode};
-use crate::load_cases::{solve_load_cases, LoadCaseResult};
+use crate::readout::cuff_results;
 use crate::routing::{
-    anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, Tensioning,
+    anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, StrapLoad,
+    Tensioning,
 };
-use crate::scene::Scene;
-use crate::spring_curves::{sweep_all, SpringCurve};
+use crate::scene::{Scene, StrapSpec};
+use crate::solution::{CuffResult, RampStep, Solution, StrapResult};
 use cuff_foundation::ladder::surface2d::auto_model;
-use cuff_foundation::pressure_field::{field_metrics, FieldMetrics};
+use cuff_foundation::stack::Stack;
 use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
+
+pub use crate::readout::CAPILLARY_PA;
 
 /// `Auto` uses the layered rungs only where the contact stays this many foam thicknesses inside
 /// the pad's free edges (see `choose_model`).
@@ -43,112 +48,29 @@ pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
 /// first-contact placement (m): far below any foam compression, far above round-off.
 pub const TOUCH_M: f64 = 1e-9;
 
-/// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg.
-pub const CAPILLARY_PA: f64 = 4.3e3;
+/// Slack in the test that a backed-out placement is free of every cell's overlap interval (m).
+const PLACEMENT_SLACK_M: f64 = 1e-12;
 
-/// One tension step of the ramp.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RampStep {
-    pub tension_fraction: f64,
-    pub pose: Pose,
-    pub residual_n: f64,
-    pub iterations: usize,
-    /// Per strap: end tensions `[T_A, T_B]` (N).
-    pub strap_tensions_n: Vec<[f64; 2]>,
-    /// Per cuff: peak pressure (Pa), normal-force sum (N) and active area fraction.
-    pub cuff_peak_pa: Vec<f64>,
-    pub cuff_force_n: Vec<f64>,
-    pub cuff_active_fraction: Vec<f64>,
+/// A net strap pull (N) or summed facing direction below this has no direction.
+const NO_DIRECTION: f64 = 1e-9;
+
+/// An initial overlap above this share of the thinnest fixed foam means the limb does not fit.
+const DOES_NOT_FIT_THICKNESSES: f64 = 0.5;
+
+/// Where the limb starts: first contact along the pull.
+struct Placement {
+    pull_dir: Vec2,
+    placement_m: Vec3,
+    initial_overlap_m: f64,
+    status: SolveStatus,
 }
 
-/// One cuff's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CuffResult {
-    pub name: String,
-    pub grid: CellGrid,
-    pub pressures_pa: Vec<f64>,
-    pub metrics: FieldMetrics,
-    /// Generalised force of this cuff's foam on the limb.
-    pub wrench: Vec6,
-    /// Winkler modulus used (Pa/m).
-    pub k_pa_per_m: f64,
-    /// Largest overlap (foam + tissue compression) over the cells (m).
-    pub max_overlap_m: f64,
-    /// Largest compression over the layer stack thickness (dimensionless).
-    pub max_strain: f64,
-    /// For a floating clamp shell: its in-plane offset from the mounted position (m).
-    pub clamp_offset_m: Option<Vec2>,
-}
-
-/// One strap's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct StrapResult {
-    pub name: String,
-    /// Tension at the pulled end (N).
-    pub tension_n: f64,
-    /// End tensions `[T_A, T_B]` (N).
-    pub end_tensions_n: [f64; 2],
-    pub force_n: Vec3,
-    pub wrench: Vec6,
-    pub wrap_angle_rad: f64,
-    pub length_m: f64,
-    /// Skin pressure under the strap (or its pad) `T_max / (w R)` (Pa); 0 for a strap over a
-    /// clamp shell, which does not touch the skin.
-    pub skin_pressure_pa: f64,
-    /// The floating clamp shell the strap closes over (its cuff's name); `force_n` then acts on
-    /// the clamp, not the limb.
-    pub clamp: Option<String>,
-    /// Over a clamp: whether a straight leg from an anchor to the clamp passes through the limb's
-    /// outline, i.e. the strap would press on the skin there, which the model leaves out.
-    pub leg_on_skin: bool,
-}
-
-/// Everything the scene asked for.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Solution {
-    pub status: SolveStatus,
-    /// False when nothing holds the limb (no tension, or no contact force).
-    pub held: bool,
-    /// Max-norm of the free generalised-force residual, moments over the reference arm (N).
-    pub residual_n: f64,
-    /// Newton iterations summed over the ramp.
-    pub iterations: usize,
-    /// Unit pull direction used for placement (in-plane).
-    pub pull_dir: Vec2,
-    /// First-contact translation from the nominal pose (m).
-    pub placement_m: Vec3,
-    /// Overlap already present at placement when the limb could not be backed out (m).
-    pub initial_overlap_m: f64,
-    /// Secured pose.
-    pub pose: Pose,
-    pub cuffs: Vec<CuffResult>,
-    pub straps: Vec<StrapResult>,
-    pub history: Vec<RampStep>,
-    pub load_cases: Vec<LoadCaseResult>,
-    pub spring_curves: Vec<SpringCurve>,
-    /// Per cuff: the foundation rung used and why.
-    pub models: Vec<(String, String)>,
-    /// Why a ladder contact solve failed, when the status says so.
-    pub contact_failure: Option<String>,
-}
-
-impl Solution {
-    pub fn converged(&self) -> bool {
-        self.status == SolveStatus::Converged
-    }
-    /// Limb displacement from first contact (m).
-    pub fn displacement_m(&self) -> Vec3 {
-        self.pose.translation() - self.placement_m
-    }
-    /// The fastened bands' preload `(T_A⁰, T_B⁰, L₀)` per strap.
-    pub fn bands(&self) -> StrapMode {
-        StrapMode::Fastened(
-            self.straps
-                .iter()
-                .map(|s| (s.end_tensions_n[0], s.end_tensions_n[1], s.length_m))
-                .collect(),
-        )
-    }
+/// Where the ramp (and the ladder) left the limb.
+struct Secured {
+    pose: Pose,
+    history: Vec<RampStep>,
+    iterations: usize,
+    status: SolveStatus,
 }
 
 /// Pull direction: unit net strap force at the nominal pose (unit tensions), else the cuffs'
@@ -175,13 +97,14 @@ fn pull_direction(scene: &Scene) -> Vec2 {
             f += Vec2::new(load.force_n.x, load.force_n.y);
         }
     }
-    if f.norm() > 1e-9 {
+    if f.norm() > NO_DIRECTION {
         return f.normalize();
     }
     let facing: Vec2 = scene.cuffs.iter().map(|c| c.surface.facing_dir()).sum();
-    if facing.norm() > 1e-9 {
+    if facing.norm() > NO_DIRECTION {
         facing.normalize()
     } else {
+        // validation asks for at least one cuff
         scene.cuffs[0].surface.facing_dir()
     }
 }
@@ -222,10 +145,9 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
     if !overlapping {
         return s_ahead.is_finite().then_some((s_ahead, 0.0));
     }
-    let eps = 1e-12;
     let free = intervals
         .iter()
-        .all(|&(s1, s2)| !(s1 < s_back - eps && s_back + eps < s2));
+        .all(|&(s1, s2)| !(s1 < s_back - PLACEMENT_SLACK_M && s_back + PLACEMENT_SLACK_M < s2));
     if free {
         Some((s_back, 0.0))
     } else {
@@ -260,39 +182,6 @@ fn step_summary(grid: &CellGrid, pressures_pa: &[f64]) -> (f64, f64, f64) {
     }
     let fraction = if total > 0.0 { active / total } else { 0.0 };
     (peak, force, fraction)
-}
-
-/// Per-cuff results at the evaluator's current pressures.
-pub(crate) fn cuff_results(
-    ev: &Evaluator,
-    wrenches: &[Vec6],
-    max_overlaps: &[f64],
-) -> Vec<CuffResult> {
-    let scene = ev.scene;
-    scene
-        .cuffs
-        .iter()
-        .enumerate()
-        .map(|(ci, cuff)| {
-            let thickness: f64 = cuff
-                .foam
-                .iter()
-                .chain(scene.tissue.iter())
-                .map(|l| l.thickness_m)
-                .sum();
-            CuffResult {
-                name: cuff.name.clone(),
-                grid: ev.grids[ci].clone(),
-                pressures_pa: ev.pressures[ci].clone(),
-                metrics: field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA),
-                wrench: wrenches[ci],
-                k_pa_per_m: cuff.k_pa_per_m,
-                max_overlap_m: max_overlaps[ci].max(0.0),
-                max_strain: max_overlaps[ci].max(0.0) / thickness,
-                clamp_offset_m: cuff.is_floating().then(|| ev.clamps[ci].offset_m),
-            }
-        })
-        .collect()
 }
 
 /// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the lowest rung whose
@@ -337,7 +226,7 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
             // the cuff (zero-padded convolution): a contact that runs onto the foam's free edge
             // sees a stiff, spiking edge where a real pad bulges and softens. Their validity
             // rule therefore needs the contact to stay a few thicknesses inside the pad.
-            let h: f64 = scene.cuffs[ci].foam.iter().map(|l| l.thickness_m).sum();
+            let h: f64 = scene.cuffs[ci].foam.thickness_m();
             let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64;
             let half_ax = 0.5 * g.d_axial_m * g.n_axial as f64;
             let margin = (half_arc - s1.max(-s0) - 0.5 * g.d_arc_m)
@@ -359,189 +248,225 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
     }
 }
 
-/// Secure the limb into the scene's cuffs, then solve the scene's load cases and spring curves.
-pub fn secure(scene: &Scene) -> Solution {
-    let mut ev = Evaluator::new(scene);
+/// First contact along the pull direction, and whether the limb fits at all.
+fn place(scene: &Scene, ev: &Evaluator) -> Placement {
     let pull_dir = pull_direction(scene);
-    let total_tension: f64 = scene.straps.iter().map(|s| s.tension_n).sum();
-    let force_scale = 2.0 * total_tension;
-
-    let (placement, initial_overlap, mut status) = match first_contact(scene, &ev.grids, pull_dir) {
-        Some((s, ov)) => (
-            Vec3::new(pull_dir.x * s, pull_dir.y * s, 0.0),
-            ov,
-            SolveStatus::Converged,
-        ),
-        None => (Vec3::zeros(), 0.0, SolveStatus::NoContact),
-    };
+    let (placement_m, initial_overlap_m, mut status) =
+        match first_contact(scene, &ev.grids, pull_dir) {
+            Some((s, ov)) => (
+                Vec3::new(pull_dir.x * s, pull_dir.y * s, 0.0),
+                ov,
+                SolveStatus::Converged,
+            ),
+            None => (Vec3::zeros(), 0.0, SolveStatus::NoContact),
+        };
     let thinnest = scene
         .cuffs
         .iter()
         .filter(|c| !c.is_floating())
-        .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
+        .map(|c| c.foam.thickness_m())
         .fold(f64::INFINITY, f64::min);
-    if initial_overlap > 0.5 * thinnest {
+    if initial_overlap_m > DOES_NOT_FIT_THICKNESSES * thinnest {
         status = SolveStatus::DoesNotFit;
     }
-    let mut pose = Pose::from_translation(placement);
+    Placement {
+        pull_dir,
+        placement_m,
+        initial_overlap_m,
+        status,
+    }
+}
+
+/// The tension ramp from the placement: one equilibrium per step, warm-started by a secant
+/// predictor; stops at the first step that does not converge.
+fn ramp(scene: &Scene, ev: &mut Evaluator, start: &Placement, force_scale: f64) -> Secured {
+    let mut pose = Pose::from_translation(start.placement_m);
     let mut history: Vec<RampStep> = Vec::with_capacity(scene.ramp_steps);
-    let mut total_iters = 0;
+    let mut iterations = 0;
+    let mut status = start.status;
     let no_load = Vec6::zeros();
-    if status == SolveStatus::Converged {
-        for k in 1..=scene.ramp_steps {
-            let frac = k as f64 / scene.ramp_steps as f64;
-            let mode = StrapMode::Ramp(frac);
-            // Secant predictor: q_k⁰ = q_{k−1} + (q_{k−1} − q_{k−2}) once two steps are known
-            // (the first step starts from contact and is not on the smooth branch).
-            let start = match history.len() {
-                n if n >= 2 => Pose {
-                    q: pose.q * 2.0 - history[n - 2].pose.q,
-                },
-                _ => pose,
+    if status != SolveStatus::Converged {
+        return Secured {
+            pose,
+            history,
+            iterations,
+            status,
+        };
+    }
+    for k in 1..=scene.ramp_steps {
+        let frac = k as f64 / scene.ramp_steps as f64;
+        let mode = StrapMode::Ramp(frac);
+        // Secant predictor: q_k⁰ = q_{k−1} + (q_{k−1} − q_{k−2}) once two steps are known
+        // (the first step starts from contact and is not on the smooth branch).
+        let predicted = match history.len() {
+            n if n >= 2 => Pose {
+                q: pose.q * 2.0 - history[n - 2].pose.q,
+            },
+            _ => pose,
+        };
+        let eq = ev.equilibrate(predicted, &mode, &no_load, force_scale);
+        iterations += eq.iterations;
+        pose = eq.pose;
+        status = eq.status;
+        // the step's record needs forces and pressures, not the Jacobian
+        if let Some(e) = ev.evaluate_opts(&pose, &mode, &no_load, false) {
+            let mut step = RampStep {
+                tension_fraction: frac,
+                pose,
+                residual_n: eq.residual_n,
+                iterations: eq.iterations,
+                strap_tensions_n: e.straps.iter().map(|s| s.end_tensions_n).collect(),
+                cuff_peak_pa: Vec::with_capacity(scene.cuffs.len()),
+                cuff_force_n: Vec::with_capacity(scene.cuffs.len()),
+                cuff_active_fraction: Vec::with_capacity(scene.cuffs.len()),
             };
-            let eq = ev.equilibrate(start, &mode, &no_load, force_scale);
-            total_iters += eq.iterations;
-            pose = eq.pose;
-            status = eq.status;
-            // the step's record needs forces and pressures, not the Jacobian
-            if let Some(e) = ev.evaluate_opts(&pose, &mode, &no_load, false) {
-                let mut peaks = Vec::new();
-                let mut forces = Vec::new();
-                let mut active = Vec::new();
-                for ci in 0..scene.cuffs.len() {
-                    let (peak, force, fraction) = step_summary(&ev.grids[ci], &ev.pressures[ci]);
-                    peaks.push(peak);
-                    forces.push(force);
-                    active.push(fraction);
-                }
-                history.push(RampStep {
-                    tension_fraction: frac,
-                    pose,
-                    residual_n: eq.residual_n,
-                    iterations: eq.iterations,
-                    strap_tensions_n: e.straps.iter().map(|s| s.end_tensions_n).collect(),
-                    cuff_peak_pa: peaks,
-                    cuff_force_n: forces,
-                    cuff_active_fraction: active,
-                });
+            for (grid, pressures) in ev.grids.iter().zip(&ev.pressures) {
+                let (peak, force, fraction) = step_summary(grid, pressures);
+                step.cuff_peak_pa.push(peak);
+                step.cuff_force_n.push(force);
+                step.cuff_active_fraction.push(fraction);
             }
-            if status != SolveStatus::Converged {
-                break;
-            }
+            history.push(step);
+        }
+        if status != SolveStatus::Converged {
+            break;
         }
     }
+    Secured {
+        pose,
+        history,
+        iterations,
+        status,
+    }
+}
 
-    // The ladder: per cuff, the rung asked for, or for `Auto` the lowest rung valid for the contact
-    // the Winkler ramp found; rungs above Winkler re-solve the secured state from the Winkler pose
-    // (frictionless normal contact is path-independent, so the ramp need not be repeated).
-    if status == SolveStatus::Converged {
-        let frac = history.last().map(|h| h.tension_fraction).unwrap_or(0.0);
-        let mut upgraded = false;
-        for ci in 0..scene.cuffs.len() {
-            let (model, reason) = choose_model(scene, &ev, ci);
-            if model != Model::Winkler {
-                if let Err(e) = ev.set_model(ci, model, reason) {
-                    ev.contact_failure = Some(e);
-                    status = SolveStatus::ContactFailed;
-                    break;
-                }
-                upgraded = true;
-            } else {
-                ev.models[ci] = (model, reason);
+/// The ladder: per cuff, the rung asked for, or for `Auto` the lowest rung valid for the contact
+/// the Winkler ramp found; rungs above Winkler re-solve the secured state from the Winkler pose
+/// (frictionless normal contact is path-independent, so the ramp need not be repeated).
+fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_scale: f64) {
+    if secured.status != SolveStatus::Converged {
+        return;
+    }
+    let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
+    let mut upgraded = false;
+    for ci in 0..scene.cuffs.len() {
+        let (model, reason) = choose_model(scene, ev, ci);
+        if model != Model::Winkler {
+            if let Err(e) = ev.set_model(ci, model, reason) {
+                ev.contact_failure = Some(e);
+                secured.status = SolveStatus::ContactFailed;
+                return;
             }
-        }
-        if upgraded && status == SolveStatus::Converged {
-            let eq = ev.equilibrate(pose, &StrapMode::Ramp(frac), &no_load, force_scale);
-            total_iters += eq.iterations;
-            pose = eq.pose;
-            status = eq.status;
+            upgraded = true;
+        } else {
+            ev.models[ci] = (model, reason);
         }
     }
+    if upgraded {
+        let mode = StrapMode::Ramp(frac);
+        let eq = ev.equilibrate(secured.pose, &mode, &Vec6::zeros(), force_scale);
+        secured.iterations += eq.iterations;
+        secured.pose = eq.pose;
+        secured.status = eq.status;
+    }
+}
 
-    // Final evaluation at the secured pose (full tension, or where the ramp stopped).
-    let frac = history.last().map(|h| h.tension_fraction).unwrap_or(0.0);
-    let mode = StrapMode::Ramp(frac);
-    let (cuffs, straps, residual_n) = match ev.evaluate(&pose, &mode, &no_load) {
+/// One strap's result from its load at the secured pose.
+fn strap_result(scene: &Scene, s: &StrapSpec, l: &StrapLoad, pose: &Pose, frac: f64) -> StrapResult {
+    StrapResult {
+        name: s.name.clone(),
+        tension_n: s.tension_n * frac,
+        end_tensions_n: l.end_tensions_n,
+        force_n: l.force_n,
+        wrench: l.wrench,
+        wrap_angle_rad: l.wrap_angle_rad,
+        length_m: l.length_m,
+        // over a clamp the strap does not touch the skin
+        skin_pressure_pa: match s.clamp {
+            Some(_) => 0.0,
+            None => skin_pressure_pa(
+                &scene.limb,
+                &scene.cuffs[s.cuff],
+                s,
+                l.end_tensions_n[0].max(l.end_tensions_n[1]),
+            ),
+        },
+        clamp: s.clamp.map(|ci| scene.cuffs[ci].name.clone()),
+        leg_on_skin: s.clamp.is_some() && {
+            let host = &scene.cuffs[s.cuff];
+            let (pa, pb) = anchors(host);
+            let z = host.surface.z_centre_m;
+            leg_enters_limb(&scene.limb, z, pose, pa, l.tangent_points[0])
+                || leg_enters_limb(&scene.limb, z, pose, pb, l.tangent_points[1])
+        },
+    }
+}
+
+/// The final evaluation at the secured pose (full tension, or where the ramp stopped): cuffs,
+/// straps and residual; a strap that cannot be routed there makes the status so.
+fn read_secured(
+    scene: &Scene,
+    ev: &mut Evaluator,
+    secured: &mut Secured,
+) -> (Vec<CuffResult>, Vec<StrapResult>, f64) {
+    let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
+    let pose = secured.pose;
+    match ev.evaluate(&pose, &StrapMode::Ramp(frac), &Vec6::zeros()) {
         Some(e) => {
-            let cuffs = cuff_results(&ev, &e.cuff_wrenches, &e.max_overlaps_m);
+            let cuffs = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
             let straps = scene
                 .straps
                 .iter()
                 .zip(&e.straps)
-                .map(|(s, l)| StrapResult {
-                    name: s.name.clone(),
-                    tension_n: s.tension_n * frac,
-                    end_tensions_n: l.end_tensions_n,
-                    force_n: l.force_n,
-                    wrench: l.wrench,
-                    wrap_angle_rad: l.wrap_angle_rad,
-                    length_m: l.length_m,
-                    // over a clamp the strap does not touch the skin
-                    skin_pressure_pa: match s.clamp {
-                        Some(_) => 0.0,
-                        None => skin_pressure_pa(
-                            &scene.limb,
-                            &scene.cuffs[s.cuff],
-                            s,
-                            l.end_tensions_n[0].max(l.end_tensions_n[1]),
-                        ),
-                    },
-                    clamp: s.clamp.map(|ci| scene.cuffs[ci].name.clone()),
-                    leg_on_skin: s.clamp.is_some() && {
-                        let host = &scene.cuffs[s.cuff];
-                        let (pa, pb) = anchors(host);
-                        let z = host.surface.z_centre_m;
-                        leg_enters_limb(&scene.limb, z, &pose, pa, l.tangent_points[0])
-                            || leg_enters_limb(&scene.limb, z, &pose, pb, l.tangent_points[1])
-                    },
-                })
+                .map(|(s, l)| strap_result(scene, s, l, &pose, frac))
                 .collect();
             (cuffs, straps, ev.residual_norm(&e.residual))
         }
         None => {
-            status = SolveStatus::StrapUnroutable;
+            secured.status = SolveStatus::StrapUnroutable;
             let zeros: Vec<Vec6> = vec![Vec6::zeros(); scene.cuffs.len()];
             let overlaps = vec![0.0; scene.cuffs.len()];
             for p in &mut ev.pressures {
                 p.iter_mut().for_each(|x| *x = 0.0);
             }
             (
-                cuff_results(&ev, &zeros, &overlaps),
+                cuff_results(ev, &zeros, &overlaps),
                 Vec::new(),
                 f64::INFINITY,
             )
         }
-    };
+    }
+}
+
+/// Secure the limb into the scene's cuffs: placement, ramp, ladder and the secured state (the
+/// first stage of [`crate::solve::solve`]; load cases and spring curves are left empty).
+pub(crate) fn secure(scene: &Scene, ev: &mut Evaluator) -> Solution {
+    let total_tension: f64 = scene.straps.iter().map(|s| s.tension_n).sum();
+    let force_scale = 2.0 * total_tension;
+    let placement = place(scene, ev);
+    let mut secured = ramp(scene, ev, &placement, force_scale);
+    climb_ladder(scene, ev, &mut secured, force_scale);
+    let (cuffs, straps, residual_n) = read_secured(scene, ev, &mut secured);
     let contact: f64 = cuffs.iter().map(|c| c.metrics.normal_force_sum_n).sum();
+    let status = secured.status;
     let held = status == SolveStatus::Converged && total_tension > 0.0 && contact > 0.0;
-    let mut sol = Solution {
+    Solution {
         status,
         held,
         residual_n,
-        iterations: total_iters,
-        pull_dir,
-        placement_m: placement,
-        initial_overlap_m: initial_overlap,
-        pose,
+        iterations: secured.iterations,
+        pull_dir: placement.pull_dir,
+        placement_m: placement.placement_m,
+        initial_overlap_m: placement.initial_overlap_m,
+        pose: secured.pose,
         cuffs,
         straps,
-        history,
+        history: secured.history,
         load_cases: Vec::new(),
+        variability: Vec::new(),
         spring_curves: Vec::new(),
-        models: ev
-            .models
-            .iter()
-            .map(|(m, r)| (m.name().to_string(), r.clone()))
-            .collect(),
+        spring_models: Vec::new(),
+        models: ev.models.clone(),
         contact_failure: ev.contact_failure.clone(),
-    };
-    if sol.converged() && sol.straps.len() == scene.straps.len() {
-        if !scene.load_cases.is_empty() {
-            sol.load_cases = solve_load_cases(scene, &mut ev, &sol);
-        }
-        if let Some(spec) = scene.spring_curves {
-            sol.spring_curves = sweep_all(scene, &mut ev, &sol, &spec);
-        }
     }
-    sol
 }

@@ -15,38 +15,10 @@
 //! cuff separates, past the band's slack travel the strap goes slack, and one side acts alone.
 
 use crate::equilibrium::{free_basis, Evaluator, MOMENT_ARM_M};
-use crate::scene::{Scene, SpringCurveSpec};
-use crate::securing::Solution;
+use crate::scene::{Dof, Scene, SpringCurveSpec};
+use crate::solution::{dof_is_rotation, CurvePoint, Solution, SpringCurve, DOFS};
 use cuff_geometry::math::{Mat6, Vec6};
-use cuff_geometry::pose::{Pose, DOF_NAMES};
-
-/// One point of a curve.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CurvePoint {
-    /// Displacement from the secured state (m, or rad).
-    pub displacement: f64,
-    /// Restoring force (N, or N·m).
-    pub force: f64,
-    /// Tangent stiffness (N/m, or N·m/rad).
-    pub stiffness: f64,
-    /// Per cuff: normal-force sum (N).
-    pub cuff_force_n: Vec<f64>,
-    /// Per strap: larger end tension (N).
-    pub strap_tension_n: Vec<f64>,
-}
-
-/// A displacement sweep along one free coordinate.
-#[derive(Debug, Clone, PartialEq)]
-pub struct SpringCurve {
-    /// `x`, `y`, `z`, `tilt_x`, `tilt_y` or `twist_z`.
-    pub axis: &'static str,
-    pub rotational: bool,
-    pub points: Vec<CurvePoint>,
-    /// Smallest positive / largest negative displacement at which a cuff has lost all contact.
-    pub cuff_separation: [Option<f64>; 2],
-    /// Smallest positive / largest negative displacement at which a strap has gone slack.
-    pub strap_slack: [Option<f64>; 2],
-}
+use cuff_geometry::pose::Pose;
 
 /// Sweep every free coordinate.
 pub fn sweep_all(
@@ -55,7 +27,7 @@ pub fn sweep_all(
     sol: &Solution,
     spec: &SpringCurveSpec,
 ) -> Vec<SpringCurve> {
-    let (basis, _) = free_basis(&scene.free, &scene.pivot_m);
+    let (basis, _, _) = free_basis(&scene.free, &scene.pivot_m);
     let bands = sol.bands();
     let zero = Vec6::zeros();
     let depth = sol
@@ -88,20 +60,16 @@ pub fn sweep_all(
         .map(|c| (c.surface.z_centre_m - scene.pivot_m.z).abs())
         .fold(0.0, f64::max)
         .max(MOMENT_ARM_M * 0.1);
-    let mut names = Vec::new();
-    for i in 0..6 {
-        if scene.free[i] {
-            names.push((DOF_NAMES[i], i >= 3));
-        }
-    }
-    let mut curves = Vec::new();
-    for (k, &(axis, rotational)) in names.iter().enumerate() {
-        let b = Vec6::from_iterator(basis.column(k).iter().copied());
-        let range = if rotational {
+    let axes: Vec<Dof> = DOFS.into_iter().filter(|d| scene.free[d.index()]).collect();
+    let mut curves = Vec::with_capacity(axes.len());
+    for (k, &axis) in axes.iter().enumerate() {
+        let b: Vec6 = basis.column(k).into_owned();
+        let range = if dof_is_rotation(axis) {
             spec.range_rad.unwrap_or(range_m / lever)
         } else {
             range_m
         };
+        // validation (`spring_curves.points` in 5..=10001) makes `n − 1 ≥ 4`
         let n = spec.points;
         let mut points = Vec::with_capacity(n);
         for p in 0..n {
@@ -153,7 +121,6 @@ pub fn sweep_all(
         let slk = |p: &CurvePoint| p.strap_tension_n.iter().any(|t| *t <= 0.0);
         curves.push(SpringCurve {
             axis,
-            rotational,
             cuff_separation: [first(&sep, true), first(&sep, false)],
             strap_slack: [first(&slk, true), first(&slk, false)],
             points,
@@ -162,7 +129,7 @@ pub fn sweep_all(
     curves
 }
 
-/// The baseline models of [`crate::spring_models`] fitted to a translational curve (SI).
+/// The baseline models of [`cuff_fit`] fitted to a translational curve (SI).
 pub fn fit_models(curve: &SpringCurve) -> Result<cuff_fit::SpringModels, cuff_fit::FitError> {
     cuff_fit::fit_all(&to_points(curve))
 }

@@ -9,7 +9,7 @@ use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::{Evaluator, StrapMode};
 use cuff_strap::routing::{anchors, clamp_strap_load, leg_enters_limb, outer_radius_m, Tensioning};
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::secure;
+use cuff_strap::solve::solve;
 use std::f64::consts::PI;
 
 const LIMB_MM: f64 = 50.0;
@@ -152,7 +152,7 @@ fn clamp_strap_obeys_the_wrap_force_the_capstan_and_the_path_geometry() {
 #[test]
 fn a_limb_squeezed_between_rear_shell_and_clamp_balances_and_matches_the_closed_form() {
     let sc = scene(180.0, 140.0, 4.0, "");
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(
         sol.converged(),
         "{:?} residual {}",
@@ -203,7 +203,7 @@ fn a_limb_squeezed_between_rear_shell_and_clamp_balances_and_matches_the_closed_
 fn the_condensed_clamp_jacobian_matches_finite_differences_of_the_resolved_clamp() {
     for extra in ["", ", friction: 0.4"] {
         let sc = scene(180.0, 140.0, 4.0, extra);
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged());
         for mode in [StrapMode::Ramp(1.0), sol.bands()] {
             let mut ev = Evaluator::new(&sc);
@@ -246,7 +246,7 @@ fn the_custom_clamp_scene_secures_and_every_load_case_balances() {
         "/../../designs/custom-clamp-shank.ron"
     );
     let sc = Scene::from_path(std::path::Path::new(path)).expect("shipped scene");
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(sol.converged() && sol.held);
     for (i, c) in sc.cuffs.iter().enumerate() {
         if c.is_floating() {
@@ -339,7 +339,7 @@ fn clamp_extremes_converge_or_say_why() {
                     )"#
                 );
                 let sc = Scene::from_str_named(&text, "extreme.ron").expect("valid");
-                let sol = secure(&sc);
+                let sol = solve(&sc);
                 let tag = format!("T {tension} limb {limb} foam {foam}");
                 if sol.converged() {
                     assert!(sol.residual_n.is_finite(), "{tag}");
@@ -407,9 +407,9 @@ fn a_strap_leg_through_the_limb_outline_is_flagged() {
         Vec2::new(2.0 * r, 1.2 * r)
     ));
     // the shipped two-shell design's legs stay off the skin; a narrow clamp's do not
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(!sol.straps[0].leg_on_skin);
-    let narrow = secure(&scene(180.0, 20.0, 4.0, ""));
+    let narrow = solve(&scene(180.0, 20.0, 4.0, ""));
     assert!(narrow.converged());
     assert!(
         narrow.straps[0].leg_on_skin,

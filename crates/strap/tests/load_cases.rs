@@ -5,8 +5,8 @@ use cuff_foundation::SolveStatus;
 use cuff_geometry::math::Vec6;
 use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::{Evaluator, StrapMode, MOMENT_ARM_M};
-use cuff_strap::scene::{cell_counts_for_size, Scene};
-use cuff_strap::securing::secure;
+use cuff_strap::scene::{cell_counts_for_size, Dof, Scene};
+use cuff_strap::solve::solve;
 use std::path::Path;
 
 fn designs(name: &str) -> std::path::PathBuf {
@@ -23,10 +23,10 @@ fn scene(text: &str) -> Scene {
 /// One conforming cuff (shell = limb + foam), frictionless strap, odd cell count so a cell sits
 /// exactly on the facing line.
 /// The spring curve along x.
-fn x_curve(sol: &cuff_strap::securing::Solution) -> &cuff_strap::spring_curves::SpringCurve {
+fn x_curve(sol: &cuff_strap::solution::Solution) -> &cuff_strap::solution::SpringCurve {
     sol.spring_curves
         .iter()
-        .find(|c| c.axis == "x")
+        .find(|c| c.axis == Dof::X)
         .expect("x curve")
 }
 
@@ -48,7 +48,7 @@ fn conforming(extra: &str) -> String {
 fn every_load_case_is_in_equilibrium() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
         let sc = Scene::from_path(&designs(file)).expect("valid");
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged());
         assert_eq!(sol.load_cases.len(), sc.load_cases.len());
         for lc in &sol.load_cases {
@@ -91,7 +91,7 @@ fn the_cuff_separates_exactly_where_its_preload_depth_is_used_up() {
     // Precompression identity (thesis ch. 7): pulling the limb away from the cuff, the foam
     // unloads until the displacement equals its static compression x_s1, then separates.
     let sc = scene(&conforming(""));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(sol.converged());
     let depth = sol.cuffs[0].max_overlap_m;
     assert!(depth > 1e-5, "preload depth {depth}");
@@ -117,7 +117,7 @@ fn spring_slope_at_zero_is_the_sum_of_the_springs_in_contact() {
     let sc = scene(&conforming(
         "spring_curves: SpringCurves(points: 401, range_mm: 0.02),",
     ));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     let curve = x_curve(&sol);
     let mid = curve.points.len() / 2;
     let (a, b) = (&curve.points[mid - 1], &curve.points[mid + 1]);
@@ -149,7 +149,7 @@ fn spring_slope_at_zero_is_the_sum_of_the_springs_in_contact() {
 #[test]
 fn spring_curves_show_both_phases_with_the_preload() {
     let sc = scene(&conforming("spring_curves: SpringCurves(points: 201),"));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     let x = x_curve(&sol);
     let mid = &x.points[x.points.len() / 2];
     assert!(
@@ -189,7 +189,7 @@ fn friction_holds_small_axial_loads_and_flags_migration() {
             ),
         ))
     };
-    let sol = secure(&with(-5.0));
+    let sol = solve(&with(-5.0));
     let lc = &sol.load_cases[0];
     assert!(lc.friction.holds);
     let u = lc.cuffs[0].friction_utilisation;
@@ -200,7 +200,7 @@ fn friction_holds_small_axial_loads_and_flags_migration() {
         "utilisation {u}, load/capacity {}",
         5.0 / cap
     );
-    let sol = secure(&with(-500.0));
+    let sol = solve(&with(-500.0));
     let lc = &sol.load_cases[0];
     assert!(
         !lc.friction.holds && lc.cuffs[0].slipped,
@@ -229,7 +229,7 @@ fn scene_extremes_converge_or_say_why() {
                         )"#
                     );
                     let sc = scene(&text);
-                    let sol = secure(&sc);
+                    let sol = solve(&sc);
                     let finite = sol.residual_n.is_finite() || sol.status != SolveStatus::Converged;
                     assert!(finite, "residual must be finite when converged");
                     for c in &sol.cuffs {
@@ -281,7 +281,7 @@ fn bands_follow_the_limb_in_a_load_case() {
     let sc = scene(&conforming(
         "load_cases: [LoadCase(name: \"out\", force_n: (20.0, 0.0, 0.0), at_cuff: \"c\")],",
     ));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     let lc = &sol.load_cases[0];
     assert!(lc.displacement_m.x > 0.0);
     assert!(lc.strap_tensions_n[0][0] > sol.straps[0].end_tensions_n[0]);
@@ -300,7 +300,7 @@ fn the_fitted_precompression_model_reproduces_the_computed_curve() {
     // two-spring precompression model must reproduce the sweep to within 2 % of its force range,
     // find the cuff's separation where the sweep found it, and beat the plain linear spring.
     let sc = scene(&conforming("spring_curves: SpringCurves(points: 161),"));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     let x = x_curve(&sol);
     let models = cuff_strap::spring_curves::fit_models(x).expect("fits");
     let fmax = x.points.iter().map(|p| p.force.abs()).fold(0.0, f64::max);
@@ -356,11 +356,11 @@ fn an_edge_flare_lifts_the_edge_pressure_under_a_tilting_load() {
         )"#
         )
     };
-    let sharp = secure(&scene(&two("")));
-    let flared = secure(&scene(&two(", edge_flare_mm: 6.0")));
+    let sharp = solve(&scene(&two("")));
+    let flared = solve(&scene(&two(", edge_flare_mm: 6.0")));
     assert!(sharp.converged() && flared.converged());
     // largest pressure on the cells within 2 mm of an axial edge
-    let edge = |s: &cuff_strap::securing::Solution| {
+    let edge = |s: &cuff_strap::solution::Solution| {
         s.load_cases[0]
             .cuffs
             .iter()
@@ -403,7 +403,7 @@ fn friction_utilisation_converges_with_the_grid_under_torsion() {
         }
         sc.load_cases.retain(|l| l.name.contains("torsion"));
         assert_eq!(sc.load_cases.len(), 1);
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged(), "{ds}×{dz}: {:?}", sol.status);
         let lc = &sol.load_cases[0];
         assert!(

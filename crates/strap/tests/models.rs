@@ -6,7 +6,8 @@ use cuff_foundation::SolveStatus;
 use cuff_geometry::math::Vec6;
 use cuff_strap::equilibrium::MOMENT_ARM_M;
 use cuff_strap::scene::{parse_scene, validate, Resolution, Scene};
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solve::solve;
+use cuff_strap::solution::Solution;
 use std::path::Path;
 
 fn shipped(name: &str, model: Model) -> Scene {
@@ -53,7 +54,7 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
             Model::HalfSpace,
         ] {
             let sc = shipped(file, model);
-            let sol = secure(&sc);
+            let sol = solve(&sc);
             assert_eq!(
                 sol.status,
                 SolveStatus::Converged,
@@ -62,7 +63,7 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
             );
             let name = format!("{model:?}");
             assert!(
-                sol.models.iter().all(|(m, _)| *m == name),
+                sol.models.iter().all(|(m, _)| format!("{m:?}") == name),
                 "{file}: {:?}",
                 sol.models
             );
@@ -84,9 +85,9 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
 #[test]
 fn auto_keeps_winkler_where_the_contact_runs_onto_the_free_edge_and_says_so() {
     let sc = shipped("h3-shank.ron", Model::Auto);
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     for (m, why) in &sol.models {
-        assert_eq!(m, "Winkler");
+        assert_eq!(*m, Model::Winkler);
         assert!(why.contains("free edge"), "{why}");
     }
 }
@@ -102,7 +103,7 @@ fn auto_refines_a_contact_inside_the_pad_at_reference_fidelity() {
         fidelity: Reference,
     )"#;
     let sc = Scene::from_str_named(text, "bulge.ron").expect("valid");
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert_eq!(
         sol.status,
         SolveStatus::Converged,
@@ -110,7 +111,7 @@ fn auto_refines_a_contact_inside_the_pad_at_reference_fidelity() {
         sol.contact_failure
     );
     let (m, why) = &sol.models[0];
-    assert_ne!(m, "Winkler", "{why}");
+    assert_ne!(*m, Model::Winkler, "{why}");
     assert!(why.contains("mm wide"), "{why}");
     assert!(imbalance(&sc, &sol) < 1e-6);
 }
@@ -132,10 +133,10 @@ fn densifying_foam_stiffens_and_never_compresses_past_its_limit() {
     // At low tension the densifying foam behaves like the linear one; at high tension it carries
     // the same strap load on a smaller compression, below its densification strain.
     for tension in [2.0, 300.0] {
-        let lin = secure(
+        let lin = solve(
             &Scene::from_str_named(&nonlinear_scene("", tension, ""), "lin.ron").expect("valid"),
         );
-        let den = secure(
+        let den = solve(
             &Scene::from_str_named(
                 &nonlinear_scene(", law: Densifying(densification_strain: 0.6)", tension, ""),
                 "den.ron",
@@ -169,9 +170,9 @@ fn stiffening_tissue_in_series_compresses_less_and_a_linear_table_is_linear() {
     let tissue = r#", tissue: (youngs_modulus_kpa: 30.0, poisson: 0.45, thickness_mm: 10.0, law: ExponentialTissue(stiffening: 6.0))"#;
     let lin_t = tissue.replace(", law: ExponentialTissue(stiffening: 6.0)", "");
     let a =
-        secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, &lin_t), "a.ron").expect("valid"));
+        solve(&Scene::from_str_named(&nonlinear_scene("", 40.0, &lin_t), "a.ron").expect("valid"));
     let b =
-        secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, tissue), "b.ron").expect("valid"));
+        solve(&Scene::from_str_named(&nonlinear_scene("", 40.0, tissue), "b.ron").expect("valid"));
     assert!(a.converged() && b.converged());
     // the stiffening tissue compresses less under the same strap load
     assert!(b.cuffs[0].max_overlap_m < a.cuffs[0].max_overlap_m);
@@ -183,8 +184,8 @@ fn stiffening_tissue_in_series_compresses_less_and_a_linear_table_is_linear() {
         m
     ); // through (0, 0)
     let t =
-        secure(&Scene::from_str_named(&nonlinear_scene(&table, 40.0, ""), "t.ron").expect("valid"));
-    let l = secure(&Scene::from_str_named(&nonlinear_scene("", 40.0, ""), "l.ron").expect("valid"));
+        solve(&Scene::from_str_named(&nonlinear_scene(&table, 40.0, ""), "t.ron").expect("valid"));
+    let l = solve(&Scene::from_str_named(&nonlinear_scene("", 40.0, ""), "l.ron").expect("valid"));
     assert!(
         (t.cuffs[0].metrics.peak_pa - l.cuffs[0].metrics.peak_pa).abs()
             < 1e-6 * l.cuffs[0].metrics.peak_pa
@@ -221,7 +222,7 @@ fn grids_from_one_cell_to_a_million_give_finite_answers() {
                 )"#
             );
             let sc = Scene::from_str_named(&text, "grid.ron").expect("valid");
-            let sol = secure(&sc);
+            let sol = solve(&sc);
             assert!(
                 sol.cuffs[0]
                     .pressures_pa

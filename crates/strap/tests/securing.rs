@@ -6,7 +6,7 @@ use cuff_geometry::math::{Vec3, Vec6};
 use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::MOMENT_ARM_M;
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::secure;
+use cuff_strap::solve::solve;
 
 fn designs(name: &str) -> std::path::PathBuf {
     std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -51,7 +51,7 @@ fn forces_balance_per_cuff_on_a_single_cuff_scene() {
         (80.0, 90.0, 30.0),
     ] {
         let sc = scene(&one_cuff(shell, wrap, facing, 40.0, "Balanced"));
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert_eq!(sol.status, SolveStatus::Converged, "shell {shell}");
         let cell_sum: Vec3 = sol.cuffs[0]
             .grid
@@ -76,7 +76,7 @@ fn forces_balance_per_cuff_on_a_single_cuff_scene() {
 fn forces_and_moments_balance_on_the_two_cuff_segment() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
         let sc = Scene::from_path(&designs(file)).expect("shipped scene validates");
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged(), "{file}");
         let mut total = Vec6::zeros();
         for c in &sol.cuffs {
@@ -113,7 +113,7 @@ fn a_mirror_symmetric_scene_gives_a_mirror_symmetric_map() {
     // facing 180°: the mirror is y → −y, i.e. arc index i ↔ n_arc − 1 − i
     for shell in [50.0 + 6.0, 68.0] {
         let sc = scene(&one_cuff(shell, 140.0, 180.0, 39.2, "Balanced"));
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged());
         let c = &sol.cuffs[0];
         let n = c.grid.n_arc;
@@ -195,7 +195,7 @@ fn conforming_cuff_displacement_matches_the_integrated_closed_form() {
     // Beyond ±90° from the push the foam lifts off (u·e_φ < 0), so W is capped at π.
     for wrap in [120.0f64, 180.0, 240.0] {
         let sc = scene(&one_cuff(56.0, wrap, 180.0, 30.0, "Reference"));
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged());
         let w = wrap.to_radians().min(std::f64::consts::PI);
         let k = sc.cuffs[0].k_pa_per_m;
@@ -214,14 +214,14 @@ fn conforming_cuff_displacement_matches_the_integrated_closed_form() {
 fn doubling_the_cells_changes_peak_and_force_by_under_two_percent_at_balanced() {
     for file in ["h3-shank.ron", "custom-shank.ron"] {
         let base = Scene::from_path(&designs(file)).expect("shipped scene validates");
-        let sol = secure(&base);
+        let sol = solve(&base);
         // twice the cells in each direction of every cuff (4× the cells)
         let mut fine = base.clone();
         for c in &mut fine.cuffs {
             c.n_arc *= 2;
             c.n_axial *= 2;
         }
-        let sol2 = secure(&fine);
+        let sol2 = solve(&fine);
         for (a, b) in sol.cuffs.iter().zip(&sol2.cuffs) {
             let dp = rel(a.metrics.peak_pa, b.metrics.peak_pa);
             let df = rel(a.metrics.normal_force_sum_n, b.metrics.normal_force_sum_n);
@@ -236,8 +236,8 @@ fn doubling_the_cells_changes_peak_and_force_by_under_two_percent_at_balanced() 
 
 #[test]
 fn the_custom_conforming_scene_has_more_active_area_and_a_lower_peak() {
-    let generic = secure(&Scene::from_path(&designs("h3-shank.ron")).expect("valid"));
-    let custom = secure(&Scene::from_path(&designs("custom-shank.ron")).expect("valid"));
+    let generic = solve(&Scene::from_path(&designs("h3-shank.ron")).expect("valid"));
+    let custom = solve(&Scene::from_path(&designs("custom-shank.ron")).expect("valid"));
     assert!(generic.converged() && custom.converged());
     for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
         assert!(
@@ -252,7 +252,7 @@ fn the_custom_conforming_scene_has_more_active_area_and_a_lower_peak() {
 #[test]
 fn zero_tension_is_not_held_and_stays_finite() {
     let sc = scene(&one_cuff(70.0, 120.0, 180.0, 0.0, "Fast"));
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(!sol.held);
     assert!(sol.converged());
     assert!(sol.residual_n.is_finite() && sol.residual_n == 0.0);
@@ -268,13 +268,13 @@ fn first_contact_is_exact() {
     // moving along the pull must not change the contact (first contact at s ≈ 0), and a
     // stand-off of 2 mm moves the limb exactly 2 mm (to the nearest cell centre).
     let text = one_cuff(70.0, 120.0, 180.0, 10.0, "Cells(arc: 301, axial: 4)");
-    let sol = secure(&scene(&text));
+    let sol = solve(&scene(&text));
     assert!(
         sol.placement_m.norm() < 1e-12,
         "placement {:?}",
         sol.placement_m
     );
-    let sol2 = secure(&scene(
+    let sol2 = solve(&scene(
         &text.replace("wrap_angle_deg", "standoff_mm: 2.0, wrap_angle_deg"),
     ));
     assert!(

@@ -33,7 +33,8 @@ use cuff_foundation::{Fidelity as LadderFidelity, Model};
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
 use cuff_strap::scene::{cell_counts_for_size, parse_scene, validate, Dof, Resolution, SceneFile};
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::solution::Solution;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -326,7 +327,7 @@ fn timed_solve_at(
             // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
             scene.fidelity = LadderFidelity::Balanced;
         }
-        let sol = secure(&scene);
+        let sol = solve_scene(&scene);
         times.push(t.elapsed().as_secs_f64());
         last = Some((sol, scene.total_cells()));
     }
@@ -637,7 +638,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Be
                 ));
                 last = Some((t, cells));
                 let (peak, force) = peak_and_force(&sol);
-                let used: Vec<&str> = sol.models.iter().map(|(m, _)| m.as_str()).collect();
+                let used: Vec<&str> = sol.models.iter().map(|(m, _)| m.name()).collect();
                 results.push((
                     res,
                     t,

@@ -1,0 +1,273 @@
+//! `r(q)` and `J(q)`: every cuff's foam (Winkler, a ladder rung, or a floating clamp condensed
+//! onto the limb) and every strap at one pose, into reused buffers.
+//!
+//! A ladder cuff's Jacobian comes from its pressure sensitivities along the free motions:
+//! `J B = Σ_cells A [n; x × n] ∂p/∂ξ`, spread back to `q` by `J = (J B) B⁺`.
+
+use super::{Evaluator, StrapMode};
+use crate::clamp::{solve_clamp, ClampFailure};
+use crate::routing::{strap_load, StrapLoad};
+use cuff_foundation::overlap::overlap_field;
+use cuff_foundation::winkler;
+use cuff_geometry::math::{Mat6, Vec3, Vec6};
+use cuff_geometry::pose::{wrench, Pose};
+
+/// Everything evaluated at one pose.
+#[derive(Debug, Clone, Default)]
+pub struct Evaluation {
+    /// Generalised force on the limb `r(q)` (N, N·m about the segment origin).
+    pub residual: Vec6,
+    /// `J = ∂r/∂q` (zero when the evaluation skipped it).
+    pub jacobian: Mat6,
+    /// Per cuff: its foam's generalised force on the limb.
+    pub cuff_wrenches: Vec<Vec6>,
+    /// Per cuff: the largest overlap over its cells (m).
+    pub max_overlaps_m: Vec<f64>,
+    /// Per strap: its load (over a clamp: on the clamp, with a zero wrench on the limb).
+    pub straps: Vec<StrapLoad>,
+}
+
+impl Evaluation {
+    /// Empty buffers sized for `n_cuffs` cuffs and `n_straps` straps.
+    pub(crate) fn with_capacity(n_cuffs: usize, n_straps: usize) -> Self {
+        Evaluation {
+            residual: Vec6::zeros(),
+            jacobian: Mat6::zeros(),
+            cuff_wrenches: Vec::with_capacity(n_cuffs),
+            max_overlaps_m: Vec::with_capacity(n_cuffs),
+            straps: Vec::with_capacity(n_straps),
+        }
+    }
+}
+
+/// Why an evaluation could not be completed.
+enum Unevaluable {
+    /// A strap cannot be routed (an anchor inside the limb outline).
+    Unroutable,
+    /// A contact or clamp solve failed (the reason is in `contact_failure`).
+    Failed,
+}
+
+impl<'a> Evaluator<'a> {
+    /// Forces at `pose`; `None` when a strap cannot be routed or a contact solve failed.
+    pub fn evaluate(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+    ) -> Option<Evaluation> {
+        self.evaluate_opts(pose, mode, external, true)
+    }
+
+    /// As [`Self::evaluate`]; `jacobian = false` skips the foam's Jacobian (line-search trials).
+    pub fn evaluate_opts(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+        jacobian: bool,
+    ) -> Option<Evaluation> {
+        let mut out = Evaluation::with_capacity(self.scene.cuffs.len(), self.scene.straps.len());
+        self.evaluate_into(pose, mode, external, jacobian, &mut out)
+            .then_some(out)
+    }
+
+    /// As [`Self::evaluate_opts`], into `out`'s buffers (no allocation once they have grown);
+    /// false when a strap cannot be routed or a contact solve failed.
+    pub(crate) fn evaluate_into(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        external: &Vec6,
+        jacobian: bool,
+        out: &mut Evaluation,
+    ) -> bool {
+        out.residual = *external;
+        out.jacobian = Mat6::zeros();
+        out.cuff_wrenches.clear();
+        out.max_overlaps_m.clear();
+        out.straps.clear();
+        self.clamp_loads.iter_mut().for_each(|l| *l = None);
+        for ci in 0..self.scene.cuffs.len() {
+            let done = if self.scene.cuffs[ci].clamp_strap.is_some() {
+                self.add_clamp(ci, pose, mode, jacobian, out)
+            } else if self.solvers[ci].is_some() {
+                self.add_ladder_cuff(ci, pose, jacobian, out)
+            } else {
+                self.add_winkler_cuff(ci, pose, jacobian, out);
+                Ok(())
+            };
+            if done.is_err() {
+                return false;
+            }
+        }
+        self.add_straps(pose, mode, out).is_ok()
+    }
+
+    /// A cuff on the Winkler rung: the explicit spring law.
+    fn add_winkler_cuff(&mut self, ci: usize, pose: &Pose, jacobian: bool, out: &mut Evaluation) {
+        let scene = self.scene;
+        let e = winkler::evaluate_with(
+            &scene.limb,
+            &self.grids[ci],
+            &scene.cuffs[ci].spring,
+            pose,
+            &mut self.pressures[ci],
+            jacobian,
+        );
+        self.work += 1;
+        out.residual += e.wrench;
+        out.jacobian += e.jacobian;
+        out.cuff_wrenches.push(e.wrench);
+        out.max_overlaps_m.push(e.max_overlap_m);
+    }
+
+    /// A floating clamp: its own force balance at this limb pose, condensed onto the limb; its
+    /// strap's load is kept for [`Self::add_straps`].
+    fn add_clamp(
+        &mut self,
+        ci: usize,
+        pose: &Pose,
+        mode: &StrapMode,
+        jacobian: bool,
+        out: &mut Evaluation,
+    ) -> Result<(), Unevaluable> {
+        let scene = self.scene;
+        let cuff = &scene.cuffs[ci];
+        let Some(si) = cuff.clamp_strap else {
+            return Ok(()); // called for floating cuffs only
+        };
+        let solved = solve_clamp(
+            scene,
+            ci,
+            &self.grids[ci],
+            &mut self.pressures[ci],
+            &mut self.clamps[ci],
+            pose,
+            mode.tensioning(scene, si),
+            jacobian,
+            &mut self.work,
+        );
+        let c = match solved {
+            Ok(c) => c,
+            Err(ClampFailure::Unroutable) => return Err(Unevaluable::Unroutable),
+            Err(e) => {
+                self.contact_failure = Some(format!("clamp {:?}: {e}", cuff.name));
+                return Err(Unevaluable::Failed);
+            }
+        };
+        out.residual += c.wrench;
+        out.jacobian += c.jacobian;
+        out.cuff_wrenches.push(c.wrench);
+        out.max_overlaps_m.push(c.max_overlap_m);
+        let s = &c.strap;
+        self.clamp_loads[si] = Some(StrapLoad {
+            wrench: Vec6::zeros(),
+            jacobian: Mat6::zeros(),
+            force_n: Vec3::new(s.force_n.x, s.force_n.y, 0.0),
+            tangent_points: s.contact_points,
+            end_tensions_n: s.end_tensions_n,
+            wrap_angle_rad: s.wrap_angle_rad,
+            length_m: s.length_m,
+        });
+        Ok(())
+    }
+
+    /// A cuff on a ladder rung: overlap field, contact solve, and (for the Jacobian) the
+    /// pressure sensitivities along the free motions.
+    fn add_ladder_cuff(
+        &mut self,
+        ci: usize,
+        pose: &Pose,
+        jacobian: bool,
+        out: &mut Evaluation,
+    ) -> Result<(), Unevaluable> {
+        let scene = self.scene;
+        let Some(l) = self.solvers[ci].as_deref_mut() else {
+            return Ok(()); // called for ladder cuffs only
+        };
+        let grid = &self.grids[ci];
+        let name = &scene.cuffs[ci].name;
+        overlap_field(
+            &scene.limb,
+            grid,
+            pose,
+            &mut l.overlap,
+            jacobian.then_some(&mut l.d_overlap[..]),
+        );
+        self.work += 1;
+        if let Err(e) = l
+            .contact
+            .solve(&l.overlap, &l.areas, &mut self.pressures[ci])
+        {
+            self.contact_failure = Some(format!("cuff {name:?}: {e}"));
+            return Err(Unevaluable::Failed);
+        }
+        let p = &self.pressures[ci];
+        let mut w = Vec6::zeros();
+        for (c, &pi) in grid.cells.iter().zip(p) {
+            if pi > 0.0 {
+                w += wrench(&c.centre, &c.normal) * (pi * c.area_m2);
+            }
+        }
+        out.residual += w;
+        out.cuff_wrenches.push(w);
+        out.max_overlaps_m
+            .push(l.overlap.iter().copied().fold(f64::NEG_INFINITY, f64::max));
+        if !jacobian {
+            return Ok(());
+        }
+        // ∂p/∂ξ for every free motion, then J B = Σ A [n; x × n] ∂p/∂ξ and J = (J B) B⁺
+        let b = &self.basis;
+        for (col, dir) in l.dirs.iter_mut().enumerate() {
+            for (i, d) in l.d_overlap.iter().enumerate() {
+                dir[i] = (0..6).map(|k| b[(k, col)] * d[k]).sum();
+            }
+        }
+        if let Err(e) = l.contact.pressure_sensitivity(&l.dirs, &mut l.sens) {
+            self.contact_failure = Some(format!("cuff {name:?}: {e}"));
+            return Err(Unevaluable::Failed);
+        }
+        let mut jb = Mat6::zeros();
+        for (col, dp) in l.sens.iter().enumerate() {
+            let mut acc = Vec6::zeros();
+            for (c, &dpi) in grid.cells.iter().zip(dp) {
+                if dpi != 0.0 {
+                    acc += wrench(&c.centre, &c.normal) * (dpi * c.area_m2);
+                }
+            }
+            jb.set_column(col, &acc);
+        }
+        out.jacobian += jb * self.basis_pinv;
+        Ok(())
+    }
+
+    /// Every strap's load: routed over the limb, or the load its clamp's solve left.
+    fn add_straps(
+        &mut self,
+        pose: &Pose,
+        mode: &StrapMode,
+        out: &mut Evaluation,
+    ) -> Result<(), Unevaluable> {
+        let scene = self.scene;
+        for (si, s) in scene.straps.iter().enumerate() {
+            if let Some(load) = self.clamp_loads[si].take() {
+                // over a clamp: it loads the clamp, whose foam passes it to the limb
+                out.straps.push(load);
+                continue;
+            }
+            let load = strap_load(
+                &scene.limb,
+                &scene.cuffs[s.cuff],
+                s,
+                mode.tensioning(scene, si),
+                pose,
+            )
+            .ok_or(Unevaluable::Unroutable)?;
+            out.residual += load.wrench;
+            out.jacobian += load.jacobian;
+            out.straps.push(load);
+        }
+        Ok(())
+    }
+}
