@@ -44,6 +44,10 @@ use nalgebra::{Matrix2x6, Matrix6x2};
 pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
 /// Newton iterations allowed per clamp solve.
 pub const MAX_CLAMP_ITERATIONS: usize = 100;
+/// Foundation evaluations allowed per clamp solve (line-search trials included): ten times the
+/// most a shipped scene's clamp solve uses (10), so only a solve that cannot converge meets it
+/// (it then fails with [`ClampFailure::NotConverged`] and its residual).
+pub const MAX_CLAMP_EVALUATIONS: usize = 100;
 /// Step halvings of the clamp's line search per iteration.
 pub const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;
 /// Sufficient decrease of the squared residual per unit step (Armijo).
@@ -113,8 +117,8 @@ fn relative_pose(pose: &Pose, d: Vec2) -> Pose {
 }
 
 /// Solve floating cuff `ci` (its grid, pressure buffer and warm-start offset) at limb `pose`;
-/// `work` counts the clamp's foundation evaluations (at most
-/// `2 + MAX_CLAMP_ITERATIONS · (MAX_CLAMP_LINE_SEARCH_HALVINGS + 1)`).
+/// `work` counts the clamp's foundation evaluations (at most [`MAX_CLAMP_EVALUATIONS`] plus one
+/// line search, `MAX_CLAMP_LINE_SEARCH_HALVINGS + 1`).
 ///
 /// The force-balance tolerance is [`CLAMP_RESIDUAL_REL_TOL`] of the strap's tension, but never
 /// below the round-off of a fastened band's tension, `16 ε EA` (see
@@ -147,9 +151,11 @@ pub(crate) fn solve_clamp(
             .max(BAND_ROUNDOFF_PER_N * strap.axial_stiffness_n),
     };
 
-    let mut eval =
+    // foundation evaluations of this solve (added to `work` when it ends)
+    let evals = std::cell::Cell::new(0usize);
+    let eval =
         |d: Vec2, pressures: &mut [f64]| -> Result<(WinklerEval, ClampStrapLoad), ClampFailure> {
-            *work += 1;
+            evals.set(evals.get() + 1);
             let s = clamp_strap_load(host, clamp, strap, tensioning, d)
                 .ok_or(ClampFailure::Unroutable)?;
             let e = winkler::evaluate_with(
@@ -198,7 +204,8 @@ pub(crate) fn solve_clamp(
         if e.max_overlap_m <= 0.0 && s.force_n.norm() <= tol {
             break; // slack strap, no contact: the clamp is loose and nothing acts on it
         }
-        if iterations >= MAX_CLAMP_ITERATIONS {
+        if iterations >= MAX_CLAMP_ITERATIONS || evals.get() >= MAX_CLAMP_EVALUATIONS {
+            *work += evals.get();
             warm.offset_m = d;
             warm.last = None;
             return Err(ClampFailure::NotConverged {
@@ -240,6 +247,7 @@ pub(crate) fn solve_clamp(
             }
         }
     }
+    *work += evals.get();
     let (e, s) = current;
     let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
     let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();

@@ -27,20 +27,27 @@
 //! imports it back. `securing`, `load_cases` and `spring_curves` never import one another.
 //!
 //! ## Bounded run time
-//! Every loop has a budget and ends with a status instead of continuing: the limb's Newton
-//! ([`equilibrium::MAX_NEWTON_ITERATIONS`], line search [`equilibrium::MAX_LINE_SEARCH_HALVINGS`],
-//! valley corrections [`equilibrium::MAX_VALLEY_CORRECTIONS`], and at most
-//! [`equilibrium::MAX_FOUNDATION_EVALUATIONS_PER_SOLVE`] foundation evaluations per solve), the
-//! clamp's Newton ([`clamp::MAX_CLAMP_ITERATIONS`], [`clamp::MAX_CLAMP_LINE_SEARCH_HALVINGS`]),
-//! the friction Newton ([`friction::MAX_FRICTION_ITERATIONS`]), the ramp (`ramp_steps`) and the
-//! spring-curve sweeps (`points`, no iteration). A run therefore does at most
-//! `(ramp_steps + 1 + load cases) · MAX_FOUNDATION_EVALUATIONS_PER_SOLVE` foundation
-//! evaluations in its equilibrium solves (plus one clamp solve's
-//! `2 + MAX_CLAMP_ITERATIONS · 31` each, and `points` evaluations per swept axis), each costing
-//! the scene's cell count; at the shipped scenes' sizes and counts that bounds a run at about
-//! ten times the slowest shipped scene at the same fidelity. Tolerances the arithmetic cannot
-//! reach are raised to the round-off floor rather than iterated on (a fastened band's tension,
-//! [`routing::BAND_ROUNDOFF_PER_N`]).
+//! Every loop has a budget and ends with a status and its residual instead of continuing:
+//!
+//! | loop | budget |
+//! |---|---|
+//! | limb Newton ([`equilibrium`]) | [`equilibrium::MAX_NEWTON_ITERATIONS`] steps, [`equilibrium::MAX_LINE_SEARCH_HALVINGS`] trials each, [`equilibrium::MAX_VALLEY_CORRECTIONS`] corrections per trial, and [`equilibrium::MAX_FOUNDATION_EVALUATIONS_PER_SOLVE`] foundation evaluations in all |
+//! | clamp Newton ([`clamp`]) | [`clamp::MAX_CLAMP_ITERATIONS`] steps and [`clamp::MAX_CLAMP_EVALUATIONS`] evaluations (plus one line search) |
+//! | friction ([`friction`]) | [`friction::MAX_FRICTION_ITERATIONS`] steps, [`friction::MAX_FRICTION_LINE_SEARCH_HALVINGS`] trials each |
+//! | ramp ([`securing`]) | `ramp_steps` solves (validated 1..=10000), stops at the first that fails |
+//! | spring curves ([`spring_curves`]) | `points` evaluations per free DOF (validated 5..=10001), no iteration |
+//!
+//! The guarantee: an equilibrium solve costs at most 2000 foundation evaluations (≈ 7× the most
+//! a shipped solve uses, 295) and a clamp solve at most ~130 (≈ 13× the shipped most, 10), so a
+//! run costs at most about ten times a shipped run with the same counts of ramp steps, load
+//! cases and curve points at the same fidelity (the custom-clamp-shank scene, the slowest,
+//! takes ~1 s at Balanced; an input that cannot converge ends within ~10 s). Tolerances the
+//! arithmetic cannot reach are raised to their round-off floor instead of iterated on: a
+//! fastened band's tension carries `~ε EA` of rounding ([`routing::BAND_ROUNDOFF_PER_N`]), which
+//! is why a band of `EA ~ 10⁹ N` once never finished (its clamp's force balance asked for
+//! 4·10⁻¹¹ N against a tension known to 10⁻⁷ N, so every clamp solve of the load cases and
+//! spring curves ran its full 100 iterations of up to 30 halvings, inside every limb
+//! line-search trial).
 //!
 //! It knows geometry and foundations; it does not know optimisers, files or terminals, and never
 //! prints.
