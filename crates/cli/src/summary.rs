@@ -107,7 +107,8 @@ pub struct SpringCurveSummary {
     /// `mm` or `deg`.
     pub unit: &'static str,
     /// Tangent stiffness at the secured state (N/mm, or N·m/deg).
-    pub stiffness_at_zero: f64,
+    /// `None` when no point of the sweep could be evaluated (a strap unroutable throughout).
+    pub stiffness_at_zero: Option<f64>,
     /// Where a cuff loses all contact, on the positive and negative side.
     pub cuff_separation: [Option<f64>; 2],
     /// Where a strap goes slack, on the positive and negative side.
@@ -283,11 +284,12 @@ fn spring_summary(c: &SpringCurve) -> SpringCurveSummary {
     } else {
         ("mm", mm, 1e-3)
     };
-    let mid = &c.points[c.points.len() / 2];
+    // the sweep is symmetric with an odd point count: its middle point is the secured state
+    let mid = c.points.get(c.points.len() / 2);
     SpringCurveSummary {
         axis: c.axis_name(),
         unit,
-        stiffness_at_zero: mid.stiffness * k,
+        stiffness_at_zero: mid.map(|p| p.stiffness * k),
         cuff_separation: [c.cuff_separation[0].map(d), c.cuff_separation[1].map(d)],
         strap_slack: [c.strap_slack[0].map(d), c.strap_slack[1].map(d)],
     }
@@ -579,9 +581,10 @@ fn render_spring_curves(o: &mut String, s: &Summary) {
         };
         let _ = writeln!(
             o,
-            "spring curve {}: stiffness {:.1} {} at the secured state; a cuff separates at {} / {}, a strap goes slack at {} / {}",
+            "spring curve {}: stiffness {} {} at the secured state; a cuff separates at {} / {}, a strap goes slack at {} / {}",
             c.axis,
-            c.stiffness_at_zero,
+            c.stiffness_at_zero
+                .map_or_else(|| "-".to_string(), |k| format!("{k:.1}")),
             if c.unit == "deg" { "N·m/deg" } else { "N/mm" },
             f(c.cuff_separation[0]),
             f(c.cuff_separation[1]),

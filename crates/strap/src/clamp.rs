@@ -67,7 +67,9 @@ pub struct ClampEval {
     pub wrench: Vec6,
     /// Its condensed Jacobian `∂W/∂q` (zero when not asked for).
     pub jacobian: Mat6,
+    /// Largest overlap of the clamp's cells on the limb (m).
     pub max_overlap_m: f64,
+    /// The strap's load on the clamp at its equilibrium offset.
     pub strap: ClampStrapLoad,
 }
 
@@ -89,7 +91,12 @@ pub enum ClampFailure {
     /// The strap pulls but the clamp can never reach the limb.
     NoContact,
     /// Newton stopped with this force residual (N).
-    NotConverged { residual_n: f64, iterations: usize },
+    NotConverged {
+        /// The force residual reached (N).
+        residual_n: f64,
+        /// Newton iterations taken.
+        iterations: usize,
+    },
 }
 
 impl std::fmt::Display for ClampFailure {

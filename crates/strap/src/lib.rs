@@ -52,6 +52,8 @@
 //! It knows geometry and foundations; it does not know optimisers, files or terminals, and never
 //! prints.
 
+#![warn(missing_docs)]
+
 pub mod clamp;
 pub mod equilibrium;
 pub mod error;

@@ -56,6 +56,7 @@ pub(crate) fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution
                 k_t_pa_per_m: shear_stiffness(scene, ci),
             })
             .collect();
+        // the friction result has one entry per patch, i.e. per cuff, as `results` has
         let fr = friction::solve(&patches, scene.skin_friction, applied[2], applied[5]);
         let cuffs = results
             .iter()
@@ -96,6 +97,7 @@ pub(crate) fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution
 
 /// Per cuff: CoP and active-area variances over the load cases.
 pub fn variability(cases: &[LoadCaseResult], n_cuffs: usize) -> Vec<Variability> {
+    // every load case has one cuff entry per cuff of the scene (`n_cuffs`)
     (0..n_cuffs)
         .map(|ci| {
             let cops: Vec<[f64; 2]> = cases

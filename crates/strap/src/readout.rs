@@ -17,6 +17,8 @@ pub(crate) fn cuff_results(
     max_overlaps: &[f64],
 ) -> Vec<CuffResult> {
     let scene = ev.scene;
+    // every evaluation (and the unroutable fallback) gives one wrench and overlap per cuff, and
+    // the evaluator one grid, pressure buffer and clamp state per cuff
     scene
         .cuffs
         .iter()

@@ -60,15 +60,24 @@ use std::f64::consts::PI;
 /// band never ask for less than this share of its `EA` (16 ε; shipped bands are far from it).
 pub const BAND_ROUNDOFF_PER_N: f64 = 16.0 * f64::EPSILON;
 
+/// A leg shorter than this from its anchor to the clamp's corner has no direction (m).
+const CORNER_LEG_MIN_M: f64 = 1e-12;
+
 /// How the end tensions are set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Tensioning {
     /// Being pulled tight with tension `pulled_n` at the pulled end (capstan friction `μ`).
-    Tightening { pulled_n: f64 },
+    Tightening {
+        /// Tension pulled at the pulled end (N).
+        pulled_n: f64,
+    },
     /// Fastened: elastic band with secured end tensions and secured path length.
     Fastened {
+        /// Secured tension at end A, `T_A⁰` (N).
         t_a0_n: f64,
+        /// Secured tension at end B, `T_B⁰` (N).
         t_b0_n: f64,
+        /// Secured path length `L₀` (m).
         length0_m: f64,
     },
 }
@@ -303,6 +312,7 @@ pub struct ClampStrapLoad {
     /// Where the strap meets the clamp's outer face: `[A side, B side]` (m, at the clamp's
     /// offset). A point at the clamp's edge means the strap bends over the shell's corner there.
     pub contact_points: [Vec2; 2],
+    /// End tensions `[T_A, T_B]` (N).
     pub end_tensions_n: [f64; 2],
     /// Turning angle over the clamp, corners included (rad).
     pub wrap_angle_rad: f64,
@@ -364,7 +374,8 @@ fn clamp_leg(
     let x = centre + Vec2::new(corner_angle.cos(), corner_angle.sin()) * radius;
     let v = anchor - x;
     let len = v.norm();
-    if !(len > 1e-12) {
+    // an anchor on the corner (or a NaN from a degenerate outline) has no leg direction
+    if len.is_nan() || len <= CORNER_LEG_MIN_M {
         return None;
     }
     let t = v / len;

@@ -77,6 +77,7 @@ struct Secured {
 /// mean facing direction, else the first cuff's.
 fn pull_direction(scene: &Scene) -> Vec2 {
     let mut f = Vec2::zeros();
+    // `s.cuff` and `s.clamp` are indices into `scene.cuffs` resolved by validation
     for s in &scene.straps {
         if let Some(ci) = s.clamp {
             // over a clamp: the clamp pushes the limb the way the strap pulls the clamp
@@ -104,7 +105,7 @@ fn pull_direction(scene: &Scene) -> Vec2 {
     if facing.norm() > NO_DIRECTION {
         facing.normalize()
     } else {
-        // validation asks for at least one cuff
+        // validation rejects a scene without cuffs, so `cuffs[0]` exists
         scene.cuffs[0].surface.facing_dir()
     }
 }

@@ -250,6 +250,8 @@ impl<'a> Evaluator<'a> {
         out: &mut Evaluation,
     ) -> Result<(), Unevaluable> {
         let scene = self.scene;
+        // `clamp_loads` has one entry per strap (built with the evaluator); `s.cuff` is an index
+        // into `scene.cuffs` that validation resolved from the strap's cuff name
         for (si, s) in scene.straps.iter().enumerate() {
             if let Some(load) = self.clamp_loads[si].take() {
                 // over a clamp: it loads the clamp, whose foam passes it to the limb

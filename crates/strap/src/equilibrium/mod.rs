@@ -79,7 +79,9 @@ pub enum StrapMode {
 }
 
 impl StrapMode {
-    /// Strap `i`'s tensioning in this mode (a `Fastened` mode holds one band per strap).
+    /// Strap `i`'s tensioning in this mode. `i` indexes `scene.straps`; a `Fastened` mode holds
+    /// one band per strap ([`crate::solution::Solution::bands`] of a solution whose straps all
+    /// routed, which `solve` checks before any fastened evaluation).
     fn tensioning(&self, scene: &Scene, i: usize) -> Tensioning {
         match self {
             StrapMode::Ramp(frac) => Tensioning::Tightening {

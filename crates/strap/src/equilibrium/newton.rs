@@ -54,7 +54,7 @@ macro_rules! valley_step {
                 ns += 1;
             }
         }
-        if !(lmax > 0.0) || ns == $m {
+        if lmax.is_nan() || lmax <= 0.0 || ns == $m {
             ValleyStep::Done // no soft mode: the plain Newton step already did this
         } else {
             // the stiff eigenvectors, padded with zero columns
