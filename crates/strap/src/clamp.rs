@@ -62,7 +62,7 @@ const MIN_STEP_CAP_M: f64 = 0.5e-3;
 
 /// The clamp in equilibrium at a limb pose.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ClampEval {
+pub(crate) struct ClampEval {
     /// The clamp foam's generalised force on the limb (N, N·m about the segment origin).
     pub wrench: Vec6,
     /// Its condensed Jacobian `∂W/∂q` (zero when not asked for).
@@ -85,7 +85,7 @@ pub struct ClampWarm {
 
 /// Why a clamp solve failed.
 #[derive(Debug, Clone, PartialEq)]
-pub enum ClampFailure {
+pub(crate) enum ClampFailure {
     /// The strap cannot be routed from the host's anchors over the clamp.
     Unroutable,
     /// The strap pulls but the clamp can never reach the limb.
@@ -121,6 +121,50 @@ fn relative_pose(pose: &Pose, d: Vec2) -> Pose {
     q[0] -= d.x;
     q[1] -= d.y;
     Pose { q }
+}
+
+/// How far a clamp must move along the unit pull `n` (limb at `rel` relative to it) until its
+/// first cell touches the limb (the per-cell quadratic of the limb placement); `None` if never.
+fn first_contact_along(scene: &Scene, grid: &CellGrid, rel: &Pose, n: Vec2) -> Option<f64> {
+    let s = grid
+        .cells
+        .iter()
+        .filter_map(|c| scene.limb.entry_interval(&rel.point_to_limb(&c.centre), -n))
+        .filter(|&(s1, _)| s1 >= 0.0)
+        .map(|(s1, _)| s1)
+        .fold(f64::INFINITY, f64::min);
+    s.is_finite().then_some(s)
+}
+
+/// The clamp in equilibrium at offset `d`: its wrench on the limb, the condensed Jacobian
+/// `J − J_:,xy K⁻¹ J_xy,:` (when asked for), and the warm start of the next solve.
+fn condense(
+    e: WinklerEval,
+    s: ClampStrapLoad,
+    d: Vec2,
+    pose: &Pose,
+    warm: &mut ClampWarm,
+    jacobian: bool,
+) -> ClampEval {
+    let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
+    let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();
+    let k_inv = k.try_inverse();
+    warm.offset_m = d;
+    warm.last = k_inv.map(|ki| (pose.q, ki * j_rows));
+    let jac = match (jacobian, k_inv) {
+        (true, Some(ki)) => {
+            let j_cols: Matrix6x2<f64> = e.jacobian.fixed_view::<6, 2>(0, 0).into_owned();
+            e.jacobian - j_cols * ki * j_rows
+        }
+        (true, None) => e.jacobian,
+        (false, _) => Mat6::zeros(),
+    };
+    ClampEval {
+        wrench: e.wrench,
+        jacobian: jac,
+        max_overlap_m: e.max_overlap_m,
+        strap: s,
+    }
 }
 
 /// Solve floating cuff `ci` (its grid, pressure buffer and warm-start offset) at limb `pose`;
@@ -186,17 +230,8 @@ pub(crate) fn solve_clamp(
     if current.0.max_overlap_m <= 0.0 && current.1.force_n.norm() > 0.0 {
         // loose but pulled: move to first contact along the pull, then a hair further
         let n = current.1.force_n.normalize();
-        let rel = relative_pose(pose, d);
-        let s = grid
-            .cells
-            .iter()
-            .filter_map(|c| scene.limb.entry_interval(&rel.point_to_limb(&c.centre), -n))
-            .filter(|&(s1, _)| s1 >= 0.0)
-            .map(|(s1, _)| s1)
-            .fold(f64::INFINITY, f64::min);
-        if !s.is_finite() {
-            return Err(ClampFailure::NoContact);
-        }
+        let s = first_contact_along(scene, grid, &relative_pose(pose, d), n)
+            .ok_or(ClampFailure::NoContact)?;
         d += n * (s + FIRST_CONTACT_PUSH_THICKNESSES * thickness);
         current = eval(d, pressures)?;
     }
@@ -256,23 +291,5 @@ pub(crate) fn solve_clamp(
     }
     *work += evals.get();
     let (e, s) = current;
-    let k = s.stiffness_n_per_m + e.jacobian.fixed_view::<2, 2>(0, 0);
-    let j_rows: Matrix2x6<f64> = e.jacobian.fixed_view::<2, 6>(0, 0).into_owned();
-    let k_inv = k.try_inverse();
-    warm.offset_m = d;
-    warm.last = k_inv.map(|ki| (pose.q, ki * j_rows));
-    let jac = match (jacobian, k_inv) {
-        (true, Some(ki)) => {
-            let j_cols: Matrix6x2<f64> = e.jacobian.fixed_view::<6, 2>(0, 0).into_owned();
-            e.jacobian - j_cols * ki * j_rows
-        }
-        (true, None) => e.jacobian,
-        (false, _) => Mat6::zeros(),
-    };
-    Ok(ClampEval {
-        wrench: e.wrench,
-        jacobian: jac,
-        max_overlap_m: e.max_overlap_m,
-        strap: s,
-    })
+    Ok(condense(e, s, d, pose, warm, jacobian))
 }

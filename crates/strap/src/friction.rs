@@ -50,7 +50,7 @@ const SLIP_LIMIT_SHARE: f64 = 1e-9;
 const TINY: f64 = 1e-300;
 
 /// One cuff's contact as the friction solve sees it.
-pub struct FrictionPatch<'a> {
+pub(crate) struct FrictionPatch<'a> {
     /// The cuff's cells.
     pub grid: &'a CellGrid,
     /// The normal pressure per cell (Pa), held fixed.
@@ -91,8 +91,8 @@ fn basis(c: &CellFr) -> (Vec3, Vec3) {
     (proj(z), proj(z.cross(&c.x)))
 }
 
-/// Solve the stick–slip problem for tangential load `(f_z, m_z)` with friction `mu`.
-pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> FrictionResult {
+/// The cells in contact (with `A μ p` and `A k_t`) and each cuff's friction capacity `Σ A μ p`.
+fn contact_cells(patches: &[FrictionPatch], mu: f64) -> (Vec<CellFr>, Vec<f64>) {
     let mut cells = Vec::new();
     let mut cap = vec![0.0; patches.len()];
     for (ci, p) in patches.iter().enumerate() {
@@ -109,44 +109,43 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             }
         }
     }
-    let n_cuffs = patches.len();
-    if f_z == 0.0 && m_z == 0.0 {
-        return FrictionResult {
-            holds: true,
-            axial_slide_m: 0.0,
-            twist_rad: 0.0,
-            utilisation: vec![0.0; n_cuffs],
-            slip_area_fraction: vec![0.0; n_cuffs],
-            iterations: 0,
-        };
-    }
-    let load = Vector2::new(f_z, m_z);
-    // Π, ∇Π, ∇²Π at ξ = (w, θ)
-    let eval = |xi: &Vector2<f64>| -> (f64, Vector2<f64>, Matrix2<f64>) {
-        let mut pi = -load.dot(xi);
-        let mut g = -load;
-        let mut h = Matrix2::zeros();
-        for c in &cells {
-            let (bw, bt) = basis(c);
-            let s = bw * xi[0] + bt * xi[1];
-            let sn = s.norm();
-            let s_star = c.a_p / c.a_k; // slip onset |s| = μ p / k_t
-            let jt = nalgebra::Matrix3x2::from_columns(&[bw, bt]);
-            if sn <= s_star {
-                pi += 0.5 * c.a_k * sn * sn;
-                g += jt.transpose() * s * c.a_k;
-                h += jt.transpose() * jt * c.a_k;
-            } else {
-                pi += c.a_p * (sn - 0.5 * s_star);
-                let u = s / sn;
-                g += jt.transpose() * u * c.a_p;
-                let proj =
-                    nalgebra::Matrix3::identity() - u * u.transpose() - c.n * c.n.transpose();
-                h += jt.transpose() * proj * jt * (c.a_p / sn);
-            }
+    (cells, cap)
+}
+
+/// `Π`, `∇Π`, `∇²Π` at `ξ = (w, θ)` under the tangential load `load = (F_z, M_z)`.
+fn potential(
+    cells: &[CellFr],
+    load: &Vector2<f64>,
+    xi: &Vector2<f64>,
+) -> (f64, Vector2<f64>, Matrix2<f64>) {
+    let mut pi = -load.dot(xi);
+    let mut g = -load;
+    let mut h = Matrix2::zeros();
+    for c in cells {
+        let (bw, bt) = basis(c);
+        let s = bw * xi[0] + bt * xi[1];
+        let sn = s.norm();
+        let s_star = c.a_p / c.a_k; // slip onset |s| = μ p / k_t
+        let jt = nalgebra::Matrix3x2::from_columns(&[bw, bt]);
+        if sn <= s_star {
+            pi += 0.5 * c.a_k * sn * sn;
+            g += jt.transpose() * s * c.a_k;
+            h += jt.transpose() * jt * c.a_k;
+        } else {
+            pi += c.a_p * (sn - 0.5 * s_star);
+            let u = s / sn;
+            g += jt.transpose() * u * c.a_p;
+            let proj = nalgebra::Matrix3::identity() - u * u.transpose() - c.n * c.n.transpose();
+            h += jt.transpose() * proj * jt * (c.a_p / sn);
         }
-        (pi, g, h)
-    };
+    }
+    (pi, g, h)
+}
+
+/// Newton on `Π` from `ξ = 0`: `(ξ, holds, iterations)`; `holds` is false when the iteration ran
+/// away (friction cannot carry the load), stalled, or used up [`MAX_FRICTION_ITERATIONS`].
+fn minimise(cells: &[CellFr], cap: &[f64], load: Vector2<f64>) -> (Vector2<f64>, bool, usize) {
+    let eval = |xi: &Vector2<f64>| potential(cells, &load, xi);
     // Regularise the Hessian so fully slipping states still give a descent direction.
     let mut xi = Vector2::zeros();
     let mut holds = false;
@@ -197,10 +196,16 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             break;
         }
     }
+    (xi, holds, iterations)
+}
+
+/// Per cuff: friction utilisation and slip-area fraction at the solution `ξ`.
+fn per_cuff(cells: &[CellFr], cap: &[f64], xi: &Vector2<f64>, holds: bool) -> (Vec<f64>, Vec<f64>) {
+    let n_cuffs = cap.len();
     let mut used = vec![0.0; n_cuffs];
     let mut slip_area = vec![0.0; n_cuffs];
     let mut area = vec![0.0; n_cuffs];
-    for c in &cells {
+    for c in cells {
         let (bw, bt) = basis(c);
         let s = (bw * xi[0] + bt * xi[1]).norm();
         let tau_a = (c.a_k * s).min(c.a_p);
@@ -232,6 +237,25 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             }
         })
         .collect();
+    (utilisation, slip_area_fraction)
+}
+
+/// Solve the stick–slip problem for tangential load `(f_z, m_z)` with friction `mu`.
+pub(crate) fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> FrictionResult {
+    let (cells, cap) = contact_cells(patches, mu);
+    let n_cuffs = patches.len();
+    if f_z == 0.0 && m_z == 0.0 {
+        return FrictionResult {
+            holds: true,
+            axial_slide_m: 0.0,
+            twist_rad: 0.0,
+            utilisation: vec![0.0; n_cuffs],
+            slip_area_fraction: vec![0.0; n_cuffs],
+            iterations: 0,
+        };
+    }
+    let (xi, holds, iterations) = minimise(&cells, &cap, Vector2::new(f_z, m_z));
+    let (utilisation, slip_area_fraction) = per_cuff(&cells, &cap, &xi, holds);
     FrictionResult {
         holds,
         axial_slide_m: xi[0],

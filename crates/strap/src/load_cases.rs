@@ -28,15 +28,17 @@ pub(crate) fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
 }
 
 /// Solve every load case of the scene from the secured state `sol`.
-pub(crate) fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Vec<LoadCaseResult> {
+pub(crate) fn solve_load_cases(
+    scene: &Scene,
+    ev: &mut Evaluator,
+    sol: &Solution,
+) -> Vec<LoadCaseResult> {
     let bands = sol.bands();
     let strap_force: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
     let mut out = Vec::with_capacity(scene.load_cases.len());
     for lc in &scene.load_cases {
         let applied = lc.wrench();
-        let scale = strap_force
-            + lc.force_n.norm()
-            + lc.moment_nm.norm() / MOMENT_ARM_M;
+        let scale = strap_force + lc.force_n.norm() + lc.moment_nm.norm() / MOMENT_ARM_M;
         let eq = ev.equilibrate(sol.pose, &bands, &applied, scale);
         // a converged solve ended on an evaluation at its pose: the buffers already hold it
         let e = match ev.last_converged.take() {

@@ -129,7 +129,7 @@ fn cross2(a: Vec2, b: Vec2) -> f64 {
 /// Arc length of the outline `(a cos τ, b sin τ)` from eccentric anomaly `τ0` to `τ1 > τ0`
 /// (composite Gauss–Legendre, 8 points on each of 32 panels: exact for circles, < 1e-12
 /// relative for the ellipses of limbs).
-pub fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
+pub(crate) fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
     const X: [f64; 4] = [
         0.183_434_642_495_649_8,
         0.525_532_409_916_329,
@@ -458,7 +458,7 @@ pub fn clamp_strap_load(
 }
 
 /// Radius of curvature of the outline at the middle of the open side (m).
-pub fn open_side_radius_m(limb: &LimbSurface, cuff: &CuffSpec) -> f64 {
+pub(crate) fn open_side_radius_m(limb: &LimbSurface, cuff: &CuffSpec) -> f64 {
     limb.section_at(cuff.surface.z_centre_m)
         .curvature_radius_towards(cuff.surface.facing_rad + PI)
 }

@@ -25,8 +25,7 @@
 use crate::equilibrium::{ladder_layers, Evaluator, StrapMode};
 use crate::readout::cuff_results;
 use crate::routing::{
-    anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, StrapLoad,
-    Tensioning,
+    anchors, clamp_strap_load, leg_enters_limb, skin_pressure_pa, strap_load, StrapLoad, Tensioning,
 };
 use crate::scene::{Scene, StrapSpec};
 use crate::solution::{CuffResult, RampStep, Solution, StrapResult};
@@ -373,7 +372,13 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
 }
 
 /// One strap's result from its load at the secured pose.
-fn strap_result(scene: &Scene, s: &StrapSpec, l: &StrapLoad, pose: &Pose, frac: f64) -> StrapResult {
+fn strap_result(
+    scene: &Scene,
+    s: &StrapSpec,
+    l: &StrapLoad,
+    pose: &Pose,
+    frac: f64,
+) -> StrapResult {
     StrapResult {
         name: s.name.clone(),
         tension_n: s.tension_n * frac,

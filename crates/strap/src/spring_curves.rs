@@ -21,7 +21,7 @@ use cuff_geometry::math::{Mat6, Vec6};
 use cuff_geometry::pose::Pose;
 
 /// Sweep every free coordinate.
-pub fn sweep_all(
+pub(crate) fn sweep_all(
     scene: &Scene,
     ev: &mut Evaluator,
     sol: &Solution,

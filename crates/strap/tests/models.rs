@@ -6,8 +6,8 @@ use cuff_foundation::SolveStatus;
 use cuff_geometry::math::Vec6;
 use cuff_strap::equilibrium::MOMENT_ARM_M;
 use cuff_strap::scene::{parse_scene, validate, Resolution, Scene};
-use cuff_strap::solve::solve;
 use cuff_strap::solution::Solution;
+use cuff_strap::solve::solve;
 use std::path::Path;
 
 fn shipped(name: &str, model: Model) -> Scene {

@@ -60,7 +60,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// As [`Self::evaluate`]; `jacobian = false` skips the foam's Jacobian (line-search trials).
-    pub fn evaluate_opts(
+    pub(crate) fn evaluate_opts(
         &mut self,
         pose: &Pose,
         mode: &StrapMode,

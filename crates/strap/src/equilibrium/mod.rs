@@ -10,10 +10,10 @@
 //! iterates cannot throw the pose away. A free coordinate with neither stiffness nor load
 //! (e.g. the twist of a circular limb) is indeterminate and is held.
 //!
-//! * [`evaluate`](self::Evaluator::evaluate) (`evaluate.rs`): `r(q)` and `J(q)` from every cuff
+//! * [`Evaluator::evaluate`] (`evaluate.rs`): `r(q)` and `J(q)` from every cuff
 //!   (Winkler, a ladder rung, or a floating clamp condensed onto the limb) and every strap, into
 //!   reused buffers: nothing is allocated per evaluation.
-//! * [`equilibrate`](self::Evaluator::equilibrate) (`newton.rs`): the Newton solve. `B` has at
+//! * `Evaluator::equilibrate` (`newton.rs`): the Newton solve. `B` has at
 //!   most six columns, so every reduced matrix is a stack `6 × 6` (unused columns zero).
 //!
 //! ## Budgets
@@ -126,7 +126,7 @@ pub struct Evaluator<'a> {
     /// Per cuff: a floating clamp's offset from its mounted position and the warm start of its
     /// next solve (unused for shells fixed to the exo).
     pub clamps: Vec<ClampWarm>,
-    /// The evaluation a converged [`Self::equilibrate`] ended on, with its pose: the pressure
+    /// The evaluation a converged `equilibrate` ended on, with its pose: the pressure
     /// buffers hold it, so a caller needing it need not evaluate again.
     pub last_converged: Option<(Pose, Evaluation)>,
     /// Free-motion basis `B` (6 × 6; columns past `n_free` are zero).
@@ -158,7 +158,7 @@ struct LadderCuff {
 
 /// The ladder's stack for a cuff: its foam layers, then the limb's tissue layer (thin-layer
 /// approximation: the tissue's compliance joins the stack rather than forming a second body).
-pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<Layer> {
+pub(crate) fn ladder_layers(scene: &Scene, ci: usize) -> Vec<Layer> {
     scene.cuffs[ci]
         .foam
         .iter()
@@ -168,7 +168,7 @@ pub fn ladder_layers(scene: &Scene, ci: usize) -> Vec<Layer> {
 }
 
 impl<'a> Evaluator<'a> {
-    /// An evaluator for `scene`: every cuff on the Winkler rung until [`Self::set_model`].
+    /// An evaluator for `scene`: every cuff on the Winkler rung until `set_model`.
     pub fn new(scene: &'a Scene) -> Self {
         let mut grids: Vec<CellGrid> = scene
             .cuffs
@@ -218,7 +218,7 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Solve cuff `ci` with `model` from now on (built once: influence coefficients, plans).
-    pub fn set_model(&mut self, ci: usize, model: Model, reason: String) -> Result<(), String> {
+    pub(crate) fn set_model(&mut self, ci: usize, model: Model, reason: String) -> Result<(), String> {
         self.models[ci] = (model, reason);
         if model == Model::Winkler {
             self.solvers[ci] = None;
@@ -254,19 +254,19 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Scaled free residual `S Bᵀ r` (entries past the free coordinates are zero).
-    pub fn reduced(&self, r: &Vec6) -> Vec6 {
+    pub(crate) fn reduced(&self, r: &Vec6) -> Vec6 {
         (self.basis.transpose() * r).component_mul(&self.scale)
     }
 
     /// Max-norm of the scaled free residual.
-    pub fn residual_norm(&self, r: &Vec6) -> f64 {
+    pub(crate) fn residual_norm(&self, r: &Vec6) -> f64 {
         self.reduced(r).amax()
     }
 }
 
 /// Basis of the free motions (the first `n` columns of a `6 × 6`, the rest zero), the residual
 /// scale of each (1 for forces, 1/L for moments, 0 past `n`) and `n`.
-pub fn free_basis(free: &[bool; 6], pivot: &Vec3) -> (Mat6, Vec6, usize) {
+pub(crate) fn free_basis(free: &[bool; 6], pivot: &Vec3) -> (Mat6, Vec6, usize) {
     let mut basis = Mat6::zeros();
     let mut scale = Vec6::zeros();
     let mut n = 0;

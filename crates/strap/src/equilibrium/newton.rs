@@ -4,7 +4,7 @@
 //! reused evaluation buffers, and bounded loops.
 
 use super::{
-    Evaluation, Evaluator, Equilibrium, StrapMode, BAND_ROUNDOFF_PER_N,
+    Equilibrium, Evaluation, Evaluator, StrapMode, BAND_ROUNDOFF_PER_N,
     MAX_FOUNDATION_EVALUATIONS_PER_SOLVE, MAX_LINE_SEARCH_HALVINGS, MAX_NEWTON_ITERATIONS,
     MAX_VALLEY_CORRECTIONS, MIN_FORCE_SCALE_N, MOMENT_ARM_M,
 };
@@ -102,7 +102,7 @@ impl<'a> Evaluator<'a> {
     /// Solve the pose equilibrium from `start` (see the module docs). Ends in at most
     /// [`MAX_NEWTON_ITERATIONS`] iterations and [`MAX_FOUNDATION_EVALUATIONS_PER_SOLVE`]
     /// foundation evaluations, with [`SolveStatus::MaxIterations`] and the residual reached.
-    pub fn equilibrate(
+    pub(crate) fn equilibrate(
         &mut self,
         start: Pose,
         mode: &StrapMode,
@@ -110,7 +110,9 @@ impl<'a> Evaluator<'a> {
         force_scale_n: f64,
     ) -> Equilibrium {
         let tol = self.tolerance(mode, force_scale_n);
-        let work_end = self.work.saturating_add(MAX_FOUNDATION_EVALUATIONS_PER_SOLVE);
+        let work_end = self
+            .work
+            .saturating_add(MAX_FOUNDATION_EVALUATIONS_PER_SOLVE);
         self.last_converged = None;
         let (nc, ns) = (self.scene.cuffs.len(), self.scene.straps.len());
         let mut cur = Evaluation::with_capacity(nc, ns);
@@ -188,7 +190,8 @@ impl<'a> Evaluator<'a> {
                     // non-conforming shell) follows a curved valley that a straight step
                     // leaves; Newton steps restricted to the stiff directions bring the trial
                     // point back onto the valley floor before the merit is judged.
-                    if let Some((p2, m2)) = self.onto_valley(trial_pose, mode, external, &mut valley)
+                    if let Some((p2, m2)) =
+                        self.onto_valley(trial_pose, mode, external, &mut valley)
                     {
                         if m2 <= target {
                             pose = p2;
@@ -293,8 +296,7 @@ impl<'a> Evaluator<'a> {
         let mut n = 0;
         for i in 0..self.n_free {
             let stiff = jr.row(i).amax().max(jr.column(i).amax());
-            if stiff > INDETERMINATE_STIFFNESS_SHARE * jmax || (rr[i] * self.scale[i]).abs() > tol
-            {
+            if stiff > INDETERMINATE_STIFFNESS_SHARE * jmax || (rr[i] * self.scale[i]).abs() > tol {
                 idx[n] = i;
                 n += 1;
             }
@@ -310,7 +312,11 @@ impl<'a> Evaluator<'a> {
                 a[(p, q)] = jr[(idx[p], idx[q])];
             }
         }
-        let x = match a.lu().solve(&rhs).filter(|x| x.iter().all(|v| v.is_finite())) {
+        let x = match a
+            .lu()
+            .solve(&rhs)
+            .filter(|x| x.iter().all(|v| v.is_finite()))
+        {
             Some(x) => x,
             None => {
                 // singular: the least-squares step (rare; the only allocation of the solve)
