@@ -46,7 +46,7 @@ pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
 pub const MAX_CLAMP_ITERATIONS: usize = 100;
 /// Foundation evaluations allowed per clamp solve (line-search trials included): ten times the
 /// most a shipped scene's clamp solve uses (10), so only a solve that cannot converge meets it
-/// (it then fails with [`ClampFailure::NotConverged`] and its residual).
+/// (it then fails with `NotConverged` and its residual).
 pub const MAX_CLAMP_EVALUATIONS: usize = 100;
 /// Step halvings of the clamp's line search per iteration.
 pub const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;

@@ -12,19 +12,24 @@
 //! * [`load_cases`]: gait loads on the secured limb, per-cuff metrics, CoP shift, separation;
 //! * [`friction`]: stick–slip friction under axial and torsional loads (cuff migration);
 //! * [`spring_curves`]: displacement sweeps of the secured interface (depth-variable springs).
-//! * [`solve`]: the one pipeline, secure → load cases → spring curves → variability → model
+//! * [`solve`](mod@solve): the one pipeline, secure → load cases → spring curves → variability → model
 //!   fits, returning a [`Solution`] ([`solution`]: the result types, no logic).
 //!
-//! ## Module graph (imports run one way, downwards)
+//! ## Module graph (code imports run one way, down this list)
 //! ```text
-//! solve ──► securing ──► readout ──► equilibrium ──► clamp ──► routing ──► scene
-//!   │  ├──► load_cases ─┘    │           │   └──────────────────────┘
-//!   │  └──► spring_curves ───┘           │
-//!   └──► solution ──► friction           └──► (equilibrium::StrapMode ◄── solution)
+//! solve          → securing, load_cases, spring_curves, equilibrium, solution, scene
+//! securing       → readout, equilibrium, routing, solution, scene
+//! load_cases     → readout, equilibrium, friction, solution, scene
+//! spring_curves  → equilibrium, solution, scene
+//! readout        → equilibrium, solution
+//! solution       → equilibrium (StrapMode, for Solution::bands), friction, scene (Dof)
+//! equilibrium    → clamp, routing, scene
+//! clamp          → routing, scene
+//! routing        → scene
+//! friction       → (nothing in the crate)
 //! ```
-//! `solution` holds the result types and imports only `equilibrium::StrapMode` (for
-//! [`Solution::bands`]), `friction::FrictionResult` and `scene::Dof`; nothing it imports
-//! imports it back. `securing`, `load_cases` and `spring_curves` never import one another.
+//! `securing`, `load_cases` and `spring_curves` never import one another; the result types live
+//! in `solution`, which imports none of the stages.
 //!
 //! ## Bounded run time
 //! Every loop has a budget and ends with a status and its residual instead of continuing:

@@ -1,7 +1,7 @@
 //! Securing-in: place the limb at first contact, ramp the strap tension, and solve the limb pose
 //! equilibrium at every step (thesis ch. 8 steps 2–6, with the exact methods of DESIGN §2); then
 //! climb the foundation ladder where the scene asks for it and read the secured state off. The
-//! load cases and spring curves that start from it are [`crate::solve`]'s next stages.
+//! load cases and spring curves that start from it are [`crate::solve`](mod@crate::solve)'s next stages.
 //!
 //! ## First contact (exact)
 //! The limb is moved rigidly along the straps' pull direction `d` (the unit net strap force at
@@ -14,7 +14,7 @@
 //! left at `s = 0` with the initial overlap reported.
 //!
 //! ## Ramp
-//! For `T_k = T k / n`, `k = 1..n`, the pose equilibrium is solved by [`Evaluator::equilibrate`],
+//! For `T_k = T k / n`, `k = 1..n`, the pose equilibrium is solved by `Evaluator::equilibrate`,
 //! warm-started from step `k − 1`. The secured state's end tensions and strap path lengths
 //! become the fastened bands' preload (`T⁰`, `L₀`). The ramp has `ramp_steps` steps (bounded
 //! by validation), each an equilibrium solve with its own budget; it stops at the first step
