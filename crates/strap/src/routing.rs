@@ -259,6 +259,7 @@ pub fn strap_load(
     let arc = {
         let t0 = eccentric_anomaly(&sec, l.a.tangent_point - l.centre);
         let mut t1 = eccentric_anomaly(&sec, l.b.tangent_point - l.centre);
+        // both anomalies come from `atan2`, in [−π, π]: at most two turns are added
         while t1 <= t0 {
             t1 += 2.0 * PI;
         }
@@ -434,6 +435,7 @@ pub fn clamp_strap_load(
     let arc = {
         let (pa_c, pb_c) = (l.a.tangent_point - centre, l.b.tangent_point - centre);
         let mut d = pb_c.y.atan2(pb_c.x) - pa_c.y.atan2(pa_c.x);
+        // a difference of two `atan2` lies in [−2π, 2π]: at most one turn is added
         while d < 0.0 {
             d += 2.0 * PI;
         }

@@ -20,6 +20,16 @@ use crate::solution::{dof_is_rotation, CurvePoint, Solution, SpringCurve, DOFS};
 use cuff_geometry::math::{Mat6, Vec6};
 use cuff_geometry::pose::Pose;
 
+/// The default sweep runs this many times past the later phase change (separation or slack).
+const SWEEP_PAST_PHASE_CHANGE: f64 = 1.5;
+/// … but never compresses the thinnest foam past this share of its thickness.
+const MAX_SWEEP_COMPRESSION: f64 = 0.9;
+/// Smallest default sweep range (m).
+const MIN_SWEEP_RANGE_M: f64 = 1e-6;
+/// A rotation sweep's lever (cuff distance from the pivot) is at least this share of
+/// [`MOMENT_ARM_M`].
+const MIN_LEVER_SHARE: f64 = 0.1;
+
 /// Sweep every free coordinate.
 pub(crate) fn sweep_all(
     scene: &Scene,
@@ -51,15 +61,17 @@ pub(crate) fn sweep_all(
         .map(|c| c.foam.iter().map(|l| l.thickness_m).sum::<f64>())
         .fold(f64::INFINITY, f64::min)
         - depth;
-    let range_m = spec
-        .range_m
-        .unwrap_or((1.5 * depth.max(slack)).min(0.9 * travel).max(1e-6));
+    let range_m = spec.range_m.unwrap_or(
+        (SWEEP_PAST_PHASE_CHANGE * depth.max(slack))
+            .min(MAX_SWEEP_COMPRESSION * travel)
+            .max(MIN_SWEEP_RANGE_M),
+    );
     let lever = scene
         .cuffs
         .iter()
         .map(|c| (c.surface.z_centre_m - scene.pivot_m.z).abs())
         .fold(0.0, f64::max)
-        .max(MOMENT_ARM_M * 0.1);
+        .max(MOMENT_ARM_M * MIN_LEVER_SHARE);
     let axes: Vec<Dof> = DOFS.into_iter().filter(|d| scene.free[d.index()]).collect();
     let mut curves = Vec::with_capacity(axes.len());
     for (k, &axis) in axes.iter().enumerate() {

@@ -416,3 +416,42 @@ fn a_strap_leg_through_the_limb_outline_is_flagged() {
         "a 20° clamp leaves the legs on the skin"
     );
 }
+
+/// Regression (issue 12): a clamp band of absurd stiffness (`EA = 10⁹ N`) once never finished —
+/// the clamp's force balance asked for a residual below its band tension's round-off, so every
+/// clamp solve of the load cases and sweeps ran its whole iteration budget inside every limb
+/// line-search trial. It must now end by itself, quickly, with a status and finite numbers.
+#[test]
+fn a_clamp_band_of_absurd_stiffness_ends_in_bounded_time() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../designs/custom-clamp-shank.ron"
+    );
+    let text = std::fs::read_to_string(path).expect("shipped scene");
+    let stiff = text.replace("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1e9");
+    assert_ne!(stiff, text);
+    // validation may cap the band stiffness; the solver must end by itself for whatever it accepts
+    let Ok(sc) = Scene::from_str_named(&stiff, "stiff-band.ron") else {
+        return;
+    };
+    let t0 = std::time::Instant::now();
+    let sol = solve(&sc);
+    let seconds = t0.elapsed().as_secs_f64();
+    assert!(seconds < 30.0, "took {seconds:.1} s");
+    assert!(sol.residual_n.is_finite() || !sol.converged());
+    for lc in &sol.load_cases {
+        assert!(
+            lc.residual_n.is_finite() || lc.status != SolveStatus::Converged,
+            "{}: {:?} {}",
+            lc.name,
+            lc.status,
+            lc.residual_n
+        );
+    }
+    for c in &sol.spring_curves {
+        assert!(c
+            .points
+            .iter()
+            .all(|p| p.force.is_finite() && p.stiffness.is_finite()));
+    }
+}

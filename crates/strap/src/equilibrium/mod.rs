@@ -218,7 +218,12 @@ impl<'a> Evaluator<'a> {
     }
 
     /// Solve cuff `ci` with `model` from now on (built once: influence coefficients, plans).
-    pub(crate) fn set_model(&mut self, ci: usize, model: Model, reason: String) -> Result<(), String> {
+    pub(crate) fn set_model(
+        &mut self,
+        ci: usize,
+        model: Model,
+        reason: String,
+    ) -> Result<(), String> {
         self.models[ci] = (model, reason);
         if model == Model::Winkler {
             self.solvers[ci] = None;
