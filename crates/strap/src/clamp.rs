@@ -44,10 +44,10 @@ use nalgebra::{Matrix2x6, Matrix6x2};
 pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
 /// Newton iterations allowed per clamp solve.
 pub const MAX_CLAMP_ITERATIONS: usize = 100;
-/// Foundation evaluations allowed per clamp solve (line-search trials included): ten times the
+/// Foundation evaluations allowed per clamp solve (line-search trials included): five times the
 /// most a shipped scene's clamp solve uses (10), so only a solve that cannot converge meets it
 /// (it then fails with `NotConverged` and its residual).
-pub const MAX_CLAMP_EVALUATIONS: usize = 100;
+pub const MAX_CLAMP_EVALUATIONS: usize = 50;
 /// Step halvings of the clamp's line search per iteration.
 pub const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;
 /// Sufficient decrease of the squared residual per unit step (Armijo).

@@ -42,14 +42,17 @@
 //! | ramp ([`securing`]) | `ramp_steps` solves (validated 1..=10000), stops at the first that fails |
 //! | spring curves ([`spring_curves`]) | `points` evaluations per free DOF (validated 5..=10001), no iteration |
 //!
-//! The guarantee: an equilibrium solve costs at most 2000 foundation evaluations (≈ 7× the most
-//! a shipped solve uses, 295) and a clamp solve at most ~130 (≈ 13× the shipped most, 10), so a
-//! run costs at most about ten times a shipped run with the same counts of ramp steps, load
-//! cases and curve points at the same fidelity (the custom-clamp-shank scene, the slowest,
-//! takes ~1 s at Balanced; an input that cannot converge ends within ~10 s). Tolerances the
-//! arithmetic cannot reach are raised to their round-off floor instead of iterated on: a
-//! fastened band's tension carries `~ε EA` of rounding ([`routing::BAND_ROUNDOFF_PER_N`]), which
-//! is why a band of `EA ~ 10⁹ N` once never finished (its clamp's force balance asked for
+//! The guarantee: an equilibrium solve costs at most 1000 foundation evaluations (plus the
+//! clamp solves of its last evaluation; ≈ 3.4× the most a shipped solve uses, 295) and a clamp
+//! solve at most 81 (50 plus one line search; ≈ 8× the shipped most, 10). With the slowest
+//! shipped scene's counts (custom-clamp-shank at Balanced: 10 ramp steps, 7 load cases, 4 free
+//! DOFs × 81 curve points, two clamps; ~1 s), an input on which every solve and every clamp
+//! solve exhausts its budget costs at most ~8·10⁴ foundation evaluations of ~7000 cells each,
+//! an estimated ~13 s on the machine where the shipped run takes ~1 s — about ten times it. A run's cost grows only with the counts the
+//! scene asks for (ramp steps, load cases, curve points, cells), each bounded by validation.
+//! Tolerances the arithmetic cannot reach are raised to their round-off floor instead of
+//! iterated on: a fastened band's tension carries `~ε EA` of rounding
+//! ([`routing::BAND_ROUNDOFF_PER_N`]), which is why a band of `EA ~ 10⁹ N` once never finished (its clamp's force balance asked for
 //! 4·10⁻¹¹ N against a tension known to 10⁻⁷ N, so every clamp solve of the load cases and
 //! spring curves ran its full 100 iterations of up to 30 halvings, inside every limb
 //! line-search trial).

@@ -58,10 +58,10 @@ pub const MAX_LINE_SEARCH_HALVINGS: usize = 30;
 /// Stiff-direction corrections per line-search trial (see `onto_valley`).
 pub const MAX_VALLEY_CORRECTIONS: usize = 8;
 /// Foundation evaluations (one cuff grid or one clamp iterate each) allowed per equilibrium
-/// solve: about seven times the most a shipped scene's solve uses (295, the first ramp step of
+/// solve: about 3.4 times the most a shipped scene's solve uses (295, the first ramp step of
 /// `custom-clamp-shank` at Balanced), so only a solve that cannot converge meets it. It is
 /// checked between evaluations, so a solve ends within one evaluation of it.
-pub const MAX_FOUNDATION_EVALUATIONS_PER_SOLVE: usize = 2_000;
+pub const MAX_FOUNDATION_EVALUATIONS_PER_SOLVE: usize = 1_000;
 /// The Newton step cap is a quarter of the thinnest foam, but never below this (m): rolling modes
 /// of a non-conforming cuff need millimetre steps even on thin foam.
 pub const MIN_STEP_CAP_M: f64 = 2e-3;
