@@ -14,7 +14,7 @@
 //! band: the thesis' two-sided precompression phase, ch. 7); past the foam's preload depth the
 //! cuff separates, past the band's slack travel the strap goes slack, and one side acts alone.
 
-use crate::equilibrium::{free_basis, Evaluator, MOMENT_ARM_M};
+use crate::equilibrium::{free_basis, Evaluation, Evaluator, MOMENT_ARM_M};
 use crate::scene::{Dof, Scene, SpringCurveSpec};
 use crate::solution::{dof_is_rotation, CurvePoint, Solution, SpringCurve, DOFS};
 use cuff_geometry::math::{Mat6, Vec6};
@@ -74,6 +74,8 @@ pub(crate) fn sweep_all(
         .max(MOMENT_ARM_M * MIN_LEVER_SHARE);
     let axes: Vec<Dof> = DOFS.into_iter().filter(|d| scene.free[d.index()]).collect();
     let mut curves = Vec::with_capacity(axes.len());
+    // one evaluation buffer for the whole sweep
+    let mut e = Evaluation::with_capacity(scene.cuffs.len(), scene.straps.len());
     for (k, &axis) in axes.iter().enumerate() {
         let b: Vec6 = basis.column(k).into_owned();
         let range = if dof_is_rotation(axis) {
@@ -89,9 +91,9 @@ pub(crate) fn sweep_all(
             let pose = Pose {
                 q: sol.pose.q + b * xi,
             };
-            let Some(e) = ev.evaluate(&pose, &bands, &zero) else {
+            if !ev.evaluate_into(&pose, &bands, &zero, true, &mut e) {
                 continue;
-            };
+            }
             let j: Mat6 = e.jacobian;
             points.push(CurvePoint {
                 displacement: xi,
