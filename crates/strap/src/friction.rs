@@ -27,9 +27,33 @@ use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::Vec3;
 use nalgebra::{Matrix2, Vector2};
 
+/// Newton iterations of the stick–slip solve; a load friction cannot carry ends it earlier
+/// (runaway), and exhausting it reports `holds = false`.
+pub const MAX_FRICTION_ITERATIONS: usize = 200;
+/// Step halvings of its line search per iteration.
+pub const MAX_FRICTION_LINE_SEARCH_HALVINGS: usize = 40;
+/// Relative tolerance on the scaled gradient of `Π`.
+pub const FRICTION_REL_TOL: f64 = 1e-9;
+/// Reference arm that scales moments into forces in the convergence test (m).
+const FRICTION_MOMENT_ARM_M: f64 = 0.05;
+/// Absolute floor of the load scale in the convergence test (N).
+const MIN_LOAD_N: f64 = 1e-12;
+/// Hessian regularisation relative to its largest entry (a descent direction when fully slipping).
+const HESSIAN_REGULARISATION: f64 = 1e-12;
+/// Sufficient decrease of `Π` per unit step (Armijo).
+const ARMIJO_SLOPE: f64 = 1e-4;
+/// A slide (m) or twist (rad) past this is further than any foam could shear: runaway.
+const RUNAWAY: f64 = 1.0;
+/// A cell within this share of its slip limit counts as slipping.
+const SLIP_LIMIT_SHARE: f64 = 1e-9;
+/// Guard against a zero Hessian.
+const TINY: f64 = 1e-300;
+
 /// One cuff's contact as the friction solve sees it.
-pub struct FrictionPatch<'a> {
+pub(crate) struct FrictionPatch<'a> {
+    /// The cuff's cells.
     pub grid: &'a CellGrid,
+    /// The normal pressure per cell (Pa), held fixed.
     pub pressures_pa: &'a [f64],
     /// Tangential stiffness per unit area `k_t` (Pa/m).
     pub k_t_pa_per_m: f64,
@@ -40,12 +64,15 @@ pub struct FrictionPatch<'a> {
 pub struct FrictionResult {
     /// False when friction cannot carry the load: the limb slips (migrates).
     pub holds: bool,
+    /// Axial slide `w` of the limb (m).
     pub axial_slide_m: f64,
+    /// Twist `θ` of the limb about its axis (rad).
     pub twist_rad: f64,
     /// Per cuff: `Σ A |τ| / (μ Σ A p)`, 1 when fully slipping.
     pub utilisation: Vec<f64>,
     /// Per cuff: area fraction of the contact at the slip limit.
     pub slip_area_fraction: Vec<f64>,
+    /// Newton iterations used.
     pub iterations: usize,
 }
 
@@ -64,8 +91,8 @@ fn basis(c: &CellFr) -> (Vec3, Vec3) {
     (proj(z), proj(z.cross(&c.x)))
 }
 
-/// Solve the stick–slip problem for tangential load `(f_z, m_z)` with friction `mu`.
-pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> FrictionResult {
+/// The cells in contact (with `A μ p` and `A k_t`) and each cuff's friction capacity `Σ A μ p`.
+fn contact_cells(patches: &[FrictionPatch], mu: f64) -> (Vec<CellFr>, Vec<f64>) {
     let mut cells = Vec::new();
     let mut cap = vec![0.0; patches.len()];
     for (ci, p) in patches.iter().enumerate() {
@@ -82,58 +109,59 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             }
         }
     }
-    let n_cuffs = patches.len();
-    if f_z == 0.0 && m_z == 0.0 {
-        return FrictionResult {
-            holds: true,
-            axial_slide_m: 0.0,
-            twist_rad: 0.0,
-            utilisation: vec![0.0; n_cuffs],
-            slip_area_fraction: vec![0.0; n_cuffs],
-            iterations: 0,
-        };
-    }
-    let load = Vector2::new(f_z, m_z);
-    // Π, ∇Π, ∇²Π at ξ = (w, θ)
-    let eval = |xi: &Vector2<f64>| -> (f64, Vector2<f64>, Matrix2<f64>) {
-        let mut pi = -load.dot(xi);
-        let mut g = -load;
-        let mut h = Matrix2::zeros();
-        for c in &cells {
-            let (bw, bt) = basis(c);
-            let s = bw * xi[0] + bt * xi[1];
-            let sn = s.norm();
-            let s_star = c.a_p / c.a_k; // slip onset |s| = μ p / k_t
-            let jt = nalgebra::Matrix3x2::from_columns(&[bw, bt]);
-            if sn <= s_star {
-                pi += 0.5 * c.a_k * sn * sn;
-                g += jt.transpose() * s * c.a_k;
-                h += jt.transpose() * jt * c.a_k;
-            } else {
-                pi += c.a_p * (sn - 0.5 * s_star);
-                let u = s / sn;
-                g += jt.transpose() * u * c.a_p;
-                let proj =
-                    nalgebra::Matrix3::identity() - u * u.transpose() - c.n * c.n.transpose();
-                h += jt.transpose() * proj * jt * (c.a_p / sn);
-            }
+    (cells, cap)
+}
+
+/// `Π`, `∇Π`, `∇²Π` at `ξ = (w, θ)` under the tangential load `load = (F_z, M_z)`.
+fn potential(
+    cells: &[CellFr],
+    load: &Vector2<f64>,
+    xi: &Vector2<f64>,
+) -> (f64, Vector2<f64>, Matrix2<f64>) {
+    let mut pi = -load.dot(xi);
+    let mut g = -load;
+    let mut h = Matrix2::zeros();
+    for c in cells {
+        let (bw, bt) = basis(c);
+        let s = bw * xi[0] + bt * xi[1];
+        let sn = s.norm();
+        let s_star = c.a_p / c.a_k; // slip onset |s| = μ p / k_t
+        let jt = nalgebra::Matrix3x2::from_columns(&[bw, bt]);
+        if sn <= s_star {
+            pi += 0.5 * c.a_k * sn * sn;
+            g += jt.transpose() * s * c.a_k;
+            h += jt.transpose() * jt * c.a_k;
+        } else {
+            pi += c.a_p * (sn - 0.5 * s_star);
+            let u = s / sn;
+            g += jt.transpose() * u * c.a_p;
+            let proj = nalgebra::Matrix3::identity() - u * u.transpose() - c.n * c.n.transpose();
+            h += jt.transpose() * proj * jt * (c.a_p / sn);
         }
-        (pi, g, h)
-    };
+    }
+    (pi, g, h)
+}
+
+/// Newton on `Π` from `ξ = 0`: `(ξ, holds, iterations)`; `holds` is false when the iteration ran
+/// away (friction cannot carry the load), stalled, or used up [`MAX_FRICTION_ITERATIONS`].
+fn minimise(cells: &[CellFr], cap: &[f64], load: Vector2<f64>) -> (Vector2<f64>, bool, usize) {
+    let eval = |xi: &Vector2<f64>| potential(cells, &load, xi);
     // Regularise the Hessian so fully slipping states still give a descent direction.
     let mut xi = Vector2::zeros();
     let mut holds = false;
     let mut iterations = 0;
     let total_cap: f64 = cap.iter().sum();
-    let scale = Vector2::new(1.0, 1.0 / 0.05); // moments over a 5 cm arm
-    for it in 0..200 {
+    let scale = Vector2::new(1.0, 1.0 / FRICTION_MOMENT_ARM_M);
+    for it in 0..MAX_FRICTION_ITERATIONS {
         iterations = it + 1;
         let (pi0, g, h) = eval(&xi);
-        if g.component_mul(&scale).amax() <= 1e-9 * (load.component_mul(&scale).amax() + 1e-12) {
+        if g.component_mul(&scale).amax()
+            <= FRICTION_REL_TOL * (load.component_mul(&scale).amax() + MIN_LOAD_N)
+        {
             holds = true;
             break;
         }
-        let reg = 1e-12 * h.amax().max(1e-300);
+        let reg = HESSIAN_REGULARISATION * h.amax().max(TINY);
         let step = (h + Matrix2::identity() * reg)
             .lu()
             .solve(&(-g))
@@ -149,11 +177,11 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
         let noise = (cells.len() + 2) as f64
             * f64::EPSILON
             * ((pi0 + load.dot(&xi)).abs() + load.dot(&xi).abs());
-        for _ in 0..40 {
+        for _ in 0..MAX_FRICTION_LINE_SEARCH_HALVINGS {
             let trial = xi + step * alpha;
             let (pi_t, g_t, _) = eval(&trial);
             let rounding_level = alpha == 1.0 && (pi_t - pi0).abs() <= noise;
-            if pi_t <= pi0 + 1e-4 * alpha * g.dot(&step)
+            if pi_t <= pi0 + ARMIJO_SLOPE * alpha * g.dot(&step)
                 || (rounding_level
                     && g_t.component_mul(&scale).amax() < g.component_mul(&scale).amax())
             {
@@ -164,20 +192,26 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             alpha *= 0.5;
         }
         // runaway: slid further than any foam could shear, or no descent possible
-        if !moved || xi[0].abs() > 1.0 || xi[1].abs() > 1.0 || total_cap == 0.0 {
+        if !moved || xi[0].abs() > RUNAWAY || xi[1].abs() > RUNAWAY || total_cap == 0.0 {
             break;
         }
     }
+    (xi, holds, iterations)
+}
+
+/// Per cuff: friction utilisation and slip-area fraction at the solution `ξ`.
+fn per_cuff(cells: &[CellFr], cap: &[f64], xi: &Vector2<f64>, holds: bool) -> (Vec<f64>, Vec<f64>) {
+    let n_cuffs = cap.len();
     let mut used = vec![0.0; n_cuffs];
     let mut slip_area = vec![0.0; n_cuffs];
     let mut area = vec![0.0; n_cuffs];
-    for c in &cells {
+    for c in cells {
         let (bw, bt) = basis(c);
         let s = (bw * xi[0] + bt * xi[1]).norm();
         let tau_a = (c.a_k * s).min(c.a_p);
         used[c.cuff] += tau_a;
         area[c.cuff] += c.a_k;
-        if !holds || c.a_k * s >= c.a_p * (1.0 - 1e-9) {
+        if !holds || c.a_k * s >= c.a_p * (1.0 - SLIP_LIMIT_SHARE) {
             slip_area[c.cuff] += c.a_k;
         }
     }
@@ -203,6 +237,25 @@ pub fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> Friction
             }
         })
         .collect();
+    (utilisation, slip_area_fraction)
+}
+
+/// Solve the stick–slip problem for tangential load `(f_z, m_z)` with friction `mu`.
+pub(crate) fn solve(patches: &[FrictionPatch], mu: f64, f_z: f64, m_z: f64) -> FrictionResult {
+    let (cells, cap) = contact_cells(patches, mu);
+    let n_cuffs = patches.len();
+    if f_z == 0.0 && m_z == 0.0 {
+        return FrictionResult {
+            holds: true,
+            axial_slide_m: 0.0,
+            twist_rad: 0.0,
+            utilisation: vec![0.0; n_cuffs],
+            slip_area_fraction: vec![0.0; n_cuffs],
+            iterations: 0,
+        };
+    }
+    let (xi, holds, iterations) = minimise(&cells, &cap, Vector2::new(f_z, m_z));
+    let (utilisation, slip_area_fraction) = per_cuff(&cells, &cap, &xi, holds);
     FrictionResult {
         holds,
         axial_slide_m: xi[0],

@@ -8,53 +8,16 @@
 //! cases ([`variability`]): the sample variances (n − 1) of the CoP's arc and axial coordinates
 //! and of the active-area fraction, the thesis' ch. 4 metrics.
 
-use crate::equilibrium::Evaluator;
-use crate::friction::{self, FrictionPatch, FrictionResult};
+use crate::equilibrium::{Evaluator, MOMENT_ARM_M};
+use crate::friction::{self, FrictionPatch};
+use crate::readout::cuff_results;
 use crate::scene::Scene;
-use crate::securing::{cuff_results, CuffResult, Solution};
+use crate::solution::{LoadCaseCuff, LoadCaseResult, Solution, Variability};
 use cuff_foundation::material::Layer;
 use cuff_foundation::stats::sample_variance;
-use cuff_foundation::SolveStatus;
-use cuff_geometry::math::{Vec3, Vec6};
-use cuff_geometry::pose::Pose;
-
-/// One cuff under one load case.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadCaseCuff {
-    pub result: CuffResult,
-    /// CoP shift from the secured state `[arc, axial]` (m); `None` when either has no contact.
-    pub cop_shift_m: Option<[f64; 2]>,
-    /// The cuff lost contact entirely.
-    pub separated: bool,
-    /// Share of its friction capacity the cuff uses, `Σ A |τ| / (μ Σ A p)`.
-    pub friction_utilisation: f64,
-    pub slip_area_fraction: f64,
-    /// Friction cannot hold the tangential load: the cuff migrates.
-    pub slipped: bool,
-}
-
-/// One load case's result.
-#[derive(Debug, Clone, PartialEq)]
-pub struct LoadCaseResult {
-    pub name: String,
-    pub status: SolveStatus,
-    pub residual_n: f64,
-    pub iterations: usize,
-    pub pose: Pose,
-    /// Limb displacement relative to the secured state (m).
-    pub displacement_m: Vec3,
-    /// Limb rotation relative to the secured state (rad).
-    pub rotation_rad: Vec3,
-    pub cuffs: Vec<LoadCaseCuff>,
-    /// End tensions per strap `[T_A, T_B]` (N).
-    pub strap_tensions_n: Vec<[f64; 2]>,
-    pub friction: FrictionResult,
-    /// The generalised force applied.
-    pub applied: Vec6,
-}
 
 /// Series shear stiffness of a cuff's foam (and the tissue) per unit area `1 / Σ h/G` (Pa/m).
-pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
+pub(crate) fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
     let c: f64 = scene.cuffs[ci]
         .foam
         .iter()
@@ -65,15 +28,17 @@ pub fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
 }
 
 /// Solve every load case of the scene from the secured state `sol`.
-pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Vec<LoadCaseResult> {
+pub(crate) fn solve_load_cases(
+    scene: &Scene,
+    ev: &mut Evaluator,
+    sol: &Solution,
+) -> Vec<LoadCaseResult> {
     let bands = sol.bands();
     let strap_force: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
     let mut out = Vec::with_capacity(scene.load_cases.len());
     for lc in &scene.load_cases {
         let applied = lc.wrench();
-        let scale = strap_force
-            + lc.force_n.norm()
-            + lc.moment_nm.norm() / crate::equilibrium::MOMENT_ARM_M;
+        let scale = strap_force + lc.force_n.norm() + lc.moment_nm.norm() / MOMENT_ARM_M;
         let eq = ev.equilibrate(sol.pose, &bands, &applied, scale);
         // a converged solve ended on an evaluation at its pose: the buffers already hold it
         let e = match ev.last_converged.take() {
@@ -93,6 +58,7 @@ pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Ve
                 k_t_pa_per_m: shear_stiffness(scene, ci),
             })
             .collect();
+        // the friction result has one entry per patch, i.e. per cuff, as `results` has
         let fr = friction::solve(&patches, scene.skin_friction, applied[2], applied[5]);
         let cuffs = results
             .iter()
@@ -131,17 +97,9 @@ pub fn solve_load_cases(scene: &Scene, ev: &mut Evaluator, sol: &Solution) -> Ve
     out
 }
 
-/// Across-load-case variability of one cuff (thesis ch. 4 metrics over load cases).
-#[derive(Debug, Clone, PartialEq)]
-pub struct Variability {
-    /// Sample variance of the CoP `[arc, axial]` over the load cases where the cuff has contact (m²).
-    pub cop_variance_m2: [f64; 2],
-    /// Sample variance of the active-area fraction over all load cases.
-    pub active_area_variance: f64,
-}
-
 /// Per cuff: CoP and active-area variances over the load cases.
 pub fn variability(cases: &[LoadCaseResult], n_cuffs: usize) -> Vec<Variability> {
+    // every load case has one cuff entry per cuff of the scene (`n_cuffs`)
     (0..n_cuffs)
         .map(|ci| {
             let cops: Vec<[f64; 2]> = cases

@@ -54,15 +54,30 @@ use cuff_geometry::tangent::{strap_leg, StrapLeg, WrapSense};
 use nalgebra::{Matrix2, Matrix2x6, RowVector2};
 use std::f64::consts::PI;
 
+/// Round-off floor of a fastened band's tension, per newton of its axial stiffness `EA`: its
+/// tension `T⁰ + EA (L − L₀)/L₀` carries `~ε EA` of rounding from the path length, so an
+/// absurdly stiff band makes a relative force tolerance unreachable. Solves that balance a
+/// band never ask for less than this share of its `EA` (16 ε; shipped bands are far from it).
+pub const BAND_ROUNDOFF_PER_N: f64 = 16.0 * f64::EPSILON;
+
+/// A leg shorter than this from its anchor to the clamp's corner has no direction (m).
+const CORNER_LEG_MIN_M: f64 = 1e-12;
+
 /// How the end tensions are set.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Tensioning {
     /// Being pulled tight with tension `pulled_n` at the pulled end (capstan friction `μ`).
-    Tightening { pulled_n: f64 },
+    Tightening {
+        /// Tension pulled at the pulled end (N).
+        pulled_n: f64,
+    },
     /// Fastened: elastic band with secured end tensions and secured path length.
     Fastened {
+        /// Secured tension at end A, `T_A⁰` (N).
         t_a0_n: f64,
+        /// Secured tension at end B, `T_B⁰` (N).
         t_b0_n: f64,
+        /// Secured path length `L₀` (m).
         length0_m: f64,
     },
 }
@@ -114,7 +129,7 @@ fn cross2(a: Vec2, b: Vec2) -> f64 {
 /// Arc length of the outline `(a cos τ, b sin τ)` from eccentric anomaly `τ0` to `τ1 > τ0`
 /// (composite Gauss–Legendre, 8 points on each of 32 panels: exact for circles, < 1e-12
 /// relative for the ellipses of limbs).
-pub fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
+pub(crate) fn outline_arc_length(sec: &Section, tau0: f64, tau1: f64) -> f64 {
     const X: [f64; 4] = [
         0.183_434_642_495_649_8,
         0.525_532_409_916_329,
@@ -244,6 +259,7 @@ pub fn strap_load(
     let arc = {
         let t0 = eccentric_anomaly(&sec, l.a.tangent_point - l.centre);
         let mut t1 = eccentric_anomaly(&sec, l.b.tangent_point - l.centre);
+        // both anomalies come from `atan2`, in [−π, π]: at most two turns are added
         while t1 <= t0 {
             t1 += 2.0 * PI;
         }
@@ -297,6 +313,7 @@ pub struct ClampStrapLoad {
     /// Where the strap meets the clamp's outer face: `[A side, B side]` (m, at the clamp's
     /// offset). A point at the clamp's edge means the strap bends over the shell's corner there.
     pub contact_points: [Vec2; 2],
+    /// End tensions `[T_A, T_B]` (N).
     pub end_tensions_n: [f64; 2],
     /// Turning angle over the clamp, corners included (rad).
     pub wrap_angle_rad: f64,
@@ -358,7 +375,8 @@ fn clamp_leg(
     let x = centre + Vec2::new(corner_angle.cos(), corner_angle.sin()) * radius;
     let v = anchor - x;
     let len = v.norm();
-    if !(len > 1e-12) {
+    // an anchor on the corner (or a NaN from a degenerate outline) has no leg direction
+    if len.is_nan() || len <= CORNER_LEG_MIN_M {
         return None;
     }
     let t = v / len;
@@ -417,6 +435,7 @@ pub fn clamp_strap_load(
     let arc = {
         let (pa_c, pb_c) = (l.a.tangent_point - centre, l.b.tangent_point - centre);
         let mut d = pb_c.y.atan2(pb_c.x) - pa_c.y.atan2(pa_c.x);
+        // a difference of two `atan2` lies in [−2π, 2π]: at most one turn is added
         while d < 0.0 {
             d += 2.0 * PI;
         }
@@ -441,7 +460,7 @@ pub fn clamp_strap_load(
 }
 
 /// Radius of curvature of the outline at the middle of the open side (m).
-pub fn open_side_radius_m(limb: &LimbSurface, cuff: &CuffSpec) -> f64 {
+pub(crate) fn open_side_radius_m(limb: &LimbSurface, cuff: &CuffSpec) -> f64 {
     limb.section_at(cuff.surface.z_centre_m)
         .curvature_radius_towards(cuff.surface.facing_rad + PI)
 }

@@ -9,7 +9,7 @@ use cuff_geometry::pose::Pose;
 use cuff_strap::equilibrium::{Evaluator, StrapMode};
 use cuff_strap::routing::{anchors, clamp_strap_load, leg_enters_limb, outer_radius_m, Tensioning};
 use cuff_strap::scene::Scene;
-use cuff_strap::securing::secure;
+use cuff_strap::solve::solve;
 use std::f64::consts::PI;
 
 /// Read a scene file and validate its text (the library reads no files).
@@ -158,7 +158,7 @@ fn clamp_strap_obeys_the_wrap_force_the_capstan_and_the_path_geometry() {
 #[test]
 fn a_limb_squeezed_between_rear_shell_and_clamp_balances_and_matches_the_closed_form() {
     let sc = scene(180.0, 140.0, 4.0, "");
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(
         sol.converged(),
         "{:?} residual {}",
@@ -209,7 +209,7 @@ fn a_limb_squeezed_between_rear_shell_and_clamp_balances_and_matches_the_closed_
 fn the_condensed_clamp_jacobian_matches_finite_differences_of_the_resolved_clamp() {
     for extra in ["", ", friction: 0.4"] {
         let sc = scene(180.0, 140.0, 4.0, extra);
-        let sol = secure(&sc);
+        let sol = solve(&sc);
         assert!(sol.converged());
         for mode in [StrapMode::Ramp(1.0), sol.bands()] {
             let mut ev = Evaluator::new(&sc);
@@ -252,7 +252,7 @@ fn the_custom_clamp_scene_secures_and_every_load_case_balances() {
         "/../../designs/custom-clamp-shank.ron"
     );
     let sc = read_scene(std::path::Path::new(path)).expect("shipped scene");
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(sol.converged() && sol.held);
     for (i, c) in sc.cuffs.iter().enumerate() {
         if c.is_floating() {
@@ -345,7 +345,7 @@ fn clamp_extremes_converge_or_say_why() {
                     )"#
                 );
                 let sc = Scene::from_str_named(&text, "extreme.ron").expect("valid");
-                let sol = secure(&sc);
+                let sol = solve(&sc);
                 let tag = format!("T {tension} limb {limb} foam {foam}");
                 if sol.converged() {
                     assert!(sol.residual_n.is_finite(), "{tag}");
@@ -413,12 +413,51 @@ fn a_strap_leg_through_the_limb_outline_is_flagged() {
         Vec2::new(2.0 * r, 1.2 * r)
     ));
     // the shipped two-shell design's legs stay off the skin; a narrow clamp's do not
-    let sol = secure(&sc);
+    let sol = solve(&sc);
     assert!(!sol.straps[0].leg_on_skin);
-    let narrow = secure(&scene(180.0, 20.0, 4.0, ""));
+    let narrow = solve(&scene(180.0, 20.0, 4.0, ""));
     assert!(narrow.converged());
     assert!(
         narrow.straps[0].leg_on_skin,
         "a 20° clamp leaves the legs on the skin"
     );
+}
+
+/// Regression (issue 12): a clamp band of absurd stiffness (`EA = 10⁹ N`) once never finished —
+/// the clamp's force balance asked for a residual below its band tension's round-off, so every
+/// clamp solve of the load cases and sweeps ran its whole iteration budget inside every limb
+/// line-search trial. It must now end by itself, quickly, with a status and finite numbers.
+#[test]
+fn a_clamp_band_of_absurd_stiffness_ends_in_bounded_time() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../designs/custom-clamp-shank.ron"
+    );
+    let text = std::fs::read_to_string(path).expect("shipped scene");
+    let stiff = text.replace("axial_stiffness_n: 2000.0", "axial_stiffness_n: 1e9");
+    assert_ne!(stiff, text);
+    // validation may cap the band stiffness; the solver must end by itself for whatever it accepts
+    let Ok(sc) = Scene::from_str_named(&stiff, "stiff-band.ron") else {
+        return;
+    };
+    let t0 = std::time::Instant::now();
+    let sol = solve(&sc);
+    let seconds = t0.elapsed().as_secs_f64();
+    assert!(seconds < 30.0, "took {seconds:.1} s");
+    assert!(sol.residual_n.is_finite() || !sol.converged());
+    for lc in &sol.load_cases {
+        assert!(
+            lc.residual_n.is_finite() || lc.status != SolveStatus::Converged,
+            "{}: {:?} {}",
+            lc.name,
+            lc.status,
+            lc.residual_n
+        );
+    }
+    for c in &sol.spring_curves {
+        assert!(c
+            .points
+            .iter()
+            .all(|p| p.force.is_finite() && p.stiffness.is_finite()));
+    }
 }

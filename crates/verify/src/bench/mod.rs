@@ -35,7 +35,8 @@ use cuff_foundation::{Fidelity as LadderFidelity, Model};
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::sweep::{plan, sweep_csv, Sampling, Shard};
 use cuff_strap::scene::{cell_counts_for_size, parse_scene, validate, Dof, Resolution, SceneFile};
-use cuff_strap::securing::{secure, Solution};
+use cuff_strap::solution::Solution;
+use cuff_strap::solve::solve as solve_scene;
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::time::Instant;
@@ -248,7 +249,7 @@ fn timed_solve_at(
             // an explicit grid is `Cells` to the model ladder (its Balanced tolerances)
             scene.fidelity = LadderFidelity::Balanced;
         }
-        let sol = secure(&scene);
+        let sol = solve_scene(&scene);
         times.push(t.elapsed().as_secs_f64());
         last = Some((sol, scene.total_cells()));
     }
