@@ -12,7 +12,9 @@ pub struct Summary {
     pub converged: bool,
     pub status: &'static str,
     pub held: bool,
-    pub equilibrium_residual_n: f64,
+    /// Max-norm of the unbalanced generalised force where the solve stopped (N); `null` when no
+    /// force could be evaluated there (the status says why, e.g. a strap that cannot be routed).
+    pub equilibrium_residual_n: Option<f64>,
     pub newton_iterations: usize,
     /// Limb displacement from first contact, `[x, y, z]` (mm).
     pub limb_displacement_mm: [f64; 3],
@@ -42,7 +44,8 @@ pub struct LoadCaseSummary {
     pub name: String,
     pub converged: bool,
     pub status: &'static str,
-    pub equilibrium_residual_n: f64,
+    /// As the secured state's: `null` when no force could be evaluated.
+    pub equilibrium_residual_n: Option<f64>,
     /// Limb displacement relative to the secured state (mm).
     pub limb_displacement_mm: [f64; 3],
     pub limb_rotation_deg: [f64; 3],
@@ -193,7 +196,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         converged: sol.converged(),
         status: status_name(sol.status),
         held: sol.held,
-        equilibrium_residual_n: sol.residual_n,
+        equilibrium_residual_n: sol.residual_n.is_finite().then_some(sol.residual_n),
         newton_iterations: sol.iterations,
         limb_displacement_mm: v3(sol.displacement_m(), mm),
         limb_rotation_deg: v3(rot, f64::to_degrees),
@@ -332,9 +335,9 @@ fn load_case_summary(l: &LoadCaseResult) -> LoadCaseSummary {
         .collect();
     if l.status != SolveStatus::Converged {
         warnings.push(format!(
-            "{} (residual {:.2e} N)",
+            "{} (residual {})",
             status_name(l.status),
-            l.residual_n
+            residual_text(l.residual_n.is_finite().then_some(l.residual_n))
         ));
     }
     let a = l.applied;
@@ -342,7 +345,7 @@ fn load_case_summary(l: &LoadCaseResult) -> LoadCaseSummary {
         name: l.name.clone(),
         converged: l.status == SolveStatus::Converged,
         status: status_name(l.status),
-        equilibrium_residual_n: l.residual_n,
+        equilibrium_residual_n: l.residual_n.is_finite().then_some(l.residual_n),
         limb_displacement_mm: v3(l.displacement_m, mm),
         limb_rotation_deg: v3(l.rotation_rad, f64::to_degrees),
         applied_force_n: [a[0], a[1], a[2]],
@@ -377,15 +380,23 @@ pub fn render_text(s: &Summary) -> String {
 }
 
 /// Scene, status, displacement and the initial-overlap warning.
+/// A residual for people: `2.22e-12 N`, or why there is none.
+fn residual_text(r: Option<f64>) -> String {
+    match r {
+        Some(r) => format!("{r:.2e} N"),
+        None => "not evaluated: no force can be computed there".into(),
+    }
+}
+
 fn render_header(o: &mut String, s: &Summary) {
     use std::fmt::Write;
     let _ = writeln!(o, "scene: {}", s.scene);
     let _ = writeln!(
         o,
-        "status: {}{}  (equilibrium residual {:.2e} N, {} Newton iterations, {} cells, solved in {:.3} s)",
+        "status: {}{}  (equilibrium residual {}, {} Newton iterations, {} cells, solved in {:.3} s)",
         s.status,
         if s.held { "" } else { " — NOT HELD: nothing holds the limb (zero tension or no contact)" },
-        s.equilibrium_residual_n,
+        residual_text(s.equilibrium_residual_n),
         s.newton_iterations,
         s.total_cells,
         s.solve_seconds

@@ -263,3 +263,33 @@ fn every_shipped_scene_runs() {
         assert_eq!(s["converged"], true, "{}", path.display());
     }
 }
+
+#[test]
+fn regression_an_unroutable_strap_reports_its_status_and_no_residual_instead_of_infinity() {
+    // 1° conforming shells put the strap anchors inside the limb's outline: no force can be
+    // evaluated anywhere, so the solve ends at once with its status; summary.json said `null` for an
+    // infinite residual before, now `null` is documented as "not evaluated" and the text says so.
+    let dir = tempfile::tempdir().expect("tempdir");
+    let scene = dir.path().join("s.ron");
+    let text = std::fs::read_to_string(designs("custom-shank.ron")).expect("shipped scene");
+    assert!(text.contains("wrap_angle_deg: 180.0"));
+    std::fs::write(
+        &scene,
+        text.replace("wrap_angle_deg: 180.0", "wrap_angle_deg: 1.0"),
+    )
+    .expect("write scene");
+    let out = dir.path().join("out");
+    let o = cuff(&["run", s(&scene), "--out", s(&out)]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert_eq!(o.status.code(), Some(1), "{stdout}");
+    assert!(
+        stdout.contains("strap cannot be routed") && stdout.contains("not evaluated"),
+        "{stdout}"
+    );
+    let summary = json(&out.join("summary.json"));
+    assert_eq!(summary["converged"], false);
+    assert!(summary["equilibrium_residual_n"].is_null(), "{summary}");
+    assert!(!std::fs::read_to_string(out.join("summary.json"))
+        .expect("summary")
+        .contains("NaN"));
+}

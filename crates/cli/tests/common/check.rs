@@ -33,6 +33,10 @@ pub const NULLABLE: [&str; 11] = [
     "time_s",
 ];
 
+/// Optional only in an object whose `converged` is false: a solve that stopped where no force
+/// could be evaluated (e.g. a strap that cannot be routed) has no residual.
+pub const UNCONVERGED_NULLABLE: [&str; 1] = ["equilibrium_residual_n"];
+
 /// Optional only inside a per-frame `series` (a frame without contact has no pressure).
 pub const SERIES_NULLABLE: [&str; 4] = [
     "mean_active_pressure_kpa",
@@ -110,6 +114,18 @@ fn bare_words(text: &str) -> Vec<(String, usize)> {
 }
 
 fn walk(v: &Value, path: &mut String, keys: &[&str], label: &str, problems: &mut Vec<String>) {
+    walk_in(v, path, keys, false, label, problems);
+}
+
+/// [`walk`], knowing whether the enclosing object says `converged: false`.
+fn walk_in(
+    v: &Value,
+    path: &mut String,
+    keys: &[&str],
+    unconverged: bool,
+    label: &str,
+    problems: &mut Vec<String>,
+) {
     match v {
         Value::Number(n) => {
             if !n.as_f64().is_some_and(f64::is_finite) {
@@ -119,7 +135,10 @@ fn walk(v: &Value, path: &mut String, keys: &[&str], label: &str, problems: &mut
         Value::Null => {
             let key = keys.last().copied().unwrap_or("");
             let in_series = keys.contains(&"series");
-            if !(NULLABLE.contains(&key) || in_series && SERIES_NULLABLE.contains(&key)) {
+            if !(NULLABLE.contains(&key)
+                || in_series && SERIES_NULLABLE.contains(&key)
+                || unconverged && UNCONVERGED_NULLABLE.contains(&key))
+            {
                 problems.push(format!(
                     "{label}: {path} is null, where a number or value belongs (serde_json writes \
                      NaN and infinity as null; if this field is optional, add `{key}` to \
@@ -131,11 +150,12 @@ fn walk(v: &Value, path: &mut String, keys: &[&str], label: &str, problems: &mut
             for (i, item) in items.iter().enumerate() {
                 let len = path.len();
                 path.push_str(&format!("[{i}]"));
-                walk(item, path, keys, label, problems);
+                walk_in(item, path, keys, false, label, problems);
                 path.truncate(len);
             }
         }
         Value::Object(map) => {
+            let unconverged = map.get("converged") == Some(&Value::Bool(false));
             for (k, item) in map {
                 let len = path.len();
                 if !path.is_empty() {
@@ -144,7 +164,7 @@ fn walk(v: &Value, path: &mut String, keys: &[&str], label: &str, problems: &mut
                 path.push_str(k);
                 let mut inner = keys.to_vec();
                 inner.push(k);
-                walk(item, path, &inner, label, problems);
+                walk_in(item, path, &inner, unconverged, label, problems);
                 path.truncate(len);
             }
         }
