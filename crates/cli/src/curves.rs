@@ -58,6 +58,9 @@ pub fn history_csv(sol: &Solution, cuff_names: &[String], strap_names: &[String]
     s
 }
 
+/// One plotted quantity of a ramp step, per cuff.
+type StepValue = Box<dyn Fn(&cuff_strap::solution::RampStep, usize) -> f64>;
+
 /// `history.png`: peak pressure, contact force and limb displacement against strap tension.
 pub fn history_png(path: &Path, sol: &Solution, names: &[String], title: &str) -> Result<()> {
     init_fonts()?;
@@ -66,10 +69,7 @@ pub fn history_png(path: &Path, sol: &Solution, names: &[String], title: &str) -
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
     let panels = root.split_evenly((1, 3));
     let x_of = |h: &cuff_strap::solution::RampStep| 100.0 * h.tension_fraction;
-    let series: [(
-        &str,
-        Box<dyn Fn(&cuff_strap::solution::RampStep, usize) -> f64>,
-    ); 3] = [
+    let series: [(&str, StepValue); 3] = [
         (
             "peak pressure (kPa)",
             Box::new(|h, c| h.cuff_peak_pa[c] * 1e-3),
@@ -104,14 +104,14 @@ pub fn history_png(path: &Path, sol: &Solution, names: &[String], title: &str) -
             .axis_desc_style((FONT, 14))
             .draw()
             .map_err(err)?;
-        for c in 0..names.len() {
+        for (c, name) in names.iter().enumerate() {
             let colour = Palette99::pick(c).to_rgba();
             let pts: Vec<(f64, f64)> = std::iter::once((0.0, 0.0))
                 .chain(sol.history.iter().map(|h| (x_of(h), f(h, c))))
                 .collect();
             ch.draw_series(LineSeries::new(pts, colour.stroke_width(2)))
                 .map_err(err)?
-                .label(names[c].as_str())
+                .label(name.as_str())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 16, y)], colour.stroke_width(2))
                 });

@@ -24,7 +24,7 @@ fn stderr(o: &Output) -> String {
 }
 
 fn indent_json(case: &Path) -> serde_json::Value {
-    let o = cuff(&["indent", s(&case), "--json"]);
+    let o = cuff(&["indent", s(case), "--json"]);
     assert!(o.status.success(), "{}: {}", case.display(), stderr(&o));
     serde_json::from_slice(&o.stdout).expect("indent --json prints JSON")
 }
@@ -217,7 +217,7 @@ fn missing_case_file_names_the_path() {
 fn validate_json_passes_with_every_fe_case() {
     let reference = fe_reference();
     let dir = reference.parent().expect("reference folder");
-    let o = cuff(&["validate", "--json", "--reference", s(&dir)]);
+    let o = cuff(&["validate", "--json", "--reference", s(dir)]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("validate --json");
     assert_eq!(v["all_pass"], true);
@@ -281,7 +281,7 @@ fn validate_table_and_missing_reference() {
         "{text}"
     );
     let dir = tempfile::tempdir().expect("tempdir");
-    let o = cuff(&["validate", "--reference", s(&dir.path())]);
+    let o = cuff(&["validate", "--reference", s(dir.path())]);
     assert_eq!(o.status.code(), Some(2));
     assert!(
         stderr(&o).contains(&dir.path().join("fe_thin_layer.json").display().to_string()),

@@ -252,7 +252,7 @@ fn every_shipped_scene_runs() {
             continue; // not a scene (design spaces, indentation cases, ...)
         }
         let dir = tempfile::tempdir().expect("tempdir");
-        let o = cuff(&["run", s(&path), "--out", s(&dir.path()), "--json"]);
+        let o = cuff(&["run", s(&path), "--out", s(dir.path()), "--json"]);
         assert!(
             o.status.success(),
             "{}: {}",

@@ -87,10 +87,10 @@ fn clamp_strap_stiffness_matches_finite_differences_over_corners_and_tangents() 
                     let mut e = Vec2::zeros();
                     e[i] = h;
                     let fp = clamp_strap_load(host, cl, strap, mode, d + e)
-                        .unwrap()
+                        .expect("present in this test")
                         .force_n;
                     let fm = clamp_strap_load(host, cl, strap, mode, d - e)
-                        .unwrap()
+                        .expect("present in this test")
                         .force_n;
                     let fd = (fp - fm) / (2.0 * h);
                     for k in 0..2 {
@@ -114,8 +114,8 @@ fn clamp_strap_obeys_the_wrap_force_the_capstan_and_the_path_geometry() {
     let (host, cl, strap) = (&sc.cuffs[0], &sc.cuffs[1], &sc.straps[0]);
     let d = Vec2::new(-1.5e-3, 0.4e-3);
     let t = 40.0;
-    let load =
-        clamp_strap_load(host, cl, strap, Tensioning::Tightening { pulled_n: t }, d).unwrap();
+    let load = clamp_strap_load(host, cl, strap, Tensioning::Tightening { pulled_n: t }, d)
+        .expect("present in this test");
     assert_eq!(load.end_tensions_n, [t, t]);
     let expect = 2.0 * t * (0.5 * load.wrap_angle_rad).sin();
     assert!((load.force_n.norm() - expect).abs() <= 1e-10 * expect);
@@ -149,7 +149,7 @@ fn clamp_strap_obeys_the_wrap_force_the_capstan_and_the_path_geometry() {
         Tensioning::Tightening { pulled_n: t },
         d,
     )
-    .unwrap();
+    .expect("present in this test");
     let far = t * (-0.3 * load.wrap_angle_rad).exp();
     assert_eq!(load.end_tensions_n[0], t);
     assert!((load.end_tensions_n[1] - far).abs() <= 1e-12 * t);
@@ -225,11 +225,11 @@ fn the_condensed_clamp_jacobian_matches_finite_differences_of_the_resolved_clamp
                 dq[i] = h;
                 let rp = ev
                     .evaluate(&Pose { q: pose.q + dq }, &mode, &Vec6::zeros())
-                    .unwrap()
+                    .expect("present in this test")
                     .residual;
                 let rm = ev
                     .evaluate(&Pose { q: pose.q - dq }, &mode, &Vec6::zeros())
-                    .unwrap()
+                    .expect("present in this test")
                     .residual;
                 let fd = (rp - rm) / (2.0 * h);
                 for k in 0..2 {
@@ -257,7 +257,7 @@ fn the_custom_clamp_scene_secures_and_every_load_case_balances() {
     for (i, c) in sc.cuffs.iter().enumerate() {
         if c.is_floating() {
             let f = sol.cuffs[i].metrics.force_n;
-            let strap = &sol.straps[c.clamp_strap.unwrap()];
+            let strap = &sol.straps[c.clamp_strap.expect("present in this test")];
             assert!((f - strap.force_n).norm() <= 1e-7 * f.norm());
             assert!(sol.cuffs[i].metrics.active_area_fraction > 0.9);
         }
@@ -285,7 +285,7 @@ fn invalid(text_fix: &str, needle: &str) {
         ],
         straps: [STRAPS],
     )"#;
-    let (model, straps) = text_fix.split_once('|').unwrap();
+    let (model, straps) = text_fix.split_once('|').expect("present in this test");
     let text = base.replace("MODEL", model).replace("STRAPS", straps);
     let err = Scene::from_str_named(&text, "bad.ron")
         .expect_err("must be refused")

@@ -81,11 +81,11 @@ fn strap_jacobian_matches_finite_differences_in_every_mode() {
         };
         let load = strap_load(&sc.limb, cuff, strap, mode, &pose).expect("routable");
         let h = [1e-7, 1e-7, 1e-7, 1e-6, 1e-6, 1e-6];
-        for j in 0..6 {
+        for (j, hj) in h.iter().enumerate() {
             let mut qp = pose;
             let mut qm = pose;
-            qp.q[j] += h[j];
-            qm.q[j] -= h[j];
+            qp.q[j] += hj;
+            qm.q[j] -= hj;
             let wp = strap_load(&sc.limb, cuff, strap, mode, &qp)
                 .expect("routable")
                 .wrench;

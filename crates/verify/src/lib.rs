@@ -4,10 +4,8 @@
 //! This crate owns the reference data (embedded from `reference/`, so the binary needs no file
 //! beside it) and the indentation case file; it runs the library crates below it and formats
 //! their answers as rows and tables. It never prints, and reads no files of its own: the CLI
-//! reads files (or embeds the shipped designs) and hands their text in. One exception remains in
-//! the bench: the design space is parsed from [`bench::Config::space_path`] by the optimise
-//! crate (`DesignSpace::from_path`, which resolves the space's base scene beside it). Peak memory
-//! comes through the caller's [`bench::MemoryProbe`].
+//! reads files (or embeds the shipped designs) and hands their text, or the validated design
+//! space, in. Peak memory comes through the caller's [`bench::MemoryProbe`].
 //!
 //! * [`indent_case`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.

@@ -45,7 +45,7 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, VerifyEr
     let space = &cfg.space;
     let designs = if cfg.quick { 16 } else { 256 };
     let p = plan(
-        &space,
+        space,
         Sampling::Lhs {
             samples: designs,
             seed: 1,
@@ -63,7 +63,7 @@ pub fn sweep(cfg: &Config, progress: &dyn Fn(&str)) -> Result<SweepRow, VerifyEr
             reason: e.to_string(),
         })?;
     let t = Instant::now();
-    let csv = pool.install(|| sweep_csv(&space, &p, Shard { index: 1, count: 1 }, &|_, _| {}));
+    let csv = pool.install(|| sweep_csv(space, &p, Shard { index: 1, count: 1 }, &|_, _| {}));
     let seconds = t.elapsed().as_secs_f64();
     let evaluated = csv.lines().count().saturating_sub(1);
     Ok(SweepRow {
@@ -107,7 +107,7 @@ pub fn space_presets(
         (SPACE_DESIGNS, &SPACE_SIZES)
     };
     let p = plan(
-        &space,
+        space,
         Sampling::Lhs {
             samples: designs,
             seed: SPACE_SEED,
