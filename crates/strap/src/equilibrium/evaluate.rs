@@ -107,13 +107,13 @@ impl<'a> Evaluator<'a> {
     /// A cuff on the Winkler rung: the explicit spring law.
     fn add_winkler_cuff(&mut self, ci: usize, pose: &Pose, jacobian: bool, out: &mut Evaluation) {
         let scene = self.scene;
-        let e = winkler::evaluate_with(
+        let e = winkler::evaluate_in(
             &scene.limb,
             &self.grids[ci],
-            &scene.cuffs[ci].spring,
-            pose,
+            (&scene.cuffs[ci].spring, pose),
             &mut self.pressures[ci],
             jacobian,
+            &mut self.chunk_sums[ci],
         );
         self.work += 1;
         out.residual += e.wrench;

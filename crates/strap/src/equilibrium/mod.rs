@@ -33,6 +33,7 @@ pub use crate::routing::BAND_ROUNDOFF_PER_N;
 use crate::routing::{StrapLoad, Tensioning};
 use crate::scene::Scene;
 use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::winkler::cell_contact::ChunkSums;
 use cuff_foundation::material::Layer;
 use cuff_foundation::stack::Stack;
 use cuff_foundation::Model;
@@ -144,6 +145,9 @@ pub struct Evaluator<'a> {
     pub(crate) work: usize,
     /// Per strap, reused by every evaluation: a clamp strap's load, set by its clamp's solve.
     clamp_loads: Vec<Option<StrapLoad>>,
+    /// Per cuff: the Winkler contact's per-chunk partial sums, kept so that a parallel
+    /// evaluation allocates nothing once they have grown.
+    chunk_sums: Vec<ChunkSums>,
 }
 
 /// A cuff solved on a rung above Winkler, with its workspaces.
@@ -213,6 +217,7 @@ impl<'a> Evaluator<'a> {
             max_step_m: (STEP_CAP_THICKNESSES * min_foam).max(MIN_STEP_CAP_M),
             tol_rel: RESIDUAL_REL_TOL,
             work: 0,
+            chunk_sums: vec![ChunkSums::default(); scene.cuffs.len()],
             clamp_loads: vec![None; scene.straps.len()],
         }
     }
