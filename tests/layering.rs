@@ -1,12 +1,12 @@
 //! The workspace's one-way layering, checked on every crate's `Cargo.toml`:
 //!
 //! ```text
-//! geometry, fit  ←  foundation  ←  sensors  ←  strap  ←  optimise  ←  verify  ←  cli
+//! geometry  ←  foundation  ←  sensors, fit  ←  strap  ←  optimise  ←  verify  ←  cli
 //! ```
 //!
-//! (`fit` knows only force–displacement points, so it sits at the bottom beside `geometry` and
-//! `strap` calls it; `sensors` knows cell grids and sensel maps, and a scene's sensor placement is
-//! one of its types, so it sits under `strap`.) A crate may depend only on crates of a lower rank,
+//! (`fit` knows force–displacement points and the shared `SolveStatus`, nothing of limbs, cuffs
+//! or straps, so it sits under `strap`, whose pipeline calls it; `sensors` knows cell grids and
+//! sensel maps, and a scene's sensor placement is one of its types, so it sits under `strap`.) A crate may depend only on crates of a lower rank,
 //! and only the crates that own a file format may depend on a format library: `ron` for the scene
 //! (strap), the design space and checkpoints (optimise), the indentation case (verify);
 //! `serde_json` for checkpoints (optimise) and the embedded references (verify); `anyhow` and the
@@ -18,9 +18,9 @@ use std::path::Path;
 /// Rank of each workspace crate in the layering (lower is further down).
 const RANKS: [(&str, usize); 8] = [
     ("cuff-geometry", 0),
-    ("cuff-fit", 0),
     ("cuff-foundation", 1),
     ("cuff-sensors", 2),
+    ("cuff-fit", 2),
     ("cuff-strap", 3),
     ("cuff-optimise", 4),
     ("cuff-verify", 5),

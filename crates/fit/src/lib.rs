@@ -99,6 +99,7 @@ pub use linear::{fit_linear_elasto_gap, LinearElastoGapFit};
 pub use power_law::{fit_power_law, PowerLawFit, LM_MAX_ITERATIONS};
 pub use precompression::{fit_precompression, PrecompressionFit, REASSIGN_MAX_STEPS};
 
+use cuff_foundation::SolveStatus;
 use serde::{Deserialize, Serialize};
 
 /// One sample of a spring curve along one axis.
@@ -141,29 +142,15 @@ impl std::fmt::Display for Side {
     }
 }
 
-/// Whether an iterative fit stopped because it converged or because it used up its budget.
-///
-/// Serialised only when it is not [`FitStatus::Converged`], so a converged fit's JSON is as
-/// before.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum FitStatus {
-    /// The iteration stopped on its own criterion (no further improvement).
-    #[default]
-    Converged,
-    /// The iteration budget ran out while the fit was still improving; the parameters are the
-    /// best found.
-    BudgetExhausted {
-        /// Iterations spent (the budget).
-        iterations: usize,
-    },
+/// Whether a serialised fit's status may be left out: a converged fit's JSON is as before,
+/// and only a fit whose iteration budget ran out (`MaxIterations`) says so.
+pub(crate) fn is_converged(s: &SolveStatus) -> bool {
+    s.is_converged()
 }
 
-impl FitStatus {
-    /// True for [`FitStatus::Converged`].
-    pub fn is_converged(&self) -> bool {
-        matches!(self, FitStatus::Converged)
-    }
+/// The status a fit read back without one has: converged.
+pub(crate) fn converged() -> SolveStatus {
+    SolveStatus::Converged
 }
 
 /// Every baseline model fitted to one axis.

@@ -11,7 +11,8 @@ use nalgebra::{Matrix3, Vector3};
 use serde::{Deserialize, Serialize};
 
 use crate::prepare::{count_distinct, prepare, rms, X_REL_TOL};
-use crate::{FitError, FitStatus, Side, SpringPoint, MIN_POINTS_POWER_LAW};
+use crate::{FitError, Side, SpringPoint, MIN_POINTS_POWER_LAW};
+use cuff_foundation::SolveStatus;
 
 /// `F = −s k δⁿ`, `δ = s (x − x₀)`, on one one-sided branch (see the module docs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -35,8 +36,11 @@ pub struct PowerLawFit {
     pub rms_residual_curve_n: f64,
     /// Whether Levenberg–Marquardt converged or used up [`LM_MAX_ITERATIONS`]; written to JSON
     /// only when it did not converge.
-    #[serde(default, skip_serializing_if = "FitStatus::is_converged")]
-    pub status: FitStatus,
+    #[serde(
+        default = "crate::converged",
+        skip_serializing_if = "crate::is_converged"
+    )]
+    pub status: SolveStatus,
 }
 
 impl PowerLawFit {
@@ -57,7 +61,7 @@ impl PowerLawFit {
 const ORIGIN_GRID_SPANS: [f64; 2] = [1e-4, 1e4];
 /// Intervals of the contact-origin grid (61 points).
 const ORIGIN_GRID_INTERVALS: usize = 60;
-/// Outer Levenberg–Marquardt iterations before the fit reports [`FitStatus::BudgetExhausted`].
+/// Outer Levenberg–Marquardt iterations before the fit reports [`SolveStatus::MaxIterations`].
 pub const LM_MAX_ITERATIONS: usize = 500;
 /// Damping increases tried per outer iteration before the fit counts as stalled (converged).
 const LM_MAX_DAMPING_TRIES: usize = 20;
@@ -134,7 +138,7 @@ impl ScaledBranch {
 
     /// Levenberg–Marquardt on `(ln K, n, u)` from `params`, at most [`LM_MAX_ITERATIONS`] outer
     /// iterations of at most [`LM_MAX_DAMPING_TRIES`] damping tries each.
-    fn levenberg_marquardt(&self, mut params: [f64; 3], mut sse: f64) -> ([f64; 3], FitStatus) {
+    fn levenberg_marquardt(&self, mut params: [f64; 3], mut sse: f64) -> ([f64; 3], SolveStatus) {
         let mut lambda = LM_INITIAL_DAMPING;
         for _ in 0..LM_MAX_ITERATIONS {
             let [ln_k, n_exp, u] = params;
@@ -178,15 +182,10 @@ impl ScaledBranch {
                 lambda *= LM_DAMPING_INCREASE;
             }
             if !improved {
-                return (params, FitStatus::Converged);
+                return (params, SolveStatus::Converged);
             }
         }
-        (
-            params,
-            FitStatus::BudgetExhausted {
-                iterations: LM_MAX_ITERATIONS,
-            },
-        )
+        (params, SolveStatus::MaxIterations)
     }
 }
 

@@ -16,7 +16,8 @@ use crate::prepare::{
     check_flat, check_two_sided, prepare, rms, PARAM_REL_TOL, RANK_REL_TOL, SEPARATION_REL_TOL,
     STRAIGHT_REL_TOL, X_REL_TOL,
 };
-use crate::{FitError, FitStatus, SpringPoint, MIN_POINTS_PRECOMPRESSION};
+use crate::{FitError, SpringPoint, MIN_POINTS_PRECOMPRESSION};
+use cuff_foundation::SolveStatus;
 
 /// Thesis eq. 7.2–7.3: two opposing preloaded springs in series until one separates.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -45,8 +46,11 @@ pub struct PrecompressionFit {
     pub rms_residual_n: f64,
     /// Whether the reassign steps settled or used up [`REASSIGN_MAX_STEPS`]; written to JSON
     /// only when they did not settle.
-    #[serde(default, skip_serializing_if = "FitStatus::is_converged")]
-    pub status: FitStatus,
+    #[serde(
+        default = "crate::converged",
+        skip_serializing_if = "crate::is_converged"
+    )]
+    pub status: SolveStatus,
 }
 
 impl PrecompressionFit {
@@ -65,7 +69,7 @@ impl PrecompressionFit {
             separation_load_positive_n: preload + k1 * x_static2_m,
             separation_load_negative_n: -(preload + k2 * x_static1_m),
             rms_residual_n,
-            status: FitStatus::Converged,
+            status: SolveStatus::Converged,
         }
     }
 
@@ -233,7 +237,7 @@ fn implied_assignment(theta: &Theta, xs: &[f64], tol: f64) -> (usize, usize) {
 }
 
 /// Reassign-and-resolve steps after the exhaustive search before the fit reports
-/// [`FitStatus::BudgetExhausted`] (each step strictly lowers the SSE over finitely many
+/// [`SolveStatus::MaxIterations`] (each step strictly lowers the SSE over finitely many
 /// assignments, so it ends on its own; the budget only bounds the time).
 pub const REASSIGN_MAX_STEPS: usize = 32;
 
@@ -296,31 +300,26 @@ impl Scaled<'_> {
 
     /// Reassign and resolve: settles breakpoints that sit on a sample. At most
     /// [`REASSIGN_MAX_STEPS`] steps.
-    fn reassign(&self, mut theta: Theta) -> (Theta, FitStatus) {
+    fn reassign(&self, mut theta: Theta) -> (Theta, SolveStatus) {
         let (xs, ys) = (self.xs, self.ys);
         let n = xs.len();
         let mut sse = true_sse(&theta, xs, ys);
         for _ in 0..REASSIGN_MAX_STEPS {
             let (a, b) = implied_assignment(&theta, xs, X_REL_TOL);
             let Some((next, _)) = solve_assignment(&self.pre, self.yy_total, a, b, n) else {
-                return (theta, FitStatus::Converged);
+                return (theta, SolveStatus::Converged);
             };
             if !positive(&next) || !separation_observed(&next, xs) {
-                return (theta, FitStatus::Converged);
+                return (theta, SolveStatus::Converged);
             }
             let next_sse = true_sse(&next, xs, ys);
             if next_sse >= sse {
-                return (theta, FitStatus::Converged);
+                return (theta, SolveStatus::Converged);
             }
             theta = next;
             sse = next_sse;
         }
-        (
-            theta,
-            FitStatus::BudgetExhausted {
-                iterations: REASSIGN_MAX_STEPS,
-            },
-        )
+        (theta, SolveStatus::MaxIterations)
     }
 }
 

@@ -4,7 +4,7 @@
 
 use cuff_fit::{
     fit_all, fit_linear_elasto_gap, fit_power_law, fit_precompression, perfectly_coupled, FitError,
-    FitStatus, PrecompressionFit, Side, SpringPoint,
+    PrecompressionFit, Side, SpringPoint,
 };
 use proptest::prelude::*;
 
@@ -402,26 +402,26 @@ fn converged_fits_report_it_and_keep_their_json_unchanged() {
     let xs = sweep(-5e-3, 5e-3, 101);
     let c = curve(&xs, precompression_force(K1, K2, P));
     let models = fit_all(&c).expect("fit_all");
-    assert_eq!(models.precompression.status, FitStatus::Converged);
+    assert_eq!(
+        models.precompression.status,
+        cuff_foundation::SolveStatus::Converged
+    );
     for pl in [models.power_law_positive, models.power_law_negative]
         .into_iter()
         .flatten()
     {
-        assert_eq!(pl.status, FitStatus::Converged);
+        assert_eq!(pl.status, cuff_foundation::SolveStatus::Converged);
     }
     // The status is written only when a budget ran out.
     let text = ron::to_string(&models).expect("serialise");
     assert!(!text.contains("status"), "{text}");
-    let exhausted = FitStatus::BudgetExhausted {
-        iterations: cuff_fit::LM_MAX_ITERATIONS,
-    };
     let pl = cuff_fit::PowerLawFit {
-        status: exhausted,
+        status: cuff_foundation::SolveStatus::MaxIterations,
         ..models.power_law_positive.expect("branch")
     };
     assert!(ron::to_string(&pl)
         .expect("serialise")
-        .contains("budget_exhausted"));
+        .contains("MaxIterations"));
 }
 
 // ---- errors ----

@@ -36,6 +36,7 @@ use argmin::core::observers::Observe;
 use argmin::core::{
     CostFunction, Error, Problem, Solver, State, TerminationReason, TerminationStatus, KV,
 };
+use cuff_foundation::SolveStatus;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
@@ -154,6 +155,19 @@ pub enum Termination {
     MaxIterations,
     /// Any other reason argmin gives, in its words.
     Other(String),
+}
+
+impl Termination {
+    /// The search's end in the workspace's one status: `Converged` when the solver's criterion
+    /// was met, `MaxIterations` when a budget (or any other stop argmin gives) ended it first.
+    pub fn status(&self) -> SolveStatus {
+        match self {
+            Termination::Converged => SolveStatus::Converged,
+            Termination::Budget { .. } | Termination::MaxIterations | Termination::Other(_) => {
+                SolveStatus::MaxIterations
+            }
+        }
+    }
 }
 
 impl std::fmt::Display for Termination {
