@@ -531,7 +531,10 @@ fn a_budget_too_small_for_a_second_swarm_iteration_ends_with_the_budget_status()
     };
     let r = pool(2).install(|| optimise(&space, &opts)).expect("runs");
     assert_eq!(r.termination, Termination::Budget { max_evals });
-    assert_eq!(r.termination.status(), cuff_foundation::SolveStatus::MaxIterations);
+    assert_eq!(
+        r.termination.status(),
+        cuff_foundation::SolveStatus::MaxIterations
+    );
     assert_eq!(
         r.termination.to_string(),
         format!("evaluation budget ({max_evals} evaluations)")

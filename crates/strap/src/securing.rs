@@ -34,7 +34,7 @@ use cuff_foundation::stack::Stack;
 use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;
 use cuff_geometry::cuff_grid::CellGrid;
-use cuff_geometry::math::{Vec2, Vec3, Vec6};
+use cuff_geometry::math::{Vec2, Vec3, Vec6, TOUCH_M};
 use cuff_geometry::pose::Pose;
 
 pub use crate::readout::CAPILLARY_PA;
@@ -42,10 +42,6 @@ pub use crate::readout::CAPILLARY_PA;
 /// `Auto` uses the layered rungs only where the contact stays this many foam thicknesses inside
 /// the pad's free edges (see `choose_model`).
 pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
-
-/// Distance within which a cell counts as touching the limb rather than overlapping it in the
-/// first-contact placement (m): far below any foam compression, far above round-off.
-pub const TOUCH_M: f64 = 1e-9;
 
 /// Slack in the test that a backed-out placement is free of every cell's overlap interval (m).
 const PLACEMENT_SLACK_M: f64 = 1e-12;
@@ -129,7 +125,8 @@ fn first_contact(scene: &Scene, grids: &[CellGrid], d: Vec2) -> Option<(f64, f64
             if let Some((s1, s2)) = scene.limb.entry_interval(&c.centre, d) {
                 intervals.push((s1, s2));
                 // a cell on the limb surface (a conforming shell) has a root at s = 0 that
-                // round-off may put either side: within TOUCH_M it touches, it does not overlap
+                // round-off may put either side: within TOUCH_M (geometry::math, 1 nm) it touches,
+                // it does not overlap
                 if s2 <= TOUCH_M {
                     continue; // the limb moves away from it
                 }
