@@ -131,6 +131,83 @@ pub enum GeometryError {
         /// The smallest printable feature (m).
         min_m: f64,
     },
+    /// A mesh file could not be parsed.
+    #[error("cannot read the {format} mesh{}: {message}", at_line(*.line))]
+    MeshParse {
+        /// The file format.
+        format: crate::mesh::MeshFormat,
+        /// The line (1-based) where the parser stopped, when it says.
+        line: Option<usize>,
+        /// What the parser said.
+        message: String,
+    },
+    /// A mesh vertex has a coordinate that is not a finite number.
+    #[error("vertex {vertex} of the {format} mesh has a coordinate that is not a finite number: the file is damaged")]
+    MeshNotFinite {
+        /// The file format.
+        format: crate::mesh::MeshFormat,
+        /// Index (0-based) of the vertex, in the order the file gives them.
+        vertex: usize,
+    },
+    /// A face names a vertex the file does not have.
+    #[error("face {face} of the {format} mesh uses vertex {index}, but the file has {vertices} vertices")]
+    MeshIndexOutOfRange {
+        /// The file format.
+        format: crate::mesh::MeshFormat,
+        /// Index (0-based) of the face.
+        face: usize,
+        /// The vertex index it gives.
+        index: i64,
+        /// How many vertices the file has.
+        vertices: usize,
+    },
+    /// A mesh has no triangle (none in the file, or none left after dropping degenerate ones).
+    #[error("the {format} mesh has no usable triangle: {why}")]
+    MeshEmpty {
+        /// The file format.
+        format: crate::mesh::MeshFormat,
+        /// Why (`"the file holds none"`, `"all are degenerate"`).
+        why: &'static str,
+    },
+    /// A mesh has more triangles than a scan may have.
+    #[error("the mesh has {triangles} triangles, more than the {max} allowed: decimate the scan")]
+    MeshTooLarge {
+        /// Triangles in the file.
+        triangles: usize,
+        /// The most allowed.
+        max: usize,
+    },
+    /// A limb mesh's size says its units are not the ones given.
+    #[error("the limb mesh read in {given} is {} m across, but a limb is {} to {} m long: {}", num(*.extent_m), num(*.min_m), num(*.max_m), units_hint(.fits))]
+    MeshUnits {
+        /// The largest side of the mesh's bounding box, read in the given units (m).
+        extent_m: f64,
+        /// The units the mesh was read in.
+        given: crate::mesh::LengthUnit,
+        /// The units in which its size is a limb's (empty if none).
+        fits: Vec<crate::mesh::LengthUnit>,
+        /// The shortest limb accepted (m).
+        min_m: f64,
+        /// The longest limb accepted (m).
+        max_m: f64,
+    },
+}
+
+/// ` at line N` when the line is known.
+fn at_line(line: Option<usize>) -> String {
+    line.map(|l| format!(" at line {l}")).unwrap_or_default()
+}
+
+/// What to tell a user whose mesh has a size no limb has.
+fn units_hint(fits: &[crate::mesh::LengthUnit]) -> String {
+    match fits {
+        [] => "no unit makes it a limb: check the file".to_owned(),
+        [one] => format!("set `units: {one}`"),
+        many => {
+            let names: Vec<String> = many.iter().map(|u| format!("`units: {u}`")).collect();
+            format!("set one of {}", names.join(", "))
+        }
+    }
 }
 
 /// A number for a message: plain when it reads well (`0.038`, `400`), in exponent form when it

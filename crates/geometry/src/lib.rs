@@ -21,13 +21,16 @@
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
 //! * [`shell_mesh`]: closed triangle meshes (STL) of a cuff's shell and foam insert.
+//! * [`mesh`]: scanned limb meshes read from STL, OBJ or PLY bytes (the caller reads the file),
+//!   welded, cleaned, split into bodies, wound outward, with their holes found.
 //!
 //! ## Panics and loops
 //! Library code does not panic on any input: constructors reject non-finite or out-of-range
 //! values with a [`GeometryError`], and each remaining index says in a comment which check keeps
 //! it in bounds. There is no iterative (convergence) loop in this crate: every loop runs over a
 //! count fixed before it starts (stations, cells, or mesh segments, at most
-//! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle).
+//! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle; a scan's triangles, at most
+//! [`mesh::MAX_SCAN_TRIANGLES`], each visited a fixed number of times).
 
 #![warn(missing_docs)]
 // `!(x > 0.0)` is how this crate sends a NaN to the reject branch (a NaN fails every
@@ -38,6 +41,7 @@ pub mod cuff_grid;
 pub mod error;
 pub mod limb;
 pub mod math;
+pub mod mesh;
 pub mod pose;
 pub mod shell_mesh;
 pub mod tangent;

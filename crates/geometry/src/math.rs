@@ -13,13 +13,17 @@
 //! | [`ANGLE_EPS`] | 1e-9 | rad | an angle that counts as zero (parallel directions, empty arcs) |
 //! | [`REL_EPS`] | 1e-12 | 1 | round-off of a few dozen flops, relative to the quantities' scale |
 //! | [`REL_TOL`] | 1e-9 | 1 | a relative margin that must outlast an iterative computation's error |
+//! | [`WELD_M`] | 1e-6 | m | two scanned-mesh vertices closer than this are one vertex |
 //!
 //! Why these values: an `f64` carries about 16 significant digits, so at the 0.1 m scale of a
 //! limb a length is known to ~1e-17 m after one operation and to ~1e-14 m after a long chain;
 //! 1 nm ([`LENGTH_EPS`], [`TOUCH_M`]) is five orders above that and six below the 1 mm that
 //! matters to a cuff. [`ANGLE_EPS`] is the same nanometre seen at 1 m. [`REL_EPS`] is about
 //! 4500 ulp: above the error of a short closed-form computation, far below any physical change.
-//! [`REL_TOL`] leaves three more orders for results of iterations and series.
+//! [`REL_TOL`] leaves three more orders for results of iterations and series. [`WELD_M`] is set
+//! by the files a scan comes in, not by `f64`: an STL stores `f32` coordinates (7 digits, ~0.03 µm
+//! at 0.25 m) and exporters round, so 1 µm joins the copies of one corner and stays a thousand
+//! times below the 1 mm a cuff cares about and the ~1 mm edges of a scanned skin.
 
 /// The floating-point type of the engine.
 pub type Real = f64;
@@ -45,6 +49,9 @@ pub const REL_EPS: Real = 1e-12;
 /// Relative tolerance for results of iterations or series (dimensionless), and the margin
 /// that keeps a value "just inside" a bound: `r (1 − REL_TOL)`.
 pub const REL_TOL: Real = 1e-9;
+
+/// Two vertices of a scanned mesh closer than this (1 µm, in metres) are welded into one.
+pub const WELD_M: Real = 1e-6;
 
 /// Rotate a 2-vector by +90° (the `J` of the derivations: `J (x, y) = (−y, x)`).
 #[inline]

@@ -1,0 +1,93 @@
+//! Welding vertices by position and dropping duplicate and degenerate triangles (stages 1 and 2
+//! of [`prepare`](super::prepare)).
+
+use std::collections::{HashMap, HashSet};
+
+use crate::math::{Real, Vec3, LENGTH_EPS, WELD_M};
+
+/// The welding cube a point falls in: `⌊p / WELD_M⌋` per axis (saturating for huge values,
+/// which only puts far-apart points in one cube, never joins them: the distance is checked).
+fn cube(p: &Vec3) -> [i64; 3] {
+    [p.x, p.y, p.z].map(|x| (x / WELD_M).floor() as i64)
+}
+
+/// Weld vertices closer than [`WELD_M`]: the welded positions (first copy wins) and, per input
+/// vertex, its welded index.
+pub(crate) fn weld(vertices: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
+    let mut cubes: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(vertices.len());
+    let mut welded: Vec<Vec3> = Vec::new();
+    let mut remap = Vec::with_capacity(vertices.len());
+    for p in vertices {
+        let c = cube(p);
+        let found = neighbour_cubes(c)
+            .filter_map(|k| cubes.get(&k))
+            .flatten()
+            .copied()
+            .find(|&i| (welded[i as usize] - p).norm() <= WELD_M);
+        let index = found.unwrap_or_else(|| {
+            // at most 3 · MAX_SCAN_TRIANGLES vertices (the readers' cap), within u32
+            let i = welded.len() as u32;
+            welded.push(*p);
+            cubes.entry(c).or_default().push(i);
+            i
+        });
+        remap.push(index);
+    }
+    (welded, remap)
+}
+
+/// The 27 cubes around and including `c`.
+fn neighbour_cubes(c: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
+    (0..27).map(move |k: i64| {
+        let d = [k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1];
+        [0, 1, 2].map(|a| c[a].saturating_add(d[a]))
+    })
+}
+
+/// The triangles that are left, and how many of each kind were dropped.
+pub(crate) struct Cleaned {
+    pub(crate) triangles: Vec<[u32; 3]>,
+    pub(crate) duplicates: usize,
+    pub(crate) degenerates: usize,
+}
+
+/// Map triangles to welded vertices; drop degenerate ones (a repeated vertex, or a height over
+/// the longest edge of at most [`LENGTH_EPS`]) and repeats of the same vertex set.
+pub(crate) fn clean_triangles(vertices: &[Vec3], triangles: &[[u32; 3]], remap: &[u32]) -> Cleaned {
+    let mut seen: HashSet<[u32; 3]> = HashSet::with_capacity(triangles.len());
+    let mut out = Cleaned {
+        triangles: Vec::with_capacity(triangles.len()),
+        duplicates: 0,
+        degenerates: 0,
+    };
+    for t in triangles {
+        // the readers checked every index against the vertex count; `remap` has one per vertex
+        let w = t.map(|i| remap.get(i as usize).copied().unwrap_or(0));
+        if is_degenerate(vertices, w) {
+            out.degenerates += 1;
+            continue;
+        }
+        let mut key = w;
+        key.sort_unstable();
+        if seen.insert(key) {
+            out.triangles.push(w);
+        } else {
+            out.duplicates += 1;
+        }
+    }
+    out
+}
+
+/// A repeated vertex, or a triangle whose height over its longest edge is at most
+/// [`LENGTH_EPS`]: `|(b − a) × (c − a)| ≤ LENGTH_EPS · ℓ_max` (twice the area over the base).
+fn is_degenerate(vertices: &[Vec3], [a, b, c]: [u32; 3]) -> bool {
+    if a == b || b == c || a == c {
+        return true;
+    }
+    let p = |i: u32| vertices.get(i as usize).copied().unwrap_or_default();
+    let (pa, pb, pc) = (p(a), p(b), p(c));
+    let longest: Real = [(pb - pa).norm(), (pc - pb).norm(), (pa - pc).norm()]
+        .into_iter()
+        .fold(0.0, Real::max);
+    !((pb - pa).cross(&(pc - pa)).norm() > LENGTH_EPS * longest)
+}
