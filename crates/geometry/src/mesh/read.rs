@@ -101,13 +101,14 @@ pub fn read_obj(text: &str, units: LengthUnit) -> Result<ScanMesh, GeometryError
         ..tobj::LoadOptions::default()
     };
     let mut reader = std::io::BufReader::new(filtered.as_bytes());
-    let (models, _materials) =
-        tobj::load_obj_buf(&mut reader, &options, |_| Err(tobj::LoadError::OpenFileFailed))
-            .map_err(|e| GeometryError::MeshParse {
-                format: MeshFormat::Obj,
-                line: None,
-                message: e.to_string(),
-            })?;
+    let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {
+        Err(tobj::LoadError::OpenFileFailed)
+    })
+    .map_err(|e| GeometryError::MeshParse {
+        format: MeshFormat::Obj,
+        line: None,
+        message: e.to_string(),
+    })?;
     let mut soup = Soup::new(MeshFormat::Obj, units);
     for model in &models {
         let base = soup.vertices.len();
@@ -174,7 +175,7 @@ pub fn read_ply(bytes: &[u8], units: LengthUnit) -> Result<ScanMesh, GeometryErr
         let list = face
             .get("vertex_indices")
             .or_else(|| face.get("vertex_index"))
-            .and_then(|p| list(p))
+            .and_then(list)
             .ok_or_else(|| parse(format!("face {index} has no list `vertex_indices`")))?;
         soup.push_face(&list)?;
     }
@@ -263,15 +264,14 @@ impl Soup {
         self.faces += 1;
         let n = self.vertices.len();
         let index = |i: i64| {
-            u32::try_from(i)
-                .ok()
-                .filter(|&k| (k as usize) < n)
-                .ok_or(GeometryError::MeshIndexOutOfRange {
+            u32::try_from(i).ok().filter(|&k| (k as usize) < n).ok_or(
+                GeometryError::MeshIndexOutOfRange {
                     format: self.format,
                     face,
                     index: i,
                     vertices: n,
-                })
+                },
+            )
         };
         let Some((&first, rest)) = corners.split_first() else {
             return Ok(());

@@ -195,10 +195,7 @@ fn orient(mesh: &ScanMesh, roots: &[u32], body_of: &[u32], edges: &EdgeTable) ->
                 queue.push_back(u);
             }
         }
-        let c = centroids
-            .get(&body_of[seed])
-            .copied()
-            .unwrap_or_default();
+        let c = centroids.get(&body_of[seed]).copied().unwrap_or_default();
         let volume: Real = patch
             .iter()
             .map(|&t| {
@@ -232,7 +229,12 @@ fn body_centroids(vertices: &[Vec3], roots: &[u32]) -> HashMap<u32, Vec3> {
 }
 
 /// A body's bounding box, flips and boundary loops (its non-manifold count is set by the caller).
-fn describe_body(mesh: &ScanMesh, triangles: Vec<u32>, flips: &[bool], open: &[(u32, u32)]) -> Body {
+fn describe_body(
+    mesh: &ScanMesh,
+    triangles: Vec<u32>,
+    flips: &[bool],
+    open: &[(u32, u32)],
+) -> Body {
     let (min_m, max_m) = bounds(
         triangles
             .iter()
