@@ -560,3 +560,26 @@ fn hostile_counts_and_indices_are_errors_not_panics_or_huge_allocations() {
         Err(GeometryError::MeshIndexOutOfRange { index: -1, .. })
     ));
 }
+#[test]
+fn obj_and_ply_errors_give_the_line() {
+    let line_of = |r: Result<ScanMesh, GeometryError>| match r {
+        Err(GeometryError::MeshParse { line, .. }) => line,
+        other => panic!("expected a parse error, got {other:?}"),
+    };
+    let obj = |s: &str| line_of(mesh::read_obj(s, LengthUnit::Mm));
+    assert_eq!(obj("# c\nv 0 0 0\nv 1 2 x\nf 1 2 3\n"), Some(3));
+    assert_eq!(obj("v 0 0 0\nv 1 0 0\nv 0 1 0\n\nf 1 2 9\n"), Some(5));
+    assert_eq!(obj("v 0 0 0\nf a b c\n"), Some(2));
+    let ply = "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\nabc\n";
+    assert_eq!(
+        line_of(mesh::read_ply(ply.as_bytes(), LengthUnit::Mm)),
+        Some(6)
+    );
+    let err = mesh::read_ply(ply.as_bytes(), LengthUnit::Mm).expect_err("bad");
+    assert!(
+        err.to_string()
+            .starts_with("cannot read the PLY mesh at line 6: "),
+        "{err}"
+    );
+    assert!(!err.to_string().contains('\n'), "one line: {err}");
+}

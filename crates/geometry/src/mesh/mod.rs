@@ -4,7 +4,9 @@
 //! **Reading.** [`read_stl`] (binary and ASCII, through `stl_io`), [`read_obj`] (through `tobj`)
 //! and [`read_ply`] (ASCII and binary, through `ply-rs-bw`) return a [`ScanMesh`] in metres: every
 //! coordinate is multiplied by the [`LengthUnit`] the caller names. A parse error is a
-//! [`GeometryError::MeshParse`] naming the format (and the line when the parser gives it); a
+//! [`GeometryError::MeshParse`] naming the format and the line (PLY's parser gives it; for OBJ
+//! it is found again by the rule `tobj` broke; `stl_io` gives none, so an STL error names the
+//! facet); a
 //! coordinate that is not finite, a face naming a vertex the file lacks, an empty file or more
 //! than [`MAX_SCAN_TRIANGLES`] triangles are their own variants. Polygons are split into a fan
 //! of triangles `(p₀, pᵢ, pᵢ₊₁)`.

@@ -106,7 +106,7 @@ pub fn read_obj(text: &str, units: LengthUnit) -> Result<ScanMesh, GeometryError
     })
     .map_err(|e| GeometryError::MeshParse {
         format: MeshFormat::Obj,
-        line: None,
+        line: obj_error_line(text, e),
         message: e.to_string(),
     })?;
     let mut soup = Soup::new(MeshFormat::Obj, units);
@@ -145,6 +145,39 @@ fn obj_positions_and_faces(text: &str) -> String {
     out
 }
 
+/// The line (1-based) of an OBJ error, found again by the rule `tobj` applied (it gives none):
+/// a `v` line without three numbers, an `f` corner that is not an integer, or one naming a
+/// vertex the file lacks (relative indices count the `v` lines before). `None` for other errors.
+fn obj_error_line(text: &str, error: tobj::LoadError) -> Option<usize> {
+    let is_vertex = |line: &str| line.split_whitespace().next() == Some("v");
+    let total = text.lines().filter(|l| is_vertex(l)).count() as i64;
+    let mut seen = 0i64;
+    for (number, line) in text.lines().enumerate() {
+        let mut words = line.split_whitespace();
+        let corner = |w: &str| w.split('/').next().unwrap_or_default().to_owned();
+        let bad = match (words.next(), error) {
+            (Some("v"), tobj::LoadError::PositionParseError) => {
+                words.take(3).filter(|w| w.parse::<f32>().is_ok()).count() < 3
+            }
+            (Some("f"), tobj::LoadError::FaceParseError) => {
+                words.any(|w| corner(w).parse::<isize>().is_err())
+            }
+            (Some("f"), tobj::LoadError::FaceVertexOutOfBounds) => words
+                .filter_map(|w| corner(w).parse::<i64>().ok())
+                .map(|i| if i < 0 { seen + i } else { i - 1 })
+                .any(|i| !(0..total).contains(&i)),
+            _ => false,
+        };
+        if bad {
+            return Some(number + 1);
+        }
+        if is_vertex(line) {
+            seen += 1;
+        }
+    }
+    None
+}
+
 /// Read a PLY mesh (ASCII or binary) with coordinates in `units`: the `vertex` element's `x`,
 /// `y`, `z` and the `face` element's `vertex_indices` (or `vertex_index`) lists.
 pub fn read_ply(bytes: &[u8], units: LengthUnit) -> Result<ScanMesh, GeometryError> {
@@ -157,7 +190,7 @@ pub fn read_ply(bytes: &[u8], units: LengthUnit) -> Result<ScanMesh, GeometryErr
     let parser = ply_rs_bw::parser::Parser::<DefaultElement>::new();
     let ply = parser
         .read_ply(&mut Cursor::new(bytes))
-        .map_err(|e| parse(e.to_string()))?;
+        .map_err(|e| ply_error(&e.to_string()))?;
     let empty = Vec::new();
     let vertices = ply.payload.get("vertex").unwrap_or(&empty);
     let faces = ply.payload.get("face").unwrap_or(&empty);
@@ -210,6 +243,26 @@ pub fn read_ply(bytes: &[u8], units: LengthUnit) -> Result<ScanMesh, GeometryErr
             Property::ListUInt(v) => all(v),
             _ => return None,
         })
+    }
+}
+
+/// A PLY parse error: `ply-rs-bw` writes `Line N: what` over several lines; the line number
+/// goes to its field and the rest onto one line.
+fn ply_error(text: &str) -> GeometryError {
+    let (line, rest) = text
+        .strip_prefix("Line ")
+        .and_then(|t| t.split_once(':'))
+        .and_then(|(n, rest)| Some((n.trim().parse::<usize>().ok()?, rest)))
+        .map_or((None, text), |(n, rest)| (Some(n), rest));
+    let message: Vec<&str> = rest
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect();
+    GeometryError::MeshParse {
+        format: MeshFormat::Ply,
+        line,
+        message: message.join(" "),
     }
 }
 
