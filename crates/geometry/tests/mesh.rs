@@ -583,3 +583,48 @@ fn obj_and_ply_errors_give_the_line() {
     );
     assert!(!err.to_string().contains('\n'), "one line: {err}");
 }
+
+#[test]
+#[ignore = "a measurement, not a test"]
+fn measure_a_million_triangles() {
+    // a torus of n × m quads as an unwelded soup
+    let (n, m) = (1000usize, 500usize);
+    let (big_r, small_r) = (0.15, 0.05);
+    let p = |i: usize, j: usize| {
+        let (u, v) = (
+            std::f64::consts::TAU * (i % n) as f64 / n as f64,
+            std::f64::consts::TAU * (j % m) as f64 / m as f64,
+        );
+        Vec3::new(
+            (big_r + small_r * v.cos()) * u.cos(),
+            (big_r + small_r * v.cos()) * u.sin(),
+            small_r * v.sin(),
+        )
+    };
+    let mut mesh = ScanMesh::default();
+    for i in 0..n {
+        for j in 0..m {
+            for tri in [
+                [p(i, j), p(i + 1, j), p(i + 1, j + 1)],
+                [p(i, j), p(i + 1, j + 1), p(i, j + 1)],
+            ] {
+                let base = mesh.vertices.len() as u32;
+                mesh.vertices.extend(tri);
+                mesh.triangles.push([base, base + 1, base + 2]);
+            }
+        }
+    }
+    let bytes = stl_binary(&mesh, MM);
+    let t0 = std::time::Instant::now();
+    let raw = mesh::read_stl(&bytes, LengthUnit::Mm).expect("reads");
+    let t1 = t0.elapsed();
+    let scan = mesh::prepare(&raw, MeshFormat::Stl).expect("prepares");
+    eprintln!(
+        "{} triangles: read {:?}, read + prepare {:?}, {} bodies, {} boundaries",
+        raw.triangles.len(),
+        t1,
+        t0.elapsed(),
+        scan.bodies.len(),
+        scan.bodies[0].boundaries.len()
+    );
+}

@@ -1,8 +1,7 @@
 //! Welding vertices by position and dropping duplicate and degenerate triangles (stages 1 and 2
 //! of [`prepare`](super::prepare)).
 
-use std::collections::{HashMap, HashSet};
-
+use super::FastMap;
 use crate::math::{Real, Vec3, LENGTH_EPS, WELD_M};
 
 /// The welding cube a point falls in: `⌊p / WELD_M⌋` per axis (saturating for huge values,
@@ -12,12 +11,19 @@ fn cube(p: &Vec3) -> [i64; 3] {
 }
 
 /// Weld vertices closer than [`WELD_M`]: the welded positions (first copy wins) and, per input
-/// vertex, its welded index.
+/// vertex, its welded index. Bit-identical copies (an STL repeats each corner exactly) are
+/// joined first by a lookup on their bits; only distinct positions search the 27 cubes.
 pub(crate) fn weld(vertices: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
-    let mut cubes: HashMap<[i64; 3], Vec<u32>> = HashMap::with_capacity(vertices.len());
+    let mut exact: FastMap<[u64; 3], u32> = FastMap::default();
+    let mut cubes: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
     let mut welded: Vec<Vec3> = Vec::new();
     let mut remap = Vec::with_capacity(vertices.len());
     for p in vertices {
+        let bits = [p.x, p.y, p.z].map(f64::to_bits);
+        if let Some(&index) = exact.get(&bits) {
+            remap.push(index);
+            continue;
+        }
         let c = cube(p);
         let found = neighbour_cubes(c)
             .filter_map(|k| cubes.get(&k))
@@ -31,6 +37,7 @@ pub(crate) fn weld(vertices: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
             cubes.entry(c).or_default().push(i);
             i
         });
+        exact.insert(bits, index);
         remap.push(index);
     }
     (welded, remap)
@@ -54,7 +61,8 @@ pub(crate) struct Cleaned {
 /// Map triangles to welded vertices; drop degenerate ones (a repeated vertex, or a height over
 /// the longest edge of at most [`LENGTH_EPS`]) and repeats of the same vertex set.
 pub(crate) fn clean_triangles(vertices: &[Vec3], triangles: &[[u32; 3]], remap: &[u32]) -> Cleaned {
-    let mut seen: HashSet<[u32; 3]> = HashSet::with_capacity(triangles.len());
+    let mut seen: FastMap<[u32; 3], ()> = FastMap::default();
+    seen.reserve(triangles.len());
     let mut out = Cleaned {
         triangles: Vec::with_capacity(triangles.len()),
         duplicates: 0,
@@ -69,7 +77,7 @@ pub(crate) fn clean_triangles(vertices: &[Vec3], triangles: &[[u32; 3]], remap: 
         }
         let mut key = w;
         key.sort_unstable();
-        if seen.insert(key) {
+        if seen.insert(key, ()).is_none() {
             out.triangles.push(w);
         } else {
             out.duplicates += 1;

@@ -256,6 +256,53 @@ pub fn prepare(mesh: &ScanMesh, format: MeshFormat) -> Result<PreparedScan, Geom
     })
 }
 
+/// A hash map with [`FastHasher`]: the meshes' maps are keyed by indices and cube coordinates
+/// from a file the user chose, so the standard hasher's resistance to crafted keys buys nothing
+/// and costs most of the preparing time of a large scan.
+pub(crate) type FastMap<K, V> =
+    std::collections::HashMap<K, V, std::hash::BuildHasherDefault<FastHasher>>;
+
+/// A multiply–rotate hasher over 64-bit words (the scheme of rustc's `FxHasher`, written here):
+/// `h ← (rotl(h, 5) ⊕ w) · K` with `K` an odd constant that spreads bits into the high half,
+/// and `rotl(h, 26)` at the end.
+#[derive(Default, Clone, Copy)]
+pub(crate) struct FastHasher(u64);
+
+impl FastHasher {
+    /// An odd 64-bit multiplier with well-mixed bits.
+    const K: u64 = 0x517c_c1b7_2722_0a95;
+
+    fn add(&mut self, word: u64) {
+        self.0 = (self.0.rotate_left(5) ^ word).wrapping_mul(Self::K);
+    }
+}
+
+impl std::hash::Hasher for FastHasher {
+    fn write(&mut self, bytes: &[u8]) {
+        for chunk in bytes.chunks(8) {
+            let mut word = [0u8; 8];
+            word[..chunk.len()].copy_from_slice(chunk);
+            self.add(u64::from_le_bytes(word));
+        }
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.add(u64::from(x));
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.add(x);
+    }
+    fn write_i64(&mut self, x: i64) {
+        self.add(x as u64);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.add(x as u64);
+    }
+    fn finish(&self) -> u64 {
+        // the product's well-mixed high bits brought down to the low bits a table indexes by
+        self.0.rotate_left(26)
+    }
+}
+
 /// The bounding box of points; `None` for none.
 pub(crate) fn bounds(points: impl Iterator<Item = Vec3>) -> Option<(Vec3, Vec3)> {
     points.fold(None, |acc, p| match acc {

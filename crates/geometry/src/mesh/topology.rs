@@ -1,9 +1,9 @@
 //! Bodies, consistent outward winding and open boundaries of a welded, clean mesh (stages 3–5
 //! of [`prepare`](super::prepare)).
 
-use std::collections::{HashMap, VecDeque};
+use std::collections::VecDeque;
 
-use super::{bounds, Body, BoundaryLoop, ScanMesh};
+use super::{bounds, Body, BoundaryLoop, FastMap, ScanMesh};
 use crate::math::{Real, Vec3};
 
 /// No neighbour across a triangle's edge (a boundary or a non-manifold edge).
@@ -94,7 +94,7 @@ fn vertex_roots(mesh: &ScanMesh) -> Vec<u32> {
 
 /// The triangles of each body, bodies by triangle count (most first; ties by first triangle).
 fn group_by_body(body_of_triangle: &[u32]) -> Vec<Vec<u32>> {
-    let mut index_of_root: HashMap<u32, usize> = HashMap::new();
+    let mut index_of_root: FastMap<u32, usize> = FastMap::default();
     let mut groups: Vec<Vec<u32>> = Vec::new();
     for (t, root) in body_of_triangle.iter().enumerate() {
         let g = *index_of_root.entry(*root).or_insert_with(|| {
@@ -216,8 +216,8 @@ fn orient(mesh: &ScanMesh, roots: &[u32], body_of: &[u32], edges: &EdgeTable) ->
 }
 
 /// The mean position of each body's vertices, by body root.
-fn body_centroids(vertices: &[Vec3], roots: &[u32]) -> HashMap<u32, Vec3> {
-    let mut sums: HashMap<u32, (Vec3, usize)> = HashMap::new();
+fn body_centroids(vertices: &[Vec3], roots: &[u32]) -> FastMap<u32, Vec3> {
+    let mut sums: FastMap<u32, (Vec3, usize)> = FastMap::default();
     for (p, r) in vertices.iter().zip(roots) {
         let e = sums.entry(*r).or_insert((Vec3::zeros(), 0));
         e.0 += p;
@@ -257,7 +257,7 @@ fn describe_body(
 
 /// Chain directed boundary edges head to tail into loops. Each edge is walked once.
 fn boundary_loops(vertices: &[Vec3], open: &[(u32, u32)]) -> Vec<BoundaryLoop> {
-    let mut leaving: HashMap<u32, Vec<usize>> = HashMap::new();
+    let mut leaving: FastMap<u32, Vec<usize>> = FastMap::default();
     for (e, (from, _)) in open.iter().enumerate() {
         leaving.entry(*from).or_default().push(e);
     }
