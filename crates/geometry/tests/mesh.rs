@@ -393,6 +393,41 @@ fn a_binary_stl_whose_header_starts_with_solid_reads_as_binary() {
     bytes[..11].copy_from_slice(b"solid scan ");
     let raw = mesh::read_stl(&bytes, LengthUnit::Mm).expect("binary");
     assert_eq!(raw.triangles.len(), 8);
+    // and an ASCII file whose `solid` line has no name
+    let nameless = stl_ascii(&limb_octahedron()).replacen("solid test", "solid", 1);
+    let raw = mesh::read_stl(nameless.as_bytes(), LengthUnit::Mm).expect("ASCII");
+    assert_eq!(raw.triangles.len(), 8);
+}
+
+#[test]
+fn obj_polygons_are_fanned_and_objects_keep_their_own_vertices() {
+    let quad = mesh::read_obj(
+        "v 0 0 0\nv 100 0 0\nv 100 100 0\nv 0 100 0\nf 1 2 3 4\n",
+        LengthUnit::Mm,
+    )
+    .expect("reads");
+    assert_eq!(quad.triangles.len(), 2);
+    // two octahedra as two objects, the second with relative indices
+    let one = limb_octahedron();
+    let mut text = obj(&one);
+    text.push_str("o second\n");
+    for p in &one.vertices {
+        let p = (p + Vec3::new(0.5, 0.0, 0.0)) * MM;
+        text.push_str(&format!("v {} {} {}\n", p.x, p.y, p.z));
+    }
+    for t in &one.triangles {
+        let rel = t.map(|i| i as i64 - 6);
+        text.push_str(&format!("f {} {} {}\n", rel[0], rel[1], rel[2]));
+    }
+    let raw = mesh::read_obj(&text, LengthUnit::Mm).expect("reads");
+    let scan = mesh::prepare(&raw, MeshFormat::Obj).expect("prepares");
+    let counts: Vec<usize> = scan.bodies.iter().map(|b| b.triangles.len()).collect();
+    assert_eq!(counts, [8, 8]);
+    assert!(scan
+        .bodies
+        .iter()
+        .all(|b| b.boundaries.is_empty() && b.flipped == 0));
+    assert!((scan.bodies[1].min_m.x - (0.5 + 0.01 - 0.1)).abs() <= 1e-9);
 }
 
 #[test]

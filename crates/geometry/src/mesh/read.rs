@@ -35,10 +35,14 @@ pub fn read_stl(bytes: &[u8], units: LengthUnit) -> Result<ScanMesh, GeometryErr
                 max: MAX_SCAN_TRIANGLES,
             });
         }
-        // stl_io probes for ASCII by the header's first word: blank it for a binary file.
-        let mut owned = bytes.to_vec();
-        owned.iter_mut().take(5).for_each(|b| *b = b' ');
-        Cow::Owned(owned)
+        if bytes.starts_with(b"solid") {
+            // stl_io probes for ASCII by the header's first word: blank it for a binary file
+            let mut owned = bytes.to_vec();
+            owned.iter_mut().take(5).for_each(|b| *b = b' ');
+            Cow::Owned(owned)
+        } else {
+            Cow::Borrowed(bytes)
+        }
     };
     let mut cursor = Cursor::new(input.as_ref());
     let reader = stl_io::create_stl_reader(&mut cursor).map_err(|e| parse(e.to_string()))?;
