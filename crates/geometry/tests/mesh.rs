@@ -157,6 +157,40 @@ fn a_clean_soup_welds_to_one_closed_outward_body() {
     );
 }
 
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// Copies of a corner within half the weld distance of it weld into one vertex wherever they
+    /// fall against the welding cubes; copies three weld distances apart stay apart.
+    #[test]
+    fn copies_closer_than_the_weld_distance_weld(
+        shift in proptest::array::uniform3(-1.0f64..1.0),
+        offsets in proptest::collection::vec(proptest::array::uniform3(-1.0f64..1.0), 24),
+    ) {
+        use cuff_geometry::math::WELD_M;
+        let mut mesh = limb_octahedron();
+        // move the mesh by a fraction of a welding cube so corners sit anywhere in theirs
+        mesh.vertices.iter_mut().for_each(|p| *p += Vec3::from(shift) * WELD_M);
+        let jitter = |scale: f64| {
+            let mut s = soup(&mesh);
+            for (p, o) in s.vertices.iter_mut().zip(&offsets) {
+                // |o| ≤ √3 in the unit cube: scale keeps every copy within scale·√3·WELD_M
+                *p += Vec3::from(*o) * (scale * WELD_M);
+            }
+            mesh::prepare(&s, MeshFormat::Stl).expect("prepares")
+        };
+        prop_assert_eq!(jitter(0.25).report.welded_vertices, 6);
+        let far = {
+            let mut s = soup(&mesh);
+            for (k, p) in s.vertices.iter_mut().enumerate() {
+                *p += Vec3::new(3.0 * WELD_M * k as f64, 0.0, 0.0);
+            }
+            mesh::prepare(&s, MeshFormat::Stl).expect("prepares")
+        };
+        prop_assert_eq!(far.report.welded_vertices, 24);
+    }
+}
+
 #[test]
 fn a_flipped_triangle_is_turned_back_and_reported() {
     let mut mesh = soup(&limb_octahedron());

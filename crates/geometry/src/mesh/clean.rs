@@ -4,18 +4,38 @@
 use super::FastMap;
 use crate::math::{Real, Vec3, LENGTH_EPS, WELD_M};
 
-/// The welding cube a point falls in: `⌊p / WELD_M⌋` per axis (saturating for huge values,
-/// which only puts far-apart points in one cube, never joins them: the distance is checked).
-fn cube(p: &Vec3) -> [i64; 3] {
-    [p.x, p.y, p.z].map(|x| (x / WELD_M).floor() as i64)
+/// The side of a welding cube (m): twice the weld distance, so that the ball of radius
+/// [`WELD_M`] about a point reaches at most two cubes per axis.
+const CUBE_M: Real = 2.0 * WELD_M;
+/// No further representative in a cube's chain.
+const END: u32 = u32::MAX;
+
+/// The welding cube of a point, `⌊p / CUBE_M⌋` per axis (saturating for huge values, which only
+/// puts far-apart points in one cube, never joins them: the distance is checked), and per axis
+/// the neighbour its weld ball reaches: `−1` if it lies in the lower half of its cube, else `+1`.
+fn cube(p: &Vec3) -> ([i64; 3], [i64; 3]) {
+    let scaled = [p.x, p.y, p.z].map(|x| x / CUBE_M);
+    let c = scaled.map(|x| x.floor() as i64);
+    let side = scaled.map(|x| if x - x.floor() < 0.5 { -1 } else { 1 });
+    (c, side)
+}
+
+/// The 8 cubes a weld ball about a point in cube `c` can reach (`side` from [`cube`]).
+fn reachable_cubes(c: [i64; 3], side: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
+    (0..8).map(move |k: i64| {
+        let step = [k & 1, (k >> 1) & 1, (k >> 2) & 1];
+        [0, 1, 2].map(|a| c[a].saturating_add(step[a] * side[a]))
+    })
 }
 
 /// Weld vertices closer than [`WELD_M`]: the welded positions (first copy wins) and, per input
 /// vertex, its welded index. Bit-identical copies (an STL repeats each corner exactly) are
-/// joined first by a lookup on their bits; only distinct positions search the 27 cubes.
+/// joined first by a lookup on their bits; only distinct positions search the cubes, each cube
+/// a chain of its representatives (`head` per cube, `next` per representative).
 pub(crate) fn weld(vertices: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
     let mut exact: FastMap<[u64; 3], u32> = FastMap::default();
-    let mut cubes: FastMap<[i64; 3], Vec<u32>> = FastMap::default();
+    let mut head: FastMap<[i64; 3], u32> = FastMap::default();
+    let mut next: Vec<u32> = Vec::new();
     let mut welded: Vec<Vec3> = Vec::new();
     let mut remap = Vec::with_capacity(vertices.len());
     for p in vertices {
@@ -24,31 +44,30 @@ pub(crate) fn weld(vertices: &[Vec3]) -> (Vec<Vec3>, Vec<u32>) {
             remap.push(index);
             continue;
         }
-        let c = cube(p);
-        let found = neighbour_cubes(c)
-            .filter_map(|k| cubes.get(&k))
-            .flatten()
-            .copied()
-            .find(|&i| (welded[i as usize] - p).norm() <= WELD_M);
+        let (c, side) = cube(p);
+        let mut found = None;
+        'cubes: for k in reachable_cubes(c, side) {
+            let mut i = head.get(&k).copied().unwrap_or(END);
+            // a chain holds each representative once: at most `welded.len()` steps
+            while i != END {
+                if (welded[i as usize] - p).norm() <= WELD_M {
+                    found = Some(i);
+                    break 'cubes;
+                }
+                i = next[i as usize];
+            }
+        }
         let index = found.unwrap_or_else(|| {
             // at most 3 · MAX_SCAN_TRIANGLES vertices (the readers' cap), within u32
             let i = welded.len() as u32;
             welded.push(*p);
-            cubes.entry(c).or_default().push(i);
+            next.push(head.insert(c, i).unwrap_or(END));
             i
         });
         exact.insert(bits, index);
         remap.push(index);
     }
     (welded, remap)
-}
-
-/// The 27 cubes around and including `c`.
-fn neighbour_cubes(c: [i64; 3]) -> impl Iterator<Item = [i64; 3]> {
-    (0..27).map(move |k: i64| {
-        let d = [k % 3 - 1, (k / 3) % 3 - 1, k / 9 - 1];
-        [0, 1, 2].map(|a| c[a].saturating_add(d[a]))
-    })
 }
 
 /// The triangles that are left, and how many of each kind were dropped.

@@ -17,9 +17,11 @@
 //! metres read as millimetres is 0.25 mm across and the error says `units: M`.
 //!
 //! **Preparing** ([`prepare`]), in stages, each loop over a count fixed before it starts:
-//! 1. *weld* ([`WELD_M`](crate::math::WELD_M)): vertices are hashed into cubes of side `h =
-//!    WELD_M`, `c = ⌊p / h⌋`; a vertex joins the first earlier representative within `h` in its
-//!    cube or the 26 around it, else it becomes one. Order-stable: the first copy's position wins.
+//! 1. *weld* ([`WELD_M`](crate::math::WELD_M) `= h`): a vertex bit-identical to an earlier one
+//!    takes its index; otherwise it is hashed into a cube of side `2h`, `c = ⌊p / 2h⌋`, and joins
+//!    the first earlier representative within `h` in the 8 cubes its ball of radius `h` can reach
+//!    (its own and, per axis, the neighbour on the side of the half it lies in), else it becomes
+//!    one. Order-stable: the first copy's position wins.
 //! 2. *clean*: a triangle with a repeated welded vertex, or whose height over its longest edge
 //!    `|(b − a) × (c − a)| / ℓ_max` is at most [`LENGTH_EPS`](crate::math::LENGTH_EPS), is
 //!    degenerate and dropped; of triangles with the same three vertices (in any order, so either
