@@ -78,31 +78,50 @@ pub(crate) struct Cleaned {
 }
 
 /// Map triangles to welded vertices; drop degenerate ones (a repeated vertex, or a height over
-/// the longest edge of at most [`LENGTH_EPS`]) and repeats of the same vertex set.
+/// the longest edge of at most [`LENGTH_EPS`]) and repeats of the same vertex set: the sorted
+/// vertex triples are sorted with their triangle's index, and in each run of equal triples all
+/// but the first triangle in file order are duplicates. The kept triangles stay in file order.
 pub(crate) fn clean_triangles(vertices: &[Vec3], triangles: &[[u32; 3]], remap: &[u32]) -> Cleaned {
-    let mut seen: FastMap<[u32; 3], ()> = FastMap::default();
-    seen.reserve(triangles.len());
-    let mut out = Cleaned {
-        triangles: Vec::with_capacity(triangles.len()),
-        duplicates: 0,
-        degenerates: 0,
-    };
-    for t in triangles {
-        // the readers checked every index against the vertex count; `remap` has one per vertex
-        let w = t.map(|i| remap.get(i as usize).copied().unwrap_or(0));
-        if is_degenerate(vertices, w) {
-            out.degenerates += 1;
-            continue;
-        }
-        let mut key = w;
-        key.sort_unstable();
-        if seen.insert(key, ()).is_none() {
-            out.triangles.push(w);
-        } else {
-            out.duplicates += 1;
+    // the readers checked every index against the vertex count; `remap` has one per vertex
+    let welded: Vec<[u32; 3]> = triangles
+        .iter()
+        .map(|t| t.map(|i| remap.get(i as usize).copied().unwrap_or(0)))
+        .collect();
+    let mut keep: Vec<bool> = welded
+        .iter()
+        .map(|&w| !is_degenerate(vertices, w))
+        .collect();
+    let degenerates = keep.iter().filter(|k| !**k).count();
+    let mut keys: Vec<([u32; 3], u32)> = welded
+        .iter()
+        .zip(&keep)
+        .enumerate()
+        .filter(|(_, (_, k))| **k)
+        .map(|(i, (w, _))| {
+            let mut key = *w;
+            key.sort_unstable();
+            // triangle count ≤ MAX_SCAN_TRIANGLES, within u32
+            (key, i as u32)
+        })
+        .collect();
+    keys.sort_unstable();
+    let mut duplicates = 0;
+    for run in keys.chunk_by(|a, b| a.0 == b.0) {
+        // sorted by index within the run: the first is the one in file order
+        for &(_, i) in run.iter().skip(1) {
+            keep[i as usize] = false;
+            duplicates += 1;
         }
     }
-    out
+    Cleaned {
+        triangles: welded
+            .into_iter()
+            .zip(keep)
+            .filter_map(|(w, k)| k.then_some(w))
+            .collect(),
+        duplicates,
+        degenerates,
+    }
 }
 
 /// A repeated vertex, or a triangle whose height over its longest edge is at most

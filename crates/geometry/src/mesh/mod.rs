@@ -266,7 +266,8 @@ pub(crate) type FastMap<K, V> =
 
 /// A multiply–rotate hasher over 64-bit words (the scheme of rustc's `FxHasher`, written here):
 /// `h ← (rotl(h, 5) ⊕ w) · K` with `K` an odd constant that spreads bits into the high half,
-/// and `rotl(h, 26)` at the end.
+/// and the splitmix64 finaliser at the end (a multiply alone leaves the low bits, which pick
+/// the bucket, depending on the low input bits only).
 #[derive(Default, Clone, Copy)]
 pub(crate) struct FastHasher(u64);
 
@@ -300,8 +301,12 @@ impl std::hash::Hasher for FastHasher {
         self.add(x as u64);
     }
     fn finish(&self) -> u64 {
-        // the product's well-mixed high bits brought down to the low bits a table indexes by
-        self.0.rotate_left(26)
+        // the splitmix64 finaliser: every input bit reaches the low bits a table indexes by and
+        // the high bits it compares
+        let mut x = self.0;
+        x = (x ^ (x >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+        x = (x ^ (x >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+        x ^ (x >> 31)
     }
 }
 
