@@ -191,6 +191,42 @@ pub enum GeometryError {
         /// The longest limb accepted (m).
         max_m: f64,
     },
+    /// The skin of a scan has no limb axis to fit.
+    #[error("cannot fit a limb axis to the skin of the scan: {why}; give the axis by `Landmarks`")]
+    SkinDegenerate {
+        /// What is wrong with the skin.
+        why: &'static str,
+    },
+    /// The axis landmarks are too close to define an axis.
+    #[error("the distal and proximal landmarks are {} m apart: they must be at least {} m apart (a limb segment's length)", num(*.distance_m), num(*.min_m))]
+    LandmarksTooClose {
+        /// Their distance (m).
+        distance_m: f64,
+        /// The smallest distance accepted (m).
+        min_m: f64,
+    },
+    /// The anterior direction is (nearly) along the limb axis, so it gives no direction around it.
+    #[error("the anterior direction ({}, {}, {}) is {}° from the limb axis: it must be at least {}° from it (give a direction across the limb)", num(.anterior[0]), num(.anterior[1]), num(.anterior[2]), num(*.angle_deg), num(*.min_deg))]
+    AnteriorAlongAxis {
+        /// The anterior direction given (scan coordinates).
+        anterior: [f64; 3],
+        /// Its angle to the axis (degrees; NaN if it is zero or not finite).
+        angle_deg: f64,
+        /// The smallest angle accepted (degrees).
+        min_deg: f64,
+    },
+    /// A crop along the limb axis keeps none of the skin.
+    #[error("the crop from {} m to {} m along the limb axis keeps none of the skin, which spans {} m to {} m from the frame's origin", num(*.from_m), num(*.to_m), num(*.skin_from_m), num(*.skin_to_m))]
+    CropEmpty {
+        /// The crop's start (m from the origin along `z`).
+        from_m: f64,
+        /// The crop's end (m).
+        to_m: f64,
+        /// The lowest skin triangle centroid (m).
+        skin_from_m: f64,
+        /// The highest skin triangle centroid (m).
+        skin_to_m: f64,
+    },
 }
 
 /// ` at line N` when the line is known.

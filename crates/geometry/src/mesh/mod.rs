@@ -39,14 +39,19 @@
 //! 5. *holes*: edges used by one triangle only are chained head to tail into boundary loops;
 //!    each is reported with its edge count, length and centre (the length-weighted mean of its
 //!    edge midpoints). An open scan (the proximal cut of a limb) is one large loop.
+//!
+//! **Frame** ([`frame`]): the segment frame of the skin ([`SegmentFrame::fit`], fitted or through
+//! landmarks, `x` toward a given anterior) and a crop of the skin along its axis.
 
 mod clean;
+pub mod frame;
 mod read;
 mod topology;
 
 use crate::math::{Real, Vec3};
 use crate::GeometryError;
 
+pub use frame::{Axis, SegmentFrame};
 pub use read::{read_obj, read_ply, read_stl};
 
 /// The most triangles a scan may have (2²⁴ ≈ 16.8 million): far above a limb scan (10⁵–10⁶) and
