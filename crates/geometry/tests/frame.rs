@@ -291,3 +291,37 @@ fn openlimb_mean_limb_frame_is_the_one_its_readme_gives() {
     let err = frame.crop(&scan, 0.4, 0.5).expect_err("above the limb");
     assert!(matches!(err, GeometryError::CropEmpty { .. }), "{err:?}");
 }
+
+#[test]
+fn a_hole_in_the_skin_does_not_pull_the_axis() {
+    let rotation = Rotation3::from_axis_angle(&Unit::new_normalize(Vec3::new(0.3, -1.0, 0.4)), 1.1);
+    let shift = Vec3::new(0.12, -0.3, 0.05);
+    let mut tube = tapered_tube(|p| rotation * p + shift);
+    // a hole 8 rings tall (60 mm) and an eighth of the way round, on the +x side
+    let around = 64;
+    tube.triangles = tube
+        .triangles
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| {
+            let (ring, j) = (i / 2 / around, i / 2 % around);
+            !((16..24).contains(&ring) && (j < 4 || j >= around - 4))
+        })
+        .map(|(_, t)| *t)
+        .collect();
+    let scan = prepared(&tube);
+    assert_eq!(
+        scan.skin().expect("a skin").boundaries.len(),
+        3,
+        "two ends and the hole"
+    );
+    let frame = SegmentFrame::fit(&scan, Axis::Auto, rotation * Vec3::x()).expect("a frame");
+    let z = rotation * Vec3::z();
+    eprintln!("axis with a hole: {:.4}°", angle_deg(frame.z, z));
+    assert!(angle_deg(frame.z, z) < AXIS_TOL_DEG, "z {:?}", frame.z);
+    assert!(
+        (frame.origin - shift).norm() < ORIGIN_TOL_M,
+        "origin {:?}",
+        frame.origin - shift
+    );
+}

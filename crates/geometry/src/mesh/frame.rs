@@ -15,7 +15,9 @@
 //!    left out at each end, where the cut and the distal cap make partial sections). Each
 //!    triangle crossing a plane gives one segment of the section's outline; the section's
 //!    centroid `cₖ` is the length-weighted mean of the segment midpoints, its perimeter `Lₖ` their
-//!    summed length. The least-squares line `c(t) = a + b·t` through the `(tₖ, cₖ)`,
+//!    summed length. A section is *closed* when every edge it crosses is crossed by exactly two
+//!    of its triangles; sections that are not (through a hole, or the oblique cut of a scan)
+//!    are left out when at least 3 closed ones remain. The least-squares line `c(t) = a + b·t` through the `(tₖ, cₖ)`,
 //!    `b = Σ (tₖ − t̄)(cₖ − c̄) / Σ (tₖ − t̄)²`, gives the refined axis `z ← b / |b|` through
 //!    `a + b·t̄`. At most [`REFINE_ITERATIONS`] passes, stopping early when `z` turns by less than
 //!    [`ANGLE_EPS`]. Fewer than 3 non-empty sections is [`GeometryError::SkinDegenerate`].
@@ -192,6 +194,9 @@ fn auto_axis(scan: &PreparedScan, skin: &Body) -> Result<(Vec3, Vec3), GeometryE
     let mut sections = Vec::new();
     for _ in 0..REFINE_ITERATIONS {
         sections = slice(scan, skin, point, z);
+        if sections.iter().filter(|s| s.closed).count() >= 3 {
+            sections.retain(|s| s.closed);
+        }
         let (p, b) = centre_line(&sections).ok_or(GeometryError::SkinDegenerate {
             why: "fewer than 3 of its cross-sections along the principal axis have an outline",
         })?;
@@ -262,6 +267,8 @@ struct Section {
     centroid: Vec3,
     /// The length of its outline (m).
     perimeter_m: Real,
+    /// Whether its outline closes (every crossed edge shared by two crossing triangles).
+    closed: bool,
 }
 
 /// The non-empty cross-sections of the skin normal to `z` through `point` (module docs, step 2).
@@ -276,7 +283,9 @@ fn slice(scan: &PreparedScan, skin: &Body, point: Vec3, z: Vec3) -> Vec<Section>
     let step = (1.0 - 2.0 * END_MARGIN) * length / (SECTIONS - 1) as Real;
     let heights: Vec<Real> = (0..SECTIONS).map(|k| first + step * k as Real).collect();
     let mut sums = vec![(Vec3::zeros(), 0.0); SECTIONS];
+    let mut crossed: Vec<Vec<(u32, u32)>> = vec![Vec::new(); SECTIONS];
     for &t in &skin.triangles {
+        let index = scan.mesh.triangles[t as usize];
         let corners = triangle(scan, t);
         let h = corners.map(|v| (v - point).dot(&z));
         let (tlo, thi) = (h[0].min(h[1]).min(h[2]), h[0].max(h[1]).max(h[2]));
@@ -292,6 +301,7 @@ fn slice(scan: &PreparedScan, skin: &Body, point: Vec3, z: Vec3) -> Vec<Section>
                     let f = (s - h[i]) / (h[j] - h[i]);
                     ends[n] = corners[i] + (corners[j] - corners[i]) * f;
                     n += 1;
+                    crossed[k].push((index[i].min(index[j]), index[i].max(index[j])));
                 }
             }
             if n == 2 {
@@ -304,13 +314,26 @@ fn slice(scan: &PreparedScan, skin: &Body, point: Vec3, z: Vec3) -> Vec<Section>
     heights
         .iter()
         .zip(sums)
-        .filter(|(_, (_, len))| *len > LENGTH_EPS)
-        .map(|(&height_m, (weighted, len))| Section {
+        .zip(crossed)
+        .filter(|((_, (_, len)), _)| *len > LENGTH_EPS)
+        .map(|((&height_m, (weighted, len)), edges)| Section {
             height_m,
             centroid: weighted / len,
             perimeter_m: len,
+            closed: every_edge_twice(edges),
         })
         .collect()
+}
+
+/// Whether every crossed edge of a section is crossed by exactly two triangles: its outline
+/// closes (no hole, no open cut, no non-manifold edge on it).
+fn every_edge_twice(mut edges: Vec<(u32, u32)>) -> bool {
+    edges.sort_unstable();
+    edges.len() % 2 == 0
+        && edges
+            .chunks(2)
+            .enumerate()
+            .all(|(i, pair)| pair[0] == pair[1] && edges.get(2 * i + 2) != Some(&pair[0]))
 }
 
 /// The least-squares line `c(t) = a + b·t` through the section centroids: a point of it (at the
