@@ -329,7 +329,7 @@ fn slice(scan: &PreparedScan, skin: &Body, point: Vec3, z: Vec3) -> Vec<Section>
 /// closes (no hole, no open cut, no non-manifold edge on it).
 fn every_edge_twice(mut edges: Vec<(u32, u32)>) -> bool {
     edges.sort_unstable();
-    edges.len() % 2 == 0
+    edges.len().is_multiple_of(2)
         && edges
             .chunks(2)
             .enumerate()
