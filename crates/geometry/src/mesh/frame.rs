@@ -24,7 +24,8 @@
 //! 3. *Sign.* Auto has no landmark, so the sign of `z` comes from the shape: the distal end of a
 //!    limb segment is the narrower one (a shank narrows toward the ankle, a residual limb ends in
 //!    its distal cap). `z` points from the third of the sections with the smaller mean perimeter
-//!    to the third with the larger one.
+//!    to the third with the larger one. A scan that still has the foot on it is wider at its
+//!    distal end (and its principal axis is pulled toward the foot): give it `Landmarks`.
 //! 4. *Origin.* On the axis, at the distal end of the skin: `o = p₀ + z·min_v (v − p₀)·z` over the
 //!    skin's vertices, `p₀` a point of the fitted line.
 //!
