@@ -2,6 +2,8 @@
 //! poses, the shipped OpenLimbTT mean limb against the frame its README gives, landmarks, crops
 //! and each error.
 
+mod common;
+use common::octahedron;
 use cuff_geometry::math::Vec3;
 use cuff_geometry::mesh::{
     self, Axis, LengthUnit, MeshFormat, PreparedScan, ScanMesh, SegmentFrame,
@@ -159,28 +161,7 @@ fn an_anterior_along_the_axis_is_an_error() {
 fn a_skin_without_an_axis_is_an_error() {
     // a closed octahedron is as wide as it is long
     let r = 0.05;
-    let v = vec![
-        Vec3::new(r, 0.0, 0.0),
-        Vec3::new(-r, 0.0, 0.0),
-        Vec3::new(0.0, r, 0.0),
-        Vec3::new(0.0, -r, 0.0),
-        Vec3::new(0.0, 0.0, r),
-        Vec3::new(0.0, 0.0, -r),
-    ];
-    let triangles = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    let scan = prepared(&ScanMesh {
-        vertices: v,
-        triangles,
-    });
+    let scan = prepared(&octahedron(r, Vec3::zeros()));
     let err = SegmentFrame::fit(&scan, Axis::Auto, Vec3::x()).expect_err("no axis");
     assert!(
         matches!(err, GeometryError::SkinDegenerate { .. }),

@@ -2,6 +2,8 @@
 //! in its README, one synthetic mesh per defect, the three formats against each other, and a
 //! fuzz of truncated and mutated files (no panic: only `Ok` or a `GeometryError`).
 
+mod common;
+use common::octahedron;
 use cuff_geometry::math::Vec3;
 use cuff_geometry::mesh::{self, LengthUnit, MeshFormat, PreparedScan, ScanMesh};
 use cuff_geometry::GeometryError;
@@ -63,33 +65,6 @@ fn openlimb_mean_limb_has_five_bodies_and_an_open_skin() {
 
 // ---------------------------------------------------------------------------------------------
 // synthetic meshes
-
-/// A closed octahedron of radius `r` (m) about `c`, outward counter-clockwise: 6 vertices, 8
-/// triangles.
-fn octahedron(r: f64, c: Vec3) -> ScanMesh {
-    let vertices = vec![
-        c + Vec3::new(r, 0.0, 0.0),
-        c + Vec3::new(-r, 0.0, 0.0),
-        c + Vec3::new(0.0, r, 0.0),
-        c + Vec3::new(0.0, -r, 0.0),
-        c + Vec3::new(0.0, 0.0, r),
-        c + Vec3::new(0.0, 0.0, -r),
-    ];
-    let triangles = vec![
-        [0, 2, 4],
-        [2, 1, 4],
-        [1, 3, 4],
-        [3, 0, 4],
-        [2, 0, 5],
-        [1, 2, 5],
-        [3, 1, 5],
-        [0, 3, 5],
-    ];
-    ScanMesh {
-        vertices,
-        triangles,
-    }
-}
 
 /// The limb-sized test octahedron: 0.2 m across.
 fn limb_octahedron() -> ScanMesh {
