@@ -205,8 +205,8 @@ impl StressStrainLaw {
             return 0.0;
         }
         let limit = self.strain_limit();
-        let mut lo = 0.0;
-        let mut hi = if limit.is_finite() {
+        let lo = 0.0;
+        let hi = if limit.is_finite() {
             limit
         } else {
             let mut h = stress_pa / self.tangent(0.0);
@@ -218,28 +218,14 @@ impl StressStrainLaw {
             }
             h
         };
-        let mut e = 0.5 * (lo + hi);
-        for _ in 0..INVERSE_ITERATIONS {
-            let f = self.stress(e) - stress_pa;
-            if f.abs() <= STRAIN_RESIDUAL_REL * stress_pa {
-                return e;
-            }
-            if f > 0.0 {
-                hi = e;
-            } else {
-                lo = e;
-            }
-            let newton = e - f / self.tangent(e);
-            e = if newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            if (hi - lo) < STRAIN_BRACKET_REL * hi {
-                break;
-            }
-        }
-        e
+        let tol = (STRAIN_RESIDUAL_REL, STRAIN_BRACKET_REL);
+        newton_in_bracket(
+            (lo, hi),
+            stress_pa,
+            |e| self.stress(e),
+            |e| self.tangent(e),
+            tol,
+        )
     }
 }
 
@@ -330,28 +316,14 @@ impl SeriesStack {
             lo = hi;
             hi *= 2.0;
         }
-        let mut p = 0.5 * (lo + hi);
-        for _ in 0..INVERSE_ITERATIONS {
-            let f = self.deflection(p) - w;
-            if f.abs() <= DEFLECTION_RESIDUAL_REL * w {
-                return p;
-            }
-            if f > 0.0 {
-                hi = p;
-            } else {
-                lo = p;
-            }
-            let newton = p - f / self.compliance(p);
-            p = if newton > lo && newton < hi {
-                newton
-            } else {
-                0.5 * (lo + hi)
-            };
-            if (hi - lo) < PRESSURE_BRACKET_REL * hi {
-                break;
-            }
-        }
-        p
+        let tol = (DEFLECTION_RESIDUAL_REL, PRESSURE_BRACKET_REL);
+        newton_in_bracket(
+            (lo, hi),
+            w,
+            |p| self.deflection(p),
+            |p| self.compliance(p),
+            tol,
+        )
     }
 
     /// Tangent stiffness `dp/dw` at deflection `w` [Pa/m].
@@ -371,6 +343,41 @@ impl SeriesStack {
             .map(|(x, wt)| 0.5 * w * wt * self.pressure_at(0.5 * w * (x + 1.0)))
             .sum()
     }
+}
+
+/// Solve `value(x) = target` for `x` in the bracket `(lo, hi)` (`value` increasing, `slope` its
+/// derivative) by Newton's method safeguarded by bisection: a Newton step that leaves the
+/// bracket is replaced by the midpoint. Stops when `|value − target| ≤ residual_rel · target`,
+/// when the bracket is narrower than `bracket_rel · hi`, or after [`INVERSE_ITERATIONS`].
+fn newton_in_bracket(
+    (mut lo, mut hi): (f64, f64),
+    target: f64,
+    value: impl Fn(f64) -> f64,
+    slope: impl Fn(f64) -> f64,
+    (residual_rel, bracket_rel): (f64, f64),
+) -> f64 {
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..INVERSE_ITERATIONS {
+        let f = value(x) - target;
+        if f.abs() <= residual_rel * target {
+            return x;
+        }
+        if f > 0.0 {
+            hi = x;
+        } else {
+            lo = x;
+        }
+        let newton = x - f / slope(x);
+        x = if newton > lo && newton < hi {
+            newton
+        } else {
+            0.5 * (lo + hi)
+        };
+        if (hi - lo) < bracket_rel * hi {
+            break;
+        }
+    }
+    x
 }
 
 #[cfg(test)]
