@@ -227,6 +227,40 @@ pub enum GeometryError {
         /// The highest skin triangle centroid (m).
         skin_to_m: f64,
     },
+    /// The skin is not star-shaped about the segment axis at a place: a ray from the axis
+    /// enters the skin, or leaves it and meets it again, so `r(θ, z)` is not one radius.
+    #[error("the skin is not star-shaped about the limb axis at height {:.1} mm, angle {:.1}°: {why} (crop the scan to the segment, or give the axis by `Landmarks`)", .z_m * 1e3, .theta_deg)]
+    ScanNotStarShaped {
+        /// Height along the segment axis (m, in the limb's `z`).
+        z_m: f64,
+        /// Angle round the axis from anterior (`x`) toward `y` (degrees).
+        theta_deg: f64,
+        /// What the ray found.
+        why: String,
+    },
+    /// A hole of the scan (no skin along rays from the axis) is too large to bridge where a
+    /// cuff lies on it.
+    #[error("the scan has a hole of {:.1} mm under the cuff, at heights {:.1} to {:.1} mm and angles {:.0}° to {:.0}° (holes up to {:.1} mm are bridged): rescan that area or move the cuff", .size_m * 1e3, .z_from_m * 1e3, .z_to_m * 1e3, .theta_from_deg, .theta_to_deg, .max_bridge_m * 1e3)]
+    ScanHoleUnderCuff {
+        /// The hole's size: the larger of its arc length and its axial extent (m).
+        size_m: f64,
+        /// Its lowest height (m).
+        z_from_m: f64,
+        /// Its highest height (m).
+        z_to_m: f64,
+        /// Its first angle (degrees, counter-clockwise from anterior).
+        theta_from_deg: f64,
+        /// Its last angle (degrees).
+        theta_to_deg: f64,
+        /// The largest hole bridged (m).
+        max_bridge_m: f64,
+    },
+    /// A scan's ray-cast index could not be built.
+    #[error("the scanned skin cannot be indexed for ray casts: {why}")]
+    ScanIndex {
+        /// What the mesh library reported.
+        why: String,
+    },
 }
 
 /// ` at line N` when the line is known.

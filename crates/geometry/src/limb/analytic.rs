@@ -1,5 +1,5 @@
-//! The analytic limb: a generalised cylinder about the segment's `z` axis (used through the
-//! re-exports in [`crate::limb`]).
+//! The analytic limb: a generalised cylinder about the segment's `z` axis (one kind of
+//! [`LimbSurface`](crate::limb::LimbSurface)).
 //!
 //! Each axial station gives an elliptical cross-section with semi-axes `a` (along `x`, anterior)
 //! and `b` (along `y`); a circle is `a = b`. Between stations the semi-axes are interpolated
@@ -30,7 +30,7 @@
 //! and `∂t₁/∂Pz = ∂t₁/∂a · a'(z) + ∂t₁/∂b · b'(z)` through the interpolation.
 //!
 //! ## Accepted inputs
-//! [`LimbSurface::new`] is the last line of defence behind scene validation: it accepts a limb
+//! [`AnalyticLimb::new`] is the last line of defence behind scene validation: it accepts a limb
 //! length and semi-axes in `[MIN_LIMB_FEATURE_M, MAX_LIMB_SIZE_M]` = [1 µm, 10 m], axial
 //! positions in `[−10, 10]` m and stations at least 1 µm apart. A human limb measures
 //! centimetres to decimetres, so these bounds reject only typos (a radius of 10³⁰⁵ m), and they
@@ -38,7 +38,7 @@
 //! `|da/dz| ≤ 10⁷`.
 
 use crate::error::GeometryError;
-use crate::limb::RayGap;
+use crate::limb::{PolarRadius, RayGap};
 use crate::math::{Real, Vec2, Vec3};
 
 /// The largest limb dimension accepted (m): length, semi-axis or `|z|` of a station.
@@ -96,9 +96,9 @@ impl Section {
     }
 }
 
-/// What a gap query needs of the point alone (see [`LimbSurface::point_query`]).
+/// What a gap query needs of the point alone (see [`AnalyticLimb::point_query`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PointQuery {
+pub struct AnalyticQuery {
     /// Cross-section at the point's height.
     pub sec: Section,
     /// `a²` (m²).
@@ -111,8 +111,8 @@ pub struct PointQuery {
 
 /// A limb surface built from validated stations.
 #[derive(Debug, Clone, PartialEq)]
-pub struct LimbSurface {
-    /// Non-empty, strictly increasing in `z` (checked by [`LimbSurface::new`]).
+pub struct AnalyticLimb {
+    /// Non-empty, strictly increasing in `z` (checked by [`AnalyticLimb::new`]).
     stations: Vec<Station>,
     length_m: Real,
     /// Per interval between stations: `(a'(z), b'(z))`, so a section needs no division;
@@ -156,7 +156,7 @@ fn check_station(index: usize, s: &Station) -> Result<(), GeometryError> {
     Ok(())
 }
 
-impl LimbSurface {
+impl AnalyticLimb {
     /// A limb of length `length_m` through `stations` (strictly increasing in `z`). Rejects, with
     /// the value and its valid range, anything outside the module's *Accepted inputs*.
     pub fn new(length_m: Real, stations: Vec<Station>) -> Result<Self, GeometryError> {
@@ -193,7 +193,7 @@ impl LimbSurface {
                 ((w[1].a_m - w[0].a_m) / dz, (w[1].b_m - w[0].b_m) / dz)
             })
             .collect();
-        Ok(LimbSurface {
+        Ok(AnalyticLimb {
             stations,
             length_m,
             slopes,
@@ -258,6 +258,23 @@ impl LimbSurface {
         r
     }
 
+    /// Distance from the axis to the surface in direction `theta` at height `z`, with its
+    /// derivatives: `ρ = a b / √D`, `D = (b cos θ)² + (a sin θ)²`,
+    /// `∂ρ/∂θ = −a b (a² − b²) sin θ cos θ / D^{3/2}`,
+    /// `∂ρ/∂z = (b³ cos² θ · a' + a³ sin² θ · b') / D^{3/2}`.
+    pub fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
+        let sec = self.section_at(z);
+        let (a, b) = (sec.a_m, sec.b_m);
+        let (s, c) = theta.sin_cos();
+        let d = (b * c).powi(2) + (a * s).powi(2);
+        let d32 = d * d.sqrt();
+        PolarRadius {
+            r_m: a * b / d.sqrt(),
+            dr_dtheta_m: -a * b * (a * a - b * b) * s * c / d32,
+            dr_dz: (b.powi(3) * c * c * sec.da_dz + a.powi(3) * s * s * sec.db_dz) / d32,
+        }
+    }
+
     /// Analytic gap from the limb-frame point `p` along the limb-frame direction `n` (see the
     /// module docs). `None` when the ray cannot reach the limb.
     pub fn ray_gap(&self, p: &Vec3, n: &Vec3) -> Option<RayGap> {
@@ -265,16 +282,16 @@ impl LimbSurface {
     }
 
     /// The part of a gap query that depends on the point alone: its cross-section, `a²`, `b²`
-    /// and `C' = a² b² (F(P) − 1)` (see [`PointQuery`]). A ray from `P` overlaps the limb
+    /// and `C' = a² b² (F(P) − 1)` (see [`AnalyticQuery`]). A ray from `P` overlaps the limb
     /// (`t₁ < 0`) **iff `C' < 0`**, whatever its direction: `t₁ t₂ = C' / A'` with `A' > 0`, so
     /// the roots have opposite signs exactly when `P` is inside the section (and then
     /// `D' > 0`). The fast paths test `C'` (no division) before paying for the root and its
     /// derivatives.
     #[inline]
-    pub fn point_query(&self, p: &Vec3) -> PointQuery {
+    pub fn point_query(&self, p: &Vec3) -> AnalyticQuery {
         let sec = self.section_at(p.z);
         let (a2, b2) = (sec.a_m * sec.a_m, sec.b_m * sec.b_m);
-        PointQuery {
+        AnalyticQuery {
             qc: p.x * p.x * b2 + p.y * p.y * a2 - a2 * b2,
             sec,
             a2,
@@ -282,7 +299,7 @@ impl LimbSurface {
         }
     }
 
-    /// [`Self::ray_gap`] from a [`PointQuery`] of the same `p`, on the quadratic scaled by
+    /// [`Self::ray_gap`] from an [`AnalyticQuery`] of the same `p`, on the quadratic scaled by
     /// `a² b² > 0` (same roots, no division in its coefficients):
     ///
     /// ```text
@@ -293,8 +310,8 @@ impl LimbSurface {
     /// ```
     /// (the last two are the module's `−2Qx²/(a³√D)`, `−2Qy²/(b³√D)` with `Q` on the ellipse).
     #[inline]
-    pub fn ray_gap_at(&self, pq: &PointQuery, p: &Vec3, n: &Vec3) -> Option<RayGap> {
-        let PointQuery { sec, a2, b2, qc } = *pq;
+    pub fn ray_gap_at(&self, pq: &AnalyticQuery, p: &Vec3, n: &Vec3) -> Option<RayGap> {
+        let AnalyticQuery { sec, a2, b2, qc } = *pq;
         let qa = n.x * n.x * b2 + n.y * n.y * a2;
         if qa <= 0.0 {
             return None;
@@ -367,8 +384,8 @@ mod tests {
     use super::*;
     use crate::math::REL_EPS;
 
-    fn cone() -> LimbSurface {
-        LimbSurface::new(
+    fn cone() -> AnalyticLimb {
+        AnalyticLimb::new(
             0.4,
             vec![
                 Station {
@@ -393,7 +410,7 @@ mod tests {
 
     #[test]
     fn circle_gap_is_distance_to_surface() {
-        let limb = LimbSurface::new(
+        let limb = AnalyticLimb::new(
             0.1,
             vec![Station {
                 z_m: 0.0,
@@ -502,8 +519,8 @@ mod tests {
         );
     }
 
-    fn one_station(a_m: Real, b_m: Real, z_m: Real) -> Result<LimbSurface, GeometryError> {
-        LimbSurface::new(0.4, vec![Station { z_m, a_m, b_m }])
+    fn one_station(a_m: Real, b_m: Real, z_m: Real) -> Result<AnalyticLimb, GeometryError> {
+        AnalyticLimb::new(0.4, vec![Station { z_m, a_m, b_m }])
     }
 
     /// Issue 12: a station radius of 10³⁰⁸ mm used to build a limb whose queries produced NaN
@@ -512,7 +529,7 @@ mod tests {
     #[test]
     fn absurd_station_radius_is_rejected_with_value_and_range() {
         let absurd = 1e308 * 1e-3;
-        let err = LimbSurface::new(
+        let err = AnalyticLimb::new(
             0.4,
             vec![
                 Station {
@@ -550,7 +567,7 @@ mod tests {
         for v in [f64::NAN, f64::INFINITY, -1.0, 0.0, 1e-7, 10.5, f64::MAX] {
             assert!(one_station(v, 0.05, 0.0).is_err(), "a = {v}");
             assert!(one_station(0.05, v, 0.0).is_err(), "b = {v}");
-            assert!(LimbSurface::new(
+            assert!(AnalyticLimb::new(
                 v,
                 vec![Station {
                     z_m: 0.0,
@@ -572,13 +589,13 @@ mod tests {
             b_m: 0.05,
         };
         for dz in [0.0, -0.01, 0.5e-6] {
-            let err = LimbSurface::new(0.4, vec![st(0.1), st(0.1 + dz)]).expect_err("order");
+            let err = AnalyticLimb::new(0.4, vec![st(0.1), st(0.1 + dz)]).expect_err("order");
             assert!(
                 matches!(err, GeometryError::StationOrder { index: 1, .. }),
                 "{err}"
             );
         }
-        assert!(LimbSurface::new(0.4, vec![]).is_err());
+        assert!(AnalyticLimb::new(0.4, vec![]).is_err());
     }
 
     /// The interpolation indexes `stations[hi − 1]`; the comment in `section_at` proves
@@ -629,7 +646,7 @@ mod tests {
                     Station { z_m, a_m, b_m }
                 })
                 .collect();
-            let limb = LimbSurface::new(1.0, stations.clone()).expect("accepted");
+            let limb = AnalyticLimb::new(1.0, stations.clone()).expect("accepted");
             let s = limb.section_at(z);
             let lo = stations.iter().map(|s| s.a_m).fold(f64::INFINITY, f64::min);
             let hi = stations.iter().map(|s| s.a_m).fold(0.0, f64::max);

@@ -103,7 +103,7 @@ fn chunk(
         *p_out = 0.0;
         let p_l = pose.point_to_limb(&cell.centre);
         let pq = limb.point_query(&p_l);
-        if pq.qc >= 0.0 || pq.qc.is_nan() {
+        if pq.qc() >= 0.0 || pq.qc().is_nan() {
             continue; // outside the section: δ ≤ 0, no pressure, no Jacobian term
         }
         let n_l = pose.dir_to_limb(&cell.normal);
