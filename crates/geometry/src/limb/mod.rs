@@ -69,7 +69,7 @@ pub enum LimbSurface {
     /// Elliptical stations, linearly interpolated.
     Analytic(AnalyticLimb),
     /// A scanned skin's polar height field.
-    Scan(Box<ScanLimb>),
+    Scan(std::sync::Arc<ScanLimb>),
 }
 
 /// What a gap query needs of the point alone, per kind (see [`LimbSurface::point_query`]).
