@@ -455,7 +455,10 @@ fn parameter_kind(
             lower_mm, upper_mm, ..
         } => {
             let b = (*lower_mm, *upper_mm);
-            ck.bounds(f, "mm", b, Range::open(0.0, base.limb.length_mm))?;
+            // a scanned limb's length is only known once loaded: the scene's own check then
+            // refuses a cuff wider than its crop
+            let length_mm = base.limb.length_mm().unwrap_or(f64::INFINITY);
+            ck.bounds(f, "mm", b, Range::open(0.0, length_mm))?;
             let (lower_mm, upper_mm) = b;
             (
                 ParamKind::Width { lower_mm, upper_mm },

@@ -83,17 +83,87 @@ pub struct SensorFile {
     pub col_spacing_mm: f64,
 }
 
-/// The limb segment: a generalised cylinder along `z` through its cross-sections.
+/// The limb segment: `Limb(..)`, a generalised cylinder along `z` through its cross-sections,
+/// or `Scan(..)`, a scanned skin read from a mesh file.
 #[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Limb")]
-pub struct LimbFile {
-    /// Segment length along `z` from 0.
-    pub length_mm: f64,
-    /// Cross-sections in increasing `axial_mm`, at least one.
-    pub sections: Vec<SectionFile>,
-    /// A soft-tissue layer in series with every cuff's foam.
-    #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub tissue: Option<LayerFile>,
+#[serde(deny_unknown_fields)]
+pub enum LimbFile {
+    /// A generalised cylinder along `z` through its cross-sections.
+    Limb {
+        /// Segment length along `z` from 0.
+        length_mm: f64,
+        /// Cross-sections in increasing `axial_mm`, at least one.
+        sections: Vec<SectionFile>,
+        /// A soft-tissue layer in series with every cuff's foam.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tissue: Option<LayerFile>,
+    },
+    /// A scanned limb: its largest body is the skin (the rest are reported).
+    Scan {
+        /// The mesh (STL, OBJ or PLY, by its extension), relative to the scene file.
+        file: String,
+        /// The length unit of the file's coordinates.
+        units: UnitsFile,
+        /// A direction toward the front of the limb, in the file's coordinates (any length;
+        /// projected normal to the axis).
+        anterior: (f64, f64, f64),
+        /// How the segment axis is found (default `Auto`).
+        #[serde(default)]
+        axis: AxisFile,
+        /// The part of the skin that is the segment, `(from, to)` in mm along the axis from
+        /// the distal landmark (`Landmarks`) or the skin's distal end (`Auto`); default the
+        /// whole skin.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        crop_mm: Option<(f64, f64)>,
+        /// A soft-tissue layer in series with every cuff's foam.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        tissue: Option<LayerFile>,
+    },
+}
+
+impl LimbFile {
+    /// The analytic limb's written length (mm); `None` for a scan (its length comes from the
+    /// file and the crop).
+    pub fn length_mm(&self) -> Option<f64> {
+        match self {
+            LimbFile::Limb { length_mm, .. } => Some(*length_mm),
+            LimbFile::Scan { .. } => None,
+        }
+    }
+
+    /// The tissue layer, of either kind of limb.
+    pub fn tissue(&self) -> Option<&LayerFile> {
+        match self {
+            LimbFile::Limb { tissue, .. } | LimbFile::Scan { tissue, .. } => tissue.as_ref(),
+        }
+    }
+}
+
+/// The length unit of a scan file's coordinates.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
+pub enum UnitsFile {
+    /// Millimetres.
+    Mm,
+    /// Metres.
+    M,
+    /// Inches.
+    In,
+}
+
+/// How a scan's segment axis is found.
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize, Default)]
+#[serde(deny_unknown_fields)]
+pub enum AxisFile {
+    /// The principal axis of the skin through its section centroids, from its narrower end.
+    #[default]
+    Auto,
+    /// Through two landmarks in the file's coordinates (mm), e.g. ankle and knee centres.
+    Landmarks {
+        /// The distal landmark; the cuffs' `axial_mm` count from it.
+        distal_mm: (f64, f64, f64),
+        /// The proximal landmark.
+        proximal_mm: (f64, f64, f64),
+    },
 }
 
 /// One cross-section: `radius_mm` (circle) or `semi_axes_mm: (x, y)` (ellipse).

@@ -57,16 +57,9 @@ pub(crate) fn validate_cuff(
     } = validate_shell(ck, &f, c)?;
     let z0 = c.axial_mm - 0.5 * c.width_mm;
     let z1 = c.axial_mm + 0.5 * c.width_mm;
-    if !(c.axial_mm.is_finite() && z0 >= 0.0 && z1 <= limb.length_mm) {
-        return Err(ck.err(
-            format!("{f}.axial_mm"),
-            c.axial_mm,
-            format!(
-                "the cuff ({z0} to {z1} mm) must lie on the limb segment [0, {}] mm",
-                limb.length_mm
-            ),
-        ));
-    }
+    let half_wrap = 0.5 * wrap_deg.to_radians();
+    let facing = facing_deg.to_radians();
+    limb.check_cuff_span(ck, &f, c.axial_mm, (z0, z1), (facing - half_wrap, facing + half_wrap))?;
     let model = c.model.or(raw.model).unwrap_or_default();
     let foam = validate_foam(ck, &f, c, limb, model)?;
     let foam_thickness_m = foam.layers.thickness_m();
@@ -325,7 +318,7 @@ mod tests {
     fn a_nonlinear_foam_on_an_elastic_rung_is_refused() {
         let (raw, scene) = fixture::scene();
         let ck = Check { file: "t.ron" };
-        let limb = crate::scene::validate::limb::validate_limb(&ck, &raw.limb).expect("limb");
+        let limb = crate::scene::validate::limb::validate_limb(&ck, &raw.limb, None).expect("limb");
         let mut c = raw.cuffs[0].clone();
         c.foam[0].law = Some(crate::scene::file::LawFile::Densifying {
             densification_strain: 0.8,

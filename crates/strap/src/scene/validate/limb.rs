@@ -1,11 +1,13 @@
-//! The limb: its length, its cross-sections (circles or ellipses) in increasing axial order,
-//! and its optional soft-tissue layer.
+//! The limb: an analytic one (its length, its cross-sections — circles or ellipses — in
+//! increasing axial order) or a scan loaded by [`super::scan`], and its optional soft-tissue
+//! layer; and the check that a cuff lies on it.
 
 use super::check::Check;
 use super::layer::{validate_law, validate_layer};
 use super::{LIMB_LENGTH_MM, LIMB_RADIUS_MM};
 use crate::error::SceneError;
-use crate::scene::file::LimbFile;
+use super::scan::{key_of, LoadedScan};
+use crate::scene::file::{LayerFile, LimbFile, SectionFile};
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;
 use cuff_geometry::limb::{LimbSurface, Station};
@@ -19,30 +21,113 @@ pub(crate) struct LimbSpec {
     pub(crate) tissue: Option<Layer>,
     /// The tissue's nonlinear law, `None` when linear or absent.
     pub(crate) tissue_law: Option<StressStrainLaw>,
-    /// The segment length as written (mm), for the cuffs' placement messages.
-    pub(crate) length_mm: f64,
+    /// The axial span of the surface (mm), for the cuffs' placement checks.
+    pub(crate) z_range_mm: (f64, f64),
 }
 
-/// Validate the limb: length in range, ≥ 1 section, each on the segment after the previous,
+impl LimbSpec {
+    /// `Ok` when a cuff spanning `z ∈ [z0, z1]` mm and the angles `theta_rad` round the axis
+    /// lies on the limb: within its span, and over no hole too large to bridge.
+    pub(crate) fn check_cuff_span(
+        &self,
+        ck: &Check<'_>,
+        f: &str,
+        axial_mm: f64,
+        (z0, z1): (f64, f64),
+        theta_rad: (f64, f64),
+    ) -> Result<(), SceneError> {
+        let (lo, hi) = self.z_range_mm;
+        if !(axial_mm.is_finite() && z0 >= lo && z1 <= hi) {
+            let what = match self.surface {
+                LimbSurface::Analytic(_) => "the limb segment",
+                LimbSurface::Scan(_) => "the scanned limb's crop (axial_mm counts from the distal landmark, or from the crop's start with `axis: Auto`)",
+            };
+            return Err(ck.err(
+                format!("{f}.axial_mm"),
+                axial_mm,
+                format!("the cuff ({z0} to {z1} mm) must lie on {what}, [{lo}, {hi}] mm"),
+            ));
+        }
+        self.surface
+            .check_cover((z0 * 1e-3, z1 * 1e-3), theta_rad)
+            .map_err(|e| ck.err(format!("{f}.axial_mm"), axial_mm, e.to_string()))
+    }
+}
+
+/// Validate the limb of either kind; a scan must come loaded (`scan`) from the same entry.
+pub(crate) fn validate_limb(
+    ck: &Check<'_>,
+    limb: &LimbFile,
+    scan: Option<&LoadedScan>,
+) -> Result<LimbSpec, SceneError> {
+    let (surface, z_range_mm) = match limb {
+        LimbFile::Limb {
+            length_mm,
+            sections,
+            ..
+        } => {
+            let surface = validate_analytic(ck, *length_mm, sections)?;
+            (surface, (0.0, *length_mm))
+        }
+        LimbFile::Scan { file, .. } => {
+            let Some(loaded) = scan.filter(|l| l.key == key_of(limb)) else {
+                return Err(ck.err(
+                    "limb.file",
+                    format!("{file:?}"),
+                    "a scanned limb must be loaded by the caller (cuff run does it): this entry was not",
+                ));
+            };
+            let (lo, hi) = loaded.limb.z_range_m();
+            (LimbSurface::Scan(loaded.limb.clone()), (lo * 1e3, hi * 1e3))
+        }
+    };
+    let (tissue, tissue_law) = validate_tissue(ck, limb.tissue())?;
+    Ok(LimbSpec {
+        surface,
+        tissue,
+        tissue_law,
+        z_range_mm,
+    })
+}
+
+fn validate_tissue(
+    ck: &Check<'_>,
+    tissue: Option<&LayerFile>,
+) -> Result<(Option<Layer>, Option<StressStrainLaw>), SceneError> {
+    match tissue {
+        Some(t) => {
+            let layer = validate_layer(ck, "limb.tissue", t)?;
+            let law = validate_law(ck, "limb.tissue", t, &layer)?;
+            Ok((Some(layer), law))
+        }
+        None => Ok((None, None)),
+    }
+}
+
+/// An analytic limb: length in range, ≥ 1 section, each on the segment after the previous,
 /// with exactly one of `radius_mm` or `semi_axes_mm` in range.
-pub(crate) fn validate_limb(ck: &Check<'_>, limb: &LimbFile) -> Result<LimbSpec, SceneError> {
-    let length_m = ck.length_mm("limb.length_mm", limb.length_mm, &LIMB_LENGTH_MM)?;
-    if limb.sections.is_empty() {
+fn validate_analytic(
+    ck: &Check<'_>,
+    length_mm: f64,
+    sections: &[SectionFile],
+) -> Result<LimbSurface, SceneError> {
+    let length_m = ck.length_mm("limb.length_mm", length_mm, &LIMB_LENGTH_MM)?;
+    if sections.is_empty() {
         return Err(ck.err(
             "limb.sections",
             "[]",
             "give at least one cross-section, e.g. (axial_mm: 0.0, radius_mm: 55.0)",
         ));
     }
-    let mut stations = Vec::with_capacity(limb.sections.len());
+    let mut stations = Vec::with_capacity(sections.len());
     let mut previous_mm: Option<f64> = None;
-    for (i, s) in limb.sections.iter().enumerate() {
+    for (i, s) in sections.iter().enumerate() {
         let f = format!("limb.sections[{i}]");
-        if !(s.axial_mm.is_finite() && s.axial_mm >= 0.0 && s.axial_mm <= limb.length_mm) {
+        if !(s.axial_mm.is_finite() && s.axial_mm >= 0.0 && s.axial_mm <= length_mm) {
             return Err(ck.err(
                 format!("{f}.axial_mm"),
                 s.axial_mm,
-                format!("must lie on the segment, in [0, {}] mm", limb.length_mm),
+                format!("must lie on the segment, in [0, {length_mm}] mm"),
             ));
         }
         if let Some(prev) = previous_mm {
@@ -79,28 +164,12 @@ pub(crate) fn validate_limb(ck: &Check<'_>, limb: &LimbFile) -> Result<LimbSpec,
             b_m: b,
         });
     }
-    let surface = LimbSurface::new(length_m, stations)
-        .map_err(|e| ck.err("limb", "(sections)", e.to_string()))?;
-    let (tissue, tissue_law) = match &limb.tissue {
-        Some(t) => {
-            let layer = validate_layer(ck, "limb.tissue", t)?;
-            let law = validate_law(ck, "limb.tissue", t, &layer)?;
-            (Some(layer), law)
-        }
-        None => (None, None),
-    };
-    Ok(LimbSpec {
-        surface,
-        tissue,
-        tissue_law,
-        length_mm: limb.length_mm,
-    })
+    LimbSurface::new(length_m, stations).map_err(|e| ck.err("limb", "(sections)", e.to_string()))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::scene::file::SectionFile;
 
     fn section(
         axial_mm: f64,
@@ -116,30 +185,31 @@ mod tests {
 
     fn field_of(limb: &LimbFile) -> String {
         let ck = Check { file: "t.ron" };
-        let e = validate_limb(&ck, limb).expect_err("refused");
+        let e = validate_limb(&ck, limb, None).expect_err("refused");
         e.field().unwrap_or_default().to_string()
     }
 
     #[test]
     fn an_ellipse_converts_to_metres_and_sections_must_increase() {
         let ck = Check { file: "t.ron" };
-        let mut limb = LimbFile {
+        let mut sections = vec![
+            section(0.0, None, Some((60.0, 50.0))),
+            section(300.0, Some(55.0), None),
+        ];
+        let limb = |sections: &[SectionFile]| LimbFile::Limb {
             length_mm: 300.0,
-            sections: vec![
-                section(0.0, None, Some((60.0, 50.0))),
-                section(300.0, Some(55.0), None),
-            ],
+            sections: sections.to_vec(),
             tissue: None,
         };
-        let spec = validate_limb(&ck, &limb).expect("valid");
+        let spec = validate_limb(&ck, &limb(&sections), None).expect("valid");
         let st = spec.surface.section_at(0.0);
         assert_eq!((st.a_m, st.b_m), (60.0 * 1e-3, 50.0 * 1e-3));
         assert!(spec.tissue.is_none() && spec.tissue_law.is_none());
-        limb.sections[1].axial_mm = 0.0;
-        assert_eq!(field_of(&limb), "limb.sections[1].axial_mm");
-        limb.sections[1] = section(300.0, Some(55.0), Some((1.0, 1.0)));
-        assert_eq!(field_of(&limb), "limb.sections[1]");
-        limb.sections.clear();
-        assert_eq!(field_of(&limb), "limb.sections");
+        sections[1].axial_mm = 0.0;
+        assert_eq!(field_of(&limb(&sections)), "limb.sections[1].axial_mm");
+        sections[1] = section(300.0, Some(55.0), Some((1.0, 1.0)));
+        assert_eq!(field_of(&limb(&sections)), "limb.sections[1]");
+        sections.clear();
+        assert_eq!(field_of(&limb(&sections)), "limb.sections");
     }
 }

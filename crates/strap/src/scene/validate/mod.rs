@@ -59,6 +59,7 @@ pub(crate) mod cuff;
 pub(crate) mod layer;
 pub(crate) mod limb;
 pub(crate) mod load_case;
+pub mod scan;
 pub(crate) mod sensor;
 pub(crate) mod settings;
 pub(crate) mod strap;
@@ -128,10 +129,19 @@ pub fn cell_counts_for_size(surface: &CuffSurface, (ds, dz): (f64, f64)) -> (usi
 }
 
 /// Validate a raw scene into SI; `file` names the scene in errors (and is its name when the
-/// file gives none).
+/// file gives none). A scene whose limb is a scan needs [`validate_with`].
 pub fn validate(raw: &SceneFile, file: &str) -> Result<Scene, SceneError> {
+    validate_with(raw, file, None)
+}
+
+/// [`validate`] with the scan its `limb: Scan(..)` names, loaded by [`scan::load_scan`].
+pub fn validate_with(
+    raw: &SceneFile,
+    file: &str,
+    scan: Option<&scan::LoadedScan>,
+) -> Result<Scene, SceneError> {
     let ck = Check { file };
-    let limb = limb::validate_limb(&ck, &raw.limb)?;
+    let limb = limb::validate_limb(&ck, &raw.limb, scan)?;
     if raw.cuffs.is_empty() {
         return Err(ck.err("cuffs", "[]", "give at least one cuff"));
     }

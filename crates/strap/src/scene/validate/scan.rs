@@ -1,0 +1,191 @@
+//! A scanned limb (`limb: Scan(..)`): the mesh bytes the caller read, prepared, framed, cropped
+//! and sampled into the surface the solvers use, with what each step found.
+//!
+//! The library reads no files: the caller asks [`scan_path`] which file the scene names
+//! (relative to the scene file), reads it, and hands the bytes to [`load_scan`]; the result goes
+//! to [`validate_with`](super::validate_with). Loading is the slow part (reading, welding, the
+//! frame fit and ~10⁵ ray casts: 0.1–1 s), so a caller that validates many variants of one
+//! scene (the optimiser) loads once and passes the same [`LoadedScan`].
+//!
+//! Every defect of a real scan is an error naming the `limb` field it concerns:
+//! an unknown extension or unreadable mesh (`limb.file`), a size that says the units are wrong
+//! (`limb.units`, with the units that would fit), landmarks too close (`limb.axis`), an
+//! anterior direction along the axis (`limb.anterior`), a crop that keeps no skin or a skin that
+//! is not star-shaped about the axis in it (`limb.crop_mm`). Holes are bridged and reported;
+//! one too large under a cuff is refused by the cuff's stage, naming the cuff.
+
+use super::check::Check;
+use super::POSITION_MM;
+use crate::error::SceneError;
+use crate::scene::file::{AxisFile, LimbFile, SceneFile, UnitsFile};
+use cuff_geometry::limb::scan::{Resolution, ScanHole, ScanLimb};
+use cuff_geometry::math::Vec3;
+use cuff_geometry::mesh::{
+    self, Axis, LengthUnit, MeshFormat, PrepareReport, PreparedScan, SegmentFrame,
+};
+use cuff_geometry::GeometryError;
+use std::sync::Arc;
+
+/// Trimmed off each end of the skin when no crop is given (mm): the last millimetre of a cut
+/// or cap is partial sections.
+const DEFAULT_CROP_MARGIN_MM: f64 = 1.0;
+
+/// What loading found, for the report.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScanReport {
+    /// The file as named in the scene.
+    pub file: String,
+    /// Welding and cleaning counts.
+    pub prepare: PrepareReport,
+    /// Every body's triangle count and bounding-box extent (m), largest (the skin) first.
+    pub bodies: Vec<(usize, Vec3)>,
+    /// The triangles whose winding was reversed against the file (flipped or mixed normals).
+    pub flipped: usize,
+    /// The segment frame in the file's coordinates (m).
+    pub frame: SegmentFrame,
+    /// The crop, as heights from the frame's origin (m).
+    pub heights_m: (f64, f64),
+    /// The holes bridged in the crop (limb `z`).
+    pub holes: Vec<ScanHole>,
+}
+
+/// A scan loaded for one `limb: Scan(..)` entry.
+#[derive(Debug, Clone)]
+pub struct LoadedScan {
+    /// The entry it was built from (its debug text), so it is never used for another one.
+    pub(crate) key: String,
+    /// The surface.
+    pub limb: Arc<ScanLimb>,
+    /// What loading found.
+    pub report: ScanReport,
+}
+
+/// The mesh file a scene's limb names (relative to the scene file), if it is a scan.
+pub fn scan_path(raw: &SceneFile) -> Option<&str> {
+    match &raw.limb {
+        LimbFile::Scan { file, .. } => Some(file),
+        LimbFile::Limb { .. } => None,
+    }
+}
+
+pub(crate) fn key_of(limb: &LimbFile) -> String {
+    format!("{limb:?}")
+}
+
+fn format_of(ck: &Check<'_>, file: &str) -> Result<MeshFormat, SceneError> {
+    let ext = file.rsplit('.').next().unwrap_or("").to_ascii_lowercase();
+    match ext.as_str() {
+        "stl" => Ok(MeshFormat::Stl),
+        "obj" => Ok(MeshFormat::Obj),
+        "ply" => Ok(MeshFormat::Ply),
+        _ => Err(ck.err("limb.file", format!("{file:?}"), "a mesh file ending in .stl, .obj or .ply")),
+    }
+}
+
+fn unit(u: UnitsFile) -> LengthUnit {
+    match u {
+        UnitsFile::Mm => LengthUnit::Mm,
+        UnitsFile::M => LengthUnit::M,
+        UnitsFile::In => LengthUnit::In,
+    }
+}
+
+/// A point written in the file's unit, each coordinate in range, in metres.
+fn point(ck: &Check<'_>, field: &str, p: (f64, f64, f64), u: LengthUnit) -> Result<Vec3, SceneError> {
+    let mut out = [0.0; 3];
+    for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
+        out[k] = ck.bounded(format!("{field}.{k}"), v, &POSITION_MM, "a coordinate in the file's units")? * u.metres();
+    }
+    Ok(Vec3::new(out[0], out[1], out[2]))
+}
+
+/// The geometry error of a step, as the scene error of the field it concerns.
+fn scene_error(ck: &Check<'_>, value: &str, e: GeometryError) -> SceneError {
+    let field = match e {
+        GeometryError::MeshUnits { .. } => "limb.units",
+        GeometryError::LandmarksTooClose { .. } | GeometryError::SkinDegenerate { .. } => "limb.axis",
+        GeometryError::AnteriorAlongAxis { .. } => "limb.anterior",
+        GeometryError::CropEmpty { .. }
+        | GeometryError::ScanNotStarShaped { .. }
+        | GeometryError::LengthOutOfRange { .. } => "limb.crop_mm",
+        _ => "limb.file",
+    };
+    ck.err(field, value, e.to_string())
+}
+
+/// Read, prepare, frame, crop and sample the scan of `raw.limb` from the `bytes` of its file
+/// (module docs). `file` names the scene in errors.
+pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan, SceneError> {
+    let ck = Check { file };
+    let LimbFile::Scan { file: mesh_file, units, anterior, axis, crop_mm, .. } = &raw.limb else {
+        return Err(ck.err("limb", "Limb(..)", "a scan is loaded only for `limb: Scan(..)`"));
+    };
+    let shown = format!("{mesh_file:?}");
+    let format = format_of(&ck, mesh_file)?;
+    let u = unit(*units);
+    let read = match format {
+        MeshFormat::Stl => mesh::read_stl(bytes, u),
+        MeshFormat::Obj => match std::str::from_utf8(bytes) {
+            Ok(text) => mesh::read_obj(text, u),
+            Err(e) => {
+                return Err(ck.err("limb.file", &shown, format!("an OBJ file is text, but this one is not UTF-8 ({e})")))
+            }
+        },
+        MeshFormat::Ply => mesh::read_ply(bytes, u),
+    };
+    let raw_mesh = read.map_err(|e| scene_error(&ck, &shown, e))?;
+    raw_mesh.check_limb_size(u).map_err(|e| scene_error(&ck, &format!("{units:?}"), e))?;
+    let scan = mesh::prepare(&raw_mesh, format).map_err(|e| scene_error(&ck, &shown, e))?;
+    let axis = match axis {
+        AxisFile::Auto => Axis::Auto,
+        AxisFile::Landmarks { distal_mm, proximal_mm } => Axis::Landmarks {
+            distal: point(&ck, "limb.axis.distal_mm", *distal_mm, u)?,
+            proximal: point(&ck, "limb.axis.proximal_mm", *proximal_mm, u)?,
+        },
+    };
+    let ant = Vec3::new(anterior.0, anterior.1, anterior.2);
+    let frame = SegmentFrame::fit(&scan, axis, ant).map_err(|e| scene_error(&ck, &format!("{anterior:?}"), e))?;
+    let heights_m = crop(&ck, &scan, &frame, *crop_mm)?;
+    let z_origin_m = match axis {
+        Axis::Auto => heights_m.0,
+        Axis::Landmarks { .. } => 0.0,
+    };
+    let limb = ScanLimb::from_scan(&scan, &frame, heights_m, z_origin_m, Resolution::default())
+        .map_err(|e| scene_error(&ck, &format!("{crop_mm:?}"), e))?;
+    let report = ScanReport {
+        file: mesh_file.clone(),
+        prepare: scan.report.clone(),
+        bodies: scan.bodies.iter().map(|b| (b.triangles.len(), b.extent_m())).collect(),
+        flipped: scan.bodies.iter().map(|b| b.flipped).sum(),
+        frame,
+        heights_m,
+        holes: limb.holes().to_vec(),
+    };
+    Ok(LoadedScan { key: key_of(&raw.limb), limb: Arc::new(limb), report })
+}
+
+/// The crop as heights (m): the one written, checked against the skin, or the whole skin less
+/// [`DEFAULT_CROP_MARGIN_MM`] at each end.
+fn crop(ck: &Check<'_>, scan: &PreparedScan, frame: &SegmentFrame, crop_mm: Option<(f64, f64)>) -> Result<(f64, f64), SceneError> {
+    match crop_mm {
+        Some((from, to)) => {
+            let from_m = ck.bounded("limb.crop_mm.0", from, &POSITION_MM, "a height along the axis")? * 1e-3;
+            let to_m = ck.bounded("limb.crop_mm.1", to, &POSITION_MM, "a height along the axis")? * 1e-3;
+            frame.crop(scan, from_m, to_m).map_err(|e| scene_error(ck, &format!("({from}, {to})"), e))?;
+            Ok((from_m, to_m))
+        }
+        None => {
+            let skin = scan.skin().ok_or_else(|| ck.err("limb.file", "(mesh)", "the mesh has no body"))?;
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for &t in &skin.triangles {
+                for v in scan.mesh.triangles[t as usize] {
+                    let h = frame.to_local(scan.mesh.vertices[v as usize]).z;
+                    lo = lo.min(h);
+                    hi = hi.max(h);
+                }
+            }
+            let m = DEFAULT_CROP_MARGIN_MM * 1e-3;
+            Ok((lo + m, hi - m))
+        }
+    }
+}
