@@ -227,6 +227,105 @@ pub enum GeometryError {
         /// The highest skin triangle centroid (m).
         skin_to_m: f64,
     },
+    /// A surface patch needs at least two samples each way.
+    #[error("a surface patch needs at least 2 samples around the arc (u) and 2 along the axis (v), got {n_u} x {n_v}")]
+    PatchSamples {
+        /// Samples around the arc.
+        n_u: usize,
+        /// Samples along the axis.
+        n_v: usize,
+    },
+    /// A surface patch may not have more than
+    /// [`MAX_PATCH_SAMPLES`](crate::freeform_solid::MAX_PATCH_SAMPLES) samples.
+    #[error("a surface patch of {n_u} x {n_v} samples is more than the {max} allowed: sample it more coarsely")]
+    PatchTooLarge {
+        /// Samples around the arc.
+        n_u: usize,
+        /// Samples along the axis.
+        n_v: usize,
+        /// The most samples allowed.
+        max: usize,
+    },
+    /// A surface patch's point or normal list does not have `n_u · n_v` entries.
+    #[error("the surface patch has {len} {what}, but {n_u} x {n_v} samples need {}", .n_u * .n_v)]
+    PatchLength {
+        /// Which list (`"points"`, `"normals"`).
+        what: &'static str,
+        /// Its length.
+        len: usize,
+        /// Samples around the arc.
+        n_u: usize,
+        /// Samples along the axis.
+        n_v: usize,
+    },
+    /// A surface patch's point or normal has a coordinate that is not a finite number.
+    #[error("the {what} of the surface patch at sample u = {u}, v = {v} has a coordinate that is not a finite number")]
+    PatchNotFinite {
+        /// Which (`"point"`, `"normal"`).
+        what: &'static str,
+        /// Sample index around the arc.
+        u: usize,
+        /// Sample index along the axis.
+        v: usize,
+    },
+    /// A surface patch's normal is not a unit vector.
+    #[error("the normal of the surface patch at sample u = {u}, v = {v} has length {}: it must be a unit vector (within {})", num(*.length), num(*.tolerance))]
+    PatchNormalNotUnit {
+        /// Sample index around the arc.
+        u: usize,
+        /// Sample index along the axis.
+        v: usize,
+        /// Its length.
+        length: f64,
+        /// The accepted deviation from 1.
+        tolerance: f64,
+    },
+    /// A quad of a surface patch has no area, or is turned over against the patch's first quad
+    /// (its normals point to the other side of the surface).
+    #[error("the surface patch's quad between samples u = {u}..{}, v = {v}..{} is degenerate or turned over (its normals point to the other side of the surface than at u = 0, v = 0): check the samples there", .u + 1, .v + 1)]
+    PatchDegenerate {
+        /// Sample index around the arc of the quad's first corner.
+        u: usize,
+        /// Sample index along the axis of the quad's first corner.
+        v: usize,
+    },
+    /// The two offsets of a solid are not `0 ≤ inner < outer`, at least the smallest printable
+    /// feature apart.
+    #[error("the offsets of a solid must be finite with 0 ≤ inner < outer and at least {} m apart, got inner {} m, outer {} m", num(*.min_m), num(*.inner_m), num(*.outer_m))]
+    OffsetOrder {
+        /// The inner offset given (m).
+        inner_m: f64,
+        /// The outer offset given (m).
+        outer_m: f64,
+        /// The smallest thickness accepted (m).
+        min_m: f64,
+    },
+    /// Offsetting the surface folds it: neighbouring offset points cross.
+    #[error("offsetting the surface by {} to {} m folds it at the quad between samples u = {u}..{}, v = {v}..{}: from an offset of {} m on, neighbouring offset points cross (the offset exceeds the surface's radius of curvature there); make the layer thinner or smooth the surface there", num(*.inner_m), num(*.outer_m), .u + 1, .v + 1, num(*.fold_m))]
+    OffsetFolds {
+        /// Sample index around the arc of the quad's first corner.
+        u: usize,
+        /// Sample index along the axis of the quad's first corner.
+        v: usize,
+        /// The inner offset asked for (m).
+        inner_m: f64,
+        /// The outer offset asked for (m).
+        outer_m: f64,
+        /// The offset from which the quad is folded (m).
+        fold_m: f64,
+    },
+    /// A side wall of an offset solid has a triangle with (nearly) no area.
+    #[error("the side wall of the offset solid at boundary sample u = {u}, v = {v} has a triangle of {} m², under the smallest printable {} m²: check the patch's edge there", num(*.area_m2), num(*.min_m2))]
+    SideWallDegenerate {
+        /// Sample index around the arc.
+        u: usize,
+        /// Sample index along the axis.
+        v: usize,
+        /// The triangle's area (m²).
+        area_m2: f64,
+        /// The smallest area accepted (m²).
+        min_m2: f64,
+    },
 }
 
 /// ` at line N` when the line is known.

@@ -21,6 +21,8 @@
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
 //! * [`shell_mesh`]: closed triangle meshes (STL) of a cuff's shell and foam insert.
+//! * [`freeform_solid`]: closed solids between two offsets of a sampled surface patch (a
+//!   conforming cuff's foam insert and shell), with an independent volume integral.
 //! * [`mesh`]: scanned limb meshes read from STL, OBJ or PLY bytes (the caller reads the file),
 //!   welded, cleaned, split into bodies, wound outward, with their holes found.
 //!
@@ -39,6 +41,7 @@
 
 pub mod cuff_grid;
 pub mod error;
+pub mod freeform_solid;
 pub mod limb;
 pub mod math;
 pub mod mesh;

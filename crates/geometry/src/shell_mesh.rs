@@ -72,15 +72,91 @@ pub(crate) const MAX_SEGMENTS: usize = 1 << 20;
 const MM_PER_M: Real = 1e3;
 
 /// A triangle mesh in metres (limb-segment frame); triangles index `vertices`, counter-clockwise
-/// seen from outside. Only [`ArcSolid::mesh`] builds a non-empty one, so every triangle's
-/// indices are in bounds (the fields are private for that reason).
+/// seen from outside. Only [`ArcSolid::mesh`] and
+/// [`offset_solid`](crate::freeform_solid::offset_solid) build a non-empty one, so every
+/// triangle's indices are in bounds (the fields are private for that reason).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct TriMesh {
     vertices: Vec<[f64; 3]>,
     triangles: Vec<[u32; 3]>,
 }
 
+/// What [`TriMesh::topology`] finds: the closed-surface checks of a printable solid.
+///
+/// Each undirected edge of a closed, consistently oriented surface is in exactly two
+/// triangles, which traverse it in opposite directions (`a→b` in one, `b→a` in the other);
+/// such a surface of genus 0 (a deformed sphere) has Euler characteristic `V − E + F = 2`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshTopology {
+    /// Vertices `V`.
+    pub vertices: usize,
+    /// Undirected edges `E`.
+    pub edges: usize,
+    /// Triangles `F`.
+    pub triangles: usize,
+    /// Undirected edges not in exactly two triangles (holes, non-manifold edges).
+    pub open_edges: usize,
+    /// Edges in two triangles that traverse them the same way (a flipped neighbour).
+    pub misoriented_edges: usize,
+    /// The smallest triangle area (m²); infinite for a mesh without triangles.
+    pub min_area_m2: Real,
+    /// [`TriMesh::signed_volume`] (m³).
+    pub signed_volume_m3: Real,
+}
+
+impl MeshTopology {
+    /// `V − E + F`.
+    pub fn euler_characteristic(&self) -> i64 {
+        // counts are < 2³² (u32 indices), so they fit an i64
+        self.vertices as i64 - self.edges as i64 + self.triangles as i64
+    }
+
+    /// Every edge in exactly two triangles, traversed oppositely.
+    pub fn is_closed_and_oriented(&self) -> bool {
+        self.triangles > 0 && self.open_edges == 0 && self.misoriented_edges == 0
+    }
+}
+
 impl TriMesh {
+    /// A mesh from its parts; the caller guarantees every index is `< vertices.len()`.
+    pub(crate) fn from_parts(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> TriMesh {
+        debug_assert!(triangles
+            .iter()
+            .all(|t| t.iter().all(|&i| (i as usize) < vertices.len())));
+        TriMesh {
+            vertices,
+            triangles,
+        }
+    }
+
+    /// Count edges by their triangles, and measure areas and the volume ([`MeshTopology`]).
+    pub fn topology(&self) -> MeshTopology {
+        // undirected edge (lo, hi) → (triangles using it, of which traverse it lo→hi)
+        let mut edges: std::collections::HashMap<(u32, u32), (u32, u32)> =
+            std::collections::HashMap::with_capacity(3 * self.triangles.len() / 2);
+        let mut min_area_m2 = Real::INFINITY;
+        for t in &self.triangles {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                let e = edges.entry((a.min(b), a.max(b))).or_default();
+                e.0 += 1;
+                e.1 += u32::from(a < b);
+            }
+            // indices < vertices.len() (see `TriMesh`)
+            let [a, b, c] = t.map(|i| self.vertices[i as usize]);
+            let n = cross(sub(b, a), sub(c, a));
+            min_area_m2 = min_area_m2.min(0.5 * (n[0] * n[0] + n[1] * n[1] + n[2] * n[2]).sqrt());
+        }
+        MeshTopology {
+            vertices: self.vertices.len(),
+            edges: edges.len(),
+            triangles: self.triangles.len(),
+            open_edges: edges.values().filter(|e| e.0 != 2).count(),
+            misoriented_edges: edges.values().filter(|e| e.0 == 2 && e.1 != 1).count(),
+            min_area_m2,
+            signed_volume_m3: self.signed_volume(),
+        }
+    }
+
     /// The vertices (m).
     pub fn vertices(&self) -> &[[f64; 3]] {
         &self.vertices
@@ -499,6 +575,27 @@ mod tests {
         assert_eq!(m.vertices.len(), 4 * (n_seg + 1) + 2);
         assert_eq!(m.triangles.len(), 8 * n_seg + 8);
         assert!(m.signed_volume() > 0.0);
+    }
+
+    #[test]
+    fn topology_finds_holes_and_flipped_triangles() {
+        let m = solid(120.0, 0.001)
+            .mesh(DEFAULT_CHORD_TOLERANCE_M)
+            .expect("mesh");
+        let top = m.topology();
+        assert!(top.is_closed_and_oriented(), "{top:?}");
+        assert_eq!(top.euler_characteristic(), 2);
+        assert_eq!(top.signed_volume_m3, m.signed_volume());
+        let mut holed = m.clone();
+        holed.triangles.pop();
+        let top = holed.topology();
+        assert_eq!((top.open_edges, top.misoriented_edges), (3, 0));
+        assert!(!top.is_closed_and_oriented());
+        let mut flipped = m.clone();
+        flipped.triangles[0].swap(1, 2);
+        let top = flipped.topology();
+        assert_eq!((top.open_edges, top.misoriented_edges), (0, 3));
+        assert!(!TriMesh::default().topology().is_closed_and_oriented());
     }
 
     #[test]
