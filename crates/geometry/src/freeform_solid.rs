@@ -5,9 +5,11 @@
 //! A [`SurfacePatch`] is a grid of `n_u × n_v` samples `p_ij` with unit normals `n_ij`
 //! (`i = u` around the arc, fastest; `j = v` along the axis; sample `k = i + n_u j`), the normals
 //! pointing away from the limb. Its *sense* `s = ±1` is the side the grid's own orientation
-//! takes: `s = sign(((p_{i+1,j} − p_ij) × (p_{i,j+1} − p_ij)) · n)`, the same over the whole
-//! patch (a quad turned over against the first is an error), so a patch may run either way
-//! around the arc.
+//! takes: `s = sign(((p_{i+1,j} − p_ij) × (p_{i,j+1} − p_ij)) · n)`, so a patch may run either
+//! way around the arc. It must be the same over the whole patch: for every mesh triangle (below)
+//! with base edges `e₁, e₂`, each of its three normals satisfies `s n · (e₁ × e₂) > 2 A_min`
+//! (every normal on the outer side of every triangle at it, every triangle of some area), else
+//! [`GeometryError::PatchDegenerate`] names the quad.
 //!
 //! ## Offsets
 //! The solid between offsets `0 ≤ t_i < t_o` is the region swept by
@@ -33,8 +35,8 @@
 //! g(t) = s m · ((e₁ + t d₁) × (e₂ + t d₂)) − 2 A_min > 0
 //! ```
 //!
-//! a quadratic in `t`, checked exactly on `[t_i, t_o]` (at both ends and at its vertex); the
-//! same `g(0)` checks the patch itself. `A_min` = [`MIN_TRIANGLE_AREA_M2`], so every face
+//! a quadratic in `t`, checked exactly on `[t_i, t_o]` (at both ends and at its vertex;
+//! `g(0) > 0` follows from the patch check). `A_min` = [`MIN_TRIANGLE_AREA_M2`], so every face
 //! triangle has at least that area at every offset. The first offset at which a quad folds is
 //! named in [`GeometryError::OffsetFolds`]. Only this local folding is detected: a patch whose
 //! far-apart parts come close (a wrap over a full turn) can give intersecting offsets.
@@ -248,16 +250,26 @@ impl SurfacePatch {
         ])
     }
 
-    /// The sense `s` of the first quad, checked on every quad at `t = 0`.
+    /// `min` over the triangle's three normals of `s n · ((p_j − p_i) × (p_k − p_i))`.
+    fn least_alignment(&self, [i, j, k]: [usize; 3], sense: Real) -> Real {
+        // i, j, k < n_u n_v = points.len() = normals.len() (quad_triangles, checked in `new`)
+        let (p, n) = (&self.points, &self.normals);
+        let area_vector = sense * (p[j] - p[i]).cross(&(p[k] - p[i]));
+        [i, j, k]
+            .map(|x| n[x].dot(&area_vector))
+            .into_iter()
+            .fold(Real::INFINITY, Real::min)
+    }
+
+    /// The sense `s` of the first triangle, checked on every triangle at `t = 0`: each of its
+    /// three normals on the side `s` of it, `s n · (e₁ × e₂) > 2 A_min` (which also gives
+    /// `g(0) > 0`: `m` is the sum of the normals divided by its length, at most 3).
     fn orientation(&self) -> Result<Real, GeometryError> {
-        let first = self
-            .orientation_quadratic(self.quad_triangles(0, 0)[0])
-            .map_or(0.0, |g| g[0]);
+        let first = self.least_alignment(self.quad_triangles(0, 0)[0], 1.0);
         let sense = if first < 0.0 { -1.0 } else { 1.0 };
         for (u, v) in self.quads() {
             for tri in self.quad_triangles(u, v) {
-                let g0 = self.orientation_quadratic(tri).map_or(Real::NAN, |g| g[0]);
-                if !(sense * g0 > 2.0 * MIN_TRIANGLE_AREA_M2) {
+                if !(self.least_alignment(tri, sense) > 2.0 * MIN_TRIANGLE_AREA_M2) {
                     return Err(GeometryError::PatchDegenerate { u, v });
                 }
             }
