@@ -539,3 +539,38 @@ pub fn offset_volume_m3(
     }
     Ok(patch.sense * volume)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn first_fold_finds_the_first_non_positive_offset() {
+        // g = 1 − t: folds at t = 1 (linear), not before 1
+        assert_eq!(first_fold([1.0, -1.0, 0.0], 0.0, 0.5), None);
+        assert_eq!(first_fold([1.0, -1.0, 0.0], 0.0, 2.0), Some(1.0));
+        assert_eq!(first_fold([1.0, -1.0, 0.0], 1.5, 2.0), Some(1.5));
+        // g = (1 − t)(1 − 2t) = 1 − 3t + 2t²: positive at both ends of [0, 0.9] and
+        // [0.55, 0.95], negative at its vertex 0.75; first root 0.5
+        let g = [1.0, -3.0, 2.0];
+        assert_eq!(first_fold(g, 0.0, 0.45), None);
+        let t = first_fold(g, 0.0, 0.9).expect("dips between the ends");
+        assert!((t - 0.5).abs() < 1e-15, "{t}");
+        assert_eq!(first_fold(g, 0.55, 0.95), Some(0.55));
+        assert_eq!(first_fold(g, 1.2, 3.0), None);
+        // a NaN counts as folded
+        assert_eq!(first_fold([Real::NAN; 3], 0.0, 1.0), Some(0.0));
+    }
+
+    #[test]
+    fn boundary_loop_is_one_closed_counter_clockwise_chain() {
+        for (n_u, n_v) in [(2, 2), (5, 3), (3, 7)] {
+            let edges = boundary_loop(n_u, n_v);
+            assert_eq!(edges.len(), 2 * (n_u - 1) + 2 * (n_v - 1));
+            for (e, next) in edges.iter().zip(edges.iter().cycle().skip(1)) {
+                assert_eq!(e.1, next.0, "{n_u} x {n_v}: {edges:?}");
+            }
+            assert_eq!(edges[0], (0, 1));
+        }
+    }
+}

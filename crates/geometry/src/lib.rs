@@ -32,7 +32,8 @@
 //! it in bounds. There is no iterative (convergence) loop in this crate: every loop runs over a
 //! count fixed before it starts (stations, cells, or mesh segments, at most
 //! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle; a scan's triangles, at most
-//! [`mesh::MAX_SCAN_TRIANGLES`], each visited a fixed number of times).
+//! [`mesh::MAX_SCAN_TRIANGLES`], each visited a fixed number of times; a surface patch's samples,
+//! at most [`freeform_solid::MAX_PATCH_SAMPLES`]).
 
 #![warn(missing_docs)]
 // `!(x > 0.0)` is how this crate sends a NaN to the reject branch (a NaN fails every

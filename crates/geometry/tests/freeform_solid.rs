@@ -10,6 +10,7 @@ use cuff_geometry::math::{Real, Vec2, Vec3};
 use cuff_geometry::mesh::{prepare, read_stl, LengthUnit, MeshFormat};
 use cuff_geometry::shell_mesh::{ArcSolid, TriMesh, DEFAULT_CHORD_TOLERANCE_M};
 use cuff_geometry::GeometryError;
+use proptest::prelude::*;
 use std::f64::consts::PI;
 
 /// The mesh volume must match its references to 0.5 % (issue 13).
@@ -65,7 +66,8 @@ fn assert_printable(mesh: &TriMesh, what: &str) {
     assert_eq!(top.euler_characteristic(), 2, "{what}: {top:?}");
     assert!(top.signed_volume_m3 > 0.0, "{what}: inward ({top:?})");
     assert!(top.min_area_m2 >= 1e-12, "{what}: degenerate ({top:?})");
-    assert!(MIN_TRIANGLE_AREA_M2 >= 1e-12);
+    // the library's own bound is that 1 µm²
+    assert!(top.min_area_m2 >= MIN_TRIANGLE_AREA_M2, "{what}: {top:?}");
 }
 
 /// Test 1: the arc patch offset by (0, 8 mm) is the annular sector `W/2 (R₂² − R₁²) w`, to
@@ -381,4 +383,45 @@ fn degenerate_side_wall_is_an_error() {
         Err(GeometryError::SideWallDegenerate { v: 0, .. })
     ));
     assert!(offset_solid(&patch, 0.0, 1e-3).is_ok());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// Any smooth polar patch `r = R (1 + a cos(kθ + φ) + b sin(z / L))`, either way round, with
+    /// any layer: a printable solid whose volume is the integral's to 0.5 %, or a fold error.
+    #[test]
+    fn any_smooth_patch_is_printable_or_a_fold_error(
+        r0 in 0.03f64..0.08,
+        a in 0.0f64..0.2,
+        k in 1u32..4,
+        phase in 0.0f64..6.28,
+        b in 0.0f64..0.1,
+        wrap_deg in 30.0f64..300.0,
+        reversed: bool,
+        t_i in 0.0f64..0.01,
+        thickness in 0.001f64..0.01,
+    ) {
+        let (kf, l) = (Real::from(k), 0.03);
+        let half = 0.5 * wrap_deg.to_radians();
+        let theta = if reversed { [half, -half] } else { [-half, half] };
+        let patch = SurfacePatch::from_params(theta, [0.0, 0.05], 200, 12, |t, z| {
+            let r = r0 * (1.0 + a * (kf * t + phase).cos() + b * (z / l).sin());
+            let r_t = -r0 * a * kf * (kf * t + phase).sin();
+            let r_z = r0 * b * (z / l).cos() / l;
+            polar_point_normal(t, z, r, r_t, r_z)
+        })
+        .expect("a smooth patch");
+        match offset_solid(&patch, t_i, t_i + thickness) {
+            Ok(mesh) => {
+                assert_printable(&mesh, "random patch");
+                let integral = offset_volume_m3(&patch, t_i, t_i + thickness).expect("integral");
+                prop_assert!(rel(mesh.signed_volume(), integral) <= VOLUME_TOL);
+            }
+            Err(e) => prop_assert!(
+                matches!(e, GeometryError::OffsetFolds { .. }),
+                "{e}"
+            ),
+        }
+    }
 }
