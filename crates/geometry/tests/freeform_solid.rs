@@ -395,7 +395,7 @@ proptest! {
         r0 in 0.03f64..0.08,
         a in 0.0f64..0.2,
         k in 1u32..4,
-        phase in 0.0f64..6.28,
+        phase in 0.0f64..std::f64::consts::TAU,
         b in 0.0f64..0.1,
         wrap_deg in 30.0f64..300.0,
         reversed: bool,
