@@ -1019,6 +1019,10 @@ fn number_tokens(line: &str) -> Vec<(usize, usize)> {
 
 fn mutate(text: &str, m: &Mutation) -> String {
     let mut lines: Vec<String> = text.lines().map(str::to_owned).collect();
+    if lines.is_empty() {
+        // an earlier mutation (a truncation) left nothing to mutate
+        return String::new();
+    }
     let n = lines.len();
     let pick = |l: usize| l % n;
     match *m {
