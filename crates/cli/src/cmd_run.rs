@@ -81,17 +81,14 @@ pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
     s
 }
 
-/// Read a scene file and validate its text (the library reads no files): any failure is an
-/// input error (exit 2), its sensors included.
+/// Read a scene file and validate it, with the scan its limb names (the library reads no
+/// files): any failure is an input error (exit 2), its sensors included.
 pub(crate) fn read_scene(path: &Path) -> std::result::Result<Scene, Failure> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Failure::Input(format!("cannot read scene file {}: {e}", path.display())))?;
-    Scene::from_str_named(&text, &path.display().to_string())
-        .map_err(|e| Failure::Input(e.to_string()))
+    crate::scan::read_scene(path).map(|(scene, _)| scene)
 }
 
 pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
-    let scene = read_scene(&args.scene)?;
+    let (scene, scan) = crate::scan::read_scene(&args.scene)?;
     let stl = if args.stl {
         stl_files(&scene).map_err(Failure::Input)?
     } else {
@@ -103,6 +100,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     let mut sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
     let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
     sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
+    sum.scan = scan.as_ref().map(|l| crate::scan::summary(&l.report));
     write_outputs(
         &args.out,
         &scene,
@@ -119,6 +117,9 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
             serde_json::to_string_pretty(&sum).map_err(|e| Failure::Output(e.into()))?
         );
     } else {
+        if let Some(s) = &sum.scan {
+            print!("{}", crate::scan::render_text(s));
+        }
         print!("{}", summary::render_text(&sum));
         print!("{}", crate::sensors::render_text(&sum.sensors));
         println!("\nwrote {}", args.out.join("summary.json").display());

@@ -16,6 +16,7 @@ mod cmd_validate;
 mod curves;
 mod output;
 mod plot;
+mod scan;
 mod sensors;
 mod summary;
 mod units;

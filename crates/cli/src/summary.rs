@@ -37,6 +37,9 @@ pub struct Summary {
     pub spring_models: Vec<SpringModelSummary>,
     pub total_cells: usize,
     pub solve_seconds: f64,
+    /// What loading a scanned limb found (absent for an analytic limb).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub scan: Option<crate::scan::ScanSummary>,
 }
 
 #[derive(Debug, Serialize)]
@@ -261,6 +264,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         sensors: Vec::new(),
         total_cells,
         solve_seconds,
+        scan: None,
     }
 }
 

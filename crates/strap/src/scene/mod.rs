@@ -34,13 +34,13 @@ pub mod spec;
 pub mod validate;
 
 pub use file::{
-    CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge, Resolution,
-    SceneFile, SectionFile, SensorFile, SpringCurvesFile, StrapFile,
+    AxisFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge,
+    Resolution, SceneFile, SectionFile, SensorFile, SpringCurvesFile, StrapFile, UnitsFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
 pub use spec::{CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, SpringCurveSpec, StrapSpec};
 pub use validate::{
-    cell_counts_for_size, validate, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
+    cell_counts_for_size, scan, validate, validate_with, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
     MAX_CELLS_PER_DIRECTION, MAX_CELLS_TOTAL,
 };
 

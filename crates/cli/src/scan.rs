@@ -1,0 +1,131 @@
+//! A scanned limb for the CLI: the mesh file a scene names read relative to the scene file,
+//! loaded by the scene library, and what loading found as a summary block and text.
+
+use crate::Failure;
+use cuff_strap::scene::scan::{load_scan, scan_path, LoadedScan, ScanReport};
+use cuff_strap::scene::{parse_scene, validate_with, Scene};
+use serde::Serialize;
+use std::path::Path;
+
+/// Read and validate a scene file, loading the scan its limb names (the library reads no files).
+pub(crate) fn read_scene(path: &Path) -> Result<(Scene, Option<LoadedScan>), Failure> {
+    let shown = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| Failure::Input(format!("cannot read scene file {shown}: {e}")))?;
+    let raw = parse_scene(&text, &shown).map_err(|e| Failure::Input(e.to_string()))?;
+    let loaded = match scan_path(&raw) {
+        Some(rel) => {
+            let mesh = path.parent().unwrap_or(Path::new(".")).join(rel);
+            let bytes = std::fs::read(&mesh).map_err(|e| {
+                Failure::Input(format!(
+                    "{shown}: limb.file = {rel:?}: cannot read {} ({e}); the path is relative to the scene file",
+                    mesh.display()
+                ))
+            })?;
+            Some(load_scan(&raw, &shown, &bytes).map_err(|e| Failure::Input(e.to_string()))?)
+        }
+        None => None,
+    };
+    let scene = validate_with(&raw, &shown, loaded.as_ref()).map_err(|e| Failure::Input(e.to_string()))?;
+    Ok((scene, loaded))
+}
+
+/// The scan's block in `summary.json` (absent for an analytic limb).
+#[derive(Debug, Serialize)]
+pub struct ScanSummary {
+    pub file: String,
+    pub input_triangles: usize,
+    pub welded_vertices: usize,
+    pub duplicate_triangles: usize,
+    pub degenerate_triangles: usize,
+    /// Triangles whose winding was reversed against the file.
+    pub flipped_triangles: usize,
+    /// Every body's triangle count and extent (mm), the skin first.
+    pub bodies: Vec<BodySummary>,
+    /// Segment frame in the file's coordinates: origin (mm) and unit axes.
+    pub frame_origin_mm: [f64; 3],
+    pub frame_x: [f64; 3],
+    pub frame_z: [f64; 3],
+    /// The crop as heights from the frame's origin (mm).
+    pub crop_mm: [f64; 2],
+    /// Holes bridged by interpolation, with their place and size.
+    pub holes: Vec<HoleSummary>,
+}
+
+#[derive(Debug, Serialize)]
+pub struct BodySummary {
+    pub triangles: usize,
+    pub extent_mm: [f64; 3],
+}
+
+#[derive(Debug, Serialize)]
+pub struct HoleSummary {
+    pub size_mm: f64,
+    pub axial_mm: [f64; 2],
+    pub angle_deg: [f64; 2],
+    pub samples: usize,
+}
+
+fn v3(v: cuff_geometry::math::Vec3, k: f64) -> [f64; 3] {
+    [v.x * k, v.y * k, v.z * k]
+}
+
+/// The block for `report`.
+pub fn summary(report: &ScanReport) -> ScanSummary {
+    let p = &report.prepare;
+    ScanSummary {
+        file: report.file.clone(),
+        input_triangles: p.input_triangles,
+        welded_vertices: p.welded_vertices,
+        duplicate_triangles: p.duplicates,
+        degenerate_triangles: p.degenerates,
+        flipped_triangles: report.flipped,
+        bodies: report
+            .bodies
+            .iter()
+            .map(|(t, e)| BodySummary {
+                triangles: *t,
+                extent_mm: v3(*e, 1e3),
+            })
+            .collect(),
+        frame_origin_mm: v3(report.frame.origin, 1e3),
+        frame_x: v3(report.frame.x, 1.0),
+        frame_z: v3(report.frame.z, 1.0),
+        crop_mm: [report.heights_m.0 * 1e3, report.heights_m.1 * 1e3],
+        holes: report
+            .holes
+            .iter()
+            .map(|h| HoleSummary {
+                size_mm: h.size_m * 1e3,
+                axial_mm: [h.z_range_m.0 * 1e3, h.z_range_m.1 * 1e3],
+                angle_deg: [h.theta_range_rad.0.to_degrees(), h.theta_range_rad.1.to_degrees()],
+                samples: h.samples,
+            })
+            .collect(),
+    }
+}
+
+/// The scan's lines of the text report.
+pub fn render_text(s: &ScanSummary) -> String {
+    let mut o = format!(
+        "scan {}: {} triangles, {} duplicate, {} degenerate, {} re-wound; skin {} triangles",
+        s.file,
+        s.input_triangles,
+        s.duplicate_triangles,
+        s.degenerate_triangles,
+        s.flipped_triangles,
+        s.bodies.first().map_or(0, |b| b.triangles)
+    );
+    if s.bodies.len() > 1 {
+        let others: Vec<String> = s.bodies[1..].iter().map(|b| b.triangles.to_string()).collect();
+        o += &format!(", other bodies (bones?) {}", others.join(", "));
+    }
+    o += &format!("\n  crop {:.1} to {:.1} mm along the axis", s.crop_mm[0], s.crop_mm[1]);
+    for h in &s.holes {
+        o += &format!(
+            "\n  hole bridged: {:.1} mm at {:.1} to {:.1} mm, {:.0}° to {:.0}°",
+            h.size_mm, h.axial_mm[0], h.axial_mm[1], h.angle_deg[0], h.angle_deg[1]
+        );
+    }
+    o + "\n"
+}
