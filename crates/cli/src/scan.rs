@@ -26,7 +26,8 @@ pub(crate) fn read_scene(path: &Path) -> Result<(Scene, Option<LoadedScan>), Fai
         }
         None => None,
     };
-    let scene = validate_with(&raw, &shown, loaded.as_ref()).map_err(|e| Failure::Input(e.to_string()))?;
+    let scene =
+        validate_with(&raw, &shown, loaded.as_ref()).map_err(|e| Failure::Input(e.to_string()))?;
     Ok((scene, loaded))
 }
 
@@ -98,7 +99,10 @@ pub fn summary(report: &ScanReport) -> ScanSummary {
             .map(|h| HoleSummary {
                 size_mm: h.size_m * 1e3,
                 axial_mm: [h.z_range_m.0 * 1e3, h.z_range_m.1 * 1e3],
-                angle_deg: [h.theta_range_rad.0.to_degrees(), h.theta_range_rad.1.to_degrees()],
+                angle_deg: [
+                    h.theta_range_rad.0.to_degrees(),
+                    h.theta_range_rad.1.to_degrees(),
+                ],
                 samples: h.samples,
             })
             .collect(),
@@ -117,10 +121,16 @@ pub fn render_text(s: &ScanSummary) -> String {
         s.bodies.first().map_or(0, |b| b.triangles)
     );
     if s.bodies.len() > 1 {
-        let others: Vec<String> = s.bodies[1..].iter().map(|b| b.triangles.to_string()).collect();
+        let others: Vec<String> = s.bodies[1..]
+            .iter()
+            .map(|b| b.triangles.to_string())
+            .collect();
         o += &format!(", other bodies (bones?) {}", others.join(", "));
     }
-    o += &format!("\n  crop {:.1} to {:.1} mm along the axis", s.crop_mm[0], s.crop_mm[1]);
+    o += &format!(
+        "\n  crop {:.1} to {:.1} mm along the axis",
+        s.crop_mm[0], s.crop_mm[1]
+    );
     for h in &s.holes {
         o += &format!(
             "\n  hole bridged: {:.1} mm at {:.1} to {:.1} mm, {:.0}° to {:.0}°",

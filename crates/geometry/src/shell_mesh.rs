@@ -119,7 +119,7 @@ impl MeshTopology {
 
 impl TriMesh {
     /// A mesh from its parts; the caller guarantees every index is `< vertices.len()`.
-    pub(crate) fn from_parts(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> TriMesh {
+    pub fn from_parts(vertices: Vec<[f64; 3]>, triangles: Vec<[u32; 3]>) -> TriMesh {
         debug_assert!(triangles
             .iter()
             .all(|t| t.iter().all(|&i| (i as usize) < vertices.len())));

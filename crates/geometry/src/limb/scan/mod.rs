@@ -30,6 +30,7 @@
 
 pub mod grid;
 mod holes;
+mod phong;
 mod sample;
 
 pub use sample::ScanHole;

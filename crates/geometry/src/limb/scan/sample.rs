@@ -17,6 +17,7 @@
 //! field; whether a hole may be bridged is the caller's decision, per cuff
 //! ([`super::ScanLimb::check_cover`]).
 
+use super::phong::{vertex_normals, Facet};
 use crate::error::GeometryError;
 use crate::math::{Real, Vec3};
 use crate::mesh::{PreparedScan, SegmentFrame};
@@ -58,10 +59,10 @@ pub(crate) struct Sampled {
     pub holes: Vec<ScanHole>,
 }
 
-/// The skin in the limb frame, indexed for ray casts, with the normals of its triangles.
+/// The skin in the limb frame, indexed for ray casts, with its facets' normals.
 struct Skin {
     mesh: TriMesh,
-    normals: Vec<Vec3>,
+    facets: Vec<Facet>,
     reach_m: Real,
 }
 
@@ -77,25 +78,36 @@ fn skin_in_frame(
         let p = frame.to_local(scan.mesh.vertices[v as usize]);
         Vec3::new(p.x, p.y, p.z - z_origin_m)
     };
-    let mut vertices = Vec::with_capacity(3 * body.triangles.len());
-    let mut normals = Vec::with_capacity(body.triangles.len());
+    let tris: Vec<[u32; 3]> = body
+        .triangles
+        .iter()
+        .map(|&t| scan.mesh.triangles[t as usize])
+        .collect();
+    let points: Vec<Vec3> = (0..scan.mesh.vertices.len() as u32).map(local).collect();
+    let vertex_normals = vertex_normals(&points, &tris);
+    let mut vertices = Vec::with_capacity(3 * tris.len());
+    let mut facets = Vec::with_capacity(tris.len());
     let mut reach_m: Real = 0.0;
-    for &t in &body.triangles {
-        let tri = scan.mesh.triangles[t as usize].map(local);
-        let n = (tri[1] - tri[0]).cross(&(tri[2] - tri[0]));
-        normals.push(n.normalize());
-        for p in tri {
+    for t in &tris {
+        let corners = t.map(|v| points[v as usize]);
+        let n = (corners[1] - corners[0]).cross(&(corners[2] - corners[0]));
+        facets.push(Facet {
+            corners,
+            vertex_normals: t.map(|v| vertex_normals[v as usize]),
+            normal: n.normalize(),
+        });
+        for p in corners {
             reach_m = reach_m.max(p.xy().norm());
             vertices.push(PVec::new(p.x, p.y, p.z));
         }
     }
-    let n = normals.len() as u32;
+    let n = facets.len() as u32;
     let indices = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
     let mesh = TriMesh::new(vertices, indices)
         .map_err(|e| GeometryError::ScanIndex { why: e.to_string() })?;
     Ok(Skin {
         mesh,
-        normals,
+        facets,
         reach_m: 2.0 * reach_m,
     })
 }
@@ -124,8 +136,9 @@ fn cast_one(skin: &Skin, z: Real, theta: Real) -> Result<Option<Real>, GeometryE
         theta_deg: theta.to_degrees(),
         why,
     };
-    // `tri` indexes the mesh built from `normals`, one entry per triangle
-    let n = skin.normals[tri as usize];
+    // `tri` indexes the mesh built from `facets`, one entry per triangle
+    let facet = &skin.facets[tri as usize];
+    let n = facet.normal;
     if !(n.x * d.x + n.y * d.y > MIN_EXIT_COSINE) {
         return Err(place(format!(
             "the ray from the axis enters the skin at {:.1} mm (the axis is outside the limb there)",
@@ -140,7 +153,8 @@ fn cast_one(skin: &Skin, z: Real, theta: Real) -> Result<Option<Real>, GeometryE
             (t1 + RECAST_OFFSET_M + t2) * 1e3
         )));
     }
-    Ok(Some(t1))
+    let hit = Vec3::new(0.0, 0.0, z) + Vec3::new(d.x, d.y, d.z) * t1;
+    Ok(Some(t1 + facet.lift_along(hit, Vec3::new(d.x, d.y, d.z))))
 }
 
 /// Cast every ray of an `n_theta × n_z` grid over heights `z0 + j dz` (limb `z`; the scan's

@@ -59,7 +59,13 @@ pub(crate) fn validate_cuff(
     let z1 = c.axial_mm + 0.5 * c.width_mm;
     let half_wrap = 0.5 * wrap_deg.to_radians();
     let facing = facing_deg.to_radians();
-    limb.check_cuff_span(ck, &f, c.axial_mm, (z0, z1), (facing - half_wrap, facing + half_wrap))?;
+    limb.check_cuff_span(
+        ck,
+        &f,
+        c.axial_mm,
+        (z0, z1),
+        (facing - half_wrap, facing + half_wrap),
+    )?;
     let model = c.model.or(raw.model).unwrap_or_default();
     let foam = validate_foam(ck, &f, c, limb, model)?;
     let foam_thickness_m = foam.layers.thickness_m();

@@ -4,9 +4,9 @@
 
 use super::check::Check;
 use super::layer::{validate_law, validate_layer};
+use super::scan::{key_of, LoadedScan};
 use super::{LIMB_LENGTH_MM, LIMB_RADIUS_MM};
 use crate::error::SceneError;
-use super::scan::{key_of, LoadedScan};
 use crate::scene::file::{LayerFile, LimbFile, SectionFile};
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;

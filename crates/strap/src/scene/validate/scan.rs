@@ -78,7 +78,11 @@ fn format_of(ck: &Check<'_>, file: &str) -> Result<MeshFormat, SceneError> {
         "stl" => Ok(MeshFormat::Stl),
         "obj" => Ok(MeshFormat::Obj),
         "ply" => Ok(MeshFormat::Ply),
-        _ => Err(ck.err("limb.file", format!("{file:?}"), "a mesh file ending in .stl, .obj or .ply")),
+        _ => Err(ck.err(
+            "limb.file",
+            format!("{file:?}"),
+            "a mesh file ending in .stl, .obj or .ply",
+        )),
     }
 }
 
@@ -91,10 +95,20 @@ fn unit(u: UnitsFile) -> LengthUnit {
 }
 
 /// A point written in the file's unit, each coordinate in range, in metres.
-fn point(ck: &Check<'_>, field: &str, p: (f64, f64, f64), u: LengthUnit) -> Result<Vec3, SceneError> {
+fn point(
+    ck: &Check<'_>,
+    field: &str,
+    p: (f64, f64, f64),
+    u: LengthUnit,
+) -> Result<Vec3, SceneError> {
     let mut out = [0.0; 3];
     for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
-        out[k] = ck.bounded(format!("{field}.{k}"), v, &POSITION_MM, "a coordinate in the file's units")? * u.metres();
+        out[k] = ck.bounded(
+            format!("{field}.{k}"),
+            v,
+            &POSITION_MM,
+            "a coordinate in the file's units",
+        )? * u.metres();
     }
     Ok(Vec3::new(out[0], out[1], out[2]))
 }
@@ -103,7 +117,9 @@ fn point(ck: &Check<'_>, field: &str, p: (f64, f64, f64), u: LengthUnit) -> Resu
 fn scene_error(ck: &Check<'_>, value: &str, e: GeometryError) -> SceneError {
     let field = match e {
         GeometryError::MeshUnits { .. } => "limb.units",
-        GeometryError::LandmarksTooClose { .. } | GeometryError::SkinDegenerate { .. } => "limb.axis",
+        GeometryError::LandmarksTooClose { .. } | GeometryError::SkinDegenerate { .. } => {
+            "limb.axis"
+        }
         GeometryError::AnteriorAlongAxis { .. } => "limb.anterior",
         GeometryError::CropEmpty { .. }
         | GeometryError::ScanNotStarShaped { .. }
@@ -117,8 +133,20 @@ fn scene_error(ck: &Check<'_>, value: &str, e: GeometryError) -> SceneError {
 /// (module docs). `file` names the scene in errors.
 pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan, SceneError> {
     let ck = Check { file };
-    let LimbFile::Scan { file: mesh_file, units, anterior, axis, crop_mm, .. } = &raw.limb else {
-        return Err(ck.err("limb", "Limb(..)", "a scan is loaded only for `limb: Scan(..)`"));
+    let LimbFile::Scan {
+        file: mesh_file,
+        units,
+        anterior,
+        axis,
+        crop_mm,
+        ..
+    } = &raw.limb
+    else {
+        return Err(ck.err(
+            "limb",
+            "Limb(..)",
+            "a scan is loaded only for `limb: Scan(..)`",
+        ));
     };
     let shown = format!("{mesh_file:?}");
     let format = format_of(&ck, mesh_file)?;
@@ -128,23 +156,33 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
         MeshFormat::Obj => match std::str::from_utf8(bytes) {
             Ok(text) => mesh::read_obj(text, u),
             Err(e) => {
-                return Err(ck.err("limb.file", &shown, format!("an OBJ file is text, but this one is not UTF-8 ({e})")))
+                return Err(ck.err(
+                    "limb.file",
+                    &shown,
+                    format!("an OBJ file is text, but this one is not UTF-8 ({e})"),
+                ))
             }
         },
         MeshFormat::Ply => mesh::read_ply(bytes, u),
     };
     let raw_mesh = read.map_err(|e| scene_error(&ck, &shown, e))?;
-    raw_mesh.check_limb_size(u).map_err(|e| scene_error(&ck, &format!("{units:?}"), e))?;
+    raw_mesh
+        .check_limb_size(u)
+        .map_err(|e| scene_error(&ck, &format!("{units:?}"), e))?;
     let scan = mesh::prepare(&raw_mesh, format).map_err(|e| scene_error(&ck, &shown, e))?;
     let axis = match axis {
         AxisFile::Auto => Axis::Auto,
-        AxisFile::Landmarks { distal_mm, proximal_mm } => Axis::Landmarks {
+        AxisFile::Landmarks {
+            distal_mm,
+            proximal_mm,
+        } => Axis::Landmarks {
             distal: point(&ck, "limb.axis.distal_mm", *distal_mm, u)?,
             proximal: point(&ck, "limb.axis.proximal_mm", *proximal_mm, u)?,
         },
     };
     let ant = Vec3::new(anterior.0, anterior.1, anterior.2);
-    let frame = SegmentFrame::fit(&scan, axis, ant).map_err(|e| scene_error(&ck, &format!("{anterior:?}"), e))?;
+    let frame = SegmentFrame::fit(&scan, axis, ant)
+        .map_err(|e| scene_error(&ck, &format!("{anterior:?}"), e))?;
     let heights_m = crop(&ck, &scan, &frame, *crop_mm)?;
     let z_origin_m = match axis {
         Axis::Auto => heights_m.0,
@@ -155,27 +193,54 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
     let report = ScanReport {
         file: mesh_file.clone(),
         prepare: scan.report.clone(),
-        bodies: scan.bodies.iter().map(|b| (b.triangles.len(), b.extent_m())).collect(),
+        bodies: scan
+            .bodies
+            .iter()
+            .map(|b| (b.triangles.len(), b.extent_m()))
+            .collect(),
         flipped: scan.bodies.iter().map(|b| b.flipped).sum(),
         frame,
         heights_m,
         holes: limb.holes().to_vec(),
     };
-    Ok(LoadedScan { key: key_of(&raw.limb), limb: Arc::new(limb), report })
+    Ok(LoadedScan {
+        key: key_of(&raw.limb),
+        limb: Arc::new(limb),
+        report,
+    })
 }
 
 /// The crop as heights (m): the one written, checked against the skin, or the whole skin less
 /// [`DEFAULT_CROP_MARGIN_MM`] at each end.
-fn crop(ck: &Check<'_>, scan: &PreparedScan, frame: &SegmentFrame, crop_mm: Option<(f64, f64)>) -> Result<(f64, f64), SceneError> {
+fn crop(
+    ck: &Check<'_>,
+    scan: &PreparedScan,
+    frame: &SegmentFrame,
+    crop_mm: Option<(f64, f64)>,
+) -> Result<(f64, f64), SceneError> {
     match crop_mm {
         Some((from, to)) => {
-            let from_m = ck.bounded("limb.crop_mm.0", from, &POSITION_MM, "a height along the axis")? * 1e-3;
-            let to_m = ck.bounded("limb.crop_mm.1", to, &POSITION_MM, "a height along the axis")? * 1e-3;
-            frame.crop(scan, from_m, to_m).map_err(|e| scene_error(ck, &format!("({from}, {to})"), e))?;
+            let from_m = ck.bounded(
+                "limb.crop_mm.0",
+                from,
+                &POSITION_MM,
+                "a height along the axis",
+            )? * 1e-3;
+            let to_m = ck.bounded(
+                "limb.crop_mm.1",
+                to,
+                &POSITION_MM,
+                "a height along the axis",
+            )? * 1e-3;
+            frame
+                .crop(scan, from_m, to_m)
+                .map_err(|e| scene_error(ck, &format!("({from}, {to})"), e))?;
             Ok((from_m, to_m))
         }
         None => {
-            let skin = scan.skin().ok_or_else(|| ck.err("limb.file", "(mesh)", "the mesh has no body"))?;
+            let skin = scan
+                .skin()
+                .ok_or_else(|| ck.err("limb.file", "(mesh)", "the mesh has no body"))?;
             let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
             for &t in &skin.triangles {
                 for v in scan.mesh.triangles[t as usize] {
