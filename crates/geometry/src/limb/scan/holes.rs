@@ -1,4 +1,4 @@
-//! Finding and bridging the holes of a sampled height field (see [`super::sample`]'s docs).
+//! Finding and bridging the holes of a sampled height field (see `sample.rs`'s docs).
 
 use super::sample::{Sampled, ScanHole};
 use crate::error::GeometryError;

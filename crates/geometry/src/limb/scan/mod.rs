@@ -1,6 +1,6 @@
 //! A scanned limb: the skin of a prepared scan, in its segment frame, as a polar height field
 //! `r(θ, z)` (the distance from the segment axis to the skin in direction `θ` at height `z`),
-//! sampled by ray casts ([`sample`]), its holes bridged ([`ScanHole`]), and interpolated C¹
+//! sampled by ray casts (`sample.rs`), its holes bridged ([`ScanHole`]), and interpolated C¹
 //! ([`grid`]).
 //!
 //! ## Gap along a cell's normal
@@ -28,7 +28,7 @@
 //! `1/r² = α cos² θ + β sin² θ` to the row's samples, `a = α^{−1/2}`, `b = β^{−1/2}`, interpolated
 //! linearly between rows as the analytic stations are.
 
-pub mod grid;
+mod grid;
 mod holes;
 mod phong;
 mod sample;

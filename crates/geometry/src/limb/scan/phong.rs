@@ -65,9 +65,8 @@ impl Facet {
         let l1 = (c - p).cross(&(a - p)).dot(&area2) / denom;
         let l = [l0, l1, 1.0 - l0 - l1];
         let mut proj = Vec3::zeros();
-        for k in 0..3 {
-            let n = self.vertex_normals[k];
-            proj += (p - n * (p - self.corners[k]).dot(&n)) * l[k];
+        for ((n, c), w) in self.vertex_normals.iter().zip(&self.corners).zip(l) {
+            proj += (p - n * (p - c).dot(n)) * w;
         }
         let lifted = p * (1.0 - ALPHA) + proj * ALPHA;
         let cos = self.normal.dot(&d);
