@@ -1,7 +1,7 @@
 //! A scanned limb: the skin of a prepared scan, in its segment frame, as a polar height field
 //! `r(θ, z)` (the distance from the segment axis to the skin in direction `θ` at height `z`),
 //! sampled by ray casts (`sample.rs`), its holes bridged ([`ScanHole`]), and interpolated C¹
-//! ([`grid`]).
+//! (`grid.rs`).
 //!
 //! ## Gap along a cell's normal
 //! As for the analytic limb, the ray `Q(t) = P + t N` is taken in the cross-section plane through
