@@ -4,7 +4,7 @@
 //! that are not star-shaped refused with the place.
 
 mod common;
-use cuff_geometry::limb::scan::{Resolution, ScanLimb, MAX_BRIDGE_M};
+use cuff_geometry::limb::scan::{Resolution, ScanLimb, ZOrigin, MAX_BRIDGE_M};
 use cuff_geometry::limb::tessellate::{closed_mesh, columns_for_chord};
 use cuff_geometry::limb::{LimbSurface, Station};
 use cuff_geometry::math::Vec3;
@@ -66,8 +66,15 @@ fn scanned(place: &dyn Fn(Vec3) -> Vec3, heights: (f64, f64)) -> (ScanLimb, Segm
     };
     let anterior = place(Vec3::new(1.0, 0.0, 0.0)) - place(Vec3::zeros());
     let frame = SegmentFrame::fit(&scan, axis, anterior).expect("frame");
-    let limb =
-        ScanLimb::from_scan(&scan, &frame, heights, 0.0, Resolution::default()).expect("scan limb");
+    let limb = ScanLimb::from_scan(
+        &scan,
+        &frame,
+        heights,
+        ZOrigin::Height(0.0),
+        false,
+        Resolution::default(),
+    )
+    .expect("scan limb");
     (limb, frame)
 }
 
@@ -163,8 +170,15 @@ fn gap_derivatives_on_the_openlimb_scan_match_finite_differences() {
     let scan = openlimb();
     let frame = SegmentFrame::fit(&scan, Axis::Auto, Vec3::new(0.0, -1.0, 0.0)).expect("frame");
     let t0 = std::time::Instant::now();
-    let limb = ScanLimb::from_scan(&scan, &frame, (0.03, 0.16), 0.03, Resolution::default())
-        .expect("scan limb");
+    let limb = ScanLimb::from_scan(
+        &scan,
+        &frame,
+        (0.03, 0.16),
+        ZOrigin::CropStart,
+        false,
+        Resolution::default(),
+    )
+    .expect("scan limb");
     eprintln!(
         "OpenLimb height field: {:?}, {} holes",
         t0.elapsed(),
@@ -209,8 +223,15 @@ fn a_hole_is_bridged_reported_and_refused_under_a_cuff() {
         proximal: Vec3::new(0.0, 0.0, 0.3),
     };
     let frame = SegmentFrame::fit(&scan, axis, Vec3::x()).expect("frame");
-    let s = ScanLimb::from_scan(&scan, &frame, (0.02, 0.28), 0.0, Resolution::default())
-        .expect("bridged");
+    let s = ScanLimb::from_scan(
+        &scan,
+        &frame,
+        (0.02, 0.28),
+        ZOrigin::Height(0.0),
+        false,
+        Resolution::default(),
+    )
+    .expect("bridged");
     assert_eq!(s.holes().len(), 1, "{:?}", s.holes());
     let h = &s.holes()[0];
     eprintln!("hole: {h:?}");
@@ -269,8 +290,15 @@ fn a_section_that_is_not_star_shaped_is_refused_with_its_place() {
         proximal: Vec3::new(0.0, 0.0, 0.2),
     };
     let frame = SegmentFrame::fit(&scan, axis, Vec3::x()).expect("frame");
-    let err = ScanLimb::from_scan(&scan, &frame, (0.05, 0.15), 0.0, Resolution::default())
-        .expect_err("not star-shaped");
+    let err = ScanLimb::from_scan(
+        &scan,
+        &frame,
+        (0.05, 0.15),
+        ZOrigin::Height(0.0),
+        false,
+        Resolution::default(),
+    )
+    .expect_err("not star-shaped");
     assert!(
         matches!(err, GeometryError::ScanNotStarShaped { .. }),
         "{err:?}"

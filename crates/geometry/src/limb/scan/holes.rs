@@ -179,5 +179,9 @@ pub(crate) fn fill(
         }
         holes.push(describe(&grid, region, mean_r));
     }
-    Ok(Sampled { samples, holes })
+    Ok(Sampled {
+        samples,
+        holes,
+        kept: (0, rows_m.len().saturating_sub(1)),
+    })
 }

@@ -81,7 +81,21 @@ pub struct ScanLimb {
     /// Best-fit semi-axes `(a, b)` per row (m).
     sections: Vec<(Real, Real)>,
     holes: Vec<ScanHole>,
+    /// The scan height of the limb's `z = 0` (m).
+    origin_height_m: Real,
 }
+
+/// Where a scanned limb's `z = 0` is.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ZOrigin {
+    /// At the first row kept (the crop's start, after any trimming).
+    CropStart,
+    /// At this scan height along the frame's `z` (m): 0 is the frame's origin (a landmark).
+    Height(Real),
+}
+
+/// The shortest crop accepted (m).
+pub const MIN_LENGTH_M: Real = 0.01;
 
 /// What a gap query needs of the point alone.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -92,37 +106,61 @@ pub struct ScanQuery {
 
 impl ScanLimb {
     /// The skin of `scan` between the heights `heights_m = (from, to)` along `frame.z` (from
-    /// `frame.origin`), sampled at `res`; the limb's `z` is the height minus `z_origin_m`.
+    /// `frame.origin`), sampled at `res`; the limb's `z` is the height less the `origin`'s.
+    /// With `trim_ends`, rows at the ends that meet no skin or are not star-shaped (a cap, a
+    /// cut) are dropped rather than refused, so the span may shrink ([`Self::z_range_m`]).
     pub fn from_scan(
         scan: &PreparedScan,
         frame: &SegmentFrame,
         heights_m: (Real, Real),
-        z_origin_m: Real,
+        origin: ZOrigin,
+        trim_ends: bool,
         res: Resolution,
     ) -> Result<Self, GeometryError> {
         let (from, to) = heights_m;
         let length = to - from;
-        if !(length >= crate::mesh::LIMB_MIN_M * 0.2 && length.is_finite()) {
+        if !(length >= MIN_LENGTH_M && length <= crate::mesh::LIMB_MAX_M) {
             return Err(GeometryError::LengthOutOfRange {
                 what: "scanned limb length (crop)",
                 value_m: length,
-                min_m: crate::mesh::LIMB_MIN_M * 0.2,
+                min_m: MIN_LENGTH_M,
                 max_m: crate::mesh::LIMB_MAX_M,
             });
         }
         let n_theta = res.n_theta.clamp(16, 4096);
         let n_z = (((length / res.dz_m).ceil() as usize) + 1).clamp(2, MAX_ROWS);
         let dz = length / (n_z - 1) as Real;
-        let z0 = from - z_origin_m;
-        let rows: Vec<Real> = (0..n_z).map(|j| z0 + j as Real * dz).collect();
-        let sampled = sample::sample(scan, frame, z_origin_m, n_theta, &rows)?;
-        let grid = PolarGrid::new(n_theta, n_z, z0, dz, sampled.samples);
-        let sections = (0..n_z).map(|j| fit_ellipse(&grid, j)).collect();
+        let rows: Vec<Real> = (0..n_z).map(|j| from + j as Real * dz).collect();
+        let sampled = sample::sample(scan, frame, n_theta, &rows, trim_ends)?;
+        let (j0, j1) = sampled.kept;
+        if j1 < j0 + 1 {
+            return Err(GeometryError::SkinDegenerate {
+                why: "fewer than two rows of the crop meet the skin",
+            });
+        }
+        let first = rows[j0];
+        let z0 = match origin {
+            ZOrigin::CropStart => 0.0,
+            ZOrigin::Height(h) => first - h,
+        };
+        let grid = PolarGrid::new(n_theta, j1 + 1 - j0, z0, dz, sampled.samples);
+        let sections = (0..grid.n_z).map(|j| fit_ellipse(&grid, j)).collect();
+        let mut holes = sampled.holes;
+        // the hole heights were sampled in scan heights: shift them into the limb's z
+        for h in &mut holes {
+            h.z_range_m = (h.z_range_m.0 - first + z0, h.z_range_m.1 - first + z0);
+        }
         Ok(ScanLimb {
             grid,
             sections,
-            holes: sampled.holes,
+            holes,
+            origin_height_m: first - z0,
         })
+    }
+
+    /// The scan height (along the frame's `z`, from its origin) of the limb's `z = 0` (m).
+    pub fn origin_height_m(&self) -> Real {
+        self.origin_height_m
     }
 
     /// The holes bridged, in grid order.

@@ -57,6 +57,8 @@ pub(crate) struct Sampled {
     pub samples: Vec<Real>,
     /// The holes that were filled.
     pub holes: Vec<ScanHole>,
+    /// The first and last row kept (see [`sample`]'s `trim_ends`).
+    pub kept: (usize, usize),
 }
 
 /// The skin in the limb frame, indexed for ray casts, with its facets' normals.
@@ -157,17 +159,21 @@ fn cast_one(skin: &Skin, z: Real, theta: Real) -> Result<Option<Real>, GeometryE
     Ok(Some(t1 + facet.lift_along(hit, Vec3::new(d.x, d.y, d.z))))
 }
 
-/// Cast every ray of an `n_theta × n_z` grid over heights `z0 + j dz` (limb `z`; the scan's
-/// heights are `z + z_origin_m`), fill the holes, and report them. Rows are cast in parallel
-/// and gathered in order: the result does not depend on the thread count.
+/// Cast every ray of an `n_theta × n_z` grid over the scan heights `rows_m` (along the frame's
+/// `z` from its origin), fill the holes, and report them. Rows are cast in parallel and
+/// gathered in order: the result does not depend on the thread count.
+///
+/// With `trim_ends`, rows at either end that are not star-shaped or meet no skin at all (the
+/// cap of a residual limb, the far side of a cut) are dropped instead of refused; the rows
+/// kept are `kept` (a failure between kept rows is still an error, the lowest one's).
 pub(crate) fn sample(
     scan: &PreparedScan,
     frame: &SegmentFrame,
-    z_origin_m: Real,
     n_theta: usize,
     rows_m: &[Real],
+    trim_ends: bool,
 ) -> Result<Sampled, GeometryError> {
-    let skin = skin_in_frame(scan, frame, z_origin_m)?;
+    let skin = skin_in_frame(scan, frame, 0.0)?;
     let rows: Vec<Result<Vec<Option<Real>>, GeometryError>> = rows_m
         .par_iter()
         .map(|&z| {
@@ -176,10 +182,21 @@ pub(crate) fn sample(
                 .collect()
         })
         .collect();
-    let mut raw = Vec::with_capacity(n_theta * rows_m.len());
+    let usable = |r: &Result<Vec<Option<Real>>, GeometryError>| matches!(r, Ok(v) if v.iter().any(Option::is_some));
+    let (j0, j1) = if trim_ends {
+        let first = rows.iter().position(usable).unwrap_or(0);
+        let last = rows.iter().rposition(usable).unwrap_or(rows.len() - 1);
+        (first, last.max(first))
+    } else {
+        (0, rows.len() - 1)
+    };
+    let mut raw = Vec::with_capacity(n_theta * (j1 + 1 - j0));
     // in row order, so the error reported is the lowest row's whatever the thread count
-    for row in rows {
+    for row in rows.into_iter().take(j1 + 1).skip(j0) {
         raw.extend(row?);
     }
-    super::holes::fill(raw, n_theta, rows_m)
+    let kept = &rows_m[j0..=j1];
+    let mut sampled = super::holes::fill(raw, n_theta, kept)?;
+    sampled.kept = (j0, j1);
+    Ok(sampled)
 }

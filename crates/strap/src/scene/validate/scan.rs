@@ -18,7 +18,7 @@ use super::check::Check;
 use super::POSITION_MM;
 use crate::error::SceneError;
 use crate::scene::file::{AxisFile, LimbFile, SceneFile, UnitsFile};
-use cuff_geometry::limb::scan::{Resolution, ScanHole, ScanLimb};
+use cuff_geometry::limb::scan::{Resolution, ScanHole, ScanLimb, ZOrigin};
 use cuff_geometry::math::Vec3;
 use cuff_geometry::mesh::{
     self, Axis, LengthUnit, MeshFormat, PrepareReport, PreparedScan, SegmentFrame,
@@ -26,8 +26,8 @@ use cuff_geometry::mesh::{
 use cuff_geometry::GeometryError;
 use std::sync::Arc;
 
-/// Trimmed off each end of the skin when no crop is given (mm): the last millimetre of a cut
-/// or cap is partial sections.
+/// Trimmed off each end of the skin when no crop is given (mm), before the rows of the cap or
+/// cut that meet no skin or are not star-shaped are trimmed too.
 const DEFAULT_CROP_MARGIN_MM: f64 = 1.0;
 
 /// What loading found, for the report.
@@ -184,12 +184,23 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
     let frame = SegmentFrame::fit(&scan, axis, ant)
         .map_err(|e| scene_error(&ck, &format!("{anterior:?}"), e))?;
     let heights_m = crop(&ck, &scan, &frame, *crop_mm)?;
-    let z_origin_m = match axis {
-        Axis::Auto => heights_m.0,
-        Axis::Landmarks { .. } => 0.0,
+    let origin = match axis {
+        Axis::Auto => ZOrigin::CropStart,
+        Axis::Landmarks { .. } => ZOrigin::Height(0.0),
     };
-    let limb = ScanLimb::from_scan(&scan, &frame, heights_m, z_origin_m, Resolution::default())
-        .map_err(|e| scene_error(&ck, &format!("{crop_mm:?}"), e))?;
+    // without a crop the whole skin is asked for: its cap and cut rows are trimmed, not refused
+    let trim = crop_mm.is_none();
+    let limb = ScanLimb::from_scan(
+        &scan,
+        &frame,
+        heights_m,
+        origin,
+        trim,
+        Resolution::default(),
+    )
+    .map_err(|e| scene_error(&ck, &format!("{crop_mm:?}"), e))?;
+    let (lo, hi) = limb.z_range_m();
+    let heights_m = (limb.origin_height_m() + lo, limb.origin_height_m() + hi);
     let report = ScanReport {
         file: mesh_file.clone(),
         prepare: scan.report.clone(),
