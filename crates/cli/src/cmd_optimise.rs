@@ -11,7 +11,8 @@ use cuff_optimise::{
     optimise, Checkpoint, DesignSpace, Metrics, OptimiseOptions, OptimiseResult, Progress,
     ProgressSink, Value,
 };
-use cuff_strap::scene::{to_ron, validate, Scene, SceneFile};
+use cuff_strap::scene::scan::LoadedScan;
+use cuff_strap::scene::{to_ron, validate_with, Scene, SceneFile};
 use cuff_strap::solution::Solution;
 use cuff_strap::solve::solve as solve_scene;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -50,7 +51,9 @@ pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
     let raw = cuff_optimise::config::parse(&read(path)?, &file).map_err(input)?;
     let base_path = raw.base_path(path);
     let base_text = read(&base_path)?;
-    cuff_optimise::config::validate(&raw, &file, &base_text, base_path).map_err(input)
+    let scan = crate::scan::load_for(&base_text, &base_path)?;
+    cuff_optimise::config::validate_with_scan(&raw, &file, &base_text, base_path, scan)
+        .map_err(input)
 }
 
 /// Build the rayon pool of `--threads` (none: the global pool).
@@ -205,8 +208,12 @@ fn input(e: impl std::fmt::Display) -> Failure {
 }
 
 /// Validate and solve a scene at its own fidelity (for before/after pictures and STL).
-fn solve_raw(raw: &SceneFile, file: &str) -> Result<(Scene, Solution), Failure> {
-    let scene = validate(raw, file).map_err(input)?;
+fn solve_raw(
+    raw: &SceneFile,
+    file: &str,
+    scan: Option<&LoadedScan>,
+) -> Result<(Scene, Solution), Failure> {
+    let scene = validate_with(raw, file, scan).map_err(input)?;
     let sol = solve_scene(&scene);
     Ok((scene, sol))
 }
@@ -269,8 +276,8 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
 
     let base_file = space.base_path.display().to_string();
     let solve = || -> Result<_, Failure> {
-        let before = solve_raw(&space.base, &base_file)?;
-        let after = solve_raw(&result.best_design, "best.ron")?;
+        let before = solve_raw(&space.base, &base_file, space.scan.as_ref())?;
+        let after = solve_raw(&result.best_design, "best.ron", space.scan.as_ref())?;
         Ok((before, after))
     };
     let ((scene_b, sol_b), (scene_a, sol_a)) = match &pool {

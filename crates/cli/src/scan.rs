@@ -3,7 +3,7 @@
 
 use crate::Failure;
 use cuff_strap::scene::scan::{load_scan, scan_path, LoadedScan, ScanReport};
-use cuff_strap::scene::{parse_scene, validate_with, Scene};
+use cuff_strap::scene::{parse_scene, validate_with, Scene, SceneFile};
 use serde::Serialize;
 use std::path::Path;
 
@@ -13,22 +13,36 @@ pub(crate) fn read_scene(path: &Path) -> Result<(Scene, Option<LoadedScan>), Fai
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::Input(format!("cannot read scene file {shown}: {e}")))?;
     let raw = parse_scene(&text, &shown).map_err(|e| Failure::Input(e.to_string()))?;
-    let loaded = match scan_path(&raw) {
-        Some(rel) => {
-            let mesh = path.parent().unwrap_or(Path::new(".")).join(rel);
-            let bytes = std::fs::read(&mesh).map_err(|e| {
-                Failure::Input(format!(
-                    "{shown}: limb.file = {rel:?}: cannot read {} ({e}); the path is relative to the scene file",
-                    mesh.display()
-                ))
-            })?;
-            Some(load_scan(&raw, &shown, &bytes).map_err(|e| Failure::Input(e.to_string()))?)
-        }
-        None => None,
-    };
+    let loaded = load_raw(&raw, path)?;
     let scene =
         validate_with(&raw, &shown, loaded.as_ref()).map_err(|e| Failure::Input(e.to_string()))?;
     Ok((scene, loaded))
+}
+
+/// The scan of a scene's text read from `path` (for a design space's base scene), if its limb
+/// is one.
+pub(crate) fn load_for(text: &str, path: &Path) -> Result<Option<LoadedScan>, Failure> {
+    let raw = parse_scene(text, &path.display().to_string())
+        .map_err(|e| Failure::Input(e.to_string()))?;
+    load_raw(&raw, path)
+}
+
+/// Read the mesh `raw`'s limb names, relative to the scene file at `path`, and load it.
+fn load_raw(raw: &SceneFile, path: &Path) -> Result<Option<LoadedScan>, Failure> {
+    let shown = path.display().to_string();
+    let Some(rel) = scan_path(raw) else {
+        return Ok(None);
+    };
+    let mesh = path.parent().unwrap_or(Path::new(".")).join(rel);
+    let bytes = std::fs::read(&mesh).map_err(|e| {
+        Failure::Input(format!(
+            "{shown}: limb.file = {rel:?}: cannot read {} ({e}); the path is relative to the scene file",
+            mesh.display()
+        ))
+    })?;
+    load_scan(raw, &shown, &bytes)
+        .map(Some)
+        .map_err(|e| Failure::Input(e.to_string()))
 }
 
 /// The scan's block in `summary.json` (absent for an analytic limb).

@@ -257,3 +257,47 @@ fn missing_unreadable_or_unknown_mesh_files_are_clear_errors() {
         "{stderr}"
     );
 }
+
+#[test]
+fn a_sweep_over_a_design_on_the_shipped_scan_loads_the_scan_once_and_solves_every_design() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let base = common::designs("openlimb-generic.ron");
+    let space = format!(
+        r#"DesignSpace(
+    base: {:?},
+    fidelity: Fast,
+    ramp_steps: 3,
+    parameters: [
+        ConformityOffset(cuff: "distal", lower_mm: 0.0, upper_mm: 25.0),
+        StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 60.0),
+    ],
+    objective: Objective(peak_weight: 1.0, cop_shift_weight: 0.5),
+    seed: 1,
+    max_evals: 20,
+)"#,
+        s(&base)
+    );
+    let path = dir.path().join("space.ron");
+    std::fs::write(&path, space).expect("write");
+    let csv = dir.path().join("sweep.csv");
+    let o = cuff(&[
+        "sweep",
+        s(&path),
+        "--lhs",
+        "3",
+        "--seed",
+        "1",
+        "--threads",
+        "1",
+        "--out",
+        s(&csv),
+    ]);
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(0), "{stderr}");
+    let text = std::fs::read_to_string(&csv).expect("csv");
+    let rows: Vec<&str> = text.lines().skip(1).collect();
+    assert_eq!(rows.len(), 3, "{text}");
+    for r in rows {
+        assert!(r.contains("Solved") || r.contains("solved"), "{r}");
+    }
+}

@@ -23,7 +23,8 @@
 //! conversions on the way out (the sweep CSV uses them too).
 
 use cuff_foundation::SolveStatus;
-use cuff_strap::scene::{validate, Scene, SceneFile};
+use cuff_strap::scene::scan::LoadedScan;
+use cuff_strap::scene::{validate_with, Scene, SceneFile};
 use cuff_strap::solution::Solution;
 use cuff_strap::solve::solve as solve_scene;
 use serde::{Deserialize, Serialize};
@@ -346,9 +347,10 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
     }
 }
 
-/// Validate and solve a design's scene; an invalid scene is a status, not an error.
-pub fn evaluate(raw: &SceneFile, file: &str) -> Metrics {
-    match validate(raw, file) {
+/// Validate and solve a design's scene (on `scan`, the base scene's loaded scan, if its limb is
+/// one); an invalid scene is a status, not an error.
+pub fn evaluate(raw: &SceneFile, file: &str, scan: Option<&LoadedScan>) -> Metrics {
+    match validate_with(raw, file, scan) {
         Ok(scene) => metrics_of(&scene, &solve_scene(&scene)),
         Err(e) => Metrics::unsolved(EvalStatus::Invalid(e.to_string())),
     }

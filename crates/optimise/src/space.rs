@@ -225,6 +225,8 @@ pub struct DesignSpace {
     pub max_evals: usize,
     /// A hash of the space and its base scene: a checkpoint must carry the same one.
     pub fingerprint: String,
+    /// The scanned limb of the base scene, loaded once (`None` for an analytic limb).
+    pub scan: Option<cuff_strap::scene::scan::LoadedScan>,
 }
 
 /// `u` clamped to `[0, 1]`, NaN to 0.

@@ -277,7 +277,11 @@ pub fn sweep_csv(
             .par_iter()
             // `i` was drawn from `0..plan.points.len()`
             .map(|&i| {
-                let m = evaluate(&space.search_design(&plan.points[i]), &file);
+                let m = evaluate(
+                    &space.search_design(&plan.points[i]),
+                    &file,
+                    space.scan.as_ref(),
+                );
                 row(space, i, &plan.points[i], &m)
             })
             .collect();

@@ -56,8 +56,8 @@ fn h3_space_optimiser_cuts_worst_peak_by_a_fifth_within_200_evaluations_meeting_
     assert!(after <= 0.8 * before, "{before} -> {after} kPa");
     // and as `cuff run best.ron` sees it, at the base scene's own (Balanced) fidelity
     let base_file = space.base_path.display().to_string();
-    let b = evaluate(&space.base, &base_file);
-    let a = evaluate(&r.best_design, "best.ron");
+    let b = evaluate(&space.base, &base_file, None);
+    let a = evaluate(&r.best_design, "best.ron", None);
     eprintln!(
         "Balanced: worst peak {:.2} -> {:.2} kPa",
         kpa(b.worst_peak_pressure_pa),

@@ -20,6 +20,7 @@ use crate::objective::{
 };
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_foundation::material::named_material;
+use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{
     parse_scene, CuffFile, Resolution, Scene, SceneFile, MAX_CELLS_PER_DIRECTION,
 };
@@ -188,12 +189,25 @@ impl Range {
 }
 
 /// Validate a parsed design space against its base scene: `base_text` read from `base_path`
-/// (see [`SpaceFile::base_path`]); `file` names the space in errors.
+/// (see [`SpaceFile::base_path`]); `file` names the space in errors. A base scene on a scanned
+/// limb needs [`validate_with_scan`].
 pub fn validate(
     raw: &SpaceFile,
     file: &str,
     base_text: &str,
     base_path: PathBuf,
+) -> Result<DesignSpace, OptimiseError> {
+    validate_with_scan(raw, file, base_text, base_path, None)
+}
+
+/// [`validate`] with the scan the base scene's `limb: Scan(..)` names, loaded once by
+/// [`cuff_strap::scene::scan::load_scan`] and shared by every design of the search.
+pub fn validate_with_scan(
+    raw: &SpaceFile,
+    file: &str,
+    base_text: &str,
+    base_path: PathBuf,
+    scan: Option<LoadedScan>,
 ) -> Result<DesignSpace, OptimiseError> {
     let base_file = base_path.display().to_string();
     let scene_error = |source: cuff_strap::SceneError| OptimiseError::Scene {
@@ -201,7 +215,8 @@ pub fn validate(
         source: Box::new(source),
     };
     let base = parse_scene(base_text, &base_file).map_err(scene_error)?;
-    let base_scene = cuff_strap::scene::validate(&base, &base_file).map_err(scene_error)?;
+    let base_scene =
+        cuff_strap::scene::validate_with(&base, &base_file, scan.as_ref()).map_err(scene_error)?;
     let ck = Check { file };
     let search_fidelity = validate_fidelity(raw.fidelity.unwrap_or(base.fidelity), &ck)?;
     if let Some(n) = raw.ramp_steps {
@@ -236,6 +251,7 @@ pub fn validate(
         seed: raw.seed.unwrap_or(DEFAULT_SEED),
         max_evals,
         fingerprint: fnv1a_hex(fp.as_bytes()),
+        scan,
     })
 }
 

@@ -305,7 +305,13 @@ impl Cost<'_> {
         let file = self.space.base_path.display().to_string();
         let solved: Vec<Metrics> = missing
             .par_iter()
-            .map(|&i| evaluate(&self.space.search_design(&clamped[i]), &file))
+            .map(|&i| {
+                evaluate(
+                    &self.space.search_design(&clamped[i]),
+                    &file,
+                    self.space.scan.as_ref(),
+                )
+            })
             .collect();
         let mut log = lock(&self.log);
         log.solved += solved.len();
@@ -320,10 +326,13 @@ impl Cost<'_> {
                 Some(&idx) => idx,
                 None => {
                     // every key is known by now: from the checkpoint, or solved just above
-                    let metrics =
-                        log.known.get(k).cloned().unwrap_or_else(|| {
-                            evaluate(&self.space.search_design(&clamped[i]), &file)
-                        });
+                    let metrics = log.known.get(k).cloned().unwrap_or_else(|| {
+                        evaluate(
+                            &self.space.search_design(&clamped[i]),
+                            &file,
+                            self.space.scan.as_ref(),
+                        )
+                    });
                     if !missing.iter().any(|&m| keys[m] == *k) {
                         log.resumed += 1;
                     }
@@ -494,7 +503,7 @@ pub fn optimise(
     }
     let log = Arc::new(Mutex::new(new_log(space, opts)));
     let before_file = space.base_path.display().to_string();
-    let before = evaluate(&space.search_base(), &before_file);
+    let before = evaluate(&space.search_base(), &before_file, space.scan.as_ref());
     let (choice, per_iteration) = resolve_solver(space);
     let weights = space.objective.search_weights();
     let searches = weights.len();
