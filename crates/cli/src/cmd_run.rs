@@ -162,6 +162,7 @@ fn write_outputs(
             })?;
         }
     }
+    crate::view3d::write(dir, scene, sol, pictures)?;
     let cuff_names: Vec<String> = sol.cuffs.iter().map(|c| c.name.clone()).collect();
     let strap_names: Vec<String> = sol.straps.iter().map(|s| s.name.clone()).collect();
     write_atomic(

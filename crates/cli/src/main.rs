@@ -19,6 +19,7 @@ mod plot;
 mod sensors;
 mod summary;
 mod units;
+mod view3d;
 
 use clap::{Parser, Subcommand};
 

@@ -160,7 +160,7 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
 }
 
 /// The heatmap's colour of `kpa` on a scale to `pmax_kpa`; light grey where nothing presses.
-fn heat_colour(kpa: f64, pmax_kpa: f64) -> RGBColor {
+pub(crate) fn heat_colour(kpa: f64, pmax_kpa: f64) -> RGBColor {
     if kpa <= 0.0 {
         RGBColor(225, 225, 225)
     } else {
@@ -207,8 +207,9 @@ fn contour_segments(
     segs
 }
 
-/// The colour bar: kPa on the left axis, mmHg on the right, the contour level marked.
-fn draw_colour_bar(
+/// The colour bar: kPa on the left axis, mmHg on the right, the contour level marked (none
+/// when `thr_kpa` is not below `pmax_kpa`).
+pub(crate) fn draw_colour_bar(
     right: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
     pmax_kpa: f64,
     thr_kpa: f64,

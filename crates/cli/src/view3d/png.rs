@@ -1,0 +1,234 @@
+//! The painted limb from the front and from behind: two orthographic panels and a shared
+//! colour bar (module docs of [`super`] for the projection, the painter's order and the
+//! shading).
+
+use super::paint::VertexPressure;
+use super::surface::LimbMesh;
+use crate::plot::{draw_colour_bar, heat_colour, init_fonts, FONT};
+use anyhow::{anyhow, Result};
+use cuff_geometry::math::Vec3;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::Path;
+
+/// The picture's size (px).
+pub(crate) const PNG_SIZE_PX: (u32, u32) = (1100, 900);
+/// Width of the colour bar's column (px).
+const BAR_WIDTH_PX: u32 = 150;
+/// Panel margin and the label areas below and left of a panel's plot (px).
+const MARGIN_PX: u32 = 10;
+const X_LABEL_PX: u32 = 40;
+const Y_LABEL_PX: u32 = 56;
+/// Blank border around the limb in a panel, a share of its height.
+const BORDER: f64 = 0.03;
+/// Lambert shading `s = s₀ + (1 − s₀) max(0, n · l)`: the ambient share `s₀`.
+const AMBIENT: f64 = 0.35;
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing failed: {e:?}")
+}
+
+/// An orthographic view along `−toward` with `z` up: a point's screen coordinates are
+/// `(p · right, p_z)` and its depth `p · toward` (larger is nearer the viewer).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct View {
+    /// Unit vector from the limb to the viewer.
+    pub(crate) toward: Vec3,
+    /// Unit screen-right direction, `look × ẑ` with `look = −toward`.
+    pub(crate) right: Vec3,
+    /// The panel's title.
+    pub(crate) title: &'static str,
+    /// The horizontal axis' description.
+    pub(crate) h_desc: &'static str,
+}
+
+/// From the front (looking along −x): screen right is `+y`, the person's left.
+pub(crate) const ANTERIOR: View = View {
+    toward: Vec3::new(1.0, 0.0, 0.0),
+    right: Vec3::new(0.0, 1.0, 0.0),
+    title: "anterior (from the front): person's left (+y) on the right",
+    h_desc: "y (mm)",
+};
+/// From behind (looking along +x): screen right is `−y`, the person's right.
+pub(crate) const POSTERIOR: View = View {
+    toward: Vec3::new(-1.0, 0.0, 0.0),
+    right: Vec3::new(0.0, -1.0, 0.0),
+    title: "posterior (from behind): person's left (+y) on the left",
+    h_desc: "−y (mm)",
+};
+
+/// One triangle ready to draw: screen corners (mm), depth (m) and colour.
+struct Drawn {
+    corners_mm: [(f64, f64); 3],
+    depth_m: f64,
+    colour: RGBColor,
+}
+
+/// `colour` darkened by the shade `s ∈ [0, 1]`.
+fn shaded(colour: RGBColor, s: f64) -> RGBColor {
+    let f = |c: u8| (c as f64 * s).round().clamp(0.0, 255.0) as u8;
+    RGBColor(f(colour.0), f(colour.1), f(colour.2))
+}
+
+/// The triangles facing `view`, coloured and shaded, far to near (the painter's order).
+fn visible_triangles(
+    mesh: &LimbMesh,
+    field: &VertexPressure,
+    view: &View,
+    pmax_kpa: f64,
+) -> Vec<Drawn> {
+    // light from the viewer's side, above and to the left
+    let light = (view.toward + 0.5 * Vec3::z() - 0.3 * view.right).normalize();
+    let mut out: Vec<Drawn> = mesh
+        .triangles
+        .iter()
+        .filter_map(|t| {
+            let [a, b, c] = mesh.corners(t);
+            let n = (b - a).cross(&(c - a));
+            let len = n.norm();
+            if !(len > 0.0) || n.dot(&view.toward) <= 0.0 {
+                return None;
+            }
+            let shade = AMBIENT + (1.0 - AMBIENT) * (n.dot(&light) / len).max(0.0);
+            // the linear interpolant of the vertex pressures at the centroid
+            let kpa = t
+                .iter()
+                .map(|&k| field.pressure_pa[k as usize])
+                .sum::<f64>()
+                * 1e-3
+                / 3.0;
+            let screen = |p: Vec3| (p.dot(&view.right) * 1e3, p.z * 1e3);
+            Some(Drawn {
+                corners_mm: [screen(a), screen(b), screen(c)],
+                depth_m: ((a + b + c) / 3.0).dot(&view.toward),
+                colour: shaded(heat_colour(kpa, pmax_kpa), shade),
+            })
+        })
+        .collect();
+    out.sort_by(|p, q| p.depth_m.total_cmp(&q.depth_m));
+    out
+}
+
+/// The screen ranges (mm) of a plot `plot_px` pixels big that hold the limb (half-width
+/// `half_w_mm`, heights `z_mm`) at one scale along both axes, centred.
+fn equal_scale_ranges(
+    plot_px: (u32, u32),
+    half_w_mm: f64,
+    z_mm: (f64, f64),
+) -> (std::ops::Range<f64>, std::ops::Range<f64>) {
+    let pad = BORDER * (z_mm.1 - z_mm.0);
+    let (w_mm, h_mm) = (2.0 * (half_w_mm + pad), z_mm.1 - z_mm.0 + 2.0 * pad);
+    let (pw, ph) = (plot_px.0.max(1) as f64, plot_px.1.max(1) as f64);
+    let mm_per_px = (w_mm / pw).max(h_mm / ph);
+    let (half_h, half_v) = (0.5 * pw * mm_per_px, 0.5 * ph * mm_per_px);
+    let z_mid = 0.5 * (z_mm.0 + z_mm.1);
+    (-half_h..half_h, z_mid - half_v..z_mid + half_v)
+}
+
+/// One panel: the limb seen from `view`.
+fn draw_panel(
+    area: &DrawingArea<BitMapBackend, Shift>,
+    mesh: &LimbMesh,
+    field: &VertexPressure,
+    view: &View,
+    pmax_kpa: f64,
+) -> Result<()> {
+    let area = area.titled(view.title, (FONT, 15)).map_err(err)?;
+    let (w, h) = area.dim_in_pixel();
+    let plot_px = (
+        w.saturating_sub(2 * MARGIN_PX + Y_LABEL_PX),
+        h.saturating_sub(2 * MARGIN_PX + X_LABEL_PX),
+    );
+    let half_w_mm = mesh
+        .vertices_m
+        .iter()
+        .map(|p| p.xy().norm())
+        .fold(0.0, f64::max)
+        * 1e3;
+    let (z_lo, z_hi) = mesh
+        .vertices_m
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), p| {
+            (lo.min(p.z), hi.max(p.z))
+        });
+    let (h_range, z_range) = equal_scale_ranges(plot_px, half_w_mm, (z_lo * 1e3, z_hi * 1e3));
+    let mut chart = ChartBuilder::on(&area)
+        .margin(MARGIN_PX)
+        .x_label_area_size(X_LABEL_PX)
+        .y_label_area_size(Y_LABEL_PX)
+        .build_cartesian_2d(h_range, z_range)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(view.h_desc)
+        .y_desc("z (mm, proximal +)")
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    let drawn = visible_triangles(mesh, field, view, pmax_kpa);
+    chart
+        .draw_series(
+            drawn
+                .iter()
+                .map(|d| Polygon::new(d.corners_mm.to_vec(), d.colour.filled())),
+        )
+        .map_err(err)?;
+    Ok(())
+}
+
+/// Draw `pressure_3d.png` at `path`: the anterior and posterior panels, the colour bar to
+/// `peak_kpa` with the peak written above it.
+pub(crate) fn pressure_3d(
+    path: &Path,
+    mesh: &LimbMesh,
+    field: &VertexPressure,
+    peak_kpa: f64,
+    title: &str,
+) -> Result<()> {
+    init_fonts()?;
+    let pmax_kpa = peak_kpa.max(1e-9);
+    let root = BitMapBackend::new(path, PNG_SIZE_PX).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, (FONT, 20)).map_err(err)?;
+    let (panels, bar) = root.split_horizontally(PNG_SIZE_PX.0 - BAR_WIDTH_PX);
+    let panels = panels.split_evenly((1, 2));
+    for (area, view) in panels.iter().zip([ANTERIOR, POSTERIOR]) {
+        draw_panel(area, mesh, field, &view, pmax_kpa)?;
+    }
+    bar.draw_text(
+        &format!("peak {peak_kpa:.1} kPa"),
+        &TextStyle::from((FONT, 14).into_font()),
+        (8, 20),
+    )
+    .map_err(err)?;
+    // no contour is drawn on the limb, so the bar marks none (threshold above the scale)
+    draw_colour_bar(&bar, pmax_kpa, f64::INFINITY, BLACK.stroke_width(1))?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_keep_one_scale_on_both_axes() {
+        let (h, v) = equal_scale_ranges((400, 800), 60.0, (0.0, 400.0));
+        let sx = (h.end - h.start) / 400.0;
+        let sy = (v.end - v.start) / 800.0;
+        assert!((sx - sy).abs() < 1e-12 * sx);
+        assert!(h.start <= -60.0 && h.end >= 60.0 && v.start <= 0.0 && v.end >= 400.0);
+    }
+
+    #[test]
+    fn the_two_views_look_at_the_limb_from_opposite_sides() {
+        for v in [ANTERIOR, POSTERIOR] {
+            // right = look × ẑ, look = −toward
+            let right = (-v.toward).cross(&Vec3::z());
+            assert!((right - v.right).norm() < 1e-15, "{}", v.title);
+        }
+        assert!((ANTERIOR.toward + POSTERIOR.toward).norm() < 1e-15);
+    }
+}
