@@ -38,7 +38,12 @@
 //! viewer (`n · v̂ > 0`) are drawn, far to near (the painter's algorithm, by centroid depth),
 //! each flat-shaded by Lambert's law `s = s₀ + (1 − s₀) max(0, n̂ · l̂)` with the light `l̂`
 //! from the viewer's side, above and left. A triangle's colour is the pressure map's colour of
-//! the mean of its three vertex pressures (light grey where nothing presses), times `s`.
+//! the median of its three vertex pressures (light grey where nothing presses), times `s`: the
+//! median keeps the contact's edge where the vertices put it (a mean would ring every patch
+//! with a dark band of low colour that no cell has). The triangles are filled into a pixel
+//! canvas of the plotting area (a pixel whose centre lies in the triangle takes its colour), so
+//! neighbours meet without the seams of anti-aliased polygon edges, and the canvas is copied
+//! into the chart whose axes give the scale in mm.
 
 mod paint;
 mod png;

@@ -70,6 +70,11 @@ fn shaded(colour: RGBColor, s: f64) -> RGBColor {
     RGBColor(f(colour.0), f(colour.1), f(colour.2))
 }
 
+/// The middle one of three values.
+fn median3(a: f64, b: f64, c: f64) -> f64 {
+    a.max(b).min(a.min(b).max(c))
+}
+
 /// The triangles facing `view`, coloured and shaded, far to near (the painter's order).
 fn visible_triangles(
     mesh: &LimbMesh,
@@ -90,13 +95,8 @@ fn visible_triangles(
                 return None;
             }
             let shade = AMBIENT + (1.0 - AMBIENT) * (n.dot(&light) / len).max(0.0);
-            // the linear interpolant of the vertex pressures at the centroid
-            let kpa = t
-                .iter()
-                .map(|&k| field.pressure_pa[k as usize])
-                .sum::<f64>()
-                * 1e-3
-                / 3.0;
+            let [pa, pb, pc] = t.map(|k| field.pressure_pa[k as usize]);
+            let kpa = median3(pa, pb, pc) * 1e-3;
             let screen = |p: Vec3| (p.dot(&view.right) * 1e3, p.z * 1e3);
             Some(Drawn {
                 corners_mm: [screen(a), screen(b), screen(c)],
@@ -107,6 +107,57 @@ fn visible_triangles(
         .collect();
     out.sort_by(|p, q| p.depth_m.total_cmp(&q.depth_m));
     out
+}
+
+/// A panel's plotting area as pixels, painted triangle by triangle.
+struct Canvas {
+    width: usize,
+    height: usize,
+    /// Row-major, top row first; `None` where nothing was painted.
+    pixels: Vec<Option<RGBColor>>,
+}
+
+/// `(b − a) × (p − a)`: positive when `p` is left of the edge `a → b` (y down).
+fn edge(a: (f64, f64), b: (f64, f64), p: (f64, f64)) -> f64 {
+    (b.0 - a.0) * (p.1 - a.1) - (b.1 - a.1) * (p.0 - a.0)
+}
+
+impl Canvas {
+    fn new(width: usize, height: usize) -> Canvas {
+        Canvas {
+            width,
+            height,
+            pixels: vec![None; width * height],
+        }
+    }
+
+    /// Paint the pixels whose centres lie in the triangle with corners `px` (pixel units,
+    /// x right, y down; either winding), over whatever was there.
+    fn fill_triangle(&mut self, px: [(f64, f64); 3], colour: RGBColor) {
+        let area = edge(px[0], px[1], px[2]);
+        if !(area.abs() > 0.0) {
+            return;
+        }
+        let sign = area.signum();
+        let (w, h) = (self.width as f64, self.height as f64);
+        let lo = |v: f64, max: f64| v.floor().clamp(0.0, max) as usize;
+        let hi = |v: f64, max: f64| v.ceil().clamp(0.0, max) as usize;
+        let xs = px.map(|p| p.0);
+        let ys = px.map(|p| p.1);
+        let (x0, x1) = (lo(xs[0].min(xs[1]).min(xs[2]), w), hi(xs[0].max(xs[1]).max(xs[2]), w));
+        let (y0, y1) = (lo(ys[0].min(ys[1]).min(ys[2]), h), hi(ys[0].max(ys[1]).max(ys[2]), h));
+        for row in y0..y1 {
+            for col in x0..x1 {
+                let p = (col as f64 + 0.5, row as f64 + 0.5);
+                let inside = sign * edge(px[0], px[1], p) >= 0.0
+                    && sign * edge(px[1], px[2], p) >= 0.0
+                    && sign * edge(px[2], px[0], p) >= 0.0;
+                if inside {
+                    self.pixels[row * self.width + col] = Some(colour);
+                }
+            }
+        }
+    }
 }
 
 /// The screen ranges (mm) of a plot `plot_px` pixels big that hold the limb (half-width
@@ -163,18 +214,34 @@ fn draw_panel(
         .disable_mesh()
         .x_desc(view.h_desc)
         .y_desc("z (mm, proximal +)")
+        .x_label_formatter(&|v| format!("{v:.0}"))
+        .y_label_formatter(&|v| format!("{v:.0}"))
         .label_style((FONT, 13))
         .axis_desc_style((FONT, 14))
         .draw()
         .map_err(err)?;
-    let drawn = visible_triangles(mesh, field, view, pmax_kpa);
-    chart
-        .draw_series(
-            drawn
-                .iter()
-                .map(|d| Polygon::new(d.corners_mm.to_vec(), d.colour.filled())),
+    // painted on a canvas of the plotting area, then copied in, with the chart's mapping: the
+    // range's start on the first pixel, its end on the last (`z` up)
+    let plot = chart.plotting_area().strip_coord_spec();
+    let (pw, ph) = plot.dim_in_pixel();
+    let mut canvas = Canvas::new(pw as usize, ph as usize);
+    let (hr, zr) = (chart.x_range(), chart.y_range());
+    let (sx, sy) = (pw.saturating_sub(1) as f64, ph.saturating_sub(1) as f64);
+    let to_px = |(h, z): (f64, f64)| {
+        (
+            (h - hr.start) / (hr.end - hr.start) * sx + 0.5,
+            (zr.end - z) / (zr.end - zr.start) * sy + 0.5,
         )
-        .map_err(err)?;
+    };
+    for d in visible_triangles(mesh, field, view, pmax_kpa) {
+        canvas.fill_triangle(d.corners_mm.map(to_px), d.colour);
+    }
+    for (k, c) in canvas.pixels.iter().enumerate() {
+        if let Some(c) = c {
+            let (col, row) = (k % canvas.width, k / canvas.width);
+            plot.draw_pixel((col as i32, row as i32), c).map_err(err)?;
+        }
+    }
     Ok(())
 }
 
@@ -212,6 +279,28 @@ pub(crate) fn pressure_3d(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_triangle_paints_the_pixels_whose_centres_it_holds() {
+        let mut c = Canvas::new(4, 4);
+        // the lower-left half of the 4 × 4 square, clockwise on the screen
+        c.fill_triangle([(0.0, 0.0), (0.0, 4.0), (4.0, 4.0)], BLACK);
+        let painted = c.pixels.iter().filter(|p| p.is_some()).count();
+        // the diagonal's pixels (centre on the edge) count as inside: 4 + 3 + 2 + 1
+        assert_eq!(painted, 10);
+        assert!(c.pixels[3 * 4].is_some() && c.pixels[3].is_none());
+        // the other winding paints the same
+        let mut d = Canvas::new(4, 4);
+        d.fill_triangle([(0.0, 0.0), (4.0, 4.0), (0.0, 4.0)], BLACK);
+        assert_eq!(c.pixels, d.pixels);
+    }
+
+    #[test]
+    fn median_of_three() {
+        assert_eq!(median3(1.0, 2.0, 3.0), 2.0);
+        assert_eq!(median3(3.0, 0.0, 0.0), 0.0);
+        assert_eq!(median3(0.0, 5.0, 4.0), 4.0);
+    }
 
     #[test]
     fn ranges_keep_one_scale_on_both_axes() {

@@ -19,11 +19,28 @@ fn comment_safe(text: &str) -> String {
     s.trim_end_matches('-').to_string()
 }
 
-/// Write `values` as one ASCII line per `per_line` values.
-fn push_values<T: std::fmt::Display>(s: &mut String, values: impl Iterator<Item = T>, per_line: usize) {
-    for (k, v) in values.enumerate() {
-        let sep = if k % per_line == 0 { "\n          " } else { " " };
-        let _ = write!(s, "{sep}{v}");
+/// Write `value` with `DECIMALS` digits after the point, by integer arithmetic (the float
+/// formatter's exact-precision path costs several times as much for these 10⁵ numbers).
+fn push_fixed<const DECIMALS: u32>(s: &mut String, value: f64) {
+    let scale = 10_i64.pow(DECIMALS);
+    // |value| is a limb coordinate in mm or a pressure in kPa: far below 9·10¹⁸ / scale
+    let n = (value * scale as f64).round() as i64;
+    let sign = if n < 0 { "-" } else { "" };
+    let (whole, frac) = (n.abs() / scale, n.abs() % scale);
+    let _ = write!(s, "{sign}{whole}.{frac:0width$}", width = DECIMALS as usize);
+}
+
+/// Write `items` as ASCII, `per_line` to a line, each by `write_item` (straight into `s`: a
+/// painted limb has some 10⁵ numbers).
+fn push_values<T>(
+    s: &mut String,
+    items: impl Iterator<Item = T>,
+    per_line: usize,
+    mut write_item: impl FnMut(&mut String, T),
+) {
+    for (k, v) in items.enumerate() {
+        s.push_str(if k % per_line == 0 { "\n          " } else { " " });
+        write_item(s, v);
     }
     s.push_str("\n        ");
 }
@@ -64,39 +81,42 @@ pub(crate) fn vtp_text(
     );
     s.push_str("      <PointData Scalars=\"pressure_kpa\">\n");
     s.push_str("        <DataArray type=\"Float64\" Name=\"pressure_kpa\" format=\"ascii\">");
-    push_values(
-        &mut s,
-        field.pressure_pa.iter().map(|p| format!("{:.6}", p * 1e-3)),
-        10,
-    );
+    push_values(&mut s, field.pressure_pa.iter(), 10, |s, &p| {
+        // most of the skin is untouched: a bare 0 keeps the file small
+        if p == 0.0 {
+            s.push('0');
+        } else {
+            push_fixed::<6>(s, p * 1e-3);
+        }
+    });
     s.push_str("</DataArray>\n");
     s.push_str("        <DataArray type=\"Int32\" Name=\"cuff\" format=\"ascii\">");
-    push_values(&mut s, field.cuff.iter(), 30);
+    push_values(&mut s, field.cuff.iter(), 30, |s, c| {
+        let _ = write!(s, "{c}");
+    });
     s.push_str("</DataArray>\n      </PointData>\n");
     s.push_str("      <Points>\n");
     s.push_str(
         "        <DataArray type=\"Float64\" Name=\"position_mm\" NumberOfComponents=\"3\" format=\"ascii\">",
     );
-    push_values(
-        &mut s,
-        mesh.vertices_m
-            .iter()
-            .map(|p| format!("{:.4} {:.4} {:.4}", p.x * 1e3, p.y * 1e3, p.z * 1e3)),
-        4,
-    );
+    push_values(&mut s, mesh.vertices_m.iter(), 4, |s, p| {
+        push_fixed::<4>(s, p.x * 1e3);
+        s.push(' ');
+        push_fixed::<4>(s, p.y * 1e3);
+        s.push(' ');
+        push_fixed::<4>(s, p.z * 1e3);
+    });
     s.push_str("</DataArray>\n      </Points>\n");
     s.push_str("      <Polys>\n");
     s.push_str("        <DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">");
-    push_values(
-        &mut s,
-        mesh.triangles
-            .iter()
-            .map(|t| format!("{} {} {}", t[0], t[1], t[2])),
-        6,
-    );
+    push_values(&mut s, mesh.triangles.iter(), 6, |s, t| {
+        let _ = write!(s, "{} {} {}", t[0], t[1], t[2]);
+    });
     s.push_str("</DataArray>\n");
     s.push_str("        <DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">");
-    push_values(&mut s, (1..=n_polys).map(|k| 3 * k), 20);
+    push_values(&mut s, (1..=n_polys).map(|k| 3 * k), 20, |s, k| {
+        let _ = write!(s, "{k}");
+    });
     s.push_str("</DataArray>\n      </Polys>\n");
     s.push_str("    </Piece>\n  </PolyData>\n</VTKFile>\n");
     s
@@ -105,6 +125,17 @@ pub(crate) fn vtp_text(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn fixed_point_numbers_read_back() {
+        for v in [0.0, 1.5, -0.00004, -12.34567, 60.370909, 1e4 / 3.0] {
+            let mut s = String::new();
+            push_fixed::<4>(&mut s, v);
+            let back: f64 = s.parse().expect("a number");
+            assert!((back - v).abs() <= 0.5e-4 + 1e-12, "{v} -> {s}");
+            assert_eq!(s, format!("{v:.4}").replace("-0.0000", "0.0000"), "{v}");
+        }
+    }
 
     #[test]
     fn comments_never_hold_a_double_hyphen() {
