@@ -37,13 +37,15 @@
 //! with `x` anterior and `z` proximal); the posterior view `v̂ = −x`. Only triangles facing the
 //! viewer (`n · v̂ > 0`) are drawn, far to near (the painter's algorithm, by centroid depth),
 //! each flat-shaded by Lambert's law `s = s₀ + (1 − s₀) max(0, n̂ · l̂)` with the light `l̂`
-//! from the viewer's side, above and left. A triangle's colour is the pressure map's colour of
-//! the median of its three vertex pressures (light grey where nothing presses), times `s`: the
-//! median keeps the contact's edge where the vertices put it (a mean would ring every patch
-//! with a dark band of low colour that no cell has). The triangles are filled into a pixel
-//! canvas of the plotting area (a pixel whose centre lies in the triangle takes its colour), so
-//! neighbours meet without the seams of anti-aliased polygon edges, and the canvas is copied
-//! into the chart whose axes give the scale in mm.
+//! from the viewer's side, above and left. The triangles are filled into a pixel canvas of the
+//! plotting area (a pixel whose centre lies in the triangle is painted), so neighbours meet
+//! without the seams of anti-aliased polygon edges, and the canvas is copied into the chart
+//! whose axes give the scale in mm. A pixel's colour is the pressure map's colour (light grey
+//! where nothing presses) times `s`, of the pressure of the cell over the pixel's point of the
+//! skin: `(θ, z) = Σ w_k (θ_k, z_k)` with the pixel's barycentric weights `w_k` in its triangle
+//! (exact: an orthographic view maps a flat triangle affinely), looked up as for a vertex. So
+//! the picture shows the cells themselves at pixel resolution; the vertices' values (the
+//! `.vtp`'s field, which a viewer interpolates) sample the same lookup on the 2 mm mesh.
 
 mod paint;
 mod png;
@@ -64,7 +66,8 @@ pub(crate) const VTP_FILE: &str = "limb_pressure.vtp";
 /// atomically.
 pub(crate) fn write(dir: &Path, scene: &Scene, sol: &Solution, pictures: bool) -> Result<()> {
     let mesh = surface::LimbMesh::of_limb(&scene.limb);
-    let field = paint::paint(&mesh, sol);
+    let painter = paint::Painter::new(sol);
+    let field = paint::paint(&mesh, &painter);
     let names: Vec<String> = sol.cuffs.iter().map(|c| c.name.clone()).collect();
     write_atomic(
         &dir.join(VTP_FILE),
@@ -82,7 +85,7 @@ pub(crate) fn write(dir: &Path, scene: &Scene, sol: &Solution, pictures: bool) -
             scene.name
         );
         write_atomic_with(&dir.join(PNG_FILE), |tmp| {
-            png::pressure_3d(tmp, &mesh, &field, peak_kpa, &title)
+            png::pressure_3d(tmp, &mesh, &painter, peak_kpa, &title)
         })?;
     }
     Ok(())

@@ -147,35 +147,57 @@ fn nearest<T>(sorted: &[T], x: f64, key: impl Fn(&T) -> f64) -> Option<&T> {
     }
 }
 
-/// The secured state's pressure at every vertex of `mesh`: where the footprints of several
-/// cuffs overlap, the cuff pressing hardest (the first of them when none presses).
-pub(crate) fn paint(mesh: &LimbMesh, sol: &Solution) -> VertexPressure {
-    let footprints: Vec<Footprint> = sol
-        .cuffs
-        .iter()
-        .filter(|c| !c.grid.cells.is_empty())
-        .map(|c| Footprint::of(c, &sol.pose))
-        .collect();
-    let cuff_ids: Vec<usize> = (0..sol.cuffs.len())
-        .filter(|&ci| !sol.cuffs[ci].grid.cells.is_empty())
-        .collect();
+/// The cuffs' footprints on the limb in the secured state: which cell lies over a point of the
+/// skin, and its pressure.
+pub(crate) struct Painter<'a> {
+    sol: &'a Solution,
+    /// `(index into sol.cuffs, footprint)` of every cuff with cells.
+    footprints: Vec<(usize, Footprint)>,
+}
+
+impl<'a> Painter<'a> {
+    /// The footprints of `sol`'s cuffs at its secured pose.
+    pub(crate) fn new(sol: &'a Solution) -> Painter<'a> {
+        let footprints = sol
+            .cuffs
+            .iter()
+            .enumerate()
+            .filter(|(_, c)| !c.grid.cells.is_empty())
+            .map(|(ci, c)| (ci, Footprint::of(c, &sol.pose)))
+            .collect();
+        Painter { sol, footprints }
+    }
+
+    /// `(cuff index, pressure in Pa)` of the cell over the skin point at polar angle
+    /// `theta_rad` and height `z_m`; where several cuffs' footprints overlap, the cuff pressing
+    /// hardest (the first of them when none presses); `None` where no cuff lies.
+    pub(crate) fn at(&self, theta_rad: f64, z_m: f64) -> Option<(usize, f64)> {
+        let mut best: Option<(usize, f64)> = None;
+        for (ci, fp) in &self.footprints {
+            let Some(k) = fp.cell_at(theta_rad, z_m) else {
+                continue;
+            };
+            let p = self.sol.cuffs[*ci].pressures_pa.get(k).copied().unwrap_or(0.0);
+            if best.is_none_or(|(_, q)| p > q) {
+                best = Some((*ci, p));
+            }
+        }
+        best
+    }
+}
+
+/// The secured state's pressure at every vertex of `mesh` ([`Painter::at`]).
+pub(crate) fn paint(mesh: &LimbMesh, painter: &Painter) -> VertexPressure {
     let n = mesh.theta_z.len();
     let mut out = VertexPressure {
         pressure_pa: vec![0.0; n],
         cuff: vec![-1; n],
     };
     // the axis points of the end caps (the last two vertices) are off the skin: never under a cuff
-    let on_skin = mesh.n_rings * mesh.n_theta;
-    for (v, &(theta, z)) in mesh.theta_z.iter().enumerate().take(on_skin) {
-        for (fp, &ci) in footprints.iter().zip(&cuff_ids) {
-            let Some(k) = fp.cell_at(theta, z) else {
-                continue;
-            };
-            let p = sol.cuffs[ci].pressures_pa.get(k).copied().unwrap_or(0.0);
-            if out.cuff[v] < 0 || p > out.pressure_pa[v] {
-                out.pressure_pa[v] = p;
-                out.cuff[v] = ci as i32;
-            }
+    for (v, &(theta, z)) in mesh.theta_z.iter().enumerate().take(mesh.ring_vertices()) {
+        if let Some((ci, p)) = painter.at(theta, z) {
+            out.pressure_pa[v] = p;
+            out.cuff[v] = ci as i32;
         }
     }
     out

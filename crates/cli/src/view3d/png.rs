@@ -2,13 +2,14 @@
 //! colour bar (module docs of [`super`] for the projection, the painter's order and the
 //! shading).
 
-use super::paint::VertexPressure;
+use super::paint::Painter;
 use super::surface::LimbMesh;
 use crate::plot::{draw_colour_bar, heat_colour, init_fonts, FONT};
 use anyhow::{anyhow, Result};
 use cuff_geometry::math::Vec3;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use std::f64::consts::{PI, TAU};
 use std::path::Path;
 
 /// The picture's size (px).
@@ -57,11 +58,17 @@ pub(crate) const POSTERIOR: View = View {
     h_desc: "−y (mm)",
 };
 
-/// One triangle ready to draw: screen corners (mm), depth (m) and colour.
+/// One triangle ready to draw.
 struct Drawn {
+    /// Screen corners (mm).
     corners_mm: [(f64, f64); 3],
+    /// The corners' `(θ, z)` on the skin, `θ` unwrapped across the seam at 0; `None` for an
+    /// end cap's triangle, which no cuff covers.
+    theta_z: Option<[(f64, f64); 3]>,
+    /// Depth of the centroid towards the viewer (m).
     depth_m: f64,
-    colour: RGBColor,
+    /// Lambert shade `s`.
+    shade: f64,
 }
 
 /// `colour` darkened by the shade `s ∈ [0, 1]`.
@@ -70,20 +77,17 @@ fn shaded(colour: RGBColor, s: f64) -> RGBColor {
     RGBColor(f(colour.0), f(colour.1), f(colour.2))
 }
 
-/// The middle one of three values.
-fn median3(a: f64, b: f64, c: f64) -> f64 {
-    a.max(b).min(a.min(b).max(c))
+/// The corners' `(θ, z)` with `θ` unwrapped next to the first corner's.
+fn unwrapped(theta_z: [(f64, f64); 3]) -> [(f64, f64); 3] {
+    let t0 = theta_z[0].0;
+    theta_z.map(|(t, z)| (t0 + (t - t0 + PI).rem_euclid(TAU) - PI, z))
 }
 
-/// The triangles facing `view`, coloured and shaded, far to near (the painter's order).
-fn visible_triangles(
-    mesh: &LimbMesh,
-    field: &VertexPressure,
-    view: &View,
-    pmax_kpa: f64,
-) -> Vec<Drawn> {
+/// The triangles facing `view`, shaded, far to near (the painter's order).
+fn visible_triangles(mesh: &LimbMesh, view: &View) -> Vec<Drawn> {
     // light from the viewer's side, above and to the left
     let light = (view.toward + 0.5 * Vec3::z() - 0.3 * view.right).normalize();
+    let on_skin = mesh.ring_vertices();
     let mut out: Vec<Drawn> = mesh
         .triangles
         .iter()
@@ -94,14 +98,13 @@ fn visible_triangles(
             if !(len > 0.0) || n.dot(&view.toward) <= 0.0 {
                 return None;
             }
-            let shade = AMBIENT + (1.0 - AMBIENT) * (n.dot(&light) / len).max(0.0);
-            let [pa, pb, pc] = t.map(|k| field.pressure_pa[k as usize]);
-            let kpa = median3(pa, pb, pc) * 1e-3;
             let screen = |p: Vec3| (p.dot(&view.right) * 1e3, p.z * 1e3);
+            let skin = t.iter().all(|&k| (k as usize) < on_skin);
             Some(Drawn {
                 corners_mm: [screen(a), screen(b), screen(c)],
+                theta_z: skin.then(|| unwrapped(t.map(|k| mesh.theta_z[k as usize]))),
                 depth_m: ((a + b + c) / 3.0).dot(&view.toward),
-                colour: shaded(heat_colour(kpa, pmax_kpa), shade),
+                shade: AMBIENT + (1.0 - AMBIENT) * (n.dot(&light) / len).max(0.0),
             })
         })
         .collect();
@@ -132,13 +135,17 @@ impl Canvas {
     }
 
     /// Paint the pixels whose centres lie in the triangle with corners `px` (pixel units,
-    /// x right, y down; either winding), over whatever was there.
-    fn fill_triangle(&mut self, px: [(f64, f64); 3], colour: RGBColor) {
+    /// x right, y down; either winding), over whatever was there, each with the colour
+    /// `colour_at` gives its barycentric weights `(w₀, w₁, w₂)`.
+    fn fill_triangle(
+        &mut self,
+        px: [(f64, f64); 3],
+        mut colour_at: impl FnMut([f64; 3]) -> RGBColor,
+    ) {
         let area = edge(px[0], px[1], px[2]);
         if !(area.abs() > 0.0) {
             return;
         }
-        let sign = area.signum();
         let (w, h) = (self.width as f64, self.height as f64);
         let lo = |v: f64, max: f64| v.floor().clamp(0.0, max) as usize;
         let hi = |v: f64, max: f64| v.ceil().clamp(0.0, max) as usize;
@@ -149,11 +156,14 @@ impl Canvas {
         for row in y0..y1 {
             for col in x0..x1 {
                 let p = (col as f64 + 0.5, row as f64 + 0.5);
-                let inside = sign * edge(px[0], px[1], p) >= 0.0
-                    && sign * edge(px[1], px[2], p) >= 0.0
-                    && sign * edge(px[2], px[0], p) >= 0.0;
-                if inside {
-                    self.pixels[row * self.width + col] = Some(colour);
+                // w_k: the sub-triangle opposite corner k over the whole
+                let w = [
+                    edge(px[1], px[2], p) / area,
+                    edge(px[2], px[0], p) / area,
+                    edge(px[0], px[1], p) / area,
+                ];
+                if w.iter().all(|&wk| wk >= 0.0) {
+                    self.pixels[row * self.width + col] = Some(colour_at(w));
                 }
             }
         }
@@ -180,7 +190,7 @@ fn equal_scale_ranges(
 fn draw_panel(
     area: &DrawingArea<BitMapBackend, Shift>,
     mesh: &LimbMesh,
-    field: &VertexPressure,
+    painter: &Painter,
     view: &View,
     pmax_kpa: f64,
 ) -> Result<()> {
@@ -233,8 +243,18 @@ fn draw_panel(
             (zr.end - z) / (zr.end - zr.start) * sy + 0.5,
         )
     };
-    for d in visible_triangles(mesh, field, view, pmax_kpa) {
-        canvas.fill_triangle(d.corners_mm.map(to_px), d.colour);
+    let grey = heat_colour(0.0, pmax_kpa);
+    for d in visible_triangles(mesh, view) {
+        canvas.fill_triangle(d.corners_mm.map(to_px), |w| {
+            // the pixel's point on the skin, and the cell over it
+            let pressed = d.theta_z.and_then(|tz| {
+                let theta = w[0] * tz[0].0 + w[1] * tz[1].0 + w[2] * tz[2].0;
+                let z = w[0] * tz[0].1 + w[1] * tz[1].1 + w[2] * tz[2].1;
+                painter.at(theta.rem_euclid(TAU), z)
+            });
+            let colour = pressed.map_or(grey, |(_, p)| heat_colour(p * 1e-3, pmax_kpa));
+            shaded(colour, d.shade)
+        });
     }
     for (k, c) in canvas.pixels.iter().enumerate() {
         if let Some(c) = c {
@@ -250,7 +270,7 @@ fn draw_panel(
 pub(crate) fn pressure_3d(
     path: &Path,
     mesh: &LimbMesh,
-    field: &VertexPressure,
+    painter: &Painter,
     peak_kpa: f64,
     title: &str,
 ) -> Result<()> {
@@ -262,7 +282,7 @@ pub(crate) fn pressure_3d(
     let (panels, bar) = root.split_horizontally(PNG_SIZE_PX.0 - BAR_WIDTH_PX);
     let panels = panels.split_evenly((1, 2));
     for (area, view) in panels.iter().zip([ANTERIOR, POSTERIOR]) {
-        draw_panel(area, mesh, field, &view, pmax_kpa)?;
+        draw_panel(area, mesh, painter, &view, pmax_kpa)?;
     }
     bar.draw_text(
         &format!("peak {peak_kpa:.1} kPa"),
@@ -284,22 +304,25 @@ mod tests {
     fn a_triangle_paints_the_pixels_whose_centres_it_holds() {
         let mut c = Canvas::new(4, 4);
         // the lower-left half of the 4 × 4 square, clockwise on the screen
-        c.fill_triangle([(0.0, 0.0), (0.0, 4.0), (4.0, 4.0)], BLACK);
+        c.fill_triangle([(0.0, 0.0), (0.0, 4.0), (4.0, 4.0)], |w| {
+            assert!((w.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+            BLACK
+        });
         let painted = c.pixels.iter().filter(|p| p.is_some()).count();
         // the diagonal's pixels (centre on the edge) count as inside: 4 + 3 + 2 + 1
         assert_eq!(painted, 10);
         assert!(c.pixels[3 * 4].is_some() && c.pixels[3].is_none());
         // the other winding paints the same
         let mut d = Canvas::new(4, 4);
-        d.fill_triangle([(0.0, 0.0), (4.0, 4.0), (0.0, 4.0)], BLACK);
+        d.fill_triangle([(0.0, 0.0), (4.0, 4.0), (0.0, 4.0)], |_| BLACK);
         assert_eq!(c.pixels, d.pixels);
     }
 
     #[test]
-    fn median_of_three() {
-        assert_eq!(median3(1.0, 2.0, 3.0), 2.0);
-        assert_eq!(median3(3.0, 0.0, 0.0), 0.0);
-        assert_eq!(median3(0.0, 5.0, 4.0), 4.0);
+    fn angles_unwrap_across_the_seam() {
+        let tz = unwrapped([(TAU - 0.01, 0.0), (0.01, 0.0), (TAU - 0.02, 1.0)]);
+        assert!((tz[1].0 - (TAU + 0.01)).abs() < 1e-12);
+        assert!((tz[2].0 - (TAU - 0.02)).abs() < 1e-12);
     }
 
     #[test]

@@ -80,6 +80,11 @@ impl LimbMesh {
         }
     }
 
+    /// The number of vertices on the skin (the rings), before the two axis points.
+    pub(crate) fn ring_vertices(&self) -> usize {
+        self.n_rings * self.n_theta
+    }
+
     /// Triangle `t`'s three corners (m).
     pub(crate) fn corners(&self, t: &[u32; 3]) -> [Vec3; 3] {
         // indices come from `triangles`, which only names vertices of this mesh

@@ -1,7 +1,7 @@
 //! The painted limb on a solved scene: the pressure reaches the right vertices, the `.vtp` is
 //! consistent, the picture has its size.
 
-use super::paint::{paint, VertexPressure};
+use super::paint::{paint, Painter, VertexPressure};
 use super::surface::{LimbMesh, MAX_RING_SPACING_M, N_THETA};
 use super::*;
 use std::f64::consts::{PI, TAU};
@@ -72,7 +72,7 @@ fn a_mesh_finer_than_the_cells_carries_the_exact_peak() {
         .fold(f64::INFINITY, f64::min);
     assert!(min_gap > TAU / n_theta as f64 && g.d_axial_m > dz, "mesh not finer");
     let mesh = LimbMesh::with_resolution(&scene.limb, n_theta, dz);
-    let field = paint(&mesh, &sol);
+    let field = paint(&mesh, &Painter::new(&sol));
     assert!(cell_peak_pa(&sol) > 0.0);
     assert_eq!(vertex_peak_pa(&field), cell_peak_pa(&sol));
 }
@@ -81,7 +81,7 @@ fn a_mesh_finer_than_the_cells_carries_the_exact_peak() {
 fn the_default_mesh_peak_is_a_cell_next_to_the_peak_cell() {
     let (scene, sol) = solved(SCENE);
     let mesh = LimbMesh::of_limb(&scene.limb);
-    let field = paint(&mesh, &sol);
+    let field = paint(&mesh, &Painter::new(&sol));
     let (vmax, cmax) = (vertex_peak_pa(&field), cell_peak_pa(&sol));
     // vertex values are cell values: never above the cells' peak
     assert!(vmax <= cmax);
@@ -111,7 +111,7 @@ fn the_default_mesh_peak_is_a_cell_next_to_the_peak_cell() {
 fn no_pressure_and_no_cuff_away_from_the_cuff() {
     let (scene, sol) = solved(SCENE);
     let mesh = LimbMesh::of_limb(&scene.limb);
-    let field = paint(&mesh, &sol);
+    let field = paint(&mesh, &Painter::new(&sol));
     let margin_m = MAX_RING_SPACING_M;
     let mut under = 0;
     for (v, &(theta, z)) in mesh.theta_z.iter().enumerate() {
@@ -153,7 +153,7 @@ fn attribute(text: &str, attr: &str) -> usize {
 fn the_vtp_counts_agree_with_its_arrays() {
     let (scene, sol) = solved(SCENE);
     let mesh = LimbMesh::of_limb(&scene.limb);
-    let field = paint(&mesh, &sol);
+    let field = paint(&mesh, &Painter::new(&sol));
     let text = vtp::vtp_text(&mesh, &field, &scene.name, &["back cuff".into()]);
     assert!(text.starts_with("<?xml") && text.trim_end().ends_with("</VTKFile>"));
     for tag in ["VTKFile", "PolyData", "Piece", "PointData", "Points", "Polys"] {
