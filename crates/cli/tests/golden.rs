@@ -13,6 +13,10 @@ use std::path::{Path, PathBuf};
 
 const REL_TOL: f64 = 1e-12;
 const SKIPPED_KEYS: [&str; 4] = ["seconds", "solve_seconds", "suite_seconds", "reference"];
+/// Outputs added after the goldens were recorded and not compared here: the painted limb
+/// (issue 13) is the recorded per-cell pressures carried onto a skin mesh, checked by its own
+/// tests (`cuff`'s `view3d` module). Pictures (`.png`) are never compared.
+const UNRECORDED: [&str; 1] = ["limb_pressure.vtp"];
 
 fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../tests/golden")
@@ -165,14 +169,14 @@ fn compare_file(name: &str, got: &Path, want: &Path) -> Result<(), String> {
 }
 
 /// Compares every recorded file of `want_dir` with the same name in `got_dir`, and checks no
-/// recorded result file is missing or new (pictures aside).
+/// recorded result file is missing or new (pictures and [`UNRECORDED`] aside).
 fn compare_dirs(got_dir: &Path, want_dir: &Path) -> Vec<String> {
     let names = |d: &Path| {
         let mut v: Vec<String> = std::fs::read_dir(d)
             .map(|it| {
                 it.filter_map(|e| e.ok())
                     .map(|e| e.file_name().to_string_lossy().into_owned())
-                    .filter(|n| !n.ends_with(".png"))
+                    .filter(|n| !n.ends_with(".png") && !UNRECORDED.contains(&n.as_str()))
                     .collect()
             })
             .unwrap_or_default();
