@@ -2,8 +2,8 @@
 # Records the behaviour goldens that crates/cli/tests/golden.rs compares against: every output of
 # `cuff run` on the three shipped shank scenes (PNG pictures and limb_pressure.vtp aside), a
 # 48-design sweep of the shipped space, `cuff validate --json`, both shipped indentation cases and
-# the metrics of the shipped Tekscan sample. Recorded before the workspace redesign (issue 11); re-record only when a
-# change is meant to change results, and say so in the commit.
+# the metrics of the shipped Tekscan sample. Recorded before the workspace redesign (issue 11);
+# re-record only when a change is meant to change results, and say so in the commit.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release -p cuff-cli
