@@ -80,7 +80,11 @@ impl Footprint {
     fn of(cuff: &CuffResult, pose: &Pose) -> Footprint {
         let g = &cuff.grid;
         let rel = pose_seen_by(cuff, pose);
-        let centres: Vec<Vec3> = g.cells.iter().map(|c| rel.point_to_limb(&c.centre)).collect();
+        let centres: Vec<Vec3> = g
+            .cells
+            .iter()
+            .map(|c| rel.point_to_limb(&c.centre))
+            .collect();
         let mut rows: Vec<Row> = (0..g.n_axial)
             .map(|j| {
                 let ks = j * g.n_arc..(j + 1) * g.n_arc;
@@ -177,7 +181,11 @@ impl<'a> Painter<'a> {
             let Some(k) = fp.cell_at(theta_rad, z_m) else {
                 continue;
             };
-            let p = self.sol.cuffs[*ci].pressures_pa.get(k).copied().unwrap_or(0.0);
+            let p = self.sol.cuffs[*ci]
+                .pressures_pa
+                .get(k)
+                .copied()
+                .unwrap_or(0.0);
             if best.is_none_or(|(_, q)| p > q) {
                 best = Some((*ci, p));
             }

@@ -151,8 +151,14 @@ impl Canvas {
         let hi = |v: f64, max: f64| v.ceil().clamp(0.0, max) as usize;
         let xs = px.map(|p| p.0);
         let ys = px.map(|p| p.1);
-        let (x0, x1) = (lo(xs[0].min(xs[1]).min(xs[2]), w), hi(xs[0].max(xs[1]).max(xs[2]), w));
-        let (y0, y1) = (lo(ys[0].min(ys[1]).min(ys[2]), h), hi(ys[0].max(ys[1]).max(ys[2]), h));
+        let (x0, x1) = (
+            lo(xs[0].min(xs[1]).min(xs[2]), w),
+            hi(xs[0].max(xs[1]).max(xs[2]), w),
+        );
+        let (y0, y1) = (
+            lo(ys[0].min(ys[1]).min(ys[2]), h),
+            hi(ys[0].max(ys[1]).max(ys[2]), h),
+        );
         for row in y0..y1 {
             for col in x0..x1 {
                 let p = (col as f64 + 0.5, row as f64 + 0.5);

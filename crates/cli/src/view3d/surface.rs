@@ -1,6 +1,8 @@
-//! The limb's skin as a closed triangle mesh, for pictures and viewers (see the module docs of
-//! [`super`] for the parametrisation and the winding).
+//! The limb's skin as a closed triangle mesh, for pictures and viewers: the geometry crate's
+//! [`closed_mesh`] (a polar `(θ, z)` grid closed by fans to the axis, wound outward), with each
+//! vertex's `(θ, z)` kept for the pressure lookup (module docs of [`super`]).
 
+use cuff_geometry::limb::tessellate::closed_mesh;
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::Vec3;
 use std::f64::consts::TAU;
@@ -9,17 +11,6 @@ use std::f64::consts::TAU;
 pub(crate) const N_THETA: usize = 180;
 /// The largest axial spacing of the vertex rings (m).
 pub(crate) const MAX_RING_SPACING_M: f64 = 2e-3;
-
-/// The distance from the limb axis to the skin in direction `theta_rad` at height `z_m` (m).
-/// The one place the mesh asks the limb for its shape.
-fn skin_radius_m(limb: &LimbSurface, theta_rad: f64, z_m: f64) -> f64 {
-    limb.section_at(z_m).radius_towards(theta_rad)
-}
-
-/// The limb's axial extent `(z_lo, z_hi)` (m).
-fn axial_range_m(limb: &LimbSurface) -> (f64, f64) {
-    (0.0, limb.length_m())
-}
 
 /// A closed, outward-wound triangle mesh of the skin in the limb frame (m).
 #[derive(Debug, Clone, PartialEq)]
@@ -45,38 +36,35 @@ impl LimbMesh {
         Self::with_resolution(limb, N_THETA, MAX_RING_SPACING_M)
     }
 
-    /// The mesh with `n_theta` (≥ 3) vertices round and rings at most `max_spacing_m` apart.
+    /// The mesh with `n_theta` (≥ 3) vertices round and rings at most `max_spacing_m` apart,
+    /// over the limb's whole axial span.
     pub(crate) fn with_resolution(
         limb: &LimbSurface,
         n_theta: usize,
         max_spacing_m: f64,
     ) -> LimbMesh {
         let n_theta = n_theta.max(3);
-        let (z_lo, z_hi) = axial_range_m(limb);
-        // at least one interval; the limb length is validated (≥ 1 µm, ≤ 10 m)
+        let (z_lo, z_hi) = limb.z_range_m();
+        // at least one interval; the limb's span is validated (≥ 1 µm, ≤ 10 m)
         let n_intervals = ((z_hi - z_lo) / max_spacing_m).ceil().max(1.0) as usize;
-        let n_rings = n_intervals + 1;
-        let mut vertices_m = Vec::with_capacity(n_rings * n_theta + 2);
-        let mut theta_z = Vec::with_capacity(n_rings * n_theta + 2);
-        for j in 0..n_rings {
-            let z = z_lo + (z_hi - z_lo) * j as f64 / n_intervals as f64;
-            for i in 0..n_theta {
-                let theta = TAU * i as f64 / n_theta as f64;
-                let r = skin_radius_m(limb, theta, z);
-                vertices_m.push(Vec3::new(r * theta.cos(), r * theta.sin(), z));
-                theta_z.push((theta, z));
-            }
-        }
-        vertices_m.push(Vec3::new(0.0, 0.0, z_lo));
+        let rows_m: Vec<f64> = (0..=n_intervals)
+            .map(|j| z_lo + (z_hi - z_lo) * j as f64 / n_intervals as f64)
+            .collect();
+        let mesh = closed_mesh(limb, n_theta, &rows_m);
+        // the vertices' (θ, z) in `closed_mesh`'s order: row-major rings, then the two axis points
+        let mut theta_z: Vec<(f64, f64)> = rows_m
+            .iter()
+            .flat_map(|&z| (0..n_theta).map(move |i| (TAU * i as f64 / n_theta as f64, z)))
+            .collect();
         theta_z.push((0.0, z_lo));
-        vertices_m.push(Vec3::new(0.0, 0.0, z_hi));
         theta_z.push((0.0, z_hi));
+        debug_assert_eq!(theta_z.len(), mesh.vertices.len());
         LimbMesh {
-            vertices_m,
+            vertices_m: mesh.vertices,
             theta_z,
-            triangles: triangles(n_theta, n_rings),
+            triangles: mesh.triangles,
             n_theta,
-            n_rings,
+            n_rings: rows_m.len(),
         }
     }
 
@@ -87,31 +75,9 @@ impl LimbMesh {
 
     /// Triangle `t`'s three corners (m).
     pub(crate) fn corners(&self, t: &[u32; 3]) -> [Vec3; 3] {
-        // indices come from `triangles`, which only names vertices of this mesh
+        // indices come from `closed_mesh`, which only names vertices of this mesh
         t.map(|k| self.vertices_m[k as usize])
     }
-}
-
-/// The triangles of an `n_theta × n_rings` ring grid closed by fans to the two axis points
-/// (indices `n_rings · n_theta` distal and `+ 1` proximal), wound outward.
-fn triangles(n_theta: usize, n_rings: usize) -> Vec<[u32; 3]> {
-    let v = |i: usize, j: usize| (j * n_theta + i % n_theta) as u32;
-    let distal = (n_rings * n_theta) as u32;
-    let proximal = distal + 1;
-    let mut out = Vec::with_capacity(2 * n_theta * n_rings);
-    for j in 0..n_rings - 1 {
-        for i in 0..n_theta {
-            // (θ, z) counter-clockwise: ∂p/∂θ × ∂p/∂z points out of the skin
-            out.push([v(i, j), v(i + 1, j), v(i + 1, j + 1)]);
-            out.push([v(i, j), v(i + 1, j + 1), v(i, j + 1)]);
-        }
-    }
-    let top = n_rings - 1;
-    for i in 0..n_theta {
-        out.push([distal, v(i + 1, 0), v(i, 0)]);
-        out.push([proximal, v(i, top), v(i + 1, top)]);
-    }
-    out
 }
 
 #[cfg(test)]
@@ -154,11 +120,7 @@ mod tests {
         }
         for (&(a, b), &n) in &directed {
             assert_eq!(n, 1, "edge {a}->{b} used {n} times in one direction");
-            assert_eq!(
-                directed.get(&(b, a)),
-                Some(&1),
-                "edge {a}->{b} has no twin"
-            );
+            assert_eq!(directed.get(&(b, a)), Some(&1), "edge {a}->{b} has no twin");
         }
         // Euler: V − E + F = 2 for a closed surface of genus 0
         let (v, e, f) = (
@@ -177,8 +139,31 @@ mod tests {
         let exact = std::f64::consts::PI * r * r * l;
         // the inscribed 180-gon holds sin(2π/n) n / 2π ≈ 1 − 2·10⁻⁴ of the circle's area
         let rel = (v - exact) / exact;
-        assert!(v > 0.0 && rel.abs() < 0.01, "volume {v:e} vs πr²L {exact:e}");
-        assert!(rel.abs() < 3e-4, "polygon error larger than expected: {rel:e}");
+        assert!(
+            v > 0.0 && rel.abs() < 0.01,
+            "volume {v:e} vs πr²L {exact:e}"
+        );
+        assert!(
+            rel.abs() < 3e-4,
+            "polygon error larger than expected: {rel:e}"
+        );
+    }
+
+    #[test]
+    fn theta_z_matches_the_vertices() {
+        let mesh = LimbMesh::with_resolution(&cylinder(0.05, 0.3), 36, 0.01);
+        for (p, &(theta, z)) in mesh
+            .vertices_m
+            .iter()
+            .zip(&mesh.theta_z)
+            .take(mesh.ring_vertices())
+        {
+            assert!((p.z - z).abs() < 1e-15);
+            assert!((p.y.atan2(p.x).rem_euclid(TAU) - theta).abs() < 1e-9 || theta == 0.0);
+        }
+        let axis = &mesh.vertices_m[mesh.ring_vertices()..];
+        assert_eq!(axis.len(), 2);
+        assert!(axis.iter().all(|p| p.xy().norm() == 0.0));
     }
 
     #[test]

@@ -70,7 +70,10 @@ fn a_mesh_finer_than_the_cells_carries_the_exact_peak() {
         .filter(|w| (w[0].1 - w[1].1).abs() < 1e-9)
         .map(|w| angle_between(w[0].0, w[1].0))
         .fold(f64::INFINITY, f64::min);
-    assert!(min_gap > TAU / n_theta as f64 && g.d_axial_m > dz, "mesh not finer");
+    assert!(
+        min_gap > TAU / n_theta as f64 && g.d_axial_m > dz,
+        "mesh not finer"
+    );
     let mesh = LimbMesh::with_resolution(&scene.limb, n_theta, dz);
     let field = paint(&mesh, &Painter::new(&sol));
     assert!(cell_peak_pa(&sol) > 0.0);
@@ -103,7 +106,10 @@ fn the_default_mesh_peak_is_a_cell_next_to_the_peak_cell() {
         .filter(|c| angle_between(c.0, peak.0) <= window_rad && (c.1 - peak.1).abs() <= window_m)
         .map(|c| c.2)
         .fold(f64::INFINITY, f64::min);
-    assert!(vmax >= floor, "vertex peak {vmax} below {floor} (cell peak {cmax})");
+    assert!(
+        vmax >= floor,
+        "vertex peak {vmax} below {floor} (cell peak {cmax})"
+    );
     assert!(vmax > 0.9 * cmax, "vertex peak {vmax} vs cell peak {cmax}");
 }
 
@@ -156,7 +162,14 @@ fn the_vtp_counts_agree_with_its_arrays() {
     let field = paint(&mesh, &Painter::new(&sol));
     let text = vtp::vtp_text(&mesh, &field, &scene.name, &["back cuff".into()]);
     assert!(text.starts_with("<?xml") && text.trim_end().ends_with("</VTKFile>"));
-    for tag in ["VTKFile", "PolyData", "Piece", "PointData", "Points", "Polys"] {
+    for tag in [
+        "VTKFile",
+        "PolyData",
+        "Piece",
+        "PointData",
+        "Points",
+        "Polys",
+    ] {
         assert_eq!(text.matches(&format!("<{tag}")).count(), 1, "{tag}");
         assert_eq!(text.matches(&format!("</{tag}>")).count(), 1, "{tag}");
     }

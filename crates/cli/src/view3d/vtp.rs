@@ -39,7 +39,11 @@ fn push_values<T>(
     mut write_item: impl FnMut(&mut String, T),
 ) {
     for (k, v) in items.enumerate() {
-        s.push_str(if k % per_line == 0 { "\n          " } else { " " });
+        s.push_str(if k % per_line == 0 {
+            "\n          "
+        } else {
+            " "
+        });
         write_item(s, v);
     }
     s.push_str("\n        ");
