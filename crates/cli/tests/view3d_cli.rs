@@ -45,7 +45,10 @@ fn run_paints_the_limb_in_a_vtp_and_a_picture() {
         .as_f64()
         .expect("peak");
     let painted = vtp_peak_kpa(&vtp);
-    assert!(painted > 0.0 && painted <= peak_kpa * (1.0 + 1e-6), "{painted} vs {peak_kpa}");
+    assert!(
+        painted > 0.0 && painted <= peak_kpa * (1.0 + 1e-6),
+        "{painted} vs {peak_kpa}"
+    );
 
     let plain = dir.path().join("plain");
     let o = cuff(&["run", s(&scene), "--out", s(&plain), "--no-pictures"]);

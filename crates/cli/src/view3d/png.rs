@@ -95,7 +95,8 @@ fn visible_triangles(mesh: &LimbMesh, view: &View) -> Vec<Drawn> {
             let [a, b, c] = mesh.corners(t);
             let n = (b - a).cross(&(c - a));
             let len = n.norm();
-            if !(len > 0.0) || n.dot(&view.toward) <= 0.0 {
+            // degenerate (zero or NaN normal) or facing away
+            if len.is_nan() || len <= 0.0 || n.dot(&view.toward) <= 0.0 {
                 return None;
             }
             let screen = |p: Vec3| (p.dot(&view.right) * 1e3, p.z * 1e3);
@@ -143,7 +144,8 @@ impl Canvas {
         mut colour_at: impl FnMut([f64; 3]) -> RGBColor,
     ) {
         let area = edge(px[0], px[1], px[2]);
-        if !(area.abs() > 0.0) {
+        // no pixel centre lies in a zero-area triangle, and the weights below divide by it
+        if area.is_nan() || area.abs() <= 0.0 {
             return;
         }
         let (w, h) = (self.width as f64, self.height as f64);
