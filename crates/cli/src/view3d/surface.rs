@@ -9,8 +9,12 @@ use std::f64::consts::TAU;
 
 /// Vertices around the limb (2° apart).
 pub(crate) const N_THETA: usize = 180;
-/// The largest axial spacing of the vertex rings (m).
+/// The largest axial spacing of the vertex rings (m), for a limb up to [`MAX_RINGS`] × this long.
 pub(crate) const MAX_RING_SPACING_M: f64 = 2e-3;
+/// The most rings: a longer limb (scene validation accepts up to 10 m) gets rings further apart
+/// rather than a mesh, a `.vtp` and a picture that grow with its length (1000 rings of 180
+/// vertices: a 10 MB file).
+pub(crate) const MAX_RINGS: usize = 1000;
 
 /// A closed, outward-wound triangle mesh of the skin in the limb frame (m).
 #[derive(Debug, Clone, PartialEq)]
@@ -36,8 +40,8 @@ impl LimbMesh {
         Self::with_resolution(limb, N_THETA, MAX_RING_SPACING_M)
     }
 
-    /// The mesh with `n_theta` (≥ 3) vertices round and rings at most `max_spacing_m` apart,
-    /// over the limb's whole axial span.
+    /// The mesh with `n_theta` (≥ 3) vertices round and rings at most `max_spacing_m` apart
+    /// (and at most [`MAX_RINGS`] of them), over the limb's whole axial span.
     pub(crate) fn with_resolution(
         limb: &LimbSurface,
         n_theta: usize,
@@ -46,7 +50,9 @@ impl LimbMesh {
         let n_theta = n_theta.max(3);
         let (z_lo, z_hi) = limb.z_range_m();
         // at least one interval; the limb's span is validated (≥ 1 µm, ≤ 10 m)
-        let n_intervals = ((z_hi - z_lo) / max_spacing_m).ceil().max(1.0) as usize;
+        let n_intervals = ((z_hi - z_lo) / max_spacing_m)
+            .ceil()
+            .clamp(1.0, (MAX_RINGS - 1) as f64) as usize;
         let rows_m: Vec<f64> = (0..=n_intervals)
             .map(|j| z_lo + (z_hi - z_lo) * j as f64 / n_intervals as f64)
             .collect();
@@ -164,6 +170,12 @@ mod tests {
         let axis = &mesh.vertices_m[mesh.ring_vertices()..];
         assert_eq!(axis.len(), 2);
         assert!(axis.iter().all(|p| p.xy().norm() == 0.0));
+    }
+
+    #[test]
+    fn a_long_limb_gets_at_most_the_ring_cap() {
+        let mesh = LimbMesh::of_limb(&cylinder(0.05, 10.0));
+        assert_eq!(mesh.n_rings, MAX_RINGS);
     }
 
     #[test]

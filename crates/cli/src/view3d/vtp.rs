@@ -89,6 +89,9 @@ pub(crate) fn vtp_text(
         // most of the skin is untouched: a bare 0 keeps the file small
         if p == 0.0 {
             s.push('0');
+        } else if !p.is_finite() {
+            // never hidden as a number (the solver's outputs carry no NaN; this would be a bug)
+            s.push_str("nan");
         } else {
             push_fixed::<6>(s, p * 1e-3);
         }
