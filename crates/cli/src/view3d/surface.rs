@@ -172,6 +172,49 @@ mod tests {
         assert!(axis.iter().all(|p| p.xy().norm() == 0.0));
     }
 
+    /// `½ ∫∫ r(θ, z)² dθ dz` by the midpoint rule on an `n × n` grid: the volume inside a
+    /// polar height field.
+    fn polar_volume_m3(limb: &LimbSurface, n: usize) -> f64 {
+        let (z0, z1) = limb.z_range_m();
+        let (dth, dz) = (TAU / n as f64, (z1 - z0) / n as f64);
+        let mut v = 0.0;
+        for j in 0..n {
+            for i in 0..n {
+                let (th, z) = ((i as f64 + 0.5) * dth, z0 + (j as f64 + 0.5) * dz);
+                v += 0.5 * limb.radius_at(th, z).r_m.powi(2) * dth * dz;
+            }
+        }
+        v
+    }
+
+    #[test]
+    fn the_shipped_scan_meshes_closed_and_outward_with_its_volume() {
+        use cuff_geometry::limb::scan::{Resolution, ScanLimb};
+        use cuff_geometry::mesh::{self, Axis, LengthUnit, MeshFormat, SegmentFrame};
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl"
+        );
+        let bytes = std::fs::read(path).expect("the shipped OpenLimbTT mean limb");
+        let stl = mesh::read_stl(&bytes, LengthUnit::Mm).expect("reads");
+        let scan = mesh::prepare(&stl, MeshFormat::Stl).expect("prepares");
+        let frame = SegmentFrame::fit(&scan, Axis::Auto, Vec3::new(0.0, -1.0, 0.0)).expect("frame");
+        let limb = ScanLimb::from_scan(&scan, &frame, (0.03, 0.16), 0.03, Resolution::default())
+            .expect("scan limb");
+        let limb = LimbSurface::Scan(std::sync::Arc::new(limb));
+        let mesh = LimbMesh::of_limb(&limb);
+        let (z0, z1) = limb.z_range_m();
+        assert_eq!(mesh.theta_z[0].1, z0);
+        assert_eq!(mesh.theta_z[mesh.ring_vertices() - 1].1, z1);
+        let v = signed_volume_m3(&mesh);
+        let exact = polar_volume_m3(&limb, 720);
+        // the 180-gon's chords and the 2 mm rows cut off well under 1 % of the volume
+        assert!(
+            v > 0.0 && ((v - exact) / exact).abs() < 0.01,
+            "{v:e} vs {exact:e}"
+        );
+    }
+
     #[test]
     fn a_long_limb_gets_at_most_the_ring_cap() {
         let mesh = LimbMesh::of_limb(&cylinder(0.05, 10.0));
