@@ -21,6 +21,8 @@
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
 //! * [`shell_mesh`]: closed triangle meshes (STL) of a cuff's shell and foam insert.
+//! * [`freeform_solid`]: closed solids between two offsets of a sampled surface patch (a
+//!   conforming cuff's foam insert and shell), with an independent volume integral.
 //! * [`mesh`]: scanned limb meshes read from STL, OBJ or PLY bytes (the caller reads the file),
 //!   welded, cleaned, split into bodies, wound outward, with their holes found.
 //!
@@ -30,7 +32,8 @@
 //! it in bounds. There is no iterative (convergence) loop in this crate: every loop runs over a
 //! count fixed before it starts (stations, cells, or mesh segments, at most
 //! [`cuff_grid::MAX_CELLS`] and 2²⁰ per circle; a scan's triangles, at most
-//! [`mesh::MAX_SCAN_TRIANGLES`], each visited a fixed number of times).
+//! [`mesh::MAX_SCAN_TRIANGLES`], each visited a fixed number of times; a surface patch's samples,
+//! at most [`freeform_solid::MAX_PATCH_SAMPLES`]).
 
 #![warn(missing_docs)]
 // `!(x > 0.0)` is how this crate sends a NaN to the reject branch (a NaN fails every
@@ -39,6 +42,7 @@
 
 pub mod cuff_grid;
 pub mod error;
+pub mod freeform_solid;
 pub mod limb;
 pub mod math;
 pub mod mesh;
