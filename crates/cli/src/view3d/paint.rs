@@ -166,7 +166,12 @@ impl<'a> Painter<'a> {
             .cuffs
             .iter()
             .enumerate()
-            .filter(|(_, c)| !c.grid.cells.is_empty())
+            // a grid holds n_arc × n_axial ≥ 1 cells; anything else (never built) is skipped
+            // rather than indexed out of bounds
+            .filter(|(_, c)| {
+                let g = &c.grid;
+                !g.cells.is_empty() && g.cells.len() == g.n_arc * g.n_axial
+            })
             .map(|(ci, c)| (ci, Footprint::of(c, &sol.pose)))
             .collect();
         Painter { sol, footprints }

@@ -22,6 +22,9 @@ const X_LABEL_PX: u32 = 40;
 const Y_LABEL_PX: u32 = 56;
 /// Blank border around the limb in a panel, a share of its height.
 const BORDER: f64 = 0.03;
+/// The smallest colour scale (kPa): a scene without contact still gets a bar (as the pressure
+/// maps do).
+const MIN_SCALE_KPA: f64 = 1e-9;
 /// Lambert shading `s = s₀ + (1 − s₀) max(0, n · l)`: the ambient share `s₀`.
 const AMBIENT: f64 = 0.35;
 
@@ -283,7 +286,7 @@ pub(crate) fn pressure_3d(
     title: &str,
 ) -> Result<()> {
     init_fonts()?;
-    let pmax_kpa = peak_kpa.max(1e-9);
+    let pmax_kpa = peak_kpa.max(MIN_SCALE_KPA);
     let root = BitMapBackend::new(path, PNG_SIZE_PX).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let root = root.titled(title, (FONT, 20)).map_err(err)?;
