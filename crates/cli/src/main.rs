@@ -20,6 +20,7 @@ mod scan;
 mod sensors;
 mod summary;
 mod units;
+mod view3d;
 
 use clap::{Parser, Subcommand};
 
