@@ -17,6 +17,8 @@
 //! * [`limb`]: the limb surface — today a generalised cylinder (circle or ellipse per axial
 //!   station, linearly interpolated) — and the queries the solvers need of it.
 //! * [`cuff_grid`]: the cell grid on a cuff's foam surface (around the arc × along the axis).
+//! * [`conforming`]: a custom cuff's free-form foam surface (the limb offset by a standoff and
+//!   shaped by reliefs) and the cell grid on it.
 //! * [`pose`]: the small-displacement pose of the limb relative to the exo segment.
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
@@ -37,6 +39,7 @@
 // comparison); `x <= 0.0` would let it through. Each negated comparison is such a check.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod conforming;
 pub mod cuff_grid;
 pub mod error;
 pub mod limb;
