@@ -47,7 +47,7 @@ fn the_generic_scene_is_the_h3_bench_setup() {
     assert_eq!(s.cuffs.len(), 2);
     for c in &s.cuffs {
         let r_limb = s.limb.section_at(c.surface.z_centre_m).mean_radius();
-        assert!(c.shell_radius_m > r_limb + c.foam.iter().map(|l| l.thickness_m).sum::<f64>());
+        assert!(c.shell_radius_m() > r_limb + c.foam.iter().map(|l| l.thickness_m).sum::<f64>());
         assert!((c.surface.wrap_rad.to_degrees() - 120.0).abs() < 1.0);
         assert!((c.surface.width_m - 0.040).abs() < 1e-9);
     }

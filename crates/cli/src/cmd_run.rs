@@ -36,9 +36,15 @@ pub(crate) fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u
     for c in &scene.cuffs {
         let err =
             |e: cuff_geometry::GeometryError| format!("cuff {:?}: cannot mesh it: {e}", c.name);
+        if c.conforming().is_some() {
+            return Err(format!(
+                "cuff {:?}: printable solids of a conforming (free-form) shell are not written yet",
+                c.name
+            ));
+        }
         let (shell, foam) = cuff_meshes(
             &c.surface,
-            c.shell_radius_m,
+            c.shell_radius_m(),
             c.shell_thickness_m,
             c.edge_flare_m,
             DEFAULT_CHORD_TOLERANCE_M,

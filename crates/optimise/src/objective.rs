@@ -22,6 +22,7 @@
 //! (per kPa, per mm), so `score` converts `P` and `C` with [`kpa`] and [`mm`], the crate's only
 //! conversions on the way out (the sweep CSV uses them too).
 
+use cuff_foundation::stack::Stack;
 use cuff_foundation::SolveStatus;
 use cuff_strap::scene::{validate, Scene, SceneFile};
 use cuff_strap::solution::Solution;
@@ -254,6 +255,9 @@ pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
     }
 }
 
+/// The lattice `(around, along)` over which a conforming shell's outer extent is sampled.
+const CONFORMING_EXTENT_NODES: (usize, usize) = (128, 4);
+
 /// Largest distance from the limb axis of cuff `ci`'s shell outer face (m): the maximum of
 /// `|c + R_o u(θ)|` over the arc `θ ∈ [φ − W/2, φ + W/2]`, reached at an arc end or where
 /// `u(θ)` points along the shell centre `c`.
@@ -261,7 +265,21 @@ pub(crate) fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
     // `ci < scene.cuffs.len()`: the one caller, `metrics_of`, iterates over the cuffs
     let cuff = &scene.cuffs[ci];
     let s = &cuff.surface;
-    let r_o = cuff.shell_radius_m + cuff.shell_thickness_m;
+    if let Some(shape) = cuff.conforming() {
+        // a free-form shell: the largest of its outer face over a lattice of its surface
+        let out = cuff.foam.thickness_m() + cuff.shell_thickness_m;
+        return shape.nodes(CONFORMING_EXTENT_NODES.0, CONFORMING_EXTENT_NODES.1).map_or(
+            f64::NAN,
+            |n| {
+                n.points
+                    .iter()
+                    .zip(&n.normals_out)
+                    .map(|(p, d)| (p + d * out).xy().norm())
+                    .fold(0.0, f64::max)
+            },
+        );
+    }
+    let r_o = cuff.shell_radius_m() + cuff.shell_thickness_m;
     let c = s.centre_m;
     let at =
         |theta: f64| (c + cuff_geometry::math::Vec2::new(theta.cos(), theta.sin()) * r_o).norm();

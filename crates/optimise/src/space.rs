@@ -279,7 +279,9 @@ impl DesignSpace {
         for (p, v) in self.parameters.iter().zip(&values) {
             let cuff = &mut raw.cuffs[p.cuff];
             match (&p.kind, v) {
-                (ParamKind::ShellRadius { .. }, Value::Real(x)) => cuff.shell_radius_mm = *x,
+                (ParamKind::ShellRadius { .. }, Value::Real(x)) => {
+                    cuff.shell_radius_mm = Some(*x)
+                }
                 (ParamKind::WrapAngle { .. }, Value::Real(x)) => cuff.wrap_angle_deg = *x,
                 (ParamKind::Width { .. }, Value::Real(x)) => cuff.width_mm = *x,
                 (ParamKind::EdgeFlare { .. }, Value::Real(x)) => cuff.edge_flare_mm = Some(*x),
@@ -303,7 +305,7 @@ impl DesignSpace {
         for (p, v) in self.parameters.iter().zip(&values) {
             if let (ParamKind::ConformityOffset { .. }, Value::Real(x)) = (&p.kind, v) {
                 let conforming = self.conforming_radius_mm(&raw, p.cuff);
-                raw.cuffs[p.cuff].shell_radius_mm = conforming + x;
+                raw.cuffs[p.cuff].shell_radius_mm = Some(conforming + x);
             }
         }
         raw
@@ -353,10 +355,13 @@ impl DesignSpace {
             .map(|p| {
                 let c = &raw.cuffs[p.cuff];
                 let v = match &p.kind {
-                    ParamKind::ShellRadius { .. } => c.shell_radius_mm,
-                    ParamKind::ConformityOffset { .. } => {
-                        c.shell_radius_mm - self.conforming_radius_mm(raw, p.cuff)
-                    }
+                    // a conforming shell (no radius) reads as the circular one that conforms
+                    ParamKind::ShellRadius { .. } => c
+                        .shell_radius_mm
+                        .unwrap_or_else(|| self.conforming_radius_mm(raw, p.cuff)),
+                    ParamKind::ConformityOffset { .. } => c
+                        .shell_radius_mm
+                        .map_or(0.0, |r| r - self.conforming_radius_mm(raw, p.cuff)),
                     ParamKind::WrapAngle { .. } => c.wrap_angle_deg,
                     ParamKind::Width { .. } => c.width_mm,
                     ParamKind::EdgeFlare { .. } => c.edge_flare_mm.unwrap_or(0.0),

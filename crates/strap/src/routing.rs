@@ -3,7 +3,10 @@
 //!
 //! ## Geometry
 //! The strap is anchored on the outer face of the cuff's shell at both arc edges,
-//! `A, B = c + (R_s + t_shell)(cos φ_±, sin φ_±)` (`A` at `φ_f + W/2`, `B` at `φ_f − W/2`), leaves
+//! `A, B = c + (R_s + t_shell)(cos φ_±, sin φ_±)` (`A` at `φ_f + W/2`, `B` at `φ_f − W/2`); on a
+//! conforming shell, `A, B = p(φ_±, z_c) + (Σ h_foam + t_shell) n_out` projected on the plane, with
+//! `p` its foam surface and `n_out` that surface's outward unit normal
+//! ([`cuff_geometry::conforming::ConformingSurface::edge_points`]). The strap leaves
 //! each anchor on a straight line tangent to the limb's cross-section in the cuff's mid-plane
 //! and wraps the open side, counter-clockwise from `A` to `B`. With `t_A`, `t_B` the unit vectors
 //! from the tangent points to the anchors, the strap's turning angle over the limb is
@@ -47,6 +50,7 @@
 //! passes it to the limb through its foam (see [`crate::clamp`]).
 
 use crate::scene::{CuffSpec, PulledEdge, StrapSpec};
+use cuff_foundation::stack::Stack;
 use cuff_geometry::limb::{LimbSurface, Section};
 use cuff_geometry::math::{Mat6, Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
@@ -101,9 +105,18 @@ pub struct StrapLoad {
     pub length_m: f64,
 }
 
-/// The two anchor points of a cuff's strap: `(A, B)` at the `+W/2` and `−W/2` edges.
+/// The two anchor points of a cuff's strap: `(A, B)` at the `+W/2` and `−W/2` edges: on the
+/// outer face of an arc shell, or for a conforming shell the foam surface's edge points in the
+/// mid-plane pushed out along its outward normal by the foam stack and the shell wall.
 pub fn anchors(cuff: &CuffSpec) -> (Vec2, Vec2) {
-    let r = cuff.shell_radius_m + cuff.shell_thickness_m;
+    if let Some(s) = cuff.conforming() {
+        let out = cuff.foam.thickness_m() + cuff.shell_thickness_m;
+        // validation built these two points (`validate_cuff`): the radius there is positive
+        return s
+            .edge_points(out)
+            .expect("validated conforming shell has positive radius at its edges");
+    }
+    let r = cuff.shell_radius_m() + cuff.shell_thickness_m;
     let (lo, hi) = cuff.surface.edge_angles();
     let c = cuff.surface.centre_m;
     (
@@ -342,7 +355,7 @@ pub fn leg_enters_limb(limb: &LimbSurface, z_m: f64, pose: &Pose, anchor: Vec2, 
 
 /// Outer radius of a shell: where a strap runs over it (m).
 pub fn outer_radius_m(cuff: &CuffSpec) -> f64 {
-    cuff.shell_radius_m + cuff.shell_thickness_m
+    cuff.shell_radius_m() + cuff.shell_thickness_m
 }
 
 /// The leg from `anchor` onto the clamp's outer arc (circle `(centre, R)` spanning `[lo, hi]`):

@@ -25,7 +25,7 @@ fn invalid(text: &str) -> (String, String) {
 fn good_scene_converts_to_si() {
     let s = Scene::from_str_named(GOOD, "good.ron").expect("valid");
     let c = &s.cuffs[0];
-    assert!((c.shell_radius_m - 0.070).abs() < 1e-15);
+    assert!((c.shell_radius_m() - 0.070).abs() < 1e-15);
     assert!((c.surface.foam_radius_m - 0.063).abs() < 1e-15);
     assert!((c.surface.width_m - 0.040).abs() < 1e-15);
     assert!((c.foam[1].youngs_modulus_pa - 300.0e3).abs() < 1e-9);

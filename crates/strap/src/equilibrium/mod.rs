@@ -178,9 +178,9 @@ impl<'a> Evaluator<'a> {
             .cuffs
             .iter()
             .map(|c| {
-                c.surface
-                    .grid(c.n_arc, c.n_axial)
+                c.grid()
                     // validation sizes every cuff (n_arc ≥ 8, n_axial ≥ 2, positive arc and width)
+                    // and builds a conforming cuff's grid once
                     .expect("validated scene has a non-empty grid with positive sizes")
             })
             .collect();

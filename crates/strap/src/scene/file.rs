@@ -120,8 +120,14 @@ pub struct CuffFile {
     pub axial_mm: f64,
     /// Axial width of the shell and its foam.
     pub width_mm: f64,
-    /// Inner radius of curvature of the rigid shell (where the foam is bonded).
-    pub shell_radius_mm: f64,
+    /// Inner radius of curvature of a circular-arc shell (where the foam is bonded). Give this
+    /// or `shape`, not both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shell_radius_mm: Option<f64>,
+    /// A free-form shell instead of a circular arc: `Conforming(standoff_mm: 0.0, relief: [..])`.
+    /// Give this or `shell_radius_mm`, not both.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shape: Option<ShapeFile>,
     /// Angle the shell wraps round the limb, centred on its facing direction.
     pub wrap_angle_deg: f64,
     /// Direction of the shell's centre in the cross-section, from `+x` towards `+y`.
@@ -141,6 +147,35 @@ pub struct CuffFile {
     /// Foundation model for this cuff (overrides the scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<Model>,
+}
+
+/// A free-form shell's shape as written in the file.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+pub enum ShapeFile {
+    /// The shell follows the limb: its foam surface is the skin offset by `standoff_mm` (and the
+    /// reliefs), its inner face that surface pushed out by the foam stack.
+    Conforming {
+        /// Clearance of the foam surface from the skin (negative presses into it); default 0.
+        #[serde(default)]
+        standoff_mm: f64,
+        /// Reliefs (positive depth) and loads (negative depth) of the surface; default none.
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        relief: Vec<ReliefFile>,
+    },
+}
+
+/// A smooth bump of a conforming shell's foam surface (`½ (1 + cos(π d / radius))` profile).
+#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Relief")]
+pub struct ReliefFile {
+    /// Angle of its centre from the cuff's facing direction (counter-clockwise).
+    pub arc_deg: f64,
+    /// Axial offset of its centre from the cuff's mid-plane.
+    pub axial_mm: f64,
+    /// Radius of the bump on the unrolled surface.
+    pub radius_mm: f64,
+    /// Depth at its centre: positive pushes the shell out (away from the limb), negative in.
+    pub depth_mm: f64,
 }
 
 /// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values

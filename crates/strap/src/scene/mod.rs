@@ -34,11 +34,11 @@ pub mod spec;
 pub mod validate;
 
 pub use file::{
-    CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge, Resolution,
-    SceneFile, SectionFile, SensorFile, SpringCurvesFile, StrapFile,
+    CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge, ReliefFile,
+    Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SpringCurvesFile, StrapFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
-pub use spec::{CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, SpringCurveSpec, StrapSpec};
+pub use spec::{CuffSpec, LoadCase, ShellShape, PadSpec, Scene, SensorSpec, SpringCurveSpec, StrapSpec};
 pub use validate::{
     cell_counts_for_size, validate, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
     MAX_CELLS_PER_DIRECTION, MAX_CELLS_TOTAL,

@@ -6,20 +6,41 @@ use super::file::PulledEdge;
 use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
 use cuff_foundation::material::Layer;
 use cuff_foundation::{Fidelity, Model};
-use cuff_geometry::cuff_grid::CuffSurface;
+use cuff_foundation::stack::Stack;
+use cuff_geometry::conforming::ConformingSurface;
+use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
+use cuff_geometry::GeometryError;
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Vec3, Vec6};
 use cuff_sensors::sensor_sampling::SensorPlacement;
+
+/// The shape of a cuff's rigid shell.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ShellShape {
+    /// A circular-cylindrical arc of inner radius `radius_m`, mounted with its foam apex at the
+    /// standoff outside the widest limb section under it (its foam surface is
+    /// [`CuffSpec::surface`]).
+    Arc {
+        /// Inner radius of the rigid shell (m).
+        radius_m: f64,
+    },
+    /// A custom shell that follows the limb: its foam surface is the skin offset by the standoff
+    /// and the reliefs, about the limb axis ([`ConformingSurface`]); its inner face is that
+    /// surface pushed out by the foam stack.
+    Conforming(ConformingSurface),
+}
 
 /// A validated cuff.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CuffSpec {
     /// Its unique name.
     pub name: String,
-    /// The foam's contact surface, mounted on the limb (the foam apex at the standoff).
+    /// The foam's contact surface: for an arc shell, mounted on the limb (the foam apex at the
+    /// standoff); for a conforming shell, its equivalent arc (centred on the limb axis, radius
+    /// the mean radius of the free-form foam surface), for what needs one radius.
     pub surface: CuffSurface,
-    /// Inner radius of the rigid shell (m).
-    pub shell_radius_m: f64,
+    /// The shell's shape.
+    pub shape: ShellShape,
     /// Shell wall thickness (m).
     pub shell_thickness_m: f64,
     /// The foam layers, the one touching the limb first.
@@ -42,6 +63,37 @@ pub struct CuffSpec {
 }
 
 impl CuffSpec {
+    /// The cell grid on the foam surface at the cuff's own cell counts.
+    pub fn grid(&self) -> Result<CellGrid, GeometryError> {
+        self.grid_with(self.n_arc, self.n_axial)
+    }
+
+    /// The cell grid on the foam surface at `n_arc × n_axial` cells: the circular grid of an arc
+    /// shell, or the free-form grid of a conforming one.
+    pub fn grid_with(&self, n_arc: usize, n_axial: usize) -> Result<CellGrid, GeometryError> {
+        match &self.shape {
+            ShellShape::Arc { .. } => self.surface.grid(n_arc, n_axial),
+            ShellShape::Conforming(s) => s.grid(n_arc, n_axial),
+        }
+    }
+
+    /// The conforming foam surface, if the shell is a conforming one.
+    pub fn conforming(&self) -> Option<&ConformingSurface> {
+        match &self.shape {
+            ShellShape::Arc { .. } => None,
+            ShellShape::Conforming(s) => Some(s),
+        }
+    }
+
+    /// Inner radius of the rigid shell (m): an arc's own; for a conforming shell, that of its
+    /// equivalent arc (the mean foam-surface radius plus the foam stack).
+    pub fn shell_radius_m(&self) -> f64 {
+        match &self.shape {
+            ShellShape::Arc { radius_m } => *radius_m,
+            ShellShape::Conforming(_) => self.surface.foam_radius_m + self.foam.thickness_m(),
+        }
+    }
+
     /// Whether the shell floats (a clamp pulled on by a strap) rather than being fixed to the exo.
     pub fn is_floating(&self) -> bool {
         self.clamp_strap.is_some()

@@ -14,7 +14,7 @@ use super::{
 };
 use crate::error::SceneError;
 use crate::scene::file::{CuffFile, Resolution, SceneFile};
-use crate::scene::spec::CuffSpec;
+use crate::scene::spec::{CuffSpec, ShellShape};
 use cuff_foundation::ladder::nonlinear::{NonlinearLayer, SeriesStack, StressStrainLaw};
 use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
 use cuff_foundation::material::Layer;
@@ -22,6 +22,8 @@ use cuff_foundation::stack::Stack;
 use cuff_foundation::Model;
 use cuff_geometry::cuff_grid::CuffSurface;
 use cuff_geometry::math::Vec2;
+
+mod conforming;
 
 /// Default shell wall thickness (mm).
 const DEFAULT_SHELL_THICKNESS_MM: f64 = 4.0;
@@ -48,12 +50,10 @@ pub(crate) fn validate_cuff(
     }
     let Shell {
         width_m,
-        shell_radius_m,
         shell_thickness_mm,
         shell_thickness_m,
         wrap_deg,
         facing_deg,
-        standoff_m,
     } = validate_shell(ck, &f, c)?;
     let z0 = c.axial_mm - 0.5 * c.width_mm;
     let z1 = c.axial_mm + 0.5 * c.width_mm;
@@ -69,38 +69,37 @@ pub(crate) fn validate_cuff(
     }
     let model = c.model.or(raw.model).unwrap_or_default();
     let foam = validate_foam(ck, &f, c, limb, model)?;
-    let foam_thickness_m = foam.layers.thickness_m();
-    let foam_radius_m = shell_radius_m - foam_thickness_m;
-    // both terms are finite and bounded (their ranges): `<=` is the negation of `>`
-    if foam_radius_m <= 0.0 {
-        return Err(ck.err(
-            format!("{f}.shell_radius_mm"),
-            c.shell_radius_mm,
-            format!(
-                "must exceed the total foam thickness ({} mm)",
-                foam_thickness_m * 1e3
-            ),
-        ));
-    }
     let edge_flare_m = validate_edge_flare(ck, &f, c, shell_thickness_mm)?;
-    let facing_rad = facing_deg.to_radians();
-    let rho = limb
-        .surface
-        .max_radius_towards(z0 * 1e-3, z1 * 1e-3, facing_rad);
-    let dir = Vec2::new(facing_rad.cos(), facing_rad.sin());
-    let surface = CuffSurface {
-        centre_m: dir * (rho + standoff_m - foam_radius_m),
-        foam_radius_m,
-        facing_rad,
+    let placement = Placement {
+        facing_rad: facing_deg.to_radians(),
         wrap_rad: wrap_deg.to_radians(),
         z_centre_m: c.axial_mm * 1e-3,
         width_m,
+        foam_thickness_m: foam.layers.thickness_m(),
+    };
+    let (surface, shape) = match (c.shell_radius_mm, &c.shape) {
+        (Some(_), Some(_)) => {
+            return Err(ck.err(
+                format!("{f}.shape"),
+                "Conforming(..)",
+                "give either shell_radius_mm (a circular-arc shell) or shape (a conforming shell), not both",
+            ))
+        }
+        (None, None) => {
+            return Err(ck.err(
+                format!("{f}.shell_radius_mm"),
+                "(missing)",
+                "give shell_radius_mm (a circular-arc shell) or shape: Conforming(standoff_mm: 0.0) (a shell that follows the limb)",
+            ))
+        }
+        (Some(r), None) => arc_shell(ck, &f, c, r, limb, &placement)?,
+        (None, Some(shape)) => conforming::conforming_shell(ck, &f, c, shape, limb, &placement)?,
     };
     let (n_arc, n_axial) = validate_cells(ck, raw.fidelity, &surface)?;
-    Ok(CuffSpec {
+    let spec = CuffSpec {
         name: c.name.clone(),
         surface,
-        shell_radius_m,
+        shape,
         shell_thickness_m,
         foam: foam.layers,
         k_pa_per_m: foam.k_pa_per_m,
@@ -110,29 +109,94 @@ pub(crate) fn validate_cuff(
         n_arc,
         n_axial,
         clamp_strap: None,
-    })
+    };
+    if spec.conforming().is_some() {
+        // the free-form surface's radius must stay positive at every cell
+        spec.grid()
+            .and_then(|_| spec.conforming().map_or(Ok(()), |s| s.edge_points(0.0).map(|_| ())))
+            .map_err(|e| ck.err(format!("{f}.shape"), "Conforming(..)", e.to_string()))?;
+    }
+    Ok(spec)
+}
+
+/// Where a cuff sits and how much foam it has (SI), shared by both shell shapes.
+pub(super) struct Placement {
+    pub(super) facing_rad: f64,
+    pub(super) wrap_rad: f64,
+    pub(super) z_centre_m: f64,
+    pub(super) width_m: f64,
+    pub(super) foam_thickness_m: f64,
+}
+
+/// A circular-arc shell of inner radius `radius_mm`, mounted (module docs).
+fn arc_shell(
+    ck: &Check<'_>,
+    f: &str,
+    c: &CuffFile,
+    radius_mm: f64,
+    limb: &LimbSpec,
+    at: &Placement,
+) -> Result<(CuffSurface, ShellShape), SceneError> {
+    let shell_radius_m = ck.length_mm(format!("{f}.shell_radius_mm"), radius_mm, &SHELL_RADIUS_MM)?;
+    let standoff_m = match c.standoff_mm {
+        Some(s) => {
+            ck.bounded(
+                format!("{f}.standoff_mm"),
+                s,
+                &STANDOFF_MM,
+                "must be a finite length in mm",
+            )? * 1e-3
+        }
+        None => 0.0,
+    };
+    let foam_radius_m = shell_radius_m - at.foam_thickness_m;
+    // both terms are finite and bounded (their ranges): `<=` is the negation of `>`
+    if foam_radius_m <= 0.0 {
+        return Err(ck.err(
+            format!("{f}.shell_radius_mm"),
+            radius_mm,
+            format!(
+                "must exceed the total foam thickness ({} mm)",
+                at.foam_thickness_m * 1e3
+            ),
+        ));
+    }
+    let half_width = 0.5 * at.width_m;
+    let rho = limb.surface.max_radius_towards(
+        at.z_centre_m - half_width,
+        at.z_centre_m + half_width,
+        at.facing_rad,
+    );
+    let dir = Vec2::new(at.facing_rad.cos(), at.facing_rad.sin());
+    let surface = CuffSurface {
+        centre_m: dir * (rho + standoff_m - foam_radius_m),
+        foam_radius_m,
+        facing_rad: at.facing_rad,
+        wrap_rad: at.wrap_rad,
+        z_centre_m: at.z_centre_m,
+        width_m: at.width_m,
+    };
+    Ok((
+        surface,
+        ShellShape::Arc {
+            radius_m: shell_radius_m,
+        },
+    ))
 }
 
 /// A cuff's shell, its numbers in range.
 struct Shell {
     width_m: f64,
-    shell_radius_m: f64,
     /// As written (or the default), for the flare's limit.
     shell_thickness_mm: f64,
     shell_thickness_m: f64,
     wrap_deg: f64,
     facing_deg: f64,
-    standoff_m: f64,
 }
 
-/// The shell's width, radius, wall, wrap, facing and standoff, each in its range.
+/// The shell's width, wall, wrap and facing, each in its range.
 fn validate_shell(ck: &Check<'_>, f: &str, c: &CuffFile) -> Result<Shell, SceneError> {
     let width_m = ck.length_mm(format!("{f}.width_mm"), c.width_mm, &CUFF_WIDTH_MM)?;
-    let shell_radius_m = ck.length_mm(
-        format!("{f}.shell_radius_mm"),
-        c.shell_radius_mm,
-        &SHELL_RADIUS_MM,
-    )?;
     let shell_thickness_mm = c.shell_thickness_mm.unwrap_or(DEFAULT_SHELL_THICKNESS_MM);
     let shell_thickness_m = ck.length_mm(
         format!("{f}.shell_thickness_mm"),
@@ -151,25 +215,12 @@ fn validate_shell(ck: &Check<'_>, f: &str, c: &CuffFile) -> Result<Shell, SceneE
         &ANGLE_DEG,
         "must be a finite angle in degrees",
     )?;
-    let standoff_m = match c.standoff_mm {
-        Some(s) => {
-            ck.bounded(
-                format!("{f}.standoff_mm"),
-                s,
-                &STANDOFF_MM,
-                "must be a finite length in mm",
-            )? * 1e-3
-        }
-        None => 0.0,
-    };
     Ok(Shell {
         width_m,
-        shell_radius_m,
         shell_thickness_mm,
         shell_thickness_m,
         wrap_deg,
         facing_deg,
-        standoff_m,
     })
 }
 

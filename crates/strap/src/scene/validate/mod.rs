@@ -5,7 +5,8 @@
 //! that has not passed here.
 //!
 //! The stages, in the order the data needs them, each a function of its own:
-//! `limb::validate_limb` → `cuff::validate_cuff` (its foam in `layer`) →
+//! `limb::validate_limb` → `cuff::validate_cuff` (its foam in `layer`, a conforming shell in
+//! `cuff::conforming`) →
 //! `strap::validate_strap` → `settings::validate_pose_settings` →
 //! `load_case::validate_load_case` → `settings::validate_spring_curves` →
 //! `sensor::validate_sensor` (against the cuff's cell grid).
@@ -30,6 +31,12 @@
 //! | `cuffs[i].wrap_angle_deg` | [1, 360) degrees | a shell open on one side; 0.0002° left the residual NaN |
 //! | `cuffs[i].facing_angle_deg` | [−720, 720] degrees | any direction, written either way round; beyond two turns is a typo |
 //! | `cuffs[i].standoff_mm` | [−100, 100] mm | a clearance or preload of the order of the foam, not of the limb |
+//! | `cuffs[i].shell_radius_mm` or `cuffs[i].shape` | exactly one of them | a circular-arc shell or a conforming one |
+//! | `cuffs[i].shape.standoff_mm` | [−100, 100] mm, above −(foam thickness) | as `standoff_mm`; deeper and the shell would stand in the skin |
+//! | `cuffs[i].shape.relief` | at most 256 reliefs | a bounded list; an orthotist rectifies a handful of places |
+//! | `cuffs[i].shape.relief[k].arc_deg`, `axial_mm` | within ±wrap/2 degrees, ±width/2 mm | the relief's centre lies on the shell |
+//! | `cuffs[i].shape.relief[k].radius_mm` | [0.001, 1000] mm | a bump, not a second limb |
+//! | `cuffs[i].shape.relief[k].depth_mm` | [−100, 100] mm, standoff + min(depth, 0) above −(foam thickness) | a loaded relief pressing deeper than the foam would put the shell in the skin |
 //! | `cuffs[i].edge_flare_mm` | [0, min(width/2, shell thickness)) mm | the shell's edge rolls round it |
 //! | layer `thickness_mm` (foam, tissue, pad) | [0.001, 500] mm | thicker than any limb's radius |
 //! | layer `youngs_modulus_kpa` | [0.01, 10⁸] kPa | 10 Pa (softer than fat, ≈ 1 kPa) to 100 GPa (about steel) |
@@ -96,6 +103,10 @@ pub(crate) const SHELL_THICKNESS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 100.0,
 pub(crate) const WRAP_ANGLE_DEG: Bound = Bound::right_open(MIN_WRAP_DEG, 360.0, "degrees");
 pub(crate) const ANGLE_DEG: Bound = Bound::closed(-720.0, 720.0, "degrees");
 pub(crate) const STANDOFF_MM: Bound = Bound::closed(-100.0, 100.0, "mm");
+pub(crate) const RELIEF_RADIUS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 1000.0, "mm");
+pub(crate) const RELIEF_DEPTH_MM: Bound = Bound::closed(-100.0, 100.0, "mm");
+/// Most reliefs on one conforming shell.
+pub(crate) const MAX_RELIEFS: usize = 256;
 pub(crate) const LAYER_THICKNESS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
 pub(crate) const YOUNGS_MODULUS_KPA: Bound = Bound::closed(1e-2, 1e8, "kPa");
 pub(crate) const POISSON: Bound = Bound::closed(-0.99, 0.4999, "");

@@ -109,8 +109,7 @@ fn check_footprint(
         reason,
     };
     let grid = c
-        .surface
-        .grid(c.n_arc, c.n_axial)
+        .grid()
         .map_err(|e| placed(e.to_string()))?;
     SensorFootprint::new(placement, &grid).map_err(|e| placed(e.to_string()))?;
     Ok(())

@@ -132,6 +132,13 @@ fn validate_clamp(
             format!("that clamp is already closed by strap {by:?}: one strap per clamp"),
         ));
     }
+    if cuffs[ci].conforming().is_some() {
+        return Err(ck.err(
+            &field,
+            format!("{name:?}"),
+            "a floating clamp shell must be a circular arc (shell_radius_mm): the strap runs over its circular outer face",
+        ));
+    }
     check_clamp_arc(ck, ci, &cuffs[anchor], &cuffs[ci])?;
     if s.pad.is_some() {
         return Err(ck.err(format!("{f}.pad"), "(pad)", "a strap over a clamp shell does not touch the skin: remove the pad (the clamp's foam is the pad)"));
