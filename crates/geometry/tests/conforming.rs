@@ -75,9 +75,11 @@ fn on_a_circular_limb_without_standoff_or_relief_it_is_the_circular_grid() {
 
 #[test]
 fn the_surface_lies_at_limb_plus_standoff_plus_relief() {
-    let limb =
-        LimbSurface::new(0.4, vec![station(0.0, 0.046, 0.038), station(0.4, 0.056, 0.044)])
-            .expect("limb");
+    let limb = LimbSurface::new(
+        0.4,
+        vec![station(0.0, 0.046, 0.038), station(0.4, 0.056, 0.044)],
+    )
+    .expect("limb");
     let mut s = on(limb.clone(), PI, 3.0);
     s.standoff_m = 0.0007;
     s.reliefs = vec![
@@ -108,7 +110,11 @@ fn the_surface_lies_at_limb_plus_standoff_plus_relief() {
     let total: f64 = g.cells.iter().map(|c| c.area_m2).sum();
     // the surface is longer than its equivalent arc's midline area only by its slopes
     let eq = s.equivalent_arc();
-    assert!((total / eq.area_m2() - 1.0).abs() < 0.05, "{total} {}", eq.area_m2());
+    assert!(
+        (total / eq.area_m2() - 1.0).abs() < 0.05,
+        "{total} {}",
+        eq.area_m2()
+    );
 }
 
 #[test]
@@ -119,7 +125,10 @@ fn nodes_span_the_edges_with_outward_normals_and_edge_points_are_pushed_out() {
     assert_eq!((n.n_arc_nodes, n.n_axial_nodes), (13, 4));
     assert_eq!(n.points.len(), 13 * 4);
     let first = n.points[0];
-    assert!((first - Vec3::new(0.0, r, 0.175)).norm() < PARITY_TOL, "{first}");
+    assert!(
+        (first - Vec3::new(0.0, r, 0.175)).norm() < PARITY_TOL,
+        "{first}"
+    );
     for (p, d) in n.points.iter().zip(&n.normals_out) {
         assert!((d - Vec3::new(p.x, p.y, 0.0) / r).norm() < PARITY_TOL);
     }
@@ -157,7 +166,10 @@ fn on_a_scan_it_is_the_surface_on_the_scanned_limb() {
     a.z_centre_m = 0.075; // between stations: the analytic slope is constant there
     let mut b = a.clone();
     b.limb = LimbSurface::Scan(Arc::new(scanned));
-    let (ga, gb) = (a.grid(60, 10).expect("analytic"), b.grid(60, 10).expect("scan"));
+    let (ga, gb) = (
+        a.grid(60, 10).expect("analytic"),
+        b.grid(60, 10).expect("scan"),
+    );
     let (mut dp, mut dn, mut da) = (0.0f64, 0.0f64, 0.0f64);
     for (x, y) in ga.cells.iter().zip(&gb.cells) {
         dp = dp.max((x.centre - y.centre).norm());

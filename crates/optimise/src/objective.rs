@@ -268,16 +268,15 @@ pub(crate) fn outer_extent_m(scene: &Scene, ci: usize) -> f64 {
     if let Some(shape) = cuff.conforming() {
         // a free-form shell: the largest of its outer face over a lattice of its surface
         let out = cuff.foam.thickness_m() + cuff.shell_thickness_m;
-        return shape.nodes(CONFORMING_EXTENT_NODES.0, CONFORMING_EXTENT_NODES.1).map_or(
-            f64::NAN,
-            |n| {
+        return shape
+            .nodes(CONFORMING_EXTENT_NODES.0, CONFORMING_EXTENT_NODES.1)
+            .map_or(f64::NAN, |n| {
                 n.points
                     .iter()
                     .zip(&n.normals_out)
                     .map(|(p, d)| (p + d * out).xy().norm())
                     .fold(0.0, f64::max)
-            },
-        );
+            });
     }
     let r_o = cuff.shell_radius_m() + cuff.shell_thickness_m;
     let c = s.centre_m;

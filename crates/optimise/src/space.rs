@@ -279,9 +279,7 @@ impl DesignSpace {
         for (p, v) in self.parameters.iter().zip(&values) {
             let cuff = &mut raw.cuffs[p.cuff];
             match (&p.kind, v) {
-                (ParamKind::ShellRadius { .. }, Value::Real(x)) => {
-                    cuff.shell_radius_mm = Some(*x)
-                }
+                (ParamKind::ShellRadius { .. }, Value::Real(x)) => cuff.shell_radius_mm = Some(*x),
                 (ParamKind::WrapAngle { .. }, Value::Real(x)) => cuff.wrap_angle_deg = *x,
                 (ParamKind::Width { .. }, Value::Real(x)) => cuff.width_mm = *x,
                 (ParamKind::EdgeFlare { .. }, Value::Real(x)) => cuff.edge_flare_mm = Some(*x),

@@ -78,7 +78,10 @@ fn on_a_circular_limb_a_conforming_shape_is_the_circular_conforming_shell() {
         assert!(matches!(a.shape, ShellShape::Arc { .. }));
         assert!(matches!(c.shape, ShellShape::Conforming(_)));
         assert_eq!((a.n_arc, a.n_axial), (c.n_arc, c.n_axial), "{}", a.name);
-        let gap = grids_agree(&a.grid().expect("arc grid"), &c.grid().expect("free-form grid"));
+        let gap = grids_agree(
+            &a.grid().expect("arc grid"),
+            &c.grid().expect("free-form grid"),
+        );
         println!("cuff {}: grid difference {gap:e}", a.name);
         assert!(gap <= GRID_TOL, "cuff {}: {gap:e}", a.name);
         assert!(rel(a.shell_radius_m(), c.shell_radius_m()) < GRID_TOL);
@@ -92,7 +95,10 @@ fn on_a_circular_limb_a_conforming_shape_is_the_circular_conforming_shell() {
 
 #[test]
 fn on_a_circular_limb_a_conforming_shape_solves_as_the_circular_conforming_shell() {
-    let (sa, sc) = (scene(&custom_shank_arc()), scene(&custom_shank_conforming()));
+    let (sa, sc) = (
+        scene(&custom_shank_arc()),
+        scene(&custom_shank_conforming()),
+    );
     let (a, c): (Solution, Solution) = (solve(&sa), solve(&sc));
     assert_eq!(a.status, SolveStatus::Converged);
     assert_eq!(c.status, SolveStatus::Converged);
@@ -186,9 +192,18 @@ fn a_relief_unloads_the_skin_under_it_and_loads_the_rest_and_a_load_does_the_opp
     println!("relief +0.5 mm: under {r_under:.1} Pa, elsewhere mean {r_rest:.1} Pa / peak {r_peak:.1} Pa");
     println!("load -0.5 mm: under {l_under:.1} Pa, elsewhere mean {l_rest:.1} Pa");
     println!("force balance: {b0:e} {b1:e} {b2:e}");
-    assert!(r_under < 0.8 * p_under, "a relief lowers the pressure under it");
-    assert!(r_rest > p_rest && r_peak > p_peak, "and raises it elsewhere");
-    assert!(l_under > 1.2 * p_under, "a load raises the pressure under it");
+    assert!(
+        r_under < 0.8 * p_under,
+        "a relief lowers the pressure under it"
+    );
+    assert!(
+        r_rest > p_rest && r_peak > p_peak,
+        "and raises it elsewhere"
+    );
+    assert!(
+        l_under > 1.2 * p_under,
+        "a load raises the pressure under it"
+    );
     assert!(l_rest < p_rest, "and lowers it elsewhere");
     let peak_under = |s: &Solution| {
         let c = &s.cuffs[0];
@@ -259,7 +274,18 @@ fn bad_conforming_shells_are_clear_errors_naming_the_field() {
     // the fixture itself is valid
     scene(&relief_scene("Relief(arc_deg: 10.0, axial_mm: 0.0, radius_mm: 10.0, depth_mm: 1.0), Relief(arc_deg: 0.0, axial_mm: 5.0, radius_mm: 10.0, depth_mm: -1.0)"));
     let shape = "shape: Conforming(";
-    refused(shape, &format!("shell_radius_mm: 58.0, {shape}"), "cuffs[0].shape", "not both");
+    refused(
+        shape,
+        &format!("shell_radius_mm: 58.0, {shape}"),
+        "cuffs[0].shape",
+        "not both",
+    );
+    refused(
+        shape,
+        &format!("standoff_mm: 1.0, {shape}"),
+        "cuffs[0].standoff_mm",
+        "written in its shape",
+    );
     let second = "Relief(arc_deg: 0.0, axial_mm: 5.0, radius_mm: 10.0, depth_mm: -1.0)";
     refused(
         second,

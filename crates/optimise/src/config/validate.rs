@@ -381,6 +381,17 @@ fn validate_parameter(
         })?;
     // `ci` was found in `base.cuffs` just above
     let cuff = &base.cuffs[ci];
+    let radial = matches!(
+        p,
+        ParameterFile::ShellRadius { .. } | ParameterFile::ConformityOffset { .. }
+    );
+    if radial && cuff.shape.is_some() {
+        return Err(ck.err(
+            format!("{f}.cuff"),
+            format!("{cuff_name:?}"),
+            "that cuff's shell is conforming (shape: Conforming): it has no shell radius to vary",
+        ));
+    }
     let (kind, suffix) = parameter_kind(f, p, cuff, base, ck)?;
     Ok(Parameter {
         name: format!("{}.{suffix}", csv_safe(cuff_name)),

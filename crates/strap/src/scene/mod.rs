@@ -38,7 +38,9 @@ pub use file::{
     Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SpringCurvesFile, StrapFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
-pub use spec::{CuffSpec, LoadCase, ShellShape, PadSpec, Scene, SensorSpec, SpringCurveSpec, StrapSpec};
+pub use spec::{
+    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SpringCurveSpec, StrapSpec,
+};
 pub use validate::{
     cell_counts_for_size, validate, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
     MAX_CELLS_PER_DIRECTION, MAX_CELLS_TOTAL,

@@ -5,13 +5,13 @@
 use super::file::PulledEdge;
 use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
 use cuff_foundation::material::Layer;
-use cuff_foundation::{Fidelity, Model};
 use cuff_foundation::stack::Stack;
+use cuff_foundation::{Fidelity, Model};
 use cuff_geometry::conforming::ConformingSurface;
 use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
-use cuff_geometry::GeometryError;
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::{Vec3, Vec6};
+use cuff_geometry::GeometryError;
 use cuff_sensors::sensor_sampling::SensorPlacement;
 
 /// The shape of a cuff's rigid shell.

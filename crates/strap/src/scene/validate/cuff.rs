@@ -1,9 +1,14 @@
-//! A cuff: its shell (width, radius, wall, wrap, facing, standoff, edge flare), its foam stack
-//! and pressure law, where it mounts on the limb, and its cell counts.
+//! A cuff: its shell (width, radius or shape, wall, wrap, facing, standoff, edge flare), its
+//! foam stack and pressure law, where it mounts on the limb, and its cell counts.
 //!
-//! Mount: the foam apex sits `standoff` outside the widest limb section under the cuff, in the
-//! facing direction `d = (cos φ, sin φ)`: the foam circle's centre is
-//! `c = d (ρ_max + standoff − R_f)` with `R_f = R_shell − Σ h_foam`.
+//! A cuff gives exactly one of `shell_radius_mm` (a circular-arc shell) and `shape` (a
+//! conforming shell, [`conforming`]).
+//!
+//! Mount of an arc shell: the foam apex sits `standoff` outside the widest limb section under
+//! the cuff, in the facing direction `d = (cos φ, sin φ)`: the foam circle's centre is
+//! `c = d (ρ_max + standoff − R_f)` with `R_f = R_shell − Σ h_foam`. A conforming shell needs no
+//! mount: its foam surface is placed about the limb axis by construction, and its
+//! [`CuffSpec::surface`] is its equivalent arc (centre on the axis, the mean radius).
 
 use super::check::Check;
 use super::layer::{validate_law, validate_layer};
@@ -113,7 +118,10 @@ pub(crate) fn validate_cuff(
     if spec.conforming().is_some() {
         // the free-form surface's radius must stay positive at every cell
         spec.grid()
-            .and_then(|_| spec.conforming().map_or(Ok(()), |s| s.edge_points(0.0).map(|_| ())))
+            .and_then(|_| {
+                spec.conforming()
+                    .map_or(Ok(()), |s| s.edge_points(0.0).map(|_| ()))
+            })
             .map_err(|e| ck.err(format!("{f}.shape"), "Conforming(..)", e.to_string()))?;
     }
     Ok(spec)
@@ -137,7 +145,8 @@ fn arc_shell(
     limb: &LimbSpec,
     at: &Placement,
 ) -> Result<(CuffSurface, ShellShape), SceneError> {
-    let shell_radius_m = ck.length_mm(format!("{f}.shell_radius_mm"), radius_mm, &SHELL_RADIUS_MM)?;
+    let shell_radius_m =
+        ck.length_mm(format!("{f}.shell_radius_mm"), radius_mm, &SHELL_RADIUS_MM)?;
     let standoff_m = match c.standoff_mm {
         Some(s) => {
             ck.bounded(

@@ -108,9 +108,7 @@ fn check_footprint(
         cuff: c.name.clone(),
         reason,
     };
-    let grid = c
-        .grid()
-        .map_err(|e| placed(e.to_string()))?;
+    let grid = c.grid().map_err(|e| placed(e.to_string()))?;
     SensorFootprint::new(placement, &grid).map_err(|e| placed(e.to_string()))?;
     Ok(())
 }
