@@ -182,110 +182,41 @@ impl ConformingSurface {
         )
     }
 
+    /// The surface with its reliefs' centres found on the limb, for many queries.
+    fn shaped(&self) -> Shaped<'_> {
+        let centres = self
+            .reliefs
+            .iter()
+            .map(|k| {
+                let (theta_k, z_k) = (self.facing_rad + k.arc_rad, self.z_centre_m + k.axial_m);
+                let r_k = self.limb.radius_at(theta_k, z_k).r_m + self.standoff_m;
+                (theta_k, z_k, r_k)
+            })
+            .collect();
+        Shaped {
+            surface: self,
+            centres,
+        }
+    }
+
     /// The reliefs' sum `ρ(θ, z)` with its derivatives (in a [`PolarRadius`]: `r_m = ρ`).
     pub fn relief_at(&self, theta: Real, z: Real) -> PolarRadius {
-        let mut out = PolarRadius {
-            r_m: 0.0,
-            dr_dtheta_m: 0.0,
-            dr_dz: 0.0,
-        };
-        for k in &self.reliefs {
-            let (theta_k, z_k) = (self.facing_rad + k.arc_rad, self.z_centre_m + k.axial_m);
-            let r_k = self.limb.radius_at(theta_k, z_k).r_m + self.standoff_m;
-            let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
-            let d = u.hypot(v);
-            if !(d < k.radius_m) {
-                continue;
-            }
-            let phase = PI * d / k.radius_m;
-            out.r_m += k.depth_m * 0.5 * (1.0 + phase.cos());
-            // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
-            if d > 0.0 {
-                let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
-                out.dr_dtheta_m += slope_over_d * r_k * u;
-                out.dr_dz += slope_over_d * v;
-            }
-        }
-        out
+        self.shaped().relief_at(theta, z)
     }
 
     /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
     pub fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
-        let skin = self.limb.radius_at(theta, z);
-        let relief = self.relief_at(theta, z);
-        PolarRadius {
-            r_m: skin.r_m + self.standoff_m + relief.r_m,
-            dr_dtheta_m: skin.dr_dtheta_m + relief.dr_dtheta_m,
-            dr_dz: skin.dr_dz + relief.dr_dz,
-        }
-    }
-
-    /// The point `p(θ, z)`, the unnormalised outward normal `p_θ × p_z` there, and `R`.
-    fn frame_at(&self, theta: Real, z: Real) -> Result<(Vec3, Vec3, Real), GeometryError> {
-        let rad = self.radius_at(theta, z);
-        if !(rad.r_m.is_finite() && rad.r_m > 0.0) {
-            return Err(GeometryError::NonPositive {
-                what: "conforming foam surface's radius (limb radius + standoff + relief)",
-                value: rad.r_m,
-            });
-        }
-        let (s, c) = theta.sin_cos();
-        let (e, e_perp) = (Vec3::new(c, s, 0.0), Vec3::new(-s, c, 0.0));
-        let point = e * rad.r_m + Vec3::new(0.0, 0.0, z);
-        let out = e * rad.r_m - e_perp * rad.dr_dtheta_m - Vec3::z() * (rad.r_m * rad.dr_dz);
-        Ok((point, out, rad.r_m))
+        self.shaped().radius_at(theta, z)
     }
 
     /// The point `p(θ, z)` on the surface.
     pub fn point(&self, theta: Real, z: Real) -> Result<Vec3, GeometryError> {
-        self.frame_at(theta, z).map(|(p, _, _)| p)
+        self.shaped().frame_at(theta, z).map(|(p, _)| p)
     }
 
     /// Unit outward normal (away from the limb) at `(θ, z)`.
     pub fn normal_out(&self, theta: Real, z: Real) -> Result<Vec3, GeometryError> {
-        self.frame_at(theta, z).map(|(_, n, _)| n.normalize())
-    }
-
-    /// Speed of the section curve `|∂p/∂θ|` in the plane `z`: `√(R² + R_θ²)`.
-    fn arc_speed(&self, theta: Real, z: Real) -> Real {
-        let rad = self.radius_at(theta, z);
-        rad.r_m.hypot(rad.dr_dtheta_m)
-    }
-
-    /// Arc length of the section curve at height `z` from `θ0` to `θ0 + h` (3-point Gauss).
-    fn arc_piece(&self, theta0: Real, h: Real, z: Real) -> Real {
-        let mid = theta0 + 0.5 * h;
-        0.5 * h
-            * GAUSS3
-                .iter()
-                .map(|(x, w)| w * self.arc_speed(mid + 0.5 * h * x, z))
-                .sum::<Real>()
-    }
-
-    /// Signed arc lengths of the cell centres `θ_i` from the centre line, at height `z`, and the
-    /// row's whole arc length.
-    fn row_arcs(&self, n_arc: usize, d_theta: Real, z: Real) -> (Vec<Real>, Real) {
-        let (theta0, _) = self.edge_angles();
-        let half = 0.5 * d_theta;
-        let mut at_centre = Vec::with_capacity(n_arc);
-        let mut run = 0.0;
-        let mut centre_line = 0.0;
-        for i in 0..n_arc {
-            let edge = theta0 + i as Real * d_theta;
-            if 2 * i == n_arc {
-                centre_line = run; // an even count: the centre line is this cell's lower edge
-            }
-            run += self.arc_piece(edge, half, z);
-            if 2 * i + 1 == n_arc {
-                centre_line = run; // an odd count: the centre line is this cell's centre
-            }
-            at_centre.push(run);
-            run += self.arc_piece(edge + half, half, z);
-        }
-        for a in &mut at_centre {
-            *a -= centre_line;
-        }
-        (at_centre, run)
+        self.shaped().frame_at(theta, z).map(|(_, n)| n.normalize())
     }
 
     /// Build the `n_arc × n_axial` cell grid (see the module docs). Errors on an empty or
@@ -303,6 +234,7 @@ impl ConformingSurface {
             });
         }
         self.check()?;
+        let shaped = self.shaped();
         let d_theta = self.wrap_rad / n_arc as Real;
         let d_z = self.width_m / n_axial as Real;
         let (theta0, _) = self.edge_angles();
@@ -311,11 +243,11 @@ impl ConformingSurface {
         for j in 0..n_axial {
             let axial = -0.5 * self.width_m + (j as Real + 0.5) * d_z;
             let z = self.z_centre_m + axial;
-            let (arcs, length) = self.row_arcs(n_arc, d_theta, z);
+            let (arcs, length) = shaped.row_arcs(n_arc, d_theta, z);
             row_lengths += length;
             for (i, arc_m) in arcs.into_iter().enumerate() {
                 let theta = theta0 + (i as Real + 0.5) * d_theta;
-                let (centre, out, _) = self.frame_at(theta, z)?;
+                let (centre, out) = shaped.frame_at(theta, z)?;
                 let jacobian = out.norm();
                 cells.push(Cell {
                     centre,
@@ -350,6 +282,7 @@ impl ConformingSurface {
             });
         }
         self.check()?;
+        let shaped = self.shaped();
         let (theta0, _) = self.edge_angles();
         let (d_theta, d_z) = (
             self.wrap_rad / n_arc as Real,
@@ -360,7 +293,7 @@ impl ConformingSurface {
         for j in 0..=n_axial {
             let z = self.z_centre_m - 0.5 * self.width_m + j as Real * d_z;
             for i in 0..=n_arc {
-                let (p, out, _) = self.frame_at(theta0 + i as Real * d_theta, z)?;
+                let (p, out) = shaped.frame_at(theta0 + i as Real * d_theta, z)?;
                 points.push(p);
                 normals_out.push(out.normalize());
             }
@@ -378,12 +311,13 @@ impl ConformingSurface {
     pub fn mean_radius_m(&self) -> Real {
         let (na, nz) = MEAN_SAMPLES;
         let (theta0, _) = self.edge_angles();
+        let shaped = self.shaped();
         let mut sum = 0.0;
         for j in 0..nz {
             let z = self.z_centre_m + self.width_m * ((j as Real + 0.5) / nz as Real - 0.5);
             for i in 0..na {
                 let theta = theta0 + self.wrap_rad * (i as Real + 0.5) / na as Real;
-                sum += self.radius_at(theta, z).r_m;
+                sum += shaped.radius_at(theta, z).r_m;
             }
         }
         sum / (na * nz) as Real
@@ -407,12 +341,115 @@ impl ConformingSurface {
     /// cross-section plane: `(A, B)` at `φ_f + W/2` and `φ_f − W/2`.
     pub fn edge_points(&self, offset_m: Real) -> Result<(Vec2, Vec2), GeometryError> {
         let (lo, hi) = self.edge_angles();
+        let shaped = self.shaped();
         let at = |theta: Real| -> Result<Vec2, GeometryError> {
-            let (p, out, _) = self.frame_at(theta, self.z_centre_m)?;
+            let (p, out) = shaped.frame_at(theta, self.z_centre_m)?;
             let q = p + out.normalize() * offset_m;
             Ok(Vec2::new(q.x, q.y))
         };
         Ok((at(hi)?, at(lo)?))
+    }
+}
+
+/// A surface with its reliefs' centres `(θ_k, z_k, r_k)` found once (see the module docs).
+struct Shaped<'a> {
+    surface: &'a ConformingSurface,
+    centres: Vec<(Real, Real, Real)>,
+}
+
+impl Shaped<'_> {
+    /// The reliefs' sum `ρ(θ, z)` with its derivatives (`r_m = ρ`).
+    fn relief_at(&self, theta: Real, z: Real) -> PolarRadius {
+        let mut out = PolarRadius {
+            r_m: 0.0,
+            dr_dtheta_m: 0.0,
+            dr_dz: 0.0,
+        };
+        for (k, &(theta_k, z_k, r_k)) in self.surface.reliefs.iter().zip(&self.centres) {
+            let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
+            let d = u.hypot(v);
+            if !(d < k.radius_m) {
+                continue;
+            }
+            let phase = PI * d / k.radius_m;
+            out.r_m += k.depth_m * 0.5 * (1.0 + phase.cos());
+            // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
+            if d > 0.0 {
+                let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
+                out.dr_dtheta_m += slope_over_d * r_k * u;
+                out.dr_dz += slope_over_d * v;
+            }
+        }
+        out
+    }
+
+    /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
+    fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
+        let skin = self.surface.limb.radius_at(theta, z);
+        let relief = self.relief_at(theta, z);
+        PolarRadius {
+            r_m: skin.r_m + self.surface.standoff_m + relief.r_m,
+            dr_dtheta_m: skin.dr_dtheta_m + relief.dr_dtheta_m,
+            dr_dz: skin.dr_dz + relief.dr_dz,
+        }
+    }
+
+    /// The point `p(θ, z)` and the unnormalised outward normal `p_θ × p_z` there.
+    fn frame_at(&self, theta: Real, z: Real) -> Result<(Vec3, Vec3), GeometryError> {
+        let rad = self.radius_at(theta, z);
+        if !(rad.r_m.is_finite() && rad.r_m > 0.0) {
+            return Err(GeometryError::NonPositive {
+                what: "conforming foam surface's radius (limb radius + standoff + relief)",
+                value: rad.r_m,
+            });
+        }
+        let (s, c) = theta.sin_cos();
+        let (e, e_perp) = (Vec3::new(c, s, 0.0), Vec3::new(-s, c, 0.0));
+        let point = e * rad.r_m + Vec3::new(0.0, 0.0, z);
+        let out = e * rad.r_m - e_perp * rad.dr_dtheta_m - Vec3::z() * (rad.r_m * rad.dr_dz);
+        Ok((point, out))
+    }
+
+    /// Speed of the section curve `|∂p/∂θ|` in the plane `z`: `√(R² + R_θ²)`.
+    fn arc_speed(&self, theta: Real, z: Real) -> Real {
+        let rad = self.radius_at(theta, z);
+        rad.r_m.hypot(rad.dr_dtheta_m)
+    }
+
+    /// Arc length of the section curve at height `z` from `θ0` to `θ0 + h` (3-point Gauss).
+    fn arc_piece(&self, theta0: Real, h: Real, z: Real) -> Real {
+        let mid = theta0 + 0.5 * h;
+        0.5 * h
+            * GAUSS3
+                .iter()
+                .map(|(x, w)| w * self.arc_speed(mid + 0.5 * h * x, z))
+                .sum::<Real>()
+    }
+
+    /// Signed arc lengths of the cell centres `θ_i` from the centre line, at height `z`, and the
+    /// row's whole arc length.
+    fn row_arcs(&self, n_arc: usize, d_theta: Real, z: Real) -> (Vec<Real>, Real) {
+        let (theta0, _) = self.surface.edge_angles();
+        let half = 0.5 * d_theta;
+        let mut at_centre = Vec::with_capacity(n_arc);
+        let mut run = 0.0;
+        let mut centre_line = 0.0;
+        for i in 0..n_arc {
+            let edge = theta0 + i as Real * d_theta;
+            if 2 * i == n_arc {
+                centre_line = run; // an even count: the centre line is this cell's lower edge
+            }
+            run += self.arc_piece(edge, half, z);
+            if 2 * i + 1 == n_arc {
+                centre_line = run; // an odd count: the centre line is this cell's centre
+            }
+            at_centre.push(run);
+            run += self.arc_piece(edge + half, half, z);
+        }
+        for a in &mut at_centre {
+            *a -= centre_line;
+        }
+        (at_centre, run)
     }
 }
 
