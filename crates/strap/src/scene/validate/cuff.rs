@@ -75,7 +75,7 @@ pub(crate) fn validate_cuff(
     let model = c.model.or(raw.model).unwrap_or_default();
     let foam = validate_foam(ck, &f, c, limb, model)?;
     let edge_flare_m = validate_edge_flare(ck, &f, c, shell_thickness_mm)?;
-    let placement = Placement {
+    let site = CuffSite {
         facing_rad: facing_deg.to_radians(),
         wrap_rad: wrap_deg.to_radians(),
         z_centre_m: c.axial_mm * 1e-3,
@@ -97,8 +97,8 @@ pub(crate) fn validate_cuff(
                 "give shell_radius_mm (a circular-arc shell) or shape: Conforming(standoff_mm: 0.0) (a shell that follows the limb)",
             ))
         }
-        (Some(r), None) => arc_shell(ck, &f, c, r, limb, &placement)?,
-        (None, Some(shape)) => conforming::conforming_shell(ck, &f, c, shape, limb, &placement)?,
+        (Some(r), None) => arc_shell(ck, &f, c, r, limb, &site)?,
+        (None, Some(shape)) => conforming::conforming_shell(ck, &f, c, shape, limb, &site)?,
     };
     let (n_arc, n_axial) = validate_cells(ck, raw.fidelity, &surface)?;
     let spec = CuffSpec {
@@ -128,7 +128,7 @@ pub(crate) fn validate_cuff(
 }
 
 /// Where a cuff sits and how much foam it has (SI), shared by both shell shapes.
-pub(super) struct Placement {
+pub(super) struct CuffSite {
     pub(super) facing_rad: f64,
     pub(super) wrap_rad: f64,
     pub(super) z_centre_m: f64,
@@ -143,7 +143,7 @@ fn arc_shell(
     c: &CuffFile,
     radius_mm: f64,
     limb: &LimbSpec,
-    at: &Placement,
+    at: &CuffSite,
 ) -> Result<(CuffSurface, ShellShape), SceneError> {
     let shell_radius_m =
         ck.length_mm(format!("{f}.shell_radius_mm"), radius_mm, &SHELL_RADIUS_MM)?;
@@ -361,6 +361,25 @@ mod tests {
         let zero = Resolution::Cells { arc: 3, axial: 0 };
         let e = validate_cells(&ck, zero, surface).expect_err("zero cells");
         assert_eq!(e.field(), Some("fidelity.Cells.axial"));
+    }
+
+    #[test]
+    fn a_conforming_shell_sits_about_the_limb_axis_with_its_mean_radius() {
+        let (mut raw, _) = fixture::scene();
+        raw.cuffs[0].shell_radius_mm = None;
+        raw.cuffs[0].shape = Some(crate::scene::file::ShapeFile::Conforming {
+            standoff_mm: 0.5,
+            relief: Vec::new(),
+        });
+        let scene = crate::scene::validate(&raw, "t.ron").expect("valid");
+        let c = &scene.cuffs[0];
+        assert!(c.conforming().is_some());
+        assert_eq!(c.surface.centre_m, Vec2::zeros());
+        // the fixture's limb is a 50 mm circle under 5 mm of EVA
+        assert!((c.surface.foam_radius_m - 0.0505).abs() < 1e-15);
+        assert!((c.shell_radius_m() - 0.0555).abs() < 1e-15);
+        let g = c.grid().expect("grid");
+        assert_eq!(g.cells.len(), c.n_arc * c.n_axial);
     }
 
     #[test]

@@ -10,7 +10,7 @@
 use super::super::check::Check;
 use super::super::limb::LimbSpec;
 use super::super::{MAX_RELIEFS, RELIEF_DEPTH_MM, RELIEF_RADIUS_MM, STANDOFF_MM};
-use super::Placement;
+use super::CuffSite;
 use crate::error::SceneError;
 use crate::scene::file::{CuffFile, ReliefFile, ShapeFile};
 use crate::scene::spec::ShellShape;
@@ -24,7 +24,7 @@ pub(super) fn conforming_shell(
     c: &CuffFile,
     shape: &ShapeFile,
     limb: &LimbSpec,
-    at: &Placement,
+    at: &CuffSite,
 ) -> Result<(CuffSurface, ShellShape), SceneError> {
     let ShapeFile::Conforming {
         standoff_mm,
