@@ -221,10 +221,7 @@ fn a_hole_is_bridged_reported_and_refused_under_a_cuff() {
     assert!(h.size_m > MAX_BRIDGE_M && h.size_m < 0.03, "{h:?}");
     // bridged: the radius across it within 0.2 mm of the analytic one
     let r = s.radius_at(FRAC_PI_2, 0.15).r_m;
-    assert!(
-        (r - limb.radius_at(FRAC_PI_2, 0.15).r_m).abs() < 2e-4,
-        "{r}"
-    );
+    assert!((r - limb.radius_at(FRAC_PI_2, 0.15).r_m).abs() < 2e-4, "{r}");
     // under a cuff spanning it: refused with its place; beside it: accepted
     let err = s
         .check_cover((0.12, 0.18), (1.0, 2.0))
