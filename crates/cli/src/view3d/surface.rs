@@ -189,7 +189,7 @@ mod tests {
 
     #[test]
     fn the_shipped_scan_meshes_closed_and_outward_with_its_volume() {
-        use cuff_geometry::limb::scan::{Resolution, ScanLimb};
+        use cuff_geometry::limb::scan::{Resolution, ScanLimb, ZOrigin};
         use cuff_geometry::mesh::{self, Axis, LengthUnit, MeshFormat, SegmentFrame};
         let path = concat!(
             env!("CARGO_MANIFEST_DIR"),
@@ -199,8 +199,15 @@ mod tests {
         let stl = mesh::read_stl(&bytes, LengthUnit::Mm).expect("reads");
         let scan = mesh::prepare(&stl, MeshFormat::Stl).expect("prepares");
         let frame = SegmentFrame::fit(&scan, Axis::Auto, Vec3::new(0.0, -1.0, 0.0)).expect("frame");
-        let limb = ScanLimb::from_scan(&scan, &frame, (0.03, 0.16), 0.03, Resolution::default())
-            .expect("scan limb");
+        let limb = ScanLimb::from_scan(
+            &scan,
+            &frame,
+            (0.03, 0.16),
+            ZOrigin::CropStart,
+            false,
+            Resolution::default(),
+        )
+        .expect("scan limb");
         let limb = LimbSurface::Scan(std::sync::Arc::new(limb));
         let mesh = LimbMesh::of_limb(&limb);
         let (z0, z1) = limb.z_range_m();

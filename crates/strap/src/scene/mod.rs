@@ -35,10 +35,13 @@ pub mod validate;
 
 pub use file::{
     AxisFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge,
-    Resolution, SceneFile, SectionFile, SensorFile, SpringCurvesFile, StrapFile, UnitsFile,
+    ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SpringCurvesFile,
+    StrapFile, UnitsFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
-pub use spec::{CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, SpringCurveSpec, StrapSpec};
+pub use spec::{
+    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SpringCurveSpec, StrapSpec,
+};
 pub use validate::{
     cell_counts_for_size, scan, validate, validate_with, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
     MAX_CELLS_PER_DIRECTION, MAX_CELLS_TOTAL,
