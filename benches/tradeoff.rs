@@ -1,7 +1,8 @@
 //! `cargo bench --bench tradeoff [-- --quick]`: the speed/accuracy bench of issue 7 (the same
 //! cases as `cuff bench`), printed as Markdown tables. Progress on stderr. The finite-element
 //! reference is the one embedded in `cuff-verify`; the scenes are this repository's `designs/`,
-//! embedded, and so is the design space `h3-shank-space.ron` on its base scene.
+//! embedded, and so are the design space `h3-shank-space.ron` on its base scene and the OpenLimbTT
+//! limb with its scene.
 
 use cuff::optimise::{config, DesignSpace};
 use cuff::verify::bench::{markdown, run, Config, MemoryProbe};
@@ -45,6 +46,14 @@ fn main() {
             peak_mib: peak_rss_mib,
         }),
         sweep_threads: 2,
+        openlimb_stl: include_bytes!(
+            "../designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl"
+        )
+        .to_vec(),
+        openlimb_scene: Some((
+            "openlimb-generic.ron".to_owned(),
+            include_str!("../designs/openlimb-generic.ron").to_owned(),
+        )),
     };
     match run(&cfg, &|msg| eprintln!("bench: {msg}")) {
         Ok(report) => println!("{}", markdown(&report)),

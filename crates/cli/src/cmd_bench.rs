@@ -28,6 +28,15 @@ const EMBEDDED_SCENES: [(&str, &str); 2] = [
     ),
 ];
 
+/// The OpenLimbTT mean limb (CC BY-SA 4.0, see its folder's README) and the shipped scene on it,
+/// embedded for the scan studies.
+const OPENLIMB_STL: &[u8] =
+    include_bytes!("../../../designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl");
+const OPENLIMB_SCENE: (&str, &str) = (
+    "openlimb-generic.ron",
+    include_str!("../../../designs/openlimb-generic.ron"),
+);
+
 /// The design space of the sweep and space studies, embedded with the scene it is based on.
 const SPACE_FILE: &str = "h3-shank-space.ron";
 const EMBEDDED_SPACE: &str = include_str!("../../../designs/h3-shank-space.ron");
@@ -134,6 +143,8 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
         fe_reference_name,
         memory: Some(PROC_SELF_MEMORY),
         sweep_threads: 2,
+        openlimb_stl: OPENLIMB_STL.to_vec(),
+        openlimb_scene: Some((OPENLIMB_SCENE.0.to_owned(), OPENLIMB_SCENE.1.to_owned())),
     };
     let report =
         run(&cfg, &|msg| eprintln!("bench: {msg}")).map_err(|e| Failure::Input(e.to_string()))?;

@@ -1,6 +1,6 @@
 //! Speed against accuracy (issue 7): the cases that `cuff bench` and `cargo bench` both run.
 //!
-//! Six studies, each a list of rows with an error and a wall time:
+//! The studies, each a list of rows with an error and a wall time:
 //!
 //! * **indentation** — every rung × {Fast, Balanced, Reference} on the finite-element cases of
 //!   `fe_thin_layer.json` and on Hertz spheres; error `= max(|F/F_ref − 1|, |p/p_ref − 1|,
@@ -22,6 +22,10 @@
 //!   designs of `h3-shank-space.ron` (seed [`SPACE_SEED`], the space's search ramp, no load
 //!   cases) at each of [`SPACE_SIZES`], against the same design at the finest: the two shipped
 //!   scenes alone are two points of a family whose contact patches vary much more.
+//! * **scans** ([`scan_loading`], [`scan_securing`], [`scan_scene`]) — reading and preparing
+//!   the OpenLimbTT limb and a synthetic 10⁶-triangle scan stage by stage; securing each scene
+//!   on a triangulated scan of its analytic limb against the analytic limb, per fidelity; and
+//!   `openlimb-generic.ron` end to end (see the `scan` module).
 //!
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
@@ -44,12 +48,18 @@ use std::time::Instant;
 mod indentation;
 mod report;
 mod scale;
+mod scan;
 mod scenes;
 mod space;
 
 pub use indentation::{indentation, IndentRow};
 pub use report::{csv, markdown};
 pub use scale::{scale, winkler_eval, EvalRow, ScaleRow};
+pub use scan::{
+    analytic_scan, scan_loading, scan_scene, scan_securing, ScanLoadRow, ScanSceneRow,
+    ScanSecureRow, OPENLIMB_TARGET_S, PEAK_DIFFERENCE_TARGET, SECURE_RATIO_TARGET,
+    SYNTHETIC_TRIANGLES, SYNTHETIC_TRIANGLES_QUICK, TARGET_S_PER_MILLION,
+};
 pub use scenes::{
     fronts, optional_blocks, scenes, BlockRow, CellSize, FrontRow, SceneRow, SCENES, SCENE_MODELS,
     SCENE_SIZES, SCENE_SIZES_QUICK,
@@ -86,6 +96,13 @@ pub struct Config {
     pub memory: Option<MemoryProbe>,
     /// Threads for the sweep (the issue's target is stated on 2 cores).
     pub sweep_threads: usize,
+    /// The binary STL (mm) of the OpenLimbTT mean limb
+    /// (`designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl`, which the CLI embeds), for
+    /// the scan studies; empty skips its rows.
+    pub openlimb_stl: Vec<u8>,
+    /// `(file name, RON text)` of a scene on that limb (`openlimb-generic.ron`), timed end to
+    /// end; `None` skips it.
+    pub openlimb_scene: Option<(String, String)>,
 }
 
 impl Config {
@@ -128,6 +145,12 @@ pub struct Report {
     pub space_designs: usize,
     /// The reference size of study (g).
     pub space_reference: String,
+    /// Study (h): reading and preparing scans.
+    pub scan_loading: Vec<ScanLoadRow>,
+    /// Study (i): securing on a scan against its analytic limb.
+    pub scan_securing: Vec<ScanSecureRow>,
+    /// Study (j): a scanned-limb scene end to end.
+    pub scan_scene: Option<ScanSceneRow>,
     /// Wall time of the whole run (s).
     pub total_seconds: f64,
 }
@@ -281,6 +304,9 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError>
     let scenes = scenes(cfg, progress)?;
     let fronts = fronts(&scenes);
     let (space_presets, space_designs, space_reference) = space_presets(cfg, progress)?;
+    let scan_loading = scan_loading(cfg, progress)?;
+    let scan_securing = scan_securing(cfg, progress)?;
+    let scan_scene = scan_scene(cfg, progress)?;
     Ok(Report {
         quick: cfg.quick,
         cores: std::thread::available_parallelism()
@@ -297,6 +323,9 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError>
         space_designs,
         space_reference,
         sweep,
+        scan_loading,
+        scan_securing,
+        scan_scene,
         total_seconds: start.elapsed().as_secs_f64(),
     })
 }

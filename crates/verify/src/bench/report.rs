@@ -17,7 +17,90 @@ pub fn markdown(r: &Report) -> String {
     markdown_scenes(&mut s, r);
     markdown_space_and_indentation(&mut s, r);
     markdown_costs(&mut s, r);
+    markdown_scans(&mut s, r);
     s
+}
+
+fn verdict(within: bool) -> &'static str {
+    if within {
+        "pass"
+    } else {
+        "over"
+    }
+}
+
+/// The scan studies: loading stage by stage, securing on a scan against its analytic limb, and
+/// the OpenLimb scene end to end.
+fn markdown_scans(s: &mut String, r: &Report) {
+    let _ = writeln!(
+        s,
+        "\n### Scans: reading and preparing (best of {} runs per stage)\n",
+        r.scan_loading.first().map_or(0, |x| x.repeats)
+    );
+    let _ = writeln!(s, "| scan | triangles | read s | prepare s | frame fit s | height field s | total s | read + prepare target | |");
+    let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---:|---:|---|");
+    for x in &r.scan_loading {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | ≤ {:.2} s | {} |",
+            x.scan,
+            x.triangles,
+            x.read_s,
+            x.prepare_s,
+            x.frame_s,
+            x.height_field_s,
+            x.total_s,
+            x.target_s,
+            verdict(x.within_target)
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n### Scans: securing on a scan of the analytic limb (target ≤ {SECURE_RATIO_TARGET}×, peak within {:.1} %)\n",
+        100.0 * PEAK_DIFFERENCE_TARGET
+    );
+    let _ = writeln!(s, "| scene | fidelity | cells | analytic ms | scan ms | scan / analytic | | peak kPa analytic | peak kPa scan | peak diff | | converged |");
+    let _ = writeln!(
+        s,
+        "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---|---|"
+    );
+    for x in &r.scan_securing {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {:.1} | {:.1} | {:.2} | {} | {:.3} | {:.3} | {:.3} % | {} | {} |",
+            x.scene,
+            x.fidelity,
+            x.cells,
+            x.analytic_ms,
+            x.scan_ms,
+            x.ratio,
+            verdict(x.within_target),
+            x.analytic_peak_kpa,
+            x.scan_peak_kpa,
+            100.0 * x.peak_difference,
+            verdict(x.peak_within_target),
+            if x.converged { "yes" } else { "NO" }
+        );
+    }
+    if let Some(x) = &r.scan_scene {
+        let _ = writeln!(s, "\n### Scans: a scanned-limb scene end to end\n");
+        let _ = writeln!(
+            s,
+            "| scene | load ms | validate + solve ms | total ms | load cases | peak kPa | converged |"
+        );
+        let _ = writeln!(s, "|---|---:|---:|---:|---:|---:|---|");
+        let _ = writeln!(
+            s,
+            "| {} | {:.1} | {:.1} | {:.1} | {} | {:.2} | {} |",
+            x.scene,
+            x.load_ms,
+            x.solve_ms,
+            x.total_ms,
+            x.load_cases,
+            x.peak_kpa,
+            if x.converged { "yes" } else { "NO" }
+        );
+    }
 }
 
 /// The machine line, the scene study and the presets on each front.
@@ -283,5 +366,55 @@ pub fn csv(r: &Report) -> Vec<(String, String)> {
             w.space, w.fidelity, w.designs, w.threads, w.seconds, w.designs_per_second
         ),
     ));
+    out.extend(csv_scans(r));
+    out
+}
+
+/// The scan studies as CSV files.
+fn csv_scans(r: &Report) -> Vec<(String, String)> {
+    let mut out = Vec::new();
+    let mut s = String::from(
+        "scan,triangles,read_s,prepare_s,frame_s,height_field_s,total_s,target_s,within_target,repeats\n",
+    );
+    for x in &r.scan_loading {
+        let _ = writeln!(
+            s,
+            "{},{},{:.6},{:.6},{:.6},{:.6},{:.6},{:.3},{},{}",
+            x.scan,
+            x.triangles,
+            x.read_s,
+            x.prepare_s,
+            x.frame_s,
+            x.height_field_s,
+            x.total_s,
+            x.target_s,
+            x.within_target,
+            x.repeats
+        );
+    }
+    out.push(("bench_scan_loading.csv".into(), s));
+    let mut s = String::from(
+        "scene,fidelity,cells,analytic_ms,scan_ms,ratio,within_target,analytic_peak_kpa,scan_peak_kpa,peak_difference,peak_within_target,converged,repeats\n",
+    );
+    for x in &r.scan_securing {
+        let _ = writeln!(
+            s,
+            "{},{},{},{:.3},{:.3},{:.4},{},{:.6},{:.6},{:.6e},{},{},{}",
+            x.scene,
+            x.fidelity,
+            x.cells,
+            x.analytic_ms,
+            x.scan_ms,
+            x.ratio,
+            x.within_target,
+            x.analytic_peak_kpa,
+            x.scan_peak_kpa,
+            x.peak_difference,
+            x.peak_within_target,
+            x.converged,
+            x.repeats
+        );
+    }
+    out.push(("bench_scan_securing.csv".into(), s));
     out
 }
