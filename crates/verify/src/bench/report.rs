@@ -67,12 +67,14 @@ fn markdown_scans(s: &mut String, r: &Report) {
     for x in &r.scan_securing {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.1} | {:.1} | {:.2} | {} | {:.3} | {:.3} | {:.3} % | {} | {} |",
+            "| {} | {} | {} | {:.1} ({:.1}) | {:.1} ({:.1}) | {:.2} | {} | {:.3} | {:.3} | {:.3} % | {} | {} |",
             x.scene,
             x.fidelity,
             x.cells,
             x.analytic_ms,
+            x.analytic_validate_ms,
             x.scan_ms,
+            x.scan_validate_ms,
             x.ratio,
             verdict(x.within_target),
             x.analytic_peak_kpa,
@@ -394,17 +396,19 @@ fn csv_scans(r: &Report) -> Vec<(String, String)> {
     }
     out.push(("bench_scan_loading.csv".into(), s));
     let mut s = String::from(
-        "scene,fidelity,cells,analytic_ms,scan_ms,ratio,within_target,analytic_peak_kpa,scan_peak_kpa,peak_difference,peak_within_target,converged,repeats\n",
+        "scene,fidelity,cells,analytic_ms,scan_ms,analytic_validate_ms,scan_validate_ms,ratio,within_target,analytic_peak_kpa,scan_peak_kpa,peak_difference,peak_within_target,converged,repeats\n",
     );
     for x in &r.scan_securing {
         let _ = writeln!(
             s,
-            "{},{},{},{:.3},{:.3},{:.4},{},{:.6},{:.6},{:.6e},{},{},{}",
+            "{},{},{},{:.3},{:.3},{:.3},{:.3},{:.4},{},{:.6},{:.6},{:.6e},{},{},{}",
             x.scene,
             x.fidelity,
             x.cells,
             x.analytic_ms,
             x.scan_ms,
+            x.analytic_validate_ms,
+            x.scan_validate_ms,
             x.ratio,
             x.within_target,
             x.analytic_peak_kpa,

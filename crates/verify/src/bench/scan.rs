@@ -114,6 +114,10 @@ pub struct ScanSecureRow {
     pub analytic_ms: f64,
     /// Best securing time on the scan (ms).
     pub scan_ms: f64,
+    /// Of `analytic_ms`, the best `validate` alone (ms).
+    pub analytic_validate_ms: f64,
+    /// Of `scan_ms`, the best `validate` alone (ms; the scan itself was loaded before).
+    pub scan_validate_ms: f64,
     /// `scan_ms / analytic_ms`.
     pub ratio: f64,
     /// Whether the ratio is within [`SECURE_RATIO_TARGET`].
@@ -128,7 +132,7 @@ pub struct ScanSecureRow {
     pub peak_within_target: bool,
     /// Whether both solves converged.
     pub converged: bool,
-    /// Runs of each solve.
+    /// Runs of the solve repeated fewest times.
     pub repeats: usize,
 }
 
@@ -337,24 +341,43 @@ pub fn scan_loading(
     Ok(rows)
 }
 
-/// Validate (with the loaded scan, if any) and secure `raw`, best of the study's repeats: (best
-/// seconds, runs, the last solution, cells).
+/// A securing solve timed, best of the study's repeats.
+struct Secured {
+    /// Best `validate` + `secure` (s).
+    total_s: f64,
+    /// Best `validate` alone (s).
+    validate_s: f64,
+    runs: usize,
+    solution: Solution,
+    cells: usize,
+}
+
+/// Validate (with the loaded scan, if any) and secure `raw`, best of the study's repeats.
 fn timed_secure(
     cfg: &Config,
     raw: &SceneFile,
     name: &str,
     loaded: Option<&LoadedScan>,
-) -> Result<(f64, usize, Solution, usize), VerifyError> {
+) -> Result<Secured, VerifyError> {
     let (repeats, budget) = if cfg.quick {
         (SECURE_REPEATS_QUICK, SECURE_BUDGET_QUICK_S)
     } else {
         (SECURE_REPEATS, SECURE_BUDGET_S)
     };
-    let (best, runs, (sol, cells)) = best_of(repeats, budget, || {
+    let mut validate_s = f64::INFINITY;
+    let (total_s, runs, (solution, cells)) = best_of(repeats, budget, || {
+        let t = Instant::now();
         let scene = validate_with(raw, name, loaded).map_err(|e| case_err(name, e))?;
+        validate_s = validate_s.min(t.elapsed().as_secs_f64());
         Ok((solve_scene(&scene), scene.total_cells()))
     })?;
-    Ok((best, runs, sol, cells))
+    Ok(Secured {
+        total_s,
+        validate_s,
+        runs,
+        solution,
+        cells,
+    })
 }
 
 fn converged(sol: &Solution) -> bool {
@@ -389,25 +412,27 @@ pub fn scan_securing(
             let (mut analytic_raw, mut scan_fid) = (raw.clone(), scan_raw.clone());
             analytic_raw.fidelity = fidelity;
             scan_fid.fidelity = fidelity;
-            let (ta, runs, sa, cells) = timed_secure(cfg, &analytic_raw, name, None)?;
-            let (ts, _, ss, _) = timed_secure(cfg, &scan_fid, name, Some(&loaded))?;
-            let (pa, _) = peak_and_force(&sa);
-            let (ps, _) = peak_and_force(&ss);
-            let ratio = ts / ta;
+            let a = timed_secure(cfg, &analytic_raw, name, None)?;
+            let s = timed_secure(cfg, &scan_fid, name, Some(&loaded))?;
+            let (pa, _) = peak_and_force(&a.solution);
+            let (ps, _) = peak_and_force(&s.solution);
+            let ratio = s.total_s / a.total_s;
             rows.push(ScanSecureRow {
                 scene: name.clone(),
                 fidelity: fidelity_name(fidelity),
-                cells,
-                analytic_ms: ta * 1e3,
-                scan_ms: ts * 1e3,
+                cells: a.cells,
+                analytic_ms: a.total_s * 1e3,
+                scan_ms: s.total_s * 1e3,
+                analytic_validate_ms: a.validate_s * 1e3,
+                scan_validate_ms: s.validate_s * 1e3,
                 ratio,
                 within_target: ratio <= SECURE_RATIO_TARGET,
                 analytic_peak_kpa: pa * 1e-3,
                 scan_peak_kpa: ps * 1e-3,
                 peak_difference: (ps / pa - 1.0).abs(),
                 peak_within_target: (ps / pa - 1.0).abs() <= PEAK_DIFFERENCE_TARGET,
-                converged: converged(&sa) && converged(&ss),
-                repeats: runs,
+                converged: converged(&a.solution) && converged(&s.solution),
+                repeats: a.runs.min(s.runs),
             });
         }
     }
