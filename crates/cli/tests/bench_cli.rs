@@ -130,6 +130,34 @@ fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
     assert!(sweep["designs"].as_u64().is_some_and(|d| d > 0));
     assert!(finite(sweep, "designs_per_second", "sweep") > 0.0);
 
+    let loading = rows(&report, "scan_loading");
+    assert_eq!(loading.len(), 2, "the OpenLimb limb and the synthetic scan");
+    assert_eq!(loading[0]["triangles"], 38_910, "the OpenLimbTT mean limb");
+    for r in loading {
+        for k in [
+            "read_s",
+            "prepare_s",
+            "frame_s",
+            "height_field_s",
+            "total_s",
+        ] {
+            assert!(finite(r, k, "scan loading row") > 0.0);
+        }
+    }
+    let securing = rows(&report, "scan_securing");
+    assert_eq!(securing.len(), 4, "two scenes at Fast and Balanced");
+    for r in securing {
+        for k in ["analytic_ms", "scan_ms", "ratio", "peak_difference"] {
+            finite(r, k, "scan securing row");
+        }
+        assert_eq!(r["converged"], Value::Bool(true), "{r}");
+        // the physics, not the time: the strap crate's parity test bounds it the same way
+        assert_eq!(r["peak_within_target"], Value::Bool(true), "{r}");
+    }
+    let scene = &report["scan_scene"];
+    assert_eq!(scene["scene"], "openlimb-generic.ron");
+    assert!(finite(scene, "total_ms", "scan scene") > 0.0);
+
     for f in [
         "bench.md",
         "bench.json",
@@ -140,6 +168,8 @@ fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
         "bench_winkler_eval.csv",
         "bench_sweep.csv",
         "bench_space_presets.csv",
+        "bench_scan_loading.csv",
+        "bench_scan_securing.csv",
         "pareto.png",
     ] {
         let p = out.path().join(f);
