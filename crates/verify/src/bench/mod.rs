@@ -57,7 +57,8 @@ pub use report::{csv, markdown};
 pub use scale::{scale, winkler_eval, EvalRow, ScaleRow};
 pub use scan::{
     analytic_scan, scan_loading, scan_scene, scan_securing, ScanLoadRow, ScanSceneRow,
-    ScanSecureRow, OPENLIMB_TARGET_S, PEAK_DIFFERENCE_TARGET, SECURE_RATIO_TARGET,
+    ScanSecureRow, LOAD_REPEATS, OPENLIMB_TARGET_S, PEAK_DIFFERENCE_TARGET, SCAN_CHORD_M,
+    SCAN_OVERHANG_M, SCAN_ROW_M, SECURE_BUDGET_S, SECURE_RATIO_TARGET, SECURE_REPEATS,
     SYNTHETIC_TRIANGLES, SYNTHETIC_TRIANGLES_QUICK, TARGET_S_PER_MILLION,
 };
 pub use scenes::{

@@ -467,3 +467,55 @@ pub fn scan_scene(
         converged: converged(&sol),
     }))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Rounding of sums of a few lengths of order 0.1 m (m).
+    const ROUNDING_M: f64 = 1e-15;
+    /// How closely the loaded scan's crop lands on the analytic limb's ends (m).
+    const CROP_M: f64 = 1e-9;
+
+    #[test]
+    fn rows_over_span_the_limb_and_its_overhang_evenly() {
+        let rows = rows_over(0.3, 0.02, 35);
+        assert_eq!(rows.len(), 35);
+        assert_eq!(rows[0], -0.02);
+        assert!((rows[34] - 0.32).abs() <= ROUNDING_M);
+        let steps: Vec<f64> = rows.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(steps.iter().all(|d| (d - 0.01).abs() <= ROUNDING_M));
+    }
+
+    #[test]
+    fn best_of_runs_at_least_once_at_most_repeats_and_stops_at_the_budget() {
+        let mut calls = 0;
+        let (_, runs, last) = best_of(4, f64::INFINITY, || {
+            calls += 1;
+            Ok(calls)
+        })
+        .expect("runs");
+        assert_eq!((runs, last, calls), (4, 4, 4));
+        let (_, runs, _) = best_of(0, f64::INFINITY, || Ok(())).expect("runs");
+        assert_eq!(runs, 1);
+        let (_, runs, _) = best_of(10, 0.0, || Ok(())).expect("runs");
+        assert_eq!(runs, 1, "a zero budget is spent by the first run");
+    }
+
+    #[test]
+    fn the_analytic_scan_of_h3_loads_as_a_limb_of_the_same_length() {
+        let name = "h3-shank.ron";
+        let raw =
+            parse_scene(include_str!("../../../../designs/h3-shank.ron"), name).expect("parses");
+        let length = validate(&raw, name).expect("valid").limb.length_m();
+        let (scan_raw, stl) = analytic_scan(&raw, name).expect("meshes");
+        let loaded = load_scan(&scan_raw, name, &stl).expect("loads");
+        let (from, to) = loaded.limb.z_range_m();
+        assert!(
+            from.abs() <= 1e-9,
+            "the crop starts at the limb's z = 0: {from}"
+        );
+        assert!((to - length).abs() <= 1e-9, "{to} against {length}");
+        assert_eq!(loaded.report.bodies.len(), 1, "one closed body");
+    }
+}
