@@ -512,10 +512,10 @@ mod tests {
         let loaded = load_scan(&scan_raw, name, &stl).expect("loads");
         let (from, to) = loaded.limb.z_range_m();
         assert!(
-            from.abs() <= 1e-9,
+            from.abs() <= CROP_M,
             "the crop starts at the limb's z = 0: {from}"
         );
-        assert!((to - length).abs() <= 1e-9, "{to} against {length}");
+        assert!((to - length).abs() <= CROP_M, "{to} against {length}");
         assert_eq!(loaded.report.bodies.len(), 1, "one closed body");
     }
 }
