@@ -23,7 +23,7 @@
 
 use super::{fidelity_name, peak_and_force, stripped, Config};
 use crate::VerifyError;
-use cuff_geometry::limb::scan::{Resolution as ScanResolution, ScanLimb};
+use cuff_geometry::limb::scan::{Resolution as ScanResolution, ScanLimb, ZOrigin};
 use cuff_geometry::limb::tessellate::{closed_mesh, columns_for_chord};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::Vec3;
@@ -255,7 +255,14 @@ fn load_stages(
         SegmentFrame::fit(&scan, Axis::Auto, anterior).map_err(|e| case_err(case, e))
     })?;
     let (height_field_s, _, _) = best_of(repeats, f64::INFINITY, || {
-        ScanLimb::from_scan(&scan, &frame, crop_m, crop_m.0, ScanResolution::default())
+        ScanLimb::from_scan(
+            &scan,
+            &frame,
+            crop_m,
+            ZOrigin::CropStart,
+            false,
+            ScanResolution::default(),
+        )
             .map_err(|e| case_err(case, e))
     })?;
     Ok((
