@@ -263,7 +263,7 @@ fn load_stages(
             false,
             ScanResolution::default(),
         )
-            .map_err(|e| case_err(case, e))
+        .map_err(|e| case_err(case, e))
     })?;
     Ok((
         [read_s, prepare_s, frame_s, height_field_s],

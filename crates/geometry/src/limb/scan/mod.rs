@@ -48,9 +48,13 @@ pub const MAX_BRIDGE_M: Real = 0.010;
 pub const GAP_ITERATIONS: usize = 48;
 /// A gap root is accepted when `|h| ≤` this (m).
 const GAP_TOLERANCE_M: Real = 1e-13;
-/// Samples of the line searched by [`ScanLimb::entry_interval`], and bisection steps per end.
-const ENTRY_SAMPLES: usize = 256;
-const ENTRY_BISECTIONS: usize = 60;
+/// A Newton step shorter than this (m) ends the root search: the next would be ~`κ·step²`,
+/// below 10⁻¹³ m for any skin curvature `κ` under 10³ m⁻¹, and the derivatives (of the point
+/// before the step) are off by ~`κ·step`, 10⁻⁵ relative at most.
+const NEWTON_CONVERGED_M: Real = 1e-8;
+/// Samples of the line searched by [`ScanLimb::entry_interval`] (2–3 mm apart on a shank): a
+/// line that clips the skin over less than that may be missed, as a grazing contact.
+pub const ENTRY_SAMPLES: usize = 48;
 
 /// How finely the height field samples the skin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -97,11 +101,14 @@ pub enum ZOrigin {
 /// The shortest crop accepted (m).
 pub const MIN_LENGTH_M: Real = 0.01;
 
-/// What a gap query needs of the point alone.
+/// What a gap query needs of the point alone: `h(P)` and, when it was evaluated, `∇h` and
+/// `r_z` there, so the root's first Newton step costs no second evaluation.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ScanQuery {
     /// `h(P) = |P_xy| − r(θ_P, z)` (m), or a positive lower bound of it far outside the skin.
     pub qc_m: Real,
+    /// `∇h(P)` and `r_z` at `P`; `None` when `P` was outside the field's bound.
+    at: Option<(Vec2, Real)>,
 }
 
 impl ScanLimb {
@@ -258,24 +265,36 @@ impl ScanLimb {
     /// `h(P)` (module docs), skipping the interpolation when `|P_xy|` exceeds the field's bound.
     #[inline]
     pub fn point_query(&self, p: &Vec3) -> ScanQuery {
-        let rho = p.x.hypot(p.y);
-        let bound = self.grid.row_bound_m(p.z);
-        let qc_m = if rho > bound {
-            rho - bound
-        } else {
-            rho - self.grid.value(p.y.atan2(p.x), p.z)
-        };
-        ScanQuery { qc_m }
+        let rho = (p.x * p.x + p.y * p.y).sqrt();
+        let bound = self.grid.bound_at_m(p.x, p.y, p.z);
+        if rho > bound {
+            return ScanQuery {
+                qc_m: rho - bound,
+                at: None,
+            };
+        }
+        let theta = self.grid.angle(p.x, p.y);
+        let (h, g, r_z) = self.level_at(Vec2::new(p.x, p.y), theta, p.z);
+        ScanQuery {
+            qc_m: h,
+            at: Some((g, r_z)),
+        }
     }
 
-    /// `h` at `Q = P_xy + t N_xy` and `∇h(Q)`, `r_z` there.
-    #[inline]
-    fn level(&self, q: Vec2, z: Real) -> (Real, Vec2, Real) {
+    /// `h`, `∇h` and `r_z` at the in-plane point `q` of polar angle `theta`.
+    #[inline(always)]
+    fn level_at(&self, q: Vec2, theta: Real, z: Real) -> (Real, Vec2, Real) {
         let rho2 = q.norm_squared();
         let rho = rho2.sqrt();
-        let v = self.grid.eval(q.y.atan2(q.x), z);
+        let v = self.grid.eval(theta, z);
         let grad = q / rho - Vec2::new(-q.y, q.x) * (v.dr_dtheta / rho2);
         (rho - v.r, grad, v.dr_dz)
+    }
+
+    /// [`Self::level_at`] with the angle found from `q`.
+    #[inline]
+    fn level(&self, q: Vec2, z: Real) -> (Real, Vec2, Real) {
+        self.level_at(q, self.grid.angle(q.x, q.y), z)
     }
 
     /// The gap from `p` along `n` (module docs), from the [`ScanQuery`] of the same `p`.
@@ -297,11 +316,14 @@ impl ScanLimb {
             }
             (0.0, tc)
         };
+        // h, ∇h, r_z at P: from the query when it evaluated them
+        let (mut h, mut g, mut r_z) = match pq.at {
+            Some((g, r_z)) => (pq.qc_m, g, r_z),
+            None => self.level(pxy, p.z),
+        };
         // invariant: h(a) > 0 ≥ h(b) (a outside, b inside), in either order along the ray
-        let (h0, g0, _) = self.level(pxy, p.z);
-        let mut t = safeguarded_step(0.0, h0, g0.dot(&nxy), a, b);
+        let mut t = 0.0;
         for _ in 0..GAP_ITERATIONS {
-            let (h, g, _) = self.level(pxy + nxy * t, p.z);
             if !h.is_finite() {
                 return None; // the ray passes through the axis itself
             }
@@ -313,29 +335,25 @@ impl ScanLimb {
             } else {
                 b = t;
             }
-            t = safeguarded_step(t, h, g.dot(&nxy), a, b);
+            let next = safeguarded_step(t, h, g.dot(&nxy), a, b);
+            let step = next - t;
+            t = next;
+            if step.abs() <= NEWTON_CONVERGED_M {
+                // quadratic convergence: t is exact to ~κ step², below round-off; the
+                // derivatives of the previous point differ by ~κ step (relative ~1e-8)
+                break;
+            }
+            let q = pxy + nxy * t;
+            (h, g, r_z) = self.level(q, p.z);
         }
-        self.gap_with_derivatives(pxy, nxy, p.z, t)
-    }
-
-    /// The root `t` with the derivatives of the module docs; `None` when the ray grazes.
-    fn gap_with_derivatives(&self, pxy: Vec2, nxy: Vec2, z: Real, t: Real) -> Option<RayGap> {
-        let (_, g, r_z) = self.level(pxy + nxy * t, z);
-        let ht = g.dot(&nxy);
-        if !(ht < 0.0) || !t.is_finite() {
-            return None;
-        }
-        let k = -1.0 / ht;
-        Some(RayGap {
-            gap_m: t,
-            d_point: Vec3::new(g.x * k, g.y * k, -r_z * k),
-            d_dir: Vec3::new(g.x * k * t, g.y * k * t, 0.0),
-        })
+        gap_with_derivatives(g, r_z, nxy, t)
     }
 
     /// `s₁ ≤ s₂` with `p` inside the limb moved by `s d` between them (contract in
     /// [`crate::limb`]): the first and last sign change of `h(p − s d)` along the chord of the
-    /// field's bounding circle, sampled and refined by bisection.
+    /// field's bounding circle, found on [`ENTRY_SAMPLES`] samples (a point beyond its sector's
+    /// bound is outside without an evaluation) and refined by safeguarded Newton steps
+    /// (`dh/ds = −∇h·d`).
     pub fn entry_interval(&self, p: &Vec3, d: Vec2) -> Option<(Real, Real)> {
         let pxy = Vec2::new(p.x, p.y);
         let bound = self.grid.row_bound_m(p.z);
@@ -345,16 +363,58 @@ impl ScanLimb {
             return None;
         }
         let half = (bound * bound - perp2).sqrt();
-        let h = |s: Real| self.level(pxy - d * s, p.z).0;
+        let inside = |s: Real| {
+            let q = pxy - d * s;
+            q.norm() <= self.grid.bound_at_m(q.x, q.y, p.z) && self.level(q, p.z).0 < 0.0
+        };
         let s_at = |k: usize| along - half + 2.0 * half * k as Real / ENTRY_SAMPLES as Real;
-        let inside: Vec<bool> = (0..=ENTRY_SAMPLES).map(|k| h(s_at(k)) < 0.0).collect();
-        let first = inside.iter().position(|&x| x)?;
-        let last = inside.iter().rposition(|&x| x)?;
-        // the chord's ends lie on the bounding circle, outside the skin: first ≥ 1, last < N
-        let s1 = bisect(&h, s_at(first.saturating_sub(1)), s_at(first));
-        let s2 = bisect(&h, s_at((last + 1).min(ENTRY_SAMPLES)), s_at(last));
+        // the chord's ends lie on the bounding circle, outside the skin
+        let first = (1..ENTRY_SAMPLES).find(|&k| inside(s_at(k)))?;
+        let last = (first..ENTRY_SAMPLES).rev().find(|&k| inside(s_at(k)))?;
+        let s1 = self.line_root(pxy, d, p.z, s_at(first - 1), s_at(first));
+        let s2 = self.line_root(pxy, d, p.z, s_at(last + 1), s_at(last));
         Some((s1, s2))
     }
+
+    /// The root of `h(p − s d)` between `out` (outside) and `inn` (inside), by Newton steps
+    /// kept in the bracket (bisection when one leaves it), at most [`GAP_ITERATIONS`].
+    fn line_root(&self, pxy: Vec2, d: Vec2, z: Real, mut out: Real, mut inn: Real) -> Real {
+        let mut s = 0.5 * (out + inn);
+        for _ in 0..GAP_ITERATIONS {
+            let (h, g, _) = self.level(pxy - d * s, z);
+            if !h.is_finite() || h.abs() <= GAP_TOLERANCE_M {
+                break;
+            }
+            if h > 0.0 {
+                out = s;
+            } else {
+                inn = s;
+            }
+            let next = safeguarded_step(s, h, -g.dot(&d), out, inn);
+            let step = next - s;
+            s = next;
+            if step.abs() <= NEWTON_CONVERGED_M * 1e-2 {
+                break;
+            }
+        }
+        s
+    }
+}
+
+/// The root `t` with the derivatives of the module docs from `∇h`, `r_z` there; `None` when
+/// the ray grazes (`h_t ≥ 0`).
+#[inline]
+fn gap_with_derivatives(g: Vec2, r_z: Real, nxy: Vec2, t: Real) -> Option<RayGap> {
+    let ht = g.dot(&nxy);
+    if !(ht < 0.0) || !t.is_finite() {
+        return None;
+    }
+    let k = -1.0 / ht;
+    Some(RayGap {
+        gap_m: t,
+        d_point: Vec3::new(g.x * k, g.y * k, -r_z * k),
+        d_dir: Vec3::new(g.x * k * t, g.y * k * t, 0.0),
+    })
 }
 
 /// A Newton step from `t` with `h`, `h'`: `t − h/h'`, or the middle of the bracket `[a, b]`
@@ -369,23 +429,10 @@ fn safeguarded_step(t: Real, h: Real, dh: Real, a: Real, b: Real) -> Real {
     }
 }
 
-/// The root of `h` between `out` (h > 0) and `inn` (h < 0) by bisection.
-fn bisect(h: &impl Fn(Real) -> Real, mut out: Real, mut inn: Real) -> Real {
-    for _ in 0..ENTRY_BISECTIONS {
-        let m = 0.5 * (out + inn);
-        if h(m) < 0.0 {
-            inn = m;
-        } else {
-            out = m;
-        }
-    }
-    0.5 * (out + inn)
-}
-
 /// The least-squares ellipse of row `j` (module docs); a circle of the mean radius if the fit
 /// is not an ellipse.
 fn fit_ellipse(g: &PolarGrid, j: usize) -> (Real, Real) {
-    let row = &g.samples[j * g.n_theta..(j + 1) * g.n_theta];
+    let row = g.row(j);
     let (mut s11, mut s12, mut s22, mut y1, mut y2, mut mean) = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0);
     for (i, &r) in row.iter().enumerate() {
         let th = TAU * i as Real / g.n_theta as Real;
