@@ -49,18 +49,23 @@ mod check;
 mod common;
 #[path = "common/mutate.rs"]
 mod mutate;
+#[path = "common/mutate_mesh.rs"]
+mod mutate_mesh;
+#[path = "common/scan_inputs.rs"]
+mod scan_inputs;
 
-use mutate::{Kind, Mutation, Rng, Syntax};
+use mutate::{Kind, MeshText, Mutation, Rng, Syntax};
 use std::ffi::OsString;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Child, Command, ExitStatus, Stdio};
 use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
+use std::sync::{Arc, Mutex};
 use std::time::{Duration, Instant};
 
-/// Mutations per input by default: scenes and the space, indent cases, Tekscan files.
-const DEFAULT_COUNTS: [(&str, usize); 8] = [
+/// Mutations per input by default: scenes and the space, indent cases, Tekscan files, the
+/// scanned limb's scene and meshes.
+const DEFAULT_COUNTS: [(&str, usize); 13] = [
     ("h3-shank.ron", 300),
     ("custom-shank.ron", 300),
     ("custom-clamp-shank.ron", 300),
@@ -69,6 +74,11 @@ const DEFAULT_COUNTS: [(&str, usize); 8] = [
     ("indent-thesis-sphere.ron", 150),
     ("sample-9811e.asf", 250),
     ("sample-9811e.csv", 250),
+    ("openlimb-generic.ron", 60),
+    ("openlimb-mesh.stl", 60),
+    ("synthetic-limb.stl", 100),
+    ("synthetic-limb.obj", 100),
+    ("synthetic-limb.ply", 100),
 ];
 
 /// The campaign's seed unless `CUFF_MUTATION_SEED` gives another.
@@ -103,15 +113,58 @@ enum Cmd {
     Metrics,
 }
 
-/// One shipped input: its file name, text (the base of its mutations) and command.
+/// One input: its name, the file its mutations are drawn from, and the command run on it.
 struct Input {
+    /// Its name in the table and for `CUFF_MUTATION_ONLY`; it seeds its mutations.
     file: &'static str,
-    text: String,
-    syntax: Syntax,
+    /// Where the (mutated) file is written in the case's folder: `file`, or a scan's mesh at the
+    /// path its scene names.
+    path: &'static str,
+    /// The file the command is given: the mutated one, or the scene naming a mutated mesh.
+    target: &'static str,
+    base: Base,
     cmd: Cmd,
-    /// Files written unmutated beside it (a design space's base scene).
-    companions: Vec<(&'static str, String)>,
+    /// Files written unmutated beside it (a design space's base scene, a scan scene's mesh, a
+    /// mesh's scene), at paths relative to the case's folder.
+    companions: Vec<(&'static str, Arc<[u8]>)>,
     count: usize,
+}
+
+/// What an input's mutations start from.
+enum Base {
+    /// A text file and how it is written.
+    Text(String, Syntax),
+    /// A binary STL's bytes.
+    BinaryStl(Arc<[u8]>),
+}
+
+impl Input {
+    /// The unmutated file.
+    fn bytes(&self) -> &[u8] {
+        match &self.base {
+            Base::Text(t, _) => t.as_bytes(),
+            Base::BinaryStl(b) => b,
+        }
+    }
+
+    /// Mutation `k` under the campaign seed `seed`.
+    fn mutation(&self, seed: u64, k: usize) -> Mutation {
+        let rng = &mut Rng::for_case(seed, self.file, k);
+        match &self.base {
+            Base::Text(t, Syntax::Mesh(f)) => mutate_mesh::mutate_text(t, *f, rng),
+            Base::Text(t, syntax) => mutate::mutate(t, *syntax, rng),
+            Base::BinaryStl(b) => mutate_mesh::mutate_binary_stl(b, rng),
+        }
+    }
+
+    /// Every kind its mutations draw.
+    fn kinds(&self) -> usize {
+        match &self.base {
+            Base::Text(_, Syntax::Mesh(f)) => 7 + mutate_mesh::text_kinds(*f).len(),
+            Base::Text(..) => 7,
+            Base::BinaryStl(_) => mutate_mesh::BINARY_KINDS.len(),
+        }
+    }
 }
 
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
@@ -202,16 +255,20 @@ fn inputs() -> Vec<Input> {
         })
     };
     let asf = designs_text("sample-9811e.asf");
-    let mk = |file: &'static str, text: String, syntax, cmd, companions| Input {
+    let mk = |file: &'static str, text: String, syntax, cmd, companions: Vec<_>| Input {
         file,
-        text,
-        syntax,
+        path: file,
+        target: file,
+        base: Base::Text(text, syntax),
         cmd,
-        companions,
+        companions: companions
+            .into_iter()
+            .map(|(name, text): (&'static str, String)| (name, Arc::from(text.into_bytes())))
+            .collect(),
         count: count(file),
     };
     let only = std::env::var("CUFF_MUTATION_ONLY").unwrap_or_default();
-    vec![
+    let mut all = vec![
         mk(
             "h3-shank.ron",
             scene("h3-shank.ron"),
@@ -268,10 +325,61 @@ fn inputs() -> Vec<Input> {
             Cmd::Metrics,
             vec![],
         ),
-    ]
-    .into_iter()
-    .filter(|i| i.file.contains(only.as_str()))
-    .collect()
+    ];
+    all.extend(scan_inputs(shipped, &count));
+    all.into_iter()
+        .filter(|i| i.file.contains(only.as_str()))
+        .collect()
+}
+
+/// The scanned limb's inputs: the OpenLimb scene mutated (its mesh unmutated beside it), its
+/// mesh mutated (the scene unmutated), and the synthetic limb as ASCII STL, OBJ and PLY, each
+/// mutated under its own unmutated scene.
+fn scan_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> Vec<Input> {
+    let mesh: Arc<[u8]> = match std::fs::read(common::designs(scan_inputs::OPENLIMB_MESH)) {
+        Ok(b) => b.into(),
+        Err(e) => panic!("cannot read designs/{}: {e}", scan_inputs::OPENLIMB_MESH),
+    };
+    let scene = scan_inputs::openlimb_scene(&designs_text(scan_inputs::OPENLIMB_SCENE), shipped);
+    let scene_bytes: Arc<[u8]> = Arc::from(scene.clone().into_bytes());
+    let mut v = vec![
+        Input {
+            file: scan_inputs::OPENLIMB_SCENE,
+            path: scan_inputs::OPENLIMB_SCENE,
+            target: scan_inputs::OPENLIMB_SCENE,
+            base: Base::Text(scene, Syntax::Ron),
+            cmd: Cmd::Run,
+            companions: vec![(scan_inputs::OPENLIMB_MESH, mesh.clone())],
+            count: count(scan_inputs::OPENLIMB_SCENE),
+        },
+        Input {
+            file: "openlimb-mesh.stl",
+            path: scan_inputs::OPENLIMB_MESH,
+            target: scan_inputs::OPENLIMB_SCENE,
+            base: Base::BinaryStl(mesh),
+            cmd: Cmd::Run,
+            companions: vec![(scan_inputs::OPENLIMB_SCENE, scene_bytes)],
+            count: count("openlimb-mesh.stl"),
+        },
+    ];
+    let limb = scan_inputs::synthetic_limb();
+    for (file, format) in [
+        ("synthetic-limb.stl", MeshText::Stl),
+        ("synthetic-limb.obj", MeshText::Obj),
+        ("synthetic-limb.ply", MeshText::Ply),
+    ] {
+        let scene = scan_inputs::synthetic_scene(file);
+        v.push(Input {
+            file,
+            path: file,
+            target: "scene.ron",
+            base: Base::Text(scan_inputs::mesh_text(&limb, format), Syntax::Mesh(format)),
+            cmd: Cmd::Run,
+            companions: vec![("scene.ron", Arc::from(scene.into_bytes()))],
+            count: count(file),
+        });
+    }
+    v
 }
 
 /// The command line of `cmd` on `file`, writing into `out`.
@@ -379,21 +487,25 @@ fn run_case(
     bound: Duration,
 ) -> (Outcome, f64, Vec<String>, String) {
     let write = |name: &str, b: &[u8]| {
-        if let Err(e) = std::fs::write(dir.join(name), b) {
+        let path = dir.join(name);
+        if let Some(parent) = path.parent() {
+            let _ = std::fs::create_dir_all(parent);
+        }
+        if let Err(e) = std::fs::write(&path, b) {
             panic!("cannot write {name} into {}: {e}", dir.display());
         }
     };
-    for (name, text) in &input.companions {
-        write(name, text.as_bytes());
+    for (name, bytes) in &input.companions {
+        write(name, bytes);
     }
-    write(input.file, bytes);
+    write(input.path, bytes);
     let out = dir.join("out");
     let (stdout_path, stderr_path) = (dir.join("stdout.txt"), dir.join("stderr.txt"));
     let file_for = |p: &Path| match std::fs::File::create(p) {
         Ok(f) => f,
         Err(e) => panic!("cannot create {}: {e}", p.display()),
     };
-    let mut child = match command(&args(input.cmd, &dir.join(input.file), &out))
+    let mut child = match command(&args(input.cmd, &dir.join(input.target), &out))
         .stdout(file_for(&stdout_path))
         .stderr(file_for(&stderr_path))
         .spawn()
@@ -678,8 +790,7 @@ fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
         let mut seconds: f64 = 0.0;
         for _ in 0..BASELINE_RUNS {
             let dir = case_dir(root, input, None);
-            let (outcome, t, problems, stderr) =
-                run_case(input, input.text.as_bytes(), &dir, bound);
+            let (outcome, t, problems, stderr) = run_case(input, input.bytes(), &dir, bound);
             assert!(
                 outcome == Outcome::Converged,
                 "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
@@ -713,11 +824,7 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
                 let j = next.fetch_add(1, Ordering::Relaxed);
                 let Some(&(i, k)) = jobs.get(j) else { break };
                 let input = &inputs[i];
-                let m: Mutation = mutate::mutate(
-                    &input.text,
-                    input.syntax,
-                    &mut Rng::for_case(seed, input.file, k),
-                );
+                let m: Mutation = input.mutation(seed, k);
                 let dir = case_dir(root, input, Some(k));
                 let (outcome, seconds, problems, stderr) = run_case(input, &m.bytes, &dir, bound);
                 if outcome == Outcome::Failed {
@@ -944,16 +1051,8 @@ fn mutations_are_deterministic_change_the_file_and_cover_every_kind() {
     for input in inputs() {
         let mut kinds = std::collections::BTreeSet::new();
         for k in 0..200 {
-            let a = mutate::mutate(
-                &input.text,
-                input.syntax,
-                &mut Rng::for_case(DEFAULT_SEED, input.file, k),
-            );
-            let b = mutate::mutate(
-                &input.text,
-                input.syntax,
-                &mut Rng::for_case(DEFAULT_SEED, input.file, k),
-            );
+            let a = input.mutation(DEFAULT_SEED, k);
+            let b = input.mutation(DEFAULT_SEED, k);
             assert_eq!(
                 (&a.bytes, a.to_string()),
                 (&b.bytes, b.to_string()),
@@ -962,13 +1061,13 @@ fn mutations_are_deterministic_change_the_file_and_cover_every_kind() {
             );
             assert_ne!(
                 a.bytes,
-                input.text.as_bytes(),
+                input.bytes(),
                 "{} #{k} changes nothing: {a}",
                 input.file
             );
             kinds.insert(a.kind);
         }
-        assert_eq!(kinds.len(), 7, "{}: only {kinds:?}", input.file);
+        assert_eq!(kinds.len(), input.kinds(), "{}: only {kinds:?}", input.file);
     }
     // another seed, other mutations
     let t = designs_text("h3-shank.ron");

@@ -67,6 +67,17 @@ pub enum Syntax {
     /// Tekscan ASCII export: the `COMMENTS` header value is free text; names are the header's
     /// keys and units and the data's `Frame` / `B` words.
     Tekscan,
+    /// A text mesh: `#` comments (OBJ) and `comment` lines (PLY) are skipped; names are the
+    /// keywords (`v`, `f`, `facet`, `vertex`, `element`, `property`, ...).
+    Mesh(MeshText),
+}
+
+/// The text mesh formats of [`Syntax::Mesh`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MeshText {
+    Stl,
+    Obj,
+    Ply,
 }
 
 /// The kinds of mistake, as issue 12 lists them.
@@ -79,6 +90,19 @@ pub enum Kind {
     DuplicateLine,
     Truncate,
     Rename,
+    // a text mesh (`mutate_mesh.rs`)
+    DropFace,
+    IndexOutOfRange,
+    NanCoordinate,
+    ScaleAll,
+    // a binary STL (`mutate_mesh.rs`)
+    ByteFlip,
+    CountOverstated,
+    NonFiniteFacet,
+    DuplicateFacets,
+    ReverseWinding,
+    CollapseFacet,
+    Hole,
 }
 
 impl Kind {
@@ -103,6 +127,17 @@ impl Kind {
             Kind::DuplicateLine => "line duplicated",
             Kind::Truncate => "file cut short",
             Kind::Rename => "name changed",
+            Kind::DropFace => "face dropped",
+            Kind::IndexOutOfRange => "face index out of range",
+            Kind::NanCoordinate => "coordinate nan",
+            Kind::ScaleAll => "every coordinate scaled",
+            Kind::ByteFlip => "byte flipped",
+            Kind::CountOverstated => "triangle count overstated",
+            Kind::NonFiniteFacet => "facet coordinate non-finite or huge",
+            Kind::DuplicateFacets => "facets duplicated",
+            Kind::ReverseWinding => "every facet reversed",
+            Kind::CollapseFacet => "facet collapsed to a point",
+            Kind::Hole => "facets deleted (a hole)",
         }
     }
 }
@@ -147,6 +182,10 @@ pub struct Mutation {
 
 impl fmt::Display for Mutation {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.line == 0 {
+            // a binary file has no lines: the detail says where
+            return write!(f, "{}: {}", self.kind.name(), self.detail);
+        }
         write!(
             f,
             "{}, line {}: {}",
@@ -170,8 +209,9 @@ struct Layout<'a> {
     numbers: Vec<Range<usize>>,
     /// Byte ranges of the lines (without the `\n`).
     lines: Vec<Range<usize>>,
-    /// Tekscan: bytes before this are the header (RON: 0, no split).
+    /// Tekscan: bytes before this are the header (RON, meshes: 0, no split).
     data_start: usize,
+    syntax: Syntax,
 }
 
 impl<'a> Layout<'a> {
@@ -190,6 +230,7 @@ impl<'a> Layout<'a> {
         let (comment, names) = match syntax {
             Syntax::Ron => ron_comments_and_strings(text),
             Syntax::Tekscan => tekscan_comments_and_words(text, &lines),
+            Syntax::Mesh(_) => mesh_comments_and_words(text, &lines),
         };
         let in_string = {
             let mut v = vec![false; text.len()];
@@ -204,10 +245,10 @@ impl<'a> Layout<'a> {
         let numbers = numbers(text, |i| comment[i] || in_string[i]);
         let variants = match syntax {
             Syntax::Ron => value_identifiers(text, |i| comment[i] || in_string[i]),
-            Syntax::Tekscan => Vec::new(),
+            Syntax::Tekscan | Syntax::Mesh(_) => Vec::new(),
         };
         let data_start = match syntax {
-            Syntax::Ron => 0,
+            Syntax::Ron | Syntax::Mesh(_) => 0,
             Syntax::Tekscan => lines
                 .iter()
                 .find(|l| text[(*l).clone()].trim_start().starts_with("ASCII_DATA"))
@@ -221,6 +262,7 @@ impl<'a> Layout<'a> {
             numbers,
             lines,
             data_start,
+            syntax,
         }
     }
 
@@ -247,6 +289,13 @@ impl<'a> Layout<'a> {
                 .collect()
         };
         let text = &self.text[line.start..line.end];
+        if matches!(self.syntax, Syntax::Mesh(_)) {
+            // the line's keyword, or `data` for a PLY body line (numbers only)
+            return words(text)
+                .into_iter()
+                .next()
+                .unwrap_or_else(|| "data".into());
+        }
         if self.data_start > 0 {
             return if byte >= self.data_start {
                 "data".into()
@@ -320,8 +369,30 @@ fn tekscan_comments_and_words(
             comment[key_end..l.end].fill(true);
         }
     }
-    let mut words = Vec::new();
+    let words = words_outside(text, &comment);
+    (comment, words)
+}
+
+/// A text mesh's comments (`#` to the line's end; a PLY `comment` line after its key) and its
+/// words of letters (the keywords).
+fn mesh_comments_and_words(text: &str, lines: &[Range<usize>]) -> (Vec<bool>, Vec<Range<usize>>) {
+    let mut comment = vec![false; text.len()];
+    for l in lines {
+        let t = &text[l.clone()];
+        if let Some(hash) = t.find('#') {
+            comment[l.start + hash..l.end].fill(true);
+        } else if let Some(rest) = t.trim_start().strip_prefix("comment") {
+            comment[l.end - rest.len()..l.end].fill(true);
+        }
+    }
+    let words = words_outside(text, &comment);
+    (comment, words)
+}
+
+/// Words of letters (with digits and `_` after the first) outside the comment bytes.
+fn words_outside(text: &str, comment: &[bool]) -> Vec<Range<usize>> {
     let b = text.as_bytes();
+    let mut words = Vec::new();
     let mut i = 0;
     while i < b.len() {
         let starts = b[i].is_ascii_alphabetic() && (i == 0 || !is_word_byte(b[i - 1]));
@@ -335,7 +406,7 @@ fn tekscan_comments_and_words(
             i += 1;
         }
     }
-    (comment, words)
+    words
 }
 
 /// Identifiers right after a `:` (the value of a field): `Fast`, `Sphere`, `Auto`.
@@ -441,7 +512,7 @@ pub fn mutate(base: &str, syntax: Syntax, rng: &mut Rng) -> Mutation {
         // Tekscan: header or data, half the time each
         let header = syntax == Syntax::Tekscan && rng.below(2) == 0;
         let region = |r: &Range<usize>| match syntax {
-            Syntax::Ron => true,
+            Syntax::Ron | Syntax::Mesh(_) => true,
             Syntax::Tekscan => (r.start < layout.data_start) == header,
         };
         if let Some(m) = apply(&layout, kind, &region, rng) {
@@ -541,6 +612,8 @@ fn apply(
                 bytes: text.as_bytes()[..at].to_vec(),
             })
         }
+        // the mesh kinds are drawn by `mutate_mesh.rs`, never here
+        _ => None,
     }
 }
 
