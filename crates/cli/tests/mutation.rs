@@ -9,10 +9,18 @@
 //! | `h3-shank-space.ron` (its base scene unmutated beside it) | `cuff sweep SPACE --lhs 4 --seed 1 --threads 1 --out DIR/sweep.csv` |
 //! | `indent-cylinder-layer.ron`, `indent-thesis-sphere.ron` | `cuff indent CASE --json --out DIR` |
 //! | `sample-9811e.asf`, and the same recording as a CSV export (`KEY,value` header, `Frame N,t,sec` lines, padded rows, CRLF) | `cuff metrics FILE --json --out DIR` (pictures on) |
+//! | `openlimb-generic.ron` (a scanned limb; its binary STL unmutated beside it at the path it names, `scans/openlimb-tt-2025-04/mean-limb-full-size.stl`) | `cuff run SCENE --out DIR` (pictures on) |
+//! | `openlimb-mesh.stl`: that binary STL (38 910 facets) mutated, `openlimb-generic.ron` unmutated | `cuff run openlimb-generic.ron --out DIR` |
+//! | `synthetic-limb.stl`, `.obj`, `.ply`: a small tapered shank from `closed_mesh` (2 376 triangles, mm) as ASCII STL, OBJ and ASCII PLY, mutated, each under its own unmutated `scene.ron` (`fidelity: Fast`, `Landmarks` axis, crop inside the limb, one cuff) | `cuff run scene.ron --out DIR` |
 //!
 //! The scenes run at `fidelity: Fast` (the base text's `fidelity: Balanced` is rewritten before
-//! mutating) so that the campaign fits in CI; `CUFF_MUTATION_FIDELITY=shipped` keeps the shipped
-//! `Balanced`. The mutations are those of `common/mutate.rs`.
+//! mutating, and the OpenLimb scene's `ramp_steps: 10` becomes 3: it is the slowest input) so
+//! that the campaign fits in CI; `CUFF_MUTATION_FIDELITY=shipped` keeps the shipped text. The
+//! text mutations are those of `common/mutate.rs`; the meshes' own (a face dropped, an index
+//! out of range, `nan` in a coordinate, every coordinate × 1000 or × 0.001; for the binary STL
+//! byte flips, truncations, an overstated count, NaN/∞/huge coordinates, duplicated, reversed
+//! or collapsed facets, a run of facets deleted) are those of `common/mutate_mesh.rs`, and the
+//! scan inputs are built in `common/scan_inputs.rs`.
 //!
 //! ## What every mutation must do
 //!
@@ -38,9 +46,10 @@
 //! ## Size
 //!
 //! By default [`DEFAULT_COUNTS`] per input on 2 threads (under two minutes on 2 cores when no
-//! mutation hangs). `CUFF_MUTATIONS=5000` runs that many per input; `CUFF_MUTATION_SEED` changes
-//! the seed; `CUFF_MUTATION_ONLY=clamp` runs the inputs whose name contains `clamp`;
-//! `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
+//! mutation hangs; ~80 s of CPU, of which the scan inputs ~37 s). `CUFF_MUTATIONS=5000` runs
+//! that many per input; `CUFF_MUTATION_SEED` changes the seed; `CUFF_MUTATION_ONLY=clamp` runs
+//! the inputs whose name contains `clamp` (`limb`: the five scan inputs, `synthetic`: the three
+//! small meshes); `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
 //!
 //! Run it with `cargo test --release -p cuff-cli --test mutation -- --nocapture`.
 
@@ -1074,6 +1083,57 @@ fn mutations_are_deterministic_change_the_file_and_cover_every_kind() {
     let draw =
         |seed| mutate::mutate(&t, Syntax::Ron, &mut Rng::for_case(seed, "h3-shank.ron", 0)).bytes;
     assert_ne!(draw(1), draw(2));
+}
+
+#[test]
+fn mesh_mutations_find_every_vertex_and_face_and_do_what_they_say() {
+    let limb = scan_inputs::synthetic_limb();
+    let (nv, nf) = (limb.vertices.len(), limb.triangles.len());
+    for format in [MeshText::Stl, MeshText::Obj, MeshText::Ply] {
+        let text = scan_inputs::mesh_text(&limb, format);
+        // an STL repeats each corner per facet
+        let vertices = if format == MeshText::Stl { 3 * nf } else { nv };
+        assert_eq!(
+            mutate_mesh::counts(&text, format),
+            (vertices, nf),
+            "{format:?}"
+        );
+        for k in 0..120 {
+            let m = mutate_mesh::mutate_text(&text, format, &mut Rng::for_case(1, "t", k));
+            let after = String::from_utf8_lossy(&m.bytes).into_owned();
+            let (v, f) = mutate_mesh::counts(&after, format);
+            match m.kind {
+                Kind::DropFace => assert_eq!(
+                    (v, f),
+                    (vertices - 3 * usize::from(format == MeshText::Stl), nf - 1),
+                    "{m}"
+                ),
+                Kind::ScaleAll | Kind::NanCoordinate | Kind::IndexOutOfRange => {
+                    assert_eq!((v, f), (vertices, nf), "{m}");
+                }
+                _ => {}
+            }
+        }
+    }
+    let stl = match std::fs::read(common::designs(scan_inputs::OPENLIMB_MESH)) {
+        Ok(b) => b,
+        Err(e) => panic!("{e}"),
+    };
+    let (n, whole) = mutate_mesh::binary_stl_shape(&stl);
+    assert!(whole && n == 38_910, "{n}");
+    for k in 0..60 {
+        let m = mutate_mesh::mutate_binary_stl(&stl, &mut Rng::for_case(1, "b", k));
+        let (count, whole) = mutate_mesh::binary_stl_shape(&m.bytes);
+        match m.kind {
+            Kind::Truncate | Kind::CountOverstated => assert!(!whole, "{m}"),
+            Kind::Hole => assert!(whole && count < n, "{m}"),
+            Kind::DuplicateFacets => assert!(whole && count > n, "{m}"),
+            Kind::NonFiniteFacet | Kind::ReverseWinding | Kind::CollapseFacet => {
+                assert!(whole && count == n, "{m}");
+            }
+            _ => {}
+        }
+    }
 }
 
 #[test]

@@ -5,7 +5,8 @@
 //! line deleted or duplicated, the file cut short at a byte, a name string changed. Edits land in
 //! what the program reads, never inside a comment (an edit there changes nothing); a Tekscan
 //! export's header and data are each hit half of the time (the data rows outnumber the header
-//! lines forty to one).
+//! lines forty to one). A text mesh ([`Syntax::Mesh`]) takes the same kinds, its keywords as
+//! its names; the mistakes only a mesh has are in `mutate_mesh.rs`.
 //!
 //! ## Randomness
 //!

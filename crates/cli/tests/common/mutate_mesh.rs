@@ -141,6 +141,18 @@ impl MeshLines {
     }
 }
 
+/// The vertices and faces a text mesh's mutations see (for the campaign's own tests).
+pub fn counts(text: &str, format: MeshText) -> (usize, usize) {
+    let m = MeshLines::new(text, format);
+    (m.vertices.len(), m.faces.len())
+}
+
+/// The triangle count in a binary STL's header, and whether the file's length matches it.
+pub fn binary_stl_shape(b: &[u8]) -> (usize, bool) {
+    let n = stl_count(b);
+    (n, b.len() == HEADER + FACET * n)
+}
+
 /// `text` with line `i` replaced by `new`.
 fn with_line(text: &str, m: &MeshLines, i: usize, new: &str) -> Vec<u8> {
     let r = m.lines[i].clone();
