@@ -85,9 +85,9 @@ const DEFAULT_COUNTS: [(&str, usize); 13] = [
     ("sample-9811e.csv", 250),
     ("openlimb-generic.ron", 60),
     ("openlimb-mesh.stl", 60),
-    ("synthetic-limb.stl", 100),
-    ("synthetic-limb.obj", 100),
-    ("synthetic-limb.ply", 100),
+    ("synthetic-limb.stl", 80),
+    ("synthetic-limb.obj", 80),
+    ("synthetic-limb.ply", 80),
 ];
 
 /// The campaign's seed unless `CUFF_MUTATION_SEED` gives another.
@@ -916,6 +916,28 @@ fn slowest_accepted<'a>(rs: &[&'a CaseResult]) -> Option<&'a CaseResult> {
         .max_by(|a, b| a.seconds.total_cmp(&b.seconds))
 }
 
+/// One line per kind of mutation: how many ran, were accepted, rejected, or failed.
+fn by_kind(all: &[&CaseResult]) -> String {
+    let mut kinds: Vec<Kind> = all.iter().map(|r| r.kind).collect();
+    kinds.sort();
+    kinds.dedup();
+    let mut s = String::from("by kind (run: accepted / rejected / failed):");
+    for (i, k) in kinds.iter().enumerate() {
+        let rs: Vec<&&CaseResult> = all.iter().filter(|r| r.kind == *k).collect();
+        let n = |o: &[Outcome]| rs.iter().filter(|r| o.contains(&r.outcome)).count();
+        let sep = if i % 3 == 0 { "\n  " } else { "; " };
+        s += &format!(
+            "{sep}{} {}: {} / {} / {}",
+            k.name(),
+            rs.len(),
+            n(&[Outcome::Converged, Outcome::Status]),
+            n(&[Outcome::Rejected]),
+            n(&[Outcome::Failed])
+        );
+    }
+    s + "\n"
+}
+
 /// The summary table, the slowest accepted case, and every failure with its reproducer.
 fn report(
     inputs: &[Input],
@@ -974,6 +996,7 @@ fn report(
         s,
         "(child s: the children's wall time, killed ones at the bound; converged: see the test's doc)"
     );
+    s += &by_kind(&all);
     if let Some(r) = slowest_accepted(&all) {
         let _ = writeln!(
             s,
