@@ -46,7 +46,8 @@
 //! ## Size
 //!
 //! By default [`DEFAULT_COUNTS`] per input on 2 threads (under two minutes on 2 cores when no
-//! mutation hangs; ~80 s of CPU, of which the scan inputs ~37 s). `CUFF_MUTATIONS=5000` runs
+//! mutation hangs; ~60 s of CPU, i.e. ~30 s on two idle cores, the five scan inputs ~45 % of
+//! the children's time). `CUFF_MUTATIONS=5000` runs
 //! that many per input; `CUFF_MUTATION_SEED` changes the seed; `CUFF_MUTATION_ONLY=clamp` runs
 //! the inputs whose name contains `clamp` (`limb`: the five scan inputs, `synthetic`: the three
 //! small meshes); `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
