@@ -127,3 +127,73 @@ fn run_stl_on_an_unprintable_shell_exits_2_writing_nothing() {
     );
     assert!(!out.exists(), "nothing is written on bad input");
 }
+
+/// `V − E + F` of an STL after welding its vertices by position.
+fn euler_characteristic(path: &Path) -> i64 {
+    let bytes = std::fs::read(path).expect("the STL exists");
+    let mesh = stl_io::read_stl(&mut std::io::Cursor::new(bytes)).expect("parses");
+    let mut edges = std::collections::HashSet::new();
+    for f in &mesh.faces {
+        let [a, b, c] = f.vertices;
+        for (u, v) in [(a, b), (b, c), (c, a)] {
+            edges.insert((u.min(v), u.max(v)));
+        }
+    }
+    mesh.vertices.len() as i64 - edges.len() as i64 + mesh.faces.len() as i64
+}
+
+#[test]
+fn run_stl_writes_the_free_form_custom_cuffs_closed_outward_and_of_the_offset_volume() {
+    use cuff_foundation::stack::Stack;
+    use cuff_geometry::freeform_solid::{offset_volume_m3, SurfacePatch};
+    let dir = tempfile::tempdir().expect("tempdir");
+    let scene_path = designs("openlimb-custom.ron");
+    let o = cuff(&[
+        "run",
+        s(&scene_path),
+        "--stl",
+        "--no-pictures",
+        "--out",
+        s(dir.path()),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // the same scene through the library, for an independent integral of each offset volume on
+    // a surface sampled twice as finely as the printed one
+    let text = std::fs::read_to_string(&scene_path).expect("scene");
+    let raw = cuff_strap::scene::parse_scene(&text, "openlimb-custom.ron").expect("parses");
+    let mesh = designs(cuff_strap::scene::scan::scan_path(&raw).expect("a scan"));
+    let loaded =
+        cuff_strap::scene::scan::load_scan(&raw, "custom", &std::fs::read(mesh).expect("stl"))
+            .expect("loads");
+    let scene = cuff_strap::scene::validate_with(&raw, "custom", Some(&loaded)).expect("valid");
+    for c in &scene.cuffs {
+        let surface = c.conforming().expect("a conforming cuff");
+        let (h, t) = (c.foam.thickness_m(), c.shell_thickness_m);
+        let n_arc = (surface.mean_radius_m() * surface.wrap_rad / 2.5e-4).ceil() as usize;
+        let n_axial = (surface.width_m / 2.5e-4).ceil() as usize;
+        let nodes = surface.nodes(n_arc, n_axial).expect("nodes");
+        let patch = SurfacePatch::new(
+            nodes.n_arc_nodes,
+            nodes.n_axial_nodes,
+            nodes.points,
+            nodes.normals_out,
+        )
+        .expect("patch");
+        for (part, (inner, outer)) in [("foam", (0.0, h)), ("shell", (h, h + t))] {
+            let path = dir.path().join(format!("{part}_{}.stl", c.name));
+            let (v_mm3, _) = closed_volume_mm3(&path);
+            assert_eq!(euler_characteristic(&path), 2, "{}", path.display());
+            let exact_mm3 = offset_volume_m3(&patch, inner, outer).expect("integral") * 1e9;
+            let rel = (v_mm3 - exact_mm3).abs() / exact_mm3;
+            eprintln!(
+                "{part} {}: {v_mm3:.0} mm³ vs integral {exact_mm3:.0} mm³ ({rel:.1e})",
+                c.name
+            );
+            assert!(
+                v_mm3 > 0.0 && rel <= 5e-3,
+                "{}: {v_mm3} vs {exact_mm3}",
+                path.display()
+            );
+        }
+    }
+}
