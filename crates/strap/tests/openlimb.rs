@@ -4,7 +4,7 @@
 //! 4× lower than the generic shells.
 
 use cuff_strap::scene::scan::load_scan;
-use cuff_strap::scene::{parse_scene, validate_with, Scene};
+use cuff_strap::scene::{parse_scene, validate_with, ReliefFile, Scene, SceneFile, ShapeFile};
 use cuff_strap::solution::Solution;
 
 fn designs(name: &str) -> std::path::PathBuf {
@@ -15,8 +15,14 @@ fn designs(name: &str) -> std::path::PathBuf {
 
 /// The secured state of a shipped scan scene (its load cases and curves left out).
 fn secured(name: &str) -> (Scene, Solution) {
+    secured_with(name, |_| {})
+}
+
+/// [`secured`] of the scene changed by `edit`.
+fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
     let text = std::fs::read_to_string(designs(name)).expect("the shipped scene");
     let mut raw = parse_scene(&text, name).expect("parses");
+    edit(&mut raw);
     raw.load_cases.clear();
     raw.spring_curves = None;
     let rel = cuff_strap::scene::scan::scan_path(&raw)
@@ -62,4 +68,62 @@ fn the_custom_cuffs_load_their_foam_and_peak_far_below_the_generic_shells() {
         );
         assert!(ratio >= 4.0, "{}: peak ratio {ratio}", c.name);
     }
+}
+
+/// The mean pressure (Pa) of a cuff's cells within `radius_m` of the arc/axial point `at_m`, and
+/// of the others.
+fn mean_inside_outside(
+    c: &cuff_strap::solution::CuffResult,
+    at_m: (f64, f64),
+    radius_m: f64,
+) -> (f64, f64) {
+    let (mut si, mut ni, mut so, mut no) = (0.0, 0.0, 0.0, 0.0);
+    for (cell, p) in c.grid.cells.iter().zip(&c.pressures_pa) {
+        if (cell.arc_m - at_m.0).hypot(cell.axial_m - at_m.1) < radius_m {
+            (si, ni) = (si + p, ni + 1.0);
+        } else {
+            (so, no) = (so + p, no + 1.0);
+        }
+    }
+    (si / ni, so / no)
+}
+
+#[test]
+fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
+    let (_, plain) = secured("openlimb-custom.ron");
+    // a 1 mm relief of radius 15 mm on the distal cuff's centre line, where it presses most
+    let (scene, relieved) = secured_with("openlimb-custom.ron", |raw| {
+        raw.cuffs[0].shape = Some(ShapeFile::Conforming {
+            standoff_mm: 0.0,
+            relief: vec![ReliefFile {
+                arc_deg: 0.0,
+                axial_mm: 0.0,
+                radius_mm: 15.0,
+                depth_mm: 1.0,
+            }],
+        });
+    });
+    assert!(!scene.cuffs[0]
+        .conforming()
+        .expect("conforming")
+        .reliefs
+        .is_empty());
+    let (a_in, a_out) = mean_inside_outside(&plain.cuffs[0], (0.0, 0.0), 0.01);
+    let (b_in, b_out) = mean_inside_outside(&relieved.cuffs[0], (0.0, 0.0), 0.01);
+    eprintln!(
+        "under the relief {:.2} → {:.2} kPa; elsewhere {:.2} → {:.2} kPa; residual {:.2e} N",
+        a_in * 1e-3,
+        b_in * 1e-3,
+        a_out * 1e-3,
+        b_out * 1e-3,
+        relieved.residual_n
+    );
+    assert!(b_in < 0.5 * a_in, "under the relief: {a_in} → {b_in}");
+    assert!(b_out > a_out, "elsewhere: {a_out} → {b_out}");
+    let strap: f64 = relieved.straps.iter().map(|s| s.force_n.norm()).sum();
+    assert!(
+        relieved.residual_n <= 1e-6 * strap,
+        "residual {} N",
+        relieved.residual_n
+    );
 }
