@@ -126,7 +126,7 @@ impl ScanLimb {
     ) -> Result<Self, GeometryError> {
         let (from, to) = heights_m;
         let length = to - from;
-        if !(length >= MIN_LENGTH_M && length <= crate::mesh::LIMB_MAX_M) {
+        if !(MIN_LENGTH_M..=crate::mesh::LIMB_MAX_M).contains(&length) {
             return Err(GeometryError::LengthOutOfRange {
                 what: "scanned limb length (crop)",
                 value_m: length,
