@@ -47,6 +47,8 @@ pub(crate) struct PolarGrid {
     /// Per row band `j` (`z ∈ [zⱼ, zⱼ₊₁]`) and angular sector `k` (of [`SECTORS`], by
     /// pseudo-angle): an upper bound of `r` there (module docs), `bounds[j * SECTORS + k]`.
     bounds: Vec<Real>,
+    /// Per row band: the largest of its sectors' bounds.
+    band_max: Vec<Real>,
 }
 
 /// Angular sectors of the bound table.
@@ -168,10 +170,16 @@ impl PolarGrid {
             per_m: 1.0 / dz_m,
             centres: sector_centres(),
             bounds: Vec::new(),
+            band_max: Vec::new(),
         };
         g.bounds = (0..n_z - 1)
             .flat_map(|j| (0..SECTORS).map(move |k| (j, k)))
             .map(|(j, k)| g.band_bound(j, k))
+            .collect();
+        g.band_max = g
+            .bounds
+            .chunks(SECTORS)
+            .map(|b| b.iter().fold(0.0, |m: Real, &x| m.max(x)))
             .collect();
         g
     }
@@ -234,11 +242,9 @@ impl PolarGrid {
     }
 
     /// An upper bound of `r` at height `z`, any `θ` (the largest of its band's sectors).
+    #[inline]
     pub fn row_bound_m(&self, z: Real) -> Real {
-        let j = self.locate_z(z).0;
-        self.bounds[j * SECTORS..(j + 1) * SECTORS]
-            .iter()
-            .fold(0.0, |m: Real, &b| m.max(b))
+        self.band_max[self.locate_z(z).0]
     }
 
     /// An upper bound of `r` at the point `(x, y, z)`'s height and direction, found without
