@@ -139,37 +139,15 @@ impl ConformingSurface {
                 wrap_rad: self.wrap_rad,
             });
         }
-        if !(self.width_m.is_finite() && self.width_m > 0.0) {
-            return Err(GeometryError::NonPositive {
-                what: "cuff width",
-                value: self.width_m,
-            });
-        }
-        for (what, v) in [
-            ("standoff", self.standoff_m),
-            ("facing angle", self.facing_rad),
-            ("cuff mid-plane", self.z_centre_m),
-        ] {
-            if !v.is_finite() {
-                return Err(GeometryError::NotFinite { what, value: v });
-            }
-        }
+        positive("cuff width", self.width_m)?;
+        finite("standoff", self.standoff_m)?;
+        finite("facing angle", self.facing_rad)?;
+        finite("cuff mid-plane", self.z_centre_m)?;
         for r in &self.reliefs {
-            if !(r.radius_m.is_finite() && r.radius_m > 0.0) {
-                return Err(GeometryError::NonPositive {
-                    what: "relief radius",
-                    value: r.radius_m,
-                });
-            }
-            for (what, v) in [
-                ("relief arc angle", r.arc_rad),
-                ("relief axial offset", r.axial_m),
-                ("relief depth", r.depth_m),
-            ] {
-                if !v.is_finite() {
-                    return Err(GeometryError::NotFinite { what, value: v });
-                }
-            }
+            positive("relief radius", r.radius_m)?;
+            finite("relief arc angle", r.arc_rad)?;
+            finite("relief axial offset", r.axial_m)?;
+            finite("relief depth", r.depth_m)?;
         }
         Ok(())
     }
@@ -569,5 +547,23 @@ mod tests {
             bad.grid(4, 1),
             Err(GeometryError::NonPositive { .. })
         ));
+    }
+}
+
+/// `Ok` when `value` is finite and positive, else [`GeometryError::NonPositive`] naming `what`.
+fn positive(what: &'static str, value: Real) -> Result<(), GeometryError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(GeometryError::NonPositive { what, value })
+    }
+}
+
+/// `Ok` when `value` is finite, else [`GeometryError::NotFinite`] naming `what`.
+fn finite(what: &'static str, value: Real) -> Result<(), GeometryError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(GeometryError::NotFinite { what, value })
     }
 }
