@@ -284,10 +284,10 @@ impl ScanLimb {
     /// `h`, `∇h` and `r_z` at the in-plane point `q` of polar angle `theta`.
     #[inline(always)]
     fn level_at(&self, q: Vec2, theta: Real, z: Real) -> (Real, Vec2, Real) {
-        let rho2 = q.norm_squared();
-        let rho = rho2.sqrt();
+        let rho = q.norm();
+        let inv = 1.0 / rho; // one division for ∇h's two terms
         let v = self.grid.eval(theta, z);
-        let grad = q / rho - Vec2::new(-q.y, q.x) * (v.dr_dtheta / rho2);
+        let grad = q * inv - Vec2::new(-q.y, q.x) * (v.dr_dtheta * inv * inv);
         (rho - v.r, grad, v.dr_dz)
     }
 
