@@ -301,3 +301,41 @@ fn a_sweep_over_a_design_on_the_shipped_scan_loads_the_scan_once_and_solves_ever
         assert!(r.contains("Solved") || r.contains("solved"), "{r}");
     }
 }
+
+#[test]
+fn a_scanned_limb_gives_the_same_bytes_on_one_thread_and_on_two() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let scene = common::designs("openlimb-custom.ron");
+    let mut outputs = Vec::new();
+    for threads in ["1", "2"] {
+        let out = dir.path().join(format!("t{threads}"));
+        let o = std::process::Command::new(env!("CARGO_BIN_EXE_cuff"))
+            .args(["run", s(&scene), "--out", s(&out), "--stl", "--no-pictures"])
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .expect("runs");
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        outputs.push(out);
+    }
+    for file in [
+        "pressure_distal.csv",
+        "pressure_proximal.csv",
+        "shell_distal.stl",
+        "foam_proximal.stl",
+        "limb_pressure.vtp",
+        "spring_curves.csv",
+    ] {
+        let (a, b) = (
+            std::fs::read(outputs[0].join(file)).expect("written"),
+            std::fs::read(outputs[1].join(file)).expect("written"),
+        );
+        assert!(a == b, "{file} differs between 1 and 2 threads");
+    }
+    // summary.json: the same but for the timing
+    let strip = |p: &Path| {
+        let mut v = json(&p.join("summary.json"));
+        v["solve_seconds"] = serde_json::Value::Null;
+        v
+    };
+    assert_eq!(strip(&outputs[0]), strip(&outputs[1]));
+}
