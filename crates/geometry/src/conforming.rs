@@ -431,6 +431,24 @@ impl Shaped<'_> {
     }
 }
 
+/// `Ok` when `value` is finite and positive, else [`GeometryError::NonPositive`] naming `what`.
+fn positive(what: &'static str, value: Real) -> Result<(), GeometryError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(GeometryError::NonPositive { what, value })
+    }
+}
+
+/// `Ok` when `value` is finite, else [`GeometryError::NotFinite`] naming `what`.
+fn finite(what: &'static str, value: Real) -> Result<(), GeometryError> {
+    if value.is_finite() {
+        Ok(())
+    } else {
+        Err(GeometryError::NotFinite { what, value })
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -547,23 +565,5 @@ mod tests {
             bad.grid(4, 1),
             Err(GeometryError::NonPositive { .. })
         ));
-    }
-}
-
-/// `Ok` when `value` is finite and positive, else [`GeometryError::NonPositive`] naming `what`.
-fn positive(what: &'static str, value: Real) -> Result<(), GeometryError> {
-    if value.is_finite() && value > 0.0 {
-        Ok(())
-    } else {
-        Err(GeometryError::NonPositive { what, value })
-    }
-}
-
-/// `Ok` when `value` is finite, else [`GeometryError::NotFinite`] naming `what`.
-fn finite(what: &'static str, value: Real) -> Result<(), GeometryError> {
-    if value.is_finite() {
-        Ok(())
-    } else {
-        Err(GeometryError::NotFinite { what, value })
     }
 }
