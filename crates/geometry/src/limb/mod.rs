@@ -29,6 +29,7 @@
 //! represented except through [`Section`] (strap routing wraps the strap round it).
 
 pub mod analytic;
+pub mod bones;
 pub mod scan;
 pub mod tessellate;
 

@@ -1,0 +1,136 @@
+//! Bones inside a limb (issue 14, item 1): each a generalised cylinder of elliptical sections
+//! with their own centres, linearly interpolated along the segment axis and held constant beyond
+//! its first and last section, and the tissue thickness from a skin point to the nearest bone.
+//!
+//! **Tissue thickness along a direction.** From a skin point `P` along the in-plane unit
+//! direction `d` (into the limb), a bone's section at `P_z` (centre `c`, semi-axes `a`, `b`) is
+//! met at the smallest positive root of
+//!
+//! ```text
+//! ((P_x + t d_x − c_x)/a)² + ((P_y + t d_y − c_y)/b)² = 1,   i.e.  A t² + B t + C = 0,
+//! A = (d_x/a)² + (d_y/b)²,  B = 2 ((P_x − c_x) d_x/a² + (P_y − c_y) d_y/b²),
+//! C = ((P_x − c_x)/a)² + ((P_y − c_y)/b)² − 1,
+//! ```
+//! and the thickness is the least such `t` over the bones (`None` when the ray meets none: the
+//! tissue there runs through to the other side of the limb).
+
+use crate::error::GeometryError;
+use crate::math::{Real, Vec2, Vec3};
+
+/// One section of a bone: its axial position, centre in the cross-section and semi-axes (m).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BoneSection {
+    /// Axial position (m).
+    pub z_m: Real,
+    /// Centre in the cross-section (m).
+    pub centre_m: Vec2,
+    /// Semi-axis along `x` (m).
+    pub a_m: Real,
+    /// Semi-axis along `y` (m).
+    pub b_m: Real,
+}
+
+/// A bone: named sections in increasing axial order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bone {
+    /// Its name, for reports.
+    pub name: String,
+    sections: Vec<BoneSection>,
+}
+
+impl Bone {
+    /// A bone through `sections` (at least one, strictly increasing in `z`, semi-axes positive
+    /// and every number finite).
+    pub fn new(name: &str, sections: Vec<BoneSection>) -> Result<Bone, GeometryError> {
+        if sections.is_empty() {
+            return Err(GeometryError::NoStations);
+        }
+        for s in &sections {
+            for (what, v) in [("bone semi-axis a", s.a_m), ("bone semi-axis b", s.b_m)] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(GeometryError::NonPositive { what, value: v });
+                }
+            }
+            for (what, v) in [
+                ("bone section z", s.z_m),
+                ("bone centre x", s.centre_m.x),
+                ("bone centre y", s.centre_m.y),
+            ] {
+                if !v.is_finite() {
+                    return Err(GeometryError::NotFinite { what, value: v });
+                }
+            }
+        }
+        for (i, w) in sections.windows(2).enumerate() {
+            if !(w[1].z_m > w[0].z_m) {
+                return Err(GeometryError::StationOrder {
+                    index: i + 1,
+                    z_m: w[1].z_m,
+                    previous_z_m: w[0].z_m,
+                    min_spacing_m: 0.0,
+                });
+            }
+        }
+        Ok(Bone {
+            name: name.to_string(),
+            sections,
+        })
+    }
+
+    /// The section at height `z`: linear between sections, constant beyond the ends (a NaN `z`
+    /// gets the first section).
+    pub fn section_at(&self, z: Real) -> BoneSection {
+        let s = &self.sections;
+        // non-empty: `new` rejects an empty list
+        let (first, last) = (s[0], s[s.len() - 1]);
+        if s.len() == 1 || !(z > first.z_m) {
+            return BoneSection { z_m: z, ..first };
+        }
+        if z >= last.z_m {
+            return BoneSection { z_m: z, ..last };
+        }
+        // first.z < z < last.z, strictly increasing: 1 ≤ hi ≤ len − 1
+        let hi = s.partition_point(|x| x.z_m <= z);
+        let (p, q) = (s[hi - 1], s[hi]);
+        let w = (z - p.z_m) / (q.z_m - p.z_m);
+        BoneSection {
+            z_m: z,
+            centre_m: p.centre_m + (q.centre_m - p.centre_m) * w,
+            a_m: p.a_m + (q.a_m - p.a_m) * w,
+            b_m: p.b_m + (q.b_m - p.b_m) * w,
+        }
+    }
+
+    /// The distance from `p` along the in-plane unit direction `d` to this bone's surface (module
+    /// docs); `None` when the ray misses it or it lies behind.
+    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+        let s = self.section_at(p.z);
+        let (ia2, ib2) = (1.0 / (s.a_m * s.a_m), 1.0 / (s.b_m * s.b_m));
+        let (rx, ry) = (p.x - s.centre_m.x, p.y - s.centre_m.y);
+        let qa = d.x * d.x * ia2 + d.y * d.y * ib2;
+        let qb = 2.0 * (rx * d.x * ia2 + ry * d.y * ib2);
+        let qc = rx * rx * ia2 + ry * ry * ib2 - 1.0;
+        let disc = qb * qb - 4.0 * qa * qc;
+        if !(qa > 0.0 && disc >= 0.0) {
+            return None;
+        }
+        let sd = disc.sqrt();
+        let (t1, t2) = ((-qb - sd) / (2.0 * qa), (-qb + sd) / (2.0 * qa));
+        if t1 >= 0.0 {
+            Some(t1)
+        } else if t2 >= 0.0 {
+            Some(0.0) // the point is inside the bone: no tissue
+        } else {
+            None
+        }
+    }
+}
+
+/// The tissue thickness from the skin point `p` along the in-plane unit direction `d` into the
+/// limb: the distance to the nearest bone it meets, `None` if it meets none.
+pub fn tissue_thickness_m(bones: &[Bone], p: &Vec3, d: Vec2) -> Option<Real> {
+    bones
+        .iter()
+        .filter_map(|b| b.ray_distance_m(p, d))
+        .fold(None, |m: Option<Real>, t| Some(m.map_or(t, |m| m.min(t))))
+}
