@@ -88,12 +88,20 @@ pub(crate) fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u
 }
 
 /// The per-cell CSV: one row per cell, so anyone can integrate the force themselves.
-pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
+pub fn pressure_csv(scene: &Scene, sol: &Solution, ci: usize) -> String {
     let c = &sol.cuffs[ci];
-    let mut s = String::with_capacity(c.grid.cells.len() * 120);
-    s.push_str("arc_mm,axial_mm,x_mm,y_mm,z_mm,nx,ny,nz,area_mm2,pressure_kpa\n");
-    for (cell, p) in c.grid.cells.iter().zip(&c.pressures_pa) {
-        let _ = writeln!(
+    // the tissue column only when the limb has bones, so scenes without keep their file
+    let tissue = (!scene.bones.is_empty())
+        .then(|| cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose));
+    let mut s = String::with_capacity(c.grid.cells.len() * 130);
+    s.push_str("arc_mm,axial_mm,x_mm,y_mm,z_mm,nx,ny,nz,area_mm2,pressure_kpa");
+    s.push_str(if tissue.is_some() {
+        ",tissue_mm\n"
+    } else {
+        "\n"
+    });
+    for (k, (cell, p)) in c.grid.cells.iter().zip(&c.pressures_pa).enumerate() {
+        let _ = write!(
             s,
             "{:.6},{:.6},{:.6},{:.6},{:.6},{:.9},{:.9},{:.9},{:.9},{:.9}",
             cell.arc_m * 1e3,
@@ -107,6 +115,14 @@ pub fn pressure_csv(sol: &Solution, ci: usize) -> String {
             cell.area_m2 * 1e6,
             p * 1e-3
         );
+        match tissue.as_ref().map(|t| t[k]) {
+            // an empty field: the normal meets no bone (the tissue runs through the limb)
+            Some(None) => s.push_str(",\n"),
+            Some(Some(t)) => {
+                let _ = writeln!(s, ",{:.6}", t * 1e3);
+            }
+            None => s.push('\n'),
+        }
     }
     s
 }
@@ -131,6 +147,12 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
     sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
     sum.scan = scan.as_ref().map(|l| crate::scan::summary(&l.report));
+    for (ci, c) in sum.cuffs.iter_mut().enumerate() {
+        if let Some((over, elsewhere)) = cuff_strap::tissue::peaks_over_bone(&scene, &sol, ci) {
+            c.peak_over_bone_kpa = Some(over * 1e-3);
+            c.peak_elsewhere_kpa = Some(elsewhere * 1e-3);
+        }
+    }
     write_outputs(
         &args.out,
         &scene,
@@ -151,6 +173,14 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
             print!("{}", crate::scan::render_text(s));
         }
         print!("{}", summary::render_text(&sum));
+        for c in &sum.cuffs {
+            if let (Some(o), Some(e)) = (c.peak_over_bone_kpa, c.peak_elsewhere_kpa) {
+                println!(
+                    "{}: peak over bone (tissue < 15 mm) {o:.2} kPa, elsewhere {e:.2} kPa",
+                    c.name
+                );
+            }
+        }
         print!("{}", crate::sensors::render_text(&sum.sensors));
         println!("\nwrote {}", args.out.join("summary.json").display());
     }
@@ -178,7 +208,7 @@ fn write_outputs(
         let name = slug(&c.name);
         write_atomic(
             &dir.join(format!("pressure_{name}.csv")),
-            pressure_csv(sol, ci).as_bytes(),
+            pressure_csv(scene, sol, ci).as_bytes(),
         )?;
         if pictures {
             let title = format!(

@@ -151,6 +151,12 @@ pub struct CuffSummary {
     /// For a floating clamp: how far its strap moved it from the mounted position `[x, y]` (mm).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub clamp_offset_mm: Option<[f64; 2]>,
+    /// With bones: the peak skin pressure where the tissue under the cell is thinner than 15 mm.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_over_bone_kpa: Option<f64>,
+    /// With bones: the peak skin pressure elsewhere.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub peak_elsewhere_kpa: Option<f64>,
 }
 
 #[derive(Debug, Serialize)]
@@ -231,6 +237,8 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                     cells: [c.grid.n_arc, c.grid.n_axial],
                     floating: c.clamp_offset_m.is_some(),
                     clamp_offset_mm: c.clamp_offset_m.map(|d| [mm(d.x), mm(d.y)]),
+                    peak_over_bone_kpa: None,
+                    peak_elsewhere_kpa: None,
                 }
             })
             .collect(),

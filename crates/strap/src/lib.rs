@@ -74,6 +74,7 @@ pub mod securing;
 pub mod solution;
 pub mod solve;
 pub mod spring_curves;
+pub mod tissue;
 
 pub use error::SceneError;
 pub use solution::Solution;

@@ -97,6 +97,9 @@ pub enum LimbFile {
         /// A soft-tissue layer in series with every cuff's foam.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         tissue: Option<LayerFile>,
+        /// Bones inside the limb (reported as the tissue thickness under each cell).
+        #[serde(default, skip_serializing_if = "Vec::is_empty")]
+        bones: Vec<BoneFile>,
     },
     /// A scanned limb: its largest body is the skin (the rest are reported).
     Scan {
@@ -137,6 +140,32 @@ impl LimbFile {
             LimbFile::Limb { tissue, .. } | LimbFile::Scan { tissue, .. } => tissue.as_ref(),
         }
     }
+}
+
+/// A bone inside an analytic limb: named sections in increasing `axial_mm`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Bone")]
+pub struct BoneFile {
+    /// A unique name (`"tibia"`).
+    pub name: String,
+    /// Its sections, at least one.
+    pub sections: Vec<BoneSectionFile>,
+}
+
+/// One section of a bone: its centre in the cross-section and `radius_mm` or `semi_axes_mm`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "BoneSection")]
+pub struct BoneSectionFile {
+    /// Position along the segment.
+    pub axial_mm: f64,
+    /// Centre `(x, y)` in the cross-section (`x` anterior).
+    pub centre_mm: (f64, f64),
+    /// Radius of a circular section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub radius_mm: Option<f64>,
+    /// Semi-axes `(x, y)` of an elliptical section.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub semi_axes_mm: Option<(f64, f64)>,
 }
 
 /// The length unit of a scan file's coordinates.

@@ -34,9 +34,9 @@ pub mod spec;
 pub mod validate;
 
 pub use file::{
-    AxisFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge,
-    ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SpringCurvesFile,
-    StrapFile, UnitsFile,
+    AxisFile, BoneFile, BoneSectionFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile,
+    PadFile, PulledEdge, ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile,
+    SpringCurvesFile, StrapFile, UnitsFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
 pub use spec::{

@@ -10,6 +10,7 @@ use crate::error::SceneError;
 use crate::scene::file::{LayerFile, LimbFile, SectionFile};
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;
+use cuff_geometry::limb::bones::Bone;
 use cuff_geometry::limb::{LimbSurface, Station};
 
 /// A validated limb, what the later stages need of it.
@@ -23,6 +24,8 @@ pub(crate) struct LimbSpec {
     pub(crate) tissue_law: Option<StressStrainLaw>,
     /// The axial span of the surface (mm), for the cuffs' placement checks.
     pub(crate) z_range_mm: (f64, f64),
+    /// The bones inside it (analytic limbs; none for a scan yet).
+    pub(crate) bones: Vec<Bone>,
 }
 
 impl LimbSpec {
@@ -60,14 +63,16 @@ pub(crate) fn validate_limb(
     limb: &LimbFile,
     scan: Option<&LoadedScan>,
 ) -> Result<LimbSpec, SceneError> {
-    let (surface, z_range_mm) = match limb {
+    let (surface, z_range_mm, bones) = match limb {
         LimbFile::Limb {
             length_mm,
             sections,
+            bones,
             ..
         } => {
             let surface = validate_analytic(ck, *length_mm, sections)?;
-            (surface, (0.0, *length_mm))
+            let bones = super::bones::validate_bones(ck, bones, &surface, *length_mm)?;
+            (surface, (0.0, *length_mm), bones)
         }
         LimbFile::Scan { file, .. } => {
             let Some(loaded) = scan.filter(|l| l.key == key_of(limb)) else {
@@ -78,7 +83,11 @@ pub(crate) fn validate_limb(
                 ));
             };
             let (lo, hi) = loaded.limb.z_range_m();
-            (LimbSurface::Scan(loaded.limb.clone()), (lo * 1e3, hi * 1e3))
+            (
+                LimbSurface::Scan(loaded.limb.clone()),
+                (lo * 1e3, hi * 1e3),
+                Vec::new(),
+            )
         }
     };
     let (tissue, tissue_law) = validate_tissue(ck, limb.tissue())?;
@@ -87,6 +96,7 @@ pub(crate) fn validate_limb(
         tissue,
         tissue_law,
         z_range_mm,
+        bones,
     })
 }
 
@@ -200,6 +210,7 @@ mod tests {
             length_mm: 300.0,
             sections: sections.to_vec(),
             tissue: None,
+            bones: Vec::new(),
         };
         let spec = validate_limb(&ck, &limb(&sections), None).expect("valid");
         let st = spec.surface.section_at(0.0);

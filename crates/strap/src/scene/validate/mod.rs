@@ -61,6 +61,7 @@
 //! | `sensors[i].angle_deg` | [−720, 720] degrees | as the facing angle |
 //! | `fidelity: Cells(arc, axial)` | 1..=200 000 each, ≤ 10⁷ cells in all | about 1 GB of memory |
 
+pub(crate) mod bones;
 pub(crate) mod check;
 pub(crate) mod cuff;
 pub(crate) mod layer;
@@ -190,6 +191,7 @@ pub fn validate_with(
         name: raw.name.clone().unwrap_or_else(|| file.to_string()),
         limb: limb.surface,
         tissue: limb.tissue,
+        bones: limb.bones,
         cuffs,
         straps,
         fidelity: raw.fidelity.fidelity(),
