@@ -1,7 +1,7 @@
 //! Bones in the limb: the tissue thickness from a skin point to the nearest bone against an
 //! independent ray–circle computation, interpolation of a bone's sections, and bad bones.
 
-use cuff_geometry::limb::bones::{tissue_thickness_m, Bone, BoneSection};
+use cuff_geometry::limb::bones::{tissue_thickness_m, Bone, BoneMesh, BoneSection, BoneShape};
 use cuff_geometry::math::{Vec2, Vec3};
 use cuff_geometry::GeometryError;
 use std::f64::consts::TAU;
@@ -30,7 +30,7 @@ fn tissue_thickness_is_the_distance_to_the_nearest_bone() {
     // front, and a fibula of 7 mm behind and to the side
     let tibia = Bone::new("tibia", vec![circle(0.0, (0.025, 0.0), 0.012)]).expect("bone");
     let fibula = Bone::new("fibula", vec![circle(0.0, (-0.01, -0.03), 0.007)]).expect("bone");
-    let bones = [tibia, fibula];
+    let bones = [BoneShape::Sections(tibia), BoneShape::Sections(fibula)];
     let (mut worst, mut hits) = (0.0f64, 0);
     for k in 0..720 {
         let th = TAU * k as f64 / 720.0;
@@ -90,4 +90,34 @@ fn a_bone_interpolates_its_sections_and_refuses_bad_ones() {
     )
     .is_err());
     assert!(Bone::new("x", vec![circle(0.0, (f64::NAN, 0.0), 0.01)]).is_err());
+}
+
+#[test]
+fn a_meshed_bone_gives_the_thickness_of_its_sections() {
+    use cuff_geometry::limb::tessellate::{closed_mesh, columns_for_chord};
+    use cuff_geometry::limb::{LimbSurface, Station};
+    // a round bone of radius 12 mm on the axis, meshed finely: from a skin point at 50 mm the
+    // thickness is 38 mm less the chord's sagitta at most
+    let st = |z: f64| Station {
+        z_m: z,
+        a_m: 0.012,
+        b_m: 0.012,
+    };
+    let bone = LimbSurface::new(0.2, vec![st(0.0), st(0.2)]).expect("limb");
+    let n = columns_for_chord(0.012, 1e-6);
+    let rows: Vec<f64> = (0..=40).map(|j| 0.005 * j as f64).collect();
+    let m = closed_mesh(&bone, n, &rows);
+    let mesh = BoneShape::Mesh(BoneMesh::new("bone", &m.vertices, &m.triangles).expect("mesh"));
+    for k in 0..36 {
+        let th = TAU * k as f64 / 36.0 + 0.01;
+        let p = Vec3::new(0.05 * th.cos(), 0.05 * th.sin(), 0.1);
+        let t = tissue_thickness_m(
+            std::slice::from_ref(&mesh),
+            &p,
+            Vec2::new(-th.cos(), -th.sin()),
+        )
+        .expect("hits");
+        assert!((t - 0.038).abs() <= 1.1e-6, "{t} at {th}");
+    }
+    assert_eq!(mesh.name(), "bone");
 }

@@ -127,3 +127,51 @@ fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
         relieved.residual_n
     );
 }
+
+#[test]
+fn the_scans_bones_give_the_tissue_thickness_the_reference_measured() {
+    use cuff_geometry::limb::bones::tissue_thickness_m;
+    use cuff_geometry::math::{Vec2, Vec3};
+    let (scene, _) = secured("openlimb-custom.ron");
+    assert!(
+        scene.bones.len() >= 4,
+        "{:?}",
+        scene
+            .bones
+            .iter()
+            .map(|b| b.name().to_string())
+            .collect::<Vec<_>>()
+    );
+    // shared/reference/scans/README.md, skin-to-nearest-bone on sections of the full-size mean
+    // limb (mean over ±20° sectors round the section centroid): at file z = −100 mm anterior
+    // 7.8 mm, posterior 39.5 mm; at −50 mm anterior 9.6 mm, posterior 38.8 mm. The scene's
+    // limb z is the height above the distal tip (file z ≈ −153 mm) less its 20 mm crop, along an
+    // axis tilted ~6° from the file's: file z −100 ≈ limb z 33 mm, −50 ≈ 83 mm.
+    let along = |z: f64, theta: f64| {
+        let sector: Vec<f64> = (-4..=4)
+            .filter_map(|k| {
+                let th = theta + 0.087 * k as f64;
+                let r = scene.limb.radius_at(th, z).r_m;
+                let p = Vec3::new(r * th.cos(), r * th.sin(), z);
+                tissue_thickness_m(&scene.bones, &p, Vec2::new(-th.cos(), -th.sin()))
+            })
+            .collect();
+        sector.iter().sum::<f64>() / sector.len() as f64
+    };
+    for (z, anterior_mm, posterior_mm) in [(0.033, 7.8, 39.5), (0.083, 9.6, 38.8)] {
+        let (a, p) = (along(z, 0.0) * 1e3, along(z, std::f64::consts::PI) * 1e3);
+        eprintln!("limb z {:.0} mm: anterior {a:.1} mm (reference {anterior_mm}), posterior {p:.1} mm (reference {posterior_mm})", z * 1e3);
+        // anterior, the tibia lies straight under the skin: the distance along the inward
+        // normal is the nearest distance the reference measured
+        assert!(
+            (a - anterior_mm).abs() < 2.0,
+            "anterior {a} vs {anterior_mm}"
+        );
+        // posterior, the normal runs beside the fibula to the tibia: along it the tissue is
+        // thicker than the nearest distance, never thinner
+        assert!(
+            p > posterior_mm - 1.0 && p < posterior_mm + 10.0,
+            "posterior {p} vs {posterior_mm}"
+        );
+    }
+}

@@ -1,6 +1,7 @@
-//! Bones inside a limb (issue 14, item 1): each a generalised cylinder of elliptical sections
-//! with their own centres, linearly interpolated along the segment axis and held constant beyond
-//! its first and last section, and the tissue thickness from a skin point to the nearest bone.
+//! Bones inside a limb (issue 14, item 1): on an analytic limb each a generalised cylinder of
+//! elliptical sections with their own centres, linearly interpolated along the segment axis and
+//! held constant beyond its first and last section; on a scanned limb the scan's other bodies as
+//! meshes (ray casts on a BVH); and the tissue thickness from a skin point to the nearest bone.
 //!
 //! **Tissue thickness along a direction.** From a skin point `P` along the in-plane unit
 //! direction `d` (into the limb), a bone's section at `P_z` (centre `c`, semi-axes `a`, `b`) is
@@ -126,9 +127,98 @@ impl Bone {
     }
 }
 
+/// A bone of either kind: elliptical sections (an analytic limb's) or a closed triangle mesh (a
+/// scanned limb's other bodies).
+#[derive(Debug, Clone, PartialEq)]
+pub enum BoneShape {
+    /// Sections, interpolated.
+    Sections(Bone),
+    /// A mesh in the limb frame.
+    Mesh(BoneMesh),
+}
+
+impl BoneShape {
+    /// Its name.
+    pub fn name(&self) -> &str {
+        match self {
+            BoneShape::Sections(b) => &b.name,
+            BoneShape::Mesh(m) => &m.name,
+        }
+    }
+
+    /// The distance from `p` along the in-plane unit direction `d` to its surface, if met.
+    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+        match self {
+            BoneShape::Sections(b) => b.ray_distance_m(p, d),
+            BoneShape::Mesh(m) => m.ray_distance_m(p, d),
+        }
+    }
+}
+
+/// A bone as a triangle mesh in the limb frame, indexed for ray casts (parry3d-f64's BVH).
+#[derive(Clone)]
+pub struct BoneMesh {
+    /// Its name, for reports.
+    pub name: String,
+    mesh: std::sync::Arc<parry3d_f64::shape::TriMesh>,
+    reach_m: Real,
+}
+
+impl PartialEq for BoneMesh {
+    /// The same bone: the same name and the same shared mesh.
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name && std::sync::Arc::ptr_eq(&self.mesh, &other.mesh)
+    }
+}
+
+impl std::fmt::Debug for BoneMesh {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "BoneMesh({:?}, {} triangles)",
+            self.name,
+            self.mesh.indices().len()
+        )
+    }
+}
+
+impl BoneMesh {
+    /// A bone from its triangles (limb frame, m).
+    pub fn new(
+        name: &str,
+        vertices: &[Vec3],
+        triangles: &[[u32; 3]],
+    ) -> Result<BoneMesh, GeometryError> {
+        use parry3d_f64::math::Vector as PVec;
+        let mut reach_m: Real = 0.0;
+        let pts: Vec<PVec> = vertices
+            .iter()
+            .map(|v| {
+                reach_m = reach_m.max(v.norm());
+                PVec::new(v.x, v.y, v.z)
+            })
+            .collect();
+        let mesh = parry3d_f64::shape::TriMesh::new(pts, triangles.to_vec())
+            .map_err(|e| GeometryError::ScanIndex { why: e.to_string() })?;
+        Ok(BoneMesh {
+            name: name.to_string(),
+            mesh: std::sync::Arc::new(mesh),
+            reach_m: 4.0 * reach_m + 1.0,
+        })
+    }
+
+    /// The distance from `p` along the in-plane unit direction `d` to the mesh, if met.
+    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+        use parry3d_f64::math::Vector as PVec;
+        use parry3d_f64::query::{Ray, RayCast};
+        let ray = Ray::new(PVec::new(p.x, p.y, p.z), PVec::new(d.x, d.y, 0.0));
+        self.mesh.cast_local_ray(&ray, self.reach_m, false)
+    }
+}
+
 /// The tissue thickness from the skin point `p` along the in-plane unit direction `d` into the
 /// limb: the distance to the nearest bone it meets, `None` if it meets none.
-pub fn tissue_thickness_m(bones: &[Bone], p: &Vec3, d: Vec2) -> Option<Real> {
+pub fn tissue_thickness_m(bones: &[BoneShape], p: &Vec3, d: Vec2) -> Option<Real> {
     bones
         .iter()
         .filter_map(|b| b.ray_distance_m(p, d))

@@ -193,7 +193,7 @@ pub struct Scene {
     /// The limb's soft-tissue layer, if given (in series with every cuff's foam).
     pub tissue: Option<Layer>,
     /// Bones inside the limb (empty when the scene names none).
-    pub bones: Vec<cuff_geometry::limb::bones::Bone>,
+    pub bones: Vec<cuff_geometry::limb::bones::BoneShape>,
     /// The cuffs, in file order.
     pub cuffs: Vec<CuffSpec>,
     /// The straps, in file order.

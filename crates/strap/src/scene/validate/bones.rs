@@ -5,7 +5,7 @@ use super::check::Check;
 use super::{LIMB_RADIUS_MM, POSITION_MM};
 use crate::error::SceneError;
 use crate::scene::file::{BoneFile, BoneSectionFile};
-use cuff_geometry::limb::bones::{Bone, BoneSection};
+use cuff_geometry::limb::bones::{Bone, BoneSection, BoneShape};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::Vec2;
 
@@ -15,11 +15,11 @@ pub(crate) fn validate_bones(
     bones: &[BoneFile],
     skin: &LimbSurface,
     length_mm: f64,
-) -> Result<Vec<Bone>, SceneError> {
-    let mut out: Vec<Bone> = Vec::with_capacity(bones.len());
+) -> Result<Vec<BoneShape>, SceneError> {
+    let mut out: Vec<BoneShape> = Vec::with_capacity(bones.len());
     for (i, b) in bones.iter().enumerate() {
         let f = format!("limb.bones[{i}]");
-        if b.name.trim().is_empty() || out.iter().any(|o| o.name == b.name) {
+        if b.name.trim().is_empty() || out.iter().any(|o| o.name() == b.name) {
             return Err(ck.err(
                 format!("{f}.name"),
                 format!("{:?}", b.name),
@@ -37,7 +37,7 @@ pub(crate) fn validate_bones(
         }
         let bone =
             Bone::new(&b.name, sections).map_err(|e| ck.err(f, "(sections)", e.to_string()))?;
-        out.push(bone);
+        out.push(BoneShape::Sections(bone));
     }
     Ok(out)
 }

@@ -10,7 +10,7 @@ use crate::error::SceneError;
 use crate::scene::file::{LayerFile, LimbFile, SectionFile};
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;
-use cuff_geometry::limb::bones::Bone;
+use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::limb::{LimbSurface, Station};
 
 /// A validated limb, what the later stages need of it.
@@ -24,8 +24,8 @@ pub(crate) struct LimbSpec {
     pub(crate) tissue_law: Option<StressStrainLaw>,
     /// The axial span of the surface (mm), for the cuffs' placement checks.
     pub(crate) z_range_mm: (f64, f64),
-    /// The bones inside it (analytic limbs; none for a scan yet).
-    pub(crate) bones: Vec<Bone>,
+    /// The bones inside it: an analytic limb's `bones`, a scan's other bodies.
+    pub(crate) bones: Vec<BoneShape>,
 }
 
 impl LimbSpec {
@@ -83,11 +83,8 @@ pub(crate) fn validate_limb(
                 ));
             };
             let (lo, hi) = loaded.limb.z_range_m();
-            (
-                LimbSurface::Scan(loaded.limb.clone()),
-                (lo * 1e3, hi * 1e3),
-                Vec::new(),
-            )
+            let surface = LimbSurface::Scan(loaded.limb.clone());
+            (surface, (lo * 1e3, hi * 1e3), loaded.bones.clone())
         }
     };
     let (tissue, tissue_law) = validate_tissue(ck, limb.tissue())?;

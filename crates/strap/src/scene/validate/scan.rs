@@ -18,6 +18,7 @@ use super::check::Check;
 use super::POSITION_MM;
 use crate::error::SceneError;
 use crate::scene::file::{AxisFile, LimbFile, SceneFile, UnitsFile};
+use cuff_geometry::limb::bones::{BoneMesh, BoneShape};
 use cuff_geometry::limb::scan::{Resolution, ScanHole, ScanLimb, ZOrigin};
 use cuff_geometry::math::Vec3;
 use cuff_geometry::mesh::{
@@ -58,6 +59,40 @@ pub struct LoadedScan {
     pub limb: Arc<ScanLimb>,
     /// What loading found.
     pub report: ScanReport,
+    /// The scan's other bodies of at least [`MIN_BONE_TRIANGLES`], as bones in the limb frame.
+    pub bones: Vec<BoneShape>,
+}
+
+/// The fewest triangles a scan body needs to count as a bone (smaller ones are debris).
+pub const MIN_BONE_TRIANGLES: usize = 100;
+
+/// The scan's bodies after the skin, of at least [`MIN_BONE_TRIANGLES`], in the limb frame
+/// (heights less `origin_height_m`), named `body k` in the prepared order.
+fn bones_of(
+    scan: &PreparedScan,
+    frame: &SegmentFrame,
+    origin_height_m: f64,
+) -> Result<Vec<BoneShape>, GeometryError> {
+    let mut out = Vec::new();
+    for (k, body) in scan.bodies.iter().enumerate().skip(1) {
+        if body.triangles.len() < MIN_BONE_TRIANGLES {
+            continue;
+        }
+        let mut vertices = Vec::with_capacity(3 * body.triangles.len());
+        for &t in &body.triangles {
+            for v in scan.mesh.triangles[t as usize] {
+                let p = frame.to_local(scan.mesh.vertices[v as usize]);
+                vertices.push(Vec3::new(p.x, p.y, p.z - origin_height_m));
+            }
+        }
+        let n = body.triangles.len() as u32;
+        let triangles: Vec<[u32; 3]> = (0..n).map(|t| [3 * t, 3 * t + 1, 3 * t + 2]).collect();
+        let name = format!("body {} ({} triangles)", k + 1, body.triangles.len());
+        out.push(BoneShape::Mesh(BoneMesh::new(
+            &name, &vertices, &triangles,
+        )?));
+    }
+    Ok(out)
 }
 
 /// The mesh file a scene's limb names (relative to the scene file), if it is a scan.
@@ -201,6 +236,8 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
     .map_err(|e| scene_error(&ck, &format!("{crop_mm:?}"), e))?;
     let (lo, hi) = limb.z_range_m();
     let heights_m = (limb.origin_height_m() + lo, limb.origin_height_m() + hi);
+    let bones =
+        bones_of(&scan, &frame, limb.origin_height_m()).map_err(|e| scene_error(&ck, &shown, e))?;
     let report = ScanReport {
         file: mesh_file.clone(),
         prepare: scan.report.clone(),
@@ -218,6 +255,7 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
         key: key_of(&raw.limb),
         limb: Arc::new(limb),
         report,
+        bones,
     })
 }
 
