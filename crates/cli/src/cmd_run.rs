@@ -221,6 +221,13 @@ fn write_outputs(
             write_atomic_with(&dir.join(format!("pressure_{name}.png")), |tmp| {
                 crate::plot::pressure_map(tmp, c, &title)
             })?;
+            if !scene.bones.is_empty() {
+                let tissue = cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose);
+                let title = format!("{} — {}: tissue from skin to bone", scene.name, c.name);
+                write_atomic_with(&dir.join(format!("tissue_{name}.png")), |tmp| {
+                    crate::tissue_plot::tissue_map(tmp, c, &tissue, &title)
+                })?;
+            }
         }
     }
     crate::view3d::write(dir, scene, sol, pictures)?;

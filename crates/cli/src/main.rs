@@ -19,6 +19,7 @@ mod plot;
 mod scan;
 mod sensors;
 mod summary;
+mod tissue_plot;
 mod units;
 mod view3d;
 

@@ -32,7 +32,7 @@ fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
 }
 
 /// Pool a cell field (arc-fastest, `n_arc × n_axial`) onto at most `max_a × max_z` bins by max.
-fn pool(
+pub(crate) fn pool(
     values: &[f64],
     n_arc: usize,
     n_axial: usize,
@@ -170,7 +170,7 @@ pub(crate) fn heat_colour(kpa: f64, pmax_kpa: f64) -> RGBColor {
 
 /// The contour at `thr_kpa` of the pooled bins: the edges between a bin above and one not
 /// above, and the domain boundary where a bin is above (mm).
-fn contour_segments(
+pub(crate) fn contour_segments(
     bins: &[f64],
     bins_dim: (usize, usize),
     half_mm: (f64, f64),

@@ -1,0 +1,139 @@
+//! The tissue thickness map beside the pressure map (issue 14, item 3): the unrolled cuff with
+//! the skin-to-bone distance under each cell, the 15 mm "over bone" contour, and grey where the
+//! cell's normal meets no bone.
+
+use crate::plot::{contour_segments, init_fonts, pool, FONT};
+use anyhow::{anyhow, Result};
+use cuff_strap::solution::CuffResult;
+use cuff_strap::tissue::OVER_BONE_M;
+use plotters::prelude::*;
+use plotters::style::colors::colormaps::ViridisRGB;
+use std::path::Path;
+
+fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow!("drawing the tissue map: {e}")
+}
+
+/// The colour of a thickness `t_mm` on a scale to `t_max_mm`: thin tissue bright, none grey.
+fn colour(t_mm: f64, t_max_mm: f64) -> RGBColor {
+    if t_mm.is_finite() {
+        ViridisRGB.get_color_normalized((1.0 - t_mm / t_max_mm).clamp(0.0, 1.0) as f32, 0.0, 1.0)
+    } else {
+        RGBColor(225, 225, 225)
+    }
+}
+
+/// Write the map of `tissue` (m per cell, `None` where no bone is met) of `cuff` to `path`.
+pub fn tissue_map(
+    path: &Path,
+    cuff: &CuffResult,
+    tissue: &[Option<f64>],
+    title: &str,
+) -> Result<()> {
+    init_fonts()?;
+    let g = &cuff.grid;
+    let t_max_mm = tissue.iter().flatten().fold(OVER_BONE_M, |m, &t| m.max(t)) * 1e3;
+    // pooled by the thinnest tissue in a bin: `pool` keeps the largest of `t_max − t`
+    let thinness: Vec<f64> = tissue
+        .iter()
+        .map(|t| t.map_or(f64::NEG_INFINITY, |t| t_max_mm - t * 1e3))
+        .collect();
+    let (bins, ba, bz) = pool(&thinness, g.n_arc, g.n_axial, 600, 240);
+    let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64 * 1e3;
+    let half_w = 0.5 * g.d_axial_m * g.n_axial as f64 * 1e3;
+    let root = BitMapBackend::new(path, (1100, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let (left, right) = root.split_horizontally(930);
+    let mut chart = ChartBuilder::on(&left)
+        .caption(title, (FONT, 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-half_arc..half_arc, -half_w..half_w)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("arc length from the cuff centre line (mm)")
+        .y_desc("axial (mm, proximal +)")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    let (da, dz) = (2.0 * half_arc / ba as f64, 2.0 * half_w / bz as f64);
+    chart
+        .draw_series((0..bz).flat_map(|j| {
+            let bins = &bins;
+            (0..ba).map(move |i| {
+                let (x0, y0) = (-half_arc + i as f64 * da, -half_w + j as f64 * dz);
+                let t = t_max_mm - bins[j * ba + i];
+                Rectangle::new([(x0, y0), (x0 + da, y0 + dz)], colour(t, t_max_mm).filled())
+            })
+        }))
+        .map_err(err)?;
+    // the over-bone contour: thinner than 15 mm is `t_max − t` above `t_max − 15` (the contour
+    // helper reads its bins in Pa against a level in kPa)
+    let scaled: Vec<f64> = bins.iter().map(|b| b * 1e3).collect();
+    let level = t_max_mm - OVER_BONE_M * 1e3;
+    let style = ShapeStyle {
+        color: RGBColor(255, 60, 60).to_rgba(),
+        filled: false,
+        stroke_width: 2,
+    };
+    chart
+        .draw_series(
+            contour_segments(&scaled, (ba, bz), (half_arc, half_w), level)
+                .into_iter()
+                .map(|s| PathElement::new(s.to_vec(), style)),
+        )
+        .map_err(err)?
+        .label("tissue 15 mm: thinner inside")
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+    chart
+        .configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(err)?;
+    colour_bar(&right, t_max_mm)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The thickness scale, mm, thin at the top.
+fn colour_bar(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    t_max_mm: f64,
+) -> Result<()> {
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(46)
+        .margin_bottom(54)
+        .margin_left(4)
+        .margin_right(60)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..1.0, 0.0..t_max_mm)
+        .map_err(err)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc("tissue to bone (mm)")
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    let n = 200;
+    bar.draw_series((0..n).map(|k| {
+        let (y0, y1) = (
+            t_max_mm * k as f64 / n as f64,
+            t_max_mm * (k + 1) as f64 / n as f64,
+        );
+        Rectangle::new(
+            [(0.0, y0), (1.0, y1)],
+            colour(0.5 * (y0 + y1), t_max_mm).filled(),
+        )
+    }))
+    .map_err(err)?;
+    Ok(())
+}
