@@ -2,7 +2,8 @@
 //! order on the segment, dimensions in range, and each section inside the skin.
 
 use super::check::Check;
-use super::{LIMB_RADIUS_MM, POSITION_MM};
+use super::limb::section_axes;
+use super::POSITION_MM;
 use crate::error::SceneError;
 use crate::scene::file::{BoneFile, BoneSectionFile};
 use cuff_geometry::limb::bones::{Bone, BoneSection, BoneShape};
@@ -75,23 +76,7 @@ fn validate_section(
         &POSITION_MM,
         "a position in the cross-section",
     )?;
-    let (a, b) = match (s.radius_mm, s.semi_axes_mm) {
-        (Some(r), None) => {
-            let r = ck.length_mm(format!("{f}.radius_mm"), r, &LIMB_RADIUS_MM)?;
-            (r, r)
-        }
-        (None, Some((a, b))) => (
-            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, &LIMB_RADIUS_MM)?,
-            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, &LIMB_RADIUS_MM)?,
-        ),
-        _ => {
-            return Err(ck.err(
-                f,
-                "(radius)",
-                "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
-            ))
-        }
-    };
+    let (a, b) = section_axes(ck, f, s.radius_mm, s.semi_axes_mm)?;
     let (centre, z) = (Vec2::new(cx, cy) * 1e-3, s.axial_mm * 1e-3);
     // inside the skin: the bone's farthest point from the axis, |c| + max(a, b), within the
     // skin's radius toward its centre and its smallest radius (conservative for an ellipse)

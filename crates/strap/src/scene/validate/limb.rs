@@ -97,6 +97,31 @@ pub(crate) fn validate_limb(
     })
 }
 
+/// A section's semi-axes (m) from exactly one of `radius_mm` (a circle) or `semi_axes_mm`, each
+/// in the limb-radius range; `f` names the section. Shared by the skin and the bones.
+pub(crate) fn section_axes(
+    ck: &Check<'_>,
+    f: &str,
+    radius_mm: Option<f64>,
+    semi_axes_mm: Option<(f64, f64)>,
+) -> Result<(f64, f64), SceneError> {
+    match (radius_mm, semi_axes_mm) {
+        (Some(r), None) => {
+            let r = ck.length_mm(format!("{f}.radius_mm"), r, &LIMB_RADIUS_MM)?;
+            Ok((r, r))
+        }
+        (None, Some((a, b))) => Ok((
+            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, &LIMB_RADIUS_MM)?,
+            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, &LIMB_RADIUS_MM)?,
+        )),
+        _ => Err(ck.err(
+            f,
+            "(radius)",
+            "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
+        )),
+    }
+}
+
 fn validate_tissue(
     ck: &Check<'_>,
     tissue: Option<&LayerFile>,
@@ -148,23 +173,7 @@ fn validate_analytic(
             }
         }
         previous_mm = Some(s.axial_mm);
-        let (a, b) = match (s.radius_mm, s.semi_axes_mm) {
-            (Some(r), None) => {
-                let r = ck.length_mm(format!("{f}.radius_mm"), r, &LIMB_RADIUS_MM)?;
-                (r, r)
-            }
-            (None, Some((a, b))) => (
-                ck.length_mm(format!("{f}.semi_axes_mm.0"), a, &LIMB_RADIUS_MM)?,
-                ck.length_mm(format!("{f}.semi_axes_mm.1"), b, &LIMB_RADIUS_MM)?,
-            ),
-            _ => {
-                return Err(ck.err(
-                    f,
-                    "(radius)",
-                    "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
-                ))
-            }
-        };
+        let (a, b) = section_axes(ck, &f, s.radius_mm, s.semi_axes_mm)?;
         stations.push(Station {
             z_m: s.axial_mm * 1e-3,
             a_m: a,
