@@ -88,11 +88,10 @@ pub(crate) fn stl_files(scene: &Scene) -> std::result::Result<Vec<(String, Vec<u
 }
 
 /// The per-cell CSV: one row per cell, so anyone can integrate the force themselves.
-pub fn pressure_csv(scene: &Scene, sol: &Solution, ci: usize) -> String {
+/// Cuff `ci`'s cells as CSV; with `tissue` (the limb has bones) a `tissue_mm` column, so scenes
+/// without bones keep their file.
+pub fn pressure_csv(sol: &Solution, ci: usize, tissue: Option<&[Option<f64>]>) -> String {
     let c = &sol.cuffs[ci];
-    // the tissue column only when the limb has bones, so scenes without keep their file
-    let tissue = (!scene.bones.is_empty())
-        .then(|| cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose));
     let mut s = String::with_capacity(c.grid.cells.len() * 130);
     s.push_str("arc_mm,axial_mm,x_mm,y_mm,z_mm,nx,ny,nz,area_mm2,pressure_kpa");
     s.push_str(if tissue.is_some() {
@@ -147,8 +146,15 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
     sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
     sum.scan = scan.as_ref().map(|l| crate::scan::summary(&l.report));
-    for (ci, c) in sum.cuffs.iter_mut().enumerate() {
-        if let Some((over, elsewhere)) = cuff_strap::tissue::peaks_over_bone(&scene, &sol, ci) {
+    // the tissue under every cell, once: the summary, the CSV and the map read it
+    let tissue: Vec<Option<Vec<Option<f64>>>> = sol
+        .cuffs
+        .iter()
+        .map(|c| cuff_strap::tissue::tissue_under_cells(&scene, c, &sol.pose))
+        .collect();
+    for ((c, t), r) in sum.cuffs.iter_mut().zip(&tissue).zip(&sol.cuffs) {
+        if let Some(t) = t {
+            let (over, elsewhere) = cuff_strap::tissue::peaks_over_bone(t, &r.pressures_pa);
             c.peak_over_bone_kpa = Some(over * 1e-3);
             c.peak_elsewhere_kpa = Some(elsewhere * 1e-3);
         }
@@ -161,6 +167,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         !args.no_pictures,
         &stl,
         &sensors,
+        &tissue,
     )
     .map_err(Failure::Output)?;
     if args.json {
@@ -195,6 +202,7 @@ fn write_outputs(
     pictures: bool,
     stl: &[(String, Vec<u8>)],
     sensors: &[crate::sensors::SensorOutput],
+    tissue: &[Option<Vec<Option<f64>>>],
 ) -> Result<()> {
     ensure_dir(dir)?;
     for (file, bytes) in stl {
@@ -208,7 +216,7 @@ fn write_outputs(
         let name = slug(&c.name);
         write_atomic(
             &dir.join(format!("pressure_{name}.csv")),
-            pressure_csv(scene, sol, ci).as_bytes(),
+            pressure_csv(sol, ci, tissue[ci].as_deref()).as_bytes(),
         )?;
         if pictures {
             let title = format!(
@@ -221,11 +229,10 @@ fn write_outputs(
             write_atomic_with(&dir.join(format!("pressure_{name}.png")), |tmp| {
                 crate::plot::pressure_map(tmp, c, &title)
             })?;
-            if !scene.bones.is_empty() {
-                let tissue = cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose);
+            if let Some(t) = &tissue[ci] {
                 let title = format!("{} — {}: tissue from skin to bone", scene.name, c.name);
                 write_atomic_with(&dir.join(format!("tissue_{name}.png")), |tmp| {
-                    crate::tissue_plot::tissue_map(tmp, c, &tissue, &title)
+                    crate::tissue_plot::tissue_map(tmp, c, t, &title)
                 })?;
             }
         }

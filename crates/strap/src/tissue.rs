@@ -9,7 +9,7 @@
 //! [`LimbSurface::ray_gap`]: cuff_geometry::limb::LimbSurface::ray_gap
 
 use crate::scene::Scene;
-use crate::solution::{CuffResult, Solution};
+use crate::solution::CuffResult;
 use cuff_geometry::limb::bones::tissue_thickness_m;
 use cuff_geometry::math::{Vec2, Vec3};
 use cuff_geometry::pose::Pose;
@@ -17,44 +17,38 @@ use cuff_geometry::pose::Pose;
 /// Tissue thinner than this lies "over bone" (m): 15 mm, the default threshold.
 pub const OVER_BONE_M: f64 = 0.015;
 
-/// The tissue thickness (m) under each cell of `cuff` at `pose`; `None` where the normal meets
-/// no skin or no bone (and for every cell when the scene has no bones).
-pub fn tissue_under_cells(scene: &Scene, cuff: &CuffResult, pose: &Pose) -> Vec<Option<f64>> {
-    let shift = cuff
-        .clamp_offset_m
-        .map_or(Vec3::zeros(), |d| Vec3::new(d.x, d.y, 0.0));
-    cuff.grid
-        .cells
-        .iter()
-        .map(|c| {
-            if scene.bones.is_empty() {
-                return None;
-            }
-            let p = pose.point_to_limb(&(c.centre + shift));
-            let n = pose.dir_to_limb(&c.normal);
-            let g = scene.limb.ray_gap(&p, &n)?;
-            let d = Vec2::new(n.x, n.y).try_normalize(0.0)?;
-            tissue_thickness_m(&scene.bones, &(p + n * g.gap_m), d)
-        })
-        .collect()
-}
-
-/// `(peak over bone, peak elsewhere)` (Pa) of the secured state of cuff `ci`; `None` without
-/// bones.
-pub fn peaks_over_bone(scene: &Scene, sol: &Solution, ci: usize) -> Option<(f64, f64)> {
+/// The tissue thickness (m) under each cell of `cuff` at `pose` (`None` for a cell whose normal
+/// meets no skin or no bone); `None` altogether when the scene has no bones.
+pub fn tissue_under_cells(
+    scene: &Scene,
+    cuff: &CuffResult,
+    pose: &Pose,
+) -> Option<Vec<Option<f64>>> {
     if scene.bones.is_empty() {
         return None;
     }
-    let cuff = &sol.cuffs[ci];
+    let shift = cuff
+        .clamp_offset_m
+        .map_or(Vec3::zeros(), |d| Vec3::new(d.x, d.y, 0.0));
+    let thickness = |c: &cuff_geometry::cuff_grid::Cell| {
+        let p = pose.point_to_limb(&(c.centre + shift));
+        let n = pose.dir_to_limb(&c.normal);
+        let g = scene.limb.ray_gap(&p, &n)?;
+        let d = Vec2::new(n.x, n.y).try_normalize(0.0)?;
+        tissue_thickness_m(&scene.bones, &(p + n * g.gap_m), d)
+    };
+    Some(cuff.grid.cells.iter().map(thickness).collect())
+}
+
+/// `(peak over bone, peak elsewhere)` (Pa) of `pressures_pa` on cells of thickness `tissue`
+/// ([`tissue_under_cells`]): over bone where the tissue is thinner than [`OVER_BONE_M`].
+pub fn peaks_over_bone(tissue: &[Option<f64>], pressures_pa: &[f64]) -> (f64, f64) {
     let (mut over, mut elsewhere) = (0.0f64, 0.0f64);
-    for (t, p) in tissue_under_cells(scene, cuff, &sol.pose)
-        .iter()
-        .zip(&cuff.pressures_pa)
-    {
+    for (t, &p) in tissue.iter().zip(pressures_pa) {
         match t {
-            Some(t) if *t < OVER_BONE_M => over = over.max(*p),
-            _ => elsewhere = elsewhere.max(*p),
+            Some(t) if *t < OVER_BONE_M => over = over.max(p),
+            _ => elsewhere = elsewhere.max(p),
         }
     }
-    Some((over, elsewhere))
+    (over, elsewhere)
 }

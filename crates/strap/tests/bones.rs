@@ -25,24 +25,19 @@ fn the_tissue_over_the_tibia_is_the_skin_to_bone_distance_and_its_peak_is_report
     assert_eq!(s.bones.len(), 1);
     let sol = cuff_strap::solve::solve(&s);
     assert!(sol.converged());
-    let t = cuff_strap::tissue::tissue_under_cells(&s, &sol.cuffs[0], &sol.pose);
+    let t = cuff_strap::tissue::tissue_under_cells(&s, &sol.cuffs[0], &sol.pose).expect("bones");
     let thinnest = t.iter().flatten().fold(f64::INFINITY, |m, &x| m.min(x));
     // the cell nearest the front faces the skin at (50, ~0) mm: 50 − 25 − 12 = 13 mm, and a
     // cell half a cell off the centre line sees a little more
     assert!((thinnest - 0.013).abs() < 2e-4, "{thinnest}");
-    let (over, elsewhere) = cuff_strap::tissue::peaks_over_bone(&s, &sol, 0).expect("bones");
+    let (over, elsewhere) = cuff_strap::tissue::peaks_over_bone(&t, &sol.cuffs[0].pressures_pa);
     let peak = sol.cuffs[0].metrics.peak_pa;
     assert_eq!(over.max(elsewhere), peak);
     assert!(over > 0.0 && elsewhere > 0.0, "{over} {elsewhere}");
-    // without bones: no thickness, no split
+    // without bones: no thickness map at all
     let plain = scene("").expect("valid");
     let sol = cuff_strap::solve::solve(&plain);
-    assert!(
-        cuff_strap::tissue::tissue_under_cells(&plain, &sol.cuffs[0], &sol.pose)
-            .iter()
-            .all(Option::is_none)
-    );
-    assert!(cuff_strap::tissue::peaks_over_bone(&plain, &sol, 0).is_none());
+    assert!(cuff_strap::tissue::tissue_under_cells(&plain, &sol.cuffs[0], &sol.pose).is_none());
 }
 
 #[test]
