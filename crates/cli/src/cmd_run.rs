@@ -159,17 +159,13 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
             c.peak_elsewhere_kpa = Some(elsewhere * 1e-3);
         }
     }
-    write_outputs(
-        &args.out,
-        &scene,
-        &sol,
-        &sum,
-        !args.no_pictures,
-        &stl,
-        &sensors,
-        &tissue,
-    )
-    .map_err(Failure::Output)?;
+    let extras = Extras {
+        stl: &stl,
+        sensors: &sensors,
+        tissue: &tissue,
+    };
+    write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &extras)
+        .map_err(Failure::Output)?;
     if args.json {
         println!(
             "{}",
@@ -194,16 +190,29 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     Ok(if sol.converged() { 0 } else { 1 })
 }
 
+/// What a run writes besides the solution itself.
+struct Extras<'a> {
+    /// `(file name, bytes)` of the printable solids (`--stl`).
+    stl: &'a [(String, Vec<u8>)],
+    /// The sensors' outputs.
+    sensors: &'a [crate::sensors::SensorOutput],
+    /// Per cuff, the tissue under each cell when the limb has bones.
+    tissue: &'a [Option<Vec<Option<f64>>>],
+}
+
 fn write_outputs(
     dir: &Path,
     scene: &Scene,
     sol: &Solution,
     sum: &summary::Summary,
     pictures: bool,
-    stl: &[(String, Vec<u8>)],
-    sensors: &[crate::sensors::SensorOutput],
-    tissue: &[Option<Vec<Option<f64>>>],
+    extras: &Extras<'_>,
 ) -> Result<()> {
+    let &Extras {
+        stl,
+        sensors,
+        tissue,
+    } = extras;
     ensure_dir(dir)?;
     for (file, bytes) in stl {
         write_atomic(&dir.join(file), bytes)?;

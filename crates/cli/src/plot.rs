@@ -68,39 +68,10 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
     let root = BitMapBackend::new(path, (1100, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (left, right) = root.split_horizontally(930);
-    let mut chart = ChartBuilder::on(&left)
-        .caption(title, (FONT, 22))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(56)
-        .build_cartesian_2d(-half_arc..half_arc, -half_w..half_w)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("arc length from the cuff centre line (mm)")
-        .y_desc("axial (mm, proximal +)")
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
-
-    let da = 2.0 * half_arc / ba as f64;
-    let dz = 2.0 * half_w / bz as f64;
-    let colour = |kpa: f64| heat_colour(kpa, pmax_kpa);
-    chart
-        .draw_series((0..bz).flat_map(|j| {
-            let bins = &bins;
-            (0..ba).map(move |i| {
-                let x0 = -half_arc + i as f64 * da;
-                let y0 = -half_w + j as f64 * dz;
-                Rectangle::new(
-                    [(x0, y0), (x0 + da, y0 + dz)],
-                    colour(bins[j * ba + i] * 1e-3).filled(),
-                )
-            })
-        }))
-        .map_err(err)?;
+    let mut chart = unrolled_chart(&left, title, (half_arc, half_w))?;
+    draw_bins(&mut chart, &bins, (ba, bz), (half_arc, half_w), |b| {
+        heat_colour(b * 1e-3, pmax_kpa)
+    })?;
 
     // 32 mmHg contour: bin edges separating above from not-above, and the domain boundary.
     let segs = contour_segments(&bins, (ba, bz), (half_arc, half_w), thr_kpa);
@@ -145,6 +116,70 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
             .label(format!("centre of pressure ({s:+.1}, {z:+.1}) mm"))
             .legend(|(x, y)| Cross::new((x + 9, y), 6, RED.stroke_width(2)));
     }
+    draw_legend(&mut chart)?;
+    draw_colour_bar(&right, pmax_kpa, thr_kpa, contour_style)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The chart of an unrolled cuff surface: arc length × axial position (mm), centred.
+pub(crate) type Unrolled<'a> = ChartContext<
+    'a,
+    BitMapBackend<'a>,
+    Cartesian2d<plotters::coord::types::RangedCoordf64, plotters::coord::types::RangedCoordf64>,
+>;
+
+/// The axes of an unrolled cuff on `area`, `half_mm = (half arc, half width)`.
+pub(crate) fn unrolled_chart<'a>(
+    area: &DrawingArea<BitMapBackend<'a>, plotters::coord::Shift>,
+    title: &str,
+    (half_arc, half_w): (f64, f64),
+) -> Result<Unrolled<'a>> {
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, (FONT, 22))
+        .margin(12)
+        .x_label_area_size(42)
+        .y_label_area_size(56)
+        .build_cartesian_2d(-half_arc..half_arc, -half_w..half_w)
+        .map_err(err)?;
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc("arc length from the cuff centre line (mm)")
+        .y_desc("axial (mm, proximal +)")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    Ok(chart)
+}
+
+/// Pooled bins (`pool`'s `ba × bz`) as filled rectangles, coloured by `colour(bin value)`.
+pub(crate) fn draw_bins(
+    chart: &mut Unrolled<'_>,
+    bins: &[f64],
+    (ba, bz): (usize, usize),
+    (half_arc, half_w): (f64, f64),
+    colour: impl Fn(f64) -> RGBColor,
+) -> Result<()> {
+    let (da, dz) = (2.0 * half_arc / ba as f64, 2.0 * half_w / bz as f64);
+    chart
+        .draw_series((0..bz).flat_map(|j| {
+            let colour = &colour;
+            (0..ba).map(move |i| {
+                let (x0, y0) = (-half_arc + i as f64 * da, -half_w + j as f64 * dz);
+                Rectangle::new(
+                    [(x0, y0), (x0 + da, y0 + dz)],
+                    colour(bins[j * ba + i]).filled(),
+                )
+            })
+        }))
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The series legend in the upper right.
+pub(crate) fn draw_legend(chart: &mut Unrolled<'_>) -> Result<()> {
     chart
         .configure_series_labels()
         .label_font((FONT, 14))
@@ -153,9 +188,6 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
         .position(SeriesLabelPosition::UpperRight)
         .draw()
         .map_err(err)?;
-
-    draw_colour_bar(&right, pmax_kpa, thr_kpa, contour_style)?;
-    root.present().map_err(err)?;
     Ok(())
 }
 

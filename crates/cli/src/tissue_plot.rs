@@ -2,7 +2,9 @@
 //! the skin-to-bone distance under each cell, the 15 mm "over bone" contour, and grey where the
 //! cell's normal meets no bone.
 
-use crate::plot::{contour_segments, init_fonts, pool, FONT};
+use crate::plot::{
+    contour_segments, draw_bins, draw_legend, init_fonts, pool, unrolled_chart, FONT,
+};
 use anyhow::{anyhow, Result};
 use cuff_strap::solution::CuffResult;
 use cuff_strap::tissue::OVER_BONE_M;
@@ -44,33 +46,10 @@ pub fn tissue_map(
     let root = BitMapBackend::new(path, (1100, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
     let (left, right) = root.split_horizontally(930);
-    let mut chart = ChartBuilder::on(&left)
-        .caption(title, (FONT, 22))
-        .margin(12)
-        .x_label_area_size(42)
-        .y_label_area_size(56)
-        .build_cartesian_2d(-half_arc..half_arc, -half_w..half_w)
-        .map_err(err)?;
-    chart
-        .configure_mesh()
-        .disable_mesh()
-        .x_desc("arc length from the cuff centre line (mm)")
-        .y_desc("axial (mm, proximal +)")
-        .label_style((FONT, 15))
-        .axis_desc_style((FONT, 16))
-        .draw()
-        .map_err(err)?;
-    let (da, dz) = (2.0 * half_arc / ba as f64, 2.0 * half_w / bz as f64);
-    chart
-        .draw_series((0..bz).flat_map(|j| {
-            let bins = &bins;
-            (0..ba).map(move |i| {
-                let (x0, y0) = (-half_arc + i as f64 * da, -half_w + j as f64 * dz);
-                let t = t_max_mm - bins[j * ba + i];
-                Rectangle::new([(x0, y0), (x0 + da, y0 + dz)], colour(t, t_max_mm).filled())
-            })
-        }))
-        .map_err(err)?;
+    let mut chart = unrolled_chart(&left, title, (half_arc, half_w))?;
+    draw_bins(&mut chart, &bins, (ba, bz), (half_arc, half_w), |b| {
+        colour(t_max_mm - b, t_max_mm)
+    })?;
     // the over-bone contour: thinner than 15 mm is `t_max − t` above `t_max − 15` (the contour
     // helper reads its bins in Pa against a level in kPa)
     let scaled: Vec<f64> = bins.iter().map(|b| b * 1e3).collect();
@@ -89,14 +68,7 @@ pub fn tissue_map(
         .map_err(err)?
         .label("tissue 15 mm: thinner inside")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
-    chart
-        .configure_series_labels()
-        .label_font((FONT, 14))
-        .background_style(WHITE.mix(0.85))
-        .border_style(BLACK)
-        .position(SeriesLabelPosition::UpperRight)
-        .draw()
-        .map_err(err)?;
+    draw_legend(&mut chart)?;
     colour_bar(&right, t_max_mm)?;
     root.present().map_err(err)?;
     Ok(())
