@@ -306,3 +306,15 @@ fn a_section_that_is_not_star_shaped_is_refused_with_its_place() {
     let text = err.to_string();
     assert!(text.contains("height 50.0 mm"), "{text}");
 }
+
+#[test]
+fn rows_over_span_the_limb_and_its_overhang_evenly() {
+    // rounding of sums of a few lengths of order 0.1 m
+    const ROUNDING_M: f64 = 1e-15;
+    let rows = cuff_geometry::limb::tessellate::rows_over(0.3, 0.02, 35);
+    assert_eq!(rows.len(), 35);
+    assert_eq!(rows[0], -0.02);
+    assert!((rows[34] - 0.32).abs() <= ROUNDING_M);
+    let steps: Vec<f64> = rows.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(steps.iter().all(|d| (d - 0.01).abs() <= ROUNDING_M));
+}

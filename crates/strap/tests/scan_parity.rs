@@ -3,7 +3,7 @@
 //! fitted (`Auto`) frame, gives the analytic run's peak, contact force and CoP to 0.5 % and its
 //! limb displacement to 1 %.
 
-use cuff_geometry::limb::tessellate::{closed_mesh, columns_for_chord};
+use cuff_geometry::limb::tessellate::scan_mesh;
 use cuff_geometry::math::Vec3;
 use cuff_geometry::shell_mesh::TriMesh;
 use cuff_strap::scene::scan::load_scan;
@@ -18,6 +18,8 @@ const CHORD_M: f64 = 5e-5;
 /// The mesh runs this far past each end of the limb (m), where the analytic limb holds its end
 /// sections, so that the crop's end rows are not on a cap.
 const OVERHANG_M: f64 = 0.02;
+/// Row spacing of the generated scans (m).
+const ROW_M: f64 = 1e-3;
 /// Relative tolerance of peak, force and CoP (CoP relative to the cuff's arc length).
 const TOL: f64 = 5e-3;
 /// Relative tolerance of the limb displacement.
@@ -44,15 +46,7 @@ fn pose(k: u64) -> impl Fn(Vec3) -> Vec3 {
 fn scanned(raw: &SceneFile, name: &str, seed: u64) -> (SceneFile, Vec<u8>) {
     let scene = validate(raw, name).expect("the shipped scene is valid");
     let length = scene.limb.length_m();
-    let r_max = (0..=100)
-        .map(|k| scene.limb.section_at(length * k as f64 / 100.0))
-        .map(|s| s.a_m.max(s.b_m))
-        .fold(0.0, f64::max);
-    let n = columns_for_chord(r_max, CHORD_M);
-    let rows: Vec<f64> = (0..=((length + 2.0 * OVERHANG_M) / 1e-3) as usize)
-        .map(|j| -OVERHANG_M + 1e-3 * j as f64)
-        .collect();
-    let mesh = closed_mesh(&scene.limb, n, &rows);
+    let mesh = scan_mesh(&scene.limb, CHORD_M, ROW_M, OVERHANG_M);
     let place = pose(seed);
     let vertices: Vec<[f64; 3]> = mesh.vertices.iter().map(|v| place(*v).into()).collect();
     let stl = TriMesh::from_parts(vertices, mesh.triangles)

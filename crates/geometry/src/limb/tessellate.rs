@@ -12,6 +12,33 @@ use crate::math::{Real, Vec3};
 use crate::mesh::ScanMesh;
 use std::f64::consts::{PI, TAU};
 
+/// Evenly spaced heights from `−overhang` to `length + overhang`, `count` of them (at least 2).
+pub fn rows_over(length_m: Real, overhang_m: Real, count: usize) -> Vec<Real> {
+    let count = count.max(2);
+    let span = length_m + 2.0 * overhang_m;
+    (0..count)
+        .map(|j| -overhang_m + span * j as Real / (count - 1) as Real)
+        .collect()
+}
+
+/// `limb` as a scanner would give it: columns for the chord error `chord_m` at its largest
+/// radius (the larger semi-axis of 101 sections), rows at most `row_m` apart running
+/// `overhang_m` past each end (where an analytic limb holds its end sections, so a crop to its
+/// length sits on no cap).
+pub fn scan_mesh(limb: &LimbSurface, chord_m: Real, row_m: Real, overhang_m: Real) -> ScanMesh {
+    let length = limb.length_m();
+    let r_max = (0..=100)
+        .map(|k| limb.section_at(length * k as Real / 100.0))
+        .map(|s| s.a_m.max(s.b_m))
+        .fold(0.0, Real::max);
+    let count = ((length + 2.0 * overhang_m) / row_m).ceil() as usize + 1;
+    closed_mesh(
+        limb,
+        columns_for_chord(r_max, chord_m),
+        &rows_over(length, overhang_m, count),
+    )
+}
+
 /// The fewest columns with `R (1 − cos(π/n)) ≤ chord_m` (at least 8).
 pub fn columns_for_chord(radius_m: Real, chord_m: Real) -> usize {
     let c = (1.0 - chord_m / radius_m).clamp(-1.0, 1.0);

@@ -24,10 +24,10 @@
 use super::{fidelity_name, peak_and_force, stripped, Config};
 use crate::VerifyError;
 use cuff_geometry::limb::scan::{Resolution as ScanResolution, ScanLimb, ZOrigin};
-use cuff_geometry::limb::tessellate::{closed_mesh, columns_for_chord};
+use cuff_geometry::limb::tessellate::{closed_mesh, rows_over, scan_mesh};
 use cuff_geometry::limb::LimbSurface;
 use cuff_geometry::math::Vec3;
-use cuff_geometry::mesh::{self, Axis, LengthUnit, MeshFormat, SegmentFrame};
+use cuff_geometry::mesh::{self, Axis, LengthUnit, MeshFormat, ScanMesh, SegmentFrame};
 use cuff_geometry::shell_mesh::TriMesh;
 use cuff_strap::scene::scan::{load_scan, LoadedScan};
 use cuff_strap::scene::{
@@ -192,20 +192,15 @@ fn stl_of(
     rows_m: &[f64],
     case: &str,
 ) -> Result<Vec<u8>, VerifyError> {
-    let mesh = closed_mesh(limb, n_theta, rows_m);
+    stl_bytes(closed_mesh(limb, n_theta, rows_m), case)
+}
+
+/// A mesh as binary STL bytes (mm).
+fn stl_bytes(mesh: ScanMesh, case: &str) -> Result<Vec<u8>, VerifyError> {
     let vertices: Vec<[f64; 3]> = mesh.vertices.iter().map(|v| (*v).into()).collect();
     TriMesh::from_parts(vertices, mesh.triangles)
         .to_stl_bytes_mm()
         .map_err(|e| case_err(case, e))
-}
-
-/// Evenly spaced heights from `−overhang` to `length + overhang`, `count` of them (≥ 2).
-fn rows_over(length_m: f64, overhang_m: f64, count: usize) -> Vec<f64> {
-    let count = count.max(2);
-    let span = length_m + 2.0 * overhang_m;
-    (0..count)
-        .map(|j| -overhang_m + span * j as f64 / (count - 1) as f64)
-        .collect()
 }
 
 /// The scan scene of the analytic scene `raw` (file `name`): its limb meshed with chord error
@@ -215,14 +210,8 @@ fn rows_over(length_m: f64, overhang_m: f64, count: usize) -> Vec<f64> {
 pub fn analytic_scan(raw: &SceneFile, name: &str) -> Result<(SceneFile, Vec<u8>), VerifyError> {
     let scene = validate(raw, name).map_err(|e| case_err(name, e))?;
     let length = scene.limb.length_m();
-    let r_max = (0..=100)
-        .map(|k| scene.limb.section_at(length * k as f64 / 100.0))
-        .map(|s| s.a_m.max(s.b_m))
-        .fold(0.0, f64::max);
-    let n_theta = columns_for_chord(r_max, SCAN_CHORD_M);
-    let count = ((length + 2.0 * SCAN_OVERHANG_M) / SCAN_ROW_M) as usize + 1;
-    let rows = rows_over(length, SCAN_OVERHANG_M, count);
-    let stl = stl_of(&scene.limb, n_theta, &rows, name)?;
+    let mesh = scan_mesh(&scene.limb, SCAN_CHORD_M, SCAN_ROW_M, SCAN_OVERHANG_M);
+    let stl = stl_bytes(mesh, name)?;
     let mut out = raw.clone();
     out.limb = LimbFile::Scan {
         file: "limb.stl".into(),
@@ -479,20 +468,8 @@ pub fn scan_scene(
 mod tests {
     use super::*;
 
-    /// Rounding of sums of a few lengths of order 0.1 m (m).
-    const ROUNDING_M: f64 = 1e-15;
     /// How closely the loaded scan's crop lands on the analytic limb's ends (m).
     const CROP_M: f64 = 1e-9;
-
-    #[test]
-    fn rows_over_span_the_limb_and_its_overhang_evenly() {
-        let rows = rows_over(0.3, 0.02, 35);
-        assert_eq!(rows.len(), 35);
-        assert_eq!(rows[0], -0.02);
-        assert!((rows[34] - 0.32).abs() <= ROUNDING_M);
-        let steps: Vec<f64> = rows.windows(2).map(|w| w[1] - w[0]).collect();
-        assert!(steps.iter().all(|d| (d - 0.01).abs() <= ROUNDING_M));
-    }
 
     #[test]
     fn best_of_runs_at_least_once_at_most_repeats_and_stops_at_the_budget() {
