@@ -1,9 +1,11 @@
 //! The workspace's one-way layering, checked on every crate's `Cargo.toml`:
 //!
 //! ```text
-//! geometry  ←  foundation  ←  sensors, fit  ←  strap  ←  optimise  ←  verify  ←  cli
+//! geometry, tissue  ←  foundation  ←  sensors, fit  ←  strap  ←  optimise  ←  verify  ←  cli
 //! ```
 //!
+//! (`tissue` is the finite-element cross-section of the limb's soft tissue over its bones: it
+//! knows outlines and a material, nothing of cuffs, so it sits beside `geometry`.)
 //! (`fit` knows force–displacement points and the shared `SolveStatus`, nothing of limbs, cuffs
 //! or straps, so it sits under `strap`, whose pipeline calls it; `sensors` knows cell grids and
 //! sensel maps, and a scene's sensor placement is one of its types, so it sits under `strap`.) A crate may depend only on crates of a lower rank,
@@ -16,8 +18,9 @@
 use std::path::Path;
 
 /// Rank of each workspace crate in the layering (lower is further down).
-const RANKS: [(&str, usize); 8] = [
+const RANKS: [(&str, usize); 9] = [
     ("cuff-geometry", 0),
+    ("cuff-tissue", 0),
     ("cuff-foundation", 1),
     ("cuff-sensors", 2),
     ("cuff-fit", 2),
