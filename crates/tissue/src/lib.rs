@@ -1,2 +1,32 @@
 //! The soft tissue of a limb between its skin and its bones, as finite elements of the limb's
-//! cross-section (issue 14). Placeholder while the crate is written.
+//! cross-section, Fourier-transformed along the axis and condensed onto the skin (issue 14).
+//!
+//! A stretch of limb under a cuff is prismatic: its cross-section (skin outline, bone outlines)
+//! does not change along the axis `z`. A displacement `∝ cos kz` then separates into one 2-D
+//! problem per axial wavenumber `k`, three displacement amplitudes per node
+//! ([`element`]). The tissue is bonded to rigid bones (held fixed) and loaded by normal
+//! pressure on the skin; [`skin`] condenses each `K(k)⁻¹` onto the skin's nodes under the
+//! cuffs, the surface compliance the contact rung applies by FFT along the axis.
+//!
+//! * [`outline`]: closed curves (circle, ellipse, polar radii) for skin and bones.
+//! * [`mesh`]: the P2 triangle mesh between them (`spade`: constrained Delaunay, Ruppert).
+//! * [`element`]: the P2 element of one mode, mean dilatation against locking.
+//! * [`section`]: assembly and sparse Cholesky (`faer`) per wavenumber.
+//! * [`skin`]: hats on the skin, the condensed compliance `H(k)`, cells.
+//!
+//! SI throughout (m, Pa, N/m); this crate reads no files and prints nothing.
+
+#![warn(missing_docs)]
+
+pub(crate) mod element;
+pub mod error;
+pub mod mesh;
+pub mod outline;
+pub mod section;
+pub mod skin;
+
+pub use error::TissueError;
+pub use mesh::{Mesh, MeshSettings};
+pub use outline::Outline;
+pub use section::{Factorised, Material, TissueSection};
+pub use skin::{SkinCompliance, SkinHats};

@@ -1,0 +1,215 @@
+//! [`TissueSection`]: the meshed cross-section with its material, the stiffness of each axial
+//! wavenumber assembled and factorised (sparse Cholesky, `faer`), solved for nodal loads.
+//!
+//! # Equation
+//!
+//! For mode `k` (see [`crate::element`]) the free dofs (every node off the bones) satisfy
+//! `K(k) u = f`, `K = Σ_e K_e` (SPD: the bonded rigid bones remove every rigid motion), `f` the
+//! amplitudes of the nodal forces per unit length along the axis \[N/m\]; `u` \[m\] the
+//! amplitudes of `(u_x, u_y, u_z)`. The symbolic factorisation (AMD ordering) is shared by every
+//! `k`: the sparsity does not depend on it.
+
+use crate::element::{self, DOFS, EDOFS};
+use crate::error::{invalid, TissueError};
+use crate::mesh::{Mesh, MeshSettings};
+use crate::outline::Outline;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Llt, SymbolicLlt};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+/// The tissue's linear elastic constants.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Young's modulus `E` \[Pa\].
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio `ν` (up to 0.499: the element does not lock).
+    pub poisson: f64,
+}
+
+/// The largest Poisson's ratio accepted: beyond it `κ/μ` exceeds 10³ and the penalty swamps
+/// the deviatoric stiffness in double precision.
+pub const MAX_POISSON: f64 = 0.499;
+
+/// A meshed cross-section with its material (module docs).
+#[derive(Debug, Clone)]
+pub struct TissueSection {
+    mesh: Mesh,
+    material: Material,
+    /// Free-dof index of `(node, component)`, `None` on the bones.
+    dof: Vec<Option<usize>>,
+    n_free: usize,
+    symbolic: SymbolicLlt<usize>,
+}
+
+/// `K(k)` factorised.
+pub struct Factorised {
+    /// The axial wavenumber \[1/m\].
+    pub wavenumber_per_m: f64,
+    llt: Llt<usize, f64>,
+}
+
+fn check_material(m: &Material) -> Result<(), TissueError> {
+    if !(m.youngs_modulus_pa.is_finite() && m.youngs_modulus_pa > 0.0) {
+        return Err(invalid("tissue.youngs_modulus", m.youngs_modulus_pa, "positive and finite [Pa]"));
+    }
+    if !(m.poisson > -1.0 && m.poisson <= MAX_POISSON) {
+        return Err(invalid("tissue.poisson", m.poisson, "in (−1, 0.499]"));
+    }
+    Ok(())
+}
+
+impl TissueSection {
+    /// Mesh the tissue between `skin` and `bones` ([`Mesh::new`]) and prepare its stiffness.
+    pub fn new(
+        skin: &Outline,
+        bones: &[Outline],
+        material: Material,
+        settings: &MeshSettings,
+    ) -> Result<Self, TissueError> {
+        check_material(&material)?;
+        if bones.is_empty() {
+            return Err(TissueError::Geometry("a tissue section needs at least one bone (the tissue is bonded to it)".into()));
+        }
+        let mesh = Mesh::new(skin, bones, settings)?;
+        Self::from_mesh(mesh, material)
+    }
+
+    /// A section on a given mesh (its `fixed` nodes held).
+    pub fn from_mesh(mesh: Mesh, material: Material) -> Result<Self, TissueError> {
+        check_material(&material)?;
+        let mut dof = vec![None; mesh.nodes.len() * DOFS];
+        let mut n_free = 0;
+        for (n, &fixed) in mesh.fixed.iter().enumerate() {
+            if !fixed {
+                for c in 0..DOFS {
+                    dof[n * DOFS + c] = Some(n_free);
+                    n_free += 1;
+                }
+            }
+        }
+        if n_free == 0 {
+            return Err(TissueError::Mesh("every node is on a bone".into()));
+        }
+        let mut section = Self {
+            mesh,
+            material,
+            dof,
+            n_free,
+            symbolic: SymbolicLlt::try_new(
+                SparseColMat::<usize, f64>::try_new_from_triplets(1, 1, &[Triplet::new(0, 0, 1.0)])
+                    .map_err(|e| TissueError::Mesh(format!("{e:?}")))?
+                    .symbolic(),
+                Side::Lower,
+            )
+            .map_err(|e| TissueError::Mesh(format!("{e:?}")))?,
+        };
+        let k = section.assemble(1.0)?;
+        section.symbolic = SymbolicLlt::try_new(k.symbolic(), Side::Lower)
+            .map_err(|e| TissueError::Mesh(format!("{e:?}")))?;
+        Ok(section)
+    }
+
+    /// The mesh.
+    pub fn mesh(&self) -> &Mesh {
+        &self.mesh
+    }
+
+    /// The material.
+    pub fn material(&self) -> Material {
+        self.material
+    }
+
+    /// Free dofs (3 per node off the bones).
+    pub fn n_free(&self) -> usize {
+        self.n_free
+    }
+
+    /// The free-dof index of `(node, component)`.
+    pub fn dof(&self, node: usize, component: usize) -> Option<usize> {
+        self.dof[node * DOFS + component]
+    }
+
+    /// `K(k)`, lower triangle, free dofs.
+    fn assemble(&self, k: f64) -> Result<SparseColMat<usize, f64>, TissueError> {
+        let (mu, kappa) = element::moduli(self.material.youngs_modulus_pa, self.material.poisson);
+        let mut triplets = Vec::with_capacity(self.mesh.elements.len() * EDOFS * (EDOFS + 1) / 2);
+        for e in &self.mesh.elements {
+            let x = self.mesh.element_nodes(e);
+            let ke = element::stiffness(&x, k, mu, kappa);
+            let map: Vec<Option<usize>> =
+                (0..EDOFS).map(|d| self.dof[e[d / DOFS] * DOFS + d % DOFS]).collect();
+            for p in 0..EDOFS {
+                let Some(gp) = map[p] else { continue };
+                for q in 0..EDOFS {
+                    let Some(gq) = map[q] else { continue };
+                    if gp >= gq {
+                        triplets.push(Triplet::new(gp, gq, ke[p * EDOFS + q]));
+                    }
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(self.n_free, self.n_free, &triplets)
+            .map_err(|e| TissueError::Mesh(format!("{e:?}")))
+    }
+
+    /// `K(k)` assembled and factorised. `k ≥ 0` and finite.
+    pub fn factorise(&self, k: f64) -> Result<Factorised, TissueError> {
+        if !(k.is_finite() && k >= 0.0) {
+            return Err(invalid("wavenumber", k, "finite and ≥ 0 [1/m]"));
+        }
+        let m = self.assemble(k)?;
+        let llt = Llt::try_new_with_symbolic(self.symbolic.clone(), m.as_ref(), Side::Lower)
+            .map_err(|e| TissueError::Factorisation {
+                wavenumber_per_m: k,
+                reason: format!("{e:?}"),
+            })?;
+        Ok(Factorised {
+            wavenumber_per_m: k,
+            llt,
+        })
+    }
+
+    /// Nodal load amplitudes `[f_x, f_y, f_z]` per node \[N/m\] as a free-dof vector (loads on
+    /// the bones are taken by them).
+    pub fn load_vector(&self, nodal: &[[f64; 3]]) -> Vec<f64> {
+        let mut f = vec![0.0; self.n_free];
+        for (n, v) in nodal.iter().enumerate() {
+            for c in 0..DOFS {
+                if let Some(d) = self.dof[n * DOFS + c] {
+                    f[d] += v[c];
+                }
+            }
+        }
+        f
+    }
+
+    /// Nodal displacement amplitudes `[a, b, c]` \[m\] from a free-dof solution (0 on bones).
+    pub fn nodal(&self, u: &[f64]) -> Vec<[f64; 3]> {
+        (0..self.mesh.nodes.len())
+            .map(|n| {
+                let mut v = [0.0; 3];
+                for (c, x) in v.iter_mut().enumerate() {
+                    if let Some(d) = self.dof[n * DOFS + c] {
+                        *x = u[d];
+                    }
+                }
+                v
+            })
+            .collect()
+    }
+}
+
+impl Factorised {
+    /// Solve `K u = f` in place for each column of `rhs` (free dofs × columns).
+    pub fn solve_in_place(&self, rhs: &mut Mat<f64>) {
+        self.llt.solve_in_place(rhs.as_mut());
+    }
+
+    /// Solve `K u = f` for one load vector.
+    pub fn solve(&self, f: &[f64]) -> Vec<f64> {
+        let mut m = Mat::from_fn(f.len(), 1, |i, _| f[i]);
+        self.solve_in_place(&mut m);
+        (0..f.len()).map(|i| m[(i, 0)]).collect()
+    }
+}
