@@ -12,19 +12,22 @@
 //! * [`mesh`]: the P2 triangle mesh between them (`spade`: constrained Delaunay, Ruppert).
 //! * [`element`]: the P2 element of one mode, mean dilatation against locking.
 //! * [`section`]: assembly and sparse Cholesky (`faer`) per wavenumber.
-//! * [`skin`]: hats on the skin, the condensed compliance `H(k)`, cells.
+//! * [`skin`]: hats on the skin, the condensed compliance `H(k)`.
+//! * [`cells`]: `H(k)` moved onto a cuff's cell columns, interpolated in `k`.
 //!
 //! SI throughout (m, Pa, N/m); this crate reads no files and prints nothing.
 
 #![warn(missing_docs)]
 
 pub(crate) mod element;
+pub mod cells;
 pub mod error;
 pub mod mesh;
 pub mod outline;
 pub mod section;
 pub mod skin;
 
+pub use cells::{wavenumber_samples, CellCompliance, SkinCell};
 pub use error::TissueError;
 pub use mesh::{Mesh, MeshSettings};
 pub use outline::Outline;

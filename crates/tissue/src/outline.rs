@@ -106,14 +106,6 @@ impl Outline {
         (0..n).map(|i| self.point(i as f64 / n as f64)).collect()
     }
 
-    /// The smallest radius or semi-axis, or the smallest polar radius \[m\]: a scale for checks.
-    pub(crate) fn size_m(&self) -> f64 {
-        match self {
-            Outline::Circle { radius_m, .. } => *radius_m,
-            Outline::Ellipse { semi_axes_m, .. } => semi_axes_m[0].min(semi_axes_m[1]),
-            Outline::Polar { radii_m, .. } => radii_m.iter().cloned().fold(f64::INFINITY, f64::min),
-        }
-    }
 
     /// The values that make the outline a curve: positive finite sizes, finite centre,
     /// at least 8 polar radii.

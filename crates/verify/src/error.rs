@@ -48,4 +48,7 @@ pub enum VerifyError {
     /// The ladder refused the case.
     #[error(transparent)]
     Ladder(#[from] FoundationError),
+    /// The tissue cross-section could not be built.
+    #[error(transparent)]
+    Tissue(#[from] cuff_tissue::TissueError),
 }

@@ -32,6 +32,7 @@ pub mod elastic;
 pub mod indentation;
 pub mod nonlinear;
 pub mod pasternak;
+pub mod soft_tissue;
 pub(crate) mod special;
 pub mod winkler;
 

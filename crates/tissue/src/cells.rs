@@ -1,0 +1,164 @@
+//! The skin compliance moved onto a cuff's cells, and interpolated between the sampled axial
+//! wavenumbers.
+//!
+//! # Cells
+//!
+//! Each cell column `c` (one per arc position of a cuff grid) covers the skin's polar-angle
+//! interval `[θ_lo, θ_hi]`; its force acts along the cuff's normal, at angle `β_c` to the
+//! skin's, and its overlap is measured along that normal, so (module docs of [`crate::skin`])
+//!
+//! ```text
+//!     G_cd(k) = cos β_c cos β_d Σ_ij (t_ic/ℓ_c) H_ij(k) (t_jd/ℓ_d)       [m per N/m]
+//! ```
+//!
+//! (the tangential part of an oblique force is dropped: second order in `β`, and `β` is
+//! largest at a contact's edges, where the pressure vanishes).
+//!
+//! # Wavenumbers
+//!
+//! `H(k)` is smooth in `k`; it is sampled at `k_j` equally spaced in `s = ln(1 + k ℓ)` (`ℓ` a
+//! length of the section, its skin radius), and `G(k)` between samples is the cubic Lagrange
+//! interpolant in `s` through the four nearest samples.
+
+use crate::error::{invalid, TissueError};
+use crate::skin::{SkinCompliance, SkinHats};
+
+/// A cell column's place on the skin.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SkinCell {
+    /// Start of its polar-angle interval on the skin \[rad\] (same branch as the hats').
+    pub theta_lo_rad: f64,
+    /// End of the interval \[rad\], `> theta_lo_rad`.
+    pub theta_hi_rad: f64,
+    /// `cos β`, the cosine of the angle between the cuff's normal and the skin's.
+    pub cos_beta: f64,
+}
+
+/// `G(k)` on a cuff's cell columns at the sampled wavenumbers (module docs).
+#[derive(Debug, Clone)]
+pub struct CellCompliance {
+    /// The sampled wavenumbers \[1/m\].
+    pub wavenumbers_per_m: Vec<f64>,
+    /// The interpolation variable `s_j = ln(1 + k_j ℓ)`.
+    s: Vec<f64>,
+    /// `ℓ` \[m\].
+    length_m: f64,
+    /// Cell columns.
+    pub n: usize,
+    /// `G(k_j)` row-major `n × n` \[m per N/m\].
+    pub matrices: Vec<Vec<f64>>,
+}
+
+/// `n` wavenumbers from 0 to `k_max` equally spaced in `ln(1 + k ℓ)`.
+pub fn wavenumber_samples(length_m: f64, k_max_per_m: f64, n: usize) -> Vec<f64> {
+    let s_max = (1.0 + k_max_per_m * length_m).ln();
+    (0..n)
+        .map(|j| ((s_max * j as f64 / (n - 1).max(1) as f64).exp() - 1.0) / length_m)
+        .collect()
+}
+
+/// The fraction of `[a, b]` inside `[lo, hi]`.
+fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
+    ((b.min(hi) - a.max(lo)).max(0.0)) / (b - a)
+}
+
+impl SkinCompliance {
+    /// `G(k_j)` on `cells` (module docs); `hats` the section's [`SkinHats`], `length_m` the
+    /// interpolation length `ℓ`. Every cell must lie within the hats' span.
+    pub fn on_cells(
+        &self,
+        hats: &SkinHats,
+        cells: &[SkinCell],
+        length_m: f64,
+    ) -> Result<CellCompliance, TissueError> {
+        let m = self.hats.len();
+        // dual intervals of the hats used, by angle
+        let ang: Vec<f64> = self.hats.iter().map(|&h| hats.angles_rad[h]).collect();
+        let dual = |j: usize| -> (f64, f64) {
+            let lo = if j == 0 { ang[0] - 0.5 * (ang[1] - ang[0]) } else { 0.5 * (ang[j - 1] + ang[j]) };
+            let hi = if j + 1 == m { ang[m - 1] + 0.5 * (ang[m - 1] - ang[m - 2]) } else { 0.5 * (ang[j] + ang[j + 1]) };
+            (lo, hi)
+        };
+        let (span_lo, span_hi) = (dual(0).0, dual(m - 1).1);
+        let mut t = vec![vec![0.0; m]; cells.len()]; // t[c][j] / ℓ_c
+        for (c, cell) in cells.iter().enumerate() {
+            if !(cell.theta_lo_rad >= span_lo && cell.theta_hi_rad <= span_hi && cell.theta_hi_rad > cell.theta_lo_rad) {
+                return Err(invalid("cell angle", cell.theta_lo_rad, &format!("within the skin hats' span [{span_lo}, {span_hi}] rad")));
+            }
+            let mut ell = 0.0;
+            for j in 0..m {
+                let (lo, hi) = dual(j);
+                let f = covered(lo, hi, cell.theta_lo_rad, cell.theta_hi_rad);
+                t[c][j] = f;
+                ell += f * hats.weights_m[self.hats[j]];
+            }
+            for v in t[c].iter_mut() {
+                *v *= cell.cos_beta / ell;
+            }
+        }
+        let n = cells.len();
+        let matrices = self
+            .matrices
+            .iter()
+            .map(|h| {
+                // G = T H Tᵀ with T sparse in j (a cell meets a few hats)
+                let rows: Vec<Vec<(usize, f64)>> = t
+                    .iter()
+                    .map(|r| r.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(j, v)| (j, *v)).collect())
+                    .collect();
+                let mut g = vec![0.0; n * n];
+                for c in 0..n {
+                    for d in 0..=c {
+                        let mut s = 0.0;
+                        for &(i, ti) in &rows[c] {
+                            for &(j, tj) in &rows[d] {
+                                s += ti * h[i * m + j] * tj;
+                            }
+                        }
+                        g[c * n + d] = s;
+                        g[d * n + c] = s;
+                    }
+                }
+                g
+            })
+            .collect();
+        Ok(CellCompliance {
+            wavenumbers_per_m: self.wavenumbers_per_m.clone(),
+            s: self.wavenumbers_per_m.iter().map(|k| (1.0 + k * length_m).ln()).collect(),
+            length_m,
+            n,
+            matrices,
+        })
+    }
+}
+
+impl CellCompliance {
+    /// `G(k)` by cubic Lagrange interpolation in `s` (module docs) into `out` (`n × n`);
+    /// `k` beyond the last sample takes the last sample's matrix.
+    pub fn at(&self, k: f64, out: &mut [f64]) {
+        let s = (1.0 + k.abs() * self.length_m).ln();
+        let ns = self.s.len();
+        if ns == 1 || s >= self.s[ns - 1] {
+            out.copy_from_slice(&self.matrices[ns - 1]);
+            return;
+        }
+        let i = self.s.partition_point(|&x| x <= s).saturating_sub(1).min(ns - 2);
+        let lo = i.saturating_sub(1).min(ns.saturating_sub(4));
+        let idx: Vec<usize> = (lo..(lo + 4).min(ns)).collect();
+        let w: Vec<f64> = idx
+            .iter()
+            .map(|&a| {
+                idx.iter()
+                    .filter(|&&b| b != a)
+                    .map(|&b| (s - self.s[b]) / (self.s[a] - self.s[b]))
+                    .product()
+            })
+            .collect();
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (&a, &wa) in idx.iter().zip(&w) {
+            for (o, g) in out.iter_mut().zip(&self.matrices[a]) {
+                *o += wa * g;
+            }
+        }
+    }
+}

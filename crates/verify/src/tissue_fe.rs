@@ -1,0 +1,277 @@
+//! The soft-tissue rung against the plane-strain finite-element reference of tissue over an
+//! eccentric bone (`reference/fe_tissue.json`), set up as the FE is.
+//!
+//! # The case
+//!
+//! Skin: circle `R_l` at the origin; bone: rigid circle `r_b` at `(x_b, 0)`, the tissue
+//! bonded to it; a rigid concave cuff of radius `R_c` and wrap `W` centred on direction `φ`,
+//! its centre `c(u) = (R_l − R_c − u)(cos φ, sin φ)`: `u` is the travel toward the limb's
+//! centre from first contact. Cell `i` of the cuff at angle `a_i` from `c` sees the skin at
+//! distance `d_i = −c·e + √((c·e)² − |c|² + R_l²)` along `e = (cos a_i, sin a_i)`, so its
+//! rigid overlap is `δ_i = d_i − R_c`. Force control: `u` is found so that the contact force
+//! along the cuff's axis, `F' = Σ p_i w_i cos(a_i − φ)`, equals the load (a safeguarded
+//! secant on the monotone `F'(u)`).
+//!
+//! The answers compared: the travel `u`, the peak pressure, and the contact half-angle `ψ`
+//! (midway between the last loaded and the first unloaded cell, measured at the cuff's centre
+//! from its axis).
+
+use crate::error::VerifyError;
+use cuff_foundation::ladder::soft_tissue::plane_strain;
+use cuff_foundation::{Fidelity, FoundationError};
+use cuff_tissue::{CellCompliance, Material, MeshSettings, Outline, SkinCell, TissueSection};
+use serde::Deserialize;
+
+/// The reference file, embedded.
+pub const FE_TISSUE_JSON: &str = include_str!("../reference/fe_tissue.json");
+
+/// Geometry of the case \[mm, deg\].
+#[derive(Debug, Clone, Deserialize)]
+#[allow(non_snake_case)]
+pub struct TissueGeometry {
+    /// Skin radius \[mm\].
+    pub R_l: f64,
+    /// Bone radius \[mm\].
+    pub r_b: f64,
+    /// Bone centre's x \[mm\].
+    pub x_b: f64,
+    /// Cuff radius \[mm\].
+    pub R_c: f64,
+    /// Cuff wrap \[deg\].
+    pub W_deg: f64,
+    /// Direction the cuff faces \[deg\].
+    pub phi_deg: f64,
+}
+
+/// The tissue.
+#[derive(Debug, Clone, Deserialize)]
+#[allow(non_snake_case)]
+pub struct TissueMaterialFile {
+    /// `E` \[kPa\].
+    pub E_kpa: f64,
+    /// `ν`.
+    pub nu: f64,
+}
+
+/// The converged FE answers.
+#[derive(Debug, Clone, Deserialize)]
+pub struct TissueFeResult {
+    /// Travel \[mm\].
+    pub travel_u_mm: f64,
+    /// Peak pressure \[kPa\].
+    pub p_max_kpa: f64,
+    /// Contact half-angle at the cuff's centre \[deg\].
+    pub contact_half_angle_deg: f64,
+}
+
+/// One FE case of `fe_tissue.json`.
+#[derive(Debug, Clone, Deserialize)]
+#[allow(non_snake_case)]
+pub struct TissueFeCase {
+    /// The case's name.
+    pub case: String,
+    /// Geometry.
+    pub geometry_mm: TissueGeometry,
+    /// Material.
+    pub material: TissueMaterialFile,
+    /// Load along the cuff's axis \[N/m\].
+    pub load_n_per_m: f64,
+    /// The FE answers.
+    pub result: TissueFeResult,
+    /// `(ψ deg, α deg, p kPa)` along the contact.
+    pub profile_psi_deg_alpha_deg_p_kpa: Vec<[f64; 3]>,
+}
+
+/// The built-in case.
+pub fn builtin_tissue_case() -> Result<TissueFeCase, VerifyError> {
+    serde_json::from_str(FE_TISSUE_JSON).map_err(|e| VerifyError::Reference {
+        source_name: "fe_tissue.json".into(),
+        reason: e.to_string(),
+    })
+}
+
+/// The model's answer to a case.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TissueAnswer {
+    /// Travel \[mm\].
+    pub travel_mm: f64,
+    /// Peak pressure \[kPa\].
+    pub p_max_kpa: f64,
+    /// Contact half-angle \[deg\].
+    pub half_angle_deg: f64,
+    /// `(ψ deg, p kPa)` per cell.
+    pub profile: Vec<(f64, f64)>,
+    /// Contact force found along the axis \[N/m\].
+    pub force_n_per_m: f64,
+    /// Mesh nodes of the cross-section.
+    pub mesh_nodes: usize,
+}
+
+/// Most secant steps of the force loop.
+const FORCE_STEPS: usize = 80;
+/// Relative force tolerance of the loop.
+const FORCE_TOLERANCE: f64 = 1e-7;
+
+/// The cuff's cells: angles `a_i` from its centre, width `w` along its arc.
+struct CuffCells {
+    angles: Vec<f64>,
+    width_m: f64,
+}
+
+fn cuff_cells(g: &TissueGeometry, fidelity: Fidelity) -> CuffCells {
+    let (r_c, wrap) = (g.R_c * 1e-3, g.W_deg.to_radians());
+    let n = ((r_c * wrap) / fidelity.cuff_cell_size_m().0).ceil() as usize;
+    let phi = g.phi_deg.to_radians();
+    let da = wrap / n as f64;
+    CuffCells {
+        angles: (0..n).map(|i| phi - 0.5 * wrap + (i as f64 + 0.5) * da).collect(),
+        width_m: r_c * da,
+    }
+}
+
+/// The skin point seen by each cell at travel `u` \[m\]: overlap, polar angle, cos β.
+fn cell_geometry(g: &TissueGeometry, cells: &CuffCells, u: f64) -> Vec<(f64, f64, f64)> {
+    let (r_l, r_c, phi) = (g.R_l * 1e-3, g.R_c * 1e-3, g.phi_deg.to_radians());
+    let c = [(r_l - r_c - u) * phi.cos(), (r_l - r_c - u) * phi.sin()];
+    cells
+        .angles
+        .iter()
+        .map(|&a| {
+            let e = [a.cos(), a.sin()];
+            let ce = c[0] * e[0] + c[1] * e[1];
+            let d = -ce + (ce * ce - (c[0] * c[0] + c[1] * c[1]) + r_l * r_l).sqrt();
+            let x = [c[0] + d * e[0], c[1] + d * e[1]];
+            let r = (x[0] * x[0] + x[1] * x[1]).sqrt();
+            (d - r_c, x[1].atan2(x[0]), (e[0] * x[0] + e[1] * x[1]) / r)
+        })
+        .collect()
+}
+
+/// The cross-section's mesh at a fidelity: skin spacing, bone spacing, interior edge \[m\].
+pub fn tissue_mesh(fidelity: Fidelity) -> MeshSettings {
+    cuff_foundation::ladder::soft_tissue::mesh_settings(fidelity)
+}
+
+/// The hats whose angles lie within `margin` of the cells' skin span.
+fn hats_under(hats: &cuff_tissue::SkinHats, lo: f64, hi: f64) -> Vec<usize> {
+    let tau = std::f64::consts::TAU;
+    let first = hats.angles_rad[0];
+    // bring the span onto the hats' branch
+    let shift = ((first - lo) / tau).ceil() * tau;
+    let (lo, hi) = (lo + shift - tau, hi + shift - tau);
+    let mut v: Vec<usize> = (0..hats.angles_rad.len())
+        .filter(|&j| {
+            let a = hats.angles_rad[j];
+            (a >= lo && a <= hi) || (a - tau >= lo && a - tau <= hi) || (a + tau >= lo && a + tau <= hi)
+        })
+        .collect();
+    v.sort_unstable();
+    v
+}
+
+/// Solve `case` with the soft-tissue rung in plane strain at `fidelity` (module docs).
+pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<TissueAnswer, VerifyError> {
+    let g = &case.geometry_mm;
+    let skin = Outline::Circle { centre_m: [0.0, 0.0], radius_m: g.R_l * 1e-3 };
+    let bone = Outline::Circle { centre_m: [g.x_b * 1e-3, 0.0], radius_m: g.r_b * 1e-3 };
+    let material = Material { youngs_modulus_pa: case.material.E_kpa * 1e3, poisson: case.material.nu };
+    let section = TissueSection::new(&skin, &[bone], material, &tissue_mesh(fidelity))?;
+    let hats = section.skin_hats();
+    let cells = cuff_cells(g, fidelity);
+    // the hats under the wrap, with a margin for the cells' skin points moving with the travel
+    let phi = g.phi_deg.to_radians();
+    let half = 0.5 * g.W_deg.to_radians() + 0.35;
+    let chosen = hats_under(&hats, phi - half, phi + half);
+    let compliance = section.skin_compliance(&chosen, &[0.0])?;
+    let span = (hats.angles_rad[chosen[0]], hats.angles_rad[chosen[chosen.len() - 1]]);
+    let tissue_at = |u: f64| -> Result<(CellCompliance, Vec<f64>), VerifyError> {
+        let geo = cell_geometry(g, &cells, u);
+        let mut theta: Vec<f64> = geo.iter().map(|x| x.1).collect();
+        // onto the hats' branch, increasing
+        for t in theta.iter_mut() {
+            while *t < span.0 {
+                *t += std::f64::consts::TAU;
+            }
+            while *t > span.1 {
+                *t -= std::f64::consts::TAU;
+            }
+        }
+        let n = theta.len();
+        let skin_cells: Vec<SkinCell> = (0..n)
+            .map(|i| {
+                let lo = if i == 0 { theta[0] - 0.5 * (theta[1] - theta[0]) } else { 0.5 * (theta[i - 1] + theta[i]) };
+                let hi = if i + 1 == n { theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2]) } else { 0.5 * (theta[i] + theta[i + 1]) };
+                SkinCell { theta_lo_rad: lo, theta_hi_rad: hi, cos_beta: geo[i].2 }
+            })
+            .collect();
+        let cc = compliance.on_cells(&hats, &skin_cells, g.R_l * 1e-3)?;
+        Ok((cc, geo.iter().map(|x| x.0).collect()))
+    };
+    let widths = vec![cells.width_m; cells.angles.len()];
+    let axial: Vec<f64> = cells.angles.iter().map(|a| (a - phi).cos()).collect();
+    let force_at = |u: f64| -> Result<(f64, Vec<f64>), VerifyError> {
+        let (cc, overlap) = tissue_at(u)?;
+        let sol = plane_strain::solve(&cc, &widths, f64::INFINITY, &overlap, (1e-10, 20_000))?;
+        if !sol.status.is_converged() && sol.status != cuff_foundation::SolveStatus::NoContact {
+            return Err(FoundationError::Unsupported { model: "SoftTissue".into(), reason: format!("plane-strain contact ended {:?}, residual {:.2e}", sol.status, sol.residual) }.into());
+        }
+        let f = sol.pressures_pa.iter().zip(&widths).zip(&axial).map(|((p, w), c)| p * w * c).sum();
+        Ok((f, sol.pressures_pa))
+    };
+    let target = case.load_n_per_m;
+    // bracket: F(0) = 0, grow u until F ≥ target
+    let (mut lo, mut hi) = (0.0, 1e-3);
+    let mut f_hi = force_at(hi)?.0;
+    let mut grow = 0;
+    while f_hi < target {
+        lo = hi;
+        hi *= 2.0;
+        f_hi = force_at(hi)?.0;
+        grow += 1;
+        if grow > 20 {
+            return Err(VerifyError::Case { case: case.case.clone(), reason: "no travel below 1 m carries the load".into() });
+        }
+    }
+    let mut f_lo = if lo == 0.0 { 0.0 } else { force_at(lo)?.0 };
+    let mut best = (hi, f_hi);
+    for _ in 0..FORCE_STEPS {
+        // secant inside the bracket, bisection when it strays
+        let mut u = lo + (target - f_lo) * (hi - lo) / (f_hi - f_lo);
+        if !(u > lo && u < hi) {
+            u = 0.5 * (lo + hi);
+        }
+        let f = force_at(u)?.0;
+        best = (u, f);
+        if ((f - target) / target).abs() < FORCE_TOLERANCE {
+            break;
+        }
+        if f < target {
+            lo = u;
+            f_lo = f;
+        } else {
+            hi = u;
+            f_hi = f;
+        }
+    }
+    let (u, f) = best;
+    let p = force_at(u)?.1;
+    let psi: Vec<f64> = cells.angles.iter().map(|a| (a - phi).to_degrees()).collect();
+    let p_max = p.iter().cloned().fold(0.0, f64::max);
+    // half-angle: on the side of larger ψ, midway between the last loaded and first unloaded cell
+    let mut half_angle = psi[psi.len() - 1];
+    let centre = p.iter().enumerate().fold(0, |b, (i, &x)| if x > p[b] { i } else { b });
+    for i in centre..p.len() - 1 {
+        if p[i] > 0.0 && p[i + 1] <= 0.0 {
+            half_angle = 0.5 * (psi[i] + psi[i + 1]);
+            break;
+        }
+    }
+    Ok(TissueAnswer {
+        travel_mm: u * 1e3,
+        p_max_kpa: p_max * 1e-3,
+        half_angle_deg: half_angle,
+        profile: psi.into_iter().zip(p.iter().map(|x| x * 1e-3)).collect(),
+        force_n_per_m: f,
+        mesh_nodes: section.mesh().nodes.len(),
+    })
+}
