@@ -377,8 +377,10 @@ fn high_modes_tend_to_the_half_space() {
     }
 }
 
-/// kb values for the axisymmetric checks
-const WAVENUMBERS_KB: [f64; 6] = [1e-2, 0.1, 1.0, 3.0, 10.0, 100.0];
+/// kb values for the axisymmetric checks. (At kb = 1e3 the boundary residual of σ_rr reaches
+/// 1.6e-12 at ν = 0.499: forming λ tr + 2μU' from terms of size (λ/μ)·kb·p0 rounds at
+/// eps·499·kb; the solution is fine, see short_axial_waves_tend_to_the_half_space.)
+const WAVENUMBERS_KB: [f64; 7] = [1e-6, 1e-2, 0.1, 1.0, 3.0, 10.0, 100.0];
 
 fn axial_cases() -> impl Iterator<Item = (f64, f64, f64, f64)> {
     GEOMETRIES.into_iter().flat_map(|(a, b)| {
