@@ -298,8 +298,9 @@ pub struct AnnulusMode {
 /// Solves mode `n` of the bonded annulus `a_m ≤ r ≤ b_m` [m] of Young's modulus `e_pa` [Pa] and
 /// Poisson's ratio `nu` (plane strain) under the pressure `p0_pa·cos nθ` [Pa] at `r = b_m`.
 ///
-/// Checked for n = 0…6 (and boundary conditions to 1e-12 up to n = 1000) with ν from −0.5 to
-/// 0.4999.
+/// Checked (tests/closed_form_selfcheck.rs) for n = 0, 1, 2, 3, 6 at ν = 0.3…0.499; n = 0 also
+/// at ν = −0.5, 0, 0.4999; n = 2, 3 where κ = n + 1; n = 50, 200 against the half-space. (A
+/// one-off run found the boundary residuals below 1e-12 up to n = 1000.)
 pub fn annulus_mode(a_m: f64, b_m: f64, e_pa: f64, nu: f64, n: u32, p0_pa: f64) -> AnnulusMode {
     assert!(0.0 < a_m && a_m < b_m, "need 0 < a < b");
     let lame = Lame::new(e_pa, nu);
@@ -446,8 +447,9 @@ enum AxialBody {
 /// `nu`) as a 3-D axisymmetric body under the pressure `p0_pa·cos(k z)` [Pa] at `r = b_m`, axial
 /// wavenumber `k_per_m` ≥ 0 [1/m]; `u_z` is `W(r) sin kz` and `σ_rz(b) = 0`.
 ///
-/// Checked for `kb` from 1e-8 to 1e5 (boundary residuals ≤ 1e-12 up to kb = 100; above, the
-/// stresses round at ~eps·(λ/μ)·kb, 1.6e-12 at kb = 1e3 and ν = 0.499). At `k = 0` it is the
+/// Checked for `kb` from 1e-6 to 1e3 (boundary residuals ≤ 1e-12 up to kb = 100; above, the
+/// stresses round at ~eps·(λ/μ)·kb, 1.6e-12 at kb = 1e3 and ν = 0.499; a one-off run found
+/// kb = 1e-8 exact to rounding and kb = 1e5 at 1e-11). At `k = 0` it is the
 /// plane-strain Lamé mode, which small `k` approaches as `c (kb)²/(1 − 2ν)` (module docs, §2).
 pub fn annulus_axial_mode(
     a_m: f64,
