@@ -75,15 +75,30 @@ impl SkinCompliance {
         // dual intervals of the hats used, by angle
         let ang: Vec<f64> = self.hats.iter().map(|&h| hats.angles_rad[h]).collect();
         let dual = |j: usize| -> (f64, f64) {
-            let lo = if j == 0 { ang[0] - 0.5 * (ang[1] - ang[0]) } else { 0.5 * (ang[j - 1] + ang[j]) };
-            let hi = if j + 1 == m { ang[m - 1] + 0.5 * (ang[m - 1] - ang[m - 2]) } else { 0.5 * (ang[j] + ang[j + 1]) };
+            let lo = if j == 0 {
+                ang[0] - 0.5 * (ang[1] - ang[0])
+            } else {
+                0.5 * (ang[j - 1] + ang[j])
+            };
+            let hi = if j + 1 == m {
+                ang[m - 1] + 0.5 * (ang[m - 1] - ang[m - 2])
+            } else {
+                0.5 * (ang[j] + ang[j + 1])
+            };
             (lo, hi)
         };
         let (span_lo, span_hi) = (dual(0).0, dual(m - 1).1);
         let mut t = vec![vec![0.0; m]; cells.len()]; // t[c][j] / ℓ_c
         for (c, cell) in cells.iter().enumerate() {
-            if !(cell.theta_lo_rad >= span_lo && cell.theta_hi_rad <= span_hi && cell.theta_hi_rad > cell.theta_lo_rad) {
-                return Err(invalid("cell angle", cell.theta_lo_rad, &format!("within the skin hats' span [{span_lo}, {span_hi}] rad")));
+            if !(cell.theta_lo_rad >= span_lo
+                && cell.theta_hi_rad <= span_hi
+                && cell.theta_hi_rad > cell.theta_lo_rad)
+            {
+                return Err(invalid(
+                    "cell angle",
+                    cell.theta_lo_rad,
+                    &format!("within the skin hats' span [{span_lo}, {span_hi}] rad"),
+                ));
             }
             let mut ell = 0.0;
             for j in 0..m {
@@ -104,7 +119,13 @@ impl SkinCompliance {
                 // G = T H Tᵀ with T sparse in j (a cell meets a few hats)
                 let rows: Vec<Vec<(usize, f64)>> = t
                     .iter()
-                    .map(|r| r.iter().enumerate().filter(|(_, v)| **v != 0.0).map(|(j, v)| (j, *v)).collect())
+                    .map(|r| {
+                        r.iter()
+                            .enumerate()
+                            .filter(|(_, v)| **v != 0.0)
+                            .map(|(j, v)| (j, *v))
+                            .collect()
+                    })
                     .collect();
                 let mut g = vec![0.0; n * n];
                 for c in 0..n {
@@ -124,7 +145,11 @@ impl SkinCompliance {
             .collect();
         Ok(CellCompliance {
             wavenumbers_per_m: self.wavenumbers_per_m.clone(),
-            s: self.wavenumbers_per_m.iter().map(|k| (1.0 + k * length_m).ln()).collect(),
+            s: self
+                .wavenumbers_per_m
+                .iter()
+                .map(|k| (1.0 + k * length_m).ln())
+                .collect(),
             length_m,
             n,
             matrices,
@@ -142,7 +167,11 @@ impl CellCompliance {
             out.copy_from_slice(&self.matrices[ns - 1]);
             return;
         }
-        let i = self.s.partition_point(|&x| x <= s).saturating_sub(1).min(ns - 2);
+        let i = self
+            .s
+            .partition_point(|&x| x <= s)
+            .saturating_sub(1)
+            .min(ns - 2);
         let lo = i.saturating_sub(1).min(ns.saturating_sub(4));
         let idx: Vec<usize> = (lo..(lo + 4).min(ns)).collect();
         let w: Vec<f64> = idx

@@ -150,8 +150,7 @@ pub(crate) fn stiffness(x: &[[f64; 2]; 6], k: f64, mu: f64, kappa: f64) -> Vec<f
             for q in 0..EDOFS {
                 let normal: f64 = (0..3).map(|s| b[s][p] * b[s][q]).sum();
                 let shear: f64 = (3..6).map(|s| b[s][p] * b[s][q]).sum();
-                ke[p * EDOFS + q] +=
-                    wd * (2.0 * mu * (normal - tr[p] * tr[q] / 3.0) + mu * shear);
+                ke[p * EDOFS + q] += wd * (2.0 * mu * (normal - tr[p] * tr[q] / 3.0) + mu * shear);
             }
         }
     }
@@ -169,7 +168,14 @@ mod tests {
 
     fn straight(x: [[f64; 2]; 3]) -> [[f64; 2]; 6] {
         let mid = |a: [f64; 2], b: [f64; 2]| [(a[0] + b[0]) / 2.0, (a[1] + b[1]) / 2.0];
-        [x[0], x[1], x[2], mid(x[0], x[1]), mid(x[1], x[2]), mid(x[2], x[0])]
+        [
+            x[0],
+            x[1],
+            x[2],
+            mid(x[0], x[1]),
+            mid(x[1], x[2]),
+            mid(x[2], x[0]),
+        ]
     }
 
     #[test]
@@ -199,7 +205,11 @@ mod tests {
         let ke = stiffness(&x, 0.0, mu, kappa);
         let energy = |u: &[f64]| -> f64 {
             (0..EDOFS)
-                .map(|p| (0..EDOFS).map(|q| u[p] * ke[p * EDOFS + q] * u[q]).sum::<f64>())
+                .map(|p| {
+                    (0..EDOFS)
+                        .map(|q| u[p] * ke[p * EDOFS + q] * u[q])
+                        .sum::<f64>()
+                })
                 .sum::<f64>()
                 * 0.5
         };

@@ -19,8 +19,8 @@
 
 #![warn(missing_docs)]
 
-pub(crate) mod element;
 pub mod cells;
+pub(crate) mod element;
 pub mod error;
 pub mod mesh;
 pub mod outline;

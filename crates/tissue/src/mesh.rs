@@ -84,7 +84,11 @@ fn check_settings(s: &MeshSettings) -> Result<(), TissueError> {
         }
     }
     if !(s.min_angle_deg > 0.0 && s.min_angle_deg <= 30.0) {
-        return Err(invalid("min_angle_deg", s.min_angle_deg, "in (0, 30] degrees"));
+        return Err(invalid(
+            "min_angle_deg",
+            s.min_angle_deg,
+            "in (0, 30] degrees",
+        ));
     }
     Ok(())
 }
@@ -118,18 +122,24 @@ fn min_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
 /// spacings (so that elements fit between them).
 fn check_outlines(skin: &Outline, bones: &[Outline], s: &MeshSettings) -> Result<(), TissueError> {
     if !skin.is_well_formed() {
-        return Err(TissueError::Geometry("the skin outline has a non-positive or non-finite size".into()));
+        return Err(TissueError::Geometry(
+            "the skin outline has a non-positive or non-finite size".into(),
+        ));
     }
     let skin_poly = skin.polygon(CHECK_POINTS);
     let clearance = s.skin_spacing_m.max(s.bone_spacing_m);
     let mut polys: Vec<Vec<[f64; 2]>> = Vec::new();
     for (i, b) in bones.iter().enumerate() {
         if !b.is_well_formed() {
-            return Err(TissueError::Geometry(format!("bone {i}: non-positive or non-finite size")));
+            return Err(TissueError::Geometry(format!(
+                "bone {i}: non-positive or non-finite size"
+            )));
         }
         let poly = b.polygon(CHECK_POINTS);
         if poly.iter().any(|p| !point_in_polygon(*p, &skin_poly)) {
-            return Err(TissueError::Geometry(format!("bone {i} reaches outside the skin")));
+            return Err(TissueError::Geometry(format!(
+                "bone {i} reaches outside the skin"
+            )));
         }
         let d = min_distance(&poly, &skin_poly);
         if d < clearance {
@@ -187,11 +197,18 @@ impl Mesh {
     /// Mesh the tissue between `skin` and `bones` (module docs). Refuses settings outside their
     /// ranges, a bone that leaves the skin or comes closer to it (or to another bone) than the
     /// spacings, and a refinement that does not finish.
-    pub fn new(skin: &Outline, bones: &[Outline], settings: &MeshSettings) -> Result<Mesh, TissueError> {
+    pub fn new(
+        skin: &Outline,
+        bones: &[Outline],
+        settings: &MeshSettings,
+    ) -> Result<Mesh, TissueError> {
         check_settings(settings)?;
         check_outlines(skin, bones, settings)?;
         let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
-        let mut outlines = vec![(skin, insert_outline(&mut cdt, skin, settings.skin_spacing_m)?)];
+        let mut outlines = vec![(
+            skin,
+            insert_outline(&mut cdt, skin, settings.skin_spacing_m)?,
+        )];
         for b in bones {
             outlines.push((b, insert_outline(&mut cdt, b, settings.bone_spacing_m)?));
         }
@@ -294,7 +311,9 @@ fn assemble_p2(
             .filter_map(|i| {
                 let (a, b) = (h[i], h[(i + 1) % n]);
                 let key = (a.min(b), a.max(b));
-                let element = edge_owner.get(&(a, b)).or_else(|| edge_owner.get(&(b, a)))?;
+                let element = edge_owner
+                    .get(&(a, b))
+                    .or_else(|| edge_owner.get(&(b, a)))?;
                 Some(BoundaryEdge {
                     nodes: [renumber[&a], mids[&key], renumber[&b]],
                     element: *element,
@@ -330,7 +349,11 @@ fn midside(
         let (outline, s) = &outlines[oa];
         let n = s.params.len();
         if oa == ob && ((ia + 1) % n == ib || (ib + 1) % n == ia) {
-            let (i, j) = if (ia + 1) % n == ib { (ia, ib) } else { (ib, ia) };
+            let (i, j) = if (ia + 1) % n == ib {
+                (ia, ib)
+            } else {
+                (ib, ia)
+            };
             let (ti, mut tj) = (s.params[i], s.params[j]);
             if tj <= ti {
                 tj += 1.0;

@@ -106,7 +106,6 @@ impl Outline {
         (0..n).map(|i| self.point(i as f64 / n as f64)).collect()
     }
 
-
     /// The values that make the outline a curve: positive finite sizes, finite centre,
     /// at least 8 polar radii.
     pub(crate) fn is_well_formed(&self) -> bool {
@@ -162,7 +161,9 @@ mod tests {
                 ((a[0] - b[0]).powi(2) + (a[1] - b[1]).powi(2)).sqrt()
             })
             .collect();
-        let (lo, hi) = d.iter().fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
+        let (lo, hi) = d
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(l, h), &x| (l.min(x), h.max(x)));
         assert!(hi / lo - 1.0 < 1e-3, "{lo} {hi}");
     }
 

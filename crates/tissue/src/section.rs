@@ -51,7 +51,11 @@ pub struct Factorised {
 
 fn check_material(m: &Material) -> Result<(), TissueError> {
     if !(m.youngs_modulus_pa.is_finite() && m.youngs_modulus_pa > 0.0) {
-        return Err(invalid("tissue.youngs_modulus", m.youngs_modulus_pa, "positive and finite [Pa]"));
+        return Err(invalid(
+            "tissue.youngs_modulus",
+            m.youngs_modulus_pa,
+            "positive and finite [Pa]",
+        ));
     }
     if !(m.poisson > -1.0 && m.poisson <= MAX_POISSON) {
         return Err(invalid("tissue.poisson", m.poisson, "in (−1, 0.499]"));
@@ -69,7 +73,9 @@ impl TissueSection {
     ) -> Result<Self, TissueError> {
         check_material(&material)?;
         if bones.is_empty() {
-            return Err(TissueError::Geometry("a tissue section needs at least one bone (the tissue is bonded to it)".into()));
+            return Err(TissueError::Geometry(
+                "a tissue section needs at least one bone (the tissue is bonded to it)".into(),
+            ));
         }
         let mesh = Mesh::new(skin, bones, settings)?;
         Self::from_mesh(mesh, material)
@@ -137,8 +143,9 @@ impl TissueSection {
         for e in &self.mesh.elements {
             let x = self.mesh.element_nodes(e);
             let ke = element::stiffness(&x, k, mu, kappa);
-            let map: Vec<Option<usize>> =
-                (0..EDOFS).map(|d| self.dof[e[d / DOFS] * DOFS + d % DOFS]).collect();
+            let map: Vec<Option<usize>> = (0..EDOFS)
+                .map(|d| self.dof[e[d / DOFS] * DOFS + d % DOFS])
+                .collect();
             for p in 0..EDOFS {
                 let Some(gp) = map[p] else { continue };
                 for q in 0..EDOFS {

@@ -131,6 +131,12 @@ impl TissueSection {
 
     /// The free-dof load vector of hat `j` (a unit inward traction shaped `φ_j`).
     pub fn hat_load(&self, j: usize) -> Vec<f64> {
+        self.hat_load_along(j, None)
+    }
+
+    /// The free-dof load vector of hat `j`: a unit traction shaped `φ_j` along the unit
+    /// vector `direction` (in the section's plane), or along the inward normal when `None`.
+    pub fn hat_load_along(&self, j: usize, direction: Option<[f64; 2]>) -> Vec<f64> {
         let mesh = self.mesh();
         let n_e = mesh.skin.len();
         let mut nodal = vec![[0.0; 3]; 0];
@@ -157,7 +163,14 @@ impl TissueSection {
                     let scale = 0.5 * w * hat;
                     for (a, &na) in n.iter().enumerate() {
                         let node = edge.nodes[a];
-                        for (c, v) in [(0, -t[1]), (1, t[0])] {
+                        let along = match direction {
+                            None => [-t[1], t[0]],
+                            Some(d) => {
+                                let len = (t[0] * t[0] + t[1] * t[1]).sqrt();
+                                [d[0] * len, d[1] * len]
+                            }
+                        };
+                        for (c, v) in [(0, along[0]), (1, along[1])] {
                             if let Some(d) = self.dof(node, c) {
                                 f[d] += scale * na * v;
                             }
@@ -178,11 +191,46 @@ impl TissueSection {
         hats: &[usize],
         wavenumbers_per_m: &[f64],
     ) -> Result<SkinCompliance, TissueError> {
-        let n_hats = 2 * self.mesh().skin.len();
-        if hats.is_empty() || hats.iter().any(|&h| h >= n_hats) || hats.windows(2).any(|w| w[0] >= w[1]) {
-            return Err(invalid("hats", hats.len() as f64, &format!("increasing indices below {n_hats}")));
+        self.skin_compliance_along(hats, None, wavenumbers_per_m)
+    }
+
+    /// [`TissueSection::skin_compliance`] with each hat's traction (and the displacement read)
+    /// along its own unit vector `directions[i]` (a cuff's normal where it meets the skin), or
+    /// the inward normal when `None`: `H_ij = b_iᵀ K⁻¹ b_j` with `b_j` that directed load.
+    pub fn skin_compliance_along(
+        &self,
+        hats: &[usize],
+        directions: Option<&[[f64; 2]]>,
+        wavenumbers_per_m: &[f64],
+    ) -> Result<SkinCompliance, TissueError> {
+        if let Some(d) = directions {
+            if d.len() != hats.len()
+                || d.iter()
+                    .any(|v| !((v[0] * v[0] + v[1] * v[1] - 1.0).abs() < 1e-9))
+            {
+                return Err(invalid(
+                    "directions",
+                    d.len() as f64,
+                    "one unit vector per hat",
+                ));
+            }
         }
-        let loads: Vec<Vec<f64>> = hats.iter().map(|&j| self.hat_load(j)).collect();
+        let n_hats = 2 * self.mesh().skin.len();
+        if hats.is_empty()
+            || hats.iter().any(|&h| h >= n_hats)
+            || hats.windows(2).any(|w| w[0] >= w[1])
+        {
+            return Err(invalid(
+                "hats",
+                hats.len() as f64,
+                &format!("increasing indices below {n_hats}"),
+            ));
+        }
+        let loads: Vec<Vec<f64>> = hats
+            .iter()
+            .enumerate()
+            .map(|(i, &j)| self.hat_load_along(j, directions.map(|d| d[i])))
+            .collect();
         let matrices: Result<Vec<Vec<f64>>, TissueError> = wavenumbers_per_m
             .par_iter()
             .map(|&k| {

@@ -124,7 +124,9 @@ fn cuff_cells(g: &TissueGeometry, fidelity: Fidelity) -> CuffCells {
     let phi = g.phi_deg.to_radians();
     let da = wrap / n as f64;
     CuffCells {
-        angles: (0..n).map(|i| phi - 0.5 * wrap + (i as f64 + 0.5) * da).collect(),
+        angles: (0..n)
+            .map(|i| phi - 0.5 * wrap + (i as f64 + 0.5) * da)
+            .collect(),
         width_m: r_c * da,
     }
 }
@@ -162,7 +164,9 @@ fn hats_under(hats: &cuff_tissue::SkinHats, lo: f64, hi: f64) -> Vec<usize> {
     let mut v: Vec<usize> = (0..hats.angles_rad.len())
         .filter(|&j| {
             let a = hats.angles_rad[j];
-            (a >= lo && a <= hi) || (a - tau >= lo && a - tau <= hi) || (a + tau >= lo && a + tau <= hi)
+            (a >= lo && a <= hi)
+                || (a - tau >= lo && a - tau <= hi)
+                || (a + tau >= lo && a + tau <= hi)
         })
         .collect();
     v.sort_unstable();
@@ -170,11 +174,23 @@ fn hats_under(hats: &cuff_tissue::SkinHats, lo: f64, hi: f64) -> Vec<usize> {
 }
 
 /// Solve `case` with the soft-tissue rung in plane strain at `fidelity` (module docs).
-pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<TissueAnswer, VerifyError> {
+pub fn solve_tissue_case(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+) -> Result<TissueAnswer, VerifyError> {
     let g = &case.geometry_mm;
-    let skin = Outline::Circle { centre_m: [0.0, 0.0], radius_m: g.R_l * 1e-3 };
-    let bone = Outline::Circle { centre_m: [g.x_b * 1e-3, 0.0], radius_m: g.r_b * 1e-3 };
-    let material = Material { youngs_modulus_pa: case.material.E_kpa * 1e3, poisson: case.material.nu };
+    let skin = Outline::Circle {
+        centre_m: [0.0, 0.0],
+        radius_m: g.R_l * 1e-3,
+    };
+    let bone = Outline::Circle {
+        centre_m: [g.x_b * 1e-3, 0.0],
+        radius_m: g.r_b * 1e-3,
+    };
+    let material = Material {
+        youngs_modulus_pa: case.material.E_kpa * 1e3,
+        poisson: case.material.nu,
+    };
     let section = TissueSection::new(&skin, &[bone], material, &tissue_mesh(fidelity))?;
     let hats = section.skin_hats();
     let cells = cuff_cells(g, fidelity);
@@ -182,10 +198,103 @@ pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<Tiss
     let phi = g.phi_deg.to_radians();
     let half = 0.5 * g.W_deg.to_radians() + 0.35;
     let chosen = hats_under(&hats, phi - half, phi + half);
-    let compliance = section.skin_compliance(&chosen, &[0.0])?;
-    let span = (hats.angles_rad[chosen[0]], hats.angles_rad[chosen[chosen.len() - 1]]);
+    // the hats' loads act along the cuff's normal where it meets the skin, which moves with
+    // the travel: solve, re-aim at the travel found, until the travel settles
+    let mut u_dir = 0.0;
+    let mut last = None;
+    for _ in 0..DIRECTION_PASSES {
+        let (u, f, p, skin_len) = solve_aimed(case, &section, &hats, &chosen, &cells, u_dir)?;
+        let settled = ((u - u_dir) / u).abs() < DIRECTION_TOLERANCE;
+        u_dir = u;
+        last = Some((u, f, p, skin_len));
+        if settled {
+            break;
+        }
+    }
+    let Some((u, f, p, skin_len)) = last else {
+        return Err(VerifyError::Case {
+            case: case.case.clone(),
+            reason: "no pass".into(),
+        });
+    };
+    // the FE's pressure is the skin's traction per unit undeformed skin length (small
+    // strain): a cell's force over the skin length it covers, not over its own width
+    let p: Vec<f64> = p
+        .iter()
+        .zip(&skin_len)
+        .map(|(p, l)| p * cells.width_m / l)
+        .collect();
+    let psi: Vec<f64> = cells
+        .angles
+        .iter()
+        .map(|a| (a - phi).to_degrees())
+        .collect();
+    let p_max = p.iter().cloned().fold(0.0, f64::max);
+    // half-angle: on the side of larger ψ, midway between the last loaded and first unloaded cell
+    let mut half_angle = psi[psi.len() - 1];
+    let centre = p
+        .iter()
+        .enumerate()
+        .fold(0, |b, (i, &x)| if x > p[b] { i } else { b });
+    for i in centre..p.len() - 1 {
+        if p[i] > 0.0 && p[i + 1] <= 0.0 {
+            half_angle = 0.5 * (psi[i] + psi[i + 1]);
+            break;
+        }
+    }
+    Ok(TissueAnswer {
+        travel_mm: u * 1e3,
+        p_max_kpa: p_max * 1e-3,
+        half_angle_deg: half_angle,
+        profile: psi.into_iter().zip(p.iter().map(|x| x * 1e-3)).collect(),
+        force_n_per_m: f,
+        mesh_nodes: section.mesh().nodes.len(),
+    })
+}
+
+/// Passes of re-aiming the loads at the travel found.
+const DIRECTION_PASSES: usize = 6;
+/// The relative travel change at which the aim has settled.
+const DIRECTION_TOLERANCE: f64 = 1e-4;
+
+/// One force-controlled solve with the hats' loads aimed at the cuff's centre at travel
+/// `u_dir`: (travel, force, cell pressures, each cell's skin length).
+fn solve_aimed(
+    case: &TissueFeCase,
+    section: &TissueSection,
+    hats: &cuff_tissue::SkinHats,
+    chosen: &[usize],
+    cells: &CuffCells,
+    u_dir: f64,
+) -> Result<(f64, f64, Vec<f64>, Vec<f64>), VerifyError> {
+    let g = &case.geometry_mm;
+    let phi = g.phi_deg.to_radians();
+
+    // each hat's load along the cuff's normal there (toward the cuff's centre at the
+    // reference travel, the FE's answer)
+    let (r_l, r_c) = (g.R_l * 1e-3, g.R_c * 1e-3);
+    let u_ref = u_dir;
+    let c = [
+        (r_l - r_c - u_ref) * phi.cos(),
+        (r_l - r_c - u_ref) * phi.sin(),
+    ];
+    let dirs: Vec<[f64; 2]> = chosen
+        .iter()
+        .map(|&j| {
+            let x = section.mesh().nodes[hats.nodes[j]];
+            let v = [c[0] - x[0], c[1] - x[1]];
+            let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            [v[0] / l, v[1] / l]
+        })
+        .collect();
+    let compliance = section.skin_compliance_along(chosen, Some(dirs.as_slice()), &[0.0])?;
+    let span = (
+        hats.angles_rad[chosen[0]],
+        hats.angles_rad[chosen[chosen.len() - 1]],
+    );
+    let skin_len = std::cell::RefCell::new(Vec::new());
     let tissue_at = |u: f64| -> Result<(CellCompliance, Vec<f64>), VerifyError> {
-        let geo = cell_geometry(g, &cells, u);
+        let geo = cell_geometry(g, cells, u);
         let mut theta: Vec<f64> = geo.iter().map(|x| x.1).collect();
         // onto the hats' branch, increasing
         for t in theta.iter_mut() {
@@ -199,12 +308,30 @@ pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<Tiss
         let n = theta.len();
         let skin_cells: Vec<SkinCell> = (0..n)
             .map(|i| {
-                let lo = if i == 0 { theta[0] - 0.5 * (theta[1] - theta[0]) } else { 0.5 * (theta[i - 1] + theta[i]) };
-                let hi = if i + 1 == n { theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2]) } else { 0.5 * (theta[i] + theta[i + 1]) };
-                SkinCell { theta_lo_rad: lo, theta_hi_rad: hi, cos_beta: geo[i].2 }
+                let lo = if i == 0 {
+                    theta[0] - 0.5 * (theta[1] - theta[0])
+                } else {
+                    0.5 * (theta[i - 1] + theta[i])
+                };
+                let hi = if i + 1 == n {
+                    theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2])
+                } else {
+                    0.5 * (theta[i] + theta[i + 1])
+                };
+                SkinCell {
+                    theta_lo_rad: lo,
+                    theta_hi_rad: hi,
+                    cos_beta: 1.0,
+                }
             })
             .collect();
-        let cc = compliance.on_cells(&hats, &skin_cells, g.R_l * 1e-3)?;
+        let cc = compliance.on_cells(hats, &skin_cells, g.R_l * 1e-3)?;
+        skin_len.replace(
+            skin_cells
+                .iter()
+                .map(|c| g.R_l * 1e-3 * (c.theta_hi_rad - c.theta_lo_rad))
+                .collect(),
+        );
         Ok((cc, geo.iter().map(|x| x.0).collect()))
     };
     let widths = vec![cells.width_m; cells.angles.len()];
@@ -213,9 +340,22 @@ pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<Tiss
         let (cc, overlap) = tissue_at(u)?;
         let sol = plane_strain::solve(&cc, &widths, f64::INFINITY, &overlap, (1e-10, 20_000))?;
         if !sol.status.is_converged() && sol.status != cuff_foundation::SolveStatus::NoContact {
-            return Err(FoundationError::Unsupported { model: "SoftTissue".into(), reason: format!("plane-strain contact ended {:?}, residual {:.2e}", sol.status, sol.residual) }.into());
+            return Err(FoundationError::Unsupported {
+                model: "SoftTissue".into(),
+                reason: format!(
+                    "plane-strain contact ended {:?}, residual {:.2e}",
+                    sol.status, sol.residual
+                ),
+            }
+            .into());
         }
-        let f = sol.pressures_pa.iter().zip(&widths).zip(&axial).map(|((p, w), c)| p * w * c).sum();
+        let f = sol
+            .pressures_pa
+            .iter()
+            .zip(&widths)
+            .zip(&axial)
+            .map(|((p, w), c)| p * w * c)
+            .sum();
         Ok((f, sol.pressures_pa))
     };
     let target = case.load_n_per_m;
@@ -229,7 +369,10 @@ pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<Tiss
         f_hi = force_at(hi)?.0;
         grow += 1;
         if grow > 20 {
-            return Err(VerifyError::Case { case: case.case.clone(), reason: "no travel below 1 m carries the load".into() });
+            return Err(VerifyError::Case {
+                case: case.case.clone(),
+                reason: "no travel below 1 m carries the load".into(),
+            });
         }
     }
     let mut f_lo = if lo == 0.0 { 0.0 } else { force_at(lo)?.0 };
@@ -255,23 +398,6 @@ pub fn solve_tissue_case(case: &TissueFeCase, fidelity: Fidelity) -> Result<Tiss
     }
     let (u, f) = best;
     let p = force_at(u)?.1;
-    let psi: Vec<f64> = cells.angles.iter().map(|a| (a - phi).to_degrees()).collect();
-    let p_max = p.iter().cloned().fold(0.0, f64::max);
-    // half-angle: on the side of larger ψ, midway between the last loaded and first unloaded cell
-    let mut half_angle = psi[psi.len() - 1];
-    let centre = p.iter().enumerate().fold(0, |b, (i, &x)| if x > p[b] { i } else { b });
-    for i in centre..p.len() - 1 {
-        if p[i] > 0.0 && p[i + 1] <= 0.0 {
-            half_angle = 0.5 * (psi[i] + psi[i + 1]);
-            break;
-        }
-    }
-    Ok(TissueAnswer {
-        travel_mm: u * 1e3,
-        p_max_kpa: p_max * 1e-3,
-        half_angle_deg: half_angle,
-        profile: psi.into_iter().zip(p.iter().map(|x| x * 1e-3)).collect(),
-        force_n_per_m: f,
-        mesh_nodes: section.mesh().nodes.len(),
-    })
+    let lens = skin_len.borrow().clone();
+    Ok((u, f, p, lens))
 }

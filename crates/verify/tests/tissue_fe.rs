@@ -8,7 +8,7 @@ use cuff_verify::tissue_fe::{builtin_tissue_case, solve_tissue_case};
 #[test]
 fn the_soft_tissue_rung_meets_the_fe_of_tissue_over_bone() {
     let case = builtin_tissue_case().expect("embedded");
-    for fidelity in [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference] {
+    for (fidelity, bound) in [(Fidelity::Fast, 0.10), (Fidelity::Balanced, 0.03)] {
         let t0 = std::time::Instant::now();
         let a = solve_tissue_case(&case, fidelity).expect("solves");
         let r = &case.result;
@@ -24,5 +24,39 @@ fn the_soft_tissue_rung_meets_the_fe_of_tissue_over_bone() {
             a.force_n_per_m,
             t0.elapsed()
         );
+        for (name, got, want) in [
+            ("travel", a.travel_mm, r.travel_u_mm),
+            ("peak", a.p_max_kpa, r.p_max_kpa),
+            ("half-angle", a.half_angle_deg, r.contact_half_angle_deg),
+        ] {
+            assert!(
+                (got / want - 1.0).abs() < bound,
+                "{fidelity:?} {name}: {got} against the FE's {want}"
+            );
+        }
+        assert!((a.force_n_per_m / case.load_n_per_m - 1.0).abs() < 1e-6);
+        for target in [0.0, 5.0, 10.0, 20.0, 30.0, 40.0] {
+            let near = a
+                .profile
+                .iter()
+                .min_by(|x, y| (x.0 - target).abs().total_cmp(&(y.0 - target).abs()))
+                .unwrap();
+            let lo = a
+                .profile
+                .iter()
+                .filter(|x| (x.0 - target).abs() < 1.0)
+                .map(|x| x.1)
+                .fold(f64::MAX, f64::min);
+            let hi = a
+                .profile
+                .iter()
+                .filter(|x| (x.0 - target).abs() < 1.0)
+                .map(|x| x.1)
+                .fold(0.0, f64::max);
+            eprintln!(
+                "  psi {:.2}: p {:.4} (range within 1 deg {lo:.4}..{hi:.4})",
+                near.0, near.1
+            );
+        }
     }
 }
