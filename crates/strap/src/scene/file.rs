@@ -94,9 +94,11 @@ pub enum LimbFile {
         length_mm: f64,
         /// Cross-sections in increasing `axial_mm`, at least one.
         sections: Vec<SectionFile>,
-        /// A soft-tissue layer in series with every cuff's foam.
+        /// The soft tissue: with `bones`, the material between skin and bones (no
+        /// `thickness_mm`: it is the skin-to-bone distance); without, a layer of `thickness_mm`
+        /// in series with every cuff's foam.
         #[serde(default, skip_serializing_if = "Option::is_none")]
-        tissue: Option<LayerFile>,
+        tissue: Option<TissueFile>,
         /// Bones inside the limb (reported as the tissue thickness under each cell).
         #[serde(default, skip_serializing_if = "Vec::is_empty")]
         bones: Vec<BoneFile>,
@@ -118,9 +120,10 @@ pub enum LimbFile {
         /// whole skin.
         #[serde(default, skip_serializing_if = "Option::is_none")]
         crop_mm: Option<(f64, f64)>,
-        /// A soft-tissue layer in series with every cuff's foam.
+        /// The soft tissue, as for `Limb(..)`: the scan's bone bodies, when it has any, make it
+        /// the material between skin and bones (no `thickness_mm`).
         #[serde(default, skip_serializing_if = "Option::is_none")]
-        tissue: Option<LayerFile>,
+        tissue: Option<TissueFile>,
     },
 }
 
@@ -134,8 +137,8 @@ impl LimbFile {
         }
     }
 
-    /// The tissue layer, of either kind of limb.
-    pub fn tissue(&self) -> Option<&LayerFile> {
+    /// The tissue block, of either kind of limb.
+    pub fn tissue(&self) -> Option<&TissueFile> {
         match self {
             LimbFile::Limb { tissue, .. } | LimbFile::Scan { tissue, .. } => tissue.as_ref(),
         }
@@ -296,6 +299,35 @@ pub struct LayerFile {
     /// Compression law (default `Linear`): `Densifying(densification_strain: 0.8)`,
     /// `ExponentialTissue(stiffening: 8.0)` (initial modulus from `youngs_modulus_kpa`, `poisson`),
     /// or `Table(strain: [..], stress_kpa: [..])` (a confined-compression curve through 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<LawFile>,
+}
+
+/// The limb's soft tissue as written: a named `material`, or explicit `youngs_modulus_kpa` and
+/// `poisson` (explicit values override the named ones), as for a [`LayerFile`], and its law.
+///
+/// Its `thickness_mm` depends on the limb: **with bones** (an analytic limb's `bones` or a scan's
+/// bone bodies) the block is the material only, e.g. `tissue: (youngs_modulus_kpa: 50.0,
+/// poisson: 0.45)`, and must not give a thickness, which is the skin-to-bone distance;
+/// **without bones** it is a uniform layer in series with every cuff's foam and needs
+/// `thickness_mm`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields, rename = "Tissue")]
+pub struct TissueFile {
+    /// A named material (`"soft_tissue"`, ...: `cuff_foundation::material`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub material: Option<String>,
+    /// Young's modulus, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus_kpa: Option<f64>,
+    /// Poisson's ratio, overriding the named material's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson: Option<f64>,
+    /// The layer's thickness: required without bones, refused with them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_mm: Option<f64>,
+    /// Compression law (default `Linear`), as for a [`LayerFile`]; with bones `Linear`,
+    /// `ExponentialTissue(..)` or `Table(..)` (`Densifying` is a foam's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub law: Option<LawFile>,
 }

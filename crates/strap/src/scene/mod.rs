@@ -36,11 +36,12 @@ pub mod validate;
 pub use file::{
     AxisFile, BoneFile, BoneSectionFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile,
     PadFile, PulledEdge, ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile,
-    SpringCurvesFile, StrapFile, UnitsFile,
+    SpringCurvesFile, StrapFile, TissueFile, UnitsFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
 pub use spec::{
-    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SpringCurveSpec, StrapSpec,
+    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SoftTissue, SpringCurveSpec,
+    StrapSpec,
 };
 pub use validate::{
     cell_counts_for_size, scan, validate, validate_with, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,

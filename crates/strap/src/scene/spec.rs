@@ -3,8 +3,9 @@
 //! converts.
 
 use super::file::PulledEdge;
+use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::ladder::winkler::spring_law::SpringLaw;
-use cuff_foundation::material::Layer;
+use cuff_foundation::material::{Layer, Material};
 use cuff_foundation::stack::Stack;
 use cuff_foundation::{Fidelity, Model};
 use cuff_geometry::conforming::ConformingSurface;
@@ -183,6 +184,34 @@ pub struct SpringCurveSpec {
     pub range_rad: Option<f64>,
 }
 
+/// The soft tissue between the skin and the bones of a limb with bones (issue 14): its material
+/// only; its thickness at a skin point is the skin-to-bone distance there
+/// ([`crate::tissue::tissue_under_cells`]). It is continuous round the limb and bonded to the
+/// bones, not a layer of the foam stack: [`Scene::tissue`] is `None` when this is given.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SoftTissue {
+    /// Young's modulus `E` (Pa), in the layer range.
+    pub youngs_modulus_pa: f64,
+    /// Poisson's ratio `ν`, in the layer range `[−0.99, 0.4999]` (near-incompressible tissue,
+    /// ν = 0.45–0.49, is accepted).
+    pub poisson: f64,
+    /// Its compression law when not linear: `ExponentialTissue` or `Table`, whose initial
+    /// modulus (the exponential law's; the table's own slope) is given, as for a layer, as the
+    /// confined-compression modulus `M = E (1 − ν) / ((1 + ν)(1 − 2ν))` of `E`, `ν`. `None`
+    /// for linear tissue.
+    pub law: Option<StressStrainLaw>,
+}
+
+impl SoftTissue {
+    /// Its `E` and `ν` as a material.
+    pub fn material(&self) -> Material {
+        Material {
+            youngs_modulus_pa: self.youngs_modulus_pa,
+            poisson: self.poisson,
+        }
+    }
+}
+
 /// A validated scene in SI units.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Scene {
@@ -190,8 +219,12 @@ pub struct Scene {
     pub name: String,
     /// The limb surface.
     pub limb: LimbSurface,
-    /// The limb's soft-tissue layer, if given (in series with every cuff's foam).
+    /// The limb's soft-tissue layer of a limb without bones, if given (in series with every
+    /// cuff's foam); `None` with bones, where the tissue is [`Scene::soft_tissue`].
     pub tissue: Option<Layer>,
+    /// The soft tissue between skin and bones, when the limb has bones and a `tissue` block;
+    /// its thickness is the skin-to-bone distance.
+    pub soft_tissue: Option<SoftTissue>,
     /// Bones inside the limb (empty when the scene names none).
     pub bones: Vec<cuff_geometry::limb::bones::BoneShape>,
     /// The cuffs, in file order.

@@ -267,7 +267,8 @@ fn validate_foam(
         .map_err(|e| ck.err(format!("{f}.foam"), "(stack)", e.to_string()))?;
     let mut laws = Vec::with_capacity(layers.len());
     for (j, (lf, layer)) in c.foam.iter().zip(&layers).enumerate() {
-        laws.push(validate_law(ck, &format!("{f}.foam[{j}]"), lf, layer)?);
+        let field = format!("{f}.foam[{j}]");
+        laws.push(validate_law(ck, &field, lf.law.as_ref(), &layer.material())?);
     }
     let spring = if laws.iter().any(|l| l.is_some()) || limb.tissue_law.is_some() {
         if !matches!(model, Model::Auto | Model::Winkler) {

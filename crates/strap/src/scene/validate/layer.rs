@@ -10,17 +10,48 @@ use super::{
     YOUNGS_MODULUS_KPA,
 };
 use crate::error::SceneError;
-use crate::scene::file::{LawFile, LayerFile};
+use crate::scene::file::{LawFile, LayerFile, TissueFile};
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::{named_material, Layer, Material};
+
+/// The material fields a layer, a pad and the limb's tissue share, as written.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct MaterialFields<'a> {
+    /// A named material.
+    pub(crate) material: Option<&'a str>,
+    /// Young's modulus (kPa), overriding the named one.
+    pub(crate) youngs_modulus_kpa: Option<f64>,
+    /// Poisson's ratio, overriding the named one.
+    pub(crate) poisson: Option<f64>,
+}
+
+impl<'a> From<&'a LayerFile> for MaterialFields<'a> {
+    fn from(l: &'a LayerFile) -> Self {
+        MaterialFields {
+            material: l.material.as_deref(),
+            youngs_modulus_kpa: l.youngs_modulus_kpa,
+            poisson: l.poisson,
+        }
+    }
+}
+
+impl<'a> From<&'a TissueFile> for MaterialFields<'a> {
+    fn from(t: &'a TissueFile) -> Self {
+        MaterialFields {
+            material: t.material.as_deref(),
+            youngs_modulus_kpa: t.youngs_modulus_kpa,
+            poisson: t.poisson,
+        }
+    }
+}
 
 /// The layer's `E` and `ν`: explicit values over the named material's, each in its range.
 pub(crate) fn validate_material(
     ck: &Check<'_>,
     field: &str,
-    l: &LayerFile,
+    l: MaterialFields<'_>,
 ) -> Result<Material, SceneError> {
-    let named = match &l.material {
+    let named = match l.material {
         Some(name) => Some(named_material(name).map_err(|e| {
             ck.err(
                 format!("{field}.material"),
@@ -68,7 +99,7 @@ pub(crate) fn validate_layer(
     field: &str,
     l: &LayerFile,
 ) -> Result<Layer, SceneError> {
-    let material = validate_material(ck, field, l)?;
+    let material = validate_material(ck, field, l.into())?;
     let thickness_m = ck.length_mm(
         format!("{field}.thickness_mm"),
         l.thickness_mm,
@@ -81,16 +112,17 @@ pub(crate) fn validate_layer(
     })
 }
 
-/// The layer's nonlinear law, `None` when linear; its initial modulus is the constrained
-/// modulus of the validated `layer`.
+/// The nonlinear law `law` of a layer or tissue of the validated `material`, `None` when
+/// linear; its initial modulus is the material's constrained modulus.
 pub(crate) fn validate_law(
     ck: &Check<'_>,
     field: &str,
-    l: &LayerFile,
-    layer: &Layer,
+    law: Option<&LawFile>,
+    material: &Material,
 ) -> Result<Option<StressStrainLaw>, SceneError> {
-    let m = layer.constrained_modulus_pa();
-    let law = match &l.law {
+    let m = material.constrained_modulus_pa();
+    let written = law;
+    let law = match law {
         None | Some(LawFile::Linear) => return Ok(None),
         Some(LawFile::Densifying {
             densification_strain,
@@ -113,7 +145,7 @@ pub(crate) fn validate_law(
     law.validate().map_err(|e| {
         ck.err(
             format!("{field}.law"),
-            format!("{:?}", l.law),
+            format!("{written:?}"),
             e.to_string(),
         )
     })?;

@@ -1,13 +1,19 @@
 //! The limb: an analytic one (its length, its cross-sections — circles or ellipses — in
-//! increasing axial order) or a scan loaded by [`super::scan`], and its optional soft-tissue
-//! layer; and the check that a cuff lies on it.
+//! increasing axial order) or a scan loaded by [`super::scan`], and its optional soft tissue;
+//! and the check that a cuff lies on it.
+//!
+//! The `tissue` block means one of two things. On a limb **with bones** it is the material of
+//! the tissue between skin and bones ([`SoftTissue`]): its thickness is the skin-to-bone
+//! distance, so `thickness_mm` is refused, and it is no layer of the foam stack. On a limb
+//! **without bones** it is a uniform layer of `thickness_mm` in series with every cuff's foam.
 
 use super::check::Check;
-use super::layer::{validate_law, validate_layer};
+use super::layer::{validate_law, validate_layer, validate_material};
 use super::scan::{key_of, LoadedScan};
 use super::{LIMB_LENGTH_MM, LIMB_RADIUS_MM};
 use crate::error::SceneError;
-use crate::scene::file::{LayerFile, LimbFile, SectionFile};
+use crate::scene::file::{LawFile, LayerFile, LimbFile, SectionFile, TissueFile};
+use crate::scene::spec::SoftTissue;
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;
 use cuff_geometry::limb::bones::BoneShape;
@@ -18,10 +24,12 @@ use cuff_geometry::limb::{LimbSurface, Station};
 pub(crate) struct LimbSpec {
     /// The surface through the stations (m).
     pub(crate) surface: LimbSurface,
-    /// The soft-tissue layer, in series with every cuff's foam.
+    /// The soft-tissue layer of a limb without bones, in series with every cuff's foam.
     pub(crate) tissue: Option<Layer>,
-    /// The tissue's nonlinear law, `None` when linear or absent.
+    /// That layer's nonlinear law, `None` when linear or absent.
     pub(crate) tissue_law: Option<StressStrainLaw>,
+    /// The tissue between skin and bones of a limb with bones.
+    pub(crate) soft_tissue: Option<SoftTissue>,
     /// The axial span of the surface (mm), for the cuffs' placement checks.
     pub(crate) z_range_mm: (f64, f64),
     /// The bones inside it: an analytic limb's `bones`, a scan's other bodies.
@@ -87,11 +95,17 @@ pub(crate) fn validate_limb(
             (surface, (lo * 1e3, hi * 1e3), loaded.bones.clone())
         }
     };
-    let (tissue, tissue_law) = validate_tissue(ck, limb.tissue())?;
+    let (mut tissue, mut tissue_law, mut soft_tissue) = (None, None, None);
+    match limb.tissue() {
+        Some(t) if !bones.is_empty() => soft_tissue = Some(validate_soft_tissue(ck, t)?),
+        Some(t) => (tissue, tissue_law) = validate_tissue_layer(ck, t)?,
+        None => {}
+    }
     Ok(LimbSpec {
         surface,
         tissue,
         tissue_law,
+        soft_tissue,
         z_range_mm,
         bones,
     })
@@ -122,18 +136,54 @@ pub(crate) fn section_axes(
     }
 }
 
-fn validate_tissue(
+/// The tissue of a limb without bones: a layer of `thickness_mm`, in series with the foam.
+fn validate_tissue_layer(
     ck: &Check<'_>,
-    tissue: Option<&LayerFile>,
+    t: &TissueFile,
 ) -> Result<(Option<Layer>, Option<StressStrainLaw>), SceneError> {
-    match tissue {
-        Some(t) => {
-            let layer = validate_layer(ck, "limb.tissue", t)?;
-            let law = validate_law(ck, "limb.tissue", t, &layer)?;
-            Ok((Some(layer), law))
-        }
-        None => Ok((None, None)),
+    let Some(thickness_mm) = t.thickness_mm else {
+        return Err(ck.err(
+            "limb.tissue.thickness_mm",
+            "(missing)",
+            "a limb without bones needs the tissue layer's `thickness_mm` (or give the limb `bones`, and the thickness is the skin-to-bone distance)",
+        ));
+    };
+    let layer_file = LayerFile {
+        material: t.material.clone(),
+        youngs_modulus_kpa: t.youngs_modulus_kpa,
+        poisson: t.poisson,
+        thickness_mm,
+        law: t.law.clone(),
+    };
+    let layer = validate_layer(ck, "limb.tissue", &layer_file)?;
+    let law = validate_law(ck, "limb.tissue", t.law.as_ref(), &layer.material())?;
+    Ok((Some(layer), law))
+}
+
+/// The tissue of a limb with bones: its material and law only (`Linear`, `ExponentialTissue`
+/// or `Table`); a `thickness_mm` is refused, the thickness being the skin-to-bone distance.
+fn validate_soft_tissue(ck: &Check<'_>, t: &TissueFile) -> Result<SoftTissue, SceneError> {
+    if let Some(h) = t.thickness_mm {
+        return Err(ck.err(
+            "limb.tissue.thickness_mm",
+            h,
+            "with bones the tissue's thickness is the skin-to-bone distance: give the material only, e.g. `tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45)`",
+        ));
     }
+    if let Some(LawFile::Densifying { .. }) = &t.law {
+        return Err(ck.err(
+            "limb.tissue.law",
+            format!("{:?}", t.law),
+            "soft tissue over bone takes `Linear`, `ExponentialTissue(..)` or `Table(..)`: `Densifying` is a foam's law",
+        ));
+    }
+    let material = validate_material(ck, "limb.tissue", t.into())?;
+    let law = validate_law(ck, "limb.tissue", t.law.as_ref(), &material)?;
+    Ok(SoftTissue {
+        youngs_modulus_pa: material.youngs_modulus_pa,
+        poisson: material.poisson,
+        law,
+    })
 }
 
 /// An analytic limb: length in range, ≥ 1 section, each on the segment after the previous,

@@ -5,7 +5,8 @@
 //! that has not passed here.
 //!
 //! The stages, in the order the data needs them, each a function of its own:
-//! `limb::validate_limb` → `cuff::validate_cuff` (its foam in `layer`, a conforming shell in
+//! `limb::validate_limb` (with its tissue: a layer without bones, the material between skin
+//! and bones with them) → `cuff::validate_cuff` (its foam in `layer`, a conforming shell in
 //! `cuff::conforming`) →
 //! `strap::validate_strap` → `settings::validate_pose_settings` →
 //! `load_case::validate_load_case` → `settings::validate_spring_curves` →
@@ -39,6 +40,7 @@
 //! | `cuffs[i].shape.relief[k].depth_mm` | [−100, 100] mm, standoff + min(depth, 0) above −(foam thickness) | a loaded relief pressing deeper than the foam would put the shell in the skin |
 //! | `cuffs[i].edge_flare_mm` | [0, min(width/2, shell thickness)) mm | the shell's edge rolls round it |
 //! | layer `thickness_mm` (foam, tissue, pad) | [0.001, 500] mm | thicker than any limb's radius |
+//! | `limb.tissue.thickness_mm` | required without bones, refused with them | with bones the tissue's thickness is the skin-to-bone distance |
 //! | layer `youngs_modulus_kpa` | [0.01, 10⁸] kPa | 10 Pa (softer than fat, ≈ 1 kPa) to 100 GPa (about steel) |
 //! | layer `poisson` | [−0.99, 0.4999] | inside the stable (−1, 0.5); the ends make the constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` unbounded |
 //! | `law: Table` `strain` / `stress_kpa` | (0, 1] / (0, 10⁸] kPa, ≤ 10 000 points | a compressive strain is below 1; stress as the modulus |
@@ -191,6 +193,7 @@ pub fn validate_with(
         name: raw.name.clone().unwrap_or_else(|| file.to_string()),
         limb: limb.surface,
         tissue: limb.tissue,
+        soft_tissue: limb.soft_tissue,
         bones: limb.bones,
         cuffs,
         straps,
