@@ -311,8 +311,11 @@ pub struct LayerFile {
 /// poisson: 0.45)`, and must not give a thickness, which is the skin-to-bone distance;
 /// **without bones** it is a uniform layer in series with every cuff's foam and needs
 /// `thickness_mm`.
+///
+/// Its RON name stays `Layer`, as before it had a type of its own, so `tissue: Layer(..)` reads
+/// as it did (`tissue: (..)` is the usual spelling).
 #[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Tissue")]
+#[serde(deny_unknown_fields, rename = "Layer")]
 pub struct TissueFile {
     /// A named material (`"soft_tissue"`, ...: `cuff_foundation::material`).
     #[serde(default, skip_serializing_if = "Option::is_none")]

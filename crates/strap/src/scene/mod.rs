@@ -10,7 +10,7 @@
 //!
 //! Field names carry their units (`radius_mm`, `thickness_mm`, `width_mm`, `tension_n`,
 //! `*_angle_deg`, `youngs_modulus_kpa`, `poisson`) so external tools can edit scenes. Options may
-//! be written bare (`tissue: Tissue(..)`, no `Some(..)`). Angles: the facing angle is measured in
+//! be written bare (`tissue: (..)`, no `Some(..)`). Angles: the facing angle is measured in
 //! the limb cross-section from `+x` (anterior) towards `+y`; 180° puts the shell behind the limb.
 //!
 //! ```ron

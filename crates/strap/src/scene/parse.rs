@@ -1,6 +1,6 @@
 //! RON text → the raw file structs ([`super::file`]), and back.
 //!
-//! Options may be written bare (`tissue: Tissue(..)`, no `Some(..)`: RON's `implicit_some`).
+//! Options may be written bare (`tissue: (..)`, no `Some(..)`: RON's `implicit_some`).
 //! A parse error names the file, line and column, and the field being read when RON's own
 //! message does not ("Expected float (in field `width_mm`)").
 

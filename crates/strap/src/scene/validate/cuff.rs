@@ -268,7 +268,12 @@ fn validate_foam(
     let mut laws = Vec::with_capacity(layers.len());
     for (j, (lf, layer)) in c.foam.iter().zip(&layers).enumerate() {
         let field = format!("{f}.foam[{j}]");
-        laws.push(validate_law(ck, &field, lf.law.as_ref(), &layer.material())?);
+        laws.push(validate_law(
+            ck,
+            &field,
+            lf.law.as_ref(),
+            &layer.material(),
+        )?);
     }
     let spring = if laws.iter().any(|l| l.is_some()) || limb.tissue_law.is_some() {
         if !matches!(model, Model::Auto | Model::Winkler) {
