@@ -99,10 +99,21 @@ pub(crate) fn validate_layer(
     field: &str,
     l: &LayerFile,
 ) -> Result<Layer, SceneError> {
-    let material = validate_material(ck, field, l.into())?;
+    layer_of(ck, field, l.into(), l.thickness_mm)
+}
+
+/// The layer of the material `fields` and `thickness_mm`, each in its range (a layer's, a
+/// pad's, the tissue layer of a limb without bones).
+pub(crate) fn layer_of(
+    ck: &Check<'_>,
+    field: &str,
+    fields: MaterialFields<'_>,
+    thickness_mm: f64,
+) -> Result<Layer, SceneError> {
+    let material = validate_material(ck, field, fields)?;
     let thickness_m = ck.length_mm(
         format!("{field}.thickness_mm"),
-        l.thickness_mm,
+        thickness_mm,
         &LAYER_THICKNESS_MM,
     )?;
     Ok(Layer {

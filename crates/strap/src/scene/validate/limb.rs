@@ -8,11 +8,11 @@
 //! **without bones** it is a uniform layer of `thickness_mm` in series with every cuff's foam.
 
 use super::check::Check;
-use super::layer::{validate_law, validate_layer, validate_material};
+use super::layer::{layer_of, validate_law, validate_material};
 use super::scan::{key_of, LoadedScan};
 use super::{LIMB_LENGTH_MM, LIMB_RADIUS_MM};
 use crate::error::SceneError;
-use crate::scene::file::{LawFile, LayerFile, LimbFile, SectionFile, TissueFile};
+use crate::scene::file::{LawFile, LimbFile, SectionFile, TissueFile};
 use crate::scene::spec::SoftTissue;
 use cuff_foundation::ladder::nonlinear::StressStrainLaw;
 use cuff_foundation::material::Layer;
@@ -148,14 +148,7 @@ fn validate_tissue_layer(
             "a limb without bones needs the tissue layer's `thickness_mm` (or give the limb `bones`, and the thickness is the skin-to-bone distance)",
         ));
     };
-    let layer_file = LayerFile {
-        material: t.material.clone(),
-        youngs_modulus_kpa: t.youngs_modulus_kpa,
-        poisson: t.poisson,
-        thickness_mm,
-        law: t.law.clone(),
-    };
-    let layer = validate_layer(ck, "limb.tissue", &layer_file)?;
+    let layer = layer_of(ck, "limb.tissue", t.into(), thickness_mm)?;
     let law = validate_law(ck, "limb.tissue", t.law.as_ref(), &layer.material())?;
     Ok((Some(layer), law))
 }

@@ -2,10 +2,10 @@
 //! the floating clamp shell it may close over.
 
 use super::check::Check;
-use super::layer::validate_layer;
+use super::layer::{layer_of, MaterialFields};
 use super::{DEFAULT_STRAP_EA_N, STRAP_EA_N, STRAP_FRICTION, STRAP_TENSION_N, STRAP_WIDTH_MM};
 use crate::error::SceneError;
-use crate::scene::file::{LayerFile, PadFile, StrapFile};
+use crate::scene::file::{PadFile, StrapFile};
 use crate::scene::spec::{CuffSpec, PadSpec, StrapSpec};
 use cuff_foundation::Model;
 use cuff_geometry::math::REL_EPS;
@@ -81,16 +81,14 @@ pub(crate) fn validate_strap(
 /// A strap's pad: its width and its layer (checked as a foam layer).
 fn validate_pad(ck: &Check<'_>, f: &str, p: &PadFile) -> Result<PadSpec, SceneError> {
     let width_m = ck.length_mm(format!("{f}.pad.width_mm"), p.width_mm, &STRAP_WIDTH_MM)?;
-    let lf = LayerFile {
-        material: p.material.clone(),
+    let fields = MaterialFields {
+        material: p.material.as_deref(),
         youngs_modulus_kpa: p.youngs_modulus_kpa,
         poisson: p.poisson,
-        thickness_mm: p.thickness_mm,
-        law: None,
     };
     Ok(PadSpec {
         width_m,
-        layer: validate_layer(ck, &format!("{f}.pad"), &lf)?,
+        layer: layer_of(ck, &format!("{f}.pad"), fields, p.thickness_mm)?,
     })
 }
 
