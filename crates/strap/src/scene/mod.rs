@@ -10,7 +10,7 @@
 //!
 //! Field names carry their units (`radius_mm`, `thickness_mm`, `width_mm`, `tension_n`,
 //! `*_angle_deg`, `youngs_modulus_kpa`, `poisson`) so external tools can edit scenes. Options may
-//! be written bare (`tissue: Tissue(..)`, no `Some(..)`). Angles: the facing angle is measured in
+//! be written bare (`tissue: (..)`, no `Some(..)`). Angles: the facing angle is measured in
 //! the limb cross-section from `+x` (anterior) towards `+y`; 180° puts the shell behind the limb.
 //!
 //! ```ron
@@ -36,11 +36,12 @@ pub mod validate;
 pub use file::{
     AxisFile, BoneFile, BoneSectionFile, CuffFile, Dof, LawFile, LayerFile, LimbFile, LoadCaseFile,
     PadFile, PulledEdge, ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile,
-    SpringCurvesFile, StrapFile, UnitsFile,
+    SpringCurvesFile, StrapFile, TissueFile, UnitsFile,
 };
 pub use parse::{field_near, parse_scene, to_ron};
 pub use spec::{
-    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SpringCurveSpec, StrapSpec,
+    CuffSpec, LoadCase, PadSpec, Scene, SensorSpec, ShellShape, SoftTissue, SpringCurveSpec,
+    StrapSpec,
 };
 pub use validate::{
     cell_counts_for_size, scan, validate, validate_with, DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N,
