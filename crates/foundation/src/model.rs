@@ -20,6 +20,9 @@ pub enum Model {
     LayeredElastic,
     /// Boussinesq half-space of the top layer's material (thick foam).
     HalfSpace,
+    /// The limb's soft tissue over its bones as a continuous elastic body (finite elements of
+    /// the cross-section, Fourier in the axis), the foam a local layer in series with it.
+    SoftTissue,
 }
 
 impl Model {
@@ -31,6 +34,7 @@ impl Model {
             Model::Pasternak => "Pasternak",
             Model::LayeredElastic => "LayeredElastic",
             Model::HalfSpace => "HalfSpace",
+            Model::SoftTissue => "SoftTissue",
         }
     }
 }

@@ -71,6 +71,7 @@ mod readout;
 pub mod routing;
 pub mod scene;
 pub mod securing;
+pub mod soft_tissue;
 pub mod solution;
 pub mod solve;
 pub mod spring_curves;

@@ -183,7 +183,7 @@ fn step_summary(grid: &CellGrid, pressures_pa: &[f64]) -> (f64, f64, f64) {
 
 /// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the lowest rung whose
 /// validity rules ([`auto_model`]) hold for the Winkler contact patch's narrower dimension.
-fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
+fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (Model, String) {
     let explicit = |m: Model| (m, format!("{}: asked for in the scene", m.name()));
     if scene.cuffs[ci].is_floating() {
         return (
@@ -196,6 +196,8 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
         Model::Pasternak => explicit(Model::Pasternak),
         Model::LayeredElastic => explicit(Model::LayeredElastic),
         Model::HalfSpace => explicit(Model::HalfSpace),
+        Model::SoftTissue => explicit(Model::SoftTissue),
+        Model::Auto if scene.soft_tissue.is_some() => soft_tissue_rule(scene, ev, ci, pose),
         Model::Auto => {
             let g = &ev.grids[ci];
             let (mut s0, mut s1, mut z0, mut z1) = (
@@ -242,6 +244,39 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize) -> (Model, String) {
             let (m, reason) = auto_model(&ladder_layers(scene, ci), width, scene.fidelity);
             (m, format!("{reason} (contact {:.1} mm wide)", width * 1e3))
         }
+    }
+}
+
+/// `Auto` on a limb with soft tissue over bone: the soft-tissue rung whenever the tissue under
+/// the cuff is thicker than its foam (the foam alone is then not what the limb feels), with
+/// the numbers; else the rule for the foam stack.
+fn soft_tissue_rule(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (Model, String) {
+    let foam = scene.cuffs[ci].foam.thickness_m();
+    let thinnest = crate::tissue::tissue_under_grid(scene, &ev.grids[ci], pose, Vec3::zeros())
+        .map(|t| t.iter().flatten().fold(f64::INFINITY, |m, &x| m.min(x)))
+        .unwrap_or(f64::INFINITY);
+    if thinnest > foam {
+        let thin = if thinnest.is_finite() {
+            format!("{:.1} mm at its thinnest", thinnest * 1e3)
+        } else {
+            "running through to the other side".into()
+        };
+        (
+            Model::SoftTissue,
+            format!(
+                "SoftTissue: the tissue under the cuff ({thin}) is thicker than its {:.1} mm of foam, so the limb's own compliance dominates: the tissue over bone is solved as a continuous body",
+                foam * 1e3
+            ),
+        )
+    } else {
+        (
+            Model::Winkler,
+            format!(
+                "Winkler: the tissue under the cuff is {:.1} mm at its thinnest, no thicker than its {:.1} mm of foam; the limb is taken as rigid under the foam",
+                thinnest * 1e3,
+                foam * 1e3
+            ),
+        )
     }
 }
 
@@ -347,9 +382,9 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
     let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
     let mut upgraded = false;
     for ci in 0..scene.cuffs.len() {
-        let (model, reason) = choose_model(scene, ev, ci);
+        let (model, reason) = choose_model(scene, ev, ci, &secured.pose);
         if model != Model::Winkler {
-            if let Err(e) = ev.set_model(ci, model, reason) {
+            if let Err(e) = ev.set_model(ci, model, reason, &secured.pose) {
                 ev.contact_failure = Some(e);
                 secured.status = SolveStatus::ContactFailed;
                 return;

@@ -24,12 +24,23 @@ pub fn tissue_under_cells(
     cuff: &CuffResult,
     pose: &Pose,
 ) -> Option<Vec<Option<f64>>> {
-    if scene.bones.is_empty() {
-        return None;
-    }
     let shift = cuff
         .clamp_offset_m
         .map_or(Vec3::zeros(), |d| Vec3::new(d.x, d.y, 0.0));
+    tissue_under_grid(scene, &cuff.grid, pose, shift)
+}
+
+/// [`tissue_under_cells`] for the cells of `grid` shifted by `shift` (a floating clamp's
+/// offset) at `pose`.
+pub fn tissue_under_grid(
+    scene: &Scene,
+    grid: &cuff_geometry::cuff_grid::CellGrid,
+    pose: &Pose,
+    shift: Vec3,
+) -> Option<Vec<Option<f64>>> {
+    if scene.bones.is_empty() {
+        return None;
+    }
     let thickness = |c: &cuff_geometry::cuff_grid::Cell| {
         let p = pose.point_to_limb(&(c.centre + shift));
         let n = pose.dir_to_limb(&c.normal);
@@ -37,7 +48,7 @@ pub fn tissue_under_cells(
         let d = Vec2::new(n.x, n.y).try_normalize(0.0)?;
         tissue_thickness_m(&scene.bones, &(p + n * g.gap_m), d)
     };
-    Some(cuff.grid.cells.iter().map(thickness).collect())
+    Some(grid.cells.iter().map(thickness).collect())
 }
 
 /// `(peak over bone, peak elsewhere)` (Pa) of `pressures_pa` on cells of thickness `tissue`

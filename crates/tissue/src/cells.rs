@@ -64,7 +64,8 @@ fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
 
 impl SkinCompliance {
     /// `G(k_j)` on `cells` (module docs); `hats` the section's [`SkinHats`], `length_m` the
-    /// interpolation length `ℓ`. Every cell must lie within the hats' span.
+    /// interpolation length `ℓ`. The cells' angles are on the branch of the first hat used
+    /// (the hats' angles unwrapped from it), and every cell must lie within their span.
     pub fn on_cells(
         &self,
         hats: &SkinHats,
@@ -73,7 +74,13 @@ impl SkinCompliance {
     ) -> Result<CellCompliance, TissueError> {
         let m = self.hats.len();
         // dual intervals of the hats used, by angle
-        let ang: Vec<f64> = self.hats.iter().map(|&h| hats.angles_rad[h]).collect();
+        // the hats' angles in their order, unwrapped (the run may pass the first hat)
+        let mut ang: Vec<f64> = self.hats.iter().map(|&h| hats.angles_rad[h]).collect();
+        for j in 1..m {
+            while ang[j] <= ang[j - 1] {
+                ang[j] += std::f64::consts::TAU;
+            }
+        }
         let dual = |j: usize| -> (f64, f64) {
             let lo = if j == 0 {
                 ang[0] - 0.5 * (ang[1] - ang[0])

@@ -61,7 +61,8 @@ pub struct SkinHats {
 /// The condensed skin compliance on a subset of hats at sampled wavenumbers (module docs).
 #[derive(Debug, Clone)]
 pub struct SkinCompliance {
-    /// The hats used (indices into [`SkinHats`]), increasing.
+    /// The hats used (indices into [`SkinHats`]), in order round the skin (counter-clockwise;
+    /// the run may pass the first hat).
     pub hats: Vec<usize>,
     /// The sampled wavenumbers \[1/m\], increasing, the first 0.
     pub wavenumbers_per_m: Vec<f64>,
@@ -216,14 +217,14 @@ impl TissueSection {
             }
         }
         let n_hats = 2 * self.mesh().skin.len();
-        if hats.is_empty()
-            || hats.iter().any(|&h| h >= n_hats)
-            || hats.windows(2).any(|w| w[0] >= w[1])
-        {
+        let mut sorted = hats.to_vec();
+        sorted.sort_unstable();
+        sorted.dedup();
+        if hats.len() < 2 || sorted.len() != hats.len() || sorted[sorted.len() - 1] >= n_hats {
             return Err(invalid(
                 "hats",
                 hats.len() as f64,
-                &format!("increasing indices below {n_hats}"),
+                &format!("at least two distinct indices below {n_hats}, in order round the skin"),
             ));
         }
         let loads: Vec<Vec<f64>> = hats

@@ -40,6 +40,7 @@ use super::elastic::projected_cg::{self, Control, PcgSettings, PcgWorkspace};
 use super::pasternak::active_set::{pasternak_solve, ActiveSetWorkspace};
 use super::pasternak::grid::PasternakGrid;
 use super::pasternak::vlasov_parameters;
+use super::soft_tissue::TissueGrid;
 use super::winkler::winkler_modulus;
 use crate::material::plane_strain_modulus;
 use crate::material::Layer;
@@ -119,6 +120,12 @@ enum Rung {
         op: Box<GridOperator>,
         pcg: Box<PcgWorkspace>,
         /// `z_i = D − δ_i` of the last solve \[m\].
+        profile: Vec<f64>,
+    },
+    /// The soft-tissue rung: the same projected CG on the tissue's operator.
+    Tissue {
+        op: Box<TissueGrid>,
+        pcg: Box<PcgWorkspace>,
         profile: Vec<f64>,
     },
 }
@@ -282,6 +289,14 @@ fn build_rung(
                 e_star_pa: plane_strain_modulus(top.youngs_modulus_pa, top.poisson),
             })
         }
+        Model::SoftTissue => {
+            return Err(FoundationError::Unsupported {
+                model: "SoftTissue".into(),
+                reason:
+                    "the soft-tissue rung needs its tissue: build it with CuffContact::soft_tissue"
+                        .into(),
+            })
+        }
     })
 }
 
@@ -328,6 +343,64 @@ impl CuffContact {
             n_arc,
             n_axial,
             rung,
+            settings,
+            last_pressure: vec![0.0; n],
+            last_areas: vec![0.0; n],
+            last_overlap: vec![0.0; n],
+            last_deflection: vec![0.0; n],
+            last_tangents: Vec::new(),
+            tangent: TangentWorkspace::default(),
+        })
+    }
+
+    /// The soft-tissue rung (module docs of [`super::soft_tissue`]): foam `layers` (top first)
+    /// as Winkler springs in series with the tissue's compliance `tissue` on blocks of cells
+    /// (`blocks`: the block column of each cell column, in grid order, and the rows per block;
+    /// [`TissueGrid`]), on an `n_axial`-row grid of `ds × dz` cells \[m\], the limb repeating
+    /// along the axis no sooner than `min_period_m` \[m\].
+    pub fn soft_tissue(
+        layers: &[Layer],
+        tissue: &cuff_tissue::CellCompliance,
+        blocks: (&[usize], usize),
+        n_axial: usize,
+        (ds, dz): (f64, f64),
+        min_period_m: f64,
+        settings: CuffSolveSettings,
+    ) -> Result<Self, FoundationError> {
+        check_layers(layers)?;
+        let n_arc = blocks.0.len();
+        let n = check_grid((n_arc, n_axial), (ds, dz), &settings)?;
+        if !(min_period_m.is_finite() && min_period_m > 0.0) {
+            return Err(invalid(
+                "min_period",
+                min_period_m,
+                "positive and finite [m]",
+            ));
+        }
+        if blocks.1 == 0 || n_axial % blocks.1 != 0 || blocks.0.iter().any(|&c| c >= tissue.n) {
+            return Err(invalid(
+                "tissue blocks",
+                blocks.1 as f64,
+                "rows per block dividing the rows, every column in a tissue column",
+            ));
+        }
+        let op = TissueGrid::new(
+            tissue,
+            blocks,
+            n_axial,
+            (ds, dz),
+            winkler_modulus(layers),
+            min_period_m,
+        );
+        Ok(Self {
+            model: Model::SoftTissue,
+            n_arc,
+            n_axial,
+            rung: Rung::Tissue {
+                op: Box::new(op),
+                pcg: Box::default(),
+                profile: vec![0.0; n],
+            },
             settings,
             last_pressure: vec![0.0; n],
             last_areas: vec![0.0; n],
@@ -453,24 +526,24 @@ impl CuffContact {
                 }
                 Ok((SolveStatus::Converged, 1, 0.0))
             }
-            Rung::Elastic { op, pcg, profile } => {
-                for (z, d) in profile.iter_mut().zip(overlap_m) {
-                    *z = d_max - d;
-                }
-                let sol = projected_cg::solve_in(
+            Rung::Elastic { op, pcg, profile } => Ok(pcg_solve(
+                op.as_mut(),
+                (overlap_m, areas_m2, d_max),
+                (profile, pcg),
+                &self.last_pressure,
+                &self.settings,
+                pressures_pa,
+            )),
+            Rung::Tissue { op, pcg, profile } => {
+                op.set_areas(areas_m2);
+                Ok(pcg_solve(
                     op.as_mut(),
-                    areas_m2,
-                    profile,
-                    Control::Depth { approach_m: d_max },
-                    PcgSettings {
-                        tolerance: self.settings.tolerance,
-                        max_iterations: self.settings.max_iterations,
-                    },
-                    Some(&self.last_pressure),
-                    pcg,
-                );
-                pressures_pa.copy_from_slice(&pcg.pressure);
-                Ok((sol.status, sol.iterations, sol.residual))
+                    (overlap_m, areas_m2, d_max),
+                    (profile, pcg),
+                    &self.last_pressure,
+                    &self.settings,
+                    pressures_pa,
+                ))
             }
             Rung::Pasternak { grid, active_set } => pasternak_solve(
                 grid,
@@ -522,7 +595,8 @@ impl CuffContact {
                         }
                     }
                 }
-                Rung::Elastic { op, .. } => elastic_tangent(op, v, dp, max_it, ws),
+                Rung::Elastic { op, .. } => elastic_tangent(op.as_mut(), v, dp, max_it, ws),
+                Rung::Tissue { op, .. } => elastic_tangent(op.as_mut(), v, dp, max_it, ws),
                 Rung::Pasternak { grid, .. } => {
                     pasternak_tangent(grid, &self.last_areas, (v, dp, start), max_it, ws)
                 }
@@ -535,25 +609,57 @@ impl CuffContact {
 /// `C_AA dp_A = v_A` by Jacobi-preconditioned CG with the FFT operator, `dp = 0` off the
 /// contact set `ws.active` (module docs).
 fn elastic_tangent(
-    op: &mut GridOperator,
+    op: &mut dyn ComplianceOperator,
     v: &[f64],
     dp: &mut [f64],
     max_iterations: usize,
     ws: &mut TangentWorkspace,
 ) {
-    let c0 = op.diagonal(0);
+    ws.line.clear();
+    ws.line.extend((0..v.len()).map(|i| op.diagonal(i)));
+    let diag = std::mem::take(&mut ws.line);
     for i in 0..v.len() {
         if ws.active[i] {
-            dp[i] = v[i] / c0;
+            dp[i] = v[i] / diag[i];
         }
     }
     masked_cg(
         |x, y| op.apply(x, y),
-        &|_| c0,
+        &|i| diag[i],
         (&ws.active, v, dp),
         max_iterations,
         &mut ws.cg,
     );
+    ws.line = diag;
+}
+
+/// The projected CG of the elastic and soft-tissue rungs on `op`, warm-started from `last`:
+/// (status, iterations, residual), pressures into `pressures_pa`.
+fn pcg_solve(
+    op: &mut dyn ComplianceOperator,
+    (overlap_m, areas_m2, d_max): (&[f64], &[f64], f64),
+    (profile, pcg): (&mut [f64], &mut PcgWorkspace),
+    last: &[f64],
+    settings: &CuffSolveSettings,
+    pressures_pa: &mut [f64],
+) -> (SolveStatus, usize, f64) {
+    for (z, d) in profile.iter_mut().zip(overlap_m) {
+        *z = d_max - d;
+    }
+    let sol = projected_cg::solve_in(
+        op,
+        areas_m2,
+        profile,
+        Control::Depth { approach_m: d_max },
+        PcgSettings {
+            tolerance: settings.tolerance,
+            max_iterations: settings.max_iterations,
+        },
+        Some(last),
+        pcg,
+    );
+    pressures_pa.copy_from_slice(&pcg.pressure);
+    (sol.status, sol.iterations, sol.residual)
 }
 
 /// `dw_A = v_A`; `H_FF dw_F = −H_FA v_A` (line-preconditioned CG from the last tangent along

@@ -97,6 +97,10 @@ pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, FoundationEr
                 guess,
             )
         }
+        Model::SoftTissue => Err(FoundationError::Unsupported {
+            model: "SoftTissue".into(),
+            reason: "the soft-tissue rung is a limb's tissue over its bones, not an indented foam body: use it in a scene with bones and a tissue block".into(),
+        }),
         Model::Auto => {
             let (m, _) = auto::choose(indenter, body, *depth_m, *fidelity);
             solve_with(case, m)

@@ -228,6 +228,7 @@ impl<'a> Evaluator<'a> {
         ci: usize,
         model: Model,
         reason: String,
+        pose: &Pose,
     ) -> Result<(), String> {
         self.models[ci] = (model, reason);
         if model == Model::Winkler {
@@ -239,15 +240,21 @@ impl<'a> Evaluator<'a> {
             tolerance: LADDER_PCG_TOL,
             ..CuffSolveSettings::default()
         };
-        let contact = CuffContact::with_settings(
-            model,
-            &ladder_layers(self.scene, ci),
-            g.n_arc,
-            g.n_axial,
-            g.d_arc_m,
-            g.d_axial_m,
-            settings,
-        )
+        let layers = ladder_layers(self.scene, ci);
+        let contact = if model == Model::SoftTissue {
+            crate::soft_tissue::tissue_contact(self.scene, ci, g, &layers, pose, settings)
+        } else {
+            CuffContact::with_settings(
+                model,
+                &layers,
+                g.n_arc,
+                g.n_axial,
+                g.d_arc_m,
+                g.d_axial_m,
+                settings,
+            )
+            .map_err(|e| e.to_string())
+        }
         .map_err(|e| format!("cuff {:?}: {e}", self.scene.cuffs[ci].name))?;
         let n = g.cells.len();
         self.solvers[ci] = Some(Box::new(LadderCuff {

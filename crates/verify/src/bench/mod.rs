@@ -196,13 +196,7 @@ fn ladder_fidelity_name(f: LadderFidelity) -> &'static str {
 }
 
 fn model_name(m: Model) -> &'static str {
-    match m {
-        Model::Auto => "Auto",
-        Model::Winkler => "Winkler",
-        Model::Pasternak => "Pasternak",
-        Model::LayeredElastic => "LayeredElastic",
-        Model::HalfSpace => "HalfSpace",
-    }
+    m.name()
 }
 
 /// The scene `file` of [`Config::scenes`], parsed.

@@ -20,6 +20,15 @@
 //! Applied by a zero-padded FFT along the axis of each column, a dense `n_arc × n_arc`
 //! product per wavenumber (real input: the bins `m` and `L/Δz − m` are conjugate), and the
 //! inverse FFT. `A C = A/k_f + A G A` is symmetric, as the projected CG needs.
+//!
+//! # Tissue blocks
+//!
+//! The tissue is smooth on the scale of a cell (the foam's springs carry the local detail), so
+//! its part may be formed on blocks of cells: `b_s` columns (the tissue's `CellCompliance`
+//! columns are the blocks) by `b_z` rows. A block's force is the sum of its cells' forces and
+//! each cell takes its block's displacement, `G_fine = Rᵀ G_block R` with `R` the 0/1
+//! aggregation: still symmetric, `(b_s b_z)²` fewer products per application. `b = 1` is the
+//! cell-level operator.
 
 use super::super::elastic::influence::ComplianceOperator;
 use cuff_tissue::CellCompliance;
@@ -28,8 +37,15 @@ use std::sync::Arc;
 
 /// The soft-tissue rung's operator on a cuff grid (module docs).
 pub struct TissueGrid {
+    /// Block columns and rows.
     n_arc: usize,
     n_axial: usize,
+    /// Cell columns and rows.
+    cells_arc: usize,
+    cells_axial: usize,
+    /// The block column of each cell column, and the rows per block.
+    column_of: Vec<usize>,
+    rows_per_block: usize,
     n_fft: usize,
     /// `1/k_f` \[m/Pa\].
     foam_compliance: f64,
@@ -37,8 +53,11 @@ pub struct TissueGrid {
     bins: Vec<Vec<f64>>,
     /// The cell areas the tissue's forces are formed with \[m²\].
     areas: Vec<f64>,
-    /// The real-space self compliance of each arc column `Σ_m` of the bins' diagonals.
+    /// The real-space self compliance of each block column `Σ_m` of the bins' diagonals.
     self_tissue: Vec<f64>,
+    /// Block forces and displacements.
+    block_force: Vec<f64>,
+    block_u: Vec<f64>,
     fwd: Arc<dyn Fft<f64>>,
     inv: Arc<dyn Fft<f64>>,
     buf: Vec<Complex<f64>>,
@@ -56,20 +75,27 @@ fn sinc(x: f64) -> f64 {
 }
 
 impl TissueGrid {
-    /// The operator for cells of `n_arc` columns (the order of `tissue`'s cells) by `n_axial`
-    /// rows of axial size `dz` \[m\], areas `ds·dz` until [`TissueGrid::set_areas`], foam
-    /// modulus `k_f` \[Pa/m\] (`∞` for a rigid cuff), period at least `min_period_m`.
+    /// The operator for `column_of.len()` cell columns (cell column `i` in the tissue's block
+    /// column `column_of[i]`) by `n_axial` rows of axial size `dz` \[m\] in blocks of
+    /// `rows_per_block` rows (which must divide `n_axial`), areas `ds·dz` until
+    /// [`TissueGrid::set_areas`], foam modulus `k_f` \[Pa/m\] (`∞` for a rigid cuff), period at
+    /// least `min_period_m`.
     pub fn new(
         tissue: &CellCompliance,
+        (column_of, rows_per_block): (&[usize], usize),
         n_axial: usize,
         (ds, dz): (f64, f64),
         foam_modulus_pa_per_m: f64,
         min_period_m: f64,
     ) -> Self {
+        let cells_arc = column_of.len();
+        let cells_axial = n_axial;
+        let n_axial = cells_axial / rows_per_block;
+        let dz = dz * rows_per_block as f64;
         let n_arc = tissue.n;
-        let n_fft = ((min_period_m / dz).ceil() as usize)
-            .max(2 * n_axial)
-            .next_power_of_two();
+        // a size of small factors (rustfft is fastest there) at least the period and twice the
+        // grid (so the cuff never meets its own repeat)
+        let n_fft = smooth_size(((min_period_m / dz).ceil() as usize).max(2 * n_axial));
         let period = n_fft as f64 * dz;
         let mut g = vec![0.0; n_arc * n_arc];
         let bins: Vec<Vec<f64>> = (0..=n_fft / 2)
@@ -96,11 +122,17 @@ impl TissueGrid {
         Self {
             n_arc,
             n_axial,
+            cells_arc,
+            cells_axial,
+            column_of: column_of.to_vec(),
+            rows_per_block,
             n_fft,
             foam_compliance: 1.0 / foam_modulus_pa_per_m,
             bins,
-            areas: vec![ds * dz; n_arc * n_axial],
+            areas: vec![ds * dz / rows_per_block as f64; cells_arc * cells_axial],
             self_tissue,
+            block_force: vec![0.0; n_arc * n_axial],
+            block_u: vec![0.0; n_arc * n_axial],
             fwd,
             inv,
             buf: vec![Complex::new(0.0, 0.0); n_arc * n_fft],
@@ -115,21 +147,28 @@ impl TissueGrid {
         self.areas.copy_from_slice(areas_m2);
     }
 
-    /// The axial period `L` \[m\] the grid repeats at.
+    /// The axial period `L` \[m\] the grid of cells `dz` long repeats at.
     pub fn period_m(&self, dz: f64) -> f64 {
-        self.n_fft as f64 * dz
+        self.n_fft as f64 * dz * self.rows_per_block as f64
     }
 
-    /// The tissue part alone, `u = G (A p)` (no foam).
+    /// The tissue part alone, `u = Rᵀ G R (A p)` (no foam).
     pub fn apply_tissue(&mut self, p: &[f64], u: &mut [f64]) {
         let (na, nz, nf) = (self.n_arc, self.n_axial, self.n_fft);
+        self.block_force.iter_mut().for_each(|f| *f = 0.0);
+        for a in 0..self.cells_axial {
+            let row = (a / self.rows_per_block) * na;
+            for i in 0..self.cells_arc {
+                let k = a * self.cells_arc + i;
+                self.block_force[row + self.column_of[i]] += self.areas[k] * p[k];
+            }
+        }
         let zero = Complex::new(0.0, 0.0);
         for c in 0..na {
             let row = &mut self.buf[c * nf..(c + 1) * nf];
             for (a, v) in row.iter_mut().enumerate() {
                 *v = if a < nz {
-                    let i = a * na + c;
-                    Complex::new(self.areas[i] * p[i], 0.0)
+                    Complex::new(self.block_force[a * na + c], 0.0)
                 } else {
                     zero
                 };
@@ -159,15 +198,36 @@ impl TissueGrid {
             let row = &mut self.buf[c * nf..(c + 1) * nf];
             self.inv.process_with_scratch(row, &mut self.scratch);
             for a in 0..nz {
-                u[a * na + c] = row[a].re;
+                self.block_u[a * na + c] = row[a].re;
+            }
+        }
+        for a in 0..self.cells_axial {
+            let row = (a / self.rows_per_block) * na;
+            for i in 0..self.cells_arc {
+                u[a * self.cells_arc + i] = self.block_u[row + self.column_of[i]];
             }
         }
     }
 }
 
+/// The smallest `n' ≥ n` whose factors are 2, 3 and 5.
+fn smooth_size(n: usize) -> usize {
+    (n.max(1)..)
+        .find(|&m| {
+            let mut x = m;
+            for p in [2, 3, 5] {
+                while x % p == 0 {
+                    x /= p;
+                }
+            }
+            x == 1
+        })
+        .unwrap_or(n)
+}
+
 impl ComplianceOperator for TissueGrid {
     fn len(&self) -> usize {
-        self.n_arc * self.n_axial
+        self.cells_arc * self.cells_axial
     }
 
     fn apply(&mut self, p: &[f64], u: &mut [f64]) {
@@ -178,6 +238,6 @@ impl ComplianceOperator for TissueGrid {
     }
 
     fn diagonal(&self, i: usize) -> f64 {
-        self.foam_compliance + self.areas[i] * self.self_tissue[i % self.n_arc]
+        self.foam_compliance + self.areas[i] * self.self_tissue[self.column_of[i % self.cells_arc]]
     }
 }

@@ -31,6 +31,16 @@ pub use grid::TissueGrid;
 use crate::Fidelity;
 use cuff_tissue::MeshSettings;
 
+/// The tissue's block size at each fidelity \[m\] (arc, axial): the scale below which the
+/// foam's springs, not the tissue, shape the pressure (`grid`'s tissue blocks).
+pub fn block_size_m(fidelity: Fidelity) -> (f64, f64) {
+    match fidelity {
+        Fidelity::Fast => (2e-3, 5e-3),
+        Fidelity::Balanced => (2e-3, 2.5e-3),
+        Fidelity::Reference => (0.5e-3, 1e-3),
+    }
+}
+
 /// The cross-section's mesh at each fidelity: corner spacing along the skin (midsides halve
 /// it), along the bones, the largest interior edge, 25° smallest angle.
 pub fn mesh_settings(fidelity: Fidelity) -> MeshSettings {

@@ -1,0 +1,253 @@
+//! A cuff's soft-tissue rung built from its scene: the limb's cross-section at the cuff's
+//! mid-height (skin from the limb surface, bones from the scene), meshed and condensed onto
+//! the skin under the cuff, the cuff's cell columns placed on it.
+//!
+//! * Section: the skin as polar radii `r(θ, z₀)` about the limb axis at the height `z₀` of the
+//!   cuff's middle row (any limb surface: analytic or scanned); each analytic bone's ellipse
+//!   at `z₀`. The stretch under the cuff is taken as prismatic (`super::soft_tissue` in
+//!   `cuff-foundation` states the assumptions).
+//! * Cells: column `c`'s middle-row cell at `P` (limb frame, at the pose the rung is built)
+//!   with normal `N` faces the skin at `S = P + g N` (`g` the gap along `N`); its polar angle
+//!   places it among the skin's hats, and the hats' loads act along `N`'s in-plane direction
+//!   (the cuff's normal: frictionless contact pushes along it).
+//! * Wavenumbers: sampled from 0 to the grid's axial Nyquist `π/Δz` ([`wavenumber_count`]).
+
+use crate::scene::Scene;
+use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::soft_tissue::mesh_settings;
+use cuff_foundation::material::Layer;
+use cuff_foundation::Fidelity;
+use cuff_geometry::cuff_grid::CellGrid;
+use cuff_geometry::limb::bones::BoneShape;
+use cuff_geometry::pose::Pose;
+use cuff_tissue::{wavenumber_samples, Material, Outline, SkinCell, TissueSection};
+use std::f64::consts::TAU;
+
+/// Polar radii the skin's outline is sampled at.
+const SKIN_RADII: usize = 256;
+/// Hats kept beyond the cells' span on either side (so that cells' intervals lie inside).
+const HAT_MARGIN: usize = 4;
+
+/// Sampled axial wavenumbers at each fidelity (the interpolation in `k` between them is
+/// checked against direct solves in `crates/strap/tests/soft_tissue.rs`).
+pub fn wavenumber_count(fidelity: Fidelity) -> usize {
+    match fidelity {
+        Fidelity::Fast => 10,
+        Fidelity::Balanced => 14,
+        Fidelity::Reference => 20,
+    }
+}
+
+/// The skin and bone outlines of `scene`'s limb at height `z` \[m\] (limb frame).
+pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>), String> {
+    let radii: Vec<f64> = (0..SKIN_RADII)
+        .map(|i| {
+            scene
+                .limb
+                .radius_at(TAU * i as f64 / SKIN_RADII as f64, z)
+                .r_m
+        })
+        .collect();
+    let skin = Outline::Polar {
+        centre_m: [0.0, 0.0],
+        radii_m: radii,
+    };
+    let mut bones = Vec::with_capacity(scene.bones.len());
+    for b in &scene.bones {
+        match b {
+            BoneShape::Sections(bone) => {
+                let s = bone.section_at(z);
+                bones.push(Outline::Ellipse {
+                    centre_m: [s.centre_m.x, s.centre_m.y],
+                    semi_axes_m: [s.a_m, s.b_m],
+                });
+            }
+            BoneShape::Mesh(m) => {
+                return Err(format!(
+                    "the soft-tissue rung takes analytic bones; the scan's bone `{}` is a mesh (slicing scanned bones is not built yet): give the bones as `bones: [Bone(...)]` sections, or use another model",
+                    m.name
+                ))
+            }
+        }
+    }
+    Ok((skin, bones))
+}
+
+/// Where each cell column of `grid` meets the skin at `pose`: (polar angle, in-plane unit
+/// direction of the cuff's normal), and the height of the middle row.
+fn columns_on_skin(
+    scene: &Scene,
+    grid: &CellGrid,
+    pose: &Pose,
+) -> Result<(Vec<(f64, [f64; 2])>, f64), String> {
+    let row = grid.n_axial / 2;
+    let mut out = Vec::with_capacity(grid.n_arc);
+    let mut z_sum = 0.0;
+    for c in &grid.cells[row * grid.n_arc..(row + 1) * grid.n_arc] {
+        let p = pose.point_to_limb(&c.centre);
+        let n = pose.dir_to_limb(&c.normal);
+        let g = scene
+            .limb
+            .ray_gap(&p, &n)
+            .ok_or("a cell's normal meets no skin; the soft-tissue rung needs every column facing the limb")?;
+        let s = p + n * g.gap_m;
+        let d = (n.x * n.x + n.y * n.y).sqrt();
+        if d < 1e-6 {
+            return Err("a cell's normal runs along the limb axis".into());
+        }
+        out.push((s.y.atan2(s.x), [n.x / d, n.y / d]));
+        z_sum += s.z;
+    }
+    // unwrap the angles so that neighbours differ by less than π
+    for i in 1..out.len() {
+        while out[i].0 - out[i - 1].0 > std::f64::consts::PI {
+            out[i].0 -= TAU;
+        }
+        while out[i].0 - out[i - 1].0 < -std::f64::consts::PI {
+            out[i].0 += TAU;
+        }
+    }
+    Ok((out, z_sum / grid.n_arc as f64))
+}
+
+/// The soft-tissue contact of cuff `ci` (grid `grid`, foam `layers`) at `pose` (module docs).
+pub fn tissue_contact(
+    scene: &Scene,
+    ci: usize,
+    grid: &CellGrid,
+    layers: &[Layer],
+    pose: &Pose,
+    settings: CuffSolveSettings,
+) -> Result<CuffContact, String> {
+    let tissue = scene
+        .soft_tissue
+        .as_ref()
+        .ok_or("the soft-tissue rung needs bones and a `tissue` block in the limb")?;
+    let (cols, z0) = columns_on_skin(scene, grid, pose)?;
+    let (skin, bones) = section_outlines(scene, z0)?;
+    let material = Material {
+        youngs_modulus_pa: tissue.youngs_modulus_pa,
+        poisson: tissue.poisson,
+    };
+    let section = TissueSection::new(&skin, &bones, material, &mesh_settings(scene.fidelity))
+        .map_err(|e| format!("the tissue at {:.1} mm: {e}", z0 * 1e3))?;
+    let hats = section.skin_hats();
+    let first = hats.angles_rad[0];
+    // the cells' angles on the hats' branch
+    let on_branch = |t: f64| first + (t - first).rem_euclid(TAU);
+    let mut theta: Vec<f64> = cols.iter().map(|c| c.0).collect();
+    let shift = on_branch(theta[0]) - theta[0];
+    theta.iter_mut().for_each(|t| *t += shift);
+    let (lo, hi) = theta
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), &t| {
+            (l.min(t), h.max(t))
+        });
+    let n_hat = hats.angles_rad.len();
+    // hats as a window that may wrap past the first: index on a doubled circle
+    let ang = |j: usize| hats.angles_rad[j % n_hat] + TAU * (j / n_hat) as f64;
+    let start = (0..2 * n_hat)
+        .find(|&j| ang(j) >= lo)
+        .unwrap_or(0)
+        .saturating_sub(HAT_MARGIN);
+    let end =
+        ((0..2 * n_hat).rev().find(|&j| ang(j) <= hi).unwrap_or(0) + HAT_MARGIN).min(2 * n_hat - 1);
+    if end - start + 1 > n_hat {
+        return Err("the cuff wraps the whole limb: the soft-tissue rung takes cuffs that leave part of the skin free".into());
+    }
+    let _ = ci;
+    // the window of hats in order round the skin, and the cells on its first hat's branch
+    let window: Vec<usize> = (start..=end).map(|j| j % n_hat).collect();
+    let to_window = TAU * (start / n_hat) as f64;
+    theta.iter_mut().for_each(|t| *t -= to_window);
+    let dirs: Vec<[f64; 2]> = (start..=end)
+        .map(|j| {
+            let a = ang(j) - to_window;
+            let k = theta
+                .iter()
+                .enumerate()
+                .min_by(|x, y| (x.1 - a).abs().total_cmp(&(y.1 - a).abs()))
+                .map_or(0, |x| x.0);
+            cols[k].1
+        })
+        .collect();
+    let r_skin = skin.perimeter_m() / TAU;
+    let ks = wavenumber_samples(
+        r_skin,
+        std::f64::consts::PI / grid.d_axial_m,
+        wavenumber_count(scene.fidelity),
+    );
+    let compliance = section
+        .skin_compliance_along(&window, Some(&dirs), &ks)
+        .map_err(|e| e.to_string())?;
+    let (bs, bz) = blocks(grid, scene.fidelity);
+    let fine = skin_cells(&theta);
+    let column_of: Vec<usize> = (0..fine.len()).map(|i| i / bs).collect();
+    let cells: Vec<SkinCell> = fine
+        .chunks(bs)
+        .map(|b| SkinCell {
+            theta_lo_rad: b
+                .iter()
+                .map(|c| c.theta_lo_rad)
+                .fold(f64::INFINITY, f64::min),
+            theta_hi_rad: b
+                .iter()
+                .map(|c| c.theta_hi_rad)
+                .fold(f64::NEG_INFINITY, f64::max),
+            cos_beta: 1.0,
+        })
+        .collect();
+    let cc = compliance
+        .on_cells(&hats, &cells, r_skin)
+        .map_err(|e| e.to_string())?;
+    let width = grid.d_axial_m * grid.n_axial as f64;
+    CuffContact::soft_tissue(
+        layers,
+        &cc,
+        (&column_of, bz),
+        grid.n_axial,
+        (grid.d_arc_m, grid.d_axial_m),
+        width + 4.0 * r_skin,
+        settings,
+    )
+    .map_err(|e| e.to_string())
+}
+
+/// Cell columns and rows per tissue block: the fidelity's block size in cells, the rows a
+/// divisor of the grid's.
+fn blocks(grid: &CellGrid, fidelity: Fidelity) -> (usize, usize) {
+    let (bs, bz) = cuff_foundation::ladder::soft_tissue::block_size_m(fidelity);
+    let cols = ((bs / grid.d_arc_m).round() as usize).clamp(1, grid.n_arc.max(1));
+    let want = ((bz / grid.d_axial_m).round() as usize).max(1);
+    let rows = (1..=want)
+        .rev()
+        .find(|r| grid.n_axial % r == 0)
+        .unwrap_or(1);
+    (cols, rows)
+}
+
+/// The cells' intervals between their neighbours' midpoints, in increasing order of angle
+/// whichever way the grid runs round the limb.
+fn skin_cells(theta: &[f64]) -> Vec<SkinCell> {
+    let n = theta.len();
+    (0..n)
+        .map(|i| {
+            let prev = if i == 0 {
+                2.0 * theta[0] - theta[1]
+            } else {
+                theta[i - 1]
+            };
+            let next = if i + 1 == n {
+                2.0 * theta[n - 1] - theta[n - 2]
+            } else {
+                theta[i + 1]
+            };
+            let (a, b) = (0.5 * (prev + theta[i]), 0.5 * (theta[i] + next));
+            SkinCell {
+                theta_lo_rad: a.min(b),
+                theta_hi_rad: a.max(b),
+                cos_beta: 1.0,
+            }
+        })
+        .collect()
+}
