@@ -183,6 +183,18 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
                     c.name
                 );
             }
+            if let Some(d) = &c.deep_tissue {
+                let [bx, by, _] = d.bone_pressure_at_mm;
+                let [sx, sy, sz] = d.max_compressive_strain_at_mm;
+                println!(
+                    "{}: at the bone ({}) {:.2} kPa at ({bx:.1}, {by:.1}) mm, {:.2} × the skin's peak; largest compressive strain in the tissue {:.1} % at ({sx:.1}, {sy:.1}, {sz:.1}) mm",
+                    c.name,
+                    d.bone,
+                    d.bone_pressure_kpa,
+                    d.bone_to_skin_peak_ratio,
+                    100.0 * d.max_compressive_strain
+                );
+            }
         }
         print!("{}", crate::sensors::render_text(&sum.sensors));
         println!("\nwrote {}", args.out.join("summary.json").display());

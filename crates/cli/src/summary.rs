@@ -157,6 +157,25 @@ pub struct CuffSummary {
     /// With bones: the peak skin pressure elsewhere.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub peak_elsewhere_kpa: Option<f64>,
+    /// On the soft-tissue rung: the tissue's own load at the cuff's mid-plane.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deep_tissue: Option<DeepTissueSummary>,
+}
+
+/// The tissue's own answers under a soft-tissue cuff (limb frame, mm).
+#[derive(Debug, Serialize)]
+pub struct DeepTissueSummary {
+    /// The largest compressive stress on a bone's surface (kPa): deep tissue is injured first
+    /// near bone, where the skin pressure understates the load.
+    pub bone_pressure_kpa: f64,
+    pub bone_pressure_mmhg: f64,
+    /// Its ratio to the cuff's peak skin pressure.
+    pub bone_to_skin_peak_ratio: f64,
+    pub bone: String,
+    pub bone_pressure_at_mm: [f64; 3],
+    /// The largest compressive principal strain in the tissue, and where.
+    pub max_compressive_strain: f64,
+    pub max_compressive_strain_at_mm: [f64; 3],
 }
 
 #[derive(Debug, Serialize)]
@@ -239,6 +258,19 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                     clamp_offset_mm: c.clamp_offset_m.map(|d| [mm(d.x), mm(d.y)]),
                     peak_over_bone_kpa: None,
                     peak_elsewhere_kpa: None,
+                    deep_tissue: c.deep_tissue.as_ref().map(|d| DeepTissueSummary {
+                        bone_pressure_kpa: kpa(d.bone_pressure_pa),
+                        bone_pressure_mmhg: mmhg(d.bone_pressure_pa),
+                        bone_to_skin_peak_ratio: if m.peak_pa > 0.0 {
+                            d.bone_pressure_pa / m.peak_pa
+                        } else {
+                            0.0
+                        },
+                        bone: d.bone.clone(),
+                        bone_pressure_at_mm: v3(d.bone_pressure_at_m, mm),
+                        max_compressive_strain: d.max_compressive_strain,
+                        max_compressive_strain_at_mm: v3(d.strain_at_m, mm),
+                    }),
                 }
             })
             .collect(),

@@ -38,9 +38,17 @@ pub(crate) fn cuff_results(
                 wrench: wrenches[ci],
                 k_pa_per_m: cuff.k_pa_per_m,
                 max_overlap_m: max_overlaps[ci].max(0.0),
-                // validation gives every layer a positive thickness, so `thickness > 0`
-                max_strain: max_overlaps[ci].max(0.0) / thickness,
+                // validation gives every layer a positive thickness, so `thickness > 0`; on
+                // the soft-tissue rung the foam's own strain, p / (k h), the tissue taking the
+                // rest of the overlap
+                max_strain: if ev.models[ci].0 == cuff_foundation::Model::SoftTissue {
+                    field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA).peak_pa
+                        / (cuff.k_pa_per_m * thickness)
+                } else {
+                    max_overlaps[ci].max(0.0) / thickness
+                },
                 clamp_offset_m: cuff.is_floating().then(|| ev.clamps[ci].offset_m),
+                deep_tissue: None,
             }
         })
         .collect()

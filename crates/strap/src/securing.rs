@@ -451,7 +451,14 @@ fn read_secured(
     let pose = secured.pose;
     match ev.evaluate(&pose, &StrapMode::Ramp(frac), &Vec6::zeros()) {
         Some(e) => {
-            let cuffs = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
+            let mut cuffs = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
+            for (ci, c) in cuffs.iter_mut().enumerate() {
+                match ev.deep_tissue(ci) {
+                    Some(Ok((d, z))) => c.deep_tissue = Some(deep_result(scene, &d, z)),
+                    Some(Err(msg)) => ev.contact_failure = Some(msg),
+                    None => {}
+                }
+            }
             let straps = scene
                 .straps
                 .iter()
@@ -473,6 +480,24 @@ fn read_secured(
                 f64::INFINITY,
             )
         }
+    }
+}
+
+/// The deep-tissue answers in the limb frame, the bone named.
+fn deep_result(
+    scene: &Scene,
+    d: &cuff_tissue::DeepTissue,
+    z: f64,
+) -> crate::solution::DeepTissueResult {
+    crate::solution::DeepTissueResult {
+        bone_pressure_pa: d.bone_pressure_pa,
+        bone: scene
+            .bones
+            .get(d.bone)
+            .map_or_else(String::new, |b| b.name().to_string()),
+        bone_pressure_at_m: Vec3::new(d.bone_pressure_at_m[0], d.bone_pressure_at_m[1], z),
+        max_compressive_strain: d.max_compressive_strain,
+        strain_at_m: Vec3::new(d.strain_at_m[0], d.strain_at_m[1], z),
     }
 }
 

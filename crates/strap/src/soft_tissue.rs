@@ -20,7 +20,10 @@ use cuff_foundation::Fidelity;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
-use cuff_tissue::{wavenumber_samples, Material, Outline, SkinCell, TissueSection};
+use cuff_tissue::{
+    wavenumber_samples, CellCompliance, DeepTissue, Material, MidPlaneField, Outline, SkinCell,
+    TissueSection,
+};
 use std::f64::consts::TAU;
 
 /// Polar radii the skin's outline is sampled at.
@@ -118,7 +121,7 @@ pub fn tissue_contact(
     layers: &[Layer],
     pose: &Pose,
     settings: CuffSolveSettings,
-) -> Result<CuffContact, String> {
+) -> Result<(CuffContact, CuffTissue), String> {
     let tissue = scene
         .soft_tissue
         .as_ref()
@@ -201,7 +204,7 @@ pub fn tissue_contact(
         .on_cells(&hats, &cells, r_skin)
         .map_err(|e| e.to_string())?;
     let width = grid.d_axial_m * grid.n_axial as f64;
-    CuffContact::soft_tissue(
+    let contact = CuffContact::soft_tissue(
         layers,
         &cc,
         (&column_of, bz),
@@ -210,7 +213,121 @@ pub fn tissue_contact(
         width + 4.0 * r_skin,
         settings,
     )
-    .map_err(|e| e.to_string())
+    .map_err(|e| e.to_string())?;
+    let transfer = compliance
+        .transfer(&hats, &cells)
+        .map_err(|e| e.to_string())?;
+    let period_m = contact
+        .tissue_period_m(grid.d_axial_m)
+        .unwrap_or(width + 4.0 * r_skin);
+    Ok((
+        contact,
+        CuffTissue {
+            section,
+            window,
+            dirs,
+            compliance: cc,
+            transfer,
+            column_of,
+            rows_per_block: bz,
+            d_axial_m: grid.d_axial_m,
+            period_m,
+            z_m: z0,
+        },
+    ))
+}
+
+/// What a cuff's soft-tissue rung was built from, kept to read the tissue's own answers at
+/// the end ([`CuffTissue::deep_tissue`]).
+pub struct CuffTissue {
+    section: TissueSection,
+    window: Vec<usize>,
+    dirs: Vec<[f64; 2]>,
+    compliance: CellCompliance,
+    transfer: Vec<Vec<(usize, f64)>>,
+    column_of: Vec<usize>,
+    rows_per_block: usize,
+    d_axial_m: f64,
+    period_m: f64,
+    /// The height of the cross-section \[m\] (limb frame).
+    pub z_m: f64,
+}
+
+impl CuffTissue {
+    /// The bone pressure and the largest compressive strain at the cuff's mid-plane under the
+    /// pressures `pressures_pa` on cells of areas `areas_m2` (grid order): the block forces'
+    /// cosine and sine sums over the axial wavenumbers of the rung's period, moved onto the
+    /// sampled wavenumbers by the same interpolation weights as the compliance, one solve per
+    /// sample and part (`cuff_tissue::field`).
+    pub fn deep_tissue(
+        &self,
+        pressures_pa: &[f64],
+        areas_m2: &[f64],
+    ) -> Result<DeepTissue, String> {
+        let n_cols = self.transfer.len();
+        let cells_arc = self.column_of.len();
+        let cells_axial = pressures_pa.len() / cells_arc.max(1);
+        let rows = cells_axial / self.rows_per_block;
+        let dzb = self.d_axial_m * self.rows_per_block as f64;
+        let mut force = vec![0.0; n_cols * rows];
+        for (k, (p, a)) in pressures_pa.iter().zip(areas_m2).enumerate() {
+            let (row, col) = (
+                k / cells_arc / self.rows_per_block,
+                self.column_of[k % cells_arc],
+            );
+            force[row * n_cols + col] += p * a;
+        }
+        let n_fft = (self.period_m / dzb).round() as usize;
+        let ns = self.compliance.wavenumbers_per_m.len();
+        let (mut cos_w, mut sin_w) = (vec![vec![0.0; n_cols]; ns], vec![vec![0.0; n_cols]; ns]);
+        let z0 = 0.5 * rows as f64 * dzb;
+        for m in 0..=n_fft / 2 {
+            let k = TAU * m as f64 / self.period_m;
+            let x = 0.5 * k * dzb;
+            let sinc = if x.abs() < 1e-8 { 1.0 } else { x.sin() / x };
+            let f = if m == 0 || 2 * m == n_fft { 1.0 } else { 2.0 } * sinc / self.period_m;
+            let weights = self.compliance.weights(k);
+            for d in 0..n_cols {
+                let (mut c, mut s) = (0.0, 0.0);
+                for b in 0..rows {
+                    let phi = k * (z0 - (b as f64 + 0.5) * dzb);
+                    c += force[b * n_cols + d] * phi.cos();
+                    s += force[b * n_cols + d] * phi.sin();
+                }
+                for &(j, w) in &weights {
+                    cos_w[j][d] += w * f * c;
+                    sin_w[j][d] += w * f * s;
+                }
+            }
+        }
+        let loads: Vec<Vec<f64>> = self
+            .window
+            .iter()
+            .zip(&self.dirs)
+            .map(|(&h, &d)| self.section.hat_load_along(h, Some(d)))
+            .collect();
+        let mut modes = Vec::with_capacity(ns);
+        for (j, &k) in self.compliance.wavenumbers_per_m.iter().enumerate() {
+            let fact = self.section.factorise(k).map_err(|e| e.to_string())?;
+            let part = |w: &[f64]| {
+                let mut f = vec![0.0; self.section.n_free()];
+                for (d, &wd) in w.iter().enumerate() {
+                    for &(i, t) in &self.transfer[d] {
+                        for (x, y) in f.iter_mut().zip(&loads[i]) {
+                            *x += wd * t * y;
+                        }
+                    }
+                }
+                self.section.nodal(&fact.solve(&f))
+            };
+            modes.push(MidPlaneField {
+                wavenumber_per_m: k,
+                cos_part: part(&cos_w[j]),
+                sin_part: part(&sin_w[j]),
+            });
+        }
+        Ok(self.section.deep_tissue(&modes))
+    }
 }
 
 /// Cell columns and rows per tissue block: the fidelity's block size in cells, the rows a

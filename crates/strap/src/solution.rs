@@ -68,6 +68,25 @@ pub struct CuffResult {
     pub max_strain: f64,
     /// For a floating clamp shell: its in-plane offset from the mounted position (m).
     pub clamp_offset_m: Option<Vec2>,
+    /// On the soft-tissue rung, the secured state's deep-tissue answers (`None` otherwise, and
+    /// for load cases).
+    pub deep_tissue: Option<DeepTissueResult>,
+}
+
+/// The tissue's own answers under a cuff on the soft-tissue rung, at the cuff's mid-plane
+/// (limb frame, m and Pa).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DeepTissueResult {
+    /// Largest compressive normal stress on a bone's surface \[Pa\].
+    pub bone_pressure_pa: f64,
+    /// The bone it is on.
+    pub bone: String,
+    /// Where (x, y, z) \[m\].
+    pub bone_pressure_at_m: Vec3,
+    /// Largest compressive principal strain in the tissue (positive).
+    pub max_compressive_strain: f64,
+    /// Where (x, y, z) \[m\].
+    pub strain_at_m: Vec3,
 }
 
 /// One strap's result.

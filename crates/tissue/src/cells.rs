@@ -63,15 +63,13 @@ fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
 }
 
 impl SkinCompliance {
-    /// `G(k_j)` on `cells` (module docs); `hats` the section's [`SkinHats`], `length_m` the
-    /// interpolation length `ℓ`. The cells' angles are on the branch of the first hat used
-    /// (the hats' angles unwrapped from it), and every cell must lie within their span.
-    pub fn on_cells(
+    /// Each cell's weights on the hats used, `t_jc cos β_c / ℓ_c` (module docs), sparse:
+    /// `(position in the hats used, weight)`; the cells as for [`SkinCompliance::on_cells`].
+    pub fn transfer(
         &self,
         hats: &SkinHats,
         cells: &[SkinCell],
-        length_m: f64,
-    ) -> Result<CellCompliance, TissueError> {
+    ) -> Result<Vec<Vec<(usize, f64)>>, TissueError> {
         let m = self.hats.len();
         // dual intervals of the hats used, by angle
         // the hats' angles in their order, unwrapped (the run may pass the first hat)
@@ -118,22 +116,34 @@ impl SkinCompliance {
                 *v *= cell.cos_beta / ell;
             }
         }
+        Ok(t.iter()
+            .map(|r| {
+                r.iter()
+                    .enumerate()
+                    .filter(|(_, v)| **v != 0.0)
+                    .map(|(j, v)| (j, *v))
+                    .collect()
+            })
+            .collect())
+    }
+
+    /// `G(k_j)` on `cells` (module docs); `hats` the section's [`SkinHats`], `length_m` the
+    /// interpolation length `ℓ`. The cells' angles are on the branch of the first hat used
+    /// (the hats' angles unwrapped from it), and every cell must lie within their span.
+    pub fn on_cells(
+        &self,
+        hats: &SkinHats,
+        cells: &[SkinCell],
+        length_m: f64,
+    ) -> Result<CellCompliance, TissueError> {
+        let m = self.hats.len();
+        let rows = self.transfer(hats, cells)?;
         let n = cells.len();
         let matrices = self
             .matrices
             .iter()
             .map(|h| {
                 // G = T H Tᵀ with T sparse in j (a cell meets a few hats)
-                let rows: Vec<Vec<(usize, f64)>> = t
-                    .iter()
-                    .map(|r| {
-                        r.iter()
-                            .enumerate()
-                            .filter(|(_, v)| **v != 0.0)
-                            .map(|(j, v)| (j, *v))
-                            .collect()
-                    })
-                    .collect();
                 let mut g = vec![0.0; n * n];
                 for c in 0..n {
                     for d in 0..=c {
@@ -168,11 +178,20 @@ impl CellCompliance {
     /// `G(k)` by cubic Lagrange interpolation in `s` (module docs) into `out` (`n × n`);
     /// `k` beyond the last sample takes the last sample's matrix.
     pub fn at(&self, k: f64, out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for (a, wa) in self.weights(k) {
+            for (o, g) in out.iter_mut().zip(&self.matrices[a]) {
+                *o += wa * g;
+            }
+        }
+    }
+
+    /// The interpolation weights of [`CellCompliance::at`] at `k`: `(sample, weight)`.
+    pub fn weights(&self, k: f64) -> Vec<(usize, f64)> {
         let s = (1.0 + k.abs() * self.length_m).ln();
         let ns = self.s.len();
         if ns == 1 || s >= self.s[ns - 1] {
-            out.copy_from_slice(&self.matrices[ns - 1]);
-            return;
+            return vec![(ns - 1, 1.0)];
         }
         let i = self
             .s
@@ -181,20 +200,15 @@ impl CellCompliance {
             .min(ns - 2);
         let lo = i.saturating_sub(1).min(ns.saturating_sub(4));
         let idx: Vec<usize> = (lo..(lo + 4).min(ns)).collect();
-        let w: Vec<f64> = idx
-            .iter()
+        idx.iter()
             .map(|&a| {
-                idx.iter()
+                let w = idx
+                    .iter()
                     .filter(|&&b| b != a)
                     .map(|&b| (s - self.s[b]) / (self.s[a] - self.s[b]))
-                    .product()
+                    .product();
+                (a, w)
             })
-            .collect();
-        out.iter_mut().for_each(|v| *v = 0.0);
-        for (&a, &wa) in idx.iter().zip(&w) {
-            for (o, g) in out.iter_mut().zip(&self.matrices[a]) {
-                *o += wa * g;
-            }
-        }
+            .collect()
     }
 }

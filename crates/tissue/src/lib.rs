@@ -13,6 +13,7 @@
 //! * [`element`]: the P2 element of one mode, mean dilatation against locking.
 //! * [`section`]: assembly and sparse Cholesky (`faer`) per wavenumber.
 //! * [`skin`]: hats on the skin, the condensed compliance `H(k)`.
+//! * [`field`]: the pressure on the bone and the largest compressive strain, with places.
 //! * [`cells`]: `H(k)` moved onto a cuff's cell columns, interpolated in `k`.
 //!
 //! SI throughout (m, Pa, N/m); this crate reads no files and prints nothing.
@@ -22,6 +23,7 @@
 pub mod cells;
 pub(crate) mod element;
 pub mod error;
+pub mod field;
 pub mod mesh;
 pub mod outline;
 pub mod section;
@@ -29,6 +31,7 @@ pub mod skin;
 
 pub use cells::{wavenumber_samples, CellCompliance, SkinCell};
 pub use error::TissueError;
+pub use field::{DeepTissue, MidPlaneField};
 pub use mesh::{Mesh, MeshSettings};
 pub use outline::Outline;
 pub use section::{Factorised, Material, TissueSection};

@@ -411,6 +411,14 @@ impl CuffContact {
         })
     }
 
+    /// The soft-tissue rung's axial period \[m\] for cells `dz` long; `None` on other rungs.
+    pub fn tissue_period_m(&self, dz: f64) -> Option<f64> {
+        match &self.rung {
+            Rung::Tissue { op, .. } => Some(op.period_m(dz)),
+            _ => None,
+        }
+    }
+
     /// The rung this contact solves.
     pub fn model(&self) -> Model {
         self.model

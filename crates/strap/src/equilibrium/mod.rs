@@ -153,6 +153,8 @@ pub struct Evaluator<'a> {
 /// A cuff solved on a rung above Winkler, with its workspaces.
 struct LadderCuff {
     contact: CuffContact,
+    /// The soft-tissue rung's section and transfer, for the deep-tissue answers.
+    tissue: Option<Box<crate::soft_tissue::CuffTissue>>,
     overlap: Vec<f64>,
     d_overlap: Vec<Vec6>,
     areas: Vec<f64>,
@@ -241,8 +243,9 @@ impl<'a> Evaluator<'a> {
             ..CuffSolveSettings::default()
         };
         let layers = ladder_layers(self.scene, ci);
-        let contact = if model == Model::SoftTissue {
+        let (contact, tissue) = if model == Model::SoftTissue {
             crate::soft_tissue::tissue_contact(self.scene, ci, g, &layers, pose, settings)
+                .map(|(c, t)| (c, Some(Box::new(t))))
         } else {
             CuffContact::with_settings(
                 model,
@@ -253,12 +256,14 @@ impl<'a> Evaluator<'a> {
                 g.d_axial_m,
                 settings,
             )
+            .map(|c| (c, None))
             .map_err(|e| e.to_string())
         }
         .map_err(|e| format!("cuff {:?}: {e}", self.scene.cuffs[ci].name))?;
         let n = g.cells.len();
         self.solvers[ci] = Some(Box::new(LadderCuff {
             contact,
+            tissue,
             overlap: vec![0.0; n],
             d_overlap: vec![Vec6::zeros(); n],
             areas: g.cells.iter().map(|c| c.area_m2).collect(),
@@ -268,6 +273,20 @@ impl<'a> Evaluator<'a> {
         // iterative contact solves carry round-off of their own tolerance
         self.tol_rel = LADDER_RESIDUAL_REL_TOL;
         Ok(())
+    }
+
+    /// Cuff `ci`'s deep-tissue answers at its current pressures (`None` off the soft-tissue
+    /// rung), with the section's height \[m\].
+    pub(crate) fn deep_tissue(
+        &self,
+        ci: usize,
+    ) -> Option<Result<(cuff_tissue::DeepTissue, f64), String>> {
+        let t = self.solvers[ci].as_ref()?.tissue.as_ref()?;
+        let areas: Vec<f64> = self.grids[ci].cells.iter().map(|c| c.area_m2).collect();
+        Some(
+            t.deep_tissue(&self.pressures[ci], &areas)
+                .map(|d| (d, t.z_m)),
+        )
     }
 
     /// Scaled free residual `S Bᵀ r` (entries past the free coordinates are zero).
