@@ -261,10 +261,15 @@ fn soft_tissue_rule(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (M
         } else {
             "running through to the other side".into()
         };
+        let linear = if scene.soft_tissue.as_ref().is_some_and(|t| t.law.is_some()) {
+            " (linear, at its law's small-strain modulus)"
+        } else {
+            ""
+        };
         (
             Model::SoftTissue,
             format!(
-                "SoftTissue: the tissue under the cuff ({thin}) is thicker than its {:.1} mm of foam, so the limb's own compliance dominates: the tissue over bone is solved as a continuous body",
+                "SoftTissue: the tissue under the cuff ({thin}) is thicker than its {:.1} mm of foam, so the limb's own compliance dominates: the tissue over bone is solved as a continuous body{linear}",
                 foam * 1e3
             ),
         )

@@ -72,6 +72,13 @@ pub(crate) fn validate_cuff(
         (facing - half_wrap, facing + half_wrap),
     )?;
     let model = c.model.or(raw.model).unwrap_or_default();
+    if model == Model::SoftTissue && limb.soft_tissue.is_none() {
+        return Err(ck.err(
+            format!("{f}.model"),
+            "SoftTissue",
+            "the soft-tissue rung needs tissue over bone: give the limb `bones: [...]` and a `tissue: (youngs_modulus_kpa: .., poisson: ..)` block, or use another model",
+        ));
+    }
     let foam = validate_foam(ck, &f, c, limb, model)?;
     let edge_flare_m = validate_edge_flare(ck, &f, c, shell_thickness_mm)?;
     let site = CuffSite {

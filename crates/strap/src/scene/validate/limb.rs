@@ -172,6 +172,16 @@ fn validate_soft_tissue(ck: &Check<'_>, t: &TissueFile) -> Result<SoftTissue, Sc
     }
     let material = validate_material(ck, "limb.tissue", t.into())?;
     let law = validate_law(ck, "limb.tissue", t.law.as_ref(), &material)?;
+    if material.poisson > cuff_tissue::section::MAX_POISSON {
+        return Err(ck.err(
+            "limb.tissue.poisson",
+            material.poisson,
+            format!(
+                "soft tissue over bone takes ν up to {} (near-incompressible tissue, 0.45–0.49, is fine; beyond it the bulk modulus swamps the shear modulus in double precision)",
+                cuff_tissue::section::MAX_POISSON
+            ),
+        ));
+    }
     Ok(SoftTissue {
         youngs_modulus_pa: material.youngs_modulus_pa,
         poisson: material.poisson,
