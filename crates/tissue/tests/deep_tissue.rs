@@ -8,10 +8,30 @@ use support::closed_form::annulus_mode;
 /// A bonded annulus `a..b` under `p0 cos nθ` (hat loads), its plane-strain field as one mode.
 fn field(n: u32, nu: f64, spacing: f64) -> (TissueSection, MidPlaneField) {
     let (a, b, p0) = (0.012, 0.05, 1000.0);
-    let skin = Outline::Circle { centre_m: [0.0, 0.0], radius_m: b };
-    let bone = Outline::Circle { centre_m: [0.0, 0.0], radius_m: a };
-    let s = MeshSettings { skin_spacing_m: spacing, bone_spacing_m: spacing, max_edge_m: 4.0 * spacing, min_angle_deg: 28.0 };
-    let sec = TissueSection::new(&skin, &[bone], Material { youngs_modulus_pa: 50e3, poisson: nu }, &s).expect("mesh");
+    let skin = Outline::Circle {
+        centre_m: [0.0, 0.0],
+        radius_m: b,
+    };
+    let bone = Outline::Circle {
+        centre_m: [0.0, 0.0],
+        radius_m: a,
+    };
+    let s = MeshSettings {
+        skin_spacing_m: spacing,
+        bone_spacing_m: spacing,
+        max_edge_m: 4.0 * spacing,
+        min_angle_deg: 28.0,
+    };
+    let sec = TissueSection::new(
+        &skin,
+        &[bone],
+        Material {
+            youngs_modulus_pa: 50e3,
+            poisson: nu,
+        },
+        &s,
+    )
+    .expect("mesh");
     let hats = sec.skin_hats();
     let mut f = vec![0.0; sec.n_free()];
     for j in 0..hats.nodes.len() {
@@ -22,7 +42,14 @@ fn field(n: u32, nu: f64, spacing: f64) -> (TissueSection, MidPlaneField) {
     }
     let u = sec.nodal(&sec.factorise(0.0).expect("spd").solve(&f));
     let zero = vec![[0.0; 3]; u.len()];
-    (sec, MidPlaneField { wavenumber_per_m: 0.0, cos_part: u, sin_part: zero })
+    (
+        sec,
+        MidPlaneField {
+            wavenumber_per_m: 0.0,
+            cos_part: u,
+            sin_part: zero,
+        },
+    )
 }
 
 /// Recovered stresses converge at first order with the P0 pressure: the bound is the
@@ -41,11 +68,18 @@ fn the_bone_pressure_of_a_bonded_annulus_is_lames_and_michells() {
             errs.push(e);
             // the peak of −σ_rr cos nθ on the bone is at θ = 0 (n ≥ 1) or anywhere (n = 0)
             if n > 0 {
-                assert!(d.bone_pressure_at_m[1].abs() < 2.0 * spacing, "{:?}", d.bone_pressure_at_m);
+                assert!(
+                    d.bone_pressure_at_m[1].abs() < 2.0 * spacing,
+                    "{:?}",
+                    d.bone_pressure_at_m
+                );
             }
         }
         assert!(errs[1] < 0.02, "n {n}: {errs:?}");
-        assert!(errs[1] < errs[0] || errs[1] < 1e-4, "n {n}: no convergence {errs:?}");
+        assert!(
+            errs[1] < errs[0] || errs[1] < 1e-4,
+            "n {n}: no convergence {errs:?}"
+        );
     }
 }
 
@@ -61,7 +95,8 @@ fn the_largest_compressive_strain_of_a_bonded_annulus_is_lames() {
     let want = (0..=200)
         .map(|i| a + (b - a) * i as f64 / 200.0)
         .map(|r| {
-            let rr = (exact.u_r((r + h).min(b)) - exact.u_r((r - h).max(a))) / ((r + h).min(b) - (r - h).max(a));
+            let rr = (exact.u_r((r + h).min(b)) - exact.u_r((r - h).max(a)))
+                / ((r + h).min(b) - (r - h).max(a));
             let tt = exact.u_r(r) / r;
             -rr.min(tt)
         })
@@ -69,6 +104,9 @@ fn the_largest_compressive_strain_of_a_bonded_annulus_is_lames() {
     let (sec, f) = field(0, nu, 1e-3);
     let d = sec.deep_tissue(&[f]);
     let e = (d.max_compressive_strain / want - 1.0).abs();
-    eprintln!("strain {:.5e} exact {want:.5e} err {e:.2e} at {:?}", d.max_compressive_strain, d.strain_at_m);
+    eprintln!(
+        "strain {:.5e} exact {want:.5e} err {e:.2e} at {:?}",
+        d.max_compressive_strain, d.strain_at_m
+    );
     assert!(e < 0.01, "{e}");
 }
