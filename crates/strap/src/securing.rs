@@ -197,16 +197,7 @@ fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (Model
         Model::LayeredElastic => explicit(Model::LayeredElastic),
         Model::HalfSpace => explicit(Model::HalfSpace),
         Model::SoftTissue => explicit(Model::SoftTissue),
-        // the rung takes analytic bone sections (a scan's bone meshes are not sliced yet)
-        Model::Auto
-            if scene.soft_tissue.is_some()
-                && scene
-                    .bones
-                    .iter()
-                    .all(|b| matches!(b, cuff_geometry::limb::bones::BoneShape::Sections(_))) =>
-        {
-            soft_tissue_rule(scene, ev, ci, pose)
-        }
+        Model::Auto if scene.soft_tissue.is_some() => soft_tissue_rule(scene, ev, ci, pose),
         Model::Auto => {
             let g = &ev.grids[ci];
             let (mut s0, mut s1, mut z0, mut z1) = (

@@ -4,7 +4,9 @@
 //!
 //! * Section: the skin as polar radii `r(θ, z₀)` about the limb axis at the height `z₀` of the
 //!   cuff's middle row (any limb surface: analytic or scanned); each analytic bone's ellipse
-//!   at `z₀`. The stretch under the cuff is taken as prismatic (`super::soft_tissue` in
+//!   at `z₀`, or a scanned bone's section there as polar radii about its centre
+//!   (`BoneMesh::section_at`). Bones the plane misses (a femur above a shank cuff) are left
+//!   out. The stretch under the cuff is taken as prismatic (`super::soft_tissue` in
 //!   `cuff-foundation` states the assumptions).
 //! * Cells: column `c`'s middle-row cell at `P` (limb frame, at the pose the rung is built)
 //!   with normal `N` faces the skin at `S = P + g N` (`g` the gap along `N`); its polar angle
@@ -28,6 +30,8 @@ use std::f64::consts::TAU;
 
 /// Polar radii the skin's outline is sampled at.
 const SKIN_RADII: usize = 256;
+/// Polar radii a scanned bone's section is sampled at.
+const BONE_RADII: usize = 128;
 /// Hats kept beyond the cells' span on either side (so that cells' intervals lie inside).
 const HAT_MARGIN: usize = 4;
 
@@ -65,11 +69,19 @@ pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>)
                     semi_axes_m: [s.a_m, s.b_m],
                 });
             }
+            BoneShape::Mesh(m) if !m.spans(z) => {}
             BoneShape::Mesh(m) => {
-                return Err(format!(
-                    "the soft-tissue rung takes analytic bones; the scan's bone `{}` is a mesh (slicing scanned bones is not built yet): give the bones as `bones: [Bone(...)]` sections, or use another model",
-                    m.name
-                ))
+                let (c, radii) = m.section_at(z, BONE_RADII).ok_or_else(|| {
+                    format!(
+                        "the scan's bone `{}` has no section star-shaped about its centre at the cuff's mid-height ({:.1} mm)",
+                        m.name,
+                        z * 1e3
+                    )
+                })?;
+                bones.push(Outline::Polar {
+                    centre_m: [c.x, c.y],
+                    radii_m: radii,
+                });
             }
         }
     }

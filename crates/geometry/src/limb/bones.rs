@@ -207,6 +207,48 @@ impl BoneMesh {
         })
     }
 
+    /// Its cross-section at height `z` as polar radii about the section's centre: the centre is
+    /// the length-weighted mean of the plane's cuts through the triangles, the radii the
+    /// distances from it to the mesh along `n` equally spaced in-plane directions (a section
+    /// star-shaped about its centre, as a long bone's shaft is). `None` when the plane misses
+    /// the bone or a ray from the centre meets no surface.
+    pub fn section_at(&self, z: Real, n: usize) -> Option<(Vec2, Vec<Real>)> {
+        let (mut sum, mut len) = (Vec2::zeros(), 0.0);
+        for t in self.mesh.triangles() {
+            let v = [t.a, t.b, t.c];
+            let mut cut = Vec::with_capacity(2);
+            for (i, j) in [(0, 1), (1, 2), (2, 0)] {
+                let (a, b) = (v[i], v[j]);
+                if (a.z - z) * (b.z - z) < 0.0 {
+                    let f = (z - a.z) / (b.z - a.z);
+                    cut.push(Vec2::new(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)));
+                }
+            }
+            if let [p, q] = cut[..] {
+                let l = (q - p).norm();
+                sum += (p + q) * (0.5 * l);
+                len += l;
+            }
+        }
+        if len <= 0.0 {
+            return None;
+        }
+        let c = sum / len;
+        let radii = (0..n)
+            .map(|i| {
+                let a = std::f64::consts::TAU * i as Real / n as Real;
+                self.ray_distance_m(&Vec3::new(c.x, c.y, z), Vec2::new(a.cos(), a.sin()))
+            })
+            .collect::<Option<Vec<Real>>>()?;
+        Some((c, radii))
+    }
+
+    /// Whether the plane at height `z` passes through the bone's bounding box.
+    pub fn spans(&self, z: Real) -> bool {
+        let b = self.mesh.local_aabb();
+        b.mins.z < z && z < b.maxs.z
+    }
+
     /// The distance from `p` along the in-plane unit direction `d` to the mesh, if met.
     pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
         use parry3d_f64::math::Vector as PVec;
