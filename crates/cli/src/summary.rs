@@ -11,6 +11,9 @@ pub struct Summary {
     pub scene: String,
     pub converged: bool,
     pub status: &'static str,
+    /// Why a foundation contact solve failed, when the status says so.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_failure: Option<String>,
     pub held: bool,
     /// Max-norm of the unbalanced generalised force where the solve stopped (N); `null` when no
     /// force could be evaluated there (the status says why, e.g. a strap that cannot be routed).
@@ -223,6 +226,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         scene: scene_name.to_string(),
         converged: sol.converged(),
         status: status_name(sol.status),
+        contact_failure: sol.contact_failure.clone(),
         held: sol.held,
         equilibrium_residual_n: sol.residual_n.is_finite().then_some(sol.residual_n),
         newton_iterations: sol.iterations,
@@ -445,6 +449,9 @@ fn render_header(o: &mut String, s: &Summary) {
         s.total_cells,
         s.solve_seconds
     );
+    if let Some(f) = &s.contact_failure {
+        let _ = writeln!(o, "contact_failure: {f}");
+    }
     let d = s.limb_displacement_mm;
     let _ = writeln!(
         o,

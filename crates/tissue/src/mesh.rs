@@ -118,16 +118,20 @@ fn min_distance(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     d
 }
 
-/// Every bone inside the skin and clear of the skin and of each other by more than the
-/// spacings (so that elements fit between them).
-fn check_outlines(skin: &Outline, bones: &[Outline], s: &MeshSettings) -> Result<(), TissueError> {
+/// The thinnest tissue the mesher takes between a bone and the skin or another bone \[m\].
+pub const MIN_GAP_M: f64 = 0.5e-3;
+
+/// Every bone inside the skin and clear of the skin and of each other by at least
+/// [`MIN_GAP_M`]; the narrowest gap \[m\] (the spacings shrink to it, so that elements fit).
+fn check_outlines(skin: &Outline, bones: &[Outline]) -> Result<f64, TissueError> {
     if !skin.is_well_formed() {
         return Err(TissueError::Geometry(
             "the skin outline has a non-positive or non-finite size".into(),
         ));
     }
     let skin_poly = skin.polygon(CHECK_POINTS);
-    let clearance = s.skin_spacing_m.max(s.bone_spacing_m);
+    let clearance = MIN_GAP_M;
+    let mut narrowest = f64::INFINITY;
     let mut polys: Vec<Vec<[f64; 2]>> = Vec::new();
     for (i, b) in bones.iter().enumerate() {
         if !b.is_well_formed() {
@@ -144,11 +148,12 @@ fn check_outlines(skin: &Outline, bones: &[Outline], s: &MeshSettings) -> Result
         let d = min_distance(&poly, &skin_poly);
         if d < clearance {
             return Err(TissueError::Geometry(format!(
-                "bone {i} is {:.2} mm from the skin: at least {:.2} mm of tissue is needed at this mesh size",
+                "bone {i} is {:.2} mm from the skin: at least {:.2} mm of tissue is needed",
                 d * 1e3,
                 clearance * 1e3
             )));
         }
+        narrowest = narrowest.min(d);
         for (j, other) in polys.iter().enumerate() {
             let d = min_distance(&poly, other);
             if d < clearance || point_in_polygon(poly[0], other) {
@@ -157,10 +162,11 @@ fn check_outlines(skin: &Outline, bones: &[Outline], s: &MeshSettings) -> Result
                     d * 1e3
                 )));
             }
+            narrowest = narrowest.min(d);
         }
         polys.push(poly);
     }
-    Ok(())
+    Ok(narrowest)
 }
 
 /// An outline sampled for the triangulation: spade handles and parameters.
@@ -194,16 +200,23 @@ fn insert_outline(
 }
 
 impl Mesh {
-    /// Mesh the tissue between `skin` and `bones` (module docs). Refuses settings outside their
-    /// ranges, a bone that leaves the skin or comes closer to it (or to another bone) than the
-    /// spacings, and a refinement that does not finish.
+    /// Mesh the tissue between `skin` and `bones` (module docs); where the tissue between a bone
+    /// and the skin or another bone is thinner than the spacings, the spacings shrink to it.
+    /// Refuses settings outside their ranges, a bone that leaves the skin or comes closer to it
+    /// (or to another bone) than [`MIN_GAP_M`], and a refinement that does not finish.
     pub fn new(
         skin: &Outline,
         bones: &[Outline],
         settings: &MeshSettings,
     ) -> Result<Mesh, TissueError> {
         check_settings(settings)?;
-        check_outlines(skin, bones, settings)?;
+        // where the tissue is thinner than the spacings, the spacings shrink to it
+        let gap = check_outlines(skin, bones)?;
+        let settings = &MeshSettings {
+            skin_spacing_m: settings.skin_spacing_m.min(gap),
+            bone_spacing_m: settings.bone_spacing_m.min(gap),
+            ..*settings
+        };
         let mut cdt = ConstrainedDelaunayTriangulation::<Point2<f64>>::new();
         let mut outlines = vec![(
             skin,
