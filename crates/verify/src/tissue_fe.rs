@@ -178,6 +178,16 @@ pub fn solve_tissue_case(
     case: &TissueFeCase,
     fidelity: Fidelity,
 ) -> Result<TissueAnswer, VerifyError> {
+    solve_tissue_case_on(case, fidelity, &tissue_mesh(fidelity))
+}
+
+/// [`solve_tissue_case`] with the cross-section meshed by `mesh` and the cuff's cells at
+/// `fidelity` (a mesh-convergence check refines the mesh, not the cells).
+pub fn solve_tissue_case_on(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+    mesh: &MeshSettings,
+) -> Result<TissueAnswer, VerifyError> {
     let g = &case.geometry_mm;
     let skin = Outline::Circle {
         centre_m: [0.0, 0.0],
@@ -191,7 +201,7 @@ pub fn solve_tissue_case(
         youngs_modulus_pa: case.material.E_kpa * 1e3,
         poisson: case.material.nu,
     };
-    let section = TissueSection::new(&skin, &[bone], material, &tissue_mesh(fidelity))?;
+    let section = TissueSection::new(&skin, &[bone], material, mesh)?;
     let hats = section.skin_hats();
     let cells = cuff_cells(g, fidelity);
     // the hats under the wrap, with a margin for the cells' skin points moving with the travel
