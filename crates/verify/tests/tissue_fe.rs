@@ -41,7 +41,7 @@ fn the_soft_tissue_rung_meets_the_fe_of_tissue_over_bone() {
                 .profile
                 .iter()
                 .min_by(|x, y| (x.0 - target).abs().total_cmp(&(y.0 - target).abs()))
-                .unwrap();
+                .expect("a profile");
             let lo = a
                 .profile
                 .iter()
