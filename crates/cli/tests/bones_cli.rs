@@ -69,7 +69,10 @@ fn soft_tissue_over_bone_reports_the_rung_the_bone_pressure_and_the_strain() {
     let c = &sum["cuffs"][0];
     assert_eq!(c["model"], "SoftTissue");
     let reason = c["model_reason"].as_str().expect("reason");
-    assert!(reason.contains("13.") && reason.contains("5.0 mm of foam"), "{reason}");
+    assert!(
+        reason.contains("13.") && reason.contains("5.0 mm of foam"),
+        "{reason}"
+    );
     let d = &c["deep_tissue"];
     assert_eq!(d["bone"], "tibia");
     // the front shell presses the 13 mm of tissue over the tibia: the bone takes a load of the
@@ -88,7 +91,8 @@ fn soft_tissue_over_bone_reports_the_rung_the_bone_pressure_and_the_strain() {
     let rigid = dir.path().join("rigid");
     let o = cuff(&["run", s(&rigid_scene), "--out", s(&rigid)]);
     assert!(o.status.success());
-    let travel = |sum: &serde_json::Value| sum["limb_displacement_mm"][0].as_f64().expect("mm").abs();
+    let travel =
+        |sum: &serde_json::Value| sum["limb_displacement_mm"][0].as_f64().expect("mm").abs();
     let soft = travel(&sum);
     let hard = travel(&json(&rigid.join("summary.json")));
     assert!(soft > 2.0 * hard, "soft {soft} mm, rigid {hard} mm");
@@ -117,7 +121,10 @@ fn soft_tissue_over_a_scans_bones_solves_and_reports_the_bone() {
     for c in sum["cuffs"].as_array().expect("cuffs") {
         assert_eq!(c["model"], "SoftTissue", "{}", c["model_reason"]);
         let d = &c["deep_tissue"];
-        assert!(d["bone"].as_str().is_some_and(|b| b.starts_with("body")), "{d}");
+        assert!(
+            d["bone"].as_str().is_some_and(|b| b.starts_with("body")),
+            "{d}"
+        );
         assert!(d["bone_pressure_kpa"].as_f64().expect("kPa") > 0.0);
     }
 }

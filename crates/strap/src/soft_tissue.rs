@@ -16,6 +16,7 @@
 
 use crate::scene::Scene;
 use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::soft_tissue::grid::axial_period_m;
 use cuff_foundation::ladder::soft_tissue::mesh_settings;
 use cuff_foundation::material::Layer;
 use cuff_foundation::Fidelity;
@@ -23,8 +24,8 @@ use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
 use cuff_tissue::{
-    wavenumber_samples, CellCompliance, DeepTissue, Material, MidPlaneField, Outline, SkinCell,
-    TissueSection,
+    wavenumber_samples_on_bins, CellCompliance, DeepTissue, Material, MidPlaneField, Outline,
+    SkinCell, TissueSection,
 };
 use std::f64::consts::TAU;
 
@@ -35,8 +36,9 @@ const BONE_RADII: usize = 128;
 /// Hats kept beyond the cells' span on either side (so that cells' intervals lie inside).
 const HAT_MARGIN: usize = 4;
 
-/// Sampled axial wavenumbers at each fidelity (the interpolation in `k` between them is
-/// checked against direct solves in `crates/strap/tests/soft_tissue.rs`).
+/// Sampled axial wavenumbers at each fidelity: the grid's first bins exactly, then equally in
+/// `ln(1 + kR)` to the axial Nyquist of the tissue blocks (the interpolation in `k` between
+/// them is checked against direct solves in `crates/tissue/tests/interpolation.rs`).
 pub fn wavenumber_count(fidelity: Fidelity) -> usize {
     match fidelity {
         Fidelity::Fast => 10,
@@ -187,15 +189,19 @@ pub fn tissue_contact(
         })
         .collect();
     let r_skin = skin.perimeter_m() / TAU;
-    let ks = wavenumber_samples(
+    let (bs, bz) = blocks(grid, scene.fidelity);
+    let width = grid.d_axial_m * grid.n_axial as f64;
+    let min_period = width + 4.0 * r_skin;
+    let period = axial_period_m(min_period, grid.d_axial_m, grid.n_axial, bz);
+    let ks = wavenumber_samples_on_bins(
+        period,
         r_skin,
-        std::f64::consts::PI / grid.d_axial_m,
+        std::f64::consts::PI / (grid.d_axial_m * bz as f64),
         wavenumber_count(scene.fidelity),
     );
     let compliance = section
         .skin_compliance_along(&window, Some(&dirs), &ks)
         .map_err(|e| e.to_string())?;
-    let (bs, bz) = blocks(grid, scene.fidelity);
     let fine = skin_cells(&theta);
     let column_of: Vec<usize> = (0..fine.len()).map(|i| i / bs).collect();
     let cells: Vec<SkinCell> = fine
@@ -215,23 +221,20 @@ pub fn tissue_contact(
     let cc = compliance
         .on_cells(&hats, &cells, r_skin)
         .map_err(|e| e.to_string())?;
-    let width = grid.d_axial_m * grid.n_axial as f64;
     let contact = CuffContact::soft_tissue(
         layers,
         &cc,
         (&column_of, bz),
         grid.n_axial,
         (grid.d_arc_m, grid.d_axial_m),
-        width + 4.0 * r_skin,
+        min_period,
         settings,
     )
     .map_err(|e| e.to_string())?;
     let transfer = compliance
         .transfer(&hats, &cells)
         .map_err(|e| e.to_string())?;
-    let period_m = contact
-        .tissue_period_m(grid.d_axial_m)
-        .unwrap_or(width + 4.0 * r_skin);
+    let period_m = contact.tissue_period_m(grid.d_axial_m).unwrap_or(period);
     Ok((
         contact,
         CuffTissue {

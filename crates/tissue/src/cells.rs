@@ -57,6 +57,34 @@ pub fn wavenumber_samples(length_m: f64, k_max_per_m: f64, n: usize) -> Vec<f64>
         .collect()
 }
 
+/// The first axial bins of a period `L` sampled exactly by [`wavenumber_samples_on_bins`]:
+/// where a thick, near-incompressible tissue's compliance changes fastest (`kR` ≲ 2).
+pub const EXACT_BINS: usize = 4;
+
+/// `n` wavenumbers for a grid of axial period `period_m`: its first [`EXACT_BINS`] bins
+/// `2πm/L` exactly (there `G(k)` is no interpolation at all), then `n − EXACT_BINS` equally
+/// spaced in `ln(1 + k ℓ)` from the next bin to `k_max`.
+pub fn wavenumber_samples_on_bins(
+    period_m: f64,
+    length_m: f64,
+    k_max_per_m: f64,
+    n: usize,
+) -> Vec<f64> {
+    let bin = |m: usize| std::f64::consts::TAU * m as f64 / period_m;
+    let exact = EXACT_BINS.min(n.saturating_sub(2));
+    let mut ks: Vec<f64> = (0..exact).map(bin).collect();
+    let (s0, s1) = (
+        (1.0 + bin(exact) * length_m).ln(),
+        (1.0 + k_max_per_m.max(bin(exact)) * length_m).ln(),
+    );
+    let rest = n - exact;
+    ks.extend((0..rest).map(|j| {
+        let s = s0 + (s1 - s0) * j as f64 / (rest - 1).max(1) as f64;
+        (s.exp() - 1.0) / length_m
+    }));
+    ks
+}
+
 /// The fraction of `[a, b]` inside `[lo, hi]`.
 fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
     ((b.min(hi) - a.max(lo)).max(0.0)) / (b - a)

@@ -152,17 +152,27 @@ fn interpolation_errors(
     (cells, chosen): (&[SkinCell], &[usize]),
     sampling: &Sampling,
 ) -> Worst {
+    let ks = wavenumber_samples(SKIN_RADIUS_M, PI / sampling.dz_m, sampling.count);
+    let probes = between(&ks);
+    errors_at(section, (cells, chosen), sampling, (&ks, &probes))
+}
+
+/// [`interpolation_errors`] for given samples `ks` and probes.
+fn errors_at(
+    section: &TissueSection,
+    (cells, chosen): (&[SkinCell], &[usize]),
+    sampling: &Sampling,
+    (ks, probes): (&[f64], &[f64]),
+) -> Worst {
     let hats = section.skin_hats();
     let n = cells.len();
-    let ks = wavenumber_samples(SKIN_RADIUS_M, PI / sampling.dz_m, sampling.count);
     let sampled: CellCompliance = section
-        .skin_compliance(chosen, &ks)
+        .skin_compliance(chosen, ks)
         .expect("sampled")
         .on_cells(&hats, cells, SKIN_RADIUS_M)
         .expect("cells");
-    let probes = between(&ks);
     let direct = section
-        .skin_compliance(chosen, &probes)
+        .skin_compliance(chosen, probes)
         .expect("direct")
         .on_cells(&hats, cells, SKIN_RADIUS_M)
         .expect("cells");
@@ -209,22 +219,34 @@ fn interpolation_errors(
 /// The interpolant at a sample is that sample, to rounding of the Lagrange weights.
 const SAMPLE_REPRODUCED: f64 = 1e-12;
 
-/// The budget: the interpolation in `k` at least 5× under the fidelity's tolerance.
+/// The budget: the interpolation in `k` at least 5× under the fidelity's tolerance, for
+/// the sampling the strap takes (`wavenumber_samples_on_bins`: the grid's first four bins
+/// `2πm/L` exactly, then equally in `ln(1 + kR)` to the Nyquist of the tissue blocks), at the
+/// grid's own bins — the only wavenumbers the rung's operator evaluates. The period is the
+/// h3-shank cuffs' (40 mm wide, `L ≥ 40 mm + 4R`, 240 mm); the blocks are 5, 2.5 and 1 mm long at
+/// Fast, Balanced and Reference (`soft_tissue::block_size_m`).
 ///
-/// Fails on main (measured, worst over the probes, Frobenius / diagonal): Fast 2.07e-2 /
-/// 1.42e-2 (bound 2e-2), Balanced 1.81e-2 / 1.22e-2 (bound 4e-3), Reference 7.0e-3 / 4.8e-3
-/// (bound 1e-3): the worst is at `kR` 0.2–1.6, where the near-incompressible tissue's long-wave
-/// squeeze flow changes `H(k)` by tens of percent (fourier.rs: `U(k)/U(0) − 1 ≈ 3 (kb)²` at
-/// ν = 0.45) and the samples equally spaced in `ln(1 + kR)` are 0.3–0.4 apart. Reported to the
-/// lead (a sampling change in `cuff_strap::soft_tissue`: more samples, `ℓ = 4R`, or samples at
-/// the grid's own low bins `2πm/L`); run with `--ignored`.
+/// The samples equally spaced in `ln(1 + kR)` alone (`wavenumber_samples`, the regression test
+/// below) miss this budget: Fast 2.07e-2 / 1.42e-2 (bound 2e-2), Balanced 1.81e-2 / 1.22e-2
+/// (bound 4e-3), Reference 7.0e-3 / 4.8e-3 (bound 1e-3), worst at `kR` 0.2–1.6, where the
+/// near-incompressible tissue's long-wave squeeze flow changes `H(k)` by tens of percent.
 #[test]
-#[ignore = "the strap's wavenumber sampling misses the 5x budget at Balanced and Reference (see the docs)"]
-fn the_cell_compliance_between_samples_is_the_direct_one_within_a_fifth_of_the_tolerance() {
+fn the_cell_compliance_at_the_grids_bins_is_the_direct_one_within_a_fifth_of_the_tolerance() {
     let section = section();
     let (cells, chosen) = cells_and_hats(&section.skin_hats().angles_rad);
-    for sampling in SAMPLINGS {
-        let w = interpolation_errors(&section, (&cells, &chosen), &sampling);
+    let period = 0.24;
+    for (sampling, block_m) in SAMPLINGS.iter().zip([5e-3, 2.5e-3, 1e-3]) {
+        let k_max = PI / block_m;
+        let ks =
+            cuff_tissue::wavenumber_samples_on_bins(period, SKIN_RADIUS_M, k_max, sampling.count);
+        // every third bin not sampled, up to the Nyquist
+        let bins = (period / (2.0 * block_m)).round() as usize;
+        let probes: Vec<f64> = (0..=bins)
+            .step_by(3)
+            .map(|m| TAU * m as f64 / period)
+            .filter(|k| ks.iter().all(|s| (s - k).abs() > 1e-9 * k.max(1.0)))
+            .collect();
+        let w = errors_at(&section, (&cells, &chosen), sampling, (&ks, &probes));
         let bound = sampling.tolerance / UNDER_TOLERANCE;
         assert!(
             w.frobenius < bound && w.diagonal < bound,

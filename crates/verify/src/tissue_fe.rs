@@ -150,8 +150,19 @@ fn cell_geometry(g: &TissueGeometry, cells: &CuffCells, u: f64) -> Vec<(f64, f64
 }
 
 /// The cross-section's mesh at a fidelity: skin spacing, bone spacing, interior edge \[m\].
+///
+/// The rigid cuff of the FE case has no foam to smooth the contact, so the skin's hats must be
+/// finer than the cells (a cell wider than a hat spreads its force over several, and one as
+/// narrow as a hat makes the pressure zig-zag from cell to cell by up to 12 %): the skin spacing
+/// is at most the cell's width (midside hats at half of it). In scenes the foam in series and
+/// the tissue blocks do this.
 pub fn tissue_mesh(fidelity: Fidelity) -> MeshSettings {
-    cuff_foundation::ladder::soft_tissue::mesh_settings(fidelity)
+    let m = cuff_foundation::ladder::soft_tissue::mesh_settings(fidelity);
+    let cell = fidelity.cuff_cell_size_m().0;
+    MeshSettings {
+        skin_spacing_m: m.skin_spacing_m.min(cell.max(1e-3)),
+        ..m
+    }
 }
 
 /// The hats whose angles lie within `margin` of the cells' skin span.

@@ -93,9 +93,7 @@ impl TissueGrid {
         let n_axial = cells_axial / rows_per_block;
         let dz = dz * rows_per_block as f64;
         let n_arc = tissue.n;
-        // a size of small factors (rustfft is fastest there) at least the period and twice the
-        // grid (so the cuff never meets its own repeat)
-        let n_fft = smooth_size(((min_period_m / dz).ceil() as usize).max(2 * n_axial));
+        let n_fft = fft_rows(min_period_m, dz, n_axial);
         let period = n_fft as f64 * dz;
         let mut g = vec![0.0; n_arc * n_arc];
         let bins: Vec<Vec<f64>> = (0..=n_fft / 2)
@@ -208,6 +206,20 @@ impl TissueGrid {
             }
         }
     }
+}
+
+/// The FFT's rows for blocks `dz` long, `n_axial` of them: a size of small factors (rustfft
+/// is fastest there) at least the period and twice the grid (so the cuff never meets its own
+/// repeat).
+fn fft_rows(min_period_m: f64, dz: f64, n_axial: usize) -> usize {
+    smooth_size(((min_period_m / dz).ceil() as usize).max(2 * n_axial))
+}
+
+/// The axial period \[m\] a [`TissueGrid`] of `n_axial` cells `dz` long in blocks of
+/// `rows_per_block` rows takes for `min_period_m` (its wavenumbers are `2πm` over it).
+pub fn axial_period_m(min_period_m: f64, dz: f64, n_axial: usize, rows_per_block: usize) -> f64 {
+    let dzb = dz * rows_per_block as f64;
+    fft_rows(min_period_m, dzb, n_axial / rows_per_block) as f64 * dzb
 }
 
 /// The smallest `n' ≥ n` whose factors are 2, 3 and 5.
