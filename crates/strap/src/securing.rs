@@ -405,6 +405,51 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         secured.iterations += eq.iterations;
         secured.pose = eq.pose;
         secured.status = eq.status;
+        reaim_tissue(scene, ev, secured, force_scale);
+    }
+}
+
+/// Re-aim passes of the soft-tissue rung: rebuilds at the pose found. One suffices: on
+/// h3-shank-tissue the first moves the secured limb 1.2 mm (of 11.5), a second 0.06 mm more,
+/// a third 0.01 mm.
+const REAIM_PASSES: usize = 1;
+/// A pass has settled when the limb moved less than this \[m\].
+const REAIM_SETTLED_M: f64 = 0.05e-3;
+
+/// The soft-tissue rung places each cell on the skin (which skin point it faces, along which
+/// normal) at the pose it is built; the tissue lets the limb sink millimetres further, so the
+/// rung is rebuilt at the pose found and the secured state re-solved, until the limb moves
+/// less than [`REAIM_SETTLED_M`] (at most [`REAIM_PASSES`] passes).
+fn reaim_tissue(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_scale: f64) {
+    let tissue: Vec<usize> = (0..scene.cuffs.len())
+        .filter(|&ci| ev.models[ci].0 == Model::SoftTissue)
+        .collect();
+    let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
+    for _ in 0..REAIM_PASSES {
+        if tissue.is_empty() || secured.status != SolveStatus::Converged {
+            return;
+        }
+        let before = secured.pose;
+        for &ci in &tissue {
+            let reason = ev.models[ci].1.clone();
+            if let Err(e) = ev.set_model(ci, Model::SoftTissue, reason, &secured.pose) {
+                ev.contact_failure = Some(e);
+                secured.status = SolveStatus::ContactFailed;
+                return;
+            }
+        }
+        let eq = ev.equilibrate(
+            secured.pose,
+            &StrapMode::Ramp(frac),
+            &Vec6::zeros(),
+            force_scale,
+        );
+        secured.iterations += eq.iterations;
+        secured.pose = eq.pose;
+        secured.status = eq.status;
+        if (secured.pose.translation() - before.translation()).norm() < REAIM_SETTLED_M {
+            return;
+        }
     }
 }
 

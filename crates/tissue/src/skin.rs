@@ -232,6 +232,16 @@ impl TissueSection {
             .enumerate()
             .map(|(i, &j)| self.hat_load_along(j, directions.map(|d| d[i])))
             .collect();
+        let support: Vec<Vec<(usize, f64)>> = loads
+            .iter()
+            .map(|b| {
+                b.iter()
+                    .enumerate()
+                    .filter(|(_, v)| **v != 0.0)
+                    .map(|(r, v)| (r, *v))
+                    .collect()
+            })
+            .collect();
         let matrices: Result<Vec<Vec<f64>>, TissueError> = wavenumbers_per_m
             .par_iter()
             .map(|&k| {
@@ -241,9 +251,10 @@ impl TissueSection {
                 fact.solve_in_place(&mut x);
                 let m = loads.len();
                 let mut h = vec![0.0; m * m];
-                for i in 0..m {
+                // a hat's load touches the few dofs of its edges: H_ij = Σ_{r ∈ b_i} b_i[r] X_rj
+                for (i, b) in support.iter().enumerate() {
                     for j in 0..m {
-                        h[i * m + j] = (0..n).map(|r| loads[i][r] * x[(r, j)]).sum();
+                        h[i * m + j] = b.iter().map(|&(r, v)| v * x[(r, j)]).sum();
                     }
                 }
                 // symmetrise the rounding
