@@ -160,6 +160,16 @@ impl TissueSection {
             .map_err(|e| TissueError::Mesh(format!("{e:?}")))
     }
 
+    /// `K(k)` assembled, lower triangle, over the free dofs ([`TissueSection::dof`]): for a
+    /// caller that solves the full finite-element system itself (the direct contact solve the
+    /// condensed rung is benchmarked against). `k ≥ 0` and finite.
+    pub fn stiffness(&self, k: f64) -> Result<SparseColMat<usize, f64>, TissueError> {
+        if !(k.is_finite() && k >= 0.0) {
+            return Err(invalid("wavenumber", k, "finite and ≥ 0 [1/m]"));
+        }
+        self.assemble(k)
+    }
+
     /// `K(k)` assembled and factorised. `k ≥ 0` and finite.
     pub fn factorise(&self, k: f64) -> Result<Factorised, TissueError> {
         if !(k.is_finite() && k >= 0.0) {

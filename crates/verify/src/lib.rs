@@ -16,6 +16,7 @@
 pub mod bench;
 pub mod error;
 pub mod indent_case;
+pub mod tissue_direct;
 pub mod tissue_fe;
 pub mod validate;
 

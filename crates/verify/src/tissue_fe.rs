@@ -19,8 +19,11 @@
 use crate::error::VerifyError;
 use cuff_foundation::ladder::soft_tissue::plane_strain;
 use cuff_foundation::{Fidelity, FoundationError};
-use cuff_tissue::{CellCompliance, Material, MeshSettings, Outline, SkinCell, TissueSection};
+use cuff_tissue::{
+    CellCompliance, Material, MeshSettings, Outline, SkinCell, SkinHats, TissueSection,
+};
 use serde::Deserialize;
+use std::time::Instant;
 
 /// The reference file, embedded.
 pub const FE_TISSUE_JSON: &str = include_str!("../reference/fe_tissue.json");
@@ -111,14 +114,25 @@ pub struct TissueAnswer {
 const FORCE_STEPS: usize = 80;
 /// Relative force tolerance of the loop.
 const FORCE_TOLERANCE: f64 = 1e-7;
+/// The first travel tried when bracketing the load \[m\]; doubled until the force exceeds it.
+const FIRST_TRAVEL_M: f64 = 1e-3;
+/// Doublings of the bracket before the case is given up.
+const MAX_DOUBLINGS: usize = 20;
+/// The relative tolerance of the projected CG's contact solves.
+const PCG_TOLERANCE: f64 = 1e-10;
+/// Most iterations of a projected CG contact solve.
+const PCG_MAX_ITERATIONS: usize = 20_000;
+/// The angular margin of skin hats kept either side of the wrap \[rad\], for the cells' skin
+/// points moving with the travel.
+const HAT_MARGIN_RAD: f64 = 0.35;
 
 /// The cuff's cells: angles `a_i` from its centre, width `w` along its arc.
-struct CuffCells {
-    angles: Vec<f64>,
-    width_m: f64,
+pub(crate) struct CuffCells {
+    pub(crate) angles: Vec<f64>,
+    pub(crate) width_m: f64,
 }
 
-fn cuff_cells(g: &TissueGeometry, fidelity: Fidelity) -> CuffCells {
+pub(crate) fn cuff_cells(g: &TissueGeometry, fidelity: Fidelity) -> CuffCells {
     let (r_c, wrap) = (g.R_c * 1e-3, g.W_deg.to_radians());
     let n = ((r_c * wrap) / fidelity.cuff_cell_size_m().0).ceil() as usize;
     let phi = g.phi_deg.to_radians();
@@ -131,10 +145,16 @@ fn cuff_cells(g: &TissueGeometry, fidelity: Fidelity) -> CuffCells {
     }
 }
 
+/// The cuff's centre `c(u)` at travel `u` \[m\].
+pub(crate) fn cuff_centre(g: &TissueGeometry, u: f64) -> [f64; 2] {
+    let (r_l, r_c, phi) = (g.R_l * 1e-3, g.R_c * 1e-3, g.phi_deg.to_radians());
+    [(r_l - r_c - u) * phi.cos(), (r_l - r_c - u) * phi.sin()]
+}
+
 /// The skin point seen by each cell at travel `u` \[m\]: overlap, polar angle, cos β.
 fn cell_geometry(g: &TissueGeometry, cells: &CuffCells, u: f64) -> Vec<(f64, f64, f64)> {
-    let (r_l, r_c, phi) = (g.R_l * 1e-3, g.R_c * 1e-3, g.phi_deg.to_radians());
-    let c = [(r_l - r_c - u) * phi.cos(), (r_l - r_c - u) * phi.sin()];
+    let (r_l, r_c) = (g.R_l * 1e-3, g.R_c * 1e-3);
+    let c = cuff_centre(g, u);
     cells
         .angles
         .iter()
@@ -155,7 +175,7 @@ pub fn tissue_mesh(fidelity: Fidelity) -> MeshSettings {
 }
 
 /// The hats whose angles lie within `margin` of the cells' skin span.
-fn hats_under(hats: &cuff_tissue::SkinHats, lo: f64, hi: f64) -> Vec<usize> {
+fn hats_under(hats: &SkinHats, lo: f64, hi: f64) -> Vec<usize> {
     let tau = std::f64::consts::TAU;
     let first = hats.angles_rad[0];
     // bring the span onto the hats' branch
@@ -173,21 +193,12 @@ fn hats_under(hats: &cuff_tissue::SkinHats, lo: f64, hi: f64) -> Vec<usize> {
     v
 }
 
-/// Solve `case` with the soft-tissue rung in plane strain at `fidelity` (module docs).
-pub fn solve_tissue_case(
+/// The case's cross-section meshed by `mesh`, its skin hats and the hats under the wrap
+/// (with [`HAT_MARGIN_RAD`] either side).
+pub(crate) fn case_section(
     case: &TissueFeCase,
-    fidelity: Fidelity,
-) -> Result<TissueAnswer, VerifyError> {
-    solve_tissue_case_on(case, fidelity, &tissue_mesh(fidelity))
-}
-
-/// [`solve_tissue_case`] with the cross-section meshed by `mesh` and the cuff's cells at
-/// `fidelity` (a mesh-convergence check refines the mesh, not the cells).
-pub fn solve_tissue_case_on(
-    case: &TissueFeCase,
-    fidelity: Fidelity,
     mesh: &MeshSettings,
-) -> Result<TissueAnswer, VerifyError> {
+) -> Result<(TissueSection, SkinHats, Vec<usize>), VerifyError> {
     let g = &case.geometry_mm;
     let skin = Outline::Circle {
         centre_m: [0.0, 0.0],
@@ -203,35 +214,143 @@ pub fn solve_tissue_case_on(
     };
     let section = TissueSection::new(&skin, &[bone], material, mesh)?;
     let hats = section.skin_hats();
-    let cells = cuff_cells(g, fidelity);
-    // the hats under the wrap, with a margin for the cells' skin points moving with the travel
     let phi = g.phi_deg.to_radians();
-    let half = 0.5 * g.W_deg.to_radians() + 0.35;
+    let half = 0.5 * g.W_deg.to_radians() + HAT_MARGIN_RAD;
     let chosen = hats_under(&hats, phi - half, phi + half);
-    // the hats' loads act along the cuff's normal where it meets the skin, which moves with
-    // the travel: solve, re-aim at the travel found, until the travel settles
-    let mut u_dir = 0.0;
-    let mut last = None;
-    for _ in 0..DIRECTION_PASSES {
-        let (u, f, p, skin_len) = solve_aimed(case, &section, &hats, &chosen, &cells, u_dir)?;
-        let settled = ((u - u_dir) / u).abs() < DIRECTION_TOLERANCE;
-        u_dir = u;
-        last = Some((u, f, p, skin_len));
-        if settled {
-            break;
+    Ok((section, hats, chosen))
+}
+
+/// Each chosen hat's load direction: along the cuff's normal where it meets the skin, toward
+/// the cuff's centre at travel `u` \[m\].
+pub(crate) fn aimed_directions(
+    g: &TissueGeometry,
+    section: &TissueSection,
+    hats: &SkinHats,
+    chosen: &[usize],
+    u: f64,
+) -> Vec<[f64; 2]> {
+    let c = cuff_centre(g, u);
+    chosen
+        .iter()
+        .map(|&j| {
+            let x = section.mesh().nodes[hats.nodes[j]];
+            let v = [c[0] - x[0], c[1] - x[1]];
+            let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
+            [v[0] / l, v[1] / l]
+        })
+        .collect()
+}
+
+/// The cells on the skin at travel `u` \[m\]: their skin intervals (between neighbours'
+/// midpoints, on the branch of the hats' `span`), their rigid overlaps \[m\], and the skin
+/// length each covers \[m\].
+pub(crate) fn skin_cells_at(
+    g: &TissueGeometry,
+    cells: &CuffCells,
+    u: f64,
+    span: (f64, f64),
+) -> (Vec<SkinCell>, Vec<f64>, Vec<f64>) {
+    let geo = cell_geometry(g, cells, u);
+    let mut theta: Vec<f64> = geo.iter().map(|x| x.1).collect();
+    // onto the hats' branch, increasing
+    for t in theta.iter_mut() {
+        while *t < span.0 {
+            *t += std::f64::consts::TAU;
+        }
+        while *t > span.1 {
+            *t -= std::f64::consts::TAU;
         }
     }
-    let Some((u, f, p, skin_len)) = last else {
-        return Err(VerifyError::Case {
-            case: case.case.clone(),
-            reason: "no pass".into(),
-        });
-    };
+    let n = theta.len();
+    let skin_cells: Vec<SkinCell> = (0..n)
+        .map(|i| {
+            let lo = if i == 0 {
+                theta[0] - 0.5 * (theta[1] - theta[0])
+            } else {
+                0.5 * (theta[i - 1] + theta[i])
+            };
+            let hi = if i + 1 == n {
+                theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2])
+            } else {
+                0.5 * (theta[i] + theta[i + 1])
+            };
+            SkinCell {
+                theta_lo_rad: lo,
+                theta_hi_rad: hi,
+                cos_beta: 1.0,
+            }
+        })
+        .collect();
+    let skin_len = skin_cells
+        .iter()
+        .map(|c| g.R_l * 1e-3 * (c.theta_hi_rad - c.theta_lo_rad))
+        .collect();
+    (skin_cells, geo.iter().map(|x| x.0).collect(), skin_len)
+}
+
+/// The travel `u` \[m\] at which `force_at(u)` (the contact force along the cuff's axis,
+/// \[N/m\], monotone in `u`) carries the case's load: bracket from [`FIRST_TRAVEL_M`] by
+/// doubling, then a secant inside the bracket (bisection when it strays) to
+/// [`FORCE_TOLERANCE`]. Returns `(u, F(u))`.
+pub(crate) fn force_control(
+    case: &TissueFeCase,
+    force_at: &mut dyn FnMut(f64) -> Result<f64, VerifyError>,
+) -> Result<(f64, f64), VerifyError> {
+    let target = case.load_n_per_m;
+    // bracket: F(0) = 0, grow u until F ≥ target
+    let (mut lo, mut hi) = (0.0, FIRST_TRAVEL_M);
+    let mut f_hi = force_at(hi)?;
+    let mut grow = 0;
+    while f_hi < target {
+        lo = hi;
+        hi *= 2.0;
+        f_hi = force_at(hi)?;
+        grow += 1;
+        if grow > MAX_DOUBLINGS {
+            return Err(VerifyError::Case {
+                case: case.case.clone(),
+                reason: "no travel below 1 m carries the load".into(),
+            });
+        }
+    }
+    let mut f_lo = if lo == 0.0 { 0.0 } else { force_at(lo)? };
+    let mut best = (hi, f_hi);
+    for _ in 0..FORCE_STEPS {
+        let mut u = lo + (target - f_lo) * (hi - lo) / (f_hi - f_lo);
+        if !(u > lo && u < hi) {
+            u = 0.5 * (lo + hi);
+        }
+        let f = force_at(u)?;
+        best = (u, f);
+        if ((f - target) / target).abs() < FORCE_TOLERANCE {
+            break;
+        }
+        if f < target {
+            lo = u;
+            f_lo = f;
+        } else {
+            hi = u;
+            f_hi = f;
+        }
+    }
+    Ok(best)
+}
+
+/// The answer from the travel `u` \[m\], force `f` \[N/m\] and the cells' pressures `p` \[Pa,
+/// force per cuff width\] with the skin length each covers (module docs: peak, half-angle).
+pub(crate) fn answer(
+    case: &TissueFeCase,
+    cells: &CuffCells,
+    (u, f): (f64, f64),
+    (p, skin_len): (&[f64], &[f64]),
+    mesh_nodes: usize,
+) -> TissueAnswer {
+    let phi = case.geometry_mm.phi_deg.to_radians();
     // the FE's pressure is the skin's traction per unit undeformed skin length (small
     // strain): a cell's force over the skin length it covers, not over its own width
     let p: Vec<f64> = p
         .iter()
-        .zip(&skin_len)
+        .zip(skin_len)
         .map(|(p, l)| p * cells.width_m / l)
         .collect();
     let psi: Vec<f64> = cells
@@ -252,14 +371,103 @@ pub fn solve_tissue_case_on(
             break;
         }
     }
-    Ok(TissueAnswer {
+    TissueAnswer {
         travel_mm: u * 1e3,
         p_max_kpa: p_max * 1e-3,
         half_angle_deg: half_angle,
         profile: psi.into_iter().zip(p.iter().map(|x| x * 1e-3)).collect(),
         force_n_per_m: f,
-        mesh_nodes: section.mesh().nodes.len(),
-    })
+        mesh_nodes,
+    }
+}
+
+/// Where the condensed solve of a case spent its time.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct CondensedCost {
+    /// Meshing the section and condensing `K(0)⁻¹` onto the skin's hats, every pass (s).
+    pub prepare_s: f64,
+    /// The rest: the cells placed on the skin and the contact solves of the force loop (s).
+    pub solve_s: f64,
+    /// Passes of re-aiming the hats' loads (each its own condensation).
+    pub passes: usize,
+    /// Contact solves over every pass (force evaluations of the secant).
+    pub contact_solves: usize,
+    /// Projected-CG iterations over every contact solve.
+    pub pcg_iterations: usize,
+}
+
+/// Solve `case` with the soft-tissue rung in plane strain at `fidelity` (module docs).
+pub fn solve_tissue_case(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+) -> Result<TissueAnswer, VerifyError> {
+    solve_tissue_case_on(case, fidelity, &tissue_mesh(fidelity))
+}
+
+/// [`solve_tissue_case`] with the cross-section meshed by `mesh` and the cuff's cells at
+/// `fidelity` (a mesh-convergence check refines the mesh, not the cells).
+pub fn solve_tissue_case_on(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+    mesh: &MeshSettings,
+) -> Result<TissueAnswer, VerifyError> {
+    costed_on(case, fidelity, mesh).map(|(a, _)| a)
+}
+
+/// [`solve_tissue_case`] with where its time went.
+pub fn solve_tissue_case_costed(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+) -> Result<(TissueAnswer, CondensedCost), VerifyError> {
+    costed_on(case, fidelity, &tissue_mesh(fidelity))
+}
+
+fn costed_on(
+    case: &TissueFeCase,
+    fidelity: Fidelity,
+    mesh: &MeshSettings,
+) -> Result<(TissueAnswer, CondensedCost), VerifyError> {
+    let start = Instant::now();
+    let mut cost = CondensedCost::default();
+    let (section, hats, chosen) = case_section(case, mesh)?;
+    cost.prepare_s += start.elapsed().as_secs_f64();
+    let cells = cuff_cells(&case.geometry_mm, fidelity);
+    // the hats' loads act along the cuff's normal where it meets the skin, which moves with
+    // the travel: solve, re-aim at the travel found, until the travel settles
+    let mut u_dir = 0.0;
+    let mut last = None;
+    for _ in 0..DIRECTION_PASSES {
+        let aimed = Aimed {
+            case,
+            section: &section,
+            hats: &hats,
+            chosen: &chosen,
+            cells: &cells,
+        };
+        let (u, f, p, skin_len) = aimed.solve(u_dir, &mut cost)?;
+        cost.passes += 1;
+        let settled = ((u - u_dir) / u).abs() < DIRECTION_TOLERANCE;
+        u_dir = u;
+        last = Some((u, f, p, skin_len));
+        if settled {
+            break;
+        }
+    }
+    let Some((u, f, p, skin_len)) = last else {
+        return Err(VerifyError::Case {
+            case: case.case.clone(),
+            reason: "no pass".into(),
+        });
+    };
+    let a = answer(
+        case,
+        &cells,
+        (u, f),
+        (&p, &skin_len),
+        section.mesh().nodes.len(),
+    );
+    cost.solve_s = start.elapsed().as_secs_f64() - cost.prepare_s;
+    Ok((a, cost))
 }
 
 /// Passes of re-aiming the loads at the travel found.
@@ -267,147 +475,71 @@ const DIRECTION_PASSES: usize = 6;
 /// The relative travel change at which the aim has settled.
 const DIRECTION_TOLERANCE: f64 = 1e-4;
 
-/// One force-controlled solve with the hats' loads aimed at the cuff's centre at travel
-/// `u_dir`: (travel, force, cell pressures, each cell's skin length).
-fn solve_aimed(
-    case: &TissueFeCase,
-    section: &TissueSection,
-    hats: &cuff_tissue::SkinHats,
-    chosen: &[usize],
-    cells: &CuffCells,
-    u_dir: f64,
-) -> Result<(f64, f64, Vec<f64>, Vec<f64>), VerifyError> {
-    let g = &case.geometry_mm;
-    let phi = g.phi_deg.to_radians();
+/// What one force-controlled pass needs.
+struct Aimed<'a> {
+    case: &'a TissueFeCase,
+    section: &'a TissueSection,
+    hats: &'a SkinHats,
+    chosen: &'a [usize],
+    cells: &'a CuffCells,
+}
 
-    // each hat's load along the cuff's normal there (toward the cuff's centre at the
-    // reference travel, the FE's answer)
-    let (r_l, r_c) = (g.R_l * 1e-3, g.R_c * 1e-3);
-    let u_ref = u_dir;
-    let c = [
-        (r_l - r_c - u_ref) * phi.cos(),
-        (r_l - r_c - u_ref) * phi.sin(),
-    ];
-    let dirs: Vec<[f64; 2]> = chosen
-        .iter()
-        .map(|&j| {
-            let x = section.mesh().nodes[hats.nodes[j]];
-            let v = [c[0] - x[0], c[1] - x[1]];
-            let l = (v[0] * v[0] + v[1] * v[1]).sqrt();
-            [v[0] / l, v[1] / l]
-        })
-        .collect();
-    let compliance = section.skin_compliance_along(chosen, Some(dirs.as_slice()), &[0.0])?;
-    let span = (
-        hats.angles_rad[chosen[0]],
-        hats.angles_rad[chosen[chosen.len() - 1]],
-    );
-    let skin_len = std::cell::RefCell::new(Vec::new());
-    let tissue_at = |u: f64| -> Result<(CellCompliance, Vec<f64>), VerifyError> {
-        let geo = cell_geometry(g, cells, u);
-        let mut theta: Vec<f64> = geo.iter().map(|x| x.1).collect();
-        // onto the hats' branch, increasing
-        for t in theta.iter_mut() {
-            while *t < span.0 {
-                *t += std::f64::consts::TAU;
-            }
-            while *t > span.1 {
-                *t -= std::f64::consts::TAU;
-            }
-        }
-        let n = theta.len();
-        let skin_cells: Vec<SkinCell> = (0..n)
-            .map(|i| {
-                let lo = if i == 0 {
-                    theta[0] - 0.5 * (theta[1] - theta[0])
-                } else {
-                    0.5 * (theta[i - 1] + theta[i])
-                };
-                let hi = if i + 1 == n {
-                    theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2])
-                } else {
-                    0.5 * (theta[i] + theta[i + 1])
-                };
-                SkinCell {
-                    theta_lo_rad: lo,
-                    theta_hi_rad: hi,
-                    cos_beta: 1.0,
-                }
-            })
-            .collect();
-        let cc = compliance.on_cells(hats, &skin_cells, g.R_l * 1e-3)?;
-        skin_len.replace(
-            skin_cells
-                .iter()
-                .map(|c| g.R_l * 1e-3 * (c.theta_hi_rad - c.theta_lo_rad))
-                .collect(),
+impl Aimed<'_> {
+    /// One force-controlled solve with the hats' loads aimed at the cuff's centre at travel
+    /// `u_dir`: (travel, force, cell pressures, each cell's skin length).
+    #[allow(clippy::type_complexity)]
+    fn solve(
+        &self,
+        u_dir: f64,
+        cost: &mut CondensedCost,
+    ) -> Result<(f64, f64, Vec<f64>, Vec<f64>), VerifyError> {
+        let g = &self.case.geometry_mm;
+        let phi = g.phi_deg.to_radians();
+        let t0 = Instant::now();
+        let dirs = aimed_directions(g, self.section, self.hats, self.chosen, u_dir);
+        let compliance =
+            self.section
+                .skin_compliance_along(self.chosen, Some(dirs.as_slice()), &[0.0])?;
+        cost.prepare_s += t0.elapsed().as_secs_f64();
+        let span = (
+            self.hats.angles_rad[self.chosen[0]],
+            self.hats.angles_rad[self.chosen[self.chosen.len() - 1]],
         );
-        Ok((cc, geo.iter().map(|x| x.0).collect()))
-    };
-    let widths = vec![cells.width_m; cells.angles.len()];
-    let axial: Vec<f64> = cells.angles.iter().map(|a| (a - phi).cos()).collect();
-    let force_at = |u: f64| -> Result<(f64, Vec<f64>), VerifyError> {
-        let (cc, overlap) = tissue_at(u)?;
-        let sol = plane_strain::solve(&cc, &widths, f64::INFINITY, &overlap, (1e-10, 20_000))?;
-        if !sol.status.is_converged() && sol.status != cuff_foundation::SolveStatus::NoContact {
-            return Err(FoundationError::Unsupported {
-                model: "SoftTissue".into(),
-                reason: format!(
-                    "plane-strain contact ended {:?}, residual {:.2e}",
-                    sol.status, sol.residual
-                ),
+        let widths = vec![self.cells.width_m; self.cells.angles.len()];
+        let axial: Vec<f64> = self.cells.angles.iter().map(|a| (a - phi).cos()).collect();
+        let mut force_at = |u: f64| -> Result<(f64, Vec<f64>, Vec<f64>), VerifyError> {
+            let (skin_cells, overlap, skin_len) = skin_cells_at(g, self.cells, u, span);
+            let cc: CellCompliance = compliance.on_cells(self.hats, &skin_cells, g.R_l * 1e-3)?;
+            let sol = plane_strain::solve(
+                &cc,
+                &widths,
+                f64::INFINITY,
+                &overlap,
+                (PCG_TOLERANCE, PCG_MAX_ITERATIONS),
+            )?;
+            cost.contact_solves += 1;
+            cost.pcg_iterations += sol.iterations;
+            if !sol.status.is_converged() && sol.status != cuff_foundation::SolveStatus::NoContact {
+                return Err(FoundationError::Unsupported {
+                    model: "SoftTissue".into(),
+                    reason: format!(
+                        "plane-strain contact ended {:?}, residual {:.2e}",
+                        sol.status, sol.residual
+                    ),
+                }
+                .into());
             }
-            .into());
-        }
-        let f = sol
-            .pressures_pa
-            .iter()
-            .zip(&widths)
-            .zip(&axial)
-            .map(|((p, w), c)| p * w * c)
-            .sum();
-        Ok((f, sol.pressures_pa))
-    };
-    let target = case.load_n_per_m;
-    // bracket: F(0) = 0, grow u until F ≥ target
-    let (mut lo, mut hi) = (0.0, 1e-3);
-    let mut f_hi = force_at(hi)?.0;
-    let mut grow = 0;
-    while f_hi < target {
-        lo = hi;
-        hi *= 2.0;
-        f_hi = force_at(hi)?.0;
-        grow += 1;
-        if grow > 20 {
-            return Err(VerifyError::Case {
-                case: case.case.clone(),
-                reason: "no travel below 1 m carries the load".into(),
-            });
-        }
+            let f = sol
+                .pressures_pa
+                .iter()
+                .zip(&widths)
+                .zip(&axial)
+                .map(|((p, w), c)| p * w * c)
+                .sum();
+            Ok((f, sol.pressures_pa, skin_len))
+        };
+        let (u, f) = force_control(self.case, &mut |u| force_at(u).map(|r| r.0))?;
+        let (_, p, lens) = force_at(u)?;
+        Ok((u, f, p, lens))
     }
-    let mut f_lo = if lo == 0.0 { 0.0 } else { force_at(lo)?.0 };
-    let mut best = (hi, f_hi);
-    for _ in 0..FORCE_STEPS {
-        // secant inside the bracket, bisection when it strays
-        let mut u = lo + (target - f_lo) * (hi - lo) / (f_hi - f_lo);
-        if !(u > lo && u < hi) {
-            u = 0.5 * (lo + hi);
-        }
-        let f = force_at(u)?.0;
-        best = (u, f);
-        if ((f - target) / target).abs() < FORCE_TOLERANCE {
-            break;
-        }
-        if f < target {
-            lo = u;
-            f_lo = f;
-        } else {
-            hi = u;
-            f_hi = f;
-        }
-    }
-    let (u, f) = best;
-    let p = force_at(u)?.1;
-    let lens = skin_len.borrow().clone();
-    Ok((u, f, p, lens))
 }
