@@ -54,6 +54,10 @@ fn main() {
             "openlimb-generic.ron".to_owned(),
             include_str!("../designs/openlimb-generic.ron").to_owned(),
         )),
+        tissue_scene: Some((
+            "h3-shank-tissue.ron".to_owned(),
+            include_str!("../designs/h3-shank-tissue.ron").to_owned(),
+        )),
     };
     match run(&cfg, &|msg| eprintln!("bench: {msg}")) {
         Ok(report) => println!("{}", markdown(&report)),

@@ -1,5 +1,6 @@
-//! `cuff bench [--json] [--out DIR] [--quick]`: the speed/accuracy trade (issue 7), the same
-//! cases as `cargo bench --bench tradeoff` ([`cuff::bench`]).
+//! `cuff bench [--json] [--out DIR] [--quick] [--study tissue]`: the speed/accuracy trade
+//! (issue 7), the same cases as `cargo bench --bench tradeoff` ([`cuff::bench`]); `--study`
+//! runs one study alone.
 //!
 //! Prints the Markdown tables (or with `--json` the whole report); with `--out DIR` also writes
 //! `bench.md`, `bench.json`, one CSV per study and `pareto.png` (error against solve time per
@@ -11,7 +12,9 @@ use crate::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
 use cuff_optimise::DesignSpace;
-use cuff_verify::bench::{csv, markdown, run, Config, MemoryProbe, Report, SCENES};
+use cuff_verify::bench::{
+    csv, markdown, markdown_tissue, run, tissue, Config, MemoryProbe, Report, SCENES, TISSUE_SCENE,
+};
 use plotters::prelude::*;
 use std::path::{Path, PathBuf};
 
@@ -37,6 +40,17 @@ const OPENLIMB_SCENE: (&str, &str) = (
     include_str!("../../../designs/openlimb-generic.ron"),
 );
 
+/// The soft-tissue scene of the tissue study, embedded.
+const TISSUE_SCENE_TEXT: &str = include_str!("../../../designs/h3-shank-tissue.ron");
+
+/// The studies `--study` runs alone.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Study {
+    /// The soft-tissue rung: preparing sections, the secured h3-shank-tissue, the FE case both
+    /// ways
+    Tissue,
+}
+
 /// The design space of the sweep and space studies, embedded with the scene it is based on.
 const SPACE_FILE: &str = "h3-shank-space.ron";
 const EMBEDDED_SPACE: &str = include_str!("../../../designs/h3-shank-space.ron");
@@ -59,6 +73,9 @@ pub struct BenchArgs {
     /// Folder holding fe_thin_layer.json (or the file); default: the built-in reference
     #[arg(long)]
     pub reference: Option<PathBuf>,
+    /// Run this study alone (default: every study)
+    #[arg(long, value_enum)]
+    pub study: Option<Study>,
 }
 
 /// Peak memory from Linux's `/proc/self` (none elsewhere).
@@ -145,7 +162,11 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
         sweep_threads: 2,
         openlimb_stl: OPENLIMB_STL.to_vec(),
         openlimb_scene: Some((OPENLIMB_SCENE.0.to_owned(), OPENLIMB_SCENE.1.to_owned())),
+        tissue_scene: Some((TISSUE_SCENE.to_owned(), TISSUE_SCENE_TEXT.to_owned())),
     };
+    if a.study == Some(Study::Tissue) {
+        return run_tissue(a, &cfg);
+    }
     let report =
         run(&cfg, &|msg| eprintln!("bench: {msg}")).map_err(|e| Failure::Input(e.to_string()))?;
     let md = markdown(&report);
@@ -159,6 +180,29 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
         write_atomic(&dir.join("bench.md"), md.as_bytes()).map_err(Failure::Output)?;
         write_atomic_with(&dir.join("pareto.png"), |p| pareto_png(p, &report))
             .map_err(Failure::Output)?;
+        write_atomic(&dir.join("bench.json"), json.as_bytes()).map_err(Failure::Output)?;
+    }
+    if a.json {
+        println!("{json}");
+    } else {
+        println!("{md}");
+    }
+    Ok(0)
+}
+
+/// `--study tissue`: the tissue study alone, its tables (or JSON); with `--out DIR`
+/// `bench.md` and `bench.json` of it.
+fn run_tissue(a: &BenchArgs, cfg: &Config) -> Result<i32, Failure> {
+    let report = tissue(cfg, &|msg| eprintln!("bench: {msg}"))
+        .map_err(|e| Failure::Input(e.to_string()))?
+        .ok_or_else(|| Failure::Input("the tissue study was given no scene".into()))?;
+    let mut md = String::new();
+    markdown_tissue(&mut md, &report);
+    let json = serde_json::to_string_pretty(&report)
+        .map_err(|e| Failure::Output(anyhow!("cannot serialise the report: {e}")))?;
+    if let Some(dir) = &a.out {
+        ensure_dir(dir).map_err(Failure::Output)?;
+        write_atomic(&dir.join("bench.md"), md.as_bytes()).map_err(Failure::Output)?;
         write_atomic(&dir.join("bench.json"), json.as_bytes()).map_err(Failure::Output)?;
     }
     if a.json {

@@ -68,7 +68,7 @@ pub const MAX_CONTACT_ITERATIONS: usize = 200;
 const DECOUPLED: f64 = 1e-12;
 
 /// Where the direct solve of a case spent its time, and how much work it did.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct DirectCost {
     /// Meshing the section and assembling `K` (s).
     pub prepare_s: f64,

@@ -382,7 +382,7 @@ pub(crate) fn answer(
 }
 
 /// Where the condensed solve of a case spent its time.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, serde::Serialize)]
 pub struct CondensedCost {
     /// Meshing the section and condensing `K(0)⁻¹` onto the skin's hats, every pass (s).
     pub prepare_s: f64,

@@ -26,6 +26,9 @@
 //!   the OpenLimbTT limb and a synthetic 10⁶-triangle scan stage by stage; securing each scene
 //!   on a triangulated scan of its analytic limb against the analytic limb, per fidelity; and
 //!   `openlimb-generic.ron` end to end (see the `scan` module).
+//! * **tissue** ([`tissue()`]) — the soft-tissue rung on `h3-shank-tissue.ron`: preparing each
+//!   cross-section, the secured scene, and the FE case of `fe_tissue.json` solved directly
+//!   beside the condensed rung (see the `tissue` module).
 //!
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
@@ -51,6 +54,7 @@ mod scale;
 mod scan;
 mod scenes;
 mod space;
+mod tissue;
 
 pub use indentation::{indentation, IndentRow};
 pub use report::{csv, markdown};
@@ -66,6 +70,10 @@ pub use scenes::{
     SCENE_SIZES, SCENE_SIZES_QUICK,
 };
 pub use space::{space_presets, sweep, SpaceRow, SweepRow, SPACE_DESIGNS, SPACE_SEED, SPACE_SIZES};
+pub use tissue::{
+    markdown_tissue, tissue, TissueFeRow, TissuePrepRow, TissueReport, TissueSceneRow,
+    FE_RATIO_TARGET, PREPARE_TARGET_S, SECURE_TARGET_S, TISSUE_REPEATS, TISSUE_SCENE,
+};
 
 /// The scale study's memory probe, supplied by the caller so that the library reads no file (the
 /// CLI reads Linux's `/proc/self`).
@@ -104,6 +112,9 @@ pub struct Config {
     /// `(file name, RON text)` of a scene on that limb (`openlimb-generic.ron`), timed end to
     /// end; `None` skips it.
     pub openlimb_scene: Option<(String, String)>,
+    /// `(file name, RON text)` of the soft-tissue scene of the tissue study
+    /// ([`TISSUE_SCENE`]); `None` skips the study.
+    pub tissue_scene: Option<(String, String)>,
 }
 
 impl Config {
@@ -152,6 +163,8 @@ pub struct Report {
     pub scan_securing: Vec<ScanSecureRow>,
     /// Study (j): a scanned-limb scene end to end.
     pub scan_scene: Option<ScanSceneRow>,
+    /// Study (k): the soft-tissue rung's costs.
+    pub tissue: Option<TissueReport>,
     /// Wall time of the whole run (s).
     pub total_seconds: f64,
 }
@@ -302,6 +315,7 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError>
     let scan_loading = scan_loading(cfg, progress)?;
     let scan_securing = scan_securing(cfg, progress)?;
     let scan_scene = scan_scene(cfg, progress)?;
+    let tissue = tissue(cfg, progress)?;
     Ok(Report {
         quick: cfg.quick,
         cores: std::thread::available_parallelism()
@@ -321,6 +335,7 @@ pub fn run(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Report, VerifyError>
         scan_loading,
         scan_securing,
         scan_scene,
+        tissue,
         total_seconds: start.elapsed().as_secs_f64(),
     })
 }

@@ -18,6 +18,9 @@ pub fn markdown(r: &Report) -> String {
     markdown_space_and_indentation(&mut s, r);
     markdown_costs(&mut s, r);
     markdown_scans(&mut s, r);
+    if let Some(t) = &r.tissue {
+        markdown_tissue(&mut s, t);
+    }
     s
 }
 
