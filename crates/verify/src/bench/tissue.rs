@@ -8,8 +8,9 @@
 //!   wavenumbers ([`wavenumber_samples`] up to the grid's axial Nyquist, `wavenumber_count`),
 //!   each its own factorisation, multi-RHS solve and product `H = Bᵀ X`
 //!   ([`TissueSection::skin_compliance_along`], wavenumbers in parallel). Target ≤ 1 s per
-//!   section. Where it goes: the same condensation once more on one thread, and its
-//!   factorisations and multi-RHS solves timed alone; the product is the rest.
+//!   section (a quick run leaves Reference out). Where it goes: the same condensation once
+//!   more on one thread, and its factorisations and multi-RHS solves timed alone; the product
+//!   is the rest. Beside it, the product over the loads' nonzeros only (what it could cost).
 //! * **secured scene** — `h3-shank-tissue.ron` stripped of load cases, spring curves and
 //!   sensors, `validate` + `secure` at Fast and Balanced (target ≤ 0.5 s at Balanced), beside
 //!   the same scene on the Winkler rung (the ramp every rung starts from) and the preparation
@@ -79,6 +80,9 @@ pub struct TissuePrepRow {
     pub rhs_solve_ms: f64,
     /// The rest: the hats' loads and the product `H = Bᵀ X` (ms).
     pub product_ms: f64,
+    /// The same product over `B`'s nonzeros only (each hat's load touches a few nodes), every
+    /// wavenumber (ms): what the product could cost.
+    pub sparse_product_ms: f64,
     /// Whether `total_ms` is within [`PREPARE_TARGET_S`].
     pub within_target: bool,
 }
@@ -247,7 +251,18 @@ fn prepare_row(
     pool.install(|| section.skin_compliance_along(&window, None, &ks))?;
     let serial_s = t.elapsed().as_secs_f64();
     let loads: Vec<Vec<f64>> = window.iter().map(|&j| section.hat_load(j)).collect();
-    let (mut factorise_s, mut rhs_solve_s) = (0.0, 0.0);
+    let sparse: Vec<Vec<(usize, f64)>> = loads
+        .iter()
+        .map(|b| {
+            b.iter()
+                .enumerate()
+                .filter(|(_, x)| **x != 0.0)
+                .map(|(r, &x)| (r, x))
+                .collect()
+        })
+        .collect();
+    let (mut factorise_s, mut rhs_solve_s, mut sparse_product_s) = (0.0, 0.0, 0.0);
+    let mut checksum = 0.0;
     for &k in &ks {
         let t = Instant::now();
         let fact = section.factorise(k)?;
@@ -256,6 +271,19 @@ fn prepare_row(
         let t = Instant::now();
         fact.solve_in_place(&mut x);
         rhs_solve_s += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let m = sparse.len();
+        let mut h = vec![0.0; m * m];
+        for (i, bi) in sparse.iter().enumerate() {
+            for j in 0..m {
+                h[i * m + j] = bi.iter().map(|&(r, v)| v * x[(r, j)]).sum();
+            }
+        }
+        sparse_product_s += t.elapsed().as_secs_f64();
+        checksum += h[0];
+    }
+    if !checksum.is_finite() {
+        return Err(case_err(&name, "the condensed compliance is not finite"));
     }
     let total_s = mesh_s + condense_s;
     Ok(TissuePrepRow {
@@ -272,6 +300,7 @@ fn prepare_row(
         factorise_ms: factorise_s * 1e3,
         rhs_solve_ms: rhs_solve_s * 1e3,
         product_ms: (serial_s - factorise_s - rhs_solve_s) * 1e3,
+        sparse_product_ms: sparse_product_s * 1e3,
         within_target: total_s <= PREPARE_TARGET_S,
     })
 }
@@ -297,11 +326,17 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
     let repeats = if cfg.quick { 1 } else { TISSUE_REPEATS };
     let base = stripped(&parse_scene(text, file).map_err(|e| case_err(file, e))?);
     let mut prepare = Vec::new();
-    for fidelity in [
-        Resolution::Fast,
-        Resolution::Balanced,
-        Resolution::Reference,
-    ] {
+    // Reference takes tens of seconds per section: left out of a quick run
+    let fidelities: &[Resolution] = if cfg.quick {
+        &[Resolution::Fast, Resolution::Balanced]
+    } else {
+        &[
+            Resolution::Fast,
+            Resolution::Balanced,
+            Resolution::Reference,
+        ]
+    };
+    for &fidelity in fidelities {
         let mut raw = base.clone();
         raw.fidelity = fidelity;
         let scene = validate(&raw, file).map_err(|e| case_err(file, e))?;
@@ -424,15 +459,15 @@ pub fn markdown_tissue(s: &mut String, r: &TissueReport) {
         "\n### Soft tissue: preparing a cross-section of {TISSUE_SCENE} (best of {}; target ≤ {PREPARE_TARGET_S} s)\n",
         r.repeats
     );
-    let _ = writeln!(s, "| section | fidelity | nodes | dofs | hats | k samples | mesh ms | condense ms (2 threads) | total ms | | 1 thread: factorise ms | RHS solves ms | product ms |");
+    let _ = writeln!(s, "| section | fidelity | nodes | dofs | hats | k samples | mesh ms | condense ms (2 threads) | total ms | | 1 thread: factorise ms | RHS solves ms | product ms | sparse product ms |");
     let _ = writeln!(
         s,
-        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|"
+        "|---|---|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|"
     );
     for x in &r.prepare {
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {} | {:.1} | {:.1} | {:.1} |",
+            "| {} | {} | {} | {} | {} | {} | {:.1} | {:.1} | {:.1} | {} | {:.1} | {:.1} | {:.1} | {:.1} |",
             x.section,
             x.fidelity,
             x.nodes,
@@ -445,7 +480,8 @@ pub fn markdown_tissue(s: &mut String, r: &TissueReport) {
             verdict(x.within_target),
             x.factorise_ms,
             x.rhs_solve_ms,
-            x.product_ms
+            x.product_ms,
+            x.sparse_product_ms
         );
     }
     let _ = writeln!(
