@@ -104,6 +104,10 @@ pub struct TissueSceneRow {
     pub prepare_ms: f64,
     /// `total − winkler − prepare`: the soft-tissue rung's contact solves (ms).
     pub tissue_solve_ms: f64,
+    /// Newton iterations of the solve (ramp and the rung's re-solve).
+    pub newton_iterations: usize,
+    /// Newton iterations of the same on the Winkler rung (the ramp alone).
+    pub winkler_newton_iterations: usize,
     /// The largest secured peak (kPa).
     pub peak_kpa: f64,
     /// Whether the solve converged.
@@ -355,7 +359,7 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
         raw.fidelity = fidelity;
         let (t, sol, cells) = secure(&raw, repeats)?;
         raw.model = Some(Model::Winkler);
-        let (t_w, _, _) = secure(&raw, repeats)?;
+        let (t_w, sol_w, _) = secure(&raw, repeats)?;
         let prepare_s: f64 = prepare
             .iter()
             .filter(|r| r.fidelity == fidelity_name(fidelity))
@@ -376,6 +380,8 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
             winkler_ms: t_w * 1e3,
             prepare_ms: prepare_s * 1e3,
             tissue_solve_ms: (t - t_w - prepare_s) * 1e3,
+            newton_iterations: sol.iterations,
+            winkler_newton_iterations: sol_w.iterations,
             peak_kpa: peak_and_force(&sol).0 * 1e-3,
             converged: sol.converged(),
             target_ms: (ladder_fidelity(fidelity) == Fidelity::Balanced)
@@ -488,13 +494,13 @@ pub fn markdown_tissue(s: &mut String, r: &TissueReport) {
         s,
         "\n### Soft tissue: {TISSUE_SCENE} secured (no load cases, curves, sensors; target ≤ {SECURE_TARGET_S} s at Balanced)\n"
     );
-    let _ = writeln!(s, "| fidelity | rungs | cells | total ms | | Winkler ramp ms | section preparation ms | tissue contact solves ms | peak kPa | converged |");
-    let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|---:|---:|---|");
+    let _ = writeln!(s, "| fidelity | rungs | cells | total ms | | Winkler ramp ms | section preparation ms | tissue contact solves ms | Newton its (Winkler) | peak kPa | converged |");
+    let _ = writeln!(s, "|---|---|---:|---:|---|---:|---:|---:|---:|---:|---|");
     for x in &r.scene {
         let mark = x.target_ms.map_or("", |t| verdict(x.total_ms <= t));
         let _ = writeln!(
             s,
-            "| {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} | {:.3} | {} |",
+            "| {} | {} | {} | {:.0} | {} | {:.0} | {:.0} | {:.0} | {} ({}) | {:.3} | {} |",
             x.fidelity,
             x.models_used,
             x.cells,
@@ -503,6 +509,8 @@ pub fn markdown_tissue(s: &mut String, r: &TissueReport) {
             x.winkler_ms,
             x.prepare_ms,
             x.tissue_solve_ms,
+            x.newton_iterations,
+            x.winkler_newton_iterations,
             x.peak_kpa,
             x.converged
         );
