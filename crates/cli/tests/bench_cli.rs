@@ -213,3 +213,37 @@ fn bench_with_designs_that_are_not_there_names_the_file_and_the_flag() {
     );
     assert!(o.stdout.is_empty());
 }
+
+#[test]
+fn bench_study_tissue_runs_the_tissue_study_alone() {
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(workspace())
+        .args(["bench", "--quick", "--json", "--study", "tissue"])
+        .output()
+        .expect("cuff runs");
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    for r in rows(&report, "prepare") {
+        for k in ["mesh_ms", "condense_ms", "total_ms", "factorise_ms"] {
+            finite(r, k, "tissue preparation row");
+        }
+    }
+    for r in rows(&report, "scene") {
+        finite(r, "total_ms", "tissue scene row");
+        assert_eq!(r["converged"], Value::Bool(true));
+    }
+    for r in rows(&report, "fe") {
+        for k in ["direct_ms", "condensed_ms", "ratio", "ratio_solve"] {
+            finite(r, k, "tissue FE row");
+        }
+        // both solve the same discretisation
+        let (d, c) = (&r["travel_mm"][0], &r["travel_mm"][1]);
+        let (d, c) = (d.as_f64().expect("travel"), c.as_f64().expect("travel"));
+        assert!((d / c - 1.0).abs() < 1e-3, "travel {d} against {c}");
+    }
+}
