@@ -90,13 +90,17 @@ pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>)
     Ok((skin, bones))
 }
 
+/// A cell column on the skin: its polar angle \[rad\] and the in-plane unit direction of the
+/// cuff's normal there.
+type Column = (f64, [f64; 2]);
+
 /// Where each cell column of `grid` meets the skin at `pose`: (polar angle, in-plane unit
 /// direction of the cuff's normal), and the height of the middle row.
 fn columns_on_skin(
     scene: &Scene,
     grid: &CellGrid,
     pose: &Pose,
-) -> Result<(Vec<(f64, [f64; 2])>, f64), String> {
+) -> Result<(Vec<Column>, f64), String> {
     let row = grid.n_axial / 2;
     let mut out = Vec::with_capacity(grid.n_arc);
     let mut z_sum = 0.0;
@@ -353,7 +357,7 @@ fn blocks(grid: &CellGrid, fidelity: Fidelity) -> (usize, usize) {
     let want = ((bz / grid.d_axial_m).round() as usize).max(1);
     let rows = (1..=want)
         .rev()
-        .find(|r| grid.n_axial % r == 0)
+        .find(|&r| grid.n_axial.is_multiple_of(r))
         .unwrap_or(1);
     (cols, rows)
 }

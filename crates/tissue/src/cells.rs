@@ -134,10 +134,10 @@ impl SkinCompliance {
                 ));
             }
             let mut ell = 0.0;
-            for j in 0..m {
+            for (j, tj) in t[c].iter_mut().enumerate() {
                 let (lo, hi) = dual(j);
                 let f = covered(lo, hi, cell.theta_lo_rad, cell.theta_hi_rad);
-                t[c][j] = f;
+                *tj = f;
                 ell += f * hats.weights_m[self.hats[j]];
             }
             for v in t[c].iter_mut() {

@@ -21,7 +21,7 @@
 #![warn(missing_docs)]
 
 pub mod cells;
-pub(crate) mod element;
+pub mod element;
 pub mod error;
 pub mod field;
 pub mod mesh;

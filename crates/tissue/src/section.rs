@@ -192,9 +192,9 @@ impl TissueSection {
     pub fn load_vector(&self, nodal: &[[f64; 3]]) -> Vec<f64> {
         let mut f = vec![0.0; self.n_free];
         for (n, v) in nodal.iter().enumerate() {
-            for c in 0..DOFS {
+            for (c, vc) in v.iter().enumerate() {
                 if let Some(d) = self.dof[n * DOFS + c] {
-                    f[d] += v[c];
+                    f[d] += vc;
                 }
             }
         }

@@ -206,8 +206,10 @@ impl TissueSection {
     ) -> Result<SkinCompliance, TissueError> {
         if let Some(d) = directions {
             if d.len() != hats.len()
-                || d.iter()
-                    .any(|v| !((v[0] * v[0] + v[1] * v[1] - 1.0).abs() < 1e-9))
+                || d.iter().any(|v| {
+                    (v[0] * v[0] + v[1] * v[1] - 1.0).abs() >= 1e-9
+                        || !v.iter().all(|x| x.is_finite())
+                })
             {
                 return Err(invalid(
                     "directions",

@@ -377,7 +377,10 @@ impl CuffContact {
                 "positive and finite [m]",
             ));
         }
-        if blocks.1 == 0 || n_axial % blocks.1 != 0 || blocks.0.iter().any(|&c| c >= tissue.n) {
+        if blocks.1 == 0
+            || !n_axial.is_multiple_of(blocks.1)
+            || blocks.0.iter().any(|&c| c >= tissue.n)
+        {
             return Err(invalid(
                 "tissue blocks",
                 blocks.1 as f64,

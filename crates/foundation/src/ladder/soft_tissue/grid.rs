@@ -195,8 +195,8 @@ impl TissueGrid {
         for c in 0..na {
             let row = &mut self.buf[c * nf..(c + 1) * nf];
             self.inv.process_with_scratch(row, &mut self.scratch);
-            for a in 0..nz {
-                self.block_u[a * na + c] = row[a].re;
+            for (a, v) in row.iter().enumerate().take(nz) {
+                self.block_u[a * na + c] = v.re;
             }
         }
         for a in 0..self.cells_axial {
