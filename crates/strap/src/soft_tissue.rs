@@ -24,8 +24,8 @@ use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
 use cuff_tissue::{
-    wavenumber_samples_on_bins, CellCompliance, DeepTissue, Material, MidPlaneField, Outline,
-    SkinCell, TissueSection,
+    midpoint_intervals, wavenumber_samples_on_bins, CellCompliance, DeepTissue, Material,
+    MidPlaneField, Outline, SkinCell, TissueSection,
 };
 use std::f64::consts::TAU;
 
@@ -365,25 +365,12 @@ fn blocks(grid: &CellGrid, fidelity: Fidelity) -> (usize, usize) {
 /// The cells' intervals between their neighbours' midpoints, in increasing order of angle
 /// whichever way the grid runs round the limb.
 fn skin_cells(theta: &[f64]) -> Vec<SkinCell> {
-    let n = theta.len();
-    (0..n)
-        .map(|i| {
-            let prev = if i == 0 {
-                2.0 * theta[0] - theta[1]
-            } else {
-                theta[i - 1]
-            };
-            let next = if i + 1 == n {
-                2.0 * theta[n - 1] - theta[n - 2]
-            } else {
-                theta[i + 1]
-            };
-            let (a, b) = (0.5 * (prev + theta[i]), 0.5 * (theta[i] + next));
-            SkinCell {
-                theta_lo_rad: a.min(b),
-                theta_hi_rad: a.max(b),
-                cos_beta: 1.0,
-            }
+    midpoint_intervals(theta)
+        .into_iter()
+        .map(|(lo, hi)| SkinCell {
+            theta_lo_rad: lo,
+            theta_hi_rad: hi,
+            cos_beta: 1.0,
         })
         .collect()
 }

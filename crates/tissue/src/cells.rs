@@ -85,6 +85,25 @@ pub fn wavenumber_samples_on_bins(
     ks
 }
 
+/// The interval each of a row of points `x` (at least two, monotone either way) stands for:
+/// between the midpoints to its neighbours, the ends extended by half a step; `(lo, hi)` with
+/// `lo < hi` whichever way the row runs.
+pub fn midpoint_intervals(x: &[f64]) -> Vec<(f64, f64)> {
+    let n = x.len();
+    (0..n)
+        .map(|i| {
+            let prev = if i == 0 { 2.0 * x[0] - x[1] } else { x[i - 1] };
+            let next = if i + 1 == n {
+                2.0 * x[n - 1] - x[n - 2]
+            } else {
+                x[i + 1]
+            };
+            let (a, b) = (0.5 * (prev + x[i]), 0.5 * (x[i] + next));
+            (a.min(b), a.max(b))
+        })
+        .collect()
+}
+
 /// The fraction of `[a, b]` inside `[lo, hi]`.
 fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
     ((b.min(hi) - a.max(lo)).max(0.0)) / (b - a)
@@ -107,19 +126,8 @@ impl SkinCompliance {
                 ang[j] += std::f64::consts::TAU;
             }
         }
-        let dual = |j: usize| -> (f64, f64) {
-            let lo = if j == 0 {
-                ang[0] - 0.5 * (ang[1] - ang[0])
-            } else {
-                0.5 * (ang[j - 1] + ang[j])
-            };
-            let hi = if j + 1 == m {
-                ang[m - 1] + 0.5 * (ang[m - 1] - ang[m - 2])
-            } else {
-                0.5 * (ang[j] + ang[j + 1])
-            };
-            (lo, hi)
-        };
+        let duals = midpoint_intervals(&ang);
+        let dual = |j: usize| duals[j];
         let (span_lo, span_hi) = (dual(0).0, dual(m - 1).1);
         let mut t = vec![vec![0.0; m]; cells.len()]; // t[c][j] / ℓ_c
         for (c, cell) in cells.iter().enumerate() {

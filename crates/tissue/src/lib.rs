@@ -29,7 +29,9 @@ pub mod outline;
 pub mod section;
 pub mod skin;
 
-pub use cells::{wavenumber_samples, wavenumber_samples_on_bins, CellCompliance, SkinCell};
+pub use cells::{
+    midpoint_intervals, wavenumber_samples, wavenumber_samples_on_bins, CellCompliance, SkinCell,
+};
 pub use error::TissueError;
 pub use field::{DeepTissue, MidPlaneField};
 pub use mesh::{Mesh, MeshSettings};

@@ -2,44 +2,14 @@
 //! bonded annulus in closed form.
 
 mod support;
-use cuff_tissue::{Material, MeshSettings, MidPlaneField, Outline, TissueSection};
+use cuff_tissue::{MidPlaneField, TissueSection};
 use support::closed_form::annulus_mode;
+use support::fe::{annulus, cos_load};
 
 /// A bonded annulus `a..b` under `p0 cos nθ` (hat loads), its plane-strain field as one mode.
 fn field(n: u32, nu: f64, spacing: f64) -> (TissueSection, MidPlaneField) {
-    let (a, b, p0) = (0.012, 0.05, 1000.0);
-    let skin = Outline::Circle {
-        centre_m: [0.0, 0.0],
-        radius_m: b,
-    };
-    let bone = Outline::Circle {
-        centre_m: [0.0, 0.0],
-        radius_m: a,
-    };
-    let s = MeshSettings {
-        skin_spacing_m: spacing,
-        bone_spacing_m: spacing,
-        max_edge_m: 4.0 * spacing,
-        min_angle_deg: 28.0,
-    };
-    let sec = TissueSection::new(
-        &skin,
-        &[bone],
-        Material {
-            youngs_modulus_pa: 50e3,
-            poisson: nu,
-        },
-        &s,
-    )
-    .expect("mesh");
-    let hats = sec.skin_hats();
-    let mut f = vec![0.0; sec.n_free()];
-    for j in 0..hats.nodes.len() {
-        let q = p0 * (n as f64 * hats.angles_rad[j]).cos();
-        for (x, y) in f.iter_mut().zip(sec.hat_load(j)) {
-            *x += q * y;
-        }
-    }
+    let sec = annulus(0.012, 0.05, nu, spacing);
+    let f = cos_load(&sec, n, 1000.0);
     let u = sec.nodal(&sec.factorise(0.0).expect("spd").solve(&f));
     let zero = vec![[0.0; 3]; u.len()];
     (

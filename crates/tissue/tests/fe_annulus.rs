@@ -1,34 +1,5 @@
 //! The cross-section's finite elements against the bonded annulus in closed form.
 
-use cuff_tissue::{Material, MeshSettings, Outline, TissueSection};
-
-fn annulus(a: f64, b: f64, nu: f64, spacing: f64) -> TissueSection {
-    let skin = Outline::Circle {
-        centre_m: [0.0, 0.0],
-        radius_m: b,
-    };
-    let bone = Outline::Circle {
-        centre_m: [0.0, 0.0],
-        radius_m: a,
-    };
-    let s = MeshSettings {
-        skin_spacing_m: spacing,
-        bone_spacing_m: spacing,
-        max_edge_m: 4.0 * spacing,
-        min_angle_deg: 28.0,
-    };
-    TissueSection::new(
-        &skin,
-        &[bone],
-        Material {
-            youngs_modulus_pa: 50e3,
-            poisson: nu,
-        },
-        &s,
-    )
-    .expect("mesh")
-}
-
 /// Lamé: `u_r = A r + B/r`, `u(a) = 0`, `σ_rr(b) = −p` (plane strain).
 fn lame_outer_displacement(a: f64, b: f64, e: f64, nu: f64, p: f64) -> f64 {
     let mu = e / (2.0 * (1.0 + nu));
@@ -76,6 +47,7 @@ fn a_uniform_pressure_on_a_bonded_annulus_gives_lames_displacement() {
 
 mod support;
 use support::closed_form::annulus_mode;
+use support::fe::annulus;
 
 /// A skin displacement error relative to the mode's amplitude: the worst over the skin's nodes
 /// and the root mean square over the skin (each node weighted by its hat's length).

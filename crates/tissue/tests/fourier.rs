@@ -10,12 +10,12 @@
 
 mod support;
 
-use cuff_tissue::{Material, MeshSettings, Outline, TissueSection};
+use cuff_tissue::TissueSection;
 use support::closed_form::annulus_axial_mode;
 
 const A_M: f64 = 0.012;
 const B_M: f64 = 0.05;
-const E_PA: f64 = 50e3;
+const E_PA: f64 = support::fe::E_PA;
 const P0_PA: f64 = 1000.0;
 
 /// The skin's corner spacing of the meshes here \[m\] (midsides halve it).
@@ -26,28 +26,7 @@ fn annulus(nu: f64) -> TissueSection {
 }
 
 fn annulus_at(nu: f64, spacing_m: f64) -> TissueSection {
-    let s = MeshSettings {
-        skin_spacing_m: spacing_m,
-        bone_spacing_m: spacing_m,
-        max_edge_m: 4.0 * spacing_m,
-        min_angle_deg: 28.0,
-    };
-    TissueSection::new(
-        &Outline::Circle {
-            centre_m: [0.0, 0.0],
-            radius_m: B_M,
-        },
-        &[Outline::Circle {
-            centre_m: [0.0, 0.0],
-            radius_m: A_M,
-        }],
-        Material {
-            youngs_modulus_pa: E_PA,
-            poisson: nu,
-        },
-        &s,
-    )
-    .expect("mesh")
+    support::fe::annulus(A_M, B_M, nu, spacing_m)
 }
 
 /// The uniform skin pressure `p0` as a load vector: every hat at `q = p0`.

@@ -272,24 +272,12 @@ pub(crate) fn skin_cells_at(
             *t -= std::f64::consts::TAU;
         }
     }
-    let n = theta.len();
-    let skin_cells: Vec<SkinCell> = (0..n)
-        .map(|i| {
-            let lo = if i == 0 {
-                theta[0] - 0.5 * (theta[1] - theta[0])
-            } else {
-                0.5 * (theta[i - 1] + theta[i])
-            };
-            let hi = if i + 1 == n {
-                theta[n - 1] + 0.5 * (theta[n - 1] - theta[n - 2])
-            } else {
-                0.5 * (theta[i] + theta[i + 1])
-            };
-            SkinCell {
-                theta_lo_rad: lo,
-                theta_hi_rad: hi,
-                cos_beta: 1.0,
-            }
+    let skin_cells: Vec<SkinCell> = cuff_tissue::midpoint_intervals(&theta)
+        .into_iter()
+        .map(|(lo, hi)| SkinCell {
+            theta_lo_rad: lo,
+            theta_hi_rad: hi,
+            cos_beta: 1.0,
         })
         .collect();
     let skin_len = skin_cells
