@@ -505,7 +505,11 @@ fn read_secured(
             for (ci, c) in cuffs.iter_mut().enumerate() {
                 match ev.deep_tissue(ci) {
                     Some(Ok((d, z))) => c.deep_tissue = Some(deep_result(scene, &d, z)),
-                    Some(Err(msg)) => ev.contact_failure = Some(msg),
+                    // the secured state stands; only its deep-tissue read-out failed
+                    Some(Err(msg)) => {
+                        ev.contact_failure =
+                            Some(format!("{}: deep-tissue read-out: {msg}", c.name))
+                    }
                     None => {}
                 }
             }

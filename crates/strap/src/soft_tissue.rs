@@ -131,10 +131,9 @@ fn columns_on_skin(
     Ok((out, z_sum / grid.n_arc as f64))
 }
 
-/// The soft-tissue contact of cuff `ci` (grid `grid`, foam `layers`) at `pose` (module docs).
+/// The soft-tissue contact of a cuff (grid `grid`, foam `layers`) at `pose` (module docs).
 pub fn tissue_contact(
     scene: &Scene,
-    ci: usize,
     grid: &CellGrid,
     layers: &[Layer],
     pose: &Pose,
@@ -176,7 +175,6 @@ pub fn tissue_contact(
     if end - start + 1 > n_hat {
         return Err("the cuff wraps the whole limb: the soft-tissue rung takes cuffs that leave part of the skin free".into());
     }
-    let _ = ci;
     // the window of hats in order round the skin, and the cells on its first hat's branch
     let window: Vec<usize> = (start..=end).map(|j| j % n_hat).collect();
     let to_window = TAU * (start / n_hat) as f64;

@@ -101,8 +101,7 @@ impl TissueSection {
             nodes.push(edge.nodes[0]);
             nodes.push(edge.nodes[1]);
             let x = edge.nodes.map(|i| mesh.nodes[i]);
-            for (half, sign) in [(-1.0, -1.0), (1.0, 1.0)] {
-                let _ = half;
+            for sign in [-1.0, 1.0] {
                 for (g, w) in GAUSS5 {
                     let xi = sign * 0.5 * (1.0 + g);
                     let (_, _, t) = edge_point(&x, xi);
@@ -140,7 +139,6 @@ impl TissueSection {
     pub fn hat_load_along(&self, j: usize, direction: Option<[f64; 2]>) -> Vec<f64> {
         let mesh = self.mesh();
         let n_e = mesh.skin.len();
-        let mut nodal = vec![[0.0; 3]; 0];
         let mut f = vec![0.0; self.n_free()];
         // hat j lives on edge j/2 (and, for a corner, on the edge before)
         let edges: Vec<(usize, usize)> = if j % 2 == 1 {
@@ -180,7 +178,6 @@ impl TissueSection {
                 }
             }
         }
-        nodal.clear();
         f
     }
 

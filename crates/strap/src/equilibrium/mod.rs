@@ -244,7 +244,7 @@ impl<'a> Evaluator<'a> {
         };
         let layers = ladder_layers(self.scene, ci);
         let (contact, tissue) = if model == Model::SoftTissue {
-            crate::soft_tissue::tissue_contact(self.scene, ci, g, &layers, pose, settings)
+            crate::soft_tissue::tissue_contact(self.scene, g, &layers, pose, settings)
                 .map(|(c, t)| (c, Some(Box::new(t))))
         } else {
             CuffContact::with_settings(
