@@ -1,0 +1,1 @@
+//! placeholder: the shape model (helper)
