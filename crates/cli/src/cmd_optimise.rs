@@ -274,6 +274,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         max_evals: args.max_evals,
         resume,
         sink: Some(sink.clone()),
+        evaluator: None,
     };
     let result = match &pool {
         Some(p) => p.install(|| optimise(&space, &opts)),

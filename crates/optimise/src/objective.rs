@@ -101,6 +101,9 @@ pub struct Constraints {
     pub allow_separation: bool,
     /// A cuff may slip under a load case.
     pub allow_slip: bool,
+    /// Least share of a population's limbs the design must fit and hold (0: no constraint; a
+    /// single solved limb has share 1).
+    pub min_fitted_fraction: f64,
 }
 
 impl Constraints {
@@ -121,6 +124,9 @@ impl Constraints {
         }
         if !self.allow_slip {
             v += m.slips as f64;
+        }
+        if m.fitted_fraction < self.min_fitted_fraction {
+            v += 1.0 - m.fitted_fraction / self.min_fitted_fraction;
         }
         v
     }
@@ -224,10 +230,19 @@ pub struct Metrics {
     pub separations: usize,
     /// Cuffs that slipped, counted over load cases.
     pub slips: usize,
+    /// Share of the limbs evaluated that the design fits and holds: 1 for one solved limb, a
+    /// population's share for a robust evaluation (absent in older checkpoints: 1).
+    #[serde(default = "one")]
+    pub fitted_fraction: f64,
+}
+
+fn one() -> f64 {
+    1.0
 }
 
 impl Metrics {
-    fn unsolved(status: EvalStatus) -> Metrics {
+    /// The metrics of a design that could not be solved (zeros, nothing fitted).
+    pub fn unsolved(status: EvalStatus) -> Metrics {
         Metrics {
             status,
             worst_peak_pressure_pa: 0.0,
@@ -238,6 +253,7 @@ impl Metrics {
             max_outer_extent_m: 0.0,
             separations: 0,
             slips: 0,
+            fitted_fraction: 0.0,
         }
     }
 }
@@ -361,6 +377,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         max_outer_extent_m: extent,
         separations,
         slips,
+        fitted_fraction: 1.0,
     }
 }
 
@@ -414,6 +431,7 @@ mod tests {
             max_outer_extent_m: None,
             allow_separation: false,
             allow_slip: false,
+            min_fitted_fraction: 0.0,
         };
         let mut m = Metrics::unsolved(EvalStatus::Solved);
         m.worst_peak_pressure_pa = 40.0e3;

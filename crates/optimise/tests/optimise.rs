@@ -109,6 +109,7 @@ fn swarm_results_are_identical_for_one_and_two_threads_and_resume_from_a_checkpo
                     max_evals: Some(30),
                     resume: Some(resumed_cp),
                     sink: None,
+                    evaluator: None,
                 },
             )
         })

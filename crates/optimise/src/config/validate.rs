@@ -677,6 +677,7 @@ fn validate_constraints(
         },
         allow_separation: f.allow_separation.unwrap_or(false),
         allow_slip: f.allow_slip.unwrap_or(false),
+        min_fitted_fraction: 0.0,
     })
 }
 

@@ -37,6 +37,8 @@ use argmin::core::{
     CostFunction, Error, Problem, Solver, State, TerminationReason, TerminationStatus, KV,
 };
 use cuff_foundation::SolveStatus;
+use cuff_strap::scene::scan::LoadedScan;
+use cuff_strap::scene::SceneFile;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::collections::{HashMap, HashSet};
@@ -139,6 +141,38 @@ pub struct OptimiseOptions {
     pub resume: Option<Checkpoint>,
     /// Where progress and checkpoints go.
     pub sink: Option<Arc<dyn ProgressSink>>,
+    /// How a design is scored (default [`BaseLimb`]: on the base scene's limb); a population's
+    /// robust evaluation plugs in here.
+    pub evaluator: Option<Arc<dyn Evaluator>>,
+}
+
+/// How a design (the scene file a point of the space makes) becomes [`Metrics`]. It must be a
+/// pure function of the design, so that searches stay deterministic.
+pub trait Evaluator: Send + Sync {
+    /// The design's metrics; an invalid or unsolvable design is a status in them, not an error.
+    fn evaluate(&self, design: &SceneFile) -> Metrics;
+}
+
+/// The default evaluation: the design on the base scene's own limb (its loaded scan, if any).
+pub struct BaseLimb {
+    file: String,
+    scan: Option<LoadedScan>,
+}
+
+impl BaseLimb {
+    /// The evaluation on `space`'s base limb.
+    pub fn new(space: &DesignSpace) -> BaseLimb {
+        BaseLimb {
+            file: space.base_path.display().to_string(),
+            scan: space.scan.clone(),
+        }
+    }
+}
+
+impl Evaluator for BaseLimb {
+    fn evaluate(&self, design: &SceneFile) -> Metrics {
+        evaluate(design, &self.file, self.scan.as_ref())
+    }
 }
 
 /// Why a search stopped. `Display` gives argmin's wording.
@@ -264,6 +298,7 @@ pub(crate) struct Log {
 /// The cost function argmin sees: the design space and the shared evaluation log.
 pub(crate) struct Cost<'a> {
     space: &'a DesignSpace,
+    eval: &'a dyn Evaluator,
     log: Arc<Mutex<Log>>,
 }
 
@@ -302,16 +337,9 @@ impl Cost<'_> {
                 .filter(|&i| !log.known.contains_key(&keys[i]) && seen.insert(keys[i].clone()))
                 .collect()
         };
-        let file = self.space.base_path.display().to_string();
         let solved: Vec<Metrics> = missing
             .par_iter()
-            .map(|&i| {
-                evaluate(
-                    &self.space.search_design(&clamped[i]),
-                    &file,
-                    self.space.scan.as_ref(),
-                )
-            })
+            .map(|&i| self.eval.evaluate(&self.space.search_design(&clamped[i])))
             .collect();
         let mut log = lock(&self.log);
         log.solved += solved.len();
@@ -327,11 +355,7 @@ impl Cost<'_> {
                 None => {
                     // every key is known by now: from the checkpoint, or solved just above
                     let metrics = log.known.get(k).cloned().unwrap_or_else(|| {
-                        evaluate(
-                            &self.space.search_design(&clamped[i]),
-                            &file,
-                            self.space.scan.as_ref(),
-                        )
+                        self.eval.evaluate(&self.space.search_design(&clamped[i]))
                     });
                     if !missing.iter().any(|&m| keys[m] == *k) {
                         log.resumed += 1;
@@ -502,8 +526,9 @@ pub fn optimise(
         });
     }
     let log = Arc::new(Mutex::new(new_log(space, opts)));
-    let before_file = space.base_path.display().to_string();
-    let before = evaluate(&space.search_base(), &before_file, space.scan.as_ref());
+    let base_limb: Arc<dyn Evaluator> = Arc::new(BaseLimb::new(space));
+    let eval: &dyn Evaluator = opts.evaluator.as_deref().unwrap_or(&*base_limb);
+    let before = eval.evaluate(&space.search_base());
     let (choice, per_iteration) = resolve_solver(space);
     let weights = space.objective.search_weights();
     let searches = weights.len();
@@ -529,6 +554,7 @@ pub fn optimise(
         });
         let cost = Cost {
             space,
+            eval,
             log: log.clone(),
         };
         // every argmin iteration evaluates at least one design: the budget caps them too
