@@ -298,6 +298,12 @@ pub fn sweep_csv(
 /// Merge sweep CSVs (`(file name, text)`): headers must match; rows are sorted by
 /// `design_index`; duplicates and gaps (a missing shard) are errors.
 pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
+    merge_rows(files, "design_index")
+}
+
+/// [`merge`] for any sharded table whose first column is `index_column` (a population's
+/// `limb_index`).
+pub fn merge_rows(files: &[(String, String)], index_column: &str) -> Result<String, OptimiseError> {
     let Some((first_name, first)) = files.first() else {
         return Err(OptimiseError::Merge {
             file: "(none)".into(),
@@ -305,10 +311,10 @@ pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
         });
     };
     let head = first.lines().next().unwrap_or_default().to_string();
-    if !head.starts_with("design_index") {
+    if !head.starts_with(index_column) {
         return Err(OptimiseError::Merge {
             file: first_name.clone(),
-            message: "not a sweep CSV: its header does not start with design_index".into(),
+            message: format!("not a sharded table: its header does not start with {index_column}"),
         });
     }
     let mut rows: Vec<(usize, &str, &str)> = Vec::new();
@@ -333,7 +339,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
                 .and_then(|s| s.parse::<usize>().ok())
                 .ok_or_else(|| OptimiseError::Merge {
                     file: name.clone(),
-                    message: format!("line {}: no design_index in {line:?}", ln + 2),
+                    message: format!("line {}: no {index_column} in {line:?}", ln + 2),
                 })?;
             rows.push((idx, line, name));
         }
@@ -345,7 +351,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
             return Err(OptimiseError::Merge {
                 file: w[1].2.to_string(),
                 message: format!(
-                    "design_index {} appears twice (also in {}): the same shard given twice?",
+                    "{index_column} {} appears twice (also in {}): the same shard given twice?",
                     w[1].0, w[0].2
                 ),
             });
@@ -356,7 +362,7 @@ pub fn merge(files: &[(String, String)]) -> Result<String, OptimiseError> {
             return Err(OptimiseError::Merge {
                 file: r.2.to_string(),
                 message: format!(
-                    "design_index {expect} is missing (next is {}): is a shard missing?",
+                    "{index_column} {expect} is missing (next is {}): is a shard missing?",
                     r.0
                 ),
             });

@@ -4,16 +4,44 @@
 //! crate draws a seeded, deterministic population of limbs and evaluates a design on each.
 //!
 //! * [`draw`]: per-limb seeded generators (a limb is the same whichever shard asks for it).
+//! * [`config`]: population files (RON) → a validated [`Population`] ([`model`]).
 //! * [`shape_model`]: a statistical shape model in vertex correspondence (OpenLimbTT): a limb
-//!   is the mean mesh plus mode scores × mode offsets.
+//!   is the mean mesh plus, per mode, its score times the offset to that side's ±2 SD mesh
+//!   (piecewise linear: the files are not symmetric about the mean).
+//! * [`limb`]: limb `i`'s draw and the design's scene on it (an anthropometric limb scales the
+//!   design's analytic limb to drawn girths; a shape-model limb replaces its scan).
+//! * [`evaluate`]: one design on one limb — fitted, loose, not held, does not fit — and its
+//!   figures; [`custom`]: the limb's own conforming cuff; [`run`]: a shard of the population.
+//! * [`table`]: the per-limb CSV, parsed back and merged across shards; [`summary`]: the
+//!   share fitted, percentiles, worst-served limbs, the cost of genericity, from the rows alone.
+//! * [`robust`]: a design scored on the population (a percentile of the worst peak and CoP
+//!   shift, the share fitted as a constraint), plugged into the optimiser as its evaluator.
+//!
+//! Imports run one way: `draw, error ← model ← config, limb ← evaluate ← run, robust`;
+//! `table ← summary`.
 //!
 //! The crate reads no files: the caller reads the population file and the data files it names
 //! and hands over their bytes.
 
 #![warn(missing_docs)]
 
+pub mod config;
+pub mod custom;
 pub mod draw;
 pub mod error;
+pub mod evaluate;
+pub mod limb;
+pub mod model;
+pub mod robust;
+pub mod run;
 pub mod shape_model;
+pub mod summary;
+pub mod table;
 
 pub use error::PopulationError;
+pub use evaluate::{evaluate_limb, Evaluation, Figures, LimbResult, Outcome};
+pub use limb::{Draw, DrawKind, LimbScene, PreparedLimb};
+pub use model::{percentile, Population, Statistic};
+pub use robust::{aggregate, Robust};
+pub use run::{run, RunOptions};
+pub use summary::{Genericity, Meta, Served, Spread, Summary};

@@ -1,0 +1,251 @@
+//! Population file → [`Population`]: every number inside a physical range, every error naming
+//! the field, its value and what would do.
+
+use super::file::{GroupFile, ModelFile, PopulationFile, StatisticFile};
+use crate::error::PopulationError;
+use crate::model::{Anthropometric, Group, Model, Population, ShapeLimbs, Statistic};
+use crate::shape_model::{ModeData, ShapeModel};
+use std::collections::BTreeMap;
+
+/// The most limbs a population may hold.
+pub const MAX_LIMBS: usize = 100_000;
+const M_PER_MM: f64 = 1e-3;
+
+struct Ck<'a> {
+    file: &'a str,
+}
+
+impl Ck<'_> {
+    fn err(&self, field: &str, value: impl ToString, expected: impl ToString) -> PopulationError {
+        PopulationError::Invalid {
+            file: self.file.to_string(),
+            field: field.to_string(),
+            value: value.to_string(),
+            expected: expected.to_string(),
+        }
+    }
+
+    /// `v` if finite and in `[lo, hi]`.
+    fn range(&self, field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, PopulationError> {
+        if v.is_finite() && (lo..=hi).contains(&v) {
+            Ok(v)
+        } else {
+            Err(self.err(field, v, format!("must lie in {lo}..={hi}{unit}")))
+        }
+    }
+}
+
+/// Validate a population file named `file`, with the bytes of the data files it names
+/// ([`super::data_files`]) keyed by name.
+pub fn validate(
+    raw: &PopulationFile,
+    file: &str,
+    data: &BTreeMap<String, Vec<u8>>,
+) -> Result<Population, PopulationError> {
+    let ck = Ck { file };
+    if raw.limbs == 0 || raw.limbs > MAX_LIMBS {
+        return Err(ck.err("limbs", raw.limbs, format!("must lie in 1..={MAX_LIMBS}")));
+    }
+    let min_fitted = ck.range("min_fitted", raw.min_fitted.unwrap_or(0.9), 0.0, 1.0, "")?;
+    let robust_limbs = raw.robust_limbs.unwrap_or(raw.limbs);
+    if robust_limbs == 0 || robust_limbs > raw.limbs {
+        return Err(ck.err(
+            "robust_limbs",
+            robust_limbs,
+            format!("must lie in 1..={} (the population's limbs)", raw.limbs),
+        ));
+    }
+    let model = match &raw.model {
+        ModelFile::Anthropometric {
+            groups,
+            ellipticity,
+            truncate_sd,
+        } => {
+            let truncate_sd = truncation(&ck, *truncate_sd)?;
+            let (e_mean, e_sd) = match ellipticity {
+                Some(e) => (
+                    ck.range("model.ellipticity.mean", e.mean, 0.3, 3.0, "")?,
+                    ck.range("model.ellipticity.sd", e.sd, 0.0, 0.5, "")?,
+                ),
+                None => (1.0, 0.0),
+            };
+            Model::Anthropometric(Anthropometric {
+                groups: validate_groups(&ck, groups)?,
+                ellipticity: (e_mean, e_sd),
+                truncate_sd,
+            })
+        }
+        ModelFile::ShapeModel {
+            mean,
+            modes,
+            truncate_sd,
+            tibia_length_mm,
+            design_tibia_mm,
+            axis_mm,
+        } => {
+            let bytes = |name: &str| {
+                data.get(name).map(Vec::as_slice).ok_or_else(|| PopulationError::Data {
+                    file: name.to_string(),
+                    message: "not read (the caller hands over every file data_files names)".into(),
+                })
+            };
+            let mut mode_data = Vec::with_capacity(modes.len());
+            for m in modes {
+                mode_data.push(ModeData {
+                    name: &m.name,
+                    plus: (&m.plus, bytes(&m.plus)?),
+                    minus: (&m.minus, bytes(&m.minus)?),
+                    at_sd: m.at_sd,
+                });
+            }
+            if modes.is_empty() {
+                return Err(ck.err("model.modes", "[]", "give at least one mode"));
+            }
+            let shape = ShapeModel::from_stl((mean, bytes(mean)?), &mode_data)?;
+            let lo = ck.range("model.tibia_length_mm.0", tibia_length_mm.0, 100.0, 700.0, " mm")?;
+            let hi = ck.range("model.tibia_length_mm.1", tibia_length_mm.1, lo, 700.0, " mm")?;
+            let design = ck.range(
+                "model.design_tibia_mm",
+                design_tibia_mm.unwrap_or(380.8),
+                100.0,
+                700.0,
+                " mm",
+            )?;
+            let point = |name: &str, p: (f64, f64, f64)| -> Result<[f64; 3], PopulationError> {
+                let mut out = [0.0; 3];
+                for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
+                    out[k] = ck.range(&format!("model.axis_mm.{name}.{k}"), v, -5000.0, 5000.0, " mm")?;
+                }
+                Ok(out)
+            };
+            let a = point("0", axis_mm.0)?;
+            let b = point("1", axis_mm.1)?;
+            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+            if len < 10.0 {
+                return Err(ck.err(
+                    "model.axis_mm",
+                    format!("{axis_mm:?}"),
+                    "two points at least 10 mm apart (distal first)",
+                ));
+            }
+            Model::ShapeModel(ShapeLimbs {
+                names: modes.iter().map(|m| m.name.clone()).collect(),
+                shape,
+                truncate_sd: truncation(&ck, *truncate_sd)?,
+                tibia_m: (lo * M_PER_MM, hi * M_PER_MM),
+                design_tibia_m: design * M_PER_MM,
+                axis_m: (a.map(|v| v * M_PER_MM), b.map(|v| v * M_PER_MM)),
+            })
+        }
+    };
+    Ok(Population {
+        name: raw.name.clone().unwrap_or_else(|| file.to_string()),
+        file: file.to_string(),
+        seed: raw.seed,
+        limbs: raw.limbs,
+        model,
+        statistic: match raw.statistic.unwrap_or(StatisticFile::P95) {
+            StatisticFile::P95 => Statistic::P95,
+            StatisticFile::Max => Statistic::Max,
+            StatisticFile::Mean => Statistic::Mean,
+        },
+        min_fitted,
+        robust_limbs,
+    })
+}
+
+fn truncation(ck: &Ck<'_>, t: Option<f64>) -> Result<f64, PopulationError> {
+    ck.range("model.truncate_sd", t.unwrap_or(2.5), 0.5, 10.0, " SD")
+}
+
+/// The groups: shares normalised, stations the same in every group, correlations factorised.
+fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, PopulationError> {
+    if groups.is_empty() {
+        return Err(ck.err("model.groups", "[]", "give at least one group"));
+    }
+    let total: f64 = groups.iter().map(|g| g.share.max(0.0)).sum();
+    let mut out = Vec::with_capacity(groups.len());
+    for (gi, g) in groups.iter().enumerate() {
+        let f = format!("model.groups[{gi}]");
+        ck.range(&format!("{f}.share"), g.share, 1e-9, 1e9, "")?;
+        if g.girths.is_empty() {
+            return Err(ck.err(&format!("{f}.girths"), "[]", "give at least one girth"));
+        }
+        let mut axial = Vec::new();
+        let mut mean = Vec::new();
+        let mut sd = Vec::new();
+        for (k, s) in g.girths.iter().enumerate() {
+            let gf = format!("{f}.girths[{k}]");
+            let z = ck.range(&format!("{gf}.axial_mm"), s.axial_mm, 0.0, 5000.0, " mm")?;
+            if axial.last().is_some_and(|&p: &f64| z <= p * 1e3) {
+                return Err(ck.err(&format!("{gf}.axial_mm"), z, "stations in increasing axial_mm"));
+            }
+            let m = ck.range(&format!("{gf}.mean_mm"), s.mean_mm, 50.0, 2000.0, " mm")?;
+            let d = ck.range(&format!("{gf}.sd_mm"), s.sd_mm, 0.0, m / 4.0, " mm (a quarter of the mean)")?;
+            axial.push(z * M_PER_MM);
+            mean.push(m * M_PER_MM);
+            sd.push(d * M_PER_MM);
+        }
+        if let Some(first) = out.first() {
+            let first: &Group = first;
+            if first.axial_m != axial {
+                return Err(ck.err(
+                    &format!("{f}.girths"),
+                    format!("{} stations", axial.len()),
+                    "the same stations (axial_mm) as the first group's",
+                ));
+            }
+        }
+        let n = axial.len();
+        let corr = match &g.correlation {
+            None => (0..n).map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect()).collect(),
+            Some(c) => c.clone(),
+        };
+        let chol = cholesky(ck, &format!("{f}.correlation"), &corr, n)?;
+        out.push(Group {
+            name: g.name.clone(),
+            share: g.share / total,
+            axial_m: axial,
+            mean_m: mean,
+            sd_m: sd,
+            chol,
+        });
+    }
+    Ok(out)
+}
+
+/// The lower Cholesky factor `L` (`L Lᵀ = R`) of a correlation matrix `R`, checked square,
+/// symmetric, unit-diagonal, entries in [−1, 1], positive definite.
+fn cholesky(ck: &Ck<'_>, field: &str, r: &[Vec<f64>], n: usize) -> Result<Vec<Vec<f64>>, PopulationError> {
+    let bad = |why: &str| ck.err(field, format!("{r:?}"), why);
+    if r.len() != n || r.iter().any(|row| row.len() != n) {
+        return Err(bad(&format!("a {n} × {n} matrix, one row and column per girth")));
+    }
+    for i in 0..n {
+        for j in 0..n {
+            let v = r[i][j];
+            if !v.is_finite() || v.abs() > 1.0 || (v - r[j][i]).abs() > 1e-9 {
+                return Err(bad("a symmetric matrix of correlations in [−1, 1]"));
+            }
+        }
+        if (r[i][i] - 1.0).abs() > 1e-12 {
+            return Err(bad("ones on the diagonal"));
+        }
+    }
+    let mut l = vec![vec![0.0; n]; n];
+    for i in 0..n {
+        for j in 0..=i {
+            let s: f64 = (0..j).map(|k| l[i][k] * l[j][k]).sum();
+            if i == j {
+                let d = r[i][i] - s;
+                if d <= 1e-10 {
+                    return Err(bad("a positive definite matrix (these correlations cannot all hold at once)"));
+                }
+                l[i][i] = d.sqrt();
+            } else {
+                l[i][j] = (r[i][j] - s) / l[j][j];
+            }
+        }
+    }
+    Ok(l)
+}

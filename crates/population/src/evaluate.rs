@@ -1,0 +1,314 @@
+//! One design on one limb: what happened (fitted, loose, not held, does not fit, failed) and
+//! the figures a maker reads, in the per-limb table's units (kPa, mm).
+//!
+//! The figures are those of the optimiser's objective ([`cuff_optimise::objective`]): the
+//! worst peak cell pressure over the secured state and every load case, the worst CoP shift,
+//! the limb's largest displacement under a load case, the secured state's peak and the strap's
+//! skin pressure. A limb **fits** when the cuffs can be secured on it (the scene is valid, the
+//! limb goes in and the strap closes); it **holds** when moreover no cuff separates or slips
+//! under any load case. The share that is *fitted* counts the limbs that fit and hold.
+
+use crate::limb::{Draw, PreparedLimb};
+use crate::model::Population;
+use cuff_foundation::SolveStatus;
+use cuff_geometry::limb::analytic::Station;
+use cuff_geometry::limb::LimbSurface;
+use cuff_optimise::objective::{kpa, metrics_of, mm};
+use cuff_optimise::{EvalStatus, Failure, Metrics};
+use cuff_strap::scene::scan::{load_scan, LoadedScan};
+use cuff_strap::scene::{validate_with, Resolution, SceneFile};
+use cuff_strap::solve::solve;
+
+/// What securing the limb into the design and loading it gave.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+pub enum Outcome {
+    /// It fits, and holds under every load case.
+    Fitted,
+    /// It fits, but a cuff separates or slips under a load case.
+    Loose,
+    /// It goes in, but the cuffs do not hold it (no tension or no contact after securing).
+    NotHeld,
+    /// It does not fit: too wide for a shell, the strap cannot close, a cuff past the limb's end.
+    DoesNotFit,
+    /// A solver ended early (its status is the reason).
+    Failed,
+}
+
+impl Outcome {
+    /// The word in tables.
+    pub fn word(self) -> &'static str {
+        match self {
+            Outcome::Fitted => "fitted",
+            Outcome::Loose => "loose",
+            Outcome::NotHeld => "not_held",
+            Outcome::DoesNotFit => "does_not_fit",
+            Outcome::Failed => "failed",
+        }
+    }
+
+    /// The outcome of a table word.
+    pub fn from_word(w: &str) -> Option<Outcome> {
+        [
+            Outcome::Fitted,
+            Outcome::Loose,
+            Outcome::NotHeld,
+            Outcome::DoesNotFit,
+            Outcome::Failed,
+        ]
+        .into_iter()
+        .find(|o| o.word() == w)
+    }
+
+    /// The cuffs can be secured on the limb.
+    pub fn fits(self) -> bool {
+        matches!(self, Outcome::Fitted | Outcome::Loose | Outcome::NotHeld)
+    }
+
+    /// They fit and hold it.
+    pub fn holds(self) -> bool {
+        self == Outcome::Fitted
+    }
+
+    /// The outcome of an evaluation's metrics, with the reason when not fitted.
+    pub fn of(m: &Metrics) -> (Outcome, String) {
+        match &m.status {
+            EvalStatus::Solved if m.separations + m.slips == 0 => (Outcome::Fitted, String::new()),
+            EvalStatus::Solved => (
+                Outcome::Loose,
+                format!(
+                    "{} cuff separations and {} slips over the load cases",
+                    m.separations, m.slips
+                ),
+            ),
+            EvalStatus::Invalid(msg) => (Outcome::DoesNotFit, msg.clone()),
+            EvalStatus::Failed(f) => {
+                let o = match f {
+                    Failure::Securing(SolveStatus::DoesNotFit | SolveStatus::StrapUnroutable) => {
+                        Outcome::DoesNotFit
+                    }
+                    Failure::Securing(SolveStatus::NoContact) | Failure::NotHeld => {
+                        Outcome::NotHeld
+                    }
+                    Failure::LoadCase {
+                        status: SolveStatus::NoContact,
+                        ..
+                    } => Outcome::Loose,
+                    _ => Outcome::Failed,
+                };
+                (o, f.to_string())
+            }
+        }
+    }
+}
+
+/// The figures of a solved limb (kPa, mm).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Figures {
+    /// Worst peak pressure over the secured state and the load cases (kPa).
+    pub worst_peak_kpa: f64,
+    /// Worst CoP shift over load cases and cuffs (mm).
+    pub cop_shift_mm: f64,
+    /// Largest limb displacement under a load case (mm).
+    pub displacement_mm: f64,
+    /// Peak pressure of the secured state (kPa).
+    pub secured_peak_kpa: f64,
+    /// Largest strap skin pressure (kPa).
+    pub strap_skin_kpa: f64,
+}
+
+impl Figures {
+    /// The figures of solved metrics; `None` unless solved.
+    pub fn of(m: &Metrics) -> Option<Figures> {
+        (m.status == EvalStatus::Solved).then(|| Figures {
+            worst_peak_kpa: kpa(m.worst_peak_pressure_pa),
+            cop_shift_mm: mm(m.worst_cop_shift_m),
+            displacement_mm: mm(m.max_displacement_m),
+            secured_peak_kpa: kpa(m.secured_peak_pressure_pa),
+            strap_skin_kpa: kpa(m.max_strap_skin_pressure_pa),
+        })
+    }
+}
+
+/// One design on one limb.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evaluation {
+    /// What happened.
+    pub outcome: Outcome,
+    /// Why, when not fitted (one line).
+    pub reason: String,
+    /// The figures, when solved.
+    pub figures: Option<Figures>,
+}
+
+impl Evaluation {
+    fn of(m: &Metrics) -> Evaluation {
+        let (outcome, reason) = Outcome::of(m);
+        Evaluation {
+            outcome,
+            reason: one_line(&reason),
+            figures: Figures::of(m),
+        }
+    }
+}
+
+/// A message on one line without commas (a table cell).
+fn one_line(s: &str) -> String {
+    s.replace(['\n', '\r'], " ").replace(',', ";")
+}
+
+/// One limb of a population with the generic design's evaluation and, when asked, its own
+/// custom cuff's.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LimbResult {
+    /// The limb's index.
+    pub index: usize,
+    /// Its group.
+    pub group: String,
+    /// Its drawn parameters, in [`Population::parameter_names`] order.
+    pub parameters: Vec<f64>,
+    /// Its girth at each cuff's mid-plane (mm), when the limb could be built.
+    pub girth_mm: Vec<Option<f64>>,
+    /// The design on it.
+    pub generic: Evaluation,
+    /// Its own conforming cuff on it, when asked ([`crate::custom::custom_design`]).
+    pub custom: Option<Evaluation>,
+}
+
+/// Evaluate `design` (named `file`) on limb `draw`, at `fidelity` when given; with `custom`,
+/// that custom design too.
+pub fn evaluate_limb(
+    population: &Population,
+    design: &SceneFile,
+    file: &str,
+    draw: &Draw,
+    fidelity: Option<Resolution>,
+    custom: Option<&SceneFile>,
+) -> LimbResult {
+    let mut result = LimbResult {
+        index: draw.index,
+        group: one_line(&draw.group),
+        parameters: draw.parameters.iter().map(|p| p.1).collect(),
+        girth_mm: vec![None; design.cuffs.len()],
+        generic: Evaluation {
+            outcome: Outcome::DoesNotFit,
+            reason: String::new(),
+            figures: None,
+        },
+        custom: None,
+    };
+    let prepared = match population.prepare(design, file, draw) {
+        Ok(p) => p,
+        Err(e) => {
+            result.generic.reason = one_line(&e.to_string());
+            return result;
+        }
+    };
+    let scene = for_population(prepared.apply(design), fidelity);
+    let scan = match load(&prepared, &scene, file) {
+        Ok(s) => s,
+        Err(reason) => {
+            result.generic.reason = reason;
+            result.custom = custom.map(|_| result.generic.clone());
+            return result;
+        }
+    };
+    result.girth_mm = girths(&scene, scan.as_ref());
+    result.generic = Evaluation::of(&metrics(&scene, file, scan.as_ref()));
+    result.custom = custom.map(|c| {
+        let cs = for_population(prepared.apply(c), fidelity);
+        Evaluation::of(&metrics(&cs, file, scan.as_ref()))
+    });
+    result
+}
+
+/// A scene as a population evaluates it: no spring curves, sensors or gait (no figure reads
+/// them), at `fidelity` when given.
+pub fn for_population(mut scene: SceneFile, fidelity: Option<Resolution>) -> SceneFile {
+    scene.spring_curves = None;
+    scene.sensors.clear();
+    scene.gait = None;
+    if let Some(f) = fidelity {
+        scene.fidelity = f;
+    }
+    scene
+}
+
+/// The limb's scan, loaded from its mesh (none for an analytic limb); a scan that cannot be
+/// used is the reason the limb does not fit.
+pub fn load(p: &PreparedLimb, scene: &SceneFile, file: &str) -> Result<Option<LoadedScan>, String> {
+    match &p.mesh {
+        None => Ok(None),
+        Some((_, bytes)) => load_scan(scene, file, bytes)
+            .map(Some)
+            .map_err(|e| one_line(&e.to_string())),
+    }
+}
+
+/// Validate and solve; an invalid scene is a status.
+fn metrics(scene: &SceneFile, file: &str, scan: Option<&LoadedScan>) -> Metrics {
+    match validate_with(scene, file, scan) {
+        Ok(s) => metrics_of(&s, &solve(&s)),
+        Err(e) => Metrics::unsolved(EvalStatus::Invalid(e.to_string())),
+    }
+}
+
+/// Samples round the section for a girth.
+const GIRTH_SAMPLES: usize = 720;
+
+/// The limb's girth at each cuff's mid-plane (mm): the perimeter of the polygon through the
+/// skin at [`GIRTH_SAMPLES`] directions, `Σ |r(θ_{k+1}) u_{k+1} − r(θ_k) u_k|`.
+fn girths(scene: &SceneFile, scan: Option<&LoadedScan>) -> Vec<Option<f64>> {
+    let surface = match (scan, &scene.limb) {
+        (Some(s), _) => Some(LimbSurface::Scan(s.limb.clone())),
+        // the limb block alone: a scene whose cuffs do not fit still has a limb
+        (
+            None,
+            cuff_strap::scene::LimbFile::Limb {
+                length_mm,
+                sections,
+                ..
+            },
+        ) => {
+            let stations = sections
+                .iter()
+                .map(|s| {
+                    let (a, b) = match (s.radius_mm, s.semi_axes_mm) {
+                        (Some(r), _) => (r, r),
+                        (None, Some(ab)) => ab,
+                        (None, None) => (0.0, 0.0),
+                    };
+                    Station {
+                        z_m: s.axial_mm * 1e-3,
+                        a_m: a * 1e-3,
+                        b_m: b * 1e-3,
+                    }
+                })
+                .collect();
+            LimbSurface::new(length_mm * 1e-3, stations).ok()
+        }
+        _ => None,
+    };
+    scene
+        .cuffs
+        .iter()
+        .map(|c| {
+            let s = surface.as_ref()?;
+            let z = c.axial_mm * 1e-3;
+            let (lo, hi) = s.z_range_m();
+            if !(lo..=hi).contains(&z) {
+                return None;
+            }
+            let pt = |k: usize| {
+                let t = 2.0 * std::f64::consts::PI * k as f64 / GIRTH_SAMPLES as f64;
+                let r = s.radius_at(t, z).r_m;
+                (r * t.cos(), r * t.sin())
+            };
+            let mut p = 0.0;
+            for k in 0..GIRTH_SAMPLES {
+                let (a, b) = (pt(k), pt(k + 1));
+                p += (b.0 - a.0).hypot(b.1 - a.1);
+            }
+            Some(p * 1e3)
+        })
+        .collect()
+}

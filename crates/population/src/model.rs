@@ -1,0 +1,128 @@
+//! The validated population: how its limbs are drawn, and the statistic a robust design
+//! minimises. SI throughout (metres).
+
+use crate::shape_model::ShapeModel;
+
+/// A validated population (built by [`crate::config::validate()`]).
+#[derive(Debug, Clone)]
+pub struct Population {
+    /// Its name in reports.
+    pub name: String,
+    /// The file it was read from, as named.
+    pub file: String,
+    /// Seed of every draw.
+    pub seed: u64,
+    /// How many limbs.
+    pub limbs: usize,
+    /// How a limb is drawn.
+    pub model: Model,
+    /// The statistic a robust optimisation minimises.
+    pub statistic: Statistic,
+    /// Least share of the limbs a robust design must fit and hold.
+    pub min_fitted: f64,
+    /// Limbs a robust optimisation evaluates each design on (the first ones).
+    pub robust_limbs: usize,
+}
+
+/// How a limb is drawn.
+#[derive(Debug, Clone)]
+pub enum Model {
+    /// The design's analytic limb scaled to drawn girths.
+    Anthropometric(Anthropometric),
+    /// A shape model's mean plus drawn mode scores, scaled to a drawn tibia length.
+    ShapeModel(ShapeLimbs),
+}
+
+/// Girths drawn per group from a multivariate normal.
+#[derive(Debug, Clone)]
+pub struct Anthropometric {
+    /// The groups, shares summing to 1, all with the same stations.
+    pub groups: Vec<Group>,
+    /// Ellipticity `(mean, sd)`: the AP/ML semi-axis ratio relative to the design's.
+    pub ellipticity: (f64, f64),
+    /// Standard-normal scores are drawn within `±truncate_sd`.
+    pub truncate_sd: f64,
+}
+
+/// One group's girth distribution.
+#[derive(Debug, Clone)]
+pub struct Group {
+    /// Its name.
+    pub name: String,
+    /// Its share of the population (the shares sum to 1).
+    pub share: f64,
+    /// Stations along the segment (m), increasing.
+    pub axial_m: Vec<f64>,
+    /// Mean girth at each station (m).
+    pub mean_m: Vec<f64>,
+    /// Its standard deviation (m).
+    pub sd_m: Vec<f64>,
+    /// Lower Cholesky factor of the girths' correlation matrix.
+    pub chol: Vec<Vec<f64>>,
+}
+
+/// A shape model's population.
+#[derive(Debug, Clone)]
+pub struct ShapeLimbs {
+    /// The modes' names.
+    pub names: Vec<String>,
+    /// The mean and the modes.
+    pub shape: ShapeModel,
+    /// Scores are drawn within `±truncate_sd`.
+    pub truncate_sd: f64,
+    /// The tibia length's range (m), drawn uniformly.
+    pub tibia_m: (f64, f64),
+    /// The tibia length the design's positions are written for (m).
+    pub design_tibia_m: f64,
+    /// The segment axis's two points at the design tibia (m), distal first.
+    pub axis_m: ([f64; 3], [f64; 3]),
+}
+
+/// A statistic over the fitted limbs' figures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum Statistic {
+    /// The 95th percentile.
+    P95,
+    /// The largest value.
+    Max,
+    /// The mean.
+    Mean,
+}
+
+impl Statistic {
+    /// Its value over `values` (`None` when empty); see [`percentile`].
+    pub fn of(self, values: &[f64]) -> Option<f64> {
+        match self {
+            Statistic::P95 => percentile(values, 0.95),
+            Statistic::Max => percentile(values, 1.0),
+            Statistic::Mean => {
+                (!values.is_empty()).then(|| values.iter().sum::<f64>() / values.len() as f64)
+            }
+        }
+    }
+
+    /// Its name in reports.
+    pub fn word(self) -> &'static str {
+        match self {
+            Statistic::P95 => "P95",
+            Statistic::Max => "max",
+            Statistic::Mean => "mean",
+        }
+    }
+}
+
+/// The `p`-quantile (`0 ≤ p ≤ 1`) of `values`, linear between ranks: with the values sorted
+/// `x₀ ≤ … ≤ x_{n−1}` and `h = p (n − 1)`, `x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋₊₁ − x_⌊h⌋)` (NumPy's and
+/// the ANSUR tables' default). `None` when `values` is empty.
+pub fn percentile(values: &[f64], p: f64) -> Option<f64> {
+    let mut x: Vec<f64> = values.to_vec();
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    let last = *x.last()?;
+    let h = p.clamp(0.0, 1.0) * (n - 1) as f64;
+    let lo = h.floor() as usize;
+    if lo + 1 >= n {
+        return Some(last);
+    }
+    Some(x[lo] + (h - lo as f64) * (x[lo + 1] - x[lo]))
+}

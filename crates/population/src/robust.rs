@@ -1,0 +1,106 @@
+//! Robust evaluation: a design scored on a population's limbs instead of one.
+//!
+//! Each design of a search is put on every limb of the subsample (the population's first
+//! `robust_limbs`, each prepared once: its limb block and its loaded scan), solved, and the
+//! per-limb metrics are reduced to one [`Metrics`]: over the limbs the design fits and holds,
+//! the population's statistic `S` (P95, max or mean) of each figure — `S(P_i)` for the worst
+//! peak, `S(C_i)` for the CoP shift, likewise the displacement, the strap skin pressure and the
+//! secured peak — and the share fitted, which the search's `min_fitted_fraction` constraint
+//! holds at the population's `min_fitted`. The objective is then the space's own,
+//! `J = w_P S(P) + w_C S(C)`, feasibility first.
+
+use crate::error::PopulationError;
+use crate::evaluate::{for_population, load, Outcome};
+use crate::limb::PreparedLimb;
+use crate::model::{Population, Statistic};
+use cuff_optimise::{evaluate, EvalStatus, Evaluator, Failure, Metrics};
+use cuff_strap::scene::scan::LoadedScan;
+use cuff_strap::scene::SceneFile;
+use rayon::prelude::*;
+
+/// A population's limbs ready to score designs.
+pub struct Robust {
+    limbs: Vec<(PreparedLimb, Option<LoadedScan>)>,
+    statistic: Statistic,
+    file: String,
+}
+
+impl Robust {
+    /// Prepare the first `population.robust_limbs` limbs for variants of `design` (named `file`;
+    /// scans are loaded here, once). A limb whose scan cannot be loaded is refused (it could not
+    /// carry any variant).
+    pub fn new(population: &Population, design: &SceneFile, file: &str) -> Result<Robust, PopulationError> {
+        let limbs = (0..population.robust_limbs)
+            .into_par_iter()
+            .map(|i| {
+                let draw = population.draw(i);
+                let p = population.prepare(design, file, &draw)?;
+                let scene = for_population(p.apply(design), None);
+                let scan = load(&p, &scene, file).map_err(|message| PopulationError::Design {
+                    design: file.to_string(),
+                    message: format!("limb {i}: its scan cannot be loaded: {message}"),
+                })?;
+                Ok((p, scan))
+            })
+            .collect::<Result<Vec<_>, PopulationError>>()?;
+        Ok(Robust {
+            limbs,
+            statistic: population.statistic,
+            file: file.to_string(),
+        })
+    }
+
+    /// How many limbs each design is scored on.
+    pub fn limbs(&self) -> usize {
+        self.limbs.len()
+    }
+
+    /// The design's metrics on each limb, in limb order.
+    pub fn per_limb(&self, design: &SceneFile) -> Vec<Metrics> {
+        self.limbs
+            .par_iter()
+            .map(|(p, scan)| evaluate(&p.apply(design), &self.file, scan.as_ref()))
+            .collect()
+    }
+}
+
+impl Evaluator for Robust {
+    fn evaluate(&self, design: &SceneFile) -> Metrics {
+        aggregate(&self.per_limb(design), self.statistic)
+    }
+}
+
+/// Reduce per-limb metrics to the robust ones (module docs). With no limb fitted: the first
+/// limb's failure, with a fitted share of 0.
+pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
+    let fitted: Vec<&Metrics> = per_limb
+        .iter()
+        .filter(|m| Outcome::of(m).0.holds())
+        .collect();
+    let share = if per_limb.is_empty() { 0.0 } else { fitted.len() as f64 / per_limb.len() as f64 };
+    if fitted.is_empty() {
+        let status = per_limb
+            .first()
+            .map_or(EvalStatus::Failed(Failure::NotHeld), |m| match m.status {
+                EvalStatus::Solved => EvalStatus::Failed(Failure::NotHeld),
+                ref s => s.clone(),
+            });
+        return Metrics::unsolved(status);
+    }
+    let s = |f: fn(&Metrics) -> f64| {
+        let v: Vec<f64> = fitted.iter().map(|m| f(m)).collect();
+        statistic.of(&v).unwrap_or(0.0)
+    };
+    Metrics {
+        status: EvalStatus::Solved,
+        worst_peak_pressure_pa: s(|m| m.worst_peak_pressure_pa),
+        secured_peak_pressure_pa: s(|m| m.secured_peak_pressure_pa),
+        worst_cop_shift_m: s(|m| m.worst_cop_shift_m),
+        max_strap_skin_pressure_pa: s(|m| m.max_strap_skin_pressure_pa),
+        max_displacement_m: s(|m| m.max_displacement_m),
+        max_outer_extent_m: fitted.iter().map(|m| m.max_outer_extent_m).fold(0.0, f64::max),
+        separations: 0,
+        slips: 0,
+        fitted_fraction: share,
+    }
+}
