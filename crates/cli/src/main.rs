@@ -19,6 +19,8 @@ mod gait_out;
 mod gait_plot;
 mod output;
 mod plot;
+#[allow(dead_code)] // the `population` command draws with it (issue 16)
+mod population_plot;
 mod scan;
 mod sensors;
 mod summary;

@@ -1,0 +1,880 @@
+//! The pictures of a population run (issue 16): one cuff design evaluated on every limb of a
+//! population.
+//!
+//! - [`write_peak_vs_girth`]: each limb's worst peak pressure over the load cases against its
+//!   girth at the cuffs. Limbs the cuffs do not fit or hold are crosses in a strip below the
+//!   zero line (their peak means nothing); the pain threshold is a solid line, the population's
+//!   P95 a dashed one.
+//! - [`write_genericity`]: per limb both designs hold, the generic design against the limb's own
+//!   conforming custom cuff. Left, both worst peaks against girth, a limb's pair joined by a thin
+//!   line; right, the empirical CDFs of the ratios r = custom / generic of the peak and of the
+//!   CoP shift, F(r) = #{i : r_i ≤ r} / n, on a log axis where r = 1 is "custom no better".
+//!
+//! Non-finite values, and ratios ≤ 0 on the log axis, are left out (and counted in the legend);
+//! empty and one-point sets and zero ranges still give a picture. Files are written atomically
+//! through [`write_atomic_with`].
+
+use crate::output::write_atomic_with;
+use crate::plot::{init_fonts, FONT};
+use anyhow::{anyhow, Result};
+use plotters::coord::types::RangedCoordf64;
+use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
+use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+use std::path::Path;
+
+/// Pixel size of the peak-against-girth picture.
+pub(crate) const PEAK_PX: (u32, u32) = (1000, 650);
+/// Pixel size of the generic-against-custom picture (two panels).
+pub(crate) const GENERICITY_PX: (u32, u32) = (1400, 600);
+/// Fraction of a data span added on each side of an axis.
+const PAD: f64 = 0.05;
+/// Fraction of the peak axis kept free above the data for the legend.
+const HEADROOM: f64 = 0.32;
+/// Half-width of an axis around a single value `v`: this fraction of |v|, at least `MIN_HALF`.
+const ZERO_SPAN_FRAC: f64 = 0.05;
+/// Smallest half-width of an axis around a single value (in the axis' unit).
+const MIN_HALF: f64 = 1.0;
+/// Factor a log axis extends beyond its extreme ratios (and beyond 1).
+const LOG_PAD: f64 = 1.15;
+
+/// Generic design, fitted limbs, peak ratio (tab10 blue).
+const BLUE: RGBColor = RGBColor(31, 119, 180);
+/// Custom cuff, CoP ratio (tab10 orange).
+const ORANGE: RGBColor = RGBColor(255, 127, 14);
+/// Limbs the cuffs do not fit or hold, the pain threshold.
+const RED: RGBColor = RGBColor(214, 39, 40);
+/// The P95 line and the reference ratio 1.
+const GREY: RGBColor = RGBColor(70, 70, 70);
+/// The thin line joining a limb's two peaks.
+const PAIR: RGBColor = RGBColor(200, 200, 200);
+
+fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
+    anyhow!("drawing the population picture failed: {e:?}")
+}
+
+/// One limb of a population, as the peak-against-girth picture shows it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LimbPoint {
+    /// The limb's girth at the cuffs (mm).
+    pub girth_mm: f64,
+    /// The limb's worst peak pressure over the load cases (kPa); meaningless when not `fitted`.
+    pub worst_peak_kpa: f64,
+    /// Whether the cuffs fit and hold this limb.
+    pub fitted: bool,
+}
+
+/// What the peak-against-girth picture shows.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PeakPlot<'a> {
+    /// The caption.
+    pub title: &'a str,
+    /// The x axis' label, e.g. "girth at the distal cuff (mm)".
+    pub girth_label: &'a str,
+    /// Every limb of the population.
+    pub points: &'a [LimbPoint],
+    /// The pain threshold (kPa), a solid line; `None` draws none.
+    pub limit_kpa: Option<f64>,
+    /// The fitted limbs' 95th percentile worst peak (kPa), a dashed line; `None` draws none.
+    pub p95_kpa: Option<f64>,
+}
+
+/// One limb both the generic design and its own custom cuff hold.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct GenericityPoint {
+    /// The limb's girth at the cuffs (mm).
+    pub girth_mm: f64,
+    /// The generic design's worst peak pressure on this limb (kPa).
+    pub generic_peak_kpa: f64,
+    /// The custom cuff's worst peak pressure on this limb (kPa).
+    pub custom_peak_kpa: f64,
+    /// The generic design's worst CoP shift on this limb (mm).
+    pub generic_cop_mm: f64,
+    /// The custom cuff's worst CoP shift on this limb (mm).
+    pub custom_cop_mm: f64,
+}
+
+/// A chart with a linear x and y axis.
+type Linear<'a> = ChartContext<'a, BitMapBackend<'a>, Cartesian2d<RangedCoordf64, RangedCoordf64>>;
+
+/// Write the worst peak against girth of `plot`'s limbs to `path` (PNG, [`PEAK_PX`]).
+pub(crate) fn write_peak_vs_girth(path: &Path, plot: &PeakPlot<'_>) -> Result<()> {
+    write_atomic_with(path, |tmp| draw_peak_vs_girth(tmp, plot))
+}
+
+/// Write the generic design against the custom cuffs on `points` to `path` (PNG,
+/// [`GENERICITY_PX`]): both peaks against girth, and the CDFs of the ratios custom / generic.
+pub(crate) fn write_genericity(
+    path: &Path,
+    title: &str,
+    girth_label: &str,
+    points: &[GenericityPoint],
+) -> Result<()> {
+    write_atomic_with(path, |tmp| draw_genericity(tmp, title, girth_label, points))
+}
+
+/// The range of the finite `values`, padded by [`PAD`] of its span on each side; a zero span
+/// (one value, equal values) widened to ±max([`ZERO_SPAN_FRAC`]·|v|, [`MIN_HALF`]); no finite
+/// value gives `fallback`.
+fn padded_range(values: impl IntoIterator<Item = f64>, fallback: (f64, f64)) -> (f64, f64) {
+    let (lo, hi) = values
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), v| {
+            (lo.min(v), hi.max(v))
+        });
+    if !lo.is_finite() {
+        return fallback;
+    }
+    let span = hi - lo;
+    if span > 0.0 && span.is_finite() {
+        (lo - PAD * span, hi + PAD * span)
+    } else {
+        let half = (ZERO_SPAN_FRAC * lo.abs()).max(MIN_HALF);
+        (lo - half, hi + half)
+    }
+}
+
+/// The peak axis (kPa): from below zero (the strip of the unfitted crosses) to the largest of
+/// the drawn peaks and lines, with [`HEADROOM`] for the legend. Returns `(lo, hi, cross_y)`.
+fn peak_axis(levels: impl IntoIterator<Item = f64>) -> (f64, f64, f64) {
+    let (lo, hi) = levels
+        .into_iter()
+        .filter(|v| v.is_finite())
+        .fold((0.0f64, 0.0f64), |(lo, hi), v| (lo.min(v), hi.max(v)));
+    let span = if hi - lo > 0.0 && (hi - lo).is_finite() {
+        hi - lo
+    } else {
+        MIN_HALF
+    };
+    let strip = 2.0 * PAD * span;
+    (lo - strip, lo + span * (1.0 + HEADROOM), lo - 0.5 * strip)
+}
+
+/// The population's counts for the legend.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Counts {
+    /// Every limb.
+    total: usize,
+    /// Limbs the cuffs fit and hold.
+    fitted: usize,
+    /// Limbs with a non-finite girth, or fitted with a non-finite peak: not drawn.
+    skipped: usize,
+}
+
+impl Counts {
+    fn of(points: &[LimbPoint]) -> Self {
+        let drawable =
+            |p: &&LimbPoint| p.girth_mm.is_finite() && (!p.fitted || p.worst_peak_kpa.is_finite());
+        Counts {
+            total: points.len(),
+            fitted: points.iter().filter(|p| p.fitted).count(),
+            skipped: points.len() - points.iter().filter(drawable).count(),
+        }
+    }
+}
+
+fn draw_peak_vs_girth(path: &Path, plot: &PeakPlot<'_>) -> Result<()> {
+    init_fonts()?;
+    let root = BitMapBackend::new(path, PEAK_PX).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let fitted: Vec<(f64, f64)> = plot
+        .points
+        .iter()
+        .filter(|p| p.fitted)
+        .map(|p| (p.girth_mm, p.worst_peak_kpa))
+        .filter(|(g, k)| g.is_finite() && k.is_finite())
+        .collect();
+    let unfitted: Vec<f64> = plot
+        .points
+        .iter()
+        .filter(|p| !p.fitted && p.girth_mm.is_finite())
+        .map(|p| p.girth_mm)
+        .collect();
+    let (x0, x1) = padded_range(plot.points.iter().map(|p| p.girth_mm), (0.0, 1.0));
+    let levels = fitted
+        .iter()
+        .map(|p| p.1)
+        .chain(plot.limit_kpa)
+        .chain(plot.p95_kpa);
+    let (y0, y1, cross_y) = peak_axis(levels);
+    let mut ch = ChartBuilder::on(&root)
+        .caption(plot.title, (FONT, 22))
+        .margin(14)
+        .x_label_area_size(48)
+        .y_label_area_size(68)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    ch.configure_mesh()
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_desc(plot.girth_label)
+        .y_desc("worst peak pressure over the load cases (kPa)")
+        .label_style((FONT, 15))
+        .axis_desc_style((FONT, 16))
+        .draw()
+        .map_err(err)?;
+    let counts = Counts::of(plot.points);
+    draw_limbs(&mut ch, &fitted, &unfitted, cross_y, counts)?;
+    draw_levels(&mut ch, plot, (x0, x1))?;
+    if plot.points.is_empty() {
+        note(&ch, "no limbs", ((x0 + x1) / 2.0, (y0 + y1) / 2.0))?;
+    }
+    legend(&mut ch, SeriesLabelPosition::UpperRight)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// The fitted limbs as dots, the others as crosses at `cross_y`, labelled with their counts.
+fn draw_limbs(
+    ch: &mut Linear<'_>,
+    fitted: &[(f64, f64)],
+    unfitted: &[f64],
+    cross_y: f64,
+    c: Counts,
+) -> Result<()> {
+    let not_drawn = if c.skipped > 0 {
+        format!(" ({} not drawn: non-finite)", c.skipped)
+    } else {
+        String::new()
+    };
+    ch.draw_series(
+        fitted
+            .iter()
+            .map(|&p| Circle::new(p, 4, BLUE.mix(0.8).filled())),
+    )
+    .map_err(err)?
+    .label(format!("fitted {} of {}{not_drawn}", c.fitted, c.total))
+    .legend(|(x, y)| Circle::new((x + 9, y), 4, BLUE.filled()));
+    ch.draw_series(
+        unfitted
+            .iter()
+            .map(|&g| Cross::new((g, cross_y), 5, RED.stroke_width(2))),
+    )
+    .map_err(err)?
+    .label(format!(
+        "not fitted or not held {} of {} (crosses below 0)",
+        c.total - c.fitted,
+        c.total
+    ))
+    .legend(|(x, y)| Cross::new((x + 9, y), 5, RED.stroke_width(2)));
+    Ok(())
+}
+
+/// The pain threshold (solid) and the P95 (dashed, labelled at its right end) across `x`.
+fn draw_levels(ch: &mut Linear<'_>, plot: &PeakPlot<'_>, (x0, x1): (f64, f64)) -> Result<()> {
+    if let Some(l) = plot.limit_kpa.filter(|l| l.is_finite()) {
+        let style = RED.stroke_width(2);
+        ch.draw_series(LineSeries::new([(x0, l), (x1, l)], style))
+            .map_err(err)?
+            .label(format!("pain threshold {l:.0} kPa"))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], style));
+    }
+    if let Some(p) = plot.p95_kpa.filter(|p| p.is_finite()) {
+        let style = GREY.stroke_width(2);
+        ch.draw_series(DashedLineSeries::new([(x0, p), (x1, p)], 10, 6, style))
+            .map_err(err)?
+            .label(format!("P95 of the fitted limbs {p:.1} kPa"))
+            .legend(move |(x, y)| {
+                DashedPathElement::new([(x, y), (x + 18, y)].into_iter(), 6, 3, style)
+            });
+        let text = TextStyle::from((FONT, 15))
+            .color(&GREY)
+            .pos(Pos::new(HPos::Right, VPos::Bottom));
+        let right = x1 - 0.01 * (x1 - x0);
+        ch.draw_series(std::iter::once(Text::new("P95", (right, p), text)))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// A centred remark at `at` (e.g. why the chart is empty).
+fn note<X: Ranged<ValueType = f64>, Y: Ranged<ValueType = f64>>(
+    ch: &ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, Y>>,
+    text: &str,
+    at: (f64, f64),
+) -> Result<()> {
+    let style = TextStyle::from((FONT, 20))
+        .color(&GREY)
+        .pos(Pos::new(HPos::Center, VPos::Center));
+    ch.plotting_area()
+        .draw(&Text::new(text, at, style))
+        .map_err(err)?;
+    Ok(())
+}
+
+/// The series legend at `pos`.
+fn legend<'a, X: Ranged, Y: Ranged>(
+    ch: &mut ChartContext<'a, BitMapBackend<'a>, Cartesian2d<X, Y>>,
+    pos: SeriesLabelPosition,
+) -> Result<()> {
+    ch.configure_series_labels()
+        .label_font((FONT, 14))
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(pos)
+        .draw()
+        .map_err(err)?;
+    Ok(())
+}
+
+fn draw_genericity(
+    path: &Path,
+    title: &str,
+    girth_label: &str,
+    points: &[GenericityPoint],
+) -> Result<()> {
+    init_fonts()?;
+    let root = BitMapBackend::new(path, GENERICITY_PX).into_drawing_area();
+    root.fill(&WHITE).map_err(err)?;
+    let root = root.titled(title, (FONT, 22)).map_err(err)?;
+    let (left, right) = root.split_horizontally(GENERICITY_PX.0 / 2);
+    draw_both_peaks(&left, girth_label, points)?;
+    draw_ratio_cdfs(&right, points)?;
+    root.present().map_err(err)?;
+    Ok(())
+}
+
+/// Left panel: the generic and the custom worst peak of each limb against its girth.
+fn draw_both_peaks(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    girth_label: &str,
+    points: &[GenericityPoint],
+) -> Result<()> {
+    let pick = |f: fn(&GenericityPoint) -> f64| -> Vec<(f64, f64)> {
+        points
+            .iter()
+            .map(|p| (p.girth_mm, f(p)))
+            .filter(|(g, k)| g.is_finite() && k.is_finite())
+            .collect()
+    };
+    let generic = pick(|p| p.generic_peak_kpa);
+    let custom = pick(|p| p.custom_peak_kpa);
+    let (x0, x1) = padded_range(points.iter().map(|p| p.girth_mm), (0.0, 1.0));
+    let (_, y1, _) = peak_axis(generic.iter().chain(&custom).map(|p| p.1));
+    let y0 = generic
+        .iter()
+        .chain(&custom)
+        .map(|p| p.1)
+        .fold(0.0, f64::min);
+    let mut ch = ChartBuilder::on(area)
+        .caption("worst peak pressure per limb", (FONT, 17))
+        .margin(12)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .build_cartesian_2d(x0..x1, y0..y1)
+        .map_err(err)?;
+    ch.configure_mesh()
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_desc(girth_label)
+        .y_desc("worst peak pressure (kPa)")
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .draw()
+        .map_err(err)?;
+    let pairs = points.iter().filter(|p| {
+        p.girth_mm.is_finite() && p.generic_peak_kpa.is_finite() && p.custom_peak_kpa.is_finite()
+    });
+    ch.draw_series(pairs.map(|p| {
+        PathElement::new(
+            [
+                (p.girth_mm, p.generic_peak_kpa),
+                (p.girth_mm, p.custom_peak_kpa),
+            ],
+            PAIR.stroke_width(1),
+        )
+    }))
+    .map_err(err)?;
+    for (pts, colour, name) in [
+        (&generic, BLUE, "generic design"),
+        (&custom, ORANGE, "each limb's own custom cuff"),
+    ] {
+        ch.draw_series(
+            pts.iter()
+                .map(move |&p| Circle::new(p, 4, colour.mix(0.85).filled())),
+        )
+        .map_err(err)?
+        .label(format!("{name} ({} limbs)", pts.len()))
+        .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled()));
+    }
+    if points.is_empty() {
+        note(
+            &ch,
+            "no limb both designs hold",
+            ((x0 + x1) / 2.0, y1 / 2.0),
+        )?;
+    }
+    legend(&mut ch, SeriesLabelPosition::UpperRight)?;
+    Ok(())
+}
+
+/// The ratios `num / den` over `points`, those finite and > 0 only (a log axis shows no
+/// other), sorted ascending.
+fn sorted_ratios(points: &[GenericityPoint], f: fn(&GenericityPoint) -> (f64, f64)) -> Vec<f64> {
+    let mut r: Vec<f64> = points
+        .iter()
+        .map(|p| {
+            let (num, den) = f(p);
+            num / den
+        })
+        .filter(|r| r.is_finite() && *r > 0.0)
+        .collect();
+    r.sort_by(f64::total_cmp);
+    r
+}
+
+/// The median of ascending `sorted`: its middle value, or the mean of its two middle values.
+fn median(sorted: &[f64]) -> Option<f64> {
+    let n = sorted.len();
+    match n {
+        0 => None,
+        _ if n % 2 == 1 => sorted.get(n / 2).copied(),
+        _ => Some(0.5 * (sorted.get(n / 2 - 1)? + sorted.get(n / 2)?)),
+    }
+}
+
+/// The empirical CDF of ascending `sorted` as a staircase: F jumps from i/n to (i+1)/n at r_i.
+fn ecdf_steps(sorted: &[f64]) -> Vec<(f64, f64)> {
+    let n = sorted.len() as f64;
+    sorted
+        .iter()
+        .enumerate()
+        .flat_map(|(i, &r)| [(r, i as f64 / n), (r, (i + 1) as f64 / n)])
+        .collect()
+}
+
+/// Right panel: the CDFs of the peak and the CoP-shift ratio custom / generic, log x, with 1.
+fn draw_ratio_cdfs(
+    area: &DrawingArea<BitMapBackend<'_>, Shift>,
+    points: &[GenericityPoint],
+) -> Result<()> {
+    let peak = sorted_ratios(points, |p| (p.custom_peak_kpa, p.generic_peak_kpa));
+    let cop = sorted_ratios(points, |p| (p.custom_cop_mm, p.generic_cop_mm));
+    let all = || peak.iter().chain(&cop).copied();
+    let lo = all().fold(1.0, f64::min) / LOG_PAD;
+    let hi = all().fold(1.0, f64::max) * LOG_PAD;
+    let mut ch = ChartBuilder::on(area)
+        .caption("custom / generic, per limb (sorted)", (FONT, 17))
+        .margin(12)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
+        .build_cartesian_2d((lo..hi).log_scale(), -0.02..1.02)
+        .map_err(err)?;
+    ch.configure_mesh()
+        .light_line_style(RGBColor(235, 235, 235))
+        .x_desc("ratio custom / generic (log scale; < 1: custom better)")
+        .y_desc("fraction of limbs at or below")
+        .x_label_formatter(&|v| tick(*v))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
+        .draw()
+        .map_err(err)?;
+    let one = GREY.stroke_width(2);
+    ch.draw_series(LineSeries::new([(1.0, 0.0), (1.0, 1.0)], one))
+        .map_err(err)?
+        .label("1: custom as generic")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], one));
+    for (r, colour, name) in [(&peak, BLUE, "peak"), (&cop, ORANGE, "CoP shift")] {
+        let style = colour.stroke_width(2);
+        let label = match median(r) {
+            Some(m) => format!("{name}: median {m:.2} ({} limbs)", r.len()),
+            None => format!("{name}: no ratio (0 limbs)"),
+        };
+        ch.draw_series(LineSeries::new(ecdf_steps(r), style))
+            .map_err(err)?
+            .label(label)
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], style));
+        let tops = r
+            .iter()
+            .enumerate()
+            .map(|(i, &v)| (v, (i + 1) as f64 / r.len() as f64));
+        ch.draw_series(tops.map(|p| Circle::new(p, 2, colour.filled())))
+            .map_err(err)?;
+    }
+    skipped_note(&ch, points.len(), (peak.len(), cop.len()), (lo, hi))?;
+    legend(&mut ch, SeriesLabelPosition::LowerRight)?;
+    Ok(())
+}
+
+/// A remark when some limbs have no ratio to draw (or there are none at all).
+fn skipped_note<X: Ranged<ValueType = f64>>(
+    ch: &ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, RangedCoordf64>>,
+    n: usize,
+    (n_peak, n_cop): (usize, usize),
+    (lo, hi): (f64, f64),
+) -> Result<()> {
+    let mid = (lo * hi).sqrt();
+    if n == 0 {
+        return note(ch, "no limb both designs hold", (mid, 0.5));
+    }
+    if n_peak < n || n_cop < n {
+        let text = format!(
+            "not drawn (ratio non-finite or ≤ 0): peak {}, CoP {} of {n}",
+            n - n_peak,
+            n - n_cop
+        );
+        let style = TextStyle::from((FONT, 13))
+            .color(&GREY)
+            .pos(Pos::new(HPos::Left, VPos::Top));
+        ch.plotting_area()
+            .draw(&Text::new(text, (lo * LOG_PAD.sqrt(), 1.0), style))
+            .map_err(err)?;
+    }
+    Ok(())
+}
+
+/// A log-axis tick: as many decimals as a value of its size needs.
+fn tick(v: f64) -> String {
+    let decimals = if v >= 10.0 {
+        0
+    } else if v >= 0.995 {
+        1
+    } else {
+        (1.0 - v.log10().floor()).clamp(2.0, 6.0) as usize
+    };
+    format!("{v:.decimals$}")
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The PNG's (width, height) after checking its signature.
+    fn png_size(path: &Path) -> (u32, u32) {
+        let bytes = std::fs::read(path).expect("the picture");
+        assert!(bytes.len() > 24, "{} bytes", bytes.len());
+        assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        // the IHDR chunk first: its length (13), its type, then width and height, big-endian
+        assert_eq!(&bytes[12..16], b"IHDR");
+        let be =
+            |k: usize| u32::from_be_bytes([bytes[k], bytes[k + 1], bytes[k + 2], bytes[k + 3]]);
+        (be(16), be(20))
+    }
+
+    fn limbs(n: usize, shift_kpa: f64) -> Vec<LimbPoint> {
+        (0..n)
+            .map(|i| {
+                let u = i as f64 / n as f64;
+                LimbPoint {
+                    girth_mm: 300.0 + 120.0 * u,
+                    worst_peak_kpa: shift_kpa + 20.0 + 30.0 * u + 6.0 * (7.0 * u).sin(),
+                    fitted: i % 13 != 5,
+                }
+            })
+            .collect()
+    }
+
+    fn pairs(n: usize) -> Vec<GenericityPoint> {
+        (0..n)
+            .map(|i| {
+                let u = i as f64 / n as f64;
+                let generic = 25.0 + 30.0 * (u - 0.5).abs();
+                GenericityPoint {
+                    girth_mm: 300.0 + 120.0 * u,
+                    generic_peak_kpa: generic,
+                    custom_peak_kpa: generic * (0.6 + 0.3 * (5.0 * u).cos().abs()),
+                    generic_cop_mm: 4.0 + 3.0 * u,
+                    custom_cop_mm: 2.0 + 5.0 * (3.0 * u).sin().abs(),
+                }
+            })
+            .collect()
+    }
+
+    fn peak_plot(points: &[LimbPoint]) -> PeakPlot<'_> {
+        PeakPlot {
+            title: "generic shank cuff on 100 ANSUR II shanks",
+            girth_label: "girth at the distal cuff (mm)",
+            points,
+            limit_kpa: Some(45.0),
+            p95_kpa: Some(48.3),
+        }
+    }
+
+    fn file_names(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = std::fs::read_dir(dir)
+            .expect("dir")
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn the_peak_picture_has_its_size_and_depends_on_the_points() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let (a, b) = (limbs(100, 0.0), limbs(100, 9.0));
+        let (pa, pb) = (dir.path().join("a.png"), dir.path().join("b.png"));
+        write_peak_vs_girth(&pa, &peak_plot(&a)).expect("written");
+        write_peak_vs_girth(&pb, &peak_plot(&b)).expect("written");
+        assert_eq!(png_size(&pa), PEAK_PX);
+        assert_eq!(png_size(&pb), PEAK_PX);
+        let read = |p: &Path| std::fs::read(p).expect("read");
+        assert_ne!(read(&pa), read(&pb));
+        // no temporary file left behind
+        assert_eq!(file_names(dir.path()), ["a.png", "b.png"]);
+    }
+
+    #[test]
+    fn degenerate_limb_sets_still_give_a_picture() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let one = LimbPoint {
+            girth_mm: 350.0,
+            worst_peak_kpa: 30.0,
+            fitted: true,
+        };
+        let unfit = LimbPoint {
+            fitted: false,
+            worst_peak_kpa: f64::NAN,
+            ..one
+        };
+        let cases: Vec<(&str, Vec<LimbPoint>, Option<f64>, Option<f64>)> = vec![
+            ("empty", vec![], Some(45.0), Some(40.0)),
+            ("empty_no_lines", vec![], None, None),
+            ("single", vec![one], Some(45.0), Some(30.0)),
+            (
+                "equal_girths",
+                vec![
+                    one,
+                    unfit,
+                    one,
+                    LimbPoint {
+                        worst_peak_kpa: 50.0,
+                        ..one
+                    },
+                ],
+                Some(45.0),
+                None,
+            ),
+            ("all_unfitted", vec![unfit; 5], Some(45.0), None),
+            (
+                "zero_peaks",
+                vec![
+                    LimbPoint {
+                        worst_peak_kpa: 0.0,
+                        ..one
+                    };
+                    3
+                ],
+                None,
+                Some(0.0),
+            ),
+            (
+                "non_finite",
+                vec![
+                    one,
+                    LimbPoint {
+                        girth_mm: f64::NAN,
+                        ..one
+                    },
+                    LimbPoint {
+                        worst_peak_kpa: f64::INFINITY,
+                        ..one
+                    },
+                    LimbPoint {
+                        girth_mm: f64::NEG_INFINITY,
+                        ..unfit
+                    },
+                    LimbPoint {
+                        girth_mm: 1e308,
+                        worst_peak_kpa: -1e308,
+                        ..one
+                    },
+                ],
+                Some(f64::NAN),
+                Some(f64::INFINITY),
+            ),
+        ];
+        for (name, points, limit_kpa, p95_kpa) in &cases {
+            let path = dir.path().join(format!("{name}.png"));
+            let plot = PeakPlot {
+                limit_kpa: *limit_kpa,
+                p95_kpa: *p95_kpa,
+                ..peak_plot(points)
+            };
+            write_peak_vs_girth(&path, &plot).unwrap_or_else(|e| panic!("{name}: {e:#}"));
+            assert_eq!(png_size(&path), PEAK_PX, "{name}");
+        }
+        assert_eq!(file_names(dir.path()).len(), cases.len());
+    }
+
+    #[test]
+    fn the_genericity_picture_has_its_size_and_depends_on_the_points() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let a = pairs(93);
+        let mut b = a.clone();
+        b[10].custom_peak_kpa *= 0.5;
+        let (pa, pb) = (dir.path().join("a.png"), dir.path().join("b.png"));
+        write_genericity(&pa, "generic against custom", "girth (mm)", &a).expect("written");
+        write_genericity(&pb, "generic against custom", "girth (mm)", &b).expect("written");
+        assert_eq!(png_size(&pa), GENERICITY_PX);
+        assert_eq!(png_size(&pb), GENERICITY_PX);
+        let read = |p: &Path| std::fs::read(p).expect("read");
+        assert_ne!(read(&pa), read(&pb));
+        assert_eq!(file_names(dir.path()), ["a.png", "b.png"]);
+    }
+
+    #[test]
+    fn degenerate_pair_sets_still_give_a_picture() {
+        let dir = tempfile::tempdir().expect("temp dir");
+        let one = GenericityPoint {
+            girth_mm: 350.0,
+            generic_peak_kpa: 30.0,
+            custom_peak_kpa: 24.0,
+            generic_cop_mm: 5.0,
+            custom_cop_mm: 3.0,
+        };
+        let cases: Vec<(&str, Vec<GenericityPoint>)> = vec![
+            ("empty", vec![]),
+            ("single", vec![one]),
+            ("equal_girths_and_ratios", vec![one; 4]),
+            (
+                "bad_ratios",
+                vec![
+                    one,
+                    GenericityPoint {
+                        generic_cop_mm: 0.0,
+                        ..one
+                    },
+                    GenericityPoint {
+                        custom_cop_mm: 0.0,
+                        generic_cop_mm: 0.0,
+                        ..one
+                    },
+                    GenericityPoint {
+                        custom_peak_kpa: -3.0,
+                        ..one
+                    },
+                    GenericityPoint {
+                        custom_peak_kpa: 0.0,
+                        ..one
+                    },
+                    GenericityPoint {
+                        girth_mm: f64::NAN,
+                        generic_peak_kpa: f64::INFINITY,
+                        ..one
+                    },
+                    GenericityPoint {
+                        custom_cop_mm: 1e-300,
+                        generic_cop_mm: 1e300,
+                        ..one
+                    },
+                ],
+            ),
+            (
+                "no_ratio_at_all",
+                vec![GenericityPoint {
+                    custom_peak_kpa: 0.0,
+                    custom_cop_mm: f64::NAN,
+                    ..one
+                }],
+            ),
+        ];
+        for (name, points) in &cases {
+            let path = dir.path().join(format!("{name}.png"));
+            write_genericity(&path, name, "girth (mm)", points)
+                .unwrap_or_else(|e| panic!("{name}: {e:#}"));
+            assert_eq!(png_size(&path), GENERICITY_PX, "{name}");
+        }
+        assert_eq!(file_names(dir.path()).len(), cases.len());
+    }
+
+    #[test]
+    fn ratios_keep_only_finite_positive_values_sorted() {
+        let one = pairs(1)[0];
+        let pts = [
+            GenericityPoint {
+                custom_peak_kpa: 30.0,
+                generic_peak_kpa: 20.0,
+                ..one
+            },
+            GenericityPoint {
+                custom_peak_kpa: 10.0,
+                generic_peak_kpa: 40.0,
+                ..one
+            },
+            GenericityPoint {
+                custom_peak_kpa: 0.0,
+                ..one
+            },
+            GenericityPoint {
+                custom_peak_kpa: -1.0,
+                ..one
+            },
+            GenericityPoint {
+                generic_peak_kpa: 0.0,
+                ..one
+            },
+            GenericityPoint {
+                custom_peak_kpa: f64::NAN,
+                ..one
+            },
+        ];
+        let r = sorted_ratios(&pts, |p| (p.custom_peak_kpa, p.generic_peak_kpa));
+        assert_eq!(r, [0.25, 1.5]);
+    }
+
+    #[test]
+    fn median_and_cdf_follow_their_definitions() {
+        assert_eq!(median(&[]), None);
+        assert_eq!(median(&[0.7]), Some(0.7));
+        assert_eq!(median(&[1.0, 2.0, 4.0]), Some(2.0));
+        assert_eq!(median(&[1.0, 2.0, 3.0, 10.0]), Some(2.5));
+        let steps = ecdf_steps(&[0.5, 0.8, 2.0, 3.0]);
+        assert_eq!(steps.len(), 8);
+        assert_eq!(steps[0], (0.5, 0.0));
+        assert_eq!(steps[3], (0.8, 0.5));
+        assert_eq!(steps[7], (3.0, 1.0));
+        assert!(ecdf_steps(&[]).is_empty());
+    }
+
+    #[test]
+    fn ranges_pad_spans_and_widen_single_values() {
+        let (lo, hi) = padded_range([300.0, 400.0, f64::NAN], (0.0, 1.0));
+        assert!(
+            (lo - 295.0).abs() < 1e-12 && (hi - 405.0).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        let (lo, hi) = padded_range([350.0, 350.0], (0.0, 1.0));
+        assert!(
+            (lo - 332.5).abs() < 1e-12 && (hi - 367.5).abs() < 1e-12,
+            "{lo} {hi}"
+        );
+        assert_eq!(padded_range([0.0], (0.0, 1.0)), (-1.0, 1.0));
+        assert_eq!(padded_range([f64::INFINITY], (0.0, 1.0)), (0.0, 1.0));
+        // peak axis: 0..50 kPa data, a strip of 10 % of the span below 0, the headroom above
+        let (y0, y1, cross) = peak_axis([10.0, 50.0, f64::NAN]);
+        assert!(
+            (y0 + 5.0).abs() < 1e-12 && (cross + 2.5).abs() < 1e-12,
+            "{y0} {cross}"
+        );
+        assert!((y1 - 50.0 * (1.0 + HEADROOM)).abs() < 1e-12, "{y1}");
+        assert!(peak_axis([]).1 > 0.0);
+    }
+
+    #[test]
+    fn log_ticks_print_the_digits_their_size_needs() {
+        assert_eq!(tick(20.0), "20");
+        assert_eq!(tick(2.0), "2.0");
+        assert_eq!(tick(1.0), "1.0");
+        assert_eq!(tick(0.5), "0.50");
+        assert_eq!(tick(0.03), "0.030");
+    }
+
+    /// Not a check: renders one example of each picture into the temporary folder for a look
+    /// (`cargo test --release -p cuff-cli population_plot -- --ignored`).
+    #[test]
+    #[ignore]
+    fn render_examples() {
+        let dir = std::env::temp_dir();
+        let a = limbs(100, 0.0);
+        write_peak_vs_girth(&dir.join("popplot-peak.png"), &peak_plot(&a)).expect("peak");
+        write_genericity(
+            &dir.join("popplot-genericity.png"),
+            "generic shank cuff against each limb's custom cuff (93 limbs both hold)",
+            "girth at the distal cuff (mm)",
+            &pairs(93),
+        )
+        .expect("genericity");
+    }
+}
