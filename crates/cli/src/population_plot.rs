@@ -209,6 +209,8 @@ fn draw_peak_vs_girth(path: &Path, plot: &PeakPlot<'_>) -> Result<()> {
     ch.configure_mesh()
         .light_line_style(RGBColor(235, 235, 235))
         .x_desc(plot.girth_label)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .y_desc("worst peak pressure over the load cases (kPa)")
         .label_style((FONT, 15))
         .axis_desc_style((FONT, 16))
@@ -275,9 +277,7 @@ fn draw_levels(ch: &mut Linear<'_>, plot: &PeakPlot<'_>, (x0, x1): (f64, f64)) -
         ch.draw_series(DashedLineSeries::new([(x0, p), (x1, p)], 10, 6, style))
             .map_err(err)?
             .label(format!("P95 of the fitted limbs {p:.1} kPa"))
-            .legend(move |(x, y)| {
-                DashedPathElement::new([(x, y), (x + 18, y)].into_iter(), 6, 3, style)
-            });
+            .legend(move |(x, y)| DashedPathElement::new([(x, y), (x + 18, y)], 6, 3, style));
         let text = TextStyle::from((FONT, 15))
             .color(&GREY)
             .pos(Pos::new(HPos::Right, VPos::Bottom));
@@ -367,6 +367,8 @@ fn draw_both_peaks(
     ch.configure_mesh()
         .light_line_style(RGBColor(235, 235, 235))
         .x_desc(girth_label)
+        .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .y_desc("worst peak pressure (kPa)")
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
@@ -394,7 +396,7 @@ fn draw_both_peaks(
                 .map(move |&p| Circle::new(p, 4, colour.mix(0.85).filled())),
         )
         .map_err(err)?
-        .label(format!("{name} ({} limbs)", pts.len()))
+        .label(format!("{name} ({})", limbs_label(pts.len(), points.len())))
         .legend(move |(x, y)| Circle::new((x + 9, y), 4, colour.filled()));
     }
     if points.is_empty() {
@@ -450,21 +452,27 @@ fn draw_ratio_cdfs(
 ) -> Result<()> {
     let peak = sorted_ratios(points, |p| (p.custom_peak_kpa, p.generic_peak_kpa));
     let cop = sorted_ratios(points, |p| (p.custom_cop_mm, p.generic_cop_mm));
+    // limbs whose ratio is non-finite or ≤ 0 are counted in the legend, not drawn
+    let n = points.len();
     let all = || peak.iter().chain(&cop).copied();
-    let lo = all().fold(1.0, f64::min) / LOG_PAD;
-    let hi = all().fold(1.0, f64::max) * LOG_PAD;
+    let lo = all().fold(1.0, f64::min).max(1.0 / RATIO_CLAMP) / LOG_PAD;
+    let hi = all().fold(1.0, f64::max).min(RATIO_CLAMP) * LOG_PAD;
     let mut ch = ChartBuilder::on(area)
         .caption("custom / generic, per limb (sorted)", (FONT, 17))
         .margin(12)
         .x_label_area_size(46)
         .y_label_area_size(64)
-        .build_cartesian_2d((lo..hi).log_scale(), -0.02..1.02)
+        .build_cartesian_2d(
+            (lo..hi).log_scale().with_key_points(ratio_ticks(lo, hi)),
+            -0.02..1.02,
+        )
         .map_err(err)?;
     ch.configure_mesh()
         .light_line_style(RGBColor(235, 235, 235))
         .x_desc("ratio custom / generic (log scale; < 1: custom better)")
         .y_desc("fraction of limbs at or below")
         .x_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| tick(*v))
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
         .draw()
@@ -477,8 +485,8 @@ fn draw_ratio_cdfs(
     for (r, colour, name) in [(&peak, BLUE, "peak"), (&cop, ORANGE, "CoP shift")] {
         let style = colour.stroke_width(2);
         let label = match median(r) {
-            Some(m) => format!("{name}: median {m:.2} ({} limbs)", r.len()),
-            None => format!("{name}: no ratio (0 limbs)"),
+            Some(m) => format!("{name}: median {m:.2} ({})", limbs_label(r.len(), n)),
+            None => format!("{name}: no ratio ({})", limbs_label(0, n)),
         };
         ch.draw_series(LineSeries::new(ecdf_steps(r), style))
             .map_err(err)?
@@ -491,48 +499,86 @@ fn draw_ratio_cdfs(
         ch.draw_series(tops.map(|p| Circle::new(p, 2, colour.filled())))
             .map_err(err)?;
     }
-    skipped_note(&ch, points.len(), (peak.len(), cop.len()), (lo, hi))?;
+    if points.is_empty() {
+        note(&ch, "no limb both designs hold", ((lo * hi).sqrt(), 0.5))?;
+    }
     legend(&mut ch, SeriesLabelPosition::LowerRight)?;
     Ok(())
 }
 
-/// A remark when some limbs have no ratio to draw (or there are none at all).
-fn skipped_note<X: Ranged<ValueType = f64>>(
-    ch: &ChartContext<'_, BitMapBackend<'_>, Cartesian2d<X, RangedCoordf64>>,
-    n: usize,
-    (n_peak, n_cop): (usize, usize),
-    (lo, hi): (f64, f64),
-) -> Result<()> {
-    let mid = (lo * hi).sqrt();
-    if n == 0 {
-        return note(ch, "no limb both designs hold", (mid, 0.5));
+/// "1 limb", "93 limbs"; "91 of 93 limbs" when only `drawn` of `n` could be drawn.
+fn limbs_label(drawn: usize, n: usize) -> String {
+    let noun = if n == 1 { "limb" } else { "limbs" };
+    if drawn == n {
+        format!("{n} {noun}")
+    } else {
+        format!("{drawn} of {n} {noun}")
     }
-    if n_peak < n || n_cop < n {
-        let text = format!(
-            "not drawn (ratio non-finite or ≤ 0): peak {}, CoP {} of {n}",
-            n - n_peak,
-            n - n_cop
-        );
-        let style = TextStyle::from((FONT, 13))
-            .color(&GREY)
-            .pos(Pos::new(HPos::Left, VPos::Top));
-        ch.plotting_area()
-            .draw(&Text::new(text, (lo * LOG_PAD.sqrt(), 1.0), style))
-            .map_err(err)?;
-    }
-    Ok(())
 }
 
-/// A log-axis tick: as many decimals as a value of its size needs.
+/// Significant digits of a tick label.
+const TICK_DIGITS: i32 = 6;
+/// At most this many ticks on the ratio axis.
+const MAX_TICKS: usize = 12;
+/// Adjacent ratio ticks are at least 1/this of the axis apart (≈ 30 px of 600).
+const MIN_GAP_DIV: f64 = 20.0;
+/// The ratio axis shows no ratio beyond `[1 / RATIO_CLAMP, RATIO_CLAMP]`.
+const RATIO_CLAMP: f64 = 1e12;
+
+/// A tick label: the value rounded to [`TICK_DIGITS`] significant digits, printed without
+/// trailing zeros ("70", "0.95", "352.5"); very large or small values in e-notation.
 fn tick(v: f64) -> String {
-    let decimals = if v >= 10.0 {
-        0
-    } else if v >= 0.995 {
-        1
-    } else {
-        (1.0 - v.log10().floor()).clamp(2.0, 6.0) as usize
+    let a = v.abs();
+    if a == 0.0 {
+        return "0".into();
+    }
+    if !(1e-4..1e6).contains(&a) {
+        return format!("{v:.2e}");
+    }
+    let scale = 10f64.powi(TICK_DIGITS - 1 - a.log10().floor() as i32);
+    format!("{}", (v * scale).round() / scale)
+}
+
+/// The ticks of a log ratio axis `lo..hi` (0 < lo < hi): m·10^d on the finest mantissa grid
+/// (1 | 1, 2, 5 | 1, 2, …, 9 | 1, 1.5, 2, 3, …, 9 | 1, 1.5, …, 9.5 | 1, 1.1, …, 9.9) that puts
+/// 2 to [`MAX_TICKS`] ticks in range, no two closer than 1/[`MIN_GAP_DIV`] of the axis (their
+/// labels would overlap); when even the decades are too many, every k-th decade.
+fn ratio_ticks(lo: f64, hi: f64) -> Vec<f64> {
+    // mantissas in tenths, so m·10^d = k·10^(d−1) for whole k
+    let grids: [Vec<u32>; 6] = [
+        vec![10],
+        vec![10, 20, 50],
+        (1..10).map(|m| 10 * m).collect(),
+        std::iter::once(10)
+            .chain((3..19).map(|m| 5 * m).filter(|k| k % 10 == 0 || *k == 15))
+            .collect(),
+        (2..20).map(|m| 5 * m).collect(),
+        (10..100).collect(),
+    ];
+    let (d0, d1) = (lo.log10().floor() as i32, hi.log10().floor() as i32);
+    let on = |grid: &[u32], stride: i32| -> Vec<f64> {
+        (d0..=d1)
+            .filter(|d| (d - d0) % stride == 0)
+            .flat_map(|d| grid.iter().map(move |&k| f64::from(k) * 10f64.powi(d - 1)))
+            .filter(|v| (lo..=hi).contains(v))
+            .collect()
     };
-    format!("{v:.decimals$}")
+    let finest = grids
+        .iter()
+        .rev()
+        .map(|g| on(g, 1))
+        .find(|t| (2..=MAX_TICKS).contains(&t.len()) && spaced(t, (hi / lo).log10()));
+    finest.unwrap_or_else(|| {
+        let decades = on(&grids[0], 1).len().max(1);
+        let stride = decades.div_ceil(MAX_TICKS).max(1) as i32;
+        on(&grids[0], stride)
+    })
+}
+
+/// Whether ascending log-axis ticks `t` on an axis of `decades` keep their labels apart.
+fn spaced(t: &[f64], decades: f64) -> bool {
+    t.windows(2)
+        .all(|w| (w[1] / w[0]).log10() * MIN_GAP_DIV >= decades)
 }
 
 #[cfg(test)]
@@ -615,6 +661,9 @@ mod tests {
         assert_eq!(file_names(dir.path()), ["a.png", "b.png"]);
     }
 
+    /// A named limb set with its pain threshold and P95.
+    type LimbCase = (&'static str, Vec<LimbPoint>, Option<f64>, Option<f64>);
+
     #[test]
     fn degenerate_limb_sets_still_give_a_picture() {
         let dir = tempfile::tempdir().expect("temp dir");
@@ -628,7 +677,7 @@ mod tests {
             worst_peak_kpa: f64::NAN,
             ..one
         };
-        let cases: Vec<(&str, Vec<LimbPoint>, Option<f64>, Option<f64>)> = vec![
+        let cases: Vec<LimbCase> = vec![
             ("empty", vec![], Some(45.0), Some(40.0)),
             ("empty_no_lines", vec![], None, None),
             ("single", vec![one], Some(45.0), Some(30.0)),
@@ -853,12 +902,46 @@ mod tests {
     }
 
     #[test]
-    fn log_ticks_print_the_digits_their_size_needs() {
-        assert_eq!(tick(20.0), "20");
-        assert_eq!(tick(2.0), "2.0");
-        assert_eq!(tick(1.0), "1.0");
-        assert_eq!(tick(0.5), "0.50");
-        assert_eq!(tick(0.03), "0.030");
+    fn limb_counts_read_as_english() {
+        assert_eq!(limbs_label(1, 1), "1 limb");
+        assert_eq!(limbs_label(0, 1), "0 of 1 limb");
+        assert_eq!(limbs_label(93, 93), "93 limbs");
+        assert_eq!(limbs_label(91, 93), "91 of 93 limbs");
+    }
+
+    #[test]
+    fn tick_labels_print_the_digits_their_value_needs() {
+        assert_eq!(tick(70.0), "70");
+        assert_eq!(tick(352.5), "352.5");
+        assert_eq!(tick(0.95), "0.95");
+        assert_eq!(tick(3.0 * 0.1), "0.3");
+        assert_eq!(tick(-0.0), "0");
+        assert_eq!(tick(2.5e7), "2.50e7");
+    }
+
+    #[test]
+    fn ratio_ticks_fit_the_range_on_a_readable_grid() {
+        let close = |a: &[f64], b: &[f64]| {
+            a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+        };
+        // 0.3..2: the 1, 1.5, 2, 3.. grid gives 10 ticks, the 0.5 grid 17
+        let t = ratio_ticks(0.29, 2.1);
+        let want = [0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0, 1.5, 2.0];
+        assert!(close(&t, &want), "{t:?}");
+        // 0.1..5: the 1..9 grid gives 14 ticks, 0.8 and 0.9 too close, so 1, 2, 5
+        let t = ratio_ticks(0.1, 5.0);
+        let want = [0.1, 0.2, 0.5, 1.0, 2.0, 5.0];
+        assert!(close(&t, &want), "{t:?}");
+        // all ratios 1: the axis 1/1.15..1.15 still gets several ticks
+        let t = ratio_ticks(1.0 / LOG_PAD, LOG_PAD);
+        assert!(
+            (2..=MAX_TICKS).contains(&t.len()) && t.contains(&1.0),
+            "{t:?}"
+        );
+        // twenty decades: every second decade
+        let t = ratio_ticks(1e-10, 1e10);
+        assert!(t.len() <= MAX_TICKS && t.len() >= 6, "{t:?}");
+        assert!(t.iter().all(|v| (1e-10..=1e10).contains(v)));
     }
 
     /// Not a check: renders one example of each picture into the temporary folder for a look
@@ -874,6 +957,19 @@ mod tests {
             "generic shank cuff against each limb's custom cuff (93 limbs both hold)",
             "girth at the distal cuff (mm)",
             &pairs(93),
+        )
+        .expect("genericity");
+        // degenerate: no limb, and one limb held with a CoP ratio that cannot be drawn
+        write_peak_vs_girth(&dir.join("popplot-peak-empty.png"), &peak_plot(&[])).expect("peak");
+        let one = GenericityPoint {
+            generic_cop_mm: 0.0,
+            ..pairs(1)[0]
+        };
+        write_genericity(
+            &dir.join("popplot-genericity-one.png"),
+            "one limb",
+            "girth at the distal cuff (mm)",
+            &[one],
         )
         .expect("genericity");
     }
