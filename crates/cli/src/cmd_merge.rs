@@ -1,5 +1,7 @@
 //! `cuff merge FILES... --out ALL.csv`: join the shards of a sweep into the CSV an unsharded run
 //! writes, byte for byte (headers must match; rows sorted by design_index; no gaps or repeats).
+//! `cuff merge DIRS... --out DIR`: join the folders of a sharded `cuff population` run into the
+//! folder the unsharded run writes (its table, summary and pictures), byte for byte.
 
 use crate::output::{ensure_dir, write_atomic};
 use crate::Failure;
@@ -7,15 +9,36 @@ use std::path::PathBuf;
 
 #[derive(Debug, clap::Args)]
 pub struct MergeArgs {
-    /// Sweep CSV files (the shards, in any order)
+    /// Sweep CSV files, or `cuff population` folders (the shards, in any order)
     #[arg(required = true)]
     pub files: Vec<PathBuf>,
-    /// Merged CSV to write
+    /// Merged CSV (or folder) to write
     #[arg(long)]
     pub out: PathBuf,
+    /// Skip the PNG pictures of merged population folders
+    #[arg(long)]
+    pub no_pictures: bool,
 }
 
 pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
+    if args.files.iter().all(|f| f.is_dir()) {
+        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures)
+            .map_err(Failure::Input)?;
+        print!("{}", r.text());
+        println!(
+            "{} limbs from {} folders; wrote {}",
+            r.rows.len(),
+            args.files.len(),
+            args.out.display()
+        );
+        return Ok(0);
+    }
+    if let Some(d) = args.files.iter().find(|f| f.is_dir()) {
+        return Err(Failure::Input(format!(
+            "{} is a folder: give sweep CSV files or population folders, not both",
+            d.display()
+        )));
+    }
     let mut files = Vec::with_capacity(args.files.len());
     for f in &args.files {
         let text = std::fs::read_to_string(f)

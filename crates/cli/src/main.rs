@@ -10,6 +10,7 @@ mod cmd_indent;
 mod cmd_merge;
 mod cmd_metrics;
 mod cmd_optimise;
+mod cmd_population;
 mod cmd_run;
 mod cmd_sweep;
 mod cmd_validate;
@@ -19,7 +20,7 @@ mod gait_out;
 mod gait_plot;
 mod output;
 mod plot;
-#[allow(dead_code)] // the `population` command draws with it (issue 16)
+mod population_out;
 mod population_plot;
 mod scan;
 mod sensors;
@@ -57,7 +58,9 @@ enum Command {
     Optimise(cmd_optimise::OptimiseArgs),
     /// Evaluate a grid or Latin-hypercube sample of a design space (shardable) into a CSV
     Sweep(cmd_sweep::SweepArgs),
-    /// Merge sweep shards into the CSV of the unsharded sweep
+    /// One design on every limb of a population (shardable): share fitted, percentiles, worst served
+    Population(cmd_population::PopulationArgs),
+    /// Merge sweep shards (CSV files) or population shards (folders) into the unsharded output
     Merge(cmd_merge::MergeArgs),
     /// Speed against accuracy: every model and resolution timed against its reference
     Bench(cmd_bench::BenchArgs),
@@ -82,6 +85,7 @@ fn main() {
         Command::Validate(a) => cmd_validate::run(a),
         Command::Optimise(a) => cmd_optimise::run(a),
         Command::Sweep(a) => cmd_sweep::run(a),
+        Command::Population(a) => cmd_population::run_cmd(a),
         Command::Merge(a) => cmd_merge::run(a),
         Command::Bench(a) => cmd_bench::run_cmd(a),
     };

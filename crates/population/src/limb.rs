@@ -442,11 +442,13 @@ fn shape_limb(
             distal_mm: a,
             proximal_mm: b,
         };
+        if let Some((from, to)) = s.crop_m {
+            *crop_mm = Some((from * 1e3, to * 1e3));
+        }
         if let Some((from, to)) = crop_mm {
-            let margin = 1.0;
             *crop_mm = Some((
-                (*from * scale).max(heights.0 + margin),
-                (*to * scale).min(heights.1 - margin),
+                (*from * scale).max(heights.0 + TIP_MARGIN_MM),
+                (*to * scale).min(heights.1 - CUT_MARGIN_MM),
             ));
         }
     }
@@ -456,6 +458,13 @@ fn shape_limb(
         mesh: Some((name, stl)),
     }
 }
+
+/// How far a shape-model limb's crop keeps above its distal tip (mm): clear of the rounded
+/// cap, where the skin is not star-shaped about the axis (the shipped design crops 20 mm above
+/// the mean's tip). A cuff below it on a short limb does not fit, and says so.
+pub const TIP_MARGIN_MM: f64 = 20.0;
+/// How far the crop keeps below the skin's proximal end (mm).
+pub const CUT_MARGIN_MM: f64 = 1.0;
 
 /// The lowest and highest heights (mm) of the mesh's corners (normalised × `size_mm`) along
 /// the axis from `a` towards `b`.

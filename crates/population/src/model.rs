@@ -24,6 +24,32 @@ pub struct Population {
     pub robust_limbs: usize,
 }
 
+impl Population {
+    /// How its limbs are drawn, in a line.
+    pub fn describe(&self) -> String {
+        match &self.model {
+            Model::Anthropometric(a) => format!(
+                "Anthropometric: the design's limb scaled to girths at {} stations, {} groups ({}), \
+                 ellipticity {} ± {}, scores within ±{} SD",
+                a.groups[0].axial_m.len(),
+                a.groups.len(),
+                a.groups.iter().map(|g| format!("{} {:.3}", g.name, g.share)).collect::<Vec<_>>().join(", "),
+                a.ellipticity.0,
+                a.ellipticity.1,
+                a.truncate_sd
+            ),
+            Model::ShapeModel(s) => format!(
+                "ShapeModel: {} modes ({}), scores within ±{} SD, tibia {}-{} mm",
+                s.names.len(),
+                s.names.join(", "),
+                s.truncate_sd,
+                s.tibia_m.0 * 1e3,
+                s.tibia_m.1 * 1e3
+            ),
+        }
+    }
+}
+
 /// How a limb is drawn.
 #[derive(Debug, Clone)]
 pub enum Model {
@@ -76,6 +102,8 @@ pub struct ShapeLimbs {
     pub design_tibia_m: f64,
     /// The segment axis's two points at the design tibia (m), distal first.
     pub axis_m: ([f64; 3], [f64; 3]),
+    /// The crop at the design tibia along that axis (m), if it replaces the design's.
+    pub crop_m: Option<(f64, f64)>,
 }
 
 /// A statistic over the fitted limbs' figures.

@@ -74,6 +74,11 @@ pub enum ModelFile {
         /// (mm): the design's positions count from the first; each limb's axis is these points
         /// scaled by its tibia length (so positions keep their distance from the knee).
         axis_mm: ((f64, f64, f64), (f64, f64, f64)),
+        /// The part of the skin that is the segment, `(from, to)` mm along that axis from its
+        /// first point at the design tibia (scaled with each limb, clipped to its skin);
+        /// default the design's crop.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        crop_mm: Option<(f64, f64)>,
     },
 }
 

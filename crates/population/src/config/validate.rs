@@ -82,6 +82,7 @@ pub fn validate(
             tibia_length_mm,
             design_tibia_mm,
             axis_mm,
+            crop_mm,
         } => {
             let bytes = |name: &str| {
                 data.get(name).map(Vec::as_slice).ok_or_else(|| PopulationError::Data {
@@ -135,6 +136,14 @@ pub fn validate(
                 tibia_m: (lo * M_PER_MM, hi * M_PER_MM),
                 design_tibia_m: design * M_PER_MM,
                 axis_m: (a.map(|v| v * M_PER_MM), b.map(|v| v * M_PER_MM)),
+                crop_m: match crop_mm {
+                    None => None,
+                    Some((from, to)) => {
+                        let f = ck.range("model.crop_mm.0", *from, -5000.0, 5000.0, " mm")?;
+                        let t = ck.range("model.crop_mm.1", *to, f + 10.0, 5000.0, " mm (10 mm past the start)")?;
+                        Some((f * M_PER_MM, t * M_PER_MM))
+                    }
+                },
             })
         }
     };

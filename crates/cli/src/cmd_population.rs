@@ -1,0 +1,209 @@
+//! `cuff population DESIGN POP --out DIR [--shard K/N] [--custom N] [--limb I]`: one design on
+//! every limb of a population — the share it fits and holds, the spread of its worst peak, CoP
+//! shift and displacement, the worst-served limbs — and, with `--custom N`, each of the first
+//! N limbs' own conforming cuff against it (the cost of genericity). Shards are merged with
+//! `cuff merge DIR1 DIR2 … --out DIR`, byte for byte the unsharded folder.
+
+use crate::cmd_validate::FidelityArg;
+use crate::output::{ensure_dir, write_atomic};
+use crate::population_out::{write_population, Report};
+use crate::Failure;
+use cuff_optimise::Shard;
+use cuff_population::config::{data_files, parse, validate};
+use cuff_population::{run, Meta, Population, RunOptions};
+use cuff_strap::scene::{parse_scene, to_ron, Resolution, SceneFile};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+#[derive(Debug, clap::Args)]
+pub struct PopulationArgs {
+    /// Design scene (RON), e.g. designs/h3-shank.ron
+    pub design: PathBuf,
+    /// Population (RON), e.g. designs/shank-population.ron
+    pub population: PathBuf,
+    /// Folder for limbs.csv, summary.json and the pictures
+    #[arg(long, default_value = "out/population")]
+    pub out: PathBuf,
+    /// Evaluate only shard K of N (1-based): the limbs with limb_index mod N = K - 1
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<String>,
+    /// Worker threads (default: all cores); the outputs do not depend on it
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Solve at this resolution instead of the design's
+    #[arg(long, value_enum)]
+    pub fidelity: Option<FidelityArg>,
+    /// Also give each of the first N limbs its own conforming custom cuff (the cost of genericity)
+    #[arg(long, value_name = "N", default_value_t = 0)]
+    pub custom: usize,
+    /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop
+    #[arg(long, value_name = "I")]
+    pub limb: Option<usize>,
+    /// Skip the PNG pictures
+    #[arg(long)]
+    pub no_pictures: bool,
+}
+
+fn input(e: impl std::fmt::Display) -> Failure {
+    Failure::Input(e.to_string())
+}
+
+/// Read, parse and validate a population file and the data files it names (relative to it).
+pub(crate) fn load_population(path: &Path) -> Result<Population, Failure> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("cannot read population file {file}: {e}")))?;
+    let raw = parse(&text, &file).map_err(input)?;
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let mut data = BTreeMap::new();
+    for name in data_files(&raw) {
+        let p = dir.join(&name);
+        let bytes = std::fs::read(&p).map_err(|e| {
+            input(format!(
+                "{file}: {name:?}: cannot read {} ({e}); paths are relative to the population file",
+                p.display()
+            ))
+        })?;
+        data.insert(name, bytes);
+    }
+    validate(&raw, &file, &data).map_err(input)
+}
+
+/// Read and parse a design scene (its limb is replaced by the population's, so a scan it names
+/// is not read).
+pub(crate) fn load_design(path: &Path) -> Result<SceneFile, Failure> {
+    let file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("cannot read design scene {file}: {e}")))?;
+    parse_scene(&text, &file).map_err(input)
+}
+
+fn resolution(f: FidelityArg) -> Resolution {
+    match f {
+        FidelityArg::Fast => Resolution::Fast,
+        FidelityArg::Balanced => Resolution::Balanced,
+        FidelityArg::Reference => Resolution::Reference,
+    }
+}
+
+/// What `summary.json` says was run.
+fn meta(pop: &Population, design: &SceneFile, args: &PopulationArgs) -> Meta {
+    let fidelity = args.fidelity.map_or(design.fidelity, resolution);
+    Meta {
+        population: pop.name.clone(),
+        population_file: pop.file.clone(),
+        design: design.name.clone().unwrap_or_else(|| args.design.display().to_string()),
+        design_file: args.design.display().to_string(),
+        model: pop.describe(),
+        seed: pop.seed,
+        limbs: pop.limbs,
+        fidelity: format!("{fidelity:?}"),
+        statistic: pop.statistic,
+        min_fitted: pop.min_fitted,
+        custom_limbs: args.custom.min(pop.limbs),
+        parameters: pop.parameter_names(),
+        cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
+    }
+}
+
+pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
+    let t0 = Instant::now();
+    let design = load_design(&args.design)?;
+    let pop = load_population(&args.population)?;
+    let file = args.design.display().to_string();
+    // limb 0 on the design: a design the population cannot carry is refused before any work
+    pop.prepare(&design, &file, &pop.draw(0)).map_err(input)?;
+    if let Some(i) = args.limb {
+        return write_limb(&pop, &design, &file, i, args);
+    }
+    let shard = match &args.shard {
+        Some(s) => Shard::parse(s).map_err(input)?,
+        None => Shard::ALL,
+    };
+    let pool = crate::cmd_optimise::thread_pool(args.threads)?;
+    let mine = (0..pop.limbs).filter(|&i| shard.contains(i)).count();
+    let bar = ProgressBar::new(mine as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} limbs  {per_sec}  eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let progress = |done: usize, _: usize| bar.set_position(done as u64);
+    let opts = RunOptions {
+        shard,
+        fidelity: args.fidelity.map(resolution),
+        custom_limbs: args.custom,
+    };
+    let rows = match &pool {
+        Some(p) => p.install(|| run(&pop, &design, &file, opts, &progress)),
+        None => run(&pop, &design, &file, opts, &progress),
+    };
+    bar.finish_and_clear();
+    let report = Report::new(meta(&pop, &design, args), rows);
+    ensure_dir(&args.out).map_err(Failure::Output)?;
+    write_population(&args.out, &report, !args.no_pictures).map_err(Failure::Output)?;
+    print!("{}", report.text());
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "{mine} of {} limbs (shard {}/{}) in {secs:.2} s ({:.2} s per limb); wrote {}",
+        pop.limbs,
+        shard.index,
+        shard.count,
+        secs / mine.max(1) as f64,
+        args.out.display()
+    );
+    Ok(0)
+}
+
+/// `--limb I`: the design's scene on limb `i` (and its mesh) for a plain `cuff run`.
+fn write_limb(
+    pop: &Population,
+    design: &SceneFile,
+    file: &str,
+    i: usize,
+    args: &PopulationArgs,
+) -> Result<i32, Failure> {
+    if i >= pop.limbs {
+        return Err(input(format!(
+            "--limb = {i}: the population has limbs 0..={}",
+            pop.limbs - 1
+        )));
+    }
+    let draw = pop.draw(i);
+    let ls = pop.limb_scene(design, file, &draw).map_err(input)?;
+    let mut scene = ls.scene;
+    scene.name = Some(format!(
+        "{} on limb {i} of {}",
+        design.name.as_deref().unwrap_or(file),
+        pop.name
+    ));
+    ensure_dir(&args.out).map_err(Failure::Output)?;
+    if let Some((name, bytes)) = &ls.mesh {
+        write_atomic(&args.out.join(name), bytes).map_err(Failure::Output)?;
+    }
+    let mut text = format!(
+        "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}`\n",
+        pop.name,
+        pop.file,
+        pop.seed,
+        draw.parameters
+            .iter()
+            .map(|(n, v)| format!("{n} = {v:.4}"))
+            .collect::<Vec<_>>()
+            .join(", "),
+        args.design.display(),
+        args.population.display(),
+    );
+    text.push_str(&to_ron(&scene).map_err(|e| Failure::Output(e.into()))?);
+    text.push('\n');
+    let path = args.out.join(format!("limb-{i:05}.ron"));
+    write_atomic(&path, text.as_bytes()).map_err(Failure::Output)?;
+    println!(
+        "limb {i} ({}): wrote {}; run it with `cuff run {}`",
+        draw.group,
+        path.display(),
+        path.display()
+    );
+    Ok(0)
+}
