@@ -40,6 +40,10 @@ pub struct OptimiseArgs {
     /// Skip the PNG pictures
     #[arg(long)]
     pub no_pictures: bool,
+    /// Robust design: score every design on this population's limbs (its statistic of the worst
+    /// peak and CoP shift over the limbs it fits and holds, at least its min_fitted share held)
+    #[arg(long, value_name = "POP")]
+    pub population: Option<PathBuf>,
 }
 
 /// Read, parse and validate a design space and the base scene it names.
@@ -171,7 +175,24 @@ pub struct OptimiseSummary {
     /// Pareto mode: the non-dominated feasible designs (worst peak kPa, worst CoP shift mm).
     #[serde(skip_serializing_if = "Vec::is_empty")]
     pub pareto_front: Vec<[f64; 2]>,
+    /// With `--population`: the search scored designs on the population; the base and best
+    /// designs on all of its limbs (the folders population_before/ and population_after/).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub population: Option<RobustLine>,
     pub wall_seconds: f64,
+}
+
+/// A robust search's population, and the base and best designs on it.
+#[derive(Debug, Serialize)]
+pub struct RobustLine {
+    pub population: String,
+    pub statistic: String,
+    pub min_fitted: f64,
+    /// Limbs each design of the search was scored on.
+    pub search_limbs: usize,
+    pub limbs: usize,
+    pub before: cuff_population::Summary,
+    pub after: cuff_population::Summary,
 }
 
 fn design_summary(m: &Metrics, space: &DesignSpace, sol: Option<&Solution>) -> DesignSummary {
@@ -234,7 +255,26 @@ fn solve_raw(
 
 pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let space = load_space(&args.space)?;
+    let mut space = load_space(&args.space)?;
+    let population = match &args.population {
+        Some(p) => Some(crate::cmd_population::load_population(p)?),
+        None => None,
+    };
+    if let Some(pop) = &population {
+        space.constraints.min_fitted_fraction = pop.min_fitted;
+        // a checkpoint resumes only the same robust search
+        space.fingerprint = format!(
+            "{}|population {} ({}) seed {} limbs {} scored on {} {} min_fitted {}",
+            space.fingerprint,
+            pop.name,
+            pop.describe(),
+            pop.seed,
+            pop.limbs,
+            pop.robust_limbs,
+            pop.statistic.word(),
+            pop.min_fitted
+        );
+    }
     if args.max_evals == Some(0) {
         return Err(Failure::Input("--max-evals = 0: give at least 1".into()));
     }
@@ -270,11 +310,24 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         checkpoint: checkpoint_path.clone(),
         write_error: std::sync::Mutex::new(None),
     });
+    let evaluator = match &population {
+        Some(pop) => {
+            let base_file = space.base_path.display().to_string();
+            let make = || cuff_population::Robust::new(pop, &space.base, &base_file);
+            let robust = match &pool {
+                Some(p) => p.install(make),
+                None => make(),
+            }
+            .map_err(input)?;
+            Some(Arc::new(robust) as Arc<dyn cuff_optimise::Evaluator>)
+        }
+        None => None,
+    };
     let opts = OptimiseOptions {
         max_evals: args.max_evals,
         resume,
         sink: Some(sink.clone()),
-        evaluator: None,
+        evaluator,
     };
     let result = match &pool {
         Some(p) => p.install(|| optimise(&space, &opts)),
@@ -348,6 +401,17 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         best_score: result.best_score,
         parameters,
         pareto_front,
+        population: match &population {
+            Some(pop) => Some(robust_line(
+                pop,
+                &space,
+                &result,
+                &args.out,
+                !args.no_pictures,
+                pool.as_ref(),
+            )?),
+            None => None,
+        },
         wall_seconds: t0.elapsed().as_secs_f64(),
     };
     write_outputs(
@@ -362,7 +426,80 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     .map_err(Failure::Output)?;
     print_summary(&summary, &space, &result);
     println!("\nwrote {}", args.out.join("summary.json").display());
-    Ok(if summary.after.constraints_met { 0 } else { 1 })
+    let met = match &summary.population {
+        // the robust search's own constraints (the share fitted among them)
+        Some(_) => summary.search_after.constraints_met,
+        None => summary.after.constraints_met,
+    };
+    Ok(if met { 0 } else { 1 })
+}
+
+/// The base and best designs on every limb of the population, at the search's fidelity,
+/// written to DIR/population_before/ and DIR/population_after/.
+fn robust_line(
+    pop: &cuff_population::Population,
+    space: &DesignSpace,
+    result: &OptimiseResult,
+    out: &Path,
+    pictures: bool,
+    pool: Option<&rayon::ThreadPool>,
+) -> Result<RobustLine, Failure> {
+    let file = space.base_path.display().to_string();
+    let opts = cuff_population::RunOptions {
+        shard: cuff_optimise::Shard::ALL,
+        fidelity: None,
+        custom_limbs: 0,
+    };
+    let mut summaries = Vec::with_capacity(2);
+    for (tag, design) in [
+        ("before", space.search_design(&space.base_point())),
+        ("after", space.search_design(&result.best_point)),
+    ] {
+        let go = || cuff_population::run(pop, &design, &file, opts, &|_, _| {});
+        let rows = match pool {
+            Some(p) => p.install(go),
+            None => go(),
+        };
+        let meta = cuff_population::Meta {
+            population: pop.name.clone(),
+            population_file: pop.file.clone(),
+            design: format!(
+                "{} ({tag})",
+                design.name.clone().unwrap_or_else(|| file.clone())
+            ),
+            design_file: file.clone(),
+            model: pop.describe(),
+            seed: pop.seed,
+            limbs: pop.limbs,
+            fidelity: format!("{:?}", space.search_fidelity),
+            statistic: pop.statistic,
+            min_fitted: pop.min_fitted,
+            custom_limbs: 0,
+            parameters: pop.parameter_names(),
+            cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
+        };
+        let report = crate::population_out::Report::new(meta, rows);
+        let dir = out.join(format!("population_{tag}"));
+        ensure_dir(&dir).map_err(Failure::Output)?;
+        crate::population_out::write_population(&dir, &report, pictures)
+            .map_err(Failure::Output)?;
+        summaries.push(report.summary);
+    }
+    let after = summaries
+        .pop()
+        .ok_or_else(|| input("no population summary"))?;
+    let before = summaries
+        .pop()
+        .ok_or_else(|| input("no population summary"))?;
+    Ok(RobustLine {
+        population: pop.name.clone(),
+        statistic: pop.statistic.word().to_string(),
+        min_fitted: pop.min_fitted,
+        search_limbs: pop.robust_limbs,
+        limbs: pop.limbs,
+        before,
+        after,
+    })
 }
 
 fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
@@ -386,6 +523,31 @@ fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
             "worst peak pressure {:+.1} %",
             100.0 * (s.after.worst_peak_pressure_kpa / s.before.worst_peak_pressure_kpa - 1.0)
         );
+    }
+    if let Some(p) = &s.population {
+        println!(
+            "robust search on {} ({} of its {} limbs per design; {} over the limbs fitted, at least {:.0} % fitted):",
+            p.population,
+            p.search_limbs,
+            p.limbs,
+            p.statistic,
+            100.0 * p.min_fitted
+        );
+        println!(
+            "{:<10} {:>10} {:>16} {:>16} {:>16}",
+            "", "fitted %", "P95 peak kPa", "max peak kPa", "P95 CoP mm"
+        );
+        for (name, d) in [("before", &p.before), ("after", &p.after)] {
+            let f = |k: &str| d.figures.get(k).copied();
+            println!(
+                "{:<10} {:>10.1} {:>16.2} {:>16.2} {:>16.2}",
+                name,
+                100.0 * d.fitted_fraction,
+                f("worst_peak_pressure_kpa").map_or(f64::NAN, |x| x.p95),
+                f("worst_peak_pressure_kpa").map_or(f64::NAN, |x| x.max),
+                f("worst_cop_shift_mm").map_or(f64::NAN, |x| x.p95)
+            );
+        }
     }
     for p in &s.parameters {
         println!("  {:<32} {} -> {}", p.name, p.before, p.after);

@@ -94,7 +94,10 @@ fn meta(pop: &Population, design: &SceneFile, args: &PopulationArgs) -> Meta {
     Meta {
         population: pop.name.clone(),
         population_file: pop.file.clone(),
-        design: design.name.clone().unwrap_or_else(|| args.design.display().to_string()),
+        design: design
+            .name
+            .clone()
+            .unwrap_or_else(|| args.design.display().to_string()),
         design_file: args.design.display().to_string(),
         model: pop.describe(),
         seed: pop.seed,

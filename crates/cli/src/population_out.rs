@@ -37,7 +37,12 @@ impl Report {
         m.cuffs
             .iter()
             .enumerate()
-            .filter_map(|(k, c)| self.summary.girth_mm.get(c).map(|s| (k, c.as_str(), s.mean)))
+            .filter_map(|(k, c)| {
+                self.summary
+                    .girth_mm
+                    .get(c)
+                    .map(|s| (k, c.as_str(), s.mean))
+            })
             .max_by(|a, b| a.2.total_cmp(&b.2).then(b.0.cmp(&a.0)))
             .map(|(k, c, _)| (k, c))
     }
@@ -47,7 +52,11 @@ impl Report {
         let s = &self.summary;
         let m = &s.run;
         let mut t = String::new();
-        let _ = writeln!(t, "population: {} ({} limbs, seed {})", m.population, m.limbs, m.seed);
+        let _ = writeln!(
+            t,
+            "population: {} ({} limbs, seed {})",
+            m.population, m.limbs, m.seed
+        );
         let _ = writeln!(t, "  {}", m.model);
         let _ = writeln!(t, "design: {} at {}", m.design, m.fidelity);
         let outcomes: Vec<String> = s.outcomes.iter().map(|(k, v)| format!("{k} {v}")).collect();
@@ -59,12 +68,23 @@ impl Report {
             100.0 * s.fits_fraction,
             outcomes.join(", ")
         );
-        let _ = writeln!(t, "over the fitted limbs:        P50      P95      max     mean");
+        let _ = writeln!(
+            t,
+            "over the fitted limbs:        P50      P95      max     mean"
+        );
         for (name, sp) in &s.figures {
-            let _ = writeln!(t, "  {name:<28} {:>8.2} {:>8.2} {:>8.2} {:>8.2}", sp.p50, sp.p95, sp.max, sp.mean);
+            let _ = writeln!(
+                t,
+                "  {name:<28} {:>8.2} {:>8.2} {:>8.2} {:>8.2}",
+                sp.p50, sp.p95, sp.max, sp.mean
+            );
         }
         for w in &s.worst_served {
-            let params: Vec<String> = w.parameters.iter().map(|(k, v)| format!("{k} {v:.3}")).collect();
+            let params: Vec<String> = w
+                .parameters
+                .iter()
+                .map(|(k, v)| format!("{k} {v:.3}"))
+                .collect();
             let _ = writeln!(
                 t,
                 "  worst served: limb {} ({}): {:.1} kPa, CoP shift {:.2} mm; {}",
@@ -77,7 +97,9 @@ impl Report {
         }
         if let Some(g) = &s.genericity {
             let fmt = |sp: &Option<Spread>| {
-                sp.map_or("-".to_string(), |x| format!("P50 {:.2}, P95 {:.2}, max {:.2}", x.p50, x.p95, x.max))
+                sp.map_or("-".to_string(), |x| {
+                    format!("P50 {:.2}, P95 {:.2}, max {:.2}", x.p50, x.p95, x.max)
+                })
             };
             let _ = writeln!(
                 t,
@@ -85,7 +107,11 @@ impl Report {
                 g.limbs, g.generic_fitted, g.custom_fitted, g.both_fitted
             );
             let _ = writeln!(t, "  peak ratio custom/generic: {}", fmt(&g.peak_ratio));
-            let _ = writeln!(t, "  CoP-shift ratio custom/generic: {}", fmt(&g.cop_shift_ratio));
+            let _ = writeln!(
+                t,
+                "  CoP-shift ratio custom/generic: {}",
+                fmt(&g.cop_shift_ratio)
+            );
         }
         t
     }
@@ -150,21 +176,29 @@ fn write_pictures(dir: &Path, r: &Report) -> Result<()> {
                 })
             })
             .collect();
-        let title = format!("the cost of genericity: {} against each limb's own custom cuff", s.run.design);
+        let title = format!(
+            "the cost of genericity: {} against each limb's own custom cuff",
+            s.run.design
+        );
         write_genericity(&dir.join("genericity.png"), &title, &label, &g)?;
     }
     Ok(())
 }
 
 /// Merge population shard folders into `out`: their runs must agree, their tables join.
-pub(crate) fn merge_dirs(dirs: &[std::path::PathBuf], out: &Path, pictures: bool) -> Result<Report, String> {
+pub(crate) fn merge_dirs(
+    dirs: &[std::path::PathBuf],
+    out: &Path,
+    pictures: bool,
+) -> Result<Report, String> {
     let mut meta: Option<(String, Meta)> = None;
     let mut tables = Vec::with_capacity(dirs.len());
     for d in dirs {
         let shown = d.display().to_string();
         let read = |name: &str| {
-            std::fs::read_to_string(d.join(name))
-                .map_err(|e| format!("{shown}: cannot read {name} ({e}): is it a `cuff population` folder?"))
+            std::fs::read_to_string(d.join(name)).map_err(|e| {
+                format!("{shown}: cannot read {name} ({e}): is it a `cuff population` folder?")
+            })
         };
         let summary: Summary = serde_json::from_str(&read("summary.json")?)
             .map_err(|e| format!("{shown}/summary.json: not a population summary ({e})"))?;
@@ -183,8 +217,13 @@ pub(crate) fn merge_dirs(dirs: &[std::path::PathBuf], out: &Path, pictures: bool
         return Err("give at least one folder to merge".into());
     };
     let merged = table::merge(&tables).map_err(|e| e.to_string())?;
-    let rows = table::parse(&merged, "merged limbs.csv", meta.parameters.len(), meta.cuffs.len())
-        .map_err(|e| e.to_string())?;
+    let rows = table::parse(
+        &merged,
+        "merged limbs.csv",
+        meta.parameters.len(),
+        meta.cuffs.len(),
+    )
+    .map_err(|e| e.to_string())?;
     if rows.len() != meta.limbs {
         return Err(format!(
             "the folders hold {} of the population's {} limbs: is a shard missing?",

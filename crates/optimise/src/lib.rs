@@ -42,7 +42,8 @@ pub mod sweep;
 pub use error::OptimiseError;
 pub use objective::{evaluate, Constraints, EvalStatus, Failure, Metrics, Objective};
 pub use solvers::{
-    optimise, BaseLimb, Checkpoint, Evaluator, OptimiseOptions, OptimiseResult, Progress, ProgressSink, Termination,
+    optimise, BaseLimb, Checkpoint, Evaluator, OptimiseOptions, OptimiseResult, Progress,
+    ProgressSink, Termination,
 };
 pub use space::{DesignSpace, Parameter, SolverChoice, Value};
 pub use sweep::{merge, plan, sweep_csv, Plan, Sampling, Shard};

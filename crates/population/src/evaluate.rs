@@ -20,7 +20,9 @@ use cuff_strap::scene::{validate_with, Resolution, SceneFile};
 use cuff_strap::solve::solve;
 
 /// What securing the limb into the design and loading it gave.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize, serde::Deserialize,
+)]
 pub enum Outcome {
     /// It fits, and holds under every load case.
     Fitted,

@@ -121,7 +121,8 @@ impl Population {
                 n
             }
             Model::ShapeModel(s) => {
-                let mut n: Vec<String> = s.names.iter().map(|m| format!("{}_sd", slug(m))).collect();
+                let mut n: Vec<String> =
+                    s.names.iter().map(|m| format!("{}_sd", slug(m))).collect();
                 n.push("tibia_length_mm".into());
                 n
             }
@@ -185,9 +186,11 @@ impl Population {
                     mesh: None,
                 })
             }
-            (Model::ShapeModel(s), DrawKind::Shape { scores, tibia_m }, limb @ LimbFile::Scan { .. }) => {
-                Ok(shape_limb(s, limb.clone(), draw.index, scores, *tibia_m))
-            }
+            (
+                Model::ShapeModel(s),
+                DrawKind::Shape { scores, tibia_m },
+                limb @ LimbFile::Scan { .. },
+            ) => Ok(shape_limb(s, limb.clone(), draw.index, scores, *tibia_m)),
             (Model::Anthropometric(_), _, _) => Err(PopulationError::Design {
                 design: design_name.to_string(),
                 message: "an Anthropometric population scales the design's own analytic limb: \
@@ -216,7 +219,13 @@ fn fmt_mm(z_m: f64) -> String {
 /// A name as a column name: lower case, anything but letters and digits an underscore.
 fn slug(s: &str) -> String {
     s.chars()
-        .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '_'
+            }
+        })
         .collect()
 }
 
@@ -233,7 +242,9 @@ fn draw_girths(a: &Anthropometric, index: usize, rng: &mut LimbRng) -> Draw {
     }
     let g = &a.groups[gi];
     let n = g.axial_m.len();
-    let u: Vec<f64> = (0..n).map(|_| rng.truncated_normal(a.truncate_sd)).collect();
+    let u: Vec<f64> = (0..n)
+        .map(|_| rng.truncated_normal(a.truncate_sd))
+        .collect();
     let girth_m: Vec<f64> = (0..n)
         .map(|i| {
             let z: f64 = (0..=i).map(|j| g.chol[i][j] * u[j]).sum();
@@ -363,7 +374,11 @@ impl<'a> SectionMap<'a> {
         let g = self.g(z_mm);
         let (sx, sy) = (self.ellipticity.sqrt(), 1.0 / self.ellipticity.sqrt());
         let p = ellipse_perimeter(a * sx, b * sy);
-        let c = if p > 0.0 { ellipse_perimeter(a, b) / p } else { 1.0 };
+        let c = if p > 0.0 {
+            ellipse_perimeter(a, b) / p
+        } else {
+            1.0
+        };
         (g * c * sx, g * c * sy)
     }
 
@@ -468,13 +483,21 @@ pub const CUT_MARGIN_MM: f64 = 1.0;
 
 /// The lowest and highest heights (mm) of the mesh's corners (normalised × `size_mm`) along
 /// the axis from `a` towards `b`.
-fn height_range(corners: &[[f64; 3]], size_mm: f64, a: (f64, f64, f64), b: (f64, f64, f64)) -> (f64, f64) {
+fn height_range(
+    corners: &[[f64; 3]],
+    size_mm: f64,
+    a: (f64, f64, f64),
+    b: (f64, f64, f64),
+) -> (f64, f64) {
     let d = (b.0 - a.0, b.1 - a.1, b.2 - a.2);
     let len = (d.0 * d.0 + d.1 * d.1 + d.2 * d.2).sqrt().max(1e-12);
     let mut lo = f64::INFINITY;
     let mut hi = f64::NEG_INFINITY;
     for p in corners {
-        let h = ((p[0] * size_mm - a.0) * d.0 + (p[1] * size_mm - a.1) * d.1 + (p[2] * size_mm - a.2) * d.2) / len;
+        let h = ((p[0] * size_mm - a.0) * d.0
+            + (p[1] * size_mm - a.1) * d.1
+            + (p[2] * size_mm - a.2) * d.2)
+            / len;
         lo = lo.min(h);
         hi = hi.max(h);
     }

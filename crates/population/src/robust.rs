@@ -29,7 +29,11 @@ impl Robust {
     /// Prepare the first `population.robust_limbs` limbs for variants of `design` (named `file`;
     /// scans are loaded here, once). A limb whose scan cannot be loaded is refused (it could not
     /// carry any variant).
-    pub fn new(population: &Population, design: &SceneFile, file: &str) -> Result<Robust, PopulationError> {
+    pub fn new(
+        population: &Population,
+        design: &SceneFile,
+        file: &str,
+    ) -> Result<Robust, PopulationError> {
         let limbs = (0..population.robust_limbs)
             .into_par_iter()
             .map(|i| {
@@ -77,7 +81,11 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         .iter()
         .filter(|m| Outcome::of(m).0.holds())
         .collect();
-    let share = if per_limb.is_empty() { 0.0 } else { fitted.len() as f64 / per_limb.len() as f64 };
+    let share = if per_limb.is_empty() {
+        0.0
+    } else {
+        fitted.len() as f64 / per_limb.len() as f64
+    };
     if fitted.is_empty() {
         let status = per_limb
             .first()
@@ -98,7 +106,10 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         worst_cop_shift_m: s(|m| m.worst_cop_shift_m),
         max_strap_skin_pressure_pa: s(|m| m.max_strap_skin_pressure_pa),
         max_displacement_m: s(|m| m.max_displacement_m),
-        max_outer_extent_m: fitted.iter().map(|m| m.max_outer_extent_m).fold(0.0, f64::max),
+        max_outer_extent_m: fitted
+            .iter()
+            .map(|m| m.max_outer_extent_m)
+            .fold(0.0, f64::max),
         separations: 0,
         slips: 0,
         fitted_fraction: share,

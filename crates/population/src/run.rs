@@ -41,7 +41,14 @@ pub fn run(
             .par_iter()
             .map(|&i| {
                 let c = (i < opts.custom_limbs).then_some(&custom);
-                evaluate_limb(population, design, file, &population.draw(i), opts.fidelity, c)
+                evaluate_limb(
+                    population,
+                    design,
+                    file,
+                    &population.draw(i),
+                    opts.fidelity,
+                    c,
+                )
             })
             .collect();
         out.extend(rows);

@@ -147,8 +147,18 @@ fn served(meta: &Meta, r: &LimbResult) -> Served {
     Served {
         limb_index: r.index,
         group: r.group.clone(),
-        parameters: meta.parameters.iter().cloned().zip(r.parameters.iter().copied()).collect(),
-        girth_mm: meta.cuffs.iter().cloned().zip(r.girth_mm.iter().copied()).collect(),
+        parameters: meta
+            .parameters
+            .iter()
+            .cloned()
+            .zip(r.parameters.iter().copied())
+            .collect(),
+        girth_mm: meta
+            .cuffs
+            .iter()
+            .cloned()
+            .zip(r.girth_mm.iter().copied())
+            .collect(),
         outcome: r.generic.outcome,
         worst_peak_kpa: r.generic.figures.map(|f| f.worst_peak_kpa),
         worst_cop_shift_mm: r.generic.figures.map(|f| f.cop_shift_mm),
@@ -164,14 +174,22 @@ impl Summary {
         let n = rows.len();
         let mut outcomes = BTreeMap::new();
         for r in &rows {
-            *outcomes.entry(r.generic.outcome.word().to_string()).or_insert(0) += 1;
+            *outcomes
+                .entry(r.generic.outcome.word().to_string())
+                .or_insert(0) += 1;
         }
-        let fitted: Vec<&LimbResult> =
-            rows.iter().copied().filter(|r| r.generic.outcome.holds()).collect();
+        let fitted: Vec<&LimbResult> = rows
+            .iter()
+            .copied()
+            .filter(|r| r.generic.outcome.holds())
+            .collect();
         let share = |k: usize| if n == 0 { 0.0 } else { k as f64 / n as f64 };
         let fits = rows.iter().filter(|r| r.generic.outcome.fits()).count();
         let figure = |f: fn(&crate::Figures) -> f64| -> Vec<f64> {
-            fitted.iter().filter_map(|r| r.generic.figures.as_ref().map(f)).collect()
+            fitted
+                .iter()
+                .filter_map(|r| r.generic.figures.as_ref().map(f))
+                .collect()
         };
         let columns: [(&str, fn(&crate::Figures) -> f64); 5] = [
             ("worst_peak_pressure_kpa", |f| f.worst_peak_kpa),
@@ -189,7 +207,10 @@ impl Summary {
             .iter()
             .enumerate()
             .filter_map(|(k, c)| {
-                let v: Vec<f64> = rows.iter().filter_map(|r| r.girth_mm.get(k).copied().flatten()).collect();
+                let v: Vec<f64> = rows
+                    .iter()
+                    .filter_map(|r| r.girth_mm.get(k).copied().flatten())
+                    .collect();
                 Spread::of(&v).map(|s| (c.clone(), s))
             })
             .collect();
@@ -205,7 +226,11 @@ impl Summary {
             let p = |r: &LimbResult| r.generic.figures.map_or(0.0, |f| f.worst_peak_kpa);
             p(b).total_cmp(&p(a)).then(a.index.cmp(&b.index))
         });
-        let worst_served = by_peak.iter().take(WORST_SERVED).map(|r| served(&meta, r)).collect();
+        let worst_served = by_peak
+            .iter()
+            .take(WORST_SERVED)
+            .map(|r| served(&meta, r))
+            .collect();
         let not_fitted = rows
             .iter()
             .filter(|r| !r.generic.outcome.holds())
@@ -230,15 +255,32 @@ impl Summary {
 }
 
 fn genericity(rows: &[&LimbResult]) -> Genericity {
-    let sub: Vec<&LimbResult> = rows.iter().copied().filter(|r| r.custom.is_some()).collect();
+    let sub: Vec<&LimbResult> = rows
+        .iter()
+        .copied()
+        .filter(|r| r.custom.is_some())
+        .collect();
     let custom_held = |r: &&&LimbResult| r.custom.as_ref().is_some_and(|c| c.outcome.holds());
     let pairs: Vec<(f64, f64)> = sub.iter().filter_map(|r| ratios(r)).collect();
-    let peak: Vec<f64> = pairs.iter().map(|p| p.0).filter(|x| x.is_finite()).collect();
-    let cop: Vec<f64> = pairs.iter().map(|p| p.1).filter(|x| x.is_finite()).collect();
+    let peak: Vec<f64> = pairs
+        .iter()
+        .map(|p| p.0)
+        .filter(|x| x.is_finite())
+        .collect();
+    let cop: Vec<f64> = pairs
+        .iter()
+        .map(|p| p.1)
+        .filter(|x| x.is_finite())
+        .collect();
     let custom_peaks: Vec<f64> = sub
         .iter()
         .filter(custom_held)
-        .filter_map(|r| r.custom.as_ref().and_then(|c| c.figures).map(|f| f.worst_peak_kpa))
+        .filter_map(|r| {
+            r.custom
+                .as_ref()
+                .and_then(|c| c.figures)
+                .map(|f| f.worst_peak_kpa)
+        })
         .collect();
     let generic_peaks: Vec<f64> = sub
         .iter()

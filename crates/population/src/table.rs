@@ -22,7 +22,11 @@ const FIGURES: [&str; 5] = [
 pub fn header(parameters: &[String], cuffs: &[String]) -> String {
     let mut h = vec!["limb_index".to_string(), "group".to_string()];
     h.extend(parameters.iter().cloned());
-    h.extend(cuffs.iter().map(|c| format!("girth_{}_mm", cell(c).replace(' ', "_"))));
+    h.extend(
+        cuffs
+            .iter()
+            .map(|c| format!("girth_{}_mm", cell(c).replace(' ', "_"))),
+    );
     h.extend(["outcome", "fits", "holds"].map(String::from));
     h.extend(FIGURES.map(String::from));
     h.push("reason".into());
@@ -83,10 +87,18 @@ pub fn row(r: &LimbResult) -> String {
     c.push(u8::from(o.holds()).to_string());
     c.extend(figures(r.generic.figures));
     c.push(cell(&r.generic.reason));
-    c.push(r.custom.as_ref().map(|e| e.outcome.word().to_string()).unwrap_or_default());
+    c.push(
+        r.custom
+            .as_ref()
+            .map(|e| e.outcome.word().to_string())
+            .unwrap_or_default(),
+    );
     c.extend(figures(r.custom.as_ref().and_then(|e| e.figures)));
     let (pr, cr) = match ratios(r) {
-        Some((p, q)) => (Some(p).filter(|x| x.is_finite()), Some(q).filter(|x| x.is_finite())),
+        Some((p, q)) => (
+            Some(p).filter(|x| x.is_finite()),
+            Some(q).filter(|x| x.is_finite()),
+        ),
         None => (None, None),
     };
     c.push(opt(pr));
@@ -109,7 +121,12 @@ pub fn table(parameters: &[String], cuffs: &[String], rows: &[LimbResult]) -> St
 
 /// Parse a table back (`file` names it in errors): the rows, given the number of parameters
 /// and cuffs its header holds.
-pub fn parse(text: &str, file: &str, parameters: usize, cuffs: usize) -> Result<Vec<LimbResult>, PopulationError> {
+pub fn parse(
+    text: &str,
+    file: &str,
+    parameters: usize,
+    cuffs: usize,
+) -> Result<Vec<LimbResult>, PopulationError> {
     let err = |line: usize, message: String| PopulationError::Table {
         file: file.to_string(),
         message: format!("line {line}: {message}"),
@@ -122,18 +139,33 @@ pub fn parse(text: &str, file: &str, parameters: usize, cuffs: usize) -> Result<
         }
         let f: Vec<&str> = line.split(',').collect();
         if f.len() != width {
-            return Err(err(ln + 1, format!("{} fields, the header has {width}", f.len())));
+            return Err(err(
+                ln + 1,
+                format!("{} fields, the header has {width}", f.len()),
+            ));
         }
         let real = |k: usize| -> Result<f64, PopulationError> {
-            f[k].parse::<f64>()
-                .map_err(|_| err(ln + 1, format!("field {} = {:?} is not a number", k + 1, f[k])))
+            f[k].parse::<f64>().map_err(|_| {
+                err(
+                    ln + 1,
+                    format!("field {} = {:?} is not a number", k + 1, f[k]),
+                )
+            })
         };
         let maybe = |k: usize| -> Result<Option<f64>, PopulationError> {
-            if f[k].is_empty() { Ok(None) } else { real(k).map(Some) }
+            if f[k].is_empty() {
+                Ok(None)
+            } else {
+                real(k).map(Some)
+            }
         };
-        let index = f[0].parse::<usize>().map_err(|_| err(ln + 1, format!("limb_index {:?}", f[0])))?;
+        let index = f[0]
+            .parse::<usize>()
+            .map_err(|_| err(ln + 1, format!("limb_index {:?}", f[0])))?;
         let mut k = 2;
-        let params = (k..k + parameters).map(real).collect::<Result<Vec<_>, _>>()?;
+        let params = (k..k + parameters)
+            .map(real)
+            .collect::<Result<Vec<_>, _>>()?;
         k += parameters;
         let girth = (k..k + cuffs).map(maybe).collect::<Result<Vec<_>, _>>()?;
         k += cuffs;

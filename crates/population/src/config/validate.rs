@@ -26,7 +26,14 @@ impl Ck<'_> {
     }
 
     /// `v` if finite and in `[lo, hi]`.
-    fn range(&self, field: &str, v: f64, lo: f64, hi: f64, unit: &str) -> Result<f64, PopulationError> {
+    fn range(
+        &self,
+        field: &str,
+        v: f64,
+        lo: f64,
+        hi: f64,
+        unit: &str,
+    ) -> Result<f64, PopulationError> {
         if v.is_finite() && (lo..=hi).contains(&v) {
             Ok(v)
         } else {
@@ -85,10 +92,13 @@ pub fn validate(
             crop_mm,
         } => {
             let bytes = |name: &str| {
-                data.get(name).map(Vec::as_slice).ok_or_else(|| PopulationError::Data {
-                    file: name.to_string(),
-                    message: "not read (the caller hands over every file data_files names)".into(),
-                })
+                data.get(name)
+                    .map(Vec::as_slice)
+                    .ok_or_else(|| PopulationError::Data {
+                        file: name.to_string(),
+                        message: "not read (the caller hands over every file data_files names)"
+                            .into(),
+                    })
             };
             let mut mode_data = Vec::with_capacity(modes.len());
             for m in modes {
@@ -103,8 +113,20 @@ pub fn validate(
                 return Err(ck.err("model.modes", "[]", "give at least one mode"));
             }
             let shape = ShapeModel::from_stl((mean, bytes(mean)?), &mode_data)?;
-            let lo = ck.range("model.tibia_length_mm.0", tibia_length_mm.0, 100.0, 700.0, " mm")?;
-            let hi = ck.range("model.tibia_length_mm.1", tibia_length_mm.1, lo, 700.0, " mm")?;
+            let lo = ck.range(
+                "model.tibia_length_mm.0",
+                tibia_length_mm.0,
+                100.0,
+                700.0,
+                " mm",
+            )?;
+            let hi = ck.range(
+                "model.tibia_length_mm.1",
+                tibia_length_mm.1,
+                lo,
+                700.0,
+                " mm",
+            )?;
             let design = ck.range(
                 "model.design_tibia_mm",
                 design_tibia_mm.unwrap_or(380.8),
@@ -115,13 +137,20 @@ pub fn validate(
             let point = |name: &str, p: (f64, f64, f64)| -> Result<[f64; 3], PopulationError> {
                 let mut out = [0.0; 3];
                 for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
-                    out[k] = ck.range(&format!("model.axis_mm.{name}.{k}"), v, -5000.0, 5000.0, " mm")?;
+                    out[k] = ck.range(
+                        &format!("model.axis_mm.{name}.{k}"),
+                        v,
+                        -5000.0,
+                        5000.0,
+                        " mm",
+                    )?;
                 }
                 Ok(out)
             };
             let a = point("0", axis_mm.0)?;
             let b = point("1", axis_mm.1)?;
-            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+            let len =
+                ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
             if len < 10.0 {
                 return Err(ck.err(
                     "model.axis_mm",
@@ -140,7 +169,13 @@ pub fn validate(
                     None => None,
                     Some((from, to)) => {
                         let f = ck.range("model.crop_mm.0", *from, -5000.0, 5000.0, " mm")?;
-                        let t = ck.range("model.crop_mm.1", *to, f + 10.0, 5000.0, " mm (10 mm past the start)")?;
+                        let t = ck.range(
+                            "model.crop_mm.1",
+                            *to,
+                            f + 10.0,
+                            5000.0,
+                            " mm (10 mm past the start)",
+                        )?;
                         Some((f * M_PER_MM, t * M_PER_MM))
                     }
                 },
@@ -187,10 +222,20 @@ fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, Popu
             let gf = format!("{f}.girths[{k}]");
             let z = ck.range(&format!("{gf}.axial_mm"), s.axial_mm, 0.0, 5000.0, " mm")?;
             if axial.last().is_some_and(|&p: &f64| z <= p * 1e3) {
-                return Err(ck.err(&format!("{gf}.axial_mm"), z, "stations in increasing axial_mm"));
+                return Err(ck.err(
+                    &format!("{gf}.axial_mm"),
+                    z,
+                    "stations in increasing axial_mm",
+                ));
             }
             let m = ck.range(&format!("{gf}.mean_mm"), s.mean_mm, 50.0, 2000.0, " mm")?;
-            let d = ck.range(&format!("{gf}.sd_mm"), s.sd_mm, 0.0, m / 4.0, " mm (a quarter of the mean)")?;
+            let d = ck.range(
+                &format!("{gf}.sd_mm"),
+                s.sd_mm,
+                0.0,
+                m / 4.0,
+                " mm (a quarter of the mean)",
+            )?;
             axial.push(z * M_PER_MM);
             mean.push(m * M_PER_MM);
             sd.push(d * M_PER_MM);
@@ -207,7 +252,9 @@ fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, Popu
         }
         let n = axial.len();
         let corr = match &g.correlation {
-            None => (0..n).map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect()).collect(),
+            None => (0..n)
+                .map(|i| (0..n).map(|j| f64::from(u8::from(i == j))).collect())
+                .collect(),
             Some(c) => c.clone(),
         };
         let chol = cholesky(ck, &format!("{f}.correlation"), &corr, n)?;
@@ -225,10 +272,17 @@ fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, Popu
 
 /// The lower Cholesky factor `L` (`L Lᵀ = R`) of a correlation matrix `R`, checked square,
 /// symmetric, unit-diagonal, entries in [−1, 1], positive definite.
-fn cholesky(ck: &Ck<'_>, field: &str, r: &[Vec<f64>], n: usize) -> Result<Vec<Vec<f64>>, PopulationError> {
+fn cholesky(
+    ck: &Ck<'_>,
+    field: &str,
+    r: &[Vec<f64>],
+    n: usize,
+) -> Result<Vec<Vec<f64>>, PopulationError> {
     let bad = |why: &str| ck.err(field, format!("{r:?}"), why);
     if r.len() != n || r.iter().any(|row| row.len() != n) {
-        return Err(bad(&format!("a {n} × {n} matrix, one row and column per girth")));
+        return Err(bad(&format!(
+            "a {n} × {n} matrix, one row and column per girth"
+        )));
     }
     for i in 0..n {
         for j in 0..n {
@@ -248,7 +302,9 @@ fn cholesky(ck: &Ck<'_>, field: &str, r: &[Vec<f64>], n: usize) -> Result<Vec<Ve
             if i == j {
                 let d = r[i][i] - s;
                 if d <= 1e-10 {
-                    return Err(bad("a positive definite matrix (these correlations cannot all hold at once)"));
+                    return Err(bad(
+                        "a positive definite matrix (these correlations cannot all hold at once)",
+                    ));
                 }
                 l[i][i] = d.sqrt();
             } else {
