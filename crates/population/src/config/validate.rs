@@ -100,6 +100,7 @@ pub fn validate(
                             .into(),
                     })
             };
+            let mean_bytes = bytes(mean)?;
             let mut mode_data = Vec::with_capacity(modes.len());
             for m in modes {
                 mode_data.push(ModeData {
@@ -112,7 +113,7 @@ pub fn validate(
             if modes.is_empty() {
                 return Err(ck.err("model.modes", "[]", "give at least one mode"));
             }
-            let shape = ShapeModel::from_stl((mean, bytes(mean)?), &mode_data)?;
+            let shape = ShapeModel::from_stl((mean, mean_bytes), &mode_data)?;
             let lo = ck.range(
                 "model.tibia_length_mm.0",
                 tibia_length_mm.0,

@@ -1,0 +1,189 @@
+//! `cuff population` end to end: one limb against a plain `cuff run` of it, shards merged
+//! against the unsharded run, `--limb`, `--custom`, and bad input.
+
+mod common;
+
+use common::{cuff, designs, json, s};
+use std::path::{Path, PathBuf};
+
+/// A shipped population file with its limb count (and robust subsample) changed, written into
+/// `dir`; data paths made absolute (into this repository's designs/).
+fn population(dir: &Path, shipped: &str, limbs: usize) -> PathBuf {
+    let text = std::fs::read_to_string(designs(shipped)).expect("shipped population");
+    let scans = designs("scans");
+    let text = text
+        .lines()
+        .map(|l| {
+            if l.trim_start().starts_with("limbs:") {
+                format!("    limbs: {limbs},")
+            } else if l.trim_start().starts_with("robust_limbs:") {
+                String::new()
+            } else {
+                l.replace("\"scans/", &format!("\"{}/", s(&scans)))
+            }
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    let path = dir.join(format!("{limbs}-{shipped}"));
+    std::fs::write(&path, text).expect("write the population");
+    path
+}
+
+fn ok(o: &std::process::Output) {
+    assert!(
+        o.status.success(),
+        "status {:?}\nstdout {}\nstderr {}",
+        o.status,
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+/// The header and first row of a limbs.csv as (column, value) pairs.
+fn first_row(dir: &Path) -> Vec<(String, String)> {
+    let t = std::fs::read_to_string(dir.join("limbs.csv")).expect("limbs.csv");
+    let mut l = t.lines();
+    let h: Vec<String> = l.next().expect("header").split(',').map(String::from).collect();
+    let r: Vec<String> = l.next().expect("a row").split(',').map(String::from).collect();
+    h.into_iter().zip(r).collect()
+}
+
+fn field(row: &[(String, String)], name: &str) -> f64 {
+    row.iter()
+        .find(|(h, _)| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .1
+        .parse()
+        .unwrap_or_else(|_| panic!("{name} is not a number"))
+}
+
+/// The figures of a `cuff run` summary, as the population computes them (kPa, mm).
+fn run_figures(summary: &serde_json::Value) -> (f64, f64, f64, f64) {
+    let num = |v: &serde_json::Value| v.as_f64().expect("a number");
+    let secured = summary["cuffs"]
+        .as_array()
+        .expect("cuffs")
+        .iter()
+        .map(|c| num(&c["peak_pressure_kpa"]))
+        .fold(0.0, f64::max);
+    let (mut peak, mut cop, mut disp) = (secured, 0.0f64, 0.0f64);
+    for lc in summary["load_cases"].as_array().expect("load cases") {
+        let d: Vec<f64> = lc["limb_displacement_mm"].as_array().expect("displacement").iter().map(num).collect();
+        disp = disp.max((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
+        for c in lc["cuffs"].as_array().expect("cuffs") {
+            peak = peak.max(num(&c["peak_pressure_kpa"]));
+            if let Some(v) = c["cop_shift_mm"].as_array() {
+                cop = cop.max(num(&v[0]).hypot(num(&v[1])));
+            }
+        }
+    }
+    (peak, secured, cop, disp)
+}
+
+/// A population of one limb equals a plain `cuff run` of that limb's scene (written by
+/// `--limb 0`): the peaks to the byte, the CoP shift and displacement to 1e-12 (the run's JSON
+/// gives their components in mm, whose norm can differ from the norm in metres in the last ulp).
+fn one_limb_equals_a_plain_run(design: &str, shipped_population: &str) {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), shipped_population, 1);
+    let out = dir.path().join("pop");
+    ok(&cuff(&["population", s(&designs(design)), s(&pop), "--out", s(&out), "--no-pictures"]));
+    ok(&cuff(&["population", s(&designs(design)), s(&pop), "--limb", "0", "--out", s(&out)]));
+    let run = dir.path().join("run");
+    let o = cuff(&["run", s(&out.join("limb-00000.ron")), "--out", s(&run)]);
+    assert!(o.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&o.stderr));
+    let row = first_row(&out);
+    let (peak, secured, cop, disp) = run_figures(&json(&run.join("summary.json")));
+    assert_eq!(field(&row, "worst_peak_pressure_kpa").to_bits(), peak.to_bits(), "{design}");
+    assert_eq!(field(&row, "secured_peak_pressure_kpa").to_bits(), secured.to_bits(), "{design}");
+    for (name, v) in [("worst_cop_shift_mm", cop), ("max_displacement_mm", disp)] {
+        let p = field(&row, name);
+        assert!((p - v).abs() <= 1e-12 * v.abs().max(1.0), "{design} {name}: {p} vs {v}");
+    }
+}
+
+#[test]
+fn a_population_of_one_anthropometric_limb_equals_a_plain_run_of_it() {
+    one_limb_equals_a_plain_run("h3-shank.ron", "shank-population.ron");
+}
+
+#[test]
+fn a_population_of_one_shape_model_limb_equals_a_plain_run_of_it() {
+    one_limb_equals_a_plain_run("openlimb-generic.ron", "openlimb-population.ron");
+}
+
+/// Shards (3, on 2 threads) merged are byte-identical to the unsharded run on 1 thread: the
+/// table, the summary and both pictures.
+#[test]
+fn shards_merged_are_the_unsharded_run_byte_for_byte() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), "shank-population.ron", 10);
+    let design = designs("h3-shank.ron");
+    let base = ["population", s(&design), s(&pop), "--fidelity", "Fast", "--custom", "4"];
+    let whole = dir.path().join("whole");
+    let mut args = base.to_vec();
+    args.extend(["--threads", "1", "--out", s(&whole)]);
+    ok(&cuff(&args));
+    let mut shards = Vec::new();
+    for k in 1..=3 {
+        let d = dir.path().join(format!("shard{k}"));
+        let spec = format!("{k}/3");
+        let mut args = base.to_vec();
+        args.extend(["--threads", "2", "--shard", &spec, "--out", s(&d)]);
+        ok(&cuff(&args));
+        shards.push(d);
+    }
+    let merged = dir.path().join("merged");
+    let mut args = vec!["merge"];
+    // in another order than the shards': merging sorts
+    for d in shards.iter().rev() {
+        args.push(s(d));
+    }
+    args.extend(["--out", s(&merged)]);
+    ok(&cuff(&args));
+    for f in ["limbs.csv", "summary.json", "peak_vs_girth.png", "genericity.png"] {
+        let a = std::fs::read(whole.join(f)).expect("unsharded file");
+        let b = std::fs::read(merged.join(f)).expect("merged file");
+        assert!(a == b, "{f} differs between the unsharded run and the merged shards");
+    }
+    let summary = json(&merged.join("summary.json"));
+    assert_eq!(summary["evaluated"], 10);
+    assert_eq!(summary["genericity"]["limbs"], 4);
+    // a missing shard is refused, naming what is missing
+    let o = cuff(&["merge", s(&shards[0]), s(&shards[1]), "--out", s(&dir.path().join("bad"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing"), "{}", String::from_utf8_lossy(&o.stderr));
+}
+
+#[test]
+fn bad_population_input_is_a_clear_error() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let cases = [
+        ("limbs: 100,", "limbs: 0,", "limbs"),
+        ("[[1.0, 0.7], [0.7, 1.0]],\n            ),\n            Group(", "[[1.0, 1.0], [1.0, 1.0]],\n            ),\n            Group(", "positive definite"),
+        ("sd_mm: 15.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0", "sd_mm: 150.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0", "sd_mm"),
+        ("min_fitted: 0.9", "min_fitted: 1.5", "min_fitted"),
+        ("seed: 1,", "seed: \"one\",", "seed"),
+    ];
+    let text = std::fs::read_to_string(designs("shank-population.ron")).expect("shipped");
+    for (from, to, expect) in cases {
+        assert!(text.contains(from), "{from}");
+        let p = dir.path().join("bad.ron");
+        std::fs::write(&p, text.replacen(from, to, 1)).expect("write");
+        let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&p), "--out", s(&dir.path().join("o"))]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{expect}: {err}");
+        assert!(err.contains(expect) && err.contains("bad.ron"), "{expect}: {err}");
+        assert!(!dir.path().join("o").exists(), "nothing is written on bad input");
+    }
+    // a shape model on an analytic design, and an anthropometric one on a scan
+    let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&designs("openlimb-population.ron")), "--out", s(&dir.path().join("o"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Scan"));
+    let o = cuff(&["population", s(&designs("openlimb-generic.ron")), s(&designs("shank-population.ron")), "--out", s(&dir.path().join("o"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Limb"));
+    let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&designs("shank-population.ron")), "--limb", "100", "--out", s(&dir.path().join("o"))]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("0..=99"));
+}

@@ -1,0 +1,104 @@
+//! The point of a robust search: on a population, the design chosen for its P95 serves the
+//! worst-served 5 % better than the design chosen for the one base limb.
+
+use cuff_optimise::config::{parse, validate};
+use cuff_optimise::{optimise, DesignSpace, OptimiseOptions, Shard};
+use cuff_population::{run, Meta, Population, Robust, RunOptions, Summary};
+use std::collections::BTreeMap;
+use std::path::Path;
+use std::sync::Arc;
+
+fn designs(name: &str) -> String {
+    std::fs::read_to_string(format!("{}/../../designs/{name}", env!("CARGO_MANIFEST_DIR")))
+        .expect("shipped file")
+}
+
+fn space() -> DesignSpace {
+    let text = designs("h3-shank-space.ron");
+    let raw = parse(&text, "h3-shank-space.ron").expect("space parses");
+    let base = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs/h3-shank.ron");
+    validate(&raw, "h3-shank-space.ron", &designs("h3-shank.ron"), base).expect("valid space")
+}
+
+/// The shipped population with its robust subsample cut to `robust` limbs (to keep CI short).
+fn population(robust: usize) -> Population {
+    let text = designs("shank-population.ron")
+        .replace("robust_limbs: 64,", &format!("robust_limbs: {robust},"));
+    let raw = cuff_population::config::parse(&text, "shank-population.ron").expect("parses");
+    cuff_population::config::validate(&raw, "shank-population.ron", &BTreeMap::new())
+        .expect("valid")
+}
+
+/// A design on the whole population, summarised.
+fn on_population(pop: &Population, space: &DesignSpace, point: &[f64]) -> Summary {
+    let design = space.search_design(point);
+    let opts = RunOptions {
+        shard: Shard::ALL,
+        fidelity: None,
+        custom_limbs: 0,
+    };
+    let rows = run(pop, &design, "h3-shank.ron", opts, &|_, _| {});
+    let meta = Meta {
+        population: pop.name.clone(),
+        population_file: pop.file.clone(),
+        design: "h3".into(),
+        design_file: "h3-shank.ron".into(),
+        model: pop.describe(),
+        seed: pop.seed,
+        limbs: pop.limbs,
+        fidelity: "Fast".into(),
+        statistic: pop.statistic,
+        min_fitted: pop.min_fitted,
+        custom_limbs: 0,
+        parameters: pop.parameter_names(),
+        cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
+    };
+    Summary::new(meta, &rows)
+}
+
+/// Both searches get 100 evaluations; the robust one scores each design on 32 limbs. On all
+/// 100 limbs, the robust design's P95 worst peak must be lower than the single-limb optimum's,
+/// and it must fit and hold at least the population's `min_fitted` share (0.9).
+#[test]
+fn the_robust_design_serves_the_worst_five_percent_better_than_the_single_limb_optimum() {
+    let budget = Some(100);
+    let single_space = space();
+    let single = optimise(
+        &single_space,
+        &OptimiseOptions {
+            max_evals: budget,
+            ..Default::default()
+        },
+    )
+    .expect("single-limb search");
+    let pop = population(32);
+    let mut robust_space = space();
+    robust_space.constraints.min_fitted_fraction = pop.min_fitted;
+    let eval = Robust::new(&pop, &robust_space.base, "h3-shank.ron").expect("limbs prepared");
+    assert_eq!(eval.limbs(), 32);
+    let robust = optimise(
+        &robust_space,
+        &OptimiseOptions {
+            max_evals: budget,
+            evaluator: Some(Arc::new(eval)),
+            ..Default::default()
+        },
+    )
+    .expect("robust search");
+    let s = on_population(&pop, &single_space, &single.best_point);
+    let r = on_population(&pop, &robust_space, &robust.best_point);
+    let p95 = |x: &Summary| x.figures["worst_peak_pressure_kpa"].p95;
+    println!(
+        "on {} limbs: single-limb optimum P95 worst peak {:.2} kPa (fitted {:.0} %), robust {:.2} kPa (fitted {:.0} %)",
+        pop.limbs,
+        p95(&s),
+        100.0 * s.fitted_fraction,
+        p95(&r),
+        100.0 * r.fitted_fraction
+    );
+    assert!(p95(&r) < p95(&s), "robust {} vs single {}", p95(&r), p95(&s));
+    assert!(r.fitted_fraction >= pop.min_fitted);
+    // the search's best holds the share it was asked to on its 32 limbs (the budget of 100
+    // evaluations is too small to bring its P95 under the 45 kPa limit: not asserted)
+    assert!(robust.best.fitted_fraction >= pop.min_fitted);
+}
