@@ -56,7 +56,35 @@ pub enum Study {
     Tissue,
     /// A 10-cycle gait at 100 Hz on h3-shank: its cost per step, with the sensor's .asf
     Gait,
+    /// h3-shank on 100 ANSUR II limbs, a shape-model population, the robust search over 64 limbs
+    Population,
 }
+
+/// The population study's populations, embedded with the shape model's meshes.
+const SHANK_POPULATION: &str = include_str!("../../../designs/shank-population.ron");
+const OPENLIMB_POPULATION: &str = include_str!("../../../designs/openlimb-population.ron");
+const SHAPE_FILES: [(&str, &[u8]); 5] = [
+    (
+        "scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl",
+        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl"),
+    ),
+    (
+        "scans/openlimb-tt-2025-04/normalised-1p20.stl",
+        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-1p20.stl"),
+    ),
+    (
+        "scans/openlimb-tt-2025-04/normalised-1m20.stl",
+        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-1m20.stl"),
+    ),
+    (
+        "scans/openlimb-tt-2025-04/normalised-102p.stl",
+        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-102p.stl"),
+    ),
+    (
+        "scans/openlimb-tt-2025-04/normalised-102m.stl",
+        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-102m.stl"),
+    ),
+];
 
 /// The design space of the sweep and space studies, embedded with the scene it is based on.
 const SPACE_FILE: &str = "h3-shank-space.ron";
@@ -182,6 +210,9 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
     if a.study == Some(Study::Gait) {
         return run_gait(a, &cfg);
     }
+    if a.study == Some(Study::Population) {
+        return run_population(a, cfg.space);
+    }
     let report =
         run(&cfg, &|msg| eprintln!("bench: {msg}")).map_err(|e| Failure::Input(e.to_string()))?;
     if let Some(dir) = &a.out {
@@ -214,6 +245,40 @@ fn run_gait(a: &BenchArgs, cfg: &Config) -> Result<i32, Failure> {
         .ok_or_else(|| Failure::Input("the gait study was given no scene".into()))?;
     let mut md = String::new();
     markdown_gait(&mut md, &report);
+    emit_study(a, &md, &report)
+}
+
+/// `--study population`: the population study alone (embedded populations and designs).
+fn run_population(a: &BenchArgs, space: cuff_optimise::DesignSpace) -> Result<i32, Failure> {
+    use cuff_population::config::{parse, validate};
+    let input = |e: &dyn std::fmt::Display| Failure::Input(e.to_string());
+    let load = |text: &str, file: &str| {
+        let raw = parse(text, file).map_err(|e| input(&e))?;
+        let data = SHAPE_FILES
+            .iter()
+            .map(|(n, b)| ((*n).to_string(), b.to_vec()))
+            .collect();
+        validate(&raw, file, &data).map_err(|e| input(&e))
+    };
+    let scene =
+        |text: &str, file: &str| cuff_strap::scene::parse_scene(text, file).map_err(|e| input(&e));
+    let bench = cuff_verify::bench::PopulationBench {
+        anthropometric: (
+            load(SHANK_POPULATION, "shank-population.ron")?,
+            "h3-shank.ron".into(),
+            scene(GAIT_SCENE_TEXT, "h3-shank.ron")?,
+        ),
+        shape_model: Some((
+            load(OPENLIMB_POPULATION, "openlimb-population.ron")?,
+            OPENLIMB_SCENE.0.into(),
+            scene(OPENLIMB_SCENE.1, OPENLIMB_SCENE.0)?,
+        )),
+        space,
+        quick: a.quick,
+    };
+    let report = cuff_verify::bench::population_study(&bench, &|msg| eprintln!("bench: {msg}"));
+    let mut md = String::new();
+    cuff_verify::bench::markdown_population(&mut md, &report);
     emit_study(a, &md, &report)
 }
 

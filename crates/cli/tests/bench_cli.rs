@@ -283,3 +283,35 @@ fn bench_study_gait_times_the_shipped_sequence() {
     );
     assert!(row["within_target"].is_boolean());
 }
+
+#[test]
+fn bench_study_population_times_the_runs_and_the_robust_search() {
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(workspace())
+        .args(["bench", "--quick", "--json", "--study", "population"])
+        .output()
+        .expect("cuff runs");
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    let runs = rows(&report, "runs");
+    assert_eq!(runs.len(), 3, "1 and 2 threads, and the shape model");
+    for r in runs {
+        let (wall, per) = (finite(r, "wall_s", "run"), finite(r, "per_limb_ms", "run"));
+        let n = finite(r, "limbs", "run");
+        assert!(wall > 0.0 && (per - 1e3 * wall / n).abs() < 1e-9 * per.max(1.0));
+        let f = finite(r, "fitted_fraction", "run");
+        assert!((0.0..=1.0).contains(&f));
+    }
+    let robust = &report["robust"];
+    assert_eq!(robust["error"], Value::Null, "{robust}");
+    assert_eq!(robust["limbs"], Value::from(8));
+    assert!(
+        finite(robust, "evaluations", "robust") >= 28.0,
+        "a swarm iteration at least"
+    );
+}

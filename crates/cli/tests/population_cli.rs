@@ -43,8 +43,18 @@ fn ok(o: &std::process::Output) {
 fn first_row(dir: &Path) -> Vec<(String, String)> {
     let t = std::fs::read_to_string(dir.join("limbs.csv")).expect("limbs.csv");
     let mut l = t.lines();
-    let h: Vec<String> = l.next().expect("header").split(',').map(String::from).collect();
-    let r: Vec<String> = l.next().expect("a row").split(',').map(String::from).collect();
+    let h: Vec<String> = l
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    let r: Vec<String> = l
+        .next()
+        .expect("a row")
+        .split(',')
+        .map(String::from)
+        .collect();
     h.into_iter().zip(r).collect()
 }
 
@@ -68,7 +78,12 @@ fn run_figures(summary: &serde_json::Value) -> (f64, f64, f64, f64) {
         .fold(0.0, f64::max);
     let (mut peak, mut cop, mut disp) = (secured, 0.0f64, 0.0f64);
     for lc in summary["load_cases"].as_array().expect("load cases") {
-        let d: Vec<f64> = lc["limb_displacement_mm"].as_array().expect("displacement").iter().map(num).collect();
+        let d: Vec<f64> = lc["limb_displacement_mm"]
+            .as_array()
+            .expect("displacement")
+            .iter()
+            .map(num)
+            .collect();
         disp = disp.max((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt());
         for c in lc["cuffs"].as_array().expect("cuffs") {
             peak = peak.max(num(&c["peak_pressure_kpa"]));
@@ -87,18 +102,48 @@ fn one_limb_equals_a_plain_run(design: &str, shipped_population: &str) {
     let dir = tempfile::tempdir().expect("tempdir");
     let pop = population(dir.path(), shipped_population, 1);
     let out = dir.path().join("pop");
-    ok(&cuff(&["population", s(&designs(design)), s(&pop), "--out", s(&out), "--no-pictures"]));
-    ok(&cuff(&["population", s(&designs(design)), s(&pop), "--limb", "0", "--out", s(&out)]));
+    ok(&cuff(&[
+        "population",
+        s(&designs(design)),
+        s(&pop),
+        "--out",
+        s(&out),
+        "--no-pictures",
+    ]));
+    ok(&cuff(&[
+        "population",
+        s(&designs(design)),
+        s(&pop),
+        "--limb",
+        "0",
+        "--out",
+        s(&out),
+    ]));
     let run = dir.path().join("run");
     let o = cuff(&["run", s(&out.join("limb-00000.ron")), "--out", s(&run)]);
-    assert!(o.status.code().is_some_and(|c| c <= 1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let row = first_row(&out);
     let (peak, secured, cop, disp) = run_figures(&json(&run.join("summary.json")));
-    assert_eq!(field(&row, "worst_peak_pressure_kpa").to_bits(), peak.to_bits(), "{design}");
-    assert_eq!(field(&row, "secured_peak_pressure_kpa").to_bits(), secured.to_bits(), "{design}");
+    assert_eq!(
+        field(&row, "worst_peak_pressure_kpa").to_bits(),
+        peak.to_bits(),
+        "{design}"
+    );
+    assert_eq!(
+        field(&row, "secured_peak_pressure_kpa").to_bits(),
+        secured.to_bits(),
+        "{design}"
+    );
     for (name, v) in [("worst_cop_shift_mm", cop), ("max_displacement_mm", disp)] {
         let p = field(&row, name);
-        assert!((p - v).abs() <= 1e-12 * v.abs().max(1.0), "{design} {name}: {p} vs {v}");
+        assert!(
+            (p - v).abs() <= 1e-12 * v.abs().max(1.0),
+            "{design} {name}: {p} vs {v}"
+        );
     }
 }
 
@@ -119,7 +164,15 @@ fn shards_merged_are_the_unsharded_run_byte_for_byte() {
     let dir = tempfile::tempdir().expect("tempdir");
     let pop = population(dir.path(), "shank-population.ron", 10);
     let design = designs("h3-shank.ron");
-    let base = ["population", s(&design), s(&pop), "--fidelity", "Fast", "--custom", "4"];
+    let base = [
+        "population",
+        s(&design),
+        s(&pop),
+        "--fidelity",
+        "Fast",
+        "--custom",
+        "4",
+    ];
     let whole = dir.path().join("whole");
     let mut args = base.to_vec();
     args.extend(["--threads", "1", "--out", s(&whole)]);
@@ -141,18 +194,36 @@ fn shards_merged_are_the_unsharded_run_byte_for_byte() {
     }
     args.extend(["--out", s(&merged)]);
     ok(&cuff(&args));
-    for f in ["limbs.csv", "summary.json", "peak_vs_girth.png", "genericity.png"] {
+    for f in [
+        "limbs.csv",
+        "summary.json",
+        "peak_vs_girth.png",
+        "genericity.png",
+    ] {
         let a = std::fs::read(whole.join(f)).expect("unsharded file");
         let b = std::fs::read(merged.join(f)).expect("merged file");
-        assert!(a == b, "{f} differs between the unsharded run and the merged shards");
+        assert!(
+            a == b,
+            "{f} differs between the unsharded run and the merged shards"
+        );
     }
     let summary = json(&merged.join("summary.json"));
     assert_eq!(summary["evaluated"], 10);
     assert_eq!(summary["genericity"]["limbs"], 4);
     // a missing shard is refused, naming what is missing
-    let o = cuff(&["merge", s(&shards[0]), s(&shards[1]), "--out", s(&dir.path().join("bad"))]);
+    let o = cuff(&[
+        "merge",
+        s(&shards[0]),
+        s(&shards[1]),
+        "--out",
+        s(&dir.path().join("bad")),
+    ]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("missing"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("missing"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
 }
 
 #[test]
@@ -160,8 +231,16 @@ fn bad_population_input_is_a_clear_error() {
     let dir = tempfile::tempdir().expect("tempdir");
     let cases = [
         ("limbs: 100,", "limbs: 0,", "limbs"),
-        ("[[1.0, 0.7], [0.7, 1.0]],\n            ),\n            Group(", "[[1.0, 1.0], [1.0, 1.0]],\n            ),\n            Group(", "positive definite"),
-        ("sd_mm: 15.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0", "sd_mm: 150.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0", "sd_mm"),
+        (
+            "[[1.0, 0.7], [0.7, 1.0]],\n            ),\n            Group(",
+            "[[1.0, 1.0], [1.0, 1.0]],\n            ),\n            Group(",
+            "positive definite",
+        ),
+        (
+            "sd_mm: 15.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0",
+            "sd_mm: 150.0),\n                    Girth(axial_mm: 285.0, mean_mm: 373.0",
+            "sd_mm",
+        ),
         ("min_fitted: 0.9", "min_fitted: 1.5", "min_fitted"),
         ("seed: 1,", "seed: \"one\",", "seed"),
     ];
@@ -170,20 +249,52 @@ fn bad_population_input_is_a_clear_error() {
         assert!(text.contains(from), "{from}");
         let p = dir.path().join("bad.ron");
         std::fs::write(&p, text.replacen(from, to, 1)).expect("write");
-        let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&p), "--out", s(&dir.path().join("o"))]);
+        let o = cuff(&[
+            "population",
+            s(&designs("h3-shank.ron")),
+            s(&p),
+            "--out",
+            s(&dir.path().join("o")),
+        ]);
         let err = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{expect}: {err}");
-        assert!(err.contains(expect) && err.contains("bad.ron"), "{expect}: {err}");
-        assert!(!dir.path().join("o").exists(), "nothing is written on bad input");
+        assert!(
+            err.contains(expect) && err.contains("bad.ron"),
+            "{expect}: {err}"
+        );
+        assert!(
+            !dir.path().join("o").exists(),
+            "nothing is written on bad input"
+        );
     }
     // a shape model on an analytic design, and an anthropometric one on a scan
-    let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&designs("openlimb-population.ron")), "--out", s(&dir.path().join("o"))]);
+    let o = cuff(&[
+        "population",
+        s(&designs("h3-shank.ron")),
+        s(&designs("openlimb-population.ron")),
+        "--out",
+        s(&dir.path().join("o")),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Scan"));
-    let o = cuff(&["population", s(&designs("openlimb-generic.ron")), s(&designs("shank-population.ron")), "--out", s(&dir.path().join("o"))]);
+    let o = cuff(&[
+        "population",
+        s(&designs("openlimb-generic.ron")),
+        s(&designs("shank-population.ron")),
+        "--out",
+        s(&dir.path().join("o")),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Limb"));
-    let o = cuff(&["population", s(&designs("h3-shank.ron")), s(&designs("shank-population.ron")), "--limb", "100", "--out", s(&dir.path().join("o"))]);
+    let o = cuff(&[
+        "population",
+        s(&designs("h3-shank.ron")),
+        s(&designs("shank-population.ron")),
+        "--limb",
+        "100",
+        "--out",
+        s(&dir.path().join("o")),
+    ]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("0..=99"));
 }

@@ -10,8 +10,11 @@ use cuff_strap::scene::{parse_scene, LimbFile};
 use std::collections::BTreeMap;
 
 fn designs(name: &str) -> String {
-    std::fs::read_to_string(format!("{}/../../designs/{name}", env!("CARGO_MANIFEST_DIR")))
-        .expect("shipped file")
+    std::fs::read_to_string(format!(
+        "{}/../../designs/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("shipped file")
 }
 
 fn shank_population(limbs: usize) -> Population {
@@ -38,7 +41,13 @@ fn solved(peak_kpa: f64, cop_mm: f64) -> Metrics {
 fn percentile_objective_and_fit_fraction_by_hand() {
     let mut loose = solved(5.0, 9.0);
     loose.separations = 1;
-    let limbs = [solved(10.0, 4.0), solved(40.0, 1.0), loose, solved(20.0, 3.0), solved(30.0, 2.0)];
+    let limbs = [
+        solved(10.0, 4.0),
+        solved(40.0, 1.0),
+        loose,
+        solved(20.0, 3.0),
+        solved(30.0, 2.0),
+    ];
     let p95 = aggregate(&limbs, Statistic::P95);
     assert!((p95.worst_peak_pressure_pa - 38.5e3).abs() < 1e-9);
     assert!((p95.worst_cop_shift_m - 3.85e-3).abs() < 1e-15);
@@ -61,7 +70,10 @@ fn percentile_objective_and_fit_fraction_by_hand() {
     let v = score(&p95, &c, (1.0, 0.5)) - INFEASIBLE_OFFSET;
     assert!((v - 1.0 / 9.0).abs() < 1e-9, "violation {v}");
     // nothing fitted: unsolved, with the first limb's failure
-    let none = aggregate(&[Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld))], Statistic::P95);
+    let none = aggregate(
+        &[Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld))],
+        Statistic::P95,
+    );
     assert_eq!(none.status, EvalStatus::Failed(Failure::NotHeld));
     assert_eq!(none.fitted_fraction, 0.0);
     assert_eq!(percentile(&[], 0.5), None);
@@ -81,7 +93,11 @@ fn row(index: usize, outcome: Outcome, peak: f64, cop: f64) -> LimbResult {
         group: "g".into(),
         parameters: vec![index as f64 * 0.1],
         girth_mm: vec![Some(300.0 + index as f64)],
-        generic: Evaluation { outcome, reason: String::new(), figures },
+        generic: Evaluation {
+            outcome,
+            reason: String::new(),
+            figures,
+        },
         custom: None,
     }
 }
@@ -157,7 +173,10 @@ fn the_table_round_trips_and_merges() {
     let mut lines = text.lines();
     let head = lines.next().expect("header");
     let body: Vec<&str> = lines.collect();
-    let a = ("a".to_string(), format!("{head}\n{}\n{}\n", body[0], body[2]));
+    let a = (
+        "a".to_string(),
+        format!("{head}\n{}\n{}\n", body[0], body[2]),
+    );
     let b = ("b".to_string(), format!("{head}\n{}\n", body[1]));
     assert_eq!(table::merge(&[b.clone(), a.clone()]).expect("merges"), text);
     assert!(table::merge(std::slice::from_ref(&a)).is_err());
@@ -172,23 +191,41 @@ fn anthropometric_limbs_have_the_drawn_girths() {
     let design = parse_scene(&designs("h3-shank.ron"), "h3-shank.ron").expect("design");
     for i in 0..30 {
         let d = pop.draw(i);
-        let DrawKind::Girths { axial_m, girth_m, .. } = &d.kind else {
+        let DrawKind::Girths {
+            axial_m, girth_m, ..
+        } = &d.kind
+        else {
             panic!("an anthropometric draw")
         };
         let p = pop.prepare(&design, "h3-shank.ron", &d).expect("prepared");
-        let LimbFile::Limb { sections, .. } = &p.limb else { panic!("an analytic limb") };
+        let LimbFile::Limb { sections, .. } = &p.limb else {
+            panic!("an analytic limb")
+        };
         for (z, c) in axial_m.iter().zip(girth_m) {
             let s = sections
                 .iter()
                 .find(|s| (s.axial_mm - z * 1e3).abs() < 1e-9)
                 .expect("a section at the station");
-            let (a, b) = s.semi_axes_mm.unwrap_or((s.radius_mm.unwrap_or(0.0), s.radius_mm.unwrap_or(0.0)));
+            let (a, b) = s
+                .semi_axes_mm
+                .unwrap_or((s.radius_mm.unwrap_or(0.0), s.radius_mm.unwrap_or(0.0)));
             let got = ellipse_perimeter(a, b);
-            assert!((got - c * 1e3).abs() < 1e-9 * got, "limb {i} at {z}: {got} vs {}", c * 1e3);
+            assert!(
+                (got - c * 1e3).abs() < 1e-9 * got,
+                "limb {i} at {z}: {got} vs {}",
+                c * 1e3
+            );
         }
     }
     // and at the cuffs, the evaluated girth is the polygon's, close to the ellipse's
-    let r = cuff_population::evaluate_limb(&pop, &design, "h3-shank.ron", &pop.draw(0), Some(cuff_strap::scene::Resolution::Fast), None);
+    let r = cuff_population::evaluate_limb(
+        &pop,
+        &design,
+        "h3-shank.ron",
+        &pop.draw(0),
+        Some(cuff_strap::scene::Resolution::Fast),
+        None,
+    );
     let g = r.girth_mm[1].expect("a girth at the proximal cuff");
     assert!(g > 250.0 && g < 500.0, "{g}");
 }
@@ -202,26 +239,47 @@ fn the_drawn_girths_follow_the_ansur_tables() {
     for i in 0..4000 {
         let d = pop.draw(i);
         assert_eq!(d, pop.draw(i), "a draw is a function of its index");
-        let DrawKind::Girths { girth_m, .. } = &d.kind else { panic!("girths") };
-        by.entry(d.group).or_default().push((girth_m[0] * 1e3, girth_m[1] * 1e3));
+        let DrawKind::Girths { girth_m, .. } = &d.kind else {
+            panic!("girths")
+        };
+        by.entry(d.group)
+            .or_default()
+            .push((girth_m[0] * 1e3, girth_m[1] * 1e3));
     }
     let female = by["female"].len() as f64 / 4000.0;
-    assert!((female - 0.327).abs() < 4.0 * (0.327f64 * 0.673 / 4000.0).sqrt(), "female share {female}");
-    for (g, (ankle, calf)) in [("female", ((216.0, 15.0), (373.0, 29.0))), ("male", ((229.0, 15.0), (392.0, 30.0)))] {
+    assert!(
+        (female - 0.327).abs() < 4.0 * (0.327f64 * 0.673 / 4000.0).sqrt(),
+        "female share {female}"
+    );
+    for (g, (ankle, calf)) in [
+        ("female", ((216.0, 15.0), (373.0, 29.0))),
+        ("male", ((229.0, 15.0), (392.0, 30.0))),
+    ] {
         let v = &by[g];
         let n = v.len() as f64;
         let mean = |f: fn(&(f64, f64)) -> f64| v.iter().map(f).sum::<f64>() / n;
         let (ma, mc) = (mean(|p| p.0), mean(|p| p.1));
-        let sd = |f: fn(&(f64, f64)) -> f64, m: f64| (v.iter().map(|p| (f(p) - m).powi(2)).sum::<f64>() / n).sqrt();
+        let sd = |f: fn(&(f64, f64)) -> f64, m: f64| {
+            (v.iter().map(|p| (f(p) - m).powi(2)).sum::<f64>() / n).sqrt()
+        };
         let (sa, sc) = (sd(|p| p.0, ma), sd(|p| p.1, mc));
         let cov = v.iter().map(|p| (p.0 - ma) * (p.1 - mc)).sum::<f64>() / n;
         let r = cov / (sa * sc);
         for (m, s, (mu, sigma)) in [(ma, sa, ankle), (mc, sc, calf)] {
-            assert!((m - mu).abs() < 4.0 * sigma / n.sqrt(), "{g} mean {m} vs {mu}");
+            assert!(
+                (m - mu).abs() < 4.0 * sigma / n.sqrt(),
+                "{g} mean {m} vs {mu}"
+            );
             let want = 0.9733 * sigma;
-            assert!((s - want).abs() < 4.0 * want / (2.0 * n).sqrt(), "{g} sd {s} vs {want}");
+            assert!(
+                (s - want).abs() < 4.0 * want / (2.0 * n).sqrt(),
+                "{g} sd {s} vs {want}"
+            );
         }
-        assert!((r - 0.7).abs() < 4.0 * (1.0 - 0.49) / n.sqrt(), "{g} correlation {r}");
+        assert!(
+            (r - 0.7).abs() < 4.0 * (1.0 - 0.49) / n.sqrt(),
+            "{g} correlation {r}"
+        );
     }
 }
 
@@ -230,18 +288,32 @@ fn bad_populations_name_the_field() {
     let text = designs("shank-population.ron");
     let bad = |from: &str, to: &str| {
         let raw = parse(&text.replacen(from, to, 1), "p.ron").expect("parses");
-        validate(&raw, "p.ron", &BTreeMap::new()).expect_err("invalid").to_string()
+        validate(&raw, "p.ron", &BTreeMap::new())
+            .expect_err("invalid")
+            .to_string()
     };
     assert!(bad("share: 0.327", "share: -1.0").contains("model.groups[0].share"));
-    assert!(bad("Girth(axial_mm: 285.0, mean_mm: 373.0", "Girth(axial_mm: 0.0, mean_mm: 373.0").contains("increasing"));
+    assert!(bad(
+        "Girth(axial_mm: 285.0, mean_mm: 373.0",
+        "Girth(axial_mm: 0.0, mean_mm: 373.0"
+    )
+    .contains("increasing"));
     assert!(bad("[[1.0, 0.7], [0.7, 1.0]]", "[[1.0, 0.7]]").contains("2 × 2"));
     assert!(bad("robust_limbs: 64", "robust_limbs: 101").contains("robust_limbs"));
-    assert!(bad("ellipticity: (mean: 1.0, sd: 0.05)", "ellipticity: (mean: 1.0, sd: -0.05)").contains("ellipticity.sd"));
-    let e = parse("Population(seed: 1, limbs: 3, model: Nope)", "p.ron").expect_err("does not parse");
+    assert!(bad(
+        "ellipticity: (mean: 1.0, sd: 0.05)",
+        "ellipticity: (mean: 1.0, sd: -0.05)"
+    )
+    .contains("ellipticity.sd"));
+    let e =
+        parse("Population(seed: 1, limbs: 3, model: Nope)", "p.ron").expect_err("does not parse");
     assert!(e.to_string().starts_with("p.ron:1:"), "{e}");
     // a shape model whose files were not handed over
     let shape = designs("openlimb-population.ron");
     let raw = parse(&shape, "o.ron").expect("parses");
     let e = validate(&raw, "o.ron", &BTreeMap::new()).expect_err("no data");
-    assert!(e.to_string().contains("normalised-mean-limb-shape.stl"), "{e}");
+    assert!(
+        e.to_string().contains("normalised-mean-limb-shape.stl"),
+        "{e}"
+    );
 }

@@ -9,8 +9,11 @@ use std::path::Path;
 use std::sync::Arc;
 
 fn designs(name: &str) -> String {
-    std::fs::read_to_string(format!("{}/../../designs/{name}", env!("CARGO_MANIFEST_DIR")))
-        .expect("shipped file")
+    std::fs::read_to_string(format!(
+        "{}/../../designs/{name}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .expect("shipped file")
 }
 
 fn space() -> DesignSpace {
@@ -96,7 +99,12 @@ fn the_robust_design_serves_the_worst_five_percent_better_than_the_single_limb_o
         p95(&r),
         100.0 * r.fitted_fraction
     );
-    assert!(p95(&r) < p95(&s), "robust {} vs single {}", p95(&r), p95(&s));
+    assert!(
+        p95(&r) < p95(&s),
+        "robust {} vs single {}",
+        p95(&r),
+        p95(&s)
+    );
     assert!(r.fitted_fraction >= pop.min_fitted);
     // the search's best holds the share it was asked to on its 32 limbs (the budget of 100
     // evaluations is too small to bring its P95 under the 45 kPa limit: not asserted)

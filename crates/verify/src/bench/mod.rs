@@ -31,6 +31,8 @@
 //!   beside the condensed rung (see the `tissue` module).
 //! * **gait** ([`gait()`]) — a 10-cycle gait at 100 Hz on `h3-shank.ron`: the sequence's cost
 //!   and its cost per step, with the sensor's `.asf` formatted (see the `gait` module).
+//! * **population** ([`population_study`], `--study population` only) — one design on 100
+//!   limbs, a shape-model population, and the robust search over 64 limbs.
 //!
 //! This module measures and formats; it never prints (progress goes through a callback) and
 //! writes no files.
@@ -52,6 +54,7 @@ use std::time::Instant;
 
 mod gait;
 mod indentation;
+mod population;
 mod report;
 mod scale;
 mod scan;
@@ -61,6 +64,10 @@ mod tissue;
 
 pub use gait::{gait, markdown_gait, GaitReport, GaitRow, GAIT_TARGET_S};
 pub use indentation::{indentation, IndentRow};
+pub use population::{
+    markdown_population, population_study, PopulationBench, PopulationReport, PopulationRow,
+    RobustRow, POPULATION_TARGET_S, ROBUST_TARGET_S,
+};
 pub use report::{csv, markdown};
 pub use scale::{scale, winkler_eval, EvalRow, ScaleRow};
 pub use scan::{
