@@ -1,7 +1,7 @@
 //! The workspace's one-way layering, checked on every crate's `Cargo.toml`:
 //!
 //! ```text
-//! geometry, tissue  ←  foundation  ←  sensors, fit  ←  strap  ←  optimise  ←  verify  ←  cli
+//! geometry, tissue  ←  foundation  ←  sensors, fit  ←  strap  ←  optimise  ←  population  ←  verify  ←  cli
 //! ```
 //!
 //! (`tissue` is the finite-element cross-section of the limb's soft tissue over its bones: it
@@ -10,7 +10,8 @@
 //! or straps, so it sits under `strap`, whose pipeline calls it; `sensors` knows cell grids and
 //! sensel maps, and a scene's sensor placement is one of its types, so it sits under `strap`.) A crate may depend only on crates of a lower rank,
 //! and only the crates that own a file format may depend on a format library: `ron` for the scene
-//! (strap), the design space and checkpoints (optimise), the indentation case (verify);
+//! (strap), the design space and checkpoints (optimise), the population file (population), the
+//! indentation case (verify);
 //! `serde_json` for checkpoints (optimise) and the embedded references (verify); `anyhow` and the
 //! plotting and terminal crates only in the CLI. `cargo tree -e normal -p cuff-cli` shows the same
 //! graph.
@@ -18,7 +19,7 @@
 use std::path::Path;
 
 /// Rank of each workspace crate in the layering (lower is further down).
-const RANKS: [(&str, usize); 9] = [
+const RANKS: [(&str, usize); 10] = [
     ("cuff-geometry", 0),
     ("cuff-tissue", 0),
     ("cuff-foundation", 1),
@@ -26,15 +27,22 @@ const RANKS: [(&str, usize); 9] = [
     ("cuff-fit", 2),
     ("cuff-strap", 3),
     ("cuff-optimise", 4),
-    ("cuff-verify", 5),
-    ("cuff-cli", 6),
+    ("cuff-population", 5),
+    ("cuff-verify", 6),
+    ("cuff-cli", 7),
 ];
 
 /// Format and front-end libraries, and the crates allowed to use each.
 const RESTRICTED: [(&str, &[&str]); 6] = [
     (
         "ron",
-        &["cuff-strap", "cuff-optimise", "cuff-verify", "cuff-cli"],
+        &[
+            "cuff-strap",
+            "cuff-optimise",
+            "cuff-population",
+            "cuff-verify",
+            "cuff-cli",
+        ],
     ),
     ("serde_json", &["cuff-optimise", "cuff-verify", "cuff-cli"]),
     ("anyhow", &["cuff-cli"]),

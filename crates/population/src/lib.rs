@@ -11,7 +11,7 @@
 //! * [`limb`]: limb `i`'s draw and the design's scene on it (an anthropometric limb scales the
 //!   design's analytic limb to drawn girths; a shape-model limb replaces its scan).
 //! * [`evaluate`]: one design on one limb — fitted, loose, not held, does not fit — and its
-//!   figures; [`custom`]: the limb's own conforming cuff; [`run`]: a shard of the population.
+//!   figures; [`custom`]: the limb's own conforming cuff; [`run`](mod@run): a shard of the population.
 //! * [`table`]: the per-limb CSV, parsed back and merged across shards; [`summary`]: the
 //!   share fitted, percentiles, worst-served limbs, the cost of genericity, from the rows alone.
 //! * [`robust`]: a design scored on the population (a percentile of the worst peak and CoP

@@ -138,6 +138,9 @@ pub struct Summary {
     pub genericity: Option<Genericity>,
 }
 
+/// One figure of a limb's [`crate::Figures`].
+type Figure = fn(&crate::Figures) -> f64;
+
 /// How many worst-served limbs the summary names.
 pub const WORST_SERVED: usize = 5;
 /// How many unfitted limbs it lists.
@@ -191,7 +194,7 @@ impl Summary {
                 .filter_map(|r| r.generic.figures.as_ref().map(f))
                 .collect()
         };
-        let columns: [(&str, fn(&crate::Figures) -> f64); 5] = [
+        let columns: [(&str, Figure); 5] = [
             ("worst_peak_pressure_kpa", |f| f.worst_peak_kpa),
             ("worst_cop_shift_mm", |f| f.cop_shift_mm),
             ("max_displacement_mm", |f| f.displacement_mm),

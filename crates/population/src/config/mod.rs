@@ -1,4 +1,4 @@
-//! Population files: RON text → [`file`] structs → a validated [`crate::Population`].
+//! Population files: RON text → [`file`](mod@file) structs → a validated [`crate::Population`].
 //!
 //! ```ron
 //! Population(

@@ -285,14 +285,13 @@ fn cholesky(
             "a {n} × {n} matrix, one row and column per girth"
         )));
     }
-    for i in 0..n {
-        for j in 0..n {
-            let v = r[i][j];
+    for (i, row) in r.iter().enumerate() {
+        for (j, &v) in row.iter().enumerate() {
             if !v.is_finite() || v.abs() > 1.0 || (v - r[j][i]).abs() > 1e-9 {
                 return Err(bad("a symmetric matrix of correlations in [−1, 1]"));
             }
         }
-        if (r[i][i] - 1.0).abs() > 1e-12 {
+        if (row[i] - 1.0).abs() > 1e-12 {
             return Err(bad("ones on the diagonal"));
         }
     }
