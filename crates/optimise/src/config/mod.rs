@@ -68,7 +68,7 @@ pub use validate::{
 
 use crate::error::OptimiseError;
 use crate::space::SolverChoice;
-use cuff_strap::scene::{field_near, Resolution};
+use cuff_strap::scene::Resolution;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -239,28 +239,20 @@ impl SpaceFile {
 
 /// Parse RON text into the raw design space (implicit `Some`); `file` names it in errors.
 pub fn parse(text: &str, file: &str) -> Result<SpaceFile, OptimiseError> {
-    ron::Options::default()
-        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<SpaceFile>(text)
-        .map_err(|e| {
-            let (line, col) = (e.span.start.line, e.span.start.col);
-            let mut message = e.code.to_string();
-            if let Some(field) = field_near(text, line, col) {
-                if !message.contains(&format!("`{field}`")) {
-                    message = format!("{message} (in field `{field}`)");
-                }
-            }
-            if message.contains("variant") {
-                message = format!(
-                    "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
+    cuff_strap::scene::parse_ron::<SpaceFile>(text).map_err(|e| {
+        let (line, col) = (e.line, e.col);
+        let mut message = e.message;
+        if message.contains("variant") {
+            message = format!(
+                "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
                      Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension"
-                );
-            }
-            OptimiseError::Parse {
-                file: file.to_string(),
-                line,
-                col,
-                message,
-            }
-        })
+            );
+        }
+        OptimiseError::Parse {
+            file: file.to_string(),
+            line,
+            col,
+            message,
+        }
+    })
 }

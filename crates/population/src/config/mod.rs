@@ -29,24 +29,12 @@ use crate::error::PopulationError;
 
 /// Parse RON text into a population file; `file` names the text in errors.
 pub fn parse(text: &str, file: &str) -> Result<PopulationFile, PopulationError> {
-    ron::Options::default()
-        .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<PopulationFile>(text)
-        .map_err(|e| {
-            let (line, col) = (e.span.start.line, e.span.start.col);
-            let mut message = e.code.to_string();
-            if let Some(field) = cuff_strap::scene::field_near(text, line, col) {
-                if !message.contains(&format!("`{field}`")) {
-                    message = format!("{message} (in field `{field}`)");
-                }
-            }
-            PopulationError::Parse {
-                file: file.to_string(),
-                line,
-                col,
-                message,
-            }
-        })
+    cuff_strap::scene::parse_ron::<PopulationFile>(text).map_err(|e| PopulationError::Parse {
+        file: file.to_string(),
+        line: e.line,
+        col: e.col,
+        message: e.message,
+    })
 }
 
 /// The data files a population names (a shape model's meshes), relative to its file, in the

@@ -39,7 +39,7 @@ pub use file::{
     SectionFile, SensorFile, ShapeFile, SpringCurvesFile, StrapFile, TissueFile, UnitsFile,
     ViscousFile,
 };
-pub use parse::{field_near, parse_scene, to_ron};
+pub use parse::{field_near, parse_ron, parse_scene, to_ron, RonError};
 pub use spec::{
     CuffSpec, Fastener, GaitKey, GaitMemory, GaitSpec, LoadCase, PadSpec, Scene, SensorSpec,
     ShellShape, SoftTissue, SpringCurveSpec, StrapSpec,

@@ -15,11 +15,24 @@ pub fn to_ron(raw: &SceneFile) -> Result<String, ron::Error> {
     ron::ser::to_string_pretty(raw, cfg)
 }
 
-/// Parse RON text into the raw scene (implicit `Some`); `file` names the text in errors.
-pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
+/// Where and why RON text does not parse: the 1-based line and column, and RON's message,
+/// naming the field being read when RON's own message does not.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct RonError {
+    /// 1-based line.
+    pub line: usize,
+    /// 1-based column.
+    pub col: usize,
+    /// What is wrong there.
+    pub message: String,
+}
+
+/// Parse RON text (implicit `Some`) into any of the workspace's file structs (a scene, a design
+/// space, a population); each crate wraps the [`RonError`] in its own error with the file name.
+pub fn parse_ron<T: serde::de::DeserializeOwned>(text: &str) -> Result<T, RonError> {
     ron::Options::default()
         .with_default_extension(ron::extensions::Extensions::IMPLICIT_SOME)
-        .from_str::<SceneFile>(text)
+        .from_str::<T>(text)
         .map_err(|e| {
             let (line, col) = (e.span.start.line, e.span.start.col);
             let mut message = e.code.to_string();
@@ -28,13 +41,18 @@ pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
                     message = format!("{message} (in field `{field}`)");
                 }
             }
-            SceneError::Parse {
-                file: file.to_string(),
-                line,
-                col,
-                message,
-            }
+            RonError { line, col, message }
         })
+}
+
+/// Parse RON text into the raw scene (implicit `Some`); `file` names the text in errors.
+pub fn parse_scene(text: &str, file: &str) -> Result<SceneFile, SceneError> {
+    parse_ron(text).map_err(|e: RonError| SceneError::Parse {
+        file: file.to_string(),
+        line: e.line,
+        col: e.col,
+        message: e.message,
+    })
 }
 
 /// The `name:` field whose value starts before `(line, col)` on that line, if any: so that
