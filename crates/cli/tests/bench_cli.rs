@@ -27,6 +27,23 @@ fn rows<'a>(report: &'a Value, key: &str) -> &'a Vec<Value> {
     r
 }
 
+/// `cuff bench --quick --json --study STUDY` from the workspace: it exits 0 and its stdout is the
+/// JSON report.
+fn quick_study(study: &str) -> Value {
+    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
+        .current_dir(workspace())
+        .args(["bench", "--quick", "--json", "--study", study])
+        .output()
+        .expect("cuff runs");
+    assert_eq!(
+        o.status.code(),
+        Some(0),
+        "stderr: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    serde_json::from_slice(&o.stdout).expect("stdout is JSON")
+}
+
 #[test]
 fn bench_quick_json_has_every_study_with_finite_errors_and_times() {
     let out = tempfile::tempdir().expect("temp dir");
@@ -216,18 +233,7 @@ fn bench_with_designs_that_are_not_there_names_the_file_and_the_flag() {
 
 #[test]
 fn bench_study_tissue_runs_the_tissue_study_alone() {
-    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .current_dir(workspace())
-        .args(["bench", "--quick", "--json", "--study", "tissue"])
-        .output()
-        .expect("cuff runs");
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "stderr: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    let report = quick_study("tissue");
     for r in rows(&report, "prepare") {
         for k in ["mesh_ms", "condense_ms", "total_ms", "factorise_ms"] {
             finite(r, k, "tissue preparation row");
@@ -252,18 +258,7 @@ fn bench_study_tissue_runs_the_tissue_study_alone() {
 /// sequence's own cost positive, its per-step cost that cost over the steps, the `.asf` formatted.
 #[test]
 fn bench_study_gait_times_the_shipped_sequence() {
-    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .current_dir(workspace())
-        .args(["bench", "--quick", "--json", "--study", "gait"])
-        .output()
-        .expect("cuff runs");
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "stderr: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    let report = quick_study("gait");
     let r = rows(&report, "rows");
     assert_eq!(r.len(), 1, "a quick run times Fast only");
     let row = &r[0];
@@ -286,18 +281,7 @@ fn bench_study_gait_times_the_shipped_sequence() {
 
 #[test]
 fn bench_study_population_times_the_runs_and_the_robust_search() {
-    let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
-        .current_dir(workspace())
-        .args(["bench", "--quick", "--json", "--study", "population"])
-        .output()
-        .expect("cuff runs");
-    assert_eq!(
-        o.status.code(),
-        Some(0),
-        "stderr: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
-    let report: Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    let report = quick_study("population");
     let runs = rows(&report, "runs");
     assert_eq!(runs.len(), 3, "1 and 2 threads, and the shape model");
     for r in runs {

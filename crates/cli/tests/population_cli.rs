@@ -267,34 +267,34 @@ fn bad_population_input_is_a_clear_error() {
             "nothing is written on bad input"
         );
     }
-    // a shape model on an analytic design, and an anthropometric one on a scan
-    let o = cuff(&[
-        "population",
-        s(&designs("h3-shank.ron")),
-        s(&designs("openlimb-population.ron")),
-        "--out",
-        s(&dir.path().join("o")),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Scan"));
-    let o = cuff(&[
-        "population",
-        s(&designs("openlimb-generic.ron")),
-        s(&designs("shank-population.ron")),
-        "--out",
-        s(&dir.path().join("o")),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("limb: Limb"));
-    let o = cuff(&[
-        "population",
-        s(&designs("h3-shank.ron")),
-        s(&designs("shank-population.ron")),
-        "--limb",
-        "100",
-        "--out",
-        s(&dir.path().join("o")),
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&o.stderr).contains("0..=99"));
+    // a shape model on an analytic design, an anthropometric one on a scan, a limb not drawn
+    let out = dir.path().join("o");
+    for (design, population, extra, expect) in [
+        (
+            "h3-shank.ron",
+            "openlimb-population.ron",
+            &[][..],
+            "limb: Scan",
+        ),
+        (
+            "openlimb-generic.ron",
+            "shank-population.ron",
+            &[][..],
+            "limb: Limb",
+        ),
+        (
+            "h3-shank.ron",
+            "shank-population.ron",
+            &["--limb", "100"][..],
+            "0..=99",
+        ),
+    ] {
+        let (d, p) = (designs(design), designs(population));
+        let mut args = vec!["population", s(&d), s(&p), "--out", s(&out)];
+        args.extend_from_slice(extra);
+        let o = cuff(&args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{expect}: {err}");
+        assert!(err.contains(expect), "{expect}: {err}");
+    }
 }
