@@ -10,7 +10,8 @@ use crate::population_out::{write_population, Report};
 use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};
-use cuff_population::{run, Meta, Population, RunOptions};
+use cuff_population::custom::custom_design;
+use cuff_population::{run, Draw, Meta, Population, RunOptions};
 use cuff_strap::scene::{parse_scene, to_ron, Resolution, SceneFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
@@ -38,7 +39,8 @@ pub struct PopulationArgs {
     /// Also give each of the first N limbs its own conforming custom cuff (the cost of genericity)
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub custom: usize,
-    /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop
+    /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop;
+    /// with --custom, also its own custom cuff's scene (limb-IIIII-custom.ron)
     #[arg(long, value_name = "I")]
     pub limb: Option<usize>,
     /// Skip the PNG pictures
@@ -159,7 +161,8 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     Ok(0)
 }
 
-/// `--limb I`: the design's scene on limb `i` (and its mesh) for a plain `cuff run`.
+/// `--limb I`: the design's scene on limb `i` (and its mesh) for a plain `cuff run`; with
+/// `--custom N`, also that limb's own conforming custom cuff, to run beside it.
 fn write_limb(
     pop: &Population,
     design: &SceneFile,
@@ -174,19 +177,53 @@ fn write_limb(
         )));
     }
     let draw = pop.draw(i);
-    let ls = pop.limb_scene(design, file, &draw).map_err(input)?;
+    ensure_dir(&args.out).map_err(Failure::Output)?;
+    let mut written = vec![write_limb_scene(pop, design, file, &draw, "", args)?];
+    if args.custom > 0 {
+        let custom = custom_design(design);
+        written.push(write_limb_scene(
+            pop, &custom, file, &draw, "-custom", args,
+        )?);
+    }
+    for path in written {
+        println!(
+            "limb {i} ({}): wrote {}; run it with `cuff run {}`",
+            draw.group,
+            path.display(),
+            path.display()
+        );
+    }
+    Ok(0)
+}
+
+/// One design's scene on one drawn limb, `limb-IIIII{suffix}.ron` (and the limb's mesh).
+fn write_limb_scene(
+    pop: &Population,
+    design: &SceneFile,
+    file: &str,
+    draw: &Draw,
+    suffix: &str,
+    args: &PopulationArgs,
+) -> Result<PathBuf, Failure> {
+    let i = draw.index;
+    let ls = pop.limb_scene(design, file, draw).map_err(input)?;
     let mut scene = ls.scene;
+    let own = if suffix.is_empty() {
+        ""
+    } else {
+        " (its own custom cuff)"
+    };
     scene.name = Some(format!(
-        "{} on limb {i} of {}",
+        "{}{own} on limb {i} of {}",
         design.name.as_deref().unwrap_or(file),
         pop.name
     ));
-    ensure_dir(&args.out).map_err(Failure::Output)?;
     if let Some((name, bytes)) = &ls.mesh {
         write_atomic(&args.out.join(name), bytes).map_err(Failure::Output)?;
     }
+    let flags = if suffix.is_empty() { "" } else { " --custom 1" };
     let mut text = format!(
-        "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}`\n",
+        "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}{flags}`{own}\n",
         pop.name,
         pop.file,
         pop.seed,
@@ -200,13 +237,7 @@ fn write_limb(
     );
     text.push_str(&to_ron(&scene).map_err(|e| Failure::Output(e.into()))?);
     text.push('\n');
-    let path = args.out.join(format!("limb-{i:05}.ron"));
+    let path = args.out.join(format!("limb-{i:05}{suffix}.ron"));
     write_atomic(&path, text.as_bytes()).map_err(Failure::Output)?;
-    println!(
-        "limb {i} ({}): wrote {}; run it with `cuff run {}`",
-        draw.group,
-        path.display(),
-        path.display()
-    );
-    Ok(0)
+    Ok(path)
 }

@@ -96,54 +96,50 @@ fn run_figures(summary: &serde_json::Value) -> (f64, f64, f64, f64) {
 }
 
 /// A population of one limb equals a plain `cuff run` of that limb's scene (written by
-/// `--limb 0`): the peaks to the byte, the CoP shift and displacement to 1e-12 (the run's JSON
-/// gives their components in mm, whose norm can differ from the norm in metres in the last ulp).
+/// `--limb 0`), and its own custom cuff a plain run of `--limb 0 --custom 1`'s second scene: the
+/// peaks to the byte, the CoP shift and displacement to 1e-12 (the run's JSON gives their
+/// components in mm, whose norm can differ from the norm in metres in the last ulp).
 fn one_limb_equals_a_plain_run(design: &str, shipped_population: &str) {
     let dir = tempfile::tempdir().expect("tempdir");
     let pop = population(dir.path(), shipped_population, 1);
     let out = dir.path().join("pop");
-    ok(&cuff(&[
-        "population",
-        s(&designs(design)),
-        s(&pop),
-        "--out",
-        s(&out),
-        "--no-pictures",
-    ]));
-    ok(&cuff(&[
-        "population",
-        s(&designs(design)),
-        s(&pop),
-        "--limb",
-        "0",
-        "--out",
-        s(&out),
-    ]));
-    let run = dir.path().join("run");
-    let o = cuff(&["run", s(&out.join("limb-00000.ron")), "--out", s(&run)]);
-    assert!(
-        o.status.code().is_some_and(|c| c <= 1),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let (d, p, o) = (designs(design), pop.clone(), out.clone());
+    let args = ["population", s(&d), s(&p), "--out", s(&o), "--custom", "1"];
+    ok(&cuff(&[&args[..], &["--no-pictures"]].concat()));
+    ok(&cuff(&[&args[..], &["--limb", "0"]].concat()));
     let row = first_row(&out);
-    let (peak, secured, cop, disp) = run_figures(&json(&run.join("summary.json")));
-    assert_eq!(
-        field(&row, "worst_peak_pressure_kpa").to_bits(),
-        peak.to_bits(),
-        "{design}"
-    );
-    assert_eq!(
-        field(&row, "secured_peak_pressure_kpa").to_bits(),
-        secured.to_bits(),
-        "{design}"
-    );
-    for (name, v) in [("worst_cop_shift_mm", cop), ("max_displacement_mm", disp)] {
-        let p = field(&row, name);
+    for (scene, prefix) in [("limb-00000", ""), ("limb-00000-custom", "custom_")] {
+        let run = dir.path().join(scene);
+        let o = cuff(&[
+            "run",
+            s(&out.join(format!("{scene}.ron"))),
+            "--out",
+            s(&run),
+        ]);
         assert!(
-            (p - v).abs() <= 1e-12 * v.abs().max(1.0),
-            "{design} {name}: {p} vs {v}"
+            o.status.code().is_some_and(|c| c <= 1),
+            "{scene}: {}",
+            String::from_utf8_lossy(&o.stderr)
         );
+        let (peak, secured, cop, disp) = run_figures(&json(&run.join("summary.json")));
+        for (name, v) in [
+            ("worst_peak_pressure_kpa", peak),
+            ("secured_peak_pressure_kpa", secured),
+        ] {
+            let p = field(&row, &format!("{prefix}{name}"));
+            assert_eq!(
+                p.to_bits(),
+                v.to_bits(),
+                "{design} {scene} {name}: {p} vs {v}"
+            );
+        }
+        for (name, v) in [("worst_cop_shift_mm", cop), ("max_displacement_mm", disp)] {
+            let p = field(&row, &format!("{prefix}{name}"));
+            assert!(
+                (p - v).abs() <= 1e-12 * v.abs().max(1.0),
+                "{design} {scene} {name}: {p} vs {v}"
+            );
+        }
     }
 }
 

@@ -269,9 +269,9 @@ pub enum SensorsError {
         /// Cells the grid holds.
         cells: usize,
     },
-    /// The cell grid's cell size is not positive, or its cells are not where a regular grid puts
-    /// them.
-    #[error("the cell grid is not a regular grid ({what}); build it with CuffSurface::grid")]
+    /// The cell grid's cell size is not positive, or its cells are not in rows `Δz` apart with
+    /// their centres increasing along each row.
+    #[error("the cell grid is not a cuff's cell grid ({what}); build it with CuffSurface::grid or ConformingSurface::grid")]
     IrregularGrid {
         /// Which check failed.
         what: &'static str,

@@ -12,7 +12,11 @@
 //! C_ij = [s₀ + i Δs, s₀ + (i+1) Δs] × [z₀ + j Δz, z₀ + (j+1) Δz]
 //! ```
 //!
-//! with pressure `p_ij`; outside the grid there is no foam and no pressure.
+//! with pressure `p_ij`; outside the grid there is no foam and no pressure. A conforming shell's
+//! grid (`cuff_geometry::conforming`) has its cells equal in angle, so along the arc they are
+//! not equal in length and differ from row to row: there row `j`'s cell `i` spans
+//! `[e_j,i, e_j,i+1]`, the inner edges halfway between neighbouring centres and the end edges
+//! mirrored, `e_j,0 = 2 s_j,0 − e_j,1`, so that the cells still tile each row without gaps.
 //!
 //! The sensor is centred at `(s_c, z_c)` and turned by `θ` from the arc direction towards the
 //! axis. In its own frame, columns run along `X` and rows along `Y`; sensel `(r, c)` of an
@@ -178,15 +182,26 @@ impl SensorPlacement {
     }
 }
 
-/// The regular cell lattice of a grid: origin corner, cell size, counts.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// Where a grid's cells lie along the arc of the unrolled foam surface.
+#[derive(Debug, Clone, PartialEq)]
+enum ArcEdges {
+    /// Every row alike, cells `Δs` wide from `s₀` (a circular-arc shell's grid).
+    Regular { s0: f64, ds: f64 },
+    /// Row `j`'s cell `i` spans `[e[j(n+1) + i], e[j(n+1) + i + 1]]`, `n` cells a row: a
+    /// conforming shell's rows, equal in angle but not in arc length. An inner edge lies halfway
+    /// between its two cells' centres, an end edge as far beyond its cell's centre as the inner
+    /// edge is before it.
+    Rows(Vec<f64>),
+}
+
+/// The cell lattice of a grid: rows `Δz` apart from `z₀`, each row's cells along the arc.
+#[derive(Debug, Clone, PartialEq)]
 struct Lattice {
-    s0: f64,
     z0: f64,
-    ds: f64,
     dz: f64,
     n_arc: usize,
     n_axial: usize,
+    arc: ArcEdges,
 }
 
 impl Lattice {
@@ -207,7 +222,6 @@ impl Lattice {
         }
         // n ≥ 1 and `cells.len() == n` (checked above).
         let first = &grid.cells[0];
-        let last = &grid.cells[n - 1];
         let s0 = first.arc_m - 0.5 * ds;
         let z0 = first.axial_m - 0.5 * dz;
         if !(s0.is_finite() && z0.is_finite()) {
@@ -215,24 +229,74 @@ impl Lattice {
                 what: "first cell not finite",
             });
         }
-        let s_last = s0 + (grid.n_arc as f64 - 0.5) * ds;
-        let z_last = z0 + (grid.n_axial as f64 - 0.5) * dz;
         let span = (grid.n_arc as f64 * ds).max(grid.n_axial as f64 * dz);
         let tol = GRID_REGULARITY_REL_TOL * span;
-        // `!(a <= tol)` also catches NaN.
-        if !((last.arc_m - s_last).abs() <= tol && (last.axial_m - z_last).abs() <= tol) {
-            return Err(SensorsError::IrregularGrid {
-                what: "last cell not at first cell + (n − 1) × cell size",
-            });
+        let near = |a: f64, b: f64| (a - b).abs() <= tol; // false for NaN
+        for (j, row) in grid.cells.chunks(grid.n_arc).enumerate() {
+            let z = z0 + (j as f64 + 0.5) * dz;
+            if !row.iter().all(|c| near(c.axial_m, z)) {
+                return Err(SensorsError::IrregularGrid {
+                    what: "a cell not on its row's axial centre z₀ + (j + ½) Δz",
+                });
+            }
         }
+        let regular = grid.cells.chunks(grid.n_arc).all(|row| {
+            let at = |i: usize| s0 + (i as f64 + 0.5) * ds;
+            row.iter().enumerate().all(|(i, c)| near(c.arc_m, at(i)))
+        });
+        let arc = if regular {
+            ArcEdges::Regular { s0, ds }
+        } else {
+            ArcEdges::Rows(row_edges(grid)?)
+        };
         Ok(Self {
-            s0,
             z0,
-            ds,
             dz,
             n_arc: grid.n_arc,
             n_axial: grid.n_axial,
+            arc,
         })
+    }
+
+    /// Row `j`'s cell `i` along the arc, `[lo, hi]` (m).
+    fn cell_arc(&self, j: usize, i: usize) -> (f64, f64) {
+        match &self.arc {
+            ArcEdges::Regular { s0, ds } => {
+                let s_a = s0 + i as f64 * ds;
+                (s_a, s_a + ds)
+            }
+            ArcEdges::Rows(e) => {
+                let k = j * (self.n_arc + 1) + i;
+                (e[k], e[k + 1])
+            }
+        }
+    }
+
+    /// Row `j`'s cell index range `[lo, hi)` that the arc interval `[a, b]` can reach.
+    fn arc_range(&self, j: usize, a: f64, b: f64) -> (usize, usize) {
+        match &self.arc {
+            ArcEdges::Regular { s0, ds } => Self::range(a, b, *s0, *ds, self.n_arc),
+            ArcEdges::Rows(e) => {
+                let row = &e[j * (self.n_arc + 1)..(j + 1) * (self.n_arc + 1)];
+                // the first cell whose upper edge passes `a`, and the cells whose lower edge is
+                // before `b` (edges increase, checked in `row_edges`)
+                let lo = row[1..].partition_point(|&x| x <= a);
+                let hi = row[..self.n_arc].partition_point(|&x| x < b);
+                (lo, hi.max(lo))
+            }
+        }
+    }
+
+    /// The arc the grid covers, `[lo, hi]` (m), over all rows.
+    fn arc_extent(&self) -> (f64, f64) {
+        match &self.arc {
+            ArcEdges::Regular { s0, ds } => (*s0, s0 + self.n_arc as f64 * ds),
+            ArcEdges::Rows(e) => e
+                .iter()
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &x| {
+                    (lo.min(x), hi.max(x))
+                }),
+        }
     }
 
     /// Cell index range `[lo, hi)` along one direction that `[a, b]` can reach.
@@ -245,6 +309,32 @@ impl Lattice {
             clamp(((b - origin) / d).ceil()),
         )
     }
+}
+
+/// The cell edges along the arc of every row (see [`ArcEdges::Rows`]); the centres must be
+/// finite and increase along each row.
+fn row_edges(grid: &CellGrid) -> Result<Vec<f64>, SensorsError> {
+    let n = grid.n_arc;
+    let mut edges = Vec::with_capacity(grid.n_axial * (n + 1));
+    for row in grid.cells.chunks(n) {
+        let centres: Vec<f64> = row.iter().map(|c| c.arc_m).collect();
+        if !centres.iter().all(|c| c.is_finite()) || centres.windows(2).any(|w| w[1] <= w[0]) {
+            return Err(SensorsError::IrregularGrid {
+                what: "cell centres not increasing along a row",
+            });
+        }
+        let inner: Vec<f64> = centres.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+        // the end cells as wide either side of their centres as inside; one cell a row is the
+        // grid's mean cell width
+        let (below, above) = match (inner.first(), inner.last()) {
+            (Some(&e1), Some(&en)) => (e1 - centres[0], centres[n - 1] - en),
+            _ => (0.5 * grid.d_arc_m, 0.5 * grid.d_arc_m),
+        };
+        edges.push(centres[0] - below);
+        edges.extend_from_slice(&inner);
+        edges.push(centres[n - 1] + above);
+    }
+    Ok(edges)
 }
 
 /// A convex polygon of at most [`Poly::CAP`] vertices (a quadrilateral clipped by four
@@ -360,10 +450,10 @@ impl SensorFootprint {
                         continue;
                     }
                     let (slo, shi) = strip.bounds(0);
-                    let (i0, i1) = Lattice::range(slo, shi, lat.s0, lat.ds, lat.n_arc);
+                    let (i0, i1) = lat.arc_range(j, slo, shi);
                     for i in i0..i1 {
-                        let s_a = lat.s0 + i as f64 * lat.ds;
-                        let a = strip.slab(0, s_a, s_a + lat.ds).area();
+                        let (s_a, s_b) = lat.cell_arc(j, i);
+                        let a = strip.slab(0, s_a, s_b).area();
                         if a > 0.0 {
                             w.push((j * lat.n_arc + i, a));
                             sum += a;
@@ -375,13 +465,11 @@ impl SensorFootprint {
             }
         }
         if covered.iter().all(|&f| f < MIN_COVERED_FRACTION) {
+            let (arc_lo, arc_hi) = lat.arc_extent();
             return Err(SensorsError::OffSurface {
                 arc_mm: placement.centre_m[0] * MM_PER_M,
                 axial_mm: placement.centre_m[1] * MM_PER_M,
-                arc_range_mm: [
-                    lat.s0 * MM_PER_M,
-                    (lat.s0 + lat.n_arc as f64 * lat.ds) * MM_PER_M,
-                ],
+                arc_range_mm: [arc_lo * MM_PER_M, arc_hi * MM_PER_M],
                 axial_range_mm: [
                     lat.z0 * MM_PER_M,
                     (lat.z0 + lat.n_axial as f64 * lat.dz) * MM_PER_M,

@@ -3,7 +3,9 @@
 //! its centre value, and the force over the footprint is kept; checked against closed forms and
 //! against brute-force sub-sampling of the same cell map.
 
+use cuff_geometry::conforming::ConformingSurface;
 use cuff_geometry::cuff_grid::{CellGrid, CuffSurface};
+use cuff_geometry::limb::{LimbSurface, Station};
 use cuff_geometry::math::Vec2;
 use cuff_sensors::map_metrics::{self, MetricsSettings};
 use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap, SensorFootprint, SensorPlacement};
@@ -250,6 +252,120 @@ fn the_force_over_the_footprint_is_kept() {
     );
 }
 
+/// A conforming shell's grid on a tapered elliptic shank (semi-axes 55 × 40 mm to 45 × 35 mm
+/// over the 50 mm cuff, facing posterior, 2 rad of wrap): its cells are equal in angle, so
+/// along the arc they are unequal and differ from row to row.
+fn conforming_grid() -> CellGrid {
+    let st = |z_m, a_m, b_m| Station { z_m, a_m, b_m };
+    let limb = LimbSurface::new(0.4, vec![st(0.175, 0.055, 0.040), st(0.225, 0.045, 0.035)]);
+    let surface = ConformingSurface {
+        limb: limb.expect("limb"),
+        standoff_m: 0.0,
+        reliefs: Vec::new(),
+        facing_rad: std::f64::consts::PI * 0.8,
+        wrap_rad: 2.0,
+        z_centre_m: 0.2,
+        width_m: 0.05,
+    };
+    surface.grid(120, 10).expect("grid")
+}
+
+/// The cell-map pressure (Pa) at a surface point of a grid with unequal cells along the arc:
+/// the cell of the point's row whose centre is nearest (what edges halfway between centres
+/// mean), 0 beyond an end cell's mirrored half width.
+fn nearest_cell_pressure(g: &CellGrid, pressures: &[f64], s: f64, z: f64) -> f64 {
+    let z0 = g.cells[0].axial_m - 0.5 * g.d_axial_m;
+    let j = ((z - z0) / g.d_axial_m).floor();
+    if j < 0.0 || j >= g.n_axial as f64 {
+        return 0.0;
+    }
+    let row = &g.cells[j as usize * g.n_arc..(j as usize + 1) * g.n_arc];
+    let n = row.len();
+    let (lo, hi) = (
+        row[0].arc_m - 0.5 * (row[1].arc_m - row[0].arc_m),
+        row[n - 1].arc_m + 0.5 * (row[n - 1].arc_m - row[n - 2].arc_m),
+    );
+    if s < lo || s >= hi {
+        return 0.0;
+    }
+    let i = (0..n)
+        .min_by(|&a, &b| {
+            (row[a].arc_m - s)
+                .abs()
+                .total_cmp(&(row[b].arc_m - s).abs())
+        })
+        .expect("a row has cells");
+    pressures[j as usize * g.n_arc + i]
+}
+
+#[test]
+fn a_conforming_grid_with_unequal_cells_is_sampled_exactly() {
+    let g = conforming_grid();
+    let widths: Vec<f64> = g.cells[..g.n_arc]
+        .windows(2)
+        .map(|w| w[1].arc_m - w[0].arc_m)
+        .collect();
+    let (wmin, wmax) = widths
+        .iter()
+        .fold((f64::INFINITY, 0.0_f64), |(a, b), &w| (a.min(w), b.max(w)));
+    assert!(
+        wmax / wmin > 1.1,
+        "cells unequal along the arc: {wmin} .. {wmax} m"
+    );
+    // uniform: exactly uniform on a 16 × 6 array wholly on the foam, turned a little
+    let uniform = vec![12_345.0; g.cells.len()];
+    let p = nine_by(0.05, [0.004, 0.001], 6, 16);
+    let fp = footprint(&p, &g);
+    for (k, v) in sample(&fp, &uniform).iter().enumerate() {
+        let v = v.unwrap_or_else(|| panic!("sensel {k} masked"));
+        assert!(
+            (v - 12.345).abs() < EXACT_REL * 12.345,
+            "sensel {k}: {v} kPa"
+        );
+    }
+    // a bump, under an array hanging over the arc's end: each sensel equals the brute-force
+    // nearest-centre sub-sampling of its footprint (48 × 48 points) to 2 % of the peak, and the
+    // total to 1e-3 (the sub-sampling's own error)
+    let bump = |s: f64, z: f64| {
+        30e3 * (-((s - 0.03) / 0.02).powi(2) - ((z + 0.004) / 0.015).powi(2)).exp() + 2e3
+    };
+    let pressures = map(&g, bump);
+    let p = nine_by(0.3, [0.06, 0.0], 6, 16);
+    let read = sample(&footprint(&p, &g), &pressures);
+    assert!(read.iter().any(Option::is_none) && read.iter().any(Option::is_some));
+    let (mut exact, mut brute) = (0.0, 0.0);
+    for r in 0..p.rows {
+        for c in 0..p.cols {
+            let [a, b, _, d] = p.sensel_corners_m(r, c);
+            let (ex, ey) = ([b[0] - a[0], b[1] - a[1]], [d[0] - a[0], d[1] - a[1]]);
+            let n = 48;
+            let mut sum = 0.0;
+            for u in 0..n {
+                for v in 0..n {
+                    let (fu, fv) = ((u as f64 + 0.5) / n as f64, (v as f64 + 0.5) / n as f64);
+                    let (s, z) = (
+                        a[0] + fu * ex[0] + fv * ey[0],
+                        a[1] + fu * ex[1] + fv * ey[1],
+                    );
+                    sum += nearest_cell_pressure(&g, &pressures, s, z);
+                }
+            }
+            let sub = sum / (n * n) as f64 * 1e-3;
+            let got = read[r * p.cols + c].unwrap_or(0.0);
+            assert!(
+                (got - sub).abs() < 0.02 * 32.0,
+                "sensel ({r}, {c}): {got} vs {sub} kPa"
+            );
+            exact += got;
+            brute += sub;
+        }
+    }
+    assert!(
+        (exact - brute).abs() < 1e-3 * brute,
+        "exact {exact} vs sub-sampled {brute}"
+    );
+}
+
 #[test]
 fn a_sensel_half_off_the_foam_reads_half_and_one_wholly_off_is_rejected() {
     let g = grid();
@@ -311,14 +427,19 @@ fn bad_input_is_an_error_not_a_panic() {
         SensorFootprint::new(&turned, &g),
         Err(SensorsError::BadPlacement { .. })
     ));
+    // a cell off its row's axial centre, and centres that turn back along a row
     let mut bent = g.clone();
     if let Some(last) = bent.cells.last_mut() {
-        last.arc_m += 1e-3;
+        last.axial_m += 1e-3;
     }
-    assert!(matches!(
-        SensorFootprint::new(&p, &bent),
-        Err(SensorsError::IrregularGrid { .. })
-    ));
+    let mut folded = g.clone();
+    folded.cells[g.n_arc - 1].arc_m = folded.cells[g.n_arc - 3].arc_m;
+    for bad in [bent, folded] {
+        assert!(matches!(
+            SensorFootprint::new(&p, &bad),
+            Err(SensorsError::IrregularGrid { .. })
+        ));
+    }
     let mut short = g.clone();
     short.cells.pop();
     assert!(matches!(
