@@ -2,8 +2,9 @@
 //! worst-served 5 % better than the design chosen for the one base limb.
 
 use cuff_optimise::config::{parse, validate};
-use cuff_optimise::{optimise, DesignSpace, OptimiseOptions, Shard};
+use cuff_optimise::{optimise, DesignSpace, Evaluator, OptimiseOptions, Shard};
 use cuff_population::{run, Meta, Population, Robust, RunOptions, Summary};
+use cuff_strap::scene::{parse_scene, SceneFile};
 use std::collections::BTreeMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -34,22 +35,26 @@ fn population(robust: usize) -> Population {
 
 /// A design on the whole population, summarised.
 fn on_population(pop: &Population, space: &DesignSpace, point: &[f64]) -> Summary {
-    let design = space.search_design(point);
+    summarise(pop, &space.search_design(point), "h3-shank.ron")
+}
+
+/// `run` on every limb of `pop`, summarised.
+fn summarise(pop: &Population, design: &SceneFile, file: &str) -> Summary {
     let opts = RunOptions {
         shard: Shard::ALL,
         fidelity: None,
         custom_limbs: 0,
     };
-    let rows = run(pop, &design, "h3-shank.ron", opts, &|_, _| {});
+    let rows = run(pop, design, file, opts, &|_, _| {});
     let meta = Meta {
         population: pop.name.clone(),
         population_file: pop.file.clone(),
-        design: "h3".into(),
-        design_file: "h3-shank.ron".into(),
+        design: file.into(),
+        design_file: file.into(),
         model: pop.describe(),
         seed: pop.seed,
         limbs: pop.limbs,
-        fidelity: "Fast".into(),
+        fidelity: format!("{:?}", design.fidelity),
         statistic: pop.statistic,
         min_fitted: pop.min_fitted,
         custom_limbs: 0,
@@ -57,6 +62,52 @@ fn on_population(pop: &Population, space: &DesignSpace, point: &[f64]) -> Summar
         cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
     };
     Summary::new(meta, &rows)
+}
+
+/// The robust score of a design is the population run's statistic over the same limbs. On 8
+/// OpenLimbTT shape-model limbs (meshes built and scans loaded, as `cuff population` does), the
+/// `Robust` evaluator's fitted share equals the run's, and its worst peak and CoP shift the run's
+/// P95 over the fitted limbs, to 1e-12.
+#[test]
+fn the_robust_score_is_the_population_runs_statistic_on_a_shape_model() {
+    let text = designs("openlimb-population.ron").replace("limbs: 40,", "limbs: 8,");
+    let raw = cuff_population::config::parse(&text, "openlimb-population.ron").expect("parses");
+    let data: BTreeMap<String, Vec<u8>> = cuff_population::config::data_files(&raw)
+        .into_iter()
+        .map(|name| {
+            let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("../../designs")
+                .join(&name);
+            (name, std::fs::read(path).expect("shipped mesh"))
+        })
+        .collect();
+    let pop =
+        cuff_population::config::validate(&raw, "openlimb-population.ron", &data).expect("valid");
+    let file = "openlimb-generic.ron";
+    let design = parse_scene(&designs(file), file).expect("design parses");
+    let robust = Robust::new(&pop, &design, file).expect("limbs prepared");
+    assert_eq!(robust.limbs(), 8);
+    let m = robust.evaluate(&design);
+    let s = summarise(&pop, &design, file);
+    println!(
+        "8 shape-model limbs: fitted {} (run {}), P95 worst peak {:.2} kPa, CoP shift {:.2} mm",
+        m.fitted_fraction,
+        s.fitted_fraction,
+        m.worst_peak_pressure_pa * 1e-3,
+        m.worst_cop_shift_m * 1e3
+    );
+    assert!(s.fitted_fraction > 0.0, "some limbs fitted");
+    assert_eq!(m.fitted_fraction.to_bits(), s.fitted_fraction.to_bits());
+    for (robust, key) in [
+        (m.worst_peak_pressure_pa * 1e-3, "worst_peak_pressure_kpa"),
+        (m.worst_cop_shift_m * 1e3, "worst_cop_shift_mm"),
+    ] {
+        let p95 = s.figures[key].p95;
+        assert!(
+            (robust - p95).abs() <= 1e-12 * p95.abs(),
+            "{key}: robust {robust} vs run {p95}"
+        );
+    }
 }
 
 /// Both searches get 100 evaluations; the robust one scores each design on 32 limbs. On all
