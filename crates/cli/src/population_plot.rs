@@ -445,6 +445,9 @@ fn ecdf_steps(sorted: &[f64]) -> Vec<(f64, f64)> {
         .collect()
 }
 
+/// Top of the CDF panel's fraction axis: the band above 1 holds the legend.
+const LEGEND_BAND_TOP: f64 = 1.32;
+
 /// Right panel: the CDFs of the peak and the CoP-shift ratio custom / generic, log x, with 1.
 fn draw_ratio_cdfs(
     area: &DrawingArea<BitMapBackend<'_>, Shift>,
@@ -464,7 +467,8 @@ fn draw_ratio_cdfs(
         .y_label_area_size(64)
         .build_cartesian_2d(
             (lo..hi).log_scale().with_key_points(ratio_ticks(lo, hi)),
-            -0.02..1.02,
+            // a band above F = 1 keeps the legend off the curves
+            -0.02..LEGEND_BAND_TOP,
         )
         .map_err(err)?;
     ch.configure_mesh()
@@ -472,7 +476,13 @@ fn draw_ratio_cdfs(
         .x_desc("ratio custom / generic (log scale; < 1: custom better)")
         .y_desc("fraction of limbs at or below")
         .x_label_formatter(&|v| tick(*v))
-        .y_label_formatter(&|v| tick(*v))
+        .y_label_formatter(&|v| {
+            if *v > 1.0 + 1e-9 {
+                String::new()
+            } else {
+                tick(*v)
+            }
+        })
         .label_style((FONT, 14))
         .axis_desc_style((FONT, 15))
         .draw()
@@ -502,7 +512,7 @@ fn draw_ratio_cdfs(
     if points.is_empty() {
         note(&ch, "no limb both designs hold", ((lo * hi).sqrt(), 0.5))?;
     }
-    legend(&mut ch, SeriesLabelPosition::LowerRight)?;
+    legend(&mut ch, SeriesLabelPosition::UpperRight)?;
     Ok(())
 }
 
