@@ -460,24 +460,8 @@ fn robust_line(
             Some(p) => p.install(go),
             None => go(),
         };
-        let meta = cuff_population::Meta {
-            population: pop.name.clone(),
-            population_file: pop.file.clone(),
-            design: format!(
-                "{} ({tag})",
-                design.name.clone().unwrap_or_else(|| file.clone())
-            ),
-            design_file: file.clone(),
-            model: pop.describe(),
-            seed: pop.seed,
-            limbs: pop.limbs,
-            fidelity: format!("{:?}", space.search_fidelity),
-            statistic: pop.statistic,
-            min_fitted: pop.min_fitted,
-            custom_limbs: 0,
-            parameters: pop.parameter_names(),
-            cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
-        };
+        let mut meta = pop.meta(&design, &file, space.search_fidelity, 0);
+        meta.design = format!("{} ({tag})", meta.design);
         let report = crate::population_out::Report::new(meta, rows);
         let dir = out.join(format!("population_{tag}"));
         ensure_dir(&dir).map_err(Failure::Output)?;

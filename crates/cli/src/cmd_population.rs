@@ -93,24 +93,12 @@ fn resolution(f: FidelityArg) -> Resolution {
 /// What `summary.json` says was run.
 fn meta(pop: &Population, design: &SceneFile, args: &PopulationArgs) -> Meta {
     let fidelity = args.fidelity.map_or(design.fidelity, resolution);
-    Meta {
-        population: pop.name.clone(),
-        population_file: pop.file.clone(),
-        design: design
-            .name
-            .clone()
-            .unwrap_or_else(|| args.design.display().to_string()),
-        design_file: args.design.display().to_string(),
-        model: pop.describe(),
-        seed: pop.seed,
-        limbs: pop.limbs,
-        fidelity: format!("{fidelity:?}"),
-        statistic: pop.statistic,
-        min_fitted: pop.min_fitted,
-        custom_limbs: args.custom.min(pop.limbs),
-        parameters: pop.parameter_names(),
-        cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
-    }
+    pop.meta(
+        design,
+        &args.design.display().to_string(),
+        fidelity,
+        args.custom,
+    )
 }
 
 pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {

@@ -3,8 +3,9 @@
 //! limbs, the worst-served limbs with their parameters, and the cost of genericity.
 
 use crate::evaluate::{LimbResult, Outcome};
-use crate::model::{percentile, Statistic};
+use crate::model::{percentile, Population, Statistic};
 use crate::table::ratios;
+use cuff_strap::scene::{Resolution, SceneFile};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -37,6 +38,37 @@ pub struct Meta {
     pub parameters: Vec<String>,
     /// The cuffs' names.
     pub cuffs: Vec<String>,
+}
+
+impl Population {
+    /// What a run of `design` (read from `design_file`) on this population at `fidelity` is,
+    /// with custom cuffs on its first `custom_limbs` limbs (at most all of them).
+    pub fn meta(
+        &self,
+        design: &SceneFile,
+        design_file: &str,
+        fidelity: Resolution,
+        custom_limbs: usize,
+    ) -> Meta {
+        Meta {
+            population: self.name.clone(),
+            population_file: self.file.clone(),
+            design: design
+                .name
+                .clone()
+                .unwrap_or_else(|| design_file.to_string()),
+            design_file: design_file.to_string(),
+            model: self.describe(),
+            seed: self.seed,
+            limbs: self.limbs,
+            fidelity: format!("{fidelity:?}"),
+            statistic: self.statistic,
+            min_fitted: self.min_fitted,
+            custom_limbs: custom_limbs.min(self.limbs),
+            parameters: self.parameter_names(),
+            cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
+        }
+    }
 }
 
 /// The spread of a figure over limbs.

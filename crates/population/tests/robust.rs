@@ -3,7 +3,7 @@
 
 use cuff_optimise::config::{parse, validate};
 use cuff_optimise::{optimise, DesignSpace, Evaluator, OptimiseOptions, Shard};
-use cuff_population::{run, Meta, Population, Robust, RunOptions, Summary};
+use cuff_population::{run, Population, Robust, RunOptions, Summary};
 use cuff_strap::scene::{parse_scene, SceneFile};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -46,21 +46,7 @@ fn summarise(pop: &Population, design: &SceneFile, file: &str) -> Summary {
         custom_limbs: 0,
     };
     let rows = run(pop, design, file, opts, &|_, _| {});
-    let meta = Meta {
-        population: pop.name.clone(),
-        population_file: pop.file.clone(),
-        design: file.into(),
-        design_file: file.into(),
-        model: pop.describe(),
-        seed: pop.seed,
-        limbs: pop.limbs,
-        fidelity: format!("{:?}", design.fidelity),
-        statistic: pop.statistic,
-        min_fitted: pop.min_fitted,
-        custom_limbs: 0,
-        parameters: pop.parameter_names(),
-        cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
-    };
+    let meta = pop.meta(design, file, design.fidelity, 0);
     Summary::new(meta, &rows)
 }
 
