@@ -294,3 +294,70 @@ fn bad_population_input_is_a_clear_error() {
         assert!(err.contains(expect), "{expect}: {err}");
     }
 }
+
+/// `cuff optimise SPACE --population POP`: the search scores each design on the population, and
+/// its `population_before/` and `population_after/` folders are what `cuff population` says of
+/// the base scene and of `best.ron` at the search's fidelity: the same outcomes and parameters,
+/// and the figures to 1e-9 (the search also ramps the straps in its own fewer steps, so the
+/// solver reaches the same equilibrium by another path: seen 1e-13).
+#[test]
+fn a_robust_search_writes_the_population_runs_of_its_base_and_best_designs() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), "shank-population.ron", 4);
+    let out = dir.path().join("opt");
+    let space = designs("h3-shank-space.ron");
+    let o = cuff(&[
+        "optimise",
+        s(&space),
+        "--population",
+        s(&pop),
+        "--max-evals",
+        "30",
+        "--no-pictures",
+        "--out",
+        s(&out),
+    ]);
+    // 1 when the best of 30 designs misses a constraint: still a result
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let summary = json(&out.join("summary.json"));
+    let block = &summary["population"];
+    assert_eq!(block["search_limbs"], serde_json::Value::from(4));
+    assert_eq!(block["limbs"], serde_json::Value::from(4));
+    assert_eq!(block["statistic"], serde_json::Value::from("P95"));
+    for (tag, design) in [
+        ("before", designs("h3-shank.ron")),
+        ("after", out.join("best.ron")),
+    ] {
+        let plain = dir.path().join(format!("plain-{tag}"));
+        ok(&cuff(&[
+            "population",
+            s(&design),
+            s(&pop),
+            "--fidelity",
+            "Fast",
+            "--no-pictures",
+            "--out",
+            s(&plain),
+        ]));
+        let read = |d: &Path| std::fs::read_to_string(d.join("limbs.csv")).expect("limbs.csv");
+        let (search, run) = (read(&out.join(format!("population_{tag}"))), read(&plain));
+        assert_eq!(search.lines().count(), run.lines().count(), "{tag}");
+        for (a, b) in search.lines().zip(run.lines()) {
+            for (x, y) in a.split(',').zip(b.split(',')) {
+                match (x.parse::<f64>(), y.parse::<f64>()) {
+                    (Ok(x), Ok(y)) => assert!(
+                        (x - y).abs() <= 1e-9 * x.abs().max(1.0),
+                        "{tag}: {x} vs {y}\n{a}\n{b}"
+                    ),
+                    _ => assert_eq!(x, y, "{tag}:\n{a}\n{b}"),
+                }
+            }
+        }
+        let fitted = json(&plain.join("summary.json"))["fitted_fraction"].clone();
+        assert_eq!(block[tag]["fitted_fraction"], fitted, "{tag}");
+    }
+}
