@@ -72,8 +72,13 @@ mod tests {
         assert!((var - 1.0).abs() < 0.04, "variance {var}");
         let t: Vec<f64> = (0..20_000).map(|_| r.truncated_normal(2.5)).collect();
         assert!(t.iter().all(|x| x.abs() <= 2.5));
-        // the variance of a normal truncated at ±2.5: 1 − 2·2.5·φ(2.5)/(2Φ(2.5) − 1) = 0.9472
+        // the variance of a normal truncated at ±2.5: 1 − 2·2.5·φ(2.5)/(2Φ(2.5) − 1) = 0.91126
+        // (the mean square's SD over 20 000 draws is about 0.009; untruncated, 1, is 10 away)
+        let a = 2.5_f64;
+        let phi = (-0.5 * a * a).exp() / (2.0 * std::f64::consts::PI).sqrt();
+        let mass = 0.987_580_669_348_448; // 2Φ(2.5) − 1 = erf(2.5/√2), from tables
+        let want = 1.0 - 2.0 * a * phi / mass;
         let tv = t.iter().map(|x| x * x).sum::<f64>() / t.len() as f64;
-        assert!((tv - 0.9472).abs() < 0.04, "truncated variance {tv}");
+        assert!((tv - want).abs() < 0.03, "truncated variance {tv} vs {want}");
     }
 }

@@ -230,13 +230,17 @@ fn anthropometric_limbs_have_the_drawn_girths() {
     assert!(g > 250.0 && g < 500.0, "{g}");
 }
 
-/// 4000 limbs: the group shares, the girths' means and SDs per group (a normal truncated at
-/// ±2.5 SD has SD 0.9733 σ) and their correlation, within 4 standard errors.
+/// 40 000 limbs: the group shares, the girths' means and SDs per group and their correlation,
+/// within 4 standard errors. A normal truncated at ±2.5 SD has SD 0.95460 σ
+/// (`√(1 − 2·2.5·φ(2.5)/(2Φ(2.5) − 1))`); the band (2.5 % for the smaller group) is narrower
+/// than the truncation's 4.5 %, so drawing without it would fail.
 #[test]
 fn the_drawn_girths_follow_the_ansur_tables() {
-    let pop = shank_population(4000);
+    const N: usize = 40_000;
+    const TRUNCATED_SD: f64 = 0.954_597_5;
+    let pop = shank_population(N);
     let mut by: BTreeMap<String, Vec<(f64, f64)>> = BTreeMap::new();
-    for i in 0..4000 {
+    for i in 0..N {
         let d = pop.draw(i);
         assert_eq!(d, pop.draw(i), "a draw is a function of its index");
         let DrawKind::Girths { girth_m, .. } = &d.kind else {
@@ -246,9 +250,9 @@ fn the_drawn_girths_follow_the_ansur_tables() {
             .or_default()
             .push((girth_m[0] * 1e3, girth_m[1] * 1e3));
     }
-    let female = by["female"].len() as f64 / 4000.0;
+    let female = by["female"].len() as f64 / N as f64;
     assert!(
-        (female - 0.327).abs() < 4.0 * (0.327f64 * 0.673 / 4000.0).sqrt(),
+        (female - 0.327).abs() < 4.0 * (0.327f64 * 0.673 / N as f64).sqrt(),
         "female share {female}"
     );
     for (g, (ankle, calf)) in [
@@ -270,7 +274,7 @@ fn the_drawn_girths_follow_the_ansur_tables() {
                 (m - mu).abs() < 4.0 * sigma / n.sqrt(),
                 "{g} mean {m} vs {mu}"
             );
-            let want = 0.9733 * sigma;
+            let want = TRUNCATED_SD * sigma;
             assert!(
                 (s - want).abs() < 4.0 * want / (2.0 * n).sqrt(),
                 "{g} sd {s} vs {want}"
