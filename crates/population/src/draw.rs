@@ -79,6 +79,9 @@ mod tests {
         let mass = 0.987_580_669_348_448; // 2Φ(2.5) − 1 = erf(2.5/√2), from tables
         let want = 1.0 - 2.0 * a * phi / mass;
         let tv = t.iter().map(|x| x * x).sum::<f64>() / t.len() as f64;
-        assert!((tv - want).abs() < 0.03, "truncated variance {tv} vs {want}");
+        assert!(
+            (tv - want).abs() < 0.03,
+            "truncated variance {tv} vs {want}"
+        );
     }
 }

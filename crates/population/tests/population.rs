@@ -309,6 +309,25 @@ fn bad_populations_name_the_field() {
         "ellipticity: (mean: 1.0, sd: -0.05)"
     )
     .contains("ellipticity.sd"));
+    // draws that would reach a section of ellipticity < 0.3 (1 − 2.5 × 0.4), or a girth under
+    // 50 mm: at 10 SD the ankle 216 ± 54 mm reaches 216 − 540 < 0; at 4 SD the calf
+    // 373 ± 29 mm (correlated 0.7 with the ankle: Σ|L| = 0.7 + √0.51) reaches 209 mm, allowed
+    assert!(bad(
+        "ellipticity: (mean: 1.0, sd: 0.05)",
+        "ellipticity: (mean: 1.0, sd: 0.4)"
+    )
+    .contains("must stay ≥ 0.3"));
+    let deep = text.replacen("truncate_sd: 2.5", "truncate_sd: 10.0", 1);
+    let raw = parse(&deep.replacen("sd_mm: 15.0", "sd_mm: 54.0", 1), "p.ron").expect("parses");
+    let e = validate(&raw, "p.ron", &BTreeMap::new()).expect_err("girth below 50 mm");
+    assert!(
+        e.to_string().contains("model.groups[0].girths[0].sd_mm")
+            && e.to_string().contains("50 mm"),
+        "{e}"
+    );
+    let four = text.replacen("truncate_sd: 2.5", "truncate_sd: 4.0", 1);
+    let raw = parse(&four, "p.ron").expect("parses");
+    validate(&raw, "p.ron", &BTreeMap::new()).expect("every girth ≥ 156 mm at 4 SD");
     let e =
         parse("Population(seed: 1, limbs: 3, model: Nope)", "p.ron").expect_err("does not parse");
     assert!(e.to_string().starts_with("p.ron:1:"), "{e}");

@@ -9,6 +9,13 @@ use std::collections::BTreeMap;
 
 /// The most limbs a population may hold.
 pub const MAX_LIMBS: usize = 100_000;
+
+/// The least girth a drawn limb may have anywhere (mm): a mean's lower bound, and what every
+/// draw within the truncation must keep.
+pub const MIN_GIRTH_MM: f64 = 50.0;
+
+/// The least ellipticity (aspect of a section) a drawn limb may have.
+pub const MIN_ELLIPTICITY: f64 = 0.3;
 const M_PER_MM: f64 = 1e-3;
 
 struct Ck<'a> {
@@ -71,13 +78,24 @@ pub fn validate(
             let truncate_sd = truncation(&ck, *truncate_sd)?;
             let (e_mean, e_sd) = match ellipticity {
                 Some(e) => (
-                    ck.range("model.ellipticity.mean", e.mean, 0.3, 3.0, "")?,
+                    ck.range("model.ellipticity.mean", e.mean, MIN_ELLIPTICITY, 3.0, "")?,
                     ck.range("model.ellipticity.sd", e.sd, 0.0, 0.5, "")?,
                 ),
                 None => (1.0, 0.0),
             };
+            // the most elliptic section drawn, μ − t σ, within the range a mean may take
+            if e_mean - truncate_sd * e_sd < MIN_ELLIPTICITY {
+                return Err(ck.err(
+                    "model.ellipticity.sd",
+                    e_sd,
+                    format!(
+                        "mean − truncate_sd × sd = {:.3} must stay ≥ {MIN_ELLIPTICITY}",
+                        e_mean - truncate_sd * e_sd
+                    ),
+                ));
+            }
             Model::Anthropometric(Anthropometric {
-                groups: validate_groups(&ck, groups)?,
+                groups: validate_groups(&ck, groups, truncate_sd)?,
                 ellipticity: (e_mean, e_sd),
                 truncate_sd,
             })
@@ -203,8 +221,14 @@ fn truncation(ck: &Ck<'_>, t: Option<f64>) -> Result<f64, PopulationError> {
     ck.range("model.truncate_sd", t.unwrap_or(2.5), 0.5, 10.0, " SD")
 }
 
-/// The groups: shares normalised, stations the same in every group, correlations factorised.
-fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, PopulationError> {
+/// The groups: shares normalised, stations the same in every group, correlations factorised,
+/// and every girth a draw can reach, `μ_k − t σ_k Σ_j |L_kj|` with scores within `±t`, at least
+/// [`MIN_GIRTH_MM`].
+fn validate_groups(
+    ck: &Ck<'_>,
+    groups: &[GroupFile],
+    truncate_sd: f64,
+) -> Result<Vec<Group>, PopulationError> {
     if groups.is_empty() {
         return Err(ck.err("model.groups", "[]", "give at least one group"));
     }
@@ -229,7 +253,13 @@ fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, Popu
                     "stations in increasing axial_mm",
                 ));
             }
-            let m = ck.range(&format!("{gf}.mean_mm"), s.mean_mm, 50.0, 2000.0, " mm")?;
+            let m = ck.range(
+                &format!("{gf}.mean_mm"),
+                s.mean_mm,
+                MIN_GIRTH_MM,
+                2000.0,
+                " mm",
+            )?;
             let d = ck.range(
                 &format!("{gf}.sd_mm"),
                 s.sd_mm,
@@ -259,6 +289,20 @@ fn validate_groups(ck: &Ck<'_>, groups: &[GroupFile]) -> Result<Vec<Group>, Popu
             Some(c) => c.clone(),
         };
         let chol = cholesky(ck, &format!("{f}.correlation"), &corr, n)?;
+        for (k, row) in chol.iter().enumerate() {
+            let reach = truncate_sd * sd[k] * row.iter().map(|v| v.abs()).sum::<f64>();
+            let least_mm = (mean[k] - reach) / M_PER_MM;
+            if least_mm < MIN_GIRTH_MM {
+                return Err(ck.err(
+                    &format!("{f}.girths[{k}].sd_mm"),
+                    sd[k] / M_PER_MM,
+                    format!(
+                        "draws within ±{truncate_sd} SD reach a girth of {least_mm:.1} mm; \
+                         it must stay ≥ {MIN_GIRTH_MM} mm"
+                    ),
+                ));
+            }
+        }
         out.push(Group {
             name: g.name.clone(),
             share: g.share / total,
