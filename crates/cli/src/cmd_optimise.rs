@@ -452,7 +452,7 @@ fn robust_line(
     };
     let mut summaries = Vec::with_capacity(2);
     for (tag, design) in [
-        ("before", space.search_design(&space.base_point())),
+        ("before", space.search_base()),
         ("after", space.search_design(&result.best_point)),
     ] {
         let go = || cuff_population::run(pop, &design, &file, opts, &|_, _| {});

@@ -312,14 +312,14 @@ impl DesignSpace {
     }
 
     /// The design at unit point `u` as the search evaluates it: at the search fidelity and
-    /// without spring curves or a gait sequence (they are not part of any objective or
+    /// without spring curves, sensors or a gait sequence (they are not part of any objective or
     /// constraint; `best.ron` keeps them).
     pub fn search_design(&self, u: &[f64]) -> SceneFile {
         self.for_search(self.design(u))
     }
 
     /// The base scene as the search evaluates it.
-    pub(crate) fn search_base(&self) -> SceneFile {
+    pub fn search_base(&self) -> SceneFile {
         self.for_search(self.base.clone())
     }
 
@@ -329,6 +329,7 @@ impl DesignSpace {
             raw.ramp_steps = self.search_ramp_steps;
         }
         raw.spring_curves = None;
+        raw.sensors.clear();
         raw.gait = None;
         raw
     }

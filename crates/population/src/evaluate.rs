@@ -13,11 +13,10 @@ use crate::model::Population;
 use cuff_foundation::SolveStatus;
 use cuff_geometry::limb::analytic::Station;
 use cuff_geometry::limb::LimbSurface;
-use cuff_optimise::objective::{kpa, metrics_of, mm};
-use cuff_optimise::{EvalStatus, Failure, Metrics};
+use cuff_optimise::objective::{kpa, mm};
+use cuff_optimise::{evaluate, EvalStatus, Failure, Metrics};
 use cuff_strap::scene::scan::{load_scan, LoadedScan};
-use cuff_strap::scene::{validate_with, Resolution, SceneFile};
-use cuff_strap::solve::solve;
+use cuff_strap::scene::{Resolution, SceneFile};
 
 /// What securing the limb into the design and loading it gave.
 #[derive(
@@ -215,10 +214,10 @@ pub fn evaluate_limb(
         }
     };
     result.girth_mm = girths(&scene, scan.as_ref());
-    result.generic = Evaluation::of(&metrics(&scene, file, scan.as_ref()));
+    result.generic = Evaluation::of(&evaluate(&scene, file, scan.as_ref()));
     result.custom = custom.map(|c| {
         let cs = for_population(prepared.apply(c), fidelity);
-        Evaluation::of(&metrics(&cs, file, scan.as_ref()))
+        Evaluation::of(&evaluate(&cs, file, scan.as_ref()))
     });
     result
 }
@@ -243,14 +242,6 @@ pub fn load(p: &PreparedLimb, scene: &SceneFile, file: &str) -> Result<Option<Lo
         Some((_, bytes)) => load_scan(scene, file, bytes)
             .map(Some)
             .map_err(|e| one_line(&e.to_string())),
-    }
-}
-
-/// Validate and solve; an invalid scene is a status.
-fn metrics(scene: &SceneFile, file: &str, scan: Option<&LoadedScan>) -> Metrics {
-    match validate_with(scene, file, scan) {
-        Ok(s) => metrics_of(&s, &solve(&s)),
-        Err(e) => Metrics::unsolved(EvalStatus::Invalid(e.to_string())),
     }
 }
 

@@ -63,7 +63,10 @@ impl Robust {
     pub fn per_limb(&self, design: &SceneFile) -> Vec<Metrics> {
         self.limbs
             .par_iter()
-            .map(|(p, scan)| evaluate(&p.apply(design), &self.file, scan.as_ref()))
+            .map(|(p, scan)| {
+                let scene = for_population(p.apply(design), None);
+                evaluate(&scene, &self.file, scan.as_ref())
+            })
             .collect()
     }
 }
