@@ -261,19 +261,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         None => None,
     };
     if let Some(pop) = &population {
-        space.constraints.min_fitted_fraction = pop.min_fitted;
-        // a checkpoint resumes only the same robust search
-        space.fingerprint = format!(
-            "{}|population {} ({}) seed {} limbs {} scored on {} {} min_fitted {}",
-            space.fingerprint,
-            pop.name,
-            pop.describe(),
-            pop.seed,
-            pop.limbs,
-            pop.robust_limbs,
-            pop.statistic.word(),
-            pop.min_fitted
-        );
+        pop.make_robust(&mut space);
     }
     if args.max_evals == Some(0) {
         return Err(Failure::Input("--max-evals = 0: give at least 1".into()));

@@ -360,4 +360,20 @@ fn a_robust_search_writes_the_population_runs_of_its_base_and_best_designs() {
         let fitted = json(&plain.join("summary.json"))["fitted_fraction"].clone();
         assert_eq!(block[tag]["fitted_fraction"], fitted, "{tag}");
     }
+    // its checkpoint resumes only the same robust search: not a population whose calf SD was
+    // changed, and not the plain search of the same space
+    let text = std::fs::read_to_string(&pop).expect("population");
+    let changed = dir.path().join("changed.ron");
+    std::fs::write(&changed, text.replacen("sd_mm: 29.0", "sd_mm: 30.0", 1)).expect("write");
+    assert!(out.join("checkpoint.json").exists());
+    for extra in [&["--population", s(&changed)][..], &[][..]] {
+        let args = [
+            &["optimise", s(&space), "--no-pictures", "--out", s(&out)][..],
+            extra,
+        ];
+        let o = cuff(&args.concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{extra:?}: {err}");
+        assert!(err.contains("fingerprint"), "{extra:?}: {err}");
+    }
 }

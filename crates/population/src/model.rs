@@ -22,6 +22,8 @@ pub struct Population {
     pub min_fitted: f64,
     /// Limbs a robust optimisation evaluates each design on (the first ones).
     pub robust_limbs: usize,
+    /// Hash of its file and data files: a robust search's checkpoint resumes only on the same.
+    pub fingerprint: String,
 }
 
 impl Population {

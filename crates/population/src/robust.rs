@@ -13,10 +13,20 @@ use crate::error::PopulationError;
 use crate::evaluate::{for_population, load, Outcome};
 use crate::limb::PreparedLimb;
 use crate::model::{Population, Statistic};
-use cuff_optimise::{evaluate, EvalStatus, Evaluator, Failure, Metrics};
+use cuff_optimise::{evaluate, DesignSpace, EvalStatus, Evaluator, Failure, Metrics};
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::SceneFile;
 use rayon::prelude::*;
+
+impl Population {
+    /// Make `space` a robust search on this population: the share of limbs fitted must reach
+    /// `min_fitted`, and the space's fingerprint names the population, so that a checkpoint
+    /// resumes only the same robust search. Score it with [`Robust`].
+    pub fn make_robust(&self, space: &mut DesignSpace) {
+        space.constraints.min_fitted_fraction = self.min_fitted;
+        space.fingerprint = format!("{}|population {}", space.fingerprint, self.fingerprint);
+    }
+}
 
 /// A population's limbs ready to score designs.
 pub struct Robust {

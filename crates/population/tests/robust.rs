@@ -113,7 +113,7 @@ fn the_robust_design_serves_the_worst_five_percent_better_than_the_single_limb_o
     .expect("single-limb search");
     let pop = population(32);
     let mut robust_space = space();
-    robust_space.constraints.min_fitted_fraction = pop.min_fitted;
+    pop.make_robust(&mut robust_space);
     let eval = Robust::new(&pop, &robust_space.base, "h3-shank.ron").expect("limbs prepared");
     assert_eq!(eval.limbs(), 32);
     let robust = optimise(

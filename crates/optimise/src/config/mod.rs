@@ -59,7 +59,7 @@
 
 mod validate;
 
-pub use validate::{validate, validate_with_scan};
+pub use validate::{fnv1a_hex, validate, validate_with_scan};
 pub use validate::{
     MAX_CONFORMITY_OFFSET_MM, MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_EVALS,
     MAX_FOAM_THICKNESS_MM, MAX_PARTICLES, MAX_RAMP_STEPS, MAX_SHELL_RADIUS_MM, MAX_STRAP_TENSION_N,

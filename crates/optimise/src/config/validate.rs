@@ -681,8 +681,9 @@ fn validate_constraints(
     })
 }
 
-/// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms).
-fn fnv1a_hex(bytes: &[u8]) -> String {
+/// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms): what a checkpoint's
+/// fingerprint is made of.
+pub fn fnv1a_hex(bytes: &[u8]) -> String {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in bytes {
         h ^= u64::from(*b);

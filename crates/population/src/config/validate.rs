@@ -214,7 +214,19 @@ pub fn validate(
         },
         min_fitted,
         robust_limbs,
+        fingerprint: fingerprint(raw, data),
     })
+}
+
+/// The hash of everything a population's limbs and robust search depend on: its parsed file
+/// and the bytes of the data files it names, in the order [`super::data_files`] gives them.
+fn fingerprint(raw: &PopulationFile, data: &BTreeMap<String, Vec<u8>>) -> String {
+    let mut bytes = format!("{raw:?}").into_bytes();
+    for name in super::data_files(raw) {
+        bytes.extend_from_slice(name.as_bytes());
+        bytes.extend_from_slice(data.get(&name).map_or(&[][..], Vec::as_slice));
+    }
+    cuff_optimise::config::fnv1a_hex(&bytes)
 }
 
 fn truncation(ck: &Ck<'_>, t: Option<f64>) -> Result<f64, PopulationError> {

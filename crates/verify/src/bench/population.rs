@@ -141,7 +141,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
         });
     }
     let mut space = b.space.clone();
-    space.constraints.min_fitted_fraction = pop.min_fitted;
+    pop.make_robust(&mut space);
     let robust_limbs = if b.quick { 8 } else { 64 };
     let mut p = pop.clone();
     p.robust_limbs = robust_limbs.min(p.limbs);
