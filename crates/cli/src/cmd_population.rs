@@ -11,7 +11,7 @@ use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};
 use cuff_population::custom::custom_design;
-use cuff_population::{run, Draw, Meta, Population, RunOptions};
+use cuff_population::{run, Draw, Meta, Population, PreparedLimb, RunOptions};
 use cuff_strap::scene::{parse_scene, to_ron, Resolution, SceneFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
@@ -82,17 +82,9 @@ pub(crate) fn load_design(path: &Path) -> Result<SceneFile, Failure> {
     parse_scene(&text, &file).map_err(input)
 }
 
-fn resolution(f: FidelityArg) -> Resolution {
-    match f {
-        FidelityArg::Fast => Resolution::Fast,
-        FidelityArg::Balanced => Resolution::Balanced,
-        FidelityArg::Reference => Resolution::Reference,
-    }
-}
-
 /// What `summary.json` says was run.
 fn meta(pop: &Population, design: &SceneFile, args: &PopulationArgs) -> Meta {
-    let fidelity = args.fidelity.map_or(design.fidelity, resolution);
+    let fidelity = args.fidelity.map_or(design.fidelity, Resolution::from);
     pop.meta(
         design,
         &args.design.display().to_string(),
@@ -106,11 +98,11 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     let design = load_design(&args.design)?;
     let pop = load_population(&args.population)?;
     let file = args.design.display().to_string();
-    // limb 0 on the design: a design the population cannot carry is refused before any work
-    pop.prepare(&design, &file, &pop.draw(0)).map_err(input)?;
     if let Some(i) = args.limb {
         return write_limb(&pop, &design, &file, i, args);
     }
+    // limb 0 on the design: a design the population cannot carry is refused before any work
+    pop.prepare(&design, &file, &pop.draw(0)).map_err(input)?;
     let shard = match &args.shard {
         Some(s) => Shard::parse(s).map_err(input)?,
         None => Shard::ALL,
@@ -125,7 +117,7 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     let progress = |done: usize, _: usize| bar.set_position(done as u64);
     let opts = RunOptions {
         shard,
-        fidelity: args.fidelity.map(resolution),
+        fidelity: args.fidelity.map(Resolution::from),
         custom_limbs: args.custom,
     };
     let rows = match &pool {
@@ -165,12 +157,16 @@ fn write_limb(
         )));
     }
     let draw = pop.draw(i);
+    let prepared = pop.prepare(design, file, &draw).map_err(input)?;
     ensure_dir(&args.out).map_err(Failure::Output)?;
-    let mut written = vec![write_limb_scene(pop, design, file, &draw, "", args)?];
+    if let Some((name, bytes)) = &prepared.mesh {
+        write_atomic(&args.out.join(name), bytes).map_err(Failure::Output)?;
+    }
+    let mut written = vec![write_limb_scene(pop, &prepared, design, &draw, "", args)?];
     if args.custom > 0 {
         let custom = custom_design(design);
         written.push(write_limb_scene(
-            pop, &custom, file, &draw, "-custom", args,
+            pop, &prepared, &custom, &draw, "-custom", args,
         )?);
     }
     for path in written {
@@ -184,32 +180,37 @@ fn write_limb(
     Ok(0)
 }
 
-/// One design's scene on one drawn limb, `limb-IIIII{suffix}.ron` (and the limb's mesh).
+/// One design's scene on one drawn limb (prepared), `limb-IIIII{suffix}.ron`, at the run's
+/// fidelity when `--fidelity` is given.
 fn write_limb_scene(
     pop: &Population,
+    prepared: &PreparedLimb,
     design: &SceneFile,
-    file: &str,
     draw: &Draw,
     suffix: &str,
     args: &PopulationArgs,
 ) -> Result<PathBuf, Failure> {
     let i = draw.index;
-    let ls = pop.limb_scene(design, file, draw).map_err(input)?;
-    let mut scene = ls.scene;
+    let mut scene = prepared.apply(design);
+    let mut flags = String::new();
+    if let Some(f) = args.fidelity {
+        scene.fidelity = Resolution::from(f);
+        flags.push_str(&format!(" --fidelity {f:?}"));
+    }
     let own = if suffix.is_empty() {
         ""
     } else {
+        flags.push_str(" --custom 1");
         " (its own custom cuff)"
     };
     scene.name = Some(format!(
         "{}{own} on limb {i} of {}",
-        design.name.as_deref().unwrap_or(file),
+        design
+            .name
+            .as_deref()
+            .unwrap_or(&args.design.display().to_string()),
         pop.name
     ));
-    if let Some((name, bytes)) = &ls.mesh {
-        write_atomic(&args.out.join(name), bytes).map_err(Failure::Output)?;
-    }
-    let flags = if suffix.is_empty() { "" } else { " --custom 1" };
     let mut text = format!(
         "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}{flags}`{own}\n",
         pop.name,

@@ -30,6 +30,16 @@ pub enum FidelityArg {
     Reference,
 }
 
+impl From<FidelityArg> for cuff_strap::scene::Resolution {
+    fn from(f: FidelityArg) -> Self {
+        match f {
+            FidelityArg::Fast => Self::Fast,
+            FidelityArg::Balanced => Self::Balanced,
+            FidelityArg::Reference => Self::Reference,
+        }
+    }
+}
+
 impl From<FidelityArg> for Fidelity {
     fn from(f: FidelityArg) -> Self {
         match f {

@@ -107,6 +107,19 @@ fn one_limb_equals_a_plain_run(design: &str, shipped_population: &str) {
     let args = ["population", s(&d), s(&p), "--out", s(&o), "--custom", "1"];
     ok(&cuff(&[&args[..], &["--no-pictures"]].concat()));
     ok(&cuff(&[&args[..], &["--limb", "0"]].concat()));
+    // at another fidelity, the scene written is at that fidelity, and says so
+    let fast = dir.path().join("fast");
+    let (d, p, f) = (designs(design), pop.clone(), fast.clone());
+    let flags = ["--limb", "0", "--fidelity", "Fast"];
+    ok(&cuff(
+        &[&["population", s(&d), s(&p), "--out", s(&f)][..], &flags].concat(),
+    ));
+    let text = std::fs::read_to_string(fast.join("limb-00000.ron")).expect("scene");
+    assert!(
+        text.contains("fidelity: Fast") && text.contains("--limb 0 --fidelity Fast`"),
+        "{design}: {}",
+        &text[..400.min(text.len())]
+    );
     let row = first_row(&out);
     for (scene, prefix) in [("limb-00000", ""), ("limb-00000-custom", "custom_")] {
         let run = dir.path().join(scene);

@@ -40,7 +40,7 @@ pub mod table;
 
 pub use error::PopulationError;
 pub use evaluate::{evaluate_limb, Evaluation, Figures, LimbResult, Outcome};
-pub use limb::{Draw, DrawKind, LimbScene, PreparedLimb};
+pub use limb::{Draw, DrawKind, PreparedLimb};
 pub use model::{percentile, Population, Statistic};
 pub use robust::{aggregate, Robust};
 pub use run::{run, RunOptions};

@@ -55,16 +55,6 @@ pub enum DrawKind {
     },
 }
 
-/// The design's scene on one limb, and the mesh its limb names (a shape model's, as binary STL
-/// in mm) when it is a scan.
-#[derive(Debug, Clone)]
-pub struct LimbScene {
-    /// The scene, as the design's but on this limb.
-    pub scene: SceneFile,
-    /// The mesh file `scene.limb` names, with its bytes.
-    pub mesh: Option<(String, Vec<u8>)>,
-}
-
 /// A limb ready to carry any variant of a design (the design's limb block mapped once): its
 /// limb block, the scale of the design's positions, and its mesh.
 #[derive(Debug, Clone)]
@@ -136,20 +126,6 @@ impl Population {
             Model::Anthropometric(a) => draw_girths(a, index, &mut rng),
             Model::ShapeModel(s) => draw_shape(s, index, &mut rng),
         }
-    }
-
-    /// The design's scene on limb `draw` (`design_name` names the design in errors).
-    pub fn limb_scene(
-        &self,
-        design: &SceneFile,
-        design_name: &str,
-        draw: &Draw,
-    ) -> Result<LimbScene, PopulationError> {
-        let p = self.prepare(design, design_name, draw)?;
-        Ok(LimbScene {
-            scene: p.apply(design),
-            mesh: p.mesh,
-        })
     }
 
     /// Limb `draw` prepared for variants of `design` (whose limb block they all share).
