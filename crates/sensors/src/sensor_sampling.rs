@@ -64,8 +64,8 @@ use crate::map_metrics::{PressureFrame, PressureSequence, SensorGrid};
 /// masked: it lies off the cuff (the fraction guards against slivers from rounding).
 pub const MIN_COVERED_FRACTION: f64 = 1e-9;
 
-/// Relative tolerance of the check that a cell grid is regular (its last cell where the first
-/// cell and the cell size put it).
+/// Relative tolerance (of the grid's span) of the checks that every cell lies on its row's axial
+/// centre, and, for a regular grid, where the first cell and the cell size put it.
 const GRID_REGULARITY_REL_TOL: f64 = 1e-9;
 
 const KPA_PER_PA: f64 = 1e-3;
@@ -430,8 +430,11 @@ impl SensorFootprint {
     /// The overlaps of `placement` with `grid`; [`SensorsError::OffSurface`] when no sensel
     /// touches the foam.
     pub fn new(placement: &SensorPlacement, grid: &CellGrid) -> Result<Self, SensorsError> {
+        Self::on_lattice(placement, Lattice::of(grid)?)
+    }
+
+    fn on_lattice(placement: &SensorPlacement, lat: Lattice) -> Result<Self, SensorsError> {
         placement.validate()?;
-        let lat = Lattice::of(grid)?;
         let area_s = placement.row_spacing_m * placement.col_spacing_m;
         let n_sensels = placement.rows * placement.cols;
         let mut weights = Vec::with_capacity(n_sensels);
@@ -555,19 +558,23 @@ pub fn sample_sequence(
     if maps.is_empty() {
         return Err(SensorsError::NoMaps);
     }
-    let mut footprint: Option<SensorFootprint> = None;
+    let mut footprint: Option<(&CellGrid, SensorFootprint)> = None;
     let mut frames = Vec::with_capacity(maps.len());
     for m in maps {
-        let lattice = Lattice::of(m.grid)?;
+        // the same grid (the usual case: one cuff's maps) keeps its overlaps unchecked
         let fp = match footprint.take() {
-            Some(fp) if fp.lattice == lattice => fp,
-            _ => SensorFootprint::new(placement, m.grid)?,
+            Some((g, fp)) if std::ptr::eq(g, m.grid) => fp,
+            Some((_, fp)) => match Lattice::of(m.grid)? {
+                lattice if lattice == fp.lattice => fp,
+                lattice => SensorFootprint::on_lattice(placement, lattice)?,
+            },
+            None => SensorFootprint::on_lattice(placement, Lattice::of(m.grid)?)?,
         };
         frames.push(PressureFrame {
             time_s: None,
             values_kpa: fp.sample_kpa(m.pressures_pa)?,
         });
-        footprint = Some(fp);
+        footprint = Some((m.grid, fp));
     }
     PressureSequence::new(placement.sensor_grid(), frames)
 }
