@@ -217,12 +217,14 @@ impl ConformingSurface {
         let d_z = self.width_m / n_axial as Real;
         let (theta0, _) = self.edge_angles();
         let mut cells = Vec::with_capacity(n_arc * n_axial);
+        let mut arc_edges_m = Vec::with_capacity((n_arc + 1) * n_axial);
         let mut row_lengths = 0.0;
         for j in 0..n_axial {
             let axial = -0.5 * self.width_m + (j as Real + 0.5) * d_z;
             let z = self.z_centre_m + axial;
-            let (arcs, length) = shaped.row_arcs(n_arc, d_theta, z);
+            let (arcs, edges, length) = shaped.row_arcs(n_arc, d_theta, z);
             row_lengths += length;
+            arc_edges_m.extend(edges);
             for (i, arc_m) in arcs.into_iter().enumerate() {
                 let theta = theta0 + (i as Real + 0.5) * d_theta;
                 let (centre, out) = shaped.frame_at(theta, z)?;
@@ -242,6 +244,7 @@ impl ConformingSurface {
             n_axial,
             d_arc_m: row_lengths / (n_axial as Real * n_arc as Real),
             d_axial_m: d_z,
+            arc_edges_m,
         })
     }
 
@@ -404,16 +407,18 @@ impl Shaped<'_> {
                 .sum::<Real>()
     }
 
-    /// Signed arc lengths of the cell centres `θ_i` from the centre line, at height `z`, and the
-    /// row's whole arc length.
-    fn row_arcs(&self, n_arc: usize, d_theta: Real, z: Real) -> (Vec<Real>, Real) {
+    /// Signed arc lengths from the centre line, at height `z`, of the cell centres `θ_i` and of
+    /// the `n_arc + 1` cell edges, and the row's whole arc length.
+    fn row_arcs(&self, n_arc: usize, d_theta: Real, z: Real) -> (Vec<Real>, Vec<Real>, Real) {
         let (theta0, _) = self.surface.edge_angles();
         let half = 0.5 * d_theta;
         let mut at_centre = Vec::with_capacity(n_arc);
+        let mut at_edge = Vec::with_capacity(n_arc + 1);
         let mut run = 0.0;
         let mut centre_line = 0.0;
         for i in 0..n_arc {
             let edge = theta0 + i as Real * d_theta;
+            at_edge.push(run);
             if 2 * i == n_arc {
                 centre_line = run; // an even count: the centre line is this cell's lower edge
             }
@@ -424,10 +429,11 @@ impl Shaped<'_> {
             at_centre.push(run);
             run += self.arc_piece(edge + half, half, z);
         }
-        for a in &mut at_centre {
+        at_edge.push(run);
+        for a in at_centre.iter_mut().chain(&mut at_edge) {
             *a -= centre_line;
         }
-        (at_centre, run)
+        (at_centre, at_edge, run)
     }
 }
 

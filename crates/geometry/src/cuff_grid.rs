@@ -68,6 +68,10 @@ pub struct CellGrid {
     pub d_arc_m: Real,
     /// Cell size along the axis (m).
     pub d_axial_m: Real,
+    /// Where cells are unequal along the arc (a conforming shell's, equal in angle): row `j`'s
+    /// cell `i` spans arc `[e[j(n_arc + 1) + i], e[j(n_arc + 1) + i + 1]]` (m, from the centre
+    /// line). Empty when every cell is `d_arc_m` wide about its `arc_m`.
+    pub arc_edges_m: Vec<Real>,
 }
 
 impl CuffSurface {
@@ -141,6 +145,7 @@ impl CuffSurface {
             n_axial,
             d_arc_m: self.foam_radius_m * d_phi,
             d_axial_m: d_z,
+            arc_edges_m: Vec::new(),
         })
     }
 }

@@ -67,6 +67,15 @@ fn on_a_circular_limb_without_standoff_or_relief_it_is_the_circular_grid() {
         }
         assert!((a.d_arc_m - b.d_arc_m).abs() <= PARITY_TOL);
         assert_eq!(a.d_axial_m, b.d_axial_m);
+        // its cell edges along the arc are the arc grid's, d_arc apart about the centres
+        assert!(a.arc_edges_m.is_empty());
+        assert_eq!(b.arc_edges_m.len(), (n_arc + 1) * n_axial);
+        for (j, edges) in b.arc_edges_m.chunks(n_arc + 1).enumerate() {
+            for (i, e) in edges.iter().enumerate() {
+                let want = a.cells[j * n_arc].arc_m + (i as f64 - 0.5) * a.d_arc_m;
+                assert!((e - want).abs() <= PARITY_TOL, "edge {i}: {e} vs {want}");
+            }
+        }
         assert!((free.mean_radius_m() - r).abs() <= PARITY_TOL);
         let eq = free.equivalent_arc();
         assert!((eq.foam_radius_m - r).abs() <= PARITY_TOL && eq.centre_m == Vec2::zeros());

@@ -15,8 +15,8 @@
 //! with pressure `p_ij`; outside the grid there is no foam and no pressure. A conforming shell's
 //! grid (`cuff_geometry::conforming`) has its cells equal in angle, so along the arc they are
 //! not equal in length and differ from row to row: there row `j`'s cell `i` spans
-//! `[e_j,i, e_j,i+1]`, the inner edges halfway between neighbouring centres and the end edges
-//! mirrored, `e_j,0 = 2 s_j,0 − e_j,1`, so that the cells still tile each row without gaps.
+//! `[e_j,i, e_j,i+1]`, the arc lengths of its edge angles, which the grid carries
+//! (`CellGrid::arc_edges_m`), so that the cells still tile each row without gaps.
 //!
 //! The sensor is centred at `(s_c, z_c)` and turned by `θ` from the arc direction towards the
 //! axis. In its own frame, columns run along `X` and rows along `Y`; sensel `(r, c)` of an
@@ -188,9 +188,8 @@ enum ArcEdges {
     /// Every row alike, cells `Δs` wide from `s₀` (a circular-arc shell's grid).
     Regular { s0: f64, ds: f64 },
     /// Row `j`'s cell `i` spans `[e[j(n+1) + i], e[j(n+1) + i + 1]]`, `n` cells a row: a
-    /// conforming shell's rows, equal in angle but not in arc length. An inner edge lies halfway
-    /// between its two cells' centres, an end edge as far beyond its cell's centre as the inner
-    /// edge is before it.
+    /// conforming shell's rows, equal in angle but not in arc length (the grid's
+    /// `arc_edges_m`).
     Rows(Vec<f64>),
 }
 
@@ -240,14 +239,20 @@ impl Lattice {
                 });
             }
         }
-        let regular = grid.cells.chunks(grid.n_arc).all(|row| {
-            let at = |i: usize| s0 + (i as f64 + 0.5) * ds;
-            row.iter().enumerate().all(|(i, c)| near(c.arc_m, at(i)))
-        });
-        let arc = if regular {
+        let arc = if grid.arc_edges_m.is_empty() {
+            let regular = grid.cells.chunks(grid.n_arc).all(|row| {
+                let at = |i: usize| s0 + (i as f64 + 0.5) * ds;
+                row.iter().enumerate().all(|(i, c)| near(c.arc_m, at(i)))
+            });
+            if !regular {
+                return Err(SensorsError::IrregularGrid {
+                    what: "cells unequal along the arc, and no arc edges given",
+                });
+            }
             ArcEdges::Regular { s0, ds }
         } else {
-            ArcEdges::Rows(row_edges(grid)?)
+            check_edges(grid)?;
+            ArcEdges::Rows(grid.arc_edges_m.clone())
         };
         Ok(Self {
             z0,
@@ -311,30 +316,32 @@ impl Lattice {
     }
 }
 
-/// The cell edges along the arc of every row (see [`ArcEdges::Rows`]); the centres must be
-/// finite and increase along each row.
-fn row_edges(grid: &CellGrid) -> Result<Vec<f64>, SensorsError> {
-    let n = grid.n_arc;
-    let mut edges = Vec::with_capacity(grid.n_axial * (n + 1));
-    for row in grid.cells.chunks(n) {
-        let centres: Vec<f64> = row.iter().map(|c| c.arc_m).collect();
-        if !centres.iter().all(|c| c.is_finite()) || centres.windows(2).any(|w| w[1] <= w[0]) {
+/// A grid's `arc_edges_m`: `n_arc + 1` a row, finite, increasing, each cell's centre within
+/// its edges.
+fn check_edges(grid: &CellGrid) -> Result<(), SensorsError> {
+    let n = grid.n_arc + 1;
+    if grid.arc_edges_m.len() != n * grid.n_axial {
+        return Err(SensorsError::IrregularGrid {
+            what: "arc edges not n_arc + 1 a row",
+        });
+    }
+    let rows = grid
+        .arc_edges_m
+        .chunks(n)
+        .zip(grid.cells.chunks(grid.n_arc));
+    for (edges, cells) in rows {
+        let ok = edges.iter().all(|e| e.is_finite())
+            && edges
+                .windows(2)
+                .zip(cells)
+                .all(|(e, c)| e[0] < e[1] && (e[0]..=e[1]).contains(&c.arc_m));
+        if !ok {
             return Err(SensorsError::IrregularGrid {
-                what: "cell centres not increasing along a row",
+                what: "arc edges not increasing about their cells' centres",
             });
         }
-        let inner: Vec<f64> = centres.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
-        // the end cells as wide either side of their centres as inside; one cell a row is the
-        // grid's mean cell width
-        let (below, above) = match (inner.first(), inner.last()) {
-            (Some(&e1), Some(&en)) => (e1 - centres[0], centres[n - 1] - en),
-            _ => (0.5 * grid.d_arc_m, 0.5 * grid.d_arc_m),
-        };
-        edges.push(centres[0] - below);
-        edges.extend_from_slice(&inner);
-        edges.push(centres[n - 1] + above);
     }
-    Ok(edges)
+    Ok(())
 }
 
 /// A convex polygon of at most [`Poly::CAP`] vertices (a quadrilateral clipped by four

@@ -271,39 +271,28 @@ fn conforming_grid() -> CellGrid {
 }
 
 /// The cell-map pressure (Pa) at a surface point of a grid with unequal cells along the arc:
-/// the cell of the point's row whose centre is nearest (what edges halfway between centres
-/// mean), 0 beyond an end cell's mirrored half width.
-fn nearest_cell_pressure(g: &CellGrid, pressures: &[f64], s: f64, z: f64) -> f64 {
+/// the cell of the point's row between whose edges (the grid's `arc_edges_m`) it lies, 0 off
+/// the grid.
+fn edge_cell_pressure(g: &CellGrid, pressures: &[f64], s: f64, z: f64) -> f64 {
     let z0 = g.cells[0].axial_m - 0.5 * g.d_axial_m;
     let j = ((z - z0) / g.d_axial_m).floor();
     if j < 0.0 || j >= g.n_axial as f64 {
         return 0.0;
     }
-    let row = &g.cells[j as usize * g.n_arc..(j as usize + 1) * g.n_arc];
-    let n = row.len();
-    let (lo, hi) = (
-        row[0].arc_m - 0.5 * (row[1].arc_m - row[0].arc_m),
-        row[n - 1].arc_m + 0.5 * (row[n - 1].arc_m - row[n - 2].arc_m),
-    );
-    if s < lo || s >= hi {
-        return 0.0;
-    }
-    let i = (0..n)
-        .min_by(|&a, &b| {
-            (row[a].arc_m - s)
-                .abs()
-                .total_cmp(&(row[b].arc_m - s).abs())
-        })
-        .expect("a row has cells");
-    pressures[j as usize * g.n_arc + i]
+    let j = j as usize;
+    let edges = &g.arc_edges_m[j * (g.n_arc + 1)..(j + 1) * (g.n_arc + 1)];
+    edges
+        .windows(2)
+        .position(|e| e[0] <= s && s < e[1])
+        .map_or(0.0, |i| pressures[j * g.n_arc + i])
 }
 
 #[test]
 fn a_conforming_grid_with_unequal_cells_is_sampled_exactly() {
     let g = conforming_grid();
-    let widths: Vec<f64> = g.cells[..g.n_arc]
+    let widths: Vec<f64> = g.arc_edges_m[..=g.n_arc]
         .windows(2)
-        .map(|w| w[1].arc_m - w[0].arc_m)
+        .map(|e| e[1] - e[0])
         .collect();
     let (wmin, wmax) = widths
         .iter()
@@ -324,7 +313,7 @@ fn a_conforming_grid_with_unequal_cells_is_sampled_exactly() {
         );
     }
     // a bump, under an array hanging over the arc's end: each sensel equals the brute-force
-    // nearest-centre sub-sampling of its footprint (48 × 48 points) to 2 % of the peak, and the
+    // sub-sampling of its footprint on the grid's own cell edges (48 × 48 points) to 2 % of the peak, and the
     // total to 1e-3 (the sub-sampling's own error)
     let bump = |s: f64, z: f64| {
         30e3 * (-((s - 0.03) / 0.02).powi(2) - ((z + 0.004) / 0.015).powi(2)).exp() + 2e3
@@ -347,7 +336,7 @@ fn a_conforming_grid_with_unequal_cells_is_sampled_exactly() {
                         a[0] + fu * ex[0] + fv * ey[0],
                         a[1] + fu * ex[1] + fv * ey[1],
                     );
-                    sum += nearest_cell_pressure(&g, &pressures, s, z);
+                    sum += edge_cell_pressure(&g, &pressures, s, z);
                 }
             }
             let sub = sum / (n * n) as f64 * 1e-3;
