@@ -10,8 +10,8 @@
 //! or straps, so it sits under `strap`, whose pipeline calls it; `sensors` knows cell grids and
 //! sensel maps, and a scene's sensor placement is one of its types, so it sits under `strap`.) A crate may depend only on crates of a lower rank,
 //! and only the crates that own a file format may depend on a format library: `ron` for the scene
-//! (strap), the design space and checkpoints (optimise), the population file (population), the
-//! indentation case (verify);
+//! (strap, whose `parse_ron` the design space and the population file also go through), the
+//! design space and checkpoints (optimise), the indentation case (verify);
 //! `serde_json` for checkpoints (optimise) and the embedded references (verify); `anyhow` and the
 //! plotting and terminal crates only in the CLI. `cargo tree -e normal -p cuff-cli` shows the same
 //! graph.
@@ -36,13 +36,7 @@ const RANKS: [(&str, usize); 10] = [
 const RESTRICTED: [(&str, &[&str]); 6] = [
     (
         "ron",
-        &[
-            "cuff-strap",
-            "cuff-optimise",
-            "cuff-population",
-            "cuff-verify",
-            "cuff-cli",
-        ],
+        &["cuff-strap", "cuff-optimise", "cuff-verify", "cuff-cli"],
     ),
     ("serde_json", &["cuff-optimise", "cuff-verify", "cuff-cli"]),
     ("anyhow", &["cuff-cli"]),

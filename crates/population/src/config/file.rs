@@ -1,6 +1,7 @@
 //! The population file as written (millimetres, standard deviations), before any check.
 //! [`super::validate()`] turns it into a [`crate::Population`].
 
+use crate::model::Statistic;
 use serde::{Deserialize, Serialize};
 
 /// A population as written: `Population(name, seed, limbs, model, statistic, min_fitted)`.
@@ -18,24 +19,13 @@ pub struct PopulationFile {
     pub model: ModelFile,
     /// The statistic a robust optimisation minimises over the fitted limbs (default `P95`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub statistic: Option<StatisticFile>,
+    pub statistic: Option<Statistic>,
     /// Least share of the limbs a robust design must fit and hold (default 0.9).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub min_fitted: Option<f64>,
     /// Limbs a robust optimisation evaluates each design on: the first this many (default all).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub robust_limbs: Option<usize>,
-}
-
-/// A statistic over the population's limbs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Deserialize, Serialize)]
-pub enum StatisticFile {
-    /// The 95th percentile (linear between ranks).
-    P95,
-    /// The largest.
-    Max,
-    /// The mean.
-    Mean,
 }
 
 /// How a limb is drawn.

@@ -20,9 +20,7 @@
 pub mod file;
 mod validate;
 
-pub use file::{
-    GirthFile, GroupFile, ModeFile, ModelFile, NormalFile, PopulationFile, StatisticFile,
-};
+pub use file::{GirthFile, GroupFile, ModeFile, ModelFile, NormalFile, PopulationFile};
 pub use validate::{validate, MAX_LIMBS};
 
 use crate::error::PopulationError;

@@ -1,7 +1,7 @@
 //! Population file → [`Population`]: every number inside a physical range, every error naming
 //! the field, its value and what would do.
 
-use super::file::{GroupFile, ModelFile, PopulationFile, StatisticFile};
+use super::file::{GroupFile, ModelFile, PopulationFile};
 use crate::error::PopulationError;
 use crate::model::{Anthropometric, Group, Model, Population, ShapeLimbs, Statistic};
 use crate::shape_model::{ModeData, ShapeModel};
@@ -207,11 +207,7 @@ pub fn validate(
         seed: raw.seed,
         limbs: raw.limbs,
         model,
-        statistic: match raw.statistic.unwrap_or(StatisticFile::P95) {
-            StatisticFile::P95 => Statistic::P95,
-            StatisticFile::Max => Statistic::Max,
-            StatisticFile::Mean => Statistic::Mean,
-        },
+        statistic: raw.statistic.unwrap_or(Statistic::P95),
         min_fitted,
         robust_limbs,
         fingerprint: fingerprint(raw, data),
