@@ -22,8 +22,7 @@ pub struct MergeArgs {
 
 pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
     if args.files.iter().all(|f| f.is_dir()) {
-        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures)
-            .map_err(Failure::Input)?;
+        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures)?;
         print!("{}", r.text());
         println!(
             "{} limbs from {} folders; wrote {}",

@@ -452,7 +452,6 @@ fn robust_line(
         meta.design = format!("{} ({tag})", meta.design);
         let report = crate::population_out::Report::new(meta, rows);
         let dir = out.join(format!("population_{tag}"));
-        ensure_dir(&dir).map_err(Failure::Output)?;
         crate::population_out::write_population(&dir, &report, pictures)
             .map_err(Failure::Output)?;
         summaries.push(report.summary);

@@ -126,7 +126,6 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     };
     bar.finish_and_clear();
     let report = Report::new(meta(&pop, &design, args), rows);
-    ensure_dir(&args.out).map_err(Failure::Output)?;
     write_population(&args.out, &report, !args.no_pictures).map_err(Failure::Output)?;
     print!("{}", report.text());
     let secs = t0.elapsed().as_secs_f64();

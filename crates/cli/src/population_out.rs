@@ -6,6 +6,7 @@ use crate::output::write_atomic;
 use crate::population_plot::{
     write_genericity, write_peak_vs_girth, GenericityPoint, LimbPoint, PeakPlot,
 };
+use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_population::table::{self, ratios};
 use cuff_population::{LimbResult, Meta, Spread, Summary};
@@ -117,23 +118,41 @@ impl Report {
     }
 }
 
-/// Write a report's files into `dir` (which exists).
+/// The pictures a population folder may hold.
+const PICTURES: [&str; 2] = ["peak_vs_girth.png", "genericity.png"];
+
+/// Write a report's files into `dir` (created if missing): the table, the pictures (a picture
+/// this run does not draw is removed, so none is left from an earlier run into the folder), and
+/// `summary.json` last, the file a merge trusts, so that a crash leaves no summary over another
+/// run's table.
 pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool) -> Result<()> {
+    crate::output::ensure_dir(dir)?;
     let m = &r.summary.run;
     let csv = table::table(&m.parameters, &m.cuffs, &r.rows);
     write_atomic(&dir.join("limbs.csv"), csv.as_bytes())?;
+    let drawn = if pictures {
+        write_pictures(dir, r)?
+    } else {
+        Vec::new()
+    };
+    for name in PICTURES.iter().filter(|n| !drawn.contains(n)) {
+        match std::fs::remove_file(dir.join(name)) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(e).with_context(|| format!("removing the old {name}"))
+            }
+            _ => {}
+        }
+    }
     let mut json = serde_json::to_string_pretty(&r.summary).context("summary.json")?;
     json.push('\n');
     write_atomic(&dir.join("summary.json"), json.as_bytes())?;
-    if pictures {
-        write_pictures(dir, r)?;
-    }
     Ok(())
 }
 
-fn write_pictures(dir: &Path, r: &Report) -> Result<()> {
+/// Draw the pictures the report has data for; their names.
+fn write_pictures(dir: &Path, r: &Report) -> Result<Vec<&'static str>> {
     let Some((k, cuff)) = r.girth_cuff() else {
-        return Ok(());
+        return Ok(Vec::new());
     };
     let girth = |row: &LimbResult| row.girth_mm.get(k).copied().flatten();
     let points: Vec<LimbPoint> = r
@@ -151,7 +170,7 @@ fn write_pictures(dir: &Path, r: &Report) -> Result<()> {
     let label = format!("girth at the {cuff} cuff (mm)");
     let title = format!("{} on {}", s.run.design, s.run.population);
     write_peak_vs_girth(
-        &dir.join("peak_vs_girth.png"),
+        &dir.join(PICTURES[0]),
         &PeakPlot {
             title: &title,
             girth_label: &label,
@@ -180,9 +199,10 @@ fn write_pictures(dir: &Path, r: &Report) -> Result<()> {
             "the cost of genericity: {} against each limb's own custom cuff",
             s.run.design
         );
-        write_genericity(&dir.join("genericity.png"), &title, &label, &g)?;
+        write_genericity(&dir.join(PICTURES[1]), &title, &label, &g)?;
+        return Ok(PICTURES.to_vec());
     }
-    Ok(())
+    Ok(PICTURES[..1].to_vec())
 }
 
 /// Merge population shard folders into `out`: their runs must agree, their tables join.
@@ -190,7 +210,15 @@ pub(crate) fn merge_dirs(
     dirs: &[std::path::PathBuf],
     out: &Path,
     pictures: bool,
-) -> Result<Report, String> {
+) -> Result<Report, Failure> {
+    let (meta, rows) = read_shards(dirs).map_err(Failure::Input)?;
+    let report = Report::new(meta, rows);
+    write_population(out, &report, pictures).map_err(Failure::Output)?;
+    Ok(report)
+}
+
+/// The shards' common run and their rows, merged and checked complete.
+fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Meta, Vec<LimbResult>), String> {
     let mut meta: Option<(String, Meta)> = None;
     let mut tables = Vec::with_capacity(dirs.len());
     for d in dirs {
@@ -216,14 +244,13 @@ pub(crate) fn merge_dirs(
     let Some((_, meta)) = meta else {
         return Err("give at least one folder to merge".into());
     };
+    let (n_params, n_cuffs) = (meta.parameters.len(), meta.cuffs.len());
+    for (name, text) in &tables {
+        table::parse(text, name, n_params, n_cuffs).map_err(|e| e.to_string())?;
+    }
     let merged = table::merge(&tables).map_err(|e| e.to_string())?;
-    let rows = table::parse(
-        &merged,
-        "merged limbs.csv",
-        meta.parameters.len(),
-        meta.cuffs.len(),
-    )
-    .map_err(|e| e.to_string())?;
+    let rows =
+        table::parse(&merged, "merged limbs.csv", n_params, n_cuffs).map_err(|e| e.to_string())?;
     if rows.len() != meta.limbs {
         return Err(format!(
             "the folders hold {} of the population's {} limbs: is a shard missing?",
@@ -231,8 +258,5 @@ pub(crate) fn merge_dirs(
             meta.limbs
         ));
     }
-    let report = Report::new(meta, rows);
-    crate::output::ensure_dir(out).map_err(|e| format!("{e:#}"))?;
-    write_population(out, &report, pictures).map_err(|e| format!("{e:#}"))?;
-    Ok(report)
+    Ok((meta, rows))
 }

@@ -390,3 +390,30 @@ fn a_robust_search_writes_the_population_runs_of_its_base_and_best_designs() {
         assert!(err.contains("fingerprint"), "{extra:?}: {err}");
     }
 }
+
+/// A run into a folder of an earlier run leaves none of that run's pictures: without `--custom`
+/// no genericity picture, with `--no-pictures` none at all.
+#[test]
+fn a_rerun_into_the_same_folder_leaves_no_stale_picture() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), "shank-population.ron", 3);
+    let out = dir.path().join("pop");
+    let (d, p, o) = (designs("h3-shank.ron"), pop.clone(), out.clone());
+    let base = [
+        "population",
+        s(&d),
+        s(&p),
+        "--out",
+        s(&o),
+        "--fidelity",
+        "Fast",
+    ];
+    let present = || ["peak_vs_girth.png", "genericity.png"].map(|n| out.join(n).exists());
+    ok(&cuff(&[&base[..], &["--custom", "3"]].concat()));
+    assert_eq!(present(), [true, true]);
+    ok(&cuff(&base));
+    assert_eq!(present(), [true, false]);
+    ok(&cuff(&[&base[..], &["--no-pictures"]].concat()));
+    assert_eq!(present(), [false, false]);
+    assert!(out.join("summary.json").exists() && out.join("limbs.csv").exists());
+}

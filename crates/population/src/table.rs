@@ -214,8 +214,13 @@ pub fn parse(
 /// Merge shard tables (`(file name, text)`): headers must match; rows sorted by `limb_index`;
 /// duplicates and gaps (a missing shard) are errors.
 pub fn merge(files: &[(String, String)]) -> Result<String, PopulationError> {
-    cuff_optimise::sweep::merge_rows(files, "limb_index").map_err(|e| PopulationError::Table {
-        file: files.first().map(|f| f.0.clone()).unwrap_or_default(),
-        message: e.to_string(),
+    cuff_optimise::sweep::merge_rows(files, "limb_index").map_err(|e| match e {
+        cuff_optimise::OptimiseError::Merge { file, message } => {
+            PopulationError::Table { file, message }
+        }
+        other => PopulationError::Table {
+            file: files.first().map(|f| f.0.clone()).unwrap_or_default(),
+            message: other.to_string(),
+        },
     })
 }
