@@ -85,6 +85,17 @@ pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::Thread
     }
 }
 
+/// Run `f` on `pool` (none: the global pool).
+pub(crate) fn in_pool<T: Send>(
+    pool: Option<&rayon::ThreadPool>,
+    f: impl FnOnce() -> T + Send,
+) -> T {
+    match pool {
+        Some(p) => p.install(f),
+        None => f(),
+    }
+}
+
 /// The progress bar (hidden when stderr is not a terminal) and the checkpoint writer.
 struct Sink {
     bar: ProgressBar,
@@ -302,11 +313,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         Some(pop) => {
             let base_file = space.base_path.display().to_string();
             let make = || cuff_population::Robust::new(pop, &space.base, &base_file);
-            let robust = match &pool {
-                Some(p) => p.install(make),
-                None => make(),
-            }
-            .map_err(input)?;
+            let robust = in_pool(pool.as_ref(), make).map_err(input)?;
             Some(Arc::new(robust) as Arc<dyn cuff_optimise::Evaluator>)
         }
         None => None,
@@ -317,11 +324,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         sink: Some(sink.clone()),
         evaluator,
     };
-    let result = match &pool {
-        Some(p) => p.install(|| optimise(&space, &opts)),
-        None => optimise(&space, &opts),
-    }
-    .map_err(input)?;
+    let result = in_pool(pool.as_ref(), || optimise(&space, &opts)).map_err(input)?;
     sink.bar.finish_and_clear();
     if let Some(e) = sink.write_error.lock().ok().and_then(|w| w.clone()) {
         return Err(Failure::Output(anyhow::anyhow!("checkpoint: {e}")));
@@ -346,10 +349,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         )?;
         Ok((before, after))
     };
-    let ((scene_b, sol_b), (scene_a, sol_a)) = match &pool {
-        Some(p) => p.install(solve),
-        None => solve(),
-    }?;
+    let ((scene_b, sol_b), (scene_a, sol_a)) = in_pool(pool.as_ref(), solve)?;
     let m_b = metrics_of(&scene_b, &sol_b);
     let m_a = metrics_of(&scene_a, &sol_a);
     let before_u = space.base_point();
@@ -444,10 +444,7 @@ fn robust_line(
         ("after", space.search_design(&result.best_point)),
     ] {
         let go = || cuff_population::run(pop, &design, &file, opts, &|_, _| {});
-        let rows = match pool {
-            Some(p) => p.install(go),
-            None => go(),
-        };
+        let rows = in_pool(pool, go);
         let mut meta = pop.meta(&design, &file, space.search_fidelity, 0);
         meta.design = format!("{} ({tag})", meta.design);
         let report = crate::population_out::Report::new(meta, rows);

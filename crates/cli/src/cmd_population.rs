@@ -120,10 +120,8 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         fidelity: args.fidelity.map(Resolution::from),
         custom_limbs: args.custom,
     };
-    let rows = match &pool {
-        Some(p) => p.install(|| run(&pop, &design, &file, opts, &progress)),
-        None => run(&pop, &design, &file, opts, &progress),
-    };
+    let rows =
+        crate::cmd_optimise::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
     bar.finish_and_clear();
     let report = Report::new(meta(&pop, &design, args), rows);
     write_population(&args.out, &report, !args.no_pictures).map_err(Failure::Output)?;

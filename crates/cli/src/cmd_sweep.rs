@@ -60,10 +60,8 @@ pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let csv = match &pool {
-        Some(p) => p.install(|| sweep_csv(&space, &plan, shard, &progress)),
-        None => sweep_csv(&space, &plan, shard, &progress),
-    };
+    let csv =
+        crate::cmd_optimise::in_pool(pool.as_ref(), || sweep_csv(&space, &plan, shard, &progress));
     bar.finish_and_clear();
     if let Some(dir) = args.out.parent() {
         if !dir.as_os_str().is_empty() {

@@ -48,12 +48,14 @@ impl Robust {
             .into_par_iter()
             .map(|i| {
                 let draw = population.draw(i);
-                let p = population.prepare(design, file, &draw)?;
+                let mut p = population.prepare(design, file, &draw)?;
                 let scene = for_population(p.apply(design), None);
                 let scan = load(&p, &scene, file).map_err(|message| PopulationError::Design {
                     design: file.to_string(),
                     message: format!("limb {i}: its scan cannot be loaded: {message}"),
                 })?;
+                // the mesh's bytes are in the loaded scan now (2 MB an OpenLimbTT limb)
+                p.mesh = None;
                 Ok((p, scan))
             })
             .collect::<Result<Vec<_>, PopulationError>>()?;
