@@ -27,6 +27,7 @@
 //! The module reads no file: the caller hands over each file's name (for errors) and bytes.
 
 use crate::PopulationError;
+use cuff_geometry::mesh::{read_stl, LengthUnit};
 
 /// Bytes in a binary STL header (80) plus its triangle count (4).
 const STL_HEADER_BYTES: usize = 84;
@@ -249,67 +250,12 @@ fn read_mode(
     })
 }
 
-/// The corners of a binary STL (three per triangle, in file order) as `f64`.
+/// The corners of an STL (three per triangle, in file order) as `f64`: `read_stl` keeps each
+/// facet's corners as three vertices in file order, and in metres-as-written (`M`) they are
+/// the file's numbers unscaled.
 fn read_corners(file: &str, bytes: &[u8]) -> Result<Vec<[f64; 3]>, PopulationError> {
-    let count = binary_count(file, bytes)?;
-    let mut corners = Vec::with_capacity(3 * count);
-    for (t, record) in bytes[STL_HEADER_BYTES..]
-        .chunks_exact(STL_TRIANGLE_BYTES)
-        .enumerate()
-    {
-        // record: normal (12 bytes), three corners (36 bytes), attribute (2 bytes)
-        for k in 0..3 {
-            let at = 12 + 12 * k;
-            let corner = [0, 1, 2].map(|i| f64::from(f32_at(record, at + 4 * i)));
-            if !corner.iter().all(|x| x.is_finite()) {
-                return Err(data_error(
-                    file,
-                    format!(
-                        "triangle {} corner {} is not finite: {corner:?}",
-                        t + 1,
-                        k + 1
-                    ),
-                ));
-            }
-            corners.push(corner);
-        }
-    }
-    Ok(corners)
-}
-
-/// The triangle count of a binary STL, checked against the file's length (`84 + 50 n` bytes).
-fn binary_count(file: &str, bytes: &[u8]) -> Result<usize, PopulationError> {
-    let count = bytes.get(STL_TEXT_BYTES..STL_HEADER_BYTES).map(|b| {
-        let mut word = [0u8; 4];
-        word.copy_from_slice(b);
-        u32::from_le_bytes(word) as usize
-    });
-    // 84 + 50 n, or None when that overflows
-    let expected = count.and_then(|n| {
-        n.checked_mul(STL_TRIANGLE_BYTES)?
-            .checked_add(STL_HEADER_BYTES)
-    });
-    let message = match count {
-        Some(n) if expected == Some(bytes.len()) => return Ok(n),
-        _ if bytes.starts_with(b"solid") => "an ASCII STL (it starts with `solid` and its length is not a binary STL's): the shape model reads binary STL only".to_owned(),
-        Some(n) => format!(
-            "the binary header says {n} triangles ({} bytes) but the file has {} bytes: it is truncated or not an STL",
-            expected.map_or_else(|| "too many".to_owned(), |b| b.to_string()),
-            bytes.len()
-        ),
-        None => format!(
-            "{} bytes is too short for a binary STL ({STL_HEADER_BYTES} at least)",
-            bytes.len()
-        ),
-    };
-    Err(data_error(file, message))
-}
-
-/// The little-endian `f32` at byte `at` of `record` (50 bytes, so always in range).
-fn f32_at(record: &[u8], at: usize) -> f32 {
-    let mut word = [0u8; 4];
-    word.copy_from_slice(&record[at..at + 4]);
-    f32::from_le_bytes(word)
+    let mesh = read_stl(bytes, LengthUnit::M).map_err(|e| data_error(file, e.to_string()))?;
+    Ok(mesh.vertices.iter().map(|v| [v.x, v.y, v.z]).collect())
 }
 
 /// Append three `f64`s as little-endian `f32`s.
@@ -513,17 +459,50 @@ mod tests {
         );
     }
 
+    /// The little-endian `f32`s of a binary STL's triangle records: normal, three corners.
+    fn records(bytes: &[u8]) -> Vec<[[f64; 3]; 4]> {
+        let f = |b: &[u8]| f64::from(f32::from_le_bytes([b[0], b[1], b[2], b[3]]));
+        bytes[STL_HEADER_BYTES..]
+            .chunks_exact(STL_TRIANGLE_BYTES)
+            .map(|r| [0, 1, 2, 3].map(|v| [0, 1, 2].map(|i| f(&r[12 * v + 4 * i..]))))
+            .collect()
+    }
+
     #[test]
-    fn normals_in_the_written_file_are_unit_and_outward_by_cross_product() {
+    fn normals_in_the_written_file_are_unit_right_handed_and_outward() {
         let model = model(&all_bytes());
         let bytes = model.stl_bytes(&[0.5, -0.5], FULL_SIZE_MM);
-        let record = &bytes[STL_HEADER_BYTES..STL_HEADER_BYTES + STL_TRIANGLE_BYTES];
-        let n = [0, 1, 2].map(|i| f64::from(f32_at(record, 4 * i)));
-        let c = model.corners(&[0.5, -0.5]);
-        let want = unit_normal(&[c[0], c[1], c[2]]);
-        for i in 0..3 {
-            assert!((n[i] - want[i]).abs() < 1e-6, "{n:?} vs {want:?}");
+        let recs = records(&bytes);
+        assert_eq!(recs.len(), model.triangles());
+        let n_points = 3.0 * recs.len() as f64;
+        let centroid = [0, 1, 2]
+            .map(|i| recs.iter().flat_map(|r| &r[1..]).map(|c| c[i]).sum::<f64>() / n_points);
+        let mut outward = 0;
+        for [n, a, b, c] in &recs {
+            let length = n.iter().map(|x| x * x).sum::<f64>().sqrt();
+            assert!((length - 1.0).abs() < 1e-6, "normal length {length}");
+            // right-handed about the written corners
+            let (u, v) = (
+                [0, 1, 2].map(|i| b[i] - a[i]),
+                [0, 1, 2].map(|i| c[i] - a[i]),
+            );
+            let cross = [
+                u[1] * v[2] - u[2] * v[1],
+                u[2] * v[0] - u[0] * v[2],
+                u[0] * v[1] - u[1] * v[0],
+            ];
+            assert!((0..3).map(|i| cross[i] * n[i]).sum::<f64>() > 0.0);
+            // away from the limb's centroid, in the plane of the section
+            let mid = [0, 1, 2].map(|i| (a[i] + b[i] + c[i]) / 3.0 - centroid[i]);
+            if n[0] * mid[0] + n[1] * mid[1] > 0.0 {
+                outward += 1;
+            }
         }
+        let share = outward as f64 / recs.len() as f64;
+        assert!(
+            share > 0.9,
+            "{share} of the normals point away from the axis"
+        );
         let header = String::from_utf8_lossy(&bytes[..STL_TEXT_BYTES]).into_owned();
         assert!(header.contains("mode1 +0.500, mode2 -0.500"), "{header}");
     }
@@ -590,12 +569,12 @@ mod tests {
     }
 
     #[test]
-    fn ascii_and_non_finite_files_are_named() {
+    fn damaged_and_non_finite_files_are_named() {
         let ascii = b"solid limb\nfacet normal 0 0 1\nendsolid limb\n";
         let (file, message) =
             data_file(ShapeModel::from_stl(("ascii.stl", ascii), &[]).expect_err("ascii"));
         assert_eq!(file, "ascii.stl");
-        assert!(message.contains("ASCII"), "{message}");
+        assert!(message.contains("facet 1"), "{message}");
         let mut bad = read(MEAN);
         // triangle 1, corner 2, y := NaN
         let at = STL_HEADER_BYTES + 12 + 12 + 4;
@@ -603,6 +582,10 @@ mod tests {
         let (file, message) =
             data_file(ShapeModel::from_stl(("nan.stl", &bad), &[]).expect_err("NaN"));
         assert_eq!(file, "nan.stl");
-        assert!(message.contains("triangle 1 corner 2"), "{message}");
+        // triangle 1's corner 2 is the file's vertex 1 (0-based)
+        assert!(
+            message.contains("vertex 1 ") && message.contains("not a finite"),
+            "{message}"
+        );
     }
 }
