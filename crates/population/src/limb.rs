@@ -270,7 +270,7 @@ fn draw_shape(s: &ShapeLimbs, index: usize, rng: &mut LimbRng) -> Draw {
 /// Ramanujan's perimeter of an ellipse of semi-axes `a`, `b`:
 /// `P ≈ π [3(a + b) − √((3a + b)(a + 3b))]` (exact for a circle, within 4·10⁻⁵ relative for
 /// aspect ratios up to 3).
-pub fn ellipse_perimeter(a: f64, b: f64) -> f64 {
+pub(crate) fn ellipse_perimeter(a: f64, b: f64) -> f64 {
     std::f64::consts::PI * (3.0 * (a + b) - ((3.0 * a + b) * (a + 3.0 * b)).sqrt())
 }
 

@@ -3,7 +3,6 @@
 use cuff_optimise::objective::{score, INFEASIBLE_OFFSET};
 use cuff_optimise::{Constraints, EvalStatus, Failure, Metrics};
 use cuff_population::config::{parse, validate};
-use cuff_population::limb::ellipse_perimeter;
 use cuff_population::{aggregate, table, DrawKind, Evaluation, Figures, LimbResult, Outcome};
 use cuff_population::{percentile, Meta, Population, Statistic, Summary};
 use cuff_strap::scene::{parse_scene, LimbFile};
@@ -183,8 +182,41 @@ fn the_table_round_trips_and_merges() {
     assert!(table::merge(&[a, b.clone(), b]).is_err());
 }
 
-/// Every limb's girth at the stations is the one drawn (the sections are added there), and
-/// its polygonal perimeter (the table's girth) agrees with Ramanujan's to 1e-4.
+/// The perimeter of the ellipse with semi-axes `a`, `b` by a polygon of 200 000 sides (its
+/// error is below 1e-10 of the perimeter): independent of the crate's Ramanujan formula.
+fn ellipse_polygon(a: f64, b: f64) -> f64 {
+    let n = 200_000;
+    let at = |k: usize| {
+        let t = std::f64::consts::TAU * k as f64 / n as f64;
+        (a * t.cos(), b * t.sin())
+    };
+    (0..n)
+        .map(|k| {
+            let (p, q) = (at(k), at(k + 1));
+            (q.0 - p.0).hypot(q.1 - p.1)
+        })
+        .sum()
+}
+
+/// The semi-axes (mm) of a limb block's section at `z_mm`, linear between its sections.
+fn semi_axes_at(sections: &[cuff_strap::scene::SectionFile], z_mm: f64) -> (f64, f64) {
+    let ab = |s: &cuff_strap::scene::SectionFile| {
+        s.semi_axes_mm
+            .unwrap_or((s.radius_mm.unwrap_or(0.0), s.radius_mm.unwrap_or(0.0)))
+    };
+    let k = sections
+        .windows(2)
+        .position(|w| w[0].axial_mm <= z_mm && z_mm <= w[1].axial_mm)
+        .expect("a section pair around z");
+    let (s0, s1) = (&sections[k], &sections[k + 1]);
+    let t = (z_mm - s0.axial_mm) / (s1.axial_mm - s0.axial_mm);
+    let ((a0, b0), (a1, b1)) = (ab(s0), ab(s1));
+    (a0 + t * (a1 - a0), b0 + t * (b1 - b0))
+}
+
+/// Every limb's girth at the stations is the one drawn (the sections are added there), to 1e-8
+/// of a 200 000-gon's perimeter, and the table's girth at each cuff (a 720-gon through the skin)
+/// agrees with that perimeter of the section there to 1e-4.
 #[test]
 fn anthropometric_limbs_have_the_drawn_girths() {
     let pop = shank_population(30);
@@ -202,32 +234,34 @@ fn anthropometric_limbs_have_the_drawn_girths() {
             panic!("an analytic limb")
         };
         for (z, c) in axial_m.iter().zip(girth_m) {
-            let s = sections
-                .iter()
-                .find(|s| (s.axial_mm - z * 1e3).abs() < 1e-9)
-                .expect("a section at the station");
-            let (a, b) = s
-                .semi_axes_mm
-                .unwrap_or((s.radius_mm.unwrap_or(0.0), s.radius_mm.unwrap_or(0.0)));
-            let got = ellipse_perimeter(a, b);
+            let (a, b) = semi_axes_at(sections, z * 1e3);
+            let got = ellipse_polygon(a, b);
             assert!(
-                (got - c * 1e3).abs() < 1e-9 * got,
+                (got - c * 1e3).abs() < 1e-8 * got,
                 "limb {i} at {z}: {got} vs {}",
                 c * 1e3
             );
         }
+        if i < 3 {
+            let r = cuff_population::evaluate_limb(
+                &pop,
+                &design,
+                "h3-shank.ron",
+                &d,
+                Some(cuff_strap::scene::Resolution::Fast),
+                None,
+            );
+            for (k, cuff) in p.apply(&design).cuffs.iter().enumerate() {
+                let (a, b) = semi_axes_at(sections, cuff.axial_mm);
+                let want = ellipse_polygon(a, b);
+                let g = r.girth_mm[k].expect("a girth at the cuff");
+                assert!(
+                    (g - want).abs() < 1e-4 * want,
+                    "limb {i} cuff {k}: {g} vs {want}"
+                );
+            }
+        }
     }
-    // and at the cuffs, the evaluated girth is the polygon's, close to the ellipse's
-    let r = cuff_population::evaluate_limb(
-        &pop,
-        &design,
-        "h3-shank.ron",
-        &pop.draw(0),
-        Some(cuff_strap::scene::Resolution::Fast),
-        None,
-    );
-    let g = r.girth_mm[1].expect("a girth at the proximal cuff");
-    assert!(g > 250.0 && g < 500.0, "{g}");
 }
 
 /// 40 000 limbs: the group shares, the girths' means and SDs per group and their correlation,
