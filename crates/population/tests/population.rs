@@ -1,7 +1,7 @@
 //! The population crate against hand computations and the distributions it draws from.
 
 use cuff_optimise::objective::{score, INFEASIBLE_OFFSET};
-use cuff_optimise::{Constraints, EvalStatus, Failure, Metrics};
+use cuff_optimise::{Constraints, EvalStatus, Metrics};
 use cuff_population::config::{parse, validate};
 use cuff_population::{aggregate, table, DrawKind, Evaluation, Figures, LimbResult, Outcome};
 use cuff_population::{percentile, Meta, Population, Statistic, Summary};
@@ -68,12 +68,12 @@ fn percentile_objective_and_fit_fraction_by_hand() {
     c.min_fitted_fraction = 0.9;
     let v = score(&p95, &c, (1.0, 0.5)) - INFEASIBLE_OFFSET;
     assert!((v - 1.0 / 9.0).abs() < 1e-9, "violation {v}");
-    // nothing fitted: unsolved, with the first limb's failure
-    let none = aggregate(
-        &[Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld))],
-        Statistic::P95,
-    );
-    assert_eq!(none.status, EvalStatus::Failed(Failure::NotHeld));
+    // nothing fitted: unsolved, with the first limb's own failure (not the fallback)
+    let mut slips = solved(5.0, 1.0);
+    slips.slips = 1;
+    let invalid = Metrics::unsolved(EvalStatus::Invalid("too wide".into()));
+    let none = aggregate(&[invalid, slips], Statistic::P95);
+    assert_eq!(none.status, EvalStatus::Invalid("too wide".into()));
     assert_eq!(none.fitted_fraction, 0.0);
     assert_eq!(percentile(&[], 0.5), None);
     assert_eq!(percentile(&[3.0], 0.95), Some(3.0));
