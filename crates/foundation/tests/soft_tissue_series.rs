@@ -18,6 +18,9 @@
 //! approach the plane-strain one as the band widens.
 
 use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::soft_tissue::basis::NodeBasis;
+use cuff_foundation::ladder::soft_tissue::galerkin::on_arc_nodes;
+use cuff_foundation::ladder::soft_tissue::grid::node_spacing;
 use cuff_foundation::ladder::soft_tissue::plane_strain;
 use cuff_foundation::material::Layer;
 use cuff_tissue::{
@@ -165,17 +168,24 @@ fn a_wide_band_of_cells_approaches_the_plane_strain_pressure_at_its_middle() {
     let w = lame_compliance(&TISSUE);
     let foam = foams()[1];
     let plane = OVERLAP_M / (foam.compliance() + w);
-    let column_of: Vec<usize> = (0..N_CELLS).collect();
     let mut last_error = f64::INFINITY;
     for wb in BAND_WIDTHS_B {
         let n_axial = ((wb * B_M / DZ_M).round() as usize).max(1) | 1; // odd: a middle row
         let band = n_axial as f64 * DZ_M;
+        let n = N_CELLS * n_axial;
+        let spacing = node_spacing((N_CELLS, n_axial), (1, 1));
+        let nodes = on_arc_nodes(
+            &tissue,
+            &NodeBasis::new(N_CELLS, spacing.0),
+            &[width; N_CELLS],
+        )
+        .expect("nodes");
         let mut cuff = CuffContact::soft_tissue(
             &[foam],
-            &tissue,
-            (&column_of, 1),
-            n_axial,
-            (width, DZ_M),
+            &nodes,
+            (N_CELLS, n_axial, DZ_M),
+            spacing,
+            &vec![width * DZ_M; n],
             band + 8.0 * B_M,
             CuffSolveSettings {
                 tolerance: 1e-10,
@@ -183,7 +193,6 @@ fn a_wide_band_of_cells_approaches_the_plane_strain_pressure_at_its_middle() {
             },
         )
         .expect("grid");
-        let n = N_CELLS * n_axial;
         let mut p = vec![0.0; n];
         let report = cuff
             .solve(&vec![OVERLAP_M; n], &vec![width * DZ_M; n], &mut p)

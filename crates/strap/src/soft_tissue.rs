@@ -16,18 +16,21 @@
 
 use crate::scene::Scene;
 use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
-use cuff_foundation::ladder::soft_tissue::grid::axial_period_m;
-use cuff_foundation::ladder::soft_tissue::mesh_settings;
+use cuff_foundation::ladder::soft_tissue::basis::NodeBasis;
+use cuff_foundation::ladder::soft_tissue::galerkin::axial_period_m;
+use cuff_foundation::ladder::soft_tissue::galerkin::column_widths;
+use cuff_foundation::ladder::soft_tissue::{mesh_settings, node_spacing_m};
 use cuff_foundation::material::Layer;
 use cuff_foundation::Fidelity;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
 use cuff_tissue::{
-    midpoint_intervals, wavenumber_samples_on_bins, CellCompliance, DeepTissue, Material,
-    MidPlaneField, Outline, SkinCell, TissueSection,
+    midpoint_intervals, wavenumber_samples_on_bins, CellCompliance, DeepTissue, Factorised,
+    Material, MidPlaneField, Outline, SkinCell, SkinHats, TissueSection,
 };
 use std::f64::consts::TAU;
+use std::sync::Arc;
 
 /// Polar radii the skin's outline is sampled at.
 const SKIN_RADII: usize = 256;
@@ -37,7 +40,7 @@ const BONE_RADII: usize = 128;
 const HAT_MARGIN: usize = 4;
 
 /// Sampled axial wavenumbers at each fidelity: the grid's first bins exactly, then equally in
-/// `ln(1 + kR)` to the axial Nyquist of the tissue blocks (the interpolation in `k` between
+/// `ln(1 + kR)` to the axial Nyquist of the rung's nodes (the interpolation in `k` between
 /// them is checked against direct solves in `crates/tissue/tests/interpolation.rs`).
 pub fn wavenumber_count(fidelity: Fidelity) -> usize {
     match fidelity {
@@ -131,19 +134,30 @@ fn columns_on_skin(
     Ok((out, z_sum / grid.n_arc as f64))
 }
 
-/// The soft-tissue contact of a cuff (grid `grid`, foam `layers`) at `pose` (module docs).
-pub fn tissue_contact(
+/// A cuff's cross-section, meshed and factorised at its wavenumbers: what a rung rebuilt at
+/// another pose of the same cuff reuses.
+#[derive(Clone)]
+pub struct PreparedSection {
+    section: Arc<TissueSection>,
+    facts: Arc<Vec<Factorised>>,
+    wavenumbers_per_m: Vec<f64>,
+    r_skin_m: f64,
+    /// The height of the cross-section \[m\] (limb frame).
+    pub z_m: f64,
+}
+
+/// The cross-section of `scene`'s limb at `z0`, meshed and factorised at the wavenumbers of
+/// `grid` with nodes `spacing` cells apart along the axis.
+fn prepare_section(
     scene: &Scene,
     grid: &CellGrid,
-    layers: &[Layer],
-    pose: &Pose,
-    settings: CuffSolveSettings,
-) -> Result<(CuffContact, CuffTissue), String> {
+    spacing_axial: usize,
+    z0: f64,
+) -> Result<PreparedSection, String> {
     let tissue = scene
         .soft_tissue
         .as_ref()
         .ok_or("the soft-tissue rung needs bones and a `tissue` block in the limb")?;
-    let (cols, z0) = columns_on_skin(scene, grid, pose)?;
     let (skin, bones) = section_outlines(scene, z0)?;
     let material = Material {
         youngs_modulus_pa: tissue.youngs_modulus_pa,
@@ -151,7 +165,35 @@ pub fn tissue_contact(
     };
     let section = TissueSection::new(&skin, &bones, material, &mesh_settings(scene.fidelity))
         .map_err(|e| format!("the tissue at {:.1} mm: {e}", z0 * 1e3))?;
-    let hats = section.skin_hats();
+    let r_skin = skin.perimeter_m() / TAU;
+    let period = axial_period_m(min_period_m(grid, r_skin), grid.d_axial_m, grid.n_axial);
+    let ks = wavenumber_samples_on_bins(
+        period,
+        r_skin,
+        std::f64::consts::PI / (grid.d_axial_m * spacing_axial as f64),
+        wavenumber_count(scene.fidelity),
+    );
+    let facts = section.factorise_all(&ks).map_err(|e| e.to_string())?;
+    Ok(PreparedSection {
+        section: Arc::new(section),
+        facts: Arc::new(facts),
+        wavenumbers_per_m: ks,
+        r_skin_m: r_skin,
+        z_m: z0,
+    })
+}
+
+/// The shortest axial period the rung's limb repeats at \[m\]: the cuff's width plus four
+/// skin radii, so that the repeats do not feel each other.
+fn min_period_m(grid: &CellGrid, r_skin: f64) -> f64 {
+    grid.d_axial_m * grid.n_axial as f64 + 4.0 * r_skin
+}
+
+/// The window of skin hats under the cells (with [`HAT_MARGIN`] on either side), the cells'
+/// angles on the window's branch, and the cuff normal's in-plane direction at each hat.
+type Window = (Vec<usize>, Vec<f64>, Vec<[f64; 2]>);
+
+fn window_under(hats: &SkinHats, cols: &[Column]) -> Result<Window, String> {
     let first = hats.angles_rad[0];
     // the cells' angles on the hats' branch
     let on_branch = |t: f64| first + (t - first).rem_euclid(TAU);
@@ -190,89 +232,118 @@ pub fn tissue_contact(
             cols[k].1
         })
         .collect();
-    let r_skin = skin.perimeter_m() / TAU;
-    let (bs, bz) = blocks(grid, scene.fidelity);
-    let width = grid.d_axial_m * grid.n_axial as f64;
-    let min_period = width + 4.0 * r_skin;
-    let period = axial_period_m(min_period, grid.d_axial_m, grid.n_axial, bz);
-    let ks = wavenumber_samples_on_bins(
-        period,
-        r_skin,
-        std::f64::consts::PI / (grid.d_axial_m * bz as f64),
-        wavenumber_count(scene.fidelity),
-    );
-    let compliance = section
-        .skin_compliance_along(&window, Some(&dirs), &ks)
-        .map_err(|e| e.to_string())?;
-    let fine = skin_cells(&theta);
-    let column_of: Vec<usize> = (0..fine.len()).map(|i| i / bs).collect();
-    let cells: Vec<SkinCell> = fine
-        .chunks(bs)
-        .map(|b| SkinCell {
-            theta_lo_rad: b
-                .iter()
-                .map(|c| c.theta_lo_rad)
-                .fold(f64::INFINITY, f64::min),
-            theta_hi_rad: b
-                .iter()
-                .map(|c| c.theta_hi_rad)
-                .fold(f64::NEG_INFINITY, f64::max),
-            cos_beta: 1.0,
+    Ok((window, theta, dirs))
+}
+
+/// The load vector of each arc node (free dofs, sparse): `Σ_i ψ(i) w_i b_i`, `b_i` the load of
+/// a unit force per length spread over cell column `i` (`transfer` onto the window's hat loads
+/// `loads`), `w_i` its width.
+fn node_loads(
+    arc: &NodeBasis,
+    widths: &[f64],
+    transfer: &[Vec<(usize, f64)>],
+    loads: &[Vec<f64>],
+    n_free: usize,
+) -> Vec<Vec<(usize, f64)>> {
+    let mut dense = vec![vec![0.0; n_free]; arc.nodes];
+    for (i, w) in arc.weights.iter().enumerate() {
+        for &(node, v) in w.iter().filter(|(_, v)| *v != 0.0) {
+            for &(j, t) in &transfer[i] {
+                let s = v * widths[i] * t;
+                for (x, y) in dense[node].iter_mut().zip(&loads[j]) {
+                    *x += s * y;
+                }
+            }
+        }
+    }
+    dense
+        .into_iter()
+        .map(|d| {
+            d.into_iter()
+                .enumerate()
+                .filter(|(_, v)| *v != 0.0)
+                .collect()
         })
+        .collect()
+}
+
+/// The soft-tissue contact of a cuff (grid `grid`, foam `layers`) at `pose` (module docs);
+/// `prepared` a cross-section of this cuff already meshed and factorised (a rebuild at another
+/// pose), else it is prepared here.
+pub fn tissue_contact(
+    scene: &Scene,
+    grid: &CellGrid,
+    layers: &[Layer],
+    pose: &Pose,
+    (settings, prepared): (CuffSolveSettings, Option<PreparedSection>),
+) -> Result<(CuffContact, CuffTissue), String> {
+    let (cols, z0) = columns_on_skin(scene, grid, pose)?;
+    let spacing = node_spacing(grid, scene.fidelity);
+    let prepared = match prepared {
+        Some(p) => p,
+        None => prepare_section(scene, grid, spacing.1, z0)?,
+    };
+    let section = &prepared.section;
+    let hats = section.skin_hats();
+    let (window, theta, dirs) = window_under(&hats, &cols)?;
+    let transfer =
+        cuff_tissue::transfer(&window, &hats, &skin_cells(&theta)).map_err(|e| e.to_string())?;
+    let loads: Vec<Vec<f64>> = window
+        .iter()
+        .zip(&dirs)
+        .map(|(&h, &d)| section.hat_load_along(h, Some(d)))
         .collect();
-    let cc = compliance
-        .on_cells(&hats, &cells, r_skin)
-        .map_err(|e| e.to_string())?;
+    let areas: Vec<f64> = grid.cells.iter().map(|c| c.area_m2).collect();
+    let arc = NodeBasis::new(grid.n_arc, spacing.0);
+    let widths = column_widths(&areas, (grid.n_arc, grid.n_axial), grid.d_axial_m);
+    let nodes = node_loads(&arc, &widths, &transfer, &loads, section.n_free());
+    let cc = CellCompliance::from_samples(
+        prepared.wavenumbers_per_m.clone(),
+        prepared.r_skin_m,
+        arc.nodes,
+        section.condensed(&prepared.facts, &nodes),
+    )
+    .map_err(|e| e.to_string())?;
     let contact = CuffContact::soft_tissue(
         layers,
         &cc,
-        (&column_of, bz),
-        grid.n_axial,
-        (grid.d_arc_m, grid.d_axial_m),
-        min_period,
+        (grid.n_arc, grid.n_axial, grid.d_axial_m),
+        spacing,
+        &areas,
+        min_period_m(grid, prepared.r_skin_m),
         settings,
     )
     .map_err(|e| e.to_string())?;
-    let transfer = compliance
-        .transfer(&hats, &cells)
-        .map_err(|e| e.to_string())?;
-    let period_m = contact.tissue_period_m(grid.d_axial_m).unwrap_or(period);
+    let period_m = contact.tissue_period_m().unwrap_or(f64::NAN);
     Ok((
         contact,
         CuffTissue {
-            section,
-            window,
-            dirs,
+            prepared,
+            loads,
             compliance: cc,
             transfer,
-            column_of,
-            rows_per_block: bz,
             d_axial_m: grid.d_axial_m,
             period_m,
-            z_m: z0,
         },
     ))
 }
 
 /// What a cuff's soft-tissue rung was built from, kept to read the tissue's own answers at
-/// the end ([`CuffTissue::deep_tissue`]).
+/// the end ([`CuffTissue::deep_tissue`]) and to rebuild the rung at another pose.
 pub struct CuffTissue {
-    section: TissueSection,
-    window: Vec<usize>,
-    dirs: Vec<[f64; 2]>,
+    prepared: PreparedSection,
+    /// The window's hat loads along the cuff's normal (free dofs).
+    loads: Vec<Vec<f64>>,
+    /// The compliance on the arc nodes (its wavenumbers and interpolation weights).
     compliance: CellCompliance,
     transfer: Vec<Vec<(usize, f64)>>,
-    column_of: Vec<usize>,
-    rows_per_block: usize,
     d_axial_m: f64,
     period_m: f64,
-    /// The height of the cross-section \[m\] (limb frame).
-    pub z_m: f64,
 }
 
 impl CuffTissue {
     /// The bone pressure and the largest compressive strain at the cuff's mid-plane under the
-    /// pressures `pressures_pa` on cells of areas `areas_m2` (grid order): the block forces'
+    /// pressures `pressures_pa` on cells of areas `areas_m2` (grid order): the cell forces'
     /// cosine and sine sums over the axial wavenumbers of the rung's period, moved onto the
     /// sampled wavenumbers by the same interpolation weights as the compliance, one solve per
     /// sample and part (`cuff_tissue::field`).
@@ -282,18 +353,13 @@ impl CuffTissue {
         areas_m2: &[f64],
     ) -> Result<DeepTissue, String> {
         let n_cols = self.transfer.len();
-        let cells_arc = self.column_of.len();
-        let cells_axial = pressures_pa.len() / cells_arc.max(1);
-        let rows = cells_axial / self.rows_per_block;
-        let dzb = self.d_axial_m * self.rows_per_block as f64;
-        let mut force = vec![0.0; n_cols * rows];
-        for (k, (p, a)) in pressures_pa.iter().zip(areas_m2).enumerate() {
-            let (row, col) = (
-                k / cells_arc / self.rows_per_block,
-                self.column_of[k % cells_arc],
-            );
-            force[row * n_cols + col] += p * a;
-        }
+        let rows = pressures_pa.len() / n_cols.max(1);
+        let dzb = self.d_axial_m;
+        let force: Vec<f64> = pressures_pa
+            .iter()
+            .zip(areas_m2)
+            .map(|(p, a)| p * a)
+            .collect();
         let n_fft = (self.period_m / dzb).round() as usize;
         let ns = self.compliance.wavenumbers_per_m.len();
         let (mut cos_w, mut sin_w) = (vec![vec![0.0; n_cols]; ns], vec![vec![0.0; n_cols]; ns]);
@@ -317,25 +383,20 @@ impl CuffTissue {
                 }
             }
         }
-        let loads: Vec<Vec<f64>> = self
-            .window
-            .iter()
-            .zip(&self.dirs)
-            .map(|(&h, &d)| self.section.hat_load_along(h, Some(d)))
-            .collect();
+        let section = &self.prepared.section;
         let mut modes = Vec::with_capacity(ns);
         for (j, &k) in self.compliance.wavenumbers_per_m.iter().enumerate() {
-            let fact = self.section.factorise(k).map_err(|e| e.to_string())?;
+            let fact = &self.prepared.facts[j];
             let part = |w: &[f64]| {
-                let mut f = vec![0.0; self.section.n_free()];
+                let mut f = vec![0.0; section.n_free()];
                 for (d, &wd) in w.iter().enumerate() {
                     for &(i, t) in &self.transfer[d] {
-                        for (x, y) in f.iter_mut().zip(&loads[i]) {
+                        for (x, y) in f.iter_mut().zip(&self.loads[i]) {
                             *x += wd * t * y;
                         }
                     }
                 }
-                self.section.nodal(&fact.solve(&f))
+                section.nodal(&fact.solve(&f))
             };
             modes.push(MidPlaneField {
                 wavenumber_per_m: k,
@@ -343,21 +404,31 @@ impl CuffTissue {
                 sin_part: part(&sin_w[j]),
             });
         }
-        Ok(self.section.deep_tissue(&modes))
+        Ok(section.deep_tissue(&modes))
+    }
+
+    /// The prepared cross-section, for a rebuild of this cuff's rung at another pose.
+    pub fn prepared(&self) -> PreparedSection {
+        self.prepared.clone()
+    }
+
+    /// The height of the cross-section \[m\] (limb frame).
+    pub fn z_m(&self) -> f64 {
+        self.prepared.z_m
     }
 }
 
-/// Cell columns and rows per tissue block: the fidelity's block size in cells, the rows a
-/// divisor of the grid's.
-fn blocks(grid: &CellGrid, fidelity: Fidelity) -> (usize, usize) {
-    let (bs, bz) = cuff_foundation::ladder::soft_tissue::block_size_m(fidelity);
-    let cols = ((bs / grid.d_arc_m).round() as usize).clamp(1, grid.n_arc.max(1));
-    let want = ((bz / grid.d_axial_m).round() as usize).max(1);
-    let rows = (1..=want)
-        .rev()
-        .find(|&r| grid.n_axial.is_multiple_of(r))
-        .unwrap_or(1);
-    (cols, rows)
+/// The rung's node spacing in cells (arc, axial): the fidelity's spacing in metres over the
+/// grid's cell sizes, at least one cell.
+fn node_spacing(grid: &CellGrid, fidelity: Fidelity) -> (usize, usize) {
+    let (sa, sz) = node_spacing_m(fidelity);
+    cuff_foundation::ladder::soft_tissue::grid::node_spacing(
+        (grid.n_arc, grid.n_axial),
+        (
+            ((sa / grid.d_arc_m).round() as usize).max(1),
+            ((sz / grid.d_axial_m).round() as usize).max(1),
+        ),
+    )
 }
 
 /// The cells' intervals between their neighbours' midpoints, in increasing order of angle

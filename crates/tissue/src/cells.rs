@@ -109,6 +109,60 @@ fn covered(a: f64, b: f64, lo: f64, hi: f64) -> f64 {
     ((b.min(hi) - a.max(lo)).max(0.0)) / (b - a)
 }
 
+/// Each cell's weights on the window of hats `used` (indices into `hats`, in order round the
+/// skin), `t_jc cos β_c / ℓ_c` (module docs), sparse: `(position in `used`, weight)`. The
+/// cells' angles are on the branch of the first hat used, every cell within their span.
+pub fn transfer(
+    used: &[usize],
+    hats: &SkinHats,
+    cells: &[SkinCell],
+) -> Result<Vec<Vec<(usize, f64)>>, TissueError> {
+    let m = used.len();
+    // dual intervals of the hats used, by angle
+    // the hats' angles in their order, unwrapped (the run may pass the first hat)
+    let mut ang: Vec<f64> = used.iter().map(|&h| hats.angles_rad[h]).collect();
+    for j in 1..m {
+        while ang[j] <= ang[j - 1] {
+            ang[j] += std::f64::consts::TAU;
+        }
+    }
+    let duals = midpoint_intervals(&ang);
+    let dual = |j: usize| duals[j];
+    let (span_lo, span_hi) = (dual(0).0, dual(m - 1).1);
+    let mut t = vec![vec![0.0; m]; cells.len()]; // t[c][j] / ℓ_c
+    for (c, cell) in cells.iter().enumerate() {
+        if !(cell.theta_lo_rad >= span_lo
+            && cell.theta_hi_rad <= span_hi
+            && cell.theta_hi_rad > cell.theta_lo_rad)
+        {
+            return Err(invalid(
+                "cell angle",
+                cell.theta_lo_rad,
+                &format!("within the skin hats' span [{span_lo}, {span_hi}] rad"),
+            ));
+        }
+        let mut ell = 0.0;
+        for (j, tj) in t[c].iter_mut().enumerate() {
+            let (lo, hi) = dual(j);
+            let f = covered(lo, hi, cell.theta_lo_rad, cell.theta_hi_rad);
+            *tj = f;
+            ell += f * hats.weights_m[used[j]];
+        }
+        for v in t[c].iter_mut() {
+            *v *= cell.cos_beta / ell;
+        }
+    }
+    Ok(t.iter()
+        .map(|r| {
+            r.iter()
+                .enumerate()
+                .filter(|(_, v)| **v != 0.0)
+                .map(|(j, v)| (j, *v))
+                .collect()
+        })
+        .collect())
+}
+
 impl SkinCompliance {
     /// Each cell's weights on the hats used, `t_jc cos β_c / ℓ_c` (module docs), sparse:
     /// `(position in the hats used, weight)`; the cells as for [`SkinCompliance::on_cells`].
@@ -117,50 +171,7 @@ impl SkinCompliance {
         hats: &SkinHats,
         cells: &[SkinCell],
     ) -> Result<Vec<Vec<(usize, f64)>>, TissueError> {
-        let m = self.hats.len();
-        // dual intervals of the hats used, by angle
-        // the hats' angles in their order, unwrapped (the run may pass the first hat)
-        let mut ang: Vec<f64> = self.hats.iter().map(|&h| hats.angles_rad[h]).collect();
-        for j in 1..m {
-            while ang[j] <= ang[j - 1] {
-                ang[j] += std::f64::consts::TAU;
-            }
-        }
-        let duals = midpoint_intervals(&ang);
-        let dual = |j: usize| duals[j];
-        let (span_lo, span_hi) = (dual(0).0, dual(m - 1).1);
-        let mut t = vec![vec![0.0; m]; cells.len()]; // t[c][j] / ℓ_c
-        for (c, cell) in cells.iter().enumerate() {
-            if !(cell.theta_lo_rad >= span_lo
-                && cell.theta_hi_rad <= span_hi
-                && cell.theta_hi_rad > cell.theta_lo_rad)
-            {
-                return Err(invalid(
-                    "cell angle",
-                    cell.theta_lo_rad,
-                    &format!("within the skin hats' span [{span_lo}, {span_hi}] rad"),
-                ));
-            }
-            let mut ell = 0.0;
-            for (j, tj) in t[c].iter_mut().enumerate() {
-                let (lo, hi) = dual(j);
-                let f = covered(lo, hi, cell.theta_lo_rad, cell.theta_hi_rad);
-                *tj = f;
-                ell += f * hats.weights_m[self.hats[j]];
-            }
-            for v in t[c].iter_mut() {
-                *v *= cell.cos_beta / ell;
-            }
-        }
-        Ok(t.iter()
-            .map(|r| {
-                r.iter()
-                    .enumerate()
-                    .filter(|(_, v)| **v != 0.0)
-                    .map(|(j, v)| (j, *v))
-                    .collect()
-            })
-            .collect())
+        transfer(&self.hats, hats, cells)
     }
 
     /// `G(k_j)` on `cells` (module docs); `hats` the section's [`SkinHats`], `length_m` the
@@ -211,6 +222,42 @@ impl SkinCompliance {
 }
 
 impl CellCompliance {
+    /// The compliance from its samples: `n × n` matrices (row-major) at `wavenumbers_per_m`
+    /// (increasing, at least one), interpolated in `ln(1 + k ℓ)` with `ℓ = length_m`.
+    pub fn from_samples(
+        wavenumbers_per_m: Vec<f64>,
+        length_m: f64,
+        n: usize,
+        matrices: Vec<Vec<f64>>,
+    ) -> Result<Self, TissueError> {
+        if wavenumbers_per_m.is_empty()
+            || wavenumbers_per_m.len() != matrices.len()
+            || matrices.iter().any(|m| m.len() != n * n)
+            || !(length_m.is_finite() && length_m > 0.0)
+        {
+            return Err(invalid(
+                "samples",
+                matrices.len() as f64,
+                "one n × n matrix per wavenumber, at least one, and a positive length",
+            ));
+        }
+        Ok(Self {
+            s: wavenumbers_per_m
+                .iter()
+                .map(|k| (1.0 + k * length_m).ln())
+                .collect(),
+            wavenumbers_per_m,
+            length_m,
+            n,
+            matrices,
+        })
+    }
+
+    /// The interpolation length `ℓ` \[m\].
+    pub fn length_m(&self) -> f64 {
+        self.length_m
+    }
+
     /// `G(k)` by cubic Lagrange interpolation in `s` (module docs) into `out` (`n × n`);
     /// `k` beyond the last sample takes the last sample's matrix.
     pub fn at(&self, k: f64, out: &mut [f64]) {

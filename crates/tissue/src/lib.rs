@@ -30,7 +30,8 @@ pub mod section;
 pub mod skin;
 
 pub use cells::{
-    midpoint_intervals, wavenumber_samples, wavenumber_samples_on_bins, CellCompliance, SkinCell,
+    midpoint_intervals, transfer, wavenumber_samples, wavenumber_samples_on_bins, CellCompliance,
+    SkinCell,
 };
 pub use error::TissueError;
 pub use field::{DeepTissue, MidPlaneField};

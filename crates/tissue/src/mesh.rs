@@ -41,8 +41,15 @@ impl Default for MeshSettings {
     }
 }
 
-/// Most Steiner points the refinement may add.
-const MAX_STEINER_POINTS: usize = 400_000;
+/// Most Steiner points the refinement may add: a section of a limb at the finest preset has
+/// a few thousand; a bone far smaller than the spacings would make the refinement grade
+/// down to it without end, so such bones are refused first ([`MIN_BONE_RADIUS_M`]).
+const MAX_STEINER_POINTS: usize = 100_000;
+
+/// The smallest bone the mesher takes, as the radius of the circle of its perimeter \[m\]: a
+/// section below it (a bone's tapering tip) is mechanically nothing to the tissue round it,
+/// and meshing it would grade the elements down to its size.
+pub const MIN_BONE_RADIUS_M: f64 = 1e-3;
 /// Points an outline is sampled at for the inside and clearance checks.
 const CHECK_POINTS: usize = 720;
 
@@ -137,6 +144,14 @@ fn check_outlines(skin: &Outline, bones: &[Outline]) -> Result<f64, TissueError>
         if !b.is_well_formed() {
             return Err(TissueError::Geometry(format!(
                 "bone {i}: non-positive or non-finite size"
+            )));
+        }
+        let r_eq = b.perimeter_m() / std::f64::consts::TAU;
+        if r_eq < MIN_BONE_RADIUS_M {
+            return Err(TissueError::Geometry(format!(
+                "bone {i}: its section's radius (of the circle of its perimeter) is {:.3} mm, under the {:.1} mm the tissue mesh takes",
+                r_eq * 1e3,
+                MIN_BONE_RADIUS_M * 1e3
             )));
         }
         let poly = b.polygon(CHECK_POINTS);
@@ -248,6 +263,18 @@ impl Mesh {
             .map(|v| [v.position().x, v.position().y])
             .collect();
         Ok(assemble_p2(&positions, &triangles, &outlines))
+    }
+
+    /// The largest extent of the nodes along x or y \[m\].
+    pub fn span_m(&self) -> f64 {
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for p in &self.nodes {
+            for c in 0..2 {
+                lo[c] = lo[c].min(p[c]);
+                hi[c] = hi[c].max(p[c]);
+            }
+        }
+        (hi[0] - lo[0]).max(hi[1] - lo[1])
     }
 
     /// The tissue's area \[m²\] (by the elements' quadrature).

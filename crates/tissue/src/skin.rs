@@ -33,7 +33,7 @@
 //! symmetric, from cells' forces to their mean normal displacements.
 
 use crate::error::{invalid, TissueError};
-use crate::section::TissueSection;
+use crate::section::{Factorised, TissueSection};
 use faer::Mat;
 use rayon::prelude::*;
 
@@ -179,6 +179,51 @@ impl TissueSection {
             }
         }
         f
+    }
+
+    /// Every factorisation of `wavenumbers_per_m`, in parallel (each its own; the result does
+    /// not depend on the thread count): the cost of a section, paid once and kept for the
+    /// condensations and the deep-tissue answers of the same section.
+    pub fn factorise_all(&self, wavenumbers_per_m: &[f64]) -> Result<Vec<Factorised>, TissueError> {
+        wavenumbers_per_m
+            .par_iter()
+            .map(|&k| self.factorise(k))
+            .collect()
+    }
+
+    /// The condensed compliance of the load vectors `loads` (free dofs, sparse: `(dof, value)`)
+    /// at each factorisation: `C_ij = b_iᵀ K(k)⁻¹ b_j`, row-major `m × m` per factorisation,
+    /// symmetrised (Betti). With `b` a cuff's nodal loads this is the Galerkin compliance on
+    /// its nodes directly: one solve per node, not per skin hat.
+    pub fn condensed(&self, facts: &[Factorised], loads: &[Vec<(usize, f64)>]) -> Vec<Vec<f64>> {
+        let n = self.n_free();
+        let m = loads.len();
+        facts
+            .par_iter()
+            .map(|fact| {
+                let mut x = Mat::zeros(n, m);
+                for (j, b) in loads.iter().enumerate() {
+                    for &(r, v) in b {
+                        x[(r, j)] += v;
+                    }
+                }
+                fact.solve_in_place(&mut x);
+                let mut h = vec![0.0; m * m];
+                for (i, b) in loads.iter().enumerate() {
+                    for j in 0..m {
+                        h[i * m + j] = b.iter().map(|&(r, v)| v * x[(r, j)]).sum();
+                    }
+                }
+                for i in 0..m {
+                    for j in 0..i {
+                        let s = 0.5 * (h[i * m + j] + h[j * m + i]);
+                        h[i * m + j] = s;
+                        h[j * m + i] = s;
+                    }
+                }
+                h
+            })
+            .collect()
     }
 
     /// The condensed compliance `H(k)` on `hats` at each of `wavenumbers_per_m` (module docs),

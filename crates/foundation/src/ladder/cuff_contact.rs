@@ -40,6 +40,8 @@ use super::elastic::projected_cg::{self, Control, PcgSettings, PcgWorkspace};
 use super::pasternak::active_set::{pasternak_solve, ActiveSetWorkspace};
 use super::pasternak::grid::PasternakGrid;
 use super::pasternak::vlasov_parameters;
+use super::soft_tissue::basis::NodeBasis;
+use super::soft_tissue::grid::MAX_NODES;
 use super::soft_tissue::TissueGrid;
 use super::winkler::winkler_modulus;
 use crate::material::plane_strain_modulus;
@@ -122,11 +124,9 @@ enum Rung {
         /// `z_i = D − δ_i` of the last solve \[m\].
         profile: Vec<f64>,
     },
-    /// The soft-tissue rung: the same projected CG on the tissue's operator.
+    /// The soft-tissue rung: nodal pressures, the dense Galerkin matrix, its exact LCP.
     Tissue {
         op: Box<TissueGrid>,
-        pcg: Box<PcgWorkspace>,
-        profile: Vec<f64>,
     },
 }
 
@@ -354,21 +354,22 @@ impl CuffContact {
     }
 
     /// The soft-tissue rung (module docs of [`super::soft_tissue`]): foam `layers` (top first)
-    /// as Winkler springs in series with the tissue's compliance `tissue` on blocks of cells
-    /// (`blocks`: the block column of each cell column, in grid order, and the rows per block;
-    /// [`TissueGrid`]), on an `n_axial`-row grid of `ds × dz` cells \[m\], the limb repeating
-    /// along the axis no sooner than `min_period_m` \[m\].
+    /// as Winkler springs in series with the tissue's compliance on the arc nodes `tissue`, on
+    /// an `n_arc × n_axial` grid of cells of areas `areas_m2` and rows `dz` long \[m\], with a
+    /// node every `spacing` cells (arc, axial; at most [`super::soft_tissue::grid::MAX_NODES`]
+    /// nodes: see [`super::soft_tissue::grid::node_spacing`]), the limb repeating along the axis
+    /// no sooner than `min_period_m` \[m\]. The solves' areas must be these.
     pub fn soft_tissue(
         layers: &[Layer],
         tissue: &cuff_tissue::CellCompliance,
-        blocks: (&[usize], usize),
-        n_axial: usize,
-        (ds, dz): (f64, f64),
+        (n_arc, n_axial, dz): (usize, usize, f64),
+        spacing: (usize, usize),
+        areas_m2: &[f64],
         min_period_m: f64,
         settings: CuffSolveSettings,
     ) -> Result<Self, FoundationError> {
         check_layers(layers)?;
-        let n_arc = blocks.0.len();
+        let ds = areas_m2.first().map_or(0.0, |a| a / dz);
         let n = check_grid((n_arc, n_axial), (ds, dz), &settings)?;
         if !(min_period_m.is_finite() && min_period_m > 0.0) {
             return Err(invalid(
@@ -377,21 +378,33 @@ impl CuffContact {
                 "positive and finite [m]",
             ));
         }
-        if blocks.1 == 0
-            || !n_axial.is_multiple_of(blocks.1)
-            || blocks.0.iter().any(|&c| c >= tissue.n)
-        {
+        if areas_m2.len() != n || areas_m2.iter().any(|a| !(a.is_finite() && *a > 0.0)) {
             return Err(invalid(
-                "tissue blocks",
-                blocks.1 as f64,
-                "rows per block dividing the rows, every column in a tissue column",
+                "areas",
+                areas_m2.len() as f64,
+                &format!("one positive, finite area per cell ({n} cells)"),
+            ));
+        }
+        let nodes = (
+            NodeBasis::new(n_arc, spacing.0).nodes,
+            NodeBasis::new(n_axial, spacing.1).nodes,
+        );
+        if tissue.n != nodes.0 || nodes.0 * nodes.1 > MAX_NODES {
+            return Err(invalid(
+                "tissue nodes",
+                tissue.n as f64,
+                &format!(
+                    "the arc basis's {} nodes, and at most {MAX_NODES} nodes in all ({} here)",
+                    nodes.0,
+                    nodes.0 * nodes.1
+                ),
             ));
         }
         let op = TissueGrid::new(
             tissue,
-            blocks,
-            n_axial,
-            (ds, dz),
+            (n_arc, n_axial, dz),
+            spacing,
+            areas_m2,
             winkler_modulus(layers),
             min_period_m,
         );
@@ -399,11 +412,7 @@ impl CuffContact {
             model: Model::SoftTissue,
             n_arc,
             n_axial,
-            rung: Rung::Tissue {
-                op: Box::new(op),
-                pcg: Box::default(),
-                profile: vec![0.0; n],
-            },
+            rung: Rung::Tissue { op: Box::new(op) },
             settings,
             last_pressure: vec![0.0; n],
             last_areas: vec![0.0; n],
@@ -414,10 +423,18 @@ impl CuffContact {
         })
     }
 
-    /// The soft-tissue rung's axial period \[m\] for cells `dz` long; `None` on other rungs.
-    pub fn tissue_period_m(&self, dz: f64) -> Option<f64> {
+    /// The soft-tissue rung's axial period \[m\]; `None` on other rungs.
+    pub fn tissue_period_m(&self) -> Option<f64> {
         match &self.rung {
-            Rung::Tissue { op, .. } => Some(op.period_m(dz)),
+            Rung::Tissue { op } => Some(op.period_m()),
+            _ => None,
+        }
+    }
+
+    /// The soft-tissue rung's nodes (arc, axial); `None` on other rungs.
+    pub fn tissue_nodes(&self) -> Option<(usize, usize)> {
+        match &self.rung {
+            Rung::Tissue { op } => Some(op.nodes()),
             _ => None,
         }
     }
@@ -439,6 +456,9 @@ impl CuffContact {
 
     /// Forget the warm start (the next solve starts cold).
     pub fn reset(&mut self) {
+        if let Rung::Tissue { op } = &mut self.rung {
+            op.reset();
+        }
         self.last_pressure.iter_mut().for_each(|v| *v = 0.0);
         self.last_deflection.iter_mut().for_each(|v| *v = 0.0);
         self.last_tangents.clear();
@@ -545,17 +565,11 @@ impl CuffContact {
                 &self.settings,
                 pressures_pa,
             )),
-            Rung::Tissue { op, pcg, profile } => {
-                op.set_areas(areas_m2);
-                Ok(pcg_solve(
-                    op.as_mut(),
-                    (overlap_m, areas_m2, d_max),
-                    (profile, pcg),
-                    &self.last_pressure,
-                    &self.settings,
-                    pressures_pa,
-                ))
-            }
+            Rung::Tissue { op } => Ok(op.solve(
+                (overlap_m, areas_m2, d_max),
+                self.settings.max_iterations,
+                pressures_pa,
+            )),
             Rung::Pasternak { grid, active_set } => pasternak_solve(
                 grid,
                 (overlap_m, areas_m2, d_max),
@@ -607,7 +621,7 @@ impl CuffContact {
                     }
                 }
                 Rung::Elastic { op, .. } => elastic_tangent(op.as_mut(), v, dp, max_it, ws),
-                Rung::Tissue { op, .. } => elastic_tangent(op.as_mut(), v, dp, max_it, ws),
+                Rung::Tissue { op } => op.tangent(&self.last_areas, v, dp),
                 Rung::Pasternak { grid, .. } => {
                     pasternak_tangent(grid, &self.last_areas, (v, dp, start), max_it, ws)
                 }

@@ -249,7 +249,12 @@ impl<'a> Evaluator<'a> {
         };
         let layers = ladder_layers(self.scene, ci);
         let (contact, tissue) = if model == Model::SoftTissue {
-            crate::soft_tissue::tissue_contact(self.scene, g, &layers, pose, settings)
+            // a rebuild at another pose keeps the cuff's meshed, factorised cross-section
+            let prepared = self.solvers[ci]
+                .as_ref()
+                .and_then(|l| l.tissue.as_ref())
+                .map(|t| t.prepared());
+            crate::soft_tissue::tissue_contact(self.scene, g, &layers, pose, (settings, prepared))
                 .map(|(c, t)| (c, Some(Box::new(t))))
         } else {
             CuffContact::with_settings(
@@ -290,7 +295,7 @@ impl<'a> Evaluator<'a> {
         let areas: Vec<f64> = self.grids[ci].cells.iter().map(|c| c.area_m2).collect();
         Some(
             t.deep_tissue(&self.pressures[ci], &areas)
-                .map(|d| (d, t.z_m)),
+                .map(|d| (d, t.z_m())),
         )
     }
 

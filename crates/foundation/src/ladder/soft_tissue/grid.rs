@@ -1,255 +1,181 @@
-//! [`TissueGrid`]: the soft-tissue rung's compliance on a cuff's `n_arc × n_axial` cell grid,
-//! the foam's springs in series with the tissue condensed from its cross-section.
+//! [`TissueGrid`]: the soft-tissue rung on a cuff's `n_arc × n_axial` cell grid — nodal
+//! pressures ([`super::basis`]), the Galerkin matrix of foam in series with the tissue
+//! ([`super::galerkin`]) and its exact contact solve ([`super::dense`]).
 //!
 //! # Equation
 //!
-//! Cells `(c, a)` (arc column `c`, axial row `a`, arc-fastest), areas `A`, pressures `p`:
-//!
-//! ```text
-//!     u_(c,a) = p_(c,a) / k_f  +  Σ_(d,b) G_cd(z_a − z_b) A_(d,b) p_(d,b)
-//!     G_cd(z) = (1/L) Σ_m G_cd(k_m) S(k_m) e^{i k_m z},   k_m = 2π m / L,   S(k) = sinc²(k Δz/2)
-//! ```
-//!
-//! `k_f = 1/Σ h/M` the foam's Winkler modulus (DESIGN §2; a local layer in series, within
-//! 0.3 % of the FE for thin foam on a rigid limb), `G_cd(k)` the tissue's cell compliance of
-//! wavenumber `k` ([`cuff_tissue::CellCompliance`]: force per unit length along the axis to
-//! mean normal displacement), `S` the axial mean over the source and the receiving cell, `L`
-//! the axial period: the limb is prismatic and the cuff repeats every `L`, chosen long enough
-//! (≥ the cuff's width plus four skin radii) that the repeats do not feel each other.
-//!
-//! Applied by a zero-padded FFT along the axis of each column, a dense `n_arc × n_arc`
-//! product per wavenumber (real input: the bins `m` and `L/Δz − m` are conjugate), and the
-//! inverse FFT. `A C = A/k_f + A G A` is symmetric, as the projected CG needs.
-//!
-//! # Tissue blocks
-//!
-//! The tissue is smooth on the scale of a cell (the foam's springs carry the local detail), so
-//! its part may be formed on blocks of cells: `b_s` columns (the tissue's `CellCompliance`
-//! columns are the blocks) by `b_z` rows. A block's force is the sum of its cells' forces and
-//! each cell takes its block's displacement, `G_fine = Rᵀ G_block R` with `R` the 0/1
-//! aggregation: still symmetric, `(b_s b_z)²` fewer products per application. `b = 1` is the
-//! cell-level operator.
+//! Cell pressures `p = P x` from nodal pressures `x ≥ 0`; the node-weighted gap
+//! `Pᵀ A (u − δ) = K x − b ≥ 0`, `b = Pᵀ A δ`, complementary to `x` (module docs of
+//! [`super::galerkin`]). The tangent on the contact set `F` of the last solve:
+//! `K_FF dx_F = (Pᵀ A v)_F`, `dp = P dx`. A cell's force is `A_i p_i`, so the cuff's force is
+//! `Σ_j x_j Σ_i P_ij A_i`: the same number whichever way it is summed.
 
-use super::super::elastic::influence::ComplianceOperator;
+use super::basis::NodeBasis;
+use super::dense::DenseContact;
+use super::galerkin::NodalMatrix;
+use crate::SolveStatus;
 use cuff_tissue::CellCompliance;
-use rustfft::{num_complex::Complex, Fft, FftPlanner};
-use std::sync::Arc;
 
-/// The soft-tissue rung's operator on a cuff grid (module docs).
-pub struct TissueGrid {
-    /// Block columns and rows.
-    n_arc: usize,
-    n_axial: usize,
-    /// Cell columns and rows.
-    cells_arc: usize,
-    cells_axial: usize,
-    /// The block column of each cell column, and the rows per block.
-    column_of: Vec<usize>,
-    rows_per_block: usize,
-    n_fft: usize,
-    /// `1/k_f` \[m/Pa\].
-    foam_compliance: f64,
-    /// `G(k_m) S(k_m) / L` for `m = 0 ..= n_fft/2`, row-major `n_arc²` each.
-    bins: Vec<Vec<f64>>,
-    /// The cell areas the tissue's forces are formed with \[m²\].
-    areas: Vec<f64>,
-    /// The real-space self compliance of each block column `Σ_m` of the bins' diagonals.
-    self_tissue: Vec<f64>,
-    /// Block forces and displacements.
-    block_force: Vec<f64>,
-    block_u: Vec<f64>,
-    fwd: Arc<dyn Fft<f64>>,
-    inv: Arc<dyn Fft<f64>>,
-    buf: Vec<Complex<f64>>,
-    spec: Vec<Complex<f64>>,
-    column: Vec<Complex<f64>>,
-    scratch: Vec<Complex<f64>>,
+/// Most nodes a cuff's rung is formed on: a dense `N × N` matrix (`8 N²` bytes, 72 MB here)
+/// factorised on its contact set. Grids that would need more get wider node spacings
+/// ([`node_spacing`]).
+pub const MAX_NODES: usize = 3000;
+
+/// The node spacing in cells (arc, axial) for a grid of `n_arc × n_axial` cells asked to
+/// have a node every `want` cells: `want`, widened along the axis first (then round the arc)
+/// until the nodes number at most [`MAX_NODES`].
+pub fn node_spacing((n_arc, n_axial): (usize, usize), want: (usize, usize)) -> (usize, usize) {
+    let (mut sa, mut sz) = (want.0.max(1), want.1.max(1));
+    let count =
+        |sa: usize, sz: usize| NodeBasis::new(n_arc, sa).nodes * NodeBasis::new(n_axial, sz).nodes;
+    while count(sa, sz) > MAX_NODES {
+        if NodeBasis::new(n_axial, sz).nodes > 2 && sz * 2 <= sa * 8 {
+            sz += 1;
+        } else if NodeBasis::new(n_arc, sa).nodes > 2 {
+            sa += 1;
+        } else {
+            sz += 1;
+        }
+    }
+    (sa, sz)
 }
 
-fn sinc(x: f64) -> f64 {
-    if x.abs() < 1e-8 {
-        1.0 - x * x / 6.0
-    } else {
-        x.sin() / x
-    }
+/// The soft-tissue rung's operator and solver on a cuff grid (module docs).
+pub struct TissueGrid {
+    arc: NodeBasis,
+    axial: NodeBasis,
+    contact: DenseContact,
+    period_m: f64,
+    /// `b`, the nodal solution, the tangent's right-hand side and solution.
+    b: Vec<f64>,
+    x: Vec<f64>,
+    rhs: Vec<f64>,
+    dx: Vec<f64>,
+    /// `Σ_i P_ij A_i` per node \[m²\] (the residual's scale).
+    node_area: Vec<f64>,
 }
 
 impl TissueGrid {
-    /// The operator for `column_of.len()` cell columns (cell column `i` in the tissue's block
-    /// column `column_of[i]`) by `n_axial` rows of axial size `dz` \[m\] in blocks of
-    /// `rows_per_block` rows (which must divide `n_axial`), areas `ds·dz` until
-    /// [`TissueGrid::set_areas`], foam modulus `k_f` \[Pa/m\] (`∞` for a rigid cuff), period at
-    /// least `min_period_m`.
+    /// The rung for the tissue's compliance on the arc nodes `tissue` of a grid of `n_arc`
+    /// columns by `n_axial` rows `dz` long, a node every `spacing` cells (arc, axial), cell
+    /// areas `areas_m2`, foam modulus `k_f` \[Pa/m\] (`∞`: a rigid cuff), the limb repeating no
+    /// sooner than `min_period_m`. `tissue.n` is the arc basis's node count.
     pub fn new(
         tissue: &CellCompliance,
-        (column_of, rows_per_block): (&[usize], usize),
-        n_axial: usize,
-        (ds, dz): (f64, f64),
+        (n_arc, n_axial, dz): (usize, usize, f64),
+        spacing: (usize, usize),
+        areas_m2: &[f64],
         foam_modulus_pa_per_m: f64,
         min_period_m: f64,
     ) -> Self {
-        let cells_arc = column_of.len();
-        let cells_axial = n_axial;
-        let n_axial = cells_axial / rows_per_block;
-        let dz = dz * rows_per_block as f64;
-        let n_arc = tissue.n;
-        let n_fft = fft_rows(min_period_m, dz, n_axial);
-        let period = n_fft as f64 * dz;
-        let mut g = vec![0.0; n_arc * n_arc];
-        let bins: Vec<Vec<f64>> = (0..=n_fft / 2)
-            .map(|m| {
-                let k = std::f64::consts::TAU * m as f64 / period;
-                tissue.at(k, &mut g);
-                let s = sinc(0.5 * k * dz).powi(2) / period;
-                g.iter().map(|v| v * s).collect()
-            })
-            .collect();
-        let self_tissue = (0..n_arc)
-            .map(|c| {
-                (0..n_fft)
-                    .map(|m| bins[m.min(n_fft - m)][c * n_arc + c])
-                    .sum()
-            })
-            .collect();
-        let mut planner = FftPlanner::new();
-        let fwd = planner.plan_fft_forward(n_fft);
-        let inv = planner.plan_fft_inverse(n_fft);
-        let scratch_len = fwd
-            .get_inplace_scratch_len()
-            .max(inv.get_inplace_scratch_len());
-        Self {
-            n_arc,
-            n_axial,
-            cells_arc,
-            cells_axial,
-            column_of: column_of.to_vec(),
-            rows_per_block,
-            n_fft,
-            foam_compliance: 1.0 / foam_modulus_pa_per_m,
-            bins,
-            areas: vec![ds * dz / rows_per_block as f64; cells_arc * cells_axial],
-            self_tissue,
-            block_force: vec![0.0; n_arc * n_axial],
-            block_u: vec![0.0; n_arc * n_axial],
-            fwd,
-            inv,
-            buf: vec![Complex::new(0.0, 0.0); n_arc * n_fft],
-            spec: vec![Complex::new(0.0, 0.0); n_arc],
-            column: vec![Complex::new(0.0, 0.0); n_arc],
-            scratch: vec![Complex::new(0.0, 0.0); scratch_len],
-        }
+        let arc = NodeBasis::new(n_arc, spacing.0);
+        let axial = NodeBasis::new(n_axial, spacing.1);
+        let m = NodalMatrix::new(
+            tissue,
+            (&arc, &axial),
+            areas_m2,
+            dz,
+            foam_modulus_pa_per_m,
+            min_period_m,
+        );
+        let n = m.len();
+        let mut grid = Self {
+            contact: DenseContact::new(n, m.k),
+            period_m: m.period_m,
+            b: vec![0.0; n],
+            x: vec![0.0; n],
+            rhs: vec![0.0; n],
+            dx: vec![0.0; n],
+            node_area: vec![0.0; n],
+            arc,
+            axial,
+        };
+        let mut w = vec![0.0; n];
+        grid.restrict(areas_m2, &vec![1.0; areas_m2.len()], &mut w);
+        grid.node_area = w;
+        grid
     }
 
-    /// Form the tissue's forces with these cell areas \[m²\] (one per cell).
-    pub fn set_areas(&mut self, areas_m2: &[f64]) {
-        self.areas.copy_from_slice(areas_m2);
+    /// Nodes (arc, axial).
+    pub fn nodes(&self) -> (usize, usize) {
+        (self.arc.nodes, self.axial.nodes)
     }
 
-    /// The axial period `L` \[m\] the grid of cells `dz` long repeats at.
-    pub fn period_m(&self, dz: f64) -> f64 {
-        self.n_fft as f64 * dz * self.rows_per_block as f64
+    /// The axial period `L` \[m\].
+    pub fn period_m(&self) -> f64 {
+        self.period_m
     }
 
-    /// The tissue part alone, `u = Rᵀ G R (A p)` (no foam).
-    pub fn apply_tissue(&mut self, p: &[f64], u: &mut [f64]) {
-        let (na, nz, nf) = (self.n_arc, self.n_axial, self.n_fft);
-        self.block_force.iter_mut().for_each(|f| *f = 0.0);
-        for a in 0..self.cells_axial {
-            let row = (a / self.rows_per_block) * na;
-            for i in 0..self.cells_arc {
-                let k = a * self.cells_arc + i;
-                self.block_force[row + self.column_of[i]] += self.areas[k] * p[k];
-            }
-        }
-        let zero = Complex::new(0.0, 0.0);
-        for c in 0..na {
-            let row = &mut self.buf[c * nf..(c + 1) * nf];
-            for (a, v) in row.iter_mut().enumerate() {
-                *v = if a < nz {
-                    Complex::new(self.block_force[a * na + c], 0.0)
-                } else {
-                    zero
-                };
-            }
-            self.fwd.process_with_scratch(row, &mut self.scratch);
-        }
-        for m in 0..=nf / 2 {
-            let g = &self.bins[m];
-            for (d, v) in self.column.iter_mut().enumerate() {
-                *v = self.buf[d * nf + m];
-            }
-            for (c, s) in self.spec.iter_mut().enumerate() {
-                let gr = &g[c * na..(c + 1) * na];
-                *s = gr
-                    .iter()
-                    .zip(&self.column)
-                    .fold(zero, |acc, (&w, &x)| acc + x * w);
-            }
-            for (c, s) in self.spec.iter().enumerate() {
-                self.buf[c * nf + m] = *s;
-                if m != 0 && m != nf - m {
-                    self.buf[c * nf + nf - m] = s.conj();
+    /// Forget the warm start.
+    pub fn reset(&mut self) {
+        self.contact.reset();
+    }
+
+    /// `out = Pᵀ (A ⊙ y)`.
+    fn restrict(&self, areas: &[f64], y: &[f64], out: &mut [f64]) {
+        out.iter_mut().for_each(|v| *v = 0.0);
+        let (n_arc, ma) = (self.arc.cells(), self.arc.nodes);
+        for (r, wz) in self.axial.weights.iter().enumerate() {
+            for (i, wa) in self.arc.weights.iter().enumerate() {
+                let k = r * n_arc + i;
+                let f = areas[k] * y[k];
+                if f == 0.0 {
+                    continue;
+                }
+                for &(a, va) in wz {
+                    for &(s, vs) in wa {
+                        out[a * ma + s] += va * vs * f;
+                    }
                 }
             }
         }
-        for c in 0..na {
-            let row = &mut self.buf[c * nf..(c + 1) * nf];
-            self.inv.process_with_scratch(row, &mut self.scratch);
-            for (a, v) in row.iter().enumerate().take(nz) {
-                self.block_u[a * na + c] = v.re;
-            }
-        }
-        for a in 0..self.cells_axial {
-            let row = (a / self.rows_per_block) * na;
-            for i in 0..self.cells_arc {
-                u[a * self.cells_arc + i] = self.block_u[row + self.column_of[i]];
-            }
-        }
     }
-}
 
-/// The FFT's rows for blocks `dz` long, `n_axial` of them: a size of small factors (rustfft
-/// is fastest there) at least the period and twice the grid (so the cuff never meets its own
-/// repeat).
-fn fft_rows(min_period_m: f64, dz: f64, n_axial: usize) -> usize {
-    smooth_size(((min_period_m / dz).ceil() as usize).max(2 * n_axial))
-}
-
-/// The axial period \[m\] a [`TissueGrid`] of `n_axial` cells `dz` long in blocks of
-/// `rows_per_block` rows takes for `min_period_m` (its wavenumbers are `2πm` over it).
-pub fn axial_period_m(min_period_m: f64, dz: f64, n_axial: usize, rows_per_block: usize) -> f64 {
-    let dzb = dz * rows_per_block as f64;
-    fft_rows(min_period_m, dzb, n_axial / rows_per_block) as f64 * dzb
-}
-
-/// The smallest `n' ≥ n` whose factors are 2, 3 and 5.
-fn smooth_size(n: usize) -> usize {
-    (n.max(1)..)
-        .find(|&m| {
-            let mut x = m;
-            for p in [2, 3, 5] {
-                while x % p == 0 {
-                    x /= p;
+    /// `p = P x`.
+    fn prolong(&self, x: &[f64], p: &mut [f64]) {
+        let (n_arc, ma) = (self.arc.cells(), self.arc.nodes);
+        for (r, wz) in self.axial.weights.iter().enumerate() {
+            for (i, wa) in self.arc.weights.iter().enumerate() {
+                let mut v = 0.0;
+                for &(a, va) in wz {
+                    for &(s, vs) in wa {
+                        v += va * vs * x[a * ma + s];
+                    }
                 }
+                p[r * n_arc + i] = v;
             }
-            x == 1
-        })
-        .unwrap_or(n)
-}
-
-impl ComplianceOperator for TissueGrid {
-    fn len(&self) -> usize {
-        self.cells_arc * self.cells_axial
-    }
-
-    fn apply(&mut self, p: &[f64], u: &mut [f64]) {
-        self.apply_tissue(p, u);
-        for (ui, pi) in u.iter_mut().zip(p) {
-            *ui += self.foam_compliance * pi;
         }
     }
 
-    fn diagonal(&self, i: usize) -> f64 {
-        self.foam_compliance + self.areas[i] * self.self_tissue[self.column_of[i % self.cells_arc]]
+    /// Pressures for the overlap `overlap_m` on cells of `areas_m2` (the areas the rung was
+    /// built with), `d_max` the largest overlap: (status, passes, residual relative to
+    /// `d_max`).
+    pub fn solve(
+        &mut self,
+        (overlap_m, areas_m2, d_max): (&[f64], &[f64], f64),
+        max_iterations: usize,
+        pressures_pa: &mut [f64],
+    ) -> (SolveStatus, usize, f64) {
+        let mut b = std::mem::take(&mut self.b);
+        self.restrict(areas_m2, overlap_m, &mut b);
+        // per node, the gap's mean over its cells relative to the deepest overlap
+        let scale: Vec<f64> = self.node_area.iter().map(|a| a * d_max).collect();
+        let mut x = std::mem::take(&mut self.x);
+        let r = self.contact.solve(&b, &scale, max_iterations, &mut x);
+        self.prolong(&x, pressures_pa);
+        self.b = b;
+        self.x = x;
+        (r.status, r.iterations, r.residual)
+    }
+
+    /// The pressure response `dp` to an overlap change `v` on the last solve's contact set.
+    pub fn tangent(&mut self, areas_m2: &[f64], v: &[f64], dp: &mut [f64]) {
+        let mut rhs = std::mem::take(&mut self.rhs);
+        let mut dx = std::mem::take(&mut self.dx);
+        self.restrict(areas_m2, v, &mut rhs);
+        self.contact.tangent(&rhs, &mut dx);
+        self.prolong(&dx, dp);
+        self.rhs = rhs;
+        self.dx = dx;
     }
 }

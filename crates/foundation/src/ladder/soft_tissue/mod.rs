@@ -13,16 +13,22 @@
 //! ```
 //!
 //! `δ` the rigid overlap of the limb's undeformed skin on the foam, `G` the tissue's
-//! compliance condensed onto the cells (Fourier in the axis, `cuff_tissue::CellCompliance`),
-//! solved by the same projected conjugate gradient as the elastic rungs (Polonsky & Keer
-//! 1999). In plane strain ([`plane_strain`]) the cells are one row and `G = G(k = 0)` per unit
-//! length.
+//! compliance condensed onto the cells (Fourier in the axis, `cuff_tissue::CellCompliance`).
+//! On a cuff grid ([`grid`]) the pressure is piecewise linear between nodes a few cells apart
+//! ([`basis`]) and the contact conditions hold node by node in the weak (mortar) sense: the
+//! Galerkin matrix of foam and tissue on the nodes ([`galerkin`]) is dense and small, and its
+//! LCP is solved exactly ([`dense`]). A map cannot alternate from cell to cell: a cell's
+//! pressure is its nodes' blend. In plane strain ([`plane_strain`]) the cells are one row,
+//! `G = G(k = 0)` per unit length, solved by the projected CG of the elastic rungs.
 //!
 //! Assumptions, stated: the stretch of limb under a cuff is prismatic (its mid-height
 //! cross-section); each cuff feels its own pressure through the tissue, not its neighbours'
 //! (their cross-coupling is left out); small strain, linear tissue; the tangential part of a
 //! force oblique to the skin is dropped (`cuff_tissue::cells`).
 
+pub mod basis;
+pub mod dense;
+pub mod galerkin;
 pub mod grid;
 pub mod plane_strain;
 
@@ -31,13 +37,14 @@ pub use grid::TissueGrid;
 use crate::Fidelity;
 use cuff_tissue::MeshSettings;
 
-/// The tissue's block size at each fidelity \[m\] (arc, axial): the scale below which the
-/// foam's springs, not the tissue, shape the pressure (`grid`'s tissue blocks).
-pub fn block_size_m(fidelity: Fidelity) -> (f64, f64) {
+/// The nodes' spacing at each fidelity \[m\] (arc, axial): the scale the pressure is resolved
+/// on (piecewise linear between nodes, [`basis`]); a grid whose cells are coarser has a node
+/// at every cell.
+pub fn node_spacing_m(fidelity: Fidelity) -> (f64, f64) {
     match fidelity {
-        Fidelity::Fast => (2e-3, 5e-3),
-        Fidelity::Balanced => (2e-3, 2.5e-3),
-        Fidelity::Reference => (0.5e-3, 1e-3),
+        Fidelity::Fast => (4e-3, 5e-3),
+        Fidelity::Balanced => (2.5e-3, 3e-3),
+        Fidelity::Reference => (1.25e-3, 1.5e-3),
     }
 }
 

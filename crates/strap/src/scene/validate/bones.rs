@@ -3,7 +3,7 @@
 
 use super::check::Check;
 use super::limb::section_axes;
-use super::POSITION_MM;
+use super::{BONE_RADIUS_MM, POSITION_MM};
 use crate::error::SceneError;
 use crate::scene::file::{BoneFile, BoneSectionFile};
 use cuff_geometry::limb::bones::{Bone, BoneSection, BoneShape};
@@ -76,7 +76,7 @@ fn validate_section(
         &POSITION_MM,
         "a position in the cross-section",
     )?;
-    let (a, b) = section_axes(ck, f, s.radius_mm, s.semi_axes_mm)?;
+    let (a, b) = section_axes(ck, f, (s.radius_mm, s.semi_axes_mm), &BONE_RADIUS_MM)?;
     let (centre, z) = (Vec2::new(cx, cy) * 1e-3, s.axial_mm * 1e-3);
     // inside the skin: the bone's farthest point from the axis, |c| + max(a, b), within the
     // skin's radius toward its centre and its smallest radius (conservative for an ellipse)
@@ -86,12 +86,14 @@ fn validate_section(
         .a_m
         .min(skin_sec.b_m)
         .max(skin.radius_at(centre.y.atan2(centre.x), z).r_m);
-    // every number is in range (checked above), so `>=` is the negation of `<`
-    if reach >= room {
+    // every number is in range (checked above), so `>=` is the negation of `<`; the tissue
+    // mesh needs at least MIN_GAP_M of tissue over the bone
+    let gap = cuff_tissue::mesh::MIN_GAP_M;
+    if reach + gap >= room {
         return Err(ck.err(
             f,
             format!("centre ({}, {}) mm, size {} mm", s.centre_mm.0, s.centre_mm.1, a.max(b) * 1e3),
-            format!("the bone must lie inside the skin: it reaches {:.1} mm from the axis where the skin is {:.1} mm", reach * 1e3, room * 1e3),
+            format!("the bone must lie inside the skin with at least {:.1} mm of tissue over it: it reaches {:.1} mm from the axis where the skin is {:.1} mm", gap * 1e3, reach * 1e3, room * 1e3),
         ));
     }
     Ok(BoneSection {

@@ -7,6 +7,7 @@
 //! distance, so `thickness_mm` is refused, and it is no layer of the foam stack. On a limb
 //! **without bones** it is a uniform layer of `thickness_mm` in series with every cuff's foam.
 
+use super::check::Bound;
 use super::check::Check;
 use super::layer::{layer_of, validate_law, validate_material};
 use super::scan::{key_of, LoadedScan};
@@ -133,17 +134,17 @@ pub(crate) fn validate_limb(
 pub(crate) fn section_axes(
     ck: &Check<'_>,
     f: &str,
-    radius_mm: Option<f64>,
-    semi_axes_mm: Option<(f64, f64)>,
+    (radius_mm, semi_axes_mm): (Option<f64>, Option<(f64, f64)>),
+    range: &Bound,
 ) -> Result<(f64, f64), SceneError> {
     match (radius_mm, semi_axes_mm) {
         (Some(r), None) => {
-            let r = ck.length_mm(format!("{f}.radius_mm"), r, &LIMB_RADIUS_MM)?;
+            let r = ck.length_mm(format!("{f}.radius_mm"), r, range)?;
             Ok((r, r))
         }
         (None, Some((a, b))) => Ok((
-            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, &LIMB_RADIUS_MM)?,
-            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, &LIMB_RADIUS_MM)?,
+            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, range)?,
+            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, range)?,
         )),
         _ => Err(ck.err(
             f,
@@ -243,7 +244,7 @@ fn validate_analytic(
             }
         }
         previous_mm = Some(s.axial_mm);
-        let (a, b) = section_axes(ck, &f, s.radius_mm, s.semi_axes_mm)?;
+        let (a, b) = section_axes(ck, &f, (s.radius_mm, s.semi_axes_mm), &LIMB_RADIUS_MM)?;
         stations.push(Station {
             z_m: s.axial_mm * 1e-3,
             a_m: a,

@@ -109,6 +109,9 @@ pub(crate) const MIN_LENGTH_MM: f64 = 1e-3;
 pub(crate) const MIN_WRAP_DEG: f64 = 1.0;
 pub(crate) const LIMB_LENGTH_MM: Bound = Bound::closed(MIN_LENGTH_MM, 3000.0, "mm");
 pub(crate) const LIMB_RADIUS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
+/// A bone's section: no smaller than the tissue mesh takes (`cuff_tissue::mesh::MIN_BONE_RADIUS_M`;
+/// a 0.01 mm bone graded the mesh down to its size and ran for minutes).
+pub(crate) const BONE_RADIUS_MM: Bound = Bound::closed(1.0, 500.0, "mm");
 pub(crate) const CUFF_WIDTH_MM: Bound = Bound::closed(MIN_LENGTH_MM, 3000.0, "mm");
 pub(crate) const SHELL_RADIUS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 10_000.0, "mm");
 pub(crate) const SHELL_THICKNESS_MM: Bound = Bound::closed(MIN_LENGTH_MM, 100.0, "mm");
