@@ -85,6 +85,9 @@ macro_rules! valley_step {
     }};
 }
 
+/// The pose's round-off the residual is judged against \[m\] (module code at its use).
+const POSE_ROUNDOFF_M: f64 = 1e-15;
+
 impl<'a> Evaluator<'a> {
     /// The solve's absolute tolerance on the scaled residual: relative to `force_scale_n`, but
     /// never below the round-off of the fastened bands (see [`BAND_ROUNDOFF_PER_N`]).
@@ -139,7 +142,11 @@ impl<'a> Evaluator<'a> {
             cached = false;
             let rs = self.reduced(&cur.residual);
             let norm = rs.amax();
-            if norm <= tol {
+            // a residual below what rounding the pose itself makes of it is converged: a stiff
+            // contact (a thin, stiff liner: 10¹¹ N/m) turns the 1e-17 m a pose's coordinates
+            // carry into 10⁻⁸ N summed over its cells
+            let floor = POSE_ROUNDOFF_M * cur.jacobian.amax();
+            if norm <= tol.max(floor) {
                 self.last_converged = Some((pose, cur));
                 return Equilibrium {
                     status: SolveStatus::Converged,
