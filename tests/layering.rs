@@ -13,7 +13,7 @@
 //! (strap, whose `parse_ron` the design space and the population file also go through), the
 //! design space and checkpoints (optimise), the indentation case (verify);
 //! `serde_json` for checkpoints (optimise) and the embedded references (verify); `anyhow` and the
-//! plotting and terminal crates only in the CLI. `cargo tree -e normal -p cuff-cli` shows the same
+//! plotting, terminal and HTTP-server crates (`tiny_http`, `ctrlc`: the studio) only in the CLI. `cargo tree -e normal -p cuff-cli` shows the same
 //! graph.
 
 use std::path::Path;
@@ -33,7 +33,7 @@ const RANKS: [(&str, usize); 10] = [
 ];
 
 /// Format and front-end libraries, and the crates allowed to use each.
-const RESTRICTED: [(&str, &[&str]); 6] = [
+const RESTRICTED: [(&str, &[&str]); 8] = [
     (
         "ron",
         &["cuff-strap", "cuff-optimise", "cuff-verify", "cuff-cli"],
@@ -43,6 +43,8 @@ const RESTRICTED: [(&str, &[&str]); 6] = [
     ("plotters", &["cuff-cli"]),
     ("clap", &["cuff-cli"]),
     ("indicatif", &["cuff-cli"]),
+    ("tiny_http", &["cuff-cli"]),
+    ("ctrlc", &["cuff-cli"]),
 ];
 
 /// The crate folder of each workspace crate.

@@ -40,6 +40,9 @@ pub struct OptimiseArgs {
     /// Skip the PNG pictures
     #[arg(long)]
     pub no_pictures: bool,
+    /// Skip report.html (before and after side by side, with the limb in 3-D)
+    #[arg(long)]
+    pub no_report: bool,
     /// Robust design: score every design on this population's limbs (its statistic of the worst
     /// peak and CoP shift over the limbs it fits and holds, at least its min_fitted share held)
     #[arg(long, value_name = "POP")]
@@ -402,6 +405,12 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         },
         wall_seconds: t0.elapsed().as_secs_f64(),
     };
+    if !args.no_report {
+        let before = crate::report::DesignView::of_solution(&scene_b, &sol_b);
+        let after = crate::report::DesignView::of_solution(&scene_a, &sol_a);
+        crate::report::write_optimise(&args.out, &summary, &before, &after)
+            .map_err(Failure::Output)?;
+    }
     write_outputs(
         &args.out,
         &space,

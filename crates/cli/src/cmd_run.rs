@@ -28,6 +28,9 @@ pub struct RunArgs {
     /// Also write printable STL in mm: shell_<cuff>.stl and foam_<cuff>.stl
     #[arg(long)]
     pub stl: bool,
+    /// Skip report.html (the page with the summary, the maps and the limb in 3-D)
+    #[arg(long)]
+    pub no_report: bool,
 }
 
 /// The node spacing of a free-form shell's printable solid (m): 0.5 mm, finer than a printer's
@@ -193,6 +196,13 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         gait_sensors: &gait_sensors,
         gait_laws: &gait_laws,
     };
+    // the page before the other files, so that summary.json still comes last
+    if !args.no_report {
+        let view = crate::report::DesignView::new(&scene, &sol, &sum, &tissue);
+        ensure_dir(&args.out)
+            .and_then(|()| crate::report::write_run(&args.out, &view))
+            .map_err(Failure::Output)?;
+    }
     write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &extras)
         .map_err(Failure::Output)?;
     if args.json {

@@ -22,8 +22,10 @@ mod output;
 mod plot;
 mod population_out;
 mod population_plot;
+mod report;
 mod scan;
 mod sensors;
+mod studio;
 mod summary;
 mod tissue_plot;
 mod units;
@@ -64,6 +66,8 @@ enum Command {
     Merge(cmd_merge::MergeArgs),
     /// Speed against accuracy: every model and resolution timed against its reference
     Bench(cmd_bench::BenchArgs),
+    /// The design in the browser: change a cuff or strap and see the pressure again (127.0.0.1)
+    Studio(studio::StudioArgs),
 }
 
 /// Why a command failed, which decides its exit code.
@@ -88,6 +92,7 @@ fn main() {
         Command::Population(a) => cmd_population::run_cmd(a),
         Command::Merge(a) => cmd_merge::run(a),
         Command::Bench(a) => cmd_bench::run_cmd(a),
+        Command::Studio(a) => studio::run(a),
     };
     let code = match result {
         Ok(code) => code,

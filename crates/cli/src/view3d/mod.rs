@@ -47,9 +47,9 @@
 //! the picture shows the cells themselves at pixel resolution; the vertices' values (the
 //! `.vtp`'s field, which a viewer interpolates) sample the same lookup on the 2 mm mesh.
 
-mod paint;
+pub(crate) mod paint;
 mod png;
-mod surface;
+pub(crate) mod surface;
 mod vtp;
 
 use crate::output::{write_atomic, write_atomic_with};

@@ -181,7 +181,12 @@ impl<'a> Painter<'a> {
     /// `theta_rad` and height `z_m`; where several cuffs' footprints overlap, the cuff pressing
     /// hardest (the first of them when none presses); `None` where no cuff lies.
     pub(crate) fn at(&self, theta_rad: f64, z_m: f64) -> Option<(usize, f64)> {
-        let mut best: Option<(usize, f64)> = None;
+        self.cell_at(theta_rad, z_m).map(|(ci, _, p)| (ci, p))
+    }
+
+    /// As [`Painter::at`], with the cell's index in its cuff's grid: `(cuff, cell, Pa)`.
+    pub(crate) fn cell_at(&self, theta_rad: f64, z_m: f64) -> Option<(usize, usize, f64)> {
+        let mut best: Option<(usize, usize, f64)> = None;
         for (ci, fp) in &self.footprints {
             let Some(k) = fp.cell_at(theta_rad, z_m) else {
                 continue;
@@ -191,8 +196,8 @@ impl<'a> Painter<'a> {
                 .get(k)
                 .copied()
                 .unwrap_or(0.0);
-            if best.is_none_or(|(_, q)| p > q) {
-                best = Some((*ci, p));
+            if best.is_none_or(|(_, _, q)| p > q) {
+                best = Some((*ci, k, p));
             }
         }
         best
