@@ -18,11 +18,14 @@ pub struct MergeArgs {
     /// Skip the PNG pictures of merged population folders
     #[arg(long)]
     pub no_pictures: bool,
+    /// Skip report.html of merged population folders
+    #[arg(long)]
+    pub no_report: bool,
 }
 
 pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
     if args.files.iter().all(|f| f.is_dir()) {
-        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures)?;
+        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures, !args.no_report)?;
         print!("{}", r.text());
         println!(
             "{} limbs from {} folders; wrote {}",

@@ -398,7 +398,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
                 &space,
                 &result,
                 &args.out,
-                !args.no_pictures,
+                (!args.no_pictures, !args.no_report),
                 pool.as_ref(),
             )?),
             None => None,
@@ -410,6 +410,8 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         let after = crate::report::DesignView::of_solution(&scene_a, &sol_a);
         crate::report::write_optimise(&args.out, &summary, &before, &after)
             .map_err(Failure::Output)?;
+    } else {
+        crate::report::remove_stale(&args.out).map_err(Failure::Output)?;
     }
     write_outputs(
         &args.out,
@@ -438,7 +440,7 @@ fn robust_line(
     space: &DesignSpace,
     result: &OptimiseResult,
     out: &Path,
-    pictures: bool,
+    (pictures, page): (bool, bool),
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<RobustLine, Failure> {
     let file = space.base_path.display().to_string();
@@ -458,7 +460,7 @@ fn robust_line(
         meta.design = format!("{} ({tag})", meta.design);
         let report = crate::population_out::Report::new(meta, rows);
         let dir = out.join(format!("population_{tag}"));
-        crate::population_out::write_population(&dir, &report, pictures)
+        crate::population_out::write_population(&dir, &report, pictures, page)
             .map_err(Failure::Output)?;
         summaries.push(report.summary);
     }

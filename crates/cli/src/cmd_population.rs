@@ -127,14 +127,8 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         crate::cmd_optimise::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
     bar.finish_and_clear();
     let report = Report::new(meta(&pop, &design, args), rows);
-    if !args.no_report {
-        crate::output::ensure_dir(&args.out)
-            .and_then(|()| {
-                crate::report::write_population(&args.out, &report.summary, &report.rows)
-            })
-            .map_err(Failure::Output)?;
-    }
-    write_population(&args.out, &report, !args.no_pictures).map_err(Failure::Output)?;
+    write_population(&args.out, &report, !args.no_pictures, !args.no_report)
+        .map_err(Failure::Output)?;
     print!("{}", report.text());
     let secs = t0.elapsed().as_secs_f64();
     println!(

@@ -197,12 +197,14 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         gait_laws: &gait_laws,
     };
     // the page before the other files, so that summary.json still comes last
-    if !args.no_report {
-        let view = crate::report::DesignView::new(&scene, &sol, &sum, &tissue);
-        ensure_dir(&args.out)
-            .and_then(|()| crate::report::write_run(&args.out, &view))
-            .map_err(Failure::Output)?;
-    }
+    let page = if args.no_report {
+        None
+    } else {
+        Some(crate::report::DesignView::new(&scene, &sol, &sum, &tissue))
+    };
+    ensure_dir(&args.out)
+        .and_then(|()| crate::report::write_or_remove(&args.out, page.as_ref()))
+        .map_err(Failure::Output)?;
     write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &extras)
         .map_err(Failure::Output)?;
     if args.json {

@@ -125,8 +125,13 @@ const PICTURES: [&str; 2] = ["peak_vs_girth.png", "genericity.png"];
 /// this run does not draw is removed, so none is left from an earlier run into the folder), and
 /// `summary.json` last, the file a merge trusts, so that a crash leaves no summary over another
 /// run's table.
-pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool) -> Result<()> {
+pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool, page: bool) -> Result<()> {
     crate::output::ensure_dir(dir)?;
+    if page {
+        crate::report::write_population(dir, &r.summary, &r.rows)?;
+    } else {
+        crate::report::remove_stale(dir)?;
+    }
     let m = &r.summary.run;
     let csv = table::table(&m.parameters, &m.cuffs, &r.rows);
     write_atomic(&dir.join("limbs.csv"), csv.as_bytes())?;
@@ -210,10 +215,11 @@ pub(crate) fn merge_dirs(
     dirs: &[std::path::PathBuf],
     out: &Path,
     pictures: bool,
+    page: bool,
 ) -> Result<Report, Failure> {
     let (meta, rows) = read_shards(dirs).map_err(Failure::Input)?;
     let report = Report::new(meta, rows);
-    write_population(out, &report, pictures).map_err(Failure::Output)?;
+    write_population(out, &report, pictures, page).map_err(Failure::Output)?;
     Ok(report)
 }
 

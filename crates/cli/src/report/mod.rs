@@ -64,6 +64,25 @@ fn write_page(dir: &Path, title: &str, what: &str, data: &impl Serialize) -> Res
     write_atomic(&dir.join(FILE), text.as_bytes())
 }
 
+/// Remove an earlier run's `report.html` from `dir` (a rerun with `--no-report` must not leave
+/// a page of another result beside its files).
+pub(crate) fn remove_stale(dir: &Path) -> Result<()> {
+    match std::fs::remove_file(dir.join(FILE)) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(e).with_context(|| format!("removing the old {FILE}"))
+        }
+        _ => Ok(()),
+    }
+}
+
+/// `dir/report.html` of `design`, or with none, no stale page left.
+pub(crate) fn write_or_remove(dir: &Path, design: Option<&DesignView>) -> Result<()> {
+    match design {
+        Some(d) => write_run(dir, d),
+        None => remove_stale(dir),
+    }
+}
+
 /// Write `dir/report.html` of one solved design.
 pub(crate) fn write_run(dir: &Path, design: &DesignView) -> Result<()> {
     let name = design.summary["scene"].as_str().unwrap_or("cuff run");

@@ -92,11 +92,12 @@ function loadCaseBlock(view) {
   if (!lc.length) return null;
   const rows = [];
   for (const c of lc) for (const k of c.cuffs) {
-    rows.push([c.name, k.name, kpaText(k.peak_pressure_kpa), pct(k.active_area_fraction),
+    rows.push([c.name, k.name, kpaText(k.peak_pressure_kpa), verdict(k.peak_pressure_kpa <= view.thresholds.max_peak_kpa), pct(k.active_area_fraction),
       k.cop_shift_mm ? `${fmt(k.cop_shift_mm[0])}, ${fmt(k.cop_shift_mm[1])}` : '–',
       verdict(!k.separated && !k.slipped, 'holds', k.separated ? 'separates' : 'slips')]);
   }
-  return el('div', {}, el('h3', { text: 'Load cases' }), table(['load case', 'cuff', 'peak', 'active', 'CoP shift (mm)', ''], rows));
+  return el('div', {}, el('h3', { text: 'Load cases (from the secured state)' }),
+    table(['load case', 'cuff', 'peak', `peak ≤ ${view.thresholds.max_peak_kpa} kPa`, 'active', 'CoP shift (mm)', 'cuff'], rows));
 }
 
 // --- line plots (SVG) ---
@@ -207,7 +208,15 @@ function viewer3d(view, scale) {
   const { center, radius } = geom.boundingSphere;
   camera.up.set(0, 0, 1);
   const dist = radius / Math.sin((15 * Math.PI) / 180);
-  camera.position.set(center.x + dist, center.y, center.z);
+  // first seen from the side where the cuffs press hardest (the pressure-weighted direction)
+  let [ax, ay] = [0, 0];
+  for (let v = 0; v < L.cuff.length; v++) {
+    const p = cellPressure(v);
+    if (p > 0) { ax += p * (L.positions_mm[3 * v] - center.x); ay += p * (L.positions_mm[3 * v + 1] - center.y); }
+  }
+  const an = Math.hypot(ax, ay) || 1;
+  if (ax === 0 && ay === 0) ax = 1;
+  camera.position.set(center.x + (dist * ax) / an, center.y + (dist * ay) / an, center.z);
   const controls = new OrbitControls(camera, renderer.domElement);
   controls.target.copy(center);
   const render = () => renderer.render(scene, camera);
@@ -273,8 +282,8 @@ function designBlock(view, label) {
   d.dataset.peakKpa = peak;
   d.append(el('h2', { text: `${label}${view.summary.scene}` }), summaryBlock(view));
   const v = viewer3d(view, scale);
-  d.append(el('h3', { text: 'The limb, secured, with the pressure it feels' }), legend(scale), v.box);
-  d.append(el('h3', { text: 'Pressure maps (the foam surface unrolled)' }), pressureMaps(view, scale));
+  d.append(el('h3', { text: 'The limb, secured, with the pressure it feels; the foam surfaces unrolled' }), legend(scale),
+    el('div', { class: 'row' }, v.box, pressureMaps(view, scale)));
   d.append(loadCaseBlock(view) ?? '', curvesBlock(view) ?? '');
   d.viewer = v.handle;
   return d;
