@@ -291,25 +291,42 @@ fn the_report_opens_from_disk_draws_the_limb_and_a_clicked_cell_reads_its_csv_ro
     );
 }
 
-/// `cuff studio` on `scene`, and the URL it printed.
-fn start_studio(scene: &Path) -> (Child, String) {
+/// `cuff studio` on `scene`, the URL it printed and the rest of its output to read.
+fn start_studio(scene: &Path) -> (Child, String, BufReader<std::process::ChildStdout>) {
     let mut child = Command::new(env!("CARGO_BIN_EXE_cuff"))
         .args(["studio", s(scene)])
         .stdout(Stdio::piped())
         .stderr(Stdio::inherit())
         .spawn()
         .expect("cuff studio starts");
-    let stdout = child.stdout.take().expect("its output");
+    let mut out = BufReader::new(child.stdout.take().expect("its output"));
     let mut line = String::new();
-    BufReader::new(stdout)
-        .read_line(&mut line)
-        .expect("the first line");
+    out.read_line(&mut line).expect("the first line");
     let url = line
         .split_whitespace()
         .find(|w| w.starts_with("http://127.0.0.1:"))
         .unwrap_or_else(|| panic!("no URL in {line:?}"))
         .to_string();
-    (child, url)
+    (child, url, out)
+}
+
+/// Ctrl-C (SIGINT) to the studio: it stops within seconds, with exit code 0, saying so.
+fn interrupt(studio: &mut Child, mut out: BufReader<std::process::ChildStdout>) {
+    let pid = studio.id().to_string();
+    let sent = Command::new("kill").args(["-INT", &pid]).status();
+    assert!(sent.is_ok_and(|s| s.success()), "kill -INT {pid}");
+    let t0 = Instant::now();
+    let status = loop {
+        if let Some(st) = studio.try_wait().expect("wait") {
+            break st;
+        }
+        assert!(t0.elapsed() < Duration::from_secs(10), "the studio did not stop on SIGINT");
+        std::thread::sleep(Duration::from_millis(50));
+    };
+    assert!(status.success(), "the studio ended with {status}");
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut out, &mut rest).expect("its output");
+    assert!(rest.contains("cuff studio: stopped"), "{rest}");
 }
 
 /// Set a control's value in the page as a person would leave the field (a change event).
@@ -332,16 +349,21 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
     }
     let t0 = Instant::now();
     let dir = tempfile::tempdir().expect("tempdir");
-    let text = std::fs::read_to_string(designs("h3-shank.ron")).expect("the shipped design");
+    // the shipped design with a shorter gait sequence (the secured state it does not touch), so
+    // that the three `cuff run`s below take seconds
+    let text = std::fs::read_to_string(designs("h3-shank.ron"))
+        .expect("the shipped design")
+        .replace("cycles: 10, rate_hz: 100.0", "cycles: 1, rate_hz: 10.0");
+    assert!(text.contains("cycles: 1, rate_hz: 10.0"), "the gait line moved");
     let scene = dir.path().join("h3-shank.ron");
     std::fs::write(&scene, &text).expect("write the scene");
     common::copy_gait_cycle(dir.path());
-    let (mut studio, url) = start_studio(&scene);
+    let (mut studio, url, out) = start_studio(&scene);
     rt().block_on(async {
         let b = Browser::start().await;
         b.c().goto(&url).await.expect("the studio page");
         let done = |g: u64| {
-            format!("const s = document.getElementById('studio-status'); return s.dataset.stage === 'done' && s.dataset.generation === '{g}'")
+            format!("const s = document.getElementById('studio-status'); return !!s && s.dataset.stage === 'done' && s.dataset.generation === '{g}'")
         };
         b.until(&done(1), 120, "the first solve").await;
         let first: f64 = serde_json::from_value(b.js(PEAK_NOW).await).expect("a peak");
@@ -349,7 +371,7 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
 
         // a bad width: refused with the validator's message, the design unchanged
         set_control(&b, "cuff.0.width_mm", "-5").await;
-        b.until("return document.getElementById('studio-error').textContent.length > 0", 20, "the refusal")
+        b.until("const e = document.getElementById('studio-error'); return !!e && e.textContent.length > 0", 20, "the refusal")
             .await;
         let refused = b.js("return document.getElementById('studio-error').textContent").await;
         let bad = dir.path().join("bad.ron");
@@ -412,21 +434,10 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let from_edit = summary_peak_kpa(&json(&dir.path().join("edited/summary.json")));
         assert_eq!(from_edit, wider, "editing the file gives another peak than the page");
-        b.stop().await;
         println!("studio: a change re-solved (Fast, then the scene's fidelity) in {:.1} s", t_resolve.as_secs_f64());
+        // Ctrl-C with the page still open
+        interrupt(&mut studio, out);
+        b.stop().await;
     });
-
-    // Ctrl-C stops the server cleanly
-    let pid = studio.id().to_string();
-    let _ = Command::new("kill").args(["-INT", &pid]).status();
-    let t_stop = Instant::now();
-    let status = loop {
-        if let Some(st) = studio.try_wait().expect("wait") {
-            break st;
-        }
-        assert!(t_stop.elapsed() < Duration::from_secs(10), "the studio did not stop on SIGINT");
-        std::thread::sleep(Duration::from_millis(50));
-    };
-    assert!(status.success(), "the studio ended with {status}");
     println!("studio browser test: {:.1} s", t0.elapsed().as_secs_f64());
 }

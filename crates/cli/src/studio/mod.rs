@@ -23,7 +23,7 @@ use anyhow::{anyhow, Context};
 use serde::Serialize;
 use session::{Base, Session};
 use std::collections::HashMap;
-use std::io::Read as _;
+use std::io::{Read as _, Write as _};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{Arc, Mutex};
@@ -100,7 +100,8 @@ pub fn run(args: &StudioArgs) -> Result<i32, Failure> {
             Err(e) => return Err(Failure::Output(anyhow!("the server failed: {e}"))),
         }
     }
-    println!("cuff studio: stopped");
+    // whoever started the server may have stopped reading its output: no panic for that
+    let _ = writeln!(std::io::stdout(), "cuff studio: stopped");
     Ok(0)
 }
 
