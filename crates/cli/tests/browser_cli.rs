@@ -400,7 +400,10 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
         assert_eq!(before, first, "the previous state is the one before the change");
         assert_ne!(wider, first, "a wider cuff changed nothing");
         b.assert_no_console_error().await;
+        // the picture: the controls' last row and the two states' limbs beside each other
+        b.js("const r = document.querySelector('#studio-current canvas').getBoundingClientRect(); window.scrollTo(0, r.top + scrollY - 300); return true").await;
         save_screenshot(&b.c().screenshot().await.expect("a screenshot"), "studio.png");
+        b.js("window.scrollTo(0, 0); return true").await;
 
         // a second tab has its own session: its change does not reach the first
         let first_tab = b.c().window().await.expect("this tab");

@@ -188,7 +188,11 @@ impl Studio {
             design_file: self.base.path.display().to_string(),
             groups: controls::groups(&raw),
         };
-        let title = format!("cuff studio: {}", self.base.path.display());
+        let file = self.base.path.file_name().map_or_else(
+            || self.base.path.display().to_string(),
+            |f| f.to_string_lossy().into_owned(),
+        );
+        let title = format!("cuff studio: {file}");
         let html = match crate::report::html::page(&title, "change a value: it re-solves", &data) {
             Ok(h) => h,
             Err(e) => return error_json(500, &e.to_string()),
