@@ -25,7 +25,12 @@ pub struct MergeArgs {
 
 pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
     if args.files.iter().all(|f| f.is_dir()) {
-        let r = crate::population_out::merge_dirs(&args.files, &args.out, !args.no_pictures, !args.no_report)?;
+        let r = crate::population_out::merge_dirs(
+            &args.files,
+            &args.out,
+            !args.no_pictures,
+            !args.no_report,
+        )?;
         print!("{}", r.text());
         println!(
             "{} limbs from {} folders; wrote {}",

@@ -81,7 +81,10 @@ impl Browser {
             .expect("chromedriver starts");
         let t0 = Instant::now();
         while std::net::TcpStream::connect(("127.0.0.1", port)).is_err() {
-            assert!(t0.elapsed() < Duration::from_secs(20), "chromedriver did not listen");
+            assert!(
+                t0.elapsed() < Duration::from_secs(20),
+                "chromedriver did not listen"
+            );
             tokio::time::sleep(Duration::from_millis(50)).await;
         }
         let profile = tempfile::tempdir().expect("a profile folder");
@@ -109,7 +112,10 @@ impl Browser {
     }
 
     async fn js(&self, script: &str) -> Value {
-        self.c().execute(script, vec![]).await.expect("the script runs")
+        self.c()
+            .execute(script, vec![])
+            .await
+            .expect("the script runs")
     }
 
     /// Wait until `script` returns true (at most `secs`).
@@ -183,7 +189,11 @@ fn csv_pressure_kpa(csv: &str, cell: usize) -> f64 {
         .position(|h| *h == "pressure_kpa")
         .expect("a pressure column");
     let row = lines.nth(cell).expect("the cell's row");
-    row.split(',').nth(col).expect("the field").parse().expect("a number")
+    row.split(',')
+        .nth(col)
+        .expect("the field")
+        .parse()
+        .expect("a number")
 }
 
 /// The largest `peak_pressure_kpa` over the cuffs of a `summary.json`.
@@ -320,7 +330,10 @@ fn interrupt(studio: &mut Child, mut out: BufReader<std::process::ChildStdout>) 
         if let Some(st) = studio.try_wait().expect("wait") {
             break st;
         }
-        assert!(t0.elapsed() < Duration::from_secs(10), "the studio did not stop on SIGINT");
+        assert!(
+            t0.elapsed() < Duration::from_secs(10),
+            "the studio did not stop on SIGINT"
+        );
         std::thread::sleep(Duration::from_millis(50));
     };
     assert!(status.success(), "the studio ended with {status}");
@@ -354,7 +367,10 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
     let text = std::fs::read_to_string(designs("h3-shank.ron"))
         .expect("the shipped design")
         .replace("cycles: 10, rate_hz: 100.0", "cycles: 1, rate_hz: 10.0");
-    assert!(text.contains("cycles: 1, rate_hz: 10.0"), "the gait line moved");
+    assert!(
+        text.contains("cycles: 1, rate_hz: 10.0"),
+        "the gait line moved"
+    );
     let scene = dir.path().join("h3-shank.ron");
     std::fs::write(&scene, &text).expect("write the scene");
     common::copy_gait_cycle(dir.path());

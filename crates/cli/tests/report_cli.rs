@@ -53,7 +53,10 @@ fn a_run_writes_one_self_contained_deterministic_page_holding_the_csv_cells() {
     let data = page_data(&html);
     assert_eq!(data["kind"], "run");
     let d = &data["design"];
-    assert!(d["summary"].get("solve_seconds").is_none(), "a timing in the page");
+    assert!(
+        d["summary"].get("solve_seconds").is_none(),
+        "a timing in the page"
+    );
     let summary = json(&a.join("summary.json"));
     assert_eq!(d["summary"]["cuffs"], summary["cuffs"]);
     assert_eq!(d["summary"]["load_cases"], summary["load_cases"]);
@@ -64,9 +67,17 @@ fn a_run_writes_one_self_contained_deterministic_page_holding_the_csv_cells() {
     let rows: Vec<&str> = csv.lines().skip(1).collect();
     assert_eq!(p.len(), rows.len());
     for (row, p) in rows.iter().zip(p) {
-        let csv_p: f64 = row.split(',').nth(9).expect("pressure_kpa").parse().expect("number");
+        let csv_p: f64 = row
+            .split(',')
+            .nth(9)
+            .expect("pressure_kpa")
+            .parse()
+            .expect("number");
         let page_p = p.as_f64().expect("number");
-        assert!((csv_p - page_p).abs() <= 1e-9 * csv_p.abs().max(1.0), "{csv_p} vs {page_p}");
+        assert!(
+            (csv_p - page_p).abs() <= 1e-9 * csv_p.abs().max(1.0),
+            "{csv_p} vs {page_p}"
+        );
     }
     // the skin mesh names cells that exist, and some vertices lie under the cuff
     let limb = &d["limb"];
@@ -74,7 +85,12 @@ fn a_run_writes_one_self_contained_deterministic_page_holding_the_csv_cells() {
     let cell = limb["cell"].as_array().expect("cells");
     assert_eq!(cell.len(), n_vertices);
     let under = cell.iter().filter(|c| c.as_i64() >= Some(0)).count();
-    assert!(under > 0 && cell.iter().all(|c| c.as_i64().is_some_and(|k| k < p.len() as i64)));
+    assert!(
+        under > 0
+            && cell
+                .iter()
+                .all(|c| c.as_i64().is_some_and(|k| k < p.len() as i64))
+    );
     // --no-report leaves it out
     let none = dir.path().join("none");
     ok(&cuff(&["run", s(&scene), "--out", s(&none), "--no-report"]));
@@ -108,7 +124,14 @@ fn a_population_page_holds_every_limb_and_the_worst_served() {
     let pop = small_population(dir.path(), 4);
     let out = dir.path().join("out");
     let design = designs("h3-shank.ron");
-    let args = ["population", s(&design), s(&pop), "--fidelity", "Fast", "--no-pictures"];
+    let args = [
+        "population",
+        s(&design),
+        s(&pop),
+        "--fidelity",
+        "Fast",
+        "--no-pictures",
+    ];
     ok(&cuff(&[&args[..], &["--out", s(&out)]].concat()));
     let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
     let data = page_data(&html);
@@ -116,7 +139,9 @@ fn a_population_page_holds_every_limb_and_the_worst_served() {
     assert_eq!(data["limbs"].as_array().map(Vec::len), Some(4));
     assert_eq!(data["summary"], json(&out.join("summary.json")));
     let none = dir.path().join("none");
-    ok(&cuff(&[&args[..], &["--out", s(&none), "--no-report"]].concat()));
+    ok(&cuff(
+        &[&args[..], &["--out", s(&none), "--no-report"]].concat(),
+    ));
     assert!(!none.join("report.html").exists());
 }
 
@@ -134,14 +159,22 @@ fn an_optimise_page_holds_the_design_before_and_after() {
         "4",
         "--no-pictures",
     ]);
-    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let html = std::fs::read_to_string(out.join("report.html")).expect("report.html");
     let data = page_data(&html);
     assert_eq!(data["kind"], "optimise");
     let summary = json(&out.join("summary.json"));
     for side in ["before", "after"] {
         let peak = data[side]["summary"]["cuffs"][0]["peak_pressure_kpa"].as_f64();
-        assert_eq!(peak, summary[side]["cuffs"][0]["peak_pressure_kpa"].as_f64(), "{side}");
+        assert_eq!(
+            peak,
+            summary[side]["cuffs"][0]["peak_pressure_kpa"].as_f64(),
+            "{side}"
+        );
     }
     assert_eq!(data["summary"]["parameters"], summary["parameters"]);
     assert!(data["summary"].get("wall_seconds").is_none());

@@ -108,7 +108,12 @@ pub(crate) fn write_optimise(
         after,
     };
     let name = after.summary["scene"].as_str().unwrap_or("cuff optimise");
-    write_page(dir, name, "cuff optimise: the design before and after", &page)
+    write_page(
+        dir,
+        name,
+        "cuff optimise: the design before and after",
+        &page,
+    )
 }
 
 /// Write `dir/report.html` of a population run.
@@ -138,5 +143,10 @@ pub(crate) fn write_population(
         limit_kpa: cuff_optimise::objective::DEFAULT_MAX_PEAK_PRESSURE_KPA,
     };
     let name = format!("population {}", summary.run.population);
-    write_page(dir, &name, "cuff population: one design on every limb", &page)
+    write_page(
+        dir,
+        &name,
+        "cuff population: one design on every limb",
+        &page,
+    )
 }

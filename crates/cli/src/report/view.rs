@@ -224,7 +224,11 @@ fn gait_view(g: &cuff_strap::gait::GaitResult) -> GaitView {
             .map(|k| {
                 g.steps
                     .iter()
-                    .map(|s| s.straps.get(k).map_or(0.0, |t| t.tension_n[0].max(t.tension_n[1])))
+                    .map(|s| {
+                        s.straps
+                            .get(k)
+                            .map_or(0.0, |t| t.tension_n[0].max(t.tension_n[1]))
+                    })
                     .collect()
             })
             .collect(),

@@ -48,12 +48,24 @@ fn cuff_group(i: usize, c: &CuffFile) -> Group {
         control(k("axial_mm"), "position (axial)", "mm", 1.0, c.axial_mm),
         control(k("width_mm"), "width", "mm", 1.0, c.width_mm),
         control(k("wrap_angle_deg"), "wrap", "°", 1.0, c.wrap_angle_deg),
-        control(k("facing_angle_deg"), "facing", "°", 1.0, c.facing_angle_deg),
+        control(
+            k("facing_angle_deg"),
+            "facing",
+            "°",
+            1.0,
+            c.facing_angle_deg,
+        ),
     ];
     if let Some(r) = c.shell_radius_mm {
         v.push(control(k("shell_radius_mm"), "shell radius", "mm", 0.5, r));
     }
-    v.push(control(k("standoff_mm"), "standoff", "mm", 0.1, standoff_mm(c)));
+    v.push(control(
+        k("standoff_mm"),
+        "standoff",
+        "mm",
+        0.1,
+        standoff_mm(c),
+    ));
     v.push(control(
         k("edge_flare_mm"),
         "edge flare radius",
@@ -89,7 +101,10 @@ pub(crate) fn groups(raw: &SceneFile) -> Vec<Group> {
         .map(|(i, c)| cuff_group(i, c))
         .collect();
     for (j, s) in raw.straps.iter().enumerate() {
-        let name = s.name.clone().unwrap_or_else(|| format!("strap {}", s.cuff));
+        let name = s
+            .name
+            .clone()
+            .unwrap_or_else(|| format!("strap {}", s.cuff));
         g.push(Group {
             title: format!("strap {name:?}"),
             controls: vec![control(
@@ -204,7 +219,13 @@ mod tests {
     #[test]
     fn unknown_keys_are_refused() {
         let mut r = raw();
-        for key in ["cuff.1.width_mm", "cuff.0.colour", "strap.0.width_mm", "x", "cuff.0.foam.3.thickness_mm"] {
+        for key in [
+            "cuff.1.width_mm",
+            "cuff.0.colour",
+            "strap.0.width_mm",
+            "x",
+            "cuff.0.foam.3.thickness_mm",
+        ] {
             assert!(apply(&mut r, key, 1.0).is_err(), "{key}");
         }
     }

@@ -109,7 +109,13 @@ pub fn run(args: &StudioArgs) -> Result<i32, Failure> {
 /// the scan its limb names.
 fn read_base(
     path: &Path,
-) -> Result<(cuff_strap::scene::SceneFile, Option<cuff_strap::scene::scan::LoadedScan>), Failure> {
+) -> Result<
+    (
+        cuff_strap::scene::SceneFile,
+        Option<cuff_strap::scene::scan::LoadedScan>,
+    ),
+    Failure,
+> {
     let (_, scan) = crate::scan::read_scene(path)?;
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::Input(format!("cannot read {}: {e}", path.display())))?;
@@ -216,9 +222,8 @@ impl Studio {
         url: &str,
         f: impl FnOnce(&Arc<Mutex<Session>>) -> tiny_http::Response<std::io::Cursor<Vec<u8>>>,
     ) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-        let found = query(url, "s").and_then(|id| {
-            self.sessions.lock().ok().and_then(|m| m.get(id).cloned())
-        });
+        let found = query(url, "s")
+            .and_then(|id| self.sessions.lock().ok().and_then(|m| m.get(id).cloned()));
         match found {
             Some(s) => {
                 if let Ok(mut g) = s.lock() {
@@ -260,7 +265,10 @@ impl Studio {
         let generation = s.accept(raw.clone());
         drop(s);
         session::spawn_solve(self.base.clone(), session.clone(), generation, raw);
-        json_response(200, serde_json::json!({ "generation": generation }).to_string())
+        json_response(
+            200,
+            serde_json::json!({ "generation": generation }).to_string(),
+        )
     }
 
     fn save(
@@ -306,7 +314,10 @@ impl Studio {
     fn expire(&self) {
         if let Ok(mut m) = self.sessions.lock() {
             let before = m.len();
-            m.retain(|_, s| s.lock().is_ok_and(|s| s.last_seen.elapsed() < SESSION_TIMEOUT));
+            m.retain(|_, s| {
+                s.lock()
+                    .is_ok_and(|s| s.last_seen.elapsed() < SESSION_TIMEOUT)
+            });
             if before > 0 && m.is_empty() {
                 if let Ok(mut e) = self.emptied.lock() {
                     *e = Some(Instant::now());
@@ -353,7 +364,9 @@ fn state(
     session: &Arc<Mutex<Session>>,
     url: &str,
 ) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-    let have: i64 = query(url, "have").and_then(|h| h.parse().ok()).unwrap_or(-1);
+    let have: i64 = query(url, "have")
+        .and_then(|h| h.parse().ok())
+        .unwrap_or(-1);
     let Ok(s) = session.lock() else {
         return error_json(500, "the session is broken");
     };
