@@ -156,7 +156,9 @@ fn an_optimise_page_holds_the_design_before_and_after() {
         "--out",
         s(&out),
         "--max-evals",
-        "4",
+        "28",
+        "--threads",
+        "2",
         "--no-pictures",
     ]);
     assert!(
