@@ -460,3 +460,71 @@ fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces()
     });
     println!("studio browser test: {:.1} s", t0.elapsed().as_secs_f64());
 }
+
+/// A small scene at Fast: its page solves in a moment.
+const SMALL: &str = r#"Scene(
+    name: "studio close test",
+    limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)]),
+    cuffs: [Cuff(name: "c", axial_mm: 150.0, width_mm: 40.0, shell_radius_mm: 65.0,
+                 wrap_angle_deg: 120.0, facing_angle_deg: 180.0,
+                 foam: [(material: "EVA", thickness_mm: 5.0)])],
+    straps: [Strap(cuff: "c", width_mm: 40.0, tension_n: 39.2)],
+    fidelity: Fast,
+)"#;
+
+#[test]
+fn closing_the_last_tab_stops_the_studio_and_other_hosts_are_refused() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    if let Some(why) = missing_browser() {
+        eprintln!("{why}");
+        println!("{why}");
+        return;
+    }
+    let t0 = Instant::now();
+    let dir = tempfile::tempdir().expect("tempdir");
+    let scene = dir.path().join("small.ron");
+    std::fs::write(&scene, SMALL).expect("write the scene");
+    let (mut studio, url, mut out) = start_studio(&scene);
+    // a request naming another host (a page of another site, a rebinding DNS name) is refused
+    let port = url
+        .trim_end_matches('/')
+        .rsplit(':')
+        .next()
+        .expect("a port");
+    let mut tcp = std::net::TcpStream::connect(format!("127.0.0.1:{port}")).expect("connects");
+    std::io::Write::write_all(
+        &mut tcp,
+        b"GET / HTTP/1.1\r\nHost: evil.example:80\r\nConnection: close\r\n\r\n",
+    )
+    .expect("send");
+    let mut answer = String::new();
+    std::io::Read::read_to_string(&mut tcp, &mut answer).expect("an answer");
+    assert!(answer.starts_with("HTTP/1.1 403"), "{answer}");
+    rt().block_on(async {
+        let b = Browser::start().await;
+        b.c().goto(&url).await.expect("the studio page");
+        b.until(
+            "const s = document.getElementById('studio-status'); return !!s && s.dataset.stage === 'done'",
+            60,
+            "the solve",
+        )
+        .await;
+        b.assert_no_console_error().await;
+        // leaving the page closes its session; with none left the server stops
+        b.c().goto("about:blank").await.expect("leave the page");
+        let t_leave = Instant::now();
+        let status = loop {
+            if let Some(st) = studio.try_wait().expect("wait") {
+                break st;
+            }
+            assert!(t_leave.elapsed() < Duration::from_secs(15), "the studio outlived its last tab");
+            tokio::time::sleep(Duration::from_millis(100)).await;
+        };
+        assert!(status.success(), "the studio ended with {status}");
+        b.stop().await;
+    });
+    let mut rest = String::new();
+    std::io::Read::read_to_string(&mut out, &mut rest).expect("its output");
+    assert!(rest.contains("cuff studio: stopped"), "{rest}");
+    println!("studio close test: {:.1} s", t0.elapsed().as_secs_f64());
+}

@@ -315,10 +315,16 @@ function populationPage(root, p) {
     s.not_fitted.length ? el('h3', { text: 'Limbs not fitted' }) : null, s.not_fitted.length ? jsonTable(s.not_fitted) : null));
 }
 
+// A value as a table shows it: numbers to 4 significant digits, strings bare.
+const shown = (v) => (typeof v === 'number' ? (Number.isInteger(v) ? String(v) : String(+v.toPrecision(4)))
+  : v == null ? '–' : typeof v === 'string' ? v : JSON.stringify(v));
+
 function jsonTable(rows) {
   if (!rows.length) return el('p', { text: 'none' });
   const keys = Object.keys(rows[0]);
-  const cell = (v) => (typeof v === 'number' ? fmt(v, 2) : v == null ? '–' : typeof v === 'object' ? JSON.stringify(v) : String(v));
+  const cell = (v) => (typeof v === 'object' && v != null
+    ? Object.entries(v).map(([k, x]) => `${k} ${shown(x)}`).join(', ')
+    : shown(v));
   return table(keys.map((k) => k.replaceAll('_', ' ')), rows.map((r) => keys.map((k) => cell(r[k]))));
 }
 
@@ -326,7 +332,7 @@ function jsonTable(rows) {
 function optimisePage(root, o) {
   const params = o.summary.parameters ?? [];
   if (params.length) root.append(el('section', { class: 'design' }, el('h2', { text: 'What the search changed' }),
-    table(['parameter', 'before', 'after'], params.map((q) => [q.name, JSON.stringify(q.before), JSON.stringify(q.after)]))));
+    table(['parameter', 'before', 'after'], params.map((q) => [q.name, shown(q.before), shown(q.after)]))));
   root.append(el('div', { class: 'columns' }, designBlock(o.before, 'before: '), designBlock(o.after, 'after: ')));
 }
 
