@@ -22,8 +22,10 @@ const SKIPPED_KEYS: [&str; 5] = [
 ];
 /// Outputs added after the goldens were recorded and not compared here: the painted limb
 /// (issue 13) is the recorded per-cell pressures carried onto a skin mesh, checked by its own
-/// tests (`cuff`'s `view3d` module). Pictures (`.png`) are never compared.
-const UNRECORDED: [&str; 1] = ["limb_pressure.vtp"];
+/// tests (`cuff`'s `view3d` module); `report.html` (issue 25) is a page drawing the summary and
+/// the CSVs' cells, checked by `report_cli.rs` and `browser_cli.rs`. Pictures (`.png`) are
+/// never compared.
+const UNRECORDED: [&str; 2] = ["limb_pressure.vtp", "report.html"];
 /// Gait sequences' step-by-step files (issue 15), megabytes each, are not recorded either: the
 /// recorded `gait` block of summary.json holds the sequence's figures (to 1e-12), the
 /// coupling-law exports are recorded, and `gait_cli.rs` checks that gait.csv and the recordings
