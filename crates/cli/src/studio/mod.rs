@@ -16,10 +16,12 @@
 //! other than this server's is refused (no other site's page can talk to it).
 
 mod controls;
+mod http;
 mod session;
 
 use crate::Failure;
 use anyhow::{anyhow, Context};
+use http::{error_json, html_response, json_response, new_id, parse_values, query, Response};
 use serde::Serialize;
 use session::{Base, Session};
 use std::collections::HashMap;
@@ -124,36 +126,6 @@ fn read_base(
     Ok((raw, scan))
 }
 
-/// A response with a JSON body.
-fn json_response(status: u16, body: String) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-    let r = tiny_http::Response::from_string(body).with_status_code(status);
-    match tiny_http::Header::from_bytes("Content-Type", "application/json") {
-        Ok(h) => r.with_header(h),
-        Err(()) => r,
-    }
-}
-
-fn error_json(status: u16, message: &str) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
-    json_response(status, serde_json::json!({ "error": message }).to_string())
-}
-
-/// The value of query parameter `name` in `url`.
-fn query<'a>(url: &'a str, name: &str) -> Option<&'a str> {
-    let q = url.split_once('?')?.1;
-    q.split('&')
-        .filter_map(|kv| kv.split_once('='))
-        .find(|(k, _)| *k == name)
-        .map(|(_, v)| v)
-}
-
-/// A fresh session id, unguessable by another page.
-fn new_id() -> String {
-    use std::hash::{BuildHasher, Hasher};
-    let mut h = std::collections::hash_map::RandomState::new().build_hasher();
-    h.write_u128(Instant::now().elapsed().as_nanos());
-    format!("{:016x}", h.finish())
-}
-
 impl Studio {
     fn handle(&self, mut rq: tiny_http::Request) {
         let host_ok = rq
@@ -185,7 +157,7 @@ impl Studio {
         let _ = rq.respond(response);
     }
 
-    fn page(&self) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+    fn page(&self) -> Response {
         let id = new_id();
         let raw = self.base.raw.clone();
         let data = StudioPage {
@@ -209,19 +181,15 @@ impl Studio {
         if let Ok(mut e) = self.emptied.lock() {
             *e = None;
         }
-        let r = tiny_http::Response::from_string(html);
-        match tiny_http::Header::from_bytes("Content-Type", "text/html; charset=utf-8") {
-            Ok(h) => r.with_header(h),
-            Err(()) => r,
-        }
+        html_response(html)
     }
 
     /// Run `f` on the session the request's `s` names (404 when none).
     fn with_session(
         &self,
         url: &str,
-        f: impl FnOnce(&Arc<Mutex<Session>>) -> tiny_http::Response<std::io::Cursor<Vec<u8>>>,
-    ) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+        f: impl FnOnce(&Arc<Mutex<Session>>) -> Response,
+    ) -> Response {
         let found = query(url, "s")
             .and_then(|id| self.sessions.lock().ok().and_then(|m| m.get(id).cloned()));
         match found {
@@ -235,11 +203,7 @@ impl Studio {
         }
     }
 
-    fn solve(
-        &self,
-        session: &Arc<Mutex<Session>>,
-        body: &str,
-    ) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+    fn solve(&self, session: &Arc<Mutex<Session>>, body: &str) -> Response {
         let Ok(mut s) = session.lock() else {
             return error_json(500, "the session is broken");
         };
@@ -271,11 +235,7 @@ impl Studio {
         )
     }
 
-    fn save(
-        &self,
-        session: &Arc<Mutex<Session>>,
-        body: &str,
-    ) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+    fn save(&self, session: &Arc<Mutex<Session>>, body: &str) -> Response {
         let overwrite = serde_json::from_str::<serde_json::Value>(body)
             .ok()
             .and_then(|v| v["overwrite"].as_bool())
@@ -299,7 +259,7 @@ impl Studio {
         }
     }
 
-    fn close(&self, url: &str) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+    fn close(&self, url: &str) -> Response {
         if let (Some(id), Ok(mut m)) = (query(url, "s"), self.sessions.lock()) {
             if m.remove(id).is_some() && m.is_empty() {
                 if let Ok(mut e) = self.emptied.lock() {
@@ -343,27 +303,8 @@ fn saved_path(original: &Path) -> PathBuf {
     original.with_file_name(format!("{stem}.studio.ron"))
 }
 
-/// The `{"values": {key: number}}` of a solve request.
-fn parse_values(body: &str) -> Result<Vec<(String, f64)>, String> {
-    let v: serde_json::Value =
-        serde_json::from_str(body).map_err(|e| format!("the request is not JSON: {e}"))?;
-    let map = v["values"]
-        .as_object()
-        .ok_or("the request names no values")?;
-    map.iter()
-        .map(|(k, x)| {
-            x.as_f64()
-                .map(|x| (k.clone(), x))
-                .ok_or_else(|| format!("{k}: {x} is not a number"))
-        })
-        .collect()
-}
-
 /// The session's stage and progress, with its views when newer than the page's `have`.
-fn state(
-    session: &Arc<Mutex<Session>>,
-    url: &str,
-) -> tiny_http::Response<std::io::Cursor<Vec<u8>>> {
+fn state(session: &Arc<Mutex<Session>>, url: &str) -> Response {
     let have: i64 = query(url, "have")
         .and_then(|h| h.parse().ok())
         .unwrap_or(-1);
@@ -400,19 +341,5 @@ mod tests {
         let p = Path::new("designs/h3-shank.ron");
         assert_eq!(saved_path(p), Path::new("designs/h3-shank.studio.ron"));
         assert_ne!(saved_path(p), p);
-    }
-
-    #[test]
-    fn query_finds_its_parameter() {
-        assert_eq!(query("/api/state?s=ab&have=3", "have"), Some("3"));
-        assert_eq!(query("/api/state?s=ab", "s"), Some("ab"));
-        assert_eq!(query("/api/state", "s"), None);
-    }
-
-    #[test]
-    fn values_must_be_numbers() {
-        assert!(parse_values(r#"{"values":{"cuff.0.width_mm":40}}"#).is_ok());
-        assert!(parse_values(r#"{"values":{"cuff.0.width_mm":null}}"#).is_err());
-        assert!(parse_values("[]").is_err());
     }
 }
