@@ -7,10 +7,12 @@
 //! * the studio: a wider cuff set in the page re-solves (Fast, then the scene's fidelity) and
 //!   keeps the previous state beside it; a bad width is refused with the scene validator's own
 //!   message; the saved scene, run by `cuff run`, gives the page's peak to the digit, as does
-//!   the same edit made in the file; two tabs keep their own state; Ctrl-C stops the server.
+//!   the same edit made in the file; two tabs keep their own state; Ctrl-C stops the server;
+//!   leaving the last tab stops it too, and a request naming another host is refused;
+//! * `cuff optimise`'s and `cuff population`'s pages draw themselves without an error.
 //!
-//! Where Chromium or its driver is missing the tests print why and return (skipped, not
-//! passed silently: the message names the packages). With `CUFF_SCREENSHOT_DIR` set they save
+//! Where Chromium or its driver is missing the tests write why on the terminal and return
+//! (skipped, not passed silently: the message names the packages). With `CUFF_SCREENSHOT_DIR` set they save
 //! `report.png` and `studio.png` there (the README's pictures).
 
 mod common;
@@ -54,6 +56,17 @@ fn missing_browser() -> Option<String> {
         ));
     }
     None
+}
+
+/// Whether the browser tests cannot run here; if so, says why on the terminal itself (past the
+/// test harness' capture of `println!`, so a skip is seen in a plain `cargo test`).
+fn skipped() -> bool {
+    let Some(why) = missing_browser() else {
+        return false;
+    };
+    use std::io::Write as _;
+    let _ = writeln!(std::io::stderr(), "{why}");
+    true
 }
 
 /// chromedriver on a free port of 127.0.0.1, with a browser session.
@@ -216,9 +229,7 @@ fn rt() -> tokio::runtime::Runtime {
 #[test]
 fn the_report_opens_from_disk_draws_the_limb_and_a_clicked_cell_reads_its_csv_row() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(why) = missing_browser() {
-        eprintln!("{why}");
-        println!("{why}");
+    if skipped() {
         return;
     }
     let t0 = Instant::now();
@@ -355,9 +366,7 @@ const PEAK_NOW: &str = "return Number(document.getElementById('studio-current').
 #[test]
 fn the_studio_resolves_a_wider_cuff_and_saves_a_scene_that_cuff_run_reproduces() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(why) = missing_browser() {
-        eprintln!("{why}");
-        println!("{why}");
+    if skipped() {
         return;
     }
     let t0 = Instant::now();
@@ -475,9 +484,7 @@ const SMALL: &str = r#"Scene(
 #[test]
 fn closing_the_last_tab_stops_the_studio_and_other_hosts_are_refused() {
     let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
-    if let Some(why) = missing_browser() {
-        eprintln!("{why}");
-        println!("{why}");
+    if skipped() {
         return;
     }
     let t0 = Instant::now();
@@ -527,4 +534,91 @@ fn closing_the_last_tab_stops_the_studio_and_other_hosts_are_refused() {
     std::io::Read::read_to_string(&mut out, &mut rest).expect("its output");
     assert!(rest.contains("cuff studio: stopped"), "{rest}");
     println!("studio close test: {:.1} s", t0.elapsed().as_secs_f64());
+}
+
+/// A page opened from disk has drawn itself (its script ran to the end) without an error, with
+/// `canvases` 3-D views.
+async fn opens_cleanly(b: &Browser, page: &Path, canvases: usize) {
+    b.c()
+        .goto(&format!("file://{}", page.display()))
+        .await
+        .expect("the page opens");
+    b.until(
+        "return document.body.dataset.ready === 'true'",
+        30,
+        "the page",
+    )
+    .await;
+    b.assert_no_console_error().await;
+    let n = b.js("return cuffReport.viewers.length").await;
+    assert_eq!(n, json!(canvases), "{}", page.display());
+}
+
+#[test]
+fn the_optimise_and_population_pages_open_without_error() {
+    let _one = ONE_AT_A_TIME.lock().unwrap_or_else(|e| e.into_inner());
+    if skipped() {
+        return;
+    }
+    let t0 = Instant::now();
+    let dir = tempfile::tempdir().expect("tempdir");
+    let opt = dir.path().join("opt");
+    let space = designs("h3-shank-space.ron");
+    let o = cuff(&[
+        "optimise",
+        s(&space),
+        "--out",
+        s(&opt),
+        "--max-evals",
+        "28",
+        "--no-pictures",
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    // the shipped population, 3 limbs, its scans found where it lies
+    let text = std::fs::read_to_string(designs("shank-population.ron")).expect("shipped");
+    let scans = designs("scans");
+    let text: Vec<String> = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("robust_limbs:"))
+        .map(|l| {
+            if l.trim_start().starts_with("limbs:") {
+                "    limbs: 3,".to_string()
+            } else {
+                l.replace("\"scans/", &format!("\"{}/", s(&scans)))
+            }
+        })
+        .collect();
+    let pop_file = dir.path().join("pop.ron");
+    std::fs::write(&pop_file, text.join("\n")).expect("write the population");
+    let pop = dir.path().join("pop");
+    let design = designs("h3-shank.ron");
+    let o = cuff(&[
+        "population",
+        s(&design),
+        s(&pop_file),
+        "--fidelity",
+        "Fast",
+        "--no-pictures",
+        "--out",
+        s(&pop),
+    ]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    rt().block_on(async {
+        let b = Browser::start().await;
+        opens_cleanly(&b, &opt.join("report.html"), 2).await;
+        opens_cleanly(&b, &pop.join("report.html"), 0).await;
+        let plots = b
+            .js("return document.querySelectorAll('svg.plot').length")
+            .await;
+        assert!(plots.as_u64() >= Some(1), "no distribution drawn");
+        b.stop().await;
+    });
+    println!(
+        "optimise and population pages: {:.1} s",
+        t0.elapsed().as_secs_f64()
+    );
 }
