@@ -17,6 +17,10 @@ const MMHG_PER_KPA = 7.500615758;
 const fmt = (x, d = 1) => (x == null || !Number.isFinite(x) ? '–' : x.toFixed(d));
 const kpaText = (x) => `${fmt(x, 1)} kPa (${fmt(x * MMHG_PER_KPA, 0)} mmHg)`;
 const pct = (f) => `${fmt(100 * f, 0)} %`;
+// The least and greatest of an array of any length (spreading a long one into Math.min
+// overflows the call stack).
+const minOf = (a, start = Infinity) => a.reduce((m, x) => (x < m ? x : m), start);
+const maxOf = (a, start = -Infinity) => a.reduce((m, x) => (x > m ? x : m), start);
 
 function el(tag, attrs = {}, ...kids) {
   const e = document.createElement(tag);
@@ -63,7 +67,7 @@ function legend(scale) {
     el('span', { text: '0' }), c, el('span', { text: kpaText(scale) }));
 }
 
-const viewScale = (view) => Math.max(1e-9, ...view.cuffs.map((c) => Math.max(0, ...c.pressure_kpa)));
+const viewScale = (view) => maxOf(view.cuffs.map((c) => maxOf(c.pressure_kpa, 0)), 1e-9);
 
 // --- the summary ---
 function summaryBlock(view) {
@@ -112,7 +116,7 @@ const SERIES = ['#1565c0', '#c62828', '#2e7d32', '#6a1b9a', '#ef6c00', '#00838f'
 function linePlot(title, xLabel, yLabel, series, hline) {
   const W = 420, H = 260, L = 56, R = 10, T = 24, B = 40;
   const xs = series.flatMap((s) => s.x), ys = series.flatMap((s) => s.y).concat(hline ? [hline.y] : []);
-  let [x0, x1, y0, y1] = [Math.min(...xs), Math.max(...xs), Math.min(0, ...ys), Math.max(...ys)];
+  let [x0, x1, y0, y1] = [minOf(xs), maxOf(xs), minOf(ys, 0), maxOf(ys)];
   if (x1 === x0) x1 = x0 + 1; if (y1 === y0) y1 = y0 + 1;
   const px = (x) => L + ((x - x0) / (x1 - x0)) * (W - L - R), py = (y) => H - B - ((y - y0) / (y1 - y0)) * (H - T - B);
   const s = svg('svg', { class: 'plot', width: W, height: H, viewBox: `0 0 ${W} ${H}` });
@@ -277,7 +281,7 @@ function viewer3d(view, scale) {
 // One solved design: the summary, the limb, the maps, load cases and curves.
 function designBlock(view, label) {
   const scale = viewScale(view);
-  const peak = Math.max(0, ...view.summary.cuffs.map((c) => c.peak_pressure_kpa));
+  const peak = maxOf(view.summary.cuffs.map((c) => c.peak_pressure_kpa), 0);
   const d = el('section', { class: 'design' });
   d.dataset.peakKpa = peak;
   d.append(el('h2', { text: `${label}${view.summary.scene}` }), summaryBlock(view));
@@ -295,7 +299,7 @@ function disposeIn(node) {
 
 // --- population: distributions and the worst-served limbs ---
 function histogram(title, xLabel, values, limit) {
-  const n = 12, lo = Math.min(...values), hi = Math.max(...values, lo + 1e-9);
+  const n = 12, lo = minOf(values), hi = maxOf(values, lo + 1e-9);
   const counts = new Array(n).fill(0);
   for (const v of values) counts[Math.min(n - 1, Math.floor(((v - lo) / (hi - lo)) * n))]++;
   const x = [], y = [];
