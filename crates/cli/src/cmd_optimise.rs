@@ -40,6 +40,9 @@ pub struct OptimiseArgs {
     /// Skip the PNG pictures
     #[arg(long)]
     pub no_pictures: bool,
+    /// Skip report.html (before and after side by side, with the limb in 3-D)
+    #[arg(long)]
+    pub no_report: bool,
     /// Robust design: score every design on this population's limbs (its statistic of the worst
     /// peak and CoP shift over the limbs it fits and holds, at least its min_fitted share held)
     #[arg(long, value_name = "POP")]
@@ -395,13 +398,21 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
                 &space,
                 &result,
                 &args.out,
-                !args.no_pictures,
+                (!args.no_pictures, !args.no_report),
                 pool.as_ref(),
             )?),
             None => None,
         },
         wall_seconds: t0.elapsed().as_secs_f64(),
     };
+    if !args.no_report {
+        let before = crate::report::DesignView::of_solution(&scene_b, &sol_b);
+        let after = crate::report::DesignView::of_solution(&scene_a, &sol_a);
+        crate::report::write_optimise(&args.out, &summary, &before, &after)
+            .map_err(Failure::Output)?;
+    } else {
+        crate::report::remove_stale(&args.out).map_err(Failure::Output)?;
+    }
     write_outputs(
         &args.out,
         &space,
@@ -429,7 +440,7 @@ fn robust_line(
     space: &DesignSpace,
     result: &OptimiseResult,
     out: &Path,
-    pictures: bool,
+    (pictures, page): (bool, bool),
     pool: Option<&rayon::ThreadPool>,
 ) -> Result<RobustLine, Failure> {
     let file = space.base_path.display().to_string();
@@ -449,7 +460,7 @@ fn robust_line(
         meta.design = format!("{} ({tag})", meta.design);
         let report = crate::population_out::Report::new(meta, rows);
         let dir = out.join(format!("population_{tag}"));
-        crate::population_out::write_population(&dir, &report, pictures)
+        crate::population_out::write_population(&dir, &report, pictures, page)
             .map_err(Failure::Output)?;
         summaries.push(report.summary);
     }
