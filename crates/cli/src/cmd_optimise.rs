@@ -570,6 +570,8 @@ fn write_outputs(
     summary: &OptimiseSummary,
     pictures: bool,
 ) -> Result<()> {
+    // the summary last, the old one gone before the first new file lands
+    crate::output::begin_outputs(dir, "summary.json")?;
     let ron = to_ron(&result.best_design).context("serialising best.ron")?;
     write_atomic(&dir.join("best.ron"), ron.as_bytes())?;
     copy_gait_cycle(dir, space, &result.best_design)?;

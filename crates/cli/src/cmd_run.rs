@@ -1,6 +1,6 @@
 //! `cuff run SCENE --out DIR [--json]`: secure a limb into a scene's cuffs and write the results.
 
-use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::output::{begin_outputs, slug, write_atomic, write_atomic_with};
 use crate::summary;
 use crate::Failure;
 use anyhow::{Context, Result};
@@ -265,7 +265,7 @@ fn write_outputs(
         gait_sensors,
         gait_laws,
     } = extras;
-    ensure_dir(dir)?;
+    begin_outputs(dir, "summary.json")?;
     for (file, bytes) in stl {
         write_atomic(&dir.join(file), bytes)?;
     }

@@ -1,5 +1,8 @@
-//! Files the CLI writes: atomically (temporary file, then rename), so a crash never leaves a
-//! half-written output behind.
+//! Files the CLI writes: atomically (temporary file in the same folder, then rename), so a crash
+//! never leaves a half-written output behind. A folder of outputs has one file that says the
+//! rest is complete (`summary.json`, the file `merge` trusts): [`begin_outputs`] removes the old
+//! one before the first new file lands and the command writes it last, so a run killed midway
+//! leaves a folder without it (refused by `merge`) rather than an old summary over new tables.
 
 use anyhow::{Context, Result};
 use std::io::Write;
@@ -9,6 +12,19 @@ use std::path::{Path, PathBuf};
 pub fn ensure_dir(dir: &Path) -> Result<()> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("cannot create output folder {}", dir.display()))
+}
+
+/// Create the output folder and remove its old `trusted` file (the one written last), so that
+/// until the new one lands the folder says it is incomplete.
+pub fn begin_outputs(dir: &Path, trusted: &str) -> Result<()> {
+    ensure_dir(dir)?;
+    let path = dir.join(trusted);
+    match std::fs::remove_file(&path) {
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            Err(e).with_context(|| format!("cannot remove the old {}", path.display()))
+        }
+        _ => Ok(()),
+    }
 }
 
 fn temp_path(path: &Path) -> PathBuf {

@@ -126,7 +126,7 @@ const PICTURES: [&str; 2] = ["peak_vs_girth.png", "genericity.png"];
 /// `summary.json` last, the file a merge trusts, so that a crash leaves no summary over another
 /// run's table.
 pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool) -> Result<()> {
-    crate::output::ensure_dir(dir)?;
+    crate::output::begin_outputs(dir, "summary.json")?;
     let m = &r.summary.run;
     let csv = table::table(&m.parameters, &m.cuffs, &r.rows);
     write_atomic(&dir.join("limbs.csv"), csv.as_bytes())?;

@@ -62,6 +62,8 @@ mod common;
 mod mutate;
 #[path = "common/mutate_mesh.rs"]
 mod mutate_mesh;
+#[path = "common/mutate_ply.rs"]
+mod mutate_ply;
 #[path = "common/scan_inputs.rs"]
 mod scan_inputs;
 
@@ -76,7 +78,7 @@ use std::time::{Duration, Instant};
 
 /// Mutations per input by default: scenes and the space, indent cases, Tekscan files, the
 /// scanned limb's scene and meshes.
-const DEFAULT_COUNTS: [(&str, usize); 13] = [
+const DEFAULT_COUNTS: [(&str, usize); 21] = [
     ("h3-shank.ron", 300),
     ("custom-shank.ron", 300),
     ("custom-clamp-shank.ron", 300),
@@ -90,6 +92,14 @@ const DEFAULT_COUNTS: [(&str, usize); 13] = [
     ("synthetic-limb.stl", 80),
     ("synthetic-limb.obj", 80),
     ("synthetic-limb.ply", 80),
+    ("synthetic-limb-binary.ply", 80),
+    ("h3-shank-tissue.ron", 8),
+    ("h3-shank-tissue-custom.ron", 8),
+    ("openlimb-custom.ron", 20),
+    ("h3-cycle.csv", 120),
+    ("shank-population.ron", 60),
+    ("openlimb-population.ron", 20),
+    ("h3-shank-space-robust.ron", 30),
 ];
 
 /// The campaign's seed unless `CUFF_MUTATION_SEED` gives another.
@@ -116,12 +126,24 @@ const CHILD_MEMORY_KIB: u64 = 2 * 1024 * 1024;
 /// Designs per sweep.
 const SWEEP_DESIGNS: usize = 4;
 
+/// Evaluations of a robust search (`--max-evals`).
+const ROBUST_EVALS: usize = 3;
+
+/// Limbs of the shank population in the campaign (shipped: 100, 64 of them for a robust
+/// search), and of the OpenLimb shape-model population (shipped: 40): each limb is a solve.
+const SHANK_LIMBS: usize = 4;
+const OPENLIMB_LIMBS: usize = 2;
+
 #[derive(Clone, Copy, PartialEq, Eq, Debug)]
 enum Cmd {
     Run,
     Sweep,
     Indent,
     Metrics,
+    /// `cuff population DESIGN TARGET`: the design scene named here, beside the population.
+    Population { design: &'static str },
+    /// `cuff optimise TARGET --population POP`: a robust search over the population named here.
+    Robust { population: &'static str },
 }
 
 /// One input: its name, the file its mutations are drawn from, and the command run on it.
@@ -147,6 +169,8 @@ enum Base {
     Text(String, Syntax),
     /// A binary STL's bytes.
     BinaryStl(Arc<[u8]>),
+    /// A mesh written as a binary PLY.
+    BinaryPly(mutate_ply::PlyMesh, Arc<[u8]>),
 }
 
 impl Input {
@@ -154,7 +178,7 @@ impl Input {
     fn bytes(&self) -> &[u8] {
         match &self.base {
             Base::Text(t, _) => t.as_bytes(),
-            Base::BinaryStl(b) => b,
+            Base::BinaryStl(b) | Base::BinaryPly(_, b) => b,
         }
     }
 
@@ -165,6 +189,7 @@ impl Input {
             Base::Text(t, Syntax::Mesh(f)) => mutate_mesh::mutate_text(t, *f, rng),
             Base::Text(t, syntax) => mutate::mutate(t, *syntax, rng),
             Base::BinaryStl(b) => mutate_mesh::mutate_binary_stl(b, rng),
+            Base::BinaryPly(m, _) => mutate_ply::mutate(m, rng),
         }
     }
 
@@ -174,6 +199,7 @@ impl Input {
             Base::Text(_, Syntax::Mesh(f)) => 7 + mutate_mesh::text_kinds(*f).len(),
             Base::Text(..) => 7,
             Base::BinaryStl(_) => mutate_mesh::BINARY_KINDS.len(),
+            Base::BinaryPly(..) => mutate_ply::KINDS.len(),
         }
     }
 }
@@ -344,6 +370,8 @@ fn inputs() -> Vec<Input> {
         ),
     ];
     all.extend(scan_inputs(shipped, &count));
+    all.extend(tissue_and_custom_scan_inputs(shipped, &count));
+    all.extend(gait_and_population_inputs(shipped, &count));
     all.into_iter()
         .filter(|i| i.file.contains(only.as_str()))
         .collect()
@@ -399,8 +427,188 @@ fn scan_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> Vec<Input> {
     v
 }
 
+/// A shipped scene at the campaign's fidelity: `Fast`, one gait cycle of ten, and (for the slow
+/// tissue and scan scenes, `short_ramp`) 3 ramp steps of 10; as shipped when `shipped`.
+fn campaign_scene(name: &str, shipped: bool, short_ramp: bool) -> String {
+    let t = designs_text(name);
+    if shipped {
+        return t;
+    }
+    let mut needles = vec![("fidelity: Balanced", "fidelity: Fast")];
+    if short_ramp {
+        needles.push(("ramp_steps: 10,", "ramp_steps: 3,"));
+    }
+    let mut out = t;
+    for (from, to) in needles {
+        assert!(out.contains(from), "{name} no longer says `{from}`");
+        out = out.replace(from, to);
+    }
+    out.replace("cycles: 10,", "cycles: 1,")
+}
+
+/// The soft-tissue scenes (`h3-shank-tissue*.ron`: bones under the skin) and the custom cuff on
+/// the scanned limb (`openlimb-custom.ron`, its mesh unmutated beside it).
+fn tissue_and_custom_scan_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> Vec<Input> {
+    let mesh: Arc<[u8]> = match std::fs::read(common::designs(scan_inputs::OPENLIMB_MESH)) {
+        Ok(b) => b.into(),
+        Err(e) => panic!("cannot read designs/{}: {e}", scan_inputs::OPENLIMB_MESH),
+    };
+    let text_input = |file: &'static str, companions: Vec<(&'static str, Arc<[u8]>)>| Input {
+        file,
+        path: file,
+        target: file,
+        base: Base::Text(campaign_scene(file, shipped, true), Syntax::Ron),
+        cmd: Cmd::Run,
+        companions,
+        count: count(file),
+    };
+    vec![
+        text_input("h3-shank-tissue.ron", vec![]),
+        text_input("h3-shank-tissue-custom.ron", vec![]),
+        text_input(
+            "openlimb-custom.ron",
+            vec![(scan_inputs::OPENLIMB_MESH, mesh)],
+        ),
+    ]
+}
+
+/// The gait cycle CSV (mutated under `h3-shank.ron`), the synthetic limb as a binary PLY, both
+/// population files (`cuff population`, each under its design) and the design space under a
+/// robust search over the shank population (`cuff optimise --population`).
+fn gait_and_population_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> Vec<Input> {
+    let bytes = |t: String| -> Arc<[u8]> { Arc::from(t.into_bytes()) };
+    let file_bytes = |name: &str| -> Arc<[u8]> {
+        match std::fs::read(common::designs(name)) {
+            Ok(b) => b.into(),
+            Err(e) => panic!("cannot read designs/{name}: {e}"),
+        }
+    };
+    let h3 = bytes(campaign_scene("h3-shank.ron", shipped, false));
+    let gait = file_bytes(common::GAIT_CYCLE);
+    let shank_pop = population_text("shank-population.ron", shipped);
+    let ply = ply_of(&scan_inputs::synthetic_limb());
+    let ply_bytes: Arc<[u8]> = ply.bytes().into();
+    let mut openlimb_companions = vec![(
+        scan_inputs::OPENLIMB_SCENE,
+        bytes(scan_inputs::openlimb_scene(
+            &designs_text(scan_inputs::OPENLIMB_SCENE),
+            shipped,
+        )),
+    )];
+    for f in OPENLIMB_MODEL_FILES {
+        openlimb_companions.push((f, file_bytes(f)));
+    }
+    vec![
+        Input {
+            file: "h3-cycle.csv",
+            path: common::GAIT_CYCLE,
+            target: "h3-shank.ron",
+            base: Base::Text(designs_text(common::GAIT_CYCLE), Syntax::Csv),
+            cmd: Cmd::Run,
+            companions: vec![("h3-shank.ron", h3.clone())],
+            count: count("h3-cycle.csv"),
+        },
+        Input {
+            file: "synthetic-limb-binary.ply",
+            path: "synthetic-limb-binary.ply",
+            target: "scene.ron",
+            base: Base::BinaryPly(ply, ply_bytes),
+            cmd: Cmd::Run,
+            companions: vec![(
+                "scene.ron",
+                bytes(scan_inputs::synthetic_scene("synthetic-limb-binary.ply")),
+            )],
+            count: count("synthetic-limb-binary.ply"),
+        },
+        Input {
+            file: "shank-population.ron",
+            path: "shank-population.ron",
+            target: "shank-population.ron",
+            base: Base::Text(shank_pop.clone(), Syntax::Ron),
+            cmd: Cmd::Population {
+                design: "h3-shank.ron",
+            },
+            companions: vec![("h3-shank.ron", h3.clone()), (common::GAIT_CYCLE, gait.clone())],
+            count: count("shank-population.ron"),
+        },
+        Input {
+            file: "openlimb-population.ron",
+            path: "openlimb-population.ron",
+            target: "openlimb-population.ron",
+            base: Base::Text(population_text("openlimb-population.ron", shipped), Syntax::Ron),
+            cmd: Cmd::Population {
+                design: scan_inputs::OPENLIMB_SCENE,
+            },
+            companions: openlimb_companions,
+            count: count("openlimb-population.ron"),
+        },
+        Input {
+            file: "h3-shank-space-robust.ron",
+            path: "h3-shank-space-robust.ron",
+            target: "h3-shank-space-robust.ron",
+            base: Base::Text(designs_text("h3-shank-space.ron"), Syntax::Ron),
+            cmd: Cmd::Robust {
+                population: "shank-population.ron",
+            },
+            companions: vec![
+                ("h3-shank.ron", h3),
+                (common::GAIT_CYCLE, gait),
+                ("shank-population.ron", bytes(shank_pop)),
+            ],
+            count: count("h3-shank-space-robust.ron"),
+        },
+    ]
+}
+
+/// The OpenLimb shape model's files the population names (relative to `designs/`).
+const OPENLIMB_MODEL_FILES: [&str; 5] = [
+    "scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl",
+    "scans/openlimb-tt-2025-04/normalised-1p20.stl",
+    "scans/openlimb-tt-2025-04/normalised-1m20.stl",
+    "scans/openlimb-tt-2025-04/normalised-102p.stl",
+    "scans/openlimb-tt-2025-04/normalised-102m.stl",
+];
+
+/// A shipped population with fewer limbs ([`SHANK_LIMBS`], [`OPENLIMB_LIMBS`]), or as shipped.
+fn population_text(name: &str, shipped: bool) -> String {
+    let t = designs_text(name);
+    if shipped {
+        return t;
+    }
+    let swaps: &[(&str, String)] = if name == "shank-population.ron" {
+        &[
+            ("limbs: 100,", format!("limbs: {SHANK_LIMBS},")),
+            ("robust_limbs: 64,", format!("robust_limbs: {SHANK_LIMBS},")),
+        ]
+    } else {
+        &[("limbs: 40,", format!("limbs: {OPENLIMB_LIMBS},"))]
+    };
+    let mut out = t;
+    for (from, to) in swaps {
+        assert!(out.contains(from), "{name} no longer says `{from}`");
+        out = out.replace(from, to);
+    }
+    out
+}
+
+/// A scan mesh as a binary PLY's vertices (mm, `f32`) and faces.
+fn ply_of(m: &cuff_geometry::mesh::ScanMesh) -> mutate_ply::PlyMesh {
+    mutate_ply::PlyMesh {
+        vertices: m
+            .vertices
+            .iter()
+            .map(|v| [v.x, v.y, v.z].map(|c| (c * 1e3) as f32))
+            .collect(),
+        faces: m
+            .triangles
+            .iter()
+            .map(|t| t.map(|i| i32::try_from(i).unwrap_or(i32::MAX)))
+            .collect(),
+    }
+}
+
 /// The command line of `cmd` on `file`, writing into `out`.
-fn args(cmd: Cmd, file: &Path, out: &Path) -> Vec<OsString> {
+fn args(cmd: Cmd, dir: &Path, file: &Path, out: &Path) -> Vec<OsString> {
     let mut a: Vec<OsString> = Vec::new();
     let mut push = |s: &str| a.push(s.into());
     match cmd {
@@ -408,10 +616,28 @@ fn args(cmd: Cmd, file: &Path, out: &Path) -> Vec<OsString> {
         Cmd::Sweep => push("sweep"),
         Cmd::Indent => push("indent"),
         Cmd::Metrics => push("metrics"),
+        Cmd::Population { .. } => push("population"),
+        Cmd::Robust { .. } => push("optimise"),
+    }
+    if let Cmd::Population { design } = cmd {
+        a.push(dir.join(design).into());
     }
     a.push(file.into());
     match cmd {
         Cmd::Run => {}
+        Cmd::Population { .. } => {
+            for s in ["--threads", "1", "--fidelity", "fast"] {
+                a.push(s.into());
+            }
+        }
+        Cmd::Robust { population } => {
+            a.push("--population".into());
+            a.push(dir.join(population).into());
+            let n = ROBUST_EVALS.to_string();
+            for s in ["--max-evals", n.as_str(), "--threads", "1", "--no-pictures"] {
+                a.push(s.into());
+            }
+        }
         Cmd::Sweep => {
             let n = SWEEP_DESIGNS.to_string();
             for s in ["--lhs", n.as_str(), "--seed", "1", "--threads", "1"] {
@@ -522,7 +748,7 @@ fn run_case(
         Ok(f) => f,
         Err(e) => panic!("cannot create {}: {e}", p.display()),
     };
-    let mut child = match command(&args(input.cmd, &dir.join(input.target), &out))
+    let mut child = match command(&args(input.cmd, dir, &dir.join(input.target), &out))
         .stdout(file_for(&stdout_path))
         .stderr(file_for(&stderr_path))
         .spawn()
@@ -594,6 +820,8 @@ fn judge(
         (0, Cmd::Sweep) => accepted_sweep(out),
         (0 | 1, Cmd::Indent) => accepted_indent(code, stdout, stderr, out),
         (0, Cmd::Metrics) => accepted_metrics(stdout, out),
+        (0, Cmd::Population { .. }) => accepted_population(out),
+        (0 | 1, Cmd::Robust { .. }) => accepted_robust(code, out),
         (c, _) => failed(vec![format!("exit {c}, which this command never gives")]),
     }
 }
@@ -675,6 +903,65 @@ fn accepted_run(code: i32, out: &Path) -> (Outcome, Vec<String>) {
         },
         p,
     )
+}
+
+/// A population run: its table has a row per limb, its summary says how many limbs held;
+/// *converged* when every limb was fitted and held.
+fn accepted_population(out: &Path) -> (Outcome, Vec<String>) {
+    let mut p = check_outputs(out);
+    let Some(summary) = read_json(&out.join("summary.json")) else {
+        p.push("exit 0 without a readable summary.json".into());
+        return failed(p);
+    };
+    let limbs = summary
+        .get("run")
+        .and_then(|r| r.get("limbs"))
+        .and_then(serde_json::Value::as_u64);
+    let rows = std::fs::read_to_string(out.join("limbs.csv"))
+        .map(|t| t.lines().count().saturating_sub(1) as u64)
+        .ok();
+    if limbs.is_none() || rows != limbs {
+        p.push(format!(
+            "limbs.csv has {rows:?} rows for the summary's {limbs:?} limbs"
+        ));
+    }
+    let fitted = summary
+        .get("fitted")
+        .and_then(serde_json::Value::as_u64);
+    if !p.is_empty() {
+        return failed(p);
+    }
+    (
+        if fitted == limbs {
+            Outcome::Converged
+        } else {
+            Outcome::Status
+        },
+        p,
+    )
+}
+
+/// A robust search: exit 0 (its constraints met) or 1, `summary.json` with a `population`
+/// block, `best.ron`.
+fn accepted_robust(code: i32, out: &Path) -> (Outcome, Vec<String>) {
+    let mut p = check_outputs(out);
+    match read_json(&out.join("summary.json")) {
+        Some(s) if s.get("population").is_some_and(|b| !b.is_null()) => {}
+        Some(_) => p.push("summary.json has no population block".into()),
+        None => p.push(format!("exit {code} without a readable summary.json")),
+    }
+    if !out.join("best.ron").exists() {
+        p.push(format!("exit {code} without best.ron"));
+    }
+    if !p.is_empty() {
+        return failed(p);
+    }
+    let o = if code == 0 {
+        Outcome::Converged
+    } else {
+        Outcome::Status
+    };
+    (o, p)
 }
 
 fn accepted_sweep(out: &Path) -> (Outcome, Vec<String>) {
@@ -806,8 +1093,10 @@ fn case_dir(root: &Path, input: &Input, index: Option<usize>) -> PathBuf {
     dir
 }
 
-/// Run every unmutated input once; each must be accepted cleanly. Returns the time bound.
-fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
+/// Run every unmutated input [`BASELINE_RUNS`] times; each must be accepted cleanly. Returns
+/// each input's time bound (10 × the slower of its own slowest run and the slowest rigid or
+/// scanned scene's, at least [`BOUND_FLOOR_S`]) and its slowest run (s).
+fn baselines(inputs: &[Input], root: &Path) -> (Vec<Duration>, Vec<(usize, f64)>) {
     let mut slowest_scene: f64 = 0.0;
     let mut times = Vec::new();
     for (i, input) in inputs.iter().enumerate() {
@@ -824,17 +1113,21 @@ fn baselines(inputs: &[Input], root: &Path) -> (Duration, Vec<(usize, f64)>) {
             seconds = seconds.max(t);
             let _ = std::fs::remove_dir_all(&dir);
         }
-        if input.cmd == Cmd::Run {
+        if input.cmd == Cmd::Run && !input.file.contains("tissue") {
             slowest_scene = slowest_scene.max(seconds);
         }
         times.push((i, seconds));
     }
-    let bound = (BOUND_FACTOR * slowest_scene).max(BOUND_FLOOR_S);
-    (Duration::from_secs_f64(bound), times)
+    let shared = (BOUND_FACTOR * slowest_scene).max(BOUND_FLOOR_S);
+    let bounds = times
+        .iter()
+        .map(|(_, t)| Duration::from_secs_f64(shared.max(BOUND_FACTOR * t)))
+        .collect();
+    (bounds, times)
 }
 
 /// Run every mutation of every input on [`WORKERS`] threads; results in input, index order.
-fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<CaseResult> {
+fn campaign(inputs: &[Input], root: &Path, seed: u64, bounds: &[Duration]) -> Vec<CaseResult> {
     let jobs: Vec<(usize, usize)> = inputs
         .iter()
         .enumerate()
@@ -851,7 +1144,8 @@ fn campaign(inputs: &[Input], root: &Path, seed: u64, bound: Duration) -> Vec<Ca
                 let input = &inputs[i];
                 let m: Mutation = input.mutation(seed, k);
                 let dir = case_dir(root, input, Some(k));
-                let (outcome, seconds, problems, stderr) = run_case(input, &m.bytes, &dir, bound);
+                let (outcome, seconds, problems, stderr) =
+                    run_case(input, &m.bytes, &dir, bounds[i]);
                 if outcome == Outcome::Failed {
                     if let Some(keep) = &keep {
                         let _ = std::fs::create_dir_all(keep);
@@ -958,17 +1252,20 @@ fn by_kind(all: &[&CaseResult]) -> String {
 fn report(
     inputs: &[Input],
     results: &[CaseResult],
-    bound: Duration,
+    bounds: &[Duration],
     base: &[(usize, f64)],
     wall: f64,
 ) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "\nmutation campaign: time bound {:.2} s (unmutated: {})",
-        bound.as_secs_f64(),
+        "\nmutation campaign (unmutated input's time, and the mutations' bound): {}",
         base.iter()
-            .map(|(i, t)| format!("{} {t:.2} s", inputs[*i].file))
+            .map(|(i, t)| format!(
+                "{} {t:.2} s ≤ {:.1} s",
+                inputs[*i].file,
+                bounds[*i].as_secs_f64()
+            ))
             .collect::<Vec<_>>()
             .join(", ")
     );
@@ -1076,9 +1373,9 @@ fn every_mutation_ends_in_bounded_time_with_an_answer_or_a_clear_error() {
         .and_then(|v| v.trim().parse().ok())
         .unwrap_or(DEFAULT_SEED);
     let root = tempdir();
-    let (bound, base) = baselines(&inputs, root.path());
-    let results = campaign(&inputs, root.path(), seed, bound);
-    let text = report(&inputs, &results, bound, &base, t0.elapsed().as_secs_f64());
+    let (bounds, base) = baselines(&inputs, root.path());
+    let results = campaign(&inputs, root.path(), seed, &bounds);
+    let text = report(&inputs, &results, &bounds, &base, t0.elapsed().as_secs_f64());
     println!("{text}");
     let failures = results
         .iter()

@@ -71,6 +71,9 @@ pub enum Syntax {
     /// A text mesh: `#` comments (OBJ) and `comment` lines (PLY) are skipped; names are the
     /// keywords (`v`, `f`, `facet`, `vertex`, `element`, `property`, ...).
     Mesh(MeshText),
+    /// A CSV table (a gait cycle): `#` comments to the line's end; names are the header's
+    /// column names; a field is the column an edit lands in.
+    Csv,
 }
 
 /// The text mesh formats of [`Syntax::Mesh`].
@@ -96,6 +99,11 @@ pub enum Kind {
     IndexOutOfRange,
     NanCoordinate,
     ScaleAll,
+    DuplicateFace,
+    SwapCorners,
+    ZeroAreaFace,
+    NonManifoldFace,
+    CountLies,
     // a binary STL (`mutate_mesh.rs`)
     ByteFlip,
     CountOverstated,
@@ -132,6 +140,11 @@ impl Kind {
             Kind::IndexOutOfRange => "face index out of range",
             Kind::NanCoordinate => "coordinate nan",
             Kind::ScaleAll => "every coordinate scaled",
+            Kind::DuplicateFace => "face duplicated",
+            Kind::SwapCorners => "two corners of a face swapped",
+            Kind::ZeroAreaFace => "zero-area face",
+            Kind::NonManifoldFace => "non-manifold face added",
+            Kind::CountLies => "header count lies",
             Kind::ByteFlip => "byte flipped",
             Kind::CountOverstated => "triangle count overstated",
             Kind::NonFiniteFacet => "facet coordinate non-finite or huge",
@@ -231,7 +244,7 @@ impl<'a> Layout<'a> {
         let (comment, names) = match syntax {
             Syntax::Ron => ron_comments_and_strings(text),
             Syntax::Tekscan => tekscan_comments_and_words(text, &lines),
-            Syntax::Mesh(_) => mesh_comments_and_words(text, &lines),
+            Syntax::Mesh(_) | Syntax::Csv => mesh_comments_and_words(text, &lines),
         };
         let in_string = {
             let mut v = vec![false; text.len()];
@@ -246,10 +259,10 @@ impl<'a> Layout<'a> {
         let numbers = numbers(text, |i| comment[i] || in_string[i]);
         let variants = match syntax {
             Syntax::Ron => value_identifiers(text, |i| comment[i] || in_string[i]),
-            Syntax::Tekscan | Syntax::Mesh(_) => Vec::new(),
+            Syntax::Tekscan | Syntax::Mesh(_) | Syntax::Csv => Vec::new(),
         };
         let data_start = match syntax {
-            Syntax::Ron | Syntax::Mesh(_) => 0,
+            Syntax::Ron | Syntax::Mesh(_) | Syntax::Csv => 0,
             Syntax::Tekscan => lines
                 .iter()
                 .find(|l| text[(*l).clone()].trim_start().starts_with("ASCII_DATA"))
@@ -297,6 +310,9 @@ impl<'a> Layout<'a> {
                 .next()
                 .unwrap_or_else(|| "data".into());
         }
+        if self.syntax == Syntax::Csv {
+            return self.csv_column(idx, byte);
+        }
         if self.data_start > 0 {
             return if byte >= self.data_start {
                 "data".into()
@@ -311,6 +327,26 @@ impl<'a> Layout<'a> {
             .and_then(|c| words(&upto[..c]).pop());
         key.or_else(|| words(text).into_iter().next())
             .unwrap_or_else(|| "-".into())
+    }
+
+    /// CSV: the header's name of the column holding `byte` on line `idx` (`header` on the
+    /// header line itself, `row` past the last column).
+    fn csv_column(&self, idx: usize, byte: usize) -> String {
+        let code = self.code_lines();
+        let Some(&head) = code.first() else {
+            return "-".into();
+        };
+        if idx == head {
+            return "header".into();
+        }
+        let line = self.lines[idx].clone();
+        let column = self.text[line.start..byte.clamp(line.start, line.end)]
+            .matches(',')
+            .count();
+        self.text[self.lines[head].clone()]
+            .split(',')
+            .nth(column)
+            .map_or_else(|| "row".into(), |h| h.trim().to_string())
     }
 
     /// Lines that hold something the program reads.
@@ -513,7 +549,7 @@ pub fn mutate(base: &str, syntax: Syntax, rng: &mut Rng) -> Mutation {
         // Tekscan: header or data, half the time each
         let header = syntax == Syntax::Tekscan && rng.below(2) == 0;
         let region = |r: &Range<usize>| match syntax {
-            Syntax::Ron | Syntax::Mesh(_) => true,
+            Syntax::Ron | Syntax::Mesh(_) | Syntax::Csv => true,
             Syntax::Tekscan => (r.start < layout.data_start) == header,
         };
         if let Some(m) = apply(&layout, kind, &region, rng) {

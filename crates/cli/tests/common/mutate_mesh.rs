@@ -4,7 +4,11 @@
 //!   `mutate.rs` ([`Syntax::Mesh`]), half a mistake only a mesh has: a face dropped (an OBJ `f`
 //!   line, an STL `facet … endfacet` block, a PLY face row with the face count lowered to
 //!   match: a hole), a face corner pointing past the last vertex (OBJ, PLY), `nan` written into
-//!   a coordinate, or every coordinate scaled by 1000 or 0.001 (the file's units wrong).
+//!   a coordinate, or every coordinate scaled by 1000 or 0.001 (the file's units wrong); a face
+//!   repeated, two corners of a face swapped (that face inside out), a face whose corners
+//!   coincide (zero area: an index repeated, an STL vertex line copied), a face added on an
+//!   existing edge (three faces on that edge: non-manifold), and in a PLY a header count that
+//!   lies (`element vertex` / `element face` off by one, doubled, zero or huge).
 //! - A binary STL (80-byte header, `u32` triangle count, then per facet a normal and three
 //!   vertices as `f32` and a 2-byte attribute): a byte flipped (in a facet 7 times in 8, else in
 //!   the header or count), the file cut short, the count raised above the facets present, a
@@ -35,9 +39,20 @@ const BAD_F32: [f32; 7] = [
 
 /// The kinds a text mesh of `format` draws beside the text ones (no indices in an STL).
 pub fn text_kinds(format: MeshText) -> Vec<Kind> {
-    let mut k = vec![Kind::DropFace, Kind::NanCoordinate, Kind::ScaleAll];
+    let mut k = vec![
+        Kind::DropFace,
+        Kind::NanCoordinate,
+        Kind::ScaleAll,
+        Kind::DuplicateFace,
+        Kind::SwapCorners,
+        Kind::ZeroAreaFace,
+        Kind::NonManifoldFace,
+    ];
     if format != MeshText::Stl {
         k.push(Kind::IndexOutOfRange);
+    }
+    if format == MeshText::Ply {
+        k.push(Kind::CountLies);
     }
     k
 }
@@ -63,6 +78,8 @@ struct MeshLines {
     faces: Vec<Range<usize>>,
     /// PLY: the `element face N` line.
     face_count: Option<usize>,
+    /// PLY: the `element vertex N` line.
+    vertex_count: Option<usize>,
 }
 
 fn first_word(t: &str) -> &str {
@@ -83,7 +100,8 @@ impl MeshLines {
             lines.push(start..text.len());
         }
         let line = |i: usize| &text[lines[i].clone()];
-        let (mut vertices, mut faces, mut face_count) = (Vec::new(), Vec::new(), None);
+        let (mut vertices, mut faces) = (Vec::new(), Vec::new());
+        let (mut face_count, mut vertex_count) = (None, None);
         match format {
             MeshText::Obj => {
                 for i in 0..lines.len() {
@@ -114,7 +132,7 @@ impl MeshLines {
                     })
                 };
                 let body = (0..lines.len()).find(|&i| line(i).trim() == "end_header");
-                if let (Some(end), Some((_, nv)), Some((fl, nf))) =
+                if let (Some(end), Some((vl, nv)), Some((fl, nf))) =
                     (body, count("vertex"), count("face"))
                 {
                     let v0 = end + 1;
@@ -122,6 +140,7 @@ impl MeshLines {
                     let f0 = v0 + nv;
                     faces = (f0..(f0 + nf).min(lines.len())).map(|i| i..i + 1).collect();
                     face_count = Some(fl);
+                    vertex_count = Some(vl);
                 }
             }
         }
@@ -130,6 +149,7 @@ impl MeshLines {
             vertices,
             faces,
             face_count,
+            vertex_count,
         }
     }
 
@@ -254,8 +274,142 @@ fn mesh_text_edit(
             let factor = if up { 1000.0 } else { 0.001 };
             Some(scale_all(text, format, m, factor))
         }
+        Kind::DuplicateFace => {
+            let run = rng.pick(&m.faces).clone();
+            let copy = text[m.bytes_of(&run, text.len())].to_string();
+            Some(insert_face(text, m, kind, run.end, &copy, "repeated"))
+        }
+        Kind::SwapCorners | Kind::ZeroAreaFace => Some(corner_edit(text, format, m, kind, rng)),
+        Kind::NonManifoldFace => Some(non_manifold(text, format, m, rng)),
+        Kind::CountLies => {
+            let (i, n) = if rng.below(2) == 0 {
+                (m.vertex_count?, m.vertices.len())
+            } else {
+                (m.face_count?, m.faces.len())
+            };
+            let lie = *rng.pick(&[n + 1, n - 1, 2 * n, 0, u32::MAX as usize, usize::MAX]);
+            let new = with_word(line(i), 2, &lie.to_string());
+            let bytes = with_line(text, m, i, &new);
+            Some(one(i, "element", new, bytes))
+        }
         _ => None,
     }
+}
+
+/// `face` (its text, ending in `\n`) inserted before line `at`; a PLY's face count raised to match.
+fn insert_face(
+    text: &str,
+    m: &MeshLines,
+    kind: Kind,
+    at: usize,
+    face: &str,
+    what: &str,
+) -> Mutation {
+    let mut bytes = text.as_bytes().to_vec();
+    let offset = m.lines.get(at).map_or(text.len(), |r| r.start);
+    bytes.splice(offset..offset, face.bytes());
+    let mut detail = format!("{what} `{}`", mutate::shown(face.lines().next().unwrap_or("")));
+    if let Some(fl) = m.face_count {
+        let n = m.faces.len() + 1;
+        let new = format!("element face {n}");
+        // the count line is above the body: the insertion has not moved it
+        let r = m.lines[fl].clone();
+        bytes.splice(r, new.bytes());
+        detail += &format!(" and wrote `{new}`");
+    }
+    Mutation {
+        kind,
+        line: at + 1,
+        field: "face".into(),
+        detail,
+        bytes,
+    }
+}
+
+/// The corner lines (STL) or index words (OBJ, PLY) of face `run`: `(line, word)` per corner.
+fn corners(text: &str, format: MeshText, m: &MeshLines, run: &Range<usize>) -> Vec<(usize, usize)> {
+    match format {
+        MeshText::Stl => (run.clone())
+            .filter(|&i| first_word(&text[m.lines[i].clone()]) == "vertex")
+            .map(|i| (i, 0))
+            .collect(),
+        MeshText::Obj | MeshText::Ply => {
+            let n = text[m.lines[run.start].clone()].split_whitespace().count();
+            (1..n).map(|w| (run.start, w)).collect()
+        }
+    }
+}
+
+/// Two corners of a face swapped, or one corner set to another's (zero area).
+fn corner_edit(text: &str, format: MeshText, m: &MeshLines, kind: Kind, rng: &mut Rng) -> Mutation {
+    let run = rng.pick(&m.faces).clone();
+    let c = corners(text, format, m, &run);
+    let a = rng.below(c.len());
+    let b = (a + 1 + rng.below(c.len() - 1)) % c.len();
+    let (bytes, detail) = if format == MeshText::Stl {
+        let (la, lb) = (c[a].0, c[b].0);
+        let (ta, tb) = (&text[m.lines[la].clone()], &text[m.lines[lb].clone()]);
+        let mut out = String::with_capacity(text.len());
+        for (i, r) in m.lines.iter().enumerate() {
+            out.push_str(match i {
+                _ if i == la && kind == Kind::SwapCorners => tb,
+                _ if i == lb => ta,
+                _ => &text[r.clone()],
+            });
+            if r.end < text.len() {
+                out.push('\n');
+            }
+        }
+        let verb = if kind == Kind::SwapCorners { "swapped" } else { "copied over" };
+        let detail = format!(
+            "facet at line {}: `{}` {verb} `{}`",
+            run.start + 1,
+            mutate::shown(ta),
+            mutate::shown(tb)
+        );
+        (out.into_bytes(), detail)
+    } else {
+        let t = &text[m.lines[run.start].clone()];
+        let w: Vec<&str> = t.split_whitespace().collect();
+        let (wa, wb) = (w[c[a].1], w[c[b].1]);
+        let mut new = with_word(t, c[b].1, wa);
+        if kind == Kind::SwapCorners {
+            new = with_word(&new, c[a].1, wb);
+        }
+        let detail = format!("`{}` → `{}`", mutate::shown(t), mutate::shown(&new));
+        (with_line(text, m, run.start, &new), detail)
+    };
+    Mutation {
+        kind,
+        line: run.start + 1,
+        field: "face".into(),
+        detail,
+        bytes,
+    }
+}
+
+/// A face on an edge of face `i` and a corner of another face: that edge then has three faces.
+fn non_manifold(text: &str, format: MeshText, m: &MeshLines, rng: &mut Rng) -> Mutation {
+    let (i, j) = (rng.below(m.faces.len()), rng.below(m.faces.len()));
+    let ci = corners(text, format, m, &m.faces[i]);
+    let cj = corners(text, format, m, &m.faces[j]);
+    let word = |(l, w): (usize, usize)| -> String {
+        let t = &text[m.lines[l].clone()];
+        match format {
+            MeshText::Stl => t.trim().to_string(),
+            _ => t.split_whitespace().nth(w).unwrap_or("1").to_string(),
+        }
+    };
+    let (a, b, c) = (word(ci[0]), word(ci[1]), word(cj[2 % cj.len()]));
+    let face = match format {
+        MeshText::Stl => format!(
+            "  facet normal 0 0 0\n    outer loop\n      {a}\n      {b}\n      {c}\n    endloop\n  endfacet\n"
+        ),
+        MeshText::Obj => format!("f {a} {b} {c}\n"),
+        MeshText::Ply => format!("3 {a} {b} {c}\n"),
+    };
+    let at = m.faces.last().map_or(m.lines.len(), |r| r.end);
+    insert_face(text, m, Kind::NonManifoldFace, at, &face, "added")
 }
 
 /// Every vertex coordinate × `factor`.
