@@ -62,6 +62,8 @@ pub(crate) fn load_population(path: &Path) -> Result<Population, Failure> {
     let mut data = BTreeMap::new();
     for name in data_files(&raw) {
         let p = dir.join(&name);
+        crate::scan::check_scan_size(&p)
+            .map_err(|why| input(format!("{file}: {name:?}: {why}; decimate the mesh")))?;
         let bytes = std::fs::read(&p).map_err(|e| {
             input(format!(
                 "{file}: {name:?}: cannot read {} ({e}); paths are relative to the population file",

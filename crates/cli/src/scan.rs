@@ -63,6 +63,11 @@ fn load_raw(raw: &SceneFile, path: &Path) -> Result<Option<LoadedScan>, Failure>
         return Ok(None);
     };
     let mesh = path.parent().unwrap_or(Path::new(".")).join(rel);
+    check_scan_size(&mesh).map_err(|why| {
+        Failure::Input(format!(
+            "{shown}: limb.file = {rel:?}: {why}; decimate the scan"
+        ))
+    })?;
     let bytes = std::fs::read(&mesh).map_err(|e| {
         Failure::Input(format!(
             "{shown}: limb.file = {rel:?}: cannot read {} ({e}); the path is relative to the scene file",
@@ -72,6 +77,41 @@ fn load_raw(raw: &SceneFile, path: &Path) -> Result<Option<LoadedScan>, Failure>
     load_scan(raw, &shown, &bytes)
         .map(Some)
         .map_err(|e| Failure::Input(e.to_string()))
+}
+
+/// Refuse a mesh file before reading it when it is larger than [`MAX_SCAN_FILE_BYTES`] or, for
+/// a binary STL (its length `84 + 50 n`), when its header's `n` is above [`MAX_SCAN_TRIANGLES`]:
+/// what it would take, and the limit. A file that cannot be opened passes (the read says why).
+pub(crate) fn check_scan_size(mesh: &Path) -> Result<(), String> {
+    use cuff_geometry::mesh::{scan_memory_estimate_mb, MAX_SCAN_FILE_BYTES, MAX_SCAN_TRIANGLES};
+    use std::io::Read;
+    let Ok(len) = std::fs::metadata(mesh).map(|m| m.len()) else {
+        return Ok(());
+    };
+    let mut head = [0u8; 84];
+    let count = std::fs::File::open(mesh)
+        .and_then(|mut f| f.read_exact(&mut head))
+        .ok()
+        .map(|()| u64::from(u32::from_le_bytes([head[80], head[81], head[82], head[83]])))
+        .filter(|n| len == 84 + 50 * n);
+    if let Some(n) = count.filter(|&n| n > MAX_SCAN_TRIANGLES as u64) {
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        return Err(format!(
+            "{} is a binary STL of {n} triangles, which would need about {} MB to load; the limit is {MAX_SCAN_TRIANGLES} triangles (about {} MB)",
+            mesh.display(),
+            scan_memory_estimate_mb(n),
+            scan_memory_estimate_mb(MAX_SCAN_TRIANGLES)
+        ));
+    }
+    if len > MAX_SCAN_FILE_BYTES {
+        return Err(format!(
+            "{} is {} MB, more than the {} MB a scan file may be (the whole file is held while it is read)",
+            mesh.display(),
+            len / 1_000_000,
+            MAX_SCAN_FILE_BYTES / 1_000_000
+        ));
+    }
+    Ok(())
 }
 
 /// The scan's block in `summary.json` (absent for an analytic limb).

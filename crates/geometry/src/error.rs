@@ -170,7 +170,11 @@ pub enum GeometryError {
         why: &'static str,
     },
     /// A mesh has more triangles than a scan may have.
-    #[error("the mesh has {triangles} triangles, more than the {max} allowed: decimate the scan")]
+    #[error(
+        "the mesh has {triangles} triangles (about {} MB to load), more than the {max} allowed (about {} MB): decimate the scan",
+        crate::mesh::scan_memory_estimate_mb(*.triangles),
+        crate::mesh::scan_memory_estimate_mb(*.max)
+    )]
     MeshTooLarge {
         /// Triangles in the file.
         triangles: usize,

@@ -54,9 +54,24 @@ use crate::GeometryError;
 pub use frame::{Axis, SegmentFrame};
 pub use read::{read_obj, read_ply, read_stl};
 
-/// The most triangles a scan may have (2²⁴ ≈ 16.8 million): far above a limb scan (10⁵–10⁶) and
-/// within `u32` indices with room to spare.
-pub const MAX_SCAN_TRIANGLES: usize = 1 << 24;
+/// The most triangles a scan may have (2²² ≈ 4.2 million): four times a fine limb scan
+/// (10⁵–10⁶), and at [`SCAN_PEAK_BYTES_PER_TRIANGLE`] about 2 GB to load and sample, within the
+/// memory of a laptop; a 10⁷-triangle scan is refused before it is read.
+pub const MAX_SCAN_TRIANGLES: usize = 1 << 22;
+/// Peak resident memory per triangle of `cuff run` on a scanned limb (bytes): the file's bytes,
+/// the triangle soup, the welded mesh and its bodies. Measured on binary STLs of 0.1 and 1
+/// million triangles (the CLI's `resources_cli` test checks it): about 330 bytes per triangle
+/// above a fixed ~30 MB; rounded up.
+pub const SCAN_PEAK_BYTES_PER_TRIANGLE: u64 = 500;
+/// The largest scan file read (1 GiB): the readers hold the whole file, so a larger one is
+/// refused before it is read (an ASCII STL of [`MAX_SCAN_TRIANGLES`] is ~1 GB).
+pub const MAX_SCAN_FILE_BYTES: u64 = 1 << 30;
+
+/// The peak memory (MB) that loading and sampling a scan of `triangles` takes, at
+/// [`SCAN_PEAK_BYTES_PER_TRIANGLE`].
+pub fn scan_memory_estimate_mb(triangles: usize) -> u64 {
+    (triangles as u64).saturating_mul(SCAN_PEAK_BYTES_PER_TRIANGLE) / 1_000_000
+}
 /// The shortest limb mesh accepted (m): a limb segment is at least 50 mm long.
 pub const LIMB_MIN_M: Real = 0.05;
 /// The longest limb mesh accepted (m): a whole leg is at most 1.5 m.
