@@ -50,7 +50,7 @@ fn tempdir() -> tempfile::TempDir {
     tempfile::tempdir().expect("a temporary folder")
 }
 
-fn spawn(args: &[&str]) -> Child {
+fn spawn(args: &[String]) -> Child {
     Command::new(env!("CARGO_BIN_EXE_cuff"))
         .args(args)
         .env("RAYON_NUM_THREADS", "1")
@@ -62,7 +62,7 @@ fn spawn(args: &[&str]) -> Child {
 }
 
 /// Run to the end; the wall time (s).
-fn run_to_end(args: &[&str]) -> f64 {
+fn run_to_end(args: &[String]) -> f64 {
     let t0 = Instant::now();
     let o = Command::new(env!("CARGO_BIN_EXE_cuff"))
         .args(args)
@@ -293,16 +293,15 @@ fn a_killed_run_leaves_the_previous_outputs_or_an_untrusted_folder() {
             .to_vec()
     };
     let (ref_a, ref_b) = (r.join("ref-a"), r.join("ref-b"));
-    let strs = |v: &[String]| v.iter().map(String::as_str).collect::<Vec<_>>().clone();
-    run_to_end(&strs(&run("a.ron", &ref_a)));
-    let whole_s = run_to_end(&strs(&run("b.ron", &ref_b)));
+    run_to_end(&(&run("a.ron", &ref_a)));
+    let whole_s = run_to_end(&(&run("b.ron", &ref_b)));
     assert!(files(&ref_a).iter().any(|f| f.extension().is_some_and(|e| e == "stl")));
     let (mut rng, mut tally, mut problems) = (Rng(SEED), Tally::default(), Vec::new());
     for k in 0..KILLS {
         let dir = r.join(format!("killed-{k}"));
         copy_folder(&ref_a, &dir);
         let (d, after_change) = delay(&mut rng, k, whole_s);
-        kill_at(spawn(&strs(&run("b.ron", &dir))), &dir, d, after_change);
+        kill_at(spawn(&(&run("b.ron", &dir))), &dir, d, after_change);
         for q in judge_folder(&dir, &ref_a, &ref_b, &mut tally) {
             problems.push(format!("kill {k} ({d:?}, after change {after_change}): {q}"));
         }
@@ -330,10 +329,9 @@ fn a_killed_sweep_leaves_the_previous_csv_or_the_new_one() {
                 v
             })
     };
-    let strs = |v: &[String]| v.iter().map(String::as_str).collect::<Vec<_>>().clone();
     let (ref_a, ref_b) = (r.join("a.csv"), r.join("b.csv"));
-    run_to_end(&strs(&sweep("1", &ref_a)));
-    let whole_s = run_to_end(&strs(&sweep("2", &ref_b)));
+    run_to_end(&(&sweep("1", &ref_a)));
+    let whole_s = run_to_end(&(&sweep("2", &ref_b)));
     let (a, b) = (std::fs::read(&ref_a).expect("a"), std::fs::read(&ref_b).expect("b"));
     assert_ne!(a, b, "the two sweeps must differ for the test to see which one is left");
     let (mut rng, mut problems) = (Rng(SEED + 1), Vec::new());
@@ -344,7 +342,7 @@ fn a_killed_sweep_leaves_the_previous_csv_or_the_new_one() {
         let out = dir.join("sweep.csv");
         std::fs::write(&out, &a).expect("write");
         let (d, after_change) = delay(&mut rng, k, whole_s);
-        kill_at(spawn(&strs(&sweep("2", &out))), &dir, d, after_change);
+        kill_at(spawn(&(&sweep("2", &out))), &dir, d, after_change);
         let now = std::fs::read(&out).unwrap_or_default();
         if now == a {
             left[0] += 1;
@@ -384,19 +382,18 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
         v.extend(["--threads", "1", "--fidelity", "fast", "--out", common::s(out)].map(str::to_owned));
         v
     };
-    let strs = |v: &[String]| v.iter().map(String::as_str).collect::<Vec<_>>().clone();
     let (whole, s1, s2_prev, s2_new) = (r.join("whole"), r.join("s1"), r.join("s2-prev"), r.join("s2-new"));
-    run_to_end(&strs(&population("pop.ron", None, &whole)));
-    run_to_end(&strs(&population("pop.ron", Some("1/2"), &s1)));
-    run_to_end(&strs(&population("pop-seed2.ron", Some("2/2"), &s2_prev)));
-    let whole_s = run_to_end(&strs(&population("pop.ron", Some("2/2"), &s2_new)));
+    run_to_end(&(&population("pop.ron", None, &whole)));
+    run_to_end(&(&population("pop.ron", Some("1/2"), &s1)));
+    run_to_end(&(&population("pop-seed2.ron", Some("2/2"), &s2_prev)));
+    let whole_s = run_to_end(&(&population("pop.ron", Some("2/2"), &s2_new)));
     let (mut rng, mut tally, mut problems) = (Rng(SEED + 2), Tally::default(), Vec::new());
     let (mut merged, mut refused) = (0, 0);
     for k in 0..KILLS {
         let dir = r.join(format!("killed-{k}"));
         copy_folder(&s2_prev, &dir);
         let (d, after_change) = delay(&mut rng, k, whole_s);
-        kill_at(spawn(&strs(&population("pop.ron", Some("2/2"), &dir))), &dir, d, after_change);
+        kill_at(spawn(&(&population("pop.ron", Some("2/2"), &dir))), &dir, d, after_change);
         for q in judge_folder(&dir, &s2_prev, &s2_new, &mut tally) {
             problems.push(format!("kill {k} ({d:?}): {q}"));
         }

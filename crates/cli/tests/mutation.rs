@@ -12,6 +12,11 @@
 //! | `openlimb-generic.ron` (a scanned limb; its binary STL unmutated beside it at the path it names, `scans/openlimb-tt-2025-04/mean-limb-full-size.stl`) | `cuff run SCENE --out DIR` (pictures on) |
 //! | `openlimb-mesh.stl`: that binary STL (38 910 facets) mutated, `openlimb-generic.ron` unmutated | `cuff run openlimb-generic.ron --out DIR` |
 //! | `synthetic-limb.stl`, `.obj`, `.ply`: a small tapered shank from `closed_mesh` (2 376 triangles, mm) as ASCII STL, OBJ and ASCII PLY, mutated, each under its own unmutated `scene.ron` (`fidelity: Fast`, `Landmarks` axis, crop inside the limb, one cuff) | `cuff run scene.ron --out DIR` |
+//! | `synthetic-limb-binary.ply`: the same limb as a binary little-endian PLY (`common/mutate_ply.rs`) | `cuff run scene.ron --out DIR` |
+//! | `h3-shank-tissue.ron`, `h3-shank-tissue-custom.ron` (bones under soft tissue), `openlimb-custom.ron` (a conforming cuff on the scan, its mesh unmutated beside it) | `cuff run SCENE --out DIR` (3 ramp steps) |
+//! | `h3-cycle.csv`: the gait cycle, mutated under the unmutated `h3-shank.ron` | `cuff run h3-shank.ron --out DIR` |
+//! | `shank-population.ron` (4 limbs; `h3-shank.ron` beside it), `openlimb-population.ron` (2 limbs; `openlimb-generic.ron` and the five shape-model meshes beside it) | `cuff population DESIGN POP --threads 1 --fidelity fast --out DIR` |
+//! | `h3-shank-space-robust.ron`: the design space under a robust search over the 4-limb shank population | `cuff optimise SPACE --population POP --max-evals 3 --threads 1 --no-pictures --out DIR` |
 //!
 //! The scenes run at `fidelity: Fast` (the base text's `fidelity: Balanced` is rewritten before
 //! mutating, a gait's `cycles: 10` becomes 1, and the OpenLimb scene's `ramp_steps: 10` becomes
@@ -20,21 +25,27 @@
 //! text mutations are those of `common/mutate.rs`; the meshes' own (a face dropped, an index
 //! out of range, `nan` in a coordinate, every coordinate × 1000 or × 0.001; for the binary STL
 //! byte flips, truncations, an overstated count, NaN/∞/huge coordinates, duplicated, reversed
-//! or collapsed facets, a run of facets deleted) are those of `common/mutate_mesh.rs`, and the
-//! scan inputs are built in `common/scan_inputs.rs`.
+//! or collapsed facets, a run of facets deleted) are those of `common/mutate_mesh.rs` (a text
+//! mesh also gets a face duplicated, two corners swapped, a zero-area face, a face added on an
+//! existing edge — non-manifold — and a PLY header count that lies), a binary PLY's those of
+//! `common/mutate_ply.rs`, and the scan inputs are built in `common/scan_inputs.rs`. The gait
+//! CSV takes the text mutations with `#` comments and its header's columns as names.
 //!
 //! ## What every mutation must do
 //!
 //! - not panic (exit 101 or `panicked` on stderr), not be killed by a signal (e.g. an abort on a
 //!   failed allocation: each child has 2 GiB of address space);
-//! - finish within the time bound: 10 × the slowest unmutated scene at the campaign's fidelity
-//!   (each run twice at the start of the test, in the same conditions as the mutations), and at
-//!   least [`BOUND_FLOOR_S`]; past it the child is killed and the mutation fails;
+//! - finish within the time bound: 10 × the slower of the unmutated input itself and the
+//!   slowest unmutated rigid or scanned scene at the campaign's fidelity (each run twice at the
+//!   start of the test, in the same conditions as the mutations), and at least
+//!   [`BOUND_FLOOR_S`]; past it the child is killed and the mutation fails;
 //! - either be rejected: exit 2, a message on stderr, nothing in the output folder (it is not
 //!   even created);
 //! - or be accepted: `run` exits 0 (`converged` in `summary.json`) or 1 (another status);
 //!   `sweep` exits 0 with one row and a status per design; `indent` exits 0, or 1 with status
-//!   `MaxIterations` or a solver error; `metrics` exits 0. No NaN or infinity in any JSON, CSV,
+//!   `MaxIterations` or a solver error; `metrics` exits 0; `population` exits 0 with a
+//!   `limbs.csv` row per limb; a robust `optimise` exits 0 or 1 with `best.ron` and a
+//!   `population` block. No NaN or infinity in any JSON, CSV,
 //!   Tekscan or RON output, nor in the JSON on stdout (`common/check.rs` says how each is read).
 //! - Exit 3 (an output could not be written) fails: the output folder is a fresh, writable
 //!   temporary folder, so no output failure is genuine here.

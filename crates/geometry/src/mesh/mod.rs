@@ -55,14 +55,14 @@ pub use frame::{Axis, SegmentFrame};
 pub use read::{read_obj, read_ply, read_stl};
 
 /// The most triangles a scan may have (2²² ≈ 4.2 million): four times a fine limb scan
-/// (10⁵–10⁶), and at [`SCAN_PEAK_BYTES_PER_TRIANGLE`] about 2 GB to load and sample, within the
-/// memory of a laptop; a 10⁷-triangle scan is refused before it is read.
+/// (10⁵–10⁶), about 4 GB to load and sample at [`SCAN_PEAK_BYTES_PER_TRIANGLE`]; a
+/// 10⁷-triangle scan (about 10 GB) is refused before it is read.
 pub const MAX_SCAN_TRIANGLES: usize = 1 << 22;
 /// Peak resident memory per triangle of `cuff run` on a scanned limb (bytes): the file's bytes,
-/// the triangle soup, the welded mesh and its bodies. Measured on binary STLs of 0.1 and 1
-/// million triangles (the CLI's `resources_cli` test checks it): about 330 bytes per triangle
-/// above a fixed ~30 MB; rounded up.
-pub const SCAN_PEAK_BYTES_PER_TRIANGLE: u64 = 500;
+/// the triangle soup, the welded mesh, its bodies and their search structures. Measured on
+/// binary STLs of a tapered shank: 85 MB peak at 0.1 million triangles, 783 MB at 1 million,
+/// about 775 bytes per triangle; rounded up (the CLI's `resources_cli` test measures it again).
+pub const SCAN_PEAK_BYTES_PER_TRIANGLE: u64 = 1000;
 /// The largest scan file read (1 GiB): the readers hold the whole file, so a larger one is
 /// refused before it is read (an ASCII STL of [`MAX_SCAN_TRIANGLES`] is ~1 GB).
 pub const MAX_SCAN_FILE_BYTES: u64 = 1 << 30;

@@ -61,7 +61,7 @@
 //! | `sensors[i].row_spacing_mm`, `col_spacing_mm` | [0.001, 100] mm | a sensel pitch, not a sheet |
 //! | `sensors[i].arc_mm`, `axial_mm` | [−10 000, 10 000] mm, and overlapping the foam | then the footprint check |
 //! | `sensors[i].angle_deg` | [−720, 720] degrees | as the facing angle |
-//! | `fidelity: Cells(arc, axial)` | 1..=200 000 each, ≤ 10⁷ cells in all | about 1 GB of memory |
+//! | `fidelity: Cells(arc, axial)` | 1..=200 000 each, ≤ 4 × 10⁶ cells in all | about 4 GB of memory (`SOLVE_PEAK_BYTES_PER_CELL`) |
 //! | `straps[i].holding_n` | [0, 10⁴] N | below `tension_n` the band pays out from a gait's first step |
 //! | `straps[i].payout_mm_per_s_per_n` | (0, 10⁶] mm/(s·N) | above it the law is rate-independent in practice |
 //! | layer `viscous.modulus_ratio` / `relaxation_s` | [0, 1000] / (0, 10⁶] s | linear layers only |
@@ -96,8 +96,14 @@ pub const DEFAULT_STRAP_EA_N: f64 = 2000.0;
 pub const DEFAULT_SKIN_FRICTION: f64 = 0.5;
 /// Most cells along one direction of one cuff.
 pub const MAX_CELLS_PER_DIRECTION: usize = 200_000;
-/// Most cells in a whole scene (memory cap: ~100 bytes per cell, so about 1 GB).
-pub const MAX_CELLS_TOTAL: usize = 10_000_000;
+/// Most cells in a whole scene (the memory cap): about 4 GB at [`SOLVE_PEAK_BYTES_PER_CELL`].
+pub const MAX_CELLS_TOTAL: usize = 4_000_000;
+/// Peak resident memory of `cuff run` per cell (bytes): the cells' geometry, their pressures
+/// per load case, curve point and gait step, and the outputs. Measured on `h3-shank.ron` (seven
+/// load cases, 81 spring-curve points, a 450-step gait cycle) with explicit cells: 217 MB at
+/// 2.5 × 10⁵ cells, 838 MB at 10⁶ (179 s), about 830 bytes per cell; a one-cuff scene without
+/// load cases takes about 200 (the CLI's `resources_cli` test measures it); rounded up.
+pub const SOLVE_PEAK_BYTES_PER_CELL: u64 = 1000;
 
 // The ranges of the table above, in the file's units.
 /// The shortest length any scene field may have (mm): 1 µm, the smallest limb feature the
@@ -193,7 +199,16 @@ pub fn validate_inputs(
     }
     let total: usize = cuffs.iter().map(|c| c.n_arc * c.n_axial).sum();
     if total > MAX_CELLS_TOTAL {
-        return Err(ck.err("fidelity", total, format!("the scene would need {total} cells; the memory cap is {MAX_CELLS_TOTAL} (about 1 GB): use fewer cells")));
+        let mb = |n: usize| (n as u64).saturating_mul(SOLVE_PEAK_BYTES_PER_CELL) / 1_000_000;
+        return Err(ck.err(
+            "fidelity",
+            total,
+            format!(
+                "the scene would need {total} cells, about {} MB of memory; the memory cap is {MAX_CELLS_TOTAL} cells (about {} MB): use fewer cells",
+                mb(total),
+                mb(MAX_CELLS_TOTAL)
+            ),
+        ));
     }
     let mut straps: Vec<StrapSpec> = Vec::with_capacity(raw.straps.len());
     for (i, s) in raw.straps.iter().enumerate() {
