@@ -379,7 +379,7 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
         if let Some(s) = shard {
             v.extend(["--shard".to_owned(), s.to_owned()]);
         }
-        v.extend(["--threads", "1", "--fidelity", "fast", "--out", common::s(out)].map(str::to_owned));
+        v.extend(["--threads", "1", "--fidelity", "Fast", "--out", common::s(out)].map(str::to_owned));
         v
     };
     let (whole, s1, s2_prev, s2_new) = (r.join("whole"), r.join("s1"), r.join("s2-prev"), r.join("s2-new"));

@@ -15,8 +15,8 @@
 //! | `synthetic-limb-binary.ply`: the same limb as a binary little-endian PLY (`common/mutate_ply.rs`) | `cuff run scene.ron --out DIR` |
 //! | `h3-shank-tissue.ron`, `h3-shank-tissue-custom.ron` (bones under soft tissue), `openlimb-custom.ron` (a conforming cuff on the scan, its mesh unmutated beside it) | `cuff run SCENE --out DIR` (3 ramp steps) |
 //! | `h3-cycle.csv`: the gait cycle, mutated under the unmutated `h3-shank.ron` | `cuff run h3-shank.ron --out DIR` |
-//! | `shank-population.ron` (4 limbs; `h3-shank.ron` beside it), `openlimb-population.ron` (2 limbs; `openlimb-generic.ron` and the five shape-model meshes beside it) | `cuff population DESIGN POP --threads 1 --fidelity fast --out DIR` |
-//! | `h3-shank-space-robust.ron`: the design space under a robust search over the 4-limb shank population | `cuff optimise SPACE --population POP --max-evals 3 --threads 1 --no-pictures --out DIR` |
+//! | `shank-population.ron` (4 limbs; `h3-shank.ron` beside it), `openlimb-population.ron` (2 limbs; `openlimb-generic.ron` and the five shape-model meshes beside it) | `cuff population DESIGN POP --threads 1 --fidelity Fast --out DIR` |
+//! | `h3-shank-space-robust.ron`: the design space under a robust search over the 4-limb shank population | `cuff optimise SPACE --population POP --max-evals 28 --threads 1 --no-pictures --out DIR` |
 //!
 //! The scenes run at `fidelity: Fast` (the base text's `fidelity: Balanced` is rewritten before
 //! mutating, a gait's `cycles: 10` becomes 1, and the OpenLimb scene's `ramp_steps: 10` becomes
@@ -61,7 +61,7 @@
 //! mutation hangs; ~60 s of CPU, i.e. ~30 s on two idle cores, the five scan inputs ~45 % of
 //! the children's time). `CUFF_MUTATIONS=5000` runs
 //! that many per input; `CUFF_MUTATION_SEED` changes the seed; `CUFF_MUTATION_ONLY=clamp` runs
-//! the inputs whose name contains `clamp` (`limb`: the five scan inputs, `synthetic`: the three
+//! the inputs whose name contains `clamp` (several, comma-separated: `tissue,population`) (`limb`: the five scan inputs, `synthetic`: the three
 //! small meshes); `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
 //!
 //! Run it with `cargo test --release -p cuff-cli --test mutation -- --nocapture`.
@@ -104,8 +104,8 @@ const DEFAULT_COUNTS: [(&str, usize); 21] = [
     ("synthetic-limb.obj", 80),
     ("synthetic-limb.ply", 80),
     ("synthetic-limb-binary.ply", 80),
-    ("h3-shank-tissue.ron", 8),
-    ("h3-shank-tissue-custom.ron", 8),
+    ("h3-shank-tissue.ron", 3),
+    ("h3-shank-tissue-custom.ron", 3),
     ("openlimb-custom.ron", 20),
     ("h3-cycle.csv", 120),
     ("shank-population.ron", 60),
@@ -126,6 +126,8 @@ const BOUND_FACTOR: f64 = 10.0;
 const BOUND_FLOOR_S: f64 = 5.0;
 /// Each unmutated input runs this many times; the slowest run counts.
 const BASELINE_RUNS: usize = 2;
+/// An unmutated input slower than this (s) runs once (the soft-tissue scenes).
+const SLOW_BASELINE_S: f64 = 2.0;
 /// The unmutated inputs themselves are given this long (s).
 const BASELINE_BOUND_S: f64 = 120.0;
 
@@ -137,8 +139,8 @@ const CHILD_MEMORY_KIB: u64 = 2 * 1024 * 1024;
 /// Designs per sweep.
 const SWEEP_DESIGNS: usize = 4;
 
-/// Evaluations of a robust search (`--max-evals`).
-const ROBUST_EVALS: usize = 3;
+/// Evaluations of a robust search (`--max-evals`): the fewest the search starts with.
+const ROBUST_EVALS: usize = 28;
 
 /// Limbs of the shank population in the campaign (shipped: 100, 64 of them for a robust
 /// search), and of the OpenLimb shape-model population (shipped: 40): each limb is a solve.
@@ -384,7 +386,7 @@ fn inputs() -> Vec<Input> {
     all.extend(tissue_and_custom_scan_inputs(shipped, &count));
     all.extend(gait_and_population_inputs(shipped, &count));
     all.into_iter()
-        .filter(|i| i.file.contains(only.as_str()))
+        .filter(|i| only.split(',').any(|o| i.file.contains(o)))
         .collect()
 }
 
@@ -457,6 +459,23 @@ fn campaign_scene(name: &str, shipped: bool, short_ramp: bool) -> String {
     out.replace("cycles: 10,", "cycles: 1,")
 }
 
+/// A soft-tissue scene with its first load case only and no spring curves: its finite-element
+/// rung makes every solve ~3 s at `Fast` (the shipped text's 7 load cases and 81 curve points
+/// take 70–90 s), and the fields those lines hold are mutated in the rigid scenes already.
+fn trim_tissue(text: &str) -> String {
+    let mut first = true;
+    let mut out = String::with_capacity(text.len());
+    for line in text.lines() {
+        let t = line.trim_start();
+        let extra_case = t.starts_with("LoadCase(") && !std::mem::take(&mut first);
+        if !(extra_case || t.starts_with("spring_curves:")) {
+            out.push_str(line);
+            out.push('\n');
+        }
+    }
+    out
+}
+
 /// The soft-tissue scenes (`h3-shank-tissue*.ron`: bones under the skin) and the custom cuff on
 /// the scanned limb (`openlimb-custom.ron`, its mesh unmutated beside it).
 fn tissue_and_custom_scan_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> Vec<Input> {
@@ -468,7 +487,14 @@ fn tissue_and_custom_scan_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -
         file,
         path: file,
         target: file,
-        base: Base::Text(campaign_scene(file, shipped, true), Syntax::Ron),
+        base: Base::Text(
+            if file.contains("tissue") && !shipped {
+                trim_tissue(&campaign_scene(file, shipped, true))
+            } else {
+                campaign_scene(file, shipped, true)
+            },
+            Syntax::Ron,
+        ),
         cmd: Cmd::Run,
         companions,
         count: count(file),
@@ -637,7 +663,7 @@ fn args(cmd: Cmd, dir: &Path, file: &Path, out: &Path) -> Vec<OsString> {
     match cmd {
         Cmd::Run => {}
         Cmd::Population { .. } => {
-            for s in ["--threads", "1", "--fidelity", "fast"] {
+            for s in ["--threads", "1", "--fidelity", "Fast"] {
                 a.push(s.into());
             }
         }
@@ -916,8 +942,8 @@ fn accepted_run(code: i32, out: &Path) -> (Outcome, Vec<String>) {
     )
 }
 
-/// A population run: its table has a row per limb, its summary says how many limbs held;
-/// *converged* when every limb was fitted and held.
+/// A population run: its table has a row per limb, its summary counts each outcome;
+/// *converged* when no limb's solve failed (fitted, loose, not held or not fitting are answers).
 fn accepted_population(out: &Path) -> (Outcome, Vec<String>) {
     let mut p = check_outputs(out);
     let Some(summary) = read_json(&out.join("summary.json")) else {
@@ -936,14 +962,16 @@ fn accepted_population(out: &Path) -> (Outcome, Vec<String>) {
             "limbs.csv has {rows:?} rows for the summary's {limbs:?} limbs"
         ));
     }
-    let fitted = summary
-        .get("fitted")
-        .and_then(serde_json::Value::as_u64);
+    let failed_limbs = summary
+        .get("outcomes")
+        .and_then(|o| o.get("failed"))
+        .and_then(serde_json::Value::as_u64)
+        .unwrap_or(0);
     if !p.is_empty() {
         return failed(p);
     }
     (
-        if fitted == limbs {
+        if failed_limbs == 0 {
             Outcome::Converged
         } else {
             Outcome::Status
@@ -1113,11 +1141,16 @@ fn baselines(inputs: &[Input], root: &Path) -> (Vec<Duration>, Vec<(usize, f64)>
     for (i, input) in inputs.iter().enumerate() {
         let bound = Duration::from_secs_f64(BASELINE_BOUND_S);
         let mut seconds: f64 = 0.0;
-        for _ in 0..BASELINE_RUNS {
+        for run in 0..BASELINE_RUNS {
+            if run > 0 && seconds > SLOW_BASELINE_S {
+                break;
+            }
             let dir = case_dir(root, input, None);
             let (outcome, t, problems, stderr) = run_case(input, input.bytes(), &dir, bound);
+            // a robust search of 28 evaluations may end with its constraints unmet (exit 1)
             assert!(
-                outcome == Outcome::Converged,
+                outcome == Outcome::Converged
+                    || outcome == Outcome::Status && matches!(input.cmd, Cmd::Robust { .. }),
                 "the unmutated {} is not accepted cleanly ({outcome:?}): {problems:?} {stderr}",
                 input.file
             );

@@ -20,7 +20,7 @@ use serde_json::Value;
 /// `power_law_positive`/`_negative` (spring-model fits that may not exist), `sensel_area_mm2`
 /// and `time_s` (Tekscan headers without them), a gait's `angle_rmse_growth_deg` (no complete
 /// cycle) and a cycle's `imbalance_fraction` (no work done).
-pub const NULLABLE: [&str; 14] = [
+pub const NULLABLE: [&str; 15] = [
     "cop_mm",
     "cop_shift_mm",
     "cuff_separation",
@@ -36,6 +36,8 @@ pub const NULLABLE: [&str; 14] = [
     "imbalance_fraction",
     // a gait's MuJoCo export when the precompression model could not be fitted
     "precompression_spring_damper",
+    // a population run without `--custom` has no cost-of-genericity block
+    "genericity",
 ];
 
 /// Optional only in an object whose `converged` is false: a solve that stopped where no force
@@ -49,6 +51,11 @@ pub const SERIES_NULLABLE: [&str; 4] = [
     "total_force_n",
     "cop_mm",
 ];
+
+/// Optional only for a limb a population summary names (`not_fitted`, `worst_served`): a limb
+/// whose solve failed has no figures, and one whose frame failed no girth at a cuff
+/// (`girth_mm.<cuff>`).
+pub const SERVED_NULLABLE: [&str; 2] = ["worst_peak_kpa", "worst_cop_shift_mm"];
 
 /// CSV columns that hold words: a spring curve's axis, a sweep's status and material choices.
 pub const TEXT_COLUMNS: [&str; 2] = ["axis", "status"];
@@ -140,8 +147,11 @@ fn walk_in(
         Value::Null => {
             let key = keys.last().copied().unwrap_or("");
             let in_series = keys.contains(&"series");
+            let in_served = keys.contains(&"not_fitted") || keys.contains(&"worst_served");
+            let girth = keys.len() >= 2 && keys[keys.len() - 2] == "girth_mm";
             if !(NULLABLE.contains(&key)
                 || in_series && SERIES_NULLABLE.contains(&key)
+                || in_served && (SERVED_NULLABLE.contains(&key) || girth)
                 || unconverged && UNCONVERGED_NULLABLE.contains(&key))
             {
                 problems.push(format!(
