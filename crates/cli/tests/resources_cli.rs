@@ -188,7 +188,7 @@ fn a_million_limbs_and_a_hundred_million_cells_are_refused_up_front() {
         ],
         d,
     );
-    assert_refused("10⁶ limbs", &m, &out, &["limbs", "1000000", "100000"]);
+    assert_refused("10⁶ limbs", &m, &out, &["limbs", "1000000", "100000", "h on one core"]);
     // 10⁴ × 10⁴ cells on each cuff
     let cells = design.replace("fidelity: Balanced", "fidelity: Cells(arc: 10000, axial: 10000)");
     assert_ne!(cells, design);

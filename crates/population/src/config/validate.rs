@@ -7,8 +7,13 @@ use crate::model::{Anthropometric, Group, Model, Population, ShapeLimbs, Statist
 use crate::shape_model::{ModeData, ShapeModel};
 use std::collections::BTreeMap;
 
-/// The most limbs a population may hold.
+/// The most limbs a population may hold: each is a solve of the design, so 10⁵ limbs already
+/// take 1.4–8 h on one core at [`LIMB_SOLVE_S`].
 pub const MAX_LIMBS: usize = 100_000;
+/// What one limb costs at `Fast` on one core (s): 0.04 for the shank population under
+/// `h3-shank.ron`, 0.27 for a shape-model limb under `openlimb-generic.ron` (measured; the
+/// table and summary hold well under 1 kB per limb, so time is the bound, not memory).
+pub const LIMB_SOLVE_S: (f64, f64) = (0.05, 0.3);
 
 /// The least girth a drawn limb may have anywhere (mm): a mean's lower bound, and what every
 /// draw within the truncation must keep.
@@ -58,7 +63,18 @@ pub fn validate(
 ) -> Result<Population, PopulationError> {
     let ck = Ck { file };
     if raw.limbs == 0 || raw.limbs > MAX_LIMBS {
-        return Err(ck.err("limbs", raw.limbs, format!("must lie in 1..={MAX_LIMBS}")));
+        let hours = |s: f64| raw.limbs as f64 * s / 3600.0;
+        return Err(ck.err(
+            "limbs",
+            raw.limbs,
+            format!(
+                "must lie in 1..={MAX_LIMBS}: each limb is a solve of the design ({}–{} s at Fast), so these would take {:.0}–{:.0} h on one core; split a larger study into populations of other seeds",
+                LIMB_SOLVE_S.0,
+                LIMB_SOLVE_S.1,
+                hours(LIMB_SOLVE_S.0),
+                hours(LIMB_SOLVE_S.1)
+            ),
+        ));
     }
     let min_fitted = ck.range("min_fitted", raw.min_fitted.unwrap_or(0.9), 0.0, 1.0, "")?;
     let robust_limbs = raw.robust_limbs.unwrap_or(raw.limbs);
