@@ -100,8 +100,7 @@ fn kill_at(mut child: Child, watch: &Path, delay: Duration, after_change: bool) 
     if after_change {
         let before = snapshot(watch);
         while snapshot(watch) == before {
-            if child.try_wait().ok().flatten().is_some() || t0.elapsed() > Duration::from_secs(60)
-            {
+            if child.try_wait().ok().flatten().is_some() || t0.elapsed() > Duration::from_secs(60) {
                 return true;
             }
             std::thread::sleep(Duration::from_micros(300));
@@ -120,10 +119,14 @@ fn is_temporary(name: &str) -> bool {
 
 /// What is wrong with one output file as a reader would see it (empty: complete and clean).
 fn incomplete(path: &Path) -> Vec<String> {
-    let name = path.file_name().map_or(String::new(), |n| n.to_string_lossy().into_owned());
+    let name = path
+        .file_name()
+        .map_or(String::new(), |n| n.to_string_lossy().into_owned());
     let bytes = std::fs::read(path).unwrap_or_default();
     let text = String::from_utf8_lossy(&bytes);
-    let ext = path.extension().map_or(String::new(), |e| e.to_string_lossy().into_owned());
+    let ext = path
+        .extension()
+        .map_or(String::new(), |e| e.to_string_lossy().into_owned());
     match ext.as_str() {
         "json" => match serde_json::from_str::<serde_json::Value>(&text) {
             Ok(_) => check::json(&name, &text),
@@ -189,7 +192,8 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 
 /// `summary.json` without the keys that hold a wall time.
 fn summary_without_times(path: &Path) -> Option<serde_json::Value> {
-    let mut v: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
+    let mut v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(path).ok()?).ok()?;
     strip_times(&mut v);
     Some(v)
 }
@@ -248,7 +252,10 @@ struct Tally {
 /// One killed `run` or `population` into a folder holding `previous`: every file complete,
 /// and the folder the previous run's, the new run's, or without a summary.
 fn judge_folder(dir: &Path, previous: &Path, new: &Path, tally: &mut Tally) -> Vec<String> {
-    let mut p: Vec<String> = files(dir).iter().flat_map(|f| incomplete(&dir.join(f))).collect();
+    let mut p: Vec<String> = files(dir)
+        .iter()
+        .flat_map(|f| incomplete(&dir.join(f)))
+        .collect();
     if dir.join("summary.json").exists() {
         match (same_folder(dir, previous), same_folder(dir, new)) {
             (Ok(()), _) => tally.previous += 1,
@@ -266,7 +273,10 @@ fn judge_folder(dir: &Path, previous: &Path, new: &Path, tally: &mut Tally) -> V
 /// The delay of kill `k` (s), and whether it counts from the folder's first change.
 fn delay(rng: &mut Rng, k: usize, whole_s: f64) -> (Duration, bool) {
     if k % 2 == 0 {
-        (Duration::from_secs_f64(1.2 * whole_s * rng.next_f64()), false)
+        (
+            Duration::from_secs_f64(1.2 * whole_s * rng.next_f64()),
+            false,
+        )
     } else {
         (Duration::from_secs_f64(0.040 * rng.next_f64()), true)
     }
@@ -288,14 +298,22 @@ fn a_killed_run_leaves_the_previous_outputs_or_an_untrusted_folder() {
     std::fs::write(r.join("a.ron"), scene("39.2")).expect("write");
     std::fs::write(r.join("b.ron"), scene("45.0")).expect("write");
     let run = |scene: &str, out: &Path| -> Vec<String> {
-        ["run", common::s(&r.join(scene)), "--stl", "--out", common::s(out)]
-            .map(str::to_owned)
-            .to_vec()
+        [
+            "run",
+            common::s(&r.join(scene)),
+            "--stl",
+            "--out",
+            common::s(out),
+        ]
+        .map(str::to_owned)
+        .to_vec()
     };
     let (ref_a, ref_b) = (r.join("ref-a"), r.join("ref-b"));
     run_to_end(&(&run("a.ron", &ref_a)));
     let whole_s = run_to_end(&(&run("b.ron", &ref_b)));
-    assert!(files(&ref_a).iter().any(|f| f.extension().is_some_and(|e| e == "stl")));
+    assert!(files(&ref_a)
+        .iter()
+        .any(|f| f.extension().is_some_and(|e| e == "stl")));
     let (mut rng, mut tally, mut problems) = (Rng(SEED), Tally::default(), Vec::new());
     for k in 0..KILLS {
         let dir = r.join(format!("killed-{k}"));
@@ -303,12 +321,17 @@ fn a_killed_run_leaves_the_previous_outputs_or_an_untrusted_folder() {
         let (d, after_change) = delay(&mut rng, k, whole_s);
         kill_at(spawn(&(&run("b.ron", &dir))), &dir, d, after_change);
         for q in judge_folder(&dir, &ref_a, &ref_b, &mut tally) {
-            problems.push(format!("kill {k} ({d:?}, after change {after_change}): {q}"));
+            problems.push(format!(
+                "kill {k} ({d:?}, after change {after_change}): {q}"
+            ));
         }
     }
     println!("run ({whole_s:.2} s unkilled), {KILLS} kills: {tally:?}");
     assert!(problems.is_empty(), "{problems:#?}");
-    assert!(tally.untrusted > 0, "no kill landed while writing: {tally:?}");
+    assert!(
+        tally.untrusted > 0,
+        "no kill landed while writing: {tally:?}"
+    );
 }
 
 #[test]
@@ -322,18 +345,34 @@ fn a_killed_sweep_leaves_the_previous_csv_or_the_new_one() {
     let sweep = |seed: &str, out: &Path| -> Vec<String> {
         let s = common::s(&r.join("space.ron")).to_owned();
         let o = common::s(out).to_owned();
-        [s.as_str(), "--lhs", "6", "--seed", seed, "--threads", "1", "--out", o.as_str()]
-            .iter()
-            .fold(vec!["sweep".to_owned()], |mut v, a| {
-                v.push((*a).to_owned());
-                v
-            })
+        [
+            s.as_str(),
+            "--lhs",
+            "6",
+            "--seed",
+            seed,
+            "--threads",
+            "1",
+            "--out",
+            o.as_str(),
+        ]
+        .iter()
+        .fold(vec!["sweep".to_owned()], |mut v, a| {
+            v.push((*a).to_owned());
+            v
+        })
     };
     let (ref_a, ref_b) = (r.join("a.csv"), r.join("b.csv"));
     run_to_end(&(&sweep("1", &ref_a)));
     let whole_s = run_to_end(&(&sweep("2", &ref_b)));
-    let (a, b) = (std::fs::read(&ref_a).expect("a"), std::fs::read(&ref_b).expect("b"));
-    assert_ne!(a, b, "the two sweeps must differ for the test to see which one is left");
+    let (a, b) = (
+        std::fs::read(&ref_a).expect("a"),
+        std::fs::read(&ref_b).expect("b"),
+    );
+    assert_ne!(
+        a, b,
+        "the two sweeps must differ for the test to see which one is left"
+    );
     let (mut rng, mut problems) = (Rng(SEED + 1), Vec::new());
     let mut left = [0usize; 2];
     for k in 0..KILLS {
@@ -349,7 +388,10 @@ fn a_killed_sweep_leaves_the_previous_csv_or_the_new_one() {
         } else if now == b {
             left[1] += 1;
         } else {
-            problems.push(format!("kill {k} ({d:?}): sweep.csv is neither run's ({} bytes)", now.len()));
+            problems.push(format!(
+                "kill {k} ({d:?}): sweep.csv is neither run's ({} bytes)",
+                now.len()
+            ));
         }
         for f in files(&dir) {
             if f.as_os_str() != "sweep.csv" {
@@ -357,7 +399,10 @@ fn a_killed_sweep_leaves_the_previous_csv_or_the_new_one() {
             }
         }
     }
-    println!("sweep ({whole_s:.2} s unkilled), {KILLS} kills: previous {}, new {}", left[0], left[1]);
+    println!(
+        "sweep ({whole_s:.2} s unkilled), {KILLS} kills: previous {}, new {}",
+        left[0], left[1]
+    );
     assert!(problems.is_empty(), "{problems:#?}");
 }
 
@@ -368,21 +413,42 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
     common::copy_gait_cycle(r);
     std::fs::write(r.join("h3-shank.ron"), scene("39.2")).expect("write");
     let pop = std::fs::read_to_string(common::designs("shank-population.ron")).expect("pop");
-    let pop = pop.replace("limbs: 100,", "limbs: 6,").replace("robust_limbs: 64,", "robust_limbs: 6,");
+    let pop = pop
+        .replace("limbs: 100,", "limbs: 6,")
+        .replace("robust_limbs: 64,", "robust_limbs: 6,");
     std::fs::write(r.join("pop.ron"), &pop).expect("write");
     // the previous outputs of shard 2: another population's (seed 2) at the same path
     std::fs::write(r.join("pop-seed2.ron"), pop.replace("seed: 1,", "seed: 2,")).expect("write");
     let population = |file: &str, shard: Option<&str>, out: &Path| -> Vec<String> {
-        let mut v: Vec<String> = ["population", common::s(&r.join("h3-shank.ron")), common::s(&r.join(file))]
-            .map(str::to_owned)
-            .to_vec();
+        let mut v: Vec<String> = [
+            "population",
+            common::s(&r.join("h3-shank.ron")),
+            common::s(&r.join(file)),
+        ]
+        .map(str::to_owned)
+        .to_vec();
         if let Some(s) = shard {
             v.extend(["--shard".to_owned(), s.to_owned()]);
         }
-        v.extend(["--threads", "1", "--fidelity", "Fast", "--out", common::s(out)].map(str::to_owned));
+        v.extend(
+            [
+                "--threads",
+                "1",
+                "--fidelity",
+                "Fast",
+                "--out",
+                common::s(out),
+            ]
+            .map(str::to_owned),
+        );
         v
     };
-    let (whole, s1, s2_prev, s2_new) = (r.join("whole"), r.join("s1"), r.join("s2-prev"), r.join("s2-new"));
+    let (whole, s1, s2_prev, s2_new) = (
+        r.join("whole"),
+        r.join("s1"),
+        r.join("s2-prev"),
+        r.join("s2-new"),
+    );
     run_to_end(&(&population("pop.ron", None, &whole)));
     run_to_end(&(&population("pop.ron", Some("1/2"), &s1)));
     run_to_end(&(&population("pop-seed2.ron", Some("2/2"), &s2_prev)));
@@ -393,12 +459,23 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
         let dir = r.join(format!("killed-{k}"));
         copy_folder(&s2_prev, &dir);
         let (d, after_change) = delay(&mut rng, k, whole_s);
-        kill_at(spawn(&(&population("pop.ron", Some("2/2"), &dir))), &dir, d, after_change);
+        kill_at(
+            spawn(&(&population("pop.ron", Some("2/2"), &dir))),
+            &dir,
+            d,
+            after_change,
+        );
         for q in judge_folder(&dir, &s2_prev, &s2_new, &mut tally) {
             problems.push(format!("kill {k} ({d:?}): {q}"));
         }
         let out = r.join(format!("merged-{k}"));
-        let o = common::cuff(&["merge", common::s(&s1), common::s(&dir), "--out", common::s(&out)]);
+        let o = common::cuff(&[
+            "merge",
+            common::s(&s1),
+            common::s(&dir),
+            "--out",
+            common::s(&out),
+        ]);
         match o.status.code() {
             Some(0) => {
                 merged += 1;
@@ -409,7 +486,9 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
                         std::fs::read(out.join(f)).ok() == std::fs::read(whole.join(f)).ok()
                     };
                     if !same {
-                        problems.push(format!("kill {k}: the merged {f} is not the unsharded run's"));
+                        problems.push(format!(
+                            "kill {k}: the merged {f} is not the unsharded run's"
+                        ));
                     }
                 }
             }
@@ -423,5 +502,8 @@ fn a_killed_population_shard_merges_completely_or_is_refused() {
     }
     println!("population shard ({whole_s:.2} s unkilled), {KILLS} kills: {tally:?}; merge accepted {merged}, refused {refused}");
     assert!(problems.is_empty(), "{problems:#?}");
-    assert_eq!(merged, tally.finished, "a merge must accept exactly the finished shards");
+    assert_eq!(
+        merged, tally.finished,
+        "a merge must accept exactly the finished shards"
+    );
 }

@@ -154,9 +154,13 @@ enum Cmd {
     Indent,
     Metrics,
     /// `cuff population DESIGN TARGET`: the design scene named here, beside the population.
-    Population { design: &'static str },
+    Population {
+        design: &'static str,
+    },
     /// `cuff optimise TARGET --population POP`: a robust search over the population named here.
-    Robust { population: &'static str },
+    Robust {
+        population: &'static str,
+    },
 }
 
 /// One input: its name, the file its mutations are drawn from, and the command run on it.
@@ -565,14 +569,20 @@ fn gait_and_population_inputs(shipped: bool, count: &dyn Fn(&str) -> usize) -> V
             cmd: Cmd::Population {
                 design: "h3-shank.ron",
             },
-            companions: vec![("h3-shank.ron", h3.clone()), (common::GAIT_CYCLE, gait.clone())],
+            companions: vec![
+                ("h3-shank.ron", h3.clone()),
+                (common::GAIT_CYCLE, gait.clone()),
+            ],
             count: count("shank-population.ron"),
         },
         Input {
             file: "openlimb-population.ron",
             path: "openlimb-population.ron",
             target: "openlimb-population.ron",
-            base: Base::Text(population_text("openlimb-population.ron", shipped), Syntax::Ron),
+            base: Base::Text(
+                population_text("openlimb-population.ron", shipped),
+                Syntax::Ron,
+            ),
             cmd: Cmd::Population {
                 design: scan_inputs::OPENLIMB_SCENE,
             },
@@ -1419,7 +1429,13 @@ fn every_mutation_ends_in_bounded_time_with_an_answer_or_a_clear_error() {
     let root = tempdir();
     let (bounds, base) = baselines(&inputs, root.path());
     let results = campaign(&inputs, root.path(), seed, &bounds);
-    let text = report(&inputs, &results, &bounds, &base, t0.elapsed().as_secs_f64());
+    let text = report(
+        &inputs,
+        &results,
+        &bounds,
+        &base,
+        t0.elapsed().as_secs_f64(),
+    );
     println!("{text}");
     let failures = results
         .iter()

@@ -66,7 +66,10 @@ fn run_measured(args: &[&str], dir: &Path) -> Measured {
         if let Some(s) = child.try_wait().expect("wait") {
             break s;
         }
-        assert!(t0.elapsed() < Duration::from_secs(300), "{args:?} still running");
+        assert!(
+            t0.elapsed() < Duration::from_secs(300),
+            "{args:?} still running"
+        );
         std::thread::sleep(Duration::from_millis(1));
     };
     Measured {
@@ -160,7 +163,12 @@ fn a_ten_million_triangle_scan_is_refused_before_it_is_read() {
     std::fs::write(d.join("obj.ron"), scan_scene("huge.obj", "Fast")).expect("scene");
     let scene = d.join("obj.ron");
     let m = run_measured(&["run", common::s(&scene), "--out", common::s(&out)], d);
-    assert_refused("a 1.5 GB OBJ", &m, &out, &["limb.file", "1500 MB", "1073 MB"]);
+    assert_refused(
+        "a 1.5 GB OBJ",
+        &m,
+        &out,
+        &["limb.file", "1500 MB", "1073 MB"],
+    );
 }
 
 #[test]
@@ -188,15 +196,28 @@ fn a_million_limbs_and_a_hundred_million_cells_are_refused_up_front() {
         ],
         d,
     );
-    assert_refused("10⁶ limbs", &m, &out, &["limbs", "1000000", "100000", "h on one core"]);
+    assert_refused(
+        "10⁶ limbs",
+        &m,
+        &out,
+        &["limbs", "1000000", "100000", "h on one core"],
+    );
     // 10⁴ × 10⁴ cells on each cuff
-    let cells = design.replace("fidelity: Balanced", "fidelity: Cells(arc: 10000, axial: 10000)");
+    let cells = design.replace(
+        "fidelity: Balanced",
+        "fidelity: Cells(arc: 10000, axial: 10000)",
+    );
     assert_ne!(cells, design);
     std::fs::write(d.join("cells.ron"), cells).expect("write");
     let scene = d.join("cells.ron");
     let m = run_measured(&["run", common::s(&scene), "--out", common::s(&out)], d);
     let cap = MAX_CELLS_TOTAL.to_string();
-    assert_refused("10⁸ cells", &m, &out, &["fidelity", "200000000", &cap, "MB"]);
+    assert_refused(
+        "10⁸ cells",
+        &m,
+        &out,
+        &["fidelity", "200000000", &cap, "MB"],
+    );
 }
 
 /// A closed tapered shank mesh (mm) of about `2 · columns · rows` triangles as a binary STL.
@@ -250,13 +271,19 @@ fn a_scan_runs_within_the_memory_its_triangle_count_states() {
         rows.push((n, m.peak_mb, bound_mb));
     }
     for (n, peak, bound) in &rows {
-        assert!(peak <= bound, "{n} triangles: peak {peak:.1} MB over {bound:.0} MB");
+        assert!(
+            peak <= bound,
+            "{n} triangles: peak {peak:.1} MB over {bound:.0} MB"
+        );
     }
     // the per-triangle slope measured between the two sizes is within the stated figure
     let (a, b) = (rows[0], rows[1]);
     let slope = (b.1 - a.1) * 1e6 / (b.0 - a.0) as f64;
     println!("measured: {slope:.0} bytes per triangle (stated {SCAN_PEAK_BYTES_PER_TRIANGLE})");
-    assert!(slope <= SCAN_PEAK_BYTES_PER_TRIANGLE as f64, "{slope:.0} bytes per triangle");
+    assert!(
+        slope <= SCAN_PEAK_BYTES_PER_TRIANGLE as f64,
+        "{slope:.0} bytes per triangle"
+    );
 }
 
 /// A one-cuff scene on a round limb with `arc × axial` explicit cells.
@@ -288,7 +315,13 @@ fn a_scene_of_explicit_cells_runs_within_the_memory_its_cell_count_states() {
         std::fs::write(&scene, cells_scene(arc, axial)).expect("scene");
         let out = d.join(format!("out-{n}"));
         let m = run_measured(
-            &["run", common::s(&scene), "--no-pictures", "--out", common::s(&out)],
+            &[
+                "run",
+                common::s(&scene),
+                "--no-pictures",
+                "--out",
+                common::s(&out),
+            ],
             d,
         );
         assert!(matches!(m.code, Some(0 | 1)), "{n} cells: {}", m.stderr);
@@ -302,5 +335,8 @@ fn a_scene_of_explicit_cells_runs_within_the_memory_its_cell_count_states() {
     }
     let slope = (rows[1].1 - rows[0].1) * 1e6 / (rows[1].0 - rows[0].0) as f64;
     println!("measured: {slope:.0} bytes per cell (stated {SOLVE_PEAK_BYTES_PER_CELL})");
-    assert!(slope > 0.0 && slope <= SOLVE_PEAK_BYTES_PER_CELL as f64, "{slope:.0} bytes per cell");
+    assert!(
+        slope > 0.0 && slope <= SOLVE_PEAK_BYTES_PER_CELL as f64,
+        "{slope:.0} bytes per cell"
+    );
 }

@@ -308,7 +308,10 @@ fn insert_face(
     let mut bytes = text.as_bytes().to_vec();
     let offset = m.lines.get(at).map_or(text.len(), |r| r.start);
     bytes.splice(offset..offset, face.bytes());
-    let mut detail = format!("{what} `{}`", mutate::shown(face.lines().next().unwrap_or("")));
+    let mut detail = format!(
+        "{what} `{}`",
+        mutate::shown(face.lines().next().unwrap_or(""))
+    );
     if let Some(fl) = m.face_count {
         let n = m.faces.len() + 1;
         let new = format!("element face {n}");
@@ -360,7 +363,11 @@ fn corner_edit(text: &str, format: MeshText, m: &MeshLines, kind: Kind, rng: &mu
                 out.push('\n');
             }
         }
-        let verb = if kind == Kind::SwapCorners { "swapped" } else { "copied over" };
+        let verb = if kind == Kind::SwapCorners {
+            "swapped"
+        } else {
+            "copied over"
+        };
         let detail = format!(
             "facet at line {}: `{}` {verb} `{}`",
             run.start + 1,

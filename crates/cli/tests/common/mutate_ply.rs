@@ -35,7 +35,14 @@ pub const KINDS: [(Kind, usize); 11] = [
 ];
 
 /// What a coordinate is set to.
-const BAD_F32: [f32; 6] = [f32::NAN, f32::INFINITY, f32::NEG_INFINITY, 1e30, -1e15, f32::MAX];
+const BAD_F32: [f32; 6] = [
+    f32::NAN,
+    f32::INFINITY,
+    f32::NEG_INFINITY,
+    1e30,
+    -1e15,
+    f32::MAX,
+];
 
 fn header(nv: &str, nf: &str) -> String {
     format!(
@@ -48,7 +55,10 @@ fn header(nv: &str, nf: &str) -> String {
 impl PlyMesh {
     /// The mesh as a binary little-endian PLY file.
     pub fn bytes(&self) -> Vec<u8> {
-        self.bytes_with_counts(&self.vertices.len().to_string(), &self.faces.len().to_string())
+        self.bytes_with_counts(
+            &self.vertices.len().to_string(),
+            &self.faces.len().to_string(),
+        )
     }
 
     fn bytes_with_counts(&self, nv: &str, nf: &str) -> Vec<u8> {
@@ -69,7 +79,11 @@ impl PlyMesh {
 
     /// The length of the text header in bytes.
     fn header_len(&self) -> usize {
-        header(&self.vertices.len().to_string(), &self.faces.len().to_string()).len()
+        header(
+            &self.vertices.len().to_string(),
+            &self.faces.len().to_string(),
+        )
+        .len()
     }
 }
 
@@ -120,7 +134,12 @@ fn edit(base: &PlyMesh, original: &[u8], kind: Kind, rng: &mut Rng) -> Mutation 
             let mut b = original.to_vec();
             b[at] ^= mask;
             let field = if at < h { "header" } else { "body" };
-            mk(kind, field, format!("byte {at} ({field}) xor {mask:#04x}"), b)
+            mk(
+                kind,
+                field,
+                format!("byte {at} ({field}) xor {mask:#04x}"),
+                b,
+            )
         }
         Kind::Truncate => {
             let at = rng.below(original.len());
@@ -140,7 +159,12 @@ fn edit(base: &PlyMesh, original: &[u8], kind: Kind, rng: &mut Rng) -> Mutation 
                 base.bytes_with_counts(&v, &lie)
             };
             let what = if vertex { "vertex" } else { "face" };
-            mk(kind, "element", format!("`element {what} {lie}` ({n} present)"), b)
+            mk(
+                kind,
+                "element",
+                format!("`element {what} {lie}` ({n} present)"),
+                b,
+            )
         }
         Kind::NonFiniteFacet => {
             let (i, axis) = (rng.below(nv), rng.below(3));
@@ -153,12 +177,22 @@ fn edit(base: &PlyMesh, original: &[u8], kind: Kind, rng: &mut Rng) -> Mutation 
             let (i, c) = (rng.below(nf), rng.below(3));
             let bad = *rng.pick(&[nv as i32, -1, nv as i32 + 1000, i32::MAX, i32::MIN]);
             m.faces[i][c] = bad;
-            mk(kind, "face", format!("face {i} corner {c} → {bad}"), m.bytes())
+            mk(
+                kind,
+                "face",
+                format!("face {i} corner {c} → {bad}"),
+                m.bytes(),
+            )
         }
         Kind::DropFace => {
             let i = rng.below(nf);
             m.faces.remove(i);
-            mk(kind, "face", format!("face {i} deleted, count lowered"), m.bytes())
+            mk(
+                kind,
+                "face",
+                format!("face {i} deleted, count lowered"),
+                m.bytes(),
+            )
         }
         Kind::Hole => {
             let len = (1 + rng.below(nf / 20)).min(nf - 1);
@@ -178,13 +212,23 @@ fn edit(base: &PlyMesh, original: &[u8], kind: Kind, rng: &mut Rng) -> Mutation 
         Kind::SwapCorners => {
             let i = rng.below(nf);
             m.faces[i].swap(0, 1 + rng.below(2));
-            mk(kind, "face", format!("face {i}'s corners swapped"), m.bytes())
+            mk(
+                kind,
+                "face",
+                format!("face {i}'s corners swapped"),
+                m.bytes(),
+            )
         }
         Kind::ZeroAreaFace => {
             let i = rng.below(nf);
             let c = 1 + rng.below(2);
             m.faces[i][c] = m.faces[i][0];
-            mk(kind, "face", format!("face {i}'s corner {c} set to its first"), m.bytes())
+            mk(
+                kind,
+                "face",
+                format!("face {i}'s corner {c} set to its first"),
+                m.bytes(),
+            )
         }
         Kind::NonManifoldFace => {
             let (i, j) = (rng.below(nf), rng.below(nf));
