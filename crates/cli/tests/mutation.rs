@@ -57,12 +57,15 @@
 //!
 //! ## Size
 //!
-//! By default [`DEFAULT_COUNTS`] per input on 2 threads (under two minutes on 2 cores when no
-//! mutation hangs; ~60 s of CPU, i.e. ~30 s on two idle cores, the five scan inputs ~45 % of
-//! the children's time). `CUFF_MUTATIONS=5000` runs
-//! that many per input; `CUFF_MUTATION_SEED` changes the seed; `CUFF_MUTATION_ONLY=clamp` runs
-//! the inputs whose name contains `clamp` (several, comma-separated: `tissue,population`) (`limb`: the five scan inputs, `synthetic`: the three
-//! small meshes); `CUFF_MUTATION_KEEP=DIR` copies every failing mutated file into `DIR`.
+//! By default [`DEFAULT_COUNTS`] per input on 2 threads: 2 696 mutations of 21 inputs, 710 s
+//! of the children's time and 428 s of wall time on 2 cores shared with two other builds
+//! (`custom-shank.ron` unmutated in 2.69 s against 0.37 s on an idle machine); the inputs added for issue 27 are
+//! ~14 % of the children's time, the two soft-tissue scenes (3 mutations each, their unmutated
+//! run once: 5–8 s each at `Fast`) another 2 %. `CUFF_MUTATIONS=1000` runs that many per
+//! input; `CUFF_MUTATION_SEED` changes the seed; `CUFF_MUTATION_ONLY=clamp` runs the inputs
+//! whose name contains `clamp` (several, comma-separated: `tissue,population`; `limb`: the
+//! scan inputs, `synthetic`: the four small meshes); `CUFF_MUTATION_KEEP=DIR` copies every
+//! failing mutated file into `DIR`.
 //!
 //! Run it with `cargo test --release -p cuff-cli --test mutation -- --nocapture`.
 
