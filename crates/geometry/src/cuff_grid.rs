@@ -19,7 +19,7 @@ use crate::error::GeometryError;
 use crate::math::{Real, Vec2, Vec3};
 
 /// The most cells one grid may have: 2²⁴ ≈ 1.7·10⁷ (about 1.3 GB of cells). Scene validation
-/// caps a whole scene below this (10⁷ cells); this bound is the last line of defence that keeps
+/// caps a whole scene below this (4 × 10⁶ cells); this bound is the last line of defence that keeps
 /// `n_arc · n_axial` from overflowing or exhausting memory whatever the caller.
 pub const MAX_CELLS: usize = 1 << 24;
 
