@@ -126,7 +126,7 @@ const PICTURES: [&str; 2] = ["peak_vs_girth.png", "genericity.png"];
 /// `summary.json` last, the file a merge trusts, so that a crash leaves no summary over another
 /// run's table.
 pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool, page: bool) -> Result<()> {
-    crate::output::ensure_dir(dir)?;
+    crate::output::begin_outputs(dir, "summary.json")?;
     if page {
         crate::report::write_population(dir, &r.summary, &r.rows)?;
     } else {

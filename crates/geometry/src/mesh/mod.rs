@@ -54,9 +54,24 @@ use crate::GeometryError;
 pub use frame::{Axis, SegmentFrame};
 pub use read::{read_obj, read_ply, read_stl};
 
-/// The most triangles a scan may have (2²⁴ ≈ 16.8 million): far above a limb scan (10⁵–10⁶) and
-/// within `u32` indices with room to spare.
-pub const MAX_SCAN_TRIANGLES: usize = 1 << 24;
+/// The most triangles a scan may have (2²² ≈ 4.2 million): four times a fine limb scan
+/// (10⁵–10⁶), about 4 GB to load and sample at [`SCAN_PEAK_BYTES_PER_TRIANGLE`]; a
+/// 10⁷-triangle scan (about 10 GB) is refused before it is read.
+pub const MAX_SCAN_TRIANGLES: usize = 1 << 22;
+/// Peak resident memory per triangle of `cuff run` on a scanned limb (bytes): the file's bytes,
+/// the triangle soup, the welded mesh, its bodies and their search structures. Measured on
+/// binary STLs of a tapered shank: 85 MB peak at 0.1 million triangles, 783 MB at 1 million,
+/// about 775 bytes per triangle; rounded up (the CLI's `resources_cli` test measures it again).
+pub const SCAN_PEAK_BYTES_PER_TRIANGLE: u64 = 1000;
+/// The largest scan file read (1 GiB): the readers hold the whole file, so a larger one is
+/// refused before it is read (an ASCII STL of [`MAX_SCAN_TRIANGLES`] is ~1 GB).
+pub const MAX_SCAN_FILE_BYTES: u64 = 1 << 30;
+
+/// The peak memory (MB) that loading and sampling a scan of `triangles` takes, at
+/// [`SCAN_PEAK_BYTES_PER_TRIANGLE`].
+pub fn scan_memory_estimate_mb(triangles: usize) -> u64 {
+    (triangles as u64).saturating_mul(SCAN_PEAK_BYTES_PER_TRIANGLE) / 1_000_000
+}
 /// The shortest limb mesh accepted (m): a limb segment is at least 50 mm long.
 pub const LIMB_MIN_M: Real = 0.05;
 /// The longest limb mesh accepted (m): a whole leg is at most 1.5 m.
