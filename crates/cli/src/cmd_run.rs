@@ -202,7 +202,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     } else {
         Some(crate::report::DesignView::new(&scene, &sol, &sum, &tissue))
     };
-    ensure_dir(&args.out)
+    begin_outputs(&args.out, "summary.json")
         .and_then(|()| crate::report::write_or_remove(&args.out, page.as_ref()))
         .map_err(Failure::Output)?;
     write_outputs(&args.out, &scene, &sol, &sum, !args.no_pictures, &extras)
