@@ -128,3 +128,37 @@ fn soft_tissue_over_a_scans_bones_solves_and_reports_the_bone() {
         assert!(d["bone_pressure_kpa"].as_f64().expect("kPa") > 0.0);
     }
 }
+
+#[test]
+fn a_bone_too_small_or_too_near_the_skin_is_refused_with_its_field() {
+    // a 0.01 mm bone graded the tissue mesh down to its size and ran for minutes
+    let with_tissue = SCENE.replace(
+        "        bones:",
+        "        tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45),\n        bones:",
+    );
+    for (bone, field, range) in [
+        (
+            "centre_mm: (25.0, 0.0), radius_mm: 0.01",
+            "limb.bones[0].sections[0].radius_mm",
+            "1",
+        ),
+        (
+            "centre_mm: (37.8, 0.0), radius_mm: 12.0",
+            "limb.bones[0].sections[0]",
+            "0.5 mm of tissue",
+        ),
+    ] {
+        let dir = tempfile::tempdir().expect("tempdir");
+        let scene = dir.path().join("s.ron");
+        let text = with_tissue.replace("centre_mm: (25.0, 0.0), radius_mm: 12.0", bone);
+        std::fs::write(&scene, text).expect("write");
+        let out = dir.path().join("out");
+        let t = std::time::Instant::now();
+        let o = cuff(&["run", s(&scene), "--out", s(&out)]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{bone}: {err}");
+        assert!(err.contains(field) && err.contains(range), "{bone}: {err}");
+        assert!(!out.exists(), "a refused scene writes nothing");
+        assert!(t.elapsed().as_secs_f64() < 10.0, "refused at once");
+    }
+}

@@ -66,12 +66,24 @@ fn check_no_stripes(scene: &Path, out: &Path) {
     let mut maps = 0;
     for e in std::fs::read_dir(out).expect("out") {
         let p = e.expect("entry").path();
-        let name = p.file_name().and_then(|n| n.to_str()).unwrap_or("").to_string();
+        let name = p
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("")
+            .to_string();
         if name.starts_with("pressure_") && name.ends_with(".csv") {
             let (f, n) = stripe_fraction(&map(&p));
-            eprintln!("{}: {name}: {n} loaded cells, {:.3} % empty between loaded neighbours", scene.display(), 100.0 * f);
+            eprintln!(
+                "{}: {name}: {n} loaded cells, {:.3} % empty between loaded neighbours",
+                scene.display(),
+                100.0 * f
+            );
             assert!(n > 0, "{name}: nothing loaded");
-            assert!(f < 0.01, "{name}: {:.2} % of the contact is striped", 100.0 * f);
+            assert!(
+                f < 0.01,
+                "{name}: {:.2} % of the contact is striped",
+                100.0 * f
+            );
             maps += 1;
         }
     }
@@ -81,9 +93,13 @@ fn check_no_stripes(scene: &Path, out: &Path) {
 #[test]
 fn the_shipped_tissue_scenes_have_no_striped_maps() {
     let dir = tempfile::tempdir().expect("tempdir");
-    for (i, name) in ["h3-shank-tissue.ron", "h3-shank-tissue-custom.ron", "fe-tissue-conforming.ron"]
-        .iter()
-        .enumerate()
+    for (i, name) in [
+        "h3-shank-tissue.ron",
+        "h3-shank-tissue-custom.ron",
+        "fe-tissue-conforming.ron",
+    ]
+    .iter()
+    .enumerate()
     {
         check_no_stripes(&designs(name), &dir.path().join(format!("out-{i}")));
     }
@@ -92,7 +108,10 @@ fn the_shipped_tissue_scenes_have_no_striped_maps() {
 #[test]
 fn a_scanned_limb_with_its_bones_has_no_striped_map() {
     let dir = tempfile::tempdir().expect("tempdir");
-    for (i, name) in ["openlimb-custom.ron", "openlimb-generic.ron"].iter().enumerate() {
+    for (i, name) in ["openlimb-custom.ron", "openlimb-generic.ron"]
+        .iter()
+        .enumerate()
+    {
         let text = std::fs::read_to_string(designs(name)).expect("design");
         let soft = if text.contains("tissue:") {
             text
@@ -146,10 +165,21 @@ fn balanced_and_reference_agree_in_p95_mean_and_active_area() {
             ("active_area_fraction", 0.05),
         ] {
             let (b, r) = (v(0, field), v(1, field));
-            eprintln!("cuff {ci} {field}: Balanced {b:.3}, Reference {r:.3} ({:+.2} %)", 100.0 * (b / r - 1.0));
-            assert!((b / r - 1.0).abs() < bound, "cuff {ci} {field}: {b} against {r}");
+            eprintln!(
+                "cuff {ci} {field}: Balanced {b:.3}, Reference {r:.3} ({:+.2} %)",
+                100.0 * (b / r - 1.0)
+            );
+            assert!(
+                (b / r - 1.0).abs() < bound,
+                "cuff {ci} {field}: {b} against {r}"
+            );
         }
     }
     let travel = |k: usize| got[k]["limb_displacement_mm"][0].as_f64().expect("x");
-    assert!((travel(0) / travel(1) - 1.0).abs() < 0.01, "{} {}", travel(0), travel(1));
+    assert!(
+        (travel(0) / travel(1) - 1.0).abs() < 0.01,
+        "{} {}",
+        travel(0),
+        travel(1)
+    );
 }

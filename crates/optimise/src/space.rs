@@ -284,7 +284,11 @@ impl DesignSpace {
                 (ParamKind::ShellRadius { .. }, Value::Real(x)) => cuff.shell_radius_mm = Some(*x),
                 (ParamKind::WrapAngle { .. }, Value::Real(x)) => cuff.wrap_angle_deg = *x,
                 (ParamKind::Width { .. }, Value::Real(x)) => cuff.width_mm = *x,
-                (ParamKind::EdgeFlare { .. }, Value::Real(x)) => cuff.edge_flare_mm = Some(*x),
+                (ParamKind::EdgeFlare { .. }, Value::Real(x)) => {
+                    // a flare under the printable minimum is no flare (it cannot be meshed)
+                    let min_mm = cuff_geometry::shell_mesh::MIN_FEATURE_M * 1e3;
+                    cuff.edge_flare_mm = Some(if *x < min_mm { 0.0 } else { *x });
+                }
                 (ParamKind::FoamThickness { layer, .. }, Value::Real(x)) => {
                     cuff.foam[*layer].thickness_mm = *x
                 }

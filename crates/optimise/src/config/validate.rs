@@ -498,6 +498,16 @@ fn parameter_kind(
         } => {
             let b = (*lower_mm, *upper_mm);
             ck.bounds(f, "mm", b, Range::closed(0.0, 0.5 * cuff.width_mm))?;
+            // a non-zero flare under the printable minimum cannot be meshed as a shell: the
+            // search would find a best design it cannot write (mutation campaign, issue 27)
+            let min_mm = cuff_geometry::shell_mesh::MIN_FEATURE_M * 1e3;
+            if *upper_mm < min_mm {
+                return Err(ck.err(
+                    format!("{f}.upper_mm"),
+                    *upper_mm,
+                    format!("a flare range must reach the printable minimum of {min_mm} mm (0 is no flare)"),
+                ));
+            }
             let (lower_mm, upper_mm) = b;
             (
                 ParamKind::EdgeFlare { lower_mm, upper_mm },

@@ -21,6 +21,11 @@ use cuff_tissue::CellCompliance;
 /// ([`node_spacing`]).
 pub const MAX_NODES: usize = 3000;
 
+/// Most pivoting passes of one contact solve (each a Cholesky of the contact set): a warm start
+/// takes 1–3, a cold one under 20 on the shipped scenes; beyond it the solve stops with
+/// [`SolveStatus::MaxIterations`] and its residual.
+pub const MAX_PASSES: usize = 200;
+
 /// The node spacing in cells (arc, axial) for a grid of `n_arc × n_axial` cells asked to
 /// have a node every `want` cells: `want`, widened along the axis first (then round the arc)
 /// until the nodes number at most [`MAX_NODES`].
@@ -161,7 +166,9 @@ impl TissueGrid {
         // per node, the gap's mean over its cells relative to the deepest overlap
         let scale: Vec<f64> = self.node_area.iter().map(|a| a * d_max).collect();
         let mut x = std::mem::take(&mut self.x);
-        let r = self.contact.solve(&b, &scale, max_iterations, &mut x);
+        let r = self
+            .contact
+            .solve(&b, &scale, max_iterations.min(MAX_PASSES), &mut x);
         self.prolong(&x, pressures_pa);
         self.b = b;
         self.x = x;
