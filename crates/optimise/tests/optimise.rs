@@ -467,6 +467,15 @@ fn numbers_outside_their_physical_range_are_rejected_with_the_range_in_the_messa
             "shell thickness (5 mm)",
         ),
         (
+            // a non-zero flare under 1 µm cannot be meshed as a shell (mutation campaign)
+            with(
+                r#"EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.5e-6)"#,
+                "",
+            ),
+            "parameters[0].upper_mm",
+            "printable minimum of 0.001 mm",
+        ),
+        (
             with(
                 r#"Width(cuff: "distal", lower_mm: 8.0, upper_mm: 60.0), EdgeFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.5)"#,
                 "",
