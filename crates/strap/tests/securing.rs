@@ -261,11 +261,19 @@ fn zero_tension_is_not_held_and_stays_finite() {
     let sol = solve(&sc);
     assert!(!sol.held);
     assert!(sol.converged());
-    assert!(sol.residual_n.is_finite() && sol.residual_n == 0.0);
-    assert!(sol.cuffs[0]
-        .pressures_pa
-        .iter()
-        .all(|p| p.is_finite() && *p == 0.0));
+    // nothing pushes: the residual is round-off of the pose (Newton stops at its floor)
+    assert!(
+        sol.residual_n.is_finite() && sol.residual_n < 1e-9,
+        "{}",
+        sol.residual_n
+    );
+    let peak = sol.cuffs[0].pressures_pa.iter().fold(0.0_f64, |m, p| m.max(*p));
+    // the limb rests at first contact: what pressure there is, is the overlap's round-off
+    // (1e-17 m on a foam of 8e7 Pa/m is ~1e-9 Pa)
+    assert!(
+        sol.cuffs[0].pressures_pa.iter().all(|p| p.is_finite()) && peak < 1e-6,
+        "peak {peak} Pa"
+    );
 }
 
 #[test]
