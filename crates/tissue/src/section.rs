@@ -14,13 +14,16 @@ use crate::error::{invalid, TissueError};
 use crate::mesh::{Mesh, MeshSettings};
 use crate::outline::Outline;
 use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::matmul::matmul;
+use faer::linalg::triangular_solve::solve_lower_triangular_in_place;
+use faer::sparse::linalg::cholesky::supernodal::SupernodalLltRef;
 use faer::sparse::linalg::cholesky::{
     factorize_symbolic_cholesky, CholeskySymbolicParams, LltRef, SymbolicCholesky,
-    SymmetricOrdering,
+    SymbolicCholeskyRaw, SymmetricOrdering,
 };
 use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Conj, Mat, Par, Side};
+use faer::{Accum, Conj, Mat, Par, Side};
 use std::sync::Arc;
 
 /// The tissue's linear elastic constants.
@@ -317,10 +320,102 @@ impl Factorised {
         );
     }
 
+    /// `C = Bᵀ K⁻¹ B` for the sparse load columns `loads` (free dofs: `(dof, value)`), row-major
+    /// `m × m`, symmetrised.
+    ///
+    /// With `K = Pᵀ L Lᵀ P` (`P` the fill-reducing ordering), `C = Yᵀ Y`, `Y = L⁻¹ P B`: the
+    /// forward substitution alone. The loads sit on the skin, so most of the section's
+    /// supernodes (deep tissue, skin outside the wrap) are reached by no load and skipped, and
+    /// within a reached one only the range of load columns that reaches it is worked on (a
+    /// row's nonzero columns lie in the range its own and its descendants' loads span; the
+    /// rest of the block is exactly zero). The same numbers as `Bᵀ (K⁻¹ B)` up to rounding.
+    pub fn condense(&self, loads: &[Vec<(usize, f64)>]) -> Vec<f64> {
+        let SymbolicCholeskyRaw::Supernodal(sym) = self.symbolic.raw() else {
+            return self.condense_by_solves(loads);
+        };
+        let (n, m) = (self.symbolic.nrows(), loads.len());
+        let inv: Vec<usize> = match self.symbolic.perm() {
+            Some(p) => p.arrays().1.iter().map(|&i| i).collect(),
+            None => (0..n).collect(),
+        };
+        let mut y = Mat::<f64>::zeros(n, m);
+        // per row, the load columns that can be nonzero there: [lo, hi)
+        let mut span = vec![(usize::MAX, 0usize); n];
+        for (j, b) in loads.iter().enumerate() {
+            for &(r, v) in b {
+                let i = inv[r];
+                y[(i, j)] += v;
+                span[i] = (span[i].0.min(j), span[i].1.max(j + 1));
+            }
+        }
+        let l = SupernodalLltRef::new(sym, &self.values);
+        let mut tmp = Mat::<f64>::zeros(0, 0);
+        for s in 0..sym.n_supernodes() {
+            let sn = l.supernode(s);
+            let (start, size) = (sn.start(), sn.val().ncols());
+            let (lo, hi) = span[start..start + size]
+                .iter()
+                .fold((usize::MAX, 0), |(a, b), &(c, d)| (a.min(c), b.max(d)));
+            if lo >= hi {
+                continue;
+            }
+            let (top, bot) = sn.val().split_at_row(size);
+            let mut x = y.as_mut().subrows_mut(start, size).subcols_mut(lo, hi - lo);
+            solve_lower_triangular_in_place(top, x.as_mut(), Par::Seq);
+            let pattern = sn.pattern();
+            tmp.resize_with(pattern.len(), hi - lo, |_, _| 0.0);
+            matmul(tmp.as_mut(), Accum::Replace, bot, x.as_ref(), 1.0, Par::Seq);
+            for (idx, &i) in pattern.iter().enumerate() {
+                for c in 0..hi - lo {
+                    y[(i, lo + c)] -= tmp[(idx, c)];
+                }
+                span[i] = (span[i].0.min(lo), span[i].1.max(hi));
+            }
+            span[start..start + size].fill((lo, hi));
+        }
+        let live: Vec<usize> = (0..n).filter(|&i| span[i].0 < span[i].1).collect();
+        let z = Mat::from_fn(live.len(), m, |r, j| y[(live[r], j)]);
+        let mut c = Mat::<f64>::zeros(m, m);
+        matmul(c.as_mut(), Accum::Replace, z.transpose(), z.as_ref(), 1.0, Par::Seq);
+        symmetrised(m, |i, j| c[(i, j)])
+    }
+
+    /// [`Factorised::condense`] by full solves `X = K⁻¹ B` and `C = Bᵀ X` (a simplicial
+    /// factorisation: never chosen by [`TissueSection`], kept so the method is total).
+    fn condense_by_solves(&self, loads: &[Vec<(usize, f64)>]) -> Vec<f64> {
+        let (n, m) = (self.symbolic.nrows(), loads.len());
+        let mut x = Mat::zeros(n, m);
+        for (j, b) in loads.iter().enumerate() {
+            for &(r, v) in b {
+                x[(r, j)] += v;
+            }
+        }
+        self.solve_in_place(&mut x);
+        symmetrised(m, |i, j| loads[i].iter().map(|&(r, v)| v * x[(r, j)]).sum())
+    }
+
     /// Solve `K u = f` for one load vector.
     pub fn solve(&self, f: &[f64]) -> Vec<f64> {
         let mut m = Mat::from_fn(f.len(), 1, |i, _| f[i]);
         self.solve_in_place(&mut m);
         (0..f.len()).map(|i| m[(i, 0)]).collect()
     }
+}
+
+/// The row-major `m × m` matrix of `f(i, j)`, symmetrised (its rounding: `C` is symmetric by
+/// Betti).
+fn symmetrised(m: usize, f: impl Fn(usize, usize) -> f64) -> Vec<f64> {
+    let mut h = vec![0.0; m * m];
+    for i in 0..m {
+        for j in 0..=i {
+            let s = if i == j {
+                f(i, i)
+            } else {
+                0.5 * (f(i, j) + f(j, i))
+            };
+            h[i * m + j] = s;
+            h[j * m + i] = s;
+        }
+    }
+    h
 }

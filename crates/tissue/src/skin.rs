@@ -196,34 +196,7 @@ impl TissueSection {
     /// symmetrised (Betti). With `b` a cuff's nodal loads this is the Galerkin compliance on
     /// its nodes directly: one solve per node, not per skin hat.
     pub fn condensed(&self, facts: &[Factorised], loads: &[Vec<(usize, f64)>]) -> Vec<Vec<f64>> {
-        let n = self.n_free();
-        let m = loads.len();
-        facts
-            .par_iter()
-            .map(|fact| {
-                let mut x = Mat::zeros(n, m);
-                for (j, b) in loads.iter().enumerate() {
-                    for &(r, v) in b {
-                        x[(r, j)] += v;
-                    }
-                }
-                fact.solve_in_place(&mut x);
-                let mut h = vec![0.0; m * m];
-                for (i, b) in loads.iter().enumerate() {
-                    for j in 0..m {
-                        h[i * m + j] = b.iter().map(|&(r, v)| v * x[(r, j)]).sum();
-                    }
-                }
-                for i in 0..m {
-                    for j in 0..i {
-                        let s = 0.5 * (h[i * m + j] + h[j * m + i]);
-                        h[i * m + j] = s;
-                        h[j * m + i] = s;
-                    }
-                }
-                h
-            })
-            .collect()
+        facts.par_iter().map(|fact| fact.condense(loads)).collect()
     }
 
     /// The condensed compliance `H(k)` on `hats` at each of `wavenumbers_per_m` (module docs),
