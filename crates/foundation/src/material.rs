@@ -141,7 +141,7 @@ pub struct NamedMaterial {
     pub source: &'static str,
 }
 
-/// The table of named materials (see `shared/reference/domain-facts.md` §2 for the survey).
+/// The table of named materials (see `docs/sources.md` §2 for the survey).
 ///
 /// | name | E (kPa) | ν | source |
 /// |---|---|---|---|

@@ -33,7 +33,7 @@ use serde::{Deserialize, Serialize};
 /// Default peak-pressure limit (kPa): 45 kPa, the male thigh pressure-pain threshold over a
 /// 20 cm² contact (89.3 ± 41.8 N ≈ 44.7 kPa; Kozinc, Babič & Šarabon, "Human pressure tolerance
 /// and effects of different padding materials…", Appl Ergon 2021 93:103379), the upper
-/// peak-pressure alarm of `shared/reference/domain-facts.md` §3. It is a pain-onset level, not a
+/// peak-pressure alarm of `docs/sources.md` §3. It is a pain-onset level, not a
 /// comfort level (the female mean is 17.3 kPa; 4.3 kPa / 32 mmHg is the sustained-mean capillary
 /// limit): set a stricter limit for long wear.
 pub const DEFAULT_MAX_PEAK_PRESSURE_KPA: f64 = 45.0;

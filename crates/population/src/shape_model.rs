@@ -307,7 +307,7 @@ mod tests {
     use super::*;
     use cuff_geometry::mesh::{read_stl, LengthUnit};
 
-    /// mm per normalised unit: the intact tibia length of OpenLimbTT's mean (shared README).
+    /// mm per normalised unit: the intact tibia length of OpenLimbTT's mean (designs/scans/openlimb-tt-2025-04/README.md).
     const FULL_SIZE_MM: f64 = 380.8;
     const MEAN: &str = "normalised-mean-limb-shape.stl";
     const FILES: [&str; 4] = [
@@ -440,7 +440,7 @@ mod tests {
                 assert!((hi[i] - want_hi[i] * FULL_SIZE_MM * 1e-3).abs() < tolerance);
             }
             if scores == [0.0, 0.0] {
-                // the shared README: the full-size mean is 257.1 mm along z
+                // the scan's README: the full-size mean is 257.1 mm along z
                 let z_mm = (hi[2] - lo[2]) * 1e3;
                 assert!((z_mm - 257.1).abs() < 0.5, "z extent {z_mm} mm");
             }

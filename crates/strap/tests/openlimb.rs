@@ -142,7 +142,7 @@ fn the_scans_bones_give_the_tissue_thickness_the_reference_measured() {
             .map(|b| b.name().to_string())
             .collect::<Vec<_>>()
     );
-    // shared/reference/scans/README.md, skin-to-nearest-bone on sections of the full-size mean
+    // designs/scans/openlimb-tt-2025-04/README.md, skin-to-nearest-bone on sections of the full-size mean
     // limb (mean over ±20° sectors round the section centroid): at file z = −100 mm anterior
     // 7.8 mm, posterior 39.5 mm; at −50 mm anterior 9.6 mm, posterior 38.8 mm. The scene's
     // limb z is the height above the distal tip (file z ≈ −153 mm) less its 20 mm crop, along an

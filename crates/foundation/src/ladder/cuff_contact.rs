@@ -439,6 +439,28 @@ impl CuffContact {
         }
     }
 
+    /// On the soft-tissue rung, the foam's modulus in series with the tissue now \[Pa/m\]
+    /// (`∞` for a bare shell); `None` on other rungs.
+    pub fn tissue_foam_modulus(&self) -> Option<f64> {
+        match &self.rung {
+            Rung::Tissue { op } => Some(op.foam_modulus_pa_per_m()),
+            _ => None,
+        }
+    }
+
+    /// On the soft-tissue rung, solve from now on with the foam modulus `k` \[Pa/m\] (a
+    /// viscous foam's step law `p = k̂ ⟨δ − δ_f⟩₊`: the caller passes `k̂` here and `δ − δ_f` as
+    /// the overlap); false, and nothing changed, on other rungs.
+    pub fn set_tissue_foam_modulus(&mut self, k_pa_per_m: f64) -> bool {
+        match &mut self.rung {
+            Rung::Tissue { op } => {
+                op.set_foam_modulus(k_pa_per_m);
+                true
+            }
+            _ => false,
+        }
+    }
+
     /// The rung this contact solves.
     pub fn model(&self) -> Model {
         self.model
@@ -599,6 +621,15 @@ impl CuffContact {
         out.resize(directions.len(), Vec::new());
         if self.last_tangents.len() != directions.len() {
             self.last_tangents = vec![vec![0.0; n]; directions.len()];
+        }
+        if let Rung::Tissue { op } = &mut self.rung {
+            // one blocked back-substitution for every direction
+            for dp in out.iter_mut() {
+                dp.clear();
+                dp.resize(n, 0.0);
+            }
+            op.tangents(&self.last_areas, directions, out);
+            return Ok(());
         }
         let ws = &mut self.tangent;
         ws.active.clear();

@@ -1,6 +1,6 @@
 //! Tekscan ASCII exports (`.asf` movie files and their `.csv` variant): reader and writer.
 //!
-//! ## The format (shared/reference/domain-facts.md §1)
+//! ## The format (docs/sources.md §1)
 //!
 //! ```text
 //! DATA_TYPE MOVIE                  header: `KEY value [unit]`, split at the first space

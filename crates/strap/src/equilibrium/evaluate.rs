@@ -4,8 +4,12 @@
 //! A ladder cuff's Jacobian comes from its pressure sensitivities along the free motions:
 //! `J B = Σ_cells A [n; x × n] ∂p/∂ξ`, spread back to `q` by `J = (J B) B⁺`.
 
-use super::{Evaluator, StrapMode};
+use super::{Evaluator, LadderCuff, StrapMode};
 use crate::clamp::{solve_clamp, ClampFailure};
+use crate::scene::Scene;
+use cuff_foundation::ladder::winkler::viscous::ViscousBed;
+use cuff_geometry::cuff_grid::CellGrid;
+use rayon::prelude::*;
 use crate::routing::{strap_load, StrapLoad};
 use cuff_foundation::ladder::winkler::cell_contact::{self as winkler, CellLaw};
 use cuff_foundation::overlap::overlap_field;
@@ -88,11 +92,25 @@ impl<'a> Evaluator<'a> {
         out.max_overlaps_m.clear();
         out.straps.clear();
         self.clamp_loads.iter_mut().for_each(|l| *l = None);
+        let mut ladder = self.ladder_cuffs(pose, jacobian).into_iter();
         for ci in 0..self.scene.cuffs.len() {
+            let solved = ladder.next().flatten();
             let done = if self.scene.cuffs[ci].clamp_strap.is_some() {
                 self.add_clamp(ci, pose, mode, jacobian, out)
-            } else if self.solvers[ci].is_some() {
-                self.add_ladder_cuff(ci, pose, jacobian, out)
+            } else if let Some(r) = solved {
+                match r {
+                    Ok((w, j, max_overlap)) => {
+                        out.residual += w;
+                        out.jacobian += j;
+                        out.cuff_wrenches.push(w);
+                        out.max_overlaps_m.push(max_overlap);
+                        Ok(())
+                    }
+                    Err(e) => {
+                        self.contact_failure = Some(e);
+                        Err(Unevaluable::Failed)
+                    }
+                }
             } else {
                 self.add_winkler_cuff(ci, pose, jacobian, out);
                 Ok(())
@@ -182,73 +200,27 @@ impl<'a> Evaluator<'a> {
         Ok(())
     }
 
-    /// A cuff on a ladder rung: overlap field, contact solve, and (for the Jacobian) the
-    /// pressure sensitivities along the free motions.
-    fn add_ladder_cuff(
-        &mut self,
-        ci: usize,
-        pose: &Pose,
-        jacobian: bool,
-        out: &mut Evaluation,
-    ) -> Result<(), Unevaluable> {
+    /// Every ladder cuff at `pose`, in parallel (each cuff's solve is its own: its contact,
+    /// its pressures), their results in cuff order; `None` for the other cuffs.
+    fn ladder_cuffs(&mut self, pose: &Pose, jacobian: bool) -> Vec<Option<LadderResult>> {
         let scene = self.scene;
-        let Some(l) = self.solvers[ci].as_deref_mut() else {
-            return Ok(()); // called for ladder cuffs only
-        };
-        let grid = &self.grids[ci];
-        let name = &scene.cuffs[ci].name;
-        overlap_field(
-            &scene.limb,
-            grid,
-            pose,
-            &mut l.overlap,
-            jacobian.then_some(&mut l.d_overlap[..]),
-        );
-        self.work += 1;
-        if let Err(e) = l
-            .contact
-            .solve(&l.overlap, &l.areas, &mut self.pressures[ci])
-        {
-            self.contact_failure = Some(format!("cuff {name:?}: {e}"));
-            return Err(Unevaluable::Failed);
-        }
-        let p = &self.pressures[ci];
-        let mut w = Vec6::zeros();
-        for (c, &pi) in grid.cells.iter().zip(p) {
-            if pi > 0.0 {
-                w += wrench(&c.centre, &c.normal) * (pi * c.area_m2);
-            }
-        }
-        out.residual += w;
-        out.cuff_wrenches.push(w);
-        out.max_overlaps_m
-            .push(l.overlap.iter().copied().fold(f64::NEG_INFINITY, f64::max));
-        if !jacobian {
-            return Ok(());
-        }
-        // ∂p/∂ξ for every free motion, then J B = Σ A [n; x × n] ∂p/∂ξ and J = (J B) B⁺
-        let b = &self.basis;
-        for (col, dir) in l.dirs.iter_mut().enumerate() {
-            for (i, d) in l.d_overlap.iter().enumerate() {
-                dir[i] = (0..6).map(|k| b[(k, col)] * d[k]).sum();
-            }
-        }
-        if let Err(e) = l.contact.pressure_sensitivity(&l.dirs, &mut l.sens) {
-            self.contact_failure = Some(format!("cuff {name:?}: {e}"));
-            return Err(Unevaluable::Failed);
-        }
-        let mut jb = Mat6::zeros();
-        for (col, dp) in l.sens.iter().enumerate() {
-            let mut acc = Vec6::zeros();
-            for (c, &dpi) in grid.cells.iter().zip(dp) {
-                if dpi != 0.0 {
-                    acc += wrench(&c.centre, &c.normal) * (dpi * c.area_m2);
-                }
-            }
-            jb.set_column(col, &acc);
-        }
-        out.jacobian += jb * self.basis_pinv;
-        Ok(())
+        let basis = (&self.basis, &self.basis_pinv);
+        let out: Vec<Option<LadderResult>> = self
+            .solvers
+            .par_iter_mut()
+            .zip(self.pressures.par_iter_mut())
+            .zip(self.grids.par_iter())
+            .zip(self.beds.par_iter())
+            .zip(scene.cuffs.par_iter())
+            .map(|((((solver, p), grid), bed), cuff)| {
+                let l = solver.as_deref_mut().filter(|_| cuff.clamp_strap.is_none())?;
+                let r = ladder_cuff(scene, (grid, l, p, bed.as_ref()), basis, pose, jacobian)
+                    .map_err(|e| format!("cuff {:?}: {e}", cuff.name));
+                Some(r)
+            })
+            .collect();
+        self.work += out.iter().flatten().count();
+        out
     }
 
     /// Every strap's load: routed over the limb, or the load its clamp's solve left.
@@ -281,4 +253,71 @@ impl<'a> Evaluator<'a> {
         }
         Ok(())
     }
+}
+
+/// A ladder cuff's contribution at one pose: `(wrench, Jacobian, largest overlap)`, or why its
+/// contact solve failed.
+type LadderResult = Result<(Vec6, Mat6, f64), String>;
+
+/// A cuff on a ladder rung: overlap field, contact solve, and (for the Jacobian) the pressure
+/// sensitivities along the free motions `basis = (B, B⁺)`.
+fn ladder_cuff(
+    scene: &Scene,
+    (grid, l, pressures, bed): (&CellGrid, &mut LadderCuff, &mut [f64], Option<&ViscousBed>),
+    (basis, basis_pinv): (&Mat6, &Mat6),
+    pose: &Pose,
+    jacobian: bool,
+) -> LadderResult {
+    overlap_field(
+        &scene.limb,
+        grid,
+        pose,
+        &mut l.overlap,
+        jacobian.then_some(&mut l.d_overlap[..]),
+    );
+    let max_overlap = l.overlap.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let overlap = match bed {
+        Some(bed) => {
+            // a viscous foam over the tissue: the step law `p = k̂ ⟨δ − δ_f⟩₊` in series
+            l.contact
+                .set_tissue_foam_modulus(bed.step_modulus_pa_per_m());
+            l.shifted.clear();
+            l.shifted
+                .extend(l.overlap.iter().zip(bed.unrecovered_m()).map(|(d, f)| d - f));
+            &l.shifted
+        }
+        None => &l.overlap,
+    };
+    l.contact
+        .solve(overlap, &l.areas, pressures)
+        .map_err(|e| e.to_string())?;
+    let mut w = Vec6::zeros();
+    for (c, &pi) in grid.cells.iter().zip(pressures.iter()) {
+        if pi > 0.0 {
+            w += wrench(&c.centre, &c.normal) * (pi * c.area_m2);
+        }
+    }
+    if !jacobian {
+        return Ok((w, Mat6::zeros(), max_overlap));
+    }
+    // ∂p/∂ξ for every free motion, then J B = Σ A [n; x × n] ∂p/∂ξ and J = (J B) B⁺
+    for (col, dir) in l.dirs.iter_mut().enumerate() {
+        for (i, d) in l.d_overlap.iter().enumerate() {
+            dir[i] = (0..6).map(|k| basis[(k, col)] * d[k]).sum();
+        }
+    }
+    l.contact
+        .pressure_sensitivity(&l.dirs, &mut l.sens)
+        .map_err(|e| e.to_string())?;
+    let mut jb = Mat6::zeros();
+    for (col, dp) in l.sens.iter().enumerate() {
+        let mut acc = Vec6::zeros();
+        for (c, &dpi) in grid.cells.iter().zip(dp) {
+            if dpi != 0.0 {
+                acc += wrench(&c.centre, &c.normal) * (dpi * c.area_m2);
+            }
+        }
+        jb.set_column(col, &acc);
+    }
+    Ok((w, jb * basis_pinv, max_overlap))
 }

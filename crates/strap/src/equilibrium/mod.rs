@@ -150,7 +150,8 @@ pub struct Evaluator<'a> {
     /// evaluation allocates nothing once they have grown.
     chunk_sums: Vec<ChunkSums>,
     /// Per cuff on the Winkler rung (or a floating clamp): a viscous bed that replaces its
-    /// spring law, set by a gait sequence (`None`: the cuff's own spring law).
+    /// spring law, set by a gait sequence (`None`: the cuff's own spring law); on the
+    /// soft-tissue rung, the foam in series with the tissue.
     pub(crate) beds: Vec<Option<ViscousBed>>,
 }
 
@@ -160,6 +161,8 @@ struct LadderCuff {
     /// The soft-tissue rung's section and transfer, for the deep-tissue answers.
     tissue: Option<Box<crate::soft_tissue::CuffTissue>>,
     overlap: Vec<f64>,
+    /// The overlap less a viscous foam's unrecovered compression (a gait step's solve).
+    shifted: Vec<f64>,
     d_overlap: Vec<Vec6>,
     areas: Vec<f64>,
     dirs: Vec<Vec<f64>>,
@@ -275,6 +278,7 @@ impl<'a> Evaluator<'a> {
             contact,
             tissue,
             overlap: vec![0.0; n],
+            shifted: Vec::new(),
             d_overlap: vec![Vec6::zeros(); n],
             areas: g.cells.iter().map(|c| c.area_m2).collect(),
             dirs: vec![vec![0.0; n]; self.n_free],

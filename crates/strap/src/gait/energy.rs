@@ -42,7 +42,22 @@ pub(crate) fn band_energy(
 pub(crate) fn cuff_energy(ev: &Evaluator, ci: usize, areas_m2: &[f64]) -> f64 {
     let p = &ev.pressures[ci];
     if let Some(bed) = &ev.beds[ci] {
-        return bed.stored_energy(areas_m2);
+        let foam = bed.stored_energy(areas_m2);
+        let Some(overlap) = ev.ladder_overlaps(ci) else {
+            return foam;
+        };
+        // the tissue in series: ½ pᵀ A T A p = ½ Σ A p (δ − δ_f − p/k̂) at the mortar solution
+        // (its KKT conditions give xᵀ K x = xᵀ b), δ_f and k̂ the step's
+        let k_hat = bed.step_modulus_pa_per_m();
+        let tissue: f64 = p
+            .iter()
+            .zip(overlap)
+            .zip(bed.unrecovered_m())
+            .zip(areas_m2)
+            .filter(|(((&pi, _), _), _)| pi > 0.0)
+            .map(|(((&pi, &d), &f), &a)| 0.5 * a * pi * (d - f - pi / k_hat))
+            .sum();
+        return foam + tissue;
     }
     if let Some(overlap) = ev.ladder_overlaps(ci) {
         return p

@@ -10,7 +10,7 @@
 //!   `ε_d ≈ 1 − φ_s`): `σ = M ε / (1 − ε/ε_d)`. Initial tangent `M`; tangent `M/(1 − ε/ε_d)²`
 //!   rises without bound as `ε → ε_d`, so no strain ever reaches `ε_d`.
 //! * **Exponential tissue** (Fung, *Biomechanics*, 1993, §7.5; the strain-stiffening of
-//!   gluteal and limb tissue in `reference/domain-facts.md` §2.2): `σ = (E₀/β)(e^{βε} − 1)`,
+//!   gluteal and limb tissue in `docs/sources.md` §2.2): `σ = (E₀/β)(e^{βε} − 1)`,
 //!   initial modulus `E₀`, stiffening `β`.
 //! * **Table**: a measured stress–strain curve through `(0, 0)`, piecewise linear and strictly
 //!   increasing, extended past its last point with the last slope.

@@ -42,6 +42,8 @@ pub struct DenseContact {
     free: Vec<bool>,
     /// The factorised free set: its nodes and `L` (lower).
     factored: Option<(Vec<usize>, Mat<f64>)>,
+    /// `λ = K x − b` of the last pass.
+    lambda: Vec<f64>,
 }
 
 impl DenseContact {
@@ -52,6 +54,7 @@ impl DenseContact {
             k,
             free: vec![false; n],
             factored: None,
+            lambda: vec![0.0; n],
         }
     }
 
@@ -60,13 +63,28 @@ impl DenseContact {
         self.free.iter_mut().for_each(|f| *f = false);
     }
 
-    /// `(Kx)_i`.
-    fn row_dot(&self, i: usize, x: &[f64]) -> f64 {
-        self.k[i * self.n..(i + 1) * self.n]
-            .iter()
-            .zip(x)
-            .map(|(a, b)| a * b)
-            .sum()
+    /// Change `K` in place by `change` (it must stay symmetric positive definite); the
+    /// factorisation is dropped, the warm-start split kept.
+    pub fn update_matrix(&mut self, change: impl FnOnce(&mut [f64])) {
+        change(&mut self.k);
+        self.factored = None;
+    }
+
+    /// `λ = K x − b` for `x` nonzero only on the nodes `idx` (values `xf`), into `self.lambda`:
+    /// `Σ_j x_j K_j·` over those rows of `K` (symmetric), `|F| n` multiply-adds on contiguous rows.
+    fn gaps(&mut self, idx: &[usize], xf: &[f64], b: &[f64]) {
+        let n = self.n;
+        self.lambda.clear();
+        self.lambda.extend(b.iter().map(|v| -v));
+        for (&j, &xj) in idx.iter().zip(xf) {
+            if xj == 0.0 {
+                continue;
+            }
+            let row = &self.k[j * n..(j + 1) * n];
+            for (l, k) in self.lambda.iter_mut().zip(row) {
+                *l += xj * k;
+            }
+        }
     }
 
     /// Factorise `K_FF` for the free nodes `idx` (kept when it is the factored set already);
@@ -151,12 +169,13 @@ impl DenseContact {
             for (&i, &v) in idx.iter().zip(&xf) {
                 x[i] = v;
             }
+            self.gaps(&idx, &xf, b);
             let mut bad = Vec::new();
             for i in 0..n {
                 let infeasible = if self.free[i] {
                     x[i] < -tol_x
                 } else {
-                    self.row_dot(i, x) - b[i] < -tol_gap
+                    self.lambda[i] < -tol_gap
                 };
                 if infeasible {
                     bad.push(i);
@@ -195,10 +214,17 @@ impl DenseContact {
         iterations: usize,
         status: SolveStatus,
     ) -> DenseReport {
-        x.iter_mut().for_each(|v| *v = v.max(0.0));
+        // a converged pass's λ is that of x already (nothing to clip beyond rounding); else
+        // recompute it for the clipped iterate
+        if status != SolveStatus::Converged || x.iter().any(|&v| v < 0.0) {
+            x.iter_mut().for_each(|v| *v = v.max(0.0));
+            let idx: Vec<usize> = (0..self.n).filter(|&i| x[i] > 0.0).collect();
+            let xf: Vec<f64> = idx.iter().map(|&i| x[i]).collect();
+            self.gaps(&idx, &xf, b);
+        }
         let mut residual: f64 = 0.0;
         for i in 0..self.n {
-            let l = (self.row_dot(i, x) - b[i]) / scale[i];
+            let l = self.lambda[i] / scale[i];
             let r = if x[i] > 0.0 { l.abs() } else { (-l).max(0.0) };
             residual = residual.max(r);
         }
@@ -209,6 +235,35 @@ impl DenseContact {
             status,
             iterations,
             residual,
+        }
+    }
+
+    /// [`Self::tangent`] for several right-hand sides at once (one blocked solve).
+    pub fn tangents(&mut self, rs: &[Vec<f64>], dxs: &mut [Vec<f64>]) {
+        dxs.iter_mut().for_each(|d| d.iter_mut().for_each(|v| *v = 0.0));
+        let idx: Vec<usize> = (0..self.n).filter(|&i| self.free[i]).collect();
+        if idx.is_empty() || rs.is_empty() || !self.factorise(&idx) {
+            return;
+        }
+        let Some((_, l)) = &self.factored else {
+            return;
+        };
+        let (m, k) = (idx.len(), rs.len());
+        let mut rhs = Mat::from_fn(m, k, |i, c| rs[c][idx[i]]);
+        solve::solve_in_place(
+            l.as_ref(),
+            rhs.as_mut(),
+            Par::Seq,
+            MemStack::new(&mut MemBuffer::new(solve::solve_in_place_scratch::<f64>(
+                m,
+                k,
+                Par::Seq,
+            ))),
+        );
+        for (c, dx) in dxs.iter_mut().enumerate() {
+            for (i, &node) in idx.iter().enumerate() {
+                dx[node] = rhs[(i, c)];
+            }
         }
     }
 

@@ -260,15 +260,35 @@ impl NodalMatrix {
 }
 
 /// `K += Pᵀ (A / k_f) P` (nothing for a rigid cuff).
-fn add_foam(k: &mut [f64], (arc, axial): (&NodeBasis, &NodeBasis), areas: &[f64], k_f: f64) {
-    if !(k_f.is_finite() && k_f > 0.0) {
+fn add_foam(k: &mut [f64], bases: (&NodeBasis, &NodeBasis), areas: &[f64], k_f: f64) {
+    add_foam_compliance(k, bases, areas, foam_compliance(k_f));
+}
+
+/// The foam's compliance `1 / k_f` \[m/Pa\] (0 for a rigid cuff, `k_f` not positive finite).
+pub fn foam_compliance(k_f: f64) -> f64 {
+    if k_f.is_finite() && k_f > 0.0 {
+        1.0 / k_f
+    } else {
+        0.0
+    }
+}
+
+/// `K += Pᵀ (A c) P` for a foam compliance (change) `c` \[m/Pa\] of either sign: a viscous
+/// foam's step law stiffens it (`c = 1/k̂ − 1/k_f < 0`).
+pub fn add_foam_compliance(
+    k: &mut [f64],
+    (arc, axial): (&NodeBasis, &NodeBasis),
+    areas: &[f64],
+    compliance: f64,
+) {
+    if compliance == 0.0 {
         return;
     }
     let (n_arc, ma) = (arc.cells(), arc.nodes);
     let n = ma * axial.nodes;
     for (r, wz) in axial.weights.iter().enumerate() {
         for (i, wa) in arc.weights.iter().enumerate() {
-            let c = areas[r * n_arc + i] / k_f;
+            let c = areas[r * n_arc + i] * compliance;
             for &(a, va) in wz {
                 for &(s, vs) in wa {
                     for &(b, vb) in wz {

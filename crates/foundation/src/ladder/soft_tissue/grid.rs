@@ -12,7 +12,7 @@
 
 use super::basis::NodeBasis;
 use super::dense::DenseContact;
-use super::galerkin::NodalMatrix;
+use super::galerkin::{add_foam_compliance, foam_compliance, NodalMatrix};
 use crate::SolveStatus;
 use cuff_tissue::CellCompliance;
 
@@ -58,6 +58,10 @@ pub struct TissueGrid {
     dx: Vec<f64>,
     /// `Σ_i P_ij A_i` per node \[m²\] (the residual's scale).
     node_area: Vec<f64>,
+    /// The cells' areas the rung was built with \[m²\].
+    areas_m2: Vec<f64>,
+    /// The foam compliance `1 / k_f` in `K` now \[m/Pa\] (0: a rigid cuff).
+    foam_compliance: f64,
 }
 
 impl TissueGrid {
@@ -92,6 +96,8 @@ impl TissueGrid {
             rhs: vec![0.0; n],
             dx: vec![0.0; n],
             node_area: vec![0.0; n],
+            areas_m2: areas_m2.to_vec(),
+            foam_compliance: foam_compliance(foam_modulus_pa_per_m),
             arc,
             axial,
         };
@@ -116,38 +122,72 @@ impl TissueGrid {
         self.contact.reset();
     }
 
-    /// `out = Pᵀ (A ⊙ y)`.
+    /// The foam's modulus in `K` \[Pa/m\] (`∞`: a rigid cuff).
+    pub fn foam_modulus_pa_per_m(&self) -> f64 {
+        if self.foam_compliance > 0.0 {
+            1.0 / self.foam_compliance
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Put the foam modulus `k` \[Pa/m\] into `K` in place of the present one (a viscous
+    /// foam's step law, `super::super::winkler::viscous`): `K += Pᵀ A (1/k − 1/k_f) P`. The
+    /// next solve refactorises; a modulus equal to the present one changes nothing.
+    pub fn set_foam_modulus(&mut self, k_pa_per_m: f64) {
+        let c = foam_compliance(k_pa_per_m);
+        let change = c - self.foam_compliance;
+        if change == 0.0 {
+            return;
+        }
+        let (arc, axial, areas) = (&self.arc, &self.axial, &self.areas_m2);
+        self.contact
+            .update_matrix(|k| add_foam_compliance(k, (arc, axial), areas, change));
+        self.foam_compliance = c;
+    }
+
+    /// `out = Pᵀ (A ⊙ y)`, separably: round the arc row by row (`t = (A ⊙ y) Ψ_arc`, two
+    /// weights per cell), then along the axis (`out = Ψ_axialᵀ t`, contiguous rows of `t`).
     fn restrict(&self, areas: &[f64], y: &[f64], out: &mut [f64]) {
-        out.iter_mut().for_each(|v| *v = 0.0);
         let (n_arc, ma) = (self.arc.cells(), self.arc.nodes);
+        let mut row = vec![0.0; ma];
+        out.iter_mut().for_each(|v| *v = 0.0);
         for (r, wz) in self.axial.weights.iter().enumerate() {
+            row.iter_mut().for_each(|v| *v = 0.0);
             for (i, wa) in self.arc.weights.iter().enumerate() {
                 let k = r * n_arc + i;
                 let f = areas[k] * y[k];
-                if f == 0.0 {
+                row[wa[0].0] += wa[0].1 * f;
+                row[wa[1].0] += wa[1].1 * f;
+            }
+            for &(a, va) in wz {
+                if va == 0.0 {
                     continue;
                 }
-                for &(a, va) in wz {
-                    for &(s, vs) in wa {
-                        out[a * ma + s] += va * vs * f;
-                    }
+                for (o, v) in out[a * ma..(a + 1) * ma].iter_mut().zip(&row) {
+                    *o += va * v;
                 }
             }
         }
     }
 
-    /// `p = P x`.
+    /// `p = P x`, separably: along the axis first (a row of nodal values per cell row), then
+    /// round the arc (two weights per cell).
     fn prolong(&self, x: &[f64], p: &mut [f64]) {
         let (n_arc, ma) = (self.arc.cells(), self.arc.nodes);
+        let mut row = vec![0.0; ma];
         for (r, wz) in self.axial.weights.iter().enumerate() {
-            for (i, wa) in self.arc.weights.iter().enumerate() {
-                let mut v = 0.0;
-                for &(a, va) in wz {
-                    for &(s, vs) in wa {
-                        v += va * vs * x[a * ma + s];
-                    }
+            row.iter_mut().for_each(|v| *v = 0.0);
+            for &(a, va) in wz {
+                if va == 0.0 {
+                    continue;
                 }
-                p[r * n_arc + i] = v;
+                for (o, v) in row.iter_mut().zip(&x[a * ma..(a + 1) * ma]) {
+                    *o += va * v;
+                }
+            }
+            for (i, wa) in self.arc.weights.iter().enumerate() {
+                p[r * n_arc + i] = wa[0].1 * row[wa[0].0] + wa[1].1 * row[wa[1].0];
             }
         }
     }
@@ -173,6 +213,25 @@ impl TissueGrid {
         self.b = b;
         self.x = x;
         (r.status, r.iterations, r.residual)
+    }
+
+    /// [`Self::tangent`] for every overlap change in `vs` at once, into `dps` (one per change,
+    /// each one value per cell).
+    pub fn tangents(&mut self, areas_m2: &[f64], vs: &[Vec<f64>], dps: &mut [Vec<f64>]) {
+        let n = self.b.len();
+        let rhs: Vec<Vec<f64>> = vs
+            .iter()
+            .map(|v| {
+                let mut r = vec![0.0; n];
+                self.restrict(areas_m2, v, &mut r);
+                r
+            })
+            .collect();
+        let mut dx = vec![vec![0.0; n]; vs.len()];
+        self.contact.tangents(&rhs, &mut dx);
+        for (x, dp) in dx.iter().zip(dps.iter_mut()) {
+            self.prolong(x, dp);
+        }
     }
 
     /// The pressure response `dp` to an overlap change `v` on the last solve's contact set.

@@ -161,6 +161,26 @@ impl ViscousBed {
         e
     }
 
+    /// The step's stiffness `k̂` \[Pa/m\] (module docs).
+    pub fn step_modulus_pa_per_m(&self) -> f64 {
+        self.k_hat
+    }
+
+    /// The step's unrecovered compression `δ_f` per cell \[m\] (module docs).
+    pub fn unrecovered_m(&self) -> &[f64] {
+        &self.free_m
+    }
+
+    /// The foam's compression `Σ h ε` of `cell` at the committed state \[m\].
+    pub fn compression_m(&self, cell: usize) -> f64 {
+        let nl = self.layers.len();
+        self.layers
+            .iter()
+            .enumerate()
+            .map(|(l, vl)| vl.layer.thickness_m * self.strain[cell * nl + l])
+            .sum()
+    }
+
     /// Whether any layer has a viscous branch.
     pub fn is_viscous(&self) -> bool {
         self.layers.iter().any(|l| l.viscosity.is_some())
