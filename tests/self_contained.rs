@@ -43,7 +43,12 @@ fn no_file_names_a_folder_outside_the_repository() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut files = Vec::new();
     text_files(root, &mut files);
-    assert!(files.len() > 100, "only {} files found under {}", files.len(), root.display());
+    assert!(
+        files.len() > 100,
+        "only {} files found under {}",
+        files.len(),
+        root.display()
+    );
     let patterns = forbidden();
     let mut found = Vec::new();
     let mut read = 0;
@@ -61,14 +66,21 @@ fn no_file_names_a_folder_outside_the_repository() {
         }
     }
     assert!(read > 100, "only {read} text files read");
-    assert!(found.is_empty(), "text naming a folder outside the repository:\n{}", found.join("\n"));
+    assert!(
+        found.is_empty(),
+        "text naming a folder outside the repository:\n{}",
+        found.join("\n")
+    );
 }
 
 #[test]
 fn the_sources_page_is_linked_and_cited() {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let readme = std::fs::read_to_string(root.join("README.md")).expect("README.md");
-    assert!(readme.contains("docs/sources.md"), "the README links docs/sources.md");
+    assert!(
+        readme.contains("docs/sources.md"),
+        "the README links docs/sources.md"
+    );
     let sources = std::fs::read_to_string(root.join("docs/sources.md")).expect("docs/sources.md");
     // each section a design or the code cites by number exists
     for section in ["## 1.", "## 2.", "### 2.2", "## 3.", "## 4.", "## 5."] {

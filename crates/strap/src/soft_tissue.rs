@@ -98,40 +98,80 @@ pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>)
 type Column = (f64, [f64; 2]);
 
 /// Where each cell column of `grid` meets the skin at `pose`: (polar angle, in-plane unit
-/// direction of the cuff's normal), and the height of the middle row.
+/// direction of the cuff's normal), and the height of the middle row. A column whose normal
+/// misses the skin (a wrap edge beyond a thin limb's flank) cannot touch it: it is placed on
+/// the skin by extending its neighbours' angular spacing (its overlap keeps it out of contact).
 fn columns_on_skin(
     scene: &Scene,
     grid: &CellGrid,
     pose: &Pose,
 ) -> Result<(Vec<Column>, f64), String> {
     let row = grid.n_axial / 2;
-    let mut out = Vec::with_capacity(grid.n_arc);
-    let mut z_sum = 0.0;
+    let mut hits: Vec<Option<f64>> = Vec::with_capacity(grid.n_arc);
+    let mut dirs = Vec::with_capacity(grid.n_arc);
+    let (mut z_sum, mut n_hit) = (0.0, 0usize);
     for c in &grid.cells[row * grid.n_arc..(row + 1) * grid.n_arc] {
         let p = pose.point_to_limb(&c.centre);
         let n = pose.dir_to_limb(&c.normal);
-        let g = scene
-            .limb
-            .ray_gap(&p, &n)
-            .ok_or("a cell's normal meets no skin; the soft-tissue rung needs every column facing the limb")?;
-        let s = p + n * g.gap_m;
         let d = (n.x * n.x + n.y * n.y).sqrt();
         if d < 1e-6 {
             return Err("a cell's normal runs along the limb axis".into());
         }
-        out.push((s.y.atan2(s.x), [n.x / d, n.y / d]));
-        z_sum += s.z;
+        dirs.push([n.x / d, n.y / d]);
+        hits.push(scene.limb.ray_gap(&p, &n).map(|g| {
+            let s = p + n * g.gap_m;
+            z_sum += s.z;
+            n_hit += 1;
+            s.y.atan2(s.x)
+        }));
     }
-    // unwrap the angles so that neighbours differ by less than π
-    for i in 1..out.len() {
-        while out[i].0 - out[i - 1].0 > std::f64::consts::PI {
-            out[i].0 -= TAU;
-        }
-        while out[i].0 - out[i - 1].0 < -std::f64::consts::PI {
-            out[i].0 += TAU;
-        }
+    let theta = fill_missed(&mut hits).ok_or(
+        "fewer than two of a cuff's cell columns face the skin along their normals; the soft-tissue rung needs the cuff round the limb",
+    )?;
+    Ok((theta.into_iter().zip(dirs).collect(), z_sum / n_hit as f64))
+}
+
+/// The columns' polar angles unwrapped so that neighbours differ by less than π, the missed
+/// ones (`None`) extended from the nearest two hits' spacing; `None` with fewer than two hits.
+fn fill_missed(hits: &mut [Option<f64>]) -> Option<Vec<f64>> {
+    let idx: Vec<usize> = (0..hits.len()).filter(|&i| hits[i].is_some()).collect();
+    if idx.len() < 2 {
+        return None;
     }
-    Ok((out, z_sum / grid.n_arc as f64))
+    // unwrap the hits in order
+    for w in idx.windows(2) {
+        let (prev, mut cur) = (hits[w[0]]?, hits[w[1]]?);
+        while cur - prev > std::f64::consts::PI {
+            cur -= TAU;
+        }
+        while cur - prev < -std::f64::consts::PI {
+            cur += TAU;
+        }
+        hits[w[1]] = Some(cur);
+    }
+    let (first, last) = (idx[0], idx[idx.len() - 1]);
+    let step_lo = (hits[idx[1]]? - hits[first]?) / (idx[1] - first) as f64;
+    let k = idx.len() - 2;
+    let step_hi = (hits[last]? - hits[idx[k]]?) / (last - idx[k]) as f64;
+    let mut out = vec![0.0; hits.len()];
+    let mut prev_hit = first;
+    for (i, o) in out.iter_mut().enumerate() {
+        *o = match hits[i] {
+            Some(t) => {
+                prev_hit = i;
+                t
+            }
+            None if i < first => hits[first]? - step_lo * (first - i) as f64,
+            None if i > last => hits[last]? + step_hi * (i - last) as f64,
+            None => {
+                // inside the wrap: between the hits either side
+                let next = idx.iter().copied().find(|&j| j > i)?;
+                let (a, b) = (hits[prev_hit]?, hits[next]?);
+                a + (b - a) * (i - prev_hit) as f64 / (next - prev_hit) as f64
+            }
+        };
+    }
+    Some(out)
 }
 
 /// A cuff's cross-section, meshed and factorised at its wavenumbers: what a rung rebuilt at
@@ -442,4 +482,30 @@ fn skin_cells(theta: &[f64]) -> Vec<SkinCell> {
             cos_beta: 1.0,
         })
         .collect()
+}
+
+#[cfg(test)]
+mod missed_columns {
+    use super::fill_missed;
+
+    /// Hits unwrapped across ±π; missed columns at both ends and inside extended from their
+    /// neighbours' spacing; fewer than two hits refused.
+    #[test]
+    fn missed_columns_extend_their_neighbours_spacing() {
+        let pi = std::f64::consts::PI;
+        let mut hits = vec![
+            None,
+            Some(pi - 0.1),
+            Some(pi - 0.05),
+            None,
+            Some(-pi + 0.05),
+            None,
+        ];
+        let t = fill_missed(&mut hits).expect("two hits");
+        let want = [pi - 0.15, pi - 0.1, pi - 0.05, pi, pi + 0.05, pi + 0.1];
+        for (a, b) in t.iter().zip(want) {
+            assert!((a - b).abs() < 1e-12, "{t:?}");
+        }
+        assert!(fill_missed(&mut [None, Some(0.1), None]).is_none());
+    }
 }

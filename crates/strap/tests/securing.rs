@@ -267,7 +267,10 @@ fn zero_tension_is_not_held_and_stays_finite() {
         "{}",
         sol.residual_n
     );
-    let peak = sol.cuffs[0].pressures_pa.iter().fold(0.0_f64, |m, p| m.max(*p));
+    let peak = sol.cuffs[0]
+        .pressures_pa
+        .iter()
+        .fold(0.0_f64, |m, p| m.max(*p));
     // the limb rests at first contact: what pressure there is, is the overlap's round-off
     // (1e-17 m on a foam of 8e7 Pa/m is ~1e-9 Pa)
     assert!(

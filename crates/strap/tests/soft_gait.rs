@@ -28,7 +28,11 @@ fn soft_walk(cycles: usize, viscosity: bool, memory: bool) -> (Scene, Solution) 
             "foam: [(material: \"EVA\", thickness_mm: 5.0)]",
             "foam: [(material: \"EVA\", thickness_mm: 5.0, viscous: (modulus_ratio: 0.5, relaxation_s: 0.3))]",
         );
-    assert_eq!(text.matches("relaxation_s: 0.3").count(), 2, "both foams made viscous");
+    assert_eq!(
+        text.matches("relaxation_s: 0.3").count(),
+        2,
+        "both foams made viscous"
+    );
     let gait = format!(
         "ramp_steps: 10,\n    gait: Gait(cycle: File(\"gait/h3-cycle.csv\"), cycles: {cycles}, rate_hz: 100.0, at_cuff: \"distal\", friction_memory: {memory}, strap_slip: {memory}, viscosity: {viscosity}),"
     );
@@ -54,7 +58,10 @@ fn gait(sol: &Solution) -> &GaitResult {
 
 /// The limb's largest anterior travel from its secured pose over the sequence (m).
 fn travel(g: &GaitResult) -> f64 {
-    g.steps.iter().map(|s| s.offset_m.x.abs()).fold(0.0, f64::max)
+    g.steps
+        .iter()
+        .map(|s| s.offset_m.x.abs())
+        .fold(0.0, f64::max)
 }
 
 #[test]
@@ -115,5 +122,8 @@ fn a_viscous_foam_stiffens_the_soft_limb_and_its_dashpots_dissipate() {
     // (E 1 MPa, 5 mm): 10.71 against 10.74 mm when measured
     let (tv, te) = (travel(gv), travel(ge));
     assert!(te > 1e-3, "the cycle moves the limb: {te} m");
-    assert!(tv < (1.0 - 1e-3) * te, "viscous {tv} m against elastic {te} m");
+    assert!(
+        tv < (1.0 - 1e-3) * te,
+        "viscous {tv} m against elastic {te} m"
+    );
 }

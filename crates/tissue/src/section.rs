@@ -376,7 +376,14 @@ impl Factorised {
         let live: Vec<usize> = (0..n).filter(|&i| span[i].0 < span[i].1).collect();
         let z = Mat::from_fn(live.len(), m, |r, j| y[(live[r], j)]);
         let mut c = Mat::<f64>::zeros(m, m);
-        matmul(c.as_mut(), Accum::Replace, z.transpose(), z.as_ref(), 1.0, Par::Seq);
+        matmul(
+            c.as_mut(),
+            Accum::Replace,
+            z.transpose(),
+            z.as_ref(),
+            1.0,
+            Par::Seq,
+        );
         symmetrised(m, |i, j| c[(i, j)])
     }
 

@@ -52,7 +52,11 @@ fn the_forward_only_condensation_equals_full_solves() {
             }
         }
         // rounding of two orders of summation over a few thousand dofs
-        assert!(worst < 1e-11, "k = {}: worst {worst:e}", fact.wavenumber_per_m);
+        assert!(
+            worst < 1e-11,
+            "k = {}: worst {worst:e}",
+            fact.wavenumber_per_m
+        );
         // the compliance is positive definite: its diagonal positive
         assert!((0..m).all(|i| c[i * m + i] > 0.0));
     }

@@ -6,15 +6,15 @@
 
 use super::{Evaluator, LadderCuff, StrapMode};
 use crate::clamp::{solve_clamp, ClampFailure};
-use crate::scene::Scene;
-use cuff_foundation::ladder::winkler::viscous::ViscousBed;
-use cuff_geometry::cuff_grid::CellGrid;
-use rayon::prelude::*;
 use crate::routing::{strap_load, StrapLoad};
+use crate::scene::Scene;
 use cuff_foundation::ladder::winkler::cell_contact::{self as winkler, CellLaw};
+use cuff_foundation::ladder::winkler::viscous::ViscousBed;
 use cuff_foundation::overlap::overlap_field;
+use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
+use rayon::prelude::*;
 
 /// Everything evaluated at one pose.
 #[derive(Debug, Clone, Default)]
@@ -213,7 +213,9 @@ impl<'a> Evaluator<'a> {
             .zip(self.beds.par_iter())
             .zip(scene.cuffs.par_iter())
             .map(|((((solver, p), grid), bed), cuff)| {
-                let l = solver.as_deref_mut().filter(|_| cuff.clamp_strap.is_none())?;
+                let l = solver
+                    .as_deref_mut()
+                    .filter(|_| cuff.clamp_strap.is_none())?;
                 let r = ladder_cuff(scene, (grid, l, p, bed.as_ref()), basis, pose, jacobian)
                     .map_err(|e| format!("cuff {:?}: {e}", cuff.name));
                 Some(r)
@@ -282,8 +284,12 @@ fn ladder_cuff(
             l.contact
                 .set_tissue_foam_modulus(bed.step_modulus_pa_per_m());
             l.shifted.clear();
-            l.shifted
-                .extend(l.overlap.iter().zip(bed.unrecovered_m()).map(|(d, f)| d - f));
+            l.shifted.extend(
+                l.overlap
+                    .iter()
+                    .zip(bed.unrecovered_m())
+                    .map(|(d, f)| d - f),
+            );
             &l.shifted
         }
         None => &l.overlap,

@@ -61,6 +61,7 @@ mod scan;
 mod scenes;
 mod space;
 mod tissue;
+mod tissue_loops;
 
 pub use gait::{gait, markdown_gait, GaitReport, GaitRow, GAIT_TARGET_S};
 pub use indentation::{indentation, IndentRow};
@@ -84,6 +85,9 @@ pub use space::{space_presets, sweep, SpaceRow, SweepRow, SPACE_DESIGNS, SPACE_S
 pub use tissue::{
     markdown_tissue, tissue, TissueFeRow, TissuePrepRow, TissueReport, TissueSceneRow,
     FE_RATIO_TARGET, PREPARE_TARGET_S, SECURE_TARGET_S, TISSUE_REPEATS, TISSUE_SCENE,
+};
+pub use tissue_loops::{
+    TissueLoopRow, SCAN_SECURED_TARGET_S, SOFT_GAIT_STEPS, SOFT_GAIT_TARGET_S, WHOLE_SCENE_TARGET_S,
 };
 
 /// The scale study's memory probe, supplied by the caller so that the library reads no file (the

@@ -24,6 +24,7 @@
 //! Time is the best of [`TISSUE_REPEATS`] runs (one in a quick run). Wall times are
 //! reported, never asserted.
 
+use super::tissue_loops::{markdown_tissue_loops, tissue_loops, TissueLoopRow};
 use super::{case_err, fidelity_name, model_name, peak_and_force, stripped, Config};
 use crate::tissue_direct::{solve_tissue_case_direct, DirectCost};
 use crate::tissue_fe::{builtin_tissue_case, solve_tissue_case_costed, CondensedCost};
@@ -158,6 +159,8 @@ pub struct TissueReport {
     pub scene: Vec<TissueSceneRow>,
     /// The FE case both ways.
     pub fe: Vec<TissueFeRow>,
+    /// The loops on the soft limb beside the rigid one.
+    pub loops: Vec<TissueLoopRow>,
     /// Runs per timing.
     pub repeats: usize,
 }
@@ -382,10 +385,12 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
         });
     }
     let fe = fe_rows(repeats, progress)?;
+    let loops = tissue_loops(cfg, progress)?;
     Ok(Some(TissueReport {
         prepare,
         scene: scene_rows,
         fe,
+        loops,
         repeats,
     }))
 }
@@ -543,4 +548,5 @@ pub fn markdown_tissue(s: &mut String, r: &TissueReport) {
             x.peak_kpa.1
         );
     }
+    markdown_tissue_loops(s, &r.loops);
 }

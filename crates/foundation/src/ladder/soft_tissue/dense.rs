@@ -240,7 +240,8 @@ impl DenseContact {
 
     /// [`Self::tangent`] for several right-hand sides at once (one blocked solve).
     pub fn tangents(&mut self, rs: &[Vec<f64>], dxs: &mut [Vec<f64>]) {
-        dxs.iter_mut().for_each(|d| d.iter_mut().for_each(|v| *v = 0.0));
+        dxs.iter_mut()
+            .for_each(|d| d.iter_mut().for_each(|v| *v = 0.0));
         let idx: Vec<usize> = (0..self.n).filter(|&i| self.free[i]).collect();
         if idx.is_empty() || rs.is_empty() || !self.factorise(&idx) {
             return;
