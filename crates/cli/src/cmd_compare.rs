@@ -135,7 +135,7 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
         if !sol.converged() {
             println!(
                 "warning: the solve did not converge ({}); the simulated maps are not equilibria",
-                crate::summary::status_name(sol.status)
+                crate::status::status_name(sol.status)
             );
         }
     }

@@ -2,6 +2,7 @@
 //! design space for the best cuff and write it as a scene, pictures, spring curves and STL.
 
 use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::threads::{in_pool, thread_pool};
 use crate::units::{kpa, mm};
 use crate::Failure;
 use anyhow::{Context, Result};
@@ -71,32 +72,6 @@ pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
         space.scan.as_ref(),
     )?;
     Ok(space)
-}
-
-/// Build the rayon pool of `--threads` (none: the global pool).
-pub(crate) fn thread_pool(threads: Option<usize>) -> Result<Option<rayon::ThreadPool>, Failure> {
-    match threads {
-        None => Ok(None),
-        Some(0) => Err(Failure::Input(
-            "--threads = 0: give at least 1 thread".into(),
-        )),
-        Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n)
-            .build()
-            .map(Some)
-            .map_err(|e| Failure::Output(anyhow::anyhow!("cannot start {n} threads: {e}"))),
-    }
-}
-
-/// Run `f` on `pool` (none: the global pool).
-pub(crate) fn in_pool<T: Send>(
-    pool: Option<&rayon::ThreadPool>,
-    f: impl FnOnce() -> T + Send,
-) -> T {
-    match pool {
-        Some(p) => p.install(f),
-        None => f(),
-    }
 }
 
 /// The progress bar (hidden when stderr is not a terminal) and the checkpoint writer.

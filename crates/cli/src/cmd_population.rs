@@ -112,7 +112,7 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         Some(s) => Shard::parse(s).map_err(input)?,
         None => Shard::ALL,
     };
-    let pool = crate::cmd_optimise::thread_pool(args.threads)?;
+    let pool = crate::threads::thread_pool(args.threads)?;
     let mine = (0..pop.limbs).filter(|&i| shard.contains(i)).count();
     let bar = ProgressBar::new(mine as u64);
     bar.set_style(
@@ -126,7 +126,7 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         custom_limbs: args.custom,
     };
     let rows =
-        crate::cmd_optimise::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
+        crate::threads::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
     bar.finish_and_clear();
     let report = Report::new(meta(&pop, &design, args), rows);
     write_population(&args.out, &report, !args.no_pictures, !args.no_report)

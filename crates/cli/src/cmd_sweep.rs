@@ -50,7 +50,7 @@ pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
         None => Shard::ALL,
     };
     let plan = plan(&space, sampling).map_err(|e| Failure::Input(e.to_string()))?;
-    let pool = crate::cmd_optimise::thread_pool(args.threads)?;
+    let pool = crate::threads::thread_pool(args.threads)?;
     let mine = (0..plan.points.len())
         .filter(|&i| shard.contains(i))
         .count();
@@ -60,8 +60,7 @@ pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let csv =
-        crate::cmd_optimise::in_pool(pool.as_ref(), || sweep_csv(&space, &plan, shard, &progress));
+    let csv = crate::threads::in_pool(pool.as_ref(), || sweep_csv(&space, &plan, shard, &progress));
     bar.finish_and_clear();
     if let Some(dir) = args.out.parent() {
         if !dir.as_os_str().is_empty() {

@@ -12,7 +12,7 @@
 //! * the cost per step: the solve's wall-clock time (securing-in included) over the steps.
 
 use crate::output::slug;
-use crate::summary::status_name;
+use crate::status::status_name;
 use crate::units::{kpa, mm};
 use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings};
 use cuff_sensors::tekscan;

@@ -1,5 +1,6 @@
 //! `summary.json`: the machine-readable result of `cuff run` (units in every key).
 
+use crate::status::status_name;
 use crate::units::{kpa, mm, mmhg};
 use cuff_fit::{PerfectlyCoupled, SpringModels};
 use cuff_foundation::SolveStatus;
@@ -200,23 +201,6 @@ pub struct StrapSummary {
     /// on the skin, which the model leaves out).
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub leg_on_skin: bool,
-}
-
-pub fn status_name(s: SolveStatus) -> &'static str {
-    match s {
-        SolveStatus::Converged => "converged",
-        SolveStatus::MaxIterations => "not converged: Newton iteration limit reached",
-        SolveStatus::StrapUnroutable => {
-            "strap cannot be routed: an anchor lies inside the limb outline"
-        }
-        SolveStatus::NoContact => {
-            "no contact: the limb never reaches the foam along the strap's pull"
-        }
-        SolveStatus::DoesNotFit => {
-            "does not fit: the limb is wider than the cuff's cavity and the shell wraps round it (see initial_overlap_mm)"
-        }
-        SolveStatus::ContactFailed => "foundation contact solve failed (see contact_failure)",
-    }
 }
 
 fn v3(v: cuff_geometry::math::Vec3, f: impl Fn(f64) -> f64) -> [f64; 3] {

@@ -33,6 +33,7 @@ pub mod indentation;
 pub mod nonlinear;
 pub mod pasternak;
 pub mod soft_tissue;
+pub mod solved;
 pub(crate) mod special;
 pub mod winkler;
 

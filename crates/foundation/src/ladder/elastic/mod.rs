@@ -26,7 +26,7 @@ pub mod projected_cg;
 
 pub use projected_cg::Control;
 
-use super::indentation::Solved;
+use super::solved::Solved;
 use super::{Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::Fidelity;
 use crate::FoundationError;

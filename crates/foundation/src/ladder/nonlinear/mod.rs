@@ -15,10 +15,10 @@ pub mod law;
 
 pub use law::{NonlinearLayer, SeriesStack, StressStrainLaw};
 
-use super::indentation::Solved;
 use super::pasternak::{
     foundation_qp, CELLS_PER_DECAY_LENGTH, CONTACT_THRESHOLD, DECAY_LENGTHS, MAX_CELLS,
 };
+use super::solved::Solved;
 use super::winkler::grid;
 use super::{Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::Fidelity;

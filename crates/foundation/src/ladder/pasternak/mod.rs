@@ -49,7 +49,7 @@ use clarabel::solver::{
 pub(crate) mod active_set;
 pub(crate) mod grid;
 
-use super::indentation::Solved;
+use super::solved::Solved;
 use super::winkler::{finite_layers, grid, Grid};
 use super::{Body, Indenter};
 use crate::material::Layer;

@@ -18,7 +18,7 @@ pub mod cell_contact;
 pub mod spring_law;
 pub mod viscous;
 
-use super::indentation::Solved;
+use super::solved::Solved;
 use super::{Body, Indenter, DOMAIN_OVER_CONTACT, RADIUS_MARGIN};
 use crate::material::Layer;
 use crate::Fidelity;

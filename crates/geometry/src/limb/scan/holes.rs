@@ -1,9 +1,33 @@
 //! Finding and bridging the holes of a sampled height field (see `sample.rs`'s docs).
 
-use super::sample::{Sampled, ScanHole};
 use crate::error::GeometryError;
 use crate::math::Real;
 use std::f64::consts::TAU;
+
+/// A region of the height field with no skin, bridged by interpolation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ScanHole {
+    /// Lowest and highest sample heights in it (m, limb `z`).
+    pub z_range_m: (Real, Real),
+    /// First and last angle in it, counter-clockwise from anterior (rad, in `[0, 2π)`; the
+    /// first may exceed the last when it wraps through anterior).
+    pub theta_range_rad: (Real, Real),
+    /// Its samples.
+    pub samples: usize,
+    /// The larger of its arc length at the mean radius and its axial extent (m), both counted
+    /// to the neighbouring samples present (a single missing sample has the size of its cell).
+    pub size_m: Real,
+}
+
+/// The sampled field before interpolation.
+pub(crate) struct Sampled {
+    /// `s[j * n_theta + i]` (m), holes filled.
+    pub samples: Vec<Real>,
+    /// The holes that were filled.
+    pub holes: Vec<ScanHole>,
+    /// The first and last row kept (see `sample::sample`'s `trim_ends`).
+    pub kept: (usize, usize),
+}
 
 /// The raw samples on a grid of `n_theta` columns over the heights `rows_m`.
 struct Raw<'a> {

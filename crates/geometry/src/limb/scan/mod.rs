@@ -33,7 +33,7 @@ mod holes;
 mod phong;
 mod sample;
 
-pub use sample::ScanHole;
+pub use holes::ScanHole;
 
 use crate::error::GeometryError;
 use crate::limb::{PolarRadius, RayGap, Section};

@@ -17,6 +17,7 @@
 //! field; whether a hole may be bridged is the caller's decision, per cuff
 //! ([`super::ScanLimb::check_cover`]).
 
+use super::holes::Sampled;
 use super::phong::{vertex_normals, Facet};
 use crate::error::GeometryError;
 use crate::math::{Real, Vec3};
@@ -35,31 +36,6 @@ const RECAST_OFFSET_M: Real = 1e-5;
 const EDGE_NUDGE_RAD: Real = 1e-7;
 /// The smallest `n · d` of a ray leaving the skin (a grazing ray is still a crossing).
 const MIN_EXIT_COSINE: Real = 0.0;
-
-/// A region of the height field with no skin, bridged by interpolation.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ScanHole {
-    /// Lowest and highest sample heights in it (m, limb `z`).
-    pub z_range_m: (Real, Real),
-    /// First and last angle in it, counter-clockwise from anterior (rad, in `[0, 2π)`; the
-    /// first may exceed the last when it wraps through anterior).
-    pub theta_range_rad: (Real, Real),
-    /// Its samples.
-    pub samples: usize,
-    /// The larger of its arc length at the mean radius and its axial extent (m), both counted
-    /// to the neighbouring samples present (a single missing sample has the size of its cell).
-    pub size_m: Real,
-}
-
-/// The sampled field before interpolation.
-pub(crate) struct Sampled {
-    /// `s[j * n_theta + i]` (m), holes filled.
-    pub samples: Vec<Real>,
-    /// The holes that were filled.
-    pub holes: Vec<ScanHole>,
-    /// The first and last row kept (see [`sample`]'s `trim_ends`).
-    pub kept: (usize, usize),
-}
 
 /// The skin in the limb frame, indexed for ray casts, with its facets' normals.
 struct Skin {

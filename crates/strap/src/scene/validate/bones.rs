@@ -1,8 +1,8 @@
 //! The bones of an analytic limb: unique names, at least one section each, in increasing axial
 //! order on the segment, dimensions in range, and each section inside the skin.
 
+use super::check::section_axes;
 use super::check::Check;
-use super::limb::section_axes;
 use super::{BONE_RADIUS_MM, POSITION_MM};
 use crate::error::SceneError;
 use crate::scene::file::{BoneFile, BoneSectionFile};

@@ -169,6 +169,31 @@ impl Check<'_> {
     }
 }
 
+/// A section's semi-axes (m) from exactly one of `radius_mm` (a circle) or `semi_axes_mm`, each
+/// in the limb-radius range; `f` names the section. Shared by the skin and the bones.
+pub(crate) fn section_axes(
+    ck: &Check<'_>,
+    f: &str,
+    (radius_mm, semi_axes_mm): (Option<f64>, Option<(f64, f64)>),
+    range: &Bound,
+) -> Result<(f64, f64), SceneError> {
+    match (radius_mm, semi_axes_mm) {
+        (Some(r), None) => {
+            let r = ck.length_mm(format!("{f}.radius_mm"), r, range)?;
+            Ok((r, r))
+        }
+        (None, Some((a, b))) => Ok((
+            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, range)?,
+            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, range)?,
+        )),
+        _ => Err(ck.err(
+            f,
+            "(radius)",
+            "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
+        )),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -7,8 +7,7 @@
 //! distance, so `thickness_mm` is refused, and it is no layer of the foam stack. On a limb
 //! **without bones** it is a uniform layer of `thickness_mm` in series with every cuff's foam.
 
-use super::check::Bound;
-use super::check::Check;
+use super::check::{section_axes, Check};
 use super::layer::{layer_of, validate_law, validate_material};
 use super::scan::{key_of, LoadedScan};
 use super::{LIMB_LENGTH_MM, LIMB_RADIUS_MM};
@@ -127,31 +126,6 @@ pub(crate) fn validate_limb(
         z_range_mm,
         bones,
     })
-}
-
-/// A section's semi-axes (m) from exactly one of `radius_mm` (a circle) or `semi_axes_mm`, each
-/// in the limb-radius range; `f` names the section. Shared by the skin and the bones.
-pub(crate) fn section_axes(
-    ck: &Check<'_>,
-    f: &str,
-    (radius_mm, semi_axes_mm): (Option<f64>, Option<(f64, f64)>),
-    range: &Bound,
-) -> Result<(f64, f64), SceneError> {
-    match (radius_mm, semi_axes_mm) {
-        (Some(r), None) => {
-            let r = ck.length_mm(format!("{f}.radius_mm"), r, range)?;
-            Ok((r, r))
-        }
-        (None, Some((a, b))) => Ok((
-            ck.length_mm(format!("{f}.semi_axes_mm.0"), a, range)?,
-            ck.length_mm(format!("{f}.semi_axes_mm.1"), b, range)?,
-        )),
-        _ => Err(ck.err(
-            f,
-            "(radius)",
-            "give exactly one of `radius_mm` or `semi_axes_mm: (x, y)`",
-        )),
-    }
 }
 
 /// The tissue of a limb without bones: a layer of `thickness_mm`, in series with the foam.
