@@ -283,7 +283,17 @@ fn bench_study_gait_times_the_shipped_sequence() {
 fn bench_study_population_times_the_runs_and_the_robust_search() {
     let report = quick_study("population");
     let runs = rows(&report, "runs");
-    assert_eq!(runs.len(), 3, "1 and 2 threads, and the shape model");
+    assert_eq!(
+        runs.len(),
+        4,
+        "1 and 2 threads, the shape model, and its limbs soft"
+    );
+    let soft = &runs[3];
+    assert!(
+        soft["case"].as_str().is_some_and(|c| c.contains("tissue")),
+        "{soft}"
+    );
+    assert!(finite(soft, "target_s", "soft run") > 0.0);
     for r in runs {
         let (wall, per) = (finite(r, "wall_s", "run"), finite(r, "per_limb_ms", "run"));
         let n = finite(r, "limbs", "run");

@@ -6,7 +6,7 @@
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::{optimise, OptimiseOptions, Shard};
 use cuff_population::{run, Population, Robust, RunOptions};
-use cuff_strap::scene::{Resolution, SceneFile};
+use cuff_strap::scene::{LimbFile, Resolution, SceneFile, TissueFile};
 use serde::Serialize;
 use std::fmt::Write as _;
 use std::sync::Arc;
@@ -16,6 +16,10 @@ use std::time::Instant;
 pub const POPULATION_TARGET_S: f64 = 5.0;
 /// Its target for the robust search over 64 limbs (s).
 pub const ROBUST_TARGET_S: f64 = 120.0;
+/// Issue 23's target for the shape model's 40 limbs on the soft limb at the design's fidelity (s).
+pub const SOFT_POPULATION_TARGET_S: f64 = 60.0;
+/// The soft limb's tissue over the scan's own bones (E, ν): `h3-shank-tissue.ron`'s.
+const SOFT_TISSUE: (f64, f64) = (50.0, 0.45);
 
 /// What the study runs.
 pub struct PopulationBench {
@@ -82,14 +86,14 @@ fn timed_run(
     pop: &Population,
     file: &str,
     design: &SceneFile,
-    limbs: usize,
-    threads: usize,
+    (limbs, threads): (usize, usize),
+    fidelity: Option<Resolution>,
 ) -> (f64, f64) {
     let mut p = pop.clone();
     p.limbs = limbs;
     let opts = RunOptions {
         shard: Shard::ALL,
-        fidelity: Some(Resolution::Fast),
+        fidelity,
         custom_limbs: 0,
     };
     let t = Instant::now();
@@ -115,7 +119,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
             "{limbs} limbs of {} on {threads} threads",
             pop.name
         ));
-        let (wall, fitted) = timed_run(pop, file, design, limbs, threads);
+        let (wall, fitted) = timed_run(pop, file, design, (limbs, threads), Some(Resolution::Fast));
         runs.push(PopulationRow {
             case: format!("{file} × {}", pop.name),
             limbs,
@@ -129,7 +133,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
     if let Some((pop, file, design)) = &b.shape_model {
         let limbs = if b.quick { 4 } else { 20 };
         progress(&format!("{limbs} limbs of {} on 2 threads", pop.name));
-        let (wall, fitted) = timed_run(pop, file, design, limbs, 2);
+        let (wall, fitted) = timed_run(pop, file, design, (limbs, 2), Some(Resolution::Fast));
         runs.push(PopulationRow {
             case: format!("{file} × {}", pop.name),
             limbs,
@@ -138,6 +142,33 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
             per_limb_ms: 1e3 * wall / limbs as f64,
             fitted_fraction: fitted,
             target_s: None,
+        });
+        // the same limbs soft: tissue over each limb's own bones, at the design's fidelity
+        let limbs = if b.quick { 4 } else { pop.limbs };
+        let mut soft = design.clone();
+        if let LimbFile::Scan { tissue, .. } = &mut soft.limb {
+            *tissue = Some(TissueFile {
+                material: None,
+                youngs_modulus_kpa: Some(SOFT_TISSUE.0),
+                poisson: Some(SOFT_TISSUE.1),
+                thickness_mm: None,
+                law: None,
+                viscous: None,
+            });
+        }
+        progress(&format!("{limbs} soft limbs of {} on 2 threads", pop.name));
+        let (wall, fitted) = timed_run(pop, file, &soft, (limbs, 2), None);
+        runs.push(PopulationRow {
+            case: format!(
+                "{file} with tissue over its bones × {} ({:?})",
+                pop.name, soft.fidelity
+            ),
+            limbs,
+            threads: 2,
+            wall_s: wall,
+            per_limb_ms: 1e3 * wall / limbs as f64,
+            fitted_fraction: fitted,
+            target_s: Some(SOFT_POPULATION_TARGET_S * limbs as f64 / 40.0),
         });
     }
     let mut space = b.space.clone();
