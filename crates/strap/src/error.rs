@@ -53,3 +53,59 @@ impl SceneError {
         }
     }
 }
+
+/// Why a cuff's soft-tissue rung could not be built at a pose (the scene is valid; the rung's
+/// geometry or its tissue's numbers are not usable there).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum TissueRungError {
+    /// The scene has no soft tissue over bones.
+    #[error("the soft-tissue rung needs bones and a `tissue` block in the limb")]
+    NoSoftTissue,
+    /// A scanned bone's section at the cuff's mid-height is not star-shaped about its centre.
+    #[error("the scan's bone `{bone}` has no section star-shaped about its centre at the cuff's mid-height ({height_mm:.1} mm)")]
+    BoneSection {
+        /// The bone's name.
+        bone: String,
+        /// The section's height (mm, limb frame).
+        height_mm: f64,
+    },
+    /// A cell column's normal runs along the limb axis: it has no direction in the section.
+    #[error("cell column {column}'s normal runs along the limb axis")]
+    NormalAlongAxis {
+        /// The column (round the arc, from 0).
+        column: usize,
+    },
+    /// Fewer than two cell columns face the skin along their normals.
+    #[error("{facing} of the cuff's {columns} cell columns face the skin along their normals; the soft-tissue rung needs at least two (the cuff round the limb)")]
+    ColumnsOffSkin {
+        /// Columns whose normal meets the skin.
+        facing: usize,
+        /// Columns in all.
+        columns: usize,
+    },
+    /// The cuff's cells cover the whole skin outline.
+    #[error("the cuff wraps the whole limb: the soft-tissue rung takes cuffs that leave part of the skin free")]
+    WrapsWholeLimb,
+    /// The cross-section could not be meshed, factorised or condensed.
+    #[error("the tissue at {height_mm:.1} mm: {source}")]
+    Section {
+        /// The section's height (mm, limb frame).
+        height_mm: f64,
+        /// What the tissue crate said.
+        source: cuff_tissue::TissueError,
+    },
+    /// The rung's contact could not be formed.
+    #[error("{0}")]
+    Contact(#[from] cuff_foundation::FoundationError),
+}
+
+/// A cuff whose rung could not be set: its name and why.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("cuff {cuff:?}: {source}")]
+pub struct RungError {
+    /// The cuff's name.
+    pub cuff: String,
+    /// Why.
+    pub source: TissueRungError,
+}

@@ -390,7 +390,7 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         let (model, reason) = choose_model(scene, ev, ci, &secured.pose);
         if model != Model::Winkler {
             if let Err(e) = ev.set_model(ci, model, reason, &secured.pose) {
-                ev.contact_failure = Some(e);
+                ev.contact_failure = Some(e.to_string());
                 secured.status = SolveStatus::ContactFailed;
                 return;
             }
@@ -433,7 +433,7 @@ fn reaim_tissue(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         for &ci in &tissue {
             let reason = ev.models[ci].1.clone();
             if let Err(e) = ev.set_model(ci, Model::SoftTissue, reason, &secured.pose) {
-                ev.contact_failure = Some(e);
+                ev.contact_failure = Some(e.to_string());
                 secured.status = SolveStatus::ContactFailed;
                 return;
             }
@@ -503,14 +503,8 @@ fn read_secured(
         Some(e) => {
             let mut cuffs = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
             for (ci, c) in cuffs.iter_mut().enumerate() {
-                match ev.deep_tissue(ci) {
-                    Some(Ok((d, z))) => c.deep_tissue = Some(deep_result(scene, &d, z)),
-                    // the secured state stands; only its deep-tissue read-out failed
-                    Some(Err(msg)) => {
-                        ev.contact_failure =
-                            Some(format!("{}: deep-tissue read-out: {msg}", c.name))
-                    }
-                    None => {}
+                if let Some((d, z)) = ev.deep_tissue(ci) {
+                    c.deep_tissue = Some(deep_result(scene, &d, z));
                 }
             }
             let straps = scene

@@ -14,6 +14,7 @@
 //!   (the cuff's normal: frictionless contact pushes along it).
 //! * Wavenumbers: sampled from 0 to the grid's axial Nyquist `π/Δz` ([`wavenumber_count`]).
 
+use crate::error::TissueRungError;
 use crate::scene::Scene;
 use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
 use cuff_foundation::ladder::soft_tissue::basis::NodeBasis;
@@ -51,7 +52,7 @@ pub fn wavenumber_count(fidelity: Fidelity) -> usize {
 }
 
 /// The skin and bone outlines of `scene`'s limb at height `z` \[m\] (limb frame).
-pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>), String> {
+pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>), TissueRungError> {
     let radii: Vec<f64> = (0..SKIN_RADII)
         .map(|i| {
             scene
@@ -76,13 +77,12 @@ pub fn section_outlines(scene: &Scene, z: f64) -> Result<(Outline, Vec<Outline>)
             }
             BoneShape::Mesh(m) if !m.spans(z) => {}
             BoneShape::Mesh(m) => {
-                let (c, radii) = m.section_at(z, BONE_RADII).ok_or_else(|| {
-                    format!(
-                        "the scan's bone `{}` has no section star-shaped about its centre at the cuff's mid-height ({:.1} mm)",
-                        m.name,
-                        z * 1e3
-                    )
-                })?;
+                let (c, radii) =
+                    m.section_at(z, BONE_RADII)
+                        .ok_or_else(|| TissueRungError::BoneSection {
+                            bone: m.name.clone(),
+                            height_mm: z * 1e3,
+                        })?;
                 bones.push(Outline::Polar {
                     centre_m: [c.x, c.y],
                     radii_m: radii,
@@ -105,7 +105,7 @@ fn columns_on_skin(
     scene: &Scene,
     grid: &CellGrid,
     pose: &Pose,
-) -> Result<(Vec<Column>, f64), String> {
+) -> Result<(Vec<Column>, f64), TissueRungError> {
     let row = grid.n_axial / 2;
     let mut hits: Vec<Option<f64>> = Vec::with_capacity(grid.n_arc);
     let mut dirs = Vec::with_capacity(grid.n_arc);
@@ -115,7 +115,7 @@ fn columns_on_skin(
         let n = pose.dir_to_limb(&c.normal);
         let d = (n.x * n.x + n.y * n.y).sqrt();
         if d < 1e-6 {
-            return Err("a cell's normal runs along the limb axis".into());
+            return Err(TissueRungError::NormalAlongAxis { column: dirs.len() });
         }
         dirs.push([n.x / d, n.y / d]);
         hits.push(scene.limb.ray_gap(&p, &n).map(|g| {
@@ -125,9 +125,11 @@ fn columns_on_skin(
             s.y.atan2(s.x)
         }));
     }
-    let theta = fill_missed(&mut hits).ok_or(
-        "fewer than two of a cuff's cell columns face the skin along their normals; the soft-tissue rung needs the cuff round the limb",
-    )?;
+    let facing = hits.iter().filter(|h| h.is_some()).count();
+    let theta = fill_missed(&mut hits).ok_or(TissueRungError::ColumnsOffSkin {
+        facing,
+        columns: grid.n_arc,
+    })?;
     Ok((theta.into_iter().zip(dirs).collect(), z_sum / n_hit as f64))
 }
 
@@ -193,18 +195,18 @@ fn prepare_section(
     grid: &CellGrid,
     spacing_axial: usize,
     z0: f64,
-) -> Result<PreparedSection, String> {
+) -> Result<PreparedSection, TissueRungError> {
     let tissue = scene
         .soft_tissue
         .as_ref()
-        .ok_or("the soft-tissue rung needs bones and a `tissue` block in the limb")?;
+        .ok_or(TissueRungError::NoSoftTissue)?;
     let (skin, bones) = section_outlines(scene, z0)?;
     let material = Material {
         youngs_modulus_pa: tissue.youngs_modulus_pa,
         poisson: tissue.poisson,
     };
     let section = TissueSection::new(&skin, &bones, material, &mesh_settings(scene.fidelity))
-        .map_err(|e| format!("the tissue at {:.1} mm: {e}", z0 * 1e3))?;
+        .map_err(at_height(z0))?;
     let r_skin = skin.perimeter_m() / TAU;
     let period = axial_period_m(min_period_m(grid, r_skin), grid.d_axial_m, grid.n_axial);
     let ks = wavenumber_samples_on_bins(
@@ -213,7 +215,7 @@ fn prepare_section(
         std::f64::consts::PI / (grid.d_axial_m * spacing_axial as f64),
         wavenumber_count(scene.fidelity),
     );
-    let facts = section.factorise_all(&ks).map_err(|e| e.to_string())?;
+    let facts = section.factorise_all(&ks).map_err(at_height(z0))?;
     Ok(PreparedSection {
         section: Arc::new(section),
         facts: Arc::new(facts),
@@ -221,6 +223,14 @@ fn prepare_section(
         r_skin_m: r_skin,
         z_m: z0,
     })
+}
+
+/// A tissue-crate failure of the section at height `z` \[m\].
+fn at_height(z: f64) -> impl Fn(cuff_tissue::TissueError) -> TissueRungError {
+    move |source| TissueRungError::Section {
+        height_mm: z * 1e3,
+        source,
+    }
 }
 
 /// The shortest axial period the rung's limb repeats at \[m\]: the cuff's width plus four
@@ -233,7 +243,7 @@ fn min_period_m(grid: &CellGrid, r_skin: f64) -> f64 {
 /// angles on the window's branch, and the cuff normal's in-plane direction at each hat.
 type Window = (Vec<usize>, Vec<f64>, Vec<[f64; 2]>);
 
-fn window_under(hats: &SkinHats, cols: &[Column]) -> Result<Window, String> {
+fn window_under(hats: &SkinHats, cols: &[Column]) -> Result<Window, TissueRungError> {
     let first = hats.angles_rad[0];
     // the cells' angles on the hats' branch
     let on_branch = |t: f64| first + (t - first).rem_euclid(TAU);
@@ -255,7 +265,7 @@ fn window_under(hats: &SkinHats, cols: &[Column]) -> Result<Window, String> {
     let end =
         ((0..2 * n_hat).rev().find(|&j| ang(j) <= hi).unwrap_or(0) + HAT_MARGIN).min(2 * n_hat - 1);
     if end - start + 1 > n_hat {
-        return Err("the cuff wraps the whole limb: the soft-tissue rung takes cuffs that leave part of the skin free".into());
+        return Err(TissueRungError::WrapsWholeLimb);
     }
     // the window of hats in order round the skin, and the cells on its first hat's branch
     let window: Vec<usize> = (start..=end).map(|j| j % n_hat).collect();
@@ -316,7 +326,7 @@ pub fn tissue_contact(
     layers: &[Layer],
     pose: &Pose,
     (settings, prepared): (CuffSolveSettings, Option<PreparedSection>),
-) -> Result<(CuffContact, CuffTissue), String> {
+) -> Result<(CuffContact, CuffTissue), TissueRungError> {
     let (cols, z0) = columns_on_skin(scene, grid, pose)?;
     let spacing = node_spacing(grid, scene.fidelity);
     let prepared = match prepared {
@@ -327,7 +337,7 @@ pub fn tissue_contact(
     let hats = section.skin_hats();
     let (window, theta, dirs) = window_under(&hats, &cols)?;
     let transfer =
-        cuff_tissue::transfer(&window, &hats, &skin_cells(&theta)).map_err(|e| e.to_string())?;
+        cuff_tissue::transfer(&window, &hats, &skin_cells(&theta)).map_err(at_height(z0))?;
     let loads: Vec<Vec<f64>> = window
         .iter()
         .zip(&dirs)
@@ -343,7 +353,7 @@ pub fn tissue_contact(
         arc.nodes,
         section.condensed(&prepared.facts, &nodes),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(at_height(z0))?;
     let contact = CuffContact::soft_tissue(
         layers,
         &cc,
@@ -352,8 +362,7 @@ pub fn tissue_contact(
         &areas,
         min_period_m(grid, prepared.r_skin_m),
         settings,
-    )
-    .map_err(|e| e.to_string())?;
+    )?;
     let period_m = contact.tissue_period_m().unwrap_or(f64::NAN);
     Ok((
         contact,
@@ -387,11 +396,7 @@ impl CuffTissue {
     /// cosine and sine sums over the axial wavenumbers of the rung's period, moved onto the
     /// sampled wavenumbers by the same interpolation weights as the compliance, one solve per
     /// sample and part (`cuff_tissue::field`).
-    pub fn deep_tissue(
-        &self,
-        pressures_pa: &[f64],
-        areas_m2: &[f64],
-    ) -> Result<DeepTissue, String> {
+    pub fn deep_tissue(&self, pressures_pa: &[f64], areas_m2: &[f64]) -> DeepTissue {
         let n_cols = self.transfer.len();
         let rows = pressures_pa.len() / n_cols.max(1);
         let dzb = self.d_axial_m;
@@ -444,7 +449,7 @@ impl CuffTissue {
                 sin_part: part(&sin_w[j]),
             });
         }
-        Ok(section.deep_tissue(&modes))
+        section.deep_tissue(&modes)
     }
 
     /// The prepared cross-section, for a rebuild of this cuff's rung at another pose.

@@ -6,11 +6,13 @@
 
 use super::{Evaluator, LadderCuff, StrapMode};
 use crate::clamp::{solve_clamp, ClampFailure};
+use crate::error::{RungError, TissueRungError};
 use crate::routing::{strap_load, StrapLoad};
 use crate::scene::Scene;
 use cuff_foundation::ladder::winkler::cell_contact::{self as winkler, CellLaw};
 use cuff_foundation::ladder::winkler::viscous::ViscousBed;
 use cuff_foundation::overlap::overlap_field;
+use cuff_foundation::FoundationError;
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec3, Vec6};
 use cuff_geometry::pose::{wrench, Pose};
@@ -107,7 +109,7 @@ impl<'a> Evaluator<'a> {
                         Ok(())
                     }
                     Err(e) => {
-                        self.contact_failure = Some(e);
+                        self.contact_failure = Some(e.to_string());
                         Err(Unevaluable::Failed)
                     }
                 }
@@ -217,7 +219,10 @@ impl<'a> Evaluator<'a> {
                     .as_deref_mut()
                     .filter(|_| cuff.clamp_strap.is_none())?;
                 let r = ladder_cuff(scene, (grid, l, p, bed.as_ref()), basis, pose, jacobian)
-                    .map_err(|e| format!("cuff {:?}: {e}", cuff.name));
+                    .map_err(|e| RungError {
+                        cuff: cuff.name.clone(),
+                        source: TissueRungError::Contact(e),
+                    });
                 Some(r)
             })
             .collect();
@@ -259,17 +264,18 @@ impl<'a> Evaluator<'a> {
 
 /// A ladder cuff's contribution at one pose: `(wrench, Jacobian, largest overlap)`, or why its
 /// contact solve failed.
-type LadderResult = Result<(Vec6, Mat6, f64), String>;
+type LadderResult = Result<(Vec6, Mat6, f64), RungError>;
 
 /// A cuff on a ladder rung: overlap field, contact solve, and (for the Jacobian) the pressure
-/// sensitivities along the free motions `basis = (B, B⁺)`.
+/// sensitivities along the free motions `basis = (B, B⁺)`; a failure is a wrong call to the
+/// contact (lengths, non-finite values).
 fn ladder_cuff(
     scene: &Scene,
     (grid, l, pressures, bed): (&CellGrid, &mut LadderCuff, &mut [f64], Option<&ViscousBed>),
     (basis, basis_pinv): (&Mat6, &Mat6),
     pose: &Pose,
     jacobian: bool,
-) -> LadderResult {
+) -> Result<(Vec6, Mat6, f64), FoundationError> {
     overlap_field(
         &scene.limb,
         grid,
@@ -294,9 +300,7 @@ fn ladder_cuff(
         }
         None => &l.overlap,
     };
-    l.contact
-        .solve(overlap, &l.areas, pressures)
-        .map_err(|e| e.to_string())?;
+    l.contact.solve(overlap, &l.areas, pressures)?;
     let mut w = Vec6::zeros();
     for (c, &pi) in grid.cells.iter().zip(pressures.iter()) {
         if pi > 0.0 {
@@ -312,9 +316,7 @@ fn ladder_cuff(
             dir[i] = (0..6).map(|k| basis[(k, col)] * d[k]).sum();
         }
     }
-    l.contact
-        .pressure_sensitivity(&l.dirs, &mut l.sens)
-        .map_err(|e| e.to_string())?;
+    l.contact.pressure_sensitivity(&l.dirs, &mut l.sens)?;
     let mut jb = Mat6::zeros();
     for (col, dp) in l.sens.iter().enumerate() {
         let mut acc = Vec6::zeros();

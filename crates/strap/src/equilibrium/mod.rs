@@ -29,6 +29,7 @@ mod newton;
 pub use evaluate::Evaluation;
 
 use crate::clamp::ClampWarm;
+use crate::error::{RungError, TissueRungError};
 pub use crate::routing::BAND_ROUNDOFF_PER_N;
 use crate::routing::{StrapLoad, Tensioning};
 use crate::scene::Scene;
@@ -239,7 +240,7 @@ impl<'a> Evaluator<'a> {
         model: Model,
         reason: String,
         pose: &Pose,
-    ) -> Result<(), String> {
+    ) -> Result<(), RungError> {
         self.models[ci] = (model, reason);
         if model == Model::Winkler {
             self.solvers[ci] = None;
@@ -270,9 +271,12 @@ impl<'a> Evaluator<'a> {
                 settings,
             )
             .map(|c| (c, None))
-            .map_err(|e| e.to_string())
+            .map_err(TissueRungError::from)
         }
-        .map_err(|e| format!("cuff {:?}: {e}", self.scene.cuffs[ci].name))?;
+        .map_err(|source| RungError {
+            cuff: self.scene.cuffs[ci].name.clone(),
+            source,
+        })?;
         let n = g.cells.len();
         self.solvers[ci] = Some(Box::new(LadderCuff {
             contact,
@@ -291,16 +295,10 @@ impl<'a> Evaluator<'a> {
 
     /// Cuff `ci`'s deep-tissue answers at its current pressures (`None` off the soft-tissue
     /// rung), with the section's height \[m\].
-    pub(crate) fn deep_tissue(
-        &self,
-        ci: usize,
-    ) -> Option<Result<(cuff_tissue::DeepTissue, f64), String>> {
+    pub(crate) fn deep_tissue(&self, ci: usize) -> Option<(cuff_tissue::DeepTissue, f64)> {
         let t = self.solvers[ci].as_ref()?.tissue.as_ref()?;
         let areas: Vec<f64> = self.grids[ci].cells.iter().map(|c| c.area_m2).collect();
-        Some(
-            t.deep_tissue(&self.pressures[ci], &areas)
-                .map(|d| (d, t.z_m())),
-        )
+        Some((t.deep_tissue(&self.pressures[ci], &areas), t.z_m()))
     }
 
     /// Cuff `ci`'s overlap field at its last evaluation when it is on a ladder rung (m).

@@ -121,7 +121,8 @@ pub(crate) fn simulate(
         if *model == Model::Winkler {
             continue;
         }
-        if let Err(why) = hev.set_model(ci, *model, reason.clone(), &sol.pose) {
+        if let Err(e) = hev.set_model(ci, *model, reason.clone(), &sol.pose) {
+            let why = e.to_string();
             let mut run = Run::new(&held, &mut hev, sol, spec);
             run.notes.push(why.clone());
             return Some(run.finish(&held, Some((0, (SolveStatus::ContactFailed, why)))));
