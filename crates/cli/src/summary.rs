@@ -213,7 +213,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         scene: scene_name.to_string(),
         converged: sol.converged(),
         status: status_name(sol.status),
-        contact_failure: sol.contact_failure.clone(),
+        contact_failure: sol.contact_failure.as_ref().map(ToString::to_string),
         held: sol.held,
         equilibrium_residual_n: sol.residual_n.is_finite().then_some(sol.residual_n),
         newton_iterations: sol.iterations,

@@ -85,7 +85,7 @@ pub struct ClampWarm {
 
 /// Why a clamp solve failed.
 #[derive(Debug, Clone, PartialEq)]
-pub(crate) enum ClampFailure {
+pub enum ClampFailure {
     /// The strap cannot be routed from the host's anchors over the clamp.
     Unroutable,
     /// The strap pulls but the clamp can never reach the limb.

@@ -109,3 +109,20 @@ pub struct RungError {
     /// Why.
     pub source: TissueRungError,
 }
+
+/// Why a cuff's contact could not be evaluated at a pose (the solve then ends `ContactFailed`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum ContactFailure {
+    /// A ladder rung could not be built, or its contact solve was called wrongly.
+    #[error("{0}")]
+    Rung(#[from] RungError),
+    /// A floating clamp's own force balance failed.
+    #[error("clamp {cuff:?}: {failure}")]
+    Clamp {
+        /// The clamp cuff's name.
+        cuff: String,
+        /// How its balance failed.
+        failure: crate::clamp::ClampFailure,
+    },
+}

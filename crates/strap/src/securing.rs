@@ -390,7 +390,7 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         let (model, reason) = choose_model(scene, ev, ci, &secured.pose);
         if model != Model::Winkler {
             if let Err(e) = ev.set_model(ci, model, reason, &secured.pose) {
-                ev.contact_failure = Some(e.to_string());
+                ev.contact_failure = Some(e.into());
                 secured.status = SolveStatus::ContactFailed;
                 return;
             }
@@ -433,7 +433,7 @@ fn reaim_tissue(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         for &ci in &tissue {
             let reason = ev.models[ci].1.clone();
             if let Err(e) = ev.set_model(ci, Model::SoftTissue, reason, &secured.pose) {
-                ev.contact_failure = Some(e.to_string());
+                ev.contact_failure = Some(e.into());
                 secured.status = SolveStatus::ContactFailed;
                 return;
             }

@@ -266,7 +266,7 @@ pub struct Solution {
     /// Per cuff: the foundation rung used and why.
     pub models: Vec<(Model, String)>,
     /// Why a ladder contact solve failed, when the status says so.
-    pub contact_failure: Option<String>,
+    pub contact_failure: Option<crate::error::ContactFailure>,
     /// The scene's gait sequence, when it has one and the securing-in converged.
     pub gait: Option<crate::gait::GaitResult>,
 }

@@ -121,7 +121,11 @@ fn an_explicit_soft_tissue_model_without_bones_is_refused_clearly() {
         Ok(s) => {
             assert!(s.cuffs.iter().all(|c| c.model == Model::SoftTissue));
             let sol = solve(&s);
-            let failure = sol.contact_failure.clone().unwrap_or_default();
+            let failure = sol
+                .contact_failure
+                .as_ref()
+                .map(ToString::to_string)
+                .unwrap_or_default();
             eprintln!(
                 "accepted at validation; the solve ends {:?}: {failure}",
                 sol.status

@@ -6,7 +6,7 @@
 
 use super::{Evaluator, LadderCuff, StrapMode};
 use crate::clamp::{solve_clamp, ClampFailure};
-use crate::error::{RungError, TissueRungError};
+use crate::error::{ContactFailure, RungError, TissueRungError};
 use crate::routing::{strap_load, StrapLoad};
 use crate::scene::Scene;
 use cuff_foundation::ladder::winkler::cell_contact::{self as winkler, CellLaw};
@@ -109,7 +109,7 @@ impl<'a> Evaluator<'a> {
                         Ok(())
                     }
                     Err(e) => {
-                        self.contact_failure = Some(e.to_string());
+                        self.contact_failure = Some(e.into());
                         Err(Unevaluable::Failed)
                     }
                 }
@@ -180,7 +180,10 @@ impl<'a> Evaluator<'a> {
             Ok(c) => c,
             Err(ClampFailure::Unroutable) => return Err(Unevaluable::Unroutable),
             Err(e) => {
-                self.contact_failure = Some(format!("clamp {:?}: {e}", cuff.name));
+                self.contact_failure = Some(ContactFailure::Clamp {
+                    cuff: cuff.name.clone(),
+                    failure: e,
+                });
                 return Err(Unevaluable::Failed);
             }
         };

@@ -29,7 +29,7 @@ mod newton;
 pub use evaluate::Evaluation;
 
 use crate::clamp::ClampWarm;
-use crate::error::{RungError, TissueRungError};
+use crate::error::{ContactFailure, RungError, TissueRungError};
 pub use crate::routing::BAND_ROUNDOFF_PER_N;
 use crate::routing::{StrapLoad, Tensioning};
 use crate::scene::Scene;
@@ -125,7 +125,7 @@ pub struct Evaluator<'a> {
     solvers: Vec<Option<Box<LadderCuff>>>,
     /// Set when a ladder contact solve rejected its input (a bug, reported as a status), or a
     /// floating clamp's force balance failed.
-    pub contact_failure: Option<String>,
+    pub contact_failure: Option<ContactFailure>,
     /// Per cuff: a floating clamp's offset from its mounted position and the warm start of its
     /// next solve (unused for shells fixed to the exo).
     pub clamps: Vec<ClampWarm>,

@@ -351,13 +351,17 @@ impl<'s> Run<'s> {
             } else {
                 format!("; fasteners paid out so far: {} (a band that keeps paying out no longer holds the limb)", paid.join(", "))
             };
-            let why = ev.contact_failure.clone().unwrap_or_else(|| {
-                format!(
-                    "the pose equilibrium ended {} with residual {:.3e} N",
-                    eq.status.name(),
-                    eq.residual_n
-                )
-            });
+            let why = ev
+                .contact_failure
+                .as_ref()
+                .map(ToString::to_string)
+                .unwrap_or_else(|| {
+                    format!(
+                        "the pose equilibrium ended {} with residual {:.3e} N",
+                        eq.status.name(),
+                        eq.residual_n
+                    )
+                });
             return Err((eq.status, format!("step {n} (t = {t:.3} s): {why}{paid}")));
         }
         let e = match ev.last_converged.take() {
