@@ -31,6 +31,7 @@
 //!
 //! The clamp is solved on the Winkler rung (its own spring law, nonlinear layers included).
 
+pub use crate::error::ClampFailure;
 use crate::routing::{clamp_strap_load, ClampStrapLoad, Tensioning, BAND_ROUNDOFF_PER_N};
 use crate::scene::Scene;
 use cuff_foundation::ladder::winkler::cell_contact::{self, CellLaw, WinklerEval};
@@ -81,38 +82,6 @@ pub struct ClampWarm {
     /// The clamp's offset from its mounted position (m).
     pub offset_m: Vec2,
     last: Option<(Vec6, Matrix2x6<f64>)>,
-}
-
-/// Why a clamp solve failed.
-#[derive(Debug, Clone, PartialEq)]
-pub enum ClampFailure {
-    /// The strap cannot be routed from the host's anchors over the clamp.
-    Unroutable,
-    /// The strap pulls but the clamp can never reach the limb.
-    NoContact,
-    /// Newton stopped with this force residual (N).
-    NotConverged {
-        /// The force residual reached (N).
-        residual_n: f64,
-        /// Newton iterations taken.
-        iterations: usize,
-    },
-}
-
-impl std::fmt::Display for ClampFailure {
-    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        match self {
-            ClampFailure::Unroutable => write!(f, "the strap cannot be routed over the clamp"),
-            ClampFailure::NoContact => write!(f, "the clamp never reaches the limb"),
-            ClampFailure::NotConverged {
-                residual_n,
-                iterations,
-            } => write!(
-                f,
-                "the clamp's force balance did not converge: residual {residual_n:.3e} N after {iterations} iterations"
-            ),
-        }
-    }
 }
 
 /// The limb pose relative to a clamp at offset `d`.

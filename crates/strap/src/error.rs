@@ -123,6 +123,38 @@ pub enum ContactFailure {
         /// The clamp cuff's name.
         cuff: String,
         /// How its balance failed.
-        failure: crate::clamp::ClampFailure,
+        failure: ClampFailure,
     },
+}
+
+/// Why a clamp solve failed.
+#[derive(Debug, Clone, PartialEq)]
+pub enum ClampFailure {
+    /// The strap cannot be routed from the host's anchors over the clamp.
+    Unroutable,
+    /// The strap pulls but the clamp can never reach the limb.
+    NoContact,
+    /// Newton stopped with this force residual (N).
+    NotConverged {
+        /// The force residual reached (N).
+        residual_n: f64,
+        /// Newton iterations taken.
+        iterations: usize,
+    },
+}
+
+impl std::fmt::Display for ClampFailure {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ClampFailure::Unroutable => write!(f, "the strap cannot be routed over the clamp"),
+            ClampFailure::NoContact => write!(f, "the clamp never reaches the limb"),
+            ClampFailure::NotConverged {
+                residual_n,
+                iterations,
+            } => write!(
+                f,
+                "the clamp's force balance did not converge: residual {residual_n:.3e} N after {iterations} iterations"
+            ),
+        }
+    }
 }
