@@ -29,8 +29,21 @@ use std::time::{Duration, Instant};
 /// One browser at a time: the machine has two cores.
 static ONE_AT_A_TIME: Mutex<()> = Mutex::new(());
 
-const CHROMIUM: &str = "/usr/bin/chromium";
+/// The browser's program names, looked up on `PATH` (Debian's package installs `chromium`);
+/// `CUFF_CHROMIUM` names another binary.
+const CHROMIUM_NAMES: [&str; 3] = ["chromium", "chromium-browser", "google-chrome"];
 const DRIVER: &str = "chromedriver";
+
+/// The Chromium binary: `CUFF_CHROMIUM`, else the first of [`CHROMIUM_NAMES`] on `PATH`.
+fn chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("CUFF_CHROMIUM") {
+        return Some(PathBuf::from(p)).filter(|p| p.is_file());
+    }
+    let path = std::env::var_os("PATH")?;
+    std::env::split_paths(&path)
+        .flat_map(|dir| CHROMIUM_NAMES.iter().map(move |n| dir.join(n)))
+        .find(|p| p.is_file())
+}
 
 /// Chromium's flags: headless, as root, nothing fetched from the network.
 const FLAGS: [&str; 11] = [
@@ -50,9 +63,9 @@ const FLAGS: [&str; 11] = [
 /// Why the browser tests cannot run here, if they cannot.
 fn missing_browser() -> Option<String> {
     let driver = Command::new(DRIVER).arg("--version").output();
-    if !Path::new(CHROMIUM).is_file() || driver.map_or(true, |o| !o.status.success()) {
+    if chromium().is_none() || driver.map_or(true, |o| !o.status.success()) {
         return Some(format!(
-            "SKIPPED browser test: {CHROMIUM} or {DRIVER} is missing (apt-get install chromium chromium-driver)"
+            "SKIPPED browser test: chromium (on PATH, or CUFF_CHROMIUM) or {DRIVER} is missing (apt-get install chromium chromium-driver)"
         ));
     }
     None
@@ -106,7 +119,7 @@ impl Browser {
         let mut caps = serde_json::Map::new();
         caps.insert(
             "goog:chromeOptions".into(),
-            json!({ "binary": CHROMIUM, "args": args }),
+            json!({ "binary": chromium().expect("checked by missing_browser"), "args": args }),
         );
         let client = ClientBuilder::new(hyper_util::client::legacy::connect::HttpConnector::new())
             .capabilities(caps)

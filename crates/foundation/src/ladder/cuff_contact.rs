@@ -652,7 +652,7 @@ impl CuffContact {
                     }
                 }
                 Rung::Elastic { op, .. } => elastic_tangent(op.as_mut(), v, dp, max_it, ws),
-                Rung::Tissue { op } => op.tangent(&self.last_areas, v, dp),
+                Rung::Tissue { .. } => {} // all directions at once, above
                 Rung::Pasternak { grid, .. } => {
                     pasternak_tangent(grid, &self.last_areas, (v, dp, start), max_it, ws)
                 }

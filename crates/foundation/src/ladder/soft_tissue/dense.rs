@@ -117,18 +117,8 @@ impl DenseContact {
         let Some((_, l)) = &self.factored else {
             return;
         };
-        let m = r.len();
-        let mut rhs = Mat::from_fn(m, 1, |i, _| r[i]);
-        solve::solve_in_place(
-            l.as_ref(),
-            rhs.as_mut(),
-            Par::Seq,
-            MemStack::new(&mut MemBuffer::new(solve::solve_in_place_scratch::<f64>(
-                m,
-                1,
-                Par::Seq,
-            ))),
-        );
+        let mut rhs = Mat::from_fn(r.len(), 1, |i, _| r[i]);
+        cholesky_solve(l, &mut rhs);
         for (i, v) in r.iter_mut().enumerate() {
             *v = rhs[(i, 0)];
         }
@@ -238,7 +228,8 @@ impl DenseContact {
         }
     }
 
-    /// [`Self::tangent`] for several right-hand sides at once (one blocked solve).
+    /// The tangents on the last solve's free set, one per right-hand side in `rs` (one blocked
+    /// solve): `dx_F = K_FF⁻¹ r_F`, `dx = 0` elsewhere.
     pub fn tangents(&mut self, rs: &[Vec<f64>], dxs: &mut [Vec<f64>]) {
         dxs.iter_mut()
             .for_each(|d| d.iter_mut().for_each(|v| *v = 0.0));
@@ -249,38 +240,29 @@ impl DenseContact {
         let Some((_, l)) = &self.factored else {
             return;
         };
-        let (m, k) = (idx.len(), rs.len());
-        let mut rhs = Mat::from_fn(m, k, |i, c| rs[c][idx[i]]);
-        solve::solve_in_place(
-            l.as_ref(),
-            rhs.as_mut(),
-            Par::Seq,
-            MemStack::new(&mut MemBuffer::new(solve::solve_in_place_scratch::<f64>(
-                m,
-                k,
-                Par::Seq,
-            ))),
-        );
+        let mut rhs = Mat::from_fn(idx.len(), rs.len(), |i, c| rs[c][idx[i]]);
+        cholesky_solve(l, &mut rhs);
         for (c, dx) in dxs.iter_mut().enumerate() {
             for (i, &node) in idx.iter().enumerate() {
                 dx[node] = rhs[(i, c)];
             }
         }
     }
+}
 
-    /// The tangent on the last solve's free set: `dx_F = K_FF⁻¹ r_F`, `dx = 0` elsewhere.
-    pub fn tangent(&mut self, r: &[f64], dx: &mut [f64]) {
-        dx.iter_mut().for_each(|v| *v = 0.0);
-        let idx: Vec<usize> = (0..self.n).filter(|&i| self.free[i]).collect();
-        if idx.is_empty() || !self.factorise(&idx) {
-            return;
-        }
-        let mut v: Vec<f64> = idx.iter().map(|&i| r[i]).collect();
-        self.back_solve(&mut v);
-        for (&i, &val) in idx.iter().zip(&v) {
-            dx[i] = val;
-        }
-    }
+/// `rhs ← (L Lᵀ)⁻¹ rhs` for the Cholesky factor `l` (every column at once).
+fn cholesky_solve(l: &Mat<f64>, rhs: &mut Mat<f64>) {
+    let (m, k) = (rhs.nrows(), rhs.ncols());
+    solve::solve_in_place(
+        l.as_ref(),
+        rhs.as_mut(),
+        Par::Seq,
+        MemStack::new(&mut MemBuffer::new(solve::solve_in_place_scratch::<f64>(
+            m,
+            k,
+            Par::Seq,
+        ))),
+    );
 }
 
 #[cfg(test)]
@@ -337,8 +319,9 @@ mod tests {
         let mut dc = DenseContact::new(n, k.clone());
         let (mut x0, mut x1) = (vec![0.0; n], vec![0.0; n]);
         dc.solve(&b, &vec![1.0; n], 100, &mut x0);
-        let mut dx = vec![0.0; n];
-        dc.tangent(&v, &mut dx);
+        let mut dxs = vec![vec![0.0; n]];
+        dc.tangents(std::slice::from_ref(&v), &mut dxs);
+        let dx = &dxs[0];
         let h = 1e-6;
         let bh: Vec<f64> = b.iter().zip(&v).map(|(a, c)| a + h * c).collect();
         let mut other = DenseContact::new(n, k);

@@ -51,11 +51,9 @@ pub struct TissueGrid {
     axial: NodeBasis,
     contact: DenseContact,
     period_m: f64,
-    /// `b`, the nodal solution, the tangent's right-hand side and solution.
+    /// `b` and the nodal solution of the last solve.
     b: Vec<f64>,
     x: Vec<f64>,
-    rhs: Vec<f64>,
-    dx: Vec<f64>,
     /// `Σ_i P_ij A_i` per node \[m²\] (the residual's scale).
     node_area: Vec<f64>,
     /// The cells' areas the rung was built with \[m²\].
@@ -93,8 +91,6 @@ impl TissueGrid {
             period_m: m.period_m,
             b: vec![0.0; n],
             x: vec![0.0; n],
-            rhs: vec![0.0; n],
-            dx: vec![0.0; n],
             node_area: vec![0.0; n],
             areas_m2: areas_m2.to_vec(),
             foam_compliance: foam_compliance(foam_modulus_pa_per_m),
@@ -215,8 +211,8 @@ impl TissueGrid {
         (r.status, r.iterations, r.residual)
     }
 
-    /// [`Self::tangent`] for every overlap change in `vs` at once, into `dps` (one per change,
-    /// each one value per cell).
+    /// The pressure responses `dp` to the overlap changes `vs` on the last solve's contact set, all
+    /// at once, into `dps` (one per change, each one value per cell).
     pub fn tangents(&mut self, areas_m2: &[f64], vs: &[Vec<f64>], dps: &mut [Vec<f64>]) {
         let n = self.b.len();
         let rhs: Vec<Vec<f64>> = vs
@@ -232,16 +228,5 @@ impl TissueGrid {
         for (x, dp) in dx.iter().zip(dps.iter_mut()) {
             self.prolong(x, dp);
         }
-    }
-
-    /// The pressure response `dp` to an overlap change `v` on the last solve's contact set.
-    pub fn tangent(&mut self, areas_m2: &[f64], v: &[f64], dp: &mut [f64]) {
-        let mut rhs = std::mem::take(&mut self.rhs);
-        let mut dx = std::mem::take(&mut self.dx);
-        self.restrict(areas_m2, v, &mut rhs);
-        self.contact.tangent(&rhs, &mut dx);
-        self.prolong(&dx, dp);
-        self.rhs = rhs;
-        self.dx = dx;
     }
 }
