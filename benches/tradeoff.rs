@@ -63,6 +63,8 @@ fn main() {
             include_str!("../designs/h3-shank.ron").to_owned(),
             include_str!("../designs/gait/h3-cycle.csv").to_owned(),
         )),
+        // the optimise row of the tissue study needs a validated space: `cuff bench` has it
+        tissue_space: None,
     };
     match run(&cfg, &|msg| eprintln!("bench: {msg}")) {
         Ok(report) => println!("{}", markdown(&report)),

@@ -44,6 +44,10 @@ const OPENLIMB_SCENE: (&str, &str) = (
 /// The soft-tissue scene of the tissue study, embedded.
 const TISSUE_SCENE_TEXT: &str = include_str!("../../../designs/h3-shank-tissue.ron");
 
+/// The tissue study's design space (its base is the scene above), embedded.
+const TISSUE_SPACE_FILE: &str = "h3-shank-tissue-space.ron";
+const TISSUE_SPACE_TEXT: &str = include_str!("../../../designs/h3-shank-tissue-space.ron");
+
 /// The gait study's scene and its cycle, embedded.
 const GAIT_SCENE_TEXT: &str = include_str!("../../../designs/h3-shank.ron");
 const GAIT_CYCLE_CSV: &str = include_str!("../../../designs/gait/h3-cycle.csv");
@@ -163,23 +167,42 @@ fn design_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
     if let Some(dir) = designs {
         return crate::cmd_optimise::load_space(&dir.join(SPACE_FILE));
     }
+    embedded_space(SPACE_FILE, EMBEDDED_SPACE, &EMBEDDED_SCENES)
+}
+
+/// The tissue study's space: `h3-shank-tissue-space.ron` in `--designs DIR` when it is there,
+/// else the embedded one on the embedded `h3-shank-tissue.ron`.
+fn tissue_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
+    if let Some(path) = designs.map(|d| d.join(TISSUE_SPACE_FILE)).filter(|p| p.exists()) {
+        return crate::cmd_optimise::load_space(&path);
+    }
+    let bases = [(TISSUE_SCENE, TISSUE_SCENE_TEXT)];
+    embedded_space(TISSUE_SPACE_FILE, TISSUE_SPACE_TEXT, &bases)
+}
+
+/// A built-in space `text` (named `file`) validated on its base, one of the built-in `bases`.
+fn embedded_space(
+    file: &str,
+    text: &str,
+    bases: &[(&str, &str)],
+) -> Result<DesignSpace, Failure> {
     let input = |e: cuff_optimise::OptimiseError| Failure::Input(e.to_string());
-    let raw = cuff_optimise::config::parse(EMBEDDED_SPACE, SPACE_FILE).map_err(input)?;
-    let base = Path::new(SPACE_FILE).with_file_name(&raw.base);
+    let raw = cuff_optimise::config::parse(text, file).map_err(input)?;
+    let base = Path::new(file).with_file_name(&raw.base);
     let base_name = base
         .file_name()
         .and_then(|n| n.to_str())
         .unwrap_or_default();
-    let base_text = EMBEDDED_SCENES
+    let base_text = bases
         .iter()
         .find(|(name, _)| *name == base_name)
         .map(|(_, text)| *text)
         .ok_or_else(|| {
             Failure::Input(format!(
-                "the built-in {SPACE_FILE} names base {base_name:?}, which is not built in"
+                "the built-in {file} names base {base_name:?}, which is not built in"
             ))
         })?;
-    cuff_optimise::config::validate(&raw, SPACE_FILE, base_text, base).map_err(input)
+    cuff_optimise::config::validate(&raw, file, base_text, base).map_err(input)
 }
 
 pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
@@ -203,6 +226,7 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
             GAIT_SCENE_TEXT.to_owned(),
             GAIT_CYCLE_CSV.to_owned(),
         )),
+        tissue_space: Some(tissue_space(a.designs.as_deref())?),
     };
     if a.study == Some(Study::Tissue) {
         return run_tissue(a, &cfg);

@@ -459,7 +459,7 @@ fn robust_line(
 fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
     let (choice, _) = resolve_solver(space);
     println!(
-        "{} ({choice:?}): {} evaluations ({} solved, {} from the checkpoint), {}; {:.1} s",
+        "{} ({choice:?}): {} evaluations ({} run here, {} from the checkpoint), {}; {:.1} s",
         s.solver, s.evaluations, s.solved, s.resumed_from_checkpoint, s.termination, s.wall_seconds
     );
     println!(
@@ -472,7 +472,14 @@ fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
             name, d.worst_peak_pressure_kpa, d.worst_cop_shift_mm, d.constraints_met
         );
     }
-    if s.before.worst_peak_pressure_kpa > 0.0 {
+    for (name, d) in [("before", &s.before), ("after", &s.after)] {
+        if d.status != "solved" {
+            println!("{name}: {}", d.status);
+        }
+    }
+    if s.after.status != "solved" {
+        println!("no design of the search solved: nothing to compare");
+    } else if s.before.worst_peak_pressure_kpa > 0.0 {
         println!(
             "worst peak pressure {:+.1} %",
             100.0 * (s.after.worst_peak_pressure_kpa / s.before.worst_peak_pressure_kpa - 1.0)

@@ -31,6 +31,9 @@ pub struct Summary {
     pub straps: Vec<StrapSummary>,
     /// Gait loads on the secured limb (empty when the scene names none).
     pub load_cases: Vec<LoadCaseSummary>,
+    /// Load cases whose limb could not be evaluated at all (absent when every one was).
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub unsolved_load_cases: Vec<UnsolvedLoadCaseSummary>,
     /// Per cuff, across the load cases: CoP and active-area variances (thesis ch. 4).
     pub load_case_variability: Vec<VariabilitySummary>,
     /// Separation and slack points of each spring curve (the curves are in spring_curves.csv).
@@ -47,6 +50,16 @@ pub struct Summary {
     /// The gait sequence (absent when the scene has none).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub gait: Option<crate::gait_out::GaitSummary>,
+}
+
+/// A load case with no result: its name, status and why.
+#[derive(Debug, Serialize)]
+pub struct UnsolvedLoadCaseSummary {
+    pub name: String,
+    pub status: &'static str,
+    /// The contact or clamp failure behind a `ContactFailed`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub contact_failure: Option<String>,
 }
 
 #[derive(Debug, Serialize)]
@@ -279,6 +292,15 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
             })
             .collect(),
         load_cases: sol.load_cases.iter().map(load_case_summary).collect(),
+        unsolved_load_cases: sol
+            .unsolved_load_cases
+            .iter()
+            .map(|u| UnsolvedLoadCaseSummary {
+                name: u.name.clone(),
+                status: status_name(u.status),
+                contact_failure: u.contact_failure.as_ref().map(ToString::to_string),
+            })
+            .collect(),
         load_case_variability: sol
             .variability
             .iter()
@@ -537,7 +559,7 @@ fn render_straps(o: &mut String, s: &Summary) {
 /// The load-case table and the variability over the load cases.
 fn render_load_cases(o: &mut String, s: &Summary, w: usize) {
     use std::fmt::Write;
-    if !s.load_cases.is_empty() {
+    if !s.load_cases.is_empty() || !s.unsolved_load_cases.is_empty() {
         let _ = writeln!(o);
         let _ = writeln!(
             o,
@@ -585,6 +607,14 @@ fn render_load_cases(o: &mut String, s: &Summary, w: usize) {
             {
                 let _ = writeln!(o, "    warning: {w}");
             }
+        }
+        for u in &s.unsolved_load_cases {
+            let why = u
+                .contact_failure
+                .as_ref()
+                .map(|f| format!(" ({f})"))
+                .unwrap_or_default();
+            let _ = writeln!(o, "{:<34} NOT SOLVED: {}{why}", u.name, u.status);
         }
         for v in &s.load_case_variability {
             let _ = writeln!(

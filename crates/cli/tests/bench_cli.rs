@@ -252,6 +252,17 @@ fn bench_study_tissue_runs_the_tissue_study_alone() {
         let (d, c) = (d.as_f64().expect("travel"), c.as_f64().expect("travel"));
         assert!((d / c - 1.0).abs() < 1e-3, "travel {d} against {c}");
     }
+    // the loops on the soft limb, each beside the rigid limb: whole scene, scan, gait, optimise
+    let loops = rows(&report, "loops");
+    let jobs: Vec<&str> = loops.iter().filter_map(|r| r["job"].as_str()).collect();
+    assert_eq!(loops.len(), 4, "{jobs:?}");
+    assert!(jobs[3].starts_with("cuff optimise h3-shank-tissue-space.ron"), "{jobs:?}");
+    for r in loops {
+        let (soft, rigid) = (finite(r, "soft_ms", "loop"), finite(r, "rigid_ms", "loop"));
+        assert!(soft > 0.0 && rigid > 0.0, "{r}");
+        assert!((finite(r, "ratio", "loop") - soft / rigid).abs() < 1e-9 * soft / rigid);
+        assert_eq!(r["converged"], Value::from(true), "{r}");
+    }
 }
 
 /// `--study gait` times the shipped 10-cycle sequence on h3-shank at Fast: 4 500 steps, the
@@ -286,7 +297,7 @@ fn bench_study_population_times_the_runs_and_the_robust_search() {
     assert_eq!(
         runs.len(),
         4,
-        "1 and 2 threads, the shape model, and its limbs soft"
+        "1 and 2 threads, the shape model's limbs rigid, and soft"
     );
     let soft = &runs[3];
     assert!(

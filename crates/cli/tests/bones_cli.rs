@@ -98,18 +98,15 @@ fn soft_tissue_over_bone_reports_the_rung_the_bone_pressure_and_the_strain() {
     assert!(soft > 2.0 * hard, "soft {soft} mm, rigid {hard} mm");
 }
 
-/// A scanned limb's bone bodies are sliced at each cuff's height: the OpenLimbTT scene with a
-/// tissue material solves on the soft-tissue rung and names the bone under the load.
+/// A scanned limb's bone bodies are sliced at each cuff's height: the shipped OpenLimbTT scene
+/// (tissue over the scan's bones) solves on the soft-tissue rung and names the bone under the load.
 #[test]
 fn soft_tissue_over_a_scans_bones_solves_and_reports_the_bone() {
     let dir = tempfile::tempdir().expect("tempdir");
     let base = std::fs::read_to_string(common::designs("openlimb-generic.ron")).expect("design");
     let stl = common::designs("scans/openlimb-tt-2025-04/mean-limb-full-size.stl");
+    assert!(base.contains("tissue: ("), "the shipped scan scene is soft");
     let text = base
-        .replace(
-            "Scan(",
-            "Scan(\n        tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45),",
-        )
         .replace("scans/openlimb-tt-2025-04/mean-limb-full-size.stl", s(&stl))
         .replace("fidelity: Balanced", "fidelity: Fast");
     let scene = dir.path().join("openlimb-tissue.ron");

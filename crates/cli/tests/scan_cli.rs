@@ -268,7 +268,10 @@ fn a_sweep_over_a_design_on_the_shipped_scan_loads_the_scan_once_and_solves_ever
     fidelity: Fast,
     ramp_steps: 3,
     parameters: [
-        ConformityOffset(cuff: "distal", lower_mm: 0.0, upper_mm: 25.0),
+        // from 5 mm: on the soft limb a shell within 1 mm of conforming lets the limb sink 16 mm
+        // into it at 27 N, and under 5 N·m flexion a strap anchor ends inside the limb (the test
+        // below)
+        ConformityOffset(cuff: "distal", lower_mm: 5.0, upper_mm: 25.0),
         StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 60.0),
     ],
     objective: Objective(peak_weight: 1.0, cop_shift_weight: 0.5),
@@ -338,4 +341,38 @@ fn a_scanned_limb_gives_the_same_bytes_on_one_thread_and_on_two() {
         v
     };
     assert_eq!(strip(&outputs[0]), strip(&outputs[1]));
+}
+
+/// A load case whose limb cannot be evaluated where its solve ends is reported, not dropped: the
+/// soft OpenLimbTT limb in a near-conforming generic shell (49.5 mm, 27 N) sinks 16 mm at
+/// securing, and under 5 N·m flexion the distal strap's anchor ends inside the limb.
+#[test]
+fn a_load_case_that_cannot_be_evaluated_is_reported_not_solved() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let text = std::fs::read_to_string(common::designs("openlimb-generic.ron"))
+        .expect("design")
+        .replacen("shell_radius_mm: 75.0", "shell_radius_mm: 49.45665385377209", 1)
+        .replacen("tension_n: 39.2", "tension_n: 26.9789", 1)
+        .replace("fidelity: Balanced", "fidelity: Fast")
+        .replace("ramp_steps: 10", "ramp_steps: 3")
+        .replace("spring_curves: SpringCurves(points: 41),", "");
+    let mesh = "scans/openlimb-tt-2025-04/mean-limb-full-size.stl";
+    let text = text.replace(mesh, s(&common::designs(mesh)));
+    let scene = dir.path().join("sunk.ron");
+    std::fs::write(&scene, text).expect("write");
+    let out = dir.path().join("out");
+    let o = cuff(&["run", s(&scene), "--out", s(&out), "--no-pictures"]);
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let line = stdout
+        .lines()
+        .find(|l| l.contains("NOT SOLVED"))
+        .unwrap_or_else(|| panic!("no unsolved load case reported:\n{stdout}"));
+    assert!(line.starts_with("5 N·m flexion") && line.contains("strap cannot be routed"), "{line}");
+    let sum = json(&out.join("summary.json"));
+    let unsolved = sum["unsolved_load_cases"].as_array().expect("listed");
+    assert_eq!(unsolved.len(), 1, "{unsolved:?}");
+    assert_eq!(unsolved[0]["name"], "5 N·m flexion");
+    // every load case is in one list or the other
+    assert_eq!(sum["load_cases"].as_array().expect("solved").len() + 1, 7);
 }

@@ -112,26 +112,10 @@ fn a_scanned_limb_with_its_bones_has_no_striped_map() {
         .iter()
         .enumerate()
     {
+        // the shipped scan scenes are soft: the scan's own bone bodies under a tissue block
         let text = std::fs::read_to_string(designs(name)).expect("design");
-        let soft = if text.contains("tissue:") {
-            text
-        } else {
-            // the scan's own bone bodies under a tissue block
-            text.replacen(
-                "        crop_mm: (20.0, 200.0),\n",
-                "        crop_mm: (20.0, 200.0),\n        tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45),\n",
-                1,
-            )
-        };
-        assert!(soft.contains("tissue:"), "{name}: no tissue block");
-        // the scan's file is named relative to the scene: copy it beside the scene
-        let scan = "scans/openlimb-tt-2025-04/mean-limb-full-size.stl";
-        let to = dir.path().join(scan);
-        std::fs::create_dir_all(to.parent().expect("a folder")).expect("mkdir");
-        std::fs::copy(designs(scan), &to).expect("copy the scan");
-        let scene = dir.path().join(format!("soft-{i}.ron"));
-        std::fs::write(&scene, soft).expect("write");
-        check_no_stripes(&scene, &dir.path().join(format!("out-{i}")));
+        assert!(text.contains("tissue: ("), "{name}: no tissue block");
+        check_no_stripes(&designs(name), &dir.path().join(format!("out-{i}")));
     }
 }
 

@@ -322,6 +322,12 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
     if !sol.held {
         return Metrics::unsolved(EvalStatus::Failed(Failure::NotHeld));
     }
+    if let Some(lc) = sol.unsolved_load_cases.first() {
+        return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCase {
+            name: lc.name.clone(),
+            status: lc.status,
+        }));
+    }
     if sol.load_cases.len() != scene.load_cases.len() {
         return Metrics::unsolved(EvalStatus::Failed(Failure::LoadCasesMissing {
             evaluated: sol.load_cases.len(),

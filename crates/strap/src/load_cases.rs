@@ -12,7 +12,7 @@ use crate::equilibrium::{Evaluator, MOMENT_ARM_M};
 use crate::friction::{self, FrictionPatch};
 use crate::readout::cuff_results;
 use crate::scene::Scene;
-use crate::solution::{LoadCaseCuff, LoadCaseResult, Solution, Variability};
+use crate::solution::{LoadCaseCuff, LoadCaseResult, Solution, UnsolvedLoadCase, Variability};
 use cuff_foundation::material::Layer;
 use cuff_foundation::stats::sample_variance;
 
@@ -27,15 +27,17 @@ pub(crate) fn shear_stiffness(scene: &Scene, ci: usize) -> f64 {
     1.0 / c
 }
 
-/// Solve every load case of the scene from the secured state `sol`.
+/// Solve every load case of the scene from the secured state `sol`: the solved ones, and those
+/// whose limb could not be evaluated where their solve ended, with why.
 pub(crate) fn solve_load_cases(
     scene: &Scene,
     ev: &mut Evaluator,
     sol: &Solution,
-) -> Vec<LoadCaseResult> {
+) -> (Vec<LoadCaseResult>, Vec<UnsolvedLoadCase>) {
     let bands = sol.bands();
     let strap_force: f64 = sol.straps.iter().map(|s| s.force_n.norm()).sum();
     let mut out = Vec::with_capacity(scene.load_cases.len());
+    let mut unsolved = Vec::new();
     for lc in &scene.load_cases {
         let applied = lc.wrench();
         let scale = strap_force + lc.force_n.norm() + lc.moment_nm.norm() / MOMENT_ARM_M;
@@ -45,7 +47,14 @@ pub(crate) fn solve_load_cases(
             Some((pose, e)) if pose == eq.pose => e,
             _ => match ev.evaluate(&eq.pose, &bands, &applied) {
                 Some(e) => e,
-                None => continue,
+                None => {
+                    unsolved.push(UnsolvedLoadCase {
+                        name: lc.name.clone(),
+                        status: eq.status,
+                        contact_failure: ev.contact_failure.take(),
+                    });
+                    continue;
+                }
             },
         };
         let results = cuff_results(ev, &e.cuff_wrenches, &e.max_overlaps_m);
@@ -94,7 +103,7 @@ pub(crate) fn solve_load_cases(
             applied,
         });
     }
-    out
+    (out, unsolved)
 }
 
 /// Per cuff: CoP and active-area variances over the load cases.

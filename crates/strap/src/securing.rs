@@ -574,6 +574,7 @@ pub(crate) fn secure(scene: &Scene, ev: &mut Evaluator) -> Solution {
         straps,
         history: secured.history,
         load_cases: Vec::new(),
+        unsolved_load_cases: Vec::new(),
         variability: Vec::new(),
         spring_curves: Vec::new(),
         spring_models: Vec::new(),

@@ -161,6 +161,18 @@ pub struct LoadCaseResult {
     pub applied: Vec6,
 }
 
+/// A load case whose limb could not be evaluated where its pose solve ended (a strap anchor
+/// inside the limb, a contact solve that failed): no forces or maps to report, only why.
+#[derive(Debug, Clone, PartialEq)]
+pub struct UnsolvedLoadCase {
+    /// The load case's name in the scene.
+    pub name: String,
+    /// How its pose solve ended (`StrapUnroutable`, `ContactFailed`, …).
+    pub status: SolveStatus,
+    /// The contact or clamp failure behind a `ContactFailed`.
+    pub contact_failure: Option<crate::error::ContactFailure>,
+}
+
 /// Across-load-case variability of one cuff (thesis ch. 4 metrics over load cases).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Variability {
@@ -257,6 +269,8 @@ pub struct Solution {
     pub history: Vec<RampStep>,
     /// The scene's load cases, solved from the secured state.
     pub load_cases: Vec<LoadCaseResult>,
+    /// The scene's load cases that could not be evaluated at all (not in `load_cases`).
+    pub unsolved_load_cases: Vec<UnsolvedLoadCase>,
     /// Per cuff, across the load cases (empty without load cases).
     pub variability: Vec<Variability>,
     /// The scene's spring curves.

@@ -36,7 +36,7 @@ pub fn solve_with_progress(scene: &Scene, progress: &dyn Fn(usize, usize)) -> So
     let mut sol = secure(scene, &mut ev);
     if sol.converged() && sol.straps.len() == scene.straps.len() {
         if !scene.load_cases.is_empty() {
-            sol.load_cases = solve_load_cases(scene, &mut ev, &sol);
+            (sol.load_cases, sol.unsolved_load_cases) = solve_load_cases(scene, &mut ev, &sol);
         }
         if let Some(spec) = scene.spring_curves {
             sol.spring_curves = sweep_all(scene, &mut ev, &sol, &spec);

@@ -1,10 +1,15 @@
 //! The shipped real limb: the H3-like generic shells and the custom conforming cuffs made from
 //! the OpenLimbTT scan (designs/openlimb-generic.ron, designs/openlimb-custom.ron), same widths
-//! and strap tension. The custom cuffs must load at least 90 % of their foam and peak at least
-//! 4× lower than the generic shells.
+//! and strap tension, on the soft limb the files ship (tissue over the scan's bones) and on the
+//! rigid limb (the tissue line removed). The custom cuffs must load at least 90 % of their foam
+//! on both; on the rigid limb they peak at least 4× lower than the generic shells, on the soft
+//! limb the advantage shrinks (to 1.27× / 1.14×: 72.5 → 57.2 kPa distal, 46.2 → 40.5 kPa
+//! proximal) but stays above 1.05×.
 
 use cuff_strap::scene::scan::load_scan;
-use cuff_strap::scene::{parse_scene, validate_with, ReliefFile, Scene, SceneFile, ShapeFile};
+use cuff_strap::scene::{
+    parse_scene, validate_with, LimbFile, ReliefFile, Scene, SceneFile, ShapeFile,
+};
 use cuff_strap::solution::Solution;
 
 fn designs(name: &str) -> std::path::PathBuf {
@@ -36,10 +41,19 @@ fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Soluti
     (scene, sol)
 }
 
-#[test]
-fn the_custom_cuffs_load_their_foam_and_peak_far_below_the_generic_shells() {
-    let (gs, generic) = secured("openlimb-generic.ron");
-    let (cs, custom) = secured("openlimb-custom.ron");
+/// The scene on the rigid limb: its tissue removed.
+fn rigid(raw: &mut SceneFile) {
+    match &mut raw.limb {
+        LimbFile::Scan { tissue, .. } => *tissue = None,
+        other => panic!("a scan scene, not {other:?}"),
+    }
+}
+
+/// The peak ratio generic / custom of each cuff, on the shipped scenes changed by `edit`; each
+/// custom cuff loads at least 90 % of its foam.
+fn peak_ratios(edit: fn(&mut SceneFile), limb: &str) -> Vec<f64> {
+    let (gs, generic) = secured_with("openlimb-generic.ron", edit);
+    let (cs, custom) = secured_with("openlimb-custom.ron", edit);
     for (g, c) in gs.cuffs.iter().zip(&cs.cuffs) {
         assert_eq!(
             (g.name.as_str(), g.surface.width_m),
@@ -50,10 +64,11 @@ fn the_custom_cuffs_load_their_foam_and_peak_far_below_the_generic_shells() {
     for (s, g) in gs.straps.iter().zip(&cs.straps) {
         assert_eq!(s.tension_n, g.tension_n);
     }
+    let mut ratios = Vec::new();
     for (g, c) in generic.cuffs.iter().zip(&custom.cuffs) {
         let ratio = g.metrics.peak_pa / c.metrics.peak_pa;
         eprintln!(
-            "{}: generic peak {:.1} kPa, {:.1} % active; custom peak {:.1} kPa, {:.1} % active; ratio {ratio:.1}",
+            "{limb}, {}: generic peak {:.1} kPa, {:.1} % active; custom peak {:.1} kPa, {:.1} % active; ratio {ratio:.1}",
             g.name,
             g.metrics.peak_pa * 1e-3,
             g.metrics.active_area_fraction * 1e2,
@@ -66,7 +81,20 @@ fn the_custom_cuffs_load_their_foam_and_peak_far_below_the_generic_shells() {
             c.name,
             c.metrics.active_area_fraction
         );
-        assert!(ratio >= 4.0, "{}: peak ratio {ratio}", c.name);
+        ratios.push(ratio);
+    }
+    ratios
+}
+
+#[test]
+fn the_custom_cuffs_load_their_foam_and_peak_below_the_generic_shells() {
+    let soft = peak_ratios(|_| {}, "soft limb");
+    let hard = peak_ratios(rigid, "rigid limb");
+    for (s, h) in soft.iter().zip(&hard) {
+        // the thesis' mannequin claim holds on a rigid limb only; the tissue takes up most of the
+        // generic shell's misfit, so the custom cuff's advantage shrinks several times over
+        assert!(*h >= 4.0, "rigid peak ratio {h}");
+        assert!(*s >= 1.05 && *s < 0.25 * h, "soft peak ratio {s} (rigid {h})");
     }
 }
 
@@ -88,11 +116,14 @@ fn mean_inside_outside(
     (si / ni, so / no)
 }
 
-#[test]
-fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
-    let (_, plain) = secured("openlimb-custom.ron");
-    // a 1 mm relief of radius 15 mm on the distal cuff's centre line, where it presses most
+/// The distal cuff of `openlimb-custom.ron` (its limb changed by `limb`) plain and with a 1 mm
+/// relief of radius 15 mm on its centre line, where it presses most: the mean pressure under the
+/// relief and elsewhere, plain → relieved (Pa), and the relieved solve's residual over its strap
+/// force.
+fn relief_effect(limb: fn(&mut SceneFile)) -> ((f64, f64), (f64, f64), f64) {
+    let (_, plain) = secured_with("openlimb-custom.ron", limb);
     let (scene, relieved) = secured_with("openlimb-custom.ron", |raw| {
+        limb(raw);
         raw.cuffs[0].shape = Some(ShapeFile::Conforming {
             standoff_mm: 0.0,
             relief: vec![ReliefFile {
@@ -118,14 +149,25 @@ fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
         b_out * 1e-3,
         relieved.residual_n
     );
-    assert!(b_in < 0.5 * a_in, "under the relief: {a_in} → {b_in}");
-    assert!(b_out > a_out, "elsewhere: {a_out} → {b_out}");
     let strap: f64 = relieved.straps.iter().map(|s| s.force_n.norm()).sum();
+    ((a_in, b_in), (a_out, b_out), relieved.residual_n / strap)
+}
+
+#[test]
+fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
+    // rigid limb: the 1 mm relief is deep against the foam's few-mm travel
+    let ((a_in, b_in), (a_out, b_out), residual) = relief_effect(rigid);
+    assert!(b_in < 0.5 * a_in, "rigid, under the relief: {a_in} → {b_in}");
+    assert!(b_out > a_out, "rigid, elsewhere: {a_out} → {b_out}");
+    assert!(residual <= 1e-6, "rigid: residual {residual} of the strap force");
+    // soft limb: the tissue takes up part of the same 1 mm, so the relief unloads less
+    let ((c_in, d_in), (c_out, d_out), residual) = relief_effect(|_| {});
     assert!(
-        relieved.residual_n <= 1e-6 * strap,
-        "residual {} N",
-        relieved.residual_n
+        d_in < 0.9 * c_in && d_in / c_in > b_in / a_in,
+        "soft, under the relief: {c_in} → {d_in} (rigid {a_in} → {b_in})"
     );
+    assert!(d_out > c_out, "soft, elsewhere: {c_out} → {d_out}");
+    assert!(residual <= 1e-6, "soft: residual {residual} of the strap force");
 }
 
 #[test]

@@ -133,6 +133,14 @@ pub struct Config {
     /// `(file name, RON text, cycle CSV text)` of the gait study's scene (`h3-shank.ron` and
     /// `gait/h3-cycle.csv`); `None` skips the study.
     pub gait_scene: Option<(String, String, String)>,
+    /// A validated design space whose base has soft tissue (`h3-shank-tissue-space.ron`), for
+    /// the tissue study's optimise row; `None` skips the row.
+    pub tissue_space: Option<DesignSpace>,
+}
+
+/// A pool of `n` threads (`None` when the system refuses one: the caller runs on its own).
+pub(crate) fn pool(n: usize) -> Option<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new().num_threads(n).build().ok()
 }
 
 impl Config {

@@ -78,10 +78,6 @@ pub struct PopulationReport {
     pub robust: RobustRow,
 }
 
-fn pool(n: usize) -> Option<rayon::ThreadPool> {
-    rayon::ThreadPoolBuilder::new().num_threads(n).build().ok()
-}
-
 fn timed_run(
     pop: &Population,
     file: &str,
@@ -98,7 +94,7 @@ fn timed_run(
     };
     let t = Instant::now();
     let go = || run(&p, design, file, opts, &|_, _| {});
-    let rows = match pool(threads) {
+    let rows = match super::pool(threads) {
         Some(pl) => pl.install(go),
         None => go(),
     };
@@ -131,11 +127,16 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
         });
     }
     if let Some((pop, file, design)) = &b.shape_model {
+        // the rigid limb beside: the design's tissue removed, at Fast
         let limbs = if b.quick { 4 } else { 20 };
-        progress(&format!("{limbs} limbs of {} on 2 threads", pop.name));
-        let (wall, fitted) = timed_run(pop, file, design, (limbs, 2), Some(Resolution::Fast));
+        let mut rigid = design.clone();
+        if let LimbFile::Scan { tissue, .. } = &mut rigid.limb {
+            *tissue = None;
+        }
+        progress(&format!("{limbs} rigid limbs of {} on 2 threads", pop.name));
+        let (wall, fitted) = timed_run(pop, file, &rigid, (limbs, 2), Some(Resolution::Fast));
         runs.push(PopulationRow {
-            case: format!("{file} × {}", pop.name),
+            case: format!("{file}, rigid limb (no tissue) × {} (Fast)", pop.name),
             limbs,
             threads: 2,
             wall_s: wall,
@@ -143,11 +144,12 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
             fitted_fraction: fitted,
             target_s: None,
         });
-        // the same limbs soft: tissue over each limb's own bones, at the design's fidelity
+        // the soft limb: tissue over each limb's own bones (the design's, or h3-shank-tissue's
+        // when it has none), at the design's fidelity
         let limbs = if b.quick { 4 } else { pop.limbs };
         let mut soft = design.clone();
         if let LimbFile::Scan { tissue, .. } = &mut soft.limb {
-            *tissue = Some(TissueFile {
+            tissue.get_or_insert(TissueFile {
                 material: None,
                 youngs_modulus_kpa: Some(SOFT_TISSUE.0),
                 poisson: Some(SOFT_TISSUE.1),
@@ -160,7 +162,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
         let (wall, fitted) = timed_run(pop, file, &soft, (limbs, 2), None);
         runs.push(PopulationRow {
             case: format!(
-                "{file} with tissue over its bones × {} ({:?})",
+                "{file}, tissue over its bones × {} ({:?})",
                 pop.name, soft.fidelity
             ),
             limbs,
@@ -189,7 +191,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
             .map(|r| r.solved)
             .map_err(|e| e.to_string())
     };
-    let result = match pool(2) {
+    let result = match super::pool(2) {
         Some(pl) => pl.install(go),
         None => go(),
     };

@@ -11,11 +11,18 @@
 //!   (10 cycles, 4 500 steps at 100 Hz; one cycle in a quick run) at Balanced (target ≤ 30 s for
 //!   4 500 steps; a quick run reports the per-step cost times 4 500).
 //!
+//! * **optimise** — [`Config::tissue_space`] (`h3-shank-tissue-space.ron`: the parameters of
+//!   `h3-shank-space.ron` on `h3-shank-tissue.ron`) searched with its own budget (200
+//!   evaluations) at its fidelity (Fast) on 2 threads; a quick run stops at 40 evaluations (the swarm's first 28 and a step) and
+//!   reports the time per evaluation times 200 (target ≤ 2 min for 200). The rigid limb's
+//!   search is the same space on the base with its tissue removed.
+//!
 //! Wall times are reported, never asserted.
 
 use super::{case_err, fidelity_name, stripped, Config};
 use crate::VerifyError;
 use cuff_foundation::SolveStatus;
+use cuff_optimise::{optimise, DesignSpace, EvalStatus, OptimiseOptions};
 use cuff_strap::scene::scan::load_scan;
 use cuff_strap::scene::{
     parse_scene, validate_inputs, validate_with, LimbFile, Resolution, SceneFile, TissueFile,
@@ -29,6 +36,10 @@ use std::time::Instant;
 pub const WHOLE_SCENE_TARGET_S: f64 = 5.0;
 /// The target on securing the OpenLimbTT scan with tissue at Balanced (s).
 pub const SCAN_SECURED_TARGET_S: f64 = 1.0;
+/// The target on 200 evaluations of a space whose base has soft tissue (s).
+pub const SOFT_OPTIMISE_TARGET_S: f64 = 120.0;
+/// Evaluations the optimise target is stated for.
+pub const SOFT_OPTIMISE_EVALS: usize = 200;
 /// The target on a 4 500-step gait sequence on the soft limb at Balanced (s).
 pub const SOFT_GAIT_TARGET_S: f64 = 30.0;
 /// Steps the gait target is stated for.
@@ -163,7 +174,63 @@ pub fn tissue_loops(
         converged: ok,
         target_ms: SOFT_GAIT_TARGET_S * 1e3,
     });
+    if let Some(row) = optimise_row(cfg)? {
+        progress(&format!(
+            "tissue: optimise {} evaluations: {:.1} s",
+            SOFT_OPTIMISE_EVALS,
+            row.soft_ms * 1e-3
+        ));
+        rows.push(row);
+    }
     Ok(rows)
+}
+
+/// The space of [`Config::tissue_space`] searched on the soft limb and on its base with the
+/// tissue removed: seconds per [`SOFT_OPTIMISE_EVALS`] evaluations; `None` without the space.
+fn optimise_row(cfg: &Config) -> Result<Option<TissueLoopRow>, VerifyError> {
+    let Some(space) = &cfg.tissue_space else {
+        return Ok(None);
+    };
+    let mut hard = space.clone();
+    hard.base = rigid(&space.base);
+    hard.base_scene =
+        validate_inputs(&hard.base, &space.file, None, None).map_err(|e| case_err(&space.file, e))?;
+    let evals = if cfg.quick { 40 } else { SOFT_OPTIMISE_EVALS };
+    let search = |s: &DesignSpace| -> Result<(f64, usize), VerifyError> {
+        let opts = OptimiseOptions {
+            max_evals: Some(evals),
+            ..Default::default()
+        };
+        let t = Instant::now();
+        let r = match super::pool(2) {
+            Some(p) => p.install(|| optimise(s, &opts)),
+            None => optimise(s, &opts),
+        }
+        .map_err(|e| case_err(&s.file, e))?;
+        let per_eval = t.elapsed().as_secs_f64() / r.evaluations.max(1) as f64;
+        let feasible = r
+            .checkpoint
+            .evaluations
+            .iter()
+            .filter(|e| e.metrics.status == EvalStatus::Solved)
+            .count();
+        Ok((per_eval * SOFT_OPTIMISE_EVALS as f64, feasible))
+    };
+    let (soft, solved) = search(space)?;
+    let (rigid_s, _) = search(&hard)?;
+    Ok(Some(TissueLoopRow {
+        job: format!(
+            "cuff optimise {} ({} evaluations run, {solved} solved)",
+            space.file, evals
+        ),
+        fidelity: fidelity_name(space.search_fidelity),
+        soft_ms: soft * 1e3,
+        rigid_ms: rigid_s * 1e3,
+        ratio: soft / rigid_s,
+        steps: 0,
+        converged: solved > 0,
+        target_ms: SOFT_OPTIMISE_TARGET_S * 1e3,
+    }))
 }
 
 /// The OpenLimbTT scan secured with the tissue block of `tissue` over its own bones, beside the
