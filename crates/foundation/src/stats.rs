@@ -1,6 +1,10 @@
-//! Descriptive statistics shared by the simulated maps (`pressure_field`) and the sensor
-//! metrics (`cuff-sensors`), so that both use the same conventions (MATLAB's `var` and
-//! `prctile`) and simulated and measured maps compare like for like.
+//! Descriptive statistics, the one home of the workspace's conventions:
+//!
+//! * the maps' — shared by the simulated maps (`pressure_field`) and the sensor metrics
+//!   (`cuff-sensors`), MATLAB's `var` and `prctile` ([`sample_variance`], [`prctile_sorted`]),
+//!   so that simulated and measured maps compare like for like (the thesis' metrics are MATLAB's);
+//! * the populations' — over limbs, NumPy's default linear quantile ([`quantile`]), the
+//!   convention of the ANSUR II tables the anthropometric populations are drawn from.
 
 /// Arithmetic mean; 0 for an empty slice.
 pub fn mean(values: &[f64]) -> f64 {
@@ -45,11 +49,38 @@ pub fn prctile_sorted(sorted: &[f64], pct: f64) -> f64 {
     sorted[i] + frac * (sorted[i + 1] - sorted[i])
 }
 
+/// The `p`-quantile (`0 ≤ p ≤ 1`, clamped) of `values`, linear between ranks: with the values
+/// sorted `x₀ ≤ … ≤ x_{n−1}` and `h = p (n − 1)`, `x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋₊₁ − x_⌊h⌋)` (NumPy's
+/// and the ANSUR tables' default). `None` when `values` is empty.
+pub fn quantile(values: &[f64], p: f64) -> Option<f64> {
+    let mut x: Vec<f64> = values.to_vec();
+    x.sort_by(f64::total_cmp);
+    let n = x.len();
+    let last = *x.last()?;
+    let h = p.clamp(0.0, 1.0) * (n - 1) as f64;
+    let lo = h.floor() as usize;
+    if lo + 1 >= n {
+        return Some(last);
+    }
+    Some(x[lo] + (h - lo as f64) * (x[lo + 1] - x[lo]))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
     const TOL: f64 = 1e-12;
+
+    #[test]
+    fn the_two_percentile_conventions_differ_as_stated() {
+        let ten: Vec<f64> = (1..=10).map(f64::from).collect();
+        // NumPy linear: h = 0.95 · 9 = 8.55 → 9 + 0.55 (10 − 9)
+        assert!((quantile(&ten, 0.95).expect("values") - 9.55).abs() < TOL);
+        // MATLAB prctile: k = 10 · 0.95 + ½ = 10 → the largest
+        assert!((prctile_sorted(&ten, 95.0) - 10.0).abs() < TOL);
+        assert_eq!(quantile(&[], 0.5), None);
+        assert_eq!(quantile(&[3.0, 1.0], 2.0), Some(3.0));
+    }
 
     #[test]
     fn variance_of_one_value_is_zero() {

@@ -141,18 +141,6 @@ impl Statistic {
     }
 }
 
-/// The `p`-quantile (`0 ≤ p ≤ 1`) of `values`, linear between ranks: with the values sorted
-/// `x₀ ≤ … ≤ x_{n−1}` and `h = p (n − 1)`, `x_⌊h⌋ + (h − ⌊h⌋)(x_⌊h⌋₊₁ − x_⌊h⌋)` (NumPy's and
-/// the ANSUR tables' default). `None` when `values` is empty.
-pub fn percentile(values: &[f64], p: f64) -> Option<f64> {
-    let mut x: Vec<f64> = values.to_vec();
-    x.sort_by(f64::total_cmp);
-    let n = x.len();
-    let last = *x.last()?;
-    let h = p.clamp(0.0, 1.0) * (n - 1) as f64;
-    let lo = h.floor() as usize;
-    if lo + 1 >= n {
-        return Some(last);
-    }
-    Some(x[lo] + (h - lo as f64) * (x[lo + 1] - x[lo]))
-}
+/// The `p`-quantile of `values` in the populations' convention (NumPy's linear, as the ANSUR
+/// tables): [`cuff_foundation::stats::quantile`], the workspace's one statistics module.
+pub use cuff_foundation::stats::quantile as percentile;
