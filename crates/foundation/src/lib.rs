@@ -16,11 +16,15 @@
 //!   [`FoundationError`].
 //! * [`stats`]: mean, sample variance and MATLAB-convention percentiles.
 //! * [`pressure_field`]: peak, p95, mean active pressure, active area and centre of pressure.
+//! * [`limits`]: the injury and comfort thresholds (capillary closing, discomfort and pain
+//!   onset, the deep-tissue-injury pressure–time threshold) and a map's area above and margin
+//!   to each.
 
 #![warn(missing_docs)]
 
 pub mod error;
 pub mod ladder;
+pub mod limits;
 pub mod material;
 pub mod model;
 pub mod overlap;
