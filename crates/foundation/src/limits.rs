@@ -168,8 +168,7 @@ pub fn measure(
 pub fn map_limits(grid: &CellGrid, pressures_pa: &[f64], wear_time_s: f64) -> MapLimits {
     MapLimits {
         wear_time_s,
-        measures: Limit::ALL
-            .map(|l| measure(grid, pressures_pa, l, l.threshold_pa(wear_time_s))),
+        measures: Limit::ALL.map(|l| measure(grid, pressures_pa, l, l.threshold_pa(wear_time_s))),
     }
 }
 
@@ -203,7 +202,10 @@ mod tests {
         let mut last = f64::INFINITY;
         for k in 0..=600 {
             let p = dti_threshold_pa(f64::from(k) * MIN);
-            assert!((DTI_LONG_PA..=DTI_SHORT_PA).contains(&p) && p <= last, "t {k} min");
+            assert!(
+                (DTI_LONG_PA..=DTI_SHORT_PA).contains(&p) && p <= last,
+                "t {k} min"
+            );
             last = p;
         }
     }

@@ -3,11 +3,13 @@
 
 use crate::equilibrium::Evaluator;
 use crate::solution::CuffResult;
+use cuff_foundation::limits::map_limits;
 use cuff_foundation::pressure_field::field_metrics;
 use cuff_geometry::math::Vec6;
 
-/// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg.
-pub const CAPILLARY_PA: f64 = 4.3e3;
+/// Capillary closing pressure used for the "area above" metric (Pa): 32 mmHg
+/// (`cuff_foundation::limits`, the one home of the thresholds).
+pub const CAPILLARY_PA: f64 = cuff_foundation::limits::CAPILLARY_CLOSING_PA;
 
 /// Per-cuff results at the evaluator's current pressures, with the evaluation's per-cuff
 /// wrenches and largest overlaps (one entry per cuff, as every evaluation gives).
@@ -35,6 +37,7 @@ pub(crate) fn cuff_results(
                 grid: ev.grids[ci].clone(),
                 pressures_pa: ev.pressures[ci].clone(),
                 metrics: field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA),
+                limits: map_limits(&ev.grids[ci], &ev.pressures[ci], scene.wear_time_s),
                 wrench: wrenches[ci],
                 k_pa_per_m: cuff.k_pa_per_m,
                 max_overlap_m: max_overlaps[ci].max(0.0),

@@ -7,6 +7,7 @@ use crate::equilibrium::StrapMode;
 use crate::friction::FrictionResult;
 use crate::scene::Dof;
 use cuff_fit::{FitError, PerfectlyCoupled, SpringModels};
+use cuff_foundation::limits::MapLimits;
 use cuff_foundation::pressure_field::FieldMetrics;
 use cuff_foundation::{Model, SolveStatus};
 use cuff_geometry::cuff_grid::CellGrid;
@@ -58,6 +59,9 @@ pub struct CuffResult {
     pub pressures_pa: Vec<f64>,
     /// The pressure map's metrics.
     pub metrics: FieldMetrics,
+    /// The map against the injury and comfort limits (area above each, worst margin), the
+    /// deep-tissue-injury threshold at the scene's wear time.
+    pub limits: MapLimits,
     /// Generalised force of this cuff's foam on the limb.
     pub wrench: Vec6,
     /// Winkler modulus used (Pa/m).
@@ -83,7 +87,8 @@ pub struct DeepTissueResult {
     pub bone: String,
     /// Where (x, y, z) \[m\].
     pub bone_pressure_at_m: Vec3,
-    /// Largest compressive principal strain in the tissue (positive).
+    /// Largest compressive principal strain in the tissue (positive). No strain threshold is
+    /// cited in this repository: it is reported without a pass/fail band (`docs/limits.md`).
     pub max_compressive_strain: f64,
     /// Where (x, y, z) \[m\].
     pub strain_at_m: Vec3,
@@ -269,6 +274,14 @@ pub struct Solution {
     pub contact_failure: Option<crate::error::ContactFailure>,
     /// The scene's gait sequence, when it has one and the securing-in converged.
     pub gait: Option<crate::gait::GaitResult>,
+}
+
+impl DeepTissueResult {
+    /// The bone-surface pressure's margin to the deep-tissue-injury threshold after
+    /// `wear_time_s` (Pa): negative when exceeded.
+    pub fn dti_margin_pa(&self, wear_time_s: f64) -> f64 {
+        cuff_foundation::limits::dti_margin_pa(self.bone_pressure_pa, wear_time_s)
+    }
 }
 
 impl Solution {

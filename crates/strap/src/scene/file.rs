@@ -43,6 +43,11 @@ pub struct SceneFile {
     /// default 0.5 (skin–textile range 0.3–0.9, Temel et al. 2022).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub skin_friction: Option<f64>,
+    /// How long the cuff is worn without relief (hours): the deep-tissue-injury threshold is
+    /// stated for it (default [`DEFAULT_WEAR_TIME_H`](crate::scene::DEFAULT_WEAR_TIME_H),
+    /// range (0, 24] h; `docs/limits.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub wear_time_h: Option<f64>,
     /// External loads applied from the secured state, one solve each.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub load_cases: Vec<LoadCaseFile>,

@@ -46,8 +46,8 @@ pub use spec::{
 };
 pub use validate::{
     cell_counts_for_size, gait::gait_csv_path, scan, validate, validate_inputs, validate_with,
-    DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N, MAX_CELLS_PER_DIRECTION, MAX_CELLS_TOTAL,
-    SOLVE_PEAK_BYTES_PER_CELL,
+    DEFAULT_SKIN_FRICTION, DEFAULT_STRAP_EA_N, DEFAULT_WEAR_TIME_H, MAX_CELLS_PER_DIRECTION,
+    MAX_CELLS_TOTAL, SOLVE_PEAK_BYTES_PER_CELL,
 };
 
 use crate::error::SceneError;

@@ -364,6 +364,9 @@ pub struct Scene {
     pub pivot_m: Vec3,
     /// Foam–skin Coulomb friction coefficient (> 0).
     pub skin_friction: f64,
+    /// How long the cuff is worn without relief (s, > 0): the deep-tissue-injury threshold
+    /// (`cuff_foundation::limits::dti_threshold_pa`) is taken at it.
+    pub wear_time_s: f64,
     /// The load cases, in file order.
     pub load_cases: Vec<LoadCase>,
     /// The spring-curve sweeps, if asked for.

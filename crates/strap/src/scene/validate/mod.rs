@@ -52,6 +52,7 @@
 //! | `straps[i].axial_stiffness_n` | [1, 10⁵] N | textile webbing 25–50 mm wide has `EA` ≈ 10³–10⁵ N; 10⁹ N (a rigid band) kept a floating clamp's solve from finishing |
 //! | `skin_friction` | (0, 3] | skin–textile 0.3–0.9 |
 //! | `ramp_steps` | 1..=10 000 | a bounded ramp |
+//! | `wear_time_h` | (0, 24] h | a day's wear; the deep-tissue threshold is at its 9 kPa plateau beyond about 2 h |
 //! | `pivot_mm`, load `at_mm` | each coordinate in [−10 000, 10 000] mm | within a body's reach of the segment |
 //! | load `force_n` | each component in [−10⁴, 10⁴] N | ten body weights |
 //! | load `moment_nm` | each component in [−1000, 1000] N·m | joint moments in gait peak near 200 N·m |
@@ -140,6 +141,11 @@ pub(crate) const STRAP_TENSION_N: Bound = Bound::closed(0.0, 5000.0, "N");
 pub(crate) const STRAP_FRICTION: Bound = Bound::closed(0.0, 3.0, "");
 pub(crate) const STRAP_EA_N: Bound = Bound::closed(1.0, 1e5, "N");
 pub(crate) const SKIN_FRICTION: Bound = Bound::positive(3.0, "");
+pub(crate) const WEAR_TIME_H: Bound = Bound::positive(24.0, "h");
+/// Default wear time (h): one hour, a session's wear; the deep-tissue-injury threshold is then
+/// 32 kPa (Linder-Ganz et al. 2006, `docs/sources.md` §3). State the real wear time in the scene:
+/// beyond about two hours the threshold falls to 9 kPa.
+pub const DEFAULT_WEAR_TIME_H: f64 = 1.0;
 pub(crate) const POSITION_MM: Bound = Bound::closed(-10_000.0, 10_000.0, "mm");
 pub(crate) const FORCE_N: Bound = Bound::closed(-1e4, 1e4, "N");
 pub(crate) const HOLDING_N: Bound = Bound::closed(0.0, 1e4, "N");
@@ -220,6 +226,7 @@ pub fn validate_inputs(
     }
     strap::check_anchors(&ck, &cuffs, &straps)?;
     let pose = settings::validate_pose_settings(&ck, raw, &cuffs)?;
+    let wear_time_s = settings::validate_wear_time(&ck, raw)?;
     let mut load_cases = Vec::with_capacity(raw.load_cases.len());
     for (i, l) in raw.load_cases.iter().enumerate() {
         let spec = load_case::validate_load_case(&ck, i, l, &cuffs, &load_cases)?;
@@ -251,6 +258,7 @@ pub fn validate_inputs(
         free: pose.free,
         pivot_m: pose.pivot_m,
         skin_friction: pose.skin_friction,
+        wear_time_s,
         load_cases,
         spring_curves,
         sensors,

@@ -3,6 +3,7 @@
 
 use super::check::Check;
 use super::{DEFAULT_SKIN_FRICTION, POSITION_MM, SKIN_FRICTION, SWEEP_RANGE_DEG, SWEEP_RANGE_MM};
+use super::{DEFAULT_WEAR_TIME_H, WEAR_TIME_H};
 use crate::error::SceneError;
 use crate::scene::file::{SceneFile, SpringCurvesFile};
 use crate::scene::spec::{CuffSpec, SpringCurveSpec};
@@ -83,6 +84,17 @@ pub(crate) fn validate_pose_settings(
     })
 }
 
+/// The wear time (s): `wear_time_h` in (0, 24] h, default [`DEFAULT_WEAR_TIME_H`].
+pub(crate) fn validate_wear_time(ck: &Check<'_>, raw: &SceneFile) -> Result<f64, SceneError> {
+    let h = ck.bounded(
+        "wear_time_h",
+        raw.wear_time_h.unwrap_or(DEFAULT_WEAR_TIME_H),
+        &WEAR_TIME_H,
+        "the time the cuff is worn without relief must be positive, in hours",
+    )?;
+    Ok(h * 3600.0)
+}
+
 /// Spring-curve sweeps: points in `5..=10001` (made odd), half-ranges in range when given.
 pub(crate) fn validate_spring_curves(
     ck: &Check<'_>,
@@ -141,6 +153,25 @@ mod tests {
         raw.free_dofs = Some(vec![]);
         let e = validate_pose_settings(&ck, &raw, &scene.cuffs).expect_err("none free");
         assert_eq!(e.field(), Some("free_dofs"));
+    }
+
+    #[test]
+    fn wear_time_is_hours_in_range_and_the_message_names_field_and_range() {
+        let (mut raw, _) = fixture::scene();
+        let ck = Check { file: "t.ron" };
+        assert_eq!(validate_wear_time(&ck, &raw).expect("default"), 3600.0);
+        raw.wear_time_h = Some(8.0);
+        assert_eq!(validate_wear_time(&ck, &raw).expect("8 h"), 8.0 * 3600.0);
+        for bad in [0.0, -1.0, 25.0, f64::NAN, f64::INFINITY] {
+            raw.wear_time_h = Some(bad);
+            let e = validate_wear_time(&ck, &raw).expect_err("outside");
+            assert_eq!(e.field(), Some("wear_time_h"), "{bad}");
+            let text = e.to_string();
+            assert!(
+                text.contains("wear_time_h") && text.contains("(0, 24] h"),
+                "{text}"
+            );
+        }
     }
 
     #[test]
