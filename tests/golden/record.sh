@@ -7,14 +7,15 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release -p cuff-cli
-bin=target/release/cuff
+bin="${CARGO_TARGET_DIR:-target}/release/cuff"
 out=tests/golden
 for s in h3-shank custom-shank custom-clamp-shank; do
     rm -rf "$out/$s"
     "$bin" run "designs/$s.ron" --out "$out/$s" > /dev/null
     # pictures, the painted limb (limb_pressure.vtp) and a gait sequence's step-by-step files
-    # (gait.csv, gait_sensor_*.asf) are not compared (golden.rs: UNRECORDED, UNRECORDED_PREFIXES)
-    rm -f "$out/$s"/*.png "$out/$s"/limb_pressure.vtp "$out/$s"/gait.csv "$out/$s"/gait_sensor_*.asf
+    # (gait.csv, gait_sensor_*.asf) and report.html are not compared (golden.rs: UNRECORDED,
+    # UNRECORDED_PREFIXES)
+    rm -f "$out/$s"/*.png "$out/$s"/limb_pressure.vtp "$out/$s"/report.html "$out/$s"/gait.csv "$out/$s"/gait_sensor_*.asf
 done
 "$bin" sweep designs/h3-shank-space.ron --lhs 48 --seed 7 --threads 2 --out "$out/sweep.csv" 2> /dev/null
 "$bin" validate --json > "$out/validate.json"

@@ -18,6 +18,7 @@ mod curves;
 mod gait_laws;
 mod gait_out;
 mod gait_plot;
+mod limits_out;
 mod output;
 mod plot;
 mod population_out;

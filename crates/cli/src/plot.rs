@@ -55,7 +55,9 @@ pub(crate) fn pool(
 }
 
 /// The unrolled cuff surface as a heatmap (kPa, with mmHg beside the colour bar), the centre of
-/// pressure marked and the 32 mmHg (4.3 kPa) contour drawn.
+/// pressure marked and the limits' contours drawn (`contour_levels`): 32 mmHg (4.3 kPa),
+/// discomfort onset, pain onset and the deep-tissue-injury threshold at the wear time, each in
+/// the legend and marked on the colour bar.
 pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
     init_fonts()?;
     let g = &cuff.grid;
@@ -63,7 +65,7 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
     let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64 * 1e3;
     let half_w = 0.5 * g.d_axial_m * g.n_axial as f64 * 1e3;
     let pmax_kpa = (cuff.metrics.peak_pa * 1e-3).max(1e-9);
-    let thr_kpa = 4.3;
+    let levels = contour_levels(cuff);
 
     let root = BitMapBackend::new(path, (1100, 520)).into_drawing_area();
     root.fill(&WHITE).map_err(err)?;
@@ -73,21 +75,19 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
         heat_colour(b * 1e-3, pmax_kpa)
     })?;
 
-    // 32 mmHg contour: bin edges separating above from not-above, and the domain boundary.
-    let segs = contour_segments(&bins, (ba, bz), (half_arc, half_w), thr_kpa);
-    let contour_style = ShapeStyle {
-        color: RGBColor(255, 60, 60).to_rgba(),
-        filled: false,
-        stroke_width: 2,
-    };
-    chart
-        .draw_series(
-            segs.into_iter()
-                .map(|s| PathElement::new(s.to_vec(), contour_style)),
-        )
-        .map_err(err)?
-        .label("32 mmHg (4.3 kPa)")
-        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], contour_style));
+    // each limit's contour: bin edges separating above from not-above, and the domain boundary
+    for level in &levels {
+        let segs = contour_segments(&bins, (ba, bz), (half_arc, half_w), level.kpa);
+        let style = level.style;
+        chart
+            .draw_series(
+                segs.into_iter()
+                    .map(|s| PathElement::new(s.to_vec(), style)),
+            )
+            .map_err(err)?
+            .label(level.label.clone())
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
+    }
 
     if let Some([s, z]) = cuff.metrics.cop_m {
         let (s, z) = (s * 1e3, z * 1e3);
@@ -117,9 +117,56 @@ pub fn pressure_map(path: &Path, cuff: &CuffResult, title: &str) -> Result<()> {
             .legend(|(x, y)| Cross::new((x + 9, y), 6, RED.stroke_width(2)));
     }
     draw_legend(&mut chart)?;
-    draw_colour_bar(&right, pmax_kpa, thr_kpa, contour_style)?;
+    let marks: Vec<(f64, ShapeStyle)> = levels.iter().map(|l| (l.kpa, l.style)).collect();
+    draw_colour_bar(&right, pmax_kpa, &marks)?;
     root.present().map_err(err)?;
     Ok(())
+}
+
+/// One contour of the pressure map: a limit's level (kPa), its line and its legend entry.
+struct ContourLevel {
+    kpa: f64,
+    style: ShapeStyle,
+    label: String,
+}
+
+/// The limits' contours (`cuff_foundation::limits`): capillary closing in red, discomfort onset
+/// in orange, pain onset in black, the deep-tissue-injury threshold at the scene's wear time in
+/// magenta.
+fn contour_levels(cuff: &CuffResult) -> Vec<ContourLevel> {
+    use cuff_foundation::limits::Limit;
+    let style = |r, g, b| ShapeStyle {
+        color: RGBColor(r, g, b).to_rgba(),
+        filled: false,
+        stroke_width: 2,
+    };
+    let at = |l: Limit| cuff.limits.get(l).threshold_pa * 1e-3;
+    let hours = cuff.limits.wear_time_s / 3600.0;
+    vec![
+        ContourLevel {
+            kpa: at(Limit::CapillaryClosing),
+            style: style(255, 60, 60),
+            label: format!("32 mmHg ({:.1} kPa)", at(Limit::CapillaryClosing)),
+        },
+        ContourLevel {
+            kpa: at(Limit::DiscomfortOnset),
+            style: style(255, 150, 0),
+            label: format!("discomfort onset {:.1} kPa", at(Limit::DiscomfortOnset)),
+        },
+        ContourLevel {
+            kpa: at(Limit::PainOnset),
+            style: style(20, 20, 20),
+            label: format!("pain onset {:.1} kPa", at(Limit::PainOnset)),
+        },
+        ContourLevel {
+            kpa: at(Limit::DeepTissueInjury),
+            style: style(255, 0, 255),
+            label: format!(
+                "deep-tissue injury {:.1} kPa at {hours:.1} h",
+                at(Limit::DeepTissueInjury)
+            ),
+        },
+    ]
 }
 
 /// The chart of an unrolled cuff surface: arc length × axial position (mm), centred.
@@ -239,13 +286,12 @@ pub(crate) fn contour_segments(
     segs
 }
 
-/// The colour bar: kPa on the left axis, mmHg on the right, the contour level marked (none
-/// when `thr_kpa` is not below `pmax_kpa`).
+/// The colour bar: kPa on the left axis, mmHg on the right, each `(level kPa, line)` of `marks`
+/// drawn across it where it lies below `pmax_kpa`.
 pub(crate) fn draw_colour_bar(
     right: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
     pmax_kpa: f64,
-    thr_kpa: f64,
-    contour_style: ShapeStyle,
+    marks: &[(f64, ShapeStyle)],
 ) -> Result<()> {
     let pmax_mmhg = pmax_kpa / KPA_PER_MMHG;
     let mut bar = ChartBuilder::on(right)
@@ -282,12 +328,12 @@ pub(crate) fn draw_colour_bar(
         )
     }))
     .map_err(err)?;
-    if thr_kpa < pmax_kpa {
-        bar.draw_series(std::iter::once(PathElement::new(
-            vec![(0.0, thr_kpa), (1.0, thr_kpa)],
-            contour_style,
-        )))
-        .map_err(err)?;
-    }
+    bar.draw_series(
+        marks
+            .iter()
+            .filter(|(kpa, _)| *kpa < pmax_kpa)
+            .map(|&(kpa, style)| PathElement::new(vec![(0.0, kpa), (1.0, kpa)], style)),
+    )
+    .map_err(err)?;
     Ok(())
 }

@@ -1,8 +1,10 @@
 //! `summary.json`: the machine-readable result of `cuff run` (units in every key).
 
+use crate::limits_out::{CuffLimitsSummary, LimitsSummary};
 use crate::status::status_name;
 use crate::units::{kpa, mm, mmhg};
 use cuff_fit::{PerfectlyCoupled, SpringModels};
+use cuff_foundation::limits::dti_threshold_pa;
 use cuff_foundation::SolveStatus;
 use cuff_strap::solution::{dof_name, LoadCaseResult, Solution, SpringCurve, SpringModelFit};
 use serde::Serialize;
@@ -27,6 +29,10 @@ pub struct Summary {
     /// First-contact translation from the nominal (mounted) pose (mm).
     pub first_contact_offset_mm: [f64; 3],
     pub initial_overlap_mm: f64,
+    /// The injury and comfort thresholds the cuffs are measured against, with the wear time
+    /// (`docs/limits.md`; absent only when no cuff was evaluated).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub limits: Option<LimitsSummary>,
     pub cuffs: Vec<CuffSummary>,
     pub straps: Vec<StrapSummary>,
     /// Gait loads on the secured limb (empty when the scene names none).
@@ -81,6 +87,8 @@ pub struct LoadCaseCuffSummary {
     pub contact_force_n: f64,
     pub cop_mm: Option<[f64; 2]>,
     pub cop_shift_mm: Option<[f64; 2]>,
+    /// The map under the load against the injury and comfort limits.
+    pub limits: CuffLimitsSummary,
     pub separated: bool,
     pub friction_utilisation: f64,
     pub slip_area_fraction: f64,
@@ -143,6 +151,9 @@ pub struct CuffSummary {
     pub active_area_mm2: f64,
     /// Area fraction above the 32 mmHg (4.3 kPa) capillary closing pressure.
     pub area_fraction_above_4_3_kpa: f64,
+    /// The map against the injury and comfort limits: area above each threshold and the worst
+    /// margin (`docs/limits.md`).
+    pub limits: CuffLimitsSummary,
     /// Magnitude of the resultant force of the foam on the limb (N).
     pub contact_force_n: f64,
     pub contact_force_vec_n: [f64; 3],
@@ -183,6 +194,10 @@ pub struct DeepTissueSummary {
     /// The largest compressive principal strain in the tissue, and where.
     pub max_compressive_strain: f64,
     pub max_compressive_strain_at_mm: [f64; 3],
+    /// The deep-tissue-injury threshold at the wear time (kPa), and the bone-surface pressure's
+    /// margin to it (threshold − bone pressure; negative when exceeded).
+    pub dti_threshold_kpa: f64,
+    pub dti_margin_kpa: f64,
 }
 
 #[derive(Debug, Serialize)]
@@ -221,6 +236,10 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
         limb_rotation_deg: v3(rot, f64::to_degrees),
         first_contact_offset_mm: v3(sol.placement_m, mm),
         initial_overlap_mm: mm(sol.initial_overlap_m),
+        limits: sol
+            .cuffs
+            .first()
+            .map(|c| LimitsSummary::at(c.limits.wear_time_s)),
         cuffs: sol
             .cuffs
             .iter()
@@ -238,6 +257,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                     active_area_fraction: m.active_area_fraction,
                     active_area_mm2: m.active_area_m2 * 1e6,
                     area_fraction_above_4_3_kpa: m.fraction_above_threshold,
+                    limits: (&c.limits).into(),
                     contact_force_n: m.force_n.norm(),
                     contact_force_vec_n: v3(m.force_n, |x| x),
                     normal_force_sum_n: m.normal_force_sum_n,
@@ -261,6 +281,8 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                         bone_pressure_at_mm: v3(d.bone_pressure_at_m, mm),
                         max_compressive_strain: d.max_compressive_strain,
                         max_compressive_strain_at_mm: v3(d.strain_at_m, mm),
+                        dti_threshold_kpa: dti_threshold_pa(c.limits.wear_time_s) / 1e3,
+                        dti_margin_kpa: kpa(d.dti_margin_pa(c.limits.wear_time_s)),
                     }),
                 }
             })
@@ -363,6 +385,7 @@ fn load_case_summary(l: &LoadCaseResult) -> LoadCaseSummary {
                 contact_force_n: m.force_n.norm(),
                 cop_mm: m.cop_m.map(|[s, z]| [mm(s), mm(z)]),
                 cop_shift_mm: c.cop_shift_m.map(|[s, z]| [mm(s), mm(z)]),
+                limits: (&c.result.limits).into(),
                 separated: c.separated,
                 friction_utilisation: c.friction_utilisation,
                 slip_area_fraction: c.slip_area_fraction,
@@ -411,6 +434,7 @@ pub fn render_text(s: &Summary) -> String {
     render_cuffs(&mut o, s, w);
     render_straps(&mut o, s);
     render_load_cases(&mut o, s, w);
+    crate::limits_out::render_text(&mut o, s, w);
     render_spring_models(&mut o, s);
     render_spring_curves(&mut o, s);
     if let Some(g) = &s.gait {

@@ -302,7 +302,7 @@ pub(crate) fn pressure_3d(
     )
     .map_err(err)?;
     // no contour is drawn on the limb, so the bar marks none (threshold above the scale)
-    draw_colour_bar(&bar, pmax_kpa, f64::INFINITY, BLACK.stroke_width(1))?;
+    draw_colour_bar(&bar, pmax_kpa, &[])?;
     root.present().map_err(err)?;
     Ok(())
 }
