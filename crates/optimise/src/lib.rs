@@ -9,6 +9,9 @@
 //! * [`objective`]: worst peak pressure and CoP shift over cuffs and load cases, weighted or as
 //!   a Pareto front; constraints (no separation or slip, displacement, peak and strap skin
 //!   pressure, an envelope) compared feasibility first.
+//! * [`limits`]: optional objectives and constraints from the injury and comfort limits (P95,
+//!   bone-surface pressure, tissue strain, the deep-tissue margin at the wear time, the area
+//!   above discomfort onset).
 //! * [`solvers`]: argmin's Nelder–Mead and particle swarm, evaluations in parallel on rayon,
 //!   deterministic for any thread count, within an evaluation budget, with a progress hook and
 //!   a resumable checkpoint.
@@ -17,7 +20,9 @@
 //! Imports inside the crate run one way, with no circle (`a → b`: `a` uses `b`):
 //!
 //! ```text
-//! objective                       uses nothing of the crate
+//! limits                          uses nothing of the crate: the injury and comfort limits'
+//!                                 measures and constraints
+//! objective → limits
 //! space    → objective
 //! config   → space, objective     builds the DesignSpace; nothing else uses config
 //! solvers  → space, objective
@@ -34,13 +39,15 @@
 
 pub mod config;
 pub mod error;
+pub mod limits;
 pub mod objective;
 pub mod solvers;
 pub mod space;
 pub mod sweep;
 
 pub use error::OptimiseError;
-pub use objective::{evaluate, Constraints, EvalStatus, Failure, Metrics, Objective};
+pub use limits::LimitConstraints;
+pub use objective::{evaluate, Constraints, EvalStatus, Failure, Metrics, Objective, Weights};
 pub use solvers::{
     optimise, BaseLimb, Checkpoint, Evaluator, OptimiseOptions, OptimiseResult, Progress,
     ProgressSink, Termination,

@@ -6,12 +6,17 @@
 //! * `P = max` over cuffs of the peak cell pressure, over the secured state and every load case;
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
-//! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm]`, weights from the space file, or, in
-//!   Pareto mode, the non-dominated set of `(P, C)` (`pareto_front`).
+//! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa]`,
+//!   weights from the space file (`w_95`, `w_B` default 0: the P95 and bone-surface pressures of
+//!   [`crate::limits`]), or, in Pareto mode, the non-dominated set of `(P, C)`
+//!   (`pareto_front`), `w_95` and `w_B` kept at the file's values. A design with `w_B > 0` and no
+//!   cuff on the soft-tissue rung (no bone pressure) scores as violating one constraint.
 //!
 //! Constraints `g_i ≤ L_i`: no cuff separates and none slips under any load case, the limb's
 //! displacement under load, the peak pressure and the strap skin pressure below thresholds, and
-//! the shell's outer face inside an envelope round the limb axis. Comparison is
+//! the shell's outer face inside an envelope round the limb axis, and the optional injury and
+//! comfort limits of [`crate::limits`] (bone pressure, tissue strain, the deep-tissue margin,
+//! the area above discomfort onset). Comparison is
 //! *feasibility first* (Deb's rule): every feasible design beats every infeasible one; feasible
 //! designs compare by `J`; infeasible ones by their total normalised violation
 //! `V = Σ max(0, g_i / L_i − 1)` (+ 1 per separated or slipped cuff), which [`score`] encodes as
@@ -22,6 +27,7 @@
 //! (per kPa, per mm), so `score` converts `P` and `C` with [`kpa`] and [`mm`], the crate's only
 //! conversions on the way out (the sweep CSV uses them too).
 
+use crate::limits::LimitConstraints;
 use cuff_foundation::stack::Stack;
 use cuff_foundation::SolveStatus;
 use cuff_strap::scene::scan::LoadedScan;
@@ -67,22 +73,71 @@ pub struct Objective {
     pub cop_shift_weight: f64,
     /// `Some(n)`: Pareto mode with `n` weighted searches.
     pub pareto_points: Option<usize>,
+    /// `w_95`: weight of the worst P95 pressure, per kPa (`0..=MAX_WEIGHT`, default 0).
+    pub p95_weight: f64,
+    /// `w_B`: weight of the largest bone-surface pressure, per kPa (`0..=MAX_WEIGHT`, default 0).
+    pub bone_pressure_weight: f64,
+}
+
+/// The weights of one search's objective `J` (module docs).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Weights {
+    /// `w_P`, per kPa.
+    pub peak: f64,
+    /// `w_C`, per mm.
+    pub cop_shift: f64,
+    /// `w_95`, per kPa.
+    pub p95: f64,
+    /// `w_B`, per kPa.
+    pub bone_pressure: f64,
+}
+
+impl From<(f64, f64)> for Weights {
+    /// `(w_P, w_C)`, the other weights 0.
+    fn from((peak, cop_shift): (f64, f64)) -> Weights {
+        Weights {
+            peak,
+            cop_shift,
+            p95: 0.0,
+            bone_pressure: 0.0,
+        }
+    }
 }
 
 impl Objective {
-    /// Weights `(w_P, w_C)` of the searches: the file's, or in Pareto mode `n` evenly spaced
-    /// from `(1, 0)` to `(0, 1)` (CoP weight per mm against peak per kPa).
-    pub fn search_weights(&self) -> Vec<(f64, f64)> {
+    /// The file's weights.
+    pub fn weights(&self) -> Weights {
+        Weights {
+            peak: self.peak_weight,
+            cop_shift: self.cop_shift_weight,
+            p95: self.p95_weight,
+            bone_pressure: self.bone_pressure_weight,
+        }
+    }
+
+    /// Weights of the searches: the file's, or in Pareto mode `n` with `(w_P, w_C)` evenly
+    /// spaced from `(1, 0)` to `(0, 1)` (CoP weight per mm against peak per kPa), `w_95` and
+    /// `w_B` the file's.
+    pub fn search_weights(&self) -> Vec<Weights> {
         match self.pareto_points {
-            None => vec![(self.peak_weight, self.cop_shift_weight)],
+            None => vec![self.weights()],
             // config keeps `n ≥ 2`, so `n − 1 ≥ 1`
             Some(n) => (0..n)
                 .map(|i| {
                     let t = i as f64 / (n - 1) as f64;
-                    (1.0 - t, t)
+                    Weights {
+                        peak: 1.0 - t,
+                        cop_shift: t,
+                        ..self.weights()
+                    }
                 })
                 .collect(),
         }
+    }
+
+    /// Whether the objective reads a measure of [`crate::limits`].
+    pub fn uses_limits(&self) -> bool {
+        self.p95_weight > 0.0 || self.bone_pressure_weight > 0.0
     }
 }
 
@@ -104,6 +159,8 @@ pub struct Constraints {
     /// Least share of a population's limbs the design must fit and hold (0: no constraint; a
     /// single solved limb has share 1).
     pub min_fitted_fraction: f64,
+    /// The optional injury and comfort limits ([`crate::limits`]).
+    pub limits: LimitConstraints,
 }
 
 impl Constraints {
@@ -128,7 +185,7 @@ impl Constraints {
         if m.fitted_fraction < self.min_fitted_fraction {
             v += 1.0 - m.fitted_fraction / self.min_fitted_fraction;
         }
-        v
+        v + self.limits.violation(&m.limit_measures())
     }
 
     /// Every constraint met by a solved design.
@@ -234,6 +291,25 @@ pub struct Metrics {
     /// population's share for a robust evaluation (absent in older checkpoints: 1).
     #[serde(default = "one")]
     pub fitted_fraction: f64,
+    /// Worst P95 cell pressure over cuffs, the secured state and every load case (absent in
+    /// older checkpoints: 0).
+    #[serde(default)]
+    pub worst_p95_pressure_pa: f64,
+    /// Largest share of a cuff's surface above the discomfort onset, over the secured state and
+    /// every load case.
+    #[serde(default)]
+    pub max_area_above_discomfort_fraction: f64,
+    /// Largest bone-surface pressure of the cuffs on the soft-tissue rung (secured state);
+    /// `None` when no cuff is on it.
+    #[serde(default)]
+    pub max_bone_pressure_pa: Option<f64>,
+    /// Largest compressive tissue strain, likewise.
+    #[serde(default)]
+    pub max_tissue_strain: Option<f64>,
+    /// Smallest margin of a bone-surface pressure to the deep-tissue-injury threshold at the
+    /// scene's wear time, likewise (negative when exceeded).
+    #[serde(default)]
+    pub min_dti_margin_pa: Option<f64>,
 }
 
 fn one() -> f64 {
@@ -241,6 +317,17 @@ fn one() -> f64 {
 }
 
 impl Metrics {
+    /// The measures of [`crate::limits`] it holds.
+    pub fn limit_measures(&self) -> crate::limits::LimitMeasures {
+        crate::limits::LimitMeasures {
+            worst_p95_pressure_pa: self.worst_p95_pressure_pa,
+            max_area_above_discomfort_fraction: self.max_area_above_discomfort_fraction,
+            max_bone_pressure_pa: self.max_bone_pressure_pa,
+            max_tissue_strain: self.max_tissue_strain,
+            min_dti_margin_pa: self.min_dti_margin_pa,
+        }
+    }
+
     /// The metrics of a design that could not be solved (zeros, nothing fitted).
     pub fn unsolved(status: EvalStatus) -> Metrics {
         Metrics {
@@ -254,21 +341,32 @@ impl Metrics {
             separations: 0,
             slips: 0,
             fitted_fraction: 0.0,
+            worst_p95_pressure_pa: 0.0,
+            max_area_above_discomfort_fraction: 0.0,
+            max_bone_pressure_pa: None,
+            max_tissue_strain: None,
+            min_dti_margin_pa: None,
         }
     }
 }
 
 /// The score the optimisers minimise (see the module docs): `J` when feasible,
 /// `INFEASIBLE_OFFSET + V` when a constraint is violated, `FAILED_SCORE` when unsolved.
-pub fn score(m: &Metrics, c: &Constraints, weights: (f64, f64)) -> f64 {
+pub fn score(m: &Metrics, c: &Constraints, weights: impl Into<Weights>) -> f64 {
+    let w: Weights = weights.into();
     if m.status != EvalStatus::Solved {
         return FAILED_SCORE;
     }
-    let v = c.violation(m);
+    // a bone-pressure weight on a design without one: as one violated constraint
+    let missing = w.bone_pressure > 0.0 && m.max_bone_pressure_pa.is_none();
+    let v = c.violation(m) + f64::from(u8::from(missing));
     if v > 0.0 {
         INFEASIBLE_OFFSET + v
     } else {
-        weights.0 * kpa(m.worst_peak_pressure_pa) + weights.1 * mm(m.worst_cop_shift_m)
+        w.peak * kpa(m.worst_peak_pressure_pa)
+            + w.cop_shift * mm(m.worst_cop_shift_m)
+            + w.p95 * kpa(m.worst_p95_pressure_pa)
+            + w.bone_pressure * kpa(m.max_bone_pressure_pa.unwrap_or(0.0))
     }
 }
 
@@ -367,6 +465,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
     let extent = (0..scene.cuffs.len())
         .map(|ci| outer_extent_m(scene, ci))
         .fold(0.0, f64::max);
+    let limits = crate::limits::measure(scene, sol);
     Metrics {
         status: EvalStatus::Solved,
         worst_peak_pressure_pa: peak,
@@ -378,6 +477,11 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         separations,
         slips,
         fitted_fraction: 1.0,
+        worst_p95_pressure_pa: limits.worst_p95_pressure_pa,
+        max_area_above_discomfort_fraction: limits.max_area_above_discomfort_fraction,
+        max_bone_pressure_pa: limits.max_bone_pressure_pa,
+        max_tissue_strain: limits.max_tissue_strain,
+        min_dti_margin_pa: limits.min_dti_margin_pa,
     }
 }
 
@@ -432,6 +536,7 @@ mod tests {
             allow_separation: false,
             allow_slip: false,
             min_fitted_fraction: 0.0,
+            limits: LimitConstraints::default(),
         };
         let mut m = Metrics::unsolved(EvalStatus::Solved);
         m.worst_peak_pressure_pa = 40.0e3;

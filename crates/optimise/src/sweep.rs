@@ -206,6 +206,22 @@ pub(crate) const METRIC_COLUMNS: [&str; 11] = [
     "slips",
 ];
 
+/// Metric columns added after [`METRIC_COLUMNS`] when the space's objective or constraints read
+/// the injury and comfort limits ([`crate::limits`]); a deep-tissue column is empty for a design
+/// with no cuff on the soft-tissue rung. Spaces that read none keep their CSV byte for byte.
+pub(crate) const LIMIT_COLUMNS: [&str; 5] = [
+    "worst_p95_pressure_kpa",
+    "max_area_above_discomfort_pct",
+    "max_bone_pressure_kpa",
+    "max_tissue_strain",
+    "min_dti_margin_kpa",
+];
+
+/// Whether a space's CSV carries [`LIMIT_COLUMNS`].
+fn has_limit_columns(space: &DesignSpace) -> bool {
+    space.objective.uses_limits() || space.constraints.limits.any()
+}
+
 /// The CSV header of a space's sweep.
 pub fn header(space: &DesignSpace) -> String {
     let mut h = String::from("design_index");
@@ -213,7 +229,12 @@ pub fn header(space: &DesignSpace) -> String {
         h.push(',');
         h.push_str(&n);
     }
-    for m in METRIC_COLUMNS {
+    let limits: &[&str] = if has_limit_columns(space) {
+        &LIMIT_COLUMNS
+    } else {
+        &[]
+    };
+    for m in METRIC_COLUMNS.iter().chain(limits) {
         h.push(',');
         h.push_str(m);
     }
@@ -234,10 +255,7 @@ pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> Str
             Value::Choice(_, name) => r.push_str(&name),
         }
     }
-    let w = (
-        space.objective.peak_weight,
-        space.objective.cop_shift_weight,
-    );
+    let w = space.objective.weights();
     let _ = write!(
         r,
         ",{},{},{},{},{},{},{},{},{},{},{}",
@@ -253,6 +271,18 @@ pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> Str
         m.separations,
         m.slips
     );
+    if has_limit_columns(space) {
+        let opt = |x: Option<f64>, f: fn(f64) -> f64| x.map_or(String::new(), |v| fmt_f(f(v)));
+        let _ = write!(
+            r,
+            ",{},{},{},{},{}",
+            fmt_f(kpa(m.worst_p95_pressure_pa)),
+            fmt_f(100.0 * m.max_area_above_discomfort_fraction),
+            opt(m.max_bone_pressure_pa, kpa),
+            opt(m.max_tissue_strain, |x| x),
+            opt(m.min_dti_margin_pa, kpa)
+        );
+    }
     r
 }
 

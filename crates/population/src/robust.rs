@@ -114,6 +114,11 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         let v: Vec<f64> = fitted.iter().map(|m| f(m)).collect();
         statistic.of(&v).unwrap_or(0.0)
     };
+    // a deep-tissue measure only when every fitted limb has it
+    let opt = |f: fn(&Metrics) -> Option<f64>| {
+        let v: Option<Vec<f64>> = fitted.iter().map(|m| f(m)).collect();
+        v.and_then(|v| statistic.of(&v))
+    };
     Metrics {
         status: EvalStatus::Solved,
         worst_peak_pressure_pa: s(|m| m.worst_peak_pressure_pa),
@@ -128,5 +133,11 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         separations: 0,
         slips: 0,
         fitted_fraction: share,
+        worst_p95_pressure_pa: s(|m| m.worst_p95_pressure_pa),
+        max_area_above_discomfort_fraction: s(|m| m.max_area_above_discomfort_fraction),
+        max_bone_pressure_pa: opt(|m| m.max_bone_pressure_pa),
+        max_tissue_strain: opt(|m| m.max_tissue_strain),
+        // smaller is worse: the statistic of the negated margins, negated back
+        min_dti_margin_pa: opt(|m| m.min_dti_margin_pa.map(|x| -x)).map(|x| -x),
     }
 }

@@ -62,6 +62,7 @@ fn percentile_objective_and_fit_fraction_by_hand() {
         allow_separation: false,
         allow_slip: false,
         min_fitted_fraction: 0.7,
+        limits: cuff_optimise::LimitConstraints::default(),
     };
     // 0.8 ≥ 0.7: feasible, J = 1 × 38.5 + 0.5 × 3.85
     assert!((score(&p95, &c, (1.0, 0.5)) - (38.5 + 0.5 * 3.85)).abs() < 1e-9);

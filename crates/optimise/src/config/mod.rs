@@ -43,7 +43,11 @@
 //! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
 //! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
 //! | `fidelity: Cells` | `1..=200000` per direction | the scene's own `MAX_CELLS_PER_DIRECTION` |
-//! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
+//! | objective weights | `[0, 100]`, not all 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
+//! | `max_bone_pressure_kpa` | `[0.001, 1000]` kPa | as the pressure limits |
+//! | `max_tissue_strain` | `(0, 1]` | a compressive strain is below 1 |
+//! | `min_dti_margin_kpa` | `[0, 32]` kPa | 0: never above the threshold; 32 kPa is its largest value |
+//! | `max_area_above_discomfort_pct` | `[0, 100]` % | a share of the cuff |
 //! | `pareto_points` | `2..=100` | each point is a whole search |
 //! | pressure limits | `[0.001, 1000]` kPa | 20× the pain threshold of the default |
 //! | length limits | `[0.001, 1000]` mm | the scale of a limb |
@@ -57,6 +61,7 @@
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 
+mod limits;
 mod validate;
 
 pub use validate::{fnv1a_hex, validate, validate_with_scan};
@@ -202,6 +207,13 @@ pub struct ObjectiveFile {
     /// non-dominated set of everything evaluated.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub pareto_points: Option<usize>,
+    /// Weight of the worst P95 pressure (per kPa), default 0 (`docs/limits.md`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub p95_weight: Option<f64>,
+    /// Weight of the largest bone-surface pressure (per kPa), default 0; needs a base scene on
+    /// the soft-tissue rung.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bone_pressure_weight: Option<f64>,
 }
 
 /// The constraints block as written; every limit is optional.
@@ -226,6 +238,20 @@ pub struct ConstraintsFile {
     /// Allow a cuff to slip under a load case (default false).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub allow_slip: Option<bool>,
+    /// Largest bone-surface pressure (kPa); default none. Needs the soft-tissue rung.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_bone_pressure_kpa: Option<f64>,
+    /// Largest compressive tissue strain, in (0, 1]; default none (no strain threshold is cited:
+    /// the user's choice). Needs the soft-tissue rung.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_tissue_strain: Option<f64>,
+    /// Least margin of the bone-surface pressure below the deep-tissue-injury threshold at the
+    /// base scene's wear time (kPa, ≥ 0); default none. Needs the soft-tissue rung.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min_dti_margin_kpa: Option<f64>,
+    /// Largest share of a cuff's surface above the discomfort onset, 13.7 kPa (%); default none.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_area_above_discomfort_pct: Option<f64>,
 }
 
 impl SpaceFile {

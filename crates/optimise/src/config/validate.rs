@@ -132,7 +132,13 @@ impl Check<'_> {
     }
 
     /// A finite `value` in `[MIN_LIMIT, max]` (`unit` for the message).
-    fn limit(&self, field: &str, value: f64, max: f64, unit: &str) -> Result<f64, OptimiseError> {
+    pub(crate) fn limit(
+        &self,
+        field: &str,
+        value: f64,
+        max: f64,
+        unit: &str,
+    ) -> Result<f64, OptimiseError> {
         if value.is_finite() && (MIN_LIMIT..=max).contains(&value) {
             Ok(value)
         } else {
@@ -227,6 +233,7 @@ pub fn validate_with_scan(
     check_flares(&parameters, &base, &base_scene, &ck)?;
     let objective = validate_objective(raw.objective.as_ref(), &ck)?;
     let constraints = validate_constraints(raw.constraints.as_ref(), &ck)?;
+    super::limits::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
@@ -621,11 +628,16 @@ fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective
             ));
         }
     }
-    if peak_weight == 0.0 && cop_shift_weight == 0.0 {
+    let (p95_weight, bone_pressure_weight) = super::limits::validate_weights(f, ck)?;
+    if peak_weight == 0.0
+        && cop_shift_weight == 0.0
+        && p95_weight == 0.0
+        && bone_pressure_weight == 0.0
+    {
         return Err(ck.err(
             "objective.peak_weight",
             0,
-            "both weights are 0: nothing to minimise",
+            "all weights are 0: nothing to minimise",
         ));
     }
     let pareto_points = f.and_then(|f| f.pareto_points);
@@ -636,6 +648,8 @@ fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective
         peak_weight,
         cop_shift_weight,
         pareto_points,
+        p95_weight,
+        bone_pressure_weight,
     })
 }
 
@@ -688,6 +702,7 @@ fn validate_constraints(
         allow_separation: f.allow_separation.unwrap_or(false),
         allow_slip: f.allow_slip.unwrap_or(false),
         min_fitted_fraction: 0.0,
+        limits: super::limits::validate_limit_constraints(f, ck)?,
     })
 }
 

@@ -30,7 +30,7 @@ pub mod nelder_mead;
 pub mod particle_swarm;
 
 use crate::error::OptimiseError;
-use crate::objective::{evaluate, kpa, mm, pareto_front, score, Constraints, Metrics};
+use crate::objective::{evaluate, kpa, mm, pareto_front, score, Constraints, Metrics, Weights};
 use crate::space::{DesignSpace, SolverChoice};
 use argmin::core::observers::Observe;
 use argmin::core::{
@@ -290,7 +290,7 @@ pub(crate) struct Log {
     resumed: usize,
     /// Best `(score, index into order)` of the current search.
     best: Option<(f64, usize)>,
-    weights: (f64, f64),
+    weights: Weights,
     /// The budget of the current search, once [`Budgeted`] stopped it.
     budget_hit: Option<usize>,
 }
@@ -615,12 +615,9 @@ fn new_log(space: &DesignSpace, opts: &OptimiseOptions) -> Log {
     }
 }
 
-/// The objective weights of the space file `(w_P, w_C)`.
-fn file_weights(space: &DesignSpace) -> (f64, f64) {
-    (
-        space.objective.peak_weight,
-        space.objective.cop_shift_weight,
-    )
+/// The objective weights of the space file.
+fn file_weights(space: &DesignSpace) -> Weights {
+    space.objective.weights()
 }
 
 /// The result: the best design under the file's weights over everything evaluated (the first

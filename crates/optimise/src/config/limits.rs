@@ -1,0 +1,158 @@
+//! Validation of the space file's optional injury and comfort objectives and limits
+//! ([`crate::limits`]; ranges in [`crate::config`]'s table): each in its range, in SI, and the
+//! deep-tissue ones only over a base scene on the soft-tissue rung.
+
+use super::validate::{Check, MAX_WEIGHT};
+use super::{ConstraintsFile, ObjectiveFile};
+use crate::error::OptimiseError;
+use crate::limits::LimitConstraints;
+use crate::objective::{Constraints, Objective};
+use cuff_foundation::limits::DTI_SHORT_PA;
+use cuff_strap::scene::Scene;
+
+/// Pa per kPa.
+const PA_PER_KPA: f64 = 1e3;
+/// Largest bone-surface pressure limit (kPa), as the other pressure limits.
+const MAX_BONE_PRESSURE_KPA: f64 = super::validate::MAX_CONSTRAINT_PRESSURE_KPA;
+
+/// `(w_95, w_B)`: each finite in `[0, MAX_WEIGHT]`, default 0.
+pub(crate) fn validate_weights(
+    f: Option<&ObjectiveFile>,
+    ck: &Check,
+) -> Result<(f64, f64), OptimiseError> {
+    let weight = |name: &str, w: Option<f64>| {
+        let w = w.unwrap_or(0.0);
+        if w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w) {
+            Ok(w)
+        } else {
+            Err(ck.err(
+                format!("objective.{name}"),
+                w,
+                format!("a weight must be finite and lie in [0, {MAX_WEIGHT}]"),
+            ))
+        }
+    };
+    Ok((
+        weight("p95_weight", f.and_then(|f| f.p95_weight))?,
+        weight(
+            "bone_pressure_weight",
+            f.and_then(|f| f.bone_pressure_weight),
+        )?,
+    ))
+}
+
+/// A finite `value` of `constraints.{name}` in `[lo, hi]` (`lo_open`: `(lo, hi]`).
+fn in_range(
+    ck: &Check,
+    name: &str,
+    value: f64,
+    (lo, hi, lo_open): (f64, f64, bool),
+    unit: &str,
+) -> Result<f64, OptimiseError> {
+    let above = if lo_open { value > lo } else { value >= lo };
+    if value.is_finite() && above && value <= hi {
+        return Ok(value);
+    }
+    let open = if lo_open { '(' } else { '[' };
+    Err(ck.err(
+        format!("constraints.{name}"),
+        value,
+        format!("must be finite and lie in {open}{lo}, {hi}]{unit}"),
+    ))
+}
+
+/// The limits of [`LimitConstraints`], each in its range, in SI.
+pub(crate) fn validate_limit_constraints(
+    f: &ConstraintsFile,
+    ck: &Check,
+) -> Result<LimitConstraints, OptimiseError> {
+    let bone = match f.max_bone_pressure_kpa {
+        Some(v) => Some(
+            PA_PER_KPA
+                * ck.limit(
+                    "constraints.max_bone_pressure_kpa",
+                    v,
+                    MAX_BONE_PRESSURE_KPA,
+                    "kPa",
+                )?,
+        ),
+        None => None,
+    };
+    let strain = match f.max_tissue_strain {
+        Some(v) => Some(in_range(ck, "max_tissue_strain", v, (0.0, 1.0, true), "")?),
+        None => None,
+    };
+    let dti_max_kpa = DTI_SHORT_PA / PA_PER_KPA;
+    let margin = match f.min_dti_margin_kpa {
+        Some(v) => Some(
+            PA_PER_KPA
+                * in_range(
+                    ck,
+                    "min_dti_margin_kpa",
+                    v,
+                    (0.0, dti_max_kpa, false),
+                    " kPa",
+                )?,
+        ),
+        None => None,
+    };
+    let share = match f.max_area_above_discomfort_pct {
+        Some(v) => Some(
+            0.01 * in_range(
+                ck,
+                "max_area_above_discomfort_pct",
+                v,
+                (0.0, 100.0, false),
+                " %",
+            )?,
+        ),
+        None => None,
+    };
+    Ok(LimitConstraints {
+        max_bone_pressure_pa: bone,
+        max_tissue_strain: strain,
+        min_dti_margin_pa: margin,
+        max_area_above_discomfort_fraction: share,
+    })
+}
+
+/// A deep-tissue objective or limit needs a base scene whose limb has bones and a `tissue`
+/// block (the soft-tissue rung); the error names the first such field.
+pub(crate) fn check_deep_tissue(
+    objective: &Objective,
+    constraints: &Constraints,
+    base: &Scene,
+    ck: &Check,
+) -> Result<(), OptimiseError> {
+    if base.soft_tissue.is_some() {
+        return Ok(());
+    }
+    let l = &constraints.limits;
+    let asked = [
+        (
+            "objective.bone_pressure_weight",
+            objective.bone_pressure_weight > 0.0,
+        ),
+        (
+            "constraints.max_bone_pressure_kpa",
+            l.max_bone_pressure_pa.is_some(),
+        ),
+        (
+            "constraints.max_tissue_strain",
+            l.max_tissue_strain.is_some(),
+        ),
+        (
+            "constraints.min_dti_margin_kpa",
+            l.min_dti_margin_pa.is_some(),
+        ),
+    ];
+    match asked.iter().find(|(_, on)| *on) {
+        Some((field, _)) => Err(ck.err(
+            *field,
+            "set",
+            "a deep-tissue measure needs a base scene on the soft-tissue rung: a limb with bones \
+             and a `tissue` block (e.g. designs/h3-shank-tissue.ron)",
+        )),
+        None => Ok(()),
+    }
+}

@@ -1,0 +1,172 @@
+//! The optional injury and comfort objectives and limits of a design space (issue 24, item 3;
+//! `docs/limits.md`): validation naming the field, the sweep CSV's columns only when asked for,
+//! and the deep-tissue measures, constraints and weight on the soft shank.
+
+use cuff_optimise::config::{parse, validate};
+use cuff_optimise::objective::{evaluate, kpa, score, INFEASIBLE_OFFSET};
+use cuff_optimise::{optimise, DesignSpace, OptimiseError, OptimiseOptions};
+use std::path::{Path, PathBuf};
+
+fn designs() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs")
+}
+
+/// A space over `base` (a shipped scene) with one strap-tension parameter and `extra` fields.
+fn space(base: &str, extra: &str) -> Result<DesignSpace, OptimiseError> {
+    let base_path = designs().join(base);
+    let text = format!(
+        "DesignSpace(base: {base_path:?}, fidelity: Fast, ramp_steps: 3, parameters: \
+         [StrapTension(cuff: \"distal\", lower_n: 20.0, upper_n: 60.0)], {extra})"
+    );
+    let raw = parse(&text, "limits-space.ron")?;
+    let base_text = std::fs::read_to_string(&base_path).expect("base scene");
+    validate(&raw, "limits-space.ron", &base_text, base_path)
+}
+
+fn field_of(e: OptimiseError) -> String {
+    match e {
+        OptimiseError::Invalid { field, .. } => field,
+        other => panic!("not an Invalid error: {other}"),
+    }
+}
+
+#[test]
+fn limits_out_of_range_or_without_soft_tissue_are_errors_naming_the_field() {
+    let cases = [
+        (
+            "h3-shank.ron",
+            "constraints: Constraints(min_dti_margin_kpa: 0.0)",
+            "constraints.min_dti_margin_kpa",
+        ),
+        (
+            "h3-shank.ron",
+            "constraints: Constraints(max_tissue_strain: 0.3)",
+            "constraints.max_tissue_strain",
+        ),
+        (
+            "h3-shank.ron",
+            "constraints: Constraints(max_bone_pressure_kpa: 20.0)",
+            "constraints.max_bone_pressure_kpa",
+        ),
+        (
+            "h3-shank.ron",
+            "objective: Objective(bone_pressure_weight: 1.0)",
+            "objective.bone_pressure_weight",
+        ),
+        (
+            "h3-shank-tissue.ron",
+            "constraints: Constraints(max_tissue_strain: 1.5)",
+            "constraints.max_tissue_strain",
+        ),
+        (
+            "h3-shank-tissue.ron",
+            "constraints: Constraints(min_dti_margin_kpa: 40.0)",
+            "constraints.min_dti_margin_kpa",
+        ),
+        (
+            "h3-shank-tissue.ron",
+            "constraints: Constraints(max_bone_pressure_kpa: -1.0)",
+            "constraints.max_bone_pressure_kpa",
+        ),
+        (
+            "h3-shank.ron",
+            "constraints: Constraints(max_area_above_discomfort_pct: 150.0)",
+            "constraints.max_area_above_discomfort_pct",
+        ),
+        (
+            "h3-shank.ron",
+            "objective: Objective(p95_weight: -1.0)",
+            "objective.p95_weight",
+        ),
+        (
+            "h3-shank.ron",
+            "objective: Objective(peak_weight: 0.0, p95_weight: 0.0)",
+            "objective.peak_weight",
+        ),
+    ];
+    for (base, extra, field) in cases {
+        let e = space(base, extra).expect_err(extra);
+        assert_eq!(field_of(e), field, "{base}: {extra}");
+    }
+    // a P95 objective alone is an objective; the skin-only limit needs no soft tissue
+    let ok = space(
+        "h3-shank.ron",
+        "objective: Objective(peak_weight: 0.0, p95_weight: 1.0), \
+         constraints: Constraints(max_area_above_discomfort_pct: 0.0)",
+    )
+    .expect("valid");
+    assert_eq!(ok.objective.p95_weight, 1.0);
+    assert_eq!(
+        ok.constraints.limits.max_area_above_discomfort_fraction,
+        Some(0.0)
+    );
+}
+
+#[test]
+fn sweep_csv_gains_the_limit_columns_only_when_the_space_reads_them() {
+    let plain = space("h3-shank.ron", "").expect("valid");
+    let h = cuff_optimise::sweep::header(&plain);
+    assert!(h.ends_with(",separations,slips"), "{h}");
+    let with = space(
+        "h3-shank.ron",
+        "constraints: Constraints(max_area_above_discomfort_pct: 50.0)",
+    )
+    .expect("valid");
+    let h = cuff_optimise::sweep::header(&with);
+    assert!(
+        h.ends_with(",slips,worst_p95_pressure_kpa,max_area_above_discomfort_pct,max_bone_pressure_kpa,max_tissue_strain,min_dti_margin_kpa"),
+        "{h}"
+    );
+    // a rigid limb: the deep-tissue columns are empty, the skin ones filled
+    let m = evaluate(&with.search_base(), "base", None);
+    let row = cuff_optimise::sweep::row(&with, 0, &with.base_point(), &m);
+    assert!(row.ends_with(",,,"), "{row}");
+    assert_eq!(row.split(',').count(), h.split(',').count());
+    assert!(m.worst_p95_pressure_pa > 0.0 && m.worst_p95_pressure_pa <= m.worst_peak_pressure_pa);
+    assert!(m.max_bone_pressure_pa.is_none());
+}
+
+#[test]
+fn deep_tissue_constraints_and_weight_on_the_soft_shank() {
+    let loose = space(
+        "h3-shank-tissue.ron",
+        "objective: Objective(peak_weight: 0.0, bone_pressure_weight: 1.0), \
+         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+         max_bone_pressure_kpa: 100.0, \
+         min_dti_margin_kpa: 0.0, max_tissue_strain: 0.9), max_evals: 6, solver: NelderMead",
+    )
+    .expect("valid");
+    let m = evaluate(&loose.search_base(), "base", None);
+    let bone = m
+        .max_bone_pressure_pa
+        .expect("the soft-tissue rung gives a bone pressure");
+    let margin = m.min_dti_margin_pa.expect("and its margin");
+    let strain = m.max_tissue_strain.expect("and the strain");
+    // the margin at the default 1 h wear is the 32 kPa threshold less the bone's pressure
+    assert!((margin - (cuff_foundation::limits::dti_threshold_pa(3600.0) - bone)).abs() < 1e-6);
+    assert!(
+        margin > 0.0 && strain > 0.0 && strain < 0.9,
+        "{margin} {strain}"
+    );
+    assert!(loose.constraints.met(&m), "{m:?}");
+    // the feasible score is the bone pressure in kPa (w_B = 1, every other weight 0)
+    let w = loose.objective.weights();
+    assert!((score(&m, &loose.constraints, w) - kpa(bone)).abs() < 1e-12);
+    // a bone limit below it: infeasible by B / L − 1
+    let mut tight = loose.constraints;
+    tight.limits.max_bone_pressure_pa = Some(0.5 * bone);
+    assert!(!tight.met(&m));
+    assert!((score(&m, &tight, w) - (INFEASIBLE_OFFSET + 1.0)).abs() < 1e-9);
+    // a margin limit above the margin: infeasible by the kPa it is short, over the limit
+    let mut tight = loose.constraints;
+    tight.limits.min_dti_margin_pa = Some(margin + 2e3);
+    let v = score(&m, &tight, w) - INFEASIBLE_OFFSET;
+    assert!((v - 2e3 / (margin + 2e3)).abs() < 1e-9, "{v}");
+    // a short search under the weight: its best design is feasible, scored by its bone pressure,
+    // and no worse than the base
+    let r = optimise(&loose, &OptimiseOptions::default()).expect("runs");
+    assert!(r.best_feasible);
+    let best_bone = r.best.max_bone_pressure_pa.expect("bone pressure");
+    assert!((r.best_score - kpa(best_bone)).abs() < 1e-12);
+    assert!(best_bone <= bone, "{best_bone} > {bone}");
+}
