@@ -61,7 +61,7 @@
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 
-mod limits;
+mod objective;
 mod validate;
 
 pub use validate::{fnv1a_hex, validate, validate_with_scan};

@@ -1,5 +1,6 @@
 //! Validation of a parsed design space against its base scene, in stages: the base scene, the
-//! search settings, each parameter, the objective, the constraints and the solver.
+//! search settings, each parameter, the objective and the constraints (in
+//! [`super::objective`]), and the solver.
 //!
 //! The ranges and why: see [`crate::config`].
 //!
@@ -10,14 +11,8 @@
 /// its limit, and a limit of `1e-308` mm made it infinite.
 const MIN_LIMIT: f64 = 1e-3;
 
-use super::{
-    ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED,
-};
+use super::{ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
 use crate::error::OptimiseError;
-use crate::objective::{
-    Constraints, Objective, DEFAULT_MAX_DISPLACEMENT_MM, DEFAULT_MAX_PEAK_PRESSURE_KPA,
-    DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
-};
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_foundation::material::named_material;
 use cuff_strap::scene::scan::LoadedScan;
@@ -41,7 +36,7 @@ pub const MAX_RAMP_STEPS: usize = 1000;
 /// Largest objective weight (per kPa or per mm).
 pub const MAX_WEIGHT: f64 = 100.0;
 /// Largest Pareto-mode search count.
-const MAX_PARETO_POINTS: usize = 100;
+pub(crate) const MAX_PARETO_POINTS: usize = 100;
 /// Largest pressure limit of a constraint (kPa).
 pub const MAX_CONSTRAINT_PRESSURE_KPA: f64 = 1000.0;
 /// Largest length limit of a constraint (mm).
@@ -52,9 +47,9 @@ pub const MAX_PARTICLES: usize = 10_000;
 pub const MAX_EVALS: usize = 10_000_000;
 
 /// Pa per kPa: the file's pressure limits become SI here.
-const PA_PER_KPA: f64 = 1e3;
+pub(crate) const PA_PER_KPA: f64 = 1e3;
 /// m per mm: the file's length limits become SI here.
-const M_PER_MM: f64 = 1e-3;
+pub(crate) const M_PER_MM: f64 = 1e-3;
 
 /// Builds the errors of one space file.
 pub(crate) struct Check<'a> {
@@ -151,7 +146,7 @@ impl Check<'_> {
     }
 
     /// An integer `value` in `range`.
-    fn count(
+    pub(crate) fn count(
         &self,
         field: &str,
         value: usize,
@@ -231,9 +226,9 @@ pub fn validate_with_scan(
     }
     let parameters = validate_parameters(&raw.parameters, &base, &ck)?;
     check_flares(&parameters, &base, &base_scene, &ck)?;
-    let objective = validate_objective(raw.objective.as_ref(), &ck)?;
-    let constraints = validate_constraints(raw.constraints.as_ref(), &ck)?;
-    super::limits::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
+    let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
+    let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
+    super::objective::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
@@ -610,100 +605,6 @@ fn straps_of(
         ));
     }
     Ok(straps)
-}
-
-/// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
-fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective, OptimiseError> {
-    let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
-    let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
-    for (name, w) in [
-        ("objective.peak_weight", peak_weight),
-        ("objective.cop_shift_weight", cop_shift_weight),
-    ] {
-        if !(w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w)) {
-            return Err(ck.err(
-                name,
-                w,
-                format!("a weight must be finite and lie in [0, {MAX_WEIGHT}]"),
-            ));
-        }
-    }
-    let (p95_weight, bone_pressure_weight) = super::limits::validate_weights(f, ck)?;
-    if peak_weight == 0.0
-        && cop_shift_weight == 0.0
-        && p95_weight == 0.0
-        && bone_pressure_weight == 0.0
-    {
-        return Err(ck.err(
-            "objective.peak_weight",
-            0,
-            "all weights are 0: nothing to minimise",
-        ));
-    }
-    let pareto_points = f.and_then(|f| f.pareto_points);
-    if let Some(n) = pareto_points {
-        ck.count("objective.pareto_points", n, 2..=MAX_PARETO_POINTS)?;
-    }
-    Ok(Objective {
-        peak_weight,
-        cop_shift_weight,
-        pareto_points,
-        p95_weight,
-        bone_pressure_weight,
-    })
-}
-
-/// The constraints block: every limit finite and in `(0, max]`, defaults where absent, in SI.
-fn validate_constraints(
-    f: Option<&ConstraintsFile>,
-    ck: &Check,
-) -> Result<Constraints, OptimiseError> {
-    let d = ConstraintsFile::default();
-    let f = f.unwrap_or(&d);
-    let kpa = |name: &str, v: Option<f64>, default: f64| {
-        let field = format!("constraints.{name}");
-        ck.limit(
-            &field,
-            v.unwrap_or(default),
-            MAX_CONSTRAINT_PRESSURE_KPA,
-            "kPa",
-        )
-    };
-    let mm = |name: &str, v: f64| {
-        ck.limit(
-            &format!("constraints.{name}"),
-            v,
-            MAX_CONSTRAINT_LENGTH_MM,
-            "mm",
-        )
-    };
-    Ok(Constraints {
-        max_peak_pressure_pa: PA_PER_KPA
-            * kpa(
-                "max_peak_pressure_kpa",
-                f.max_peak_pressure_kpa,
-                DEFAULT_MAX_PEAK_PRESSURE_KPA,
-            )?,
-        max_strap_skin_pressure_pa: PA_PER_KPA
-            * kpa(
-                "max_strap_skin_pressure_kpa",
-                f.max_strap_skin_pressure_kpa,
-                DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
-            )?,
-        max_displacement_m: M_PER_MM
-            * mm(
-                "max_displacement_mm",
-                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
-            )?,
-        max_outer_extent_m: match f.max_outer_extent_mm {
-            Some(v) => Some(M_PER_MM * mm("max_outer_extent_mm", v)?),
-            None => None,
-        },
-        allow_separation: f.allow_separation.unwrap_or(false),
-        allow_slip: f.allow_slip.unwrap_or(false),
-        min_fitted_fraction: 0.0,
-        limits: super::limits::validate_limit_constraints(f, ck)?,
-    })
 }
 
 /// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms): what a checkpoint's

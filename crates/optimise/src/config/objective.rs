@@ -1,19 +1,121 @@
-//! Validation of the space file's optional injury and comfort objectives and limits
-//! ([`crate::limits`]; ranges in [`crate::config`]'s table): each in its range, in SI, and the
-//! deep-tissue ones only over a base scene on the soft-tissue rung.
+//! Validation of the space file's objective and constraints blocks (ranges in
+//! [`crate::config`]'s table), with the optional injury and comfort objectives and limits of
+//! [`crate::limits`]: each in its range, in SI, and the deep-tissue ones only over a base scene on
+//! the soft-tissue rung.
 
-use super::validate::{Check, MAX_WEIGHT};
+use super::validate::{
+    Check, MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_PARETO_POINTS, MAX_WEIGHT,
+    M_PER_MM, PA_PER_KPA,
+};
 use super::{ConstraintsFile, ObjectiveFile};
 use crate::error::OptimiseError;
 use crate::limits::LimitConstraints;
-use crate::objective::{Constraints, Objective};
+use crate::objective::{
+    Constraints, Objective, DEFAULT_MAX_DISPLACEMENT_MM, DEFAULT_MAX_PEAK_PRESSURE_KPA,
+    DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
+};
 use cuff_foundation::limits::DTI_SHORT_PA;
 use cuff_strap::scene::Scene;
 
-/// Pa per kPa.
-const PA_PER_KPA: f64 = 1e3;
 /// Largest bone-surface pressure limit (kPa), as the other pressure limits.
-const MAX_BONE_PRESSURE_KPA: f64 = super::validate::MAX_CONSTRAINT_PRESSURE_KPA;
+const MAX_BONE_PRESSURE_KPA: f64 = MAX_CONSTRAINT_PRESSURE_KPA;
+
+/// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
+pub(crate) fn validate_objective(
+    f: Option<&ObjectiveFile>,
+    ck: &Check,
+) -> Result<Objective, OptimiseError> {
+    let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
+    let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
+    for (name, w) in [
+        ("objective.peak_weight", peak_weight),
+        ("objective.cop_shift_weight", cop_shift_weight),
+    ] {
+        if !(w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w)) {
+            return Err(ck.err(
+                name,
+                w,
+                format!("a weight must be finite and lie in [0, {MAX_WEIGHT}]"),
+            ));
+        }
+    }
+    let (p95_weight, bone_pressure_weight) = validate_weights(f, ck)?;
+    if peak_weight == 0.0
+        && cop_shift_weight == 0.0
+        && p95_weight == 0.0
+        && bone_pressure_weight == 0.0
+    {
+        return Err(ck.err(
+            "objective.peak_weight",
+            0,
+            "all weights are 0: nothing to minimise",
+        ));
+    }
+    let pareto_points = f.and_then(|f| f.pareto_points);
+    if let Some(n) = pareto_points {
+        ck.count("objective.pareto_points", n, 2..=MAX_PARETO_POINTS)?;
+    }
+    Ok(Objective {
+        peak_weight,
+        cop_shift_weight,
+        pareto_points,
+        p95_weight,
+        bone_pressure_weight,
+    })
+}
+
+/// The constraints block: every limit finite and in `(0, max]`, defaults where absent, in SI.
+pub(crate) fn validate_constraints(
+    f: Option<&ConstraintsFile>,
+    ck: &Check,
+) -> Result<Constraints, OptimiseError> {
+    let d = ConstraintsFile::default();
+    let f = f.unwrap_or(&d);
+    let kpa = |name: &str, v: Option<f64>, default: f64| {
+        let field = format!("constraints.{name}");
+        ck.limit(
+            &field,
+            v.unwrap_or(default),
+            MAX_CONSTRAINT_PRESSURE_KPA,
+            "kPa",
+        )
+    };
+    let mm = |name: &str, v: f64| {
+        ck.limit(
+            &format!("constraints.{name}"),
+            v,
+            MAX_CONSTRAINT_LENGTH_MM,
+            "mm",
+        )
+    };
+    Ok(Constraints {
+        max_peak_pressure_pa: PA_PER_KPA
+            * kpa(
+                "max_peak_pressure_kpa",
+                f.max_peak_pressure_kpa,
+                DEFAULT_MAX_PEAK_PRESSURE_KPA,
+            )?,
+        max_strap_skin_pressure_pa: PA_PER_KPA
+            * kpa(
+                "max_strap_skin_pressure_kpa",
+                f.max_strap_skin_pressure_kpa,
+                DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
+            )?,
+        max_displacement_m: M_PER_MM
+            * mm(
+                "max_displacement_mm",
+                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
+            )?,
+        max_outer_extent_m: match f.max_outer_extent_mm {
+            Some(v) => Some(M_PER_MM * mm("max_outer_extent_mm", v)?),
+            None => None,
+        },
+        allow_separation: f.allow_separation.unwrap_or(false),
+        allow_slip: f.allow_slip.unwrap_or(false),
+        min_fitted_fraction: 0.0,
+        limits: validate_limit_constraints(f, ck)?,
+    })
+}
 
 /// `(w_95, w_B)`: each finite in `[0, MAX_WEIGHT]`, default 0.
 pub(crate) fn validate_weights(
