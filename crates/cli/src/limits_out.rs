@@ -123,11 +123,29 @@ fn row(o: &mut String, label: &str, cuff: &str, w: usize, l: &CuffLimitsSummary)
     let _ = writeln!(o);
 }
 
-/// The text section: the thresholds, then per cuff (secured state, then each load case) the
-/// area above each and the margin to it; `!` marks an exceeded threshold.
-pub fn render_text(o: &mut String, s: &crate::summary::Summary, w: usize) {
+/// One row of the limits table: `(state label, cuff name, its measures)`; the label is empty on
+/// a state's later cuffs.
+pub type Row<'a> = (&'a str, &'a str, &'a CuffLimitsSummary);
+
+/// A soft-tissue cuff's deep-tissue answers against the DTI threshold (kPa).
+pub struct DeepRow<'a> {
+    pub cuff: &'a str,
+    pub bone_pressure_kpa: f64,
+    pub dti_threshold_kpa: f64,
+    pub dti_margin_kpa: f64,
+    pub max_compressive_strain: f64,
+}
+
+/// The text section: the thresholds `t`, then one row per cuff and state (the area above each
+/// threshold and the margin to it; `!` marks an exceeded threshold), then the deep-tissue lines.
+pub fn render_text(
+    o: &mut String,
+    t: &LimitsSummary,
+    rows: &[Row<'_>],
+    deep: &[DeepRow<'_>],
+    w: usize,
+) {
     use std::fmt::Write;
-    let Some(t) = &s.limits else { return };
     let _ = writeln!(o);
     let _ = writeln!(
         o,
@@ -150,33 +168,20 @@ pub fn render_text(o: &mut String, s: &crate::summary::Summary, w: usize) {
         format!(">{:.1} pain", t.pain_onset_kpa),
         format!(">{:.1} DTI", t.dti_threshold_kpa),
     );
-    for (i, c) in s.cuffs.iter().enumerate() {
-        row(
+    for (label, cuff, l) in rows {
+        row(o, label, cuff, w, l);
+    }
+    for d in deep {
+        let _ = writeln!(
             o,
-            if i == 0 { "secured" } else { "" },
-            &c.name,
-            w,
-            &c.limits,
+            "{}: bone-surface pressure {:.2} kPa against the deep-tissue-injury threshold {:.1} kPa at {:.1} h: margin {:+.2} kPa{}; largest compressive tissue strain {:.1} % (no strain threshold is cited: no pass/fail band)",
+            d.cuff,
+            d.bone_pressure_kpa,
+            d.dti_threshold_kpa,
+            t.wear_time_h,
+            d.dti_margin_kpa,
+            if d.dti_margin_kpa < 0.0 { " — EXCEEDED" } else { "" },
+            100.0 * d.max_compressive_strain
         );
-    }
-    for l in &s.load_cases {
-        for (i, c) in l.cuffs.iter().enumerate() {
-            row(o, if i == 0 { &l.name } else { "" }, &c.name, w, &c.limits);
-        }
-    }
-    for c in &s.cuffs {
-        if let Some(d) = &c.deep_tissue {
-            let _ = writeln!(
-                o,
-                "{}: bone-surface pressure {:.2} kPa against the deep-tissue-injury threshold {:.1} kPa at {:.1} h: margin {:+.2} kPa{}; largest compressive tissue strain {:.1} % (no strain threshold is cited: no pass/fail band)",
-                c.name,
-                d.bone_pressure_kpa,
-                d.dti_threshold_kpa,
-                t.wear_time_h,
-                d.dti_margin_kpa,
-                if d.dti_margin_kpa < 0.0 { " — EXCEEDED" } else { "" },
-                100.0 * d.max_compressive_strain
-            );
-        }
     }
 }

@@ -29,8 +29,7 @@ pub struct Summary {
     /// First-contact translation from the nominal (mounted) pose (mm).
     pub first_contact_offset_mm: [f64; 3],
     pub initial_overlap_mm: f64,
-    /// The injury and comfort thresholds the cuffs are measured against, with the wear time
-    /// (`docs/limits.md`; absent only when no cuff was evaluated).
+    /// The injury and comfort thresholds and the wear time (`docs/limits.md`).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub limits: Option<LimitsSummary>,
     pub cuffs: Vec<CuffSummary>,
@@ -151,8 +150,7 @@ pub struct CuffSummary {
     pub active_area_mm2: f64,
     /// Area fraction above the 32 mmHg (4.3 kPa) capillary closing pressure.
     pub area_fraction_above_4_3_kpa: f64,
-    /// The map against the injury and comfort limits: area above each threshold and the worst
-    /// margin (`docs/limits.md`).
+    /// Area above each injury and comfort threshold and the worst margin (`docs/limits.md`).
     pub limits: CuffLimitsSummary,
     /// Magnitude of the resultant force of the foam on the limb (N).
     pub contact_force_n: f64,
@@ -194,8 +192,7 @@ pub struct DeepTissueSummary {
     /// The largest compressive principal strain in the tissue, and where.
     pub max_compressive_strain: f64,
     pub max_compressive_strain_at_mm: [f64; 3],
-    /// The deep-tissue-injury threshold at the wear time (kPa), and the bone-surface pressure's
-    /// margin to it (threshold − bone pressure; negative when exceeded).
+    /// The DTI threshold at the wear time, and threshold − bone pressure (kPa; < 0: exceeded).
     pub dti_threshold_kpa: f64,
     pub dti_margin_kpa: f64,
 }
@@ -434,7 +431,7 @@ pub fn render_text(s: &Summary) -> String {
     render_cuffs(&mut o, s, w);
     render_straps(&mut o, s);
     render_load_cases(&mut o, s, w);
-    crate::limits_out::render_text(&mut o, s, w);
+    render_limits(&mut o, s, w);
     render_spring_models(&mut o, s);
     render_spring_curves(&mut o, s);
     if let Some(g) = &s.gait {
@@ -618,6 +615,34 @@ fn render_load_cases(o: &mut String, s: &Summary, w: usize) {
             );
         }
     }
+}
+
+/// The limits table (`limits_out`): every cuff of the secured state, then of each load case.
+fn render_limits(o: &mut String, s: &Summary, w: usize) {
+    let Some(t) = &s.limits else { return };
+    let mut rows: Vec<crate::limits_out::Row<'_>> = Vec::new();
+    for (i, c) in s.cuffs.iter().enumerate() {
+        rows.push((if i == 0 { "secured" } else { "" }, &c.name, &c.limits));
+    }
+    for l in &s.load_cases {
+        for (i, c) in l.cuffs.iter().enumerate() {
+            rows.push((if i == 0 { &l.name } else { "" }, &c.name, &c.limits));
+        }
+    }
+    let deep: Vec<_> = s
+        .cuffs
+        .iter()
+        .filter_map(|c| {
+            c.deep_tissue.as_ref().map(|d| crate::limits_out::DeepRow {
+                cuff: &c.name,
+                bone_pressure_kpa: d.bone_pressure_kpa,
+                dti_threshold_kpa: d.dti_threshold_kpa,
+                dti_margin_kpa: d.dti_margin_kpa,
+                max_compressive_strain: d.max_compressive_strain,
+            })
+        })
+        .collect();
+    crate::limits_out::render_text(o, t, &rows, &deep, w);
 }
 
 /// The models fitted to each translational spring curve.

@@ -61,14 +61,15 @@
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 
+mod check;
 mod objective;
 mod validate;
 
+pub use objective::{MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_WEIGHT};
 pub use validate::{fnv1a_hex, validate, validate_with_scan};
 pub use validate::{
-    MAX_CONFORMITY_OFFSET_MM, MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_EVALS,
-    MAX_FOAM_THICKNESS_MM, MAX_PARTICLES, MAX_RAMP_STEPS, MAX_SHELL_RADIUS_MM, MAX_STRAP_TENSION_N,
-    MAX_WEIGHT,
+    MAX_CONFORMITY_OFFSET_MM, MAX_EVALS, MAX_FOAM_THICKNESS_MM, MAX_PARTICLES, MAX_RAMP_STEPS,
+    MAX_SHELL_RADIUS_MM, MAX_STRAP_TENSION_N,
 };
 
 use crate::error::OptimiseError;

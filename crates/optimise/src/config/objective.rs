@@ -3,10 +3,7 @@
 //! [`crate::limits`]: each in its range, in SI, and the deep-tissue ones only over a base scene on
 //! the soft-tissue rung.
 
-use super::validate::{
-    Check, MAX_CONSTRAINT_LENGTH_MM, MAX_CONSTRAINT_PRESSURE_KPA, MAX_PARETO_POINTS, MAX_WEIGHT,
-    M_PER_MM, PA_PER_KPA,
-};
+use super::check::{Check, M_PER_MM, PA_PER_KPA};
 use super::{ConstraintsFile, ObjectiveFile};
 use crate::error::OptimiseError;
 use crate::limits::LimitConstraints;
@@ -17,6 +14,14 @@ use crate::objective::{
 use cuff_foundation::limits::DTI_SHORT_PA;
 use cuff_strap::scene::Scene;
 
+/// Largest objective weight (per kPa or per mm).
+pub const MAX_WEIGHT: f64 = 100.0;
+/// Largest Pareto-mode search count.
+pub(crate) const MAX_PARETO_POINTS: usize = 100;
+/// Largest pressure limit of a constraint (kPa).
+pub const MAX_CONSTRAINT_PRESSURE_KPA: f64 = 1000.0;
+/// Largest length limit of a constraint (mm).
+pub const MAX_CONSTRAINT_LENGTH_MM: f64 = 1000.0;
 /// Largest bone-surface pressure limit (kPa), as the other pressure limits.
 const MAX_BONE_PRESSURE_KPA: f64 = MAX_CONSTRAINT_PRESSURE_KPA;
 

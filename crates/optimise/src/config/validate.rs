@@ -7,10 +7,7 @@
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
-/// The smallest constraint limit (kPa or mm, in the file's unit): the score divides a violation by
-/// its limit, and a limit of `1e-308` mm made it infinite.
-const MIN_LIMIT: f64 = 1e-3;
-
+use super::check::{Check, Range, M_PER_MM};
 use super::{ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
 use crate::error::OptimiseError;
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
@@ -33,161 +30,10 @@ pub const MAX_FOAM_THICKNESS_MM: f64 = 200.0;
 pub const MAX_STRAP_TENSION_N: f64 = 2000.0;
 /// Largest number of tension ramp steps of the search.
 pub const MAX_RAMP_STEPS: usize = 1000;
-/// Largest objective weight (per kPa or per mm).
-pub const MAX_WEIGHT: f64 = 100.0;
-/// Largest Pareto-mode search count.
-pub(crate) const MAX_PARETO_POINTS: usize = 100;
-/// Largest pressure limit of a constraint (kPa).
-pub const MAX_CONSTRAINT_PRESSURE_KPA: f64 = 1000.0;
-/// Largest length limit of a constraint (mm).
-pub const MAX_CONSTRAINT_LENGTH_MM: f64 = 1000.0;
 /// Largest swarm.
 pub const MAX_PARTICLES: usize = 10_000;
 /// Largest evaluation budget.
 pub const MAX_EVALS: usize = 10_000_000;
-
-/// Pa per kPa: the file's pressure limits become SI here.
-pub(crate) const PA_PER_KPA: f64 = 1e3;
-/// m per mm: the file's length limits become SI here.
-pub(crate) const M_PER_MM: f64 = 1e-3;
-
-/// Builds the errors of one space file.
-pub(crate) struct Check<'a> {
-    /// The space file's name.
-    pub file: &'a str,
-}
-
-impl Check<'_> {
-    /// An `Invalid` error of `field`.
-    pub fn err(
-        &self,
-        field: impl Into<String>,
-        value: impl std::fmt::Display,
-        expected: impl Into<String>,
-    ) -> OptimiseError {
-        OptimiseError::Invalid {
-            file: self.file.to_string(),
-            field: field.into(),
-            value: value.to_string(),
-            expected: expected.into(),
-        }
-    }
-
-    /// Finite bounds `lower < upper` of `field` (`field.lower_<unit>`, `field.upper_<unit>`)
-    /// inside `range`.
-    fn bounds(
-        &self,
-        field: &str,
-        unit: &str,
-        (lower, upper): (f64, f64),
-        range: Range,
-    ) -> Result<(), OptimiseError> {
-        let lo_name = format!("{field}.lower_{unit}");
-        let hi_name = format!("{field}.upper_{unit}");
-        if !lower.is_finite() {
-            return Err(self.err(lo_name, lower, "must be a finite number"));
-        }
-        if !upper.is_finite() {
-            return Err(self.err(hi_name, upper, "must be a finite number"));
-        }
-        if lower > upper {
-            return Err(self.err(
-                lo_name,
-                lower,
-                format!("the lower bound exceeds the upper bound ({upper} {unit}): swap them"),
-            ));
-        }
-        if lower == upper {
-            return Err(self.err(
-                hi_name,
-                upper,
-                format!(
-                    "empty bounds: lower = upper = {upper} {unit}; give a range, or set the value \
-                     in the base scene and drop the parameter"
-                ),
-            ));
-        }
-        let below = if range.open_min {
-            lower <= range.min
-        } else {
-            lower < range.min
-        };
-        if below {
-            let rel = if range.open_min { ">" } else { "≥" };
-            return Err(self.err(
-                lo_name,
-                lower,
-                format!("must be {rel} {} {unit}", range.min),
-            ));
-        }
-        if upper > range.max {
-            return Err(self.err(hi_name, upper, format!("must be ≤ {} {unit}", range.max)));
-        }
-        Ok(())
-    }
-
-    /// A finite `value` in `[MIN_LIMIT, max]` (`unit` for the message).
-    pub(crate) fn limit(
-        &self,
-        field: &str,
-        value: f64,
-        max: f64,
-        unit: &str,
-    ) -> Result<f64, OptimiseError> {
-        if value.is_finite() && (MIN_LIMIT..=max).contains(&value) {
-            Ok(value)
-        } else {
-            Err(self.err(
-                field,
-                value,
-                format!("a limit must be finite and lie in [{MIN_LIMIT}, {max}] {unit}"),
-            ))
-        }
-    }
-
-    /// An integer `value` in `range`.
-    pub(crate) fn count(
-        &self,
-        field: &str,
-        value: usize,
-        range: std::ops::RangeInclusive<usize>,
-    ) -> Result<usize, OptimiseError> {
-        if range.contains(&value) {
-            Ok(value)
-        } else {
-            Err(self.err(
-                field,
-                value,
-                format!("must lie in {}..={}", range.start(), range.end()),
-            ))
-        }
-    }
-}
-
-/// Where a parameter's bounds may lie: `[min, max]`, or `(min, max]` when `open_min`.
-#[derive(Clone, Copy)]
-struct Range {
-    min: f64,
-    max: f64,
-    open_min: bool,
-}
-
-impl Range {
-    const fn open(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            open_min: true,
-        }
-    }
-    const fn closed(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            open_min: false,
-        }
-    }
-}
 
 /// Validate a parsed design space against its base scene: `base_text` read from `base_path`
 /// (see [`SpaceFile::base_path`]); `file` names the space in errors. A base scene on a scanned
