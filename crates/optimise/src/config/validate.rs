@@ -1,23 +1,15 @@
 //! Validation of a parsed design space against its base scene, in stages: the base scene, the
-//! search settings, each parameter, the objective, the constraints and the solver.
+//! search settings, each parameter, the objective and the constraints (in
+//! [`super::objective`]), and the solver.
 //!
 //! The ranges and why: see [`crate::config`].
 //!
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
-/// The smallest constraint limit (kPa or mm, in the file's unit): the score divides a violation by
-/// its limit, and a limit of `1e-308` mm made it infinite.
-const MIN_LIMIT: f64 = 1e-3;
-
-use super::{
-    ConstraintsFile, ObjectiveFile, ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED,
-};
+use super::check::{Check, Range, M_PER_MM};
+use super::{ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
 use crate::error::OptimiseError;
-use crate::objective::{
-    Constraints, Objective, DEFAULT_MAX_DISPLACEMENT_MM, DEFAULT_MAX_PEAK_PRESSURE_KPA,
-    DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
-};
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_foundation::material::named_material;
 use cuff_strap::scene::scan::LoadedScan;
@@ -38,155 +30,10 @@ pub const MAX_FOAM_THICKNESS_MM: f64 = 200.0;
 pub const MAX_STRAP_TENSION_N: f64 = 2000.0;
 /// Largest number of tension ramp steps of the search.
 pub const MAX_RAMP_STEPS: usize = 1000;
-/// Largest objective weight (per kPa or per mm).
-pub const MAX_WEIGHT: f64 = 100.0;
-/// Largest Pareto-mode search count.
-const MAX_PARETO_POINTS: usize = 100;
-/// Largest pressure limit of a constraint (kPa).
-pub const MAX_CONSTRAINT_PRESSURE_KPA: f64 = 1000.0;
-/// Largest length limit of a constraint (mm).
-pub const MAX_CONSTRAINT_LENGTH_MM: f64 = 1000.0;
 /// Largest swarm.
 pub const MAX_PARTICLES: usize = 10_000;
 /// Largest evaluation budget.
 pub const MAX_EVALS: usize = 10_000_000;
-
-/// Pa per kPa: the file's pressure limits become SI here.
-const PA_PER_KPA: f64 = 1e3;
-/// m per mm: the file's length limits become SI here.
-const M_PER_MM: f64 = 1e-3;
-
-/// Builds the errors of one space file.
-pub(crate) struct Check<'a> {
-    /// The space file's name.
-    pub file: &'a str,
-}
-
-impl Check<'_> {
-    /// An `Invalid` error of `field`.
-    pub fn err(
-        &self,
-        field: impl Into<String>,
-        value: impl std::fmt::Display,
-        expected: impl Into<String>,
-    ) -> OptimiseError {
-        OptimiseError::Invalid {
-            file: self.file.to_string(),
-            field: field.into(),
-            value: value.to_string(),
-            expected: expected.into(),
-        }
-    }
-
-    /// Finite bounds `lower < upper` of `field` (`field.lower_<unit>`, `field.upper_<unit>`)
-    /// inside `range`.
-    fn bounds(
-        &self,
-        field: &str,
-        unit: &str,
-        (lower, upper): (f64, f64),
-        range: Range,
-    ) -> Result<(), OptimiseError> {
-        let lo_name = format!("{field}.lower_{unit}");
-        let hi_name = format!("{field}.upper_{unit}");
-        if !lower.is_finite() {
-            return Err(self.err(lo_name, lower, "must be a finite number"));
-        }
-        if !upper.is_finite() {
-            return Err(self.err(hi_name, upper, "must be a finite number"));
-        }
-        if lower > upper {
-            return Err(self.err(
-                lo_name,
-                lower,
-                format!("the lower bound exceeds the upper bound ({upper} {unit}): swap them"),
-            ));
-        }
-        if lower == upper {
-            return Err(self.err(
-                hi_name,
-                upper,
-                format!(
-                    "empty bounds: lower = upper = {upper} {unit}; give a range, or set the value \
-                     in the base scene and drop the parameter"
-                ),
-            ));
-        }
-        let below = if range.open_min {
-            lower <= range.min
-        } else {
-            lower < range.min
-        };
-        if below {
-            let rel = if range.open_min { ">" } else { "≥" };
-            return Err(self.err(
-                lo_name,
-                lower,
-                format!("must be {rel} {} {unit}", range.min),
-            ));
-        }
-        if upper > range.max {
-            return Err(self.err(hi_name, upper, format!("must be ≤ {} {unit}", range.max)));
-        }
-        Ok(())
-    }
-
-    /// A finite `value` in `[MIN_LIMIT, max]` (`unit` for the message).
-    fn limit(&self, field: &str, value: f64, max: f64, unit: &str) -> Result<f64, OptimiseError> {
-        if value.is_finite() && (MIN_LIMIT..=max).contains(&value) {
-            Ok(value)
-        } else {
-            Err(self.err(
-                field,
-                value,
-                format!("a limit must be finite and lie in [{MIN_LIMIT}, {max}] {unit}"),
-            ))
-        }
-    }
-
-    /// An integer `value` in `range`.
-    fn count(
-        &self,
-        field: &str,
-        value: usize,
-        range: std::ops::RangeInclusive<usize>,
-    ) -> Result<usize, OptimiseError> {
-        if range.contains(&value) {
-            Ok(value)
-        } else {
-            Err(self.err(
-                field,
-                value,
-                format!("must lie in {}..={}", range.start(), range.end()),
-            ))
-        }
-    }
-}
-
-/// Where a parameter's bounds may lie: `[min, max]`, or `(min, max]` when `open_min`.
-#[derive(Clone, Copy)]
-struct Range {
-    min: f64,
-    max: f64,
-    open_min: bool,
-}
-
-impl Range {
-    const fn open(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            open_min: true,
-        }
-    }
-    const fn closed(min: f64, max: f64) -> Range {
-        Range {
-            min,
-            max,
-            open_min: false,
-        }
-    }
-}
 
 /// Validate a parsed design space against its base scene: `base_text` read from `base_path`
 /// (see [`SpaceFile::base_path`]); `file` names the space in errors. A base scene on a scanned
@@ -225,8 +72,9 @@ pub fn validate_with_scan(
     }
     let parameters = validate_parameters(&raw.parameters, &base, &ck)?;
     check_flares(&parameters, &base, &base_scene, &ck)?;
-    let objective = validate_objective(raw.objective.as_ref(), &ck)?;
-    let constraints = validate_constraints(raw.constraints.as_ref(), &ck)?;
+    let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
+    let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
+    super::objective::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
@@ -603,92 +451,6 @@ fn straps_of(
         ));
     }
     Ok(straps)
-}
-
-/// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
-fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective, OptimiseError> {
-    let peak_weight = f.and_then(|f| f.peak_weight).unwrap_or(1.0);
-    let cop_shift_weight = f.and_then(|f| f.cop_shift_weight).unwrap_or(0.0);
-    for (name, w) in [
-        ("objective.peak_weight", peak_weight),
-        ("objective.cop_shift_weight", cop_shift_weight),
-    ] {
-        if !(w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w)) {
-            return Err(ck.err(
-                name,
-                w,
-                format!("a weight must be finite and lie in [0, {MAX_WEIGHT}]"),
-            ));
-        }
-    }
-    if peak_weight == 0.0 && cop_shift_weight == 0.0 {
-        return Err(ck.err(
-            "objective.peak_weight",
-            0,
-            "both weights are 0: nothing to minimise",
-        ));
-    }
-    let pareto_points = f.and_then(|f| f.pareto_points);
-    if let Some(n) = pareto_points {
-        ck.count("objective.pareto_points", n, 2..=MAX_PARETO_POINTS)?;
-    }
-    Ok(Objective {
-        peak_weight,
-        cop_shift_weight,
-        pareto_points,
-    })
-}
-
-/// The constraints block: every limit finite and in `(0, max]`, defaults where absent, in SI.
-fn validate_constraints(
-    f: Option<&ConstraintsFile>,
-    ck: &Check,
-) -> Result<Constraints, OptimiseError> {
-    let d = ConstraintsFile::default();
-    let f = f.unwrap_or(&d);
-    let kpa = |name: &str, v: Option<f64>, default: f64| {
-        let field = format!("constraints.{name}");
-        ck.limit(
-            &field,
-            v.unwrap_or(default),
-            MAX_CONSTRAINT_PRESSURE_KPA,
-            "kPa",
-        )
-    };
-    let mm = |name: &str, v: f64| {
-        ck.limit(
-            &format!("constraints.{name}"),
-            v,
-            MAX_CONSTRAINT_LENGTH_MM,
-            "mm",
-        )
-    };
-    Ok(Constraints {
-        max_peak_pressure_pa: PA_PER_KPA
-            * kpa(
-                "max_peak_pressure_kpa",
-                f.max_peak_pressure_kpa,
-                DEFAULT_MAX_PEAK_PRESSURE_KPA,
-            )?,
-        max_strap_skin_pressure_pa: PA_PER_KPA
-            * kpa(
-                "max_strap_skin_pressure_kpa",
-                f.max_strap_skin_pressure_kpa,
-                DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
-            )?,
-        max_displacement_m: M_PER_MM
-            * mm(
-                "max_displacement_mm",
-                f.max_displacement_mm.unwrap_or(DEFAULT_MAX_DISPLACEMENT_MM),
-            )?,
-        max_outer_extent_m: match f.max_outer_extent_mm {
-            Some(v) => Some(M_PER_MM * mm("max_outer_extent_mm", v)?),
-            None => None,
-        },
-        allow_separation: f.allow_separation.unwrap_or(false),
-        allow_slip: f.allow_slip.unwrap_or(false),
-        min_fitted_fraction: 0.0,
-    })
 }
 
 /// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms): what a checkpoint's
