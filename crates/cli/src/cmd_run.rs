@@ -216,7 +216,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         if let Some(s) = &sum.scan {
             print!("{}", crate::scan::render_text(s));
         }
-        print!("{}", summary::render_text(&sum));
+        print!("{}", crate::summary_text::render_text(&sum));
         for c in &sum.cuffs {
             if let (Some(o), Some(e)) = (c.peak_over_bone_kpa, c.peak_elsewhere_kpa) {
                 println!(
