@@ -6,11 +6,12 @@
 //! the limb axis to the skin ([`LimbSurface::radius_at`], analytic or scanned):
 //!
 //! ```text
-//! p(θ, z) = R(θ, z) ê(θ) + z ẑ,      R = r(θ, z) + s + ρ(θ, z)
+//! p(θ, z) = R(θ, z) ê(θ) + z ẑ,      R = r(θ, z) + s + ρ(θ, z) + f(θ, z)
 //! θ ∈ [φ_f − W/2, φ_f + W/2],        z ∈ [z_c − w/2, z_c + w/2]
 //! ```
 //!
-//! with `s` the standoff (positive: clear of the skin; negative: pressed into it), `φ_f` the
+//! with `s` the standoff (positive: clear of the skin; negative: pressed into it), `f` the
+//! rectification field of [`crate::rectify`] (reductions and the wrap flare; 0 without), `φ_f` the
 //! facing, `W` the wrap, `z_c` the mid-plane and `w` the width. The shell's inner face is this
 //! surface pushed out along its outward normal by the foam stack; this module knows no foam, only
 //! the surface.
@@ -61,6 +62,7 @@ use crate::cuff_grid::{Cell, CellGrid, CuffSurface, MAX_CELLS};
 use crate::error::GeometryError;
 use crate::limb::{LimbSurface, PolarRadius};
 use crate::math::{Real, Vec2, Vec3};
+use crate::rectify::{wrap_pi, FieldFrame, Rectification};
 use std::f64::consts::{PI, TAU};
 
 /// Parameter samples `(around, along)` of the fixed midpoint rule behind
@@ -96,6 +98,8 @@ pub struct ConformingSurface {
     pub standoff_m: Real,
     /// The reliefs, summed.
     pub reliefs: Vec<Relief>,
+    /// Reductions and the wrap flare ([`crate::rectify`]); empty for a skin copy.
+    pub rectification: Rectification,
     /// Facing angle `φ_f`: the middle of the wrap (rad).
     pub facing_rad: Real,
     /// Wrap angle `W` (rad), in (0, 2π).
@@ -120,16 +124,6 @@ pub struct SurfaceNodes {
     pub n_axial_nodes: usize,
 }
 
-/// `a` brought into `(−π, π]`.
-fn wrap_pi(a: Real) -> Real {
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
-
 impl ConformingSurface {
     /// Check the surface's numbers: wrap in (0, 2π), width positive, every value finite, every
     /// relief's radius positive.
@@ -149,7 +143,7 @@ impl ConformingSurface {
             finite("relief axial offset", r.axial_m)?;
             finite("relief depth", r.depth_m)?;
         }
-        Ok(())
+        self.rectification.check()
     }
 
     /// Angle of the wrap's two edges: `(φ_f − W/2, φ_f + W/2)`.
@@ -171,9 +165,17 @@ impl ConformingSurface {
                 (theta_k, z_k, r_k)
             })
             .collect();
+        let (lo, hi) = self.edge_angles();
+        let edge = |t: Real| self.limb.radius_at(t, self.z_centre_m).r_m + self.standoff_m;
         Shaped {
             surface: self,
             centres,
+            frame: FieldFrame {
+                facing_rad: self.facing_rad,
+                wrap_rad: self.wrap_rad,
+                z_centre_m: self.z_centre_m,
+                edge_radii_m: (edge(lo), edge(hi)),
+            },
         }
     }
 
@@ -336,6 +338,7 @@ impl ConformingSurface {
 struct Shaped<'a> {
     surface: &'a ConformingSurface,
     centres: Vec<(Real, Real, Real)>,
+    frame: FieldFrame,
 }
 
 impl Shaped<'_> {
@@ -364,15 +367,23 @@ impl Shaped<'_> {
         out
     }
 
-    /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
+    /// `R(θ, z) = r + s + ρ + f`, the distance from the axis to the foam surface, with
+    /// derivatives.
     fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
         let skin = self.surface.limb.radius_at(theta, z);
         let relief = self.relief_at(theta, z);
-        PolarRadius {
+        let mut out = PolarRadius {
             r_m: skin.r_m + self.surface.standoff_m + relief.r_m,
             dr_dtheta_m: skin.dr_dtheta_m + relief.dr_dtheta_m,
             dr_dz: skin.dr_dz + relief.dr_dz,
+        };
+        if !self.surface.rectification.is_empty() {
+            let f = self.surface.rectification.offset_at(&self.frame, theta, z);
+            out.r_m += f.r_m;
+            out.dr_dtheta_m += f.dr_dtheta_m;
+            out.dr_dz += f.dr_dz;
         }
+        out
     }
 
     /// The point `p(θ, z)` and the unnormalised outward normal `p_θ × p_z` there.
@@ -484,6 +495,7 @@ mod tests {
             limb: ellipse(),
             standoff_m: 0.001,
             reliefs,
+            rectification: Rectification::default(),
             facing_rad: 2.5,
             wrap_rad: 3.0,
             z_centre_m: 0.2,

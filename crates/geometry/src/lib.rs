@@ -19,6 +19,8 @@
 //! * [`cuff_grid`]: the cell grid on a cuff's foam surface (around the arc × along the axis).
 //! * [`conforming`]: a custom cuff's free-form foam surface (the limb offset by a standoff and
 //!   shaped by reliefs) and the cell grid on it.
+//! * [`rectify`]: rectification of a conforming surface — reductions over sectors and bands,
+//!   the wrap edges' flare, the fold check and where the tissue over bone is thinnest.
 //! * [`pose`]: the small-displacement pose of the limb relative to the exo segment.
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
@@ -50,6 +52,7 @@ pub mod limb;
 pub mod math;
 pub mod mesh;
 pub mod pose;
+pub mod rectify;
 pub mod shell_mesh;
 pub mod tangent;
 

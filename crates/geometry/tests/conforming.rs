@@ -28,6 +28,7 @@ fn on(limb: LimbSurface, facing: f64, wrap: f64) -> ConformingSurface {
         limb,
         standoff_m: 0.0,
         reliefs: Vec::new(),
+        rectification: Default::default(),
         facing_rad: facing,
         wrap_rad: wrap,
         z_centre_m: 0.2,

@@ -262,6 +262,7 @@ fn conforming_grid() -> CellGrid {
         limb: limb.expect("limb"),
         standoff_m: 0.0,
         reliefs: Vec::new(),
+        rectification: Default::default(),
         facing_rad: std::f64::consts::PI * 0.8,
         wrap_rad: 2.0,
         z_centre_m: 0.2,
