@@ -184,9 +184,38 @@ impl ConformingSurface {
         self.shaped().relief_at(theta, z)
     }
 
-    /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
+    /// `R(θ, z) = r + s + ρ + f`, the distance from the axis to the foam surface, with
+    /// derivatives.
     pub fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
         self.shaped().radius_at(theta, z)
+    }
+
+    /// Each control's share of `R − r` at `(θ, z)` (m): what a validation names when the sum
+    /// presses too deep or folds.
+    pub fn control_parts(&self, theta: Real, z: Real) -> ControlParts {
+        let shaped = self.shaped();
+        let reliefs = shaped
+            .centres
+            .iter()
+            .zip(&self.reliefs)
+            .map(|(c, k)| relief_value(k, *c, theta, z).r_m)
+            .collect();
+        let reductions = self
+            .rectification
+            .reductions
+            .iter()
+            .map(|r| -r.depth_m * r.window(theta, z, self.facing_rad, self.z_centre_m).r_m)
+            .collect();
+        let only_flare = Rectification {
+            reductions: Vec::new(),
+            wrap_flare: self.rectification.wrap_flare,
+        };
+        ControlParts {
+            standoff_m: self.standoff_m,
+            reliefs_m: reliefs,
+            reductions_m: reductions,
+            wrap_flare_m: only_flare.offset_at(&shaped.frame, theta, z).r_m,
+        }
     }
 
     /// The point `p(θ, z)` on the surface.
@@ -334,6 +363,47 @@ impl ConformingSurface {
     }
 }
 
+/// Each control's share of a conforming surface's `R − r` at one place (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlParts {
+    /// The standoff `s`.
+    pub standoff_m: Real,
+    /// Each relief's `ρ_k`, in order.
+    pub reliefs_m: Vec<Real>,
+    /// Each reduction's `−D_j A_j B_j`, in order.
+    pub reductions_m: Vec<Real>,
+    /// The wrap flare's lift.
+    pub wrap_flare_m: Real,
+}
+
+/// One relief's `ρ_k` with its derivatives, its centre `(θ_k, z_k, r_k)` found (module docs).
+fn relief_value(
+    k: &Relief,
+    (theta_k, z_k, r_k): (Real, Real, Real),
+    theta: Real,
+    z: Real,
+) -> PolarRadius {
+    let mut out = PolarRadius {
+        r_m: 0.0,
+        dr_dtheta_m: 0.0,
+        dr_dz: 0.0,
+    };
+    let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
+    let d = u.hypot(v);
+    if !(d < k.radius_m) {
+        return out;
+    }
+    let phase = PI * d / k.radius_m;
+    out.r_m = k.depth_m * 0.5 * (1.0 + phase.cos());
+    // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
+    if d > 0.0 {
+        let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
+        out.dr_dtheta_m = slope_over_d * r_k * u;
+        out.dr_dz = slope_over_d * v;
+    }
+    out
+}
+
 /// A surface with its reliefs' centres `(θ_k, z_k, r_k)` found once (see the module docs).
 struct Shaped<'a> {
     surface: &'a ConformingSurface,
@@ -349,20 +419,11 @@ impl Shaped<'_> {
             dr_dtheta_m: 0.0,
             dr_dz: 0.0,
         };
-        for (k, &(theta_k, z_k, r_k)) in self.surface.reliefs.iter().zip(&self.centres) {
-            let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
-            let d = u.hypot(v);
-            if !(d < k.radius_m) {
-                continue;
-            }
-            let phase = PI * d / k.radius_m;
-            out.r_m += k.depth_m * 0.5 * (1.0 + phase.cos());
-            // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
-            if d > 0.0 {
-                let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
-                out.dr_dtheta_m += slope_over_d * r_k * u;
-                out.dr_dz += slope_over_d * v;
-            }
+        for (k, &c) in self.surface.reliefs.iter().zip(&self.centres) {
+            let part = relief_value(k, c, theta, z);
+            out.r_m += part.r_m;
+            out.dr_dtheta_m += part.dr_dtheta_m;
+            out.dr_dz += part.dr_dz;
         }
         out
     }

@@ -11,10 +11,7 @@ pub fn custom_design(design: &SceneFile) -> SceneFile {
     let mut d = design.clone();
     for c in &mut d.cuffs {
         c.shell_radius_mm = None;
-        c.shape = Some(ShapeFile::Conforming {
-            standoff_mm: 0.0,
-            relief: Vec::new(),
-        });
+        c.shape = Some(ShapeFile::conforming(0.0));
     }
     d
 }

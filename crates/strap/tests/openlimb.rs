@@ -93,15 +93,16 @@ fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
     let (_, plain) = secured("openlimb-custom.ron");
     // a 1 mm relief of radius 15 mm on the distal cuff's centre line, where it presses most
     let (scene, relieved) = secured_with("openlimb-custom.ron", |raw| {
-        raw.cuffs[0].shape = Some(ShapeFile::Conforming {
-            standoff_mm: 0.0,
-            relief: vec![ReliefFile {
-                arc_deg: 0.0,
-                axial_mm: 0.0,
-                radius_mm: 15.0,
-                depth_mm: 1.0,
-            }],
+        let mut shape = ShapeFile::conforming(0.0);
+        let ShapeFile::Conforming { relief, .. } = &mut shape;
+        relief.push(ReliefFile {
+            at: None,
+            arc_deg: Some(0.0),
+            axial_mm: Some(0.0),
+            radius_mm: 15.0,
+            depth_mm: 1.0,
         });
+        raw.cuffs[0].shape = Some(shape);
     });
     assert!(!scene.cuffs[0]
         .conforming()

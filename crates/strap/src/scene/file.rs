@@ -6,6 +6,11 @@
 //! `*_angle_deg`, `youngs_modulus_kpa`, `poisson`) so that external tools can edit scenes; they
 //! are the RON format and must not be renamed.
 
+mod shape;
+pub use shape::{
+    BandFile, ReductionFile, ReliefAtFile, ReliefFile, ShapeFile, SideFile,
+    DEFAULT_WRAP_FLARE_LENGTH_MM,
+};
 use cuff_foundation::{Fidelity, Model};
 use serde::{Deserialize, Serialize};
 
@@ -338,35 +343,6 @@ pub struct CuffFile {
     /// Foundation model for this cuff (overrides the scene's).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub model: Option<Model>,
-}
-
-/// A free-form shell's shape as written in the file.
-#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
-pub enum ShapeFile {
-    /// The shell follows the limb: its foam surface is the skin offset by `standoff_mm` (and the
-    /// reliefs), its inner face that surface pushed out by the foam stack.
-    Conforming {
-        /// Clearance of the foam surface from the skin (negative presses into it); default 0.
-        #[serde(default)]
-        standoff_mm: f64,
-        /// Reliefs (positive depth) and loads (negative depth) of the surface; default none.
-        #[serde(default, skip_serializing_if = "Vec::is_empty")]
-        relief: Vec<ReliefFile>,
-    },
-}
-
-/// A smooth bump of a conforming shell's foam surface (`½ (1 + cos(π d / radius))` profile).
-#[derive(Debug, Clone, Copy, PartialEq, Deserialize, Serialize)]
-#[serde(deny_unknown_fields, rename = "Relief")]
-pub struct ReliefFile {
-    /// Angle of its centre from the cuff's facing direction (counter-clockwise).
-    pub arc_deg: f64,
-    /// Axial offset of its centre from the cuff's mid-plane.
-    pub axial_mm: f64,
-    /// Radius of the bump on the unrolled surface.
-    pub radius_mm: f64,
-    /// Depth at its centre: positive pushes the shell out (away from the limb), negative in.
-    pub depth_mm: f64,
 }
 
 /// A layer: a named `material`, or explicit `youngs_modulus_kpa` and `poisson` (explicit values

@@ -88,6 +88,7 @@ pub(crate) fn validate_cuff(
         z_centre_m: c.axial_mm * 1e-3,
         width_m,
         foam_thickness_m: foam.layers.thickness_m(),
+        shell_thickness_m,
     };
     let (surface, shape) = match (c.shell_radius_mm, &c.shape) {
         (Some(_), Some(_)) => {
@@ -142,6 +143,7 @@ pub(super) struct CuffSite {
     pub(super) z_centre_m: f64,
     pub(super) width_m: f64,
     pub(super) foam_thickness_m: f64,
+    pub(super) shell_thickness_m: f64,
 }
 
 /// A circular-arc shell of inner radius `radius_mm`, mounted (module docs).
@@ -404,10 +406,7 @@ mod tests {
     fn a_conforming_shell_sits_about_the_limb_axis_with_its_mean_radius() {
         let (mut raw, _) = fixture::scene();
         raw.cuffs[0].shell_radius_mm = None;
-        raw.cuffs[0].shape = Some(crate::scene::file::ShapeFile::Conforming {
-            standoff_mm: 0.5,
-            relief: Vec::new(),
-        });
+        raw.cuffs[0].shape = Some(crate::scene::file::ShapeFile::conforming(0.5));
         let scene = crate::scene::validate(&raw, "t.ron").expect("valid");
         let c = &scene.cuffs[0];
         assert!(c.conforming().is_some());
