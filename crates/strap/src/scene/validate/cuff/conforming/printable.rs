@@ -80,6 +80,9 @@ pub(super) fn check_press_in(
     at: &CuffSite,
 ) -> Result<(), SceneError> {
     let foam = at.foam_thickness_m;
+    // the place pressed furthest past what the foam and tissue there allow
+    type Place = (f64, f64, f64, f64, Vec<(Control, f64)>);
+    let mut worst: Option<Place> = None;
     for (theta, z) in press_places(surface) {
         let ps = parts(surface, theta, z);
         let press = -(surface.standoff_m + ps.iter().map(|(_, v)| v).sum::<f64>());
@@ -89,42 +92,45 @@ pub(super) fn check_press_in(
         } else {
             limb.tissue.as_ref().map_or(0.0, |l| l.thickness_m)
         };
-        if press < foam + tissue {
-            continue;
+        let excess = press - (foam + tissue);
+        if excess >= 0.0 && worst.as_ref().is_none_or(|w| excess > w.2 - (foam + w.3)) {
+            worst = Some((theta, z, press, tissue, ps));
         }
-        // the control pressing deepest here (the standoff alone is under the foam)
-        let worst = ps
-            .iter()
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map_or(Control::WrapFlare, |p| p.0);
-        let (field, depth) = match worst {
-            Control::Relief(k) => (format!("{g}.relief[{k}].depth_mm"), surface.reliefs[k].depth_m),
-            Control::Reduction(k) => (
-                format!("{g}.reduction[{k}].depth_mm"),
-                surface.rectification.reductions[k].depth_m,
-            ),
-            Control::WrapFlare => (format!("{g}.standoff_mm"), surface.standoff_m),
-        };
-        let what = if limb.bones.is_empty() {
-            "the shell would stand in the limb"
-        } else {
-            "the shell would stand in the bone"
-        };
-        return Err(ck.err(
-            field,
-            format!("{}", depth * 1e3),
-            format!(
-                "at {:.1}° from the facing, {:.1} mm from the mid-plane the surface presses {:.2} mm into the skin (standoff, reliefs and reductions together), but the foam stack ({:.2} mm) and the tissue there ({:.2} mm) allow less than {:.2} mm: {what}; make it shallower",
-                (theta - surface.facing_rad).to_degrees(),
-                (z - surface.z_centre_m) * 1e3,
-                press * 1e3,
-                foam * 1e3,
-                tissue * 1e3,
-                (foam + tissue) * 1e3
-            ),
-        ));
     }
-    Ok(())
+    let Some((theta, z, press, tissue, ps)) = worst else {
+        return Ok(());
+    };
+    // the control pressing deepest here (the standoff alone is under the foam)
+    let worst = ps
+        .iter()
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(Control::WrapFlare, |p| p.0);
+    let (field, depth) = match worst {
+        Control::Relief(k) => (format!("{g}.relief[{k}].depth_mm"), surface.reliefs[k].depth_m),
+        Control::Reduction(k) => (
+            format!("{g}.reduction[{k}].depth_mm"),
+            surface.rectification.reductions[k].depth_m,
+        ),
+        Control::WrapFlare => (format!("{g}.standoff_mm"), surface.standoff_m),
+    };
+    let what = if limb.bones.is_empty() {
+        "the shell would stand in the limb"
+    } else {
+        "the shell would stand in the bone"
+    };
+    Err(ck.err(
+        field,
+        format!("{}", depth * 1e3),
+        format!(
+            "at {:.1}° from the facing, {:.1} mm from the mid-plane the surface presses {:.2} mm into the skin (standoff, reliefs and reductions together), but the foam stack ({:.2} mm) and the tissue there ({:.2} mm) allow less than {:.2} mm: {what}; make it shallower",
+            (theta - surface.facing_rad).to_degrees(),
+            (z - surface.z_centre_m) * 1e3,
+            press * 1e3,
+            foam * 1e3,
+            tissue * 1e3,
+            (foam + tissue) * 1e3
+        ),
+    ))
 }
 
 /// No fold of the shell's offset made by a control (module docs).

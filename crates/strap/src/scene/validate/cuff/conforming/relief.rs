@@ -1,6 +1,7 @@
 //! One relief `cuffs[i].shape.relief[k]`: its centre on the cuff — written as `arc_deg`, or
 //! found `at` a named bone or the thinnest tissue under the cuff's wrap
 //! ([`cuff_geometry::rectify::thinnest_tissue`]) on its `axial_mm` (default the mid-plane) —
+//! a bone named as the limb names it, a scan's body also by its short name (`"body 3"`) —
 //! its radius and depth in range, a load no deeper (with the standoff) than the foam stack.
 
 use super::super::super::check::Check;
@@ -90,6 +91,15 @@ fn arc_on_wrap(ck: &Check<'_>, h: &str, arc_deg: f64, c: &CuffFile) -> Result<f6
     Ok(arc_deg.to_radians())
 }
 
+/// Whether a bone called `full` is the one the file calls `wanted`: its name, or a scan body's
+/// name without its triangle count (`"body 3"` for `"body 3 (7362 triangles)"`).
+fn names(full: &str, wanted: &str) -> bool {
+    full == wanted
+        || full
+            .strip_prefix(wanted)
+            .is_some_and(|rest| rest.starts_with(" ("))
+}
+
 /// The arc angle from the facing (rad) where the tissue over the named bone (or any bone) is
 /// thinnest under the wrap, on the plane `axial_m` from the mid-plane.
 fn found_arc(
@@ -116,7 +126,7 @@ fn found_arc(
         ReliefAtFile::ThinnestTissue => limb.bones.clone(),
         ReliefAtFile::Bone(name) => {
             let named: Vec<BoneShape> =
-                limb.bones.iter().filter(|b| b.name() == name).cloned().collect();
+                limb.bones.iter().filter(|b| names(b.name(), name)).cloned().collect();
             if named.is_empty() {
                 let known: Vec<String> =
                     limb.bones.iter().map(|b| format!("{:?}", b.name())).collect();

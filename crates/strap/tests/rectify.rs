@@ -1,0 +1,341 @@
+//! Rectification of conforming shells (`docs/rectification.md`): on the shipped soft scanned
+//! limb a posterior reduction and a relief at the tibia secure the limb, the relief lowers the
+//! pressure over the tibia and the reduction raises it posteriorly; on an analytic shank with
+//! bones each bad control is refused naming its field; the syntax writes back as read.
+
+use cuff_geometry::math::Real;
+use cuff_strap::scene::scan::load_scan;
+use cuff_strap::scene::{
+    parse_scene, validate_with, ReductionFile, ReliefAtFile, ReliefFile, Scene,
+    SceneFile, ShapeFile, SideFile,
+};
+use cuff_strap::solution::{CuffResult, Solution};
+use std::f64::consts::PI;
+
+fn designs(name: &str) -> std::path::PathBuf {
+    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../designs")
+        .join(name)
+}
+
+/// The secured state of a shipped scan scene changed by `edit` (load cases and curves left out).
+fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
+    let text = std::fs::read_to_string(designs(name)).expect("the shipped scene");
+    let mut raw = parse_scene(&text, name).expect("parses");
+    edit(&mut raw);
+    raw.load_cases.clear();
+    raw.spring_curves = None;
+    let rel = cuff_strap::scene::scan::scan_path(&raw)
+        .expect("a scan scene")
+        .to_string();
+    let bytes = std::fs::read(designs(&rel)).expect("the shipped scan");
+    let loaded = load_scan(&raw, name, &bytes).expect("loads");
+    let scene = validate_with(&raw, name, Some(&loaded)).unwrap_or_else(|e| panic!("{e}"));
+    let sol = cuff_strap::solve::solve(&scene);
+    assert!(sol.converged(), "{name}: {:?}", sol.status);
+    (scene, sol)
+}
+
+/// `a` brought into `(−π, π]`.
+fn wrap(a: Real) -> Real {
+    let w = (a + PI).rem_euclid(2.0 * PI) - PI;
+    if w <= -PI {
+        w + 2.0 * PI
+    } else {
+        w
+    }
+}
+
+/// Mean pressure (Pa) of the cells of `c` within `half_deg` of the angle `theta` (limb frame)
+/// and `half_mm` of the mid-plane.
+fn mean_in_sector(c: &CuffResult, theta: Real, half_deg: Real, half_mm: Real) -> Real {
+    let (mut sum, mut n) = (0.0, 0.0);
+    for (cell, p) in c.grid.cells.iter().zip(&c.pressures_pa) {
+        let t = cell.centre.y.atan2(cell.centre.x);
+        if wrap(t - theta).abs() < half_deg.to_radians() && cell.axial_m.abs() < half_mm * 1e-3 {
+            (sum, n) = (sum + p, n + 1.0);
+        }
+    }
+    assert!(n > 0.0, "no cell in the sector");
+    sum / n
+}
+
+/// The scan's tibia: its body of 7 362 triangles (designs/scans/openlimb-tt-2025-04/README.md),
+/// by its short name.
+const SCAN_TIBIA: &str = "body 3";
+
+#[test]
+fn a_posterior_reduction_and_a_tibia_relief_move_the_load_off_the_tibia() {
+    let name = "openlimb-custom-tissue.ron";
+    let (_, plain) = secured_with(name, |_| {});
+    let bone = SCAN_TIBIA.to_string();
+    let (scene, rect) = secured_with(name, |raw| {
+        for c in &mut raw.cuffs {
+            let mut shape = ShapeFile::conforming(0.0);
+            let ShapeFile::Conforming {
+                relief, reduction, ..
+            } = &mut shape;
+            relief.push(ReliefFile {
+                at: Some(ReliefAtFile::Bone(bone.clone())),
+                arc_deg: None,
+                axial_mm: None,
+                radius_mm: 15.0,
+                depth_mm: 3.0,
+            });
+            reduction.push(ReductionFile {
+                side: Some(SideFile::Posterior),
+                arc_deg: None,
+                span_deg: None,
+                taper_deg: None,
+                band: None,
+                axial_from_mm: None,
+                axial_to_mm: None,
+                taper_mm: None,
+                depth_mm: 2.0,
+            });
+            c.shape = Some(shape);
+        }
+    });
+    for (k, c) in scene.cuffs.iter().enumerate() {
+        let surface = c.conforming().expect("conforming");
+        let relief = surface.reliefs[0];
+        let theta_k = surface.facing_rad + relief.arc_rad;
+        let (p0, p1) = (&plain.cuffs[k], &rect.cuffs[k]);
+        let (over0, over1) = (
+            mean_in_sector(p0, theta_k, 8.0, 7.5),
+            mean_in_sector(p1, theta_k, 8.0, 7.5),
+        );
+        let (post0, post1) = (
+            mean_in_sector(p0, PI, 30.0, 20.0),
+            mean_in_sector(p1, PI, 30.0, 20.0),
+        );
+        let peak = p0
+            .grid
+            .cells
+            .iter()
+            .zip(&p0.pressures_pa)
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .map(|(c, _)| (c.centre.y.atan2(c.centre.x).to_degrees(), c.axial_m * 1e3));
+        eprintln!("{}: plain peak at {peak:?}", c.name);
+        eprintln!(
+            "{}: relief at {:.1}° (limb frame); over it {:.2} → {:.2} kPa; posterior {:.2} → {:.2} kPa; peak {:.1} → {:.1} kPa, active {:.1} → {:.1} %",
+            c.name,
+            theta_k.to_degrees(),
+            over0 * 1e-3,
+            over1 * 1e-3,
+            post0 * 1e-3,
+            post1 * 1e-3,
+            p0.metrics.peak_pa * 1e-3,
+            p1.metrics.peak_pa * 1e-3,
+            p0.metrics.active_area_fraction * 1e2,
+            p1.metrics.active_area_fraction * 1e2
+        );
+        assert!(over1 < 0.8 * over0, "{}: over the tibia {over0} → {over1}", c.name);
+        assert!(post1 > 1.1 * post0, "{}: posterior {post0} → {post1}", c.name);
+    }
+    let strap: f64 = rect.straps.iter().map(|s| s.force_n.norm()).sum();
+    assert!(rect.residual_n <= 1e-6 * strap, "residual {} N", rect.residual_n);
+}
+
+/// A shank of radius 50 mm with the tibia and fibula of `h3-shank-tissue-custom.ron` (tissue
+/// over the tibia 10.1 mm anteriorly) and one conforming cuff facing `facing_deg`, wrapping
+/// 160°, 40 mm wide, 5 mm of EVA under a 5 mm shell, with `shape` its `Conforming(..)` body.
+fn shank(bones: bool, facing_deg: f64, shape: &str) -> String {
+    let (tissue, bone_list) = if bones {
+        (
+            "tissue: (youngs_modulus_kpa: 50.0, poisson: 0.45),",
+            r#"bones: [
+                Bone(name: "tibia", sections: [(axial_mm: 0.0, centre_mm: (22.93, -1.17), radius_mm: 16.99)]),
+                Bone(name: "fibula", sections: [(axial_mm: 0.0, centre_mm: (-7.57, -31.17), radius_mm: 4.06)]),
+            ],"#,
+        )
+    } else {
+        ("", "")
+    };
+    format!(
+        r#"Scene(
+            limb: Limb(length_mm: 300.0, sections: [(axial_mm: 0.0, radius_mm: 50.0)], {tissue} {bone_list}),
+            cuffs: [Cuff(name: "c", axial_mm: 150.0, width_mm: 40.0,
+                         shape: Conforming({shape}),
+                         wrap_angle_deg: 160.0, facing_angle_deg: {facing_deg},
+                         shell_thickness_mm: 5.0,
+                         foam: [(material: "EVA", thickness_mm: 5.0)])],
+            straps: [Strap(cuff: "c", width_mm: 40.0, tension_n: 39.2)],
+            fidelity: Fast,
+        )"#
+    )
+}
+
+/// The scene must be refused naming `field`, its message saying `says`.
+fn refused(text: &str, field: &str, says: &str) {
+    let e = Scene::from_str_named(text, "bad.ron").expect_err(field);
+    assert_eq!(e.field(), Some(field), "{e}");
+    assert!(e.to_string().contains(says), "{e}");
+}
+
+#[test]
+fn controls_place_themselves_on_the_limb_and_good_ones_validate() {
+    let ok = |bones, facing, shape: &str| {
+        Scene::from_str_named(&shank(bones, facing, shape), "ok.ron")
+            .unwrap_or_else(|e| panic!("{shape}: {e}"))
+    };
+    // facing anterior, the tibia's thinnest tissue lies dead ahead: 10.1 mm at 0°
+    let s = ok(
+        true,
+        0.0,
+        r#"relief: [Relief(at: Bone("tibia"), radius_mm: 15.0, depth_mm: 3.0), Relief(at: ThinnestTissue, axial_mm: 5.0, radius_mm: 10.0, depth_mm: 1.0)]"#,
+    );
+    let surface = s.cuffs[0].conforming().expect("conforming");
+    let tibia = surface.reliefs[0];
+    let expect = (-1.17f64).atan2(22.93);
+    assert!((tibia.arc_rad - expect).abs() < 1e-6, "{}", tibia.arc_rad);
+    assert!((surface.reliefs[1].arc_rad - expect).abs() < 1e-6);
+    assert!((surface.reliefs[1].axial_m - 0.005).abs() < 1e-15);
+    // the tissue lets a 12 mm press-in (over 5 mm of foam) posteriorly, blended over 80°
+    ok(
+        true,
+        180.0,
+        "reduction: [Reduction(side: Posterior, span_deg: 100.0, taper_deg: 80.0, depth_mm: 12.0)]",
+    );
+    // a reduction per band and side, and a flare
+    let s = ok(
+        true,
+        180.0,
+        "reduction: [Reduction(side: Posterior, band: Distal, depth_mm: 1.5), Reduction(side: Medial, axial_from_mm: -5.0, axial_to_mm: 20.0, taper_mm: 8.0, depth_mm: 1.0), Reduction(arc_deg: -60.0, span_deg: 40.0, taper_deg: 20.0, depth_mm: -1.0)], wrap_flare_mm: 3.0, wrap_flare_length_mm: 20.0",
+    );
+    let r = s.cuffs[0].conforming().expect("conforming").rectification.clone();
+    assert_eq!(r.reductions.len(), 3);
+    assert!((r.reductions[0].arc_rad).abs() < 1e-12, "posterior, facing posterior: 0 from the facing");
+    assert!((r.reductions[1].arc_rad + 0.5 * PI).abs() < 1e-12, "medial (+y) is −90° from posterior");
+    assert_eq!(r.reductions[0].band.from_m, None);
+    assert!((r.reductions[0].band.to_m.expect("closed") + 0.04 / 6.0).abs() < 1e-15);
+    assert!((r.reductions[0].band.taper_m - 0.01).abs() < 1e-15, "the default taper");
+    assert_eq!(r.reductions[1].band.to_m, None, "20 mm is the cuff's edge: open");
+    assert!(r.wrap_flare.is_some());
+}
+
+#[test]
+fn bad_controls_are_refused_naming_the_field_and_the_range() {
+    let g = "cuffs[0].shape";
+    // into bone: anterior, over 10.1 mm of tissue and 5 mm of foam
+    refused(
+        &shank(true, 0.0, "reduction: [Reduction(side: Anterior, depth_mm: 16.0)]"),
+        &format!("{g}.reduction[0].depth_mm"),
+        "stand in the bone",
+    );
+    // the same press-in is fine posteriorly (56 mm of tissue), but not on a bare rigid limb
+    Scene::from_str_named(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, span_deg: 100.0, taper_deg: 80.0, depth_mm: 16.0)]"),
+        "ok.ron",
+    )
+    .expect("soft posterior");
+    refused(
+        &shank(false, 180.0, "reduction: [Reduction(side: Posterior, span_deg: 100.0, taper_deg: 80.0, depth_mm: 6.0)]"),
+        &format!("{g}.reduction[0].depth_mm"),
+        "foam stack (5.00 mm)",
+    );
+    // a relief and a reduction pressing together
+    refused(
+        &shank(false, 180.0, "relief: [Relief(arc_deg: 0.0, radius_mm: 20.0, depth_mm: -3.0)], reduction: [Reduction(side: Posterior, depth_mm: 3.5)]"),
+        &format!("{g}.reduction[0].depth_mm"),
+        "presses 6.50 mm",
+    );
+    // a band outside the cuff, a reversed band, a band given twice
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, axial_from_mm: 25.0, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].axial_from_mm"),
+        "within ±20 mm",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, axial_from_mm: 5.0, axial_to_mm: -5.0, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].axial_to_mm"),
+        "above its lower end",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, band: Distal, axial_to_mm: -5.0, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].band"),
+        "not both",
+    );
+    // a sector off the shell, no sector, a taper wider than the span, a taper longer than the band
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Anterior, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].side"),
+        "reach onto the shell",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].side"),
+        "Posterior",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, span_deg: 20.0, taper_deg: 30.0, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].taper_deg"),
+        "[1, 20] degrees",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, band: Middle, taper_mm: 20.0, depth_mm: 1.0)]"),
+        &format!("{g}.reduction[0].taper_mm"),
+        "at most the band's length",
+    );
+    // a bone that does not exist lists the known ones; no bones at all
+    refused(
+        &shank(true, 0.0, r#"relief: [Relief(at: Bone("femur"), radius_mm: 15.0, depth_mm: 3.0)]"#),
+        &format!("{g}.relief[0].at"),
+        r#"its bones are "tibia", "fibula""#,
+    );
+    refused(
+        &shank(false, 0.0, "relief: [Relief(at: ThinnestTissue, radius_mm: 15.0, depth_mm: 3.0)]"),
+        &format!("{g}.relief[0].at"),
+        "no bones",
+    );
+    refused(
+        &shank(true, 0.0, r#"relief: [Relief(at: Bone("tibia"), arc_deg: 3.0, radius_mm: 15.0, depth_mm: 3.0)]"#),
+        &format!("{g}.relief[0].arc_deg"),
+        "not both",
+    );
+    // unprintable: a relief too sharp, a flare too tight, a taper too short for its depth
+    refused(
+        &shank(true, 0.0, "relief: [Relief(arc_deg: 0.0, radius_mm: 6.0, depth_mm: 4.0)]"),
+        &format!("{g}.relief[0].radius_mm"),
+        "at least π √(|depth| T / 2) = 14.0 mm",
+    );
+    refused(
+        &shank(true, 180.0, "wrap_flare_mm: 5.0, wrap_flare_length_mm: 6.0"),
+        &format!("{g}.wrap_flare_length_mm"),
+        "at least √(2 lift T) = 10.0 mm",
+    );
+    refused(
+        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, span_deg: 60.0, taper_deg: 2.0, depth_mm: 4.0)]"),
+        &format!("{g}.reduction[0].taper_deg"),
+        "lengthen the taper",
+    );
+    refused(
+        &shank(true, 180.0, "wrap_flare_mm: 60.0"),
+        &format!("{g}.wrap_flare_mm"),
+        "[0, 50] mm",
+    );
+}
+
+#[test]
+fn rectified_shapes_write_back_as_read_and_plain_ones_as_before() {
+    let text = shank(
+        true,
+        0.0,
+        r#"relief: [Relief(at: Bone("tibia"), radius_mm: 15.0, depth_mm: 3.0)], reduction: [Reduction(side: Posterior, band: Proximal, depth_mm: 2.0)], wrap_flare_mm: 2.0"#,
+    );
+    let raw = parse_scene(&text, "t.ron").expect("parses");
+    let written = cuff_strap::scene::to_ron(&raw).expect("writes");
+    assert!(written.contains(r#"at: Bone("tibia")"#), "{written}");
+    assert!(written.contains("side: Posterior"), "{written}");
+    assert!(written.contains("band: Proximal"), "{written}");
+    assert!(!written.contains("Some("), "{written}");
+    let back = parse_scene(&written, "t.ron").expect("reads back");
+    assert_eq!(back.cuffs[0].shape, raw.cuffs[0].shape);
+    // an old relief, written as before: no new field appears
+    let old = shank(false, 180.0, "standoff_mm: 0.0, relief: [Relief(arc_deg: 10.0, axial_mm: 0.0, radius_mm: 10.0, depth_mm: 1.0)]");
+    let written = cuff_strap::scene::to_ron(&parse_scene(&old, "t.ron").expect("parses")).expect("writes");
+    assert!(written.contains("arc_deg: 10.0") && written.contains("axial_mm: 0.0"), "{written}");
+    for new in ["reduction", "wrap_flare", "at:"] {
+        assert!(!written.contains(new), "{new} in {written}");
+    }
+}
