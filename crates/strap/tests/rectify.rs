@@ -3,7 +3,7 @@
 //! pressure over the tibia and the reduction raises it posteriorly; on an analytic shank with
 //! bones each bad control is refused naming its field; the syntax writes back as read.
 
-use cuff_geometry::math::Real;
+use cuff_geometry::math::{Real, Vec3};
 use cuff_strap::scene::scan::load_scan;
 use cuff_strap::scene::{
     parse_scene, validate_with, ReductionFile, ReliefAtFile, ReliefFile, Scene,
@@ -18,8 +18,8 @@ fn designs(name: &str) -> std::path::PathBuf {
         .join(name)
 }
 
-/// The secured state of a shipped scan scene changed by `edit` (load cases and curves left out).
-fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
+/// A shipped scan scene changed by `edit`, validated (load cases and curves left out).
+fn validated(name: &str, edit: impl FnOnce(&mut SceneFile)) -> Scene {
     let text = std::fs::read_to_string(designs(name)).expect("the shipped scene");
     let mut raw = parse_scene(&text, name).expect("parses");
     edit(&mut raw);
@@ -30,7 +30,12 @@ fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Soluti
         .to_string();
     let bytes = std::fs::read(designs(&rel)).expect("the shipped scan");
     let loaded = load_scan(&raw, name, &bytes).expect("loads");
-    let scene = validate_with(&raw, name, Some(&loaded)).unwrap_or_else(|e| panic!("{e}"));
+    validate_with(&raw, name, Some(&loaded)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The secured state of [`validated`].
+fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
+    let scene = validated(name, edit);
     let sol = cuff_strap::solve::solve(&scene);
     assert!(sol.converged(), "{name}: {:?}", sol.status);
     (scene, sol)
@@ -64,38 +69,41 @@ fn mean_in_sector(c: &CuffResult, theta: Real, half_deg: Real, half_mm: Real) ->
 /// by its short name.
 const SCAN_TIBIA: &str = "body 3";
 
+/// Every cuff of the scene rectified: a 2 mm posterior reduction (90° with 30° tapers, the
+/// whole width) and a 3 mm relief of radius 15 mm where the tissue over the tibia is thinnest.
+fn rectify(raw: &mut SceneFile) {
+    for c in &mut raw.cuffs {
+        let mut shape = ShapeFile::conforming(0.0);
+        let ShapeFile::Conforming {
+            relief, reduction, ..
+        } = &mut shape;
+        relief.push(ReliefFile {
+            at: Some(ReliefAtFile::Bone(SCAN_TIBIA.to_string())),
+            arc_deg: None,
+            axial_mm: None,
+            radius_mm: 15.0,
+            depth_mm: 3.0,
+        });
+        reduction.push(ReductionFile {
+            side: Some(SideFile::Posterior),
+            arc_deg: None,
+            span_deg: None,
+            taper_deg: None,
+            band: None,
+            axial_from_mm: None,
+            axial_to_mm: None,
+            taper_mm: None,
+            depth_mm: 2.0,
+        });
+        c.shape = Some(shape);
+    }
+}
+
 #[test]
 fn a_posterior_reduction_and_a_tibia_relief_move_the_load_off_the_tibia() {
     let name = "openlimb-custom-tissue.ron";
     let (_, plain) = secured_with(name, |_| {});
-    let bone = SCAN_TIBIA.to_string();
-    let (scene, rect) = secured_with(name, |raw| {
-        for c in &mut raw.cuffs {
-            let mut shape = ShapeFile::conforming(0.0);
-            let ShapeFile::Conforming {
-                relief, reduction, ..
-            } = &mut shape;
-            relief.push(ReliefFile {
-                at: Some(ReliefAtFile::Bone(bone.clone())),
-                arc_deg: None,
-                axial_mm: None,
-                radius_mm: 15.0,
-                depth_mm: 3.0,
-            });
-            reduction.push(ReductionFile {
-                side: Some(SideFile::Posterior),
-                arc_deg: None,
-                span_deg: None,
-                taper_deg: None,
-                band: None,
-                axial_from_mm: None,
-                axial_to_mm: None,
-                taper_mm: None,
-                depth_mm: 2.0,
-            });
-            c.shape = Some(shape);
-        }
-    });
+    let (scene, rect) = secured_with(name, rectify);
     for (k, c) in scene.cuffs.iter().enumerate() {
         let surface = c.conforming().expect("conforming");
         let relief = surface.reliefs[0];
@@ -337,5 +345,56 @@ fn rectified_shapes_write_back_as_read_and_plain_ones_as_before() {
     assert!(written.contains("arc_deg: 10.0") && written.contains("axial_mm: 0.0"), "{written}");
     for new in ["reduction", "wrap_flare", "at:"] {
         assert!(!written.contains(new), "{new} in {written}");
+    }
+}
+
+/// The least distance (m) from each outer-face sample `p + t_o n` to the inner-face samples
+/// `p + t_i n` within `window` samples of it: the wall thickness, to the sampling's chord error.
+fn least_wall_m(points: &[Vec3], normals: &[Vec3], n_u: usize, (t_i, t_o): (f64, f64)) -> f64 {
+    let n_v = points.len() / n_u;
+    let window = 24_usize; // 12 mm at 0.5 mm: past any wall of under 12 mm
+    let mut least = f64::INFINITY;
+    for v in 0..n_v {
+        for u in 0..n_u {
+            let k = u + n_u * v;
+            let outer = points[k] + normals[k] * t_o;
+            for vv in v.saturating_sub(window)..(v + window + 1).min(n_v) {
+                for uu in u.saturating_sub(window)..(u + window + 1).min(n_u) {
+                    let j = uu + n_u * vv;
+                    least = least.min((points[j] + normals[j] * t_i - outer).norm());
+                }
+            }
+        }
+    }
+    least
+}
+
+#[test]
+fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
+    use cuff_foundation::stack::Stack;
+    use cuff_geometry::freeform_solid::{cuff_solids, SurfacePatch};
+    let scene = validated("openlimb-custom-tissue.ron", rectify);
+    for c in &scene.cuffs {
+        let surface = c.conforming().expect("conforming");
+        assert!(!surface.rectification.is_empty());
+        // the printed spacing of `cuff run --stl` (0.5 mm)
+        let n_arc = (surface.mean_radius_m() * surface.wrap_rad / 5e-4).ceil() as usize;
+        let n_axial = (surface.width_m / 5e-4).ceil() as usize;
+        let nodes = surface.nodes(n_arc, n_axial).expect("nodes");
+        let (n_u, points, normals) = (nodes.n_arc_nodes, nodes.points.clone(), nodes.normals_out.clone());
+        let patch = SurfacePatch::new(n_u, nodes.n_axial_nodes, nodes.points, nodes.normals_out)
+            .expect("patch");
+        let (h, t) = (c.foam.thickness_m(), c.shell_thickness_m);
+        // meshing refuses any offset triangle that turns over (a fold)
+        let solids = cuff_solids(&patch, h, t).unwrap_or_else(|e| panic!("{}: {e}", c.name));
+        for (part, mesh, (t_i, t_o)) in [("foam", &solids.foam, (0.0, h)), ("shell", &solids.shell, (h, h + t))] {
+            let topo = mesh.topology();
+            assert!(topo.is_closed_and_oriented(), "{} {part}: {topo:?}", c.name);
+            assert_eq!(topo.euler_characteristic(), 2, "{} {part}", c.name);
+            assert!(mesh.signed_volume() > 0.0, "{} {part}: inward", c.name);
+            let wall = least_wall_m(&points, &normals, n_u, (t_i, t_o));
+            eprintln!("{} {part}: volume {:.0} mm³, least wall {:.3} mm of {:.3} mm", c.name, mesh.signed_volume() * 1e9, wall * 1e3, (t_o - t_i) * 1e3);
+            assert!(wall >= (t_o - t_i) * (1.0 - 1e-3), "{} {part}: wall {wall}", c.name);
+        }
     }
 }
