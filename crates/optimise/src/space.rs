@@ -18,13 +18,21 @@
 //! cuff past the limb's end), which evaluation reports as [`crate::EvalStatus::Invalid`] with
 //! the scene validation's reason.
 //!
+//! The rectification parameters of a conforming shell ([`rectify`]) set its `shape`: `Standoff`
+//! its standoff (an arc shell's `standoff_mm`), `Reduction` the depth of the base cuff's
+//! reduction over that side and band (`band` absent and `Whole` alike) — added with the default
+//! span and tapers when it has none — `ReliefDepth` the depth of its relief `at` that place (added
+//! with the parameter's radius), `WrapFlare` the wrap edges' lift.
+//!
 //! This module is built by [`crate::config`] and read by the solvers and the sweeps; it knows
 //! neither.
 
 use crate::objective::{Constraints, Objective};
-use cuff_strap::scene::{Resolution, Scene, SceneFile};
+use cuff_strap::scene::{BandFile, ReliefAtFile, Resolution, Scene, SceneFile, SideFile};
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
+
+mod rectify;
 
 /// Which optimiser to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Deserialize, Serialize)]
@@ -105,6 +113,42 @@ pub enum ParamKind {
         /// Upper bound (N).
         upper_n: f64,
     },
+    /// Standoff of the foam surface from the skin (mm).
+    Standoff {
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Depth of a conforming shell's reduction over `side` and `band` (mm, see the module docs).
+    Reduction {
+        /// The side.
+        side: SideFile,
+        /// The band (`None`: the whole width).
+        band: Option<BandFile>,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Depth of a conforming shell's relief found `at` a bone or the thinnest tissue (mm).
+    ReliefDepth {
+        /// Where.
+        at: ReliefAtFile,
+        /// Radius of the relief when the design adds it (mm).
+        radius_mm: f64,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Lift of a conforming shell's wrap edges (mm).
+    WrapFlare {
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
 }
 
 /// A validated parameter: its column name (`distal.wrap_angle_deg`), the cuff it acts on and
@@ -141,6 +185,14 @@ impl Parameter {
             | ParamKind::ConformityOffset { lower_mm, upper_mm }
             | ParamKind::Width { lower_mm, upper_mm }
             | ParamKind::EdgeFlare { lower_mm, upper_mm }
+            | ParamKind::Standoff { lower_mm, upper_mm }
+            | ParamKind::WrapFlare { lower_mm, upper_mm }
+            | ParamKind::Reduction {
+                lower_mm, upper_mm, ..
+            }
+            | ParamKind::ReliefDepth {
+                lower_mm, upper_mm, ..
+            }
             | ParamKind::FoamThickness {
                 lower_mm, upper_mm, ..
             } => Some((*lower_mm, *upper_mm)),
@@ -303,6 +355,7 @@ impl DesignSpace {
                         raw.straps[s].tension_n = *x;
                     }
                 }
+                (kind, Value::Real(x)) => rectify::set(cuff, kind, *x),
                 _ => {}
             }
         }
@@ -377,6 +430,10 @@ impl DesignSpace {
                         .first()
                         .map(|&s| raw.straps[s].tension_n)
                         .unwrap_or(0.0),
+                    kind @ (ParamKind::Standoff { .. }
+                    | ParamKind::Reduction { .. }
+                    | ParamKind::ReliefDepth { .. }
+                    | ParamKind::WrapFlare { .. }) => rectify::get(c, kind),
                     ParamKind::FoamMaterial { layer, choices } => {
                         let i = c.foam[*layer]
                             .material

@@ -16,6 +16,11 @@
 //!         FoamThickness(cuff: "distal", layer: 0, lower_mm: 3.0, upper_mm: 12.0),
 //!         FoamMaterial(cuff: "distal", layer: 0, choices: ["EVA", "Pelite", "PU_foam"]),
 //!         StrapTension(cuff: "distal", lower_n: 20.0, upper_n: 60.0),
+//!         // a conforming cuff's rectification (docs/rectification.md):
+//!         // Standoff(cuff: "distal", lower_mm: -1.0, upper_mm: 1.0),
+//!         // Reduction(cuff: "distal", side: Posterior, band: Distal, lower_mm: 0.0, upper_mm: 4.0),
+//!         // ReliefDepth(cuff: "distal", at: Bone("tibia"), radius_mm: 15.0, lower_mm: 0.0, upper_mm: 4.0),
+//!         // WrapFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.0),
 //!     ],
 //!     objective: Objective(peak_weight: 1.0, cop_shift_weight: 0.5),
 //!     constraints: Constraints(max_peak_pressure_kpa: 45.0),
@@ -41,6 +46,10 @@
 //! | `EdgeFlare` bounds | `[0, min(W/2, t))` mm | the scene's rule, `W` the narrowest width the space gives the cuff, `t` its shell thickness |
 //! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
 //! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
+//! | `Standoff` bounds | `[−100, 100]` mm | the scene's standoff range |
+//! | `Reduction`, `ReliefDepth` bounds | `[−100, 100]` mm, a conforming cuff | the scene's depth range; how deep a design may press is the scene's check (`Invalid`) |
+//! | `ReliefDepth.radius_mm` | `(0, 1000]` mm, needed for a new relief | the scene's relief radius range |
+//! | `WrapFlare` bounds | `[0, 50]` mm, a conforming cuff | the scene's lift range |
 //! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
 //! | `fidelity: Cells` | `1..=200000` per direction | the scene's own `MAX_CELLS_PER_DIRECTION` |
 //! | objective weights | `[0, 100]`, not both 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
@@ -57,6 +66,7 @@
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 
+mod rectify;
 mod validate;
 
 pub use validate::{fnv1a_hex, validate, validate_with_scan};
@@ -68,7 +78,7 @@ pub use validate::{
 
 use crate::error::OptimiseError;
 use crate::space::SolverChoice;
-use cuff_strap::scene::Resolution;
+use cuff_strap::scene::{BandFile, ReliefAtFile, Resolution, SideFile};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -186,6 +196,55 @@ pub enum ParameterFile {
         /// Upper bound (N).
         upper_n: f64,
     },
+    /// Standoff of the cuff's foam surface from the skin (a conforming shell's
+    /// `shape.standoff_mm`, an arc shell's `standoff_mm`).
+    Standoff {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Depth of a conforming shell's reduction over a side (and band): the base cuff's own
+    /// reduction there, or a new one with the default span and tapers.
+    Reduction {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// The side of the limb.
+        side: SideFile,
+        /// The band (default: the whole width).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        band: Option<BandFile>,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Depth of a conforming shell's relief at a bone or the thinnest tissue: the base cuff's
+    /// own relief there, or a new one of `radius_mm`.
+    ReliefDepth {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Where the relief is found: `Bone("tibia")` or `ThinnestTissue`.
+        at: ReliefAtFile,
+        /// Radius of a new relief (needed when the base cuff has none there; else its own).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        radius_mm: Option<f64>,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Lift of a conforming shell's wrap edges (`shape.wrap_flare_mm`).
+    WrapFlare {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
 }
 
 /// The objective block as written.
@@ -245,7 +304,8 @@ pub fn parse(text: &str, file: &str) -> Result<SpaceFile, OptimiseError> {
         if message.contains("variant") {
             message = format!(
                 "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
-                     Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension"
+                     Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension, Standoff, \
+                     Reduction, ReliefDepth, WrapFlare"
             );
         }
         OptimiseError::Parse {

@@ -80,7 +80,7 @@ impl Check<'_> {
 
     /// Finite bounds `lower < upper` of `field` (`field.lower_<unit>`, `field.upper_<unit>`)
     /// inside `range`.
-    fn bounds(
+    pub(super) fn bounds(
         &self,
         field: &str,
         unit: &str,
@@ -165,7 +165,7 @@ impl Check<'_> {
 
 /// Where a parameter's bounds may lie: `[min, max]`, or `(min, max]` when `open_min`.
 #[derive(Clone, Copy)]
-struct Range {
+pub(super) struct Range {
     min: f64,
     max: f64,
     open_min: bool,
@@ -179,7 +179,7 @@ impl Range {
             open_min: true,
         }
     }
-    const fn closed(min: f64, max: f64) -> Range {
+    pub(super) const fn closed(min: f64, max: f64) -> Range {
         Range {
             min,
             max,
@@ -369,7 +369,11 @@ fn cuff_of(p: &ParameterFile) -> &str {
         | ParameterFile::EdgeFlare { cuff, .. }
         | ParameterFile::FoamThickness { cuff, .. }
         | ParameterFile::FoamMaterial { cuff, .. }
-        | ParameterFile::StrapTension { cuff, .. } => cuff,
+        | ParameterFile::StrapTension { cuff, .. }
+        | ParameterFile::Standoff { cuff, .. }
+        | ParameterFile::Reduction { cuff, .. }
+        | ParameterFile::ReliefDepth { cuff, .. }
+        | ParameterFile::WrapFlare { cuff, .. } => cuff,
     }
 }
 
@@ -554,6 +558,10 @@ fn parameter_kind(
             };
             (kind, "strap_tension_n".to_string())
         }
+        ParameterFile::Standoff { .. }
+        | ParameterFile::Reduction { .. }
+        | ParameterFile::ReliefDepth { .. }
+        | ParameterFile::WrapFlare { .. } => super::rectify::rectify_kind(f, p, cuff, ck)?,
     })
 }
 
