@@ -20,7 +20,8 @@
 //! * [`conforming`]: a custom cuff's free-form foam surface (the limb offset by a standoff and
 //!   shaped by reliefs) and the cell grid on it.
 //! * [`rectify`]: rectification of a conforming surface — reductions over sectors and bands,
-//!   the wrap edges' flare, the fold check and where the tissue over bone is thinnest.
+//!   the wrap edges' flare, and where the tissue over bone is thinnest.
+//! * [`fold`]: where a conforming surface's offset (the shell's outer face) folds.
 //! * [`pose`]: the small-displacement pose of the limb relative to the exo segment.
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
@@ -47,6 +48,7 @@
 pub mod conforming;
 pub mod cuff_grid;
 pub mod error;
+pub mod fold;
 pub mod freeform_solid;
 pub mod limb;
 pub mod math;

@@ -3,7 +3,8 @@
 //! the thinnest-tissue search.
 
 use super::*;
-use crate::conforming::Relief;
+use crate::conforming::{ConformingSurface, Relief};
+use crate::fold::{tightest_fold, FoldDirection};
 use crate::limb::bones::{Bone, BoneSection};
 use crate::limb::Station;
 

@@ -66,7 +66,6 @@
 //! A foam thickness profile around the arc is not a parameter: the scene model has one
 //! thickness per layer, not per arc position.
 
-mod rectify;
 mod validate;
 
 pub use validate::{fnv1a_hex, validate, validate_with_scan};

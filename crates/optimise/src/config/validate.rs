@@ -6,6 +6,8 @@
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
+mod rectify;
+
 /// The smallest constraint limit (kPa or mm, in the file's unit): the score divides a violation by
 /// its limit, and a limit of `1e-308` mm made it infinite.
 const MIN_LIMIT: f64 = 1e-3;
@@ -80,7 +82,7 @@ impl Check<'_> {
 
     /// Finite bounds `lower < upper` of `field` (`field.lower_<unit>`, `field.upper_<unit>`)
     /// inside `range`.
-    pub(super) fn bounds(
+    fn bounds(
         &self,
         field: &str,
         unit: &str,
@@ -165,7 +167,7 @@ impl Check<'_> {
 
 /// Where a parameter's bounds may lie: `[min, max]`, or `(min, max]` when `open_min`.
 #[derive(Clone, Copy)]
-pub(super) struct Range {
+struct Range {
     min: f64,
     max: f64,
     open_min: bool,
@@ -179,7 +181,7 @@ impl Range {
             open_min: true,
         }
     }
-    pub(super) const fn closed(min: f64, max: f64) -> Range {
+    const fn closed(min: f64, max: f64) -> Range {
         Range {
             min,
             max,
@@ -561,7 +563,7 @@ fn parameter_kind(
         ParameterFile::Standoff { .. }
         | ParameterFile::Reduction { .. }
         | ParameterFile::ReliefDepth { .. }
-        | ParameterFile::WrapFlare { .. } => super::rectify::rectify_kind(f, p, cuff, ck)?,
+        | ParameterFile::WrapFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
     })
 }
 

@@ -38,6 +38,12 @@
 //! | `cuffs[i].shape.relief[k].arc_deg`, `axial_mm` | within ±wrap/2 degrees, ±width/2 mm | the relief's centre lies on the shell |
 //! | `cuffs[i].shape.relief[k].radius_mm` | [0.001, 1000] mm | a bump, not a second limb |
 //! | `cuffs[i].shape.relief[k].depth_mm` | [−100, 100] mm, standoff + min(depth, 0) above −(foam thickness) | a loaded relief pressing deeper than the foam would put the shell in the skin |
+//! | `cuffs[i].shape.relief[k].at` | `Bone(name)` of the limb (a scan body also as `"body k"`) or `ThinnestTissue`; the limb has bones; instead of `arc_deg` | the centre is found where the tissue over the bone is thinnest under the wrap |
+//! | `cuffs[i].shape.reduction[k]`: `side` or `arc_deg`, `span_deg`, `taper_deg` | one of side/arc_deg (arc in ±180°), span (0, 360], taper [1, min(span, 360 − span)] degrees; the sector reaches onto the wrap | a C¹ blend round the arc (`docs/rectification.md`) |
+//! | `cuffs[i].shape.reduction[k]`: `band` or `axial_from_mm`/`axial_to_mm`, `taper_mm` | one of them; ends within ±width/2, from < to; taper [0.001, band length] mm | the band lies on the cuff |
+//! | `cuffs[i].shape.reduction[k].depth_mm` | [−100, 100] mm | then the press-in check |
+//! | `cuffs[i].shape.wrap_flare_mm`, `wrap_flare_length_mm` | [0, 50] mm; [0.001, 1000] mm and ≤ half the wrap's arc | the wrap edges roll over the shell |
+//! | the rectified surface (standoff + reliefs + reductions) | pressed in less than foam + tissue there; no fold of the shell's offset (radius of curvature ≥ foam + shell where a control bends it) | deeper puts the shell in the bone; a fold cannot be printed |
 //! | `cuffs[i].edge_flare_mm` | [0, min(width/2, shell thickness)) mm | the shell's edge rolls round it |
 //! | layer `thickness_mm` (foam, tissue, pad) | [0.001, 500] mm | thicker than any limb's radius |
 //! | `limb.tissue.thickness_mm` | required without bones, refused with them | with bones the tissue's thickness is the skin-to-bone distance |

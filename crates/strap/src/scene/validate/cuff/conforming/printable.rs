@@ -7,7 +7,7 @@
 //!   bones (the whole radius where the ray meets no bone), a tissue layer's thickness without
 //!   bones, nothing on a bare rigid limb. Deeper, and the shell would stand in the bone (or, on a
 //!   rigid limb, in the skin). The control pressing deepest there is named.
-//! * **No fold.** [`cuff_geometry::rectify::tightest_fold`] with the offset `T = h_foam +
+//! * **No fold.** [`cuff_geometry::fold::tightest_fold`] with the offset `T = h_foam +
 //!   t_shell` (the shell's outer face). The message gives the control's least size for its
 //!   depth from its profile's greatest concave curvature, ignoring the skin's own:
 //!   a relief `D π²/(2a²) ≤ 1/T`, i.e. `a ≥ π √(|D| T / 2)`; a reduction's taper (as an arc
@@ -18,7 +18,8 @@ use super::super::super::limb::LimbSpec;
 use super::super::CuffSite;
 use crate::error::SceneError;
 use cuff_geometry::conforming::ConformingSurface;
-use cuff_geometry::rectify::{tightest_fold, tissue_at, FoldDirection};
+use cuff_geometry::fold::{tightest_fold, FoldDirection};
+use cuff_geometry::rectify::tissue_at;
 
 /// Lattice of the press-in check: samples round the wrap and along the width, edges included.
 const PRESS_SAMPLES: (usize, usize) = (73, 9);

@@ -1,9 +1,9 @@
 //! The rectification parameters of a conforming cuff (`docs/rectification.md`): `Standoff`,
 //! `Reduction` (a side and band's depth), `ReliefDepth` (at a bone or the thinnest tissue) and
-//! `WrapFlare`, their bounds checked against the scene's own ranges (see [`super`]).
+//! `WrapFlare`, their bounds checked against the scene's own ranges (see [`crate::config`]).
 
-use super::validate::{Check, Range};
-use super::ParameterFile;
+use super::super::ParameterFile;
+use super::{Check, Range};
 use crate::error::OptimiseError;
 use crate::space::ParamKind;
 use cuff_strap::scene::{BandFile, CuffFile, ReliefAtFile, ShapeFile, SideFile};
