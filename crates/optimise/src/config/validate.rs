@@ -7,6 +7,9 @@
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
 mod rectify;
+mod targets;
+
+use targets::{check_flares, straps_of, validate_choices};
 
 /// The smallest constraint limit (kPa or mm, in the file's unit): the score divides a violation by
 /// its limit, and a limit of `1e-308` mm made it infinite.
@@ -21,10 +24,9 @@ use crate::objective::{
     DEFAULT_MAX_STRAP_SKIN_PRESSURE_KPA,
 };
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
-use cuff_foundation::material::named_material;
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{
-    parse_scene, CuffFile, Resolution, Scene, SceneFile, MAX_CELLS_PER_DIRECTION,
+    parse_scene, CuffFile, Resolution, SceneFile, MAX_CELLS_PER_DIRECTION,
 };
 use std::path::PathBuf;
 
@@ -321,46 +323,6 @@ fn validate_parameters(
     Ok(parameters)
 }
 
-/// Every design keeps each edge flare under half its cuff's width and under the shell
-/// thickness (the scene's rule `r < min(W/2, t)`): the flare's upper bound must stay under half
-/// the narrowest width the space allows that cuff and under its shell thickness.
-fn check_flares(
-    parameters: &[Parameter],
-    base: &SceneFile,
-    base_scene: &Scene,
-    ck: &Check,
-) -> Result<(), OptimiseError> {
-    for (i, p) in parameters.iter().enumerate() {
-        let ParamKind::EdgeFlare { upper_mm, .. } = p.kind else {
-            continue;
-        };
-        let narrowest_mm = parameters
-            .iter()
-            .find_map(|o| match o.kind {
-                ParamKind::Width { lower_mm, .. } if o.cuff == p.cuff => Some(lower_mm),
-                _ => None,
-            })
-            // `p.cuff` indexes both: the validated scene keeps the file's cuffs in order
-            .unwrap_or(base.cuffs[p.cuff].width_mm);
-        let shell_m = base_scene
-            .cuffs
-            .get(p.cuff)
-            .map_or(f64::INFINITY, |c| c.shell_thickness_m);
-        if upper_mm >= 0.5 * narrowest_mm || upper_mm * M_PER_MM >= shell_m {
-            return Err(ck.err(
-                format!("parameters[{i}].upper_mm"),
-                upper_mm,
-                format!(
-                    "the flare radius must stay under half the narrowest width ({narrowest_mm} \
-                     mm) and under the shell thickness ({} mm): the shell's edge rolls round it",
-                    shell_m / M_PER_MM
-                ),
-            ));
-        }
-    }
-    Ok(())
-}
-
 /// The cuff a parameter names.
 fn cuff_of(p: &ParameterFile) -> &str {
     match p {
@@ -567,53 +529,6 @@ fn parameter_kind(
     })
 }
 
-/// A foam material choice list: not empty, every name known, none twice.
-fn validate_choices(f: &str, choices: &[String], ck: &Check) -> Result<(), OptimiseError> {
-    if choices.is_empty() {
-        return Err(ck.err(
-            format!("{f}.choices"),
-            "[]",
-            "empty choice list: give at least one named material, e.g. \
-             [\"EVA\", \"Pelite\", \"PU_foam\"]",
-        ));
-    }
-    for (j, m) in choices.iter().enumerate() {
-        named_material(m)
-            .map_err(|e| ck.err(format!("{f}.choices[{j}]"), format!("{m:?}"), e.to_string()))?;
-        if choices[..j].iter().any(|o| o == m) {
-            return Err(ck.err(
-                format!("{f}.choices[{j}]"),
-                format!("{m:?}"),
-                "listed twice",
-            ));
-        }
-    }
-    Ok(())
-}
-
-/// The straps that close cuff `cuff_name` (at least one).
-fn straps_of(
-    f: &str,
-    cuff_name: &str,
-    base: &SceneFile,
-    ck: &Check,
-) -> Result<Vec<usize>, OptimiseError> {
-    let straps: Vec<usize> = base
-        .straps
-        .iter()
-        .enumerate()
-        .filter(|(_, s)| s.cuff == cuff_name)
-        .map(|(k, _)| k)
-        .collect();
-    if straps.is_empty() {
-        return Err(ck.err(
-            format!("{f}.cuff"),
-            format!("{cuff_name:?}"),
-            "no strap closes this cuff in the base scene",
-        ));
-    }
-    Ok(straps)
-}
 
 /// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
 fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective, OptimiseError> {
