@@ -278,10 +278,7 @@ pub fn thinnest_tissue(
         }
     }
     let mut best = best?;
-    let (mut a, mut b) = (
-        (best_t - step).max(theta0),
-        (best_t + step).min(theta1),
-    );
+    let (mut a, mut b) = ((best_t - step).max(theta0), (best_t + step).min(theta1));
     let g = 0.5 * (5f64.sqrt() - 1.0);
     let inf = Real::INFINITY;
     for _ in 0..GOLDEN_STEPS {

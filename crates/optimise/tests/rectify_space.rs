@@ -37,7 +37,12 @@ fn base_text(shape: &str) -> String {
 fn space(params: &str, shape: &str) -> Result<DesignSpace, OptimiseError> {
     let text = format!("DesignSpace(base: \"base.ron\", parameters: [{params}])");
     let raw = parse(&text, "space.ron")?;
-    validate(&raw, "space.ron", &base_text(shape), PathBuf::from("base.ron"))
+    validate(
+        &raw,
+        "space.ron",
+        &base_text(shape),
+        PathBuf::from("base.ron"),
+    )
 }
 
 const PARAMS: &str = r#"
@@ -51,7 +56,8 @@ const PARAMS: &str = r#"
 #[test]
 fn rectification_parameters_set_the_shape_and_read_the_base_back() {
     // the base has its own tibia relief (2 mm, radius 20 mm) and no posterior reduction
-    let own = r#"standoff_mm: 0.5, relief: [Relief(at: Bone("tibia"), radius_mm: 20.0, depth_mm: 2.0)]"#;
+    let own =
+        r#"standoff_mm: 0.5, relief: [Relief(at: Bone("tibia"), radius_mm: 20.0, depth_mm: 2.0)]"#;
     let s = space(PARAMS, own).unwrap_or_else(|e| panic!("{e}"));
     let names: Vec<&str> = s.parameters.iter().map(|p| p.name.as_str()).collect();
     assert_eq!(
@@ -79,13 +85,21 @@ fn rectification_parameters_set_the_shape_and_read_the_base_back() {
         ..
     } = top.cuffs[0].shape.clone().expect("conforming");
     assert_eq!(standoff_mm, 1.0);
-    assert_eq!(relief.len(), 1, "the base's own relief is varied, not a second one");
+    assert_eq!(
+        relief.len(),
+        1,
+        "the base's own relief is varied, not a second one"
+    );
     assert_eq!((relief[0].depth_mm, relief[0].radius_mm), (4.0, 20.0));
     assert_eq!(reduction.len(), 1);
     assert_eq!(reduction[0].side, Some(SideFile::Medial));
     assert_eq!(reduction[0].depth_mm, 1.5);
     assert_eq!(wrap_flare_mm, 3.0);
-    assert_eq!(top.cuffs[1].standoff_mm, Some(2.0), "an arc shell's own standoff");
+    assert_eq!(
+        top.cuffs[1].standoff_mm,
+        Some(2.0),
+        "an arc shell's own standoff"
+    );
     // every corner of the space is a valid scene
     for u in [[0.0; 5], [1.0; 5], [0.3, 0.7, 0.2, 0.9, 0.5]] {
         let d = s.design(&u);
@@ -105,14 +119,46 @@ fn rectification_parameters_set_the_shape_and_read_the_base_back() {
 #[test]
 fn bad_rectification_parameters_name_the_field() {
     let cases = [
-        (r#"Reduction(cuff: "distal", side: Posterior, lower_mm: 3.0, upper_mm: 1.0)"#, "parameters[0].lower_mm", "swap"),
-        (r#"Reduction(cuff: "distal", side: Posterior, lower_mm: 0.0, upper_mm: 200.0)"#, "parameters[0].upper_mm", "≤ 100"),
-        (r#"Reduction(cuff: "proximal", side: Posterior, lower_mm: 0.0, upper_mm: 2.0)"#, "parameters[0].cuff", "circular arc"),
-        (r#"ReliefDepth(cuff: "distal", at: ThinnestTissue, lower_mm: 0.0, upper_mm: 2.0)"#, "parameters[0].radius_mm", "no relief there"),
-        (r#"ReliefDepth(cuff: "distal", at: ThinnestTissue, radius_mm: -2.0, lower_mm: 0.0, upper_mm: 2.0)"#, "parameters[0].radius_mm", "(0, 1000]"),
-        (r#"WrapFlare(cuff: "distal", lower_mm: -1.0, upper_mm: 2.0)"#, "parameters[0].lower_mm", "≥ 0"),
-        (r#"Standoff(cuff: "distal", lower_mm: -1.0, upper_mm: f64::NAN)"#, "", ""),
-        (r#"Standoff(cuff: "distal", lower_mm: -101.0, upper_mm: 1.0)"#, "parameters[0].lower_mm", "≥ -100"),
+        (
+            r#"Reduction(cuff: "distal", side: Posterior, lower_mm: 3.0, upper_mm: 1.0)"#,
+            "parameters[0].lower_mm",
+            "swap",
+        ),
+        (
+            r#"Reduction(cuff: "distal", side: Posterior, lower_mm: 0.0, upper_mm: 200.0)"#,
+            "parameters[0].upper_mm",
+            "≤ 100",
+        ),
+        (
+            r#"Reduction(cuff: "proximal", side: Posterior, lower_mm: 0.0, upper_mm: 2.0)"#,
+            "parameters[0].cuff",
+            "circular arc",
+        ),
+        (
+            r#"ReliefDepth(cuff: "distal", at: ThinnestTissue, lower_mm: 0.0, upper_mm: 2.0)"#,
+            "parameters[0].radius_mm",
+            "no relief there",
+        ),
+        (
+            r#"ReliefDepth(cuff: "distal", at: ThinnestTissue, radius_mm: -2.0, lower_mm: 0.0, upper_mm: 2.0)"#,
+            "parameters[0].radius_mm",
+            "(0, 1000]",
+        ),
+        (
+            r#"WrapFlare(cuff: "distal", lower_mm: -1.0, upper_mm: 2.0)"#,
+            "parameters[0].lower_mm",
+            "≥ 0",
+        ),
+        (
+            r#"Standoff(cuff: "distal", lower_mm: -1.0, upper_mm: f64::NAN)"#,
+            "",
+            "",
+        ),
+        (
+            r#"Standoff(cuff: "distal", lower_mm: -101.0, upper_mm: 1.0)"#,
+            "parameters[0].lower_mm",
+            "≥ -100",
+        ),
     ];
     for (params, field, says) in cases {
         if field.is_empty() {
@@ -144,9 +190,11 @@ fn on_the_soft_scan_a_rectification_space_gives_valid_designs() {
     let raw = parse(text, "space.ron").expect("parses");
     let scene_raw = cuff_strap::scene::parse_scene(&base, "base").expect("base parses");
     let mesh = designs.join(cuff_strap::scene::scan::scan_path(&scene_raw).expect("a scan"));
-    let loaded = cuff_strap::scene::scan::load_scan(&scene_raw, "base", &std::fs::read(mesh).expect("stl"))
-        .expect("loads");
-    let s = validate_with_scan(&raw, "space.ron", &base, base_path, Some(loaded)).unwrap_or_else(|e| panic!("{e}"));
+    let loaded =
+        cuff_strap::scene::scan::load_scan(&scene_raw, "base", &std::fs::read(mesh).expect("stl"))
+            .expect("loads");
+    let s = validate_with_scan(&raw, "space.ron", &base, base_path, Some(loaded))
+        .unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.base_point(), vec![0.0, 0.0, 0.5]);
     for u in [[0.0; 3], [1.0; 3], [0.5, 0.25, 0.75]] {
         let d = s.search_design(&u);

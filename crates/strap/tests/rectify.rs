@@ -6,8 +6,8 @@
 use cuff_geometry::math::{Real, Vec3};
 use cuff_strap::scene::scan::load_scan;
 use cuff_strap::scene::{
-    parse_scene, validate_with, ReductionFile, ReliefAtFile, ReliefFile, Scene,
-    SceneFile, ShapeFile, SideFile,
+    parse_scene, validate_with, ReductionFile, ReliefAtFile, ReliefFile, Scene, SceneFile,
+    ShapeFile, SideFile,
 };
 use cuff_strap::solution::{CuffResult, Solution};
 use std::f64::consts::PI;
@@ -138,11 +138,23 @@ fn a_posterior_reduction_and_a_tibia_relief_move_the_load_off_the_tibia() {
             p0.metrics.active_area_fraction * 1e2,
             p1.metrics.active_area_fraction * 1e2
         );
-        assert!(over1 < 0.8 * over0, "{}: over the tibia {over0} → {over1}", c.name);
-        assert!(post1 > 1.1 * post0, "{}: posterior {post0} → {post1}", c.name);
+        assert!(
+            over1 < 0.8 * over0,
+            "{}: over the tibia {over0} → {over1}",
+            c.name
+        );
+        assert!(
+            post1 > 1.1 * post0,
+            "{}: posterior {post0} → {post1}",
+            c.name
+        );
     }
     let strap: f64 = rect.straps.iter().map(|s| s.force_n.norm()).sum();
-    assert!(rect.residual_n <= 1e-6 * strap, "residual {} N", rect.residual_n);
+    assert!(
+        rect.residual_n <= 1e-6 * strap,
+        "residual {} N",
+        rect.residual_n
+    );
 }
 
 /// A shank of radius 50 mm with the tibia and fibula of `h3-shank-tissue-custom.ron` (tissue
@@ -211,14 +223,30 @@ fn controls_place_themselves_on_the_limb_and_good_ones_validate() {
         180.0,
         "reduction: [Reduction(side: Posterior, band: Distal, depth_mm: 1.5), Reduction(side: Medial, axial_from_mm: -5.0, axial_to_mm: 20.0, taper_mm: 8.0, depth_mm: 1.0), Reduction(arc_deg: -60.0, span_deg: 40.0, taper_deg: 20.0, depth_mm: -1.0)], wrap_flare_mm: 3.0, wrap_flare_length_mm: 20.0",
     );
-    let r = s.cuffs[0].conforming().expect("conforming").rectification.clone();
+    let r = s.cuffs[0]
+        .conforming()
+        .expect("conforming")
+        .rectification
+        .clone();
     assert_eq!(r.reductions.len(), 3);
-    assert!((r.reductions[0].arc_rad).abs() < 1e-12, "posterior, facing posterior: 0 from the facing");
-    assert!((r.reductions[1].arc_rad + 0.5 * PI).abs() < 1e-12, "medial (+y) is −90° from posterior");
+    assert!(
+        (r.reductions[0].arc_rad).abs() < 1e-12,
+        "posterior, facing posterior: 0 from the facing"
+    );
+    assert!(
+        (r.reductions[1].arc_rad + 0.5 * PI).abs() < 1e-12,
+        "medial (+y) is −90° from posterior"
+    );
     assert_eq!(r.reductions[0].band.from_m, None);
     assert!((r.reductions[0].band.to_m.expect("closed") + 0.04 / 6.0).abs() < 1e-15);
-    assert!((r.reductions[0].band.taper_m - 0.01).abs() < 1e-15, "the default taper");
-    assert_eq!(r.reductions[1].band.to_m, None, "20 mm is the cuff's edge: open");
+    assert!(
+        (r.reductions[0].band.taper_m - 0.01).abs() < 1e-15,
+        "the default taper"
+    );
+    assert_eq!(
+        r.reductions[1].band.to_m, None,
+        "20 mm is the cuff's edge: open"
+    );
     assert!(r.wrap_flare.is_some());
 }
 
@@ -227,7 +255,11 @@ fn bad_controls_are_refused_naming_the_field_and_the_range() {
     let g = "cuffs[0].shape";
     // into bone: anterior, over 10.1 mm of tissue and 5 mm of foam
     refused(
-        &shank(true, 0.0, "reduction: [Reduction(side: Anterior, depth_mm: 16.0)]"),
+        &shank(
+            true,
+            0.0,
+            "reduction: [Reduction(side: Anterior, depth_mm: 16.0)]",
+        ),
         &format!("{g}.reduction[0].depth_mm"),
         "stand in the bone",
     );
@@ -250,7 +282,11 @@ fn bad_controls_are_refused_naming_the_field_and_the_range() {
     );
     // a band outside the cuff, a reversed band, a band given twice
     refused(
-        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, axial_from_mm: 25.0, depth_mm: 1.0)]"),
+        &shank(
+            true,
+            180.0,
+            "reduction: [Reduction(side: Posterior, axial_from_mm: 25.0, depth_mm: 1.0)]",
+        ),
         &format!("{g}.reduction[0].axial_from_mm"),
         "within ±20 mm",
     );
@@ -266,7 +302,11 @@ fn bad_controls_are_refused_naming_the_field_and_the_range() {
     );
     // a sector off the shell, no sector, a taper wider than the span, a taper longer than the band
     refused(
-        &shank(true, 180.0, "reduction: [Reduction(side: Anterior, depth_mm: 1.0)]"),
+        &shank(
+            true,
+            180.0,
+            "reduction: [Reduction(side: Anterior, depth_mm: 1.0)]",
+        ),
         &format!("{g}.reduction[0].side"),
         "reach onto the shell",
     );
@@ -281,29 +321,49 @@ fn bad_controls_are_refused_naming_the_field_and_the_range() {
         "[1, 20] degrees",
     );
     refused(
-        &shank(true, 180.0, "reduction: [Reduction(side: Posterior, band: Middle, taper_mm: 20.0, depth_mm: 1.0)]"),
+        &shank(
+            true,
+            180.0,
+            "reduction: [Reduction(side: Posterior, band: Middle, taper_mm: 20.0, depth_mm: 1.0)]",
+        ),
         &format!("{g}.reduction[0].taper_mm"),
         "at most the band's length",
     );
     // a bone that does not exist lists the known ones; no bones at all
     refused(
-        &shank(true, 0.0, r#"relief: [Relief(at: Bone("femur"), radius_mm: 15.0, depth_mm: 3.0)]"#),
+        &shank(
+            true,
+            0.0,
+            r#"relief: [Relief(at: Bone("femur"), radius_mm: 15.0, depth_mm: 3.0)]"#,
+        ),
         &format!("{g}.relief[0].at"),
         r#"its bones are "tibia", "fibula""#,
     );
     refused(
-        &shank(false, 0.0, "relief: [Relief(at: ThinnestTissue, radius_mm: 15.0, depth_mm: 3.0)]"),
+        &shank(
+            false,
+            0.0,
+            "relief: [Relief(at: ThinnestTissue, radius_mm: 15.0, depth_mm: 3.0)]",
+        ),
         &format!("{g}.relief[0].at"),
         "no bones",
     );
     refused(
-        &shank(true, 0.0, r#"relief: [Relief(at: Bone("tibia"), arc_deg: 3.0, radius_mm: 15.0, depth_mm: 3.0)]"#),
+        &shank(
+            true,
+            0.0,
+            r#"relief: [Relief(at: Bone("tibia"), arc_deg: 3.0, radius_mm: 15.0, depth_mm: 3.0)]"#,
+        ),
         &format!("{g}.relief[0].arc_deg"),
         "not both",
     );
     // unprintable: a relief too sharp, a flare too tight, a taper too short for its depth
     refused(
-        &shank(true, 0.0, "relief: [Relief(arc_deg: 0.0, radius_mm: 6.0, depth_mm: 4.0)]"),
+        &shank(
+            true,
+            0.0,
+            "relief: [Relief(arc_deg: 0.0, radius_mm: 6.0, depth_mm: 4.0)]",
+        ),
         &format!("{g}.relief[0].radius_mm"),
         "at least π √(|depth| T / 2) = 14.0 mm",
     );
@@ -341,8 +401,12 @@ fn rectified_shapes_write_back_as_read_and_plain_ones_as_before() {
     assert_eq!(back.cuffs[0].shape, raw.cuffs[0].shape);
     // an old relief, written as before: no new field appears
     let old = shank(false, 180.0, "standoff_mm: 0.0, relief: [Relief(arc_deg: 10.0, axial_mm: 0.0, radius_mm: 10.0, depth_mm: 1.0)]");
-    let written = cuff_strap::scene::to_ron(&parse_scene(&old, "t.ron").expect("parses")).expect("writes");
-    assert!(written.contains("arc_deg: 10.0") && written.contains("axial_mm: 0.0"), "{written}");
+    let written =
+        cuff_strap::scene::to_ron(&parse_scene(&old, "t.ron").expect("parses")).expect("writes");
+    assert!(
+        written.contains("arc_deg: 10.0") && written.contains("axial_mm: 0.0"),
+        "{written}"
+    );
     for new in ["reduction", "wrap_flare", "at:"] {
         assert!(!written.contains(new), "{new} in {written}");
     }
@@ -381,20 +445,37 @@ fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
         let n_arc = (surface.mean_radius_m() * surface.wrap_rad / 5e-4).ceil() as usize;
         let n_axial = (surface.width_m / 5e-4).ceil() as usize;
         let nodes = surface.nodes(n_arc, n_axial).expect("nodes");
-        let (n_u, points, normals) = (nodes.n_arc_nodes, nodes.points.clone(), nodes.normals_out.clone());
+        let (n_u, points, normals) = (
+            nodes.n_arc_nodes,
+            nodes.points.clone(),
+            nodes.normals_out.clone(),
+        );
         let patch = SurfacePatch::new(n_u, nodes.n_axial_nodes, nodes.points, nodes.normals_out)
             .expect("patch");
         let (h, t) = (c.foam.thickness_m(), c.shell_thickness_m);
         // meshing refuses any offset triangle that turns over (a fold)
         let solids = cuff_solids(&patch, h, t).unwrap_or_else(|e| panic!("{}: {e}", c.name));
-        for (part, mesh, (t_i, t_o)) in [("foam", &solids.foam, (0.0, h)), ("shell", &solids.shell, (h, h + t))] {
+        for (part, mesh, (t_i, t_o)) in [
+            ("foam", &solids.foam, (0.0, h)),
+            ("shell", &solids.shell, (h, h + t)),
+        ] {
             let topo = mesh.topology();
             assert!(topo.is_closed_and_oriented(), "{} {part}: {topo:?}", c.name);
             assert_eq!(topo.euler_characteristic(), 2, "{} {part}", c.name);
             assert!(mesh.signed_volume() > 0.0, "{} {part}: inward", c.name);
             let wall = least_wall_m(&points, &normals, n_u, (t_i, t_o));
-            eprintln!("{} {part}: volume {:.0} mm³, least wall {:.3} mm of {:.3} mm", c.name, mesh.signed_volume() * 1e9, wall * 1e3, (t_o - t_i) * 1e3);
-            assert!(wall >= (t_o - t_i) * (1.0 - 1e-3), "{} {part}: wall {wall}", c.name);
+            eprintln!(
+                "{} {part}: volume {:.0} mm³, least wall {:.3} mm of {:.3} mm",
+                c.name,
+                mesh.signed_volume() * 1e9,
+                wall * 1e3,
+                (t_o - t_i) * 1e3
+            );
+            assert!(
+                wall >= (t_o - t_i) * (1.0 - 1e-3),
+                "{} {part}: wall {wall}",
+                c.name
+            );
         }
     }
 }

@@ -14,7 +14,15 @@ fn ellipse() -> LimbSurface {
 }
 
 fn circle(r: Real) -> LimbSurface {
-    LimbSurface::new(0.4, vec![Station { z_m: 0.0, a_m: r, b_m: r }]).expect("limb")
+    LimbSurface::new(
+        0.4,
+        vec![Station {
+            z_m: 0.0,
+            a_m: r,
+            b_m: r,
+        }],
+    )
+    .expect("limb")
 }
 
 fn surface(limb: LimbSurface, rectification: Rectification) -> ConformingSurface {
@@ -82,8 +90,14 @@ fn a_reduction_is_its_depth_inside_half_at_its_edge_and_nothing_past_its_taper()
     let dr = |t: Real, z: Real| s.radius_at(t, z).r_m - bare.radius_at(t, z).r_m;
     assert!((dr(centre, z_in) + 0.002).abs() < 1e-15);
     assert!((dr(centre + 0.5 * r.span_rad, z_in) + 0.001).abs() < 1e-15);
-    assert_eq!(dr(centre + 0.5 * (r.span_rad + r.taper_rad) + 1e-6, z_in), 0.0);
-    assert!((dr(centre, 0.204) + 0.001).abs() < 1e-15, "half at the band's end");
+    assert_eq!(
+        dr(centre + 0.5 * (r.span_rad + r.taper_rad) + 1e-6, z_in),
+        0.0
+    );
+    assert!(
+        (dr(centre, 0.204) + 0.001).abs() < 1e-15,
+        "half at the band's end"
+    );
     assert_eq!(dr(centre, 0.2095), 0.0, "nothing past the band's taper");
 }
 
@@ -122,8 +136,16 @@ fn the_rectified_radius_derivatives_match_finite_differences() {
         let r = s.radius_at(theta, z);
         let dth = (s.radius_at(theta + h, z).r_m - s.radius_at(theta - h, z).r_m) / (2.0 * h);
         let dz = (s.radius_at(theta, z + h).r_m - s.radius_at(theta, z - h).r_m) / (2.0 * h);
-        assert!((r.dr_dtheta_m - dth).abs() < 1e-8, "θ at {theta} {z}: {} vs {dth}", r.dr_dtheta_m);
-        assert!((r.dr_dz - dz).abs() < 1e-7, "z at {theta} {z}: {} vs {dz}", r.dr_dz);
+        assert!(
+            (r.dr_dtheta_m - dth).abs() < 1e-8,
+            "θ at {theta} {z}: {} vs {dth}",
+            r.dr_dtheta_m
+        );
+        assert!(
+            (r.dr_dz - dz).abs() < 1e-7,
+            "z at {theta} {z}: {} vs {dz}",
+            r.dr_dz
+        );
     }
 }
 
@@ -138,7 +160,11 @@ fn the_field_is_c1_across_every_taper_edge() {
     // the field alone: `R` less the skin copy's
     let f = |t: Real, z: Real| {
         let (a, b) = (s.radius_at(t, z), bare.radius_at(t, z));
-        (a.r_m - b.r_m, a.dr_dtheta_m - b.dr_dtheta_m, a.dr_dz - b.dr_dz)
+        (
+            a.r_m - b.r_m,
+            a.dr_dtheta_m - b.dr_dtheta_m,
+            a.dr_dz - b.dr_dz,
+        )
     };
     let eps = 1e-9;
     let edges_theta = [
@@ -169,9 +195,15 @@ fn with_no_controls_or_zero_ones_it_is_exactly_the_skin_copy() {
         length_m: 0.015,
     });
     let z = surface(ellipse(), zero);
-    let (a, b) = (bare.grid(60, 8).expect("grid"), z.grid(60, 8).expect("grid"));
+    let (a, b) = (
+        bare.grid(60, 8).expect("grid"),
+        z.grid(60, 8).expect("grid"),
+    );
     assert_eq!(a, b);
-    assert_eq!(bare.nodes(30, 4).expect("nodes"), z.nodes(30, 4).expect("nodes"));
+    assert_eq!(
+        bare.nodes(30, 4).expect("nodes"),
+        z.nodes(30, 4).expect("nodes")
+    );
 }
 
 #[test]
@@ -209,7 +241,11 @@ fn a_sharp_relief_folds_the_offset_and_a_gentle_one_or_the_skin_does_not() {
         radius_m: 0.02,
         depth_m: 0.002,
     });
-    assert_eq!(tightest_fold(&s, 0.01), None, "gentle: curvature radius ≫ 10 mm");
+    assert_eq!(
+        tightest_fold(&s, 0.01),
+        None,
+        "gentle: curvature radius ≫ 10 mm"
+    );
     s.reliefs[0] = Relief {
         radius_m: 0.006,
         depth_m: 0.004,

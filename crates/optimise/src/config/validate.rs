@@ -25,9 +25,7 @@ use crate::objective::{
 };
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_strap::scene::scan::LoadedScan;
-use cuff_strap::scene::{
-    parse_scene, CuffFile, Resolution, SceneFile, MAX_CELLS_PER_DIRECTION,
-};
+use cuff_strap::scene::{parse_scene, CuffFile, Resolution, SceneFile, MAX_CELLS_PER_DIRECTION};
 use std::path::PathBuf;
 
 /// Largest shell radius a space may ask for (mm).
@@ -528,7 +526,6 @@ fn parameter_kind(
         | ParameterFile::WrapFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
     })
 }
-
 
 /// The objective block: weights in `[0, MAX_WEIGHT]`, not both 0; Pareto points in range.
 fn validate_objective(f: Option<&ObjectiveFile>, ck: &Check) -> Result<Objective, OptimiseError> {

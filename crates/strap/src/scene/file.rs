@@ -7,12 +7,12 @@
 //! are the RON format and must not be renamed.
 
 mod shape;
+use cuff_foundation::{Fidelity, Model};
+use serde::{Deserialize, Serialize};
 pub use shape::{
     BandFile, ReductionFile, ReliefAtFile, ReliefFile, ShapeFile, SideFile,
     DEFAULT_WRAP_FLARE_LENGTH_MM,
 };
-use cuff_foundation::{Fidelity, Model};
-use serde::{Deserialize, Serialize};
 
 /// A scene as written in the file.
 #[derive(Debug, Clone, Deserialize, Serialize)]

@@ -34,9 +34,9 @@ pub mod spec;
 pub mod validate;
 
 pub use file::{
-    AxisFile, BandFile, BoneFile, BoneSectionFile, CuffFile, CycleFile, Dof, GaitFile,
-    GaitKeyFile, LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge, ReductionFile,
-    ReliefAtFile, ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SideFile,
+    AxisFile, BandFile, BoneFile, BoneSectionFile, CuffFile, CycleFile, Dof, GaitFile, GaitKeyFile,
+    LawFile, LayerFile, LimbFile, LoadCaseFile, PadFile, PulledEdge, ReductionFile, ReliefAtFile,
+    ReliefFile, Resolution, SceneFile, SectionFile, SensorFile, ShapeFile, SideFile,
     SpringCurvesFile, StrapFile, TissueFile, UnitsFile, ViscousFile,
 };
 pub use parse::{field_near, parse_ron, parse_scene, to_ron, RonError};

@@ -24,13 +24,15 @@ pub(super) fn rectify_kind(
     cuff: &CuffFile,
     ck: &Check,
 ) -> Result<(ParamKind, String), OptimiseError> {
-    let conforming = || match &cuff.shape {
+    let conforming = || {
+        match &cuff.shape {
         Some(ShapeFile::Conforming { relief, .. }) => Ok(relief),
         None => Err(ck.err(
             format!("{f}.cuff"),
             format!("{:?}", cuff.name),
             "that cuff's shell is a circular arc: reductions, reliefs and the wrap flare belong to a conforming shell (shape: Conforming(..))",
         )),
+    }
     };
     let depth = Range::closed(-MAX_DEPTH_MM, MAX_DEPTH_MM);
     Ok(match p {
@@ -133,7 +135,13 @@ fn at_name(at: &ReliefAtFile) -> String {
     match at {
         ReliefAtFile::Bone(name) => name
             .chars()
-            .map(|c| if c.is_ascii_alphanumeric() { c.to_ascii_lowercase() } else { '_' })
+            .map(|c| {
+                if c.is_ascii_alphanumeric() {
+                    c.to_ascii_lowercase()
+                } else {
+                    '_'
+                }
+            })
             .collect(),
         ReliefAtFile::ThinnestTissue => "thinnest".to_string(),
     }

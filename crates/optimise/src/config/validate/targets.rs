@@ -49,7 +49,11 @@ pub(super) fn check_flares(
 }
 
 /// A foam material choice list: not empty, every name known, none twice.
-pub(super) fn validate_choices(f: &str, choices: &[String], ck: &Check) -> Result<(), OptimiseError> {
+pub(super) fn validate_choices(
+    f: &str,
+    choices: &[String],
+    ck: &Check,
+) -> Result<(), OptimiseError> {
     if choices.is_empty() {
         return Err(ck.err(
             format!("{f}.choices"),

@@ -75,7 +75,15 @@ pub(super) fn conforming_shell(
     let mut reliefs = Vec::with_capacity(relief.len());
     for (k, r) in relief.iter().enumerate() {
         let h = format!("{g}.relief[{k}]");
-        reliefs.push(relief::validate_relief(ck, &h, r, *standoff_mm, c, limb, at)?);
+        reliefs.push(relief::validate_relief(
+            ck,
+            &h,
+            r,
+            *standoff_mm,
+            c,
+            limb,
+            at,
+        )?);
     }
     let mut reductions = Vec::with_capacity(reduction.len());
     for (k, r) in reduction.iter().enumerate() {

@@ -61,13 +61,21 @@ fn press_places(surface: &ConformingSurface) -> Vec<(f64, f64)> {
         })
         .collect();
     for k in &surface.reliefs {
-        at.push((surface.facing_rad + k.arc_rad, surface.z_centre_m + k.axial_m));
+        at.push((
+            surface.facing_rad + k.arc_rad,
+            surface.z_centre_m + k.axial_m,
+        ));
     }
     for r in &surface.rectification.reductions {
         let lo = r.band.from_m.unwrap_or(-half).max(-half);
         let hi = r.band.to_m.unwrap_or(half).min(half);
-        let arc = r.arc_rad.clamp(-0.5 * surface.wrap_rad, 0.5 * surface.wrap_rad);
-        at.push((surface.facing_rad + arc, surface.z_centre_m + 0.5 * (lo + hi)));
+        let arc = r
+            .arc_rad
+            .clamp(-0.5 * surface.wrap_rad, 0.5 * surface.wrap_rad);
+        at.push((
+            surface.facing_rad + arc,
+            surface.z_centre_m + 0.5 * (lo + hi),
+        ));
     }
     at
 }
@@ -107,7 +115,10 @@ pub(super) fn check_press_in(
         .min_by(|a, b| a.1.total_cmp(&b.1))
         .map_or(Control::WrapFlare, |p| p.0);
     let (field, depth) = match worst {
-        Control::Relief(k) => (format!("{g}.relief[{k}].depth_mm"), surface.reliefs[k].depth_m),
+        Control::Relief(k) => (
+            format!("{g}.relief[{k}].depth_mm"),
+            surface.reliefs[k].depth_m,
+        ),
         Control::Reduction(k) => (
             format!("{g}.reduction[{k}].depth_mm"),
             surface.rectification.reductions[k].depth_m,
@@ -145,11 +156,16 @@ pub(super) fn check_folds(
     let Some(site) = tightest_fold(surface, t) else {
         return Ok(());
     };
-    let (theta, z) = (surface.facing_rad + site.arc_rad, surface.z_centre_m + site.axial_m);
+    let (theta, z) = (
+        surface.facing_rad + site.arc_rad,
+        surface.z_centre_m + site.axial_m,
+    );
     // the control bending most concavely there: the largest second difference of its part
     let h = BLAME_STEP;
     let step = |s: f64| match site.direction {
-        FoldDirection::Around => parts(surface, theta + s / surface.limb.radius_at(theta, z).r_m, z),
+        FoldDirection::Around => {
+            parts(surface, theta + s / surface.limb.radius_at(theta, z).r_m, z)
+        }
         FoldDirection::Along => parts(surface, theta, z + s),
     };
     let (lo, mid, hi) = (step(-h), step(0.0), step(h));
@@ -197,11 +213,17 @@ pub(super) fn check_folds(
             }
         }
         Control::WrapFlare => {
-            let f = surface.rectification.wrap_flare.map_or((0.0, 0.0), |f| (f.lift_m, f.length_m));
+            let f = surface
+                .rectification
+                .wrap_flare
+                .map_or((0.0, 0.0), |f| (f.lift_m, f.length_m));
             (
                 format!("{g}.wrap_flare_length_mm"),
                 f.1 * 1e3,
-                format!("lengthen the roll: for its lift it must be at least √(2 lift T) = {:.1} mm", (2.0 * f.0 * t).sqrt() * 1e3),
+                format!(
+                    "lengthen the roll: for its lift it must be at least √(2 lift T) = {:.1} mm",
+                    (2.0 * f.0 * t).sqrt() * 1e3
+                ),
             )
         }
     };

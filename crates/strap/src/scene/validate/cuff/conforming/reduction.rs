@@ -168,7 +168,10 @@ fn axial_band(
                 return Err(ck.err(
                     format!("{h}.axial_to_mm"),
                     b.unwrap_or(half),
-                    format!("the band's upper end must lie above its lower end ({} mm)", a.unwrap_or(-half)),
+                    format!(
+                        "the band's upper end must lie above its lower end ({} mm)",
+                        a.unwrap_or(-half)
+                    ),
                 ));
             }
             (a, b)
@@ -216,7 +219,10 @@ pub(super) fn validate_wrap_flare(
         return Err(ck.err(
             format!("{g}.wrap_flare_length_mm"),
             length_m * 1e3,
-            format!("the flare's roll must fit within half the wrap's arc ({:.1} mm on the mid-plane)", half_arc_m * 1e3),
+            format!(
+                "the flare's roll must fit within half the wrap's arc ({:.1} mm on the mid-plane)",
+                half_arc_m * 1e3
+            ),
         ));
     }
     Ok(Some(WrapFlare {

@@ -125,15 +125,25 @@ fn found_arc(
     let bones: Vec<BoneShape> = match place {
         ReliefAtFile::ThinnestTissue => limb.bones.clone(),
         ReliefAtFile::Bone(name) => {
-            let named: Vec<BoneShape> =
-                limb.bones.iter().filter(|b| names(b.name(), name)).cloned().collect();
+            let named: Vec<BoneShape> = limb
+                .bones
+                .iter()
+                .filter(|b| names(b.name(), name))
+                .cloned()
+                .collect();
             if named.is_empty() {
-                let known: Vec<String> =
-                    limb.bones.iter().map(|b| format!("{:?}", b.name())).collect();
+                let known: Vec<String> = limb
+                    .bones
+                    .iter()
+                    .map(|b| format!("{:?}", b.name()))
+                    .collect();
                 return Err(ck.err(
                     field,
                     written,
-                    format!("the limb has no bone of that name; its bones are {}", known.join(", ")),
+                    format!(
+                        "the limb has no bone of that name; its bones are {}",
+                        known.join(", ")
+                    ),
                 ));
             }
             named
