@@ -65,7 +65,8 @@ pub(super) fn validate_reduction(
     let arc_deg = sector_centre(ck, h, r, at.facing_rad.to_degrees())?;
     let reach = 0.5 * (span_deg + taper_deg);
     let half_wrap = 0.5 * c.wrap_angle_deg;
-    if !(arc_deg.abs() - reach < half_wrap) {
+    // both finite (their ranges)
+    if arc_deg.abs() - reach >= half_wrap {
         let field = if r.side.is_some() { "side" } else { "arc_deg" };
         return Err(ck.err(
             format!("{h}.{field}"),
@@ -164,7 +165,8 @@ fn axial_band(
                 end("axial_from_mm", r.axial_from_mm)?,
                 end("axial_to_mm", r.axial_to_mm)?,
             );
-            if !(a.unwrap_or(-half) < b.unwrap_or(half)) {
+            // both finite (checked just above)
+            if a.unwrap_or(-half) >= b.unwrap_or(half) {
                 return Err(ck.err(
                     format!("{h}.axial_to_mm"),
                     b.unwrap_or(half),
@@ -215,7 +217,8 @@ pub(super) fn validate_wrap_flare(
     if lift_mm == 0.0 {
         return Ok(None);
     }
-    if !(length_m <= half_arc_m) {
+    // the length is in its range; the arc is a finite radius times half a valid wrap
+    if length_m > half_arc_m {
         return Err(ck.err(
             format!("{g}.wrap_flare_length_mm"),
             length_m * 1e3,
