@@ -478,4 +478,32 @@ fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
             );
         }
     }
+    // the same checks see an unprintable control that validation would refuse: a 4 mm relief of
+    // radius 5 mm under 10 mm of foam and shell folds the shell's offset
+    let c = &scene.cuffs[0];
+    let mut sharp = c.conforming().expect("conforming").clone();
+    sharp.reliefs.push(cuff_geometry::conforming::Relief {
+        arc_rad: 0.0,
+        axial_m: 0.0,
+        radius_m: 0.005,
+        depth_m: 0.004,
+    });
+    let n_arc = (sharp.mean_radius_m() * sharp.wrap_rad / 5e-4).ceil() as usize;
+    let nodes = sharp.nodes(n_arc, 80).expect("nodes");
+    let (n_u, points, normals) = (
+        nodes.n_arc_nodes,
+        nodes.points.clone(),
+        nodes.normals_out.clone(),
+    );
+    let patch = SurfacePatch::new(n_u, nodes.n_axial_nodes, nodes.points, nodes.normals_out)
+        .expect("patch");
+    let (h, t) = (c.foam.thickness_m(), c.shell_thickness_m);
+    let folded = cuff_solids(&patch, h, t).is_err();
+    let wall = least_wall_m(&points, &normals, n_u, (h, h + t));
+    eprintln!(
+        "sharp relief: meshing refused {folded}, least wall {:.3} mm of {:.3} mm",
+        wall * 1e3,
+        t * 1e3
+    );
+    assert!(folded && wall < t * (1.0 - 1e-2), "{folded} {wall}");
 }
