@@ -6,11 +6,12 @@
 //! the limb axis to the skin ([`LimbSurface::radius_at`], analytic or scanned):
 //!
 //! ```text
-//! p(θ, z) = R(θ, z) ê(θ) + z ẑ,      R = r(θ, z) + s + ρ(θ, z)
+//! p(θ, z) = R(θ, z) ê(θ) + z ẑ,      R = r(θ, z) + s + ρ(θ, z) + f(θ, z)
 //! θ ∈ [φ_f − W/2, φ_f + W/2],        z ∈ [z_c − w/2, z_c + w/2]
 //! ```
 //!
-//! with `s` the standoff (positive: clear of the skin; negative: pressed into it), `φ_f` the
+//! with `s` the standoff (positive: clear of the skin; negative: pressed into it), `f` the
+//! rectification field of [`crate::rectify`] (reductions and the wrap flare; 0 without), `φ_f` the
 //! facing, `W` the wrap, `z_c` the mid-plane and `w` the width. The shell's inner face is this
 //! surface pushed out along its outward normal by the foam stack; this module knows no foam, only
 //! the surface.
@@ -61,6 +62,7 @@ use crate::cuff_grid::{Cell, CellGrid, CuffSurface, MAX_CELLS};
 use crate::error::GeometryError;
 use crate::limb::{LimbSurface, PolarRadius};
 use crate::math::{Real, Vec2, Vec3};
+use crate::rectify::{wrap_pi, FieldFrame, Rectification};
 use std::f64::consts::{PI, TAU};
 
 /// Parameter samples `(around, along)` of the fixed midpoint rule behind
@@ -96,6 +98,8 @@ pub struct ConformingSurface {
     pub standoff_m: Real,
     /// The reliefs, summed.
     pub reliefs: Vec<Relief>,
+    /// Reductions and the wrap flare ([`crate::rectify`]); empty for a skin copy.
+    pub rectification: Rectification,
     /// Facing angle `φ_f`: the middle of the wrap (rad).
     pub facing_rad: Real,
     /// Wrap angle `W` (rad), in (0, 2π).
@@ -120,16 +124,6 @@ pub struct SurfaceNodes {
     pub n_axial_nodes: usize,
 }
 
-/// `a` brought into `(−π, π]`.
-fn wrap_pi(a: Real) -> Real {
-    let w = (a + PI).rem_euclid(TAU) - PI;
-    if w <= -PI {
-        w + TAU
-    } else {
-        w
-    }
-}
-
 impl ConformingSurface {
     /// Check the surface's numbers: wrap in (0, 2π), width positive, every value finite, every
     /// relief's radius positive.
@@ -149,7 +143,7 @@ impl ConformingSurface {
             finite("relief axial offset", r.axial_m)?;
             finite("relief depth", r.depth_m)?;
         }
-        Ok(())
+        self.rectification.check()
     }
 
     /// Angle of the wrap's two edges: `(φ_f − W/2, φ_f + W/2)`.
@@ -171,9 +165,17 @@ impl ConformingSurface {
                 (theta_k, z_k, r_k)
             })
             .collect();
+        let (lo, hi) = self.edge_angles();
+        let edge = |t: Real| self.limb.radius_at(t, self.z_centre_m).r_m + self.standoff_m;
         Shaped {
             surface: self,
             centres,
+            frame: FieldFrame {
+                facing_rad: self.facing_rad,
+                wrap_rad: self.wrap_rad,
+                z_centre_m: self.z_centre_m,
+                edge_radii_m: (edge(lo), edge(hi)),
+            },
         }
     }
 
@@ -182,9 +184,38 @@ impl ConformingSurface {
         self.shaped().relief_at(theta, z)
     }
 
-    /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
+    /// `R(θ, z) = r + s + ρ + f`, the distance from the axis to the foam surface, with
+    /// derivatives.
     pub fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
         self.shaped().radius_at(theta, z)
+    }
+
+    /// Each control's share of `R − r` at `(θ, z)` (m): what a validation names when the sum
+    /// presses too deep or folds.
+    pub fn control_parts(&self, theta: Real, z: Real) -> ControlParts {
+        let shaped = self.shaped();
+        let reliefs = shaped
+            .centres
+            .iter()
+            .zip(&self.reliefs)
+            .map(|(c, k)| relief_value(k, *c, theta, z).r_m)
+            .collect();
+        let reductions = self
+            .rectification
+            .reductions
+            .iter()
+            .map(|r| -r.depth_m * r.window(theta, z, self.facing_rad, self.z_centre_m).r_m)
+            .collect();
+        let only_flare = Rectification {
+            reductions: Vec::new(),
+            wrap_flare: self.rectification.wrap_flare,
+        };
+        ControlParts {
+            standoff_m: self.standoff_m,
+            reliefs_m: reliefs,
+            reductions_m: reductions,
+            wrap_flare_m: only_flare.offset_at(&shaped.frame, theta, z).r_m,
+        }
     }
 
     /// The point `p(θ, z)` on the surface.
@@ -332,10 +363,52 @@ impl ConformingSurface {
     }
 }
 
+/// Each control's share of a conforming surface's `R − r` at one place (m).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ControlParts {
+    /// The standoff `s`.
+    pub standoff_m: Real,
+    /// Each relief's `ρ_k`, in order.
+    pub reliefs_m: Vec<Real>,
+    /// Each reduction's `−D_j A_j B_j`, in order.
+    pub reductions_m: Vec<Real>,
+    /// The wrap flare's lift.
+    pub wrap_flare_m: Real,
+}
+
+/// One relief's `ρ_k` with its derivatives, its centre `(θ_k, z_k, r_k)` found (module docs).
+fn relief_value(
+    k: &Relief,
+    (theta_k, z_k, r_k): (Real, Real, Real),
+    theta: Real,
+    z: Real,
+) -> PolarRadius {
+    let mut out = PolarRadius {
+        r_m: 0.0,
+        dr_dtheta_m: 0.0,
+        dr_dz: 0.0,
+    };
+    let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
+    let d = u.hypot(v);
+    if !(d < k.radius_m) {
+        return out;
+    }
+    let phase = PI * d / k.radius_m;
+    out.r_m = k.depth_m * 0.5 * (1.0 + phase.cos());
+    // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
+    if d > 0.0 {
+        let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
+        out.dr_dtheta_m = slope_over_d * r_k * u;
+        out.dr_dz = slope_over_d * v;
+    }
+    out
+}
+
 /// A surface with its reliefs' centres `(θ_k, z_k, r_k)` found once (see the module docs).
 struct Shaped<'a> {
     surface: &'a ConformingSurface,
     centres: Vec<(Real, Real, Real)>,
+    frame: FieldFrame,
 }
 
 impl Shaped<'_> {
@@ -346,33 +419,32 @@ impl Shaped<'_> {
             dr_dtheta_m: 0.0,
             dr_dz: 0.0,
         };
-        for (k, &(theta_k, z_k, r_k)) in self.surface.reliefs.iter().zip(&self.centres) {
-            let (u, v) = (r_k * wrap_pi(theta - theta_k), z - z_k);
-            let d = u.hypot(v);
-            if !(d < k.radius_m) {
-                continue;
-            }
-            let phase = PI * d / k.radius_m;
-            out.r_m += k.depth_m * 0.5 * (1.0 + phase.cos());
-            // ρ'(d)/d: the slope vanishes at d = 0, where u = v = 0 too
-            if d > 0.0 {
-                let slope_over_d = -k.depth_m * PI / (2.0 * k.radius_m) * phase.sin() / d;
-                out.dr_dtheta_m += slope_over_d * r_k * u;
-                out.dr_dz += slope_over_d * v;
-            }
+        for (k, &c) in self.surface.reliefs.iter().zip(&self.centres) {
+            let part = relief_value(k, c, theta, z);
+            out.r_m += part.r_m;
+            out.dr_dtheta_m += part.dr_dtheta_m;
+            out.dr_dz += part.dr_dz;
         }
         out
     }
 
-    /// `R(θ, z) = r + s + ρ`, the distance from the axis to the foam surface, with derivatives.
+    /// `R(θ, z) = r + s + ρ + f`, the distance from the axis to the foam surface, with
+    /// derivatives.
     fn radius_at(&self, theta: Real, z: Real) -> PolarRadius {
         let skin = self.surface.limb.radius_at(theta, z);
         let relief = self.relief_at(theta, z);
-        PolarRadius {
+        let mut out = PolarRadius {
             r_m: skin.r_m + self.surface.standoff_m + relief.r_m,
             dr_dtheta_m: skin.dr_dtheta_m + relief.dr_dtheta_m,
             dr_dz: skin.dr_dz + relief.dr_dz,
+        };
+        if !self.surface.rectification.is_empty() {
+            let f = self.surface.rectification.offset_at(&self.frame, theta, z);
+            out.r_m += f.r_m;
+            out.dr_dtheta_m += f.dr_dtheta_m;
+            out.dr_dz += f.dr_dz;
         }
+        out
     }
 
     /// The point `p(θ, z)` and the unnormalised outward normal `p_θ × p_z` there.
@@ -484,6 +556,7 @@ mod tests {
             limb: ellipse(),
             standoff_m: 0.001,
             reliefs,
+            rectification: Rectification::default(),
             facing_rad: 2.5,
             wrap_rad: 3.0,
             z_centre_m: 0.2,

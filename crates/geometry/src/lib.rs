@@ -19,6 +19,9 @@
 //! * [`cuff_grid`]: the cell grid on a cuff's foam surface (around the arc × along the axis).
 //! * [`conforming`]: a custom cuff's free-form foam surface (the limb offset by a standoff and
 //!   shaped by reliefs) and the cell grid on it.
+//! * [`rectify`]: rectification of a conforming surface — reductions over sectors and bands,
+//!   the wrap edges' flare, and where the tissue over bone is thinnest.
+//! * [`fold`]: where a conforming surface's offset (the shell's outer face) folds.
 //! * [`pose`]: the small-displacement pose of the limb relative to the exo segment.
 //! * [`tangent`]: tangent lines from an anchor point to an elliptical cross-section (strap
 //!   routing), with derivatives.
@@ -45,11 +48,13 @@
 pub mod conforming;
 pub mod cuff_grid;
 pub mod error;
+pub mod fold;
 pub mod freeform_solid;
 pub mod limb;
 pub mod math;
 pub mod mesh;
 pub mod pose;
+pub mod rectify;
 pub mod shell_mesh;
 pub mod tangent;
 

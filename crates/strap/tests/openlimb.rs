@@ -124,15 +124,16 @@ fn relief_effect(limb: fn(&mut SceneFile)) -> ((f64, f64), (f64, f64), f64) {
     let (_, plain) = secured_with("openlimb-custom.ron", limb);
     let (scene, relieved) = secured_with("openlimb-custom.ron", |raw| {
         limb(raw);
-        raw.cuffs[0].shape = Some(ShapeFile::Conforming {
-            standoff_mm: 0.0,
-            relief: vec![ReliefFile {
-                arc_deg: 0.0,
-                axial_mm: 0.0,
-                radius_mm: 15.0,
-                depth_mm: 1.0,
-            }],
+        let mut shape = ShapeFile::conforming(0.0);
+        let ShapeFile::Conforming { relief, .. } = &mut shape;
+        relief.push(ReliefFile {
+            at: None,
+            arc_deg: Some(0.0),
+            axial_mm: Some(0.0),
+            radius_mm: 15.0,
+            depth_mm: 1.0,
         });
+        raw.cuffs[0].shape = Some(shape);
     });
     assert!(!scene.cuffs[0]
         .conforming()
