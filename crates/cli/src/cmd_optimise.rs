@@ -597,6 +597,16 @@ fn write_outputs(
                 let path = dir.join(format!("pressure_{tag}_{}.png", slug(&c.name)));
                 write_atomic_with(&path, |tmp| crate::plot::pressure_map(tmp, c, &title))?;
             }
+            for c in scene.cuffs.iter() {
+                let Some(surface) = c.conforming() else {
+                    continue;
+                };
+                let title = format!("{} {tag} — {}: standoff from the skin", scene.name, c.name);
+                let path = dir.join(format!("standoff_{tag}_{}.png", slug(&c.name)));
+                write_atomic_with(&path, |tmp| {
+                    crate::standoff_plot::standoff_map(tmp, surface, &title)
+                })?;
+            }
         }
     }
     let (scene, sol) = after;

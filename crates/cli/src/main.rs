@@ -29,6 +29,7 @@ mod sensors;
 mod status;
 mod studio;
 mod summary;
+mod standoff_plot;
 mod summary_text;
 mod threads;
 mod tissue_plot;
