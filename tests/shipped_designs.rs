@@ -118,7 +118,7 @@ fn under_the_stance_load_the_two_shell_custom_cuff_shifts_its_cop_less() {
     // while the two-shell custom design (a floating clamp in front) keeps the whole arc loaded.
     // This holds for the loaded shell under this load; it is not true of every cuff under every
     // load case in this quasi-static model (the unloading cuff's CoP moves more on a broad
-    // contact: see the README's CoP comparison).
+    // contact: see the CoP comparison in docs/straps-and-gait.md).
     let generic = solve(&load("h3-shank.ron"));
     let custom = solve(&load("custom-clamp-shank.ron"));
     let name = "stance: 50 N posterior at distal";

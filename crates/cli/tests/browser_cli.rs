@@ -13,7 +13,7 @@
 //!
 //! Where Chromium or its driver is missing the tests write why on the terminal and return
 //! (skipped, not passed silently: the message names the packages). With `CUFF_SCREENSHOT_DIR` set they save
-//! `report.png` and `studio.png` there (the README's pictures).
+//! `report.png` and `studio.png` there (the pictures of docs/report-and-studio.md).
 
 mod common;
 use common::{cuff, designs, json, s};
