@@ -173,7 +173,10 @@ fn design_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
 /// The tissue study's space: `h3-shank-tissue-space.ron` in `--designs DIR` when it is there,
 /// else the embedded one on the embedded `h3-shank-tissue.ron`.
 fn tissue_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
-    if let Some(path) = designs.map(|d| d.join(TISSUE_SPACE_FILE)).filter(|p| p.exists()) {
+    if let Some(path) = designs
+        .map(|d| d.join(TISSUE_SPACE_FILE))
+        .filter(|p| p.exists())
+    {
         return crate::cmd_optimise::load_space(&path);
     }
     let bases = [(TISSUE_SCENE, TISSUE_SCENE_TEXT)];
@@ -181,11 +184,7 @@ fn tissue_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
 }
 
 /// A built-in space `text` (named `file`) validated on its base, one of the built-in `bases`.
-fn embedded_space(
-    file: &str,
-    text: &str,
-    bases: &[(&str, &str)],
-) -> Result<DesignSpace, Failure> {
+fn embedded_space(file: &str, text: &str, bases: &[(&str, &str)]) -> Result<DesignSpace, Failure> {
     let input = |e: cuff_optimise::OptimiseError| Failure::Input(e.to_string());
     let raw = cuff_optimise::config::parse(text, file).map_err(input)?;
     let base = Path::new(file).with_file_name(&raw.base);

@@ -259,16 +259,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         .checkpoint
         .clone()
         .unwrap_or_else(|| args.out.join("checkpoint.json"));
-    let resume = if checkpoint_path.exists() {
-        let text = std::fs::read_to_string(&checkpoint_path)
-            .map_err(|e| input(format!("cannot read {}: {e}", checkpoint_path.display())))?;
-        Some(
-            Checkpoint::from_json(&text, &checkpoint_path.display().to_string(), &space)
-                .map_err(input)?,
-        )
-    } else {
-        None
-    };
+    let resume = read_checkpoint(&checkpoint_path, &space)?;
     let pool = thread_pool(args.threads)?;
     ensure_dir(&args.out).map_err(Failure::Output)?;
     if let Some(dir) = checkpoint_path.parent() {
@@ -277,16 +268,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         }
     }
     let max_evals = args.max_evals.unwrap_or(space.max_evals);
-    let bar = ProgressBar::new(max_evals as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    let sink = Arc::new(Sink {
-        bar,
-        checkpoint: checkpoint_path.clone(),
-        write_error: std::sync::Mutex::new(None),
-    });
+    let sink = progress_sink(max_evals, &checkpoint_path);
     let evaluator = match &population {
         Some(pop) => {
             let base_file = space.base_path.display().to_string();
@@ -312,44 +294,11 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         .map_err(Failure::Output)?;
 
     let base_file = space.base_path.display().to_string();
-    let solve = || -> Result<_, Failure> {
-        let before = solve_raw(
-            &space.base,
-            &base_file,
-            &space.base_path,
-            space.scan.as_ref(),
-        )?;
-        let after = solve_raw(
-            &result.best_design,
-            "best.ron",
-            &space.base_path,
-            space.scan.as_ref(),
-        )?;
-        Ok((before, after))
-    };
-    let ((scene_b, sol_b), (scene_a, sol_a)) = in_pool(pool.as_ref(), solve)?;
+    let ((scene_b, sol_b), (scene_a, sol_a)) =
+        in_pool(pool.as_ref(), || solve_before_after(&space, &result))?;
     let m_b = metrics_of(&scene_b, &sol_b);
     let m_a = metrics_of(&scene_a, &sol_a);
-    let before_u = space.base_point();
-    let parameters = space
-        .parameters
-        .iter()
-        .zip(space.values(&before_u))
-        .zip(space.values(&result.best_point))
-        .map(|((p, b), a)| ParameterLine {
-            name: p.name.clone(),
-            before: value_json(&b),
-            after: value_json(&a),
-        })
-        .collect();
-    let pareto_front = result
-        .pareto
-        .iter()
-        .map(|&i| {
-            let m = &result.checkpoint.evaluations[i].metrics;
-            [kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m)]
-        })
-        .collect();
+    let (parameters, pareto_front) = (parameter_lines(&space, &result), pareto_front(&result));
     let summary = OptimiseSummary {
         space: args.space.display().to_string(),
         base_scene: base_file,
@@ -406,6 +355,72 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         None => summary.after.constraints_met,
     };
     Ok(if met { 0 } else { 1 })
+}
+
+/// The base scene and the best design solved at the base scene's own fidelity.
+#[allow(clippy::type_complexity)]
+fn solve_before_after(
+    space: &DesignSpace,
+    result: &OptimiseResult,
+) -> Result<((Scene, Solution), (Scene, Solution)), Failure> {
+    let base_file = space.base_path.display().to_string();
+    let scan = space.scan.as_ref();
+    let before = solve_raw(&space.base, &base_file, &space.base_path, scan)?;
+    let after = solve_raw(&result.best_design, "best.ron", &space.base_path, scan)?;
+    Ok((before, after))
+}
+
+/// The checkpoint at `path` when there is one, checked against `space`.
+fn read_checkpoint(path: &Path, space: &DesignSpace) -> Result<Option<Checkpoint>, Failure> {
+    if !path.exists() {
+        return Ok(None);
+    }
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("cannot read {}: {e}", path.display())))?;
+    Checkpoint::from_json(&text, &path.display().to_string(), space)
+        .map(Some)
+        .map_err(input)
+}
+
+/// The progress bar over `max_evals` evaluations, checkpointing to `checkpoint`.
+fn progress_sink(max_evals: usize, checkpoint: &Path) -> Arc<Sink> {
+    let bar = ProgressBar::new(max_evals as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} {pos}/{len} evaluations  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    Arc::new(Sink {
+        bar,
+        checkpoint: checkpoint.to_path_buf(),
+        write_error: std::sync::Mutex::new(None),
+    })
+}
+
+/// Each parameter at the base design and at the best one.
+fn parameter_lines(space: &DesignSpace, result: &OptimiseResult) -> Vec<ParameterLine> {
+    space
+        .parameters
+        .iter()
+        .zip(space.values(&space.base_point()))
+        .zip(space.values(&result.best_point))
+        .map(|((p, b), a)| ParameterLine {
+            name: p.name.clone(),
+            before: value_json(&b),
+            after: value_json(&a),
+        })
+        .collect()
+}
+
+/// The Pareto front's (worst peak kPa, worst CoP shift mm), empty outside Pareto mode.
+fn pareto_front(result: &OptimiseResult) -> Vec<[f64; 2]> {
+    result
+        .pareto
+        .iter()
+        .map(|&i| {
+            let m = &result.checkpoint.evaluations[i].metrics;
+            [kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m)]
+        })
+        .collect()
 }
 
 /// The base and best designs on every limb of the population, at the search's fidelity,

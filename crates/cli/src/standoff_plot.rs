@@ -24,7 +24,8 @@ pub fn standoff_mm(surface: &ConformingSurface) -> Vec<f64> {
     for j in 0..nz {
         let z = surface.z_centre_m + surface.width_m * ((j as f64 + 0.5) / nz as f64 - 0.5);
         for i in 0..na {
-            let theta = surface.facing_rad + surface.wrap_rad * ((i as f64 + 0.5) / na as f64 - 0.5);
+            let theta =
+                surface.facing_rad + surface.wrap_rad * ((i as f64 + 0.5) / na as f64 - 0.5);
             let p = surface.control_parts(theta, z);
             let sum = p.standoff_m
                 + p.reliefs_m.iter().sum::<f64>()
@@ -82,7 +83,10 @@ pub fn standoff_map(path: &Path, surface: &ConformingSurface, title: &str) -> Re
     bar.draw_series((0..n).map(|k| {
         let y0 = -span + 2.0 * span * k as f64 / n as f64;
         let y1 = y0 + 2.0 * span / n as f64;
-        Rectangle::new([(0.0, y0), (1.0, y1)], diverging(0.5 * (y0 + y1), span).filled())
+        Rectangle::new(
+            [(0.0, y0), (1.0, y1)],
+            diverging(0.5 * (y0 + y1), span).filled(),
+        )
     }))
     .map_err(err)?;
     root.present().map_err(err)?;

@@ -256,7 +256,10 @@ fn bench_study_tissue_runs_the_tissue_study_alone() {
     let loops = rows(&report, "loops");
     let jobs: Vec<&str> = loops.iter().filter_map(|r| r["job"].as_str()).collect();
     assert_eq!(loops.len(), 4, "{jobs:?}");
-    assert!(jobs[3].starts_with("cuff optimise h3-shank-tissue-space.ron"), "{jobs:?}");
+    assert!(
+        jobs[3].starts_with("cuff optimise h3-shank-tissue-space.ron"),
+        "{jobs:?}"
+    );
     for r in loops {
         let (soft, rigid) = (finite(r, "soft_ms", "loop"), finite(r, "rigid_ms", "loop"));
         assert!(soft > 0.0 && rigid > 0.0, "{r}");

@@ -37,10 +37,19 @@ fn the_shipped_rectify_space_rectifies_the_soft_custom_cuffs_in_one_command() {
     let cuffs = |d: &serde_json::Value| d["cuffs"].as_array().expect("cuffs").clone();
     for (b, a) in cuffs(before).iter().zip(&cuffs(after)) {
         let peak = |c: &serde_json::Value| c["peak_pressure_kpa"].as_f64().expect("kPa");
-        assert!(peak(a) < peak(b), "{}: {} → {} kPa", b["name"], peak(b), peak(a));
+        assert!(
+            peak(a) < peak(b),
+            "{}: {} → {} kPa",
+            b["name"],
+            peak(b),
+            peak(a)
+        );
     }
     let best = std::fs::read_to_string(out.join("best.ron")).expect("best.ron");
-    assert!(best.contains("Reduction(") && best.contains("ThinnestTissue"), "{best}");
+    assert!(
+        best.contains("Reduction(") && best.contains("ThinnestTissue"),
+        "{best}"
+    );
     for name in ["distal", "proximal"] {
         for file in [
             format!("shell_{name}.stl"),

@@ -351,7 +351,11 @@ fn a_load_case_that_cannot_be_evaluated_is_reported_not_solved() {
     let dir = tempfile::tempdir().expect("tempdir");
     let text = std::fs::read_to_string(common::designs("openlimb-generic.ron"))
         .expect("design")
-        .replacen("shell_radius_mm: 75.0", "shell_radius_mm: 49.45665385377209", 1)
+        .replacen(
+            "shell_radius_mm: 75.0",
+            "shell_radius_mm: 49.45665385377209",
+            1,
+        )
         .replacen("tension_n: 39.2", "tension_n: 26.9789", 1)
         .replace("fidelity: Balanced", "fidelity: Fast")
         .replace("ramp_steps: 10", "ramp_steps: 3")
@@ -368,7 +372,10 @@ fn a_load_case_that_cannot_be_evaluated_is_reported_not_solved() {
         .lines()
         .find(|l| l.contains("NOT SOLVED"))
         .unwrap_or_else(|| panic!("no unsolved load case reported:\n{stdout}"));
-    assert!(line.starts_with("5 N·m flexion") && line.contains("strap cannot be routed"), "{line}");
+    assert!(
+        line.starts_with("5 N·m flexion") && line.contains("strap cannot be routed"),
+        "{line}"
+    );
     let sum = json(&out.join("summary.json"));
     let unsolved = sum["unsolved_load_cases"].as_array().expect("listed");
     assert_eq!(unsolved.len(), 1, "{unsolved:?}");

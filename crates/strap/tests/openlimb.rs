@@ -94,7 +94,10 @@ fn the_custom_cuffs_load_their_foam_and_peak_below_the_generic_shells() {
         // the thesis' mannequin claim holds on a rigid limb only; the tissue takes up most of the
         // generic shell's misfit, so the custom cuff's advantage shrinks several times over
         assert!(*h >= 4.0, "rigid peak ratio {h}");
-        assert!(*s >= 1.05 && *s < 0.25 * h, "soft peak ratio {s} (rigid {h})");
+        assert!(
+            *s >= 1.05 && *s < 0.25 * h,
+            "soft peak ratio {s} (rigid {h})"
+        );
     }
 }
 
@@ -158,9 +161,15 @@ fn relief_effect(limb: fn(&mut SceneFile)) -> ((f64, f64), (f64, f64), f64) {
 fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
     // rigid limb: the 1 mm relief is deep against the foam's few-mm travel
     let ((a_in, b_in), (a_out, b_out), residual) = relief_effect(rigid);
-    assert!(b_in < 0.5 * a_in, "rigid, under the relief: {a_in} → {b_in}");
+    assert!(
+        b_in < 0.5 * a_in,
+        "rigid, under the relief: {a_in} → {b_in}"
+    );
     assert!(b_out > a_out, "rigid, elsewhere: {a_out} → {b_out}");
-    assert!(residual <= 1e-6, "rigid: residual {residual} of the strap force");
+    assert!(
+        residual <= 1e-6,
+        "rigid: residual {residual} of the strap force"
+    );
     // soft limb: the tissue takes up part of the same 1 mm, so the relief unloads less
     let ((c_in, d_in), (c_out, d_out), residual) = relief_effect(|_| {});
     assert!(
@@ -168,7 +177,10 @@ fn a_relief_on_the_scanned_limb_unloads_the_skin_under_it_and_loads_the_rest() {
         "soft, under the relief: {c_in} → {d_in} (rigid {a_in} → {b_in})"
     );
     assert!(d_out > c_out, "soft, elsewhere: {c_out} → {d_out}");
-    assert!(residual <= 1e-6, "soft: residual {residual} of the strap force");
+    assert!(
+        residual <= 1e-6,
+        "soft: residual {residual} of the strap force"
+    );
 }
 
 #[test]

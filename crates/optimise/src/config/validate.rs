@@ -12,12 +12,12 @@ mod targets;
 
 use super::check::{Check, Range, M_PER_MM};
 use super::{ParameterFile, SpaceFile, DEFAULT_MAX_EVALS, DEFAULT_SEED};
-use targets::{check_flares, straps_of, validate_choices};
 use crate::error::OptimiseError;
 use crate::space::{DesignSpace, ParamKind, Parameter, SolverChoice};
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{parse_scene, CuffFile, Resolution, SceneFile, MAX_CELLS_PER_DIRECTION};
 use std::path::PathBuf;
+use targets::{check_flares, straps_of, validate_choices};
 
 /// Largest shell radius a space may ask for (mm).
 pub const MAX_SHELL_RADIUS_MM: f64 = 1000.0;
@@ -255,6 +255,68 @@ fn parameter_kind(
         ))
     };
     Ok(match p {
+        ParameterFile::ShellRadius { .. }
+        | ParameterFile::ConformityOffset { .. }
+        | ParameterFile::WrapAngle { .. }
+        | ParameterFile::Width { .. }
+        | ParameterFile::EdgeFlare { .. } => shell_kind(f, p, cuff, base, ck)?,
+        ParameterFile::FoamThickness {
+            layer,
+            lower_mm,
+            upper_mm,
+            ..
+        } => {
+            check_layer(*layer)?;
+            let b = (*lower_mm, *upper_mm);
+            ck.bounds(f, "mm", b, Range::open(0.0, MAX_FOAM_THICKNESS_MM))?;
+            let (lower_mm, upper_mm) = b;
+            let kind = ParamKind::FoamThickness {
+                layer: *layer,
+                lower_mm,
+                upper_mm,
+            };
+            (kind, format!("foam{layer}.thickness_mm"))
+        }
+        ParameterFile::FoamMaterial { layer, choices, .. } => {
+            check_layer(*layer)?;
+            validate_choices(f, choices, ck)?;
+            let kind = ParamKind::FoamMaterial {
+                layer: *layer,
+                choices: choices.clone(),
+            };
+            (kind, format!("foam{layer}.material"))
+        }
+        ParameterFile::StrapTension {
+            lower_n, upper_n, ..
+        } => {
+            let b = (*lower_n, *upper_n);
+            ck.bounds(f, "n", b, Range::closed(0.0, MAX_STRAP_TENSION_N))?;
+            let straps = straps_of(f, cuff_name, base, ck)?;
+            let (lower_n, upper_n) = b;
+            let kind = ParamKind::StrapTension {
+                straps,
+                lower_n,
+                upper_n,
+            };
+            (kind, "strap_tension_n".to_string())
+        }
+        ParameterFile::Standoff { .. }
+        | ParameterFile::Reduction { .. }
+        | ParameterFile::ReliefDepth { .. }
+        | ParameterFile::WrapFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
+    })
+}
+
+/// [`parameter_kind`] of a parameter of the shell's own geometry: its radius, conformity, wrap,
+/// width or edge flare.
+fn shell_kind(
+    f: &str,
+    p: &ParameterFile,
+    cuff: &CuffFile,
+    base: &SceneFile,
+    ck: &Check,
+) -> Result<(ParamKind, String), OptimiseError> {
+    Ok(match p {
         ParameterFile::ShellRadius {
             lower_mm, upper_mm, ..
         } => {
@@ -327,53 +389,16 @@ fn parameter_kind(
                 "edge_flare_mm".to_string(),
             )
         }
-        ParameterFile::FoamThickness {
-            layer,
-            lower_mm,
-            upper_mm,
-            ..
-        } => {
-            check_layer(*layer)?;
-            let b = (*lower_mm, *upper_mm);
-            ck.bounds(f, "mm", b, Range::open(0.0, MAX_FOAM_THICKNESS_MM))?;
-            let (lower_mm, upper_mm) = b;
-            let kind = ParamKind::FoamThickness {
-                layer: *layer,
-                lower_mm,
-                upper_mm,
-            };
-            (kind, format!("foam{layer}.thickness_mm"))
+        // parameter_kind sends only the shell's parameters here
+        _ => {
+            return Err(ck.err(
+                f.to_string(),
+                "?",
+                "not a parameter of the shell's geometry",
+            ))
         }
-        ParameterFile::FoamMaterial { layer, choices, .. } => {
-            check_layer(*layer)?;
-            validate_choices(f, choices, ck)?;
-            let kind = ParamKind::FoamMaterial {
-                layer: *layer,
-                choices: choices.clone(),
-            };
-            (kind, format!("foam{layer}.material"))
-        }
-        ParameterFile::StrapTension {
-            lower_n, upper_n, ..
-        } => {
-            let b = (*lower_n, *upper_n);
-            ck.bounds(f, "n", b, Range::closed(0.0, MAX_STRAP_TENSION_N))?;
-            let straps = straps_of(f, cuff_name, base, ck)?;
-            let (lower_n, upper_n) = b;
-            let kind = ParamKind::StrapTension {
-                straps,
-                lower_n,
-                upper_n,
-            };
-            (kind, "strap_tension_n".to_string())
-        }
-        ParameterFile::Standoff { .. }
-        | ParameterFile::Reduction { .. }
-        | ParameterFile::ReliefDepth { .. }
-        | ParameterFile::WrapFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
     })
 }
-
 
 /// FNV-1a 64-bit hash, as 16 hex digits (stable across runs and platforms): what a checkpoint's
 /// fingerprint is made of.

@@ -86,136 +86,8 @@ pub fn validate(
         ));
     }
     let model = match &raw.model {
-        ModelFile::Anthropometric {
-            groups,
-            ellipticity,
-            truncate_sd,
-        } => {
-            let truncate_sd = truncation(&ck, *truncate_sd)?;
-            let (e_mean, e_sd) = match ellipticity {
-                Some(e) => (
-                    ck.range("model.ellipticity.mean", e.mean, MIN_ELLIPTICITY, 3.0, "")?,
-                    ck.range("model.ellipticity.sd", e.sd, 0.0, 0.5, "")?,
-                ),
-                None => (1.0, 0.0),
-            };
-            // the most elliptic section drawn, μ − t σ, within the range a mean may take
-            if e_mean - truncate_sd * e_sd < MIN_ELLIPTICITY {
-                return Err(ck.err(
-                    "model.ellipticity.sd",
-                    e_sd,
-                    format!(
-                        "mean − truncate_sd × sd = {:.3} must stay ≥ {MIN_ELLIPTICITY}",
-                        e_mean - truncate_sd * e_sd
-                    ),
-                ));
-            }
-            Model::Anthropometric(Anthropometric {
-                groups: validate_groups(&ck, groups, truncate_sd)?,
-                ellipticity: (e_mean, e_sd),
-                truncate_sd,
-            })
-        }
-        ModelFile::ShapeModel {
-            mean,
-            modes,
-            truncate_sd,
-            tibia_length_mm,
-            design_tibia_mm,
-            axis_mm,
-            crop_mm,
-        } => {
-            let bytes = |name: &str| {
-                data.get(name)
-                    .map(Vec::as_slice)
-                    .ok_or_else(|| PopulationError::Data {
-                        file: name.to_string(),
-                        message: "not read (the caller hands over every file data_files names)"
-                            .into(),
-                    })
-            };
-            let mean_bytes = bytes(mean)?;
-            let mut mode_data = Vec::with_capacity(modes.len());
-            for m in modes {
-                mode_data.push(ModeData {
-                    name: &m.name,
-                    plus: (&m.plus, bytes(&m.plus)?),
-                    minus: (&m.minus, bytes(&m.minus)?),
-                    at_sd: m.at_sd,
-                });
-            }
-            if modes.is_empty() {
-                return Err(ck.err("model.modes", "[]", "give at least one mode"));
-            }
-            let shape = ShapeModel::from_stl((mean, mean_bytes), &mode_data)?;
-            let lo = ck.range(
-                "model.tibia_length_mm.0",
-                tibia_length_mm.0,
-                100.0,
-                700.0,
-                " mm",
-            )?;
-            let hi = ck.range(
-                "model.tibia_length_mm.1",
-                tibia_length_mm.1,
-                lo,
-                700.0,
-                " mm",
-            )?;
-            let design = ck.range(
-                "model.design_tibia_mm",
-                design_tibia_mm.unwrap_or(380.8),
-                100.0,
-                700.0,
-                " mm",
-            )?;
-            let point = |name: &str, p: (f64, f64, f64)| -> Result<[f64; 3], PopulationError> {
-                let mut out = [0.0; 3];
-                for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
-                    out[k] = ck.range(
-                        &format!("model.axis_mm.{name}.{k}"),
-                        v,
-                        -5000.0,
-                        5000.0,
-                        " mm",
-                    )?;
-                }
-                Ok(out)
-            };
-            let a = point("0", axis_mm.0)?;
-            let b = point("1", axis_mm.1)?;
-            let len =
-                ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
-            if len < 10.0 {
-                return Err(ck.err(
-                    "model.axis_mm",
-                    format!("{axis_mm:?}"),
-                    "two points at least 10 mm apart (distal first)",
-                ));
-            }
-            Model::ShapeModel(ShapeLimbs {
-                names: modes.iter().map(|m| m.name.clone()).collect(),
-                shape,
-                truncate_sd: truncation(&ck, *truncate_sd)?,
-                tibia_m: (lo * M_PER_MM, hi * M_PER_MM),
-                design_tibia_m: design * M_PER_MM,
-                axis_m: (a.map(|v| v * M_PER_MM), b.map(|v| v * M_PER_MM)),
-                crop_m: match crop_mm {
-                    None => None,
-                    Some((from, to)) => {
-                        let f = ck.range("model.crop_mm.0", *from, -5000.0, 5000.0, " mm")?;
-                        let t = ck.range(
-                            "model.crop_mm.1",
-                            *to,
-                            f + 10.0,
-                            5000.0,
-                            " mm (10 mm past the start)",
-                        )?;
-                        Some((f * M_PER_MM, t * M_PER_MM))
-                    }
-                },
-            })
-        }
+        m @ ModelFile::Anthropometric { .. } => anthropometric_model(&ck, m)?,
+        m @ ModelFile::ShapeModel { .. } => shape_model(&ck, m, data)?,
     };
     Ok(Population {
         name: raw.name.clone().unwrap_or_else(|| file.to_string()),
@@ -228,6 +100,150 @@ pub fn validate(
         robust_limbs,
         fingerprint: fingerprint(raw, data),
     })
+}
+
+/// The anthropometric model's groups and ellipticity, checked.
+fn anthropometric_model(ck: &Ck<'_>, model: &ModelFile) -> Result<Model, PopulationError> {
+    let ModelFile::Anthropometric {
+        groups,
+        ellipticity,
+        truncate_sd,
+    } = model
+    else {
+        return Err(ck.err("model", "?", "not this kind of model"));
+    };
+    let truncate_sd = truncation(ck, *truncate_sd)?;
+    let (e_mean, e_sd) = match ellipticity {
+        Some(e) => (
+            ck.range("model.ellipticity.mean", e.mean, MIN_ELLIPTICITY, 3.0, "")?,
+            ck.range("model.ellipticity.sd", e.sd, 0.0, 0.5, "")?,
+        ),
+        None => (1.0, 0.0),
+    };
+    // the most elliptic section drawn, μ − t σ, within the range a mean may take
+    if e_mean - truncate_sd * e_sd < MIN_ELLIPTICITY {
+        return Err(ck.err(
+            "model.ellipticity.sd",
+            e_sd,
+            format!(
+                "mean − truncate_sd × sd = {:.3} must stay ≥ {MIN_ELLIPTICITY}",
+                e_mean - truncate_sd * e_sd
+            ),
+        ));
+    }
+    Ok(Model::Anthropometric(Anthropometric {
+        groups: validate_groups(ck, groups, truncate_sd)?,
+        ellipticity: (e_mean, e_sd),
+        truncate_sd,
+    }))
+}
+
+/// The shape model: its meshes (from `data`), tibia lengths, axis and crop, checked.
+fn shape_model(
+    ck: &Ck<'_>,
+    model: &ModelFile,
+    data: &BTreeMap<String, Vec<u8>>,
+) -> Result<Model, PopulationError> {
+    let ModelFile::ShapeModel {
+        mean,
+        modes,
+        truncate_sd,
+        tibia_length_mm,
+        design_tibia_mm,
+        axis_mm,
+        crop_mm,
+    } = model
+    else {
+        return Err(ck.err("model", "?", "not this kind of model"));
+    };
+    let bytes = |name: &str| {
+        data.get(name)
+            .map(Vec::as_slice)
+            .ok_or_else(|| PopulationError::Data {
+                file: name.to_string(),
+                message: "not read (the caller hands over every file data_files names)".into(),
+            })
+    };
+    let mean_bytes = bytes(mean)?;
+    let mut mode_data = Vec::with_capacity(modes.len());
+    for m in modes {
+        mode_data.push(ModeData {
+            name: &m.name,
+            plus: (&m.plus, bytes(&m.plus)?),
+            minus: (&m.minus, bytes(&m.minus)?),
+            at_sd: m.at_sd,
+        });
+    }
+    if modes.is_empty() {
+        return Err(ck.err("model.modes", "[]", "give at least one mode"));
+    }
+    let shape = ShapeModel::from_stl((mean, mean_bytes), &mode_data)?;
+    let lo = ck.range(
+        "model.tibia_length_mm.0",
+        tibia_length_mm.0,
+        100.0,
+        700.0,
+        " mm",
+    )?;
+    let hi = ck.range(
+        "model.tibia_length_mm.1",
+        tibia_length_mm.1,
+        lo,
+        700.0,
+        " mm",
+    )?;
+    let design = ck.range(
+        "model.design_tibia_mm",
+        design_tibia_mm.unwrap_or(380.8),
+        100.0,
+        700.0,
+        " mm",
+    )?;
+    let point = |name: &str, p: (f64, f64, f64)| -> Result<[f64; 3], PopulationError> {
+        let mut out = [0.0; 3];
+        for (k, v) in [p.0, p.1, p.2].into_iter().enumerate() {
+            out[k] = ck.range(
+                &format!("model.axis_mm.{name}.{k}"),
+                v,
+                -5000.0,
+                5000.0,
+                " mm",
+            )?;
+        }
+        Ok(out)
+    };
+    let a = point("0", axis_mm.0)?;
+    let b = point("1", axis_mm.1)?;
+    let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2) + (b[2] - a[2]).powi(2)).sqrt();
+    if len < 10.0 {
+        return Err(ck.err(
+            "model.axis_mm",
+            format!("{axis_mm:?}"),
+            "two points at least 10 mm apart (distal first)",
+        ));
+    }
+    Ok(Model::ShapeModel(ShapeLimbs {
+        names: modes.iter().map(|m| m.name.clone()).collect(),
+        shape,
+        truncate_sd: truncation(ck, *truncate_sd)?,
+        tibia_m: (lo * M_PER_MM, hi * M_PER_MM),
+        design_tibia_m: design * M_PER_MM,
+        axis_m: (a.map(|v| v * M_PER_MM), b.map(|v| v * M_PER_MM)),
+        crop_m: match crop_mm {
+            None => None,
+            Some((from, to)) => {
+                let f = ck.range("model.crop_mm.0", *from, -5000.0, 5000.0, " mm")?;
+                let t = ck.range(
+                    "model.crop_mm.1",
+                    *to,
+                    f + 10.0,
+                    5000.0,
+                    " mm (10 mm past the start)",
+                )?;
+                Some((f * M_PER_MM, t * M_PER_MM))
+            }
+        },
+    }))
 }
 
 /// The hash of everything a population's limbs and robust search depend on: its parsed file

@@ -339,30 +339,7 @@ impl<'s> Run<'s> {
         let scale = self.strap_force_n + f.norm() + m.norm() / MOMENT_ARM_M;
         let eq = ev.equilibrate(start, &mode, &applied, scale);
         if eq.status != SolveStatus::Converged {
-            let paid: Vec<String> = scene
-                .straps
-                .iter()
-                .zip(&self.payout_m)
-                .filter(|(_, &s)| s > 0.0)
-                .map(|(st, s)| format!("{} {:.2} mm", st.name, s * 1e3))
-                .collect();
-            let paid = if paid.is_empty() {
-                String::new()
-            } else {
-                format!("; fasteners paid out so far: {} (a band that keeps paying out no longer holds the limb)", paid.join(", "))
-            };
-            let why = ev
-                .contact_failure
-                .as_ref()
-                .map(ToString::to_string)
-                .unwrap_or_else(|| {
-                    format!(
-                        "the pose equilibrium ended {} with residual {:.3e} N",
-                        eq.status.name(),
-                        eq.residual_n
-                    )
-                });
-            return Err((eq.status, format!("step {n} (t = {t:.3} s): {why}{paid}")));
+            return Err(self.failure(scene, ev, &eq, n, t));
         }
         let e = match ev.last_converged.take() {
             Some((pose, e)) if pose == eq.pose => e,
@@ -428,6 +405,42 @@ impl<'s> Run<'s> {
             energy: self.energy,
         });
         Ok(())
+    }
+
+    /// Why step `n` (at `t` s) ended the sequence: the contact failure, or the equilibrium's
+    /// status and residual, with what the fasteners had paid out.
+    fn failure(
+        &self,
+        scene: &Scene,
+        ev: &Evaluator,
+        eq: &crate::equilibrium::Equilibrium,
+        n: usize,
+        t: f64,
+    ) -> (SolveStatus, String) {
+        let paid: Vec<String> = scene
+            .straps
+            .iter()
+            .zip(&self.payout_m)
+            .filter(|(_, &s)| s > 0.0)
+            .map(|(st, s)| format!("{} {:.2} mm", st.name, s * 1e3))
+            .collect();
+        let paid = if paid.is_empty() {
+            String::new()
+        } else {
+            format!("; fasteners paid out so far: {} (a band that keeps paying out no longer holds the limb)", paid.join(", "))
+        };
+        let why = ev
+            .contact_failure
+            .as_ref()
+            .map(ToString::to_string)
+            .unwrap_or_else(|| {
+                format!(
+                    "the pose equilibrium ended {} with residual {:.3e} N",
+                    eq.status.name(),
+                    eq.residual_n
+                )
+            });
+        (eq.status, format!("step {n} (t = {t:.3} s): {why}{paid}"))
     }
 
     /// Per cuff: the step's pressure-map figures.

@@ -1,0 +1,93 @@
+//! The house rules of issue 26 that a script can check: no source file of a crate over 700 lines,
+//! no function over 120 lines (a `fn` at the start of a line, to the `}` at its indentation).
+
+use std::path::{Path, PathBuf};
+
+const MAX_FILE_LINES: usize = 700;
+const MAX_FN_LINES: usize = 120;
+
+fn rust_files(dir: &Path, out: &mut Vec<PathBuf>) {
+    let Ok(entries) = std::fs::read_dir(dir) else {
+        return;
+    };
+    let mut entries: Vec<_> = entries.flatten().map(|e| e.path()).collect();
+    entries.sort();
+    for p in entries {
+        if p.is_dir() {
+            rust_files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// Every `.rs` file under `crates/*/src` (the crates' own code, not their integration tests).
+fn sources() -> Vec<PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut out = Vec::new();
+    let mut crates: Vec<_> = std::fs::read_dir(root.join("crates"))
+        .expect("crates/")
+        .flatten()
+        .map(|e| e.path())
+        .collect();
+    crates.sort();
+    for c in crates {
+        rust_files(&c.join("src"), &mut out);
+    }
+    assert!(out.len() > 100, "found only {} source files", out.len());
+    out
+}
+
+/// `(first line, length)` of each function whose `fn` starts a line (after indentation and
+/// qualifiers) and whose body closes with a `}` at the same indentation.
+fn functions(text: &str) -> Vec<(usize, usize)> {
+    let lines: Vec<&str> = text.lines().collect();
+    let mut out = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        let t = l.trim_start();
+        let indent = l.len() - t.len();
+        let bare = ["pub(crate) ", "pub(super) ", "pub ", "const ", "unsafe ", "async "]
+            .iter()
+            .fold(t, |s, q| s.strip_prefix(q).unwrap_or(s));
+        if !bare.starts_with("fn ") || t.ends_with(';') {
+            continue;
+        }
+        let close = " ".repeat(indent) + "}";
+        if let Some(k) = lines[i..].iter().position(|m| *m == close) {
+            out.push((i + 1, k + 1));
+        }
+    }
+    out
+}
+
+#[test]
+fn no_source_file_is_over_700_lines() {
+    let long: Vec<String> = sources()
+        .iter()
+        .filter_map(|p| {
+            let n = std::fs::read_to_string(p).ok()?.lines().count();
+            (n > MAX_FILE_LINES).then(|| format!("{} ({n} lines)", p.display()))
+        })
+        .collect();
+    assert!(long.is_empty(), "over {MAX_FILE_LINES} lines: {long:#?}");
+}
+
+#[test]
+fn no_function_is_over_120_lines() {
+    let mut long = Vec::new();
+    for p in sources() {
+        let text = std::fs::read_to_string(&p).expect("source");
+        for (line, n) in functions(&text) {
+            if n > MAX_FN_LINES {
+                long.push(format!("{}:{line} ({n} lines)", p.display()));
+            }
+        }
+    }
+    assert!(long.is_empty(), "functions over {MAX_FN_LINES} lines: {long:#?}");
+}
+
+#[test]
+fn the_function_finder_finds_a_function_and_its_length() {
+    let text = "fn a() {\n    1;\n}\n\n    pub(crate) fn b() {\n        2;\n    }\n";
+    assert_eq!(functions(text), vec![(1, 3), (5, 3)]);
+}
