@@ -423,6 +423,7 @@ fn robust_line(
         shard: cuff_optimise::Shard::ALL,
         fidelity: None,
         custom_limbs: 0,
+        rectify: None,
     };
     let mut summaries = Vec::with_capacity(2);
     for (tag, design) in [

@@ -1,7 +1,9 @@
 //! `cuff population DESIGN POP --out DIR [--shard K/N] [--custom N] [--limb I]`: one design on
 //! every limb of a population — the share it fits and holds, the spread of its worst peak, CoP
 //! shift and displacement, the worst-served limbs — and, with `--custom N`, each of the first
-//! N limbs' own conforming cuff against it (the cost of genericity). Shards are merged with
+//! N limbs' own conforming cuff against it (the cost of genericity); with `--rectify SPACE
+//! [--rectify-evals M]`, each of those cuffs rectified on its limb by a search of at most M
+//! evaluations over the design space SPACE (`cuff_population::rectify`). Shards are merged with
 //! `cuff merge DIR1 DIR2 … --out DIR`, byte for byte the unsharded folder.
 
 use crate::cmd_validate::FidelityArg;
@@ -11,7 +13,10 @@ use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};
 use cuff_population::custom::custom_design;
-use cuff_population::{run, Draw, Meta, Population, PreparedLimb, RunOptions};
+use cuff_population::rectify::DEFAULT_RECTIFY_EVALS;
+use cuff_population::{
+    run, Draw, Meta, Population, PreparedLimb, Rectify, RectifyMeta, RunOptions,
+};
 use cuff_strap::scene::{parse_scene, to_ron, Resolution, SceneFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
@@ -39,6 +44,17 @@ pub struct PopulationArgs {
     /// Also give each of the first N limbs its own conforming custom cuff (the cost of genericity)
     #[arg(long, value_name = "N", default_value_t = 0)]
     pub custom: usize,
+    /// Rectify each custom cuff on its limb: a search of the design space SPACE (a
+    /// `DesignSpace(..)` RON whose parameters name the custom cuffs' controls, e.g.
+    /// Reduction, ReliefDepth, WrapFlare, Standoff) from the limb's skin copy. The space's own
+    /// base:, fidelity:, ramp_steps: and max_evals: are ignored: the base is each limb's custom
+    /// cuff at the run's fidelity, the budget --rectify-evals. A limb keeps its skin copy when
+    /// nothing the search tried scores better. Needs --custom N
+    #[arg(long, value_name = "SPACE")]
+    pub rectify: Option<PathBuf>,
+    /// With --rectify: at most M evaluations (full solves) per limb's search
+    #[arg(long, value_name = "M")]
+    pub rectify_evals: Option<usize>,
     /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop;
     /// with --custom, also its own custom cuff's scene (limb-IIIII-custom.ron)
     #[arg(long, value_name = "I")]
@@ -87,15 +103,63 @@ pub(crate) fn load_design(path: &Path) -> Result<SceneFile, Failure> {
     parse_scene(&text, &file).map_err(input)
 }
 
-/// What `summary.json` says was run.
-fn meta(pop: &Population, design: &SceneFile, args: &PopulationArgs) -> Meta {
+/// What `summary.json` says was run (`rectify`: the rectification and its parameter names).
+fn meta(
+    pop: &Population,
+    design: &SceneFile,
+    args: &PopulationArgs,
+    rectify: Option<(&Rectify, Vec<String>)>,
+) -> Meta {
     let fidelity = args.fidelity.map_or(design.fidelity, Resolution::from);
-    pop.meta(
+    let mut m = pop.meta(
         design,
         &args.design.display().to_string(),
         fidelity,
         args.custom,
-    )
+    );
+    m.rectify = rectify.map(|(r, parameters)| RectifyMeta {
+        space_file: r.space_file.clone(),
+        max_evals: r.max_evals,
+        seed: r.space.seed.unwrap_or(cuff_optimise::config::DEFAULT_SEED),
+        parameters,
+    });
+    m
+}
+
+/// `--rectify SPACE [--rectify-evals M]`: the space read and parsed, the budget checked, and
+/// both checked on limb 0's custom cuff; its parameter names.
+fn load_rectify(
+    pop: &Population,
+    design: &SceneFile,
+    file: &str,
+    args: &PopulationArgs,
+) -> Result<Option<(Rectify, Vec<String>)>, Failure> {
+    let Some(path) = &args.rectify else {
+        if args.rectify_evals.is_some() {
+            return Err(input("--rectify-evals needs --rectify SPACE"));
+        }
+        return Ok(None);
+    };
+    if args.custom == 0 {
+        return Err(input(
+            "--rectify needs --custom N: it rectifies the custom cuffs of the first N limbs",
+        ));
+    }
+    if args.limb.is_some() {
+        return Err(input(
+            "--rectify with --limb is not supported: --limb writes the skin-copy custom cuff's \
+             scene; run `cuff optimise` on it to rectify that limb",
+        ));
+    }
+    let space_file = path.display().to_string();
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| input(format!("cannot read design space {space_file}: {e}")))?;
+    let space = cuff_optimise::config::parse(&text, &space_file).map_err(input)?;
+    let evals = args.rectify_evals.unwrap_or(DEFAULT_RECTIFY_EVALS);
+    let r = Rectify::new(space, &space_file, evals).map_err(input)?;
+    let fidelity = args.fidelity.map(Resolution::from);
+    let names = r.check(pop, design, file, fidelity).map_err(input)?;
+    Ok(Some((r, names)))
 }
 
 pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
@@ -103,6 +167,7 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     let design = load_design(&args.design)?;
     let pop = load_population(&args.population)?;
     let file = args.design.display().to_string();
+    let rectify = load_rectify(&pop, &design, &file, args)?;
     if let Some(i) = args.limb {
         return write_limb(&pop, &design, &file, i, args);
     }
@@ -124,11 +189,13 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         shard,
         fidelity: args.fidelity.map(Resolution::from),
         custom_limbs: args.custom,
+        rectify: rectify.as_ref().map(|r| &r.0),
     };
     let rows =
         crate::threads::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
     bar.finish_and_clear();
-    let report = Report::new(meta(&pop, &design, args), rows);
+    let rect_meta = rectify.as_ref().map(|(r, n)| (r, n.clone()));
+    let report = Report::new(meta(&pop, &design, args, rect_meta), rows);
     write_population(&args.out, &report, !args.no_pictures, !args.no_report)
         .map_err(Failure::Output)?;
     print!("{}", report.text());

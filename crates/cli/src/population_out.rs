@@ -113,6 +113,19 @@ impl Report {
                 "  CoP-shift ratio custom/generic: {}",
                 fmt(&g.cop_shift_ratio)
             );
+            if let (Some(x), Some(r)) = (&g.rectified, &m.rectify) {
+                let _ = writeln!(
+                    t,
+                    "  custom cuffs rectified by {} (at most {} evaluations per limb): {} rectified, {} kept the skin copy, {} not searched",
+                    r.space_file, r.max_evals, x.rectified, x.skin_copy, x.not_searched
+                );
+                let _ = writeln!(
+                    t,
+                    "  peak ratio custom/skin copy: {}; skin copies held {}",
+                    fmt(&x.rectified_peak_ratio),
+                    x.skin_copy_fitted
+                );
+            }
         }
         t
     }
@@ -133,7 +146,8 @@ pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool, page: boo
         crate::report::remove_stale(dir)?;
     }
     let m = &r.summary.run;
-    let csv = table::table(&m.parameters, &m.cuffs, &r.rows);
+    let rectified = m.rectify.as_ref().map(|x| &x.parameters[..]);
+    let csv = table::table(&m.parameters, &m.cuffs, rectified, &r.rows);
     write_atomic(&dir.join("limbs.csv"), csv.as_bytes())?;
     let drawn = if pictures {
         write_pictures(dir, r)?
@@ -200,8 +214,13 @@ fn write_pictures(dir: &Path, r: &Report) -> Result<Vec<&'static str>> {
                 })
             })
             .collect();
+        let own = if s.run.rectify.is_some() {
+            "rectified custom cuff"
+        } else {
+            "custom cuff"
+        };
         let title = format!(
-            "the cost of genericity: {} against each limb's own custom cuff",
+            "the cost of genericity: {} against each limb's own {own}",
             s.run.design
         );
         write_genericity(&dir.join(PICTURES[1]), &title, &label, &g)?;
@@ -251,12 +270,13 @@ fn read_shards(dirs: &[std::path::PathBuf]) -> Result<(Meta, Vec<LimbResult>), S
         return Err("give at least one folder to merge".into());
     };
     let (n_params, n_cuffs) = (meta.parameters.len(), meta.cuffs.len());
+    let n_rect = meta.rectify.as_ref().map(|x| x.parameters.len());
     for (name, text) in &tables {
-        table::parse(text, name, n_params, n_cuffs).map_err(|e| e.to_string())?;
+        table::parse(text, name, n_params, n_cuffs, n_rect).map_err(|e| e.to_string())?;
     }
     let merged = table::merge(&tables).map_err(|e| e.to_string())?;
-    let rows =
-        table::parse(&merged, "merged limbs.csv", n_params, n_cuffs).map_err(|e| e.to_string())?;
+    let rows = table::parse(&merged, "merged limbs.csv", n_params, n_cuffs, n_rect)
+        .map_err(|e| e.to_string())?;
     if rows.len() != meta.limbs {
         return Err(format!(
             "the folders hold {} of the population's {} limbs: is a shard missing?",

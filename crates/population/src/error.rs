@@ -46,6 +46,14 @@ pub enum PopulationError {
         /// Why, and what would do.
         message: String,
     },
+    /// The rectification of the custom cuffs cannot run: its design space does not fit the
+    /// design's custom cuff, or its budget is out of range (the message names the file and
+    /// field).
+    #[error("{message}")]
+    Rectify {
+        /// What is wrong, with the space file and its field.
+        message: String,
+    },
     /// A per-limb table (a shard's CSV) cannot be read or merged.
     #[error("{file}: {message}")]
     Table {

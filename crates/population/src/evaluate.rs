@@ -142,7 +142,8 @@ pub struct Evaluation {
 }
 
 impl Evaluation {
-    fn of(m: &Metrics) -> Evaluation {
+    /// The evaluation of an evaluation's metrics.
+    pub(crate) fn of(m: &Metrics) -> Evaluation {
         let (outcome, reason) = Outcome::of(m);
         Evaluation {
             outcome,
@@ -153,7 +154,7 @@ impl Evaluation {
 }
 
 /// A message on one line without commas (a table cell).
-fn one_line(s: &str) -> String {
+pub(crate) fn one_line(s: &str) -> String {
     s.replace(['\n', '\r'], " ").replace(',', ";")
 }
 
@@ -171,9 +172,66 @@ pub struct LimbResult {
     pub girth_mm: Vec<Option<f64>>,
     /// The design on it.
     pub generic: Evaluation,
-    /// Its own conforming cuff on it, when asked ([`crate::custom::custom_design`]).
+    /// Its own conforming cuff on it, when asked ([`crate::custom::custom_design`]), or its
+    /// rectified cuff ([`crate::rectify`]).
     pub custom: Option<Evaluation>,
+    /// How its custom cuff was rectified, when the run rectifies them.
+    pub rectified: Option<Rectified>,
 }
+
+/// Which custom cuff a limb got when the run rectifies them ([`crate::rectify`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum CustomKind {
+    /// The search's best design, which scores better than the skin copy.
+    Rectified,
+    /// The skin copy: nothing the search evaluated scored better.
+    SkinCopy,
+    /// The search could not run on this limb (the custom cuff's reason says why).
+    NotSearched,
+}
+
+impl CustomKind {
+    /// The word in tables.
+    pub fn word(self) -> &'static str {
+        match self {
+            CustomKind::Rectified => "rectified",
+            CustomKind::SkinCopy => "skin_copy",
+            CustomKind::NotSearched => "not_searched",
+        }
+    }
+
+    /// The kind of a table word.
+    pub fn from_word(w: &str) -> Option<CustomKind> {
+        [
+            CustomKind::Rectified,
+            CustomKind::SkinCopy,
+            CustomKind::NotSearched,
+        ]
+        .into_iter()
+        .find(|k| k.word() == w)
+    }
+}
+
+/// A limb's rectification: which custom cuff it got, the skin copy's evaluation beside it, the
+/// search's size and the best design's parameter values.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rectified {
+    /// Which custom cuff the limb's custom figures are of.
+    pub kind: CustomKind,
+    /// The skin copy on the limb (the search's base point).
+    pub skin_copy: Evaluation,
+    /// Evaluations the search asked for.
+    pub evaluations: usize,
+    /// The custom cuff's parameter values, in the space's order, as the table writes them (a
+    /// number in the parameter's unit, or a material's name); empty unless
+    /// [`CustomKind::Rectified`].
+    pub values: Vec<String>,
+}
+
+/// A limb's custom cuff evaluated otherwise than as it is (rectified): its scene on the limb,
+/// the limb's scan and index → its evaluation and how it was rectified.
+pub(crate) type CustomSearch<'a> =
+    &'a (dyn Fn(&SceneFile, Option<&LoadedScan>, usize) -> (Evaluation, Rectified) + Sync);
 
 /// Evaluate `design` (named `file`) on limb `draw`, at `fidelity` when given; with `custom`,
 /// that custom design too.
@@ -184,6 +242,19 @@ pub fn evaluate_limb(
     draw: &Draw,
     fidelity: Option<Resolution>,
     custom: Option<&SceneFile>,
+) -> LimbResult {
+    evaluate_limb_by(population, design, file, draw, fidelity, custom, None)
+}
+
+/// [`evaluate_limb`], the custom design's evaluation given by `search` when given.
+pub(crate) fn evaluate_limb_by(
+    population: &Population,
+    design: &SceneFile,
+    file: &str,
+    draw: &Draw,
+    fidelity: Option<Resolution>,
+    custom: Option<&SceneFile>,
+    search: Option<CustomSearch<'_>>,
 ) -> LimbResult {
     let mut result = LimbResult {
         index: draw.index,
@@ -196,6 +267,7 @@ pub fn evaluate_limb(
             figures: None,
         },
         custom: None,
+        rectified: None,
     };
     let prepared = match population.prepare(design, file, draw) {
         Ok(p) => p,
@@ -210,15 +282,28 @@ pub fn evaluate_limb(
         Err(reason) => {
             result.generic.reason = reason;
             result.custom = custom.map(|_| result.generic.clone());
+            result.rectified = custom.and(search).map(|_| Rectified {
+                kind: CustomKind::NotSearched,
+                skin_copy: result.generic.clone(),
+                evaluations: 0,
+                values: Vec::new(),
+            });
             return result;
         }
     };
     result.girth_mm = girths(&scene, scan.as_ref());
     result.generic = Evaluation::of(&evaluate(&scene, file, scan.as_ref()));
-    result.custom = custom.map(|c| {
+    if let Some(c) = custom {
         let cs = for_population(prepared.apply(c), fidelity);
-        Evaluation::of(&evaluate(&cs, file, scan.as_ref()))
-    });
+        match search {
+            Some(f) => {
+                let (e, r) = f(&cs, scan.as_ref(), draw.index);
+                result.custom = Some(e);
+                result.rectified = Some(r);
+            }
+            None => result.custom = Some(Evaluation::of(&evaluate(&cs, file, scan.as_ref()))),
+        }
+    }
     result
 }
 

@@ -11,13 +11,15 @@
 //! * [`limb`]: limb `i`'s draw and the design's scene on it (an anthropometric limb scales the
 //!   design's analytic limb to drawn girths; a shape-model limb replaces its scan).
 //! * [`evaluate`]: one design on one limb — fitted, loose, not held, does not fit — and its
-//!   figures; [`custom`]: the limb's own conforming cuff; [`run`](mod@run): a shard of the population.
+//!   figures; [`custom`]: the limb's own conforming cuff; [`rectify`]: that cuff rectified on
+//!   the limb by a bounded search over a design space; [`run`](mod@run): a shard of the
+//!   population.
 //! * [`table`]: the per-limb CSV, parsed back and merged across shards; [`summary`]: the
 //!   share fitted, percentiles, worst-served limbs, the cost of genericity, from the rows alone.
 //! * [`robust`]: a design scored on the population (a percentile of the worst peak and CoP
 //!   shift, the share fitted as a constraint), plugged into the optimiser as its evaluator.
 //!
-//! Imports run one way: `draw, error ← model ← config, limb ← evaluate ← run, robust`;
+//! Imports run one way: `draw, error ← model ← config, limb ← evaluate ← rectify ← run, robust`;
 //! `table ← summary`.
 //!
 //! The crate reads no files: the caller reads the population file and the data files it names
@@ -32,6 +34,7 @@ pub mod error;
 pub mod evaluate;
 pub mod limb;
 pub mod model;
+pub mod rectify;
 pub mod robust;
 pub mod run;
 pub mod shape_model;
@@ -39,9 +42,12 @@ pub mod summary;
 pub mod table;
 
 pub use error::PopulationError;
-pub use evaluate::{evaluate_limb, Evaluation, Figures, LimbResult, Outcome};
+pub use evaluate::{
+    evaluate_limb, CustomKind, Evaluation, Figures, LimbResult, Outcome, Rectified,
+};
 pub use limb::{Draw, DrawKind, PreparedLimb};
 pub use model::{percentile, Population, Statistic};
+pub use rectify::Rectify;
 pub use robust::{aggregate, Robust};
 pub use run::{run, RunOptions};
-pub use summary::{Genericity, Meta, Served, Spread, Summary};
+pub use summary::{Genericity, Meta, RectifiedSummary, RectifyMeta, Served, Spread, Summary};

@@ -38,6 +38,22 @@ pub struct Meta {
     pub parameters: Vec<String>,
     /// The cuffs' names.
     pub cuffs: Vec<String>,
+    /// How the custom cuffs were rectified, when they were (absent: skin copies).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectify: Option<RectifyMeta>,
+}
+
+/// How a run rectified its custom cuffs ([`crate::rectify`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RectifyMeta {
+    /// The design space's file as named.
+    pub space_file: String,
+    /// Evaluations per limb, at most.
+    pub max_evals: usize,
+    /// The space's seed; limb `i` searches with `seed + i`.
+    pub seed: u64,
+    /// The space's parameter names (the `rectified_*` columns).
+    pub parameters: Vec<String>,
 }
 
 impl Population {
@@ -67,6 +83,7 @@ impl Population {
             custom_limbs: custom_limbs.min(self.limbs),
             parameters: self.parameter_names(),
             cuffs: design.cuffs.iter().map(|c| c.name.clone()).collect(),
+            rectify: None,
         }
     }
 }
@@ -141,6 +158,28 @@ pub struct Genericity {
     pub generic_worst_peak_kpa: Option<Spread>,
     /// Share of the limbs both hold whose custom peak is lower.
     pub custom_better_peak_share: Option<f64>,
+    /// The rectified custom cuffs against their skin copies, when the run rectified them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rectified: Option<RectifiedSummary>,
+}
+
+/// The rectified custom cuffs against the skin copies they started from.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RectifiedSummary {
+    /// Limbs whose search found a design scoring better than the skin copy.
+    pub rectified: usize,
+    /// Limbs where nothing scored better: their custom cuff is the skin copy.
+    pub skin_copy: usize,
+    /// Limbs whose search could not run.
+    pub not_searched: usize,
+    /// Limbs held by their skin copy.
+    pub skin_copy_fitted: usize,
+    /// The skin copies' worst peak (kPa) over the limbs they hold.
+    pub skin_copy_worst_peak_kpa: Option<Spread>,
+    /// Custom (rectified) / skin-copy worst peak over the limbs both hold.
+    pub rectified_peak_ratio: Option<Spread>,
+    /// Evaluations per limb's search.
+    pub evaluations: Option<Spread>,
 }
 
 /// The summary of a population run.
@@ -333,5 +372,42 @@ fn genericity(rows: &[&LimbResult]) -> Genericity {
         generic_worst_peak_kpa: Spread::of(&generic_peaks),
         custom_better_peak_share: (!peak.is_empty())
             .then(|| peak.iter().filter(|&&x| x < 1.0).count() as f64 / peak.len() as f64),
+        rectified: rectified_summary(&sub),
     }
+}
+
+/// The rectified custom cuffs of `sub` against their skin copies (`None` unless rectified).
+fn rectified_summary(sub: &[&LimbResult]) -> Option<RectifiedSummary> {
+    let rect: Vec<(&LimbResult, &crate::Rectified)> = sub
+        .iter()
+        .filter_map(|r| r.rectified.as_ref().map(|x| (*r, x)))
+        .collect();
+    if rect.is_empty() {
+        return None;
+    }
+    let count = |k: crate::CustomKind| rect.iter().filter(|(_, x)| x.kind == k).count();
+    let held = |e: &crate::Evaluation| e.outcome.holds().then_some(e.figures).flatten();
+    let skin_peaks: Vec<f64> = rect
+        .iter()
+        .filter_map(|(_, x)| held(&x.skin_copy).map(|f| f.worst_peak_kpa))
+        .collect();
+    let ratio: Vec<f64> = rect
+        .iter()
+        .filter_map(|(r, x)| {
+            let c = held(r.custom.as_ref()?)?;
+            let s = held(&x.skin_copy)?;
+            (s.worst_peak_kpa > 0.0).then(|| c.worst_peak_kpa / s.worst_peak_kpa)
+        })
+        .filter(|x| x.is_finite())
+        .collect();
+    let evals: Vec<f64> = rect.iter().map(|(_, x)| x.evaluations as f64).collect();
+    Some(RectifiedSummary {
+        rectified: count(crate::CustomKind::Rectified),
+        skin_copy: count(crate::CustomKind::SkinCopy),
+        not_searched: count(crate::CustomKind::NotSearched),
+        skin_copy_fitted: skin_peaks.len(),
+        skin_copy_worst_peak_kpa: Spread::of(&skin_peaks),
+        rectified_peak_ratio: Spread::of(&ratio),
+        evaluations: Spread::of(&evals),
+    })
 }

@@ -4,10 +4,14 @@
 //!
 //! Columns: `limb_index, group, <parameters>, girth_<cuff>_mm…, outcome, fits, holds`, the
 //! generic design's figures, `reason`, then the custom cuff's outcome and figures and the ratios
-//! custom / generic (empty where not evaluated or not both held).
+//! custom / generic (empty where not evaluated or not both held). A run that rectifies its
+//! custom cuffs ([`crate::rectify`]) adds `custom_kind, rectified_evaluations,
+//! skin_copy_outcome`, the skin copy's figures (`skin_copy_*`), the best design's parameter
+//! values (`rectified_<parameter>`) and `custom_reason`; a run that does not writes none of
+//! them (its table is as before rectification existed).
 
 use crate::error::PopulationError;
-use crate::evaluate::{Evaluation, Figures, LimbResult, Outcome};
+use crate::evaluate::{CustomKind, Evaluation, Figures, LimbResult, Outcome, Rectified};
 
 /// The figures' column names, in order.
 const FIGURES: [&str; 5] = [
@@ -18,8 +22,9 @@ const FIGURES: [&str; 5] = [
     "max_strap_skin_pressure_kpa",
 ];
 
-/// The table's header for a population with these parameter and cuff names.
-pub fn header(parameters: &[String], cuffs: &[String]) -> String {
+/// The table's header for a population with these parameter and cuff names, and with the
+/// rectification's parameter names when the run rectifies its custom cuffs.
+pub fn header(parameters: &[String], cuffs: &[String], rectified: Option<&[String]>) -> String {
     let mut h = vec!["limb_index".to_string(), "group".to_string()];
     h.extend(parameters.iter().cloned());
     h.extend(
@@ -33,7 +38,34 @@ pub fn header(parameters: &[String], cuffs: &[String]) -> String {
     h.push("custom_outcome".into());
     h.extend(FIGURES.map(|f| format!("custom_{f}")));
     h.extend(["peak_ratio", "cop_shift_ratio"].map(String::from));
+    if let Some(names) = rectified {
+        h.extend(["custom_kind", "rectified_evaluations", "skin_copy_outcome"].map(String::from));
+        h.extend(FIGURES.map(|f| format!("skin_copy_{f}")));
+        h.extend(names.iter().map(|n| format!("rectified_{}", cell(n))));
+        h.push("custom_reason".into());
+    }
     h.join(",")
+}
+
+/// The rectification's cells of a row: `n` parameter values.
+fn rectified_cells(r: &LimbResult, n: usize) -> Vec<String> {
+    let Some(x) = &r.rectified else {
+        return vec![String::new(); 3 + FIGURES.len() + n + 1];
+    };
+    let mut c = vec![
+        x.kind.word().to_string(),
+        x.evaluations.to_string(),
+        x.skin_copy.outcome.word().to_string(),
+    ];
+    c.extend(figures(x.skin_copy.figures));
+    c.extend((0..n).map(|k| x.values.get(k).map(|v| cell(v)).unwrap_or_default()));
+    c.push(
+        r.custom
+            .as_ref()
+            .map(|e| cell(&e.reason))
+            .unwrap_or_default(),
+    );
+    c
 }
 
 fn cell(s: &str) -> String {
@@ -76,8 +108,9 @@ pub fn ratios(r: &LimbResult) -> Option<(f64, f64)> {
     ))
 }
 
-/// One row (no newline).
-pub fn row(r: &LimbResult) -> String {
+/// One row (no newline); `rectified`: the number of the rectification's parameters, when the
+/// run rectifies its custom cuffs.
+pub fn row(r: &LimbResult, rectified: Option<usize>) -> String {
     let mut c = vec![r.index.to_string(), cell(&r.group)];
     c.extend(r.parameters.iter().map(|p| num(*p)));
     c.extend(r.girth_mm.iter().map(|g| opt(*g)));
@@ -103,35 +136,47 @@ pub fn row(r: &LimbResult) -> String {
     };
     c.push(opt(pr));
     c.push(opt(cr));
+    if let Some(n) = rectified {
+        c.extend(rectified_cells(r, n));
+    }
     c.join(",")
 }
 
-/// The whole table: header, then the rows sorted by limb index.
-pub fn table(parameters: &[String], cuffs: &[String], rows: &[LimbResult]) -> String {
-    let mut out = header(parameters, cuffs);
+/// The whole table: header, then the rows sorted by limb index (`rectified`: the
+/// rectification's parameter names, when the run rectifies its custom cuffs).
+pub fn table(
+    parameters: &[String],
+    cuffs: &[String],
+    rectified: Option<&[String]>,
+    rows: &[LimbResult],
+) -> String {
+    let mut out = header(parameters, cuffs, rectified);
     out.push('\n');
     let mut sorted: Vec<&LimbResult> = rows.iter().collect();
     sorted.sort_by_key(|r| r.index);
     for r in sorted {
-        out.push_str(&row(r));
+        out.push_str(&row(r, rectified.map(<[String]>::len)));
         out.push('\n');
     }
     out
 }
 
 /// Parse a table back (`file` names it in errors): the rows, given the number of parameters
-/// and cuffs its header holds.
+/// and cuffs its header holds and, for a run that rectifies its custom cuffs, the number of
+/// the rectification's parameters.
 pub fn parse(
     text: &str,
     file: &str,
     parameters: usize,
     cuffs: usize,
+    rectified: Option<usize>,
 ) -> Result<Vec<LimbResult>, PopulationError> {
     let err = |line: usize, message: String| PopulationError::Table {
         file: file.to_string(),
         message: format!("line {line}: {message}"),
     };
-    let width = 2 + parameters + cuffs + 3 + FIGURES.len() + 1 + 1 + FIGURES.len() + 2;
+    let base_width = 2 + parameters + cuffs + 3 + FIGURES.len() + 1 + 1 + FIGURES.len() + 2;
+    let width = base_width + rectified.map_or(0, |n| 3 + FIGURES.len() + n + 1);
     let mut rows = Vec::new();
     for (ln, line) in text.lines().enumerate().skip(1) {
         if line.is_empty() {
@@ -190,7 +235,7 @@ pub fn parse(
             reason: f[k + 3 + FIGURES.len()].to_string(),
         };
         k += 3 + FIGURES.len() + 1;
-        let custom = if f[k].is_empty() {
+        let mut custom = if f[k].is_empty() {
             None
         } else {
             Some(Evaluation {
@@ -199,6 +244,37 @@ pub fn parse(
                 reason: String::new(),
             })
         };
+        let mut rect = None;
+        if let (Some(n), Some(kind)) = (rectified, f.get(base_width)) {
+            let k = base_width;
+            if !kind.is_empty() {
+                let kind = CustomKind::from_word(kind)
+                    .ok_or_else(|| err(ln + 1, format!("custom_kind {kind:?}")))?;
+                let evaluations = f[k + 1]
+                    .parse::<usize>()
+                    .map_err(|_| err(ln + 1, format!("rectified_evaluations {:?}", f[k + 1])))?;
+                let skin_copy = Evaluation {
+                    outcome: outcome(k + 2)?,
+                    figures: figs(k + 3)?,
+                    reason: String::new(),
+                };
+                let v0 = k + 3 + FIGURES.len();
+                let values = if kind == CustomKind::Rectified {
+                    f[v0..v0 + n].iter().map(|v| v.to_string()).collect()
+                } else {
+                    Vec::new()
+                };
+                rect = Some(Rectified {
+                    kind,
+                    skin_copy,
+                    evaluations,
+                    values,
+                });
+            }
+            if let Some(c) = custom.as_mut() {
+                c.reason = f[width - 1].to_string();
+            }
+        }
         rows.push(LimbResult {
             index,
             group: f[1].to_string(),
@@ -206,6 +282,7 @@ pub fn parse(
             girth_mm: girth,
             generic,
             custom,
+            rectified: rect,
         });
     }
     Ok(rows)

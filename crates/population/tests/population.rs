@@ -99,6 +99,7 @@ fn row(index: usize, outcome: Outcome, peak: f64, cop: f64) -> LimbResult {
             figures,
         },
         custom: None,
+        rectified: None,
     }
 }
 
@@ -117,6 +118,7 @@ fn meta() -> Meta {
         custom_limbs: 0,
         parameters: vec!["x".into()],
         cuffs: vec!["c".into()],
+        rectify: None,
     }
 }
 
@@ -163,13 +165,13 @@ fn the_table_round_trips_and_merges() {
     });
     rows[2].generic.reason = "too wide, it says\nover two lines".into();
     let m = meta();
-    let text = table::table(&m.parameters, &m.cuffs, &rows);
-    let back = table::parse(&text, "t.csv", 1, 1).expect("parses");
+    let text = table::table(&m.parameters, &m.cuffs, None, &rows);
+    let back = table::parse(&text, "t.csv", 1, 1, None).expect("parses");
     let mut want = rows.clone();
     want.sort_by_key(|r| r.index);
     want[1].generic.reason = "too wide; it says;over two lines".into();
     assert_eq!(back, want);
-    assert_eq!(table::table(&m.parameters, &m.cuffs, &back), text);
+    assert_eq!(table::table(&m.parameters, &m.cuffs, None, &back), text);
     let mut lines = text.lines();
     let head = lines.next().expect("header");
     let body: Vec<&str> = lines.collect();

@@ -44,6 +44,7 @@ fn summarise(pop: &Population, design: &SceneFile, file: &str) -> Summary {
         shard: Shard::ALL,
         fidelity: None,
         custom_limbs: 0,
+        rectify: None,
     };
     let rows = run(pop, design, file, opts, &|_, _| {});
     let meta = pop.meta(design, file, design.fidelity, 0);

@@ -91,6 +91,7 @@ fn timed_run(
         shard: Shard::ALL,
         fidelity,
         custom_limbs: 0,
+        rectify: None,
     };
     let t = Instant::now();
     let go = || run(&p, design, file, opts, &|_, _| {});
