@@ -417,3 +417,196 @@ fn a_rerun_into_the_same_folder_leaves_no_stale_picture() {
     assert_eq!(present(), [false, false]);
     assert!(out.join("summary.json").exists() && out.join("limbs.csv").exists());
 }
+
+/// Every row of a limbs.csv as (column, value) pairs.
+fn rows(dir: &Path) -> Vec<Vec<(String, String)>> {
+    let t = std::fs::read_to_string(dir.join("limbs.csv")).expect("limbs.csv");
+    let mut l = t.lines();
+    let h: Vec<String> = l
+        .next()
+        .expect("header")
+        .split(',')
+        .map(String::from)
+        .collect();
+    l.map(|r| {
+        h.iter()
+            .cloned()
+            .zip(r.split(',').map(String::from))
+            .collect()
+    })
+    .collect()
+}
+
+fn text(row: &[(String, String)], name: &str) -> String {
+    row.iter()
+        .find(|(h, _)| h == name)
+        .unwrap_or_else(|| panic!("no column {name}"))
+        .1
+        .clone()
+}
+
+/// A tiny rectification space over the distal custom cuff: a posterior reduction and the wrap
+/// edges' lift, both from 0 (the skin copy), with constraints loose enough that every solved
+/// design is feasible (so the score is the worst peak alone). Its `base:` is not read.
+const RECTIFY_SPACE: &str = r#"DesignSpace(
+    base: "not-read.ron",
+    parameters: [
+        Reduction(cuff: "distal", side: Posterior, band: Whole, lower_mm: 0.0, upper_mm: 2.0),
+        WrapFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 3.0),
+    ],
+    constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_strap_skin_pressure_kpa: 1000.0,
+        max_displacement_mm: 1000.0, allow_separation: true, allow_slip: true),
+)"#;
+
+/// `--custom 2 --rectify SPACE --rectify-evals 8` on two OpenLimbTT limbs at Fast: each
+/// limb's custom cuff is at most as bad as its skin copy (the search evaluates the skin copy,
+/// its base point, first, and keeps it unless something scores better), the skin copy's
+/// columns are the plain `--custom` run's custom figures to the bit, the output is the same on
+/// 1 and 2 threads, and two shards merge to the unsharded folder.
+#[test]
+fn rectified_custom_cuffs_are_no_worse_than_their_skin_copies_on_any_thread_count() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), "openlimb-population.ron", 2);
+    let space = dir.path().join("rectify.ron");
+    std::fs::write(&space, RECTIFY_SPACE).expect("write the space");
+    let design = designs("openlimb-generic.ron");
+    let base = [
+        "population",
+        s(&design),
+        s(&pop),
+        "--fidelity",
+        "Fast",
+        "--custom",
+        "2",
+        "--no-pictures",
+        "--no-report",
+    ];
+    let skin = dir.path().join("skin");
+    ok(&cuff(&[&base[..], &["--out", s(&skin)]].concat()));
+    let rect = ["--rectify", s(&space), "--rectify-evals", "8"];
+    let mut outs = Vec::new();
+    for threads in ["1", "2"] {
+        let o = dir.path().join(format!("rect{threads}"));
+        let t0 = std::time::Instant::now();
+        ok(&cuff(
+            &[&base[..], &rect, &["--threads", threads, "--out", s(&o)]].concat(),
+        ));
+        eprintln!(
+            "rectified on {threads} thread(s): {:.2} s",
+            t0.elapsed().as_secs_f64()
+        );
+        outs.push(o);
+    }
+    for f in ["limbs.csv", "summary.json"] {
+        let a = std::fs::read(outs[0].join(f)).expect("1 thread");
+        let b = std::fs::read(outs[1].join(f)).expect("2 threads");
+        assert!(a == b, "{f} differs between 1 and 2 threads");
+    }
+    let plain = rows(&skin);
+    assert!(plain[0].iter().all(|(h, _)| h != "custom_kind"));
+    for (p, r) in plain.iter().zip(rows(&outs[0])) {
+        let skin_peak = field(p, "custom_worst_peak_pressure_kpa");
+        let own = field(&r, "custom_worst_peak_pressure_kpa");
+        let copy = field(&r, "skin_copy_worst_peak_pressure_kpa");
+        let kind = text(&r, "custom_kind");
+        eprintln!(
+            "limb {}: skin copy {skin_peak:.3} kPa, custom ({kind}) {own:.3} kPa, reduction {} mm, flare {} mm",
+            text(&r, "limb_index"),
+            text(&r, "rectified_distal.reduction_posterior_mm"),
+            text(&r, "rectified_distal.wrap_flare_mm"),
+        );
+        assert_eq!(copy.to_bits(), skin_peak.to_bits(), "the skin copy's peak");
+        assert!(own <= skin_peak, "rectified {own} > skin copy {skin_peak}");
+        assert!(kind == "rectified" || kind == "skin_copy", "{kind}");
+        assert!(field(&r, "rectified_evaluations") <= 8.0);
+    }
+    let summary = json(&outs[0].join("summary.json"));
+    assert_eq!(summary["run"]["rectify"]["max_evals"], 8);
+    assert_eq!(summary["genericity"]["rectified"]["not_searched"], 0);
+    // shards merged: the unsharded folder, byte for byte (the rectify columns parse back)
+    let mut shards = Vec::new();
+    for k in 1..=2 {
+        let d = dir.path().join(format!("shard{k}"));
+        let spec = format!("{k}/2");
+        ok(&cuff(
+            &[&base[..], &rect, &["--shard", &spec, "--out", s(&d)]].concat(),
+        ));
+        shards.push(d);
+    }
+    let merged = dir.path().join("merged");
+    let o = cuff(&[
+        "merge",
+        s(&shards[0]),
+        s(&shards[1]),
+        "--no-pictures",
+        "--no-report",
+        "--out",
+        s(&merged),
+    ]);
+    ok(&o);
+    for f in ["limbs.csv", "summary.json"] {
+        let a = std::fs::read(outs[0].join(f)).expect("unsharded");
+        let b = std::fs::read(merged.join(f)).expect("merged");
+        assert!(
+            a == b,
+            "{f} differs between the unsharded run and the merged shards"
+        );
+    }
+}
+
+/// `--rectify` input that cannot work is refused before any limb is solved: a space naming a
+/// cuff the design lacks (with its field), `--rectify` without `--custom`, a budget of 0 or
+/// too small to start the search, `--rectify-evals` without `--rectify`.
+#[test]
+fn bad_rectify_input_is_refused_with_its_field() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let pop = population(dir.path(), "openlimb-population.ron", 2);
+    let good = dir.path().join("rectify.ron");
+    std::fs::write(&good, RECTIFY_SPACE).expect("write the space");
+    let bad = dir.path().join("bad.ron");
+    let text = RECTIFY_SPACE.replacen("cuff: \"distal\"", "cuff: \"elbow\"", 1);
+    std::fs::write(&bad, text).expect("write the space");
+    let design = designs("openlimb-generic.ron");
+    let out = dir.path().join("out");
+    let base = ["population", s(&design), s(&pop), "--out", s(&out)];
+    for (flags, want) in [
+        (
+            vec!["--custom", "1", "--rectify", s(&bad)],
+            "parameters[0].cuff = \"elbow\"",
+        ),
+        (vec!["--rectify", s(&good)], "--rectify needs --custom N"),
+        (
+            vec![
+                "--custom",
+                "1",
+                "--rectify",
+                s(&good),
+                "--rectify-evals",
+                "0",
+            ],
+            "--rectify-evals) = 0",
+        ),
+        (
+            vec![
+                "--custom",
+                "1",
+                "--rectify",
+                s(&good),
+                "--rectify-evals",
+                "2",
+            ],
+            "needs at least 3 evaluations",
+        ),
+        (
+            vec!["--custom", "1", "--rectify-evals", "5"],
+            "--rectify-evals needs --rectify",
+        ),
+    ] {
+        let o = cuff(&[&base[..], &flags].concat());
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flags:?}: {err}");
+        assert!(err.contains(want), "{flags:?}: {err}");
+        assert!(!err.contains("panicked"), "{err}");
+    }
+    assert!(!out.join("limbs.csv").exists());
+}
