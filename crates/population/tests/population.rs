@@ -185,6 +185,98 @@ fn the_table_round_trips_and_merges() {
     assert!(table::merge(&[a, b.clone(), b]).is_err());
 }
 
+/// A table of a run that rectifies its custom cuffs: the rectify columns (kind, evaluations,
+/// the skin copy, the parameter values, the custom reason) parse back to the same rows, and the
+/// summary counts the kinds and takes the rectified / skin-copy peak ratio by hand.
+#[test]
+fn a_rectified_table_round_trips_and_summarises() {
+    use cuff_population::{CustomKind, Rectified};
+    let mut rows = vec![
+        row(0, Outcome::Fitted, 40.0, 1.0),
+        row(1, Outcome::Fitted, 50.0, 2.0),
+        row(2, Outcome::Fitted, 60.0, 3.0),
+        row(3, Outcome::Fitted, 70.0, 4.0),
+    ];
+    let base = rows[0].generic.figures;
+    let fig = |p: f64| {
+        base.map(|f| Figures {
+            worst_peak_kpa: p,
+            ..f
+        })
+    };
+    let eval = |outcome, p: f64, reason: &str| Evaluation {
+        outcome,
+        reason: reason.into(),
+        figures: (outcome != Outcome::DoesNotFit).then(|| fig(p)).flatten(),
+    };
+    let kinds = [
+        (
+            CustomKind::Rectified,
+            30.0,
+            40.0,
+            vec!["1.5".to_string(), "EVA".to_string()],
+        ),
+        (CustomKind::SkinCopy, 45.0, 45.0, Vec::new()),
+        (CustomKind::NotSearched, 0.0, 0.0, Vec::new()),
+    ];
+    for (r, (kind, own, skin, values)) in rows.iter_mut().zip(kinds) {
+        let searched = kind != CustomKind::NotSearched;
+        r.custom = Some(if searched {
+            eval(Outcome::Fitted, own, "")
+        } else {
+            eval(Outcome::DoesNotFit, 0.0, "the skin copy; too wide")
+        });
+        r.rectified = Some(Rectified {
+            kind,
+            skin_copy: eval(
+                if searched {
+                    Outcome::Fitted
+                } else {
+                    Outcome::DoesNotFit
+                },
+                skin,
+                "",
+            ),
+            evaluations: if searched { 8 } else { 0 },
+            values,
+        });
+    }
+    let mut m = meta();
+    let names = vec![
+        "c.reduction_posterior_mm".to_string(),
+        "c.foam0.material".to_string(),
+    ];
+    let text = table::table(&m.parameters, &m.cuffs, Some(&names), &rows);
+    assert!(text
+        .lines()
+        .next()
+        .expect("header")
+        .ends_with("rectified_c.reduction_posterior_mm,rectified_c.foam0.material,custom_reason"));
+    let back = table::parse(&text, "t.csv", 1, 1, Some(2)).expect("parses");
+    assert_eq!(back, rows);
+    assert_eq!(
+        table::table(&m.parameters, &m.cuffs, Some(&names), &back),
+        text
+    );
+    // read as a table without the rectify columns: refused (the width differs)
+    assert!(table::parse(&text, "t.csv", 1, 1, None).is_err());
+    m.custom_limbs = 3;
+    m.rectify = Some(cuff_population::RectifyMeta {
+        space_file: "s.ron".into(),
+        max_evals: 8,
+        seed: 1,
+        parameters: names,
+    });
+    let g = Summary::new(m, &back).genericity.expect("genericity");
+    let r = g.rectified.expect("rectified");
+    assert_eq!((r.rectified, r.skin_copy, r.not_searched), (1, 1, 1));
+    assert_eq!(r.skin_copy_fitted, 2);
+    let ratio = r.rectified_peak_ratio.expect("ratios");
+    assert_eq!(ratio.n, 2);
+    assert_eq!(ratio.max, 1.0);
+    assert_eq!(ratio.p50, 0.5 * (0.75 + 1.0));
+}
+
 /// The perimeter of the ellipse with semi-axes `a`, `b` by a polygon of 200 000 sides (its
 /// error is below 1e-10 of the perimeter): independent of the crate's Ramanujan formula.
 fn ellipse_polygon(a: f64, b: f64) -> f64 {
