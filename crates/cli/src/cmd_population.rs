@@ -13,10 +13,9 @@ use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};
 use cuff_population::custom::custom_design;
+use cuff_population::evaluate::{for_population, load};
 use cuff_population::rectify::DEFAULT_RECTIFY_EVALS;
-use cuff_population::{
-    run, Draw, Meta, Population, PreparedLimb, Rectify, RectifyMeta, RunOptions,
-};
+use cuff_population::{run, Draw, Meta, Population, Rectify, RectifyMeta, RunOptions};
 use cuff_strap::scene::{parse_scene, to_ron, Resolution, SceneFile};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::collections::BTreeMap;
@@ -56,7 +55,8 @@ pub struct PopulationArgs {
     #[arg(long, value_name = "M")]
     pub rectify_evals: Option<usize>,
     /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop;
-    /// with --custom, also its own custom cuff's scene (limb-IIIII-custom.ron)
+    /// with --custom, also its own custom cuff's scene (limb-IIIII-custom.ron); with --rectify,
+    /// also its rectified cuff's (limb-IIIII-rectified.ron), when the search beats the skin copy
     #[arg(long, value_name = "I")]
     pub limb: Option<usize>,
     /// Skip the PNG pictures
@@ -145,12 +145,6 @@ fn load_rectify(
             "--rectify needs --custom N: it rectifies the custom cuffs of the first N limbs",
         ));
     }
-    if args.limb.is_some() {
-        return Err(input(
-            "--rectify with --limb is not supported: --limb writes the skin-copy custom cuff's \
-             scene; run `cuff optimise` on it to rectify that limb",
-        ));
-    }
     let space_file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| input(format!("cannot read design space {space_file}: {e}")))?;
@@ -169,7 +163,14 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
     let file = args.design.display().to_string();
     let rectify = load_rectify(&pop, &design, &file, args)?;
     if let Some(i) = args.limb {
-        return write_limb(&pop, &design, &file, i, args);
+        return write_limb(
+            &pop,
+            &design,
+            &file,
+            i,
+            args,
+            rectify.as_ref().map(|r| &r.0),
+        );
     }
     // limb 0 on the design: a design the population cannot carry is refused before any work
     pop.prepare(&design, &file, &pop.draw(0)).map_err(input)?;
@@ -212,13 +213,15 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
 }
 
 /// `--limb I`: the design's scene on limb `i` (and its mesh) for a plain `cuff run`; with
-/// `--custom N`, also that limb's own conforming custom cuff, to run beside it.
+/// `--custom N`, also that limb's own conforming custom cuff, to run beside it; with
+/// `--rectify SPACE`, also its rectified cuff (the limb's search run once more).
 fn write_limb(
     pop: &Population,
     design: &SceneFile,
     file: &str,
     i: usize,
     args: &PopulationArgs,
+    rectify: Option<&Rectify>,
 ) -> Result<i32, Failure> {
     if i >= pop.limbs {
         return Err(input(format!(
@@ -232,12 +235,79 @@ fn write_limb(
     if let Some((name, bytes)) = &prepared.mesh {
         write_atomic(&args.out.join(name), bytes).map_err(Failure::Output)?;
     }
-    let mut written = vec![write_limb_scene(pop, &prepared, design, &draw, "", args)?];
+    let fidelity = args
+        .fidelity
+        .map(|f| format!(" --fidelity {f:?}"))
+        .unwrap_or_default();
+    let mut written = vec![write_limb_scene(
+        pop,
+        &draw,
+        args,
+        LimbScene {
+            scene: prepared.apply(design),
+            suffix: "",
+            own: "",
+            flags: fidelity.clone(),
+            note: String::new(),
+        },
+    )?];
     if args.custom > 0 {
         let custom = custom_design(design);
         written.push(write_limb_scene(
-            pop, &prepared, &custom, &draw, "-custom", args,
+            pop,
+            &draw,
+            args,
+            LimbScene {
+                scene: prepared.apply(&custom),
+                suffix: "-custom",
+                own: " (its own custom cuff)",
+                flags: format!("{fidelity} --custom 1"),
+                note: String::new(),
+            },
         )?);
+        if let Some(r) = rectify {
+            let skin = for_population(prepared.apply(&custom), args.fidelity.map(Resolution::from));
+            let scan = load(&prepared, &skin, file).map_err(input)?;
+            let (e, rect, best) = r.search(&skin, file, scan.as_ref(), i);
+            let flags = format!(
+                "{fidelity} --custom 1 --rectify {} --rectify-evals {}",
+                r.space_file, r.max_evals
+            );
+            let peak = |e: &cuff_population::Evaluation| {
+                e.figures
+                    .map_or("-".into(), |f| format!("{:.3} kPa", f.worst_peak_kpa))
+            };
+            match best {
+                Some(scene) => written.push(write_limb_scene(
+                    pop,
+                    &draw,
+                    args,
+                    LimbScene {
+                        scene,
+                        suffix: "-rectified",
+                        own: " (its own rectified cuff)",
+                        flags,
+                        note: format!(
+                            "// {} evaluations; worst peak {}, its skin copy {}; the search's \
+                             scene: no spring curves, sensors or gait\n",
+                            rect.evaluations,
+                            peak(&e),
+                            peak(&rect.skin_copy)
+                        ),
+                    },
+                )?),
+                None => println!(
+                    "limb {i}: no rectified cuff ({}; {} evaluations): {}",
+                    rect.kind.word(),
+                    rect.evaluations,
+                    if e.reason.is_empty() {
+                        "nothing the search tried scored better than the skin copy"
+                    } else {
+                        &e.reason
+                    }
+                ),
+            }
+        }
     }
     for path in written {
         println!(
@@ -250,39 +320,41 @@ fn write_limb(
     Ok(0)
 }
 
-/// One design's scene on one drawn limb (prepared), `limb-IIIII{suffix}.ron`, at the run's
-/// fidelity when `--fidelity` is given.
+/// A scene on one drawn limb to write, `limb-IIIII{suffix}.ron`: `own` says which cuff it is,
+/// `flags` the `cuff population` flags that write it, `note` more comment lines.
+struct LimbScene<'a> {
+    scene: SceneFile,
+    suffix: &'a str,
+    own: &'a str,
+    flags: String,
+    note: String,
+}
+
+/// Write one scene on one drawn limb, at the run's fidelity when `--fidelity` is given.
 fn write_limb_scene(
     pop: &Population,
-    prepared: &PreparedLimb,
-    design: &SceneFile,
     draw: &Draw,
-    suffix: &str,
     args: &PopulationArgs,
+    w: LimbScene<'_>,
 ) -> Result<PathBuf, Failure> {
     let i = draw.index;
-    let mut scene = prepared.apply(design);
-    let mut flags = String::new();
+    let LimbScene {
+        mut scene,
+        suffix,
+        own,
+        flags,
+        note,
+    } = w;
     if let Some(f) = args.fidelity {
         scene.fidelity = Resolution::from(f);
-        flags.push_str(&format!(" --fidelity {f:?}"));
     }
-    let own = if suffix.is_empty() {
-        ""
-    } else {
-        flags.push_str(" --custom 1");
-        " (its own custom cuff)"
-    };
-    scene.name = Some(format!(
-        "{}{own} on limb {i} of {}",
-        design
-            .name
-            .as_deref()
-            .unwrap_or(&args.design.display().to_string()),
-        pop.name
-    ));
+    let design = scene
+        .name
+        .clone()
+        .unwrap_or_else(|| args.design.display().to_string());
+    scene.name = Some(format!("{design}{own} on limb {i} of {}", pop.name));
     let mut text = format!(
-        "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}{flags}`{own}\n",
+        "// limb {i} of {} ({}), seed {}: {}\n// written by `cuff population {} {} --limb {i}{flags}`{own}\n{note}",
         pop.name,
         pop.file,
         pop.seed,

@@ -462,7 +462,8 @@ const RECTIFY_SPACE: &str = r#"DesignSpace(
 /// limb's custom cuff is at most as bad as its skin copy (the search evaluates the skin copy,
 /// its base point, first, and keeps it unless something scores better), the skin copy's
 /// columns are the plain `--custom` run's custom figures to the bit, the output is the same on
-/// 1 and 2 threads, and two shards merge to the unsharded folder.
+/// 1 and 2 threads, `--limb 0` writes limb 0's rectified cuff (a plain run of it gives the
+/// population's custom peaks to the bit), and two shards merge to the unsharded folder.
 #[test]
 fn rectified_custom_cuffs_are_no_worse_than_their_skin_copies_on_any_thread_count() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -523,6 +524,30 @@ fn rectified_custom_cuffs_are_no_worse_than_their_skin_copies_on_any_thread_coun
     let summary = json(&outs[0].join("summary.json"));
     assert_eq!(summary["run"]["rectify"]["max_evals"], 8);
     assert_eq!(summary["genericity"]["rectified"]["not_searched"], 0);
+    // `--limb 0` writes limb 0's rectified cuff; a plain run of it gives the run's custom peaks
+    let one = dir.path().join("limb0");
+    ok(&cuff(
+        &[&base[..], &rect, &["--limb", "0", "--out", s(&one)]].concat(),
+    ));
+    let r0 = &rows(&outs[0])[0];
+    assert_eq!(text(r0, "custom_kind"), "rectified", "limb 0 is rectified");
+    let run = dir.path().join("limb0-run");
+    let scene = one.join("limb-00000-rectified.ron");
+    let o = cuff(&["run", s(&scene), "--out", s(&run)]);
+    assert!(
+        o.status.code().is_some_and(|c| c <= 1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let (peak, secured, _, _) = run_figures(&json(&run.join("summary.json")));
+    assert_eq!(
+        peak.to_bits(),
+        field(r0, "custom_worst_peak_pressure_kpa").to_bits()
+    );
+    assert_eq!(
+        secured.to_bits(),
+        field(r0, "custom_secured_peak_pressure_kpa").to_bits()
+    );
     // shards merged: the unsharded folder, byte for byte (the rectify columns parse back)
     let mut shards = Vec::new();
     for k in 1..=2 {

@@ -179,6 +179,20 @@ impl Rectify {
         scan: Option<&LoadedScan>,
         index: usize,
     ) -> (Evaluation, Rectified) {
+        let (e, r, _) = self.search(scene, file, scan, index);
+        (e, r)
+    }
+
+    /// [`Rectify::limb`], with the rectified cuff's scene on the limb when the search found one
+    /// better than the skin copy (at `scene`'s fidelity, without spring curves, sensors or
+    /// gait, as the population evaluates it).
+    pub fn search(
+        &self,
+        scene: &SceneFile,
+        file: &str,
+        scan: Option<&LoadedScan>,
+        index: usize,
+    ) -> (Evaluation, Rectified, Option<SceneFile>) {
         let not_searched = |outcome: Outcome, reason: String| {
             let skin_copy = Evaluation::of(&evaluate(scene, file, scan));
             let custom = Evaluation {
@@ -192,7 +206,7 @@ impl Rectify {
                 evaluations: 0,
                 values: Vec::new(),
             };
-            (custom, r)
+            (custom, r, None)
         };
         let space = match self.space_for(scene, file, scan, index) {
             Ok(s) => s,
@@ -214,7 +228,7 @@ impl Rectify {
         let skin_score = score(&result.before, &space.constraints, weights);
         let skin_copy = Evaluation::of(&result.before);
         let better = result.best_score < skin_score;
-        let (custom, kind, values) = if better {
+        let (custom, kind, values, best) = if better {
             let values = space
                 .values(&result.best_point)
                 .into_iter()
@@ -223,9 +237,15 @@ impl Rectify {
                     Value::Choice(_, name) => crate::evaluate::one_line(&name),
                 })
                 .collect();
-            (Evaluation::of(&result.best), CustomKind::Rectified, values)
+            let best = Some(result.best_design);
+            (
+                Evaluation::of(&result.best),
+                CustomKind::Rectified,
+                values,
+                best,
+            )
         } else {
-            (skin_copy.clone(), CustomKind::SkinCopy, Vec::new())
+            (skin_copy.clone(), CustomKind::SkinCopy, Vec::new(), None)
         };
         let r = Rectified {
             kind,
@@ -233,6 +253,6 @@ impl Rectify {
             evaluations: result.evaluations,
             values,
         };
-        (custom, r)
+        (custom, r, best)
     }
 }
