@@ -51,7 +51,8 @@ pub struct PopulationArgs {
     /// nothing the search tried scores better. Needs --custom N
     #[arg(long, value_name = "SPACE")]
     pub rectify: Option<PathBuf>,
-    /// With --rectify: at most M evaluations (full solves) per limb's search
+    /// With --rectify: at most M evaluations (full solves) per limb's search (default 60,
+    /// 1..=100000); the search starts from the skin copy, which it evaluates first
     #[arg(long, value_name = "M")]
     pub rectify_evals: Option<usize>,
     /// Write limb I's scene (and its mesh) into the folder for a plain `cuff run`, and stop;
