@@ -197,13 +197,7 @@ pub fn parse(
                 )
             })
         };
-        let maybe = |k: usize| -> Result<Option<f64>, PopulationError> {
-            if f[k].is_empty() {
-                Ok(None)
-            } else {
-                real(k).map(Some)
-            }
-        };
+        let maybe = |k: usize| (!f[k].is_empty()).then(|| real(k)).transpose();
         let index = f[0]
             .parse::<usize>()
             .map_err(|_| err(ln + 1, format!("limb_index {:?}", f[0])))?;

@@ -8,7 +8,7 @@ use crate::shape_model::{ModeData, ShapeModel};
 use std::collections::BTreeMap;
 
 /// The most limbs a population may hold: each is a solve of the design, so 10⁵ limbs already
-/// take 1.4–8 h on one core at [`LIMB_SOLVE_S`].
+/// take 1.4–8 h on one core at `LIMB_SOLVE_S`.
 pub const MAX_LIMBS: usize = 100_000;
 /// What one limb costs at `Fast` on one core (s): 0.04 for the shank population under
 /// `h3-shank.ron`, 0.27 for a shape-model limb under `openlimb-generic.ron` (measured; the
