@@ -20,7 +20,7 @@ use serde_json::Value;
 /// `power_law_positive`/`_negative` (spring-model fits that may not exist), `sensel_area_mm2`
 /// and `time_s` (Tekscan headers without them), a gait's `angle_rmse_growth_deg` (no complete
 /// cycle) and a cycle's `imbalance_fraction` (no work done).
-pub const NULLABLE: [&str; 15] = [
+pub const NULLABLE: [&str; 18] = [
     "cop_mm",
     "cop_shift_mm",
     "cuff_separation",
@@ -38,6 +38,10 @@ pub const NULLABLE: [&str; 15] = [
     "precompression_spring_damper",
     // a population run without `--custom` has no cost-of-genericity block
     "genericity",
+    // a design's deep-tissue measures: none on a limb without soft tissue over bone
+    "max_bone_pressure_pa",
+    "max_tissue_strain",
+    "min_dti_margin_pa",
 ];
 
 /// Optional only in an object whose `converged` is false: a solve that stopped where no force
