@@ -35,12 +35,13 @@ fn load(path: &Path) -> std::result::Result<(IndentCase, ValidCase), String> {
     let file = path.display().to_string();
     let text = std::fs::read_to_string(path)
         .map_err(|e| format!("cannot read the indentation case {file}: {e}"))?;
-    // The same parse as `IndentCase::from_ron`, done here to keep ron's span for the message.
-    let case: IndentCase = ron::from_str(&text).map_err(|e| {
-        format!(
-            "{file}:{}:{}: {}",
-            e.span.start.line, e.span.start.col, e.code
-        )
+    let case = IndentCase::from_ron(&text).map_err(|e| match e {
+        VerifyError::Parse {
+            line,
+            column,
+            message,
+        } => format!("{file}:{line}:{column}: {message}"),
+        other => format!("{file}: {other}"),
     })?;
     let valid = case.validate().map_err(|e| format!("{file}: {e}"))?;
     Ok((case, valid))

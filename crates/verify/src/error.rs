@@ -18,9 +18,16 @@ pub enum VerifyError {
         /// The valid range, in words.
         valid: String,
     },
-    /// The case file could not be parsed at all (RON's message names line and column).
-    #[error("could not parse the indentation case: {0}")]
-    Parse(String),
+    /// The case file could not be parsed at all: where (1-based, as RON counts) and why.
+    #[error("could not parse the indentation case: line {line}, column {column}: {message}")]
+    Parse {
+        /// The line of the first character RON could not read.
+        line: usize,
+        /// Its column.
+        column: usize,
+        /// What RON expected there.
+        message: String,
+    },
     /// The reference data could not be understood.
     #[error("could not read the reference data `{source_name}`: {reason}")]
     Reference {

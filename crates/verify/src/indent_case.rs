@@ -191,7 +191,11 @@ fn poisson(field: &str, value: f64) -> Result<f64, VerifyError> {
 impl IndentCase {
     /// Parse a case from RON text.
     pub fn from_ron(text: &str) -> Result<Self, VerifyError> {
-        ron::from_str(text).map_err(|e| VerifyError::Parse(e.to_string()))
+        ron::from_str(text).map_err(|e: ron::error::SpannedError| VerifyError::Parse {
+            line: e.span.start.line,
+            column: e.span.start.col,
+            message: e.code.to_string(),
+        })
     }
 
     /// Check every field and convert to SI.
@@ -399,8 +403,13 @@ mod tests {
             .is_err());
         assert!(matches!(
             IndentCase::from_ron("IndentCase(nonsense)"),
-            Err(VerifyError::Parse(_))
+            Err(VerifyError::Parse { line: 1, .. })
         ));
+        // the place is kept: a bad token on the third line, fifth column
+        match IndentCase::from_ron("IndentCase(\n    indenter: Cylinder(radius_mm: 1.0),\n    ]") {
+            Err(VerifyError::Parse { line, column, .. }) => assert_eq!((line, column), (3, 5)),
+            other => panic!("{other:?}"),
+        }
     }
 
     #[test]

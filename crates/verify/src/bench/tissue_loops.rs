@@ -193,8 +193,8 @@ fn optimise_row(cfg: &Config) -> Result<Option<TissueLoopRow>, VerifyError> {
     };
     let mut hard = space.clone();
     hard.base = rigid(&space.base);
-    hard.base_scene =
-        validate_inputs(&hard.base, &space.file, None, None).map_err(|e| case_err(&space.file, e))?;
+    hard.base_scene = validate_inputs(&hard.base, &space.file, None, None)
+        .map_err(|e| case_err(&space.file, e))?;
     let evals = if cfg.quick { 40 } else { SOFT_OPTIMISE_EVALS };
     let search = |s: &DesignSpace| -> Result<(f64, usize), VerifyError> {
         let opts = OptimiseOptions {
