@@ -46,9 +46,16 @@ fn functions(text: &str) -> Vec<(usize, usize)> {
     for (i, l) in lines.iter().enumerate() {
         let t = l.trim_start();
         let indent = l.len() - t.len();
-        let bare = ["pub(crate) ", "pub(super) ", "pub ", "const ", "unsafe ", "async "]
-            .iter()
-            .fold(t, |s, q| s.strip_prefix(q).unwrap_or(s));
+        let bare = [
+            "pub(crate) ",
+            "pub(super) ",
+            "pub ",
+            "const ",
+            "unsafe ",
+            "async ",
+        ]
+        .iter()
+        .fold(t, |s, q| s.strip_prefix(q).unwrap_or(s));
         if !bare.starts_with("fn ") || t.ends_with(';') {
             continue;
         }
@@ -83,7 +90,10 @@ fn no_function_is_over_120_lines() {
             }
         }
     }
-    assert!(long.is_empty(), "functions over {MAX_FN_LINES} lines: {long:#?}");
+    assert!(
+        long.is_empty(),
+        "functions over {MAX_FN_LINES} lines: {long:#?}"
+    );
 }
 
 #[test]

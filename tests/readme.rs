@@ -201,7 +201,11 @@ fn every_relative_link_and_picture_points_to_a_file_that_exists() {
     for file in &files {
         let text = read(file);
         let dir = file.parent().expect("a folder");
-        let rel = file.strip_prefix(root()).unwrap_or(file).display().to_string();
+        let rel = file
+            .strip_prefix(root())
+            .unwrap_or(file)
+            .display()
+            .to_string();
         for (n, target) in link_targets(&text) {
             if target.is_empty() {
                 broken.push(format!("{rel}:{n}: an empty link"));
@@ -221,7 +225,10 @@ fn every_relative_link_and_picture_points_to_a_file_that_exists() {
             };
             checked += 1;
             if !resolved.exists() {
-                broken.push(format!("{rel}:{n}: {target} (no file {})", resolved.display()));
+                broken.push(format!(
+                    "{rel}:{n}: {target} (no file {})",
+                    resolved.display()
+                ));
                 continue;
             }
             // the resolved file must lie inside the repository
@@ -290,7 +297,10 @@ fn the_readme_examples_are_the_pages_examples() {
 fn the_link_reader_reads_links_and_skips_code() {
     let text = "see [a](docs/a.md#x-y) and ![p](docs/p.png \"t\")\n`[no](code.md)`\n```\n[no](fence.md)\n```\n[b](https://x.org/(y))\n";
     let targets: Vec<String> = link_targets(text).into_iter().map(|(_, t)| t).collect();
-    assert_eq!(targets, ["docs/a.md#x-y", "docs/p.png", "https://x.org/(y)"]);
+    assert_eq!(
+        targets,
+        ["docs/a.md#x-y", "docs/p.png", "https://x.org/(y)"]
+    );
     assert_eq!(
         slug(" Walking: gait sequences with memory (`gait:`)"),
         "walking-gait-sequences-with-memory-gait"
