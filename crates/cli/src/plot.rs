@@ -225,6 +225,42 @@ pub(crate) fn draw_bins(
     Ok(())
 }
 
+/// A vertical colour scale on `area` from `lo` to `hi` (labelled `label`), each of its 200
+/// bands coloured by `colour(value at its middle)`.
+pub(crate) fn value_bar(
+    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
+    (lo, hi): (f64, f64),
+    label: &str,
+    colour: impl Fn(f64) -> RGBColor,
+) -> Result<()> {
+    let mut bar = ChartBuilder::on(area)
+        .margin_top(46)
+        .margin_bottom(54)
+        .margin_left(4)
+        .margin_right(60)
+        .y_label_area_size(52)
+        .build_cartesian_2d(0.0..1.0, lo..hi)
+        .map_err(err)?;
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_desc(label)
+        .label_style((FONT, 13))
+        .axis_desc_style((FONT, 14))
+        .draw()
+        .map_err(err)?;
+    let n = 200;
+    let y = |k: usize| lo + (hi - lo) * k as f64 / n as f64;
+    bar.draw_series((0..n).map(|k| {
+        Rectangle::new(
+            [(0.0, y(k)), (1.0, y(k + 1))],
+            colour(0.5 * (y(k) + y(k + 1))).filled(),
+        )
+    }))
+    .map_err(err)?;
+    Ok(())
+}
+
 /// The series legend in the upper right.
 pub(crate) fn draw_legend(chart: &mut Unrolled<'_>) -> Result<()> {
     chart

@@ -4,7 +4,7 @@
 //! negative where the shell presses in (material taken off the positive model), positive where it
 //! is relieved (built up). A skin copy is 0 everywhere.
 
-use crate::plot::{draw_bins, init_fonts, unrolled_chart, FONT};
+use crate::plot::{draw_bins, init_fonts, unrolled_chart};
 use anyhow::{anyhow, Result};
 use cuff_geometry::conforming::ConformingSurface;
 use plotters::prelude::*;
@@ -63,32 +63,12 @@ pub fn standoff_map(path: &Path, surface: &ConformingSurface, title: &str) -> Re
     draw_bins(&mut chart, &values, SAMPLES, (half_arc, half_w), |v| {
         diverging(v, span)
     })?;
-    let mut bar = ChartBuilder::on(&right)
-        .margin_top(46)
-        .margin_bottom(54)
-        .margin_left(4)
-        .margin_right(60)
-        .y_label_area_size(52)
-        .build_cartesian_2d(0.0..1.0, -span..span)
-        .map_err(err)?;
-    bar.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc("off the skin (mm): − pressed in, + relieved")
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 14))
-        .draw()
-        .map_err(err)?;
-    let n = 200;
-    bar.draw_series((0..n).map(|k| {
-        let y0 = -span + 2.0 * span * k as f64 / n as f64;
-        let y1 = y0 + 2.0 * span / n as f64;
-        Rectangle::new(
-            [(0.0, y0), (1.0, y1)],
-            diverging(0.5 * (y0 + y1), span).filled(),
-        )
-    }))
-    .map_err(err)?;
+    crate::plot::value_bar(
+        &right,
+        (-span, span),
+        "off the skin (mm): − pressed in, + relieved",
+        |v| diverging(v, span),
+    )?;
     root.present().map_err(err)?;
     Ok(())
 }

@@ -2,9 +2,7 @@
 //! the skin-to-bone distance under each cell, the 15 mm "over bone" contour, and grey where the
 //! cell's normal meets no bone.
 
-use crate::plot::{
-    contour_segments, draw_bins, draw_legend, init_fonts, pool, unrolled_chart, FONT,
-};
+use crate::plot::{contour_segments, draw_bins, draw_legend, init_fonts, pool, unrolled_chart};
 use anyhow::{anyhow, Result};
 use cuff_strap::solution::CuffResult;
 use cuff_strap::tissue::OVER_BONE_M;
@@ -69,43 +67,10 @@ pub fn tissue_map(
         .label("tissue 15 mm: thinner inside")
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
     draw_legend(&mut chart)?;
-    colour_bar(&right, t_max_mm)?;
+    // the thickness scale, mm
+    crate::plot::value_bar(&right, (0.0, t_max_mm), "tissue to bone (mm)", |t| {
+        colour(t, t_max_mm)
+    })?;
     root.present().map_err(err)?;
-    Ok(())
-}
-
-/// The thickness scale, mm, thin at the top.
-fn colour_bar(
-    area: &DrawingArea<BitMapBackend, plotters::coord::Shift>,
-    t_max_mm: f64,
-) -> Result<()> {
-    let mut bar = ChartBuilder::on(area)
-        .margin_top(46)
-        .margin_bottom(54)
-        .margin_left(4)
-        .margin_right(60)
-        .y_label_area_size(52)
-        .build_cartesian_2d(0.0..1.0, 0.0..t_max_mm)
-        .map_err(err)?;
-    bar.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_desc("tissue to bone (mm)")
-        .label_style((FONT, 13))
-        .axis_desc_style((FONT, 14))
-        .draw()
-        .map_err(err)?;
-    let n = 200;
-    bar.draw_series((0..n).map(|k| {
-        let (y0, y1) = (
-            t_max_mm * k as f64 / n as f64,
-            t_max_mm * (k + 1) as f64 / n as f64,
-        );
-        Rectangle::new(
-            [(0.0, y0), (1.0, y1)],
-            colour(0.5 * (y0 + y1), t_max_mm).filled(),
-        )
-    }))
-    .map_err(err)?;
     Ok(())
 }
