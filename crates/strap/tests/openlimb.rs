@@ -6,39 +6,15 @@
 //! limb the advantage shrinks (to 1.27× / 1.14×: 72.5 → 57.2 kPa distal, 46.2 → 40.5 kPa
 //! proximal) but stays above 1.05×.
 
-use cuff_strap::scene::scan::load_scan;
-use cuff_strap::scene::{
-    parse_scene, validate_with, LimbFile, ReliefFile, Scene, SceneFile, ShapeFile,
-};
+#[path = "common/scan_scene.rs"]
+mod scan_scene;
+use cuff_strap::scene::{LimbFile, ReliefFile, Scene, SceneFile, ShapeFile};
 use cuff_strap::solution::Solution;
-
-fn designs(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
+use scan_scene::*;
 
 /// The secured state of a shipped scan scene (its load cases and curves left out).
 fn secured(name: &str) -> (Scene, Solution) {
     secured_with(name, |_| {})
-}
-
-/// [`secured`] of the scene changed by `edit`.
-fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
-    let text = std::fs::read_to_string(designs(name)).expect("the shipped scene");
-    let mut raw = parse_scene(&text, name).expect("parses");
-    edit(&mut raw);
-    raw.load_cases.clear();
-    raw.spring_curves = None;
-    let rel = cuff_strap::scene::scan::scan_path(&raw)
-        .expect("a scan scene")
-        .to_string();
-    let bytes = std::fs::read(designs(&rel)).expect("the shipped scan");
-    let loaded = load_scan(&raw, name, &bytes).expect("loads");
-    let scene = validate_with(&raw, name, Some(&loaded)).expect("valid");
-    let sol = cuff_strap::solve::solve(&scene);
-    assert!(sol.converged(), "{name}: {:?}", sol.status);
-    (scene, sol)
 }
 
 /// The scene on the rigid limb: its tissue removed.

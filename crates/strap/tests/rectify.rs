@@ -3,43 +3,15 @@
 //! pressure over the tibia and the reduction raises it posteriorly; on an analytic shank with
 //! bones each bad control is refused naming its field; the syntax writes back as read.
 
+#[path = "common/scan_scene.rs"]
+mod scan_scene;
 use cuff_geometry::math::{Real, Vec3};
-use cuff_strap::scene::scan::load_scan;
 use cuff_strap::scene::{
-    parse_scene, validate_with, ReductionFile, ReliefAtFile, ReliefFile, Scene, SceneFile,
-    ShapeFile, SideFile,
+    parse_scene, ReductionFile, ReliefAtFile, ReliefFile, Scene, SceneFile, ShapeFile, SideFile,
 };
-use cuff_strap::solution::{CuffResult, Solution};
+use cuff_strap::solution::CuffResult;
+use scan_scene::*;
 use std::f64::consts::PI;
-
-fn designs(name: &str) -> std::path::PathBuf {
-    std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../designs")
-        .join(name)
-}
-
-/// A shipped scan scene changed by `edit`, validated (load cases and curves left out).
-fn validated(name: &str, edit: impl FnOnce(&mut SceneFile)) -> Scene {
-    let text = std::fs::read_to_string(designs(name)).expect("the shipped scene");
-    let mut raw = parse_scene(&text, name).expect("parses");
-    edit(&mut raw);
-    raw.load_cases.clear();
-    raw.spring_curves = None;
-    let rel = cuff_strap::scene::scan::scan_path(&raw)
-        .expect("a scan scene")
-        .to_string();
-    let bytes = std::fs::read(designs(&rel)).expect("the shipped scan");
-    let loaded = load_scan(&raw, name, &bytes).expect("loads");
-    validate_with(&raw, name, Some(&loaded)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// The secured state of [`validated`].
-fn secured_with(name: &str, edit: impl FnOnce(&mut SceneFile)) -> (Scene, Solution) {
-    let scene = validated(name, edit);
-    let sol = cuff_strap::solve::solve(&scene);
-    assert!(sol.converged(), "{name}: {:?}", sol.status);
-    (scene, sol)
-}
 
 /// `a` brought into `(−π, π]`.
 fn wrap(a: Real) -> Real {
