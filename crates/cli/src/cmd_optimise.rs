@@ -48,16 +48,25 @@ pub struct OptimiseArgs {
     /// peak and CoP shift over the limbs it fits and holds, at least its min_fitted share held)
     #[arg(long, value_name = "POP")]
     pub population: Option<PathBuf>,
+    /// Search on this scene instead of the space's `base:` (another patient: the same space with
+    /// another `limb:`); the space's cuff names must be in it
+    #[arg(long, value_name = "SCENE")]
+    pub base: Option<PathBuf>,
 }
 
 /// Read, parse and validate a design space and the base scene it names.
 pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
+    load_space_on(path, None)
+}
+
+/// [`load_space`] on the scene `base` instead of the one the space names, when given.
+pub(crate) fn load_space_on(path: &Path, base: Option<&Path>) -> Result<DesignSpace, Failure> {
     let read = |p: &Path| {
         std::fs::read_to_string(p).map_err(|e| input(format!("cannot read {}: {e}", p.display())))
     };
     let file = path.display().to_string();
     let raw = cuff_optimise::config::parse(&read(path)?, &file).map_err(input)?;
-    let base_path = raw.base_path(path);
+    let base_path = base.map_or_else(|| raw.base_path(path), Path::to_path_buf);
     let base_text = read(&base_path)?;
     let scan = crate::scan::load_for(&base_text, &base_path)?;
     let space = cuff_optimise::config::validate_with_scan(&raw, &file, &base_text, base_path, scan)
@@ -244,7 +253,7 @@ fn solve_raw(
 
 pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let mut space = load_space(&args.space)?;
+    let mut space = load_space_on(&args.space, args.base.as_deref())?;
     let population = match &args.population {
         Some(p) => Some(crate::cmd_population::load_population(p)?),
         None => None,
@@ -537,39 +546,6 @@ fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
     }
 }
 
-/// The gait cycle file `best` names, copied from beside the base scene to the same relative
-/// path in `dir`, so `cuff run DIR/best.ron` finds it. A path that leaves its folder (`..`, or
-/// absolute) is not copied: it resolves from `dir` only if it did from the base scene's folder.
-fn copy_gait_cycle(dir: &Path, space: &DesignSpace, best: &SceneFile) -> Result<()> {
-    use std::path::Component;
-    let Some(rel) = best
-        .gait
-        .as_ref()
-        .and_then(cuff_strap::scene::gait_csv_path)
-    else {
-        return Ok(());
-    };
-    let rel_path = Path::new(rel);
-    if !rel_path
-        .components()
-        .all(|c| matches!(c, Component::Normal(_)))
-    {
-        return Ok(());
-    }
-    let from = space
-        .base_path
-        .parent()
-        .unwrap_or(Path::new("."))
-        .join(rel_path);
-    let bytes = std::fs::read(&from)
-        .with_context(|| format!("cannot read the gait cycle {}", from.display()))?;
-    let to = dir.join(rel_path);
-    if let Some(parent) = to.parent() {
-        ensure_dir(parent)?;
-    }
-    write_atomic(&to, &bytes)
-}
-
 fn write_outputs(
     dir: &Path,
     space: &DesignSpace,
@@ -581,9 +557,11 @@ fn write_outputs(
 ) -> Result<()> {
     // the summary last, the old one gone before the first new file lands
     crate::output::begin_outputs(dir, "summary.json")?;
-    let ron = to_ron(&result.best_design).context("serialising best.ron")?;
+    let mut best = result.best_design.clone();
+    crate::best_scene::rebase_scan(dir, space, &mut best);
+    let ron = to_ron(&best).context("serialising best.ron")?;
     write_atomic(&dir.join("best.ron"), ron.as_bytes())?;
-    copy_gait_cycle(dir, space, &result.best_design)?;
+    crate::best_scene::copy_gait_cycle(dir, space, &result.best_design)?;
     // every evaluated design, in the order the search asked for it, as sweep rows
     let mut csv = cuff_optimise::sweep::header(space);
     csv.push('\n');

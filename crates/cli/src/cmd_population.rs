@@ -45,7 +45,7 @@ pub struct PopulationArgs {
     pub custom: usize,
     /// Rectify each custom cuff on its limb: a search of the design space SPACE (a
     /// `DesignSpace(..)` RON whose parameters name the custom cuffs' controls, e.g.
-    /// Reduction, ReliefDepth, WrapFlare, Standoff) from the limb's skin copy. The space's own
+    /// Reduction, ReliefDepth, WrapFlare, EndFlare, Standoff) from the limb's skin copy. The space's own
     /// base:, fidelity:, ramp_steps: and max_evals: are ignored: the base is each limb's custom
     /// cuff at the run's fidelity, the budget --rectify-evals. A limb keeps its skin copy when
     /// nothing the search tried scores better. Needs --custom N

@@ -4,6 +4,7 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
+mod best_scene;
 mod cmd_bench;
 mod cmd_compare;
 mod cmd_indent;

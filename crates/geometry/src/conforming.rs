@@ -175,6 +175,7 @@ impl ConformingSurface {
                 wrap_rad: self.wrap_rad,
                 z_centre_m: self.z_centre_m,
                 edge_radii_m: (edge(lo), edge(hi)),
+                half_width_m: 0.5 * self.width_m,
             },
         }
     }
@@ -206,15 +207,21 @@ impl ConformingSurface {
             .iter()
             .map(|r| -r.depth_m * r.window(theta, z, self.facing_rad, self.z_centre_m).r_m)
             .collect();
-        let only_flare = Rectification {
-            reductions: Vec::new(),
-            wrap_flare: self.rectification.wrap_flare,
+        let only = |wrap_flare, end_flare| {
+            Rectification {
+                reductions: Vec::new(),
+                wrap_flare,
+                end_flare,
+            }
+            .offset_at(&shaped.frame, theta, z)
+            .r_m
         };
         ControlParts {
             standoff_m: self.standoff_m,
             reliefs_m: reliefs,
             reductions_m: reductions,
-            wrap_flare_m: only_flare.offset_at(&shaped.frame, theta, z).r_m,
+            wrap_flare_m: only(self.rectification.wrap_flare, None),
+            end_flare_m: only(None, self.rectification.end_flare),
         }
     }
 
@@ -374,6 +381,8 @@ pub struct ControlParts {
     pub reductions_m: Vec<Real>,
     /// The wrap flare's lift.
     pub wrap_flare_m: Real,
+    /// The end flare's lift.
+    pub end_flare_m: Real,
 }
 
 /// One relief's `ρ_k` with its derivatives, its centre `(θ_k, z_k, r_k)` found (module docs).

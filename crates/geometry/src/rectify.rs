@@ -7,7 +7,7 @@
 //! `ρ` its reliefs and the rectification
 //!
 //! ```text
-//! f(θ, z) = − Σ_j D_j A_j(θ) B_j(z)  +  F [q(e₊(θ)) + q(e₋(θ))]
+//! f(θ, z) = − Σ_j D_j A_j(θ) B_j(z)  +  F [q(e₊(θ)) + q(e₋(θ))]  +  F_z [q_z(h₊(z)) + q_z(h₋(z))]
 //! ```
 //!
 //! **Reductions** (`j`): a press-in of depth `D_j` (positive: material taken off the positive
@@ -38,8 +38,21 @@
 //!
 //! with `r_± = r(θ_±, z_c) + s` the unrectified surface's radius at each edge on the mid-plane
 //! (so `e` is an arc length there). The roll is a parabola tangent to the surface at `e = L`
-//! (C¹), lifting the edge by `F` at a slope `2F/L`: near a circle of radius `L²/(2F)`. The axial
-//! edges keep their own flare (`cuff_grid::apply_edge_flare`). `∂f/∂θ = F (−r₊ q'(e₊) + r₋ q'(e₋))`.
+//! (C¹), lifting the edge by `F` at a slope `2F/L`: near a circle of radius `L²/(2F)`.
+//! `∂f/∂θ = F (−r₊ q'(e₊) + r₋ q'(e₋))`.
+//!
+//! **End flare** (the trim lines at the cuff's two axial ends): the same roll along the axis, a
+//! lift `F_z` over an axial length `L_z` from each end of the width `w`,
+//!
+//! ```text
+//! h₊ = w/2 − ζ,   h₋ = w/2 + ζ,   q_z(h) = (1 − h/L_z)² for h < L_z, 0 beyond
+//! ∂f/∂z = F_z (−q_z'(h₊) + q_z'(h₋))
+//! ```
+//!
+//! Where the cuff's own axial `edge_flare` (`cuff_grid::apply_edge_flare`) is a circular roll no
+//! larger than the shell is thick, the end flare is part of the surface, so it can be long and
+//! shallow (the fold check bounds it: `L_z ≥ √(2 F_z T)`), as a technician flares a trim line
+//! over a finger's width rather than rounding its edge.
 //!
 //! ## Printable
 //! Where a rectified surface's offset folds is [`crate::fold`]'s.
@@ -148,6 +161,8 @@ pub struct Rectification {
     pub reductions: Vec<Reduction>,
     /// The wrap edges' flare, if any.
     pub wrap_flare: Option<WrapFlare>,
+    /// The axial ends' flare, if any: the same roll, `length_m` along the axis.
+    pub end_flare: Option<WrapFlare>,
 }
 
 /// What the field needs of the cuff: facing, wrap, mid-plane and the radii at the wrap edges.
@@ -158,12 +173,14 @@ pub(crate) struct FieldFrame {
     pub(crate) z_centre_m: Real,
     /// `(r₋, r₊)`: the unrectified surface's radius at `φ_f ∓ W/2` on the mid-plane.
     pub(crate) edge_radii_m: (Real, Real),
+    /// Half the cuff's width `w/2`.
+    pub(crate) half_width_m: Real,
 }
 
 impl Rectification {
     /// True when it changes nothing.
     pub fn is_empty(&self) -> bool {
-        self.reductions.is_empty() && self.wrap_flare.is_none()
+        self.reductions.is_empty() && self.wrap_flare.is_none() && self.end_flare.is_none()
     }
 
     /// Check its numbers: every value finite, spans and tapers as the module docs need.
@@ -199,6 +216,10 @@ impl Rectification {
             finite("wrap flare lift", w.lift_m)?;
             positive("wrap flare length", w.length_m)?;
         }
+        if let Some(w) = &self.end_flare {
+            finite("end flare lift", w.lift_m)?;
+            positive("end flare length", w.length_m)?;
+        }
         Ok(())
     }
 
@@ -222,6 +243,13 @@ impl Rectification {
             let (q_lo, dq_lo) = fl.profile(r_lo * (0.5 * frame.wrap_rad + delta));
             out.r_m += fl.lift_m * (q_hi + q_lo);
             out.dr_dtheta_m += fl.lift_m * (-r_hi * dq_hi + r_lo * dq_lo);
+        }
+        if let Some(fl) = &self.end_flare {
+            let zeta = z - frame.z_centre_m;
+            let (q_hi, dq_hi) = fl.profile(frame.half_width_m - zeta);
+            let (q_lo, dq_lo) = fl.profile(frame.half_width_m + zeta);
+            out.r_m += fl.lift_m * (q_hi + q_lo);
+            out.dr_dz += fl.lift_m * (-dq_hi + dq_lo);
         }
         out
     }

@@ -8,12 +8,14 @@
 //!   every load case;
 //! * `A_dis = max` over cuffs, secured state and load cases, of the share of the cuff's surface
 //!   above the discomfort onset (13.7 kPa);
+//! * `U = max` over cuffs of the secured state's peak over its own mean active pressure, the
+//!   map's uniformity (1 for a uniform map; 0 when no cuff touches);
 //! * on the soft-tissue rung (secured state; `None` when no cuff is on it): the largest
 //!   bone-surface pressure `B`, the largest compressive tissue strain `ε`, and the smallest
 //!   margin `m = P_DTI(t_wear) − B` to the deep-tissue-injury threshold at the scene's wear time.
 //!
 //! Constraints `g ≤ L` add to the violation `V` of `crate::Constraints::violation`:
-//! `(B / L − 1)⁺` and `(ε / L − 1)⁺` as the other limits do; `(L − m)⁺ / max(L, 1 kPa)` for the
+//! `(B / L − 1)⁺`, `(ε / L − 1)⁺` and `(U / L − 1)⁺` as the other limits do; `(L − m)⁺ / max(L, 1 kPa)` for the
 //! margin (a limit of 0 kPa is allowed: "never above the threshold", each kPa short counting 1);
 //! `(A_dis − L)⁺ / max(L, 1 %)` for the share (0 % is allowed likewise). A deep-tissue limit on a
 //! design with no cuff on the soft-tissue rung (the measure is missing) adds 1: a design is
@@ -39,6 +41,9 @@ pub struct LimitConstraints {
     pub min_dti_margin_pa: Option<f64>,
     /// Limit on the share of a cuff's surface above the discomfort onset (0–1).
     pub max_area_above_discomfort_fraction: Option<f64>,
+    /// Limit on a cuff's secured peak over its own mean active pressure (≥ 1; no source: a
+    /// uniformity the user asks for).
+    pub max_peak_to_mean: Option<f64>,
 }
 
 impl LimitConstraints {
@@ -48,6 +53,7 @@ impl LimitConstraints {
             || self.max_tissue_strain.is_some()
             || self.min_dti_margin_pa.is_some()
             || self.max_area_above_discomfort_fraction.is_some()
+            || self.max_peak_to_mean.is_some()
     }
 
     /// Whether a limit needs the soft-tissue rung's deep-tissue measures.
@@ -65,7 +71,8 @@ impl LimitConstraints {
             (Some(g), Some(l)) => (g / l - 1.0).max(0.0),
         };
         let mut v = excess(m.max_bone_pressure_pa, self.max_bone_pressure_pa)
-            + excess(m.max_tissue_strain, self.max_tissue_strain);
+            + excess(m.max_tissue_strain, self.max_tissue_strain)
+            + excess(Some(m.max_peak_to_mean), self.max_peak_to_mean);
         if let Some(l) = self.min_dti_margin_pa {
             v += match m.min_dti_margin_pa {
                 None => 1.0,
@@ -87,6 +94,8 @@ pub struct LimitMeasures {
     pub worst_p95_pressure_pa: f64,
     /// `A_dis` (0–1).
     pub max_area_above_discomfort_fraction: f64,
+    /// `U` (secured state).
+    pub max_peak_to_mean: f64,
     /// `B` \[Pa\]; `None` when no cuff is on the soft-tissue rung.
     pub max_bone_pressure_pa: Option<f64>,
     /// `ε`; likewise.
@@ -116,9 +125,16 @@ pub(crate) fn measure(scene: &Scene, sol: &Solution) -> LimitMeasures {
                 pick: fn(f64, f64) -> f64| {
         deep.iter().map(|d| f(d)).reduce(pick)
     };
+    let uniformity = sol
+        .cuffs
+        .iter()
+        .filter(|c| c.metrics.mean_active_pa > 0.0)
+        .map(|c| c.metrics.peak_pa / c.metrics.mean_active_pa)
+        .fold(0.0, f64::max);
     LimitMeasures {
         worst_p95_pressure_pa: p95,
         max_area_above_discomfort_fraction: share,
+        max_peak_to_mean: uniformity,
         max_bone_pressure_pa: fold(&|d| d.bone_pressure_pa, f64::max),
         max_tissue_strain: fold(&|d| d.max_compressive_strain, f64::max),
         min_dti_margin_pa: fold(&|d| d.dti_margin_pa(scene.wear_time_s), f64::min),
@@ -177,6 +193,14 @@ mod tests {
         assert!((share.violation(&m) - 0.25).abs() < 1e-12); // (0.25 − 0.2) / 0.2
         m.max_area_above_discomfort_fraction = 0.2;
         assert_eq!(share.violation(&m), 0.0);
+        m.max_peak_to_mean = 2.5;
+        let uniform = LimitConstraints {
+            max_peak_to_mean: Some(2.0),
+            ..Default::default()
+        };
+        assert!((uniform.violation(&m) - 0.25).abs() < 1e-12); // 2.5 / 2 − 1
+        m.max_peak_to_mean = 1.9;
+        assert_eq!(uniform.violation(&m), 0.0);
     }
 
     #[test]

@@ -310,6 +310,10 @@ pub struct Metrics {
     /// scene's wear time, likewise (negative when exceeded).
     #[serde(default)]
     pub min_dti_margin_pa: Option<f64>,
+    /// Largest secured peak over its own mean active pressure over the cuffs (absent in older
+    /// checkpoints: 0).
+    #[serde(default)]
+    pub max_peak_to_mean: f64,
 }
 
 fn one() -> f64 {
@@ -322,6 +326,7 @@ impl Metrics {
         crate::limits::LimitMeasures {
             worst_p95_pressure_pa: self.worst_p95_pressure_pa,
             max_area_above_discomfort_fraction: self.max_area_above_discomfort_fraction,
+            max_peak_to_mean: self.max_peak_to_mean,
             max_bone_pressure_pa: self.max_bone_pressure_pa,
             max_tissue_strain: self.max_tissue_strain,
             min_dti_margin_pa: self.min_dti_margin_pa,
@@ -346,6 +351,7 @@ impl Metrics {
             max_bone_pressure_pa: None,
             max_tissue_strain: None,
             min_dti_margin_pa: None,
+            max_peak_to_mean: 0.0,
         }
     }
 }
@@ -488,6 +494,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         max_bone_pressure_pa: limits.max_bone_pressure_pa,
         max_tissue_strain: limits.max_tissue_strain,
         min_dti_margin_pa: limits.min_dti_margin_pa,
+        max_peak_to_mean: limits.max_peak_to_mean,
     }
 }
 

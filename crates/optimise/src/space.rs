@@ -22,7 +22,7 @@
 //! its standoff (an arc shell's `standoff_mm`), `Reduction` the depth of the base cuff's
 //! reduction over that side and band (`band` absent and `Whole` alike) — added with the default
 //! span and tapers when it has none — `ReliefDepth` the depth of its relief `at` that place (added
-//! with the parameter's radius), `WrapFlare` the wrap edges' lift.
+//! with the parameter's radius), `WrapFlare` the wrap edges' lift, `EndFlare` the axial ends'.
 //!
 //! This module is built by [`crate::config`] and read by the solvers and the sweeps; it knows
 //! neither.
@@ -149,6 +149,13 @@ pub enum ParamKind {
         /// Upper bound (mm).
         upper_mm: f64,
     },
+    /// Lift of a conforming shell's axial ends (mm).
+    EndFlare {
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
 }
 
 /// A validated parameter: its column name (`distal.wrap_angle_deg`), the cuff it acts on and
@@ -187,6 +194,7 @@ impl Parameter {
             | ParamKind::EdgeFlare { lower_mm, upper_mm }
             | ParamKind::Standoff { lower_mm, upper_mm }
             | ParamKind::WrapFlare { lower_mm, upper_mm }
+            | ParamKind::EndFlare { lower_mm, upper_mm }
             | ParamKind::Reduction {
                 lower_mm, upper_mm, ..
             }
@@ -433,7 +441,8 @@ impl DesignSpace {
                     kind @ (ParamKind::Standoff { .. }
                     | ParamKind::Reduction { .. }
                     | ParamKind::ReliefDepth { .. }
-                    | ParamKind::WrapFlare { .. }) => rectify::get(c, kind),
+                    | ParamKind::WrapFlare { .. }
+                    | ParamKind::EndFlare { .. }) => rectify::get(c, kind),
                     ParamKind::FoamMaterial { layer, choices } => {
                         let i = c.foam[*layer]
                             .material

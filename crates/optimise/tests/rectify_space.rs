@@ -50,6 +50,7 @@ const PARAMS: &str = r#"
     Reduction(cuff: "distal", side: Medial, band: Distal, lower_mm: 0.0, upper_mm: 1.5),
     ReliefDepth(cuff: "distal", at: Bone("tibia"), radius_mm: 15.0, lower_mm: 0.0, upper_mm: 4.0),
     WrapFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 3.0),
+    EndFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.0),
     Standoff(cuff: "proximal", lower_mm: 0.0, upper_mm: 2.0),
 "#;
 
@@ -67,21 +68,23 @@ fn rectification_parameters_set_the_shape_and_read_the_base_back() {
             "distal.reduction_medial_distal_mm",
             "distal.relief_tibia_depth_mm",
             "distal.wrap_flare_mm",
+            "distal.end_flare_mm",
             "proximal.standoff_mm"
         ]
     );
-    // the base's own values as unit coordinates: 0.5 of [−1, 1], none, 2 of [0, 4], none, none
+    // the base's own values as unit coordinates: 0.5 of [−1, 1], none, 2 of [0, 4], none ×3
     let base = s.base_point();
-    let expect = [0.75, 0.0, 0.5, 0.0, 0.0];
+    let expect = [0.75, 0.0, 0.5, 0.0, 0.0, 0.0];
     for (b, e) in base.iter().zip(expect) {
         assert!((b - e).abs() < 1e-12, "{base:?}");
     }
-    let top = s.design(&[1.0; 5]);
+    let top = s.design(&[1.0; 6]);
     let ShapeFile::Conforming {
         standoff_mm,
         relief,
         reduction,
         wrap_flare_mm,
+        end_flare_mm,
         ..
     } = top.cuffs[0].shape.clone().expect("conforming");
     assert_eq!(standoff_mm, 1.0);
@@ -95,20 +98,21 @@ fn rectification_parameters_set_the_shape_and_read_the_base_back() {
     assert_eq!(reduction[0].side, Some(SideFile::Medial));
     assert_eq!(reduction[0].depth_mm, 1.5);
     assert_eq!(wrap_flare_mm, 3.0);
+    assert_eq!(end_flare_mm, 4.0);
     assert_eq!(
         top.cuffs[1].standoff_mm,
         Some(2.0),
         "an arc shell's own standoff"
     );
     // every corner of the space is a valid scene
-    for u in [[0.0; 5], [1.0; 5], [0.3, 0.7, 0.2, 0.9, 0.5]] {
+    for u in [[0.0; 6], [1.0; 6], [0.3, 0.7, 0.2, 0.9, 0.6, 0.5]] {
         let d = s.design(&u);
         let text = cuff_strap::scene::to_ron(&d).expect("writes");
         Scene::from_str_named(&text, "design.ron").unwrap_or_else(|e| panic!("{u:?}: {e}"));
     }
     // a base without a tibia relief gets one of the parameter's radius
     let s = space(PARAMS, "standoff_mm: 0.0").expect("valid");
-    let d = s.design(&[0.5; 5]);
+    let d = s.design(&[0.5; 6]);
     let Some(ShapeFile::Conforming { relief, .. }) = &d.cuffs[0].shape else {
         panic!("conforming")
     };
@@ -148,6 +152,11 @@ fn bad_rectification_parameters_name_the_field() {
             r#"WrapFlare(cuff: "distal", lower_mm: -1.0, upper_mm: 2.0)"#,
             "parameters[0].lower_mm",
             "≥ 0",
+        ),
+        (
+            r#"EndFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 60.0)"#,
+            "parameters[0].upper_mm",
+            "≤ 50",
         ),
         (
             r#"Standoff(cuff: "distal", lower_mm: -1.0, upper_mm: f64::NAN)"#,

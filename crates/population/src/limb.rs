@@ -422,6 +422,7 @@ fn shape_limb(
     if let LimbFile::Scan {
         file,
         units,
+        scale: file_scale,
         axis,
         crop_mm,
         ..
@@ -429,6 +430,7 @@ fn shape_limb(
     {
         *file = name.clone();
         *units = UnitsFile::Mm;
+        *file_scale = None;
         *axis = AxisFile::Landmarks {
             distal_mm: a,
             proximal_mm: b,

@@ -3,7 +3,7 @@
 //!
 //! For a custom limb, its skin copy ([`crate::custom::custom_design`] on that limb, at the run's
 //! fidelity) becomes the base scene of a design space whose parameters name the custom cuffs'
-//! controls (`Standoff`, `Reduction`, `ReliefDepth`, `WrapFlare`, or any other parameter of
+//! controls (`Standoff`, `Reduction`, `ReliefDepth`, `WrapFlare`, `EndFlare`, or any other parameter of
 //! [`cuff_optimise::config::ParameterFile`]). The space file's own `base:`, `fidelity:`,
 //! `ramp_steps:` and `max_evals:` are replaced: the base by the limb's skin copy, the fidelity
 //! and ramp steps by the run's (so that the rectified figures and the skin copy's are taken

@@ -139,5 +139,6 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         max_tissue_strain: opt(|m| m.max_tissue_strain),
         // smaller is worse: the statistic of the negated margins, negated back
         min_dti_margin_pa: opt(|m| m.min_dti_margin_pa.map(|x| -x)).map(|x| -x),
+        max_peak_to_mean: s(|m| m.max_peak_to_mean),
     }
 }

@@ -220,6 +220,11 @@ fn controls_place_themselves_on_the_limb_and_good_ones_validate() {
         "20 mm is the cuff's edge: open"
     );
     assert!(r.wrap_flare.is_some());
+    assert!(r.end_flare.is_none(), "no end flare written");
+    let s = ok(true, 180.0, "end_flare_mm: 3.0, end_flare_length_mm: 12.0");
+    let r = &s.cuffs[0].conforming().expect("conforming").rectification;
+    let end = r.end_flare.expect("an end flare");
+    assert!((end.lift_m - 0.003).abs() < 1e-15 && (end.length_m - 0.012).abs() < 1e-15);
 }
 
 #[test]
@@ -354,6 +359,22 @@ fn bad_controls_are_refused_naming_the_field_and_the_range() {
         &format!("{g}.wrap_flare_mm"),
         "[0, 50] mm",
     );
+    // the end flare: folds along the axis, must fit half the 40 mm width, lifts at most 50 mm
+    refused(
+        &shank(true, 180.0, "end_flare_mm: 5.0, end_flare_length_mm: 6.0"),
+        &format!("{g}.end_flare_length_mm"),
+        "at least √(2 lift T) = 10.0 mm",
+    );
+    refused(
+        &shank(true, 180.0, "end_flare_mm: 2.0, end_flare_length_mm: 25.0"),
+        &format!("{g}.end_flare_length_mm"),
+        "half the cuff's width (20.0 mm)",
+    );
+    refused(
+        &shank(true, 180.0, "end_flare_mm: -1.0"),
+        &format!("{g}.end_flare_mm"),
+        "[0, 50] mm",
+    );
 }
 
 #[test]
@@ -361,7 +382,7 @@ fn rectified_shapes_write_back_as_read_and_plain_ones_as_before() {
     let text = shank(
         true,
         0.0,
-        r#"relief: [Relief(at: Bone("tibia"), radius_mm: 15.0, depth_mm: 3.0)], reduction: [Reduction(side: Posterior, band: Proximal, depth_mm: 2.0)], wrap_flare_mm: 2.0"#,
+        r#"relief: [Relief(at: Bone("tibia"), radius_mm: 15.0, depth_mm: 3.0)], reduction: [Reduction(side: Posterior, band: Proximal, depth_mm: 2.0)], wrap_flare_mm: 2.0, end_flare_mm: 1.5"#,
     );
     let raw = parse_scene(&text, "t.ron").expect("parses");
     let written = cuff_strap::scene::to_ron(&raw).expect("writes");
@@ -379,7 +400,7 @@ fn rectified_shapes_write_back_as_read_and_plain_ones_as_before() {
         written.contains("arc_deg: 10.0") && written.contains("axial_mm: 0.0"),
         "{written}"
     );
-    for new in ["reduction", "wrap_flare", "at:"] {
+    for new in ["reduction", "wrap_flare", "end_flare", "at:"] {
         assert!(!written.contains(new), "{new} in {written}");
     }
 }

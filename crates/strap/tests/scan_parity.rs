@@ -58,6 +58,7 @@ fn scanned(raw: &SceneFile, name: &str, seed: u64) -> (SceneFile, Vec<u8>) {
     out.limb = LimbFile::Scan {
         file: "limb.stl".into(),
         units: UnitsFile::Mm,
+        scale: None,
         anterior: (anterior.x, anterior.y, anterior.z),
         axis: AxisFile::Auto,
         // Auto puts the origin at the mesh's distal end, OVERHANG below the limb's z = 0

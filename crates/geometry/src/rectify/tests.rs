@@ -38,7 +38,7 @@ fn surface(limb: LimbSurface, rectification: Rectification) -> ConformingSurface
     }
 }
 
-/// A posterior reduction over the distal band and a wrap flare.
+/// A posterior reduction over the distal band, a wrap flare and an end flare.
 fn rectified() -> Rectification {
     Rectification {
         reductions: vec![Reduction {
@@ -55,6 +55,10 @@ fn rectified() -> Rectification {
         wrap_flare: Some(WrapFlare {
             lift_m: 0.003,
             length_m: 0.015,
+        }),
+        end_flare: Some(WrapFlare {
+            lift_m: 0.002,
+            length_m: 0.008,
         }),
     }
 }
@@ -115,6 +119,27 @@ fn the_wrap_flare_lifts_each_edge_by_its_lift_and_nothing_past_its_length() {
 }
 
 #[test]
+fn the_end_flare_lifts_each_axial_end_by_its_lift_and_nothing_past_its_length() {
+    let s = surface(ellipse(), rectified());
+    let bare = surface(ellipse(), Rectification::default());
+    let centre = PI + 0.9; // clear of the reduction's sector and the wrap flare
+    let dr = |z: Real| s.radius_at(centre, z).r_m - bare.radius_at(centre, z).r_m;
+    // the cuff's ends are the mid-plane 0.2 m ± half the 40 mm width
+    assert!((dr(0.22) - 0.002).abs() < 1e-15);
+    assert!((dr(0.18) - 0.002).abs() < 1e-15);
+    assert!(
+        (dr(0.22 - 0.004) - 0.002 * 0.25).abs() < 1e-15,
+        "F/4 at L/2"
+    );
+    assert!(
+        (dr(0.18 + 0.004) - 0.002 * 0.25).abs() < 1e-15,
+        "F/4 at L/2"
+    );
+    assert_eq!(dr(0.22 - 0.0081), 0.0);
+    assert_eq!(dr(0.2), 0.0);
+}
+
+#[test]
 fn the_rectified_radius_derivatives_match_finite_differences() {
     let mut s = surface(ellipse(), rectified());
     s.reliefs.push(Relief {
@@ -132,6 +157,8 @@ fn the_rectified_radius_derivatives_match_finite_differences() {
         (lo + 0.05, 0.2),
         (lo + 0.2, 0.185),
         (PI + 0.55, 0.198),
+        (PI + 0.9, 0.217),
+        (PI + 0.9, 0.1815),
     ] {
         let r = s.radius_at(theta, z);
         let dth = (s.radius_at(theta + h, z).r_m - s.radius_at(theta - h, z).r_m) / (2.0 * h);
@@ -178,7 +205,12 @@ fn the_field_is_c1_across_every_taper_edge() {
         assert!((a.0 - b.0).abs() < 1e-12, "value at θ {t}");
         assert!((a.1 - b.1).abs() < 1e-7, "θ slope at θ {t}");
     }
-    for z in [0.2 + 0.004 - 0.005, 0.2 + 0.004 + 0.005] {
+    for z in [
+        0.2 + 0.004 - 0.005,
+        0.2 + 0.004 + 0.005,
+        0.22 - 0.008,
+        0.18 + 0.008,
+    ] {
         let (a, b) = (f(centre, z - eps), f(centre, z + eps));
         assert!((a.0 - b.0).abs() < 1e-12, "value at z {z}");
         assert!((a.2 - b.2).abs() < 1e-6, "z slope at z {z}");
@@ -193,6 +225,10 @@ fn with_no_controls_or_zero_ones_it_is_exactly_the_skin_copy() {
     zero.wrap_flare = Some(WrapFlare {
         lift_m: 0.0,
         length_m: 0.015,
+    });
+    zero.end_flare = Some(WrapFlare {
+        lift_m: 0.0,
+        length_m: 0.008,
     });
     let z = surface(ellipse(), zero);
     let (a, b) = (
@@ -220,6 +256,7 @@ fn two_equal_reductions_meeting_at_a_sector_edge_press_in_uniformly() {
         Rectification {
             reductions: vec![side(-0.25 * PI), side(0.25 * PI)],
             wrap_flare: None,
+            end_flare: None,
         },
     );
     let bare = surface(ellipse(), Rectification::default());
@@ -261,6 +298,20 @@ fn a_sharp_relief_folds_the_offset_and_a_gentle_one_or_the_skin_does_not() {
     });
     let f = tightest_fold(&flare, 0.01).expect("a tight flare folds");
     assert_eq!(f.direction, FoldDirection::Around);
+    // an end flare folds along the axis where 2F/L² > 1/T: 4 mm over 6 mm under 10 mm does,
+    // 2 mm over 8 mm (2F/L² = 62.5 /m < 100 /m) does not
+    let mut end = surface(circle(0.05), Rectification::default());
+    end.rectification.end_flare = Some(WrapFlare {
+        lift_m: 0.004,
+        length_m: 0.006,
+    });
+    let f = tightest_fold(&end, 0.01).expect("a tight end flare folds");
+    assert_eq!(f.direction, FoldDirection::Along);
+    end.rectification.end_flare = Some(WrapFlare {
+        lift_m: 0.002,
+        length_m: 0.008,
+    });
+    assert_eq!(tightest_fold(&end, 0.01), None);
 }
 
 #[test]

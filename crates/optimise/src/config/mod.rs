@@ -21,6 +21,7 @@
 //!         // Reduction(cuff: "distal", side: Posterior, band: Distal, lower_mm: 0.0, upper_mm: 4.0),
 //!         // ReliefDepth(cuff: "distal", at: Bone("tibia"), radius_mm: 15.0, lower_mm: 0.0, upper_mm: 4.0),
 //!         // WrapFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.0),
+//!         // EndFlare(cuff: "distal", lower_mm: 0.0, upper_mm: 4.0),
 //!     ],
 //!     objective: Objective(peak_weight: 1.0, cop_shift_weight: 0.5),
 //!     constraints: Constraints(max_peak_pressure_kpa: 45.0),
@@ -49,7 +50,7 @@
 //! | `Standoff` bounds | `[−100, 100]` mm | the scene's standoff range |
 //! | `Reduction`, `ReliefDepth` bounds | `[−100, 100]` mm, a conforming cuff | the scene's depth range; how deep a design may press is the scene's check (`Invalid`) |
 //! | `ReliefDepth.radius_mm` | `(0, 1000]` mm, needed for a new relief | the scene's relief radius range |
-//! | `WrapFlare` bounds | `[0, 50]` mm, a conforming cuff | the scene's lift range |
+//! | `WrapFlare`, `EndFlare` bounds | `[0, 50]` mm, a conforming cuff | the scene's lift range |
 //! | `ramp_steps` | `1..=1000` | the shipped scenes use 3–10; each step is a full solve |
 //! | `fidelity: Cells` | `1..=200000` per direction | the scene's own `MAX_CELLS_PER_DIRECTION` |
 //! | objective weights | `[0, 100]`, not all 0 | keeps a feasible score below [`INFEASIBLE_OFFSET`](crate::objective::INFEASIBLE_OFFSET) |
@@ -57,6 +58,7 @@
 //! | `max_tissue_strain` | `(0, 1]` | a compressive strain is below 1 |
 //! | `min_dti_margin_kpa` | `[0, 32]` kPa | 0: never above the threshold; 32 kPa is its largest value |
 //! | `max_area_above_discomfort_pct` | `[0, 100]` % | a share of the cuff |
+//! | `max_peak_to_mean` | `[1, 1000]` | a peak is at least its map's mean |
 //! | `pareto_points` | `2..=100` | each point is a whole search |
 //! | pressure limits | `[0.001, 1000]` kPa | 20× the pain threshold of the default |
 //! | length limits | `[0.001, 1000]` mm | the scale of a limb |
@@ -250,6 +252,16 @@ pub enum ParameterFile {
         /// Upper bound (mm).
         upper_mm: f64,
     },
+    /// Lift of a conforming shell's axial ends (`shape.end_flare_mm`), rolled over the base's
+    /// `end_flare_length_mm` (default 15 mm).
+    EndFlare {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
 }
 
 /// The objective block as written.
@@ -311,6 +323,10 @@ pub struct ConstraintsFile {
     /// Largest share of a cuff's surface above the discomfort onset, 13.7 kPa (%); default none.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_area_above_discomfort_pct: Option<f64>,
+    /// Largest secured peak of a cuff over its own mean active pressure, in [1, 1000]; default
+    /// none (no source: a uniformity the user asks for).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_peak_to_mean: Option<f64>,
 }
 
 impl SpaceFile {
@@ -331,7 +347,7 @@ pub fn parse(text: &str, file: &str) -> Result<SpaceFile, OptimiseError> {
             message = format!(
                 "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
                      Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension, Standoff, \
-                     Reduction, ReliefDepth, WrapFlare"
+                     Reduction, ReliefDepth, WrapFlare, EndFlare"
             );
         }
         OptimiseError::Parse {

@@ -215,11 +215,22 @@ pub(crate) fn validate_limit_constraints(
         ),
         None => None,
     };
+    let uniformity = match f.max_peak_to_mean {
+        Some(v) => Some(in_range(
+            ck,
+            "max_peak_to_mean",
+            v,
+            (1.0, 1000.0, false),
+            "",
+        )?),
+        None => None,
+    };
     Ok(LimitConstraints {
         max_bone_pressure_pa: bone,
         max_tissue_strain: strain,
         min_dti_margin_pa: margin,
         max_area_above_discomfort_fraction: share,
+        max_peak_to_mean: uniformity,
     })
 }
 

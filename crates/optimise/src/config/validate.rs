@@ -182,7 +182,8 @@ fn cuff_of(p: &ParameterFile) -> &str {
         | ParameterFile::Standoff { cuff, .. }
         | ParameterFile::Reduction { cuff, .. }
         | ParameterFile::ReliefDepth { cuff, .. }
-        | ParameterFile::WrapFlare { cuff, .. } => cuff,
+        | ParameterFile::WrapFlare { cuff, .. }
+        | ParameterFile::EndFlare { cuff, .. } => cuff,
     }
 }
 
@@ -303,7 +304,8 @@ fn parameter_kind(
         ParameterFile::Standoff { .. }
         | ParameterFile::Reduction { .. }
         | ParameterFile::ReliefDepth { .. }
-        | ParameterFile::WrapFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
+        | ParameterFile::WrapFlare { .. }
+        | ParameterFile::EndFlare { .. } => rectify::rectify_kind(f, p, cuff, ck)?,
     })
 }
 

@@ -35,6 +35,7 @@ pub(super) fn set(cuff: &mut CuffFile, kind: &ParamKind, x: f64) {
         relief,
         reduction,
         wrap_flare_mm,
+        end_flare_mm,
         ..
     }) = &mut cuff.shape
     else {
@@ -43,6 +44,7 @@ pub(super) fn set(cuff: &mut CuffFile, kind: &ParamKind, x: f64) {
     match kind {
         ParamKind::Standoff { .. } => *standoff_mm = x,
         ParamKind::WrapFlare { .. } => *wrap_flare_mm = x,
+        ParamKind::EndFlare { .. } => *end_flare_mm = x,
         ParamKind::Reduction { side, band, .. } => match reduction_index(reduction, kind) {
             Some(i) => reduction[i].depth_mm = x,
             None => reduction.push(ReductionFile {
@@ -80,6 +82,7 @@ pub(super) fn get(cuff: &CuffFile, kind: &ParamKind) -> f64 {
         relief,
         reduction,
         wrap_flare_mm,
+        end_flare_mm,
         ..
     }) = &cuff.shape
     else {
@@ -91,6 +94,7 @@ pub(super) fn get(cuff: &CuffFile, kind: &ParamKind) -> f64 {
     match kind {
         ParamKind::Standoff { .. } => *standoff_mm,
         ParamKind::WrapFlare { .. } => *wrap_flare_mm,
+        ParamKind::EndFlare { .. } => *end_flare_mm,
         ParamKind::Reduction { .. } => {
             reduction_index(reduction, kind).map_or(0.0, |i| reduction[i].depth_mm)
         }

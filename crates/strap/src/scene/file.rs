@@ -11,7 +11,7 @@ use cuff_foundation::{Fidelity, Model};
 use serde::{Deserialize, Serialize};
 pub use shape::{
     BandFile, ReductionFile, ReliefAtFile, ReliefFile, ShapeFile, SideFile,
-    DEFAULT_WRAP_FLARE_LENGTH_MM,
+    DEFAULT_END_FLARE_LENGTH_MM, DEFAULT_WRAP_FLARE_LENGTH_MM,
 };
 
 /// A scene as written in the file.
@@ -208,6 +208,11 @@ pub enum LimbFile {
         file: String,
         /// The length unit of the file's coordinates.
         units: UnitsFile,
+        /// A factor on the file's coordinates before `units` apply (default 1): a shape model's
+        /// normalised mesh, in fractions of a reference length, is read at full size with
+        /// `units: Mm, scale: <that length in mm>` (OpenLimbTT: 380.8).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        scale: Option<f64>,
         /// A direction toward the front of the limb, in the file's coordinates (any length;
         /// projected normal to the axis).
         anterior: (f64, f64, f64),

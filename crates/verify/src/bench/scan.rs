@@ -209,6 +209,7 @@ pub fn analytic_scan(raw: &SceneFile, name: &str) -> Result<(SceneFile, Vec<u8>)
     out.limb = LimbFile::Scan {
         file: "limb.stl".into(),
         units: UnitsFile::Mm,
+        scale: None,
         anterior: (1.0, 0.0, 0.0),
         axis: AxisFile::Auto,
         // Auto puts the origin at the mesh's distal end, the overhang below the limb's z = 0

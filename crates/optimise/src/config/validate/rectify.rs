@@ -1,6 +1,6 @@
 //! The rectification parameters of a conforming cuff (`docs/rectification.md`): `Standoff`,
 //! `Reduction` (a side and band's depth), `ReliefDepth` (at a bone or the thinnest tissue) and
-//! `WrapFlare`, their bounds checked against the scene's own ranges (see [`crate::config`]).
+//! `WrapFlare` and `EndFlare`, their bounds checked against the scene's own ranges (see [`crate::config`]).
 
 use super::super::ParameterFile;
 use super::{Check, Range};
@@ -111,6 +111,18 @@ pub(super) fn rectify_kind(
                 upper_mm: *upper_mm,
             };
             (kind, "wrap_flare_mm".to_string())
+        }
+        ParameterFile::EndFlare {
+            lower_mm, upper_mm, ..
+        } => {
+            conforming()?;
+            let range = Range::closed(0.0, MAX_WRAP_FLARE_MM);
+            ck.bounds(f, "mm", (*lower_mm, *upper_mm), range)?;
+            let kind = ParamKind::EndFlare {
+                lower_mm: *lower_mm,
+                upper_mm: *upper_mm,
+            };
+            (kind, "end_flare_mm".to_string())
         }
         _ => unreachable_kind(f, ck)?,
     })

@@ -1,4 +1,4 @@
-//! A conforming shell's shape as written: its standoff, reliefs, reductions and wrap flare
+//! A conforming shell's shape as written: its standoff, reliefs, reductions and wrap and end flares
 //! (`docs/rectification.md`; validated in `validate::cuff::conforming`).
 
 use serde::{Deserialize, Serialize};
@@ -27,6 +27,14 @@ pub enum ShapeFile {
         /// [`DEFAULT_WRAP_FLARE_LENGTH_MM`]).
         #[serde(default, skip_serializing_if = "Option::is_none")]
         wrap_flare_length_mm: Option<f64>,
+        /// Lift of the cuff's two axial ends (the trim lines across the limb) away from it;
+        /// default 0 (no flare).
+        #[serde(default, skip_serializing_if = "is_zero")]
+        end_flare_mm: f64,
+        /// Axial length from each end over which it rolls (default
+        /// [`DEFAULT_END_FLARE_LENGTH_MM`]).
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        end_flare_length_mm: Option<f64>,
     },
 }
 
@@ -39,12 +47,17 @@ impl ShapeFile {
             reduction: Vec::new(),
             wrap_flare_mm: 0.0,
             wrap_flare_length_mm: None,
+            end_flare_mm: 0.0,
+            end_flare_length_mm: None,
         }
     }
 }
 
 /// Default arc length of a wrap flare's roll (mm).
 pub const DEFAULT_WRAP_FLARE_LENGTH_MM: f64 = 15.0;
+
+/// Default axial length of an end flare's roll (mm).
+pub const DEFAULT_END_FLARE_LENGTH_MM: f64 = 15.0;
 
 /// `true` for 0 (a default that need not be written).
 fn is_zero(x: &f64) -> bool {

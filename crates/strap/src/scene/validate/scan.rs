@@ -121,6 +121,23 @@ fn format_of(ck: &Check<'_>, file: &str) -> Result<MeshFormat, SceneError> {
     }
 }
 
+/// Largest `limb.scale` accepted: a normalised mesh of fractions of a metre-scale length.
+const MAX_SCALE: f64 = 1.0e4;
+
+/// The factor on the file's coordinates: `limb.scale`, default 1, in (0, [`MAX_SCALE`]].
+fn scale_of(ck: &Check<'_>, scale: Option<f64>) -> Result<f64, SceneError> {
+    let s = scale.unwrap_or(1.0);
+    if s.is_finite() && s > 0.0 && s <= MAX_SCALE {
+        Ok(s)
+    } else {
+        Err(ck.err(
+            "limb.scale",
+            s,
+            format!("a factor on the file's coordinates in (0, {MAX_SCALE}]"),
+        ))
+    }
+}
+
 fn unit(u: UnitsFile) -> LengthUnit {
     match u {
         UnitsFile::Mm => LengthUnit::Mm,
@@ -171,6 +188,7 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
     let LimbFile::Scan {
         file: mesh_file,
         units,
+        scale,
         anterior,
         axis,
         crop_mm,
@@ -200,7 +218,11 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
         },
         MeshFormat::Ply => mesh::read_ply(bytes, u),
     };
-    let raw_mesh = read.map_err(|e| scene_error(&ck, &shown, e))?;
+    let mut raw_mesh = read.map_err(|e| scene_error(&ck, &shown, e))?;
+    let factor = scale_of(&ck, *scale)?;
+    if factor != 1.0 {
+        raw_mesh.vertices.iter_mut().for_each(|v| *v *= factor);
+    }
     raw_mesh
         .check_limb_size(u)
         .map_err(|e| scene_error(&ck, &format!("{units:?}"), e))?;
@@ -211,8 +233,8 @@ pub fn load_scan(raw: &SceneFile, file: &str, bytes: &[u8]) -> Result<LoadedScan
             distal_mm,
             proximal_mm,
         } => Axis::Landmarks {
-            distal: point(&ck, "limb.axis.distal_mm", *distal_mm, u)?,
-            proximal: point(&ck, "limb.axis.proximal_mm", *proximal_mm, u)?,
+            distal: point(&ck, "limb.axis.distal_mm", *distal_mm, u)? * factor,
+            proximal: point(&ck, "limb.axis.proximal_mm", *proximal_mm, u)? * factor,
         },
     };
     let ant = Vec3::new(anterior.0, anterior.1, anterior.2);

@@ -1,5 +1,5 @@
 //! A conforming shell: `shape: Conforming(standoff_mm, relief: [..], reduction: [..],
-//! wrap_flare_mm, wrap_flare_length_mm)`, its numbers in range, as the free-form foam surface
+//! wrap_flare_mm, wrap_flare_length_mm, end_flare_mm, end_flare_length_mm)`, its numbers in range, as the free-form foam surface
 //! about the limb axis ([`cuff_geometry::conforming::ConformingSurface`]) with its
 //! rectification ([`cuff_geometry::rectify`]).
 //!
@@ -12,6 +12,7 @@
 
 mod printable;
 mod reduction;
+use reduction::Flare;
 mod relief;
 
 use super::super::check::Check;
@@ -40,6 +41,8 @@ pub(super) fn conforming_shell(
         reduction,
         wrap_flare_mm,
         wrap_flare_length_mm,
+        end_flare_mm,
+        end_flare_length_mm,
     } = shape;
     if let Some(s) = c.standoff_mm {
         return Err(ck.err(
@@ -91,11 +94,19 @@ pub(super) fn conforming_shell(
         reductions.push(reduction::validate_reduction(ck, &h, r, c, at)?);
     }
     let skin_at_facing = limb.surface.radius_at(at.facing_rad, at.z_centre_m).r_m + standoff_m;
-    let wrap_flare = reduction::validate_wrap_flare(
+    let wrap_flare = reduction::validate_flare(
         ck,
         &g,
+        Flare::Wrap,
         (*wrap_flare_mm, *wrap_flare_length_mm),
         0.5 * at.wrap_rad * skin_at_facing,
+    )?;
+    let end_flare = reduction::validate_flare(
+        ck,
+        &g,
+        Flare::End,
+        (*end_flare_mm, *end_flare_length_mm),
+        0.5 * at.width_m,
     )?;
     let surface = ConformingSurface {
         limb: limb.surface.clone(),
@@ -104,6 +115,7 @@ pub(super) fn conforming_shell(
         rectification: Rectification {
             reductions,
             wrap_flare,
+            end_flare,
         },
         facing_rad: at.facing_rad,
         wrap_rad: at.wrap_rad,

@@ -32,6 +32,7 @@ enum Control {
     Relief(usize),
     Reduction(usize),
     WrapFlare,
+    EndFlare,
 }
 
 /// The parts of `R − r` at `(θ, z)`: each relief's and reduction's, and the flare's.
@@ -42,7 +43,10 @@ fn parts(surface: &ConformingSurface, theta: f64, z: f64) -> Vec<(Control, f64)>
     reliefs
         .map(|(k, v)| (Control::Relief(k), *v))
         .chain(reductions.map(|(k, v)| (Control::Reduction(k), *v)))
-        .chain(std::iter::once((Control::WrapFlare, p.wrap_flare_m)))
+        .chain([
+            (Control::WrapFlare, p.wrap_flare_m),
+            (Control::EndFlare, p.end_flare_m),
+        ])
         .collect()
 }
 
@@ -123,7 +127,7 @@ pub(super) fn check_press_in(
             format!("{g}.reduction[{k}].depth_mm"),
             surface.rectification.reductions[k].depth_m,
         ),
-        Control::WrapFlare => (format!("{g}.standoff_mm"), surface.standoff_m),
+        Control::WrapFlare | Control::EndFlare => (format!("{g}.standoff_mm"), surface.standoff_m),
     };
     let what = if limb.bones.is_empty() {
         "the shell would stand in the limb"
@@ -212,13 +216,14 @@ pub(super) fn check_folds(
                 ),
             }
         }
-        Control::WrapFlare => {
-            let f = surface
-                .rectification
-                .wrap_flare
-                .map_or((0.0, 0.0), |f| (f.lift_m, f.length_m));
+        Control::WrapFlare | Control::EndFlare => {
+            let (flare, stem) = match worst {
+                Control::WrapFlare => (surface.rectification.wrap_flare, "wrap_flare"),
+                _ => (surface.rectification.end_flare, "end_flare"),
+            };
+            let f = flare.map_or((0.0, 0.0), |f| (f.lift_m, f.length_m));
             (
-                format!("{g}.wrap_flare_length_mm"),
+                format!("{g}.{stem}_length_mm"),
                 f.1 * 1e3,
                 format!(
                     "lengthen the roll: for its lift it must be at least √(2 lift T) = {:.1} mm",

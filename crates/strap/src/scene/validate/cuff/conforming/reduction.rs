@@ -12,14 +12,17 @@
 //! * `depth_mm` in [−100, 100] (positive takes material off); how deep it may press with the
 //!   others is [`super::printable`]'s.
 //!
-//! The wrap flare: `wrap_flare_mm` (the lift) in [0, 50] mm, `wrap_flare_length_mm` in
-//! [0.001, 1000] mm and no longer than half the wrap's arc on the mid-plane.
+//! The flares: `wrap_flare_mm` / `end_flare_mm` (the lift) in [0, 50] mm,
+//! `wrap_flare_length_mm` / `end_flare_length_mm` in [0.001, 1000] mm and no longer than half the
+//! wrap's arc on the mid-plane / half the cuff's width.
 
 use super::super::super::check::{Bound, Check};
 use super::super::super::RELIEF_DEPTH_MM;
 use super::super::CuffSite;
 use crate::error::SceneError;
-use crate::scene::file::{BandFile, CuffFile, ReductionFile, DEFAULT_WRAP_FLARE_LENGTH_MM};
+use crate::scene::file::{
+    BandFile, CuffFile, ReductionFile, DEFAULT_END_FLARE_LENGTH_MM, DEFAULT_WRAP_FLARE_LENGTH_MM,
+};
 use cuff_geometry::rectify::{AxialBand, Reduction, WrapFlare};
 
 /// A reduction's span (degrees).
@@ -195,36 +198,66 @@ fn axial_band(
     })
 }
 
-/// The wrap flare `(lift, length)` of shape `g`, `None` without lift; `half_arc_m` is half the
-/// wrap's arc length on the mid-plane.
-pub(super) fn validate_wrap_flare(
+/// Which trim line a flare rolls.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(in crate::scene::validate) enum Flare {
+    /// The wrap's two edges, round the arc (`wrap_flare_mm`).
+    Wrap,
+    /// The cuff's two axial ends (`end_flare_mm`).
+    End,
+}
+
+impl Flare {
+    /// The field's stem in the file, its default length and what its roll must fit in.
+    fn words(self) -> (&'static str, f64, &'static str) {
+        match self {
+            Flare::Wrap => (
+                "wrap_flare",
+                DEFAULT_WRAP_FLARE_LENGTH_MM,
+                "half the wrap's arc on the mid-plane",
+            ),
+            Flare::End => (
+                "end_flare",
+                DEFAULT_END_FLARE_LENGTH_MM,
+                "half the cuff's width",
+            ),
+        }
+    }
+}
+
+/// The flare `(lift, length)` of shape `g` at trim line `which`, `None` without lift; `half_m`
+/// is the room it must roll in (half the wrap's arc on the mid-plane, or half the width).
+pub(super) fn validate_flare(
     ck: &Check<'_>,
     g: &str,
+    which: Flare,
     (lift_mm, length_mm): (f64, Option<f64>),
-    half_arc_m: f64,
+    half_m: f64,
 ) -> Result<Option<WrapFlare>, SceneError> {
+    let (stem, default_mm, room) = which.words();
     let lift_mm = ck.bounded(
-        format!("{g}.wrap_flare_mm"),
+        format!("{g}.{stem}_mm"),
         lift_mm,
         &WRAP_FLARE_MM,
-        "the wrap edges' lift must be a length in mm",
+        "the edges' lift must be a length in mm",
     )?;
     let length_m = ck.length_mm(
-        format!("{g}.wrap_flare_length_mm"),
-        length_mm.unwrap_or(DEFAULT_WRAP_FLARE_LENGTH_MM),
+        format!("{g}.{stem}_length_mm"),
+        length_mm.unwrap_or(default_mm),
         &WRAP_FLARE_LENGTH_MM,
     )?;
     if lift_mm == 0.0 {
         return Ok(None);
     }
-    // the length is in its range; the arc is a finite radius times half a valid wrap
-    if length_m > half_arc_m {
+    // the length is in its range; the room is a finite radius times half a valid wrap, or half
+    // a valid width
+    if length_m > half_m {
         return Err(ck.err(
-            format!("{g}.wrap_flare_length_mm"),
+            format!("{g}.{stem}_length_mm"),
             length_m * 1e3,
             format!(
-                "the flare's roll must fit within half the wrap's arc ({:.1} mm on the mid-plane)",
-                half_arc_m * 1e3
+                "the flare's roll must fit within {room} ({:.1} mm)",
+                half_m * 1e3
             ),
         ));
     }
