@@ -4,36 +4,14 @@
 //! Exit codes: 0 success; 1 the solve ran but did not converge (outputs say why); 2 bad input
 //! (nothing written); 3 an output could not be written.
 
-mod cmd_bench;
-mod cmd_compare;
-mod cmd_indent;
-mod cmd_merge;
-mod cmd_metrics;
-mod cmd_optimise;
-mod cmd_population;
-mod cmd_run;
-mod cmd_sweep;
-mod cmd_validate;
-mod curves;
-mod gait_laws;
-mod gait_out;
-mod gait_plot;
-mod limits_out;
-mod output;
-mod plot;
-mod population_out;
-mod population_plot;
+mod common;
+mod optimise;
+mod population;
+mod recording;
 mod report;
-mod scan;
-mod sensors;
-mod standoff_plot;
-mod status;
+mod run;
 mod studio;
-mod summary;
-mod summary_text;
-mod threads;
-mod tissue_plot;
-mod units;
+mod verify;
 mod view3d;
 
 use clap::{Parser, Subcommand};
@@ -52,25 +30,25 @@ struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Secure a limb into a scene's cuffs: pressure maps, CoP, strap loads (summary.json, CSV, PNG)
-    Run(cmd_run::RunArgs),
+    Run(run::RunArgs),
     /// Thesis pressure-map metrics of a Tekscan ASCII export (.asf/.csv), with a picture over time
-    Metrics(cmd_metrics::MetricsArgs),
+    Metrics(recording::metrics::MetricsArgs),
     /// A scene's sensor (simulated) against a Tekscan recording: force, active area, CoP differences
-    Compare(cmd_compare::CompareArgs),
+    Compare(recording::compare::CompareArgs),
     /// One indentation experiment (IndentCase RON): force, peak pressure, contact size, profile
-    Indent(cmd_indent::IndentArgs),
+    Indent(verify::indent::IndentArgs),
     /// The model ladder against Hertz, the thesis' Table 8.1 case and the finite-element cases
-    Validate(cmd_validate::ValidateArgs),
+    Validate(verify::validate::ValidateArgs),
     /// Search a design space for the best cuff: best.ron, before/after pictures, spring curves, STL
-    Optimise(cmd_optimise::OptimiseArgs),
+    Optimise(optimise::OptimiseArgs),
     /// Evaluate a grid or Latin-hypercube sample of a design space (shardable) into a CSV
-    Sweep(cmd_sweep::SweepArgs),
+    Sweep(optimise::sweep::SweepArgs),
     /// One design on every limb of a population (shardable): share fitted, percentiles, worst served
-    Population(cmd_population::PopulationArgs),
+    Population(population::PopulationArgs),
     /// Merge sweep shards (CSV files) or population shards (folders) into the unsharded output
-    Merge(cmd_merge::MergeArgs),
+    Merge(population::merge::MergeArgs),
     /// Speed against accuracy: every model and resolution timed against its reference
-    Bench(cmd_bench::BenchArgs),
+    Bench(verify::bench::BenchArgs),
     /// The design in the browser: change a cuff or strap and see the pressure again (127.0.0.1)
     Studio(studio::StudioArgs),
 }
@@ -87,16 +65,16 @@ pub enum Failure {
 fn main() {
     let cli = Cli::parse();
     let result = match &cli.command {
-        Command::Run(a) => cmd_run::run(a),
-        Command::Metrics(a) => cmd_metrics::run(a),
-        Command::Compare(a) => cmd_compare::run(a),
-        Command::Indent(a) => cmd_indent::run(a),
-        Command::Validate(a) => cmd_validate::run(a),
-        Command::Optimise(a) => cmd_optimise::run(a),
-        Command::Sweep(a) => cmd_sweep::run(a),
-        Command::Population(a) => cmd_population::run_cmd(a),
-        Command::Merge(a) => cmd_merge::run(a),
-        Command::Bench(a) => cmd_bench::run_cmd(a),
+        Command::Run(a) => run::run(a),
+        Command::Metrics(a) => recording::metrics::run(a),
+        Command::Compare(a) => recording::compare::run(a),
+        Command::Indent(a) => verify::indent::run(a),
+        Command::Validate(a) => verify::validate::run(a),
+        Command::Optimise(a) => optimise::run(a),
+        Command::Sweep(a) => optimise::sweep::run(a),
+        Command::Population(a) => population::run_cmd(a),
+        Command::Merge(a) => population::merge::run(a),
+        Command::Bench(a) => verify::bench::run_cmd(a),
         Command::Studio(a) => studio::run(a),
     };
     let code = match result {

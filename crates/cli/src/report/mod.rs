@@ -14,7 +14,7 @@
 pub(crate) mod html;
 pub(crate) mod view;
 
-use crate::output::write_atomic;
+use crate::common::output::write_atomic;
 use anyhow::{Context, Result};
 use serde::Serialize;
 use std::path::Path;

@@ -2,7 +2,7 @@
 //! timings, so the same inputs give the same bytes), every cuff's cells as in its CSV, the
 //! painted skin mesh with the cell under each vertex, and the spring curves and gait series.
 
-use crate::summary::Summary;
+use crate::run::summary::Summary;
 use crate::view3d::{paint, surface::LimbMesh};
 use cuff_strap::scene::Scene;
 use cuff_strap::solution::{dof_name, Solution, SpringCurve};
@@ -123,7 +123,7 @@ impl DesignView {
     /// The view of `sol` with a summary of its own (no sensors, no timing): for designs that
     /// `cuff run` did not solve (optimise's before and after, the studio's).
     pub(crate) fn of_solution(scene: &Scene, sol: &Solution) -> DesignView {
-        let sum = crate::summary::build(&scene.name, sol, scene.total_cells(), 0.0);
+        let sum = crate::run::summary::build(&scene.name, sol, scene.total_cells(), 0.0);
         let tissue: Vec<Option<Vec<Option<f64>>>> = sol
             .cuffs
             .iter()

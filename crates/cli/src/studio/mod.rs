@@ -118,7 +118,7 @@ fn read_base(
     ),
     Failure,
 > {
-    let (_, scan) = crate::scan::read_scene(path)?;
+    let (_, scan) = crate::common::scan::read_scene(path)?;
     let text = std::fs::read_to_string(path)
         .map_err(|e| Failure::Input(format!("cannot read {}: {e}", path.display())))?;
     let raw = cuff_strap::scene::parse_scene(&text, &path.display().to_string())
@@ -252,7 +252,7 @@ impl Studio {
         }
         let written = cuff_strap::scene::to_ron(&raw)
             .map_err(|e| anyhow!("cannot write the scene as RON: {e}"))
-            .and_then(|ron| crate::output::write_atomic(&to, ron.as_bytes()));
+            .and_then(|ron| crate::common::output::write_atomic(&to, ron.as_bytes()));
         match written {
             Ok(()) => json_response(200, serde_json::json!({ "path": shown }).to_string()),
             Err(e) => error_json(500, &format!("{e:#}")),

@@ -103,9 +103,11 @@ impl Session {
 /// Validate `raw` as `cuff run` would (its scan and gait cycle beside the scene file).
 pub(crate) fn validate(base: &Base, raw: &SceneFile) -> Result<cuff_strap::scene::Scene, String> {
     let file = base.path.display().to_string();
-    crate::scan::validate_read(raw, &file, &base.path, base.scan.as_ref()).map_err(|e| match e {
-        crate::Failure::Input(m) => m,
-        crate::Failure::Output(e) => format!("{e:#}"),
+    crate::common::scan::validate_read(raw, &file, &base.path, base.scan.as_ref()).map_err(|e| {
+        match e {
+            crate::Failure::Input(m) => m,
+            crate::Failure::Output(e) => format!("{e:#}"),
+        }
     })
 }
 

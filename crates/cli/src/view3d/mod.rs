@@ -52,7 +52,7 @@ mod png;
 pub(crate) mod surface;
 mod vtp;
 
-use crate::output::{write_atomic, write_atomic_with};
+use crate::common::output::{write_atomic, write_atomic_with};
 use anyhow::Result;
 use cuff_strap::scene::Scene;
 use cuff_strap::solution::Solution;

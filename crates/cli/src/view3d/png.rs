@@ -4,7 +4,7 @@
 
 use super::paint::Painter;
 use super::surface::LimbMesh;
-use crate::plot::{draw_colour_bar, heat_colour, init_fonts, FONT};
+use crate::common::plot::{draw_colour_bar, heat_colour, init_fonts, FONT};
 use anyhow::{anyhow, Result};
 use cuff_geometry::math::Vec3;
 use plotters::coord::Shift;

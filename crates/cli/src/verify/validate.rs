@@ -6,7 +6,7 @@
 //! another. Exit 0 when every row with a tolerance is inside it, 1 when one is not, 2 when the reference
 //! data cannot be found or read.
 
-use crate::units::{kpa, mm};
+use crate::common::units::{kpa, mm};
 use crate::Failure;
 use cuff_foundation::Fidelity;
 use cuff_verify::validate::{

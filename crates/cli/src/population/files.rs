@@ -2,8 +2,8 @@
 //! `genericity.png`) and its text, all from the per-limb rows, so that `cuff merge` of shard
 //! folders writes the unsharded run's bytes.
 
-use crate::output::write_atomic;
-use crate::population_plot::{
+use crate::common::output::write_atomic;
+use crate::population::pictures::{
     write_genericity, write_peak_vs_girth, GenericityPoint, LimbPoint, PeakPlot,
 };
 use crate::Failure;
@@ -139,7 +139,7 @@ const PICTURES: [&str; 2] = ["peak_vs_girth.png", "genericity.png"];
 /// `summary.json` last, the file a merge trusts, so that a crash leaves no summary over another
 /// run's table.
 pub(crate) fn write_population(dir: &Path, r: &Report, pictures: bool, page: bool) -> Result<()> {
-    crate::output::begin_outputs(dir, "summary.json")?;
+    crate::common::output::begin_outputs(dir, "summary.json")?;
     if page {
         crate::report::write_population(dir, &r.summary, &r.rows)?;
     } else {

@@ -1,6 +1,6 @@
 //! The terminal text of `cuff run`'s summary: one section after another, from [`Summary`].
 
-use crate::summary::{residual_text, Summary};
+use crate::run::summary::{residual_text, Summary};
 
 /// The human-readable summary for the terminal: one section after another.
 pub fn render_text(s: &Summary) -> String {
@@ -21,7 +21,7 @@ pub fn render_text(s: &Summary) -> String {
     render_spring_models(&mut o, s);
     render_spring_curves(&mut o, s);
     if let Some(g) = &s.gait {
-        o += &crate::gait_out::render_text(g);
+        o += &crate::run::gait_out::render_text(g);
     }
     o
 }
@@ -208,7 +208,7 @@ fn render_load_cases(o: &mut String, s: &Summary, w: usize) {
 /// The limits table (`limits_out`): every cuff of the secured state, then of each load case.
 fn render_limits(o: &mut String, s: &Summary, w: usize) {
     let Some(t) = &s.limits else { return };
-    let mut rows: Vec<crate::limits_out::Row<'_>> = Vec::new();
+    let mut rows: Vec<crate::run::limits_out::Row<'_>> = Vec::new();
     for (i, c) in s.cuffs.iter().enumerate() {
         rows.push((if i == 0 { "secured" } else { "" }, &c.name, &c.limits));
     }
@@ -221,16 +221,18 @@ fn render_limits(o: &mut String, s: &Summary, w: usize) {
         .cuffs
         .iter()
         .filter_map(|c| {
-            c.deep_tissue.as_ref().map(|d| crate::limits_out::DeepRow {
-                cuff: &c.name,
-                bone_pressure_kpa: d.bone_pressure_kpa,
-                dti_threshold_kpa: d.dti_threshold_kpa,
-                dti_margin_kpa: d.dti_margin_kpa,
-                max_compressive_strain: d.max_compressive_strain,
-            })
+            c.deep_tissue
+                .as_ref()
+                .map(|d| crate::run::limits_out::DeepRow {
+                    cuff: &c.name,
+                    bone_pressure_kpa: d.bone_pressure_kpa,
+                    dti_threshold_kpa: d.dti_threshold_kpa,
+                    dti_margin_kpa: d.dti_margin_kpa,
+                    max_compressive_strain: d.max_compressive_strain,
+                })
         })
         .collect();
-    crate::limits_out::render_text(o, t, &rows, &deep, w);
+    crate::run::limits_out::render_text(o, t, &rows, &deep, w);
 }
 
 /// The models fitted to each translational spring curve.

@@ -5,9 +5,9 @@
 //! `DIR/metrics_<file stem>.png` (pressure and active area over time, CoP scatter on the sensor
 //! outline). `--json` prints only the metrics object, keys as issue 6 names them.
 
-use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
-use crate::plot::{init_fonts, FONT};
-use crate::units::KPA_PER_MMHG;
+use crate::common::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::common::plot::{init_fonts, FONT};
+use crate::common::units::KPA_PER_MMHG;
 use crate::Failure;
 use anyhow::{anyhow, Context, Result};
 use cuff_sensors::map_metrics::{self, MapReport, MetricsSettings, SensorGrid};

@@ -1,7 +1,20 @@
 //! `cuff run SCENE --out DIR [--json]`: secure a limb into a scene's cuffs and write the results.
+//!
+//! The folder holds what a run writes besides its CSVs: the summary and its terminal text
+//! (`summary`, `summary_text`, `limits_out`), the sensors' synthetic recordings (`sensors`), the
+//! gait sequence's files (`gait_out`, `gait_laws`, `gait_plot`) and the tissue map
+//! (`tissue_plot`). `cuff optimise` and the studio reuse the summary for their designs' pages.
 
-use crate::output::{begin_outputs, slug, write_atomic, write_atomic_with};
-use crate::summary;
+pub(crate) mod gait_laws;
+pub(crate) mod gait_out;
+pub(crate) mod gait_plot;
+pub(crate) mod limits_out;
+pub(crate) mod sensors;
+pub(crate) mod summary;
+pub(crate) mod summary_text;
+pub(crate) mod tissue_plot;
+
+use crate::common::output::{begin_outputs, slug, write_atomic, write_atomic_with};
 use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_geometry::shell_mesh::TriMesh;
@@ -132,11 +145,11 @@ pub fn pressure_csv(sol: &Solution, ci: usize, tissue: Option<&[Option<f64>]>) -
 /// Read a scene file and validate it, with the scan its limb names (the library reads no
 /// files): any failure is an input error (exit 2), its sensors included.
 pub(crate) fn read_scene(path: &Path) -> std::result::Result<Scene, Failure> {
-    crate::scan::read_scene(path).map(|(scene, _)| scene)
+    crate::common::scan::read_scene(path).map(|(scene, _)| scene)
 }
 
 pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
-    let (scene, scan) = crate::scan::read_scene(&args.scene)?;
+    let (scene, scan) = crate::common::scan::read_scene(&args.scene)?;
     let stl = if args.stl {
         stl_files(&scene).map_err(Failure::Input)?
     } else {
@@ -156,9 +169,11 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
     bar.finish_and_clear();
     let solve_seconds = t0.elapsed().as_secs_f64();
     let mut sum = summary::build(&scene.name, &sol, scene.total_cells(), solve_seconds);
-    let sensors = crate::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
+    let sensors = crate::run::sensors::outputs(&scene, &sol).map_err(Failure::Input)?;
     sum.sensors = sensors.iter().map(|s| s.summary.clone()).collect();
-    sum.scan = scan.as_ref().map(|l| crate::scan::summary(&l.report));
+    sum.scan = scan
+        .as_ref()
+        .map(|l| crate::common::scan::summary(&l.report));
     // the tissue under every cell, once: the summary, the CSV and the map read it
     let tissue: Vec<Option<Vec<Option<f64>>>> = sol
         .cuffs
@@ -173,21 +188,21 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         }
     }
     let gait_sensors = match &sol.gait {
-        Some(g) => crate::gait_out::sensor_outputs(&scene, g).map_err(Failure::Input)?,
+        Some(g) => crate::run::gait_out::sensor_outputs(&scene, g).map_err(Failure::Input)?,
         None => Vec::new(),
     };
     let (gait_laws, axis_laws) = match &sol.gait {
-        Some(g) => crate::gait_laws::coupling_files(g),
+        Some(g) => crate::run::gait_laws::coupling_files(g),
         None => (Vec::new(), Vec::new()),
     };
     sum.gait = sol.gait.as_ref().map(|g| {
-        let inputs = crate::gait_out::SummaryInputs {
+        let inputs = crate::run::gait_out::SummaryInputs {
             sensors: &gait_sensors,
             pictures: !args.no_pictures,
             solve_seconds,
             coupling_laws: &axis_laws,
         };
-        crate::gait_out::summary(&scene, g, &inputs)
+        crate::run::gait_out::summary(&scene, g, &inputs)
     });
     let extras = Extras {
         stl: &stl,
@@ -214,9 +229,9 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
         );
     } else {
         if let Some(s) = &sum.scan {
-            print!("{}", crate::scan::render_text(s));
+            print!("{}", crate::common::scan::render_text(s));
         }
-        print!("{}", crate::summary_text::render_text(&sum));
+        print!("{}", crate::run::summary_text::render_text(&sum));
         for c in &sum.cuffs {
             if let (Some(o), Some(e)) = (c.peak_over_bone_kpa, c.peak_elsewhere_kpa) {
                 println!(
@@ -237,7 +252,7 @@ pub fn run(args: &RunArgs) -> std::result::Result<i32, Failure> {
                 );
             }
         }
-        print!("{}", crate::sensors::render_text(&sum.sensors));
+        print!("{}", crate::run::sensors::render_text(&sum.sensors));
         println!("\nwrote {}", args.out.join("summary.json").display());
     }
     let gait_converged = sum.gait.as_ref().is_none_or(|g| g.converged);
@@ -253,11 +268,11 @@ struct Extras<'a> {
     /// `(file name, bytes)` of the printable solids (`--stl`).
     stl: &'a [(String, Vec<u8>)],
     /// The sensors' outputs.
-    sensors: &'a [crate::sensors::SensorOutput],
+    sensors: &'a [crate::run::sensors::SensorOutput],
     /// Per cuff, the tissue under each cell when the limb has bones.
     tissue: &'a [Option<Vec<Option<f64>>>],
     /// The sensors' gait recordings.
-    gait_sensors: &'a [crate::gait_out::GaitSensorOutput],
+    gait_sensors: &'a [crate::run::gait_out::GaitSensorOutput],
     /// `(file name, bytes)` of the gait's coupling-law exports.
     gait_laws: &'a [(String, Vec<u8>)],
 }
@@ -300,12 +315,12 @@ fn write_outputs(
                 100.0 * c.metrics.active_area_fraction
             );
             write_atomic_with(&dir.join(format!("pressure_{name}.png")), |tmp| {
-                crate::plot::pressure_map(tmp, c, &title)
+                crate::common::plot::pressure_map(tmp, c, &title)
             })?;
             if let Some(t) = &tissue[ci] {
                 let title = format!("{} — {}: tissue from skin to bone", scene.name, c.name);
                 write_atomic_with(&dir.join(format!("tissue_{name}.png")), |tmp| {
-                    crate::tissue_plot::tissue_map(tmp, c, t, &title)
+                    crate::run::tissue_plot::tissue_map(tmp, c, t, &title)
                 })?;
             }
         }
@@ -315,22 +330,22 @@ fn write_outputs(
     let strap_names: Vec<String> = sol.straps.iter().map(|s| s.name.clone()).collect();
     write_atomic(
         &dir.join("history.csv"),
-        crate::curves::history_csv(sol, &cuff_names, &strap_names).as_bytes(),
+        crate::common::curves::history_csv(sol, &cuff_names, &strap_names).as_bytes(),
     )?;
     if pictures && !sol.history.is_empty() {
         let title = format!("{} — securing-in", scene.name);
         write_atomic_with(&dir.join("history.png"), |tmp| {
-            crate::curves::history_png(tmp, sol, &cuff_names, &title)
+            crate::common::curves::history_png(tmp, sol, &cuff_names, &title)
         })?;
     }
     if !sol.spring_curves.is_empty() {
         write_atomic(
             &dir.join("spring_curves.csv"),
-            crate::curves::spring_csv(&sol.spring_curves).as_bytes(),
+            crate::common::curves::spring_csv(&sol.spring_curves).as_bytes(),
         )?;
         write_atomic(
             &dir.join("spring_curves.ron"),
-            crate::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
+            crate::common::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
         )?;
         let models = serde_json::to_string_pretty(&sum.spring_models)
             .context("serialising spring models")?;
@@ -338,7 +353,7 @@ fn write_outputs(
         if pictures {
             let title = format!("{} — spring curves from the secured state", scene.name);
             write_atomic_with(&dir.join("spring_curves.png"), |tmp| {
-                crate::curves::spring_png(tmp, &sol.spring_curves, &title)
+                crate::common::curves::spring_png(tmp, &sol.spring_curves, &title)
             })?;
         }
     }
@@ -358,9 +373,9 @@ fn write_gait(
     scene: &Scene,
     g: &cuff_strap::gait::GaitResult,
     pictures: bool,
-    sensors: &[crate::gait_out::GaitSensorOutput],
+    sensors: &[crate::run::gait_out::GaitSensorOutput],
 ) -> Result<()> {
-    use crate::gait_out::{csv, CSV_FILE, PNG_FILE};
+    use crate::run::gait_out::{csv, CSV_FILE, PNG_FILE};
     write_atomic(&dir.join(CSV_FILE), csv(scene, g).as_bytes())?;
     for s in sensors {
         write_atomic(&dir.join(&s.file), s.asf.as_bytes())?;
@@ -373,7 +388,7 @@ fn write_gait(
             g.steps_per_cycle as f64 / g.rate_hz
         );
         write_atomic_with(&dir.join(PNG_FILE), |tmp| {
-            crate::gait_plot::gait_png(tmp, scene, g, &title)
+            crate::run::gait_plot::gait_png(tmp, scene, g, &title)
         })?;
     }
     Ok(())

@@ -8,7 +8,7 @@ use plotters::style::colors::colormaps::ViridisRGB;
 use std::path::Path;
 use std::sync::Once;
 
-use crate::units::KPA_PER_MMHG;
+use crate::common::units::KPA_PER_MMHG;
 
 /// The font family name every picture uses.
 pub const FONT: &str = "sans-serif";

@@ -1,6 +1,6 @@
 //! Securing-in history and spring curves: CSV, RON and pictures.
 
-use crate::plot::{init_fonts, FONT};
+use crate::common::plot::{init_fonts, FONT};
 use anyhow::{anyhow, Result};
 use cuff_strap::solution::Solution;
 use cuff_strap::solution::SpringCurve;

@@ -1,8 +1,8 @@
 //! `summary.json`: the machine-readable result of `cuff run` (units in every key).
 
-use crate::limits_out::{CuffLimitsSummary, LimitsSummary};
-use crate::status::status_name;
-use crate::units::{kpa, mm, mmhg};
+use crate::common::status::status_name;
+use crate::common::units::{kpa, mm, mmhg};
+use crate::run::limits_out::{CuffLimitsSummary, LimitsSummary};
 use cuff_fit::{PerfectlyCoupled, SpringModels};
 use cuff_foundation::limits::dti_threshold_pa;
 use cuff_foundation::SolveStatus;
@@ -44,17 +44,17 @@ pub struct Summary {
     /// Separation and slack points of each spring curve (the curves are in spring_curves.csv).
     pub spring_curves: Vec<SpringCurveSummary>,
     /// The scene's sensor arrays: thesis metrics of the sampled maps (`cuff metrics --json` keys).
-    pub sensors: Vec<crate::sensors::SensorSummary>,
+    pub sensors: Vec<crate::run::sensors::SensorSummary>,
     /// Baseline models fitted to each translational spring curve, with RMS residuals in N.
     pub spring_models: Vec<SpringModelSummary>,
     pub total_cells: usize,
     pub solve_seconds: f64,
     /// What loading a scanned limb found (absent for an analytic limb).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub scan: Option<crate::scan::ScanSummary>,
+    pub scan: Option<crate::common::scan::ScanSummary>,
     /// The gait sequence (absent when the scene has none).
     #[serde(skip_serializing_if = "Option::is_none")]
-    pub gait: Option<crate::gait_out::GaitSummary>,
+    pub gait: Option<crate::run::gait_out::GaitSummary>,
 }
 
 /// A load case with no result: its name, status and why.
@@ -332,12 +332,12 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
             .collect(),
         spring_curves: sol.spring_curves.iter().map(spring_summary).collect(),
         spring_models: sol.spring_models.iter().map(spring_model_summary).collect(),
-        // filled by cmd_run from crate::sensors (needs the scene's sensors)
+        // filled by `cuff run` (run/mod.rs) from crate::run::sensors (needs the scene's sensors)
         sensors: Vec::new(),
         total_cells,
         solve_seconds,
         scan: None,
-        // filled by cmd_run from crate::gait_out (needs the sensors' outputs)
+        // filled by `cuff run` (run/mod.rs) from crate::run::gait_out (needs the sensors' outputs)
         gait: None,
     }
 }

@@ -361,7 +361,7 @@ fn ratio_ticks_fit_the_range_on_a_readable_grid() {
 }
 
 /// Not a check: renders one example of each picture into the temporary folder for a look
-/// (`cargo test --release -p cuff-cli population_plot -- --ignored`).
+/// (`cargo test --release -p cuff-cli population::pictures -- --ignored`).
 #[test]
 #[ignore]
 fn render_examples() {

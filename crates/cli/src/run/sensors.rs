@@ -3,7 +3,7 @@
 //!
 //! Frames: 1 = the secured state, then one per load case in scene order; values in kPa.
 
-use crate::output::slug;
+use crate::common::output::slug;
 use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
 use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap};
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};

@@ -6,7 +6,7 @@
 //! tables, the MuJoCo numbers, which law OpenSim applies).
 //! The mapping onto MuJoCo is documented in `cuff_fit::export::mujoco`.
 
-use crate::output::slug;
+use crate::common::output::slug;
 use cuff_fit::export::mujoco::{self, MujocoParameters};
 use cuff_fit::export::{opensim, table};
 use cuff_fit::{DampedModel, DampedModels};

@@ -194,7 +194,7 @@ fn sensor_recording_reads_back_to_the_same_metrics() {
 fn the_picture_is_drawn() {
     let dir = tempfile::tempdir().expect("tempdir");
     let path = dir.path().join("gait.png");
-    crate::gait_plot::gait_png(&path, &scene(), &result(), "unit").expect("drawn");
+    crate::run::gait_plot::gait_png(&path, &scene(), &result(), "unit").expect("drawn");
     let bytes = std::fs::read(&path).expect("written");
     assert!(bytes.starts_with(b"\x89PNG"));
 }

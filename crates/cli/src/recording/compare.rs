@@ -6,7 +6,7 @@
 //! Everything about the input is checked before the solve (scene, sensor name, recording, grids
 //! and placement); a mismatch exits 2. A solve that does not converge still compares, exit 1.
 
-use crate::sensors;
+use crate::run::sensors;
 use crate::Failure;
 use cuff_sensors::map_comparison::{self, Comparison, Difference};
 use cuff_sensors::tekscan;
@@ -47,7 +47,7 @@ struct CompareFile<'a> {
 pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
     // the scene validation also places every sensor on its cuff; the simulated frames are the
     // secured state and the load cases, so a gait sequence is checked but not run
-    let mut scene = crate::cmd_run::read_scene(&args.scene)?;
+    let mut scene = crate::run::read_scene(&args.scene)?;
     scene.gait = None;
     let names = || {
         scene
@@ -135,7 +135,7 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
         if !sol.converged() {
             println!(
                 "warning: the solve did not converge ({}); the simulated maps are not equilibria",
-                crate::status::status_name(sol.status)
+                crate::common::status::status_name(sol.status)
             );
         }
     }

@@ -7,8 +7,8 @@
 //! model, log axes). Progress goes to stderr. Exit 2 when the designs or the finite-element
 //! reference cannot be found; 3 when an output cannot be written.
 
-use crate::output::{ensure_dir, write_atomic, write_atomic_with};
-use crate::plot::{init_fonts, FONT};
+use crate::common::output::{ensure_dir, write_atomic, write_atomic_with};
+use crate::common::plot::{init_fonts, FONT};
 use crate::Failure;
 use anyhow::{anyhow, Result};
 use cuff_optimise::DesignSpace;
@@ -24,33 +24,33 @@ use std::path::{Path, PathBuf};
 const EMBEDDED_SCENES: [(&str, &str); 2] = [
     (
         "h3-shank.ron",
-        include_str!("../../../designs/h3-shank.ron"),
+        include_str!("../../../../designs/h3-shank.ron"),
     ),
     (
         "custom-shank.ron",
-        include_str!("../../../designs/custom-shank.ron"),
+        include_str!("../../../../designs/custom-shank.ron"),
     ),
 ];
 
 /// The OpenLimbTT mean limb (CC BY-SA 4.0, see its folder's README) and the shipped scene on it,
 /// embedded for the scan studies.
 const OPENLIMB_STL: &[u8] =
-    include_bytes!("../../../designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl");
+    include_bytes!("../../../../designs/scans/openlimb-tt-2025-04/mean-limb-full-size.stl");
 const OPENLIMB_SCENE: (&str, &str) = (
     "openlimb-generic.ron",
-    include_str!("../../../designs/openlimb-generic.ron"),
+    include_str!("../../../../designs/openlimb-generic.ron"),
 );
 
 /// The soft-tissue scene of the tissue study, embedded.
-const TISSUE_SCENE_TEXT: &str = include_str!("../../../designs/h3-shank-tissue.ron");
+const TISSUE_SCENE_TEXT: &str = include_str!("../../../../designs/h3-shank-tissue.ron");
 
 /// The tissue study's design space (its base is the scene above), embedded.
 const TISSUE_SPACE_FILE: &str = "h3-shank-tissue-space.ron";
-const TISSUE_SPACE_TEXT: &str = include_str!("../../../designs/h3-shank-tissue-space.ron");
+const TISSUE_SPACE_TEXT: &str = include_str!("../../../../designs/h3-shank-tissue-space.ron");
 
 /// The gait study's scene and its cycle, embedded.
-const GAIT_SCENE_TEXT: &str = include_str!("../../../designs/h3-shank.ron");
-const GAIT_CYCLE_CSV: &str = include_str!("../../../designs/gait/h3-cycle.csv");
+const GAIT_SCENE_TEXT: &str = include_str!("../../../../designs/h3-shank.ron");
+const GAIT_CYCLE_CSV: &str = include_str!("../../../../designs/gait/h3-cycle.csv");
 
 /// The studies `--study` runs alone.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
@@ -65,34 +65,36 @@ pub enum Study {
 }
 
 /// The population study's populations, embedded with the shape model's meshes.
-const SHANK_POPULATION: &str = include_str!("../../../designs/shank-population.ron");
-const OPENLIMB_POPULATION: &str = include_str!("../../../designs/openlimb-population.ron");
+const SHANK_POPULATION: &str = include_str!("../../../../designs/shank-population.ron");
+const OPENLIMB_POPULATION: &str = include_str!("../../../../designs/openlimb-population.ron");
 const SHAPE_FILES: [(&str, &[u8]); 5] = [
     (
         "scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl",
-        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl"),
+        include_bytes!(
+            "../../../../designs/scans/openlimb-tt-2025-04/normalised-mean-limb-shape.stl"
+        ),
     ),
     (
         "scans/openlimb-tt-2025-04/normalised-1p20.stl",
-        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-1p20.stl"),
+        include_bytes!("../../../../designs/scans/openlimb-tt-2025-04/normalised-1p20.stl"),
     ),
     (
         "scans/openlimb-tt-2025-04/normalised-1m20.stl",
-        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-1m20.stl"),
+        include_bytes!("../../../../designs/scans/openlimb-tt-2025-04/normalised-1m20.stl"),
     ),
     (
         "scans/openlimb-tt-2025-04/normalised-102p.stl",
-        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-102p.stl"),
+        include_bytes!("../../../../designs/scans/openlimb-tt-2025-04/normalised-102p.stl"),
     ),
     (
         "scans/openlimb-tt-2025-04/normalised-102m.stl",
-        include_bytes!("../../../designs/scans/openlimb-tt-2025-04/normalised-102m.stl"),
+        include_bytes!("../../../../designs/scans/openlimb-tt-2025-04/normalised-102m.stl"),
     ),
 ];
 
 /// The design space of the sweep and space studies, embedded with the scene it is based on.
 const SPACE_FILE: &str = "h3-shank-space.ron";
-const EMBEDDED_SPACE: &str = include_str!("../../../designs/h3-shank-space.ron");
+const EMBEDDED_SPACE: &str = include_str!("../../../../designs/h3-shank-space.ron");
 
 #[derive(Debug, clap::Args)]
 pub struct BenchArgs {
@@ -165,7 +167,7 @@ fn scene_texts(designs: Option<&Path>) -> Result<Vec<(String, String)>, Failure>
 /// beside it), else the embedded shipped one on the embedded `h3-shank.ron`.
 fn design_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
     if let Some(dir) = designs {
-        return crate::cmd_optimise::load_space(&dir.join(SPACE_FILE));
+        return crate::optimise::load_space(&dir.join(SPACE_FILE));
     }
     embedded_space(SPACE_FILE, EMBEDDED_SPACE, &EMBEDDED_SCENES)
 }
@@ -177,7 +179,7 @@ fn tissue_space(designs: Option<&Path>) -> Result<DesignSpace, Failure> {
         .map(|d| d.join(TISSUE_SPACE_FILE))
         .filter(|p| p.exists())
     {
-        return crate::cmd_optimise::load_space(&path);
+        return crate::optimise::load_space(&path);
     }
     let bases = [(TISSUE_SCENE, TISSUE_SCENE_TEXT)];
     embedded_space(TISSUE_SPACE_FILE, TISSUE_SPACE_TEXT, &bases)
@@ -208,7 +210,7 @@ pub fn run_cmd(a: &BenchArgs) -> Result<i32, Failure> {
     let scenes = scene_texts(a.designs.as_deref())?;
     let space = design_space(a.designs.as_deref())?;
     let (fe_reference_name, fe_reference_json) =
-        crate::cmd_validate::fe_reference(a.reference.as_deref())?;
+        crate::verify::validate::fe_reference(a.reference.as_deref())?;
     let cfg = Config {
         quick: a.quick,
         scenes,

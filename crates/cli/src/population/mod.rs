@@ -5,10 +5,17 @@
 //! [--rectify-evals M]`, each of those cuffs rectified on its limb by a search of at most M
 //! evaluations over the design space SPACE (`cuff_population::rectify`). Shards are merged with
 //! `cuff merge DIR1 DIR2 … --out DIR`, byte for byte the unsharded folder.
+//!
+//! With it: the files of a population run (`files`) and their pictures (`pictures`), and
+//! `cuff merge` (`merge`), which joins sweep and population shards.
 
-use crate::cmd_validate::FidelityArg;
-use crate::output::{ensure_dir, write_atomic};
-use crate::population_out::{write_population, Report};
+pub(crate) mod files;
+pub(crate) mod merge;
+pub(crate) mod pictures;
+
+use crate::common::output::{ensure_dir, write_atomic};
+use crate::population::files::{write_population, Report};
+use crate::verify::validate::FidelityArg;
 use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};
@@ -82,7 +89,7 @@ pub(crate) fn load_population(path: &Path) -> Result<Population, Failure> {
     let mut data = BTreeMap::new();
     for name in data_files(&raw) {
         let p = dir.join(&name);
-        crate::scan::check_scan_size(&p)
+        crate::common::scan::check_scan_size(&p)
             .map_err(|why| input(format!("{file}: {name:?}: {why}; decimate the mesh")))?;
         let bytes = std::fs::read(&p).map_err(|e| {
             input(format!(
@@ -179,7 +186,7 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         Some(s) => Shard::parse(s).map_err(input)?,
         None => Shard::ALL,
     };
-    let pool = crate::threads::thread_pool(args.threads)?;
+    let pool = crate::common::threads::thread_pool(args.threads)?;
     let mine = (0..pop.limbs).filter(|&i| shard.contains(i)).count();
     let bar = ProgressBar::new(mine as u64);
     bar.set_style(
@@ -193,8 +200,9 @@ pub fn run_cmd(args: &PopulationArgs) -> Result<i32, Failure> {
         custom_limbs: args.custom,
         rectify: rectify.as_ref().map(|r| &r.0),
     };
-    let rows =
-        crate::threads::in_pool(pool.as_ref(), || run(&pop, &design, &file, opts, &progress));
+    let rows = crate::common::threads::in_pool(pool.as_ref(), || {
+        run(&pop, &design, &file, opts, &progress)
+    });
     bar.finish_and_clear();
     let rect_meta = rectify.as_ref().map(|(r, n)| (r, n.clone()));
     let report = Report::new(meta(&pop, &design, args, rect_meta), rows);

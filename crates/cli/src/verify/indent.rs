@@ -4,9 +4,9 @@
 //! range) → solve with the requested or automatically chosen rung → print a summary or the
 //! JSON; with `--out`, write `indent.json` (last) and `pressure_profile.png`.
 
-use crate::output::{ensure_dir, write_atomic, write_atomic_with};
-use crate::plot::{init_fonts, FONT};
-use crate::units::KPA_PER_MMHG;
+use crate::common::output::{ensure_dir, write_atomic, write_atomic_with};
+use crate::common::plot::{init_fonts, FONT};
+use crate::common::units::KPA_PER_MMHG;
 use crate::Failure;
 use anyhow::{anyhow, Context, Result};
 use cuff_foundation::ladder::indentation::ValidCase;

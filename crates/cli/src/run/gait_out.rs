@@ -1,7 +1,7 @@
 //! A gait sequence's outputs (`sol.gait`): `gait.csv` (one row per step), each sensor's sequence
 //! as a Tekscan recording `gait_sensor_<name>.asf` with the thesis' ch. 4 metrics over it, the
 //! `gait` block of `summary.json` and its paragraph of the readable summary. The picture is in
-//! [`crate::gait_plot`].
+//! [`crate::run::gait_plot`].
 //!
 //! Figures over the sequence, from the steps `k = 1..n` (θ_k the sagittal angle offset
 //! `rotation_rad.y`):
@@ -11,9 +11,9 @@
 //!   (`imbalance_j`), and its share of the cycle's gross work `Σ |dW|`;
 //! * the cost per step: the solve's wall-clock time (securing-in included) over the steps.
 
-use crate::output::slug;
-use crate::status::status_name;
-use crate::units::{kpa, mm};
+use crate::common::output::slug;
+use crate::common::status::status_name;
+use crate::common::units::{kpa, mm};
 use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings};
 use cuff_sensors::tekscan;
 use cuff_strap::gait::{GaitCycle, GaitResult, GaitStep};
@@ -80,8 +80,8 @@ pub struct GaitSummary {
     /// The whole solve's wall-clock time (securing-in included) over the steps (s).
     pub solve_seconds_per_step: f64,
     /// The damped coupling laws fitted to the sequence, per sagittal axis, and their exports
-    /// ([`crate::gait_laws`]).
-    pub coupling_laws: Vec<crate::gait_laws::AxisLaws>,
+    /// ([`crate::run::gait_laws`]).
+    pub coupling_laws: Vec<crate::run::gait_laws::AxisLaws>,
 }
 
 /// One cycle's figures (cycle numbered from 1).
@@ -275,7 +275,8 @@ pub fn sensor_outputs(scene: &Scene, g: &GaitResult) -> Result<Vec<GaitSensorOut
             "one per gait step at {} Hz; frame 1 = step 1 at t = {first} s",
             g.rate_hz
         );
-        let rec = crate::sensors::synthetic(scene, spec, &seq, &frames, Some(1.0 / g.rate_hz))?;
+        let rec =
+            crate::run::sensors::synthetic(scene, spec, &seq, &frames, Some(1.0 / g.rate_hz))?;
         let (metrics, note) = match map_metrics::compute(&seq, &MetricsSettings::default()) {
             Ok(r) => (Some(r.metrics), None),
             Err(e) => (None, Some(e.to_string())),
@@ -342,7 +343,7 @@ pub struct SummaryInputs<'a> {
     /// The solve's wall-clock time (s).
     pub solve_seconds: f64,
     /// The coupling laws' summary, per axis (their files are named in it).
-    pub coupling_laws: &'a [crate::gait_laws::AxisLaws],
+    pub coupling_laws: &'a [crate::run::gait_laws::AxisLaws],
 }
 
 /// The `gait` block of `summary.json`.

@@ -4,7 +4,7 @@
 //! negative where the shell presses in (material taken off the positive model), positive where it
 //! is relieved (built up). A skin copy is 0 everywhere.
 
-use crate::plot::{draw_bins, init_fonts, unrolled_chart};
+use crate::common::plot::{draw_bins, init_fonts, unrolled_chart};
 use anyhow::{anyhow, Result};
 use cuff_geometry::conforming::ConformingSurface;
 use plotters::prelude::*;
@@ -63,7 +63,7 @@ pub fn standoff_map(path: &Path, surface: &ConformingSurface, title: &str) -> Re
     draw_bins(&mut chart, &values, SAMPLES, (half_arc, half_w), |v| {
         diverging(v, span)
     })?;
-    crate::plot::value_bar(
+    crate::common::plot::value_bar(
         &right,
         (-span, span),
         "off the skin (mm): − pressed in, + relieved",

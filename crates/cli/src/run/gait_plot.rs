@@ -4,7 +4,7 @@
 //! offset (deg), the limb–shell offset x (mm), per cuff its peak pressure (kPa) and CoP arc (mm),
 //! per strap its end tensions (N; end A thick, end B thin) and its pay-out (mm).
 
-use crate::plot::{init_fonts, FONT};
+use crate::common::plot::{init_fonts, FONT};
 use anyhow::{anyhow, Result};
 use cuff_strap::gait::{GaitResult, GaitStep};
 use cuff_strap::scene::Scene;

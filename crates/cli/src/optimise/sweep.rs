@@ -1,7 +1,7 @@
 //! `cuff sweep SPACE (--grid N | --lhs N --seed S) [--shard K/N] --out FILE.csv`: evaluate a
 //! deterministic sample of a design space, one CSV row per design.
 
-use crate::output::{ensure_dir, write_atomic};
+use crate::common::output::{ensure_dir, write_atomic};
 use crate::Failure;
 use cuff_optimise::{plan, sweep_csv, Sampling, Shard};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -35,7 +35,7 @@ pub struct SweepArgs {
 
 pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
-    let space = crate::cmd_optimise::load_space(&args.space)?;
+    let space = crate::optimise::load_space(&args.space)?;
     let sampling = match (args.grid, args.lhs, args.seed) {
         (Some(n), None, _) => Sampling::Grid(n),
         (None, Some(n), Some(seed)) => Sampling::Lhs { samples: n, seed },
@@ -50,7 +50,7 @@ pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
         None => Shard::ALL,
     };
     let plan = plan(&space, sampling).map_err(|e| Failure::Input(e.to_string()))?;
-    let pool = crate::threads::thread_pool(args.threads)?;
+    let pool = crate::common::threads::thread_pool(args.threads)?;
     let mine = (0..plan.points.len())
         .filter(|&i| shard.contains(i))
         .count();
@@ -60,7 +60,9 @@ pub fn run(args: &SweepArgs) -> Result<i32, Failure> {
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
     let progress = |done: usize, _total: usize| bar.set_position(done as u64);
-    let csv = crate::threads::in_pool(pool.as_ref(), || sweep_csv(&space, &plan, shard, &progress));
+    let csv = crate::common::threads::in_pool(pool.as_ref(), || {
+        sweep_csv(&space, &plan, shard, &progress)
+    });
     bar.finish_and_clear();
     if let Some(dir) = args.out.parent() {
         if !dir.as_os_str().is_empty() {

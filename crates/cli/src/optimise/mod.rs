@@ -1,9 +1,15 @@
 //! `cuff optimise SPACE --out DIR [--max-evals N] [--threads N] [--checkpoint FILE]`: search a
 //! design space for the best cuff and write it as a scene, pictures, spring curves and STL.
+//!
+//! With it: `cuff sweep` (`sweep`, the same design space sampled into a CSV) and the standoff
+//! map of a conforming cuff (`standoff_plot`).
 
-use crate::output::{ensure_dir, slug, write_atomic, write_atomic_with};
-use crate::threads::{in_pool, thread_pool};
-use crate::units::{kpa, mm};
+pub(crate) mod standoff_plot;
+pub(crate) mod sweep;
+
+use crate::common::output::{ensure_dir, slug, write_atomic, write_atomic_with};
+use crate::common::threads::{in_pool, thread_pool};
+use crate::common::units::{kpa, mm};
 use crate::Failure;
 use anyhow::{Context, Result};
 use cuff_optimise::objective::metrics_of;
@@ -59,13 +65,13 @@ pub(crate) fn load_space(path: &Path) -> Result<DesignSpace, Failure> {
     let raw = cuff_optimise::config::parse(&read(path)?, &file).map_err(input)?;
     let base_path = raw.base_path(path);
     let base_text = read(&base_path)?;
-    let scan = crate::scan::load_for(&base_text, &base_path)?;
+    let scan = crate::common::scan::load_for(&base_text, &base_path)?;
     let space = cuff_optimise::config::validate_with_scan(&raw, &file, &base_text, base_path, scan)
         .map_err(input)?;
     // the space leaves the base scene's gait out (the search never runs it): check the cycle
     // file it names now, before a search whose best.ron keeps it
     let base_file = space.base_path.display().to_string();
-    crate::scan::validate_read(
+    crate::common::scan::validate_read(
         &space.base,
         &base_file,
         &space.base_path,
@@ -236,7 +242,7 @@ fn solve_raw(
     base_path: &Path,
     scan: Option<&LoadedScan>,
 ) -> Result<(Scene, Solution), Failure> {
-    let mut scene = crate::scan::validate_read(raw, file, base_path, scan)?;
+    let mut scene = crate::common::scan::validate_read(raw, file, base_path, scan)?;
     scene.gait = None;
     let sol = solve_scene(&scene);
     Ok((scene, sol))
@@ -246,7 +252,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
     let t0 = Instant::now();
     let mut space = load_space(&args.space)?;
     let population = match &args.population {
-        Some(p) => Some(crate::cmd_population::load_population(p)?),
+        Some(p) => Some(crate::population::load_population(p)?),
         None => None,
     };
     if let Some(pop) = &population {
@@ -449,9 +455,9 @@ fn robust_line(
         let rows = in_pool(pool, go);
         let mut meta = pop.meta(&design, &file, space.search_fidelity, 0);
         meta.design = format!("{} ({tag})", meta.design);
-        let report = crate::population_out::Report::new(meta, rows);
+        let report = crate::population::files::Report::new(meta, rows);
         let dir = out.join(format!("population_{tag}"));
-        crate::population_out::write_population(&dir, &report, pictures, page)
+        crate::population::files::write_population(&dir, &report, pictures, page)
             .map_err(Failure::Output)?;
         summaries.push(report.summary);
     }
@@ -580,7 +586,7 @@ fn write_outputs(
     pictures: bool,
 ) -> Result<()> {
     // the summary last, the old one gone before the first new file lands
-    crate::output::begin_outputs(dir, "summary.json")?;
+    crate::common::output::begin_outputs(dir, "summary.json")?;
     let ron = to_ron(&result.best_design).context("serialising best.ron")?;
     write_atomic(&dir.join("best.ron"), ron.as_bytes())?;
     copy_gait_cycle(dir, space, &result.best_design)?;
@@ -592,7 +598,7 @@ fn write_outputs(
         csv.push('\n');
     }
     write_atomic(&dir.join("evaluations.csv"), csv.as_bytes())?;
-    match crate::cmd_run::stl_files(after.0) {
+    match crate::run::stl_files(after.0) {
         Ok(files) => {
             for (file, bytes) in files {
                 write_atomic(&dir.join(file), &bytes)?;
@@ -611,7 +617,9 @@ fn write_outputs(
                     100.0 * c.metrics.active_area_fraction
                 );
                 let path = dir.join(format!("pressure_{tag}_{}.png", slug(&c.name)));
-                write_atomic_with(&path, |tmp| crate::plot::pressure_map(tmp, c, &title))?;
+                write_atomic_with(&path, |tmp| {
+                    crate::common::plot::pressure_map(tmp, c, &title)
+                })?;
             }
             for c in scene.cuffs.iter() {
                 let Some(surface) = c.conforming() else {
@@ -620,7 +628,7 @@ fn write_outputs(
                 let title = format!("{} {tag} — {}: standoff from the skin", scene.name, c.name);
                 let path = dir.join(format!("standoff_{tag}_{}.png", slug(&c.name)));
                 write_atomic_with(&path, |tmp| {
-                    crate::standoff_plot::standoff_map(tmp, surface, &title)
+                    crate::optimise::standoff_plot::standoff_map(tmp, surface, &title)
                 })?;
             }
         }
@@ -629,16 +637,16 @@ fn write_outputs(
     if !sol.spring_curves.is_empty() {
         write_atomic(
             &dir.join("spring_curves.csv"),
-            crate::curves::spring_csv(&sol.spring_curves).as_bytes(),
+            crate::common::curves::spring_csv(&sol.spring_curves).as_bytes(),
         )?;
         write_atomic(
             &dir.join("spring_curves.ron"),
-            crate::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
+            crate::common::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
         )?;
         if pictures {
             let title = format!("{} (optimised) — spring curves", scene.name);
             write_atomic_with(&dir.join("spring_curves.png"), |tmp| {
-                crate::curves::spring_png(tmp, &sol.spring_curves, &title)
+                crate::common::curves::spring_png(tmp, &sol.spring_curves, &title)
             })?;
         }
     }

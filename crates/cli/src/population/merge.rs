@@ -3,7 +3,7 @@
 //! `cuff merge DIRS... --out DIR`: join the folders of a sharded `cuff population` run into the
 //! folder the unsharded run writes (its table, summary and pictures), byte for byte.
 
-use crate::output::{ensure_dir, write_atomic};
+use crate::common::output::{ensure_dir, write_atomic};
 use crate::Failure;
 use std::path::PathBuf;
 
@@ -25,7 +25,7 @@ pub struct MergeArgs {
 
 pub fn run(args: &MergeArgs) -> Result<i32, Failure> {
     if args.files.iter().all(|f| f.is_dir()) {
-        let r = crate::population_out::merge_dirs(
+        let r = crate::population::files::merge_dirs(
             &args.files,
             &args.out,
             !args.no_pictures,

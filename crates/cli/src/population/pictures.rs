@@ -14,8 +14,8 @@
 //! empty and one-point sets and zero ranges still give a picture. Files are written atomically
 //! through [`write_atomic_with`].
 
-use crate::output::write_atomic_with;
-use crate::plot::{init_fonts, FONT};
+use crate::common::output::write_atomic_with;
+use crate::common::plot::{init_fonts, FONT};
 use anyhow::{anyhow, Result};
 use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;

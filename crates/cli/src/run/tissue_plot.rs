@@ -2,7 +2,9 @@
 //! the skin-to-bone distance under each cell, the 15 mm "over bone" contour, and grey where the
 //! cell's normal meets no bone.
 
-use crate::plot::{contour_segments, draw_bins, draw_legend, init_fonts, pool, unrolled_chart};
+use crate::common::plot::{
+    contour_segments, draw_bins, draw_legend, init_fonts, pool, unrolled_chart,
+};
 use anyhow::{anyhow, Result};
 use cuff_strap::solution::CuffResult;
 use cuff_strap::tissue::OVER_BONE_M;
@@ -68,7 +70,7 @@ pub fn tissue_map(
         .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 18, y)], style));
     draw_legend(&mut chart)?;
     // the thickness scale, mm
-    crate::plot::value_bar(&right, (0.0, t_max_mm), "tissue to bone (mm)", |t| {
+    crate::common::plot::value_bar(&right, (0.0, t_max_mm), "tissue to bone (mm)", |t| {
         colour(t, t_max_mm)
     })?;
     root.present().map_err(err)?;
