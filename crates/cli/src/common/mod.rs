@@ -5,9 +5,11 @@
 //! `cuff run` and `cuff optimise`).
 
 pub(crate) mod curves;
+pub(crate) mod fidelity;
 pub(crate) mod output;
 pub(crate) mod plot;
 pub(crate) mod scan;
 pub(crate) mod status;
+pub(crate) mod stl;
 pub(crate) mod threads;
 pub(crate) mod units;

@@ -336,8 +336,8 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         wall_seconds: t0.elapsed().as_secs_f64(),
     };
     if !args.no_report {
-        let before = crate::report::DesignView::of_solution(&scene_b, &sol_b);
-        let after = crate::report::DesignView::of_solution(&scene_a, &sol_a);
+        let before = crate::run::summary::design_view(&scene_b, &sol_b);
+        let after = crate::run::summary::design_view(&scene_a, &sol_a);
         crate::report::write_optimise(&args.out, &summary, &before, &after)
             .map_err(Failure::Output)?;
     } else {
@@ -598,7 +598,7 @@ fn write_outputs(
         csv.push('\n');
     }
     write_atomic(&dir.join("evaluations.csv"), csv.as_bytes())?;
-    match crate::run::stl_files(after.0) {
+    match crate::common::stl::stl_files(after.0) {
         Ok(files) => {
             for (file, bytes) in files {
                 write_atomic(&dir.join(file), &bytes)?;

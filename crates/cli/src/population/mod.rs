@@ -13,9 +13,9 @@ pub(crate) mod files;
 pub(crate) mod merge;
 pub(crate) mod pictures;
 
+use crate::common::fidelity::FidelityArg;
 use crate::common::output::{ensure_dir, write_atomic};
 use crate::population::files::{write_population, Report};
-use crate::verify::validate::FidelityArg;
 use crate::Failure;
 use cuff_optimise::Shard;
 use cuff_population::config::{data_files, parse, validate};

@@ -47,7 +47,7 @@ struct CompareFile<'a> {
 pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
     // the scene validation also places every sensor on its cuff; the simulated frames are the
     // secured state and the load cases, so a gait sequence is checked but not run
-    let mut scene = crate::run::read_scene(&args.scene)?;
+    let (mut scene, _) = crate::common::scan::read_scene(&args.scene)?;
     scene.gait = None;
     let names = || {
         scene

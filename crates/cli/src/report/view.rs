@@ -2,7 +2,6 @@
 //! timings, so the same inputs give the same bytes), every cuff's cells as in its CSV, the
 //! painted skin mesh with the cell under each vertex, and the spring curves and gait series.
 
-use crate::run::summary::Summary;
 use crate::view3d::{paint, surface::LimbMesh};
 use cuff_strap::scene::Scene;
 use cuff_strap::solution::{dof_name, Solution, SpringCurve};
@@ -96,11 +95,12 @@ fn thresholds() -> Thresholds {
 const CAPILLARY_KPA: f64 = 4.3;
 
 impl DesignView {
-    /// The view of `sol`, solved from `scene`, with its summary and per-cuff tissue.
-    pub(crate) fn new(
+    /// The view of `sol`, solved from `scene`, with its summary (`summary.json`'s content, which
+    /// `cuff run` builds in `run/summary.rs`) and per-cuff tissue.
+    pub(crate) fn new<S: Serialize>(
         scene: &Scene,
         sol: &Solution,
-        sum: &Summary,
+        sum: &S,
         tissue: &[Option<Vec<Option<f64>>>],
     ) -> DesignView {
         DesignView {
@@ -116,20 +116,6 @@ impl DesignView {
             gait: sol.gait.as_ref().map(gait_view),
             thresholds: thresholds(),
         }
-    }
-}
-
-impl DesignView {
-    /// The view of `sol` with a summary of its own (no sensors, no timing): for designs that
-    /// `cuff run` did not solve (optimise's before and after, the studio's).
-    pub(crate) fn of_solution(scene: &Scene, sol: &Solution) -> DesignView {
-        let sum = crate::run::summary::build(&scene.name, sol, scene.total_cells(), 0.0);
-        let tissue: Vec<Option<Vec<Option<f64>>>> = sol
-            .cuffs
-            .iter()
-            .map(|c| cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose))
-            .collect();
-        DesignView::new(scene, sol, &sum, &tissue)
     }
 }
 

@@ -2,10 +2,12 @@
 
 use crate::common::status::status_name;
 use crate::common::units::{kpa, mm, mmhg};
+use crate::report::DesignView;
 use crate::run::limits_out::{CuffLimitsSummary, LimitsSummary};
 use cuff_fit::{PerfectlyCoupled, SpringModels};
 use cuff_foundation::limits::dti_threshold_pa;
 use cuff_foundation::SolveStatus;
+use cuff_strap::scene::Scene;
 use cuff_strap::solution::{dof_name, LoadCaseResult, Solution, SpringCurve, SpringModelFit};
 use serde::Serialize;
 
@@ -343,6 +345,18 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
 }
 
 /// One curve's fits as the summary writes them (the fits were made by the solve).
+/// The page view of `sol` with a summary of its own (no sensors, no timing): for designs that
+/// `cuff run` did not solve (optimise's before and after, the studio's).
+pub(crate) fn design_view(scene: &Scene, sol: &Solution) -> DesignView {
+    let sum = build(&scene.name, sol, scene.total_cells(), 0.0);
+    let tissue: Vec<Option<Vec<Option<f64>>>> = sol
+        .cuffs
+        .iter()
+        .map(|c| cuff_strap::tissue::tissue_under_cells(scene, c, &sol.pose))
+        .collect();
+    DesignView::new(scene, sol, &sum, &tissue)
+}
+
 fn spring_model_summary(f: &SpringModelFit) -> SpringModelSummary {
     SpringModelSummary {
         axis: dof_name(f.axis),

@@ -27,8 +27,6 @@ pub fn render_text(s: &Summary) -> String {
 }
 
 /// Scene, status, displacement and the initial-overlap warning.
-/// A residual for people: `2.22e-12 N`, or why there is none.
-
 fn render_header(o: &mut String, s: &Summary) {
     use std::fmt::Write;
     let _ = writeln!(o, "scene: {}", s.scene);

@@ -3,7 +3,6 @@
 //! own, at Fast first and then at the scene's fidelity; a result of a change that a newer one
 //! replaced is dropped.
 
-use crate::report::DesignView;
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{Resolution, SceneFile};
 use std::path::PathBuf;
@@ -117,7 +116,7 @@ fn solve_view(base: &Base, raw: &SceneFile) -> Result<String, String> {
     let mut scene = validate(base, raw)?;
     scene.gait = None;
     let sol = cuff_strap::solve::solve(&scene);
-    let view = DesignView::of_solution(&scene, &sol);
+    let view = crate::run::summary::design_view(&scene, &sol);
     serde_json::to_string(&view).map_err(|e| format!("cannot serialise the view: {e}"))
 }
 

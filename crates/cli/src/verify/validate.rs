@@ -6,6 +6,7 @@
 //! another. Exit 0 when every row with a tolerance is inside it, 1 when one is not, 2 when the reference
 //! data cannot be found or read.
 
+use crate::common::fidelity::FidelityArg;
 use crate::common::units::{kpa, mm};
 use crate::Failure;
 use cuff_foundation::Fidelity;
@@ -19,36 +20,6 @@ use std::time::Instant;
 
 /// The finite-element reference file inside a reference folder.
 const FE_FILE: &str = "fe_thin_layer.json";
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
-pub enum FidelityArg {
-    #[value(name = "Fast")]
-    Fast,
-    #[value(name = "Balanced")]
-    Balanced,
-    #[value(name = "Reference")]
-    Reference,
-}
-
-impl From<FidelityArg> for cuff_strap::scene::Resolution {
-    fn from(f: FidelityArg) -> Self {
-        match f {
-            FidelityArg::Fast => Self::Fast,
-            FidelityArg::Balanced => Self::Balanced,
-            FidelityArg::Reference => Self::Reference,
-        }
-    }
-}
-
-impl From<FidelityArg> for Fidelity {
-    fn from(f: FidelityArg) -> Self {
-        match f {
-            FidelityArg::Fast => Fidelity::Fast,
-            FidelityArg::Balanced => Fidelity::Balanced,
-            FidelityArg::Reference => Fidelity::Reference,
-        }
-    }
-}
 
 #[derive(Debug, clap::Args)]
 pub struct ValidateArgs {
