@@ -14,6 +14,7 @@
 //! * [`spring_curves`]: displacement sweeps of the secured interface (depth-variable springs).
 //! * [`solve`](mod@solve): the one pipeline, secure → load cases → spring curves → variability → model
 //!   fits, returning a [`Solution`] ([`solution`]: the result types, no logic).
+//! * [`sensor_maps`]: a scene's sensors read off a `Solution` (secured, then each load case).
 //!
 //! ## Module graph (code imports run one way, down this list)
 //! ```text
@@ -22,6 +23,7 @@
 //! load_cases     → readout, equilibrium, friction, solution, scene
 //! spring_curves  → equilibrium, solution, scene
 //! readout        → equilibrium, solution
+//! sensor_maps    → solution, scene
 //! solution       → equilibrium (StrapMode, for Solution::bands), friction, scene (Dof)
 //! equilibrium    → clamp, routing, scene
 //! clamp          → routing, scene
@@ -72,6 +74,7 @@ mod readout;
 pub mod routing;
 pub mod scene;
 pub mod securing;
+pub mod sensor_maps;
 pub mod soft_tissue;
 pub mod solution;
 pub mod solve;

@@ -6,10 +6,10 @@
 //! Everything about the input is checked before the solve (scene, sensor name, recording, grids
 //! and placement); a mismatch exits 2. A solve that does not converge still compares, exit 1.
 
-use crate::run::sensors;
 use crate::Failure;
 use cuff_sensors::map_comparison::{self, Comparison, Difference};
 use cuff_sensors::tekscan;
+use cuff_strap::sensor_maps;
 use cuff_strap::solve::solve as solve_scene;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -111,8 +111,8 @@ pub fn run(args: &CompareArgs) -> Result<i32, Failure> {
     })?;
 
     let sol = solve_scene(&scene);
-    let simulated = sensors::sequence(spec, &sol).map_err(Failure::Input)?;
-    let frames = sensors::frame_names(&sol);
+    let simulated = sensor_maps::sequence(spec, &sol).map_err(|e| Failure::Input(e.to_string()))?;
+    let frames = sensor_maps::frame_names(&sol);
     let cmp = map_comparison::compare(&simulated, &measured, t)
         .map_err(|e| Failure::Input(format!("{shown}: {e}")))?;
 

@@ -1,13 +1,14 @@
 //! Sensor arrays of a scene (`sensors: [Sensor(..)]`): the simulated maps sampled onto their
-//! sensels, written as synthetic Tekscan recordings, and their thesis metrics for summary.json.
+//! sensels (by `cuff_strap::sensor_maps`), written as synthetic Tekscan recordings, and their
+//! thesis metrics for summary.json.
 //!
 //! Frames: 1 = the secured state, then one per load case in scene order; values in kPa.
 
 use crate::common::output::slug;
 use cuff_sensors::map_metrics::{self, MapMetrics, MetricsSettings, PressureSequence};
-use cuff_sensors::sensor_sampling::{sample_sequence, CuffMap};
 use cuff_sensors::tekscan::{self, SyntheticOptions, TekscanRecording};
 use cuff_strap::scene::{Scene, SensorSpec};
+use cuff_strap::sensor_maps::{frame_names, sequence};
 use cuff_strap::solution::Solution;
 use serde::Serialize;
 use std::fmt::Write as _;
@@ -46,37 +47,6 @@ pub struct SensorOutput {
 /// `sensor_<name>.asf`
 pub fn file_name(s: &SensorSpec) -> String {
     format!("sensor_{}.asf", slug(&s.name))
-}
-
-/// The frame labels: `secured`, then the load cases.
-pub fn frame_names(sol: &Solution) -> Vec<String> {
-    std::iter::once("secured".to_owned())
-        .chain(sol.load_cases.iter().map(|l| l.name.clone()))
-        .collect()
-}
-
-/// The sampled sequence of one sensor: secured state, then each load case.
-pub fn sequence(s: &SensorSpec, sol: &Solution) -> Result<PressureSequence, String> {
-    let Some(c) = sol.cuffs.get(s.cuff) else {
-        return Err(format!("sensor {:?}: its cuff has no result", s.name));
-    };
-    let mut maps = vec![CuffMap {
-        grid: &c.grid,
-        pressures_pa: &c.pressures_pa,
-    }];
-    for l in &sol.load_cases {
-        let Some(lc) = l.cuffs.get(s.cuff) else {
-            return Err(format!(
-                "sensor {:?}: load case {:?} has no result for its cuff",
-                s.name, l.name
-            ));
-        };
-        maps.push(CuffMap {
-            grid: &lc.result.grid,
-            pressures_pa: &lc.result.pressures_pa,
-        });
-    }
-    sample_sequence(&s.placement, &maps).map_err(|e| format!("sensor {:?}: {e}", s.name))
 }
 
 /// The synthetic recording of a sampled sequence, with the scene, sensor and frames named in
@@ -136,7 +106,7 @@ pub fn outputs(scene: &Scene, sol: &Solution) -> Result<Vec<SensorOutput>, Strin
     let frames = frame_names(sol);
     let mut out = Vec::with_capacity(scene.sensors.len());
     for s in &scene.sensors {
-        let seq = sequence(s, sol)?;
+        let seq = sequence(s, sol).map_err(|e| e.to_string())?;
         let rec = recording(scene, s, &seq, &frames)?;
         let (metrics, note) = match map_metrics::compute(&seq, &MetricsSettings::default()) {
             Ok(r) => (Some(r.metrics), None),
