@@ -3,7 +3,6 @@
 //! own, at Fast first and then at the scene's fidelity; a result of a change that a newer one
 //! replaced is dropped.
 
-use crate::report::DesignView;
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{Resolution, SceneFile};
 use std::path::PathBuf;
@@ -103,9 +102,11 @@ impl Session {
 /// Validate `raw` as `cuff run` would (its scan and gait cycle beside the scene file).
 pub(crate) fn validate(base: &Base, raw: &SceneFile) -> Result<cuff_strap::scene::Scene, String> {
     let file = base.path.display().to_string();
-    crate::scan::validate_read(raw, &file, &base.path, base.scan.as_ref()).map_err(|e| match e {
-        crate::Failure::Input(m) => m,
-        crate::Failure::Output(e) => format!("{e:#}"),
+    crate::common::scan::validate_read(raw, &file, &base.path, base.scan.as_ref()).map_err(|e| {
+        match e {
+            crate::Failure::Input(m) => m,
+            crate::Failure::Output(e) => format!("{e:#}"),
+        }
     })
 }
 
@@ -115,7 +116,7 @@ fn solve_view(base: &Base, raw: &SceneFile) -> Result<String, String> {
     let mut scene = validate(base, raw)?;
     scene.gait = None;
     let sol = cuff_strap::solve::solve(&scene);
-    let view = DesignView::of_solution(&scene, &sol);
+    let view = crate::run::summary::design_view(&scene, &sol);
     serde_json::to_string(&view).map_err(|e| format!("cannot serialise the view: {e}"))
 }
 
