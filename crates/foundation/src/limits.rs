@@ -50,11 +50,11 @@ pub const PAIN_ONSET_UPPER_PA: f64 = 60.6e3;
 /// The deep-tissue-injury threshold's short-time plateau (Pa): 32 kPa (Linder-Ganz et al. 2006).
 pub const DTI_SHORT_PA: f64 = 32.0e3;
 /// Its long-time plateau (Pa): 9 kPa.
-pub const DTI_LONG_PA: f64 = 9.0e3;
+pub(crate) const DTI_LONG_PA: f64 = 9.0e3;
 /// Its sigmoid's midpoint (s): 95 min.
-pub const DTI_MIDPOINT_S: f64 = 95.0 * 60.0;
+pub(crate) const DTI_MIDPOINT_S: f64 = 95.0 * 60.0;
 /// Its sigmoid's rate (per minute): 0.35.
-pub const DTI_RATE_PER_MIN: f64 = 0.35;
+pub(crate) const DTI_RATE_PER_MIN: f64 = 0.35;
 
 /// The deep-tissue-injury pressure–time threshold `P(t)` (Pa) after `wear_time_s` of sustained
 /// loading (module docs): 32 kPa for short times, 9 kPa beyond about two hours. A NaN time gives

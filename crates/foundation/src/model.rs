@@ -62,7 +62,7 @@ impl Fidelity {
     }
 
     /// Cells across the contact half-width (plane strain) or radius (axisymmetric).
-    pub fn cells_per_half_width(&self) -> usize {
+    pub(crate) fn cells_per_half_width(&self) -> usize {
         match self {
             Fidelity::Fast => 40,
             Fidelity::Balanced => 160,
@@ -71,7 +71,7 @@ impl Fidelity {
     }
 
     /// Relative tolerance of the iterative contact solves.
-    pub fn solver_tolerance(&self) -> f64 {
+    pub(crate) fn solver_tolerance(&self) -> f64 {
         match self {
             Fidelity::Fast => 1e-6,
             Fidelity::Balanced => 1e-8,

@@ -16,7 +16,7 @@
 //! * Winkler: `u_i = p_i/k`, so `p_i = k δ_i⁺`, `k = 1/Σ h/M` ([`super::winkler`]).
 //! * Layered elastic / half-space: `u = C p` with the influence coefficients of
 //!   `elastic::grid_operator`; solved by the projected conjugate gradient of
-//!   [`super::elastic::projected_cg`] (Polonsky & Keer 1999) with
+//!   `super::elastic::projected_cg` (Polonsky & Keer 1999) with
 //!   `z_i = D − δ_i`, `D = max δ`, warm-started from the previous pressures.
 //! * Pasternak: `min ½ wᵀ H w` subject to `w_i ≥ δ_i`, `H = diag(k A_i) + G L` (DESIGN §2,
 //!   `pasternak::grid`); the multipliers are the cell forces, `p_i = λ_i / A_i`
@@ -57,7 +57,7 @@ mod checks;
 pub const MAX_CELLS: usize = 4_000_000;
 /// The accepted range of [`CuffSolveSettings::tolerance`]: below it the projected CG chases
 /// rounding, above it the pressures are not worth having.
-pub const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
+pub(crate) const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
 
 /// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
 /// patch whose narrower in-plane dimension is `contact_width_m` \[m\] (full width: the rules use
@@ -360,23 +360,6 @@ impl CuffContact {
         }
     }
 
-    /// The soft-tissue rung's nodes (arc, axial); `None` on other rungs.
-    pub fn tissue_nodes(&self) -> Option<(usize, usize)> {
-        match &self.rung {
-            Rung::Tissue { op } => Some(op.nodes()),
-            _ => None,
-        }
-    }
-
-    /// On the soft-tissue rung, the foam's modulus in series with the tissue now \[Pa/m\]
-    /// (`∞` for a bare shell); `None` on other rungs.
-    pub fn tissue_foam_modulus(&self) -> Option<f64> {
-        match &self.rung {
-            Rung::Tissue { op } => Some(op.foam_modulus_pa_per_m()),
-            _ => None,
-        }
-    }
-
     /// On the soft-tissue rung, solve from now on with the foam modulus `k` \[Pa/m\] (a
     /// viscous foam's step law `p = k̂ ⟨δ − δ_f⟩₊`: the caller passes `k̂` here and `δ − δ_f` as
     /// the overlap); false, and nothing changed, on other rungs.
@@ -403,16 +386,6 @@ impl CuffContact {
     /// True for a grid without cells (never, after a successful [`CuffContact::new`]).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
-    }
-
-    /// Forget the warm start (the next solve starts cold).
-    pub fn reset(&mut self) {
-        if let Rung::Tissue { op } = &mut self.rung {
-            op.reset();
-        }
-        self.last_pressure.iter_mut().for_each(|v| *v = 0.0);
-        self.last_deflection.iter_mut().for_each(|v| *v = 0.0);
-        self.last_tangents.clear();
     }
 
     fn check_field(&self, what: &str, v: &[f64], positive: bool) -> Result<(), FoundationError> {

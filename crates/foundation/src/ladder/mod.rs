@@ -12,7 +12,7 @@
 //! * [`elastic`]: the layered-elastic and half-space rungs: the surface compliance
 //!   [`elastic::kernel`] `g(ξ) = 2K/(E*|ξ|)`, its influence coefficients
 //!   (`elastic::influence` on strips and rings, `elastic::grid_operator` on the cuff grid)
-//!   and the projected conjugate gradient [`elastic::projected_cg`] (Polonsky–Keer) for
+//!   and the projected conjugate gradient `elastic::projected_cg` (Polonsky–Keer) for
 //!   `p ≥ 0`, `gap ≥ 0`, `p·gap = 0`.
 //! * [`nonlinear`]: foam densification and strain-stiffening tissue, as sequences of convex
 //!   problems.
@@ -33,7 +33,7 @@ pub mod indentation;
 pub mod nonlinear;
 pub mod pasternak;
 pub mod soft_tissue;
-pub mod solved;
+pub(crate) mod solved;
 pub(crate) mod special;
 pub mod winkler;
 
@@ -70,7 +70,7 @@ impl Body {
     }
 
     /// The top (contact-side) material `(E [Pa], ν)`.
-    pub fn top_material(&self) -> (f64, f64) {
+    pub(crate) fn top_material(&self) -> (f64, f64) {
         match self {
             Body::BondedLayers(l) => l
                 .first()
@@ -158,7 +158,7 @@ impl Indenter {
     }
 
     /// Half-width of the geometric overlap at depth `δ` (the Winkler contact) \[m\].
-    pub fn overlap_half_width(&self, depth_m: f64) -> f64 {
+    pub(crate) fn overlap_half_width(&self, depth_m: f64) -> f64 {
         match *self {
             Indenter::Cylinder { radius_m } | Indenter::Sphere { radius_m } => {
                 let d = depth_m.min(radius_m);

@@ -26,12 +26,12 @@ const LN_COTH_MAX_TERMS: usize = 64;
 const LEGENDRE_ROOT_EPS: f64 = 1e-16;
 
 /// Bessel function of the first kind, order 0.
-pub fn bessel_j0(x: f64) -> f64 {
+pub(crate) fn bessel_j0(x: f64) -> f64 {
     bessel_j(0, x.abs())
 }
 
 /// Bessel function of the first kind, order 1.
-pub fn bessel_j1(x: f64) -> f64 {
+pub(crate) fn bessel_j1(x: f64) -> f64 {
     if x < 0.0 {
         -bessel_j(1, -x)
     } else {
@@ -81,7 +81,7 @@ fn bessel_j(n: u32, x: f64) -> f64 {
 }
 
 /// Complete elliptic integrals `(K(k), E(k))` of modulus `k` (`0 ≤ k < 1`) by the AGM.
-pub fn elliptic_ke(k: f64) -> (f64, f64) {
+pub(crate) fn elliptic_ke(k: f64) -> (f64, f64) {
     let mut a = 1.0;
     let mut b = (1.0 - k * k).max(0.0).sqrt();
     let mut c = k;
@@ -107,7 +107,7 @@ pub fn elliptic_ke(k: f64) -> (f64, f64) {
 ///
 /// Small `z`: `ln coth u = −ln u + Σ c_k u^k` (even `k`), integrated term by term.
 /// Large `z`: `ln coth u = 2 Σ_{k odd} e^{−2ku}/k`, so `Λ(z) = π²/8 − Σ_{k odd} e^{−2kz}/k²`.
-pub fn ln_coth_integral(z: f64) -> f64 {
+pub(crate) fn ln_coth_integral(z: f64) -> f64 {
     if z <= 0.0 {
         return 0.0;
     }
@@ -142,7 +142,7 @@ pub fn ln_coth_integral(z: f64) -> f64 {
 }
 
 /// Gauss–Legendre nodes and weights on `[−1, 1]` (Newton on `P_n`).
-pub fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
+pub(crate) fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
     let mut out = Vec::with_capacity(n);
     for i in 0..n {
         let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();

@@ -111,7 +111,7 @@ fn rect_primitive(x: f64, y: f64, a: f64) -> f64 {
 }
 
 /// `∫∫ dx' dy' / √(x'² + y'² + a²)` over `[x − hx, x + hx] × [y − hy, y + hy]`.
-pub fn rect_integral(x: f64, y: f64, hx: f64, hy: f64, a: f64) -> f64 {
+pub(crate) fn rect_integral(x: f64, y: f64, hx: f64, hy: f64, a: f64) -> f64 {
     rect_primitive(x + hx, y + hy, a)
         - rect_primitive(x - hx, y + hy, a)
         - rect_primitive(x + hx, y - hy, a)
@@ -181,7 +181,7 @@ impl RemainderTable {
 
 /// Influence coefficients `C(Δi, Δj)` for `0 ≤ Δi < n_arc`, `0 ≤ Δj < n_axial`, stored
 /// `Δj n_arc + Δi` [m/Pa] (module docs). The kernel is even in both offsets.
-pub fn influence_coefficients(
+pub(crate) fn influence_coefficients(
     c: &Compliance,
     ds: f64,
     dz: f64,
@@ -268,7 +268,7 @@ fn fast_len(n: usize) -> usize {
 
 /// The 2D compliance operator `u = C p` on an `n_arc × n_axial` grid, applied by a
 /// zero-padded FFT convolution (row FFTs along the arc, then batched column FFTs).
-pub struct GridOperator {
+pub(crate) struct GridOperator {
     n_arc: usize,
     n_axial: usize,
     /// Padded sizes.
@@ -289,13 +289,13 @@ pub struct GridOperator {
 
 impl GridOperator {
     /// Operator for the compliance `c` on cells `ds × dz` \[m\].
-    pub fn new(c: &Compliance, ds: f64, dz: f64, n_arc: usize, n_axial: usize) -> Self {
+    pub(crate) fn new(c: &Compliance, ds: f64, dz: f64, n_arc: usize, n_axial: usize) -> Self {
         let coeffs = influence_coefficients(c, ds, dz, n_arc, n_axial);
         Self::from_coefficients(coeffs, n_arc, n_axial)
     }
 
     /// Operator for given quadrant coefficients `C(Δi, Δj)` (stored `Δj n_arc + Δi`).
-    pub fn from_coefficients(coeffs: Vec<f64>, n_arc: usize, n_axial: usize) -> Self {
+    pub(crate) fn from_coefficients(coeffs: Vec<f64>, n_arc: usize, n_axial: usize) -> Self {
         let pa = fast_len(2 * n_arc - 1);
         let pz = fast_len(2 * n_axial - 1);
         let mut planner = FftPlanner::new();
@@ -360,7 +360,7 @@ impl GridOperator {
 
     /// `u ← C p` by the direct double sum (O(n²); the FFT's check).
     #[cfg(test)]
-    pub fn apply_direct(&self, p: &[f64], u: &mut [f64]) {
+    pub(crate) fn apply_direct(&self, p: &[f64], u: &mut [f64]) {
         let (na, nz) = (self.n_arc, self.n_axial);
         for j in 0..nz {
             for i in 0..na {

@@ -107,7 +107,7 @@ fn remainder_half_line(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
 }
 
 /// Plane-strain influence coefficients `C_k`, `k = 0..n`, for strips of width `dx` [m/Pa].
-pub fn plane_strain_coefficients(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
+pub(crate) fn plane_strain_coefficients(c: &Compliance, dx: f64, n: usize) -> Vec<f64> {
     let e_star = c.e_star_top();
     let edge_f: Vec<f64> = match c {
         Compliance::HalfSpace { e_star_pa } => {
@@ -157,7 +157,7 @@ fn disc_response_scaled(r: f64, c: f64) -> f64 {
 }
 
 /// Axisymmetric ring influence matrix (row-major `n × n`, `C[i n + j]`) for rings of width `dr`.
-pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
+pub(crate) fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
     let e_star = c.e_star_top();
     let mut m = vec![0.0; n * n];
     let scale = 4.0 / (PI * e_star);
@@ -221,7 +221,7 @@ pub fn axisymmetric_matrix(c: &Compliance, dr: f64, n: usize) -> Vec<f64> {
 }
 
 /// A linear compliance operator `u = C p`.
-pub trait ComplianceOperator {
+pub(crate) trait ComplianceOperator {
     /// Number of cells.
     fn len(&self) -> usize;
     /// `u ← C p`.
@@ -234,7 +234,7 @@ pub trait ComplianceOperator {
 type FftPlans = (Arc<dyn Fft<f64>>, Arc<dyn Fft<f64>>, Vec<Complex<f64>>);
 
 /// Symmetric Toeplitz operator applied by a zero-padded (non-periodic) FFT convolution.
-pub struct ToeplitzOperator {
+pub(crate) struct ToeplitzOperator {
     coeffs: Vec<f64>,
     fft: Option<FftPlans>,
     buf: Vec<Complex<f64>>,
@@ -243,7 +243,7 @@ pub struct ToeplitzOperator {
 
 impl ToeplitzOperator {
     /// Operator for `C_ij = coeffs[|i − j|]`.
-    pub fn new(coeffs: Vec<f64>) -> Self {
+    pub(crate) fn new(coeffs: Vec<f64>) -> Self {
         let n = coeffs.len();
         if n < DIRECT_TOEPLITZ_BELOW {
             return Self {
@@ -319,14 +319,14 @@ impl ComplianceOperator for ToeplitzOperator {
 }
 
 /// Dense operator (row-major), for the axisymmetric ring matrix.
-pub struct DenseOperator {
+pub(crate) struct DenseOperator {
     n: usize,
     m: Vec<f64>,
 }
 
 impl DenseOperator {
     /// Operator for the row-major `n × n` matrix `m`.
-    pub fn new(n: usize, m: Vec<f64>) -> Self {
+    pub(crate) fn new(n: usize, m: Vec<f64>) -> Self {
         Self { n, m }
     }
 }

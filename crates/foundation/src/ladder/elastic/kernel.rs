@@ -235,7 +235,7 @@ pub enum Compliance {
 
 impl Compliance {
     /// The compliance of a validated body.
-    pub fn of_body(body: &Body) -> Self {
+    pub(crate) fn of_body(body: &Body) -> Self {
         match body {
             Body::HalfSpace {
                 youngs_modulus_pa,
@@ -250,7 +250,7 @@ impl Compliance {
     }
 
     /// `E*` of the surface material (top layer) \[Pa\].
-    pub fn e_star_top(&self) -> f64 {
+    pub(crate) fn e_star_top(&self) -> f64 {
         match self {
             Compliance::HalfSpace { e_star_pa } => *e_star_pa,
             Compliance::Layered { layers } => layers
@@ -291,7 +291,7 @@ impl Compliance {
     }
 
     /// Zero-wavenumber compliance `Σ h_i/M_i` [m/Pa] (the Winkler limit); `+∞` for a half-space.
-    pub fn static_compliance(&self) -> f64 {
+    pub(crate) fn static_compliance(&self) -> f64 {
         match self {
             Compliance::HalfSpace { .. } => f64::INFINITY,
             Compliance::Layered { layers } => layers
@@ -302,7 +302,7 @@ impl Compliance {
     }
 
     /// Total thickness \[m\] (`+∞` for a half-space).
-    pub fn total_thickness(&self) -> f64 {
+    pub(crate) fn total_thickness(&self) -> f64 {
         match self {
             Compliance::HalfSpace { .. } => f64::INFINITY,
             Compliance::Layered { layers } => layers.iter().map(|l| l.thickness_m).sum(),

@@ -22,7 +22,7 @@
 pub(crate) mod grid_operator;
 pub(crate) mod influence;
 pub mod kernel;
-pub mod projected_cg;
+pub(crate) mod projected_cg;
 
 pub use projected_cg::Control;
 

@@ -138,7 +138,7 @@ impl StressStrainLaw {
     }
 
     /// Largest admissible strain (`ε_d` for foam, `+∞` otherwise).
-    pub fn strain_limit(&self) -> f64 {
+    pub(crate) fn strain_limit(&self) -> f64 {
         match self {
             Self::FoamDensification {
                 densification_strain,
@@ -200,7 +200,7 @@ impl StressStrainLaw {
     }
 
     /// Strain `ε` at stress `σ` (inverse of [`Self::stress`]), by safeguarded Newton.
-    pub fn strain_at(&self, stress_pa: f64) -> f64 {
+    pub(crate) fn strain_at(&self, stress_pa: f64) -> f64 {
         if stress_pa <= 0.0 {
             return 0.0;
         }
@@ -271,7 +271,7 @@ pub struct SeriesStack {
 
 impl SeriesStack {
     /// Total deflection `w(p)` \[m\] under pressure `p` \[Pa\].
-    pub fn deflection(&self, pressure_pa: f64) -> f64 {
+    pub(crate) fn deflection(&self, pressure_pa: f64) -> f64 {
         self.layers
             .iter()
             .map(|l| l.thickness_m * l.law.strain_at(pressure_pa))
@@ -287,7 +287,7 @@ impl SeriesStack {
     }
 
     /// Largest deflection the stack can take (`Σ h_i ε_d,i`), `+∞` without densifying layers.
-    pub fn deflection_limit(&self) -> f64 {
+    pub(crate) fn deflection_limit(&self) -> f64 {
         self.layers
             .iter()
             .map(|l| l.thickness_m * l.law.strain_limit())
@@ -295,12 +295,12 @@ impl SeriesStack {
     }
 
     /// Initial (small-strain) stiffness `1/Σ h_i/σ_i'(0)` [Pa/m].
-    pub fn initial_stiffness(&self) -> f64 {
+    pub(crate) fn initial_stiffness(&self) -> f64 {
         1.0 / self.compliance(0.0)
     }
 
     /// Pressure `p(w)` at deflection `w` \[m\] (inverse of [`Self::deflection`]).
-    pub fn pressure_at(&self, w: f64) -> f64 {
+    pub(crate) fn pressure_at(&self, w: f64) -> f64 {
         if w <= 0.0 {
             return 0.0;
         }
@@ -327,7 +327,7 @@ impl SeriesStack {
     }
 
     /// Tangent stiffness `dp/dw` at deflection `w` [Pa/m].
-    pub fn tangent_stiffness(&self, w: f64) -> f64 {
+    pub(crate) fn tangent_stiffness(&self, w: f64) -> f64 {
         1.0 / self.compliance(self.pressure_at(w))
     }
 

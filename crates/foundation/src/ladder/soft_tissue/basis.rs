@@ -53,8 +53,9 @@ impl NodeBasis {
         self.weights.len()
     }
 
-    /// `Σ_j ψ_j(i) x_j` for every cell `i`.
-    pub fn interpolate(&self, x: &[f64], out: &mut [f64]) {
+    /// `Σ_j ψ_j(i) x_j` for every cell `i` (used by the unit tests: a linear field is reproduced).
+    #[cfg(test)]
+    pub(crate) fn interpolate(&self, x: &[f64], out: &mut [f64]) {
         for (o, w) in out.iter_mut().zip(&self.weights) {
             *o = w[0].1 * x[w[0].0] + w[1].1 * x[w[1].0];
         }

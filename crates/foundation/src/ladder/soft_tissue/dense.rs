@@ -25,7 +25,7 @@ const FULL_EXCHANGE_TRIES: usize = 3;
 
 /// How a [`DenseContact::solve`] ended.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DenseReport {
+pub(crate) struct DenseReport {
     /// Converged, or the budget ran out (the last iterate, clipped to `x ≥ 0`).
     pub status: SolveStatus,
     /// Pivoting passes (one Cholesky each, unless the set repeated the last one's).
@@ -35,7 +35,7 @@ pub struct DenseReport {
 }
 
 /// A dense contact LCP with its last split and factorisation (module docs).
-pub struct DenseContact {
+pub(crate) struct DenseContact {
     n: usize,
     k: Vec<f64>,
     /// The last solve's free set.
@@ -48,7 +48,7 @@ pub struct DenseContact {
 
 impl DenseContact {
     /// The problem with `k` (row-major `n × n`, symmetric positive definite).
-    pub fn new(n: usize, k: Vec<f64>) -> Self {
+    pub(crate) fn new(n: usize, k: Vec<f64>) -> Self {
         Self {
             n,
             k,
@@ -58,14 +58,9 @@ impl DenseContact {
         }
     }
 
-    /// Forget the warm start.
-    pub fn reset(&mut self) {
-        self.free.iter_mut().for_each(|f| *f = false);
-    }
-
     /// Change `K` in place by `change` (it must stay symmetric positive definite); the
     /// factorisation is dropped, the warm-start split kept.
-    pub fn update_matrix(&mut self, change: impl FnOnce(&mut [f64])) {
+    pub(crate) fn update_matrix(&mut self, change: impl FnOnce(&mut [f64])) {
         change(&mut self.k);
         self.factored = None;
     }
@@ -126,7 +121,7 @@ impl DenseContact {
 
     /// `x` for `b` (module docs) within `max_iterations` passes; `scale` turns the residual
     /// into a relative one (per node: `λ_i / scale_i`).
-    pub fn solve(
+    pub(crate) fn solve(
         &mut self,
         b: &[f64],
         scale: &[f64],
@@ -230,7 +225,7 @@ impl DenseContact {
 
     /// The tangents on the last solve's free set, one per right-hand side in `rs` (one blocked
     /// solve): `dx_F = K_FF⁻¹ r_F`, `dx = 0` elsewhere.
-    pub fn tangents(&mut self, rs: &[Vec<f64>], dxs: &mut [Vec<f64>]) {
+    pub(crate) fn tangents(&mut self, rs: &[Vec<f64>], dxs: &mut [Vec<f64>]) {
         dxs.iter_mut()
             .for_each(|d| d.iter_mut().for_each(|v| *v = 0.0));
         let idx: Vec<usize> = (0..self.n).filter(|&i| self.free[i]).collect();

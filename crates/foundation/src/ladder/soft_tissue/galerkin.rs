@@ -35,7 +35,7 @@ use crate::FoundationError;
 use cuff_tissue::CellCompliance;
 
 /// The dense matrix `K` (module docs), row-major `N × N`, nodes arc-fastest.
-pub struct NodalMatrix {
+pub(crate) struct NodalMatrix {
     /// Nodes round the arc and along the axis.
     pub nodes_arc: usize,
     /// Nodes along the axis.
@@ -210,7 +210,7 @@ impl NodalMatrix {
     /// `arc.nodes` square), the bases `arc` and `axial`, cell areas `areas_m2` (grid order,
     /// arc-fastest), rows `dz` long, foam modulus `k_f` \[Pa/m\] (`∞`: a rigid cuff), period at
     /// least `min_period_m`.
-    pub fn new(
+    pub(crate) fn new(
         tissue: &CellCompliance,
         (arc, axial): (&NodeBasis, &NodeBasis),
         areas_m2: &[f64],
@@ -249,13 +249,8 @@ impl NodalMatrix {
     }
 
     /// Nodes.
-    pub fn len(&self) -> usize {
+    pub(crate) fn len(&self) -> usize {
         self.nodes_arc * self.nodes_axial
-    }
-
-    /// True without nodes (never, for a grid with cells).
-    pub fn is_empty(&self) -> bool {
-        self.len() == 0
     }
 }
 
@@ -265,7 +260,7 @@ fn add_foam(k: &mut [f64], bases: (&NodeBasis, &NodeBasis), areas: &[f64], k_f: 
 }
 
 /// The foam's compliance `1 / k_f` \[m/Pa\] (0 for a rigid cuff, `k_f` not positive finite).
-pub fn foam_compliance(k_f: f64) -> f64 {
+pub(crate) fn foam_compliance(k_f: f64) -> f64 {
     if k_f.is_finite() && k_f > 0.0 {
         1.0 / k_f
     } else {
@@ -275,7 +270,7 @@ pub fn foam_compliance(k_f: f64) -> f64 {
 
 /// `K += Pᵀ (A c) P` for a foam compliance (change) `c` \[m/Pa\] of either sign: a viscous
 /// foam's step law stiffens it (`c = 1/k̂ − 1/k_f < 0`).
-pub fn add_foam_compliance(
+pub(crate) fn add_foam_compliance(
     k: &mut [f64],
     (arc, axial): (&NodeBasis, &NodeBasis),
     areas: &[f64],

@@ -1,6 +1,6 @@
-//! [`TissueGrid`]: the soft-tissue rung on a cuff's `n_arc × n_axial` cell grid — nodal
+//! `TissueGrid`: the soft-tissue rung on a cuff's `n_arc × n_axial` cell grid — nodal
 //! pressures ([`super::basis`]), the Galerkin matrix of foam in series with the tissue
-//! ([`super::galerkin`]) and its exact contact solve ([`super::dense`]).
+//! ([`super::galerkin`]) and its exact contact solve (`super::dense`).
 //!
 //! # Equation
 //!
@@ -24,7 +24,7 @@ pub const MAX_NODES: usize = 3000;
 /// Most pivoting passes of one contact solve (each a Cholesky of the contact set): a warm start
 /// takes 1–3, a cold one under 20 on the shipped scenes; beyond it the solve stops with
 /// [`SolveStatus::MaxIterations`] and its residual.
-pub const MAX_PASSES: usize = 200;
+pub(crate) const MAX_PASSES: usize = 200;
 
 /// The node spacing in cells (arc, axial) for a grid of `n_arc × n_axial` cells asked to
 /// have a node every `want` cells: `want`, widened along the axis first (then round the arc)
@@ -46,7 +46,7 @@ pub fn node_spacing((n_arc, n_axial): (usize, usize), want: (usize, usize)) -> (
 }
 
 /// The soft-tissue rung's operator and solver on a cuff grid (module docs).
-pub struct TissueGrid {
+pub(crate) struct TissueGrid {
     arc: NodeBasis,
     axial: NodeBasis,
     contact: DenseContact,
@@ -67,7 +67,7 @@ impl TissueGrid {
     /// columns by `n_axial` rows `dz` long, a node every `spacing` cells (arc, axial), cell
     /// areas `areas_m2`, foam modulus `k_f` \[Pa/m\] (`∞`: a rigid cuff), the limb repeating no
     /// sooner than `min_period_m`. `tissue.n` is the arc basis's node count.
-    pub fn new(
+    pub(crate) fn new(
         tissue: &CellCompliance,
         (n_arc, n_axial, dz): (usize, usize, f64),
         spacing: (usize, usize),
@@ -103,34 +103,15 @@ impl TissueGrid {
         grid
     }
 
-    /// Nodes (arc, axial).
-    pub fn nodes(&self) -> (usize, usize) {
-        (self.arc.nodes, self.axial.nodes)
-    }
-
     /// The axial period `L` \[m\].
-    pub fn period_m(&self) -> f64 {
+    pub(crate) fn period_m(&self) -> f64 {
         self.period_m
-    }
-
-    /// Forget the warm start.
-    pub fn reset(&mut self) {
-        self.contact.reset();
-    }
-
-    /// The foam's modulus in `K` \[Pa/m\] (`∞`: a rigid cuff).
-    pub fn foam_modulus_pa_per_m(&self) -> f64 {
-        if self.foam_compliance > 0.0 {
-            1.0 / self.foam_compliance
-        } else {
-            f64::INFINITY
-        }
     }
 
     /// Put the foam modulus `k` \[Pa/m\] into `K` in place of the present one (a viscous
     /// foam's step law, `super::super::winkler::viscous`): `K += Pᵀ A (1/k − 1/k_f) P`. The
     /// next solve refactorises; a modulus equal to the present one changes nothing.
-    pub fn set_foam_modulus(&mut self, k_pa_per_m: f64) {
+    pub(crate) fn set_foam_modulus(&mut self, k_pa_per_m: f64) {
         let c = foam_compliance(k_pa_per_m);
         let change = c - self.foam_compliance;
         if change == 0.0 {
@@ -191,7 +172,7 @@ impl TissueGrid {
     /// Pressures for the overlap `overlap_m` on cells of `areas_m2` (the areas the rung was
     /// built with), `d_max` the largest overlap: (status, passes, residual relative to
     /// `d_max`).
-    pub fn solve(
+    pub(crate) fn solve(
         &mut self,
         (overlap_m, areas_m2, d_max): (&[f64], &[f64], f64),
         max_iterations: usize,
@@ -213,7 +194,7 @@ impl TissueGrid {
 
     /// The pressure responses `dp` to the overlap changes `vs` on the last solve's contact set, all
     /// at once, into `dps` (one per change, each one value per cell).
-    pub fn tangents(&mut self, areas_m2: &[f64], vs: &[Vec<f64>], dps: &mut [Vec<f64>]) {
+    pub(crate) fn tangents(&mut self, areas_m2: &[f64], vs: &[Vec<f64>], dps: &mut [Vec<f64>]) {
         let n = self.b.len();
         let rhs: Vec<Vec<f64>> = vs
             .iter()

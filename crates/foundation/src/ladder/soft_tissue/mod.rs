@@ -17,7 +17,7 @@
 //! On a cuff grid ([`grid`]) the pressure is piecewise linear between nodes a few cells apart
 //! ([`basis`]) and the contact conditions hold node by node in the weak (mortar) sense: the
 //! Galerkin matrix of foam and tissue on the nodes ([`galerkin`]) is dense and small, and its
-//! LCP is solved exactly ([`dense`]). A map cannot alternate from cell to cell: a cell's
+//! LCP is solved exactly (`dense`). A map cannot alternate from cell to cell: a cell's
 //! pressure is its nodes' blend. In plane strain ([`plane_strain`]) the cells are one row,
 //! `G = G(k = 0)` per unit length, solved by the projected CG of the elastic rungs.
 //!
@@ -27,12 +27,12 @@
 //! force oblique to the skin is dropped (`cuff_tissue::cells`).
 
 pub mod basis;
-pub mod dense;
+pub(crate) mod dense;
 pub mod galerkin;
 pub mod grid;
 pub mod plane_strain;
 
-pub use grid::TissueGrid;
+pub(crate) use grid::TissueGrid;
 
 use crate::Fidelity;
 use cuff_tissue::MeshSettings;

@@ -3,9 +3,9 @@
 //! table; see [`crate::ladder::nonlinear`]) tabulated once per cuff.
 //!
 //! For a nonlinear stack, the exact law `p(w)` (inverse of `w(p) = Σ h_i ε_i(p)`) and its tangent
-//! `dp/dw` are evaluated at [`TABLE_POINTS`] deflections spaced more densely towards the stack's
+//! `dp/dw` are evaluated at `TABLE_POINTS` deflections spaced more densely towards the stack's
 //! densification limit, and interpolated by cubic Hermite segments (C¹, exact values and slopes
-//! at the nodes). Past the last node (at [`TABLE_LIMIT_FRACTION`] of the limit) the law continues
+//! at the nodes). Past the last node (at `TABLE_LIMIT_FRACTION` of the limit) the law continues
 //! with the last node's tangent, so an overlap past densification gives a large, finite pressure
 //! rather than infinity. Each cell's problem stays explicit, so "a sequence of convex problems"
 //! reduces here to one monotone 1-D law per cuff, evaluated per cell.
@@ -13,11 +13,11 @@
 use crate::ladder::nonlinear::SeriesStack;
 
 /// Halvings of [`SpringLaw::compression_at`]'s bracket search and of its bisection.
-pub const INVERSE_BISECTIONS: usize = 60;
+pub(crate) const INVERSE_BISECTIONS: usize = 60;
 /// Nodes of the tabulated law.
-pub const TABLE_POINTS: usize = 1024;
+pub(crate) const TABLE_POINTS: usize = 1024;
 /// The table ends at this fraction of the stack's densification limit (when it has one).
-pub const TABLE_LIMIT_FRACTION: f64 = 0.995;
+pub(crate) const TABLE_LIMIT_FRACTION: f64 = 0.995;
 
 /// A Winkler spring law `p(δ)` \[Pa\] for compression `δ` \[m\].
 #[derive(Debug, Clone, PartialEq)]
@@ -31,7 +31,7 @@ pub enum SpringLaw {
     Tabulated(SpringTable),
 }
 
-/// The nodes of a tabulated law: [`TABLE_POINTS`] deflections, ascending from 0, with the exact
+/// The nodes of a tabulated law: `TABLE_POINTS` deflections, ascending from 0, with the exact
 /// pressure and tangent at each. Built only by [`SpringLaw::from_stack`], so it is never empty.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SpringTable {
@@ -85,7 +85,7 @@ impl SpringLaw {
 
     /// The compression `δ ≥ 0` at which the law gives pressure `p` (0 for `p ≤ 0`): the law is
     /// increasing, so bisection on `[0, δ_hi]` (doubling `δ_hi` until it brackets `p`),
-    /// [`INVERSE_BISECTIONS`] halvings, to ~1e-15 of the bracket.
+    /// `INVERSE_BISECTIONS` halvings, to ~1e-15 of the bracket.
     pub fn compression_at(&self, p_pa: f64) -> f64 {
         if p_pa <= 0.0 {
             return 0.0;
@@ -141,7 +141,7 @@ impl SpringLaw {
     }
 
     /// Initial stiffness `dp/dδ` at zero (Pa/m).
-    pub fn initial_stiffness(&self) -> f64 {
+    pub(crate) fn initial_stiffness(&self) -> f64 {
         match self {
             SpringLaw::Linear { k_pa_per_m } => *k_pa_per_m,
             // a table has TABLE_POINTS ≥ 2 nodes (from_stack)

@@ -170,21 +170,6 @@ impl ViscousBed {
     pub fn unrecovered_m(&self) -> &[f64] {
         &self.free_m
     }
-
-    /// The foam's compression `Σ h ε` of `cell` at the committed state \[m\].
-    pub fn compression_m(&self, cell: usize) -> f64 {
-        let nl = self.layers.len();
-        self.layers
-            .iter()
-            .enumerate()
-            .map(|(l, vl)| vl.layer.thickness_m * self.strain[cell * nl + l])
-            .sum()
-    }
-
-    /// Whether any layer has a viscous branch.
-    pub fn is_viscous(&self) -> bool {
-        self.layers.iter().any(|l| l.viscosity.is_some())
-    }
 }
 
 /// A layer's step coefficients `(K, Ĝ)` for a step of `dt_s`.
