@@ -223,11 +223,6 @@ impl ConformingSurface {
         self.shaped().frame_at(theta, z).map(|(p, _)| p)
     }
 
-    /// Unit outward normal (away from the limb) at `(θ, z)`.
-    pub fn normal_out(&self, theta: Real, z: Real) -> Result<Vec3, GeometryError> {
-        self.shaped().frame_at(theta, z).map(|(_, n)| n.normalize())
-    }
-
     /// Build the `n_arc × n_axial` cell grid (see the module docs). Errors on an empty or
     /// oversized grid, on numbers [`Self::check`] refuses, and where the surface's radius is not
     /// positive at a cell.

@@ -72,8 +72,9 @@ pub struct AxialBand {
 }
 
 impl AxialBand {
-    /// The whole width: both ends open.
-    pub const WHOLE: AxialBand = AxialBand {
+    /// The whole width: both ends open (the unit tests' band).
+    #[cfg(test)]
+    pub(crate) const WHOLE: AxialBand = AxialBand {
         from_m: None,
         to_m: None,
         taper_m: 1.0,
@@ -228,7 +229,7 @@ impl Rectification {
 }
 
 /// `σ(x; τ)` and `σ'(x; τ)` (module docs): 1 below the taper, 0 above, C¹ between.
-pub fn smooth_step(x: Real, tau: Real) -> (Real, Real) {
+pub(crate) fn smooth_step(x: Real, tau: Real) -> (Real, Real) {
     if !(x > -0.5 * tau) {
         (1.0, 0.0)
     } else if !(x < 0.5 * tau) {
@@ -240,7 +241,7 @@ pub fn smooth_step(x: Real, tau: Real) -> (Real, Real) {
 }
 
 /// The skin point at `(θ, z)` and its inward in-plane unit normal (module docs).
-pub fn skin_inward(limb: &LimbSurface, theta: Real, z: Real) -> (Vec3, Vec2) {
+pub(crate) fn skin_inward(limb: &LimbSurface, theta: Real, z: Real) -> (Vec3, Vec2) {
     let p = limb.radius_at(theta, z);
     let (s, c) = theta.sin_cos();
     let out = Vec2::new(c, s) * p.r_m - Vec2::new(-s, c) * p.dr_dtheta_m;

@@ -73,7 +73,7 @@ pub struct Section {
 impl Section {
     /// Distance from the axis to the surface along the in-plane direction at angle `phi`:
     /// `ρ(φ) = a b / √((b cos φ)² + (a sin φ)²)`.
-    pub fn radius_towards(&self, phi: Real) -> Real {
+    pub(crate) fn radius_towards(&self, phi: Real) -> Real {
         let (s, c) = phi.sin_cos();
         self.a_m * self.b_m / ((self.b_m * c).powi(2) + (self.a_m * s).powi(2)).sqrt()
     }

@@ -104,7 +104,7 @@ impl Bone {
 
     /// The distance from `p` along the in-plane unit direction `d` to this bone's surface (module
     /// docs); `None` when the ray misses it or it lies behind.
-    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+    pub(crate) fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
         let s = self.section_at(p.z);
         let (ia2, ib2) = (1.0 / (s.a_m * s.a_m), 1.0 / (s.b_m * s.b_m));
         let (rx, ry) = (p.x - s.centre_m.x, p.y - s.centre_m.y);
@@ -147,7 +147,7 @@ impl BoneShape {
     }
 
     /// The distance from `p` along the in-plane unit direction `d` to its surface, if met.
-    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+    pub(crate) fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
         match self {
             BoneShape::Sections(b) => b.ray_distance_m(p, d),
             BoneShape::Mesh(m) => m.ray_distance_m(p, d),
@@ -250,7 +250,7 @@ impl BoneMesh {
     }
 
     /// The distance from `p` along the in-plane unit direction `d` to the mesh, if met.
-    pub fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
+    pub(crate) fn ray_distance_m(&self, p: &Vec3, d: Vec2) -> Option<Real> {
         use parry3d_f64::math::Vector as PVec;
         use parry3d_f64::query::{Ray, RayCast};
         let ray = Ray::new(PVec::new(p.x, p.y, p.z), PVec::new(d.x, d.y, 0.0));

@@ -10,8 +10,8 @@
 //!    symmetric eigen solver; `z₀` is the eigenvector of the largest eigenvalue `λ₁`. A skin
 //!    with no area, or with `λ₁ < `[`MIN_ELONGATION`]` · λ₂` (no direction stands out: a ball, a
 //!    disc), is [`GeometryError::SkinDegenerate`].
-//! 2. *Centre line.* The skin is sliced by [`SECTIONS`] planes normal to the current axis `z`,
-//!    at heights `tₖ` spread evenly over the middle of its extent (an [`END_MARGIN`] of the length
+//! 2. *Centre line.* The skin is sliced by `SECTIONS` planes normal to the current axis `z`,
+//!    at heights `tₖ` spread evenly over the middle of its extent (an `END_MARGIN` of the length
 //!    left out at each end, where the cut and the distal cap make partial sections). Each
 //!    triangle crossing a plane gives one segment of the section's outline; the section's
 //!    centroid `cₖ` is the length-weighted mean of the segment midpoints, its perimeter `Lₖ` their
@@ -19,7 +19,7 @@
 //!    of its triangles; sections that are not (through a hole, or the oblique cut of a scan)
 //!    are left out when at least 3 closed ones remain. The least-squares line `c(t) = a + b·t` through the `(tₖ, cₖ)`,
 //!    `b = Σ (tₖ − t̄)(cₖ − c̄) / Σ (tₖ − t̄)²`, gives the refined axis `z ← b / |b|` through
-//!    `a + b·t̄`. At most [`REFINE_ITERATIONS`] passes, stopping early when `z` turns by less than
+//!    `a + b·t̄`. At most `REFINE_ITERATIONS` passes, stopping early when `z` turns by less than
 //!    [`ANGLE_EPS`]. Fewer than 3 non-empty sections is [`GeometryError::SkinDegenerate`].
 //! 3. *Sign.* Auto has no landmark, so the sign of `z` comes from the shape: the distal end of a
 //!    limb segment is the narrower one (a shank narrows toward the ankle, a residual limb ends in
@@ -48,11 +48,11 @@ use crate::math::{Real, Vec3, ANGLE_EPS, LENGTH_EPS};
 use crate::GeometryError;
 
 /// Sections sliced for the centre line.
-pub const SECTIONS: usize = 24;
+pub(crate) const SECTIONS: usize = 24;
 /// Fraction of the skin's length left out at each end when slicing.
-pub const END_MARGIN: Real = 0.1;
+pub(crate) const END_MARGIN: Real = 0.1;
 /// The most centre-line refinement passes.
-pub const REFINE_ITERATIONS: usize = 4;
+pub(crate) const REFINE_ITERATIONS: usize = 4;
 /// The smallest ratio of the largest to the second covariance eigenvalue for the skin to have
 /// an axis.
 pub const MIN_ELONGATION: Real = 1.2;

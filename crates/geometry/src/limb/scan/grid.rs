@@ -148,7 +148,13 @@ const OVERSHOOT: Real = 1.5625;
 impl PolarGrid {
     /// A grid over `samples[j * n_theta + i]` (`n_theta ≥ 4`, `n_z ≥ 2`,
     /// `samples.len() = n_theta n_z`, checked by the caller that sampled them).
-    pub fn new(n_theta: usize, n_z: usize, z0_m: Real, dz_m: Real, samples: Vec<Real>) -> Self {
+    pub(super) fn new(
+        n_theta: usize,
+        n_z: usize,
+        z0_m: Real,
+        dz_m: Real,
+        samples: Vec<Real>,
+    ) -> Self {
         let w = n_theta + 3;
         let mut padded = Vec::with_capacity(w * (n_z + 2));
         for jp in 0..n_z + 2 {
@@ -185,7 +191,7 @@ impl PolarGrid {
     }
 
     /// Row `j`'s samples (no ghosts).
-    pub fn row(&self, j: usize) -> &[Real] {
+    pub(super) fn row(&self, j: usize) -> &[Real] {
         let w = self.n_theta + 3;
         &self.padded[(j + 1) * w + 1..(j + 1) * w + 1 + self.n_theta]
     }
@@ -222,7 +228,7 @@ impl PolarGrid {
     }
 
     /// Height of the last row (m).
-    pub fn z_last_m(&self) -> Real {
+    pub(crate) fn z_last_m(&self) -> Real {
         self.z0_m + (self.n_z - 1) as Real * self.dz_m
     }
 
@@ -243,14 +249,14 @@ impl PolarGrid {
 
     /// An upper bound of `r` at height `z`, any `θ` (the largest of its band's sectors).
     #[inline]
-    pub fn row_bound_m(&self, z: Real) -> Real {
+    pub(crate) fn row_bound_m(&self, z: Real) -> Real {
         self.band_max[self.locate_z(z).0]
     }
 
     /// An upper bound of `r` at the point `(x, y, z)`'s height and direction, found without
     /// its polar angle (by pseudo-angle sector).
     #[inline(always)]
-    pub fn bound_at_m(&self, x: Real, y: Real, z: Real) -> Real {
+    pub(crate) fn bound_at_m(&self, x: Real, y: Real, z: Real) -> Real {
         let j = self.locate_z(z).0;
         self.bounds[j * SECTORS + sector(pseudo_angle(x, y))]
     }
@@ -260,7 +266,7 @@ impl PolarGrid {
     /// at most `tan(π/32) < 0.07` (a pseudo-angle sector spans at most 2π/32 rad): the series
     /// of [`small_atan`], without `atan2`. `atan2` for the origin and non-finite points.
     #[inline(always)]
-    pub fn angle(&self, x: Real, y: Real) -> Real {
+    pub(super) fn angle(&self, x: Real, y: Real) -> Real {
         let (phi, c, s) = self.centres[sector(pseudo_angle(x, y))];
         let (cross, dot) = (c * y - s * x, c * x + s * y);
         if dot > 0.0 && cross.abs() <= 0.07 * dot {
@@ -293,7 +299,7 @@ impl PolarGrid {
 
     /// `r(θ, z)` only.
     #[inline]
-    pub fn value(&self, theta: Real, z: Real) -> Real {
+    pub(super) fn value(&self, theta: Real, z: Real) -> Real {
         let (i, t) = self.locate_theta(theta);
         let (j, w, _) = self.locate_z(z);
         let (ct, cw) = (weights(t), weights(w));
@@ -306,7 +312,7 @@ impl PolarGrid {
 
     /// `r(θ, z)` with its derivatives.
     #[inline]
-    pub fn eval(&self, theta: Real, z: Real) -> GridValue {
+    pub(super) fn eval(&self, theta: Real, z: Real) -> GridValue {
         let (i, t) = self.locate_theta(theta);
         let (j, w, clamped) = self.locate_z(z);
         let (ct, dct) = (weights(t), weight_slopes(t));

@@ -14,7 +14,7 @@
 //! negative inside. The gap is the root `t₁` of `h(Q(t)) = 0` nearest the cell on the side the
 //! point is on: behind the cell (`t₁ < 0`, an overlap) when `h(P) < 0`, ahead of it otherwise.
 //! It is found by Newton's method from `t = −h(P)/(∇h·N)`, kept inside a bracket where `h`
-//! changes sign (bisection when a step leaves it), at most [`GAP_ITERATIONS`] steps. Implicit
+//! changes sign (bisection when a step leaves it), at most `GAP_ITERATIONS` steps. Implicit
 //! differentiation of `h(Q(t₁); z) = 0` with `h_t = ∇h(Q)·N` gives
 //!
 //! ```text
@@ -45,7 +45,7 @@ use std::f64::consts::TAU;
 /// The largest hole bridged under a cuff (m): its arc or axial extent (see [`ScanHole::size_m`]).
 pub const MAX_BRIDGE_M: Real = 0.010;
 /// The most Newton (or bisection) steps of one gap query.
-pub const GAP_ITERATIONS: usize = 48;
+pub(crate) const GAP_ITERATIONS: usize = 48;
 /// A gap root is accepted when `|h| ≤` this (m).
 const GAP_TOLERANCE_M: Real = 1e-13;
 /// A Newton step shorter than this (m) ends the root search: the next would be ~`κ·step²`,
@@ -54,7 +54,7 @@ const GAP_TOLERANCE_M: Real = 1e-13;
 const NEWTON_CONVERGED_M: Real = 1e-8;
 /// Samples of the line searched by [`ScanLimb::entry_interval`] (2–3 mm apart on a shank): a
 /// line that clips the skin over less than that may be missed, as a grazing contact.
-pub const ENTRY_SAMPLES: usize = 48;
+pub(crate) const ENTRY_SAMPLES: usize = 48;
 
 /// How finely the height field samples the skin.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,7 +76,7 @@ impl Default for Resolution {
 }
 
 /// The most rows of a height field.
-pub const MAX_ROWS: usize = 20_000;
+pub(crate) const MAX_ROWS: usize = 20_000;
 
 /// A scanned limb surface (see the module docs).
 #[derive(Debug, Clone, PartialEq)]
@@ -99,7 +99,7 @@ pub enum ZOrigin {
 }
 
 /// The shortest crop accepted (m).
-pub const MIN_LENGTH_M: Real = 0.01;
+pub(crate) const MIN_LENGTH_M: Real = 0.01;
 
 /// What a gap query needs of the point alone: `h(P)` and, when it was evaluated, `∇h` and
 /// `r_z` there, so the root's first Newton step costs no second evaluation.
@@ -351,7 +351,7 @@ impl ScanLimb {
 
     /// `s₁ ≤ s₂` with `p` inside the limb moved by `s d` between them (contract in
     /// [`crate::limb`]): the first and last sign change of `h(p − s d)` along the chord of the
-    /// field's bounding circle, found on [`ENTRY_SAMPLES`] samples (a point beyond its sector's
+    /// field's bounding circle, found on `ENTRY_SAMPLES` samples (a point beyond its sector's
     /// bound is outside without an evaluation) and refined by safeguarded Newton steps
     /// (`dh/ds = −∇h·d`).
     pub fn entry_interval(&self, p: &Vec3, d: Vec2) -> Option<(Real, Real)> {
@@ -377,7 +377,7 @@ impl ScanLimb {
     }
 
     /// The root of `h(p − s d)` between `out` (outside) and `inn` (inside), by Newton steps
-    /// kept in the bracket (bisection when one leaves it), at most [`GAP_ITERATIONS`].
+    /// kept in the bracket (bisection when one leaves it), at most `GAP_ITERATIONS`.
     fn line_root(&self, pxy: Vec2, d: Vec2, z: Real, mut out: Real, mut inn: Real) -> Real {
         let mut s = 0.5 * (out + inn);
         for _ in 0..GAP_ITERATIONS {
