@@ -2,8 +2,18 @@
 //! multibody-simulator user can pick one and see what each one misses.
 //!
 //! This crate knows force–displacement points (and displacement–velocity–force series) and
-//! nothing else: not the limb, the cuff, the strap or a file. `cuff-strap` hands it the spring curves it swept and keeps the fits in its
-//! solution, so the physics is finished before anything is formatted.
+//! nothing else: not the limb, the cuff, the strap or a file. `cuff-strap` hands it the spring
+//! curves it swept and keeps the fits in its solution, so the physics is finished before
+//! anything is formatted. In the layering it sits on `cuff-foundation` (for [`SolveStatus`]
+//! alone) and under `cuff-strap`; it reads no files and never prints.
+//!
+//! ## Entry points
+//! * [`fit_all`]: every baseline model of one axis' [`SpringPoint`] curve, as [`SpringModels`]
+//!   ([`fit_linear_elasto_gap`], [`fit_precompression`], [`fit_power_law`] one by one), and
+//!   [`perfectly_coupled`] for the rigid model under a load.
+//! * [`fit_damped`]: the laws with damping of a [`DampedSample`] series, as [`DampedModels`].
+//! * [`export`]: those laws as OpenSim forces, MuJoCo parameters and a JSON/CSV table.
+//! * [`FitError`]: the crate's one error.
 //!
 //! ## Input and sign convention
 //! A spring curve is a displacement sweep of the secured limb along one axis:
@@ -94,7 +104,7 @@
 //! ([`export::mujoco`]), and a JSON/CSV table ([`export::table`]). The equations and the
 //! fitting methods are in those modules' docs.
 
-#![warn(missing_docs)]
+#![warn(missing_docs, unreachable_pub)]
 
 mod coupled;
 pub mod damped;

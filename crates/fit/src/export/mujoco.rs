@@ -47,7 +47,7 @@ use super::{num, xml_escape};
 use crate::{DampedModel, DampedModels, FitError, HuntCrossleySide, Side};
 
 /// `solimp` written with every contact: constant impedance `d = 0.9999` (MuJoCo's maximum).
-pub const SOLIMP_CONSTANT: [f64; 5] = [0.9999, 0.9999, 0.001, 0.5, 2.0];
+pub(crate) const SOLIMP_CONSTANT: [f64; 5] = [0.9999, 0.9999, 0.001, 0.5, 2.0];
 
 /// A joint's passive spring and damper.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -179,7 +179,7 @@ pub fn parameters(
 }
 
 /// The default class each law gets: `cuff_<model>` (and `_positive`/`_negative` per contact).
-pub fn class_name(model: DampedModel, side: Option<Side>) -> String {
+pub(crate) fn class_name(model: DampedModel, side: Option<Side>) -> String {
     match side {
         Some(s) => format!("cuff_{}_{s}", model.name()),
         None => format!("cuff_{}", model.name()),

@@ -28,12 +28,12 @@ use super::{operand, xml_escape};
 use crate::{DampedModel, DampedModels, FitError, HuntCrossleySide, Side};
 
 /// The force name each law gets in the force set: `cuff_<model>`.
-pub fn force_name(model: DampedModel) -> String {
+pub(crate) fn force_name(model: DampedModel) -> String {
     format!("cuff_{}", model.name())
 }
 
 /// The name of the `SpringGeneralizedForce` form of the linear law.
-pub const SPRING_GENERALIZED_FORCE_NAME: &str = "cuff_linear_spring_damper_native";
+pub(crate) const SPRING_GENERALIZED_FORCE_NAME: &str = "cuff_linear_spring_damper_native";
 
 fn side_expression(side: &HuntCrossleySide) -> String {
     let (k, n, l, x0) = (
@@ -84,7 +84,7 @@ pub fn expression(models: &DampedModels, model: DampedModel) -> Result<String, F
 }
 
 /// One `ExpressionBasedCoordinateForce` element for `model` on `coordinate`.
-pub fn expression_force(
+pub(crate) fn expression_force(
     models: &DampedModels,
     model: DampedModel,
     coordinate: &str,
@@ -103,7 +103,11 @@ pub fn expression_force(
 }
 
 /// The linear law as a `SpringGeneralizedForce` on `coordinate`.
-pub fn spring_generalized_force(models: &DampedModels, coordinate: &str, applies: bool) -> String {
+pub(crate) fn spring_generalized_force(
+    models: &DampedModels,
+    coordinate: &str,
+    applies: bool,
+) -> String {
     let m = &models.linear_spring_damper;
     format!(
         "<SpringGeneralizedForce name=\"{SPRING_GENERALIZED_FORCE_NAME}\">\n\
