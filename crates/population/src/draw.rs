@@ -14,30 +14,30 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 pub const TRUNCATION_BUDGET: usize = 64;
 
 /// The generator of one limb.
-pub struct LimbRng(Xoshiro256PlusPlus);
+pub(crate) struct LimbRng(Xoshiro256PlusPlus);
 
 impl LimbRng {
     /// The generator of limb `index` of a population seeded with `seed`.
-    pub fn new(seed: u64, index: usize) -> LimbRng {
+    pub(crate) fn new(seed: u64, index: usize) -> LimbRng {
         // splitmix-style mixing of the index, then the generator's own seeding (a SplitMix64)
         let mixed = seed ^ (index as u64 + 1).wrapping_mul(0x9E37_79B9_7F4A_7C15);
         LimbRng(Xoshiro256PlusPlus::seed_from_u64(mixed))
     }
 
     /// Uniform in `[0, 1)`.
-    pub fn uniform(&mut self) -> f64 {
+    pub(crate) fn uniform(&mut self) -> f64 {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
     /// Standard normal.
-    pub fn normal(&mut self) -> f64 {
+    pub(crate) fn normal(&mut self) -> f64 {
         let u1 = 1.0 - self.uniform(); // (0, 1]
         let u2 = self.uniform();
         (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos()
     }
 
     /// Standard normal truncated to `[−c, c]` (`c > 0`).
-    pub fn truncated_normal(&mut self, c: f64) -> f64 {
+    pub(crate) fn truncated_normal(&mut self, c: f64) -> f64 {
         let mut z = self.normal();
         for _ in 1..TRUNCATION_BUDGET {
             if z.abs() <= c {

@@ -48,7 +48,7 @@ impl Outcome {
     }
 
     /// The outcome of a table word.
-    pub fn from_word(w: &str) -> Option<Outcome> {
+    pub(crate) fn from_word(w: &str) -> Option<Outcome> {
         [
             Outcome::Fitted,
             Outcome::Loose,
@@ -201,7 +201,7 @@ impl CustomKind {
     }
 
     /// The kind of a table word.
-    pub fn from_word(w: &str) -> Option<CustomKind> {
+    pub(crate) fn from_word(w: &str) -> Option<CustomKind> {
         [
             CustomKind::Rectified,
             CustomKind::SkinCopy,

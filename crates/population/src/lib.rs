@@ -23,14 +23,23 @@
 //! `table ← summary`.
 //!
 //! The crate reads no files: the caller reads the population file and the data files it names
-//! and hands over their bytes.
+//! and hands over their bytes. In the workspace's layering it sits on `cuff-strap` and
+//! `cuff-optimise` (a design is a scene; the robust score is an optimiser's evaluator) and under
+//! `cuff-verify` and the CLI.
+//!
+//! ## Entry points
+//! * [`Population`]: a validated population file ([`config`]), with [`PopulationError`] for
+//!   what is wrong in it.
+//! * [`run`](fn@run) with [`RunOptions`]: a shard of the population, one [`LimbResult`] per limb
+//!   ([`evaluate_limb`] for one); [`table`] writes and merges the rows, [`Summary`] reads them.
+//! * [`Robust`]: a design scored on the population, the optimiser's evaluator.
 
-#![warn(missing_docs)]
+#![warn(missing_docs, unreachable_pub)]
 
 pub mod config;
 pub mod custom;
 pub mod draw;
-pub mod error;
+mod error;
 pub mod evaluate;
 pub mod limb;
 pub mod model;

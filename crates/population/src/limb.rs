@@ -453,9 +453,9 @@ fn shape_limb(
 /// How far a shape-model limb's crop keeps above its distal tip (mm): clear of the rounded
 /// cap, where the skin is not star-shaped about the axis (the shipped design crops 20 mm above
 /// the mean's tip). A cuff below it on a short limb does not fit, and says so.
-pub const TIP_MARGIN_MM: f64 = 20.0;
+pub(crate) const TIP_MARGIN_MM: f64 = 20.0;
 /// How far the crop keeps below the skin's proximal end (mm).
-pub const CUT_MARGIN_MM: f64 = 1.0;
+pub(crate) const CUT_MARGIN_MM: f64 = 1.0;
 
 /// The lowest and highest heights (mm) of the mesh's corners (normalised × `size_mm`) along
 /// the axis from `a` towards `b`.

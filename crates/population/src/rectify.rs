@@ -38,7 +38,7 @@ use std::path::PathBuf;
 /// Default evaluation budget of a limb's search.
 pub const DEFAULT_RECTIFY_EVALS: usize = 60;
 /// Largest evaluation budget of a limb's search (each evaluation is a full solve).
-pub const MAX_RECTIFY_EVALS: usize = 100_000;
+pub(crate) const MAX_RECTIFY_EVALS: usize = 100_000;
 
 /// How the custom cuffs are rectified: a design space over their controls and a budget.
 #[derive(Debug, Clone)]

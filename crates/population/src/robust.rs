@@ -72,7 +72,7 @@ impl Robust {
     }
 
     /// The design's metrics on each limb, in limb order.
-    pub fn per_limb(&self, design: &SceneFile) -> Vec<Metrics> {
+    pub(crate) fn per_limb(&self, design: &SceneFile) -> Vec<Metrics> {
         self.limbs
             .par_iter()
             .map(|(p, scan)| {

@@ -13,14 +13,14 @@ pub const MAX_LIMBS: usize = 100_000;
 /// What one limb costs at `Fast` on one core (s): 0.04 for the shank population under
 /// `h3-shank.ron`, 0.27 for a shape-model limb under `openlimb-generic.ron` (measured; the
 /// table and summary hold well under 1 kB per limb, so time is the bound, not memory).
-pub const LIMB_SOLVE_S: (f64, f64) = (0.05, 0.3);
+pub(crate) const LIMB_SOLVE_S: (f64, f64) = (0.05, 0.3);
 
 /// The least girth a drawn limb may have anywhere (mm): a mean's lower bound, and what every
 /// draw within the truncation must keep.
-pub const MIN_GIRTH_MM: f64 = 50.0;
+pub(crate) const MIN_GIRTH_MM: f64 = 50.0;
 
 /// The least ellipticity (aspect of a section) a drawn limb may have.
-pub const MIN_ELLIPTICITY: f64 = 0.3;
+pub(crate) const MIN_ELLIPTICITY: f64 = 0.3;
 const M_PER_MM: f64 = 1e-3;
 
 struct Ck<'a> {
