@@ -7,14 +7,21 @@
 //! reads files (or embeds the shipped designs) and hands their text, or the validated design
 //! space, in. Peak memory comes through the caller's [`bench::MemoryProbe`].
 //!
+//! In the layering it sits above every library crate (it runs `cuff-foundation`, `cuff-tissue`,
+//! `cuff-strap`, `cuff-sensors`, `cuff-optimise` and `cuff-population`) and under the CLI alone.
+//!
 //! * [`indent_case`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.
+//! * [`tissue_fe`]: the soft-tissue rung against the plane-strain finite-element reference of
+//!   tissue over an eccentric bone (`fe_tissue.json`); [`tissue_direct`]: that case solved as
+//!   an FE package does (full stiffness, no condensation), what the condensed rung saves.
 //! * [`bench`](mod@bench): speed against accuracy, the studies `cuff bench` and `cargo bench` share.
+//! * [`VerifyError`]: the crate's one error.
 
 #![warn(missing_docs)]
 
 pub mod bench;
-pub mod error;
+mod error;
 pub mod indent_case;
 pub mod tissue_direct;
 pub mod tissue_fe;

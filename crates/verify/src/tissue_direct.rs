@@ -62,7 +62,7 @@ pub const PENALTY_FACTOR: f64 = 1e3;
 /// about 1e-9 here), and a hundredth of the force loop's tolerance.
 pub const CONTACT_TOLERANCE: f64 = 1e-8;
 /// Most contact iterations (refactorisations plus augmentations) of one contact solve.
-pub const MAX_CONTACT_ITERATIONS: usize = 200;
+pub(crate) const MAX_CONTACT_ITERATIONS: usize = 200;
 /// The in-plane and axial dofs of `K(0)` decouple: their coupling entries, relative to the
 /// largest diagonal, are below this.
 const DECOUPLED: f64 = 1e-12;

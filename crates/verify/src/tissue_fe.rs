@@ -26,7 +26,7 @@ use serde::Deserialize;
 use std::time::Instant;
 
 /// The reference file, embedded.
-pub const FE_TISSUE_JSON: &str = include_str!("../reference/fe_tissue.json");
+pub(crate) const FE_TISSUE_JSON: &str = include_str!("../reference/fe_tissue.json");
 
 /// Geometry of the case \[mm, deg\].
 #[derive(Debug, Clone, Deserialize)]
@@ -176,7 +176,7 @@ fn cell_geometry(g: &TissueGeometry, cells: &CuffCells, u: f64) -> Vec<(f64, f64
 /// narrow as a hat makes the pressure zig-zag from cell to cell by up to 12 %): the skin spacing
 /// is at most the cell's width (midside hats at half of it). In scenes the foam in series and
 /// the tissue blocks do this.
-pub fn tissue_mesh(fidelity: Fidelity) -> MeshSettings {
+pub(crate) fn tissue_mesh(fidelity: Fidelity) -> MeshSettings {
     let m = cuff_foundation::ladder::soft_tissue::mesh_settings(fidelity);
     let cell = fidelity.cuff_cell_size_m().0;
     MeshSettings {
@@ -414,7 +414,7 @@ pub fn solve_tissue_case_on(
 }
 
 /// [`solve_tissue_case`] with where its time went.
-pub fn solve_tissue_case_costed(
+pub(crate) fn solve_tissue_case_costed(
     case: &TissueFeCase,
     fidelity: Fidelity,
 ) -> Result<(TissueAnswer, CondensedCost), VerifyError> {

@@ -46,13 +46,13 @@ pub const HERTZ_CLOSED_FORM_JSON: &str = include_str!("../reference/hertz_closed
 pub const BUILTIN_FE_SOURCE: &str = "built-in fe_thin_layer.json";
 
 /// Tolerance of the exact rungs (layered elastic, half-space).
-pub const EXACT_RUNG_TOLERANCE: f64 = 0.01;
+pub(crate) const EXACT_RUNG_TOLERANCE: f64 = 0.01;
 /// Tolerance of `Auto` at Balanced.
-pub const AUTO_BALANCED_TOLERANCE: f64 = 0.02;
+pub(crate) const AUTO_BALANCED_TOLERANCE: f64 = 0.02;
 
 /// Ratios to Hertz published in the thesis, Table 8.1 (Winkler and Pasternak rows):
 /// `(model, quantity, ratio)`. Display only (module docs).
-pub const THESIS_TABLE_8_1_RATIOS: [(&str, &str, f64); 6] = [
+pub(crate) const THESIS_TABLE_8_1_RATIOS: [(&str, &str, f64); 6] = [
     ("Winkler", "p_max", 0.56),
     ("Winkler", "p_mean", 0.37),
     ("Winkler", "force", 1.7),
