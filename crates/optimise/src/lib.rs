@@ -1,5 +1,16 @@
 //! Design optimisation of cuffs: the outer loop over a scene.
 //!
+//! In the layering it sits on `cuff-strap` (a design is a scene, scored by solving it) and
+//! under `cuff-population`, `cuff-verify` and the CLI.
+//!
+//! Entry points: [`config::parse`] then [`config::validate`] turn a design-space file into a
+//! [`DesignSpace`]; [`optimise`] searches it ([`OptimiseOptions`] in, [`OptimiseResult`] out,
+//! progress through a [`ProgressSink`], resumable from a [`Checkpoint`]); [`plan`] and
+//! [`sweep_csv`] sweep it and [`merge`] joins the shards; [`evaluate`] scores one scene as
+//! [`Metrics`]. Failures of a call are an [`OptimiseError`].
+//!
+//! Modules:
+//!
 //! * [`config`]: design-space files — which scene parameters vary (shell radius of curvature or
 //!   its conformity offset from the limb, wrap angle, axial width, edge flare, foam layer
 //!   thicknesses and materials, strap tension) and their bounds; parse → validate, errors
@@ -38,7 +49,7 @@
 #![warn(missing_docs)]
 
 pub mod config;
-pub mod error;
+mod error;
 pub mod limits;
 pub mod objective;
 pub mod solvers;

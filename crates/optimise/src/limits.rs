@@ -2,7 +2,7 @@
 //! `docs/limits.md`): what a design's solve gives for them, and how far a design is from the
 //! limits a space sets. All optional: a space that names none scores as before.
 //!
-//! Measured per design ([`measure`], SI):
+//! Measured per design (`measure`, SI):
 //!
 //! * `P95 = max` over cuffs of the 95th-percentile cell pressure, over the secured state and
 //!   every load case;
@@ -24,9 +24,9 @@ use cuff_strap::scene::Scene;
 use cuff_strap::solution::Solution;
 
 /// The scale of a margin's violation (Pa): each kPa short of a 0 kPa limit counts 1.
-pub const MARGIN_VIOLATION_SCALE_PA: f64 = 1e3;
+pub(crate) const MARGIN_VIOLATION_SCALE_PA: f64 = 1e3;
 /// The scale of an area share's violation: each 1 % above a 0 % limit counts 1.
-pub const SHARE_VIOLATION_SCALE: f64 = 0.01;
+pub(crate) const SHARE_VIOLATION_SCALE: f64 = 0.01;
 
 /// The optional limits of a space (SI); `None` sets no constraint.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]

@@ -52,7 +52,7 @@ pub const DEFAULT_MAX_DISPLACEMENT_MM: f64 = 10.0;
 /// Base of the score of a design that violates a constraint.
 pub const INFEASIBLE_OFFSET: f64 = 1.0e6;
 /// Score of a design whose scene is invalid or whose solve failed.
-pub const FAILED_SCORE: f64 = 1.0e9;
+pub(crate) const FAILED_SCORE: f64 = 1.0e9;
 
 /// A pressure in kPa, for display and the objective's weights.
 pub fn kpa(pa: f64) -> f64 {
@@ -118,7 +118,7 @@ impl Objective {
     /// Weights of the searches: the file's, or in Pareto mode `n` with `(w_P, w_C)` evenly
     /// spaced from `(1, 0)` to `(0, 1)` (CoP weight per mm against peak per kPa), `w_95` and
     /// `w_B` the file's.
-    pub fn search_weights(&self) -> Vec<Weights> {
+    pub(crate) fn search_weights(&self) -> Vec<Weights> {
         match self.pareto_points {
             None => vec![self.weights()],
             // config keeps `n ≥ 2`, so `n − 1 ≥ 1`
@@ -136,7 +136,7 @@ impl Objective {
     }
 
     /// Whether the objective reads a measure of [`crate::limits`].
-    pub fn uses_limits(&self) -> bool {
+    pub(crate) fn uses_limits(&self) -> bool {
         self.p95_weight > 0.0 || self.bone_pressure_weight > 0.0
     }
 }
@@ -318,7 +318,7 @@ fn one() -> f64 {
 
 impl Metrics {
     /// The measures of [`crate::limits`] it holds.
-    pub fn limit_measures(&self) -> crate::limits::LimitMeasures {
+    pub(crate) fn limit_measures(&self) -> crate::limits::LimitMeasures {
         crate::limits::LimitMeasures {
             worst_p95_pressure_pa: self.worst_p95_pressure_pa,
             max_area_above_discomfort_fraction: self.max_area_above_discomfort_fraction,

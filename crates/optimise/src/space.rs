@@ -18,7 +18,7 @@
 //! cuff past the limb's end), which evaluation reports as [`crate::EvalStatus::Invalid`] with
 //! the scene validation's reason.
 //!
-//! The rectification parameters of a conforming shell ([`rectify`]) set its `shape`: `Standoff`
+//! The rectification parameters of a conforming shell (`rectify`) set its `shape`: `Standoff`
 //! its standoff (an arc shell's `standoff_mm`), `Reduction` the depth of the base cuff's
 //! reduction over that side and band (`band` absent and `Whole` alike) — added with the default
 //! span and tapers when it has none — `ReliefDepth` the depth of its relief `at` that place (added

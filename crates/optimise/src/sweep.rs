@@ -26,7 +26,7 @@ use std::fmt::Write as _;
 /// Decimals of every float in a sweep CSV.
 pub const FLOAT_DECIMALS: usize = 6;
 /// Largest number of designs a sweep plan may hold.
-pub const MAX_DESIGNS: usize = 100_000_000;
+pub(crate) const MAX_DESIGNS: usize = 100_000_000;
 /// Designs evaluated between progress reports.
 pub(crate) const PROGRESS_CHUNK: usize = 64;
 

@@ -45,7 +45,7 @@ use std::collections::{HashMap, HashSet};
 use std::sync::{Arc, Mutex, MutexGuard};
 
 /// Penalty per unit of distance outside the unit cube.
-pub const OUT_OF_BOX_PENALTY: f64 = 1.0e7;
+pub(crate) const OUT_OF_BOX_PENALTY: f64 = 1.0e7;
 
 /// One evaluated design.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
