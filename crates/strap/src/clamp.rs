@@ -42,7 +42,7 @@ use cuff_geometry::pose::Pose;
 use nalgebra::{Matrix2x6, Matrix6x2};
 
 /// Relative tolerance of the clamp's force balance (on the strap's tension scale).
-pub const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
+pub(crate) const CLAMP_RESIDUAL_REL_TOL: f64 = 1e-12;
 /// Newton iterations allowed per clamp solve.
 pub const MAX_CLAMP_ITERATIONS: usize = 100;
 /// Foundation evaluations allowed per clamp solve (line-search trials included): five times the
@@ -50,7 +50,7 @@ pub const MAX_CLAMP_ITERATIONS: usize = 100;
 /// (it then fails with `NotConverged` and its residual).
 pub const MAX_CLAMP_EVALUATIONS: usize = 50;
 /// Step halvings of the clamp's line search per iteration.
-pub const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;
+pub(crate) const MAX_CLAMP_LINE_SEARCH_HALVINGS: usize = 30;
 /// Sufficient decrease of the squared residual per unit step (Armijo).
 const ARMIJO_SLOPE: f64 = 1e-4;
 /// A loose clamp pulled onto the limb is moved this share of its foam thickness past first

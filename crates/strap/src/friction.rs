@@ -33,7 +33,7 @@ pub const MAX_FRICTION_ITERATIONS: usize = 200;
 /// Step halvings of its line search per iteration.
 pub const MAX_FRICTION_LINE_SEARCH_HALVINGS: usize = 40;
 /// Relative tolerance on the scaled gradient of `Π`.
-pub const FRICTION_REL_TOL: f64 = 1e-9;
+pub(crate) const FRICTION_REL_TOL: f64 = 1e-9;
 /// Reference arm that scales moments into forces in the convergence test (m).
 const FRICTION_MOMENT_ARM_M: f64 = 0.05;
 /// Absolute floor of the load scale in the convergence test (N).

@@ -14,6 +14,12 @@
 //! * [`spring_curves`]: displacement sweeps of the secured interface (depth-variable springs).
 //! * [`solve`](mod@solve): the one pipeline, secure → load cases → spring curves → variability → model
 //!   fits, returning a [`Solution`] ([`solution`]: the result types, no logic).
+//! * [`gait`]: a gait sequence stepped from the secured state (stick–slip memory, fasteners,
+//!   viscous foam).
+//! * [`soft_tissue`]: a cuff's soft-tissue rung built from its scene (the limb's cross-section,
+//!   meshed and condensed onto the skin); [`tissue`]: the tissue thickness under a cuff's cells
+//!   and the peak pressure over bone.
+//! * [`SceneError`]: the crate's one error.
 //!
 //! ## Module graph (code imports run one way, down this list)
 //! ```text
@@ -58,7 +64,9 @@
 //! line-search trial).
 //!
 //! It knows geometry and foundations; it does not know optimisers, files or terminals, and never
-//! prints.
+//! prints. In the layering it sits on `cuff-geometry`, `cuff-tissue`, `cuff-foundation`,
+//! `cuff-sensors` and `cuff-fit`, and under `cuff-optimise`, `cuff-population`, `cuff-verify` and
+//! the CLI.
 
 #![warn(missing_docs)]
 

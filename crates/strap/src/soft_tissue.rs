@@ -320,7 +320,7 @@ fn node_loads(
 /// The soft-tissue contact of a cuff (grid `grid`, foam `layers`) at `pose` (module docs);
 /// `prepared` a cross-section of this cuff already meshed and factorised (a rebuild at another
 /// pose), else it is prepared here.
-pub fn tissue_contact(
+pub(crate) fn tissue_contact(
     scene: &Scene,
     grid: &CellGrid,
     layers: &[Layer],

@@ -15,7 +15,7 @@ use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{Pose, DOF_NAMES};
 
 /// The pose DOFs in the order of the pose vector `q` (`Dof::index` is the position).
-pub const DOFS: [Dof; 6] = [Dof::X, Dof::Y, Dof::Z, Dof::TiltX, Dof::TiltY, Dof::TwistZ];
+pub(crate) const DOFS: [Dof; 6] = [Dof::X, Dof::Y, Dof::Z, Dof::TiltX, Dof::TiltY, Dof::TwistZ];
 
 /// The name of a DOF as the outputs write it: `x`, `y`, `z`, `tilt_x`, `tilt_y`, `twist_z`.
 pub fn dof_name(d: Dof) -> &'static str {
@@ -23,7 +23,7 @@ pub fn dof_name(d: Dof) -> &'static str {
 }
 
 /// Whether a DOF is a rotation (rad) rather than a translation (m).
-pub fn dof_is_rotation(d: Dof) -> bool {
+pub(crate) fn dof_is_rotation(d: Dof) -> bool {
     d.index() >= 3
 }
 

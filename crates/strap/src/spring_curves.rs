@@ -149,7 +149,7 @@ pub fn fit_models(curve: &SpringCurve) -> Result<cuff_fit::SpringModels, cuff_fi
 }
 
 /// The curve as the fitters' points.
-pub fn to_points(curve: &SpringCurve) -> Vec<cuff_fit::SpringPoint> {
+pub(crate) fn to_points(curve: &SpringCurve) -> Vec<cuff_fit::SpringPoint> {
     curve
         .points
         .iter()

@@ -32,7 +32,7 @@ pub fn tissue_under_cells(
 
 /// [`tissue_under_cells`] for the cells of `grid` shifted by `shift` (a floating clamp's
 /// offset) at `pose`.
-pub fn tissue_under_grid(
+pub(crate) fn tissue_under_grid(
     scene: &Scene,
     grid: &cuff_geometry::cuff_grid::CellGrid,
     pose: &Pose,

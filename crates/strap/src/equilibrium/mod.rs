@@ -48,9 +48,9 @@ use nalgebra::DMatrix;
 /// Reference length that turns moments into forces in residual norms (m).
 pub const MOMENT_ARM_M: f64 = 0.1;
 /// Relative equilibrium tolerance on the scaled residual.
-pub const RESIDUAL_REL_TOL: f64 = 1e-10;
+pub(crate) const RESIDUAL_REL_TOL: f64 = 1e-10;
 /// Relative tolerance of the ladder's projected CG inside the pose loop.
-pub const LADDER_PCG_TOL: f64 = 1e-12;
+pub(crate) const LADDER_PCG_TOL: f64 = 1e-12;
 /// Equilibrium tolerance when a cuff is solved iteratively (its pressures carry the CG's
 /// round-off).
 pub const LADDER_RESIDUAL_REL_TOL: f64 = 1e-9;
@@ -67,11 +67,11 @@ pub const MAX_VALLEY_CORRECTIONS: usize = 8;
 pub const MAX_FOUNDATION_EVALUATIONS_PER_SOLVE: usize = 1_000;
 /// The Newton step cap is a quarter of the thinnest foam, but never below this (m): rolling modes
 /// of a non-conforming cuff need millimetre steps even on thin foam.
-pub const MIN_STEP_CAP_M: f64 = 2e-3;
+pub(crate) const MIN_STEP_CAP_M: f64 = 2e-3;
 /// Share of the thinnest foam a Newton step may move the limb.
-pub const STEP_CAP_THICKNESSES: f64 = 0.25;
+pub(crate) const STEP_CAP_THICKNESSES: f64 = 0.25;
 /// Force scale below which the relative tolerance is taken on this many newtons instead (N).
-pub const MIN_FORCE_SCALE_N: f64 = 1e-6;
+pub(crate) const MIN_FORCE_SCALE_N: f64 = 1e-6;
 /// The straps' state for an evaluation.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StrapMode {

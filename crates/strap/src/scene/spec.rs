@@ -75,7 +75,11 @@ impl CuffSpec {
 
     /// The cell grid on the foam surface at `n_arc × n_axial` cells: the circular grid of an arc
     /// shell, or the free-form grid of a conforming one.
-    pub fn grid_with(&self, n_arc: usize, n_axial: usize) -> Result<CellGrid, GeometryError> {
+    pub(crate) fn grid_with(
+        &self,
+        n_arc: usize,
+        n_axial: usize,
+    ) -> Result<CellGrid, GeometryError> {
         match &self.shape {
             ShellShape::Arc { .. } => self.surface.grid(n_arc, n_axial),
             ShellShape::Conforming(s) => s.grid(n_arc, n_axial),

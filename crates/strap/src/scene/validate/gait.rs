@@ -20,17 +20,17 @@ use crate::scene::spec::{CuffSpec, GaitKey, GaitMemory, GaitSpec};
 use cuff_geometry::math::{Vec3, Vec6};
 
 /// Default repetitions of the cycle (the thesis' bench: 10 gait cycles).
-pub const DEFAULT_GAIT_CYCLES: usize = 10;
+pub(crate) const DEFAULT_GAIT_CYCLES: usize = 10;
 /// Default step rate (Hz).
-pub const DEFAULT_GAIT_RATE_HZ: f64 = 100.0;
+pub(crate) const DEFAULT_GAIT_RATE_HZ: f64 = 100.0;
 /// Default segment mass (kg): a shank and foot, 6.1 % of a 75 kg body (Winter, Biomechanics and
 /// Motor Control of Human Movement, 4th ed., table 4.1: shank 0.0465, foot 0.0145).
-pub const DEFAULT_SEGMENT_MASS_KG: f64 = 4.6;
+pub(crate) const DEFAULT_SEGMENT_MASS_KG: f64 = 4.6;
 /// Default segment inertia about the knee (kg·m²): the same table's radii of gyration about the
 /// proximal end (shank 0.528 L, L ≈ 0.43 m; the foot ≈ 0.45 m from the knee), rounded.
-pub const DEFAULT_SEGMENT_INERTIA_KG_M2: f64 = 0.4;
+pub(crate) const DEFAULT_SEGMENT_INERTIA_KG_M2: f64 = 0.4;
 /// The CSV's load columns, in the order of `(force; moment)`.
-pub const GAIT_CSV_COLUMNS: [&str; 6] = [
+pub(crate) const GAIT_CSV_COLUMNS: [&str; 6] = [
     "force_x_n",
     "force_y_n",
     "force_z_n",
@@ -39,7 +39,7 @@ pub const GAIT_CSV_COLUMNS: [&str; 6] = [
     "moment_z_nm",
 ];
 /// The CSV's pose columns of prescribed DOFs, in the order of the pose vector.
-pub const GAIT_CSV_POSE_COLUMNS: [&str; 6] = [
+pub(crate) const GAIT_CSV_POSE_COLUMNS: [&str; 6] = [
     "offset_x_mm",
     "offset_y_mm",
     "offset_z_mm",

@@ -159,9 +159,9 @@ pub(crate) const PAYOUT_MM_PER_S_PER_N: Bound = Bound::positive(1e6, "mm/(s·N)"
 pub(crate) const GAIT_RATE_HZ: Bound = Bound::closed(1.0, 10_000.0, "Hz");
 pub(crate) const GAIT_PERIOD_S: Bound = Bound::closed(0.01, 600.0, "s");
 /// Most steps a gait sequence may ask for (about 10⁶: 10 cycles of 100 s at 1 kHz).
-pub const MAX_GAIT_STEPS: usize = 1_000_000;
+pub(crate) const MAX_GAIT_STEPS: usize = 1_000_000;
 /// Most keyframes a gait cycle may have.
-pub const MAX_GAIT_KEYS: usize = 100_000;
+pub(crate) const MAX_GAIT_KEYS: usize = 100_000;
 pub(crate) const MOMENT_NM: Bound = Bound::closed(-1000.0, 1000.0, "N·m");
 pub(crate) const SWEEP_RANGE_MM: Bound = Bound::closed(MIN_LENGTH_MM, 500.0, "mm");
 pub(crate) const SWEEP_RANGE_DEG: Bound = Bound::open(0.0, 90.0, "degrees");
