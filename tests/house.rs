@@ -1,5 +1,6 @@
 //! The house rules of issue 26 that a script can check: no source file of a crate over 700 lines,
-//! no function over 120 lines (a `fn` at the start of a line, to the `}` at its indentation).
+//! no function over 120 lines (a `fn` at the start of a line, to the `}` at its indentation),
+//! and every library crate's `lib.rs` opening with a crate doc that says what it offers.
 
 use std::path::{Path, PathBuf};
 
@@ -9,6 +10,8 @@ use files::rust_files;
 
 const MAX_FILE_LINES: usize = 700;
 const MAX_FN_LINES: usize = 120;
+/// A crate doc shorter than this says too little about what the crate offers.
+const MIN_CRATE_DOC_LINES: usize = 5;
 
 /// Every `.rs` file under `crates/*/src` (the crates' own code, not their integration tests).
 fn sources() -> Vec<PathBuf> {
@@ -89,4 +92,46 @@ fn no_function_is_over_120_lines() {
 fn the_function_finder_finds_a_function_and_its_length() {
     let text = "fn a() {\n    1;\n}\n\n    pub(crate) fn b() {\n        2;\n    }\n";
     assert_eq!(functions(text), vec![(1, 3), (5, 3)]);
+}
+
+/// The `//!` lines `lib.rs` opens with (before its first other line).
+fn crate_doc_lines(text: &str) -> usize {
+    text.lines().take_while(|l| l.starts_with("//!")).count()
+}
+
+/// Issue 26 item 4: every library crate's `lib.rs` opens with a crate doc of at least
+/// [`MIN_CRATE_DOC_LINES`] lines that links what it offers (intra-doc links, "[`…`]"), and
+/// warns on undocumented public items.
+#[test]
+fn every_library_crate_opens_with_a_curated_crate_doc() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut libs: Vec<PathBuf> = std::fs::read_dir(root.join("crates"))
+        .expect("crates/")
+        .flatten()
+        .map(|e| e.path().join("src").join("lib.rs"))
+        .filter(|p| p.is_file())
+        .collect();
+    libs.sort();
+    assert!(libs.len() >= 9, "found only {} library crates", libs.len());
+    let mut bad = Vec::new();
+    for p in &libs {
+        let text = std::fs::read_to_string(p).expect("lib.rs");
+        let n = crate_doc_lines(&text);
+        let doc: String = text.lines().take(n).collect::<Vec<_>>().join("\n");
+        if n < MIN_CRATE_DOC_LINES {
+            bad.push(format!("{}: crate doc of {n} lines", p.display()));
+        } else if !doc.contains("[`") {
+            bad.push(format!("{}: crate doc links nothing", p.display()));
+        }
+        if !text.contains("#![warn(missing_docs") {
+            bad.push(format!("{}: no #![warn(missing_docs)]", p.display()));
+        }
+    }
+    assert!(bad.is_empty(), "{bad:#?}");
+}
+
+#[test]
+fn the_crate_doc_counter_stops_at_the_first_other_line() {
+    assert_eq!(crate_doc_lines("//! a\n//! b\n\n//! c\n"), 2);
+    assert_eq!(crate_doc_lines("#![warn(missing_docs)]\n//! a\n"), 0);
 }
