@@ -374,7 +374,7 @@ pub fn summary(scene: &Scene, g: &GaitResult, inputs: &SummaryInputs<'_>) -> Gai
         converged: g.failed_step.is_none() && g.status == cuff_foundation::SolveStatus::Converged,
         status: status_name(g.status),
         failed_step: g.failed_step,
-        failure: g.failure.clone(),
+        failure: g.failure.as_ref().map(ToString::to_string),
         notes: g.notes.clone(),
         per_cycle: g.cycle_stats.iter().map(cycle_summary).collect(),
         angle_rmse_deg: rmse.to_degrees(),

@@ -254,12 +254,12 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
             .cuffs
             .iter()
             .zip(&sol.models)
-            .map(|(c, (model, reason))| {
+            .map(|(c, choice)| {
                 let m = &c.metrics;
                 CuffSummary {
                     name: c.name.clone(),
-                    model: model.name().to_string(),
-                    model_reason: reason.clone(),
+                    model: choice.model.name().to_string(),
+                    model_reason: choice.to_string(),
                     peak_pressure_kpa: kpa(m.peak_pa),
                     peak_pressure_mmhg: mmhg(m.peak_pa),
                     p95_pressure_kpa: kpa(m.p95_pa),

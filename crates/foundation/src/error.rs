@@ -16,12 +16,6 @@ pub enum FoundationError {
         /// The names the table holds, comma-separated.
         known: String,
     },
-    /// Poisson's ratio outside the range where the constrained modulus exists.
-    #[error("Poisson's ratio {value} is outside (-1, 0.5): a foam layer bonded to a shell needs -1 < ν < 0.5")]
-    PoissonOutOfRange {
-        /// The ratio given.
-        value: f64,
-    },
     /// A modulus or thickness that must be positive was not.
     #[error("{what} must be positive and finite, got {value}")]
     NonPositive {

@@ -34,5 +34,6 @@ pub mod stats;
 pub mod status;
 
 pub use error::FoundationError;
+pub use ladder::auto::{ChoiceReason, ModelChoice};
 pub use model::{Fidelity, Model};
 pub use status::SolveStatus;

@@ -1,76 +1,14 @@
 //! Linear elastic materials and the table of named cuff materials.
 //!
-//! ## Constrained modulus
-//! A thin layer bonded to a rigid shell and compressed normal to its face cannot expand
-//! sideways, so its one-dimensional stiffness is the *constrained* (P-wave, oedometric) modulus
+//! The material `(E, ν)` itself, [`Material`], and its moduli live in `cuff-tissue` (the lowest
+//! crate that needs them) and are re-exported here: one material type for foam, pads and tissue.
 //!
-//! ```text
-//! M = E (1 − ν) / ((1 + ν)(1 − 2ν))
-//! ```
-//!
-//! (linear elasticity with ε_xx = ε_yy = 0: σ_zz = (λ + 2μ) ε_zz; e.g. Johnson, *Contact
-//! Mechanics*, 1985, §5.9 on thin layers; Timoshenko & Goodier, *Theory of Elasticity*, §84).
-//! It tends to `E` as ν → 0 and diverges as ν → ½ (incompressible layers do not act as springs).
+//! Its equations (`M`, `E*`, `G`) are in [`cuff_tissue::material`].
 
 use crate::error::FoundationError;
-
-/// Constrained (oedometric, P-wave) modulus `M = E(1−ν)/((1+ν)(1−2ν))` \[Pa\].
-pub fn constrained_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa * (1.0 - poisson) / ((1.0 + poisson) * (1.0 - 2.0 * poisson))
-}
-
-/// Plane-strain modulus `E* = E/(1−ν²)` \[Pa\].
-pub fn plane_strain_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa / (1.0 - poisson * poisson)
-}
-
-/// Shear modulus `G = E/(2(1+ν))` \[Pa\].
-pub fn shear_modulus(youngs_modulus_pa: f64, poisson: f64) -> f64 {
-    youngs_modulus_pa / (2.0 * (1.0 + poisson))
-}
-
-/// An isotropic linear elastic material (SI: Pa).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    /// Young's modulus `E` \[Pa\].
-    pub youngs_modulus_pa: f64,
-    /// Poisson's ratio `ν` [-].
-    pub poisson: f64,
-}
-
-impl Material {
-    /// Checked constructor: `E > 0`, `−1 < ν < 0.5`.
-    pub fn new(youngs_modulus_pa: f64, poisson: f64) -> Result<Self, FoundationError> {
-        if !(youngs_modulus_pa.is_finite() && youngs_modulus_pa > 0.0) {
-            return Err(FoundationError::NonPositive {
-                what: "Young's modulus",
-                value: youngs_modulus_pa,
-            });
-        }
-        if !(poisson.is_finite() && poisson > -1.0 && poisson < 0.5) {
-            return Err(FoundationError::PoissonOutOfRange { value: poisson });
-        }
-        Ok(Material {
-            youngs_modulus_pa,
-            poisson,
-        })
-    }
-
-    /// Constrained modulus `M = E(1−ν)/((1+ν)(1−2ν))` (Pa).
-    pub fn constrained_modulus_pa(&self) -> f64 {
-        constrained_modulus(self.youngs_modulus_pa, self.poisson)
-    }
-
-    /// Plane-strain modulus `E* = E / (1 − ν²)` (Pa).
-    pub fn plane_strain_modulus_pa(&self) -> f64 {
-        plane_strain_modulus(self.youngs_modulus_pa, self.poisson)
-    }
-
-    /// Shear modulus `G = E / (2(1 + ν))` (Pa).
-    pub fn shear_modulus_pa(&self) -> f64 {
-        shear_modulus(self.youngs_modulus_pa, self.poisson)
-    }
-}
+pub use cuff_tissue::material::{
+    constrained_modulus, plane_strain_modulus, shear_modulus, Material,
+};
 
 /// One bonded linear elastic layer, SI: the one layer type of the workspace (foam, tissue, a
 /// strap pad, an indented body's layer). Validated by [`Layer::new`]: `E > 0`, `−1 < ν < 0.5`,

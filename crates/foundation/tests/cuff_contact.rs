@@ -488,14 +488,14 @@ fn wrong_calls_are_errors_and_no_contact_is_a_status() {
 #[test]
 fn auto_model_follows_the_ladder_rules() {
     let thin = [layer(1.0e6, 0.1, 1.0e-3)];
-    let (m, reason) = auto_model(&thin, 0.06, Fidelity::Fast);
-    assert_eq!(m, Model::Winkler, "{reason}");
+    let c = auto_model(&thin, 0.06, Fidelity::Fast);
+    assert_eq!(c.model, Model::Winkler, "{c}");
     for f in [Fidelity::Fast, Fidelity::Balanced, Fidelity::Reference] {
-        let (m, reason) = auto_model(&[layer(1.0e6, 0.49, 1.0e-3)], 0.06, f);
-        assert_eq!(m, Model::LayeredElastic, "{reason}");
+        let c = auto_model(&[layer(1.0e6, 0.49, 1.0e-3)], 0.06, f);
+        assert_eq!(c.model, Model::LayeredElastic, "{c}");
     }
-    let (m, _) = auto_model(&thin, 0.0, Fidelity::Fast);
-    assert_eq!(m, Model::LayeredElastic);
+    let c = auto_model(&thin, 0.0, Fidelity::Fast);
+    assert_eq!(c.model, Model::LayeredElastic);
 }
 
 /// Speed (not a test: run with `--ignored --nocapture`): solve times per rung on the

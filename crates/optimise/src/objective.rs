@@ -34,6 +34,7 @@ use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::{validate_with, Scene, SceneFile};
 use cuff_strap::solution::Solution;
 use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::SceneError;
 use serde::{Deserialize, Serialize};
 
 /// Default peak-pressure limit (kPa): 45 kPa, the male thigh pressure-pain threshold over a
@@ -201,8 +202,8 @@ pub enum EvalStatus {
     /// Secured, every load case converged.
     Solved,
     /// The scene of the design is invalid (e.g. the foam is thicker than the shell radius): the
-    /// scene validation's message.
-    Invalid(String),
+    /// scene validation's error (`Display` gives its message).
+    Invalid(SceneError),
     /// The securing-in or a load case did not converge, or the limb is not held.
     Failed(Failure),
 }
@@ -499,7 +500,7 @@ pub fn evaluate(raw: &SceneFile, file: &str, scan: Option<&LoadedScan>) -> Metri
     raw.gait = None;
     match validate_with(&raw, file, scan) {
         Ok(scene) => metrics_of(&scene, &solve_scene(&scene)),
-        Err(e) => Metrics::unsolved(EvalStatus::Invalid(e.to_string())),
+        Err(e) => Metrics::unsolved(EvalStatus::Invalid(e)),
     }
 }
 

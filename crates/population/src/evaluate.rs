@@ -17,6 +17,7 @@ use cuff_optimise::objective::{kpa, mm};
 use cuff_optimise::{evaluate, EvalStatus, Failure, Metrics};
 use cuff_strap::scene::scan::{load_scan, LoadedScan};
 use cuff_strap::scene::{Resolution, SceneFile};
+use cuff_strap::SceneError;
 
 /// What securing the limb into the design and loading it gave.
 #[derive(
@@ -81,7 +82,7 @@ impl Outcome {
                     m.separations, m.slips
                 ),
             ),
-            EvalStatus::Invalid(msg) => (Outcome::DoesNotFit, msg.clone()),
+            EvalStatus::Invalid(e) => (Outcome::DoesNotFit, e.to_string()),
             EvalStatus::Failed(f) => {
                 let o = match f {
                     Failure::Securing(SolveStatus::DoesNotFit | SolveStatus::StrapUnroutable) => {
@@ -279,8 +280,8 @@ pub(crate) fn evaluate_limb_by(
     let scene = for_population(prepared.apply(design), fidelity);
     let scan = match load(&prepared, &scene, file) {
         Ok(s) => s,
-        Err(reason) => {
-            result.generic.reason = reason;
+        Err(e) => {
+            result.generic.reason = one_line(&e.to_string());
             result.custom = custom.map(|_| result.generic.clone());
             result.rectified = custom.and(search).map(|_| Rectified {
                 kind: CustomKind::NotSearched,
@@ -321,12 +322,14 @@ pub fn for_population(mut scene: SceneFile, fidelity: Option<Resolution>) -> Sce
 
 /// The limb's scan, loaded from its mesh (none for an analytic limb); a scan that cannot be
 /// used is the reason the limb does not fit.
-pub fn load(p: &PreparedLimb, scene: &SceneFile, file: &str) -> Result<Option<LoadedScan>, String> {
+pub fn load(
+    p: &PreparedLimb,
+    scene: &SceneFile,
+    file: &str,
+) -> Result<Option<LoadedScan>, SceneError> {
     match &p.mesh {
         None => Ok(None),
-        Some((_, bytes)) => load_scan(scene, file, bytes)
-            .map(Some)
-            .map_err(|e| one_line(&e.to_string())),
+        Some((_, bytes)) => load_scan(scene, file, bytes).map(Some),
     }
 }
 

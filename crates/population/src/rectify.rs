@@ -23,7 +23,7 @@
 
 use crate::error::PopulationError;
 use crate::evaluate::{
-    evaluate_limb_by, for_population, load, CustomKind, Evaluation, Outcome, Rectified,
+    evaluate_limb_by, for_population, load, one_line, CustomKind, Evaluation, Outcome, Rectified,
 };
 use crate::limb::Draw;
 use crate::model::Population;
@@ -126,8 +126,8 @@ impl Rectify {
         let custom = crate::custom::custom_design(design);
         let prepared = population.prepare(&custom, file, &population.draw(0))?;
         let scene = for_population(prepared.apply(&custom), fidelity);
-        let scan = load(&prepared, &scene, file).map_err(|reason| PopulationError::Rectify {
-            message: format!("limb 0's scan: {reason}"),
+        let scan = load(&prepared, &scene, file).map_err(|e| PopulationError::Rectify {
+            message: format!("limb 0's scan: {}", one_line(&e.to_string())),
         })?;
         let space = self
             .space_for(&scene, file, scan.as_ref(), 0)

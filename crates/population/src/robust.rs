@@ -10,7 +10,7 @@
 //! `J = w_P S(P) + w_C S(C)`, feasibility first.
 
 use crate::error::PopulationError;
-use crate::evaluate::{for_population, load, Outcome};
+use crate::evaluate::{for_population, load, one_line, Outcome};
 use crate::limb::PreparedLimb;
 use crate::model::{Population, Statistic};
 use cuff_optimise::{evaluate, DesignSpace, EvalStatus, Evaluator, Failure, Metrics};
@@ -50,9 +50,12 @@ impl Robust {
                 let draw = population.draw(i);
                 let mut p = population.prepare(design, file, &draw)?;
                 let scene = for_population(p.apply(design), None);
-                let scan = load(&p, &scene, file).map_err(|message| PopulationError::Design {
+                let scan = load(&p, &scene, file).map_err(|e| PopulationError::Design {
                     design: file.to_string(),
-                    message: format!("limb {i}: its scan cannot be loaded: {message}"),
+                    message: format!(
+                        "limb {i}: its scan cannot be loaded: {}",
+                        one_line(&e.to_string())
+                    ),
                 })?;
                 // the mesh's bytes are in the loaded scan now (2 MB an OpenLimbTT limb)
                 p.mesh = None;

@@ -72,9 +72,15 @@ fn percentile_objective_and_fit_fraction_by_hand() {
     // nothing fitted: unsolved, with the first limb's own failure (not the fallback)
     let mut slips = solved(5.0, 1.0);
     slips.slips = 1;
-    let invalid = Metrics::unsolved(EvalStatus::Invalid("too wide".into()));
+    let too_wide = cuff_strap::SceneError::Invalid {
+        file: "d.ron".into(),
+        field: "cuffs[0].width_mm".into(),
+        value: "400".into(),
+        expected: "too wide".into(),
+    };
+    let invalid = Metrics::unsolved(EvalStatus::Invalid(too_wide.clone()));
     let none = aggregate(&[invalid, slips], Statistic::P95);
-    assert_eq!(none.status, EvalStatus::Invalid("too wide".into()));
+    assert_eq!(none.status, EvalStatus::Invalid(too_wide));
     assert_eq!(none.fitted_fraction, 0.0);
     assert_eq!(percentile(&[], 0.5), None);
     assert_eq!(percentile(&[3.0], 0.95), Some(3.0));

@@ -1,7 +1,8 @@
 //! The strap crate's error type: everything a scene can get wrong.
 
-/// A scene that cannot be used, with where and how to fix it.
-#[derive(Debug, thiserror::Error)]
+/// A scene that cannot be used, with where and how to fix it. Serialisable, so that a
+/// design's invalid scene can be kept in an optimisation checkpoint.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error, serde::Serialize, serde::Deserialize)]
 #[non_exhaustive]
 pub enum SceneError {
     /// The RON text does not parse into a scene.

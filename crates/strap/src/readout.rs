@@ -44,7 +44,7 @@ pub(crate) fn cuff_results(
                 // validation gives every layer a positive thickness, so `thickness > 0`; on
                 // the soft-tissue rung the foam's own strain, p / (k h), the tissue taking the
                 // rest of the overlap
-                max_strain: if ev.models[ci].0 == cuff_foundation::Model::SoftTissue {
+                max_strain: if ev.models[ci].model == cuff_foundation::Model::SoftTissue {
                     field_metrics(&ev.grids[ci], &ev.pressures[ci], CAPILLARY_PA).peak_pa
                         / (cuff.k_pa_per_m * thickness)
                 } else {

@@ -29,7 +29,9 @@ use crate::routing::{
 };
 use crate::scene::{Scene, StrapSpec};
 use crate::solution::{CuffResult, RampStep, Solution, StrapResult};
-use cuff_foundation::ladder::cuff_contact::auto_model;
+use cuff_foundation::ladder::auto::{
+    choose_for_patch, choose_over_tissue, ContactPatch, ModelChoice,
+};
 use cuff_foundation::stack::Stack;
 use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;
@@ -38,10 +40,6 @@ use cuff_geometry::math::{Vec2, Vec3, Vec6, TOUCH_M};
 use cuff_geometry::pose::Pose;
 
 pub use crate::readout::CAPILLARY_PA;
-
-/// `Auto` uses the layered rungs only where the contact stays this many foam thicknesses inside
-/// the pad's free edges (see `choose_model`).
-pub const EDGE_MARGIN_THICKNESSES: f64 = 2.0;
 
 /// Slack in the test that a backed-out placement is free of every cell's overlap interval (m).
 const PLACEMENT_SLACK_M: f64 = 1e-12;
@@ -181,108 +179,61 @@ fn step_summary(grid: &CellGrid, pressures_pa: &[f64]) -> (f64, f64, f64) {
     (peak, force, fraction)
 }
 
-/// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the lowest rung whose
-/// validity rules ([`auto_model`]) hold for the Winkler contact patch's narrower dimension.
-fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (Model, String) {
-    let explicit = |m: Model| (m, format!("{}: asked for in the scene", m.name()));
+/// The rung for cuff `ci`: the scene's explicit choice, or for `Auto` the rule of
+/// [`cuff_foundation::ladder::auto`] for what the Winkler ramp found: the tissue under the cuff
+/// on a limb with soft tissue over bone ([`choose_over_tissue`]), else the contact patch's
+/// narrower dimension and its margin to the foam's free edge ([`choose_for_patch`]).
+fn choose_model(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> ModelChoice {
     if scene.cuffs[ci].is_floating() {
-        return (
-            Model::Winkler,
-            "Winkler: a floating clamp shell is solved on the Winkler rung".into(),
-        );
+        return ModelChoice::floating_clamp();
     }
+    let foam = scene.cuffs[ci].foam.thickness_m();
     match scene.cuffs[ci].model {
-        Model::Winkler => explicit(Model::Winkler),
-        Model::Pasternak => explicit(Model::Pasternak),
-        Model::LayeredElastic => explicit(Model::LayeredElastic),
-        Model::HalfSpace => explicit(Model::HalfSpace),
-        Model::SoftTissue => explicit(Model::SoftTissue),
-        Model::Auto if scene.soft_tissue.is_some() => soft_tissue_rule(scene, ev, ci, pose),
-        Model::Auto => {
-            let g = &ev.grids[ci];
-            let (mut s0, mut s1, mut z0, mut z1) = (
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-                f64::INFINITY,
-                f64::NEG_INFINITY,
-            );
-            for (c, &p) in g.cells.iter().zip(&ev.pressures[ci]) {
-                if p > 0.0 {
-                    s0 = s0.min(c.arc_m);
-                    s1 = s1.max(c.arc_m);
-                    z0 = z0.min(c.axial_m);
-                    z1 = z1.max(c.axial_m);
-                }
-            }
-            if !s0.is_finite() {
-                return (
-                    Model::Winkler,
-                    "Winkler: nothing touches, so there is no contact to refine".into(),
-                );
-            }
-            let width = (s1 - s0 + g.d_arc_m).min(z1 - z0 + g.d_axial_m);
-            // The layered rungs treat the foam as part of an infinite bonded layer loaded only on
-            // the cuff (zero-padded convolution): a contact that runs onto the foam's free edge
-            // sees a stiff, spiking edge where a real pad bulges and softens. Their validity
-            // rule therefore needs the contact to stay a few thicknesses inside the pad.
-            let h: f64 = scene.cuffs[ci].foam.thickness_m();
-            let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64;
-            let half_ax = 0.5 * g.d_axial_m * g.n_axial as f64;
-            let margin = (half_arc - s1.max(-s0) - 0.5 * g.d_arc_m)
-                .min(half_ax - z1.max(-z0) - 0.5 * g.d_axial_m);
-            if margin < EDGE_MARGIN_THICKNESSES * h {
-                return (
-                    Model::Winkler,
-                    format!(
-                        "Winkler: the contact reaches within {:.1} mm of the foam's free edge (< {EDGE_MARGIN_THICKNESSES} × {:.1} mm thickness), where the layered rungs' infinite-layer kernel is not valid; Winkler's edge-free springs are used, error at the edge not quantified (contact {:.1} mm wide)",
-                        margin.max(0.0) * 1e3,
-                        h * 1e3,
-                        width * 1e3
-                    ),
-                );
-            }
-            let (m, reason) = auto_model(&ladder_layers(scene, ci), width, scene.fidelity);
-            (m, format!("{reason} (contact {:.1} mm wide)", width * 1e3))
+        Model::Auto if scene.soft_tissue.is_some() => {
+            let thinnest =
+                crate::tissue::tissue_under_grid(scene, &ev.grids[ci], pose, Vec3::zeros())
+                    .map(|t| t.iter().flatten().fold(f64::INFINITY, |m, &x| m.min(x)))
+                    .unwrap_or(f64::INFINITY);
+            let nonlinear = scene.soft_tissue.as_ref().is_some_and(|t| t.law.is_some());
+            choose_over_tissue(thinnest, foam, nonlinear)
         }
+        Model::Auto => choose_for_patch(
+            &ladder_layers(scene, ci),
+            foam,
+            contact_patch(&ev.grids[ci], &ev.pressures[ci]),
+            scene.fidelity,
+        ),
+        m => ModelChoice::asked(m),
     }
 }
 
-/// `Auto` on a limb with soft tissue over bone: the soft-tissue rung whenever the tissue under
-/// the cuff is thicker than its foam (the foam alone is then not what the limb feels), with
-/// the numbers; else the rule for the foam stack.
-fn soft_tissue_rule(scene: &Scene, ev: &Evaluator, ci: usize, pose: &Pose) -> (Model, String) {
-    let foam = scene.cuffs[ci].foam.thickness_m();
-    let thinnest = crate::tissue::tissue_under_grid(scene, &ev.grids[ci], pose, Vec3::zeros())
-        .map(|t| t.iter().flatten().fold(f64::INFINITY, |m, &x| m.min(x)))
-        .unwrap_or(f64::INFINITY);
-    if thinnest > foam {
-        let thin = if thinnest.is_finite() {
-            format!("{:.1} mm at its thinnest", thinnest * 1e3)
-        } else {
-            "running through to the other side".into()
-        };
-        let linear = if scene.soft_tissue.as_ref().is_some_and(|t| t.law.is_some()) {
-            " (linear, at its law's small-strain modulus)"
-        } else {
-            ""
-        };
-        (
-            Model::SoftTissue,
-            format!(
-                "SoftTissue: the tissue under the cuff ({thin}) is thicker than its {:.1} mm of foam, so the limb's own compliance dominates: the tissue over bone is solved as a continuous body{linear}",
-                foam * 1e3
-            ),
-        )
-    } else {
-        (
-            Model::Winkler,
-            format!(
-                "Winkler: the tissue under the cuff is {:.1} mm at its thinnest, no thicker than its {:.1} mm of foam; the limb is taken as rigid under the foam",
-                thinnest * 1e3,
-                foam * 1e3
-            ),
-        )
+/// The Winkler contact patch of a cuff's pressures on its grid: its narrower dimension and its
+/// margin to the foam's free edge; `None` when nothing touches.
+fn contact_patch(g: &CellGrid, pressures_pa: &[f64]) -> Option<ContactPatch> {
+    let (mut s0, mut s1, mut z0, mut z1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for (c, &p) in g.cells.iter().zip(pressures_pa) {
+        if p > 0.0 {
+            s0 = s0.min(c.arc_m);
+            s1 = s1.max(c.arc_m);
+            z0 = z0.min(c.axial_m);
+            z1 = z1.max(c.axial_m);
+        }
     }
+    if !s0.is_finite() {
+        return None;
+    }
+    let half_arc = 0.5 * g.d_arc_m * g.n_arc as f64;
+    let half_ax = 0.5 * g.d_axial_m * g.n_axial as f64;
+    Some(ContactPatch {
+        width_m: (s1 - s0 + g.d_arc_m).min(z1 - z0 + g.d_axial_m),
+        edge_margin_m: (half_arc - s1.max(-s0) - 0.5 * g.d_arc_m)
+            .min(half_ax - z1.max(-z0) - 0.5 * g.d_axial_m),
+    })
 }
 
 /// First contact along the pull direction, and whether the limb fits at all.
@@ -387,16 +338,16 @@ fn climb_ladder(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
     let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
     let mut upgraded = false;
     for ci in 0..scene.cuffs.len() {
-        let (model, reason) = choose_model(scene, ev, ci, &secured.pose);
-        if model != Model::Winkler {
-            if let Err(e) = ev.set_model(ci, model, reason, &secured.pose) {
+        let choice = choose_model(scene, ev, ci, &secured.pose);
+        if choice.model != Model::Winkler {
+            if let Err(e) = ev.set_model(ci, choice, &secured.pose) {
                 ev.contact_failure = Some(e.into());
                 secured.status = SolveStatus::ContactFailed;
                 return;
             }
             upgraded = true;
         } else {
-            ev.models[ci] = (model, reason);
+            ev.models[ci] = choice;
         }
     }
     if upgraded {
@@ -422,7 +373,7 @@ const REAIM_SETTLED_M: f64 = 0.05e-3;
 /// less than [`REAIM_SETTLED_M`] (at most [`REAIM_PASSES`] passes).
 fn reaim_tissue(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_scale: f64) {
     let tissue: Vec<usize> = (0..scene.cuffs.len())
-        .filter(|&ci| ev.models[ci].0 == Model::SoftTissue)
+        .filter(|&ci| ev.models[ci].model == Model::SoftTissue)
         .collect();
     let frac = secured.history.last().map_or(0.0, |h| h.tension_fraction);
     for _ in 0..REAIM_PASSES {
@@ -431,8 +382,8 @@ fn reaim_tissue(scene: &Scene, ev: &mut Evaluator, secured: &mut Secured, force_
         }
         let before = secured.pose;
         for &ci in &tissue {
-            let reason = ev.models[ci].1.clone();
-            if let Err(e) = ev.set_model(ci, Model::SoftTissue, reason, &secured.pose) {
+            let choice = ev.models[ci].clone();
+            if let Err(e) = ev.set_model(ci, choice, &secured.pose) {
                 ev.contact_failure = Some(e.into());
                 secured.status = SolveStatus::ContactFailed;
                 return;

@@ -28,7 +28,7 @@ use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
 use cuff_tissue::{
     midpoint_intervals, wavenumber_samples_on_bins, CellCompliance, DeepTissue, Factorised,
-    Material, MidPlaneField, Outline, SkinCell, SkinHats, TissueSection,
+    MidPlaneField, Outline, SkinCell, SkinHats, TissueSection,
 };
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -201,12 +201,13 @@ fn prepare_section(
         .as_ref()
         .ok_or(TissueRungError::NoSoftTissue)?;
     let (skin, bones) = section_outlines(scene, z0)?;
-    let material = Material {
-        youngs_modulus_pa: tissue.youngs_modulus_pa,
-        poisson: tissue.poisson,
-    };
-    let section = TissueSection::new(&skin, &bones, material, &mesh_settings(scene.fidelity))
-        .map_err(at_height(z0))?;
+    let section = TissueSection::new(
+        &skin,
+        &bones,
+        tissue.material,
+        &mesh_settings(scene.fidelity),
+    )
+    .map_err(at_height(z0))?;
     let r_skin = skin.perimeter_m() / TAU;
     let period = axial_period_m(min_period_m(grid, r_skin), grid.d_axial_m, grid.n_axial);
     let ks = wavenumber_samples_on_bins(

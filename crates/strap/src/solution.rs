@@ -9,7 +9,7 @@ use crate::scene::Dof;
 use cuff_fit::{FitError, PerfectlyCoupled, SpringModels};
 use cuff_foundation::limits::MapLimits;
 use cuff_foundation::pressure_field::FieldMetrics;
-use cuff_foundation::{Model, SolveStatus};
+use cuff_foundation::{ModelChoice, SolveStatus};
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Vec2, Vec3, Vec6};
 use cuff_geometry::pose::{Pose, DOF_NAMES};
@@ -283,7 +283,7 @@ pub struct Solution {
     /// Per translational spring curve: the baseline models fitted to it.
     pub spring_models: Vec<SpringModelFit>,
     /// Per cuff: the foundation rung used and why.
-    pub models: Vec<(Model, String)>,
+    pub models: Vec<ModelChoice>,
     /// Why a ladder contact solve failed, when the status says so.
     pub contact_failure: Option<crate::error::ContactFailure>,
     /// The scene's gait sequence, when it has one and the securing-in converged.

@@ -64,7 +64,7 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
             );
             let name = format!("{model:?}");
             assert!(
-                sol.models.iter().all(|(m, _)| format!("{m:?}") == name),
+                sol.models.iter().all(|c| format!("{:?}", c.model) == name),
                 "{file}: {:?}",
                 sol.models
             );
@@ -87,8 +87,9 @@ fn shipped_scenes_run_with_every_model_and_still_balance() {
 fn auto_keeps_winkler_where_the_contact_runs_onto_the_free_edge_and_says_so() {
     let sc = shipped("h3-shank.ron", Model::Auto);
     let sol = solve(&sc);
-    for (m, why) in &sol.models {
-        assert_eq!(*m, Model::Winkler);
+    for c in &sol.models {
+        let (m, why) = (c.model, c.to_string());
+        assert_eq!(m, Model::Winkler);
         assert!(why.contains("free edge"), "{why}");
     }
 }
@@ -111,8 +112,8 @@ fn auto_refines_a_contact_inside_the_pad_at_reference_fidelity() {
         "{:?}",
         sol.contact_failure
     );
-    let (m, why) = &sol.models[0];
-    assert_ne!(*m, Model::Winkler, "{why}");
+    let (m, why) = (sol.models[0].model, sol.models[0].to_string());
+    assert_ne!(m, Model::Winkler, "{why}");
     assert!(why.contains("mm wide"), "{why}");
     assert!(imbalance(&sc, &sol) < 1e-6);
 }

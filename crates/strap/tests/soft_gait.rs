@@ -68,7 +68,7 @@ fn travel(g: &GaitResult) -> f64 {
 fn the_soft_limb_walks_with_its_foam_viscous_and_the_ledger_closes() {
     let (scene, sol) = soft_walk(2, true, true);
     assert!(
-        sol.models.iter().all(|(m, _)| *m == Model::SoftTissue),
+        sol.models.iter().all(|c| c.model == Model::SoftTissue),
         "{:?}",
         sol.models
     );

@@ -68,9 +68,11 @@ fn auto_picks_the_soft_tissue_rung_over_bone_and_names_the_tissue_and_the_foam()
         sol.status,
         sol.contact_failure
     );
-    for ((model, reason), (cuff, spec)) in sol.models.iter().zip(sol.cuffs.iter().zip(&s.cuffs)) {
+    for (choice, (cuff, spec)) in sol.models.iter().zip(sol.cuffs.iter().zip(&s.cuffs)) {
+        let (model, reason) = (choice.model, choice.to_string());
+        let reason = reason.as_str();
         eprintln!("{}: {model:?}: {reason}", cuff.name);
-        assert_eq!(*model, Model::SoftTissue, "{}: {reason}", cuff.name);
+        assert_eq!(model, Model::SoftTissue, "{}: {reason}", cuff.name);
         let tissue_mm = number_before(reason, "mm at its thinnest");
         let foam_mm = number_before(reason, "mm of foam");
         assert!(
@@ -98,9 +100,9 @@ fn auto_never_picks_the_soft_tissue_rung_on_a_limb_without_bones() {
     assert!(s.bones.is_empty() && s.soft_tissue.is_none());
     let sol = solve(&s);
     assert!(sol.converged(), "{:?}", sol.status);
-    for (model, reason) in &sol.models {
-        eprintln!("h3-shank: {model:?}: {reason}");
-        assert_ne!(*model, Model::SoftTissue, "{reason}");
+    for choice in &sol.models {
+        eprintln!("h3-shank: {:?}: {choice}", choice.model);
+        assert_ne!(choice.model, Model::SoftTissue, "{choice}");
     }
 }
 
@@ -184,7 +186,7 @@ fn the_secured_soft_limb_balances_its_straps_and_sinks_deeper_than_the_rigid_one
         let d = sol.displacement_m();
         eprintln!(
             "{name}: models {:?}, displacement from first contact ({:.3}, {:.3}, {:.3}) mm, |d| {:.3} mm, residual {:.2e} N, imbalance force {force:.1e} moment {moment:.1e}, peak {:.2} / {:.2} kPa",
-            sol.models.iter().map(|m| m.0).collect::<Vec<_>>(),
+            sol.models.iter().map(|m| m.model).collect::<Vec<_>>(),
             d.x * 1e3,
             d.y * 1e3,
             d.z * 1e3,
@@ -198,8 +200,8 @@ fn the_secured_soft_limb_balances_its_straps_and_sinks_deeper_than_the_rigid_one
             "{name}: force {force:e}, moment {moment:e}"
         );
     }
-    assert!(s_sol.models.iter().all(|m| m.0 == Model::SoftTissue));
-    assert!(r_sol.models.iter().all(|m| m.0 != Model::SoftTissue));
+    assert!(s_sol.models.iter().all(|m| m.model == Model::SoftTissue));
+    assert!(r_sol.models.iter().all(|m| m.model != Model::SoftTissue));
     let (ds, dr) = (s_sol.displacement_m().norm(), r_sol.displacement_m().norm());
     assert!(
         ds > dr,

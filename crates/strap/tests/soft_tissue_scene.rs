@@ -40,10 +40,9 @@ fn with_bones_the_tissue_block_is_the_material_between_skin_and_bones_not_a_foam
     .expect("valid");
     let t = s.soft_tissue.as_ref().expect("soft tissue");
     assert_eq!(
-        (t.youngs_modulus_pa, t.poisson, &t.law),
+        (t.material.youngs_modulus_pa, t.material.poisson, &t.law),
         (50.0e3, 0.45, &None)
     );
-    assert_eq!(t.material().youngs_modulus_pa, 50.0e3);
     assert!(s.tissue.is_none(), "no series layer: {:?}", s.tissue);
     // the foam stack is the foam alone: the same modulus as without any tissue
     let bare = scene(&format!(", {TIBIA}")).expect("valid");
@@ -56,7 +55,10 @@ fn with_bones_the_tissue_block_is_the_material_between_skin_and_bones_not_a_foam
     ))
     .expect("valid");
     let t = s.soft_tissue.expect("soft tissue");
-    assert_eq!((t.youngs_modulus_pa, t.poisson), (30.0e3, 0.45));
+    assert_eq!(
+        (t.material.youngs_modulus_pa, t.material.poisson),
+        (30.0e3, 0.45)
+    );
     assert_eq!(
         t.law,
         Some(StressStrainLaw::ExponentialTissue {
@@ -121,7 +123,7 @@ fn near_incompressible_tissue_is_accepted() {
             ", {TIBIA}, tissue: (youngs_modulus_kpa: 50.0, poisson: {nu})"
         ))
         .unwrap_or_else(|e| panic!("ν = {nu}: {e}"));
-        assert_eq!(s.soft_tissue.expect("soft tissue").poisson, nu);
+        assert_eq!(s.soft_tissue.expect("soft tissue").material.poisson, nu);
         let s = scene(&format!(
             ", tissue: (youngs_modulus_kpa: 50.0, poisson: {nu}, thickness_mm: 10.0)"
         ))
@@ -145,7 +147,11 @@ fn the_shipped_tissue_designs_validate_and_read_back_the_same() {
         let raw = parse_scene(&text, file).expect("parses");
         let scene = validate(&raw, file).expect("valid");
         let t = scene.soft_tissue.as_ref().expect("soft tissue");
-        assert_eq!((t.youngs_modulus_pa, t.poisson), (50.0e3, 0.45), "{file}");
+        assert_eq!(
+            (t.material.youngs_modulus_pa, t.material.poisson),
+            (50.0e3, 0.45),
+            "{file}"
+        );
         assert!(scene.tissue.is_none(), "{file}");
         let names: Vec<&str> = scene.bones.iter().map(|b| b.name()).collect();
         assert_eq!(names, ["tibia", "fibula"], "{file}");

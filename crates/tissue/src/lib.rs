@@ -8,6 +8,7 @@
 //! pressure on the skin; [`skin`] condenses each `K(k)⁻¹` onto the skin's nodes under the
 //! cuffs, the surface compliance the contact rung applies by FFT along the axis.
 //!
+//! * [`material`]: the material `(E, ν)` and its moduli (the workspace's one material type).
 //! * [`outline`]: closed curves (circle, ellipse, polar radii) for skin and bones.
 //! * [`mesh`]: the P2 triangle mesh between them (`spade`: constrained Delaunay, Ruppert).
 //! * [`element`]: the P2 element of one mode, mean dilatation against locking.
@@ -24,6 +25,7 @@ pub mod cells;
 pub mod element;
 pub mod error;
 pub mod field;
+pub mod material;
 pub mod mesh;
 pub mod outline;
 pub mod section;
@@ -33,9 +35,10 @@ pub use cells::{
     midpoint_intervals, transfer, wavenumber_samples, wavenumber_samples_on_bins, CellCompliance,
     SkinCell,
 };
-pub use error::TissueError;
+pub use error::{FactorFault, MeshProblem, OutlineProblem, TissueError};
 pub use field::{DeepTissue, MidPlaneField};
+pub use material::Material;
 pub use mesh::{Mesh, MeshSettings};
 pub use outline::Outline;
-pub use section::{Factorised, Material, TissueSection};
+pub use section::{Factorised, TissueSection};
 pub use skin::{SkinCompliance, SkinHats};

@@ -9,7 +9,7 @@
 //! on the curve at the mid-parameter (isoparametric P2), interior midsides at the chord's
 //! middle. The mesh grades itself from the fine skin to the coarse interior.
 
-use crate::error::{invalid, TissueError};
+use crate::error::{invalid, MeshProblem, OutlineProblem, TissueError};
 use crate::outline::Outline;
 use spade::{
     AngleLimit, ConstrainedDelaunayTriangulation, Point2, RefinementParameters, Triangulation,
@@ -132,9 +132,7 @@ pub const MIN_GAP_M: f64 = 0.5e-3;
 /// [`MIN_GAP_M`]; the narrowest gap \[m\] (the spacings shrink to it, so that elements fit).
 fn check_outlines(skin: &Outline, bones: &[Outline]) -> Result<f64, TissueError> {
     if !skin.is_well_formed() {
-        return Err(TissueError::Geometry(
-            "the skin outline has a non-positive or non-finite size".into(),
-        ));
+        return Err(TissueError::Geometry(OutlineProblem::SkinMalformed));
     }
     let skin_poly = skin.polygon(CHECK_POINTS);
     let clearance = MIN_GAP_M;
@@ -142,40 +140,41 @@ fn check_outlines(skin: &Outline, bones: &[Outline]) -> Result<f64, TissueError>
     let mut polys: Vec<Vec<[f64; 2]>> = Vec::new();
     for (i, b) in bones.iter().enumerate() {
         if !b.is_well_formed() {
-            return Err(TissueError::Geometry(format!(
-                "bone {i}: non-positive or non-finite size"
-            )));
+            return Err(TissueError::Geometry(OutlineProblem::BoneMalformed {
+                bone: i,
+            }));
         }
         let r_eq = b.perimeter_m() / std::f64::consts::TAU;
         if r_eq < MIN_BONE_RADIUS_M {
-            return Err(TissueError::Geometry(format!(
-                "bone {i}: its section's radius (of the circle of its perimeter) is {:.3} mm, under the {:.1} mm the tissue mesh takes",
-                r_eq * 1e3,
-                MIN_BONE_RADIUS_M * 1e3
-            )));
+            return Err(TissueError::Geometry(OutlineProblem::BoneTooThin {
+                bone: i,
+                radius_m: r_eq,
+                min_radius_m: MIN_BONE_RADIUS_M,
+            }));
         }
         let poly = b.polygon(CHECK_POINTS);
         if poly.iter().any(|p| !point_in_polygon(*p, &skin_poly)) {
-            return Err(TissueError::Geometry(format!(
-                "bone {i} reaches outside the skin"
-            )));
+            return Err(TissueError::Geometry(OutlineProblem::BoneOutsideSkin {
+                bone: i,
+            }));
         }
         let d = min_distance(&poly, &skin_poly);
         if d < clearance {
-            return Err(TissueError::Geometry(format!(
-                "bone {i} is {:.2} mm from the skin: at least {:.2} mm of tissue is needed",
-                d * 1e3,
-                clearance * 1e3
-            )));
+            return Err(TissueError::Geometry(OutlineProblem::BoneNearSkin {
+                bone: i,
+                gap_m: d,
+                min_gap_m: clearance,
+            }));
         }
         narrowest = narrowest.min(d);
         for (j, other) in polys.iter().enumerate() {
             let d = min_distance(&poly, other);
             if d < clearance || point_in_polygon(poly[0], other) {
-                return Err(TissueError::Geometry(format!(
-                    "bones {j} and {i} touch or overlap ({:.2} mm apart)",
-                    d * 1e3
-                )));
+                return Err(TissueError::Geometry(OutlineProblem::BonesTouch {
+                    first: j,
+                    second: i,
+                    gap_m: d,
+                }));
             }
             narrowest = narrowest.min(d);
         }
@@ -202,7 +201,7 @@ fn insert_outline(
         let p = outline.point(t);
         let h = cdt
             .insert(Point2::new(p[0], p[1]))
-            .map_err(|e| TissueError::Mesh(format!("{e:?}")))?;
+            .map_err(|e| TissueError::Mesh(MeshProblem::Insertion(e)))?;
         handles.push(h);
     }
     for i in 0..n {
@@ -248,9 +247,9 @@ impl Mesh {
             .with_max_additional_vertices(MAX_STEINER_POINTS);
         let result = cdt.refine(params);
         if !result.refinement_complete {
-            return Err(TissueError::Mesh(format!(
-                "the refinement stopped at {MAX_STEINER_POINTS} added points; use a coarser mesh"
-            )));
+            return Err(TissueError::Mesh(MeshProblem::RefinementStopped {
+                max_points: MAX_STEINER_POINTS,
+            }));
         }
         let excluded: HashSet<_> = result.excluded_faces.iter().copied().collect();
         let triangles: Vec<[usize; 3]> = cdt

@@ -10,7 +10,8 @@
 //! `k`: the sparsity does not depend on it.
 
 use crate::element::{self, DOFS, EDOFS};
-use crate::error::{invalid, TissueError};
+use crate::error::{invalid, MeshProblem, OutlineProblem, TissueError};
+use crate::material::Material;
 use crate::mesh::{Mesh, MeshSettings};
 use crate::outline::Outline;
 use faer::dyn_stack::{MemBuffer, MemStack};
@@ -25,15 +26,6 @@ use faer::sparse::linalg::SupernodalThreshold;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Accum, Conj, Mat, Par, Side};
 use std::sync::Arc;
-
-/// The tissue's linear elastic constants.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Material {
-    /// Young's modulus `E` \[Pa\].
-    pub youngs_modulus_pa: f64,
-    /// Poisson's ratio `ν` (up to 0.499: the element does not lock).
-    pub poisson: f64,
-}
 
 /// The largest Poisson's ratio accepted: beyond it `κ/μ` exceeds 10³ and the penalty swamps
 /// the deviatoric stiffness in double precision.
@@ -75,7 +67,7 @@ fn symbolic_of(k: &SparseColMat<usize, f64>) -> Result<SymbolicCholesky<usize>, 
             ..Default::default()
         },
     )
-    .map_err(|e| TissueError::Mesh(format!("{e:?}")))
+    .map_err(|e| TissueError::Mesh(MeshProblem::Symbolic(e)))
 }
 
 fn check_material(m: &Material) -> Result<(), TissueError> {
@@ -102,9 +94,7 @@ impl TissueSection {
     ) -> Result<Self, TissueError> {
         check_material(&material)?;
         if bones.is_empty() {
-            return Err(TissueError::Geometry(
-                "a tissue section needs at least one bone (the tissue is bonded to it)".into(),
-            ));
+            return Err(TissueError::Geometry(OutlineProblem::NoBone));
         }
         let mesh = Mesh::new(skin, bones, settings)?;
         Self::from_mesh(mesh, material)
@@ -124,7 +114,7 @@ impl TissueSection {
             }
         }
         if n_free == 0 {
-            return Err(TissueError::Mesh("every node is on a bone".into()));
+            return Err(TissueError::Mesh(MeshProblem::AllFixed));
         }
         let mut section = Self {
             mesh,
@@ -227,7 +217,7 @@ impl TissueSection {
             }
         }
         SparseColMat::try_new_from_triplets(self.n_free, self.n_free, &triplets)
-            .map_err(|e| TissueError::Mesh(format!("{e:?}")))
+            .map_err(|e| TissueError::Mesh(MeshProblem::Assembly(e)))
     }
 
     /// `K(k)` assembled, lower triangle, over the free dofs ([`TissueSection::dof`]): for a
@@ -266,7 +256,7 @@ impl TissueSection {
             )
             .map_err(|e| TissueError::Factorisation {
                 wavenumber_per_m: k,
-                reason: format!("{e:?}"),
+                fault: e.into(),
             })?;
         Ok(Factorised {
             wavenumber_per_m: k,

@@ -59,3 +59,14 @@ pub enum VerifyError {
     #[error(transparent)]
     Tissue(#[from] cuff_tissue::TissueError),
 }
+
+/// Why the robust search could not run: preparing its limbs, or the search itself.
+#[derive(Debug, Error)]
+pub enum RobustError {
+    /// The population's limbs could not be prepared for the robust evaluator.
+    #[error(transparent)]
+    Population(#[from] cuff_population::PopulationError),
+    /// The search refused its space or options.
+    #[error(transparent)]
+    Optimise(#[from] cuff_optimise::OptimiseError),
+}

@@ -42,7 +42,7 @@ use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::{auto, Body, Indenter};
 use cuff_foundation::material::Layer;
 use cuff_foundation::SolveStatus;
-use cuff_foundation::{Fidelity, Model};
+use cuff_foundation::{Fidelity, Model, ModelChoice};
 
 const MM: f64 = 1e-3;
 const KPA: f64 = 1e3;
@@ -130,13 +130,38 @@ pub struct IndentCase {
     pub fidelity: Fidelity,
 }
 
+/// Why an indentation case was solved on its rung. `Display` (and the JSON) give
+/// `"requested"` or `Auto`'s sentence.
+#[derive(Debug, Clone, PartialEq)]
+pub enum IndentReason {
+    /// The case named its rung.
+    Requested,
+    /// `Auto` chose it.
+    Auto(ModelChoice),
+}
+
+impl std::fmt::Display for IndentReason {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            IndentReason::Requested => f.write_str("requested"),
+            IndentReason::Auto(c) => write!(f, "{c}"),
+        }
+    }
+}
+
+impl Serialize for IndentReason {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// The answer, in the units of the JSON output (issue 3 item 5).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct IndentResult {
     /// The rung that solved the case.
     pub model: String,
-    /// Why that rung (for `Auto`), or "requested".
-    pub model_reason: String,
+    /// Why that rung (for `Auto`), or "requested" (a string in the JSON).
+    pub model_reason: IndentReason,
     /// Sphere and punch: force (N).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub force_n: Option<f64>,
@@ -286,8 +311,11 @@ impl IndentCase {
 pub fn solve(case: &ValidCase) -> Result<IndentResult, VerifyError> {
     let start = Instant::now();
     let (model, reason) = match case.model {
-        Model::Auto => auto::choose(&case.indenter, &case.body, case.depth_m, case.fidelity),
-        m => (m, "requested".to_string()),
+        Model::Auto => {
+            let c = auto::choose(&case.indenter, &case.body, case.depth_m, case.fidelity);
+            (c.model, IndentReason::Auto(c))
+        }
+        m => (m, IndentReason::Requested),
     };
     let s = solve_with(case, model)?;
     let seconds = start.elapsed().as_secs_f64();
@@ -302,7 +330,7 @@ pub fn run_ron(text: &str) -> Result<IndentResult, VerifyError> {
 fn report(
     case: &ValidCase,
     model: Model,
-    reason: String,
+    reason: IndentReason,
     s: &Solved,
     seconds: f64,
 ) -> IndentResult {

@@ -20,4 +20,4 @@ pub mod tissue_direct;
 pub mod tissue_fe;
 pub mod validate;
 
-pub use error::VerifyError;
+pub use error::{RobustError, VerifyError};

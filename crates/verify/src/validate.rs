@@ -385,8 +385,8 @@ pub(crate) fn fe_rows(
             let case = fe.as_case(model, fidelity);
             let (s, t) = timed(|| solve_with(&case, model))?;
             let label = if model == Model::Auto {
-                let (m, _) = auto::choose(&case.indenter, &case.body, case.depth_m, fidelity);
-                format!("Auto→{}", m.name())
+                let m = auto::choose(&case.indenter, &case.body, case.depth_m, fidelity);
+                format!("Auto→{}", m.model.name())
             } else {
                 model.name().to_string()
             };

@@ -218,8 +218,8 @@ fn auto_choice_meets_fidelity_on_a_sweep() {
             for &(r, d_frac) in &[(0.05, 0.1), (0.2, 0.2), (1.0, 0.5)] {
                 for fidelity in [Fidelity::Fast, Fidelity::Balanced] {
                     let case = layered(vec![layer(1e6, nu, h)], r, d_frac * h, fidelity);
-                    let (m, reason) =
-                        auto::choose(&case.indenter, &case.body, case.depth_m, fidelity);
+                    let choice = auto::choose(&case.indenter, &case.body, case.depth_m, fidelity);
+                    let (m, reason) = (choice.model, choice.to_string());
                     let exact = solve_with(
                         &ValidCase {
                             fidelity: Fidelity::Reference,

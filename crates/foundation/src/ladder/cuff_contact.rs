@@ -31,7 +31,7 @@
 //!
 //! Units: SI (m, Pa, N).
 
-use super::auto::choose_for_layers;
+use super::auto::{choose_for_layers, ModelChoice};
 use super::cg::{masked_cg, masked_pcg, CgWorkspace};
 use super::elastic::grid_operator::GridOperator;
 use super::elastic::influence::ComplianceOperator;
@@ -61,15 +61,14 @@ pub const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
 
 /// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
 /// patch whose narrower in-plane dimension is `contact_width_m` \[m\] (full width: the rules use
-/// the half-width), with the reason in words. A width that is not positive and finite selects
+/// the half-width), with the reason. A width that is not positive and finite selects
 /// `LayeredElastic`.
-pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> (Model, String) {
-    let (m, reason) = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
-    let model = match m {
-        Model::Auto => Model::LayeredElastic,
-        m => m,
-    };
-    (model, reason)
+pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> ModelChoice {
+    let mut choice = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
+    if choice.model == Model::Auto {
+        choice.model = Model::LayeredElastic;
+    }
+    choice
 }
 
 /// Settings of a cuff solve.

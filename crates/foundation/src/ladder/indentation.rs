@@ -77,7 +77,7 @@ pub fn solve_with(case: &ValidCase, model: Model) -> Result<Solved, FoundationEr
             reason: "the soft-tissue rung is a limb's tissue over its bones, not an indented foam body: use it in a scene with bones and a tissue block".into(),
         }),
         Model::Auto => {
-            let (m, _) = auto::choose(indenter, body, *depth_m, *fidelity);
+            let m = auto::choose(indenter, body, *depth_m, *fidelity).model;
             solve_with(case, m)
         }
     }

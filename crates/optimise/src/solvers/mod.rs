@@ -187,8 +187,9 @@ pub enum Termination {
     },
     /// argmin's iteration cap (`max_evals` iterations) was reached.
     MaxIterations,
-    /// Any other reason argmin gives, in its words.
-    Other(String),
+    /// Any other reason argmin gives (its own enum: a timeout, an interrupt, a target cost, a
+    /// solver's exit, whose reason argmin carries as its words); `None` when argmin gave none.
+    Other(Option<TerminationReason>),
 }
 
 impl Termination {
@@ -212,7 +213,7 @@ impl std::fmt::Display for Termination {
                 write!(f, "evaluation budget ({max_evals} evaluations)")
             }
             Termination::MaxIterations => f.write_str(TerminationReason::MaxItersReached.text()),
-            Termination::Other(s) => f.write_str(s),
+            Termination::Other(r) => f.write_str(r.as_ref().map_or("", TerminationReason::text)),
         }
     }
 }
@@ -263,8 +264,7 @@ impl SearchEnd {
         let termination = match reason {
             Some(TerminationReason::SolverConverged) => Termination::Converged,
             Some(TerminationReason::MaxItersReached) => Termination::MaxIterations,
-            Some(r) => Termination::Other(r.text().to_string()),
-            None => Termination::Other(String::new()),
+            other => Termination::Other(other.cloned()),
         };
         SearchEnd {
             solver,

@@ -38,8 +38,8 @@ use cuff_foundation::ladder::winkler::cell_contact::ChunkSums;
 use cuff_foundation::ladder::winkler::viscous::ViscousBed;
 use cuff_foundation::material::Layer;
 use cuff_foundation::stack::Stack;
-use cuff_foundation::Model;
 use cuff_foundation::SolveStatus;
+use cuff_foundation::{Model, ModelChoice};
 use cuff_geometry::cuff_grid::CellGrid;
 use cuff_geometry::math::{Mat6, Vec3, Vec6};
 use cuff_geometry::pose::Pose;
@@ -121,7 +121,7 @@ pub struct Evaluator<'a> {
     /// Per cuff: the pressures of the last evaluation (Pa).
     pub pressures: Vec<Vec<f64>>,
     /// Per cuff: the rung it is solved with and why.
-    pub models: Vec<(Model, String)>,
+    pub models: Vec<ModelChoice>,
     solvers: Vec<Option<Box<LadderCuff>>>,
     /// Set when a ladder contact solve rejected its input (a bug, reported as a status), or a
     /// floating clamp's force balance failed.
@@ -209,13 +209,7 @@ impl<'a> Evaluator<'a> {
             scene,
             grids,
             pressures,
-            models: vec![
-                (
-                    Model::Winkler,
-                    "Winkler: the explicit fast path".to_string()
-                );
-                n
-            ],
+            models: vec![ModelChoice::fast_path(); n],
             solvers: (0..n).map(|_| None).collect(),
             contact_failure: None,
             clamps: vec![ClampWarm::default(); n],
@@ -237,11 +231,11 @@ impl<'a> Evaluator<'a> {
     pub(crate) fn set_model(
         &mut self,
         ci: usize,
-        model: Model,
-        reason: String,
+        choice: ModelChoice,
         pose: &Pose,
     ) -> Result<(), RungError> {
-        self.models[ci] = (model, reason);
+        let model = choice.model;
+        self.models[ci] = choice;
         if model == Model::Winkler {
             self.solvers[ci] = None;
             return Ok(());

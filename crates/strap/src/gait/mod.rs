@@ -29,11 +29,13 @@
 //! a Winkler one); a cuff on another rung is solved elastically and the result says so.
 
 pub(crate) mod energy;
+pub mod failure;
 pub(crate) mod fastener;
 pub mod result;
 mod run;
 pub(crate) mod stats;
 
+pub use failure::{GaitFailure, PaidOut};
 pub use result::{
     GaitAxisFit, GaitCuff, GaitCycle, GaitEnergy, GaitMemory, GaitResult, GaitSensor, GaitStep,
     GaitStrap,

@@ -161,8 +161,8 @@ pub struct GaitResult {
     pub status: SolveStatus,
     /// The first step that did not converge (the sequence stops there).
     pub failed_step: Option<usize>,
-    /// Why it failed, in words.
-    pub failure: Option<String>,
+    /// Why it failed (`Display` gives the sentence).
+    pub failure: Option<super::failure::GaitFailure>,
     /// The steps (up to the failure).
     pub steps: Vec<GaitStep>,
     /// Per complete cycle.

@@ -1,6 +1,7 @@
 //! The time loop of a gait sequence (see the parent module for the steps).
 
 use super::energy::{band_energy, cuff_energy, trapezoid, ContactLedger};
+use super::failure::{GaitFailure, PaidOut};
 use super::fastener::payout;
 use super::result::{
     GaitAxisFit, GaitCuff, GaitEnergy, GaitResult, GaitSensor, GaitStep, GaitStrap,
@@ -117,15 +118,14 @@ pub(crate) fn simulate(
         *free &= !p;
     }
     let mut hev = Evaluator::new(&held);
-    for (ci, (model, reason)) in ev.models.iter().enumerate() {
-        if *model == Model::Winkler {
+    for (ci, choice) in ev.models.iter().enumerate() {
+        if choice.model == Model::Winkler {
             continue;
         }
-        if let Err(e) = hev.set_model(ci, *model, reason.clone(), &sol.pose) {
-            let why = e.to_string();
+        if let Err(e) = hev.set_model(ci, choice.clone(), &sol.pose) {
             let mut run = Run::new(&held, &mut hev, sol, spec);
-            run.notes.push(why.clone());
-            return Some(run.finish(&held, Some((0, (SolveStatus::ContactFailed, why)))));
+            run.notes.push(e.to_string());
+            return Some(run.finish(&held, Some((0, GaitFailure::Rung(e)))));
         }
     }
     hev.clamps = ev.clamps.clone();
@@ -155,7 +155,7 @@ impl<'s> Run<'s> {
     fn new(scene: &Scene, ev: &mut Evaluator, sol: &Solution, spec: &'s GaitSpec) -> Self {
         let mut notes = Vec::new();
         for (ci, cuff) in scene.cuffs.iter().enumerate() {
-            let winkler = ev.models[ci].0 == Model::Winkler || cuff.is_floating();
+            let winkler = ev.models[ci].model == Model::Winkler || cuff.is_floating();
             let linear = matches!(cuff.spring, SpringLaw::Linear { .. });
             if winkler && linear {
                 let layers: Vec<ViscousLayer> = match (&cuff.viscous, spec.memory.viscosity) {
@@ -172,7 +172,7 @@ impl<'s> Run<'s> {
                 };
                 ev.beds[ci] = Some(ViscousBed::relaxed(&layers, &sol.cuffs[ci].pressures_pa));
             } else if let (Model::SoftTissue, Some(v), true) =
-                (ev.models[ci].0, &cuff.viscous, spec.memory.viscosity)
+                (ev.models[ci].model, &cuff.viscous, spec.memory.viscosity)
             {
                 // the foam's viscous stack in series with the tissue (the rung's foam modulus
                 // becomes the step's `k̂`, its overlap less the unrecovered compression)
@@ -180,7 +180,7 @@ impl<'s> Run<'s> {
             } else if cuff.viscous.is_some() && spec.memory.viscosity {
                 notes.push(format!(
                     "cuff {:?} is on the {:?} rung: its layers' viscous branches are not applied (the viscous bed is a Winkler one)",
-                    cuff.name, ev.models[ci].0
+                    cuff.name, ev.models[ci].model
                 ));
             }
         }
@@ -303,12 +303,7 @@ impl<'s> Run<'s> {
     }
 
     /// One step (see the parent module); `Err((status, why))` ends the sequence.
-    fn step(
-        &mut self,
-        scene: &Scene,
-        ev: &mut Evaluator,
-        n: usize,
-    ) -> Result<(), (SolveStatus, String)> {
+    fn step(&mut self, scene: &Scene, ev: &mut Evaluator, n: usize) -> Result<(), GaitFailure> {
         let dt = 1.0 / self.spec.rate_hz;
         let t = n as f64 * dt;
         let applied = self.spec.wrench_at(t);
@@ -322,7 +317,7 @@ impl<'s> Run<'s> {
         // smooth at its rate, so it reaches the same tolerance in about half the iterations
         // (1.1 against 2.0 per step on the soft shank); Winkler-only scenes start from `q_n`
         let mut start = self.pose;
-        if ev.models.iter().any(|(m, _)| *m != Model::Winkler) {
+        if ev.models.iter().any(|c| c.model != Model::Winkler) {
             for i in 0..6 {
                 if scene.free[i] && !self.spec.prescribed[i] {
                     start.q[i] += self.pose.q[i] - self.previous_pose.q[i];
@@ -343,12 +338,9 @@ impl<'s> Run<'s> {
         }
         let e = match ev.last_converged.take() {
             Some((pose, e)) if pose == eq.pose => e,
-            _ => ev.evaluate(&eq.pose, &mode, &applied).ok_or_else(|| {
-                (
-                    SolveStatus::ContactFailed,
-                    format!("step {n}: the converged pose cannot be evaluated"),
-                )
-            })?,
+            _ => ev
+                .evaluate(&eq.pose, &mode, &applied)
+                .ok_or(GaitFailure::Unevaluable { step: n })?,
         };
         self.previous_pose = self.pose;
         self.pose = eq.pose;
@@ -416,31 +408,24 @@ impl<'s> Run<'s> {
         eq: &crate::equilibrium::Equilibrium,
         n: usize,
         t: f64,
-    ) -> (SolveStatus, String) {
-        let paid: Vec<String> = scene
-            .straps
-            .iter()
-            .zip(&self.payout_m)
-            .filter(|(_, &s)| s > 0.0)
-            .map(|(st, s)| format!("{} {:.2} mm", st.name, s * 1e3))
-            .collect();
-        let paid = if paid.is_empty() {
-            String::new()
-        } else {
-            format!("; fasteners paid out so far: {} (a band that keeps paying out no longer holds the limb)", paid.join(", "))
-        };
-        let why = ev
-            .contact_failure
-            .as_ref()
-            .map(ToString::to_string)
-            .unwrap_or_else(|| {
-                format!(
-                    "the pose equilibrium ended {} with residual {:.3e} N",
-                    eq.status.name(),
-                    eq.residual_n
-                )
-            });
-        (eq.status, format!("step {n} (t = {t:.3} s): {why}{paid}"))
+    ) -> GaitFailure {
+        GaitFailure::Equilibrium {
+            step: n,
+            time_s: t,
+            status: eq.status,
+            residual_n: eq.residual_n,
+            contact: ev.contact_failure.clone(),
+            paid_out: scene
+                .straps
+                .iter()
+                .zip(&self.payout_m)
+                .filter(|(_, &s)| s > 0.0)
+                .map(|(st, &s)| PaidOut {
+                    strap: st.name.clone(),
+                    payout_m: s,
+                })
+                .collect(),
+        }
     }
 
     /// Per cuff: the step's pressure-map figures.
@@ -477,7 +462,7 @@ impl<'s> Run<'s> {
         ev: &Evaluator,
         load: (f64, f64),
         n: usize,
-    ) -> Result<((f64, f64), f64), (SolveStatus, String)> {
+    ) -> Result<((f64, f64), f64), GaitFailure> {
         let patches: Vec<FrictionPatch> = (0..scene.cuffs.len())
             .map(|ci| FrictionPatch {
                 grid: &ev.grids[ci],
@@ -503,10 +488,11 @@ impl<'s> Run<'s> {
             (r.holds, (r.axial_slide_m, r.twist_rad), 0.0)
         };
         if !holds {
-            return Err((
-                SolveStatus::MaxIterations,
-                format!("step {n}: friction cannot carry the tangential load (F_z {:.2} N, M_z {:.3} N·m): the limb slides out of its cuffs", load.0, load.1),
-            ));
+            return Err(GaitFailure::Slides {
+                step: n,
+                force_n: load.0,
+                moment_nm: load.1,
+            });
         }
         Ok((slide, stored))
     }
@@ -544,9 +530,9 @@ impl<'s> Run<'s> {
     }
 
     /// The result, with the per-cycle figures.
-    fn finish(self, scene: &Scene, failure: Option<(usize, (SolveStatus, String))>) -> GaitResult {
+    fn finish(self, scene: &Scene, failure: Option<(usize, GaitFailure)>) -> GaitResult {
         let (status, failed_step, why) = match failure {
-            Some((n, (st, why))) => (st, Some(n), Some(why)),
+            Some((n, f)) => (f.status(), Some(n), Some(f)),
             None => (SolveStatus::Converged, None, None),
         };
         GaitResult {

@@ -313,26 +313,15 @@ pub struct SpringCurveSpec {
 /// bones, not a layer of the foam stack: [`Scene::tissue`] is `None` when this is given.
 #[derive(Debug, Clone, PartialEq)]
 pub struct SoftTissue {
-    /// Young's modulus `E` (Pa), in the layer range.
-    pub youngs_modulus_pa: f64,
-    /// Poisson's ratio `ν`, in the layer range `[−0.99, 0.4999]` (near-incompressible tissue,
-    /// ν = 0.45–0.49, is accepted).
-    pub poisson: f64,
+    /// Its `E` (Pa) and `ν`, each in the layer range, with `ν` up to the tissue section's
+    /// [`cuff_tissue::section::MAX_POISSON`] (near-incompressible tissue, ν = 0.45–0.49, is
+    /// accepted).
+    pub material: Material,
     /// Its compression law when not linear: `ExponentialTissue` or `Table`, whose initial
     /// modulus (the exponential law's; the table's own slope) is given, as for a layer, as the
     /// confined-compression modulus `M = E (1 − ν) / ((1 + ν)(1 − 2ν))` of `E`, `ν`. `None`
     /// for linear tissue.
     pub law: Option<StressStrainLaw>,
-}
-
-impl SoftTissue {
-    /// Its `E` and `ν` as a material.
-    pub fn material(&self) -> Material {
-        Material {
-            youngs_modulus_pa: self.youngs_modulus_pa,
-            poisson: self.poisson,
-        }
-    }
 }
 
 /// A validated scene in SI units.

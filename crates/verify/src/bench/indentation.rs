@@ -143,8 +143,8 @@ fn indent_row(r: &Ref, model: Model, fid: LadderFidelity, repeats: usize) -> Opt
     }
     let Some(Ok(s)) = solved else { return None };
     let label = if model == Model::Auto {
-        let (m, _) = auto::choose(&case.indenter, &case.body, case.depth_m, fid);
-        format!("Auto→{}", m.name())
+        let m = auto::choose(&case.indenter, &case.body, case.depth_m, fid);
+        format!("Auto→{}", m.model.name())
     } else {
         model.name().to_string()
     };

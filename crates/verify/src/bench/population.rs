@@ -3,6 +3,7 @@
 //! loading per limb included); and the robust search of `h3-shank-space.ron` over 64 limbs
 //! (target ≤ 2 min).
 
+use crate::error::RobustError;
 use cuff_optimise::space::DesignSpace;
 use cuff_optimise::{optimise, OptimiseOptions, Shard};
 use cuff_population::{run, Population, Robust, RunOptions};
@@ -65,8 +66,17 @@ pub struct RobustRow {
     pub solves_per_s: f64,
     /// Within [`ROBUST_TARGET_S`].
     pub within_target: bool,
-    /// Why the search could not run, if it could not.
-    pub error: Option<String>,
+    /// Why the search could not run, if it could not (serialised as its message).
+    #[serde(serialize_with = "message")]
+    pub error: Option<Arc<RobustError>>,
+}
+
+/// An optional error as its message (the report's JSON keeps a string or null).
+fn message<S: serde::Serializer>(e: &Option<Arc<RobustError>>, s: S) -> Result<S::Ok, S::Error> {
+    match e {
+        Some(e) => s.collect_str(e),
+        None => s.serialize_none(),
+    }
 }
 
 /// The study's report.
@@ -181,16 +191,14 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
     p.robust_limbs = robust_limbs.min(p.limbs);
     progress(&format!("robust search over {} limbs", p.robust_limbs));
     let t = Instant::now();
-    let go = || -> Result<usize, String> {
-        let eval = Robust::new(&p, &space.base, file).map_err(|e| e.to_string())?;
+    let go = || -> Result<usize, RobustError> {
+        let eval = Robust::new(&p, &space.base, file)?;
         let opts = OptimiseOptions {
             max_evals: b.quick.then_some(32),
             evaluator: Some(Arc::new(eval)),
             ..Default::default()
         };
-        optimise(&space, &opts)
-            .map(|r| r.solved)
-            .map_err(|e| e.to_string())
+        Ok(optimise(&space, &opts)?.solved)
     };
     let result = match super::pool(2) {
         Some(pl) => pl.install(go),
@@ -198,7 +206,7 @@ pub fn population_study(b: &PopulationBench, progress: &dyn Fn(&str)) -> Populat
     };
     let (solved, error) = match result {
         Ok(n) => (n, None),
-        Err(e) => (0, Some(e)),
+        Err(e) => (0, Some(Arc::new(e))),
     };
     let wall = t.elapsed().as_secs_f64();
     PopulationReport {

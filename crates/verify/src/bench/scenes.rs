@@ -214,7 +214,7 @@ pub fn scenes(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Vec<SceneRow>, Ve
                 ));
                 last = Some((t, cells));
                 let (peak, force) = peak_and_force(&sol);
-                let used: Vec<&str> = sol.models.iter().map(|(m, _)| m.name()).collect();
+                let used: Vec<&str> = sol.models.iter().map(|c| c.model.name()).collect();
                 results.push((
                     res,
                     t,

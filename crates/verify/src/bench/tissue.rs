@@ -34,7 +34,7 @@ use cuff_foundation::{Fidelity, Model};
 use cuff_strap::scene::{parse_scene, validate, Resolution, Scene, SceneFile};
 use cuff_strap::soft_tissue::{section_outlines, wavenumber_count};
 use cuff_strap::solve::solve as solve_scene;
-use cuff_tissue::{wavenumber_samples, Material, TissueSection};
+use cuff_tissue::{wavenumber_samples, TissueSection};
 use faer::Mat;
 use serde::Serialize;
 use std::f64::consts::{PI, TAU};
@@ -219,10 +219,7 @@ fn prepare_row(
         .soft_tissue
         .as_ref()
         .ok_or_else(|| case_err(TISSUE_SCENE, "the scene has no soft tissue"))?;
-    let material = Material {
-        youngs_modulus_pa: tissue.youngs_modulus_pa,
-        poisson: tissue.poisson,
-    };
+    let material = tissue.material;
     let (skin, bones) =
         section_outlines(scene, cuff.surface.z_centre_m).map_err(|e| case_err(&name, e))?;
     let settings = mesh_settings(scene.fidelity);
@@ -361,7 +358,7 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
             .filter(|r| r.fidelity == fidelity_name(fidelity))
             .map(|r| r.total_ms * 1e-3)
             .sum();
-        let used: Vec<&str> = sol.models.iter().map(|(m, _)| model_name(*m)).collect();
+        let used: Vec<&str> = sol.models.iter().map(|c| model_name(c.model)).collect();
         progress(&format!(
             "tissue: secured {} {}: {:.0} ms",
             file,

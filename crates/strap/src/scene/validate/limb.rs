@@ -174,11 +174,7 @@ fn validate_soft_tissue(ck: &Check<'_>, t: &TissueFile) -> Result<SoftTissue, Sc
             ),
         ));
     }
-    Ok(SoftTissue {
-        youngs_modulus_pa: material.youngs_modulus_pa,
-        poisson: material.poisson,
-        law,
-    })
+    Ok(SoftTissue { material, law })
 }
 
 /// An analytic limb: length in range, ≥ 1 section, each on the segment after the previous,
