@@ -1,5 +1,9 @@
 //! The house rules of issue 26 that a script can check: no source file of a crate over 700 lines,
-//! no function over 120 lines (a `fn` at the start of a line, to the `}` at its indentation).
+//! no function over 120 lines (a `fn` at the start of a line, to the `}` at its indentation), and
+//! no failure passed as a string in a library crate (every crate but `cli`): no `Result<_, E>`
+//! whose `E` names `String`, no `pub` field named for a failure (`error`, `failure`, `reason`,
+//! `why`, `cause`) that is a `String`, and no enum variant `Name(String)` or
+//! `Name(Option<String>)`, apart from [`STRING_ALLOWED`].
 
 use std::path::{Path, PathBuf};
 
@@ -25,6 +29,127 @@ fn sources() -> Vec<PathBuf> {
     }
     assert!(out.len() > 100, "found only {} source files", out.len());
     out
+}
+
+/// The library sources: every crate's but `cli`'s (which formats failures for the terminal).
+fn library_sources() -> Vec<PathBuf> {
+    let cli = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("crates")
+        .join("cli");
+    sources()
+        .into_iter()
+        .filter(|p| !p.starts_with(&cli))
+        .collect()
+}
+
+/// Strings the check below allows, as `(file under crates/, the line's text trimmed, why)`.
+const STRING_ALLOWED: &[(&str, &str, &str)] = &[
+    (
+        "strap/src/scene/file/shape.rs",
+        "Bone(String),",
+        "a bone's name as written in the scene file, not a failure",
+    ),
+    (
+        "strap/src/scene/file.rs",
+        "File(String),",
+        "a cycle file's path as written in the scene file, not a failure",
+    ),
+    (
+        "fit/src/damped/mod.rs",
+        "pub reason: String,",
+        "`UnfittedModel` is serialised with the fits; the text is `FitError`'s `Display`, and \
+         `FitError` (with `&'static str` fields) is not serde",
+    ),
+    (
+        "population/src/evaluate.rs",
+        "pub reason: String,",
+        "a population table's `reason` column: written to and read back from the CSV as text, \
+         next to the typed `Outcome`",
+    ),
+    (
+        "population/src/summary.rs",
+        "pub reason: String,",
+        "the summary's copy of the table's `reason` column (see `evaluate.rs`)",
+    ),
+];
+
+/// The failure-as-string findings of `text` (a library source), as `(line, text trimmed)`; the
+/// `#[cfg(test)]` module at a file's end is left out.
+fn string_failures(text: &str) -> Vec<(usize, String)> {
+    let mut out = Vec::new();
+    for (i, l) in text.lines().enumerate() {
+        let t = l.trim();
+        if t.starts_with("#[cfg(test)]") {
+            break;
+        }
+        if t.starts_with("//") {
+            continue;
+        }
+        let found = result_errors(t).iter().any(|e| names_string(e))
+            || failure_field(t)
+            || string_variant(t);
+        if found {
+            out.push((i + 1, t.to_string()));
+        }
+    }
+    out
+}
+
+/// Whether a type's text names `String` as a whole word.
+fn names_string(ty: &str) -> bool {
+    ty.split(|c: char| !(c.is_alphanumeric() || c == '_'))
+        .any(|w| w == "String")
+}
+
+/// The error type `E` of each `Result<T, E>` written on the line.
+fn result_errors(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut rest = line;
+    while let Some(k) = rest.find("Result<") {
+        let body = &rest[k + "Result<".len()..];
+        let (mut depth, mut comma, mut end) = (0i32, None, None);
+        for (j, c) in body.char_indices() {
+            match c {
+                '<' | '(' | '[' => depth += 1,
+                '>' | ')' | ']' if depth == 0 => {
+                    end = Some(j);
+                    break;
+                }
+                '>' | ')' | ']' => depth -= 1,
+                ',' if depth == 0 => comma = Some(j),
+                _ => {}
+            }
+        }
+        if let (Some(c), Some(e)) = (comma, end) {
+            out.push(body[c + 1..e].trim().to_string());
+        }
+        rest = body;
+    }
+    out
+}
+
+/// A `pub` field named for a failure whose type is a `String` (or holds one).
+fn failure_field(line: &str) -> bool {
+    let Some(field) = line.strip_prefix("pub ") else {
+        return false;
+    };
+    let Some((name, ty)) = field.split_once(':') else {
+        return false;
+    };
+    let failure = ["error", "failure", "reason", "why", "cause"]
+        .iter()
+        .any(|w| name.trim().contains(w));
+    failure && !name.contains('(') && names_string(ty)
+}
+
+/// An enum variant that carries a bare string: `Name(String),` or `Name(Option<String>),`.
+fn string_variant(line: &str) -> bool {
+    let Some((name, rest)) = line.split_once('(') else {
+        return false;
+    };
+    name.chars().next().is_some_and(|c| c.is_ascii_uppercase())
+        && name.chars().all(|c| c.is_alphanumeric() || c == '_')
+        && matches!(rest, "String)," | "Option<String>),")
 }
 
 /// `(first line, length)` of each function whose `fn` starts a line (after indentation and
@@ -89,4 +214,57 @@ fn no_function_is_over_120_lines() {
 fn the_function_finder_finds_a_function_and_its_length() {
     let text = "fn a() {\n    1;\n}\n\n    pub(crate) fn b() {\n        2;\n    }\n";
     assert_eq!(functions(text), vec![(1, 3), (5, 3)]);
+}
+
+#[test]
+fn no_library_crate_passes_a_failure_as_a_string() {
+    let crates = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates");
+    let mut found = Vec::new();
+    let mut used = vec![false; STRING_ALLOWED.len()];
+    for p in library_sources() {
+        let text = std::fs::read_to_string(&p).expect("source");
+        let rel = p.strip_prefix(&crates).expect("under crates/");
+        let rel = rel.to_string_lossy().replace('\\', "/");
+        for (line, t) in string_failures(&text) {
+            match STRING_ALLOWED
+                .iter()
+                .position(|(f, l, _)| *f == rel && *l == t)
+            {
+                Some(k) => used[k] = true,
+                None => found.push(format!("crates/{rel}:{line}: {t}")),
+            }
+        }
+    }
+    assert!(
+        found.is_empty(),
+        "failures as strings in library crates (give them a type, or allow one in \
+         STRING_ALLOWED with the reason): {found:#?}"
+    );
+    let stale: Vec<_> = STRING_ALLOWED
+        .iter()
+        .zip(&used)
+        .filter(|(_, u)| !**u)
+        .map(|(a, _)| a)
+        .collect();
+    assert!(
+        stale.is_empty(),
+        "allowed but no longer present: {stale:#?}"
+    );
+}
+
+#[test]
+fn the_string_failure_check_finds_each_form() {
+    let text = "pub fn f() -> Result<usize, String> {\n\
+                fn g() -> Result<(), (SolveStatus, String)> {\n\
+                fn fine() -> Result<Vec<String>, SceneError> {\n\
+                fn also_fine() -> Result<HashMap<String, String>, SceneError> {\n\
+                pub failure: Option<String>,\n\
+                pub name: Option<String>,\n\
+                Invalid(String),\n\
+                Other(Option<String>),\n\
+                Typed(SceneError),\n\
+                #[cfg(test)]\n\
+                fn test_helper() -> Result<(), String> {\n";
+    let lines: Vec<usize> = string_failures(text).iter().map(|f| f.0).collect();
+    assert_eq!(lines, vec![1, 2, 5, 7, 8]);
 }

@@ -3,7 +3,8 @@
 //! Winkler limit of a uniform overlap, Pasternak's interior and strip checks, finite-difference
 //! checks of the pressure sensitivity, determinism. Tolerances are stated per check.
 
-use cuff_foundation::ladder::cuff_contact::{auto_model, CuffContact, CuffSolveSettings};
+use cuff_foundation::ladder::auto::auto_model;
+use cuff_foundation::ladder::cuff_contact::{CuffContact, CuffSolveSettings};
 use cuff_foundation::ladder::indentation::{solve_with, ValidCase};
 use cuff_foundation::ladder::pasternak::vlasov_parameters;
 use cuff_foundation::ladder::{Body, Indenter};

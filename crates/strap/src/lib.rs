@@ -72,7 +72,6 @@ mod readout;
 pub mod routing;
 pub mod scene;
 pub mod securing;
-pub mod soft_tissue;
 pub mod solution;
 pub mod solve;
 pub mod spring_curves;

@@ -6,7 +6,7 @@
 //! 50 mm, a bone of radius 12 mm bonded 25 mm off centre, E = 50 kPa, ν = 0.45; cells 1 mm wide
 //! round the skin over 120° facing 180° (behind the calf, over the thick tissue). The samples are
 //! those the strap takes: `wavenumber_samples(R, π/Δz, n)` with the fidelity's axial cell size
-//! `Δz` and count `n` (`cuff_strap::soft_tissue::wavenumber_count`). The interpolation must
+//! `Δz` and count `n` (`cuff_strap::tissue::rung::wavenumber_count`). The interpolation must
 //! stay at least 5× under the fidelity's tolerance (`Fidelity::tolerance`), so that it is a
 //! small part of the error budget the fidelity promises.
 

@@ -8,6 +8,7 @@
 //! space, in. Peak memory comes through the caller's [`bench::MemoryProbe`].
 //!
 //! * [`indent_case`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
+//! * [`tissue`]: the soft-tissue rung against its finite-element reference, and solved directly.
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.
 //! * [`bench`](mod@bench): speed against accuracy, the studies `cuff bench` and `cargo bench` share.
 
@@ -16,8 +17,7 @@
 pub mod bench;
 pub mod error;
 pub mod indent_case;
-pub mod tissue_direct;
-pub mod tissue_fe;
+pub mod tissue;
 pub mod validate;
 
 pub use error::{RobustError, VerifyError};

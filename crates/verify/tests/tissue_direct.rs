@@ -4,8 +4,8 @@
 //! check that both solve the same problem).
 
 use cuff_foundation::Fidelity;
-use cuff_verify::tissue_direct::solve_tissue_case_direct;
-use cuff_verify::tissue_fe::{builtin_tissue_case, solve_tissue_case};
+use cuff_verify::tissue::direct::solve_tissue_case_direct;
+use cuff_verify::tissue::fe::{builtin_tissue_case, solve_tissue_case};
 
 /// The agreement asked of the two solves: 0.1 % (they differ only by the condensed solve's
 /// re-aiming tolerance, 1e-4 in travel, and the contact solvers' tolerances; about 2e-6 seen).

@@ -4,7 +4,7 @@
 
 use cuff_foundation::ladder::soft_tissue::mesh_settings;
 use cuff_foundation::Fidelity;
-use cuff_verify::tissue_fe::{builtin_tissue_case, solve_tissue_case, solve_tissue_case_on};
+use cuff_verify::tissue::fe::{builtin_tissue_case, solve_tissue_case, solve_tissue_case_on};
 
 #[test]
 fn the_soft_tissue_rung_meets_the_fe_of_tissue_over_bone() {

@@ -355,6 +355,18 @@ pub(crate) fn choose_for_layers(
     )
 }
 
+/// The rung the validity rules pick for a foam stack (top first) under a contact
+/// patch whose narrower in-plane dimension is `contact_width_m` \[m\] (full width: the rules use
+/// the half-width), with the reason. A width that is not positive and finite selects
+/// `LayeredElastic`.
+pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> ModelChoice {
+    let mut choice = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
+    if choice.model == Model::Auto {
+        choice.model = Model::LayeredElastic;
+    }
+    choice
+}
+
 /// Where a cuff's Winkler contact patch lies on its foam: its narrower in-plane dimension and
 /// its distance from the foam's nearest free edge (both m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -389,7 +401,7 @@ pub fn choose_for_patch(
             },
         )
     } else {
-        super::cuff_contact::auto_model(layers, patch.width_m, fidelity)
+        auto_model(layers, patch.width_m, fidelity)
     };
     choice.contact_width_m = Some(patch.width_m);
     choice

@@ -31,7 +31,6 @@
 //!
 //! Units: SI (m, Pa, N).
 
-use super::auto::{choose_for_layers, ModelChoice};
 use super::cg::{masked_cg, masked_pcg, CgWorkspace};
 use super::elastic::grid_operator::GridOperator;
 use super::elastic::influence::ComplianceOperator;
@@ -47,8 +46,8 @@ use super::winkler::winkler_modulus;
 use crate::material::plane_strain_modulus;
 use crate::material::Layer;
 use crate::FoundationError;
+use crate::Model;
 use crate::SolveStatus;
-use crate::{Fidelity, Model};
 use checks::{check_grid, check_layers, invalid};
 
 mod checks;
@@ -58,18 +57,6 @@ pub const MAX_CELLS: usize = 4_000_000;
 /// The accepted range of [`CuffSolveSettings::tolerance`]: below it the projected CG chases
 /// rounding, above it the pressures are not worth having.
 pub const SOLVER_TOLERANCE_RANGE: std::ops::RangeInclusive<f64> = 1e-14..=1e-2;
-
-/// The rung [`super::auto`]'s validity rules pick for a foam stack (top first) under a contact
-/// patch whose narrower in-plane dimension is `contact_width_m` \[m\] (full width: the rules use
-/// the half-width), with the reason. A width that is not positive and finite selects
-/// `LayeredElastic`.
-pub fn auto_model(layers: &[Layer], contact_width_m: f64, fidelity: Fidelity) -> ModelChoice {
-    let mut choice = choose_for_layers(layers, 0.5 * contact_width_m, fidelity);
-    if choice.model == Model::Auto {
-        choice.model = Model::LayeredElastic;
-    }
-    choice
-}
 
 /// Settings of a cuff solve.
 #[derive(Debug, Clone, Copy, PartialEq)]

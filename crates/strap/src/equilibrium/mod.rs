@@ -160,7 +160,7 @@ pub struct Evaluator<'a> {
 struct LadderCuff {
     contact: CuffContact,
     /// The soft-tissue rung's section and transfer, for the deep-tissue answers.
-    tissue: Option<Box<crate::soft_tissue::CuffTissue>>,
+    tissue: Option<Box<crate::tissue::rung::CuffTissue>>,
     overlap: Vec<f64>,
     /// The overlap less a viscous foam's unrecovered compression (a gait step's solve).
     shifted: Vec<f64>,
@@ -252,7 +252,7 @@ impl<'a> Evaluator<'a> {
                 .as_ref()
                 .and_then(|l| l.tissue.as_ref())
                 .map(|t| t.prepared());
-            crate::soft_tissue::tissue_contact(self.scene, g, &layers, pose, (settings, prepared))
+            crate::tissue::rung::tissue_contact(self.scene, g, &layers, pose, (settings, prepared))
                 .map(|(c, t)| (c, Some(Box::new(t))))
         } else {
             CuffContact::with_settings(

@@ -2,7 +2,7 @@
 //! issue's targets.
 //!
 //! * **preparation** — each distinct cross-section of `h3-shank-tissue.ron` (the distal and the
-//!   proximal cuff's, at the cuff's mid-height: `cuff_strap::soft_tissue::section_outlines`)
+//!   proximal cuff's, at the cuff's mid-height: `cuff_strap::tissue::rung::section_outlines`)
 //!   at Fast, Balanced and Reference: meshing ([`TissueSection::new`]), then the condensation
 //!   onto the skin hats of the cuff's wrap (inward normals) at the fidelity's sampled
 //!   wavenumbers ([`wavenumber_samples`] up to the grid's axial Nyquist, `wavenumber_count`),
@@ -26,14 +26,14 @@
 
 use super::tissue_loops::{markdown_tissue_loops, tissue_loops, TissueLoopRow};
 use super::{case_err, fidelity_name, model_name, peak_and_force, stripped, Config};
-use crate::tissue_direct::{solve_tissue_case_direct, DirectCost};
-use crate::tissue_fe::{builtin_tissue_case, solve_tissue_case_costed, CondensedCost};
+use crate::tissue::direct::{solve_tissue_case_direct, DirectCost};
+use crate::tissue::fe::{builtin_tissue_case, solve_tissue_case_costed, CondensedCost};
 use crate::VerifyError;
 use cuff_foundation::ladder::soft_tissue::mesh_settings;
 use cuff_foundation::{Fidelity, Model};
 use cuff_strap::scene::{parse_scene, validate, Resolution, Scene, SceneFile};
-use cuff_strap::soft_tissue::{section_outlines, wavenumber_count};
 use cuff_strap::solve::solve as solve_scene;
+use cuff_strap::tissue::rung::{section_outlines, wavenumber_count};
 use cuff_tissue::{wavenumber_samples, TissueSection};
 use faer::Mat;
 use serde::Serialize;

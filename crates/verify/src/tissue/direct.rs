@@ -1,4 +1,4 @@
-//! The finite-element reference case of tissue over bone ([`crate::tissue_fe`]) solved the way
+//! The finite-element reference case of tissue over bone ([`super::fe`]) solved the way
 //! a finite-element package solves it: the full assembled stiffness of the cross-section, the
 //! rigid cuff's contact as constraints on it, refactorised at every contact iteration, with no
 //! condensation onto the skin. It is the side-by-side measure of what the condensed rung saves
@@ -35,17 +35,17 @@
 //! [`CONTACT_TOLERANCE`]. `ρ` is [`PENALTY_FACTOR`] times the stiffest diagonal of `K` per
 //! `|a_c|²`, so each augmentation shrinks the multipliers' error by about that factor.
 //!
-//! Force control as the condensed solve ([`crate::tissue_fe`]): the travel `u` by the same
+//! Force control as the condensed solve ([`super::fe`]): the travel `u` by the same
 //! bracket and secant; the normal at each skin point is the cuff's at the current travel (the
 //! condensed solve re-aims at the travel found until it settles, which ends at the same
 //! point). The multipliers and active set carry over from one travel to the next, as an FE
 //! package carries the contact state between increments.
 
-use crate::error::VerifyError;
-use crate::tissue_fe::{
+use super::fe::{
     aimed_directions, answer, case_section, cuff_cells, force_control, skin_cells_at, tissue_mesh,
     TissueAnswer, TissueFeCase,
 };
+use crate::error::VerifyError;
 use cuff_foundation::Fidelity;
 use cuff_tissue::{SkinCompliance, TissueSection};
 use faer::linalg::solvers::Solve;

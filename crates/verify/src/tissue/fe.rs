@@ -26,7 +26,7 @@ use serde::Deserialize;
 use std::time::Instant;
 
 /// The reference file, embedded.
-pub const FE_TISSUE_JSON: &str = include_str!("../reference/fe_tissue.json");
+pub const FE_TISSUE_JSON: &str = include_str!("../../reference/fe_tissue.json");
 
 /// Geometry of the case \[mm, deg\].
 #[derive(Debug, Clone, Deserialize)]

@@ -6,7 +6,7 @@
 //!   cuff's middle row (any limb surface: analytic or scanned); each analytic bone's ellipse
 //!   at `z₀`, or a scanned bone's section there as polar radii about its centre
 //!   (`BoneMesh::section_at`). Bones the plane misses (a femur above a shank cuff) are left
-//!   out. The stretch under the cuff is taken as prismatic (`super::soft_tissue` in
+//!   out. The stretch under the cuff is taken as prismatic (`ladder::soft_tissue` in
 //!   `cuff-foundation` states the assumptions).
 //! * Cells: column `c`'s middle-row cell at `P` (limb frame, at the pose the rung is built)
 //!   with normal `N` faces the skin at `S = P + g N` (`g` the gap along `N`); its polar angle
