@@ -617,4 +617,20 @@ mod tests {
         let bad = r#"{"Securing":"Sideways"}"#;
         assert!(serde_json::from_str::<Failure>(bad).is_err());
     }
+
+    #[test]
+    fn an_invalid_design_keeps_its_scene_error_through_a_checkpoint() {
+        let e = SceneError::Invalid {
+            file: "d.ron".into(),
+            field: "cuffs[0].foam[0].thickness_mm".into(),
+            value: "80".into(),
+            expected: "thinner than the shell radius".into(),
+        };
+        let m = Metrics::unsolved(EvalStatus::Invalid(e.clone()));
+        assert_eq!(m.status.word(), "invalid");
+        let json = serde_json::to_string(&m).expect("serialises");
+        assert!(json.contains("cuffs[0].foam[0].thickness_mm"), "{json}");
+        let back: Metrics = serde_json::from_str(&json).expect("parses");
+        assert_eq!(back.status, EvalStatus::Invalid(e));
+    }
 }

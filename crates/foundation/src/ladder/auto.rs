@@ -484,4 +484,33 @@ mod tests {
             Model::HalfSpace
         );
     }
+
+    #[test]
+    fn choices_read_as_the_sentences_they_replace() {
+        assert_eq!(
+            ModelChoice::asked(Model::Pasternak).to_string(),
+            "Pasternak: asked for in the scene"
+        );
+        assert_eq!(
+            ModelChoice::fast_path().to_string(),
+            "Winkler: the explicit fast path"
+        );
+        let mut edge = ModelChoice::new(
+            Model::Winkler,
+            ChoiceReason::NearFreeEdge {
+                margin_m: -1e-3,
+                foam_thickness_m: 5e-3,
+            },
+        );
+        edge.contact_width_m = Some(0.0421);
+        assert_eq!(edge.to_string(), "Winkler: the contact reaches within 0.0 mm of the foam's free edge (< 2 × 5.0 mm thickness), where the layered rungs' infinite-layer kernel is not valid; Winkler's edge-free springs are used, error at the edge not quantified (contact 42.1 mm wide)");
+        assert_eq!(
+            choose_over_tissue(f64::INFINITY, 4e-3, true).to_string(),
+            "SoftTissue: the tissue under the cuff (running through to the other side) is thicker than its 4.0 mm of foam, so the limb's own compliance dominates: the tissue over bone is solved as a continuous body (linear, at its law's small-strain modulus)"
+        );
+        assert_eq!(
+            choose_for_patch(&[], 5e-3, None, Fidelity::Fast).to_string(),
+            "Winkler: nothing touches, so there is no contact to refine"
+        );
+    }
 }
