@@ -12,7 +12,7 @@
 //!
 //! * [`CuffContact`](ladder::cuff_contact::CuffContact): any rung of the ladder on a cuff's
 //!   unrolled foam grid, with the pressure's response to the pose (the tangent an equilibrium
-//!   solve needs); the rung for a stack comes from [`auto_model`](ladder::cuff_contact::auto_model).
+//!   solve needs); the rung for a stack comes from [`auto_model`](ladder::auto::auto_model).
 //! * [`cell_contact::evaluate`](ladder::winkler::cell_contact::evaluate): the explicit Winkler
 //!   contact of a limb on a cuff's cells, the scene solve's hot path.
 //! * [`solve_with`](ladder::indentation::solve_with): one indentation problem
@@ -54,5 +54,6 @@ pub mod stats;
 mod status;
 
 pub use error::FoundationError;
+pub use ladder::auto::{ChoiceReason, ModelChoice};
 pub use model::{Fidelity, Model};
 pub use status::SolveStatus;

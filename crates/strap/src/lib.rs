@@ -17,9 +17,10 @@
 //! * [`sensor_maps`]: a scene's sensors read off a `Solution` (secured, then each load case).
 //! * [`gait`]: a gait sequence stepped from the secured state (stick–slip memory, fasteners,
 //!   viscous foam).
-//! * [`soft_tissue`]: a cuff's soft-tissue rung built from its scene (the limb's cross-section,
-//!   meshed and condensed onto the skin); [`tissue`]: the tissue thickness under a cuff's cells
-//!   and the peak pressure over bone.
+//! * [`tissue`]: the tissue wing — [`tissue::rung`], a cuff's soft-tissue rung built from its
+//!   scene (the limb's cross-section, meshed and condensed onto the skin), and
+//!   [`tissue::thickness`], the tissue thickness under a cuff's cells and the peak pressure over
+//!   bone.
 //! * [`SceneError`]: the crate's one error.
 //!
 //! ## Module graph (code imports run one way, down this list)
@@ -83,7 +84,6 @@ pub mod routing;
 pub mod scene;
 pub mod securing;
 pub mod sensor_maps;
-pub mod soft_tissue;
 pub mod solution;
 pub mod solve;
 pub mod spring_curves;

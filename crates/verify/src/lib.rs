@@ -11,9 +11,10 @@
 //! `cuff-strap`, `cuff-sensors`, `cuff-optimise` and `cuff-population`) and under the CLI alone.
 //!
 //! * [`indent_case`]: the `IndentCase` file (RON), its validation, SI conversion and solve.
+//! * [`tissue`]: the soft-tissue rung against its finite-element reference, and solved directly.
 //! * [`validate`]: the built-in suite against Hertz and the finite-element references.
-//! * [`tissue_fe`]: the soft-tissue rung against the plane-strain finite-element reference of
-//!   tissue over an eccentric bone (`fe_tissue.json`); [`tissue_direct`]: that case solved as
+//! * [`tissue::fe`]: the soft-tissue rung against the plane-strain finite-element reference of
+//!   tissue over an eccentric bone (`fe_tissue.json`); [`tissue::direct`]: that case solved as
 //!   an FE package does (full stiffness, no condensation), what the condensed rung saves.
 //! * [`bench`](mod@bench): speed against accuracy, the studies `cuff bench` and `cargo bench` share.
 //! * [`VerifyError`]: the crate's one error.
@@ -23,8 +24,7 @@
 pub mod bench;
 mod error;
 pub mod indent_case;
-pub mod tissue_direct;
-pub mod tissue_fe;
+pub mod tissue;
 pub mod validate;
 
-pub use error::VerifyError;
+pub use error::{RobustError, VerifyError};

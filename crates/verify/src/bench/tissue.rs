@@ -2,7 +2,7 @@
 //! issue's targets.
 //!
 //! * **preparation** — each distinct cross-section of `h3-shank-tissue.ron` (the distal and the
-//!   proximal cuff's, at the cuff's mid-height: `cuff_strap::soft_tissue::section_outlines`)
+//!   proximal cuff's, at the cuff's mid-height: `cuff_strap::tissue::rung::section_outlines`)
 //!   at Fast, Balanced and Reference: meshing ([`TissueSection::new`]), then the condensation
 //!   onto the skin hats of the cuff's wrap (inward normals) at the fidelity's sampled
 //!   wavenumbers ([`wavenumber_samples`] up to the grid's axial Nyquist, `wavenumber_count`),
@@ -26,15 +26,15 @@
 
 use super::tissue_loops::{markdown_tissue_loops, tissue_loops, TissueLoopRow};
 use super::{case_err, fidelity_name, model_name, peak_and_force, stripped, Config};
-use crate::tissue_direct::{solve_tissue_case_direct, DirectCost};
-use crate::tissue_fe::{builtin_tissue_case, solve_tissue_case_costed, CondensedCost};
+use crate::tissue::direct::{solve_tissue_case_direct, DirectCost};
+use crate::tissue::fe::{builtin_tissue_case, solve_tissue_case_costed, CondensedCost};
 use crate::VerifyError;
 use cuff_foundation::ladder::soft_tissue::mesh_settings;
 use cuff_foundation::{Fidelity, Model};
 use cuff_strap::scene::{parse_scene, validate, Resolution, Scene, SceneFile};
-use cuff_strap::soft_tissue::{section_outlines, wavenumber_count};
 use cuff_strap::solve::solve as solve_scene;
-use cuff_tissue::{wavenumber_samples, Material, TissueSection};
+use cuff_strap::tissue::rung::{section_outlines, wavenumber_count};
+use cuff_tissue::{wavenumber_samples, TissueSection};
 use faer::Mat;
 use serde::Serialize;
 use std::f64::consts::{PI, TAU};
@@ -219,10 +219,7 @@ fn prepare_row(
         .soft_tissue
         .as_ref()
         .ok_or_else(|| case_err(TISSUE_SCENE, "the scene has no soft tissue"))?;
-    let material = Material {
-        youngs_modulus_pa: tissue.youngs_modulus_pa,
-        poisson: tissue.poisson,
-    };
+    let material = tissue.material;
     let (skin, bones) =
         section_outlines(scene, cuff.surface.z_centre_m).map_err(|e| case_err(&name, e))?;
     let settings = mesh_settings(scene.fidelity);
@@ -361,7 +358,7 @@ pub fn tissue(cfg: &Config, progress: &dyn Fn(&str)) -> Result<Option<TissueRepo
             .filter(|r| r.fidelity == fidelity_name(fidelity))
             .map(|r| r.total_ms * 1e-3)
             .sum();
-        let used: Vec<&str> = sol.models.iter().map(|(m, _)| model_name(*m)).collect();
+        let used: Vec<&str> = sol.models.iter().map(|c| model_name(c.model)).collect();
         progress(&format!(
             "tissue: secured {} {}: {:.0} ms",
             file,

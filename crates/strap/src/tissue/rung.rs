@@ -6,7 +6,7 @@
 //!   cuff's middle row (any limb surface: analytic or scanned); each analytic bone's ellipse
 //!   at `z₀`, or a scanned bone's section there as polar radii about its centre
 //!   (`BoneMesh::section_at`). Bones the plane misses (a femur above a shank cuff) are left
-//!   out. The stretch under the cuff is taken as prismatic (`super::soft_tissue` in
+//!   out. The stretch under the cuff is taken as prismatic (`ladder::soft_tissue` in
 //!   `cuff-foundation` states the assumptions).
 //! * Cells: column `c`'s middle-row cell at `P` (limb frame, at the pose the rung is built)
 //!   with normal `N` faces the skin at `S = P + g N` (`g` the gap along `N`); its polar angle
@@ -28,7 +28,7 @@ use cuff_geometry::limb::bones::BoneShape;
 use cuff_geometry::pose::Pose;
 use cuff_tissue::{
     midpoint_intervals, wavenumber_samples_on_bins, CellCompliance, DeepTissue, Factorised,
-    Material, MidPlaneField, Outline, SkinCell, SkinHats, TissueSection,
+    MidPlaneField, Outline, SkinCell, SkinHats, TissueSection,
 };
 use std::f64::consts::TAU;
 use std::sync::Arc;
@@ -201,12 +201,13 @@ fn prepare_section(
         .as_ref()
         .ok_or(TissueRungError::NoSoftTissue)?;
     let (skin, bones) = section_outlines(scene, z0)?;
-    let material = Material {
-        youngs_modulus_pa: tissue.youngs_modulus_pa,
-        poisson: tissue.poisson,
-    };
-    let section = TissueSection::new(&skin, &bones, material, &mesh_settings(scene.fidelity))
-        .map_err(at_height(z0))?;
+    let section = TissueSection::new(
+        &skin,
+        &bones,
+        tissue.material,
+        &mesh_settings(scene.fidelity),
+    )
+    .map_err(at_height(z0))?;
     let r_skin = skin.perimeter_m() / TAU;
     let period = axial_period_m(min_period_m(grid, r_skin), grid.d_axial_m, grid.n_axial);
     let ks = wavenumber_samples_on_bins(
