@@ -119,13 +119,13 @@ impl DesignView {
     }
 }
 
-/// `v` with every `*_seconds` key removed, at any depth.
+/// `v` with every timing key (`*_seconds`, `*_seconds_per_*`) removed, at any depth.
 pub(crate) fn without_timings(v: serde_json::Value) -> serde_json::Value {
     use serde_json::Value;
     match v {
         Value::Object(m) => Value::Object(
             m.into_iter()
-                .filter(|(k, _)| !k.ends_with("_seconds"))
+                .filter(|(k, _)| !(k.ends_with("_seconds") || k.contains("_seconds_")))
                 .map(|(k, v)| (k, without_timings(v)))
                 .collect(),
         ),
