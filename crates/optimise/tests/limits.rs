@@ -75,6 +75,11 @@ fn limits_out_of_range_or_without_soft_tissue_are_errors_naming_the_field() {
         ),
         (
             "h3-shank.ron",
+            "constraints: Constraints(max_peak_to_mean: 0.5)",
+            "constraints.max_peak_to_mean",
+        ),
+        (
+            "h3-shank.ron",
             "objective: Objective(p95_weight: -1.0)",
             "objective.p95_weight",
         ),

@@ -54,7 +54,7 @@ pub(crate) fn rebase_scan(dir: &Path, space: &DesignSpace, best: &mut SceneFile)
     *file = relative_path(&mesh, &out).display().to_string();
 }
 
-/// The path of `target` seen from the folder `from` (both absolute): `..` up to their common
+/// The path of `target` seen from the folder `from` (both absolute, or both from one folder): `..` up to their common
 /// ancestor, then down to `target`.
 fn relative_path(target: &Path, from: &Path) -> PathBuf {
     let (t, f): (Vec<_>, Vec<_>) = (target.components().collect(), from.components().collect());
@@ -78,11 +78,11 @@ mod tests {
     fn a_relative_path_climbs_to_the_common_folder_then_down() {
         let p = |s: &str| Path::new(s).to_path_buf();
         assert_eq!(
-            relative_path(Path::new("/r/designs/scans/a.stl"), Path::new("/r/out/x")),
+            relative_path(Path::new("r/designs/scans/a.stl"), Path::new("r/out/x")),
             p("../../designs/scans/a.stl")
         );
         assert_eq!(
-            relative_path(Path::new("/r/out/a.stl"), Path::new("/r/out")),
+            relative_path(Path::new("r/out/a.stl"), Path::new("r/out")),
             p("a.stl")
         );
     }

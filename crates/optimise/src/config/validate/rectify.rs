@@ -102,27 +102,24 @@ pub(super) fn rectify_kind(
         }
         ParameterFile::WrapFlare {
             lower_mm, upper_mm, ..
-        } => {
-            conforming()?;
-            let range = Range::closed(0.0, MAX_WRAP_FLARE_MM);
-            ck.bounds(f, "mm", (*lower_mm, *upper_mm), range)?;
-            let kind = ParamKind::WrapFlare {
-                lower_mm: *lower_mm,
-                upper_mm: *upper_mm,
-            };
-            (kind, "wrap_flare_mm".to_string())
         }
-        ParameterFile::EndFlare {
+        | ParameterFile::EndFlare {
             lower_mm, upper_mm, ..
         } => {
             conforming()?;
             let range = Range::closed(0.0, MAX_WRAP_FLARE_MM);
             ck.bounds(f, "mm", (*lower_mm, *upper_mm), range)?;
-            let kind = ParamKind::EndFlare {
-                lower_mm: *lower_mm,
-                upper_mm: *upper_mm,
-            };
-            (kind, "end_flare_mm".to_string())
+            let (lower_mm, upper_mm) = (*lower_mm, *upper_mm);
+            match p {
+                ParameterFile::WrapFlare { .. } => (
+                    ParamKind::WrapFlare { lower_mm, upper_mm },
+                    "wrap_flare_mm".to_string(),
+                ),
+                _ => (
+                    ParamKind::EndFlare { lower_mm, upper_mm },
+                    "end_flare_mm".to_string(),
+                ),
+            }
         }
         _ => unreachable_kind(f, ck)?,
     })
