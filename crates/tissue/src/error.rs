@@ -93,6 +93,18 @@ pub enum MeshProblem {
     /// The triangulation refused a point (`spade`'s reason).
     #[error("{0:?}")]
     Insertion(spade::InsertionError),
+    /// An outline's sampled edge crosses an edge already in the mesh (an outline that crosses
+    /// itself or another between its samples): the section is not a set of simple, disjoint
+    /// loops at this spacing.
+    #[error(
+        "the outline edge from ({:.2}, {:.2}) mm crosses another outline edge: the section's \
+         outlines are not simple, disjoint loops at this spacing",
+        from_m[0] * 1e3, from_m[1] * 1e3
+    )]
+    OutlinesCross {
+        /// The start of the edge that could not be added (m, section frame).
+        from_m: [f64; 2],
+    },
     /// The refinement stopped at its cap of added points.
     #[error("the refinement stopped at {max_points} added points; use a coarser mesh")]
     RefinementStopped {

@@ -205,7 +205,18 @@ fn insert_outline(
         handles.push(h);
     }
     for i in 0..n {
-        cdt.add_constraint(handles[i], handles[(i + 1) % n]);
+        let (from, to) = (handles[i], handles[(i + 1) % n]);
+        if from == to {
+            continue; // two samples closer than the triangulation's resolution
+        }
+        // spade panics on a constraint that crosses another: refuse the outline instead
+        if !cdt.can_add_constraint(from, to) {
+            let p = outline.point(params[i]);
+            return Err(TissueError::Mesh(MeshProblem::OutlinesCross {
+                from_m: [p[0], p[1]],
+            }));
+        }
+        cdt.add_constraint(from, to);
     }
     Ok(Sampled {
         handles: handles.iter().map(|h| h.index()).collect(),
