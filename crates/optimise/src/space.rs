@@ -81,6 +81,13 @@ pub enum ParamKind {
         /// Upper bound (mm).
         upper_mm: f64,
     },
+    /// The cuff's mid-plane along the limb, `axial_mm` (mm).
+    Axial {
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
     /// Radius of the flare rolling the cuff's axial edges away from the limb (mm).
     EdgeFlare {
         /// Lower bound (mm).
@@ -191,6 +198,7 @@ impl Parameter {
             ParamKind::ShellRadius { lower_mm, upper_mm }
             | ParamKind::ConformityOffset { lower_mm, upper_mm }
             | ParamKind::Width { lower_mm, upper_mm }
+            | ParamKind::Axial { lower_mm, upper_mm }
             | ParamKind::EdgeFlare { lower_mm, upper_mm }
             | ParamKind::Standoff { lower_mm, upper_mm }
             | ParamKind::WrapFlare { lower_mm, upper_mm }
@@ -344,6 +352,7 @@ impl DesignSpace {
                 (ParamKind::ShellRadius { .. }, Value::Real(x)) => cuff.shell_radius_mm = Some(*x),
                 (ParamKind::WrapAngle { .. }, Value::Real(x)) => cuff.wrap_angle_deg = *x,
                 (ParamKind::Width { .. }, Value::Real(x)) => cuff.width_mm = *x,
+                (ParamKind::Axial { .. }, Value::Real(x)) => cuff.axial_mm = *x,
                 (ParamKind::EdgeFlare { .. }, Value::Real(x)) => {
                     // a flare under the printable minimum is no flare (it cannot be meshed)
                     let min_mm = cuff_geometry::shell_mesh::MIN_FEATURE_M * 1e3;
@@ -432,6 +441,7 @@ impl DesignSpace {
                         .map_or(0.0, |r| r - self.conforming_radius_mm(raw, p.cuff)),
                     ParamKind::WrapAngle { .. } => c.wrap_angle_deg,
                     ParamKind::Width { .. } => c.width_mm,
+                    ParamKind::Axial { .. } => c.axial_mm,
                     ParamKind::EdgeFlare { .. } => c.edge_flare_mm.unwrap_or(0.0),
                     ParamKind::FoamThickness { layer, .. } => c.foam[*layer].thickness_mm,
                     ParamKind::StrapTension { straps, .. } => straps

@@ -44,6 +44,7 @@
 //! | `ConformityOffset` bounds | `[−1000, 1000]` mm | the same scale, either side of conforming |
 //! | `WrapAngle` bounds | `(0, 359]` ° | the scene needs a gap in the shell (`< 360°`) |
 //! | `Width` bounds | `(0, limb length]` mm | a cuff lies on the limb |
+//! | `Axial` bounds | `[0, limb length]` mm; the cuff's sweep (bounds ± half its widest width) clear of every other cuff's | a cuff lies on the limb, and two cuffs cannot share a place |
 //! | `EdgeFlare` bounds | `[0, min(W/2, t))` mm | the scene's rule, `W` the narrowest width the space gives the cuff, `t` its shell thickness |
 //! | `FoamThickness` bounds | `(0, 200]` mm | orthotic foams are millimetres to centimetres thick |
 //! | `StrapTension` bounds | `[0, 2000]` N | ~2.5 body weights; straps are tightened by hand |
@@ -158,6 +159,15 @@ pub enum ParameterFile {
     },
     /// Axial width of the cuff.
     Width {
+        /// The cuff, by name in the base scene.
+        cuff: String,
+        /// Lower bound (mm).
+        lower_mm: f64,
+        /// Upper bound (mm).
+        upper_mm: f64,
+    },
+    /// Where the cuff sits along the limb: its mid-plane's `axial_mm` (where the cuff bears).
+    Axial {
         /// The cuff, by name in the base scene.
         cuff: String,
         /// Lower bound (mm).
@@ -346,7 +356,7 @@ pub fn parse(text: &str, file: &str) -> Result<SpaceFile, OptimiseError> {
         if message.contains("variant") {
             message = format!(
                 "{message}; the parameters are ShellRadius, ConformityOffset, WrapAngle, \
-                     Width, EdgeFlare, FoamThickness, FoamMaterial, StrapTension, Standoff, \
+                     Width, Axial, EdgeFlare, FoamThickness, FoamMaterial, StrapTension, Standoff, \
                      Reduction, ReliefDepth, WrapFlare, EndFlare"
             );
         }

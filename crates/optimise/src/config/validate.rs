@@ -7,6 +7,7 @@
 //! The bounds of a parameter are checked alone; a combination inside them can still give an
 //! invalid scene, which evaluation reports as `Invalid` (see [`crate::space`]).
 
+mod placement;
 mod rectify;
 mod targets;
 
@@ -73,6 +74,7 @@ pub fn validate_with_scan(
     }
     let parameters = validate_parameters(&raw.parameters, &base, &ck)?;
     check_flares(&parameters, &base, &base_scene, &ck)?;
+    placement::check_placement(&parameters, &base, &ck)?;
     let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
     let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
     super::objective::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
@@ -175,6 +177,7 @@ fn cuff_of(p: &ParameterFile) -> &str {
         | ParameterFile::ConformityOffset { cuff, .. }
         | ParameterFile::WrapAngle { cuff, .. }
         | ParameterFile::Width { cuff, .. }
+        | ParameterFile::Axial { cuff, .. }
         | ParameterFile::EdgeFlare { cuff, .. }
         | ParameterFile::FoamThickness { cuff, .. }
         | ParameterFile::FoamMaterial { cuff, .. }
@@ -260,6 +263,7 @@ fn parameter_kind(
         | ParameterFile::ConformityOffset { .. }
         | ParameterFile::WrapAngle { .. }
         | ParameterFile::Width { .. }
+        | ParameterFile::Axial { .. }
         | ParameterFile::EdgeFlare { .. } => shell_kind(f, p, cuff, base, ck)?,
         ParameterFile::FoamThickness {
             layer,
@@ -368,6 +372,19 @@ fn shell_kind(
             (
                 ParamKind::Width { lower_mm, upper_mm },
                 "width_mm".to_string(),
+            )
+        }
+        ParameterFile::Axial {
+            lower_mm, upper_mm, ..
+        } => {
+            let b = (*lower_mm, *upper_mm);
+            // as the width: on a scan, the scene's own check refuses a cuff off its crop
+            let length_mm = base.limb.length_mm().unwrap_or(f64::INFINITY);
+            ck.bounds(f, "mm", b, Range::closed(0.0, length_mm))?;
+            let (lower_mm, upper_mm) = b;
+            (
+                ParamKind::Axial { lower_mm, upper_mm },
+                "axial_mm".to_string(),
             )
         }
         ParameterFile::EdgeFlare {
