@@ -500,12 +500,17 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
 }
 
 /// Validate and solve a design's scene (on `scan`, the base scene's loaded scan, if its limb is
-/// one); an invalid scene is a status, not an error. A gait sequence is left out: no objective
+/// one); an invalid scene, or one whose conforming shells the STL mesher refuses, is a status,
+/// not an error. A gait sequence is left out: no objective
 /// or constraint reads it (and its cycle file is the caller's to read).
 pub fn evaluate(raw: &SceneFile, file: &str, scan: Option<&LoadedScan>) -> Metrics {
     let mut raw = raw.clone();
     raw.gait = None;
-    match validate_with(&raw, file, scan) {
+    // a design the STL mesher cannot make is no design: the search must only keep shells it
+    // can write (the scene's fold check is coarser than the mesher's; `cuff_strap::printable`)
+    let scene = validate_with(&raw, file, scan)
+        .and_then(|scene| cuff_strap::printable::check_printable(&scene, file).map(|()| scene));
+    match scene {
         Ok(scene) => metrics_of(&scene, &solve_scene(&scene)),
         Err(e) => Metrics::unsolved(EvalStatus::Invalid(e)),
     }

@@ -62,7 +62,12 @@ fn axial_moves_the_cuff_and_reads_the_base_back() {
     let (low, high) = (at(0.0), at(1.0));
     let rel = (low.secured_peak_pressure_pa - high.secured_peak_pressure_pa).abs()
         / high.secured_peak_pressure_pa;
-    assert!(rel < 1e-6, "{} vs {}", low.secured_peak_pressure_pa, high.secured_peak_pressure_pa);
+    assert!(
+        rel < 1e-6,
+        "{} vs {}",
+        low.secured_peak_pressure_pa,
+        high.secured_peak_pressure_pa
+    );
 }
 
 #[test]

@@ -215,3 +215,41 @@ fn on_the_soft_scan_a_rectification_space_gives_valid_designs() {
         assert!((c.reliefs[0].depth_m - 3e-3 * u[1]).abs() < 1e-15);
     }
 }
+
+/// A design whose shell the STL mesher folds (see `cuff-strap`'s rectify test of the same
+/// design: an end flare and a relief whose curvatures add past the foam and shell) is an
+/// `Invalid` evaluation naming `cuffs[0].shape`, not a best design that cannot be written.
+#[test]
+fn an_evaluated_design_the_mesher_folds_is_invalid() {
+    let designs = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../designs");
+    let base = std::fs::read_to_string(designs.join("openlimb-custom.ron")).expect("base");
+    let distal = r#"width_mm: 32.17,
+            shape: Conforming(standoff_mm: 0.0,
+                reduction: [Reduction(side: Posterior, depth_mm: 2.43), Reduction(side: Medial, depth_mm: 0.3),
+                            Reduction(side: Lateral, depth_mm: 0.55)],
+                relief: [Relief(at: ThinnestTissue, radius_mm: 15.0, depth_mm: 2.96)],
+                wrap_flare_mm: 0.29, end_flare_mm: 5.52),"#;
+    let plain = "width_mm: 40.0,\n            shape: Conforming(standoff_mm: 0.0),";
+    assert!(
+        base.contains(plain),
+        "openlimb-custom.ron's distal cuff changed"
+    );
+    let text = base.replacen(plain, distal, 1).replacen(
+        r#"(material: "EVA", thickness_mm: 5.0)"#,
+        r#"(material: "Pelite", thickness_mm: 3.81)"#,
+        1,
+    );
+    let raw = cuff_strap::scene::parse_scene(&text, "design").expect("parses");
+    let mesh = designs.join(cuff_strap::scene::scan::scan_path(&raw).expect("a scan"));
+    let loaded =
+        cuff_strap::scene::scan::load_scan(&raw, "design", &std::fs::read(mesh).expect("stl"))
+            .expect("loads");
+    cuff_strap::scene::validate_with(&raw, "design", Some(&loaded)).expect("the scene validates");
+    let m = cuff_optimise::evaluate(&raw, "design", Some(&loaded));
+    match &m.status {
+        cuff_optimise::EvalStatus::Invalid(e) => {
+            assert_eq!(e.field(), Some("cuffs[0].shape"), "{e}")
+        }
+        other => panic!("expected Invalid, got {other:?}"),
+    }
+}

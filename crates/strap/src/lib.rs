@@ -15,6 +15,8 @@
 //! * [`solve`](mod@solve): the one pipeline, secure → load cases → spring curves → variability → model
 //!   fits, returning a [`Solution`] ([`solution`]: the result types, no logic).
 //! * [`sensor_maps`]: a scene's sensors read off a `Solution` (secured, then each load case).
+//! * [`printable`]: each cuff's shell and foam insert as closed meshes, and the check that a
+//!   design's shells can be meshed at all.
 //! * [`gait`]: a gait sequence stepped from the secured state (stick–slip memory, fasteners,
 //!   viscous foam).
 //! * [`tissue`]: the tissue wing — [`tissue::rung`], a cuff's soft-tissue rung built from its
@@ -31,6 +33,7 @@
 //! spring_curves  → equilibrium, solution, scene
 //! readout        → equilibrium, solution
 //! sensor_maps    → solution, scene
+//! printable      → scene
 //! solution       → equilibrium (StrapMode, for Solution::bands), friction, scene (Dof)
 //! equilibrium    → clamp, routing, scene
 //! clamp          → routing, scene
@@ -79,6 +82,7 @@ pub mod error;
 pub mod friction;
 pub mod gait;
 pub mod load_cases;
+pub mod printable;
 mod readout;
 pub mod routing;
 pub mod scene;

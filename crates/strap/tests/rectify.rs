@@ -435,8 +435,10 @@ fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
         let surface = c.conforming().expect("conforming");
         assert!(!surface.rectification.is_empty());
         // the printed spacing of `cuff run --stl` (0.5 mm)
-        let n_arc = (surface.mean_radius_m() * surface.wrap_rad / 5e-4).ceil() as usize;
-        let n_axial = (surface.width_m / 5e-4).ceil() as usize;
+        let n_arc = (surface.mean_radius_m() * surface.wrap_rad
+            / cuff_strap::printable::FREEFORM_SPACING_M)
+            .ceil() as usize;
+        let n_axial = (surface.width_m / cuff_strap::printable::FREEFORM_SPACING_M).ceil() as usize;
         let nodes = surface.nodes(n_arc, n_axial).expect("nodes");
         let (n_u, points, normals) = (
             nodes.n_arc_nodes,
@@ -481,7 +483,8 @@ fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
         radius_m: 0.005,
         depth_m: 0.004,
     });
-    let n_arc = (sharp.mean_radius_m() * sharp.wrap_rad / 5e-4).ceil() as usize;
+    let n_arc = (sharp.mean_radius_m() * sharp.wrap_rad / cuff_strap::printable::FREEFORM_SPACING_M)
+        .ceil() as usize;
     let nodes = sharp.nodes(n_arc, 80).expect("nodes");
     let (n_u, points, normals) = (
         nodes.n_arc_nodes,
@@ -499,4 +502,66 @@ fn the_rectified_scan_shells_print_closed_outward_unfolded_and_of_full_wall() {
         t * 1e3
     );
     assert!(folded && wall < t * (1.0 - 1e-2), "{folded} {wall}");
+}
+
+/// Three controls each under their own fold bound, together over it: on the soft scan's distal
+/// cuff (32.17 mm wide, 3.81 mm of Pelite under 5 mm of shell), a 5.52 mm end flare (its
+/// radius of curvature `L²/2F` = 20.4 mm) and a 2.96 mm relief of radius 15 mm at the thinnest
+/// tissue (`2a²/(π²D)` = 15.4 mm) meet near the wrap edge, where their curvatures add to a
+/// radius under the 8.81 mm of foam and shell. The scene's coarser lattice check lets it pass;
+/// the mesher folds there (a search found this design), and `check_printable` says so.
+#[test]
+fn a_design_the_mesher_folds_is_refused_by_the_printable_check_naming_the_cuff() {
+    let scene = validated("openlimb-custom.ron", |raw| {
+        let c = &mut raw.cuffs[0];
+        c.width_mm = 32.17;
+        c.foam[0].material = Some("Pelite".into());
+        c.foam[0].thickness_mm = 3.81;
+        let mut shape = ShapeFile::conforming(0.0);
+        let ShapeFile::Conforming {
+            relief,
+            reduction,
+            wrap_flare_mm,
+            end_flare_mm,
+            ..
+        } = &mut shape;
+        for (side, depth_mm) in [
+            (SideFile::Posterior, 2.43),
+            (SideFile::Medial, 0.3),
+            (SideFile::Lateral, 0.55),
+        ] {
+            reduction.push(ReductionFile {
+                side: Some(side),
+                arc_deg: None,
+                span_deg: None,
+                taper_deg: None,
+                band: None,
+                axial_from_mm: None,
+                axial_to_mm: None,
+                taper_mm: None,
+                depth_mm,
+            });
+        }
+        relief.push(ReliefFile {
+            at: Some(ReliefAtFile::ThinnestTissue),
+            arc_deg: None,
+            axial_mm: None,
+            radius_mm: 15.0,
+            depth_mm: 2.96,
+        });
+        *wrap_flare_mm = 0.29;
+        *end_flare_mm = 5.52;
+        c.shape = Some(shape);
+    });
+    let e = cuff_strap::printable::check_printable(&scene, "openlimb-custom.ron")
+        .expect_err("the mesher folds this shell");
+    assert_eq!(e.field(), Some("cuffs[0].shape"));
+    let text = e.to_string();
+    assert!(
+        text.contains("\"distal\"") && text.contains("folds"),
+        "{text}"
+    );
+    // the skin copy itself prints
+    let plain = validated("openlimb-custom.ron", |_| {});
+    cuff_strap::printable::check_printable(&plain, "openlimb-custom.ron").expect("prints");
 }
