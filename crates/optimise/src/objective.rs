@@ -6,10 +6,12 @@
 //! * `P = max` over cuffs of the peak cell pressure, over the secured state and every load case;
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
-//! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa]`,
-//!   weights from the space file (`w_95`, `w_B` default 0: the P95 and bone-surface pressures of
-//!   [`crate::limits`]), or, in Pareto mode, the non-dominated set of `(P, C)`
-//!   (`pareto_front`), `w_95` and `w_B` kept at the file's values. A design with `w_B > 0` and no
+//! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa]
+//!   + w_U · U`, weights from the space file (`w_95`, `w_B`, `w_U` default 0: the P95 and
+//!   bone-surface pressures of [`crate::limits`], and `U = max_cuffs p_peak / p̄_active` of the
+//!   secured state, the least uniform cuff's peak over its own mean active pressure), or, in
+//!   Pareto mode, the non-dominated set of `(P, C)` (`pareto_front`), `w_95`, `w_B` and `w_U`
+//!   kept at the file's values. A design with `w_B > 0` and no
 //!   cuff on the soft-tissue rung (no bone pressure) scores as violating one constraint.
 //!
 //! Constraints `g_i ≤ L_i`: no cuff separates and none slips under any load case, the limb's
@@ -78,6 +80,9 @@ pub struct Objective {
     pub p95_weight: f64,
     /// `w_B`: weight of the largest bone-surface pressure, per kPa (`0..=MAX_WEIGHT`, default 0).
     pub bone_pressure_weight: f64,
+    /// `w_U`: weight of the least uniform cuff's secured peak over its own mean active pressure,
+    /// per unit of that ratio (`0..=MAX_WEIGHT`, default 0).
+    pub peak_to_mean_weight: f64,
 }
 
 /// The weights of one search's objective `J` (module docs).
@@ -91,6 +96,8 @@ pub struct Weights {
     pub p95: f64,
     /// `w_B`, per kPa.
     pub bone_pressure: f64,
+    /// `w_U`, per unit of peak ÷ mean.
+    pub peak_to_mean: f64,
 }
 
 impl From<(f64, f64)> for Weights {
@@ -101,6 +108,7 @@ impl From<(f64, f64)> for Weights {
             cop_shift,
             p95: 0.0,
             bone_pressure: 0.0,
+            peak_to_mean: 0.0,
         }
     }
 }
@@ -113,6 +121,7 @@ impl Objective {
             cop_shift: self.cop_shift_weight,
             p95: self.p95_weight,
             bone_pressure: self.bone_pressure_weight,
+            peak_to_mean: self.peak_to_mean_weight,
         }
     }
 
@@ -138,7 +147,7 @@ impl Objective {
 
     /// Whether the objective reads a measure of [`crate::limits`].
     pub(crate) fn uses_limits(&self) -> bool {
-        self.p95_weight > 0.0 || self.bone_pressure_weight > 0.0
+        self.p95_weight > 0.0 || self.bone_pressure_weight > 0.0 || self.peak_to_mean_weight > 0.0
     }
 }
 
@@ -374,6 +383,7 @@ pub fn score(m: &Metrics, c: &Constraints, weights: impl Into<Weights>) -> f64 {
             + w.cop_shift * mm(m.worst_cop_shift_m)
             + w.p95 * kpa(m.worst_p95_pressure_pa)
             + w.bone_pressure * kpa(m.max_bone_pressure_pa.unwrap_or(0.0))
+            + w.peak_to_mean * m.max_peak_to_mean
     }
 }
 

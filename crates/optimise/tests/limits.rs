@@ -88,6 +88,11 @@ fn limits_out_of_range_or_without_soft_tissue_are_errors_naming_the_field() {
             "objective: Objective(peak_weight: 0.0, p95_weight: 0.0)",
             "objective.peak_weight",
         ),
+        (
+            "h3-shank.ron",
+            "objective: Objective(peak_to_mean_weight: 101.0)",
+            "objective.peak_to_mean_weight",
+        ),
     ];
     for (base, extra, field) in cases {
         let e = space(base, extra).expect_err(extra);
@@ -174,4 +179,46 @@ fn deep_tissue_constraints_and_weight_on_the_soft_shank() {
     let best_bone = r.best.max_bone_pressure_pa.expect("bone pressure");
     assert!((r.best_score - kpa(best_bone)).abs() < 1e-12);
     assert!(best_bone <= bone, "{best_bone} > {bone}");
+}
+
+/// `w_U`: the least uniform cuff's secured peak over its own mean active pressure, read off the
+/// solve independently of `limits`' fold, is the whole score when it is the only weight, and
+/// adds to the peak's when both are set.
+#[test]
+fn the_uniformity_weight_scores_the_least_uniform_cuffs_peak_over_its_mean() {
+    let u = space(
+        "h3-shank.ron",
+        "objective: Objective(peak_weight: 0.0, peak_to_mean_weight: 1.0), \
+         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+         allow_separation: true, allow_slip: true)",
+    )
+    .expect("valid");
+    let raw = u.search_base();
+    let scene = cuff_strap::scene::validate_with(&raw, "base", None).expect("valid");
+    let sol = cuff_strap::solve(&scene);
+    let by_hand = sol
+        .cuffs
+        .iter()
+        .map(|c| c.metrics.peak_pa / c.metrics.mean_active_pa)
+        .fold(0.0, f64::max);
+    assert!(by_hand > 1.0, "a peak is above its mean: {by_hand}");
+    let m = evaluate(&raw, "base", None);
+    let w = u.objective.weights();
+    assert!(u.constraints.met(&m), "{m:?}");
+    assert!(
+        (score(&m, &u.constraints, w) - by_hand).abs() < 1e-12,
+        "{m:?}"
+    );
+    let both = space(
+        "h3-shank.ron",
+        "objective: Objective(peak_weight: 1.0, peak_to_mean_weight: 10.0), \
+         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+         allow_separation: true, allow_slip: true)",
+    )
+    .expect("valid");
+    let s = score(&m, &both.constraints, both.objective.weights());
+    assert!(
+        (s - (kpa(m.worst_peak_pressure_pa) + 10.0 * by_hand)).abs() < 1e-9,
+        "{s}"
+    );
 }

@@ -295,6 +295,10 @@ pub struct ObjectiveFile {
     /// the soft-tissue rung.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bone_pressure_weight: Option<f64>,
+    /// Weight of the least uniform cuff's secured peak over its own mean active pressure (per
+    /// unit of that ratio), default 0: a flat map on every cuff, not only a low worst peak.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub peak_to_mean_weight: Option<f64>,
 }
 
 /// The constraints block as written; every limit is optional.

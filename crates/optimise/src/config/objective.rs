@@ -44,11 +44,12 @@ pub(crate) fn validate_objective(
             ));
         }
     }
-    let (p95_weight, bone_pressure_weight) = validate_weights(f, ck)?;
+    let [p95_weight, bone_pressure_weight, peak_to_mean_weight] = validate_weights(f, ck)?;
     if peak_weight == 0.0
         && cop_shift_weight == 0.0
         && p95_weight == 0.0
         && bone_pressure_weight == 0.0
+        && peak_to_mean_weight == 0.0
     {
         return Err(ck.err(
             "objective.peak_weight",
@@ -66,6 +67,7 @@ pub(crate) fn validate_objective(
         pareto_points,
         p95_weight,
         bone_pressure_weight,
+        peak_to_mean_weight,
     })
 }
 
@@ -122,11 +124,11 @@ pub(crate) fn validate_constraints(
     })
 }
 
-/// `(w_95, w_B)`: each finite in `[0, MAX_WEIGHT]`, default 0.
+/// `[w_95, w_B, w_U]`: each finite in `[0, MAX_WEIGHT]`, default 0.
 pub(crate) fn validate_weights(
     f: Option<&ObjectiveFile>,
     ck: &Check,
-) -> Result<(f64, f64), OptimiseError> {
+) -> Result<[f64; 3], OptimiseError> {
     let weight = |name: &str, w: Option<f64>| {
         let w = w.unwrap_or(0.0);
         if w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w) {
@@ -139,13 +141,14 @@ pub(crate) fn validate_weights(
             ))
         }
     };
-    Ok((
+    Ok([
         weight("p95_weight", f.and_then(|f| f.p95_weight))?,
         weight(
             "bone_pressure_weight",
             f.and_then(|f| f.bone_pressure_weight),
         )?,
-    ))
+        weight("peak_to_mean_weight", f.and_then(|f| f.peak_to_mean_weight))?,
+    ])
 }
 
 /// A finite `value` of `constraints.{name}` in `[lo, hi]` (`lo_open`: `(lo, hi]`).
