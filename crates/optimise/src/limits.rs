@@ -20,18 +20,71 @@
 //! `(A_dis − L)⁺ / max(L, 1 %)` for the share (0 % is allowed likewise). A deep-tissue limit on a
 //! design with no cuff on the soft-tissue rung (the measure is missing) adds 1: a design is
 //! never feasible for lack of a measure.
+//!
+//! **No deeper than the base** (`deep_tissue_below_base`): per cuff `i`, the design's
+//! bone-surface pressure `B_i` and largest compressive strain `ε_i` against the base design's
+//! `B_i⁰`, `ε_i⁰` (the skin copy, for a rectification space), measured once at validation at the
+//! search's fidelity: `V += Σ_i (B_i / B_i⁰ − 1)⁺ + (ε_i / ε_i⁰ − 1)⁺`, 1 for a cuff the base has
+//! on the rung and the design does not. The orthotist's rule that a rectification moves load off
+//! bone and deep tissue, not onto it; no threshold to cite, the patient's own skin copy is the
+//! reference.
 
 use cuff_foundation::limits::Limit;
 use cuff_strap::scene::Scene;
 use cuff_strap::solution::Solution;
+use serde::{Deserialize, Serialize};
 
 /// The scale of a margin's violation (Pa): each kPa short of a 0 kPa limit counts 1.
 pub(crate) const MARGIN_VIOLATION_SCALE_PA: f64 = 1e3;
 /// The scale of an area share's violation: each 1 % above a 0 % limit counts 1.
 pub(crate) const SHARE_VIOLATION_SCALE: f64 = 0.01;
 
+/// Per cuff (in the scene's order), the soft-tissue rung's deep-tissue answers of the secured
+/// state; `None` for a cuff not on the rung.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CuffDeepTissue {
+    /// Bone-surface pressure \[Pa\].
+    pub bone_pressure_pa: Vec<Option<f64>>,
+    /// Largest compressive tissue strain.
+    pub tissue_strain: Vec<Option<f64>>,
+}
+
+impl CuffDeepTissue {
+    /// The answers of a solve.
+    pub(crate) fn of(sol: &Solution) -> CuffDeepTissue {
+        let deep = |f: fn(&cuff_strap::solution::DeepTissueResult) -> f64| {
+            sol.cuffs
+                .iter()
+                .map(|c| c.deep_tissue.as_ref().map(f))
+                .collect()
+        };
+        CuffDeepTissue {
+            bone_pressure_pa: deep(|d| d.bone_pressure_pa),
+            tissue_strain: deep(|d| d.max_compressive_strain),
+        }
+    }
+
+    /// `Σ_i (x_i / x_i⁰ − 1)⁺` over both measures and every cuff the base `reference` has on the
+    /// rung (1 where this design has no value there): the module docs' "no deeper than the base".
+    pub fn excess_over(&self, reference: &CuffDeepTissue) -> f64 {
+        let sum = |mine: &[Option<f64>], base: &[Option<f64>]| -> f64 {
+            base.iter()
+                .enumerate()
+                .filter_map(|(i, b)| b.map(|b| (i, b)))
+                .map(|(i, b)| match mine.get(i).copied().flatten() {
+                    Some(x) if b > 0.0 => (x / b - 1.0).max(0.0),
+                    Some(x) => f64::from(u8::from(x > b)),
+                    None => 1.0,
+                })
+                .sum()
+        };
+        sum(&self.bone_pressure_pa, &reference.bone_pressure_pa)
+            + sum(&self.tissue_strain, &reference.tissue_strain)
+    }
+}
+
 /// The optional limits of a space (SI); `None` sets no constraint.
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct LimitConstraints {
     /// Limit on the largest bone-surface pressure \[Pa\].
     pub max_bone_pressure_pa: Option<f64>,
@@ -44,6 +97,9 @@ pub struct LimitConstraints {
     /// Limit on a cuff's secured peak over its own mean active pressure (≥ 1; no source: a
     /// uniformity the user asks for).
     pub max_peak_to_mean: Option<f64>,
+    /// "No deeper than the base" (module docs): the base design's per-cuff answers, which no
+    /// cuff of a design may exceed.
+    pub below_base: Option<CuffDeepTissue>,
 }
 
 impl LimitConstraints {
@@ -54,6 +110,7 @@ impl LimitConstraints {
             || self.min_dti_margin_pa.is_some()
             || self.max_area_above_discomfort_fraction.is_some()
             || self.max_peak_to_mean.is_some()
+            || self.below_base.is_some()
     }
 
     /// Whether a limit needs the soft-tissue rung's deep-tissue measures.
@@ -61,6 +118,7 @@ impl LimitConstraints {
         self.max_bone_pressure_pa.is_some()
             || self.max_tissue_strain.is_some()
             || self.min_dti_margin_pa.is_some()
+            || self.below_base.is_some()
     }
 
     /// The violation these limits add (module docs); 0 when every one is met.

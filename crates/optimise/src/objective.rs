@@ -152,7 +152,7 @@ impl Objective {
 }
 
 /// Validated constraints (display units, as in the file).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Constraints {
     /// Limit on the worst peak cell pressure (Pa).
     pub max_peak_pressure_pa: f64,
@@ -195,7 +195,12 @@ impl Constraints {
         if m.fitted_fraction < self.min_fitted_fraction {
             v += 1.0 - m.fitted_fraction / self.min_fitted_fraction;
         }
-        v + self.limits.violation(&m.limit_measures())
+        let deeper = self
+            .limits
+            .below_base
+            .as_ref()
+            .map_or(0.0, |base| m.cuff_deep_tissue.excess_over(base));
+        v + self.limits.violation(&m.limit_measures()) + deeper
     }
 
     /// Every constraint met by a solved design.
@@ -324,6 +329,10 @@ pub struct Metrics {
     /// checkpoints: 0).
     #[serde(default)]
     pub max_peak_to_mean: f64,
+    /// Per cuff, the soft-tissue rung's bone-surface pressure and strain (absent in older
+    /// checkpoints: none).
+    #[serde(default)]
+    pub cuff_deep_tissue: crate::limits::CuffDeepTissue,
 }
 
 fn one() -> f64 {
@@ -362,6 +371,7 @@ impl Metrics {
             max_tissue_strain: None,
             min_dti_margin_pa: None,
             max_peak_to_mean: 0.0,
+            cuff_deep_tissue: crate::limits::CuffDeepTissue::default(),
         }
     }
 }
@@ -506,6 +516,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         max_tissue_strain: limits.max_tissue_strain,
         min_dti_margin_pa: limits.min_dti_margin_pa,
         max_peak_to_mean: limits.max_peak_to_mean,
+        cuff_deep_tissue: crate::limits::CuffDeepTissue::of(sol),
     }
 }
 

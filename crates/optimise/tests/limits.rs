@@ -163,12 +163,12 @@ fn deep_tissue_constraints_and_weight_on_the_soft_shank() {
     let w = loose.objective.weights();
     assert!((score(&m, &loose.constraints, w) - kpa(bone)).abs() < 1e-12);
     // a bone limit below it: infeasible by B / L − 1
-    let mut tight = loose.constraints;
+    let mut tight = loose.constraints.clone();
     tight.limits.max_bone_pressure_pa = Some(0.5 * bone);
     assert!(!tight.met(&m));
     assert!((score(&m, &tight, w) - (INFEASIBLE_OFFSET + 1.0)).abs() < 1e-9);
     // a margin limit above the margin: infeasible by the kPa it is short, over the limit
-    let mut tight = loose.constraints;
+    let mut tight = loose.constraints.clone();
     tight.limits.min_dti_margin_pa = Some(margin + 2e3);
     let v = score(&m, &tight, w) - INFEASIBLE_OFFSET;
     assert!((v - 2e3 / (margin + 2e3)).abs() < 1e-9, "{v}");
@@ -221,4 +221,50 @@ fn the_uniformity_weight_scores_the_least_uniform_cuffs_peak_over_its_mean() {
         (s - (kpa(m.worst_peak_pressure_pa) + 10.0 * by_hand)).abs() < 1e-9,
         "{s}"
     );
+}
+
+/// `deep_tissue_below_base`: the reference is the base design's own evaluation at the search's
+/// fidelity, per cuff; the base meets it exactly; a tighter distal strap loads the bone and the
+/// tissue more and adds `Σ_i (x_i / x_i⁰ − 1)⁺` over both measures, computed here by hand; a
+/// rigid base is refused naming the field.
+#[test]
+fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
+    let loose = "max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+                 allow_separation: true, allow_slip: true";
+    let s = space(
+        "h3-shank-tissue.ron",
+        &format!("constraints: Constraints({loose}, deep_tissue_below_base: true)"),
+    )
+    .expect("valid");
+    let reference = s.constraints.limits.below_base.clone().expect("measured");
+    let m0 = evaluate(&s.search_base(), "base", None);
+    assert_eq!(m0.cuff_deep_tissue, reference);
+    assert!(reference.bone_pressure_pa.iter().all(Option::is_some));
+    assert_eq!(s.constraints.violation(&m0), 0.0);
+    // the strap at 60 N instead of the base's tension
+    let m1 = evaluate(&s.search_design(&[1.0]), "design", None);
+    let mut without = s.constraints.clone();
+    without.limits.below_base = None;
+    let added = s.constraints.violation(&m1) - without.violation(&m1);
+    let ratio = |a: &[Option<f64>], b: &[Option<f64>]| -> f64 {
+        a.iter()
+            .zip(b)
+            .map(|(x, b)| (x.expect("on the rung") / b.expect("on the rung") - 1.0).max(0.0))
+            .sum()
+    };
+    let d = &m1.cuff_deep_tissue;
+    let by_hand = ratio(&d.bone_pressure_pa, &reference.bone_pressure_pa)
+        + ratio(&d.tissue_strain, &reference.tissue_strain);
+    assert!(
+        by_hand > 0.0,
+        "a tighter strap loads the bone more: {d:?} vs {reference:?}"
+    );
+    assert!((added - by_hand).abs() < 1e-12, "{added} vs {by_hand}");
+    assert!(!s.constraints.met(&m1));
+    let e = space(
+        "h3-shank.ron",
+        "constraints: Constraints(deep_tissue_below_base: true)",
+    )
+    .expect_err("a rigid limb has no deep tissue");
+    assert_eq!(field_of(e), "constraints.deep_tissue_below_base");
 }

@@ -13,6 +13,7 @@ use crate::error::PopulationError;
 use crate::evaluate::{for_population, load, one_line, Outcome};
 use crate::limb::PreparedLimb;
 use crate::model::{Population, Statistic};
+use cuff_optimise::limits::CuffDeepTissue;
 use cuff_optimise::{evaluate, DesignSpace, EvalStatus, Evaluator, Failure, Metrics};
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::SceneFile;
@@ -143,5 +144,31 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         // smaller is worse: the statistic of the negated margins, negated back
         min_dti_margin_pa: opt(|m| m.min_dti_margin_pa.map(|x| -x)).map(|x| -x),
         max_peak_to_mean: s(|m| m.max_peak_to_mean),
+        cuff_deep_tissue: per_cuff_statistic(&fitted, statistic),
+    }
+}
+
+/// Per cuff, the statistic over the fitted limbs of its bone-surface pressure and strain; `None`
+/// for a cuff that some fitted limb does not have on the soft-tissue rung.
+fn per_cuff_statistic(fitted: &[&Metrics], statistic: Statistic) -> CuffDeepTissue {
+    let cuffs = fitted
+        .iter()
+        .map(|m| m.cuff_deep_tissue.bone_pressure_pa.len())
+        .max()
+        .unwrap_or(0);
+    let of = |pick: fn(&CuffDeepTissue) -> &Vec<Option<f64>>| -> Vec<Option<f64>> {
+        (0..cuffs)
+            .map(|i| {
+                let v: Option<Vec<f64>> = fitted
+                    .iter()
+                    .map(|m| pick(&m.cuff_deep_tissue).get(i).copied().flatten())
+                    .collect();
+                v.and_then(|v| statistic.of(&v))
+            })
+            .collect()
+    };
+    CuffDeepTissue {
+        bone_pressure_pa: of(|d| &d.bone_pressure_pa),
+        tissue_strain: of(|d| &d.tissue_strain),
     }
 }

@@ -341,6 +341,10 @@ pub struct ConstraintsFile {
     /// none (no source: a uniformity the user asks for).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_peak_to_mean: Option<f64>,
+    /// No cuff's bone-surface pressure or largest tissue strain above the base design's own
+    /// (the skin copy's, for a rectification space), default false. Needs the soft-tissue rung.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub deep_tissue_below_base: Option<bool>,
 }
 
 impl SpaceFile {

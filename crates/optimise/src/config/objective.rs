@@ -234,6 +234,7 @@ pub(crate) fn validate_limit_constraints(
         min_dti_margin_pa: margin,
         max_area_above_discomfort_fraction: share,
         max_peak_to_mean: uniformity,
+        below_base: None, // measured on the base by `validate` when asked for
     })
 }
 

@@ -89,7 +89,12 @@ pub fn validate_with_scan(
     )?;
     let mut fp = serde_json::to_string(raw).unwrap_or_default();
     fp.push_str(&serde_json::to_string(&base).unwrap_or_default());
-    Ok(DesignSpace {
+    let below_base = raw
+        .constraints
+        .as_ref()
+        .and_then(|c| c.deep_tissue_below_base)
+        .unwrap_or(false);
+    let mut space = DesignSpace {
         file: file.to_string(),
         base_path,
         base,
@@ -104,7 +109,53 @@ pub fn validate_with_scan(
         max_evals,
         fingerprint: fnv1a_hex(fp.as_bytes()),
         scan,
-    })
+    };
+    if below_base {
+        space.constraints.limits.below_base = Some(base_deep_tissue(&space, &ck)?);
+    }
+    Ok(space)
+}
+
+/// The base design's per-cuff deep-tissue answers at the search's fidelity, the reference of
+/// `constraints.deep_tissue_below_base` ([`crate::limits`]): its base must solve on the
+/// soft-tissue rung.
+fn base_deep_tissue(
+    space: &DesignSpace,
+    ck: &Check,
+) -> Result<crate::limits::CuffDeepTissue, OptimiseError> {
+    let field = "constraints.deep_tissue_below_base";
+    if space.base_scene.soft_tissue.is_none() {
+        return Err(ck.err(
+            field,
+            true,
+            "a deep-tissue measure needs a base scene on the soft-tissue rung: a limb with bones \
+             and a `tissue` block (e.g. designs/h3-shank-tissue.ron)",
+        ));
+    }
+    let file = space.base_path.display().to_string();
+    let m = crate::objective::evaluate(&space.search_base(), &file, space.scan.as_ref());
+    let solved = m.status == crate::objective::EvalStatus::Solved;
+    let on_rung = m
+        .cuff_deep_tissue
+        .bone_pressure_pa
+        .iter()
+        .any(Option::is_some);
+    if !(solved && on_rung) {
+        return Err(ck.err(
+            field,
+            true,
+            format!(
+                "the base design must solve with a cuff on the soft-tissue rung to be the \
+                 reference ({})",
+                match &m.status {
+                    crate::objective::EvalStatus::Solved => "no cuff is on the rung".to_string(),
+                    crate::objective::EvalStatus::Invalid(e) => e.to_string(),
+                    crate::objective::EvalStatus::Failed(f) => f.to_string(),
+                }
+            ),
+        ));
+    }
+    Ok(m.cuff_deep_tissue)
 }
 
 /// Cell counts of a `Cells` fidelity within the scene's own limit.

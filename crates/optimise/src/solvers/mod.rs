@@ -550,7 +550,7 @@ pub fn optimise(
             max_evals,
             search: si,
             searches,
-            constraints: space.constraints,
+            constraints: space.constraints.clone(),
         });
         let cost = Cost {
             space,
