@@ -291,6 +291,9 @@ pub struct DesignSpace {
     pub seed: u64,
     /// Evaluation budget of an optimisation (`1..=MAX_EVALS`).
     pub max_evals: usize,
+    /// Designs re-ranked at the base scene's fidelity after the search (0: none;
+    /// `crate::solvers` `rerank`).
+    pub rerank_best: usize,
     /// A hash of the space and its base scene: a checkpoint must carry the same one.
     pub fingerprint: String,
     /// The scanned limb of the base scene, loaded once (`None` for an analytic limb).
@@ -390,6 +393,16 @@ impl DesignSpace {
     /// constraint; `best.ron` keeps them).
     pub fn search_design(&self, u: &[f64]) -> SceneFile {
         self.for_search(self.design(u))
+    }
+
+    /// The scene of the design at unit point `u` as the re-ranking solves it: the base scene's
+    /// own fidelity and ramp, without spring curves, sensors or gait (as in the search).
+    pub fn confirm_design(&self, u: &[f64]) -> SceneFile {
+        let mut raw = self.design(u);
+        raw.spring_curves = None;
+        raw.sensors.clear();
+        raw.gait = None;
+        raw
     }
 
     /// The base scene as the search evaluates it.

@@ -176,6 +176,9 @@ pub struct OptimiseSummary {
     pub search_before: DesignSummary,
     pub search_after: DesignSummary,
     pub best_score: f64,
+    /// With `rerank_best`: the search's best designs solved again at the base scene's fidelity.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub rerank: Option<RerankLine>,
     pub parameters: Vec<ParameterLine>,
     /// Pareto mode: the non-dominated feasible designs (worst peak kPa, worst CoP shift mm).
     #[serde(skip_serializing_if = "Vec::is_empty")]
@@ -185,6 +188,18 @@ pub struct OptimiseSummary {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub population: Option<RobustLine>,
     pub wall_seconds: f64,
+}
+
+/// The re-ranking of the search's best designs at the base scene's fidelity.
+#[derive(Debug, Serialize)]
+pub struct RerankLine {
+    pub designs: usize,
+    /// 1 = the search's own best.
+    pub chosen_rank: usize,
+    pub fidelity: String,
+    pub score: f64,
+    pub search_best_score: f64,
+    pub constraints_met: bool,
 }
 
 /// A robust search's population, and the base and best designs on it.
@@ -330,6 +345,14 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         search_before: design_summary(&result.before, &space, None),
         search_after: design_summary(&result.best, &space, None),
         best_score: result.best_score,
+        rerank: result.rerank.as_ref().map(|r| RerankLine {
+            designs: r.designs,
+            chosen_rank: r.chosen_rank + 1,
+            fidelity: format!("{:?}", space.base.fidelity),
+            score: r.score,
+            search_best_score: r.search_best_score,
+            constraints_met: r.feasible,
+        }),
         parameters,
         pareto_front,
         population: match &population {
@@ -508,6 +531,18 @@ fn print_summary(s: &OptimiseSummary, space: &DesignSpace, r: &OptimiseResult) {
         if d.status != "solved" {
             println!("{name}: {}", d.status);
         }
+    }
+    if let Some(rr) = &s.rerank {
+        println!(
+            "re-ranked the search's best {} at {}: chose its #{} (score {:.2} there; its #1 \
+             {:.2}), constraints met: {}",
+            rr.designs,
+            rr.fidelity,
+            rr.chosen_rank,
+            rr.score,
+            rr.search_best_score,
+            rr.constraints_met
+        );
     }
     if s.after.status != "solved" {
         println!("no design of the search solved: nothing to compare");

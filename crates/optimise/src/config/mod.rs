@@ -124,6 +124,10 @@ pub struct SpaceFile {
     /// Evaluation budget of an optimisation (default [`DEFAULT_MAX_EVALS`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub max_evals: Option<usize>,
+    /// After the search, solve its best `n` designs again at the base scene's own fidelity and
+    /// keep the best there (default none; `1..=1000`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rerank_best: Option<usize>,
 }
 
 /// One varied parameter as written in the file.

@@ -36,6 +36,8 @@ pub const MAX_RAMP_STEPS: usize = 1000;
 pub const MAX_PARTICLES: usize = 10_000;
 /// Largest evaluation budget.
 pub const MAX_EVALS: usize = 10_000_000;
+/// Most designs a space may re-rank at the base scene's fidelity (each is a full solve there).
+pub const MAX_RERANK: usize = 1000;
 
 /// Validate a parsed design space against its base scene: `base_text` read from `base_path`
 /// (see [`SpaceFile::base_path`]); `file` names the space in errors. A base scene on a scanned
@@ -87,6 +89,10 @@ pub fn validate_with_scan(
         raw.max_evals.unwrap_or(DEFAULT_MAX_EVALS),
         1..=MAX_EVALS,
     )?;
+    let rerank_best = match raw.rerank_best {
+        Some(n) => ck.count("rerank_best", n, 1..=MAX_RERANK)?,
+        None => 0,
+    };
     let mut fp = serde_json::to_string(raw).unwrap_or_default();
     fp.push_str(&serde_json::to_string(&base).unwrap_or_default());
     let below_base = raw
@@ -107,6 +113,7 @@ pub fn validate_with_scan(
         solver,
         seed: raw.seed.unwrap_or(DEFAULT_SEED),
         max_evals,
+        rerank_best,
         fingerprint: fnv1a_hex(fp.as_bytes()),
         scan,
     };

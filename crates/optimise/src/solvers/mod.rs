@@ -28,6 +28,8 @@
 
 pub mod nelder_mead;
 pub mod particle_swarm;
+mod rerank;
+pub use rerank::Rerank;
 
 use crate::error::OptimiseError;
 use crate::objective::{evaluate, kpa, mm, pareto_front, score, Constraints, Metrics, Weights};
@@ -250,6 +252,9 @@ pub struct OptimiseResult {
     pub pareto: Vec<usize>,
     /// Everything evaluated.
     pub checkpoint: Checkpoint,
+    /// With `rerank_best`: the best designs solved again at the base scene's fidelity, and which
+    /// of them is the result ([`Rerank`]).
+    pub rerank: Option<Rerank>,
 }
 
 /// How one search ended: the solver's name and why.
@@ -591,7 +596,14 @@ pub fn optimise(
         }
     }
     let l = lock(&log);
-    finish(space, &l, before, last_end, max_evals, per_iteration)
+    finish(
+        space,
+        eval,
+        &l,
+        before,
+        last_end,
+        (max_evals, per_iteration),
+    )
 }
 
 /// The evaluation log of a run, seeded with the resumed checkpoint's designs.
@@ -624,11 +636,11 @@ fn file_weights(space: &DesignSpace) -> Weights {
 /// one wins ties) and, in Pareto mode, the feasible non-dominated set.
 fn finish(
     space: &DesignSpace,
+    eval: &dyn Evaluator,
     l: &Log,
     before: Metrics,
     last_end: Option<SearchEnd>,
-    max_evals: usize,
-    per_iteration: usize,
+    (max_evals, per_iteration): (usize, usize),
 ) -> Result<OptimiseResult, OptimiseError> {
     let mut best: Option<(f64, usize)> = None;
     for (i, e) in l.order.iter().enumerate() {
@@ -666,6 +678,21 @@ fn finish(
     } else {
         Vec::new()
     };
+    // the re-ranked choice, if asked for (`rerank` returns an index into `order`)
+    let rerank = (space.rerank_best > 0)
+        .then(|| rerank::rerank(space, eval, &l.order, file_weights(space)))
+        .flatten();
+    let (bi, best_score) = match &rerank {
+        Some((i, _)) => {
+            let s = score(
+                &l.order[*i].metrics,
+                &space.constraints,
+                file_weights(space),
+            );
+            (*i, s)
+        }
+        None => (bi, best_score),
+    };
     // `bi` indexes `order` (found in it above)
     let best_point = l.order[bi].point.clone();
     let best_metrics = l.order[bi].metrics.clone();
@@ -687,5 +714,6 @@ fn finish(
             fingerprint: space.fingerprint.clone(),
             evaluations: l.order.clone(),
         },
+        rerank: rerank.map(|(_, r)| r),
     })
 }
