@@ -7,9 +7,10 @@
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
 //! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa]
-//!   + w_U · U`, weights from the space file (`w_95`, `w_B`, `w_U` default 0: the P95 and
-//!   bone-surface pressures of [`crate::limits`], and `U = max_cuffs p_peak / p̄_active` of the
-//!   secured state, the least uniform cuff's peak over its own mean active pressure), or, in
+//!   + w_U · U + w_S · S[kPa]`, weights from the space file (`w_95`, `w_B`, `w_U`, `w_S` default
+//!   0: the P95 and bone-surface pressures of [`crate::limits`], `U = max_cuffs p_peak / p̄_active`
+//!   of the secured state, the least uniform cuff's peak over its own mean active pressure, and
+//!   `S = Σ_cuffs p_peak` of the secured state, every cuff's own peak), or, in
 //!   Pareto mode, the non-dominated set of `(P, C)` (`pareto_front`), `w_95`, `w_B` and `w_U`
 //!   kept at the file's values. A design with `w_B > 0` and no
 //!   cuff on the soft-tissue rung (no bone pressure) scores as violating one constraint.
@@ -83,6 +84,9 @@ pub struct Objective {
     /// `w_U`: weight of the least uniform cuff's secured peak over its own mean active pressure,
     /// per unit of that ratio (`0..=MAX_WEIGHT`, default 0).
     pub peak_to_mean_weight: f64,
+    /// `w_S`: weight of the sum over cuffs of each cuff's secured peak, per kPa
+    /// (`0..=MAX_WEIGHT`, default 0).
+    pub secured_peak_sum_weight: f64,
 }
 
 /// The weights of one search's objective `J` (module docs).
@@ -98,6 +102,8 @@ pub struct Weights {
     pub bone_pressure: f64,
     /// `w_U`, per unit of peak ÷ mean.
     pub peak_to_mean: f64,
+    /// `w_S`, per kPa.
+    pub secured_peak_sum: f64,
 }
 
 impl From<(f64, f64)> for Weights {
@@ -109,6 +115,7 @@ impl From<(f64, f64)> for Weights {
             p95: 0.0,
             bone_pressure: 0.0,
             peak_to_mean: 0.0,
+            secured_peak_sum: 0.0,
         }
     }
 }
@@ -122,6 +129,7 @@ impl Objective {
             p95: self.p95_weight,
             bone_pressure: self.bone_pressure_weight,
             peak_to_mean: self.peak_to_mean_weight,
+            secured_peak_sum: self.secured_peak_sum_weight,
         }
     }
 
@@ -290,6 +298,9 @@ pub struct Metrics {
     pub worst_peak_pressure_pa: f64,
     /// Peak pressure of the secured state alone (no load).
     pub secured_peak_pressure_pa: f64,
+    /// The sum over cuffs of each cuff's secured peak (absent in older checkpoints: 0).
+    #[serde(default)]
+    pub secured_peak_sum_pa: f64,
     /// Worst CoP shift over load cases and cuffs.
     pub worst_cop_shift_m: f64,
     /// Largest strap skin pressure.
@@ -358,6 +369,7 @@ impl Metrics {
             status,
             worst_peak_pressure_pa: 0.0,
             secured_peak_pressure_pa: 0.0,
+            secured_peak_sum_pa: 0.0,
             worst_cop_shift_m: 0.0,
             max_strap_skin_pressure_pa: 0.0,
             max_displacement_m: 0.0,
@@ -394,6 +406,7 @@ pub fn score(m: &Metrics, c: &Constraints, weights: impl Into<Weights>) -> f64 {
             + w.p95 * kpa(m.worst_p95_pressure_pa)
             + w.bone_pressure * kpa(m.max_bone_pressure_pa.unwrap_or(0.0))
             + w.peak_to_mean * m.max_peak_to_mean
+            + w.secured_peak_sum * kpa(m.secured_peak_sum_pa)
     }
 }
 
@@ -503,6 +516,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         status: EvalStatus::Solved,
         worst_peak_pressure_pa: peak,
         secured_peak_pressure_pa: secured_peak,
+        secured_peak_sum_pa: sol.cuffs.iter().map(|c| c.metrics.peak_pa).sum(),
         worst_cop_shift_m: cop,
         max_strap_skin_pressure_pa: strap,
         max_displacement_m: disp,

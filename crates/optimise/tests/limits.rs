@@ -268,3 +268,34 @@ fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
     .expect_err("a rigid limb has no deep tissue");
     assert_eq!(field_of(e), "constraints.deep_tissue_below_base");
 }
+
+/// `w_S`: the sum over cuffs of each cuff's secured peak, read off the solve, is the whole score
+/// when it is the only weight.
+#[test]
+fn the_secured_peak_sum_weight_scores_every_cuffs_own_peak() {
+    let u = space(
+        "h3-shank.ron",
+        "objective: Objective(peak_weight: 0.0, secured_peak_sum_weight: 1.0), \
+         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+         allow_separation: true, allow_slip: true)",
+    )
+    .expect("valid");
+    let raw = u.search_base();
+    let scene = cuff_strap::scene::validate_with(&raw, "base", None).expect("valid");
+    let sol = cuff_strap::solve(&scene);
+    assert_eq!(sol.cuffs.len(), 2);
+    let by_hand: f64 = sol.cuffs.iter().map(|c| kpa(c.metrics.peak_pa)).sum();
+    let m = evaluate(&raw, "base", None);
+    assert!(
+        kpa(m.secured_peak_pressure_pa) < by_hand,
+        "two cuffs, two peaks"
+    );
+    let got = score(&m, &u.constraints, u.objective.weights());
+    assert!((got - by_hand).abs() < 1e-9, "{got} vs {by_hand}");
+    let e = space(
+        "h3-shank.ron",
+        "objective: Objective(secured_peak_sum_weight: -1.0)",
+    )
+    .expect_err("negative");
+    assert_eq!(field_of(e), "objective.secured_peak_sum_weight");
+}

@@ -127,6 +127,7 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         status: EvalStatus::Solved,
         worst_peak_pressure_pa: s(|m| m.worst_peak_pressure_pa),
         secured_peak_pressure_pa: s(|m| m.secured_peak_pressure_pa),
+        secured_peak_sum_pa: s(|m| m.secured_peak_sum_pa),
         worst_cop_shift_m: s(|m| m.worst_cop_shift_m),
         max_strap_skin_pressure_pa: s(|m| m.max_strap_skin_pressure_pa),
         max_displacement_m: s(|m| m.max_displacement_m),

@@ -303,6 +303,10 @@ pub struct ObjectiveFile {
     /// unit of that ratio), default 0: a flat map on every cuff, not only a low worst peak.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub peak_to_mean_weight: Option<f64>,
+    /// Weight of the sum over cuffs of each cuff's secured peak (per kPa), default 0: every
+    /// cuff's own peak, where the worst peak sees only the worst cuff and load case.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub secured_peak_sum_weight: Option<f64>,
 }
 
 /// The constraints block as written; every limit is optional.

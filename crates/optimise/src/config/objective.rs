@@ -44,12 +44,14 @@ pub(crate) fn validate_objective(
             ));
         }
     }
-    let [p95_weight, bone_pressure_weight, peak_to_mean_weight] = validate_weights(f, ck)?;
+    let [p95_weight, bone_pressure_weight, peak_to_mean_weight, secured_peak_sum_weight] =
+        validate_weights(f, ck)?;
     if peak_weight == 0.0
         && cop_shift_weight == 0.0
         && p95_weight == 0.0
         && bone_pressure_weight == 0.0
         && peak_to_mean_weight == 0.0
+        && secured_peak_sum_weight == 0.0
     {
         return Err(ck.err(
             "objective.peak_weight",
@@ -68,6 +70,7 @@ pub(crate) fn validate_objective(
         p95_weight,
         bone_pressure_weight,
         peak_to_mean_weight,
+        secured_peak_sum_weight,
     })
 }
 
@@ -124,11 +127,11 @@ pub(crate) fn validate_constraints(
     })
 }
 
-/// `[w_95, w_B, w_U]`: each finite in `[0, MAX_WEIGHT]`, default 0.
+/// `[w_95, w_B, w_U, w_S]`: each finite in `[0, MAX_WEIGHT]`, default 0.
 pub(crate) fn validate_weights(
     f: Option<&ObjectiveFile>,
     ck: &Check,
-) -> Result<[f64; 3], OptimiseError> {
+) -> Result<[f64; 4], OptimiseError> {
     let weight = |name: &str, w: Option<f64>| {
         let w = w.unwrap_or(0.0);
         if w.is_finite() && (0.0..=MAX_WEIGHT).contains(&w) {
@@ -148,6 +151,10 @@ pub(crate) fn validate_weights(
             f.and_then(|f| f.bone_pressure_weight),
         )?,
         weight("peak_to_mean_weight", f.and_then(|f| f.peak_to_mean_weight))?,
+        weight(
+            "secured_peak_sum_weight",
+            f.and_then(|f| f.secured_peak_sum_weight),
+        )?,
     ])
 }
 
