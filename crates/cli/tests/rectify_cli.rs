@@ -90,6 +90,42 @@ fn run_summary(scene: &std::path::Path, out: &std::path::Path) -> serde_json::Va
     json(&out.join("summary.json"))
 }
 
+/// Issue 24's row of one limb, per cuff: the rectified cuff's secured peak at least 3× below
+/// the generic cuff's and at most `allow(name).0` × its own mean active pressure, its
+/// bone-surface pressure below the skin copy's, its largest tissue strain below the skin copy's
+/// plus `allow(name).1`.
+fn assert_issue_row(
+    after: &serde_json::Value,
+    generic: &serde_json::Value,
+    copy: &serde_json::Value,
+    allow: impl Fn(&str) -> (f64, f64),
+) {
+    let (r, g, c) = (per_cuff(after), per_cuff(generic), per_cuff(copy));
+    for (((name, r), (_, g)), (_, c)) in r.iter().zip(&g).zip(&c) {
+        let [peak, mean, bone, strain] = *r;
+        let (uniformity, strain_allowance) = allow(name);
+        assert!(
+            3.0 * peak <= g[0],
+            "{name}: peak {peak:.2} kPa, generic {:.2}",
+            g[0]
+        );
+        assert!(
+            peak <= uniformity * mean,
+            "{name}: peak {peak:.2}, mean {mean:.2} kPa"
+        );
+        assert!(
+            bone < c[2],
+            "{name}: bone {bone:.2} kPa, skin copy {:.2}",
+            c[2]
+        );
+        assert!(
+            strain < c[3] + strain_allowance,
+            "{name}: strain {strain:.3}, skin copy {:.3}",
+            c[3]
+        );
+    }
+}
+
 /// What issue 24 asks of a rectified cuff, per cuff: `(peak, mean active, bone pressure, strain)`.
 fn per_cuff(sum: &serde_json::Value) -> Vec<(String, [f64; 4])> {
     let f = |c: &serde_json::Value, k: &str| c[k].as_f64().unwrap_or(f64::NAN);
@@ -148,30 +184,10 @@ fn the_shipped_rectify_space_meets_the_issue_on_the_soft_mean_limb() {
         &dir.path().join("generic"),
     );
     let copy = run_summary(&designs("openlimb-custom.ron"), &dir.path().join("copy"));
-    let (r, g, c) = (per_cuff(&after), per_cuff(&generic), per_cuff(&copy));
-    for (((name, r), (_, g)), (_, c)) in r.iter().zip(&g).zip(&c) {
-        let [peak, mean, bone, strain] = *r;
-        assert!(
-            3.0 * peak <= g[0],
-            "{name}: peak {peak:.2} kPa, generic {:.2}",
-            g[0]
-        );
-        assert!(
-            peak <= 2.0 * mean,
-            "{name}: peak {peak:.2}, mean {mean:.2} kPa"
-        );
-        assert!(
-            bone < c[2],
-            "{name}: bone {bone:.2} kPa, skin copy {:.2}",
-            c[2]
-        );
-        let strain_allowance = if name == "proximal" { 0.015 } else { 0.0 };
-        assert!(
-            strain < c[3] + strain_allowance,
-            "{name}: strain {strain:.3}, skin copy {:.3}",
-            c[3]
-        );
-    }
+    // the proximal cuff's strain: the measured, not the target (see above)
+    assert_issue_row(&after, &generic, &copy, |name| {
+        (2.0, if name == "proximal" { 0.015 } else { 0.0 })
+    });
 }
 
 /// `base` (a shipped scene on the OpenLimbTT mean limb) with its limb swapped for the shape
@@ -256,32 +272,12 @@ fn the_shipped_rectify_space_on_the_short_shape_model_limb() {
         &dir.path().join("generic"),
     );
     let copy = run_summary(&base, &dir.path().join("copy"));
-    let (r, g, c) = (per_cuff(&after), per_cuff(&generic), per_cuff(&copy));
-    for (((name, r), (_, g)), (_, c)) in r.iter().zip(&g).zip(&c) {
-        let [peak, mean, bone, strain] = *r;
-        assert!(
-            3.0 * peak <= g[0],
-            "{name}: peak {peak:.2} kPa, generic {:.2}",
-            g[0]
-        );
-        let (uniformity, strain_allowance) = if name == "proximal" {
+    // the proximal cuff's uniformity and strain: the measured, not the target (see above)
+    assert_issue_row(&after, &generic, &copy, |name| {
+        if name == "proximal" {
             (2.05, 0.01)
         } else {
             (2.0, 0.0)
-        };
-        assert!(
-            peak <= uniformity * mean,
-            "{name}: peak {peak:.2}, mean {mean:.2} kPa"
-        );
-        assert!(
-            bone < c[2],
-            "{name}: bone {bone:.2} kPa, skin copy {:.2}",
-            c[2]
-        );
-        assert!(
-            strain < c[3] + strain_allowance,
-            "{name}: strain {strain:.3}, skin copy {:.3}",
-            c[3]
-        );
-    }
+        }
+    });
 }
