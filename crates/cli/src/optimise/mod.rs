@@ -202,6 +202,17 @@ pub struct RerankLine {
     pub constraints_met: bool,
 }
 
+fn rerank_line(space: &DesignSpace, result: &OptimiseResult) -> Option<RerankLine> {
+    result.rerank.as_ref().map(|r| RerankLine {
+        designs: r.designs,
+        chosen_rank: r.chosen_rank + 1,
+        fidelity: format!("{:?}", space.base.fidelity),
+        score: r.score,
+        search_best_score: r.search_best_score,
+        constraints_met: r.feasible,
+    })
+}
+
 /// A robust search's population, and the base and best designs on it.
 #[derive(Debug, Serialize)]
 pub struct RobustLine {
@@ -345,14 +356,7 @@ pub fn run(args: &OptimiseArgs) -> Result<i32, Failure> {
         search_before: design_summary(&result.before, &space, None),
         search_after: design_summary(&result.best, &space, None),
         best_score: result.best_score,
-        rerank: result.rerank.as_ref().map(|r| RerankLine {
-            designs: r.designs,
-            chosen_rank: r.chosen_rank + 1,
-            fidelity: format!("{:?}", space.base.fidelity),
-            score: r.score,
-            search_best_score: r.search_best_score,
-            constraints_met: r.feasible,
-        }),
+        rerank: rerank_line(&space, &result),
         parameters,
         pareto_front,
         population: match &population {

@@ -26,13 +26,14 @@
 //! run would have. The library hands checkpoints to a [`ProgressSink`]; writing them is the
 //! caller's business.
 
+mod finish;
 pub mod nelder_mead;
 pub mod particle_swarm;
 mod rerank;
 pub use rerank::Rerank;
 
 use crate::error::OptimiseError;
-use crate::objective::{evaluate, kpa, mm, pareto_front, score, Constraints, Metrics, Weights};
+use crate::objective::{evaluate, score, Constraints, Metrics, Weights};
 use crate::space::{DesignSpace, SolverChoice};
 use argmin::core::observers::Observe;
 use argmin::core::{
@@ -596,7 +597,7 @@ pub fn optimise(
         }
     }
     let l = lock(&log);
-    finish(
+    finish::finish(
         space,
         eval,
         &l,
@@ -628,92 +629,6 @@ fn new_log(space: &DesignSpace, opts: &OptimiseOptions) -> Log {
 }
 
 /// The objective weights of the space file.
-fn file_weights(space: &DesignSpace) -> Weights {
+pub(super) fn file_weights(space: &DesignSpace) -> Weights {
     space.objective.weights()
-}
-
-/// The result: the best design under the file's weights over everything evaluated (the first
-/// one wins ties) and, in Pareto mode, the feasible non-dominated set.
-fn finish(
-    space: &DesignSpace,
-    eval: &dyn Evaluator,
-    l: &Log,
-    before: Metrics,
-    last_end: Option<SearchEnd>,
-    (max_evals, per_iteration): (usize, usize),
-) -> Result<OptimiseResult, OptimiseError> {
-    let mut best: Option<(f64, usize)> = None;
-    for (i, e) in l.order.iter().enumerate() {
-        let s = score(&e.metrics, &space.constraints, file_weights(space));
-        if best.is_none_or(|(b, _)| s < b) {
-            best = Some((s, i));
-        }
-    }
-    let (Some((best_score, bi)), Some(end)) = (best, last_end) else {
-        return Err(OptimiseError::Sweep {
-            field: "max_evals".into(),
-            value: max_evals.to_string(),
-            expected: format!(
-                "too small to start the search: it needs at least {per_iteration} evaluations"
-            ),
-        });
-    };
-    // below, `i` runs over `0..l.order.len()` and `k` over indices into `pts`, one per
-    // entry of `feasible`
-    let pareto = if space.objective.pareto_points.is_some() {
-        let feasible: Vec<usize> = (0..l.order.len())
-            .filter(|&i| space.constraints.met(&l.order[i].metrics))
-            .collect();
-        let pts: Vec<(f64, f64)> = feasible
-            .iter()
-            .map(|&i| {
-                let m = &l.order[i].metrics;
-                (kpa(m.worst_peak_pressure_pa), mm(m.worst_cop_shift_m))
-            })
-            .collect();
-        pareto_front(&pts)
-            .into_iter()
-            .map(|k| feasible[k])
-            .collect()
-    } else {
-        Vec::new()
-    };
-    // the re-ranked choice, if asked for (`rerank` returns an index into `order`)
-    let rerank = (space.rerank_best > 0)
-        .then(|| rerank::rerank(space, eval, &l.order, file_weights(space)))
-        .flatten();
-    let (bi, best_score) = match &rerank {
-        Some((i, _)) => {
-            let s = score(
-                &l.order[*i].metrics,
-                &space.constraints,
-                file_weights(space),
-            );
-            (*i, s)
-        }
-        None => (bi, best_score),
-    };
-    // `bi` indexes `order` (found in it above)
-    let best_point = l.order[bi].point.clone();
-    let best_metrics = l.order[bi].metrics.clone();
-    Ok(OptimiseResult {
-        solver: end.solver.to_string(),
-        termination: end.termination,
-        best_design: space.design(&best_point),
-        best_point,
-        best_feasible: space.constraints.met(&best_metrics),
-        best: best_metrics,
-        best_score,
-        before_feasible: space.constraints.met(&before),
-        before,
-        evaluations: l.requested,
-        solved: l.solved,
-        resumed: l.resumed,
-        pareto,
-        checkpoint: Checkpoint {
-            fingerprint: space.fingerprint.clone(),
-            evaluations: l.order.clone(),
-        },
-        rerank: rerank.map(|(_, r)| r),
-    })
 }
