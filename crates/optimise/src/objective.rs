@@ -6,8 +6,9 @@
 //! * `P = max` over cuffs of the peak cell pressure, over the secured state and every load case;
 //! * `C = max` over load cases and cuffs of `|Δ CoP|`, the centre-of-pressure shift from the
 //!   secured state on the unrolled cuff;
-//! * the scalar objective `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa]
-//!   + w_U · U + w_S · S[kPa]`, weights from the space file (`w_95`, `w_B`, `w_U`, `w_S` default
+//! * the scalar objective
+//!   `J = w_P · P[kPa] + w_C · C[mm] + w_95 · P95[kPa] + w_B · B[kPa] + w_U · U + w_S · S[kPa]`,
+//!   weights from the space file (`w_95`, `w_B`, `w_U`, `w_S` default
 //!   0: the P95 and bone-surface pressures of [`crate::limits`], `U = max_cuffs p_peak / p̄_active`
 //!   of the secured state, the least uniform cuff's peak over its own mean active pressure, and
 //!   `S = Σ_cuffs p_peak` of the secured state, every cuff's own peak), or, in
