@@ -20,7 +20,7 @@ use serde_json::Value;
 /// `power_law_positive`/`_negative` (spring-model fits that may not exist), `sensel_area_mm2`
 /// and `time_s` (Tekscan headers without them), a gait's `angle_rmse_growth_deg` (no complete
 /// cycle) and a cycle's `imbalance_fraction` (no work done).
-pub const NULLABLE: [&str; 18] = [
+pub const NULLABLE: [&str; 20] = [
     "cop_mm",
     "cop_shift_mm",
     "cuff_separation",
@@ -42,6 +42,9 @@ pub const NULLABLE: [&str; 18] = [
     "max_bone_pressure_pa",
     "max_tissue_strain",
     "min_dti_margin_pa",
+    // per cuff (a checkpoint's `cuff_deep_tissue`): none for a cuff off the soft-tissue rung
+    "bone_pressure_pa",
+    "tissue_strain",
 ];
 
 /// Optional only in an object whose `converged` is false: a solve that stopped where no force
