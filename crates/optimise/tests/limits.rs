@@ -181,28 +181,36 @@ fn deep_tissue_constraints_and_weight_on_the_soft_shank() {
     assert!(best_bone <= bone, "{best_bone} > {bone}");
 }
 
-/// `w_U`: the least uniform cuff's secured peak over its own mean active pressure, read off the
-/// solve independently of `limits`' fold, is the whole score when it is the only weight, and
-/// adds to the peak's when both are set.
-#[test]
-fn the_uniformity_weight_scores_the_least_uniform_cuffs_peak_over_its_mean() {
+/// A space over `h3-shank.ron` with `objective` and loose constraints, its base scene solved
+/// directly (`cuff_strap::solve`, independent of the optimiser's reductions) and evaluated.
+fn loose_h3_shank(objective: &str) -> (DesignSpace, cuff_strap::Solution, cuff_optimise::Metrics) {
     let u = space(
         "h3-shank.ron",
-        "objective: Objective(peak_weight: 0.0, peak_to_mean_weight: 1.0), \
-         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
-         allow_separation: true, allow_slip: true)",
+        &format!(
+            "objective: {objective}, constraints: Constraints(max_peak_pressure_kpa: 1000.0, \
+             max_displacement_mm: 50.0, allow_separation: true, allow_slip: true)"
+        ),
     )
     .expect("valid");
     let raw = u.search_base();
     let scene = cuff_strap::scene::validate_with(&raw, "base", None).expect("valid");
     let sol = cuff_strap::solve(&scene);
+    let m = evaluate(&raw, "base", None);
+    (u, sol, m)
+}
+
+/// `w_U`: the least uniform cuff's secured peak over its own mean active pressure, read off the
+/// solve independently of `limits`' fold, is the whole score when it is the only weight, and
+/// adds to the peak's when both are set.
+#[test]
+fn the_uniformity_weight_scores_the_least_uniform_cuffs_peak_over_its_mean() {
+    let (u, sol, m) = loose_h3_shank("Objective(peak_weight: 0.0, peak_to_mean_weight: 1.0)");
     let by_hand = sol
         .cuffs
         .iter()
         .map(|c| c.metrics.peak_pa / c.metrics.mean_active_pa)
         .fold(0.0, f64::max);
     assert!(by_hand > 1.0, "a peak is above its mean: {by_hand}");
-    let m = evaluate(&raw, "base", None);
     let w = u.objective.weights();
     assert!(u.constraints.met(&m), "{m:?}");
     assert!(
@@ -273,19 +281,9 @@ fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
 /// when it is the only weight.
 #[test]
 fn the_secured_peak_sum_weight_scores_every_cuffs_own_peak() {
-    let u = space(
-        "h3-shank.ron",
-        "objective: Objective(peak_weight: 0.0, secured_peak_sum_weight: 1.0), \
-         constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
-         allow_separation: true, allow_slip: true)",
-    )
-    .expect("valid");
-    let raw = u.search_base();
-    let scene = cuff_strap::scene::validate_with(&raw, "base", None).expect("valid");
-    let sol = cuff_strap::solve(&scene);
+    let (u, sol, m) = loose_h3_shank("Objective(peak_weight: 0.0, secured_peak_sum_weight: 1.0)");
     assert_eq!(sol.cuffs.len(), 2);
     let by_hand: f64 = sol.cuffs.iter().map(|c| kpa(c.metrics.peak_pa)).sum();
-    let m = evaluate(&raw, "base", None);
     assert!(
         kpa(m.secured_peak_pressure_pa) < by_hand,
         "two cuffs, two peaks"

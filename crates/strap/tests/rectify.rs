@@ -41,6 +41,21 @@ fn mean_in_sector(c: &CuffResult, theta: Real, half_deg: Real, half_mm: Real) ->
 /// by its short name.
 const SCAN_TIBIA: &str = "body 3";
 
+/// A reduction of `depth_mm` over a whole side, with the default span and tapers.
+fn side_reduction(side: SideFile, depth_mm: f64) -> ReductionFile {
+    ReductionFile {
+        side: Some(side),
+        arc_deg: None,
+        span_deg: None,
+        taper_deg: None,
+        band: None,
+        axial_from_mm: None,
+        axial_to_mm: None,
+        taper_mm: None,
+        depth_mm,
+    }
+}
+
 /// Every cuff of the scene rectified: a 2 mm posterior reduction (90° with 30° tapers, the
 /// whole width) and a 3 mm relief of radius 15 mm where the tissue over the tibia is thinnest.
 fn rectify(raw: &mut SceneFile) {
@@ -56,17 +71,7 @@ fn rectify(raw: &mut SceneFile) {
             radius_mm: 15.0,
             depth_mm: 3.0,
         });
-        reduction.push(ReductionFile {
-            side: Some(SideFile::Posterior),
-            arc_deg: None,
-            span_deg: None,
-            taper_deg: None,
-            band: None,
-            axial_from_mm: None,
-            axial_to_mm: None,
-            taper_mm: None,
-            depth_mm: 2.0,
-        });
+        reduction.push(side_reduction(SideFile::Posterior, 2.0));
         c.shape = Some(shape);
     }
 }
@@ -530,17 +535,7 @@ fn a_design_the_mesher_folds_is_refused_by_the_printable_check_naming_the_cuff()
             (SideFile::Medial, 0.3),
             (SideFile::Lateral, 0.55),
         ] {
-            reduction.push(ReductionFile {
-                side: Some(side),
-                arc_deg: None,
-                span_deg: None,
-                taper_deg: None,
-                band: None,
-                axial_from_mm: None,
-                axial_to_mm: None,
-                taper_mm: None,
-                depth_mm,
-            });
+            reduction.push(side_reduction(side, depth_mm));
         }
         relief.push(ReliefFile {
             at: Some(ReliefAtFile::ThinnestTissue),
