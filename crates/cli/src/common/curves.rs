@@ -233,6 +233,20 @@ pub fn spring_ron(scene: &str, curves: &[SpringCurve]) -> Result<String> {
         .map_err(|e| anyhow!("serialising spring curves: {e}"))
 }
 
+/// `spring_curves.csv` and `spring_curves.ron` of `scene` in `dir` (`cuff run` and `cuff
+/// optimise`'s best design write the same two files).
+pub fn write_spring_files(dir: &Path, scene: &str, curves: &[SpringCurve]) -> Result<()> {
+    use crate::common::output::write_atomic;
+    write_atomic(
+        &dir.join("spring_curves.csv"),
+        spring_csv(curves).as_bytes(),
+    )?;
+    write_atomic(
+        &dir.join("spring_curves.ron"),
+        spring_ron(scene, curves)?.as_bytes(),
+    )
+}
+
 /// `spring_curves.png`: force and tangent stiffness against displacement for every axis, with
 /// the separation and slack points marked.
 pub fn spring_png(path: &Path, curves: &[SpringCurve], title: &str) -> Result<()> {

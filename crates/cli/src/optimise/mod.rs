@@ -653,14 +653,7 @@ fn write_outputs(
     }
     let (scene, sol) = after;
     if !sol.spring_curves.is_empty() {
-        write_atomic(
-            &dir.join("spring_curves.csv"),
-            crate::common::curves::spring_csv(&sol.spring_curves).as_bytes(),
-        )?;
-        write_atomic(
-            &dir.join("spring_curves.ron"),
-            crate::common::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
-        )?;
+        crate::common::curves::write_spring_files(dir, &scene.name, &sol.spring_curves)?;
         if pictures {
             let title = format!("{} (optimised) — spring curves", scene.name);
             write_atomic_with(&dir.join("spring_curves.png"), |tmp| {

@@ -275,14 +275,7 @@ fn write_outputs(
         })?;
     }
     if !sol.spring_curves.is_empty() {
-        write_atomic(
-            &dir.join("spring_curves.csv"),
-            crate::common::curves::spring_csv(&sol.spring_curves).as_bytes(),
-        )?;
-        write_atomic(
-            &dir.join("spring_curves.ron"),
-            crate::common::curves::spring_ron(&scene.name, &sol.spring_curves)?.as_bytes(),
-        )?;
+        crate::common::curves::write_spring_files(dir, &scene.name, &sol.spring_curves)?;
         let models = serde_json::to_string_pretty(&sum.spring_models)
             .context("serialising spring models")?;
         write_atomic(&dir.join("spring_models.json"), models.as_bytes())?;

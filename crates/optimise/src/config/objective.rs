@@ -245,11 +245,12 @@ pub(crate) fn validate_limit_constraints(
     })
 }
 
-/// A deep-tissue objective or limit needs a base scene whose limb has bones and a `tissue`
-/// block (the soft-tissue rung); the error names the first such field.
+/// A deep-tissue objective or limit (`below_base`: `deep_tissue_below_base` asked for) needs a
+/// base scene whose limb has bones and a `tissue` block (the soft-tissue rung); the error names
+/// the first such field.
 pub(crate) fn check_deep_tissue(
     objective: &Objective,
-    constraints: &Constraints,
+    (constraints, below_base): (&Constraints, bool),
     base: &Scene,
     ck: &Check,
 ) -> Result<(), OptimiseError> {
@@ -274,6 +275,7 @@ pub(crate) fn check_deep_tissue(
             "constraints.min_dti_margin_kpa",
             l.min_dti_margin_pa.is_some(),
         ),
+        ("constraints.deep_tissue_below_base", below_base),
     ];
     match asked.iter().find(|(_, on)| *on) {
         Some((field, _)) => Err(ck.err(

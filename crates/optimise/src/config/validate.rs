@@ -79,7 +79,12 @@ pub fn validate_with_scan(
     placement::check_placement(&parameters, &base, &ck)?;
     let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
     let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
-    super::objective::check_deep_tissue(&objective, &constraints, &base_scene, &ck)?;
+    let below_base = raw
+        .constraints
+        .as_ref()
+        .and_then(|c| c.deep_tissue_below_base)
+        .unwrap_or(false);
+    super::objective::check_deep_tissue(&objective, (&constraints, below_base), &base_scene, &ck)?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
@@ -95,11 +100,6 @@ pub fn validate_with_scan(
     };
     let mut fp = serde_json::to_string(raw).unwrap_or_default();
     fp.push_str(&serde_json::to_string(&base).unwrap_or_default());
-    let below_base = raw
-        .constraints
-        .as_ref()
-        .and_then(|c| c.deep_tissue_below_base)
-        .unwrap_or(false);
     let mut space = DesignSpace {
         file: file.to_string(),
         base_path,
@@ -124,21 +124,13 @@ pub fn validate_with_scan(
 }
 
 /// The base design's per-cuff deep-tissue answers at the search's fidelity, the reference of
-/// `constraints.deep_tissue_below_base` ([`crate::limits`]): its base must solve on the
-/// soft-tissue rung.
+/// `constraints.deep_tissue_below_base` ([`crate::limits`]): its base (on the soft-tissue rung,
+/// checked by `check_deep_tissue`) must solve with a cuff on the rung.
 fn base_deep_tissue(
     space: &DesignSpace,
     ck: &Check,
 ) -> Result<crate::limits::CuffDeepTissue, OptimiseError> {
     let field = "constraints.deep_tissue_below_base";
-    if space.base_scene.soft_tissue.is_none() {
-        return Err(ck.err(
-            field,
-            true,
-            "a deep-tissue measure needs a base scene on the soft-tissue rung: a limb with bones \
-             and a `tissue` block (e.g. designs/h3-shank-tissue.ron)",
-        ));
-    }
     let file = space.base_path.display().to_string();
     let m = crate::objective::evaluate(&space.search_base(), &file, space.scan.as_ref());
     let solved = m.status == crate::objective::EvalStatus::Solved;
