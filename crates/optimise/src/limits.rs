@@ -39,26 +39,39 @@ pub(crate) const MARGIN_VIOLATION_SCALE_PA: f64 = 1e3;
 /// The scale of an area share's violation: each 1 % above a 0 % limit counts 1.
 pub(crate) const SHARE_VIOLATION_SCALE: f64 = 0.01;
 
-/// Per cuff (in the scene's order), the soft-tissue rung's deep-tissue answers of the secured
-/// state; `None` for a cuff not on the rung.
+/// Per cuff (in the scene's order), the secured state's measures the done-when of a
+/// rectification reads: the skin peak, its ratio to the cuff's own mean active pressure
+/// (`None` for a cuff that does not touch), and the soft-tissue rung's deep-tissue answers
+/// (`None` for a cuff not on the rung).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct CuffDeepTissue {
+pub struct CuffMeasures {
+    /// Secured skin peak \[Pa\] (absent in older checkpoints: none).
+    #[serde(default)]
+    pub secured_peak_pa: Vec<Option<f64>>,
+    /// Secured peak over mean active pressure (absent in older checkpoints: none).
+    #[serde(default)]
+    pub peak_to_mean: Vec<Option<f64>>,
     /// Bone-surface pressure \[Pa\].
     pub bone_pressure_pa: Vec<Option<f64>>,
     /// Largest compressive tissue strain.
     pub tissue_strain: Vec<Option<f64>>,
 }
 
-impl CuffDeepTissue {
+impl CuffMeasures {
     /// The answers of a solve.
-    pub(crate) fn of(sol: &Solution) -> CuffDeepTissue {
+    pub(crate) fn of(sol: &Solution) -> CuffMeasures {
         let deep = |f: fn(&cuff_strap::solution::DeepTissueResult) -> f64| {
             sol.cuffs
                 .iter()
                 .map(|c| c.deep_tissue.as_ref().map(f))
                 .collect()
         };
-        CuffDeepTissue {
+        let maps = || sol.cuffs.iter().map(|c| &c.metrics);
+        CuffMeasures {
+            secured_peak_pa: maps().map(|m| Some(m.peak_pa)).collect(),
+            peak_to_mean: maps()
+                .map(|m| (m.mean_active_pa > 0.0).then(|| m.peak_pa / m.mean_active_pa))
+                .collect(),
             bone_pressure_pa: deep(|d| d.bone_pressure_pa),
             tissue_strain: deep(|d| d.max_compressive_strain),
         }
@@ -66,7 +79,7 @@ impl CuffDeepTissue {
 
     /// `Σ_i (x_i / x_i⁰ − 1)⁺` over both measures and every cuff the base `reference` has on the
     /// rung (1 where this design has no value there): the module docs' "no deeper than the base".
-    pub fn excess_over(&self, reference: &CuffDeepTissue) -> f64 {
+    pub fn excess_over(&self, reference: &CuffMeasures) -> f64 {
         let sum = |mine: &[Option<f64>], base: &[Option<f64>]| -> f64 {
             base.iter()
                 .enumerate()
@@ -99,7 +112,7 @@ pub struct LimitConstraints {
     pub max_peak_to_mean: Option<f64>,
     /// "No deeper than the base" (module docs): the base design's per-cuff answers, which no
     /// cuff of a design may exceed.
-    pub below_base: Option<CuffDeepTissue>,
+    pub below_base: Option<CuffMeasures>,
 }
 
 impl LimitConstraints {

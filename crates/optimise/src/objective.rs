@@ -208,7 +208,7 @@ impl Constraints {
             .limits
             .below_base
             .as_ref()
-            .map_or(0.0, |base| m.cuff_deep_tissue.excess_over(base));
+            .map_or(0.0, |base| m.per_cuff.excess_over(base));
         v + self.limits.violation(&m.limit_measures()) + deeper
     }
 
@@ -341,10 +341,10 @@ pub struct Metrics {
     /// checkpoints: 0).
     #[serde(default)]
     pub max_peak_to_mean: f64,
-    /// Per cuff, the soft-tissue rung's bone-surface pressure and strain (absent in older
-    /// checkpoints: none).
-    #[serde(default)]
-    pub cuff_deep_tissue: crate::limits::CuffDeepTissue,
+    /// Per cuff, the secured peak, its ratio to the mean and the soft-tissue rung's answers
+    /// (older checkpoints: `cuff_deep_tissue`, or absent: none).
+    #[serde(default, alias = "cuff_deep_tissue")]
+    pub per_cuff: crate::limits::CuffMeasures,
 }
 
 fn one() -> f64 {
@@ -384,7 +384,7 @@ impl Metrics {
             max_tissue_strain: None,
             min_dti_margin_pa: None,
             max_peak_to_mean: 0.0,
-            cuff_deep_tissue: crate::limits::CuffDeepTissue::default(),
+            per_cuff: crate::limits::CuffMeasures::default(),
         }
     }
 }
@@ -531,7 +531,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         max_tissue_strain: limits.max_tissue_strain,
         min_dti_margin_pa: limits.min_dti_margin_pa,
         max_peak_to_mean: limits.max_peak_to_mean,
-        cuff_deep_tissue: crate::limits::CuffDeepTissue::of(sol),
+        per_cuff: crate::limits::CuffMeasures::of(sol),
     }
 }
 

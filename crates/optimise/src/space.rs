@@ -294,6 +294,8 @@ pub struct DesignSpace {
     /// Designs re-ranked at the base scene's fidelity after the search (0: none;
     /// `crate::solvers` `rerank`).
     pub rerank_best: usize,
+    /// What a re-ranked design must meet at the base scene's fidelity (`None`: `constraints`).
+    pub rerank_constraints: Option<Constraints>,
     /// A hash of the space and its base scene: a checkpoint must carry the same one.
     pub fingerprint: String,
     /// The scanned limb of the base scene, loaded once (`None` for an analytic limb).
@@ -403,6 +405,23 @@ impl DesignSpace {
         raw.sensors.clear();
         raw.gait = None;
         raw
+    }
+
+    /// The base scene as the re-ranking evaluates it: its own fidelity, no spring curves,
+    /// sensors or gait.
+    pub fn confirm_base(&self) -> SceneFile {
+        let mut raw = self.base.clone();
+        raw.spring_curves = None;
+        raw.sensors.clear();
+        raw.gait = None;
+        raw
+    }
+
+    /// The constraints of the re-ranking (`rerank_constraints`, else the search's).
+    pub fn rerank_constraints(&self) -> &Constraints {
+        self.rerank_constraints
+            .as_ref()
+            .unwrap_or(&self.constraints)
     }
 
     /// The base scene as the search evaluates it.

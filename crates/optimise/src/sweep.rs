@@ -217,7 +217,17 @@ pub(crate) const LIMIT_COLUMNS: [&str; 5] = [
     "min_dti_margin_kpa",
 ];
 
-/// Whether a space's CSV carries [`LIMIT_COLUMNS`].
+/// Per-cuff columns after [`LIMIT_COLUMNS`], each `<cuff>.<column>` for every cuff of the base
+/// scene: the secured state's measures of a rectification's done-when
+/// ([`crate::limits::CuffMeasures`]); empty where a design has none.
+pub(crate) const CUFF_COLUMNS: [&str; 4] = [
+    "secured_peak_kpa",
+    "peak_to_mean",
+    "bone_pressure_kpa",
+    "tissue_strain",
+];
+
+/// Whether a space's CSV carries [`LIMIT_COLUMNS`] and [`CUFF_COLUMNS`].
 fn has_limit_columns(space: &DesignSpace) -> bool {
     space.objective.uses_limits() || space.constraints.limits.any()
 }
@@ -237,6 +247,13 @@ pub fn header(space: &DesignSpace) -> String {
     for m in METRIC_COLUMNS.iter().chain(limits) {
         h.push(',');
         h.push_str(m);
+    }
+    if has_limit_columns(space) {
+        for c in &space.base_scene.cuffs {
+            for m in CUFF_COLUMNS {
+                let _ = write!(h, ",{}.{m}", c.name);
+            }
+        }
     }
     h
 }
@@ -282,6 +299,18 @@ pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> Str
             opt(m.max_tissue_strain, |x| x),
             opt(m.min_dti_margin_pa, kpa)
         );
+        let c = &m.per_cuff;
+        let at = |v: &[Option<f64>], i: usize| v.get(i).copied().flatten();
+        for i in 0..space.base_scene.cuffs.len() {
+            let _ = write!(
+                r,
+                ",{},{},{},{}",
+                opt(at(&c.secured_peak_pa, i), kpa),
+                opt(at(&c.peak_to_mean, i), |x| x),
+                opt(at(&c.bone_pressure_pa, i), kpa),
+                opt(at(&c.tissue_strain, i), |x| x)
+            );
+        }
     }
     r
 }

@@ -123,15 +123,38 @@ fn sweep_csv_gains_the_limit_columns_only_when_the_space_reads_them() {
     )
     .expect("valid");
     let h = cuff_optimise::sweep::header(&with);
-    assert!(
-        h.ends_with(",slips,worst_p95_pressure_kpa,max_area_above_discomfort_pct,max_bone_pressure_kpa,max_tissue_strain,min_dti_margin_kpa"),
-        "{h}"
+    let per_cuff = |c: &str| {
+        format!("{c}.secured_peak_kpa,{c}.peak_to_mean,{c}.bone_pressure_kpa,{c}.tissue_strain")
+    };
+    let want = format!(
+        ",slips,worst_p95_pressure_kpa,max_area_above_discomfort_pct,max_bone_pressure_kpa,\
+         max_tissue_strain,min_dti_margin_kpa,{},{}",
+        per_cuff("distal"),
+        per_cuff("proximal")
     );
-    // a rigid limb: the deep-tissue columns are empty, the skin ones filled
+    assert!(h.ends_with(&want), "{h}");
+    // a rigid limb: the deep-tissue columns are empty, the skin ones filled; per cuff, its own
+    // secured peak and peak over mean, whose largest are the whole design's
     let m = evaluate(&with.search_base(), "base", None);
     let row = cuff_optimise::sweep::row(&with, 0, &with.base_point(), &m);
-    assert!(row.ends_with(",,,"), "{row}");
-    assert_eq!(row.split(',').count(), h.split(',').count());
+    let cells: Vec<&str> = row.split(',').collect();
+    assert_eq!(cells.len(), h.split(',').count());
+    let tail = &cells[cells.len() - 11..];
+    assert_eq!(&tail[..3], &["", "", ""], "{row}");
+    let num = |s: &str| s.parse::<f64>().expect("a number");
+    for c in [&tail[3..7], &tail[7..]] {
+        assert!(
+            num(c[0]) > 0.0 && num(c[1]) >= 1.0 && c[2].is_empty() && c[3].is_empty(),
+            "{row}"
+        );
+    }
+    let peak = num(tail[3]).max(num(tail[7]));
+    assert!(
+        (peak - m.secured_peak_pressure_pa / 1e3).abs() < 1e-6,
+        "{peak}"
+    );
+    let ptm = num(tail[4]).max(num(tail[8]));
+    assert!((ptm - m.max_peak_to_mean).abs() < 1e-6, "{ptm}");
     assert!(m.worst_p95_pressure_pa > 0.0 && m.worst_p95_pressure_pa <= m.worst_peak_pressure_pa);
     assert!(m.max_bone_pressure_pa.is_none());
 }
@@ -246,7 +269,7 @@ fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
     .expect("valid");
     let reference = s.constraints.limits.below_base.clone().expect("measured");
     let m0 = evaluate(&s.search_base(), "base", None);
-    assert_eq!(m0.cuff_deep_tissue, reference);
+    assert_eq!(m0.per_cuff, reference);
     assert!(reference.bone_pressure_pa.iter().all(Option::is_some));
     assert_eq!(s.constraints.violation(&m0), 0.0);
     // the strap at 60 N instead of the base's tension
@@ -260,7 +283,7 @@ fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
             .map(|(x, b)| (x.expect("on the rung") / b.expect("on the rung") - 1.0).max(0.0))
             .sum()
     };
-    let d = &m1.cuff_deep_tissue;
+    let d = &m1.per_cuff;
     let by_hand = ratio(&d.bone_pressure_pa, &reference.bone_pressure_pa)
         + ratio(&d.tissue_strain, &reference.tissue_strain);
     assert!(
@@ -275,6 +298,34 @@ fn no_deeper_than_the_base_compares_each_cuff_with_the_base_design() {
     )
     .expect_err("a rigid limb has no deep tissue");
     assert_eq!(field_of(e), "constraints.deep_tissue_below_base");
+}
+
+/// `rerank_constraints: Constraints(deep_tissue_below_base: true)`: the re-ranking's reference is
+/// the base design solved at the base scene's own fidelity (Balanced here), not the search's
+/// (Fast), and the search's constraints stay without one.
+#[test]
+fn the_re_ranking_measures_no_deeper_than_the_base_at_the_base_fidelity() {
+    let s = space(
+        "h3-shank-tissue.ron",
+        "rerank_best: 2, rerank_constraints: Constraints(deep_tissue_below_base: true)",
+    )
+    .expect("valid");
+    assert!(s.constraints.limits.below_base.is_none());
+    let reference = s
+        .rerank_constraints()
+        .limits
+        .below_base
+        .clone()
+        .expect("measured");
+    assert_eq!(
+        reference,
+        evaluate(&s.confirm_base(), "base", None).per_cuff
+    );
+    let at_search = evaluate(&s.search_base(), "base", None).per_cuff;
+    assert_ne!(
+        reference.tissue_strain, at_search.tissue_strain,
+        "two fidelities, two references"
+    );
 }
 
 /// `w_S`: the sum over cuffs of each cuff's secured peak, read off the solve, is the whole score

@@ -3,7 +3,7 @@
 //! re-solve of the search's log: the same N designs, the same scores, the same choice.
 
 use cuff_optimise::config::{parse, validate};
-use cuff_optimise::objective::{evaluate, score};
+use cuff_optimise::objective::{evaluate, score, Metrics};
 use cuff_optimise::{optimise, DesignSpace, OptimiseError, OptimiseOptions};
 use std::path::{Path, PathBuf};
 
@@ -75,5 +75,96 @@ fn a_rerank_count_out_of_range_is_refused_naming_it() {
             .expect_err(n)
             .to_string();
         assert!(e.contains("rerank_best") && e.contains("1..=1000"), "{e}");
+    }
+}
+
+/// The search's best `n` (by search score), each solved again at the base scene's fidelity.
+fn re_solved(
+    s: &DesignSpace,
+    r: &cuff_optimise::OptimiseResult,
+    n: usize,
+) -> Vec<(usize, Metrics)> {
+    let w = s.objective.weights();
+    let log = &r.checkpoint.evaluations;
+    let mut ranked: Vec<(f64, usize)> = log
+        .iter()
+        .enumerate()
+        .map(|(i, e)| (score(&e.metrics, &s.constraints, w), i))
+        .collect();
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    ranked[..n]
+        .iter()
+        .map(|&(_, i)| {
+            (
+                i,
+                evaluate(&s.confirm_design(&log[i].point), "design", None),
+            )
+        })
+        .collect()
+}
+
+#[test]
+fn rerank_constraints_are_what_the_re_solved_designs_must_meet() {
+    let plain = space(", rerank_best: 6").expect("valid");
+    let r = optimise(&plain, &OptimiseOptions::default()).expect("runs");
+    let again = re_solved(&plain, &r, 6);
+    // a peak limit at the re-solved designs' second least worst peak: two of the six meet it
+    let mut peaks: Vec<f64> = again
+        .iter()
+        .map(|(_, m)| m.worst_peak_pressure_pa)
+        .collect();
+    peaks.sort_by(f64::total_cmp);
+    let limit_kpa = peaks[1] / 1e3 * (1.0 + 1e-9);
+    let s = space(&format!(
+        ", rerank_best: 6, rerank_constraints: Constraints(max_peak_pressure_kpa: {limit_kpa}, \
+         max_displacement_mm: 50.0)"
+    ))
+    .expect("valid");
+    let rc = s.rerank_constraints();
+    assert_eq!(rc.max_peak_pressure_pa, limit_kpa * 1e3);
+    let rr = optimise(&s, &OptimiseOptions::default()).expect("runs");
+    let got = rr.rerank.clone().expect("re-ranked");
+    // brute force under the re-ranking's constraints: feasible first, then the least score
+    let w = s.objective.weights();
+    let scores: Vec<f64> = again.iter().map(|(_, m)| score(m, rc, w)).collect();
+    let k = (0..6)
+        .min_by(|&a, &b| scores[a].total_cmp(&scores[b]))
+        .expect("six");
+    assert_eq!(got.chosen_rank, k);
+    assert!(
+        got.feasible && rc.met(&again[k].1),
+        "two of the six meet the limit"
+    );
+    assert!(again[k].1.worst_peak_pressure_pa <= limit_kpa * 1e3);
+    assert_eq!(
+        again.iter().filter(|(_, m)| rc.met(m)).count(),
+        2,
+        "the limit lets two through"
+    );
+    assert_eq!(rr.best_point, r.checkpoint.evaluations[again[k].0].point);
+}
+
+#[test]
+fn rerank_constraints_are_refused_naming_their_field() {
+    let cases = [
+        (
+            ", rerank_constraints: Constraints(max_peak_pressure_kpa: 50.0)",
+            "rerank_constraints",
+            "rerank_best",
+        ),
+        (
+            ", rerank_best: 2, rerank_constraints: Constraints(max_peak_to_mean: 0.5)",
+            "rerank_constraints.max_peak_to_mean",
+            "0.5",
+        ),
+        (
+            ", rerank_best: 2, rerank_constraints: Constraints(deep_tissue_below_base: true)",
+            "rerank_constraints.deep_tissue_below_base",
+            "soft-tissue rung",
+        ),
+    ];
+    for (extra, field, says) in cases {
+        let e = space(extra).expect_err(extra).to_string();
+        assert!(e.contains(field) && e.contains(says), "{extra}: {e}");
     }
 }

@@ -13,7 +13,7 @@ use crate::error::PopulationError;
 use crate::evaluate::{for_population, load, one_line, Outcome};
 use crate::limb::PreparedLimb;
 use crate::model::{Population, Statistic};
-use cuff_optimise::limits::CuffDeepTissue;
+use cuff_optimise::limits::CuffMeasures;
 use cuff_optimise::{evaluate, DesignSpace, EvalStatus, Evaluator, Failure, Metrics};
 use cuff_strap::scene::scan::LoadedScan;
 use cuff_strap::scene::SceneFile;
@@ -145,30 +145,32 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         // smaller is worse: the statistic of the negated margins, negated back
         min_dti_margin_pa: opt(|m| m.min_dti_margin_pa.map(|x| -x)).map(|x| -x),
         max_peak_to_mean: s(|m| m.max_peak_to_mean),
-        cuff_deep_tissue: per_cuff_statistic(&fitted, statistic),
+        per_cuff: per_cuff_statistic(&fitted, statistic),
     }
 }
 
-/// Per cuff, the statistic over the fitted limbs of its bone-surface pressure and strain; `None`
-/// for a cuff that some fitted limb does not have on the soft-tissue rung.
-fn per_cuff_statistic(fitted: &[&Metrics], statistic: Statistic) -> CuffDeepTissue {
+/// Per cuff, the statistic over the fitted limbs of each of its measures; `None` where some
+/// fitted limb has none (a cuff off the soft-tissue rung, or not touching).
+fn per_cuff_statistic(fitted: &[&Metrics], statistic: Statistic) -> CuffMeasures {
     let cuffs = fitted
         .iter()
-        .map(|m| m.cuff_deep_tissue.bone_pressure_pa.len())
+        .map(|m| m.per_cuff.secured_peak_pa.len())
         .max()
         .unwrap_or(0);
-    let of = |pick: fn(&CuffDeepTissue) -> &Vec<Option<f64>>| -> Vec<Option<f64>> {
+    let of = |pick: fn(&CuffMeasures) -> &Vec<Option<f64>>| -> Vec<Option<f64>> {
         (0..cuffs)
             .map(|i| {
                 let v: Option<Vec<f64>> = fitted
                     .iter()
-                    .map(|m| pick(&m.cuff_deep_tissue).get(i).copied().flatten())
+                    .map(|m| pick(&m.per_cuff).get(i).copied().flatten())
                     .collect();
                 v.and_then(|v| statistic.of(&v))
             })
             .collect()
     };
-    CuffDeepTissue {
+    CuffMeasures {
+        secured_peak_pa: of(|d| &d.secured_peak_pa),
+        peak_to_mean: of(|d| &d.peak_to_mean),
         bone_pressure_pa: of(|d| &d.bone_pressure_pa),
         tissue_strain: of(|d| &d.tissue_strain),
     }

@@ -42,7 +42,10 @@ pub const NULLABLE: [&str; 20] = [
     "max_bone_pressure_pa",
     "max_tissue_strain",
     "min_dti_margin_pa",
-    // per cuff (a checkpoint's `cuff_deep_tissue`): none for a cuff off the soft-tissue rung
+    // per cuff (a checkpoint's `per_cuff`): none for a cuff off the soft-tissue rung or not
+    // touching
+    "peak_to_mean",
+    "secured_peak_pa",
     "bone_pressure_pa",
     "tissue_strain",
 ];

@@ -128,6 +128,11 @@ pub struct SpaceFile {
     /// keep the best there (default none; `1..=1000`).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub rerank_best: Option<usize>,
+    /// The limits a re-ranked design must meet at the base scene's fidelity (default: the
+    /// search's `constraints`); needs `rerank_best`. A `deep_tissue_below_base` here is measured
+    /// against the base design at the base scene's fidelity.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rerank_constraints: Option<ConstraintsFile>,
 }
 
 /// One varied parameter as written in the file.

@@ -79,11 +79,7 @@ pub fn validate_with_scan(
     placement::check_placement(&parameters, &base, &ck)?;
     let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
     let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
-    let below_base = raw
-        .constraints
-        .as_ref()
-        .and_then(|c| c.deep_tissue_below_base)
-        .unwrap_or(false);
+    let below_base = asks_below_base(raw.constraints.as_ref());
     super::objective::check_deep_tissue(&objective, (&constraints, below_base), &base_scene, &ck)?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
@@ -98,6 +94,8 @@ pub fn validate_with_scan(
         Some(n) => ck.count("rerank_best", n, 1..=MAX_RERANK)?,
         None => 0,
     };
+    let rerank_constraints =
+        validate_rerank_constraints(raw, rerank_best, &objective, &base_scene, &ck)?;
     let mut fp = serde_json::to_string(raw).unwrap_or_default();
     fp.push_str(&serde_json::to_string(&base).unwrap_or_default());
     let mut space = DesignSpace {
@@ -114,31 +112,83 @@ pub fn validate_with_scan(
         seed: raw.seed.unwrap_or(DEFAULT_SEED),
         max_evals,
         rerank_best,
+        rerank_constraints,
         fingerprint: fnv1a_hex(fp.as_bytes()),
         scan,
     };
     if below_base {
-        space.constraints.limits.below_base = Some(base_deep_tissue(&space, &ck)?);
+        let field = "constraints.deep_tissue_below_base";
+        let reference = base_deep_tissue(&space, &space.search_base(), field, &ck)?;
+        space.constraints.limits.below_base = Some(reference);
+    }
+    if asks_below_base(raw.rerank_constraints.as_ref()) {
+        let field = "rerank_constraints.deep_tissue_below_base";
+        let reference = base_deep_tissue(&space, &space.confirm_base(), field, &ck)?;
+        if let Some(c) = space.rerank_constraints.as_mut() {
+            c.limits.below_base = Some(reference);
+        }
     }
     Ok(space)
 }
 
-/// The base design's per-cuff deep-tissue answers at the search's fidelity, the reference of
-/// `constraints.deep_tissue_below_base` ([`crate::limits`]): its base (on the soft-tissue rung,
-/// checked by `check_deep_tissue`) must solve with a cuff on the rung.
+fn asks_below_base(c: Option<&super::ConstraintsFile>) -> bool {
+    c.and_then(|c| c.deep_tissue_below_base).unwrap_or(false)
+}
+
+/// `rerank_constraints`, validated as `constraints` are (its deep-tissue reference is measured
+/// after the space is built); refused without `rerank_best`.
+fn validate_rerank_constraints(
+    raw: &super::SpaceFile,
+    rerank_best: usize,
+    objective: &crate::objective::Objective,
+    base_scene: &cuff_strap::scene::Scene,
+    ck: &Check,
+) -> Result<Option<crate::objective::Constraints>, OptimiseError> {
+    let Some(file) = raw.rerank_constraints.as_ref() else {
+        return Ok(None);
+    };
+    if rerank_best == 0 {
+        return Err(ck.err(
+            "rerank_constraints",
+            true,
+            "needs `rerank_best: N` (the designs they are applied to)".to_string(),
+        ));
+    }
+    // the checks name `constraints.<field>`: here it is `rerank_constraints.<field>`
+    let here = |e: OptimiseError| match e {
+        OptimiseError::Invalid {
+            file,
+            field,
+            value,
+            expected,
+        } => OptimiseError::Invalid {
+            file,
+            field: format!("rerank_{field}"),
+            value,
+            expected,
+        },
+        other => other,
+    };
+    let c = super::objective::validate_constraints(Some(file), ck).map_err(here)?;
+    let below = asks_below_base(Some(file));
+    super::objective::check_deep_tissue(objective, (&c, below), base_scene, ck).map_err(here)?;
+    Ok(Some(c))
+}
+
+/// The base design's per-cuff deep-tissue answers solved as `scene` (the base at the search's
+/// fidelity, or at its own for the re-ranking), the reference of a `deep_tissue_below_base`
+/// ([`crate::limits`]) at `field`: the base (on the soft-tissue rung, checked by
+/// `check_deep_tissue`) must solve with a cuff on the rung.
 fn base_deep_tissue(
     space: &DesignSpace,
+    scene: &cuff_strap::scene::SceneFile,
+    field: &str,
     ck: &Check,
-) -> Result<crate::limits::CuffDeepTissue, OptimiseError> {
-    let field = "constraints.deep_tissue_below_base";
+) -> Result<crate::limits::CuffMeasures, OptimiseError> {
     let file = space.base_path.display().to_string();
-    let m = crate::objective::evaluate(&space.search_base(), &file, space.scan.as_ref());
+    let m = crate::objective::evaluate(scene, &file, space.scan.as_ref());
     let solved = m.status == crate::objective::EvalStatus::Solved;
-    let on_rung = m
-        .cuff_deep_tissue
-        .bone_pressure_pa
-        .iter()
-        .any(Option::is_some);
+    let on_rung = m.per_cuff.bone_pressure_pa.iter().any(Option::is_some);
     if !(solved && on_rung) {
         return Err(ck.err(
             field,
@@ -154,7 +204,7 @@ fn base_deep_tissue(
             ),
         ));
     }
-    Ok(m.cuff_deep_tissue)
+    Ok(m.per_cuff)
 }
 
 /// Cell counts of a `Cells` fidelity within the scene's own limit.

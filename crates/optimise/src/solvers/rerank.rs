@@ -7,7 +7,10 @@
 //! search, by score at the search's fidelity (ties to the one asked for first), are solved again
 //! at the base scene's fidelity and ramp (no spring curves, sensors or gait, as in the search),
 //! and the best of them there under the same score, feasibility first (ties to the better
-//! ranked), is the result.
+//! ranked), is the result. With `rerank_constraints` the designs re-solved must meet those
+//! instead (a `deep_tissue_below_base` there against the base design solved at the base
+//! scene's fidelity): a search can explore under cheap limits and the result answer the full
+//! ones where they are reported.
 
 use super::{Evaluated, Evaluator};
 use crate::objective::{score, Weights};
@@ -48,7 +51,7 @@ pub(crate) fn rerank(
         .collect();
     let scores: Vec<f64> = again
         .iter()
-        .map(|m| score(m, &space.constraints, weights))
+        .map(|m| score(m, space.rerank_constraints(), weights))
         .collect();
     let chosen_rank = (0..scores.len()).min_by(|&a, &b| scores[a].total_cmp(&scores[b]))?;
     Some((
@@ -58,7 +61,7 @@ pub(crate) fn rerank(
             chosen_rank,
             score: scores[chosen_rank],
             search_best_score: scores[0],
-            feasible: space.constraints.met(&again[chosen_rank]),
+            feasible: space.rerank_constraints().met(&again[chosen_rank]),
         },
     ))
 }
