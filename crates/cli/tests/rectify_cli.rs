@@ -149,15 +149,19 @@ fn per_cuff(sum: &serde_json::Value) -> Vec<(String, [f64; 4])> {
 }
 
 /// Issue 24's done-when on the soft mean limb, through the user's path: the shipped space at its
-/// own budget (400 evaluations at Fast), then `cuff run` of its best.ron (at the scene's
-/// Balanced, from the output folder: the scan path is rebased there), of the generic cuffs and
-/// of the skin copy, all at the shipped 39.2 N. Measured (docs/rectification.md): secured peaks
-/// 17.5 / 15.1 kPa against the generic cuffs' 72.5 / 46.2 (4.14× / 3.06×), each 1.99× its own
-/// mean active pressure; bone-surface pressure 26.0 / 12.0 kPa against the skin copy's
-/// 30.3 / 12.9; every load case held. The largest tissue strain is 47.4 % against 54.1 % on the
-/// distal cuff, but 18.3 % against 17.2 % on the proximal one: the issue's "below the skin
-/// copy's" holds on the distal cuff only, so the test holds the proximal cuff to what was
-/// measured (at most 1.5 percentage points above the skin copy's) and says so.
+/// own budget (400 evaluations at Fast, its 20 best re-ranked at Balanced), then `cuff run` of
+/// its best.ron (at the scene's Balanced, from the output folder: the scan path is rebased
+/// there), of the generic cuffs and of the skin copy, all at the shipped 39.2 N. Measured
+/// (docs/rectification.md): secured peaks 17.5 / 15.1 kPa against the generic cuffs'
+/// 72.5 / 46.2 (4.14× / 3.06×), each 1.99× its own mean active pressure; bone-surface pressure
+/// 26.0 / 12.0 kPa against the skin copy's 30.3 / 12.9; every load case held. The largest
+/// tissue strain is 47.4 % against 54.1 % on the distal cuff, but 18.3 % against 17.2 % on the
+/// proximal one at Balanced, so the test holds the proximal cuff there to what was measured (at
+/// most 1.5 percentage points above the skin copy's) and says so. Why, checked at Reference:
+/// the skin copy's proximal strain sits at its sharp wrap edge, a stress singularity of a rigid
+/// edge on soft tissue, and doubles with the finer mesh (34.4 %), while the rectified cuff's,
+/// whose edges roll away, stays at 18.3 %: where the mesh resolves it, the rectified strain is
+/// well below the skin copy's.
 #[test]
 fn the_shipped_rectify_space_meets_the_issue_on_the_soft_mean_limb() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -188,6 +192,46 @@ fn the_shipped_rectify_space_meets_the_issue_on_the_soft_mean_limb() {
     assert_issue_row(&after, &generic, &copy, |name| {
         (2.0, if name == "proximal" { 0.015 } else { 0.0 })
     });
+    // the same two at Reference: the skin copy's singular edge strain grows (> 10 points), the
+    // rectified one's stays (< 1 point), and is below the skin copy's there
+    let at_reference = |scene: &std::path::Path, name: &str| {
+        let text = std::fs::read_to_string(scene).expect("scene");
+        assert!(text.contains("fidelity: Balanced"), "{name}");
+        let fine = scene.with_file_name(format!("{name}-reference.ron"));
+        std::fs::write(
+            &fine,
+            text.replace("fidelity: Balanced", "fidelity: Reference"),
+        )
+        .expect("write");
+        run_summary(&fine, &dir.path().join(format!("{name}-reference")))
+    };
+    let copy_in_dir = dir.path().join("openlimb-custom.ron");
+    let text = std::fs::read_to_string(designs("openlimb-custom.ron")).expect("scene");
+    let rebased = text.replace("\"scans/", &format!("\"{}/", s(&designs("scans"))));
+    std::fs::write(&copy_in_dir, rebased).expect("write");
+    let strain = |sum: &serde_json::Value| per_cuff(sum)[1].1[3];
+    let (after_ref, copy_ref) = (
+        at_reference(&out.join("best.ron"), "after"),
+        at_reference(&copy_in_dir, "copy"),
+    );
+    assert!(
+        strain(&copy_ref) > strain(&copy) + 0.10,
+        "{} → {}",
+        strain(&copy),
+        strain(&copy_ref)
+    );
+    assert!(
+        (strain(&after_ref) - strain(&after)).abs() < 0.01,
+        "{} → {}",
+        strain(&after),
+        strain(&after_ref)
+    );
+    assert!(
+        strain(&after_ref) < strain(&copy_ref),
+        "{} vs {}",
+        strain(&after_ref),
+        strain(&copy_ref)
+    );
 }
 
 /// `base` (a shipped scene on the OpenLimbTT mean limb) with its limb swapped for the shape
@@ -238,12 +282,11 @@ fn a_normalised_shape_model_limb_is_read_at_full_size_and_a_bad_scale_is_refused
 
 /// The shipped space unchanged on another patient (only `limb:` swapped, given with `--base`):
 /// the shape model's short limb (mode 1, −2 SD), where the old fixed cuff positions left the
-/// distal cuff half off its foam. Measured (docs/rectification.md): secured peaks 19.6 / 15.9 kPa
-/// against the generic cuffs' 75.9 / 61.4 (3.88× / 3.85×), bone-surface pressure 19.2 / 9.4 kPa
-/// against the skin copy's 25.1 / 10.8, every load case held: as the issue asks. Not as it asks:
-/// the proximal cuff peaks 2.026× its mean (the distal 1.93×) and strains the tissue 16.2 %
-/// against the skin copy's 15.6 % (the distal 29.9 against 44.1 %); the test holds those two to
-/// what was measured (≤ 2.05×, ≤ 1 percentage point above) and says so.
+/// distal cuff half off its foam. Measured (docs/rectification.md): secured peaks 19.7 / 13.6 kPa
+/// against the generic cuffs' 75.9 / 61.4 (3.85× / 4.51×), 2.00× and 1.89× their own means,
+/// bone-surface pressure 19.6 / 9.3 kPa against the skin copy's 25.1 / 10.8, tissue strain
+/// 30.6 / 15.3 % against 44.1 / 15.6 %, every load case held: every target of the issue, and
+/// `cuff optimise` exits 0 (the re-ranked design meets the space's limits at Balanced).
 #[test]
 fn the_shipped_rectify_space_on_the_short_shape_model_limb() {
     let dir = tempfile::tempdir().expect("tempdir");
@@ -259,12 +302,7 @@ fn the_shipped_rectify_space_on_the_short_shape_model_limb() {
         "--out",
         s(&out),
     ]);
-    // exit 1: at Fast the best design misses the uniformity limit by a few hundredths
-    assert!(
-        matches!(o.status.code(), Some(0 | 1)),
-        "{}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let after = run_summary(&out.join("best.ron"), &dir.path().join("after"));
     assert_eq!(after["held"], true);
     let generic = run_summary(
@@ -272,12 +310,5 @@ fn the_shipped_rectify_space_on_the_short_shape_model_limb() {
         &dir.path().join("generic"),
     );
     let copy = run_summary(&base, &dir.path().join("copy"));
-    // the proximal cuff's uniformity and strain: the measured, not the target (see above)
-    assert_issue_row(&after, &generic, &copy, |name| {
-        if name == "proximal" {
-            (2.05, 0.01)
-        } else {
-            (2.0, 0.0)
-        }
-    });
+    assert_issue_row(&after, &generic, &copy, |_| (2.0, 0.0));
 }

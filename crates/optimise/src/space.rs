@@ -417,8 +417,9 @@ impl DesignSpace {
         raw
     }
 
-    /// The constraints of the re-ranking (`rerank_constraints`, else the search's).
-    pub fn rerank_constraints(&self) -> &Constraints {
+    /// The constraints a design must meet at the base scene's fidelity, where `cuff run` reports
+    /// it: the re-ranking's (`rerank_constraints`), else the search's.
+    pub fn reported_constraints(&self) -> &Constraints {
         self.rerank_constraints
             .as_ref()
             .unwrap_or(&self.constraints)

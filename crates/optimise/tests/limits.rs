@@ -312,7 +312,7 @@ fn the_re_ranking_measures_no_deeper_than_the_base_at_the_base_fidelity() {
     .expect("valid");
     assert!(s.constraints.limits.below_base.is_none());
     let reference = s
-        .rerank_constraints()
+        .reported_constraints()
         .limits
         .below_base
         .clone()

@@ -120,7 +120,7 @@ fn rerank_constraints_are_what_the_re_solved_designs_must_meet() {
          max_displacement_mm: 50.0)"
     ))
     .expect("valid");
-    let rc = s.rerank_constraints();
+    let rc = s.reported_constraints();
     assert_eq!(rc.max_peak_pressure_pa, limit_kpa * 1e3);
     let rr = optimise(&s, &OptimiseOptions::default()).expect("runs");
     let got = rr.rerank.clone().expect("re-ranked");

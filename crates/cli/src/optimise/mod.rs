@@ -169,7 +169,8 @@ pub struct OptimiseSummary {
     pub resumed_from_checkpoint: usize,
     pub max_evals: usize,
     pub search_fidelity: String,
-    /// At the base scene's own fidelity (what `cuff run best.ron` reports).
+    /// At the base scene's own fidelity (what `cuff run best.ron` reports), its
+    /// `constraints_met` under the constraints that apply there (`rerank_constraints`, if set).
     pub before: DesignSummary,
     pub after: DesignSummary,
     /// The same two designs as the search saw them (search fidelity).
@@ -230,7 +231,11 @@ fn design_summary(m: &Metrics, space: &DesignSpace, sol: Option<&Solution>) -> D
     DesignSummary {
         worst_peak_pressure_kpa: kpa(m.worst_peak_pressure_pa),
         worst_cop_shift_mm: mm(m.worst_cop_shift_m),
-        constraints_met: space.constraints.met(m),
+        // solved at the base scene's fidelity (`sol`): the constraints that apply there
+        constraints_met: match sol {
+            Some(_) => space.reported_constraints().met(m),
+            None => space.constraints.met(m),
+        },
         status: match &m.status {
             cuff_optimise::EvalStatus::Solved => "solved".into(),
             cuff_optimise::EvalStatus::Invalid(w) => format!("invalid: {w}"),

@@ -51,7 +51,7 @@ pub(crate) fn rerank(
         .collect();
     let scores: Vec<f64> = again
         .iter()
-        .map(|m| score(m, space.rerank_constraints(), weights))
+        .map(|m| score(m, space.reported_constraints(), weights))
         .collect();
     let chosen_rank = (0..scores.len()).min_by(|&a, &b| scores[a].total_cmp(&scores[b]))?;
     Some((
@@ -61,7 +61,7 @@ pub(crate) fn rerank(
             chosen_rank,
             score: scores[chosen_rank],
             search_best_score: scores[0],
-            feasible: space.rerank_constraints().met(&again[chosen_rank]),
+            feasible: space.reported_constraints().met(&again[chosen_rank]),
         },
     ))
 }
