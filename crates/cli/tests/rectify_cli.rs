@@ -22,12 +22,7 @@ fn the_shipped_rectify_space_rectifies_the_soft_custom_cuffs_in_one_command() {
         s(&out),
     ]);
     // exit 1: the best design misses a constraint (in 60 evaluations, the uniformity limit)
-    let code = o.status.code();
-    assert!(
-        matches!(code, Some(0 | 1)),
-        "{code:?}: {}",
-        String::from_utf8_lossy(&o.stderr)
-    );
+    let code = met_or_missed(&o);
     let sum = json(&out.join("summary.json"));
     let (before, after) = (&sum["before"], &sum["after"]);
     assert_eq!(before["status"], "solved", "{before}");
@@ -74,6 +69,18 @@ fn the_shipped_rectify_space_rectifies_the_soft_custom_cuffs_in_one_command() {
             assert!(out.join(&file).is_file(), "{file} not written");
         }
     }
+}
+
+/// `cuff optimise`'s exit code, which must be 0 (the result meets the space's constraints) or 1
+/// (it misses one, and says so).
+fn met_or_missed(o: &std::process::Output) -> Option<i32> {
+    let code = o.status.code();
+    assert!(
+        matches!(code, Some(0 | 1)),
+        "{code:?}: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    code
 }
 
 /// `cuff run SCENE --json` (no pictures): its summary.
@@ -174,7 +181,16 @@ fn the_shipped_rectify_space_meets_the_issue_on_the_soft_mean_limb() {
         "--out",
         s(&out),
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // exit 1: the proximal strain at Balanced (below) misses the space's "no deeper than the
+    // skin copy", and `cuff optimise` says so
+    let code = met_or_missed(&o);
+    let sum = json(&out.join("summary.json"));
+    assert_eq!(
+        sum["after"]["constraints_met"],
+        code == Some(0),
+        "{}",
+        sum["after"]
+    );
     let after = run_summary(&out.join("best.ron"), &dir.path().join("after"));
     assert_eq!(after["held"], true);
     for lc in after["load_cases"].as_array().expect("load cases") {

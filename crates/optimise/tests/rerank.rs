@@ -35,18 +35,10 @@ fn the_best_designs_are_re_solved_at_the_base_fidelity_and_the_best_there_kept()
     // fidelity, keep the least
     let w = s.objective.weights();
     let log = &r.checkpoint.evaluations;
-    let mut ranked: Vec<(f64, usize)> = log
+    let solved = re_solved(&s, &r, 4);
+    let again: Vec<f64> = solved
         .iter()
-        .enumerate()
-        .map(|(i, e)| (score(&e.metrics, &s.constraints, w), i))
-        .collect();
-    ranked.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-    let again: Vec<f64> = ranked[..4]
-        .iter()
-        .map(|&(_, i)| {
-            let m = evaluate(&s.confirm_design(&log[i].point), "design", None);
-            score(&m, &s.constraints, w)
-        })
+        .map(|(_, m)| score(m, &s.constraints, w))
         .collect();
     let (k, best) = again
         .iter()
@@ -57,15 +49,17 @@ fn the_best_designs_are_re_solved_at_the_base_fidelity_and_the_best_there_kept()
     assert_eq!(rr.score, *best);
     assert_eq!(rr.search_best_score, again[0]);
     assert!(rr.score <= rr.search_best_score);
-    assert_eq!(r.best_point, log[ranked[k].1].point);
+    let chosen = &log[solved[k].0];
+    assert_eq!(r.best_point, chosen.point);
     assert_eq!(
-        r.best_score, ranked[k].0,
+        r.best_score,
+        score(&chosen.metrics, &s.constraints, w),
         "best_score stays the search fidelity's"
     );
     // without it, the search's own best
     let plain = optimise(&space("").expect("valid"), &OptimiseOptions::default()).expect("runs");
     assert!(plain.rerank.is_none());
-    assert_eq!(plain.best_point, log[ranked[0].1].point);
+    assert_eq!(plain.best_point, log[solved[0].0].point);
 }
 
 #[test]
@@ -78,7 +72,8 @@ fn a_rerank_count_out_of_range_is_refused_naming_it() {
     }
 }
 
-/// The search's best `n` (by search score), each solved again at the base scene's fidelity.
+/// The search's best `n` (by search score, ties to the first evaluated), each as its index in
+/// the log and solved again at the base scene's fidelity.
 fn re_solved(
     s: &DesignSpace,
     r: &cuff_optimise::OptimiseResult,
