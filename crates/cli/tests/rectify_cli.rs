@@ -327,4 +327,46 @@ fn the_shipped_rectify_space_on_the_short_shape_model_limb() {
     );
     let copy = run_summary(&base, &dir.path().join("copy"));
     assert_issue_row(&after, &generic, &copy, |_| (2.0, 0.0));
+    // its distal cuff's peak is inside the map (19.7 kPa; 18.5 on the trim line), unflagged;
+    // the generic distal cuff's sits on its trim line
+    assert!(
+        after["cuffs"][0].get("peak_on_trim_line").is_none(),
+        "{}",
+        after["cuffs"][0]
+    );
+    assert_eq!(generic["cuffs"][0]["peak_on_trim_line"], true);
+}
+
+/// On the soft-tissue rung a cuff whose peak cell is on its trim line (an edge that bears) is
+/// flagged in the text and `summary.json`: the generic H3-like cuffs on the soft mean limb peak
+/// on their axial ends (72.5 / 46.2 kPa at Balanced, 91.7 / 58.4 at Reference:
+/// docs/rectification.md). A rigid limb has no such note (its Winkler pressure is local, not
+/// singular at an edge), and the key is left out.
+#[test]
+fn a_soft_tissue_peak_on_the_trim_line_is_flagged() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    for (scene, flagged) in [("openlimb-generic.ron", true), ("h3-shank.ron", false)] {
+        let out = dir.path().join(scene);
+        let o = cuff(&[
+            "run",
+            s(&designs(scene)),
+            "--no-pictures",
+            "--no-report",
+            "--out",
+            s(&out),
+        ]);
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let text = String::from_utf8_lossy(&o.stdout);
+        let sum = json(&out.join("summary.json"));
+        for c in sum["cuffs"].as_array().expect("cuffs") {
+            let name = c["name"].as_str().expect("name");
+            let note = format!("note: {name}'s peak is on its trim line");
+            assert_eq!(text.contains(&note), flagged, "{scene}: {text}");
+            let key = c.get("peak_on_trim_line");
+            assert_eq!(key.is_some(), flagged, "{scene}: {c}");
+            if flagged {
+                assert_eq!(key, Some(&serde_json::Value::Bool(true)));
+            }
+        }
+    }
 }

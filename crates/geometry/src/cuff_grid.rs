@@ -74,6 +74,15 @@ pub struct CellGrid {
     pub arc_edges_m: Vec<Real>,
 }
 
+impl CellGrid {
+    /// Whether cell `k` (arc-fastest) lies on the cuff's trim line: the first or last cell
+    /// round the arc (the wrap edges) or along the axis (the axial ends).
+    pub fn on_trim_line(&self, k: usize) -> bool {
+        let (i, j) = (k % self.n_arc.max(1), k / self.n_arc.max(1));
+        i == 0 || j == 0 || i + 1 == self.n_arc || j + 1 == self.n_axial
+    }
+}
+
 impl CuffSurface {
     /// Angle of the arc's two edges: `(φ_f − W/2, φ_f + W/2)`.
     pub fn edge_angles(&self) -> (Real, Real) {
@@ -172,6 +181,26 @@ pub fn apply_edge_flare(grid: &mut CellGrid, flare_m: Real) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// On a 5 × 4 grid the trim line is the outer ring: 2 (5 + 4) − 4 = 14 cells; the six inner
+    /// ones (arc 1–3, axial 1–2) are not on it.
+    #[test]
+    fn the_trim_line_is_the_outer_ring_of_cells() {
+        let s = CuffSurface {
+            centre_m: Vec2::new(0.0, 0.0),
+            foam_radius_m: 0.05,
+            facing_rad: 0.0,
+            wrap_rad: 2.0,
+            z_centre_m: 0.0,
+            width_m: 0.04,
+        };
+        let g = s.grid(5, 4).expect("grid");
+        let on: Vec<usize> = (0..g.cells.len()).filter(|&k| g.on_trim_line(k)).collect();
+        assert_eq!(on.len(), 14);
+        for k in [6, 7, 8, 11, 12, 13] {
+            assert!(!g.on_trim_line(k), "{k}");
+        }
+    }
 
     #[test]
     fn grid_area_normals_and_symmetry() {

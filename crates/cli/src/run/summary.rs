@@ -191,6 +191,21 @@ pub struct CuffSummary {
     /// On the soft-tissue rung: the tissue's own load at the cuff's mid-plane.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub deep_tissue: Option<DeepTissueSummary>,
+    /// On the soft-tissue rung, the peak cell on the cuff's trim line (an edge that bears):
+    /// there the pressure concentrates and its peak grows with finer cells (written only when
+    /// true).
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub peak_on_trim_line: bool,
+}
+
+/// Whether a soft-tissue cuff's peak cell is on its trim line ([`CuffSummary`]).
+fn peak_on_trim_line(c: &cuff_strap::solution::CuffResult) -> bool {
+    let peak = c
+        .pressures_pa
+        .iter()
+        .enumerate()
+        .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)));
+    c.deep_tissue.is_some() && peak.is_some_and(|(k, &p)| p > 0.0 && c.grid.on_trim_line(k))
 }
 
 /// The tissue's own answers under a soft-tissue cuff (limb frame, mm).
@@ -296,6 +311,7 @@ pub fn build(scene_name: &str, sol: &Solution, total_cells: usize, solve_seconds
                         dti_threshold_kpa: dti_threshold_pa(c.limits.wear_time_s) / 1e3,
                         dti_margin_kpa: kpa(d.dti_margin_pa(c.limits.wear_time_s)),
                     }),
+                    peak_on_trim_line: peak_on_trim_line(c),
                 }
             })
             .collect(),

@@ -89,6 +89,16 @@ fn render_cuffs(o: &mut String, s: &Summary, w: usize) {
             cop
         );
     }
+    for c in s.cuffs.iter().filter(|c| c.peak_on_trim_line) {
+        let _ = writeln!(
+            o,
+            "note: {}'s peak is on its trim line, an edge bearing on the soft tissue: pressure \
+             concentrates at such an edge and the peak grows with finer cells (docs/rectification.md, \
+             \"What moves with the mesh\"); roll the edge away (edge_flare_mm, or a conforming \
+             shell's end_flare_mm / wrap_flare_mm) or read the P95",
+            c.name
+        );
+    }
 }
 
 /// One line per strap (and a warning for a leg on the skin).

@@ -20,7 +20,7 @@ use serde_json::Value;
 /// `power_law_positive`/`_negative` (spring-model fits that may not exist), `sensel_area_mm2`
 /// and `time_s` (Tekscan headers without them), a gait's `angle_rmse_growth_deg` (no complete
 /// cycle) and a cycle's `imbalance_fraction` (no work done).
-pub const NULLABLE: [&str; 20] = [
+pub const NULLABLE: [&str; 22] = [
     "cop_mm",
     "cop_shift_mm",
     "cuff_separation",
