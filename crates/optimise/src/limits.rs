@@ -10,6 +10,8 @@
 //!   above the discomfort onset (13.7 kPa);
 //! * `U = max` over cuffs of the secured state's peak over its own mean active pressure, the
 //!   map's uniformity (1 for a uniform map; 0 when no cuff touches);
+//! * `T = max` over cuffs of the secured pressure on the trim line (the outer ring of a cuff's
+//!   cells: its wrap edges and axial ends), where an edge that bears concentrates pressure;
 //! * on the soft-tissue rung (secured state; `None` when no cuff is on it): the largest
 //!   bone-surface pressure `B`, the largest compressive tissue strain `ε`, and the smallest
 //!   margin `m = P_DTI(t_wear) − B` to the deep-tissue-injury threshold at the scene's wear time.
@@ -17,7 +19,8 @@
 //! Constraints `g ≤ L` add to the violation `V` of `crate::Constraints::violation`:
 //! `(B / L − 1)⁺`, `(ε / L − 1)⁺` and `(U / L − 1)⁺` as the other limits do; `(L − m)⁺ / max(L, 1 kPa)` for the
 //! margin (a limit of 0 kPa is allowed: "never above the threshold", each kPa short counting 1);
-//! `(A_dis − L)⁺ / max(L, 1 %)` for the share (0 % is allowed likewise). A deep-tissue limit on a
+//! `(A_dis − L)⁺ / max(L, 1 %)` for the share (0 % is allowed likewise), `(T − L)⁺ / max(L, 1 kPa)`
+//! for the trim lines (0 kPa: edges that bear nothing). A deep-tissue limit on a
 //! design with no cuff on the soft-tissue rung (the measure is missing) adds 1: a design is
 //! never feasible for lack of a measure.
 //!
@@ -113,6 +116,9 @@ pub struct LimitConstraints {
     /// "No deeper than the base" (module docs): the base design's per-cuff answers, which no
     /// cuff of a design may exceed.
     pub below_base: Option<CuffMeasures>,
+    /// Limit on the pressure the cuffs' trim lines bear, secured \[Pa\] (no source: the user's
+    /// choice; 0 asks for edges that carry nothing).
+    pub max_trim_line_pressure_pa: Option<f64>,
 }
 
 impl LimitConstraints {
@@ -124,6 +130,7 @@ impl LimitConstraints {
             || self.max_area_above_discomfort_fraction.is_some()
             || self.max_peak_to_mean.is_some()
             || self.below_base.is_some()
+            || self.max_trim_line_pressure_pa.is_some()
     }
 
     /// Whether a limit needs the soft-tissue rung's deep-tissue measures.
@@ -154,6 +161,10 @@ impl LimitConstraints {
             let g = m.max_area_above_discomfort_fraction;
             v += (g - l).max(0.0) / l.max(SHARE_VIOLATION_SCALE);
         }
+        if let Some(l) = self.max_trim_line_pressure_pa {
+            let g = m.max_trim_line_pressure_pa;
+            v += (g - l).max(0.0) / l.max(MARGIN_VIOLATION_SCALE_PA);
+        }
         v
     }
 }
@@ -173,6 +184,8 @@ pub struct LimitMeasures {
     pub max_tissue_strain: Option<f64>,
     /// `m` \[Pa\]; likewise.
     pub min_dti_margin_pa: Option<f64>,
+    /// `T` \[Pa\] (secured state).
+    pub max_trim_line_pressure_pa: f64,
 }
 
 /// The measures of the module docs over the secured state and every load case.
@@ -209,7 +222,18 @@ pub(crate) fn measure(scene: &Scene, sol: &Solution) -> LimitMeasures {
         max_bone_pressure_pa: fold(&|d| d.bone_pressure_pa, f64::max),
         max_tissue_strain: fold(&|d| d.max_compressive_strain, f64::max),
         min_dti_margin_pa: fold(&|d| d.dti_margin_pa(scene.wear_time_s), f64::min),
+        max_trim_line_pressure_pa: sol.cuffs.iter().map(trim_line_peak_pa).fold(0.0, f64::max),
     }
+}
+
+/// The largest pressure on a cuff's trim-line cells ([`cuff_geometry::cuff_grid::CellGrid::on_trim_line`]).
+fn trim_line_peak_pa(c: &cuff_strap::solution::CuffResult) -> f64 {
+    c.pressures_pa
+        .iter()
+        .enumerate()
+        .filter(|&(k, _)| c.grid.on_trim_line(k))
+        .map(|(_, &p)| p)
+        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]
@@ -272,6 +296,18 @@ mod tests {
         assert!((uniform.violation(&m) - 0.25).abs() < 1e-12); // 2.5 / 2 − 1
         m.max_peak_to_mean = 1.9;
         assert_eq!(uniform.violation(&m), 0.0);
+        m.max_trim_line_pressure_pa = 3e3;
+        let free = LimitConstraints {
+            max_trim_line_pressure_pa: Some(0.0),
+            ..Default::default()
+        };
+        assert!((free.violation(&m) - 3.0).abs() < 1e-12); // 3 kPa above 0, per kPa
+        let trim2 = LimitConstraints {
+            max_trim_line_pressure_pa: Some(2e3),
+            ..Default::default()
+        };
+        assert!((trim2.violation(&m) - 0.5).abs() < 1e-12); // (3 − 2) / 2
+        assert!(free.any() && !free.needs_deep_tissue());
     }
 
     #[test]

@@ -345,6 +345,9 @@ pub struct Metrics {
     /// (older checkpoints: `cuff_deep_tissue`, or absent: none).
     #[serde(default, alias = "cuff_deep_tissue")]
     pub per_cuff: crate::limits::CuffMeasures,
+    /// Largest secured pressure on a cuff's trim line (absent in older checkpoints: 0).
+    #[serde(default)]
+    pub max_trim_line_pressure_pa: f64,
 }
 
 fn one() -> f64 {
@@ -361,6 +364,7 @@ impl Metrics {
             max_bone_pressure_pa: self.max_bone_pressure_pa,
             max_tissue_strain: self.max_tissue_strain,
             min_dti_margin_pa: self.min_dti_margin_pa,
+            max_trim_line_pressure_pa: self.max_trim_line_pressure_pa,
         }
     }
 
@@ -385,6 +389,7 @@ impl Metrics {
             min_dti_margin_pa: None,
             max_peak_to_mean: 0.0,
             per_cuff: crate::limits::CuffMeasures::default(),
+            max_trim_line_pressure_pa: 0.0,
         }
     }
 }
@@ -532,6 +537,7 @@ pub fn metrics_of(scene: &Scene, sol: &Solution) -> Metrics {
         min_dti_margin_pa: limits.min_dti_margin_pa,
         max_peak_to_mean: limits.max_peak_to_mean,
         per_cuff: crate::limits::CuffMeasures::of(sol),
+        max_trim_line_pressure_pa: limits.max_trim_line_pressure_pa,
     }
 }
 

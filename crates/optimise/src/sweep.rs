@@ -209,12 +209,13 @@ pub(crate) const METRIC_COLUMNS: [&str; 11] = [
 /// Metric columns added after [`METRIC_COLUMNS`] when the space's objective or constraints read
 /// the injury and comfort limits ([`crate::limits`]); a deep-tissue column is empty for a design
 /// with no cuff on the soft-tissue rung. Spaces that read none keep their CSV byte for byte.
-pub(crate) const LIMIT_COLUMNS: [&str; 5] = [
+pub(crate) const LIMIT_COLUMNS: [&str; 6] = [
     "worst_p95_pressure_kpa",
     "max_area_above_discomfort_pct",
     "max_bone_pressure_kpa",
     "max_tissue_strain",
     "min_dti_margin_kpa",
+    "max_trim_line_pressure_kpa",
 ];
 
 /// Per-cuff columns after [`LIMIT_COLUMNS`], each `<cuff>.<column>` for every cuff of the base
@@ -292,12 +293,13 @@ pub fn row(space: &DesignSpace, index: usize, point: &[f64], m: &Metrics) -> Str
         let opt = |x: Option<f64>, f: fn(f64) -> f64| x.map_or(String::new(), |v| fmt_f(f(v)));
         let _ = write!(
             r,
-            ",{},{},{},{},{}",
+            ",{},{},{},{},{},{}",
             fmt_f(kpa(m.worst_p95_pressure_pa)),
             fmt_f(100.0 * m.max_area_above_discomfort_fraction),
             opt(m.max_bone_pressure_pa, kpa),
             opt(m.max_tissue_strain, |x| x),
-            opt(m.min_dti_margin_pa, kpa)
+            opt(m.min_dti_margin_pa, kpa),
+            fmt_f(kpa(m.max_trim_line_pressure_pa))
         );
         let c = &m.per_cuff;
         let at = |v: &[Option<f64>], i: usize| v.get(i).copied().flatten();

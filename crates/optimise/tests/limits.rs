@@ -128,7 +128,7 @@ fn sweep_csv_gains_the_limit_columns_only_when_the_space_reads_them() {
     };
     let want = format!(
         ",slips,worst_p95_pressure_kpa,max_area_above_discomfort_pct,max_bone_pressure_kpa,\
-         max_tissue_strain,min_dti_margin_kpa,{},{}",
+         max_tissue_strain,min_dti_margin_kpa,max_trim_line_pressure_kpa,{},{}",
         per_cuff("distal"),
         per_cuff("proximal")
     );
@@ -139,9 +139,14 @@ fn sweep_csv_gains_the_limit_columns_only_when_the_space_reads_them() {
     let row = cuff_optimise::sweep::row(&with, 0, &with.base_point(), &m);
     let cells: Vec<&str> = row.split(',').collect();
     assert_eq!(cells.len(), h.split(',').count());
-    let tail = &cells[cells.len() - 11..];
+    let tail = &cells[cells.len() - 12..];
     assert_eq!(&tail[..3], &["", "", ""], "{row}");
     let num = |s: &str| s.parse::<f64>().expect("a number");
+    assert!(
+        (num(tail[3]) - m.max_trim_line_pressure_pa / 1e3).abs() < 1e-6,
+        "{row}"
+    );
+    let tail = &tail[1..];
     for c in [&tail[3..7], &tail[7..]] {
         assert!(
             num(c[0]) > 0.0 && num(c[1]) >= 1.0 && c[2].is_empty() && c[3].is_empty(),
@@ -220,6 +225,42 @@ fn loose_h3_shank(objective: &str) -> (DesignSpace, cuff_strap::Solution, cuff_o
     let sol = cuff_strap::solve(&scene);
     let m = evaluate(&raw, "base", None);
     (u, sol, m)
+}
+
+/// `max_trim_line_pressure_kpa`: `T`, the largest secured pressure on any cuff's outer ring of
+/// cells, read off the solve by hand (the first and last cell of every row and every cell of
+/// the first and last rows), and the violation it adds with a 0 kPa limit is `T` per kPa.
+#[test]
+fn the_trim_line_limit_reads_the_outer_ring_of_cells() {
+    let (_, sol, m) = loose_h3_shank("Objective(peak_weight: 1.0)");
+    let by_hand = sol
+        .cuffs
+        .iter()
+        .flat_map(|c| {
+            let (na, nz) = (c.grid.n_arc, c.grid.n_axial);
+            (0..na * nz)
+                .filter(move |k| {
+                    let (i, j) = (k % na, k / na);
+                    i == 0 || j == 0 || i == na - 1 || j == nz - 1
+                })
+                .map(|k| c.pressures_pa[k])
+        })
+        .fold(0.0, f64::max);
+    assert!(by_hand > 0.0, "the H3-like cuffs' ends bear");
+    assert_eq!(m.max_trim_line_pressure_pa, by_hand);
+    let limited = space(
+        "h3-shank.ron",
+        "constraints: Constraints(max_peak_pressure_kpa: 1000.0, max_displacement_mm: 50.0, \
+         allow_separation: true, allow_slip: true, max_trim_line_pressure_kpa: 0.0)",
+    )
+    .expect("valid");
+    assert!((limited.constraints.violation(&m) - by_hand / 1e3).abs() < 1e-9);
+    let e = space(
+        "h3-shank.ron",
+        "constraints: Constraints(max_trim_line_pressure_kpa: -1.0)",
+    )
+    .expect_err("negative");
+    assert_eq!(field_of(e), "constraints.max_trim_line_pressure_kpa");
 }
 
 /// `w_U`: the least uniform cuff's secured peak over its own mean active pressure, read off the

@@ -146,6 +146,7 @@ pub fn aggregate(per_limb: &[Metrics], statistic: Statistic) -> Metrics {
         min_dti_margin_pa: opt(|m| m.min_dti_margin_pa.map(|x| -x)).map(|x| -x),
         max_peak_to_mean: s(|m| m.max_peak_to_mean),
         per_cuff: per_cuff_statistic(&fitted, statistic),
+        max_trim_line_pressure_pa: s(|m| m.max_trim_line_pressure_pa),
     }
 }
 

@@ -60,6 +60,7 @@
 //! | `min_dti_margin_kpa` | `[0, 32]` kPa | 0: never above the threshold; 32 kPa is its largest value |
 //! | `max_area_above_discomfort_pct` | `[0, 100]` % | a share of the cuff |
 //! | `max_peak_to_mean` | `[1, 1000]` | a peak is at least its map's mean |
+//! | `max_trim_line_pressure_kpa` | `[0, 1000]` kPa | 0: edges that bear nothing |
 //! | `pareto_points` | `2..=100` | each point is a whole search |
 //! | pressure limits | `[0.001, 1000]` kPa | 20× the pain threshold of the default |
 //! | length limits | `[0.001, 1000]` mm | the scale of a limb |
@@ -358,6 +359,11 @@ pub struct ConstraintsFile {
     /// (the skin copy's, for a rectification space), default false. Needs the soft-tissue rung.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub deep_tissue_below_base: Option<bool>,
+    /// Largest secured pressure on a cuff's trim line (its wrap edges and axial ends, kPa, ≥ 0);
+    /// default none (no source: 0 asks for edges that bear nothing, where a bearing edge
+    /// concentrates pressure).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_trim_line_pressure_kpa: Option<f64>,
 }
 
 impl SpaceFile {

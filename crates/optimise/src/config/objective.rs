@@ -235,6 +235,19 @@ pub(crate) fn validate_limit_constraints(
         )?),
         None => None,
     };
+    let trim = match f.max_trim_line_pressure_kpa {
+        Some(v) => Some(
+            PA_PER_KPA
+                * in_range(
+                    ck,
+                    "max_trim_line_pressure_kpa",
+                    v,
+                    (0.0, MAX_CONSTRAINT_PRESSURE_KPA, false),
+                    " kPa",
+                )?,
+        ),
+        None => None,
+    };
     Ok(LimitConstraints {
         max_bone_pressure_pa: bone,
         max_tissue_strain: strain,
@@ -242,6 +255,7 @@ pub(crate) fn validate_limit_constraints(
         max_area_above_discomfort_fraction: share,
         max_peak_to_mean: uniformity,
         below_base: None, // measured on the base by `validate` when asked for
+        max_trim_line_pressure_pa: trim,
     })
 }
 
