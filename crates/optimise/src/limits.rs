@@ -27,7 +27,7 @@
 //! **No deeper than the base** (`deep_tissue_below_base`): per cuff `i`, the design's
 //! bone-surface pressure `B_i` and largest compressive strain `ε_i` against the base design's
 //! `B_i⁰`, `ε_i⁰` (the skin copy, for a rectification space), measured once at validation at the
-//! search's fidelity: `V += Σ_i (B_i / B_i⁰ − 1)⁺ + (ε_i / ε_i⁰ − 1)⁺`, 1 for a cuff the base has
+//! search's fidelity (in `rerank_constraints`, at the base scene's own): `V += Σ_i (B_i / B_i⁰ − 1)⁺ + (ε_i / ε_i⁰ − 1)⁺`, 1 for a cuff the base has
 //! on the rung and the design does not. The orthotist's rule that a rectification moves load off
 //! bone and deep tissue, not onto it; no threshold to cite, the patient's own skin copy is the
 //! reference.
