@@ -222,18 +222,12 @@ pub(crate) fn measure(scene: &Scene, sol: &Solution) -> LimitMeasures {
         max_bone_pressure_pa: fold(&|d| d.bone_pressure_pa, f64::max),
         max_tissue_strain: fold(&|d| d.max_compressive_strain, f64::max),
         min_dti_margin_pa: fold(&|d| d.dti_margin_pa(scene.wear_time_s), f64::min),
-        max_trim_line_pressure_pa: sol.cuffs.iter().map(trim_line_peak_pa).fold(0.0, f64::max),
+        max_trim_line_pressure_pa: sol
+            .cuffs
+            .iter()
+            .map(|c| c.trim_line_peak_pa())
+            .fold(0.0, f64::max),
     }
-}
-
-/// The largest pressure on a cuff's trim-line cells ([`cuff_geometry::cuff_grid::CellGrid::on_trim_line`]).
-fn trim_line_peak_pa(c: &cuff_strap::solution::CuffResult) -> f64 {
-    c.pressures_pa
-        .iter()
-        .enumerate()
-        .filter(|&(k, _)| c.grid.on_trim_line(k))
-        .map(|(_, &p)| p)
-        .fold(0.0, f64::max)
 }
 
 #[cfg(test)]

@@ -400,21 +400,13 @@ impl DesignSpace {
     /// The scene of the design at unit point `u` as the re-ranking solves it: the base scene's
     /// own fidelity and ramp, without spring curves, sensors or gait (as in the search).
     pub fn confirm_design(&self, u: &[f64]) -> SceneFile {
-        let mut raw = self.design(u);
-        raw.spring_curves = None;
-        raw.sensors.clear();
-        raw.gait = None;
-        raw
+        without_outputs(self.design(u))
     }
 
     /// The base scene as the re-ranking evaluates it: its own fidelity, no spring curves,
     /// sensors or gait.
     pub fn confirm_base(&self) -> SceneFile {
-        let mut raw = self.base.clone();
-        raw.spring_curves = None;
-        raw.sensors.clear();
-        raw.gait = None;
-        raw
+        without_outputs(self.base.clone())
     }
 
     /// The constraints a design must meet at the base scene's fidelity, where `cuff run` reports
@@ -435,10 +427,7 @@ impl DesignSpace {
         if self.search_ramp_steps.is_some() {
             raw.ramp_steps = self.search_ramp_steps;
         }
-        raw.spring_curves = None;
-        raw.sensors.clear();
-        raw.gait = None;
-        raw
+        without_outputs(raw)
     }
 
     /// Shell radius of a shell conforming to the limb under cuff `ci` of `raw` (mm):
@@ -501,6 +490,15 @@ impl DesignSpace {
             })
             .collect()
     }
+}
+
+/// A design's scene as an evaluation solves it: no spring curves, sensors or gait (the search
+/// and the re-ranking score the secured state and the load cases only).
+fn without_outputs(mut raw: SceneFile) -> SceneFile {
+    raw.spring_curves = None;
+    raw.sensors.clear();
+    raw.gait = None;
+    raw
 }
 
 #[cfg(test)]

@@ -290,6 +290,20 @@ pub struct Solution {
     pub gait: Option<crate::gait::GaitResult>,
 }
 
+impl CuffResult {
+    /// The largest pressure on the cuff's trim line (its outer ring of cells,
+    /// [`cuff_geometry::cuff_grid::CellGrid::on_trim_line`]) \[Pa\]; equal to the map's peak when
+    /// the peak is on an edge.
+    pub fn trim_line_peak_pa(&self) -> f64 {
+        self.pressures_pa
+            .iter()
+            .enumerate()
+            .filter(|&(k, _)| self.grid.on_trim_line(k))
+            .map(|(_, &p)| p)
+            .fold(0.0, f64::max)
+    }
+}
+
 impl DeepTissueResult {
     /// The bone-surface pressure's margin to the deep-tissue-injury threshold after
     /// `wear_time_s` (Pa): negative when exceeded.

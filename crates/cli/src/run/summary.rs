@@ -198,14 +198,10 @@ pub struct CuffSummary {
     pub peak_on_trim_line: bool,
 }
 
-/// Whether a soft-tissue cuff's peak cell is on its trim line ([`CuffSummary`]).
+/// Whether a soft-tissue cuff's peak is on its trim line ([`CuffSummary`]): the trim line's
+/// largest pressure is the map's peak.
 fn peak_on_trim_line(c: &cuff_strap::solution::CuffResult) -> bool {
-    let peak = c
-        .pressures_pa
-        .iter()
-        .enumerate()
-        .max_by(|a, b| a.1.total_cmp(b.1).then(b.0.cmp(&a.0)));
-    c.deep_tissue.is_some() && peak.is_some_and(|(k, &p)| p > 0.0 && c.grid.on_trim_line(k))
+    c.deep_tissue.is_some() && c.metrics.peak_pa > 0.0 && c.trim_line_peak_pa() == c.metrics.peak_pa
 }
 
 /// The tissue's own answers under a soft-tissue cuff (limb frame, mm).

@@ -76,13 +76,13 @@ pub(crate) fn validate_objective(
 
 /// The constraints block: every limit finite and in `(0, max]`, defaults where absent, in SI.
 pub(crate) fn validate_constraints(
-    f: Option<&ConstraintsFile>,
+    (f, section): (Option<&ConstraintsFile>, &str),
     ck: &Check,
 ) -> Result<Constraints, OptimiseError> {
     let d = ConstraintsFile::default();
     let f = f.unwrap_or(&d);
     let kpa = |name: &str, v: Option<f64>, default: f64| {
-        let field = format!("constraints.{name}");
+        let field = format!("{section}.{name}");
         ck.limit(
             &field,
             v.unwrap_or(default),
@@ -92,7 +92,7 @@ pub(crate) fn validate_constraints(
     };
     let mm = |name: &str, v: f64| {
         ck.limit(
-            &format!("constraints.{name}"),
+            &format!("{section}.{name}"),
             v,
             MAX_CONSTRAINT_LENGTH_MM,
             "mm",
@@ -123,7 +123,7 @@ pub(crate) fn validate_constraints(
         allow_separation: f.allow_separation.unwrap_or(false),
         allow_slip: f.allow_slip.unwrap_or(false),
         min_fitted_fraction: 0.0,
-        limits: validate_limit_constraints(f, ck)?,
+        limits: validate_limit_constraints(f, section, ck)?,
     })
 }
 
@@ -158,9 +158,9 @@ pub(crate) fn validate_weights(
     ])
 }
 
-/// A finite `value` of `constraints.{name}` in `[lo, hi]` (`lo_open`: `(lo, hi]`).
+/// A finite `value` of `{section}.{name}` in `[lo, hi]` (`lo_open`: `(lo, hi]`).
 fn in_range(
-    ck: &Check,
+    (ck, section): (&Check, &str),
     name: &str,
     value: f64,
     (lo, hi, lo_open): (f64, f64, bool),
@@ -172,7 +172,7 @@ fn in_range(
     }
     let open = if lo_open { '(' } else { '[' };
     Err(ck.err(
-        format!("constraints.{name}"),
+        format!("{section}.{name}"),
         value,
         format!("must be finite and lie in {open}{lo}, {hi}]{unit}"),
     ))
@@ -181,13 +181,15 @@ fn in_range(
 /// The limits of [`LimitConstraints`], each in its range, in SI.
 pub(crate) fn validate_limit_constraints(
     f: &ConstraintsFile,
+    section: &str,
     ck: &Check,
 ) -> Result<LimitConstraints, OptimiseError> {
+    let at = (ck, section);
     let bone = match f.max_bone_pressure_kpa {
         Some(v) => Some(
             PA_PER_KPA
                 * ck.limit(
-                    "constraints.max_bone_pressure_kpa",
+                    &format!("{section}.max_bone_pressure_kpa"),
                     v,
                     MAX_BONE_PRESSURE_KPA,
                     "kPa",
@@ -196,7 +198,7 @@ pub(crate) fn validate_limit_constraints(
         None => None,
     };
     let strain = match f.max_tissue_strain {
-        Some(v) => Some(in_range(ck, "max_tissue_strain", v, (0.0, 1.0, true), "")?),
+        Some(v) => Some(in_range(at, "max_tissue_strain", v, (0.0, 1.0, true), "")?),
         None => None,
     };
     let dti_max_kpa = DTI_SHORT_PA / PA_PER_KPA;
@@ -204,7 +206,7 @@ pub(crate) fn validate_limit_constraints(
         Some(v) => Some(
             PA_PER_KPA
                 * in_range(
-                    ck,
+                    at,
                     "min_dti_margin_kpa",
                     v,
                     (0.0, dti_max_kpa, false),
@@ -216,7 +218,7 @@ pub(crate) fn validate_limit_constraints(
     let share = match f.max_area_above_discomfort_pct {
         Some(v) => Some(
             0.01 * in_range(
-                ck,
+                at,
                 "max_area_above_discomfort_pct",
                 v,
                 (0.0, 100.0, false),
@@ -227,7 +229,7 @@ pub(crate) fn validate_limit_constraints(
     };
     let uniformity = match f.max_peak_to_mean {
         Some(v) => Some(in_range(
-            ck,
+            at,
             "max_peak_to_mean",
             v,
             (1.0, 1000.0, false),
@@ -239,7 +241,7 @@ pub(crate) fn validate_limit_constraints(
         Some(v) => Some(
             PA_PER_KPA
                 * in_range(
-                    ck,
+                    at,
                     "max_trim_line_pressure_kpa",
                     v,
                     (0.0, MAX_CONSTRAINT_PRESSURE_KPA, false),
@@ -259,12 +261,12 @@ pub(crate) fn validate_limit_constraints(
     })
 }
 
-/// A deep-tissue objective or limit (`below_base`: `deep_tissue_below_base` asked for) needs a
-/// base scene whose limb has bones and a `tissue` block (the soft-tissue rung); the error names
-/// the first such field.
+/// A deep-tissue objective or limit (`below_base`: `deep_tissue_below_base` asked for, in the
+/// constraints block `section`) needs a base scene whose limb has bones and a `tissue` block
+/// (the soft-tissue rung); the error names the first such field.
 pub(crate) fn check_deep_tissue(
     objective: &Objective,
-    (constraints, below_base): (&Constraints, bool),
+    (constraints, below_base, section): (&Constraints, bool, &str),
     base: &Scene,
     ck: &Check,
 ) -> Result<(), OptimiseError> {
@@ -274,26 +276,26 @@ pub(crate) fn check_deep_tissue(
     let l = &constraints.limits;
     let asked = [
         (
-            "objective.bone_pressure_weight",
+            "objective.bone_pressure_weight".to_string(),
             objective.bone_pressure_weight > 0.0,
         ),
         (
-            "constraints.max_bone_pressure_kpa",
+            format!("{section}.max_bone_pressure_kpa"),
             l.max_bone_pressure_pa.is_some(),
         ),
         (
-            "constraints.max_tissue_strain",
+            format!("{section}.max_tissue_strain"),
             l.max_tissue_strain.is_some(),
         ),
         (
-            "constraints.min_dti_margin_kpa",
+            format!("{section}.min_dti_margin_kpa"),
             l.min_dti_margin_pa.is_some(),
         ),
-        ("constraints.deep_tissue_below_base", below_base),
+        (format!("{section}.deep_tissue_below_base"), below_base),
     ];
     match asked.iter().find(|(_, on)| *on) {
         Some((field, _)) => Err(ck.err(
-            *field,
+            field.as_str(),
             "set",
             "a deep-tissue measure needs a base scene on the soft-tissue rung: a limb with bones \
              and a `tissue` block (e.g. designs/h3-shank-tissue.ron)",

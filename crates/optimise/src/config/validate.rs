@@ -78,9 +78,15 @@ pub fn validate_with_scan(
     check_flares(&parameters, &base, &base_scene, &ck)?;
     placement::check_placement(&parameters, &base, &ck)?;
     let objective = super::objective::validate_objective(raw.objective.as_ref(), &ck)?;
-    let constraints = super::objective::validate_constraints(raw.constraints.as_ref(), &ck)?;
+    let constraints =
+        super::objective::validate_constraints((raw.constraints.as_ref(), "constraints"), &ck)?;
     let below_base = asks_below_base(raw.constraints.as_ref());
-    super::objective::check_deep_tissue(&objective, (&constraints, below_base), &base_scene, &ck)?;
+    super::objective::check_deep_tissue(
+        &objective,
+        (&constraints, below_base, "constraints"),
+        &base_scene,
+        &ck,
+    )?;
     let solver = raw.solver.unwrap_or_default();
     if let SolverChoice::ParticleSwarm { particles: Some(n) } = solver {
         ck.count("solver.particles", n, 2..=MAX_PARTICLES)?;
@@ -154,24 +160,10 @@ fn validate_rerank_constraints(
             "needs `rerank_best: N` (the designs they are applied to)".to_string(),
         ));
     }
-    // the checks name `constraints.<field>`: here it is `rerank_constraints.<field>`
-    let here = |e: OptimiseError| match e {
-        OptimiseError::Invalid {
-            file,
-            field,
-            value,
-            expected,
-        } => OptimiseError::Invalid {
-            file,
-            field: format!("rerank_{field}"),
-            value,
-            expected,
-        },
-        other => other,
-    };
-    let c = super::objective::validate_constraints(Some(file), ck).map_err(here)?;
+    let section = "rerank_constraints";
+    let c = super::objective::validate_constraints((Some(file), section), ck)?;
     let below = asks_below_base(Some(file));
-    super::objective::check_deep_tissue(objective, (&c, below), base_scene, ck).map_err(here)?;
+    super::objective::check_deep_tissue(objective, (&c, below, section), base_scene, ck)?;
     Ok(Some(c))
 }
 
